@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Installs what cmgatlas needs on Debian 12 (as root), then configures and builds it with Ninja.
+# Safe to run again: it installs only missing packages and rebuilds incrementally.
+set -euo pipefail
+
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_dir=${CMGATLAS_BUILD_DIR:-"$here/build"}
+
+packages=(
+  build-essential cmake ninja-build ccache pkg-config git ca-certificates
+  libeigen3-dev libcxxopts-dev doctest-dev libtomlplusplus-dev nlohmann-json3-dev
+  libtbb-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "setup: missing packages and not root; run as root or install: ${missing[*]}" >&2
+    exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+cmake --build "$build_dir"

@@ -1,0 +1,41 @@
+add_library(cmgatlas_cmg STATIC
+  cmg/attitude.cpp
+  cmg/envelope.cpp
+  cmg/inverse_kinematics.cpp
+  cmg/roof_array.cpp
+  cmg/singular_surfaces.cpp)
+add_library(cmgatlas::cmg ALIAS cmgatlas_cmg)
+target_include_directories(cmgatlas_cmg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cmgatlas_cmg PUBLIC Eigen3::Eigen)
+
+add_library(cmgatlas_maneuver STATIC
+  maneuver/approximate.cpp
+  maneuver/direction_set.cpp
+  maneuver/drive_time.cpp
+  maneuver/gimbal_search.cpp
+  maneuver/maneuver_map.cpp
+  maneuver/trajectory.cpp)
+add_library(cmgatlas::maneuver ALIAS cmgatlas_maneuver)
+target_link_libraries(cmgatlas_maneuver PUBLIC cmgatlas::cmg PRIVATE Threads::Threads)
+
+add_library(cmgatlas_config STATIC config/scenario.cpp)
+add_library(cmgatlas::config ALIAS cmgatlas_config)
+target_link_libraries(cmgatlas_config PUBLIC cmgatlas::maneuver PRIVATE tomlplusplus::tomlplusplus)
+
+embed_text_file(published_values_cpp "${PROJECT_SOURCE_DIR}/assets/paper/published_values.json" published_values_json)
+add_library(cmgatlas_app STATIC
+  app/bench_command.cpp
+  app/cli.cpp
+  app/cli_support.cpp
+  app/config_command.cpp
+  app/envelope_command.cpp
+  app/maneuver_command.cpp
+  app/map_command.cpp
+  app/map_output.cpp
+  ${published_values_cpp})
+add_library(cmgatlas::app ALIAS cmgatlas_app)
+target_link_libraries(cmgatlas_app PUBLIC cmgatlas::config cmgatlas::maneuver nlohmann_json::nlohmann_json cxxopts::cxxopts)
+
+add_executable(cmgatlas app/main.cpp)
+target_link_libraries(cmgatlas PRIVATE cmgatlas::app)
+set_target_properties(cmgatlas PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

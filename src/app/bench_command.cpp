@@ -1,0 +1,136 @@
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+
+#include "app/cli_support.h"
+#include "app/commands.h"
+#include "app/options.h"
+#include "cmg/input_error.h"
+#include "maneuver/approximate.h"
+#include "maneuver/maneuver_map.h"
+
+namespace cmgatlas::app {
+namespace {
+
+double now_s() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+std::string key(double angle_deg) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", angle_deg);
+  return b;
+}
+
+int bench_approx(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options("cmgatlas bench approx",
+                           "Speed of the approximate method (paper mode) against the paper's Table 4 and a same-run "
+                           "straightforward baseline");
+  options.add_options()
+      ("grid", "direction set", cxxopts::value<std::string>()->default_value("latlong:10"))
+      ("angles-deg", "angles", cxxopts::value<std::string>()->default_value("5,10,30,60"))
+      ("threads", "threads for the map throughput (default: all cores)", cxxopts::value<int>()->default_value("0"))
+      ("min-time-s", "least time spent timing each angle", cxxopts::value<double>()->default_value("0.5"))
+      ("json", "print JSON")
+      ("h,help", "this help");
+  const auto r = parse_options(options, "cmgatlas bench approx", args);
+  if (r.count("help")) return out << options.help(), 0;
+  const DirectionSet set = make_direction_set(r["grid"].as<std::string>(), "--grid");
+  const std::vector<double> angles = parse_number_list(r["angles-deg"].as<std::string>(), "--angles-deg");
+  for (double a : angles) validate_angle_deg(a, "--angles-deg");
+  const double min_time = r["min-time-s"].as<double>();
+  if (!(min_time > 0.0 && min_time < 600.0)) throw InputError("--min-time-s: must be in (0, 600)");
+
+  const Scenario s = builtin_scenario("table2");
+  const Spacecraft sc = to_spacecraft(s.spacecraft);
+  const ManeuverPlanner planner(sc, ApproximateOptions{});
+  nlohmann::json single, paper, speedup, baseline, speedup_base, accuracy;
+  const size_t n = set.directions.size();
+  for (double angle_deg : angles) {
+    const double angle = angle_deg * std::numbers::pi / 180.0;
+    std::vector<double> T_fast(n);
+    size_t calls = 0;
+    const double t0 = now_s();
+    double elapsed = 0.0;
+    do {
+      for (size_t d = 0; d < n; ++d) T_fast[d] = planner.estimate(set.directions[d], angle).T_s;
+      calls += n;
+      elapsed = now_s() - t0;
+    } while (elapsed < min_time);
+    const double fast_ms = 1e3 * elapsed / static_cast<double>(calls);
+
+    // The straightforward implementation, once over the same directions: the same-run baseline and the accuracy check.
+    double max_rel = 0.0;
+    const double b0 = now_s();
+    for (size_t d = 0; d < n; ++d) {
+      const double T_ref = approximate_minimum_time_reference(sc, set.directions[d], angle).T_s;
+      if (T_ref > 0.0) max_rel = std::max(max_rel, std::abs(T_fast[d] - T_ref) / T_ref);
+    }
+    const double base_ms = 1e3 * (now_s() - b0) / static_cast<double>(n);
+
+    const std::string k = key(angle_deg);
+    single[k] = fast_ms;
+    baseline[k] = base_ms;
+    speedup_base[k] = base_ms / fast_ms;
+    accuracy[k] = max_rel;
+    if (const auto p = paper_approx_time_s(angle_deg)) {
+      paper[k] = *p * 1e3;
+      speedup[k] = *p * 1e3 / fast_ms;
+    } else {
+      paper[k] = nullptr;
+      speedup[k] = nullptr;
+    }
+  }
+
+  MapOptions mo;
+  mo.threads = r["threads"].as<int>();
+  mo.with_attitude_error = false;
+  const double m0 = now_s();
+  const ManeuverMap map = maneuver_time_map(sc, set, angles, mo);
+  const double map_rate = static_cast<double>(map.entries.size()) / (now_s() - m0);
+
+  const nlohmann::json j = {{"grid", set.spec},
+                            {"directions", n},
+                            {"single_thread_ms_per_direction", single},
+                            {"paper_ms_per_direction", paper},
+                            {"speedup_vs_paper", speedup},
+                            {"baseline_ms_per_direction", baseline},
+                            {"speedup_vs_baseline", speedup_base},
+                            {"max_rel_diff_vs_baseline", accuracy},
+                            {"threads", map.threads},
+                            {"map_directions_per_s", map_rate},
+                            {"cpu", cpu_model()}};
+  if (r.count("json")) {
+    out << j.dump(2) << "\n";
+    return 0;
+  }
+  char line[200];
+  out << "bench approx: paper mode, grid " << set.spec << " (" << n << " directions), CPU " << cpu_model() << "\n";
+  std::snprintf(line, sizeof line, "%8s %12s %12s %10s %14s %10s %12s\n", "phi_f", "ours [ms]", "paper [ms]",
+                "vs paper", "baseline [ms]", "vs base", "max rel dT");
+  out << line;
+  for (double angle_deg : angles) {
+    const std::string k = key(angle_deg);
+    std::snprintf(line, sizeof line, "%8s %12.5f %12s %9.0fx %14.4f %9.1fx %12.2e\n", k.c_str(), single[k].get<double>(),
+                  paper[k].is_null() ? "-" : std::to_string(paper[k].get<double>()).c_str(),
+                  speedup[k].is_null() ? 0.0 : speedup[k].get<double>(), baseline[k].get<double>(),
+                  speedup_base[k].get<double>(), accuracy[k].get<double>());
+    out << line;
+  }
+  out << "map throughput: " << static_cast<long>(map_rate) << " directions/s with " << map.threads << " threads\n"
+      << "(paper: Table 4 on an i7-6700; baseline: the straightforward implementation timed in this run)\n";
+  return 0;
+}
+
+}  // namespace
+
+int bench_command(const std::vector<std::string>& args, std::ostream& out) {
+  if (args.empty() || args[0] == "--help" || args[0] == "-h") {
+    out << "usage: cmgatlas bench approx [options]\n";
+    return args.empty() ? 2 : 0;
+  }
+  const std::vector<std::string> rest(args.begin() + 1, args.end());
+  if (args[0] == "approx") return bench_approx(rest, out);
+  throw InputError("bench \"" + args[0] + "\": unknown benchmark; expected approx");
+}
+
+}  // namespace cmgatlas::app

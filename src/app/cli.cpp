@@ -1,0 +1,54 @@
+#include <iostream>
+
+#include "app/commands.h"
+#include "app/options.h"
+#include "cmg/input_error.h"
+
+namespace cmgatlas::app {
+namespace {
+
+constexpr const char* kUsage = R"(cmgatlas: time-optimal maneuver atlas of a roof-array CMG spacecraft
+
+usage: cmgatlas COMMAND [options]     (cmgatlas COMMAND --help for a command's options)
+
+commands:
+  envelope --dir X,Y,Z          CMG momentum envelope in a direction (Table 1)
+  maneuver --axis X,Y,Z --angle-deg A
+                                approximate minimum-time maneuver (Section 4)
+  map [--angles-deg 5,10,30,60] [--grid latlong:10]
+                                all-direction maps and the Table 3 summary
+  bench approx                  speed of the approximate method against Table 4
+  config --print [--preset table2|table5]
+                                print a built-in scenario as TOML
+)";
+
+}  // namespace
+
+cxxopts::ParseResult parse_options(cxxopts::Options& options, const std::string& program,
+                                   const std::vector<std::string>& args) {
+  std::vector<std::string> storage = {program};
+  storage.insert(storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& s : storage) argv.push_back(s.data());
+  auto result = options.parse(static_cast<int>(argv.size()), argv.data());
+  if (!result.unmatched().empty()) throw InputError(program + ": unexpected argument \"" + result.unmatched()[0] + "\"");
+  return result;
+}
+
+int run(int argc, char** argv, std::ostream& out) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
+    out << kUsage;
+    return args.empty() ? 2 : 0;
+  }
+  const std::string command = args[0];
+  args.erase(args.begin());
+  if (command == "envelope") return envelope_command(args, out);
+  if (command == "maneuver") return maneuver_command(args, out);
+  if (command == "map") return map_command(args, out);
+  if (command == "bench") return bench_command(args, out);
+  if (command == "config") return config_command(args, out);
+  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, bench or config");
+}
+
+}  // namespace cmgatlas::app

@@ -1,0 +1,144 @@
+#include "app/cli_support.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+#include <sstream>
+
+#include "cmg/input_error.h"
+
+namespace cmgatlas::embedded {
+std::string_view published_values_json();
+}
+
+namespace cmgatlas::app {
+namespace {
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream is(text);
+  while (std::getline(is, cur, sep)) out.push_back(cur);
+  if (!text.empty() && text.back() == sep) out.emplace_back();
+  return out;
+}
+
+double parse_double(const std::string& part, const std::string& text, const std::string& field) {
+  size_t pos = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(part, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  while (pos < part.size() && part[pos] == ' ') ++pos;
+  if (part.empty() || pos != part.size() || !std::isfinite(v))
+    throw InputError(field + " = " + text + ": \"" + part + "\" is not a finite number");
+  return v;
+}
+
+std::mutex g_progress_mutex;
+
+}  // namespace
+
+Eigen::Vector3d parse_vector3(const std::string& text, const std::string& field) {
+  const std::vector<std::string> parts = split(text, ',');
+  if (parts.size() != 3) throw InputError(field + " = " + text + ": expected three numbers X,Y,Z");
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) v[i] = parse_double(parts[i], text, field);
+  return v;
+}
+
+std::vector<double> parse_number_list(const std::string& text, const std::string& field) {
+  std::vector<double> out;
+  for (const std::string& p : split(text, ',')) out.push_back(parse_double(p, text, field));
+  if (out.empty()) throw InputError(field + " = \"" + text + "\": expected a comma-separated list of numbers");
+  return out;
+}
+
+Scenario load_scenario(const std::optional<std::string>& config_path, const std::string& preset) {
+  if (config_path) return scenario_from_file(*config_path);
+  Scenario s = builtin_scenario(preset);
+  validate(s);
+  return s;
+}
+
+const nlohmann::json& published_values() {
+  static const nlohmann::json j = nlohmann::json::parse(embedded::published_values_json());
+  return j;
+}
+
+std::optional<double> paper_approx_mean_s(double angle_deg) {
+  for (const auto& row : published_values()["table3_maneuver_time"])
+    if (std::abs(row["angle_deg"].get<double>() - angle_deg) < 1e-9) return row["approx_mean_s"].get<double>();
+  return std::nullopt;
+}
+
+std::optional<double> paper_approx_time_s(double angle_deg) {
+  for (const auto& row : published_values()["table4_computation_time_per_direction_s"]["rows"])
+    if (std::abs(row["angle_deg"].get<double>() - angle_deg) < 1e-9) return row["approx_s"].get<double>();
+  return std::nullopt;
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
+  return "unknown";
+}
+
+nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    out << content;
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
+
+Progress::Progress(std::string label, bool quiet) : label_(std::move(label)), quiet_(quiet), tty_(stderr_is_terminal()) {}
+
+void Progress::update(size_t done, size_t total) {
+  if (quiet_ || total == 0) return;
+  std::lock_guard<std::mutex> lock(g_progress_mutex);
+  const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  const double frac = static_cast<double>(done) / static_cast<double>(total);
+  if (tty_) {
+    if (done != total && now - last_s_ < 0.1) return;
+    last_s_ = now;
+    const int width = 30, filled = static_cast<int>(frac * width);
+    std::fprintf(stderr, "\r%s [%s%s] %zu/%zu", label_.c_str(), std::string(filled, '#').c_str(),
+                 std::string(width - filled, '.').c_str(), done, total);
+    std::fflush(stderr);
+  } else {
+    const int decile = static_cast<int>(frac * 10.0);
+    if (decile == last_decile_ || (decile % 5 != 0 && done != total)) return;  // 0%, 50%, 100%
+    last_decile_ = decile;
+    std::fprintf(stderr, "%s: %zu/%zu\n", label_.c_str(), done, total);
+  }
+}
+
+void Progress::finish() {
+  if (quiet_ || finished_) return;
+  finished_ = true;
+  if (tty_) std::fprintf(stderr, "\n");
+}
+
+}  // namespace cmgatlas::app

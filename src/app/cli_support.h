@@ -1,0 +1,58 @@
+#pragma once
+
+#include <map>
+#include <optional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+#include <nlohmann/json.hpp>
+
+#include "config/scenario.h"
+
+namespace cmgatlas::app {
+
+/// "X,Y,Z" -> vector; throws InputError naming `field`.
+Eigen::Vector3d parse_vector3(const std::string& text, const std::string& field);
+/// "5,10,30" -> numbers; throws InputError naming `field`.
+std::vector<double> parse_number_list(const std::string& text, const std::string& field);
+
+/// The scenario from --config (validated) or the built-in preset.
+Scenario load_scenario(const std::optional<std::string>& config_path, const std::string& preset = "table2");
+
+/// The paper's published values (assets/paper/published_values.json, embedded at build time).
+const nlohmann::json& published_values();
+/// Table 3's approximate mean [s] for an angle, if the paper lists it.
+std::optional<double> paper_approx_mean_s(double angle_deg);
+/// Table 4's approximate time per direction [s] for an angle, if the paper lists it.
+std::optional<double> paper_approx_time_s(double angle_deg);
+
+/// The CPU model name from /proc/cpuinfo, or "unknown".
+std::string cpu_model();
+
+/// A number for JSON: null when absent.
+nlohmann::json opt(const std::optional<double>& v);
+
+/// Writes `content` to `path` through a temporary file and a rename, so a reader never sees half a file.
+void write_file_atomically(const std::string& path, const std::string& content);
+
+/// True when stderr is a terminal (progress bars) rather than a log.
+bool stderr_is_terminal();
+
+/// Progress for long loops: a redrawn bar on a terminal, a few plain lines otherwise, nothing when quiet.
+class Progress {
+ public:
+  Progress(std::string label, bool quiet);
+  void update(size_t done, size_t total);  ///< thread-safe
+  void finish();
+
+ private:
+  std::string label_;
+  bool quiet_, tty_;
+  double last_s_ = -1.0;
+  int last_decile_ = -1;
+  bool finished_ = false;
+};
+
+}  // namespace cmgatlas::app

@@ -1,0 +1,20 @@
+#pragma once
+
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace cmgatlas::app {
+
+/// Each command takes its arguments after the command word(s) and writes its result to `out`. Bad input throws
+/// InputError before any file is written.
+int envelope_command(const std::vector<std::string>& args, std::ostream& out);
+int maneuver_command(const std::vector<std::string>& args, std::ostream& out);
+int map_command(const std::vector<std::string>& args, std::ostream& out);
+int bench_command(const std::vector<std::string>& args, std::ostream& out);
+int config_command(const std::vector<std::string>& args, std::ostream& out);
+
+/// Dispatches `cmgatlas COMMAND ...`.
+int run(int argc, char** argv, std::ostream& out);
+
+}  // namespace cmgatlas::app

@@ -1,0 +1,39 @@
+#include <iomanip>
+
+#include "app/cli_support.h"
+#include "app/commands.h"
+#include "app/options.h"
+#include "cmg/envelope.h"
+#include "cmg/input_error.h"
+#include "config/scenario.h"
+
+namespace cmgatlas::app {
+
+int envelope_command(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options("cmgatlas envelope", "CMG momentum envelope in one direction (Table 1)");
+  options.add_options()
+      ("dir", "direction X,Y,Z (any non-zero length)", cxxopts::value<std::string>())
+      ("config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())
+      ("json", "print JSON")
+      ("h,help", "this help");
+  const auto r = parse_options(options, "cmgatlas envelope", args);
+  if (r.count("help")) return out << options.help(), 0;
+  if (!r.count("dir")) throw InputError("--dir: required (X,Y,Z)");
+  const Eigen::Vector3d dir = parse_vector3(r["dir"].as<std::string>(), "--dir");
+  validate_axis(dir, "--dir");
+  const Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
+  const EnvelopeRadius env = envelope_radius(dir, s.spacecraft.hw_Nms);
+  if (r.count("json")) {
+    nlohmann::json j = {{"dir", {dir[0] / dir.norm(), dir[1] / dir.norm(), dir[2] / dir.norm()}},
+                        {"h_env_Nms", env.h_env_Nms},
+                        {"h_env_over_hw", env.h_env_Nms / s.spacecraft.hw_Nms},
+                        {"type", std::string(to_string(env.type))},
+                        {"hw_Nms", s.spacecraft.hw_Nms}};
+    out << j.dump(2) << "\n";
+  } else {
+    out << std::setprecision(10) << "h_env_Nms " << env.h_env_Nms << "\ntype " << to_string(env.type) << "\n";
+  }
+  return 0;
+}
+
+}  // namespace cmgatlas::app

@@ -1,0 +1,274 @@
+#include "config/scenario.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include <toml++/toml.h>
+
+#include "cmg/input_error.h"
+#include "cmg/roof_array.h"
+#include "maneuver/direction_set.h"
+
+namespace cmgatlas {
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep TOML floats floats
+  return s;
+}
+
+template <typename Vec>
+std::string vec(const Vec& v) {
+  std::string s = "[";
+  for (int i = 0; i < v.size(); ++i) s += (i ? ", " : "") + num(v[i]);
+  return s + "]";
+}
+
+std::string mat(const Eigen::Matrix3d& m) {
+  std::string s = "[";
+  for (int r = 0; r < 3; ++r) s += (r ? ", " : "") + vec(Eigen::Vector3d(m.row(r).transpose()));
+  return s + "]";
+}
+
+[[noreturn]] void fail(const std::string& source, const std::string& key, const std::string& rule) {
+  throw InputError(source + ": " + key + ": " + rule);
+}
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a float";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date or time";
+  }
+}
+
+double as_number(const toml::node& n, const std::string& source, const std::string& key) {
+  if (auto v = n.value<double>(); v && (n.is_integer() || n.is_floating_point())) return *v;
+  fail(source, key, "expected a number, got " + type_name(n));
+}
+
+std::vector<double> as_numbers(const toml::node& n, const std::string& source, const std::string& key, size_t len) {
+  const toml::array* arr = n.as_array();
+  if (!arr) fail(source, key, "expected an array of numbers, got " + type_name(n));
+  if (len && arr->size() != len) fail(source, key, "expected " + std::to_string(len) + " numbers, got " + std::to_string(arr->size()));
+  std::vector<double> out;
+  for (size_t i = 0; i < arr->size(); ++i) out.push_back(as_number(*arr->get(i), source, key + "[" + std::to_string(i) + "]"));
+  return out;
+}
+
+Eigen::Matrix3d as_matrix3(const toml::node& n, const std::string& source, const std::string& key) {
+  const toml::array* arr = n.as_array();
+  if (!arr || arr->size() != 3) fail(source, key, "expected a 3x3 array of numbers");
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r) {
+    const std::vector<double> row = as_numbers(*arr->get(r), source, key + "[" + std::to_string(r) + "]", 3);
+    for (int c = 0; c < 3; ++c) m(r, c) = row[c];
+  }
+  return m;
+}
+
+std::string as_string(const toml::node& n, const std::string& source, const std::string& key) {
+  if (auto v = n.value<std::string>(); v && n.is_string()) return *v;
+  fail(source, key, "expected a string, got " + type_name(n));
+}
+
+// Visits every key of a table; unknown keys are errors.
+template <typename F>
+void for_each_key(const toml::table& t, const std::string& source, const std::string& prefix,
+                  const std::set<std::string>& known, F&& f) {
+  for (auto&& [k, v] : t) {
+    const std::string key(k.str());
+    const std::string full = prefix.empty() ? key : prefix + "." + key;
+    if (!known.count(key)) {
+      std::string list;
+      for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+      fail(source, full, "unknown key (known here: " + list + ")");
+    }
+    f(key, full, v);
+  }
+}
+
+const toml::table& as_table(const toml::node& n, const std::string& source, const std::string& key) {
+  if (const toml::table* t = n.as_table()) return *t;
+  fail(source, key, "expected a table, got " + type_name(n));
+}
+
+bool is_spd(const Eigen::Matrix3d& m) {
+  if (!m.allFinite()) return false;
+  if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-12 * std::max(1.0, m.cwiseAbs().maxCoeff())) return false;
+  Eigen::LLT<Eigen::Matrix3d> llt(m);
+  return llt.info() == Eigen::Success && Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues().minCoeff() > 0.0;
+}
+
+void require_positive(double v, const std::string& field) {
+  if (!(std::isfinite(v) && v > 0.0)) throw InputError(field + " = " + num(v) + ": must be > 0 and finite");
+}
+
+}  // namespace
+
+std::vector<std::string> preset_names() { return {"table2", "table5"}; }
+
+Scenario builtin_scenario(const std::string& preset) {
+  Scenario s;  // the member defaults are Table 2, with the Table 5 control gains and Eq. 58
+  if (preset == "table2") return s;
+  if (preset == "table5") {
+    s.preset = "table5";
+    s.spacecraft.J_kgm2 = Eigen::Vector3d(0.66, 0.66, 1.0).asDiagonal();
+    s.spacecraft.hw_Nms = 0.0576;
+    s.spacecraft.gimbal_rate_max_rad_s = 4.0;
+    s.spacecraft.gimbal_accel_max_rad_s2 = 4.0;
+    s.maneuver.axis = Eigen::Vector3d::UnitZ();
+    s.maneuver.angle_deg = 30.0;
+    return s;
+  }
+  throw InputError("preset = \"" + preset + "\": unknown preset; expected table2 or table5");
+}
+
+Scenario scenario_from_toml(const std::string& text, const std::string& source) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream os;
+    os << source << ": malformed TOML at line " << e.source().begin.line << ", column " << e.source().begin.column
+       << ": " << e.description();
+    throw InputError(os.str());
+  }
+  Scenario s;
+  if (const toml::node* p = root.get("preset")) s = builtin_scenario(as_string(*p, source, "preset"));
+
+  for_each_key(root, source, "", {"preset", "spacecraft", "maneuver", "map", "control"},
+               [&](const std::string& key, const std::string& full, const toml::node& node) {
+    if (key == "preset") return;
+    const toml::table& t = as_table(node, source, full);
+    if (key == "spacecraft") {
+      for_each_key(t, source, full, {"J_kgm2", "hw_Nms", "gimbal_rate_max_rad_s", "gimbal_accel_max_rad_s2", "theta0_deg"},
+                   [&](const std::string& k, const std::string& f, const toml::node& v) {
+        SpacecraftConfig& c = s.spacecraft;
+        if (k == "J_kgm2") c.J_kgm2 = as_matrix3(v, source, f);
+        else if (k == "hw_Nms") c.hw_Nms = as_number(v, source, f);
+        else if (k == "gimbal_rate_max_rad_s") c.gimbal_rate_max_rad_s = as_number(v, source, f);
+        else if (k == "gimbal_accel_max_rad_s2") c.gimbal_accel_max_rad_s2 = as_number(v, source, f);
+        else if (k == "theta0_deg") c.theta0_deg = Eigen::Map<const Eigen::Vector4d>(as_numbers(v, source, f, 4).data());
+      });
+    } else if (key == "maneuver") {
+      for_each_key(t, source, full, {"axis", "angle_deg", "mode"},
+                   [&](const std::string& k, const std::string& f, const toml::node& v) {
+        if (k == "axis") s.maneuver.axis = Eigen::Map<const Eigen::Vector3d>(as_numbers(v, source, f, 3).data());
+        else if (k == "angle_deg") s.maneuver.angle_deg = as_number(v, source, f);
+        else if (k == "mode") s.maneuver.mode = parse_mode(as_string(v, source, f), source + ": " + f);
+      });
+    } else if (key == "map") {
+      for_each_key(t, source, full, {"grid", "angles_deg"},
+                   [&](const std::string& k, const std::string& f, const toml::node& v) {
+        if (k == "grid") s.map.grid = as_string(v, source, f);
+        else if (k == "angles_deg") {
+          s.map.angles_deg = as_numbers(v, source, f, 0);
+          if (s.map.angles_deg.empty()) fail(source, f, "must list at least one angle");
+        }
+      });
+    } else if (key == "control") {
+      for_each_key(t, source, full, {"kp_Nm", "kd_Nms_rad", "J_actual_offset_kgm2"},
+                   [&](const std::string& k, const std::string& f, const toml::node& v) {
+        if (k == "kp_Nm") s.control.kp_Nm = as_number(v, source, f);
+        else if (k == "kd_Nms_rad") s.control.kd_Nms_rad = as_number(v, source, f);
+        else if (k == "J_actual_offset_kgm2") s.control.J_actual_offset_kgm2 = as_matrix3(v, source, f);
+      });
+    }
+  });
+  try {
+    validate(s);
+  } catch (const InputError& e) {
+    throw InputError(source + ": " + e.what());
+  }
+  return s;
+}
+
+Scenario scenario_from_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("--config = \"" + path + "\": cannot open the file");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return scenario_from_toml(os.str(), path);
+}
+
+std::string scenario_to_toml(const Scenario& s) {
+  std::ostringstream o;
+  const SpacecraftConfig& c = s.spacecraft;
+  o << "# cmgatlas scenario (preset " << s.preset << "). SI units; angles in degrees.\n"
+    << "preset = \"" << s.preset << "\"\n\n"
+    << "[spacecraft]\n"
+    << "J_kgm2 = " << mat(c.J_kgm2) << "\n"
+    << "hw_Nms = " << num(c.hw_Nms) << "\n"
+    << "gimbal_rate_max_rad_s = " << num(c.gimbal_rate_max_rad_s) << "\n"
+    << "gimbal_accel_max_rad_s2 = " << num(c.gimbal_accel_max_rad_s2) << "\n"
+    << "theta0_deg = " << vec(c.theta0_deg) << "\n\n"
+    << "[maneuver]\n"
+    << "axis = " << vec(s.maneuver.axis) << "\n"
+    << "angle_deg = " << num(s.maneuver.angle_deg) << "\n"
+    << "mode = \"" << to_string(s.maneuver.mode) << "\"\n\n"
+    << "[map]\n"
+    << "grid = \"" << s.map.grid << "\"\n"
+    << "angles_deg = " << vec(Eigen::Map<const Eigen::VectorXd>(s.map.angles_deg.data(), s.map.angles_deg.size())) << "\n\n"
+    << "[control]\n"
+    << "kp_Nm = " << num(s.control.kp_Nm) << "\n"
+    << "kd_Nms_rad = " << num(s.control.kd_Nms_rad) << "\n"
+    << "J_actual_offset_kgm2 = " << mat(s.control.J_actual_offset_kgm2) << "\n";
+  return o.str();
+}
+
+void validate_angle_deg(double angle_deg, const std::string& field) {
+  if (!(std::isfinite(angle_deg) && angle_deg >= 0.0 && angle_deg <= 180.0))
+    throw InputError(field + " = " + num(angle_deg) + ": must be in [0, 180]");
+}
+
+void validate_axis(const Eigen::Vector3d& axis, const std::string& field) {
+  if (!axis.allFinite() || axis.norm() == 0.0) throw InputError(field + " = " + vec(axis) + ": must be a finite non-zero vector");
+}
+
+void validate(const Scenario& s) {
+  const SpacecraftConfig& c = s.spacecraft;
+  if (!is_spd(c.J_kgm2)) throw InputError("spacecraft.J_kgm2 = " + mat(c.J_kgm2) + ": must be symmetric positive definite");
+  require_positive(c.hw_Nms, "spacecraft.hw_Nms");
+  require_positive(c.gimbal_rate_max_rad_s, "spacecraft.gimbal_rate_max_rad_s");
+  require_positive(c.gimbal_accel_max_rad_s2, "spacecraft.gimbal_accel_max_rad_s2");
+  if (!c.theta0_deg.allFinite()) throw InputError("spacecraft.theta0_deg = " + vec(c.theta0_deg) + ": must be finite");
+  const double h_rel = cmg_momentum(c.theta0_deg * (std::numbers::pi / 180.0), 1.0).norm();
+  if (h_rel > 1e-6)
+    throw InputError("spacecraft.theta0_deg = " + vec(c.theta0_deg) + ": the CMG momentum h_cmg(θ0) must be zero for a "
+                     "rest-to-rest maneuver; it is " + num(h_rel) + " hw");
+  validate_axis(s.maneuver.axis, "maneuver.axis");
+  validate_angle_deg(s.maneuver.angle_deg, "maneuver.angle_deg");
+  make_direction_set(s.map.grid, "map.grid");
+  for (size_t i = 0; i < s.map.angles_deg.size(); ++i)
+    validate_angle_deg(s.map.angles_deg[i], "map.angles_deg[" + std::to_string(i) + "]");
+  if (s.map.angles_deg.empty()) throw InputError("map.angles_deg = []: must list at least one angle");
+  for (const auto& [v, name] : {std::pair{s.control.kp_Nm, "control.kp_Nm"}, std::pair{s.control.kd_Nms_rad, "control.kd_Nms_rad"}})
+    if (!(std::isfinite(v) && v >= 0.0)) throw InputError(std::string(name) + " = " + num(v) + ": must be >= 0 and finite");
+  if (!is_spd(c.J_kgm2 + s.control.J_actual_offset_kgm2))
+    throw InputError("control.J_actual_offset_kgm2 = " + mat(s.control.J_actual_offset_kgm2) +
+                     ": J + offset (the actual inertia J_r, Eq. 58) must be symmetric positive definite");
+}
+
+Spacecraft to_spacecraft(const SpacecraftConfig& c) {
+  Spacecraft sc;
+  sc.J_kgm2 = c.J_kgm2;
+  sc.hw_Nms = c.hw_Nms;
+  sc.gimbal_rate_max_rad_s = c.gimbal_rate_max_rad_s;
+  sc.gimbal_accel_max_rad_s2 = c.gimbal_accel_max_rad_s2;
+  sc.theta0_rad = c.theta0_deg * (std::numbers::pi / 180.0);
+  return sc;
+}
+
+}  // namespace cmgatlas

@@ -1,0 +1,83 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "cmg/spacecraft.h"
+#include "maneuver/approximate.h"
+
+namespace cmgatlas {
+
+/// [spacecraft]: the paper's Table 2 (or Table 5) parameters, as written in a config (angles in degrees).
+struct SpacecraftConfig {
+  Eigen::Matrix3d J_kgm2 = Eigen::Vector3d(1.0, 1.2, 1.5).asDiagonal();  ///< [kg*m^2]
+  double hw_Nms = 0.05;                                                  ///< [N*m*s]
+  double gimbal_rate_max_rad_s = 1.0;                                    ///< [rad/s]
+  double gimbal_accel_max_rad_s2 = 2.0;                                  ///< [rad/s^2]
+  Eigen::Vector4d theta0_deg = Eigen::Vector4d(30.0, -30.0, 30.0, -30.0);
+};
+
+/// [maneuver]: one rest-to-rest maneuver.
+struct ManeuverConfig {
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< [-] rotation axis (normalised when used)
+  double angle_deg = 30.0;
+  Mode mode = Mode::kPaper;
+};
+
+/// [map]: the all-direction maps.
+struct MapConfig {
+  std::string grid = "latlong:10";
+  std::vector<double> angles_deg = {5.0, 10.0, 30.0, 60.0};
+};
+
+/// [control]: the attitude control simulation (Section 5, Table 5).
+struct ControlConfig {
+  double kp_Nm = 5.0;        ///< [N*m] PD proportional gain, Eq. 53
+  double kd_Nms_rad = 5.0;   ///< [N*m*s/rad] PD derivative gain, Eq. 53
+  /// [kg*m^2] J_r - J, the inertia error of the real spacecraft (Eq. 58)
+  Eigen::Matrix3d J_actual_offset_kgm2 = (Eigen::Matrix3d() << 0.03, 0.01, 0.02, 0.01, 0.03, 0.01, 0.02, 0.01, 0.03).finished();
+};
+
+/// A whole scenario. The built-in presets are "table2" (the default) and "table5".
+struct Scenario {
+  std::string preset = "table2";
+  SpacecraftConfig spacecraft;
+  ManeuverConfig maneuver;
+  MapConfig map;
+  ControlConfig control;
+};
+
+/// The names of the built-in presets.
+std::vector<std::string> preset_names();
+
+/// A built-in scenario: "table2" (paper Table 2, the map scenario) or "table5" (paper Table 5, the control scenario).
+/// Throws InputError for another name.
+Scenario builtin_scenario(const std::string& preset);
+
+/// Parses a TOML scenario. Keys it does not set keep the values of its base preset (top-level `preset`, default
+/// "table2"). Unknown keys, wrong types and malformed TOML throw InputError naming the key and the source. The result
+/// is validated.
+Scenario scenario_from_toml(const std::string& text, const std::string& source_name);
+
+/// Reads and parses a TOML file (see scenario_from_toml).
+Scenario scenario_from_file(const std::string& path);
+
+/// The scenario as TOML that scenario_from_toml reads back to the same values.
+std::string scenario_to_toml(const Scenario& scenario);
+
+/// Throws InputError for the first value that breaks a rule, naming the field, the value and the rule:
+/// J symmetric positive definite; hw, θ̇max, θ̈max > 0 and finite; h_cmg(θ0) = 0; axis non-zero; angles in [0, 180];
+/// a valid grid; kp, kd ≥ 0; J + J_actual_offset symmetric positive definite.
+void validate(const Scenario& scenario);
+
+/// The spacecraft in SI units for the library.
+Spacecraft to_spacecraft(const SpacecraftConfig& config);
+
+/// Throws InputError unless angle_deg ∈ [0, 180] and finite.
+void validate_angle_deg(double angle_deg, const std::string& field);
+/// Throws InputError unless the axis is finite and non-zero.
+void validate_axis(const Eigen::Vector3d& axis, const std::string& field);
+
+}  // namespace cmgatlas

@@ -1,0 +1,135 @@
+#include "maneuver/approximate.h"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <string>
+
+#include "cmg/input_error.h"
+#include "cmg/inverse_kinematics.h"
+#include "cmg/roof_array.h"
+#include "maneuver/drive_time.h"
+
+namespace cmgatlas {
+namespace {
+
+constexpr double kInvPhi = 0.6180339887498949;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+}  // namespace
+
+std::string_view to_string(Mode mode) { return mode == Mode::kPaper ? "paper" : "exact"; }
+
+Mode parse_mode(std::string_view text, std::string_view field) {
+  if (text == "paper") return Mode::kPaper;
+  if (text == "exact") return Mode::kExact;
+  throw InputError(std::string(field) + " = \"" + std::string(text) + "\": must be \"paper\" or \"exact\"");
+}
+
+std::string_view to_string(EstimateStatus status) { return status == EstimateStatus::kOk ? "ok" : "infeasible"; }
+
+ManeuverPlanner::ManeuverPlanner(const Spacecraft& spacecraft, const ApproximateOptions& options)
+    : spacecraft_(spacecraft), options_(options), search_(spacecraft.theta0_rad, options.theta4_samples) {}
+
+ManeuverEstimate ManeuverPlanner::estimate(const Eigen::Vector3d& axis, double angle) const {
+  if (options_.mode == Mode::kExact)
+    return minimum_time_search(spacecraft_, axis, angle, options_.h_tolerance_rel,
+                               [this](const Eigen::Vector3d& h0) { return search_.nearest_continuous(h0); });
+  return minimum_time_search(spacecraft_, axis, angle, options_.h_tolerance_rel,
+                             [this](const Eigen::Vector3d& h0) { return search_.nearest_on_grid(h0); });
+}
+
+ManeuverEstimate minimum_time_search(const Spacecraft& sc, const Eigen::Vector3d& axis_in, double angle,
+                                     double h_tolerance_rel, const GimbalSearchFn& search) {
+  ManeuverEstimate e;
+  e.axis = axis_in.normalized();
+  e.angle_rad = angle;
+  const Eigen::Vector3d J_axis = sc.J_kgm2 * e.axis;
+  const double J_axis_norm = J_axis.norm();
+  const Eigen::Vector3d h_dir = -J_axis / J_axis_norm;  // Eq. 32: h_cmg along -Jα̂
+  const EnvelopeRadius env = envelope_radius(h_dir, sc.hw_Nms);
+  e.h_env_Nms = env.h_env_Nms;
+  e.envelope_type = env.type;
+  e.theta_c_rad = sc.theta0_rad;
+  if (angle == 0.0) {  // nothing to do: T = 0
+    e.status = EstimateStatus::kOk;
+    return e;
+  }
+
+  const double rate = sc.gimbal_rate_max_rad_s, accel = sc.gimbal_accel_max_rad_s2;
+  const double coast_scale = angle * J_axis_norm;  // φf/ω_c = φf‖Jα̂‖/h_mag
+  auto nearest = [&](double h_mag) { return search(h_dir * (h_mag / sc.hw_Nms)); };
+  auto T_of = [&](double h_mag) {
+    ++e.evaluations;
+    const GimbalSearch::Result r = nearest(h_mag);
+    if (!r.found) return kInf;
+    const double T_gimbal = gimbal_drive_time(r.travel_rad, rate, accel);  // Eq. 35
+    const double coast = coast_scale / h_mag;
+    if (coast < T_gimbal) return kInf;  // Eq. 31 needs T_c ≥ 0
+    return T_gimbal + coast;            // Eq. 33
+  };
+
+  // Golden-section search over (0, h_env]; the best evaluated point wins. When both probes are infeasible (+∞) the
+  // bracket moves to smaller h_mag, where T_c grows.
+  double lo = 0.0, hi = e.h_env_Nms;
+  const double tol = h_tolerance_rel * e.h_env_Nms;
+  double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
+  double f1 = T_of(x1), f2 = T_of(x2);
+  double best_T = kInf, best_h = 0.0;
+  auto keep = [&](double x, double f) {
+    if (f < best_T) best_T = f, best_h = x;
+  };
+  keep(x1, f1);
+  keep(x2, f2);
+  while (hi - lo > tol) {
+    if (f1 <= f2) {
+      hi = x2, x2 = x1, f2 = f1;
+      x1 = hi - kInvPhi * (hi - lo), f1 = T_of(x1), keep(x1, f1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2;
+      x2 = lo + kInvPhi * (hi - lo), f2 = T_of(x2), keep(x2, f2);
+    }
+  }
+  if (!std::isfinite(best_T)) return e;  // status stays kInfeasible
+
+  const GimbalSearch::Result r = nearest(best_h);
+  e.status = EstimateStatus::kOk;
+  e.h_mag_Nms = best_h;
+  e.omega_c_rad_s = best_h / J_axis_norm;  // Eq. 32
+  e.gimbal_travel_rad = r.travel_rad;
+  e.T_gimbal_s = gimbal_drive_time(r.travel_rad, rate, accel);
+  e.T_c_s = angle / e.omega_c_rad_s - e.T_gimbal_s;  // Eq. 31
+  e.T_s = 2.0 * e.T_gimbal_s + e.T_c_s;                // Eq. 30
+  for (int i = 0; i < 4; ++i) e.theta_c_rad[i] = sc.theta0_rad[i] + wrap_angle(r.theta_rad[i] - sc.theta0_rad[i]);
+  return e;
+}
+
+ManeuverEstimate approximate_minimum_time_reference(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle,
+                                                    int theta4_samples, double h_tolerance_rel) {
+  const Vector4d theta0 = sc.theta0_rad;
+  auto brute_force = [&](const Eigen::Vector3d& h0) {
+    GimbalSearch::Result best;
+    for (int k = 0; k < theta4_samples; ++k) {
+      const double theta4 = -std::numbers::pi + 2.0 * std::numbers::pi * k / theta4_samples;
+      const IkSolutions ik = inverse_kinematics(h0, theta4, &theta0);
+      for (int s = 0; s < ik.count; ++s) {
+        const double travel = gimbal_travel_inf(ik.solutions[s].theta_rad, theta0);
+        if (!best.found || travel < best.travel_rad) {
+          best.found = true;
+          best.travel_rad = travel;
+          best.theta_rad = ik.solutions[s].theta_rad;
+          best.grid_index = k;
+        }
+      }
+    }
+    return best;
+  };
+  return minimum_time_search(sc, axis, angle, h_tolerance_rel, brute_force);
+}
+
+ManeuverEstimate approximate_minimum_time(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle,
+                                          const ApproximateOptions& options) {
+  return ManeuverPlanner(spacecraft, options).estimate(axis, angle);
+}
+
+}  // namespace cmgatlas

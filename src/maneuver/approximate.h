@@ -1,0 +1,80 @@
+#pragma once
+
+#include <functional>
+#include <string_view>
+
+#include "cmg/envelope.h"
+#include "cmg/spacecraft.h"
+#include "maneuver/gimbal_search.h"
+
+namespace cmgatlas {
+
+/// paper: θ4 on the 100-point grid (reproduces the paper); exact: θ4 refined continuously (beyond the paper).
+enum class Mode { kPaper, kExact };
+
+std::string_view to_string(Mode mode);
+/// Parses "paper" or "exact"; throws InputError naming `field` otherwise.
+Mode parse_mode(std::string_view text, std::string_view field);
+
+struct ApproximateOptions {
+  Mode mode = Mode::kPaper;
+  int theta4_samples = 100;        ///< θ4 grid over [-π, π), endpoint excluded (Section 4.3)
+  double h_tolerance_rel = 1e-6;   ///< golden-section bracket, relative to h_env
+};
+
+enum class EstimateStatus { kOk, kInfeasible };
+std::string_view to_string(EstimateStatus status);
+
+/// The approximate minimum-time maneuver (Sections 4.1–4.5) for a rest-to-rest rotation.
+struct ManeuverEstimate {
+  EstimateStatus status = EstimateStatus::kInfeasible;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< [-] unit rotation axis α̂
+  double angle_rad = 0.0;                           ///< [rad] φf
+  double T_s = 0.0;          ///< [s] T = T_gimbal + φf/ω_c (Eq. 33, missing in the paper)
+  double T_gimbal_s = 0.0;   ///< [s] Eq. 35
+  double T_c_s = 0.0;        ///< [s] Eq. 31: φf/ω_c - T_gimbal ≥ 0
+  double omega_c_rad_s = 0.0;  ///< [rad/s] Eq. 32: h_mag/‖Jα̂‖
+  double h_mag_Nms = 0.0;    ///< [N*m*s] chosen CMG momentum magnitude, along -Jα̂
+  double h_env_Nms = 0.0;    ///< [N*m*s] envelope along -Jα̂ (Table 1)
+  EnvelopeType envelope_type = EnvelopeType::k4H;
+  Vector4d theta_c_rad = Vector4d::Zero();  ///< [rad] gimbal angles during the coast, θ0 + wrap(θc - θ0)
+  double gimbal_travel_rad = 0.0;           ///< [rad] ‖wrap(θc - θ0)‖∞
+  int evaluations = 0;                      ///< T(h_mag) evaluations of the golden-section search
+};
+
+/// Precomputes what all maneuvers of one spacecraft share (the θ4 tables); const methods are thread-safe.
+class ManeuverPlanner {
+ public:
+  ManeuverPlanner(const Spacecraft& spacecraft, const ApproximateOptions& options);
+
+  /// Approximate minimum-time maneuver about `axis` (non-zero; normalised here) by angle_rad ∈ [0, π].
+  /// Golden-section search over h_mag ∈ (0, h_env]; a candidate with T_c < 0 or no IK solution counts as +∞.
+  ManeuverEstimate estimate(const Eigen::Vector3d& axis, double angle_rad) const;
+
+  const Spacecraft& spacecraft() const { return spacecraft_; }
+  const ApproximateOptions& options() const { return options_; }
+
+ private:
+  Spacecraft spacecraft_;
+  ApproximateOptions options_;
+  GimbalSearch search_;
+};
+
+/// The search for the nearest gimbal angles inside the golden-section: h0 = h_cmg / hw [-] -> best candidate.
+using GimbalSearchFn = std::function<GimbalSearch::Result(const Eigen::Vector3d&)>;
+
+/// The golden-section search of Section 4.5 over h_mag, with `search` as the gimbal-angle step (Eq. 36).
+ManeuverEstimate minimum_time_search(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad,
+                                     double h_tolerance_rel, const GimbalSearchFn& search);
+
+/// Paper mode done the straightforward way: every θ4 of the grid in order, every IK solution turned into angles with
+/// atan2 and its ‖wrap(θ - θ0)‖∞ compared. The baseline for tests and for the benchmark's same-run ratio.
+ManeuverEstimate approximate_minimum_time_reference(const Spacecraft& spacecraft, const Eigen::Vector3d& axis,
+                                                    double angle_rad, int theta4_samples = 100,
+                                                    double h_tolerance_rel = 1e-6);
+
+/// Convenience for one maneuver.
+ManeuverEstimate approximate_minimum_time(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad,
+                                          const ApproximateOptions& options = {});
+
+}  // namespace cmgatlas

@@ -1,0 +1,137 @@
+#include "maneuver/direction_set.h"
+
+#include <algorithm>
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <numeric>
+
+#include "cmg/input_error.h"
+
+namespace cmgatlas {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+[[noreturn]] void bad(const std::string& field, const std::string& spec, const std::string& rule) {
+  throw InputError(field + " = \"" + spec + "\": " + rule);
+}
+
+long parse_long(const std::string& field, const std::string& spec, const std::string& text) {
+  long v = 0;
+  const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (ec != std::errc() || ptr != text.data() + text.size()) bad(field, spec, "\"" + text + "\" is not an integer");
+  return v;
+}
+
+// Area of the spherical triangle (a, b, c) on the unit sphere (Van Oosterom–Strackee).
+double spherical_triangle_area(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const double num = std::abs(a.dot(b.cross(c)));
+  const double den = 1.0 + a.dot(b) + b.dot(c) + c.dot(a);
+  return 2.0 * std::atan2(num, den);
+}
+
+void make_latlong(DirectionSet& s, long step, const std::string& field) {
+  if (step <= 0 || step > 180 || 180 % step != 0) bad(field, s.spec, "STEP_DEG must be a positive divisor of 180");
+  s.kind = DirectionSet::Kind::kLatLong;
+  s.lat_rows = static_cast<int>(180 / step + 1);
+  s.lon_cols = static_cast<int>(360 / step);
+  const double half = 0.5 * step * kDeg;
+  for (int i = 0; i < s.lat_rows; ++i) {
+    const double lat_deg = -90.0 + i * static_cast<double>(step);
+    const double lat = lat_deg * kDeg;
+    const bool pole = i == 0 || i == s.lat_rows - 1;
+    // Band area between lat ± step/2 (clipped at the poles), shared by the row's directions.
+    const double band = 2.0 * std::numbers::pi *
+                        (std::sin(std::min(lat + half, std::numbers::pi / 2)) -
+                         std::sin(std::max(lat - half, -std::numbers::pi / 2)));
+    const int n = pole ? 1 : s.lon_cols;
+    for (int j = 0; j < n; ++j) {
+      const double lon_deg = pole ? 0.0 : j * static_cast<double>(step);
+      const double lon = lon_deg * kDeg;
+      Eigen::Vector3d d = pole ? Eigen::Vector3d(0.0, 0.0, lat > 0 ? 1.0 : -1.0)
+                               : Eigen::Vector3d(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon),
+                                                 std::sin(lat));
+      s.directions.push_back(d);
+      s.area_weights.push_back(band / n / (4.0 * std::numbers::pi));
+      s.cells.push_back(pole ? s.lon_cols : 1);
+      s.latitude_deg.push_back(lat_deg);
+      s.longitude_deg.push_back(lon_deg);
+    }
+  }
+}
+
+void make_fibonacci(DirectionSet& s, long n, const std::string& field) {
+  if (n < 1 || n > 10'000'000) bad(field, s.spec, "N must be in [1, 10000000]");
+  s.kind = DirectionSet::Kind::kFibonacci;
+  const double golden_angle = std::numbers::pi * (3.0 - std::sqrt(5.0));
+  for (long i = 0; i < n; ++i) {
+    const double z = 1.0 - (2.0 * i + 1.0) / static_cast<double>(n);  // equal-area bands
+    const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const double phi = golden_angle * static_cast<double>(i);
+    s.directions.emplace_back(r * std::cos(phi), r * std::sin(phi), z);
+    s.area_weights.push_back(1.0 / static_cast<double>(n));
+    s.cells.push_back(1);
+  }
+}
+
+void make_icosphere(DirectionSet& s, long level, const std::string& field) {
+  if (level < 0 || level > 7) bad(field, s.spec, "LEVEL must be in [0, 7]");
+  s.kind = DirectionSet::Kind::kIcosphere;
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
+                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  for (auto& p : v) p.normalize();
+  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+                                       {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
+                                       {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  for (long l = 0; l < level; ++l) {
+    std::map<std::pair<int, int>, int> mid;
+    auto midpoint = [&](int a, int b) {
+      const auto key = std::minmax(a, b);
+      const auto it = mid.find(key);
+      if (it != mid.end()) return it->second;
+      v.push_back((v[a] + v[b]).normalized());
+      return mid[key] = static_cast<int>(v.size()) - 1;
+    };
+    std::vector<std::array<int, 3>> next;
+    next.reserve(f.size() * 4);
+    for (const auto& tri : f) {
+      const int a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]), c = midpoint(tri[2], tri[0]);
+      next.push_back({tri[0], a, c});
+      next.push_back({tri[1], b, a});
+      next.push_back({tri[2], c, b});
+      next.push_back({a, b, c});
+    }
+    f.swap(next);
+  }
+  s.directions = v;
+  s.area_weights.assign(v.size(), 0.0);
+  for (const auto& tri : f) {
+    const double a = spherical_triangle_area(v[tri[0]], v[tri[1]], v[tri[2]]) / 3.0;
+    for (int k : tri) s.area_weights[k] += a;
+  }
+  for (double& w : s.area_weights) w /= 4.0 * std::numbers::pi;
+  s.cells.assign(v.size(), 1);
+}
+
+}  // namespace
+
+int DirectionSet::total_cells() const { return std::accumulate(cells.begin(), cells.end(), 0); }
+
+DirectionSet make_direction_set(const std::string& spec, const std::string& field) {
+  DirectionSet s;
+  s.spec = spec;
+  const auto colon = spec.find(':');
+  if (colon == std::string::npos) bad(field, spec, "expected latlong:STEP_DEG, fibonacci:N or icosphere:LEVEL");
+  const std::string kind = spec.substr(0, colon), arg = spec.substr(colon + 1);
+  if (kind == "latlong") make_latlong(s, parse_long(field, spec, arg), field);
+  else if (kind == "fibonacci") make_fibonacci(s, parse_long(field, spec, arg), field);
+  else if (kind == "icosphere") make_icosphere(s, parse_long(field, spec, arg), field);
+  else bad(field, spec, "unknown direction set \"" + kind + "\"; expected latlong, fibonacci or icosphere");
+  return s;
+}
+
+}  // namespace cmgatlas

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace cmgatlas {
+
+/// A set of unit rotation axes covering the sphere, each with its share of the sphere's area.
+struct DirectionSet {
+  enum class Kind { kLatLong, kFibonacci, kIcosphere };
+  Kind kind = Kind::kLatLong;
+  std::string spec;                         ///< e.g. "latlong:10"
+  std::vector<Eigen::Vector3d> directions;  ///< [-] unit vectors, each computed once
+  std::vector<double> area_weights;         ///< [-] fraction of the sphere's area; sums to 1
+  std::vector<int> cells;                   ///< grid cells a direction stands for (latlong poles: 360/STEP); else 1
+  std::vector<double> latitude_deg;         ///< latlong only (else empty)
+  std::vector<double> longitude_deg;        ///< latlong only (else empty)
+  /// Icosphere and Fibonacci: triangles of the convex hull are not stored here; latlong: row-major cell grid size.
+  int lat_rows = 0, lon_cols = 0;
+
+  int total_cells() const;
+};
+
+/// Parses and builds `latlong:STEP_DEG` (STEP divides 180; latitude -90..90 inclusive, longitude 0..360-STEP,
+/// (180/STEP + 1) × (360/STEP) cells, each pole row one direction), `fibonacci:N` (N ≥ 1, equal areas) or
+/// `icosphere:LEVEL` (0 ≤ LEVEL ≤ 7, subdivided icosahedron, area = a third of each adjacent spherical triangle).
+/// Throws InputError naming `field` for an unknown or malformed spec.
+DirectionSet make_direction_set(const std::string& spec, const std::string& field = "grid");
+
+}  // namespace cmgatlas

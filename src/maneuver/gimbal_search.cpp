@@ -1,0 +1,163 @@
+#include "maneuver/gimbal_search.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+
+#include "cmg/roof_array.h"
+
+namespace cmgatlas {
+namespace {
+
+constexpr double kFreePairRho2 = 1e-24;  // |p|² below which CMGs 1 and 3 cancel exactly (IK's |v| = 0 case)
+constexpr double kThetaTol = 1e-10;      // [rad] bracket of the exact-mode refinement in θ4
+constexpr double kInvPhi = 0.6180339887498949;
+
+// Branch b encodes (s2 sign, root sign): bit 1 set for s2 < 0, bit 0 set for the minus root.
+constexpr int s2_sign_of(int b) { return (b & 2) ? -1 : 1; }
+constexpr int root_sign_of(int b) { return (b & 1) ? -1 : 1; }
+
+}  // namespace
+
+GimbalSearch::GimbalSearch(const Vector4d& theta0, int n) : theta0_(theta0) {
+  assert(n >= 1 && "GimbalSearch: need at least one θ4 sample");
+  for (int i = 0; i < 4; ++i) {
+    c0_[i] = std::cos(theta0[i]);
+    s0_[i] = std::sin(theta0[i]);
+  }
+  c4_.resize(n);
+  s4_.resize(n);
+  cos_d4_.resize(n);
+  for (int k = 0; k < n; ++k) {
+    const double theta4 = -std::numbers::pi + 2.0 * std::numbers::pi * k / n;  // [-π, π), endpoint excluded
+    c4_[k] = std::cos(theta4);
+    s4_[k] = std::sin(theta4);
+    cos_d4_[k] = c4_[k] * c0_[3] + s4_[k] * s0_[3];
+  }
+  order_.resize(n);
+  std::iota(order_.begin(), order_.end(), 0);
+  std::stable_sort(order_.begin(), order_.end(), [&](int a, int b) { return cos_d4_[a] > cos_d4_[b]; });
+  // Free pair (θ3 = -θ1): the best member has cos = |cos((θ01 + θ03)/2)| for both gimbals.
+  const double free_pair_cos = std::cos(0.5 * (theta0[0] + theta0[2]));
+  free_pair_cos_ = std::abs(free_pair_cos);
+  free_pair_root_bit_ = free_pair_cos >= 0.0 ? 0 : 1;  // which member (θ1 or θ1 + π) attains it
+}
+
+GimbalSearch::Result GimbalSearch::nearest_on_grid(const Eigen::Vector3d& h0) const {
+  double best = -2.0;
+  int best_k = -1, best_b = -1;
+  const double h2 = h0[1], h2_half = 0.5 * h0[1], h2sq = h0[1] * h0[1];
+  for (const int k : order_) {
+    const double cd4 = cos_d4_[k];
+    if (cd4 <= best) break;  // θ4's own travel already exceeds the best: so does every later θ4
+    const double h1 = h0[0] - c4_[k];
+    if (std::abs(h1) > 1.0) continue;
+    const double c2 = -h1;  // Eq. 41
+    const double s2_abs = std::sqrt(std::max(0.0, 1.0 - c2 * c2));
+    const double h3 = h0[2] - s4_[k];
+    for (int bs = 0; bs < 2; ++bs) {
+      if (bs == 1 && s2_abs == 0.0) break;
+      const double s2 = bs == 0 ? s2_abs : -s2_abs;
+      const double m2 = std::min(cd4, c2 * c0_[1] + s2 * s0_[1]);
+      if (m2 <= best) continue;
+      const double b = h3 - s2;
+      const double rho2 = h2sq + b * b;
+      if (rho2 > 4.0) continue;  // Eq. 43: D < 0
+      if (rho2 < kFreePairRho2) {
+        const double m = std::min(m2, free_pair_cos_);
+        if (m > best) best = m, best_k = k, best_b = 2 * bs + free_pair_root_bit_;
+        continue;
+      }
+      const double kk = std::sqrt(std::max(0.0, 1.0 / rho2 - 0.25));
+      for (int rs = 0; rs < 2; ++rs) {
+        if (rs == 1 && kk == 0.0) break;
+        const double sk = rs == 0 ? kk : -kk;
+        const double c1 = h2_half - sk * b, s1 = 0.5 * b + sk * h2;  // Eqs. 44–45
+        const double c3 = c1 - h2, s3 = b - s1;                       // Eq. 46
+        const double m = std::min({m2, c1 * c0_[0] + s1 * s0_[0], c3 * c0_[2] + s3 * s0_[2]});
+        if (m > best) best = m, best_k = k, best_b = 2 * bs + rs;
+      }
+    }
+  }
+  if (best_k < 0) return {};
+  return make_result(h0, c4_[best_k], s4_[best_k], best_b, best_k);
+}
+
+double GimbalSearch::branch_cos_travel(const Eigen::Vector3d& h0, double c4, double s4, int branch,
+                                       Vector4d* theta) const {
+  const double h1 = h0[0] - c4, h2 = h0[1], h3 = h0[2] - s4;
+  if (std::abs(h1) > 1.0) return -2.0;
+  const double c2 = -h1;
+  const double s2 = s2_sign_of(branch) * std::sqrt(std::max(0.0, 1.0 - c2 * c2));
+  const double b = h3 - s2;
+  const double rho2 = h2 * h2 + b * b;
+  if (rho2 > 4.0) return -2.0;
+  double c1, s1, c3, s3;
+  if (rho2 < kFreePairRho2) {
+    const double theta1 = 0.5 * (theta0_[0] - theta0_[2]) + (root_sign_of(branch) > 0 ? 0.0 : std::numbers::pi);
+    c1 = std::cos(theta1), s1 = std::sin(theta1), c3 = c1, s3 = -s1;
+  } else {
+    const double sk = root_sign_of(branch) * std::sqrt(std::max(0.0, 1.0 / rho2 - 0.25));
+    c1 = 0.5 * h2 - sk * b, s1 = 0.5 * b + sk * h2, c3 = c1 - h2, s3 = b - s1;
+  }
+  if (theta) *theta = Vector4d(std::atan2(s1, c1), std::atan2(s2, c2), std::atan2(s3, c3), std::atan2(s4, c4));
+  return std::min({c1 * c0_[0] + s1 * s0_[0], c2 * c0_[1] + s2 * s0_[1], c3 * c0_[2] + s3 * s0_[2],
+                   c4 * c0_[3] + s4 * s0_[3]});
+}
+
+GimbalSearch::Result GimbalSearch::make_result(const Eigen::Vector3d& h0, double c4, double s4, int branch,
+                                               int index) const {
+  Result r;
+  r.found = true;
+  r.grid_index = index;
+  r.cos_travel = branch_cos_travel(h0, c4, s4, branch, &r.theta_rad);
+  r.travel_rad = gimbal_travel_inf(r.theta_rad, theta0_);
+  return r;
+}
+
+GimbalSearch::Result GimbalSearch::nearest_continuous(const Eigen::Vector3d& h0) const {
+  std::array<Branch, 4> branches{};
+  for (const int k : order_) {
+    const double cd4 = cos_d4_[k];
+    double worst_branch = 2.0;
+    for (const Branch& br : branches) worst_branch = std::min(worst_branch, br.cos_travel);
+    if (cd4 <= worst_branch) break;  // no branch can improve here or at any later θ4
+    for (int b = 0; b < 4; ++b) {
+      if (cd4 <= branches[b].cos_travel) continue;
+      const double v = branch_cos_travel(h0, c4_[k], s4_[k], b, nullptr);
+      if (v > branches[b].cos_travel) branches[b] = {v, k};
+    }
+  }
+  const int n = theta4_samples();
+  const double step = 2.0 * std::numbers::pi / n;
+  double best = -2.0, best_theta4 = 0.0;
+  int best_b = -1, best_k = -1;
+  for (int b = 0; b < 4; ++b) {
+    if (branches[b].index < 0) continue;
+    const double t_grid = -std::numbers::pi + step * branches[b].index;
+    auto f = [&](double t4) { return branch_cos_travel(h0, std::cos(t4), std::sin(t4), b, nullptr); };
+    // Golden-section maximisation of the branch's cos-travel over the two neighbouring grid intervals.
+    double lo = t_grid - step, hi = t_grid + step;
+    double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
+    double f1 = f(x1), f2 = f(x2);
+    double b_val = branches[b].cos_travel, b_t = t_grid;
+    while (hi - lo > kThetaTol) {
+      if (f1 >= f2) {
+        hi = x2, x2 = x1, f2 = f1;
+        x1 = hi - kInvPhi * (hi - lo), f1 = f(x1);
+      } else {
+        lo = x1, x1 = x2, f1 = f2;
+        x2 = lo + kInvPhi * (hi - lo), f2 = f(x2);
+      }
+      if (f1 > b_val) b_val = f1, b_t = x1;
+      if (f2 > b_val) b_val = f2, b_t = x2;
+    }
+    if (b_val > best) best = b_val, best_theta4 = b_t, best_b = b, best_k = branches[b].index;
+  }
+  if (best_b < 0) return {};
+  return make_result(h0, std::cos(best_theta4), std::sin(best_theta4), best_b, best_k);
+}
+
+}  // namespace cmgatlas

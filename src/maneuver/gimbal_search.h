@@ -1,0 +1,54 @@
+#pragma once
+
+#include <array>
+#include <vector>
+
+#include "cmg/spacecraft.h"
+
+namespace cmgatlas {
+
+/// The gimbal angles nearest θ0 (in ‖wrap(θ - θ0)‖∞) that produce a momentum, over a θ4 grid (Section 4.3, Eq. 36).
+/// Built once per θ0 and shared, read-only, by all maneuvers of a map.
+class GimbalSearch {
+ public:
+  /// theta4_samples equally spaced θ4 over [-π, π), endpoint excluded (the paper uses 100).
+  GimbalSearch(const Vector4d& theta0_rad, int theta4_samples);
+
+  /// Best candidate of one search. `cos_travel` = min_i cos(θi - θ0i): the larger, the shorter the travel.
+  struct Result {
+    bool found = false;
+    double cos_travel = -2.0;
+    double travel_rad = 0.0;  ///< [rad] ‖wrap(θ - θ0)‖∞
+    Vector4d theta_rad = Vector4d::Zero();
+    int grid_index = -1;
+  };
+
+  /// Paper mode: the best of all branch solutions at the grid θ4 values, for h0 = h_cmg / hw [-].
+  /// Branch and bound: θ4 values are visited in order of their own travel, and the scan stops once θ4's travel alone
+  /// exceeds the best candidate's. Uses cos(Δθ) = c·c0 + s·s0 to rank travel, so it takes no atan2 in the loop.
+  Result nearest_on_grid(const Eigen::Vector3d& h0) const;
+
+  /// Exact mode: the grid result of each branch, refined by a bounded 1-D minimiser in θ4 between the neighbouring
+  /// grid values; the best refined branch wins. Never worse than nearest_on_grid().
+  Result nearest_continuous(const Eigen::Vector3d& h0) const;
+
+  int theta4_samples() const { return static_cast<int>(c4_.size()); }
+
+ private:
+  struct Branch {
+    double cos_travel = -2.0;
+    int index = -1;
+  };
+  // min_i cos(θi - θ0i) for branch b ∈ [0, 4) at θ4 = (c4, s4), or -2 when the branch has no solution there.
+  double branch_cos_travel(const Eigen::Vector3d& h0, double c4, double s4, int branch, Vector4d* theta) const;
+  Result make_result(const Eigen::Vector3d& h0, double c4, double s4, int branch, int index) const;
+
+  Vector4d theta0_;
+  std::array<double, 4> c0_{}, s0_{};
+  std::vector<double> c4_, s4_, cos_d4_;
+  std::vector<int> order_;  // grid indices by decreasing cos(θ4 - θ04)
+  double free_pair_cos_ = 1.0;
+  int free_pair_root_bit_ = 0;
+};
+
+}  // namespace cmgatlas

@@ -1,0 +1,85 @@
+#include "maneuver/maneuver_map.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <numbers>
+#include <thread>
+
+#include "maneuver/trajectory.h"
+
+namespace cmgatlas {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+ManeuverMap maneuver_time_map(const Spacecraft& sc, const DirectionSet& set, const std::vector<double>& angles_deg,
+                              const MapOptions& options) {
+  ManeuverMap map;
+  map.directions = set;
+  map.angles_deg = angles_deg;
+  map.mode = options.approximate.mode;
+  const unsigned hw_threads = std::max(1u, std::thread::hardware_concurrency());
+  map.threads = options.threads > 0 ? options.threads : static_cast<int>(hw_threads);
+  const size_t n_dir = set.directions.size();
+  map.entries.resize(angles_deg.size() * n_dir);
+  const ManeuverPlanner planner(sc, options.approximate);
+  const size_t total = map.entries.size();
+  std::atomic<size_t> done{0};
+
+  for (size_t a = 0; a < angles_deg.size(); ++a) {
+    const double angle = angles_deg[a] * std::numbers::pi / 180.0;
+    const auto t_angle = std::chrono::steady_clock::now();
+    std::atomic<size_t> next{0};
+    auto worker = [&] {
+      for (size_t d; (d = next.fetch_add(1)) < n_dir;) {
+        MapEntry& entry = map.entries[a * n_dir + d];
+        const auto t0 = std::chrono::steady_clock::now();
+        entry.estimate = planner.estimate(set.directions[d], angle);
+        entry.wall_time_s = seconds_since(t0);
+        if (options.with_attitude_error && entry.estimate.status == EstimateStatus::kOk)
+          entry.final_attitude_error_rad = approximate_final_attitude_error(sc, entry.estimate);
+        const size_t k = done.fetch_add(1) + 1;
+        if (options.progress) options.progress(k, total);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < map.threads; ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& th : pool) th.join();
+    map.statistics.push_back(angle_statistics(map, a));
+    map.statistics.back().wall_time_s = seconds_since(t_angle);
+  }
+  return map;
+}
+
+AngleStatistics angle_statistics(const ManeuverMap& map, size_t a) {
+  AngleStatistics s;
+  s.angle_deg = map.angles_deg[a];
+  const DirectionSet& set = map.directions;
+  s.directions = static_cast<int>(set.directions.size());
+  double sum_cells = 0.0, sum_cell_T = 0.0, sum_w = 0.0, sum_wT = 0.0;
+  for (size_t d = 0; d < set.directions.size(); ++d) {
+    const ManeuverEstimate& e = map.at(a, d).estimate;
+    s.cells += set.cells[d];
+    if (e.status != EstimateStatus::kOk) {
+      ++s.failed;
+      continue;
+    }
+    sum_cells += set.cells[d];
+    sum_cell_T += set.cells[d] * e.T_s;
+    sum_w += set.area_weights[d];
+    sum_wT += set.area_weights[d] * e.T_s;
+    s.min_T_s = s.min_T_s ? std::min(*s.min_T_s, e.T_s) : e.T_s;
+    s.max_T_s = s.max_T_s ? std::max(*s.max_T_s, e.T_s) : e.T_s;
+  }
+  if (sum_cells > 0.0) s.mean_T_s = sum_cell_T / sum_cells;
+  if (sum_w > 0.0) s.area_weighted_mean_T_s = sum_wT / sum_w;
+  return s;
+}
+
+}  // namespace cmgatlas

@@ -1,0 +1,140 @@
+#include "maneuver/trajectory.h"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+#include "cmg/roof_array.h"
+
+namespace cmgatlas {
+
+ApproximateTrajectory::ApproximateTrajectory(const Spacecraft& sc, const ManeuverEstimate& e)
+    : spacecraft_(sc), J_inv_(sc.J_kgm2.inverse()), T_(e.T_s), T_gimbal_(e.T_gimbal_s), T_c_(e.T_c_s) {
+  const double rate_max = sc.gimbal_rate_max_rad_s;
+  for (int i = 0; i < 4; ++i) {
+    Profile& p = profile_[i];
+    p.delta = wrap_angle(e.theta_c_rad[i] - sc.theta0_rad[i]);
+    const double d = std::abs(p.delta);
+    const double sign = p.delta >= 0.0 ? 1.0 : -1.0;
+    if (T_gimbal_ <= 0.0 || d == 0.0) continue;
+    if (d <= 0.5 * T_gimbal_ * rate_max) {  // triangle, Eqs. 48–49
+      p.t_acc = 0.5 * T_gimbal_;
+      p.t_cst = 0.0;
+      p.accel = 4.0 * p.delta / (T_gimbal_ * T_gimbal_);
+    } else {  // trapezoid, Eqs. 50–51
+      p.t_cst = 2.0 * d / rate_max - T_gimbal_;
+      p.t_acc = 0.5 * (T_gimbal_ - p.t_cst);
+      p.accel = sign * rate_max / p.t_acc;
+    }
+  }
+}
+
+double ApproximateTrajectory::drive_angle(int i, double tau) const {
+  const Profile& p = profile_[i];
+  if (p.accel == 0.0) return 0.0;
+  const double v = p.accel * p.t_acc;  // cruise rate
+  if (tau <= p.t_acc) return 0.5 * p.accel * tau * tau;
+  if (tau <= p.t_acc + p.t_cst) return 0.5 * p.accel * p.t_acc * p.t_acc + v * (tau - p.t_acc);
+  const double r = T_gimbal_ - tau;
+  return p.delta - 0.5 * p.accel * r * r;
+}
+
+double ApproximateTrajectory::drive_rate(int i, double tau) const {
+  const Profile& p = profile_[i];
+  if (tau <= p.t_acc) return p.accel * tau;
+  if (tau <= p.t_acc + p.t_cst) return p.accel * p.t_acc;
+  return p.accel * (T_gimbal_ - tau);
+}
+
+double ApproximateTrajectory::drive_accel(int i, double tau) const {
+  const Profile& p = profile_[i];
+  if (tau < p.t_acc) return p.accel;
+  if (tau < p.t_acc + p.t_cst) return 0.0;
+  return tau < T_gimbal_ ? -p.accel : 0.0;
+}
+
+Vector4d ApproximateTrajectory::theta_rad(double t) const {
+  t = std::clamp(t, 0.0, T_);
+  const double tau = t <= T_gimbal_ ? t : (t >= T_gimbal_ + T_c_ ? T_ - t : T_gimbal_);
+  Vector4d th;
+  for (int i = 0; i < 4; ++i) th[i] = spacecraft_.theta0_rad[i] + drive_angle(i, tau);
+  return th;
+}
+
+Vector4d ApproximateTrajectory::theta_rate_rad_s(double t) const {
+  Vector4d r = Vector4d::Zero();
+  if (t < 0.0 || t > T_) return r;
+  for (int i = 0; i < 4; ++i) {
+    if (t <= T_gimbal_) r[i] = drive_rate(i, t);
+    else if (t >= T_gimbal_ + T_c_) r[i] = -drive_rate(i, T_ - t);  // the drive retraced
+  }
+  return r;
+}
+
+Vector4d ApproximateTrajectory::theta_accel_rad_s2(double t) const {
+  Vector4d a = Vector4d::Zero();
+  if (t < 0.0 || t >= T_) return a;
+  for (int i = 0; i < 4; ++i) {
+    if (t < T_gimbal_) a[i] = drive_accel(i, t);
+    else if (t >= T_gimbal_ + T_c_) a[i] = drive_accel(i, T_ - t);
+  }
+  return a;
+}
+
+Eigen::Vector3d ApproximateTrajectory::omega_rad_s(double t) const {
+  return -J_inv_ * cmg_momentum(theta_rad(t), spacecraft_.hw_Nms);  // Eq. 52
+}
+
+std::vector<double> ApproximateTrajectory::breakpoints_s() const {
+  std::vector<double> b = {0.0, T_gimbal_, T_gimbal_ + T_c_, T_};
+  for (const Profile& p : profile_) {
+    for (double tau : {p.t_acc, p.t_acc + p.t_cst}) {
+      b.push_back(tau);
+      b.push_back(T_ - tau);
+    }
+  }
+  for (double& x : b) x = std::clamp(x, 0.0, T_);
+  std::sort(b.begin(), b.end());
+  b.erase(std::unique(b.begin(), b.end(), [](double x, double y) { return std::abs(x - y) < 1e-12; }), b.end());
+  return b;
+}
+
+Quaternion integrate_attitude(const ApproximateTrajectory& traj, double max_step, int min_steps,
+                              AttitudeHistory* history) {
+  Quaternion q(0.0, 0.0, 0.0, 1.0);
+  const std::vector<double> b = traj.breakpoints_s();
+  if (history) {
+    history->t_s.assign(1, 0.0);
+    history->q.assign(1, q);
+  }
+  auto f = [&](double t, const Quaternion& x) { return quaternion_rate(x, traj.omega_rad_s(t)); };
+  for (size_t s = 0; s + 1 < b.size(); ++s) {
+    const double t0 = b[s], len = b[s + 1] - b[s];
+    if (len <= 0.0) continue;
+    const int n = std::max(min_steps, static_cast<int>(std::ceil(len / max_step)));
+    const double h = len / n;
+    for (int k = 0; k < n; ++k) {
+      const double t = t0 + k * h;
+      const Quaternion k1 = f(t, q);
+      const Quaternion k2 = f(t + 0.5 * h, q + 0.5 * h * k1);
+      const Quaternion k3 = f(t + 0.5 * h, q + 0.5 * h * k2);
+      const Quaternion k4 = f(t + h, q + h * k3);
+      q += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+      q.normalize();
+      if (history) {
+        history->t_s.push_back(t + h);
+        history->q.push_back(q);
+      }
+    }
+  }
+  return q;
+}
+
+double approximate_final_attitude_error(const Spacecraft& sc, const ManeuverEstimate& e) {
+  assert(e.status == EstimateStatus::kOk && "approximate_final_attitude_error: no trajectory for an infeasible estimate");
+  const ApproximateTrajectory traj(sc, e);
+  const Quaternion q_end = integrate_attitude(traj, 0.02, 4);
+  return attitude_error_angle(quaternion_from_axis_angle(e.axis, e.angle_rad), q_end);
+}
+
+}  // namespace cmgatlas
