@@ -1,1 +1,30 @@
+include(doctest)
 
+# One test executable per layer; every doctest case becomes its own CTest test.
+function(cmgatlas_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} test_main.cpp ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE doctest::doctest Eigen3::Eigen ${T_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    CMGATLAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CMGATLAS_BINARY="$<TARGET_FILE:cmgatlas>"
+    CMGATLAS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+  doctest_discover_tests(${name})
+endfunction()
+
+cmgatlas_test(cmg_tests
+  SOURCES cmg/attitude_test.cpp cmg/envelope_test.cpp cmg/inverse_kinematics_test.cpp cmg/roof_array_test.cpp
+          cmg/singular_surfaces_test.cpp
+  LIBS cmgatlas::cmg)
+cmgatlas_test(maneuver_tests
+  SOURCES maneuver/approximate_test.cpp maneuver/direction_set_test.cpp maneuver/drive_time_test.cpp
+          maneuver/maneuver_map_test.cpp maneuver/trajectory_test.cpp
+  LIBS cmgatlas::maneuver nlohmann_json::nlohmann_json)
+cmgatlas_test(config_tests
+  SOURCES config/scenario_test.cpp
+  LIBS cmgatlas::config nlohmann_json::nlohmann_json)
+cmgatlas_test(app_tests
+  SOURCES app/cli_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(app_tests cmgatlas)

@@ -30,7 +30,7 @@ std::string map_csv(const ManeuverMap& map) {
   std::string s =
       "direction_index,axis_x,axis_y,axis_z,latitude_deg,longitude_deg,cells,area_weight,angle_deg,mode,status,T_s,"
       "T_gimbal_s,T_c_s,omega_c_rad_s,h_mag_Nms,h_env_Nms,envelope_type,theta_c1_rad,theta_c2_rad,theta_c3_rad,"
-      "theta_c4_rad,gimbal_travel_rad,final_attitude_error_deg,evaluations,wall_time_s\n";
+      "theta_c4_rad,gimbal_travel_rad,final_attitude_error_deg,T_paper_mode_s,evaluations,wall_time_s\n";
   for (size_t a = 0; a < map.angles_deg.size(); ++a) {
     for (size_t d = 0; d < set.directions.size(); ++d) {
       const MapEntry& m = map.at(a, d);
@@ -54,6 +54,7 @@ std::string map_csv(const ManeuverMap& map) {
         s += ",,,,,";
       }
       s += (m.final_attitude_error_rad ? num(*m.final_attitude_error_rad * kRadToDeg) : std::string()) + ",";
+      s += (e.T_paper_mode_s ? num(*e.T_paper_mode_s) : std::string()) + ",";
       s += std::to_string(e.evaluations) + "," + num(m.wall_time_s) + "\n";
     }
   }
@@ -82,7 +83,8 @@ nlohmann::json map_summary_json(const ManeuverMap& map) {
                       {"paper_mean_T_s", opt(paper)},
                       {"mean_rel_diff_vs_paper",
                        opt(paper && st.mean_T_s ? std::optional(*st.mean_T_s / *paper - 1.0) : std::nullopt)},
-                      {"max_final_attitude_error_deg", opt(max_err)}});
+                      {"max_final_attitude_error_deg", opt(max_err)},
+                      {"mean_change_vs_paper_mode", opt(st.mean_change_vs_paper_mode)}});
   }
   return {{"angles", angles},
           {"grid", map.directions.spec},
@@ -111,12 +113,18 @@ void print_map_table(const ManeuverMap& map, std::ostream& out) {
       std::snprintf(b, sizeof b, fmt, *v);
       return std::string(b);
     };
-    const std::optional<double> diff =
-        paper && st.mean_T_s ? std::optional(100.0 * (*st.mean_T_s / *paper - 1.0)) : std::nullopt;
+    std::optional<double> diff;
+    if (paper && st.mean_T_s) diff = 100.0 * (*st.mean_T_s / *paper - 1.0);
     std::snprintf(line, sizeof line, "%8g %9s %9s %8s %11s %8s %8s %6d %8.3f\n", st.angle_deg,
                   f(st.mean_T_s, "%.3f").c_str(), f(paper, "%.3g").c_str(), f(diff, "%+.2f%%").c_str(),
                   f(st.area_weighted_mean_T_s, "%.3f").c_str(), f(st.min_T_s, "%.3f").c_str(),
                   f(st.max_T_s, "%.3f").c_str(), st.failed, st.wall_time_s);
+    out << line;
+  }
+  for (const AngleStatistics& st : map.statistics) {
+    if (!st.mean_change_vs_paper_mode) continue;
+    std::snprintf(line, sizeof line, "exact mode changes T by %+.3f%% on average against paper mode at %g deg\n",
+                  100.0 * *st.mean_change_vs_paper_mode, st.angle_deg);
     out << line;
   }
   out << "mean: " << map_summary_json(map)["mean_definition"].get<std::string>()

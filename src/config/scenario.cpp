@@ -146,7 +146,13 @@ Scenario scenario_from_toml(const std::string& text, const std::string& source) 
     throw InputError(os.str());
   }
   Scenario s;
-  if (const toml::node* p = root.get("preset")) s = builtin_scenario(as_string(*p, source, "preset"));
+  if (const toml::node* p = root.get("preset")) {
+    try {
+      s = builtin_scenario(as_string(*p, source, "preset"));
+    } catch (const InputError& e) {
+      throw InputError(source + ": " + e.what());
+    }
+  }
 
   for_each_key(root, source, "", {"preset", "spacecraft", "maneuver", "map", "control"},
                [&](const std::string& key, const std::string& full, const toml::node& node) {

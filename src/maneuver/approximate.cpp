@@ -32,15 +32,26 @@ ManeuverPlanner::ManeuverPlanner(const Spacecraft& spacecraft, const Approximate
     : spacecraft_(spacecraft), options_(options), search_(spacecraft.theta0_rad, options.theta4_samples) {}
 
 ManeuverEstimate ManeuverPlanner::estimate(const Eigen::Vector3d& axis, double angle) const {
-  if (options_.mode == Mode::kExact)
-    return minimum_time_search(spacecraft_, axis, angle, options_.h_tolerance_rel,
-                               [this](const Eigen::Vector3d& h0) { return search_.nearest_continuous(h0); });
-  return minimum_time_search(spacecraft_, axis, angle, options_.h_tolerance_rel,
-                             [this](const Eigen::Vector3d& h0) { return search_.nearest_on_grid(h0); });
+  const ManeuverEstimate paper =
+      minimum_time_search(spacecraft_, axis, angle, options_.h_tolerance_rel,
+                          [this](const Eigen::Vector3d& h0) { return search_.nearest_on_grid(h0); });
+  if (options_.mode == Mode::kPaper) return paper;
+  // Exact mode: continuous θ4, a scan of h_mag against local minima, and paper mode's h_mag as one more candidate,
+  // so that it is never slower than paper mode.
+  SearchStrategy strategy;
+  strategy.scan_points = 16;
+  if (paper.status == EstimateStatus::kOk) strategy.seeds_h = {paper.h_mag_Nms};
+  ManeuverEstimate exact =
+      minimum_time_search(spacecraft_, axis, angle, options_.h_tolerance_rel,
+                          [this](const Eigen::Vector3d& h0) { return search_.nearest_continuous(h0); }, strategy);
+  exact.evaluations += paper.evaluations;
+  if (paper.status == EstimateStatus::kOk) exact.T_paper_mode_s = paper.T_s;
+  return exact;
 }
 
 ManeuverEstimate minimum_time_search(const Spacecraft& sc, const Eigen::Vector3d& axis_in, double angle,
-                                     double h_tolerance_rel, const GimbalSearchFn& search) {
+                                     double h_tolerance_rel, const GimbalSearchFn& search,
+                                     const SearchStrategy& strategy) {
   ManeuverEstimate e;
   e.axis = axis_in.normalized();
   e.angle_rad = angle;
@@ -69,26 +80,42 @@ ManeuverEstimate minimum_time_search(const Spacecraft& sc, const Eigen::Vector3d
     return T_gimbal + coast;            // Eq. 33
   };
 
-  // Golden-section search over (0, h_env]; the best evaluated point wins. When both probes are infeasible (+∞) the
-  // bracket moves to smaller h_mag, where T_c grows.
-  double lo = 0.0, hi = e.h_env_Nms;
-  const double tol = h_tolerance_rel * e.h_env_Nms;
-  double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
-  double f1 = T_of(x1), f2 = T_of(x2);
   double best_T = kInf, best_h = 0.0;
   auto keep = [&](double x, double f) {
     if (f < best_T) best_T = f, best_h = x;
   };
-  keep(x1, f1);
-  keep(x2, f2);
-  while (hi - lo > tol) {
-    if (f1 <= f2) {
-      hi = x2, x2 = x1, f2 = f1;
-      x1 = hi - kInvPhi * (hi - lo), f1 = T_of(x1), keep(x1, f1);
-    } else {
-      lo = x1, x1 = x2, f1 = f2;
-      x2 = lo + kInvPhi * (hi - lo), f2 = T_of(x2), keep(x2, f2);
+  // Golden-section search over [lo, hi]; every evaluated point is a candidate. When both probes are infeasible (+∞)
+  // the bracket moves to smaller h_mag, where T_c grows.
+  const double tol = h_tolerance_rel * e.h_env_Nms;
+  auto golden = [&](double lo, double hi) {
+    double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
+    double f1 = T_of(x1), f2 = T_of(x2);
+    keep(x1, f1);
+    keep(x2, f2);
+    while (hi - lo > tol) {
+      if (f1 <= f2) {
+        hi = x2, x2 = x1, f2 = f1;
+        x1 = hi - kInvPhi * (hi - lo), f1 = T_of(x1), keep(x1, f1);
+      } else {
+        lo = x1, x1 = x2, f1 = f2;
+        x2 = lo + kInvPhi * (hi - lo), f2 = T_of(x2), keep(x2, f2);
+      }
     }
+  };
+  golden(0.0, e.h_env_Nms);  // Section 4.5, as the paper does it
+  for (double h : strategy.seeds_h)
+    if (h > 0.0 && h <= e.h_env_Nms) keep(h, T_of(h));
+  if (strategy.scan_points > 1) {
+    // T(h_mag) can have several local minima (where the nearest branch changes): scan, then refine the best cell.
+    const int n = strategy.scan_points;
+    int best_k = -1;
+    double best_scan = kInf;
+    for (int k = 1; k <= n; ++k) {
+      const double h = e.h_env_Nms * k / n, T = T_of(h);
+      keep(h, T);
+      if (T < best_scan) best_scan = T, best_k = k;
+    }
+    if (best_k > 0) golden(e.h_env_Nms * (best_k - 1) / n, e.h_env_Nms * std::min(best_k + 1, n) / n);
   }
   if (!std::isfinite(best_T)) return e;  // status stays kInfeasible
 

@@ -1,7 +1,9 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string_view>
+#include <vector>
 
 #include "cmg/envelope.h"
 #include "cmg/spacecraft.h"
@@ -39,7 +41,8 @@ struct ManeuverEstimate {
   EnvelopeType envelope_type = EnvelopeType::k4H;
   Vector4d theta_c_rad = Vector4d::Zero();  ///< [rad] gimbal angles during the coast, θ0 + wrap(θc - θ0)
   double gimbal_travel_rad = 0.0;           ///< [rad] ‖wrap(θc - θ0)‖∞
-  int evaluations = 0;                      ///< T(h_mag) evaluations of the golden-section search
+  int evaluations = 0;                      ///< T(h_mag) evaluations of the search over h_mag
+  std::optional<double> T_paper_mode_s;     ///< [s] exact mode only: paper mode's T for the same maneuver
 };
 
 /// Precomputes what all maneuvers of one spacecraft share (the θ4 tables); const methods are thread-safe.
@@ -63,9 +66,17 @@ class ManeuverPlanner {
 /// The search for the nearest gimbal angles inside the golden-section: h0 = h_cmg / hw [-] -> best candidate.
 using GimbalSearchFn = std::function<GimbalSearch::Result(const Eigen::Vector3d&)>;
 
-/// The golden-section search of Section 4.5 over h_mag, with `search` as the gimbal-angle step (Eq. 36).
+/// Extra candidates for the search over h_mag beyond the paper's single golden-section pass.
+struct SearchStrategy {
+  std::vector<double> seeds_h;  ///< [N*m*s] h_mag values evaluated as candidates too
+  int scan_points = 0;          ///< > 1: scan h_env·k/n, k = 1..n, then a golden-section pass around the best
+};
+
+/// The golden-section search of Section 4.5 over h_mag ∈ (0, h_env], with `search` as the gimbal-angle step
+/// (Eq. 36), plus the candidates of `strategy`. The best candidate wins.
 ManeuverEstimate minimum_time_search(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad,
-                                     double h_tolerance_rel, const GimbalSearchFn& search);
+                                     double h_tolerance_rel, const GimbalSearchFn& search,
+                                     const SearchStrategy& strategy = {});
 
 /// Paper mode done the straightforward way: every θ4 of the grid in order, every IK solution turned into angles with
 /// atan2 and its ‖wrap(θ - θ0)‖∞ compared. The baseline for tests and for the benchmark's same-run ratio.

@@ -62,7 +62,8 @@ AngleStatistics angle_statistics(const ManeuverMap& map, size_t a) {
   s.angle_deg = map.angles_deg[a];
   const DirectionSet& set = map.directions;
   s.directions = static_cast<int>(set.directions.size());
-  double sum_cells = 0.0, sum_cell_T = 0.0, sum_w = 0.0, sum_wT = 0.0;
+  double sum_cells = 0.0, sum_cell_T = 0.0, sum_w = 0.0, sum_wT = 0.0, sum_change = 0.0;
+  int n_change = 0;
   for (size_t d = 0; d < set.directions.size(); ++d) {
     const ManeuverEstimate& e = map.at(a, d).estimate;
     s.cells += set.cells[d];
@@ -74,11 +75,13 @@ AngleStatistics angle_statistics(const ManeuverMap& map, size_t a) {
     sum_cell_T += set.cells[d] * e.T_s;
     sum_w += set.area_weights[d];
     sum_wT += set.area_weights[d] * e.T_s;
+    if (e.T_paper_mode_s && *e.T_paper_mode_s > 0.0) sum_change += e.T_s / *e.T_paper_mode_s - 1.0, ++n_change;
     s.min_T_s = s.min_T_s ? std::min(*s.min_T_s, e.T_s) : e.T_s;
     s.max_T_s = s.max_T_s ? std::max(*s.max_T_s, e.T_s) : e.T_s;
   }
   if (sum_cells > 0.0) s.mean_T_s = sum_cell_T / sum_cells;
   if (sum_w > 0.0) s.area_weighted_mean_T_s = sum_wT / sum_w;
+  if (n_change > 0) s.mean_change_vs_paper_mode = sum_change / n_change;
   return s;
 }
 

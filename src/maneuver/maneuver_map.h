@@ -35,6 +35,8 @@ struct AngleStatistics {
   std::optional<double> mean_T_s;                ///< [s] grid mean over cells (plain mean for non-latlong sets)
   std::optional<double> area_weighted_mean_T_s;  ///< [s] mean over the sphere's area
   std::optional<double> min_T_s, max_T_s;        ///< [s]
+  /// Exact mode: mean of T_exact / T_paper - 1 over the directions, the change that exact mode makes.
+  std::optional<double> mean_change_vs_paper_mode;
   double wall_time_s = 0.0;                      ///< [s] elapsed for this angle over all threads
 };
 

@@ -1,0 +1,141 @@
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace {
+
+struct Run {
+  int status = -1;
+  std::string out, err;
+};
+
+// Runs the real binary through the shell, as a user would, capturing stdout and stderr.
+Run run(const std::string& args) {
+  const std::string tmp = CMGATLAS_TEST_TMP;
+  std::filesystem::create_directories(tmp);
+  // CTest runs test cases in parallel processes: name the capture files by process.
+  const std::string tag = std::to_string(getpid());
+  const std::string out_file = tmp + "/stdout." + tag + ".txt", err_file = tmp + "/stderr." + tag + ".txt";
+  const std::string cmd = std::string(CMGATLAS_BINARY) + " " + args + " >" + out_file + " 2>" + err_file;
+  const int raw = std::system(cmd.c_str());
+  Run r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = cmgatlas::test::read_text(out_file);
+  r.err = cmgatlas::test::read_text(err_file);
+  return r;
+}
+
+std::string write_config(const std::string& name, const std::string& text) {
+  const std::string path = std::string(CMGATLAS_TEST_TMP) + "/" + name;
+  std::filesystem::create_directories(CMGATLAS_TEST_TMP);
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("Bad input exits with status 2, names the field, and writes no output") {
+  const std::string out_dir = std::string(CMGATLAS_TEST_TMP) + "/should_not_exist";
+  struct Case {
+    std::string args, field;
+  };
+  const Case cases[] = {
+      {"maneuver --axis 0,0,0 --angle-deg 30", "--axis"},
+      {"maneuver --axis 1,0,0 --angle-deg 270", "--angle-deg = 270"},
+      {"maneuver --axis 1,0,0 --angle-deg -5", "--angle-deg"},
+      {"maneuver --axis 1,x,0 --angle-deg 5", "--axis"},
+      {"maneuver --axis 1,0,0 --mode fastest", "--mode"},
+      {"envelope --dir 0,0,0", "--dir"},
+      {"map --grid hex:3 --out " + out_dir, "--grid"},
+      {"map --grid latlong:7 --out " + out_dir, "--grid"},
+      {"map --angles-deg 5,181 --out " + out_dir, "--angles-deg"},
+      {"map --config " + write_config("bad_j.toml", "[spacecraft]\nJ_kgm2 = [[1,0,0],[0,1,0],[0,0,-1]]\n") +
+           " --out " + out_dir, "spacecraft.J_kgm2"},
+      {"map --config " + write_config("bad_hw.toml", "[spacecraft]\nhw_Nms = -1\n") + " --out " + out_dir,
+       "spacecraft.hw_Nms"},
+      {"map --config " + write_config("bad_rate.toml", "[spacecraft]\ngimbal_rate_max_rad_s = 0\n") + " --out " + out_dir,
+       "spacecraft.gimbal_rate_max_rad_s"},
+      {"map --config " + write_config("bad_acc.toml", "[spacecraft]\ngimbal_accel_max_rad_s2 = 0\n") + " --out " + out_dir,
+       "spacecraft.gimbal_accel_max_rad_s2"},
+      {"map --config " + write_config("bad_theta0.toml", "[spacecraft]\ntheta0_deg = [10, 20, 30, 40]\n") + " --out " +
+           out_dir, "spacecraft.theta0_deg"},
+      {"map --config " + write_config("bad_key.toml", "[map]\ngrids = \"latlong:10\"\n") + " --out " + out_dir,
+       "map.grids: unknown key"},
+      {"map --config " + write_config("bad_toml.toml", "[map\n") + " --out " + out_dir, "malformed TOML"},
+      {"map --config /nonexistent/file.toml --out " + out_dir, "--config"},
+      {"map --no-such-flag", "no-such-flag"},
+      {"frobnicate", "frobnicate"},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.args);
+    const Run r = run(c.args);
+    CHECK(r.status == 2);
+    CHECK(r.err.find(c.field) != std::string::npos);
+    CHECK_FALSE(std::filesystem::exists(out_dir));
+  }
+}
+
+TEST_CASE("maneuver --json carries the documented fields, and T matches its parts") {
+  const Run r = run("maneuver --axis 0,0,1 --angle-deg 30 --json");
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"T_s", "T_gimbal_s", "T_c_s", "omega_c_rad_s", "h_mag_Nms", "h_env_Nms", "theta_c_rad",
+                        "gimbal_travel_rad", "final_attitude_error_deg"})
+    CHECK_MESSAGE(j.contains(k), k);
+  CHECK(j["theta_c_rad"].size() == 4);
+  CHECK(j["T_s"].get<double>() == doctest::Approx(2 * j["T_gimbal_s"].get<double>() + j["T_c_s"].get<double>()));
+  CHECK(j["h_env_Nms"].get<double>() == doctest::Approx(0.2));  // 4 hw along z
+  const Run exact = run("maneuver --axis 0,0,1 --angle-deg 30 --json --mode exact");
+  CHECK(nlohmann::json::parse(exact.out)["T_s"].get<double>() <= j["T_s"].get<double>() * (1 + 1e-5));
+}
+
+TEST_CASE("envelope --json gives h_env and the type") {
+  const Run r = run("envelope --dir 1,0.2,0.1 --json");
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["type"] == "2H-x");
+  CHECK(j["h_env_Nms"].get<double>() == doctest::Approx(0.1 * std::sqrt(1 + 0.04 + 0.01)));
+}
+
+TEST_CASE("map --json prints the summary schema and writes the CSV and summary") {
+  const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/map_out";
+  std::filesystem::remove_all(dir);
+  const Run r = run("map --angles-deg 10,60 --grid latlong:30 --threads 2 --json --quiet --out " + dir);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  CHECK(j["grid"] == "latlong:30");
+  CHECK(j["mode"] == "paper");
+  CHECK(j["threads"] == 2);
+  REQUIRE(j["angles"].size() == 2);
+  for (const auto& a : j["angles"]) {
+    for (const char* k : {"angle_deg", "directions", "cells", "failed", "mean_T_s", "area_weighted_mean_T_s", "min_T_s",
+                          "max_T_s", "wall_time_s"})
+      CHECK_MESSAGE(a.contains(k), k);
+    CHECK(a["directions"] == 5 * 12 + 2);
+    CHECK(a["cells"] == 7 * 12);
+    CHECK(a["min_T_s"].get<double>() <= a["mean_T_s"].get<double>());
+  }
+  CHECK(nlohmann::json::parse(cmgatlas::test::read_text(dir + "/summary.json")) == j);
+  // One CSV row per direction and angle, plus the header.
+  const std::string csv = cmgatlas::test::read_text(dir + "/map.csv");
+  CHECK(std::count(csv.begin(), csv.end(), '\n') == 1 + 2 * 62);
+  CHECK(csv.find("nan") == std::string::npos);
+}
+
+TEST_CASE("config --print gives a TOML that config --check reads back unchanged") {
+  const Run p = run("config --print --preset table5");
+  REQUIRE(p.status == 0);
+  CHECK(p.out.find("hw_Nms = 0.0576") != std::string::npos);
+  const Run c = run("config --check " + write_config("printed.toml", p.out));
+  CHECK(c.status == 0);
+  CHECK(c.out == p.out);
+}

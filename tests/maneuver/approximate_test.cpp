@@ -1,0 +1,121 @@
+#include <cmath>
+#include <numbers>
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+
+#include "cmg/roof_array.h"
+#include "maneuver/approximate.h"
+#include "maneuver/direction_set.h"
+#include "maneuver/maneuver_map.h"
+#include "test_support.h"
+
+using namespace cmgatlas;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Spacecraft table2() {
+  Spacecraft sc;
+  sc.J_kgm2 = Eigen::Vector3d(1.0, 1.2, 1.5).asDiagonal();
+  sc.hw_Nms = 0.05;
+  sc.gimbal_rate_max_rad_s = 1.0;
+  sc.gimbal_accel_max_rad_s2 = 2.0;
+  sc.theta0_rad = Vector4d(30, -30, 30, -30) * kDeg;
+  return sc;
+}
+
+}  // namespace
+
+TEST_CASE("Paper mode with latlong:10 reproduces Table 3's approximate grid means within 1.5%") {
+  const nlohmann::json pv =
+      nlohmann::json::parse(test::read_text(CMGATLAS_SOURCE_DIR "/assets/paper/published_values.json"));
+  std::vector<double> angles, paper;
+  for (const auto& row : pv["table3_maneuver_time"]) {
+    angles.push_back(row["angle_deg"]);
+    paper.push_back(row["approx_mean_s"]);
+  }
+  REQUIRE(angles.size() == 4);
+  MapOptions mo;
+  mo.with_attitude_error = false;
+  const ManeuverMap map = maneuver_time_map(table2(), make_direction_set("latlong:10"), angles, mo);
+  for (size_t a = 0; a < angles.size(); ++a) {
+    const AngleStatistics& st = map.statistics[a];
+    CHECK(st.failed == 0);
+    REQUIRE(st.mean_T_s);
+    MESSAGE(angles[a] << " deg: grid mean " << *st.mean_T_s << " s, paper " << paper[a] << " s, area-weighted "
+                      << *st.area_weighted_mean_T_s << " s");
+    CHECK(std::abs(*st.mean_T_s / paper[a] - 1.0) < 0.015);
+    CHECK(*st.area_weighted_mean_T_s > *st.mean_T_s);  // the grid over-counts the fast polar cells
+  }
+}
+
+TEST_CASE("The branch-and-bound search gives the same T as the straightforward scan of every IK solution") {
+  const Spacecraft sc = table2();
+  const ManeuverPlanner planner(sc, ApproximateOptions{});
+  const DirectionSet set = make_direction_set("fibonacci:150");
+  for (double angle_deg : {5.0, 10.0, 30.0, 60.0, 180.0}) {
+    for (const Eigen::Vector3d& axis : set.directions) {
+      const ManeuverEstimate fast = planner.estimate(axis, angle_deg * kDeg);
+      const ManeuverEstimate ref = approximate_minimum_time_reference(sc, axis, angle_deg * kDeg);
+      REQUIRE(fast.status == EstimateStatus::kOk);
+      REQUIRE(fast.T_s == doctest::Approx(ref.T_s).epsilon(1e-9));
+      REQUIRE(fast.gimbal_travel_rad == doctest::Approx(ref.gimbal_travel_rad).epsilon(1e-9));
+    }
+  }
+}
+
+TEST_CASE("An estimate is self-consistent: Eqs. 30–33, the momentum of θc, and the travel") {
+  const Spacecraft sc = table2();
+  const ManeuverPlanner planner(sc, ApproximateOptions{});
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector3d axis = test::random_unit_vector();
+    const double angle = test::uniform(1, 180) * kDeg;
+    const ManeuverEstimate e = planner.estimate(axis, angle);
+    REQUIRE(e.status == EstimateStatus::kOk);
+    CHECK(e.T_s == doctest::Approx(2 * e.T_gimbal_s + e.T_c_s));                     // Eq. 30
+    CHECK(e.T_c_s >= 0.0);                                                            // Eq. 31's condition
+    CHECK(e.omega_c_rad_s == doctest::Approx(e.h_mag_Nms / (sc.J_kgm2 * axis).norm()));  // Eq. 32
+    CHECK(e.T_s == doctest::Approx(e.T_gimbal_s + angle / e.omega_c_rad_s));          // Eq. 33
+    CHECK(e.h_mag_Nms <= e.h_env_Nms);
+    const Eigen::Vector3d h_expected = -e.h_mag_Nms * (sc.J_kgm2 * axis).normalized();
+    CHECK((cmg_momentum(e.theta_c_rad, sc.hw_Nms) - h_expected).norm() < 1e-12);
+    CHECK(gimbal_travel_inf(e.theta_c_rad, sc.theta0_rad) == doctest::Approx(e.gimbal_travel_rad));
+    CHECK((e.theta_c_rad - sc.theta0_rad).cwiseAbs().maxCoeff() <= std::numbers::pi + 1e-12);
+  }
+}
+
+TEST_CASE("Exact mode is never slower than paper mode by more than the search tolerance") {
+  const Spacecraft sc = table2();
+  const ManeuverPlanner paper(sc, ApproximateOptions{Mode::kPaper});
+  const ManeuverPlanner exact(sc, ApproximateOptions{Mode::kExact});
+  const DirectionSet set = make_direction_set("fibonacci:200");
+  double mean_gain = 0.0;
+  int n = 0;
+  for (double angle_deg : {5.0, 30.0, 60.0}) {
+    for (const Eigen::Vector3d& axis : set.directions) {
+      const ManeuverEstimate p = paper.estimate(axis, angle_deg * kDeg), e = exact.estimate(axis, angle_deg * kDeg);
+      REQUIRE(e.status == EstimateStatus::kOk);
+      // The search brackets h_mag to 1e-6 h_env; T moves by at most about T·1e-6 within the bracket.
+      REQUIRE(e.T_s <= p.T_s * (1.0 + 1e-5));
+      mean_gain += 1.0 - e.T_s / p.T_s;
+      ++n;
+    }
+  }
+  MESSAGE("exact mode shortens T by " << 100 * mean_gain / n << "% on average");
+  CHECK(mean_gain > 0.0);
+}
+
+TEST_CASE("A zero angle needs no time, and bigger angles take longer about the same axis") {
+  const Spacecraft sc = table2();
+  const ManeuverPlanner planner(sc, ApproximateOptions{});
+  const Eigen::Vector3d axis(0.3, -0.5, 0.8);
+  CHECK(planner.estimate(axis, 0.0).T_s == 0.0);
+  double last = 0.0;
+  for (double a : {1.0, 5.0, 10.0, 30.0, 60.0, 120.0, 180.0}) {
+    const double T = planner.estimate(axis, a * kDeg).T_s;
+    CHECK(T > last);
+    last = T;
+  }
+}

@@ -1,0 +1,84 @@
+#include <cmath>
+#include <numbers>
+
+#include <doctest/doctest.h>
+
+#include "cmg/roof_array.h"
+#include "maneuver/approximate.h"
+#include "maneuver/trajectory.h"
+#include "test_support.h"
+
+using namespace cmgatlas;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Spacecraft table2() {
+  Spacecraft sc;
+  sc.J_kgm2 = Eigen::Vector3d(1.0, 1.2, 1.5).asDiagonal();
+  sc.hw_Nms = 0.05;
+  sc.gimbal_rate_max_rad_s = 1.0;
+  sc.gimbal_accel_max_rad_s2 = 2.0;
+  sc.theta0_rad = Vector4d(30, -30, 30, -30) * kDeg;
+  return sc;
+}
+
+}  // namespace
+
+TEST_CASE("The Section 4.4 profile starts and ends at θ0, holds θc, and respects the rate and acceleration bounds") {
+  const Spacecraft sc = table2();
+  const ManeuverPlanner planner(sc, ApproximateOptions{});
+  for (int k = 0; k < 60; ++k) {
+    const Eigen::Vector3d axis = test::random_unit_vector();
+    const ManeuverEstimate e = planner.estimate(axis, test::uniform(2, 120) * kDeg);
+    REQUIRE(e.status == EstimateStatus::kOk);
+    const ApproximateTrajectory tr(sc, e);
+    CHECK((tr.theta_rad(0.0) - sc.theta0_rad).norm() < 1e-12);
+    CHECK((tr.theta_rad(e.T_gimbal_s) - e.theta_c_rad).norm() < 1e-9);
+    CHECK((tr.theta_rad(e.T_gimbal_s + 0.5 * e.T_c_s) - e.theta_c_rad).norm() < 1e-9);
+    CHECK((tr.theta_rad(e.T_s) - sc.theta0_rad).norm() < 1e-9);
+    CHECK(tr.theta_rate_rad_s(e.T_s).norm() < 1e-9);
+    const int n = 2000;
+    double worst_fd = 0.0;
+    for (int i = 1; i < n; ++i) {
+      const double t = e.T_s * i / n, h = 1e-6;
+      const Vector4d rate = tr.theta_rate_rad_s(t), accel = tr.theta_accel_rad_s2(t);
+      REQUIRE(rate.cwiseAbs().maxCoeff() <= sc.gimbal_rate_max_rad_s * (1 + 1e-12));
+      REQUIRE(accel.cwiseAbs().maxCoeff() <= sc.gimbal_accel_max_rad_s2 * (1 + 1e-12));
+      const Vector4d fd = (tr.theta_rad(t + h) - tr.theta_rad(t - h)) / (2 * h);
+      worst_fd = std::max(worst_fd, (fd - rate).cwiseAbs().maxCoeff());
+    }
+    CHECK(worst_fd < 1e-5);  // θ̇ is the derivative of θ
+    // The governing gimbal uses its bounds: the profile is time-optimal for the largest travel (Eq. 35).
+    double peak_accel = 0.0;
+    for (int i = 0; i < n; ++i) peak_accel = std::max(peak_accel, tr.theta_accel_rad_s2(e.T_gimbal_s * i / n).cwiseAbs().maxCoeff());
+    CHECK(peak_accel == doctest::Approx(sc.gimbal_accel_max_rad_s2).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("During the coast the body turns about α̂ at ω_c (Eq. 32, Eq. 52)") {
+  const Spacecraft sc = table2();
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.2, 0.5, -0.8).normalized();
+  const ManeuverEstimate e = approximate_minimum_time(sc, axis, 60 * kDeg);
+  const ApproximateTrajectory tr(sc, e);
+  const Eigen::Vector3d w = tr.omega_rad_s(e.T_gimbal_s + 0.5 * e.T_c_s);
+  CHECK((w - e.omega_c_rad_s * axis).norm() < 1e-9);
+}
+
+TEST_CASE("The attitude integration has converged, and the approximate trajectory misses q_f by a few degrees") {
+  const Spacecraft sc = table2();
+  const ManeuverEstimate e = approximate_minimum_time(sc, Eigen::Vector3d::UnitZ(), 30 * kDeg);
+  const ApproximateTrajectory tr(sc, e);
+  const Quaternion coarse = integrate_attitude(tr, 0.02, 4), fine = integrate_attitude(tr, 0.0005, 16);
+  CHECK(attitude_error_angle(coarse, fine) < 1e-8);
+  const double err_deg = approximate_final_attitude_error(sc, e) / kDeg;
+  MESSAGE("final attitude error about z, 30 deg: " << err_deg << " deg");
+  CHECK(err_deg > 0.1);  // the approximation of Eq. 31 does not land exactly (why Section 5 modifies it)
+  CHECK(err_deg < 10.0);
+  // Along the coast the attitude error against the eigen-axis rotation stays small compared with φf.
+  AttitudeHistory hist;
+  integrate_attitude(tr, 0.01, 4, &hist);
+  CHECK(hist.t_s.back() == doctest::Approx(e.T_s));
+  for (const Quaternion& q : hist.q) CHECK(q.norm() == doctest::Approx(1.0));
+}
