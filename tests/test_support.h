@@ -7,6 +7,8 @@
 
 #include <Eigen/Dense>
 
+#include "cmg/spacecraft.h"
+
 namespace cmgatlas::test {
 
 /// A fixed-seed generator so that every run checks the same cases.
@@ -21,6 +23,17 @@ inline Eigen::Vector3d random_unit_vector() {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::Vector3d v(n(rng()), n(rng()), n(rng()));
   return v.normalized();
+}
+
+/// The paper's Table 2 spacecraft, written out here independently of the config presets.
+inline Spacecraft table2_spacecraft() {
+  Spacecraft sc;
+  sc.J_kgm2 = Eigen::Vector3d(1.0, 1.2, 1.5).asDiagonal();
+  sc.hw_Nms = 0.05;
+  sc.gimbal_rate_max_rad_s = 1.0;
+  sc.gimbal_accel_max_rad_s2 = 2.0;
+  sc.theta0_rad = Eigen::Vector4d(30, -30, 30, -30) * (3.141592653589793 / 180.0);
+  return sc;
 }
 
 inline std::string read_text(const std::string& path) {

@@ -16,16 +16,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-Spacecraft table2() {
-  Spacecraft sc;
-  sc.J_kgm2 = Eigen::Vector3d(1.0, 1.2, 1.5).asDiagonal();
-  sc.hw_Nms = 0.05;
-  sc.gimbal_rate_max_rad_s = 1.0;
-  sc.gimbal_accel_max_rad_s2 = 2.0;
-  sc.theta0_rad = Vector4d(30, -30, 30, -30) * kDeg;
-  return sc;
-}
-
 }  // namespace
 
 TEST_CASE("Paper mode with latlong:10 reproduces Table 3's approximate grid means within 1.5%") {
@@ -39,7 +29,7 @@ TEST_CASE("Paper mode with latlong:10 reproduces Table 3's approximate grid mean
   REQUIRE(angles.size() == 4);
   MapOptions mo;
   mo.with_attitude_error = false;
-  const ManeuverMap map = maneuver_time_map(table2(), make_direction_set("latlong:10"), angles, mo);
+  const ManeuverMap map = maneuver_time_map(test::table2_spacecraft(), make_direction_set("latlong:10"), angles, mo);
   for (size_t a = 0; a < angles.size(); ++a) {
     const AngleStatistics& st = map.statistics[a];
     CHECK(st.failed == 0);
@@ -52,7 +42,7 @@ TEST_CASE("Paper mode with latlong:10 reproduces Table 3's approximate grid mean
 }
 
 TEST_CASE("The branch-and-bound search gives the same T as the straightforward scan of every IK solution") {
-  const Spacecraft sc = table2();
+  const Spacecraft sc = test::table2_spacecraft();
   const ManeuverPlanner planner(sc, ApproximateOptions{});
   const DirectionSet set = make_direction_set("fibonacci:150");
   for (double angle_deg : {5.0, 10.0, 30.0, 60.0, 180.0}) {
@@ -67,7 +57,7 @@ TEST_CASE("The branch-and-bound search gives the same T as the straightforward s
 }
 
 TEST_CASE("An estimate is self-consistent: Eqs. 30–33, the momentum of θc, and the travel") {
-  const Spacecraft sc = table2();
+  const Spacecraft sc = test::table2_spacecraft();
   const ManeuverPlanner planner(sc, ApproximateOptions{});
   for (int k = 0; k < 200; ++k) {
     const Eigen::Vector3d axis = test::random_unit_vector();
@@ -87,7 +77,7 @@ TEST_CASE("An estimate is self-consistent: Eqs. 30–33, the momentum of θc, an
 }
 
 TEST_CASE("Exact mode is never slower than paper mode by more than the search tolerance") {
-  const Spacecraft sc = table2();
+  const Spacecraft sc = test::table2_spacecraft();
   const ManeuverPlanner paper(sc, ApproximateOptions{Mode::kPaper});
   const ManeuverPlanner exact(sc, ApproximateOptions{Mode::kExact});
   const DirectionSet set = make_direction_set("fibonacci:200");
@@ -108,7 +98,7 @@ TEST_CASE("Exact mode is never slower than paper mode by more than the search to
 }
 
 TEST_CASE("A zero angle needs no time, and bigger angles take longer about the same axis") {
-  const Spacecraft sc = table2();
+  const Spacecraft sc = test::table2_spacecraft();
   const ManeuverPlanner planner(sc, ApproximateOptions{});
   const Eigen::Vector3d axis(0.3, -0.5, 0.8);
   CHECK(planner.estimate(axis, 0.0).T_s == 0.0);

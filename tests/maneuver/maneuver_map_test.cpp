@@ -3,30 +3,17 @@
 #include <doctest/doctest.h>
 
 #include "maneuver/maneuver_map.h"
+#include "test_support.h"
 
 using namespace cmgatlas;
-
-namespace {
-
-Spacecraft table2() {
-  Spacecraft sc;
-  sc.J_kgm2 = Eigen::Vector3d(1.0, 1.2, 1.5).asDiagonal();
-  sc.hw_Nms = 0.05;
-  sc.gimbal_rate_max_rad_s = 1.0;
-  sc.gimbal_accel_max_rad_s2 = 2.0;
-  sc.theta0_rad = Eigen::Vector4d(30, -30, 30, -30) * std::numbers::pi / 180.0;
-  return sc;
-}
-
-}  // namespace
 
 TEST_CASE("A map does not depend on the thread count") {
   const DirectionSet set = make_direction_set("latlong:30");
   MapOptions one, many;
   one.threads = 1;
   many.threads = 3;
-  const ManeuverMap a = maneuver_time_map(table2(), set, {10.0, 60.0}, one);
-  const ManeuverMap b = maneuver_time_map(table2(), set, {10.0, 60.0}, many);
+  const ManeuverMap a = maneuver_time_map(test::table2_spacecraft(), set, {10.0, 60.0}, one);
+  const ManeuverMap b = maneuver_time_map(test::table2_spacecraft(), set, {10.0, 60.0}, many);
   REQUIRE(a.entries.size() == b.entries.size());
   for (size_t i = 0; i < a.entries.size(); ++i) {
     REQUIRE(a.entries[i].estimate.T_s == b.entries[i].estimate.T_s);

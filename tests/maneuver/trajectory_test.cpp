@@ -14,20 +14,10 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-Spacecraft table2() {
-  Spacecraft sc;
-  sc.J_kgm2 = Eigen::Vector3d(1.0, 1.2, 1.5).asDiagonal();
-  sc.hw_Nms = 0.05;
-  sc.gimbal_rate_max_rad_s = 1.0;
-  sc.gimbal_accel_max_rad_s2 = 2.0;
-  sc.theta0_rad = Vector4d(30, -30, 30, -30) * kDeg;
-  return sc;
-}
-
 }  // namespace
 
 TEST_CASE("The Section 4.4 profile starts and ends at θ0, holds θc, and respects the rate and acceleration bounds") {
-  const Spacecraft sc = table2();
+  const Spacecraft sc = test::table2_spacecraft();
   const ManeuverPlanner planner(sc, ApproximateOptions{});
   for (int k = 0; k < 60; ++k) {
     const Eigen::Vector3d axis = test::random_unit_vector();
@@ -58,7 +48,7 @@ TEST_CASE("The Section 4.4 profile starts and ends at θ0, holds θc, and respec
 }
 
 TEST_CASE("During the coast the body turns about α̂ at ω_c (Eq. 32, Eq. 52)") {
-  const Spacecraft sc = table2();
+  const Spacecraft sc = test::table2_spacecraft();
   const Eigen::Vector3d axis = Eigen::Vector3d(0.2, 0.5, -0.8).normalized();
   const ManeuverEstimate e = approximate_minimum_time(sc, axis, 60 * kDeg);
   const ApproximateTrajectory tr(sc, e);
@@ -67,7 +57,7 @@ TEST_CASE("During the coast the body turns about α̂ at ω_c (Eq. 32, Eq. 52)")
 }
 
 TEST_CASE("The attitude integration has converged, and the approximate trajectory misses q_f by a few degrees") {
-  const Spacecraft sc = table2();
+  const Spacecraft sc = test::table2_spacecraft();
   const ManeuverEstimate e = approximate_minimum_time(sc, Eigen::Vector3d::UnitZ(), 30 * kDeg);
   const ApproximateTrajectory tr(sc, e);
   const Quaternion coarse = integrate_attitude(tr, 0.02, 4), fine = integrate_attitude(tr, 0.0005, 16);
