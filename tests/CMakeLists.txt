@@ -4,7 +4,7 @@ include(doctest)
 function(cmgatlas_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} test_main.cpp ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE doctest::doctest Eigen3::Eigen ${T_LIBS})
+  target_link_libraries(${name} PRIVATE doctest::doctest cmgatlas::cmg ${T_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     CMGATLAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
