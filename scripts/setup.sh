@@ -9,7 +9,7 @@ build_dir=${CMGATLAS_BUILD_DIR:-"$here/build"}
 packages=(
   build-essential cmake ninja-build ccache pkg-config git ca-certificates
   libeigen3-dev libcxxopts-dev doctest-dev libtomlplusplus-dev nlohmann-json3-dev
-  libtbb-dev
+  libtbb-dev libcgal-dev libassimp-dev
 )
 
 missing=()

@@ -22,6 +22,18 @@ add_library(cmgatlas_config STATIC config/scenario.cpp)
 add_library(cmgatlas::config ALIAS cmgatlas_config)
 target_link_libraries(cmgatlas_config PUBLIC cmgatlas::maneuver PRIVATE tomlplusplus::tomlplusplus)
 
+find_package(CGAL REQUIRED)
+find_package(assimp REQUIRED)
+add_library(cmgatlas_mesh STATIC
+  mesh/colormap.cpp
+  mesh/mesh_cgal.cpp
+  mesh/mesh_data.cpp
+  mesh/mesh_export_assimp.cpp
+  mesh/ply_writer.cpp
+  mesh/surface_meshes.cpp)
+add_library(cmgatlas::mesh ALIAS cmgatlas_mesh)
+target_link_libraries(cmgatlas_mesh PUBLIC cmgatlas::maneuver PRIVATE CGAL::CGAL assimp::assimp)
+
 embed_text_file(published_values_cpp "${PROJECT_SOURCE_DIR}/assets/paper/published_values.json" published_values_json)
 add_library(cmgatlas_app STATIC
   app/bench_command.cpp
@@ -32,9 +44,10 @@ add_library(cmgatlas_app STATIC
   app/maneuver_command.cpp
   app/map_command.cpp
   app/map_output.cpp
+  app/mesh_command.cpp
   ${published_values_cpp})
 add_library(cmgatlas::app ALIAS cmgatlas_app)
-target_link_libraries(cmgatlas_app PUBLIC cmgatlas::config cmgatlas::maneuver nlohmann_json::nlohmann_json cxxopts::cxxopts)
+target_link_libraries(cmgatlas_app PUBLIC cmgatlas::config cmgatlas::maneuver cmgatlas::mesh nlohmann_json::nlohmann_json cxxopts::cxxopts)
 
 add_executable(cmgatlas app/main.cpp)
 target_link_libraries(cmgatlas PRIVATE cmgatlas::app)

@@ -17,6 +17,8 @@ commands:
                                 approximate minimum-time maneuver (Section 4)
   map [--angles-deg 5,10,30,60] [--grid latlong:10]
                                 all-direction maps and the Table 3 summary
+  mesh envelope|singular|timemap|all [--map DIR] [--format glb,obj,stl,ply]
+                                meshes with checks, exported through assimp
   bench approx                  speed of the approximate method against Table 4
   config --print [--preset table2|table5]
                                 print a built-in scenario as TOML
@@ -48,7 +50,8 @@ int run(int argc, char** argv, std::ostream& out) {
   if (command == "map") return map_command(args, out);
   if (command == "bench") return bench_command(args, out);
   if (command == "config") return config_command(args, out);
-  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, bench or config");
+  if (command == "mesh") return mesh_command(args, out);
+  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, mesh, bench or config");
 }
 
 }  // namespace cmgatlas::app

@@ -12,6 +12,7 @@ int envelope_command(const std::vector<std::string>& args, std::ostream& out);
 int maneuver_command(const std::vector<std::string>& args, std::ostream& out);
 int map_command(const std::vector<std::string>& args, std::ostream& out);
 int bench_command(const std::vector<std::string>& args, std::ostream& out);
+int mesh_command(const std::vector<std::string>& args, std::ostream& out);
 int config_command(const std::vector<std::string>& args, std::ostream& out);
 
 /// Dispatches `cmgatlas COMMAND ...`.

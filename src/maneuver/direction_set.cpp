@@ -115,6 +115,7 @@ void make_icosphere(DirectionSet& s, long level, const std::string& field) {
   }
   for (double& w : s.area_weights) w /= 4.0 * std::numbers::pi;
   s.cells.assign(v.size(), 1);
+  s.triangles = std::move(f);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -17,8 +18,9 @@ struct DirectionSet {
   std::vector<int> cells;                   ///< grid cells a direction stands for (latlong poles: 360/STEP); else 1
   std::vector<double> latitude_deg;         ///< latlong only (else empty)
   std::vector<double> longitude_deg;        ///< latlong only (else empty)
-  /// Icosphere and Fibonacci: triangles of the convex hull are not stored here; latlong: row-major cell grid size.
-  int lat_rows = 0, lon_cols = 0;
+  int lat_rows = 0, lon_cols = 0;  ///< latlong only: the cell grid
+  /// icosphere only: its triangles, counter-clockwise seen from outside (other sets: triangulate by convex hull)
+  std::vector<std::array<int, 3>> triangles;
 
   int total_cells() const;
 };

@@ -1,0 +1,267 @@
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include "app/cli_support.h"
+#include "app/commands.h"
+#include "app/options.h"
+#include "cmg/envelope.h"
+#include "cmg/input_error.h"
+#include "maneuver/maneuver_map.h"
+#include "mesh/mesh_cgal.h"
+#include "mesh/mesh_export.h"
+#include "mesh/surface_meshes.h"
+
+namespace cmgatlas::app {
+namespace {
+
+// One angle of a map, as the time-map mesh needs it.
+struct AngleSlice {
+  double angle_deg = 0.0;
+  std::vector<Eigen::Vector3d> directions;
+  std::vector<double> T_s;
+  std::vector<double> latitude_deg, longitude_deg;
+  int failed = 0;
+};
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream is(line);
+  while (std::getline(is, cur, ',')) out.push_back(cur);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+// Reads the per-direction CSV that `cmgatlas map` writes.
+std::vector<AngleSlice> read_map_csv(const std::filesystem::path& dir) {
+  const std::filesystem::path path = dir / "map.csv";
+  std::ifstream in(path);
+  if (!in) throw InputError("--map = " + dir.string() + ": no map.csv there (write one with cmgatlas map --out DIR)");
+  std::string line;
+  std::getline(in, line);
+  const std::vector<std::string> header = split_csv_line(line);
+  std::map<std::string, size_t> col;
+  for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  for (const char* k : {"axis_x", "axis_y", "axis_z", "angle_deg", "status", "T_s", "latitude_deg", "longitude_deg"})
+    if (!col.count(k)) throw InputError("--map = " + path.string() + ": column " + k + " is missing");
+  std::map<double, AngleSlice> slices;
+  int row = 1;
+  while (std::getline(in, line)) {
+    ++row;
+    const std::vector<std::string> f = split_csv_line(line);
+    if (f.size() != header.size())
+      throw InputError("--map = " + path.string() + ": row " + std::to_string(row) + " has " + std::to_string(f.size()) +
+                       " fields, expected " + std::to_string(header.size()));
+    try {
+      const double angle = std::stod(f[col["angle_deg"]]);
+      AngleSlice& s = slices[angle];
+      s.angle_deg = angle;
+      if (f[col["status"]] != "ok") {
+        ++s.failed;
+        continue;
+      }
+      s.directions.emplace_back(std::stod(f[col["axis_x"]]), std::stod(f[col["axis_y"]]), std::stod(f[col["axis_z"]]));
+      s.T_s.push_back(std::stod(f[col["T_s"]]));
+      if (!f[col["latitude_deg"]].empty()) {
+        s.latitude_deg.push_back(std::stod(f[col["latitude_deg"]]));
+        s.longitude_deg.push_back(std::stod(f[col["longitude_deg"]]));
+      }
+    } catch (const std::logic_error&) {
+      throw InputError("--map = " + path.string() + ": row " + std::to_string(row) + " has a malformed number");
+    }
+  }
+  std::vector<AngleSlice> out;
+  for (auto& [a, s] : slices) out.push_back(std::move(s));
+  return out;
+}
+
+std::vector<AngleSlice> slices_of(const ManeuverMap& map) {
+  std::vector<AngleSlice> out;
+  const DirectionSet& set = map.directions;
+  for (size_t a = 0; a < map.angles_deg.size(); ++a) {
+    AngleSlice s;
+    s.angle_deg = map.angles_deg[a];
+    for (size_t d = 0; d < set.directions.size(); ++d) {
+      const ManeuverEstimate& e = map.at(a, d).estimate;
+      if (e.status != EstimateStatus::kOk) {
+        ++s.failed;
+        continue;
+      }
+      s.directions.push_back(set.directions[d]);
+      s.T_s.push_back(e.T_s);
+      if (!set.latitude_deg.empty()) {
+        s.latitude_deg.push_back(set.latitude_deg[d]);
+        s.longitude_deg.push_back(set.longitude_deg[d]);
+      }
+    }
+    out.push_back(std::move(s));
+  }
+  return out;
+}
+
+// The latitude × longitude grid of T for 2-D heat maps: a row per latitude, a column per longitude; the poles'
+// single direction fills their whole row.
+std::string latlong_grid_csv(const AngleSlice& s) {
+  std::map<double, std::map<double, double>> grid;
+  std::vector<double> lons;
+  for (size_t i = 0; i < s.T_s.size(); ++i) {
+    grid[s.latitude_deg[i]][s.longitude_deg[i]] = s.T_s[i];
+    if (std::abs(s.latitude_deg[i]) < 90.0) lons.push_back(s.longitude_deg[i]);
+  }
+  std::sort(lons.begin(), lons.end());
+  lons.erase(std::unique(lons.begin(), lons.end()), lons.end());
+  std::ostringstream o;
+  o << std::setprecision(17) << "latitude_deg\\longitude_deg";
+  for (double l : lons) o << "," << l;
+  o << "\n";
+  for (const auto& [lat, row] : grid) {
+    o << lat;
+    for (double l : lons) {
+      const auto it = std::abs(lat) >= 90.0 ? row.begin() : row.find(l);
+      o << ",";
+      if (it != row.end()) o << it->second;
+    }
+    o << "\n";
+  }
+  return o.str();
+}
+
+}  // namespace
+
+int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options("cmgatlas mesh", "Meshes (CGAL) and their export (assimp): envelope, singular surfaces, time maps");
+  options.add_options()
+      ("what", "envelope | singular | timemap | all", cxxopts::value<std::string>())
+      ("map", "folder of a `cmgatlas map` run (default for timemap: compute the config's map)", cxxopts::value<std::string>())
+      ("resolution", "level L: icosphere L for the envelope, 2^L cells per singular part", cxxopts::value<int>()->default_value("5"))
+      ("format", "formats: glb,obj,stl,ply", cxxopts::value<std::string>()->default_value("glb,obj,stl,ply"))
+      ("colormap", "colour map for time maps: viridis | gray", cxxopts::value<std::string>()->default_value("viridis"))
+      ("out", "output folder", cxxopts::value<std::string>()->default_value("out/mesh"))
+      ("config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())
+      ("json", "print the checks as JSON")
+      ("quiet", "no progress output")
+      ("h,help", "this help");
+  options.parse_positional({"what"});
+  const auto r = parse_options(options, "cmgatlas mesh", args);
+  if (r.count("help")) return out << options.help(), 0;
+  if (!r.count("what")) throw InputError("cmgatlas mesh: expected envelope, singular, timemap or all");
+  const std::string what = r["what"].as<std::string>();
+  if (what != "envelope" && what != "singular" && what != "timemap" && what != "all")
+    throw InputError("cmgatlas mesh " + what + ": unknown; expected envelope, singular, timemap or all");
+  const int level = r["resolution"].as<int>();
+  if (level < 1 || level > 7) throw InputError("--resolution = " + std::to_string(level) + ": must be in [1, 7]");
+  std::vector<std::string> formats;
+  {
+    std::istringstream is(r["format"].as<std::string>());
+    for (std::string f; std::getline(is, f, ',');) {
+      const auto known = mesh_formats();
+      if (std::find(known.begin(), known.end(), f) == known.end())
+        throw InputError("--format = " + r["format"].as<std::string>() + ": \"" + f + "\" is not one of glb, obj, stl, ply");
+      formats.push_back(f);
+    }
+  }
+  const Colormap cmap = Colormap::by_name(r["colormap"].as<std::string>());
+  const Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
+  const double hw = s.spacecraft.hw_Nms;
+  const bool want_env = what == "envelope" || what == "all", want_sing = what == "singular" || what == "all",
+             want_time = what == "timemap" || what == "all";
+  std::vector<AngleSlice> slices;
+  if (want_time) {
+    if (r.count("map")) {
+      slices = read_map_csv(r["map"].as<std::string>());
+    } else {
+      MapOptions mo;
+      mo.with_attitude_error = false;
+      slices = slices_of(maneuver_time_map(to_spacecraft(s.spacecraft), make_direction_set(s.map.grid, "map.grid"),
+                                           s.map.angles_deg, mo));
+    }
+  }
+  const std::filesystem::path dir = r["out"].as<std::string>();
+  std::filesystem::create_directories(dir);
+  const auto t0 = std::chrono::steady_clock::now();
+
+  nlohmann::json meshes = nlohmann::json::array();
+  auto files_json = [](const std::vector<ExportedFile>& files) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const ExportedFile& f : files)
+      j.push_back({{"path", f.path}, {"format", f.format}, {"round_trip_ok", f.round_trip_ok}, {"message", f.message}});
+    return j;
+  };
+  auto record = [&](const MeshData& m, const MeshChecks& c, const std::vector<ExportedFile>& files,
+                    std::optional<double> vol_err, std::optional<double> radial_err) {
+    meshes.push_back({{"name", m.name},
+                      {"kind", m.kind},
+                      {"is_external", m.kind == "singular" ? nlohmann::json(m.is_external) : nlohmann::json(nullptr)},
+                      {"vertices", m.positions.size()},
+                      {"faces", m.faces.size()},
+                      {"is_closed", c.is_closed},
+                      {"is_manifold", c.is_manifold},
+                      {"is_outward", c.is_outward ? nlohmann::json(*c.is_outward) : nlohmann::json(nullptr)},
+                      {"self_intersects", c.self_intersects ? nlohmann::json(*c.self_intersects) : nlohmann::json(nullptr)},
+                      {"area", c.area},
+                      {"volume", opt(c.volume)},
+                      {"volume_rel_error", opt(vol_err)},
+                      {"max_radial_rel_error", opt(radial_err)},
+                      {"files", files_json(files)}});
+  };
+  bool all_ok = true;
+  auto note_files = [&](const std::vector<ExportedFile>& files) {
+    for (const ExportedFile& f : files) all_ok = all_ok && f.round_trip_ok;
+  };
+
+  if (want_env) {
+    const MeshData m = envelope_mesh(hw, level);
+    const MeshChecks c = check_mesh(m, true);
+    const auto files = export_meshes({m}, (dir / "envelope").string(), formats);
+    note_files(files);
+    const double vol_err = c.volume ? *c.volume / momentum_set_volume(hw) - 1.0 : 0.0;
+    record(m, c, files, vol_err, envelope_max_radial_rel_error(m, hw));
+    all_ok = all_ok && c.is_closed && c.is_outward.value_or(false) && !c.self_intersects.value_or(true);
+  }
+  if (want_sing) {
+    const std::vector<MeshData> parts = singular_meshes(hw, 1 << level);
+    const auto files = export_meshes(parts, (dir / "singular").string(), formats);
+    note_files(files);
+    for (const MeshData& m : parts) record(m, check_mesh(m, false), files, std::nullopt, std::nullopt);
+  }
+  for (const AngleSlice& sl : slices) {
+    if (sl.directions.size() < 4) throw InputError("--map: the map at " + std::to_string(sl.angle_deg) + " deg has fewer than 4 successful directions");
+    ColorRange range{*std::min_element(sl.T_s.begin(), sl.T_s.end()), *std::max_element(sl.T_s.begin(), sl.T_s.end())};
+    std::ostringstream name;
+    name << "timemap_approx_" << sl.angle_deg << "deg";
+    const MeshData m = timemap_mesh(name.str(), sl.directions, sl.T_s, unit_sphere_triangulation(sl.directions), cmap,
+                                    range, "T_s");
+    const MeshChecks c = check_mesh(m, true);
+    const auto files = export_meshes({m}, (dir / name.str()).string(), formats);
+    note_files(files);
+    record(m, c, files, std::nullopt, std::nullopt);
+    if (!sl.latitude_deg.empty())
+      write_file_atomically((dir / (name.str() + "_latlong.csv")).string(), latlong_grid_csv(sl));
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const nlohmann::json j = {{"meshes", meshes}, {"wall_time_s", wall}, {"resolution", level}, {"out", dir.string()}};
+  write_file_atomically((dir / "meshes.json").string(), j.dump(2) + "\n");
+  if (r.count("json")) {
+    out << j.dump(2) << "\n";
+  } else {
+    out << std::fixed << std::setprecision(6);
+    for (const auto& m : meshes) {
+      out << m["name"].get<std::string>() << " (" << m["kind"].get<std::string>() << "): " << m["vertices"] << " vertices, "
+          << m["faces"] << " faces, closed " << m["is_closed"] << ", outward " << m["is_outward"] << ", self-intersects "
+          << m["self_intersects"] << ", area " << m["area"].get<double>();
+      if (!m["volume"].is_null()) out << ", volume " << m["volume"].get<double>();
+      if (!m["volume_rel_error"].is_null()) out << " (" << 100 * m["volume_rel_error"].get<double>() << "% vs 32 pi hw^3)";
+      if (!m["max_radial_rel_error"].is_null()) out << ", max radial error " << 100 * m["max_radial_rel_error"].get<double>() << "%";
+      out << "\n";
+    }
+    out << "wrote " << formats.size() << " formats to " << dir.string() << " in " << std::setprecision(2) << wall << " s\n";
+  }
+  return all_ok ? 0 : 1;
+}
+
+}  // namespace cmgatlas::app

@@ -1,0 +1,36 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mesh/mesh_data.h"
+
+namespace cmgatlas {
+
+/// One written file and what reading it back found.
+struct ExportedFile {
+  std::string path;
+  std::string format;  ///< "glb", "obj", "stl" or "ply"
+  int vertices = 0, faces = 0, parts = 0;               ///< written
+  int read_vertices = 0, read_faces = 0, read_parts = 0;  ///< re-imported through assimp
+  bool round_trip_ok = false;
+  std::string message;  ///< what differed, if anything
+};
+
+/// The formats export_meshes() writes.
+std::vector<std::string> mesh_formats();
+
+/// Writes `parts` to `base_path` + ".glb" / ".obj" (+ ".mtl") / ".stl" / ".ply" for each of `formats`, with normals,
+/// vertex colours, the scalar field where the format holds it (glTF and OBJ: texture coordinate u), part names and a
+/// white material that the vertex colours tint. glb, obj and stl go through assimp; PLY is written by cmgatlas
+/// (binary little-endian) because assimp 5.2.5 writes float colours under a uchar header. Every file is re-imported
+/// with assimp and its vertex, face and part counts compared.
+std::vector<ExportedFile> export_meshes(const std::vector<MeshData>& parts, const std::string& base_path,
+                                        const std::vector<std::string>& formats);
+
+/// Writes a binary little-endian PLY of all parts: x y z nx ny nz (float), red green blue alpha (uchar), the scalar
+/// (float, when every part has one) and part (uchar) per vertex; faces as uchar-counted int lists. Part names in
+/// comments.
+void write_ply(const std::vector<MeshData>& parts, const std::string& path);
+
+}  // namespace cmgatlas

@@ -1,0 +1,28 @@
+#pragma once
+
+#include <vector>
+
+#include "maneuver/direction_set.h"
+#include "mesh/colormap.h"
+#include "mesh/mesh_data.h"
+
+namespace cmgatlas {
+
+/// The momentum envelope (Table 1) as a closed, outward triangle mesh: an icosphere of level `resolution` (≥ 1)
+/// with each vertex u moved to h_env(u) u [N*m*s]. Coloured by a flat light grey.
+MeshData envelope_mesh(double hw_Nms, int resolution);
+
+/// The ten singular parts of Fig. 2 (Eqs. 14–16) [N*m*s], `resolution` (≥ 2) cells across each part. Sheets are
+/// sampled in the angles (x = 2hw cos u, y = 2hw cos v), which resolves their vertical edges; disks on polar grids.
+std::vector<MeshData> singular_meshes(double hw_Nms, int resolution);
+
+/// The star-shaped time map r(α̂) = value(α̂) α̂ (Figs. 6–7) over the unit `directions`, triangulated by `triangles`
+/// (their convex hull), coloured by the value through `colormap` over `range`.
+MeshData timemap_mesh(const std::string& name, const std::vector<Eigen::Vector3d>& directions,
+                      const std::vector<double>& values, const std::vector<std::array<int, 3>>& triangles,
+                      const Colormap& colormap, const ColorRange& range, const std::string& scalar_name);
+
+/// Largest |‖p‖ / h_env(p) - 1| over points p of the faces (centroids and edge midpoints) of an envelope mesh.
+double envelope_max_radial_rel_error(const MeshData& mesh, double hw_Nms);
+
+}  // namespace cmgatlas
