@@ -12,6 +12,9 @@ packages=(
   libtbb-dev libcgal-dev libassimp-dev
 )
 
+# Node runs the glTF validator in the tests; Debian's nodejs and npm unless a Node is already there.
+command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
+
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -25,6 +28,11 @@ if [ ${#missing[@]} -gt 0 ]; then
   export DEBIAN_FRONTEND=noninteractive
   apt-get update -q
   apt-get install -y -q --no-install-recommends "${missing[@]}"
+fi
+
+if [ ! -f "$here/tools/js/node_modules/gltf-validator/package.json" ]; then
+  echo "setup: installing the Node tools (npm)"
+  (cd "$here/tools/js" && npm install --no-audit --no-fund --loglevel=error)
 fi
 
 cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null

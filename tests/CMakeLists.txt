@@ -24,6 +24,9 @@ cmgatlas_test(maneuver_tests
 cmgatlas_test(config_tests
   SOURCES config/scenario_test.cpp
   LIBS cmgatlas::config nlohmann_json::nlohmann_json)
+cmgatlas_test(mesh_tests
+  SOURCES mesh/mesh_export_test.cpp mesh/surface_meshes_test.cpp
+  LIBS cmgatlas::mesh nlohmann_json::nlohmann_json)
 cmgatlas_test(app_tests
   SOURCES app/cli_test.cpp
   LIBS nlohmann_json::nlohmann_json)

@@ -1,5 +1,6 @@
 #include "cmg/inverse_kinematics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -10,6 +11,8 @@ namespace {
 
 // Below this |p|² the pair 1–3 is treated as cancelling exactly (the |v| = 0 case).
 constexpr double kFreePairRho2 = 1e-24;
+// Relative slack for momenta on the envelope itself, which rounding puts a hair outside (|h1| or |p|/2 just above 1).
+constexpr double kBoundarySlack = 1e-12;
 
 }  // namespace
 
@@ -17,8 +20,8 @@ IkSolutions inverse_kinematics(const Eigen::Vector3d& h0, double theta4, const V
   IkSolutions out;
   const double c4 = std::cos(theta4), s4 = std::sin(theta4);
   const double h1 = h0[0] - c4, h2 = h0[1], h3 = h0[2] - s4;  // Eq. 39
-  if (std::abs(h1) > 1.0) return out;
-  const double c2 = -h1;  // Eq. 41
+  if (std::abs(h1) > 1.0 + kBoundarySlack) return out;
+  const double c2 = std::clamp(-h1, -1.0, 1.0);  // Eq. 41
   const double s2_abs = std::sqrt(std::max(0.0, 1.0 - c2 * c2));
   for (int s2_sign : {1, -1}) {
     if (s2_sign < 0 && s2_abs == 0.0) break;  // s2 = 0: one solution, not two equal ones
@@ -26,7 +29,7 @@ IkSolutions inverse_kinematics(const Eigen::Vector3d& h0, double theta4, const V
     const double theta2 = std::atan2(s2, c2);
     const double b = h3 - s2;  // the pair 1–3 must give (c1 - c3, s1 + s3) = (h2, b)
     const double rho2 = h2 * h2 + b * b;
-    if (rho2 > 4.0) continue;  // Eq. 43: D < 0
+    if (rho2 > 4.0 * (1.0 + kBoundarySlack)) continue;  // Eq. 43: D < 0
     if (rho2 < kFreePairRho2) {
       out.has_free_pair = true;
       // θ3 = -θ1. Nearest θ0: θ1 = (a - c)/2 + kπ balances |θ1 - a| and |-θ1 - c|.

@@ -1,7 +1,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -9,6 +11,7 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
+#include "mesh/ply_reader.h"
 #include "test_support.h"
 
 namespace {
@@ -138,4 +141,50 @@ TEST_CASE("config --print gives a TOML that config --check reads back unchanged"
   const Run c = run("config --check " + write_config("printed.toml", p.out));
   CHECK(c.status == 0);
   CHECK(c.out == p.out);
+}
+
+TEST_CASE("A time map from cmgatlas map becomes a mesh whose vertex radii equal the map's T") {
+  const std::string map_dir = std::string(CMGATLAS_TEST_TMP) + "/tm_map", mesh_dir = std::string(CMGATLAS_TEST_TMP) + "/tm_mesh";
+  std::filesystem::remove_all(map_dir);
+  std::filesystem::remove_all(mesh_dir);
+  REQUIRE(run("map --angles-deg 30 --grid fibonacci:200 --quiet --no-attitude --out " + map_dir).status == 0);
+  const Run r = run("mesh timemap --map " + map_dir + " --format ply,glb --json --out " + mesh_dir);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["meshes"].size() == 1);
+  const auto& m = j["meshes"][0];
+  for (const char* k : {"name", "kind", "vertices", "faces", "is_closed", "is_outward", "self_intersects", "area", "volume",
+                        "volume_rel_error", "max_radial_rel_error", "files"})
+    CHECK_MESSAGE(m.contains(k), k);
+  CHECK(m["kind"] == "timemap");
+  CHECK(m["vertices"] == 200);
+  CHECK(m["is_closed"] == true);
+  CHECK(m["volume_rel_error"].is_null());  // applies to the envelope only
+  // T from the map's CSV, in row order, against the radii an independent PLY reader finds.
+  std::istringstream csv(cmgatlas::test::read_text(map_dir + "/map.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<double> T;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> f;
+    std::istringstream ls(line);
+    for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    T.push_back(std::stod(f[11]));  // T_s
+  }
+  const auto ply = cmgatlas::test::read_binary_ply(mesh_dir + "/timemap_approx_30deg.ply");
+  REQUIRE(ply.vertices.size() == T.size());
+  for (size_t i = 0; i < T.size(); ++i) {
+    const auto& v = ply.vertices[i];
+    const double radius = std::sqrt(v.at("x") * v.at("x") + v.at("y") * v.at("y") + v.at("z") * v.at("z"));
+    REQUIRE(radius == doctest::Approx(T[i]).epsilon(1e-6));
+    REQUIRE(v.at("T_s") == doctest::Approx(T[i]).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("mesh rejects bad input with status 2") {
+  CHECK(run("mesh envelope --resolution 9 --out " + std::string(CMGATLAS_TEST_TMP) + "/bad_mesh").status == 2);
+  CHECK(run("mesh envelope --format glb,vrml").err.find("--format") != std::string::npos);
+  CHECK(run("mesh timemap --map /nonexistent").status == 2);
+  CHECK(run("mesh teapot").status == 2);
+  CHECK_FALSE(std::filesystem::exists(std::string(CMGATLAS_TEST_TMP) + "/bad_mesh"));
 }

@@ -88,6 +88,19 @@ TEST_CASE("Eq. 19 as printed (ĥ2² + ĥ3³ ≤ ĥ1²) misclassifies directions 
   CHECK(2 * hw / 0.6 > truth * 1.02);  // 3.33 hw against 3.2 hw
 }
 
+TEST_CASE("Near the corner edges |ĥ1| = |ĥ2| = √2/2 the radius stays 2√2 hw, where Eq. 29 as printed cancels") {
+  const double hw = 0.05;
+  for (double eps : {0.0, 1e-17, 1e-12, 1e-8, 1e-5}) {
+    for (double sx : {1.0, -1.0}) {
+      const Eigen::Vector3d u = Eigen::Vector3d(sx, 1.0, eps).normalized();
+      CAPTURE(eps);
+      const double r = envelope_radius(u, hw).h_env_Nms;
+      CHECK(r == doctest::Approx(2.0 * std::sqrt(2.0) * hw).epsilon(1e-9));
+      CHECK(r <= brute_force_radius(u, hw) * (1 + 1e-12));
+    }
+  }
+}
+
 TEST_CASE("The envelope encloses 32π hw³: the radial integral (1/3)∮ r³ dΩ of Table 1") {
   const double hw = 0.05;
   // Gauss–Legendre-free midpoint rule in (cos colatitude, longitude); r is smooth enough piecewise for 1e-4.

@@ -1,0 +1,103 @@
+#include <cstdio>
+#include <filesystem>
+#include <sstream>
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+
+#include "mesh/mesh_cgal.h"
+#include "mesh/mesh_export.h"
+#include "mesh/surface_meshes.h"
+#include "mesh/ply_reader.h"
+#include "test_support.h"
+
+using namespace cmgatlas;
+
+namespace {
+
+std::string tmp_dir(const std::string& name) {
+  const std::string d = std::string(CMGATLAS_TEST_TMP) + "/" + name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+std::vector<MeshData> sample_parts() {
+  std::vector<MeshData> parts = singular_meshes(0.05, 8);
+  const DirectionSet set = make_direction_set("icosphere:2");
+  std::vector<double> T;
+  for (const auto& d : set.directions) T.push_back(3.0 + d[1]);
+  parts.push_back(timemap_mesh("timemap", set.directions, T, set.triangles, Colormap::by_name("viridis"),
+                               ColorRange{2.0, 4.0}, "T_s"));
+  return parts;
+}
+
+}  // namespace
+
+TEST_CASE("Every format round-trips its vertex, face and part counts through assimp") {
+  const std::string dir = tmp_dir("roundtrip");
+  const std::vector<MeshData> parts = sample_parts();
+  const auto files = export_meshes(parts, dir + "/parts", mesh_formats());
+  REQUIRE(files.size() == 4);
+  for (const ExportedFile& f : files) {
+    CAPTURE(f.path);
+    CAPTURE(f.message);
+    CHECK(std::filesystem::exists(f.path));
+    CHECK(f.round_trip_ok);
+    CHECK(f.read_faces == f.faces);
+    if (f.format == "glb" || f.format == "obj") CHECK(f.read_parts == static_cast<int>(parts.size()));
+  }
+  CHECK(std::filesystem::exists(dir + "/parts.mtl"));
+}
+
+TEST_CASE("The PLY reads back right through an independent reader: positions, normals, colours, scalar, parts") {
+  const std::string dir = tmp_dir("ply");
+  MeshData m = envelope_mesh(0.05, 2);
+  // Colours that a float-for-uchar mix-up (assimp 5.2.5's binary PLY bug) would scramble.
+  for (size_t i = 0; i < m.colors.size(); ++i)
+    m.colors[i] = {static_cast<std::uint8_t>(i % 256), static_cast<std::uint8_t>((7 * i) % 256), 200, 255};
+  m.scalar.assign(m.positions.size(), 0.0);
+  for (size_t i = 0; i < m.scalar.size(); ++i) m.scalar[i] = m.positions[i].norm();
+  m.scalar_name = "radius";
+  write_ply({m}, dir + "/e.ply");
+  const test::PlyData d = test::read_binary_ply(dir + "/e.ply");
+  REQUIRE(d.vertices.size() == m.positions.size());
+  REQUIRE(d.faces.size() == m.faces.size());
+  for (size_t i = 0; i < m.positions.size(); ++i) {
+    const auto& v = d.vertices[i];
+    REQUIRE(v.at("x") == doctest::Approx(m.positions[i][0]).epsilon(1e-6));
+    REQUIRE(v.at("y") == doctest::Approx(m.positions[i][1]).epsilon(1e-6));
+    REQUIRE(v.at("z") == doctest::Approx(m.positions[i][2]).epsilon(1e-6));
+    REQUIRE(v.at("nz") == doctest::Approx(m.normals[i][2]).epsilon(1e-6));
+    REQUIRE(v.at("red") == m.colors[i][0]);
+    REQUIRE(v.at("green") == m.colors[i][1]);
+    REQUIRE(v.at("blue") == 200);
+    REQUIRE(v.at("alpha") == 255);
+    REQUIRE(v.at("radius") == doctest::Approx(m.scalar[i]).epsilon(1e-6));
+    REQUIRE(v.at("part") == 0);
+  }
+  for (size_t f = 0; f < m.faces.size(); ++f) REQUIRE(d.faces[f] == std::vector<int>(m.faces[f].begin(), m.faces[f].end()));
+}
+
+TEST_CASE("The Khronos glTF-Validator reports 0 errors for every .glb") {
+  const std::string dir = tmp_dir("gltf");
+  const auto env = export_meshes({envelope_mesh(0.05, 3)}, dir + "/envelope", {"glb"});
+  const auto parts = export_meshes(sample_parts(), dir + "/parts", {"glb"});
+  const std::string validator = std::string(CMGATLAS_SOURCE_DIR) + "/tools/js/validate_gltf.cjs";
+  const std::string out = dir + "/report.jsonl";
+  const std::string cmd = "node " + validator + " " + env[0].path + " " + parts[0].path + " > " + out + " 2>&1";
+  const int status = std::system(cmd.c_str());
+  const std::string report = test::read_text(out);
+  INFO(report);
+  REQUIRE_MESSAGE(report.find("\"file\"") != std::string::npos,
+                  "the validator did not run; scripts/setup.sh installs it into tools/js/node_modules");
+  CHECK(status == 0);
+  std::istringstream lines(report);
+  int n = 0;
+  for (std::string line; std::getline(lines, line);) {
+    const auto j = nlohmann::json::parse(line);
+    CHECK(j["errors"] == 0);
+    ++n;
+  }
+  CHECK(n == 2);
+}
