@@ -34,6 +34,21 @@ add_library(cmgatlas_mesh STATIC
 add_library(cmgatlas::mesh ALIAS cmgatlas_mesh)
 target_link_libraries(cmgatlas_mesh PUBLIC cmgatlas::maneuver PRIVATE CGAL::CGAL assimp::assimp)
 
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+add_library(cmgatlas_optimal STATIC
+  optimal/double_integrator.cpp
+  optimal/ipopt_solver.cpp
+  optimal/nlp.cpp
+  optimal/time_optimal.cpp
+  optimal/time_optimal_problem.cpp)
+add_library(cmgatlas::optimal ALIAS cmgatlas_optimal)
+target_link_libraries(cmgatlas_optimal PUBLIC cmgatlas::maneuver)
+# IPOPT's flags (-DHAVE_CSTDDEF, which the 3.11 headers need) apply to its one translation unit only.
+set_source_files_properties(optimal/ipopt_solver.cpp PROPERTIES COMPILE_OPTIONS "${IPOPT_CFLAGS_OTHER}")
+target_include_directories(cmgatlas_optimal PRIVATE ${IPOPT_INCLUDE_DIRS})
+target_link_libraries(cmgatlas_optimal PRIVATE PkgConfig::IPOPT)
+
 embed_text_file(published_values_cpp "${PROJECT_SOURCE_DIR}/assets/paper/published_values.json" published_values_json)
 add_library(cmgatlas_app STATIC
   app/bench_command.cpp

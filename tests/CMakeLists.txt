@@ -27,6 +27,9 @@ cmgatlas_test(config_tests
 cmgatlas_test(mesh_tests
   SOURCES mesh/mesh_export_test.cpp mesh/surface_meshes_test.cpp
   LIBS cmgatlas::mesh nlohmann_json::nlohmann_json)
+cmgatlas_test(optimal_tests
+  SOURCES optimal/optimal_test.cpp
+  LIBS cmgatlas::optimal)
 cmgatlas_test(app_tests
   SOURCES app/cli_test.cpp
   LIBS nlohmann_json::nlohmann_json)

@@ -1,0 +1,91 @@
+#include <cmath>
+#include <numbers>
+
+#include <doctest/doctest.h>
+
+#include "maneuver/approximate.h"
+#include "optimal/double_integrator.h"
+#include "optimal/time_optimal.h"
+#include "test_support.h"
+
+using namespace cmgatlas;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+std::vector<double> random_multipliers(int m) {
+  std::vector<double> l(m);
+  for (double& v : l) v = test::uniform(-1, 1);
+  return l;
+}
+
+}  // namespace
+
+TEST_CASE("Double integrator: minimum time through the IPOPT path is tf = 2 (bang-bang, 2√(d/u_max))") {
+  const DoubleIntegratorProblem p(20, 1.0, 1.0);
+  const NlpSolution s = solve_nlp(p, SolverOptions{});
+  REQUIRE(s.status == SolveStatus::kConverged);
+  CHECK(s.objective == doctest::Approx(2.0).epsilon(1e-7));
+  // The control is +u_max then -u_max.
+  CHECK(s.x[p.ctl(0)] == doctest::Approx(1.0).epsilon(1e-6));
+  CHECK(s.x[p.ctl(19)] == doctest::Approx(-1.0).epsilon(1e-6));
+  const DoubleIntegratorProblem q(20, 9.0, 4.0);
+  CHECK(solve_nlp(q, SolverOptions{}).objective == doctest::Approx(2.0 * std::sqrt(9.0 / 4.0)).epsilon(1e-7));
+}
+
+TEST_CASE("Double integrator derivatives match central differences") {
+  const DoubleIntegratorProblem p(6, 1.0, 1.0);
+  std::vector<double> x = p.starting_point();
+  for (double& v : x) v += test::uniform(-0.3, 0.3);
+  const DerivativeCheck c = check_derivatives(p, x, random_multipliers(p.num_constraints()), 0.7);
+  CHECK(c.jacobian_max_error < 1e-7);
+  CHECK(c.hessian_max_error < 1e-6);
+}
+
+TEST_CASE("CMG transcription derivatives (Jacobian and Hessian of the Lagrangian) match central differences") {
+  const Spacecraft sc = test::table2_spacecraft();
+  for (FinalGimbals fg : {FinalGimbals::kFree, FinalGimbals::kInitial}) {
+    for (PathConstraint path : {PathConstraint::kFree, PathConstraint::kEigenaxis}) {
+      TranscriptionSetup s;
+      s.spacecraft = sc;
+      s.axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+      s.angle_rad = 30 * kDeg;
+      s.final_gimbals = fg;
+      s.path = path;
+      s.segments = 4;
+      const ManeuverEstimate e = approximate_minimum_time(sc, s.axis, s.angle_rad);
+      std::vector<Eigen::Vector4d> q_mid;
+      const OptimalTrajectory g = approximate_guess(sc, e, s.segments, 1.0, &q_mid);
+      const TimeOptimalProblem layout(s, std::vector<double>(20 * s.segments + 13));
+      std::vector<double> x = pack_trajectory(layout, g, q_mid);
+      for (double& v : x) v += test::uniform(-0.05, 0.05);  // away from any special point
+      const TimeOptimalProblem p(s, x);
+      const DerivativeCheck c = check_derivatives(p, x, random_multipliers(p.num_constraints()), 0.9);
+      CAPTURE(static_cast<int>(fg));
+      CAPTURE(static_cast<int>(path));
+      CHECK(c.jacobian_max_error < 1e-7);
+      CHECK(c.hessian_max_error < 1e-6);
+      // The tracking objective of the trajectory modification too.
+      TranscriptionSetup t = s;
+      t.rate_reference.assign(s.segments + 1, Vector4d(0.1, -0.2, 0.3, 0.05));
+      const TimeOptimalProblem pt(t, x);
+      const DerivativeCheck ct = check_derivatives(pt, x, random_multipliers(pt.num_constraints()), 1.3);
+      CHECK(ct.hessian_max_error < 1e-6);
+    }
+  }
+}
+
+TEST_CASE("A time-optimal CMG maneuver is found, verified independently, and no slower than the approximation") {
+  const Spacecraft sc = test::table2_spacecraft();
+  OptimalOptions o;
+  o.starts = 1;
+  const OptimalResult r = solve_time_optimal(sc, Eigen::Vector3d(0.2, 0.4, 0.9), 30 * kDeg, o);
+  MESSAGE("T " << r.T_s << " s, approx " << r.T_approx_s << " s, ratio " << r.ratio << ", iterations " << r.iterations
+               << ", final error " << r.verification.final_attitude_error_rad / kDeg << " deg, wall " << r.wall_time_s);
+  REQUIRE(r.status == OptimalStatus::kOk);
+  CHECK(r.verification.final_attitude_error_rad / kDeg <= 0.01);
+  CHECK(r.verification.max_bound_violation <= 1e-6);
+  CHECK(r.verification.final_momentum_Nms < 1e-6);
+  CHECK(r.ratio < 1.0);
+}
