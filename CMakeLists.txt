@@ -26,9 +26,11 @@ find_package(nlohmann_json REQUIRED)
 
 include(cmake/embed.cmake)
 
+# Before the dependencies: CGAL's CMake config declares BUILD_TESTING with a default of OFF.
+include(CTest)
+
 add_subdirectory(src)
 
-include(CTest)
 if(BUILD_TESTING)
   find_package(doctest REQUIRED)
   add_subdirectory(tests)
