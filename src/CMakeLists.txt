@@ -60,9 +60,11 @@ add_library(cmgatlas_app STATIC
   app/map_command.cpp
   app/map_output.cpp
   app/mesh_command.cpp
+  app/optimal_command.cpp
+  app/optimal_map.cpp
   ${published_values_cpp})
 add_library(cmgatlas::app ALIAS cmgatlas_app)
-target_link_libraries(cmgatlas_app PUBLIC cmgatlas::config cmgatlas::maneuver cmgatlas::mesh nlohmann_json::nlohmann_json cxxopts::cxxopts)
+target_link_libraries(cmgatlas_app PUBLIC cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal nlohmann_json::nlohmann_json cxxopts::cxxopts)
 
 add_executable(cmgatlas app/main.cpp)
 target_link_libraries(cmgatlas PRIVATE cmgatlas::app)

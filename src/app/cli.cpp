@@ -17,6 +17,8 @@ commands:
                                 approximate minimum-time maneuver (Section 4)
   map [--angles-deg 5,10,30,60] [--grid latlong:10]
                                 all-direction maps and the Table 3 summary
+  optimal --axis X,Y,Z --angle-deg A [--final-gimbals free|initial] [--path free|eigenaxis]
+                                time-optimal maneuver with IPOPT, verified
   mesh envelope|singular|timemap|all [--map DIR] [--format glb,obj,stl,ply]
                                 meshes with checks, exported through assimp
   bench approx                  speed of the approximate method against Table 4
@@ -51,7 +53,8 @@ int run(int argc, char** argv, std::ostream& out) {
   if (command == "bench") return bench_command(args, out);
   if (command == "config") return config_command(args, out);
   if (command == "mesh") return mesh_command(args, out);
-  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, mesh, bench or config");
+  if (command == "optimal") return optimal_command(args, out);
+  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, optimal, mesh, bench or config");
 }
 
 }  // namespace cmgatlas::app

@@ -9,7 +9,10 @@
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
 
+#include <cxxopts.hpp>
+
 #include "config/scenario.h"
+#include "optimal/time_optimal.h"
 
 namespace cmgatlas::app {
 
@@ -27,6 +30,10 @@ const nlohmann::json& published_values();
 std::optional<double> paper_approx_mean_s(double angle_deg);
 /// Table 4's approximate time per direction [s] for an angle, if the paper lists it.
 std::optional<double> paper_approx_time_s(double angle_deg);
+
+/// The optimal-solve flags shared by `optimal` and `map --optimal`, and their parsed options.
+void add_optimal_options(cxxopts::Options& options);
+OptimalOptions optimal_options_from(const cxxopts::ParseResult& r);
 
 /// The CPU model name from /proc/cpuinfo, or "unknown".
 std::string cpu_model();

@@ -6,6 +6,7 @@
 #include "app/options.h"
 #include "cmg/input_error.h"
 #include "maneuver/maneuver_map.h"
+#include "app/optimal_map.h"
 
 namespace cmgatlas::app {
 
@@ -21,7 +22,11 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
       ("no-attitude", "skip integrating each trajectory for its final attitude error")
       ("json", "print the summary as JSON")
       ("quiet", "no progress output")
+      ("optimal", "also solve the time-optimal problem for every direction (IPOPT)")
+      ("jobs", "worker processes for the optimal solves", cxxopts::value<int>()->default_value("1"))
+      ("shard", "compute shard K of N (directions d with d % N == K), e.g. 0/4", cxxopts::value<std::string>()->default_value("0/1"))
       ("h,help", "this help");
+  add_optimal_options(options);
   const auto r = parse_options(options, "cmgatlas map", args);
   if (r.count("help")) return out << options.help(), 0;
   Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
@@ -34,6 +39,26 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   mo.threads = r["threads"].as<int>();
   if (mo.threads < 0 || mo.threads > 1024) throw InputError("--threads = " + std::to_string(mo.threads) + ": must be in [0, 1024]");
   mo.with_attitude_error = !r.count("no-attitude");
+  {
+    const std::string sh = r["shard"].as<std::string>();
+    const auto slash = sh.find('/');
+    try {
+      if (slash == std::string::npos) throw std::invalid_argument(sh);
+      mo.shard_index = std::stoi(sh.substr(0, slash));
+      mo.shard_count = std::stoi(sh.substr(slash + 1));
+    } catch (const std::logic_error&) {
+      throw InputError("--shard = " + sh + ": expected K/N");
+    }
+    if (mo.shard_count < 1 || mo.shard_index < 0 || mo.shard_index >= mo.shard_count)
+      throw InputError("--shard = " + sh + ": needs N >= 1 and 0 <= K < N");
+  }
+  const bool with_optimal = r.count("optimal") > 0;
+  OptimalRun optimal;
+  if (with_optimal) {
+    optimal.options = optimal_options_from(r);
+    optimal.jobs = r["jobs"].as<int>();
+    if (optimal.jobs < 1 || optimal.jobs > 256) throw InputError("--jobs = " + std::to_string(optimal.jobs) + ": must be in [1, 256]");
+  }
   const std::filesystem::path dir = r["out"].as<std::string>();
   if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir))
     throw InputError("--out = " + dir.string() + ": exists and is not a folder");
@@ -42,15 +67,22 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   mo.progress = [&](size_t done, size_t total) { progress.update(done, total); };
   const ManeuverMap map = maneuver_time_map(to_spacecraft(s.spacecraft), set, s.map.angles_deg, mo);
   progress.finish();
+  if (with_optimal) {
+    Progress p2("optimal " + s.map.grid, r.count("quiet") > 0);
+    optimal.cells = optimal_map(to_spacecraft(s.spacecraft), map, optimal.options, optimal.jobs,
+                                [&](size_t done, size_t total) { p2.update(done, total); });
+    p2.finish();
+  }
+  const OptimalRun* opt_run = with_optimal ? &optimal : nullptr;
 
   std::filesystem::create_directories(dir);
-  write_file_atomically((dir / "map.csv").string(), map_csv(map));
-  nlohmann::json summary = map_summary_json(map);
+  write_file_atomically((dir / "map.csv").string(), map_csv(map, opt_run));
+  nlohmann::json summary = map_summary_json(map, opt_run);
   write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");
   if (r.count("json")) {
     out << summary.dump(2) << "\n";
   } else {
-    print_map_table(map, out);
+    print_map_table(map, opt_run, out);
     out << "wrote " << (dir / "map.csv").string() << " and " << (dir / "summary.json").string() << "\n";
   }
   return 0;

@@ -24,15 +24,21 @@ std::string sampling_note(const ManeuverMap& map) {
 
 }  // namespace
 
-std::string map_csv(const ManeuverMap& map) {
+std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal) {
   const DirectionSet& set = map.directions;
   const bool latlong = set.kind == DirectionSet::Kind::kLatLong;
   std::string s =
       "direction_index,axis_x,axis_y,axis_z,latitude_deg,longitude_deg,cells,area_weight,angle_deg,mode,status,T_s,"
       "T_gimbal_s,T_c_s,omega_c_rad_s,h_mag_Nms,h_env_Nms,envelope_type,theta_c1_rad,theta_c2_rad,theta_c3_rad,"
-      "theta_c4_rad,gimbal_travel_rad,final_attitude_error_deg,T_paper_mode_s,evaluations,wall_time_s\n";
+      "theta_c4_rad,gimbal_travel_rad,final_attitude_error_deg,T_paper_mode_s,evaluations,wall_time_s";
+  if (optimal)
+    s += ",optimal_final_gimbals,optimal_path,optimal_status,optimal_solver_status,optimal_T_s,optimal_ratio,"
+         "optimal_iterations,optimal_starts,optimal_best_start,optimal_final_attitude_error_deg,"
+         "optimal_max_bound_violation,optimal_max_defect,optimal_final_momentum_Nms,optimal_wall_time_s";
+  s += "\n";
   for (size_t a = 0; a < map.angles_deg.size(); ++a) {
     for (size_t d = 0; d < set.directions.size(); ++d) {
+      if (!map.in_shard(d)) continue;
       const MapEntry& m = map.at(a, d);
       const ManeuverEstimate& e = m.estimate;
       const bool ok = e.status == EstimateStatus::kOk;
@@ -55,13 +61,91 @@ std::string map_csv(const ManeuverMap& map) {
       }
       s += (m.final_attitude_error_rad ? num(*m.final_attitude_error_rad * kRadToDeg) : std::string()) + ",";
       s += (e.T_paper_mode_s ? num(*e.T_paper_mode_s) : std::string()) + ",";
-      s += std::to_string(e.evaluations) + "," + num(m.wall_time_s) + "\n";
+      s += std::to_string(e.evaluations) + "," + num(m.wall_time_s);
+      if (optimal) {
+        s += "," + std::string(to_string(optimal->options.final_gimbals)) + "," + std::string(to_string(optimal->options.path));
+        const auto& c = optimal->cells[a * set.directions.size() + d];
+        if (c) {
+          const bool solved = c->status != OptimalStatus::kFailed;
+          s += "," + std::string(to_string(c->status)) + "," + c->solver_status + ",";
+          s += solved ? num(c->T_s) + "," + num(c->ratio) : std::string(",");
+          s += "," + std::to_string(c->iterations) + "," + std::to_string(c->starts) + "," + std::to_string(c->best_start) + ",";
+          s += solved ? num(c->final_attitude_error_rad * kRadToDeg) + "," + num(c->max_bound_violation) + "," +
+                            num(c->max_defect) + "," + num(c->final_momentum_Nms)
+                      : std::string(",,,");
+          s += "," + num(c->wall_time_s);
+        } else {
+          s += ",not_computed,,,,,,,,,,,";
+        }
+      }
+      s += "\n";
     }
   }
   return s;
 }
 
-nlohmann::json map_summary_json(const ManeuverMap& map) {
+namespace {
+
+// Table 3's optimal columns and Table 4's times for one angle; means over cells like the approximate grid mean.
+nlohmann::json optimal_statistics(const ManeuverMap& map, const OptimalRun& run, size_t a) {
+  const DirectionSet& set = map.directions;
+  const size_t n = set.directions.size();
+  int solved = 0, failed = 0, unverified = 0;
+  double cells = 0.0, sum_T = 0.0, sum_ratio = 0.0, sum_w = 0.0, sum_wT = 0.0, sum_wall = 0.0, sum_wall_approx = 0.0;
+  std::optional<double> rmin, rmax, worst_err, worst_bound;
+  int timed = 0;
+  for (size_t d = 0; d < n; ++d) {
+    if (!map.in_shard(d)) continue;
+    sum_wall_approx += map.at(a, d).wall_time_s;
+    const auto& c = run.cells[a * n + d];
+    if (!c) continue;
+    sum_wall += c->wall_time_s;
+    ++timed;
+    if (c->status != OptimalStatus::kOk) {
+      ++failed;
+      unverified += c->status == OptimalStatus::kUnverified;
+      continue;
+    }
+    ++solved;
+    cells += set.cells[d];
+    sum_T += set.cells[d] * c->T_s;
+    sum_ratio += set.cells[d] * c->ratio;
+    sum_w += set.area_weights[d];
+    sum_wT += set.area_weights[d] * c->T_s;
+    rmin = rmin ? std::min(*rmin, c->ratio) : c->ratio;
+    rmax = rmax ? std::max(*rmax, c->ratio) : c->ratio;
+    worst_err = std::max(worst_err.value_or(0.0), c->final_attitude_error_rad * kRadToDeg);
+    worst_bound = std::max(worst_bound.value_or(0.0), c->max_bound_violation);
+  }
+  nlohmann::json paper = nullptr;
+  for (const auto& row : published_values()["table3_maneuver_time"])
+    if (std::abs(row["angle_deg"].get<double>() - map.angles_deg[a]) < 1e-9) paper = row;
+  nlohmann::json paper_t4 = nullptr;
+  for (const auto& row : published_values()["table4_computation_time_per_direction_s"]["rows"])
+    if (std::abs(row["angle_deg"].get<double>() - map.angles_deg[a]) < 1e-9) paper_t4 = row;
+  const int total = solved + failed;
+  return {{"final_gimbals", std::string(to_string(run.options.final_gimbals))},
+          {"path", std::string(to_string(run.options.path))},
+          {"solved", solved},
+          {"failed", failed},
+          {"unverified", unverified},
+          {"failed_fraction", total ? static_cast<double>(failed) / total : 0.0},
+          {"mean_T_s", cells > 0 ? nlohmann::json(sum_T / cells) : nlohmann::json(nullptr)},
+          {"area_weighted_mean_T_s", sum_w > 0 ? nlohmann::json(sum_wT / sum_w) : nlohmann::json(nullptr)},
+          {"ratio_mean", cells > 0 ? nlohmann::json(sum_ratio / cells) : nlohmann::json(nullptr)},
+          {"ratio_max", opt(rmax)},
+          {"ratio_min", opt(rmin)},
+          {"max_final_attitude_error_deg", opt(worst_err)},
+          {"max_bound_violation", opt(worst_bound)},
+          {"mean_wall_time_per_direction_s", timed ? nlohmann::json(sum_wall / timed) : nlohmann::json(nullptr)},
+          {"approx_mean_wall_time_per_direction_s", timed ? nlohmann::json(sum_wall_approx / timed) : nlohmann::json(nullptr)},
+          {"paper", paper},
+          {"paper_table4", paper_t4}};
+}
+
+}  // namespace
+
+nlohmann::json map_summary_json(const ManeuverMap& map, const OptimalRun* optimal) {
   nlohmann::json angles = nlohmann::json::array();
   for (size_t a = 0; a < map.statistics.size(); ++a) {
     const AngleStatistics& st = map.statistics[a];
@@ -85,17 +169,27 @@ nlohmann::json map_summary_json(const ManeuverMap& map) {
                        opt(paper && st.mean_T_s ? std::optional(*st.mean_T_s / *paper - 1.0) : std::nullopt)},
                       {"max_final_attitude_error_deg", opt(max_err)},
                       {"mean_change_vs_paper_mode", opt(st.mean_change_vs_paper_mode)}});
+    if (optimal) angles.back()["optimal"] = optimal_statistics(map, *optimal, a);
   }
-  return {{"angles", angles},
+  nlohmann::json j = {{"angles", angles},
           {"grid", map.directions.spec},
           {"mode", std::string(to_string(map.mode))},
           {"threads", map.threads},
           {"mean_definition", map.directions.kind == DirectionSet::Kind::kLatLong
                                   ? "grid mean over latitude-longitude cells (each pole counts once per cell)"
-                                  : "plain mean over directions"}};
+                                  : "plain mean over directions"},
+          {"shard", std::to_string(map.shard_index) + "/" + std::to_string(map.shard_count)},
+          {"angles_deg", map.angles_deg}};
+  if (optimal)
+    j["optimal"] = {{"final_gimbals", std::string(to_string(optimal->options.final_gimbals))},
+                    {"path", std::string(to_string(optimal->options.path))},
+                    {"starts", optimal->options.starts},
+                    {"nodes", optimal->options.segments},
+                    {"jobs", optimal->jobs}};
+  return j;
 }
 
-void print_map_table(const ManeuverMap& map, std::ostream& out) {
+void print_map_table(const ManeuverMap& map, const OptimalRun* optimal, std::ostream& out) {
   char line[256];
   out << "Table 3 (approximate method, " << to_string(map.mode) << " mode), grid " << map.directions.spec << ": "
       << sampling_note(map) << ", " << map.threads << " threads\n";
@@ -127,7 +221,48 @@ void print_map_table(const ManeuverMap& map, std::ostream& out) {
                   100.0 * *st.mean_change_vs_paper_mode, st.angle_deg);
     out << line;
   }
-  out << "mean: " << map_summary_json(map)["mean_definition"].get<std::string>()
+  const nlohmann::json summary = map_summary_json(map, optimal);
+  if (optimal) {
+    out << "\nTable 3 (optimal, final gimbals " << to_string(optimal->options.final_gimbals) << ", path "
+        << to_string(optimal->options.path) << ", " << optimal->options.starts << " starts, N = "
+        << optimal->options.segments << "): ours | paper\n";
+    std::snprintf(line, sizeof line, "%8s %17s %17s %17s %17s %7s\n", "phi_f", "optimal mean [s]", "ratio mean",
+                  "ratio max", "ratio min", "failed");
+    out << line;
+    for (const auto& a : summary["angles"]) {
+      const auto& o = a["optimal"];
+      auto pair = [&](const char* ours, const char* paper_key, const char* fmt) {
+        char b[80], ob[32], pb[32];
+        if (o[ours].is_null()) std::snprintf(ob, sizeof ob, "-");
+        else std::snprintf(ob, sizeof ob, fmt, o[ours].get<double>());
+        if (o["paper"].is_null()) std::snprintf(pb, sizeof pb, "-");
+        else std::snprintf(pb, sizeof pb, fmt, o["paper"][paper_key].get<double>());
+        std::snprintf(b, sizeof b, "%s | %s", ob, pb);
+        return std::string(b);
+      };
+      std::snprintf(line, sizeof line, "%8g %17s %17s %17s %17s %3d/%-3d\n", a["angle_deg"].get<double>(),
+                    pair("mean_T_s", "optimal_mean_s", "%.3f").c_str(), pair("ratio_mean", "ratio_mean", "%.3f").c_str(),
+                    pair("ratio_max", "ratio_max", "%.3f").c_str(), pair("ratio_min", "ratio_min", "%.3f").c_str(),
+                    o["failed"].get<int>(), o["solved"].get<int>() + o["failed"].get<int>());
+      out << line;
+    }
+    out << "\nTable 4 (mean computation time per direction): ours | paper (" 
+        << published_values()["table4_computation_time_per_direction_s"]["cpu"].get<std::string>() << ")\n";
+    std::snprintf(line, sizeof line, "%8s %26s %24s\n", "phi_f", "approximate [s]", "optimal [s]");
+    out << line;
+    for (const auto& a : summary["angles"]) {
+      const auto& o = a["optimal"];
+      char ap[64], op[64];
+      std::snprintf(ap, sizeof ap, "%.3g | %s", o["approx_mean_wall_time_per_direction_s"].get<double>(),
+                    o["paper_table4"].is_null() ? "-" : std::to_string(o["paper_table4"]["approx_s"].get<double>()).c_str());
+      std::snprintf(op, sizeof op, "%.3g | %s", o["mean_wall_time_per_direction_s"].get<double>(),
+                    o["paper_table4"].is_null() ? "-" : std::to_string(o["paper_table4"]["optimal_s"].get<double>()).c_str());
+      std::snprintf(line, sizeof line, "%8g %26s %24s\n", a["angle_deg"].get<double>(), ap, op);
+      out << line;
+    }
+    out << "(optimal times per direction are wall time in one worker process; " << optimal->jobs << " jobs ran at once)\n";
+  }
+  out << "mean: " << summary["mean_definition"].get<std::string>()
       << "; area-mean: weighted by each direction's share of the sphere.\n";
 }
 

@@ -27,8 +27,13 @@ ManeuverMap maneuver_time_map(const Spacecraft& sc, const DirectionSet& set, con
   map.threads = options.threads > 0 ? options.threads : static_cast<int>(hw_threads);
   const size_t n_dir = set.directions.size();
   map.entries.resize(angles_deg.size() * n_dir);
+  map.shard_index = options.shard_index;
+  map.shard_count = options.shard_count;
+  std::vector<size_t> todo;
+  for (size_t d = 0; d < n_dir; ++d)
+    if (map.in_shard(d)) todo.push_back(d);
   const ManeuverPlanner planner(sc, options.approximate);
-  const size_t total = map.entries.size();
+  const size_t total = todo.size() * angles_deg.size();
   std::atomic<size_t> done{0};
 
   for (size_t a = 0; a < angles_deg.size(); ++a) {
@@ -36,7 +41,8 @@ ManeuverMap maneuver_time_map(const Spacecraft& sc, const DirectionSet& set, con
     const auto t_angle = std::chrono::steady_clock::now();
     std::atomic<size_t> next{0};
     auto worker = [&] {
-      for (size_t d; (d = next.fetch_add(1)) < n_dir;) {
+      for (size_t i; (i = next.fetch_add(1)) < todo.size();) {
+        const size_t d = todo[i];
         MapEntry& entry = map.entries[a * n_dir + d];
         const auto t0 = std::chrono::steady_clock::now();
         entry.estimate = planner.estimate(set.directions[d], angle);
@@ -61,10 +67,12 @@ AngleStatistics angle_statistics(const ManeuverMap& map, size_t a) {
   AngleStatistics s;
   s.angle_deg = map.angles_deg[a];
   const DirectionSet& set = map.directions;
-  s.directions = static_cast<int>(set.directions.size());
   double sum_cells = 0.0, sum_cell_T = 0.0, sum_w = 0.0, sum_wT = 0.0, sum_change = 0.0;
   int n_change = 0;
+  s.directions = 0;
   for (size_t d = 0; d < set.directions.size(); ++d) {
+    if (!map.in_shard(d)) continue;
+    ++s.directions;
     const ManeuverEstimate& e = map.at(a, d).estimate;
     s.cells += set.cells[d];
     if (e.status != EstimateStatus::kOk) {

@@ -17,6 +17,8 @@ struct MapOptions {
   bool with_attitude_error = true;    ///< integrate each approximate trajectory (Eq. 5) for its final error
   /// Called from worker threads as directions finish: (done, total) over the whole map.
   std::function<void(size_t, size_t)> progress;
+  /// Shard K of N: only directions d with d % N == K are computed (a deterministic slice for clusters).
+  int shard_index = 0, shard_count = 1;
 };
 
 /// One direction at one angle.
@@ -48,6 +50,11 @@ struct ManeuverMap {
   int threads = 1;
   std::vector<MapEntry> entries;  ///< angle-major: entries[a * directions.size() + d]
   std::vector<AngleStatistics> statistics;
+  int shard_index = 0, shard_count = 1;
+
+  bool in_shard(size_t direction_index) const {
+    return static_cast<int>(direction_index % static_cast<size_t>(shard_count)) == shard_index;
+  }
 
   const MapEntry& at(size_t angle_index, size_t direction_index) const {
     return entries[angle_index * directions.directions.size() + direction_index];

@@ -1,0 +1,156 @@
+#include "app/optimal_map.h"
+
+#include <poll.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <charconv>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace cmgatlas::app {
+namespace {
+
+std::string num(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+void write_all(int fd, const std::string& s) {
+  size_t off = 0;
+  while (off < s.size()) {
+    const ssize_t n = ::write(fd, s.data() + off, s.size() - off);
+    if (n <= 0) _exit(3);
+    off += static_cast<size_t>(n);
+  }
+}
+
+}  // namespace
+
+OptimalCell optimal_cell(const OptimalResult& r) {
+  OptimalCell c;
+  c.status = r.status;
+  c.solver_status = r.solver_status;
+  c.T_s = r.T_s;
+  c.T_approx_s = r.T_approx_s;
+  c.ratio = r.ratio;
+  c.iterations = r.iterations;
+  c.total_iterations = r.total_iterations;
+  c.starts = r.starts;
+  c.best_start = r.best_start;
+  c.wall_time_s = r.wall_time_s;
+  c.final_attitude_error_rad = r.verification.final_attitude_error_rad;
+  c.max_bound_violation = r.verification.max_bound_violation;
+  c.max_defect = r.verification.max_defect;
+  c.final_momentum_Nms = r.verification.final_momentum_Nms;
+  return c;
+}
+
+std::string serialize_cell(const OptimalCell& c) {
+  std::string status = c.solver_status;
+  for (char& ch : status)
+    if (ch == ' ' || ch == '\n') ch = '_';
+  return std::to_string(static_cast<int>(c.status)) + " " + (status.empty() ? "-" : status) + " " + num(c.T_s) + " " +
+         num(c.T_approx_s) + " " + num(c.ratio) + " " + std::to_string(c.iterations) + " " +
+         std::to_string(c.total_iterations) + " " + std::to_string(c.starts) + " " + std::to_string(c.best_start) + " " +
+         num(c.wall_time_s) + " " + num(c.final_attitude_error_rad) + " " + num(c.max_bound_violation) + " " +
+         num(c.max_defect) + " " + num(c.final_momentum_Nms);
+}
+
+OptimalCell deserialize_cell(const std::string& line) {
+  std::istringstream is(line);
+  OptimalCell c;
+  int status = 0;
+  is >> status >> c.solver_status >> c.T_s >> c.T_approx_s >> c.ratio >> c.iterations >> c.total_iterations >> c.starts >>
+      c.best_start >> c.wall_time_s >> c.final_attitude_error_rad >> c.max_bound_violation >> c.max_defect >>
+      c.final_momentum_Nms;
+  if (!is) throw std::runtime_error("malformed optimal record: " + line);
+  c.status = static_cast<OptimalStatus>(status);
+  return c;
+}
+
+std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const ManeuverMap& map,
+                                                    const OptimalOptions& options, int jobs,
+                                                    const std::function<void(size_t, size_t)>& progress) {
+  const size_t n_dir = map.directions.directions.size();
+  std::vector<size_t> items;  // entry indices, in order
+  for (size_t a = 0; a < map.angles_deg.size(); ++a)
+    for (size_t d = 0; d < n_dir; ++d)
+      if (map.in_shard(d)) items.push_back(a * n_dir + d);
+  std::vector<std::optional<OptimalCell>> out(map.entries.size());
+  auto solve = [&](size_t entry) {
+    const size_t a = entry / n_dir, d = entry % n_dir;
+    return optimal_cell(solve_time_optimal(sc, map.directions.directions[d],
+                                           map.angles_deg[a] * std::numbers::pi / 180.0, options));
+  };
+  size_t done = 0;
+  if (jobs <= 1) {
+    for (size_t e : items) {
+      out[e] = solve(e);
+      if (progress) progress(++done, items.size());
+    }
+    return out;
+  }
+  // Worker j solves items j, j + jobs, ... and writes "entry record\n" lines to its pipe.
+  std::vector<int> fds;
+  std::vector<pid_t> pids;
+  for (int j = 0; j < jobs; ++j) {
+    int p[2];
+    if (pipe(p) != 0) throw std::runtime_error("pipe failed");
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("fork failed");
+    if (pid == 0) {
+      close(p[0]);
+      for (size_t i = static_cast<size_t>(j); i < items.size(); i += static_cast<size_t>(jobs))
+        write_all(p[1], std::to_string(items[i]) + " " + serialize_cell(solve(items[i])) + "\n");
+      close(p[1]);
+      _exit(0);
+    }
+    close(p[1]);
+    fds.push_back(p[0]);
+    pids.push_back(pid);
+  }
+  std::vector<std::string> buffers(fds.size());
+  std::vector<bool> open(fds.size(), true);
+  size_t open_count = fds.size();
+  while (open_count > 0) {
+    std::vector<pollfd> pf;
+    std::vector<size_t> which;
+    for (size_t i = 0; i < fds.size(); ++i)
+      if (open[i]) pf.push_back({fds[i], POLLIN, 0}), which.push_back(i);
+    if (poll(pf.data(), pf.size(), -1) < 0) throw std::runtime_error("poll failed");
+    for (size_t k = 0; k < pf.size(); ++k) {
+      if (!(pf[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      const size_t i = which[k];
+      char buf[4096];
+      const ssize_t n = read(fds[i], buf, sizeof buf);
+      if (n <= 0) {
+        open[i] = false;
+        --open_count;
+        close(fds[i]);
+        continue;
+      }
+      buffers[i].append(buf, static_cast<size_t>(n));
+      for (size_t nl; (nl = buffers[i].find('\n')) != std::string::npos;) {
+        const std::string line = buffers[i].substr(0, nl);
+        buffers[i].erase(0, nl + 1);
+        const size_t sp = line.find(' ');
+        out[std::stoul(line.substr(0, sp))] = deserialize_cell(line.substr(sp + 1));
+        if (progress) progress(++done, items.size());
+      }
+    }
+  }
+  for (pid_t pid : pids) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error("an optimal worker process failed");
+  }
+  // A worker that died early leaves holes: those solves count as failed, never silently dropped.
+  for (size_t e : items)
+    if (!out[e]) out[e] = OptimalCell{OptimalStatus::kFailed, "worker_lost"};
+  return out;
+}
+
+}  // namespace cmgatlas::app

@@ -1,0 +1,35 @@
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "maneuver/maneuver_map.h"
+#include "optimal/time_optimal.h"
+
+namespace cmgatlas::app {
+
+/// What a map keeps of one optimal solve (the trajectory itself is not kept).
+struct OptimalCell {
+  OptimalStatus status = OptimalStatus::kFailed;
+  std::string solver_status;
+  double T_s = 0.0, T_approx_s = 0.0, ratio = 0.0;
+  int iterations = 0, total_iterations = 0, starts = 0, best_start = -1;
+  double wall_time_s = 0.0;
+  double final_attitude_error_rad = 0.0, max_bound_violation = 0.0, max_defect = 0.0, final_momentum_Nms = 0.0;
+};
+
+OptimalCell optimal_cell(const OptimalResult& r);
+
+/// Solves every (angle, direction) of `map` in its shard, in `jobs` worker processes (IPOPT with MUMPS is not
+/// thread-safe, so never threads). Results use the map's entry indexing; directions outside the shard stay empty.
+std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& spacecraft, const ManeuverMap& map,
+                                                    const OptimalOptions& options, int jobs,
+                                                    const std::function<void(size_t, size_t)>& progress);
+
+/// One line of text for a cell (shortest round-trip numbers), and back.
+std::string serialize_cell(const OptimalCell& c);
+OptimalCell deserialize_cell(const std::string& line);
+
+}  // namespace cmgatlas::app
