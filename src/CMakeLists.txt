@@ -59,6 +59,7 @@ add_library(cmgatlas_app STATIC
   app/maneuver_command.cpp
   app/map_command.cpp
   app/map_output.cpp
+  app/merge_command.cpp
   app/mesh_command.cpp
   app/optimal_command.cpp
   app/optimal_map.cpp

@@ -47,6 +47,8 @@ std::mutex g_progress_mutex;
 
 }  // namespace
 
+std::vector<std::string> split_csv_line(const std::string& line) { return split(line, ','); }
+
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& field) {
   const std::vector<std::string> parts = split(text, ',');
   if (parts.size() != 3) throw InputError(field + " = " + text + ": expected three numbers X,Y,Z");

@@ -28,15 +28,6 @@ struct AngleSlice {
   int failed = 0;
 };
 
-std::vector<std::string> split_csv_line(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream is(line);
-  while (std::getline(is, cur, ',')) out.push_back(cur);
-  if (!line.empty() && line.back() == ',') out.emplace_back();
-  return out;
-}
-
 // Reads the per-direction CSV that `cmgatlas map` writes.
 std::vector<AngleSlice> read_map_csv(const std::filesystem::path& dir) {
   const std::filesystem::path path = dir / "map.csv";
