@@ -87,7 +87,12 @@ int merge_command(const std::vector<std::string>& args, std::ostream& out) {
   for (const Shard& s : shards) {
     for (const char* k : {"grid", "mode", "angles_deg"})
       if (s.summary[k] != first[k]) throw InputError("merge: " + s.dir.string() + ": " + k + " differs from the first shard's");
-    if (s.summary.value("optimal", nlohmann::json()) != first.value("optimal", nlohmann::json()))
+    auto settings = [](const nlohmann::json& summary) {  // what the results depend on (not the job count)
+      nlohmann::json o = summary.value("optimal", nlohmann::json());
+      if (o.is_object()) o.erase("jobs");
+      return o;
+    };
+    if (settings(s.summary) != settings(first))
       throw InputError("merge: " + s.dir.string() + ": the optimal settings differ from the first shard's");
     if (s.header != shards[0].header) throw InputError("merge: " + s.dir.string() + ": map.csv columns differ");
     const std::string sh = s.summary["shard"];

@@ -188,3 +188,57 @@ TEST_CASE("mesh rejects bad input with status 2") {
   CHECK(run("mesh teapot").status == 2);
   CHECK_FALSE(std::filesystem::exists(std::string(CMGATLAS_TEST_TMP) + "/bad_mesh"));
 }
+
+TEST_CASE("A sharded optimal map (0/2 and 1/2, then merge) matches the unsharded map exactly") {
+  const std::string base = std::string(CMGATLAS_TEST_TMP) + "/shards";
+  std::filesystem::remove_all(base);
+  const std::string common = " --grid latlong:90 --angles-deg 10 --optimal --starts 1 --nodes 16 --quiet --no-attitude";
+  REQUIRE(run("map" + common + " --out " + base + "/full").status == 0);
+  REQUIRE(run("map" + common + " --shard 0/2 --out " + base + "/s0").status == 0);
+  REQUIRE(run("map" + common + " --shard 1/2 --jobs 2 --out " + base + "/s1").status == 0);
+  CHECK(run("merge --out " + base + "/merged " + base + "/s0").status == 2);  // a shard missing
+  REQUIRE(run("merge --out " + base + "/merged " + base + "/s1 " + base + "/s0").status == 0);
+  // Every column but the measured wall times is identical, digit for digit.
+  auto rows = [](const std::string& path) {
+    std::istringstream in(cmgatlas::test::read_text(path));
+    std::string line;
+    std::getline(in, line);
+    std::vector<std::string> header;
+    {
+      std::istringstream h(line);
+      for (std::string x; std::getline(h, x, ',');) header.push_back(x);
+    }
+    std::vector<std::string> out;
+    while (std::getline(in, line)) {
+      std::istringstream ls(line);
+      std::string kept;
+      size_t i = 0;
+      for (std::string x; std::getline(ls, x, ','); ++i)
+        if (header[i].find("wall_time_s") == std::string::npos) kept += x + ",";
+      out.push_back(kept);
+    }
+    return out;
+  };
+  const auto full = rows(base + "/full/map.csv"), merged = rows(base + "/merged/map.csv");
+  REQUIRE(full.size() == 6);
+  CHECK(full == merged);
+  const auto a = nlohmann::json::parse(cmgatlas::test::read_text(base + "/full/summary.json"));
+  const auto b = nlohmann::json::parse(cmgatlas::test::read_text(base + "/merged/summary.json"));
+  CHECK(a["angles"][0]["optimal"]["ratio_mean"] == b["angles"][0]["optimal"]["ratio_mean"]);
+  CHECK(a["angles"][0]["mean_T_s"] == b["angles"][0]["mean_T_s"]);
+  CHECK(a["angles"][0]["optimal"]["solved"] == 6);
+  CHECK(a["angles"][0]["optimal"]["max_final_attitude_error_deg"].get<double>() <= 0.01);
+}
+
+TEST_CASE("optimal --json carries the documented fields and a verified solution") {
+  const Run r = run("optimal --axis 1,0,0 --angle-deg 10 --starts 1 --json");
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* k : {"final_gimbals", "path", "T_s", "T_approx_s", "ratio", "status", "iterations", "starts",
+                        "wall_time_s", "final_attitude_error_deg", "max_bound_violation", "max_defect"})
+    CHECK_MESSAGE(j.contains(k), k);
+  CHECK(j["final_attitude_error_deg"].get<double>() <= 0.01);
+  CHECK(j["max_bound_violation"].get<double>() <= 1e-6);
+  CHECK(run("optimal --axis 1,0,0 --angle-deg 10 --path straight").status == 2);
+  CHECK(run("optimal --axis 1,0,0 --angle-deg 10 --final-gimbals loose").status == 2);
+}
