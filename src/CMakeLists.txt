@@ -41,7 +41,8 @@ add_library(cmgatlas_optimal STATIC
   optimal/ipopt_solver.cpp
   optimal/nlp.cpp
   optimal/time_optimal.cpp
-  optimal/time_optimal_problem.cpp)
+  optimal/time_optimal_problem.cpp
+  optimal/trajectory_modification.cpp)
 add_library(cmgatlas::optimal ALIAS cmgatlas_optimal)
 target_link_libraries(cmgatlas_optimal PUBLIC cmgatlas::maneuver)
 # IPOPT's flags (-DHAVE_CSTDDEF, which the 3.11 headers need) apply to its one translation unit only.
@@ -61,6 +62,7 @@ add_library(cmgatlas_app STATIC
   app/map_output.cpp
   app/merge_command.cpp
   app/mesh_command.cpp
+  app/modify_command.cpp
   app/optimal_command.cpp
   app/optimal_map.cpp
   ${published_values_cpp})

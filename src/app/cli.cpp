@@ -19,6 +19,8 @@ commands:
                                 all-direction maps and the Table 3 summary
   optimal --axis X,Y,Z --angle-deg A [--final-gimbals free|initial] [--path free|eigenaxis]
                                 time-optimal maneuver with IPOPT, verified
+  modify --axis X,Y,Z --angle-deg A --out DIR
+                                approximate and modified trajectories (Fig. 9 data)
   merge --out DIR SHARD_DIR...  join `map --shard K/N` outputs into one map
   mesh envelope|singular|timemap|all [--map DIR] [--format glb,obj,stl,ply]
                                 meshes with checks, exported through assimp
@@ -56,7 +58,8 @@ int run(int argc, char** argv, std::ostream& out) {
   if (command == "mesh") return mesh_command(args, out);
   if (command == "optimal") return optimal_command(args, out);
   if (command == "merge") return merge_command(args, out);
-  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, optimal, merge, mesh, bench or config");
+  if (command == "modify") return modify_command(args, out);
+  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, optimal, modify, merge, mesh, bench or config");
 }
 
 }  // namespace cmgatlas::app

@@ -109,7 +109,7 @@ NlpSolution solve_nlp(const NlpProblem& problem, const SolverOptions& options) {
   app->Options()->SetNumericValue("constr_viol_tol", options.tolerance);
   app->Options()->SetIntegerValue("max_iter", options.max_iterations);
   app->Options()->SetNumericValue("max_cpu_time", options.max_wall_time_s);
-  app->Options()->SetStringValue("hessian_approximation", "exact");
+  app->Options()->SetStringValue("hessian_approximation", options.limited_memory_hessian ? "limited-memory" : "exact");
   app->Options()->SetStringValue("mu_strategy", "adaptive");
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     out.message = "IPOPT failed to initialise";

@@ -53,6 +53,7 @@ struct SolverOptions {
   double tolerance = 1e-9;
   double max_wall_time_s = 60.0;
   int print_level = 0;  ///< IPOPT's print_level (0 = silent)
+  bool limited_memory_hessian = false;  ///< quasi-Newton instead of the exact Hessian (a baseline for benchmarks)
 };
 
 struct NlpSolution {

@@ -202,6 +202,7 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
   setup.T_max_s = 4.0 * e.T_s;
   SolverOptions so;
   so.max_iterations = opt.max_iterations;
+  so.limited_memory_hessian = opt.limited_memory_hessian;
   const double scales[] = {1.0, 0.9, 1.15, 0.8, 1.3, 0.7, 1.5};
   std::mt19937_64 rng(12345);
   bool have_verified = false, have_any = false;

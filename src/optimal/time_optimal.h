@@ -24,6 +24,7 @@ struct OptimalOptions {
   double attitude_tolerance_rad = 0.01 * 3.141592653589793 / 180.0;  ///< verified final error to accept (0.01°)
   double bound_tolerance = 1e-6;  ///< verified bound violation to accept [rad/s, rad/s^2]
   int max_iterations = 400;
+  bool limited_memory_hessian = false;  ///< benchmark baseline only
 };
 
 /// A solved trajectory: node states and the piecewise-constant control.

@@ -5,7 +5,9 @@
 
 #include "maneuver/approximate.h"
 #include "optimal/double_integrator.h"
+#include "maneuver/trajectory.h"
 #include "optimal/time_optimal.h"
+#include "optimal/trajectory_modification.h"
 #include "test_support.h"
 
 using namespace cmgatlas;
@@ -88,4 +90,24 @@ TEST_CASE("A time-optimal CMG maneuver is found, verified independently, and no 
   CHECK(r.verification.max_bound_violation <= 1e-6);
   CHECK(r.verification.final_momentum_Nms < 1e-6);
   CHECK(r.ratio < 1.0);
+}
+
+TEST_CASE("The modified trajectory (Section 5.1) keeps T, reaches q_f within 0.01° verified, and respects the bounds") {
+  // Table 5's spacecraft and maneuver: 30° about z.
+  Spacecraft sc;
+  sc.J_kgm2 = Eigen::Vector3d(0.66, 0.66, 1.0).asDiagonal();
+  sc.hw_Nms = 0.0576;
+  sc.gimbal_rate_max_rad_s = 4.0;
+  sc.gimbal_accel_max_rad_s2 = 4.0;
+  sc.theta0_rad = Vector4d(30, -30, 30, -30) * kDeg;
+  const ModifiedTrajectory m = modify_trajectory(sc, Eigen::Vector3d::UnitZ(), 30 * kDeg);
+  REQUIRE(m.status == OptimalStatus::kOk);
+  CHECK(m.T_case == "kept_T");
+  CHECK(m.T_s == doctest::Approx(m.T_approx_s));
+  CHECK(m.verification.final_attitude_error_rad / kDeg <= 0.01);
+  CHECK(m.verification.max_bound_violation <= 1e-6);
+  CHECK(m.verification.final_rate_rad_s < 1e-9);
+  // It is a modification: the approximate trajectory misses by degrees, this one does not, with rates close to it.
+  CHECK(approximate_final_attitude_error(sc, m.estimate) / kDeg > 0.5);
+  CHECK(m.rate_distance < 0.5);
 }

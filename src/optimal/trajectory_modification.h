@@ -1,0 +1,29 @@
+#pragma once
+
+#include <string>
+
+#include "optimal/time_optimal.h"
+
+namespace cmgatlas {
+
+struct ModifiedTrajectory {
+  OptimalStatus status = OptimalStatus::kFailed;
+  /// "kept_T": the approximate T was feasible; "raised_T": the smallest feasible T above it was used.
+  std::string T_case;
+  double T_approx_s = 0.0, T_s = 0.0;
+  double rate_distance = 0.0;  ///< [rad²/s] Σ w_k ‖θ̇_k - θ̇_approx(t_k)‖² at the solution
+  int iterations = 0;
+  double wall_time_s = 0.0;
+  Verification verification;
+  OptimalTrajectory trajectory;
+  ManeuverEstimate estimate;  ///< the approximate maneuver it modifies
+};
+
+/// Trajectory modification (Section 5.1, Fig. 9): the gimbal-rate profile nearest the approximate one (least squares
+/// at the nodes) that reaches q_f exactly, returns the gimbals to θ0 and respects the bounds. T stays at the
+/// approximate value when that is feasible; otherwise the smallest feasible T above it (a minimum-time solve with
+/// T ≥ T_approx) is used, with the reference profile stretched to it. The reference for the control simulation.
+ModifiedTrajectory modify_trajectory(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad,
+                                     int segments = 48);
+
+}  // namespace cmgatlas
