@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include "cmg/input_error.h"
 #include "maneuver/approximate.h"
 #include "maneuver/maneuver_map.h"
+#include "optimal/time_optimal.h"
 
 namespace cmgatlas::app {
 namespace {
@@ -121,16 +123,104 @@ int bench_approx(const std::vector<std::string>& args, std::ostream& out) {
   return 0;
 }
 
+// Median and p90 of a sample.
+std::pair<double, double> median_p90(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  auto q = [&](double f) { return v[std::min(v.size() - 1, static_cast<size_t>(f * (v.size() - 1) + 0.5))]; };
+  return {q(0.5), q(0.9)};
+}
+
+int bench_optimal(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options("cmgatlas bench optimal",
+                           "Wall time per time-optimal solve (free/free, default multi-start) in this one process, "
+                           "against the paper's Table 4 and a same-run limited-memory-Hessian baseline");
+  options.add_options()
+      ("directions", "fixed direction set", cxxopts::value<std::string>()->default_value("fibonacci:8"))
+      ("angles-deg", "angles", cxxopts::value<std::string>()->default_value("5,10,30,60"))
+      ("no-baseline", "skip the quasi-Newton baseline")
+      ("json", "print JSON")
+      ("h,help", "this help");
+  add_optimal_options(options);
+  const auto r = parse_options(options, "cmgatlas bench optimal", args);
+  if (r.count("help")) return out << options.help(), 0;
+  const DirectionSet set = make_direction_set(r["directions"].as<std::string>(), "--directions");
+  const std::vector<double> angles = parse_number_list(r["angles-deg"].as<std::string>(), "--angles-deg");
+  for (double a : angles) validate_angle_deg(a, "--angles-deg");
+  const OptimalOptions opt = optimal_options_from(r);
+  const Spacecraft sc = to_spacecraft(builtin_scenario("table2").spacecraft);
+  nlohmann::json rows = nlohmann::json::array();
+  for (double angle_deg : angles) {
+    std::vector<double> wall, base_wall, ratio;
+    int failed = 0, base_failed = 0;
+    for (const auto& d : set.directions) {
+      const OptimalResult res = solve_time_optimal(sc, d, angle_deg * std::numbers::pi / 180.0, opt);
+      wall.push_back(res.wall_time_s);
+      if (res.status == OptimalStatus::kOk) ratio.push_back(res.ratio);
+      else ++failed;
+      if (!r.count("no-baseline")) {
+        OptimalOptions b = opt;
+        b.limited_memory_hessian = true;
+        const OptimalResult br = solve_time_optimal(sc, d, angle_deg * std::numbers::pi / 180.0, b);
+        base_wall.push_back(br.wall_time_s);
+        base_failed += br.status != OptimalStatus::kOk;
+      }
+    }
+    const auto [med, p90] = median_p90(wall);
+    nlohmann::json row = {{"angle_deg", angle_deg}, {"solves", wall.size()}, {"failed", failed},
+                          {"median_wall_s", med}, {"p90_wall_s", p90}};
+    if (!ratio.empty()) row["ratio_median"] = median_p90(ratio).first;
+    for (const auto& pr : published_values()["table4_computation_time_per_direction_s"]["rows"])
+      if (std::abs(pr["angle_deg"].get<double>() - angle_deg) < 1e-9) {
+        row["paper_s"] = pr["optimal_s"];
+        row["speedup_vs_paper"] = pr["optimal_s"].get<double>() / med;
+      }
+    if (!base_wall.empty()) {
+      const auto [bmed, bp90] = median_p90(base_wall);
+      row["baseline_limited_memory_median_wall_s"] = bmed;
+      row["baseline_failed"] = base_failed;
+      row["speedup_vs_baseline"] = bmed / med;
+    }
+    rows.push_back(row);
+  }
+  const nlohmann::json j = {{"directions", set.spec}, {"starts", opt.starts}, {"nodes", opt.segments},
+                            {"final_gimbals", std::string(to_string(opt.final_gimbals))},
+                            {"path", std::string(to_string(opt.path))}, {"rows", rows}, {"cpu", cpu_model()}};
+  if (r.count("json")) {
+    out << j.dump(2) << "\n";
+    return 0;
+  }
+  out << "bench optimal: " << set.spec << ", final gimbals " << to_string(opt.final_gimbals) << ", path "
+      << to_string(opt.path) << ", " << opt.starts << " starts, N = " << opt.segments << ", one process, CPU "
+      << cpu_model() << "\n";
+  char line[200];
+  std::snprintf(line, sizeof line, "%7s %11s %9s %10s %9s %15s %9s %7s\n", "phi_f", "median [s]", "p90 [s]",
+                "paper [s]", "vs paper", "L-BFGS med [s]", "vs base", "failed");
+  out << line;
+  for (const auto& row : rows) {
+    std::snprintf(line, sizeof line, "%7g %11.3f %9.3f %10.2f %8.1fx %15s %9s %7d\n", row["angle_deg"].get<double>(),
+                  row["median_wall_s"].get<double>(), row["p90_wall_s"].get<double>(), row.value("paper_s", 0.0),
+                  row.value("speedup_vs_paper", 0.0),
+                  row.contains("baseline_limited_memory_median_wall_s")
+                      ? std::to_string(row["baseline_limited_memory_median_wall_s"].get<double>()).c_str() : "-",
+                  row.contains("speedup_vs_baseline")
+                      ? (std::to_string(row["speedup_vs_baseline"].get<double>()).substr(0, 5) + "x").c_str() : "-",
+                  row["failed"].get<int>());
+    out << line;
+  }
+  return 0;
+}
+
 }  // namespace
 
 int bench_command(const std::vector<std::string>& args, std::ostream& out) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    out << "usage: cmgatlas bench approx [options]\n";
+    out << "usage: cmgatlas bench approx|optimal [options]\n";
     return args.empty() ? 2 : 0;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "approx") return bench_approx(rest, out);
-  throw InputError("bench \"" + args[0] + "\": unknown benchmark; expected approx");
+  if (args[0] == "optimal") return bench_optimal(rest, out);
+  throw InputError("bench \"" + args[0] + "\": unknown benchmark; expected approx or optimal");
 }
 
 }  // namespace cmgatlas::app
