@@ -20,13 +20,27 @@ namespace cmgatlas::app {
 namespace {
 
 // One angle of a map, as the time-map mesh needs it.
+struct Series {
+  std::vector<Eigen::Vector3d> directions;
+  std::vector<double> values;
+  std::vector<double> latitude_deg, longitude_deg;
+};
+
 struct AngleSlice {
   double angle_deg = 0.0;
-  std::vector<Eigen::Vector3d> directions;
-  std::vector<double> T_s;
-  std::vector<double> latitude_deg, longitude_deg;
+  Series approx;                     ///< T [s] of the approximate method
+  Series optimal, ratio;             ///< T [s] and T/T_approx where the map has verified optimal solutions
   int failed = 0;
 };
+
+void push(Series& s, const Eigen::Vector3d& d, double v, const std::string& lat, const std::string& lon) {
+  s.directions.push_back(d);
+  s.values.push_back(v);
+  if (!lat.empty()) {
+    s.latitude_deg.push_back(std::stod(lat));
+    s.longitude_deg.push_back(std::stod(lon));
+  }
+}
 
 // Reads the per-direction CSV that `cmgatlas map` writes.
 std::vector<AngleSlice> read_map_csv(const std::filesystem::path& dir) {
@@ -56,11 +70,13 @@ std::vector<AngleSlice> read_map_csv(const std::filesystem::path& dir) {
         ++s.failed;
         continue;
       }
-      s.directions.emplace_back(std::stod(f[col["axis_x"]]), std::stod(f[col["axis_y"]]), std::stod(f[col["axis_z"]]));
-      s.T_s.push_back(std::stod(f[col["T_s"]]));
-      if (!f[col["latitude_deg"]].empty()) {
-        s.latitude_deg.push_back(std::stod(f[col["latitude_deg"]]));
-        s.longitude_deg.push_back(std::stod(f[col["longitude_deg"]]));
+      const Eigen::Vector3d d(std::stod(f[col["axis_x"]]), std::stod(f[col["axis_y"]]), std::stod(f[col["axis_z"]]));
+      const std::string& lat = f[col["latitude_deg"]];
+      const std::string& lon = f[col["longitude_deg"]];
+      push(s.approx, d, std::stod(f[col["T_s"]]), lat, lon);
+      if (col.count("optimal_status") && f[col["optimal_status"]] == "ok") {
+        push(s.optimal, d, std::stod(f[col["optimal_T_s"]]), lat, lon);
+        push(s.ratio, d, std::stod(f[col["optimal_ratio"]]), lat, lon);
       }
     } catch (const std::logic_error&) {
       throw InputError("--map = " + path.string() + ": row " + std::to_string(row) + " has a malformed number");
@@ -83,11 +99,11 @@ std::vector<AngleSlice> slices_of(const ManeuverMap& map) {
         ++s.failed;
         continue;
       }
-      s.directions.push_back(set.directions[d]);
-      s.T_s.push_back(e.T_s);
+      s.approx.directions.push_back(set.directions[d]);
+      s.approx.values.push_back(e.T_s);
       if (!set.latitude_deg.empty()) {
-        s.latitude_deg.push_back(set.latitude_deg[d]);
-        s.longitude_deg.push_back(set.longitude_deg[d]);
+        s.approx.latitude_deg.push_back(set.latitude_deg[d]);
+        s.approx.longitude_deg.push_back(set.longitude_deg[d]);
       }
     }
     out.push_back(std::move(s));
@@ -97,11 +113,11 @@ std::vector<AngleSlice> slices_of(const ManeuverMap& map) {
 
 // The latitude × longitude grid of T for 2-D heat maps: a row per latitude, a column per longitude; the poles'
 // single direction fills their whole row.
-std::string latlong_grid_csv(const AngleSlice& s) {
+std::string latlong_grid_csv(const Series& s) {
   std::map<double, std::map<double, double>> grid;
   std::vector<double> lons;
-  for (size_t i = 0; i < s.T_s.size(); ++i) {
-    grid[s.latitude_deg[i]][s.longitude_deg[i]] = s.T_s[i];
+  for (size_t i = 0; i < s.values.size(); ++i) {
+    grid[s.latitude_deg[i]][s.longitude_deg[i]] = s.values[i];
     if (std::abs(s.latitude_deg[i]) < 90.0) lons.push_back(s.longitude_deg[i]);
   }
   std::sort(lons.begin(), lons.end());
@@ -221,18 +237,38 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
     for (const MeshData& m : parts) record(m, check_mesh(m, false), files, std::nullopt, std::nullopt);
   }
   for (const AngleSlice& sl : slices) {
-    if (sl.directions.size() < 4) throw InputError("--map: the map at " + std::to_string(sl.angle_deg) + " deg has fewer than 4 successful directions");
-    ColorRange range{*std::min_element(sl.T_s.begin(), sl.T_s.end()), *std::max_element(sl.T_s.begin(), sl.T_s.end())};
-    std::ostringstream name;
-    name << "timemap_approx_" << sl.angle_deg << "deg";
-    const MeshData m = timemap_mesh(name.str(), sl.directions, sl.T_s, unit_sphere_triangulation(sl.directions), cmap,
-                                    range, "T_s");
-    const MeshChecks c = check_mesh(m, true);
-    const auto files = export_meshes({m}, (dir / name.str()).string(), formats);
-    note_files(files);
-    record(m, c, files, std::nullopt, std::nullopt);
-    if (!sl.latitude_deg.empty())
-      write_file_atomically((dir / (name.str() + "_latlong.csv")).string(), latlong_grid_csv(sl));
+    std::ostringstream angle;
+    angle << sl.angle_deg << "deg";
+    // Approximate and optimal maps of one angle share one colour range, so that a figure can set them side by side.
+    ColorRange T_range{INFINITY, -INFINITY};
+    for (const Series* ser : {&sl.approx, &sl.optimal})
+      for (double v : ser->values) T_range.lo = std::min(T_range.lo, v), T_range.hi = std::max(T_range.hi, v);
+    struct Item {
+      const Series* series;
+      const char* kind;
+      const char* scalar;
+      ColorRange range;
+    };
+    ColorRange ratio_range{INFINITY, -INFINITY};
+    for (double v : sl.ratio.values) ratio_range.lo = std::min(ratio_range.lo, v), ratio_range.hi = std::max(ratio_range.hi, v);
+    const Item items[] = {{&sl.approx, "approx", "T_s", T_range},
+                          {&sl.optimal, "optimal", "T_s", T_range},
+                          {&sl.ratio, "ratio", "ratio", ratio_range}};
+    for (const Item& it : items) {
+      const Series& ser = *it.series;
+      if (ser.values.empty() && std::string(it.kind) != "approx") continue;
+      if (ser.directions.size() < 4)
+        throw InputError("--map: the " + std::string(it.kind) + " map at " + angle.str() + " has fewer than 4 successful directions");
+      const std::string name = "timemap_" + std::string(it.kind) + "_" + angle.str();
+      const MeshData m = timemap_mesh(name, ser.directions, ser.values, unit_sphere_triangulation(ser.directions), cmap,
+                                      it.range, it.scalar);
+      const MeshChecks c = check_mesh(m, true);
+      const auto files = export_meshes({m}, (dir / name).string(), formats);
+      note_files(files);
+      record(m, c, files, std::nullopt, std::nullopt);
+      meshes.back()["color_range"] = {it.range.lo, it.range.hi};
+      if (!ser.latitude_deg.empty()) write_file_atomically((dir / (name + "_latlong.csv")).string(), latlong_grid_csv(ser));
+    }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const nlohmann::json j = {{"meshes", meshes}, {"wall_time_s", wall}, {"resolution", level}, {"out", dir.string()}};

@@ -242,3 +242,23 @@ TEST_CASE("optimal --json carries the documented fields and a verified solution"
   CHECK(run("optimal --axis 1,0,0 --angle-deg 10 --path straight").status == 2);
   CHECK(run("optimal --axis 1,0,0 --angle-deg 10 --final-gimbals loose").status == 2);
 }
+
+TEST_CASE("A map with optimal columns gives approximate, optimal and ratio time maps") {
+  const std::string base = std::string(CMGATLAS_TEST_TMP) + "/opt_mesh";
+  std::filesystem::remove_all(base);
+  REQUIRE(run("map --grid latlong:90 --angles-deg 30 --optimal --starts 1 --nodes 16 --quiet --no-attitude --out " + base +
+              "/map").status == 0);
+  const Run r = run("mesh timemap --map " + base + "/map --format ply --json --out " + base + "/mesh");
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  std::vector<std::string> names;
+  for (const auto& m : j["meshes"]) names.push_back(m["name"]);
+  CHECK(names == std::vector<std::string>{"timemap_approx_30deg", "timemap_optimal_30deg", "timemap_ratio_30deg"});
+  CHECK(j["meshes"][0]["color_range"] == j["meshes"][1]["color_range"]);  // one range for the pair
+  const auto summary = nlohmann::json::parse(cmgatlas::test::read_text(base + "/map/summary.json"));
+  const auto ratio = cmgatlas::test::read_binary_ply(base + "/mesh/timemap_ratio_30deg.ply");
+  double lo = 1e9, hi = 0;
+  for (const auto& v : ratio.vertices) lo = std::min(lo, v.at("ratio")), hi = std::max(hi, v.at("ratio"));
+  CHECK(lo == doctest::Approx(summary["angles"][0]["optimal"]["ratio_min"].get<double>()).epsilon(1e-6));
+  CHECK(hi == doctest::Approx(summary["angles"][0]["optimal"]["ratio_max"].get<double>()).epsilon(1e-6));
+}
