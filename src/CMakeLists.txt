@@ -14,9 +14,14 @@ add_library(cmgatlas_maneuver STATIC
   maneuver/drive_time.cpp
   maneuver/gimbal_search.cpp
   maneuver/maneuver_map.cpp
+  maneuver/reference_samples.cpp
   maneuver/trajectory.cpp)
 add_library(cmgatlas::maneuver ALIAS cmgatlas_maneuver)
 target_link_libraries(cmgatlas_maneuver PUBLIC cmgatlas::cmg PRIVATE Threads::Threads)
+
+add_library(cmgatlas_control STATIC control/attitude_control.cpp)
+add_library(cmgatlas::control ALIAS cmgatlas_control)
+target_link_libraries(cmgatlas_control PUBLIC cmgatlas::maneuver)
 
 add_library(cmgatlas_config STATIC config/scenario.cpp)
 add_library(cmgatlas::config ALIAS cmgatlas_config)
@@ -65,9 +70,10 @@ add_library(cmgatlas_app STATIC
   app/modify_command.cpp
   app/optimal_command.cpp
   app/optimal_map.cpp
+  app/simulate_command.cpp
   ${published_values_cpp})
 add_library(cmgatlas::app ALIAS cmgatlas_app)
-target_link_libraries(cmgatlas_app PUBLIC cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal nlohmann_json::nlohmann_json cxxopts::cxxopts)
+target_link_libraries(cmgatlas_app PUBLIC cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control nlohmann_json::nlohmann_json cxxopts::cxxopts)
 
 add_executable(cmgatlas app/main.cpp)
 target_link_libraries(cmgatlas PRIVATE cmgatlas::app)

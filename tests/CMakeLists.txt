@@ -30,6 +30,9 @@ cmgatlas_test(mesh_tests
 cmgatlas_test(optimal_tests
   SOURCES optimal/optimal_test.cpp
   LIBS cmgatlas::optimal)
+cmgatlas_test(control_tests
+  SOURCES control/attitude_control_test.cpp
+  LIBS cmgatlas::control cmgatlas::optimal)
 cmgatlas_test(app_tests
   SOURCES app/cli_test.cpp
   LIBS nlohmann_json::nlohmann_json)

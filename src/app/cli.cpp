@@ -21,6 +21,8 @@ commands:
                                 time-optimal maneuver with IPOPT, verified
   modify --axis X,Y,Z --angle-deg A --out DIR
                                 approximate and modified trajectories (Fig. 9 data)
+  simulate [--reference modified|approximate]
+                                closed-loop attitude control (Section 5, Fig. 10)
   merge --out DIR SHARD_DIR...  join `map --shard K/N` outputs into one map
   mesh envelope|singular|timemap|all [--map DIR] [--format glb,obj,stl,ply]
                                 meshes with checks, exported through assimp
@@ -59,7 +61,8 @@ int run(int argc, char** argv, std::ostream& out) {
   if (command == "optimal") return optimal_command(args, out);
   if (command == "merge") return merge_command(args, out);
   if (command == "modify") return modify_command(args, out);
-  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, optimal, modify, merge, mesh, bench or config");
+  if (command == "simulate") return simulate_command(args, out);
+  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, optimal, modify, simulate, merge, mesh, bench or config");
 }
 
 }  // namespace cmgatlas::app

@@ -185,11 +185,16 @@ Scenario scenario_from_toml(const std::string& text, const std::string& source) 
         }
       });
     } else if (key == "control") {
-      for_each_key(t, source, full, {"kp_Nm", "kd_Nms_rad", "J_actual_offset_kgm2"},
+      for_each_key(t, source, full, {"kp_Nm", "kd_Nms_rad", "J_actual_offset_kgm2", "epsilon", "reference", "settle_time_s",
+                                     "singular_threshold"},
                    [&](const std::string& k, const std::string& f, const toml::node& v) {
         if (k == "kp_Nm") s.control.kp_Nm = as_number(v, source, f);
         else if (k == "kd_Nms_rad") s.control.kd_Nms_rad = as_number(v, source, f);
         else if (k == "J_actual_offset_kgm2") s.control.J_actual_offset_kgm2 = as_matrix3(v, source, f);
+        else if (k == "epsilon") s.control.epsilon = as_number(v, source, f);
+        else if (k == "reference") s.control.reference = as_string(v, source, f);
+        else if (k == "settle_time_s") s.control.settle_time_s = as_number(v, source, f);
+        else if (k == "singular_threshold") s.control.singular_threshold = as_number(v, source, f);
       });
     }
   });
@@ -230,7 +235,11 @@ std::string scenario_to_toml(const Scenario& s) {
     << "[control]\n"
     << "kp_Nm = " << num(s.control.kp_Nm) << "\n"
     << "kd_Nms_rad = " << num(s.control.kd_Nms_rad) << "\n"
-    << "J_actual_offset_kgm2 = " << mat(s.control.J_actual_offset_kgm2) << "\n";
+    << "J_actual_offset_kgm2 = " << mat(s.control.J_actual_offset_kgm2) << "\n"
+    << "epsilon = " << num(s.control.epsilon) << "\n"
+    << "reference = \"" << s.control.reference << "\"\n"
+    << "settle_time_s = " << num(s.control.settle_time_s) << "\n"
+    << "singular_threshold = " << num(s.control.singular_threshold) << "\n";
   return o.str();
 }
 
@@ -262,6 +271,11 @@ void validate(const Scenario& s) {
   if (s.map.angles_deg.empty()) throw InputError("map.angles_deg = []: must list at least one angle");
   for (const auto& [v, name] : {std::pair{s.control.kp_Nm, "control.kp_Nm"}, std::pair{s.control.kd_Nms_rad, "control.kd_Nms_rad"}})
     if (!(std::isfinite(v) && v >= 0.0)) throw InputError(std::string(name) + " = " + num(v) + ": must be >= 0 and finite");
+  require_positive(s.control.epsilon, "control.epsilon");
+  require_positive(s.control.settle_time_s, "control.settle_time_s");
+  require_positive(s.control.singular_threshold, "control.singular_threshold");
+  if (s.control.reference != "modified" && s.control.reference != "approximate")
+    throw InputError("control.reference = \"" + s.control.reference + "\": must be \"modified\" or \"approximate\"");
   if (!is_spd(c.J_kgm2 + s.control.J_actual_offset_kgm2))
     throw InputError("control.J_actual_offset_kgm2 = " + mat(s.control.J_actual_offset_kgm2) +
                      ": J + offset (the actual inertia J_r, Eq. 58) must be symmetric positive definite");

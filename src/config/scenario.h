@@ -38,6 +38,13 @@ struct ControlConfig {
   double kd_Nms_rad = 5.0;   ///< [N*m*s/rad] PD derivative gain, Eq. 53
   /// [kg*m^2] J_r - J, the inertia error of the real spacecraft (Eq. 58)
   Eigen::Matrix3d J_actual_offset_kgm2 = (Eigen::Matrix3d() << 0.03, 0.01, 0.02, 0.01, 0.03, 0.01, 0.02, 0.01, 0.03).finished();
+  /// [-] floor of det(AAᵀ) in A# (Eq. 55). Not given in the paper. 0.05 (det(AAᵀ) = 0.75 at θ0) was chosen from a
+  /// sweep of the Table 5 run (README): smaller values drive large gimbal rates through the near-singular states and
+  /// track worse; near singularity the feedforward then dominates, as Section 5.2 intends.
+  double epsilon = 0.05;
+  std::string reference = "modified";  ///< "modified" (Section 5.1) or "approximate" (Section 4.4)
+  double settle_time_s = 5.0;          ///< [s] simulated after the reference ends
+  double singular_threshold = 0.05;    ///< [-] det(AAᵀ) below this is reported as near-singular
 };
 
 /// A whole scenario. The built-in presets are "table2" (the default) and "table5".

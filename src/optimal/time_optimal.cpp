@@ -256,3 +256,44 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
 }
 
 }  // namespace cmgatlas
+
+namespace cmgatlas {
+
+ReferenceSamples sample_reference(const Spacecraft& sc, const OptimalTrajectory& tr, double dt) {
+  ReferenceSamples r;
+  const int n = static_cast<int>(tr.accel_rad_s2.size());
+  const double h = tr.T_s / n;
+  const Eigen::Matrix3d J_inv = sc.J_kgm2.inverse();
+  auto state = [&](double t, Vector4d& th, Vector4d& rt) {
+    const int k = std::clamp(static_cast<int>(t / h), 0, n - 1);
+    const double tau = t - k * h;
+    th = tr.theta_rad[k] + tau * tr.rate_rad_s[k] + 0.5 * tau * tau * tr.accel_rad_s2[k];
+    rt = tr.rate_rad_s[k] + tau * tr.accel_rad_s2[k];
+  };
+  auto omega = [&](double t) {
+    Vector4d th, rt;
+    state(t, th, rt);
+    return Eigen::Vector3d(-J_inv * cmg_momentum(th, sc.hw_Nms));
+  };
+  const int steps = std::max(1, static_cast<int>(std::ceil(tr.T_s / dt)));
+  const double dt_eff = tr.T_s / steps;
+  Quaternion q(0, 0, 0, 1);
+  for (int s = 0; s <= steps; ++s) {
+    const double t = s * dt_eff;
+    Vector4d th, rt;
+    state(t, th, rt);
+    r.t_s.push_back(t);
+    r.theta_rad.push_back(th);
+    r.rate_rad_s.push_back(rt);
+    r.omega_rad_s.push_back(omega(t));
+    r.q.push_back(q);
+    if (s == steps) break;
+    const Quaternion k1 = quaternion_rate(q, omega(t)), k2 = quaternion_rate(q + 0.5 * dt_eff * k1, omega(t + 0.5 * dt_eff)),
+                     k3 = quaternion_rate(q + 0.5 * dt_eff * k2, omega(t + 0.5 * dt_eff)),
+                     k4 = quaternion_rate(q + dt_eff * k3, omega(t + dt_eff));
+    q = (q + dt_eff / 6 * (k1 + 2 * k2 + 2 * k3 + k4)).normalized();
+  }
+  return r;
+}
+
+}  // namespace cmgatlas

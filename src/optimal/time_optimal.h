@@ -85,3 +85,13 @@ OptimalTrajectory approximate_guess(const Spacecraft& spacecraft, const Maneuver
                                     double time_scale, std::vector<Eigen::Vector4d>* q_mid);
 
 }  // namespace cmgatlas
+
+#include "maneuver/reference_samples.h"
+
+namespace cmgatlas {
+
+/// A solved trajectory sampled every dt_s for tracking: θ from its exact piecewise-quadratic form, ω = -J⁻¹ h_cmg(θ)
+/// with the nominal J, and q integrated from Eq. 5 (RK4).
+ReferenceSamples sample_reference(const Spacecraft& spacecraft, const OptimalTrajectory& trajectory, double dt_s);
+
+}  // namespace cmgatlas

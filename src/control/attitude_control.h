@@ -1,0 +1,59 @@
+#pragma once
+
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "cmg/attitude.h"
+#include "cmg/spacecraft.h"
+#include "maneuver/reference_samples.h"
+
+namespace cmgatlas {
+
+/// The closed loop of Section 5: PD control (Eq. 53, sign corrected) and the steering law of Eqs. 54–55.
+struct ControlOptions {
+  double kp_Nm = 5.0;        ///< [N*m] Table 5
+  double kd_Nms_rad = 5.0;   ///< [N*m*s/rad] Table 5
+  double epsilon = 0.05;     ///< [-] floor of det(AAᵀ) in A# (Eq. 55); not given in the paper
+  double dt_s = 1e-3;        ///< [s] fixed RK4 step and control period (zero-order hold)
+  double settle_s = 5.0;     ///< [s] simulated after the reference ends
+  double singular_threshold = 0.05;  ///< [-] det(AAᵀ) below this counts as near-singular
+  int record_every = 10;     ///< keep every k-th step in the time series
+  /// Eq. 53 exactly as printed, τ_c = +(kp V(q_e) + kd ω_e): positive feedback, for the erratum test only.
+  bool printed_sign = false;
+};
+
+struct ControlSample {
+  double t_s = 0.0;
+  Vector4d theta_rad, rate_cmd_rad_s, rate_rad_s;  ///< θ, θ̇ commanded (Eq. 54) and applied (after saturation)
+  Quaternion q, q_ref;
+  double error_deg = 0.0;  ///< angle between q and q_ref
+  Eigen::Vector3d omega_rad_s, omega_ref_rad_s;
+  double det_AAT = 0.0;
+};
+
+struct ControlResult {
+  std::vector<ControlSample> samples;
+  double final_attitude_error_rad = 0.0;  ///< against q_target at the end (reference end + settle_s)
+  double max_tracking_error_rad = 0.0;    ///< max over t of the angle between q and q_ref
+  std::vector<std::pair<double, double>> singular_intervals_s;  ///< [start, end] with det(AAᵀ) < threshold
+  double min_det_AAT = 0.0, t_min_det_s = 0.0;
+  double max_gimbal_rate_rad_s = 0.0;     ///< max |θ̇ applied|
+  std::optional<double> settled_at_s;     ///< from then on the error against q_target stays ≤ 0.01°
+  bool diverged = false;                  ///< the error grew past 90°: stopped early
+};
+
+/// Simulates the spacecraft with its actual inertia J_actual (Eq. 58) and no external torque, Eq. 3:
+/// J ω̇ = -hw A(θ) θ̇ - ω × (J ω + h_cmg(θ)), with q̇ = ½ Ω(ω) q. The gimbals follow the commanded rate
+/// θ̇_c = θ̇_ref - A# τ_c / hw (Eq. 54), A# = Aᵀ adj(AAᵀ)/max(det(AAᵀ), ε) (Eq. 55), with their acceleration and rate
+/// saturated at θ̈max and θ̇max. The control torque is τ_c = -(kp V(q_e) + kd ω_e) with the body-frame error
+/// q_e = q_ref† ⊗ q (scalar part kept ≥ 0) and ω_e = ω - ω_ref. Eq. 53 prints q ⊗ q_ref† (the same error seen from
+/// the inertial frame) and the opposite sign, which is positive feedback through Eq. 54 (erratum).
+ControlResult simulate_attitude_control(const Spacecraft& nominal, const Eigen::Matrix3d& J_actual_kgm2,
+                                        const ReferenceSamples& reference, const Quaternion& q_target,
+                                        const ControlOptions& options, const Quaternion& q0 = Quaternion(0, 0, 0, 1));
+
+/// A# of Eq. 55 for a Jacobian A (4×3).
+Eigen::Matrix<double, 4, 3> singularity_robust_inverse(const Matrix34d& A, double epsilon);
+
+}  // namespace cmgatlas

@@ -1,0 +1,106 @@
+#include <cmath>
+#include <numbers>
+
+#include <doctest/doctest.h>
+
+#include "cmg/roof_array.h"
+#include "control/attitude_control.h"
+#include "maneuver/approximate.h"
+#include "maneuver/trajectory.h"
+#include "optimal/trajectory_modification.h"
+#include "test_support.h"
+
+using namespace cmgatlas;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Spacecraft table5() {
+  Spacecraft sc;
+  sc.J_kgm2 = Eigen::Vector3d(0.66, 0.66, 1.0).asDiagonal();
+  sc.hw_Nms = 0.0576;
+  sc.gimbal_rate_max_rad_s = 4.0;
+  sc.gimbal_accel_max_rad_s2 = 4.0;
+  sc.theta0_rad = Vector4d(30, -30, 30, -30) * kDeg;
+  return sc;
+}
+
+Eigen::Matrix3d J_actual(const Spacecraft& sc) {  // Eq. 58
+  return sc.J_kgm2 + (Eigen::Matrix3d() << 0.03, 0.01, 0.02, 0.01, 0.03, 0.01, 0.02, 0.01, 0.03).finished();
+}
+
+// Hold the identity attitude with the gimbals at θ0.
+ReferenceSamples hold(const Spacecraft& sc) {
+  ReferenceSamples r;
+  for (double t : {0.0, 1.0}) {
+    r.t_s.push_back(t);
+    r.theta_rad.push_back(sc.theta0_rad);
+    r.rate_rad_s.push_back(Vector4d::Zero());
+    r.q.push_back(Quaternion(0, 0, 0, 1));
+    r.omega_rad_s.push_back(Eigen::Vector3d::Zero());
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("A# (Eq. 55) is the pseudo-inverse away from singularity and stays bounded at it") {
+  const Vector4d th = Vector4d(30, -30, 30, -30) * kDeg;
+  const Matrix34d A = cmg_jacobian(th);
+  CHECK((A * singularity_robust_inverse(A, 1e-6) - Eigen::Matrix3d::Identity()).norm() < 1e-12);
+  const Matrix34d S = cmg_jacobian(Vector4d(0.3, 0.4, std::numbers::pi - 0.3, std::numbers::pi - 0.4));  // Eq. 25
+  CHECK(singularity_robust_inverse(S, 0.05).norm() < 100.0);
+}
+
+TEST_CASE("Regulation from a small error converges for several axes (corrected sign of Eq. 53)") {
+  const Spacecraft sc = table5();
+  ControlOptions o;
+  o.settle_s = 15.0;
+  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1),
+                                      Eigen::Vector3d(1, -2, 0.5)}) {
+    const Quaternion q0 = quaternion_from_axis_angle(axis, 1.0 * kDeg);
+    const ControlResult r = simulate_attitude_control(sc, J_actual(sc), hold(sc), Quaternion(0, 0, 0, 1), o, q0);
+    CAPTURE(axis.transpose());
+    CHECK_FALSE(r.diverged);
+    CHECK(r.final_attitude_error_rad / kDeg < 1e-3);  // from 1°, time constant ~1.8 s (V(q_e) ≈ φ/2)
+  }
+}
+
+TEST_CASE("Eq. 53 with its printed sign is positive feedback: the same regulation diverges") {
+  const Spacecraft sc = table5();
+  ControlOptions o;
+  o.settle_s = 15.0;
+  o.printed_sign = true;
+  const Quaternion q0 = quaternion_from_axis_angle(Eigen::Vector3d(0, 0, 1), 1.0 * kDeg);
+  const ControlResult r = simulate_attitude_control(sc, J_actual(sc), hold(sc), Quaternion(0, 0, 0, 1), o, q0);
+  CHECK((r.diverged || r.final_attitude_error_rad > 10 * kDeg));
+}
+
+TEST_CASE("Table 5: tracking the modified reference reaches the target within 0.01° in 5 s, through a near-singular state") {
+  const Spacecraft sc = table5();
+  const Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+  const double angle = 30 * kDeg;
+  const Quaternion q_f = quaternion_from_axis_angle(axis, angle);
+  const ControlOptions o;
+  const ModifiedTrajectory m = modify_trajectory(sc, axis, angle);
+  REQUIRE(m.status == OptimalStatus::kOk);
+  const ReferenceSamples ref = sample_reference(sc, m.trajectory, o.dt_s);
+  const ControlResult mod = simulate_attitude_control(sc, J_actual(sc), ref, q_f, o);
+  MESSAGE("modified: final " << mod.final_attitude_error_rad / kDeg << " deg, max tracking "
+                             << mod.max_tracking_error_rad / kDeg << " deg, min det " << mod.min_det_AAT << " at "
+                             << mod.t_min_det_s << " s");
+  CHECK_FALSE(mod.diverged);
+  CHECK(mod.final_attitude_error_rad / kDeg <= 0.01);
+  REQUIRE(mod.settled_at_s.has_value());
+  CHECK(*mod.settled_at_s <= ref.duration_s() + 5.0);
+  CHECK_FALSE(mod.singular_intervals_s.empty());
+  CHECK(mod.min_det_AAT < o.singular_threshold);
+  CHECK(mod.max_gimbal_rate_rad_s <= sc.gimbal_rate_max_rad_s);
+  // The approximate reference misses q_f by degrees, and so does the spacecraft that follows it.
+  const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle);
+  const ControlResult app = simulate_attitude_control(sc, J_actual(sc), sample_reference(sc, ApproximateTrajectory(sc, e), o.dt_s), q_f, o);
+  MESSAGE("approximate: final " << app.final_attitude_error_rad / kDeg << " deg");
+  CHECK(mod.final_attitude_error_rad < app.final_attitude_error_rad);
+  CHECK(app.final_attitude_error_rad / kDeg > 0.5);
+}
