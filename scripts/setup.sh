@@ -9,7 +9,7 @@ build_dir=${CMGATLAS_BUILD_DIR:-"$here/build"}
 packages=(
   build-essential cmake ninja-build ccache pkg-config git ca-certificates
   libeigen3-dev libcxxopts-dev doctest-dev libtomlplusplus-dev nlohmann-json3-dev
-  libtbb-dev libcgal-dev libassimp-dev coinor-libipopt-dev
+  libtbb-dev libcgal-dev libassimp-dev coinor-libipopt-dev liblapack-dev libblas-dev
 )
 
 # Node runs the glTF validator in the tests; Debian's nodejs and npm unless a Node is already there.
