@@ -36,6 +36,17 @@ inline Spacecraft table2_spacecraft() {
   return sc;
 }
 
+/// The paper's Table 5 spacecraft (the control simulation), written out here independently of the config presets.
+inline Spacecraft table5_spacecraft() {
+  Spacecraft sc;
+  sc.J_kgm2 = Eigen::Vector3d(0.66, 0.66, 1.0).asDiagonal();
+  sc.hw_Nms = 0.0576;
+  sc.gimbal_rate_max_rad_s = 4.0;
+  sc.gimbal_accel_max_rad_s2 = 4.0;
+  sc.theta0_rad = Eigen::Vector4d(30, -30, 30, -30) * (3.141592653589793 / 180.0);
+  return sc;
+}
+
 inline std::string read_text(const std::string& path) {
   std::ifstream in(path);
   std::ostringstream os;

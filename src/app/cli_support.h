@@ -41,6 +41,9 @@ OptimalOptions optimal_options_from(const cxxopts::ParseResult& r);
 /// The CPU model name from /proc/cpuinfo, or "unknown".
 std::string cpu_model();
 
+/// The shortest decimal text that reads back to exactly v (std::to_chars), for CSV and records.
+std::string shortest(double v);
+
 /// A number for JSON: null when absent.
 nlohmann::json opt(const std::optional<double>& v);
 

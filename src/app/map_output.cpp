@@ -11,11 +11,6 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-std::string num(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
 
 std::string sampling_note(const ManeuverMap& map) {
   const DirectionSet& d = map.directions;
@@ -43,37 +38,37 @@ std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal) {
       const ManeuverEstimate& e = m.estimate;
       const bool ok = e.status == EstimateStatus::kOk;
       const Eigen::Vector3d& ax = set.directions[d];
-      s += std::to_string(d) + "," + num(ax[0]) + "," + num(ax[1]) + "," + num(ax[2]) + ",";
-      s += (latlong ? num(set.latitude_deg[d]) + "," + num(set.longitude_deg[d]) : std::string(",")) + ",";
-      s += std::to_string(set.cells[d]) + "," + num(set.area_weights[d]) + "," + num(map.angles_deg[a]) + ",";
+      s += std::to_string(d) + "," + shortest(ax[0]) + "," + shortest(ax[1]) + "," + shortest(ax[2]) + ",";
+      s += (latlong ? shortest(set.latitude_deg[d]) + "," + shortest(set.longitude_deg[d]) : std::string(",")) + ",";
+      s += std::to_string(set.cells[d]) + "," + shortest(set.area_weights[d]) + "," + shortest(map.angles_deg[a]) + ",";
       s += std::string(to_string(map.mode)) + "," + std::string(to_string(e.status)) + ",";
       if (ok) {
-        for (double v : {e.T_s, e.T_gimbal_s, e.T_c_s, e.omega_c_rad_s, e.h_mag_Nms}) s += num(v) + ",";
+        for (double v : {e.T_s, e.T_gimbal_s, e.T_c_s, e.omega_c_rad_s, e.h_mag_Nms}) s += shortest(v) + ",";
       } else {
         s += ",,,,,";
       }
-      s += num(e.h_env_Nms) + "," + std::string(to_string(e.envelope_type)) + ",";
+      s += shortest(e.h_env_Nms) + "," + std::string(to_string(e.envelope_type)) + ",";
       if (ok) {
-        for (int i = 0; i < 4; ++i) s += num(e.theta_c_rad[i]) + ",";
-        s += num(e.gimbal_travel_rad) + ",";
+        for (int i = 0; i < 4; ++i) s += shortest(e.theta_c_rad[i]) + ",";
+        s += shortest(e.gimbal_travel_rad) + ",";
       } else {
         s += ",,,,,";
       }
-      s += (m.final_attitude_error_rad ? num(*m.final_attitude_error_rad * kRadToDeg) : std::string()) + ",";
-      s += (e.T_paper_mode_s ? num(*e.T_paper_mode_s) : std::string()) + ",";
-      s += std::to_string(e.evaluations) + "," + num(m.wall_time_s);
+      s += (m.final_attitude_error_rad ? shortest(*m.final_attitude_error_rad * kRadToDeg) : std::string()) + ",";
+      s += (e.T_paper_mode_s ? shortest(*e.T_paper_mode_s) : std::string()) + ",";
+      s += std::to_string(e.evaluations) + "," + shortest(m.wall_time_s);
       if (optimal) {
         s += "," + std::string(to_string(optimal->options.final_gimbals)) + "," + std::string(to_string(optimal->options.path));
         const auto& c = optimal->cells[a * set.directions.size() + d];
         if (c) {
           const bool solved = c->status != OptimalStatus::kFailed;
           s += "," + std::string(to_string(c->status)) + "," + c->solver_status + ",";
-          s += solved ? num(c->T_s) + "," + num(c->ratio) : std::string(",");
+          s += solved ? shortest(c->T_s) + "," + shortest(c->ratio) : std::string(",");
           s += "," + std::to_string(c->iterations) + "," + std::to_string(c->starts) + "," + std::to_string(c->best_start) + ",";
-          s += solved ? num(c->final_attitude_error_rad * kRadToDeg) + "," + num(c->max_bound_violation) + "," +
-                            num(c->max_defect) + "," + num(c->final_momentum_Nms)
+          s += solved ? shortest(c->final_attitude_error_rad * kRadToDeg) + "," + shortest(c->max_bound_violation) + "," +
+                            shortest(c->max_defect) + "," + shortest(c->final_momentum_Nms)
                       : std::string(",,,");
-          s += "," + num(c->wall_time_s);
+          s += "," + shortest(c->wall_time_s);
         } else {
           s += ",not_computed,,,,,,,,,,,";
         }

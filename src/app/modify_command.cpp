@@ -13,11 +13,6 @@
 namespace cmgatlas::app {
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
 
 constexpr const char* kHeader =
     "t_s,theta1_rad,theta2_rad,theta3_rad,theta4_rad,rate1_rad_s,rate2_rad_s,rate3_rad_s,rate4_rad_s,accel1_rad_s2,"
@@ -25,11 +20,11 @@ constexpr const char* kHeader =
 
 std::string row(double t, const Vector4d& th, const Vector4d& rt, const Vector4d& ac, const Eigen::Vector4d& q,
                 const Eigen::Vector3d& w) {
-  std::string s = num(t);
+  std::string s = shortest(t);
   for (const auto* v : {&th, &rt, &ac})
-    for (int i = 0; i < 4; ++i) s += "," + num((*v)[i]);
-  for (int i = 0; i < 4; ++i) s += "," + num(q[i]);
-  for (int i = 0; i < 3; ++i) s += "," + num(w[i]);
+    for (int i = 0; i < 4; ++i) s += "," + shortest((*v)[i]);
+  for (int i = 0; i < 4; ++i) s += "," + shortest(q[i]);
+  for (int i = 0; i < 3; ++i) s += "," + shortest(w[i]);
   return s + "\n";
 }
 

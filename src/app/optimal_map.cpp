@@ -1,5 +1,7 @@
 #include "app/optimal_map.h"
 
+#include "app/cli_support.h"
+
 #include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,11 +14,6 @@
 namespace cmgatlas::app {
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
 
 void write_all(int fd, const std::string& s) {
   size_t off = 0;
@@ -52,11 +49,11 @@ std::string serialize_cell(const OptimalCell& c) {
   std::string status = c.solver_status;
   for (char& ch : status)
     if (ch == ' ' || ch == '\n') ch = '_';
-  return std::to_string(static_cast<int>(c.status)) + " " + (status.empty() ? "-" : status) + " " + num(c.T_s) + " " +
-         num(c.T_approx_s) + " " + num(c.ratio) + " " + std::to_string(c.iterations) + " " +
+  return std::to_string(static_cast<int>(c.status)) + " " + (status.empty() ? "-" : status) + " " + shortest(c.T_s) + " " +
+         shortest(c.T_approx_s) + " " + shortest(c.ratio) + " " + std::to_string(c.iterations) + " " +
          std::to_string(c.total_iterations) + " " + std::to_string(c.starts) + " " + std::to_string(c.best_start) + " " +
-         num(c.wall_time_s) + " " + num(c.final_attitude_error_rad) + " " + num(c.max_bound_violation) + " " +
-         num(c.max_defect) + " " + num(c.final_momentum_Nms);
+         shortest(c.wall_time_s) + " " + shortest(c.final_attitude_error_rad) + " " + shortest(c.max_bound_violation) + " " +
+         shortest(c.max_defect) + " " + shortest(c.final_momentum_Nms);
 }
 
 OptimalCell deserialize_cell(const std::string& line) {

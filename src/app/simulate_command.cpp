@@ -13,11 +13,6 @@
 namespace cmgatlas::app {
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
-  return std::string(buf, r.ptr);
-}
 
 std::string control_csv(const ControlResult& r) {
   std::string s =
@@ -25,15 +20,15 @@ std::string control_csv(const ControlResult& r) {
       "rate1_rad_s,rate2_rad_s,rate3_rad_s,rate4_rad_s,q1,q2,q3,q4,q_ref1,q_ref2,q_ref3,q_ref4,error_deg,omega1_rad_s,"
       "omega2_rad_s,omega3_rad_s,omega_ref1_rad_s,omega_ref2_rad_s,omega_ref3_rad_s,det_AAT\n";
   for (const ControlSample& c : r.samples) {
-    s += num(c.t_s);
+    s += shortest(c.t_s);
     for (const auto* v : {&c.theta_rad, &c.rate_cmd_rad_s, &c.rate_rad_s})
-      for (int i = 0; i < 4; ++i) s += "," + num((*v)[i]);
+      for (int i = 0; i < 4; ++i) s += "," + shortest((*v)[i]);
     for (const auto* v : {&c.q, &c.q_ref})
-      for (int i = 0; i < 4; ++i) s += "," + num((*v)[i]);
-    s += "," + num(c.error_deg);
+      for (int i = 0; i < 4; ++i) s += "," + shortest((*v)[i]);
+    s += "," + shortest(c.error_deg);
     for (const auto* v : {&c.omega_rad_s, &c.omega_ref_rad_s})
-      for (int i = 0; i < 3; ++i) s += "," + num((*v)[i]);
-    s += "," + num(c.det_AAT) + "\n";
+      for (int i = 0; i < 3; ++i) s += "," + shortest((*v)[i]);
+    s += "," + shortest(c.det_AAT) + "\n";
   }
   return s;
 }
@@ -56,7 +51,7 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("epsilon")) s.control.epsilon = r["epsilon"].as<double>();
   if (s.control.reference != "modified" && s.control.reference != "approximate")
     throw InputError("--reference = " + s.control.reference + ": must be modified or approximate");
-  if (!(s.control.epsilon > 0.0)) throw InputError("--epsilon = " + num(s.control.epsilon) + ": must be > 0");
+  if (!(s.control.epsilon > 0.0)) throw InputError("--epsilon = " + shortest(s.control.epsilon) + ": must be > 0");
 
   const Spacecraft sc = to_spacecraft(s.spacecraft);
   const double angle = s.maneuver.angle_deg * std::numbers::pi / 180.0;
@@ -112,7 +107,7 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out) {
         << " s, J_r = J + Eq. 58, kp " << co.kp_Nm << ", kd " << co.kd_Nms_rad << ", epsilon " << co.epsilon << "\n"
         << "  final attitude error " << j["final_attitude_error_deg"].get<double>() << " deg, max tracking error "
         << j["max_tracking_error_deg"].get<double>() << " deg\n"
-        << "  within 0.01 deg of the target from t = " << (res.settled_at_s ? num(*res.settled_at_s) + " s" : "never") << "\n"
+        << "  within 0.01 deg of the target from t = " << (res.settled_at_s ? shortest(*res.settled_at_s) + " s" : "never") << "\n"
         << "  min det(AAT) " << res.min_det_AAT << " at t = " << res.t_min_det_s << " s; below " << co.singular_threshold << ":";
     for (const auto& [a, b] : res.singular_intervals_s) out << " [" << a << ", " << b << "] s";
     out << "\n  max gimbal rate " << res.max_gimbal_rate_rad_s << " rad/s; wrote " << (dir / "simulation.csv").string() << "\n";

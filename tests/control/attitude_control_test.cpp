@@ -16,15 +16,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-Spacecraft table5() {
-  Spacecraft sc;
-  sc.J_kgm2 = Eigen::Vector3d(0.66, 0.66, 1.0).asDiagonal();
-  sc.hw_Nms = 0.0576;
-  sc.gimbal_rate_max_rad_s = 4.0;
-  sc.gimbal_accel_max_rad_s2 = 4.0;
-  sc.theta0_rad = Vector4d(30, -30, 30, -30) * kDeg;
-  return sc;
-}
 
 Eigen::Matrix3d J_actual(const Spacecraft& sc) {  // Eq. 58
   return sc.J_kgm2 + (Eigen::Matrix3d() << 0.03, 0.01, 0.02, 0.01, 0.03, 0.01, 0.02, 0.01, 0.03).finished();
@@ -54,7 +45,7 @@ TEST_CASE("A# (Eq. 55) is the pseudo-inverse away from singularity and stays bou
 }
 
 TEST_CASE("Regulation from a small error converges for several axes (corrected sign of Eq. 53)") {
-  const Spacecraft sc = table5();
+  const Spacecraft sc = test::table5_spacecraft();
   ControlOptions o;
   o.settle_s = 15.0;
   for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1),
@@ -68,7 +59,7 @@ TEST_CASE("Regulation from a small error converges for several axes (corrected s
 }
 
 TEST_CASE("Eq. 53 with its printed sign is positive feedback: the same regulation diverges") {
-  const Spacecraft sc = table5();
+  const Spacecraft sc = test::table5_spacecraft();
   ControlOptions o;
   o.settle_s = 15.0;
   o.printed_sign = true;
@@ -78,7 +69,7 @@ TEST_CASE("Eq. 53 with its printed sign is positive feedback: the same regulatio
 }
 
 TEST_CASE("Table 5: tracking the modified reference reaches the target within 0.01° in 5 s, through a near-singular state") {
-  const Spacecraft sc = table5();
+  const Spacecraft sc = test::table5_spacecraft();
   const Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   const double angle = 30 * kDeg;
   const Quaternion q_f = quaternion_from_axis_angle(axis, angle);

@@ -94,12 +94,7 @@ TEST_CASE("A time-optimal CMG maneuver is found, verified independently, and no 
 
 TEST_CASE("The modified trajectory (Section 5.1) keeps T, reaches q_f within 0.01° verified, and respects the bounds") {
   // Table 5's spacecraft and maneuver: 30° about z.
-  Spacecraft sc;
-  sc.J_kgm2 = Eigen::Vector3d(0.66, 0.66, 1.0).asDiagonal();
-  sc.hw_Nms = 0.0576;
-  sc.gimbal_rate_max_rad_s = 4.0;
-  sc.gimbal_accel_max_rad_s2 = 4.0;
-  sc.theta0_rad = Vector4d(30, -30, 30, -30) * kDeg;
+  const Spacecraft sc = test::table5_spacecraft();
   const ModifiedTrajectory m = modify_trajectory(sc, Eigen::Vector3d::UnitZ(), 30 * kDeg);
   REQUIRE(m.status == OptimalStatus::kOk);
   CHECK(m.T_case == "kept_T");
