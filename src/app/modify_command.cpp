@@ -13,7 +13,6 @@
 namespace cmgatlas::app {
 namespace {
 
-
 constexpr const char* kHeader =
     "t_s,theta1_rad,theta2_rad,theta3_rad,theta4_rad,rate1_rad_s,rate2_rad_s,rate3_rad_s,rate4_rad_s,accel1_rad_s2,"
     "accel2_rad_s2,accel3_rad_s2,accel4_rad_s2,q1,q2,q3,q4,omega1_rad_s,omega2_rad_s,omega3_rad_s\n";

@@ -14,7 +14,6 @@
 namespace cmgatlas::app {
 namespace {
 
-
 void write_all(int fd, const std::string& s) {
   size_t off = 0;
   while (off < s.size()) {

@@ -13,7 +13,6 @@
 namespace cmgatlas::app {
 namespace {
 
-
 std::string control_csv(const ControlResult& r) {
   std::string s =
       "t_s,theta1_rad,theta2_rad,theta3_rad,theta4_rad,rate_cmd1_rad_s,rate_cmd2_rad_s,rate_cmd3_rad_s,rate_cmd4_rad_s,"
