@@ -23,6 +23,7 @@ find_package(Threads REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(cxxopts REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(PkgConfig REQUIRED)
 
 include(cmake/embed.cmake)
 
@@ -30,6 +31,7 @@ include(cmake/embed.cmake)
 include(CTest)
 
 add_subdirectory(src)
+add_subdirectory(render)
 
 if(BUILD_TESTING)
   find_package(doctest REQUIRED)

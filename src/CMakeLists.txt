@@ -39,7 +39,7 @@ add_library(cmgatlas_mesh STATIC
 add_library(cmgatlas::mesh ALIAS cmgatlas_mesh)
 target_link_libraries(cmgatlas_mesh PUBLIC cmgatlas::maneuver PRIVATE CGAL::CGAL assimp::assimp)
 
-find_package(PkgConfig REQUIRED)
+
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
 add_library(cmgatlas_optimal STATIC
   optimal/double_integrator.cpp
@@ -70,10 +70,12 @@ add_library(cmgatlas_app STATIC
   app/modify_command.cpp
   app/optimal_command.cpp
   app/optimal_map.cpp
+  app/render_command.cpp
   app/simulate_command.cpp
+  app/timemap_source.cpp
   ${published_values_cpp})
 add_library(cmgatlas::app ALIAS cmgatlas_app)
-target_link_libraries(cmgatlas_app PUBLIC cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control nlohmann_json::nlohmann_json cxxopts::cxxopts)
+target_link_libraries(cmgatlas_app PUBLIC cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render nlohmann_json::nlohmann_json cxxopts::cxxopts)
 
 add_executable(cmgatlas app/main.cpp)
 target_link_libraries(cmgatlas PRIVATE cmgatlas::app)

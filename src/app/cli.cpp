@@ -26,6 +26,8 @@ commands:
   merge --out DIR SHARD_DIR...  join `map --shard K/N` outputs into one map
   mesh envelope|singular|timemap|all [--map DIR] [--format glb,obj,stl,ply]
                                 meshes with checks, exported through assimp
+  render envelope|singular|timemap [--view iso] [--size 1600x1200] [--dpi 300] [--out FILE.png]
+                                offscreen figures (OSMesa, Dear ImGui)
   bench approx                  speed of the approximate method against Table 4
   config --print [--preset table2|table5]
                                 print a built-in scenario as TOML
@@ -62,7 +64,8 @@ int run(int argc, char** argv, std::ostream& out) {
   if (command == "merge") return merge_command(args, out);
   if (command == "modify") return modify_command(args, out);
   if (command == "simulate") return simulate_command(args, out);
-  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, optimal, modify, simulate, merge, mesh, bench or config");
+  if (command == "render") return render_command(args, out);
+  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, optimal, modify, simulate, merge, mesh, render, bench or config");
 }
 
 }  // namespace cmgatlas::app

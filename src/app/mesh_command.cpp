@@ -9,6 +9,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
+#include "app/timemap_source.h"
 #include "cmg/envelope.h"
 #include "cmg/input_error.h"
 #include "maneuver/maneuver_map.h"
@@ -17,128 +18,6 @@
 #include "mesh/surface_meshes.h"
 
 namespace cmgatlas::app {
-namespace {
-
-// One angle of a map, as the time-map mesh needs it.
-struct Series {
-  std::vector<Eigen::Vector3d> directions;
-  std::vector<double> values;
-  std::vector<double> latitude_deg, longitude_deg;
-};
-
-struct AngleSlice {
-  double angle_deg = 0.0;
-  Series approx;                     ///< T [s] of the approximate method
-  Series optimal, ratio;             ///< T [s] and T/T_approx where the map has verified optimal solutions
-  int failed = 0;
-};
-
-void push(Series& s, const Eigen::Vector3d& d, double v, const std::string& lat, const std::string& lon) {
-  s.directions.push_back(d);
-  s.values.push_back(v);
-  if (!lat.empty()) {
-    s.latitude_deg.push_back(std::stod(lat));
-    s.longitude_deg.push_back(std::stod(lon));
-  }
-}
-
-// Reads the per-direction CSV that `cmgatlas map` writes.
-std::vector<AngleSlice> read_map_csv(const std::filesystem::path& dir) {
-  const std::filesystem::path path = dir / "map.csv";
-  std::ifstream in(path);
-  if (!in) throw InputError("--map = " + dir.string() + ": no map.csv there (write one with cmgatlas map --out DIR)");
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> header = split_csv_line(line);
-  std::map<std::string, size_t> col;
-  for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
-  for (const char* k : {"axis_x", "axis_y", "axis_z", "angle_deg", "status", "T_s", "latitude_deg", "longitude_deg"})
-    if (!col.count(k)) throw InputError("--map = " + path.string() + ": column " + k + " is missing");
-  std::map<double, AngleSlice> slices;
-  int row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    const std::vector<std::string> f = split_csv_line(line);
-    if (f.size() != header.size())
-      throw InputError("--map = " + path.string() + ": row " + std::to_string(row) + " has " + std::to_string(f.size()) +
-                       " fields, expected " + std::to_string(header.size()));
-    try {
-      const double angle = std::stod(f[col["angle_deg"]]);
-      AngleSlice& s = slices[angle];
-      s.angle_deg = angle;
-      if (f[col["status"]] != "ok") {
-        ++s.failed;
-        continue;
-      }
-      const Eigen::Vector3d d(std::stod(f[col["axis_x"]]), std::stod(f[col["axis_y"]]), std::stod(f[col["axis_z"]]));
-      const std::string& lat = f[col["latitude_deg"]];
-      const std::string& lon = f[col["longitude_deg"]];
-      push(s.approx, d, std::stod(f[col["T_s"]]), lat, lon);
-      if (col.count("optimal_status") && f[col["optimal_status"]] == "ok") {
-        push(s.optimal, d, std::stod(f[col["optimal_T_s"]]), lat, lon);
-        push(s.ratio, d, std::stod(f[col["optimal_ratio"]]), lat, lon);
-      }
-    } catch (const std::logic_error&) {
-      throw InputError("--map = " + path.string() + ": row " + std::to_string(row) + " has a malformed number");
-    }
-  }
-  std::vector<AngleSlice> out;
-  for (auto& [a, s] : slices) out.push_back(std::move(s));
-  return out;
-}
-
-std::vector<AngleSlice> slices_of(const ManeuverMap& map) {
-  std::vector<AngleSlice> out;
-  const DirectionSet& set = map.directions;
-  for (size_t a = 0; a < map.angles_deg.size(); ++a) {
-    AngleSlice s;
-    s.angle_deg = map.angles_deg[a];
-    for (size_t d = 0; d < set.directions.size(); ++d) {
-      const ManeuverEstimate& e = map.at(a, d).estimate;
-      if (e.status != EstimateStatus::kOk) {
-        ++s.failed;
-        continue;
-      }
-      s.approx.directions.push_back(set.directions[d]);
-      s.approx.values.push_back(e.T_s);
-      if (!set.latitude_deg.empty()) {
-        s.approx.latitude_deg.push_back(set.latitude_deg[d]);
-        s.approx.longitude_deg.push_back(set.longitude_deg[d]);
-      }
-    }
-    out.push_back(std::move(s));
-  }
-  return out;
-}
-
-// The latitude × longitude grid of T for 2-D heat maps: a row per latitude, a column per longitude; the poles'
-// single direction fills their whole row.
-std::string latlong_grid_csv(const Series& s) {
-  std::map<double, std::map<double, double>> grid;
-  std::vector<double> lons;
-  for (size_t i = 0; i < s.values.size(); ++i) {
-    grid[s.latitude_deg[i]][s.longitude_deg[i]] = s.values[i];
-    if (std::abs(s.latitude_deg[i]) < 90.0) lons.push_back(s.longitude_deg[i]);
-  }
-  std::sort(lons.begin(), lons.end());
-  lons.erase(std::unique(lons.begin(), lons.end()), lons.end());
-  std::ostringstream o;
-  o << std::setprecision(17) << "latitude_deg\\longitude_deg";
-  for (double l : lons) o << "," << l;
-  o << "\n";
-  for (const auto& [lat, row] : grid) {
-    o << lat;
-    for (double l : lons) {
-      const auto it = std::abs(lat) >= 90.0 ? row.begin() : row.find(l);
-      o << ",";
-      if (it != row.end()) o << it->second;
-    }
-    o << "\n";
-  }
-  return o.str();
-}
-
-}  // namespace
 
 int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options("cmgatlas mesh", "Meshes (CGAL) and their export (assimp): envelope, singular surfaces, time maps");
@@ -177,15 +56,12 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
   const double hw = s.spacecraft.hw_Nms;
   const bool want_env = what == "envelope" || what == "all", want_sing = what == "singular" || what == "all",
              want_time = what == "timemap" || what == "all";
-  std::vector<AngleSlice> slices;
+  std::vector<TimemapSlice> slices;
   if (want_time) {
     if (r.count("map")) {
-      slices = read_map_csv(r["map"].as<std::string>());
+      slices = read_timemap_slices(r["map"].as<std::string>());
     } else {
-      MapOptions mo;
-      mo.with_attitude_error = false;
-      slices = slices_of(maneuver_time_map(to_spacecraft(s.spacecraft), make_direction_set(s.map.grid, "map.grid"),
-                                           s.map.angles_deg, mo));
+      slices = compute_timemap_slices(s);
     }
   }
   const std::filesystem::path dir = r["out"].as<std::string>();
@@ -236,26 +112,22 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
     note_files(files);
     for (const MeshData& m : parts) record(m, check_mesh(m, false), files, std::nullopt, std::nullopt);
   }
-  for (const AngleSlice& sl : slices) {
+  for (const TimemapSlice& sl : slices) {
     std::ostringstream angle;
     angle << sl.angle_deg << "deg";
     // Approximate and optimal maps of one angle share one colour range, so that a figure can set them side by side.
-    ColorRange T_range{INFINITY, -INFINITY};
-    for (const Series* ser : {&sl.approx, &sl.optimal})
-      for (double v : ser->values) T_range.lo = std::min(T_range.lo, v), T_range.hi = std::max(T_range.hi, v);
+    const ColorRange T_range = timemap_range(sl, "approx"), ratio_range = timemap_range(sl, "ratio");
     struct Item {
-      const Series* series;
+      const TimemapSeries* series;
       const char* kind;
       const char* scalar;
       ColorRange range;
     };
-    ColorRange ratio_range{INFINITY, -INFINITY};
-    for (double v : sl.ratio.values) ratio_range.lo = std::min(ratio_range.lo, v), ratio_range.hi = std::max(ratio_range.hi, v);
     const Item items[] = {{&sl.approx, "approx", "T_s", T_range},
                           {&sl.optimal, "optimal", "T_s", T_range},
                           {&sl.ratio, "ratio", "ratio", ratio_range}};
     for (const Item& it : items) {
-      const Series& ser = *it.series;
+      const TimemapSeries& ser = *it.series;
       if (ser.values.empty() && std::string(it.kind) != "approx") continue;
       if (ser.directions.size() < 4)
         throw InputError("--map: the " + std::string(it.kind) + " map at " + angle.str() + " has fewer than 4 successful directions");

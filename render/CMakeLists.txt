@@ -1,0 +1,16 @@
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+# Dear ImGui: Debian's static libimgui (and the stb it needs) through pkg-config; only overlay.cpp includes it.
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
+
+add_library(cmgatlas_render STATIC
+  camera.cpp
+  figure.cpp
+  gl_context.cpp
+  gl_functions.cpp
+  overlay.cpp
+  png_writer.cpp)
+add_library(cmgatlas::render ALIAS cmgatlas_render)
+target_include_directories(cmgatlas_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${OSMESA_INCLUDE_DIR})
+# libOSMesa is opened with dlopen at run time, so a missing OSMesa is reported, not a load failure.
+target_link_libraries(cmgatlas_render PUBLIC cmgatlas::mesh PRIVATE PkgConfig::IMGUI PkgConfig::PNG ${CMAKE_DL_LIBS})

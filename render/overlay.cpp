@@ -1,0 +1,186 @@
+#include "render/overlay.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include <imgui.h>
+
+#include "render/figure.h"
+#include "render/gl_functions.h"
+
+namespace cmgatlas::render {
+
+GLuint link_program(const Gl& gl, const char* vs, const char* fs);
+
+namespace {
+
+constexpr const char* kUiVs = R"(#version 330 core
+layout(location = 0) in vec2 a_pos;
+layout(location = 1) in vec2 a_uv;
+layout(location = 2) in vec4 a_color;
+uniform mat4 u_proj;
+out vec2 v_uv;
+out vec4 v_color;
+void main() { v_uv = a_uv; v_color = a_color; gl_Position = u_proj * vec4(a_pos, 0.0, 1.0); }
+)";
+constexpr const char* kUiFs = R"(#version 330 core
+in vec2 v_uv;
+in vec4 v_color;
+uniform sampler2D u_tex;
+out vec4 frag;
+void main() { frag = v_color * texture(u_tex, v_uv); }
+)";
+
+ImU32 rgb(const std::array<std::uint8_t, 3>& c) { return IM_COL32(c[0], c[1], c[2], 255); }
+
+}  // namespace
+
+OverlayLayout overlay_layout(const FigureSpec& spec) {
+  OverlayLayout l;
+  const int W = spec.width_px, H = spec.height_px;
+  l.font_px = std::max(6.0, spec.font_pt * spec.dpi / 72.0);
+  const int pad = static_cast<int>(std::lround(0.6 * l.font_px));
+  const int title_h = spec.title.empty() ? 0 : static_cast<int>(std::lround(1.6 * l.font_px));
+  const int caption_h = spec.caption.empty() ? 0 : static_cast<int>(std::lround(1.6 * l.font_px));
+  l.title_y = pad;
+  l.caption_y = H - caption_h;
+  l.scene_x = 0;
+  l.scene_y = title_h + pad;
+  l.scene_h = std::max(1, H - l.scene_y - caption_h - pad);
+  int right = 0;
+  if (spec.colorbar) {
+    l.has_colorbar = true;
+    l.bar_w = std::max(4, static_cast<int>(std::lround(0.9 * l.font_px)));
+    const int label_w = static_cast<int>(std::lround(4.5 * l.font_px));
+    right = l.bar_w + label_w + 2 * pad;
+    l.bar_x = W - right + pad;
+    l.bar_y = l.scene_y + static_cast<int>(std::lround(2.0 * l.font_px));
+    l.bar_h = std::max(4, l.scene_h - static_cast<int>(std::lround(3.5 * l.font_px)));
+  }
+  l.scene_w = std::max(1, W - right);
+  l.triad_len = static_cast<int>(std::lround(0.07 * std::min(l.scene_w, l.scene_h) + 1.5 * l.font_px));
+  l.triad_x = pad + l.triad_len + static_cast<int>(l.font_px);
+  l.triad_y = l.scene_y + l.scene_h - l.triad_len - static_cast<int>(l.font_px);
+  return l;
+}
+
+OverlayRenderer::OverlayRenderer(const Gl& gl) : gl_(gl), program_(link_program(gl, kUiVs, kUiFs)) {}
+
+OverlayRenderer::~OverlayRenderer() { gl_.DeleteProgram(program_); }
+
+void OverlayRenderer::draw(const FigureSpec& spec, const OverlayLayout& l, const Camera& cam) {
+  const std::string font = overlay_font_path();
+  if (font.empty()) throw std::runtime_error("the overlay font is missing: apt-get install fonts-dejavu-core");
+  IMGUI_CHECKVERSION();
+  ImGuiContext* ctx = ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;
+  io.LogFilename = nullptr;
+  io.DisplaySize = ImVec2(static_cast<float>(spec.width_px), static_cast<float>(spec.height_px));
+  io.DeltaTime = 1.0f / 60.0f;
+  ImFontConfig cfg;
+  cfg.OversampleH = 2;
+  ImFont* f = io.Fonts->AddFontFromFileTTF(font.c_str(), static_cast<float>(l.font_px), &cfg);
+  unsigned char* pixels = nullptr;
+  int tw = 0, th = 0;
+  io.Fonts->GetTexDataAsRGBA32(&pixels, &tw, &th);
+  GLuint tex = 0;
+  gl_.GenTextures(1, &tex);
+  gl_.BindTexture(GL_TEXTURE_2D, tex);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, tw, th, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
+  io.Fonts->SetTexID(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(tex)));
+
+  ImGui::NewFrame();
+  ImDrawList* d = ImGui::GetForegroundDrawList();
+  const ImU32 ink = IM_COL32(20, 20, 20, 255);
+  const float fs = static_cast<float>(l.font_px), lw = std::max(1.0f, fs / 10.0f);
+  auto text_centred = [&](const std::string& s, float cx, float y) {
+    const ImVec2 sz = f->CalcTextSizeA(fs, 1e9f, 0.0f, s.c_str());
+    d->AddText(f, fs, ImVec2(std::round(cx - 0.5f * sz.x), y), ink, s.c_str());
+  };
+  if (!spec.title.empty()) text_centred(spec.title, 0.5f * spec.width_px, static_cast<float>(l.title_y));
+  if (!spec.caption.empty()) text_centred(spec.caption, 0.5f * spec.width_px, static_cast<float>(l.caption_y));
+  if (spec.axes_triad) {
+    const ImVec2 o(static_cast<float>(l.triad_x), static_cast<float>(l.triad_y));
+    const ImU32 colours[3] = {IM_COL32(200, 40, 40, 255), IM_COL32(30, 150, 50, 255), IM_COL32(40, 70, 210, 255)};
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d v = cam.world_to_view * Eigen::Vector3d::Unit(i);
+      const ImVec2 tip(o.x + static_cast<float>(v.x() * l.triad_len), o.y - static_cast<float>(v.y() * l.triad_len));
+      d->AddLine(o, tip, colours[i], 2.0f * lw);
+      const std::string& label = spec.axis_labels[i];
+      const ImVec2 sz = f->CalcTextSizeA(fs, 1e9f, 0.0f, label.c_str());
+      const float ex = static_cast<float>(v.x()), ey = -static_cast<float>(v.y());
+      const float norm = std::max(1e-3f, std::sqrt(ex * ex + ey * ey));
+      d->AddText(f, fs, ImVec2(tip.x + (0.5f * sz.x + 0.3f * fs) * ex / norm - 0.5f * sz.x, tip.y + 0.9f * fs * ey / norm - 0.5f * sz.y),
+                 colours[i], label.c_str());
+    }
+  }
+  if (spec.colorbar && l.has_colorbar) {
+    const ColorbarSpec& cb = *spec.colorbar;
+    const float x0 = static_cast<float>(l.bar_x), x1 = x0 + l.bar_w, y0 = static_cast<float>(l.bar_y), y1 = y0 + l.bar_h;
+    const int n = 64;
+    for (int k = 0; k < n; ++k) {  // top = hi
+      const float ya = y0 + (y1 - y0) * k / n, yb = y0 + (y1 - y0) * (k + 1) / n;
+      const ImU32 ca = rgb(cb.colormap(1.0 - static_cast<double>(k) / n)), cbot = rgb(cb.colormap(1.0 - static_cast<double>(k + 1) / n));
+      d->AddRectFilledMultiColor(ImVec2(x0, ya), ImVec2(x1, yb + 0.5f), ca, ca, cbot, cbot);
+    }
+    d->AddRect(ImVec2(x0, y0), ImVec2(x1, y1), ink, 0.0f, 0, lw);
+    const std::vector<double> ticks = nice_ticks(cb.range.lo, cb.range.hi, 5);
+    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
+    for (double t : ticks) {
+      const float y = y1 - static_cast<float>(cb.range.normalise(t)) * (y1 - y0);
+      d->AddLine(ImVec2(x1, y), ImVec2(x1 + 0.4f * fs, y), ink, lw);
+      d->AddText(f, fs, ImVec2(x1 + 0.6f * fs, y - 0.5f * fs), ink, tick_label(t, step).c_str());
+    }
+    const ImVec2 sz = f->CalcTextSizeA(fs, 1e9f, 0.0f, cb.label.c_str());
+    d->AddText(f, fs, ImVec2(std::round(0.5f * (x0 + x1) - 0.5f * sz.x + 0.5f * fs), y0 - 1.5f * fs), ink, cb.label.c_str());
+  }
+  ImGui::Render();
+
+  // ImDrawData through a small GL 3.3 pipeline: alpha blending, scissored, pixel-exact orthographic projection.
+  const ImDrawData* dd = ImGui::GetDrawData();
+  gl_.Enable(GL_BLEND);
+  gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  gl_.Disable(GL_DEPTH_TEST);
+  gl_.Enable(GL_SCISSOR_TEST);
+  gl_.UseProgram(program_);
+  const float W = io.DisplaySize.x, H = io.DisplaySize.y;
+  const float proj[16] = {2.0f / W, 0, 0, 0, 0, -2.0f / H, 0, 0, 0, 0, -1, 0, -1, 1, 0, 1};
+  gl_.UniformMatrix4fv(gl_.GetUniformLocation(program_, "u_proj"), 1, GL_FALSE, proj);
+  gl_.Uniform1i(gl_.GetUniformLocation(program_, "u_tex"), 0);
+  gl_.ActiveTexture(GL_TEXTURE0);
+  GLuint vao, vbo, ibo;
+  gl_.GenVertexArrays(1, &vao);
+  gl_.BindVertexArray(vao);
+  gl_.GenBuffers(1, &vbo);
+  gl_.GenBuffers(1, &ibo);
+  gl_.BindBuffer(GL_ARRAY_BUFFER, vbo);
+  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
+  gl_.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert), reinterpret_cast<void*>(offsetof(ImDrawVert, pos)));
+  gl_.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert), reinterpret_cast<void*>(offsetof(ImDrawVert, uv)));
+  gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(ImDrawVert), reinterpret_cast<void*>(offsetof(ImDrawVert, col)));
+  for (GLuint a = 0; a < 3; ++a) gl_.EnableVertexAttribArray(a);
+  for (int n = 0; n < dd->CmdListsCount; ++n) {
+    const ImDrawList* cl = dd->CmdLists[n];
+    gl_.BufferData(GL_ARRAY_BUFFER, cl->VtxBuffer.Size * static_cast<GLsizeiptr>(sizeof(ImDrawVert)), cl->VtxBuffer.Data, GL_STREAM_DRAW);
+    gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, cl->IdxBuffer.Size * static_cast<GLsizeiptr>(sizeof(ImDrawIdx)), cl->IdxBuffer.Data, GL_STREAM_DRAW);
+    for (const ImDrawCmd& cmd : cl->CmdBuffer) {
+      const ImVec4 r = cmd.ClipRect;
+      gl_.Scissor(static_cast<GLint>(r.x), static_cast<GLint>(H - r.w), static_cast<GLsizei>(r.z - r.x), static_cast<GLsizei>(r.w - r.y));
+      gl_.BindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<intptr_t>(cmd.GetTexID())));
+      gl_.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(cmd.ElemCount), sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT,
+                       reinterpret_cast<void*>(static_cast<intptr_t>(cmd.IdxOffset * sizeof(ImDrawIdx))));
+    }
+  }
+  gl_.Disable(GL_SCISSOR_TEST);
+  gl_.DeleteBuffers(1, &vbo);
+  gl_.DeleteBuffers(1, &ibo);
+  gl_.DeleteVertexArrays(1, &vao);
+  gl_.DeleteTextures(1, &tex);
+  ImGui::DestroyContext(ctx);
+}
+
+}  // namespace cmgatlas::render

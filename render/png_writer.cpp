@@ -1,0 +1,66 @@
+#include "render/png_writer.h"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <stdexcept>
+
+#include <png.h>
+
+namespace cmgatlas::render {
+
+void write_png(const std::string& path, const Image& img, double dpi) {
+  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "wb"), &std::fclose);
+  if (!f) throw std::runtime_error("cannot write " + path);
+  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info) throw std::runtime_error("libpng could not start");
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_write_struct(&png, &info);
+    throw std::runtime_error("libpng failed writing " + path);
+  }
+  png_init_io(png, f.get());
+  png_set_IHDR(png, info, img.width, img.height, 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
+               PNG_FILTER_TYPE_DEFAULT);
+  const auto ppm = static_cast<png_uint_32>(std::lround(dpi / 0.0254));
+  png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
+  png_set_compression_level(png, 3);  // fast: a 1600×1200 figure is written well under 0.1 s
+  png_write_info(png, info);
+  for (int y = 0; y < img.height; ++y)
+    png_write_row(png, const_cast<png_bytep>(img.rgba.data() + static_cast<size_t>(y) * img.width * 4));
+  png_write_end(png, nullptr);
+  png_destroy_write_struct(&png, &info);
+}
+
+Image read_png(const std::string& path, double* dpi) {
+  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) throw std::runtime_error("cannot read " + path);
+  png_structp png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  png_infop info = png ? png_create_info_struct(png) : nullptr;
+  if (!png || !info) throw std::runtime_error("libpng could not start");
+  if (setjmp(png_jmpbuf(png))) {
+    png_destroy_read_struct(&png, &info, nullptr);
+    throw std::runtime_error("libpng failed reading " + path);
+  }
+  png_init_io(png, f.get());
+  png_read_info(png, info);
+  png_set_expand(png);
+  png_set_strip_16(png);
+  png_set_gray_to_rgb(png);
+  png_set_add_alpha(png, 0xff, PNG_FILLER_AFTER);
+  png_read_update_info(png, info);
+  Image img;
+  img.width = static_cast<int>(png_get_image_width(png, info));
+  img.height = static_cast<int>(png_get_image_height(png, info));
+  img.rgba.resize(static_cast<size_t>(img.width) * img.height * 4);
+  for (int y = 0; y < img.height; ++y) png_read_row(png, img.rgba.data() + static_cast<size_t>(y) * img.width * 4, nullptr);
+  if (dpi) {
+    png_uint_32 xr = 0, yr = 0;
+    int unit = 0;
+    *dpi = png_get_pHYs(png, info, &xr, &yr, &unit) && unit == PNG_RESOLUTION_METER ? xr * 0.0254 : 0.0;
+  }
+  png_destroy_read_struct(&png, &info, nullptr);
+  return img;
+}
+
+}  // namespace cmgatlas::render

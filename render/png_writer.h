@@ -1,0 +1,21 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace cmgatlas::render {
+
+/// An RGBA8 image, rows top to bottom.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;
+};
+
+/// Writes a PNG with a pHYs chunk for `dpi` (pixels per metre = dpi / 0.0254). Throws std::runtime_error.
+void write_png(const std::string& path, const Image& image, double dpi);
+
+/// Reads an 8-bit RGBA/RGB PNG (for golden-image tests). Throws std::runtime_error.
+Image read_png(const std::string& path, double* dpi = nullptr);
+
+}  // namespace cmgatlas::render

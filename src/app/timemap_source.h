@@ -1,0 +1,41 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "config/scenario.h"
+#include "mesh/colormap.h"
+
+namespace cmgatlas::app {
+
+/// Values over the successful directions of one angle.
+struct TimemapSeries {
+  std::vector<Eigen::Vector3d> directions;
+  std::vector<double> values;
+  std::vector<double> latitude_deg, longitude_deg;  ///< latlong maps only
+};
+
+/// One angle of a map, as the time-map meshes and figures need it.
+struct TimemapSlice {
+  double angle_deg = 0.0;
+  TimemapSeries approx;          ///< T [s] of the approximate method
+  TimemapSeries optimal, ratio;  ///< T [s] and T/T_approx where the map has verified optimal solutions
+  int failed = 0;
+};
+
+/// Reads DIR/map.csv as `cmgatlas map --out DIR` writes it; throws InputError naming the file and row.
+std::vector<TimemapSlice> read_timemap_slices(const std::filesystem::path& dir);
+
+/// The scenario's approximate map (map.grid, map.angles_deg), computed now.
+std::vector<TimemapSlice> compute_timemap_slices(const Scenario& scenario);
+
+/// The colour range of a figure: for "approx" and "optimal" the range of both (shared by the pair), for "ratio" its own.
+ColorRange timemap_range(const TimemapSlice& slice, const std::string& kind);
+
+/// The latitude × longitude grid of values for 2-D heat maps (a row per latitude; the poles fill their row).
+std::string latlong_grid_csv(const TimemapSeries& series);
+
+}  // namespace cmgatlas::app
