@@ -115,12 +115,14 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
   }
   const double raw = (hi - lo) / target;
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  // The nice step whose tick count is closest to the target (the larger step on a tie).
   double step = mag;
-  for (double m : {1.0, 2.0, 2.5, 5.0, 10.0})
-    if (m * mag >= raw) {
-      step = m * mag;
-      break;
-    }
+  int best = 1 << 30;
+  for (double m : {0.5, 1.0, 2.0, 2.5, 5.0, 10.0}) {
+    const double st = m * mag;
+    const int count = static_cast<int>(std::floor(hi / st + 1e-9) - std::ceil(lo / st - 1e-9)) + 1;
+    if (std::abs(count - target) <= best) best = std::abs(count - target), step = st;
+  }
   for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step)
     ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
   return ticks;

@@ -33,6 +33,9 @@ cmgatlas_test(optimal_tests
 cmgatlas_test(control_tests
   SOURCES control/attitude_control_test.cpp
   LIBS cmgatlas::control cmgatlas::optimal)
+cmgatlas_test(render_tests
+  SOURCES render/camera_test.cpp render/figure_test.cpp
+  LIBS cmgatlas::render)
 cmgatlas_test(app_tests
   SOURCES app/cli_test.cpp
   LIBS nlohmann_json::nlohmann_json)

@@ -2,6 +2,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <numbers>
 
 #include "app/cli_support.h"
@@ -10,7 +11,9 @@
 #include "cmg/input_error.h"
 #include "maneuver/approximate.h"
 #include "maneuver/maneuver_map.h"
+#include "mesh/surface_meshes.h"
 #include "optimal/time_optimal.h"
+#include "render/figure.h"
 
 namespace cmgatlas::app {
 namespace {
@@ -210,17 +213,83 @@ int bench_optimal(const std::vector<std::string>& args, std::ostream& out) {
   return 0;
 }
 
+int bench_render(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options("cmgatlas bench render",
+                           "Wall time of a full figure (meshes, overlays, MSAA resolve, read-back, PNG write), against a "
+                           "same-run baseline without MSAA");
+  options.add_options()
+      ("size", "WIDTHxHEIGHT", cxxopts::value<std::string>()->default_value("1600x1200"))
+      ("repeat", "renders to time (the median is reported)", cxxopts::value<int>()->default_value("5"))
+      ("json", "print JSON")
+      ("h,help", "this help");
+  const auto r = parse_options(options, "cmgatlas bench render", args);
+  if (r.count("help")) return out << options.help(), 0;
+  const int repeat = r["repeat"].as<int>();
+  if (repeat < 1 || repeat > 100) throw InputError("--repeat: must be in [1, 100]");
+  const std::string size = r["size"].as<std::string>();
+  render::FigureSpec spec;
+  try {
+    spec.width_px = std::stoi(size.substr(0, size.find('x')));
+    spec.height_px = std::stoi(size.substr(size.find('x') + 1));
+  } catch (const std::logic_error&) {
+    throw InputError("--size = " + size + ": expected WIDTHxHEIGHT");
+  }
+  // Over 100k triangles: the envelope at level 6 (81 920) and the singular parts at 64 cells per part.
+  const double hw = 0.05;
+  std::vector<MeshData> meshes = singular_meshes(hw, 64);
+  meshes.push_back(envelope_mesh(hw, 6));
+  size_t triangles = 0;
+  for (const MeshData& m : meshes) {
+    spec.layers.push_back({&m, m.kind == "envelope" ? 0.3f : 1.0f});
+    triangles += m.faces.size();
+  }
+  spec.position_scale = 1 / hw;
+  spec.title = "bench: envelope over the singular surfaces";
+  spec.caption = "overlays: title, caption, axes triad, colorbar";
+  spec.colorbar = render::ColorbarSpec{Colormap::by_name("viridis"), ColorRange{0.0, 1.0}, "value [-]"};
+  spec.axis_labels = {"hx/hw", "hy/hw", "hz/hw"};
+  render::FigureRenderer renderer;
+  const std::string path = (std::filesystem::temp_directory_path() / "cmgatlas_bench_render.png").string();
+  auto time_renders = [&](int samples) {
+    spec.msaa_samples = samples;
+    std::vector<double> t;
+    for (int i = 0; i < repeat; ++i) {
+      const double t0 = now_s();
+      render::write_png(path, renderer.render(spec), spec.dpi);
+      t.push_back(now_s() - t0);
+    }
+    std::filesystem::remove(path);
+    return median_p90(t);
+  };
+  const auto [msaa_med, msaa_p90] = time_renders(4);
+  const auto [base_med, base_p90] = time_renders(0);
+  const nlohmann::json j = {{"width_px", spec.width_px}, {"height_px", spec.height_px}, {"triangles", triangles},
+                            {"median_s", msaa_med}, {"p90_s", msaa_p90}, {"no_msaa_median_s", base_med},
+                            {"msaa_cost_ratio", msaa_med / base_med}, {"gl_renderer", renderer.gl_renderer()},
+                            {"cpu", cpu_model()}};
+  if (r.count("json")) {
+    out << j.dump(2) << "\n";
+    return 0;
+  }
+  out << "bench render: " << spec.width_px << "x" << spec.height_px << ", " << triangles << " triangles, overlays, 4x MSAA, "
+      << "PNG write; " << renderer.gl_renderer() << ", CPU " << cpu_model() << "\n"
+      << "  median " << msaa_med << " s, p90 " << msaa_p90 << " s over " << repeat << " renders (target: under 1 s)\n"
+      << "  without MSAA (same run): median " << base_med << " s; MSAA costs " << msaa_med / base_med << "x\n";
+  return 0;
+}
+
 }  // namespace
 
 int bench_command(const std::vector<std::string>& args, std::ostream& out) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    out << "usage: cmgatlas bench approx|optimal [options]\n";
+    out << "usage: cmgatlas bench approx|optimal|render [options]\n";
     return args.empty() ? 2 : 0;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "approx") return bench_approx(rest, out);
   if (args[0] == "optimal") return bench_optimal(rest, out);
-  throw InputError("bench \"" + args[0] + "\": unknown benchmark; expected approx or optimal");
+  if (args[0] == "render") return bench_render(rest, out);
+  throw InputError("bench \"" + args[0] + "\": unknown benchmark; expected approx, optimal or render");
 }
 
 }  // namespace cmgatlas::app

@@ -100,10 +100,9 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   spec.title = r.count("title") ? r["title"].as<std::string>() : title;
   spec.caption = r["caption"].as<std::string>();
   const std::string path = r.count("out") ? r["out"].as<std::string>() : "out/render/" + what + ".png";
-  if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-
   const auto t0 = std::chrono::steady_clock::now();
-  render::FigureRenderer renderer;
+  render::FigureRenderer renderer;  // fails here, before anything is written, when OSMesa is missing
+  if (std::filesystem::path(path).has_parent_path()) std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   const render::Image img = renderer.render(spec);
   render::write_png(path, img, spec.dpi);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

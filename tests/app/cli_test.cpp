@@ -22,13 +22,13 @@ struct Run {
 };
 
 // Runs the real binary through the shell, as a user would, capturing stdout and stderr.
-Run run(const std::string& args) {
+Run run(const std::string& args, const std::string& env = "") {
   const std::string tmp = CMGATLAS_TEST_TMP;
   std::filesystem::create_directories(tmp);
   // CTest runs test cases in parallel processes: name the capture files by process.
   const std::string tag = std::to_string(getpid());
   const std::string out_file = tmp + "/stdout." + tag + ".txt", err_file = tmp + "/stderr." + tag + ".txt";
-  const std::string cmd = std::string(CMGATLAS_BINARY) + " " + args + " >" + out_file + " 2>" + err_file;
+  const std::string cmd = env + " " + std::string(CMGATLAS_BINARY) + " " + args + " >" + out_file + " 2>" + err_file;
   const int raw = std::system(cmd.c_str());
   Run r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
@@ -261,4 +261,16 @@ TEST_CASE("A map with optimal columns gives approximate, optimal and ratio time 
   for (const auto& v : ratio.vertices) lo = std::min(lo, v.at("ratio")), hi = std::max(hi, v.at("ratio"));
   CHECK(lo == doctest::Approx(summary["angles"][0]["optimal"]["ratio_min"].get<double>()).epsilon(1e-6));
   CHECK(hi == doctest::Approx(summary["angles"][0]["optimal"]["ratio_max"].get<double>()).epsilon(1e-6));
+}
+
+TEST_CASE("Without OSMesa at run time, render fails with a clear message and writes nothing") {
+  const std::string png = std::string(CMGATLAS_TEST_TMP) + "/no_osmesa.png";
+  std::filesystem::remove(png);
+  const Run r = run("render envelope --size 64x64 --out " + png, "CMGATLAS_OSMESA_LIBRARY=/nonexistent/libOSMesa.so");
+  CHECK(r.status == 1);
+  CHECK(r.err.find("needs OSMesa") != std::string::npos);
+  CHECK(r.err.find("apt-get install libosmesa6") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(png));
+  CHECK(run("render envelope --size 10x10").status == 2);
+  CHECK(run("render envelope --view sideways").status == 2);
 }
