@@ -1,4 +1,5 @@
 pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 # Dear ImGui: Debian's static libimgui (and the stb it needs) through pkg-config; only overlay.cpp includes it.
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
@@ -9,8 +10,9 @@ add_library(cmgatlas_render STATIC
   gl_context.cpp
   gl_functions.cpp
   overlay.cpp
+  plot2d.cpp
   png_writer.cpp)
 add_library(cmgatlas::render ALIAS cmgatlas_render)
 target_include_directories(cmgatlas_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${OSMESA_INCLUDE_DIR})
 # libOSMesa is opened with dlopen at run time, so a missing OSMesa is reported, not a load failure.
-target_link_libraries(cmgatlas_render PUBLIC cmgatlas::mesh PRIVATE PkgConfig::IMGUI PkgConfig::PNG ${CMAKE_DL_LIBS})
+target_link_libraries(cmgatlas_render PUBLIC cmgatlas::mesh PRIVATE PkgConfig::IMGUI PkgConfig::PNG PkgConfig::PLPLOT ${CMAKE_DL_LIBS})

@@ -70,6 +70,7 @@ add_library(cmgatlas_app STATIC
   app/modify_command.cpp
   app/optimal_command.cpp
   app/optimal_map.cpp
+  app/plot_command.cpp
   app/render_command.cpp
   app/simulate_command.cpp
   app/timemap_source.cpp

@@ -28,6 +28,8 @@ commands:
                                 meshes with checks, exported through assimp
   render envelope|singular|timemap [--view iso] [--size 1600x1200] [--dpi 300] [--out FILE.png]
                                 offscreen figures (OSMesa, Dear ImGui)
+  plot fig9|fig10|heatmap|histogram [--out FILE.svg|.pdf|.png]
+                                2-D figures (PLplot)
   bench approx                  speed of the approximate method against Table 4
   config --print [--preset table2|table5]
                                 print a built-in scenario as TOML
@@ -65,7 +67,8 @@ int run(int argc, char** argv, std::ostream& out) {
   if (command == "modify") return modify_command(args, out);
   if (command == "simulate") return simulate_command(args, out);
   if (command == "render") return render_command(args, out);
-  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, optimal, modify, simulate, merge, mesh, render, bench or config");
+  if (command == "plot") return plot_command(args, out);
+  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, optimal, modify, simulate, merge, mesh, render, plot, bench or config");
 }
 
 }  // namespace cmgatlas::app

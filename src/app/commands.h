@@ -18,6 +18,7 @@ int merge_command(const std::vector<std::string>& args, std::ostream& out);
 int modify_command(const std::vector<std::string>& args, std::ostream& out);
 int simulate_command(const std::vector<std::string>& args, std::ostream& out);
 int render_command(const std::vector<std::string>& args, std::ostream& out);
+int plot_command(const std::vector<std::string>& args, std::ostream& out);
 int config_command(const std::vector<std::string>& args, std::ostream& out);
 
 /// Dispatches `cmgatlas COMMAND ...`.

@@ -1,0 +1,162 @@
+// The only translation unit that includes PLplot headers.
+#include "render/plot2d.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include <plstream.h>
+
+#include "cmg/input_error.h"
+
+namespace cmgatlas::render {
+namespace {
+
+// A white page with dark ink and a fixed, colour-blind-safe palette for curves (Okabe–Ito).
+std::unique_ptr<plstream> open_page(const std::string& path, const PlotPage& page) {
+  auto pls = std::make_unique<plstream>();
+  pls->sdev(plot_device_for(path).c_str());
+  pls->sfnam(path.c_str());
+  pls->spage(page.dpi, page.dpi, static_cast<PLINT>(std::lround(page.width_in * page.dpi)),
+             static_cast<PLINT>(std::lround(page.height_in * page.dpi)), 0, 0);
+  pls->scolbg(255, 255, 255);
+  pls->init();
+  pls->scol0(1, 20, 20, 20);  // ink
+  const int palette[][3] = {{0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167}, {230, 159, 0}, {86, 180, 233}};
+  for (int i = 0; i < 6; ++i) pls->scol0(2 + i, palette[i][0], palette[i][1], palette[i][2]);
+  pls->col0(1);
+  pls->schr(0.0, 0.9);
+  return pls;
+}
+
+void use_colormap(plstream& pls, const Colormap& cmap) {
+  const int n = 11;
+  std::vector<PLFLT> pos(n), r(n), g(n), b(n);
+  for (int i = 0; i < n; ++i) {
+    pos[i] = static_cast<double>(i) / (n - 1);
+    const auto c = cmap(pos[i]);
+    r[i] = c[0] / 255.0, g[i] = c[1] / 255.0, b[i] = c[2] / 255.0;
+  }
+  pls.scmap1n(256);
+  pls.scmap1l(true, n, pos.data(), r.data(), g.data(), b.data());
+}
+
+void finish(std::unique_ptr<plstream>& pls, const std::string& path) {
+  pls.reset();  // closes the file
+  if (!std::filesystem::exists(path) || std::filesystem::file_size(path) == 0)
+    throw std::runtime_error("PLplot did not write " + path);
+}
+
+}  // namespace
+
+std::string plot_device_for(const std::string& path) {
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext == ".svg") return "svg";
+  if (ext == ".pdf") return "pdfcairo";
+  if (ext == ".png") return "pngcairo";
+  throw InputError("--out = " + path + ": the plot format comes from the extension: .svg, .pdf or .png");
+}
+
+void plot_lines(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
+                const std::string& y_label, const std::vector<PlotSeries>& series) {
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const PlotSeries& s : series)
+    for (size_t i = 0; i < s.x.size(); ++i)
+      x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]), y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
+  if (!(x1 > x0)) x1 = x0 + 1;
+  if (!(y1 > y0)) y0 -= 0.5, y1 += 0.5;
+  const double pad = 0.05 * (y1 - y0);
+  auto pls = open_page(path, page);
+  pls->env(x0, x1, y0 - pad, y1 + pad, 0, 0);
+  pls->lab(x_label.c_str(), y_label.c_str(), title.c_str());
+  std::vector<PLINT> opt, colors, styles;
+  std::vector<PLFLT> widths;
+  std::vector<const char*> texts;
+  for (size_t k = 0; k < series.size(); ++k) {
+    const PlotSeries& s = series[k];
+    pls->col0(2 + static_cast<PLINT>(k % 6));
+    pls->lsty(s.dashed ? 2 : 1);
+    pls->width(1.6);
+    pls->line(static_cast<PLINT>(s.x.size()), s.x.data(), s.y.data());
+    opt.push_back(PL_LEGEND_LINE);
+    colors.push_back(2 + static_cast<PLINT>(k % 6));
+    styles.push_back(s.dashed ? 2 : 1);
+    widths.push_back(1.6);
+    texts.push_back(s.label.c_str());
+  }
+  pls->lsty(1);
+  pls->col0(1);
+  if (!series.empty()) {
+    PLFLT lw, lh;
+    std::vector<PLINT> zero_i(series.size(), 0), text_colors(series.size(), 1);
+    std::vector<PLFLT> zero_f(series.size(), 0.0);
+    std::vector<const char*> no_symbols(series.size(), "");
+    pls->legend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_RIGHT | PL_POSITION_TOP | PL_POSITION_INSIDE,
+                0.02, 0.02, 0.1, 0, 1, 1, 0, 0, static_cast<PLINT>(series.size()), opt.data(), 1.0, 0.8, 2.0, 0.0,
+                text_colors.data(), texts.data(), zero_i.data(), zero_i.data(), zero_f.data(), zero_f.data(),
+                colors.data(), styles.data(), widths.data(), zero_i.data(), zero_f.data(), zero_i.data(), no_symbols.data());
+  }
+  finish(pls, path);
+}
+
+void plot_heatmap(const std::string& path, const PlotPage& page, const std::string& title, const std::vector<double>& lat,
+                  const std::vector<double>& lon, const std::vector<std::vector<double>>& values, const Colormap& cmap,
+                  const ColorRange& range, const std::string& value_label) {
+  const int ny = static_cast<int>(lat.size()), nx = static_cast<int>(lon.size());
+  if (nx < 2 || ny < 2) throw std::runtime_error("plot_heatmap: need at least a 2 x 2 grid");
+  // One filled cell per grid value, centred on it and clipped to the grid's extent: the poles' rows reach only to
+  // ±90°, and a closed longitude grid repeats 0° at 360°.
+  const double dx = (lon.back() - lon.front()) / (nx - 1), dy = (lat.back() - lat.front()) / (ny - 1);
+  const double xmin = lon.front(), xmax = lon.back(), ymin = lat.front(), ymax = lat.back();
+  auto pls = open_page(path, page);
+  use_colormap(*pls, cmap);
+  pls->adv(0);
+  pls->vpor(0.1, 0.8, 0.15, 0.88);
+  pls->wind(xmin, xmax, ymin, ymax);
+  for (int i = 0; i < nx; ++i) {
+    for (int j = 0; j < ny; ++j) {
+      const double v = values[j][i];
+      if (!std::isfinite(v)) continue;
+      const double x0 = std::max(xmin, lon[i] - 0.5 * dx), x1 = std::min(xmax, lon[i] + 0.5 * dx);
+      const double y0 = std::max(ymin, lat[j] - 0.5 * dy), y1 = std::min(ymax, lat[j] + 0.5 * dy);
+      PLFLT px[4] = {x0, x1, x1, x0}, py[4] = {y0, y0, y1, y1};
+      pls->col1(std::clamp(range.normalise(v), 0.0, 1.0));
+      pls->fill(4, px, py);
+    }
+  }
+  pls->col0(1);
+  pls->box("bcnst", 60.0, 2, "bcnstv", 30.0, 3);
+  pls->lab("longitude [deg]", "latitude [deg]", title.c_str());
+  // Colorbar: a gradient image with its own axis.
+  const int n = 128;
+  std::vector<std::vector<PLFLT>> bar(2, std::vector<PLFLT>(n));
+  for (int k = 0; k < n; ++k) bar[0][k] = bar[1][k] = range.lo + (range.hi - range.lo) * k / (n - 1);
+  const PLFLT* bar_rows[2] = {bar[0].data(), bar[1].data()};
+  pls->vpor(0.86, 0.89, 0.15, 0.88);
+  pls->wind(0.0, 1.0, range.lo, range.hi);
+  pls->image(bar_rows, 2, n, 0.0, 1.0, range.lo, range.hi, range.lo, range.hi, 0.0, 1.0, range.lo, range.hi);
+  pls->box("bc", 0.0, 0, "bcmstv", 0.0, 0);
+  pls->mtex("t", 1.0, 0.5, 0.5, value_label.c_str());
+  finish(pls, path);
+}
+
+void plot_histogram(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
+                    const std::vector<double>& values, double lo, double hi, int bins) {
+  std::vector<double> counts(bins, 0.0), x(bins);
+  for (double v : values) {
+    const int b = std::clamp(static_cast<int>((v - lo) / (hi - lo) * bins), 0, bins - 1);
+    counts[b] += 1.0;
+  }
+  for (int b = 0; b < bins; ++b) x[b] = lo + (hi - lo) * b / bins;
+  const double top = *std::max_element(counts.begin(), counts.end());
+  auto pls = open_page(path, page);
+  pls->env(lo, hi, 0.0, 1.1 * std::max(1.0, top), 0, 0);
+  pls->lab(x_label.c_str(), "directions", title.c_str());
+  pls->col0(2);
+  pls->bin(bins, x.data(), counts.data(), PL_BIN_NOEXPAND);
+  finish(pls, path);
+}
+
+}  // namespace cmgatlas::render

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "mesh/colormap.h"
+
+namespace cmgatlas::render {
+
+/// One curve of a line plot.
+struct PlotSeries {
+  std::string label;
+  std::vector<double> x, y;
+  bool dashed = false;
+};
+
+/// Page of a 2-D figure: size in inches at a dpi; the format comes from the file name (.svg, .pdf or .png).
+struct PlotPage {
+  double width_in = 6.4, height_in = 4.0;
+  double dpi = 150.0;
+};
+
+/// The format of a plot file from its extension: "svg", "pdfcairo" or "pngcairo" (PLplot's drivers). Throws
+/// InputError for another extension.
+std::string plot_device_for(const std::string& path);
+
+/// Line plot with a legend (Figs. 9 and 10 panels). PLplot text escapes work: "#gf" is φ, "#d...#u" a subscript.
+void plot_lines(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
+                const std::string& y_label, const std::vector<PlotSeries>& series);
+
+/// Latitude–longitude heat map: values[row][col] over rows of latitude_deg and columns of longitude_deg, coloured by
+/// `colormap` over `range`, with a colorbar labelled `value_label`.
+void plot_heatmap(const std::string& path, const PlotPage& page, const std::string& title,
+                  const std::vector<double>& latitude_deg, const std::vector<double>& longitude_deg,
+                  const std::vector<std::vector<double>>& values, const Colormap& colormap, const ColorRange& range,
+                  const std::string& value_label);
+
+/// Histogram of values over [lo, hi] in `bins` bins.
+void plot_histogram(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
+                    const std::vector<double>& values, double lo, double hi, int bins);
+
+}  // namespace cmgatlas::render
