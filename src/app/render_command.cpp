@@ -22,6 +22,7 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
       ("angle-deg", "timemap: which angle of the map (default: its first)", cxxopts::value<double>())
       ("kind", "timemap: approx | optimal | ratio", cxxopts::value<std::string>()->default_value("approx"))
       ("view", "iso, +x, -x, +y, -y, +z, -z or AZ,EL", cxxopts::value<std::string>()->default_value("iso"))
+      ("perspective", "perspective projection (default: orthographic)")
       ("size", "WIDTHxHEIGHT in pixels", cxxopts::value<std::string>()->default_value("1600x1200"))
       ("dpi", "print resolution written to the PNG", cxxopts::value<double>()->default_value("300"))
       ("resolution", "mesh level (envelope icosphere level; 2^L cells per singular part)", cxxopts::value<int>()->default_value("5"))
@@ -56,6 +57,7 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   spec.dpi = r["dpi"].as<double>();
   if (!(spec.dpi >= 10 && spec.dpi <= 2400)) throw InputError("--dpi: must be in [10, 2400]");
   spec.view = r["view"].as<std::string>();
+  spec.perspective = r.count("perspective") > 0;
   render::make_camera(spec.view, Eigen::Vector3d::Zero(), 1.0, 10, 10);  // validates the view name
   const int level = r["resolution"].as<int>();
   if (level < 1 || level > 7) throw InputError("--resolution = " + std::to_string(level) + ": must be in [1, 7]");
