@@ -32,6 +32,7 @@ include(CTest)
 
 add_subdirectory(src)
 add_subdirectory(render)
+add_subdirectory(reports)
 
 if(BUILD_TESTING)
   find_package(doctest REQUIRED)

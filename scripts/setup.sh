@@ -31,7 +31,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
 
-if [ ! -f "$here/tools/js/node_modules/gltf-validator/package.json" ]; then
+if [ ! -f "$here/tools/js/node_modules/gltf-validator/package.json" ] || [ ! -f "$here/tools/js/node_modules/html-validate/package.json" ]; then
   echo "setup: installing the Node tools (npm)"
   (cd "$here/tools/js" && npm install --no-audit --no-fund --loglevel=error)
 fi

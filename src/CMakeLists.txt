@@ -72,11 +72,22 @@ add_library(cmgatlas_app STATIC
   app/optimal_map.cpp
   app/plot_command.cpp
   app/render_command.cpp
+  app/report_command.cpp
   app/simulate_command.cpp
   app/timemap_source.cpp
   ${published_values_cpp})
 add_library(cmgatlas::app ALIAS cmgatlas_app)
-target_link_libraries(cmgatlas_app PUBLIC cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render nlohmann_json::nlohmann_json cxxopts::cxxopts)
+target_link_libraries(cmgatlas_app PUBLIC cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render cmgatlas::reports nlohmann_json::nlohmann_json cxxopts::cxxopts)
+
+# What the report's metadata names: the commit and the library versions, found at configure time.
+execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE CMGATLAS_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT CMGATLAS_GIT_COMMIT)
+  set(CMGATLAS_GIT_COMMIT unknown)
+endif()
+set(CMGATLAS_LIBRARY_VERSIONS "Eigen ${Eigen3_VERSION}, CGAL ${CGAL_VERSION}, assimp ${assimp_VERSION}, IPOPT ${IPOPT_VERSION}, toml++ ${tomlplusplus_VERSION}, nlohmann_json ${nlohmann_json_VERSION}")
+set_source_files_properties(app/report_command.cpp PROPERTIES COMPILE_DEFINITIONS
+  "CMGATLAS_GIT_COMMIT=\"${CMGATLAS_GIT_COMMIT}\";CMGATLAS_LIBRARY_VERSIONS=\"${CMGATLAS_LIBRARY_VERSIONS}\"")
 
 add_executable(cmgatlas app/main.cpp)
 target_link_libraries(cmgatlas PRIVATE cmgatlas::app)

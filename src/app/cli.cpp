@@ -12,6 +12,8 @@ constexpr const char* kUsage = R"(cmgatlas: time-optimal maneuver atlas of a roo
 usage: cmgatlas COMMAND [options]     (cmgatlas COMMAND --help for a command's options)
 
 commands:
+  report [--preset paper|quick|full] [--out DIR]
+                                the whole reproduction as one HTML folder (work in progress)
   envelope --dir X,Y,Z          CMG momentum envelope in a direction (Table 1)
   maneuver --axis X,Y,Z --angle-deg A
                                 approximate minimum-time maneuver (Section 4)
@@ -68,7 +70,8 @@ int run(int argc, char** argv, std::ostream& out) {
   if (command == "simulate") return simulate_command(args, out);
   if (command == "render") return render_command(args, out);
   if (command == "plot") return plot_command(args, out);
-  throw InputError("command \"" + command + "\": unknown; expected envelope, maneuver, map, optimal, modify, simulate, merge, mesh, render, plot, bench or config");
+  if (command == "report") return report_command(args, out);
+  throw InputError("command \"" + command + "\": unknown; expected report, envelope, maneuver, map, optimal, modify, simulate, merge, mesh, render, plot, bench or config");
 }
 
 }  // namespace cmgatlas::app

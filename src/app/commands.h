@@ -19,6 +19,7 @@ int modify_command(const std::vector<std::string>& args, std::ostream& out);
 int simulate_command(const std::vector<std::string>& args, std::ostream& out);
 int render_command(const std::vector<std::string>& args, std::ostream& out);
 int plot_command(const std::vector<std::string>& args, std::ostream& out);
+int report_command(const std::vector<std::string>& args, std::ostream& out);
 int config_command(const std::vector<std::string>& args, std::ostream& out);
 
 /// Dispatches `cmgatlas COMMAND ...`.

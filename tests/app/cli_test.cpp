@@ -274,3 +274,45 @@ TEST_CASE("Without OSMesa at run time, render fails with a clear message and wri
   CHECK(run("render envelope --size 10x10").status == 2);
   CHECK(run("render envelope --view sideways").status == 2);
 }
+
+TEST_CASE("report --preset quick: valid self-contained HTML whose Table 3 equals its CSV and the maps' data") {
+  const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/report";
+  std::filesystem::remove_all(dir);
+  const Run r = run("report --preset quick --quiet --out " + dir, "SOURCE_DATE_EPOCH=86400");
+  REQUIRE(r.status == 0);
+  const std::string html = cmgatlas::test::read_text(dir + "/index.html");
+  REQUIRE_FALSE(html.empty());
+  CHECK_FALSE(std::filesystem::exists(dir + ".tmp-0"));
+  CHECK(html.find("http://") == std::string::npos);
+  CHECK(html.find("https://") == std::string::npos);
+  CHECK(html.find("1970-01-02 00:00:00 UTC") != std::string::npos);  // SOURCE_DATE_EPOCH
+  CHECK(html.find("No stage or solve failed.") != std::string::npos);
+  // html-validate (npm, installed by scripts/setup.sh) reports no error.
+  const std::string validator = std::string(CMGATLAS_SOURCE_DIR) + "/tools/js/node_modules/.bin/html-validate";
+  REQUIRE(std::filesystem::exists(validator));
+  CHECK(std::system((validator + " " + dir + "/index.html > " + dir + "/validate.txt 2>&1").c_str()) == 0);
+  // Every image and linked file exists.
+  for (size_t pos = 0; (pos = html.find("src=\"", pos)) != std::string::npos; pos += 5) {
+    const std::string f = html.substr(pos + 5, html.find('"', pos + 5) - pos - 5);
+    CHECK_MESSAGE(std::filesystem::exists(dir + "/" + f), f);
+  }
+  // Table 3's cells in the page are those of its CSV, and its approximate means are the map's own.
+  std::istringstream csv(cmgatlas::test::read_text(dir + "/tables/table3.csv"));
+  std::string line;
+  std::getline(csv, line);
+  const auto summary = nlohmann::json::parse(cmgatlas::test::read_text(dir + "/data/map_approx/summary.json"));
+  int rows = 0;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    std::istringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    for (const std::string& c : cells) CHECK(html.find("<td>" + c + "</td>") != std::string::npos);
+    char expect[32];
+    std::snprintf(expect, sizeof expect, "%.3f", summary["angles"][rows]["mean_T_s"].get<double>());
+    CHECK(cells[1] == expect);
+    ++rows;
+  }
+  CHECK(rows == 4);
+  CHECK(std::filesystem::exists(dir + "/tables/table3.tex"));
+  CHECK(cmgatlas::test::read_text(dir + "/tables/table3.tex").find("\\toprule") != std::string::npos);
+}

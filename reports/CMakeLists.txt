@@ -1,0 +1,4 @@
+# The report model (data only) and its writers; no heavy dependencies.
+add_library(cmgatlas_reports STATIC report_writers.cpp)
+add_library(cmgatlas::reports ALIAS cmgatlas_reports)
+target_include_directories(cmgatlas_reports PUBLIC ${PROJECT_SOURCE_DIR})

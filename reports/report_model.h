@@ -1,0 +1,44 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace cmgatlas::reports {
+
+/// A figure of the report: an image file and the data behind it (paths relative to the report folder).
+struct ReportFigure {
+  std::string id, title, caption, image;
+  std::vector<std::string> data_files;  ///< CSV behind it
+  std::vector<std::string> mesh_files;  ///< .glb, .ply, ... for 3-D figures
+};
+
+/// A table: header and rows of text cells, already formatted; `note` says how the numbers were sampled.
+struct ReportTable {
+  std::string id, title, note;
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+};
+
+struct ReportSection {
+  std::string id, title;
+  std::vector<std::string> paragraphs;
+  std::vector<ReportTable> tables;
+  std::vector<ReportFigure> figures;
+};
+
+/// Everything the writers print; they compute nothing.
+struct ReportModel {
+  std::string title;
+  std::vector<ReportSection> sections;
+  std::vector<std::pair<std::string, std::string>> metadata;  ///< (key, value)
+  std::vector<std::string> failures;                           ///< failed stages and solves, shown in the report
+};
+
+/// index.html: one self-contained page (inline CSS, no network URL), every figure linked to its data and meshes.
+std::string report_html(const ReportModel& model);
+
+/// A table as CSV and as a LaTeX booktabs tabular.
+std::string table_csv(const ReportTable& table);
+std::string table_latex(const ReportTable& table);
+
+}  // namespace cmgatlas::reports
