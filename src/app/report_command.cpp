@@ -7,6 +7,7 @@
 #include <fstream>
 #include <functional>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 #include "app/cli_support.h"
@@ -66,6 +67,8 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
       ("out", "output folder", cxxopts::value<std::string>()->default_value("out/report"))
       ("config", "scenario TOML (default: built-in Table 2; the simulation uses Table 5)", cxxopts::value<std::string>())
       ("jobs", "worker processes for the optimal solves", cxxopts::value<int>()->default_value("2"))
+      ("baseline", "an earlier report folder: list every number that moved beyond its tolerance, exit 1 if any did",
+       cxxopts::value<std::string>())
       ("quiet", "no progress output")
       ("h,help", "this help");
   const auto r = parse_options(options, "cmgatlas report", args);
@@ -77,6 +80,12 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   const std::optional<std::string> config = r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt;
   const Scenario scenario = load_scenario(config);
   const bool quiet = r.count("quiet") > 0;
+  nlohmann::json baseline;
+  if (r.count("baseline")) {
+    baseline = read_json(std::filesystem::path(r["baseline"].as<std::string>()) / "report.json");
+    if (!baseline.is_object() || !baseline.contains("metrics"))
+      throw InputError("--baseline = " + r["baseline"].as<std::string>() + ": no report.json with metrics there");
+  }
 
   // Everything is written to a temporary folder and moved into place only when complete.
   const std::filesystem::path final_dir = r["out"].as<std::string>();
@@ -235,6 +244,68 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   t3.tables = {table3, table4};
   model.sections.push_back(t3);
 
+  // The numbers a nightly run compares, each with its tolerance (absolute, or relative for times).
+  struct Metric {
+    double value, tolerance;
+    bool relative;
+  };
+  std::map<std::string, Metric> metrics;
+  for (double a : angles) {
+    const std::string as = shortest(a) + "deg";
+    for (const auto& [label, summary] : {std::pair<std::string, const nlohmann::json*>{"approx", &approx},
+                                         {"free", &opt_free}, {"initial", &opt_init}}) {
+      if (!summary->is_object()) continue;
+      for (const auto& row : (*summary)["angles"]) {
+        if (row["angle_deg"].get<double>() != a) continue;
+        if (label == "approx") {
+          if (row["mean_T_s"].is_number()) metrics["table3.approx.mean_T_s." + as] = {row["mean_T_s"].get<double>(), 1e-6, true};
+          continue;
+        }
+        const auto& o = row["optimal"];
+        for (const char* k : {"ratio_mean", "ratio_max", "ratio_min"})
+          if (o[k].is_number()) metrics["table3." + label + "." + k + "." + as] = {o[k].get<double>(), 0.01, false};
+        metrics["table3." + label + ".failed." + as] = {static_cast<double>(o["failed"].get<int>()), 0.0, false};
+        if (o["mean_wall_time_per_direction_s"].is_number())
+          metrics["table4." + label + ".optimal_s." + as] = {o["mean_wall_time_per_direction_s"].get<double>(), 3.0, true};  // 4x slower
+      }
+    }
+  }
+  if (const nlohmann::json m = read_json(dir / "data/modify/modify.json"); m.is_object())
+    metrics["modify.final_attitude_error_deg"] = {m["final_attitude_error_deg"].get<double>(), 0.001, false};
+  if (const nlohmann::json sim = read_json(dir / "data/simulate/simulation.json"); sim.is_object())
+    metrics["control.final_attitude_error_deg"] = {sim["final_attitude_error_deg"].get<double>(), 0.002, false};
+  metrics["report.failures"] = {static_cast<double>(model.failures.size()), 0.0, false};
+  nlohmann::json report_json = {{"preset", preset_name}, {"metrics", nlohmann::json::object()}};
+  for (const auto& [k, m] : metrics)
+    report_json["metrics"][k] = {{"value", m.value}, {"tolerance", m.tolerance}, {"relative", m.relative}};
+  std::vector<std::string> regressions;
+  if (baseline.is_object()) {
+    ReportSection cmp{"baseline", "Comparison with the baseline", {}, {}, {}};
+    ReportTable moved{"baseline", "Numbers beyond their tolerance against " + r["baseline"].as<std::string>(),
+                      "Tolerances: absolute, or relative where marked; a metric missing now counts as a regression.",
+                      {"metric", "now", "baseline", "tolerance"}, {}};
+    for (const auto& [k, b] : baseline["metrics"].items()) {
+      const double bv = b["value"].get<double>();
+      const auto it = metrics.find(k);
+      if (it == metrics.end()) {
+        regressions.push_back(k + ": missing in this run (baseline " + shortest(bv) + ")");
+        moved.rows.push_back({k, "missing", shortest(bv), "-"});
+        continue;
+      }
+      const Metric& m = it->second;
+      const double allowed = m.relative ? m.tolerance * std::abs(bv) : m.tolerance;
+      if (std::abs(m.value - bv) > allowed) {
+        regressions.push_back(k + " = " + shortest(m.value) + ", baseline " + shortest(bv) + " (tolerance " +
+                              shortest(m.tolerance) + (m.relative ? " relative)" : ")"));
+        moved.rows.push_back({k, shortest(m.value), shortest(bv), shortest(m.tolerance) + (m.relative ? " rel" : "")});
+      }
+    }
+    cmp.paragraphs.push_back(regressions.empty() ? "Every number is within its tolerance of the baseline."
+                                                 : std::to_string(regressions.size()) + " numbers moved beyond their tolerance.");
+    cmp.tables.push_back(moved);
+    model.sections.push_back(cmp);
+  }
+
   ReportSection traj{"trajectories", "Approximate and modified trajectories (Fig. 9)", {}, {}, {}};
   if (const nlohmann::json m = read_json(dir / "data/modify/modify.json"); m.is_object())
     traj.paragraphs.push_back("Table 5 maneuver (30 deg about z): the approximate trajectory misses the target by " +
@@ -273,10 +344,12 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
       write_file_atomically((dir / "tables" / (t.id + ".tex")).string(), reports::table_latex(t));
     }
   write_file_atomically((dir / "index.html").string(), reports::report_html(model));
+  write_file_atomically((dir / "report.json").string(), report_json.dump(2) + "\n");
   std::filesystem::remove_all(final_dir);
   std::filesystem::rename(dir, final_dir);
   out << "wrote " << (final_dir / "index.html").string() << " (" << model.failures.size() << " failures) in " << fixed(total, 1) << " s\n";
-  return 0;
+  for (const std::string& g : regressions) out << "regression: " << g << "\n";
+  return regressions.empty() ? 0 : 1;
 }
 
 }  // namespace cmgatlas::app

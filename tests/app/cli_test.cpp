@@ -316,3 +316,20 @@ TEST_CASE("report --preset quick: valid self-contained HTML whose Table 3 equals
   CHECK(std::filesystem::exists(dir + "/tables/table3.tex"));
   CHECK(cmgatlas::test::read_text(dir + "/tables/table3.tex").find("\\toprule") != std::string::npos);
 }
+
+TEST_CASE("report --baseline: an identical rerun passes, a perturbed value fails and is named") {
+  const std::string base = std::string(CMGATLAS_TEST_TMP) + "/baseline";
+  std::filesystem::remove_all(base);
+  REQUIRE(run("report --preset quick --quiet --out " + base + "/a").status == 0);
+  const Run same = run("report --preset quick --quiet --out " + base + "/b --baseline " + base + "/a");
+  CHECK(same.status == 0);
+  CHECK(same.out.find("regression") == std::string::npos);
+  auto j = nlohmann::json::parse(cmgatlas::test::read_text(base + "/a/report.json"));
+  j["metrics"]["control.final_attitude_error_deg"]["value"] = j["metrics"]["control.final_attitude_error_deg"]["value"].get<double>() + 0.5;
+  std::ofstream(base + "/a/report.json") << j.dump(2);
+  const Run moved = run("report --preset quick --quiet --out " + base + "/c --baseline " + base + "/a");
+  CHECK(moved.status == 1);
+  CHECK(moved.out.find("regression: control.final_attitude_error_deg") != std::string::npos);
+  CHECK(cmgatlas::test::read_text(base + "/c/index.html").find("control.final_attitude_error_deg") != std::string::npos);
+  CHECK(run("report --preset quick --baseline /nonexistent").status == 2);
+}
