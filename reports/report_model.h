@@ -10,6 +10,7 @@ struct ReportFigure {
   std::string id, title, caption, image;
   std::vector<std::string> data_files;  ///< CSV behind it
   std::vector<std::string> mesh_files;  ///< .glb, .ply, ... for 3-D figures
+  std::string interactive_glb_base64 = {};  ///< when set: an interactive view of this GLB (model-viewer, bundled locally)
 };
 
 /// A table: header and rows of text cells, already formatted; `note` says how the numbers were sampled.
@@ -29,6 +30,7 @@ struct ReportSection {
 /// Everything the writers print; they compute nothing.
 struct ReportModel {
   std::string title;
+  std::string model_viewer_script;  ///< relative path of the bundled model-viewer script, or "" for no interactive views
   std::vector<ReportSection> sections;
   std::vector<std::pair<std::string, std::string>> metadata;  ///< (key, value)
   std::vector<std::string> failures;                           ///< failed stages and solves, shown in the report

@@ -33,7 +33,7 @@ h1{font-size:1.6rem}h2{font-size:1.25rem;border-bottom:1px solid #ccc;padding-bo
 table{border-collapse:collapse;margin:.8rem 0;font-variant-numeric:tabular-nums}th,td{padding:.25rem .6rem;text-align:right}
 th{border-bottom:2px solid #333}tr:last-child td{border-bottom:2px solid #333}td:first-child,th:first-child{text-align:left}
 figure{display:inline-block;margin:.6rem;vertical-align:top;max-width:34rem}figure img{max-width:100%;border:1px solid #ddd}
-figcaption{font-size:.9rem}.note{font-size:.85rem;color:#555}.failures{color:#a00}code{font-size:.9rem})";
+figcaption{font-size:.9rem}.mv{width:100%;height:22rem;background:#f4f4f4}.note{font-size:.85rem;color:#555}.failures{color:#a00}code{font-size:.9rem})";
 
 }  // namespace
 
@@ -59,7 +59,11 @@ std::string report_html(const ReportModel& m) {
            ".csv\">CSV</a>, <a href=\"tables/" + esc(t.id) + ".tex\">LaTeX</a>.</p>\n";
     }
     for (const ReportFigure& f : s.figures) {
-      h += "<figure id=\"" + esc(f.id) + "\">\n<img src=\"" + esc(f.image) + "\" alt=\"" + esc(f.title) + "\">\n<figcaption>" +
+      h += "<figure id=\"" + esc(f.id) + "\">\n<img src=\"" + esc(f.image) + "\" alt=\"" + esc(f.title) + "\">\n";
+      if (!f.interactive_glb_base64.empty() && !m.model_viewer_script.empty())
+        h += "<model-viewer class=\"mv\" src=\"data:model/gltf-binary;base64," + f.interactive_glb_base64 + "\" alt=\"" +
+             esc(f.title) + " (interactive)\" loading=\"eager\" camera-controls></model-viewer>\n";
+      h += "<figcaption>" +
            esc(f.title) + (f.caption.empty() ? "" : ". " + esc(f.caption));
       for (const std::string& d : f.data_files) h += " <a href=\"" + esc(d) + "\">data</a>";
       for (const std::string& d : f.mesh_files) {
@@ -79,7 +83,21 @@ std::string report_html(const ReportModel& m) {
   }
   h += "</section>\n<section id=\"metadata\">\n<h2>Run metadata</h2>\n<table>\n<tbody>\n";
   for (const auto& [k, v] : m.metadata) h += "<tr><td>" + esc(k) + "</td><td><code>" + esc(v) + "</code></td></tr>\n";
-  h += "</tbody>\n</table>\n</section>\n</body>\n</html>\n";
+  h += "</tbody>\n</table>\n</section>\n";
+  // Marks for headless checks: every image decoded, every interactive view loaded (listeners set before the viewer's
+  // script runs, so no load event is missed).
+  h += "<script>\n(function () {\n"
+       "  var views = document.querySelectorAll('model-viewer'), loaded = 0;\n"
+       "  document.body.setAttribute('data-views', String(views.length));\n"
+       "  views.forEach(function (v) { v.addEventListener('load', function () { loaded += 1;\n"
+       "    document.body.setAttribute('data-views-loaded', String(loaded)); }); });\n"
+       "  window.addEventListener('load', function () {\n"
+       "    var imgs = Array.prototype.slice.call(document.images);\n"
+       "    document.body.setAttribute('data-images-ok', String(imgs.every(function (i) { return i.complete && i.naturalWidth > 0; })));\n"
+       "  });\n"
+       "})();\n</script>\n";
+  if (!m.model_viewer_script.empty()) h += "<script src=\"" + esc(m.model_viewer_script) + "\"></script>\n";
+  h += "</body>\n</html>\n";
   return h;
 }
 

@@ -10,7 +10,7 @@ packages=(
   build-essential cmake ninja-build ccache pkg-config git ca-certificates
   libeigen3-dev libcxxopts-dev doctest-dev libtomlplusplus-dev nlohmann-json3-dev
   libtbb-dev libcgal-dev libassimp-dev coinor-libipopt-dev liblapack-dev libblas-dev
-  libosmesa6-dev libimgui-dev libpng-dev fonts-dejavu-core libplplot-dev plplot-driver-cairo
+  libosmesa6-dev libimgui-dev libpng-dev fonts-dejavu-core libplplot-dev plplot-driver-cairo chromium
 )
 
 # Node runs the glTF validator in the tests; Debian's nodejs and npm unless a Node is already there.

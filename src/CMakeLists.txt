@@ -87,7 +87,7 @@ if(NOT CMGATLAS_GIT_COMMIT)
 endif()
 set(CMGATLAS_LIBRARY_VERSIONS "Eigen ${Eigen3_VERSION}, CGAL ${CGAL_VERSION}, assimp ${assimp_VERSION}, IPOPT ${IPOPT_VERSION}, toml++ ${tomlplusplus_VERSION}, nlohmann_json ${nlohmann_json_VERSION}")
 set_source_files_properties(app/report_command.cpp PROPERTIES COMPILE_DEFINITIONS
-  "CMGATLAS_GIT_COMMIT=\"${CMGATLAS_GIT_COMMIT}\";CMGATLAS_LIBRARY_VERSIONS=\"${CMGATLAS_LIBRARY_VERSIONS}\"")
+  "CMGATLAS_GIT_COMMIT=\"${CMGATLAS_GIT_COMMIT}\";CMGATLAS_LIBRARY_VERSIONS=\"${CMGATLAS_LIBRARY_VERSIONS}\";CMGATLAS_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
 add_executable(cmgatlas app/main.cpp)
 target_link_libraries(cmgatlas PRIVATE cmgatlas::app)

@@ -5,6 +5,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <functional>
 #include <iomanip>
 #include <map>
@@ -16,6 +17,9 @@
 #include "cmg/input_error.h"
 #include "reports/report_model.h"
 
+#ifndef CMGATLAS_SOURCE_DIR
+#define CMGATLAS_SOURCE_DIR "."
+#endif
 #ifndef CMGATLAS_GIT_COMMIT
 #define CMGATLAS_GIT_COMMIT "unknown"
 #endif
@@ -48,6 +52,33 @@ std::string fixed(double v, int decimals) {
   std::ostringstream o;
   o << std::fixed << std::setprecision(decimals) << v;
   return o.str();
+}
+
+std::string base64_of_file(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) return "";
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (size_t i = 0; i < bytes.size(); i += 3) {
+    const unsigned b0 = static_cast<unsigned char>(bytes[i]);
+    const unsigned b1 = i + 1 < bytes.size() ? static_cast<unsigned char>(bytes[i + 1]) : 0u;
+    const unsigned b2 = i + 2 < bytes.size() ? static_cast<unsigned char>(bytes[i + 2]) : 0u;
+    const unsigned v = (b0 << 16) | (b1 << 8) | b2;
+    out += k[(v >> 18) & 63];
+    out += k[(v >> 12) & 63];
+    out += i + 1 < bytes.size() ? k[(v >> 6) & 63] : '=';
+    out += i + 2 < bytes.size() ? k[v & 63] : '=';
+  }
+  return out;
+}
+
+// The model-viewer script (npm @google/model-viewer, installed by scripts/setup.sh), or "" when it is missing.
+std::filesystem::path model_viewer_script() {
+  if (const char* env = std::getenv("CMGATLAS_MODEL_VIEWER_JS")) return env;
+  const std::filesystem::path p = std::filesystem::path(CMGATLAS_SOURCE_DIR) / "tools/js/node_modules/@google/model-viewer/dist/model-viewer-umd.min.js";
+  return std::filesystem::exists(p) ? p : std::filesystem::path();
 }
 
 std::string num_or_dash(const nlohmann::json& j, int decimals) { return j.is_number() ? fixed(j.get<double>(), decimals) : "-"; }
@@ -177,6 +208,17 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
                           {"meshes/envelope.glb", "meshes/envelope.ply", "meshes/envelope.obj", "meshes/envelope.stl"}});
   fig2.figures.push_back({"fig-singular", "Singular surfaces: external (the envelope) blue, internal orange", "axes in hw",
                           "figures/singular.png", {}, {"meshes/singular.glb", "meshes/singular.ply", "meshes/singular.obj"}});
+  // Interactive views: model-viewer bundled into the folder, each GLB inlined as a data URI (works from file://).
+  const std::filesystem::path mv = model_viewer_script();
+  if (!mv.empty() && std::filesystem::exists(mv)) {
+    std::filesystem::create_directories(dir / "assets");
+    std::filesystem::copy_file(mv, dir / "assets/model-viewer-umd.min.js", std::filesystem::copy_options::overwrite_existing);
+    model.model_viewer_script = "assets/model-viewer-umd.min.js";
+    fig2.figures[0].interactive_glb_base64 = base64_of_file(dir / "meshes/envelope.glb");
+    fig2.figures[1].interactive_glb_base64 = base64_of_file(dir / "meshes/singular.glb");
+  } else {
+    model.failures.push_back("interactive views: the model-viewer script is missing (scripts/setup.sh installs it into tools/js)");
+  }
   model.sections.push_back(fig2);
 
   const nlohmann::json approx = read_json(dir / "data/map_approx/summary.json");

@@ -294,6 +294,7 @@ TEST_CASE("report --preset quick: valid self-contained HTML whose Table 3 equals
   // Every image and linked file exists.
   for (size_t pos = 0; (pos = html.find("src=\"", pos)) != std::string::npos; pos += 5) {
     const std::string f = html.substr(pos + 5, html.find('"', pos + 5) - pos - 5);
+    if (f.rfind("data:", 0) == 0) continue;  // inlined models of the interactive views
     CHECK_MESSAGE(std::filesystem::exists(dir + "/" + f), f);
   }
   // Table 3's cells in the page are those of its CSV, and its approximate means are the map's own.
@@ -313,6 +314,18 @@ TEST_CASE("report --preset quick: valid self-contained HTML whose Table 3 equals
     ++rows;
   }
   CHECK(rows == 4);
+  // In headless Chromium (Debian's, installed by scripts/setup.sh) every image loads and every interactive view draws.
+  REQUIRE(std::filesystem::exists("/usr/bin/chromium"));
+  const std::string profile = dir + "/chromium-profile", dom = dir + "/dom.html";
+  const std::string chromium = "timeout 120 chromium --headless --no-sandbox --use-gl=swiftshader --enable-unsafe-swiftshader "
+                               "--no-first-run --disable-background-networking --disable-component-update --disable-sync "
+                               "--user-data-dir=" + profile + " --virtual-time-budget=8000 --dump-dom file://" + dir +
+                               "/index.html > " + dom + " 2>/dev/null";
+  CHECK(std::system(chromium.c_str()) == 0);
+  const std::string body = cmgatlas::test::read_text(dom);
+  CHECK(body.find("data-images-ok=\"true\"") != std::string::npos);
+  CHECK(body.find("data-views=\"2\"") != std::string::npos);
+  CHECK(body.find("data-views-loaded=\"2\"") != std::string::npos);
   CHECK(std::filesystem::exists(dir + "/tables/table3.tex"));
   CHECK(cmgatlas::test::read_text(dir + "/tables/table3.tex").find("\\toprule") != std::string::npos);
 }
