@@ -133,7 +133,7 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   };
   // One pipeline stage: a cmgatlas command in-process. A failing stage is recorded and shown; the report goes on.
   auto stage = [&](const std::string& name, const std::function<int(const std::vector<std::string>&, std::ostream&)>& cmd,
-                   const std::vector<std::string>& a) {
+                   const std::vector<std::string>& a, std::string* captured = nullptr) {
     if (!quiet) std::fprintf(stderr, "report: %s ...\n", name.c_str());
     const auto t0 = std::chrono::steady_clock::now();
     std::ostringstream sink;
@@ -145,16 +145,22 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
       model.failures.push_back("stage " + name + ": " + e.what());
     }
     stage_times.emplace_back(name, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    if (captured) *captured = sink.str();
     return ok;
   };
   const std::string d = dir.string();
   const std::vector<std::string> quiet_flag = {"--quiet"};
-  stage("approximate map", map_command, with_cfg({"--grid", p.approx_grid, "--no-attitude", "--quiet", "--out", d + "/data/map_approx"}));
+  // The long stages show their own progress (a bar on a terminal, plain lines otherwise) unless --quiet.
+  auto maybe_quiet = [&](std::vector<std::string> a) {
+    if (quiet) a.push_back("--quiet");
+    return a;
+  };
+  stage("approximate map", map_command, with_cfg(maybe_quiet({"--grid", p.approx_grid, "--no-attitude", "--out", d + "/data/map_approx"})));
   for (const char* fg : {"free", "initial"})
     stage(std::string("optimal map (final gimbals ") + fg + ")", map_command,
-          with_cfg({"--grid", p.optimal_grid, "--optimal", "--final-gimbals", fg, "--starts", std::to_string(p.starts), "--nodes",
-                    std::to_string(p.nodes), "--jobs", std::to_string(jobs), "--no-attitude", "--quiet", "--out",
-                    d + "/data/map_optimal_" + fg}));
+          with_cfg(maybe_quiet({"--grid", p.optimal_grid, "--optimal", "--final-gimbals", fg, "--starts", std::to_string(p.starts),
+                                "--nodes", std::to_string(p.nodes), "--jobs", std::to_string(jobs), "--no-attitude", "--out",
+                                d + "/data/map_optimal_" + fg})));
   stage("meshes", mesh_command, with_cfg({"all", "--map", d + "/data/map_optimal_free", "--resolution", std::to_string(p.mesh_level),
                                            "--out", d + "/meshes"}));
   const std::vector<std::string> fig = {"--size", p.figure_size, "--dpi", p.figure_dpi};
@@ -162,7 +168,12 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
     a.insert(a.end(), fig.begin(), fig.end());
     return with_cfg(a);
   };
-  stage("figure: envelope", render_command, render_args({"envelope", "--resolution", std::to_string(p.mesh_level), "--out", d + "/figures/envelope.png"}));
+  std::string envelope_json;
+  stage("figure: envelope", render_command,
+        render_args({"envelope", "--json", "--resolution", std::to_string(p.mesh_level), "--out", d + "/figures/envelope.png"}), &envelope_json);
+  std::string gl_renderer = "unknown (the envelope figure failed)";
+  if (const nlohmann::json j = nlohmann::json::parse(envelope_json, nullptr, false); j.is_object() && j.contains("gl_renderer"))
+    gl_renderer = j["gl_renderer"].get<std::string>();
   stage("figure: singular surfaces", render_command,
         render_args({"singular", "--resolution", std::to_string(p.mesh_level), "--out", d + "/figures/singular.png"}));
   const std::vector<double>& angles = scenario.map.angles_deg;
@@ -172,6 +183,10 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
       stage("figure: time map " + std::string(kind) + " " + as + " deg", render_command,
             render_args({"timemap", "--map", d + "/data/map_optimal_free", "--angle-deg", as, "--kind", kind, "--out",
                          d + "/figures/timemap_" + kind + "_" + as + "deg.png"}));
+    for (const char* kind : {"optimal", "ratio"})  // the other formulation: free path, gimbals back to theta0
+      stage("figure: time map " + std::string(kind) + " (initial) " + as + " deg", render_command,
+            render_args({"timemap", "--map", d + "/data/map_optimal_initial", "--angle-deg", as, "--kind", kind, "--out",
+                         d + "/figures/timemap_" + kind + "_initial_" + as + "deg.png"}));
     stage("plot: heat map " + as + " deg", plot_command,
           with_cfg({"heatmap", "--map", d + "/data/map_approx", "--angle-deg", as, "--out", d + "/figures/heatmap_approx_" + as + "deg.png"}));
     stage("plot: ratio heat map " + as + " deg", plot_command,
@@ -234,6 +249,10 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
                             {"meshes/timemap_optimal_" + as + "deg.glb", "meshes/timemap_optimal_" + as + "deg.ply"}});
     maps.figures.push_back({"fig-ratio-" + as, "Optimal / approximate, phi_f = " + as + " deg", "", "figures/timemap_ratio_" + as + "deg.png",
                             {"data/map_optimal_free/map.csv"}, {"meshes/timemap_ratio_" + as + "deg.glb"}});
+    maps.figures.push_back({"fig-optimal-initial-" + as, "Optimal with the gimbals back to theta0, phi_f = " + as + " deg", "",
+                            "figures/timemap_optimal_initial_" + as + "deg.png", {"data/map_optimal_initial/map.csv"}, {}});
+    maps.figures.push_back({"fig-ratio-initial-" + as, "Ratio with the gimbals back to theta0, phi_f = " + as + " deg", "",
+                            "figures/timemap_ratio_initial_" + as + "deg.png", {"data/map_optimal_initial/map.csv"}, {}});
     maps.figures.push_back({"fig-heat-" + as, "Approximate T, latitude-longitude, phi_f = " + as + " deg", p.approx_grid,
                             "figures/heatmap_approx_" + as + "deg.png", {"data/map_approx/map.csv"}, {}});
     maps.figures.push_back({"fig-heatratio-" + as, "Ratio, latitude-longitude, phi_f = " + as + " deg", p.optimal_grid,
@@ -375,7 +394,7 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   model.metadata = {{"cmgatlas version", "0.1.0"}, {"git commit", CMGATLAS_GIT_COMMIT}, {"date", date}, {"preset", preset_name},
-                    {"libraries", CMGATLAS_LIBRARY_VERSIONS}, {"CPU", cpu_model()}, {"total wall time [s]", fixed(total, 1)}};
+                    {"libraries", CMGATLAS_LIBRARY_VERSIONS}, {"GL_RENDERER", gl_renderer}, {"CPU", cpu_model()}, {"total wall time [s]", fixed(total, 1)}};
   if (const nlohmann::json f = read_json(dir / "data/map_approx/summary.json"); f.is_object()) model.metadata.push_back({"approximate grid", p.approx_grid});
   for (const auto& [name, t] : stage_times) model.metadata.push_back({"stage: " + name + " [s]", fixed(t, 2)});
   model.metadata.push_back({"config (resolved)", scenario_to_toml(scenario)});

@@ -346,3 +346,19 @@ TEST_CASE("report --baseline: an identical rerun passes, a perturbed value fails
   CHECK(cmgatlas::test::read_text(base + "/c/index.html").find("control.final_attitude_error_deg") != std::string::npos);
   CHECK(run("report --preset quick --baseline /nonexistent").status == 2);
 }
+
+TEST_CASE("A failed stage is shown and counted, and the report still completes") {
+  const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/report_failure";
+  std::filesystem::remove_all(dir);
+  // Without the model-viewer script the interactive views cannot be built: that part fails, the rest is written.
+  const Run r = run("report --preset quick --quiet --out " + dir, "CMGATLAS_MODEL_VIEWER_JS=/nonexistent/model-viewer.js");
+  REQUIRE(r.status == 0);
+  CHECK(r.out.find("(1 failures)") != std::string::npos);
+  const std::string html = cmgatlas::test::read_text(dir + "/index.html");
+  CHECK(html.find("1 failed:") != std::string::npos);
+  CHECK(html.find("the model-viewer script is missing") != std::string::npos);
+  CHECK(html.find("<model-viewer") == std::string::npos);
+  CHECK(html.find("Table 3: approximate and optimal") != std::string::npos);
+  const auto j = nlohmann::json::parse(cmgatlas::test::read_text(dir + "/report.json"));
+  CHECK(j["metrics"]["report.failures"]["value"] == 1.0);
+}
