@@ -13,7 +13,7 @@ usage: cmgatlas COMMAND [options]     (cmgatlas COMMAND --help for a command's o
 
 commands:
   report [--preset paper|quick|full] [--out DIR]
-                                the whole reproduction as one HTML folder (work in progress)
+                                the whole reproduction as one HTML folder (the main job)
   envelope --dir X,Y,Z          CMG momentum envelope in a direction (Table 1)
   maneuver --axis X,Y,Z --angle-deg A
                                 approximate minimum-time maneuver (Section 4)
