@@ -123,13 +123,7 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
     const Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
     const std::vector<TimemapSlice> slices = r.count("map") ? read_timemap_slices(r["map"].as<std::string>())
                                                             : compute_timemap_slices(s);
-    const TimemapSlice* sl = &slices.front();
-    if (r.count("angle-deg")) {
-      sl = nullptr;
-      for (const auto& x : slices)
-        if (std::abs(x.angle_deg - r["angle-deg"].as<double>()) < 1e-9) sl = &x;
-      if (!sl) throw InputError("--angle-deg = " + shortest(r["angle-deg"].as<double>()) + ": the map has no such angle");
-    }
+    const TimemapSlice* sl = &select_slice(slices, r.count("angle-deg") ? std::optional(r["angle-deg"].as<double>()) : std::nullopt);
     if (what == "histogram") {
       if (sl->ratio.values.empty()) throw InputError("plot histogram: the map has no optimal ratios (run cmgatlas map --optimal)");
       const ColorRange range = timemap_range(*sl, "ratio");

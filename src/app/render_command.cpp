@@ -81,13 +81,7 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   } else {
     const std::vector<TimemapSlice> slices = r.count("map") ? read_timemap_slices(r["map"].as<std::string>())
                                                             : compute_timemap_slices(s);
-    const TimemapSlice* sl = &slices.front();
-    if (r.count("angle-deg")) {
-      sl = nullptr;
-      for (const auto& x : slices)
-        if (std::abs(x.angle_deg - r["angle-deg"].as<double>()) < 1e-9) sl = &x;
-      if (!sl) throw InputError("--angle-deg = " + shortest(r["angle-deg"].as<double>()) + ": the map has no such angle");
-    }
+    const TimemapSlice* sl = &select_slice(slices, r.count("angle-deg") ? std::optional(r["angle-deg"].as<double>()) : std::nullopt);
     const TimemapSeries& ser = kind == "approx" ? sl->approx : kind == "optimal" ? sl->optimal : sl->ratio;
     if (ser.directions.size() < 4) throw InputError("--kind = " + kind + ": the map has no " + kind + " values at this angle");
     ColorRange range = timemap_range(*sl, kind);

@@ -98,6 +98,13 @@ std::vector<TimemapSlice> compute_timemap_slices(const Scenario& s) {
   return out;
 }
 
+const TimemapSlice& select_slice(const std::vector<TimemapSlice>& slices, std::optional<double> angle_deg) {
+  if (!angle_deg) return slices.front();
+  for (const TimemapSlice& s : slices)
+    if (std::abs(s.angle_deg - *angle_deg) < 1e-9) return s;
+  throw InputError("--angle-deg = " + shortest(*angle_deg) + ": the map has no such angle");
+}
+
 ColorRange timemap_range(const TimemapSlice& sl, const std::string& kind) {
   ColorRange r{INFINITY, -INFINITY};
   auto cover = [&](const TimemapSeries& s) {

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,9 @@ std::vector<TimemapSlice> read_timemap_slices(const std::filesystem::path& dir);
 
 /// The scenario's approximate map (map.grid, map.angles_deg), computed now.
 std::vector<TimemapSlice> compute_timemap_slices(const Scenario& scenario);
+
+/// The slice of `angle_deg`, or the first when none is asked for; throws InputError (naming --angle-deg) when absent.
+const TimemapSlice& select_slice(const std::vector<TimemapSlice>& slices, std::optional<double> angle_deg);
 
 /// The colour range of a figure: for "approx" and "optimal" the range of both (shared by the pair), for "ratio" its own.
 ColorRange timemap_range(const TimemapSlice& slice, const std::string& kind);
