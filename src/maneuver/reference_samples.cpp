@@ -39,10 +39,7 @@ ReferenceSamples sample_reference(const Spacecraft&, const ApproximateTrajectory
     r.omega_rad_s.push_back(traj.omega_rad_s(t));
     r.q.push_back(q);
     if (k == n) break;
-    const Quaternion k1 = quaternion_rate(q, traj.omega_rad_s(t)), k2 = quaternion_rate(q + 0.5 * h * k1, traj.omega_rad_s(t + 0.5 * h)),
-                     k3 = quaternion_rate(q + 0.5 * h * k2, traj.omega_rad_s(t + 0.5 * h)),
-                     k4 = quaternion_rate(q + h * k3, traj.omega_rad_s(t + h));
-    q = (q + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)).normalized();
+    q = attitude_rk4_step(q, t, h, [&](double tt) { return traj.omega_rad_s(tt); });
   }
   return r;
 }

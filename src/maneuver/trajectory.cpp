@@ -107,7 +107,6 @@ Quaternion integrate_attitude(const ApproximateTrajectory& traj, double max_step
     history->t_s.assign(1, 0.0);
     history->q.assign(1, q);
   }
-  auto f = [&](double t, const Quaternion& x) { return quaternion_rate(x, traj.omega_rad_s(t)); };
   for (size_t s = 0; s + 1 < b.size(); ++s) {
     const double t0 = b[s], len = b[s + 1] - b[s];
     if (len <= 0.0) continue;
@@ -115,12 +114,7 @@ Quaternion integrate_attitude(const ApproximateTrajectory& traj, double max_step
     const double h = len / n;
     for (int k = 0; k < n; ++k) {
       const double t = t0 + k * h;
-      const Quaternion k1 = f(t, q);
-      const Quaternion k2 = f(t + 0.5 * h, q + 0.5 * h * k1);
-      const Quaternion k3 = f(t + 0.5 * h, q + 0.5 * h * k2);
-      const Quaternion k4 = f(t + h, q + h * k3);
-      q += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-      q.normalize();
+      q = attitude_rk4_step(q, t, h, [&](double tt) { return traj.omega_rad_s(tt); });
       if (history) {
         history->t_s.push_back(t + h);
         history->q.push_back(q);

@@ -131,10 +131,7 @@ OptimalTrajectory approximate_guess(const Spacecraft& sc, const ManeuverEstimate
       const double t0 = (k + 0.5 * half) * h, dt = 0.5 * h / sub;
       for (int s = 0; s < sub; ++s) {
         const double t = t0 + s * dt;
-        const Eigen::Vector4d k1 = quaternion_rate(q, omega(t)), k2 = quaternion_rate(q + 0.5 * dt * k1, omega(t + 0.5 * dt)),
-                              k3 = quaternion_rate(q + 0.5 * dt * k2, omega(t + 0.5 * dt)),
-                              k4 = quaternion_rate(q + dt * k3, omega(t + dt));
-        q += dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4);
+        q = attitude_rk4_step(q, t, dt, omega);
       }
       if (half == 0 && q_mid) q_mid->push_back(q);
     }
@@ -288,10 +285,7 @@ ReferenceSamples sample_reference(const Spacecraft& sc, const OptimalTrajectory&
     r.omega_rad_s.push_back(omega(t));
     r.q.push_back(q);
     if (s == steps) break;
-    const Quaternion k1 = quaternion_rate(q, omega(t)), k2 = quaternion_rate(q + 0.5 * dt_eff * k1, omega(t + 0.5 * dt_eff)),
-                     k3 = quaternion_rate(q + 0.5 * dt_eff * k2, omega(t + 0.5 * dt_eff)),
-                     k4 = quaternion_rate(q + dt_eff * k3, omega(t + dt_eff));
-    q = (q + dt_eff / 6 * (k1 + 2 * k2 + 2 * k3 + k4)).normalized();
+    q = attitude_rk4_step(q, t, dt_eff, omega);
   }
   return r;
 }
