@@ -19,6 +19,10 @@ add_library(cmgatlas_maneuver STATIC
 add_library(cmgatlas::maneuver ALIAS cmgatlas_maneuver)
 target_link_libraries(cmgatlas_maneuver PUBLIC cmgatlas::cmg PRIVATE Threads::Threads)
 
+add_library(cmgatlas_io STATIC io/csv.cpp)
+add_library(cmgatlas::io ALIAS cmgatlas_io)
+target_include_directories(cmgatlas_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
 add_library(cmgatlas_control STATIC control/attitude_control.cpp)
 add_library(cmgatlas::control ALIAS cmgatlas_control)
 target_link_libraries(cmgatlas_control PUBLIC cmgatlas::maneuver)
@@ -65,6 +69,7 @@ add_library(cmgatlas_app STATIC
   app/maneuver_command.cpp
   app/map_command.cpp
   app/map_output.cpp
+  app/map_table.cpp
   app/merge_command.cpp
   app/mesh_command.cpp
   app/modify_command.cpp
@@ -74,10 +79,11 @@ add_library(cmgatlas_app STATIC
   app/render_command.cpp
   app/report_command.cpp
   app/simulate_command.cpp
+  app/stage_runner.cpp
   app/timemap_source.cpp
   ${published_values_cpp})
 add_library(cmgatlas::app ALIAS cmgatlas_app)
-target_link_libraries(cmgatlas_app PUBLIC cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render cmgatlas::reports nlohmann_json::nlohmann_json cxxopts::cxxopts)
+target_link_libraries(cmgatlas_app PUBLIC cmgatlas::io cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render cmgatlas::reports nlohmann_json::nlohmann_json cxxopts::cxxopts)
 
 # What the report's metadata names: the commit and the library versions, found at configure time.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -48,7 +48,6 @@ std::mutex g_progress_mutex;
 
 }  // namespace
 
-std::vector<std::string> split_csv_line(const std::string& line) { return split(line, ','); }
 
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& field) {
   const std::vector<std::string> parts = split(text, ',');

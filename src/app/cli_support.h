@@ -18,8 +18,6 @@ namespace cmgatlas::app {
 
 /// "X,Y,Z" -> vector; throws InputError naming `field`.
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& field);
-/// Splits one CSV line at commas (the project's CSVs quote nothing).
-std::vector<std::string> split_csv_line(const std::string& line);
 
 /// "5,10,30" -> numbers; throws InputError naming `field`.
 std::vector<double> parse_number_list(const std::string& text, const std::string& field);

@@ -3,6 +3,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/map_output.h"
+#include "app/map_table.h"
 #include "app/options.h"
 #include "cmg/input_error.h"
 #include "maneuver/maneuver_map.h"
@@ -78,6 +79,8 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   std::filesystem::create_directories(dir);
   write_file_atomically((dir / "map.csv").string(), map_csv(map, opt_run));
   nlohmann::json summary = map_summary_json(map, opt_run);
+  summary["provenance"] = map_provenance(s.spacecraft, map, mo.with_attitude_error, opt_run);
+  summary["provenance_hash"] = provenance_hash(summary["provenance"]);
   write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");
   if (r.count("json")) {
     out << summary.dump(2) << "\n";

@@ -1,6 +1,7 @@
 #include "app/map_output.h"
 
 #include <charconv>
+#include <cstdint>
 #include <cstdio>
 #include <numbers>
 
@@ -19,65 +20,6 @@ std::string sampling_note(const ManeuverMap& map) {
 
 }  // namespace
 
-std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal) {
-  const DirectionSet& set = map.directions;
-  const bool latlong = set.kind == DirectionSet::Kind::kLatLong;
-  std::string s =
-      "direction_index,axis_x,axis_y,axis_z,latitude_deg,longitude_deg,cells,area_weight,angle_deg,mode,status,T_s,"
-      "T_gimbal_s,T_c_s,omega_c_rad_s,h_mag_Nms,h_env_Nms,envelope_type,theta_c1_rad,theta_c2_rad,theta_c3_rad,"
-      "theta_c4_rad,gimbal_travel_rad,final_attitude_error_deg,T_paper_mode_s,evaluations,wall_time_s";
-  if (optimal)
-    s += ",optimal_final_gimbals,optimal_path,optimal_status,optimal_solver_status,optimal_T_s,optimal_ratio,"
-         "optimal_iterations,optimal_starts,optimal_best_start,optimal_final_attitude_error_deg,"
-         "optimal_max_bound_violation,optimal_max_defect,optimal_final_momentum_Nms,optimal_wall_time_s";
-  s += "\n";
-  for (size_t a = 0; a < map.angles_deg.size(); ++a) {
-    for (size_t d = 0; d < set.directions.size(); ++d) {
-      if (!map.in_shard(d)) continue;
-      const MapEntry& m = map.at(a, d);
-      const ManeuverEstimate& e = m.estimate;
-      const bool ok = e.status == EstimateStatus::kOk;
-      const Eigen::Vector3d& ax = set.directions[d];
-      s += std::to_string(d) + "," + shortest(ax[0]) + "," + shortest(ax[1]) + "," + shortest(ax[2]) + ",";
-      s += (latlong ? shortest(set.latitude_deg[d]) + "," + shortest(set.longitude_deg[d]) : std::string(",")) + ",";
-      s += std::to_string(set.cells[d]) + "," + shortest(set.area_weights[d]) + "," + shortest(map.angles_deg[a]) + ",";
-      s += std::string(to_string(map.mode)) + "," + std::string(to_string(e.status)) + ",";
-      if (ok) {
-        for (double v : {e.T_s, e.T_gimbal_s, e.T_c_s, e.omega_c_rad_s, e.h_mag_Nms}) s += shortest(v) + ",";
-      } else {
-        s += ",,,,,";
-      }
-      s += shortest(e.h_env_Nms) + "," + std::string(to_string(e.envelope_type)) + ",";
-      if (ok) {
-        for (int i = 0; i < 4; ++i) s += shortest(e.theta_c_rad[i]) + ",";
-        s += shortest(e.gimbal_travel_rad) + ",";
-      } else {
-        s += ",,,,,";
-      }
-      s += (m.final_attitude_error_rad ? shortest(*m.final_attitude_error_rad * kRadToDeg) : std::string()) + ",";
-      s += (e.T_paper_mode_s ? shortest(*e.T_paper_mode_s) : std::string()) + ",";
-      s += std::to_string(e.evaluations) + "," + shortest(m.wall_time_s);
-      if (optimal) {
-        s += "," + std::string(to_string(optimal->options.final_gimbals)) + "," + std::string(to_string(optimal->options.path));
-        const auto& c = optimal->cells[a * set.directions.size() + d];
-        if (c) {
-          const bool solved = c->status != OptimalStatus::kFailed;
-          s += "," + std::string(to_string(c->status)) + "," + c->solver_status + ",";
-          s += solved ? shortest(c->T_s) + "," + shortest(c->ratio) : std::string(",");
-          s += "," + std::to_string(c->iterations) + "," + std::to_string(c->starts) + "," + std::to_string(c->best_start) + ",";
-          s += solved ? shortest(c->final_attitude_error_rad * kRadToDeg) + "," + shortest(c->max_bound_violation) + "," +
-                            shortest(c->max_defect) + "," + shortest(c->final_momentum_Nms)
-                      : std::string(",,,");
-          s += "," + shortest(c->wall_time_s);
-        } else {
-          s += ",not_computed,,,,,,,,,,,";
-        }
-      }
-      s += "\n";
-    }
-  }
-  return s;
-}
 
 namespace {
 
@@ -182,6 +124,38 @@ nlohmann::json map_summary_json(const ManeuverMap& map, const OptimalRun* optima
                     {"nodes", optimal->options.segments},
                     {"jobs", optimal->jobs}};
   return j;
+}
+
+nlohmann::json map_provenance(const SpacecraftConfig& sc, const ManeuverMap& map, bool with_attitude,
+                              const OptimalRun* optimal) {
+  nlohmann::json J = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i)
+    J.push_back({sc.J_kgm2(i, 0), sc.J_kgm2(i, 1), sc.J_kgm2(i, 2)});
+  nlohmann::json o = nullptr;
+  if (optimal)
+    o = {{"final_gimbals", std::string(to_string(optimal->options.final_gimbals))},
+         {"path", std::string(to_string(optimal->options.path))},
+         {"starts", optimal->options.starts},
+         {"nodes", optimal->options.segments}};
+  return {{"spacecraft",
+           {{"J_kgm2", J},
+            {"hw_Nms", sc.hw_Nms},
+            {"gimbal_rate_max_rad_s", sc.gimbal_rate_max_rad_s},
+            {"gimbal_accel_max_rad_s2", sc.gimbal_accel_max_rad_s2},
+            {"theta0_deg", {sc.theta0_deg[0], sc.theta0_deg[1], sc.theta0_deg[2], sc.theta0_deg[3]}}}},
+          {"grid", map.directions.spec},
+          {"mode", std::string(to_string(map.mode))},
+          {"angles_deg", map.angles_deg},
+          {"attitude", with_attitude},
+          {"optimal", o}};
+}
+
+std::string provenance_hash(const nlohmann::json& provenance) {
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a, 64 bits
+  for (const unsigned char c : provenance.dump()) h = (h ^ c) * 1099511628211ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
 }
 
 void print_map_table(const ManeuverMap& map, const OptimalRun* optimal, std::ostream& out) {

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/optimal_map.h"
+#include "config/scenario.h"
 #include "maneuver/maneuver_map.h"
 
 namespace cmgatlas::app {
@@ -17,13 +18,18 @@ struct OptimalRun {
   std::vector<std::optional<OptimalCell>> cells;  ///< the map's entry indexing
 };
 
-/// Per-direction CSV: one row per (angle, direction) of the map's shard with the estimate's fields, status and wall
-/// time, and the optimal columns when `optimal` is given. Fields that a failed row lacks are empty, never NaN.
-std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal = nullptr);
-
 /// The summary: {"angles": [{"angle_deg", "directions", "cells", "failed", "mean_T_s", "area_weighted_mean_T_s",
 /// "min_T_s", "max_T_s", "wall_time_s", "paper_mean_T_s", ..., "optimal": {...}}], "grid", "mode", "threads", ...}.
 nlohmann::json map_summary_json(const ManeuverMap& map, const OptimalRun* optimal = nullptr);
+
+/// What a map's numbers depend on, for shards to be merged only with their own kind: {"spacecraft": {J_kgm2,
+/// hw_Nms, gimbal_rate_max_rad_s, gimbal_accel_max_rad_s2, theta0_deg}, "grid", "mode", "angles_deg", "attitude",
+/// "optimal": {...} or null}. Thread and job counts are not part of it.
+nlohmann::json map_provenance(const SpacecraftConfig& spacecraft, const ManeuverMap& map, bool with_attitude,
+                              const OptimalRun* optimal);
+
+/// A 16-hex-digit FNV-1a hash of the provenance's canonical JSON text.
+std::string provenance_hash(const nlohmann::json& provenance);
 
 /// The Table 3-style text summary with the paper's values beside ours; with `optimal`, Table 3's optimal columns and
 /// Table 4 too.

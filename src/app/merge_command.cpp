@@ -1,13 +1,13 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <set>
 #include <sstream>
 
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/map_output.h"
+#include "app/map_table.h"
 #include "app/options.h"
 #include "cmg/input_error.h"
 
@@ -17,51 +17,148 @@ namespace {
 struct Shard {
   std::filesystem::path dir;
   nlohmann::json summary;
-  std::vector<std::string> header;
-  std::vector<std::vector<std::string>> rows;
+  int index = 0, count = 1;
+  MapTable table;
 };
+
+// "K/N" with 0 <= K < N.
+std::pair<int, int> parse_shard_field(const nlohmann::json& v, const std::string& where) {
+  const std::string s = v.is_string() ? v.get<std::string>() : std::string();
+  const auto slash = s.find('/');
+  int k = -1, n = 0;
+  if (slash != std::string::npos) {
+    std::istringstream a(s.substr(0, slash)), b(s.substr(slash + 1));
+    if (!(a >> k) || !(b >> n) || !a.eof() || !b.eof()) k = -1;
+  }
+  if (k < 0 || n < 1 || k >= n) throw InputError(where + ": shard = " + v.dump() + ": expected \"K/N\" with 0 <= K < N");
+  return {k, n};
+}
+
+nlohmann::json read_summary(const std::filesystem::path& dir) {
+  const std::filesystem::path p = dir / "summary.json";
+  std::ifstream js(p);
+  if (!js) throw InputError(dir.string() + ": no summary.json (is it a `cmgatlas map --out` folder?)");
+  nlohmann::json j = nlohmann::json::parse(js, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw InputError(p.string() + ": not a JSON object");
+  if (!j.contains("provenance") || !j["provenance"].is_object() || !j.contains("provenance_hash"))
+    throw InputError(p.string() + ": provenance: missing (written by an older cmgatlas; compute the shard again)");
+  if (j["provenance_hash"] != provenance_hash(j["provenance"]))
+    throw InputError(p.string() + ": provenance_hash does not match its provenance (the file was edited)");
+  const nlohmann::json& pv = j["provenance"];
+  if (!pv.value("grid", nlohmann::json()).is_string() || !pv.value("mode", nlohmann::json()).is_string() ||
+      !pv.value("angles_deg", nlohmann::json()).is_array() || !pv.value("spacecraft", nlohmann::json()).is_object())
+    throw InputError(p.string() + ": provenance: needs grid, mode, angles_deg and spacecraft");
+  for (const auto& a : pv["angles_deg"])
+    if (!a.is_number()) throw InputError(p.string() + ": provenance.angles_deg: " + a.dump() + " is not a number");
+  if (!j.value("angles", nlohmann::json()).is_array() || j["angles"].size() != pv["angles_deg"].size())
+    throw InputError(p.string() + ": angles: one entry per angle expected");
+  for (const auto& a : j["angles"])
+    if (!a.is_object() || !a.value("wall_time_s", nlohmann::json()).is_number())
+      throw InputError(p.string() + ": angles[].wall_time_s: a number expected");
+  return j;
+}
 
 Shard read_shard(const std::filesystem::path& dir) {
   Shard s;
   s.dir = dir;
-  std::ifstream js(dir / "summary.json");
-  if (!js) throw InputError("merge: " + dir.string() + " has no summary.json (is it a `cmgatlas map --out` folder?)");
-  try {
-    js >> s.summary;
-  } catch (const std::exception& e) {
-    throw InputError("merge: " + (dir / "summary.json").string() + ": " + e.what());
-  }
-  std::ifstream csv(dir / "map.csv");
-  if (!csv) throw InputError("merge: " + dir.string() + " has no map.csv");
-  std::string line;
-  std::getline(csv, line);
-  s.header = split_csv_line(line);
-  while (std::getline(csv, line)) {
-    s.rows.push_back(split_csv_line(line));
-    if (s.rows.back().size() != s.header.size())
-      throw InputError("merge: " + (dir / "map.csv").string() + ": row " + std::to_string(s.rows.size() + 1) +
-                       " has the wrong number of fields");
-  }
+  s.summary = read_summary(dir);
+  std::tie(s.index, s.count) = parse_shard_field(s.summary.value("shard", nlohmann::json()), (dir / "summary.json").string());
+  s.table = read_map_table(dir.string(), "merge");
   return s;
 }
 
-double as_double(const std::string& v) { return v.empty() ? 0.0 : std::stod(v); }
-
-// The radians whose conversion to degrees, as the map writer does it, gives back exactly `deg`, so that a merged map
-// prints the same digits as the unsharded one.
-double rad_from_deg(double deg) {
-  constexpr double k = 180.0 / 3.141592653589793;
-  double r = deg / k;
-  for (int i = 0; i < 8 && r * k != deg; ++i) r = std::nextafter(r, r * k < deg ? INFINITY : -INFINITY);
-  return r;
+// The provenance entries that differ, as "key: this vs first" (recursively flattened).
+std::string provenance_differences(const nlohmann::json& a, const nlohmann::json& b) {
+  std::string out;
+  const nlohmann::json fa = a.flatten(), fb = b.flatten();
+  for (const auto& [k, v] : fa.items())
+    if (!fb.contains(k) || fb[k] != v) out += (out.empty() ? "" : "; ") + k.substr(1) + " = " + v.dump() + " here, " +
+                                              (fb.contains(k) ? fb[k].dump() : "absent") + " in the first";
+  for (const auto& [k, v] : fb.items())
+    if (!fa.contains(k)) out += (out.empty() ? "" : "; ") + k.substr(1) + " absent here, " + v.dump() + " in the first";
+  return out;
 }
 
-EnvelopeType parse_envelope_type(const std::string& t) {
-  return t == "2H-x" ? EnvelopeType::k2Hx : t == "2H-y" ? EnvelopeType::k2Hy : EnvelopeType::k4H;
+void check_shards(const std::vector<Shard>& shards) {
+  const Shard& first = shards[0];
+  std::set<int> seen;
+  for (const Shard& s : shards) {
+    if (s.summary["provenance_hash"] != first.summary["provenance_hash"])
+      throw InputError("merge: " + s.dir.string() + " was computed for another scenario or grid than " +
+                       first.dir.string() + ": " + provenance_differences(s.summary["provenance"], first.summary["provenance"]));
+    if (s.count != first.count)
+      throw InputError("merge: " + s.dir.string() + " is shard " + std::to_string(s.index) + "/" + std::to_string(s.count) +
+                       ", not of " + std::to_string(first.count));
+    if (!seen.insert(s.index).second)
+      throw InputError("merge: shard " + std::to_string(s.index) + "/" + std::to_string(s.count) + " is given twice (" +
+                       s.dir.string() + ")");
+    if (s.table.has_optimal_columns != first.summary["provenance"]["optimal"].is_object())
+      throw InputError("merge: " + (s.dir / "map.csv").string() + ": the optimal columns do not match summary.json");
+  }
+  for (int k = 0; k < first.count; ++k)
+    if (!seen.count(k))
+      throw InputError("merge: shard " + std::to_string(k) + "/" + std::to_string(first.count) + " is missing");
 }
 
-OptimalStatus parse_optimal_status(const std::string& t) {
-  return t == "ok" ? OptimalStatus::kOk : t == "unverified" ? OptimalStatus::kUnverified : OptimalStatus::kFailed;
+ManeuverMap empty_map(const nlohmann::json& provenance, const nlohmann::json& summary) {
+  ManeuverMap map;
+  map.directions = make_direction_set(provenance["grid"].get<std::string>(), "provenance.grid");
+  map.angles_deg = provenance["angles_deg"].get<std::vector<double>>();
+  map.mode = parse_mode(provenance["mode"].get<std::string>(), "provenance.mode");
+  map.threads = summary.value("threads", nlohmann::json(1)).is_number_integer() ? summary["threads"].get<int>() : 1;
+  map.entries.resize(map.angles_deg.size() * map.directions.directions.size());
+  return map;
+}
+
+OptimalRun optimal_run(const nlohmann::json& o, const nlohmann::json& summary, size_t entries) {
+  OptimalRun run;
+  auto integer = [&](const char* k) {
+    if (!o.value(k, nlohmann::json()).is_number_integer()) throw InputError("provenance.optimal." + std::string(k) + ": an integer expected");
+    return o[k].get<int>();
+  };
+  run.options.final_gimbals = parse_final_gimbals(o.value("final_gimbals", std::string()), "provenance.optimal.final_gimbals");
+  run.options.path = parse_path(o.value("path", std::string()), "provenance.optimal.path");
+  run.options.starts = integer("starts");
+  run.options.segments = integer("nodes");
+  const nlohmann::json jobs = summary.value("optimal", nlohmann::json::object()).value("jobs", nlohmann::json(1));
+  run.jobs = jobs.is_number_integer() ? jobs.get<int>() : 1;
+  run.cells.resize(entries);
+  return run;
+}
+
+// Puts every shard row into its entry; each entry must come exactly once, on the grid.
+void fill_entries(const std::vector<Shard>& shards, ManeuverMap& map, OptimalRun* optimal) {
+  const size_t n_dir = map.directions.directions.size();
+  std::vector<int> filled(map.entries.size(), 0);
+  for (const Shard& s : shards) {
+    for (const MapTableRow& row : s.table.rows) {
+      const std::string where = s.table.source + ":" + std::to_string(row.line);
+      size_t a = 0;
+      while (a < map.angles_deg.size() && map.angles_deg[a] != row.angle_deg) ++a;
+      if (a == map.angles_deg.size()) throw InputError(where + ": angle_deg = " + shortest(row.angle_deg) + ": not an angle of the map");
+      if (row.direction_index >= n_dir || map.directions.directions[row.direction_index] != row.axis ||
+          static_cast<int>(row.direction_index % static_cast<size_t>(s.count)) != s.index)
+        throw InputError(where + ": direction " + std::to_string(row.direction_index) + " is not on this shard's part of " +
+                         map.directions.spec);
+      if (optimal && (row.optimal.has_value() ? s.table.final_gimbals != optimal->options.final_gimbals ||
+                                                    s.table.path != optimal->options.path
+                                              : false))
+        throw InputError(where + ": the optimal formulation differs from summary.json's");
+      const size_t e = a * n_dir + row.direction_index;
+      if (++filled[e] > 1)
+        throw InputError(where + ": direction " + std::to_string(row.direction_index) + " at " + shortest(row.angle_deg) +
+                         " deg appears twice over the shards");
+      map.entries[e] = row.entry;
+      if (optimal && row.optimal) {
+        optimal->cells[e] = *row.optimal;
+        optimal->cells[e]->T_approx_s = row.entry.estimate.T_s;
+      }
+    }
+  }
+  for (size_t e = 0; e < filled.size(); ++e)
+    if (filled[e] == 0)
+      throw InputError("merge: direction " + std::to_string(e % n_dir) + " at " + shortest(map.angles_deg[e / n_dir]) +
+                       " deg is in no shard (a shard's map.csv is incomplete)");
 }
 
 }  // namespace
@@ -80,101 +177,12 @@ int merge_command(const std::vector<std::string>& args, std::ostream& out) {
   if (!r.count("shards")) throw InputError("merge: name the shard folders");
   std::vector<Shard> shards;
   for (const std::string& d : r["shards"].as<std::vector<std::string>>()) shards.push_back(read_shard(d));
-
-  const nlohmann::json& first = shards[0].summary;
-  const int count = std::stoi(first["shard"].get<std::string>().substr(first["shard"].get<std::string>().find('/') + 1));
-  std::set<int> seen;
-  for (const Shard& s : shards) {
-    for (const char* k : {"grid", "mode", "angles_deg"})
-      if (s.summary[k] != first[k]) throw InputError("merge: " + s.dir.string() + ": " + k + " differs from the first shard's");
-    auto settings = [](const nlohmann::json& summary) {  // what the results depend on (not the job count)
-      nlohmann::json o = summary.value("optimal", nlohmann::json());
-      if (o.is_object()) o.erase("jobs");
-      return o;
-    };
-    if (settings(s.summary) != settings(first))
-      throw InputError("merge: " + s.dir.string() + ": the optimal settings differ from the first shard's");
-    if (s.header != shards[0].header) throw InputError("merge: " + s.dir.string() + ": map.csv columns differ");
-    const std::string sh = s.summary["shard"];
-    const int k = std::stoi(sh.substr(0, sh.find('/'))), n = std::stoi(sh.substr(sh.find('/') + 1));
-    if (n != count) throw InputError("merge: " + s.dir.string() + " is shard " + sh + ", not of " + std::to_string(count));
-    if (!seen.insert(k).second) throw InputError("merge: shard " + sh + " is given twice");
-  }
-  for (int k = 0; k < count; ++k)
-    if (!seen.count(k)) throw InputError("merge: shard " + std::to_string(k) + "/" + std::to_string(count) + " is missing");
-
-  ManeuverMap map;
-  map.directions = make_direction_set(first["grid"].get<std::string>(), "grid");
-  map.angles_deg = first["angles_deg"].get<std::vector<double>>();
-  map.mode = parse_mode(first["mode"].get<std::string>(), "mode");
-  map.threads = first["threads"].get<int>();
-  const size_t n_dir = map.directions.directions.size();
-  map.entries.resize(map.angles_deg.size() * n_dir);
-  const bool with_optimal = first.contains("optimal");
-  OptimalRun optimal;
-  if (with_optimal) {
-    const auto& o = first["optimal"];
-    optimal.options.final_gimbals = parse_final_gimbals(o["final_gimbals"].get<std::string>(), "final_gimbals");
-    optimal.options.path = parse_path(o["path"].get<std::string>(), "path");
-    optimal.options.starts = o["starts"];
-    optimal.options.segments = o["nodes"];
-    optimal.jobs = o["jobs"];
-    optimal.cells.resize(map.entries.size());
-  }
-  std::map<std::string, size_t> col;
-  for (size_t i = 0; i < shards[0].header.size(); ++i) col[shards[0].header[i]] = i;
-  std::vector<int> filled(map.entries.size(), 0);
-  for (const Shard& s : shards) {
-    for (const auto& f : s.rows) {
-      const size_t d = std::stoul(f[col["direction_index"]]);
-      const double angle = std::stod(f[col["angle_deg"]]);
-      size_t a = 0;
-      while (a < map.angles_deg.size() && map.angles_deg[a] != angle) ++a;
-      if (a == map.angles_deg.size() || d >= n_dir) throw InputError("merge: " + s.dir.string() + ": a row is not on the grid");
-      const size_t e = a * n_dir + d;
-      ++filled[e];
-      MapEntry& m = map.entries[e];
-      ManeuverEstimate& est = m.estimate;
-      est.status = f[col["status"]] == "ok" ? EstimateStatus::kOk : EstimateStatus::kInfeasible;
-      est.axis = map.directions.directions[d];
-      est.angle_rad = angle * 3.141592653589793 / 180.0;
-      est.T_s = as_double(f[col["T_s"]]);
-      est.T_gimbal_s = as_double(f[col["T_gimbal_s"]]);
-      est.T_c_s = as_double(f[col["T_c_s"]]);
-      est.omega_c_rad_s = as_double(f[col["omega_c_rad_s"]]);
-      est.h_mag_Nms = as_double(f[col["h_mag_Nms"]]);
-      est.h_env_Nms = as_double(f[col["h_env_Nms"]]);
-      est.envelope_type = parse_envelope_type(f[col["envelope_type"]]);
-      for (int i = 0; i < 4; ++i) est.theta_c_rad[i] = as_double(f[col["theta_c" + std::to_string(i + 1) + "_rad"]]);
-      est.gimbal_travel_rad = as_double(f[col["gimbal_travel_rad"]]);
-      if (!f[col["T_paper_mode_s"]].empty()) est.T_paper_mode_s = std::stod(f[col["T_paper_mode_s"]]);
-      est.evaluations = std::stoi(f[col["evaluations"]]);
-      m.wall_time_s = std::stod(f[col["wall_time_s"]]);
-      if (!f[col["final_attitude_error_deg"]].empty())
-        m.final_attitude_error_rad = rad_from_deg(std::stod(f[col["final_attitude_error_deg"]]));
-      if (with_optimal && f[col["optimal_status"]] != "not_computed") {
-        OptimalCell c;
-        c.status = parse_optimal_status(f[col["optimal_status"]]);
-        c.solver_status = f[col["optimal_solver_status"]];
-        c.T_s = as_double(f[col["optimal_T_s"]]);
-        c.ratio = as_double(f[col["optimal_ratio"]]);
-        c.T_approx_s = est.T_s;
-        c.iterations = std::stoi(f[col["optimal_iterations"]]);
-        c.starts = std::stoi(f[col["optimal_starts"]]);
-        c.best_start = std::stoi(f[col["optimal_best_start"]]);
-        c.final_attitude_error_rad = rad_from_deg(as_double(f[col["optimal_final_attitude_error_deg"]]));
-        c.max_bound_violation = as_double(f[col["optimal_max_bound_violation"]]);
-        c.max_defect = as_double(f[col["optimal_max_defect"]]);
-        c.final_momentum_Nms = as_double(f[col["optimal_final_momentum_Nms"]]);
-        c.wall_time_s = as_double(f[col["optimal_wall_time_s"]]);
-        optimal.cells[e] = c;
-      }
-    }
-  }
-  for (size_t e = 0; e < filled.size(); ++e)
-    if (filled[e] != 1)
-      throw InputError("merge: direction " + std::to_string(e % n_dir) + " at " + std::to_string(map.angles_deg[e / n_dir]) +
-                       " deg appears " + std::to_string(filled[e]) + " times over the shards");
+  check_shards(shards);
+  const nlohmann::json& provenance = shards[0].summary["provenance"];
+  ManeuverMap map = empty_map(provenance, shards[0].summary);
+  const bool with_optimal = provenance["optimal"].is_object();
+  OptimalRun optimal = with_optimal ? optimal_run(provenance["optimal"], shards[0].summary, map.entries.size()) : OptimalRun{};
+  fill_entries(shards, map, with_optimal ? &optimal : nullptr);
   for (size_t a = 0; a < map.angles_deg.size(); ++a) {
     map.statistics.push_back(angle_statistics(map, a));
     double wall = 0.0;  // the shards' elapsed times, added
@@ -184,8 +192,10 @@ int merge_command(const std::vector<std::string>& args, std::ostream& out) {
   const OptimalRun* opt_run = with_optimal ? &optimal : nullptr;
   const std::filesystem::path dir = r["out"].as<std::string>();
   std::filesystem::create_directories(dir);
+  nlohmann::json summary = map_summary_json(map, opt_run);
+  summary["provenance"] = provenance;
+  summary["provenance_hash"] = shards[0].summary["provenance_hash"];
   write_file_atomically((dir / "map.csv").string(), map_csv(map, opt_run));
-  const nlohmann::json summary = map_summary_json(map, opt_run);
   write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");
   if (r.count("json")) out << summary.dump(2) << "\n";
   else {

@@ -8,6 +8,7 @@
 #include "app/options.h"
 #include "app/timemap_source.h"
 #include "cmg/input_error.h"
+#include "io/csv.h"
 #include "render/plot2d.h"
 
 namespace cmgatlas::app {
@@ -15,17 +16,15 @@ namespace {
 
 using Columns = std::map<std::string, std::vector<double>>;
 
-// A numeric CSV as columns; throws InputError naming the file.
+// A numeric CSV as columns; throws InputError naming the file, line and column of anything not a finite number.
 Columns read_columns(const std::filesystem::path& path, const std::string& how_to_make) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path.string() + ": not found (" + how_to_make + ")");
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> header = split_csv_line(line);
+  if (!std::filesystem::exists(path)) throw InputError(path.string() + ": not found (" + how_to_make + ")");
+  const io::CsvTable t = io::read_csv_file(path.string());
+  const io::CsvReader in(t);
   Columns c;
-  while (std::getline(in, line)) {
-    const std::vector<std::string> f = split_csv_line(line);
-    for (size_t i = 0; i < header.size() && i < f.size(); ++i) c[header[i]].push_back(f[i].empty() ? 0.0 : std::stod(f[i]));
+  for (size_t col = 0; col < t.header.size(); ++col) {
+    std::vector<double>& v = c[t.header[col]];
+    for (size_t row = 0; row < t.rows.size(); ++row) v.push_back(in.number(row, col));
   }
   return c;
 }

@@ -8,65 +8,42 @@
 #include <sstream>
 
 #include "app/cli_support.h"
+#include "app/map_table.h"
 #include "cmg/input_error.h"
 #include "maneuver/maneuver_map.h"
 
 namespace cmgatlas::app {
 namespace {
 
-void push(TimemapSeries& s, const Eigen::Vector3d& d, double v, const std::string& lat, const std::string& lon) {
-  s.directions.push_back(d);
+void push(TimemapSeries& s, const MapTableRow& row, double v) {
+  s.directions.push_back(row.axis);
   s.values.push_back(v);
-  if (!lat.empty()) {
-    s.latitude_deg.push_back(std::stod(lat));
-    s.longitude_deg.push_back(std::stod(lon));
+  if (row.latitude_deg) {
+    s.latitude_deg.push_back(*row.latitude_deg);
+    s.longitude_deg.push_back(*row.longitude_deg);
   }
 }
 
 }  // namespace
 
 std::vector<TimemapSlice> read_timemap_slices(const std::filesystem::path& dir) {
-  const std::filesystem::path path = dir / "map.csv";
-  std::ifstream in(path);
-  if (!in) throw InputError("--map = " + dir.string() + ": no map.csv there (write one with cmgatlas map --out DIR)");
-  std::string line;
-  std::getline(in, line);
-  const std::vector<std::string> header = split_csv_line(line);
-  std::map<std::string, size_t> col;
-  for (size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
-  for (const char* k : {"axis_x", "axis_y", "axis_z", "angle_deg", "status", "T_s", "latitude_deg", "longitude_deg"})
-    if (!col.count(k)) throw InputError("--map = " + path.string() + ": column " + k + " is missing");
+  const MapTable table = read_map_table(dir.string(), "--map");
   std::map<double, TimemapSlice> slices;
-  int row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    const std::vector<std::string> f = split_csv_line(line);
-    if (f.size() != header.size())
-      throw InputError("--map = " + path.string() + ": row " + std::to_string(row) + " has " + std::to_string(f.size()) +
-                       " fields, expected " + std::to_string(header.size()));
-    try {
-      const double angle = std::stod(f[col["angle_deg"]]);
-      TimemapSlice& s = slices[angle];
-      s.angle_deg = angle;
-      if (f[col["status"]] != "ok") {
-        ++s.failed;
-        continue;
-      }
-      const Eigen::Vector3d d(std::stod(f[col["axis_x"]]), std::stod(f[col["axis_y"]]), std::stod(f[col["axis_z"]]));
-      const std::string& lat = f[col["latitude_deg"]];
-      const std::string& lon = f[col["longitude_deg"]];
-      push(s.approx, d, std::stod(f[col["T_s"]]), lat, lon);
-      if (col.count("optimal_status") && f[col["optimal_status"]] == "ok") {
-        push(s.optimal, d, std::stod(f[col["optimal_T_s"]]), lat, lon);
-        push(s.ratio, d, std::stod(f[col["optimal_ratio"]]), lat, lon);
-      }
-    } catch (const std::logic_error&) {
-      throw InputError("--map = " + path.string() + ": row " + std::to_string(row) + " has a malformed number");
+  for (const MapTableRow& row : table.rows) {
+    TimemapSlice& s = slices[row.angle_deg];
+    s.angle_deg = row.angle_deg;
+    if (row.entry.estimate.status != EstimateStatus::kOk) {
+      ++s.failed;
+      continue;
+    }
+    push(s.approx, row, row.entry.estimate.T_s);
+    if (row.optimal && row.optimal->status == OptimalStatus::kOk) {
+      push(s.optimal, row, row.optimal->T_s);
+      push(s.ratio, row, row.optimal->ratio);
     }
   }
   std::vector<TimemapSlice> out;
   for (auto& [a, s] : slices) out.push_back(std::move(s));
-  if (out.empty()) throw InputError("--map = " + path.string() + ": the map has no rows");
   return out;
 }
 

@@ -28,8 +28,14 @@ std::vector<std::string> mesh_formats();
 std::vector<ExportedFile> export_meshes(const std::vector<MeshData>& parts, const std::string& base_path,
                                         const std::vector<std::string>& formats);
 
-/// Writes a binary little-endian PLY of all parts: x y z nx ny nz (float), red green blue alpha (uchar), the scalar
-/// (float, when every part has one) and part (uchar) per vertex; faces as uchar-counted int lists. Part names in
+/// Reads f.path back with assimp (no post-processing) and compares it with `parts`: every face's corners at the
+/// written positions (to 1e-6 of the largest coordinate), the face count, the vertex count (distinct position and
+/// normal for OBJ; not for STL, which has face normals only) and the part count (glb, obj). Fills f.read_* and
+/// f.round_trip_ok, and f.message with the first difference.
+void reread_exported(const std::vector<MeshData>& parts, ExportedFile& f);
+
+/// Writes a binary little-endian PLY of all parts: part (uchar), x y z nx ny nz (float), red green blue alpha (uchar)
+/// and the scalar (float, when every part has one) per vertex; faces as uchar-counted int lists. Part names in
 /// comments.
 void write_ply(const std::vector<MeshData>& parts, const std::string& path);
 

@@ -1,5 +1,9 @@
 // The only translation unit that includes assimp headers.
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <filesystem>
+#include <set>
 #include <memory>
 #include <stdexcept>
 
@@ -73,32 +77,90 @@ std::unique_ptr<aiScene> make_scene(const std::vector<MeshData>& parts, bool wit
   return scene;
 }
 
-void reimport(ExportedFile& f) {
+// The triangles' corner positions in file order, as float (what every format stores).
+std::vector<std::array<float, 9>> written_triangles(const std::vector<MeshData>& parts) {
+  std::vector<std::array<float, 9>> out;
+  for (const MeshData& m : parts)
+    for (const auto& f : m.faces) {
+      std::array<float, 9> t{};
+      for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 3; ++c) t[3 * k + c] = static_cast<float>(m.positions[f[k]][c]);
+      out.push_back(t);
+    }
+  return out;
+}
+
+// The first triangle that differs by more than `tolerance` from what was written, or "" when all agree.
+std::string compare_triangles(const aiScene& s, const std::vector<std::array<float, 9>>& expected, float tolerance) {
+  size_t t = 0;
+  for (unsigned i = 0; i < s.mNumMeshes; ++i) {
+    const aiMesh& m = *s.mMeshes[i];
+    for (unsigned f = 0; f < m.mNumFaces; ++f, ++t) {
+      const aiFace& face = m.mFaces[f];
+      if (t >= expected.size()) return "more faces than written";
+      if (face.mNumIndices != 3) return "face " + std::to_string(t) + " has " + std::to_string(face.mNumIndices) + " corners";
+      for (int k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= m.mNumVertices)
+          return "face " + std::to_string(t) + " refers to vertex " + std::to_string(face.mIndices[k]) + " of " +
+                 std::to_string(m.mNumVertices);
+        const aiVector3D& v = m.mVertices[face.mIndices[k]];
+        const float got[3] = {v.x, v.y, v.z};
+        for (int c = 0; c < 3; ++c)
+          if (!(std::abs(got[c] - expected[t][3 * k + c]) <= tolerance))
+            return "face " + std::to_string(t) + " corner " + std::to_string(k) + " is at " + std::to_string(got[c]) +
+                   ", written " + std::to_string(expected[t][3 * k + c]);
+      }
+    }
+  }
+  return t == expected.size() ? "" : "fewer faces than written";
+}
+
+// Vertices with distinct (position, normal), as a reader that joins identical vertices would count them.
+int distinct_vertices(const aiScene& s) {
+  std::set<std::array<float, 6>> seen;
+  for (unsigned i = 0; i < s.mNumMeshes; ++i) {
+    const aiMesh& m = *s.mMeshes[i];
+    for (unsigned v = 0; v < m.mNumVertices; ++v) {
+      const aiVector3D n = m.mNormals ? m.mNormals[v] : aiVector3D();
+      seen.insert({m.mVertices[v].x, m.mVertices[v].y, m.mVertices[v].z, n.x, n.y, n.z});
+    }
+  }
+  return static_cast<int>(seen.size());
+}
+
+}  // namespace
+
+void reread_exported(const std::vector<MeshData>& parts, ExportedFile& f) {
+  // No post-processing: assimp's JoinIdenticalVertices indexes out of bounds on a scene that a reader got wrong
+  // (assimp 5.2.5's PLY reader, for one, once skipped a data byte 0x0A after end_header), and the comparison below
+  // needs the file's own faces and vertices.
   Assimp::Importer importer;
-  // OBJ and STL store a vertex per face corner: join identical ones to compare with what was written.
-  const unsigned flags = f.format == "glb" ? 0u : static_cast<unsigned>(aiProcess_JoinIdenticalVertices);
-  const aiScene* s = importer.ReadFile(f.path, flags);
+  const aiScene* s = importer.ReadFile(f.path, 0u);
+  f.read_vertices = f.read_faces = f.read_parts = 0;
+  f.round_trip_ok = false;
   if (!s) {
     f.message = std::string("assimp could not read it back: ") + importer.GetErrorString();
     return;
   }
-  for (unsigned i = 0; i < s->mNumMeshes; ++i) {
-    f.read_vertices += static_cast<int>(s->mMeshes[i]->mNumVertices);
-    f.read_faces += static_cast<int>(s->mMeshes[i]->mNumFaces);
-  }
+  for (unsigned i = 0; i < s->mNumMeshes; ++i) f.read_faces += static_cast<int>(s->mMeshes[i]->mNumFaces);
   f.read_parts = static_cast<int>(s->mNumMeshes);
-  // STL has face normals only, so a vertex shared by faces of different normals comes back once per normal, and it
-  // has no parts; PLY has no parts either (cmgatlas writes a per-vertex part index).
-  const bool exact_vertices = f.format == "glb" || f.format == "ply" || f.format == "obj";
+  // OBJ stores a vertex per face corner; STL has face normals only, so neither keeps the vertex count as such.
+  f.read_vertices = f.format == "obj" ? distinct_vertices(*s) : 0;
+  if (f.format != "obj")
+    for (unsigned i = 0; i < s->mNumMeshes; ++i) f.read_vertices += static_cast<int>(s->mMeshes[i]->mNumVertices);
+  float extent = 0.0f;
+  for (const MeshData& m : parts)
+    for (const auto& p : m.positions) extent = std::max(extent, static_cast<float>(p.cwiseAbs().maxCoeff()));
+  const std::string differs = compare_triangles(*s, written_triangles(parts), 1e-6f * extent);
+  const bool exact_vertices = f.format != "stl";
   const bool with_parts = f.format == "glb" || f.format == "obj";
-  f.round_trip_ok = f.read_faces == f.faces && (!exact_vertices || f.read_vertices == f.vertices) &&
+  f.round_trip_ok = differs.empty() && f.read_faces == f.faces && (!exact_vertices || f.read_vertices == f.vertices) &&
                     (!with_parts || f.read_parts == f.parts);
-  if (!f.round_trip_ok)
-    f.message = "read back " + std::to_string(f.read_vertices) + " vertices, " + std::to_string(f.read_faces) +
-                " faces, " + std::to_string(f.read_parts) + " parts";
+  f.message = !differs.empty() ? "read back differs: " + differs
+              : f.round_trip_ok ? ""
+                                : "read back " + std::to_string(f.read_vertices) + " vertices, " +
+                                      std::to_string(f.read_faces) + " faces, " + std::to_string(f.read_parts) + " parts";
 }
-
-}  // namespace
 
 std::vector<std::string> mesh_formats() { return {"glb", "obj", "stl", "ply"}; }
 
@@ -124,7 +186,7 @@ std::vector<ExportedFile> export_meshes(const std::vector<MeshData>& parts, cons
       if (exporter.Export(scene.get(), id, f.path) != AI_SUCCESS)
         throw std::runtime_error("assimp could not write " + f.path + ": " + exporter.GetErrorString());
     }
-    reimport(f);
+    reread_exported(parts, f);
     out.push_back(f);
   }
   return out;

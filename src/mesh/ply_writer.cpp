@@ -28,22 +28,25 @@ void write_ply(const std::vector<MeshData>& parts, const std::string& path) {
   if (!out) throw std::runtime_error("cannot write " + path);
   out << "ply\nformat binary_little_endian 1.0\ncomment written by cmgatlas\n";
   for (size_t i = 0; i < parts.size(); ++i) out << "comment part " << i << " " << parts[i].name << "\n";
+  // The part index comes first, so the first data byte is 0, never 0x0A: assimp 5.2.5's PLY reader skips a line feed
+  // right after end_header and then reads every value one byte off (the low byte of the float 0.04 is 0x0A, so a
+  // first vertex at x = -2hw with hw = 0.01 * 2^k was enough).
   out << "element vertex " << nv << "\n"
+      << "property uchar part\n"
       << "property float x\nproperty float y\nproperty float z\n"
       << "property float nx\nproperty float ny\nproperty float nz\n"
       << "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n";
   if (with_scalar) out << "property float " << (parts[0].scalar_name.empty() ? "scalar" : parts[0].scalar_name) << "\n";
-  out << "property uchar part\n"
-      << "element face " << nf << "\nproperty list uchar int vertex_indices\nend_header\n";
+  out << "element face " << nf << "\nproperty list uchar int vertex_indices\nend_header\n";
   for (size_t p = 0; p < parts.size(); ++p) {
     const MeshData& m = parts[p];
     for (size_t i = 0; i < m.positions.size(); ++i) {
+      put(out, static_cast<std::uint8_t>(p));
       for (int k = 0; k < 3; ++k) put(out, static_cast<float>(m.positions[i][k]));
       for (int k = 0; k < 3; ++k) put(out, static_cast<float>(i < m.normals.size() ? m.normals[i][k] : 0.0));
       const std::array<std::uint8_t, 4> c = i < m.colors.size() ? m.colors[i] : std::array<std::uint8_t, 4>{255, 255, 255, 255};
       for (int k = 0; k < 4; ++k) put(out, c[k]);
       if (with_scalar) put(out, static_cast<float>(m.scalar[i]));
-      put(out, static_cast<std::uint8_t>(p));
     }
   }
   int offset = 0;

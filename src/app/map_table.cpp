@@ -1,0 +1,229 @@
+#include "app/map_table.h"
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "app/cli_support.h"
+#include "cmg/input_error.h"
+#include "io/csv.h"
+
+namespace cmgatlas::app {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+const std::vector<std::string>& base_columns() {
+  static const std::vector<std::string> k = {
+      "direction_index", "axis_x", "axis_y", "axis_z", "latitude_deg", "longitude_deg", "cells", "area_weight",
+      "angle_deg", "mode", "status", "T_s", "T_gimbal_s", "T_c_s", "omega_c_rad_s", "h_mag_Nms", "h_env_Nms",
+      "envelope_type", "theta_c1_rad", "theta_c2_rad", "theta_c3_rad", "theta_c4_rad", "gimbal_travel_rad",
+      "final_attitude_error_deg", "T_paper_mode_s", "evaluations", "wall_time_s"};
+  return k;
+}
+
+const std::vector<std::string>& optimal_columns() {
+  static const std::vector<std::string> k = {
+      "optimal_final_gimbals", "optimal_path", "optimal_status", "optimal_solver_status", "optimal_T_s",
+      "optimal_ratio", "optimal_iterations", "optimal_starts", "optimal_best_start",
+      "optimal_final_attitude_error_deg", "optimal_max_bound_violation", "optimal_max_defect",
+      "optimal_final_momentum_Nms", "optimal_wall_time_s"};
+  return k;
+}
+
+std::string opt_text(const std::optional<double>& v) { return v ? shortest(*v) : std::string(); }
+
+void append_estimate(std::vector<std::string>& f, const MapEntry& m) {
+  const ManeuverEstimate& e = m.estimate;
+  const bool ok = e.status == EstimateStatus::kOk;
+  f.push_back(std::string(to_string(e.status)));
+  for (double v : {e.T_s, e.T_gimbal_s, e.T_c_s, e.omega_c_rad_s, e.h_mag_Nms}) f.push_back(ok ? shortest(v) : "");
+  f.push_back(shortest(e.h_env_Nms));
+  f.push_back(std::string(to_string(e.envelope_type)));
+  for (int i = 0; i < 4; ++i) f.push_back(ok ? shortest(e.theta_c_rad[i]) : "");
+  f.push_back(ok ? shortest(e.gimbal_travel_rad) : "");
+  f.push_back(m.final_attitude_error_rad ? shortest(*m.final_attitude_error_rad * kRadToDeg) : "");
+  f.push_back(opt_text(e.T_paper_mode_s));
+  f.push_back(std::to_string(e.evaluations));
+  f.push_back(shortest(m.wall_time_s));
+}
+
+void append_optimal(std::vector<std::string>& f, const OptimalRun& run, const std::optional<OptimalCell>& c) {
+  f.push_back(std::string(to_string(run.options.final_gimbals)));
+  f.push_back(std::string(to_string(run.options.path)));
+  if (!c) {
+    f.push_back("not_computed");
+    f.resize(f.size() + optimal_columns().size() - 3);
+    return;
+  }
+  const bool solved = c->status != OptimalStatus::kFailed;
+  f.push_back(std::string(to_string(c->status)));
+  f.push_back(c->solver_status);
+  f.push_back(solved ? shortest(c->T_s) : "");
+  f.push_back(solved ? shortest(c->ratio) : "");
+  for (int v : {c->iterations, c->starts, c->best_start}) f.push_back(std::to_string(v));
+  for (double v : {c->final_attitude_error_rad * kRadToDeg, c->max_bound_violation, c->max_defect,
+                   c->final_momentum_Nms})
+    f.push_back(solved ? shortest(v) : "");
+  f.push_back(shortest(c->wall_time_s));
+}
+
+// The radians whose conversion to degrees, as the writer does it, gives back exactly `deg`, so that a map read back
+// prints the same digits.
+double rad_from_deg(double deg) {
+  double r = deg / kRadToDeg;
+  for (int i = 0; i < 8 && r * kRadToDeg != deg; ++i)
+    r = std::nextafter(r, r * kRadToDeg < deg ? INFINITY : -INFINITY);
+  return r;
+}
+
+// Reads the estimate columns of row r.
+void read_estimate(const io::CsvReader& in, size_t r, MapTableRow& row) {
+  ManeuverEstimate& e = row.entry.estimate;
+  const std::string& status = in.choice(r, in.column("status"), {"ok", "infeasible"});
+  e.status = status == "ok" ? EstimateStatus::kOk : EstimateStatus::kInfeasible;
+  e.axis = row.axis;
+  e.angle_rad = row.angle_deg * std::numbers::pi / 180.0;
+  auto num = [&](const char* col) {
+    return e.status == EstimateStatus::kOk ? in.number(r, in.column(col)) : in.optional_number(r, in.column(col)).value_or(0.0);
+  };
+  e.T_s = num("T_s");
+  e.T_gimbal_s = num("T_gimbal_s");
+  e.T_c_s = num("T_c_s");
+  e.omega_c_rad_s = num("omega_c_rad_s");
+  e.h_mag_Nms = num("h_mag_Nms");
+  e.h_env_Nms = in.number(r, in.column("h_env_Nms"));
+  const std::string& type = in.choice(r, in.column("envelope_type"), {"2H-x", "2H-y", "4H"});
+  e.envelope_type = type == "2H-x" ? EnvelopeType::k2Hx : type == "2H-y" ? EnvelopeType::k2Hy : EnvelopeType::k4H;
+  for (int i = 0; i < 4; ++i) e.theta_c_rad[i] = num(("theta_c" + std::to_string(i + 1) + "_rad").c_str());
+  e.gimbal_travel_rad = num("gimbal_travel_rad");
+  e.T_paper_mode_s = in.optional_number(r, in.column("T_paper_mode_s"));
+  e.evaluations = static_cast<int>(in.integer(r, in.column("evaluations"), 0, 1'000'000'000));
+  row.entry.wall_time_s = in.number(r, in.column("wall_time_s"));
+  if (const auto err = in.optional_number(r, in.column("final_attitude_error_deg")))
+    row.entry.final_attitude_error_rad = rad_from_deg(*err);
+}
+
+std::optional<OptimalCell> read_optimal(const io::CsvReader& in, size_t r) {
+  const std::string& status =
+      in.choice(r, in.column("optimal_status"), {"ok", "unverified", "failed", "not_computed"});
+  if (status == "not_computed") return std::nullopt;
+  OptimalCell c;
+  c.status = status == "ok" ? OptimalStatus::kOk : status == "unverified" ? OptimalStatus::kUnverified
+                                                                          : OptimalStatus::kFailed;
+  const bool solved = c.status != OptimalStatus::kFailed;
+  auto num = [&](const char* col) {
+    return solved ? in.number(r, in.column(col)) : in.optional_number(r, in.column(col)).value_or(0.0);
+  };
+  c.solver_status = in.text(r, in.column("optimal_solver_status"));
+  c.T_s = num("optimal_T_s");
+  c.ratio = num("optimal_ratio");
+  c.iterations = static_cast<int>(in.integer(r, in.column("optimal_iterations"), 0, 1'000'000'000));
+  c.starts = static_cast<int>(in.integer(r, in.column("optimal_starts"), 0, 1'000'000));
+  c.best_start = static_cast<int>(in.integer(r, in.column("optimal_best_start"), -1, 1'000'000));
+  c.final_attitude_error_rad = rad_from_deg(num("optimal_final_attitude_error_deg"));
+  c.max_bound_violation = num("optimal_max_bound_violation");
+  c.max_defect = num("optimal_max_defect");
+  c.final_momentum_Nms = num("optimal_final_momentum_Nms");
+  c.wall_time_s = in.number(r, in.column("optimal_wall_time_s"));
+  return c;
+}
+
+void check_header(const io::CsvTable& t, bool with_optimal) {
+  std::vector<std::string> expected = base_columns();
+  if (with_optimal) expected.insert(expected.end(), optimal_columns().begin(), optimal_columns().end());
+  for (size_t i = 0; i < expected.size(); ++i) {
+    const std::string got = i < t.header.size() ? t.header[i] : std::string("(nothing)");
+    if (got != expected[i])
+      throw InputError(t.source + ":1:" + std::to_string(i + 1) + ": column \"" + got + "\", expected \"" +
+                       expected[i] + "\" (not a cmgatlas map table; write one with cmgatlas map --out DIR)");
+  }
+  if (t.header.size() != expected.size())
+    throw InputError(t.source + ":1:" + std::to_string(expected.size() + 1) + ": unexpected column \"" +
+                     t.header[expected.size()] + "\"");
+}
+
+MapTableRow read_row(const io::CsvReader& in, size_t r, bool with_optimal) {
+  MapTableRow row;
+  row.line = 0;
+  row.direction_index = static_cast<size_t>(in.integer(r, in.column("direction_index"), 0, 100'000'000));
+  row.axis = {in.number(r, in.column("axis_x")), in.number(r, in.column("axis_y")), in.number(r, in.column("axis_z"))};
+  if (std::abs(row.axis.norm() - 1.0) > 1e-9)
+    throw InputError(in.where(r, in.column("axis_x")) + ": the axis is not a unit vector");
+  row.latitude_deg = in.optional_number(r, in.column("latitude_deg"));
+  row.longitude_deg = in.optional_number(r, in.column("longitude_deg"));
+  if (row.latitude_deg.has_value() != row.longitude_deg.has_value())
+    throw InputError(in.where(r, in.column("latitude_deg")) + ": latitude and longitude are given together or not");
+  row.cells = static_cast<int>(in.integer(r, in.column("cells"), 1, 100'000'000));
+  row.area_weight = in.number(r, in.column("area_weight"));
+  row.angle_deg = in.number(r, in.column("angle_deg"));
+  if (!(row.angle_deg >= 0.0 && row.angle_deg <= 180.0))
+    throw InputError(in.where(r, in.column("angle_deg")) + " = " + shortest(row.angle_deg) + ": must be in [0, 180]");
+  row.mode = in.choice(r, in.column("mode"), {"paper", "exact"}) == "paper" ? Mode::kPaper : Mode::kExact;
+  read_estimate(in, r, row);
+  if (with_optimal) row.optimal = read_optimal(in, r);
+  return row;
+}
+
+}  // namespace
+
+std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal) {
+  const DirectionSet& set = map.directions;
+  const bool latlong = set.kind == DirectionSet::Kind::kLatLong;
+  std::vector<std::string> header = base_columns();
+  if (optimal) header.insert(header.end(), optimal_columns().begin(), optimal_columns().end());
+  std::string s = io::csv_line(header);
+  for (size_t a = 0; a < map.angles_deg.size(); ++a) {
+    for (size_t d = 0; d < set.directions.size(); ++d) {
+      if (!map.in_shard(d)) continue;
+      const Eigen::Vector3d& ax = set.directions[d];
+      std::vector<std::string> f = {std::to_string(d), shortest(ax[0]), shortest(ax[1]), shortest(ax[2]),
+                                    latlong ? shortest(set.latitude_deg[d]) : "",
+                                    latlong ? shortest(set.longitude_deg[d]) : "", std::to_string(set.cells[d]),
+                                    shortest(set.area_weights[d]), shortest(map.angles_deg[a]),
+                                    std::string(to_string(map.mode))};
+      append_estimate(f, map.at(a, d));
+      if (optimal) append_optimal(f, *optimal, optimal->cells[a * set.directions.size() + d]);
+      s += io::csv_line(f);
+    }
+  }
+  return s;
+}
+
+MapTable parse_map_table(std::string_view text, const std::string& source) {
+  const io::CsvTable t = io::parse_csv(text, source);
+  const bool with_optimal = t.header.size() > base_columns().size();
+  check_header(t, with_optimal);
+  MapTable out;
+  out.source = source;
+  out.has_optimal_columns = with_optimal;
+  const io::CsvReader in(t);
+  for (size_t r = 0; r < t.rows.size(); ++r) {
+    out.rows.push_back(read_row(in, r, with_optimal));
+    out.rows.back().line = t.row_lines[r];
+    if (with_optimal) {
+      const FinalGimbals fg = parse_final_gimbals(
+          in.choice(r, in.column("optimal_final_gimbals"), {"free", "initial"}), "optimal_final_gimbals");
+      const PathConstraint pc =
+          parse_path(in.choice(r, in.column("optimal_path"), {"free", "eigenaxis"}), "optimal_path");
+      if (r == 0) out.final_gimbals = fg, out.path = pc;
+      if (fg != out.final_gimbals || pc != out.path)
+        throw InputError(in.where(r, in.column("optimal_final_gimbals")) +
+                         ": the formulation differs from the first row's");
+    }
+  }
+  if (out.rows.empty()) throw InputError(source + ":2: the map has no rows");
+  return out;
+}
+
+MapTable read_map_table(const std::string& dir, const std::string& field) {
+  const std::string path = (std::filesystem::path(dir) / "map.csv").string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(field + " = " + dir + ": no map.csv there (write one with cmgatlas map --out DIR)");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return parse_map_table(os.str(), path);
+}
+
+}  // namespace cmgatlas::app

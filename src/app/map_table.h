@@ -1,0 +1,49 @@
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "app/map_output.h"
+#include "maneuver/maneuver_map.h"
+
+namespace cmgatlas::app {
+
+/// The map table (map.csv): its one schema, written by `map` and `merge`, read by `merge`, `mesh --map`, `render
+/// --map`, `plot --map` and the report. The header is the schema: a reader accepts exactly the columns the writer
+/// writes (with or without the optimal columns) and names file, line and column for anything else.
+
+/// The CSV text: one row per (angle, direction) of the map's shard. Fields that a failed row lacks are empty.
+std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal = nullptr);
+
+/// One row of a map table, typed.
+struct MapTableRow {
+  size_t direction_index = 0;
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();          ///< [-] unit rotation axis
+  std::optional<double> latitude_deg, longitude_deg;      ///< latlong grids only
+  int cells = 1;
+  double area_weight = 0.0;
+  double angle_deg = 0.0;
+  Mode mode = Mode::kPaper;
+  MapEntry entry;                                          ///< the estimate (axis and angle filled in)
+  std::optional<OptimalCell> optimal;                      ///< when the table has optimal columns and it was solved
+  int line = 0;                                            ///< 1-based line in the file
+};
+
+struct MapTable {
+  std::string source;
+  bool has_optimal_columns = false;
+  FinalGimbals final_gimbals = FinalGimbals::kFree;  ///< of the optimal columns (the first row's)
+  PathConstraint path = PathConstraint::kFree;
+  std::vector<MapTableRow> rows;
+};
+
+/// Parses map.csv text; throws InputError "SOURCE:LINE:COLUMN (NAME): rule" for anything it does not understand:
+/// another header, a non-numeric or non-finite number, an unknown status, an axis that is not a unit vector.
+MapTable parse_map_table(std::string_view text, const std::string& source);
+
+/// Reads DIR/map.csv (see parse_map_table); a missing file is an InputError naming `field` (e.g. "--map").
+MapTable read_map_table(const std::string& dir, const std::string& field);
+
+}  // namespace cmgatlas::app
