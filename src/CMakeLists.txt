@@ -61,6 +61,7 @@ target_link_libraries(cmgatlas_optimal PRIVATE PkgConfig::IPOPT)
 
 embed_text_file(published_values_cpp "${PROJECT_SOURCE_DIR}/assets/paper/published_values.json" published_values_json)
 add_library(cmgatlas_app STATIC
+  app/baseline.cpp
   app/bench_command.cpp
   app/cli.cpp
   app/cli_support.cpp
@@ -78,6 +79,7 @@ add_library(cmgatlas_app STATIC
   app/plot_command.cpp
   app/render_command.cpp
   app/report_command.cpp
+  app/report_folder.cpp
   app/simulate_command.cpp
   app/stage_runner.cpp
   app/timemap_source.cpp

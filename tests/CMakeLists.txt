@@ -37,6 +37,6 @@ cmgatlas_test(render_tests
   SOURCES render/camera_test.cpp render/figure_test.cpp render/plot2d_test.cpp
   LIBS cmgatlas::render)
 cmgatlas_test(app_tests
-  SOURCES app/cli_test.cpp
+  SOURCES app/cli_test.cpp app/reliability_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_tests cmgatlas)

@@ -1,4 +1,5 @@
 #include <iomanip>
+#include <iostream>
 #include <numbers>
 
 #include "app/cli_support.h"
@@ -11,23 +12,29 @@ namespace cmgatlas::app {
 
 nlohmann::json optimal_json(const OptimalResult& r, double angle_deg) {
   const double deg = 180.0 / std::numbers::pi;
+  // A failed solve has no T, ratio or verification: null, never a number.
+  const bool solved = r.status != OptimalStatus::kFailed;
+  auto value = [&](double v) { return solved ? nlohmann::json(v) : nlohmann::json(nullptr); };
   return {{"status", std::string(to_string(r.status))},
           {"solver_status", r.solver_status},
+          {"verification_message", r.verification_message},
           {"final_gimbals", std::string(to_string(r.final_gimbals))},
           {"path", std::string(to_string(r.path))},
           {"angle_deg", angle_deg},
-          {"T_s", r.T_s},
-          {"T_approx_s", r.T_approx_s},
-          {"ratio", r.ratio},
+          {"T_s", value(r.T_s)},
+          {"T_approx_s", r.T_approx_s > 0.0 ? nlohmann::json(r.T_approx_s) : nlohmann::json(nullptr)},
+          {"ratio", value(r.ratio)},
           {"iterations", r.iterations},
           {"total_iterations", r.total_iterations},
           {"starts", r.starts},
           {"best_start", r.best_start},
           {"wall_time_s", r.wall_time_s},
-          {"final_attitude_error_deg", r.verification.final_attitude_error_rad * deg},
-          {"max_bound_violation", r.verification.max_bound_violation},
-          {"max_defect", r.verification.max_defect},
-          {"final_momentum_Nms", r.verification.final_momentum_Nms},
+          {"final_attitude_error_deg", value(r.verification.final_attitude_error_rad * deg)},
+          {"max_bound_violation", value(r.verification.max_bound_violation)},
+          {"max_defect", value(r.verification.max_defect)},
+          {"final_momentum_Nms", value(r.verification.final_momentum_Nms)},
+          {"final_rate_rad_s", value(r.verification.final_rate_rad_s)},
+          {"final_gimbal_error_rad", value(r.verification.final_gimbal_error_rad)},
           {"segments", r.trajectory.accel_rad_s2.size()}};
 }
 
@@ -75,12 +82,19 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
   } else {
     out << std::setprecision(6) << "optimal " << s.maneuver.angle_deg << " deg, final gimbals " << to_string(o.final_gimbals)
         << ", path " << to_string(o.path) << ": " << to_string(res.status) << " (" << res.solver_status << ")\n"
-        << "  T " << res.T_s << " s, approximate " << res.T_approx_s << " s, ratio " << res.ratio << "\n"
+        << "  T " << (res.status == OptimalStatus::kFailed ? std::string("-") : shortest(res.T_s)) << " s, approximate "
+        << res.T_approx_s << " s, ratio " << (res.status == OptimalStatus::kFailed ? std::string("-") : shortest(res.ratio))
+        << "\n"
         << "  " << res.iterations << " iterations (" << res.total_iterations << " over " << res.starts << " starts), "
         << res.wall_time_s << " s\n"
-        << "  verified: final attitude error " << j["final_attitude_error_deg"].get<double>() << " deg, bound violation "
-        << res.verification.max_bound_violation << ", max defect " << res.verification.max_defect << "\n";
+        << "  verified: final attitude error " << res.verification.final_attitude_error_rad * 180.0 / std::numbers::pi
+        << " deg, bound violation " << res.verification.max_bound_violation << ", max defect "
+        << res.verification.max_defect << "\n";
   }
+  // Exit 1, with the reason, when no verified solution was found (documented in the README).
+  if (res.status == OptimalStatus::kFailed) std::cerr << "cmgatlas: optimal: no solution: " << res.solver_status << "\n";
+  if (res.status == OptimalStatus::kUnverified)
+    std::cerr << "cmgatlas: optimal: the best solution is not verified: " << res.verification_message << "\n";
   return res.status == OptimalStatus::kOk ? 0 : 1;
 }
 

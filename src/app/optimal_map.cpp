@@ -3,9 +3,12 @@
 #include "app/cli_support.h"
 
 #include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <charconv>
 #include <numbers>
 #include <sstream>
@@ -76,10 +79,15 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
     for (size_t d = 0; d < n_dir; ++d)
       if (map.in_shard(d)) items.push_back(a * n_dir + d);
   std::vector<std::optional<OptimalCell>> out(map.entries.size());
+  // A solve that throws is a failed cell with the reason, never a lost map.
   auto solve = [&](size_t entry) {
     const size_t a = entry / n_dir, d = entry % n_dir;
-    return optimal_cell(solve_time_optimal(sc, map.directions.directions[d],
-                                           map.angles_deg[a] * std::numbers::pi / 180.0, options));
+    try {
+      return optimal_cell(solve_time_optimal(sc, map.directions.directions[d],
+                                             map.angles_deg[a] * std::numbers::pi / 180.0, options));
+    } catch (const std::exception& e) {
+      return OptimalCell{OptimalStatus::kFailed, std::string("error: ") + e.what()};
+    }
   };
   size_t done = 0;
   if (jobs <= 1) {
@@ -98,6 +106,7 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
     const pid_t pid = fork();
     if (pid < 0) throw std::runtime_error("fork failed");
     if (pid == 0) {
+      prctl(PR_SET_PDEATHSIG, SIGKILL);  // the worker dies with its parent
       close(p[0]);
       for (size_t i = static_cast<size_t>(j); i < items.size(); i += static_cast<size_t>(jobs))
         write_all(p[1], std::to_string(items[i]) + " " + serialize_cell(solve(items[i])) + "\n");
@@ -133,19 +142,25 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
         const std::string line = buffers[i].substr(0, nl);
         buffers[i].erase(0, nl + 1);
         const size_t sp = line.find(' ');
-        out[std::stoul(line.substr(0, sp))] = deserialize_cell(line.substr(sp + 1));
+        const size_t entry = std::stoul(line.substr(0, sp));
+        if (entry >= out.size() || sp == std::string::npos) throw std::runtime_error("malformed worker record: " + line);
+        out[entry] = deserialize_cell(line.substr(sp + 1));
         if (progress) progress(++done, items.size());
       }
     }
   }
-  for (pid_t pid : pids) {
+  // A worker that died (a signal, an exit) leaves holes: those solves count as failed with the reason, never dropped.
+  std::vector<std::string> lost(pids.size());
+  for (size_t j = 0; j < pids.size(); ++j) {
     int status = 0;
-    waitpid(pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) throw std::runtime_error("an optimal worker process failed");
+    while (waitpid(pids[j], &status, 0) < 0 && errno == EINTR) {
+    }
+    if (WIFSIGNALED(status)) lost[j] = "worker_lost_signal_" + std::to_string(WTERMSIG(status));
+    else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) lost[j] = "worker_lost_exit_" + std::to_string(WEXITSTATUS(status));
+    else lost[j] = "worker_lost";
   }
-  // A worker that died early leaves holes: those solves count as failed, never silently dropped.
-  for (size_t e : items)
-    if (!out[e]) out[e] = OptimalCell{OptimalStatus::kFailed, "worker_lost"};
+  for (size_t i = 0; i < items.size(); ++i)
+    if (!out[items[i]]) out[items[i]] = OptimalCell{OptimalStatus::kFailed, lost[i % pids.size()]};
   return out;
 }
 

@@ -11,7 +11,10 @@
 #include <map>
 #include <sstream>
 
+#include "app/baseline.h"
 #include "app/cli_support.h"
+#include "app/report_folder.h"
+#include "app/stage_runner.h"
 #include "app/commands.h"
 #include "app/options.h"
 #include "cmg/input_error.h"
@@ -89,6 +92,16 @@ nlohmann::json read_json(const std::filesystem::path& p) {
   return nlohmann::json::parse(in, nullptr, false);
 }
 
+// The report's date: SOURCE_DATE_EPOCH when set (reproducible builds), else now.
+std::time_t report_time() {
+  const char* sde = std::getenv("SOURCE_DATE_EPOCH");
+  if (!sde) return std::time(nullptr);
+  const std::string v = sde;
+  if (v.empty() || v.size() > 12 || v.find_first_not_of("0123456789") != std::string::npos)
+    throw InputError("SOURCE_DATE_EPOCH = \"" + v + "\": must be a whole number of seconds since 1970 (at most 12 digits)");
+  return static_cast<std::time_t>(std::stoll(v));
+}
+
 }  // namespace
 
 int report_command(const std::vector<std::string>& args, std::ostream& out) {
@@ -111,43 +124,32 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   const std::optional<std::string> config = r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt;
   const Scenario scenario = load_scenario(config);
   const bool quiet = r.count("quiet") > 0;
-  nlohmann::json baseline;
-  if (r.count("baseline")) {
-    baseline = read_json(std::filesystem::path(r["baseline"].as<std::string>()) / "report.json");
-    if (!baseline.is_object() || !baseline.contains("metrics"))
-      throw InputError("--baseline = " + r["baseline"].as<std::string>() + ": no report.json with metrics there");
-  }
+  std::optional<std::map<std::string, Metric>> baseline;
+  if (r.count("baseline")) baseline = read_report_metrics(r["baseline"].as<std::string>(), "--baseline");
+  const std::time_t now = report_time();
 
-  // Everything is written to a temporary folder and moved into place only when complete.
-  const std::filesystem::path final_dir = r["out"].as<std::string>();
-  const std::filesystem::path dir = final_dir.string() + ".tmp-" + std::to_string(getpid());
-  std::filesystem::remove_all(dir);
+  // Everything is written to a temporary folder and swapped into place only when complete.
+  ReportFolder folder(r["out"].as<std::string>());
+  const std::filesystem::path final_dir = folder.final_dir();
+  const std::filesystem::path dir = folder.dir();
   for (const char* sub : {"data", "figures", "meshes", "tables"}) std::filesystem::create_directories(dir / sub);
   const auto t_start = std::chrono::steady_clock::now();
   ReportModel model;
-  std::vector<std::pair<std::string, double>> stage_times;
   std::vector<std::string> cfg = config ? std::vector<std::string>{"--config", *config} : std::vector<std::string>{};
   auto with_cfg = [&](std::vector<std::string> a) {
     a.insert(a.end(), cfg.begin(), cfg.end());
     return a;
   };
-  // One pipeline stage: a cmgatlas command in-process. A failing stage is recorded and shown; the report goes on.
-  auto stage = [&](const std::string& name, const std::function<int(const std::vector<std::string>&, std::ostream&)>& cmd,
-                   const std::vector<std::string>& a, std::string* captured = nullptr) {
-    if (!quiet) std::fprintf(stderr, "report: %s ...\n", name.c_str());
-    const auto t0 = std::chrono::steady_clock::now();
-    std::ostringstream sink;
-    bool ok = false;
-    try {
-      ok = cmd(a, sink) == 0;
-      if (!ok) model.failures.push_back("stage " + name + ": finished with a non-zero status");
-    } catch (const std::exception& e) {
-      model.failures.push_back("stage " + name + ": " + e.what());
-    }
-    stage_times.emplace_back(name, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    if (captured) *captured = sink.str();
-    return ok;
+  // One pipeline stage: a cmgatlas command in a child process. A failing or crashing stage is recorded and shown, the
+  // stages that need it are skipped, and the report goes on.
+  StageRunner runner(quiet);
+  using Command = std::function<int(const std::vector<std::string>&, std::ostream&)>;
+  auto stage = [&](const std::string& name, const Command& cmd, const std::vector<std::string>& a,
+                   const std::vector<std::string>& needs = {}, std::string* captured = nullptr) {
+    return runner.run(name, [&](std::ostream& o) { return cmd(a, o); }, needs, captured);
   };
+  const std::string kApprox = "approximate map", kFree = "optimal map (final gimbals free)",
+                    kInitial = "optimal map (final gimbals initial)";
   const std::string d = dir.string();
   const std::vector<std::string> quiet_flag = {"--quiet"};
   // The long stages show their own progress (a bar on a terminal, plain lines otherwise) unless --quiet.
@@ -155,14 +157,14 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
     if (quiet) a.push_back("--quiet");
     return a;
   };
-  stage("approximate map", map_command, with_cfg(maybe_quiet({"--grid", p.approx_grid, "--no-attitude", "--out", d + "/data/map_approx"})));
+  stage(kApprox, map_command, with_cfg(maybe_quiet({"--grid", p.approx_grid, "--no-attitude", "--out", d + "/data/map_approx"})));
   for (const char* fg : {"free", "initial"})
-    stage(std::string("optimal map (final gimbals ") + fg + ")", map_command,
+    stage(std::string(fg) == "free" ? kFree : kInitial, map_command,
           with_cfg(maybe_quiet({"--grid", p.optimal_grid, "--optimal", "--final-gimbals", fg, "--starts", std::to_string(p.starts),
                                 "--nodes", std::to_string(p.nodes), "--jobs", std::to_string(jobs), "--no-attitude", "--out",
                                 d + "/data/map_optimal_" + fg})));
   stage("meshes", mesh_command, with_cfg({"all", "--map", d + "/data/map_optimal_free", "--resolution", std::to_string(p.mesh_level),
-                                           "--out", d + "/meshes"}));
+                                           "--out", d + "/meshes"}), {kFree});
   const std::vector<std::string> fig = {"--size", p.figure_size, "--dpi", p.figure_dpi};
   auto render_args = [&](std::vector<std::string> a) {
     a.insert(a.end(), fig.begin(), fig.end());
@@ -170,7 +172,8 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   };
   std::string envelope_json;
   stage("figure: envelope", render_command,
-        render_args({"envelope", "--json", "--resolution", std::to_string(p.mesh_level), "--out", d + "/figures/envelope.png"}), &envelope_json);
+        render_args({"envelope", "--json", "--resolution", std::to_string(p.mesh_level), "--out", d + "/figures/envelope.png"}), {},
+        &envelope_json);
   std::string gl_renderer = "unknown (the envelope figure failed)";
   if (const nlohmann::json j = nlohmann::json::parse(envelope_json, nullptr, false); j.is_object() && j.contains("gl_renderer"))
     gl_renderer = j["gl_renderer"].get<std::string>();
@@ -182,23 +185,26 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
     for (const char* kind : {"approx", "optimal", "ratio"})
       stage("figure: time map " + std::string(kind) + " " + as + " deg", render_command,
             render_args({"timemap", "--map", d + "/data/map_optimal_free", "--angle-deg", as, "--kind", kind, "--out",
-                         d + "/figures/timemap_" + kind + "_" + as + "deg.png"}));
+                         d + "/figures/timemap_" + kind + "_" + as + "deg.png"}), {kFree});
     for (const char* kind : {"optimal", "ratio"})  // the other formulation: free path, gimbals back to theta0
       stage("figure: time map " + std::string(kind) + " (initial) " + as + " deg", render_command,
             render_args({"timemap", "--map", d + "/data/map_optimal_initial", "--angle-deg", as, "--kind", kind, "--out",
-                         d + "/figures/timemap_" + kind + "_initial_" + as + "deg.png"}));
+                         d + "/figures/timemap_" + kind + "_initial_" + as + "deg.png"}), {kInitial});
     stage("plot: heat map " + as + " deg", plot_command,
-          with_cfg({"heatmap", "--map", d + "/data/map_approx", "--angle-deg", as, "--out", d + "/figures/heatmap_approx_" + as + "deg.png"}));
+          with_cfg({"heatmap", "--map", d + "/data/map_approx", "--angle-deg", as, "--out", d + "/figures/heatmap_approx_" + as + "deg.png"}), {kApprox});
     stage("plot: ratio heat map " + as + " deg", plot_command,
           with_cfg({"heatmap", "--map", d + "/data/map_optimal_free", "--angle-deg", as, "--kind", "ratio", "--out",
-                    d + "/figures/heatmap_ratio_" + as + "deg.png"}));
+                    d + "/figures/heatmap_ratio_" + as + "deg.png"}), {kFree});
   }
   stage("trajectory modification", modify_command, {"--out", d + "/data/modify"});
-  stage("plot: Fig. 9", plot_command, {"fig9", "--dir", d + "/data/modify", "--out", d + "/figures/fig9.png"});
+  stage("plot: Fig. 9", plot_command, {"fig9", "--dir", d + "/data/modify", "--out", d + "/figures/fig9.png"},
+        {"trajectory modification"});
   stage("control simulation", simulate_command, {"--out", d + "/data/simulate"});
   for (const char* panel : {"error", "det", "rates", "omega"})
     stage(std::string("plot: Fig. 10 ") + panel, plot_command,
-          {"fig10", "--panel", panel, "--dir", d + "/data/simulate", "--out", d + "/figures/fig10_" + panel + ".png"});
+          {"fig10", "--panel", panel, "--dir", d + "/data/simulate", "--out", d + "/figures/fig10_" + panel + ".png"},
+          {"control simulation"});
+  for (const std::string& f : runner.failure_messages()) model.failures.push_back(f);
 
   // The model, from the stages' own outputs.
   model.title = "cmgatlas: time-optimal maneuvers of a roof-array CMG spacecraft (preset " + preset_name + ")";
@@ -306,10 +312,6 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   model.sections.push_back(t3);
 
   // The numbers a nightly run compares, each with its tolerance (absolute, or relative for times).
-  struct Metric {
-    double value, tolerance;
-    bool relative;
-  };
   std::map<std::string, Metric> metrics;
   for (double a : angles) {
     const std::string as = shortest(a) + "deg";
@@ -340,13 +342,13 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   for (const auto& [k, m] : metrics)
     report_json["metrics"][k] = {{"value", m.value}, {"tolerance", m.tolerance}, {"relative", m.relative}};
   std::vector<std::string> regressions;
-  if (baseline.is_object()) {
+  if (baseline) {
     ReportSection cmp{"baseline", "Comparison with the baseline", {}, {}, {}};
     ReportTable moved{"baseline", "Numbers beyond their tolerance against " + r["baseline"].as<std::string>(),
                       "Tolerances: absolute, or relative where marked; a metric missing now counts as a regression.",
                       {"metric", "now", "baseline", "tolerance"}, {}};
-    for (const auto& [k, b] : baseline["metrics"].items()) {
-      const double bv = b["value"].get<double>();
+    for (const auto& [k, b] : *baseline) {
+      const double bv = b.value;
       const auto it = metrics.find(k);
       if (it == metrics.end()) {
         regressions.push_back(k + ": missing in this run (baseline " + shortest(bv) + ")");
@@ -388,15 +390,14 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   model.sections.push_back(ctl);
 
   // Metadata; the date honours SOURCE_DATE_EPOCH.
-  std::time_t now = std::time(nullptr);
-  if (const char* sde = std::getenv("SOURCE_DATE_EPOCH")) now = static_cast<std::time_t>(std::stoll(sde));
   char date[64];
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
   const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   model.metadata = {{"cmgatlas version", "0.1.0"}, {"git commit", CMGATLAS_GIT_COMMIT}, {"date", date}, {"preset", preset_name},
                     {"libraries", CMGATLAS_LIBRARY_VERSIONS}, {"GL_RENDERER", gl_renderer}, {"CPU", cpu_model()}, {"total wall time [s]", fixed(total, 1)}};
   if (const nlohmann::json f = read_json(dir / "data/map_approx/summary.json"); f.is_object()) model.metadata.push_back({"approximate grid", p.approx_grid});
-  for (const auto& [name, t] : stage_times) model.metadata.push_back({"stage: " + name + " [s]", fixed(t, 2)});
+  for (const StageRecord& st : runner.records())
+    model.metadata.push_back({"stage: " + st.name + " [s]", st.skipped ? "skipped" : fixed(st.wall_time_s, 2)});
   model.metadata.push_back({"config (resolved)", scenario_to_toml(scenario)});
 
   for (const ReportSection& s : model.sections)
@@ -406,11 +407,12 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
     }
   write_file_atomically((dir / "index.html").string(), reports::report_html(model));
   write_file_atomically((dir / "report.json").string(), report_json.dump(2) + "\n");
-  std::filesystem::remove_all(final_dir);
-  std::filesystem::rename(dir, final_dir);
+  folder.commit();
   out << "wrote " << (final_dir / "index.html").string() << " (" << model.failures.size() << " failures) in " << fixed(total, 1) << " s\n";
+  for (const std::string& f : runner.failure_messages()) out << "failed: " << f << "\n";
   for (const std::string& g : regressions) out << "regression: " << g << "\n";
-  return regressions.empty() ? 0 : 1;
+  // Exit codes: 3 a stage failed, 1 a number moved beyond its tolerance, 0 otherwise (2, bad input, comes from main).
+  return runner.failed_count() > 0 ? 3 : regressions.empty() ? 0 : 1;
 }
 
 }  // namespace cmgatlas::app

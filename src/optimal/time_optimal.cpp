@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -141,7 +142,7 @@ OptimalTrajectory approximate_guess(const Spacecraft& sc, const ManeuverEstimate
 }
 
 Verification verify_trajectory(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle,
-                               const OptimalTrajectory& tr, FinalGimbals) {
+                               const OptimalTrajectory& tr, FinalGimbals final_gimbals) {
   Verification v;
   const int n = static_cast<int>(tr.accel_rad_s2.size());
   const double h = tr.T_s / n;
@@ -166,7 +167,28 @@ Verification verify_trajectory(const Spacecraft& sc, const Eigen::Vector3d& axis
   v.final_attitude_error_rad = attitude_error_angle(quaternion_from_axis_angle(axis, angle), q);
   v.final_momentum_Nms = cmg_momentum(th, sc.hw_Nms).norm();
   v.final_rate_rad_s = rt.cwiseAbs().maxCoeff();
+  if (final_gimbals == FinalGimbals::kInitial) v.final_gimbal_error_rad = gimbal_travel_inf(th, sc.theta0_rad);
   return v;
+}
+
+std::string verification_failure(const Verification& v, const OptimalOptions& o, double hw, FinalGimbals fg) {
+  constexpr double kDeg = 180.0 / 3.141592653589793;
+  auto fmt = [](double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", x);
+    return std::string(b);
+  };
+  if (!(v.final_attitude_error_rad <= o.attitude_tolerance_rad))
+    return "final attitude error " + fmt(v.final_attitude_error_rad * kDeg) + " deg > " + fmt(o.attitude_tolerance_rad * kDeg);
+  if (!(v.max_bound_violation <= o.bound_tolerance))
+    return "bound violation " + fmt(v.max_bound_violation) + " > " + fmt(o.bound_tolerance);
+  if (!(v.final_rate_rad_s <= o.final_rate_tolerance_rad_s))
+    return "final gimbal rate " + fmt(v.final_rate_rad_s) + " rad/s > " + fmt(o.final_rate_tolerance_rad_s);
+  if (!(v.final_momentum_Nms <= o.final_momentum_tolerance * 4.0 * hw))
+    return "final momentum " + fmt(v.final_momentum_Nms) + " Nms > " + fmt(o.final_momentum_tolerance * 4.0 * hw);
+  if (fg == FinalGimbals::kInitial && !(v.final_gimbal_error_rad <= o.final_gimbal_tolerance_rad))
+    return "final gimbals " + fmt(v.final_gimbal_error_rad) + " rad from theta0 > " + fmt(o.final_gimbal_tolerance_rad);
+  return "";
 }
 
 OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& axis_in, double angle,
@@ -228,8 +250,8 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     r.iterations = sol.iterations;
     r.solver_status = std::string(to_string(sol.status));
     r.best_start = s;
-    const bool verified = r.verification.final_attitude_error_rad <= opt.attitude_tolerance_rad &&
-                          r.verification.max_bound_violation <= opt.bound_tolerance;
+    r.verification_message = verification_failure(r.verification, opt, sc.hw_Nms, opt.final_gimbals);
+    const bool verified = r.verification_message.empty();
     r.status = verified ? OptimalStatus::kOk : OptimalStatus::kUnverified;
     const bool better = verified ? (!have_verified || r.T_s < best.T_s) : (!have_verified && (!have_any || r.T_s < best.T_s));
     if (better) {

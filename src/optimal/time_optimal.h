@@ -23,6 +23,11 @@ struct OptimalOptions {
   int starts = 3;     ///< multi-start: approximate guess, then time-scaled and perturbed guesses
   double attitude_tolerance_rad = 0.01 * 3.141592653589793 / 180.0;  ///< verified final error to accept (0.01°)
   double bound_tolerance = 1e-6;  ///< verified bound violation to accept [rad/s, rad/s^2]
+  /// End conditions to accept, checked on the integrated trajectory. The NLP meets them to its constraint tolerance
+  /// (about 1e-8); these leave two orders of magnitude for the integration.
+  double final_rate_tolerance_rad_s = 1e-6;  ///< ‖θ̇(T)‖∞ [rad/s]
+  double final_momentum_tolerance = 1e-6;    ///< |h_cmg(θ(T))| / (4 hw) [-]
+  double final_gimbal_tolerance_rad = 1e-6;  ///< ‖wrap(θ(T) − θ0)‖∞ [rad], when the gimbals must return
   int max_iterations = 400;
   bool limited_memory_hessian = false;  ///< benchmark baseline only
 };
@@ -42,6 +47,7 @@ struct Verification {
   double max_bound_violation = 0.0;       ///< max over t of (|θ̇| - θ̇max)+ and (|θ̈| - θ̈max)+
   double final_momentum_Nms = 0.0;        ///< |h_cmg(θ(T))| (zero momentum at rest)
   double final_rate_rad_s = 0.0;          ///< ‖θ̇(T)‖∞
+  double final_gimbal_error_rad = 0.0;    ///< ‖wrap(θ(T) − θ0)‖∞ (checked when the gimbals must return)
   double max_defect = 0.0;                ///< largest collocation defect of the NLP solution
 };
 
@@ -51,6 +57,7 @@ std::string_view to_string(OptimalStatus status);
 struct OptimalResult {
   OptimalStatus status = OptimalStatus::kFailed;
   std::string solver_status;  ///< IPOPT's outcome for the kept start
+  std::string verification_message;  ///< why the kept start is unverified ("" when verified)
   FinalGimbals final_gimbals = FinalGimbals::kFree;
   PathConstraint path = PathConstraint::kFree;
   double T_s = 0.0;         ///< [s] optimal time
@@ -73,6 +80,11 @@ OptimalResult solve_time_optimal(const Spacecraft& spacecraft, const Eigen::Vect
 /// Integrates a trajectory's control and checks it (see Verification). `max_defect` is left 0.
 Verification verify_trajectory(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad,
                                const OptimalTrajectory& trajectory, FinalGimbals final_gimbals);
+
+/// Why a verification fails the options' tolerances for the formulation (every end condition: attitude, zero final
+/// rate, zero momentum, θ(T) = θ0 when `final_gimbals` is kInitial, and the bounds), or "" when it passes.
+std::string verification_failure(const Verification& verification, const OptimalOptions& options, double hw_Nms,
+                                 FinalGimbals final_gimbals);
 
 /// NLP variables from a trajectory, and back.
 std::vector<double> pack_trajectory(const TimeOptimalProblem& problem, const OptimalTrajectory& trajectory,

@@ -43,8 +43,7 @@ ModifiedTrajectory modify_trajectory(const Spacecraft& sc, const Eigen::Vector3d
     p.constraints(sol.x.data(), g.data());
     for (int i = 0; i < p.num_defect_rows(); ++i) out.verification.max_defect = std::max(out.verification.max_defect, std::abs(g[i]));
     out.T_s = T;
-    return out.verification.final_attitude_error_rad <= accept.attitude_tolerance_rad &&
-           out.verification.max_bound_violation <= accept.bound_tolerance;
+    return verification_failure(out.verification, accept, sc.hw_Nms, FinalGimbals::kInitial).empty();
   };
 
   if (track(out.T_approx_s)) {

@@ -12,39 +12,12 @@
 #include <nlohmann/json.hpp>
 
 #include "mesh/ply_reader.h"
+#include "app/cli_run.h"
 #include "test_support.h"
 
-namespace {
-
-struct Run {
-  int status = -1;
-  std::string out, err;
-};
-
-// Runs the real binary through the shell, as a user would, capturing stdout and stderr.
-Run run(const std::string& args, const std::string& env = "") {
-  const std::string tmp = CMGATLAS_TEST_TMP;
-  std::filesystem::create_directories(tmp);
-  // CTest runs test cases in parallel processes: name the capture files by process.
-  const std::string tag = std::to_string(getpid());
-  const std::string out_file = tmp + "/stdout." + tag + ".txt", err_file = tmp + "/stderr." + tag + ".txt";
-  const std::string cmd = env + " " + std::string(CMGATLAS_BINARY) + " " + args + " >" + out_file + " 2>" + err_file;
-  const int raw = std::system(cmd.c_str());
-  Run r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = cmgatlas::test::read_text(out_file);
-  r.err = cmgatlas::test::read_text(err_file);
-  return r;
-}
-
-std::string write_config(const std::string& name, const std::string& text) {
-  const std::string path = std::string(CMGATLAS_TEST_TMP) + "/" + name;
-  std::filesystem::create_directories(CMGATLAS_TEST_TMP);
-  std::ofstream(path) << text;
-  return path;
-}
-
-}  // namespace
+using cmgatlas::test::Run;
+using cmgatlas::test::run;
+using cmgatlas::test::write_config;
 
 TEST_CASE("Bad input exits with status 2, names the field, and writes no output") {
   const std::string out_dir = std::string(CMGATLAS_TEST_TMP) + "/should_not_exist";
@@ -282,7 +255,9 @@ TEST_CASE("report --preset quick: valid self-contained HTML whose Table 3 equals
   REQUIRE(r.status == 0);
   const std::string html = cmgatlas::test::read_text(dir + "/index.html");
   REQUIRE_FALSE(html.empty());
-  CHECK_FALSE(std::filesystem::exists(dir + ".tmp-0"));
+  // Nothing but the report and its lock beside it: no temporary folder left.
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(dir).parent_path()))
+    CHECK_MESSAGE(e.path().filename().string().find("report.tmp-") == std::string::npos, e.path().string());
   CHECK(html.find("http://") == std::string::npos);
   CHECK(html.find("https://") == std::string::npos);
   CHECK(html.find("1970-01-02 00:00:00 UTC") != std::string::npos);  // SOURCE_DATE_EPOCH

@@ -1,0 +1,229 @@
+// The CLI holds for the values a person types, contains crashes, names bad input, and never loses a report.
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <string>
+#include <thread>
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+
+#include "app/cli_run.h"
+#include "test_support.h"
+
+using cmgatlas::test::fresh_dir;
+using cmgatlas::test::read_text;
+using cmgatlas::test::run;
+using cmgatlas::test::Run;
+using cmgatlas::test::write_config;
+namespace fs = std::filesystem;
+
+namespace {
+
+// hw = 0.01 * 2^k: the first data byte of the singular PLY was 0x0A (the low byte of the float 2hw), which assimp
+// 5.2.5's PLY reader skipped, reading the rest one byte off; its JoinIdenticalVertices then crashed.
+const char* const kCrashHw[] = {"0.0025", "0.005", "0.01", "0.02", "0.04", "0.08", "0.16", "0.32", "0.64", "1.28"};
+
+// Every file under `dir` (relative path -> content).
+std::map<std::string, std::string> snapshot(const std::string& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = read_text(e.path().string());
+  return out;
+}
+
+// Starts `cmgatlas ARGS` in the background and returns its pid.
+pid_t start(const std::string& args) {
+  const std::string pid_file = std::string(CMGATLAS_TEST_TMP) + "/bg." + std::to_string(getpid()) + ".pid";
+  const std::string cmd = std::string(CMGATLAS_BINARY) + " " + args + " >/dev/null 2>&1 & echo $! > " + pid_file;
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  return static_cast<pid_t>(std::stol(read_text(pid_file)));
+}
+
+bool is_running(pid_t pid) { return kill(pid, 0) == 0; }
+
+std::vector<std::string> temporaries_beside(const std::string& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : fs::directory_iterator(fs::path(dir).parent_path()))
+    if (e.path().filename().string().find(".tmp-") != std::string::npos) out.push_back(e.path().string());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("mesh singular and mesh all hold for hw = 0.01 * 2^k, every format read back face by face") {
+  const std::string base = fresh_dir("crash_hw");
+  for (const char* hw : kCrashHw) {
+    CAPTURE(hw);
+    const std::string cfg = write_config("crash_hw/hw" + std::string(hw) + ".toml",
+                                         "[spacecraft]\nhw_Nms = " + std::string(hw) + "\n[map]\ngrid = \"latlong:45\"\n");
+    for (const char* what : {"singular", "all"}) {
+      CAPTURE(what);
+      const std::string out = base + "/" + hw + "_" + what;
+      const Run r = run(std::string("mesh ") + what + " --resolution 3 --json --config " + cfg + " --out " + out);
+      REQUIRE(r.signal == 0);
+      CHECK(r.status == 0);
+      const auto j = nlohmann::json::parse(r.out);
+      int files = 0;
+      for (const auto& m : j["meshes"])
+        for (const auto& f : m["files"]) {
+          CHECK_MESSAGE(f["round_trip_ok"] == true, f.dump());
+          ++files;
+        }
+      CHECK(files >= 4);
+    }
+  }
+}
+
+TEST_CASE("report --preset quick with hw = 0.02 completes, its meshes stage included") {
+  const std::string base = fresh_dir("crash_report");
+  const std::string cfg = write_config("crash_report/c.toml", "[spacecraft]\nhw_Nms = 0.02\n");
+  const Run r = run("report --preset quick --quiet --config " + cfg + " --out " + base + "/r");
+  REQUIRE(r.signal == 0);
+  CHECK((r.status == 0 || r.status == 3));  // 3: a stage failed (named below), never a crash
+  CHECK(r.out.find("crashed") == std::string::npos);
+  CHECK(r.out.find("stage meshes") == std::string::npos);
+  CHECK(fs::exists(base + "/r/meshes/singular.glb"));
+  CHECK(fs::exists(base + "/r/meshes/singular.ply"));
+  CHECK(temporaries_beside(base + "/r").empty());
+}
+
+TEST_CASE("A stage that crashes is shown as failed, the stages that need it are skipped, and the report completes") {
+  const std::string base = fresh_dir("fault");
+  const Run r = run("report --preset quick --quiet --out " + base + "/r",
+                    "CMGATLAS_FAULT_STAGE='optimal map (final gimbals free)'");
+  CHECK(r.status == 3);
+  CHECK(r.out.find("optimal map (final gimbals free): crashed: killed by signal 11") != std::string::npos);
+  const std::string html = read_text(base + "/r/index.html");
+  REQUIRE_FALSE(html.empty());
+  CHECK(html.find("killed by signal 11") != std::string::npos);
+  CHECK(html.find("skipped: it needs stage") != std::string::npos);
+  // What needs the free/free map is skipped; what does not still ran.
+  CHECK_FALSE(fs::exists(base + "/r/figures/timemap_optimal_5deg.png"));
+  CHECK_FALSE(fs::exists(base + "/r/meshes/singular.glb"));
+  CHECK(fs::exists(base + "/r/figures/heatmap_approx_5deg.png"));
+  CHECK(fs::exists(base + "/r/figures/timemap_optimal_initial_5deg.png"));
+  CHECK(fs::exists(base + "/r/figures/fig9.png"));
+  CHECK(fs::exists(base + "/r/figures/fig10_error.png"));
+  const auto j = nlohmann::json::parse(read_text(base + "/r/report.json"));
+  CHECK(j["metrics"]["report.failures"]["value"].get<double>() >= 2.0);
+  CHECK(temporaries_beside(base + "/r").empty());
+}
+
+TEST_CASE("SIGKILL in the middle leaves the previous report as it was; a second run at once is refused") {
+  const std::string base = fresh_dir("kill");
+  const std::string out = base + "/r";
+  REQUIRE(run("report --preset quick --quiet --out " + out).status == 0);
+  const auto before = snapshot(out);
+  REQUIRE(before.size() > 40);
+  const pid_t pid = start("report --preset quick --quiet --out " + out);
+  const std::string tmp = out + ".tmp-" + std::to_string(pid);
+  // Wait until it is well into its stages.
+  for (int i = 0; i < 200 && !fs::exists(tmp + "/data/map_optimal_free/map.csv"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  REQUIRE(fs::exists(tmp + "/data/map_approx/map.csv"));
+  // A second run into the same folder stops at once and names the first.
+  const auto t0 = std::chrono::steady_clock::now();
+  const Run second = run("report --preset quick --quiet --out " + out);
+  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 5.0);
+  CHECK(second.status == 1);
+  CHECK(second.err.find("another cmgatlas report (pid " + std::to_string(pid) + ")") != std::string::npos);
+  REQUIRE(is_running(pid));
+  kill(pid, SIGKILL);
+  for (int i = 0; i < 50 && is_running(pid); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));  // its stage and worker processes die with it
+  CHECK(snapshot(out) == before);
+  // The next run cleans up what the killed one left, and replaces the report whole.
+  REQUIRE(run("report --preset quick --quiet --out " + out).status == 0);
+  CHECK(temporaries_beside(out).empty());
+  CHECK(snapshot(out).size() == before.size());
+}
+
+TEST_CASE("Bad input to report exits 2, names the field, and leaves nothing behind") {
+  const std::string base = fresh_dir("report_bad");
+  const Run sde = run("report --preset quick --quiet --out " + base + "/a", "SOURCE_DATE_EPOCH=yesterday");
+  CHECK(sde.status == 2);
+  CHECK(sde.err.find("SOURCE_DATE_EPOCH = \"yesterday\"") != std::string::npos);
+  CHECK_FALSE(fs::exists(base + "/a"));
+  CHECK(temporaries_beside(base + "/a").empty());
+  fs::create_directories(base + "/old");
+  write_config("report_bad/old/report.json",
+               R"({"metrics": {"table3.approx.mean_T_s.5deg": {"value": "fast", "tolerance": 0.1, "relative": true}}})");
+  const Run bl = run("report --preset quick --quiet --out " + base + "/b --baseline " + base + "/old");
+  CHECK(bl.status == 2);
+  CHECK(bl.err.find("metrics.table3.approx.mean_T_s.5deg.value: must be a finite number") != std::string::npos);
+  CHECK_FALSE(fs::exists(base + "/b"));
+  write_config("report_bad/old/report.json", "{\"metrics\": {\"x\": {\"value\": 1, \"tolerance\": -1, \"relative\": false}}");
+  CHECK(run("report --preset quick --quiet --out " + base + "/b --baseline " + base + "/old").err.find("not valid JSON") !=
+        std::string::npos);
+  write_config("report_bad/file", "not a folder");
+  const Run notdir = run("report --preset quick --quiet --out " + base + "/file");
+  CHECK(notdir.status == 2);
+  CHECK(notdir.err.find("exists and is not a folder") != std::string::npos);
+}
+
+TEST_CASE("merge refuses malformed tables, other scenarios, other grids, duplicate and missing shards") {
+  const std::string base = fresh_dir("merge_bad");
+  const std::string common = " --angles-deg 10,30 --no-attitude --quiet";
+  REQUIRE(run("map --grid latlong:90" + common + " --shard 0/2 --out " + base + "/s0").status == 0);
+  REQUIRE(run("map --grid latlong:90" + common + " --shard 1/2 --out " + base + "/s1").status == 0);
+  REQUIRE(run("merge --out " + base + "/ok " + base + "/s0 " + base + "/s1").status == 0);
+  const std::string hw = write_config("merge_bad/hw.toml", "[spacecraft]\nhw_Nms = 0.08\n");
+  REQUIRE(run("map --grid latlong:90" + common + " --config " + hw + " --shard 1/2 --out " + base + "/other").status == 0);
+  REQUIRE(run("map --grid latlong:45" + common + " --shard 1/2 --out " + base + "/grid").status == 0);
+  auto merge = [&](const std::string& shards) { return run("merge --out " + base + "/m " + shards); };
+  const Run other = merge(base + "/s0 " + base + "/other");
+  CHECK(other.status == 2);
+  CHECK(other.err.find("spacecraft/hw_Nms = 0.08 here, 0.05 in the first") != std::string::npos);
+  const Run grid = merge(base + "/s0 " + base + "/grid");
+  CHECK(grid.status == 2);
+  CHECK(grid.err.find("grid = \"latlong:45\" here, \"latlong:90\" in the first") != std::string::npos);
+  CHECK(merge(base + "/s0 " + base + "/s0 " + base + "/s1").err.find("is given twice") != std::string::npos);
+  CHECK(merge(base + "/s1").err.find("shard 0/2 is missing") != std::string::npos);
+  // A non-numeric cell and a missing column are named by file, line and column.
+  const std::string csv = read_text(base + "/s1/map.csv");
+  const size_t row2 = csv.find('\n') + 1;
+  std::string bad = csv;
+  const size_t t_col = 11;  // T_s
+  size_t pos = row2;
+  for (size_t i = 0; i < t_col; ++i) pos = bad.find(',', pos) + 1;
+  bad.replace(pos, bad.find(',', pos) - pos, "fast");
+  write_config("merge_bad/s1/map.csv", bad);
+  const Run cell = merge(base + "/s0 " + base + "/s1");
+  CHECK(cell.status == 2);
+  CHECK(cell.err.find("s1/map.csv:2:12 (T_s) = \"fast\": not a finite number") != std::string::npos);
+  // The T_gimbal_s column (the 13th) dropped from the header and every row.
+  write_config("merge_bad/s1/map.csv", std::regex_replace(csv, std::regex("^((?:[^,\n]*,){12})[^,\n]*,", std::regex::multiline), "$1"));
+  const Run col = merge(base + "/s0 " + base + "/s1");
+  CHECK(col.status == 2);
+  CHECK(col.err.find("s1/map.csv:1:13: column \"T_c_s\", expected \"T_gimbal_s\"") != std::string::npos);
+  CHECK_FALSE(fs::exists(base + "/m"));
+}
+
+TEST_CASE("plot and mesh read a map table with the same rules: an empty number is named, never read as 0") {
+  const std::string base = fresh_dir("table_bad");
+  REQUIRE(run("map --grid latlong:45 --angles-deg 30 --no-attitude --quiet --out " + base + "/map").status == 0);
+  const std::string csv = read_text(base + "/map/map.csv");
+  // Row 3's T_s (column 12) emptied: the row says "ok", so the value is required.
+  size_t pos = 0;
+  for (int line = 1; line < 3; ++line) pos = csv.find('\n', pos) + 1;
+  for (int i = 0; i < 11; ++i) pos = csv.find(',', pos) + 1;
+  std::string bad = csv;
+  bad.erase(pos, csv.find(',', pos) - pos);
+  write_config("table_bad/map/map.csv", bad);
+  for (const std::string& cmd : {"plot heatmap --map " + base + "/map --out " + base + "/h.png",
+                                 "mesh timemap --map " + base + "/map --out " + base + "/mesh",
+                                 "render timemap --map " + base + "/map --size 64x48 --out " + base + "/t.png"}) {
+    CAPTURE(cmd);
+    const Run r = run(cmd);
+    CHECK(r.status == 2);
+    CHECK(r.err.find("map/map.csv:3:12 (T_s): empty, expected a number") != std::string::npos);
+  }
+  CHECK_FALSE(fs::exists(base + "/h.png"));
+  CHECK_FALSE(fs::exists(base + "/t.png"));
+}
