@@ -142,13 +142,20 @@ void plot_heatmap(const std::string& path, const PlotPage& page, const std::stri
   finish(pls, path);
 }
 
-void plot_histogram(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
-                    const std::vector<double>& values, double lo, double hi, int bins) {
-  std::vector<double> counts(bins, 0.0), x(bins);
+std::vector<double> histogram_counts(const std::vector<double>& values, double lo, double hi, int bins) {
+  std::vector<double> counts(bins, 0.0);
   for (double v : values) {
-    const int b = std::clamp(static_cast<int>((v - lo) / (hi - lo) * bins), 0, bins - 1);
+    const double f = (v - lo) / (hi - lo) * bins;
+    const int b = f <= 0.0 ? 0 : f >= bins ? bins - 1 : static_cast<int>(f);
     counts[b] += 1.0;
   }
+  return counts;
+}
+
+void plot_histogram(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
+                    const std::vector<double>& values, double lo, double hi, int bins) {
+  const std::vector<double> counts = histogram_counts(values, lo, hi, bins);
+  std::vector<double> x(bins);
   for (int b = 0; b < bins; ++b) x[b] = lo + (hi - lo) * b / bins;
   const double top = *std::max_element(counts.begin(), counts.end());
   auto pls = open_page(path, page);

@@ -35,6 +35,9 @@ void plot_heatmap(const std::string& path, const PlotPage& page, const std::stri
                   const std::vector<std::vector<double>>& values, const Colormap& colormap, const ColorRange& range,
                   const std::string& value_label);
 
+/// Counts of `values` in `bins` equal bins over [lo, hi]; values outside go to the first or last bin.
+std::vector<double> histogram_counts(const std::vector<double>& values, double lo, double hi, int bins);
+
 /// Histogram of values over [lo, hi] in `bins` bins.
 void plot_histogram(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
                     const std::vector<double>& values, double lo, double hi, int bins);

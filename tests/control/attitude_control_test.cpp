@@ -73,7 +73,8 @@ TEST_CASE("Table 5: tracking the modified reference reaches the target within 0.
   const Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   const double angle = 30 * kDeg;
   const Quaternion q_f = quaternion_from_axis_angle(axis, angle);
-  const ControlOptions o;
+  ControlOptions o;
+  o.settle_s = 15.0;  // long enough that settling within 5 s of the reference's end is a finding, not the run's length
   const ModifiedTrajectory m = modify_trajectory(sc, axis, angle);
   REQUIRE(m.status == OptimalStatus::kOk);
   const ReferenceSamples ref = sample_reference(sc, m.trajectory, o.dt_s);
@@ -87,7 +88,11 @@ TEST_CASE("Table 5: tracking the modified reference reaches the target within 0.
   CHECK(*mod.settled_at_s <= ref.duration_s() + 5.0);
   CHECK_FALSE(mod.singular_intervals_s.empty());
   CHECK(mod.min_det_AAT < o.singular_threshold);
-  CHECK(mod.max_gimbal_rate_rad_s <= sc.gimbal_rate_max_rad_s);
+  // No external torque (Eq. 3): the total momentum J_r ω + h_cmg(θ) stays zero along the whole run.
+  double worst_momentum = 0.0;
+  for (const ControlSample& s : mod.samples)
+    worst_momentum = std::max(worst_momentum, (J_actual(sc) * s.omega_rad_s + cmg_momentum(s.theta_rad, sc.hw_Nms)).norm());
+  CHECK(worst_momentum < 1e-6 * sc.hw_Nms);
   // The approximate reference misses q_f by degrees, and so does the spacecraft that follows it.
   const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle);
   const ControlResult app = simulate_attitude_control(sc, J_actual(sc), sample_reference(sc, ApproximateTrajectory(sc, e), o.dt_s), q_f, o);

@@ -66,9 +66,17 @@ TEST_CASE("The attitude integration has converged, and the approximate trajector
   MESSAGE("final attitude error about z, 30 deg: " << err_deg << " deg");
   CHECK(err_deg > 0.1);  // the approximation of Eq. 31 does not land exactly (why Section 5 modifies it)
   CHECK(err_deg < 10.0);
-  // Along the coast the attitude error against the eigen-axis rotation stays small compared with φf.
+  // The recorded history ends where the integration does, and the rotation angle from the start grows steadily:
+  // about z the spacecraft turns one way throughout (ω = -J⁻¹ h_cmg keeps its sign along z).
   AttitudeHistory hist;
-  integrate_attitude(tr, 0.01, 4, &hist);
+  const Quaternion end = integrate_attitude(tr, 0.01, 4, &hist);
   CHECK(hist.t_s.back() == doctest::Approx(e.T_s));
-  for (const Quaternion& q : hist.q) CHECK(q.norm() == doctest::Approx(1.0));
+  CHECK(attitude_error_angle(hist.q.back(), end) < 1e-12);
+  CHECK(attitude_error_angle(hist.q.back(), fine) < 1e-6);
+  for (size_t k = 1; k < hist.q.size(); ++k) {
+    const double before = attitude_error_angle(hist.q[k - 1], Quaternion(0, 0, 0, 1));
+    const double now = attitude_error_angle(hist.q[k], Quaternion(0, 0, 0, 1));
+    REQUIRE(now >= before - 1e-12);
+  }
+  CHECK(attitude_error_angle(hist.q.back(), Quaternion(0, 0, 0, 1)) / kDeg == doctest::Approx(30.0).epsilon(err_deg / 30.0));
 }

@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <fstream>
 #include <filesystem>
 #include <sstream>
 
@@ -48,6 +49,45 @@ TEST_CASE("Every format round-trips its vertex, face and part counts through ass
     if (f.format == "glb" || f.format == "obj") CHECK(f.read_parts == static_cast<int>(parts.size()));
   }
   CHECK(std::filesystem::exists(dir + "/parts.mtl"));
+}
+
+TEST_CASE("The re-read check finds a file that does not hold what was written") {
+  const std::string dir = tmp_dir("corrupt");
+  const std::vector<MeshData> parts = {envelope_mesh(0.05, 2)};
+  for (const std::string fmt : {"obj", "ply"}) {
+    CAPTURE(fmt);
+    ExportedFile f = export_meshes(parts, dir + "/e", {fmt})[0];
+    REQUIRE(f.round_trip_ok);
+    std::string bytes = test::read_text(f.path);
+    if (fmt == "obj") {
+      const size_t v = bytes.find("\nv ") + 3;  // the first vertex's x
+      bytes.replace(v, bytes.find(' ', v) - v, "0.5");
+    } else {
+      const size_t v = bytes.find("end_header\n") + 11 + 1;  // the first vertex's x, after its part byte
+      bytes[v + 3] = static_cast<char>(bytes[v + 3] ^ 0x40);    // its float's sign and exponent
+    }
+    std::ofstream(f.path, std::ios::binary | std::ios::trunc) << bytes;
+    reread_exported(parts, f);
+    CHECK_FALSE(f.round_trip_ok);
+    CHECK(f.message.find("read back differs: face") == 0);
+  }
+}
+
+TEST_CASE("Singular meshes of hw = 0.01 * 2^k (2hw's float starts with the byte 0x0A) read back in every format") {
+  const std::string dir = tmp_dir("hw_pow2");
+  for (double hw : {0.0025, 0.01, 0.02, 0.04, 0.32, 1.28}) {
+    CAPTURE(hw);
+    const std::vector<MeshData> parts = singular_meshes(hw, 6);
+    // The first vertex written is at x = ±2hw: its float begins with the byte that assimp 5.2.5 skipped.
+    REQUIRE(std::abs(static_cast<float>(parts[0].positions[0][0])) == static_cast<float>(2.0 * hw));
+    for (const ExportedFile& f : export_meshes(parts, dir + "/s", mesh_formats())) {
+      CAPTURE(f.format);
+      CHECK_MESSAGE(f.round_trip_ok, f.message);
+    }
+    // The PLY's first data byte is the part index, never a line feed.
+    const std::string ply = test::read_text(dir + "/s.ply");
+    CHECK(ply[ply.find("end_header\n") + 11] == '\0');
+  }
 }
 
 TEST_CASE("The PLY reads back right through an independent reader: positions, normals, colours, scalar, parts") {

@@ -106,3 +106,32 @@ TEST_CASE("The modified trajectory (Section 5.1) keeps T, reaches q_f within 0.0
   CHECK(approximate_final_attitude_error(sc, m.estimate) / kDeg > 0.5);
   CHECK(m.rate_distance < 0.5);
 }
+
+TEST_CASE("Verification checks every end condition of the formulation: θ(T) = θ0, zero final rate and momentum") {
+  const Spacecraft sc = test::table2_spacecraft();
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, 2, 3).normalized();
+  OptimalOptions o;
+  o.starts = 1;
+  const OptimalResult free = solve_time_optimal(sc, axis, 30 * kDeg, o);
+  REQUIRE(free.status == OptimalStatus::kOk);
+  CHECK(verification_failure(free.verification, o, sc.hw_Nms, FinalGimbals::kFree).empty());
+  // The free/free solution ends with the gimbals elsewhere: as an "initial" solution it must fail, and say why.
+  const Verification as_initial = verify_trajectory(sc, axis, 30 * kDeg, free.trajectory, FinalGimbals::kInitial);
+  CHECK(as_initial.final_gimbal_error_rad > 1e-3);
+  CHECK(verification_failure(as_initial, o, sc.hw_Nms, FinalGimbals::kInitial).find("final gimbals") == 0);
+  // A gimbal still turning at T, or momentum left in the wheels, fails even with the attitude on target.
+  OptimalTrajectory spinning = free.trajectory;
+  spinning.accel_rad_s2.back()[0] += 1e-3;
+  const Verification v = verify_trajectory(sc, axis, 30 * kDeg, spinning, FinalGimbals::kFree);
+  CHECK(v.final_rate_rad_s > 1e-6);
+  CHECK_FALSE(verification_failure(v, o, sc.hw_Nms, FinalGimbals::kFree).empty());
+  Verification momentum = free.verification;
+  momentum.final_momentum_Nms = 1e-3 * sc.hw_Nms;
+  CHECK(verification_failure(momentum, o, sc.hw_Nms, FinalGimbals::kFree).find("final momentum") == 0);
+  // The "initial" formulation solved as such passes its own check.
+  o.final_gimbals = FinalGimbals::kInitial;
+  const OptimalResult initial = solve_time_optimal(sc, axis, 30 * kDeg, o);
+  REQUIRE(initial.status == OptimalStatus::kOk);
+  CHECK(initial.verification.final_gimbal_error_rad <= o.final_gimbal_tolerance_rad);
+  CHECK(initial.T_s >= free.T_s - 1e-6);  // returning the gimbals can only cost time
+}

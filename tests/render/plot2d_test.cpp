@@ -18,6 +18,25 @@ std::string out_path(const std::string& name) {
   return std::string(CMGATLAS_TEST_TMP) + "/" + name;
 }
 
+// The text of an SVG's <tspan> elements, with the &#xNN; escapes that PLplot's cairo driver writes decoded.
+std::string svg_text(const std::string& svg) {
+  std::string out;
+  for (size_t p = 0; (p = svg.find("<tspan", p)) != std::string::npos;) {
+    p = svg.find('>', p) + 1;
+    for (; p < svg.size() && svg[p] != '<'; ++p) {
+      if (svg.compare(p, 3, "&#x") == 0) {
+        const size_t end = svg.find(';', p);
+        out += static_cast<char>(std::stoi(svg.substr(p + 3, end - p - 3), nullptr, 16));
+        p = end;
+      } else {
+        out += svg[p];
+      }
+    }
+    out += ' ';
+  }
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("Line plots come out as SVG, PDF and PNG at the page size asked for") {
@@ -35,6 +54,9 @@ TEST_CASE("Line plots come out as SVG, PDF and PNG at the page size asked for") 
   plot_lines(out_path("lines.png"), page, "Two curves", "t [s]", "value", {a, b});
   const std::string svg = test::read_text(out_path("lines.svg"));
   CHECK(svg.find("<svg") != std::string::npos);
+  const std::string text = svg_text(svg);
+  CHECK(text.find("Two curves") != std::string::npos);
+  CHECK(text.find("t [s]") != std::string::npos);
   CHECK(test::read_text(out_path("lines.pdf")).rfind("%PDF", 0) == 0);
   const Image png = read_png(out_path("lines.png"));
   CHECK(png.width == 400);
@@ -66,9 +88,21 @@ TEST_CASE("A heat map puts each value's colour on its cell, the poles' rows incl
   }
 }
 
-TEST_CASE("A histogram is written") {
-  std::vector<double> values;
-  for (int i = 0; i < 200; ++i) values.push_back(0.9 + 0.1 * std::sin(i));
+TEST_CASE("A histogram counts each value once, in its bin, the ends included, and labels its plot") {
+  // Bins of 0.01 over [0.8, 1.0]: 0.805 and 0.8 in the first, 0.8951 in the tenth, 1.0 and 1.2 (outside) in the last.
+  const std::vector<double> counts = histogram_counts({0.805, 0.8, 0.8951, 1.0, 1.2, 0.5}, 0.8, 1.0, 20);
+  REQUIRE(counts.size() == 20);
+  CHECK(counts[0] == 3.0);  // 0.805, 0.8 and 0.5 (below lo)
+  CHECK(counts[9] == 1.0);
+  CHECK(counts[19] == 2.0);
+  double total = 0.0;
+  for (double c : counts) total += c;
+  CHECK(total == 6.0);
+  std::vector<double> values(37, 0.905);
   plot_histogram(out_path("hist.svg"), PlotPage{}, "ratios", "ratio", values, 0.8, 1.0, 20);
-  CHECK(test::read_text(out_path("hist.svg")).find("<svg") != std::string::npos);
+  const std::string text = svg_text(test::read_text(out_path("hist.svg")));
+  CAPTURE(text);
+  CHECK(text.find("ratios") != std::string::npos);
+  CHECK(text.find("directions") != std::string::npos);
+  CHECK(text.find("40") != std::string::npos);  // the count axis reaches past the one bar of 37
 }
