@@ -36,6 +36,12 @@ cmgatlas_test(control_tests
 cmgatlas_test(render_tests
   SOURCES render/camera_test.cpp render/figure_test.cpp render/plot2d_test.cpp
   LIBS cmgatlas::render)
+cmgatlas_test(io_tests
+  SOURCES io/csv_test.cpp
+  LIBS cmgatlas::io)
+cmgatlas_test(app_unit_tests
+  SOURCES app/map_table_test.cpp
+  LIBS cmgatlas::app)
 cmgatlas_test(app_tests
   SOURCES app/cli_test.cpp app/reliability_test.cpp
   LIBS nlohmann_json::nlohmann_json)

@@ -1,0 +1,81 @@
+#include <numbers>
+
+#include <doctest/doctest.h>
+
+#include "app/map_table.h"
+#include "cmg/input_error.h"
+#include "maneuver/maneuver_map.h"
+#include "test_support.h"
+
+using namespace cmgatlas;
+using namespace cmgatlas::app;
+
+namespace {
+
+ManeuverMap small_map() {
+  MapOptions o;
+  o.threads = 1;
+  return maneuver_time_map(test::table2_spacecraft(), make_direction_set("latlong:45", "grid"), {10.0, 60.0}, o);
+}
+
+std::string rejection(const std::string& text) {
+  try {
+    parse_map_table(text, "map.csv");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("A map table reads back to the values written, digit for digit") {
+  const ManeuverMap map = small_map();
+  OptimalRun run;
+  run.options.final_gimbals = FinalGimbals::kInitial;
+  run.cells.resize(map.entries.size());
+  run.cells[1] = OptimalCell{OptimalStatus::kOk, "converged", 3.25, 3.5, 0.93, 12, 30, 3, 1, 0.4, 1e-6, 2e-9, 3e-9, 4e-9};
+  run.cells[2] = OptimalCell{OptimalStatus::kFailed, "no start converged, twice"};
+  const std::string text = map_csv(map, &run);
+  const MapTable t = parse_map_table(text, "map.csv");
+  REQUIRE(t.rows.size() == map.entries.size());
+  CHECK(t.has_optimal_columns);
+  CHECK(t.final_gimbals == FinalGimbals::kInitial);
+  for (size_t i = 0; i < t.rows.size(); ++i) {
+    const MapEntry& e = map.entries[i];
+    CHECK(t.rows[i].entry.estimate.T_s == e.estimate.T_s);
+    CHECK(t.rows[i].entry.estimate.theta_c_rad == e.estimate.theta_c_rad);
+    CHECK(t.rows[i].axis == map.directions.directions[t.rows[i].direction_index]);
+  }
+  REQUIRE(t.rows[1].optimal.has_value());
+  CHECK(t.rows[1].optimal->T_s == 3.25);
+  CHECK(t.rows[1].optimal->max_defect == 3e-9);
+  REQUIRE(t.rows[2].optimal.has_value());
+  CHECK(t.rows[2].optimal->status == OptimalStatus::kFailed);
+  CHECK(t.rows[2].optimal->solver_status == "no start converged, twice");  // quoted: it has a comma
+  CHECK_FALSE(t.rows[0].optimal.has_value());
+  // A map rebuilt from what was read (as merge does) writes the same text.
+  ManeuverMap again = map;
+  OptimalRun run_again = run;
+  for (size_t i = 0; i < t.rows.size(); ++i) {
+    again.entries[i] = t.rows[i].entry;
+    run_again.cells[i] = t.rows[i].optimal;
+  }
+  CHECK(map_csv(again, &run_again) == text);
+}
+
+TEST_CASE("A map table that is not one, or breaks a rule, is named by line and column") {
+  const std::string text = map_csv(small_map());
+  CHECK(rejection("a,b\n1,2\n").find("map.csv:1:1: column \"a\", expected \"direction_index\"") == 0);
+  CHECK(rejection(text.substr(0, text.find('\n') + 1)) == "map.csv:2: the map has no rows");
+  std::string bad = text;
+  bad.replace(bad.find("\n0,") + 1, 1, "-1");
+  CHECK(rejection(bad) == "map.csv:2:1 (direction_index) = -1: must be in [0, 100000000]");
+  bad = text;
+  bad.replace(bad.find(",paper,ok,"), 10, ",paper,maybe,");
+  CHECK(rejection(bad) == "map.csv:2:11 (status) = \"maybe\": must be one of ok, infeasible");
+  bad = text;
+  const size_t axis = bad.find('\n') + 3;  // row 2's axis_x (direction 0 is a pole: 0)
+  bad.replace(axis, 1, "2");
+  CHECK(rejection(bad) == "map.csv:2:2 (axis_x): the axis is not a unit vector");
+}
