@@ -115,7 +115,7 @@ TEST_CASE("A stage that crashes is shown as failed, the stages that need it are 
   CHECK(temporaries_beside(base + "/r").empty());
 }
 
-TEST_CASE("SIGKILL in the middle leaves the previous report as it was; a second run at once is refused") {
+TEST_CASE("SIGKILL in the middle leaves the previous report as it was, and a second run at once is refused") {
   const std::string base = fresh_dir("kill");
   const std::string out = base + "/r";
   REQUIRE(run("report --preset quick --quiet --out " + out).status == 0);
