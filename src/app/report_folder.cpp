@@ -47,9 +47,12 @@ void remove_stale_temporaries(const std::filesystem::path& final_dir) {
 
 }  // namespace
 
-ReportFolder::ReportFolder(std::filesystem::path final_dir) : final_(std::move(final_dir)) {
-  while (!final_.empty() && final_.filename().empty()) final_ = final_.parent_path();  // "out/report/" -> "out/report"
-  if (final_.empty()) throw InputError("--out: must name a folder");
+ReportFolder::ReportFolder(std::filesystem::path final_dir) : final_(final_dir.lexically_normal()) {
+  if (!final_.empty() && final_.filename().empty() && final_ != final_.root_path())
+    final_ = final_.parent_path();  // "out/report/" -> "out/report"
+  const std::string name = final_.filename().string();
+  if (final_.empty() || name == "." || name == ".." || final_ == final_.root_path())
+    throw InputError("--out = " + final_.string() + ": must name a folder of its own (e.g. out/report), not . or /");
   if (std::filesystem::exists(final_) && !std::filesystem::is_directory(final_))
     throw InputError("--out = " + final_.string() + ": exists and is not a folder");
   if (!final_.parent_path().empty()) std::filesystem::create_directories(final_.parent_path());

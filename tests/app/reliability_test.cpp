@@ -165,6 +165,12 @@ TEST_CASE("Bad input to report exits 2, names the field, and leaves nothing behi
   const Run notdir = run("report --preset quick --quiet --out " + base + "/file");
   CHECK(notdir.status == 2);
   CHECK(notdir.err.find("exists and is not a folder") != std::string::npos);
+  for (const char* out : {"/", ".", "..", "./"}) {
+    CAPTURE(out);
+    const Run r = run(std::string("report --preset quick --quiet --out ") + out);
+    CHECK(r.status == 2);
+    CHECK(r.err.find("must name a folder of its own") != std::string::npos);
+  }
 }
 
 TEST_CASE("merge refuses malformed tables, other scenarios, other grids, duplicate and missing shards") {
