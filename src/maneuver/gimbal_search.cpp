@@ -14,6 +14,8 @@ namespace {
 constexpr double kFreePairRho2 = 1e-24;  // |p|² below which CMGs 1 and 3 cancel exactly (IK's |v| = 0 case)
 constexpr double kThetaTol = 1e-10;      // [rad] bracket of the exact-mode refinement in θ4
 constexpr double kInvPhi = 0.6180339887498949;
+// |h1| beyond 1 by less than this is the rounding of cos θ4 at a reachable edge, not out of reach.
+constexpr double kReachSlack = 1e-12;
 
 // Branch b encodes (s2 sign, root sign): bit 1 set for s2 < 0, bit 0 set for the minus root.
 constexpr int s2_sign_of(int b) { return (b & 2) ? -1 : 1; }
@@ -87,8 +89,10 @@ GimbalSearch::Result GimbalSearch::nearest_on_grid(const Eigen::Vector3d& h0) co
 
 double GimbalSearch::branch_cos_travel(const Eigen::Vector3d& h0, double c4, double s4, int branch,
                                        Vector4d* theta) const {
-  const double h1 = h0[0] - c4, h2 = h0[1], h3 = h0[2] - s4;
-  if (std::abs(h1) > 1.0) return -2.0;
+  double h1 = h0[0] - c4;
+  const double h2 = h0[1], h3 = h0[2] - s4;
+  if (std::abs(h1) > 1.0 + kReachSlack) return -2.0;
+  h1 = std::clamp(h1, -1.0, 1.0);  // on the edge |h1| = 1 up to the rounding of cos θ4
   const double c2 = -h1;
   const double s2 = s2_sign_of(branch) * std::sqrt(std::max(0.0, 1.0 - c2 * c2));
   const double b = h3 - s2;
@@ -113,6 +117,7 @@ GimbalSearch::Result GimbalSearch::make_result(const Eigen::Vector3d& h0, double
   r.found = true;
   r.grid_index = index;
   r.cos_travel = branch_cos_travel(h0, c4, s4, branch, &r.theta_rad);
+  if (r.cos_travel < -1.0) return {};  // the branch is not reachable there: never a result with unset angles
   r.travel_rad = gimbal_travel_inf(r.theta_rad, theta0_);
   return r;
 }
@@ -134,6 +139,7 @@ GimbalSearch::Result GimbalSearch::nearest_continuous(const Eigen::Vector3d& h0)
   const double step = 2.0 * std::numbers::pi / n;
   double best = -2.0, best_theta4 = 0.0;
   int best_b = -1, best_k = -1;
+  bool best_refined = false;
   for (int b = 0; b < 4; ++b) {
     if (branches[b].index < 0) continue;
     const double t_grid = -std::numbers::pi + step * branches[b].index;
@@ -154,9 +160,11 @@ GimbalSearch::Result GimbalSearch::nearest_continuous(const Eigen::Vector3d& h0)
       if (f1 > b_val) b_val = f1, b_t = x1;
       if (f2 > b_val) b_val = f2, b_t = x2;
     }
-    if (b_val > best) best = b_val, best_theta4 = b_t, best_b = b, best_k = branches[b].index;
+    if (b_val > best) best = b_val, best_theta4 = b_t, best_b = b, best_k = branches[b].index, best_refined = b_t != t_grid;
   }
   if (best_b < 0) return {};
+  // Unrefined, the grid's own cos and sin: std::cos of the recomputed θ4 can round past a reachable edge.
+  if (!best_refined) return make_result(h0, c4_[best_k], s4_[best_k], best_b, best_k);
   return make_result(h0, std::cos(best_theta4), std::sin(best_theta4), best_b, best_k);
 }
 

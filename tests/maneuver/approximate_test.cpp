@@ -7,6 +7,7 @@
 #include "cmg/roof_array.h"
 #include "maneuver/approximate.h"
 #include "maneuver/direction_set.h"
+#include "maneuver/gimbal_search.h"
 #include "maneuver/maneuver_map.h"
 #include "test_support.h"
 
@@ -108,4 +109,22 @@ TEST_CASE("A zero angle needs no time, and bigger angles take longer about the s
     CHECK(T > last);
     last = T;
   }
+}
+
+TEST_CASE("Every gimbal solution either mode finds reproduces its momentum, on reach edges too (|h1| = 1)") {
+  const Vector4d theta0 = Vector4d(30, -30, 30, -30) * (std::numbers::pi / 180.0);
+  const GimbalSearch search(theta0, 100);
+  std::vector<Eigen::Vector3d> targets = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 0, 1}, {-2, 0, 0}, {0, 0, -4},
+                                          {-1, 1, 0}, {1, 0, 2}, {-1, 0, -1}, {2, 2, 0}};
+  for (int i = 0; i < 300; ++i) targets.push_back(test::random_unit_vector() * test::uniform(0.0, 3.0));
+  int found = 0;
+  for (const Eigen::Vector3d& h0 : targets) {
+    CAPTURE(h0.transpose());
+    for (const GimbalSearch::Result& r : {search.nearest_on_grid(h0), search.nearest_continuous(h0)}) {
+      if (!r.found) continue;
+      ++found;
+      CHECK((cmg_momentum(r.theta_rad, 1.0) - h0).norm() < 1e-9);
+    }
+  }
+  CHECK(found > 500);
 }
