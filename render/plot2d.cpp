@@ -142,7 +142,19 @@ void plot_heatmap(const std::string& path, const PlotPage& page, const std::stri
   finish(pls, path);
 }
 
-std::vector<double> histogram_counts(const std::vector<double>& values, double lo, double hi, int bins) {
+namespace {
+
+// [lo, hi] widened around a single value (every ratio equal), so that the bins have a width.
+std::pair<double, double> histogram_range(double lo, double hi) {
+  if (hi > lo) return {lo, hi};
+  const double d = std::max(std::abs(lo) * 1e-3, 1e-9);
+  return {lo - d, lo + d};
+}
+
+}  // namespace
+
+std::vector<double> histogram_counts(const std::vector<double>& values, double lo_in, double hi_in, int bins) {
+  const auto [lo, hi] = histogram_range(lo_in, hi_in);
   std::vector<double> counts(bins, 0.0);
   for (double v : values) {
     const double f = (v - lo) / (hi - lo) * bins;
@@ -153,7 +165,8 @@ std::vector<double> histogram_counts(const std::vector<double>& values, double l
 }
 
 void plot_histogram(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
-                    const std::vector<double>& values, double lo, double hi, int bins) {
+                    const std::vector<double>& values, double lo_in, double hi_in, int bins) {
+  const auto [lo, hi] = histogram_range(lo_in, hi_in);
   const std::vector<double> counts = histogram_counts(values, lo, hi, bins);
   std::vector<double> x(bins);
   for (int b = 0; b < bins; ++b) x[b] = lo + (hi - lo) * b / bins;

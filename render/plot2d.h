@@ -35,7 +35,8 @@ void plot_heatmap(const std::string& path, const PlotPage& page, const std::stri
                   const std::vector<std::vector<double>>& values, const Colormap& colormap, const ColorRange& range,
                   const std::string& value_label);
 
-/// Counts of `values` in `bins` equal bins over [lo, hi]; values outside go to the first or last bin.
+/// Counts of `values` in `bins` equal bins over [lo, hi]; values outside go to the first or last bin. When hi <= lo
+/// (a single value) the range is widened around lo by 0.1% of it.
 std::vector<double> histogram_counts(const std::vector<double>& values, double lo, double hi, int bins);
 
 /// Histogram of values over [lo, hi] in `bins` bins.

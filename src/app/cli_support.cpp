@@ -149,4 +149,9 @@ void Progress::finish() {
   if (tty_) std::fprintf(stderr, "\n");
 }
 
+int failure_status(const std::string& message) {
+  std::fprintf(stderr, "cmgatlas: %s\n", message.c_str());
+  return 1;
+}
+
 }  // namespace cmgatlas::app

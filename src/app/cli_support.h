@@ -48,6 +48,10 @@ nlohmann::json opt(const std::optional<double>& v);
 /// Writes `content` to `path` through a temporary file and a rename, so a reader never sees half a file.
 void write_file_atomically(const std::string& path, const std::string& content);
 
+/// Writes "cmgatlas: MESSAGE" to stderr and returns 1: a command that finished without the result it was asked for
+/// says why (README, exit statuses).
+int failure_status(const std::string& message);
+
 /// True when stderr is a terminal (progress bars) rather than a log.
 bool stderr_is_terminal();
 

@@ -38,6 +38,8 @@ int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
   std::optional<double> err_deg;
   if (e.status == EstimateStatus::kOk) err_deg = approximate_final_attitude_error(sc, e) * 180.0 / std::numbers::pi;
 
+  const std::string infeasible_reason =
+      "maneuver: infeasible: no momentum along the axis gives a coast (T_c >= 0) within the envelope";
   if (r.count("json")) {
     nlohmann::json j = {
         {"status", std::string(to_string(e.status))},
@@ -57,12 +59,12 @@ int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
         {"evaluations", e.evaluations},
         {"wall_time_s", wall}};
     out << j.dump(2) << "\n";
-    return e.status == EstimateStatus::kOk ? 0 : 1;
+    return e.status == EstimateStatus::kOk ? 0 : failure_status(infeasible_reason);
   }
   out << std::fixed << std::setprecision(4);
   out << "maneuver " << s.maneuver.angle_deg << " deg about [" << e.axis.transpose() << "], " << to_string(opts.mode)
       << " mode: " << to_string(e.status) << "\n";
-  if (e.status != EstimateStatus::kOk) return 1;
+  if (e.status != EstimateStatus::kOk) return failure_status(infeasible_reason);
   out << "  T        " << e.T_s << " s  (2 T_gimbal + T_c, Eq. 30)\n"
       << "  T_gimbal " << e.T_gimbal_s << " s  (Eq. 35)\n"
       << "  T_c      " << e.T_c_s << " s  (Eq. 31)\n"

@@ -32,7 +32,7 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("help")) return out << options.help(), 0;
   Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
   if (r.count("angles-deg")) s.map.angles_deg = parse_number_list(r["angles-deg"].as<std::string>(), "--angles-deg");
-  for (size_t i = 0; i < s.map.angles_deg.size(); ++i) validate_angle_deg(s.map.angles_deg[i], "--angles-deg");
+  validate_map_angles_deg(s.map.angles_deg, r.count("angles-deg") ? "--angles-deg" : "map.angles_deg");
   if (r.count("grid")) s.map.grid = r["grid"].as<std::string>();
   const DirectionSet set = make_direction_set(s.map.grid, "--grid");
   MapOptions mo;

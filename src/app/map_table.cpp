@@ -158,8 +158,8 @@ MapTableRow read_row(const io::CsvReader& in, size_t r, bool with_optimal) {
   row.cells = static_cast<int>(in.integer(r, in.column("cells"), 1, 100'000'000));
   row.area_weight = in.number(r, in.column("area_weight"));
   row.angle_deg = in.number(r, in.column("angle_deg"));
-  if (!(row.angle_deg >= 0.0 && row.angle_deg <= 180.0))
-    throw InputError(in.where(r, in.column("angle_deg")) + " = " + shortest(row.angle_deg) + ": must be in [0, 180]");
+  if (!(row.angle_deg > 0.0 && row.angle_deg <= 180.0))
+    throw InputError(in.where(r, in.column("angle_deg")) + " = " + shortest(row.angle_deg) + ": must be in (0, 180]");
   row.mode = in.choice(r, in.column("mode"), {"paper", "exact"}) == "paper" ? Mode::kPaper : Mode::kExact;
   read_estimate(in, r, row);
   if (with_optimal) row.optimal = read_optimal(in, r);
@@ -191,7 +191,7 @@ std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal) {
   return s;
 }
 
-MapTable parse_map_table(std::string_view text, const std::string& source) {
+MapTable parse_map_table(std::string_view text, const std::string& source, bool allow_empty) {
   const io::CsvTable t = io::parse_csv(text, source);
   const bool with_optimal = t.header.size() > base_columns().size();
   check_header(t, with_optimal);
@@ -213,17 +213,17 @@ MapTable parse_map_table(std::string_view text, const std::string& source) {
                          ": the formulation differs from the first row's");
     }
   }
-  if (out.rows.empty()) throw InputError(source + ":2: the map has no rows");
+  if (out.rows.empty() && !allow_empty) throw InputError(source + ":2: the map has no rows");
   return out;
 }
 
-MapTable read_map_table(const std::string& dir, const std::string& field) {
+MapTable read_map_table(const std::string& dir, const std::string& field, bool allow_empty) {
   const std::string path = (std::filesystem::path(dir) / "map.csv").string();
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(field + " = " + dir + ": no map.csv there (write one with cmgatlas map --out DIR)");
   std::ostringstream os;
   os << in.rdbuf();
-  return parse_map_table(os.str(), path);
+  return parse_map_table(os.str(), path, allow_empty);
 }
 
 }  // namespace cmgatlas::app

@@ -40,10 +40,11 @@ struct MapTable {
 };
 
 /// Parses map.csv text; throws InputError "SOURCE:LINE:COLUMN (NAME): rule" for anything it does not understand:
-/// another header, a non-numeric or non-finite number, an unknown status, an axis that is not a unit vector.
-MapTable parse_map_table(std::string_view text, const std::string& source);
+/// another header, a non-numeric or non-finite number, an unknown status, an axis that is not a unit vector, and no
+/// rows unless `allow_empty` (a shard may hold no direction of a small grid).
+MapTable parse_map_table(std::string_view text, const std::string& source, bool allow_empty = false);
 
 /// Reads DIR/map.csv (see parse_map_table); a missing file is an InputError naming `field` (e.g. "--map").
-MapTable read_map_table(const std::string& dir, const std::string& field);
+MapTable read_map_table(const std::string& dir, const std::string& field, bool allow_empty = false);
 
 }  // namespace cmgatlas::app

@@ -63,7 +63,7 @@ Shard read_shard(const std::filesystem::path& dir) {
   s.dir = dir;
   s.summary = read_summary(dir);
   std::tie(s.index, s.count) = parse_shard_field(s.summary.value("shard", nlohmann::json()), (dir / "summary.json").string());
-  s.table = read_map_table(dir.string(), "merge");
+  s.table = read_map_table(dir.string(), "merge", true);
   return s;
 }
 

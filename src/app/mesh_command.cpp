@@ -64,6 +64,9 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
       slices = compute_timemap_slices(s);
     }
   }
+  for (const TimemapSlice& sl : slices)  // before anything is written
+    if (sl.approx.directions.size() < 4)
+      throw InputError("--map: the approximate map at " + shortest(sl.angle_deg) + " deg has fewer than 4 successful directions");
   const std::filesystem::path dir = r["out"].as<std::string>();
   std::filesystem::create_directories(dir);
   const auto t0 = std::chrono::steady_clock::now();
@@ -93,8 +96,12 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
                       {"files", files_json(files)}});
   };
   bool all_ok = true;
+  std::string first_bad;
   auto note_files = [&](const std::vector<ExportedFile>& files) {
-    for (const ExportedFile& f : files) all_ok = all_ok && f.round_trip_ok;
+    for (const ExportedFile& f : files) {
+      if (!f.round_trip_ok && first_bad.empty()) first_bad = f.path + ": " + f.message;
+      all_ok = all_ok && f.round_trip_ok;
+    }
   };
 
   if (want_env) {
@@ -163,7 +170,7 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
     }
     out << "wrote " << formats.size() << " formats to " << dir.string() << " in " << std::setprecision(2) << wall << " s\n";
   }
-  return all_ok ? 0 : 1;
+  return all_ok ? 0 : failure_status("mesh: a file does not read back as written: " + first_bad);
 }
 
 }  // namespace cmgatlas::app

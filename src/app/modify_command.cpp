@@ -47,7 +47,7 @@ int modify_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("axis")) s.maneuver.axis = parse_vector3(r["axis"].as<std::string>(), "--axis");
   if (r.count("angle-deg")) s.maneuver.angle_deg = parse_number_list(r["angle-deg"].as<std::string>(), "--angle-deg").at(0);
   validate_axis(s.maneuver.axis, "--axis");
-  validate_angle_deg(s.maneuver.angle_deg, "--angle-deg");
+  validate_rotation_angle_deg(s.maneuver.angle_deg, r.count("angle-deg") ? "--angle-deg" : "maneuver.angle_deg");
   const int n = r["nodes"].as<int>();
   if (n < 4 || n > 400) throw InputError("--nodes = " + std::to_string(n) + ": must be in [4, 400]");
   const Spacecraft sc = to_spacecraft(s.spacecraft);
@@ -98,7 +98,10 @@ int modify_command(const std::vector<std::string>& args, std::ostream& out) {
         << j["approx_final_attitude_error_deg"].get<double>() << " deg, modified "
         << j["final_attitude_error_deg"].get<double>() << " deg (verified), bound violation "
         << m.verification.max_bound_violation << "\n  wrote " << dir.string() << "/{approximate,modified}.csv\n";
-  return m.status == OptimalStatus::kOk ? 0 : 1;
+  if (m.status != OptimalStatus::kOk)
+    return failure_status("modify: " + j["status"].get<std::string>() + ": the modified trajectory was not verified (" +
+                          verification_failure(m.verification, OptimalOptions{}, sc.hw_Nms, FinalGimbals::kInitial) + ")");
+  return 0;
 }
 
 }  // namespace cmgatlas::app

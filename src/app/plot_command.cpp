@@ -143,6 +143,9 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
         if (std::abs(ser.latitude_deg[i]) < 90) lons.push_back(ser.longitude_deg[i]);
       std::sort(lons.begin(), lons.end());
       lons.erase(std::unique(lons.begin(), lons.end()), lons.end());
+      if (lats.size() < 2 || lons.size() < 2)
+        throw InputError("plot heatmap: the map's latitude-longitude grid is " + std::to_string(lats.size()) + " x " +
+                         std::to_string(lons.size()) + "; a heat map needs at least 2 x 2 (a finer --grid)");
       std::vector<std::vector<double>> grid(lats.size(), std::vector<double>(lons.size(), NAN));
       for (size_t i = 0; i < ser.values.size(); ++i) {
         const size_t row = std::lower_bound(lats.begin(), lats.end(), ser.latitude_deg[i]) - lats.begin();

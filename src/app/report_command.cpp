@@ -412,7 +412,14 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   for (const std::string& f : runner.failure_messages()) out << "failed: " << f << "\n";
   for (const std::string& g : regressions) out << "regression: " << g << "\n";
   // Exit codes: 3 a stage failed, 1 a number moved beyond its tolerance, 0 otherwise (2, bad input, comes from main).
-  return runner.failed_count() > 0 ? 3 : regressions.empty() ? 0 : 1;
+  if (runner.failed_count() > 0) {
+    std::fprintf(stderr, "cmgatlas: report: %d stages failed (listed above and in %s)\n", runner.failed_count(),
+                 (final_dir / "index.html").c_str());
+    return 3;
+  }
+  if (!regressions.empty())
+    return failure_status("report: " + std::to_string(regressions.size()) + " numbers moved beyond their tolerance");
+  return 0;
 }
 
 }  // namespace cmgatlas::app

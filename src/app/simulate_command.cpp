@@ -52,6 +52,7 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out) {
     throw InputError("--reference = " + s.control.reference + ": must be modified or approximate");
   if (!(s.control.epsilon > 0.0)) throw InputError("--epsilon = " + shortest(s.control.epsilon) + ": must be > 0");
 
+  validate_rotation_angle_deg(s.maneuver.angle_deg, "maneuver.angle_deg");
   const Spacecraft sc = to_spacecraft(s.spacecraft);
   const double angle = s.maneuver.angle_deg * std::numbers::pi / 180.0;
   const Eigen::Vector3d axis = s.maneuver.axis.normalized();
@@ -111,7 +112,7 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out) {
     for (const auto& [a, b] : res.singular_intervals_s) out << " [" << a << ", " << b << "] s";
     out << "\n  max gimbal rate " << res.max_gimbal_rate_rad_s << " rad/s; wrote " << (dir / "simulation.csv").string() << "\n";
   }
-  return res.diverged ? 1 : 0;
+  return res.diverged ? failure_status("simulate: diverged: the attitude error grew past 90 deg") : 0;
 }
 
 }  // namespace cmgatlas::app

@@ -248,8 +248,27 @@ void validate_angle_deg(double angle_deg, const std::string& field) {
     throw InputError(field + " = " + num(angle_deg) + ": must be in [0, 180]");
 }
 
+void validate_rotation_angle_deg(double angle_deg, const std::string& field) {
+  if (!(std::isfinite(angle_deg) && angle_deg > 0.0 && angle_deg <= 180.0))
+    throw InputError(field + " = " + num(angle_deg) + ": must be in (0, 180] (a rotation to plan)");
+}
+
+void validate_map_angles_deg(const std::vector<double>& angles_deg, const std::string& field) {
+  if (angles_deg.empty()) throw InputError(field + " = []: must list at least one angle");
+  for (size_t i = 0; i < angles_deg.size(); ++i) {
+    validate_rotation_angle_deg(angles_deg[i], field + "[" + std::to_string(i) + "]");
+    for (size_t j = 0; j < i; ++j)
+      if (angles_deg[j] == angles_deg[i])
+        throw InputError(field + "[" + std::to_string(i) + "] = " + num(angles_deg[i]) + ": given twice");
+  }
+}
+
 void validate_axis(const Eigen::Vector3d& axis, const std::string& field) {
-  if (!axis.allFinite() || axis.norm() == 0.0) throw InputError(field + " = " + vec(axis) + ": must be a finite non-zero vector");
+  if (!axis.allFinite() || axis.cwiseAbs().maxCoeff() == 0.0)
+    throw InputError(field + " = " + vec(axis) + ": must be a finite non-zero vector");
+  const double largest = axis.cwiseAbs().maxCoeff();
+  if (largest < 1e-100 || largest > 1e100)
+    throw InputError(field + " = " + vec(axis) + ": its largest component must be within [1e-100, 1e100]");
 }
 
 void validate(const Scenario& s) {
@@ -266,9 +285,7 @@ void validate(const Scenario& s) {
   validate_axis(s.maneuver.axis, "maneuver.axis");
   validate_angle_deg(s.maneuver.angle_deg, "maneuver.angle_deg");
   make_direction_set(s.map.grid, "map.grid");
-  for (size_t i = 0; i < s.map.angles_deg.size(); ++i)
-    validate_angle_deg(s.map.angles_deg[i], "map.angles_deg[" + std::to_string(i) + "]");
-  if (s.map.angles_deg.empty()) throw InputError("map.angles_deg = []: must list at least one angle");
+  validate_map_angles_deg(s.map.angles_deg, "map.angles_deg");
   for (const auto& [v, name] : {std::pair{s.control.kp_Nm, "control.kp_Nm"}, std::pair{s.control.kd_Nms_rad, "control.kd_Nms_rad"}})
     if (!(std::isfinite(v) && v >= 0.0)) throw InputError(std::string(name) + " = " + num(v) + ": must be >= 0 and finite");
   require_positive(s.control.epsilon, "control.epsilon");

@@ -84,7 +84,12 @@ Spacecraft to_spacecraft(const SpacecraftConfig& config);
 
 /// Throws InputError unless angle_deg ∈ [0, 180] and finite.
 void validate_angle_deg(double angle_deg, const std::string& field);
-/// Throws InputError unless the axis is finite and non-zero.
+/// Throws InputError unless angle_deg ∈ (0, 180]: a maneuver to map, modify or simulate turns the spacecraft.
+void validate_rotation_angle_deg(double angle_deg, const std::string& field);
+/// Throws InputError unless every angle is in (0, 180] and none is given twice (a map has one slice per angle).
+void validate_map_angles_deg(const std::vector<double>& angles_deg, const std::string& field);
+/// Throws InputError unless the axis is finite and non-zero, with its largest component within [1e-100, 1e100] so
+/// that normalising it neither overflows nor underflows.
 void validate_axis(const Eigen::Vector3d& axis, const std::string& field);
 
 }  // namespace cmgatlas

@@ -98,6 +98,9 @@ TEST_CASE("A histogram counts each value once, in its bin, the ends included, an
   double total = 0.0;
   for (double c : counts) total += c;
   CHECK(total == 6.0);
+  // One value only (every ratio equal): one bin holds it, in the middle, and nothing is indexed out of range.
+  const std::vector<double> one = histogram_counts({0.93, 0.93}, 0.93, 0.93, 20);
+  CHECK(one[10] == 2.0);
   std::vector<double> values(37, 0.905);
   plot_histogram(out_path("hist.svg"), PlotPage{}, "ratios", "ratio", values, 0.8, 1.0, 20);
   const std::string text = svg_text(test::read_text(out_path("hist.svg")));
