@@ -46,3 +46,7 @@ cmgatlas_test(app_tests
   SOURCES app/cli_test.cpp app/reliability_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_tests cmgatlas)
+cmgatlas_test(property_tests
+  SOURCES app/property_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(property_tests cmgatlas)
