@@ -18,6 +18,23 @@ endif()
 
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 
+# Sanitizer and fuzzing builds (scripts/test.sh makes one in build-asan with clang++-14, -O1 -g). Both apply to the
+# project's own targets only: the options are set for this directory and its subdirectories, not for imported ones.
+option(CMGATLAS_SANITIZE "Build with AddressSanitizer, UndefinedBehaviorSanitizer and libstdc++ assertions" OFF)
+option(CMGATLAS_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
+if(CMGATLAS_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      -D_GLIBCXX_ASSERTIONS)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CMGATLAS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CMGATLAS_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Coverage instrumentation for the fuzzer in every library; the harnesses alone link libFuzzer (fuzz/).
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(tomlplusplus REQUIRED)
@@ -37,4 +54,7 @@ add_subdirectory(reports)
 if(BUILD_TESTING)
   find_package(doctest REQUIRED)
   add_subdirectory(tests)
+endif()
+if(CMGATLAS_FUZZ)
+  add_subdirectory(fuzz)
 endif()

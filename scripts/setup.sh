@@ -4,6 +4,8 @@
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+# ccache keyed on paths relative to the checkout, so that a fresh clone elsewhere reuses the cache.
+export CCACHE_BASEDIR=${CCACHE_BASEDIR:-$here} CCACHE_NOHASHDIR=${CCACHE_NOHASHDIR:-1}
 build_dir=${CMGATLAS_BUILD_DIR:-"$here/build"}
 
 packages=(
@@ -11,6 +13,8 @@ packages=(
   libeigen3-dev libcxxopts-dev doctest-dev libtomlplusplus-dev nlohmann-json3-dev
   libtbb-dev libcgal-dev libassimp-dev coinor-libipopt-dev liblapack-dev libblas-dev
   libosmesa6-dev libimgui-dev libpng-dev fonts-dejavu-core libplplot-dev plplot-driver-cairo chromium
+  # The sanitizer and fuzz build of scripts/test.sh; llvm-14 has the symbolizer for its reports.
+  clang-14 libclang-rt-14-dev libfuzzer-14-dev llvm-14
 )
 
 # Node runs the glTF validator in the tests; Debian's nodejs and npm unless a Node is already there.

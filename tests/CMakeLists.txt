@@ -10,7 +10,7 @@ function(cmgatlas_test name)
     CMGATLAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CMGATLAS_BINARY="$<TARGET_FILE:cmgatlas>"
     CMGATLAS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-  doctest_discover_tests(${name})
+  doctest_discover_tests(${name} PROPERTIES LABELS ${name})
 endfunction()
 
 cmgatlas_test(cmg_tests

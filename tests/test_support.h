@@ -21,8 +21,11 @@ inline double uniform(double lo, double hi) { return std::uniform_real_distribut
 
 inline Eigen::Vector3d random_unit_vector() {
   std::normal_distribution<double> n(0.0, 1.0);
-  Eigen::Vector3d v(n(rng()), n(rng()), n(rng()));
-  return v.normalized();
+  // One draw per statement: the evaluation order of constructor arguments is unspecified (GCC and clang differ).
+  const double x = n(rng());
+  const double y = n(rng());
+  const double z = n(rng());
+  return Eigen::Vector3d(x, y, z).normalized();
 }
 
 /// The paper's Table 2 spacecraft, written out here independently of the config presets.

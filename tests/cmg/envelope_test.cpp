@@ -11,30 +11,22 @@ using namespace cmgatlas;
 
 namespace {
 
-// Support function of the Minkowski sum of the y–z disk (CMGs 1, 3) and the x–z disk (CMGs 2, 4), radius 2hw each:
-// the sum of the disks' support functions, 2hw(√(n2² + n3²) + √(n1² + n3²)).
-double support(const Eigen::Vector3d& n, double hw) {
-  return 2.0 * hw * (std::hypot(n[1], n[2]) + std::hypot(n[0], n[2]));
-}
-
-// Radial function of a convex body from its support function: r(u) = min over n with n·u = 1 of h(n), since h is
-// positively homogeneous. h is a sum of norms, so this is a convex problem on the plane n = u + a t1 + b t2: a grid
-// search that zooms in on its best cell finds the global minimum.
+// Radius of the Minkowski sum of the y–z disk (CMGs 1, 3) and the x–z disk (CMGs 2, 4), radius R = 2hw each, along
+// the unit vector u, by bisection on membership: t u = p + q with p = (0, p2, p3) and q = (q1, 0, q3) forces p2 = t u2
+// and q1 = t u1, and p3 + q3 = t u3 has a solution iff |t u3| <= √(R² − t² u2²) + √(R² − t² u1²). The body is convex
+// and holds the origin, so the members of the ray form one interval [0, r].
 double brute_force_radius(const Eigen::Vector3d& u, double hw) {
-  const Eigen::Vector3d t1 = u.unitOrthogonal(), t2 = u.cross(t1);
-  double ca = 0.0, cb = 0.0, span = 4.0, best = support(u, hw);
-  const int m = 20;
-  while (span > 1e-12) {
-    double ba = ca, bb = cb;
-    for (int i = 0; i <= m; ++i) {
-      for (int j = 0; j <= m; ++j) {
-        const double a = ca + span * (i - m / 2) / m, b = cb + span * (j - m / 2) / m;
-        if (const double v = support(u + a * t1 + b * t2, hw); v < best) best = v, ba = a, bb = b;
-      }
-    }
-    ca = ba, cb = bb, span *= 0.5;
+  const double R = 2.0 * hw;
+  auto inside = [&](double t) {
+    const double a = R * R - t * t * u[1] * u[1], b = R * R - t * t * u[0] * u[0];
+    return a >= 0.0 && b >= 0.0 && std::abs(t * u[2]) <= std::sqrt(a) + std::sqrt(b);
+  };
+  double lo = 0.0, hi = 2.0 * R;  // every point of the sum is within R + R of the origin
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (inside(mid) ? lo : hi) = mid;
   }
-  return best;
+  return lo;
 }
 
 }  // namespace
@@ -49,9 +41,7 @@ TEST_CASE("Table 1 matches a brute-force radius of the Minkowski sum of the two 
     const double ref = brute_force_radius(u, hw);
     worst = std::max(worst, std::abs(env.h_env_Nms - ref) / ref);
     ++counts[static_cast<int>(env.type)];
-    // Any normal bounds the radius from above, so Table 1 may not exceed the brute force; the search converges to 1e-6.
-    REQUIRE(env.h_env_Nms <= ref * (1 + 1e-12));
-    REQUIRE(ref <= env.h_env_Nms * (1 + 1e-6));
+    REQUIRE(env.h_env_Nms == doctest::Approx(ref).epsilon(1e-12));
   }
   MESSAGE("worst relative difference " << worst);
   // All three faces of Table 1 were exercised.

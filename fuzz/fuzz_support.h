@@ -1,0 +1,28 @@
+#pragma once
+
+#include <cstdio>
+#include <cstdlib>
+#include <string_view>
+
+#include "cmg/input_error.h"
+
+namespace cmgatlas::fuzz {
+
+/// Aborts (a crash libFuzzer reports, with the input) when a reader's InputError does not start with `prefix`: every
+/// reader here promises messages that name the source ("SOURCE: ..." or "SOURCE:LINE:COLUMN: ...").
+inline void require_names_source(const InputError& e, std::string_view prefix) {
+  const std::string_view message = e.what();
+  if (message.size() > prefix.size() && message.substr(0, prefix.size()) == prefix) return;
+  std::fprintf(stderr, "InputError without the source name \"%.*s\": \"%s\"\n", static_cast<int>(prefix.size()),
+               prefix.data(), e.what());
+  std::abort();
+}
+
+/// Aborts with a message when a property of an accepted input fails.
+inline void require(bool holds, const char* what) {
+  if (holds) return;
+  std::fprintf(stderr, "property failed: %s\n", what);
+  std::abort();
+}
+
+}  // namespace cmgatlas::fuzz
