@@ -1,5 +1,7 @@
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <string_view>
@@ -16,6 +18,19 @@ inline void require_names_source(const InputError& e, std::string_view prefix) {
   std::fprintf(stderr, "InputError without the source name \"%.*s\": \"%s\"\n", static_cast<int>(prefix.size()),
                prefix.data(), e.what());
   std::abort();
+}
+
+/// One harness run: `read(text)` must return or throw an InputError that starts with `prefix`; anything else escapes
+/// and libFuzzer reports it.
+template <typename Read>
+int read_or_reject(const uint8_t* data, size_t size, std::string_view prefix, Read read) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  try {
+    read(text);
+  } catch (const InputError& e) {
+    require_names_source(e, prefix);
+  }
+  return 0;
 }
 
 /// Aborts with a message when a property of an accepted input fails.

@@ -8,11 +8,6 @@
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
-  try {
-    cmgatlas::app::parse_map_table(text, "map.csv");
-  } catch (const cmgatlas::InputError& e) {
-    cmgatlas::fuzz::require_names_source(e, "map.csv:");
-  }
-  return 0;
+  return cmgatlas::fuzz::read_or_reject(data, size, "map.csv:",
+                                        [](std::string_view text) { cmgatlas::app::parse_map_table(text, "map.csv"); });
 }

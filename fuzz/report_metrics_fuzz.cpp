@@ -4,15 +4,11 @@
 #include <cstdint>
 #include <string_view>
 
-#include "app/baseline.h"
+#include "app/report_metrics.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string_view text(reinterpret_cast<const char*>(data), size);
-  try {
+  return cmgatlas::fuzz::read_or_reject(data, size, "report.json: ", [](std::string_view text) {
     cmgatlas::app::parse_report_metrics(text, "report.json");
-  } catch (const cmgatlas::InputError& e) {
-    cmgatlas::fuzz::require_names_source(e, "report.json: ");
-  }
-  return 0;
+  });
 }

@@ -19,7 +19,7 @@ add_library(cmgatlas_maneuver STATIC
 add_library(cmgatlas::maneuver ALIAS cmgatlas_maneuver)
 target_link_libraries(cmgatlas_maneuver PUBLIC cmgatlas::cmg PRIVATE Threads::Threads)
 
-add_library(cmgatlas_io STATIC io/csv.cpp)
+add_library(cmgatlas_io STATIC io/csv.cpp io/text_file.cpp)
 add_library(cmgatlas::io ALIAS cmgatlas_io)
 target_include_directories(cmgatlas_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -61,8 +61,8 @@ target_link_libraries(cmgatlas_optimal PRIVATE PkgConfig::IPOPT)
 
 embed_text_file(published_values_cpp "${PROJECT_SOURCE_DIR}/assets/paper/published_values.json" published_values_json)
 add_library(cmgatlas_app STATIC
-  app/baseline.cpp
   app/bench_command.cpp
+  app/child_process.cpp
   app/cli.cpp
   app/cli_support.cpp
   app/config_command.cpp
@@ -80,6 +80,7 @@ add_library(cmgatlas_app STATIC
   app/render_command.cpp
   app/report_command.cpp
   app/report_folder.cpp
+  app/report_metrics.cpp
   app/simulate_command.cpp
   app/stage_runner.cpp
   app/timemap_source.cpp

@@ -7,6 +7,7 @@
 
 #include <Eigen/Dense>
 
+#include "cmg/input_error.h"
 #include "cmg/spacecraft.h"
 
 namespace cmgatlas::test {
@@ -48,6 +49,17 @@ inline Spacecraft table5_spacecraft() {
   sc.gimbal_accel_max_rad_s2 = 4.0;
   sc.theta0_rad = Eigen::Vector4d(30, -30, 30, -30) * (3.141592653589793 / 180.0);
   return sc;
+}
+
+/// The message of the InputError that f() throws, or "" when it returns.
+template <typename F>
+std::string input_error_of(F&& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
 }
 
 inline std::string read_text(const std::string& path) {

@@ -1,4 +1,5 @@
 #include <filesystem>
+#include <tuple>
 
 #include "app/cli_support.h"
 #include "app/commands.h"
@@ -40,19 +41,8 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   mo.threads = r["threads"].as<int>();
   if (mo.threads < 0 || mo.threads > 1024) throw InputError("--threads = " + std::to_string(mo.threads) + ": must be in [0, 1024]");
   mo.with_attitude_error = !r.count("no-attitude");
-  {
-    const std::string sh = r["shard"].as<std::string>();
-    const auto slash = sh.find('/');
-    try {
-      if (slash == std::string::npos) throw std::invalid_argument(sh);
-      mo.shard_index = std::stoi(sh.substr(0, slash));
-      mo.shard_count = std::stoi(sh.substr(slash + 1));
-    } catch (const std::logic_error&) {
-      throw InputError("--shard = " + sh + ": expected K/N");
-    }
-    if (mo.shard_count < 1 || mo.shard_index < 0 || mo.shard_index >= mo.shard_count)
-      throw InputError("--shard = " + sh + ": needs N >= 1 and 0 <= K < N");
-  }
+  std::tie(mo.shard_index, mo.shard_count) = parse_shard(r["shard"].as<std::string>(), "--shard");
+
   const bool with_optimal = r.count("optimal") > 0;
   OptimalRun optimal;
   if (with_optimal) {

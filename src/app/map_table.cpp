@@ -1,13 +1,13 @@
 #include "app/map_table.h"
 
 #include <cmath>
-#include <fstream>
+#include <filesystem>
 #include <numbers>
-#include <sstream>
 
 #include "app/cli_support.h"
 #include "cmg/input_error.h"
 #include "io/csv.h"
+#include "io/text_file.h"
 
 namespace cmgatlas::app {
 namespace {
@@ -219,11 +219,9 @@ MapTable parse_map_table(std::string_view text, const std::string& source, bool 
 
 MapTable read_map_table(const std::string& dir, const std::string& field, bool allow_empty) {
   const std::string path = (std::filesystem::path(dir) / "map.csv").string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(field + " = " + dir + ": no map.csv there (write one with cmgatlas map --out DIR)");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return parse_map_table(os.str(), path, allow_empty);
+  const std::optional<std::string> text = io::read_text_file(path);
+  if (!text) throw InputError(field + " = " + dir + ": no map.csv there (write one with cmgatlas map --out DIR)");
+  return parse_map_table(*text, path, allow_empty);
 }
 
 }  // namespace cmgatlas::app

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <tuple>
 
 #include "app/cli_support.h"
 #include "app/commands.h"
@@ -20,19 +21,6 @@ struct Shard {
   int index = 0, count = 1;
   MapTable table;
 };
-
-// "K/N" with 0 <= K < N.
-std::pair<int, int> parse_shard_field(const nlohmann::json& v, const std::string& where) {
-  const std::string s = v.is_string() ? v.get<std::string>() : std::string();
-  const auto slash = s.find('/');
-  int k = -1, n = 0;
-  if (slash != std::string::npos) {
-    std::istringstream a(s.substr(0, slash)), b(s.substr(slash + 1));
-    if (!(a >> k) || !(b >> n) || !a.eof() || !b.eof()) k = -1;
-  }
-  if (k < 0 || n < 1 || k >= n) throw InputError(where + ": shard = " + v.dump() + ": expected \"K/N\" with 0 <= K < N");
-  return {k, n};
-}
 
 nlohmann::json read_summary(const std::filesystem::path& dir) {
   const std::filesystem::path p = dir / "summary.json";
@@ -62,7 +50,9 @@ Shard read_shard(const std::filesystem::path& dir) {
   Shard s;
   s.dir = dir;
   s.summary = read_summary(dir);
-  std::tie(s.index, s.count) = parse_shard_field(s.summary.value("shard", nlohmann::json()), (dir / "summary.json").string());
+  const nlohmann::json shard = s.summary.value("shard", nlohmann::json());
+  std::tie(s.index, s.count) =
+      parse_shard(shard.is_string() ? shard.get<std::string>() : shard.dump(), (dir / "summary.json").string() + ": shard");
   s.table = read_map_table(dir.string(), "merge", true);
   return s;
 }

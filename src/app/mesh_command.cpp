@@ -136,11 +136,9 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
     for (const Item& it : items) {
       const TimemapSeries& ser = *it.series;
       if (ser.values.empty() && std::string(it.kind) != "approx") continue;
-      if (ser.directions.size() < 4) {
-        if (std::string(it.kind) == "approx")
-          throw InputError("--map: the approximate map at " + angle.str() + " has fewer than 4 successful directions");
-        continue;  // too few verified optimal solutions at this angle for a surface: no optimal or ratio mesh
-      }
+      // Too few verified optimal solutions at this angle for a surface: no optimal or ratio mesh (the approximate
+      // map was checked before anything was written).
+      if (ser.directions.size() < 4) continue;
       const std::string name = "timemap_" + std::string(it.kind) + "_" + angle.str();
       const MeshData m = timemap_mesh(name, ser.directions, ser.values, unit_sphere_triangulation(ser.directions), cmap,
                                       it.range, it.scalar);

@@ -1,5 +1,4 @@
 #include <iomanip>
-#include <iostream>
 #include <numbers>
 
 #include "app/cli_support.h"
@@ -91,11 +90,10 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
         << " deg, bound violation " << res.verification.max_bound_violation << ", max defect "
         << res.verification.max_defect << "\n";
   }
-  // Exit 1, with the reason, when no verified solution was found (documented in the README).
-  if (res.status == OptimalStatus::kFailed) std::cerr << "cmgatlas: optimal: no solution: " << res.solver_status << "\n";
+  if (res.status == OptimalStatus::kFailed) return failure_status("optimal: no solution: " + res.solver_status);
   if (res.status == OptimalStatus::kUnverified)
-    std::cerr << "cmgatlas: optimal: the best solution is not verified: " << res.verification_message << "\n";
-  return res.status == OptimalStatus::kOk ? 0 : 1;
+    return failure_status("optimal: the best solution is not verified: " + res.verification_message);
+  return 0;
 }
 
 }  // namespace cmgatlas::app

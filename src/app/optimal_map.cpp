@@ -1,10 +1,9 @@
 #include "app/optimal_map.h"
 
+#include "app/child_process.h"
 #include "app/cli_support.h"
 
 #include <poll.h>
-#include <signal.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,18 +14,6 @@
 #include <stdexcept>
 
 namespace cmgatlas::app {
-namespace {
-
-void write_all(int fd, const std::string& s) {
-  size_t off = 0;
-  while (off < s.size()) {
-    const ssize_t n = ::write(fd, s.data() + off, s.size() - off);
-    if (n <= 0) _exit(3);
-    off += static_cast<size_t>(n);
-  }
-}
-
-}  // namespace
 
 OptimalCell optimal_cell(const OptimalResult& r) {
   OptimalCell c;
@@ -106,10 +93,10 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
     const pid_t pid = fork();
     if (pid < 0) throw std::runtime_error("fork failed");
     if (pid == 0) {
-      prctl(PR_SET_PDEATHSIG, SIGKILL);  // the worker dies with its parent
+      die_with_parent();
       close(p[0]);
       for (size_t i = static_cast<size_t>(j); i < items.size(); i += static_cast<size_t>(jobs))
-        write_all(p[1], std::to_string(items[i]) + " " + serialize_cell(solve(items[i])) + "\n");
+        write_all_or_exit(p[1], std::to_string(items[i]) + " " + serialize_cell(solve(items[i])) + "\n");
       close(p[1]);
       _exit(0);
     }
@@ -152,9 +139,7 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
   // A worker that died (a signal, an exit) leaves holes: those solves count as failed with the reason, never dropped.
   std::vector<std::string> lost(pids.size());
   for (size_t j = 0; j < pids.size(); ++j) {
-    int status = 0;
-    while (waitpid(pids[j], &status, 0) < 0 && errno == EINTR) {
-    }
+    const int status = wait_for(pids[j]);
     if (WIFSIGNALED(status)) lost[j] = "worker_lost_signal_" + std::to_string(WTERMSIG(status));
     else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) lost[j] = "worker_lost_exit_" + std::to_string(WEXITSTATUS(status));
     else lost[j] = "worker_lost";

@@ -11,7 +11,7 @@
 #include <map>
 #include <sstream>
 
-#include "app/baseline.h"
+#include "app/report_metrics.h"
 #include "app/cli_support.h"
 #include "app/report_folder.h"
 #include "app/stage_runner.h"
@@ -151,7 +151,6 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   const std::string kApprox = "approximate map", kFree = "optimal map (final gimbals free)",
                     kInitial = "optimal map (final gimbals initial)";
   const std::string d = dir.string();
-  const std::vector<std::string> quiet_flag = {"--quiet"};
   // The long stages show their own progress (a bar on a terminal, plain lines otherwise) unless --quiet.
   auto maybe_quiet = [&](std::vector<std::string> a) {
     if (quiet) a.push_back("--quiet");
@@ -338,9 +337,6 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   if (const nlohmann::json sim = read_json(dir / "data/simulate/simulation.json"); sim.is_object())
     metrics["control.final_attitude_error_deg"] = {sim["final_attitude_error_deg"].get<double>(), 0.002, false};
   metrics["report.failures"] = {static_cast<double>(model.failures.size()), 0.0, false};
-  nlohmann::json report_json = {{"preset", preset_name}, {"metrics", nlohmann::json::object()}};
-  for (const auto& [k, m] : metrics)
-    report_json["metrics"][k] = {{"value", m.value}, {"tolerance", m.tolerance}, {"relative", m.relative}};
   std::vector<std::string> regressions;
   if (baseline) {
     ReportSection cmp{"baseline", "Comparison with the baseline", {}, {}, {}};
@@ -406,7 +402,7 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
       write_file_atomically((dir / "tables" / (t.id + ".tex")).string(), reports::table_latex(t));
     }
   write_file_atomically((dir / "index.html").string(), reports::report_html(model));
-  write_file_atomically((dir / "report.json").string(), report_json.dump(2) + "\n");
+  write_file_atomically((dir / "report.json").string(), report_metrics_json(preset_name, metrics).dump(2) + "\n");
   folder.commit();
   out << "wrote " << (final_dir / "index.html").string() << " (" << model.failures.size() << " failures) in " << fixed(total, 1) << " s\n";
   for (const std::string& f : runner.failure_messages()) out << "failed: " << f << "\n";

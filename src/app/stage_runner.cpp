@@ -1,7 +1,8 @@
 #include "app/stage_runner.h"
 
+#include "app/child_process.h"
+
 #include <signal.h>
-#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -16,30 +17,9 @@
 namespace cmgatlas::app {
 namespace {
 
-void write_all(int fd, const std::string& s) {
-  for (size_t off = 0; off < s.size();) {
-    const ssize_t n = ::write(fd, s.data() + off, s.size() - off);
-    if (n <= 0) _exit(120);
-    off += static_cast<size_t>(n);
-  }
-}
-
-std::string read_all(int fd) {
-  std::string s;
-  char buf[65536];
-  for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) != 0;) {
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    s.append(buf, static_cast<size_t>(n));
-  }
-  return s;
-}
-
 // The child: runs the body and sends "STATUS\nMESSAGE_LENGTH\nMESSAGE" then the captured output.
 [[noreturn]] void run_child(int fd, const std::string& name, const std::function<int(std::ostream&)>& body) {
-  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  die_with_parent();
   if (const char* fault = std::getenv("CMGATLAS_FAULT_STAGE"); fault && name == fault) raise(SIGSEGV);
   std::ostringstream sink;
   int status = 1;
@@ -53,7 +33,7 @@ std::string read_all(int fd) {
   } catch (...) {
     status = 1, message = "an unknown exception";
   }
-  write_all(fd, std::to_string(status) + "\n" + std::to_string(message.size()) + "\n" + message + sink.str());
+  write_all_or_exit(fd, std::to_string(status) + "\n" + std::to_string(message.size()) + "\n" + message + sink.str());
   ::close(fd);
   std::fflush(stderr);
   _exit(0);
@@ -117,9 +97,7 @@ bool StageRunner::run(const std::string& name, const std::function<int(std::ostr
   ::close(p[1]);
   const std::string data = read_all(p[0]);
   ::close(p[0]);
-  int wait_status = 0;
-  while (waitpid(pid, &wait_status, 0) < 0 && errno == EINTR) {
-  }
+  const int wait_status = wait_for(pid);
   interpret(data, wait_status, rec, captured);
   rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!rec.ok && !quiet_) std::fprintf(stderr, "report: %s failed: %s\n", name.c_str(), rec.message.c_str());

@@ -15,13 +15,18 @@
 namespace cmgatlas::app {
 namespace {
 
-void push(TimemapSeries& s, const MapTableRow& row, double v) {
-  s.directions.push_back(row.axis);
+void push(TimemapSeries& s, const Eigen::Vector3d& direction, double v, std::optional<double> latitude_deg,
+          std::optional<double> longitude_deg) {
+  s.directions.push_back(direction);
   s.values.push_back(v);
-  if (row.latitude_deg) {
-    s.latitude_deg.push_back(*row.latitude_deg);
-    s.longitude_deg.push_back(*row.longitude_deg);
+  if (latitude_deg) {
+    s.latitude_deg.push_back(*latitude_deg);
+    s.longitude_deg.push_back(*longitude_deg);
   }
+}
+
+void push(TimemapSeries& s, const MapTableRow& row, double v) {
+  push(s, row.axis, v, row.latitude_deg, row.longitude_deg);
 }
 
 }  // namespace
@@ -63,12 +68,9 @@ std::vector<TimemapSlice> compute_timemap_slices(const Scenario& s) {
         ++sl.failed;
         continue;
       }
-      sl.approx.directions.push_back(set.directions[d]);
-      sl.approx.values.push_back(e.T_s);
-      if (!set.latitude_deg.empty()) {
-        sl.approx.latitude_deg.push_back(set.latitude_deg[d]);
-        sl.approx.longitude_deg.push_back(set.longitude_deg[d]);
-      }
+      const bool latlong = !set.latitude_deg.empty();
+      push(sl.approx, set.directions[d], e.T_s, latlong ? std::optional(set.latitude_deg[d]) : std::nullopt,
+           latlong ? std::optional(set.longitude_deg[d]) : std::nullopt);
     }
     out.push_back(std::move(sl));
   }

@@ -4,11 +4,10 @@
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "cmg/input_error.h"
+#include "io/text_file.h"
 
 namespace cmgatlas::io {
 namespace {
@@ -104,11 +103,9 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
 }
 
 CsvTable read_csv_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot be read");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return parse_csv(os.str(), path);
+  const std::optional<std::string> text = read_text_file(path);
+  if (!text) throw InputError(path + ": cannot be read");
+  return parse_csv(*text, path);
 }
 
 std::string csv_field(std::string_view text) {
@@ -130,17 +127,18 @@ std::string csv_line(const std::vector<std::string>& fields) {
   return s + "\n";
 }
 
-size_t CsvReader::column(std::string_view name) const {
-  for (size_t i = 0; i < table_.header.size(); ++i)
-    if (table_.header[i] == name) return i;
-  throw InputError(table_.source + ":1: column \"" + std::string(name) + "\" is missing from the header");
+CsvReader::CsvReader(const CsvTable& table) : table_(table) {
+  for (size_t i = 0; i < table.header.size(); ++i) index_.emplace(table.header[i], i);
 }
 
-bool CsvReader::has_column(std::string_view name) const {
-  for (const std::string& h : table_.header)
-    if (h == name) return true;
-  return false;
+size_t CsvReader::column(std::string_view name) const {
+  const auto it = index_.find(name);
+  if (it == index_.end())
+    throw InputError(table_.source + ":1: column \"" + std::string(name) + "\" is missing from the header");
+  return it->second;
 }
+
+bool CsvReader::has_column(std::string_view name) const { return index_.find(name) != index_.end(); }
 
 std::string CsvReader::where(size_t row, size_t column) const {
   return table_.source + ":" + std::to_string(table_.row_lines[row]) + ":" + std::to_string(column + 1) + " (" +

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -32,7 +34,7 @@ std::string csv_line(const std::vector<std::string>& fields);
 /// Typed access to one table with messages that name file, line and column.
 class CsvReader {
  public:
-  explicit CsvReader(const CsvTable& table) : table_(table) {}
+  explicit CsvReader(const CsvTable& table);
 
   /// The index of a column; throws InputError naming the file and the column when it is missing.
   size_t column(std::string_view name) const;
@@ -53,6 +55,7 @@ class CsvReader {
 
  private:
   const CsvTable& table_;
+  std::map<std::string, size_t, std::less<>> index_;  ///< column name -> index, built once
 };
 
 }  // namespace cmgatlas::io

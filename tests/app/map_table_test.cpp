@@ -19,12 +19,7 @@ ManeuverMap small_map() {
 }
 
 std::string rejection(const std::string& text) {
-  try {
-    parse_map_table(text, "map.csv");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::input_error_of([&] { parse_map_table(text, "map.csv"); });
 }
 
 }  // namespace

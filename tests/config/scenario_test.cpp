@@ -13,12 +13,7 @@ namespace {
 
 // The first line of the error, or "" when the text is accepted.
 std::string error_of(const std::string& toml) {
-  try {
-    scenario_from_toml(toml, "test.toml");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::input_error_of([&] { scenario_from_toml(toml, "test.toml"); });
 }
 
 Eigen::Matrix3d matrix(const nlohmann::json& j) {

@@ -2,6 +2,7 @@
 
 #include "cmg/input_error.h"
 #include "io/csv.h"
+#include "test_support.h"
 
 using namespace cmgatlas;
 using namespace cmgatlas::io;
@@ -9,12 +10,7 @@ using namespace cmgatlas::io;
 namespace {
 
 std::string message_of(const std::string& text) {
-  try {
-    parse_csv(text, "t.csv");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::input_error_of([&] { parse_csv(text, "t.csv"); });
 }
 
 }  // namespace
@@ -51,14 +47,7 @@ TEST_CASE("Typed access names the field and never reads an empty or malformed nu
   CHECK(in.integer(0, 1, 0, 10) == 7);
   CHECK(in.choice(0, 2, {"ok", "no"}) == "ok");
   CHECK_FALSE(in.optional_number(1, 0).has_value());
-  auto msg = [](auto f) {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto msg = [](auto f) { return test::input_error_of(f); };
   CHECK(msg([&] { in.number(1, 0); }) == "t.csv:3:1 (x): empty, expected a number");
   CHECK(msg([&] { in.integer(1, 1, 0, 10); }) == "t.csv:3:2 (n) = \"x\": not an integer");
   CHECK(msg([&] { in.integer(0, 1, 0, 5); }) == "t.csv:2:2 (n) = 7: must be in [0, 5]");

@@ -1,15 +1,19 @@
-#include "app/baseline.h"
+#include "app/report_metrics.h"
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-
-#include <nlohmann/json.hpp>
 
 #include "cmg/input_error.h"
+#include "io/text_file.h"
 
 namespace cmgatlas::app {
+
+nlohmann::json report_metrics_json(const std::string& preset, const std::map<std::string, Metric>& metrics) {
+  nlohmann::json j = {{"preset", preset}, {"metrics", nlohmann::json::object()}};
+  for (const auto& [name, m] : metrics)
+    j["metrics"][name] = {{"value", m.value}, {"tolerance", m.tolerance}, {"relative", m.relative}};
+  return j;
+}
 
 std::map<std::string, Metric> parse_report_metrics(std::string_view text, const std::string& source) {
   const nlohmann::json j = nlohmann::json::parse(text.begin(), text.end(), nullptr, false);
@@ -33,12 +37,10 @@ std::map<std::string, Metric> parse_report_metrics(std::string_view text, const 
 }
 
 std::map<std::string, Metric> read_report_metrics(const std::string& dir, const std::string& field) {
-  const std::filesystem::path p = std::filesystem::path(dir) / "report.json";
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw InputError(field + " = " + dir + ": no report.json there (an earlier `cmgatlas report --out` folder)");
-  std::ostringstream os;
-  os << in.rdbuf();
-  return parse_report_metrics(os.str(), p.string());
+  const std::string path = (std::filesystem::path(dir) / "report.json").string();
+  const std::optional<std::string> text = io::read_text_file(path);
+  if (!text) throw InputError(field + " = " + dir + ": no report.json there (an earlier `cmgatlas report --out` folder)");
+  return parse_report_metrics(*text, path);
 }
 
 }  // namespace cmgatlas::app

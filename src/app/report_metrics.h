@@ -4,7 +4,11 @@
 #include <string>
 #include <string_view>
 
+#include <nlohmann/json.hpp>
+
 namespace cmgatlas::app {
+
+/// report.json, the numbers a nightly run compares: its one schema, written by `report` and read by `--baseline`.
 
 /// One number a nightly run compares, with its tolerance.
 struct Metric {
@@ -13,9 +17,12 @@ struct Metric {
   bool relative = false;
 };
 
-/// The metrics of a report.json ({"metrics": {NAME: {"value", "tolerance", "relative"}}}), as `report` writes it.
-/// Throws InputError naming the source and the field ("SOURCE: metrics.NAME.value: ...") for anything else: not JSON,
-/// no metrics object, a value that is not a finite number, a negative tolerance, a relative flag that is not a bool.
+/// The document: {"preset": PRESET, "metrics": {NAME: {"value", "tolerance", "relative"}}}.
+nlohmann::json report_metrics_json(const std::string& preset, const std::map<std::string, Metric>& metrics);
+
+/// The metrics of a report.json document. Throws InputError naming the source and the field
+/// ("SOURCE: metrics.NAME.value: ...") for anything else: not JSON, no metrics object, a value that is not a finite
+/// number, a negative tolerance, a relative flag that is not a bool.
 std::map<std::string, Metric> parse_report_metrics(std::string_view text, const std::string& source);
 
 /// The metrics of DIR/report.json; `field` (e.g. "--baseline") names the flag in messages.

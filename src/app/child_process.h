@@ -1,0 +1,23 @@
+#pragma once
+
+#include <sys/types.h>
+
+#include <string>
+
+namespace cmgatlas::app {
+
+/// What the report's stage processes and the optimal map's worker processes share.
+
+/// In a forked child: be killed when the parent dies (a SIGKILLed report leaves no stage or worker running).
+void die_with_parent();
+
+/// In a forked child: writes all of `s` to `fd`, or ends the child with status 120 when the pipe is gone.
+void write_all_or_exit(int fd, const std::string& s);
+
+/// Everything readable from `fd` until end of file (retrying after signals).
+std::string read_all(int fd);
+
+/// waitpid(pid) retried after signals; the raw wait status.
+int wait_for(pid_t pid);
+
+}  // namespace cmgatlas::app
