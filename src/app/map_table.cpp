@@ -89,6 +89,8 @@ void read_estimate(const io::CsvReader& in, size_t r, MapTableRow& row) {
     return e.status == EstimateStatus::kOk ? in.number(r, in.column(col)) : in.optional_number(r, in.column(col)).value_or(0.0);
   };
   e.T_s = num("T_s");
+  if (e.status == EstimateStatus::kOk && !(e.T_s > 0.0))
+    throw InputError(in.where(r, in.column("T_s")) + " = " + shortest(e.T_s) + ": an ok row needs T_s > 0");
   e.T_gimbal_s = num("T_gimbal_s");
   e.T_c_s = num("T_c_s");
   e.omega_c_rad_s = num("omega_c_rad_s");

@@ -147,8 +147,9 @@ Scenario scenario_from_toml(const std::string& text, const std::string& source) 
   }
   Scenario s;
   if (const toml::node* p = root.get("preset")) {
+    const std::string preset = as_string(*p, source, "preset");  // names the source itself
     try {
-      s = builtin_scenario(as_string(*p, source, "preset"));
+      s = builtin_scenario(preset);
     } catch (const InputError& e) {
       throw InputError(source + ": " + e.what());
     }
@@ -284,7 +285,7 @@ void validate(const Scenario& s) {
                      "rest-to-rest maneuver; it is " + num(h_rel) + " hw");
   validate_axis(s.maneuver.axis, "maneuver.axis");
   validate_angle_deg(s.maneuver.angle_deg, "maneuver.angle_deg");
-  make_direction_set(s.map.grid, "map.grid");
+  validate_direction_set_spec(s.map.grid, "map.grid");
   validate_map_angles_deg(s.map.angles_deg, "map.angles_deg");
   for (const auto& [v, name] : {std::pair{s.control.kp_Nm, "control.kp_Nm"}, std::pair{s.control.kd_Nms_rad, "control.kd_Nms_rad"}})
     if (!(std::isfinite(v) && v >= 0.0)) throw InputError(std::string(name) + " = " + num(v) + ": must be >= 0 and finite");

@@ -34,7 +34,6 @@ double spherical_triangle_area(const Eigen::Vector3d& a, const Eigen::Vector3d& 
 }
 
 void make_latlong(DirectionSet& s, long step, const std::string& field) {
-  if (step <= 0 || step > 180 || 180 % step != 0) bad(field, s.spec, "STEP_DEG must be a positive divisor of 180");
   s.kind = DirectionSet::Kind::kLatLong;
   s.lat_rows = static_cast<int>(180 / step + 1);
   s.lon_cols = static_cast<int>(360 / step);
@@ -64,7 +63,6 @@ void make_latlong(DirectionSet& s, long step, const std::string& field) {
 }
 
 void make_fibonacci(DirectionSet& s, long n, const std::string& field) {
-  if (n < 1 || n > 10'000'000) bad(field, s.spec, "N must be in [1, 10000000]");
   s.kind = DirectionSet::Kind::kFibonacci;
   const double golden_angle = std::numbers::pi * (3.0 - std::sqrt(5.0));
   for (long i = 0; i < n; ++i) {
@@ -78,7 +76,6 @@ void make_fibonacci(DirectionSet& s, long n, const std::string& field) {
 }
 
 void make_icosphere(DirectionSet& s, long level, const std::string& field) {
-  if (level < 0 || level > 7) bad(field, s.spec, "LEVEL must be in [0, 7]");
   s.kind = DirectionSet::Kind::kIcosphere;
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
   std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
@@ -122,16 +119,39 @@ void make_icosphere(DirectionSet& s, long level, const std::string& field) {
 
 int DirectionSet::total_cells() const { return std::accumulate(cells.begin(), cells.end(), 0); }
 
-DirectionSet make_direction_set(const std::string& spec, const std::string& field) {
-  DirectionSet s;
-  s.spec = spec;
+namespace {
+
+struct SetSpec {
+  std::string kind;
+  long arg = 0;
+};
+
+// The kind and its argument, with the argument's range checked: everything a spec can get wrong, without building.
+SetSpec parse_spec(const std::string& spec, const std::string& field) {
   const auto colon = spec.find(':');
   if (colon == std::string::npos) bad(field, spec, "expected latlong:STEP_DEG, fibonacci:N or icosphere:LEVEL");
-  const std::string kind = spec.substr(0, colon), arg = spec.substr(colon + 1);
-  if (kind == "latlong") make_latlong(s, parse_long(field, spec, arg), field);
-  else if (kind == "fibonacci") make_fibonacci(s, parse_long(field, spec, arg), field);
-  else if (kind == "icosphere") make_icosphere(s, parse_long(field, spec, arg), field);
-  else bad(field, spec, "unknown direction set \"" + kind + "\"; expected latlong, fibonacci or icosphere");
+  SetSpec p{spec.substr(0, colon), 0};
+  if (p.kind != "latlong" && p.kind != "fibonacci" && p.kind != "icosphere")
+    bad(field, spec, "unknown direction set \"" + p.kind + "\"; expected latlong, fibonacci or icosphere");
+  p.arg = parse_long(field, spec, spec.substr(colon + 1));
+  if (p.kind == "latlong" && (p.arg <= 0 || p.arg > 180 || 180 % p.arg != 0))
+    bad(field, spec, "STEP_DEG must be a positive divisor of 180");
+  if (p.kind == "fibonacci" && (p.arg < 1 || p.arg > 10'000'000)) bad(field, spec, "N must be in [1, 10000000]");
+  if (p.kind == "icosphere" && (p.arg < 0 || p.arg > 7)) bad(field, spec, "LEVEL must be in [0, 7]");
+  return p;
+}
+
+}  // namespace
+
+void validate_direction_set_spec(const std::string& spec, const std::string& field) { parse_spec(spec, field); }
+
+DirectionSet make_direction_set(const std::string& spec, const std::string& field) {
+  const SetSpec p = parse_spec(spec, field);
+  DirectionSet s;
+  s.spec = spec;
+  if (p.kind == "latlong") make_latlong(s, p.arg, field);
+  else if (p.kind == "fibonacci") make_fibonacci(s, p.arg, field);
+  else make_icosphere(s, p.arg, field);
   return s;
 }
 

@@ -31,4 +31,7 @@ struct DirectionSet {
 /// Throws InputError naming `field` for an unknown or malformed spec.
 DirectionSet make_direction_set(const std::string& spec, const std::string& field = "grid");
 
+/// Throws the InputError that make_direction_set would, without building the set (a validator's check).
+void validate_direction_set_spec(const std::string& spec, const std::string& field = "grid");
+
 }  // namespace cmgatlas

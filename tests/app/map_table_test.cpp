@@ -74,3 +74,12 @@ TEST_CASE("A map table that is not one, or breaks a rule, is named by line and c
   bad.replace(axis, 1, "2");
   CHECK(rejection(bad) == "map.csv:2:2 (axis_x): the axis is not a unit vector");
 }
+
+TEST_CASE("A map row marked ok with no time (T_s = 0) is refused: it would mesh to a point") {
+  std::string text = map_csv(small_map());
+  const size_t row2 = text.find('\n') + 1;
+  size_t pos = row2;
+  for (int i = 0; i < 11; ++i) pos = text.find(',', pos) + 1;  // T_s, column 12
+  text.replace(pos, text.find(',', pos) - pos, "0");
+  CHECK(rejection(text) == "map.csv:2:12 (T_s) = 0: an ok row needs T_s > 0");
+}

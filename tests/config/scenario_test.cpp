@@ -104,3 +104,9 @@ TEST_CASE("Bad values are rejected with the field, the value and the rule") {
     CHECK(err.rfind("test.toml", 0) == 0);  // the source is named first
   }
 }
+
+TEST_CASE("A preset of the wrong type is named once, with its source") {
+  const std::string e = error_of("preset = 5\n");
+  CHECK(e.rfind("test.toml: ", 0) == 0);
+  CHECK(e.find("test.toml: test.toml") == std::string::npos);
+}
