@@ -17,9 +17,12 @@ void read_every_field(const cmgatlas::io::CsvTable& table) {
     for (size_t c = 0; c < table.header.size(); ++c) {
       for (int kind = 0; kind < 3; ++kind) {
         try {
-          if (kind == 0) in.optional_number(r, c);
-          else if (kind == 1) in.integer(r, c, -1000, 1000);
-          else in.choice(r, c, {"ok", "failed"});
+          if (kind == 0)
+            in.optional_number(r, c);
+          else if (kind == 1)
+            in.integer(r, c, -1000, 1000);
+          else
+            in.choice(r, c, {"ok", "failed"});
         } catch (const cmgatlas::InputError& e) {
           cmgatlas::fuzz::require_names_source(e, "fuzz.csv:");
         }

@@ -8,6 +8,6 @@
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  return cmgatlas::fuzz::read_or_reject(data, size, "map.csv:",
-                                        [](std::string_view text) { cmgatlas::app::parse_map_table(text, "map.csv"); });
+  return cmgatlas::fuzz::read_or_reject(
+      data, size, "map.csv:", [](std::string_view text) { cmgatlas::app::parse_map_table(text, "map.csv"); });
 }

@@ -93,17 +93,19 @@ void plot_lines(const std::string& path, const PlotPage& page, const std::string
     std::vector<PLINT> zero_i(series.size(), 0), text_colors(series.size(), 1);
     std::vector<PLFLT> zero_f(series.size(), 0.0);
     std::vector<const char*> no_symbols(series.size(), "");
-    pls->legend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX, PL_POSITION_RIGHT | PL_POSITION_TOP | PL_POSITION_INSIDE,
-                0.02, 0.02, 0.1, 0, 1, 1, 0, 0, static_cast<PLINT>(series.size()), opt.data(), 1.0, 0.8, 2.0, 0.0,
-                text_colors.data(), texts.data(), zero_i.data(), zero_i.data(), zero_f.data(), zero_f.data(),
-                colors.data(), styles.data(), widths.data(), zero_i.data(), zero_f.data(), zero_i.data(), no_symbols.data());
+    pls->legend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+                PL_POSITION_RIGHT | PL_POSITION_TOP | PL_POSITION_INSIDE, 0.02, 0.02, 0.1, 0, 1, 1, 0, 0,
+                static_cast<PLINT>(series.size()), opt.data(), 1.0, 0.8, 2.0, 0.0, text_colors.data(), texts.data(),
+                zero_i.data(), zero_i.data(), zero_f.data(), zero_f.data(), colors.data(), styles.data(), widths.data(),
+                zero_i.data(), zero_f.data(), zero_i.data(), no_symbols.data());
   }
   finish(pls, path);
 }
 
-void plot_heatmap(const std::string& path, const PlotPage& page, const std::string& title, const std::vector<double>& lat,
-                  const std::vector<double>& lon, const std::vector<std::vector<double>>& values, const Colormap& cmap,
-                  const ColorRange& range, const std::string& value_label) {
+void plot_heatmap(const std::string& path, const PlotPage& page, const std::string& title,
+                  const std::vector<double>& lat, const std::vector<double>& lon,
+                  const std::vector<std::vector<double>>& values, const Colormap& cmap, const ColorRange& range,
+                  const std::string& value_label) {
   const int ny = static_cast<int>(lat.size()), nx = static_cast<int>(lon.size());
   if (nx < 2 || ny < 2) throw std::runtime_error("plot_heatmap: need at least a 2 x 2 grid");
   // One filled cell per grid value, centred on it and clipped to the grid's extent: the poles' rows reach only to

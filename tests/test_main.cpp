@@ -13,7 +13,9 @@ struct SelectedCount : doctest::IReporter {
   explicit SelectedCount(const doctest::ContextOptions&) {}
   void report_query(const doctest::QueryData&) override {}
   void test_run_start() override {}
-  void test_run_end(const doctest::TestRunStats& s) override { g_selected = static_cast<int>(s.numTestCasesPassingFilters); }
+  void test_run_end(const doctest::TestRunStats& s) override {
+    g_selected = static_cast<int>(s.numTestCasesPassingFilters);
+  }
   void test_case_start(const doctest::TestCaseData&) override {}
   void test_case_reenter(const doctest::TestCaseData&) override {}
   void test_case_end(const doctest::CurrentTestCaseStats&) override {}

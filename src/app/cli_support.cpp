@@ -48,7 +48,6 @@ std::mutex g_progress_mutex;
 
 }  // namespace
 
-
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& field) {
   const std::vector<std::string> parts = split(text, ',');
   if (parts.size() != 3) throw InputError(field + " = " + text + ": expected three numbers X,Y,Z");
@@ -121,7 +120,8 @@ void write_file_atomically(const std::string& path, const std::string& content) 
 
 bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
 
-Progress::Progress(std::string label, bool quiet) : label_(std::move(label)), quiet_(quiet), tty_(stderr_is_terminal()) {}
+Progress::Progress(std::string label, bool quiet)
+    : label_(std::move(label)), quiet_(quiet), tty_(stderr_is_terminal()) {}
 
 void Progress::update(size_t done, size_t total) {
   if (quiet_ || total == 0) return;

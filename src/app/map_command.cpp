@@ -5,29 +5,29 @@
 #include "app/commands.h"
 #include "app/map_output.h"
 #include "app/map_table.h"
+#include "app/optimal_map.h"
 #include "app/options.h"
 #include "cmg/input_error.h"
 #include "maneuver/maneuver_map.h"
-#include "app/optimal_map.h"
 
 namespace cmgatlas::app {
 
 int map_command(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options("cmgatlas map", "Approximate minimum time over all rotation axes (Figs. 6-7, Table 3)");
-  options.add_options()
-      ("angles-deg", "angles, comma-separated (default: the config's map.angles_deg, 5,10,30,60)", cxxopts::value<std::string>())
-      ("grid", "latlong:STEP_DEG | fibonacci:N | icosphere:LEVEL (default: the config's map.grid, latlong:10)", cxxopts::value<std::string>())
-      ("mode", "paper | exact (default: the config's maneuver.mode)", cxxopts::value<std::string>())
-      ("threads", "worker threads (default: all cores)", cxxopts::value<int>()->default_value("0"))
-      ("out", "output folder for map.csv and summary.json", cxxopts::value<std::string>()->default_value("out/map"))
-      ("config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())
-      ("no-attitude", "skip integrating each trajectory for its final attitude error")
-      ("json", "print the summary as JSON")
-      ("quiet", "no progress output")
-      ("optimal", "also solve the time-optimal problem for every direction (IPOPT)")
-      ("jobs", "worker processes for the optimal solves", cxxopts::value<int>()->default_value("1"))
-      ("shard", "compute shard K of N (directions d with d % N == K), e.g. 0/4", cxxopts::value<std::string>()->default_value("0/1"))
-      ("h,help", "this help");
+  options.add_options()("angles-deg", "angles, comma-separated (default: the config's map.angles_deg, 5,10,30,60)",
+                        cxxopts::value<std::string>())(
+      "grid", "latlong:STEP_DEG | fibonacci:N | icosphere:LEVEL (default: the config's map.grid, latlong:10)",
+      cxxopts::value<std::string>())("mode", "paper | exact (default: the config's maneuver.mode)",
+                                     cxxopts::value<std::string>())("threads", "worker threads (default: all cores)",
+                                                                    cxxopts::value<int>()->default_value("0"))(
+      "out", "output folder for map.csv and summary.json", cxxopts::value<std::string>()->default_value("out/map"))(
+      "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())(
+      "no-attitude", "skip integrating each trajectory for its final attitude error")(
+      "json", "print the summary as JSON")("quiet", "no progress output")(
+      "optimal", "also solve the time-optimal problem for every direction (IPOPT)")(
+      "jobs", "worker processes for the optimal solves", cxxopts::value<int>()->default_value("1"))(
+      "shard", "compute shard K of N (directions d with d % N == K), e.g. 0/4",
+      cxxopts::value<std::string>()->default_value("0/1"))("h,help", "this help");
   add_optimal_options(options);
   const auto r = parse_options(options, "cmgatlas map", args);
   if (r.count("help")) return out << options.help(), 0;
@@ -39,7 +39,8 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   MapOptions mo;
   mo.approximate.mode = r.count("mode") ? parse_mode(r["mode"].as<std::string>(), "--mode") : s.maneuver.mode;
   mo.threads = r["threads"].as<int>();
-  if (mo.threads < 0 || mo.threads > 1024) throw InputError("--threads = " + std::to_string(mo.threads) + ": must be in [0, 1024]");
+  if (mo.threads < 0 || mo.threads > 1024)
+    throw InputError("--threads = " + std::to_string(mo.threads) + ": must be in [0, 1024]");
   mo.with_attitude_error = !r.count("no-attitude");
   std::tie(mo.shard_index, mo.shard_count) = parse_shard(r["shard"].as<std::string>(), "--shard");
 
@@ -48,7 +49,8 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   if (with_optimal) {
     optimal.options = optimal_options_from(r);
     optimal.jobs = r["jobs"].as<int>();
-    if (optimal.jobs < 1 || optimal.jobs > 256) throw InputError("--jobs = " + std::to_string(optimal.jobs) + ": must be in [1, 256]");
+    if (optimal.jobs < 1 || optimal.jobs > 256)
+      throw InputError("--jobs = " + std::to_string(optimal.jobs) + ": must be in [1, 256]");
   }
   const std::filesystem::path dir = r["out"].as<std::string>();
   if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir))

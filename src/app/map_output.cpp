@@ -12,14 +12,12 @@ namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-
 std::string sampling_note(const ManeuverMap& map) {
   const DirectionSet& d = map.directions;
   return std::to_string(d.directions.size()) + " directions, " + std::to_string(d.total_cells()) + " cells";
 }
 
 }  // namespace
-
 
 namespace {
 
@@ -75,7 +73,8 @@ nlohmann::json optimal_statistics(const ManeuverMap& map, const OptimalRun& run,
           {"max_final_attitude_error_deg", opt(worst_err)},
           {"max_bound_violation", opt(worst_bound)},
           {"mean_wall_time_per_direction_s", timed ? nlohmann::json(sum_wall / timed) : nlohmann::json(nullptr)},
-          {"approx_mean_wall_time_per_direction_s", timed ? nlohmann::json(sum_wall_approx / timed) : nlohmann::json(nullptr)},
+          {"approx_mean_wall_time_per_direction_s",
+           timed ? nlohmann::json(sum_wall_approx / timed) : nlohmann::json(nullptr)},
           {"paper", paper},
           {"paper_table4", paper_t4}};
 }
@@ -108,15 +107,16 @@ nlohmann::json map_summary_json(const ManeuverMap& map, const OptimalRun* optima
                       {"mean_change_vs_paper_mode", opt(st.mean_change_vs_paper_mode)}});
     if (optimal) angles.back()["optimal"] = optimal_statistics(map, *optimal, a);
   }
-  nlohmann::json j = {{"angles", angles},
-          {"grid", map.directions.spec},
-          {"mode", std::string(to_string(map.mode))},
-          {"threads", map.threads},
-          {"mean_definition", map.directions.kind == DirectionSet::Kind::kLatLong
-                                  ? "grid mean over latitude-longitude cells (each pole counts once per cell)"
-                                  : "plain mean over directions"},
-          {"shard", std::to_string(map.shard_index) + "/" + std::to_string(map.shard_count)},
-          {"angles_deg", map.angles_deg}};
+  nlohmann::json j = {
+      {"angles", angles},
+      {"grid", map.directions.spec},
+      {"mode", std::string(to_string(map.mode))},
+      {"threads", map.threads},
+      {"mean_definition", map.directions.kind == DirectionSet::Kind::kLatLong
+                              ? "grid mean over latitude-longitude cells (each pole counts once per cell)"
+                              : "plain mean over directions"},
+      {"shard", std::to_string(map.shard_index) + "/" + std::to_string(map.shard_count)},
+      {"angles_deg", map.angles_deg}};
   if (optimal)
     j["optimal"] = {{"final_gimbals", std::string(to_string(optimal->options.final_gimbals))},
                     {"path", std::string(to_string(optimal->options.path))},
@@ -129,8 +129,7 @@ nlohmann::json map_summary_json(const ManeuverMap& map, const OptimalRun* optima
 nlohmann::json map_provenance(const SpacecraftConfig& sc, const ManeuverMap& map, bool with_attitude,
                               const OptimalRun* optimal) {
   nlohmann::json J = nlohmann::json::array();
-  for (int i = 0; i < 3; ++i)
-    J.push_back({sc.J_kgm2(i, 0), sc.J_kgm2(i, 1), sc.J_kgm2(i, 2)});
+  for (int i = 0; i < 3; ++i) J.push_back({sc.J_kgm2(i, 0), sc.J_kgm2(i, 1), sc.J_kgm2(i, 2)});
   nlohmann::json o = nullptr;
   if (optimal)
     o = {{"final_gimbals", std::string(to_string(optimal->options.final_gimbals))},
@@ -193,8 +192,8 @@ void print_map_table(const ManeuverMap& map, const OptimalRun* optimal, std::ost
   const nlohmann::json summary = map_summary_json(map, optimal);
   if (optimal) {
     out << "\nTable 3 (optimal, final gimbals " << to_string(optimal->options.final_gimbals) << ", path "
-        << to_string(optimal->options.path) << ", " << optimal->options.starts << " starts, N = "
-        << optimal->options.segments << "): ours | paper\n";
+        << to_string(optimal->options.path) << ", " << optimal->options.starts
+        << " starts, N = " << optimal->options.segments << "): ours | paper\n";
     std::snprintf(line, sizeof line, "%8s %17s %17s %17s %17s %7s\n", "phi_f", "optimal mean [s]", "ratio mean",
                   "ratio max", "ratio min", "failed");
     out << line;
@@ -202,34 +201,42 @@ void print_map_table(const ManeuverMap& map, const OptimalRun* optimal, std::ost
       const auto& o = a["optimal"];
       auto pair = [&](const char* ours, const char* paper_key, const char* fmt) {
         char b[80], ob[32], pb[32];
-        if (o[ours].is_null()) std::snprintf(ob, sizeof ob, "-");
-        else std::snprintf(ob, sizeof ob, fmt, o[ours].get<double>());
-        if (o["paper"].is_null()) std::snprintf(pb, sizeof pb, "-");
-        else std::snprintf(pb, sizeof pb, fmt, o["paper"][paper_key].get<double>());
+        if (o[ours].is_null())
+          std::snprintf(ob, sizeof ob, "-");
+        else
+          std::snprintf(ob, sizeof ob, fmt, o[ours].get<double>());
+        if (o["paper"].is_null())
+          std::snprintf(pb, sizeof pb, "-");
+        else
+          std::snprintf(pb, sizeof pb, fmt, o["paper"][paper_key].get<double>());
         std::snprintf(b, sizeof b, "%s | %s", ob, pb);
         return std::string(b);
       };
       std::snprintf(line, sizeof line, "%8g %17s %17s %17s %17s %3d/%-3d\n", a["angle_deg"].get<double>(),
-                    pair("mean_T_s", "optimal_mean_s", "%.3f").c_str(), pair("ratio_mean", "ratio_mean", "%.3f").c_str(),
-                    pair("ratio_max", "ratio_max", "%.3f").c_str(), pair("ratio_min", "ratio_min", "%.3f").c_str(),
-                    o["failed"].get<int>(), o["solved"].get<int>() + o["failed"].get<int>());
+                    pair("mean_T_s", "optimal_mean_s", "%.3f").c_str(),
+                    pair("ratio_mean", "ratio_mean", "%.3f").c_str(), pair("ratio_max", "ratio_max", "%.3f").c_str(),
+                    pair("ratio_min", "ratio_min", "%.3f").c_str(), o["failed"].get<int>(),
+                    o["solved"].get<int>() + o["failed"].get<int>());
       out << line;
     }
-    out << "\nTable 4 (mean computation time per direction): ours | paper (" 
+    out << "\nTable 4 (mean computation time per direction): ours | paper ("
         << published_values()["table4_computation_time_per_direction_s"]["cpu"].get<std::string>() << ")\n";
     std::snprintf(line, sizeof line, "%8s %26s %24s\n", "phi_f", "approximate [s]", "optimal [s]");
     out << line;
     for (const auto& a : summary["angles"]) {
       const auto& o = a["optimal"];
       char ap[64], op[64];
-      std::snprintf(ap, sizeof ap, "%.3g | %s", o["approx_mean_wall_time_per_direction_s"].get<double>(),
-                    o["paper_table4"].is_null() ? "-" : std::to_string(o["paper_table4"]["approx_s"].get<double>()).c_str());
-      std::snprintf(op, sizeof op, "%.3g | %s", o["mean_wall_time_per_direction_s"].get<double>(),
-                    o["paper_table4"].is_null() ? "-" : std::to_string(o["paper_table4"]["optimal_s"].get<double>()).c_str());
+      std::snprintf(
+          ap, sizeof ap, "%.3g | %s", o["approx_mean_wall_time_per_direction_s"].get<double>(),
+          o["paper_table4"].is_null() ? "-" : std::to_string(o["paper_table4"]["approx_s"].get<double>()).c_str());
+      std::snprintf(
+          op, sizeof op, "%.3g | %s", o["mean_wall_time_per_direction_s"].get<double>(),
+          o["paper_table4"].is_null() ? "-" : std::to_string(o["paper_table4"]["optimal_s"].get<double>()).c_str());
       std::snprintf(line, sizeof line, "%8g %26s %24s\n", a["angle_deg"].get<double>(), ap, op);
       out << line;
     }
-    out << "(optimal times per direction are wall time in one worker process; " << optimal->jobs << " jobs ran at once)\n";
+    out << "(optimal times per direction are wall time in one worker process; " << optimal->jobs
+        << " jobs ran at once)\n";
   }
   out << "mean: " << summary["mean_definition"].get<std::string>()
       << "; area-mean: weighted by each direction's share of the sphere.\n";

@@ -15,20 +15,51 @@ namespace {
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 const std::vector<std::string>& base_columns() {
-  static const std::vector<std::string> k = {
-      "direction_index", "axis_x", "axis_y", "axis_z", "latitude_deg", "longitude_deg", "cells", "area_weight",
-      "angle_deg", "mode", "status", "T_s", "T_gimbal_s", "T_c_s", "omega_c_rad_s", "h_mag_Nms", "h_env_Nms",
-      "envelope_type", "theta_c1_rad", "theta_c2_rad", "theta_c3_rad", "theta_c4_rad", "gimbal_travel_rad",
-      "final_attitude_error_deg", "T_paper_mode_s", "evaluations", "wall_time_s"};
+  static const std::vector<std::string> k = {"direction_index",
+                                             "axis_x",
+                                             "axis_y",
+                                             "axis_z",
+                                             "latitude_deg",
+                                             "longitude_deg",
+                                             "cells",
+                                             "area_weight",
+                                             "angle_deg",
+                                             "mode",
+                                             "status",
+                                             "T_s",
+                                             "T_gimbal_s",
+                                             "T_c_s",
+                                             "omega_c_rad_s",
+                                             "h_mag_Nms",
+                                             "h_env_Nms",
+                                             "envelope_type",
+                                             "theta_c1_rad",
+                                             "theta_c2_rad",
+                                             "theta_c3_rad",
+                                             "theta_c4_rad",
+                                             "gimbal_travel_rad",
+                                             "final_attitude_error_deg",
+                                             "T_paper_mode_s",
+                                             "evaluations",
+                                             "wall_time_s"};
   return k;
 }
 
 const std::vector<std::string>& optimal_columns() {
-  static const std::vector<std::string> k = {
-      "optimal_final_gimbals", "optimal_path", "optimal_status", "optimal_solver_status", "optimal_T_s",
-      "optimal_ratio", "optimal_iterations", "optimal_starts", "optimal_best_start",
-      "optimal_final_attitude_error_deg", "optimal_max_bound_violation", "optimal_max_defect",
-      "optimal_final_momentum_Nms", "optimal_wall_time_s"};
+  static const std::vector<std::string> k = {"optimal_final_gimbals",
+                                             "optimal_path",
+                                             "optimal_status",
+                                             "optimal_solver_status",
+                                             "optimal_T_s",
+                                             "optimal_ratio",
+                                             "optimal_iterations",
+                                             "optimal_starts",
+                                             "optimal_best_start",
+                                             "optimal_final_attitude_error_deg",
+                                             "optimal_max_bound_violation",
+                                             "optimal_max_defect",
+                                             "optimal_final_momentum_Nms",
+                                             "optimal_wall_time_s"};
   return k;
 }
 
@@ -63,8 +94,8 @@ void append_optimal(std::vector<std::string>& f, const OptimalRun& run, const st
   f.push_back(solved ? shortest(c->T_s) : "");
   f.push_back(solved ? shortest(c->ratio) : "");
   for (int v : {c->iterations, c->starts, c->best_start}) f.push_back(std::to_string(v));
-  for (double v : {c->final_attitude_error_rad * kRadToDeg, c->max_bound_violation, c->max_defect,
-                   c->final_momentum_Nms})
+  for (double v :
+       {c->final_attitude_error_rad * kRadToDeg, c->max_bound_violation, c->max_defect, c->final_momentum_Nms})
     f.push_back(solved ? shortest(v) : "");
   f.push_back(shortest(c->wall_time_s));
 }
@@ -73,8 +104,7 @@ void append_optimal(std::vector<std::string>& f, const OptimalRun& run, const st
 // prints the same digits.
 double rad_from_deg(double deg) {
   double r = deg / kRadToDeg;
-  for (int i = 0; i < 8 && r * kRadToDeg != deg; ++i)
-    r = std::nextafter(r, r * kRadToDeg < deg ? INFINITY : -INFINITY);
+  for (int i = 0; i < 8 && r * kRadToDeg != deg; ++i) r = std::nextafter(r, r * kRadToDeg < deg ? INFINITY : -INFINITY);
   return r;
 }
 
@@ -86,7 +116,8 @@ void read_estimate(const io::CsvReader& in, size_t r, MapTableRow& row) {
   e.axis = row.axis;
   e.angle_rad = row.angle_deg * std::numbers::pi / 180.0;
   auto num = [&](const char* col) {
-    return e.status == EstimateStatus::kOk ? in.number(r, in.column(col)) : in.optional_number(r, in.column(col)).value_or(0.0);
+    return e.status == EstimateStatus::kOk ? in.number(r, in.column(col))
+                                           : in.optional_number(r, in.column(col)).value_or(0.0);
   };
   e.T_s = num("T_s");
   if (e.status == EstimateStatus::kOk && !(e.T_s > 0.0))
@@ -108,12 +139,12 @@ void read_estimate(const io::CsvReader& in, size_t r, MapTableRow& row) {
 }
 
 std::optional<OptimalCell> read_optimal(const io::CsvReader& in, size_t r) {
-  const std::string& status =
-      in.choice(r, in.column("optimal_status"), {"ok", "unverified", "failed", "not_computed"});
+  const std::string& status = in.choice(r, in.column("optimal_status"), {"ok", "unverified", "failed", "not_computed"});
   if (status == "not_computed") return std::nullopt;
   OptimalCell c;
-  c.status = status == "ok" ? OptimalStatus::kOk : status == "unverified" ? OptimalStatus::kUnverified
-                                                                          : OptimalStatus::kFailed;
+  c.status = status == "ok"           ? OptimalStatus::kOk
+             : status == "unverified" ? OptimalStatus::kUnverified
+                                      : OptimalStatus::kFailed;
   const bool solved = c.status != OptimalStatus::kFailed;
   auto num = [&](const char* col) {
     return solved ? in.number(r, in.column(col)) : in.optional_number(r, in.column(col)).value_or(0.0);
@@ -180,10 +211,15 @@ std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal) {
     for (size_t d = 0; d < set.directions.size(); ++d) {
       if (!map.in_shard(d)) continue;
       const Eigen::Vector3d& ax = set.directions[d];
-      std::vector<std::string> f = {std::to_string(d), shortest(ax[0]), shortest(ax[1]), shortest(ax[2]),
+      std::vector<std::string> f = {std::to_string(d),
+                                    shortest(ax[0]),
+                                    shortest(ax[1]),
+                                    shortest(ax[2]),
                                     latlong ? shortest(set.latitude_deg[d]) : "",
-                                    latlong ? shortest(set.longitude_deg[d]) : "", std::to_string(set.cells[d]),
-                                    shortest(set.area_weights[d]), shortest(map.angles_deg[a]),
+                                    latlong ? shortest(set.longitude_deg[d]) : "",
+                                    std::to_string(set.cells[d]),
+                                    shortest(set.area_weights[d]),
+                                    shortest(map.angles_deg[a]),
                                     std::string(to_string(map.mode))};
       append_estimate(f, map.at(a, d));
       if (optimal) append_optimal(f, *optimal, optimal->cells[a * set.directions.size() + d]);
@@ -205,8 +241,8 @@ MapTable parse_map_table(std::string_view text, const std::string& source, bool 
     out.rows.push_back(read_row(in, r, with_optimal));
     out.rows.back().line = t.row_lines[r];
     if (with_optimal) {
-      const FinalGimbals fg = parse_final_gimbals(
-          in.choice(r, in.column("optimal_final_gimbals"), {"free", "initial"}), "optimal_final_gimbals");
+      const FinalGimbals fg = parse_final_gimbals(in.choice(r, in.column("optimal_final_gimbals"), {"free", "initial"}),
+                                                  "optimal_final_gimbals");
       const PathConstraint pc =
           parse_path(in.choice(r, in.column("optimal_path"), {"free", "eigenaxis"}), "optimal_path");
       if (r == 0) out.final_gimbals = fg, out.path = pc;

@@ -20,15 +20,15 @@ std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal = nullptr)
 /// One row of a map table, typed.
 struct MapTableRow {
   size_t direction_index = 0;
-  Eigen::Vector3d axis = Eigen::Vector3d::Zero();          ///< [-] unit rotation axis
-  std::optional<double> latitude_deg, longitude_deg;      ///< latlong grids only
+  Eigen::Vector3d axis = Eigen::Vector3d::Zero();     ///< [-] unit rotation axis
+  std::optional<double> latitude_deg, longitude_deg;  ///< latlong grids only
   int cells = 1;
   double area_weight = 0.0;
   double angle_deg = 0.0;
   Mode mode = Mode::kPaper;
-  MapEntry entry;                                          ///< the estimate (axis and angle filled in)
-  std::optional<OptimalCell> optimal;                      ///< when the table has optimal columns and it was solved
-  int line = 0;                                            ///< 1-based line in the file
+  MapEntry entry;                      ///< the estimate (axis and angle filled in)
+  std::optional<OptimalCell> optimal;  ///< when the table has optimal columns and it was solved
+  int line = 0;                        ///< 1-based line in the file
 };
 
 struct MapTable {

@@ -51,8 +51,8 @@ Shard read_shard(const std::filesystem::path& dir) {
   s.dir = dir;
   s.summary = read_summary(dir);
   const nlohmann::json shard = s.summary.value("shard", nlohmann::json());
-  std::tie(s.index, s.count) =
-      parse_shard(shard.is_string() ? shard.get<std::string>() : shard.dump(), (dir / "summary.json").string() + ": shard");
+  std::tie(s.index, s.count) = parse_shard(shard.is_string() ? shard.get<std::string>() : shard.dump(),
+                                           (dir / "summary.json").string() + ": shard");
   s.table = read_map_table(dir.string(), "merge", true);
   return s;
 }
@@ -62,8 +62,9 @@ std::string provenance_differences(const nlohmann::json& a, const nlohmann::json
   std::string out;
   const nlohmann::json fa = a.flatten(), fb = b.flatten();
   for (const auto& [k, v] : fa.items())
-    if (!fb.contains(k) || fb[k] != v) out += (out.empty() ? "" : "; ") + k.substr(1) + " = " + v.dump() + " here, " +
-                                              (fb.contains(k) ? fb[k].dump() : "absent") + " in the first";
+    if (!fb.contains(k) || fb[k] != v)
+      out += (out.empty() ? "" : "; ") + k.substr(1) + " = " + v.dump() + " here, " +
+             (fb.contains(k) ? fb[k].dump() : "absent") + " in the first";
   for (const auto& [k, v] : fb.items())
     if (!fa.contains(k)) out += (out.empty() ? "" : "; ") + k.substr(1) + " absent here, " + v.dump() + " in the first";
   return out;
@@ -75,10 +76,11 @@ void check_shards(const std::vector<Shard>& shards) {
   for (const Shard& s : shards) {
     if (s.summary["provenance_hash"] != first.summary["provenance_hash"])
       throw InputError("merge: " + s.dir.string() + " was computed for another scenario or grid than " +
-                       first.dir.string() + ": " + provenance_differences(s.summary["provenance"], first.summary["provenance"]));
+                       first.dir.string() + ": " +
+                       provenance_differences(s.summary["provenance"], first.summary["provenance"]));
     if (s.count != first.count)
-      throw InputError("merge: " + s.dir.string() + " is shard " + std::to_string(s.index) + "/" + std::to_string(s.count) +
-                       ", not of " + std::to_string(first.count));
+      throw InputError("merge: " + s.dir.string() + " is shard " + std::to_string(s.index) + "/" +
+                       std::to_string(s.count) + ", not of " + std::to_string(first.count));
     if (!seen.insert(s.index).second)
       throw InputError("merge: shard " + std::to_string(s.index) + "/" + std::to_string(s.count) + " is given twice (" +
                        s.dir.string() + ")");
@@ -103,10 +105,12 @@ ManeuverMap empty_map(const nlohmann::json& provenance, const nlohmann::json& su
 OptimalRun optimal_run(const nlohmann::json& o, const nlohmann::json& summary, size_t entries) {
   OptimalRun run;
   auto integer = [&](const char* k) {
-    if (!o.value(k, nlohmann::json()).is_number_integer()) throw InputError("provenance.optimal." + std::string(k) + ": an integer expected");
+    if (!o.value(k, nlohmann::json()).is_number_integer())
+      throw InputError("provenance.optimal." + std::string(k) + ": an integer expected");
     return o[k].get<int>();
   };
-  run.options.final_gimbals = parse_final_gimbals(o.value("final_gimbals", std::string()), "provenance.optimal.final_gimbals");
+  run.options.final_gimbals =
+      parse_final_gimbals(o.value("final_gimbals", std::string()), "provenance.optimal.final_gimbals");
   run.options.path = parse_path(o.value("path", std::string()), "provenance.optimal.path");
   run.options.starts = integer("starts");
   run.options.segments = integer("nodes");
@@ -125,19 +129,20 @@ void fill_entries(const std::vector<Shard>& shards, ManeuverMap& map, OptimalRun
       const std::string where = s.table.source + ":" + std::to_string(row.line);
       size_t a = 0;
       while (a < map.angles_deg.size() && map.angles_deg[a] != row.angle_deg) ++a;
-      if (a == map.angles_deg.size()) throw InputError(where + ": angle_deg = " + shortest(row.angle_deg) + ": not an angle of the map");
+      if (a == map.angles_deg.size())
+        throw InputError(where + ": angle_deg = " + shortest(row.angle_deg) + ": not an angle of the map");
       if (row.direction_index >= n_dir || map.directions.directions[row.direction_index] != row.axis ||
           static_cast<int>(row.direction_index % static_cast<size_t>(s.count)) != s.index)
-        throw InputError(where + ": direction " + std::to_string(row.direction_index) + " is not on this shard's part of " +
-                         map.directions.spec);
+        throw InputError(where + ": direction " + std::to_string(row.direction_index) +
+                         " is not on this shard's part of " + map.directions.spec);
       if (optimal && (row.optimal.has_value() ? s.table.final_gimbals != optimal->options.final_gimbals ||
                                                     s.table.path != optimal->options.path
                                               : false))
         throw InputError(where + ": the optimal formulation differs from summary.json's");
       const size_t e = a * n_dir + row.direction_index;
       if (++filled[e] > 1)
-        throw InputError(where + ": direction " + std::to_string(row.direction_index) + " at " + shortest(row.angle_deg) +
-                         " deg appears twice over the shards");
+        throw InputError(where + ": direction " + std::to_string(row.direction_index) + " at " +
+                         shortest(row.angle_deg) + " deg appears twice over the shards");
       map.entries[e] = row.entry;
       if (optimal && row.optimal) {
         optimal->cells[e] = *row.optimal;
@@ -155,11 +160,9 @@ void fill_entries(const std::vector<Shard>& shards, ManeuverMap& map, OptimalRun
 
 int merge_command(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options("cmgatlas merge", "Join the outputs of `cmgatlas map --shard K/N` into one map");
-  options.add_options()
-      ("out", "output folder", cxxopts::value<std::string>())
-      ("shards", "shard folders", cxxopts::value<std::vector<std::string>>())
-      ("json", "print the summary as JSON")
-      ("h,help", "this help");
+  options.add_options()("out", "output folder", cxxopts::value<std::string>())(
+      "shards", "shard folders", cxxopts::value<std::vector<std::string>>())("json", "print the summary as JSON")(
+      "h,help", "this help");
   options.parse_positional({"shards"});
   const auto r = parse_options(options, "cmgatlas merge", args);
   if (r.count("help")) return out << options.help(), 0;
@@ -171,7 +174,8 @@ int merge_command(const std::vector<std::string>& args, std::ostream& out) {
   const nlohmann::json& provenance = shards[0].summary["provenance"];
   ManeuverMap map = empty_map(provenance, shards[0].summary);
   const bool with_optimal = provenance["optimal"].is_object();
-  OptimalRun optimal = with_optimal ? optimal_run(provenance["optimal"], shards[0].summary, map.entries.size()) : OptimalRun{};
+  OptimalRun optimal =
+      with_optimal ? optimal_run(provenance["optimal"], shards[0].summary, map.entries.size()) : OptimalRun{};
   fill_entries(shards, map, with_optimal ? &optimal : nullptr);
   for (size_t a = 0; a < map.angles_deg.size(); ++a) {
     map.statistics.push_back(angle_statistics(map, a));
@@ -187,7 +191,8 @@ int merge_command(const std::vector<std::string>& args, std::ostream& out) {
   summary["provenance_hash"] = shards[0].summary["provenance_hash"];
   write_file_atomically((dir / "map.csv").string(), map_csv(map, opt_run));
   write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");
-  if (r.count("json")) out << summary.dump(2) << "\n";
+  if (r.count("json"))
+    out << summary.dump(2) << "\n";
   else {
     print_map_table(map, opt_run, out);
     out << "merged " << shards.size() << " shards into " << dir.string() << "\n";

@@ -20,18 +20,17 @@
 namespace cmgatlas::app {
 
 int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
-  cxxopts::Options options("cmgatlas mesh", "Meshes (CGAL) and their export (assimp): envelope, singular surfaces, time maps");
-  options.add_options()
-      ("what", "envelope | singular | timemap | all", cxxopts::value<std::string>())
-      ("map", "folder of a `cmgatlas map` run (default for timemap: compute the config's map)", cxxopts::value<std::string>())
-      ("resolution", "level L: icosphere L for the envelope, 2^L cells per singular part", cxxopts::value<int>()->default_value("5"))
-      ("format", "formats: glb,obj,stl,ply", cxxopts::value<std::string>()->default_value("glb,obj,stl,ply"))
-      ("colormap", "colour map for time maps: viridis | gray", cxxopts::value<std::string>()->default_value("viridis"))
-      ("out", "output folder", cxxopts::value<std::string>()->default_value("out/mesh"))
-      ("config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())
-      ("json", "print the checks as JSON")
-      ("quiet", "no progress output")
-      ("h,help", "this help");
+  cxxopts::Options options("cmgatlas mesh",
+                           "Meshes (CGAL) and their export (assimp): envelope, singular surfaces, time maps");
+  options.add_options()("what", "envelope | singular | timemap | all", cxxopts::value<std::string>())(
+      "map", "folder of a `cmgatlas map` run (default for timemap: compute the config's map)",
+      cxxopts::value<std::string>())("resolution", "level L: icosphere L for the envelope, 2^L cells per singular part",
+                                     cxxopts::value<int>()->default_value("5"))(
+      "format", "formats: glb,obj,stl,ply", cxxopts::value<std::string>()->default_value("glb,obj,stl,ply"))(
+      "colormap", "colour map for time maps: viridis | gray", cxxopts::value<std::string>()->default_value("viridis"))(
+      "out", "output folder", cxxopts::value<std::string>()->default_value("out/mesh"))(
+      "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())(
+      "json", "print the checks as JSON")("quiet", "no progress output")("h,help", "this help");
   options.parse_positional({"what"});
   const auto r = parse_options(options, "cmgatlas mesh", args);
   if (r.count("help")) return out << options.help(), 0;
@@ -47,7 +46,8 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
     for (std::string f; std::getline(is, f, ',');) {
       const auto known = mesh_formats();
       if (std::find(known.begin(), known.end(), f) == known.end())
-        throw InputError("--format = " + r["format"].as<std::string>() + ": \"" + f + "\" is not one of glb, obj, stl, ply");
+        throw InputError("--format = " + r["format"].as<std::string>() + ": \"" + f +
+                         "\" is not one of glb, obj, stl, ply");
       formats.push_back(f);
     }
   }
@@ -66,7 +66,8 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
   }
   for (const TimemapSlice& sl : slices)  // before anything is written
     if (sl.approx.directions.size() < 4)
-      throw InputError("--map: the approximate map at " + shortest(sl.angle_deg) + " deg has fewer than 4 successful directions");
+      throw InputError("--map: the approximate map at " + shortest(sl.angle_deg) +
+                       " deg has fewer than 4 successful directions");
   const std::filesystem::path dir = r["out"].as<std::string>();
   std::filesystem::create_directories(dir);
   const auto t0 = std::chrono::steady_clock::now();
@@ -80,20 +81,21 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
   };
   auto record = [&](const MeshData& m, const MeshChecks& c, const std::vector<ExportedFile>& files,
                     std::optional<double> vol_err, std::optional<double> radial_err) {
-    meshes.push_back({{"name", m.name},
-                      {"kind", m.kind},
-                      {"is_external", m.kind == "singular" ? nlohmann::json(m.is_external) : nlohmann::json(nullptr)},
-                      {"vertices", m.positions.size()},
-                      {"faces", m.faces.size()},
-                      {"is_closed", c.is_closed},
-                      {"is_manifold", c.is_manifold},
-                      {"is_outward", c.is_outward ? nlohmann::json(*c.is_outward) : nlohmann::json(nullptr)},
-                      {"self_intersects", c.self_intersects ? nlohmann::json(*c.self_intersects) : nlohmann::json(nullptr)},
-                      {"area", c.area},
-                      {"volume", opt(c.volume)},
-                      {"volume_rel_error", opt(vol_err)},
-                      {"max_radial_rel_error", opt(radial_err)},
-                      {"files", files_json(files)}});
+    meshes.push_back(
+        {{"name", m.name},
+         {"kind", m.kind},
+         {"is_external", m.kind == "singular" ? nlohmann::json(m.is_external) : nlohmann::json(nullptr)},
+         {"vertices", m.positions.size()},
+         {"faces", m.faces.size()},
+         {"is_closed", c.is_closed},
+         {"is_manifold", c.is_manifold},
+         {"is_outward", c.is_outward ? nlohmann::json(*c.is_outward) : nlohmann::json(nullptr)},
+         {"self_intersects", c.self_intersects ? nlohmann::json(*c.self_intersects) : nlohmann::json(nullptr)},
+         {"area", c.area},
+         {"volume", opt(c.volume)},
+         {"volume_rel_error", opt(vol_err)},
+         {"max_radial_rel_error", opt(radial_err)},
+         {"files", files_json(files)}});
   };
   bool all_ok = true;
   std::string first_bad;
@@ -147,7 +149,8 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
       note_files(files);
       record(m, c, files, std::nullopt, std::nullopt);
       meshes.back()["color_range"] = {it.range.lo, it.range.hi};
-      if (!ser.latitude_deg.empty()) write_file_atomically((dir / (name + "_latlong.csv")).string(), latlong_grid_csv(ser));
+      if (!ser.latitude_deg.empty())
+        write_file_atomically((dir / (name + "_latlong.csv")).string(), latlong_grid_csv(ser));
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -158,15 +161,18 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
   } else {
     out << std::fixed << std::setprecision(6);
     for (const auto& m : meshes) {
-      out << m["name"].get<std::string>() << " (" << m["kind"].get<std::string>() << "): " << m["vertices"] << " vertices, "
-          << m["faces"] << " faces, closed " << m["is_closed"] << ", outward " << m["is_outward"] << ", self-intersects "
-          << m["self_intersects"] << ", area " << m["area"].get<double>();
+      out << m["name"].get<std::string>() << " (" << m["kind"].get<std::string>() << "): " << m["vertices"]
+          << " vertices, " << m["faces"] << " faces, closed " << m["is_closed"] << ", outward " << m["is_outward"]
+          << ", self-intersects " << m["self_intersects"] << ", area " << m["area"].get<double>();
       if (!m["volume"].is_null()) out << ", volume " << m["volume"].get<double>();
-      if (!m["volume_rel_error"].is_null()) out << " (" << 100 * m["volume_rel_error"].get<double>() << "% vs 32 pi hw^3)";
-      if (!m["max_radial_rel_error"].is_null()) out << ", max radial error " << 100 * m["max_radial_rel_error"].get<double>() << "%";
+      if (!m["volume_rel_error"].is_null())
+        out << " (" << 100 * m["volume_rel_error"].get<double>() << "% vs 32 pi hw^3)";
+      if (!m["max_radial_rel_error"].is_null())
+        out << ", max radial error " << 100 * m["max_radial_rel_error"].get<double>() << "%";
       out << "\n";
     }
-    out << "wrote " << formats.size() << " formats to " << dir.string() << " in " << std::setprecision(2) << wall << " s\n";
+    out << "wrote " << formats.size() << " formats to " << dir.string() << " in " << std::setprecision(2) << wall
+        << " s\n";
   }
   return all_ok ? 0 : failure_status("mesh: a file does not read back as written: " + first_bad);
 }

@@ -30,22 +30,23 @@ std::string row(double t, const Vector4d& th, const Vector4d& rt, const Vector4d
 }  // namespace
 
 int modify_command(const std::vector<std::string>& args, std::ostream& out) {
-  cxxopts::Options options("cmgatlas modify",
-                           "Approximate and modified trajectories (Section 5.1, Fig. 9): the nearest gimbal-rate profile "
-                           "that reaches the target exactly");
-  options.add_options()
-      ("axis", "rotation axis X,Y,Z (default: the config's maneuver.axis)", cxxopts::value<std::string>())
-      ("angle-deg", "rotation angle (default: the config's maneuver.angle_deg)", cxxopts::value<std::string>())
-      ("nodes", "segments N", cxxopts::value<int>()->default_value("48"))
-      ("config", "scenario TOML (default: built-in Table 5)", cxxopts::value<std::string>())
-      ("out", "output folder", cxxopts::value<std::string>()->default_value("out/modify"))
-      ("json", "print JSON")
-      ("h,help", "this help");
+  cxxopts::Options options(
+      "cmgatlas modify",
+      "Approximate and modified trajectories (Section 5.1, Fig. 9): the nearest gimbal-rate profile "
+      "that reaches the target exactly");
+  options.add_options()("axis", "rotation axis X,Y,Z (default: the config's maneuver.axis)",
+                        cxxopts::value<std::string>())(
+      "angle-deg", "rotation angle (default: the config's maneuver.angle_deg)", cxxopts::value<std::string>())(
+      "nodes", "segments N", cxxopts::value<int>()->default_value("48"))(
+      "config", "scenario TOML (default: built-in Table 5)", cxxopts::value<std::string>())(
+      "out", "output folder", cxxopts::value<std::string>()->default_value("out/modify"))("json", "print JSON")(
+      "h,help", "this help");
   const auto r = parse_options(options, "cmgatlas modify", args);
   if (r.count("help")) return out << options.help(), 0;
   Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table5");
   if (r.count("axis")) s.maneuver.axis = parse_vector3(r["axis"].as<std::string>(), "--axis");
-  if (r.count("angle-deg")) s.maneuver.angle_deg = parse_number_list(r["angle-deg"].as<std::string>(), "--angle-deg").at(0);
+  if (r.count("angle-deg"))
+    s.maneuver.angle_deg = parse_number_list(r["angle-deg"].as<std::string>(), "--angle-deg").at(0);
   validate_axis(s.maneuver.axis, "--axis");
   validate_rotation_angle_deg(s.maneuver.angle_deg, r.count("angle-deg") ? "--angle-deg" : "maneuver.angle_deg");
   const int n = r["nodes"].as<int>();
@@ -72,26 +73,29 @@ int modify_command(const std::vector<std::string>& args, std::ostream& out) {
     std::string app = kHeader;
     for (size_t k = 0; k < hist.t_s.size(); ++k) {
       const double t = hist.t_s[k];
-      app += row(t, approx.theta_rad(t), approx.theta_rate_rad_s(t), approx.theta_accel_rad_s2(t), hist.q[k], approx.omega_rad_s(t));
+      app += row(t, approx.theta_rad(t), approx.theta_rate_rad_s(t), approx.theta_accel_rad_s2(t), hist.q[k],
+                 approx.omega_rad_s(t));
     }
     write_file_atomically((dir / "approximate.csv").string(), app);
   }
   const double deg = 180.0 / std::numbers::pi;
-  const nlohmann::json j = {{"status", std::string(to_string(m.status))},
-                            {"T_case", m.T_case},
-                            {"T_approx_s", m.T_approx_s},
-                            {"T_s", m.T_s},
-                            {"rate_distance", m.rate_distance},
-                            {"iterations", m.iterations},
-                            {"wall_time_s", m.wall_time_s},
-                            {"approx_final_attitude_error_deg",
-                             m.estimate.status == EstimateStatus::kOk ? approximate_final_attitude_error(sc, m.estimate) * deg : 0.0},
-                            {"final_attitude_error_deg", m.verification.final_attitude_error_rad * deg},
-                            {"max_bound_violation", m.verification.max_bound_violation},
-                            {"max_defect", m.verification.max_defect},
-                            {"files", {(dir / "approximate.csv").string(), (dir / "modified.csv").string()}}};
+  const nlohmann::json j = {
+      {"status", std::string(to_string(m.status))},
+      {"T_case", m.T_case},
+      {"T_approx_s", m.T_approx_s},
+      {"T_s", m.T_s},
+      {"rate_distance", m.rate_distance},
+      {"iterations", m.iterations},
+      {"wall_time_s", m.wall_time_s},
+      {"approx_final_attitude_error_deg",
+       m.estimate.status == EstimateStatus::kOk ? approximate_final_attitude_error(sc, m.estimate) * deg : 0.0},
+      {"final_attitude_error_deg", m.verification.final_attitude_error_rad * deg},
+      {"max_bound_violation", m.verification.max_bound_violation},
+      {"max_defect", m.verification.max_defect},
+      {"files", {(dir / "approximate.csv").string(), (dir / "modified.csv").string()}}};
   write_file_atomically((dir / "modify.json").string(), j.dump(2) + "\n");
-  if (r.count("json")) out << j.dump(2) << "\n";
+  if (r.count("json"))
+    out << j.dump(2) << "\n";
   else
     out << "modified trajectory: " << j["status"].get<std::string>() << " (" << m.T_case << "), T " << m.T_s
         << " s (approximate " << m.T_approx_s << " s)\n  final attitude error: approximate "
@@ -100,7 +104,8 @@ int modify_command(const std::vector<std::string>& args, std::ostream& out) {
         << m.verification.max_bound_violation << "\n  wrote " << dir.string() << "/{approximate,modified}.csv\n";
   if (m.status != OptimalStatus::kOk)
     return failure_status("modify: " + j["status"].get<std::string>() + ": the modified trajectory was not verified (" +
-                          verification_failure(m.verification, OptimalOptions{}, sc.hw_Nms, FinalGimbals::kInitial) + ")");
+                          verification_failure(m.verification, OptimalOptions{}, sc.hw_Nms, FinalGimbals::kInitial) +
+                          ")");
   return 0;
 }
 

@@ -38,11 +38,10 @@ nlohmann::json optimal_json(const OptimalResult& r, double angle_deg) {
 }
 
 void add_optimal_options(cxxopts::Options& options) {
-  options.add_options()
-      ("final-gimbals", "free | initial", cxxopts::value<std::string>()->default_value("free"))
-      ("path", "free | eigenaxis", cxxopts::value<std::string>()->default_value("free"))
-      ("starts", "multi-start count", cxxopts::value<int>()->default_value("3"))
-      ("nodes", "segments N of the transcription", cxxopts::value<int>()->default_value("32"));
+  options.add_options()("final-gimbals", "free | initial", cxxopts::value<std::string>()->default_value("free"))(
+      "path", "free | eigenaxis", cxxopts::value<std::string>()->default_value("free"))(
+      "starts", "multi-start count", cxxopts::value<int>()->default_value("3"))(
+      "nodes", "segments N of the transcription", cxxopts::value<int>()->default_value("32"));
 }
 
 OptimalOptions optimal_options_from(const cxxopts::ParseResult& r) {
@@ -50,26 +49,29 @@ OptimalOptions optimal_options_from(const cxxopts::ParseResult& r) {
   o.final_gimbals = parse_final_gimbals(r["final-gimbals"].as<std::string>(), "--final-gimbals");
   o.path = parse_path(r["path"].as<std::string>(), "--path");
   o.starts = r["starts"].as<int>();
-  if (o.starts < 1 || o.starts > 50) throw InputError("--starts = " + std::to_string(o.starts) + ": must be in [1, 50]");
+  if (o.starts < 1 || o.starts > 50)
+    throw InputError("--starts = " + std::to_string(o.starts) + ": must be in [1, 50]");
   o.segments = r["nodes"].as<int>();
-  if (o.segments < 4 || o.segments > 400) throw InputError("--nodes = " + std::to_string(o.segments) + ": must be in [4, 400]");
+  if (o.segments < 4 || o.segments > 400)
+    throw InputError("--nodes = " + std::to_string(o.segments) + ": must be in [4, 400]");
   return o;
 }
 
 int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
-  cxxopts::Options options("cmgatlas optimal", "Time-optimal maneuver with IPOPT (Section 4.6), verified independently");
-  options.add_options()
-      ("axis", "rotation axis X,Y,Z (default: the config's maneuver.axis)", cxxopts::value<std::string>())
-      ("angle-deg", "rotation angle in [0, 180] (default: the config's maneuver.angle_deg)", cxxopts::value<std::string>())
-      ("config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())
-      ("json", "print JSON")
-      ("h,help", "this help");
+  cxxopts::Options options("cmgatlas optimal",
+                           "Time-optimal maneuver with IPOPT (Section 4.6), verified independently");
+  options.add_options()("axis", "rotation axis X,Y,Z (default: the config's maneuver.axis)",
+                        cxxopts::value<std::string>())(
+      "angle-deg", "rotation angle in [0, 180] (default: the config's maneuver.angle_deg)",
+      cxxopts::value<std::string>())("config", "scenario TOML (default: built-in Table 2)",
+                                     cxxopts::value<std::string>())("json", "print JSON")("h,help", "this help");
   add_optimal_options(options);
   const auto r = parse_options(options, "cmgatlas optimal", args);
   if (r.count("help")) return out << options.help(), 0;
   Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
   if (r.count("axis")) s.maneuver.axis = parse_vector3(r["axis"].as<std::string>(), "--axis");
-  if (r.count("angle-deg")) s.maneuver.angle_deg = parse_number_list(r["angle-deg"].as<std::string>(), "--angle-deg").at(0);
+  if (r.count("angle-deg"))
+    s.maneuver.angle_deg = parse_number_list(r["angle-deg"].as<std::string>(), "--angle-deg").at(0);
   validate_axis(s.maneuver.axis, "--axis");
   validate_angle_deg(s.maneuver.angle_deg, "--angle-deg");
   const OptimalOptions o = optimal_options_from(r);
@@ -79,11 +81,12 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("json")) {
     out << j.dump(2) << "\n";
   } else {
-    out << std::setprecision(6) << "optimal " << s.maneuver.angle_deg << " deg, final gimbals " << to_string(o.final_gimbals)
-        << ", path " << to_string(o.path) << ": " << to_string(res.status) << " (" << res.solver_status << ")\n"
+    out << std::setprecision(6) << "optimal " << s.maneuver.angle_deg << " deg, final gimbals "
+        << to_string(o.final_gimbals) << ", path " << to_string(o.path) << ": " << to_string(res.status) << " ("
+        << res.solver_status << ")\n"
         << "  T " << (res.status == OptimalStatus::kFailed ? std::string("-") : shortest(res.T_s)) << " s, approximate "
-        << res.T_approx_s << " s, ratio " << (res.status == OptimalStatus::kFailed ? std::string("-") : shortest(res.ratio))
-        << "\n"
+        << res.T_approx_s << " s, ratio "
+        << (res.status == OptimalStatus::kFailed ? std::string("-") : shortest(res.ratio)) << "\n"
         << "  " << res.iterations << " iterations (" << res.total_iterations << " over " << res.starts << " starts), "
         << res.wall_time_s << " s\n"
         << "  verified: final attitude error " << res.verification.final_attitude_error_rad * 180.0 / std::numbers::pi

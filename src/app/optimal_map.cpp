@@ -38,20 +38,20 @@ std::string serialize_cell(const OptimalCell& c) {
   std::string status = c.solver_status;
   for (char& ch : status)
     if (ch == ' ' || ch == '\n') ch = '_';
-  return std::to_string(static_cast<int>(c.status)) + " " + (status.empty() ? "-" : status) + " " + shortest(c.T_s) + " " +
-         shortest(c.T_approx_s) + " " + shortest(c.ratio) + " " + std::to_string(c.iterations) + " " +
-         std::to_string(c.total_iterations) + " " + std::to_string(c.starts) + " " + std::to_string(c.best_start) + " " +
-         shortest(c.wall_time_s) + " " + shortest(c.final_attitude_error_rad) + " " + shortest(c.max_bound_violation) + " " +
-         shortest(c.max_defect) + " " + shortest(c.final_momentum_Nms);
+  return std::to_string(static_cast<int>(c.status)) + " " + (status.empty() ? "-" : status) + " " + shortest(c.T_s) +
+         " " + shortest(c.T_approx_s) + " " + shortest(c.ratio) + " " + std::to_string(c.iterations) + " " +
+         std::to_string(c.total_iterations) + " " + std::to_string(c.starts) + " " + std::to_string(c.best_start) +
+         " " + shortest(c.wall_time_s) + " " + shortest(c.final_attitude_error_rad) + " " +
+         shortest(c.max_bound_violation) + " " + shortest(c.max_defect) + " " + shortest(c.final_momentum_Nms);
 }
 
 OptimalCell deserialize_cell(const std::string& line) {
   std::istringstream is(line);
   OptimalCell c;
   int status = 0;
-  is >> status >> c.solver_status >> c.T_s >> c.T_approx_s >> c.ratio >> c.iterations >> c.total_iterations >> c.starts >>
-      c.best_start >> c.wall_time_s >> c.final_attitude_error_rad >> c.max_bound_violation >> c.max_defect >>
-      c.final_momentum_Nms;
+  is >> status >> c.solver_status >> c.T_s >> c.T_approx_s >> c.ratio >> c.iterations >> c.total_iterations >>
+      c.starts >> c.best_start >> c.wall_time_s >> c.final_attitude_error_rad >> c.max_bound_violation >>
+      c.max_defect >> c.final_momentum_Nms;
   if (!is) throw std::runtime_error("malformed optimal record: " + line);
   c.status = static_cast<OptimalStatus>(status);
   return c;
@@ -70,8 +70,8 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
   auto solve = [&](size_t entry) {
     const size_t a = entry / n_dir, d = entry % n_dir;
     try {
-      return optimal_cell(solve_time_optimal(sc, map.directions.directions[d],
-                                             map.angles_deg[a] * std::numbers::pi / 180.0, options));
+      return optimal_cell(
+          solve_time_optimal(sc, map.directions.directions[d], map.angles_deg[a] * std::numbers::pi / 180.0, options));
     } catch (const std::exception& e) {
       return OptimalCell{OptimalStatus::kFailed, std::string("error: ") + e.what()};
     }
@@ -130,7 +130,8 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
         buffers[i].erase(0, nl + 1);
         const size_t sp = line.find(' ');
         const size_t entry = std::stoul(line.substr(0, sp));
-        if (entry >= out.size() || sp == std::string::npos) throw std::runtime_error("malformed worker record: " + line);
+        if (entry >= out.size() || sp == std::string::npos)
+          throw std::runtime_error("malformed worker record: " + line);
         out[entry] = deserialize_cell(line.substr(sp + 1));
         if (progress) progress(++done, items.size());
       }
@@ -140,9 +141,12 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
   std::vector<std::string> lost(pids.size());
   for (size_t j = 0; j < pids.size(); ++j) {
     const int status = wait_for(pids[j]);
-    if (WIFSIGNALED(status)) lost[j] = "worker_lost_signal_" + std::to_string(WTERMSIG(status));
-    else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) lost[j] = "worker_lost_exit_" + std::to_string(WEXITSTATUS(status));
-    else lost[j] = "worker_lost";
+    if (WIFSIGNALED(status))
+      lost[j] = "worker_lost_signal_" + std::to_string(WTERMSIG(status));
+    else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      lost[j] = "worker_lost_exit_" + std::to_string(WEXITSTATUS(status));
+    else
+      lost[j] = "worker_lost";
   }
   for (size_t i = 0; i < items.size(); ++i)
     if (!out[items[i]]) out[items[i]] = OptimalCell{OptimalStatus::kFailed, lost[i % pids.size()]};

@@ -38,20 +38,20 @@ const std::vector<double>& column(const Columns& c, const std::string& name, con
 }  // namespace
 
 int plot_command(const std::vector<std::string>& args, std::ostream& out) {
-  cxxopts::Options options("cmgatlas plot", "2-D figures with PLplot: fig9, fig10, heatmap, histogram (.svg, .pdf or .png)");
-  options.add_options()
-      ("what", "fig9 | fig10 | heatmap | histogram", cxxopts::value<std::string>())
-      ("dir", "fig9: a `cmgatlas modify` folder; fig10: a `cmgatlas simulate` folder", cxxopts::value<std::string>())
-      ("panel", "fig10: error | det | rates | omega", cxxopts::value<std::string>()->default_value("error"))
-      ("map", "heatmap, histogram: a `cmgatlas map` folder (heatmap default: compute the config's map)", cxxopts::value<std::string>())
-      ("angle-deg", "heatmap, histogram: which angle (default: the map's first)", cxxopts::value<double>())
-      ("kind", "heatmap: approx | optimal | ratio", cxxopts::value<std::string>()->default_value("approx"))
-      ("bins", "histogram bins", cxxopts::value<int>()->default_value("20"))
-      ("size-in", "page WIDTHxHEIGHT in inches", cxxopts::value<std::string>()->default_value("6.4x4"))
-      ("dpi", "resolution of PNG output", cxxopts::value<double>()->default_value("150"))
-      ("config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())
-      ("out", "output file; its extension picks the format", cxxopts::value<std::string>())
-      ("h,help", "this help");
+  cxxopts::Options options("cmgatlas plot",
+                           "2-D figures with PLplot: fig9, fig10, heatmap, histogram (.svg, .pdf or .png)");
+  options.add_options()("what", "fig9 | fig10 | heatmap | histogram", cxxopts::value<std::string>())(
+      "dir", "fig9: a `cmgatlas modify` folder; fig10: a `cmgatlas simulate` folder", cxxopts::value<std::string>())(
+      "panel", "fig10: error | det | rates | omega", cxxopts::value<std::string>()->default_value("error"))(
+      "map", "heatmap, histogram: a `cmgatlas map` folder (heatmap default: compute the config's map)",
+      cxxopts::value<std::string>())("angle-deg", "heatmap, histogram: which angle (default: the map's first)",
+                                     cxxopts::value<double>())("kind", "heatmap: approx | optimal | ratio",
+                                                               cxxopts::value<std::string>()->default_value("approx"))(
+      "bins", "histogram bins", cxxopts::value<int>()->default_value("20"))(
+      "size-in", "page WIDTHxHEIGHT in inches", cxxopts::value<std::string>()->default_value("6.4x4"))(
+      "dpi", "resolution of PNG output", cxxopts::value<double>()->default_value("150"))(
+      "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())(
+      "out", "output file; its extension picks the format", cxxopts::value<std::string>())("h,help", "this help");
   options.parse_positional({"what"});
   const auto r = parse_options(options, "cmgatlas plot", args);
   if (r.count("help")) return out << options.help(), 0;
@@ -77,7 +77,9 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
   render::plot_device_for(path);  // validates the extension before any work
   const auto parent = std::filesystem::path(path).parent_path();
 
-  auto make_parent = [&] { if (!parent.empty()) std::filesystem::create_directories(parent); };
+  auto make_parent = [&] {
+    if (!parent.empty()) std::filesystem::create_directories(parent);
+  };
   if (what == "fig9") {
     const std::filesystem::path dir = r.count("dir") ? r["dir"].as<std::string>() : "out/modify";
     const Columns a = read_columns(dir / "approximate.csv", "run cmgatlas modify --out " + dir.string());
@@ -85,11 +87,13 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
     std::vector<render::PlotSeries> series;
     for (int i = 1; i <= 4; ++i) {
       const std::string c = "rate" + std::to_string(i) + "_rad_s";
-      series.push_back({"#gh#d" + std::to_string(i) + "#u approximate", column(a, "t_s", dir), column(a, c, dir), true});
+      series.push_back(
+          {"#gh#d" + std::to_string(i) + "#u approximate", column(a, "t_s", dir), column(a, c, dir), true});
       series.push_back({"#gh#d" + std::to_string(i) + "#u modified", column(m, "t_s", dir), column(m, c, dir), false});
     }
     make_parent();
-    render::plot_lines(path, page, "Gimbal rates: approximate and modified (Fig. 9)", "t [s]", "gimbal rate [rad/s]", series);
+    render::plot_lines(path, page, "Gimbal rates: approximate and modified (Fig. 9)", "t [s]", "gimbal rate [rad/s]",
+                       series);
   } else if (what == "fig10") {
     const std::filesystem::path dir = r.count("dir") ? r["dir"].as<std::string>() : "out/simulate";
     const Columns c = read_columns(dir / "simulation.csv", "run cmgatlas simulate --out " + dir.string());
@@ -105,12 +109,15 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
       y_label = "det(AA#uT#d)", title = "Singularity measure (Fig. 10 d)";
     } else if (panel == "rates") {
       for (int i = 1; i <= 4; ++i)
-        series.push_back({"#gh#d" + std::to_string(i) + "#u", t, column(c, "rate" + std::to_string(i) + "_rad_s", dir)});
+        series.push_back(
+            {"#gh#d" + std::to_string(i) + "#u", t, column(c, "rate" + std::to_string(i) + "_rad_s", dir)});
       y_label = "gimbal rate [rad/s]", title = "Applied gimbal rates (Fig. 10 a)";
     } else if (panel == "omega") {
       for (int i = 1; i <= 3; ++i) {
-        series.push_back({"#gw#d" + std::to_string(i) + "#u", t, column(c, "omega" + std::to_string(i) + "_rad_s", dir)});
-        series.push_back({"#gw#d" + std::to_string(i) + "#u ref", t, column(c, "omega_ref" + std::to_string(i) + "_rad_s", dir), true});
+        series.push_back(
+            {"#gw#d" + std::to_string(i) + "#u", t, column(c, "omega" + std::to_string(i) + "_rad_s", dir)});
+        series.push_back({"#gw#d" + std::to_string(i) + "#u ref", t,
+                          column(c, "omega_ref" + std::to_string(i) + "_rad_s", dir), true});
       }
       y_label = "body rate [rad/s]", title = "Body rates and reference (Fig. 10 b)";
     } else {
@@ -120,11 +127,13 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
     render::plot_lines(path, page, title, "t [s]", y_label, series);
   } else {
     const Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
-    const std::vector<TimemapSlice> slices = r.count("map") ? read_timemap_slices(r["map"].as<std::string>())
-                                                            : compute_timemap_slices(s);
-    const TimemapSlice* sl = &select_slice(slices, r.count("angle-deg") ? std::optional(r["angle-deg"].as<double>()) : std::nullopt);
+    const std::vector<TimemapSlice> slices =
+        r.count("map") ? read_timemap_slices(r["map"].as<std::string>()) : compute_timemap_slices(s);
+    const TimemapSlice* sl =
+        &select_slice(slices, r.count("angle-deg") ? std::optional(r["angle-deg"].as<double>()) : std::nullopt);
     if (what == "histogram") {
-      if (sl->ratio.values.empty()) throw InputError("plot histogram: the map has no optimal ratios (run cmgatlas map --optimal)");
+      if (sl->ratio.values.empty())
+        throw InputError("plot histogram: the map has no optimal ratios (run cmgatlas map --optimal)");
       const ColorRange range = timemap_range(*sl, "ratio");
       const int bins = r["bins"].as<int>();
       if (bins < 2 || bins > 500) throw InputError("--bins: must be in [2, 500]");
@@ -133,7 +142,8 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
                              "T#dopt#u / T#dapprox#u", sl->ratio.values, range.lo, range.hi, bins);
     } else {
       const std::string kind = r["kind"].as<std::string>();
-      if (kind != "approx" && kind != "optimal" && kind != "ratio") throw InputError("--kind = " + kind + ": must be approx, optimal or ratio");
+      if (kind != "approx" && kind != "optimal" && kind != "ratio")
+        throw InputError("--kind = " + kind + ": must be approx, optimal or ratio");
       const TimemapSeries& ser = kind == "approx" ? sl->approx : kind == "optimal" ? sl->optimal : sl->ratio;
       if (ser.latitude_deg.empty()) throw InputError("plot heatmap: needs a latlong map with " + kind + " values");
       std::vector<double> lats = ser.latitude_deg, lons;
@@ -149,8 +159,10 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
       std::vector<std::vector<double>> grid(lats.size(), std::vector<double>(lons.size(), NAN));
       for (size_t i = 0; i < ser.values.size(); ++i) {
         const size_t row = std::lower_bound(lats.begin(), lats.end(), ser.latitude_deg[i]) - lats.begin();
-        if (std::abs(ser.latitude_deg[i]) >= 90) std::fill(grid[row].begin(), grid[row].end(), ser.values[i]);
-        else grid[row][std::lower_bound(lons.begin(), lons.end(), ser.longitude_deg[i]) - lons.begin()] = ser.values[i];
+        if (std::abs(ser.latitude_deg[i]) >= 90)
+          std::fill(grid[row].begin(), grid[row].end(), ser.values[i]);
+        else
+          grid[row][std::lower_bound(lons.begin(), lons.end(), ser.longitude_deg[i]) - lons.begin()] = ser.values[i];
       }
       if (lons.size() > 1 && std::abs(lons.back() + (lons[1] - lons[0]) - 360.0) < 1e-9) {  // close the circle
         lons.push_back(360.0);
@@ -159,7 +171,9 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
       const ColorRange range = timemap_range(*sl, kind);
       make_parent();
       render::plot_heatmap(path, page,
-                           std::string(kind == "ratio" ? "T#dopt#u / T#dapprox#u" : kind == "optimal" ? "Optimal T" : "Approximate T") +
+                           std::string(kind == "ratio"     ? "T#dopt#u / T#dapprox#u"
+                                       : kind == "optimal" ? "Optimal T"
+                                                           : "Approximate T") +
                                " over rotation axes, #gf#df#u = " + shortest(sl->angle_deg) + " deg",
                            lats, lons, grid, Colormap::by_name("viridis"), range, kind == "ratio" ? "ratio" : "T [s]");
     }

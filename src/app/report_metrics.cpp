@@ -39,7 +39,8 @@ std::map<std::string, Metric> parse_report_metrics(std::string_view text, const 
 std::map<std::string, Metric> read_report_metrics(const std::string& dir, const std::string& field) {
   const std::string path = (std::filesystem::path(dir) / "report.json").string();
   const std::optional<std::string> text = io::read_text_file(path);
-  if (!text) throw InputError(field + " = " + dir + ": no report.json there (an earlier `cmgatlas report --out` folder)");
+  if (!text)
+    throw InputError(field + " = " + dir + ": no report.json there (an earlier `cmgatlas report --out` folder)");
   return parse_report_metrics(*text, path);
 }
 

@@ -35,14 +35,13 @@ std::string control_csv(const ControlResult& r) {
 }  // namespace
 
 int simulate_command(const std::vector<std::string>& args, std::ostream& out) {
-  cxxopts::Options options("cmgatlas simulate", "Closed-loop attitude control along the reference (Section 5, Fig. 10)");
-  options.add_options()
-      ("config", "scenario TOML (default: built-in Table 5)", cxxopts::value<std::string>())
-      ("reference", "modified | approximate (default: the config's control.reference)", cxxopts::value<std::string>())
-      ("epsilon", "floor of det(AAᵀ) in A# (default: the config's control.epsilon)", cxxopts::value<double>())
-      ("out", "output folder", cxxopts::value<std::string>()->default_value("out/simulate"))
-      ("json", "print JSON")
-      ("h,help", "this help");
+  cxxopts::Options options("cmgatlas simulate",
+                           "Closed-loop attitude control along the reference (Section 5, Fig. 10)");
+  options.add_options()("config", "scenario TOML (default: built-in Table 5)", cxxopts::value<std::string>())(
+      "reference", "modified | approximate (default: the config's control.reference)", cxxopts::value<std::string>())(
+      "epsilon", "floor of det(AAᵀ) in A# (default: the config's control.epsilon)", cxxopts::value<double>())(
+      "out", "output folder", cxxopts::value<std::string>()->default_value("out/simulate"))("json", "print JSON")(
+      "h,help", "this help");
   const auto r = parse_options(options, "cmgatlas simulate", args);
   if (r.count("help")) return out << options.help(), 0;
   Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table5");
@@ -66,7 +65,8 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out) {
   std::string reference_note;
   if (s.control.reference == "modified") {
     const ModifiedTrajectory m = modify_trajectory(sc, axis, angle);
-    if (m.status != OptimalStatus::kOk) throw std::runtime_error("the trajectory modification failed: " + std::string(to_string(m.status)));
+    if (m.status != OptimalStatus::kOk)
+      throw std::runtime_error("the trajectory modification failed: " + std::string(to_string(m.status)));
     ref = sample_reference(sc, m.trajectory, co.dt_s);
     reference_note = "modified (" + m.T_case + ")";
   } else {
@@ -107,10 +107,13 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out) {
         << " s, J_r = J + Eq. 58, kp " << co.kp_Nm << ", kd " << co.kd_Nms_rad << ", epsilon " << co.epsilon << "\n"
         << "  final attitude error " << j["final_attitude_error_deg"].get<double>() << " deg, max tracking error "
         << j["max_tracking_error_deg"].get<double>() << " deg\n"
-        << "  within 0.01 deg of the target from t = " << (res.settled_at_s ? shortest(*res.settled_at_s) + " s" : "never") << "\n"
-        << "  min det(AAT) " << res.min_det_AAT << " at t = " << res.t_min_det_s << " s; below " << co.singular_threshold << ":";
+        << "  within 0.01 deg of the target from t = "
+        << (res.settled_at_s ? shortest(*res.settled_at_s) + " s" : "never") << "\n"
+        << "  min det(AAT) " << res.min_det_AAT << " at t = " << res.t_min_det_s << " s; below "
+        << co.singular_threshold << ":";
     for (const auto& [a, b] : res.singular_intervals_s) out << " [" << a << ", " << b << "] s";
-    out << "\n  max gimbal rate " << res.max_gimbal_rate_rad_s << " rad/s; wrote " << (dir / "simulation.csv").string() << "\n";
+    out << "\n  max gimbal rate " << res.max_gimbal_rate_rad_s << " rad/s; wrote " << (dir / "simulation.csv").string()
+        << "\n";
   }
   return res.diverged ? failure_status("simulate: diverged: the attitude error grew past 90 deg") : 0;
 }

@@ -55,8 +55,8 @@ std::vector<TimemapSlice> read_timemap_slices(const std::filesystem::path& dir) 
 std::vector<TimemapSlice> compute_timemap_slices(const Scenario& s) {
   MapOptions mo;
   mo.with_attitude_error = false;
-  const ManeuverMap map = maneuver_time_map(to_spacecraft(s.spacecraft), make_direction_set(s.map.grid, "map.grid"),
-                                            s.map.angles_deg, mo);
+  const ManeuverMap map =
+      maneuver_time_map(to_spacecraft(s.spacecraft), make_direction_set(s.map.grid, "map.grid"), s.map.angles_deg, mo);
   std::vector<TimemapSlice> out;
   const DirectionSet& set = map.directions;
   for (size_t a = 0; a < map.angles_deg.size(); ++a) {
@@ -89,8 +89,10 @@ ColorRange timemap_range(const TimemapSlice& sl, const std::string& kind) {
   auto cover = [&](const TimemapSeries& s) {
     for (double v : s.values) r.lo = std::min(r.lo, v), r.hi = std::max(r.hi, v);
   };
-  if (kind == "ratio") cover(sl.ratio);
-  else cover(sl.approx), cover(sl.optimal);
+  if (kind == "ratio")
+    cover(sl.ratio);
+  else
+    cover(sl.approx), cover(sl.optimal);
   if (!(r.hi >= r.lo)) r = {0.0, 1.0};
   return r;
 }

@@ -43,13 +43,20 @@ std::string mat(const Eigen::Matrix3d& m) {
 
 std::string type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a float";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date or time";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a float";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date or time";
   }
 }
 
@@ -61,9 +68,11 @@ double as_number(const toml::node& n, const std::string& source, const std::stri
 std::vector<double> as_numbers(const toml::node& n, const std::string& source, const std::string& key, size_t len) {
   const toml::array* arr = n.as_array();
   if (!arr) fail(source, key, "expected an array of numbers, got " + type_name(n));
-  if (len && arr->size() != len) fail(source, key, "expected " + std::to_string(len) + " numbers, got " + std::to_string(arr->size()));
+  if (len && arr->size() != len)
+    fail(source, key, "expected " + std::to_string(len) + " numbers, got " + std::to_string(arr->size()));
   std::vector<double> out;
-  for (size_t i = 0; i < arr->size(); ++i) out.push_back(as_number(*arr->get(i), source, key + "[" + std::to_string(i) + "]"));
+  for (size_t i = 0; i < arr->size(); ++i)
+    out.push_back(as_number(*arr->get(i), source, key + "[" + std::to_string(i) + "]"));
   return out;
 }
 
@@ -108,7 +117,8 @@ bool is_spd(const Eigen::Matrix3d& m) {
   if (!m.allFinite()) return false;
   if ((m - m.transpose()).cwiseAbs().maxCoeff() > 1e-12 * std::max(1.0, m.cwiseAbs().maxCoeff())) return false;
   Eigen::LLT<Eigen::Matrix3d> llt(m);
-  return llt.info() == Eigen::Success && Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues().minCoeff() > 0.0;
+  return llt.info() == Eigen::Success &&
+         Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues().minCoeff() > 0.0;
 }
 
 void require_positive(double v, const std::string& field) {
@@ -155,50 +165,69 @@ Scenario scenario_from_toml(const std::string& text, const std::string& source) 
     }
   }
 
-  for_each_key(root, source, "", {"preset", "spacecraft", "maneuver", "map", "control"},
-               [&](const std::string& key, const std::string& full, const toml::node& node) {
-    if (key == "preset") return;
-    const toml::table& t = as_table(node, source, full);
-    if (key == "spacecraft") {
-      for_each_key(t, source, full, {"J_kgm2", "hw_Nms", "gimbal_rate_max_rad_s", "gimbal_accel_max_rad_s2", "theta0_deg"},
-                   [&](const std::string& k, const std::string& f, const toml::node& v) {
-        SpacecraftConfig& c = s.spacecraft;
-        if (k == "J_kgm2") c.J_kgm2 = as_matrix3(v, source, f);
-        else if (k == "hw_Nms") c.hw_Nms = as_number(v, source, f);
-        else if (k == "gimbal_rate_max_rad_s") c.gimbal_rate_max_rad_s = as_number(v, source, f);
-        else if (k == "gimbal_accel_max_rad_s2") c.gimbal_accel_max_rad_s2 = as_number(v, source, f);
-        else if (k == "theta0_deg") c.theta0_deg = Eigen::Map<const Eigen::Vector4d>(as_numbers(v, source, f, 4).data());
-      });
-    } else if (key == "maneuver") {
-      for_each_key(t, source, full, {"axis", "angle_deg", "mode"},
-                   [&](const std::string& k, const std::string& f, const toml::node& v) {
-        if (k == "axis") s.maneuver.axis = Eigen::Map<const Eigen::Vector3d>(as_numbers(v, source, f, 3).data());
-        else if (k == "angle_deg") s.maneuver.angle_deg = as_number(v, source, f);
-        else if (k == "mode") s.maneuver.mode = parse_mode(as_string(v, source, f), source + ": " + f);
-      });
-    } else if (key == "map") {
-      for_each_key(t, source, full, {"grid", "angles_deg"},
-                   [&](const std::string& k, const std::string& f, const toml::node& v) {
-        if (k == "grid") s.map.grid = as_string(v, source, f);
-        else if (k == "angles_deg") {
-          s.map.angles_deg = as_numbers(v, source, f, 0);
-          if (s.map.angles_deg.empty()) fail(source, f, "must list at least one angle");
+  for_each_key(
+      root, source, "", {"preset", "spacecraft", "maneuver", "map", "control"},
+      [&](const std::string& key, const std::string& full, const toml::node& node) {
+        if (key == "preset") return;
+        const toml::table& t = as_table(node, source, full);
+        if (key == "spacecraft") {
+          for_each_key(t, source, full,
+                       {"J_kgm2", "hw_Nms", "gimbal_rate_max_rad_s", "gimbal_accel_max_rad_s2", "theta0_deg"},
+                       [&](const std::string& k, const std::string& f, const toml::node& v) {
+                         SpacecraftConfig& c = s.spacecraft;
+                         if (k == "J_kgm2")
+                           c.J_kgm2 = as_matrix3(v, source, f);
+                         else if (k == "hw_Nms")
+                           c.hw_Nms = as_number(v, source, f);
+                         else if (k == "gimbal_rate_max_rad_s")
+                           c.gimbal_rate_max_rad_s = as_number(v, source, f);
+                         else if (k == "gimbal_accel_max_rad_s2")
+                           c.gimbal_accel_max_rad_s2 = as_number(v, source, f);
+                         else if (k == "theta0_deg")
+                           c.theta0_deg = Eigen::Map<const Eigen::Vector4d>(as_numbers(v, source, f, 4).data());
+                       });
+        } else if (key == "maneuver") {
+          for_each_key(t, source, full, {"axis", "angle_deg", "mode"},
+                       [&](const std::string& k, const std::string& f, const toml::node& v) {
+                         if (k == "axis")
+                           s.maneuver.axis = Eigen::Map<const Eigen::Vector3d>(as_numbers(v, source, f, 3).data());
+                         else if (k == "angle_deg")
+                           s.maneuver.angle_deg = as_number(v, source, f);
+                         else if (k == "mode")
+                           s.maneuver.mode = parse_mode(as_string(v, source, f), source + ": " + f);
+                       });
+        } else if (key == "map") {
+          for_each_key(t, source, full, {"grid", "angles_deg"},
+                       [&](const std::string& k, const std::string& f, const toml::node& v) {
+                         if (k == "grid")
+                           s.map.grid = as_string(v, source, f);
+                         else if (k == "angles_deg") {
+                           s.map.angles_deg = as_numbers(v, source, f, 0);
+                           if (s.map.angles_deg.empty()) fail(source, f, "must list at least one angle");
+                         }
+                       });
+        } else if (key == "control") {
+          for_each_key(t, source, full,
+                       {"kp_Nm", "kd_Nms_rad", "J_actual_offset_kgm2", "epsilon", "reference", "settle_time_s",
+                        "singular_threshold"},
+                       [&](const std::string& k, const std::string& f, const toml::node& v) {
+                         if (k == "kp_Nm")
+                           s.control.kp_Nm = as_number(v, source, f);
+                         else if (k == "kd_Nms_rad")
+                           s.control.kd_Nms_rad = as_number(v, source, f);
+                         else if (k == "J_actual_offset_kgm2")
+                           s.control.J_actual_offset_kgm2 = as_matrix3(v, source, f);
+                         else if (k == "epsilon")
+                           s.control.epsilon = as_number(v, source, f);
+                         else if (k == "reference")
+                           s.control.reference = as_string(v, source, f);
+                         else if (k == "settle_time_s")
+                           s.control.settle_time_s = as_number(v, source, f);
+                         else if (k == "singular_threshold")
+                           s.control.singular_threshold = as_number(v, source, f);
+                       });
         }
       });
-    } else if (key == "control") {
-      for_each_key(t, source, full, {"kp_Nm", "kd_Nms_rad", "J_actual_offset_kgm2", "epsilon", "reference", "settle_time_s",
-                                     "singular_threshold"},
-                   [&](const std::string& k, const std::string& f, const toml::node& v) {
-        if (k == "kp_Nm") s.control.kp_Nm = as_number(v, source, f);
-        else if (k == "kd_Nms_rad") s.control.kd_Nms_rad = as_number(v, source, f);
-        else if (k == "J_actual_offset_kgm2") s.control.J_actual_offset_kgm2 = as_matrix3(v, source, f);
-        else if (k == "epsilon") s.control.epsilon = as_number(v, source, f);
-        else if (k == "reference") s.control.reference = as_string(v, source, f);
-        else if (k == "settle_time_s") s.control.settle_time_s = as_number(v, source, f);
-        else if (k == "singular_threshold") s.control.singular_threshold = as_number(v, source, f);
-      });
-    }
-  });
   try {
     validate(s);
   } catch (const InputError& e) {
@@ -232,7 +261,8 @@ std::string scenario_to_toml(const Scenario& s) {
     << "mode = \"" << to_string(s.maneuver.mode) << "\"\n\n"
     << "[map]\n"
     << "grid = \"" << s.map.grid << "\"\n"
-    << "angles_deg = " << vec(Eigen::Map<const Eigen::VectorXd>(s.map.angles_deg.data(), s.map.angles_deg.size())) << "\n\n"
+    << "angles_deg = " << vec(Eigen::Map<const Eigen::VectorXd>(s.map.angles_deg.data(), s.map.angles_deg.size()))
+    << "\n\n"
     << "[control]\n"
     << "kp_Nm = " << num(s.control.kp_Nm) << "\n"
     << "kd_Nms_rad = " << num(s.control.kd_Nms_rad) << "\n"
@@ -274,21 +304,26 @@ void validate_axis(const Eigen::Vector3d& axis, const std::string& field) {
 
 void validate(const Scenario& s) {
   const SpacecraftConfig& c = s.spacecraft;
-  if (!is_spd(c.J_kgm2)) throw InputError("spacecraft.J_kgm2 = " + mat(c.J_kgm2) + ": must be symmetric positive definite");
+  if (!is_spd(c.J_kgm2))
+    throw InputError("spacecraft.J_kgm2 = " + mat(c.J_kgm2) + ": must be symmetric positive definite");
   require_positive(c.hw_Nms, "spacecraft.hw_Nms");
   require_positive(c.gimbal_rate_max_rad_s, "spacecraft.gimbal_rate_max_rad_s");
   require_positive(c.gimbal_accel_max_rad_s2, "spacecraft.gimbal_accel_max_rad_s2");
   if (!c.theta0_deg.allFinite()) throw InputError("spacecraft.theta0_deg = " + vec(c.theta0_deg) + ": must be finite");
   const double h_rel = cmg_momentum(c.theta0_deg * (std::numbers::pi / 180.0), 1.0).norm();
   if (h_rel > 1e-6)
-    throw InputError("spacecraft.theta0_deg = " + vec(c.theta0_deg) + ": the CMG momentum h_cmg(θ0) must be zero for a "
-                     "rest-to-rest maneuver; it is " + num(h_rel) + " hw");
+    throw InputError("spacecraft.theta0_deg = " + vec(c.theta0_deg) +
+                     ": the CMG momentum h_cmg(θ0) must be zero for a "
+                     "rest-to-rest maneuver; it is " +
+                     num(h_rel) + " hw");
   validate_axis(s.maneuver.axis, "maneuver.axis");
   validate_angle_deg(s.maneuver.angle_deg, "maneuver.angle_deg");
   validate_direction_set_spec(s.map.grid, "map.grid");
   validate_map_angles_deg(s.map.angles_deg, "map.angles_deg");
-  for (const auto& [v, name] : {std::pair{s.control.kp_Nm, "control.kp_Nm"}, std::pair{s.control.kd_Nms_rad, "control.kd_Nms_rad"}})
-    if (!(std::isfinite(v) && v >= 0.0)) throw InputError(std::string(name) + " = " + num(v) + ": must be >= 0 and finite");
+  for (const auto& [v, name] :
+       {std::pair{s.control.kp_Nm, "control.kp_Nm"}, std::pair{s.control.kd_Nms_rad, "control.kd_Nms_rad"}})
+    if (!(std::isfinite(v) && v >= 0.0))
+      throw InputError(std::string(name) + " = " + num(v) + ": must be >= 0 and finite");
   require_positive(s.control.epsilon, "control.epsilon");
   require_positive(s.control.settle_time_s, "control.settle_time_s");
   require_positive(s.control.singular_threshold, "control.singular_threshold");

@@ -34,10 +34,11 @@ struct MapConfig {
 
 /// [control]: the attitude control simulation (Section 5, Table 5).
 struct ControlConfig {
-  double kp_Nm = 5.0;        ///< [N*m] PD proportional gain, Eq. 53
-  double kd_Nms_rad = 5.0;   ///< [N*m*s/rad] PD derivative gain, Eq. 53
+  double kp_Nm = 5.0;       ///< [N*m] PD proportional gain, Eq. 53
+  double kd_Nms_rad = 5.0;  ///< [N*m*s/rad] PD derivative gain, Eq. 53
   /// [kg*m^2] J_r - J, the inertia error of the real spacecraft (Eq. 58)
-  Eigen::Matrix3d J_actual_offset_kgm2 = (Eigen::Matrix3d() << 0.03, 0.01, 0.02, 0.01, 0.03, 0.01, 0.02, 0.01, 0.03).finished();
+  Eigen::Matrix3d J_actual_offset_kgm2 =
+      (Eigen::Matrix3d() << 0.03, 0.01, 0.02, 0.01, 0.03, 0.01, 0.02, 0.01, 0.03).finished();
   /// [-] floor of det(AAᵀ) in A# (Eq. 55). Not given in the paper. 0.05 (det(AAᵀ) = 0.75 at θ0) was chosen from a
   /// sweep of the Table 5 run (README): smaller values drive large gimbal rates through the near-singular states and
   /// track worse; near singularity the feedforward then dominates, as Section 5.2 intends.

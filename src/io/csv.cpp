@@ -95,7 +95,8 @@ CsvTable parse_csv(std::string_view text, const std::string& source) {
   for (size_t r = 1; r < recs.size(); ++r) {
     if (recs[r].fields.size() != t.header.size())
       fail(source, recs[r].line, 1,
-           "row has " + std::to_string(recs[r].fields.size()) + " fields, the header " + std::to_string(t.header.size()));
+           "row has " + std::to_string(recs[r].fields.size()) + " fields, the header " +
+               std::to_string(t.header.size()));
     t.rows.push_back(std::move(recs[r].fields));
     t.row_lines.push_back(recs[r].line);
   }

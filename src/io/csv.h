@@ -12,10 +12,10 @@ namespace cmgatlas::io {
 /// A CSV table as text fields (RFC 4180: comma-separated, fields with a comma, quote or line break in double quotes,
 /// quotes doubled). Every row has as many fields as the header.
 struct CsvTable {
-  std::string source;                              ///< file name for messages
-  std::vector<std::string> header;                 ///< column names, unique
-  std::vector<std::vector<std::string>> rows;      ///< fields per row
-  std::vector<int> row_lines;                      ///< 1-based line of each row in the source
+  std::string source;                          ///< file name for messages
+  std::vector<std::string> header;             ///< column names, unique
+  std::vector<std::vector<std::string>> rows;  ///< fields per row
+  std::vector<int> row_lines;                  ///< 1-based line of each row in the source
 };
 
 /// Parses CSV text; throws InputError "SOURCE:LINE:COLUMN: rule" for an unterminated quote, a stray quote, a row with

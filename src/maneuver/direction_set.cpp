@@ -43,16 +43,16 @@ void make_latlong(DirectionSet& s, long step, const std::string& field) {
     const double lat = lat_deg * kDeg;
     const bool pole = i == 0 || i == s.lat_rows - 1;
     // Band area between lat ± step/2 (clipped at the poles), shared by the row's directions.
-    const double band = 2.0 * std::numbers::pi *
-                        (std::sin(std::min(lat + half, std::numbers::pi / 2)) -
-                         std::sin(std::max(lat - half, -std::numbers::pi / 2)));
+    const double band =
+        2.0 * std::numbers::pi *
+        (std::sin(std::min(lat + half, std::numbers::pi / 2)) - std::sin(std::max(lat - half, -std::numbers::pi / 2)));
     const int n = pole ? 1 : s.lon_cols;
     for (int j = 0; j < n; ++j) {
       const double lon_deg = pole ? 0.0 : j * static_cast<double>(step);
       const double lon = lon_deg * kDeg;
-      Eigen::Vector3d d = pole ? Eigen::Vector3d(0.0, 0.0, lat > 0 ? 1.0 : -1.0)
-                               : Eigen::Vector3d(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon),
-                                                 std::sin(lat));
+      Eigen::Vector3d d =
+          pole ? Eigen::Vector3d(0.0, 0.0, lat > 0 ? 1.0 : -1.0)
+               : Eigen::Vector3d(std::cos(lat) * std::cos(lon), std::cos(lat) * std::sin(lon), std::sin(lat));
       s.directions.push_back(d);
       s.area_weights.push_back(band / n / (4.0 * std::numbers::pi));
       s.cells.push_back(pole ? s.lon_cols : 1);
@@ -78,12 +78,13 @@ void make_fibonacci(DirectionSet& s, long n, const std::string& field) {
 void make_icosphere(DirectionSet& s, long level, const std::string& field) {
   s.kind = DirectionSet::Kind::kIcosphere;
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::Vector3d> v = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::Vector3d> v = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                                    {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
   for (auto& p : v) p.normalize();
-  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1}, {0, 1, 7}, {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
-                                       {11, 10, 2}, {10, 7, 6}, {7, 1, 8}, {3, 9, 4}, {3, 4, 2}, {3, 2, 6}, {3, 6, 8},
-                                       {3, 8, 9}, {4, 9, 5}, {2, 4, 11}, {6, 2, 10}, {8, 6, 7}, {9, 8, 1}};
+  std::vector<std::array<int, 3>> f = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
+                                       {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
+                                       {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
+                                       {4, 9, 5},  {2, 4, 11}, {6, 2, 10},  {8, 6, 7},  {9, 8, 1}};
   for (long l = 0; l < level; ++l) {
     std::map<std::pair<int, int>, int> mid;
     auto midpoint = [&](int a, int b) {
@@ -149,9 +150,12 @@ DirectionSet make_direction_set(const std::string& spec, const std::string& fiel
   const SetSpec p = parse_spec(spec, field);
   DirectionSet s;
   s.spec = spec;
-  if (p.kind == "latlong") make_latlong(s, p.arg, field);
-  else if (p.kind == "fibonacci") make_fibonacci(s, p.arg, field);
-  else make_icosphere(s, p.arg, field);
+  if (p.kind == "latlong")
+    make_latlong(s, p.arg, field);
+  else if (p.kind == "fibonacci")
+    make_fibonacci(s, p.arg, field);
+  else
+    make_icosphere(s, p.arg, field);
   return s;
 }
 

@@ -18,7 +18,7 @@ struct DirectionSet {
   std::vector<int> cells;                   ///< grid cells a direction stands for (latlong poles: 360/STEP); else 1
   std::vector<double> latitude_deg;         ///< latlong only (else empty)
   std::vector<double> longitude_deg;        ///< latlong only (else empty)
-  int lat_rows = 0, lon_cols = 0;  ///< latlong only: the cell grid
+  int lat_rows = 0, lon_cols = 0;           ///< latlong only: the cell grid
   /// icosphere only: its triangles, counter-clockwise seen from outside (other sets: triangulate by convex hull)
   std::vector<std::array<int, 3>> triangles;
 

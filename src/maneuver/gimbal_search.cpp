@@ -77,7 +77,7 @@ GimbalSearch::Result GimbalSearch::nearest_on_grid(const Eigen::Vector3d& h0) co
         if (rs == 1 && kk == 0.0) break;
         const double sk = rs == 0 ? kk : -kk;
         const double c1 = h2_half - sk * b, s1 = 0.5 * b + sk * h2;  // Eqs. 44–45
-        const double c3 = c1 - h2, s3 = b - s1;                       // Eq. 46
+        const double c3 = c1 - h2, s3 = b - s1;                      // Eq. 46
         const double m = std::min({m2, c1 * c0_[0] + s1 * s0_[0], c3 * c0_[2] + s3 * s0_[2]});
         if (m > best) best = m, best_k = k, best_b = 2 * bs + rs;
       }
@@ -107,8 +107,8 @@ double GimbalSearch::branch_cos_travel(const Eigen::Vector3d& h0, double c4, dou
     c1 = 0.5 * h2 - sk * b, s1 = 0.5 * b + sk * h2, c3 = c1 - h2, s3 = b - s1;
   }
   if (theta) *theta = Vector4d(std::atan2(s1, c1), std::atan2(s2, c2), std::atan2(s3, c3), std::atan2(s4, c4));
-  return std::min({c1 * c0_[0] + s1 * s0_[0], c2 * c0_[1] + s2 * s0_[1], c3 * c0_[2] + s3 * s0_[2],
-                   c4 * c0_[3] + s4 * s0_[3]});
+  return std::min(
+      {c1 * c0_[0] + s1 * s0_[0], c2 * c0_[1] + s2 * s0_[1], c3 * c0_[2] + s3 * s0_[2], c4 * c0_[3] + s4 * s0_[3]});
 }
 
 GimbalSearch::Result GimbalSearch::make_result(const Eigen::Vector3d& h0, double c4, double s4, int branch,
@@ -160,7 +160,8 @@ GimbalSearch::Result GimbalSearch::nearest_continuous(const Eigen::Vector3d& h0)
       if (f1 > b_val) b_val = f1, b_t = x1;
       if (f2 > b_val) b_val = f2, b_t = x2;
     }
-    if (b_val > best) best = b_val, best_theta4 = b_t, best_b = b, best_k = branches[b].index, best_refined = b_t != t_grid;
+    if (b_val > best)
+      best = b_val, best_theta4 = b_t, best_b = b, best_k = branches[b].index, best_refined = b_t != t_grid;
   }
   if (best_b < 0) return {};
   // Unrefined, the grid's own cos and sin: std::cos of the recomputed θ4 can round past a reachable edge.

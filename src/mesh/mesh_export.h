@@ -10,8 +10,8 @@ namespace cmgatlas {
 /// One written file and what reading it back found.
 struct ExportedFile {
   std::string path;
-  std::string format;  ///< "glb", "obj", "stl" or "ply"
-  int vertices = 0, faces = 0, parts = 0;               ///< written
+  std::string format;                                     ///< "glb", "obj", "stl" or "ply"
+  int vertices = 0, faces = 0, parts = 0;                 ///< written
   int read_vertices = 0, read_faces = 0, read_parts = 0;  ///< re-imported through assimp
   bool round_trip_ok = false;
   std::string message;  ///< what differed, if anything

@@ -3,15 +3,15 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
-#include <set>
 #include <memory>
+#include <set>
 #include <stdexcept>
 
-#include <assimp/Exporter.hpp>
-#include <assimp/Importer.hpp>
 #include <assimp/material.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+#include <assimp/Exporter.hpp>
+#include <assimp/Importer.hpp>
 
 #include "mesh/mesh_export.h"
 
@@ -98,7 +98,8 @@ std::string compare_triangles(const aiScene& s, const std::vector<std::array<flo
     for (unsigned f = 0; f < m.mNumFaces; ++f, ++t) {
       const aiFace& face = m.mFaces[f];
       if (t >= expected.size()) return "more faces than written";
-      if (face.mNumIndices != 3) return "face " + std::to_string(t) + " has " + std::to_string(face.mNumIndices) + " corners";
+      if (face.mNumIndices != 3)
+        return "face " + std::to_string(t) + " has " + std::to_string(face.mNumIndices) + " corners";
       for (int k = 0; k < 3; ++k) {
         if (face.mIndices[k] >= m.mNumVertices)
           return "face " + std::to_string(t) + " refers to vertex " + std::to_string(face.mIndices[k]) + " of " +
@@ -157,9 +158,10 @@ void reread_exported(const std::vector<MeshData>& parts, ExportedFile& f) {
   f.round_trip_ok = differs.empty() && f.read_faces == f.faces && (!exact_vertices || f.read_vertices == f.vertices) &&
                     (!with_parts || f.read_parts == f.parts);
   f.message = !differs.empty() ? "read back differs: " + differs
-              : f.round_trip_ok ? ""
-                                : "read back " + std::to_string(f.read_vertices) + " vertices, " +
-                                      std::to_string(f.read_faces) + " faces, " + std::to_string(f.read_parts) + " parts";
+              : f.round_trip_ok
+                  ? ""
+                  : "read back " + std::to_string(f.read_vertices) + " vertices, " + std::to_string(f.read_faces) +
+                        " faces, " + std::to_string(f.read_parts) + " parts";
 }
 
 std::vector<std::string> mesh_formats() { return {"glb", "obj", "stl", "ply"}; }

@@ -44,7 +44,8 @@ void write_ply(const std::vector<MeshData>& parts, const std::string& path) {
       put(out, static_cast<std::uint8_t>(p));
       for (int k = 0; k < 3; ++k) put(out, static_cast<float>(m.positions[i][k]));
       for (int k = 0; k < 3; ++k) put(out, static_cast<float>(i < m.normals.size() ? m.normals[i][k] : 0.0));
-      const std::array<std::uint8_t, 4> c = i < m.colors.size() ? m.colors[i] : std::array<std::uint8_t, 4>{255, 255, 255, 255};
+      const std::array<std::uint8_t, 4> c =
+          i < m.colors.size() ? m.colors[i] : std::array<std::uint8_t, 4>{255, 255, 255, 255};
       for (int k = 0; k < 4; ++k) put(out, c[k]);
       if (with_scalar) put(out, static_cast<float>(m.scalar[i]));
     }

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 
@@ -27,7 +27,8 @@ Eigen::Vector4d dopri5(const OmegaFn& omega, Eigen::Vector4d q, double len, doub
                                  {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656},
                                  {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}};
   static const double b5[7] = {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84, 0};
-  static const double b4[7] = {5179.0 / 57600, 0, 7571.0 / 16695, 393.0 / 640, -92097.0 / 339200, 187.0 / 2100, 1.0 / 40};
+  static const double b4[7] = {5179.0 / 57600, 0,       7571.0 / 16695, 393.0 / 640, -92097.0 / 339200,
+                               187.0 / 2100,   1.0 / 40};
   auto f = [&](double t, const Eigen::Vector4d& x) { return quaternion_rate(x, omega(t)); };
   double t = 0.0, h = std::min(len, 0.01);
   while (t < len) {
@@ -179,7 +180,8 @@ std::string verification_failure(const Verification& v, const OptimalOptions& o,
     return std::string(b);
   };
   if (!(v.final_attitude_error_rad <= o.attitude_tolerance_rad))
-    return "final attitude error " + fmt(v.final_attitude_error_rad * kDeg) + " deg > " + fmt(o.attitude_tolerance_rad * kDeg);
+    return "final attitude error " + fmt(v.final_attitude_error_rad * kDeg) + " deg > " +
+           fmt(o.attitude_tolerance_rad * kDeg);
   if (!(v.max_bound_violation <= o.bound_tolerance))
     return "bound violation " + fmt(v.max_bound_violation) + " > " + fmt(o.bound_tolerance);
   if (!(v.final_rate_rad_s <= o.final_rate_tolerance_rad_s))
@@ -231,7 +233,8 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     if (s >= 7) {  // beyond the time-scaled guesses: perturbed controls
       std::normal_distribution<double> noise(0.0, 0.3 * sc.gimbal_accel_max_rad_s2);
       for (auto& u : guess.accel_rad_s2)
-        for (int i = 0; i < 4; ++i) u[i] = std::clamp(u[i] + noise(rng), -sc.gimbal_accel_max_rad_s2, sc.gimbal_accel_max_rad_s2);
+        for (int i = 0; i < 4; ++i)
+          u[i] = std::clamp(u[i] + noise(rng), -sc.gimbal_accel_max_rad_s2, sc.gimbal_accel_max_rad_s2);
     }
     TimeOptimalProblem problem(setup, std::vector<double>(20 * opt.segments + 13));
     const std::vector<double> x0 = pack_trajectory(problem, guess, q_mid);
@@ -245,7 +248,8 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     r.verification = verify_trajectory(sc, axis, angle, r.trajectory, opt.final_gimbals);
     std::vector<double> g(seeded.num_constraints());
     seeded.constraints(sol.x.data(), g.data());
-    for (int i = 0; i < seeded.num_defect_rows(); ++i) r.verification.max_defect = std::max(r.verification.max_defect, std::abs(g[i]));
+    for (int i = 0; i < seeded.num_defect_rows(); ++i)
+      r.verification.max_defect = std::max(r.verification.max_defect, std::abs(g[i]));
     r.T_s = r.trajectory.T_s;
     r.iterations = sol.iterations;
     r.solver_status = std::string(to_string(sol.status));
@@ -253,7 +257,8 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     r.verification_message = verification_failure(r.verification, opt, sc.hw_Nms, opt.final_gimbals);
     const bool verified = r.verification_message.empty();
     r.status = verified ? OptimalStatus::kOk : OptimalStatus::kUnverified;
-    const bool better = verified ? (!have_verified || r.T_s < best.T_s) : (!have_verified && (!have_any || r.T_s < best.T_s));
+    const bool better =
+        verified ? (!have_verified || r.T_s < best.T_s) : (!have_verified && (!have_any || r.T_s < best.T_s));
     if (better) {
       const int starts = best.starts, total = best.total_iterations;
       const double T_approx = best.T_approx_s;

@@ -56,17 +56,17 @@ std::string_view to_string(OptimalStatus status);
 
 struct OptimalResult {
   OptimalStatus status = OptimalStatus::kFailed;
-  std::string solver_status;  ///< IPOPT's outcome for the kept start
+  std::string solver_status;         ///< IPOPT's outcome for the kept start
   std::string verification_message;  ///< why the kept start is unverified ("" when verified)
   FinalGimbals final_gimbals = FinalGimbals::kFree;
   PathConstraint path = PathConstraint::kFree;
-  double T_s = 0.0;         ///< [s] optimal time
-  double T_approx_s = 0.0;  ///< [s] approximate method (paper mode)
-  double ratio = 0.0;       ///< T / T_approx
-  int iterations = 0;       ///< IPOPT iterations of the kept start
-  int total_iterations = 0; ///< over all starts
-  int starts = 0;           ///< starts tried
-  int best_start = -1;      ///< index of the kept start
+  double T_s = 0.0;          ///< [s] optimal time
+  double T_approx_s = 0.0;   ///< [s] approximate method (paper mode)
+  double ratio = 0.0;        ///< T / T_approx
+  int iterations = 0;        ///< IPOPT iterations of the kept start
+  int total_iterations = 0;  ///< over all starts
+  int starts = 0;            ///< starts tried
+  int best_start = -1;       ///< index of the kept start
   double wall_time_s = 0.0;
   Verification verification;
   OptimalTrajectory trajectory;

@@ -35,13 +35,15 @@ ModifiedTrajectory modify_trajectory(const Spacecraft& sc, const Eigen::Vector3d
     const TimeOptimalProblem p(setup, pack_trajectory(layout, guess, q_mid));
     const NlpSolution sol = solve_nlp(p, so);
     out.iterations += sol.iterations;
-    if ((sol.status != SolveStatus::kConverged && sol.status != SolveStatus::kAcceptable) || sol.x.empty()) return false;
+    if ((sol.status != SolveStatus::kConverged && sol.status != SolveStatus::kAcceptable) || sol.x.empty())
+      return false;
     out.trajectory = unpack_trajectory(p, sol.x);
     out.rate_distance = sol.objective;
     out.verification = verify_trajectory(sc, axis, angle, out.trajectory, FinalGimbals::kInitial);
     std::vector<double> g(p.num_constraints());
     p.constraints(sol.x.data(), g.data());
-    for (int i = 0; i < p.num_defect_rows(); ++i) out.verification.max_defect = std::max(out.verification.max_defect, std::abs(g[i]));
+    for (int i = 0; i < p.num_defect_rows(); ++i)
+      out.verification.max_defect = std::max(out.verification.max_defect, std::abs(g[i]));
     out.T_s = T;
     return verification_failure(out.verification, accept, sc.hw_Nms, FinalGimbals::kInitial).empty();
   };

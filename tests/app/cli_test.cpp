@@ -3,16 +3,16 @@
 
 #include <cmath>
 #include <cstdio>
-#include <sstream>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
-#include "mesh/ply_reader.h"
 #include "app/cli_run.h"
+#include "mesh/ply_reader.h"
 #include "test_support.h"
 
 using cmgatlas::test::Run;
@@ -34,16 +34,20 @@ TEST_CASE("Bad input exits with status 2, names the field, and writes no output"
       {"map --grid hex:3 --out " + out_dir, "--grid"},
       {"map --grid latlong:7 --out " + out_dir, "--grid"},
       {"map --angles-deg 5,181 --out " + out_dir, "--angles-deg"},
-      {"map --config " + write_config("bad_j.toml", "[spacecraft]\nJ_kgm2 = [[1,0,0],[0,1,0],[0,0,-1]]\n") +
-           " --out " + out_dir, "spacecraft.J_kgm2"},
+      {"map --config " + write_config("bad_j.toml", "[spacecraft]\nJ_kgm2 = [[1,0,0],[0,1,0],[0,0,-1]]\n") + " --out " +
+           out_dir,
+       "spacecraft.J_kgm2"},
       {"map --config " + write_config("bad_hw.toml", "[spacecraft]\nhw_Nms = -1\n") + " --out " + out_dir,
        "spacecraft.hw_Nms"},
-      {"map --config " + write_config("bad_rate.toml", "[spacecraft]\ngimbal_rate_max_rad_s = 0\n") + " --out " + out_dir,
+      {"map --config " + write_config("bad_rate.toml", "[spacecraft]\ngimbal_rate_max_rad_s = 0\n") + " --out " +
+           out_dir,
        "spacecraft.gimbal_rate_max_rad_s"},
-      {"map --config " + write_config("bad_acc.toml", "[spacecraft]\ngimbal_accel_max_rad_s2 = 0\n") + " --out " + out_dir,
+      {"map --config " + write_config("bad_acc.toml", "[spacecraft]\ngimbal_accel_max_rad_s2 = 0\n") + " --out " +
+           out_dir,
        "spacecraft.gimbal_accel_max_rad_s2"},
       {"map --config " + write_config("bad_theta0.toml", "[spacecraft]\ntheta0_deg = [10, 20, 30, 40]\n") + " --out " +
-           out_dir, "spacecraft.theta0_deg"},
+           out_dir,
+       "spacecraft.theta0_deg"},
       {"map --config " + write_config("bad_key.toml", "[map]\ngrids = \"latlong:10\"\n") + " --out " + out_dir,
        "map.grids: unknown key"},
       {"map --config " + write_config("bad_toml.toml", "[map\n") + " --out " + out_dir, "malformed TOML"},
@@ -117,7 +121,8 @@ TEST_CASE("config --print gives a TOML that config --check reads back unchanged"
 }
 
 TEST_CASE("A time map from cmgatlas map becomes a mesh whose vertex radii equal the map's T") {
-  const std::string map_dir = std::string(CMGATLAS_TEST_TMP) + "/tm_map", mesh_dir = std::string(CMGATLAS_TEST_TMP) + "/tm_mesh";
+  const std::string map_dir = std::string(CMGATLAS_TEST_TMP) + "/tm_map",
+                    mesh_dir = std::string(CMGATLAS_TEST_TMP) + "/tm_mesh";
   std::filesystem::remove_all(map_dir);
   std::filesystem::remove_all(mesh_dir);
   REQUIRE(run("map --angles-deg 30 --grid fibonacci:200 --quiet --no-attitude --out " + map_dir).status == 0);
@@ -126,8 +131,8 @@ TEST_CASE("A time map from cmgatlas map becomes a mesh whose vertex radii equal 
   const auto j = nlohmann::json::parse(r.out);
   REQUIRE(j["meshes"].size() == 1);
   const auto& m = j["meshes"][0];
-  for (const char* k : {"name", "kind", "vertices", "faces", "is_closed", "is_outward", "self_intersects", "area", "volume",
-                        "volume_rel_error", "max_radial_rel_error", "files"})
+  for (const char* k : {"name", "kind", "vertices", "faces", "is_closed", "is_outward", "self_intersects", "area",
+                        "volume", "volume_rel_error", "max_radial_rel_error", "files"})
     CHECK_MESSAGE(m.contains(k), k);
   CHECK(m["kind"] == "timemap");
   CHECK(m["vertices"] == 200);
@@ -219,8 +224,9 @@ TEST_CASE("optimal --json carries the documented fields and a verified solution"
 TEST_CASE("A map with optimal columns gives approximate, optimal and ratio time maps") {
   const std::string base = std::string(CMGATLAS_TEST_TMP) + "/opt_mesh";
   std::filesystem::remove_all(base);
-  REQUIRE(run("map --grid latlong:90 --angles-deg 30 --optimal --starts 1 --nodes 16 --quiet --no-attitude --out " + base +
-              "/map").status == 0);
+  REQUIRE(run("map --grid latlong:90 --angles-deg 30 --optimal --starts 1 --nodes 16 --quiet --no-attitude --out " +
+              base + "/map")
+              .status == 0);
   const Run r = run("mesh timemap --map " + base + "/map --format ply --json --out " + base + "/mesh");
   REQUIRE(r.status == 0);
   const auto j = nlohmann::json::parse(r.out);
@@ -292,10 +298,11 @@ TEST_CASE("report --preset quick: valid self-contained HTML whose Table 3 equals
   // In headless Chromium (Debian's, installed by scripts/setup.sh) every image loads and every interactive view draws.
   REQUIRE(std::filesystem::exists("/usr/bin/chromium"));
   const std::string profile = dir + "/chromium-profile", dom = dir + "/dom.html";
-  const std::string chromium = "timeout 120 chromium --headless --no-sandbox --use-gl=swiftshader --enable-unsafe-swiftshader "
-                               "--no-first-run --disable-background-networking --disable-component-update --disable-sync "
-                               "--user-data-dir=" + profile + " --virtual-time-budget=8000 --dump-dom file://" + dir +
-                               "/index.html > " + dom + " 2>/dev/null";
+  const std::string chromium =
+      "timeout 120 chromium --headless --no-sandbox --use-gl=swiftshader --enable-unsafe-swiftshader "
+      "--no-first-run --disable-background-networking --disable-component-update --disable-sync "
+      "--user-data-dir=" +
+      profile + " --virtual-time-budget=8000 --dump-dom file://" + dir + "/index.html > " + dom + " 2>/dev/null";
   CHECK(std::system(chromium.c_str()) == 0);
   const std::string body = cmgatlas::test::read_text(dom);
   CHECK(body.find("data-images-ok=\"true\"") != std::string::npos);
@@ -313,12 +320,14 @@ TEST_CASE("report --baseline: an identical rerun passes, a perturbed value fails
   CHECK(same.status == 0);
   CHECK(same.out.find("regression") == std::string::npos);
   auto j = nlohmann::json::parse(cmgatlas::test::read_text(base + "/a/report.json"));
-  j["metrics"]["control.final_attitude_error_deg"]["value"] = j["metrics"]["control.final_attitude_error_deg"]["value"].get<double>() + 0.5;
+  j["metrics"]["control.final_attitude_error_deg"]["value"] =
+      j["metrics"]["control.final_attitude_error_deg"]["value"].get<double>() + 0.5;
   std::ofstream(base + "/a/report.json") << j.dump(2);
   const Run moved = run("report --preset quick --quiet --out " + base + "/c --baseline " + base + "/a");
   CHECK(moved.status == 1);
   CHECK(moved.out.find("regression: control.final_attitude_error_deg") != std::string::npos);
-  CHECK(cmgatlas::test::read_text(base + "/c/index.html").find("control.final_attitude_error_deg") != std::string::npos);
+  CHECK(cmgatlas::test::read_text(base + "/c/index.html").find("control.final_attitude_error_deg") !=
+        std::string::npos);
   CHECK(run("report --preset quick --baseline /nonexistent").status == 2);
 }
 
@@ -326,7 +335,8 @@ TEST_CASE("A failed stage is shown and counted, and the report still completes")
   const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/report_failure";
   std::filesystem::remove_all(dir);
   // Without the model-viewer script the interactive views cannot be built: that part fails, the rest is written.
-  const Run r = run("report --preset quick --quiet --out " + dir, "CMGATLAS_MODEL_VIEWER_JS=/nonexistent/model-viewer.js");
+  const Run r =
+      run("report --preset quick --quiet --out " + dir, "CMGATLAS_MODEL_VIEWER_JS=/nonexistent/model-viewer.js");
   REQUIRE(r.status == 0);
   CHECK(r.out.find("(1 failures)") != std::string::npos);
   const std::string html = cmgatlas::test::read_text(dir + "/index.html");

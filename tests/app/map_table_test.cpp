@@ -29,7 +29,8 @@ TEST_CASE("A map table reads back to the values written, digit for digit") {
   OptimalRun run;
   run.options.final_gimbals = FinalGimbals::kInitial;
   run.cells.resize(map.entries.size());
-  run.cells[1] = OptimalCell{OptimalStatus::kOk, "converged", 3.25, 3.5, 0.93, 12, 30, 3, 1, 0.4, 1e-6, 2e-9, 3e-9, 4e-9};
+  run.cells[1] =
+      OptimalCell{OptimalStatus::kOk, "converged", 3.25, 3.5, 0.93, 12, 30, 3, 1, 0.4, 1e-6, 2e-9, 3e-9, 4e-9};
   run.cells[2] = OptimalCell{OptimalStatus::kFailed, "no start converged, twice"};
   const std::string text = map_csv(map, &run);
   const MapTable t = parse_map_table(text, "map.csv");

@@ -87,8 +87,8 @@ void check_maneuver_times(Case& c, const Run& r, const std::map<std::string, dou
   const double he_ref = envelope_radius_reference(Ja, s.hw_Nms);
   c.check(std::abs(he - he_ref) <= 1e-6 * he_ref,
           "h_env is the envelope radius along J α̂: expected " + num(he_ref) + ", got " + num(he), r);
-  c.check(std::abs(v.at("omega_c_rad_s") - hm / Ja.norm()) <= 1e-6 * hm / Ja.norm(), "omega_c = h_mag / |J α̂| (Eq. 52)",
-          r);
+  c.check(std::abs(v.at("omega_c_rad_s") - hm / Ja.norm()) <= 1e-6 * hm / Ja.norm(),
+          "omega_c = h_mag / |J α̂| (Eq. 52)", r);
   c.check(T >= angle_deg * kDeg * Ja.norm() / he * (1 - 1e-9),
           "T_s >= φ |J α̂| / h_env: no eigen-axis turn is faster than the envelope allows", r);
   const double Tg_ref = drive_time_reference(v.at("gimbal_travel_rad"), s.rate_max_rad_s, s.accel_max_rad_s2);

@@ -60,8 +60,9 @@ TEST_CASE("mesh singular and mesh all hold for hw = 0.01 * 2^k, every format rea
   const std::string base = fresh_dir("crash_hw");
   for (const char* hw : kCrashHw) {
     CAPTURE(hw);
-    const std::string cfg = write_config("crash_hw/hw" + std::string(hw) + ".toml",
-                                         "[spacecraft]\nhw_Nms = " + std::string(hw) + "\n[map]\ngrid = \"latlong:45\"\n");
+    const std::string cfg =
+        write_config("crash_hw/hw" + std::string(hw) + ".toml",
+                     "[spacecraft]\nhw_Nms = " + std::string(hw) + "\n[map]\ngrid = \"latlong:45\"\n");
     for (const char* what : {"singular", "all"}) {
       CAPTURE(what);
       const std::string out = base + "/" + hw + "_" + what;
@@ -152,15 +153,17 @@ TEST_CASE("Bad input to report exits 2, names the field, and leaves nothing behi
   CHECK_FALSE(fs::exists(base + "/a"));
   CHECK(temporaries_beside(base + "/a").empty());
   fs::create_directories(base + "/old");
-  write_config("report_bad/old/report.json",
-               R"({"metrics": {"table3.approx.mean_T_s.5deg": {"value": "fast", "tolerance": 0.1, "relative": true}}})");
+  write_config(
+      "report_bad/old/report.json",
+      R"({"metrics": {"table3.approx.mean_T_s.5deg": {"value": "fast", "tolerance": 0.1, "relative": true}}})");
   const Run bl = run("report --preset quick --quiet --out " + base + "/b --baseline " + base + "/old");
   CHECK(bl.status == 2);
   CHECK(bl.err.find("metrics.table3.approx.mean_T_s.5deg.value: must be a finite number") != std::string::npos);
   CHECK_FALSE(fs::exists(base + "/b"));
-  write_config("report_bad/old/report.json", "{\"metrics\": {\"x\": {\"value\": 1, \"tolerance\": -1, \"relative\": false}}");
-  CHECK(run("report --preset quick --quiet --out " + base + "/b --baseline " + base + "/old").err.find("not valid JSON") !=
-        std::string::npos);
+  write_config("report_bad/old/report.json",
+               "{\"metrics\": {\"x\": {\"value\": 1, \"tolerance\": -1, \"relative\": false}}");
+  CHECK(run("report --preset quick --quiet --out " + base + "/b --baseline " + base + "/old")
+            .err.find("not valid JSON") != std::string::npos);
   write_config("report_bad/file", "not a folder");
   const Run notdir = run("report --preset quick --quiet --out " + base + "/file");
   CHECK(notdir.status == 2);
@@ -180,7 +183,8 @@ TEST_CASE("merge refuses malformed tables, other scenarios, other grids, duplica
   REQUIRE(run("map --grid latlong:90" + common + " --shard 1/2 --out " + base + "/s1").status == 0);
   REQUIRE(run("merge --out " + base + "/ok " + base + "/s0 " + base + "/s1").status == 0);
   const std::string hw = write_config("merge_bad/hw.toml", "[spacecraft]\nhw_Nms = 0.08\n");
-  REQUIRE(run("map --grid latlong:90" + common + " --config " + hw + " --shard 1/2 --out " + base + "/other").status == 0);
+  REQUIRE(run("map --grid latlong:90" + common + " --config " + hw + " --shard 1/2 --out " + base + "/other").status ==
+          0);
   REQUIRE(run("map --grid latlong:45" + common + " --shard 1/2 --out " + base + "/grid").status == 0);
   auto merge = [&](const std::string& shards) { return run("merge --out " + base + "/m " + shards); };
   const Run other = merge(base + "/s0 " + base + "/other");
@@ -204,7 +208,8 @@ TEST_CASE("merge refuses malformed tables, other scenarios, other grids, duplica
   CHECK(cell.status == 2);
   CHECK(cell.err.find("s1/map.csv:2:12 (T_s) = \"fast\": not a finite number") != std::string::npos);
   // The T_gimbal_s column (the 13th) dropped from the header and every row.
-  write_config("merge_bad/s1/map.csv", std::regex_replace(csv, std::regex("^((?:[^,\n]*,){12})[^,\n]*,", std::regex::multiline), "$1"));
+  write_config("merge_bad/s1/map.csv",
+               std::regex_replace(csv, std::regex("^((?:[^,\n]*,){12})[^,\n]*,", std::regex::multiline), "$1"));
   const Run col = merge(base + "/s0 " + base + "/s1");
   CHECK(col.status == 2);
   CHECK(col.err.find("s1/map.csv:1:13: column \"T_c_s\", expected \"T_gimbal_s\"") != std::string::npos);

@@ -66,7 +66,8 @@ TEST_CASE("Table 1 types and values on the axes and on the 2H/4H border") {
   CHECK(envelope_radius(b, hw).h_env_Nms == doctest::Approx(r_2h));
 }
 
-TEST_CASE("Eq. 19 as printed (ĥ2² + ĥ3³ ≤ ĥ1²) misclassifies directions that Eq. 20 and Table 1 place on the 4H sheet") {
+TEST_CASE(
+    "Eq. 19 as printed (ĥ2² + ĥ3³ ≤ ĥ1²) misclassifies directions that Eq. 20 and Table 1 place on the 4H sheet") {
   // Erratum: with the cube, ĥ = (0.6, 0, -0.8) satisfies the printed inequality (0 - 0.512 ≤ 0.36), although
   // ĥ1² = 0.36 < 1/2; the 2H formula there would give 2hw/0.6 > the true radius.
   const double hw = 1.0;

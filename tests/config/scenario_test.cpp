@@ -74,7 +74,8 @@ TEST_CASE("Bad values are rejected with the field, the value and the rule") {
     std::string must_mention;
   };
   const Case cases[] = {
-      {"[spacecraft]\nJ_kgm2 = [[1.0, 0.1, 0.0], [0.0, 1.2, 0.0], [0.0, 0.0, 1.5]]\n", "spacecraft.J_kgm2"},   // asymmetric
+      {"[spacecraft]\nJ_kgm2 = [[1.0, 0.1, 0.0], [0.0, 1.2, 0.0], [0.0, 0.0, 1.5]]\n",
+       "spacecraft.J_kgm2"},  // asymmetric
       {"[spacecraft]\nJ_kgm2 = [[1.0, 0.0, 0.0], [0.0, -1.2, 0.0], [0.0, 0.0, 1.5]]\n", "spacecraft.J_kgm2"},  // not PD
       {"[spacecraft]\nJ_kgm2 = [[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.5]]\n", "symmetric positive definite"},
       {"[spacecraft]\nhw_Nms = 0.0\n", "spacecraft.hw_Nms = 0.0: must be > 0"},

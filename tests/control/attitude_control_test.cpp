@@ -16,7 +16,6 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-
 Eigen::Matrix3d J_actual(const Spacecraft& sc) {  // Eq. 58
   return sc.J_kgm2 + (Eigen::Matrix3d() << 0.03, 0.01, 0.02, 0.01, 0.03, 0.01, 0.02, 0.01, 0.03).finished();
 }
@@ -48,8 +47,8 @@ TEST_CASE("Regulation from a small error converges for several axes (corrected s
   const Spacecraft sc = test::table5_spacecraft();
   ControlOptions o;
   o.settle_s = 15.0;
-  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1),
-                                      Eigen::Vector3d(1, -2, 0.5)}) {
+  for (const Eigen::Vector3d& axis :
+       {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(1, -2, 0.5)}) {
     const Quaternion q0 = quaternion_from_axis_angle(axis, 1.0 * kDeg);
     const ControlResult r = simulate_attitude_control(sc, J_actual(sc), hold(sc), Quaternion(0, 0, 0, 1), o, q0);
     CAPTURE(axis.transpose());
@@ -68,7 +67,8 @@ TEST_CASE("Eq. 53 with its printed sign is positive feedback: the same regulatio
   CHECK((r.diverged || r.final_attitude_error_rad > 10 * kDeg));
 }
 
-TEST_CASE("Table 5: tracking the modified reference reaches the target within 0.01° in 5 s, through a near-singular state") {
+TEST_CASE(
+    "Table 5: tracking the modified reference reaches the target within 0.01° in 5 s, through a near-singular state") {
   const Spacecraft sc = test::table5_spacecraft();
   const Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   const double angle = 30 * kDeg;
@@ -91,11 +91,13 @@ TEST_CASE("Table 5: tracking the modified reference reaches the target within 0.
   // No external torque (Eq. 3): the total momentum J_r ω + h_cmg(θ) stays zero along the whole run.
   double worst_momentum = 0.0;
   for (const ControlSample& s : mod.samples)
-    worst_momentum = std::max(worst_momentum, (J_actual(sc) * s.omega_rad_s + cmg_momentum(s.theta_rad, sc.hw_Nms)).norm());
+    worst_momentum =
+        std::max(worst_momentum, (J_actual(sc) * s.omega_rad_s + cmg_momentum(s.theta_rad, sc.hw_Nms)).norm());
   CHECK(worst_momentum < 1e-6 * sc.hw_Nms);
   // The approximate reference misses q_f by degrees, and so does the spacecraft that follows it.
   const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle);
-  const ControlResult app = simulate_attitude_control(sc, J_actual(sc), sample_reference(sc, ApproximateTrajectory(sc, e), o.dt_s), q_f, o);
+  const ControlResult app =
+      simulate_attitude_control(sc, J_actual(sc), sample_reference(sc, ApproximateTrajectory(sc, e), o.dt_s), q_f, o);
   MESSAGE("approximate: final " << app.final_attitude_error_rad / kDeg << " deg");
   CHECK(mod.final_attitude_error_rad < app.final_attitude_error_rad);
   CHECK(app.final_attitude_error_rad / kDeg > 0.5);

@@ -34,7 +34,8 @@ TEST_CASE("Malformed CSV is rejected with file, line and column") {
   CHECK(message_of("a,b\n1,2,3\n") == "t.csv:2:1: row has 3 fields, the header 2");
   CHECK(message_of("a,b\n1,\"2\n") == "t.csv:3:1: unterminated quoted field");
   CHECK(message_of("a,b\n1,x\"y\"\n") == "t.csv:2:4: a quote inside an unquoted field");
-  CHECK(message_of("a,b\n1,\"y\"z\n") == "t.csv:2:6: text after a closing quote (quote the whole field, double the quotes inside)");
+  CHECK(message_of("a,b\n1,\"y\"z\n") ==
+        "t.csv:2:6: text after a closing quote (quote the whole field, double the quotes inside)");
   CHECK(message_of("a,a\n") == "t.csv:1:2: column \"a\" appears twice in the header");
   CHECK(message_of("a,\n") == "t.csv:1:2: empty column name in the header");
   CHECK(message_of(std::string("a\n1\0", 5)) == "t.csv:2:2: NUL byte: not a text CSV");

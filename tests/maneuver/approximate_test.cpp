@@ -65,10 +65,10 @@ TEST_CASE("An estimate is self-consistent: Eqs. 30–33, the momentum of θc, an
     const double angle = test::uniform(1, 180) * kDeg;
     const ManeuverEstimate e = planner.estimate(axis, angle);
     REQUIRE(e.status == EstimateStatus::kOk);
-    CHECK(e.T_s == doctest::Approx(2 * e.T_gimbal_s + e.T_c_s));                     // Eq. 30
-    CHECK(e.T_c_s >= 0.0);                                                            // Eq. 31's condition
+    CHECK(e.T_s == doctest::Approx(2 * e.T_gimbal_s + e.T_c_s));                         // Eq. 30
+    CHECK(e.T_c_s >= 0.0);                                                               // Eq. 31's condition
     CHECK(e.omega_c_rad_s == doctest::Approx(e.h_mag_Nms / (sc.J_kgm2 * axis).norm()));  // Eq. 32
-    CHECK(e.T_s == doctest::Approx(e.T_gimbal_s + angle / e.omega_c_rad_s));          // Eq. 33
+    CHECK(e.T_s == doctest::Approx(e.T_gimbal_s + angle / e.omega_c_rad_s));             // Eq. 33
     CHECK(e.h_mag_Nms <= e.h_env_Nms);
     const Eigen::Vector3d h_expected = -e.h_mag_Nms * (sc.J_kgm2 * axis).normalized();
     CHECK((cmg_momentum(e.theta_c_rad, sc.hw_Nms) - h_expected).norm() < 1e-12);
@@ -114,8 +114,8 @@ TEST_CASE("A zero angle needs no time, and bigger angles take longer about the s
 TEST_CASE("Every gimbal solution either mode finds reproduces its momentum, on reach edges too (|h1| = 1)") {
   const Vector4d theta0 = Vector4d(30, -30, 30, -30) * (std::numbers::pi / 180.0);
   const GimbalSearch search(theta0, 100);
-  std::vector<Eigen::Vector3d> targets = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 0, 1}, {-2, 0, 0}, {0, 0, -4},
-                                          {-1, 1, 0}, {1, 0, 2}, {-1, 0, -1}, {2, 2, 0}};
+  std::vector<Eigen::Vector3d> targets = {{-1, 0, 0}, {1, 0, 0},  {0, -1, 0}, {0, 0, 1},   {-2, 0, 0},
+                                          {0, 0, -4}, {-1, 1, 0}, {1, 0, 2},  {-1, 0, -1}, {2, 2, 0}};
   for (int i = 0; i < 300; ++i) targets.push_back(test::random_unit_vector() * test::uniform(0.0, 3.0));
   int found = 0;
   for (const Eigen::Vector3d& h0 : targets) {

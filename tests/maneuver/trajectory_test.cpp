@@ -42,7 +42,8 @@ TEST_CASE("The Section 4.4 profile starts and ends at θ0, holds θc, and respec
     CHECK(worst_fd < 1e-5);  // θ̇ is the derivative of θ
     // The governing gimbal uses its bounds: the profile is time-optimal for the largest travel (Eq. 35).
     double peak_accel = 0.0;
-    for (int i = 0; i < n; ++i) peak_accel = std::max(peak_accel, tr.theta_accel_rad_s2(e.T_gimbal_s * i / n).cwiseAbs().maxCoeff());
+    for (int i = 0; i < n; ++i)
+      peak_accel = std::max(peak_accel, tr.theta_accel_rad_s2(e.T_gimbal_s * i / n).cwiseAbs().maxCoeff());
     CHECK(peak_accel == doctest::Approx(sc.gimbal_accel_max_rad_s2).epsilon(1e-9));
   }
 }
@@ -78,5 +79,6 @@ TEST_CASE("The attitude integration has converged, and the approximate trajector
     const double now = attitude_error_angle(hist.q[k], Quaternion(0, 0, 0, 1));
     REQUIRE(now >= before - 1e-12);
   }
-  CHECK(attitude_error_angle(hist.q.back(), Quaternion(0, 0, 0, 1)) / kDeg == doctest::Approx(30.0).epsilon(err_deg / 30.0));
+  CHECK(attitude_error_angle(hist.q.back(), Quaternion(0, 0, 0, 1)) / kDeg ==
+        doctest::Approx(30.0).epsilon(err_deg / 30.0));
 }

@@ -1,6 +1,6 @@
 #include <cstdio>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 
 #include <doctest/doctest.h>
@@ -8,8 +8,8 @@
 
 #include "mesh/mesh_cgal.h"
 #include "mesh/mesh_export.h"
-#include "mesh/surface_meshes.h"
 #include "mesh/ply_reader.h"
+#include "mesh/surface_meshes.h"
 #include "test_support.h"
 
 using namespace cmgatlas;
@@ -63,8 +63,8 @@ TEST_CASE("The re-read check finds a file that does not hold what was written") 
       const size_t v = bytes.find("\nv ") + 3;  // the first vertex's x
       bytes.replace(v, bytes.find(' ', v) - v, "0.5");
     } else {
-      const size_t v = bytes.find("end_header\n") + 11 + 1;  // the first vertex's x, after its part byte
-      bytes[v + 3] = static_cast<char>(bytes[v + 3] ^ 0x40);    // its float's sign and exponent
+      const size_t v = bytes.find("end_header\n") + 11 + 1;   // the first vertex's x, after its part byte
+      bytes[v + 3] = static_cast<char>(bytes[v + 3] ^ 0x40);  // its float's sign and exponent
     }
     std::ofstream(f.path, std::ios::binary | std::ios::trunc) << bytes;
     reread_exported(parts, f);
@@ -116,7 +116,8 @@ TEST_CASE("The PLY reads back right through an independent reader: positions, no
     REQUIRE(v.at("radius") == doctest::Approx(m.scalar[i]).epsilon(1e-6));
     REQUIRE(v.at("part") == 0);
   }
-  for (size_t f = 0; f < m.faces.size(); ++f) REQUIRE(d.faces[f] == std::vector<int>(m.faces[f].begin(), m.faces[f].end()));
+  for (size_t f = 0; f < m.faces.size(); ++f)
+    REQUIRE(d.faces[f] == std::vector<int>(m.faces[f].begin(), m.faces[f].end()));
 }
 
 TEST_CASE("The Khronos glTF-Validator reports 0 errors for every .glb") {

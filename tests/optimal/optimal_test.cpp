@@ -4,8 +4,8 @@
 #include <doctest/doctest.h>
 
 #include "maneuver/approximate.h"
-#include "optimal/double_integrator.h"
 #include "maneuver/trajectory.h"
+#include "optimal/double_integrator.h"
 #include "optimal/time_optimal.h"
 #include "optimal/trajectory_modification.h"
 #include "test_support.h"
