@@ -4,10 +4,10 @@
 #include <cstdint>
 #include <string_view>
 
-#include "app/map_table.h"
+#include "atlas/map_table.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   return cmgatlas::fuzz::read_or_reject(
-      data, size, "map.csv:", [](std::string_view text) { cmgatlas::app::parse_map_table(text, "map.csv"); });
+      data, size, "map.csv:", [](std::string_view text) { cmgatlas::atlas::parse_map_table(text, "map.csv"); });
 }

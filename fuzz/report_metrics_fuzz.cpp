@@ -4,11 +4,11 @@
 #include <cstdint>
 #include <string_view>
 
-#include "app/report_metrics.h"
+#include "atlas/report_metrics.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   return cmgatlas::fuzz::read_or_reject(data, size, "report.json: ", [](std::string_view text) {
-    cmgatlas::app::parse_report_metrics(text, "report.json");
+    cmgatlas::atlas::parse_report_metrics(text, "report.json");
   });
 }

@@ -60,33 +60,39 @@ target_include_directories(cmgatlas_optimal PRIVATE ${IPOPT_INCLUDE_DIRS})
 target_link_libraries(cmgatlas_optimal PRIVATE PkgConfig::IPOPT)
 
 embed_text_file(published_values_cpp "${PROJECT_SOURCE_DIR}/assets/paper/published_values.json" published_values_json)
+# The atlas layer: the pipeline's typed stages, shared by the CLI commands and the report.
+add_library(cmgatlas_atlas STATIC
+  atlas/child_process.cpp
+  atlas/map_output.cpp
+  atlas/map_table.cpp
+  atlas/optimal_map.cpp
+  atlas/report_folder.cpp
+  atlas/report_metrics.cpp
+  atlas/stage_runner.cpp
+  atlas/support.cpp
+  atlas/timemap_source.cpp
+  ${published_values_cpp})
+add_library(cmgatlas::atlas ALIAS cmgatlas_atlas)
+target_link_libraries(cmgatlas_atlas PUBLIC cmgatlas::io cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render cmgatlas::reports nlohmann_json::nlohmann_json)
+
 add_library(cmgatlas_app STATIC
   app/bench_command.cpp
-  app/child_process.cpp
   app/cli.cpp
   app/cli_support.cpp
   app/config_command.cpp
   app/envelope_command.cpp
   app/maneuver_command.cpp
   app/map_command.cpp
-  app/map_output.cpp
-  app/map_table.cpp
   app/merge_command.cpp
   app/mesh_command.cpp
   app/modify_command.cpp
   app/optimal_command.cpp
-  app/optimal_map.cpp
   app/plot_command.cpp
   app/render_command.cpp
   app/report_command.cpp
-  app/report_folder.cpp
-  app/report_metrics.cpp
-  app/simulate_command.cpp
-  app/stage_runner.cpp
-  app/timemap_source.cpp
-  ${published_values_cpp})
+  app/simulate_command.cpp)
 add_library(cmgatlas::app ALIAS cmgatlas_app)
-target_link_libraries(cmgatlas_app PUBLIC cmgatlas::io cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render cmgatlas::reports nlohmann_json::nlohmann_json cxxopts::cxxopts)
+target_link_libraries(cmgatlas_app PUBLIC cmgatlas::atlas cxxopts::cxxopts)
 
 # What the report's metadata names: the commit and the library versions, found at configure time.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}

@@ -12,9 +12,13 @@
 #include <cxxopts.hpp>
 
 #include "config/scenario.h"
+#include "atlas/support.h"
 #include "optimal/time_optimal.h"
 
 namespace cmgatlas::app {
+
+// The CLI is a client of the atlas layer.
+using namespace cmgatlas::atlas;
 
 /// "X,Y,Z" -> vector; throws InputError naming `field`.
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& field);
@@ -28,28 +32,14 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 /// The scenario from --config (validated) or the built-in preset.
 Scenario load_scenario(const std::optional<std::string>& config_path, const std::string& preset = "table2");
 
-/// The paper's published values (assets/paper/published_values.json, embedded at build time).
-const nlohmann::json& published_values();
-/// Table 3's approximate mean [s] for an angle, if the paper lists it.
-std::optional<double> paper_approx_mean_s(double angle_deg);
-/// Table 4's approximate time per direction [s] for an angle, if the paper lists it.
-std::optional<double> paper_approx_time_s(double angle_deg);
 
 /// The optimal-solve flags shared by `optimal` and `map --optimal`, and their parsed options.
 void add_optimal_options(cxxopts::Options& options);
 OptimalOptions optimal_options_from(const cxxopts::ParseResult& r);
 
-/// The CPU model name from /proc/cpuinfo, or "unknown".
-std::string cpu_model();
 
-/// The shortest decimal text that reads back to exactly v (std::to_chars), for CSV and records.
-std::string shortest(double v);
 
-/// A number for JSON: null when absent.
-nlohmann::json opt(const std::optional<double>& v);
 
-/// Writes `content` to `path` through a temporary file and a rename, so a reader never sees half a file.
-void write_file_atomically(const std::string& path, const std::string& content);
 
 /// Writes "cmgatlas: MESSAGE" to stderr and returns 1: a command that finished without the result it was asked for
 /// says why (README, exit statuses).

@@ -3,9 +3,9 @@
 
 #include "app/cli_support.h"
 #include "app/commands.h"
-#include "app/map_output.h"
-#include "app/map_table.h"
-#include "app/optimal_map.h"
+#include "atlas/map_output.h"
+#include "atlas/map_table.h"
+#include "atlas/optimal_map.h"
 #include "app/options.h"
 #include "cmg/input_error.h"
 #include "maneuver/maneuver_map.h"

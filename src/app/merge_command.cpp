@@ -7,8 +7,8 @@
 
 #include "app/cli_support.h"
 #include "app/commands.h"
-#include "app/map_output.h"
-#include "app/map_table.h"
+#include "atlas/map_output.h"
+#include "atlas/map_table.h"
 #include "app/options.h"
 #include "cmg/input_error.h"
 

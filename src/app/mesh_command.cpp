@@ -9,7 +9,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "app/timemap_source.h"
+#include "atlas/timemap_source.h"
 #include "cmg/envelope.h"
 #include "cmg/input_error.h"
 #include "maneuver/maneuver_map.h"

@@ -6,7 +6,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "app/timemap_source.h"
+#include "atlas/timemap_source.h"
 #include "cmg/input_error.h"
 #include "io/csv.h"
 #include "render/plot2d.h"

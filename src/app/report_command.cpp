@@ -14,9 +14,9 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "app/report_folder.h"
-#include "app/report_metrics.h"
-#include "app/stage_runner.h"
+#include "atlas/report_folder.h"
+#include "atlas/report_metrics.h"
+#include "atlas/stage_runner.h"
 #include "cmg/input_error.h"
 #include "reports/report_model.h"
 

@@ -2,13 +2,13 @@
 
 #include <doctest/doctest.h>
 
-#include "app/map_table.h"
+#include "atlas/map_table.h"
 #include "cmg/input_error.h"
 #include "maneuver/maneuver_map.h"
 #include "test_support.h"
 
 using namespace cmgatlas;
-using namespace cmgatlas::app;
+using namespace cmgatlas::atlas;
 
 namespace {
 

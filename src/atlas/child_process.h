@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 
 /// What the report's stage processes and the optimal map's worker processes share.
 
@@ -20,4 +20,4 @@ std::string read_all(int fd);
 /// waitpid(pid) retried after signals; the raw wait status.
 int wait_for(pid_t pid);
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

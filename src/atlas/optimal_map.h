@@ -8,7 +8,7 @@
 #include "maneuver/maneuver_map.h"
 #include "optimal/time_optimal.h"
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 
 /// What a map keeps of one optimal solve (the trajectory itself is not kept).
 struct OptimalCell {
@@ -32,4 +32,4 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& spacecraft
 std::string serialize_cell(const OptimalCell& c);
 OptimalCell deserialize_cell(const std::string& line);
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

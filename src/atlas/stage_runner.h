@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 
 /// How one pipeline stage went.
 struct StageRecord {
@@ -39,4 +39,4 @@ class StageRunner {
   std::vector<StageRecord> records_;
 };
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

@@ -1,4 +1,4 @@
-#include "app/child_process.h"
+#include "atlas/child_process.h"
 
 #include <signal.h>
 #include <sys/prctl.h>
@@ -7,7 +7,7 @@
 
 #include <cerrno>
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 
 void die_with_parent() { prctl(PR_SET_PDEATHSIG, SIGKILL); }
 
@@ -40,4 +40,4 @@ int wait_for(pid_t pid) {
   return status;
 }
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

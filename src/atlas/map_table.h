@@ -5,10 +5,10 @@
 #include <string_view>
 #include <vector>
 
-#include "app/map_output.h"
+#include "atlas/map_output.h"
 #include "maneuver/maneuver_map.h"
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 
 /// The map table (map.csv): its one schema, written by `map` and `merge`, read by `merge`, `mesh --map`, `render
 /// --map`, `plot --map` and the report. The header is the schema: a reader accepts exactly the columns the writer
@@ -47,4 +47,4 @@ MapTable parse_map_table(std::string_view text, const std::string& source, bool 
 /// Reads DIR/map.csv (see parse_map_table); a missing file is an InputError naming `field` (e.g. "--map").
 MapTable read_map_table(const std::string& dir, const std::string& field, bool allow_empty = false);
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

@@ -6,7 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 
 /// report.json, the numbers a nightly run compares: its one schema, written by `report` and read by `--baseline`.
 
@@ -28,4 +28,4 @@ std::map<std::string, Metric> parse_report_metrics(std::string_view text, const 
 /// The metrics of DIR/report.json; `field` (e.g. "--baseline") names the flag in messages.
 std::map<std::string, Metric> read_report_metrics(const std::string& dir, const std::string& field);
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

@@ -1,7 +1,7 @@
-#include "app/optimal_map.h"
+#include "atlas/optimal_map.h"
 
-#include "app/child_process.h"
-#include "app/cli_support.h"
+#include "atlas/child_process.h"
+#include "atlas/support.h"
 
 #include <poll.h>
 #include <sys/wait.h>
@@ -13,7 +13,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 
 OptimalCell optimal_cell(const OptimalResult& r) {
   OptimalCell c;
@@ -153,4 +153,4 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
   return out;
 }
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

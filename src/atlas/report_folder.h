@@ -2,7 +2,7 @@
 
 #include <filesystem>
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 
 /// The folder a report is built in and how it is put in place:
 /// - a lock (OUT.lock, an fcntl lock that dies with the process) so that a second run into the same --out stops at
@@ -30,4 +30,4 @@ class ReportFolder {
   bool committed_ = false;
 };
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

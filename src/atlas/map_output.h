@@ -5,11 +5,11 @@
 
 #include <nlohmann/json.hpp>
 
-#include "app/optimal_map.h"
+#include "atlas/optimal_map.h"
 #include "config/scenario.h"
 #include "maneuver/maneuver_map.h"
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 
 /// The optimal part of a map run.
 struct OptimalRun {
@@ -35,4 +35,4 @@ std::string provenance_hash(const nlohmann::json& provenance);
 /// Table 4 too.
 void print_map_table(const ManeuverMap& map, const OptimalRun* optimal, std::ostream& out);
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

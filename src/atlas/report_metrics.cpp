@@ -1,4 +1,4 @@
-#include "app/report_metrics.h"
+#include "atlas/report_metrics.h"
 
 #include <cmath>
 #include <filesystem>
@@ -6,7 +6,7 @@
 #include "cmg/input_error.h"
 #include "io/text_file.h"
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 
 nlohmann::json report_metrics_json(const std::string& preset, const std::map<std::string, Metric>& metrics) {
   nlohmann::json j = {{"preset", preset}, {"metrics", nlohmann::json::object()}};
@@ -44,4 +44,4 @@ std::map<std::string, Metric> read_report_metrics(const std::string& dir, const 
   return parse_report_metrics(*text, path);
 }
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

@@ -1,4 +1,4 @@
-#include "app/timemap_source.h"
+#include "atlas/timemap_source.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,12 +7,12 @@
 #include <map>
 #include <sstream>
 
-#include "app/cli_support.h"
-#include "app/map_table.h"
+#include "atlas/support.h"
+#include "atlas/map_table.h"
 #include "cmg/input_error.h"
 #include "maneuver/maneuver_map.h"
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 namespace {
 
 void push(TimemapSeries& s, const Eigen::Vector3d& direction, double v, std::optional<double> latitude_deg,
@@ -122,4 +122,4 @@ std::string latlong_grid_csv(const TimemapSeries& s) {
   return o.str();
 }
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

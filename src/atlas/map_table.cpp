@@ -1,15 +1,15 @@
-#include "app/map_table.h"
+#include "atlas/map_table.h"
 
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 
-#include "app/cli_support.h"
+#include "atlas/support.h"
 #include "cmg/input_error.h"
 #include "io/csv.h"
 #include "io/text_file.h"
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
@@ -262,4 +262,4 @@ MapTable read_map_table(const std::string& dir, const std::string& field, bool a
   return parse_map_table(*text, path, allow_empty);
 }
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

@@ -1,6 +1,6 @@
-#include "app/stage_runner.h"
+#include "atlas/stage_runner.h"
 
-#include "app/child_process.h"
+#include "atlas/child_process.h"
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -14,7 +14,7 @@
 
 #include "cmg/input_error.h"
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 namespace {
 
 // The child: runs the body and sends "STATUS\nMESSAGE_LENGTH\nMESSAGE" then the captured output.
@@ -118,4 +118,4 @@ int StageRunner::failed_count() const {
   return n;
 }
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

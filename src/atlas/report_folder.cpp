@@ -1,4 +1,4 @@
-#include "app/report_folder.h"
+#include "atlas/report_folder.h"
 
 #include <fcntl.h>
 #include <stdio.h>
@@ -11,7 +11,7 @@
 
 #include "cmg/input_error.h"
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 namespace {
 
 // Takes the lock on `path` (creating it); returns the fd, or -1 with the holder's pid in *holder.
@@ -85,4 +85,4 @@ void ReportFolder::commit() {
   committed_ = true;
 }
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

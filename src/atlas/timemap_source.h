@@ -10,7 +10,7 @@
 #include "config/scenario.h"
 #include "mesh/colormap.h"
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 
 /// Values over the successful directions of one angle.
 struct TimemapSeries {
@@ -42,4 +42,4 @@ ColorRange timemap_range(const TimemapSlice& slice, const std::string& kind);
 /// The latitude × longitude grid of values for 2-D heat maps (a row per latitude; the poles fill their row).
 std::string latlong_grid_csv(const TimemapSeries& series);
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

@@ -1,13 +1,13 @@
-#include "app/map_output.h"
+#include "atlas/map_output.h"
 
 #include <charconv>
 #include <cstdint>
 #include <cstdio>
 #include <numbers>
 
-#include "app/cli_support.h"
+#include "atlas/support.h"
 
-namespace cmgatlas::app {
+namespace cmgatlas::atlas {
 namespace {
 
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
@@ -242,4 +242,4 @@ void print_map_table(const ManeuverMap& map, const OptimalRun* optimal, std::ost
       << "; area-mean: weighted by each direction's share of the sphere.\n";
 }
 
-}  // namespace cmgatlas::app
+}  // namespace cmgatlas::atlas

@@ -1,0 +1,63 @@
+#include "atlas/support.h"
+
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace cmgatlas::embedded {
+std::string_view published_values_json();
+}
+
+namespace cmgatlas::atlas {
+
+const nlohmann::json& published_values() {
+  static const nlohmann::json j = nlohmann::json::parse(embedded::published_values_json());
+  return j;
+}
+
+std::optional<double> paper_approx_mean_s(double angle_deg) {
+  for (const auto& row : published_values()["table3_maneuver_time"])
+    if (std::abs(row["angle_deg"].get<double>() - angle_deg) < 1e-9) return row["approx_mean_s"].get<double>();
+  return std::nullopt;
+}
+
+std::optional<double> paper_approx_time_s(double angle_deg) {
+  for (const auto& row : published_values()["table4_computation_time_per_direction_s"]["rows"])
+    if (std::abs(row["angle_deg"].get<double>() - angle_deg) < 1e-9) return row["approx_s"].get<double>();
+  return std::nullopt;
+}
+
+std::string cpu_model() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
+  return "unknown";
+}
+
+std::string shortest(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+void write_file_atomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    out << content;
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace cmgatlas::atlas

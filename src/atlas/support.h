@@ -1,0 +1,31 @@
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace cmgatlas::atlas {
+
+/// The paper's published values (assets/paper/published_values.json, embedded at build time).
+const nlohmann::json& published_values();
+
+/// Table 3's approximate mean [s] for an angle, if the paper lists it.
+std::optional<double> paper_approx_mean_s(double angle_deg);
+
+/// Table 4's approximate time per direction [s] for an angle, if the paper lists it.
+std::optional<double> paper_approx_time_s(double angle_deg);
+
+/// The CPU model name from /proc/cpuinfo, or "unknown".
+std::string cpu_model();
+
+/// The shortest decimal text that reads back to exactly v (std::to_chars), for CSV and records.
+std::string shortest(double v);
+
+/// A number for JSON: null when absent.
+nlohmann::json opt(const std::optional<double>& v);
+
+/// Writes `content` to `path` through a temporary file and a rename, so a reader never sees half a file.
+void write_file_atomically(const std::string& path, const std::string& content);
+
+}  // namespace cmgatlas::atlas
