@@ -10,7 +10,8 @@ struct ReportFigure {
   std::string id, title, caption, image;
   std::vector<std::string> data_files;  ///< CSV behind it
   std::vector<std::string> mesh_files;  ///< .glb, .ply, ... for 3-D figures
-  std::string interactive_glb_base64 = {};  ///< when set: an interactive view of this GLB (model-viewer, bundled locally)
+  /// When set: an interactive view of this GLB (model-viewer, bundled locally).
+  std::string interactive_glb_base64 = {};
 };
 
 /// A table: header and rows of text cells, already formatted; `note` says how the numbers were sampled.
@@ -30,17 +31,23 @@ struct ReportSection {
 /// Everything the writers print; they compute nothing.
 struct ReportModel {
   std::string title;
-  std::string model_viewer_script;  ///< relative path of the bundled model-viewer script, or "" for no interactive views
+  /// Relative path of the bundled model-viewer script, or "" for no interactive views.
+  std::string model_viewer_script;
   std::vector<ReportSection> sections;
   std::vector<std::pair<std::string, std::string>> metadata;  ///< (key, value)
-  std::vector<std::string> failures;                           ///< failed stages and solves, shown in the report
+  std::vector<std::string> failures;                          ///< failed stages and solves, shown in the report
 };
 
 /// index.html: one self-contained page (inline CSS, no network URL), every figure linked to its data and meshes.
 std::string report_html(const ReportModel& model);
 
-/// A table as CSV and as a LaTeX booktabs tabular.
+/// A table as CSV (RFC 4180, io::csv_line): the header line, then one line per row.
 std::string table_csv(const ReportTable& table);
+
+/// A table as a LaTeX `table` float for pdflatex: title as \caption (id as its \label{tab:ID}), header and rows as a
+/// booktabs tabular (first column left, the others right), note in small type below. Every character of the text is
+/// escaped (\ { } $ & # ^ _ % ~ < > | [ ] *; line breaks become spaces). The including document needs
+/// \usepackage{booktabs}.
 std::string table_latex(const ReportTable& table);
 
 }  // namespace cmgatlas::reports

@@ -1,5 +1,8 @@
+#include <algorithm>
+#include <cctype>
 #include <string>
 
+#include "io/csv.h"
 #include "reports/report_model.h"
 
 namespace cmgatlas::reports {
@@ -9,26 +12,103 @@ std::string esc(const std::string& s) {
   std::string o;
   for (char c : s) {
     switch (c) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      default: o += c;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      default:
+        o += c;
     }
   }
   return o;
 }
 
-std::string latex_escape(const std::string& s) {
+// Text that pdflatex typesets as written in any text-mode place (cell, caption, note) with the default OT1 encoding.
+// Brackets and stars are braced: after \\ or a booktabs rule, "[" would open an optional length and "*" would be
+// taken as \\*. < > | are OT1 slots for inverted punctuation and an em dash, so they get their text commands.
+// Control characters (line breaks, tabs) become spaces: a blank line would end the paragraph inside a cell.
+std::string latex_text(const std::string& s) {
   std::string o;
   for (char c : s) {
-    if (c == '%' || c == '&' || c == '_' || c == '#' || c == '$') o += '\\';
-    o += c;
+    switch (c) {
+      case '\\':
+        o += "\\textbackslash{}";
+        break;
+      case '{':
+        o += "\\{";
+        break;
+      case '}':
+        o += "\\}";
+        break;
+      case '$':
+        o += "\\$";
+        break;
+      case '&':
+        o += "\\&";
+        break;
+      case '#':
+        o += "\\#";
+        break;
+      case '_':
+        o += "\\_";
+        break;
+      case '%':
+        o += "\\%";
+        break;
+      case '^':
+        o += "\\textasciicircum{}";
+        break;
+      case '~':
+        o += "\\textasciitilde{}";
+        break;
+      case '<':
+        o += "\\textless{}";
+        break;
+      case '>':
+        o += "\\textgreater{}";
+        break;
+      case '|':
+        o += "\\textbar{}";
+        break;
+      case '[':
+        o += "{[}";
+        break;
+      case ']':
+        o += "{]}";
+        break;
+      case '*':
+        o += "{*}";
+        break;
+      default:
+        o += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? ' ' : c;
+    }
   }
   return o;
 }
 
-constexpr const char* kStyle = R"(body{font-family:"DejaVu Sans",sans-serif;max-width:72rem;margin:2rem auto;padding:0 1rem;color:#1a1a1a;line-height:1.45}
+// A \label key: letters, digits and - : . only (other characters can be active or end the name).
+std::string latex_label(const std::string& id) {
+  std::string o;
+  for (char c : id) o += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == ':' || c == '.' ? c : '-';
+  return o;
+}
+
+std::string latex_row(const std::vector<std::string>& cells) {
+  std::string s;
+  for (size_t i = 0; i < cells.size(); ++i) s += (i ? " & " : "") + latex_text(cells[i]);
+  return s + " \\\\\n";
+}
+
+constexpr const char* kStyle =
+    R"(body{font-family:"DejaVu Sans",sans-serif;max-width:72rem;margin:2rem auto;padding:0 1rem;color:#1a1a1a;line-height:1.45}
 h1{font-size:1.6rem}h2{font-size:1.25rem;border-bottom:1px solid #ccc;padding-bottom:.2rem;margin-top:2rem}
 table{border-collapse:collapse;margin:.8rem 0;font-variant-numeric:tabular-nums}th,td{padding:.25rem .6rem;text-align:right}
 th{border-bottom:2px solid #333}tr:last-child td{border-bottom:2px solid #333}td:first-child,th:first-child{text-align:left}
@@ -40,7 +120,8 @@ figcaption{font-size:.9rem}.mv{width:100%;height:22rem;background:#f4f4f4}.note{
 std::string report_html(const ReportModel& m) {
   const std::string short_title = m.title.size() > 60 ? m.title.substr(0, m.title.find(':')) + " report" : m.title;
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + esc(short_title) +
-                  "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n<h1>" + esc(m.title) + "</h1>\n<nav><ul>\n";
+                  "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n<h1>" + esc(m.title) +
+                  "</h1>\n<nav><ul>\n";
   for (const ReportSection& s : m.sections) h += "<li><a href=\"#" + esc(s.id) + "\">" + esc(s.title) + "</a></li>\n";
   h += "<li><a href=\"#failures\">Failures</a></li>\n<li><a href=\"#metadata\">Run metadata</a></li>\n</ul></nav>\n";
   for (const ReportSection& s : m.sections) {
@@ -61,10 +142,9 @@ std::string report_html(const ReportModel& m) {
     for (const ReportFigure& f : s.figures) {
       h += "<figure id=\"" + esc(f.id) + "\">\n<img src=\"" + esc(f.image) + "\" alt=\"" + esc(f.title) + "\">\n";
       if (!f.interactive_glb_base64.empty() && !m.model_viewer_script.empty())
-        h += "<model-viewer class=\"mv\" src=\"data:model/gltf-binary;base64," + f.interactive_glb_base64 + "\" alt=\"" +
-             esc(f.title) + " (interactive)\" loading=\"eager\" camera-controls></model-viewer>\n";
-      h += "<figcaption>" +
-           esc(f.title) + (f.caption.empty() ? "" : ". " + esc(f.caption));
+        h += "<model-viewer class=\"mv\" src=\"data:model/gltf-binary;base64," + f.interactive_glb_base64 +
+             "\" alt=\"" + esc(f.title) + " (interactive)\" loading=\"eager\" camera-controls></model-viewer>\n";
+      h += "<figcaption>" + esc(f.title) + (f.caption.empty() ? "" : ". " + esc(f.caption));
       for (const std::string& d : f.data_files) h += " <a href=\"" + esc(d) + "\">data</a>";
       for (const std::string& d : f.mesh_files) {
         const auto dot = d.rfind('.');
@@ -75,8 +155,9 @@ std::string report_html(const ReportModel& m) {
     h += "</section>\n";
   }
   h += "<section id=\"failures\">\n<h2>Failures</h2>\n";
-  if (m.failures.empty()) h += "<p>No stage or solve failed.</p>\n";
-  else {
+  if (m.failures.empty()) {
+    h += "<p>No stage or solve failed.</p>\n";
+  } else {
     h += "<p class=\"failures\">" + std::to_string(m.failures.size()) + " failed:</p>\n<ul class=\"failures\">\n";
     for (const std::string& f : m.failures) h += "<li>" + esc(f) + "</li>\n";
     h += "</ul>\n";
@@ -93,7 +174,8 @@ std::string report_html(const ReportModel& m) {
        "    document.body.setAttribute('data-views-loaded', String(loaded)); }); });\n"
        "  window.addEventListener('load', function () {\n"
        "    var imgs = Array.prototype.slice.call(document.images);\n"
-       "    document.body.setAttribute('data-images-ok', String(imgs.every(function (i) { return i.complete && i.naturalWidth > 0; })));\n"
+       "    document.body.setAttribute('data-images-ok', String(imgs.every(function (i) {"
+       " return i.complete && i.naturalWidth > 0; })));\n"
        "  });\n"
        "})();\n</script>\n";
   if (!m.model_viewer_script.empty()) h += "<script src=\"" + esc(m.model_viewer_script) + "\"></script>\n";
@@ -102,26 +184,25 @@ std::string report_html(const ReportModel& m) {
 }
 
 std::string table_csv(const ReportTable& t) {
-  auto cell = [](const std::string& c) { return c.find_first_of(",\"") == std::string::npos ? c : "\"" + c + "\""; };
-  std::string s;
-  for (size_t i = 0; i < t.header.size(); ++i) s += (i ? "," : "") + cell(t.header[i]);
-  s += "\n";
-  for (const auto& row : t.rows) {
-    for (size_t i = 0; i < row.size(); ++i) s += (i ? "," : "") + cell(row[i]);
-    s += "\n";
-  }
+  std::string s = io::csv_line(t.header);
+  for (const auto& row : t.rows) s += io::csv_line(row);
   return s;
 }
 
 std::string table_latex(const ReportTable& t) {
-  std::string s = "% " + latex_escape(t.title) + "\n\\begin{tabular}{l" + std::string(t.header.size() - 1, 'r') + "}\n\\toprule\n";
-  for (size_t i = 0; i < t.header.size(); ++i) s += (i ? " & " : "") + latex_escape(t.header[i]);
-  s += " \\\\\n\\midrule\n";
-  for (const auto& row : t.rows) {
-    for (size_t i = 0; i < row.size(); ++i) s += (i ? " & " : "") + latex_escape(row[i]);
-    s += " \\\\\n";
+  size_t columns = std::max<size_t>(t.header.size(), 1);
+  for (const auto& row : t.rows) columns = std::max(columns, row.size());
+  std::string s = "% Needs \\usepackage{booktabs}.\n\\begin{table}[htbp]\n\\centering\n";
+  if (!t.title.empty()) {
+    s += "\\caption{" + latex_text(t.title) + "}\n";
+    if (!t.id.empty()) s += "\\label{tab:" + latex_label(t.id) + "}\n";
   }
-  return s + "\\bottomrule\n\\end{tabular}\n";
+  s += "\\begin{tabular}{l" + std::string(columns - 1, 'r') + "}\n\\toprule\n";
+  if (!t.header.empty()) s += latex_row(t.header) + "\\midrule\n";
+  for (const auto& row : t.rows) s += latex_row(row);
+  s += "\\bottomrule\n\\end{tabular}\n";
+  if (!t.note.empty()) s += "\n\\smallskip\n{\\footnotesize " + latex_text(t.note) + "\\par}\n";
+  return s + "\\end{table}\n";
 }
 
 }  // namespace cmgatlas::reports

@@ -15,6 +15,8 @@ packages=(
   libosmesa6-dev libimgui-dev libpng-dev fonts-dejavu-core libplplot-dev plplot-driver-cairo chromium
   # The sanitizer and fuzz build of scripts/test.sh; llvm-14 has the symbolizer for its reports.
   clang-14 libclang-rt-14-dev libfuzzer-14-dev llvm-14
+  # The report-writer tests: pdflatex with booktabs compiles the LaTeX tables; Python's csv module reads the CSV back.
+  texlive-latex-base texlive-latex-recommended python3
 )
 
 # Node runs the glTF validator in the tests; Debian's nodejs and npm unless a Node is already there.

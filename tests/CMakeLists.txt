@@ -36,6 +36,9 @@ cmgatlas_test(control_tests
 cmgatlas_test(render_tests
   SOURCES render/camera_test.cpp render/figure_test.cpp render/plot2d_test.cpp
   LIBS cmgatlas::render)
+cmgatlas_test(reports_tests
+  SOURCES reports/report_writers_test.cpp
+  LIBS cmgatlas::reports nlohmann_json::nlohmann_json)
 cmgatlas_test(io_tests
   SOURCES io/csv_test.cpp
   LIBS cmgatlas::io)
