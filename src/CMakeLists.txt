@@ -19,9 +19,14 @@ add_library(cmgatlas_maneuver STATIC
 add_library(cmgatlas::maneuver ALIAS cmgatlas_maneuver)
 target_link_libraries(cmgatlas_maneuver PUBLIC cmgatlas::cmg PRIVATE Threads::Threads)
 
-add_library(cmgatlas_io STATIC io/csv.cpp io/text_file.cpp)
+add_library(cmgatlas_io STATIC io/base64.cpp io/csv.cpp io/text_file.cpp)
 add_library(cmgatlas::io ALIAS cmgatlas_io)
 target_include_directories(cmgatlas_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# libb64 (Debian's libb64-dev) ships neither a CMake config nor a pkg-config file.
+find_path(B64_INCLUDE_DIR b64/cencode.h REQUIRED)
+find_library(B64_LIBRARY b64 REQUIRED)
+target_include_directories(cmgatlas_io PRIVATE ${B64_INCLUDE_DIR})
+target_link_libraries(cmgatlas_io PRIVATE ${B64_LIBRARY})
 
 add_library(cmgatlas_control STATIC control/attitude_control.cpp)
 add_library(cmgatlas::control ALIAS cmgatlas_control)

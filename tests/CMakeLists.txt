@@ -40,7 +40,7 @@ cmgatlas_test(reports_tests
   SOURCES reports/report_writers_test.cpp
   LIBS cmgatlas::reports nlohmann_json::nlohmann_json)
 cmgatlas_test(io_tests
-  SOURCES io/csv_test.cpp
+  SOURCES io/base64_test.cpp io/csv_test.cpp
   LIBS cmgatlas::io)
 cmgatlas_test(app_unit_tests
   SOURCES app/map_table_test.cpp

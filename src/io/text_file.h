@@ -5,7 +5,7 @@
 
 namespace cmgatlas::io {
 
-/// The whole file as bytes, or nullopt when it cannot be opened.
+/// The whole file as bytes, or nullopt when it cannot be opened or read (a directory, a read error).
 std::optional<std::string> read_text_file(const std::string& path);
 
 }  // namespace cmgatlas::io
