@@ -44,6 +44,16 @@ find_package(PkgConfig REQUIRED)
 
 include(cmake/embed.cmake)
 
+# cmgatlas::version: the header <cmgatlas/version.h> with cmgatlas::kVersion, generated from project(VERSION) into the
+# build tree, for `cmgatlas --version` and the report metadata.
+if(NOT PROJECT_VERSION MATCHES "^[0-9]+\\.[0-9]+\\.[0-9]+$")
+  message(FATAL_ERROR "project(cmgatlas VERSION ${PROJECT_VERSION}): expected MAJOR.MINOR.PATCH")
+endif()
+configure_file(cmake/version.h.in "${PROJECT_BINARY_DIR}/generated/cmgatlas/version.h" @ONLY)
+add_library(cmgatlas_version INTERFACE)
+add_library(cmgatlas::version ALIAS cmgatlas_version)
+target_include_directories(cmgatlas_version INTERFACE "${PROJECT_BINARY_DIR}/generated")
+
 # Before the dependencies: CGAL's CMake config declares BUILD_TESTING with a default of OFF.
 include(CTest)
 
