@@ -17,6 +17,8 @@ packages=(
   clang-14 libclang-rt-14-dev libfuzzer-14-dev llvm-14
   # The report-writer tests: pdflatex with booktabs compiles the LaTeX tables; Python's csv module reads the CSV back.
   texlive-latex-base texlive-latex-recommended python3
+  # scripts/check_format.sh: the C++ files a commit changed against .clang-format.
+  clang-format-14
 )
 
 # Node runs the glTF validator in the tests; Debian's nodejs and npm unless a Node is already there.
