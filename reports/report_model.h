@@ -36,6 +36,8 @@ struct ReportModel {
   std::vector<ReportSection> sections;
   std::vector<std::pair<std::string, std::string>> metadata;  ///< (key, value)
   std::vector<std::string> failures;                          ///< failed stages and solves, shown in the report
+  /// Relative path of the timings script (window.cmgatlasTimings: wall times, Table 4), shown by index.html, or "".
+  std::string timings_script;
 };
 
 /// index.html: one self-contained page (inline CSS, no network URL), every figure linked to its data and meshes.

@@ -115,6 +115,26 @@ th{border-bottom:2px solid #333}tr:last-child td{border-bottom:2px solid #333}td
 figure{display:inline-block;margin:.6rem;vertical-align:top;max-width:34rem}figure img{max-width:100%;border:1px solid #ddd}
 figcaption{font-size:.9rem}.mv{width:100%;height:22rem;background:#f4f4f4}.note{font-size:.85rem;color:#555}.failures{color:#a00}code{font-size:.9rem})";
 
+// Draws window.cmgatlasTimings (timings.js) as tables: Table 4 and the stages' wall times.
+constexpr const char* kTimingsScript = R"(<script>
+(function () {
+  var t = window.cmgatlasTimings, box = document.getElementById('timings-tables');
+  if (!t || !box) return;
+  function table(title, header, rows) {
+    var el = document.createElement('table'), cap = el.createCaption(), head = el.createTHead().insertRow();
+    cap.textContent = title;
+    header.forEach(function (h) { var th = document.createElement('th'); th.textContent = h; head.appendChild(th); });
+    var body = el.createTBody();
+    rows.forEach(function (r) { var tr = body.insertRow(); r.forEach(function (c) { tr.insertCell().textContent = c; }); });
+    box.appendChild(el);
+  }
+  table(t.table4.title, t.table4.header, t.table4.rows);
+  table('Stages (total ' + t.total_wall_time_s.toFixed(1) + ' s)', ['stage', 'status', 'wall time [s]'],
+        t.stages.map(function (s) { return [s.stage, s.status, s.wall_time_s === null ? '-' : s.wall_time_s.toFixed(2)]; }));
+})();
+</script>
+)";
+
 }  // namespace
 
 std::string report_html(const ReportModel& m) {
@@ -123,7 +143,9 @@ std::string report_html(const ReportModel& m) {
                   "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n<h1>" + esc(m.title) +
                   "</h1>\n<nav><ul>\n";
   for (const ReportSection& s : m.sections) h += "<li><a href=\"#" + esc(s.id) + "\">" + esc(s.title) + "</a></li>\n";
-  h += "<li><a href=\"#failures\">Failures</a></li>\n<li><a href=\"#metadata\">Run metadata</a></li>\n</ul></nav>\n";
+  h += "<li><a href=\"#failures\">Failures</a></li>\n";
+  if (!m.timings_script.empty()) h += "<li><a href=\"#timings\">Timings</a></li>\n";
+  h += "<li><a href=\"#metadata\">Run metadata</a></li>\n</ul></nav>\n";
   for (const ReportSection& s : m.sections) {
     h += "<section id=\"" + esc(s.id) + "\">\n<h2>" + esc(s.title) + "</h2>\n";
     for (const std::string& p : s.paragraphs) h += "<p>" + esc(p) + "</p>\n";
@@ -162,7 +184,14 @@ std::string report_html(const ReportModel& m) {
     for (const std::string& f : m.failures) h += "<li>" + esc(f) + "</li>\n";
     h += "</ul>\n";
   }
-  h += "</section>\n<section id=\"metadata\">\n<h2>Run metadata</h2>\n<table>\n<tbody>\n";
+  h += "</section>\n";
+  if (!m.timings_script.empty())
+    h += "<section id=\"timings\">\n<h2>Timings</h2>\n<p class=\"note\">Wall times of this run, from <a href=\"" +
+         esc(m.timings_script) +
+         "\">" + esc(m.timings_script) +
+         "</a>: they differ from run to run, and every other file of this folder is the same for the same inputs.</p>"
+         "\n<div id=\"timings-tables\"></div>\n</section>\n";
+  h += "<section id=\"metadata\">\n<h2>Run metadata</h2>\n<table>\n<tbody>\n";
   for (const auto& [k, v] : m.metadata) h += "<tr><td>" + esc(k) + "</td><td><code>" + esc(v) + "</code></td></tr>\n";
   h += "</tbody>\n</table>\n</section>\n";
   // Marks for headless checks: every image decoded, every interactive view loaded (listeners set before the viewer's
@@ -178,6 +207,7 @@ std::string report_html(const ReportModel& m) {
        " return i.complete && i.naturalWidth > 0; })));\n"
        "  });\n"
        "})();\n</script>\n";
+  if (!m.timings_script.empty()) h += "<script src=\"" + esc(m.timings_script) + "\"></script>\n" + kTimingsScript;
   if (!m.model_viewer_script.empty()) h += "<script src=\"" + esc(m.model_viewer_script) + "\"></script>\n";
   h += "</body>\n</html>\n";
   return h;

@@ -68,17 +68,26 @@ embed_text_file(published_values_cpp "${PROJECT_SOURCE_DIR}/assets/paper/publish
 # The atlas layer: the pipeline's typed stages, shared by the CLI commands and the report.
 add_library(cmgatlas_atlas STATIC
   atlas/child_process.cpp
+  atlas/figures.cpp
   atlas/map_output.cpp
   atlas/map_table.cpp
+  atlas/maps.cpp
+  atlas/meshes.cpp
+  atlas/modification.cpp
   atlas/optimal_map.cpp
+  atlas/report_figures.cpp
   atlas/report_folder.cpp
   atlas/report_metrics.cpp
+  atlas/report_model_builder.cpp
+  atlas/report_pipeline.cpp
+  atlas/report_text.cpp
+  atlas/simulation.cpp
   atlas/stage_runner.cpp
   atlas/support.cpp
   atlas/timemap_source.cpp
   ${published_values_cpp})
 add_library(cmgatlas::atlas ALIAS cmgatlas_atlas)
-target_link_libraries(cmgatlas_atlas PUBLIC cmgatlas::io cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render cmgatlas::reports nlohmann_json::nlohmann_json)
+target_link_libraries(cmgatlas_atlas PUBLIC cmgatlas::io cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render cmgatlas::reports cmgatlas::version nlohmann_json::nlohmann_json)
 
 add_library(cmgatlas_app STATIC
   app/bench_command.cpp
@@ -106,7 +115,7 @@ if(NOT CMGATLAS_GIT_COMMIT)
   set(CMGATLAS_GIT_COMMIT unknown)
 endif()
 set(CMGATLAS_LIBRARY_VERSIONS "Eigen ${Eigen3_VERSION}, CGAL ${CGAL_VERSION}, assimp ${assimp_VERSION}, IPOPT ${IPOPT_VERSION}, toml++ ${tomlplusplus_VERSION}, nlohmann_json ${nlohmann_json_VERSION}")
-set_source_files_properties(app/report_command.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(atlas/report_model_builder.cpp atlas/report_text.cpp PROPERTIES COMPILE_DEFINITIONS
   "CMGATLAS_GIT_COMMIT=\"${CMGATLAS_GIT_COMMIT}\";CMGATLAS_LIBRARY_VERSIONS=\"${CMGATLAS_LIBRARY_VERSIONS}\";CMGATLAS_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
 add_executable(cmgatlas app/main.cpp)

@@ -8,10 +8,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <mutex>
 #include <sstream>
 
+#include "atlas/maps.h"
 #include "cmg/input_error.h"
 
 namespace cmgatlas::app {
@@ -109,9 +111,49 @@ std::pair<int, int> parse_shard(const std::string& text, const std::string& fiel
   return {k, n};
 }
 
-int failure_status(const std::string& message) {
+int failure_status(const std::string& message, int status) {
   std::fprintf(stderr, "cmgatlas: %s\n", message.c_str());
-  return 1;
+  return status;
+}
+
+std::string flag_message(const std::string& message, const std::vector<std::pair<std::string, std::string>>& fields) {
+  for (const auto& [name, flag] : fields)
+    if (message.rfind(name, 0) == 0 && message.size() > name.size() &&
+        (message[name.size()] == ' ' || message[name.size()] == ':'))
+      return flag + message.substr(name.size());
+  return message;
+}
+
+std::string fixed_text(double v, int decimals) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(decimals) << v;
+  return o.str();
+}
+
+std::vector<atlas::TimemapSlice> timemap_slices_for(const cxxopts::ParseResult& r, const Scenario& s) {
+  if (r.count("map")) return atlas::read_timemap_slices(r["map"].as<std::string>());
+  atlas::MapRequest q = atlas::map_request(s);
+  q.with_attitude = false;
+  return atlas::timemap_slices(atlas::compute_map(q));
+}
+
+atlas::ProgressFn ProgressBars::callback() {
+  return [this](const std::string& label, size_t done, size_t total) {
+    static std::mutex m;
+    std::lock_guard<std::mutex> lock(m);
+    if (label != label_) {
+      if (current_) current_->finish();
+      current_ = std::make_unique<Progress>(label, quiet_);
+      label_ = label;
+    }
+    current_->update(done, total);
+  };
+}
+
+void ProgressBars::finish() {
+  if (current_) current_->finish();
+  current_.reset();
+  label_.clear();
 }
 
 }  // namespace cmgatlas::app

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -11,8 +12,10 @@
 
 #include <cxxopts.hpp>
 
+#include "cmg/input_error.h"
 #include "config/scenario.h"
 #include "atlas/support.h"
+#include "atlas/timemap_source.h"
 #include "optimal/time_optimal.h"
 
 namespace cmgatlas::app {
@@ -41,9 +44,30 @@ OptimalOptions optimal_options_from(const cxxopts::ParseResult& r);
 
 
 
-/// Writes "cmgatlas: MESSAGE" to stderr and returns 1: a command that finished without the result it was asked for
-/// says why (README, exit statuses).
-int failure_status(const std::string& message);
+/// Writes "cmgatlas: MESSAGE" to stderr and returns `status`: a command that finished without the result it was
+/// asked for says why (README, exit statuses).
+int failure_status(const std::string& message, int status = 1);
+
+/// The message with a leading library name from `fields` replaced by its flag.
+std::string flag_message(const std::string& message, const std::vector<std::pair<std::string, std::string>>& fields);
+
+/// `f()`, with the library's name of a quantity in an InputError replaced by the CLI's flag for it: the atlas layer
+/// says "map.grid = x: ...", the map command "--grid = x: ...". `fields` maps library names to flags.
+template <class F>
+auto with_flags(const std::vector<std::pair<std::string, std::string>>& fields, F f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    throw InputError(flag_message(e.what(), fields));
+  }
+}
+template <class F>
+auto with_flag(const std::string& flag, F f) -> decltype(f()) {
+  return with_flags({{flag.substr(2), flag}}, f);
+}
+
+/// `v` with `decimals` digits after the point.
+std::string fixed_text(double v, int decimals);
 
 /// True when stderr is a terminal (progress bars) rather than a log.
 bool stderr_is_terminal();
@@ -61,6 +85,23 @@ class Progress {
   double last_s_ = -1.0;
   int last_decile_ = -1;
   bool finished_ = false;
+};
+
+/// The time-map slices of --map DIR (a user's map folder), or of the scenario's approximate map computed now.
+std::vector<atlas::TimemapSlice> timemap_slices_for(const cxxopts::ParseResult& r, const Scenario& scenario);
+
+/// Progress of the atlas layer's labelled stages: one Progress per label, the previous finished when the label
+/// changes.
+class ProgressBars {
+ public:
+  explicit ProgressBars(bool quiet) : quiet_(quiet) {}
+  atlas::ProgressFn callback();
+  void finish();
+
+ private:
+  bool quiet_;
+  std::string label_;
+  std::unique_ptr<Progress> current_;
 };
 
 }  // namespace cmgatlas::app

@@ -3,9 +3,7 @@
 
 #include "app/cli_support.h"
 #include "app/commands.h"
-#include "atlas/map_output.h"
-#include "atlas/map_table.h"
-#include "atlas/optimal_map.h"
+#include "atlas/maps.h"
 #include "app/options.h"
 #include "cmg/input_error.h"
 #include "maneuver/maneuver_map.h"
@@ -33,51 +31,37 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("help")) return out << options.help(), 0;
   Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
   if (r.count("angles-deg")) s.map.angles_deg = parse_number_list(r["angles-deg"].as<std::string>(), "--angles-deg");
-  validate_map_angles_deg(s.map.angles_deg, r.count("angles-deg") ? "--angles-deg" : "map.angles_deg");
   if (r.count("grid")) s.map.grid = r["grid"].as<std::string>();
-  const DirectionSet set = make_direction_set(s.map.grid, "--grid");
-  MapOptions mo;
-  mo.approximate.mode = r.count("mode") ? parse_mode(r["mode"].as<std::string>(), "--mode") : s.maneuver.mode;
-  mo.threads = r["threads"].as<int>();
-  if (mo.threads < 0 || mo.threads > 1024)
-    throw InputError("--threads = " + std::to_string(mo.threads) + ": must be in [0, 1024]");
-  mo.with_attitude_error = !r.count("no-attitude");
-  std::tie(mo.shard_index, mo.shard_count) = parse_shard(r["shard"].as<std::string>(), "--shard");
-
-  const bool with_optimal = r.count("optimal") > 0;
-  OptimalRun optimal;
-  if (with_optimal) {
-    optimal.options = optimal_options_from(r);
-    optimal.jobs = r["jobs"].as<int>();
-    if (optimal.jobs < 1 || optimal.jobs > 256)
-      throw InputError("--jobs = " + std::to_string(optimal.jobs) + ": must be in [1, 256]");
+  if (r.count("mode")) s.maneuver.mode = parse_mode(r["mode"].as<std::string>(), "--mode");
+  MapRequest q = map_request(s);
+  q.threads = r["threads"].as<int>();
+  if (q.threads < 0 || q.threads > 1024)
+    throw InputError("--threads = " + std::to_string(q.threads) + ": must be in [0, 1024]");
+  q.with_attitude = !r.count("no-attitude");
+  std::tie(q.shard_index, q.shard_count) = parse_shard(r["shard"].as<std::string>(), "--shard");
+  if (r.count("optimal")) {
+    q.optimal = optimal_options_from(r);
+    q.jobs = r["jobs"].as<int>();
+    if (q.jobs < 1 || q.jobs > 256) throw InputError("--jobs = " + std::to_string(q.jobs) + ": must be in [1, 256]");
   }
   const std::filesystem::path dir = r["out"].as<std::string>();
   if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir))
     throw InputError("--out = " + dir.string() + ": exists and is not a folder");
-
-  Progress progress("map " + s.map.grid, r.count("quiet") > 0);
-  mo.progress = [&](size_t done, size_t total) { progress.update(done, total); };
-  const ManeuverMap map = maneuver_time_map(to_spacecraft(s.spacecraft), set, s.map.angles_deg, mo);
-  progress.finish();
-  if (with_optimal) {
-    Progress p2("optimal " + s.map.grid, r.count("quiet") > 0);
-    optimal.cells = optimal_map(to_spacecraft(s.spacecraft), map, optimal.options, optimal.jobs,
-                                [&](size_t done, size_t total) { p2.update(done, total); });
-    p2.finish();
-  }
-  const OptimalRun* opt_run = with_optimal ? &optimal : nullptr;
-
-  std::filesystem::create_directories(dir);
-  write_file_atomically((dir / "map.csv").string(), map_csv(map, opt_run));
-  nlohmann::json summary = map_summary_json(map, opt_run);
-  summary["provenance"] = map_provenance(s.spacecraft, map, mo.with_attitude_error, opt_run);
-  summary["provenance_hash"] = provenance_hash(summary["provenance"]);
-  write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");
+  ProgressBars bars(r.count("quiet") > 0);
+  q.progress = bars.callback();
+  std::vector<std::pair<std::string, std::string>> flags = {{"map.grid", r.count("grid") ? "--grid" : "map.grid"}};
+  if (r.count("angles-deg")) flags.push_back({"map.angles_deg", "--angles-deg"});
+  with_flags(flags, [&] {
+    validate_map_angles_deg(q.angles_deg, "map.angles_deg");
+    validate_direction_set_spec(q.grid, "map.grid");  // before any work
+  });
+  const MapRun run = compute_map(q);
+  bars.finish();
+  write_map_folder(run, dir);
   if (r.count("json")) {
-    out << summary.dump(2) << "\n";
+    out << map_summary(run).dump(2) << "\n";
   } else {
-    print_map_table(map, opt_run, out);
+    print_map_table(run.map, run.optimal ? &*run.optimal : nullptr, out);
     out << "wrote " << (dir / "map.csv").string() << " and " << (dir / "summary.json").string() << "\n";
   }
   return 0;

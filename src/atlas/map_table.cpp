@@ -65,7 +65,7 @@ const std::vector<std::string>& optimal_columns() {
 
 std::string opt_text(const std::optional<double>& v) { return v ? shortest(*v) : std::string(); }
 
-void append_estimate(std::vector<std::string>& f, const MapEntry& m) {
+void append_estimate(std::vector<std::string>& f, const MapEntry& m, bool with_times) {
   const ManeuverEstimate& e = m.estimate;
   const bool ok = e.status == EstimateStatus::kOk;
   f.push_back(std::string(to_string(e.status)));
@@ -77,10 +77,11 @@ void append_estimate(std::vector<std::string>& f, const MapEntry& m) {
   f.push_back(m.final_attitude_error_rad ? shortest(*m.final_attitude_error_rad * kRadToDeg) : "");
   f.push_back(opt_text(e.T_paper_mode_s));
   f.push_back(std::to_string(e.evaluations));
-  f.push_back(shortest(m.wall_time_s));
+  f.push_back(with_times ? shortest(m.wall_time_s) : "");
 }
 
-void append_optimal(std::vector<std::string>& f, const OptimalRun& run, const std::optional<OptimalCell>& c) {
+void append_optimal(std::vector<std::string>& f, const OptimalRun& run, const std::optional<OptimalCell>& c,
+                    bool with_times) {
   f.push_back(std::string(to_string(run.options.final_gimbals)));
   f.push_back(std::string(to_string(run.options.path)));
   if (!c) {
@@ -97,7 +98,7 @@ void append_optimal(std::vector<std::string>& f, const OptimalRun& run, const st
   for (double v :
        {c->final_attitude_error_rad * kRadToDeg, c->max_bound_violation, c->max_defect, c->final_momentum_Nms})
     f.push_back(solved ? shortest(v) : "");
-  f.push_back(shortest(c->wall_time_s));
+  f.push_back(with_times ? shortest(c->wall_time_s) : "");
 }
 
 // The radians whose conversion to degrees, as the writer does it, gives back exactly `deg`, so that a map read back
@@ -133,7 +134,7 @@ void read_estimate(const io::CsvReader& in, size_t r, MapTableRow& row) {
   e.gimbal_travel_rad = num("gimbal_travel_rad");
   e.T_paper_mode_s = in.optional_number(r, in.column("T_paper_mode_s"));
   e.evaluations = static_cast<int>(in.integer(r, in.column("evaluations"), 0, 1'000'000'000));
-  row.entry.wall_time_s = in.number(r, in.column("wall_time_s"));
+  row.entry.wall_time_s = in.optional_number(r, in.column("wall_time_s")).value_or(0.0);
   if (const auto err = in.optional_number(r, in.column("final_attitude_error_deg")))
     row.entry.final_attitude_error_rad = rad_from_deg(*err);
 }
@@ -159,7 +160,7 @@ std::optional<OptimalCell> read_optimal(const io::CsvReader& in, size_t r) {
   c.max_bound_violation = num("optimal_max_bound_violation");
   c.max_defect = num("optimal_max_defect");
   c.final_momentum_Nms = num("optimal_final_momentum_Nms");
-  c.wall_time_s = in.number(r, in.column("optimal_wall_time_s"));
+  c.wall_time_s = in.optional_number(r, in.column("optimal_wall_time_s")).value_or(0.0);
   return c;
 }
 
@@ -201,7 +202,8 @@ MapTableRow read_row(const io::CsvReader& in, size_t r, bool with_optimal) {
 
 }  // namespace
 
-std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal) {
+std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal, Times times) {
+  const bool with_times = times == Times::kWith;
   const DirectionSet& set = map.directions;
   const bool latlong = set.kind == DirectionSet::Kind::kLatLong;
   std::vector<std::string> header = base_columns();
@@ -221,8 +223,8 @@ std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal) {
                                     shortest(set.area_weights[d]),
                                     shortest(map.angles_deg[a]),
                                     std::string(to_string(map.mode))};
-      append_estimate(f, map.at(a, d));
-      if (optimal) append_optimal(f, *optimal, optimal->cells[a * set.directions.size() + d]);
+      append_estimate(f, map.at(a, d), with_times);
+      if (optimal) append_optimal(f, *optimal, optimal->cells[a * set.directions.size() + d], with_times);
       s += io::csv_line(f);
     }
   }

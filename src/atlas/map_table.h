@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "atlas/map_output.h"
+#include "atlas/support.h"
 #include "maneuver/maneuver_map.h"
 
 namespace cmgatlas::atlas {
@@ -14,8 +15,9 @@ namespace cmgatlas::atlas {
 /// --map`, `plot --map` and the report. The header is the schema: a reader accepts exactly the columns the writer
 /// writes (with or without the optimal columns) and names file, line and column for anything else.
 
-/// The CSV text: one row per (angle, direction) of the map's shard. Fields that a failed row lacks are empty.
-std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal = nullptr);
+/// The CSV text: one row per (angle, direction) of the map's shard. Fields that a failed row lacks are empty, and so
+/// are the wall times without `Times::kWith` (a reader takes an empty wall time as 0).
+std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal = nullptr, Times times = Times::kWith);
 
 /// One row of a map table, typed.
 struct MapTableRow {

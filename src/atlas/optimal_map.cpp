@@ -4,10 +4,13 @@
 #include "atlas/support.h"
 
 #include <poll.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstring>
 #include <charconv>
 #include <numbers>
 #include <sstream>
@@ -59,7 +62,8 @@ OptimalCell deserialize_cell(const std::string& line) {
 
 std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const ManeuverMap& map,
                                                     const OptimalOptions& options, int jobs,
-                                                    const std::function<void(size_t, size_t)>& progress) {
+                                                    const std::function<void(size_t, size_t)>& progress,
+                                                    bool inject_fault) {
   const size_t n_dir = map.directions.directions.size();
   std::vector<size_t> items;  // entry indices, in order
   for (size_t a = 0; a < map.angles_deg.size(); ++a)
@@ -77,13 +81,7 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
     }
   };
   size_t done = 0;
-  if (jobs <= 1) {
-    for (size_t e : items) {
-      out[e] = solve(e);
-      if (progress) progress(++done, items.size());
-    }
-    return out;
-  }
+  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<size_t>(items.size(), 1))));
   // Worker j solves items j, j + jobs, ... and writes "entry record\n" lines to its pipe.
   std::vector<int> fds;
   std::vector<pid_t> pids;
@@ -94,6 +92,7 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
     if (pid < 0) throw std::runtime_error("fork failed");
     if (pid == 0) {
       die_with_parent();
+      if (inject_fault) raise(SIGSEGV);
       close(p[0]);
       for (size_t i = static_cast<size_t>(j); i < items.size(); i += static_cast<size_t>(jobs))
         write_all_or_exit(p[1], std::to_string(items[i]) + " " + serialize_cell(solve(items[i])) + "\n");
@@ -151,6 +150,17 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
   for (size_t i = 0; i < items.size(); ++i)
     if (!out[items[i]]) out[items[i]] = OptimalCell{OptimalStatus::kFailed, lost[i % pids.size()]};
   return out;
+}
+
+std::string describe_lost_worker(const std::string& solver_status) {
+  const std::string signal_tag = "worker_lost_signal_", exit_tag = "worker_lost_exit_";
+  if (solver_status.rfind(signal_tag, 0) == 0) {
+    const int sig = std::atoi(solver_status.c_str() + signal_tag.size());
+    return "a solver worker was killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
+  }
+  if (solver_status.rfind(exit_tag, 0) == 0)
+    return "a solver worker exited with status " + solver_status.substr(exit_tag.size());
+  return "a solver worker ended before its solves";
 }
 
 }  // namespace cmgatlas::atlas

@@ -23,10 +23,16 @@ struct OptimalCell {
 OptimalCell optimal_cell(const OptimalResult& r);
 
 /// Solves every (angle, direction) of `map` in its shard, in `jobs` worker processes (IPOPT with MUMPS is not
-/// thread-safe, so never threads). Results use the map's entry indexing; directions outside the shard stay empty.
+/// thread-safe, so never threads; a crash in a solve loses that worker's cells, never the caller). Results use the
+/// map's entry indexing; directions outside the shard stay empty; a lost cell's solver_status is worker_lost_....
+/// `inject_fault` (tests) makes every worker raise SIGSEGV.
 std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& spacecraft, const ManeuverMap& map,
                                                     const OptimalOptions& options, int jobs,
-                                                    const std::function<void(size_t, size_t)>& progress);
+                                                    const std::function<void(size_t, size_t)>& progress,
+                                                    bool inject_fault = false);
+
+/// "a solver worker was killed by signal 11 (Segmentation fault)" for a lost cell's solver_status.
+std::string describe_lost_worker(const std::string& solver_status);
 
 /// One line of text for a cell (shortest round-trip numbers), and back.
 std::string serialize_cell(const OptimalCell& c);

@@ -41,7 +41,21 @@ std::map<std::string, Metric> read_report_metrics(const std::string& dir, const 
   const std::optional<std::string> text = io::read_text_file(path);
   if (!text)
     throw InputError(field + " = " + dir + ": no report.json there (an earlier `cmgatlas report --out` folder)");
-  return parse_report_metrics(*text, path);
+  std::map<std::string, Metric> metrics = parse_report_metrics(*text, path);
+  const std::string timings = (std::filesystem::path(dir) / "timings.js").string();
+  if (const std::optional<std::string> t = io::read_text_file(timings))
+    for (auto& [k, m] : parse_report_metrics(timings_json_text(*t, timings), timings)) metrics[k] = m;
+  return metrics;
+}
+
+std::string timings_js(const nlohmann::json& timings) { return std::string(kTimingsPrefix) + timings.dump(1) + ";\n"; }
+
+std::string timings_json_text(std::string_view js, const std::string& source) {
+  const std::string_view prefix = kTimingsPrefix;
+  const size_t end = js.rfind(';');
+  if (js.substr(0, prefix.size()) != prefix || end == std::string_view::npos || end < prefix.size())
+    throw InputError(source + ": not a cmgatlas timings.js (\"" + std::string(prefix) + "{...};\" expected)");
+  return std::string(js.substr(prefix.size(), end - prefix.size()));
 }
 
 }  // namespace cmgatlas::atlas

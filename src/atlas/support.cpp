@@ -60,4 +60,17 @@ void write_file_atomically(const std::string& path, const std::string& content) 
   std::filesystem::rename(tmp, path);
 }
 
+nlohmann::json without_times(const nlohmann::json& j) {
+  if (j.is_array()) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& v : j) out.push_back(without_times(v));
+    return out;
+  }
+  if (!j.is_object()) return j;
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& [k, v] : j.items())
+    if (k.find("wall_time") == std::string::npos) out[k] = without_times(v);
+  return out;
+}
+
 }  // namespace cmgatlas::atlas

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 
@@ -27,5 +28,16 @@ nlohmann::json opt(const std::optional<double>& v);
 
 /// Writes `content` to `path` through a temporary file and a rename, so a reader never sees half a file.
 void write_file_atomically(const std::string& path, const std::string& content);
+
+/// Progress of long work, (label, done, total): the CLI draws it, the library only reports it.
+using ProgressFn = std::function<void(const std::string& label, size_t done, size_t total)>;
+
+/// Whether an output carries wall times. A report's outputs leave them out (empty fields, absent keys), so that two
+/// runs give the same bytes; its timings file holds them.
+enum class Times { kWith, kWithout };
+
+/// `j` without its wall times: every key that names one ("wall_time_s", "mean_wall_time_per_direction_s", ...), at any
+/// depth. The one rule by which a report's outputs leave timings to its timings file.
+nlohmann::json without_times(const nlohmann::json& j);
 
 }  // namespace cmgatlas::atlas

@@ -25,11 +25,17 @@ void push(TimemapSeries& s, const Eigen::Vector3d& direction, double v, std::opt
   }
 }
 
-void push(TimemapSeries& s, const MapTableRow& row, double v) {
-  push(s, row.axis, v, row.latitude_deg, row.longitude_deg);
-}
-
 }  // namespace
+
+void add_to_slice(TimemapSlice& s, const Eigen::Vector3d& axis, std::optional<double> latitude_deg,
+                  std::optional<double> longitude_deg, double T_approx_s, std::optional<double> T_optimal_s,
+                  std::optional<double> ratio) {
+  push(s.approx, axis, T_approx_s, latitude_deg, longitude_deg);
+  if (T_optimal_s && ratio) {
+    push(s.optimal, axis, *T_optimal_s, latitude_deg, longitude_deg);
+    push(s.ratio, axis, *ratio, latitude_deg, longitude_deg);
+  }
+}
 
 std::vector<TimemapSlice> read_timemap_slices(const std::filesystem::path& dir) {
   const MapTable table = read_map_table(dir.string(), "--map");
@@ -41,39 +47,13 @@ std::vector<TimemapSlice> read_timemap_slices(const std::filesystem::path& dir) 
       ++s.failed;
       continue;
     }
-    push(s.approx, row, row.entry.estimate.T_s);
-    if (row.optimal && row.optimal->status == OptimalStatus::kOk) {
-      push(s.optimal, row, row.optimal->T_s);
-      push(s.ratio, row, row.optimal->ratio);
-    }
+    const bool solved = row.optimal && row.optimal->status == OptimalStatus::kOk;
+    add_to_slice(s, row.axis, row.latitude_deg, row.longitude_deg, row.entry.estimate.T_s,
+                 solved ? std::optional(row.optimal->T_s) : std::nullopt,
+                 solved ? std::optional(row.optimal->ratio) : std::nullopt);
   }
   std::vector<TimemapSlice> out;
   for (auto& [a, s] : slices) out.push_back(std::move(s));
-  return out;
-}
-
-std::vector<TimemapSlice> compute_timemap_slices(const Scenario& s) {
-  MapOptions mo;
-  mo.with_attitude_error = false;
-  const ManeuverMap map =
-      maneuver_time_map(to_spacecraft(s.spacecraft), make_direction_set(s.map.grid, "map.grid"), s.map.angles_deg, mo);
-  std::vector<TimemapSlice> out;
-  const DirectionSet& set = map.directions;
-  for (size_t a = 0; a < map.angles_deg.size(); ++a) {
-    TimemapSlice sl;
-    sl.angle_deg = map.angles_deg[a];
-    for (size_t d = 0; d < set.directions.size(); ++d) {
-      const ManeuverEstimate& e = map.at(a, d).estimate;
-      if (e.status != EstimateStatus::kOk) {
-        ++sl.failed;
-        continue;
-      }
-      const bool latlong = !set.latitude_deg.empty();
-      push(sl.approx, set.directions[d], e.T_s, latlong ? std::optional(set.latitude_deg[d]) : std::nullopt,
-           latlong ? std::optional(set.longitude_deg[d]) : std::nullopt);
-    }
-    out.push_back(std::move(sl));
-  }
   return out;
 }
 

@@ -30,10 +30,13 @@ struct TimemapSlice {
 /// Reads DIR/map.csv as `cmgatlas map --out DIR` writes it; throws InputError naming the file and row.
 std::vector<TimemapSlice> read_timemap_slices(const std::filesystem::path& dir);
 
-/// The scenario's approximate map (map.grid, map.angles_deg), computed now.
-std::vector<TimemapSlice> compute_timemap_slices(const Scenario& scenario);
+/// Adds one successful direction to a slice: its approximate T [s], and its verified optimal T [s] and ratio when
+/// both are given. The one rule for a map in memory and a map read back.
+void add_to_slice(TimemapSlice& slice, const Eigen::Vector3d& axis, std::optional<double> latitude_deg,
+                  std::optional<double> longitude_deg, double T_approx_s, std::optional<double> T_optimal_s,
+                  std::optional<double> ratio);
 
-/// The slice of `angle_deg`, or the first when none is asked for; throws InputError (naming --angle-deg) when absent.
+/// The slice of `angle_deg`, or the first when none is asked for; throws InputError (naming angle_deg) when absent.
 const TimemapSlice& select_slice(const std::vector<TimemapSlice>& slices, std::optional<double> angle_deg);
 
 /// The colour range of a figure: for "approx" and "optimal" the range of both (shared by the pair), for "ratio" its own.

@@ -1,0 +1,209 @@
+#include "atlas/figures.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+
+#include "atlas/support.h"
+#include "cmg/input_error.h"
+#include "mesh/mesh_cgal.h"
+#include "mesh/surface_meshes.h"
+#include "render/png_writer.h"
+
+namespace cmgatlas::atlas {
+namespace {
+
+void make_parent(const std::string& path) {
+  const auto parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+}
+
+SurfaceFigure momentum_figure(std::vector<MeshData> meshes, bool translucent_external, const std::string& title,
+                              double hw_Nms) {
+  SurfaceFigure f;
+  f.meshes = std::move(meshes);
+  for (const MeshData& m : f.meshes) f.alphas.push_back(translucent_external && m.is_external ? 0.28f : 1.0f);
+  f.spec.position_scale = 1.0 / hw_Nms;
+  f.spec.axis_labels = {"hx/hw", "hy/hw", "hz/hw"};
+  f.spec.title = title;
+  return f;
+}
+
+const TimemapSeries& series_of(const TimemapSlice& s, const std::string& kind) {
+  validate_timemap_kind(kind, "kind");
+  return kind == "approx" ? s.approx : kind == "optimal" ? s.optimal : s.ratio;
+}
+
+// The slice's values of one kind on a latitude x longitude grid (a row per latitude; a pole fills its row; the
+// longitude circle closed at 360 deg).
+struct LatLongGrid {
+  std::vector<double> lats, lons;
+  std::vector<std::vector<double>> values;
+};
+
+std::vector<double> sorted_unique(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  v.erase(std::unique(v.begin(), v.end()), v.end());
+  return v;
+}
+
+LatLongGrid latlong_grid(const TimemapSeries& ser, const std::string& kind) {
+  if (ser.latitude_deg.empty()) throw InputError("heatmap: needs a latlong map with " + kind + " values");
+  LatLongGrid g;
+  g.lats = sorted_unique(ser.latitude_deg);
+  for (size_t i = 0; i < ser.values.size(); ++i)
+    if (std::abs(ser.latitude_deg[i]) < 90) g.lons.push_back(ser.longitude_deg[i]);
+  g.lons = sorted_unique(g.lons);
+  if (g.lats.size() < 2 || g.lons.size() < 2)
+    throw InputError("heatmap: the map's latitude-longitude grid is " + std::to_string(g.lats.size()) + " x " +
+                     std::to_string(g.lons.size()) + "; a heat map needs at least 2 x 2 (a finer grid)");
+  g.values.assign(g.lats.size(), std::vector<double>(g.lons.size(), NAN));
+  for (size_t i = 0; i < ser.values.size(); ++i) {
+    const size_t row = std::lower_bound(g.lats.begin(), g.lats.end(), ser.latitude_deg[i]) - g.lats.begin();
+    if (std::abs(ser.latitude_deg[i]) >= 90)
+      std::fill(g.values[row].begin(), g.values[row].end(), ser.values[i]);
+    else
+      g.values[row][std::lower_bound(g.lons.begin(), g.lons.end(), ser.longitude_deg[i]) - g.lons.begin()] =
+          ser.values[i];
+  }
+  if (std::abs(g.lons.back() + (g.lons[1] - g.lons[0]) - 360.0) < 1e-9) {  // close the circle
+    g.lons.push_back(360.0);
+    for (auto& row : g.values) row.push_back(row.front());
+  }
+  return g;
+}
+
+}  // namespace
+
+void validate_timemap_kind(const std::string& kind, const std::string& field) {
+  if (kind != "approx" && kind != "optimal" && kind != "ratio")
+    throw InputError(field + " = " + kind + ": must be approx, optimal or ratio");
+}
+
+SurfaceFigure envelope_figure(double hw_Nms, int level) {
+  return momentum_figure({envelope_mesh(hw_Nms, level)}, false, "Momentum envelope of the roof array (Table 1)",
+                         hw_Nms);
+}
+
+SurfaceFigure singular_figure(double hw_Nms, int level) {
+  // The external singular parts are the envelope itself: drawn semi-transparent, they show the internal ones.
+  return momentum_figure(singular_meshes(hw_Nms, 1 << level), true,
+                         "Singular surfaces (Fig. 2): external (the envelope) blue, internal orange", hw_Nms);
+}
+
+SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, const Colormap& cmap) {
+  const TimemapSeries& ser = series_of(sl, kind);
+  if (ser.directions.size() < 4)
+    throw InputError("kind = " + kind + ": the map has no " + kind + " values at " + shortest(sl.angle_deg) + " deg");
+  const ColorRange range = timemap_range(sl, kind);
+  const bool ratio = kind == "ratio";
+  SurfaceFigure f;
+  f.meshes.push_back(timemap_mesh("timemap", ser.directions, ser.values, unit_sphere_triangulation(ser.directions),
+                                  cmap, range, ratio ? "ratio" : "T_s"));
+  f.alphas = {1.0f};
+  f.spec.colorbar = render::ColorbarSpec{cmap, range, ratio ? "T_opt / T_approx" : "T [s]"};
+  f.spec.axis_labels = {"x", "y", "z"};
+  f.spec.title = std::string(kind == "approx" ? "Approximate" : kind == "optimal" ? "Optimal" : "Optimal / approximate") +
+                 (ratio ? " time" : " minimum time") + " over rotation axes, phi_f = " + shortest(sl.angle_deg) +
+                 " deg";
+  return f;
+}
+
+DrawnFigure draw_surface_figure(render::FigureRenderer& renderer, SurfaceFigure f, const FigureStyle& style,
+                                const std::string& path) {
+  render::FigureSpec spec = f.spec;
+  spec.width_px = style.width_px, spec.height_px = style.height_px, spec.dpi = style.dpi;
+  spec.view = style.view, spec.perspective = style.perspective;
+  if (!style.title.empty()) spec.title = style.title;
+  spec.caption = style.caption;
+  spec.layers.clear();
+  DrawnFigure d{0, spec.title};
+  for (size_t i = 0; i < f.meshes.size(); ++i) {
+    spec.layers.push_back({&f.meshes[i], f.alphas[i]});
+    d.triangles += f.meshes[i].faces.size();
+  }
+  make_parent(path);
+  render::write_png(path, renderer.render(spec), spec.dpi);
+  return d;
+}
+
+void plot_fig9(const TrajectoryTable& a, const TrajectoryTable& m, const render::PlotPage& page,
+               const std::string& path) {
+  std::vector<render::PlotSeries> series;
+  auto rates = [](const TrajectoryTable& t, int i) {
+    std::vector<double> v;
+    for (const Vector4d& r : t.rate_rad_s) v.push_back(r[i]);
+    return v;
+  };
+  for (int i = 0; i < 4; ++i) {
+    const std::string n = std::to_string(i + 1);
+    series.push_back({"#gh#d" + n + "#u approximate", a.t_s, rates(a, i), true});
+    series.push_back({"#gh#d" + n + "#u modified", m.t_s, rates(m, i), false});
+  }
+  make_parent(path);
+  render::plot_lines(path, page, "Gimbal rates: approximate and modified (Fig. 9)", "t [s]", "gimbal rate [rad/s]",
+                     series);
+}
+
+const std::vector<std::string>& fig10_panels() {
+  static const std::vector<std::string> k = {"error", "det", "rates", "omega"};
+  return k;
+}
+
+void plot_fig10(const std::vector<ControlSample>& samples, const std::string& panel, const render::PlotPage& page,
+                const std::string& path) {
+  std::vector<double> t;
+  for (const ControlSample& c : samples) t.push_back(c.t_s);
+  auto column = [&](auto get) {
+    std::vector<double> v;
+    for (const ControlSample& c : samples) v.push_back(get(c));
+    return v;
+  };
+  std::vector<render::PlotSeries> series;
+  std::string y_label, title;
+  if (panel == "error") {
+    series = {{"attitude error", t, column([](const ControlSample& c) { return c.error_deg; })}};
+    y_label = "error from the reference [deg]", title = "Tracking error (Fig. 10 c)";
+  } else if (panel == "det") {
+    series = {{"det(AA#uT#d)", t, column([](const ControlSample& c) { return c.det_AAT; })}};
+    y_label = "det(AA#uT#d)", title = "Singularity measure (Fig. 10 d)";
+  } else if (panel == "rates") {
+    for (int i = 0; i < 4; ++i)
+      series.push_back({"#gh#d" + std::to_string(i + 1) + "#u", t,
+                        column([i](const ControlSample& c) { return c.rate_rad_s[i]; })});
+    y_label = "gimbal rate [rad/s]", title = "Applied gimbal rates (Fig. 10 a)";
+  } else if (panel == "omega") {
+    for (int i = 0; i < 3; ++i) {
+      const std::string n = std::to_string(i + 1);
+      series.push_back({"#gw#d" + n + "#u", t, column([i](const ControlSample& c) { return c.omega_rad_s[i]; })});
+      series.push_back(
+          {"#gw#d" + n + "#u ref", t, column([i](const ControlSample& c) { return c.omega_ref_rad_s[i]; }), true});
+    }
+    y_label = "body rate [rad/s]", title = "Body rates and reference (Fig. 10 b)";
+  } else {
+    throw InputError("panel = " + panel + ": must be error, det, rates or omega");
+  }
+  make_parent(path);
+  render::plot_lines(path, page, title, "t [s]", y_label, series);
+}
+
+void plot_timemap_heatmap(const TimemapSlice& sl, const std::string& kind, const render::PlotPage& page,
+                          const std::string& path) {
+  const LatLongGrid g = latlong_grid(series_of(sl, kind), kind);
+  const std::string what = kind == "ratio" ? "T#dopt#u / T#dapprox#u" : kind == "optimal" ? "Optimal T" : "Approximate T";
+  make_parent(path);
+  render::plot_heatmap(path, page, what + " over rotation axes, #gf#df#u = " + shortest(sl.angle_deg) + " deg", g.lats,
+                       g.lons, g.values, Colormap::by_name("viridis"), timemap_range(sl, kind),
+                       kind == "ratio" ? "ratio" : "T [s]");
+}
+
+void plot_ratio_histogram(const TimemapSlice& sl, int bins, const render::PlotPage& page, const std::string& path) {
+  if (sl.ratio.values.empty()) throw InputError("histogram: the map has no optimal ratios (a map with --optimal)");
+  if (bins < 2 || bins > 500) throw InputError("bins = " + std::to_string(bins) + ": must be in [2, 500]");
+  const ColorRange range = timemap_range(sl, "ratio");
+  make_parent(path);
+  render::plot_histogram(path, page, "Optimal / approximate time, #gf#df#u = " + shortest(sl.angle_deg) + " deg",
+                         "T#dopt#u / T#dapprox#u", sl.ratio.values, range.lo, range.hi, bins);
+}
+
+}  // namespace cmgatlas::atlas

@@ -1,0 +1,71 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "atlas/modification.h"
+#include "atlas/timemap_source.h"
+#include "control/attitude_control.h"
+#include "mesh/colormap.h"
+#include "mesh/mesh_data.h"
+#include "render/figure.h"
+#include "render/plot2d.h"
+
+namespace cmgatlas::atlas {
+
+/// The figures of the CLI's render and plot commands and of the report, each from typed data. 3-D figures are drawn
+/// by a renderer the caller holds (one GL context for a whole run); 2-D figures by PLplot.
+
+/// A 3-D figure: its meshes and the spec that draws them (the layers point into `meshes` when drawn).
+struct SurfaceFigure {
+  std::vector<MeshData> meshes;
+  std::vector<float> alphas;  ///< one per mesh
+  render::FigureSpec spec;    ///< title: one that says what it shows
+};
+
+/// The momentum envelope (Table 1) at icosphere level `level`, axes in hw.
+SurfaceFigure envelope_figure(double hw_Nms, int level);
+/// The singular surfaces (Fig. 2), 2^level cells per part, external ones semi-transparent, axes in hw.
+SurfaceFigure singular_figure(double hw_Nms, int level);
+/// A time map on the sphere of rotation axes: kind approx | optimal | ratio. Throws InputError naming "kind" when
+/// the slice has fewer than 4 values of that kind.
+SurfaceFigure timemap_figure(const TimemapSlice& slice, const std::string& kind, const Colormap& colormap);
+
+/// The size, view and text of a 3-D figure; a style's empty title keeps the figure's own.
+struct FigureStyle {
+  int width_px = 1600, height_px = 1200;
+  double dpi = 300.0;
+  std::string view = "iso";
+  bool perspective = false;
+  std::string title, caption;
+};
+
+/// What a drawn figure was.
+struct DrawnFigure {
+  size_t triangles = 0;
+  std::string title;
+};
+
+/// Renders `figure` in `style` to the PNG `path` (its folder created).
+DrawnFigure draw_surface_figure(render::FigureRenderer& renderer, SurfaceFigure figure, const FigureStyle& style,
+                                const std::string& path);
+
+/// Fig. 9: the gimbal rates of the approximate (dashed) and the modified trajectory.
+void plot_fig9(const TrajectoryTable& approximate, const TrajectoryTable& modified, const render::PlotPage& page,
+               const std::string& path);
+/// A Fig. 10 panel: error | det | rates | omega. Throws InputError naming "panel" for another.
+void plot_fig10(const std::vector<ControlSample>& samples, const std::string& panel, const render::PlotPage& page,
+                const std::string& path);
+/// The Fig. 10 panels, in the report's order.
+const std::vector<std::string>& fig10_panels();
+/// A latitude-longitude heat map of a slice (kind approx | optimal | ratio). Throws InputError when the slice is not
+/// a latlong map with at least 2 x 2 values of that kind.
+void plot_timemap_heatmap(const TimemapSlice& slice, const std::string& kind, const render::PlotPage& page,
+                          const std::string& path);
+/// The histogram of a slice's optimal / approximate ratios. Throws InputError when it has none.
+void plot_ratio_histogram(const TimemapSlice& slice, int bins, const render::PlotPage& page, const std::string& path);
+
+/// Throws InputError unless kind is approx, optimal or ratio (`field` names it).
+void validate_timemap_kind(const std::string& kind, const std::string& field);
+
+}  // namespace cmgatlas::atlas

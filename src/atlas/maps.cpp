@@ -1,0 +1,100 @@
+#include "atlas/maps.h"
+
+#include <filesystem>
+
+#include "atlas/map_table.h"
+#include "cmg/input_error.h"
+#include "maneuver/direction_set.h"
+
+namespace cmgatlas::atlas {
+
+MapRequest map_request(const Scenario& s) {
+  MapRequest r;
+  r.spacecraft = s.spacecraft;
+  r.grid = s.map.grid;
+  r.angles_deg = s.map.angles_deg;
+  r.mode = s.maneuver.mode;
+  return r;
+}
+
+MapRun compute_map(const MapRequest& q) {
+  validate_map_angles_deg(q.angles_deg, "map.angles_deg");
+  const DirectionSet set = make_direction_set(q.grid, "map.grid");
+  MapOptions mo;
+  mo.approximate.mode = q.mode;
+  mo.threads = q.threads;
+  mo.with_attitude_error = q.with_attitude;
+  mo.shard_index = q.shard_index, mo.shard_count = q.shard_count;
+  if (q.progress) mo.progress = [&](size_t done, size_t total) { q.progress("map " + q.grid, done, total); };
+  MapRun run;
+  run.spacecraft = q.spacecraft;
+  run.with_attitude = q.with_attitude;
+  run.map = maneuver_time_map(to_spacecraft(q.spacecraft), set, q.angles_deg, mo);
+  if (q.optimal) {
+    OptimalRun o;
+    o.options = *q.optimal;
+    o.jobs = q.jobs;
+    auto progress = [&](size_t done, size_t total) {
+      if (q.progress) q.progress("optimal " + q.grid, done, total);
+    };
+    o.cells = optimal_map(to_spacecraft(q.spacecraft), run.map, o.options, o.jobs, progress, q.inject_worker_fault);
+    run.optimal = std::move(o);
+  }
+  return run;
+}
+
+std::string map_failure(const MapRun& run) {
+  if (!run.optimal) return "";
+  int lost = 0;
+  std::string first;
+  for (const auto& c : run.optimal->cells)
+    if (c && c->solver_status.rfind("worker_lost", 0) == 0) {
+      if (!lost) first = c->solver_status;
+      ++lost;
+    }
+  if (!lost) return "";
+  return "crashed: " + describe_lost_worker(first) + "; " + std::to_string(lost) + " solves lost";
+}
+
+nlohmann::json map_summary(const MapRun& run, Times times) {
+  const OptimalRun* o = run.optimal ? &*run.optimal : nullptr;
+  nlohmann::json summary = map_summary_json(run.map, o);
+  summary["provenance"] = map_provenance(run.spacecraft, run.map, run.with_attitude, o);
+  summary["provenance_hash"] = provenance_hash(summary["provenance"]);
+  return times == Times::kWith ? summary : without_times(summary);
+}
+
+void write_map_folder(const MapRun& run, const std::filesystem::path& dir, Times times) {
+  std::filesystem::create_directories(dir);
+  write_file_atomically((dir / "map.csv").string(), map_csv(run.map, run.optimal ? &*run.optimal : nullptr, times));
+  write_file_atomically((dir / "summary.json").string(), map_summary(run, times).dump(2) + "\n");
+}
+
+std::vector<TimemapSlice> timemap_slices(const MapRun& run) {
+  const ManeuverMap& map = run.map;
+  const DirectionSet& set = map.directions;
+  const size_t n = set.directions.size();
+  std::vector<TimemapSlice> out;
+  for (size_t a = 0; a < map.angles_deg.size(); ++a) {
+    TimemapSlice sl;
+    sl.angle_deg = map.angles_deg[a];
+    for (size_t d = 0; d < n; ++d) {
+      if (!map.in_shard(d)) continue;
+      const ManeuverEstimate& e = map.at(a, d).estimate;
+      if (e.status != EstimateStatus::kOk) {
+        ++sl.failed;
+        continue;
+      }
+      const std::optional<OptimalCell>* c = run.optimal ? &run.optimal->cells[a * n + d] : nullptr;
+      const bool solved = c && *c && (*c)->status == OptimalStatus::kOk;
+      const bool latlong = set.kind == DirectionSet::Kind::kLatLong;
+      add_to_slice(sl, set.directions[d], latlong ? std::optional(set.latitude_deg[d]) : std::nullopt,
+                   latlong ? std::optional(set.longitude_deg[d]) : std::nullopt, e.T_s,
+                   solved ? std::optional((*c)->T_s) : std::nullopt, solved ? std::optional((*c)->ratio) : std::nullopt);
+    }
+    out.push_back(std::move(sl));
+  }
+  return out;
+}
+
+}  // namespace cmgatlas::atlas

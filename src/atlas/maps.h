@@ -1,0 +1,61 @@
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "atlas/map_output.h"
+#include "atlas/support.h"
+#include "atlas/timemap_source.h"
+#include "config/scenario.h"
+#include "maneuver/maneuver_map.h"
+
+namespace cmgatlas::atlas {
+
+/// What a map stage computes: the scenario's spacecraft over a grid at some angles, optionally with the optimal solve
+/// of every cell.
+struct MapRequest {
+  SpacecraftConfig spacecraft;
+  std::string grid = "latlong:10";
+  std::vector<double> angles_deg = {5.0, 10.0, 30.0, 60.0};
+  Mode mode = Mode::kPaper;
+  int threads = 0;  ///< 0: all cores
+  bool with_attitude = true;
+  int shard_index = 0, shard_count = 1;
+  std::optional<OptimalOptions> optimal;  ///< solve every cell too
+  int jobs = 1;                           ///< optimal worker processes
+  bool inject_worker_fault = false;       ///< tests: every optimal worker raises SIGSEGV (CMGATLAS_FAULT_STAGE)
+  ProgressFn progress;
+};
+
+/// The request a scenario makes: its spacecraft, map.grid, map.angles_deg and maneuver.mode.
+MapRequest map_request(const Scenario& scenario);
+
+/// A computed map, the typed result the CLI and the report share.
+struct MapRun {
+  SpacecraftConfig spacecraft;
+  bool with_attitude = true;
+  ManeuverMap map;
+  std::optional<OptimalRun> optimal;
+};
+
+/// Computes the map (and its optimal solves). Throws InputError naming "map.grid" or "map.angles_deg" for a bad
+/// request.
+MapRun compute_map(const MapRequest& request);
+
+/// Why a map stage did not give a whole map ("" when it did): optimal workers that died take their cells with them.
+std::string map_failure(const MapRun& run);
+
+/// summary.json: the statistics with the provenance and its hash (map_summary_json, map_provenance).
+nlohmann::json map_summary(const MapRun& run, Times times = Times::kWith);
+
+/// Writes DIR/map.csv and DIR/summary.json.
+void write_map_folder(const MapRun& run, const std::filesystem::path& dir, Times times = Times::kWith);
+
+/// The time-map slices of a computed map, as read_timemap_slices gives them from its map.csv.
+std::vector<TimemapSlice> timemap_slices(const MapRun& run);
+
+}  // namespace cmgatlas::atlas

@@ -1,0 +1,143 @@
+#include "atlas/meshes.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "cmg/envelope.h"
+#include "cmg/input_error.h"
+#include "mesh/mesh_cgal.h"
+#include "mesh/mesh_export.h"
+#include "mesh/surface_meshes.h"
+
+namespace cmgatlas::atlas {
+namespace {
+
+nlohmann::json files_json(const std::vector<ExportedFile>& files, const std::filesystem::path& dir) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const ExportedFile& f : files)
+    j.push_back({{"path", std::filesystem::path(f.path).lexically_relative(dir).string()},
+                 {"format", f.format},
+                 {"round_trip_ok", f.round_trip_ok},
+                 {"message", f.message}});
+  return j;
+}
+
+// Records one mesh with its checks and files.
+class MeshWriter {
+ public:
+  MeshWriter(const MeshSetRequest& q, std::filesystem::path dir) : q_(q), dir_(std::move(dir)) {}
+
+  std::vector<ExportedFile> write(const std::vector<MeshData>& parts, const std::string& name) {
+    const auto files = export_meshes(parts, (dir_ / name).string(), q_.formats);
+    for (const ExportedFile& f : files)
+      if (!f.round_trip_ok && set_.all_read_back)
+        set_.all_read_back = false, set_.first_bad = std::filesystem::path(f.path).filename().string() + ": " + f.message;
+    return files;
+  }
+
+  void record(const MeshData& m, const MeshChecks& c, const std::vector<ExportedFile>& files,
+              std::optional<double> vol_err = std::nullopt, std::optional<double> radial_err = std::nullopt) {
+    set_.meshes.push_back(
+        {{"name", m.name},
+         {"kind", m.kind},
+         {"is_external", m.kind == "singular" ? nlohmann::json(m.is_external) : nlohmann::json(nullptr)},
+         {"vertices", m.positions.size()},
+         {"faces", m.faces.size()},
+         {"is_closed", c.is_closed},
+         {"is_manifold", c.is_manifold},
+         {"is_outward", c.is_outward ? nlohmann::json(*c.is_outward) : nlohmann::json(nullptr)},
+         {"self_intersects", c.self_intersects ? nlohmann::json(*c.self_intersects) : nlohmann::json(nullptr)},
+         {"area", c.area},
+         {"volume", opt(c.volume)},
+         {"volume_rel_error", opt(vol_err)},
+         {"max_radial_rel_error", opt(radial_err)},
+         {"files", files_json(files, dir_)}});
+  }
+
+  void require(bool ok) { set_.all_read_back = set_.all_read_back && ok; }
+  MeshSet& set() { return set_; }
+  const std::filesystem::path& dir() const { return dir_; }
+
+ private:
+  const MeshSetRequest& q_;
+  std::filesystem::path dir_;
+  MeshSet set_;
+};
+
+void write_envelope(const MeshSetRequest& q, MeshWriter& w) {
+  const MeshData m = envelope_mesh(q.hw_Nms, q.level);
+  const MeshChecks c = check_mesh(m, true);
+  const auto files = w.write({m}, "envelope");
+  w.record(m, c, files, c.volume ? *c.volume / momentum_set_volume(q.hw_Nms) - 1.0 : 0.0,
+           envelope_max_radial_rel_error(m, q.hw_Nms));
+  w.require(c.is_closed && c.is_outward.value_or(false) && !c.self_intersects.value_or(true));
+}
+
+void write_singular(const MeshSetRequest& q, MeshWriter& w) {
+  const std::vector<MeshData> parts = singular_meshes(q.hw_Nms, 1 << q.level);
+  const auto files = w.write(parts, "singular");
+  for (const MeshData& m : parts) w.record(m, check_mesh(m, false), files);
+}
+
+void write_timemaps(const TimemapSlice& sl, const Colormap& cmap, MeshWriter& w) {
+  const std::string angle = shortest(sl.angle_deg) + "deg";
+  // Approximate and optimal maps of one angle share one colour range, so that a figure can set them side by side.
+  const ColorRange T_range = timemap_range(sl, "approx"), ratio_range = timemap_range(sl, "ratio");
+  struct Item {
+    const TimemapSeries* series;
+    const char* kind;
+    const char* scalar;
+    ColorRange range;
+  };
+  const Item items[] = {{&sl.approx, "approx", "T_s", T_range},
+                        {&sl.optimal, "optimal", "T_s", T_range},
+                        {&sl.ratio, "ratio", "ratio", ratio_range}};
+  for (const Item& it : items) {
+    const TimemapSeries& ser = *it.series;
+    // Too few verified optimal solutions at this angle for a surface: no optimal or ratio mesh.
+    if (ser.directions.size() < 4) continue;
+    const std::string name = "timemap_" + std::string(it.kind) + "_" + angle;
+    const MeshData m = timemap_mesh(name, ser.directions, ser.values, unit_sphere_triangulation(ser.directions), cmap,
+                                    it.range, it.scalar);
+    const MeshChecks c = check_mesh(m, true);
+    w.record(m, c, w.write({m}, name));
+    w.set().meshes.back()["color_range"] = {it.range.lo, it.range.hi};
+    if (!ser.latitude_deg.empty())
+      write_file_atomically((w.dir() / (name + "_latlong.csv")).string(), latlong_grid_csv(ser));
+  }
+}
+
+}  // namespace
+
+void validate(const MeshSetRequest& q) {
+  if (q.level < 1 || q.level > 7) throw InputError("level = " + std::to_string(q.level) + ": must be in [1, 7]");
+  const auto known = mesh_formats();
+  for (const std::string& f : q.formats)
+    if (std::find(known.begin(), known.end(), f) == known.end())
+      throw InputError("formats: \"" + f + "\" is not one of glb, obj, stl, ply");
+  Colormap::by_name(q.colormap);
+  for (const TimemapSlice& sl : q.timemaps)
+    if (sl.approx.directions.size() < 4)
+      throw InputError("map: the approximate map at " + shortest(sl.angle_deg) +
+                       " deg has fewer than 4 successful directions");
+}
+
+MeshSet write_mesh_set(const MeshSetRequest& q, const std::filesystem::path& dir) {
+  validate(q);
+  std::filesystem::create_directories(dir);
+  const auto t0 = std::chrono::steady_clock::now();
+  MeshWriter w(q, dir);
+  if (q.envelope) write_envelope(q, w);
+  if (q.singular) write_singular(q, w);
+  const Colormap cmap = Colormap::by_name(q.colormap);
+  for (const TimemapSlice& sl : q.timemaps) write_timemaps(sl, cmap, w);
+  w.set().wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return w.set();
+}
+
+nlohmann::json mesh_set_json(const MeshSet& set, int level, Times times) {
+  nlohmann::json j = {{"meshes", set.meshes}, {"resolution", level}, {"wall_time_s", set.wall_time_s}};
+  return times == Times::kWith ? j : without_times(j);
+}
+
+}  // namespace cmgatlas::atlas

@@ -1,0 +1,43 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "atlas/support.h"
+#include "atlas/timemap_source.h"
+#include "mesh/colormap.h"
+
+namespace cmgatlas::atlas {
+
+/// The mesh stage: the envelope, the singular surfaces and time maps, meshed (CGAL), checked and exported (assimp).
+struct MeshSetRequest {
+  double hw_Nms = 0.05;
+  int level = 5;  ///< icosphere level of the envelope; 2^level cells per singular part
+  std::vector<std::string> formats = {"glb", "obj", "stl", "ply"};
+  std::string colormap = "viridis";
+  bool envelope = true, singular = true;
+  std::vector<TimemapSlice> timemaps;  ///< one set of meshes per slice (approx, optimal, ratio)
+};
+
+/// What was written, and whether every file read back as written.
+struct MeshSet {
+  nlohmann::json meshes = nlohmann::json::array();  ///< per mesh: checks and files (paths relative to the folder)
+  bool all_read_back = true;
+  std::string first_bad;  ///< the first file that did not read back, and why
+  double wall_time_s = 0.0;
+};
+
+/// Throws InputError naming "level", "formats" or "colormap", or a slice with fewer than 4 approximate values,
+/// before anything is written.
+void validate(const MeshSetRequest& request);
+
+/// Writes the meshes into `dir` (validating the request first).
+MeshSet write_mesh_set(const MeshSetRequest& request, const std::filesystem::path& dir);
+
+/// meshes.json of a mesh set.
+nlohmann::json mesh_set_json(const MeshSet& set, int level, Times times = Times::kWith);
+
+}  // namespace cmgatlas::atlas

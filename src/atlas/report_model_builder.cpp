@@ -1,0 +1,215 @@
+#include "atlas/report_model_builder.h"
+
+#include <cmath>
+#include <iomanip>
+#include <sstream>
+
+#include "atlas/report_text.h"
+#include "cmgatlas/version.h"
+#include "io/base64.h"
+#include "reports/report_model.h"
+
+#ifndef CMGATLAS_SOURCE_DIR
+#define CMGATLAS_SOURCE_DIR "."
+#endif
+#ifndef CMGATLAS_GIT_COMMIT
+#define CMGATLAS_GIT_COMMIT "unknown"
+#endif
+#ifndef CMGATLAS_LIBRARY_VERSIONS
+#define CMGATLAS_LIBRARY_VERSIONS "unknown"
+#endif
+
+namespace cmgatlas::atlas {
+namespace {
+
+namespace fs = std::filesystem;
+using reports::ReportFigure;
+using reports::ReportModel;
+using reports::ReportSection;
+using reports::ReportTable;
+
+std::string matrix_text(const Eigen::Matrix3d& m) {
+  std::string s = "[";
+  for (int i = 0; i < 3; ++i)
+    s += std::string(i ? "; " : "") + shortest(m(i, 0)) + " " + shortest(m(i, 1)) + " " + shortest(m(i, 2));
+  return s + "]";
+}
+
+std::vector<std::string> parameter_row(const std::string& name, const Scenario& s, const std::string& stage) {
+  const SpacecraftConfig& c = s.spacecraft;
+  return {name,
+          matrix_text(c.J_kgm2),
+          shortest(c.hw_Nms),
+          shortest(c.gimbal_rate_max_rad_s),
+          shortest(c.gimbal_accel_max_rad_s2),
+          "[" + shortest(c.theta0_deg[0]) + ", " + shortest(c.theta0_deg[1]) + ", " + shortest(c.theta0_deg[2]) +
+              ", " + shortest(c.theta0_deg[3]) + "]",
+          stage};
+}
+
+ReportSection parameters_section(const ReportRequest& q) {
+  const Scenario& m = q.maps_scenario;
+  const Scenario& c = q.control_scenario;
+  std::string angles;
+  for (double a : m.map.angles_deg) angles += (angles.empty() ? "" : ", ") + shortest(a);
+  const Eigen::Vector3d& ax = c.maneuver.axis;
+  const std::string maps = "grids " + q.preset.approx_grid + " (approximate), " + q.preset.optimal_grid +
+                           " (optimal); phi_f " + angles + " deg; " + std::string(to_string(m.maneuver.mode)) +
+                           " mode";
+  const std::string control = "axis [" + shortest(ax[0]) + ", " + shortest(ax[1]) + ", " + shortest(ax[2]) +
+                              "], phi_f " + shortest(c.maneuver.angle_deg) + " deg; kp " + shortest(c.control.kp_Nm) +
+                              ", kd " + shortest(c.control.kd_Nms_rad) + ", epsilon " + shortest(c.control.epsilon) +
+                              ", reference " + c.control.reference + "; J_r = J + " +
+                              matrix_text(c.control.J_actual_offset_kgm2) + " (Eq. 58)";
+  ReportSection s{"parameters", "Parameters", {}, {}, {}};
+  s.paragraphs.push_back(scenario_sentence(q));
+  s.tables.push_back({"parameters",
+                      "The scenario of each stage, as it ran",
+                      "The maps' row drives the maps, meshes and their figures; the control row the modification, "
+                      "the simulation and Figs. 9-10.",
+                      {"stages", "J [kg m^2]", "hw [Nms]", "rate max [rad/s]", "accel max [rad/s^2]", "theta0 [deg]",
+                       "settings"},
+                      {parameter_row("maps", m, maps), parameter_row("modification and control", c, control)}});
+  return s;
+}
+
+ReportSection envelope_section(const fs::path& dir, ReportModel& model, bool meshes_ok) {
+  ReportSection s{"envelope", "Envelope and singular surfaces (Fig. 2)", {}, {}, {}};
+  s.figures.push_back(
+      {"fig-envelope",
+       "Momentum envelope (Table 1)",
+       "axes in hw",
+       "figures/envelope.png",
+       {},
+       {"meshes/envelope.glb", "meshes/envelope.ply", "meshes/envelope.obj", "meshes/envelope.stl"}});
+  s.figures.push_back({"fig-singular",
+                       "Singular surfaces: external (the envelope) blue, internal orange",
+                       "axes in hw",
+                       "figures/singular.png",
+                       {},
+                       {"meshes/singular.glb", "meshes/singular.ply", "meshes/singular.obj"}});
+  // Interactive views: model-viewer bundled into the folder, each GLB inlined as a data URI (works from file://).
+  const fs::path mv = model_viewer_script();
+  if (mv.empty()) {
+    model.failures.push_back(
+        "interactive views: the model-viewer script is missing (scripts/setup.sh installs it into tools/js)");
+    return s;
+  }
+  fs::create_directories(dir / "assets");
+  fs::copy_file(mv, dir / "assets/model-viewer-umd.min.js", fs::copy_options::overwrite_existing);
+  model.model_viewer_script = "assets/model-viewer-umd.min.js";
+  if (meshes_ok) {
+    s.figures[0].interactive_glb_base64 = io::base64_of_file((dir / "meshes/envelope.glb").string());
+    s.figures[1].interactive_glb_base64 = io::base64_of_file((dir / "meshes/singular.glb").string());
+  }
+  return s;
+}
+
+void add_angle_figures(ReportSection& s, const ReportPreset& p, const std::string& as) {
+  const std::string fr = "data/map_optimal_free/map.csv", in = "data/map_optimal_initial/map.csv";
+  const std::string tm = "meshes/timemap_";
+  s.figures.push_back({"fig-approx-" + as, "Approximate minimum time, phi_f = " + as + " deg", "",
+                       "figures/timemap_approx_" + as + "deg.png", {fr},
+                       {tm + "approx_" + as + "deg.glb", tm + "approx_" + as + "deg.ply"}});
+  s.figures.push_back({"fig-optimal-" + as, "Optimal (free/free) minimum time, phi_f = " + as + " deg",
+                       "same colour range", "figures/timemap_optimal_" + as + "deg.png", {fr},
+                       {tm + "optimal_" + as + "deg.glb", tm + "optimal_" + as + "deg.ply"}});
+  s.figures.push_back({"fig-ratio-" + as, "Optimal / approximate, phi_f = " + as + " deg", "",
+                       "figures/timemap_ratio_" + as + "deg.png", {fr}, {tm + "ratio_" + as + "deg.glb"}});
+  s.figures.push_back({"fig-optimal-initial-" + as, "Optimal with the gimbals back to theta0, phi_f = " + as + " deg",
+                       "", "figures/timemap_optimal_initial_" + as + "deg.png", {in}, {}});
+  s.figures.push_back({"fig-ratio-initial-" + as, "Ratio with the gimbals back to theta0, phi_f = " + as + " deg", "",
+                       "figures/timemap_ratio_initial_" + as + "deg.png", {in}, {}});
+  s.figures.push_back({"fig-heat-" + as, "Approximate T, latitude-longitude, phi_f = " + as + " deg", p.approx_grid,
+                       "figures/heatmap_approx_" + as + "deg.png", {"data/map_approx/map.csv"}, {}});
+  s.figures.push_back({"fig-heatratio-" + as, "Ratio, latitude-longitude, phi_f = " + as + " deg", p.optimal_grid,
+                       "figures/heatmap_ratio_" + as + "deg.png", {fr}, {}});
+}
+
+ReportSection timemaps_section(const ReportRequest& q) {
+  ReportSection s{"timemaps", "Minimum time over all rotation axes (Figs. 6-7)", {}, {}, {}};
+  for (double a : q.maps_scenario.map.angles_deg) add_angle_figures(s, q.preset, shortest(a));
+  return s;
+}
+
+ReportSection trajectories_section(const ReportRuns& runs) {
+  ReportSection s{"trajectories", "Approximate and modified trajectories (Fig. 9)", {}, {}, {}};
+  if (runs.modification) s.paragraphs.push_back(modification_sentence(*runs.modification));
+  s.figures.push_back({"fig9",
+                       "Gimbal rates, approximate (dashed) and modified",
+                       "",
+                       "figures/fig9.png",
+                       {"data/modify/approximate.csv", "data/modify/modified.csv"},
+                       {}});
+  return s;
+}
+
+ReportSection control_section(const ReportRuns& runs) {
+  ReportSection s{"control", "Attitude control simulation (Fig. 10)", {}, {}, {}};
+  if (runs.simulation) s.paragraphs.push_back(simulation_sentence(*runs.simulation));
+  for (const char* panel : {"rates", "omega", "error", "det"})
+    s.figures.push_back({std::string("fig10-") + panel,
+                         std::string("Fig. 10 panel: ") + panel,
+                         "",
+                         std::string("figures/fig10_") + panel + ".png",
+                         {"data/simulate/simulation.csv"},
+                         {}});
+  return s;
+}
+
+std::string date_text(std::time_t t) {
+  char date[64];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
+  return date;
+}
+
+void add_metadata(const ReportRequest& q, const ReportRuns& runs, const StageRunner& runner, ReportModel& model) {
+  model.metadata = {{"cmgatlas version", kVersion},
+                    {"git commit", CMGATLAS_GIT_COMMIT},
+                    {"date", date_text(q.date)},
+                    {"preset", q.preset.name},
+                    {"libraries", CMGATLAS_LIBRARY_VERSIONS},
+                    {"GL_RENDERER", runs.gl_renderer},
+                    {"CPU", cpu_model()},
+                    {"wall times", "timings.js (Table 4, every stage, the total)"}};
+  for (const StageRecord& st : runner.records())
+    model.metadata.push_back({"stage: " + st.name, st.ok ? "ok" : st.skipped ? "skipped" : "failed"});
+  model.metadata.push_back({"maps scenario (resolved)", scenario_to_toml(q.maps_scenario)});
+  model.metadata.push_back({"control scenario (resolved)", scenario_to_toml(q.control_scenario)});
+}
+
+void write_tables(const ReportModel& model, const fs::path& dir) {
+  for (const ReportSection& s : model.sections)
+    for (const ReportTable& t : s.tables) {
+      write_file_atomically((dir / "tables" / (t.id + ".csv")).string(), reports::table_csv(t));
+      write_file_atomically((dir / "tables" / (t.id + ".tex")).string(), reports::table_latex(t));
+    }
+}
+
+}  // namespace
+
+void write_report_files(const ReportRequest& q, const ReportRuns& runs, const StageRunner& runner,
+                        const fs::path& dir, ReportOutcome& outcome) {
+  ReportModel model;
+  model.title = "cmgatlas: time-optimal maneuvers of a roof-array CMG spacecraft (preset " + q.preset.name + ")";
+  for (const std::string& f : runner.failure_messages()) model.failures.push_back(f);
+  model.sections.push_back(parameters_section(q));
+  model.sections.push_back(envelope_section(dir, model, runner.succeeded(kMeshStage)));
+  model.sections.push_back(timemaps_section(q));
+  const ReportNumbers numbers = report_numbers(q, runs, runner, outcome.total_wall_time_s);
+  for (const std::string& f : numbers.failures) model.failures.push_back(f);
+  model.sections.push_back(table3_section(q, runs, numbers));
+  if (q.baseline) model.sections.push_back(baseline_section(q, numbers, outcome.regressions));
+  model.sections.push_back(trajectories_section(runs));
+  model.sections.push_back(control_section(runs));
+  model.timings_script = "timings.js";
+  add_metadata(q, runs, runner, model);
+  write_tables(model, dir);
+  write_file_atomically((dir / "index.html").string(), reports::report_html(model));
+  write_file_atomically((dir / "report.json").string(),
+                        report_metrics_json(q.preset.name, numbers.metrics).dump(2) + "\n");
+  write_file_atomically((dir / "timings.js").string(), timings_js(numbers.timings));
+  outcome.failures = model.failures;
+}
+
+}  // namespace cmgatlas::atlas

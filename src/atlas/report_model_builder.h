@@ -1,0 +1,52 @@
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "atlas/maps.h"
+#include "atlas/modification.h"
+#include "atlas/report_pipeline.h"
+#include "atlas/simulation.h"
+#include "atlas/stage_runner.h"
+#include "render/figure.h"
+
+namespace cmgatlas::atlas {
+
+/// The report's stages by name (a stage's `needs` names these).
+inline const std::string kApproxStage = "approximate map";
+inline const std::string kFreeStage = "optimal map (final gimbals free)";
+inline const std::string kInitialStage = "optimal map (final gimbals initial)";
+inline const std::string kMeshStage = "meshes";
+inline const std::string kModifyStage = "trajectory modification";
+inline const std::string kSimulateStage = "control simulation";
+inline const std::string kEnvelopeFigure = "figure: envelope";
+
+/// The typed results of a report's stages; empty where a stage failed or was skipped.
+struct ReportRuns {
+  std::optional<MapRun> approx, free, initial;
+  std::vector<TimemapSlice> approx_slices, free_slices, initial_slices;
+  std::optional<ModificationRun> modification;
+  std::optional<SimulationRun> simulation;
+  std::string gl_renderer = "unknown (the envelope figure failed)";
+};
+
+/// What the figure jobs draw from, and the renderer they share.
+struct FigureContext {
+  const ReportRequest& request;
+  const ReportRuns& runs;
+  std::filesystem::path dir;
+  std::function<render::FigureRenderer&()> renderer;
+};
+
+/// The report's figures as jobs of one batch, each with the stages it needs.
+std::vector<BatchJob> figure_jobs(const FigureContext& context);
+
+/// The report model from the runs, written as index.html, tables/*.csv and *.tex, report.json and timings.js; the
+/// outcome's failures and regressions filled in.
+void write_report_files(const ReportRequest& request, const ReportRuns& runs, const StageRunner& runner,
+                        const std::filesystem::path& dir, ReportOutcome& outcome);
+
+}  // namespace cmgatlas::atlas

@@ -1,0 +1,258 @@
+#include "atlas/report_text.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <iomanip>
+#include <sstream>
+
+#include "atlas/support.h"
+
+#ifndef CMGATLAS_SOURCE_DIR
+#define CMGATLAS_SOURCE_DIR "."
+#endif
+
+namespace cmgatlas::atlas {
+namespace {
+
+using reports::ReportSection;
+using reports::ReportTable;
+
+std::string fixed(double v, int decimals) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(decimals) << v;
+  return o.str();
+}
+
+nlohmann::json field(const nlohmann::json& j, const char* k) {
+  return j.is_object() && j.contains(k) ? j[k] : nlohmann::json(nullptr);
+}
+
+std::string num_or_dash(const nlohmann::json& j, int decimals) {
+  return j.is_number() ? fixed(j.get<double>(), decimals) : "-";
+}
+
+double num_or_nan(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : NAN; }
+
+// The summary's row of one angle, or null.
+nlohmann::json angle_row(const nlohmann::json& summary, double angle) {
+  if (!summary.is_object()) return nullptr;
+  for (const auto& a : summary["angles"])
+    if (a["angle_deg"].get<double>() == angle) return a;
+  return nullptr;
+}
+
+nlohmann::json summary_of(const std::optional<MapRun>& run) {
+  return run ? map_summary(*run) : nlohmann::json(nullptr);
+}
+
+void add_map_metrics(const std::string& label, const nlohmann::json& row, const std::string& as,
+                     ReportNumbers& n) {
+  if (label == "approx") {
+    if (row["mean_T_s"].is_number())
+      n.metrics["table3.approx.mean_T_s." + as] = {row["mean_T_s"].get<double>(), 1e-6, true};
+    return;
+  }
+  const auto& o = row["optimal"];
+  for (const char* k : {"ratio_mean", "ratio_max", "ratio_min"})
+    if (o[k].is_number()) n.metrics["table3." + label + "." + k + "." + as] = {o[k].get<double>(), 0.01, false};
+  n.metrics["table3." + label + ".failed." + as] = {static_cast<double>(o["failed"].get<int>()), 0.0, false};
+  if (o["mean_wall_time_per_direction_s"].is_number())  // 4x slower
+    n.timings["metrics"]["table4." + label + ".optimal_s." + as] = {
+        {"value", o["mean_wall_time_per_direction_s"].get<double>()}, {"tolerance", 3.0}, {"relative", true}};
+  if (o["failed"].get<int>() > 0)
+    n.failures.push_back("optimal map at " + shortest(row["angle_deg"].get<double>()) + " deg (" +
+                         o["final_gimbals"].get<std::string>() + " final gimbals): " +
+                         std::to_string(o["failed"].get<int>()) + " solves failed verification");
+}
+
+nlohmann::json table4_json(const ReportRequest& q, const ReportNumbers& n) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (double a : q.maps_scenario.map.angles_deg) {
+    const nlohmann::json of = field(angle_row(n.free, a), "optimal");
+    const nlohmann::json t4 = field(of, "paper_table4");
+    rows.push_back({shortest(a), num_or_dash(field(of, "approx_mean_wall_time_per_direction_s"), 6),
+                    num_or_dash(field(t4, "approx_s"), 5), num_or_dash(field(of, "mean_wall_time_per_direction_s"), 3),
+                    num_or_dash(field(t4, "optimal_s"), 2)});
+  }
+  return {{"title", "Table 4: mean computation time per direction, ours | paper (i7-6700)"},
+          {"note", "Ours on this machine: approximate single estimate, optimal wall time per direction in a worker "
+                   "process."},
+          {"header", {"phi_f [deg]", "approximate [s]", "paper [s]", "optimal [s]", "paper [s]"}},
+          {"rows", rows}};
+}
+
+}  // namespace
+
+bool is_paper_map_scenario(const Scenario& s) {
+  const SpacecraftConfig p = builtin_scenario("table2").spacecraft;
+  const SpacecraftConfig& c = s.spacecraft;
+  return c.J_kgm2 == p.J_kgm2 && c.hw_Nms == p.hw_Nms && c.gimbal_rate_max_rad_s == p.gimbal_rate_max_rad_s &&
+         c.gimbal_accel_max_rad_s2 == p.gimbal_accel_max_rad_s2 && c.theta0_deg == p.theta0_deg &&
+         s.maneuver.mode == Mode::kPaper;
+}
+
+ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, const StageRunner& runner,
+                             double total_wall_time_s) {
+  ReportNumbers n;
+  n.approx = summary_of(runs.approx), n.free = summary_of(runs.free), n.initial = summary_of(runs.initial);
+  n.timings = {{"total_wall_time_s", total_wall_time_s}, {"metrics", nlohmann::json::object()}};
+  for (double a : q.maps_scenario.map.angles_deg) {
+    const std::string as = shortest(a) + "deg";
+    for (const auto& [label, summary] : {std::pair<std::string, const nlohmann::json*>{"approx", &n.approx},
+                                         {"free", &n.free},
+                                         {"initial", &n.initial}})
+      if (const nlohmann::json row = angle_row(*summary, a); row.is_object()) add_map_metrics(label, row, as, n);
+  }
+  if (runs.modification)
+    n.metrics["modify.final_attitude_error_deg"] = {
+        runs.modification->result.verification.final_attitude_error_rad * 180.0 / M_PI, 0.001, false};
+  if (runs.simulation)
+    n.metrics["control.final_attitude_error_deg"] = {runs.simulation->result.final_attitude_error_rad * 180.0 / M_PI,
+                                                     0.002, false};
+  n.metrics["report.failures"] = {static_cast<double>(runner.failure_messages().size() + n.failures.size() +
+                                                      (model_viewer_script().empty() ? 1 : 0)),
+                                  0.0, false};
+  nlohmann::json stages = nlohmann::json::array();
+  for (const StageRecord& st : runner.records())
+    stages.push_back({{"stage", st.name}, {"status", st.ok ? "ok" : st.skipped ? "skipped" : "failed"},
+                      {"wall_time_s", st.skipped ? nlohmann::json(nullptr) : nlohmann::json(st.wall_time_s)}});
+  n.timings["stages"] = stages;
+  n.timings["table4"] = table4_json(q, n);
+  return n;
+}
+
+ReportSection table3_section(const ReportRequest& q, const ReportRuns& runs, const ReportNumbers& n) {
+  const bool paper = is_paper_map_scenario(q.maps_scenario);
+  ReportTable t{"table3",
+                "Table 3: approximate and optimal maneuver time, ours | paper",
+                "Approximate means: grid means over " + q.preset.approx_grid + " cells. Optimal columns: " +
+                    q.preset.optimal_grid +
+                    " cells, each solve verified (final error <= 0.01 deg, bound violation <= 1e-6)." +
+                    (paper ? "" : " The paper's columns are empty: its values are for Table 2's spacecraft."),
+                {"phi_f [deg]", "approx mean [s]", "paper", "free/free ratio mean", "max", "min",
+                 "free/initial ratio mean", "max", "min", "paper ratio mean", "max", "min"},
+                {}};
+  std::vector<double> angles, free_means, initial_means, paper_means;
+  for (double a : q.maps_scenario.map.angles_deg) {
+    const nlohmann::json ap = angle_row(n.approx, a), of = field(angle_row(n.free, a), "optimal"),
+                         oi = field(angle_row(n.initial, a), "optimal");
+    const nlohmann::json pp = paper ? field(of, "paper") : nlohmann::json(nullptr);
+    t.rows.push_back({shortest(a), num_or_dash(field(ap, "mean_T_s"), 3),
+                      num_or_dash(paper ? field(ap, "paper_mean_T_s") : nullptr, 2),
+                      num_or_dash(field(of, "ratio_mean"), 3), num_or_dash(field(of, "ratio_max"), 3),
+                      num_or_dash(field(of, "ratio_min"), 3), num_or_dash(field(oi, "ratio_mean"), 3),
+                      num_or_dash(field(oi, "ratio_max"), 3), num_or_dash(field(oi, "ratio_min"), 3),
+                      num_or_dash(field(pp, "ratio_mean"), 2), num_or_dash(field(pp, "ratio_max"), 2),
+                      num_or_dash(field(pp, "ratio_min"), 2)});
+    angles.push_back(a);
+    free_means.push_back(num_or_nan(field(of, "ratio_mean")));
+    initial_means.push_back(num_or_nan(field(oi, "ratio_mean")));
+    paper_means.push_back(num_or_nan(field(pp, "ratio_mean")));
+  }
+  ReportSection s{"table3", "Table 3 beside the paper", {}, {t}, {}};
+  if (const std::string r = ratio_sentence(angles, free_means, initial_means, paper_means); !r.empty())
+    s.paragraphs.push_back(r);
+  s.paragraphs.push_back("Table 4 (computation time per direction) is in the timings below: wall times differ from "
+                         "run to run, and every other file of this folder is reproducible.");
+  (void)runs;
+  return s;
+}
+
+std::string ratio_sentence(const std::vector<double>& angles, const std::vector<double>& free_means,
+                           const std::vector<double>& initial_means, const std::vector<double>& paper_means) {
+  double lo = INFINITY, hi = -INFINITY;
+  for (double r : free_means)
+    if (std::isfinite(r)) lo = std::min(lo, 100.0 * (1.0 - r)), hi = std::max(hi, 100.0 * (1.0 - r));
+  if (!(hi >= lo)) return "";
+  auto side = [](double gap) { return fixed(std::abs(gap), 1) + "% " + (gap >= 0 ? "below" : "above"); };
+  std::string range;
+  if (lo == hi)
+    range = side(lo);
+  else if (lo >= 0 || hi <= 0)  // one side: "5.6-9.5% below"
+    range = fixed(std::min(std::abs(lo), std::abs(hi)), 1) + "-" + side(std::abs(lo) > std::abs(hi) ? lo : hi);
+  else
+    range = "between " + side(lo) + " and " + side(hi);
+  std::string s = "Averaged over the rotation axes at each angle, the true (free/free) minimum time lies " + range +
+                  " the approximate estimate";
+  double d_free = 0.0, d_initial = 0.0;
+  int n = 0;
+  std::string at;
+  for (size_t i = 0; i < angles.size(); ++i)
+    if (std::isfinite(paper_means[i]) && std::isfinite(free_means[i]) && std::isfinite(initial_means[i])) {
+      d_free += std::abs(free_means[i] - paper_means[i]), d_initial += std::abs(initial_means[i] - paper_means[i]);
+      at += (n++ ? ", " : "") + shortest(angles[i]);
+    }
+  if (n == 0) return s + ".";
+  d_free /= n, d_initial /= n;
+  const std::string closer = d_free < d_initial    ? "the free/free problem"
+                             : d_initial < d_free ? "the problem with the gimbals returning to theta0"
+                                                  : "both formulations alike";
+  return s + ". The paper's ratio means at " + at + " deg differ from ours by " + fixed(d_free, 3) +
+         " on average for free/free and " + fixed(d_initial, 3) + " with the gimbals returning to theta0: closest to " +
+         closer + ".";
+}
+
+ReportSection baseline_section(const ReportRequest& q, const ReportNumbers& n, std::vector<std::string>& regressions) {
+  ReportSection cmp{"baseline", "Comparison with the baseline", {}, {}, {}};
+  ReportTable moved{"baseline",
+                    "Numbers beyond their tolerance against " + q.baseline_name,
+                    "Tolerances: absolute, or relative where marked; a metric missing now counts as a regression.",
+                    {"metric", "now", "baseline", "tolerance"},
+                    {}};
+  std::map<std::string, Metric> now = n.metrics;
+  for (const auto& [k, m] : parse_report_metrics(n.timings.dump(), "timings")) now[k] = m;
+  for (const auto& [k, b] : *q.baseline) {
+    const auto it = now.find(k);
+    if (it == now.end()) {
+      regressions.push_back(k + ": missing in this run (baseline " + shortest(b.value) + ")");
+      moved.rows.push_back({k, "missing", shortest(b.value), "-"});
+      continue;
+    }
+    const Metric& m = it->second;
+    const double allowed = m.relative ? m.tolerance * std::abs(b.value) : m.tolerance;
+    if (std::abs(m.value - b.value) <= allowed) continue;
+    regressions.push_back(k + " = " + shortest(m.value) + ", baseline " + shortest(b.value) + " (tolerance " +
+                          shortest(m.tolerance) + (m.relative ? " relative)" : ")"));
+    moved.rows.push_back({k, shortest(m.value), shortest(b.value), shortest(m.tolerance) + (m.relative ? " rel" : "")});
+  }
+  cmp.paragraphs.push_back(regressions.empty()
+                               ? "Every number is within its tolerance of the baseline."
+                               : std::to_string(regressions.size()) + " numbers moved beyond their tolerance.");
+  cmp.tables.push_back(moved);
+  return cmp;
+}
+
+std::string scenario_sentence(const ReportRequest& q) {
+  const bool paper = is_paper_map_scenario(q.maps_scenario);
+  return std::string("Every stage ran the scenario below. ") +
+         (paper ? "The maps' spacecraft is the paper's Table 2, so Table 3 sets the paper's values beside ours."
+                : "The maps' spacecraft is not the paper's Table 2, so the paper's values are not shown beside ours.");
+}
+
+std::string modification_sentence(const ModificationRun& m) {
+  const Eigen::Vector3d& ax = m.scenario.maneuver.axis;
+  return "The maneuver of " + shortest(m.scenario.maneuver.angle_deg) + " deg about [" + shortest(ax[0]) + ", " +
+         shortest(ax[1]) + ", " + shortest(ax[2]) + "]: the approximate trajectory misses the target by " +
+         fixed(m.approx_final_attitude_error_deg, 3) + " deg; the modified one by " +
+         fixed(m.result.verification.final_attitude_error_rad * 180.0 / M_PI, 6) + " deg (verified), T " +
+         m.result.T_case + " at " + fixed(m.result.T_s, 3) + " s (approximate " + fixed(m.result.T_approx_s, 3) +
+         " s).";
+}
+
+std::string simulation_sentence(const SimulationRun& s) {
+  const ControlResult& r = s.result;
+  return "Tracking the " + s.reference_note + " reference with J_r of Eq. 58 (epsilon " + shortest(s.options.epsilon) +
+         "): final attitude error " + fixed(r.final_attitude_error_rad * 180.0 / M_PI, 4) + " deg, " +
+         "maximum tracking error " + fixed(r.max_tracking_error_rad * 180.0 / M_PI, 3) + " deg, minimum det(AAT) " +
+         fixed(r.min_det_AAT, 5) + " at t = " + fixed(r.t_min_det_s, 3) + " s.";
+}
+
+std::filesystem::path model_viewer_script() {
+  if (const char* env = std::getenv("CMGATLAS_MODEL_VIEWER_JS"))
+    return std::filesystem::exists(env) ? std::filesystem::path(env) : std::filesystem::path();
+  const std::filesystem::path p = std::filesystem::path(CMGATLAS_SOURCE_DIR) /
+                                  "tools/js/node_modules/@google/model-viewer/dist/model-viewer-umd.min.js";
+  return std::filesystem::exists(p) ? p : std::filesystem::path();
+}
+
+}  // namespace cmgatlas::atlas

@@ -1,0 +1,53 @@
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "atlas/report_metrics.h"
+#include "atlas/report_model_builder.h"
+#include "reports/report_model.h"
+
+namespace cmgatlas::atlas {
+
+/// The report's numbers and the sentences about them, each computed from the runs it describes.
+
+/// The numbers a report compares and shows, from the typed runs.
+struct ReportNumbers {
+  std::map<std::string, Metric> metrics;  ///< report.json: reproducible numbers
+  nlohmann::json timings;                 ///< timings.js: Table 4, the stages' and the total wall time, and metrics
+  std::vector<std::string> failures;      ///< optimal solves that failed verification, per map and angle
+  nlohmann::json approx, free, initial;   ///< the maps' summaries (null where a map failed)
+};
+
+ReportNumbers report_numbers(const ReportRequest& request, const ReportRuns& runs, const StageRunner& runner,
+                             double total_wall_time_s);
+
+/// Table 3 beside the paper's values (when the maps ran the paper's Table 2 spacecraft) and what the ratios say.
+reports::ReportSection table3_section(const ReportRequest& request, const ReportRuns& runs,
+                                      const ReportNumbers& numbers);
+
+/// The numbers beyond their tolerance against the baseline (appended to `regressions`, one line each).
+reports::ReportSection baseline_section(const ReportRequest& request, const ReportNumbers& numbers,
+                                        std::vector<std::string>& regressions);
+
+/// Where the scenario came from and whether the paper's values apply to it.
+std::string scenario_sentence(const ReportRequest& request);
+std::string modification_sentence(const ModificationRun& run);
+std::string simulation_sentence(const SimulationRun& run);
+
+/// What the free/free ratio means say against the approximate estimate, and which formulation the paper's ratio
+/// means are closest to; "" when there is nothing to compare. Each argument: one value per angle, NaN where absent.
+std::string ratio_sentence(const std::vector<double>& angles_deg, const std::vector<double>& free_means,
+                           const std::vector<double>& initial_means, const std::vector<double>& paper_means);
+
+/// Whether the maps' scenario is the paper's Table 2 spacecraft in paper mode (the paper's values apply).
+bool is_paper_map_scenario(const Scenario& scenario);
+
+/// The bundled model-viewer script (npm @google/model-viewer, installed by scripts/setup.sh), or "" when missing.
+std::filesystem::path model_viewer_script();
+
+}  // namespace cmgatlas::atlas

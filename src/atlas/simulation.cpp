@@ -1,0 +1,148 @@
+#include "atlas/simulation.h"
+
+#include <numbers>
+#include <stdexcept>
+
+#include "atlas/support.h"
+#include "cmg/input_error.h"
+#include "io/csv.h"
+#include "maneuver/reference_samples.h"
+#include "maneuver/trajectory.h"
+
+namespace cmgatlas::atlas {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+
+std::vector<std::string> simulation_columns() {
+  std::vector<std::string> c = {"t_s"};
+  auto add = [&](const std::string& stem, const std::string& unit, int n) {
+    for (int i = 1; i <= n; ++i) c.push_back(stem + std::to_string(i) + unit);
+  };
+  add("theta", "_rad", 4), add("rate_cmd", "_rad_s", 4), add("rate", "_rad_s", 4), add("q", "", 4);
+  add("q_ref", "", 4);
+  c.push_back("error_deg");
+  add("omega", "_rad_s", 3), add("omega_ref", "_rad_s", 3);
+  c.push_back("det_AAT");
+  return c;
+}
+
+ControlOptions control_options(const ControlConfig& c) {
+  ControlOptions co;
+  co.kp_Nm = c.kp_Nm;
+  co.kd_Nms_rad = c.kd_Nms_rad;
+  co.epsilon = c.epsilon;
+  co.settle_s = c.settle_time_s;
+  co.singular_threshold = c.singular_threshold;
+  return co;
+}
+
+}  // namespace
+
+SimulationRun run_simulation(const Scenario& s, const ModificationRun* modification) {
+  if (s.control.reference != "modified" && s.control.reference != "approximate")
+    throw InputError("control.reference = " + s.control.reference + ": must be modified or approximate");
+  if (!(s.control.epsilon > 0.0))
+    throw InputError("control.epsilon = " + shortest(s.control.epsilon) + ": must be > 0");
+  validate_axis(s.maneuver.axis, "maneuver.axis");
+  validate_rotation_angle_deg(s.maneuver.angle_deg, "maneuver.angle_deg");
+  SimulationRun run;
+  run.scenario = s;
+  run.options = control_options(s.control);
+  const Spacecraft sc = to_spacecraft(s.spacecraft);
+  const double angle = s.maneuver.angle_deg * std::numbers::pi / 180.0;
+  const Eigen::Vector3d axis = s.maneuver.axis.normalized();
+  ReferenceSamples ref;
+  if (s.control.reference == "modified") {
+    ModificationRun own;
+    if (!modification) own = run_modification(s);
+    const ModificationRun& m = modification ? *modification : own;
+    if (m.result.status != OptimalStatus::kOk)
+      throw std::runtime_error("the trajectory modification failed: " + modification_failure(m));
+    ref = sample_reference(sc, m.result.trajectory, run.options.dt_s);
+    run.reference_note = "modified (" + m.result.T_case + ")";
+  } else {
+    const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle);
+    if (e.status != EstimateStatus::kOk) throw std::runtime_error("no approximate maneuver for this axis and angle");
+    ref = sample_reference(sc, ApproximateTrajectory(sc, e), run.options.dt_s);
+    run.reference_note = "approximate";
+  }
+  run.reference_duration_s = ref.duration_s();
+  run.result = simulate_attitude_control(sc, sc.J_kgm2 + s.control.J_actual_offset_kgm2, ref,
+                                         quaternion_from_axis_angle(axis, angle), run.options);
+  return run;
+}
+
+std::string simulation_failure(const SimulationRun& run) {
+  return run.result.diverged ? "diverged: the attitude error grew past 90 deg" : "";
+}
+
+nlohmann::json simulation_json(const SimulationRun& run) {
+  const ControlResult& res = run.result;
+  nlohmann::json intervals = nlohmann::json::array();
+  for (const auto& [a, b] : res.singular_intervals_s) intervals.push_back({a, b});
+  return {{"reference", run.scenario.control.reference},
+          {"reference_note", run.reference_note},
+          {"reference_duration_s", run.reference_duration_s},
+          {"simulated_s", res.samples.empty() ? 0.0 : res.samples.back().t_s},
+          {"final_attitude_error_deg", res.final_attitude_error_rad * kRadToDeg},
+          {"max_tracking_error_deg", res.max_tracking_error_rad * kRadToDeg},
+          {"settled_at_s", opt(res.settled_at_s)},
+          {"singular_intervals_s", intervals},
+          {"singular_threshold", run.options.singular_threshold},
+          {"min_det_AAT", res.min_det_AAT},
+          {"t_min_det_s", res.t_min_det_s},
+          {"max_gimbal_rate_rad_s", res.max_gimbal_rate_rad_s},
+          {"epsilon", run.options.epsilon},
+          {"kp_Nm", run.options.kp_Nm},
+          {"kd_Nms_rad", run.options.kd_Nms_rad},
+          {"diverged", res.diverged},
+          {"csv", "simulation.csv"}};
+}
+
+void write_simulation_folder(const SimulationRun& run, const std::filesystem::path& dir) {
+  std::filesystem::create_directories(dir);
+  write_file_atomically((dir / "simulation.csv").string(), simulation_csv(run.result.samples));
+  write_file_atomically((dir / "simulation.json").string(), simulation_json(run).dump(2) + "\n");
+}
+
+std::string simulation_csv(const std::vector<ControlSample>& samples) {
+  std::string s = io::csv_line(simulation_columns());
+  for (const ControlSample& c : samples) {
+    std::vector<std::string> f = {shortest(c.t_s)};
+    for (const auto* v : {&c.theta_rad, &c.rate_cmd_rad_s, &c.rate_rad_s})
+      for (int i = 0; i < 4; ++i) f.push_back(shortest((*v)[i]));
+    for (const auto* v : {&c.q, &c.q_ref})
+      for (int i = 0; i < 4; ++i) f.push_back(shortest((*v)[i]));
+    f.push_back(shortest(c.error_deg));
+    for (const auto* v : {&c.omega_rad_s, &c.omega_ref_rad_s})
+      for (int i = 0; i < 3; ++i) f.push_back(shortest((*v)[i]));
+    f.push_back(shortest(c.det_AAT));
+    s += io::csv_line(f);
+  }
+  return s;
+}
+
+std::vector<ControlSample> read_simulation_csv(const std::filesystem::path& path) {
+  const io::CsvTable table = io::read_csv_file(path.string());
+  const io::CsvReader in(table);
+  std::vector<size_t> at;
+  for (const std::string& c : simulation_columns()) at.push_back(in.column(c));
+  std::vector<ControlSample> out;
+  for (size_t r = 0; r < table.rows.size(); ++r) {
+    size_t k = 0;
+    auto next = [&] { return in.number(r, at[k++]); };
+    ControlSample c;
+    c.t_s = next();
+    for (auto* v : {&c.theta_rad, &c.rate_cmd_rad_s, &c.rate_rad_s, &c.q, &c.q_ref})
+      for (int i = 0; i < 4; ++i) (*v)[i] = next();
+    c.error_deg = next();
+    for (auto* v : {&c.omega_rad_s, &c.omega_ref_rad_s})
+      for (int i = 0; i < 3; ++i) (*v)[i] = next();
+    c.det_AAT = next();
+    out.push_back(c);
+  }
+  return out;
+}
+
+}  // namespace cmgatlas::atlas
