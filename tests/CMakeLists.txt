@@ -46,7 +46,7 @@ cmgatlas_test(app_unit_tests
   SOURCES app/map_table_test.cpp
   LIBS cmgatlas::app)
 cmgatlas_test(app_tests
-  SOURCES app/cli_test.cpp app/reliability_test.cpp
+  SOURCES app/cli_test.cpp app/pipeline_test.cpp app/reliability_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_tests cmgatlas)
 cmgatlas_test(property_tests

@@ -119,7 +119,7 @@ int failure_status(const std::string& message, int status) {
 std::string flag_message(const std::string& message, const std::vector<std::pair<std::string, std::string>>& fields) {
   for (const auto& [name, flag] : fields)
     if (message.rfind(name, 0) == 0 && message.size() > name.size() &&
-        (message[name.size()] == ' ' || message[name.size()] == ':'))
+        (message[name.size()] == ' ' || message[name.size()] == ':' || message[name.size()] == '['))
       return flag + message.substr(name.size());
   return message;
 }

@@ -10,7 +10,6 @@
 namespace cmgatlas::atlas {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 std::string sampling_note(const ManeuverMap& map) {
   const DirectionSet& d = map.directions;

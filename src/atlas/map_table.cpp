@@ -12,7 +12,6 @@
 namespace cmgatlas::atlas {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 const std::vector<std::string>& base_columns() {
   static const std::vector<std::string> k = {"direction_index",

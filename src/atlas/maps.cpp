@@ -53,7 +53,7 @@ std::string map_failure(const MapRun& run) {
       ++lost;
     }
   if (!lost) return "";
-  return "crashed: " + describe_lost_worker(first) + "; " + std::to_string(lost) + " solves lost";
+  return "crashed: " + describe_lost_worker(first) + " in a solver worker; " + std::to_string(lost) + " solves lost";
 }
 
 nlohmann::json map_summary(const MapRun& run, Times times) {

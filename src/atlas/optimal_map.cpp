@@ -156,11 +156,11 @@ std::string describe_lost_worker(const std::string& solver_status) {
   const std::string signal_tag = "worker_lost_signal_", exit_tag = "worker_lost_exit_";
   if (solver_status.rfind(signal_tag, 0) == 0) {
     const int sig = std::atoi(solver_status.c_str() + signal_tag.size());
-    return "a solver worker was killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
+    return "killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
   }
   if (solver_status.rfind(exit_tag, 0) == 0)
-    return "a solver worker exited with status " + solver_status.substr(exit_tag.size());
-  return "a solver worker ended before its solves";
+    return "exited with status " + solver_status.substr(exit_tag.size());
+  return "ended before its solves";
 }
 
 }  // namespace cmgatlas::atlas

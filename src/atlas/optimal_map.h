@@ -31,7 +31,7 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& spacecraft
                                                     const std::function<void(size_t, size_t)>& progress,
                                                     bool inject_fault = false);
 
-/// "a solver worker was killed by signal 11 (Segmentation fault)" for a lost cell's solver_status.
+/// "killed by signal 11 (Segmentation fault)" for a lost cell's solver_status (worker_lost_...).
 std::string describe_lost_worker(const std::string& solver_status);
 
 /// One line of text for a cell (shortest round-trip numbers), and back.

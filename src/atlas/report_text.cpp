@@ -105,9 +105,9 @@ ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, con
   }
   if (runs.modification)
     n.metrics["modify.final_attitude_error_deg"] = {
-        runs.modification->result.verification.final_attitude_error_rad * 180.0 / M_PI, 0.001, false};
+        runs.modification->result.verification.final_attitude_error_rad * kRadToDeg, 0.001, false};
   if (runs.simulation)
-    n.metrics["control.final_attitude_error_deg"] = {runs.simulation->result.final_attitude_error_rad * 180.0 / M_PI,
+    n.metrics["control.final_attitude_error_deg"] = {runs.simulation->result.final_attitude_error_rad * kRadToDeg,
                                                      0.002, false};
   n.metrics["report.failures"] = {static_cast<double>(runner.failure_messages().size() + n.failures.size() +
                                                       (model_viewer_script().empty() ? 1 : 0)),
@@ -234,7 +234,7 @@ std::string modification_sentence(const ModificationRun& m) {
   return "The maneuver of " + shortest(m.scenario.maneuver.angle_deg) + " deg about [" + shortest(ax[0]) + ", " +
          shortest(ax[1]) + ", " + shortest(ax[2]) + "]: the approximate trajectory misses the target by " +
          fixed(m.approx_final_attitude_error_deg, 3) + " deg; the modified one by " +
-         fixed(m.result.verification.final_attitude_error_rad * 180.0 / M_PI, 6) + " deg (verified), T " +
+         fixed(m.result.verification.final_attitude_error_rad * kRadToDeg, 6) + " deg (verified), T " +
          m.result.T_case + " at " + fixed(m.result.T_s, 3) + " s (approximate " + fixed(m.result.T_approx_s, 3) +
          " s).";
 }
@@ -242,8 +242,8 @@ std::string modification_sentence(const ModificationRun& m) {
 std::string simulation_sentence(const SimulationRun& s) {
   const ControlResult& r = s.result;
   return "Tracking the " + s.reference_note + " reference with J_r of Eq. 58 (epsilon " + shortest(s.options.epsilon) +
-         "): final attitude error " + fixed(r.final_attitude_error_rad * 180.0 / M_PI, 4) + " deg, " +
-         "maximum tracking error " + fixed(r.max_tracking_error_rad * 180.0 / M_PI, 3) + " deg, minimum det(AAT) " +
+         "): final attitude error " + fixed(r.final_attitude_error_rad * kRadToDeg, 4) + " deg, " +
+         "maximum tracking error " + fixed(r.max_tracking_error_rad * kRadToDeg, 3) + " deg, minimum det(AAT) " +
          fixed(r.min_det_AAT, 5) + " at t = " + fixed(r.t_min_det_s, 3) + " s.";
 }
 

@@ -12,7 +12,6 @@
 namespace cmgatlas::atlas {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 std::vector<std::string> simulation_columns() {
   std::vector<std::string> c = {"t_s"};

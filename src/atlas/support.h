@@ -1,12 +1,16 @@
 #pragma once
 
 #include <functional>
+#include <numbers>
 #include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 namespace cmgatlas::atlas {
+
+/// Degrees per radian: the one conversion of every angle the atlas writes in degrees.
+inline constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 /// The paper's published values (assets/paper/published_values.json, embedded at build time).
 const nlohmann::json& published_values();

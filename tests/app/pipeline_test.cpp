@@ -1,0 +1,227 @@
+// The report runs the user's scenario through the same stages as the CLI commands, and its outputs reproduce.
+
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+
+#include "app/cli_run.h"
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+using cmgatlas::test::fresh_dir;
+using cmgatlas::test::read_text;
+using cmgatlas::test::run;
+using cmgatlas::test::Run;
+using cmgatlas::test::write_config;
+
+namespace {
+
+// Not the paper's: another inertia with products of inertia, another hw, rate and acceleration bound, another theta0,
+// axis, angle, map angles and gains.
+constexpr const char* kScenario = R"([spacecraft]
+J_kgm2 = [[1.2, 0.1, 0], [0.1, 1, 0.05], [0, 0.05, 1.4]]
+hw_Nms = 0.2
+gimbal_rate_max_rad_s = 1.5
+gimbal_accel_max_rad_s2 = 3
+theta0_deg = [60, -60, 60, -60]
+
+[maneuver]
+axis = [1, 1, 0]
+angle_deg = 40
+
+[map]
+angles_deg = [20, 45]
+
+[control]
+kp_Nm = 2
+kd_Nms_rad = 3
+)";
+
+// map.csv as rows of fields by column name, without the wall-time columns (a report leaves them to timings.js).
+std::vector<std::map<std::string, std::string>> map_rows(const std::string& path) {
+  std::istringstream in(read_text(path));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::istringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) header.push_back(c);
+  }
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::vector<std::string> f;
+    std::istringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) f.push_back(c);
+    if (!line.empty() && line.back() == ',') f.emplace_back();
+    REQUIRE(f.size() == header.size());
+    std::map<std::string, std::string> row;
+    for (size_t i = 0; i < f.size(); ++i)
+      if (header[i].find("wall_time") == std::string::npos) row[header[i]] = f[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+// A JSON document without its wall times.
+nlohmann::json without_times(nlohmann::json j) {
+  if (j.is_object()) {
+    nlohmann::json out = nlohmann::json::object();
+    for (auto& [k, v] : j.items())
+      if (k.find("wall_time") == std::string::npos) out[k] = without_times(v);
+    return out;
+  }
+  if (j.is_array())
+    for (auto& v : j) v = without_times(v);
+  return j;
+}
+
+nlohmann::json json_of(const std::string& path) { return nlohmann::json::parse(read_text(path)); }
+
+std::string fixed(double v, int decimals) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", decimals, v);
+  return b;
+}
+
+// Every file under `dir`, by path relative to it.
+std::set<std::string> files_under(const std::string& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out.insert(fs::relative(e.path(), dir).string());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("The report runs a non-paper scenario in every stage, each the same as the stage run on its own") {
+  const std::string base = fresh_dir("pipeline_scenario");
+  const std::string cfg = write_config("pipeline_scenario/s.toml", kScenario);
+  const std::string rep = base + "/report";
+  const Run r = run("report --preset quick --quiet --config " + cfg + " --out " + rep, "SOURCE_DATE_EPOCH=86400");
+  REQUIRE(r.status == 0);
+  const std::string html = read_text(rep + "/index.html");
+
+  // Parameters: the table shows what ran, for the maps and for the control.
+  const std::string params = read_text(rep + "/tables/parameters.csv");
+  CHECK(params.find("maps,[1.2 0.1 0; 0.1 1 0.05; 0 0.05 1.4],0.2,1.5,3,\"[60, -60, 60, -60]\"") != std::string::npos);
+  CHECK(params.find("modification and control,[1.2 0.1 0; 0.1 1 0.05; 0 0.05 1.4],0.2,1.5,3") != std::string::npos);
+  CHECK(params.find("axis [1, 1, 0], phi_f 40 deg; kp 2, kd 3") != std::string::npos);
+  CHECK(params.find("phi_f 20, 45 deg") != std::string::npos);
+  CHECK(html.find("not the paper's Table 2") != std::string::npos);
+
+  // Maps: the approximate and the free/free optimal map equal the map command's, row by row.
+  REQUIRE(run("map --config " + cfg + " --grid latlong:30 --no-attitude --quiet --out " + base + "/approx").status == 0);
+  CHECK(map_rows(base + "/approx/map.csv") == map_rows(rep + "/data/map_approx/map.csv"));
+  REQUIRE(run("map --config " + cfg + " --grid latlong:90 --no-attitude --optimal --final-gimbals free --starts 1 " +
+              "--nodes 24 --jobs 2 --quiet --out " + base + "/free")
+              .status == 0);
+  const auto free_rows = map_rows(base + "/free/map.csv");
+  CHECK(free_rows == map_rows(rep + "/data/map_optimal_free/map.csv"));
+  CHECK(free_rows.size() == 12);  // 6 directions x 2 angles
+  const nlohmann::json approx = json_of(base + "/approx/summary.json");
+  CHECK(without_times(approx["provenance"]) == json_of(rep + "/data/map_approx/summary.json")["provenance"]);
+  // Table 3's approximate means are that map's, and no paper value stands beside them.
+  const std::string table3 = read_text(rep + "/tables/table3.csv");
+  for (int a = 0; a < 2; ++a) {
+    const auto& row = approx["angles"][a];
+    CHECK(table3.find("\n" + std::to_string(a == 0 ? 20 : 45) + "," + fixed(row["mean_T_s"].get<double>(), 3) +
+                      ",-,") != std::string::npos);
+  }
+
+  // Meshes and figures: the time-map mesh and figure of the report are those of mesh and render on that map.
+  REQUIRE(run("mesh all --config " + cfg + " --map " + base + "/free --resolution 3 --quiet --out " + base + "/mesh")
+              .status == 0);
+  for (const char* f : {"envelope.ply", "singular.ply", "timemap_ratio_20deg.ply", "timemap_approx_45deg.glb"})
+    CHECK_MESSAGE(read_text(base + "/mesh/" + f) == read_text(rep + "/meshes/" + f), f);
+  CHECK(without_times(json_of(base + "/mesh/meshes.json"))["meshes"] == json_of(rep + "/meshes/meshes.json")["meshes"]);
+  REQUIRE(run("render timemap --config " + cfg + " --map " + base + "/free --angle-deg 20 --kind ratio --size " +
+              "640x480 --dpi 100 --out " + base + "/ratio.png")
+              .status == 0);
+  CHECK(read_text(base + "/ratio.png") == read_text(rep + "/figures/timemap_ratio_20deg.png"));
+
+  // Modification: the same trajectories and numbers as modify on its own.
+  REQUIRE(run("modify --config " + cfg + " --out " + base + "/modify").status == 0);
+  for (const char* f : {"approximate.csv", "modified.csv"})
+    CHECK_MESSAGE(read_text(base + "/modify/" + f) == read_text(rep + "/data/modify/" + f), f);
+  const nlohmann::json mod = json_of(base + "/modify/modify.json");
+  CHECK(without_times(mod) == json_of(rep + "/data/modify/modify.json"));
+  CHECK(mod["axis"] == nlohmann::json::array({1.0, 1.0, 0.0}));
+  CHECK(html.find("the modified one by " + fixed(mod["final_attitude_error_deg"].get<double>(), 6) + " deg") !=
+        std::string::npos);
+  REQUIRE(run("plot fig9 --dir " + base + "/modify --out " + base + "/fig9.png").status == 0);
+  CHECK(read_text(base + "/fig9.png") == read_text(rep + "/figures/fig9.png"));
+
+  // Simulation: the same run as simulate on its own (which solves the modification itself).
+  REQUIRE(run("simulate --config " + cfg + " --out " + base + "/simulate").status == 0);
+  CHECK(read_text(base + "/simulate/simulation.csv") == read_text(rep + "/data/simulate/simulation.csv"));
+  const nlohmann::json sim = json_of(base + "/simulate/simulation.json");
+  CHECK(sim == json_of(rep + "/data/simulate/simulation.json"));
+  CHECK(sim["kp_Nm"] == 2.0);
+  CHECK(html.find("final attitude error " + fixed(sim["final_attitude_error_deg"].get<double>(), 4) + " deg") !=
+        std::string::npos);
+  const auto metrics = json_of(rep + "/report.json")["metrics"];
+  CHECK(metrics["control.final_attitude_error_deg"]["value"] == sim["final_attitude_error_deg"]);
+}
+
+TEST_CASE("Two identical reports are byte-identical but for timings.js, name no temporary or absolute path, and their "
+          "tables compile with pdflatex and parse as CSV") {
+  const std::string base = fresh_dir("pipeline_reproduce");
+  const std::string a = base + "/a", b = base + "/b";
+  REQUIRE(run("report --preset quick --quiet --out " + a, "SOURCE_DATE_EPOCH=1700000000").status == 0);
+  REQUIRE(run("report --preset quick --quiet --out " + b, "SOURCE_DATE_EPOCH=1700000000").status == 0);
+  const std::set<std::string> files = files_under(a);
+  CHECK(files == files_under(b));
+  CHECK(files.count("timings.js") == 1);
+  CHECK(files.size() > 100);
+  int differing = 0;
+  for (const std::string& f : files) {
+    const bool same = read_text(a + "/" + f) == read_text(b + "/" + f);
+    if (f == "timings.js") continue;
+    CHECK_MESSAGE(same, f);
+    differing += !same;
+  }
+  CHECK(differing == 0);
+  // The timings file holds what differs: the stages' and the total wall time, and Table 4.
+  const std::string timings = read_text(a + "/timings.js");
+  CHECK(timings.rfind("window.cmgatlasTimings = ", 0) == 0);
+  const auto t = nlohmann::json::parse(timings.substr(25, timings.rfind(';') - 25));
+  CHECK(t["total_wall_time_s"].get<double>() > 0.0);
+  CHECK(t["stages"].size() >= 40);
+  CHECK(t["table4"]["rows"].size() == 4);
+  CHECK(read_text(a + "/index.html").find("<script src=\"timings.js\"></script>") != std::string::npos);
+
+  // No output names the folder it was built in, the checkout, or any absolute path of this machine.
+  for (const std::string& f : files) {
+    if (f.rfind("assets/", 0) == 0) continue;  // the bundled model-viewer script, copied as published
+    const std::string ext = fs::path(f).extension().string();
+    if (ext != ".html" && ext != ".json" && ext != ".csv" && ext != ".tex" && ext != ".js" && ext != ".obj" &&
+        ext != ".mtl")
+      continue;  // images and binary meshes
+    const std::string text = read_text(a + "/" + f);
+    CHECK_MESSAGE(text.find(".tmp-") == std::string::npos, f);
+    CHECK_MESSAGE(text.find(a) == std::string::npos, f);
+    CHECK_MESSAGE(text.find(CMGATLAS_SOURCE_DIR) == std::string::npos, f);
+    CHECK_MESSAGE(text.find("\"/") == std::string::npos, f);  // a JSON string or an HTML attribute that is a path
+  }
+
+  // Every LaTeX table compiles with pdflatex and booktabs; every CSV parses with Python's csv module, every row as
+  // wide as its header.
+  const std::string tex = "bash " + std::string(CMGATLAS_SOURCE_DIR) + "/tests/reports/compile_tex.sh " + a + " > " +
+                          base + "/tex.txt 2>&1";
+  CHECK_MESSAGE(std::system(tex.c_str()) == 0, read_text(base + "/tex.txt"));
+  const std::string py =
+      "python3 -c \"import csv, pathlib, sys\n"
+      "bad = [str(p) for p in pathlib.Path(sys.argv[1]).rglob('*.csv')\n"
+      "       if len({len(r) for r in csv.reader(open(p, newline=''), strict=True)}) != 1]\n"
+      "print(len(list(pathlib.Path(sys.argv[1]).rglob('*.csv'))), bad)\n"
+      "sys.exit(1 if bad else 0)\" " +
+      a + " > " + base + "/csv.txt 2>&1";
+  CHECK_MESSAGE(std::system(py.c_str()) == 0, read_text(base + "/csv.txt"));
+}
