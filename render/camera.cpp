@@ -50,7 +50,7 @@ Camera make_camera(const std::string& view, const Eigen::Vector3d& centre, doubl
     char comma = 0;
     std::istringstream is(view);
     if (!(is >> az >> comma >> el) || comma != ',' || !is.eof() || std::abs(el) > 90)
-      throw InputError("--view = " + view + ": expected iso, +x, -x, +y, -y, +z, -z or AZ,EL in degrees (|EL| <= 90)");
+      throw InputError("view = " + view + ": expected iso, +x, -x, +y, -y, +z, -z or AZ,EL in degrees (|EL| <= 90)");
     c.world_to_view = look_from(Eigen::Vector3d(std::cos(el * kDeg) * std::cos(az * kDeg),
                                                 std::cos(el * kDeg) * std::sin(az * kDeg), std::sin(el * kDeg)),
                                 std::abs(el) > 89.9 ? Eigen::Vector3d::UnitY() : z);

@@ -56,7 +56,7 @@ std::string plot_device_for(const std::string& path) {
   if (ext == ".svg") return "svg";
   if (ext == ".pdf") return "pdfcairo";
   if (ext == ".png") return "pngcairo";
-  throw InputError("--out = " + path + ": the plot format comes from the extension: .svg, .pdf or .png");
+  throw InputError("out = " + path + ": the plot format comes from the extension: .svg, .pdf or .png");
 }
 
 void plot_lines(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,

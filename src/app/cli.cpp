@@ -3,13 +3,14 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "cmg/input_error.h"
+#include "cmgatlas/version.h"
 
 namespace cmgatlas::app {
 namespace {
 
 constexpr const char* kUsage = R"(cmgatlas: time-optimal maneuver atlas of a roof-array CMG spacecraft
 
-usage: cmgatlas COMMAND [options]     (cmgatlas COMMAND --help for a command's options)
+usage: cmgatlas COMMAND [options]     (cmgatlas COMMAND --help for a command's options; cmgatlas --version)
 
 commands:
   report [--preset paper|quick|full] [--out DIR]
@@ -55,6 +56,10 @@ int run(int argc, char** argv, std::ostream& out) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h" || args[0] == "help") {
     out << kUsage;
     return args.empty() ? 2 : 0;
+  }
+  if (args[0] == "--version" || args[0] == "version") {
+    out << "cmgatlas " << kVersion << "\n";
+    return 0;
   }
   const std::string command = args[0];
   args.erase(args.begin());

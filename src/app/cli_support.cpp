@@ -62,7 +62,7 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 }
 
 Scenario load_scenario(const std::optional<std::string>& config_path, const std::string& preset) {
-  if (config_path) return scenario_from_file(*config_path);
+  if (config_path) return with_flag("--config", [&] { return scenario_from_file(*config_path); });
   Scenario s = builtin_scenario(preset);
   validate(s);
   return s;
@@ -131,7 +131,8 @@ std::string fixed_text(double v, int decimals) {
 }
 
 std::vector<atlas::TimemapSlice> timemap_slices_for(const cxxopts::ParseResult& r, const Scenario& s) {
-  if (r.count("map")) return atlas::read_timemap_slices(r["map"].as<std::string>());
+  if (r.count("map"))
+    return with_flag("--map", [&] { return atlas::read_timemap_slices(r["map"].as<std::string>()); });
   atlas::MapRequest q = atlas::map_request(s);
   q.with_attitude = false;
   return atlas::timemap_slices(atlas::compute_map(q));

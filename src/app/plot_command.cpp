@@ -61,7 +61,7 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
   page.dpi = r["dpi"].as<double>();
   if (!(page.dpi >= 30 && page.dpi <= 1200)) throw InputError("--dpi: must be in [30, 1200]");
   const std::string path = r.count("out") ? r["out"].as<std::string>() : "out/plot/" + what + ".svg";
-  render::plot_device_for(path);  // validates the extension before any work
+  with_flag("--out", [&] { render::plot_device_for(path); });  // validates the extension before any work
   const auto parent = std::filesystem::path(path).parent_path();
 
   if (what == "fig9") {
@@ -82,7 +82,7 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
     with_flag("--kind", [&] { atlas::validate_timemap_kind(kind, "kind"); });
     const std::vector<atlas::TimemapSlice> slices = timemap_slices_for(r, s);
     const std::optional<double> angle = r.count("angle-deg") ? std::optional(r["angle-deg"].as<double>()) : std::nullopt;
-    const atlas::TimemapSlice& sl = with_flag("--angle-deg", [&]() -> const atlas::TimemapSlice& {
+    const atlas::TimemapSlice& sl = with_flags({{"angle_deg", "--angle-deg"}}, [&]() -> const atlas::TimemapSlice& {
       return atlas::select_slice(slices, angle);
     });
     with_flags({{"bins", "--bins"}, {"histogram", "plot histogram"}, {"heatmap", "plot heatmap"}}, [&] {

@@ -65,12 +65,12 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   if (!(style.dpi >= 10 && style.dpi <= 2400)) throw InputError("--dpi: must be in [10, 2400]");
   style.view = r["view"].as<std::string>();
   style.perspective = r.count("perspective") > 0;
-  render::make_camera(style.view, Eigen::Vector3d::Zero(), 1.0, 10, 10);  // validates the view name
+  with_flag("--view", [&] { render::make_camera(style.view, Eigen::Vector3d::Zero(), 1.0, 10, 10); });  // validates
   if (r.count("title")) style.title = r["title"].as<std::string>();
   style.caption = r["caption"].as<std::string>();
   const int level = r["resolution"].as<int>();
   if (level < 1 || level > 7) throw InputError("--resolution = " + std::to_string(level) + ": must be in [1, 7]");
-  const Colormap cmap = Colormap::by_name(r["colormap"].as<std::string>());
+  const Colormap cmap = with_flag("--colormap", [&] { return Colormap::by_name(r["colormap"].as<std::string>()); });
   const std::string kind = r["kind"].as<std::string>();
   with_flag("--kind", [&] { atlas::validate_timemap_kind(kind, "kind"); });
   const Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
@@ -83,7 +83,7 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   } else {
     const std::vector<atlas::TimemapSlice> slices = timemap_slices_for(r, s);
     const std::optional<double> angle = r.count("angle-deg") ? std::optional(r["angle-deg"].as<double>()) : std::nullopt;
-    const atlas::TimemapSlice& sl = with_flag("--angle-deg", [&]() -> const atlas::TimemapSlice& {
+    const atlas::TimemapSlice& sl = with_flags({{"angle_deg", "--angle-deg"}}, [&]() -> const atlas::TimemapSlice& {
       return atlas::select_slice(slices, angle);
     });
     figure = with_flag("--kind", [&] { return atlas::timemap_figure(sl, kind, cmap); });

@@ -64,7 +64,7 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   ProgressBars bars(false);
   const atlas::ReportRequest q = report_request(r, bars);
   // Everything is written to a temporary folder and swapped into place only when complete.
-  atlas::ReportFolder folder(r["out"].as<std::string>());
+  atlas::ReportFolder folder = with_flag("--out", [&] { return atlas::ReportFolder(r["out"].as<std::string>()); });
   const atlas::ReportOutcome o = atlas::build_report(q, folder.dir());
   bars.finish();
   folder.commit();

@@ -52,14 +52,14 @@ ReportFolder::ReportFolder(std::filesystem::path final_dir) : final_(final_dir.l
     final_ = final_.parent_path();  // "out/report/" -> "out/report"
   const std::string name = final_.filename().string();
   if (final_.empty() || name == "." || name == ".." || final_ == final_.root_path())
-    throw InputError("--out = " + final_.string() + ": must name a folder of its own (e.g. out/report), not . or /");
+    throw InputError("out = " + final_.string() + ": must name a folder of its own (e.g. out/report), not . or /");
   if (std::filesystem::exists(final_) && !std::filesystem::is_directory(final_))
-    throw InputError("--out = " + final_.string() + ": exists and is not a folder");
+    throw InputError("out = " + final_.string() + ": exists and is not a folder");
   if (!final_.parent_path().empty()) std::filesystem::create_directories(final_.parent_path());
   pid_t holder = 0;
   lock_fd_ = try_lock(final_.string() + ".lock", &holder);
   if (lock_fd_ < 0)
-    throw std::runtime_error("--out = " + final_.string() + ": another cmgatlas report" +
+    throw std::runtime_error("out = " + final_.string() + ": another cmgatlas report" +
                              (holder > 0 ? " (pid " + std::to_string(holder) + ")" : std::string()) +
                              " is writing it now; wait for it to finish or choose another --out");
   remove_stale_temporaries(final_);

@@ -38,7 +38,7 @@ void add_to_slice(TimemapSlice& s, const Eigen::Vector3d& axis, std::optional<do
 }
 
 std::vector<TimemapSlice> read_timemap_slices(const std::filesystem::path& dir) {
-  const MapTable table = read_map_table(dir.string(), "--map");
+  const MapTable table = read_map_table(dir.string(), "map");
   std::map<double, TimemapSlice> slices;
   for (const MapTableRow& row : table.rows) {
     TimemapSlice& s = slices[row.angle_deg];
@@ -61,7 +61,7 @@ const TimemapSlice& select_slice(const std::vector<TimemapSlice>& slices, std::o
   if (!angle_deg) return slices.front();
   for (const TimemapSlice& s : slices)
     if (std::abs(s.angle_deg - *angle_deg) < 1e-9) return s;
-  throw InputError("--angle-deg = " + shortest(*angle_deg) + ": the map has no such angle");
+  throw InputError("angle_deg = " + shortest(*angle_deg) + ": the map has no such angle");
 }
 
 ColorRange timemap_range(const TimemapSlice& sl, const std::string& kind) {

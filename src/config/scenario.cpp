@@ -238,7 +238,7 @@ Scenario scenario_from_toml(const std::string& text, const std::string& source) 
 
 Scenario scenario_from_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("--config = \"" + path + "\": cannot open the file");
+  if (!in) throw InputError("config = \"" + path + "\": cannot open the file");
   std::ostringstream os;
   os << in.rdbuf();
   return scenario_from_toml(os.str(), path);

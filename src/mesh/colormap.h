@@ -11,7 +11,7 @@ namespace cmgatlas {
 class Colormap {
  public:
   /// "viridis" (default, perceptually uniform) or "gray". Throws InputError naming `field` otherwise.
-  static Colormap by_name(const std::string& name, const std::string& field = "--colormap");
+  static Colormap by_name(const std::string& name, const std::string& field = "colormap");
   static std::vector<std::string> names();
 
   std::array<std::uint8_t, 3> operator()(double t) const;
