@@ -15,4 +15,6 @@ add_library(cmgatlas_render STATIC
 add_library(cmgatlas::render ALIAS cmgatlas_render)
 target_include_directories(cmgatlas_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${OSMESA_INCLUDE_DIR})
 # libOSMesa is opened with dlopen at run time, so a missing OSMesa is reported, not a load failure.
-target_link_libraries(cmgatlas_render PUBLIC cmgatlas::mesh PRIVATE PkgConfig::IMGUI PkgConfig::PNG PkgConfig::PLPLOT ${CMAKE_DL_LIBS})
+target_link_libraries(cmgatlas_render
+  PUBLIC cmgatlas::mesh
+  PRIVATE PkgConfig::IMGUI PkgConfig::PNG PkgConfig::PLPLOT ${CMAKE_DL_LIBS})

@@ -68,11 +68,18 @@ OverlayRenderer::OverlayRenderer(const Gl& gl) : gl_(gl), program_(link_program(
 
 OverlayRenderer::~OverlayRenderer() { gl_.DeleteProgram(program_); }
 
-void OverlayRenderer::draw(const FigureSpec& spec, const OverlayLayout& l, const Camera& cam) {
-  const std::string font = overlay_font_path();
-  if (font.empty()) throw std::runtime_error("the overlay font is missing: apt-get install fonts-dejavu-core");
-  IMGUI_CHECKVERSION();
-  ImGuiContext* ctx = ImGui::CreateContext();
+namespace {
+
+// Where overlay text and lines go: the frame's draw list, the font at its pixel size, the ink and the line width.
+struct OverlayPen {
+  ImDrawList* d;
+  ImFont* f;
+  float fs, lw;
+  ImU32 ink;
+};
+
+// Sets up the current ImGui context for a canvas of the figure's size and adds the overlay font at font_px.
+ImFont* configure_imgui_io(const FigureSpec& spec, const std::string& font, double font_px) {
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;
   io.LogFilename = nullptr;
@@ -80,105 +87,147 @@ void OverlayRenderer::draw(const FigureSpec& spec, const OverlayLayout& l, const
   io.DeltaTime = 1.0f / 60.0f;
   ImFontConfig cfg;
   cfg.OversampleH = 2;
-  ImFont* f = io.Fonts->AddFontFromFileTTF(font.c_str(), static_cast<float>(l.font_px), &cfg);
+  return io.Fonts->AddFontFromFileTTF(font.c_str(), static_cast<float>(font_px), &cfg);
+}
+
+// Uploads the font atlas of the current ImGui context as a GL texture and returns it.
+GLuint upload_font_texture(const Gl& gl) {
+  ImGuiIO& io = ImGui::GetIO();
   unsigned char* pixels = nullptr;
   int tw = 0, th = 0;
   io.Fonts->GetTexDataAsRGBA32(&pixels, &tw, &th);
   GLuint tex = 0;
-  gl_.GenTextures(1, &tex);
-  gl_.BindTexture(GL_TEXTURE_2D, tex);
-  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-  gl_.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-  gl_.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  gl_.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, tw, th, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
+  gl.GenTextures(1, &tex);
+  gl.BindTexture(GL_TEXTURE_2D, tex);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl.TexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl.PixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl.TexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, tw, th, 0, GL_RGBA, GL_UNSIGNED_BYTE, pixels);
   io.Fonts->SetTexID(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(tex)));
+  return tex;
+}
 
-  ImGui::NewFrame();
-  ImDrawList* d = ImGui::GetForegroundDrawList();
-  const ImU32 ink = IM_COL32(20, 20, 20, 255);
-  const float fs = static_cast<float>(l.font_px), lw = std::max(1.0f, fs / 10.0f);
-  auto text_centred = [&](const std::string& s, float cx, float y) {
-    const ImVec2 sz = f->CalcTextSizeA(fs, 1e9f, 0.0f, s.c_str());
-    d->AddText(f, fs, ImVec2(std::round(cx - 0.5f * sz.x), y), ink, s.c_str());
-  };
-  if (!spec.title.empty()) text_centred(spec.title, 0.5f * spec.width_px, static_cast<float>(l.title_y));
-  if (!spec.caption.empty()) text_centred(spec.caption, 0.5f * spec.width_px, static_cast<float>(l.caption_y));
-  if (spec.axes_triad) {
-    const ImVec2 o(static_cast<float>(l.triad_x), static_cast<float>(l.triad_y));
-    const ImU32 colours[3] = {IM_COL32(200, 40, 40, 255), IM_COL32(30, 150, 50, 255), IM_COL32(40, 70, 210, 255)};
-    for (int i = 0; i < 3; ++i) {
-      const Eigen::Vector3d v = cam.world_to_view * Eigen::Vector3d::Unit(i);
-      const ImVec2 tip(o.x + static_cast<float>(v.x() * l.triad_len), o.y - static_cast<float>(v.y() * l.triad_len));
-      d->AddLine(o, tip, colours[i], 2.0f * lw);
-      const std::string& label = spec.axis_labels[i];
-      const ImVec2 sz = f->CalcTextSizeA(fs, 1e9f, 0.0f, label.c_str());
-      const float ex = static_cast<float>(v.x()), ey = -static_cast<float>(v.y());
-      const float norm = std::max(1e-3f, std::sqrt(ex * ex + ey * ey));
-      d->AddText(f, fs, ImVec2(tip.x + (0.5f * sz.x + 0.3f * fs) * ex / norm - 0.5f * sz.x, tip.y + 0.9f * fs * ey / norm - 0.5f * sz.y),
-                 colours[i], label.c_str());
-    }
-  }
-  if (spec.colorbar && l.has_colorbar) {
-    const ColorbarSpec& cb = *spec.colorbar;
-    const float x0 = static_cast<float>(l.bar_x), x1 = x0 + l.bar_w, y0 = static_cast<float>(l.bar_y), y1 = y0 + l.bar_h;
-    const int n = 64;
-    for (int k = 0; k < n; ++k) {  // top = hi
-      const float ya = y0 + (y1 - y0) * k / n, yb = y0 + (y1 - y0) * (k + 1) / n;
-      const ImU32 ca = rgb(cb.colormap(1.0 - static_cast<double>(k) / n)), cbot = rgb(cb.colormap(1.0 - static_cast<double>(k + 1) / n));
-      d->AddRectFilledMultiColor(ImVec2(x0, ya), ImVec2(x1, yb + 0.5f), ca, ca, cbot, cbot);
-    }
-    d->AddRect(ImVec2(x0, y0), ImVec2(x1, y1), ink, 0.0f, 0, lw);
-    const std::vector<double> ticks = nice_ticks(cb.range.lo, cb.range.hi, 5);
-    const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
-    for (double t : ticks) {
-      const float y = y1 - static_cast<float>(cb.range.normalise(t)) * (y1 - y0);
-      d->AddLine(ImVec2(x1, y), ImVec2(x1 + 0.4f * fs, y), ink, lw);
-      d->AddText(f, fs, ImVec2(x1 + 0.6f * fs, y - 0.5f * fs), ink, tick_label(t, step).c_str());
-    }
-    const ImVec2 sz = f->CalcTextSizeA(fs, 1e9f, 0.0f, cb.label.c_str());
-    d->AddText(f, fs, ImVec2(std::round(0.5f * (x0 + x1) - 0.5f * sz.x + 0.5f * fs), y0 - 1.5f * fs), ink, cb.label.c_str());
-  }
-  ImGui::Render();
+void draw_text_centred(const OverlayPen& pen, const std::string& s, float cx, float y) {
+  const ImVec2 sz = pen.f->CalcTextSizeA(pen.fs, 1e9f, 0.0f, s.c_str());
+  pen.d->AddText(pen.f, pen.fs, ImVec2(std::round(cx - 0.5f * sz.x), y), pen.ink, s.c_str());
+}
 
-  // ImDrawData through a small GL 3.3 pipeline: alpha blending, scissored, pixel-exact orthographic projection.
-  const ImDrawData* dd = ImGui::GetDrawData();
-  gl_.Enable(GL_BLEND);
-  gl_.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  gl_.Disable(GL_DEPTH_TEST);
-  gl_.Enable(GL_SCISSOR_TEST);
-  gl_.UseProgram(program_);
-  const float W = io.DisplaySize.x, H = io.DisplaySize.y;
+// The world axes as seen by the camera, each arm labelled just beyond its tip.
+void draw_axes_triad(const OverlayPen& pen, const FigureSpec& spec, const OverlayLayout& l, const Camera& cam) {
+  ImDrawList* d = pen.d;
+  ImFont* f = pen.f;
+  const float fs = pen.fs, lw = pen.lw;
+  const ImVec2 o(static_cast<float>(l.triad_x), static_cast<float>(l.triad_y));
+  const ImU32 colours[3] = {IM_COL32(200, 40, 40, 255), IM_COL32(30, 150, 50, 255), IM_COL32(40, 70, 210, 255)};
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d v = cam.world_to_view * Eigen::Vector3d::Unit(i);
+    const ImVec2 tip(o.x + static_cast<float>(v.x() * l.triad_len), o.y - static_cast<float>(v.y() * l.triad_len));
+    d->AddLine(o, tip, colours[i], 2.0f * lw);
+    const std::string& label = spec.axis_labels[i];
+    const ImVec2 sz = f->CalcTextSizeA(fs, 1e9f, 0.0f, label.c_str());
+    const float ex = static_cast<float>(v.x()), ey = -static_cast<float>(v.y());
+    const float norm = std::max(1e-3f, std::sqrt(ex * ex + ey * ey));
+    d->AddText(f, fs,
+               ImVec2(tip.x + (0.5f * sz.x + 0.3f * fs) * ex / norm - 0.5f * sz.x,
+                      tip.y + 0.9f * fs * ey / norm - 0.5f * sz.y),
+               colours[i], label.c_str());
+  }
+}
+
+// The colour gradient (top = hi) in a frame, with ticks and their labels to its right and the label above it.
+void draw_colorbar(const OverlayPen& pen, const ColorbarSpec& cb, const OverlayLayout& l) {
+  ImDrawList* d = pen.d;
+  ImFont* f = pen.f;
+  const float fs = pen.fs, lw = pen.lw;
+  const ImU32 ink = pen.ink;
+  const float x0 = static_cast<float>(l.bar_x), x1 = x0 + l.bar_w, y0 = static_cast<float>(l.bar_y), y1 = y0 + l.bar_h;
+  const int n = 64;
+  for (int k = 0; k < n; ++k) {  // top = hi
+    const float ya = y0 + (y1 - y0) * k / n, yb = y0 + (y1 - y0) * (k + 1) / n;
+    const ImU32 ca = rgb(cb.colormap(1.0 - static_cast<double>(k) / n)),
+                cbot = rgb(cb.colormap(1.0 - static_cast<double>(k + 1) / n));
+    d->AddRectFilledMultiColor(ImVec2(x0, ya), ImVec2(x1, yb + 0.5f), ca, ca, cbot, cbot);
+  }
+  d->AddRect(ImVec2(x0, y0), ImVec2(x1, y1), ink, 0.0f, 0, lw);
+  const std::vector<double> ticks = nice_ticks(cb.range.lo, cb.range.hi, 5);
+  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
+  for (double t : ticks) {
+    const float y = y1 - static_cast<float>(cb.range.normalise(t)) * (y1 - y0);
+    d->AddLine(ImVec2(x1, y), ImVec2(x1 + 0.4f * fs, y), ink, lw);
+    d->AddText(f, fs, ImVec2(x1 + 0.6f * fs, y - 0.5f * fs), ink, tick_label(t, step).c_str());
+  }
+  const ImVec2 sz = f->CalcTextSizeA(fs, 1e9f, 0.0f, cb.label.c_str());
+  d->AddText(f, fs, ImVec2(std::round(0.5f * (x0 + x1) - 0.5f * sz.x + 0.5f * fs), y0 - 1.5f * fs), ink,
+             cb.label.c_str());
+}
+
+// ImDrawData through a small GL 3.3 pipeline: alpha blending, scissored, pixel-exact orthographic projection.
+void render_draw_data(const Gl& gl, GLuint program, const ImDrawData* dd, float W, float H) {
+  gl.Enable(GL_BLEND);
+  gl.BlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  gl.Disable(GL_DEPTH_TEST);
+  gl.Enable(GL_SCISSOR_TEST);
+  gl.UseProgram(program);
   const float proj[16] = {2.0f / W, 0, 0, 0, 0, -2.0f / H, 0, 0, 0, 0, -1, 0, -1, 1, 0, 1};
-  gl_.UniformMatrix4fv(gl_.GetUniformLocation(program_, "u_proj"), 1, GL_FALSE, proj);
-  gl_.Uniform1i(gl_.GetUniformLocation(program_, "u_tex"), 0);
-  gl_.ActiveTexture(GL_TEXTURE0);
+  gl.UniformMatrix4fv(gl.GetUniformLocation(program, "u_proj"), 1, GL_FALSE, proj);
+  gl.Uniform1i(gl.GetUniformLocation(program, "u_tex"), 0);
+  gl.ActiveTexture(GL_TEXTURE0);
   GLuint vao, vbo, ibo;
-  gl_.GenVertexArrays(1, &vao);
-  gl_.BindVertexArray(vao);
-  gl_.GenBuffers(1, &vbo);
-  gl_.GenBuffers(1, &ibo);
-  gl_.BindBuffer(GL_ARRAY_BUFFER, vbo);
-  gl_.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
-  gl_.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert), reinterpret_cast<void*>(offsetof(ImDrawVert, pos)));
-  gl_.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, sizeof(ImDrawVert), reinterpret_cast<void*>(offsetof(ImDrawVert, uv)));
-  gl_.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(ImDrawVert), reinterpret_cast<void*>(offsetof(ImDrawVert, col)));
-  for (GLuint a = 0; a < 3; ++a) gl_.EnableVertexAttribArray(a);
+  gl.GenVertexArrays(1, &vao);
+  gl.BindVertexArray(vao);
+  gl.GenBuffers(1, &vbo);
+  gl.GenBuffers(1, &ibo);
+  gl.BindBuffer(GL_ARRAY_BUFFER, vbo);
+  gl.BindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
+  const GLsizei stride = sizeof(ImDrawVert);
+  gl.VertexAttribPointer(0, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(ImDrawVert, pos)));
+  gl.VertexAttribPointer(1, 2, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(ImDrawVert, uv)));
+  gl.VertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, reinterpret_cast<void*>(offsetof(ImDrawVert, col)));
+  for (GLuint a = 0; a < 3; ++a) gl.EnableVertexAttribArray(a);
   for (int n = 0; n < dd->CmdListsCount; ++n) {
     const ImDrawList* cl = dd->CmdLists[n];
-    gl_.BufferData(GL_ARRAY_BUFFER, cl->VtxBuffer.Size * static_cast<GLsizeiptr>(sizeof(ImDrawVert)), cl->VtxBuffer.Data, GL_STREAM_DRAW);
-    gl_.BufferData(GL_ELEMENT_ARRAY_BUFFER, cl->IdxBuffer.Size * static_cast<GLsizeiptr>(sizeof(ImDrawIdx)), cl->IdxBuffer.Data, GL_STREAM_DRAW);
+    gl.BufferData(GL_ARRAY_BUFFER, cl->VtxBuffer.Size * static_cast<GLsizeiptr>(sizeof(ImDrawVert)), cl->VtxBuffer.Data,
+                  GL_STREAM_DRAW);
+    gl.BufferData(GL_ELEMENT_ARRAY_BUFFER, cl->IdxBuffer.Size * static_cast<GLsizeiptr>(sizeof(ImDrawIdx)),
+                  cl->IdxBuffer.Data, GL_STREAM_DRAW);
     for (const ImDrawCmd& cmd : cl->CmdBuffer) {
       const ImVec4 r = cmd.ClipRect;
-      gl_.Scissor(static_cast<GLint>(r.x), static_cast<GLint>(H - r.w), static_cast<GLsizei>(r.z - r.x), static_cast<GLsizei>(r.w - r.y));
-      gl_.BindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<intptr_t>(cmd.GetTexID())));
-      gl_.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(cmd.ElemCount), sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT,
-                       reinterpret_cast<void*>(static_cast<intptr_t>(cmd.IdxOffset * sizeof(ImDrawIdx))));
+      gl.Scissor(static_cast<GLint>(r.x), static_cast<GLint>(H - r.w), static_cast<GLsizei>(r.z - r.x),
+                 static_cast<GLsizei>(r.w - r.y));
+      gl.BindTexture(GL_TEXTURE_2D, static_cast<GLuint>(reinterpret_cast<intptr_t>(cmd.GetTexID())));
+      gl.DrawElements(GL_TRIANGLES, static_cast<GLsizei>(cmd.ElemCount),
+                      sizeof(ImDrawIdx) == 2 ? GL_UNSIGNED_SHORT : GL_UNSIGNED_INT,
+                      reinterpret_cast<void*>(static_cast<intptr_t>(cmd.IdxOffset * sizeof(ImDrawIdx))));
     }
   }
-  gl_.Disable(GL_SCISSOR_TEST);
-  gl_.DeleteBuffers(1, &vbo);
-  gl_.DeleteBuffers(1, &ibo);
-  gl_.DeleteVertexArrays(1, &vao);
+  gl.Disable(GL_SCISSOR_TEST);
+  gl.DeleteBuffers(1, &vbo);
+  gl.DeleteBuffers(1, &ibo);
+  gl.DeleteVertexArrays(1, &vao);
+}
+
+}  // namespace
+
+void OverlayRenderer::draw(const FigureSpec& spec, const OverlayLayout& l, const Camera& cam) {
+  const std::string font = overlay_font_path();
+  if (font.empty()) throw std::runtime_error("the overlay font is missing: apt-get install fonts-dejavu-core");
+  IMGUI_CHECKVERSION();
+  ImGuiContext* ctx = ImGui::CreateContext();
+  ImFont* f = configure_imgui_io(spec, font, l.font_px);
+  const GLuint tex = upload_font_texture(gl_);
+
+  ImGui::NewFrame();
+  const float fs = static_cast<float>(l.font_px), lw = std::max(1.0f, fs / 10.0f);
+  const OverlayPen pen{ImGui::GetForegroundDrawList(), f, fs, lw, IM_COL32(20, 20, 20, 255)};
+  if (!spec.title.empty()) draw_text_centred(pen, spec.title, 0.5f * spec.width_px, static_cast<float>(l.title_y));
+  if (!spec.caption.empty())
+    draw_text_centred(pen, spec.caption, 0.5f * spec.width_px, static_cast<float>(l.caption_y));
+  if (spec.axes_triad) draw_axes_triad(pen, spec, l, cam);
+  if (spec.colorbar && l.has_colorbar) draw_colorbar(pen, *spec.colorbar, l);
+  ImGui::Render();
+
+  const ImGuiIO& io = ImGui::GetIO();
+  render_draw_data(gl_, program_, ImGui::GetDrawData(), io.DisplaySize.x, io.DisplaySize.y);
   gl_.DeleteTextures(1, &tex);
   ImGui::DestroyContext(ctx);
 }

@@ -20,8 +20,8 @@ void write_png(const std::string& path, const Image& img, double dpi) {
     throw std::runtime_error("libpng failed writing " + path);
   }
   png_init_io(png, f.get());
-  png_set_IHDR(png, info, img.width, img.height, 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT,
-               PNG_FILTER_TYPE_DEFAULT);
+  png_set_IHDR(png, info, img.width, img.height, 8, PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE,
+               PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
   const auto ppm = static_cast<png_uint_32>(std::lround(dpi / 0.0254));
   png_set_pHYs(png, info, ppm, ppm, PNG_RESOLUTION_METER);
   png_set_compression_level(png, 3);  // fast: a 1600×1200 figure is written well under 0.1 s
@@ -53,7 +53,8 @@ Image read_png(const std::string& path, double* dpi) {
   img.width = static_cast<int>(png_get_image_width(png, info));
   img.height = static_cast<int>(png_get_image_height(png, info));
   img.rgba.resize(static_cast<size_t>(img.width) * img.height * 4);
-  for (int y = 0; y < img.height; ++y) png_read_row(png, img.rgba.data() + static_cast<size_t>(y) * img.width * 4, nullptr);
+  for (int y = 0; y < img.height; ++y)
+    png_read_row(png, img.rgba.data() + static_cast<size_t>(y) * img.width * 4, nullptr);
   if (dpi) {
     png_uint_32 xr = 0, yr = 0;
     int unit = 0;

@@ -145,16 +145,21 @@ Scenario builtin_scenario(const std::string& preset) {
   throw InputError("preset = \"" + preset + "\": unknown preset; expected table2 or table5");
 }
 
-Scenario scenario_from_toml(const std::string& text, const std::string& source) {
-  toml::table root;
+namespace {
+
+toml::table parse_toml(const std::string& text, const std::string& source) {
   try {
-    root = toml::parse(text, source);
+    return toml::parse(text, source);
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << source << ": malformed TOML at line " << e.source().begin.line << ", column " << e.source().begin.column
        << ": " << e.description();
     throw InputError(os.str());
   }
+}
+
+// The preset the file names (the defaults when it names none), before its own keys override it.
+Scenario base_scenario(const toml::table& root, const std::string& source) {
   Scenario s;
   if (const toml::node* p = root.get("preset")) {
     const std::string preset = as_string(*p, source, "preset");  // names the source itself
@@ -164,70 +169,89 @@ Scenario scenario_from_toml(const std::string& text, const std::string& source) 
       throw InputError(source + ": " + e.what());
     }
   }
+  return s;
+}
 
+void read_spacecraft(const toml::table& t, const std::string& source, const std::string& full, SpacecraftConfig& c) {
+  for_each_key(t, source, full, {"J_kgm2", "hw_Nms", "gimbal_rate_max_rad_s", "gimbal_accel_max_rad_s2", "theta0_deg"},
+               [&](const std::string& k, const std::string& f, const toml::node& v) {
+                 if (k == "J_kgm2")
+                   c.J_kgm2 = as_matrix3(v, source, f);
+                 else if (k == "hw_Nms")
+                   c.hw_Nms = as_number(v, source, f);
+                 else if (k == "gimbal_rate_max_rad_s")
+                   c.gimbal_rate_max_rad_s = as_number(v, source, f);
+                 else if (k == "gimbal_accel_max_rad_s2")
+                   c.gimbal_accel_max_rad_s2 = as_number(v, source, f);
+                 else if (k == "theta0_deg")
+                   c.theta0_deg = Eigen::Map<const Eigen::Vector4d>(as_numbers(v, source, f, 4).data());
+               });
+}
+
+void read_maneuver(const toml::table& t, const std::string& source, const std::string& full, ManeuverConfig& m) {
+  for_each_key(t, source, full, {"axis", "angle_deg", "mode"},
+               [&](const std::string& k, const std::string& f, const toml::node& v) {
+                 if (k == "axis")
+                   m.axis = Eigen::Map<const Eigen::Vector3d>(as_numbers(v, source, f, 3).data());
+                 else if (k == "angle_deg")
+                   m.angle_deg = as_number(v, source, f);
+                 else if (k == "mode")
+                   m.mode = parse_mode(as_string(v, source, f), source + ": " + f);
+               });
+}
+
+void read_map(const toml::table& t, const std::string& source, const std::string& full, MapConfig& m) {
+  for_each_key(t, source, full, {"grid", "angles_deg"},
+               [&](const std::string& k, const std::string& f, const toml::node& v) {
+                 if (k == "grid")
+                   m.grid = as_string(v, source, f);
+                 else if (k == "angles_deg") {
+                   m.angles_deg = as_numbers(v, source, f, 0);
+                   if (m.angles_deg.empty()) fail(source, f, "must list at least one angle");
+                 }
+               });
+}
+
+void read_control(const toml::table& t, const std::string& source, const std::string& full, ControlConfig& c) {
   for_each_key(
-      root, source, "", {"preset", "spacecraft", "maneuver", "map", "control"},
-      [&](const std::string& key, const std::string& full, const toml::node& node) {
-        if (key == "preset") return;
-        const toml::table& t = as_table(node, source, full);
-        if (key == "spacecraft") {
-          for_each_key(t, source, full,
-                       {"J_kgm2", "hw_Nms", "gimbal_rate_max_rad_s", "gimbal_accel_max_rad_s2", "theta0_deg"},
-                       [&](const std::string& k, const std::string& f, const toml::node& v) {
-                         SpacecraftConfig& c = s.spacecraft;
-                         if (k == "J_kgm2")
-                           c.J_kgm2 = as_matrix3(v, source, f);
-                         else if (k == "hw_Nms")
-                           c.hw_Nms = as_number(v, source, f);
-                         else if (k == "gimbal_rate_max_rad_s")
-                           c.gimbal_rate_max_rad_s = as_number(v, source, f);
-                         else if (k == "gimbal_accel_max_rad_s2")
-                           c.gimbal_accel_max_rad_s2 = as_number(v, source, f);
-                         else if (k == "theta0_deg")
-                           c.theta0_deg = Eigen::Map<const Eigen::Vector4d>(as_numbers(v, source, f, 4).data());
-                       });
-        } else if (key == "maneuver") {
-          for_each_key(t, source, full, {"axis", "angle_deg", "mode"},
-                       [&](const std::string& k, const std::string& f, const toml::node& v) {
-                         if (k == "axis")
-                           s.maneuver.axis = Eigen::Map<const Eigen::Vector3d>(as_numbers(v, source, f, 3).data());
-                         else if (k == "angle_deg")
-                           s.maneuver.angle_deg = as_number(v, source, f);
-                         else if (k == "mode")
-                           s.maneuver.mode = parse_mode(as_string(v, source, f), source + ": " + f);
-                       });
-        } else if (key == "map") {
-          for_each_key(t, source, full, {"grid", "angles_deg"},
-                       [&](const std::string& k, const std::string& f, const toml::node& v) {
-                         if (k == "grid")
-                           s.map.grid = as_string(v, source, f);
-                         else if (k == "angles_deg") {
-                           s.map.angles_deg = as_numbers(v, source, f, 0);
-                           if (s.map.angles_deg.empty()) fail(source, f, "must list at least one angle");
-                         }
-                       });
-        } else if (key == "control") {
-          for_each_key(t, source, full,
-                       {"kp_Nm", "kd_Nms_rad", "J_actual_offset_kgm2", "epsilon", "reference", "settle_time_s",
-                        "singular_threshold"},
-                       [&](const std::string& k, const std::string& f, const toml::node& v) {
-                         if (k == "kp_Nm")
-                           s.control.kp_Nm = as_number(v, source, f);
-                         else if (k == "kd_Nms_rad")
-                           s.control.kd_Nms_rad = as_number(v, source, f);
-                         else if (k == "J_actual_offset_kgm2")
-                           s.control.J_actual_offset_kgm2 = as_matrix3(v, source, f);
-                         else if (k == "epsilon")
-                           s.control.epsilon = as_number(v, source, f);
-                         else if (k == "reference")
-                           s.control.reference = as_string(v, source, f);
-                         else if (k == "settle_time_s")
-                           s.control.settle_time_s = as_number(v, source, f);
-                         else if (k == "singular_threshold")
-                           s.control.singular_threshold = as_number(v, source, f);
-                       });
-        }
+      t, source, full,
+      {"kp_Nm", "kd_Nms_rad", "J_actual_offset_kgm2", "epsilon", "reference", "settle_time_s", "singular_threshold"},
+      [&](const std::string& k, const std::string& f, const toml::node& v) {
+        if (k == "kp_Nm")
+          c.kp_Nm = as_number(v, source, f);
+        else if (k == "kd_Nms_rad")
+          c.kd_Nms_rad = as_number(v, source, f);
+        else if (k == "J_actual_offset_kgm2")
+          c.J_actual_offset_kgm2 = as_matrix3(v, source, f);
+        else if (k == "epsilon")
+          c.epsilon = as_number(v, source, f);
+        else if (k == "reference")
+          c.reference = as_string(v, source, f);
+        else if (k == "settle_time_s")
+          c.settle_time_s = as_number(v, source, f);
+        else if (k == "singular_threshold")
+          c.singular_threshold = as_number(v, source, f);
       });
+}
+
+}  // namespace
+
+Scenario scenario_from_toml(const std::string& text, const std::string& source) {
+  const toml::table root = parse_toml(text, source);
+  Scenario s = base_scenario(root, source);
+  for_each_key(root, source, "", {"preset", "spacecraft", "maneuver", "map", "control"},
+               [&](const std::string& key, const std::string& full, const toml::node& node) {
+                 if (key == "preset") return;
+                 const toml::table& t = as_table(node, source, full);
+                 if (key == "spacecraft")
+                   read_spacecraft(t, source, full, s.spacecraft);
+                 else if (key == "maneuver")
+                   read_maneuver(t, source, full, s.maneuver);
+                 else if (key == "map")
+                   read_map(t, source, full, s.map);
+                 else if (key == "control")
+                   read_control(t, source, full, s.control);
+               });
   try {
     validate(s);
   } catch (const InputError& e) {

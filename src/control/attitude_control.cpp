@@ -27,6 +27,89 @@ struct PlantState {
   Quaternion q;
 };
 
+// The spacecraft with its actual inertia J_r, driven by the applied gimbal rate.
+struct Plant {
+  double hw;  // [N*m*s]
+  Eigen::Matrix3d J_r, J_r_inv;
+
+  PlantState derivative(const PlantState& s, const Vector4d& th_dot) const {
+    PlantState d;
+    d.theta = th_dot;
+    const Eigen::Vector3d h = cmg_momentum(s.theta, hw);
+    d.omega = J_r_inv * (-hw * cmg_jacobian(s.theta) * th_dot - s.omega.cross(J_r * s.omega + h));  // Eq. 3, Eq. 8
+    d.q = quaternion_rate(s.q, s.omega);                                                            // Eq. 5
+    return d;
+  }
+
+  // One classical RK4 step of dt with the gimbal rate held; the quaternion renormalised.
+  void rk4_step(PlantState& x, const Vector4d& rate, double dt) const {
+    auto axpy = [](const PlantState& a, double h, const PlantState& d) {
+      return PlantState{a.theta + h * d.theta, a.omega + h * d.omega, a.q + h * d.q};
+    };
+    const PlantState k1 = derivative(x, rate), k2 = derivative(axpy(x, 0.5 * dt, k1), rate),
+                     k3 = derivative(axpy(x, 0.5 * dt, k2), rate), k4 = derivative(axpy(x, dt, k3), rate);
+    x.theta += dt / 6 * (k1.theta + 2 * k2.theta + 2 * k3.theta + k4.theta);
+    x.omega += dt / 6 * (k1.omega + 2 * k2.omega + 2 * k3.omega + k4.omega);
+    x.q += dt / 6 * (k1.q + 2 * k2.q + 2 * k3.q + k4.q);
+    x.q.normalize();
+  }
+};
+
+struct GimbalCommand {
+  Vector4d rate_cmd;  // [rad/s] Eq. 54
+  double det;         // [-] det(AAᵀ) at the current gimbal angles
+};
+
+// The PD torque on the body-frame attitude error (Eq. 53, sign corrected) turned into a gimbal rate command (Eq. 54).
+GimbalCommand gimbal_command(const PlantState& x, const Quaternion& q_ref, const Eigen::Vector3d& w_ref,
+                             const Vector4d& rate_ref, const ControlOptions& opt, double hw) {
+  Quaternion q_e = quaternion_multiply(quaternion_conjugate(q_ref), x.q);  // body-frame attitude error
+  if (q_e[3] < 0.0) q_e = -q_e;
+  const Eigen::Vector3d w_e = x.omega - w_ref;
+  const Eigen::Vector3d pd = opt.kp_Nm * q_e.head<3>() + opt.kd_Nms_rad * w_e;
+  const Eigen::Vector3d tau_c = opt.printed_sign ? Eigen::Vector3d(pd) : Eigen::Vector3d(-pd);  // Eq. 53 (corrected)
+  const Matrix34d A = cmg_jacobian(x.theta);
+  const double det = (A * A.transpose()).determinant();
+  const Vector4d rate_cmd = rate_ref - singularity_robust_inverse(A, opt.epsilon) * tau_c / hw;  // Eq. 54
+  return {rate_cmd, det};
+}
+
+// Gimbal servo: the applied rate follows the command within θ̈max and θ̇max.
+Vector4d servo_rate(Vector4d rate, const Vector4d& rate_cmd, const Spacecraft& sc, double dt) {
+  rate += (rate_cmd - rate).cwiseMax(-sc.gimbal_accel_max_rad_s2 * dt).cwiseMin(sc.gimbal_accel_max_rad_s2 * dt);
+  rate = rate.cwiseMax(-sc.gimbal_rate_max_rad_s).cwiseMin(sc.gimbal_rate_max_rad_s);
+  return rate;
+}
+
+// Updates the result's running statistics at time t: extremes, near-singular intervals and the settling time.
+class StepMonitor {
+ public:
+  StepMonitor(const ControlOptions& opt, ControlResult& out) : opt_(opt), out_(out) {}
+
+  void record(double t, double det, double track, double to_target, const Vector4d& rate, bool last) {
+    out_.max_tracking_error_rad = std::max(out_.max_tracking_error_rad, track);
+    out_.max_gimbal_rate_rad_s = std::max(out_.max_gimbal_rate_rad_s, rate.cwiseAbs().maxCoeff());
+    if (det < out_.min_det_AAT) out_.min_det_AAT = det, out_.t_min_det_s = t;
+    if (det < opt_.singular_threshold && !in_singular_) in_singular_ = true, singular_start_ = t;
+    if ((det >= opt_.singular_threshold || last) && in_singular_) {
+      in_singular_ = false;
+      out_.singular_intervals_s.emplace_back(singular_start_, t);
+    }
+    if (to_target <= kSettleTol) {
+      if (!out_.settled_at_s) out_.settled_at_s = t;
+    } else {
+      out_.settled_at_s.reset();
+    }
+  }
+
+ private:
+  static constexpr double kSettleTol = 0.01 * std::numbers::pi / 180.0;  // [rad] the 0.01° of settled_at_s
+  const ControlOptions& opt_;
+  ControlResult& out_;
+  bool in_singular_ = false;
+  double singular_start_ = 0.0;
+};
+
 }  // namespace
 
 Eigen::Matrix<double, 4, 3> singularity_robust_inverse(const Matrix34d& A, double epsilon) {
@@ -38,71 +121,32 @@ ControlResult simulate_attitude_control(const Spacecraft& sc, const Eigen::Matri
                                         const Quaternion& q_target, const ControlOptions& opt, const Quaternion& q0) {
   ControlResult out;
   const double hw = sc.hw_Nms, dt = opt.dt_s;
-  const Eigen::Matrix3d J_r_inv = J_r.inverse();
+  const Plant plant{hw, J_r, J_r.inverse()};
   PlantState x{sc.theta0_rad, Eigen::Vector3d::Zero(), q0.normalized()};
   Vector4d rate = Vector4d::Zero();  // applied gimbal rate, held over each step
   const double t_end = ref.duration_s() + opt.settle_s;
   const int steps = static_cast<int>(std::ceil(t_end / dt));
-  auto deriv = [&](const PlantState& s, const Vector4d& th_dot) {
-    PlantState d;
-    d.theta = th_dot;
-    const Eigen::Vector3d h = cmg_momentum(s.theta, hw);
-    d.omega = J_r_inv * (-hw * cmg_jacobian(s.theta) * th_dot - s.omega.cross(J_r * s.omega + h));  // Eq. 3, Eq. 8
-    d.q = quaternion_rate(s.q, s.omega);                                                            // Eq. 5
-    return d;
-  };
-  auto axpy = [](const PlantState& a, double h, const PlantState& d) {
-    return PlantState{a.theta + h * d.theta, a.omega + h * d.omega, a.q + h * d.q};
-  };
-  bool in_singular = false;
-  double singular_start = 0.0;
   out.min_det_AAT = INFINITY;
-  const double settle_tol = 0.01 * std::numbers::pi / 180.0;
+  StepMonitor monitor(opt, out);
   for (int k = 0; k <= steps; ++k) {
     const double t = k * dt;
     Vector4d th_ref, rate_ref;
     Quaternion q_ref;
     Eigen::Vector3d w_ref;
     ref.at(t, th_ref, rate_ref, q_ref, w_ref);
-    Quaternion q_e = quaternion_multiply(quaternion_conjugate(q_ref), x.q);  // body-frame attitude error
-    if (q_e[3] < 0.0) q_e = -q_e;
-    const Eigen::Vector3d w_e = x.omega - w_ref;
-    const Eigen::Vector3d pd = opt.kp_Nm * q_e.head<3>() + opt.kd_Nms_rad * w_e;
-    const Eigen::Vector3d tau_c = opt.printed_sign ? Eigen::Vector3d(pd) : Eigen::Vector3d(-pd);  // Eq. 53 (corrected)
-    const Matrix34d A = cmg_jacobian(x.theta);
-    const double det = (A * A.transpose()).determinant();
-    const Vector4d rate_cmd = rate_ref - singularity_robust_inverse(A, opt.epsilon) * tau_c / hw;  // Eq. 54
-    // Gimbal servo: the applied rate follows the command within θ̈max and θ̇max.
-    rate += (rate_cmd - rate).cwiseMax(-sc.gimbal_accel_max_rad_s2 * dt).cwiseMin(sc.gimbal_accel_max_rad_s2 * dt);
-    rate = rate.cwiseMax(-sc.gimbal_rate_max_rad_s).cwiseMin(sc.gimbal_rate_max_rad_s);
-
+    const GimbalCommand cmd = gimbal_command(x, q_ref, w_ref, rate_ref, opt, hw);
+    rate = servo_rate(rate, cmd.rate_cmd, sc, dt);
     const double track = attitude_error_angle(q_ref, x.q), to_target = attitude_error_angle(q_target, x.q);
-    out.max_tracking_error_rad = std::max(out.max_tracking_error_rad, track);
-    out.max_gimbal_rate_rad_s = std::max(out.max_gimbal_rate_rad_s, rate.cwiseAbs().maxCoeff());
-    if (det < out.min_det_AAT) out.min_det_AAT = det, out.t_min_det_s = t;
-    if (det < opt.singular_threshold && !in_singular) in_singular = true, singular_start = t;
-    if ((det >= opt.singular_threshold || k == steps) && in_singular) {
-      in_singular = false;
-      out.singular_intervals_s.emplace_back(singular_start, t);
-    }
-    if (to_target <= settle_tol) {
-      if (!out.settled_at_s) out.settled_at_s = t;
-    } else {
-      out.settled_at_s.reset();
-    }
+    monitor.record(t, cmd.det, track, to_target, rate, k == steps);
     if (k % std::max(1, opt.record_every) == 0 || k == steps)
-      out.samples.push_back({t, x.theta, rate_cmd, rate, x.q, q_ref, track * 180.0 / std::numbers::pi, x.omega, w_ref, det});
+      out.samples.push_back(
+          {t, x.theta, cmd.rate_cmd, rate, x.q, q_ref, track * 180.0 / std::numbers::pi, x.omega, w_ref, cmd.det});
     if (track > std::numbers::pi / 2 || !x.q.allFinite()) {
       out.diverged = true;
       break;
     }
     if (k == steps) break;
-    const PlantState k1 = deriv(x, rate), k2 = deriv(axpy(x, 0.5 * dt, k1), rate), k3 = deriv(axpy(x, 0.5 * dt, k2), rate),
-                     k4 = deriv(axpy(x, dt, k3), rate);
-    x.theta += dt / 6 * (k1.theta + 2 * k2.theta + 2 * k3.theta + k4.theta);
-    x.omega += dt / 6 * (k1.omega + 2 * k2.omega + 2 * k3.omega + k4.omega);
-    x.q += dt / 6 * (k1.q + 2 * k2.q + 2 * k3.q + k4.q);
-    x.q.normalize();
+    plant.rk4_step(x, rate, dt);
   }
   out.final_attitude_error_rad = attitude_error_angle(q_target, x.q);
   return out;

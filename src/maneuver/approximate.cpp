@@ -41,13 +41,98 @@ ManeuverEstimate ManeuverPlanner::estimate(const Eigen::Vector3d& axis, double a
   SearchStrategy strategy;
   strategy.scan_points = 16;
   if (paper.status == EstimateStatus::kOk) strategy.seeds_h = {paper.h_mag_Nms};
-  ManeuverEstimate exact =
-      minimum_time_search(spacecraft_, axis, angle, options_.h_tolerance_rel,
-                          [this](const Eigen::Vector3d& h0) { return search_.nearest_continuous(h0); }, strategy);
+  ManeuverEstimate exact = minimum_time_search(
+      spacecraft_, axis, angle, options_.h_tolerance_rel,
+      [this](const Eigen::Vector3d& h0) { return search_.nearest_continuous(h0); }, strategy);
   exact.evaluations += paper.evaluations;
   if (paper.status == EstimateStatus::kOk) exact.T_paper_mode_s = paper.T_s;
   return exact;
 }
+
+namespace {
+
+// T(h_mag) along h_dir (Eqs. 31–35) and the best h_mag among every point it evaluated.
+class HMagSearch {
+ public:
+  HMagSearch(const Spacecraft& sc, const GimbalSearchFn& search, const Eigen::Vector3d& h_dir, double coast_scale,
+             double tol, int& evaluations)
+      : sc_(sc), search_(search), h_dir_(h_dir), coast_scale_(coast_scale), tol_(tol), evaluations_(evaluations) {}
+
+  double best_T() const { return best_T_; }
+  double best_h() const { return best_h_; }
+
+  GimbalSearch::Result nearest(double h_mag) const { return search_(h_dir_ * (h_mag / sc_.hw_Nms)); }
+
+  double T_of(double h_mag) {
+    ++evaluations_;
+    const GimbalSearch::Result r = nearest(h_mag);
+    if (!r.found) return kInf;
+    const double rate = sc_.gimbal_rate_max_rad_s, accel = sc_.gimbal_accel_max_rad_s2;
+    const double T_gimbal = gimbal_drive_time(r.travel_rad, rate, accel);  // Eq. 35
+    const double coast = coast_scale_ / h_mag;
+    if (coast < T_gimbal) return kInf;  // Eq. 31 needs T_c ≥ 0
+    return T_gimbal + coast;            // Eq. 33
+  }
+
+  void keep(double x, double f) {
+    if (f < best_T_) best_T_ = f, best_h_ = x;
+  }
+
+  // Golden-section search over [lo, hi]; every evaluated point is a candidate. When both probes are infeasible (+∞)
+  // the bracket moves to smaller h_mag, where T_c grows.
+  void golden(double lo, double hi) {
+    double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
+    double f1 = T_of(x1), f2 = T_of(x2);
+    keep(x1, f1);
+    keep(x2, f2);
+    while (hi - lo > tol_) {
+      if (f1 <= f2) {
+        hi = x2, x2 = x1, f2 = f1;
+        x1 = hi - kInvPhi * (hi - lo), f1 = T_of(x1), keep(x1, f1);
+      } else {
+        lo = x1, x1 = x2, f1 = f2;
+        x2 = lo + kInvPhi * (hi - lo), f2 = T_of(x2), keep(x2, f2);
+      }
+    }
+  }
+
+  // T(h_mag) can have several local minima (where the nearest branch changes): scan n points of (0, h_env], then
+  // refine the best cell.
+  void scan_and_refine(double h_env, int n) {
+    int best_k = -1;
+    double best_scan = kInf;
+    for (int k = 1; k <= n; ++k) {
+      const double h = h_env * k / n, T = T_of(h);
+      keep(h, T);
+      if (T < best_scan) best_scan = T, best_k = k;
+    }
+    if (best_k > 0) golden(h_env * (best_k - 1) / n, h_env * std::min(best_k + 1, n) / n);
+  }
+
+ private:
+  const Spacecraft& sc_;
+  const GimbalSearchFn& search_;
+  const Eigen::Vector3d h_dir_;
+  const double coast_scale_;  // φf‖Jα̂‖: the coast time φf/ω_c is coast_scale_ / h_mag
+  const double tol_;          // [N*m*s] bracket width at which the golden-section search stops
+  int& evaluations_;
+  double best_T_ = kInf, best_h_ = 0.0;
+};
+
+// Fills the estimate at the best h_mag, whose nearest gimbal angles are r.
+void set_solution(ManeuverEstimate& e, const Spacecraft& sc, double angle, double J_axis_norm, double best_h,
+                  const GimbalSearch::Result& r) {
+  e.status = EstimateStatus::kOk;
+  e.h_mag_Nms = best_h;
+  e.omega_c_rad_s = best_h / J_axis_norm;  // Eq. 32
+  e.gimbal_travel_rad = r.travel_rad;
+  e.T_gimbal_s = gimbal_drive_time(r.travel_rad, sc.gimbal_rate_max_rad_s, sc.gimbal_accel_max_rad_s2);
+  e.T_c_s = angle / e.omega_c_rad_s - e.T_gimbal_s;  // Eq. 31
+  e.T_s = 2.0 * e.T_gimbal_s + e.T_c_s;              // Eq. 30
+  for (int i = 0; i < 4; ++i) e.theta_c_rad[i] = sc.theta0_rad[i] + wrap_angle(r.theta_rad[i] - sc.theta0_rad[i]);
+}
+
+}  // namespace
 
 ManeuverEstimate minimum_time_search(const Spacecraft& sc, const Eigen::Vector3d& axis_in, double angle,
                                      double h_tolerance_rel, const GimbalSearchFn& search,
@@ -67,67 +152,15 @@ ManeuverEstimate minimum_time_search(const Spacecraft& sc, const Eigen::Vector3d
     return e;
   }
 
-  const double rate = sc.gimbal_rate_max_rad_s, accel = sc.gimbal_accel_max_rad_s2;
   const double coast_scale = angle * J_axis_norm;  // φf/ω_c = φf‖Jα̂‖/h_mag
-  auto nearest = [&](double h_mag) { return search(h_dir * (h_mag / sc.hw_Nms)); };
-  auto T_of = [&](double h_mag) {
-    ++e.evaluations;
-    const GimbalSearch::Result r = nearest(h_mag);
-    if (!r.found) return kInf;
-    const double T_gimbal = gimbal_drive_time(r.travel_rad, rate, accel);  // Eq. 35
-    const double coast = coast_scale / h_mag;
-    if (coast < T_gimbal) return kInf;  // Eq. 31 needs T_c ≥ 0
-    return T_gimbal + coast;            // Eq. 33
-  };
-
-  double best_T = kInf, best_h = 0.0;
-  auto keep = [&](double x, double f) {
-    if (f < best_T) best_T = f, best_h = x;
-  };
-  // Golden-section search over [lo, hi]; every evaluated point is a candidate. When both probes are infeasible (+∞)
-  // the bracket moves to smaller h_mag, where T_c grows.
-  const double tol = h_tolerance_rel * e.h_env_Nms;
-  auto golden = [&](double lo, double hi) {
-    double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
-    double f1 = T_of(x1), f2 = T_of(x2);
-    keep(x1, f1);
-    keep(x2, f2);
-    while (hi - lo > tol) {
-      if (f1 <= f2) {
-        hi = x2, x2 = x1, f2 = f1;
-        x1 = hi - kInvPhi * (hi - lo), f1 = T_of(x1), keep(x1, f1);
-      } else {
-        lo = x1, x1 = x2, f1 = f2;
-        x2 = lo + kInvPhi * (hi - lo), f2 = T_of(x2), keep(x2, f2);
-      }
-    }
-  };
-  golden(0.0, e.h_env_Nms);  // Section 4.5, as the paper does it
+  HMagSearch h_search(sc, search, h_dir, coast_scale, h_tolerance_rel * e.h_env_Nms, e.evaluations);
+  h_search.golden(0.0, e.h_env_Nms);  // Section 4.5, as the paper does it
   for (double h : strategy.seeds_h)
-    if (h > 0.0 && h <= e.h_env_Nms) keep(h, T_of(h));
-  if (strategy.scan_points > 1) {
-    // T(h_mag) can have several local minima (where the nearest branch changes): scan, then refine the best cell.
-    const int n = strategy.scan_points;
-    int best_k = -1;
-    double best_scan = kInf;
-    for (int k = 1; k <= n; ++k) {
-      const double h = e.h_env_Nms * k / n, T = T_of(h);
-      keep(h, T);
-      if (T < best_scan) best_scan = T, best_k = k;
-    }
-    if (best_k > 0) golden(e.h_env_Nms * (best_k - 1) / n, e.h_env_Nms * std::min(best_k + 1, n) / n);
-  }
-  if (!std::isfinite(best_T)) return e;  // status stays kInfeasible
+    if (h > 0.0 && h <= e.h_env_Nms) h_search.keep(h, h_search.T_of(h));
+  if (strategy.scan_points > 1) h_search.scan_and_refine(e.h_env_Nms, strategy.scan_points);
+  if (!std::isfinite(h_search.best_T())) return e;  // status stays kInfeasible
 
-  const GimbalSearch::Result r = nearest(best_h);
-  e.status = EstimateStatus::kOk;
-  e.h_mag_Nms = best_h;
-  e.omega_c_rad_s = best_h / J_axis_norm;  // Eq. 32
-  e.gimbal_travel_rad = r.travel_rad;
-  e.T_gimbal_s = gimbal_drive_time(r.travel_rad, rate, accel);
-  e.T_c_s = angle / e.omega_c_rad_s - e.T_gimbal_s;  // Eq. 31
-  e.T_s = 2.0 * e.T_gimbal_s + e.T_c_s;                // Eq. 30
-  for (int i = 0; i < 4; ++i) e.theta_c_rad[i] = sc.theta0_rad[i] + wrap_angle(r.theta_rad[i] - sc.theta0_rad[i]);
+  set_solution(e, sc, angle, J_axis_norm, h_search.best_h(), h_search.nearest(h_search.best_h()));
   return e;
 }
 

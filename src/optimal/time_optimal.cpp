@@ -193,25 +193,18 @@ std::string verification_failure(const Verification& v, const OptimalOptions& o,
   return "";
 }
 
-OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& axis_in, double angle,
-                                 const OptimalOptions& opt) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const Eigen::Vector3d axis = axis_in.normalized();
-  OptimalResult best;
-  best.final_gimbals = opt.final_gimbals;
-  best.path = opt.path;
-  const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle);
-  best.T_approx_s = e.T_s;
-  auto finish = [&](OptimalResult& r) {
-    r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    r.ratio = r.T_approx_s > 0.0 ? r.T_s / r.T_approx_s : 0.0;
-    return r;
-  };
-  if (e.status != EstimateStatus::kOk || angle == 0.0) {
-    if (angle == 0.0) best.status = OptimalStatus::kOk;
-    best.solver_status = angle == 0.0 ? "trivial" : "no approximate guess";
-    return finish(best);
-  }
+namespace {
+
+// The wall time since t0 and T / T_approx (0 without an approximate time), set on r and returned.
+OptimalResult finished(OptimalResult& r, std::chrono::steady_clock::time_point t0) {
+  r.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  r.ratio = r.T_approx_s > 0.0 ? r.T_s / r.T_approx_s : 0.0;
+  return r;
+}
+
+// T is searched within [0.2, 4] times the approximate minimum time e.T_s.
+TranscriptionSetup transcription_setup(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle,
+                                       const OptimalOptions& opt, const ManeuverEstimate& e) {
   TranscriptionSetup setup;
   setup.spacecraft = sc;
   setup.axis = axis;
@@ -221,21 +214,80 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
   setup.segments = opt.segments;
   setup.T_min_s = 0.2 * e.T_s;
   setup.T_max_s = 4.0 * e.T_s;
+  return setup;
+}
+
+// Start s: the approximate trajectory stretched in time by one of 7 scales; from the 8th start on, its controls are
+// also perturbed with noise drawn from rng.
+OptimalTrajectory start_guess(const Spacecraft& sc, const ManeuverEstimate& e, const OptimalOptions& opt, int s,
+                              std::mt19937_64& rng, std::vector<Eigen::Vector4d>* q_mid) {
+  const double scales[] = {1.0, 0.9, 1.15, 0.8, 1.3, 0.7, 1.5};
+  OptimalTrajectory guess = approximate_guess(sc, e, opt.segments, scales[s % 7], q_mid);
+  if (s >= 7) {  // beyond the time-scaled guesses: perturbed controls
+    std::normal_distribution<double> noise(0.0, 0.3 * sc.gimbal_accel_max_rad_s2);
+    for (auto& u : guess.accel_rad_s2)
+      for (int i = 0; i < 4; ++i)
+        u[i] = std::clamp(u[i] + noise(rng), -sc.gimbal_accel_max_rad_s2, sc.gimbal_accel_max_rad_s2);
+  }
+  return guess;
+}
+
+// The result of start s whose NLP solution sol converged: its trajectory, verification and status.
+OptimalResult start_result(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle, const OptimalOptions& opt,
+                           const TimeOptimalProblem& seeded, const NlpSolution& sol, int s) {
+  OptimalResult r;
+  r.trajectory = unpack_trajectory(seeded, sol.x);
+  r.verification = verify_trajectory(sc, axis, angle, r.trajectory, opt.final_gimbals);
+  std::vector<double> g(seeded.num_constraints());
+  seeded.constraints(sol.x.data(), g.data());
+  for (int i = 0; i < seeded.num_defect_rows(); ++i)
+    r.verification.max_defect = std::max(r.verification.max_defect, std::abs(g[i]));
+  r.T_s = r.trajectory.T_s;
+  r.iterations = sol.iterations;
+  r.solver_status = std::string(to_string(sol.status));
+  r.best_start = s;
+  r.verification_message = verification_failure(r.verification, opt, sc.hw_Nms, opt.final_gimbals);
+  r.status = r.verification_message.empty() ? OptimalStatus::kOk : OptimalStatus::kUnverified;
+  return r;
+}
+
+// Makes r the best result, keeping best's counts over all starts and its approximate time.
+void adopt(OptimalResult& best, const OptimalResult& r, const OptimalOptions& opt) {
+  const int starts = best.starts, total = best.total_iterations;
+  const double T_approx = best.T_approx_s;
+  best = r;
+  best.final_gimbals = opt.final_gimbals;
+  best.path = opt.path;
+  best.starts = starts;
+  best.total_iterations = total;
+  best.T_approx_s = T_approx;
+}
+
+}  // namespace
+
+OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& axis_in, double angle,
+                                 const OptimalOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Eigen::Vector3d axis = axis_in.normalized();
+  OptimalResult best;
+  best.final_gimbals = opt.final_gimbals;
+  best.path = opt.path;
+  const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle);
+  best.T_approx_s = e.T_s;
+  if (e.status != EstimateStatus::kOk || angle == 0.0) {
+    if (angle == 0.0) best.status = OptimalStatus::kOk;
+    best.solver_status = angle == 0.0 ? "trivial" : "no approximate guess";
+    return finished(best, t0);
+  }
+  const TranscriptionSetup setup = transcription_setup(sc, axis, angle, opt, e);
   SolverOptions so;
   so.max_iterations = opt.max_iterations;
   so.limited_memory_hessian = opt.limited_memory_hessian;
-  const double scales[] = {1.0, 0.9, 1.15, 0.8, 1.3, 0.7, 1.5};
   std::mt19937_64 rng(12345);
   bool have_verified = false, have_any = false;
   for (int s = 0; s < opt.starts; ++s) {
     std::vector<Eigen::Vector4d> q_mid;
-    OptimalTrajectory guess = approximate_guess(sc, e, opt.segments, scales[s % 7], &q_mid);
-    if (s >= 7) {  // beyond the time-scaled guesses: perturbed controls
-      std::normal_distribution<double> noise(0.0, 0.3 * sc.gimbal_accel_max_rad_s2);
-      for (auto& u : guess.accel_rad_s2)
-        for (int i = 0; i < 4; ++i)
-          u[i] = std::clamp(u[i] + noise(rng), -sc.gimbal_accel_max_rad_s2, sc.gimbal_accel_max_rad_s2);
-    }
+    const OptimalTrajectory guess = start_guess(sc, e, opt, s, rng, &q_mid);
     TimeOptimalProblem problem(setup, std::vector<double>(20 * opt.segments + 13));
     const std::vector<double> x0 = pack_trajectory(problem, guess, q_mid);
     const TimeOptimalProblem seeded(setup, x0);
@@ -243,32 +295,11 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     best.starts = s + 1;
     best.total_iterations += sol.iterations;
     if (!is_solved(sol.status) || sol.x.empty()) continue;
-    OptimalResult r;
-    r.trajectory = unpack_trajectory(seeded, sol.x);
-    r.verification = verify_trajectory(sc, axis, angle, r.trajectory, opt.final_gimbals);
-    std::vector<double> g(seeded.num_constraints());
-    seeded.constraints(sol.x.data(), g.data());
-    for (int i = 0; i < seeded.num_defect_rows(); ++i)
-      r.verification.max_defect = std::max(r.verification.max_defect, std::abs(g[i]));
-    r.T_s = r.trajectory.T_s;
-    r.iterations = sol.iterations;
-    r.solver_status = std::string(to_string(sol.status));
-    r.best_start = s;
-    r.verification_message = verification_failure(r.verification, opt, sc.hw_Nms, opt.final_gimbals);
-    const bool verified = r.verification_message.empty();
-    r.status = verified ? OptimalStatus::kOk : OptimalStatus::kUnverified;
+    const OptimalResult r = start_result(sc, axis, angle, opt, seeded, sol, s);
+    const bool verified = r.status == OptimalStatus::kOk;
     const bool better =
         verified ? (!have_verified || r.T_s < best.T_s) : (!have_verified && (!have_any || r.T_s < best.T_s));
-    if (better) {
-      const int starts = best.starts, total = best.total_iterations;
-      const double T_approx = best.T_approx_s;
-      best = r;
-      best.final_gimbals = opt.final_gimbals;
-      best.path = opt.path;
-      best.starts = starts;
-      best.total_iterations = total;
-      best.T_approx_s = T_approx;
-    }
+    if (better) adopt(best, r, opt);
     have_verified = have_verified || verified;
     have_any = true;
   }
@@ -276,7 +307,7 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     best.status = OptimalStatus::kFailed;
     best.solver_status = "no start converged";
   }
-  return finish(best);
+  return finished(best, t0);
 }
 
 }  // namespace cmgatlas

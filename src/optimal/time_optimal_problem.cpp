@@ -30,10 +30,14 @@ Eigen::Matrix<double, 4, 3> rate_matrix(const Eigen::Vector4d& q) {
 // ∂²h0/∂θi² (Eq. 7 divided by hw): each component is a sum of functions of one angle.
 Eigen::Vector3d second_derivative_h0(const Vector4d& th, int i) {
   switch (i) {
-    case 0: return {0.0, -std::cos(th[0]), -std::sin(th[0])};
-    case 1: return {std::cos(th[1]), 0.0, -std::sin(th[1])};
-    case 2: return {0.0, std::cos(th[2]), -std::sin(th[2])};
-    default: return {-std::cos(th[3]), 0.0, -std::sin(th[3])};
+    case 0:
+      return {0.0, -std::cos(th[0]), -std::sin(th[0])};
+    case 1:
+      return {std::cos(th[1]), 0.0, -std::sin(th[1])};
+    case 2:
+      return {0.0, std::cos(th[2]), -std::sin(th[2])};
+    default:
+      return {-std::cos(th[3]), 0.0, -std::sin(th[3])};
   }
 }
 
@@ -75,9 +79,12 @@ Mat99 point_hessian(const Eigen::Matrix3d& W, const Vector4d& th, const Eigen::V
   return H;
 }
 
-constexpr double kC[3] = {0.0, 0.5, 1.0};         // τ/h at the segment's start, midpoint and end
-constexpr double kD1[3] = {-1.0 / 8, 0.0, 1.0 / 8};  // q_m defect: -(F_k - F_{k+1})/8
+constexpr double kC[3] = {0.0, 0.5, 1.0};                  // τ/h at the segment's start, midpoint and end
+constexpr double kD1[3] = {-1.0 / 8, 0.0, 1.0 / 8};        // q_m defect: -(F_k - F_{k+1})/8
 constexpr double kD2[3] = {-1.0 / 6, -4.0 / 6, -1.0 / 6};  // q defect: -(F_k + 4F_m + F_{k+1})/6
+
+// Adds v at (i, j) of a symmetric matrix, in its lower triangle.
+void add_lower(SparseAccumulator& a, int i, int j, double v) { i >= j ? a.add(i, j, v) : a.add(j, i, v); }
 
 }  // namespace
 
@@ -121,7 +128,8 @@ void TimeOptimalProblem::bounds(std::vector<double>& xl, std::vector<double>& xu
     }
   }
   for (int k = 0; k < n_; ++k) {
-    for (int i = 0; i < 4; ++i) xl[ctl(k) + i] = -sc.gimbal_accel_max_rad_s2, xu[ctl(k) + i] = sc.gimbal_accel_max_rad_s2;
+    for (int i = 0; i < 4; ++i)
+      xl[ctl(k) + i] = -sc.gimbal_accel_max_rad_s2, xu[ctl(k) + i] = sc.gimbal_accel_max_rad_s2;
   }
   for (int i = 0; i < 4; ++i) {
     xl[theta(0) + i] = xu[theta(0) + i] = sc.theta0_rad[i];
@@ -213,53 +221,68 @@ void TimeOptimalProblem::constraints(const double* x, double* g) const {
 void TimeOptimalProblem::jacobian(const double* x, SparseAccumulator& a) const {
   const double T = x[T_index()], h = T / n_;
   for (int k = 0; k < n_; ++k) {
-    const Eigen::Map<const Vector4d> th(x + theta(k)), rt(x + rate(k)), u(x + ctl(k));
-    const int r = 16 * k;
+    add_linear_defect_jacobian(x, k, h, a);
+    for (int p = 0; p < 3; ++p) add_collocation_jacobian(x, k, p, h, a);
+  }
+  add_end_and_path_jacobian(x, a);
+}
+
+// Segment k's θ, θ̇ defects (exact integration) and the linear parts of its q_m, q defects.
+void TimeOptimalProblem::add_linear_defect_jacobian(const double* x, int k, double h, SparseAccumulator& a) const {
+  const Eigen::Map<const Vector4d> rt(x + rate(k)), u(x + ctl(k));
+  const int r = 16 * k;
+  for (int i = 0; i < 4; ++i) {
+    a.add(r + i, theta(k + 1) + i, 1.0);
+    a.add(r + i, theta(k) + i, -1.0);
+    a.add(r + i, rate(k) + i, -h);
+    a.add(r + i, ctl(k) + i, -0.5 * h * h);
+    a.add(r + i, T_index(), (-rt[i] - h * u[i]) / n_);
+    a.add(r + 4 + i, rate(k + 1) + i, 1.0);
+    a.add(r + 4 + i, rate(k) + i, -1.0);
+    a.add(r + 4 + i, ctl(k) + i, -h);
+    a.add(r + 4 + i, T_index(), -u[i] / n_);
+    a.add(r + 8 + i, mid(k) + i, 1.0);
+    a.add(r + 8 + i, quat(k) + i, -0.5);
+    a.add(r + 8 + i, quat(k + 1) + i, -0.5);
+    a.add(r + 12 + i, quat(k + 1) + i, 1.0);
+    a.add(r + 12 + i, quat(k) + i, -1.0);
+  }
+}
+
+// The Hermite–Simpson term F of collocation point p (start, midpoint, end) of segment k in its q_m and q defects.
+void TimeOptimalProblem::add_collocation_jacobian(const double* x, int k, int p, double h, SparseAccumulator& a) const {
+  const Eigen::Map<const Vector4d> th(x + theta(k)), rt(x + rate(k)), u(x + ctl(k));
+  const int r = 16 * k;
+  const int qidx[3] = {quat(k), mid(k), quat(k + 1)};
+  const double c = kC[p], tau = c * h;
+  const Vector4d thp = th + tau * rt + 0.5 * tau * tau * u;
+  const Eigen::Map<const Eigen::Vector4d> qp(x + qidx[p]);
+  const PointTerm pt = point_term(W_, thp, qp, h);
+  // dF/dz = dF/dθp ∂θp/∂z + dF/dq + dF/dh ∂h/∂T.
+  const Eigen::Matrix4d dth = pt.dF.block<4, 4>(0, 0);
+  const Eigen::Vector4d dthp_dT = (c * rt + c * c * h * u) / n_;
+  const Eigen::Vector4d dT = dth * dthp_dT + pt.dF.col(8) / n_;
+  for (int j = 0; j < 4; ++j) {
     for (int i = 0; i < 4; ++i) {
-      a.add(r + i, theta(k + 1) + i, 1.0);
-      a.add(r + i, theta(k) + i, -1.0);
-      a.add(r + i, rate(k) + i, -h);
-      a.add(r + i, ctl(k) + i, -0.5 * h * h);
-      a.add(r + i, T_index(), (-rt[i] - h * u[i]) / n_);
-      a.add(r + 4 + i, rate(k + 1) + i, 1.0);
-      a.add(r + 4 + i, rate(k) + i, -1.0);
-      a.add(r + 4 + i, ctl(k) + i, -h);
-      a.add(r + 4 + i, T_index(), -u[i] / n_);
-      a.add(r + 8 + i, mid(k) + i, 1.0);
-      a.add(r + 8 + i, quat(k) + i, -0.5);
-      a.add(r + 8 + i, quat(k + 1) + i, -0.5);
-      a.add(r + 12 + i, quat(k + 1) + i, 1.0);
-      a.add(r + 12 + i, quat(k) + i, -1.0);
-    }
-    const int qidx[3] = {quat(k), mid(k), quat(k + 1)};
-    for (int p = 0; p < 3; ++p) {
-      const double c = kC[p], tau = c * h;
-      const Vector4d thp = th + tau * rt + 0.5 * tau * tau * u;
-      const Eigen::Map<const Eigen::Vector4d> qp(x + qidx[p]);
-      const PointTerm pt = point_term(W_, thp, qp, h);
-      // dF/dz = dF/dθp ∂θp/∂z + dF/dq + dF/dh ∂h/∂T.
-      const Eigen::Matrix4d dth = pt.dF.block<4, 4>(0, 0);
-      const Eigen::Vector4d dthp_dT = (c * rt + c * c * h * u) / n_;
-      const Eigen::Vector4d dT = dth * dthp_dT + pt.dF.col(8) / n_;
-      for (int j = 0; j < 4; ++j) {
-        for (int i = 0; i < 4; ++i) {
-          for (int d = 0; d < 2; ++d) {
-            const double coef = d == 0 ? kD1[p] : kD2[p];
-            if (coef == 0.0) continue;
-            const int row = r + 8 + 4 * d + j;
-            a.add(row, theta(k) + i, coef * dth(j, i));
-            a.add(row, rate(k) + i, coef * dth(j, i) * tau);
-            a.add(row, ctl(k) + i, coef * dth(j, i) * 0.5 * tau * tau);
-            a.add(row, qidx[p] + i, coef * pt.dF(j, 4 + i));
-          }
-        }
-        for (int d = 0; d < 2; ++d) {
-          const double coef = d == 0 ? kD1[p] : kD2[p];
-          if (coef != 0.0) a.add(r + 8 + 4 * d + j, T_index(), coef * dT[j]);
-        }
+      for (int d = 0; d < 2; ++d) {
+        const double coef = d == 0 ? kD1[p] : kD2[p];
+        if (coef == 0.0) continue;
+        const int row = r + 8 + 4 * d + j;
+        a.add(row, theta(k) + i, coef * dth(j, i));
+        a.add(row, rate(k) + i, coef * dth(j, i) * tau);
+        a.add(row, ctl(k) + i, coef * dth(j, i) * 0.5 * tau * tau);
+        a.add(row, qidx[p] + i, coef * pt.dF(j, 4 + i));
       }
     }
+    for (int d = 0; d < 2; ++d) {
+      const double coef = d == 0 ? kD1[p] : kD2[p];
+      if (coef != 0.0) a.add(r + 8 + 4 * d + j, T_index(), coef * dT[j]);
+    }
   }
+}
+
+// The final attitude rows, the final momentum rows (free final gimbals) and the eigen-axis path rows.
+void TimeOptimalProblem::add_end_and_path_jacobian(const double* x, SparseAccumulator& a) const {
   int row = 16 * n_;
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 4; ++i) a.add(row + j, quat(n_) + i, L_final_(j, i));
@@ -284,77 +307,98 @@ void TimeOptimalProblem::jacobian(const double* x, SparseAccumulator& a) const {
 
 void TimeOptimalProblem::hessian(const double* x, double sigma, const double* lambda, SparseAccumulator& a) const {
   const double T = x[T_index()], h = T / n_, inv_n = 1.0 / n_;
-  auto add_sym = [&](int i, int j, double v) { i >= j ? a.add(i, j, v) : a.add(j, i, v); };
-  if (!s_.rate_reference.empty()) {
-    std::vector<double> w;
-    weights(T, w);
-    for (int k = 0; k <= n_; ++k) {
-      for (int i = 0; i < 4; ++i) {
-        const double d = x[rate(k) + i] - s_.rate_reference[k][i];
-        add_sym(rate(k) + i, rate(k) + i, sigma * 2.0 * w[k]);
-        add_sym(T_index(), rate(k) + i, sigma * 2.0 * (w[k] / T) * d);
-      }
-    }
-  }
+  if (!s_.rate_reference.empty()) add_objective_hessian(x, sigma, a);
   for (int k = 0; k < n_; ++k) {
-    const Eigen::Map<const Vector4d> th(x + theta(k)), rt(x + rate(k)), u(x + ctl(k));
-    const double* lam = lambda + 16 * k;
+    add_gimbal_defect_hessian(x, lambda, k, h, inv_n, a);
+    for (int p = 0; p < 3; ++p) add_collocation_hessian(x, lambda, k, p, h, inv_n, a);
+  }
+  add_end_and_path_hessian(x, lambda, a);
+}
+
+// σ ∇² of the rate-tracking objective (the weights are ∝ T).
+void TimeOptimalProblem::add_objective_hessian(const double* x, double sigma, SparseAccumulator& a) const {
+  const double T = x[T_index()];
+  std::vector<double> w;
+  weights(T, w);
+  for (int k = 0; k <= n_; ++k) {
     for (int i = 0; i < 4; ++i) {
-      add_sym(T_index(), rate(k) + i, -lam[i] * inv_n);
-      add_sym(T_index(), ctl(k) + i, -lam[i] * h * inv_n - lam[4 + i] * inv_n);
-      add_sym(T_index(), T_index(), -lam[i] * u[i] * inv_n * inv_n);
-    }
-    const Eigen::Map<const Eigen::Vector4d> l1(lam + 8), l2(lam + 12);
-    const int qidx[3] = {quat(k), mid(k), quat(k + 1)};
-    for (int p = 0; p < 3; ++p) {
-      const double c = kC[p], tau = c * h;
-      const Eigen::Vector4d mu = kD1[p] * l1 + kD2[p] * l2;
-      const Vector4d thp = th + tau * rt + 0.5 * tau * tau * u;
-      const Eigen::Map<const Eigen::Vector4d> qp(x + qidx[p]);
-      const Mat99 Hy = point_hessian(W_, thp, qp, h, mu);
-      const Eigen::RowVector4d g_theta = mu.transpose() * point_term(W_, thp, qp, h).dF.block<4, 4>(0, 0);
-      // Local outer variables z = (θk 0-3, θ̇k 4-7, uk 8-11, T 12, qp 13-16); Jy maps z to y = (θp, qp, h).
-      Eigen::Matrix<double, 9, 17> Jy = Eigen::Matrix<double, 9, 17>::Zero();
-      for (int i = 0; i < 4; ++i) {
-        Jy(i, i) = 1.0;
-        Jy(i, 4 + i) = tau;
-        Jy(i, 8 + i) = 0.5 * tau * tau;
-        Jy(i, 12) = (c * rt[i] + c * c * h * u[i]) * inv_n;
-        Jy(4 + i, 13 + i) = 1.0;
-      }
-      Jy(8, 12) = inv_n;
-      Eigen::Matrix<double, 17, 17> Hz = Jy.transpose() * Hy * Jy;
-      for (int i = 0; i < 4; ++i) {  // second derivatives of θp,i in z
-        Hz(12, 4 + i) += g_theta[i] * c * inv_n;
-        Hz(4 + i, 12) += g_theta[i] * c * inv_n;
-        Hz(12, 8 + i) += g_theta[i] * c * c * h * inv_n;
-        Hz(8 + i, 12) += g_theta[i] * c * c * h * inv_n;
-        Hz(12, 12) += g_theta[i] * c * c * u[i] * inv_n * inv_n;
-      }
-      int gz[17];
-      for (int i = 0; i < 4; ++i) {
-        gz[i] = theta(k) + i;
-        gz[4 + i] = rate(k) + i;
-        gz[8 + i] = ctl(k) + i;
-        gz[13 + i] = qidx[p] + i;
-      }
-      gz[12] = T_index();
-      for (int i = 0; i < 17; ++i)
-        for (int j = 0; j <= i; ++j) add_sym(gz[i], gz[j], Hz(i, j));
+      const double d = x[rate(k) + i] - s_.rate_reference[k][i];
+      add_lower(a, rate(k) + i, rate(k) + i, sigma * 2.0 * w[k]);
+      add_lower(a, T_index(), rate(k) + i, sigma * 2.0 * (w[k] / T) * d);
     }
   }
+}
+
+// Segment k's θ, θ̇ defects weighted by their multipliers: bilinear in T and (θ̇k, uk).
+void TimeOptimalProblem::add_gimbal_defect_hessian(const double* x, const double* lambda, int k, double h, double inv_n,
+                                                   SparseAccumulator& a) const {
+  const Eigen::Map<const Vector4d> u(x + ctl(k));
+  const double* lam = lambda + 16 * k;
+  for (int i = 0; i < 4; ++i) {
+    add_lower(a, T_index(), rate(k) + i, -lam[i] * inv_n);
+    add_lower(a, T_index(), ctl(k) + i, -lam[i] * h * inv_n - lam[4 + i] * inv_n);
+    add_lower(a, T_index(), T_index(), -lam[i] * u[i] * inv_n * inv_n);
+  }
+}
+
+// μᵀF of collocation point p of segment k, μ its share of the q_m and q defects' multipliers, by the chain rule
+// through y = (θp, qp, h).
+void TimeOptimalProblem::add_collocation_hessian(const double* x, const double* lambda, int k, int p, double h,
+                                                 double inv_n, SparseAccumulator& a) const {
+  const Eigen::Map<const Vector4d> th(x + theta(k)), rt(x + rate(k)), u(x + ctl(k));
+  const double* lam = lambda + 16 * k;
+  const Eigen::Map<const Eigen::Vector4d> l1(lam + 8), l2(lam + 12);
+  const int qidx[3] = {quat(k), mid(k), quat(k + 1)};
+  const double c = kC[p], tau = c * h;
+  const Eigen::Vector4d mu = kD1[p] * l1 + kD2[p] * l2;
+  const Vector4d thp = th + tau * rt + 0.5 * tau * tau * u;
+  const Eigen::Map<const Eigen::Vector4d> qp(x + qidx[p]);
+  const Mat99 Hy = point_hessian(W_, thp, qp, h, mu);
+  const Eigen::RowVector4d g_theta = mu.transpose() * point_term(W_, thp, qp, h).dF.block<4, 4>(0, 0);
+  // Local outer variables z = (θk 0-3, θ̇k 4-7, uk 8-11, T 12, qp 13-16); Jy maps z to y = (θp, qp, h).
+  Eigen::Matrix<double, 9, 17> Jy = Eigen::Matrix<double, 9, 17>::Zero();
+  for (int i = 0; i < 4; ++i) {
+    Jy(i, i) = 1.0;
+    Jy(i, 4 + i) = tau;
+    Jy(i, 8 + i) = 0.5 * tau * tau;
+    Jy(i, 12) = (c * rt[i] + c * c * h * u[i]) * inv_n;
+    Jy(4 + i, 13 + i) = 1.0;
+  }
+  Jy(8, 12) = inv_n;
+  Eigen::Matrix<double, 17, 17> Hz = Jy.transpose() * Hy * Jy;
+  for (int i = 0; i < 4; ++i) {  // second derivatives of θp,i in z
+    Hz(12, 4 + i) += g_theta[i] * c * inv_n;
+    Hz(4 + i, 12) += g_theta[i] * c * inv_n;
+    Hz(12, 8 + i) += g_theta[i] * c * c * h * inv_n;
+    Hz(8 + i, 12) += g_theta[i] * c * c * h * inv_n;
+    Hz(12, 12) += g_theta[i] * c * c * u[i] * inv_n * inv_n;
+  }
+  int gz[17];
+  for (int i = 0; i < 4; ++i) {
+    gz[i] = theta(k) + i;
+    gz[4 + i] = rate(k) + i;
+    gz[8 + i] = ctl(k) + i;
+    gz[13 + i] = qidx[p] + i;
+  }
+  gz[12] = T_index();
+  for (int i = 0; i < 17; ++i)
+    for (int j = 0; j <= i; ++j) add_lower(a, gz[i], gz[j], Hz(i, j));
+}
+
+// The final momentum rows (free final gimbals) and the eigen-axis path rows weighted by their multipliers.
+void TimeOptimalProblem::add_end_and_path_hessian(const double* x, const double* lambda, SparseAccumulator& a) const {
   int row = 16 * n_ + 3;
   if (s_.final_gimbals == FinalGimbals::kFree) {
     const Eigen::Map<const Eigen::Vector3d> l(lambda + row);
     const Eigen::Map<const Vector4d> thN(x + theta(n_));
-    for (int i = 0; i < 4; ++i) add_sym(theta(n_) + i, theta(n_) + i, l.dot(second_derivative_h0(thN, i)));
+    for (int i = 0; i < 4; ++i) add_lower(a, theta(n_) + i, theta(n_) + i, l.dot(second_derivative_h0(thN, i)));
     row += 3;
   }
   if (s_.path == PathConstraint::kEigenaxis) {
     for (int k = 1; k < n_; ++k) {
       const Eigen::Vector3d l = lambda[row] * e1_ + lambda[row + 1] * e2_;
       const Eigen::Map<const Vector4d> thk(x + theta(k));
-      for (int i = 0; i < 4; ++i) add_sym(theta(k) + i, theta(k) + i, l.dot(second_derivative_h0(thk, i)));
+      for (int i = 0; i < 4; ++i) add_lower(a, theta(k) + i, theta(k) + i, l.dot(second_derivative_h0(thk, i)));
       row += 2;
     }
   }

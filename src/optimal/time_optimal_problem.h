@@ -60,13 +60,23 @@ class TimeOptimalProblem : public NlpProblem {
 
  private:
   void weights(double T, std::vector<double>& w) const;
+  // The steps of jacobian() and hessian(), which call them in this order (the accumulators rely on a fixed order).
+  void add_linear_defect_jacobian(const double* x, int k, double h, SparseAccumulator& acc) const;
+  void add_collocation_jacobian(const double* x, int k, int p, double h, SparseAccumulator& acc) const;
+  void add_end_and_path_jacobian(const double* x, SparseAccumulator& acc) const;
+  void add_objective_hessian(const double* x, double sigma, SparseAccumulator& acc) const;
+  void add_gimbal_defect_hessian(const double* x, const double* lambda, int k, double h, double inv_n,
+                                 SparseAccumulator& acc) const;
+  void add_collocation_hessian(const double* x, const double* lambda, int k, int p, double h, double inv_n,
+                               SparseAccumulator& acc) const;
+  void add_end_and_path_hessian(const double* x, const double* lambda, SparseAccumulator& acc) const;
   TranscriptionSetup s_;
   int n_;
   std::vector<double> x0_;
-  Eigen::Matrix3d W_;        // ω = W h0(θ), W = -hw J⁻¹
+  Eigen::Matrix3d W_;  // ω = W h0(θ), W = -hw J⁻¹
   Eigen::Vector4d q_f_;
   Eigen::Matrix<double, 3, 4> L_final_;  // vec(q_f† ⊗ q) = L q
-  Eigen::Vector3d e1_, e2_;  // ⊥ Jα̂
+  Eigen::Vector3d e1_, e2_;              // ⊥ Jα̂
 };
 
 }  // namespace cmgatlas

@@ -5,6 +5,84 @@
 #include "maneuver/trajectory.h"
 
 namespace cmgatlas {
+namespace {
+
+// The two solves of the modification, on one transcription with the gimbals returning to θ0: tracking the
+// approximate rates at a fixed T, and minimum time with T ≥ T_approx. Their iterations are added to out's.
+class Modification {
+ public:
+  Modification(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle, int n, ModifiedTrajectory& out)
+      : sc_(sc), axis_(axis), angle_(angle), n_(n), out_(out), approx_(sc, out.estimate) {
+    setup_.spacecraft = sc;
+    setup_.axis = axis;
+    setup_.angle_rad = angle;
+    setup_.final_gimbals = FinalGimbals::kInitial;
+    setup_.segments = n;
+    so_.max_iterations = 500;
+  }
+
+  // Tracks the approximate rates, stretched to T, with T fixed; true when the solution passes the verification. A
+  // solved NLP sets out's trajectory, rate distance, verification and T.
+  bool track(double T) {
+    const int n = n_;
+    setup_.T_min_s = setup_.T_max_s = T;
+    setup_.rate_reference.clear();
+    const double stretch = out_.T_approx_s / T;
+    for (int k = 0; k <= n; ++k)
+      setup_.rate_reference.push_back(approx_.theta_rate_rad_s(k * T / n * stretch) * stretch);
+    std::vector<Eigen::Vector4d> q_mid;
+    const OptimalTrajectory guess = approximate_guess(sc_, out_.estimate, n, T / out_.T_approx_s, &q_mid);
+    const TimeOptimalProblem layout(setup_, std::vector<double>(20 * n + 13));
+    const TimeOptimalProblem p(setup_, pack_trajectory(layout, guess, q_mid));
+    const NlpSolution sol = solve_nlp(p, so_);
+    out_.iterations += sol.iterations;
+    if ((sol.status != SolveStatus::kConverged && sol.status != SolveStatus::kAcceptable) || sol.x.empty())
+      return false;
+    out_.trajectory = unpack_trajectory(p, sol.x);
+    out_.rate_distance = sol.objective;
+    out_.verification = verify_trajectory(sc_, axis_, angle_, out_.trajectory, FinalGimbals::kInitial);
+    std::vector<double> g(p.num_constraints());
+    p.constraints(sol.x.data(), g.data());
+    for (int i = 0; i < p.num_defect_rows(); ++i)
+      out_.verification.max_defect = std::max(out_.verification.max_defect, std::abs(g[i]));
+    out_.T_s = T;
+    return verification_failure(out_.verification, accept_, sc_.hw_Nms, FinalGimbals::kInitial).empty();
+  }
+
+  // The smallest feasible T above the approximate one (minimum time with T ≥ T_approx), then tracking at it.
+  void raise_T() {
+    const int n = n_;
+    OptimalOptions o;
+    o.final_gimbals = FinalGimbals::kInitial;
+    o.segments = n;
+    o.starts = 1;
+    setup_.rate_reference.clear();
+    setup_.T_min_s = out_.T_approx_s;
+    setup_.T_max_s = 4.0 * out_.T_approx_s;
+    std::vector<Eigen::Vector4d> q_mid;
+    const OptimalTrajectory guess = approximate_guess(sc_, out_.estimate, n, 1.0, &q_mid);
+    const TimeOptimalProblem layout(setup_, std::vector<double>(20 * n + 13));
+    const TimeOptimalProblem p(setup_, pack_trajectory(layout, guess, q_mid));
+    const NlpSolution sol = solve_nlp(p, so_);
+    out_.iterations += sol.iterations;
+    out_.T_case = "raised_T";
+    if (!sol.x.empty() && (sol.status == SolveStatus::kConverged || sol.status == SolveStatus::kAcceptable))
+      out_.status = track(sol.x[p.T_index()] * (1.0 + 1e-9)) ? OptimalStatus::kOk : OptimalStatus::kUnverified;
+  }
+
+ private:
+  const Spacecraft& sc_;
+  const Eigen::Vector3d& axis_;
+  const double angle_;
+  const int n_;
+  ModifiedTrajectory& out_;
+  const ApproximateTrajectory approx_;
+  TranscriptionSetup setup_;
+  SolverOptions so_;
+  const OptimalOptions accept_;  // tolerances of the optimal solutions
+};
+
+}  // namespace
 
 ModifiedTrajectory modify_trajectory(const Spacecraft& sc, const Eigen::Vector3d& axis_in, double angle, int n) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -13,62 +91,12 @@ ModifiedTrajectory modify_trajectory(const Spacecraft& sc, const Eigen::Vector3d
   out.estimate = approximate_minimum_time(sc, axis, angle);
   out.T_approx_s = out.estimate.T_s;
   if (out.estimate.status != EstimateStatus::kOk || angle == 0.0) return out;
-  const ApproximateTrajectory approx(sc, out.estimate);
-  TranscriptionSetup setup;
-  setup.spacecraft = sc;
-  setup.axis = axis;
-  setup.angle_rad = angle;
-  setup.final_gimbals = FinalGimbals::kInitial;
-  setup.segments = n;
-  SolverOptions so;
-  so.max_iterations = 500;
-  const OptimalOptions accept;  // tolerances of the optimal solutions
-
-  auto track = [&](double T) {
-    setup.T_min_s = setup.T_max_s = T;
-    setup.rate_reference.clear();
-    const double stretch = out.T_approx_s / T;
-    for (int k = 0; k <= n; ++k) setup.rate_reference.push_back(approx.theta_rate_rad_s(k * T / n * stretch) * stretch);
-    std::vector<Eigen::Vector4d> q_mid;
-    const OptimalTrajectory guess = approximate_guess(sc, out.estimate, n, T / out.T_approx_s, &q_mid);
-    const TimeOptimalProblem layout(setup, std::vector<double>(20 * n + 13));
-    const TimeOptimalProblem p(setup, pack_trajectory(layout, guess, q_mid));
-    const NlpSolution sol = solve_nlp(p, so);
-    out.iterations += sol.iterations;
-    if ((sol.status != SolveStatus::kConverged && sol.status != SolveStatus::kAcceptable) || sol.x.empty())
-      return false;
-    out.trajectory = unpack_trajectory(p, sol.x);
-    out.rate_distance = sol.objective;
-    out.verification = verify_trajectory(sc, axis, angle, out.trajectory, FinalGimbals::kInitial);
-    std::vector<double> g(p.num_constraints());
-    p.constraints(sol.x.data(), g.data());
-    for (int i = 0; i < p.num_defect_rows(); ++i)
-      out.verification.max_defect = std::max(out.verification.max_defect, std::abs(g[i]));
-    out.T_s = T;
-    return verification_failure(out.verification, accept, sc.hw_Nms, FinalGimbals::kInitial).empty();
-  };
-
-  if (track(out.T_approx_s)) {
+  Modification modification(sc, axis, angle, n, out);
+  if (modification.track(out.T_approx_s)) {
     out.T_case = "kept_T";
     out.status = OptimalStatus::kOk;
   } else {
-    // The smallest feasible T above the approximate one: minimum time with T ≥ T_approx.
-    OptimalOptions o;
-    o.final_gimbals = FinalGimbals::kInitial;
-    o.segments = n;
-    o.starts = 1;
-    setup.rate_reference.clear();
-    setup.T_min_s = out.T_approx_s;
-    setup.T_max_s = 4.0 * out.T_approx_s;
-    std::vector<Eigen::Vector4d> q_mid;
-    const OptimalTrajectory guess = approximate_guess(sc, out.estimate, n, 1.0, &q_mid);
-    const TimeOptimalProblem layout(setup, std::vector<double>(20 * n + 13));
-    const TimeOptimalProblem p(setup, pack_trajectory(layout, guess, q_mid));
-    const NlpSolution sol = solve_nlp(p, so);
-    out.iterations += sol.iterations;
-    out.T_case = "raised_T";
-    if (!sol.x.empty() && (sol.status == SolveStatus::kConverged || sol.status == SolveStatus::kAcceptable))
-      out.status = track(sol.x[p.T_index()] * (1.0 + 1e-9)) ? OptimalStatus::kOk : OptimalStatus::kUnverified;
+    modification.raise_T();
   }
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
