@@ -137,7 +137,36 @@ constexpr const char* kTimingsScript = R"(<script>
 
 }  // namespace
 
-std::string report_html(const ReportModel& m) {
+namespace {
+
+std::string table_html(const ReportTable& t) {
+  std::string h = "<table id=\"tab-" + esc(t.id) + "\">\n<caption>" + esc(t.title) + "</caption>\n<thead><tr>";
+  for (const std::string& c : t.header) h += "<th scope=\"col\">" + esc(c) + "</th>";
+  h += "</tr></thead>\n<tbody>\n";
+  for (const auto& row : t.rows) {
+    h += "<tr>";
+    for (const std::string& c : row) h += "<td>" + esc(c) + "</td>";
+    h += "</tr>\n";
+  }
+  return h + "</tbody>\n</table>\n<p class=\"note\">" + esc(t.note) + " Data: <a href=\"tables/" + esc(t.id) +
+         ".csv\">CSV</a>, <a href=\"tables/" + esc(t.id) + ".tex\">LaTeX</a>.</p>\n";
+}
+
+std::string figure_html(const ReportFigure& f, const ReportModel& m) {
+  std::string h = "<figure id=\"" + esc(f.id) + "\">\n<img src=\"" + esc(f.image) + "\" alt=\"" + esc(f.title) + "\">\n";
+  if (!f.interactive_glb_base64.empty() && !m.model_viewer_script.empty())
+    h += "<model-viewer class=\"mv\" src=\"data:model/gltf-binary;base64," + f.interactive_glb_base64 + "\" alt=\"" +
+         esc(f.title) + " (interactive)\" loading=\"eager\" camera-controls></model-viewer>\n";
+  h += "<figcaption>" + esc(f.title) + (f.caption.empty() ? "" : ". " + esc(f.caption));
+  for (const std::string& d : f.data_files) h += " <a href=\"" + esc(d) + "\">data</a>";
+  for (const std::string& d : f.mesh_files) {
+    const auto dot = d.rfind('.');
+    h += " <a href=\"" + esc(d) + "\">" + esc(dot == std::string::npos ? d : d.substr(dot + 1)) + "</a>";
+  }
+  return h + "</figcaption>\n</figure>\n";
+}
+
+std::string head_html(const ReportModel& m) {
   const std::string short_title = m.title.size() > 60 ? m.title.substr(0, m.title.find(':')) + " report" : m.title;
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + esc(short_title) +
                   "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n<h1>" + esc(m.title) +
@@ -145,38 +174,11 @@ std::string report_html(const ReportModel& m) {
   for (const ReportSection& s : m.sections) h += "<li><a href=\"#" + esc(s.id) + "\">" + esc(s.title) + "</a></li>\n";
   h += "<li><a href=\"#failures\">Failures</a></li>\n";
   if (!m.timings_script.empty()) h += "<li><a href=\"#timings\">Timings</a></li>\n";
-  h += "<li><a href=\"#metadata\">Run metadata</a></li>\n</ul></nav>\n";
-  for (const ReportSection& s : m.sections) {
-    h += "<section id=\"" + esc(s.id) + "\">\n<h2>" + esc(s.title) + "</h2>\n";
-    for (const std::string& p : s.paragraphs) h += "<p>" + esc(p) + "</p>\n";
-    for (const ReportTable& t : s.tables) {
-      h += "<table id=\"tab-" + esc(t.id) + "\">\n<caption>" + esc(t.title) + "</caption>\n<thead><tr>";
-      for (const std::string& c : t.header) h += "<th scope=\"col\">" + esc(c) + "</th>";
-      h += "</tr></thead>\n<tbody>\n";
-      for (const auto& row : t.rows) {
-        h += "<tr>";
-        for (const std::string& c : row) h += "<td>" + esc(c) + "</td>";
-        h += "</tr>\n";
-      }
-      h += "</tbody>\n</table>\n<p class=\"note\">" + esc(t.note) + " Data: <a href=\"tables/" + esc(t.id) +
-           ".csv\">CSV</a>, <a href=\"tables/" + esc(t.id) + ".tex\">LaTeX</a>.</p>\n";
-    }
-    for (const ReportFigure& f : s.figures) {
-      h += "<figure id=\"" + esc(f.id) + "\">\n<img src=\"" + esc(f.image) + "\" alt=\"" + esc(f.title) + "\">\n";
-      if (!f.interactive_glb_base64.empty() && !m.model_viewer_script.empty())
-        h += "<model-viewer class=\"mv\" src=\"data:model/gltf-binary;base64," + f.interactive_glb_base64 +
-             "\" alt=\"" + esc(f.title) + " (interactive)\" loading=\"eager\" camera-controls></model-viewer>\n";
-      h += "<figcaption>" + esc(f.title) + (f.caption.empty() ? "" : ". " + esc(f.caption));
-      for (const std::string& d : f.data_files) h += " <a href=\"" + esc(d) + "\">data</a>";
-      for (const std::string& d : f.mesh_files) {
-        const auto dot = d.rfind('.');
-        h += " <a href=\"" + esc(d) + "\">" + esc(dot == std::string::npos ? d : d.substr(dot + 1)) + "</a>";
-      }
-      h += "</figcaption>\n</figure>\n";
-    }
-    h += "</section>\n";
-  }
-  h += "<section id=\"failures\">\n<h2>Failures</h2>\n";
+  return h + "<li><a href=\"#metadata\">Run metadata</a></li>\n</ul></nav>\n";
+}
+
+std::string failures_timings_metadata_html(const ReportModel& m) {
+  std::string h = "<section id=\"failures\">\n<h2>Failures</h2>\n";
   if (m.failures.empty()) {
     h += "<p>No stage or solve failed.</p>\n";
   } else {
@@ -187,30 +189,46 @@ std::string report_html(const ReportModel& m) {
   h += "</section>\n";
   if (!m.timings_script.empty())
     h += "<section id=\"timings\">\n<h2>Timings</h2>\n<p class=\"note\">Wall times of this run, from <a href=\"" +
-         esc(m.timings_script) +
-         "\">" + esc(m.timings_script) +
+         esc(m.timings_script) + "\">" + esc(m.timings_script) +
          "</a>: they differ from run to run, and every other file of this folder is the same for the same inputs.</p>"
          "\n<div id=\"timings-tables\"></div>\n</section>\n";
   h += "<section id=\"metadata\">\n<h2>Run metadata</h2>\n<table>\n<tbody>\n";
   for (const auto& [k, v] : m.metadata) h += "<tr><td>" + esc(k) + "</td><td><code>" + esc(v) + "</code></td></tr>\n";
-  h += "</tbody>\n</table>\n</section>\n";
-  // Marks for headless checks: every image decoded, every interactive view loaded (listeners set before the viewer's
-  // script runs, so no load event is missed).
-  h += "<script>\n(function () {\n"
-       "  var views = document.querySelectorAll('model-viewer'), loaded = 0;\n"
-       "  document.body.setAttribute('data-views', String(views.length));\n"
-       "  views.forEach(function (v) { v.addEventListener('load', function () { loaded += 1;\n"
-       "    document.body.setAttribute('data-views-loaded', String(loaded)); }); });\n"
-       "  window.addEventListener('load', function () {\n"
-       "    var imgs = Array.prototype.slice.call(document.images);\n"
-       "    document.body.setAttribute('data-images-ok', String(imgs.every(function (i) {"
-       " return i.complete && i.naturalWidth > 0; })));\n"
-       "  });\n"
-       "})();\n</script>\n";
+  return h + "</tbody>\n</table>\n</section>\n";
+}
+
+// Marks for headless checks: every image decoded, every interactive view loaded (listeners set before the viewer's
+// script runs, so no load event is missed).
+constexpr const char* kCheckScript = R"(<script>
+(function () {
+  var views = document.querySelectorAll('model-viewer'), loaded = 0;
+  document.body.setAttribute('data-views', String(views.length));
+  views.forEach(function (v) { v.addEventListener('load', function () { loaded += 1;
+    document.body.setAttribute('data-views-loaded', String(loaded)); }); });
+  window.addEventListener('load', function () {
+    var imgs = Array.prototype.slice.call(document.images);
+    document.body.setAttribute('data-images-ok',
+      String(imgs.every(function (i) { return i.complete && i.naturalWidth > 0; })));
+  });
+})();
+</script>
+)";
+
+}  // namespace
+
+std::string report_html(const ReportModel& m) {
+  std::string h = head_html(m);
+  for (const ReportSection& s : m.sections) {
+    h += "<section id=\"" + esc(s.id) + "\">\n<h2>" + esc(s.title) + "</h2>\n";
+    for (const std::string& p : s.paragraphs) h += "<p>" + esc(p) + "</p>\n";
+    for (const ReportTable& t : s.tables) h += table_html(t);
+    for (const ReportFigure& f : s.figures) h += figure_html(f, m);
+    h += "</section>\n";
+  }
+  h += failures_timings_metadata_html(m) + kCheckScript;
   if (!m.timings_script.empty()) h += "<script src=\"" + esc(m.timings_script) + "\"></script>\n" + kTimingsScript;
   if (!m.model_viewer_script.empty()) h += "<script src=\"" + esc(m.model_viewer_script) + "\"></script>\n";
-  h += "</body>\n</html>\n";
-  return h;
+  return h + "</body>\n</html>\n";
 }
 
 std::string table_csv(const ReportTable& t) {

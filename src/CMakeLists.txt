@@ -17,7 +17,8 @@ add_library(cmgatlas_maneuver STATIC
   maneuver/reference_samples.cpp
   maneuver/trajectory.cpp)
 add_library(cmgatlas::maneuver ALIAS cmgatlas_maneuver)
-target_link_libraries(cmgatlas_maneuver PUBLIC cmgatlas::cmg PRIVATE Threads::Threads)
+find_package(TBB REQUIRED)
+target_link_libraries(cmgatlas_maneuver PUBLIC cmgatlas::cmg PRIVATE TBB::tbb Threads::Threads)
 
 add_library(cmgatlas_io STATIC io/base64.cpp io/csv.cpp io/text_file.cpp)
 add_library(cmgatlas::io ALIAS cmgatlas_io)
@@ -34,7 +35,11 @@ target_link_libraries(cmgatlas_control PUBLIC cmgatlas::maneuver)
 
 add_library(cmgatlas_config STATIC config/scenario.cpp)
 add_library(cmgatlas::config ALIAS cmgatlas_config)
-target_link_libraries(cmgatlas_config PUBLIC cmgatlas::maneuver PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(cmgatlas_config PUBLIC cmgatlas::maneuver)
+# toml++ compiled into this one translation unit with std::to_chars for floats: Debian's shared library prints them
+# with 17 digits (0.05 as 0.050000000000000003). Both read back exactly; this one reads as written.
+find_package(tomlplusplus REQUIRED)
+target_compile_definitions(cmgatlas_config PRIVATE TOML_HEADER_ONLY=1 TOML_FLOAT_CHARCONV=1)
 
 find_package(CGAL REQUIRED)
 find_package(assimp REQUIRED)

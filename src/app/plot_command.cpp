@@ -22,9 +22,7 @@ auto read_table(const std::filesystem::path& path, const std::string& how_to_mak
   return read(path);
 }
 
-}  // namespace
-
-int plot_command(const std::vector<std::string>& args, std::ostream& out) {
+cxxopts::Options plot_options() {
   cxxopts::Options options("cmgatlas plot",
                            "2-D figures with PLplot: fig9, fig10, heatmap, histogram (.svg, .pdf or .png)");
   options.add_options()("what", "fig9 | fig10 | heatmap | histogram", cxxopts::value<std::string>())(
@@ -40,6 +38,13 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
       "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())(
       "out", "output file; its extension picks the format", cxxopts::value<std::string>())("h,help", "this help");
   options.parse_positional({"what"});
+  return options;
+}
+
+}  // namespace
+
+int plot_command(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options = plot_options();
   const auto r = parse_options(options, "cmgatlas plot", args);
   if (r.count("help")) return out << options.help(), 0;
   if (!r.count("what")) throw InputError("cmgatlas plot: expected fig9, fig10, heatmap or histogram");

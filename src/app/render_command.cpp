@@ -31,9 +31,7 @@ std::pair<int, int> parse_size(const std::string& size) {
   return {w, h};
 }
 
-}  // namespace
-
-int render_command(const std::vector<std::string>& args, std::ostream& out) {
+cxxopts::Options render_options() {
   cxxopts::Options options("cmgatlas render", "Offscreen figures of the envelope, the singular surfaces and time maps");
   options.add_options()
       ("what", "envelope | singular | timemap", cxxopts::value<std::string>())
@@ -53,6 +51,13 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
       ("json", "print what was written as JSON")
       ("h,help", "this help");
   options.parse_positional({"what"});
+  return options;
+}
+
+}  // namespace
+
+int render_command(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options = render_options();
   const auto r = parse_options(options, "cmgatlas render", args);
   if (r.count("help")) return out << options.help(), 0;
   if (!r.count("what")) throw InputError("cmgatlas render: expected envelope, singular or timemap");

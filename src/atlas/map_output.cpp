@@ -156,7 +156,9 @@ std::string provenance_hash(const nlohmann::json& provenance) {
   return hex;
 }
 
-void print_map_table(const ManeuverMap& map, const OptimalRun* optimal, std::ostream& out) {
+namespace {
+
+void print_approx_table(const ManeuverMap& map, std::ostream& out) {
   char line[256];
   out << "Table 3 (approximate method, " << to_string(map.mode) << " mode), grid " << map.directions.spec << ": "
       << sampling_note(map) << ", " << map.threads << " threads\n";
@@ -188,52 +190,69 @@ void print_map_table(const ManeuverMap& map, const OptimalRun* optimal, std::ost
                   100.0 * *st.mean_change_vs_paper_mode, st.angle_deg);
     out << line;
   }
+}
+
+void print_optimal_table(const nlohmann::json& summary, const OptimalRun& run, std::ostream& out) {
+  const OptimalRun* optimal = &run;
+  char line[256];
+  out << "\nTable 3 (optimal, final gimbals " << to_string(optimal->options.final_gimbals) << ", path "
+      << to_string(optimal->options.path) << ", " << optimal->options.starts
+      << " starts, N = " << optimal->options.segments << "): ours | paper\n";
+  std::snprintf(line, sizeof line, "%8s %17s %17s %17s %17s %7s\n", "phi_f", "optimal mean [s]", "ratio mean",
+                "ratio max", "ratio min", "failed");
+  out << line;
+  for (const auto& a : summary["angles"]) {
+    const auto& o = a["optimal"];
+    auto pair = [&](const char* ours, const char* paper_key, const char* fmt) {
+      char b[80], ob[32], pb[32];
+      if (o[ours].is_null())
+        std::snprintf(ob, sizeof ob, "-");
+      else
+        std::snprintf(ob, sizeof ob, fmt, o[ours].get<double>());
+      if (o["paper"].is_null())
+        std::snprintf(pb, sizeof pb, "-");
+      else
+        std::snprintf(pb, sizeof pb, fmt, o["paper"][paper_key].get<double>());
+      std::snprintf(b, sizeof b, "%s | %s", ob, pb);
+      return std::string(b);
+    };
+    std::snprintf(line, sizeof line, "%8g %17s %17s %17s %17s %3d/%-3d\n", a["angle_deg"].get<double>(),
+                  pair("mean_T_s", "optimal_mean_s", "%.3f").c_str(),
+                  pair("ratio_mean", "ratio_mean", "%.3f").c_str(), pair("ratio_max", "ratio_max", "%.3f").c_str(),
+                  pair("ratio_min", "ratio_min", "%.3f").c_str(), o["failed"].get<int>(),
+                  o["solved"].get<int>() + o["failed"].get<int>());
+    out << line;
+  }
+}
+
+void print_table4(const nlohmann::json& summary, std::ostream& out) {
+  char line[256];
+  out << "\nTable 4 (mean computation time per direction): ours | paper ("
+      << published_values()["table4_computation_time_per_direction_s"]["cpu"].get<std::string>() << ")\n";
+  std::snprintf(line, sizeof line, "%8s %26s %24s\n", "phi_f", "approximate [s]", "optimal [s]");
+  out << line;
+  for (const auto& a : summary["angles"]) {
+    const auto& o = a["optimal"];
+    char ap[64], op[64];
+    std::snprintf(
+        ap, sizeof ap, "%.3g | %s", o["approx_mean_wall_time_per_direction_s"].get<double>(),
+        o["paper_table4"].is_null() ? "-" : std::to_string(o["paper_table4"]["approx_s"].get<double>()).c_str());
+    std::snprintf(
+        op, sizeof op, "%.3g | %s", o["mean_wall_time_per_direction_s"].get<double>(),
+        o["paper_table4"].is_null() ? "-" : std::to_string(o["paper_table4"]["optimal_s"].get<double>()).c_str());
+    std::snprintf(line, sizeof line, "%8g %26s %24s\n", a["angle_deg"].get<double>(), ap, op);
+    out << line;
+  }
+}
+
+}  // namespace
+
+void print_map_table(const ManeuverMap& map, const OptimalRun* optimal, std::ostream& out) {
+  print_approx_table(map, out);
   const nlohmann::json summary = map_summary_json(map, optimal);
   if (optimal) {
-    out << "\nTable 3 (optimal, final gimbals " << to_string(optimal->options.final_gimbals) << ", path "
-        << to_string(optimal->options.path) << ", " << optimal->options.starts
-        << " starts, N = " << optimal->options.segments << "): ours | paper\n";
-    std::snprintf(line, sizeof line, "%8s %17s %17s %17s %17s %7s\n", "phi_f", "optimal mean [s]", "ratio mean",
-                  "ratio max", "ratio min", "failed");
-    out << line;
-    for (const auto& a : summary["angles"]) {
-      const auto& o = a["optimal"];
-      auto pair = [&](const char* ours, const char* paper_key, const char* fmt) {
-        char b[80], ob[32], pb[32];
-        if (o[ours].is_null())
-          std::snprintf(ob, sizeof ob, "-");
-        else
-          std::snprintf(ob, sizeof ob, fmt, o[ours].get<double>());
-        if (o["paper"].is_null())
-          std::snprintf(pb, sizeof pb, "-");
-        else
-          std::snprintf(pb, sizeof pb, fmt, o["paper"][paper_key].get<double>());
-        std::snprintf(b, sizeof b, "%s | %s", ob, pb);
-        return std::string(b);
-      };
-      std::snprintf(line, sizeof line, "%8g %17s %17s %17s %17s %3d/%-3d\n", a["angle_deg"].get<double>(),
-                    pair("mean_T_s", "optimal_mean_s", "%.3f").c_str(),
-                    pair("ratio_mean", "ratio_mean", "%.3f").c_str(), pair("ratio_max", "ratio_max", "%.3f").c_str(),
-                    pair("ratio_min", "ratio_min", "%.3f").c_str(), o["failed"].get<int>(),
-                    o["solved"].get<int>() + o["failed"].get<int>());
-      out << line;
-    }
-    out << "\nTable 4 (mean computation time per direction): ours | paper ("
-        << published_values()["table4_computation_time_per_direction_s"]["cpu"].get<std::string>() << ")\n";
-    std::snprintf(line, sizeof line, "%8s %26s %24s\n", "phi_f", "approximate [s]", "optimal [s]");
-    out << line;
-    for (const auto& a : summary["angles"]) {
-      const auto& o = a["optimal"];
-      char ap[64], op[64];
-      std::snprintf(
-          ap, sizeof ap, "%.3g | %s", o["approx_mean_wall_time_per_direction_s"].get<double>(),
-          o["paper_table4"].is_null() ? "-" : std::to_string(o["paper_table4"]["approx_s"].get<double>()).c_str());
-      std::snprintf(
-          op, sizeof op, "%.3g | %s", o["mean_wall_time_per_direction_s"].get<double>(),
-          o["paper_table4"].is_null() ? "-" : std::to_string(o["paper_table4"]["optimal_s"].get<double>()).c_str());
-      std::snprintf(line, sizeof line, "%8g %26s %24s\n", a["angle_deg"].get<double>(), ap, op);
-      out << line;
-    }
+    print_optimal_table(summary, *optimal, out);
+    print_table4(summary, out);
     out << "(optimal times per direction are wall time in one worker process; " << optimal->jobs
         << " jobs ran at once)\n";
   }

@@ -60,6 +60,96 @@ OptimalCell deserialize_cell(const std::string& line) {
   return c;
 }
 
+namespace {
+
+// The solver workers of one map: worker j solves items j, j + jobs, ... and writes "entry record\n" lines to its pipe.
+struct Workers {
+  std::vector<int> fds;
+  std::vector<pid_t> pids;
+};
+
+Workers start_workers(const std::vector<size_t>& items, int jobs, bool inject_fault,
+                      const std::function<OptimalCell(size_t)>& solve) {
+  Workers w;
+  for (int j = 0; j < jobs; ++j) {
+    int p[2];
+    if (pipe(p) != 0) throw std::runtime_error("pipe failed");
+    const pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error("fork failed");
+    if (pid == 0) {
+      die_with_parent();
+      if (inject_fault) raise(SIGSEGV);
+      close(p[0]);
+      for (size_t i = static_cast<size_t>(j); i < items.size(); i += static_cast<size_t>(jobs))
+        write_all_or_exit(p[1], std::to_string(items[i]) + " " + serialize_cell(solve(items[i])) + "\n");
+      close(p[1]);
+      _exit(0);
+    }
+    close(p[1]);
+    w.fds.push_back(p[0]);
+    w.pids.push_back(pid);
+  }
+  return w;
+}
+
+// Takes the complete lines of `buffer` as records into `out`.
+void take_records(std::string& buffer, std::vector<std::optional<OptimalCell>>& out, const std::function<void()>& one) {
+  for (size_t nl; (nl = buffer.find('\n')) != std::string::npos;) {
+    const std::string line = buffer.substr(0, nl);
+    buffer.erase(0, nl + 1);
+    const size_t sp = line.find(' ');
+    const size_t entry = std::stoul(line.substr(0, sp));
+    if (entry >= out.size() || sp == std::string::npos) throw std::runtime_error("malformed worker record: " + line);
+    out[entry] = deserialize_cell(line.substr(sp + 1));
+    one();
+  }
+}
+
+// Reads every worker's records until all pipes close.
+void collect_records(const Workers& w, std::vector<std::optional<OptimalCell>>& out, const std::function<void()>& one) {
+  std::vector<std::string> buffers(w.fds.size());
+  std::vector<bool> open(w.fds.size(), true);
+  size_t open_count = w.fds.size();
+  while (open_count > 0) {
+    std::vector<pollfd> pf;
+    std::vector<size_t> which;
+    for (size_t i = 0; i < w.fds.size(); ++i)
+      if (open[i]) pf.push_back({w.fds[i], POLLIN, 0}), which.push_back(i);
+    if (poll(pf.data(), pf.size(), -1) < 0) throw std::runtime_error("poll failed");
+    for (size_t k = 0; k < pf.size(); ++k) {
+      if (!(pf[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
+      const size_t i = which[k];
+      char buf[4096];
+      const ssize_t n = read(w.fds[i], buf, sizeof buf);
+      if (n <= 0) {
+        open[i] = false;
+        --open_count;
+        close(w.fds[i]);
+        continue;
+      }
+      buffers[i].append(buf, static_cast<size_t>(n));
+      take_records(buffers[i], out, one);
+    }
+  }
+}
+
+// Why each worker ended without all its records: worker_lost_signal_N, worker_lost_exit_N or worker_lost.
+std::vector<std::string> reap_workers(const Workers& w) {
+  std::vector<std::string> lost(w.pids.size());
+  for (size_t j = 0; j < w.pids.size(); ++j) {
+    const int status = wait_for(w.pids[j]);
+    if (WIFSIGNALED(status))
+      lost[j] = "worker_lost_signal_" + std::to_string(WTERMSIG(status));
+    else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      lost[j] = "worker_lost_exit_" + std::to_string(WEXITSTATUS(status));
+    else
+      lost[j] = "worker_lost";
+  }
+  return lost;
+}
+
+}  // namespace
+
 std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const ManeuverMap& map,
                                                     const OptimalOptions& options, int jobs,
                                                     const std::function<void(size_t, size_t)>& progress,
@@ -80,75 +170,16 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
       return OptimalCell{OptimalStatus::kFailed, std::string("error: ") + e.what()};
     }
   };
-  size_t done = 0;
   jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<size_t>(items.size(), 1))));
-  // Worker j solves items j, j + jobs, ... and writes "entry record\n" lines to its pipe.
-  std::vector<int> fds;
-  std::vector<pid_t> pids;
-  for (int j = 0; j < jobs; ++j) {
-    int p[2];
-    if (pipe(p) != 0) throw std::runtime_error("pipe failed");
-    const pid_t pid = fork();
-    if (pid < 0) throw std::runtime_error("fork failed");
-    if (pid == 0) {
-      die_with_parent();
-      if (inject_fault) raise(SIGSEGV);
-      close(p[0]);
-      for (size_t i = static_cast<size_t>(j); i < items.size(); i += static_cast<size_t>(jobs))
-        write_all_or_exit(p[1], std::to_string(items[i]) + " " + serialize_cell(solve(items[i])) + "\n");
-      close(p[1]);
-      _exit(0);
-    }
-    close(p[1]);
-    fds.push_back(p[0]);
-    pids.push_back(pid);
-  }
-  std::vector<std::string> buffers(fds.size());
-  std::vector<bool> open(fds.size(), true);
-  size_t open_count = fds.size();
-  while (open_count > 0) {
-    std::vector<pollfd> pf;
-    std::vector<size_t> which;
-    for (size_t i = 0; i < fds.size(); ++i)
-      if (open[i]) pf.push_back({fds[i], POLLIN, 0}), which.push_back(i);
-    if (poll(pf.data(), pf.size(), -1) < 0) throw std::runtime_error("poll failed");
-    for (size_t k = 0; k < pf.size(); ++k) {
-      if (!(pf[k].revents & (POLLIN | POLLHUP | POLLERR))) continue;
-      const size_t i = which[k];
-      char buf[4096];
-      const ssize_t n = read(fds[i], buf, sizeof buf);
-      if (n <= 0) {
-        open[i] = false;
-        --open_count;
-        close(fds[i]);
-        continue;
-      }
-      buffers[i].append(buf, static_cast<size_t>(n));
-      for (size_t nl; (nl = buffers[i].find('\n')) != std::string::npos;) {
-        const std::string line = buffers[i].substr(0, nl);
-        buffers[i].erase(0, nl + 1);
-        const size_t sp = line.find(' ');
-        const size_t entry = std::stoul(line.substr(0, sp));
-        if (entry >= out.size() || sp == std::string::npos)
-          throw std::runtime_error("malformed worker record: " + line);
-        out[entry] = deserialize_cell(line.substr(sp + 1));
-        if (progress) progress(++done, items.size());
-      }
-    }
-  }
+  const Workers w = start_workers(items, jobs, inject_fault, solve);
+  size_t done = 0;
+  collect_records(w, out, [&] {
+    if (progress) progress(++done, items.size());
+  });
   // A worker that died (a signal, an exit) leaves holes: those solves count as failed with the reason, never dropped.
-  std::vector<std::string> lost(pids.size());
-  for (size_t j = 0; j < pids.size(); ++j) {
-    const int status = wait_for(pids[j]);
-    if (WIFSIGNALED(status))
-      lost[j] = "worker_lost_signal_" + std::to_string(WTERMSIG(status));
-    else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      lost[j] = "worker_lost_exit_" + std::to_string(WEXITSTATUS(status));
-    else
-      lost[j] = "worker_lost";
-  }
+  const std::vector<std::string> lost = reap_workers(w);
   for (size_t i = 0; i < items.size(); ++i)
-    if (!out[items[i]]) out[items[i]] = OptimalCell{OptimalStatus::kFailed, lost[i % pids.size()]};
+    if (!out[items[i]]) out[items[i]] = OptimalCell{OptimalStatus::kFailed, lost[i % w.pids.size()]};
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include "atlas/support.h"
 #include "atlas/map_table.h"
 #include "cmg/input_error.h"
+#include "io/csv.h"
 #include "maneuver/maneuver_map.h"
 
 namespace cmgatlas::atlas {
@@ -86,20 +87,18 @@ std::string latlong_grid_csv(const TimemapSeries& s) {
   }
   std::sort(lons.begin(), lons.end());
   lons.erase(std::unique(lons.begin(), lons.end()), lons.end());
-  std::ostringstream o;
-  o << std::setprecision(17) << "latitude_deg\\longitude_deg";
-  for (double l : lons) o << "," << l;
-  o << "\n";
+  std::vector<std::string> header = {"latitude_deg\\longitude_deg"};
+  for (double l : lons) header.push_back(shortest(l));
+  std::string out = io::csv_line(header);
   for (const auto& [lat, row] : grid) {
-    o << lat;
+    std::vector<std::string> f = {shortest(lat)};
     for (double l : lons) {
       const auto it = std::abs(lat) >= 90.0 ? row.begin() : row.find(l);
-      o << ",";
-      if (it != row.end()) o << it->second;
+      f.push_back(it != row.end() ? shortest(it->second) : "");
     }
-    o << "\n";
+    out += io::csv_line(f);
   }
-  return o.str();
+  return out;
 }
 
 }  // namespace cmgatlas::atlas

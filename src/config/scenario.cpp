@@ -268,33 +268,48 @@ Scenario scenario_from_file(const std::string& path) {
   return scenario_from_toml(os.str(), path);
 }
 
+namespace {
+
+template <typename Vec>
+toml::array toml_array(const Vec& v) {
+  toml::array a;
+  for (Eigen::Index i = 0; i < v.size(); ++i) a.push_back(v[i]);
+  return a;
+}
+
+toml::array toml_matrix(const Eigen::Matrix3d& m) {
+  toml::array a;
+  for (int i = 0; i < 3; ++i) a.push_back(toml_array(Eigen::Vector3d(m.row(i).transpose())));
+  return a;
+}
+
+}  // namespace
+
 std::string scenario_to_toml(const Scenario& s) {
-  std::ostringstream o;
   const SpacecraftConfig& c = s.spacecraft;
-  o << "# cmgatlas scenario (preset " << s.preset << "). SI units; angles in degrees.\n"
-    << "preset = \"" << s.preset << "\"\n\n"
-    << "[spacecraft]\n"
-    << "J_kgm2 = " << mat(c.J_kgm2) << "\n"
-    << "hw_Nms = " << num(c.hw_Nms) << "\n"
-    << "gimbal_rate_max_rad_s = " << num(c.gimbal_rate_max_rad_s) << "\n"
-    << "gimbal_accel_max_rad_s2 = " << num(c.gimbal_accel_max_rad_s2) << "\n"
-    << "theta0_deg = " << vec(c.theta0_deg) << "\n\n"
-    << "[maneuver]\n"
-    << "axis = " << vec(s.maneuver.axis) << "\n"
-    << "angle_deg = " << num(s.maneuver.angle_deg) << "\n"
-    << "mode = \"" << to_string(s.maneuver.mode) << "\"\n\n"
-    << "[map]\n"
-    << "grid = \"" << s.map.grid << "\"\n"
-    << "angles_deg = " << vec(Eigen::Map<const Eigen::VectorXd>(s.map.angles_deg.data(), s.map.angles_deg.size()))
-    << "\n\n"
-    << "[control]\n"
-    << "kp_Nm = " << num(s.control.kp_Nm) << "\n"
-    << "kd_Nms_rad = " << num(s.control.kd_Nms_rad) << "\n"
-    << "J_actual_offset_kgm2 = " << mat(s.control.J_actual_offset_kgm2) << "\n"
-    << "epsilon = " << num(s.control.epsilon) << "\n"
-    << "reference = \"" << s.control.reference << "\"\n"
-    << "settle_time_s = " << num(s.control.settle_time_s) << "\n"
-    << "singular_threshold = " << num(s.control.singular_threshold) << "\n";
+  const toml::table doc{
+      {"preset", s.preset},
+      {"spacecraft", toml::table{{"J_kgm2", toml_matrix(c.J_kgm2)},
+                                 {"hw_Nms", c.hw_Nms},
+                                 {"gimbal_rate_max_rad_s", c.gimbal_rate_max_rad_s},
+                                 {"gimbal_accel_max_rad_s2", c.gimbal_accel_max_rad_s2},
+                                 {"theta0_deg", toml_array(c.theta0_deg)}}},
+      {"maneuver", toml::table{{"axis", toml_array(s.maneuver.axis)},
+                               {"angle_deg", s.maneuver.angle_deg},
+                               {"mode", std::string(to_string(s.maneuver.mode))}}},
+      {"map",
+       toml::table{{"grid", s.map.grid},
+                   {"angles_deg", toml_array(Eigen::Map<const Eigen::VectorXd>(
+                                      s.map.angles_deg.data(), static_cast<Eigen::Index>(s.map.angles_deg.size())))}}},
+      {"control", toml::table{{"kp_Nm", s.control.kp_Nm},
+                              {"kd_Nms_rad", s.control.kd_Nms_rad},
+                              {"J_actual_offset_kgm2", toml_matrix(s.control.J_actual_offset_kgm2)},
+                              {"epsilon", s.control.epsilon},
+                              {"reference", s.control.reference},
+                              {"settle_time_s", s.control.settle_time_s},
+                              {"singular_threshold", s.control.singular_threshold}}}};
+  std::ostringstream o;
+  o << "# cmgatlas scenario (preset " << s.preset << "). SI units; angles in degrees.\n" << doc << "\n";
   return o.str();
 }
 

@@ -6,6 +6,10 @@
 #include <numbers>
 #include <thread>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include "maneuver/trajectory.h"
 
 namespace cmgatlas {
@@ -35,28 +39,28 @@ ManeuverMap maneuver_time_map(const Spacecraft& sc, const DirectionSet& set, con
   const ManeuverPlanner planner(sc, options.approximate);
   const size_t total = todo.size() * angles_deg.size();
   std::atomic<size_t> done{0};
+  // TBB's work-stealing pool, held to the requested thread count; each entry is independent, so the result does not
+  // depend on it.
+  tbb::task_arena arena(map.threads);
 
   for (size_t a = 0; a < angles_deg.size(); ++a) {
     const double angle = angles_deg[a] * std::numbers::pi / 180.0;
     const auto t_angle = std::chrono::steady_clock::now();
-    std::atomic<size_t> next{0};
-    auto worker = [&] {
-      for (size_t i; (i = next.fetch_add(1)) < todo.size();) {
-        const size_t d = todo[i];
-        MapEntry& entry = map.entries[a * n_dir + d];
-        const auto t0 = std::chrono::steady_clock::now();
-        entry.estimate = planner.estimate(set.directions[d], angle);
-        entry.wall_time_s = seconds_since(t0);
-        if (options.with_attitude_error && entry.estimate.status == EstimateStatus::kOk)
-          entry.final_attitude_error_rad = approximate_final_attitude_error(sc, entry.estimate);
-        const size_t k = done.fetch_add(1) + 1;
-        if (options.progress) options.progress(k, total);
-      }
-    };
-    std::vector<std::thread> pool;
-    for (int t = 1; t < map.threads; ++t) pool.emplace_back(worker);
-    worker();
-    for (auto& th : pool) th.join();
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<size_t>(0, todo.size()), [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t i = range.begin(); i != range.end(); ++i) {
+          const size_t d = todo[i];
+          MapEntry& entry = map.entries[a * n_dir + d];
+          const auto t0 = std::chrono::steady_clock::now();
+          entry.estimate = planner.estimate(set.directions[d], angle);
+          entry.wall_time_s = seconds_since(t0);
+          if (options.with_attitude_error && entry.estimate.status == EstimateStatus::kOk)
+            entry.final_attitude_error_rad = approximate_final_attitude_error(sc, entry.estimate);
+          const size_t k = done.fetch_add(1) + 1;
+          if (options.progress) options.progress(k, total);
+        }
+      });
+    });
     map.statistics.push_back(angle_statistics(map, a));
     map.statistics.back().wall_time_s = seconds_since(t_angle);
   }

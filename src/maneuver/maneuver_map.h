@@ -61,7 +61,7 @@ struct ManeuverMap {
   }
 };
 
-/// Computes the map, parallel over directions (std::thread). Results do not depend on the thread count.
+/// Computes the map, parallel over directions (TBB). Results do not depend on the thread count.
 ManeuverMap maneuver_time_map(const Spacecraft& spacecraft, const DirectionSet& directions,
                               const std::vector<double>& angles_deg, const MapOptions& options);
 
