@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <string_view>
 
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas::fuzz {
 

@@ -5,7 +5,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas::render {
 namespace {
@@ -36,15 +36,22 @@ Camera make_camera(const std::string& view, const Eigen::Vector3d& centre, doubl
   c.width_px = w;
   c.height_px = h;
   const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
-  if (view == "iso") c.world_to_view = look_from(Eigen::Vector3d(std::cos(30 * kDeg) * std::cos(-35 * kDeg),
-                                                                  std::cos(30 * kDeg) * std::sin(-35 * kDeg),
-                                                                  std::sin(30 * kDeg)), z);
-  else if (view == "+x") c.world_to_view = look_from(Eigen::Vector3d::UnitX(), z);
-  else if (view == "-x") c.world_to_view = look_from(-Eigen::Vector3d::UnitX(), z);
-  else if (view == "+y") c.world_to_view = look_from(Eigen::Vector3d::UnitY(), z);
-  else if (view == "-y") c.world_to_view = look_from(-Eigen::Vector3d::UnitY(), z);
-  else if (view == "+z") c.world_to_view = look_from(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY());
-  else if (view == "-z") c.world_to_view = look_from(-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY());
+  if (view == "iso")
+    c.world_to_view = look_from(Eigen::Vector3d(std::cos(30 * kDeg) * std::cos(-35 * kDeg),
+                                                std::cos(30 * kDeg) * std::sin(-35 * kDeg), std::sin(30 * kDeg)),
+                                z);
+  else if (view == "+x")
+    c.world_to_view = look_from(Eigen::Vector3d::UnitX(), z);
+  else if (view == "-x")
+    c.world_to_view = look_from(-Eigen::Vector3d::UnitX(), z);
+  else if (view == "+y")
+    c.world_to_view = look_from(Eigen::Vector3d::UnitY(), z);
+  else if (view == "-y")
+    c.world_to_view = look_from(-Eigen::Vector3d::UnitY(), z);
+  else if (view == "+z")
+    c.world_to_view = look_from(Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY());
+  else if (view == "-z")
+    c.world_to_view = look_from(-Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitY());
   else {
     double az = 0, el = 0;
     char comma = 0;

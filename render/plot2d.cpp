@@ -9,7 +9,7 @@
 
 #include <plstream.h>
 
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas::render {
 namespace {

@@ -153,7 +153,8 @@ std::string table_html(const ReportTable& t) {
 }
 
 std::string figure_html(const ReportFigure& f, const ReportModel& m) {
-  std::string h = "<figure id=\"" + esc(f.id) + "\">\n<img src=\"" + esc(f.image) + "\" alt=\"" + esc(f.title) + "\">\n";
+  std::string h =
+      "<figure id=\"" + esc(f.id) + "\">\n<img src=\"" + esc(f.image) + "\" alt=\"" + esc(f.title) + "\">\n";
   if (!f.interactive_glb_base64.empty() && !m.model_viewer_script.empty())
     h += "<model-viewer class=\"mv\" src=\"data:model/gltf-binary;base64," + f.interactive_glb_base64 + "\" alt=\"" +
          esc(f.title) + " (interactive)\" loading=\"eager\" camera-controls></model-viewer>\n";

@@ -7,8 +7,8 @@
 
 #include <Eigen/Dense>
 
-#include "cmg/input_error.h"
 #include "cmg/spacecraft.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas::test {
 

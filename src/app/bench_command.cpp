@@ -8,7 +8,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "maneuver/approximate.h"
 #include "maneuver/maneuver_map.h"
 #include "mesh/surface_meshes.h"
@@ -30,13 +30,11 @@ int bench_approx(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options("cmgatlas bench approx",
                            "Speed of the approximate method (paper mode) against the paper's Table 4 and a same-run "
                            "straightforward baseline");
-  options.add_options()
-      ("grid", "direction set", cxxopts::value<std::string>()->default_value("latlong:10"))
-      ("angles-deg", "angles", cxxopts::value<std::string>()->default_value("5,10,30,60"))
-      ("threads", "threads for the map throughput (default: all cores)", cxxopts::value<int>()->default_value("0"))
-      ("min-time-s", "least time spent timing each angle", cxxopts::value<double>()->default_value("0.5"))
-      ("json", "print JSON")
-      ("h,help", "this help");
+  options.add_options()("grid", "direction set", cxxopts::value<std::string>()->default_value("latlong:10"))(
+      "angles-deg", "angles", cxxopts::value<std::string>()->default_value("5,10,30,60"))(
+      "threads", "threads for the map throughput (default: all cores)", cxxopts::value<int>()->default_value("0"))(
+      "min-time-s", "least time spent timing each angle", cxxopts::value<double>()->default_value("0.5"))(
+      "json", "print JSON")("h,help", "this help");
   const auto r = parse_options(options, "cmgatlas bench approx", args);
   if (r.count("help")) return out << options.help(), 0;
   const DirectionSet set = make_direction_set(r["grid"].as<std::string>(), "--grid");
@@ -115,8 +113,8 @@ int bench_approx(const std::vector<std::string>& args, std::ostream& out) {
   out << line;
   for (double angle_deg : angles) {
     const std::string k = key(angle_deg);
-    std::snprintf(line, sizeof line, "%8s %12.5f %12s %9.0fx %14.4f %9.1fx %12.2e\n", k.c_str(), single[k].get<double>(),
-                  paper[k].is_null() ? "-" : std::to_string(paper[k].get<double>()).c_str(),
+    std::snprintf(line, sizeof line, "%8s %12.5f %12s %9.0fx %14.4f %9.1fx %12.2e\n", k.c_str(),
+                  single[k].get<double>(), paper[k].is_null() ? "-" : std::to_string(paper[k].get<double>()).c_str(),
                   speedup[k].is_null() ? 0.0 : speedup[k].get<double>(), baseline[k].get<double>(),
                   speedup_base[k].get<double>(), accuracy[k].get<double>());
     out << line;
@@ -137,12 +135,10 @@ int bench_optimal(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options("cmgatlas bench optimal",
                            "Wall time per time-optimal solve (free/free, default multi-start) in this one process, "
                            "against the paper's Table 4 and a same-run limited-memory-Hessian baseline");
-  options.add_options()
-      ("directions", "fixed direction set", cxxopts::value<std::string>()->default_value("fibonacci:8"))
-      ("angles-deg", "angles", cxxopts::value<std::string>()->default_value("5,10,30,60"))
-      ("no-baseline", "skip the quasi-Newton baseline")
-      ("json", "print JSON")
-      ("h,help", "this help");
+  options.add_options()("directions", "fixed direction set",
+                        cxxopts::value<std::string>()->default_value("fibonacci:8"))(
+      "angles-deg", "angles", cxxopts::value<std::string>()->default_value("5,10,30,60"))(
+      "no-baseline", "skip the quasi-Newton baseline")("json", "print JSON")("h,help", "this help");
   add_optimal_options(options);
   const auto r = parse_options(options, "cmgatlas bench optimal", args);
   if (r.count("help")) return out << options.help(), 0;
@@ -158,8 +154,10 @@ int bench_optimal(const std::vector<std::string>& args, std::ostream& out) {
     for (const auto& d : set.directions) {
       const OptimalResult res = solve_time_optimal(sc, d, angle_deg * std::numbers::pi / 180.0, opt);
       wall.push_back(res.wall_time_s);
-      if (res.status == OptimalStatus::kOk) ratio.push_back(res.ratio);
-      else ++failed;
+      if (res.status == OptimalStatus::kOk)
+        ratio.push_back(res.ratio);
+      else
+        ++failed;
       if (!r.count("no-baseline")) {
         OptimalOptions b = opt;
         b.limited_memory_hessian = true;
@@ -169,8 +167,11 @@ int bench_optimal(const std::vector<std::string>& args, std::ostream& out) {
       }
     }
     const auto [med, p90] = median_p90(wall);
-    nlohmann::json row = {{"angle_deg", angle_deg}, {"solves", wall.size()}, {"failed", failed},
-                          {"median_wall_s", med}, {"p90_wall_s", p90}};
+    nlohmann::json row = {{"angle_deg", angle_deg},
+                          {"solves", wall.size()},
+                          {"failed", failed},
+                          {"median_wall_s", med},
+                          {"p90_wall_s", p90}};
     if (!ratio.empty()) row["ratio_median"] = median_p90(ratio).first;
     for (const auto& pr : published_values()["table4_computation_time_per_direction_s"]["rows"])
       if (std::abs(pr["angle_deg"].get<double>() - angle_deg) < 1e-9) {
@@ -185,9 +186,13 @@ int bench_optimal(const std::vector<std::string>& args, std::ostream& out) {
     }
     rows.push_back(row);
   }
-  const nlohmann::json j = {{"directions", set.spec}, {"starts", opt.starts}, {"nodes", opt.segments},
+  const nlohmann::json j = {{"directions", set.spec},
+                            {"starts", opt.starts},
+                            {"nodes", opt.segments},
                             {"final_gimbals", std::string(to_string(opt.final_gimbals))},
-                            {"path", std::string(to_string(opt.path))}, {"rows", rows}, {"cpu", cpu_model()}};
+                            {"path", std::string(to_string(opt.path))},
+                            {"rows", rows},
+                            {"cpu", cpu_model()}};
   if (r.count("json")) {
     out << j.dump(2) << "\n";
     return 0;
@@ -204,9 +209,11 @@ int bench_optimal(const std::vector<std::string>& args, std::ostream& out) {
                   row["median_wall_s"].get<double>(), row["p90_wall_s"].get<double>(), row.value("paper_s", 0.0),
                   row.value("speedup_vs_paper", 0.0),
                   row.contains("baseline_limited_memory_median_wall_s")
-                      ? std::to_string(row["baseline_limited_memory_median_wall_s"].get<double>()).c_str() : "-",
+                      ? std::to_string(row["baseline_limited_memory_median_wall_s"].get<double>()).c_str()
+                      : "-",
                   row.contains("speedup_vs_baseline")
-                      ? (std::to_string(row["speedup_vs_baseline"].get<double>()).substr(0, 5) + "x").c_str() : "-",
+                      ? (std::to_string(row["speedup_vs_baseline"].get<double>()).substr(0, 5) + "x").c_str()
+                      : "-",
                   row["failed"].get<int>());
     out << line;
   }
@@ -214,14 +221,13 @@ int bench_optimal(const std::vector<std::string>& args, std::ostream& out) {
 }
 
 int bench_render(const std::vector<std::string>& args, std::ostream& out) {
-  cxxopts::Options options("cmgatlas bench render",
-                           "Wall time of a full figure (meshes, overlays, MSAA resolve, read-back, PNG write), against a "
-                           "same-run baseline without MSAA");
-  options.add_options()
-      ("size", "WIDTHxHEIGHT", cxxopts::value<std::string>()->default_value("1600x1200"))
-      ("repeat", "renders to time (the median is reported)", cxxopts::value<int>()->default_value("5"))
-      ("json", "print JSON")
-      ("h,help", "this help");
+  cxxopts::Options options(
+      "cmgatlas bench render",
+      "Wall time of a full figure (meshes, overlays, MSAA resolve, read-back, PNG write), against a "
+      "same-run baseline without MSAA");
+  options.add_options()("size", "WIDTHxHEIGHT", cxxopts::value<std::string>()->default_value("1600x1200"))(
+      "repeat", "renders to time (the median is reported)", cxxopts::value<int>()->default_value("5"))(
+      "json", "print JSON")("h,help", "this help");
   const auto r = parse_options(options, "cmgatlas bench render", args);
   if (r.count("help")) return out << options.help(), 0;
   const int repeat = r["repeat"].as<int>();
@@ -263,15 +269,21 @@ int bench_render(const std::vector<std::string>& args, std::ostream& out) {
   };
   const auto [msaa_med, msaa_p90] = time_renders(4);
   const auto [base_med, base_p90] = time_renders(0);
-  const nlohmann::json j = {{"width_px", spec.width_px}, {"height_px", spec.height_px}, {"triangles", triangles},
-                            {"median_s", msaa_med}, {"p90_s", msaa_p90}, {"no_msaa_median_s", base_med},
-                            {"msaa_cost_ratio", msaa_med / base_med}, {"gl_renderer", renderer.gl_renderer()},
+  const nlohmann::json j = {{"width_px", spec.width_px},
+                            {"height_px", spec.height_px},
+                            {"triangles", triangles},
+                            {"median_s", msaa_med},
+                            {"p90_s", msaa_p90},
+                            {"no_msaa_median_s", base_med},
+                            {"msaa_cost_ratio", msaa_med / base_med},
+                            {"gl_renderer", renderer.gl_renderer()},
                             {"cpu", cpu_model()}};
   if (r.count("json")) {
     out << j.dump(2) << "\n";
     return 0;
   }
-  out << "bench render: " << spec.width_px << "x" << spec.height_px << ", " << triangles << " triangles, overlays, 4x MSAA, "
+  out << "bench render: " << spec.width_px << "x" << spec.height_px << ", " << triangles
+      << " triangles, overlays, 4x MSAA, "
       << "PNG write; " << renderer.gl_renderer() << ", CPU " << cpu_model() << "\n"
       << "  median " << msaa_med << " s, p90 " << msaa_p90 << " s over " << repeat << " renders (target: under 1 s)\n"
       << "  without MSAA (same run): median " << base_med << " s; MSAA costs " << msaa_med / base_med << "x\n";

@@ -2,8 +2,8 @@
 
 #include "app/commands.h"
 #include "app/options.h"
-#include "cmg/input_error.h"
 #include "cmgatlas/version.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas::app {
 namespace {
@@ -47,7 +47,8 @@ cxxopts::ParseResult parse_options(cxxopts::Options& options, const std::string&
   std::vector<char*> argv;
   for (auto& s : storage) argv.push_back(s.data());
   auto result = options.parse(static_cast<int>(argv.size()), argv.data());
-  if (!result.unmatched().empty()) throw InputError(program + ": unexpected argument \"" + result.unmatched()[0] + "\"");
+  if (!result.unmatched().empty())
+    throw InputError(program + ": unexpected argument \"" + result.unmatched()[0] + "\"");
   return result;
 }
 
@@ -76,7 +77,9 @@ int run(int argc, char** argv, std::ostream& out) {
   if (command == "render") return render_command(args, out);
   if (command == "plot") return plot_command(args, out);
   if (command == "report") return report_command(args, out);
-  throw InputError("command \"" + command + "\": unknown; expected report, envelope, maneuver, map, optimal, modify, simulate, merge, mesh, render, plot, bench or config");
+  throw InputError("command \"" + command +
+                   "\": unknown; expected report, envelope, maneuver, map, optimal, modify, simulate, merge, mesh, "
+                   "render, plot, bench or config");
 }
 
 }  // namespace cmgatlas::app

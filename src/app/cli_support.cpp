@@ -14,7 +14,7 @@
 #include <sstream>
 
 #include "atlas/maps.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas::app {
 namespace {
@@ -131,8 +131,7 @@ std::string fixed_text(double v, int decimals) {
 }
 
 std::vector<atlas::TimemapSlice> timemap_slices_for(const cxxopts::ParseResult& r, const Scenario& s) {
-  if (r.count("map"))
-    return with_flag("--map", [&] { return atlas::read_timemap_slices(r["map"].as<std::string>()); });
+  if (r.count("map")) return with_flag("--map", [&] { return atlas::read_timemap_slices(r["map"].as<std::string>()); });
   atlas::MapRequest q = atlas::map_request(s);
   q.with_attitude = false;
   return atlas::timemap_slices(atlas::compute_map(q));

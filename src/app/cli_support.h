@@ -12,10 +12,10 @@
 
 #include <cxxopts.hpp>
 
-#include "cmg/input_error.h"
-#include "config/scenario.h"
 #include "atlas/support.h"
 #include "atlas/timemap_source.h"
+#include "config/scenario.h"
+#include "errors/input_error.h"
 #include "optimal/time_optimal.h"
 
 namespace cmgatlas::app {
@@ -35,14 +35,9 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
 /// The scenario from --config (validated) or the built-in preset.
 Scenario load_scenario(const std::optional<std::string>& config_path, const std::string& preset = "table2");
 
-
 /// The optimal-solve flags shared by `optimal` and `map --optimal`, and their parsed options.
 void add_optimal_options(cxxopts::Options& options);
 OptimalOptions optimal_options_from(const cxxopts::ParseResult& r);
-
-
-
-
 
 /// Writes "cmgatlas: MESSAGE" to stderr and returns `status`: a command that finished without the result it was
 /// asked for says why (README, exit statuses).

@@ -4,18 +4,16 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "cmg/envelope.h"
-#include "cmg/input_error.h"
 #include "config/scenario.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas::app {
 
 int envelope_command(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options("cmgatlas envelope", "CMG momentum envelope in one direction (Table 1)");
-  options.add_options()
-      ("dir", "direction X,Y,Z (any non-zero length)", cxxopts::value<std::string>())
-      ("config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())
-      ("json", "print JSON")
-      ("h,help", "this help");
+  options.add_options()("dir", "direction X,Y,Z (any non-zero length)", cxxopts::value<std::string>())(
+      "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())("json", "print JSON")(
+      "h,help", "this help");
   const auto r = parse_options(options, "cmgatlas envelope", args);
   if (r.count("help")) return out << options.help(), 0;
   if (!r.count("dir")) throw InputError("--dir: required (X,Y,Z)");

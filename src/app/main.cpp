@@ -3,7 +3,7 @@
 #include <cxxopts.hpp>
 
 #include "app/commands.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 
 int main(int argc, char** argv) {
   try {

@@ -5,7 +5,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "maneuver/approximate.h"
 #include "maneuver/trajectory.h"
 

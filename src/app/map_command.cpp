@@ -3,9 +3,9 @@
 
 #include "app/cli_support.h"
 #include "app/commands.h"
-#include "atlas/maps.h"
 #include "app/options.h"
-#include "cmg/input_error.h"
+#include "atlas/maps.h"
+#include "errors/input_error.h"
 #include "maneuver/maneuver_map.h"
 
 namespace cmgatlas::app {

@@ -7,10 +7,10 @@
 
 #include "app/cli_support.h"
 #include "app/commands.h"
+#include "app/options.h"
 #include "atlas/map_output.h"
 #include "atlas/map_table.h"
-#include "app/options.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas::app {
 namespace {

@@ -11,7 +11,7 @@
 #include "app/options.h"
 #include "atlas/meshes.h"
 #include "cmg/envelope.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "maneuver/maneuver_map.h"
 #include "mesh/mesh_cgal.h"
 #include "mesh/mesh_export.h"
@@ -29,7 +29,8 @@ void print_meshes(const nlohmann::json& j, std::ostream& out) {
     if (!m["volume"].is_null()) out << ", volume " << m["volume"].get<double>();
     if (!m["volume_rel_error"].is_null())
       out << " (" << 100 * m["volume_rel_error"].get<double>() << "% vs 32 pi hw^3)";
-    if (!m["max_radial_rel_error"].is_null()) out << ", max radial error " << 100 * m["max_radial_rel_error"].get<double>() << "%";
+    if (!m["max_radial_rel_error"].is_null())
+      out << ", max radial error " << 100 * m["max_radial_rel_error"].get<double>() << "%";
     out << "\n";
   }
 }

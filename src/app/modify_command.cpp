@@ -6,8 +6,8 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "atlas/modification.h"
-#include "cmg/input_error.h"
 #include "cmg/roof_array.h"
+#include "errors/input_error.h"
 #include "maneuver/trajectory.h"
 #include "optimal/trajectory_modification.h"
 

@@ -4,7 +4,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "optimal/time_optimal.h"
 
 namespace cmgatlas::app {

@@ -8,7 +8,7 @@
 #include "app/options.h"
 #include "atlas/figures.h"
 #include "atlas/simulation.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "io/csv.h"
 #include "render/plot2d.h"
 
@@ -71,22 +71,23 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
 
   if (what == "fig9") {
     const std::filesystem::path dir = r.count("dir") ? r["dir"].as<std::string>() : "out/modify";
-    const atlas::TrajectoryTable a = read_table(dir / "approximate.csv", "run cmgatlas modify --out " + dir.string(),
-                                                atlas::read_trajectory_csv);
+    const atlas::TrajectoryTable a =
+        read_table(dir / "approximate.csv", "run cmgatlas modify --out " + dir.string(), atlas::read_trajectory_csv);
     const atlas::TrajectoryTable m =
         read_table(dir / "modified.csv", "run cmgatlas modify --out " + dir.string(), atlas::read_trajectory_csv);
     atlas::plot_fig9(a, m, page, path);
   } else if (what == "fig10") {
     const std::filesystem::path dir = r.count("dir") ? r["dir"].as<std::string>() : "out/simulate";
-    const std::vector<ControlSample> c = read_table(
-        dir / "simulation.csv", "run cmgatlas simulate --out " + dir.string(), atlas::read_simulation_csv);
+    const std::vector<ControlSample> c =
+        read_table(dir / "simulation.csv", "run cmgatlas simulate --out " + dir.string(), atlas::read_simulation_csv);
     with_flag("--panel", [&] { atlas::plot_fig10(c, r["panel"].as<std::string>(), page, path); });
   } else {
     const Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
     const std::string kind = r["kind"].as<std::string>();
     with_flag("--kind", [&] { atlas::validate_timemap_kind(kind, "kind"); });
     const std::vector<atlas::TimemapSlice> slices = timemap_slices_for(r, s);
-    const std::optional<double> angle = r.count("angle-deg") ? std::optional(r["angle-deg"].as<double>()) : std::nullopt;
+    const std::optional<double> angle =
+        r.count("angle-deg") ? std::optional(r["angle-deg"].as<double>()) : std::nullopt;
     const atlas::TimemapSlice& sl = with_flags({{"angle_deg", "--angle-deg"}}, [&]() -> const atlas::TimemapSlice& {
       return atlas::select_slice(slices, angle);
     });

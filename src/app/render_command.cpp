@@ -8,7 +8,7 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "atlas/figures.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "mesh/mesh_cgal.h"
 #include "mesh/surface_meshes.h"
 #include "render/figure.h"
@@ -27,29 +27,30 @@ std::pair<int, int> parse_size(const std::string& size) {
   } catch (const std::logic_error&) {
     throw InputError("--size = " + size + ": expected WIDTHxHEIGHT, e.g. 1600x1200");
   }
-  if (w < 16 || h < 16 || w > 8192 || h > 8192) throw InputError("--size = " + size + ": each side must be in [16, 8192]");
+  if (w < 16 || h < 16 || w > 8192 || h > 8192)
+    throw InputError("--size = " + size + ": each side must be in [16, 8192]");
   return {w, h};
 }
 
 cxxopts::Options render_options() {
   cxxopts::Options options("cmgatlas render", "Offscreen figures of the envelope, the singular surfaces and time maps");
-  options.add_options()
-      ("what", "envelope | singular | timemap", cxxopts::value<std::string>())
-      ("map", "folder of a `cmgatlas map` run (timemap; default: compute the config's map)", cxxopts::value<std::string>())
-      ("angle-deg", "timemap: which angle of the map (default: its first)", cxxopts::value<double>())
-      ("kind", "timemap: approx | optimal | ratio", cxxopts::value<std::string>()->default_value("approx"))
-      ("view", "iso, +x, -x, +y, -y, +z, -z or AZ,EL", cxxopts::value<std::string>()->default_value("iso"))
-      ("perspective", "perspective projection (default: orthographic)")
-      ("size", "WIDTHxHEIGHT in pixels", cxxopts::value<std::string>()->default_value("1600x1200"))
-      ("dpi", "print resolution written to the PNG", cxxopts::value<double>()->default_value("300"))
-      ("resolution", "mesh level (envelope icosphere level; 2^L cells per singular part)", cxxopts::value<int>()->default_value("5"))
-      ("colormap", "viridis | gray", cxxopts::value<std::string>()->default_value("viridis"))
-      ("title", "figure title (default: one that says what it shows)", cxxopts::value<std::string>())
-      ("caption", "caption under the figure", cxxopts::value<std::string>()->default_value(""))
-      ("out", "PNG file", cxxopts::value<std::string>())
-      ("config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())
-      ("json", "print what was written as JSON")
-      ("h,help", "this help");
+  options.add_options()("what", "envelope | singular | timemap", cxxopts::value<std::string>())(
+      "map", "folder of a `cmgatlas map` run (timemap; default: compute the config's map)",
+      cxxopts::value<std::string>())("angle-deg", "timemap: which angle of the map (default: its first)",
+                                     cxxopts::value<double>())("kind", "timemap: approx | optimal | ratio",
+                                                               cxxopts::value<std::string>()->default_value("approx"))(
+      "view", "iso, +x, -x, +y, -y, +z, -z or AZ,EL", cxxopts::value<std::string>()->default_value("iso"))(
+      "perspective", "perspective projection (default: orthographic)")(
+      "size", "WIDTHxHEIGHT in pixels", cxxopts::value<std::string>()->default_value("1600x1200"))(
+      "dpi", "print resolution written to the PNG", cxxopts::value<double>()->default_value("300"))(
+      "resolution", "mesh level (envelope icosphere level; 2^L cells per singular part)",
+      cxxopts::value<int>()->default_value("5"))("colormap", "viridis | gray",
+                                                 cxxopts::value<std::string>()->default_value("viridis"))(
+      "title", "figure title (default: one that says what it shows)", cxxopts::value<std::string>())(
+      "caption", "caption under the figure", cxxopts::value<std::string>()->default_value(""))(
+      "out", "PNG file", cxxopts::value<std::string>())("config", "scenario TOML (default: built-in Table 2)",
+                                                        cxxopts::value<std::string>())(
+      "json", "print what was written as JSON")("h,help", "this help");
   options.parse_positional({"what"});
   return options;
 }
@@ -87,7 +88,8 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
     figure = atlas::singular_figure(hw, level);
   } else {
     const std::vector<atlas::TimemapSlice> slices = timemap_slices_for(r, s);
-    const std::optional<double> angle = r.count("angle-deg") ? std::optional(r["angle-deg"].as<double>()) : std::nullopt;
+    const std::optional<double> angle =
+        r.count("angle-deg") ? std::optional(r["angle-deg"].as<double>()) : std::nullopt;
     const atlas::TimemapSlice& sl = with_flags({{"angle_deg", "--angle-deg"}}, [&]() -> const atlas::TimemapSlice& {
       return atlas::select_slice(slices, angle);
     });
@@ -98,10 +100,14 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   render::FigureRenderer renderer;  // fails here, before anything is written, when OSMesa is missing
   const atlas::DrawnFigure d = atlas::draw_surface_figure(renderer, std::move(figure), style, path);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const nlohmann::json j = {{"path", path},          {"width_px", style.width_px},
-                            {"height_px", style.height_px}, {"dpi", style.dpi},
-                            {"view", style.view},     {"triangles", d.triangles},
-                            {"wall_time_s", wall},    {"gl_renderer", renderer.gl_renderer()}};
+  const nlohmann::json j = {{"path", path},
+                            {"width_px", style.width_px},
+                            {"height_px", style.height_px},
+                            {"dpi", style.dpi},
+                            {"view", style.view},
+                            {"triangles", d.triangles},
+                            {"wall_time_s", wall},
+                            {"gl_renderer", renderer.gl_renderer()}};
   if (r.count("json"))
     out << j.dump(2) << "\n";
   else

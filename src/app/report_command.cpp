@@ -7,7 +7,7 @@
 #include "app/options.h"
 #include "atlas/report_folder.h"
 #include "atlas/report_pipeline.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas::app {
 namespace {
@@ -75,8 +75,8 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   for (const std::string& g : o.regressions) out << "regression: " << g << "\n";
   // Exit codes: 3 a stage failed, 1 a number moved beyond its tolerance, 0 otherwise (2, bad input, comes from main).
   if (o.failed_stages > 0)
-    return failure_status("report: " + std::to_string(o.failed_stages) + " stages failed (listed above and in " +
-                          index + ")", 3);
+    return failure_status(
+        "report: " + std::to_string(o.failed_stages) + " stages failed (listed above and in " + index + ")", 3);
   if (!o.regressions.empty())
     return failure_status("report: " + std::to_string(o.regressions.size()) + " numbers moved beyond their tolerance");
   return 0;

@@ -6,8 +6,8 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "atlas/simulation.h"
-#include "cmg/input_error.h"
 #include "control/attitude_control.h"
+#include "errors/input_error.h"
 #include "maneuver/trajectory.h"
 #include "optimal/trajectory_modification.h"
 
@@ -24,8 +24,8 @@ void print_simulation(const atlas::SimulationRun& run, const nlohmann::json& j, 
       << j["max_tracking_error_deg"].get<double>() << " deg\n"
       << "  within 0.01 deg of the target from t = "
       << (res.settled_at_s ? shortest(*res.settled_at_s) + " s" : "never") << "\n"
-      << "  min det(AAT) " << res.min_det_AAT << " at t = " << res.t_min_det_s << " s; below "
-      << co.singular_threshold << ":";
+      << "  min det(AAT) " << res.min_det_AAT << " at t = " << res.t_min_det_s << " s; below " << co.singular_threshold
+      << ":";
   for (const auto& [a, b] : res.singular_intervals_s) out << " [" << a << ", " << b << "] s";
   out << "\n  max gimbal rate " << res.max_gimbal_rate_rad_s << " rad/s; wrote " << csv << "\n";
 }
@@ -44,8 +44,10 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("help")) return out << options.help(), 0;
   Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table5");
   std::vector<std::pair<std::string, std::string>> flags;
-  if (r.count("reference")) s.control.reference = r["reference"].as<std::string>(), flags.push_back({"control.reference", "--reference"});
-  if (r.count("epsilon")) s.control.epsilon = r["epsilon"].as<double>(), flags.push_back({"control.epsilon", "--epsilon"});
+  if (r.count("reference"))
+    s.control.reference = r["reference"].as<std::string>(), flags.push_back({"control.reference", "--reference"});
+  if (r.count("epsilon"))
+    s.control.epsilon = r["epsilon"].as<double>(), flags.push_back({"control.epsilon", "--epsilon"});
   const atlas::SimulationRun run = with_flags(flags, [&] { return atlas::run_simulation(s); });
   const std::filesystem::path dir = r["out"].as<std::string>();
   atlas::write_simulation_folder(run, dir);

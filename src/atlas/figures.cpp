@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "atlas/support.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "mesh/mesh_cgal.h"
 #include "mesh/surface_meshes.h"
 #include "render/png_writer.h"
@@ -103,7 +103,9 @@ SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, co
   f.alphas = {1.0f};
   f.spec.colorbar = render::ColorbarSpec{cmap, range, ratio ? "T_opt / T_approx" : "T [s]"};
   f.spec.axis_labels = {"x", "y", "z"};
-  f.spec.title = std::string(kind == "approx" ? "Approximate" : kind == "optimal" ? "Optimal" : "Optimal / approximate") +
+  f.spec.title = std::string(kind == "approx"    ? "Approximate"
+                             : kind == "optimal" ? "Optimal"
+                                                 : "Optimal / approximate") +
                  (ratio ? " time" : " minimum time") + " over rotation axes, phi_f = " + shortest(sl.angle_deg) +
                  " deg";
   return f;
@@ -169,8 +171,8 @@ void plot_fig10(const std::vector<ControlSample>& samples, const std::string& pa
     y_label = "det(AA#uT#d)", title = "Singularity measure (Fig. 10 d)";
   } else if (panel == "rates") {
     for (int i = 0; i < 4; ++i)
-      series.push_back({"#gh#d" + std::to_string(i + 1) + "#u", t,
-                        column([i](const ControlSample& c) { return c.rate_rad_s[i]; })});
+      series.push_back(
+          {"#gh#d" + std::to_string(i + 1) + "#u", t, column([i](const ControlSample& c) { return c.rate_rad_s[i]; })});
     y_label = "gimbal rate [rad/s]", title = "Applied gimbal rates (Fig. 10 a)";
   } else if (panel == "omega") {
     for (int i = 0; i < 3; ++i) {
@@ -190,7 +192,9 @@ void plot_fig10(const std::vector<ControlSample>& samples, const std::string& pa
 void plot_timemap_heatmap(const TimemapSlice& sl, const std::string& kind, const render::PlotPage& page,
                           const std::string& path) {
   const LatLongGrid g = latlong_grid(series_of(sl, kind), kind);
-  const std::string what = kind == "ratio" ? "T#dopt#u / T#dapprox#u" : kind == "optimal" ? "Optimal T" : "Approximate T";
+  const std::string what = kind == "ratio"     ? "T#dopt#u / T#dapprox#u"
+                           : kind == "optimal" ? "Optimal T"
+                                               : "Approximate T";
   make_parent(path);
   render::plot_heatmap(path, page, what + " over rotation axes, #gf#df#u = " + shortest(sl.angle_deg) + " deg", g.lats,
                        g.lons, g.values, Colormap::by_name("viridis"), timemap_range(sl, kind),

@@ -10,7 +10,6 @@
 namespace cmgatlas::atlas {
 namespace {
 
-
 std::string sampling_note(const ManeuverMap& map) {
   const DirectionSet& d = map.directions;
   return std::to_string(d.directions.size()) + " directions, " + std::to_string(d.total_cells()) + " cells";
@@ -217,10 +216,9 @@ void print_optimal_table(const nlohmann::json& summary, const OptimalRun& run, s
       return std::string(b);
     };
     std::snprintf(line, sizeof line, "%8g %17s %17s %17s %17s %3d/%-3d\n", a["angle_deg"].get<double>(),
-                  pair("mean_T_s", "optimal_mean_s", "%.3f").c_str(),
-                  pair("ratio_mean", "ratio_mean", "%.3f").c_str(), pair("ratio_max", "ratio_max", "%.3f").c_str(),
-                  pair("ratio_min", "ratio_min", "%.3f").c_str(), o["failed"].get<int>(),
-                  o["solved"].get<int>() + o["failed"].get<int>());
+                  pair("mean_T_s", "optimal_mean_s", "%.3f").c_str(), pair("ratio_mean", "ratio_mean", "%.3f").c_str(),
+                  pair("ratio_max", "ratio_max", "%.3f").c_str(), pair("ratio_min", "ratio_min", "%.3f").c_str(),
+                  o["failed"].get<int>(), o["solved"].get<int>() + o["failed"].get<int>());
     out << line;
   }
 }

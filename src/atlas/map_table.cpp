@@ -5,13 +5,12 @@
 #include <numbers>
 
 #include "atlas/support.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "io/csv.h"
 #include "io/text_file.h"
 
 namespace cmgatlas::atlas {
 namespace {
-
 
 const std::vector<std::string>& base_columns() {
   static const std::vector<std::string> k = {"direction_index",

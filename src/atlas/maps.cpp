@@ -3,7 +3,7 @@
 #include <filesystem>
 
 #include "atlas/map_table.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "maneuver/direction_set.h"
 
 namespace cmgatlas::atlas {
@@ -90,7 +90,8 @@ std::vector<TimemapSlice> timemap_slices(const MapRun& run) {
       const bool latlong = set.kind == DirectionSet::Kind::kLatLong;
       add_to_slice(sl, set.directions[d], latlong ? std::optional(set.latitude_deg[d]) : std::nullopt,
                    latlong ? std::optional(set.longitude_deg[d]) : std::nullopt, e.T_s,
-                   solved ? std::optional((*c)->T_s) : std::nullopt, solved ? std::optional((*c)->ratio) : std::nullopt);
+                   solved ? std::optional((*c)->T_s) : std::nullopt,
+                   solved ? std::optional((*c)->ratio) : std::nullopt);
     }
     out.push_back(std::move(sl));
   }

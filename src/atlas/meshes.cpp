@@ -4,7 +4,7 @@
 #include <chrono>
 
 #include "cmg/envelope.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "mesh/mesh_cgal.h"
 #include "mesh/mesh_export.h"
 #include "mesh/surface_meshes.h"
@@ -31,7 +31,8 @@ class MeshWriter {
     const auto files = export_meshes(parts, (dir_ / name).string(), q_.formats);
     for (const ExportedFile& f : files)
       if (!f.round_trip_ok && set_.all_read_back)
-        set_.all_read_back = false, set_.first_bad = std::filesystem::path(f.path).filename().string() + ": " + f.message;
+        set_.all_read_back = false,
+        set_.first_bad = std::filesystem::path(f.path).filename().string() + ": " + f.message;
     return files;
   }
 

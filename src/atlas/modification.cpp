@@ -2,14 +2,13 @@
 
 #include <numbers>
 
-#include "cmg/input_error.h"
 #include "cmg/roof_array.h"
+#include "errors/input_error.h"
 #include "io/csv.h"
 #include "maneuver/trajectory.h"
 
 namespace cmgatlas::atlas {
 namespace {
-
 
 std::vector<std::string> trajectory_columns() {
   std::vector<std::string> c = {"t_s"};
@@ -86,22 +85,22 @@ nlohmann::json modification_json(const ModificationRun& run, Times times) {
   const ModifiedTrajectory& m = run.result;
   nlohmann::json files = nlohmann::json::array();
   if (!run.modified.t_s.empty()) files = {"approximate.csv", "modified.csv"};
-  nlohmann::json j = {{"status", std::string(to_string(m.status))},
-                      {"axis", {run.scenario.maneuver.axis[0], run.scenario.maneuver.axis[1],
-                                run.scenario.maneuver.axis[2]}},
-                      {"angle_deg", run.scenario.maneuver.angle_deg},
-                      {"nodes", run.nodes},
-                      {"T_case", m.T_case},
-                      {"T_approx_s", m.T_approx_s},
-                      {"T_s", m.T_s},
-                      {"rate_distance", m.rate_distance},
-                      {"iterations", m.iterations},
-                      {"wall_time_s", m.wall_time_s},
-                      {"approx_final_attitude_error_deg", run.approx_final_attitude_error_deg},
-                      {"final_attitude_error_deg", m.verification.final_attitude_error_rad * kRadToDeg},
-                      {"max_bound_violation", m.verification.max_bound_violation},
-                      {"max_defect", m.verification.max_defect},
-                      {"files", files}};
+  nlohmann::json j = {
+      {"status", std::string(to_string(m.status))},
+      {"axis", {run.scenario.maneuver.axis[0], run.scenario.maneuver.axis[1], run.scenario.maneuver.axis[2]}},
+      {"angle_deg", run.scenario.maneuver.angle_deg},
+      {"nodes", run.nodes},
+      {"T_case", m.T_case},
+      {"T_approx_s", m.T_approx_s},
+      {"T_s", m.T_s},
+      {"rate_distance", m.rate_distance},
+      {"iterations", m.iterations},
+      {"wall_time_s", m.wall_time_s},
+      {"approx_final_attitude_error_deg", run.approx_final_attitude_error_deg},
+      {"final_attitude_error_deg", m.verification.final_attitude_error_rad * kRadToDeg},
+      {"max_bound_violation", m.verification.max_bound_violation},
+      {"max_defect", m.verification.max_defect},
+      {"files", files}};
   return times == Times::kWith ? j : without_times(j);
 }
 

@@ -17,7 +17,7 @@ namespace cmgatlas::atlas {
 struct TrajectoryTable {
   std::vector<double> t_s;
   std::vector<Vector4d> theta_rad, rate_rad_s, accel_rad_s2;
-  std::vector<Eigen::Vector4d> q;        ///< attitude quaternion (x, y, z, w)
+  std::vector<Eigen::Vector4d> q;            ///< attitude quaternion (x, y, z, w)
   std::vector<Eigen::Vector3d> omega_rad_s;  ///< body rate
 };
 

@@ -10,8 +10,8 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <cstring>
 #include <charconv>
+#include <cstring>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -189,8 +189,7 @@ std::string describe_lost_worker(const std::string& solver_status) {
     const int sig = std::atoi(solver_status.c_str() + signal_tag.size());
     return "killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
   }
-  if (solver_status.rfind(exit_tag, 0) == 0)
-    return "exited with status " + solver_status.substr(exit_tag.size());
+  if (solver_status.rfind(exit_tag, 0) == 0) return "exited with status " + solver_status.substr(exit_tag.size());
   return "ended before its solves";
 }
 

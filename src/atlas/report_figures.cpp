@@ -62,8 +62,7 @@ std::vector<BatchJob> figure_jobs(const FigureContext& c) {
   jobs.push_back(surface_job(
       c, kEnvelopeFigure, {}, [hw, level] { return envelope_figure(hw, level); }, "figures/envelope.png"));
   jobs.push_back(surface_job(
-      c, "figure: singular surfaces", {}, [hw, level] { return singular_figure(hw, level); },
-      "figures/singular.png"));
+      c, "figure: singular surfaces", {}, [hw, level] { return singular_figure(hw, level); }, "figures/singular.png"));
   for (double angle : c.request.maps_scenario.map.angles_deg) add_angle_jobs(c, angle, jobs);
   jobs.push_back(plot_job(
       c, "plot: Fig. 9", {kModifyStage},

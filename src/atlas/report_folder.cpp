@@ -9,7 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas::atlas {
 namespace {

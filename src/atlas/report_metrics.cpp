@@ -3,7 +3,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "io/text_file.h"
 
 namespace cmgatlas::atlas {

@@ -42,8 +42,8 @@ std::vector<std::string> parameter_row(const std::string& name, const Scenario& 
           shortest(c.hw_Nms),
           shortest(c.gimbal_rate_max_rad_s),
           shortest(c.gimbal_accel_max_rad_s2),
-          "[" + shortest(c.theta0_deg[0]) + ", " + shortest(c.theta0_deg[1]) + ", " + shortest(c.theta0_deg[2]) +
-              ", " + shortest(c.theta0_deg[3]) + "]",
+          "[" + shortest(c.theta0_deg[0]) + ", " + shortest(c.theta0_deg[1]) + ", " + shortest(c.theta0_deg[2]) + ", " +
+              shortest(c.theta0_deg[3]) + "]",
           stage};
 }
 
@@ -54,8 +54,7 @@ ReportSection parameters_section(const ReportRequest& q) {
   for (double a : m.map.angles_deg) angles += (angles.empty() ? "" : ", ") + shortest(a);
   const Eigen::Vector3d& ax = c.maneuver.axis;
   const std::string maps = "grids " + q.preset.approx_grid + " (approximate), " + q.preset.optimal_grid +
-                           " (optimal); phi_f " + angles + " deg; " + std::string(to_string(m.maneuver.mode)) +
-                           " mode";
+                           " (optimal); phi_f " + angles + " deg; " + std::string(to_string(m.maneuver.mode)) + " mode";
   const std::string control = "axis [" + shortest(ax[0]) + ", " + shortest(ax[1]) + ", " + shortest(ax[2]) +
                               "], phi_f " + shortest(c.maneuver.angle_deg) + " deg; kp " + shortest(c.control.kp_Nm) +
                               ", kd " + shortest(c.control.kd_Nms_rad) + ", epsilon " + shortest(c.control.epsilon) +
@@ -63,25 +62,24 @@ ReportSection parameters_section(const ReportRequest& q) {
                               matrix_text(c.control.J_actual_offset_kgm2) + " (Eq. 58)";
   ReportSection s{"parameters", "Parameters", {}, {}, {}};
   s.paragraphs.push_back(scenario_sentence(q));
-  s.tables.push_back({"parameters",
-                      "The scenario of each stage, as it ran",
-                      "The maps' row drives the maps, meshes and their figures; the control row the modification, "
-                      "the simulation and Figs. 9-10.",
-                      {"stages", "J [kg m^2]", "hw [Nms]", "rate max [rad/s]", "accel max [rad/s^2]", "theta0 [deg]",
-                       "settings"},
-                      {parameter_row("maps", m, maps), parameter_row("modification and control", c, control)}});
+  s.tables.push_back(
+      {"parameters",
+       "The scenario of each stage, as it ran",
+       "The maps' row drives the maps, meshes and their figures; the control row the modification, "
+       "the simulation and Figs. 9-10.",
+       {"stages", "J [kg m^2]", "hw [Nms]", "rate max [rad/s]", "accel max [rad/s^2]", "theta0 [deg]", "settings"},
+       {parameter_row("maps", m, maps), parameter_row("modification and control", c, control)}});
   return s;
 }
 
 ReportSection envelope_section(const fs::path& dir, ReportModel& model, bool meshes_ok) {
   ReportSection s{"envelope", "Envelope and singular surfaces (Fig. 2)", {}, {}, {}};
-  s.figures.push_back(
-      {"fig-envelope",
-       "Momentum envelope (Table 1)",
-       "axes in hw",
-       "figures/envelope.png",
-       {},
-       {"meshes/envelope.glb", "meshes/envelope.ply", "meshes/envelope.obj", "meshes/envelope.stl"}});
+  s.figures.push_back({"fig-envelope",
+                       "Momentum envelope (Table 1)",
+                       "axes in hw",
+                       "figures/envelope.png",
+                       {},
+                       {"meshes/envelope.glb", "meshes/envelope.ply", "meshes/envelope.obj", "meshes/envelope.stl"}});
   s.figures.push_back({"fig-singular",
                        "Singular surfaces: external (the envelope) blue, internal orange",
                        "axes in hw",
@@ -108,22 +106,48 @@ ReportSection envelope_section(const fs::path& dir, ReportModel& model, bool mes
 void add_angle_figures(ReportSection& s, const ReportPreset& p, const std::string& as) {
   const std::string fr = "data/map_optimal_free/map.csv", in = "data/map_optimal_initial/map.csv";
   const std::string tm = "meshes/timemap_";
-  s.figures.push_back({"fig-approx-" + as, "Approximate minimum time, phi_f = " + as + " deg", "",
-                       "figures/timemap_approx_" + as + "deg.png", {fr},
+  s.figures.push_back({"fig-approx-" + as,
+                       "Approximate minimum time, phi_f = " + as + " deg",
+                       "",
+                       "figures/timemap_approx_" + as + "deg.png",
+                       {fr},
                        {tm + "approx_" + as + "deg.glb", tm + "approx_" + as + "deg.ply"}});
-  s.figures.push_back({"fig-optimal-" + as, "Optimal (free/free) minimum time, phi_f = " + as + " deg",
-                       "same colour range", "figures/timemap_optimal_" + as + "deg.png", {fr},
+  s.figures.push_back({"fig-optimal-" + as,
+                       "Optimal (free/free) minimum time, phi_f = " + as + " deg",
+                       "same colour range",
+                       "figures/timemap_optimal_" + as + "deg.png",
+                       {fr},
                        {tm + "optimal_" + as + "deg.glb", tm + "optimal_" + as + "deg.ply"}});
-  s.figures.push_back({"fig-ratio-" + as, "Optimal / approximate, phi_f = " + as + " deg", "",
-                       "figures/timemap_ratio_" + as + "deg.png", {fr}, {tm + "ratio_" + as + "deg.glb"}});
-  s.figures.push_back({"fig-optimal-initial-" + as, "Optimal with the gimbals back to theta0, phi_f = " + as + " deg",
-                       "", "figures/timemap_optimal_initial_" + as + "deg.png", {in}, {}});
-  s.figures.push_back({"fig-ratio-initial-" + as, "Ratio with the gimbals back to theta0, phi_f = " + as + " deg", "",
-                       "figures/timemap_ratio_initial_" + as + "deg.png", {in}, {}});
-  s.figures.push_back({"fig-heat-" + as, "Approximate T, latitude-longitude, phi_f = " + as + " deg", p.approx_grid,
-                       "figures/heatmap_approx_" + as + "deg.png", {"data/map_approx/map.csv"}, {}});
-  s.figures.push_back({"fig-heatratio-" + as, "Ratio, latitude-longitude, phi_f = " + as + " deg", p.optimal_grid,
-                       "figures/heatmap_ratio_" + as + "deg.png", {fr}, {}});
+  s.figures.push_back({"fig-ratio-" + as,
+                       "Optimal / approximate, phi_f = " + as + " deg",
+                       "",
+                       "figures/timemap_ratio_" + as + "deg.png",
+                       {fr},
+                       {tm + "ratio_" + as + "deg.glb"}});
+  s.figures.push_back({"fig-optimal-initial-" + as,
+                       "Optimal with the gimbals back to theta0, phi_f = " + as + " deg",
+                       "",
+                       "figures/timemap_optimal_initial_" + as + "deg.png",
+                       {in},
+                       {}});
+  s.figures.push_back({"fig-ratio-initial-" + as,
+                       "Ratio with the gimbals back to theta0, phi_f = " + as + " deg",
+                       "",
+                       "figures/timemap_ratio_initial_" + as + "deg.png",
+                       {in},
+                       {}});
+  s.figures.push_back({"fig-heat-" + as,
+                       "Approximate T, latitude-longitude, phi_f = " + as + " deg",
+                       p.approx_grid,
+                       "figures/heatmap_approx_" + as + "deg.png",
+                       {"data/map_approx/map.csv"},
+                       {}});
+  s.figures.push_back({"fig-heatratio-" + as,
+                       "Ratio, latitude-longitude, phi_f = " + as + " deg",
+                       p.optimal_grid,
+                       "figures/heatmap_ratio_" + as + "deg.png",
+                       {fr},
+                       {}});
 }
 
 ReportSection timemaps_section(const ReportRequest& q) {
@@ -188,8 +212,8 @@ void write_tables(const ReportModel& model, const fs::path& dir) {
 
 }  // namespace
 
-void write_report_files(const ReportRequest& q, const ReportRuns& runs, const StageRunner& runner,
-                        const fs::path& dir, ReportOutcome& outcome) {
+void write_report_files(const ReportRequest& q, const ReportRuns& runs, const StageRunner& runner, const fs::path& dir,
+                        ReportOutcome& outcome) {
   ReportModel model;
   model.title = "cmgatlas: time-optimal maneuvers of a roof-array CMG spacecraft (preset " + q.preset.name + ")";
   for (const std::string& f : runner.failure_messages()) model.failures.push_back(f);

@@ -8,7 +8,7 @@
 #include "atlas/report_model_builder.h"
 #include "atlas/simulation.h"
 #include "atlas/stage_runner.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "io/base64.h"
 
 namespace cmgatlas::atlas {
@@ -59,16 +59,16 @@ void run_meshes(const ReportRequest& q, StageRunner& runner, const fs::path& dir
   m.hw_Nms = q.maps_scenario.spacecraft.hw_Nms;
   m.level = q.preset.mesh_level;
   m.timemaps = runs.free_slices;
-  runner.run(
-      kMeshStage,
-      [&](std::ostream&) {
-        const MeshSet set = write_mesh_set(m, dir / "meshes");
-        write_file_atomically((dir / "meshes/meshes.json").string(),
-                              mesh_set_json(set, m.level, Times::kWithout).dump(2) + "\n");
-        if (!set.all_read_back) throw std::runtime_error("a file does not read back as written: " + set.first_bad);
-        return 0;
-      },
-      {kFreeStage});
+  runner.run(kMeshStage,
+             [&](std::ostream&) {
+               const MeshSet set = write_mesh_set(m, dir / "meshes");
+               write_file_atomically((dir / "meshes/meshes.json").string(),
+                                     mesh_set_json(set, m.level, Times::kWithout).dump(2) + "\n");
+               if (!set.all_read_back)
+                 throw std::runtime_error("a file does not read back as written: " + set.first_bad);
+               return 0;
+             },
+             {kFreeStage});
 }
 
 void run_control(const ReportRequest& q, StageRunner& runner, const fs::path& dir, ReportRuns& runs) {

@@ -45,8 +45,7 @@ nlohmann::json summary_of(const std::optional<MapRun>& run) {
   return run ? map_summary(*run) : nlohmann::json(nullptr);
 }
 
-void add_map_metrics(const std::string& label, const nlohmann::json& row, const std::string& as,
-                     ReportNumbers& n) {
+void add_map_metrics(const std::string& label, const nlohmann::json& row, const std::string& as, ReportNumbers& n) {
   if (label == "approx") {
     if (row["mean_T_s"].is_number())
       n.metrics["table3.approx.mean_T_s." + as] = {row["mean_T_s"].get<double>(), 1e-6, true};
@@ -61,8 +60,8 @@ void add_map_metrics(const std::string& label, const nlohmann::json& row, const 
         {"value", o["mean_wall_time_per_direction_s"].get<double>()}, {"tolerance", 3.0}, {"relative", true}};
   if (o["failed"].get<int>() > 0)
     n.failures.push_back("optimal map at " + shortest(row["angle_deg"].get<double>()) + " deg (" +
-                         o["final_gimbals"].get<std::string>() + " final gimbals): " +
-                         std::to_string(o["failed"].get<int>()) + " solves failed verification");
+                         o["final_gimbals"].get<std::string>() +
+                         " final gimbals): " + std::to_string(o["failed"].get<int>()) + " solves failed verification");
 }
 
 nlohmann::json table4_json(const ReportRequest& q, const ReportNumbers& n) {
@@ -75,8 +74,9 @@ nlohmann::json table4_json(const ReportRequest& q, const ReportNumbers& n) {
                     num_or_dash(field(t4, "optimal_s"), 2)});
   }
   return {{"title", "Table 4: mean computation time per direction, ours | paper (i7-6700)"},
-          {"note", "Ours on this machine: approximate single estimate, optimal wall time per direction in a worker "
-                   "process."},
+          {"note",
+           "Ours on this machine: approximate single estimate, optimal wall time per direction in a worker "
+           "process."},
           {"header", {"phi_f [deg]", "approximate [s]", "paper [s]", "optimal [s]", "paper [s]"}},
           {"rows", rows}};
 }
@@ -114,7 +114,10 @@ ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, con
                                   0.0, false};
   nlohmann::json stages = nlohmann::json::array();
   for (const StageRecord& st : runner.records())
-    stages.push_back({{"stage", st.name}, {"status", st.ok ? "ok" : st.skipped ? "skipped" : "failed"},
+    stages.push_back({{"stage", st.name},
+                      {"status", st.ok        ? "ok"
+                                 : st.skipped ? "skipped"
+                                              : "failed"},
                       {"wall_time_s", st.skipped ? nlohmann::json(nullptr) : nlohmann::json(st.wall_time_s)}});
   n.timings["stages"] = stages;
   n.timings["table4"] = table4_json(q, n);
@@ -125,8 +128,8 @@ ReportSection table3_section(const ReportRequest& q, const ReportRuns& runs, con
   const bool paper = is_paper_map_scenario(q.maps_scenario);
   ReportTable t{"table3",
                 "Table 3: approximate and optimal maneuver time, ours | paper",
-                "Approximate means: grid means over " + q.preset.approx_grid + " cells. Optimal columns: " +
-                    q.preset.optimal_grid +
+                "Approximate means: grid means over " + q.preset.approx_grid +
+                    " cells. Optimal columns: " + q.preset.optimal_grid +
                     " cells, each solve verified (final error <= 0.01 deg, bound violation <= 1e-6)." +
                     (paper ? "" : " The paper's columns are empty: its values are for Table 2's spacecraft."),
                 {"phi_f [deg]", "approx mean [s]", "paper", "free/free ratio mean", "max", "min",
@@ -152,8 +155,9 @@ ReportSection table3_section(const ReportRequest& q, const ReportRuns& runs, con
   ReportSection s{"table3", "Table 3 beside the paper", {}, {t}, {}};
   if (const std::string r = ratio_sentence(angles, free_means, initial_means, paper_means); !r.empty())
     s.paragraphs.push_back(r);
-  s.paragraphs.push_back("Table 4 (computation time per direction) is in the timings below: wall times differ from "
-                         "run to run, and every other file of this folder is reproducible.");
+  s.paragraphs.push_back(
+      "Table 4 (computation time per direction) is in the timings below: wall times differ from "
+      "run to run, and every other file of this folder is reproducible.");
   (void)runs;
   return s;
 }
@@ -184,7 +188,7 @@ std::string ratio_sentence(const std::vector<double>& angles, const std::vector<
     }
   if (n == 0) return s + ".";
   d_free /= n, d_initial /= n;
-  const std::string closer = d_free < d_initial    ? "the free/free problem"
+  const std::string closer = d_free < d_initial   ? "the free/free problem"
                              : d_initial < d_free ? "the problem with the gimbals returning to theta0"
                                                   : "both formulations alike";
   return s + ". The paper's ratio means at " + at + " deg differ from ours by " + fixed(d_free, 3) +

@@ -4,14 +4,13 @@
 #include <stdexcept>
 
 #include "atlas/support.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "io/csv.h"
 #include "maneuver/reference_samples.h"
 #include "maneuver/trajectory.h"
 
 namespace cmgatlas::atlas {
 namespace {
-
 
 std::vector<std::string> simulation_columns() {
   std::vector<std::string> c = {"t_s"};

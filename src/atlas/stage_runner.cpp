@@ -12,7 +12,7 @@
 #include <cstring>
 #include <sstream>
 
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas::atlas {
 namespace {

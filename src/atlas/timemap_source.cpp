@@ -7,9 +7,9 @@
 #include <map>
 #include <sstream>
 
-#include "atlas/support.h"
 #include "atlas/map_table.h"
-#include "cmg/input_error.h"
+#include "atlas/support.h"
+#include "errors/input_error.h"
 #include "io/csv.h"
 #include "maneuver/maneuver_map.h"
 

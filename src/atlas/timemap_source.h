@@ -39,7 +39,8 @@ void add_to_slice(TimemapSlice& slice, const Eigen::Vector3d& axis, std::optiona
 /// The slice of `angle_deg`, or the first when none is asked for; throws InputError (naming angle_deg) when absent.
 const TimemapSlice& select_slice(const std::vector<TimemapSlice>& slices, std::optional<double> angle_deg);
 
-/// The colour range of a figure: for "approx" and "optimal" the range of both (shared by the pair), for "ratio" its own.
+/// The colour range of a figure: for "approx" and "optimal" the range of both (shared by the pair), for "ratio" its
+/// own.
 ColorRange timemap_range(const TimemapSlice& slice, const std::string& kind);
 
 /// The latitude × longitude grid of values for 2-D heat maps (a row per latitude; the poles fill their row).

@@ -9,8 +9,8 @@
 
 #include <toml++/toml.h>
 
-#include "cmg/input_error.h"
 #include "cmg/roof_array.h"
+#include "errors/input_error.h"
 #include "maneuver/direction_set.h"
 
 namespace cmgatlas {

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <set>
 
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "io/text_file.h"
 
 namespace cmgatlas::io {

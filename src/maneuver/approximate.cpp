@@ -5,9 +5,9 @@
 #include <numbers>
 #include <string>
 
-#include "cmg/input_error.h"
 #include "cmg/inverse_kinematics.h"
 #include "cmg/roof_array.h"
+#include "errors/input_error.h"
 #include "maneuver/drive_time.h"
 
 namespace cmgatlas {

@@ -8,7 +8,7 @@
 #include <numbers>
 #include <numeric>
 
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas {
 namespace {

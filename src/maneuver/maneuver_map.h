@@ -13,8 +13,8 @@ namespace cmgatlas {
 
 struct MapOptions {
   ApproximateOptions approximate;
-  int threads = 0;                    ///< worker threads; 0 = all hardware threads
-  bool with_attitude_error = true;    ///< integrate each approximate trajectory (Eq. 5) for its final error
+  int threads = 0;                  ///< worker threads; 0 = all hardware threads
+  bool with_attitude_error = true;  ///< integrate each approximate trajectory (Eq. 5) for its final error
   /// Called from worker threads as directions finish: (done, total) over the whole map.
   std::function<void(size_t, size_t)> progress;
   /// Shard K of N: only directions d with d % N == K are computed (a deterministic slice for clusters).
@@ -31,15 +31,15 @@ struct MapEntry {
 /// Statistics of one angle over the direction set, over the directions whose status is kOk.
 struct AngleStatistics {
   double angle_deg = 0.0;
-  int directions = 0;  ///< distinct directions computed
-  int cells = 0;       ///< grid cells they stand for (latlong: poles count 360/STEP times)
-  int failed = 0;      ///< directions whose status is not kOk
+  int directions = 0;                            ///< distinct directions computed
+  int cells = 0;                                 ///< grid cells they stand for (latlong: poles count 360/STEP times)
+  int failed = 0;                                ///< directions whose status is not kOk
   std::optional<double> mean_T_s;                ///< [s] grid mean over cells (plain mean for non-latlong sets)
   std::optional<double> area_weighted_mean_T_s;  ///< [s] mean over the sphere's area
   std::optional<double> min_T_s, max_T_s;        ///< [s]
   /// Exact mode: mean of T_exact / T_paper - 1 over the directions, the change that exact mode makes.
   std::optional<double> mean_change_vs_paper_mode;
-  double wall_time_s = 0.0;                      ///< [s] elapsed for this angle over all threads
+  double wall_time_s = 0.0;  ///< [s] elapsed for this angle over all threads
 };
 
 /// The approximate minimum time for every direction of a set, at each angle (Figs. 6–7, Table 3).

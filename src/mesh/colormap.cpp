@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas {
 namespace {
@@ -23,9 +23,12 @@ std::vector<std::string> Colormap::names() { return {"viridis", "gray"}; }
 Colormap Colormap::by_name(const std::string& name, const std::string& field) {
   Colormap c;
   c.name_ = name;
-  if (name == "viridis") c.stops_ = kViridis;
-  else if (name == "gray") c.stops_ = kGray;
-  else throw InputError(field + " = \"" + name + "\": unknown colour map; expected viridis or gray");
+  if (name == "viridis")
+    c.stops_ = kViridis;
+  else if (name == "gray")
+    c.stops_ = kGray;
+  else
+    throw InputError(field + " = \"" + name + "\": unknown colour map; expected viridis or gray");
   return c;
 }
 

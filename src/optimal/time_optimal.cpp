@@ -8,8 +8,8 @@
 #include <random>
 
 #include "cmg/attitude.h"
-#include "cmg/input_error.h"
 #include "cmg/roof_array.h"
+#include "errors/input_error.h"
 #include "maneuver/trajectory.h"
 
 namespace cmgatlas {

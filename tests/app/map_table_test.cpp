@@ -3,7 +3,7 @@
 #include <doctest/doctest.h>
 
 #include "atlas/map_table.h"
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "maneuver/maneuver_map.h"
 #include "test_support.h"
 

@@ -117,7 +117,8 @@ TEST_CASE("The report runs a non-paper scenario in every stage, each the same as
   CHECK(html.find("not the paper's Table 2") != std::string::npos);
 
   // Maps: the approximate and the free/free optimal map equal the map command's, row by row.
-  REQUIRE(run("map --config " + cfg + " --grid latlong:30 --no-attitude --quiet --out " + base + "/approx").status == 0);
+  REQUIRE(run("map --config " + cfg + " --grid latlong:30 --no-attitude --quiet --out " + base + "/approx").status ==
+          0);
   CHECK(map_rows(base + "/approx/map.csv") == map_rows(rep + "/data/map_approx/map.csv"));
   REQUIRE(run("map --config " + cfg + " --grid latlong:90 --no-attitude --optimal --final-gimbals free --starts 1 " +
               "--nodes 24 --jobs 2 --quiet --out " + base + "/free")
@@ -170,8 +171,9 @@ TEST_CASE("The report runs a non-paper scenario in every stage, each the same as
   CHECK(metrics["control.final_attitude_error_deg"]["value"] == sim["final_attitude_error_deg"]);
 }
 
-TEST_CASE("Two identical reports are byte-identical but for timings.js, name no temporary or absolute path, and their "
-          "tables compile with pdflatex and parse as CSV") {
+TEST_CASE(
+    "Two identical reports are byte-identical but for timings.js, name no temporary or absolute path, and their "
+    "tables compile with pdflatex and parse as CSV") {
   const std::string base = fresh_dir("pipeline_reproduce");
   const std::string a = base + "/a", b = base + "/b";
   REQUIRE(run("report --preset quick --quiet --out " + a, "SOURCE_DATE_EPOCH=1700000000").status == 0);

@@ -3,8 +3,8 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
-#include "cmg/input_error.h"
 #include "config/scenario.h"
+#include "errors/input_error.h"
 #include "test_support.h"
 
 using namespace cmgatlas;

@@ -1,6 +1,6 @@
 #include <doctest/doctest.h>
 
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "io/csv.h"
 #include "test_support.h"
 

@@ -4,7 +4,7 @@
 
 #include <doctest/doctest.h>
 
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "maneuver/direction_set.h"
 
 using namespace cmgatlas;
@@ -47,7 +47,8 @@ TEST_CASE("Every set has unit directions and area weights that sum to 1 and inte
 }
 
 TEST_CASE("Bad grid specs are rejected with the field and the rule") {
-  for (const char* spec : {"latlong:7", "latlong:0", "latlong:abc", "latlong", "fibonacci:0", "icosphere:9", "hex:3", ""}) {
+  for (const char* spec :
+       {"latlong:7", "latlong:0", "latlong:abc", "latlong", "fibonacci:0", "icosphere:9", "hex:3", ""}) {
     CAPTURE(spec);
     try {
       make_direction_set(spec, "--grid");

@@ -2,7 +2,7 @@
 
 #include <doctest/doctest.h>
 
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "render/camera.h"
 #include "render/figure.h"
 #include "render/overlay.h"
@@ -20,8 +20,10 @@ TEST_CASE("Camera presets are rotations, +z looks down, and the target projects 
     CHECK(px.x() == doctest::Approx(200.0));
     CHECK(px.y() == doctest::Approx(150.0));
   }
-  CHECK((make_camera("+z", Eigen::Vector3d::Zero(), 1, 10, 10).eye_direction() - Eigen::Vector3d::UnitZ()).norm() < 1e-12);
-  CHECK((make_camera("-x", Eigen::Vector3d::Zero(), 1, 10, 10).eye_direction() + Eigen::Vector3d::UnitX()).norm() < 1e-12);
+  CHECK((make_camera("+z", Eigen::Vector3d::Zero(), 1, 10, 10).eye_direction() - Eigen::Vector3d::UnitZ()).norm() <
+        1e-12);
+  CHECK((make_camera("-x", Eigen::Vector3d::Zero(), 1, 10, 10).eye_direction() + Eigen::Vector3d::UnitX()).norm() <
+        1e-12);
   // +z up on screen for side views: a point above the target projects above the centre (smaller pixel y).
   const Camera side = make_camera("+x", Eigen::Vector3d::Zero(), 1, 100, 100);
   CHECK(side.project_px(Eigen::Vector3d(0, 0, 0.5)).y() < 50.0);

@@ -3,7 +3,7 @@
 
 #include <doctest/doctest.h>
 
-#include "cmg/input_error.h"
+#include "errors/input_error.h"
 #include "render/plot2d.h"
 #include "render/png_writer.h"
 #include "test_support.h"
