@@ -106,24 +106,23 @@ ReportSection envelope_section(const fs::path& dir, ReportModel& model, bool mes
 void add_angle_figures(ReportSection& s, const ReportPreset& p, const std::string& as) {
   const std::string fr = "data/map_optimal_free/map.csv", in = "data/map_optimal_initial/map.csv";
   const std::string tm = "meshes/timemap_";
-  s.figures.push_back({"fig-approx-" + as,
-                       "Approximate minimum time, phi_f = " + as + " deg",
-                       "",
-                       "figures/timemap_approx_" + as + "deg.png",
-                       {fr},
-                       {tm + "approx_" + as + "deg.glb", tm + "approx_" + as + "deg.ply"}});
-  s.figures.push_back({"fig-optimal-" + as,
-                       "Optimal (free/free) minimum time, phi_f = " + as + " deg",
-                       "same colour range",
-                       "figures/timemap_optimal_" + as + "deg.png",
-                       {fr},
-                       {tm + "optimal_" + as + "deg.glb", tm + "optimal_" + as + "deg.ply"}});
-  s.figures.push_back({"fig-ratio-" + as,
-                       "Optimal / approximate, phi_f = " + as + " deg",
-                       "",
-                       "figures/timemap_ratio_" + as + "deg.png",
-                       {fr},
-                       {tm + "ratio_" + as + "deg.glb"}});
+  struct Kind {
+    const char *kind, *title, *caption;
+    bool ply;
+  };
+  for (const Kind& k : {Kind{"approx", "Approximate minimum time", "", true},
+                        Kind{"optimal", "Optimal (free/free) minimum time", "same colour range", true},
+                        Kind{"ratio", "Optimal / approximate", "", false}}) {
+    const std::string mesh = tm + k.kind + "_" + as + "deg";
+    std::vector<std::string> meshes = {mesh + ".glb"};
+    if (k.ply) meshes.push_back(mesh + ".ply");
+    s.figures.push_back({std::string("fig-") + k.kind + "-" + as,
+                         std::string(k.title) + ", phi_f = " + as + " deg",
+                         k.caption,
+                         "figures/timemap_" + std::string(k.kind) + "_" + as + "deg.png",
+                         {fr},
+                         meshes});
+  }
   s.figures.push_back({"fig-optimal-initial-" + as,
                        "Optimal with the gimbals back to theta0, phi_f = " + as + " deg",
                        "",

@@ -127,15 +127,8 @@ bool StageRunner::has_failed(const std::string& name) const {
 
 bool StageRunner::run(const std::string& name, const std::function<int(std::ostream&)>& body,
                       const std::vector<std::string>& needs, std::string* captured) {
-  StageRecord rec;
-  rec.name = name;
-  for (const std::string& n : needs)
-    if (has_failed(n)) {
-      rec.skipped = true;
-      rec.message = "skipped: it needs stage \"" + n + "\", which failed";
-      records_.push_back(rec);
-      return false;
-    }
+  StageRecord rec{name};
+  if (!start(rec, needs)) return false;
   if (!quiet_) std::fprintf(stderr, "report: %s ...\n", name.c_str());
   const auto t0 = std::chrono::steady_clock::now();
   const auto [data, wait_status] = in_child([&](int fd) { run_child(fd, name, body); });
