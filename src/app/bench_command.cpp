@@ -26,6 +26,59 @@ std::string key(double angle_deg) {
   return b;
 }
 
+struct AngleTiming {
+  double fast_ms = 0.0, base_ms = 0.0, max_rel = 0.0;
+};
+
+// One angle: the planner over every direction, repeated for at least `min_time` s, then the straightforward
+// implementation once over the same directions (the same-run baseline and the accuracy check).
+AngleTiming time_angle(const Spacecraft& sc, const ManeuverPlanner& planner, const DirectionSet& set, double angle_deg,
+                       double min_time) {
+  const size_t n = set.directions.size();
+  const double angle = angle_deg * std::numbers::pi / 180.0;
+  std::vector<double> T_fast(n);
+  size_t calls = 0;
+  const double t0 = now_s();
+  double elapsed = 0.0;
+  do {
+    for (size_t d = 0; d < n; ++d) T_fast[d] = planner.estimate(set.directions[d], angle).T_s;
+    calls += n;
+    elapsed = now_s() - t0;
+  } while (elapsed < min_time);
+  AngleTiming t;
+  t.fast_ms = 1e3 * elapsed / static_cast<double>(calls);
+  const double b0 = now_s();
+  for (size_t d = 0; d < n; ++d) {
+    const double T_ref = approximate_minimum_time_reference(sc, set.directions[d], angle).T_s;
+    if (T_ref > 0.0) t.max_rel = std::max(t.max_rel, std::abs(T_fast[d] - T_ref) / T_ref);
+  }
+  t.base_ms = 1e3 * (now_s() - b0) / static_cast<double>(n);
+  return t;
+}
+
+void print_bench_approx(const nlohmann::json& j, const std::vector<double>& angles, std::ostream& out) {
+  char line[200];
+  out << "bench approx: paper mode, grid " << j["grid"].get<std::string>() << " (" << j["directions"]
+      << " directions), CPU " << cpu_model() << "\n";
+  std::snprintf(line, sizeof line, "%8s %12s %12s %10s %14s %10s %12s\n", "phi_f", "ours [ms]", "paper [ms]",
+                "vs paper", "baseline [ms]", "vs base", "max rel dT");
+  out << line;
+  for (double angle_deg : angles) {
+    const std::string k = key(angle_deg);
+    const auto& paper = j["paper_ms_per_direction"][k];
+    const auto& speedup = j["speedup_vs_paper"][k];
+    std::snprintf(line, sizeof line, "%8s %12.5f %12s %9.0fx %14.4f %9.1fx %12.2e\n", k.c_str(),
+                  j["single_thread_ms_per_direction"][k].get<double>(),
+                  paper.is_null() ? "-" : std::to_string(paper.get<double>()).c_str(),
+                  speedup.is_null() ? 0.0 : speedup.get<double>(), j["baseline_ms_per_direction"][k].get<double>(),
+                  j["speedup_vs_baseline"][k].get<double>(), j["max_rel_diff_vs_baseline"][k].get<double>());
+    out << line;
+  }
+  out << "map throughput: " << static_cast<long>(j["map_directions_per_s"].get<double>()) << " directions/s with "
+      << j["threads"] << " threads\n"
+      << "(paper: Table 4 on an i7-6700; baseline: the straightforward implementation timed in this run)\n";
+}
+
 int bench_approx(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options("cmgatlas bench approx",
                            "Speed of the approximate method (paper mode) against the paper's Table 4 and a same-run "
@@ -49,35 +102,15 @@ int bench_approx(const std::vector<std::string>& args, std::ostream& out) {
   nlohmann::json single, paper, speedup, baseline, speedup_base, accuracy;
   const size_t n = set.directions.size();
   for (double angle_deg : angles) {
-    const double angle = angle_deg * std::numbers::pi / 180.0;
-    std::vector<double> T_fast(n);
-    size_t calls = 0;
-    const double t0 = now_s();
-    double elapsed = 0.0;
-    do {
-      for (size_t d = 0; d < n; ++d) T_fast[d] = planner.estimate(set.directions[d], angle).T_s;
-      calls += n;
-      elapsed = now_s() - t0;
-    } while (elapsed < min_time);
-    const double fast_ms = 1e3 * elapsed / static_cast<double>(calls);
-
-    // The straightforward implementation, once over the same directions: the same-run baseline and the accuracy check.
-    double max_rel = 0.0;
-    const double b0 = now_s();
-    for (size_t d = 0; d < n; ++d) {
-      const double T_ref = approximate_minimum_time_reference(sc, set.directions[d], angle).T_s;
-      if (T_ref > 0.0) max_rel = std::max(max_rel, std::abs(T_fast[d] - T_ref) / T_ref);
-    }
-    const double base_ms = 1e3 * (now_s() - b0) / static_cast<double>(n);
-
+    const AngleTiming t = time_angle(sc, planner, set, angle_deg, min_time);
     const std::string k = key(angle_deg);
-    single[k] = fast_ms;
-    baseline[k] = base_ms;
-    speedup_base[k] = base_ms / fast_ms;
-    accuracy[k] = max_rel;
+    single[k] = t.fast_ms;
+    baseline[k] = t.base_ms;
+    speedup_base[k] = t.base_ms / t.fast_ms;
+    accuracy[k] = t.max_rel;
     if (const auto p = paper_approx_time_s(angle_deg)) {
       paper[k] = *p * 1e3;
-      speedup[k] = *p * 1e3 / fast_ms;
+      speedup[k] = *p * 1e3 / t.fast_ms;
     } else {
       paper[k] = nullptr;
       speedup[k] = nullptr;
@@ -102,25 +135,10 @@ int bench_approx(const std::vector<std::string>& args, std::ostream& out) {
                             {"threads", map.threads},
                             {"map_directions_per_s", map_rate},
                             {"cpu", cpu_model()}};
-  if (r.count("json")) {
+  if (r.count("json"))
     out << j.dump(2) << "\n";
-    return 0;
-  }
-  char line[200];
-  out << "bench approx: paper mode, grid " << set.spec << " (" << n << " directions), CPU " << cpu_model() << "\n";
-  std::snprintf(line, sizeof line, "%8s %12s %12s %10s %14s %10s %12s\n", "phi_f", "ours [ms]", "paper [ms]",
-                "vs paper", "baseline [ms]", "vs base", "max rel dT");
-  out << line;
-  for (double angle_deg : angles) {
-    const std::string k = key(angle_deg);
-    std::snprintf(line, sizeof line, "%8s %12.5f %12s %9.0fx %14.4f %9.1fx %12.2e\n", k.c_str(),
-                  single[k].get<double>(), paper[k].is_null() ? "-" : std::to_string(paper[k].get<double>()).c_str(),
-                  speedup[k].is_null() ? 0.0 : speedup[k].get<double>(), baseline[k].get<double>(),
-                  speedup_base[k].get<double>(), accuracy[k].get<double>());
-    out << line;
-  }
-  out << "map throughput: " << static_cast<long>(map_rate) << " directions/s with " << map.threads << " threads\n"
-      << "(paper: Table 4 on an i7-6700; baseline: the straightforward implementation timed in this run)\n";
+  else
+    print_bench_approx(j, angles, out);
   return 0;
 }
 
@@ -129,6 +147,70 @@ std::pair<double, double> median_p90(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   auto q = [&](double f) { return v[std::min(v.size() - 1, static_cast<size_t>(f * (v.size() - 1) + 0.5))]; };
   return {q(0.5), q(0.9)};
+}
+
+// One angle of the optimal benchmark: the solves' median and p90 wall time, and the limited-memory baseline's.
+nlohmann::json optimal_row(const Spacecraft& sc, const DirectionSet& set, double angle_deg, const OptimalOptions& opt,
+                           bool with_baseline) {
+  std::vector<double> wall, base_wall, ratio;
+  int failed = 0, base_failed = 0;
+  for (const auto& d : set.directions) {
+    const OptimalResult res = solve_time_optimal(sc, d, angle_deg * std::numbers::pi / 180.0, opt);
+    wall.push_back(res.wall_time_s);
+    if (res.status == OptimalStatus::kOk)
+      ratio.push_back(res.ratio);
+    else
+      ++failed;
+    if (with_baseline) {
+      OptimalOptions b = opt;
+      b.limited_memory_hessian = true;
+      const OptimalResult br = solve_time_optimal(sc, d, angle_deg * std::numbers::pi / 180.0, b);
+      base_wall.push_back(br.wall_time_s);
+      base_failed += br.status != OptimalStatus::kOk;
+    }
+  }
+  const auto [med, p90] = median_p90(wall);
+  nlohmann::json row = {{"angle_deg", angle_deg},
+                        {"solves", wall.size()},
+                        {"failed", failed},
+                        {"median_wall_s", med},
+                        {"p90_wall_s", p90}};
+  if (!ratio.empty()) row["ratio_median"] = median_p90(ratio).first;
+  for (const auto& pr : published_values()["table4_computation_time_per_direction_s"]["rows"])
+    if (std::abs(pr["angle_deg"].get<double>() - angle_deg) < 1e-9) {
+      row["paper_s"] = pr["optimal_s"];
+      row["speedup_vs_paper"] = pr["optimal_s"].get<double>() / med;
+    }
+  if (!base_wall.empty()) {
+    const auto [bmed, bp90] = median_p90(base_wall);
+    row["baseline_limited_memory_median_wall_s"] = bmed;
+    row["baseline_failed"] = base_failed;
+    row["speedup_vs_baseline"] = bmed / med;
+  }
+  return row;
+}
+
+void print_bench_optimal(const nlohmann::json& j, std::ostream& out) {
+  out << "bench optimal: " << j["directions"].get<std::string>() << ", final gimbals "
+      << j["final_gimbals"].get<std::string>() << ", path " << j["path"].get<std::string>() << ", " << j["starts"]
+      << " starts, N = " << j["nodes"] << ", one process, CPU " << cpu_model() << "\n";
+  char line[200];
+  std::snprintf(line, sizeof line, "%7s %11s %9s %10s %9s %15s %9s %7s\n", "phi_f", "median [s]", "p90 [s]",
+                "paper [s]", "vs paper", "L-BFGS med [s]", "vs base", "failed");
+  out << line;
+  for (const auto& row : j["rows"]) {
+    std::snprintf(line, sizeof line, "%7g %11.3f %9.3f %10.2f %8.1fx %15s %9s %7d\n", row["angle_deg"].get<double>(),
+                  row["median_wall_s"].get<double>(), row["p90_wall_s"].get<double>(), row.value("paper_s", 0.0),
+                  row.value("speedup_vs_paper", 0.0),
+                  row.contains("baseline_limited_memory_median_wall_s")
+                      ? std::to_string(row["baseline_limited_memory_median_wall_s"].get<double>()).c_str()
+                      : "-",
+                  row.contains("speedup_vs_baseline")
+                      ? (std::to_string(row["speedup_vs_baseline"].get<double>()).substr(0, 5) + "x").c_str()
+                      : "-",
+                  row["failed"].get<int>());
+    out << line;
+  }
 }
 
 int bench_optimal(const std::vector<std::string>& args, std::ostream& out) {
@@ -148,44 +230,7 @@ int bench_optimal(const std::vector<std::string>& args, std::ostream& out) {
   const OptimalOptions opt = optimal_options_from(r);
   const Spacecraft sc = to_spacecraft(builtin_scenario("table2").spacecraft);
   nlohmann::json rows = nlohmann::json::array();
-  for (double angle_deg : angles) {
-    std::vector<double> wall, base_wall, ratio;
-    int failed = 0, base_failed = 0;
-    for (const auto& d : set.directions) {
-      const OptimalResult res = solve_time_optimal(sc, d, angle_deg * std::numbers::pi / 180.0, opt);
-      wall.push_back(res.wall_time_s);
-      if (res.status == OptimalStatus::kOk)
-        ratio.push_back(res.ratio);
-      else
-        ++failed;
-      if (!r.count("no-baseline")) {
-        OptimalOptions b = opt;
-        b.limited_memory_hessian = true;
-        const OptimalResult br = solve_time_optimal(sc, d, angle_deg * std::numbers::pi / 180.0, b);
-        base_wall.push_back(br.wall_time_s);
-        base_failed += br.status != OptimalStatus::kOk;
-      }
-    }
-    const auto [med, p90] = median_p90(wall);
-    nlohmann::json row = {{"angle_deg", angle_deg},
-                          {"solves", wall.size()},
-                          {"failed", failed},
-                          {"median_wall_s", med},
-                          {"p90_wall_s", p90}};
-    if (!ratio.empty()) row["ratio_median"] = median_p90(ratio).first;
-    for (const auto& pr : published_values()["table4_computation_time_per_direction_s"]["rows"])
-      if (std::abs(pr["angle_deg"].get<double>() - angle_deg) < 1e-9) {
-        row["paper_s"] = pr["optimal_s"];
-        row["speedup_vs_paper"] = pr["optimal_s"].get<double>() / med;
-      }
-    if (!base_wall.empty()) {
-      const auto [bmed, bp90] = median_p90(base_wall);
-      row["baseline_limited_memory_median_wall_s"] = bmed;
-      row["baseline_failed"] = base_failed;
-      row["speedup_vs_baseline"] = bmed / med;
-    }
-    rows.push_back(row);
-  }
+  for (double angle_deg : angles) rows.push_back(optimal_row(sc, set, angle_deg, opt, !r.count("no-baseline")));
   const nlohmann::json j = {{"directions", set.spec},
                             {"starts", opt.starts},
                             {"nodes", opt.segments},
@@ -193,31 +238,30 @@ int bench_optimal(const std::vector<std::string>& args, std::ostream& out) {
                             {"path", std::string(to_string(opt.path))},
                             {"rows", rows},
                             {"cpu", cpu_model()}};
-  if (r.count("json")) {
+  if (r.count("json"))
     out << j.dump(2) << "\n";
-    return 0;
-  }
-  out << "bench optimal: " << set.spec << ", final gimbals " << to_string(opt.final_gimbals) << ", path "
-      << to_string(opt.path) << ", " << opt.starts << " starts, N = " << opt.segments << ", one process, CPU "
-      << cpu_model() << "\n";
-  char line[200];
-  std::snprintf(line, sizeof line, "%7s %11s %9s %10s %9s %15s %9s %7s\n", "phi_f", "median [s]", "p90 [s]",
-                "paper [s]", "vs paper", "L-BFGS med [s]", "vs base", "failed");
-  out << line;
-  for (const auto& row : rows) {
-    std::snprintf(line, sizeof line, "%7g %11.3f %9.3f %10.2f %8.1fx %15s %9s %7d\n", row["angle_deg"].get<double>(),
-                  row["median_wall_s"].get<double>(), row["p90_wall_s"].get<double>(), row.value("paper_s", 0.0),
-                  row.value("speedup_vs_paper", 0.0),
-                  row.contains("baseline_limited_memory_median_wall_s")
-                      ? std::to_string(row["baseline_limited_memory_median_wall_s"].get<double>()).c_str()
-                      : "-",
-                  row.contains("speedup_vs_baseline")
-                      ? (std::to_string(row["speedup_vs_baseline"].get<double>()).substr(0, 5) + "x").c_str()
-                      : "-",
-                  row["failed"].get<int>());
-    out << line;
-  }
+  else
+    print_bench_optimal(j, out);
   return 0;
+}
+
+// Over 100k triangles: the envelope at level 6 (81 920) and the singular parts at 64 cells per part, with every
+// overlay; returns the triangle count.
+size_t bench_scene(render::FigureSpec& spec, std::vector<MeshData>& meshes) {
+  const double hw = 0.05;
+  meshes = singular_meshes(hw, 64);
+  meshes.push_back(envelope_mesh(hw, 6));
+  size_t triangles = 0;
+  for (const MeshData& m : meshes) {
+    spec.layers.push_back({&m, m.kind == "envelope" ? 0.3f : 1.0f});
+    triangles += m.faces.size();
+  }
+  spec.position_scale = 1 / hw;
+  spec.title = "bench: envelope over the singular surfaces";
+  spec.caption = "overlays: title, caption, axes triad, colorbar";
+  spec.colorbar = render::ColorbarSpec{Colormap::by_name("viridis"), ColorRange{0.0, 1.0}, "value [-]"};
+  spec.axis_labels = {"hx/hw", "hy/hw", "hz/hw"};
+  return triangles;
 }
 
 int bench_render(const std::vector<std::string>& args, std::ostream& out) {
@@ -240,20 +284,8 @@ int bench_render(const std::vector<std::string>& args, std::ostream& out) {
   } catch (const std::logic_error&) {
     throw InputError("--size = " + size + ": expected WIDTHxHEIGHT");
   }
-  // Over 100k triangles: the envelope at level 6 (81 920) and the singular parts at 64 cells per part.
-  const double hw = 0.05;
-  std::vector<MeshData> meshes = singular_meshes(hw, 64);
-  meshes.push_back(envelope_mesh(hw, 6));
-  size_t triangles = 0;
-  for (const MeshData& m : meshes) {
-    spec.layers.push_back({&m, m.kind == "envelope" ? 0.3f : 1.0f});
-    triangles += m.faces.size();
-  }
-  spec.position_scale = 1 / hw;
-  spec.title = "bench: envelope over the singular surfaces";
-  spec.caption = "overlays: title, caption, axes triad, colorbar";
-  spec.colorbar = render::ColorbarSpec{Colormap::by_name("viridis"), ColorRange{0.0, 1.0}, "value [-]"};
-  spec.axis_labels = {"hx/hw", "hy/hw", "hz/hw"};
+  std::vector<MeshData> meshes;
+  const size_t triangles = bench_scene(spec, meshes);
   render::FigureRenderer renderer;
   const std::string path = (std::filesystem::temp_directory_path() / "cmgatlas_bench_render.png").string();
   auto time_renders = [&](int samples) {

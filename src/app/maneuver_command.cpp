@@ -10,8 +10,9 @@
 #include "maneuver/trajectory.h"
 
 namespace cmgatlas::app {
+namespace {
 
-int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
+cxxopts::Options maneuver_options() {
   cxxopts::Options options("cmgatlas maneuver", "Approximate minimum-time rest-to-rest maneuver (Section 4)");
   options.add_options()("axis", "rotation axis X,Y,Z (default: the config's maneuver.axis)",
                         cxxopts::value<std::string>())(
@@ -20,6 +21,13 @@ int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
                                      cxxopts::value<std::string>())(
       "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())("json", "print JSON")(
       "h,help", "this help");
+  return options;
+}
+
+}  // namespace
+
+int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options = maneuver_options();
   const auto r = parse_options(options, "cmgatlas maneuver", args);
   if (r.count("help")) return out << options.help(), 0;
   Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
