@@ -87,8 +87,8 @@ void check_maneuver_times(Case& c, const Run& r, const std::map<std::string, dou
   const double he_ref = envelope_radius_reference(Ja, s.hw_Nms);
   c.check(std::abs(he - he_ref) <= 1e-6 * he_ref,
           "h_env is the envelope radius along J α̂: expected " + num(he_ref) + ", got " + num(he), r);
-  c.check(std::abs(v.at("omega_c_rad_s") - hm / Ja.norm()) <= 1e-6 * hm / Ja.norm(),
-          "omega_c = h_mag / |J α̂| (Eq. 52)", r);
+  c.check(std::abs(v.at("omega_c_rad_s") - hm / Ja.norm()) <= 1e-6 * hm / Ja.norm(), "omega_c = h_mag / |J α̂| (Eq. 52)",
+          r);
   c.check(T >= angle_deg * kDeg * Ja.norm() / he * (1 - 1e-9),
           "T_s >= φ |J α̂| / h_env: no eigen-axis turn is faster than the envelope allows", r);
   const double Tg_ref = drive_time_reference(v.at("gimbal_travel_rad"), s.rate_max_rad_s, s.accel_max_rad_s2);
@@ -416,7 +416,8 @@ std::vector<std::string> random_formats(Rng& rng) {
   return f;
 }
 
-void check_mesh_entry(Case& c, const Run& r, const json& m, int level) {
+// `folder`: the mesh command's --out, which the file paths of meshes.json are relative to.
+void check_mesh_entry(Case& c, const Run& r, const json& m, int level, const fs::path& folder) {
   const std::string name = m.value("name", std::string("?")), kind = m.value("kind", std::string("?"));
   c.check(m.value("vertices", 0) > 0 && m.value("faces", 0) > 0, name + ": vertices and faces > 0", r);
   const auto area = c.number(m, "area", r);
@@ -430,7 +431,8 @@ void check_mesh_entry(Case& c, const Run& r, const json& m, int level) {
   }
   for (const auto& f : m.value("files", json::array())) {
     const std::string path = f.value("path", std::string());
-    c.check(fs::exists(c.dir / path) && fs::file_size(c.dir / path) > 0, name + ": " + path + " was written", r);
+    c.check(fs::exists(c.dir / folder / path) && fs::file_size(c.dir / folder / path) > 0,
+            name + ": " + path + " was written", r);
     c.check(f.value("round_trip_ok", false),
             name + ": " + path + " re-imports with the same counts (" + f.value("message", std::string()) + ")", r);
   }
@@ -464,7 +466,7 @@ TEST_CASE("property: mesh envelope, singular, timemap and all") {
     if (!j) return;
     c.check(file && *file == *j, "mesh --json prints meshes.json", r);
     if (!c.check((*j)["meshes"].is_array() && !(*j)["meshes"].empty(), "at least one mesh", r)) return;
-    for (const auto& m : (*j)["meshes"]) check_mesh_entry(c, r, m, level);
+    for (const auto& m : (*j)["meshes"]) check_mesh_entry(c, r, m, level, "mesh");
   });
 }
 
@@ -585,7 +587,7 @@ void check_optimal_map(Case& c, const std::string& final_gimbals) {
   if (me.ok()) {
     const auto j = c.json_out(me);
     if (j)
-      for (const auto& x : (*j)["meshes"]) check_mesh_entry(c, me, x, 1);
+      for (const auto& x : (*j)["meshes"]) check_mesh_entry(c, me, x, 1, "omesh");
   }
 }
 
@@ -749,7 +751,7 @@ void edge_through_maneuvers(Case& c) {
   if (mesh.ok()) {
     const auto j = c.json_out(mesh);
     if (j)
-      for (const auto& m : (*j)["meshes"]) check_mesh_entry(c, mesh, m, 1);
+      for (const auto& m : (*j)["meshes"]) check_mesh_entry(c, mesh, m, 1, "mesh");
   }
 }
 
