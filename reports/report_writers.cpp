@@ -108,12 +108,22 @@ std::string latex_row(const std::vector<std::string>& cells) {
 }
 
 constexpr const char* kStyle =
-    R"(body{font-family:"DejaVu Sans",sans-serif;max-width:72rem;margin:2rem auto;padding:0 1rem;color:#1a1a1a;line-height:1.45}
-h1{font-size:1.6rem}h2{font-size:1.25rem;border-bottom:1px solid #ccc;padding-bottom:.2rem;margin-top:2rem}
-table{border-collapse:collapse;margin:.8rem 0;font-variant-numeric:tabular-nums}th,td{padding:.25rem .6rem;text-align:right}
-th{border-bottom:2px solid #333}tr:last-child td{border-bottom:2px solid #333}td:first-child,th:first-child{text-align:left}
-figure{display:inline-block;margin:.6rem;vertical-align:top;max-width:34rem}figure img{max-width:100%;border:1px solid #ddd}
-figcaption{font-size:.9rem}.mv{width:100%;height:22rem;background:#f4f4f4}.note{font-size:.85rem;color:#555}.failures{color:#a00}code{font-size:.9rem})";
+    R"(body{font-family:"DejaVu Sans",sans-serif;max-width:72rem;margin:2rem auto;padding:0 1rem;color:#1a1a1a;
+line-height:1.45}
+h1{font-size:1.6rem}
+h2{font-size:1.25rem;border-bottom:1px solid #ccc;padding-bottom:.2rem;margin-top:2rem}
+table{border-collapse:collapse;margin:.8rem 0;font-variant-numeric:tabular-nums}
+th,td{padding:.25rem .6rem;text-align:right}
+th{border-bottom:2px solid #333}
+tr:last-child td{border-bottom:2px solid #333}
+td:first-child,th:first-child{text-align:left}
+figure{display:inline-block;margin:.6rem;vertical-align:top;max-width:34rem}
+figure img{max-width:100%;border:1px solid #ddd}
+figcaption{font-size:.9rem}
+.mv{width:100%;height:22rem;background:#f4f4f4}
+.note{font-size:.85rem;color:#555}
+.failures{color:#a00}
+code{font-size:.9rem})";
 
 // Draws window.cmgatlasTimings (timings.js) as tables: Table 4 and the stages' wall times.
 constexpr const char* kTimingsScript = R"(<script>
@@ -125,12 +135,17 @@ constexpr const char* kTimingsScript = R"(<script>
     cap.textContent = title;
     header.forEach(function (h) { var th = document.createElement('th'); th.textContent = h; head.appendChild(th); });
     var body = el.createTBody();
-    rows.forEach(function (r) { var tr = body.insertRow(); r.forEach(function (c) { tr.insertCell().textContent = c; }); });
+    rows.forEach(function (r) {
+      var tr = body.insertRow();
+      r.forEach(function (c) { tr.insertCell().textContent = c; });
+    });
     box.appendChild(el);
   }
   table(t.table4.title, t.table4.header, t.table4.rows);
   table('Stages (total ' + t.total_wall_time_s.toFixed(1) + ' s)', ['stage', 'status', 'wall time [s]'],
-        t.stages.map(function (s) { return [s.stage, s.status, s.wall_time_s === null ? '-' : s.wall_time_s.toFixed(2)]; }));
+        t.stages.map(function (s) {
+          return [s.stage, s.status, s.wall_time_s === null ? '-' : s.wall_time_s.toFixed(2)];
+        }));
 })();
 </script>
 )";

@@ -43,7 +43,7 @@ cmgatlas_test(io_tests
   SOURCES io/base64_test.cpp io/csv_test.cpp
   LIBS cmgatlas::io)
 cmgatlas_test(app_unit_tests
-  SOURCES app/map_table_test.cpp
+  SOURCES app/map_table_test.cpp atlas/report_text_test.cpp
   LIBS cmgatlas::app)
 cmgatlas_test(app_tests
   SOURCES app/cli_test.cpp app/pipeline_test.cpp app/reliability_test.cpp

@@ -175,7 +175,7 @@ std::string ratio_sentence(const std::vector<double>& angles, const std::vector<
   else if (lo >= 0 || hi <= 0)  // one side: "5.6-9.5% below"
     range = fixed(std::min(std::abs(lo), std::abs(hi)), 1) + "-" + side(std::abs(lo) > std::abs(hi) ? lo : hi);
   else
-    range = "between " + side(lo) + " and " + side(hi);
+    range = "between " + side(hi) + " and " + side(lo);  // below first
   std::string s = "Averaged over the rotation axes at each angle, the true (free/free) minimum time lies " + range +
                   " the approximate estimate";
   double d_free = 0.0, d_initial = 0.0;

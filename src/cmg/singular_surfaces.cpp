@@ -16,7 +16,8 @@ std::vector<SingularPart> singular_parts(double hw) {
       p.z_sign = z_sign;
       p.xy_sign = xy_sign;
       p.is_external = xy_sign > 0;  // same-sign sheets bound the envelope
-      p.name = std::string(xy_sign > 0 ? "sheet_4H_external_" : "sheet_4H_internal_") + (z_sign > 0 ? "zplus" : "zminus");
+      p.name =
+          std::string(xy_sign > 0 ? "sheet_4H_external_" : "sheet_4H_internal_") + (z_sign > 0 ? "zplus" : "zminus");
       parts.push_back(p);
     }
   }

@@ -65,8 +65,10 @@ Vector4d ApproximateTrajectory::theta_rate_rad_s(double t) const {
   Vector4d r = Vector4d::Zero();
   if (t < 0.0 || t > T_) return r;
   for (int i = 0; i < 4; ++i) {
-    if (t <= T_gimbal_) r[i] = drive_rate(i, t);
-    else if (t >= T_gimbal_ + T_c_) r[i] = -drive_rate(i, T_ - t);  // the drive retraced
+    if (t <= T_gimbal_)
+      r[i] = drive_rate(i, t);
+    else if (t >= T_gimbal_ + T_c_)
+      r[i] = -drive_rate(i, T_ - t);  // the drive retraced
   }
   return r;
 }
@@ -75,8 +77,10 @@ Vector4d ApproximateTrajectory::theta_accel_rad_s2(double t) const {
   Vector4d a = Vector4d::Zero();
   if (t < 0.0 || t >= T_) return a;
   for (int i = 0; i < 4; ++i) {
-    if (t < T_gimbal_) a[i] = drive_accel(i, t);
-    else if (t >= T_gimbal_ + T_c_) a[i] = drive_accel(i, T_ - t);
+    if (t < T_gimbal_)
+      a[i] = drive_accel(i, t);
+    else if (t >= T_gimbal_ + T_c_)
+      a[i] = drive_accel(i, T_ - t);
   }
   return a;
 }
@@ -125,7 +129,8 @@ Quaternion integrate_attitude(const ApproximateTrajectory& traj, double max_step
 }
 
 double approximate_final_attitude_error(const Spacecraft& sc, const ManeuverEstimate& e) {
-  assert(e.status == EstimateStatus::kOk && "approximate_final_attitude_error: no trajectory for an infeasible estimate");
+  assert(e.status == EstimateStatus::kOk &&
+         "approximate_final_attitude_error: no trajectory for an infeasible estimate");
   const ApproximateTrajectory traj(sc, e);
   const Quaternion q_end = integrate_attitude(traj, 0.02, 4);
   return attitude_error_angle(quaternion_from_axis_angle(e.axis, e.angle_rad), q_end);

@@ -54,8 +54,9 @@ std::vector<std::array<int, 3>> unit_sphere_triangulation(const std::vector<Eige
   SurfaceMesh hull;
   CGAL::convex_hull_3(pts.begin(), pts.end(), hull);
   if (hull.number_of_vertices() != directions.size())
-    throw std::runtime_error("unit_sphere_triangulation: " + std::to_string(directions.size() - hull.number_of_vertices()) +
-                             " directions are not hull vertices (duplicates?)");
+    throw std::runtime_error(
+        "unit_sphere_triangulation: " + std::to_string(directions.size() - hull.number_of_vertices()) +
+        " directions are not hull vertices (duplicates?)");
   std::vector<std::array<int, 3>> faces;
   for (auto f : hull.faces()) {
     std::array<int, 3> tri{};

@@ -72,7 +72,9 @@ MeshData disk_mesh(const SingularPart& p, int n) {
   auto idx = [&](int ring, int s) { return 1 + (ring - 1) * segments + (s % segments); };
   // (e1 × e2) = normal: counter-clockwise in (e1, e2) faces along +normal; flip the disks on the negative side.
   const bool flip = p.centre_Nms.dot(p.normal) < 0.0;
-  auto add = [&](int a, int b, int c) { m.faces.push_back(flip ? std::array<int, 3>{a, c, b} : std::array<int, 3>{a, b, c}); };
+  auto add = [&](int a, int b, int c) {
+    m.faces.push_back(flip ? std::array<int, 3>{a, c, b} : std::array<int, 3>{a, b, c});
+  };
   for (int s = 0; s < segments; ++s) add(0, idx(1, s), idx(1, s + 1));
   for (int k = 1; k < rings; ++k) {
     for (int s = 0; s < segments; ++s) {

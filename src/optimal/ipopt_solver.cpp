@@ -71,8 +71,9 @@ class TnlpAdapter : public Ipopt::TNLP {
     p_.jacobian(x, jac_);
     return true;
   }
-  bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number sigma, Ipopt::Index, const Ipopt::Number* lambda,
-              bool, Ipopt::Index, Ipopt::Index* iRow, Ipopt::Index* jCol, Ipopt::Number* values) override {
+  bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number sigma, Ipopt::Index,
+              const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* iRow, Ipopt::Index* jCol,
+              Ipopt::Number* values) override {
     if (!values) {
       for (size_t k = 0; k < hes_.size(); ++k) iRow[k] = hes_.rows()[k], jCol[k] = hes_.cols()[k];
       return true;
@@ -118,12 +119,22 @@ NlpSolution solve_nlp(const NlpProblem& problem, const SolverOptions& options) {
   Ipopt::SmartPtr<Ipopt::TNLP> nlp = new TnlpAdapter(problem, out);
   const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(nlp);
   switch (s) {
-    case Ipopt::Solve_Succeeded: out.status = SolveStatus::kConverged; break;
-    case Ipopt::Solved_To_Acceptable_Level: out.status = SolveStatus::kAcceptable; break;
-    case Ipopt::Infeasible_Problem_Detected: out.status = SolveStatus::kInfeasible; break;
+    case Ipopt::Solve_Succeeded:
+      out.status = SolveStatus::kConverged;
+      break;
+    case Ipopt::Solved_To_Acceptable_Level:
+      out.status = SolveStatus::kAcceptable;
+      break;
+    case Ipopt::Infeasible_Problem_Detected:
+      out.status = SolveStatus::kInfeasible;
+      break;
     case Ipopt::Maximum_Iterations_Exceeded:
-    case Ipopt::Maximum_CpuTime_Exceeded: out.status = SolveStatus::kMaxIterations; break;
-    default: out.status = SolveStatus::kFailed; break;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      out.status = SolveStatus::kMaxIterations;
+      break;
+    default:
+      out.status = SolveStatus::kFailed;
+      break;
   }
   out.message = "IPOPT status " + std::to_string(static_cast<int>(s));
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -38,8 +38,8 @@ TEST_CASE("IK round trip h_cmg(ik(h)) = h over random h inside the envelope and 
     solved += any;
     ++total;
   }
-  CHECK(four > 1000);               // the generic case has four branch solutions
-  CHECK(solved > 0.95 * total);     // most interior momenta are reached with some sampled θ4
+  CHECK(four > 1000);            // the generic case has four branch solutions
+  CHECK(solved > 0.95 * total);  // most interior momenta are reached with some sampled θ4
 }
 
 TEST_CASE("Every reachable h is reached by some θ4: a fine θ4 scan finds a solution") {
@@ -47,7 +47,8 @@ TEST_CASE("Every reachable h is reached by some θ4: a fine θ4 scan finds a sol
     const Eigen::Vector3d u = test::random_unit_vector();
     const Eigen::Vector3d h0 = u * envelope_radius(u, 1.0).h_env_Nms * 0.999 * std::cbrt(test::uniform(0, 1));
     bool any = false;
-    for (int j = 0; j < 20000 && !any; ++j) any = inverse_kinematics(h0, -std::numbers::pi + j * 2 * std::numbers::pi / 20000).count > 0;
+    for (int j = 0; j < 20000 && !any; ++j)
+      any = inverse_kinematics(h0, -std::numbers::pi + j * 2 * std::numbers::pi / 20000).count > 0;
     REQUIRE(any);
   }
 }
@@ -87,11 +88,12 @@ TEST_CASE("|v| = 0: CMGs 1 and 3 cancel, θ3 = -θ1, the members nearest θ0 are
 }
 
 TEST_CASE("Out of reach for this θ4: |h1| > 1 or D < 0 give no solution") {
-  CHECK(inverse_kinematics(Eigen::Vector3d(2.5, 0.0, 0.0), 0.0).count == 0);  // h1 = 1.5
+  CHECK(inverse_kinematics(Eigen::Vector3d(2.5, 0.0, 0.0), 0.0).count == 0);   // h1 = 1.5
   CHECK(inverse_kinematics(Eigen::Vector3d(0.0, 0.0, 3.9), -1.5).count == 0);  // h3 - s2 too large
 }
 
-TEST_CASE("Eqs. 44–46 as printed agree with the geometric solution, and Eq. 42 with +(h3 - s2) s1 does not round-trip") {
+TEST_CASE(
+    "Eqs. 44–46 as printed agree with the geometric solution, and Eq. 42 with +(h3 - s2) s1 does not round-trip") {
   const Eigen::Vector3d h0(0.4, -0.7, 1.1);
   const double theta4 = 0.3;
   const IkSolutions ik = inverse_kinematics(h0, theta4);
@@ -100,10 +102,10 @@ TEST_CASE("Eqs. 44–46 as printed agree with the geometric solution, and Eq. 42
   for (int s = 0; s < ik.count; ++s) {
     const IkSolution& sol = ik.solutions[s];
     const double s2 = sol.s2_sign * std::sqrt(1 - h1 * h1), b = h3 - s2;
-    const double D = h2 * h2 * (4 / (h2 * h2 + b * b) - 1);                           // Eq. 43
+    const double D = h2 * h2 * (4 / (h2 * h2 + b * b) - 1);                            // Eq. 43
     const double s1 = b / 2 + sol.branch_sign * (h2 > 0 ? 1 : -1) * std::sqrt(D) / 2;  // Eq. 44
-    const double c1 = (h2 * h2 + b * b - 2 * s1 * b) / (2 * h2);                      // Eq. 45
-    const double c3 = (-h2 * h2 + b * b - 2 * s1 * b) / (2 * h2);                     // Eq. 46
+    const double c1 = (h2 * h2 + b * b - 2 * s1 * b) / (2 * h2);                       // Eq. 45
+    const double c3 = (-h2 * h2 + b * b - 2 * s1 * b) / (2 * h2);                      // Eq. 46
     CHECK(std::sin(sol.theta_rad[0]) == doctest::Approx(s1));
     CHECK(std::cos(sol.theta_rad[0]) == doctest::Approx(c1));
     CHECK(std::cos(sol.theta_rad[2]) == doctest::Approx(c3));

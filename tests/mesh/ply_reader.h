@@ -13,7 +13,7 @@
 namespace cmgatlas::test {
 
 struct PlyData {
-  std::vector<std::string> vertex_properties;            // in file order
+  std::vector<std::string> vertex_properties;           // in file order
   std::vector<std::map<std::string, double>> vertices;  // property -> value
   std::vector<std::vector<int>> faces;
 };
@@ -48,7 +48,8 @@ inline PlyData read_binary_ply(const std::string& path) {
     } else if (word == "property" && element == "face") {
       std::string list, count_type, index_type;
       is >> list >> count_type >> index_type;
-      if (list != "list" || count_type != "uchar" || index_type != "int") throw std::runtime_error("unexpected face list");
+      if (list != "list" || count_type != "uchar" || index_type != "int")
+        throw std::runtime_error("unexpected face list");
     }
   }
   auto read = [&](const std::string& type) -> double {

@@ -29,9 +29,9 @@ TEST_CASE("The envelope mesh is closed, outward, free of self-intersection, and 
     const double err = std::abs(*c.volume / exact - 1.0);
     const double radial = envelope_max_radial_rel_error(m, hw);
     MESSAGE("level " << level << ": volume error " << 100 * err << "%, max radial error " << 100 * radial << "%");
-    CHECK(err < last_err);        // the error shrinks as the resolution rises
+    CHECK(err < last_err);  // the error shrinks as the resolution rises
     CHECK(radial < last_radial);
-    CHECK(*c.volume < exact);     // an inscribed polyhedron of a convex body has less volume
+    CHECK(*c.volume < exact);  // an inscribed polyhedron of a convex body has less volume
     last_err = err;
     last_radial = radial;
   }
@@ -100,7 +100,8 @@ TEST_CASE("Disks have radius 2hw at x, y ∈ {-2hw, 0, 2hw} and the external she
       CHECK((std::abs(plane) < 1e-15 || std::abs(std::abs(plane) - 2 * hw) < 1e-15));
       CHECK(m.is_external == (std::abs(plane) > hw));
     } else if (m.is_external) {
-      for (const auto& p : m.positions) CHECK(p.norm() == doctest::Approx(envelope_radius(p, hw).h_env_Nms).epsilon(1e-9));
+      for (const auto& p : m.positions)
+        CHECK(p.norm() == doctest::Approx(envelope_radius(p, hw).h_env_Nms).epsilon(1e-9));
     }
   }
 }

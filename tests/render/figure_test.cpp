@@ -24,7 +24,8 @@ struct Scenes {
     const DirectionSet set = make_direction_set("icosphere:3");
     std::vector<double> T;
     for (const auto& d : set.directions) T.push_back(3.0 + d[0] * d[0] - 0.5 * d[2]);
-    timemap = timemap_mesh("t", set.directions, T, set.triangles, Colormap::by_name("viridis"), ColorRange{2.5, 4.5}, "T_s");
+    timemap =
+        timemap_mesh("t", set.directions, T, set.triangles, Colormap::by_name("viridis"), ColorRange{2.5, 4.5}, "T_s");
   }
 };
 
@@ -67,7 +68,8 @@ FigureRenderer& renderer() {
 double match_fraction(const Image& a, const Image& b) {
   if (a.rgba.size() != b.rgba.size()) return 0.0;
   size_t within = 0;
-  for (size_t i = 0; i < a.rgba.size(); ++i) within += std::abs(static_cast<int>(a.rgba[i]) - static_cast<int>(b.rgba[i])) <= 2;
+  for (size_t i = 0; i < a.rgba.size(); ++i)
+    within += std::abs(static_cast<int>(a.rgba[i]) - static_cast<int>(b.rgba[i])) <= 2;
   return static_cast<double>(within) / a.rgba.size();
 }
 
@@ -80,7 +82,8 @@ void check_golden(const std::string& name, const Image& actual) {
     MESSAGE("updated " << golden);
     return;
   }
-  REQUIRE_MESSAGE(std::filesystem::exists(golden), "missing golden " << golden << " (CMGATLAS_UPDATE_GOLDEN=1 writes it)");
+  REQUIRE_MESSAGE(std::filesystem::exists(golden),
+                  "missing golden " << golden << " (CMGATLAS_UPDATE_GOLDEN=1 writes it)");
   const Image g = read_png(golden);
   REQUIRE(g.width == actual.width);
   REQUIRE(g.height == actual.height);
@@ -145,7 +148,7 @@ TEST_CASE("PNG rows are top-down with the requested size and dpi, and the title 
       for (int x = 0; x < img.width; ++x) n += img.rgba[(static_cast<size_t>(y) * img.width + x) * 4] < 100;
     return n;
   };
-  CHECK(dark_in_rows(0, 30) > 20);  // the title's glyphs
+  CHECK(dark_in_rows(0, 30) > 20);     // the title's glyphs
   CHECK(dark_in_rows(170, 180) == 0);  // no caption: the bottom rows are background
 }
 

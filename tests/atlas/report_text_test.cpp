@@ -1,0 +1,50 @@
+// The report's sentences say what their numbers say.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <doctest/doctest.h>
+
+#include "atlas/report_text.h"
+#include "config/scenario.h"
+
+using cmgatlas::atlas::is_paper_map_scenario;
+using cmgatlas::atlas::ratio_sentence;
+
+TEST_CASE("The ratio sentence says below or above as the ratios do, and which formulation the paper is closest to") {
+  const std::vector<double> angles = {5, 10, 30, 60};
+  const std::vector<double> paper = {1.01, 1.01, 0.97, 0.97};
+  // Every free/free mean below 1: a range below the approximate estimate, no minus sign.
+  const std::string below = ratio_sentence(angles, {0.90, 0.92, 0.94, 0.95}, {0.99, 1.0, 0.96, 0.97}, paper);
+  CHECK(below.find("lies 5.0-10.0% below the approximate estimate") != std::string::npos);
+  CHECK(below.find("-%") == std::string::npos);
+  CHECK(below.find("closest to the problem with the gimbals returning to theta0") != std::string::npos);
+  // Every mean above 1: above, with positive numbers.
+  const std::string above = ratio_sentence(angles, {1.02, 1.05, 1.03, 1.01}, {1.2, 1.2, 1.2, 1.2}, paper);
+  CHECK(above.find("lies 1.0-5.0% above the approximate estimate") != std::string::npos);
+  CHECK(above.find("closest to the free/free problem") != std::string::npos);
+  // Both sides.
+  const std::string both = ratio_sentence(angles, {0.9, 1.1, NAN, 1.0}, {NAN, NAN, NAN, NAN}, paper);
+  CHECK(both.find("between 10.0% below and 10.0% above") != std::string::npos);
+  CHECK(both.find("paper's ratio means") == std::string::npos);  // no angle has both formulations
+  // The mean differences are the ones stated.
+  const std::string d = ratio_sentence({5}, {0.93}, {1.0}, {0.97});
+  CHECK(d.find("differ from ours by 0.040 on average for free/free and 0.030 with the gimbals") != std::string::npos);
+  // Nothing to say without a free/free mean.
+  CHECK(ratio_sentence(angles, {NAN, NAN, NAN, NAN}, paper, paper).empty());
+}
+
+TEST_CASE("The paper's values apply to Table 2's spacecraft in paper mode only") {
+  cmgatlas::Scenario s = cmgatlas::builtin_scenario("table2");
+  CHECK(is_paper_map_scenario(s));
+  s.spacecraft.hw_Nms = 0.06;
+  CHECK_FALSE(is_paper_map_scenario(s));
+  s = cmgatlas::builtin_scenario("table2");
+  s.spacecraft.J_kgm2(0, 1) = s.spacecraft.J_kgm2(1, 0) = 0.01;
+  CHECK_FALSE(is_paper_map_scenario(s));
+  s = cmgatlas::builtin_scenario("table2");
+  s.maneuver.mode = cmgatlas::Mode::kExact;
+  CHECK_FALSE(is_paper_map_scenario(s));
+  CHECK_FALSE(is_paper_map_scenario(cmgatlas::builtin_scenario("table5")));
+}
