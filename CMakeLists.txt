@@ -23,8 +23,10 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 option(CMGATLAS_SANITIZE "Build with AddressSanitizer, UndefinedBehaviorSanitizer and libstdc++ assertions" OFF)
 option(CMGATLAS_FUZZ "Build the libFuzzer harnesses in fuzz/ (clang only)" OFF)
 if(CMGATLAS_SANITIZE)
+  # The ignore list leaves uninstrumented only what is listed there: code of system headers with a known defect.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
-                      -D_GLIBCXX_ASSERTIONS)
+                      -D_GLIBCXX_ASSERTIONS
+                      -fsanitize-ignorelist=${PROJECT_SOURCE_DIR}/tests/sanitizers/ubsan_ignorelist.txt)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(CMGATLAS_FUZZ)
