@@ -127,7 +127,7 @@ bool StageRunner::has_failed(const std::string& name) const {
 
 bool StageRunner::run(const std::string& name, const std::function<int(std::ostream&)>& body,
                       const std::vector<std::string>& needs, std::string* captured) {
-  StageRecord rec{name};
+  StageRecord rec = StageRecord::named(name);
   if (!start(rec, needs)) return false;
   if (!quiet_) std::fprintf(stderr, "report: %s ...\n", name.c_str());
   const auto t0 = std::chrono::steady_clock::now();
@@ -157,7 +157,7 @@ void StageRunner::finish(StageRecord& rec, std::chrono::steady_clock::time_point
 void StageRunner::run_batch(const std::vector<BatchJob>& jobs) {
   std::vector<const BatchJob*> runnable;
   for (const BatchJob& j : jobs) {
-    StageRecord rec{j.name};
+    StageRecord rec = StageRecord::named(j.name);
     if (start(rec, j.needs)) runnable.push_back(&j);
   }
   for (size_t next = 0; next < runnable.size();) {
@@ -166,7 +166,7 @@ void StageRunner::run_batch(const std::vector<BatchJob>& jobs) {
     size_t index = 0, length = 0, out_length = 0;
     double wall = 0.0;
     while (in >> index >> wall >> length >> out_length && in.get() == '\n' && index == next) {
-      StageRecord rec{runnable[index]->name};
+      StageRecord rec = StageRecord::named(runnable[index]->name);
       rec.message.resize(length);
       in.read(rec.message.data(), static_cast<std::streamsize>(length));
       rec.output.resize(out_length);
@@ -178,7 +178,7 @@ void StageRunner::run_batch(const std::vector<BatchJob>& jobs) {
       ++next;
     }
     if (next < runnable.size()) {  // the child died in job `next`: it fails, a new child takes the rest
-      StageRecord rec{runnable[next]->name};
+      StageRecord rec = StageRecord::named(runnable[next]->name);
       rec.message = crash_message(wait_status);
       if (rec.message.empty()) rec.message = "the stage process sent no result";
       finish(rec, std::chrono::steady_clock::now());

@@ -18,6 +18,12 @@ struct StageRecord {
   std::string message;       ///< why it failed: the exception's text, the exit status or the signal
   double wall_time_s = 0.0;  ///< [s]
   std::string output;        ///< what a batch job returned
+
+  static StageRecord named(std::string name) {
+    StageRecord r;
+    r.name = std::move(name);
+    return r;
+  }
 };
 
 /// One job of a batch: a leaf stage (a figure) that writes files and returns nothing.
@@ -43,7 +49,7 @@ class StageRunner {
   std::optional<T> compute(const std::string& name, const std::vector<std::string>& needs,
                            const std::function<T()>& body, const std::function<std::string(const T&)>& failure = {},
                            bool body_takes_fault = false) {
-    StageRecord rec{name};
+    StageRecord rec = StageRecord::named(name);
     if (!start(rec, needs)) return std::nullopt;
     const auto t0 = std::chrono::steady_clock::now();
     std::optional<T> result;
