@@ -129,12 +129,16 @@ bool StageRunner::run(const std::string& name, const std::function<int(std::ostr
                       const std::vector<std::string>& needs, std::string* captured) {
   StageRecord rec = StageRecord::named(name);
   if (!start(rec, needs)) return false;
-  if (!quiet_) std::fprintf(stderr, "report: %s ...\n", name.c_str());
+  announce(name);
   const auto t0 = std::chrono::steady_clock::now();
   const auto [data, wait_status] = in_child([&](int fd) { run_child(fd, name, body); });
   interpret(data, wait_status, rec, captured);
   finish(rec, t0);
   return rec.ok;
+}
+
+void StageRunner::announce(const std::string& name) const {
+  if (!quiet_) std::fprintf(stderr, "report: %s ...\n", name.c_str());
 }
 
 bool StageRunner::start(StageRecord& rec, const std::vector<std::string>& needs) {

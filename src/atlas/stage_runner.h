@@ -51,6 +51,7 @@ class StageRunner {
                            bool body_takes_fault = false) {
     StageRecord rec = StageRecord::named(name);
     if (!start(rec, needs)) return std::nullopt;
+    announce(name);
     const auto t0 = std::chrono::steady_clock::now();
     std::optional<T> result;
     try {
@@ -87,6 +88,7 @@ class StageRunner {
 
  private:
   bool start(StageRecord& rec, const std::vector<std::string>& needs);
+  void announce(const std::string& name) const;  ///< "report: NAME ..." on stderr unless quiet
   void finish(StageRecord& rec, std::chrono::steady_clock::time_point t0);
   bool has_failed(const std::string& name) const;
   bool quiet_;
