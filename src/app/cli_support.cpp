@@ -124,12 +124,6 @@ std::string flag_message(const std::string& message, const std::vector<std::pair
   return message;
 }
 
-std::string fixed_text(double v, int decimals) {
-  std::ostringstream o;
-  o << std::fixed << std::setprecision(decimals) << v;
-  return o.str();
-}
-
 std::vector<atlas::TimemapSlice> timemap_slices_for(const cxxopts::ParseResult& r, const Scenario& s) {
   if (r.count("map")) return with_flag("--map", [&] { return atlas::read_timemap_slices(r["map"].as<std::string>()); });
   atlas::MapRequest q = atlas::map_request(s);

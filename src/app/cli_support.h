@@ -61,9 +61,6 @@ auto with_flag(const std::string& flag, F f) -> decltype(f()) {
   return with_flags({{flag.substr(2), flag}}, f);
 }
 
-/// `v` with `decimals` digits after the point.
-std::string fixed_text(double v, int decimals);
-
 /// True when stderr is a terminal (progress bars) rather than a log.
 bool stderr_is_terminal();
 

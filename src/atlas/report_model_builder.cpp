@@ -219,9 +219,11 @@ void write_report_files(const ReportRequest& q, const ReportRuns& runs, const St
   model.sections.push_back(parameters_section(q));
   model.sections.push_back(envelope_section(dir, model, runner.succeeded(kMeshStage)));
   model.sections.push_back(timemaps_section(q));
-  const ReportNumbers numbers = report_numbers(q, runs, runner, outcome.total_wall_time_s);
+  ReportNumbers numbers = report_numbers(q, runs, runner, outcome.total_wall_time_s);
   for (const std::string& f : numbers.failures) model.failures.push_back(f);
-  model.sections.push_back(table3_section(q, runs, numbers));
+  // Every failure is known now: the stages', the missing script's and the solves'.
+  numbers.metrics["report.failures"] = {static_cast<double>(model.failures.size()), 0.0, false};
+  model.sections.push_back(table3_section(q, numbers));
   if (q.baseline) model.sections.push_back(baseline_section(q, numbers, outcome.regressions));
   model.sections.push_back(trajectories_section(runs));
   model.sections.push_back(control_section(runs));

@@ -17,18 +17,12 @@ namespace {
 using reports::ReportSection;
 using reports::ReportTable;
 
-std::string fixed(double v, int decimals) {
-  std::ostringstream o;
-  o << std::fixed << std::setprecision(decimals) << v;
-  return o.str();
-}
-
 nlohmann::json field(const nlohmann::json& j, const char* k) {
   return j.is_object() && j.contains(k) ? j[k] : nlohmann::json(nullptr);
 }
 
 std::string num_or_dash(const nlohmann::json& j, int decimals) {
-  return j.is_number() ? fixed(j.get<double>(), decimals) : "-";
+  return j.is_number() ? fixed_text(j.get<double>(), decimals) : "-";
 }
 
 double num_or_nan(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : NAN; }
@@ -109,9 +103,6 @@ ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, con
   if (runs.simulation)
     n.metrics["control.final_attitude_error_deg"] = {runs.simulation->result.final_attitude_error_rad * kRadToDeg,
                                                      0.002, false};
-  n.metrics["report.failures"] = {static_cast<double>(runner.failure_messages().size() + n.failures.size() +
-                                                      (model_viewer_script().empty() ? 1 : 0)),
-                                  0.0, false};
   nlohmann::json stages = nlohmann::json::array();
   for (const StageRecord& st : runner.records())
     stages.push_back({{"stage", st.name},
@@ -124,7 +115,7 @@ ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, con
   return n;
 }
 
-ReportSection table3_section(const ReportRequest& q, const ReportRuns& runs, const ReportNumbers& n) {
+ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
   const bool paper = is_paper_map_scenario(q.maps_scenario);
   ReportTable t{"table3",
                 "Table 3: approximate and optimal maneuver time, ours | paper",
@@ -158,7 +149,6 @@ ReportSection table3_section(const ReportRequest& q, const ReportRuns& runs, con
   s.paragraphs.push_back(
       "Table 4 (computation time per direction) is in the timings below: wall times differ from "
       "run to run, and every other file of this folder is reproducible.");
-  (void)runs;
   return s;
 }
 
@@ -168,12 +158,12 @@ std::string ratio_sentence(const std::vector<double>& angles, const std::vector<
   for (double r : free_means)
     if (std::isfinite(r)) lo = std::min(lo, 100.0 * (1.0 - r)), hi = std::max(hi, 100.0 * (1.0 - r));
   if (!(hi >= lo)) return "";
-  auto side = [](double gap) { return fixed(std::abs(gap), 1) + "% " + (gap >= 0 ? "below" : "above"); };
+  auto side = [](double gap) { return fixed_text(std::abs(gap), 1) + "% " + (gap >= 0 ? "below" : "above"); };
   std::string range;
   if (lo == hi)
     range = side(lo);
   else if (lo >= 0 || hi <= 0)  // one side: "5.6-9.5% below"
-    range = fixed(std::min(std::abs(lo), std::abs(hi)), 1) + "-" + side(std::abs(lo) > std::abs(hi) ? lo : hi);
+    range = fixed_text(std::min(std::abs(lo), std::abs(hi)), 1) + "-" + side(std::abs(lo) > std::abs(hi) ? lo : hi);
   else
     range = "between " + side(hi) + " and " + side(lo);  // below first
   std::string s = "Averaged over the rotation axes at each angle, the true (free/free) minimum time lies " + range +
@@ -191,9 +181,9 @@ std::string ratio_sentence(const std::vector<double>& angles, const std::vector<
   const std::string closer = d_free < d_initial   ? "the free/free problem"
                              : d_initial < d_free ? "the problem with the gimbals returning to theta0"
                                                   : "both formulations alike";
-  return s + ". The paper's ratio means at " + at + " deg differ from ours by " + fixed(d_free, 3) +
-         " on average for free/free and " + fixed(d_initial, 3) + " with the gimbals returning to theta0: closest to " +
-         closer + ".";
+  return s + ". The paper's ratio means at " + at + " deg differ from ours by " + fixed_text(d_free, 3) +
+         " on average for free/free and " + fixed_text(d_initial, 3) +
+         " with the gimbals returning to theta0: closest to " + closer + ".";
 }
 
 ReportSection baseline_section(const ReportRequest& q, const ReportNumbers& n, std::vector<std::string>& regressions) {
@@ -237,18 +227,18 @@ std::string modification_sentence(const ModificationRun& m) {
   const Eigen::Vector3d& ax = m.scenario.maneuver.axis;
   return "The maneuver of " + shortest(m.scenario.maneuver.angle_deg) + " deg about [" + shortest(ax[0]) + ", " +
          shortest(ax[1]) + ", " + shortest(ax[2]) + "]: the approximate trajectory misses the target by " +
-         fixed(m.approx_final_attitude_error_deg, 3) + " deg; the modified one by " +
-         fixed(m.result.verification.final_attitude_error_rad * kRadToDeg, 6) + " deg (verified), T " +
-         m.result.T_case + " at " + fixed(m.result.T_s, 3) + " s (approximate " + fixed(m.result.T_approx_s, 3) +
-         " s).";
+         fixed_text(m.approx_final_attitude_error_deg, 3) + " deg; the modified one by " +
+         fixed_text(m.result.verification.final_attitude_error_rad * kRadToDeg, 6) + " deg (verified), T " +
+         m.result.T_case + " at " + fixed_text(m.result.T_s, 3) + " s (approximate " +
+         fixed_text(m.result.T_approx_s, 3) + " s).";
 }
 
 std::string simulation_sentence(const SimulationRun& s) {
   const ControlResult& r = s.result;
   return "Tracking the " + s.reference_note + " reference with J_r of Eq. 58 (epsilon " + shortest(s.options.epsilon) +
-         "): final attitude error " + fixed(r.final_attitude_error_rad * kRadToDeg, 4) + " deg, " +
-         "maximum tracking error " + fixed(r.max_tracking_error_rad * kRadToDeg, 3) + " deg, minimum det(AAT) " +
-         fixed(r.min_det_AAT, 5) + " at t = " + fixed(r.t_min_det_s, 3) + " s.";
+         "): final attitude error " + fixed_text(r.final_attitude_error_rad * kRadToDeg, 4) + " deg, " +
+         "maximum tracking error " + fixed_text(r.max_tracking_error_rad * kRadToDeg, 3) + " deg, minimum det(AAT) " +
+         fixed_text(r.min_det_AAT, 5) + " at t = " + fixed_text(r.t_min_det_s, 3) + " s.";
 }
 
 std::filesystem::path model_viewer_script() {

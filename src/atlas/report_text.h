@@ -17,7 +17,7 @@ namespace cmgatlas::atlas {
 
 /// The numbers a report compares and shows, from the typed runs.
 struct ReportNumbers {
-  std::map<std::string, Metric> metrics;  ///< report.json: reproducible numbers
+  std::map<std::string, Metric> metrics;  ///< report.json: reproducible numbers (report.failures set with the model)
   nlohmann::json timings;                 ///< timings.js: Table 4, the stages' and the total wall time, and metrics
   std::vector<std::string> failures;      ///< optimal solves that failed verification, per map and angle
   nlohmann::json approx, free, initial;   ///< the maps' summaries (null where a map failed)
@@ -27,8 +27,7 @@ ReportNumbers report_numbers(const ReportRequest& request, const ReportRuns& run
                              double total_wall_time_s);
 
 /// Table 3 beside the paper's values (when the maps ran the paper's Table 2 spacecraft) and what the ratios say.
-reports::ReportSection table3_section(const ReportRequest& request, const ReportRuns& runs,
-                                      const ReportNumbers& numbers);
+reports::ReportSection table3_section(const ReportRequest& request, const ReportNumbers& numbers);
 
 /// The numbers beyond their tolerance against the baseline (appended to `regressions`, one line each).
 reports::ReportSection baseline_section(const ReportRequest& request, const ReportNumbers& numbers,

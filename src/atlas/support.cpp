@@ -4,6 +4,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
+#include <sstream>
 #include <stdexcept>
 
 namespace cmgatlas::embedded {
@@ -58,6 +60,12 @@ void write_file_atomically(const std::string& path, const std::string& content) 
     if (!out) throw std::runtime_error("cannot write " + tmp);
   }
   std::filesystem::rename(tmp, path);
+}
+
+std::string fixed_text(double v, int decimals) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(decimals) << v;
+  return o.str();
 }
 
 nlohmann::json without_times(const nlohmann::json& j) {

@@ -27,6 +27,9 @@ std::string cpu_model();
 /// The shortest decimal text that reads back to exactly v (std::to_chars), for CSV and records.
 std::string shortest(double v);
 
+/// `v` with `decimals` digits after the point, for text a person reads.
+std::string fixed_text(double v, int decimals);
+
 /// A number for JSON: null when absent.
 nlohmann::json opt(const std::optional<double>& v);
 

@@ -76,8 +76,8 @@ Scenario scenario_from_file(const std::string& path);
 std::string scenario_to_toml(const Scenario& scenario);
 
 /// Throws InputError for the first value that breaks a rule, naming the field, the value and the rule:
-/// J symmetric positive definite; hw, θ̇max, θ̈max > 0 and finite; h_cmg(θ0) = 0; axis non-zero; angles in [0, 180];
-/// a valid grid; kp, kd ≥ 0; J + J_actual_offset symmetric positive definite.
+/// J symmetric positive definite; hw, θ̇max, θ̈max > 0 and finite; h_cmg(θ0) = 0; axis non-zero; angles in [0,
+/// 180]; a valid grid; kp, kd ≥ 0; J + J_actual_offset symmetric positive definite.
 void validate(const Scenario& scenario);
 
 /// The spacecraft in SI units for the library.

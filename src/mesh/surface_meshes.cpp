@@ -15,7 +15,8 @@ constexpr std::array<std::uint8_t, 4> kEnvelopeColor = {200, 200, 205, 255};
 constexpr std::array<std::uint8_t, 4> kExternalColor = {70, 130, 180, 255};
 constexpr std::array<std::uint8_t, 4> kInternalColor = {220, 110, 50, 255};
 
-// A (n+1) × (n+1) vertex grid in (i, j), two triangles per cell, oriented so that (di × dj) points along +normal_sign.
+// A (n+1) × (n+1) vertex grid in (i, j), two triangles per cell, oriented so that (di × dj) points along
+// +normal_sign.
 void grid_faces(MeshData& m, int n, int base, bool flip) {
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) {

@@ -40,8 +40,8 @@ struct OptimalTrajectory {
   std::vector<Vector4d> accel_rad_s2;           ///< N segments
 };
 
-/// Independent check of a trajectory: the solved control integrated with an adaptive Runge–Kutta (Dormand–Prince 5(4),
-/// tolerance 1e-12) from the initial state.
+/// Independent check of a trajectory: the solved control integrated with an adaptive Runge–Kutta (Dormand–Prince
+/// 5(4), tolerance 1e-12) from the initial state.
 struct Verification {
   double final_attitude_error_rad = 0.0;  ///< against q_f
   double max_bound_violation = 0.0;       ///< max over t of (|θ̇| - θ̇max)+ and (|θ̈| - θ̈max)+
@@ -91,8 +91,8 @@ std::vector<double> pack_trajectory(const TimeOptimalProblem& problem, const Opt
                                     const std::vector<Eigen::Vector4d>& q_mid);
 OptimalTrajectory unpack_trajectory(const TimeOptimalProblem& problem, const std::vector<double>& x);
 
-/// The Section 4.4 trajectory sampled on N segments (θ, θ̇ from the profile, θ̈ as segment averages, q integrated),
-/// with its time stretched by time_scale. The first guess of the solver.
+/// The Section 4.4 trajectory sampled on N segments (θ, θ̇ from the profile, θ̈ as segment averages, q
+/// integrated), with its time stretched by time_scale. The first guess of the solver.
 OptimalTrajectory approximate_guess(const Spacecraft& spacecraft, const ManeuverEstimate& estimate, int segments,
                                     double time_scale, std::vector<Eigen::Vector4d>* q_mid);
 
@@ -102,8 +102,8 @@ OptimalTrajectory approximate_guess(const Spacecraft& spacecraft, const Maneuver
 
 namespace cmgatlas {
 
-/// A solved trajectory sampled every dt_s for tracking: θ from its exact piecewise-quadratic form, ω = -J⁻¹ h_cmg(θ)
-/// with the nominal J, and q integrated from Eq. 5 (RK4).
+/// A solved trajectory sampled every dt_s for tracking: θ from its exact piecewise-quadratic form, ω = -J⁻¹
+/// h_cmg(θ) with the nominal J, and q integrated from Eq. 5 (RK4).
 ReferenceSamples sample_reference(const Spacecraft& spacecraft, const OptimalTrajectory& trajectory, double dt_s);
 
 }  // namespace cmgatlas

@@ -26,12 +26,13 @@ struct TranscriptionSetup {
 
 /// Direct transcription of the rest-to-rest minimum-time problem (SPEC "The optimal solution").
 ///
-/// Variables: per node k = 0..N the state (θ, θ̇, q); per segment the control u = θ̈ (constant on the segment) and the
-/// Hermite–Simpson midpoint q_m; and T. The gimbal states are integrated exactly (θ̇ linear, θ quadratic in each
-/// segment), so the bounds at the nodes hold along the whole trajectory. The attitude follows q̇ = ½ Ω(ω(θ)) q with
-/// ω = -J⁻¹ h_cmg(θ) (Eqs. 5, 52), collocated by Hermite–Simpson with θ(t) evaluated exactly inside the segment.
-/// End conditions: θ̇(T) = 0, vec(q_f† ⊗ q(T)) = 0, and h_cmg(θ(T)) = 0 (free) or θ(T) = θ0 (initial). The eigen-axis
-/// path adds e_j · h_cmg(θ_k) = 0 (j = 1, 2, e_j ⊥ Jα̂) at every interior node. Exact first and second derivatives.
+/// Variables: per node k = 0..N the state (θ, θ̇, q); per segment the control u = θ̈ (constant on the segment) and
+/// the Hermite–Simpson midpoint q_m; and T. The gimbal states are integrated exactly (θ̇ linear, θ quadratic in
+/// each segment), so the bounds at the nodes hold along the whole trajectory. The attitude follows q̇ = ½ Ω(ω(θ))
+/// q with ω = -J⁻¹ h_cmg(θ) (Eqs. 5, 52), collocated by Hermite–Simpson with θ(t) evaluated exactly inside the
+/// segment. End conditions: θ̇(T) = 0, vec(q_f† ⊗ q(T)) = 0, and h_cmg(θ(T)) = 0 (free) or θ(T) = θ0
+/// (initial). The eigen-axis path adds e_j · h_cmg(θ_k) = 0 (j = 1, 2, e_j ⊥ Jα̂) at every interior node. Exact
+/// first and second derivatives.
 class TimeOptimalProblem : public NlpProblem {
  public:
   TimeOptimalProblem(const TranscriptionSetup& setup, std::vector<double> x0);

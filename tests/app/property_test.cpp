@@ -87,8 +87,8 @@ void check_maneuver_times(Case& c, const Run& r, const std::map<std::string, dou
   const double he_ref = envelope_radius_reference(Ja, s.hw_Nms);
   c.check(std::abs(he - he_ref) <= 1e-6 * he_ref,
           "h_env is the envelope radius along J α̂: expected " + num(he_ref) + ", got " + num(he), r);
-  c.check(std::abs(v.at("omega_c_rad_s") - hm / Ja.norm()) <= 1e-6 * hm / Ja.norm(), "omega_c = h_mag / |J α̂| (Eq. 52)",
-          r);
+  const std::string omega_rule = "omega_c = h_mag / |J α̂| (Eq. 52)";
+  c.check(std::abs(v.at("omega_c_rad_s") - hm / Ja.norm()) <= 1e-6 * hm / Ja.norm(), omega_rule, r);
   c.check(T >= angle_deg * kDeg * Ja.norm() / he * (1 - 1e-9),
           "T_s >= φ |J α̂| / h_env: no eigen-axis turn is faster than the envelope allows", r);
   const double Tg_ref = drive_time_reference(v.at("gimbal_travel_rad"), s.rate_max_rad_s, s.accel_max_rad_s2);
@@ -98,8 +98,8 @@ void check_maneuver_times(Case& c, const Run& r, const std::map<std::string, dou
           "final_attitude_error_deg in [0, 180]", r);
 }
 
-/// θc against the inverse kinematics: h_cmg(θc) = −h_mag J α̂ / |J α̂| (Eq. 7 written out here), and the travel is
-/// ||wrap(θc − θ0)||∞.
+/// θc against the inverse kinematics: h_cmg(θc) = −h_mag J α̂ / |J α̂| (Eq. 7 written out here), and the travel
+/// is ||wrap(θc − θ0)||∞.
 void check_maneuver_gimbals(Case& c, const Run& r, const json& j, const std::map<std::string, double>& v,
                             const Eigen::Vector3d& axis) {
   const Scenario& s = c.scenario;
@@ -114,14 +114,12 @@ void check_maneuver_gimbals(Case& c, const Run& r, const json& j, const std::map
     th[i] = j["theta_c_rad"][i].get<double>();
     travel = std::max(travel, std::abs(wrap(th[i] - s.theta0_deg[i] * kDeg)));
   }
-  c.check(std::abs(travel - v.at("gimbal_travel_rad")) <= 1e-9,
-          "gimbal_travel_rad = ||wrap(θc − θ0)||∞: expected " + num(travel) + ", got " + num(v.at("gimbal_travel_rad")),
+  const std::string travel_rule = "gimbal_travel_rad = ||wrap(θc − θ0)||∞: expected " + num(travel);
+  c.check(std::abs(travel - v.at("gimbal_travel_rad")) <= 1e-9, travel_rule + ", got " + num(v.at("gimbal_travel_rad")),
           r);
   const Eigen::Vector3d h = h_cmg(th, s.hw_Nms), expect = -v.at("h_mag_Nms") * unit(s.J_kgm2 * unit(axis));
-  c.check(
-      (h - expect).norm() <= 1e-6 * s.hw_Nms,
-      "h_cmg(theta_c) = −h_mag J α̂/|J α̂| (inverse kinematics): off by " + num((h - expect).norm() / s.hw_Nms) + " hw",
-      r);
+  const std::string h_rule = "h_cmg(theta_c) = −h_mag J α̂/|J α̂| (inverse kinematics): off by ";
+  c.check((h - expect).norm() <= 1e-6 * s.hw_Nms, h_rule + num((h - expect).norm() / s.hw_Nms) + " hw", r);
 }
 
 void check_maneuver_physics(Case& c, const Run& r, const json& j, const Eigen::Vector3d& axis, double angle_deg) {

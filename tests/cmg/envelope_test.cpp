@@ -13,8 +13,8 @@ namespace {
 
 // Radius of the Minkowski sum of the y–z disk (CMGs 1, 3) and the x–z disk (CMGs 2, 4), radius R = 2hw each, along
 // the unit vector u, by bisection on membership: t u = p + q with p = (0, p2, p3) and q = (q1, 0, q3) forces p2 = t u2
-// and q1 = t u1, and p3 + q3 = t u3 has a solution iff |t u3| <= √(R² − t² u2²) + √(R² − t² u1²). The body is convex
-// and holds the origin, so the members of the ray form one interval [0, r].
+// and q1 = t u1, and p3 + q3 = t u3 has a solution iff |t u3| <= √(R² − t² u2²) + √(R² − t² u1²). The
+// body is convex and holds the origin, so the members of the ray form one interval [0, r].
 double brute_force_radius(const Eigen::Vector3d& u, double hw) {
   const double R = 2.0 * hw;
   auto inside = [&](double t) {
@@ -67,7 +67,8 @@ TEST_CASE("Table 1 types and values on the axes and on the 2H/4H border") {
 }
 
 TEST_CASE(
-    "Eq. 19 as printed (ĥ2² + ĥ3³ ≤ ĥ1²) misclassifies directions that Eq. 20 and Table 1 place on the 4H sheet") {
+    "Eq. 19 as printed (ĥ2² + ĥ3³ ≤ ĥ1²) misclassifies directions that Eq. 20 and Table 1 place on the 4H "
+    "sheet") {
   // Erratum: with the cube, ĥ = (0.6, 0, -0.8) satisfies the printed inequality (0 - 0.512 ≤ 0.36), although
   // ĥ1² = 0.36 < 1/2; the 2H formula there would give 2hw/0.6 > the true radius.
   const double hw = 1.0;

@@ -92,7 +92,9 @@ TEST_CASE("A time-optimal CMG maneuver is found, verified independently, and no 
   CHECK(r.ratio < 1.0);
 }
 
-TEST_CASE("The modified trajectory (Section 5.1) keeps T, reaches q_f within 0.01° verified, and respects the bounds") {
+TEST_CASE(
+    "The modified trajectory (Section 5.1) keeps T, reaches q_f within 0.01° verified, and respects the "
+    "bounds") {
   // Table 5's spacecraft and maneuver: 30° about z.
   const Spacecraft sc = test::table5_spacecraft();
   const ModifiedTrajectory m = modify_trajectory(sc, Eigen::Vector3d::UnitZ(), 30 * kDeg);
