@@ -43,8 +43,8 @@ int modify_command(const std::vector<std::string>& args, std::ostream& out) {
     out << "modified trajectory: " << j["status"].get<std::string>() << " (" << m.result.T_case << "), T "
         << m.result.T_s << " s (approximate " << m.result.T_approx_s << " s)\n  final attitude error: approximate "
         << m.approx_final_attitude_error_deg << " deg, modified " << j["final_attitude_error_deg"].get<double>()
-        << " deg (verified), bound violation " << m.result.verification.max_bound_violation << "\n  wrote "
-        << dir.string() << "/{approximate,modified}.csv\n";
+        << " deg (integrated independently), bound violation " << m.result.verification.max_bound_violation
+        << "\n  wrote " << dir.string() << "/{approximate,modified}.csv\n";
   const std::string failure = atlas::modification_failure(m);
   return failure.empty() ? 0 : failure_status("modify: " + failure);
 }
