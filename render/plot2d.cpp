@@ -80,6 +80,7 @@ void plot_lines(const std::string& path, const PlotPage& page, const std::string
     pls->lsty(s.dashed ? 2 : 1);
     pls->width(1.6);
     pls->line(static_cast<PLINT>(s.x.size()), s.x.data(), s.y.data());
+    if (s.markers) pls->poin(static_cast<PLINT>(s.x.size()), s.x.data(), s.y.data(), 17);  // a filled circle
     opt.push_back(PL_LEGEND_LINE);
     colors.push_back(2 + static_cast<PLINT>(k % 6));
     styles.push_back(s.dashed ? 2 : 1);

@@ -12,6 +12,7 @@ struct PlotSeries {
   std::string label;
   std::vector<double> x, y;
   bool dashed = false;
+  bool markers = false;  ///< a symbol at every point too (a trend of few runs)
 };
 
 /// Page of a 2-D figure: size in inches at a dpi; the format comes from the file name (.svg, .pdf or .png).

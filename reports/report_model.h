@@ -38,6 +38,9 @@ struct ReportModel {
   std::vector<std::string> failures;                          ///< failed stages and solves, shown in the report
   /// Relative path of the timings script (window.cmgatlasTimings: wall times, Table 4), shown by index.html, or "".
   std::string timings_script;
+  /// The History section: its one static line (what it shows, or that there is no history), and the relative path
+  /// of the history script (window.cmgatlasHistory: trends, moves, the last runs) or "". No section when both are "".
+  std::string history_note, history_script;
 };
 
 /// index.html: one self-contained page (inline CSS, no network URL), every figure linked to its data and meshes.

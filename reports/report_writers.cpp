@@ -126,26 +126,51 @@ figcaption{font-size:.9rem}
 code{font-size:.9rem})";
 
 // Draws window.cmgatlasTimings (timings.js) as tables: Table 4 and the stages' wall times.
+// A table drawn from JSON, for the scripts below.
+constexpr const char* kTableScript = R"(<script>
+window.cmgatlasTable = function (box, title, header, rows) {
+  var el = document.createElement('table'), cap = el.createCaption(), head = el.createTHead().insertRow();
+  cap.textContent = title;
+  header.forEach(function (h) { var th = document.createElement('th'); th.textContent = h; head.appendChild(th); });
+  var body = el.createTBody();
+  rows.forEach(function (r) {
+    var tr = body.insertRow();
+    r.forEach(function (c) { tr.insertCell().textContent = c; });
+  });
+  box.appendChild(el);
+};
+</script>
+)";
+
 constexpr const char* kTimingsScript = R"(<script>
 (function () {
   var t = window.cmgatlasTimings, box = document.getElementById('timings-tables');
   if (!t || !box) return;
-  function table(title, header, rows) {
-    var el = document.createElement('table'), cap = el.createCaption(), head = el.createTHead().insertRow();
-    cap.textContent = title;
-    header.forEach(function (h) { var th = document.createElement('th'); th.textContent = h; head.appendChild(th); });
-    var body = el.createTBody();
-    rows.forEach(function (r) {
-      var tr = body.insertRow();
-      r.forEach(function (c) { tr.insertCell().textContent = c; });
-    });
-    box.appendChild(el);
-  }
-  table(t.table4.title, t.table4.header, t.table4.rows);
-  table('Stages (total ' + t.total_wall_time_s.toFixed(1) + ' s)', ['stage', 'status', 'wall time [s]'],
+  window.cmgatlasTable(box, t.table4.title, t.table4.header, t.table4.rows);
+  window.cmgatlasTable(box, 'Stages (total ' + t.total_wall_time_s.toFixed(1) + ' s)',
+        ['stage', 'status', 'cache', 'wall time [s]', 'computed in [s]'],
         t.stages.map(function (s) {
-          return [s.stage, s.status, s.wall_time_s === null ? '-' : s.wall_time_s.toFixed(2)];
+          return [s.stage, s.status, s.cache, s.wall_time_s === null ? '-' : s.wall_time_s.toFixed(2),
+                  s.computed_wall_time_s === null ? '-' : s.computed_wall_time_s.toFixed(2)];
         }));
+})();
+</script>
+)";
+
+constexpr const char* kHistoryScript = R"(<script>
+(function () {
+  var h = window.cmgatlasHistory, box = document.getElementById('history-content');
+  if (!h || !box) return;
+  h.paragraphs.forEach(function (p) {
+    var el = document.createElement('p'); el.textContent = p; box.appendChild(el);
+  });
+  h.figures.forEach(function (f) {
+    var fig = document.createElement('figure'), img = document.createElement('img');
+    var cap = document.createElement('figcaption');
+    img.src = f.image; img.alt = f.title; cap.textContent = f.title;
+    fig.appendChild(img); fig.appendChild(cap); box.appendChild(fig);
+  });
+  window.cmgatlasTable(box, h.table.title, h.table.header, h.table.rows);
 })();
 </script>
 )";
@@ -189,6 +214,7 @@ std::string head_html(const ReportModel& m) {
                   "</h1>\n<nav><ul>\n";
   for (const ReportSection& s : m.sections) h += "<li><a href=\"#" + esc(s.id) + "\">" + esc(s.title) + "</a></li>\n";
   h += "<li><a href=\"#failures\">Failures</a></li>\n";
+  if (!m.history_note.empty()) h += "<li><a href=\"#history\">History</a></li>\n";
   if (!m.timings_script.empty()) h += "<li><a href=\"#timings\">Timings</a></li>\n";
   return h + "<li><a href=\"#metadata\">Run metadata</a></li>\n</ul></nav>\n";
 }
@@ -203,6 +229,11 @@ std::string failures_timings_metadata_html(const ReportModel& m) {
     h += "</ul>\n";
   }
   h += "</section>\n";
+  if (!m.history_note.empty()) {
+    h += "<section id=\"history\">\n<h2>History</h2>\n<p class=\"note\">" + esc(m.history_note) + "</p>\n";
+    if (!m.history_script.empty()) h += "<div id=\"history-content\"></div>\n";
+    h += "</section>\n";
+  }
   if (!m.timings_script.empty())
     h += "<section id=\"timings\">\n<h2>Timings</h2>\n<p class=\"note\">Wall times of this run, from <a href=\"" +
          esc(m.timings_script) + "\">" + esc(m.timings_script) +
@@ -242,7 +273,9 @@ std::string report_html(const ReportModel& m) {
     h += "</section>\n";
   }
   h += failures_timings_metadata_html(m) + kCheckScript;
+  if (!m.timings_script.empty() || !m.history_script.empty()) h += kTableScript;
   if (!m.timings_script.empty()) h += "<script src=\"" + esc(m.timings_script) + "\"></script>\n" + kTimingsScript;
+  if (!m.history_script.empty()) h += "<script src=\"" + esc(m.history_script) + "\"></script>\n" + kHistoryScript;
   if (!m.model_viewer_script.empty()) h += "<script src=\"" + esc(m.model_viewer_script) + "\"></script>\n";
   return h + "</body>\n</html>\n";
 }

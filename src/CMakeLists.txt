@@ -20,7 +20,7 @@ add_library(cmgatlas::maneuver ALIAS cmgatlas_maneuver)
 find_package(TBB REQUIRED)
 target_link_libraries(cmgatlas_maneuver PUBLIC cmgatlas::cmg PRIVATE TBB::tbb Threads::Threads)
 
-add_library(cmgatlas_io STATIC io/base64.cpp io/csv.cpp io/text_file.cpp)
+add_library(cmgatlas_io STATIC io/base64.cpp io/csv.cpp io/sha256.cpp io/text_file.cpp)
 add_library(cmgatlas::io ALIAS cmgatlas_io)
 target_include_directories(cmgatlas_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # libb64 (Debian's libb64-dev) ships neither a CMake config nor a pkg-config file.
@@ -28,6 +28,9 @@ find_path(B64_INCLUDE_DIR b64/cencode.h REQUIRED)
 find_library(B64_LIBRARY b64 REQUIRED)
 target_include_directories(cmgatlas_io PRIVATE ${B64_INCLUDE_DIR})
 target_link_libraries(cmgatlas_io PRIVATE ${B64_LIBRARY})
+# SHA-256 from OpenSSL's libcrypto (Debian's libssl-dev): the stage cache's keys and checksums.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(cmgatlas_io PRIVATE OpenSSL::Crypto)
 
 add_library(cmgatlas_control STATIC control/attitude_control.cpp)
 add_library(cmgatlas::control ALIAS cmgatlas_control)
@@ -70,10 +73,20 @@ target_include_directories(cmgatlas_optimal PRIVATE ${IPOPT_INCLUDE_DIRS})
 target_link_libraries(cmgatlas_optimal PRIVATE PkgConfig::IPOPT)
 
 embed_text_file(published_values_cpp "${PROJECT_SOURCE_DIR}/assets/paper/published_values.json" published_values_json)
+# What this build is (the source hash of the stage cache keys, the commit of the run history), written at build time
+# and rewritten only when it changes (cmake/build_info.cmake).
+set(build_info_cpp "${PROJECT_BINARY_DIR}/generated/build_info.cpp")
+add_custom_target(cmgatlas_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_ROOT=${PROJECT_SOURCE_DIR} "-DSOURCE_DIRS=src|render|reports|assets|cmake"
+          -DOUT=${build_info_cpp} -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${build_info_cpp}
+  VERBATIM)
 # The atlas layer: the pipeline's typed stages, shared by the CLI commands and the report.
 add_library(cmgatlas_atlas STATIC
+  ${build_info_cpp}
   atlas/child_process.cpp
   atlas/figures.cpp
+  atlas/history.cpp
   atlas/map_output.cpp
   atlas/map_table.cpp
   atlas/maps.cpp
@@ -82,20 +95,28 @@ add_library(cmgatlas_atlas STATIC
   atlas/optimal_map.cpp
   atlas/report_figures.cpp
   atlas/report_folder.cpp
+  atlas/report_history.cpp
   atlas/report_metrics.cpp
   atlas/report_model_builder.cpp
   atlas/report_pipeline.cpp
   atlas/report_text.cpp
+  atlas/result_codec.cpp
   atlas/simulation.cpp
+  atlas/stage_cache.cpp
   atlas/stage_runner.cpp
   atlas/support.cpp
   atlas/timemap_source.cpp
   ${published_values_cpp})
 add_library(cmgatlas::atlas ALIAS cmgatlas_atlas)
+add_dependencies(cmgatlas_atlas cmgatlas_build_info)
+# SQLite (Debian's libsqlite3-dev) for the run history, in atlas/history.cpp only.
+find_package(SQLite3 REQUIRED)
+target_link_libraries(cmgatlas_atlas PRIVATE SQLite::SQLite3)
 target_link_libraries(cmgatlas_atlas PUBLIC cmgatlas::io cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render cmgatlas::reports cmgatlas::version nlohmann_json::nlohmann_json)
 
 add_library(cmgatlas_app STATIC
   app/bench_command.cpp
+  app/cache_command.cpp
   app/cli.cpp
   app/cli_support.cpp
   app/config_command.cpp
@@ -113,15 +134,10 @@ add_library(cmgatlas_app STATIC
 add_library(cmgatlas::app ALIAS cmgatlas_app)
 target_link_libraries(cmgatlas_app PUBLIC cmgatlas::atlas cxxopts::cxxopts)
 
-# What the report's metadata names: the commit and the library versions, found at configure time.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE CMGATLAS_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT CMGATLAS_GIT_COMMIT)
-  set(CMGATLAS_GIT_COMMIT unknown)
-endif()
+# What the report's metadata names beside the build info: the library versions, found at configure time.
 set(CMGATLAS_LIBRARY_VERSIONS "Eigen ${Eigen3_VERSION}, CGAL ${CGAL_VERSION}, assimp ${assimp_VERSION}, IPOPT ${IPOPT_VERSION}, toml++ ${tomlplusplus_VERSION}, nlohmann_json ${nlohmann_json_VERSION}")
 set_source_files_properties(atlas/report_model_builder.cpp atlas/report_text.cpp PROPERTIES COMPILE_DEFINITIONS
-  "CMGATLAS_GIT_COMMIT=\"${CMGATLAS_GIT_COMMIT}\";CMGATLAS_LIBRARY_VERSIONS=\"${CMGATLAS_LIBRARY_VERSIONS}\";CMGATLAS_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
+  "CMGATLAS_LIBRARY_VERSIONS=\"${CMGATLAS_LIBRARY_VERSIONS}\";CMGATLAS_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
 add_executable(cmgatlas app/main.cpp)
 target_link_libraries(cmgatlas PRIVATE cmgatlas::app)

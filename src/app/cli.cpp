@@ -13,8 +13,11 @@ constexpr const char* kUsage = R"(cmgatlas: time-optimal maneuver atlas of a roo
 usage: cmgatlas COMMAND [options]     (cmgatlas COMMAND --help for a command's options; cmgatlas --version)
 
 commands:
-  report [--preset paper|quick|full] [--out DIR]
-                                the whole reproduction as one HTML folder (the main job)
+  report [--preset paper|quick|full] [--out DIR] [--baseline DIR|last|COMMIT] [--quiet]
+                                the whole reproduction as one HTML folder (the main job); stages come from
+                                the stage cache when their inputs did not change, and the run is recorded
+                                in the history (exit 0 ok, 1 regression, 2 bad input, 3 a stage failed)
+  cache --list|--prune          show or trim the stage cache
   envelope --dir X,Y,Z          CMG momentum envelope in a direction (Table 1)
   maneuver --axis X,Y,Z --angle-deg A
                                 approximate minimum-time maneuver (Section 4)
@@ -77,8 +80,9 @@ int run(int argc, char** argv, std::ostream& out) {
   if (command == "render") return render_command(args, out);
   if (command == "plot") return plot_command(args, out);
   if (command == "report") return report_command(args, out);
+  if (command == "cache") return cache_command(args, out);
   throw InputError("command \"" + command +
-                   "\": unknown; expected report, envelope, maneuver, map, optimal, modify, simulate, merge, mesh, "
+                   "\": unknown; expected report, cache, envelope, maneuver, map, optimal, modify, simulate, merge, mesh, "
                    "render, plot, bench or config");
 }
 

@@ -150,4 +150,66 @@ void ProgressBars::finish() {
   label_.clear();
 }
 
+std::string clock_text(double seconds) {
+  const long t = std::lround(std::max(0.0, seconds));
+  char b[32];
+  if (t >= 3600)
+    std::snprintf(b, sizeof b, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  else
+    std::snprintf(b, sizeof b, "%ld:%02ld", t / 60, t % 60);
+  return b;
+}
+
+StageProgress::StageProgress(bool quiet) : quiet_(quiet), tty_(stderr_is_terminal()) {}
+
+atlas::StageEventFn StageProgress::callback() {
+  if (quiet_) return {};
+  return [this](const atlas::StageEvent& e) { draw(e); };
+}
+
+void StageProgress::draw(const atlas::StageEvent& e) {
+  using Kind = atlas::StageEvent::Kind;
+  std::lock_guard<std::mutex> lock(g_progress_mutex);
+  const std::string where = "[" + std::to_string(e.index) + "/" + std::to_string(e.count) + "] " + e.stage;
+  std::string times = clock_text(e.elapsed_s) + " elapsed";
+  if (e.remaining_s)
+    times += std::string(e.remaining_is_lower_bound ? ", at least " : ", about ") + clock_text(*e.remaining_s) + " left";
+  std::string line;
+  if (e.kind == Kind::kEnd) {
+    const atlas::StageRecord& r = *e.record;
+    const std::string status = r.status();
+    line = where + ": " + status;
+    if (r.ok) line += status == "cached" ? "" : " in " + fixed_text(r.wall_time_s, 1) + " s";
+    if (!r.ok) line += ": " + r.message;
+    if (!r.cache_note.empty()) line += " (" + r.cache_note + ")";
+    line += " | " + times;
+  } else if (e.kind == Kind::kStart) {
+    if (!tty_) {
+      std::fprintf(stderr, "report %s ...\n", where.c_str());
+      return;
+    }
+    line = where + " ... | " + times;
+  } else {
+    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    const bool milestone = e.total > 0 && (e.done == e.total || (e.done * 2 / e.total) != ((e.done - 1) * 2 / e.total));
+    if (tty_ ? now - last_draw_s_ < 0.1 && e.done != e.total : !milestone) return;
+    last_draw_s_ = now;
+    line = where + " " + std::to_string(e.done) + "/" + std::to_string(e.total) + " | " + times;
+  }
+  if (!tty_) {
+    std::fprintf(stderr, "report %s\n", line.c_str());
+    return;
+  }
+  // A finished stage stays as a line; the running one is the status line, redrawn.
+  std::fprintf(stderr, "\r\033[K%s%s", line.c_str(), e.kind == Kind::kEnd ? "\n" : "");
+  status_line_ = e.kind != Kind::kEnd;
+  std::fflush(stderr);
+}
+
+void StageProgress::finish() {
+  if (quiet_ || !tty_ || !status_line_) return;
+  std::fprintf(stderr, "\r\033[K");
+  status_line_ = false;
+}
+
 }  // namespace cmgatlas::app

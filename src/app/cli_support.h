@@ -12,6 +12,7 @@
 
 #include <cxxopts.hpp>
 
+#include "atlas/stage_runner.h"
 #include "atlas/support.h"
 #include "atlas/timemap_source.h"
 #include "config/scenario.h"
@@ -95,5 +96,24 @@ class ProgressBars {
   std::string label_;
   std::unique_ptr<Progress> current_;
 };
+
+/// Progress of a whole pipeline run (the report): which stage, k of n, the time elapsed and an estimate of the time
+/// left, cache hits shown as such. On a terminal a redrawn status line and a line per finished stage; in a log a line
+/// per stage started and finished; nothing when quiet.
+class StageProgress {
+ public:
+  explicit StageProgress(bool quiet);
+  atlas::StageEventFn callback();
+  void finish();
+
+ private:
+  void draw(const atlas::StageEvent& e);
+  bool quiet_, tty_;
+  double last_draw_s_ = -1.0;
+  bool status_line_ = false;
+};
+
+/// "M:SS" (or "H:MM:SS") of a number of seconds.
+std::string clock_text(double seconds);
 
 }  // namespace cmgatlas::app

@@ -20,6 +20,7 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out);
 int render_command(const std::vector<std::string>& args, std::ostream& out);
 int plot_command(const std::vector<std::string>& args, std::ostream& out);
 int report_command(const std::vector<std::string>& args, std::ostream& out);
+int cache_command(const std::vector<std::string>& args, std::ostream& out);
 int config_command(const std::vector<std::string>& args, std::ostream& out);
 
 /// Dispatches `cmgatlas COMMAND ...`.

@@ -1,16 +1,22 @@
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
 #include <map>
+#include <memory>
 
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
+#include "atlas/history.h"
 #include "atlas/report_folder.h"
 #include "atlas/report_pipeline.h"
+#include "atlas/stage_cache.h"
 #include "errors/input_error.h"
 
 namespace cmgatlas::app {
 namespace {
+
+namespace fs = std::filesystem;
 
 // The report's date: SOURCE_DATE_EPOCH when set (reproducible builds), else now.
 std::time_t report_time() {
@@ -31,12 +37,65 @@ cxxopts::Options report_options() {
       "config", "scenario TOML for every stage (default: Table 2 for the maps, Table 5 for the control)",
       cxxopts::value<std::string>())("jobs", "worker processes for the optimal solves",
                                      cxxopts::value<int>()->default_value("2"))(
-      "baseline", "an earlier report folder: list every number that moved beyond its tolerance, exit 1 if any did",
-      cxxopts::value<std::string>())("quiet", "no progress output")("h,help", "this help");
+      "baseline",
+      "an earlier report folder, `last` (the newest run in the history) or a commit in the history: list every "
+      "number that moved beyond its tolerance, exit 1 if any did",
+      cxxopts::value<std::string>())("cache", "the stage cache folder (default $XDG_CACHE_HOME/cmgatlas or "
+                                              "~/.cache/cmgatlas)",
+                                     cxxopts::value<std::string>())("no-cache", "compute every stage; store nothing")(
+      "history", "the run history database (default history.sqlite in the default cache folder)",
+      cxxopts::value<std::string>())("no-history", "record nothing and show no trends")(
+      "quiet", "no progress; one summary line")("h,help", "this help");
   return options;
 }
 
-atlas::ReportRequest report_request(const cxxopts::ParseResult& r, ProgressBars& bars) {
+// The commit the history records: CMGATLAS_COMMIT when set (a CI build outside a git checkout), else the build's.
+std::string run_commit() {
+  const char* c = std::getenv("CMGATLAS_COMMIT");
+  if (!c || !*c) return "";
+  const std::string v = c;
+  if (v.size() > 64 || v.find_first_not_of("0123456789abcdefABCDEF-_.dirty") != std::string::npos)
+    throw InputError("CMGATLAS_COMMIT = \"" + v + "\": must be a commit id (hex digits, at most 64 characters)");
+  return v;
+}
+
+// Where the report keeps its cache and history, opened for this run.
+struct Stores {
+  std::unique_ptr<atlas::StageCache> cache;
+  std::unique_ptr<atlas::History> history;
+};
+
+Stores open_stores(const cxxopts::ParseResult& r) {
+  Stores s;
+  if (r.count("cache") && r.count("no-cache")) throw InputError("--cache and --no-cache: give one of them");
+  if (r.count("history") && r.count("no-history")) throw InputError("--history and --no-history: give one of them");
+  if (!r.count("no-cache"))
+    s.cache = std::make_unique<atlas::StageCache>(
+        r.count("cache") ? fs::path(r["cache"].as<std::string>()) : atlas::StageCache::default_dir(), "--cache");
+  if (!r.count("no-history"))
+    s.history = std::make_unique<atlas::History>(
+        r.count("history") ? fs::path(r["history"].as<std::string>()) : atlas::History::default_file(), "--history");
+  return s;
+}
+
+// --baseline: a report folder when one is there, else a run of the history ("last" or a commit).
+void set_baseline(atlas::ReportRequest& q, const std::string& which, const atlas::History* history) {
+  std::error_code ec;
+  if (fs::is_directory(which, ec) || which.find('/') != std::string::npos) {
+    q.baseline_name = which;
+    q.baseline = atlas::read_report_metrics(which, "--baseline");
+    return;
+  }
+  if (!history)
+    throw InputError("--baseline = " + which + ": no such folder, and --no-history leaves no runs to name");
+  const atlas::HistoryRun run = history->find(which, q.preset.name, "--baseline");
+  q.baseline = run.metrics;
+  char date[32];
+  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&run.date));
+  q.baseline_name = "run " + std::to_string(run.id) + " of the history (commit " + run.commit + ", " + date + ")";
+}
+
+atlas::ReportRequest report_request(const cxxopts::ParseResult& r, const Stores& stores) {
   atlas::ReportRequest q;
   q.preset = with_flag("--preset", [&] { return atlas::report_preset(r["preset"].as<std::string>()); });
   q.jobs = r["jobs"].as<int>();
@@ -45,13 +104,11 @@ atlas::ReportRequest report_request(const cxxopts::ParseResult& r, ProgressBars&
       r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt;
   q.maps_scenario = load_scenario(config);
   q.control_scenario = config ? q.maps_scenario : load_scenario(std::nullopt, "table5");
-  q.quiet = r.count("quiet") > 0;
-  if (r.count("baseline")) {
-    q.baseline_name = r["baseline"].as<std::string>();
-    q.baseline = atlas::read_report_metrics(q.baseline_name, "--baseline");
-  }
   q.date = report_time();
-  if (!q.quiet) q.progress = bars.callback();
+  q.commit = run_commit();
+  q.cache = stores.cache.get();
+  q.history = stores.history.get();
+  if (r.count("baseline")) set_baseline(q, r["baseline"].as<std::string>(), q.history);
   return q;
 }
 
@@ -61,23 +118,38 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options = report_options();
   const auto r = parse_options(options, "cmgatlas report", args);
   if (r.count("help")) return out << options.help(), 0;
-  ProgressBars bars(false);
-  const atlas::ReportRequest q = report_request(r, bars);
+  const bool quiet = r.count("quiet") > 0;
+  const Stores stores = open_stores(r);
+  atlas::ReportRequest q = report_request(r, stores);
+  StageProgress progress(quiet);
+  q.events = progress.callback();
   // Everything is written to a temporary folder and swapped into place only when complete.
   atlas::ReportFolder folder = with_flag("--out", [&] { return atlas::ReportFolder(r["out"].as<std::string>()); });
   const atlas::ReportOutcome o = atlas::build_report(q, folder.dir());
-  bars.finish();
+  progress.finish();
   folder.commit();
   const std::string index = (folder.final_dir() / "index.html").string();
-  out << "wrote " << index << " (" << o.failures.size() << " failures) in " << fixed_text(o.total_wall_time_s, 1)
-      << " s\n";
+  // Exit codes: 3 a stage failed, 1 a number moved beyond its tolerance, 0 otherwise (2, bad input, comes from main).
+  const int status = o.failed_stages > 0 ? 3 : !o.regressions.empty() ? 1 : 0;
+  const std::string summary =
+      std::string(status == 3 ? "failed" : status == 1 ? "regression" : "ok") + ": " + index + ", " +
+      std::to_string(o.stages) + " stages (" + std::to_string(o.cache_hits) + " cached, " +
+      std::to_string(o.failed_stages) + " failed), " + std::to_string(o.failures.size()) + " failures, " +
+      std::to_string(o.regressions.size()) + " regressions, " + fixed_text(o.total_wall_time_s, 1) + " s" +
+      (o.history_run ? ", history run " + std::to_string(o.history_run) : "") +
+      (o.cache_notes.empty() ? "" : ", " + std::to_string(o.cache_notes.size()) + " corrupt cache entries recomputed");
+  if (quiet) {
+    out << summary << "\n";
+    return status;
+  }
+  for (const std::string& c : o.cache_notes) out << "cache: " << c << "\n";
   for (const std::string& f : o.failures) out << "failed: " << f << "\n";
   for (const std::string& g : o.regressions) out << "regression: " << g << "\n";
-  // Exit codes: 3 a stage failed, 1 a number moved beyond its tolerance, 0 otherwise (2, bad input, comes from main).
-  if (o.failed_stages > 0)
+  out << summary << "\n";
+  if (status == 3)
     return failure_status(
         "report: " + std::to_string(o.failed_stages) + " stages failed (listed above and in " + index + ")", 3);
-  if (!o.regressions.empty())
+  if (status == 1)
     return failure_status("report: " + std::to_string(o.regressions.size()) + " numbers moved beyond their tolerance");
   return 0;
 }

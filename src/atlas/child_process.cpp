@@ -20,7 +20,7 @@ void write_all_or_exit(int fd, const std::string& s) {
   }
 }
 
-std::string read_all(int fd) {
+std::string read_all(int fd, const std::function<void(const std::string&)>& on_data) {
   std::string s;
   char buf[65536];
   for (ssize_t n; (n = ::read(fd, buf, sizeof buf)) != 0;) {
@@ -29,6 +29,7 @@ std::string read_all(int fd) {
       break;
     }
     s.append(buf, static_cast<size_t>(n));
+    if (on_data) on_data(s);
   }
   return s;
 }

@@ -2,6 +2,7 @@
 
 #include <sys/types.h>
 
+#include <functional>
 #include <string>
 
 namespace cmgatlas::atlas {
@@ -14,8 +15,9 @@ void die_with_parent();
 /// In a forked child: writes all of `s` to `fd`, or ends the child with status 120 when the pipe is gone.
 void write_all_or_exit(int fd, const std::string& s);
 
-/// Everything readable from `fd` until end of file (retrying after signals).
-std::string read_all(int fd);
+/// Everything readable from `fd` until end of file (retrying after signals); `on_data`, when given, sees what has
+/// arrived so far after every read.
+std::string read_all(int fd, const std::function<void(const std::string&)>& on_data = {});
 
 /// waitpid(pid) retried after signals; the raw wait status.
 int wait_for(pid_t pid);

@@ -8,6 +8,10 @@
 
 namespace cmgatlas::atlas {
 
+bool beyond_tolerance(const Metric& m, double reference) {
+  return std::abs(m.value - reference) > (m.relative ? m.tolerance * std::abs(reference) : m.tolerance);
+}
+
 nlohmann::json report_metrics_json(const std::string& preset, const std::map<std::string, Metric>& metrics) {
   nlohmann::json j = {{"preset", preset}, {"metrics", nlohmann::json::object()}};
   for (const auto& [name, m] : metrics)

@@ -17,6 +17,9 @@ struct Metric {
   bool relative = false;
 };
 
+/// Whether `m` moved beyond its tolerance from `reference` (relative: the tolerance times |reference|).
+bool beyond_tolerance(const Metric& m, double reference);
+
 /// The document: {"preset": PRESET, "metrics": {NAME: {"value", "tolerance", "relative"}}}.
 nlohmann::json report_metrics_json(const std::string& preset, const std::map<std::string, Metric>& metrics);
 

@@ -4,6 +4,8 @@
 #include <iomanip>
 #include <sstream>
 
+#include "atlas/build_info.h"
+#include "atlas/report_history.h"
 #include "atlas/report_text.h"
 #include "cmgatlas/version.h"
 #include "io/base64.h"
@@ -11,9 +13,6 @@
 
 #ifndef CMGATLAS_SOURCE_DIR
 #define CMGATLAS_SOURCE_DIR "."
-#endif
-#ifndef CMGATLAS_GIT_COMMIT
-#define CMGATLAS_GIT_COMMIT "unknown"
 #endif
 #ifndef CMGATLAS_LIBRARY_VERSIONS
 #define CMGATLAS_LIBRARY_VERSIONS "unknown"
@@ -188,13 +187,14 @@ std::string date_text(std::time_t t) {
 
 void add_metadata(const ReportRequest& q, const ReportRuns& runs, const StageRunner& runner, ReportModel& model) {
   model.metadata = {{"cmgatlas version", kVersion},
-                    {"git commit", CMGATLAS_GIT_COMMIT},
+                    {"git commit", q.commit.empty() ? build_git_commit() : q.commit},
                     {"date", date_text(q.date)},
                     {"preset", q.preset.name},
                     {"libraries", CMGATLAS_LIBRARY_VERSIONS},
                     {"GL_RENDERER", runs.gl_renderer},
                     {"CPU", cpu_model()},
                     {"wall times", "timings.js (Table 4, every stage, the total)"}};
+  // ok whether computed or read from the cache, so that both give the same page (timings.js tells them apart).
   for (const StageRecord& st : runner.records())
     model.metadata.push_back({"stage: " + st.name, st.ok ? "ok" : st.skipped ? "skipped" : "failed"});
   model.metadata.push_back({"maps scenario (resolved)", scenario_to_toml(q.maps_scenario)});
@@ -209,9 +209,63 @@ void write_tables(const ReportModel& model, const fs::path& dir) {
     }
 }
 
+// Which stage measured a timing metric ("table4.LABEL.*"): its value is this run's only when that stage computed.
+bool measured_now(const std::string& metric, const StageRunner& runner) {
+  const std::string label = metric.substr(7, metric.find('.', 7) - 7);
+  const std::string& stage = label == "free" ? kFreeStage : label == "initial" ? kInitialStage : kApproxStage;
+  for (const StageRecord& r : runner.records())
+    if (r.name == stage) return r.cache != CacheUse::kHit;
+  return false;
+}
+
+// Records the run in the history and returns the runs the History section shows (oldest first, this one last).
+std::vector<HistoryRun> record_run(const ReportRequest& q, const StageRunner& runner, const ReportNumbers& numbers,
+                                   const ReportModel& model, ReportOutcome& outcome) {
+  HistoryRun run;
+  run.commit = q.commit.empty() ? build_git_commit() : q.commit;
+  run.version = kVersion;
+  run.date = std::time(nullptr);
+  run.preset = q.preset.name;
+  run.scenario_hash = report_scenario_hash(q);
+  run.total_wall_time_s = outcome.total_wall_time_s;
+  run.failed_stages = runner.failed_count();
+  run.failures = static_cast<int>(model.failures.size());
+  run.regressions = static_cast<int>(outcome.regressions.size());
+  run.metrics = numbers.metrics;
+  for (const auto& [k, m] : parse_report_metrics(numbers.timings.dump(), "timings")) {
+    run.metrics[k] = m;
+    run.measured[k] = measured_now(k, runner);
+  }
+  for (const StageRecord& r : runner.records()) {
+    run.stages.push_back({r.name, r.status(), r.wall_time_s, r.computed_wall_time_s});
+    run.cache_hits += r.cache == CacheUse::kHit;
+  }
+  outcome.history_run = q.history->record(run);
+  return q.history->recent(kHistoryRuns, run.preset, run.scenario_hash);
+}
+
+// The History section's static line and, with a history, history.js and its figures (drawn in a child process).
+void add_history(const ReportRequest& q, StageRunner& runner, const ReportNumbers& numbers, const fs::path& dir,
+                 ReportModel& model, ReportOutcome& outcome) {
+  if (!q.history) {
+    model.history_note = "No run history: this run was made with --no-history.";
+    return;
+  }
+  model.history_note = "Trends over the last runs of this preset and scenario, from the run history (" +
+                       q.history->file().filename().string() + "): history.js and history/, which change with "
+                       "every run.";
+  model.history_script = "history.js";
+  const std::vector<HistoryRun> runs = record_run(q, runner, numbers, model, outcome);
+  const HistoryView view = history_view(runs, dir);
+  runner.run_batch(view.figures);
+  for (const StageRecord& r : runner.records())
+    if (r.name.rfind("plot: history", 0) == 0 && !r.ok) model.failures.push_back("stage " + r.name + ": " + r.message);
+  write_file_atomically((dir / "history.js").string(), history_js(view.document));
+}
+
 }  // namespace
 
-void write_report_files(const ReportRequest& q, const ReportRuns& runs, const StageRunner& runner, const fs::path& dir,
+void write_report_files(const ReportRequest& q, const ReportRuns& runs, StageRunner& runner, const fs::path& dir,
                         ReportOutcome& outcome) {
   ReportModel model;
   model.title = "cmgatlas: time-optimal maneuvers of a roof-array CMG spacecraft (preset " + q.preset.name + ")";
@@ -229,6 +283,7 @@ void write_report_files(const ReportRequest& q, const ReportRuns& runs, const St
   model.sections.push_back(control_section(runs));
   model.timings_script = "timings.js";
   add_metadata(q, runs, runner, model);
+  add_history(q, runner, numbers, dir, model, outcome);
   write_tables(model, dir);
   write_file_atomically((dir / "index.html").string(), reports::report_html(model));
   write_file_atomically((dir / "report.json").string(),

@@ -44,9 +44,9 @@ struct FigureContext {
 /// The report's figures as jobs of one batch, each with the stages it needs.
 std::vector<BatchJob> figure_jobs(const FigureContext& context);
 
-/// The report model from the runs, written as index.html, tables/*.csv and *.tex, report.json and timings.js; the
-/// outcome's failures and regressions filled in.
-void write_report_files(const ReportRequest& request, const ReportRuns& runs, const StageRunner& runner,
+/// The report model from the runs, written as index.html, tables/*.csv and *.tex, report.json and timings.js; with a
+/// history, the run recorded and history.js and history/ written; the outcome's failures and regressions filled in.
+void write_report_files(const ReportRequest& request, const ReportRuns& runs, StageRunner& runner,
                         const std::filesystem::path& dir, ReportOutcome& outcome);
 
 }  // namespace cmgatlas::atlas

@@ -6,28 +6,54 @@
 #include "atlas/maps.h"
 #include "atlas/meshes.h"
 #include "atlas/report_model_builder.h"
+#include "atlas/result_codec.h"
 #include "atlas/simulation.h"
 #include "atlas/stage_runner.h"
 #include "errors/input_error.h"
 #include "io/base64.h"
+#include "io/sha256.h"
 
 namespace cmgatlas::atlas {
 namespace {
 
 namespace fs = std::filesystem;
 
-// The maps, in this process (the optimal solves in worker processes); each is written once and kept in memory.
-void run_maps(const ReportRequest& q, StageRunner& runner, const fs::path& dir, ReportRuns& runs) {
+nlohmann::json map_inputs(const MapRequest& m) {
+  nlohmann::json j = {{"spacecraft", to_key_json(m.spacecraft)},
+                      {"grid", m.grid},
+                      {"angles_deg", m.angles_deg},
+                      {"mode", to_string(m.mode)},
+                      {"attitude", m.with_attitude}};
+  if (m.optimal) j["optimal"] = to_key_json(*m.optimal);
+  return j;
+}
+
+// A map stage: computed (or read from the cache), written once, kept in memory.
+std::optional<MapRun> map_stage(StageRunner& runner, const std::string& name, const MapRequest& request,
+                                const std::string& folder, bool optimal) {
+  ComputeStage<MapRun> s;
+  s.name = name;
+  s.compute = [&] { return compute_map(request); };
+  s.failure = map_failure;
+  s.emit = [&](const MapRun& r) {
+    write_map_folder(r, runner.dir() / folder, Times::kWithout);
+    return std::vector<std::string>{folder};
+  };
+  s.inputs = map_inputs(request);
+  s.encode = [](const MapRun& r) { return encode_result(r); };
+  s.decode = [](std::string_view b) { return decode_map_run(b); };
+  s.body_takes_fault = optimal;
+  return runner.compute(s);
+}
+
+// The maps, in this process (the optimal solves in worker processes).
+void run_maps(const ReportRequest& q, StageRunner& runner, ReportRuns& runs) {
   MapRequest base = map_request(q.maps_scenario);
   base.with_attitude = false;
-  base.progress = q.progress;
   MapRequest approx = base;
   approx.grid = q.preset.approx_grid;
-  runs.approx = runner.compute<MapRun>(kApproxStage, {}, [&] {
-    MapRun r = compute_map(approx);
-    write_map_folder(r, dir / "data/map_approx", Times::kWithout);
-    return r;
-  });
+  approx.progress = runner.work_progress(kApproxStage);
+  runs.approx = map_stage(runner, kApproxStage, approx, "data/map_approx", false);
   for (const FinalGimbals fg : {FinalGimbals::kFree, FinalGimbals::kInitial}) {
     const bool free = fg == FinalGimbals::kFree;
     const std::string name = free ? kFreeStage : kInitialStage;
@@ -39,68 +65,91 @@ void run_maps(const ReportRequest& q, StageRunner& runner, const fs::path& dir, 
     o.optimal->segments = q.preset.nodes;
     o.jobs = q.jobs;
     o.inject_worker_fault = StageRunner::fault_injected(name);
-    std::optional<MapRun>& slot = free ? runs.free : runs.initial;
-    slot = runner.compute<MapRun>(
-        name, {},
-        [&] {
-          MapRun r = compute_map(o);
-          write_map_folder(r, dir / (free ? "data/map_optimal_free" : "data/map_optimal_initial"), Times::kWithout);
-          return r;
-        },
-        map_failure, true);
+    o.progress = runner.work_progress(name);
+    (free ? runs.free : runs.initial) =
+        map_stage(runner, name, o, free ? "data/map_optimal_free" : "data/map_optimal_initial", true);
   }
   if (runs.approx) runs.approx_slices = timemap_slices(*runs.approx);
   if (runs.free) runs.free_slices = timemap_slices(*runs.free);
   if (runs.initial) runs.initial_slices = timemap_slices(*runs.initial);
 }
 
-void run_meshes(const ReportRequest& q, StageRunner& runner, const fs::path& dir, const ReportRuns& runs) {
+void run_meshes(const ReportRequest& q, StageRunner& runner, const ReportRuns& runs) {
   MeshSetRequest m;
   m.hw_Nms = q.maps_scenario.spacecraft.hw_Nms;
   m.level = q.preset.mesh_level;
   m.timemaps = runs.free_slices;
-  runner.run(kMeshStage,
-             [&](std::ostream&) {
-               const MeshSet set = write_mesh_set(m, dir / "meshes");
-               write_file_atomically((dir / "meshes/meshes.json").string(),
-                                     mesh_set_json(set, m.level, Times::kWithout).dump(2) + "\n");
-               if (!set.all_read_back)
-                 throw std::runtime_error("a file does not read back as written: " + set.first_bad);
-               return 0;
-             },
-             {kFreeStage});
+  const fs::path dir = runner.dir();
+  FileStage s;
+  s.name = kMeshStage;
+  s.needs = {kFreeStage};
+  s.body = [m, dir](std::ostream&) {
+    const MeshSet set = write_mesh_set(m, dir / "meshes");
+    write_file_atomically((dir / "meshes/meshes.json").string(),
+                          mesh_set_json(set, m.level, Times::kWithout).dump(2) + "\n");
+    if (!set.all_read_back) throw std::runtime_error("a file does not read back as written: " + set.first_bad);
+    return 0;
+  };
+  s.outputs = {"meshes"};
+  s.inputs = {{"hw_Nms", m.hw_Nms}, {"level", m.level}};
+  runner.run(s);
 }
 
-void run_control(const ReportRequest& q, StageRunner& runner, const fs::path& dir, ReportRuns& runs) {
-  runs.modification = runner.compute<ModificationRun>(
-      kModifyStage, {},
-      [&] {
-        ModificationRun m = run_modification(q.control_scenario);
-        write_modification_folder(m, dir / "data/modify", Times::kWithout);
-        return m;
-      },
-      modification_failure);
-  runs.simulation = runner.compute<SimulationRun>(
-      kSimulateStage, {kModifyStage},
-      [&] {
-        SimulationRun s = run_simulation(q.control_scenario, &*runs.modification);
-        write_simulation_folder(s, dir / "data/simulate");
-        return s;
-      },
-      simulation_failure);
+nlohmann::json control_inputs(const Scenario& c) {
+  return {{"spacecraft", to_key_json(c.spacecraft)},
+          {"maneuver", to_key_json(c.maneuver)},
+          {"control", to_key_json(c.control)},
+          {"nodes", kModificationNodes}};
 }
 
-// Every figure in one child process with one GL context (created by the first 3-D figure).
-void run_figures(const ReportRequest& q, StageRunner& runner, const fs::path& dir, ReportRuns& runs) {
-  auto renderer = std::make_shared<std::unique_ptr<render::FigureRenderer>>();
-  FigureContext ctx{q, runs, dir, [renderer]() -> render::FigureRenderer& {
-                      if (!*renderer) *renderer = std::make_unique<render::FigureRenderer>();
-                      return **renderer;
-                    }};
-  runner.run_batch(figure_jobs(ctx));
-  for (const StageRecord& r : runner.records())
-    if (r.name == kEnvelopeFigure && r.ok) runs.gl_renderer = r.output;
+void run_control(const ReportRequest& q, StageRunner& runner, ReportRuns& runs) {
+  const Scenario& c = q.control_scenario;
+  ComputeStage<ModificationRun> m;
+  m.name = kModifyStage;
+  m.compute = [&] { return run_modification(c); };
+  m.failure = modification_failure;
+  m.emit = [&](const ModificationRun& r) {
+    write_modification_folder(r, runner.dir() / "data/modify", Times::kWithout);
+    return std::vector<std::string>{"data/modify"};
+  };
+  m.inputs = control_inputs(c);
+  m.inputs.erase("control");  // the modification does not read [control]
+  m.encode = [](const ModificationRun& r) { return encode_result(r); };
+  m.decode = [&](std::string_view b) { return decode_modification_run(b, c); };
+  runs.modification = runner.compute(m);
+  ComputeStage<SimulationRun> s;
+  s.name = kSimulateStage;
+  s.needs = {kModifyStage};
+  s.compute = [&] { return run_simulation(c, &*runs.modification); };
+  s.failure = simulation_failure;
+  s.emit = [&](const SimulationRun& r) {
+    write_simulation_folder(r, runner.dir() / "data/simulate");
+    return std::vector<std::string>{"data/simulate"};
+  };
+  s.inputs = control_inputs(c);
+  s.encode = [](const SimulationRun& r) { return encode_result(r); };
+  s.decode = [&](std::string_view b) { return decode_simulation_run(b, c); };
+  runs.simulation = runner.compute(s);
 }
+
+// The expected wall time of each stage: what it took in the last run of the same preset and scenario.
+std::map<std::string, double> expected_times(const ReportRequest& q) {
+  std::map<std::string, double> out;
+  if (!q.history) return out;
+  const std::vector<HistoryRun> last = q.history->recent(1, q.preset.name, report_scenario_hash(q));
+  if (!last.empty())
+    for (const HistoryStage& s : last.back().stages) out[s.name] = s.wall_time_s;
+  return out;
+}
+
+}  // namespace
+
+std::string report_scenario_hash(const ReportRequest& q) {
+  return io::sha256_hex("preset " + q.preset.name + "\nmaps\n" + scenario_to_toml(q.maps_scenario) + "control\n" +
+                        scenario_to_toml(q.control_scenario));
+}
+
+namespace {
 
 }  // namespace
 
@@ -114,16 +163,35 @@ ReportPreset report_preset(const std::string& name) {
 ReportOutcome build_report(const ReportRequest& q, const fs::path& dir) {
   const auto t0 = std::chrono::steady_clock::now();
   for (const char* sub : {"data", "figures", "meshes", "tables"}) fs::create_directories(dir / sub);
-  StageRunner runner(q.quiet);
   ReportRuns runs;
-  run_maps(q, runner, dir, runs);
-  run_meshes(q, runner, dir, runs);
-  run_control(q, runner, dir, runs);
-  run_figures(q, runner, dir, runs);
+  // Every figure in one child process with one GL context (created by the first 3-D figure that is not cached).
+  auto renderer = std::make_shared<std::unique_ptr<render::FigureRenderer>>();
+  const FigureContext ctx{q, runs, dir, [renderer]() -> render::FigureRenderer& {
+                            if (!*renderer) *renderer = std::make_unique<render::FigureRenderer>();
+                            return **renderer;
+                          }};
+  const std::vector<BatchJob> figures = figure_jobs(ctx);
+  RunnerOptions options;
+  options.dir = dir;
+  options.cache = q.cache;
+  options.events = q.events;
+  options.plan = {kApproxStage, kFreeStage, kInitialStage, kMeshStage, kModifyStage, kSimulateStage};
+  for (const BatchJob& j : figures) options.plan.push_back(j.name);
+  options.expected_s = expected_times(q);
+  StageRunner runner(options);
+  run_maps(q, runner, runs);
+  run_meshes(q, runner, runs);
+  run_control(q, runner, runs);
+  runner.run_batch(figures);
+  for (const StageRecord& r : runner.records())
+    if (r.name == kEnvelopeFigure && r.ok) runs.gl_renderer = r.output;
   ReportOutcome outcome;
   outcome.total_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_report_files(q, runs, runner, dir, outcome);
   outcome.failed_stages = runner.failed_count();
+  outcome.stages = static_cast<int>(runner.records().size());
+  for (const StageRecord& r : runner.records()) outcome.cache_hits += r.cache == CacheUse::kHit;
+  outcome.cache_notes = runner.cache_notes();
   return outcome;
 }
 

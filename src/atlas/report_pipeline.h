@@ -8,7 +8,10 @@
 #include <vector>
 
 #include "atlas/figures.h"
+#include "atlas/history.h"
 #include "atlas/report_metrics.h"
+#include "atlas/stage_cache.h"
+#include "atlas/stage_runner.h"
 #include "config/scenario.h"
 
 namespace cmgatlas::atlas {
@@ -32,24 +35,33 @@ struct ReportRequest {
   /// paper's Table 2 and Table 5.
   Scenario maps_scenario, control_scenario;
   int jobs = 2;  ///< optimal worker processes
-  bool quiet = false;
   std::optional<std::map<std::string, Metric>> baseline;
-  std::string baseline_name;  ///< how the report names the baseline (the folder the user gave)
+  std::string baseline_name;  ///< how the report names the baseline (the folder, or the run of the history)
   std::time_t date = 0;       ///< the report's date (SOURCE_DATE_EPOCH when set)
-  ProgressFn progress;        ///< the long stages' progress
+  StageCache* cache = nullptr;      ///< the stage cache, or none
+  History* history = nullptr;       ///< where the run is recorded and the trends come from, or none
+  std::string commit;               ///< the commit the history records (the build's unless CMGATLAS_COMMIT is set)
+  StageEventFn events;              ///< progress of the whole run
 };
 
 /// How a report went.
 struct ReportOutcome {
   std::vector<std::string> failures;     ///< failed or skipped stages, failed solves, a missing script
   std::vector<std::string> regressions;  ///< numbers beyond their tolerance against the baseline
-  int failed_stages = 0;
+  std::vector<std::string> cache_notes;  ///< corrupt cache entries found (and recomputed)
+  int failed_stages = 0, stages = 0, cache_hits = 0;
   double total_wall_time_s = 0.0;
+  std::int64_t history_run = 0;  ///< the run's id in the history (0: none)
 };
+
+/// The hash of what a report ran: the preset and both scenarios (the history keeps trends per preset and scenario).
+std::string report_scenario_hash(const ReportRequest& request);
 
 /// Runs every stage into `dir` (the report folder being built): the maps, the meshes, the modification, the
 /// simulation, the figures, then index.html, the tables, report.json and timings.js. Every output but timings.js is
-/// the same bytes for the same request and date; paths in them are relative to `dir`.
+/// the same bytes for the same request and date, whether its stages came from the cache or not (timings.js, history.js
+/// and history/ are a record of the run); paths in them are relative to `dir`. With a history, the run is recorded
+/// there and the History section shows the last runs of the same preset and scenario.
 ReportOutcome build_report(const ReportRequest& request, const std::filesystem::path& dir);
 
 }  // namespace cmgatlas::atlas

@@ -106,10 +106,11 @@ ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, con
   nlohmann::json stages = nlohmann::json::array();
   for (const StageRecord& st : runner.records())
     stages.push_back({{"stage", st.name},
-                      {"status", st.ok        ? "ok"
-                                 : st.skipped ? "skipped"
-                                              : "failed"},
-                      {"wall_time_s", st.skipped ? nlohmann::json(nullptr) : nlohmann::json(st.wall_time_s)}});
+                      {"status", st.status()},
+                      {"cache", to_string(st.cache)},
+                      {"wall_time_s", st.skipped ? nlohmann::json(nullptr) : nlohmann::json(st.wall_time_s)},
+                      {"computed_wall_time_s",
+                       st.skipped ? nlohmann::json(nullptr) : nlohmann::json(st.computed_wall_time_s)}});
   n.timings["stages"] = stages;
   n.timings["table4"] = table4_json(q, n);
   return n;
@@ -203,8 +204,7 @@ ReportSection baseline_section(const ReportRequest& q, const ReportNumbers& n, s
       continue;
     }
     const Metric& m = it->second;
-    const double allowed = m.relative ? m.tolerance * std::abs(b.value) : m.tolerance;
-    if (std::abs(m.value - b.value) <= allowed) continue;
+    if (!beyond_tolerance(m, b.value)) continue;
     regressions.push_back(k + " = " + shortest(m.value) + ", baseline " + shortest(b.value) + " (tolerance " +
                           shortest(m.tolerance) + (m.relative ? " relative)" : ")"));
     moved.rows.push_back({k, shortest(m.value), shortest(b.value), shortest(m.tolerance) + (m.relative ? " rel" : "")});

@@ -12,10 +12,16 @@
 #include <cstring>
 #include <sstream>
 
+#include "atlas/build_info.h"
+#include "cmgatlas/version.h"
 #include "errors/input_error.h"
+#include "io/sha256.h"
+#include "io/text_file.h"
 
 namespace cmgatlas::atlas {
 namespace {
+
+namespace fs = std::filesystem;
 
 // The child: runs the body and sends "STATUS\nMESSAGE_LENGTH\nMESSAGE" then the captured output.
 void run_child(int fd, const std::string& name, const std::function<int(std::ostream&)>& body) {
@@ -45,8 +51,10 @@ std::string crash_message(int wait_status) {
   return "";
 }
 
-// A forked child running `body` with its write end `fd`; returns what it wrote and its wait status.
-std::pair<std::string, int> in_child(const std::function<void(int fd)>& body) {
+// A forked child running `body` with its write end `fd`; returns what it wrote and its wait status. `on_data` sees
+// what has arrived so far after every read.
+std::pair<std::string, int> in_child(const std::function<void(int fd)>& body,
+                                     const std::function<void(const std::string&)>& on_data = {}) {
   int p[2];
   if (pipe(p) != 0) throw std::runtime_error("pipe failed: " + std::string(std::strerror(errno)));
   std::fflush(stderr);
@@ -65,7 +73,7 @@ std::pair<std::string, int> in_child(const std::function<void(int fd)>& body) {
     _exit(0);
   }
   ::close(p[1]);
-  std::string data = read_all(p[0]);
+  std::string data = read_all(p[0], on_data);
   ::close(p[0]);
   return {std::move(data), wait_for(pid)};
 }
@@ -81,9 +89,8 @@ std::string exception_text(const std::exception_ptr& e) {
 }
 
 // The batch child: for each job from `first`, "INDEX WALL MESSAGE_LENGTH OUTPUT_LENGTH\nMESSAGE OUTPUT".
-void run_batch_child(int fd, const std::vector<const BatchJob*>& jobs, size_t first, bool quiet) {
+void run_batch_child(int fd, const std::vector<const BatchJob*>& jobs, size_t first) {
   for (size_t i = first; i < jobs.size(); ++i) {
-    if (!quiet) std::fprintf(stderr, "report: %s ...\n", jobs[i]->name.c_str());
     if (StageRunner::fault_injected(jobs[i]->name)) raise(SIGSEGV);
     const auto t0 = std::chrono::steady_clock::now();
     std::string message, output;
@@ -117,7 +124,38 @@ void interpret(const std::string& data, int wait_status, StageRecord& rec, std::
   if (!rec.ok) rec.message = message.empty() ? "finished with status " + std::to_string(status) : message;
 }
 
+// The key text's hash: everything a stage's result depends on.
+std::string key_of(const std::string& name, const nlohmann::json& inputs, const std::string& needs) {
+  return io::sha256_hex(std::string("cmgatlas stage cache 1\nsource ") + build_source_hash() + "\nversion " +
+                        kVersion + "\nstage " + name + "\ninputs " + inputs.dump() + "\nneeds " + needs + "\n");
+}
+
+constexpr const char* kResultFile = "result.bin";
+
 }  // namespace
+
+const char* to_string(CacheUse use) {
+  switch (use) {
+    case CacheUse::kNone:
+      return "none";
+    case CacheUse::kMiss:
+      return "miss";
+    case CacheUse::kHit:
+      return "hit";
+    case CacheUse::kRefreshed:
+      return "refreshed";
+  }
+  return "none";
+}
+
+std::string StageRecord::status() const {
+  if (skipped) return "skipped";
+  if (!ok) return "failed";
+  return cache == CacheUse::kHit ? "cached" : "ok";
+}
+
+StageRunner::StageRunner(RunnerOptions options)
+    : options_(std::move(options)), run_start_(std::chrono::steady_clock::now()) {}
 
 bool StageRunner::has_failed(const std::string& name) const {
   for (const StageRecord& r : records_)
@@ -125,70 +163,263 @@ bool StageRunner::has_failed(const std::string& name) const {
   return false;
 }
 
-bool StageRunner::run(const std::string& name, const std::function<int(std::ostream&)>& body,
-                      const std::vector<std::string>& needs, std::string* captured) {
-  StageRecord rec = StageRecord::named(name);
-  if (!start(rec, needs)) return false;
-  announce(name);
+std::string StageRunner::cache_key(const std::string& name, const std::vector<std::string>& needs,
+                                   const nlohmann::json& inputs) const {
+  if (!options_.cache || inputs.is_null() || fault_injected(name)) return "";
+  std::string need_text;
+  for (const std::string& n : needs) {
+    const StageRecord* found = nullptr;
+    for (const StageRecord& r : records_)
+      if (r.name == n) found = &r;
+    if (!found || found->content.empty()) return "";
+    need_text += n + "=" + found->content + ";";
+  }
+  return key_of(name, inputs, need_text);
+}
+
+void StageRunner::refresh(StageRecord& rec, const std::string& key, const std::string& why) {
+  options_.cache->discard(key);
+  rec.cache = CacheUse::kRefreshed;
+  rec.cache_note = "cache entry " + key.substr(0, 12) + " is corrupt (" + why + "); recomputed";
+}
+
+std::optional<std::string> StageRunner::cached_result(StageRecord& rec, const std::string& key) {
+  if (key.empty()) return std::nullopt;
+  rec.cache = CacheUse::kMiss;
+  std::string problem;
+  const std::optional<CacheEntry> e = options_.cache->find(key, &problem);
+  if (!problem.empty()) rec.cache = CacheUse::kRefreshed, rec.cache_note = problem;
+  if (!e) return std::nullopt;
+  const std::optional<std::string> bytes = io::read_text_file((e->dir / kResultFile).string());
+  if (!bytes) {
+    refresh(rec, key, std::string(kResultFile) + " cannot be read");
+    return std::nullopt;
+  }
+  rec.cache = CacheUse::kHit;
+  rec.computed_wall_time_s = e->wall_time_s;
+  rec.output = e->output;
+  return bytes;
+}
+
+void StageRunner::store_result(StageRecord& rec, const std::string& key, const std::string& bytes,
+                               std::chrono::steady_clock::time_point t0) {
+  rec.computed_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (key.empty()) return;
+  const fs::path staging = options_.cache->dir() / "tmp" / ("result." + key.substr(0, 12) + "." +
+                                                            std::to_string(::getpid()));
+  fs::create_directories(staging);
+  write_file_atomically((staging / kResultFile).string(), bytes);
+  CacheEntry e;
+  e.key = key, e.stage = rec.name, e.commit = build_git_commit(), e.created = std::time(nullptr);
+  e.wall_time_s = rec.computed_wall_time_s, e.content = rec.content;
+  try {
+    options_.cache->store(e, staging, {kResultFile});
+  } catch (const std::exception& x) {  // a full disk: the run goes on without this entry
+    rec.cache_note = "not stored in the cache: " + std::string(x.what());
+  }
+  std::error_code ec;
+  fs::remove_all(staging, ec);
+}
+
+bool StageRunner::restore_files(StageRecord& rec, const std::string& key) {
+  if (key.empty()) return false;
+  rec.cache = CacheUse::kMiss;
+  std::string problem;
+  const std::optional<CacheEntry> e = options_.cache->find(key, &problem);
+  if (!problem.empty()) rec.cache = CacheUse::kRefreshed, rec.cache_note = problem;
+  if (!e) return false;
+  std::vector<std::string> files;
+  try {
+    for (const CachedFile& f : e->files) {
+      const fs::path to = options_.dir / f.path;
+      fs::create_directories(to.parent_path());
+      fs::copy_file(e->dir / f.path, to, fs::copy_options::overwrite_existing);
+      files.push_back(f.path);
+    }
+  } catch (const std::exception& x) {
+    refresh(rec, key, x.what());
+    return false;
+  }
+  rec.cache = CacheUse::kHit;
+  rec.ok = true;
+  rec.computed_wall_time_s = e->wall_time_s;
+  rec.output = e->output;
+  rec.content = e->content;
+  return true;
+}
+
+void StageRunner::store_files(StageRecord& rec, const std::string& key, const std::vector<std::string>& outputs) {
+  std::vector<std::string> files;
+  rec.content = content_hash(options_.dir, outputs, &files);
+  rec.computed_wall_time_s = rec.wall_time_s;
+  if (key.empty() || !rec.ok) return;
+  CacheEntry e;
+  e.key = key, e.stage = rec.name, e.commit = build_git_commit(), e.created = std::time(nullptr);
+  e.wall_time_s = rec.wall_time_s, e.output = rec.output, e.content = rec.content;
+  try {
+    options_.cache->store(e, options_.dir, files);
+  } catch (const std::exception& x) {
+    rec.cache_note = "not stored in the cache: " + std::string(x.what());
+  }
+}
+
+bool StageRunner::run(const FileStage& s, std::string* captured) {
+  StageRecord rec = StageRecord::named(s.name);
+  if (!start(rec, s.needs)) return false;
   const auto t0 = std::chrono::steady_clock::now();
-  const auto [data, wait_status] = in_child([&](int fd) { run_child(fd, name, body); });
-  interpret(data, wait_status, rec, captured);
+  const std::string key = cache_key(s.name, s.needs, s.inputs);
+  if (!restore_files(rec, key)) {
+    const auto [data, wait_status] = in_child([&](int fd) { run_child(fd, s.name, s.body); });
+    interpret(data, wait_status, rec, captured);
+    rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    store_files(rec, key, s.outputs);
+  }
   finish(rec, t0);
   return rec.ok;
 }
 
-void StageRunner::announce(const std::string& name) const {
-  if (!quiet_) std::fprintf(stderr, "report: %s ...\n", name.c_str());
-}
-
-bool StageRunner::start(StageRecord& rec, const std::vector<std::string>& needs) {
+bool StageRunner::start(StageRecord& rec, const std::vector<std::string>& needs, bool announce) {
   for (const std::string& n : needs)
     if (has_failed(n)) {
       rec.skipped = true;
       rec.message = "skipped: it needs stage \"" + n + "\", which failed";
       records_.push_back(rec);
+      emit(StageEvent::Kind::kEnd, rec.name, &records_.back());
       return false;
     }
+  current_ = rec.name;
+  current_start_ = std::chrono::steady_clock::now();
+  if (announce) emit(StageEvent::Kind::kStart, rec.name, nullptr);
   return true;
 }
 
 void StageRunner::finish(StageRecord& rec, std::chrono::steady_clock::time_point t0) {
   rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!rec.ok && !quiet_) std::fprintf(stderr, "report: %s failed: %s\n", rec.name.c_str(), rec.message.c_str());
+  if (rec.cache != CacheUse::kHit && rec.computed_wall_time_s == 0.0) rec.computed_wall_time_s = rec.wall_time_s;
   records_.push_back(rec);
+  current_.clear();
+  emit(StageEvent::Kind::kEnd, rec.name, &records_.back());
+}
+
+ProgressFn StageRunner::work_progress(const std::string& name) {
+  return [this, name](const std::string&, size_t done, size_t total) {
+    emit(StageEvent::Kind::kWork, name, nullptr, done, total);
+  };
+}
+
+void StageRunner::emit(StageEvent::Kind kind, const std::string& stage, const StageRecord* rec, size_t done,
+                       size_t total) {
+  if (!options_.events) return;
+  std::lock_guard<std::mutex> lock(event_mutex_);
+  const auto now = std::chrono::steady_clock::now();
+  StageEvent ev;
+  ev.kind = kind, ev.stage = stage, ev.record = rec, ev.done = done, ev.total = total;
+  ev.elapsed_s = std::chrono::duration<double>(now - run_start_).count();
+  const std::vector<std::string>& plan = options_.plan;
+  size_t at = plan.size();
+  for (size_t i = 0; i < plan.size(); ++i)
+    if (plan[i] == stage) at = i;
+  ev.count = std::max(plan.size(), records_.size());
+  ev.index = at < plan.size() ? at + 1 : records_.size() + (kind == StageEvent::Kind::kEnd ? 0 : 1);
+  // The estimate: what is left of this stage (from its own progress, else from the earlier run), then the stages
+  // after it as long as the earlier run took them.
+  double left = 0.0;
+  bool known = true, any = false;
+  if (kind != StageEvent::Kind::kEnd) {
+    const double in_stage = std::chrono::duration<double>(now - current_start_).count();
+    const auto expected = options_.expected_s.find(stage);
+    if (kind == StageEvent::Kind::kWork && done > 0 && total >= done && in_stage > 1.0) {
+      left += in_stage * static_cast<double>(total - done) / static_cast<double>(done), any = true;
+    } else if (expected != options_.expected_s.end()) {
+      left += std::max(0.0, expected->second - in_stage), any = true;
+    } else {
+      known = false;
+    }
+  }
+  for (size_t i = at < plan.size() ? at + 1 : plan.size(); i < plan.size(); ++i) {
+    const auto expected = options_.expected_s.find(plan[i]);
+    if (expected == options_.expected_s.end())
+      known = false;
+    else
+      left += expected->second, any = true;
+  }
+  if (any || (known && at < plan.size())) ev.remaining_s = left;
+  ev.remaining_is_lower_bound = !known;
+  options_.events(ev);
 }
 
 void StageRunner::run_batch(const std::vector<BatchJob>& jobs) {
-  std::vector<const BatchJob*> runnable;
+  std::vector<const BatchJob*> misses;
+  std::vector<std::string> keys;
   for (const BatchJob& j : jobs) {
     StageRecord rec = StageRecord::named(j.name);
-    if (start(rec, j.needs)) runnable.push_back(&j);
-  }
-  for (size_t next = 0; next < runnable.size();) {
-    const auto [data, wait_status] = in_child([&, next](int fd) { run_batch_child(fd, runnable, next, quiet_); });
-    std::istringstream in(data);
-    size_t index = 0, length = 0, out_length = 0;
-    double wall = 0.0;
-    while (in >> index >> wall >> length >> out_length && in.get() == '\n' && index == next) {
-      StageRecord rec = StageRecord::named(runnable[index]->name);
-      rec.message.resize(length);
-      in.read(rec.message.data(), static_cast<std::streamsize>(length));
-      rec.output.resize(out_length);
-      in.read(rec.output.data(), static_cast<std::streamsize>(out_length));
-      rec.ok = rec.message.empty();
-      rec.wall_time_s = wall;
-      if (!rec.ok && !quiet_) std::fprintf(stderr, "report: %s failed: %s\n", rec.name.c_str(), rec.message.c_str());
-      records_.push_back(rec);
-      ++next;
+    if (!start(rec, j.needs, false)) continue;
+    const std::string key = cache_key(j.name, j.needs, j.inputs);
+    const auto t0 = std::chrono::steady_clock::now();
+    if (restore_files(rec, key)) {
+      finish(rec, t0);
+      continue;
     }
-    if (next < runnable.size()) {  // the child died in job `next`: it fails, a new child takes the rest
-      StageRecord rec = StageRecord::named(runnable[next]->name);
+    // Not in the cache: run with the others below, announced when its child begins it.
+    misses.push_back(&j);
+    keys.push_back(key);
+    pending_.push_back(rec);
+    current_.clear();
+  }
+  run_batch_misses(misses, keys);
+}
+
+void StageRunner::run_batch_misses(const std::vector<const BatchJob*>& jobs, const std::vector<std::string>& keys) {
+  size_t next = 0;
+  auto take = [&](StageRecord rec) {
+    rec.cache = pending_[next].cache, rec.cache_note = pending_[next].cache_note;
+    store_files(rec, keys[next], jobs[next]->outputs);
+    records_.push_back(rec);
+    current_.clear();
+    emit(StageEvent::Kind::kEnd, rec.name, &records_.back());
+    ++next;
+    if (next < jobs.size()) {
+      current_ = jobs[next]->name;
+      current_start_ = std::chrono::steady_clock::now();
+      emit(StageEvent::Kind::kStart, current_, nullptr);
+    }
+  };
+  while (next < jobs.size()) {
+    current_ = jobs[next]->name;
+    current_start_ = std::chrono::steady_clock::now();
+    emit(StageEvent::Kind::kStart, current_, nullptr);
+    size_t parsed = 0;  // bytes of the child's data taken so far
+    // Each finished job as it arrives: "INDEX WALL MESSAGE_LENGTH OUTPUT_LENGTH\nMESSAGE OUTPUT".
+    auto parse = [&](const std::string& data) {
+      while (next < jobs.size()) {
+        const size_t nl = data.find('\n', parsed);
+        if (nl == std::string::npos) return;
+        std::istringstream head(data.substr(parsed, nl - parsed));
+        size_t index = 0, length = 0, out_length = 0;
+        double wall = 0.0;
+        if (!(head >> index >> wall >> length >> out_length) || index != next) return;
+        if (data.size() < nl + 1 + length + out_length) return;
+        StageRecord rec = StageRecord::named(jobs[index]->name);
+        rec.message = data.substr(nl + 1, length);
+        rec.output = data.substr(nl + 1 + length, out_length);
+        rec.ok = rec.message.empty();
+        rec.wall_time_s = wall;
+        parsed = nl + 1 + length + out_length;
+        take(rec);
+      }
+    };
+    const size_t first = next;
+    const auto [data, wait_status] =
+        in_child([&, first](int fd) { run_batch_child(fd, jobs, first); }, parse);
+    parse(data);
+    if (next < jobs.size()) {  // the child died in job `next`: it fails, a new child takes the rest
+      StageRecord rec = StageRecord::named(jobs[next]->name);
       rec.message = crash_message(wait_status);
       if (rec.message.empty()) rec.message = "the stage process sent no result";
-      finish(rec, std::chrono::steady_clock::now());
-      ++next;
+      take(rec);
     }
   }
+  pending_.clear();
 }
 
 bool StageRunner::fault_injected(const std::string& name) {
@@ -213,6 +444,13 @@ int StageRunner::failed_count() const {
   int n = 0;
   for (const StageRecord& r : records_) n += !r.ok;
   return n;
+}
+
+std::vector<std::string> StageRunner::cache_notes() const {
+  std::vector<std::string> out;
+  for (const StageRecord& r : records_)
+    if (!r.cache_note.empty()) out.push_back("stage " + r.name + ": " + r.cache_note);
+  return out;
 }
 
 }  // namespace cmgatlas::atlas

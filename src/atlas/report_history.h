@@ -1,0 +1,38 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "atlas/history.h"
+#include "atlas/stage_runner.h"
+
+namespace cmgatlas::atlas {
+
+/// The report's History section: the trends of the key metrics over the last runs of the same preset and scenario,
+/// the first run where each moved beyond its tolerance (with its commit), and a table of the last runs. It changes
+/// with every run, so it lives in history.js and history/ beside index.html (as the wall times live in timings.js).
+
+/// How many runs the trends show.
+inline constexpr size_t kHistoryRuns = 30;
+
+/// The trend figures of `runs` (oldest first) as batch jobs that draw into dir/history/, and the history.js
+/// document that index.html shows: {"paragraphs": [...], "figures": [{"image", "title"}], "table": {"title",
+/// "header", "rows"}}.
+struct HistoryView {
+  std::vector<BatchJob> figures;
+  nlohmann::json document;
+};
+HistoryView history_view(const std::vector<HistoryRun>& runs, const std::filesystem::path& dir);
+
+/// The sentences on which metrics moved, computed from the trends: "NAME first moved beyond its tolerance in run ID
+/// (commit C): A -> B." or that none did.
+std::vector<std::string> history_sentences(const std::vector<HistoryRun>& runs,
+                                           const std::vector<MetricTrend>& trends);
+
+/// history.js: "window.cmgatlasHistory = JSON;".
+std::string history_js(const nlohmann::json& document);
+
+}  // namespace cmgatlas::atlas

@@ -1,0 +1,234 @@
+#include "atlas/stage_cache.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+
+#include "atlas/support.h"
+#include "errors/input_error.h"
+#include "io/sha256.h"
+
+namespace cmgatlas::atlas {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr int kManifestFormat = 1;
+
+nlohmann::json manifest_json(const CacheEntry& e) {
+  nlohmann::json files = nlohmann::json::array();
+  for (const CachedFile& f : e.files) files.push_back({{"path", f.path}, {"size", f.size}, {"sha256", f.sha256}});
+  nlohmann::json body = {{"format", kManifestFormat},
+                         {"key", e.key},
+                         {"stage", e.stage},
+                         {"commit", e.commit},
+                         {"created", static_cast<std::int64_t>(e.created)},
+                         {"wall_time_s", e.wall_time_s},
+                         {"output", e.output},
+                         {"content", e.content},
+                         {"files", files}};
+  return {{"entry", body}, {"sha256", io::sha256_hex(body.dump())}};
+}
+
+// The manifest of `dir`; throws std::runtime_error saying what is wrong with it.
+CacheEntry read_manifest(const fs::path& dir) {
+  const fs::path path = dir / "manifest.json";
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error("manifest.json is missing");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("entry") || !j.contains("sha256"))
+    throw std::runtime_error("manifest.json does not parse (truncated?)");
+  const nlohmann::json& b = j["entry"];
+  if (!j["sha256"].is_string() || j["sha256"].get<std::string>() != io::sha256_hex(b.dump()))
+    throw std::runtime_error("manifest.json does not match its checksum");
+  try {
+    if (b.at("format").get<int>() != kManifestFormat) throw std::runtime_error("manifest.json: another format");
+    CacheEntry e;
+    e.key = b.at("key").get<std::string>();
+    e.stage = b.at("stage").get<std::string>();
+    e.commit = b.at("commit").get<std::string>();
+    e.created = static_cast<std::time_t>(b.at("created").get<std::int64_t>());
+    e.wall_time_s = b.at("wall_time_s").get<double>();
+    e.output = b.at("output").get<std::string>();
+    e.content = b.at("content").get<std::string>();
+    for (const auto& f : b.at("files")) {
+      e.files.push_back({f.at("path").get<std::string>(), f.at("size").get<std::uintmax_t>(),
+                         f.at("sha256").get<std::string>()});
+      e.bytes += e.files.back().size;
+    }
+    e.dir = dir;
+    std::error_code ec;
+    const auto t = fs::last_write_time(path, ec);
+    if (!ec)
+      e.last_used = std::chrono::system_clock::to_time_t(
+          std::chrono::time_point_cast<std::chrono::system_clock::duration>(std::chrono::file_clock::to_sys(t)));
+    return e;
+  } catch (const nlohmann::json::exception& x) {
+    throw std::runtime_error(std::string("manifest.json: ") + x.what());
+  }
+}
+
+// A name no other process or call uses: pid, a counter and the time.
+std::string unique_name(const std::string& stem) {
+  static std::atomic<int> counter{0};
+  return stem + "." + std::to_string(::getpid()) + "." + std::to_string(counter++) + "." +
+         std::to_string(std::chrono::steady_clock::now().time_since_epoch().count());
+}
+
+// Removes a folder that other runs may be reading: renamed away first (atomic), then deleted.
+void remove_entry_dir(const fs::path& dir, const fs::path& tmp) {
+  std::error_code ec;
+  const fs::path away = tmp / unique_name("removed");
+  fs::rename(dir, away, ec);
+  fs::remove_all(ec ? dir : away, ec);
+}
+
+bool valid_key(const std::string& key) {
+  return key.size() == 64 && key.find_first_not_of("0123456789abcdef") == std::string::npos;
+}
+
+}  // namespace
+
+StageCache::StageCache(fs::path dir, const std::string& field) : dir_(std::move(dir)) {
+  std::error_code ec;
+  fs::create_directories(dir_ / "entries", ec);
+  if (!ec) fs::create_directories(dir_ / "tmp", ec);
+  if (ec) throw InputError(field + " = " + dir_.string() + ": cannot be created (" + ec.message() + ")");
+}
+
+fs::path StageCache::default_dir() {
+  const char* xdg = std::getenv("XDG_CACHE_HOME");
+  if (xdg && *xdg == '/') return fs::path(xdg) / "cmgatlas";
+  const char* home = std::getenv("HOME");
+  return fs::path(home && *home ? home : ".") / ".cache" / "cmgatlas";
+}
+
+fs::path StageCache::entry_dir(const std::string& key) const { return dir_ / "entries" / key; }
+
+std::optional<CacheEntry> StageCache::find(const std::string& key, std::string* problem) {
+  if (!valid_key(key)) throw std::logic_error("stage cache: not a key: " + key);
+  const fs::path dir = entry_dir(key);
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) return std::nullopt;
+  std::string why;
+  try {
+    CacheEntry e = read_manifest(dir);
+    if (e.key != key) throw std::runtime_error("manifest.json names another key");
+    for (const CachedFile& f : e.files) {
+      const fs::path p = dir / f.path;
+      if (!fs::is_regular_file(p, ec)) throw std::runtime_error(f.path + " is missing");
+      if (fs::file_size(p, ec) != f.size)
+        throw std::runtime_error(f.path + " has " + std::to_string(fs::file_size(p, ec)) + " bytes, not " +
+                                 std::to_string(f.size) + " (truncated?)");
+      if (io::sha256_of_file(p.string()) != f.sha256) throw std::runtime_error(f.path + " does not match its checksum");
+    }
+    fs::last_write_time(dir / "manifest.json", fs::file_time_type::clock::now(), ec);  // last use, for prune
+    return e;
+  } catch (const std::exception& x) {
+    why = x.what();
+  }
+  if (problem) *problem = "cache entry " + key.substr(0, 12) + " is corrupt (" + why + "); recomputed";
+  discard(key);
+  return std::nullopt;
+}
+
+void StageCache::discard(const std::string& key) {
+  std::error_code ec;
+  if (fs::exists(entry_dir(key), ec)) remove_entry_dir(entry_dir(key), dir_ / "tmp");
+}
+
+bool StageCache::store(CacheEntry e, const fs::path& root, const std::vector<std::string>& files) {
+  if (!valid_key(e.key)) throw std::logic_error("stage cache: not a key: " + e.key);
+  const fs::path staging = dir_ / "tmp" / unique_name(e.key.substr(0, 12));
+  fs::create_directories(staging);
+  try {
+    e.files.clear();
+    for (const std::string& f : files) {
+      const fs::path to = staging / f;
+      fs::create_directories(to.parent_path());
+      fs::copy_file(root / f, to);
+      e.files.push_back({f, fs::file_size(to), io::sha256_of_file(to.string())});
+    }
+    write_file_atomically((staging / "manifest.json").string(), manifest_json(e).dump(1) + "\n");
+  } catch (...) {
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  std::error_code ec;
+  fs::rename(staging, entry_dir(e.key), ec);  // fails when the key is there: another run stored it first
+  if (ec) fs::remove_all(staging, ec);
+  return !ec;
+}
+
+std::vector<CacheEntry> StageCache::list() const {
+  std::vector<CacheEntry> out;
+  std::error_code ec;
+  for (const auto& d : fs::directory_iterator(dir_ / "entries", ec)) {
+    try {
+      out.push_back(read_manifest(d.path()));
+    } catch (const std::exception&) {  // corrupt: listed by prune's count only, removed by a lookup or prune
+    }
+  }
+  std::sort(out.begin(), out.end(), [](const CacheEntry& a, const CacheEntry& b) {
+    return a.last_used != b.last_used ? a.last_used > b.last_used : a.key < b.key;
+  });
+  return out;
+}
+
+PruneResult StageCache::prune(const PruneOptions& o) {
+  PruneResult r;
+  std::error_code ec;
+  const std::time_t now = std::time(nullptr);
+  // Unreadable entries and staging folders older than a day (a run that was killed while storing) go first.
+  for (const auto& d : fs::directory_iterator(dir_ / "entries", ec)) {
+    try {
+      read_manifest(d.path());
+    } catch (const std::exception&) {
+      remove_entry_dir(d.path(), dir_ / "tmp");
+      ++r.removed;
+    }
+  }
+  for (const auto& d : fs::directory_iterator(dir_ / "tmp", ec)) {
+    const auto t = fs::last_write_time(d.path(), ec);
+    if (!ec && std::chrono::file_clock::now() - t > std::chrono::hours(24)) fs::remove_all(d.path(), ec);
+  }
+  std::vector<CacheEntry> entries = list();  // newest use first
+  std::uintmax_t total = 0;
+  for (const CacheEntry& e : entries) {
+    const bool old = static_cast<double>(now - e.last_used) > o.older_than_days * 86400.0;
+    const bool over = o.max_bytes && total + e.bytes > *o.max_bytes;
+    if (o.all || old || over) {
+      remove_entry_dir(e.dir, dir_ / "tmp");
+      ++r.removed, r.removed_bytes += e.bytes;
+    } else {
+      ++r.kept, r.kept_bytes += e.bytes, total += e.bytes;
+    }
+  }
+  return r;
+}
+
+std::string content_hash(const fs::path& root, const std::vector<std::string>& paths, std::vector<std::string>* out) {
+  std::vector<std::string> files;
+  for (const std::string& p : paths) {
+    if (fs::is_directory(root / p)) {
+      for (const auto& f : fs::recursive_directory_iterator(root / p))
+        if (f.is_regular_file()) files.push_back(fs::relative(f.path(), root).generic_string());
+    } else if (fs::is_regular_file(root / p)) {
+      files.push_back(fs::path(p).generic_string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  std::string manifest;
+  for (const std::string& f : files) manifest += f + " " + io::sha256_of_file((root / f).string()) + "\n";
+  if (out) *out = files;
+  return io::sha256_hex(manifest);
+}
+
+}  // namespace cmgatlas::atlas

@@ -1,0 +1,88 @@
+#pragma once
+
+#include <cstdint>
+#include <ctime>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace cmgatlas::atlas {
+
+/// The stage cache: each stage result of a report, stored under a key made from everything that determines it (see
+/// StageRunner). An entry is a folder, entries/KEY/, with the stage's files and manifest.json: the stage, the commit
+/// that computed it, what computing it took, and every file's size and SHA-256; the manifest holds its own checksum.
+/// An entry is staged in tmp/ and renamed into place, so that a reader sees a whole entry or none, and two runs that
+/// store the same key keep the first. A lookup checks every file against the manifest; an entry that fails is
+/// removed, and the caller recomputes it.
+
+/// One file of an entry.
+struct CachedFile {
+  std::string path;  ///< relative to the entry (and, for a stage's output, to the report folder)
+  std::uintmax_t size = 0;
+  std::string sha256;
+};
+
+struct CacheEntry {
+  std::string key, stage, commit;
+  std::time_t created = 0;
+  double wall_time_s = 0.0;  ///< [s] what computing it took
+  std::string output;        ///< what the stage returned besides its files (a figure job's GL renderer)
+  std::string content;       ///< the hash of the stage's report outputs, which the keys of the stages after it hold
+  std::vector<CachedFile> files;
+  std::filesystem::path dir;     ///< where it is (set by the cache)
+  std::time_t last_used = 0;     ///< the manifest's modification time, set again on every hit
+  std::uintmax_t bytes = 0;      ///< the files' sizes, summed
+};
+
+/// What `prune` removes: entries not used for `older_than_days`, then the least recently used until the cache is at
+/// most `max_bytes`; `all` removes every entry.
+struct PruneOptions {
+  double older_than_days = 30.0;
+  std::optional<std::uintmax_t> max_bytes;
+  bool all = false;
+};
+
+struct PruneResult {
+  int removed = 0, kept = 0;
+  std::uintmax_t removed_bytes = 0, kept_bytes = 0;
+};
+
+class StageCache {
+ public:
+  /// Opens (creating) the cache at `dir`; throws InputError naming `field` (e.g. "--cache") when it cannot.
+  StageCache(std::filesystem::path dir, const std::string& field = "--cache");
+
+  /// The default folder: $XDG_CACHE_HOME/cmgatlas, else ~/.cache/cmgatlas.
+  static std::filesystem::path default_dir();
+
+  const std::filesystem::path& dir() const { return dir_; }
+
+  /// The entry stored under `key`, every file checked; nullopt when there is none, or when it is corrupt (a file
+  /// missing, of another size or checksum, a manifest that does not parse or match its checksum): then it is removed
+  /// and `*problem` says what was wrong.
+  std::optional<CacheEntry> find(const std::string& key, std::string* problem);
+
+  /// Removes the entry under `key` (a reader found it unusable).
+  void discard(const std::string& key);
+
+  /// Stores `files` (paths relative to `root`) as `entry` under entry.key. Returns false when another run stored the
+  /// key first (its entry is kept). Throws std::runtime_error when the files cannot be copied.
+  bool store(CacheEntry entry, const std::filesystem::path& root, const std::vector<std::string>& files);
+
+  /// Every entry whose manifest parses, newest use first.
+  std::vector<CacheEntry> list() const;
+
+  PruneResult prune(const PruneOptions& options);
+
+ private:
+  std::filesystem::path entry_dir(const std::string& key) const;
+  std::filesystem::path dir_;
+};
+
+/// The SHA-256 over the sorted (path, SHA-256 of its bytes) of every file under `paths` (files or folders, relative
+/// to `root`): a stage's report outputs as one hash. Also returns the files, relative to root.
+std::string content_hash(const std::filesystem::path& root, const std::vector<std::string>& paths,
+                         std::vector<std::string>* files = nullptr);
+
+}  // namespace cmgatlas::atlas
