@@ -43,6 +43,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(cxxopts REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(PkgConfig REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 include(cmake/embed.cmake)
 

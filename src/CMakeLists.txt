@@ -109,8 +109,7 @@ add_library(cmgatlas_atlas STATIC
   ${published_values_cpp})
 add_library(cmgatlas::atlas ALIAS cmgatlas_atlas)
 add_dependencies(cmgatlas_atlas cmgatlas_build_info)
-# SQLite (Debian's libsqlite3-dev) for the run history, in atlas/history.cpp only.
-find_package(SQLite3 REQUIRED)
+# SQLite (Debian's libsqlite3-dev; found at the top level) for the run history, in atlas/history.cpp only.
 target_link_libraries(cmgatlas_atlas PRIVATE SQLite::SQLite3)
 target_link_libraries(cmgatlas_atlas PUBLIC cmgatlas::io cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render cmgatlas::reports cmgatlas::version nlohmann_json::nlohmann_json)
 

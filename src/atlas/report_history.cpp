@@ -123,7 +123,15 @@ std::vector<render::PlotSeries> figure_series(const TrendFigure& f, const std::v
   return out;
 }
 
+std::string stage_name(const TrendFigure& f) { return "plot: history " + fs::path(f.file).stem().string(); }
+
 }  // namespace
+
+std::vector<std::string> history_stage_names() {
+  std::vector<std::string> out;
+  for (const TrendFigure& f : trend_figures({})) out.push_back(stage_name(f));
+  return out;
+}
 
 std::vector<std::string> history_sentences(const std::vector<HistoryRun>& runs,
                                            const std::vector<MetricTrend>& trends) {
@@ -160,7 +168,7 @@ HistoryView history_view(const std::vector<HistoryRun>& runs, const fs::path& di
     if (series.empty()) continue;
     figures.push_back({{"image", f.file}, {"title", f.title}});
     const std::string path = (dir / f.file).string();
-    v.figures.push_back({"plot: history " + fs::path(f.file).stem().string(),
+    v.figures.push_back({stage_name(f),
                          {},
                          [path, f, series] {
                            render::plot_lines(path, render::PlotPage{6.4, 3.4, 110.0}, f.title, "run",

@@ -27,6 +27,9 @@ struct HistoryView {
 };
 HistoryView history_view(const std::vector<HistoryRun>& runs, const std::filesystem::path& dir);
 
+/// The names of the trend figures' stages, in order (for the run's plan).
+std::vector<std::string> history_stage_names();
+
 /// The sentences on which metrics moved, computed from the trends: "NAME first moved beyond its tolerance in run ID
 /// (commit C): A -> B." or that none did.
 std::vector<std::string> history_sentences(const std::vector<HistoryRun>& runs,

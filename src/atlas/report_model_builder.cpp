@@ -1,6 +1,7 @@
 #include "atlas/report_model_builder.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <iomanip>
 #include <sstream>
 
@@ -8,6 +9,7 @@
 #include "atlas/report_history.h"
 #include "atlas/report_text.h"
 #include "cmgatlas/version.h"
+#include "errors/input_error.h"
 #include "io/base64.h"
 #include "reports/report_model.h"
 
@@ -209,6 +211,22 @@ void write_tables(const ReportModel& model, const fs::path& dir) {
     }
 }
 
+// For tests: CMGATLAS_PERTURB_METRIC = NAME*FACTOR multiplies this run's metric NAME (an injected regression, as
+// CMGATLAS_FAULT_STAGE injects a fault). Only report.json, the baseline comparison and the history see it.
+void perturb_for_tests(std::map<std::string, Metric>& metrics) {
+  const char* p = std::getenv("CMGATLAS_PERTURB_METRIC");
+  if (!p || !*p) return;
+  const std::string v = p;
+  const size_t star = v.rfind('*');
+  const auto it = star == std::string::npos ? metrics.end() : metrics.find(v.substr(0, star));
+  if (it == metrics.end())
+    throw InputError("CMGATLAS_PERTURB_METRIC = " + v + ": expected NAME*FACTOR with NAME a metric of this run");
+  char* end = nullptr;
+  const double factor = std::strtod(v.c_str() + star + 1, &end);
+  if (end == v.c_str() + star + 1 || *end) throw InputError("CMGATLAS_PERTURB_METRIC = " + v + ": FACTOR is not a number");
+  it->second.value *= factor;
+}
+
 // Which stage measured a timing metric ("table4.LABEL.*"): its value is this run's only when that stage computed.
 bool measured_now(const std::string& metric, const StageRunner& runner) {
   const std::string label = metric.substr(7, metric.find('.', 7) - 7);
@@ -277,6 +295,7 @@ void write_report_files(const ReportRequest& q, const ReportRuns& runs, StageRun
   for (const std::string& f : numbers.failures) model.failures.push_back(f);
   // Every failure is known now: the stages', the missing script's and the solves'.
   numbers.metrics["report.failures"] = {static_cast<double>(model.failures.size()), 0.0, false};
+  perturb_for_tests(numbers.metrics);
   model.sections.push_back(table3_section(q, numbers));
   if (q.baseline) model.sections.push_back(baseline_section(q, numbers, outcome.regressions));
   model.sections.push_back(trajectories_section(runs));

@@ -5,6 +5,7 @@
 
 #include "atlas/maps.h"
 #include "atlas/meshes.h"
+#include "atlas/report_history.h"
 #include "atlas/report_model_builder.h"
 #include "atlas/result_codec.h"
 #include "atlas/simulation.h"
@@ -177,6 +178,8 @@ ReportOutcome build_report(const ReportRequest& q, const fs::path& dir) {
   options.events = q.events;
   options.plan = {kApproxStage, kFreeStage, kInitialStage, kMeshStage, kModifyStage, kSimulateStage};
   for (const BatchJob& j : figures) options.plan.push_back(j.name);
+  if (q.history)
+    for (const std::string& n : history_stage_names()) options.plan.push_back(n);
   options.expected_s = expected_times(q);
   StageRunner runner(options);
   run_maps(q, runner, runs);

@@ -6,7 +6,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <map>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -349,6 +351,7 @@ void StageRunner::emit(StageEvent::Kind kind, const std::string& stage, const St
 }
 
 void StageRunner::run_batch(const std::vector<BatchJob>& jobs) {
+  const size_t first_record = records_.size();
   std::vector<const BatchJob*> misses;
   std::vector<std::string> keys;
   for (const BatchJob& j : jobs) {
@@ -367,6 +370,11 @@ void StageRunner::run_batch(const std::vector<BatchJob>& jobs) {
     current_.clear();
   }
   run_batch_misses(misses, keys);
+  // The records in the jobs' order, however many came from the cache (the report lists them in this order).
+  std::map<std::string, size_t> order;
+  for (size_t i = 0; i < jobs.size(); ++i) order[jobs[i].name] = i;
+  std::stable_sort(records_.begin() + static_cast<std::ptrdiff_t>(first_record), records_.end(),
+                   [&](const StageRecord& a, const StageRecord& b) { return order[a.name] < order[b.name]; });
 }
 
 void StageRunner::run_batch_misses(const std::vector<const BatchJob*>& jobs, const std::vector<std::string>& keys) {

@@ -21,14 +21,17 @@ struct Run {
   std::string out, err;
 };
 
-/// Runs `cmgatlas ARGS` through the shell with `env` (e.g. "A=1 B=2") before it, capturing stdout and stderr.
+/// Runs `cmgatlas ARGS` through the shell with `env` (e.g. "A=1 B=2") before it, capturing stdout and stderr. The
+/// report's stage cache and history go to a folder of this test process (XDG_CACHE_HOME) unless `env` sets one.
 inline Run run(const std::string& args, const std::string& env = "") {
   const std::string tmp = CMGATLAS_TEST_TMP;
   std::filesystem::create_directories(tmp);
   // CTest runs test cases in parallel processes: name the capture files by process.
   const std::string tag = std::to_string(getpid());
+  const std::string own_cache =
+      env.find("XDG_CACHE_HOME=") == std::string::npos ? "XDG_CACHE_HOME=" + tmp + "/xdg." + tag + " " : "";
   const std::string out_file = tmp + "/stdout." + tag + ".txt", err_file = tmp + "/stderr." + tag + ".txt";
-  const std::string cmd = env + " " + std::string(CMGATLAS_BINARY) + " " + args + " >" + out_file + " 2>" + err_file;
+  const std::string cmd = own_cache + env + " " + std::string(CMGATLAS_BINARY) + " " + args + " >" + out_file + " 2>" + err_file;
   const int raw = std::system(cmd.c_str());
   Run r;
   // The shell reports a child killed by signal N as exit status 128 + N.

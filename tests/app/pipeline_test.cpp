@@ -172,12 +172,13 @@ TEST_CASE("The report runs a non-paper scenario in every stage, each the same as
 }
 
 TEST_CASE(
-    "Two identical reports are byte-identical but for timings.js, name no temporary or absolute path, and their "
-    "tables compile with pdflatex and parse as CSV") {
+    "Two identical reports computed without the cache are byte-identical but for timings.js, name no temporary or "
+    "absolute path, and their tables compile with pdflatex and parse as CSV") {
   const std::string base = fresh_dir("pipeline_reproduce");
   const std::string a = base + "/a", b = base + "/b";
-  REQUIRE(run("report --preset quick --quiet --out " + a, "SOURCE_DATE_EPOCH=1700000000").status == 0);
-  REQUIRE(run("report --preset quick --quiet --out " + b, "SOURCE_DATE_EPOCH=1700000000").status == 0);
+  const std::string flags = " --preset quick --quiet --no-cache --no-history --out ";
+  REQUIRE(run("report" + flags + a, "SOURCE_DATE_EPOCH=1700000000").status == 0);
+  REQUIRE(run("report" + flags + b, "SOURCE_DATE_EPOCH=1700000000").status == 0);
   const std::set<std::string> files = files_under(a);
   CHECK(files == files_under(b));
   CHECK(files.count("timings.js") == 1);
@@ -198,6 +199,10 @@ TEST_CASE(
   CHECK(t["stages"].size() >= 40);
   CHECK(t["table4"]["rows"].size() == 4);
   CHECK(read_text(a + "/index.html").find("<script src=\"timings.js\"></script>") != std::string::npos);
+  // Without a history the History section says so in one line, and there is no history file.
+  CHECK(read_text(a + "/index.html").find("<h2>History</h2>\n<p class=\"note\">No run history: this run was made "
+                                          "with --no-history.</p>\n</section>") != std::string::npos);
+  CHECK(files.count("history.js") == 0);
 
   // No output names the folder it was built in, the checkout, or any absolute path of this machine.
   for (const std::string& f : files) {

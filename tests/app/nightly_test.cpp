@@ -1,0 +1,308 @@
+// Nightly report builds: the stage cache, the run history with its trends, and a run a scheduler can own.
+
+#include <filesystem>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+
+#include "app/cli_run.h"
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+using cmgatlas::test::fresh_dir;
+using cmgatlas::test::read_text;
+using cmgatlas::test::run;
+using cmgatlas::test::Run;
+using cmgatlas::test::write_config;
+
+namespace {
+
+// Not the paper's spacecraft; %KP% and %J11% are replaced to change one value.
+constexpr const char* kScenario = R"([spacecraft]
+J_kgm2 = [[%J11%, 0.05, 0], [0.05, 1.1, 0], [0, 0, 1.6]]
+hw_Nms = 0.08
+gimbal_rate_max_rad_s = 1.2
+gimbal_accel_max_rad_s2 = 2.5
+theta0_deg = [40, -40, 40, -40]
+
+[maneuver]
+axis = [0, 1, 1]
+angle_deg = 35
+
+[map]
+angles_deg = [15, 50]
+
+[control]
+kp_Nm = %KP%
+kd_Nms_rad = 4
+)";
+
+std::string scenario(const std::string& kp, const std::string& j11) {
+  std::string s = kScenario;
+  s.replace(s.find("%KP%"), 4, kp);
+  s.replace(s.find("%J11%"), 5, j11);
+  return s;
+}
+
+nlohmann::json js_document(const std::string& path, const std::string& prefix) {
+  const std::string t = read_text(path);
+  REQUIRE(t.rfind(prefix, 0) == 0);
+  return nlohmann::json::parse(t.substr(prefix.size(), t.rfind(';') - prefix.size()));
+}
+
+// Each stage's cache use ("hit", "miss", "refreshed", "none") from a report's timings.js.
+std::map<std::string, std::string> cache_use(const std::string& report) {
+  std::map<std::string, std::string> out;
+  const nlohmann::json timings = js_document(report + "/timings.js", "window.cmgatlasTimings = ");
+  for (const auto& s : timings["stages"])
+    out[s["stage"].get<std::string>()] = s["cache"].get<std::string>();
+  return out;
+}
+
+// The stages with cache use `use`.
+std::set<std::string> stages_with(const std::map<std::string, std::string>& uses, const std::string& use) {
+  std::set<std::string> out;
+  for (const auto& [stage, u] : uses)
+    if (u == use) out.insert(stage);
+  return out;
+}
+
+// Every file under `dir` but the record of the run (timings.js, history.js, history/).
+std::set<std::string> result_files(const std::string& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    const std::string f = fs::relative(e.path(), dir).string();
+    if (f != "timings.js" && f != "history.js" && f.rfind("history/", 0) != 0) out.insert(f);
+  }
+  return out;
+}
+
+// The files of `a` that differ from `b`'s (or are missing there).
+std::vector<std::string> differing(const std::string& a, const std::string& b) {
+  std::vector<std::string> out;
+  const std::set<std::string> fa = result_files(a), fb = result_files(b);
+  for (const std::string& f : fa)
+    if (!fb.count(f) || read_text(a + "/" + f) != read_text(b + "/" + f)) out.push_back(f);
+  for (const std::string& f : fb)
+    if (!fa.count(f)) out.push_back(f + " (missing in the first)");
+  return out;
+}
+
+std::string sqlite(const std::string& db, const std::string& sql) {
+  const std::string out = std::string(CMGATLAS_TEST_TMP) + "/sqlite." + std::to_string(getpid()) + ".txt";
+  const std::string cmd = "sqlite3 " + db + " \"" + sql + "\" > " + out + " 2>&1";
+  CHECK(std::system(cmd.c_str()) == 0);
+  std::string r = read_text(out);
+  while (!r.empty() && r.back() == '\n') r.pop_back();
+  return r;
+}
+
+std::string join(const std::set<std::string>& s) {
+  std::string out;
+  for (const std::string& x : s) out += x + "; ";
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE(
+    "A second run reads every stage from the cache with the same result files, a changed value recomputes only the "
+    "stages that depend on it, and the result equals a run without the cache") {
+  const std::string base = fresh_dir("nightly_cache");
+  const std::string env = "SOURCE_DATE_EPOCH=1800000000 XDG_CACHE_HOME=" + base + "/xdg";
+  const std::string cfg = write_config("nightly_cache/a.toml", scenario("3", "1.3"));
+  const std::string flags = " --preset quick --quiet --out ";
+  const Run r1 = run("report --config " + cfg + flags + base + "/r1", env);
+  REQUIRE_MESSAGE(r1.status == 0, (r1.out + r1.err));
+  // timings.js lists the stages of the report's results (the trend figures come after it): each computed and stored.
+  const auto use1 = cache_use(base + "/r1");
+  CHECK(use1.size() == 27);  // 6 maps, meshes and control stages, 9 figures for each of 2 angles, Figs. 9 and 10
+  CHECK(stages_with(use1, "miss").size() == use1.size());
+
+  // Unchanged inputs: every stage from the cache, the same bytes, and the quiet run says so in one line.
+  const Run r2 = run("report --config " + cfg + flags + base + "/r2", env);
+  REQUIRE(r2.status == 0);
+  CHECK(r2.err.empty());
+  CHECK(r2.out.find('\n') == r2.out.size() - 1);
+  CHECK(r2.out.find("ok: " + base + "/r2/index.html, 33 stages (27 cached, 0 failed), 0 failures, 0 regressions") ==
+        0);
+  const auto use2 = cache_use(base + "/r2");
+  CHECK(stages_with(use2, "hit").size() == use1.size());
+  CHECK_MESSAGE(differing(base + "/r1", base + "/r2").empty(), differing(base + "/r1", base + "/r2").front());
+
+  // A control gain: the simulation and the Fig. 10 panels only.
+  const std::string cfg_kp = write_config("nightly_cache/kp.toml", scenario("2.5", "1.3"));
+  REQUIRE(run("report --config " + cfg_kp + flags + base + "/r3", env).status == 0);
+  const std::set<std::string> kp_missed = stages_with(cache_use(base + "/r3"), "miss");
+  const std::set<std::string> simulation_stages = {"control simulation", "plot: Fig. 10 det", "plot: Fig. 10 error",
+                                                   "plot: Fig. 10 omega", "plot: Fig. 10 rates"};
+  CHECK_MESSAGE(kp_missed == simulation_stages, join(kp_missed));
+  // An inertia: everything but the envelope and singular surfaces, which depend on hw only.
+  const std::string cfg_j = write_config("nightly_cache/j.toml", scenario("3", "1.25"));
+  REQUIRE(run("report --config " + cfg_j + flags + base + "/r4", env).status == 0);
+  const auto use4 = cache_use(base + "/r4");
+  const std::set<std::string> hw_only = {"figure: envelope", "figure: singular surfaces"};
+  CHECK_MESSAGE(stages_with(use4, "hit") == hw_only, join(stages_with(use4, "hit")));
+  CHECK(stages_with(use4, "miss").size() == use4.size() - 2);
+
+  // The partly cached runs equal runs that computed every stage.
+  for (const auto& [cfg_file, dir] : {std::pair<std::string, std::string>{cfg_kp, "/r3"}, {cfg_j, "/r4"}}) {
+    const std::string fresh = base + dir + "_fresh";
+    const std::string own = " --cache " + fresh + "_cache --history " + fresh + "_history/history.sqlite";
+    REQUIRE(run("report" + own + " --config " + cfg_file + flags + fresh, env).status == 0);
+    const std::vector<std::string> d = differing(base + dir, fresh);
+    CHECK_MESSAGE(d.empty(), dir, ": ", d.front());
+  }
+}
+
+TEST_CASE("A truncated or altered cache entry is found, reported and recomputed, and never reaches the report") {
+  const std::string base = fresh_dir("nightly_corrupt");
+  const std::string env = "SOURCE_DATE_EPOCH=1800000000";
+  const std::string cache = base + "/cache";
+  const std::string flags = " --preset quick --no-history --cache " + cache + " --out ";
+  REQUIRE(run("report --quiet" + flags + base + "/r1", env).status == 0);
+  // Truncate the approximate map's result and flip one byte of the envelope figure (the same size).
+  int damaged = 0;
+  for (const auto& e : fs::directory_iterator(cache + "/entries")) {
+    const nlohmann::json m = nlohmann::json::parse(read_text((e.path() / "manifest.json").string()))["entry"];
+    const std::string stage = m["stage"];
+    if (stage == "approximate map") {
+      const fs::path f = e.path() / "result.bin";
+      fs::resize_file(f, fs::file_size(f) / 2);
+      ++damaged;
+    } else if (stage == "figure: envelope") {
+      const fs::path f = e.path() / "figures/envelope.png";
+      std::string bytes = read_text(f.string());
+      bytes[bytes.size() / 2] ^= 0x20;
+      std::ofstream(f, std::ios::binary) << bytes;
+      ++damaged;
+    }
+  }
+  REQUIRE(damaged == 2);
+  const Run r2 = run("report" + flags + base + "/r2", env);
+  REQUIRE_MESSAGE(r2.status == 0, (r2.out + r2.err));
+  CHECK(r2.out.find("cache: stage approximate map: cache entry ") != std::string::npos);
+  CHECK(r2.out.find("(result.bin has ") != std::string::npos);
+  CHECK(r2.out.find("(truncated?)); recomputed") != std::string::npos);
+  CHECK(r2.out.find("cache: stage figure: envelope: cache entry ") != std::string::npos);
+  CHECK(r2.out.find("figures/envelope.png does not match its checksum") != std::string::npos);
+  CHECK(r2.out.find("2 corrupt cache entries recomputed") != std::string::npos);
+  const auto use = cache_use(base + "/r2");
+  CHECK(use.at("approximate map") == "refreshed");
+  CHECK(use.at("figure: envelope") == "refreshed");
+  CHECK(use.at("optimal map (final gimbals free)") == "hit");
+  CHECK_MESSAGE(differing(base + "/r1", base + "/r2").empty(), differing(base + "/r1", base + "/r2").front());
+  // Stored again: the next run reads both.
+  REQUIRE(run("report --quiet" + flags + base + "/r3", env).status == 0);
+  CHECK(cache_use(base + "/r3").at("approximate map") == "hit");
+  CHECK(cache_use(base + "/r3").at("figure: envelope") == "hit");
+  // cache --list shows the entries; --prune --all removes them.
+  const Run list = run("cache --list --cache " + cache);
+  REQUIRE(list.status == 0);
+  CHECK(list.out.find("approximate map") != std::string::npos);
+  CHECK(list.out.find(" entries, ") != std::string::npos);
+  const Run prune = run("cache --prune --all --cache " + cache);
+  REQUIRE(prune.status == 0);
+  CHECK(prune.out.rfind("removed ", 0) == 0);
+  CHECK(prune.out.find(", kept 0 (0.0 MiB)") != std::string::npos);
+  CHECK(fs::is_empty(cache + "/entries"));
+}
+
+TEST_CASE(
+    "After three runs the history holds three rows, the report shows the trends and names the commit of an injected "
+    "regression, and --baseline names runs of the history") {
+  const std::string base = fresh_dir("nightly_history");
+  const std::string db = base + "/h.sqlite";
+  const std::string flags = " --preset quick --quiet --cache " + base + "/cache --history " + db + " --out ";
+  const std::string metric = "table3.approx.mean_T_s.30deg";
+  REQUIRE(run("report" + flags + base + "/r1", "CMGATLAS_COMMIT=aaaa00000001").status == 0);
+  // The second run's approximate mean at 30 deg is 2% higher: beyond its tolerance (1e-6 relative).
+  const Run r2 = run("report --baseline last" + flags + base + "/r2",
+                     "CMGATLAS_COMMIT=bbbb00000002 CMGATLAS_PERTURB_METRIC='" + metric + "*1.02'");
+  CHECK(r2.status == 1);  // a regression against the run before
+  CHECK(r2.out.find("regression: 1 regressions") == std::string::npos);
+  CHECK(r2.out.rfind("regression: ", 0) == 0);
+  CHECK(read_text(base + "/r2/index.html").find(metric) != std::string::npos);
+  const Run r3 = run("report" + flags + base + "/r3", "CMGATLAS_COMMIT=cccc00000003");
+  REQUIRE(r3.status == 0);
+
+  CHECK(sqlite(db, "SELECT count(*) FROM runs") == "3");
+  CHECK(sqlite(db, "SELECT group_concat(commit_id, ' ') FROM runs ORDER BY id") ==
+        "aaaa00000001 bbbb00000002 cccc00000003");
+  CHECK(sqlite(db, "PRAGMA user_version") == "2");
+  CHECK(sqlite(db, "SELECT regressions FROM runs WHERE id = 2") == "1");
+  CHECK(std::stoi(sqlite(db, "SELECT count(*) FROM metrics WHERE run_id = 3")) > 20);
+  CHECK(std::stoi(sqlite(db, "SELECT count(*) FROM stages WHERE run_id = 3 AND status = 'cached'")) == 41);
+
+  const nlohmann::json h = js_document(base + "/r3/history.js", "window.cmgatlasHistory = ");
+  CHECK(h["table"]["rows"].size() == 3);
+  CHECK(h["table"]["rows"][0][2] == "cccc00000003");
+  bool named = false;
+  for (const auto& p : h["paragraphs"])
+    named = named || p.get<std::string>().rfind(metric + " first moved beyond its tolerance (1e-06 relative) in run 2, "
+                                                         "commit bbbb00000002",
+                                                0) == 0;
+  CHECK_MESSAGE(named, h["paragraphs"].dump());
+  CHECK(h["figures"].size() == 6);
+  for (const auto& f : h["figures"]) {
+    const std::string png = read_text(base + "/r3/" + f["image"].get<std::string>());
+    CHECK(png.size() > 2000);
+    CHECK(png.substr(1, 3) == "PNG");
+  }
+  const std::string html = read_text(base + "/r3/index.html");
+  CHECK(html.find("<script src=\"history.js\"></script>") != std::string::npos);
+  CHECK(html.find("<div id=\"history-content\"></div>") != std::string::npos);
+
+  // --baseline COMMIT: the first run (no regression), a prefix of the second (the perturbed value is not now's).
+  const Run b1 = run("report --baseline aaaa0000" + flags + base + "/r4", "CMGATLAS_COMMIT=dddd00000004");
+  CHECK(b1.status == 0);
+  const Run b2 = run("report --baseline bbbb" + flags + base + "/r5", "CMGATLAS_COMMIT=eeee00000005");
+  CHECK(b2.status == 1);
+  CHECK(read_text(base + "/r5/index.html").find("run 2 of the history (commit bbbb00000002") != std::string::npos);
+  const Run bad = run("report --baseline ffff" + flags + base + "/r6");
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("--baseline = ffff: no run of preset quick at that commit") != std::string::npos);
+  CHECK(!fs::exists(base + "/r6"));
+}
+
+TEST_CASE("Two runs started at once with the same cache and history both complete, and the history holds both") {
+  const std::string base = fresh_dir("nightly_concurrent");
+  const std::string flags =
+      " --preset quick --quiet --cache " + base + "/cache --history " + base + "/h.sqlite --out " + base;
+  // Both compute the same stages and store the same keys; both record their run.
+  const std::string both = "( " + std::string(CMGATLAS_BINARY) + " report" + flags + "/a > " + base + "/a.txt 2>&1; echo $? > " +
+                           base + "/a.status ) & ( " + CMGATLAS_BINARY + " report" + flags + "/b > " + base +
+                           "/b.txt 2>&1; echo $? > " + base + "/b.status ) & wait";
+  REQUIRE(std::system(("bash -c '" + both + "'").c_str()) == 0);
+  CHECK_MESSAGE(read_text(base + "/a.status") == "0\n", read_text(base + "/a.txt"));
+  CHECK_MESSAGE(read_text(base + "/b.status") == "0\n", read_text(base + "/b.txt"));
+  CHECK(sqlite(base + "/h.sqlite", "SELECT count(*) FROM runs") == "2");
+  CHECK(sqlite(base + "/h.sqlite", "PRAGMA integrity_check") == "ok");
+  CHECK(differing(base + "/a", base + "/b").size() <= 1);  // index.html's date may differ by a second
+  // The cache they shared is whole: a third run reads every stage from it.
+  REQUIRE(run("report" + flags + "/c").status == 0);
+  const auto use = cache_use(base + "/c");
+  CHECK(stages_with(use, "hit").size() == use.size());
+  CHECK(fs::is_empty(base + "/cache/tmp"));
+}
+
+TEST_CASE("A report on a log shows every stage with k of n, the time elapsed and, from the history, the time left") {
+  const std::string base = fresh_dir("nightly_progress");
+  const std::string flags = " --preset quick --cache " + base + "/cache --history " + base + "/h.sqlite --out ";
+  const Run r1 = run("report" + flags + base + "/r1");
+  REQUIRE(r1.status == 0);
+  CHECK(r1.err.find("report [1/47] approximate map ...\n") != std::string::npos);
+  CHECK(r1.err.find("report [2/47] optimal map (final gimbals free): ok in ") != std::string::npos);
+  CHECK(r1.err.find(" elapsed") != std::string::npos);
+  // The second run knows what each stage took before, and shows the hits as such.
+  const Run r2 = run("report" + flags + base + "/r2");
+  REQUIRE(r2.status == 0);
+  CHECK(r2.err.find("report [2/47] optimal map (final gimbals free): cached | ") != std::string::npos);
+  CHECK(r2.err.find(" left\n") != std::string::npos);
+  CHECK(r2.out.find("ok: " + base + "/r2/index.html, 47 stages (41 cached, 0 failed)") != std::string::npos);
+}

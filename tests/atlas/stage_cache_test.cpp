@@ -1,0 +1,133 @@
+// The stage cache: entries whole or absent, checked on every lookup, trimmed by prune.
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <doctest/doctest.h>
+
+#include "atlas/stage_cache.h"
+#include "io/sha256.h"
+#include "test_support.h"
+
+namespace fs = std::filesystem;
+using namespace cmgatlas::atlas;
+
+namespace {
+
+fs::path fresh(const std::string& name) {
+  const fs::path p = fs::path(CMGATLAS_TEST_TMP) / "stage_cache_unit" / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+void write(const fs::path& p, const std::string& text) {
+  fs::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+}
+
+CacheEntry entry(const std::string& key_text, const std::string& stage) {
+  CacheEntry e;
+  e.key = cmgatlas::io::sha256_hex(key_text), e.stage = stage, e.commit = "c", e.created = 1800000000;
+  e.wall_time_s = 2.5, e.content = "x";
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("SHA-256 is the standard one") {
+  CHECK(cmgatlas::io::sha256_hex("") == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  CHECK(cmgatlas::io::sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+}
+
+TEST_CASE("A stored entry is found with its files, and one of another size or checksum is reported and removed") {
+  const fs::path root = fresh("files"), dir = fresh("cache");
+  write(root / "figures/a.png", "0123456789");
+  write(root / "data/b.csv", "x,y\n1,2\n");
+  StageCache cache(dir);
+  const CacheEntry e = entry("k1", "figure: a");
+  CHECK(cache.store(e, root, {"figures/a.png", "data/b.csv"}));
+  std::string problem;
+  const auto found = cache.find(e.key, &problem);
+  REQUIRE(found);
+  CHECK(problem.empty());
+  CHECK(found->stage == "figure: a");
+  CHECK(found->wall_time_s == 2.5);
+  REQUIRE(found->files.size() == 2);
+  CHECK(found->bytes == 18);
+  // A second store of the key keeps the first entry.
+  write(root / "figures/a.png", "another content");
+  CHECK_FALSE(cache.store(e, root, {"figures/a.png"}));
+  CHECK(cache.find(e.key, &problem)->files.size() == 2);
+
+  // The same size, one byte changed.
+  write(found->dir / "figures/a.png", "0123456788");
+  CHECK_FALSE(cache.find(e.key, &problem));
+  CHECK(problem.find("figures/a.png does not match its checksum") != std::string::npos);
+  CHECK_FALSE(fs::exists(found->dir));
+  // Truncated.
+  write(root / "figures/a.png", "0123456789");
+  REQUIRE(cache.store(e, root, {"figures/a.png"}));
+  fs::resize_file(found->dir / "figures/a.png", 4);
+  CHECK_FALSE(cache.find(e.key, &problem));
+  CHECK(problem.find("figures/a.png has 4 bytes, not 10 (truncated?)") != std::string::npos);
+  // A manifest cut short, or edited.
+  REQUIRE(cache.store(e, root, {"figures/a.png"}));
+  const std::string manifest = cmgatlas::test::read_text((found->dir / "manifest.json").string());
+  write(found->dir / "manifest.json", manifest.substr(0, manifest.size() / 2));
+  CHECK_FALSE(cache.find(e.key, &problem));
+  CHECK(problem.find("manifest.json does not parse") != std::string::npos);
+  REQUIRE(cache.store(e, root, {"figures/a.png"}));
+  std::string edited = manifest;
+  edited.replace(edited.find("2.5"), 3, "0.1");
+  write(found->dir / "manifest.json", edited);
+  CHECK_FALSE(cache.find(e.key, &problem));
+  CHECK(problem.find("manifest.json does not match its checksum") != std::string::npos);
+  CHECK(fs::is_empty(dir / "tmp"));
+}
+
+TEST_CASE("prune removes what was not used lately, then the least recently used beyond the size, or all") {
+  const fs::path root = fresh("prune_files"), dir = fresh("prune_cache");
+  write(root / "f", std::string(1000, 'a'));
+  StageCache cache(dir);
+  std::vector<CacheEntry> es;
+  for (int i = 0; i < 4; ++i) {
+    es.push_back(entry("key" + std::to_string(i), "s" + std::to_string(i)));
+    REQUIRE(cache.store(es.back(), root, {"f"}));
+  }
+  // Entry 0 was last used 40 days ago, entry 1 ten days ago, 2 and 3 now (3 the newest).
+  const auto now = fs::file_time_type::clock::now();
+  fs::last_write_time(dir / "entries" / es[0].key / "manifest.json", now - std::chrono::hours(24 * 40));
+  fs::last_write_time(dir / "entries" / es[1].key / "manifest.json", now - std::chrono::hours(24 * 10));
+  fs::last_write_time(dir / "entries" / es[3].key / "manifest.json", now + std::chrono::seconds(5));
+  REQUIRE(cache.list().size() == 4);
+  CHECK(cache.list().front().stage == "s3");
+  PruneResult r = cache.prune({});  // 30 days
+  CHECK(r.removed == 1);
+  CHECK(r.kept == 3);
+  CHECK_FALSE(fs::exists(dir / "entries" / es[0].key));
+  PruneOptions size;
+  size.max_bytes = 2500;  // room for two entries: the two used last
+  r = cache.prune(size);
+  CHECK(r.removed == 1);
+  CHECK(r.kept_bytes == 2000);
+  CHECK_FALSE(fs::exists(dir / "entries" / es[1].key));
+  PruneOptions all;
+  all.all = true;
+  CHECK(cache.prune(all).removed == 2);
+  CHECK(cache.list().empty());
+}
+
+TEST_CASE("content_hash depends on each file's path and bytes, not on the order they are named in") {
+  const fs::path root = fresh("content");
+  write(root / "d/a.csv", "1");
+  write(root / "d/b.csv", "2");
+  const std::string h = content_hash(root, {"d"});
+  CHECK(h == content_hash(root, {"d/b.csv", "d/a.csv"}));
+  write(root / "d/b.csv", "3");
+  CHECK(h != content_hash(root, {"d"}));
+  write(root / "d/b.csv", "2");
+  fs::rename(root / "d/b.csv", root / "d/c.csv");
+  CHECK(h != content_hash(root, {"d"}));
+}
