@@ -88,7 +88,13 @@ void set_baseline(atlas::ReportRequest& q, const std::string& which, const atlas
   }
   if (!history)
     throw InputError("--baseline = " + which + ": no such folder, and --no-history leaves no runs to name");
-  const atlas::HistoryRun run = history->find(which, q.preset.name, "--baseline");
+  const std::string scenario = atlas::report_scenario_hash(q);
+  if (which == "last" && history->recent(1, q.preset.name, scenario).empty()) {
+    // The first run of a nightly: nothing to compare with yet, which is not an error.
+    q.baseline_name = "none (the first run of preset " + q.preset.name + " and this scenario in the history)";
+    return;
+  }
+  const atlas::HistoryRun run = history->find(which, q.preset.name, scenario, "--baseline");
   q.baseline = run.metrics;
   char date[32];
   std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&run.date));
@@ -138,8 +144,11 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
       std::to_string(o.regressions.size()) + " regressions, " + fixed_text(o.total_wall_time_s, 1) + " s" +
       (o.history_run ? ", history run " + std::to_string(o.history_run) : "") +
       (o.cache_notes.empty() ? "" : ", " + std::to_string(o.cache_notes.size()) + " corrupt cache entries recomputed");
-  if (quiet) {
-    out << summary << "\n";
+  if (quiet) {  // one line: on stdout when all went well, else on stderr as every failing command says why
+    if (status == 0)
+      out << summary << "\n";
+    else
+      failure_status("report: " + summary, status);
     return status;
   }
   for (const std::string& c : o.cache_notes) out << "cache: " << c << "\n";

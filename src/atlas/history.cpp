@@ -235,19 +235,20 @@ std::vector<HistoryRun> History::recent(size_t n, const std::string& preset, con
   return out;
 }
 
-HistoryRun History::find(const std::string& which, const std::string& preset, const std::string& field) const {
+HistoryRun History::find(const std::string& which, const std::string& preset, const std::string& scenario_hash,
+                         const std::string& field) const {
   const bool last = which == "last";
   if (!last && (which.size() < 4 || which.find_first_not_of("0123456789abcdef") != std::string::npos))
     throw InputError(field + " = " + which + ": a folder, \"last\" or a commit (at least 4 hex digits) expected");
-  const std::string sql = std::string(kRunColumns) +
-                          (last ? " WHERE preset = ?1" : " WHERE preset = ?1 AND substr(commit_id, 1, ?3) = ?2") +
-                          " ORDER BY id DESC LIMIT 1";
+  const std::string sql = std::string(kRunColumns) + " WHERE preset = ?1 AND scenario_hash = ?4" +
+                          (last ? "" : " AND substr(commit_id, 1, ?3) = ?2") + " ORDER BY id DESC LIMIT 1";
   Statement s(db_, sql.c_str());
-  s.bind(1, preset);
+  s.bind(1, preset).bind(4, scenario_hash);
   if (!last) s.bind(2, which).bind(3, static_cast<std::int64_t>(which.size()));
   if (!s.step())
     throw InputError(field + " = " + which + ": " +
-                     (last ? "no earlier run of preset " + preset : "no run of preset " + preset + " at that commit") +
+                     (last ? "no earlier run of preset " + preset + " and this scenario"
+                           : "no run of preset " + preset + " and this scenario at that commit") +
                      " in " + file_.string());
   HistoryRun r = run_row(s);
   load_details(r);

@@ -65,9 +65,10 @@ class History {
   /// The last `n` runs of `preset` and `scenario_hash` (any when empty), oldest first, with metrics and stages.
   std::vector<HistoryRun> recent(size_t n, const std::string& preset = "", const std::string& scenario_hash = "") const;
 
-  /// "last": the newest run of `preset`; otherwise the newest run whose commit starts with `which` (at least 4 hex
-  /// digits). Throws InputError naming `field` when there is none.
-  HistoryRun find(const std::string& which, const std::string& preset, const std::string& field) const;
+  /// "last": the newest run of `preset` and `scenario_hash`; otherwise the newest of them whose commit starts with
+  /// `which` (at least 4 hex digits). Throws InputError naming `field` when there is none.
+  HistoryRun find(const std::string& which, const std::string& preset, const std::string& scenario_hash,
+                  const std::string& field) const;
 
   int schema_version() const;
   const std::filesystem::path& file() const { return file_; }

@@ -297,7 +297,8 @@ void write_report_files(const ReportRequest& q, const ReportRuns& runs, StageRun
   numbers.metrics["report.failures"] = {static_cast<double>(model.failures.size()), 0.0, false};
   perturb_for_tests(numbers.metrics);
   model.sections.push_back(table3_section(q, numbers));
-  if (q.baseline) model.sections.push_back(baseline_section(q, numbers, outcome.regressions));
+  if (q.baseline || !q.baseline_name.empty())
+    model.sections.push_back(baseline_section(q, numbers, outcome.regressions));
   model.sections.push_back(trajectories_section(runs));
   model.sections.push_back(control_section(runs));
   model.timings_script = "timings.js";

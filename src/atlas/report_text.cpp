@@ -189,6 +189,10 @@ std::string ratio_sentence(const std::vector<double>& angles, const std::vector<
 
 ReportSection baseline_section(const ReportRequest& q, const ReportNumbers& n, std::vector<std::string>& regressions) {
   ReportSection cmp{"baseline", "Comparison with the baseline", {}, {}, {}};
+  if (!q.baseline) {
+    cmp.paragraphs.push_back("Baseline: " + q.baseline_name + ". Nothing to compare with yet.");
+    return cmp;
+  }
   ReportTable moved{"baseline",
                     "Numbers beyond their tolerance against " + q.baseline_name,
                     "Tolerances: absolute, or relative where marked; a metric missing now counts as a regression.",

@@ -163,8 +163,9 @@ bool StageCache::store(CacheEntry e, const fs::path& root, const std::vector<std
   }
   std::error_code ec;
   fs::rename(staging, entry_dir(e.key), ec);  // fails when the key is there: another run stored it first
-  if (ec) fs::remove_all(staging, ec);
-  return !ec;
+  if (!ec) return true;
+  fs::remove_all(staging, ec);
+  return false;
 }
 
 std::vector<CacheEntry> StageCache::list() const {

@@ -318,14 +318,22 @@ TEST_CASE("report --baseline: an identical rerun passes, a perturbed value fails
   REQUIRE(run("report --preset quick --quiet --out " + base + "/a").status == 0);
   const Run same = run("report --preset quick --quiet --out " + base + "/b --baseline " + base + "/a");
   CHECK(same.status == 0);
-  CHECK(same.out.find("regression") == std::string::npos);
+  CHECK(same.out.rfind("ok: ", 0) == 0);
+  CHECK(same.out.find(", 0 regressions, ") != std::string::npos);
   auto j = nlohmann::json::parse(cmgatlas::test::read_text(base + "/a/report.json"));
   j["metrics"]["control.final_attitude_error_deg"]["value"] =
       j["metrics"]["control.final_attitude_error_deg"]["value"].get<double>() + 0.5;
   std::ofstream(base + "/a/report.json") << j.dump(2);
-  const Run moved = run("report --preset quick --quiet --out " + base + "/c --baseline " + base + "/a");
+  const Run moved = run("report --preset quick --out " + base + "/c --baseline " + base + "/a");
   CHECK(moved.status == 1);
   CHECK(moved.out.find("regression: control.final_attitude_error_deg") != std::string::npos);
+  // --quiet: the one summary line, which says regression.
+  const Run quiet = run("report --preset quick --quiet --out " + base + "/d --baseline " + base + "/a");
+  CHECK(quiet.status == 1);
+  CHECK(quiet.out.empty());
+  CHECK(quiet.err.rfind("cmgatlas: report: regression: " + base + "/d/index.html, ", 0) == 0);
+  CHECK(quiet.err.find(", 1 regressions, ") != std::string::npos);
+  CHECK(quiet.err.find('\n') == quiet.err.size() - 1);
   CHECK(cmgatlas::test::read_text(base + "/c/index.html").find("control.final_attitude_error_deg") !=
         std::string::npos);
   CHECK(run("report --preset quick --baseline /nonexistent").status == 2);
@@ -338,7 +346,7 @@ TEST_CASE("A failed stage is shown and counted, and the report still completes")
   const Run r =
       run("report --preset quick --quiet --out " + dir, "CMGATLAS_MODEL_VIEWER_JS=/nonexistent/model-viewer.js");
   REQUIRE(r.status == 0);
-  CHECK(r.out.find("(1 failures)") != std::string::npos);
+  CHECK(r.out.find(" 0 failed), 1 failures, ") != std::string::npos);
   const std::string html = cmgatlas::test::read_text(dir + "/index.html");
   CHECK(html.find("1 failed:") != std::string::npos);
   CHECK(html.find("the model-viewer script is missing") != std::string::npos);

@@ -220,13 +220,18 @@ TEST_CASE(
   const std::string db = base + "/h.sqlite";
   const std::string flags = " --preset quick --quiet --cache " + base + "/cache --history " + db + " --out ";
   const std::string metric = "table3.approx.mean_T_s.30deg";
-  REQUIRE(run("report" + flags + base + "/r1", "CMGATLAS_COMMIT=aaaa00000001").status == 0);
+  // The first run has no earlier one to compare with: not an error.
+  const Run r1 = run("report --baseline last" + flags + base + "/r1", "CMGATLAS_COMMIT=aaaa00000001");
+  REQUIRE(r1.status == 0);
+  CHECK(read_text(base + "/r1/index.html").find("Baseline: none (the first run of preset quick and this scenario in "
+                                                "the history). Nothing to compare with yet.") != std::string::npos);
   // The second run's approximate mean at 30 deg is 2% higher: beyond its tolerance (1e-6 relative).
   const Run r2 = run("report --baseline last" + flags + base + "/r2",
                      "CMGATLAS_COMMIT=bbbb00000002 CMGATLAS_PERTURB_METRIC='" + metric + "*1.02'");
-  CHECK(r2.status == 1);  // a regression against the run before
-  CHECK(r2.out.find("regression: 1 regressions") == std::string::npos);
-  CHECK(r2.out.rfind("regression: ", 0) == 0);
+  CHECK(r2.status == 1);  // a regression against the run before, said in one line
+  CHECK(r2.out.empty());
+  CHECK(r2.err.rfind("cmgatlas: report: regression: " + base + "/r2/index.html, ", 0) == 0);
+  CHECK(r2.err.find(", 1 regressions, ") != std::string::npos);
   CHECK(read_text(base + "/r2/index.html").find(metric) != std::string::npos);
   const Run r3 = run("report" + flags + base + "/r3", "CMGATLAS_COMMIT=cccc00000003");
   REQUIRE(r3.status == 0);
@@ -266,7 +271,7 @@ TEST_CASE(
   CHECK(read_text(base + "/r5/index.html").find("run 2 of the history (commit bbbb00000002") != std::string::npos);
   const Run bad = run("report --baseline ffff" + flags + base + "/r6");
   CHECK(bad.status == 2);
-  CHECK(bad.err.find("--baseline = ffff: no run of preset quick at that commit") != std::string::npos);
+  CHECK(bad.err.find("--baseline = ffff: no run of preset quick and this scenario at that commit") != std::string::npos);
   CHECK(!fs::exists(base + "/r6"));
 }
 

@@ -362,6 +362,8 @@ inline Result run_binary(const std::string& binary, const std::vector<std::strin
   const fs::path out_file = cwd / ("stdout." + tag), err_file = cwd / ("stderr." + tag);
   std::vector<std::string> envs;
   for (char** e = environ; *e; ++e) envs.emplace_back(*e);
+  // The report's stage cache and history in the case's folder, never the user's (a later entry wins in execve).
+  envs.push_back("XDG_CACHE_HOME=" + (cwd / ".xdg").string());
   envs.insert(envs.end(), extra_env.begin(), extra_env.end());
   std::vector<std::string> argv_s = {binary};
   argv_s.insert(argv_s.end(), args.begin(), args.end());

@@ -96,10 +96,9 @@ TEST_CASE("report --preset quick with hw = 0.02 completes, its meshes stage incl
 
 TEST_CASE("A stage that crashes is shown as failed, the stages that need it are skipped, and the report completes") {
   const std::string base = fresh_dir("fault");
-  const Run r = run("report --preset quick --quiet --out " + base + "/r",
-                    "CMGATLAS_FAULT_STAGE='optimal map (final gimbals free)'");
+  const Run r = run("report --preset quick --out " + base + "/r", "CMGATLAS_FAULT_STAGE='optimal map (final gimbals free)'");
   CHECK(r.status == 3);
-  CHECK(r.out.find("optimal map (final gimbals free): crashed: killed by signal 11") != std::string::npos);
+  CHECK(r.out.find("failed: stage optimal map (final gimbals free): crashed: killed by signal 11") != std::string::npos);
   const std::string html = read_text(base + "/r/index.html");
   REQUIRE_FALSE(html.empty());
   CHECK(html.find("killed by signal 11") != std::string::npos);
@@ -119,10 +118,11 @@ TEST_CASE("A stage that crashes is shown as failed, the stages that need it are 
 TEST_CASE("SIGKILL in the middle leaves the previous report as it was, and a second run at once is refused") {
   const std::string base = fresh_dir("kill");
   const std::string out = base + "/r";
-  REQUIRE(run("report --preset quick --quiet --out " + out).status == 0);
+  // Without the cache, so that the second run is still in its stages when it is killed.
+  REQUIRE(run("report --preset quick --quiet --no-cache --out " + out).status == 0);
   const auto before = snapshot(out);
   REQUIRE(before.size() > 40);
-  const pid_t pid = start("report --preset quick --quiet --out " + out);
+  const pid_t pid = start("report --preset quick --quiet --no-cache --no-history --out " + out);
   const std::string tmp = out + ".tmp-" + std::to_string(pid);
   // Wait until it is well into its stages.
   for (int i = 0; i < 200 && !fs::exists(tmp + "/data/map_optimal_free/map.csv"); ++i)

@@ -75,7 +75,7 @@ PRAGMA user_version = 1;
   CHECK(runs[0].cache_hits == 0);
   // New runs go after it.
   CHECK(h.record(run_with("0123456789ab", 7.2, 0.1, true)) == 2);
-  CHECK(h.find("abc1", "paper", "--baseline").id == 1);
+  CHECK(h.find("abc1", "paper", "h", "--baseline").id == 1);
 }
 
 TEST_CASE("A newer schema, or a file that is not a database, is refused with the file named and left unchanged") {
@@ -97,17 +97,17 @@ TEST_CASE("Runs are recorded whole and found by last or by a commit prefix, and 
   CHECK(h.schema_version() == 2);
   h.record(run_with("aaaa11112222", 7.0, 0.1, true));
   h.record(run_with("bbbb33334444", 7.0, 0.2, false));
-  const HistoryRun last = h.find("last", "quick", "--baseline");
+  const HistoryRun last = h.find("last", "quick", "s", "--baseline");
   CHECK(last.commit == "bbbb33334444");
   CHECK_FALSE(last.measured.at("table4.free.optimal_s.30deg"));
   CHECK(last.stages.at(1).status == "cached");
   CHECK(last.stages.at(1).computed_wall_time_s == 90.0);
-  CHECK(h.find("aaaa", "quick", "--baseline").commit == "aaaa11112222");
-  CHECK_THROWS_WITH_AS(h.find("cccc", "quick", "--baseline"), doctest::Contains("no run of preset quick at that commit"),
+  CHECK(h.find("aaaa", "quick", "s", "--baseline").commit == "aaaa11112222");
+  CHECK_THROWS_WITH_AS(h.find("cccc", "quick", "s", "--baseline"), doctest::Contains("no run of preset quick and this scenario at that commit"),
                        InputError);
-  CHECK_THROWS_WITH_AS(h.find("last", "paper", "--baseline"), doctest::Contains("no earlier run of preset paper"),
+  CHECK_THROWS_WITH_AS(h.find("last", "paper", "s", "--baseline"), doctest::Contains("no earlier run of preset paper and this scenario"),
                        InputError);
-  CHECK_THROWS_WITH_AS(h.find("xyz!", "quick", "--baseline"), doctest::Contains("a folder, \"last\" or a commit"),
+  CHECK_THROWS_WITH_AS(h.find("xyz!", "quick", "s", "--baseline"), doctest::Contains("a folder, \"last\" or a commit"),
                        InputError);
   CHECK(h.recent(10, "quick", "other scenario").empty());
   CHECK(h.recent(1, "quick").at(0).commit == "bbbb33334444");
