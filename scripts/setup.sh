@@ -11,6 +11,8 @@ build_dir=${CMGATLAS_BUILD_DIR:-"$here/build"}
 packages=(
   build-essential cmake ninja-build ccache pkg-config git ca-certificates
   libeigen3-dev libcxxopts-dev doctest-dev libtomlplusplus-dev nlohmann-json3-dev libb64-dev
+  # The report's stage cache (SHA-256 from libcrypto) and run history (SQLite; the tests read it with sqlite3).
+  libssl-dev libsqlite3-dev sqlite3
   libtbb-dev libcgal-dev libassimp-dev coinor-libipopt-dev liblapack-dev libblas-dev
   libosmesa6-dev libimgui-dev libpng-dev fonts-dejavu-core libplplot-dev plplot-driver-cairo chromium
   # The sanitizer and fuzz build of scripts/test.sh; llvm-14 has the symbolizer for its reports.

@@ -50,8 +50,8 @@ int cache_command(const std::vector<std::string>& args, std::ostream& out) {
   const auto r = parse_options(options, "cmgatlas cache", args);
   if (r.count("help")) return out << options.help(), 0;
   if (r.count("list") + r.count("prune") != 1) throw InputError("cmgatlas cache: give --list or --prune");
-  atlas::StageCache cache(
-      r.count("cache") ? std::filesystem::path(r["cache"].as<std::string>()) : atlas::StageCache::default_dir());
+  atlas::StageCache cache(r.count("cache") ? std::filesystem::path(r["cache"].as<std::string>())
+                                           : atlas::StageCache::default_dir());
   if (r.count("list")) {
     list_entries(cache, out);
     return 0;

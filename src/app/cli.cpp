@@ -81,9 +81,10 @@ int run(int argc, char** argv, std::ostream& out) {
   if (command == "plot") return plot_command(args, out);
   if (command == "report") return report_command(args, out);
   if (command == "cache") return cache_command(args, out);
-  throw InputError("command \"" + command +
-                   "\": unknown; expected report, cache, envelope, maneuver, map, optimal, modify, simulate, merge, mesh, "
-                   "render, plot, bench or config");
+  throw InputError(
+      "command \"" + command +
+      "\": unknown; expected report, cache, envelope, maneuver, map, optimal, modify, simulate, merge, mesh, "
+      "render, plot, bench or config");
 }
 
 }  // namespace cmgatlas::app

@@ -173,7 +173,8 @@ void StageProgress::draw(const atlas::StageEvent& e) {
   const std::string where = "[" + std::to_string(e.index) + "/" + std::to_string(e.count) + "] " + e.stage;
   std::string times = clock_text(e.elapsed_s) + " elapsed";
   if (e.remaining_s)
-    times += std::string(e.remaining_is_lower_bound ? ", at least " : ", about ") + clock_text(*e.remaining_s) + " left";
+    times +=
+        std::string(e.remaining_is_lower_bound ? ", at least " : ", about ") + clock_text(*e.remaining_s) + " left";
   std::string line;
   if (e.kind == Kind::kEnd) {
     const atlas::StageRecord& r = *e.record;
@@ -191,7 +192,9 @@ void StageProgress::draw(const atlas::StageEvent& e) {
     line = where + " ... | " + times;
   } else {
     const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    const bool milestone = e.total > 0 && (e.done == e.total || (e.done * 2 / e.total) != ((e.done - 1) * 2 / e.total));
+    // In a log: the half-way mark and the end of the stage's own work.
+    const bool milestone =
+        e.total > 0 && e.done > 0 && (e.done == e.total || e.done * 2 / e.total != (e.done - 1) * 2 / e.total);
     if (tty_ ? now - last_draw_s_ < 0.1 && e.done != e.total : !milestone) return;
     last_draw_s_ = now;
     line = where + " " + std::to_string(e.done) + "/" + std::to_string(e.total) + " | " + times;

@@ -40,8 +40,9 @@ cxxopts::Options report_options() {
       "baseline",
       "an earlier report folder, `last` (the newest run in the history) or a commit in the history: list every "
       "number that moved beyond its tolerance, exit 1 if any did",
-      cxxopts::value<std::string>())("cache", "the stage cache folder (default $XDG_CACHE_HOME/cmgatlas or "
-                                              "~/.cache/cmgatlas)",
+      cxxopts::value<std::string>())("cache",
+                                     "the stage cache folder (default $XDG_CACHE_HOME/cmgatlas or "
+                                     "~/.cache/cmgatlas)",
                                      cxxopts::value<std::string>())("no-cache", "compute every stage; store nothing")(
       "history", "the run history database (default history.sqlite in the default cache folder)",
       cxxopts::value<std::string>())("no-history", "record nothing and show no trends")(
@@ -86,8 +87,7 @@ void set_baseline(atlas::ReportRequest& q, const std::string& which, const atlas
     q.baseline = atlas::read_report_metrics(which, "--baseline");
     return;
   }
-  if (!history)
-    throw InputError("--baseline = " + which + ": no such folder, and --no-history leaves no runs to name");
+  if (!history) throw InputError("--baseline = " + which + ": no such folder, and --no-history leaves no runs to name");
   const std::string scenario = atlas::report_scenario_hash(q);
   if (which == "last" && history->recent(1, q.preset.name, scenario).empty()) {
     // The first run of a nightly: nothing to compare with yet, which is not an error.
@@ -138,8 +138,10 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   // Exit codes: 3 a stage failed, 1 a number moved beyond its tolerance, 0 otherwise (2, bad input, comes from main).
   const int status = o.failed_stages > 0 ? 3 : !o.regressions.empty() ? 1 : 0;
   const std::string summary =
-      std::string(status == 3 ? "failed" : status == 1 ? "regression" : "ok") + ": " + index + ", " +
-      std::to_string(o.stages) + " stages (" + std::to_string(o.cache_hits) + " cached, " +
+      std::string(status == 3   ? "failed"
+                  : status == 1 ? "regression"
+                                : "ok") +
+      ": " + index + ", " + std::to_string(o.stages) + " stages (" + std::to_string(o.cache_hits) + " cached, " +
       std::to_string(o.failed_stages) + " failed), " + std::to_string(o.failures.size()) + " failures, " +
       std::to_string(o.regressions.size()) + " regressions, " + fixed_text(o.total_wall_time_s, 1) + " s" +
       (o.history_run ? ", history run " + std::to_string(o.history_run) : "") +

@@ -162,8 +162,8 @@ History::History(const std::filesystem::path& file, const std::string& field) : 
     Transaction t(db_);  // the check and the migrations under one write lock: two new runs migrate once
     const int v = user_version(db_);
     if (v > kSchemaVersion)
-      fail("schema version " + std::to_string(v) + " is newer than this cmgatlas's (" +
-           std::to_string(kSchemaVersion) + "); use a newer cmgatlas or another --history file");
+      fail("schema version " + std::to_string(v) + " is newer than this cmgatlas's (" + std::to_string(kSchemaVersion) +
+           "); use a newer cmgatlas or another --history file");
     for (int k = v; k < kSchemaVersion; ++k) exec(db_, kMigrations[k]);
     if (v < kSchemaVersion) exec(db_, ("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
     t.commit();
@@ -193,7 +193,8 @@ std::int64_t History::record(const HistoryRun& run) {
   ins.bind(5, run.scenario_hash).bind(6, run.total_wall_time_s).bind(7, run.failed_stages).bind(8, run.failures);
   ins.bind(9, run.regressions).bind(10, run.cache_hits).run();
   const std::int64_t id = sqlite3_last_insert_rowid(db_);
-  Statement m(db_, "INSERT INTO metrics (run_id, name, value, tolerance, relative, measured) VALUES (?, ?, ?, ?, ?, ?)");
+  Statement m(db_,
+              "INSERT INTO metrics (run_id, name, value, tolerance, relative, measured) VALUES (?, ?, ?, ?, ?, ?)");
   for (const auto& [name, metric] : run.metrics) {
     const auto it = run.measured.find(name);
     m.bind(1, id).bind(2, name).bind(3, metric.value).bind(4, metric.tolerance).bind(5, metric.relative ? 1 : 0);
@@ -225,8 +226,9 @@ void History::load_details(HistoryRun& r) const {
 }
 
 std::vector<HistoryRun> History::recent(size_t n, const std::string& preset, const std::string& scenario_hash) const {
-  const std::string sql = std::string(kRunColumns) +
-                          " WHERE (?1 = '' OR preset = ?1) AND (?3 = '' OR scenario_hash = ?3) ORDER BY id DESC LIMIT ?2";
+  const std::string sql =
+      std::string(kRunColumns) +
+      " WHERE (?1 = '' OR preset = ?1) AND (?3 = '' OR scenario_hash = ?3) ORDER BY id DESC LIMIT ?2";
   Statement s(db_, sql.c_str());
   s.bind(1, preset).bind(2, static_cast<std::int64_t>(n)).bind(3, scenario_hash);
   std::vector<HistoryRun> out;

@@ -10,23 +10,27 @@ BatchJob surface_job(const FigureContext& c, const std::string& name, std::vecto
   FigureStyle style;
   style.width_px = p.figure_width_px, style.height_px = p.figure_height_px, style.dpi = p.figure_dpi;
   inputs["style"] = {style.width_px, style.height_px, style.dpi};
-  return {name, std::move(needs),
+  return {name,
+          std::move(needs),
           [c, make, style, image] {
             render::FigureRenderer& r = c.renderer();
             draw_surface_figure(r, make(), style, (c.dir / image).string());
             return r.gl_renderer();
           },
-          {image}, std::move(inputs)};
+          {image},
+          std::move(inputs)};
 }
 
 BatchJob plot_job(const FigureContext& c, const std::string& name, std::vector<std::string> needs,
                   std::function<void(const std::string&)> plot, const std::string& image, nlohmann::json inputs) {
-  return {name, std::move(needs),
+  return {name,
+          std::move(needs),
           [c, plot, image] {
             plot((c.dir / image).string());
             return std::string();
           },
-          {image}, std::move(inputs)};
+          {image},
+          std::move(inputs)};
 }
 
 void add_angle_jobs(const FigureContext& c, double angle, std::vector<BatchJob>& jobs) {
@@ -43,18 +47,18 @@ void add_angle_jobs(const FigureContext& c, double angle, std::vector<BatchJob>&
         c, "figure: time map " + kind + " (initial) " + as + " deg", {kInitialStage},
         [&runs, angle, kind, cmap] { return timemap_figure(select_slice(runs.initial_slices, angle), kind, cmap); },
         "figures/timemap_" + kind + "_initial_" + as + "deg.png", {{"angle_deg", angle}, {"kind", kind}}));
-  jobs.push_back(plot_job(
-      c, "plot: heat map " + as + " deg", {kApproxStage},
-      [&runs, angle](const std::string& path) {
-        plot_timemap_heatmap(select_slice(runs.approx_slices, angle), "approx", render::PlotPage{}, path);
-      },
-      "figures/heatmap_approx_" + as + "deg.png", {{"angle_deg", angle}}));
-  jobs.push_back(plot_job(
-      c, "plot: ratio heat map " + as + " deg", {kFreeStage},
-      [&runs, angle](const std::string& path) {
-        plot_timemap_heatmap(select_slice(runs.free_slices, angle), "ratio", render::PlotPage{}, path);
-      },
-      "figures/heatmap_ratio_" + as + "deg.png", {{"angle_deg", angle}}));
+  jobs.push_back(plot_job(c, "plot: heat map " + as + " deg", {kApproxStage},
+                          [&runs, angle](const std::string& path) {
+                            plot_timemap_heatmap(select_slice(runs.approx_slices, angle), "approx", render::PlotPage{},
+                                                 path);
+                          },
+                          "figures/heatmap_approx_" + as + "deg.png", {{"angle_deg", angle}}));
+  jobs.push_back(plot_job(c, "plot: ratio heat map " + as + " deg", {kFreeStage},
+                          [&runs, angle](const std::string& path) {
+                            plot_timemap_heatmap(select_slice(runs.free_slices, angle), "ratio", render::PlotPage{},
+                                                 path);
+                          },
+                          "figures/heatmap_ratio_" + as + "deg.png", {{"angle_deg", angle}}));
 }
 
 }  // namespace
@@ -64,12 +68,10 @@ std::vector<BatchJob> figure_jobs(const FigureContext& c) {
   const int level = c.request.preset.mesh_level;
   const ReportRuns& runs = c.runs;
   std::vector<BatchJob> jobs;
-  jobs.push_back(surface_job(
-      c, kEnvelopeFigure, {}, [hw, level] { return envelope_figure(hw, level); }, "figures/envelope.png",
-      {{"hw_Nms", hw}, {"level", level}}));
-  jobs.push_back(surface_job(
-      c, "figure: singular surfaces", {}, [hw, level] { return singular_figure(hw, level); }, "figures/singular.png",
-      {{"hw_Nms", hw}, {"level", level}}));
+  jobs.push_back(surface_job(c, kEnvelopeFigure, {}, [hw, level] { return envelope_figure(hw, level); },
+                             "figures/envelope.png", {{"hw_Nms", hw}, {"level", level}}));
+  jobs.push_back(surface_job(c, "figure: singular surfaces", {}, [hw, level] { return singular_figure(hw, level); },
+                             "figures/singular.png", {{"hw_Nms", hw}, {"level", level}}));
   for (double angle : c.request.maps_scenario.map.angles_deg) add_angle_jobs(c, angle, jobs);
   jobs.push_back(plot_job(
       c, "plot: Fig. 9", {kModifyStage},
@@ -78,12 +80,11 @@ std::vector<BatchJob> figure_jobs(const FigureContext& c) {
       },
       "figures/fig9.png", nlohmann::json::object()));
   for (const std::string& panel : fig10_panels())
-    jobs.push_back(plot_job(
-        c, "plot: Fig. 10 " + panel, {kSimulateStage},
-        [&runs, panel](const std::string& path) {
-          plot_fig10(runs.simulation->result.samples, panel, render::PlotPage{}, path);
-        },
-        "figures/fig10_" + panel + ".png", {{"panel", panel}}));
+    jobs.push_back(plot_job(c, "plot: Fig. 10 " + panel, {kSimulateStage},
+                            [&runs, panel](const std::string& path) {
+                              plot_fig10(runs.simulation->result.samples, panel, render::PlotPage{}, path);
+                            },
+                            "figures/fig10_" + panel + ".png", {{"panel", panel}}));
   return jobs;
 }
 

@@ -46,12 +46,11 @@ std::vector<TrendFigure> trend_figures(const std::vector<MetricTrend>& trends) {
     return f;
   };
   std::vector<TrendFigure> figs = {
-      per_angle("table3.approx.mean_T_s.", "history/trend_approx_mean.png", "Table 3: approximate mean T",
-                "T [s]"),
+      per_angle("table3.approx.mean_T_s.", "history/trend_approx_mean.png", "Table 3: approximate mean T", "T [s]"),
       per_angle("table3.free.ratio_mean.", "history/trend_ratio_free.png", "Table 3: free/free ratio mean",
                 "optimal / approximate"),
-      per_angle("table3.initial.ratio_mean.", "history/trend_ratio_initial.png",
-                "Table 3: free/initial ratio mean", "optimal / approximate"),
+      per_angle("table3.initial.ratio_mean.", "history/trend_ratio_initial.png", "Table 3: free/initial ratio mean",
+                "optimal / approximate"),
       per_angle("table4.free.optimal_s.", "history/trend_optimal_time.png",
                 "Optimal time per solve (free/free; runs that computed it)", "wall time [s]")};
   TrendFigure failures{"history/trend_failures.png", "Failures", "count", {}, false};
@@ -117,8 +116,8 @@ std::vector<render::PlotSeries> figure_series(const TrendFigure& f, const std::v
   }
   if (mark && std::isfinite(lo)) {
     const double x = static_cast<double>(runs[*mark].id);
-    out.push_back({"moved: run " + std::to_string(runs[*mark].id) + ", " + runs[*mark].commit, {x, x}, {lo, hi},
-                   true, false});
+    out.push_back(
+        {"moved: run " + std::to_string(runs[*mark].id) + ", " + runs[*mark].commit, {x, x}, {lo, hi}, true, false});
   }
   return out;
 }
@@ -158,8 +157,8 @@ HistoryView history_view(const std::vector<HistoryRun>& runs, const fs::path& di
   const std::vector<MetricTrend> trends = metric_trends(runs);
   HistoryView v;
   nlohmann::json paragraphs = {"The last " + std::to_string(runs.size()) +
-                               " runs of this preset and scenario, from the history " +
-                               "database; this run is run " + std::to_string(runs.back().id) + "."};
+                               " runs of this preset and scenario, from the history " + "database; this run is run " +
+                               std::to_string(runs.back().id) + "."};
   for (const std::string& s : history_sentences(runs, trends)) paragraphs.push_back(s);
   nlohmann::json figures = nlohmann::json::array();
   fs::create_directories(dir / "history");
@@ -168,15 +167,15 @@ HistoryView history_view(const std::vector<HistoryRun>& runs, const fs::path& di
     if (series.empty()) continue;
     figures.push_back({{"image", f.file}, {"title", f.title}});
     const std::string path = (dir / f.file).string();
-    v.figures.push_back({stage_name(f),
-                         {},
-                         [path, f, series] {
-                           render::plot_lines(path, render::PlotPage{6.4, 3.4, 110.0}, f.title, "run",
-                                              f.y_label, series);
-                           return std::string();
-                         },
-                         {f.file},
-                         nullptr});
+    v.figures.push_back(
+        {stage_name(f),
+         {},
+         [path, f, series] {
+           render::plot_lines(path, render::PlotPage{6.4, 3.4, 110.0}, f.title, "run", f.y_label, series);
+           return std::string();
+         },
+         {f.file},
+         nullptr});
   }
   nlohmann::json rows = nlohmann::json::array();
   for (size_t k = runs.size(); k-- > 0 && rows.size() < 10;) {
@@ -185,14 +184,14 @@ HistoryView history_view(const std::vector<HistoryRun>& runs, const fs::path& di
                     std::to_string(r.cache_hits) + "/" + std::to_string(r.stages.size()),
                     std::to_string(r.failed_stages), std::to_string(r.failures), std::to_string(r.regressions)});
   }
-  v.document = {{"paragraphs", paragraphs},
-                {"figures", figures},
-                {"table",
-                 {{"title", "The last runs, newest first"},
-                  {"header",
-                   {"run", "date [UTC]", "commit", "wall time [s]", "cached stages", "failed stages", "failures",
-                    "regressions"}},
-                  {"rows", rows}}}};
+  v.document = {
+      {"paragraphs", paragraphs},
+      {"figures", figures},
+      {"table",
+       {{"title", "The last runs, newest first"},
+        {"header",
+         {"run", "date [UTC]", "commit", "wall time [s]", "cached stages", "failed stages", "failures", "regressions"}},
+        {"rows", rows}}}};
   return v;
 }
 

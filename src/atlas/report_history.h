@@ -32,8 +32,7 @@ std::vector<std::string> history_stage_names();
 
 /// The sentences on which metrics moved, computed from the trends: "NAME first moved beyond its tolerance in run ID
 /// (commit C): A -> B." or that none did.
-std::vector<std::string> history_sentences(const std::vector<HistoryRun>& runs,
-                                           const std::vector<MetricTrend>& trends);
+std::vector<std::string> history_sentences(const std::vector<HistoryRun>& runs, const std::vector<MetricTrend>& trends);
 
 /// history.js: "window.cmgatlasHistory = JSON;".
 std::string history_js(const nlohmann::json& document);

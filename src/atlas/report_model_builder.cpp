@@ -223,7 +223,8 @@ void perturb_for_tests(std::map<std::string, Metric>& metrics) {
     throw InputError("CMGATLAS_PERTURB_METRIC = " + v + ": expected NAME*FACTOR with NAME a metric of this run");
   char* end = nullptr;
   const double factor = std::strtod(v.c_str() + star + 1, &end);
-  if (end == v.c_str() + star + 1 || *end) throw InputError("CMGATLAS_PERTURB_METRIC = " + v + ": FACTOR is not a number");
+  if (end == v.c_str() + star + 1 || *end)
+    throw InputError("CMGATLAS_PERTURB_METRIC = " + v + ": FACTOR is not a number");
   it->second.value *= factor;
 }
 
@@ -270,7 +271,8 @@ void add_history(const ReportRequest& q, StageRunner& runner, const ReportNumber
     return;
   }
   model.history_note = "Trends over the last runs of this preset and scenario, from the run history (" +
-                       q.history->file().filename().string() + "): history.js and history/, which change with "
+                       q.history->file().filename().string() +
+                       "): history.js and history/, which change with "
                        "every run.";
   model.history_script = "history.js";
   const std::vector<HistoryRun> runs = record_run(q, runner, numbers, model, outcome);

@@ -150,9 +150,7 @@ std::string report_scenario_hash(const ReportRequest& q) {
                         scenario_to_toml(q.control_scenario));
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 ReportPreset report_preset(const std::string& name) {
   if (name == "paper") return {"paper", "latlong:10", "latlong:20", 3, 32, 5, 1600, 1200, 200.0};

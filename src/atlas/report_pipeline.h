@@ -36,12 +36,12 @@ struct ReportRequest {
   Scenario maps_scenario, control_scenario;
   int jobs = 2;  ///< optimal worker processes
   std::optional<std::map<std::string, Metric>> baseline;
-  std::string baseline_name;  ///< how the report names the baseline (the folder, or the run of the history)
-  std::time_t date = 0;       ///< the report's date (SOURCE_DATE_EPOCH when set)
-  StageCache* cache = nullptr;      ///< the stage cache, or none
-  History* history = nullptr;       ///< where the run is recorded and the trends come from, or none
-  std::string commit;               ///< the commit the history records (the build's unless CMGATLAS_COMMIT is set)
-  StageEventFn events;              ///< progress of the whole run
+  std::string baseline_name;    ///< how the report names the baseline (the folder, or the run of the history)
+  std::time_t date = 0;         ///< the report's date (SOURCE_DATE_EPOCH when set)
+  StageCache* cache = nullptr;  ///< the stage cache, or none
+  History* history = nullptr;   ///< where the run is recorded and the trends come from, or none
+  std::string commit;           ///< the commit the history records (the build's unless CMGATLAS_COMMIT is set)
+  StageEventFn events;          ///< progress of the whole run
 };
 
 /// How a report went.

@@ -105,12 +105,12 @@ ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, con
                                                      0.002, false};
   nlohmann::json stages = nlohmann::json::array();
   for (const StageRecord& st : runner.records())
-    stages.push_back({{"stage", st.name},
-                      {"status", st.status()},
-                      {"cache", to_string(st.cache)},
-                      {"wall_time_s", st.skipped ? nlohmann::json(nullptr) : nlohmann::json(st.wall_time_s)},
-                      {"computed_wall_time_s",
-                       st.skipped ? nlohmann::json(nullptr) : nlohmann::json(st.computed_wall_time_s)}});
+    stages.push_back(
+        {{"stage", st.name},
+         {"status", st.status()},
+         {"cache", to_string(st.cache)},
+         {"wall_time_s", st.skipped ? nlohmann::json(nullptr) : nlohmann::json(st.wall_time_s)},
+         {"computed_wall_time_s", st.skipped ? nlohmann::json(nullptr) : nlohmann::json(st.computed_wall_time_s)}});
   n.timings["stages"] = stages;
   n.timings["table4"] = table4_json(q, n);
   return n;

@@ -54,8 +54,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ManeuverEstimate, status, axis, angle_rad, T_
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MapEntry, estimate, final_attitude_error_rad, wall_time_s)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AngleStatistics, angle_deg, directions, cells, failed, mean_T_s,
                                    area_weighted_mean_T_s, min_T_s, max_T_s, mean_change_vs_paper_mode, wall_time_s)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ManeuverMap, directions, angles_deg, mode, threads, entries, statistics,
-                                   shard_index, shard_count)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ManeuverMap, directions, angles_deg, mode, threads, entries, statistics, shard_index,
+                                   shard_count)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalOptions, final_gimbals, path, segments, starts, attitude_tolerance_rad,
                                    bound_tolerance, final_rate_tolerance_rad_s, final_momentum_tolerance,
                                    final_gimbal_tolerance_rad, max_iterations, limited_memory_hessian)

@@ -58,8 +58,8 @@ CacheEntry read_manifest(const fs::path& dir) {
     e.output = b.at("output").get<std::string>();
     e.content = b.at("content").get<std::string>();
     for (const auto& f : b.at("files")) {
-      e.files.push_back({f.at("path").get<std::string>(), f.at("size").get<std::uintmax_t>(),
-                         f.at("sha256").get<std::string>()});
+      e.files.push_back(
+          {f.at("path").get<std::string>(), f.at("size").get<std::uintmax_t>(), f.at("sha256").get<std::string>()});
       e.bytes += e.files.back().size;
     }
     e.dir = dir;

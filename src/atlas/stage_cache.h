@@ -30,9 +30,9 @@ struct CacheEntry {
   std::string output;        ///< what the stage returned besides its files (a figure job's GL renderer)
   std::string content;       ///< the hash of the stage's report outputs, which the keys of the stages after it hold
   std::vector<CachedFile> files;
-  std::filesystem::path dir;     ///< where it is (set by the cache)
-  std::time_t last_used = 0;     ///< the manifest's modification time, set again on every hit
-  std::uintmax_t bytes = 0;      ///< the files' sizes, summed
+  std::filesystem::path dir;  ///< where it is (set by the cache)
+  std::time_t last_used = 0;  ///< the manifest's modification time, set again on every hit
+  std::uintmax_t bytes = 0;   ///< the files' sizes, summed
 };
 
 /// What `prune` removes: entries not used for `older_than_days`, then the least recently used until the cache is at

@@ -8,10 +8,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <map>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <sstream>
 
 #include "atlas/build_info.h"
@@ -128,8 +128,8 @@ void interpret(const std::string& data, int wait_status, StageRecord& rec, std::
 
 // The key text's hash: everything a stage's result depends on.
 std::string key_of(const std::string& name, const nlohmann::json& inputs, const std::string& needs) {
-  return io::sha256_hex(std::string("cmgatlas stage cache 1\nsource ") + build_source_hash() + "\nversion " +
-                        kVersion + "\nstage " + name + "\ninputs " + inputs.dump() + "\nneeds " + needs + "\n");
+  return io::sha256_hex(std::string("cmgatlas stage cache 1\nsource ") + build_source_hash() + "\nversion " + kVersion +
+                        "\nstage " + name + "\ninputs " + inputs.dump() + "\nneeds " + needs + "\n");
 }
 
 constexpr const char* kResultFile = "result.bin";
@@ -207,8 +207,8 @@ void StageRunner::store_result(StageRecord& rec, const std::string& key, const s
                                std::chrono::steady_clock::time_point t0) {
   rec.computed_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (key.empty()) return;
-  const fs::path staging = options_.cache->dir() / "tmp" / ("result." + key.substr(0, 12) + "." +
-                                                            std::to_string(::getpid()));
+  const fs::path staging =
+      options_.cache->dir() / "tmp" / ("result." + key.substr(0, 12) + "." + std::to_string(::getpid()));
   fs::create_directories(staging);
   write_file_atomically((staging / kResultFile).string(), bytes);
   CacheEntry e;
@@ -417,8 +417,7 @@ void StageRunner::run_batch_misses(const std::vector<const BatchJob*>& jobs, con
       }
     };
     const size_t first = next;
-    const auto [data, wait_status] =
-        in_child([&, first](int fd) { run_batch_child(fd, jobs, first); }, parse);
+    const auto [data, wait_status] = in_child([&, first](int fd) { run_batch_child(fd, jobs, first); }, parse);
     parse(data);
     if (next < jobs.size()) {  // the child died in job `next`: it fails, a new child takes the rest
       StageRecord rec = StageRecord::named(jobs[next]->name);

@@ -55,21 +55,21 @@ struct StageEvent {
   enum class Kind { kStart, kWork, kEnd };
   Kind kind = Kind::kStart;
   std::string stage;
-  size_t index = 0, count = 0;        ///< the stage's place in the run (1-based) and the number of stages
-  size_t done = 0, total = 0;         ///< kWork: the stage's own progress
-  const StageRecord* record = nullptr;  ///< kEnd: how it went
-  double elapsed_s = 0.0;              ///< [s] since the run began
-  std::optional<double> remaining_s;   ///< [s] the estimate of what is left, when there is one
+  size_t index = 0, count = 0;            ///< the stage's place in the run (1-based) and the number of stages
+  size_t done = 0, total = 0;             ///< kWork: the stage's own progress
+  const StageRecord* record = nullptr;    ///< kEnd: how it went
+  double elapsed_s = 0.0;                 ///< [s] since the run began
+  std::optional<double> remaining_s;      ///< [s] the estimate of what is left, when there is one
   bool remaining_is_lower_bound = false;  ///< some stages left have no estimate
 };
 using StageEventFn = std::function<void(const StageEvent&)>;
 
 /// What a runner works with.
 struct RunnerOptions {
-  std::filesystem::path dir;        ///< the folder stages write into; their outputs are named relative to it
-  StageCache* cache = nullptr;      ///< none: every stage computes
-  StageEventFn events;              ///< progress (none: silent)
-  std::vector<std::string> plan;    ///< every stage's name in order, for "k of n" and the estimate
+  std::filesystem::path dir;                 ///< the folder stages write into; their outputs are named relative to it
+  StageCache* cache = nullptr;               ///< none: every stage computes
+  StageEventFn events;                       ///< progress (none: silent)
+  std::vector<std::string> plan;             ///< every stage's name in order, for "k of n" and the estimate
   std::map<std::string, double> expected_s;  ///< [s] each stage's wall time in an earlier run, for the estimate
 };
 
@@ -184,8 +184,7 @@ class StageRunner {
   /// False (the record kept as skipped) when a stage in `needs` failed; else the stage starts (announced or not).
   bool start(StageRecord& rec, const std::vector<std::string>& needs, bool announce = true);
   void finish(StageRecord& rec, std::chrono::steady_clock::time_point t0);
-  void emit(StageEvent::Kind kind, const std::string& stage, const StageRecord* rec, size_t done = 0,
-            size_t total = 0);
+  void emit(StageEvent::Kind kind, const std::string& stage, const StageRecord* rec, size_t done = 0, size_t total = 0);
   bool has_failed(const std::string& name) const;
   /// The stage's cache key, or "" when it is not looked up (no cache, no inputs, a fault, a need without a hash).
   std::string cache_key(const std::string& name, const std::vector<std::string>& needs,

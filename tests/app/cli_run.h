@@ -31,7 +31,8 @@ inline Run run(const std::string& args, const std::string& env = "") {
   const std::string own_cache =
       env.find("XDG_CACHE_HOME=") == std::string::npos ? "XDG_CACHE_HOME=" + tmp + "/xdg." + tag + " " : "";
   const std::string out_file = tmp + "/stdout." + tag + ".txt", err_file = tmp + "/stderr." + tag + ".txt";
-  const std::string cmd = own_cache + env + " " + std::string(CMGATLAS_BINARY) + " " + args + " >" + out_file + " 2>" + err_file;
+  const std::string cmd =
+      own_cache + env + " " + std::string(CMGATLAS_BINARY) + " " + args + " >" + out_file + " 2>" + err_file;
   const int raw = std::system(cmd.c_str());
   Run r;
   // The shell reports a child killed by signal N as exit status 128 + N.

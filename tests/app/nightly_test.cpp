@@ -58,8 +58,7 @@ nlohmann::json js_document(const std::string& path, const std::string& prefix) {
 std::map<std::string, std::string> cache_use(const std::string& report) {
   std::map<std::string, std::string> out;
   const nlohmann::json timings = js_document(report + "/timings.js", "window.cmgatlasTimings = ");
-  for (const auto& s : timings["stages"])
-    out[s["stage"].get<std::string>()] = s["cache"].get<std::string>();
+  for (const auto& s : timings["stages"]) out[s["stage"].get<std::string>()] = s["cache"].get<std::string>();
   return out;
 }
 
@@ -129,8 +128,7 @@ TEST_CASE(
   REQUIRE(r2.status == 0);
   CHECK(r2.err.empty());
   CHECK(r2.out.find('\n') == r2.out.size() - 1);
-  CHECK(r2.out.find("ok: " + base + "/r2/index.html, 33 stages (27 cached, 0 failed), 0 failures, 0 regressions") ==
-        0);
+  CHECK(r2.out.find("ok: " + base + "/r2/index.html, 33 stages (27 cached, 0 failed), 0 failures, 0 regressions") == 0);
   const auto use2 = cache_use(base + "/r2");
   CHECK(stages_with(use2, "hit").size() == use1.size());
   CHECK_MESSAGE(differing(base + "/r1", base + "/r2").empty(), differing(base + "/r1", base + "/r2").front());
@@ -223,8 +221,9 @@ TEST_CASE(
   // The first run has no earlier one to compare with: not an error.
   const Run r1 = run("report --baseline last" + flags + base + "/r1", "CMGATLAS_COMMIT=aaaa00000001");
   REQUIRE(r1.status == 0);
-  CHECK(read_text(base + "/r1/index.html").find("Baseline: none (the first run of preset quick and this scenario in "
-                                                "the history). Nothing to compare with yet.") != std::string::npos);
+  CHECK(read_text(base + "/r1/index.html")
+            .find("Baseline: none (the first run of preset quick and this scenario in "
+                  "the history). Nothing to compare with yet.") != std::string::npos);
   // The second run's approximate mean at 30 deg is 2% higher: beyond its tolerance (1e-6 relative).
   const Run r2 = run("report --baseline last" + flags + base + "/r2",
                      "CMGATLAS_COMMIT=bbbb00000002 CMGATLAS_PERTURB_METRIC='" + metric + "*1.02'");
@@ -249,8 +248,9 @@ TEST_CASE(
   CHECK(h["table"]["rows"][0][2] == "cccc00000003");
   bool named = false;
   for (const auto& p : h["paragraphs"])
-    named = named || p.get<std::string>().rfind(metric + " first moved beyond its tolerance (1e-06 relative) in run 2, "
-                                                         "commit bbbb00000002",
+    named = named || p.get<std::string>().rfind(metric +
+                                                    " first moved beyond its tolerance (1e-06 relative) in run 2, "
+                                                    "commit bbbb00000002",
                                                 0) == 0;
   CHECK_MESSAGE(named, h["paragraphs"].dump());
   CHECK(h["figures"].size() == 6);
@@ -271,7 +271,8 @@ TEST_CASE(
   CHECK(read_text(base + "/r5/index.html").find("run 2 of the history (commit bbbb00000002") != std::string::npos);
   const Run bad = run("report --baseline ffff" + flags + base + "/r6");
   CHECK(bad.status == 2);
-  CHECK(bad.err.find("--baseline = ffff: no run of preset quick and this scenario at that commit") != std::string::npos);
+  CHECK(bad.err.find("--baseline = ffff: no run of preset quick and this scenario at that commit") !=
+        std::string::npos);
   CHECK(!fs::exists(base + "/r6"));
 }
 
@@ -280,9 +281,9 @@ TEST_CASE("Two runs started at once with the same cache and history both complet
   const std::string flags =
       " --preset quick --quiet --cache " + base + "/cache --history " + base + "/h.sqlite --out " + base;
   // Both compute the same stages and store the same keys; both record their run.
-  const std::string both = "( " + std::string(CMGATLAS_BINARY) + " report" + flags + "/a > " + base + "/a.txt 2>&1; echo $? > " +
-                           base + "/a.status ) & ( " + CMGATLAS_BINARY + " report" + flags + "/b > " + base +
-                           "/b.txt 2>&1; echo $? > " + base + "/b.status ) & wait";
+  const std::string both = "( " + std::string(CMGATLAS_BINARY) + " report" + flags + "/a > " + base +
+                           "/a.txt 2>&1; echo $? > " + base + "/a.status ) & ( " + CMGATLAS_BINARY + " report" + flags +
+                           "/b > " + base + "/b.txt 2>&1; echo $? > " + base + "/b.status ) & wait";
   REQUIRE(std::system(("bash -c '" + both + "'").c_str()) == 0);
   CHECK_MESSAGE(read_text(base + "/a.status") == "0\n", read_text(base + "/a.txt"));
   CHECK_MESSAGE(read_text(base + "/b.status") == "0\n", read_text(base + "/b.txt"));

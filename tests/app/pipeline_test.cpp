@@ -200,8 +200,9 @@ TEST_CASE(
   CHECK(t["table4"]["rows"].size() == 4);
   CHECK(read_text(a + "/index.html").find("<script src=\"timings.js\"></script>") != std::string::npos);
   // Without a history the History section says so in one line, and there is no history file.
-  CHECK(read_text(a + "/index.html").find("<h2>History</h2>\n<p class=\"note\">No run history: this run was made "
-                                          "with --no-history.</p>\n</section>") != std::string::npos);
+  CHECK(read_text(a + "/index.html")
+            .find("<h2>History</h2>\n<p class=\"note\">No run history: this run was made "
+                  "with --no-history.</p>\n</section>") != std::string::npos);
   CHECK(files.count("history.js") == 0);
 
   // No output names the folder it was built in, the checkout, or any absolute path of this machine.

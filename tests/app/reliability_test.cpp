@@ -96,9 +96,11 @@ TEST_CASE("report --preset quick with hw = 0.02 completes, its meshes stage incl
 
 TEST_CASE("A stage that crashes is shown as failed, the stages that need it are skipped, and the report completes") {
   const std::string base = fresh_dir("fault");
-  const Run r = run("report --preset quick --out " + base + "/r", "CMGATLAS_FAULT_STAGE='optimal map (final gimbals free)'");
+  const Run r =
+      run("report --preset quick --out " + base + "/r", "CMGATLAS_FAULT_STAGE='optimal map (final gimbals free)'");
   CHECK(r.status == 3);
-  CHECK(r.out.find("failed: stage optimal map (final gimbals free): crashed: killed by signal 11") != std::string::npos);
+  CHECK(r.out.find("failed: stage optimal map (final gimbals free): crashed: killed by signal 11") !=
+        std::string::npos);
   const std::string html = read_text(base + "/r/index.html");
   REQUIRE_FALSE(html.empty());
   CHECK(html.find("killed by signal 11") != std::string::npos);

@@ -103,10 +103,10 @@ TEST_CASE("Runs are recorded whole and found by last or by a commit prefix, and 
   CHECK(last.stages.at(1).status == "cached");
   CHECK(last.stages.at(1).computed_wall_time_s == 90.0);
   CHECK(h.find("aaaa", "quick", "s", "--baseline").commit == "aaaa11112222");
-  CHECK_THROWS_WITH_AS(h.find("cccc", "quick", "s", "--baseline"), doctest::Contains("no run of preset quick and this scenario at that commit"),
-                       InputError);
-  CHECK_THROWS_WITH_AS(h.find("last", "paper", "s", "--baseline"), doctest::Contains("no earlier run of preset paper and this scenario"),
-                       InputError);
+  CHECK_THROWS_WITH_AS(h.find("cccc", "quick", "s", "--baseline"),
+                       doctest::Contains("no run of preset quick and this scenario at that commit"), InputError);
+  CHECK_THROWS_WITH_AS(h.find("last", "paper", "s", "--baseline"),
+                       doctest::Contains("no earlier run of preset paper and this scenario"), InputError);
   CHECK_THROWS_WITH_AS(h.find("xyz!", "quick", "s", "--baseline"), doctest::Contains("a folder, \"last\" or a commit"),
                        InputError);
   CHECK(h.recent(10, "quick", "other scenario").empty());
@@ -123,7 +123,8 @@ TEST_CASE("A trend marks the first run where a metric moved beyond its tolerance
   // 7.0000001 is within 1e-6 relative of 7.0; 7.1 is not: run 3 (index 2).
   CHECK(t.at("table3.approx.mean_T_s.30deg").first_move == size_t{2});
   CHECK_FALSE(t.at("report.failures").first_move);
-  // The cached run's per-solve time (5.0) was not measured then: absent, and no move. 0.4 is within 3x of 0.12 (0.8 would not be).
+  // The cached run's per-solve time (5.0) was not measured then: absent, and no move. 0.4 is within 3x of 0.12 (0.8
+  // would not be).
   const MetricTrend& solve = t.at("table4.free.optimal_s.30deg");
   CHECK_FALSE(solve.values[3].has_value());
   CHECK(solve.values[4] == 0.4);
