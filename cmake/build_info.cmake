@@ -5,7 +5,9 @@
 #     keeps it, and with it the stage cache.
 #   cmgatlas::build_git_commit(): the checked-out commit (12 hex digits), "-dirty" when those files differ from it,
 #     or "unknown" outside a git work tree.
-# Inputs: SOURCE_ROOT, SOURCE_DIRS (a ;-list relative to it, passed as a |-list), OUT.
+#   cmgatlas::build_configuration_hash(): SHA-256 of CONFIGURATION, the compiler, its flags, the build type, the
+#     sanitizer options and the library versions: a build that may compute other bits does not share cache entries.
+# Inputs: SOURCE_ROOT, SOURCE_DIRS (a ;-list relative to it, passed as a |-list), CONFIGURATION, OUT.
 string(REPLACE "|" ";" dirs "${SOURCE_DIRS}")
 set(files "${SOURCE_ROOT}/CMakeLists.txt")
 foreach(d IN LISTS dirs)
@@ -20,6 +22,7 @@ foreach(f IN LISTS files)
   string(APPEND manifest "${rel} ${h}\n")
 endforeach()
 string(SHA256 source_hash "${manifest}")
+string(SHA256 configuration_hash "${CONFIGURATION}")
 
 set(commit "unknown")
 find_program(GIT git)
@@ -42,6 +45,7 @@ set(text "// Generated at build time by cmake/build_info.cmake; do not edit.
 namespace cmgatlas {
 const char* build_source_hash() { return \"${source_hash}\"; }
 const char* build_git_commit() { return \"${commit}\"; }
+const char* build_configuration_hash() { return \"${configuration_hash}\"; }
 }  // namespace cmgatlas
 ")
 set(old "")

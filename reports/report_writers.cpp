@@ -125,7 +125,6 @@ figcaption{font-size:.9rem}
 .failures{color:#a00}
 code{font-size:.9rem})";
 
-// Draws window.cmgatlasTimings (timings.js) as tables: Table 4 and the stages' wall times.
 // A table drawn from JSON, for the scripts below.
 constexpr const char* kTableScript = R"(<script>
 window.cmgatlasTable = function (box, title, header, rows) {
@@ -142,6 +141,7 @@ window.cmgatlasTable = function (box, title, header, rows) {
 </script>
 )";
 
+// Draws window.cmgatlasTimings (timings.js) as tables: Table 4 and the stages' wall times.
 constexpr const char* kTimingsScript = R"(<script>
 (function () {
   var t = window.cmgatlasTimings, box = document.getElementById('timings-tables');
@@ -157,6 +157,7 @@ constexpr const char* kTimingsScript = R"(<script>
 </script>
 )";
 
+// Draws window.cmgatlasHistory (history.js): its sentences, trend figures and table of the last runs.
 constexpr const char* kHistoryScript = R"(<script>
 (function () {
   var h = window.cmgatlasHistory, box = document.getElementById('history-content');

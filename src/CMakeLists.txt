@@ -75,10 +75,15 @@ target_link_libraries(cmgatlas_optimal PRIVATE PkgConfig::IPOPT)
 embed_text_file(published_values_cpp "${PROJECT_SOURCE_DIR}/assets/paper/published_values.json" published_values_json)
 # What this build is (the source hash of the stage cache keys, the commit of the run history), written at build time
 # and rewritten only when it changes (cmake/build_info.cmake).
+set(CMGATLAS_LIBRARY_VERSIONS "Eigen ${Eigen3_VERSION}, CGAL ${CGAL_VERSION}, assimp ${assimp_VERSION}, IPOPT ${IPOPT_VERSION}, toml++ ${tomlplusplus_VERSION}, nlohmann_json ${nlohmann_json_VERSION}")
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+get_directory_property(cmgatlas_compile_options COMPILE_OPTIONS)
+set(build_configuration "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}|${CMAKE_BUILD_TYPE}|${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}}|${cmgatlas_compile_options}|sanitize=${CMGATLAS_SANITIZE} fuzz=${CMGATLAS_FUZZ}|${CMGATLAS_LIBRARY_VERSIONS}")
+string(REPLACE ";" " " build_configuration "${build_configuration}")
 set(build_info_cpp "${PROJECT_BINARY_DIR}/generated/build_info.cpp")
 add_custom_target(cmgatlas_build_info
   COMMAND ${CMAKE_COMMAND} -DSOURCE_ROOT=${PROJECT_SOURCE_DIR} "-DSOURCE_DIRS=src|render|reports|assets|cmake"
-          -DOUT=${build_info_cpp} -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+          "-DCONFIGURATION=${build_configuration}" -DOUT=${build_info_cpp} -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
   BYPRODUCTS ${build_info_cpp}
   VERBATIM)
 # The atlas layer: the pipeline's typed stages, shared by the CLI commands and the report.
@@ -133,8 +138,7 @@ add_library(cmgatlas_app STATIC
 add_library(cmgatlas::app ALIAS cmgatlas_app)
 target_link_libraries(cmgatlas_app PUBLIC cmgatlas::atlas cxxopts::cxxopts)
 
-# What the report's metadata names beside the build info: the library versions, found at configure time.
-set(CMGATLAS_LIBRARY_VERSIONS "Eigen ${Eigen3_VERSION}, CGAL ${CGAL_VERSION}, assimp ${assimp_VERSION}, IPOPT ${IPOPT_VERSION}, toml++ ${tomlplusplus_VERSION}, nlohmann_json ${nlohmann_json_VERSION}")
+# The report's metadata names the library versions (found at configure time, above).
 set_source_files_properties(atlas/report_model_builder.cpp atlas/report_text.cpp PROPERTIES COMPILE_DEFINITIONS
   "CMGATLAS_LIBRARY_VERSIONS=\"${CMGATLAS_LIBRARY_VERSIONS}\";CMGATLAS_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 

@@ -43,7 +43,8 @@ cmgatlas_test(io_tests
   SOURCES io/base64_test.cpp io/csv_test.cpp
   LIBS cmgatlas::io)
 cmgatlas_test(app_unit_tests
-  SOURCES app/map_table_test.cpp atlas/history_test.cpp atlas/report_text_test.cpp atlas/stage_cache_test.cpp
+  SOURCES app/map_table_test.cpp atlas/history_test.cpp atlas/report_text_test.cpp atlas/result_codec_test.cpp
+          atlas/stage_cache_test.cpp
   LIBS cmgatlas::app SQLite::SQLite3)
 cmgatlas_test(app_tests
   SOURCES app/cli_test.cpp app/nightly_test.cpp app/pipeline_test.cpp app/reliability_test.cpp

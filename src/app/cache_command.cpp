@@ -11,15 +11,9 @@
 namespace cmgatlas::app {
 namespace {
 
-std::string size_text(std::uintmax_t bytes) {
-  return fixed_text(static_cast<double>(bytes) / (1024.0 * 1024.0), 1) + " MiB";
-}
+constexpr double kBytesPerMB = 1e6;
 
-std::string date_text(std::time_t t) {
-  char s[32];
-  std::strftime(s, sizeof s, "%Y-%m-%d %H:%M", std::gmtime(&t));
-  return s;
-}
+std::string size_text(std::uintmax_t bytes) { return fixed_text(static_cast<double>(bytes) / kBytesPerMB, 1) + " MB"; }
 
 void list_entries(const atlas::StageCache& cache, std::ostream& out) {
   const std::vector<atlas::CacheEntry> entries = cache.list();
@@ -29,7 +23,7 @@ void list_entries(const atlas::StageCache& cache, std::ostream& out) {
     total += e.bytes;
     char line[256];
     std::snprintf(line, sizeof line, "%-12s  %-16s  %-16s  %-13s  %10s  %9.1f s  ", e.key.substr(0, 12).c_str(),
-                  date_text(e.last_used).c_str(), date_text(e.created).c_str(), e.commit.substr(0, 13).c_str(),
+                  utc_date_text(e.last_used).c_str(), utc_date_text(e.created).c_str(), e.commit.substr(0, 13).c_str(),
                   size_text(e.bytes).c_str(), e.wall_time_s);
     out << line << e.stage << "\n";
   }
@@ -50,8 +44,7 @@ int cache_command(const std::vector<std::string>& args, std::ostream& out) {
   const auto r = parse_options(options, "cmgatlas cache", args);
   if (r.count("help")) return out << options.help(), 0;
   if (r.count("list") + r.count("prune") != 1) throw InputError("cmgatlas cache: give --list or --prune");
-  atlas::StageCache cache(r.count("cache") ? std::filesystem::path(r["cache"].as<std::string>())
-                                           : atlas::StageCache::default_dir());
+  atlas::StageCache cache = with_flag("--cache", [&] { return atlas::StageCache(cache_dir_flag(r)); });
   if (r.count("list")) {
     list_entries(cache, out);
     return 0;
@@ -63,7 +56,7 @@ int cache_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("max-size-mb")) {
     const double mb = r["max-size-mb"].as<double>();
     if (!(mb >= 0.0) || mb > 1e9) throw InputError("--max-size-mb = " + shortest(mb) + ": must be in [0, 1e9]");
-    o.max_bytes = static_cast<std::uintmax_t>(mb * 1024.0 * 1024.0);
+    o.max_bytes = static_cast<std::uintmax_t>(mb * kBytesPerMB);
   }
   o.all = r.count("all") > 0;
   const atlas::PruneResult p = cache.prune(o);

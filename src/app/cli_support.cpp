@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "atlas/maps.h"
+#include "atlas/stage_cache.h"
 #include "errors/input_error.h"
 
 namespace cmgatlas::app {
@@ -41,6 +42,9 @@ double parse_double(const std::string& part, const std::string& text, const std:
     throw InputError(field + " = " + text + ": \"" + part + "\" is not a finite number");
   return v;
 }
+
+// A status line is redrawn at most this often [s]: a terminal keeps up, and the line stays readable.
+constexpr double kRedrawS = 0.1;
 
 std::mutex g_progress_mutex;
 
@@ -79,7 +83,7 @@ void Progress::update(size_t done, size_t total) {
   const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
   const double frac = static_cast<double>(done) / static_cast<double>(total);
   if (tty_) {
-    if (done != total && now - last_s_ < 0.1) return;
+    if (done != total && now - last_s_ < kRedrawS) return;
     last_s_ = now;
     const int width = 30, filled = static_cast<int>(frac * width);
     std::fprintf(stderr, "\r%s [%s%s] %zu/%zu", label_.c_str(), std::string(filled, '#').c_str(),
@@ -150,6 +154,10 @@ void ProgressBars::finish() {
   label_.clear();
 }
 
+std::filesystem::path cache_dir_flag(const cxxopts::ParseResult& r) {
+  return r.count("cache") ? std::filesystem::path(r["cache"].as<std::string>()) : atlas::StageCache::default_dir();
+}
+
 std::string clock_text(double seconds) {
   const long t = std::lround(std::max(0.0, seconds));
   char b[32];
@@ -195,7 +203,7 @@ void StageProgress::draw(const atlas::StageEvent& e) {
     // In a log: the half-way mark and the end of the stage's own work.
     const bool milestone =
         e.total > 0 && e.done > 0 && (e.done == e.total || e.done * 2 / e.total != (e.done - 1) * 2 / e.total);
-    if (tty_ ? now - last_draw_s_ < 0.1 && e.done != e.total : !milestone) return;
+    if (tty_ ? now - last_draw_s_ < kRedrawS && e.done != e.total : !milestone) return;
     last_draw_s_ = now;
     line = where + " " + std::to_string(e.done) + "/" + std::to_string(e.total) + " | " + times;
   }

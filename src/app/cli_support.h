@@ -1,5 +1,6 @@
 #pragma once
 
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -112,6 +113,9 @@ class StageProgress {
   double last_draw_s_ = -1.0;
   bool status_line_ = false;
 };
+
+/// The stage cache folder of --cache, else the default (XDG_CACHE_HOME/cmgatlas or ~/.cache/cmgatlas).
+std::filesystem::path cache_dir_flag(const cxxopts::ParseResult& r);
 
 /// "M:SS" (or "H:MM:SS") of a number of seconds.
 std::string clock_text(double seconds);

@@ -1,3 +1,4 @@
+#include <cctype>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -54,9 +55,12 @@ cxxopts::Options report_options() {
 std::string run_commit() {
   const char* c = std::getenv("CMGATLAS_COMMIT");
   if (!c || !*c) return "";
-  const std::string v = c;
-  if (v.size() > 64 || v.find_first_not_of("0123456789abcdefABCDEF-_.dirty") != std::string::npos)
-    throw InputError("CMGATLAS_COMMIT = \"" + v + "\": must be a commit id (hex digits, at most 64 characters)");
+  std::string v = c;
+  for (char& ch : v) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const std::string hex = v.size() > 6 && v.ends_with("-dirty") ? v.substr(0, v.size() - 6) : v;
+  if (hex.size() < 4 || hex.size() > 64 || hex.find_first_not_of("0123456789abcdef") != std::string::npos)
+    throw InputError("CMGATLAS_COMMIT = \"" + std::string(c) +
+                     "\": must be a commit id, 4 to 64 hex digits (optionally followed by -dirty)");
   return v;
 }
 
@@ -68,40 +72,20 @@ struct Stores {
 
 Stores open_stores(const cxxopts::ParseResult& r) {
   Stores s;
-  if (r.count("cache") && r.count("no-cache")) throw InputError("--cache and --no-cache: give one of them");
-  if (r.count("history") && r.count("no-history")) throw InputError("--history and --no-history: give one of them");
   if (!r.count("no-cache"))
-    s.cache = std::make_unique<atlas::StageCache>(
-        r.count("cache") ? fs::path(r["cache"].as<std::string>()) : atlas::StageCache::default_dir(), "--cache");
+    s.cache = with_flag("--cache", [&] { return std::make_unique<atlas::StageCache>(cache_dir_flag(r)); });
   if (!r.count("no-history"))
-    s.history = std::make_unique<atlas::History>(
-        r.count("history") ? fs::path(r["history"].as<std::string>()) : atlas::History::default_file(), "--history");
+    s.history = with_flag("--history", [&] {
+      return std::make_unique<atlas::History>(
+          r.count("history") ? fs::path(r["history"].as<std::string>()) : atlas::History::default_file());
+    });
   return s;
 }
 
-// --baseline: a report folder when one is there, else a run of the history ("last" or a commit).
-void set_baseline(atlas::ReportRequest& q, const std::string& which, const atlas::History* history) {
-  std::error_code ec;
-  if (fs::is_directory(which, ec) || which.find('/') != std::string::npos) {
-    q.baseline_name = which;
-    q.baseline = atlas::read_report_metrics(which, "--baseline");
-    return;
-  }
-  if (!history) throw InputError("--baseline = " + which + ": no such folder, and --no-history leaves no runs to name");
-  const std::string scenario = atlas::report_scenario_hash(q);
-  if (which == "last" && history->recent(1, q.preset.name, scenario).empty()) {
-    // The first run of a nightly: nothing to compare with yet, which is not an error.
-    q.baseline_name = "none (the first run of preset " + q.preset.name + " and this scenario in the history)";
-    return;
-  }
-  const atlas::HistoryRun run = history->find(which, q.preset.name, scenario, "--baseline");
-  q.baseline = run.metrics;
-  char date[32];
-  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M UTC", std::gmtime(&run.date));
-  q.baseline_name = "run " + std::to_string(run.id) + " of the history (commit " + run.commit + ", " + date + ")";
-}
-
-atlas::ReportRequest report_request(const cxxopts::ParseResult& r, const Stores& stores) {
+// Everything from the flags that needs no file of the cache or history, checked before either is opened.
+atlas::ReportRequest report_request(const cxxopts::ParseResult& r) {
+  if (r.count("cache") && r.count("no-cache")) throw InputError("--cache and --no-cache: give one of them");
+  if (r.count("history") && r.count("no-history")) throw InputError("--history and --no-history: give one of them");
   atlas::ReportRequest q;
   q.preset = with_flag("--preset", [&] { return atlas::report_preset(r["preset"].as<std::string>()); });
   q.jobs = r["jobs"].as<int>();
@@ -112,10 +96,20 @@ atlas::ReportRequest report_request(const cxxopts::ParseResult& r, const Stores&
   q.control_scenario = config ? q.maps_scenario : load_scenario(std::nullopt, "table5");
   q.date = report_time();
   q.commit = run_commit();
-  q.cache = stores.cache.get();
-  q.history = stores.history.get();
-  if (r.count("baseline")) set_baseline(q, r["baseline"].as<std::string>(), q.history);
   return q;
+}
+
+// --baseline: a report folder when one is there (or the text names a path), else a run of the history.
+void set_baseline(atlas::ReportRequest& q, const std::string& which) {
+  std::error_code ec;
+  if (fs::is_directory(which, ec) || which.find('/') != std::string::npos) {
+    q.baseline_name = which;
+    q.baseline = atlas::read_report_metrics(which, "--baseline");
+    return;
+  }
+  if (!q.history)
+    throw InputError("--baseline = " + which + ": no such folder, and --no-history leaves no runs to name");
+  atlas::set_history_baseline(q, which, "--baseline");
 }
 
 }  // namespace
@@ -125,8 +119,11 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   const auto r = parse_options(options, "cmgatlas report", args);
   if (r.count("help")) return out << options.help(), 0;
   const bool quiet = r.count("quiet") > 0;
+  atlas::ReportRequest q = report_request(r);
   const Stores stores = open_stores(r);
-  atlas::ReportRequest q = report_request(r, stores);
+  q.cache = stores.cache.get();
+  q.history = stores.history.get();
+  if (r.count("baseline")) set_baseline(q, r["baseline"].as<std::string>());
   StageProgress progress(quiet);
   q.events = progress.callback();
   // Everything is written to a temporary folder and swapped into place only when complete.

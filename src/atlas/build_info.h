@@ -8,6 +8,10 @@ namespace cmgatlas {
 /// top-level CMakeLists.txt): part of every stage cache key, so that a change to them, and to nothing else, clears it.
 const char* build_source_hash();
 
+/// SHA-256 of the compiler, its flags, the build type, the sanitizer options and the library versions: part of every
+/// stage cache key too, so that a sanitizer or another compiler's build does not read this one's results.
+const char* build_configuration_hash();
+
 /// The commit the build was made from (12 hex digits, "-dirty" when those files differ from it), or "unknown".
 const char* build_git_commit();
 

@@ -10,6 +10,9 @@
 namespace cmgatlas::atlas {
 namespace {
 
+// How long a run waits for another run's transaction before it gives up (a whole report records in milliseconds).
+constexpr int kBusyTimeoutMs = 60000;
+
 // Migration k takes a database from schema version k to k + 1 (0: an empty file).
 //  1: the runs, their metrics and their stages.
 //  2: which metrics a stage measured in that run and how each stage used the cache (cache hits do not re-measure
@@ -148,32 +151,34 @@ HistoryRun run_row(const Statement& s) {
 }  // namespace
 
 History::History(const std::filesystem::path& file, const std::string& field) : file_(file) {
-  auto fail = [&](const std::string& why) {
-    if (db_) sqlite3_close(db_), db_ = nullptr;
-    throw InputError(field + " = " + file.string() + ": " + why);
-  };
   std::error_code ec;
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path(), ec);
-  if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK)
-    fail(db_ ? sqlite3_errmsg(db_) : "cannot be opened");
-  sqlite3_busy_timeout(db_, 60000);  // another run's transaction: wait for it, up to a minute
-  try {
-    exec(db_, "PRAGMA foreign_keys = ON");
-    Transaction t(db_);  // the check and the migrations under one write lock: two new runs migrate once
-    const int v = user_version(db_);
-    if (v > kSchemaVersion)
-      fail("schema version " + std::to_string(v) + " is newer than this cmgatlas's (" + std::to_string(kSchemaVersion) +
-           "); use a newer cmgatlas or another --history file");
-    for (int k = v; k < kSchemaVersion; ++k) exec(db_, kMigrations[k]);
-    if (v < kSchemaVersion) exec(db_, ("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
-    t.commit();
-  } catch (const InputError&) {
-    throw;
-  } catch (const std::exception& e) {
-    std::string why = e.what();
-    if (why.rfind("history: ", 0) == 0) why = why.substr(9);
-    fail(why + " (is it a cmgatlas history?)");
+  std::string why;
+  if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
+    why = db_ ? sqlite3_errmsg(db_) : "cannot be opened";
+  } else {
+    sqlite3_busy_timeout(db_, kBusyTimeoutMs);
+    try {
+      exec(db_, "PRAGMA foreign_keys = ON");
+      Transaction t(db_);  // the check and the migrations under one write lock: two new runs migrate once
+      const int v = user_version(db_);
+      if (v > kSchemaVersion) {
+        why = "schema version " + std::to_string(v) + " is newer than this cmgatlas's (" +
+              std::to_string(kSchemaVersion) + "); use a newer cmgatlas or another history file";
+      } else {
+        for (int k = v; k < kSchemaVersion; ++k) exec(db_, kMigrations[k]);
+        if (v < kSchemaVersion) exec(db_, ("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
+        t.commit();
+      }
+    } catch (const std::exception& e) {  // the transaction has rolled back
+      why = e.what();
+      if (why.rfind("history: ", 0) == 0) why = why.substr(9);
+      why += " (is it a cmgatlas history?)";
+    }
   }
+  if (why.empty()) return;
+  if (db_) sqlite3_close(db_), db_ = nullptr;
+  throw InputError(field + " = " + file.string() + ": " + why);
 }
 
 History::~History() {
@@ -212,6 +217,15 @@ std::int64_t History::record(const HistoryRun& run) {
   return id;
 }
 
+void History::amend_failures(std::int64_t id, int failed_stages, int failures) {
+  Transaction t(db_);
+  Statement u(db_, "UPDATE runs SET failed_stages = ?, failures = ? WHERE id = ?");
+  u.bind(1, failed_stages).bind(2, failures).bind(3, id).run();
+  Statement m(db_, "UPDATE metrics SET value = ? WHERE run_id = ? AND name = 'report.failures'");
+  m.bind(1, static_cast<double>(failures)).bind(2, id).run();
+  t.commit();
+}
+
 void History::load_details(HistoryRun& r) const {
   Statement m(db_, "SELECT name, value, tolerance, relative, measured FROM metrics WHERE run_id = ?");
   m.bind(1, r.id);
@@ -225,12 +239,13 @@ void History::load_details(HistoryRun& r) const {
   while (s.step()) r.stages.push_back({s.text(0), s.text(1), s.real(2), s.real(3)});
 }
 
-std::vector<HistoryRun> History::recent(size_t n, const std::string& preset, const std::string& scenario_hash) const {
-  const std::string sql =
-      std::string(kRunColumns) +
-      " WHERE (?1 = '' OR preset = ?1) AND (?3 = '' OR scenario_hash = ?3) ORDER BY id DESC LIMIT ?2";
+std::vector<HistoryRun> History::recent(size_t n, const std::string& preset, const std::string& scenario_hash,
+                                        std::int64_t up_to_id) const {
+  const std::string sql = std::string(kRunColumns) +
+                          " WHERE (?1 = '' OR preset = ?1) AND (?3 = '' OR scenario_hash = ?3) AND (?4 = 0 OR id <= ?4)"
+                          " ORDER BY id DESC LIMIT ?2";
   Statement s(db_, sql.c_str());
-  s.bind(1, preset).bind(2, static_cast<std::int64_t>(n)).bind(3, scenario_hash);
+  s.bind(1, preset).bind(2, static_cast<std::int64_t>(n)).bind(3, scenario_hash).bind(4, up_to_id);
   std::vector<HistoryRun> out;
   while (s.step()) out.insert(out.begin(), run_row(s));
   for (HistoryRun& r : out) load_details(r);

@@ -34,7 +34,7 @@ struct HistoryRun {
   std::int64_t id = 0;  ///< set by the history, increasing
   std::string commit;   ///< the build's commit
   std::string version;
-  std::time_t date = 0;
+  std::time_t date = 0;  ///< [s] since 1970
   std::string preset, scenario_hash;
   double total_wall_time_s = 0.0;
   int failed_stages = 0, failures = 0, regressions = 0, cache_hits = 0;
@@ -49,9 +49,9 @@ class History {
   /// The schema version this program writes.
   static constexpr int kSchemaVersion = 2;
 
-  /// Opens (creating) the database and brings its schema to kSchemaVersion. Throws InputError naming `field` (e.g.
-  /// "--history") for a file that is not an SQLite database, a newer schema, or a database that cannot be written.
-  explicit History(const std::filesystem::path& file, const std::string& field = "--history");
+  /// Opens (creating) the database and brings its schema to kSchemaVersion. Throws InputError naming `field` for a
+  /// file that is not an SQLite database, a newer schema, or a database that cannot be written.
+  explicit History(const std::filesystem::path& file, const std::string& field = "history");
   ~History();
   History(const History&) = delete;
   History& operator=(const History&) = delete;
@@ -62,14 +62,20 @@ class History {
   /// Records the run in one transaction; returns its id.
   std::int64_t record(const HistoryRun& run);
 
-  /// The last `n` runs of `preset` and `scenario_hash` (any when empty), oldest first, with metrics and stages.
-  std::vector<HistoryRun> recent(size_t n, const std::string& preset = "", const std::string& scenario_hash = "") const;
+  /// The failure counts of run `id` (and its report.failures metric) set to what they came to after it was recorded.
+  void amend_failures(std::int64_t id, int failed_stages, int failures);
+
+  /// The last `n` runs of `preset` and `scenario_hash` (any when empty), up to run `up_to_id` (0: the newest),
+  /// oldest first, with their metrics and stages.
+  std::vector<HistoryRun> recent(size_t n, const std::string& preset = "", const std::string& scenario_hash = "",
+                                 std::int64_t up_to_id = 0) const;
 
   /// "last": the newest run of `preset` and `scenario_hash`; otherwise the newest of them whose commit starts with
   /// `which` (at least 4 hex digits). Throws InputError naming `field` when there is none.
   HistoryRun find(const std::string& which, const std::string& preset, const std::string& scenario_hash,
                   const std::string& field) const;
 
+  /// The schema version of the open file (kSchemaVersion once opened).
   int schema_version() const;
   const std::filesystem::path& file() const { return file_; }
 

@@ -12,6 +12,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A trend figure's page: as wide as the other 2-D figures, lower (a row of runs), at screen resolution.
+constexpr render::PlotPage kTrendPage{6.4, 3.4, 110.0};
+// The table of the last runs: enough to see the last week or two of nightly runs.
+constexpr size_t kTableRuns = 10;
+
 // One line of a trend figure: the runs' values of a metric (or of several, added).
 struct TrendLine {
   std::string label;
@@ -70,12 +75,6 @@ const MetricTrend* trend_named(const std::vector<MetricTrend>& trends, const std
   for (const MetricTrend& t : trends)
     if (t.name == name) return &t;
   return nullptr;
-}
-
-std::string date_text(std::time_t t) {
-  char s[32];
-  std::strftime(s, sizeof s, "%Y-%m-%d %H:%M", std::gmtime(&t));
-  return s;
 }
 
 // The figure's series: one per line (runs where every metric of the line is present), and a dashed vertical mark
@@ -144,7 +143,7 @@ std::vector<std::string> history_sentences(const std::vector<HistoryRun>& runs,
     const Metric& m = runs[i].metrics.at(t.name);
     out.push_back(t.name + " first moved beyond its tolerance (" + shortest(m.tolerance) +
                   (m.relative ? " relative" : "") + ") in run " + std::to_string(runs[i].id) + ", commit " +
-                  runs[i].commit + " (" + date_text(runs[i].date) + " UTC): " + (before ? shortest(*before) : "-") +
+                  runs[i].commit + " (" + utc_date_text(runs[i].date) + " UTC): " + (before ? shortest(*before) : "-") +
                   " -> " + shortest(m.value) + ".");
   }
   if (out.empty())
@@ -171,16 +170,16 @@ HistoryView history_view(const std::vector<HistoryRun>& runs, const fs::path& di
         {stage_name(f),
          {},
          [path, f, series] {
-           render::plot_lines(path, render::PlotPage{6.4, 3.4, 110.0}, f.title, "run", f.y_label, series);
+           render::plot_lines(path, kTrendPage, f.title, "run", f.y_label, series);
            return std::string();
          },
          {f.file},
          nullptr});
   }
   nlohmann::json rows = nlohmann::json::array();
-  for (size_t k = runs.size(); k-- > 0 && rows.size() < 10;) {
+  for (size_t k = runs.size(); k-- > 0 && rows.size() < kTableRuns;) {
     const HistoryRun& r = runs[k];
-    rows.push_back({std::to_string(r.id), date_text(r.date), r.commit, fixed_text(r.total_wall_time_s, 1),
+    rows.push_back({std::to_string(r.id), utc_date_text(r.date), r.commit, fixed_text(r.total_wall_time_s, 1),
                     std::to_string(r.cache_hits) + "/" + std::to_string(r.stages.size()),
                     std::to_string(r.failed_stages), std::to_string(r.failures), std::to_string(r.regressions)});
   }

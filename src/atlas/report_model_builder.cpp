@@ -181,24 +181,20 @@ ReportSection control_section(const ReportRuns& runs) {
   return s;
 }
 
-std::string date_text(std::time_t t) {
-  char date[64];
-  std::strftime(date, sizeof date, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&t));
-  return date;
-}
+// The commit a run records and shows: CMGATLAS_COMMIT's (request.commit) when set, else the build's.
+std::string recorded_commit(const ReportRequest& q) { return q.commit.empty() ? build_git_commit() : q.commit; }
 
 void add_metadata(const ReportRequest& q, const ReportRuns& runs, const StageRunner& runner, ReportModel& model) {
   model.metadata = {{"cmgatlas version", kVersion},
-                    {"git commit", q.commit.empty() ? build_git_commit() : q.commit},
-                    {"date", date_text(q.date)},
+                    {"git commit", recorded_commit(q)},
+                    {"date", utc_date_text(q.date, true) + " UTC"},
                     {"preset", q.preset.name},
                     {"libraries", CMGATLAS_LIBRARY_VERSIONS},
                     {"GL_RENDERER", runs.gl_renderer},
                     {"CPU", cpu_model()},
                     {"wall times", "timings.js (Table 4, every stage, the total)"}};
   // ok whether computed or read from the cache, so that both give the same page (timings.js tells them apart).
-  for (const StageRecord& st : runner.records())
-    model.metadata.push_back({"stage: " + st.name, st.ok ? "ok" : st.skipped ? "skipped" : "failed"});
+  for (const StageRecord& st : runner.records()) model.metadata.push_back({"stage: " + st.name, st.status(false)});
   model.metadata.push_back({"maps scenario (resolved)", scenario_to_toml(q.maps_scenario)});
   model.metadata.push_back({"control scenario (resolved)", scenario_to_toml(q.control_scenario)});
 }
@@ -241,7 +237,7 @@ bool measured_now(const std::string& metric, const StageRunner& runner) {
 std::vector<HistoryRun> record_run(const ReportRequest& q, const StageRunner& runner, const ReportNumbers& numbers,
                                    const ReportModel& model, ReportOutcome& outcome) {
   HistoryRun run;
-  run.commit = q.commit.empty() ? build_git_commit() : q.commit;
+  run.commit = recorded_commit(q);
   run.version = kVersion;
   run.date = std::time(nullptr);
   run.preset = q.preset.name;
@@ -260,7 +256,7 @@ std::vector<HistoryRun> record_run(const ReportRequest& q, const StageRunner& ru
     run.cache_hits += r.cache == CacheUse::kHit;
   }
   outcome.history_run = q.history->record(run);
-  return q.history->recent(kHistoryRuns, run.preset, run.scenario_hash);
+  return q.history->recent(kHistoryRuns, run.preset, run.scenario_hash, outcome.history_run);
 }
 
 // The History section's static line and, with a history, history.js and its figures (drawn in a child process).
@@ -274,12 +270,31 @@ void add_history(const ReportRequest& q, StageRunner& runner, const ReportNumber
                        q.history->file().filename().string() +
                        "): history.js and history/, which change with "
                        "every run.";
+  // Recording is a stage: a history that cannot be written (a full disk, a lock held past the busy timeout) fails it,
+  // and the report still completes.
+  ComputeStage<std::vector<HistoryRun>> record;
+  record.name = kHistoryStage;
+  record.compute = [&] { return record_run(q, runner, numbers, model, outcome); };
+  record.emit = [](const std::vector<HistoryRun>&) { return std::vector<std::string>{}; };
+  const std::optional<std::vector<HistoryRun>> runs = runner.compute(record);
+  if (!runs) {
+    model.failures.push_back("stage " + kHistoryStage + ": " + runner.records().back().message);
+    model.history_note += " This run could not be recorded (see Failures).";
+    return;
+  }
   model.history_script = "history.js";
-  const std::vector<HistoryRun> runs = record_run(q, runner, numbers, model, outcome);
-  const HistoryView view = history_view(runs, dir);
+  const HistoryView view = history_view(*runs, dir);
   runner.run_batch(view.figures);
+  const size_t recorded = model.failures.size();
   for (const StageRecord& r : runner.records())
     if (r.name.rfind("plot: history", 0) == 0 && !r.ok) model.failures.push_back("stage " + r.name + ": " + r.message);
+  if (model.failures.size() > recorded) {  // the row counts what failed after it was written
+    try {
+      q.history->amend_failures(outcome.history_run, runner.failed_count(), static_cast<int>(model.failures.size()));
+    } catch (const std::exception& e) {
+      model.failures.push_back("stage " + kHistoryStage + ": the failure counts were not amended: " + e.what());
+    }
+  }
   write_file_atomically((dir / "history.js").string(), history_js(view.document));
 }
 

@@ -23,6 +23,7 @@ inline const std::string kMeshStage = "meshes";
 inline const std::string kModifyStage = "trajectory modification";
 inline const std::string kSimulateStage = "control simulation";
 inline const std::string kEnvelopeFigure = "figure: envelope";
+inline const std::string kHistoryStage = "run history";
 
 /// The typed results of a report's stages; empty where a stage failed or was skipped.
 struct ReportRuns {

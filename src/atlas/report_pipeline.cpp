@@ -133,17 +133,31 @@ void run_control(const ReportRequest& q, StageRunner& runner, ReportRuns& runs) 
   runs.simulation = runner.compute(s);
 }
 
-// The expected wall time of each stage: what it took in the last run of the same preset and scenario.
+// The expected wall time of each stage: what computing it took in the last run of the same preset and scenario (a
+// stage read from the cache takes far less, but one that computes again takes that long, and it is the one to wait
+// for).
 std::map<std::string, double> expected_times(const ReportRequest& q) {
   std::map<std::string, double> out;
   if (!q.history) return out;
   const std::vector<HistoryRun> last = q.history->recent(1, q.preset.name, report_scenario_hash(q));
   if (!last.empty())
-    for (const HistoryStage& s : last.back().stages) out[s.name] = s.wall_time_s;
+    for (const HistoryStage& s : last.back().stages) out[s.name] = s.computed_wall_time_s;
   return out;
 }
 
 }  // namespace
+
+void set_history_baseline(ReportRequest& q, const std::string& which, const std::string& field) {
+  const std::string scenario = report_scenario_hash(q);
+  if (which == "last" && q.history->recent(1, q.preset.name, scenario).empty()) {
+    q.baseline_name = "none (the first run of preset " + q.preset.name + " and this scenario in the history)";
+    return;
+  }
+  const HistoryRun run = q.history->find(which, q.preset.name, scenario, field);
+  q.baseline = run.metrics;
+  q.baseline_name = "run " + std::to_string(run.id) + " of the history (commit " + run.commit + ", " +
+                    utc_date_text(run.date) + " UTC)";
+}
 
 std::string report_scenario_hash(const ReportRequest& q) {
   return io::sha256_hex("preset " + q.preset.name + "\nmaps\n" + scenario_to_toml(q.maps_scenario) + "control\n" +
@@ -176,8 +190,10 @@ ReportOutcome build_report(const ReportRequest& q, const fs::path& dir) {
   options.events = q.events;
   options.plan = {kApproxStage, kFreeStage, kInitialStage, kMeshStage, kModifyStage, kSimulateStage};
   for (const BatchJob& j : figures) options.plan.push_back(j.name);
-  if (q.history)
+  if (q.history) {
+    options.plan.push_back(kHistoryStage);
     for (const std::string& n : history_stage_names()) options.plan.push_back(n);
+  }
   options.expected_s = expected_times(q);
   StageRunner runner(options);
   run_maps(q, runner, runs);

@@ -54,6 +54,11 @@ struct ReportOutcome {
   std::int64_t history_run = 0;  ///< the run's id in the history (0: none)
 };
 
+/// The baseline `which` of request.history: "last" (the newest run of the same preset and scenario; on the first run
+/// there is none, which baseline_name says and which is not an error) or a commit. Throws InputError naming `field`
+/// when there is no such run.
+void set_history_baseline(ReportRequest& request, const std::string& which, const std::string& field);
+
 /// The hash of what a report ran: the preset and both scenarios (the history keeps trends per preset and scenario).
 std::string report_scenario_hash(const ReportRequest& request);
 

@@ -14,7 +14,9 @@ struct adl_serializer<Eigen::Matrix<double, R, C>> {
     for (int i = 0; i < R * C; ++i) j.push_back(m.data()[i]);
   }
   static void from_json(const json& j, Eigen::Matrix<double, R, C>& m) {
-    if (!j.is_array() || j.size() != static_cast<size_t>(R * C)) throw std::runtime_error("a matrix of wrong size");
+    if (!j.is_array() || j.size() != static_cast<size_t>(R * C))
+      throw std::runtime_error("a " + std::to_string(R) + "x" + std::to_string(C) + " matrix expected, " +
+                               std::to_string(j.is_array() ? j.size() : 0) + " numbers found");
     for (int i = 0; i < R * C; ++i) m.data()[i] = j[static_cast<size_t>(i)].get<double>();
   }
 };

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cassert>
 #include <atomic>
 #include <chrono>
 #include <cstdlib>
@@ -58,8 +59,12 @@ CacheEntry read_manifest(const fs::path& dir) {
     e.output = b.at("output").get<std::string>();
     e.content = b.at("content").get<std::string>();
     for (const auto& f : b.at("files")) {
-      e.files.push_back(
-          {f.at("path").get<std::string>(), f.at("size").get<std::uintmax_t>(), f.at("sha256").get<std::string>()});
+      const fs::path file = f.at("path").get<std::string>();
+      // Only relative paths inside the entry: a shared cache must not make a run write elsewhere.
+      if (file.empty() || file.is_absolute() ||
+          std::any_of(file.begin(), file.end(), [](const fs::path& part) { return part == ".."; }))
+        throw std::runtime_error("manifest.json names a file outside the entry: " + file.string());
+      e.files.push_back({file.generic_string(), f.at("size").get<std::uintmax_t>(), f.at("sha256").get<std::string>()});
       e.bytes += e.files.back().size;
     }
     e.dir = dir;
@@ -89,9 +94,17 @@ void remove_entry_dir(const fs::path& dir, const fs::path& tmp) {
   fs::remove_all(ec ? dir : away, ec);
 }
 
-bool valid_key(const std::string& key) {
+[[maybe_unused]] bool valid_key(const std::string& key) {
   return key.size() == 64 && key.find_first_not_of("0123456789abcdef") == std::string::npos;
 }
+
+}  // namespace
+
+std::string corrupt_entry_note(const std::string& key, const std::string& why) {
+  return "cache entry " + key.substr(0, 12) + " is corrupt (" + why + "); recomputed";
+}
+
+namespace {
 
 }  // namespace
 
@@ -112,7 +125,7 @@ fs::path StageCache::default_dir() {
 fs::path StageCache::entry_dir(const std::string& key) const { return dir_ / "entries" / key; }
 
 std::optional<CacheEntry> StageCache::find(const std::string& key, std::string* problem) {
-  if (!valid_key(key)) throw std::logic_error("stage cache: not a key: " + key);
+  assert(valid_key(key) && "a stage cache key is 64 hex digits");
   const fs::path dir = entry_dir(key);
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return std::nullopt;
@@ -133,7 +146,7 @@ std::optional<CacheEntry> StageCache::find(const std::string& key, std::string* 
   } catch (const std::exception& x) {
     why = x.what();
   }
-  if (problem) *problem = "cache entry " + key.substr(0, 12) + " is corrupt (" + why + "); recomputed";
+  if (problem) *problem = corrupt_entry_note(key, why);
   discard(key);
   return std::nullopt;
 }
@@ -143,18 +156,13 @@ void StageCache::discard(const std::string& key) {
   if (fs::exists(entry_dir(key), ec)) remove_entry_dir(entry_dir(key), dir_ / "tmp");
 }
 
-bool StageCache::store(CacheEntry e, const fs::path& root, const std::vector<std::string>& files) {
-  if (!valid_key(e.key)) throw std::logic_error("stage cache: not a key: " + e.key);
+bool StageCache::stage(CacheEntry e, const std::function<void(const fs::path&, CacheEntry&)>& fill) {
+  assert(valid_key(e.key) && "a stage cache key is 64 hex digits");
   const fs::path staging = dir_ / "tmp" / unique_name(e.key.substr(0, 12));
-  fs::create_directories(staging);
   try {
+    fs::create_directories(staging);
     e.files.clear();
-    for (const std::string& f : files) {
-      const fs::path to = staging / f;
-      fs::create_directories(to.parent_path());
-      fs::copy_file(root / f, to);
-      e.files.push_back({f, fs::file_size(to), io::sha256_of_file(to.string())});
-    }
+    fill(staging, e);
     write_file_atomically((staging / "manifest.json").string(), manifest_json(e).dump(1) + "\n");
   } catch (...) {
     std::error_code ec;
@@ -166,6 +174,24 @@ bool StageCache::store(CacheEntry e, const fs::path& root, const std::vector<std
   if (!ec) return true;
   fs::remove_all(staging, ec);
   return false;
+}
+
+bool StageCache::store(CacheEntry e, const fs::path& root, const std::vector<std::string>& files) {
+  return stage(std::move(e), [&](const fs::path& staging, CacheEntry& entry) {
+    for (const std::string& f : files) {
+      const fs::path to = staging / f;
+      fs::create_directories(to.parent_path());
+      fs::copy_file(root / f, to);
+      entry.files.push_back({f, fs::file_size(to), io::sha256_of_file(to.string())});
+    }
+  });
+}
+
+bool StageCache::store(CacheEntry e, const std::string& file, const std::string& bytes) {
+  return stage(std::move(e), [&](const fs::path& staging, CacheEntry& entry) {
+    write_file_atomically((staging / file).string(), bytes);
+    entry.files.push_back({file, bytes.size(), io::sha256_hex(bytes)});
+  });
 }
 
 std::vector<CacheEntry> StageCache::list() const {

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <ctime>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,7 +26,7 @@ struct CachedFile {
 
 struct CacheEntry {
   std::string key, stage, commit;
-  std::time_t created = 0;
+  std::time_t created = 0;   ///< [s] since 1970
   double wall_time_s = 0.0;  ///< [s] what computing it took
   std::string output;        ///< what the stage returned besides its files (a figure job's GL renderer)
   std::string content;       ///< the hash of the stage's report outputs, which the keys of the stages after it hold
@@ -50,8 +51,8 @@ struct PruneResult {
 
 class StageCache {
  public:
-  /// Opens (creating) the cache at `dir`; throws InputError naming `field` (e.g. "--cache") when it cannot.
-  StageCache(std::filesystem::path dir, const std::string& field = "--cache");
+  /// Opens (creating) the cache at `dir`; throws InputError naming `field` when it cannot.
+  StageCache(std::filesystem::path dir, const std::string& field = "cache");
 
   /// The default folder: $XDG_CACHE_HOME/cmgatlas, else ~/.cache/cmgatlas.
   static std::filesystem::path default_dir();
@@ -69,16 +70,24 @@ class StageCache {
   /// Stores `files` (paths relative to `root`) as `entry` under entry.key. Returns false when another run stored the
   /// key first (its entry is kept). Throws std::runtime_error when the files cannot be copied.
   bool store(CacheEntry entry, const std::filesystem::path& root, const std::vector<std::string>& files);
+  /// Stores `bytes` as the entry's one file, named `file`; as the other store.
+  bool store(CacheEntry entry, const std::string& file, const std::string& bytes);
 
   /// Every entry whose manifest parses, newest use first.
   std::vector<CacheEntry> list() const;
 
+  /// Removes entries as `options` say (and unreadable entries, and staging folders a killed run left a day ago).
   PruneResult prune(const PruneOptions& options);
 
  private:
   std::filesystem::path entry_dir(const std::string& key) const;
+  /// Fills a staging folder with `fill(folder)` (which lists the files in entry.files) and renames it into place.
+  bool stage(CacheEntry entry, const std::function<void(const std::filesystem::path&, CacheEntry&)>& fill);
   std::filesystem::path dir_;
 };
+
+/// "cache entry KEY is corrupt (WHY); recomputed": what a run says of an entry it could not use.
+std::string corrupt_entry_note(const std::string& key, const std::string& why);
 
 /// The SHA-256 over the sorted (path, SHA-256 of its bytes) of every file under `paths` (files or folders, relative
 /// to `root`): a stage's report outputs as one hash. Also returns the files, relative to root.

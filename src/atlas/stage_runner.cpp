@@ -128,11 +128,15 @@ void interpret(const std::string& data, int wait_status, StageRecord& rec, std::
 
 // The key text's hash: everything a stage's result depends on.
 std::string key_of(const std::string& name, const nlohmann::json& inputs, const std::string& needs) {
-  return io::sha256_hex(std::string("cmgatlas stage cache 1\nsource ") + build_source_hash() + "\nversion " + kVersion +
-                        "\nstage " + name + "\ninputs " + inputs.dump() + "\nneeds " + needs + "\n");
+  return io::sha256_hex(std::string("cmgatlas stage cache 1\nsource ") + build_source_hash() + "\nconfiguration " +
+                        build_configuration_hash() + "\nversion " + kVersion + "\nstage " + name + "\ninputs " +
+                        inputs.dump() + "\nneeds " + needs + "\n");
 }
 
 constexpr const char* kResultFile = "result.bin";
+// A stage's own progress gives its rate once it has run this long [s]; before, the earlier run's time is the better
+// estimate (the first solves include the workers' start).
+constexpr double kRateAfterS = 1.0;
 
 }  // namespace
 
@@ -150,10 +154,10 @@ const char* to_string(CacheUse use) {
   return "none";
 }
 
-std::string StageRecord::status() const {
+std::string StageRecord::status(bool tell_cached) const {
   if (skipped) return "skipped";
   if (!ok) return "failed";
-  return cache == CacheUse::kHit ? "cached" : "ok";
+  return tell_cached && cache == CacheUse::kHit ? "cached" : "ok";
 }
 
 StageRunner::StageRunner(RunnerOptions options)
@@ -182,87 +186,86 @@ std::string StageRunner::cache_key(const std::string& name, const std::vector<st
 void StageRunner::refresh(StageRecord& rec, const std::string& key, const std::string& why) {
   options_.cache->discard(key);
   rec.cache = CacheUse::kRefreshed;
-  rec.cache_note = "cache entry " + key.substr(0, 12) + " is corrupt (" + why + "); recomputed";
+  rec.cache_note = corrupt_entry_note(key, why);
 }
 
-std::optional<std::string> StageRunner::cached_result(StageRecord& rec, const std::string& key) {
+std::optional<CacheEntry> StageRunner::lookup(StageRecord& rec, const std::string& key) {
   if (key.empty()) return std::nullopt;
   rec.cache = CacheUse::kMiss;
   std::string problem;
-  const std::optional<CacheEntry> e = options_.cache->find(key, &problem);
+  std::optional<CacheEntry> e = options_.cache->find(key, &problem);
   if (!problem.empty()) rec.cache = CacheUse::kRefreshed, rec.cache_note = problem;
+  return e;
+}
+
+void StageRunner::take_hit(StageRecord& rec, const CacheEntry& e) {
+  rec.cache = CacheUse::kHit;
+  rec.computed_wall_time_s = e.wall_time_s;
+  rec.output = e.output;
+  rec.content = e.content;
+}
+
+std::optional<std::string> StageRunner::cached_result(StageRecord& rec, const std::string& key) {
+  const std::optional<CacheEntry> e = lookup(rec, key);
   if (!e) return std::nullopt;
   const std::optional<std::string> bytes = io::read_text_file((e->dir / kResultFile).string());
   if (!bytes) {
     refresh(rec, key, std::string(kResultFile) + " cannot be read");
     return std::nullopt;
   }
-  rec.cache = CacheUse::kHit;
-  rec.computed_wall_time_s = e->wall_time_s;
-  rec.output = e->output;
+  take_hit(rec, *e);
+  rec.content.clear();  // the emitted outputs' hash, computed again when they are written
   return bytes;
 }
 
-void StageRunner::store_result(StageRecord& rec, const std::string& key, const std::string& bytes,
-                               std::chrono::steady_clock::time_point t0) {
-  rec.computed_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (key.empty()) return;
-  const fs::path staging =
-      options_.cache->dir() / "tmp" / ("result." + key.substr(0, 12) + "." + std::to_string(::getpid()));
-  fs::create_directories(staging);
-  write_file_atomically((staging / kResultFile).string(), bytes);
-  CacheEntry e;
-  e.key = key, e.stage = rec.name, e.commit = build_git_commit(), e.created = std::time(nullptr);
-  e.wall_time_s = rec.computed_wall_time_s, e.content = rec.content;
-  try {
-    options_.cache->store(e, staging, {kResultFile});
-  } catch (const std::exception& x) {  // a full disk: the run goes on without this entry
-    rec.cache_note = "not stored in the cache: " + std::string(x.what());
-  }
-  std::error_code ec;
-  fs::remove_all(staging, ec);
-}
-
 bool StageRunner::restore_files(StageRecord& rec, const std::string& key) {
-  if (key.empty()) return false;
-  rec.cache = CacheUse::kMiss;
-  std::string problem;
-  const std::optional<CacheEntry> e = options_.cache->find(key, &problem);
-  if (!problem.empty()) rec.cache = CacheUse::kRefreshed, rec.cache_note = problem;
+  const std::optional<CacheEntry> e = lookup(rec, key);
   if (!e) return false;
-  std::vector<std::string> files;
   try {
     for (const CachedFile& f : e->files) {
       const fs::path to = options_.dir / f.path;
       fs::create_directories(to.parent_path());
       fs::copy_file(e->dir / f.path, to, fs::copy_options::overwrite_existing);
-      files.push_back(f.path);
     }
   } catch (const std::exception& x) {
     refresh(rec, key, x.what());
     return false;
   }
-  rec.cache = CacheUse::kHit;
+  take_hit(rec, *e);
   rec.ok = true;
-  rec.computed_wall_time_s = e->wall_time_s;
-  rec.output = e->output;
-  rec.content = e->content;
   return true;
 }
 
-void StageRunner::store_files(StageRecord& rec, const std::string& key, const std::vector<std::string>& outputs) {
-  std::vector<std::string> files;
-  rec.content = content_hash(options_.dir, outputs, &files);
-  rec.computed_wall_time_s = rec.wall_time_s;
-  if (key.empty() || !rec.ok) return;
+void StageRunner::store_entry(StageRecord& rec, const std::string& key, const std::function<bool(CacheEntry)>& store) {
+  if (key.empty()) return;
   CacheEntry e;
   e.key = key, e.stage = rec.name, e.commit = build_git_commit(), e.created = std::time(nullptr);
-  e.wall_time_s = rec.wall_time_s, e.output = rec.output, e.content = rec.content;
+  e.wall_time_s = rec.computed_wall_time_s, e.output = rec.output, e.content = rec.content;
   try {
-    options_.cache->store(e, options_.dir, files);
-  } catch (const std::exception& x) {
+    store(e);
+  } catch (const std::exception& x) {  // a full or read-only cache: the stage stands, without its entry
     rec.cache_note = "not stored in the cache: " + std::string(x.what());
   }
+}
+
+void StageRunner::store_result(StageRecord& rec, const std::string& key, const std::string& bytes,
+                               std::chrono::steady_clock::time_point t0) {
+  rec.computed_wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  store_entry(rec, key, [&](CacheEntry e) { return options_.cache->store(std::move(e), kResultFile, bytes); });
+}
+
+void StageRunner::store_files(StageRecord& rec, const std::string& key, const std::vector<std::string>& outputs) {
+  rec.computed_wall_time_s = rec.wall_time_s;
+  std::vector<std::string> files;
+  try {
+    rec.content = content_hash(options_.dir, outputs, &files);
+  } catch (const std::exception& x) {  // an output that cannot be read back: nothing to hash or store
+    rec.content.clear();
+    if (rec.ok) rec.ok = false, rec.message = "its outputs cannot be read back: " + std::string(x.what());
+    return;
+  }
+  if (!rec.ok) return;
+  store_entry(rec, key, [&](CacheEntry e) { return options_.cache->store(std::move(e), options_.dir, files); });
 }
 
 bool StageRunner::run(const FileStage& s, std::string* captured) {
@@ -280,6 +283,12 @@ bool StageRunner::run(const FileStage& s, std::string* captured) {
   return rec.ok;
 }
 
+void StageRunner::begin(const std::string& name) {
+  current_ = name;
+  current_start_ = std::chrono::steady_clock::now();
+  emit(StageEvent::Kind::kStart, name, nullptr);
+}
+
 bool StageRunner::start(StageRecord& rec, const std::vector<std::string>& needs, bool announce) {
   for (const std::string& n : needs)
     if (has_failed(n)) {
@@ -289,9 +298,7 @@ bool StageRunner::start(StageRecord& rec, const std::vector<std::string>& needs,
       emit(StageEvent::Kind::kEnd, rec.name, &records_.back());
       return false;
     }
-  current_ = rec.name;
-  current_start_ = std::chrono::steady_clock::now();
-  if (announce) emit(StageEvent::Kind::kStart, rec.name, nullptr);
+  if (announce) begin(rec.name);
   return true;
 }
 
@@ -330,7 +337,7 @@ void StageRunner::emit(StageEvent::Kind kind, const std::string& stage, const St
   if (kind != StageEvent::Kind::kEnd) {
     const double in_stage = std::chrono::duration<double>(now - current_start_).count();
     const auto expected = options_.expected_s.find(stage);
-    if (kind == StageEvent::Kind::kWork && done > 0 && total >= done && in_stage > 1.0) {
+    if (kind == StageEvent::Kind::kWork && done > 0 && total >= done && in_stage > kRateAfterS) {
       left += in_stage * static_cast<double>(total - done) / static_cast<double>(done), any = true;
     } else if (expected != options_.expected_s.end()) {
       left += std::max(0.0, expected->second - in_stage), any = true;
@@ -386,16 +393,8 @@ void StageRunner::run_batch_misses(const std::vector<const BatchJob*>& jobs, con
     current_.clear();
     emit(StageEvent::Kind::kEnd, rec.name, &records_.back());
     ++next;
-    if (next < jobs.size()) {
-      current_ = jobs[next]->name;
-      current_start_ = std::chrono::steady_clock::now();
-      emit(StageEvent::Kind::kStart, current_, nullptr);
-    }
   };
   while (next < jobs.size()) {
-    current_ = jobs[next]->name;
-    current_start_ = std::chrono::steady_clock::now();
-    emit(StageEvent::Kind::kStart, current_, nullptr);
     size_t parsed = 0;  // bytes of the child's data taken so far
     // Each finished job as it arrives: "INDEX WALL MESSAGE_LENGTH OUTPUT_LENGTH\nMESSAGE OUTPUT".
     auto parse = [&](const std::string& data) {
@@ -414,8 +413,10 @@ void StageRunner::run_batch_misses(const std::vector<const BatchJob*>& jobs, con
         rec.wall_time_s = wall;
         parsed = nl + 1 + length + out_length;
         take(rec);
+        if (next < jobs.size()) begin(jobs[next]->name);
       }
     };
+    begin(jobs[next]->name);  // the first job of this child
     const size_t first = next;
     const auto [data, wait_status] = in_child([&, first](int fd) { run_batch_child(fd, jobs, first); }, parse);
     parse(data);

@@ -26,6 +26,7 @@ enum class CacheUse {
   kHit,        ///< read from the cache
   kRefreshed,  ///< its entry was corrupt: reported, removed and computed again
 };
+/// "none", "miss", "hit" or "refreshed" (timings.js).
 const char* to_string(CacheUse use);
 
 /// How one pipeline stage went.
@@ -46,8 +47,9 @@ struct StageRecord {
     r.name = std::move(name);
     return r;
   }
-  /// "ok", "cached", "failed" or "skipped".
-  std::string status() const;
+  /// "ok", "cached", "failed" or "skipped"; with `tell_cached` false, "ok" for a cache hit too (index.html, which is
+  /// the same whether its stages came from the cache or not).
+  std::string status(bool tell_cached = true) const;
 };
 
 /// What the runner reports as it goes, for a progress display.
@@ -189,6 +191,9 @@ class StageRunner {
   /// The stage's cache key, or "" when it is not looked up (no cache, no inputs, a fault, a need without a hash).
   std::string cache_key(const std::string& name, const std::vector<std::string>& needs,
                         const nlohmann::json& inputs) const;
+  /// The checked entry under `key` (rec.cache: a miss, or refreshed when it was corrupt); nullopt when none.
+  std::optional<CacheEntry> lookup(StageRecord& rec, const std::string& key);
+  void take_hit(StageRecord& rec, const CacheEntry& entry);
   /// A hit's stored result bytes (rec.cache set); nullopt on a miss.
   std::optional<std::string> cached_result(StageRecord& rec, const std::string& key);
   /// The stored entry's files copied into the run's folder; false on a miss.
@@ -196,7 +201,11 @@ class StageRunner {
   void refresh(StageRecord& rec, const std::string& key, const std::string& why);
   void store_result(StageRecord& rec, const std::string& key, const std::string& bytes,
                     std::chrono::steady_clock::time_point t0);
+  /// The outputs hashed into rec.content and, when the stage succeeded, stored; a store that fails is noted.
   void store_files(StageRecord& rec, const std::string& key, const std::vector<std::string>& outputs);
+  /// The record as a cache entry given to `store`; an exception there is noted, never the stage's failure.
+  void store_entry(StageRecord& rec, const std::string& key, const std::function<bool(CacheEntry)>& store);
+  void begin(const std::string& name);  ///< the stage starts: announced
   void run_batch_misses(const std::vector<const BatchJob*>& jobs, const std::vector<std::string>& keys);
 
   RunnerOptions options_;

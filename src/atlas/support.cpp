@@ -81,4 +81,12 @@ nlohmann::json without_times(const nlohmann::json& j) {
   return out;
 }
 
+std::string utc_date_text(std::time_t t, bool seconds) {
+  char s[32];
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  std::strftime(s, sizeof s, seconds ? "%Y-%m-%d %H:%M:%S" : "%Y-%m-%d %H:%M", &tm);
+  return s;
+}
+
 }  // namespace cmgatlas::atlas

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <ctime>
 #include <functional>
 #include <numbers>
 #include <optional>
@@ -26,6 +27,9 @@ std::string cpu_model();
 
 /// The shortest decimal text that reads back to exactly v (std::to_chars), for CSV and records.
 std::string shortest(double v);
+
+/// "YYYY-MM-DD HH:MM" (with ":SS" when `seconds`) of a time [s since 1970] in UTC, for text a person reads.
+std::string utc_date_text(std::time_t t, bool seconds = false);
 
 /// `v` with `decimals` digits after the point, for text a person reads.
 std::string fixed_text(double v, int decimals);

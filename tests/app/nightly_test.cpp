@@ -120,7 +120,7 @@ TEST_CASE(
   REQUIRE_MESSAGE(r1.status == 0, (r1.out + r1.err));
   // timings.js lists the stages of the report's results (the trend figures come after it): each computed and stored.
   const auto use1 = cache_use(base + "/r1");
-  CHECK(use1.size() == 27);  // 6 maps, meshes and control stages, 9 figures for each of 2 angles, Figs. 9 and 10
+  CHECK(use1.size() == 27);  // 3 maps, meshes, modification, simulation; envelope, singular; 7 per angle; 5 plots
   CHECK(stages_with(use1, "miss").size() == use1.size());
 
   // Unchanged inputs: every stage from the cache, the same bytes, and the quiet run says so in one line.
@@ -128,7 +128,7 @@ TEST_CASE(
   REQUIRE(r2.status == 0);
   CHECK(r2.err.empty());
   CHECK(r2.out.find('\n') == r2.out.size() - 1);
-  CHECK(r2.out.find("ok: " + base + "/r2/index.html, 33 stages (27 cached, 0 failed), 0 failures, 0 regressions") == 0);
+  CHECK(r2.out.find("ok: " + base + "/r2/index.html, 34 stages (27 cached, 0 failed), 0 failures, 0 regressions") == 0);
   const auto use2 = cache_use(base + "/r2");
   CHECK(stages_with(use2, "hit").size() == use1.size());
   CHECK_MESSAGE(differing(base + "/r1", base + "/r2").empty(), differing(base + "/r1", base + "/r2").front());
@@ -207,7 +207,7 @@ TEST_CASE("A truncated or altered cache entry is found, reported and recomputed,
   const Run prune = run("cache --prune --all --cache " + cache);
   REQUIRE(prune.status == 0);
   CHECK(prune.out.rfind("removed ", 0) == 0);
-  CHECK(prune.out.find(", kept 0 (0.0 MiB)") != std::string::npos);
+  CHECK(prune.out.find(", kept 0 (0.0 MB)") != std::string::npos);
   CHECK(fs::is_empty(cache + "/entries"));
 }
 
@@ -280,16 +280,17 @@ TEST_CASE("Two runs started at once with the same cache and history both complet
   const std::string base = fresh_dir("nightly_concurrent");
   const std::string flags =
       " --preset quick --quiet --cache " + base + "/cache --history " + base + "/h.sqlite --out " + base;
+  const std::string env = "SOURCE_DATE_EPOCH=1800000000 ";
   // Both compute the same stages and store the same keys; both record their run.
-  const std::string both = "( " + std::string(CMGATLAS_BINARY) + " report" + flags + "/a > " + base +
-                           "/a.txt 2>&1; echo $? > " + base + "/a.status ) & ( " + CMGATLAS_BINARY + " report" + flags +
+  const std::string both = "( " + env + std::string(CMGATLAS_BINARY) + " report" + flags + "/a > " + base +
+                           "/a.txt 2>&1; echo $? > " + base + "/a.status ) & ( " + env + CMGATLAS_BINARY + " report" + flags +
                            "/b > " + base + "/b.txt 2>&1; echo $? > " + base + "/b.status ) & wait";
   REQUIRE(std::system(("bash -c '" + both + "'").c_str()) == 0);
   CHECK_MESSAGE(read_text(base + "/a.status") == "0\n", read_text(base + "/a.txt"));
   CHECK_MESSAGE(read_text(base + "/b.status") == "0\n", read_text(base + "/b.txt"));
   CHECK(sqlite(base + "/h.sqlite", "SELECT count(*) FROM runs") == "2");
   CHECK(sqlite(base + "/h.sqlite", "PRAGMA integrity_check") == "ok");
-  CHECK(differing(base + "/a", base + "/b").size() <= 1);  // index.html's date may differ by a second
+  CHECK_MESSAGE(differing(base + "/a", base + "/b").empty(), differing(base + "/a", base + "/b").front());
   // The cache they shared is whole: a third run reads every stage from it.
   REQUIRE(run("report" + flags + "/c").status == 0);
   const auto use = cache_use(base + "/c");
@@ -302,13 +303,13 @@ TEST_CASE("A report on a log shows every stage with k of n, the time elapsed and
   const std::string flags = " --preset quick --cache " + base + "/cache --history " + base + "/h.sqlite --out ";
   const Run r1 = run("report" + flags + base + "/r1");
   REQUIRE(r1.status == 0);
-  CHECK(r1.err.find("report [1/47] approximate map ...\n") != std::string::npos);
-  CHECK(r1.err.find("report [2/47] optimal map (final gimbals free): ok in ") != std::string::npos);
+  CHECK(r1.err.find("report [1/48] approximate map ...\n") != std::string::npos);
+  CHECK(r1.err.find("report [2/48] optimal map (final gimbals free): ok in ") != std::string::npos);
   CHECK(r1.err.find(" elapsed") != std::string::npos);
   // The second run knows what each stage took before, and shows the hits as such.
   const Run r2 = run("report" + flags + base + "/r2");
   REQUIRE(r2.status == 0);
-  CHECK(r2.err.find("report [2/47] optimal map (final gimbals free): cached | ") != std::string::npos);
+  CHECK(r2.err.find("report [2/48] optimal map (final gimbals free): cached | ") != std::string::npos);
   CHECK(r2.err.find(" left\n") != std::string::npos);
-  CHECK(r2.out.find("ok: " + base + "/r2/index.html, 47 stages (41 cached, 0 failed)") != std::string::npos);
+  CHECK(r2.out.find("ok: " + base + "/r2/index.html, 48 stages (41 cached, 0 failed)") != std::string::npos);
 }

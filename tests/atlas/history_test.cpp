@@ -81,10 +81,10 @@ PRAGMA user_version = 1;
 TEST_CASE("A newer schema, or a file that is not a database, is refused with the file named and left unchanged") {
   const std::string newer = fresh_file("v99.sqlite");
   exec(newer, "CREATE TABLE x (a); PRAGMA user_version = 99;");
-  const auto size = fs::file_size(newer);
+  const std::string before = cmgatlas::test::read_text(newer);
   CHECK_THROWS_WITH_AS(History{newer}, doctest::Contains("schema version 99 is newer than this cmgatlas's (2)"),
                        InputError);
-  CHECK(fs::file_size(newer) == size);
+  CHECK(cmgatlas::test::read_text(newer) == before);
   const std::string text = fresh_file("text.sqlite");
   std::ofstream(text) << "this is not a database, it is a text file of some length to be sure of it\n";
   const std::string named = "--history = " + text + ": ";

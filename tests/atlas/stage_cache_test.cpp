@@ -5,6 +5,7 @@
 #include <string>
 
 #include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
 
 #include "atlas/stage_cache.h"
 #include "io/sha256.h"
@@ -59,10 +60,13 @@ TEST_CASE("A stored entry is found with its files, and one of another size or ch
   // A second store of the key keeps the first entry.
   write(root / "figures/a.png", "another content");
   CHECK_FALSE(cache.store(e, root, {"figures/a.png"}));
-  CHECK(cache.find(e.key, &problem)->files.size() == 2);
+  const auto kept = cache.find(e.key, &problem);
+  REQUIRE(kept);
+  CHECK(kept->files.size() == 2);
 
   // The same size, one byte changed.
   write(found->dir / "figures/a.png", "0123456788");
+  problem.clear();
   CHECK_FALSE(cache.find(e.key, &problem));
   CHECK(problem.find("figures/a.png does not match its checksum") != std::string::npos);
   CHECK_FALSE(fs::exists(found->dir));
@@ -70,21 +74,36 @@ TEST_CASE("A stored entry is found with its files, and one of another size or ch
   write(root / "figures/a.png", "0123456789");
   REQUIRE(cache.store(e, root, {"figures/a.png"}));
   fs::resize_file(found->dir / "figures/a.png", 4);
+  problem.clear();
   CHECK_FALSE(cache.find(e.key, &problem));
   CHECK(problem.find("figures/a.png has 4 bytes, not 10 (truncated?)") != std::string::npos);
   // A manifest cut short, or edited.
   REQUIRE(cache.store(e, root, {"figures/a.png"}));
   const std::string manifest = cmgatlas::test::read_text((found->dir / "manifest.json").string());
   write(found->dir / "manifest.json", manifest.substr(0, manifest.size() / 2));
+  problem.clear();
   CHECK_FALSE(cache.find(e.key, &problem));
   CHECK(problem.find("manifest.json does not parse") != std::string::npos);
   REQUIRE(cache.store(e, root, {"figures/a.png"}));
   std::string edited = manifest;
   edited.replace(edited.find("2.5"), 3, "0.1");
   write(found->dir / "manifest.json", edited);
+  problem.clear();
   CHECK_FALSE(cache.find(e.key, &problem));
   CHECK(problem.find("manifest.json does not match its checksum") != std::string::npos);
   CHECK(fs::is_empty(dir / "tmp"));
+
+  // A manifest whose checksum holds but which names a file outside the entry (a shared cache written by another
+  // program): refused, so that a restore never writes outside the report folder.
+  REQUIRE(cache.store(e, root, {"figures/a.png"}));
+  nlohmann::json m = nlohmann::json::parse(cmgatlas::test::read_text((found->dir / "manifest.json").string()));
+  m["entry"]["files"][0]["path"] = "../../outside.png";
+  m["sha256"] = cmgatlas::io::sha256_hex(m["entry"].dump());
+  write(found->dir / "manifest.json", m.dump());
+  problem.clear();
+  CHECK_FALSE(cache.find(e.key, &problem));
+  CHECK_MESSAGE(problem.find("manifest.json names a file outside the entry: ../../outside.png") != std::string::npos,
+                problem);
 }
 
 TEST_CASE("prune removes what was not used lately, then the least recently used beyond the size, or all") {
