@@ -76,8 +76,8 @@ Stores open_stores(const cxxopts::ParseResult& r) {
     s.cache = with_flag("--cache", [&] { return std::make_unique<atlas::StageCache>(cache_dir_flag(r)); });
   if (!r.count("no-history"))
     s.history = with_flag("--history", [&] {
-      return std::make_unique<atlas::History>(
-          r.count("history") ? fs::path(r["history"].as<std::string>()) : atlas::History::default_file());
+      return std::make_unique<atlas::History>(r.count("history") ? fs::path(r["history"].as<std::string>())
+                                                                 : atlas::History::default_file());
     });
   return s;
 }

@@ -166,15 +166,14 @@ HistoryView history_view(const std::vector<HistoryRun>& runs, const fs::path& di
     if (series.empty()) continue;
     figures.push_back({{"image", f.file}, {"title", f.title}});
     const std::string path = (dir / f.file).string();
-    v.figures.push_back(
-        {stage_name(f),
-         {},
-         [path, f, series] {
-           render::plot_lines(path, kTrendPage, f.title, "run", f.y_label, series);
-           return std::string();
-         },
-         {f.file},
-         nullptr});
+    v.figures.push_back({stage_name(f),
+                         {},
+                         [path, f, series] {
+                           render::plot_lines(path, kTrendPage, f.title, "run", f.y_label, series);
+                           return std::string();
+                         },
+                         {f.file},
+                         nullptr});
   }
   nlohmann::json rows = nlohmann::json::array();
   for (size_t k = runs.size(); k-- > 0 && rows.size() < kTableRuns;) {

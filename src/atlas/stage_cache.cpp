@@ -3,8 +3,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cassert>
 #include <atomic>
+#include <cassert>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -104,9 +104,7 @@ std::string corrupt_entry_note(const std::string& key, const std::string& why) {
   return "cache entry " + key.substr(0, 12) + " is corrupt (" + why + "); recomputed";
 }
 
-namespace {
-
-}  // namespace
+namespace {}  // namespace
 
 StageCache::StageCache(fs::path dir, const std::string& field) : dir_(std::move(dir)) {
   std::error_code ec;

@@ -283,8 +283,8 @@ TEST_CASE("Two runs started at once with the same cache and history both complet
   const std::string env = "SOURCE_DATE_EPOCH=1800000000 ";
   // Both compute the same stages and store the same keys; both record their run.
   const std::string both = "( " + env + std::string(CMGATLAS_BINARY) + " report" + flags + "/a > " + base +
-                           "/a.txt 2>&1; echo $? > " + base + "/a.status ) & ( " + env + CMGATLAS_BINARY + " report" + flags +
-                           "/b > " + base + "/b.txt 2>&1; echo $? > " + base + "/b.status ) & wait";
+                           "/a.txt 2>&1; echo $? > " + base + "/a.status ) & ( " + env + CMGATLAS_BINARY + " report" +
+                           flags + "/b > " + base + "/b.txt 2>&1; echo $? > " + base + "/b.status ) & wait";
   REQUIRE(std::system(("bash -c '" + both + "'").c_str()) == 0);
   CHECK_MESSAGE(read_text(base + "/a.status") == "0\n", read_text(base + "/a.txt"));
   CHECK_MESSAGE(read_text(base + "/b.status") == "0\n", read_text(base + "/b.txt"));
