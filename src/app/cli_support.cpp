@@ -205,7 +205,8 @@ void StageProgress::draw(const atlas::StageEvent& e) {
         e.total > 0 && e.done > 0 && (e.done == e.total || e.done * 2 / e.total != (e.done - 1) * 2 / e.total);
     if (tty_ ? now - last_draw_s_ < kRedrawS && e.done != e.total : !milestone) return;
     last_draw_s_ = now;
-    line = where + " " + std::to_string(e.done) + "/" + std::to_string(e.total) + " | " + times;
+    line = where + (e.work.empty() ? "" : ": " + e.work) + " " + std::to_string(e.done) + "/" +
+           std::to_string(e.total) + " | " + times;
   }
   if (!tty_) {
     std::fprintf(stderr, "report %s\n", line.c_str());

@@ -311,18 +311,18 @@ void StageRunner::finish(StageRecord& rec, std::chrono::steady_clock::time_point
 }
 
 ProgressFn StageRunner::work_progress(const std::string& name) {
-  return [this, name](const std::string&, size_t done, size_t total) {
-    emit(StageEvent::Kind::kWork, name, nullptr, done, total);
+  return [this, name](const std::string& label, size_t done, size_t total) {
+    emit(StageEvent::Kind::kWork, name, nullptr, done, total, label);
   };
 }
 
 void StageRunner::emit(StageEvent::Kind kind, const std::string& stage, const StageRecord* rec, size_t done,
-                       size_t total) {
+                       size_t total, const std::string& work) {
   if (!options_.events) return;
   std::lock_guard<std::mutex> lock(event_mutex_);
   const auto now = std::chrono::steady_clock::now();
   StageEvent ev;
-  ev.kind = kind, ev.stage = stage, ev.record = rec, ev.done = done, ev.total = total;
+  ev.kind = kind, ev.stage = stage, ev.record = rec, ev.done = done, ev.total = total, ev.work = work;
   ev.elapsed_s = std::chrono::duration<double>(now - run_start_).count();
   const std::vector<std::string>& plan = options_.plan;
   size_t at = plan.size();

@@ -59,6 +59,7 @@ struct StageEvent {
   std::string stage;
   size_t index = 0, count = 0;            ///< the stage's place in the run (1-based) and the number of stages
   size_t done = 0, total = 0;             ///< kWork: the stage's own progress
+  std::string work;                       ///< kWork: which part of the stage (the library's label)
   const StageRecord* record = nullptr;    ///< kEnd: how it went
   double elapsed_s = 0.0;                 ///< [s] since the run began
   std::optional<double> remaining_s;      ///< [s] the estimate of what is left, when there is one
@@ -147,7 +148,8 @@ class StageRunner {
       }
       rec.message = s.failure ? s.failure(*result) : "";
       rec.content = content_hash(options_.dir, s.emit(*result));
-      if (rec.message.empty() && rec.cache != CacheUse::kHit) store_result(rec, key, s.encode(*result), t0);
+      if (rec.message.empty() && rec.cache != CacheUse::kHit)
+        store_result(rec, key, key.empty() ? std::string() : s.encode(*result), t0);
     } catch (const std::exception& e) {
       rec.message = e.what();
     }
@@ -186,7 +188,8 @@ class StageRunner {
   /// False (the record kept as skipped) when a stage in `needs` failed; else the stage starts (announced or not).
   bool start(StageRecord& rec, const std::vector<std::string>& needs, bool announce = true);
   void finish(StageRecord& rec, std::chrono::steady_clock::time_point t0);
-  void emit(StageEvent::Kind kind, const std::string& stage, const StageRecord* rec, size_t done = 0, size_t total = 0);
+  void emit(StageEvent::Kind kind, const std::string& stage, const StageRecord* rec, size_t done = 0, size_t total = 0,
+            const std::string& work = "");
   bool has_failed(const std::string& name) const;
   /// The stage's cache key, or "" when it is not looked up (no cache, no inputs, a fault, a need without a hash).
   std::string cache_key(const std::string& name, const std::vector<std::string>& needs,
