@@ -149,12 +149,12 @@ TEST_CASE(
   CHECK(stages_with(use4, "miss").size() == use4.size() - 2);
 
   // The partly cached runs equal runs that computed every stage.
-  for (const auto& [cfg_file, dir] : {std::pair<std::string, std::string>{cfg_kp, "/r3"}, {cfg_j, "/r4"}}) {
-    const std::string fresh = base + dir + "_fresh";
+  for (const auto& cfg_dir : {std::pair<std::string, std::string>{cfg_kp, "/r3"}, {cfg_j, "/r4"}}) {
+    const std::string fresh = base + cfg_dir.second + "_fresh";
     const std::string own = " --cache " + fresh + "_cache --history " + fresh + "_history/history.sqlite";
-    REQUIRE(run("report" + own + " --config " + cfg_file + flags + fresh, env).status == 0);
-    const std::vector<std::string> d = differing(base + dir, fresh);
-    CHECK_MESSAGE(d.empty(), dir, ": ", d.front());
+    REQUIRE(run("report" + own + " --config " + cfg_dir.first + flags + fresh, env).status == 0);
+    const std::vector<std::string> d = differing(base + cfg_dir.second, fresh);
+    CHECK_MESSAGE(d.empty(), cfg_dir.second, ": ", d.front());
   }
 }
 
