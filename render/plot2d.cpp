@@ -60,7 +60,7 @@ std::string plot_device_for(const std::string& path) {
 }
 
 void plot_lines(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
-                const std::string& y_label, const std::vector<PlotSeries>& series) {
+                const std::string& y_label, const std::vector<PlotSeries>& series, XAxis x_axis) {
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
   for (const PlotSeries& s : series)
     for (size_t i = 0; i < s.x.size(); ++i)
@@ -69,7 +69,16 @@ void plot_lines(const std::string& path, const PlotPage& page, const std::string
   if (!(y1 > y0)) y0 -= 0.5, y1 += 0.5;
   const double pad = 0.05 * (y1 - y0);
   auto pls = open_page(path, page);
-  pls->env(x0, x1, y0 - pad, y1 + pad, 0, 0);
+  if (x_axis == XAxis::kWhole) {
+    // At most about ten labelled ticks, each a whole number of steps.
+    const double step = std::max(1.0, std::ceil((x1 - x0) / 10.0));
+    pls->adv(0);
+    pls->vsta();
+    pls->wind(x0 - 0.5, x1 + 0.5, y0 - pad, y1 + pad);
+    pls->box("bcnst", step, 0, "bcnstv", 0.0, 0);
+  } else {
+    pls->env(x0, x1, y0 - pad, y1 + pad, 0, 0);
+  }
   pls->lab(x_label.c_str(), y_label.c_str(), title.c_str());
   std::vector<PLINT> opt, colors, styles;
   std::vector<PLFLT> widths;
@@ -80,7 +89,11 @@ void plot_lines(const std::string& path, const PlotPage& page, const std::string
     pls->lsty(s.dashed ? 2 : 1);
     pls->width(1.6);
     pls->line(static_cast<PLINT>(s.x.size()), s.x.data(), s.y.data());
-    if (s.markers) pls->poin(static_cast<PLINT>(s.x.size()), s.x.data(), s.y.data(), 17);  // a filled circle
+    if (s.markers) {  // filled circles, larger than PLplot's default symbol size
+      pls->ssym(0.0, 2.5);
+      pls->poin(static_cast<PLINT>(s.x.size()), s.x.data(), s.y.data(), 17);
+      pls->ssym(0.0, 1.0);
+    }
     opt.push_back(PL_LEGEND_LINE);
     colors.push_back(2 + static_cast<PLINT>(k % 6));
     styles.push_back(s.dashed ? 2 : 1);

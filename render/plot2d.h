@@ -25,9 +25,13 @@ struct PlotPage {
 /// InputError for another extension.
 std::string plot_device_for(const std::string& path);
 
+/// How the x axis of a line plot counts: continuously (a time), or in whole steps (run numbers: integer ticks, half a
+/// step of room at each end so that the first and last points show).
+enum class XAxis { kContinuous, kWhole };
+
 /// Line plot with a legend (Figs. 9 and 10 panels). PLplot text escapes work: "#gf" is φ, "#d...#u" a subscript.
 void plot_lines(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
-                const std::string& y_label, const std::vector<PlotSeries>& series);
+                const std::string& y_label, const std::vector<PlotSeries>& series, XAxis x_axis = XAxis::kContinuous);
 
 /// Latitude–longitude heat map: values[row][col] over rows of latitude_deg and columns of longitude_deg, coloured by
 /// `colormap` over `range`, with a colorbar labelled `value_label`.

@@ -169,7 +169,8 @@ HistoryView history_view(const std::vector<HistoryRun>& runs, const fs::path& di
     v.figures.push_back({stage_name(f),
                          {},
                          [path, f, series] {
-                           render::plot_lines(path, kTrendPage, f.title, "run", f.y_label, series);
+                           render::plot_lines(path, kTrendPage, f.title, "run", f.y_label, series,
+                                              render::XAxis::kWhole);
                            return std::string();
                          },
                          {f.file},
