@@ -15,6 +15,7 @@
 #include "atlas/support.h"
 #include "errors/input_error.h"
 #include "io/sha256.h"
+#include "io/text_file.h"
 
 namespace cmgatlas::atlas {
 namespace {
@@ -122,7 +123,7 @@ fs::path StageCache::default_dir() {
 
 fs::path StageCache::entry_dir(const std::string& key) const { return dir_ / "entries" / key; }
 
-std::optional<CacheEntry> StageCache::find(const std::string& key, std::string* problem) {
+std::optional<CacheEntry> StageCache::find(const std::string& key, std::string* problem, std::string* bytes) {
   assert(valid_key(key) && "a stage cache key is 64 hex digits");
   const fs::path dir = entry_dir(key);
   std::error_code ec;
@@ -131,13 +132,20 @@ std::optional<CacheEntry> StageCache::find(const std::string& key, std::string* 
   try {
     CacheEntry e = read_manifest(dir);
     if (e.key != key) throw std::runtime_error("manifest.json names another key");
+    if (bytes && e.files.size() != 1) throw std::runtime_error("one file expected, " + std::to_string(e.files.size()));
     for (const CachedFile& f : e.files) {
       const fs::path p = dir / f.path;
-      if (!fs::is_regular_file(p, ec)) throw std::runtime_error(f.path + " is missing");
-      if (fs::file_size(p, ec) != f.size)
-        throw std::runtime_error(f.path + " has " + std::to_string(fs::file_size(p, ec)) + " bytes, not " +
-                                 std::to_string(f.size) + " (truncated?)");
-      if (io::sha256_of_file(p.string()) != f.sha256) throw std::runtime_error(f.path + " does not match its checksum");
+      // A one-file entry asked for its bytes is read once: checked as read, then handed over.
+      std::optional<std::string> read;
+      if (bytes) read = io::read_text_file(p.string());
+      if (bytes ? !read : !fs::is_regular_file(p, ec)) throw std::runtime_error(f.path + " is missing");
+      const std::uintmax_t size = read ? read->size() : fs::file_size(p, ec);
+      if (size != f.size)
+        throw std::runtime_error(f.path + " has " + std::to_string(size) + " bytes, not " + std::to_string(f.size) +
+                                 " (truncated?)");
+      if ((read ? io::sha256_hex(*read) : io::sha256_of_file(p.string())) != f.sha256)
+        throw std::runtime_error(f.path + " does not match its checksum");
+      if (read) *bytes = std::move(*read);
     }
     fs::last_write_time(dir / "manifest.json", fs::file_time_type::clock::now(), ec);  // last use, for prune
     return e;

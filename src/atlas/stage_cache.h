@@ -61,8 +61,9 @@ class StageCache {
 
   /// The entry stored under `key`, every file checked; nullopt when there is none, or when it is corrupt (a file
   /// missing, of another size or checksum, a manifest that does not parse or match its checksum): then it is removed
-  /// and `*problem` says what was wrong.
-  std::optional<CacheEntry> find(const std::string& key, std::string* problem);
+  /// and `*problem` says what was wrong. With `bytes`, the entry must hold one file, and its checked bytes are put
+  /// there (read once).
+  std::optional<CacheEntry> find(const std::string& key, std::string* problem, std::string* bytes = nullptr);
 
   /// Removes the entry under `key` (a reader found it unusable).
   void discard(const std::string& key);

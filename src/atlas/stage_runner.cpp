@@ -18,7 +18,6 @@
 #include "cmgatlas/version.h"
 #include "errors/input_error.h"
 #include "io/sha256.h"
-#include "io/text_file.h"
 
 namespace cmgatlas::atlas {
 namespace {
@@ -189,11 +188,11 @@ void StageRunner::refresh(StageRecord& rec, const std::string& key, const std::s
   rec.cache_note = corrupt_entry_note(key, why);
 }
 
-std::optional<CacheEntry> StageRunner::lookup(StageRecord& rec, const std::string& key) {
+std::optional<CacheEntry> StageRunner::lookup(StageRecord& rec, const std::string& key, std::string* bytes) {
   if (key.empty()) return std::nullopt;
   rec.cache = CacheUse::kMiss;
   std::string problem;
-  std::optional<CacheEntry> e = options_.cache->find(key, &problem);
+  std::optional<CacheEntry> e = options_.cache->find(key, &problem, bytes);
   if (!problem.empty()) rec.cache = CacheUse::kRefreshed, rec.cache_note = problem;
   return e;
 }
@@ -206,13 +205,9 @@ void StageRunner::take_hit(StageRecord& rec, const CacheEntry& e) {
 }
 
 std::optional<std::string> StageRunner::cached_result(StageRecord& rec, const std::string& key) {
-  const std::optional<CacheEntry> e = lookup(rec, key);
+  std::string bytes;
+  const std::optional<CacheEntry> e = lookup(rec, key, &bytes);
   if (!e) return std::nullopt;
-  const std::optional<std::string> bytes = io::read_text_file((e->dir / kResultFile).string());
-  if (!bytes) {
-    refresh(rec, key, std::string(kResultFile) + " cannot be read");
-    return std::nullopt;
-  }
   take_hit(rec, *e);
   rec.content.clear();  // the emitted outputs' hash, computed again when they are written
   return bytes;

@@ -195,7 +195,8 @@ class StageRunner {
   std::string cache_key(const std::string& name, const std::vector<std::string>& needs,
                         const nlohmann::json& inputs) const;
   /// The checked entry under `key` (rec.cache: a miss, or refreshed when it was corrupt); nullopt when none.
-  std::optional<CacheEntry> lookup(StageRecord& rec, const std::string& key);
+  /// With `bytes`: the one file of the entry, read once (a typed result).
+  std::optional<CacheEntry> lookup(StageRecord& rec, const std::string& key, std::string* bytes = nullptr);
   void take_hit(StageRecord& rec, const CacheEntry& entry);
   /// A hit's stored result bytes (rec.cache set); nullopt on a miss.
   std::optional<std::string> cached_result(StageRecord& rec, const std::string& key);
