@@ -62,6 +62,7 @@ add_library(cmgatlas_optimal STATIC
   optimal/double_integrator.cpp
   optimal/ipopt_solver.cpp
   optimal/nlp.cpp
+  optimal/random_maneuvers.cpp
   optimal/time_optimal.cpp
   optimal/time_optimal_problem.cpp
   optimal/trajectory_modification.cpp)
@@ -120,6 +121,7 @@ target_link_libraries(cmgatlas_atlas PUBLIC cmgatlas::io cmgatlas::config cmgatl
 
 add_library(cmgatlas_app STATIC
   app/bench_command.cpp
+  app/bench_robust.cpp
   app/cache_command.cpp
   app/cli.cpp
   app/cli_support.cpp

@@ -326,14 +326,15 @@ int bench_render(const std::vector<std::string>& args, std::ostream& out) {
 
 int bench_command(const std::vector<std::string>& args, std::ostream& out) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    out << "usage: cmgatlas bench approx|optimal|render [options]\n";
+    out << "usage: cmgatlas bench approx|optimal|robust|render [options]\n";
     return args.empty() ? 2 : 0;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
   if (args[0] == "approx") return bench_approx(rest, out);
   if (args[0] == "optimal") return bench_optimal(rest, out);
   if (args[0] == "render") return bench_render(rest, out);
-  throw InputError("bench \"" + args[0] + "\": unknown benchmark; expected approx, optimal or render");
+  if (args[0] == "robust") return bench_robust(rest, out);
+  throw InputError("bench \"" + args[0] + "\": unknown benchmark; expected approx, optimal, robust or render");
 }
 
 }  // namespace cmgatlas::app

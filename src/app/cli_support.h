@@ -40,6 +40,8 @@ Scenario load_scenario(const std::optional<std::string>& config_path, const std:
 /// The optimal-solve flags shared by `optimal` and `map --optimal`, and their parsed options.
 void add_optimal_options(cxxopts::Options& options);
 OptimalOptions optimal_options_from(const cxxopts::ParseResult& r);
+/// Every start's outcome of a solve, as JSON (the optimal command's starts_tried).
+nlohmann::json starts_json(const std::vector<StartOutcome>& outcomes);
 
 /// Writes "cmgatlas: MESSAGE" to stderr and returns `status`: a command that finished without the result it was
 /// asked for says why (README, exit statuses).

@@ -12,6 +12,8 @@ int envelope_command(const std::vector<std::string>& args, std::ostream& out);
 int maneuver_command(const std::vector<std::string>& args, std::ostream& out);
 int map_command(const std::vector<std::string>& args, std::ostream& out);
 int bench_command(const std::vector<std::string>& args, std::ostream& out);
+/// `bench robust`: verified share of optimal solves over seeded random scenarios (bench_robust.cpp).
+int bench_robust(const std::vector<std::string>& args, std::ostream& out);
 int mesh_command(const std::vector<std::string>& args, std::ostream& out);
 int optimal_command(const std::vector<std::string>& args, std::ostream& out);
 int merge_command(const std::vector<std::string>& args, std::ostream& out);

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <iomanip>
 #include <numbers>
 
@@ -8,6 +9,19 @@
 #include "optimal/time_optimal.h"
 
 namespace cmgatlas::app {
+
+nlohmann::json starts_json(const std::vector<StartOutcome>& outcomes) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const StartOutcome& o : outcomes)
+    a.push_back({{"start", o.start},
+                 {"segments", o.segments},
+                 {"solver_status", o.solver_status},
+                 {"iterations", o.iterations},
+                 {"T_s", o.T_s > 0.0 ? nlohmann::json(o.T_s) : nlohmann::json(nullptr)},
+                 {"outcome", o.outcome},
+                 {"wall_time_s", o.wall_time_s}});
+  return a;
+}
 
 nlohmann::json optimal_json(const OptimalResult& r, double angle_deg) {
   const double deg = 180.0 / std::numbers::pi;
@@ -34,14 +48,19 @@ nlohmann::json optimal_json(const OptimalResult& r, double angle_deg) {
           {"final_momentum_Nms", value(r.verification.final_momentum_Nms)},
           {"final_rate_rad_s", value(r.verification.final_rate_rad_s)},
           {"final_gimbal_error_rad", value(r.verification.final_gimbal_error_rad)},
-          {"segments", r.trajectory.accel_rad_s2.size()}};
+          {"segments", r.segments},
+          {"refinements", r.refinements},
+          {"starts_tried", starts_json(r.outcomes)}};
 }
 
 void add_optimal_options(cxxopts::Options& options) {
   options.add_options()("final-gimbals", "free | initial", cxxopts::value<std::string>()->default_value("free"))(
       "path", "free | eigenaxis", cxxopts::value<std::string>()->default_value("free"))(
       "starts", "multi-start count", cxxopts::value<int>()->default_value("3"))(
-      "nodes", "segments N of the transcription", cxxopts::value<int>()->default_value("32"));
+      "nodes", "segments N of the first solves: auto (from the maneuver) or a number in [4, 400]",
+      cxxopts::value<std::string>()->default_value("auto"))(
+      "max-nodes", "the refinement's cap on N (a solution missing the attitude tolerance is solved again finer)",
+      cxxopts::value<int>()->default_value("256"));
 }
 
 OptimalOptions optimal_options_from(const cxxopts::ParseResult& r) {
@@ -51,9 +70,18 @@ OptimalOptions optimal_options_from(const cxxopts::ParseResult& r) {
   o.starts = r["starts"].as<int>();
   if (o.starts < 1 || o.starts > 50)
     throw InputError("--starts = " + std::to_string(o.starts) + ": must be in [1, 50]");
-  o.segments = r["nodes"].as<int>();
-  if (o.segments < 4 || o.segments > 400)
-    throw InputError("--nodes = " + std::to_string(o.segments) + ": must be in [4, 400]");
+  const std::string nodes = r["nodes"].as<std::string>();
+  if (nodes != "auto") {
+    const std::vector<double> n = parse_number_list(nodes, "--nodes");
+    if (n.size() != 1 || n[0] != std::floor(n[0]) || n[0] < 4 || n[0] > 400)
+      throw InputError("--nodes = " + nodes + ": must be auto or a whole number in [4, 400]");
+    o.segments = static_cast<int>(n[0]);
+  }
+  o.max_segments = r["max-nodes"].as<int>();
+  if (o.max_segments < 4 || o.max_segments > 1024)
+    throw InputError("--max-nodes = " + std::to_string(o.max_segments) + ": must be in [4, 1024]");
+  if (o.segments > o.max_segments)
+    throw InputError("--nodes = " + nodes + ": must not exceed --max-nodes = " + std::to_string(o.max_segments));
   return o;
 }
 
@@ -87,11 +115,18 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
         << "  T " << (res.status == OptimalStatus::kFailed ? std::string("-") : shortest(res.T_s)) << " s, approximate "
         << res.T_approx_s << " s, ratio "
         << (res.status == OptimalStatus::kFailed ? std::string("-") : shortest(res.ratio)) << "\n"
-        << "  " << res.iterations << " iterations (" << res.total_iterations << " over " << res.starts << " starts), "
-        << res.wall_time_s << " s\n"
+        << "  " << res.iterations << " iterations (" << res.total_iterations << " over " << res.starts << " starts"
+        << (res.refinements ? " and " + std::to_string(res.refinements) + " refinements" : std::string()) << "), "
+        << res.segments << " segments, " << res.wall_time_s << " s\n"
         << "  verified: final attitude error " << res.verification.final_attitude_error_rad * 180.0 / std::numbers::pi
         << " deg, bound violation " << res.verification.max_bound_violation << ", max defect "
         << res.verification.max_defect << "\n";
+    for (size_t i = 0; i < res.outcomes.size(); ++i) {
+      const StartOutcome& so = res.outcomes[i];
+      out << (static_cast<int>(i) == res.best_start ? "  * " : "    ") << so.start << ", N " << so.segments << ": "
+          << so.outcome << (so.T_s > 0.0 ? ", T " + shortest(so.T_s) + " s" : std::string()) << ", " << so.iterations
+          << " iterations, " << so.wall_time_s << " s\n";
+    }
   }
   if (res.status == OptimalStatus::kFailed) return failure_status("optimal: no solution: " + res.solver_status);
   if (res.status == OptimalStatus::kUnverified)

@@ -57,7 +57,10 @@ const std::vector<std::string>& optimal_columns() {
                                              "optimal_max_bound_violation",
                                              "optimal_max_defect",
                                              "optimal_final_momentum_Nms",
-                                             "optimal_wall_time_s"};
+                                             "optimal_wall_time_s",
+                                             "optimal_segments",
+                                             "optimal_refinements",
+                                             "optimal_start_outcomes"};
   return k;
 }
 
@@ -97,6 +100,9 @@ void append_optimal(std::vector<std::string>& f, const OptimalRun& run, const st
        {c->final_attitude_error_rad * kRadToDeg, c->max_bound_violation, c->max_defect, c->final_momentum_Nms})
     f.push_back(solved ? shortest(v) : "");
   f.push_back(with_times ? shortest(c->wall_time_s) : "");
+  f.push_back(std::to_string(c->segments));
+  f.push_back(std::to_string(c->refinements));
+  f.push_back(c->start_outcomes);
 }
 
 // The radians whose conversion to degrees, as the writer does it, gives back exactly `deg`, so that a map read back
@@ -159,6 +165,9 @@ std::optional<OptimalCell> read_optimal(const io::CsvReader& in, size_t r) {
   c.max_defect = num("optimal_max_defect");
   c.final_momentum_Nms = num("optimal_final_momentum_Nms");
   c.wall_time_s = in.optional_number(r, in.column("optimal_wall_time_s")).value_or(0.0);
+  c.segments = static_cast<int>(in.integer(r, in.column("optimal_segments"), 0, 1'000'000));
+  c.refinements = static_cast<int>(in.integer(r, in.column("optimal_refinements"), 0, 1'000'000));
+  c.start_outcomes = in.text(r, in.column("optimal_start_outcomes"));
   return c;
 }
 

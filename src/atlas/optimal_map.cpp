@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
+#include <cstdint>
 #include <cstring>
 #include <numbers>
 #include <sstream>
@@ -34,7 +35,21 @@ OptimalCell optimal_cell(const OptimalResult& r) {
   c.max_bound_violation = r.verification.max_bound_violation;
   c.max_defect = r.verification.max_defect;
   c.final_momentum_Nms = r.verification.final_momentum_Nms;
+  c.segments = r.segments;
+  c.refinements = r.refinements;
+  c.start_outcomes = start_outcomes_text(r.outcomes);
   return c;
+}
+
+std::string start_outcomes_text(const std::vector<StartOutcome>& outcomes) {
+  std::string text;
+  for (const StartOutcome& o : outcomes) {
+    if (!text.empty()) text += "; ";
+    text += o.start + " (" + std::to_string(o.segments) + "): " + o.outcome;
+  }
+  for (char& ch : text)
+    if (ch == '\n') ch = ' ';
+  return text;
 }
 
 std::string serialize_cell(const OptimalCell& c) {
@@ -45,7 +60,8 @@ std::string serialize_cell(const OptimalCell& c) {
          " " + shortest(c.T_approx_s) + " " + shortest(c.ratio) + " " + std::to_string(c.iterations) + " " +
          std::to_string(c.total_iterations) + " " + std::to_string(c.starts) + " " + std::to_string(c.best_start) +
          " " + shortest(c.wall_time_s) + " " + shortest(c.final_attitude_error_rad) + " " +
-         shortest(c.max_bound_violation) + " " + shortest(c.max_defect) + " " + shortest(c.final_momentum_Nms);
+         shortest(c.max_bound_violation) + " " + shortest(c.max_defect) + " " + shortest(c.final_momentum_Nms) + " " +
+         std::to_string(c.segments) + " " + std::to_string(c.refinements) + " " + c.start_outcomes;
 }
 
 OptimalCell deserialize_cell(const std::string& line) {
@@ -54,22 +70,29 @@ OptimalCell deserialize_cell(const std::string& line) {
   int status = 0;
   is >> status >> c.solver_status >> c.T_s >> c.T_approx_s >> c.ratio >> c.iterations >> c.total_iterations >>
       c.starts >> c.best_start >> c.wall_time_s >> c.final_attitude_error_rad >> c.max_bound_violation >>
-      c.max_defect >> c.final_momentum_Nms;
+      c.max_defect >> c.final_momentum_Nms >> c.segments >> c.refinements;
   if (!is) throw std::runtime_error("malformed optimal record: " + line);
+  std::getline(is >> std::ws, c.start_outcomes);  // the rest of the line
   c.status = static_cast<OptimalStatus>(status);
   return c;
 }
 
 namespace {
 
-// The solver workers of one map: worker j solves items j, j + jobs, ... and writes "entry record\n" lines to its pipe.
+OptimalCell failed_cell(const std::string& reason) {
+  OptimalCell c;
+  c.status = OptimalStatus::kFailed;
+  c.solver_status = reason;
+  return c;
+}
+
+// The solver workers of one map: worker j runs chains j, j + jobs, ... and writes "entry record\n" lines to its pipe.
 struct Workers {
   std::vector<int> fds;
   std::vector<pid_t> pids;
 };
 
-Workers start_workers(const std::vector<size_t>& items, int jobs, bool inject_fault,
-                      const std::function<OptimalCell(size_t)>& solve) {
+Workers start_workers(size_t chains, int jobs, bool inject_fault, const std::function<void(size_t, int)>& run_chain) {
   Workers w;
   for (int j = 0; j < jobs; ++j) {
     int p[2];
@@ -80,8 +103,7 @@ Workers start_workers(const std::vector<size_t>& items, int jobs, bool inject_fa
       die_with_parent();
       if (inject_fault) raise(SIGSEGV);
       close(p[0]);
-      for (size_t i = static_cast<size_t>(j); i < items.size(); i += static_cast<size_t>(jobs))
-        write_all_or_exit(p[1], std::to_string(items[i]) + " " + serialize_cell(solve(items[i])) + "\n");
+      for (size_t c = static_cast<size_t>(j); c < chains; c += static_cast<size_t>(jobs)) run_chain(c, p[1]);
       close(p[1]);
       _exit(0);
     }
@@ -150,36 +172,105 @@ std::vector<std::string> reap_workers(const Workers& w) {
 
 }  // namespace
 
+std::vector<ContinuationChain> continuation_chains(const std::vector<Eigen::Vector3d>& directions,
+                                                   const std::vector<size_t>& subset, int chains) {
+  // Prim's order over the subset: each next direction is the unvisited one nearest (largest dot) to a visited one.
+  const size_t n = subset.size();
+  std::vector<size_t> order, parent_of(n, SIZE_MAX);
+  std::vector<double> best_dot(n, -2.0);
+  std::vector<bool> visited(n, false);
+  for (size_t step = 0; step < n; ++step) {
+    size_t next = SIZE_MAX;
+    for (size_t i = 0; i < n; ++i)
+      if (!visited[i] && (next == SIZE_MAX || best_dot[i] > best_dot[next])) next = i;
+    visited[next] = true;
+    order.push_back(next);
+    for (size_t i = 0; i < n; ++i) {
+      if (visited[i]) continue;
+      const double dot = directions[subset[i]].dot(directions[subset[next]]);
+      if (dot > best_dot[i]) best_dot[i] = dot, parent_of[i] = next;
+    }
+  }
+  // Contiguous pieces of that order; a parent outside the piece becomes the nearest earlier direction inside it.
+  std::vector<ContinuationChain> out;
+  const size_t count = std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(std::max(chains, 1)), n));
+  for (size_t c = 0; c < count && n > 0; ++c) {
+    const size_t lo = c * n / count, hi = (c + 1) * n / count;
+    ContinuationChain chain;
+    std::vector<size_t> position(n, SIZE_MAX);  // subset index -> position in this chain
+    for (size_t k = lo; k < hi; ++k) {
+      const size_t i = order[k];
+      int parent = -1;
+      if (parent_of[i] != SIZE_MAX && position[parent_of[i]] != SIZE_MAX) {
+        parent = static_cast<int>(position[parent_of[i]]);
+      } else {
+        double best = -2.0;
+        for (size_t p = 0; p < chain.directions.size(); ++p) {
+          const double dot = directions[subset[i]].dot(directions[chain.directions[p]]);
+          if (dot > best) best = dot, parent = static_cast<int>(p);
+        }
+      }
+      position[i] = chain.directions.size();
+      chain.directions.push_back(subset[i]);
+      chain.parent.push_back(parent);
+    }
+    out.push_back(std::move(chain));
+  }
+  return out;
+}
+
 std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const ManeuverMap& map,
                                                     const OptimalOptions& options, int jobs,
                                                     const std::function<void(size_t, size_t)>& progress,
                                                     bool inject_fault) {
   const size_t n_dir = map.directions.directions.size();
-  std::vector<size_t> items;  // entry indices, in order
-  for (size_t a = 0; a < map.angles_deg.size(); ++a)
-    for (size_t d = 0; d < n_dir; ++d)
-      if (map.in_shard(d)) items.push_back(a * n_dir + d);
+  std::vector<size_t> subset;  // the shard's directions
+  for (size_t d = 0; d < n_dir; ++d)
+    if (map.in_shard(d)) subset.push_back(d);
+  const std::vector<ContinuationChain> chains = continuation_chains(map.directions.directions, subset, kMapChains);
+  const size_t items = subset.size() * map.angles_deg.size();
   std::vector<std::optional<OptimalCell>> out(map.entries.size());
-  // A solve that throws is a failed cell with the reason, never a lost map.
-  auto solve = [&](size_t entry) {
-    const size_t a = entry / n_dir, d = entry % n_dir;
-    try {
-      return optimal_cell(
-          solve_time_optimal(sc, map.directions.directions[d], map.angles_deg[a] * std::numbers::pi / 180.0, options));
-    } catch (const std::exception& e) {
-      return OptimalCell{OptimalStatus::kFailed, std::string("error: ") + e.what()};
+  // One chain, in one worker: per angle, its directions in order, each seeded from its parent's solution at the same
+  // angle (else its own at the previous angle). A solve that throws is a failed cell with the reason.
+  auto run_chain = [&](size_t c, int fd) {
+    const ContinuationChain& chain = chains[c];
+    std::vector<std::vector<std::optional<OptimalSeed>>> solved(map.angles_deg.size(),
+                                                                std::vector<std::optional<OptimalSeed>>(chain.directions.size()));
+    for (size_t a = 0; a < map.angles_deg.size(); ++a) {
+      for (size_t k = 0; k < chain.directions.size(); ++k) {
+        const size_t d = chain.directions[k];
+        std::vector<OptimalSeed> seeds;
+        if (chain.parent[k] >= 0 && solved[a][chain.parent[k]])
+          seeds.push_back(*solved[a][chain.parent[k]]);
+        else if (a > 0 && solved[a - 1][k])
+          seeds.push_back(*solved[a - 1][k]);
+        OptimalCell cell;
+        try {
+          const OptimalResult r = solve_time_optimal(sc, map.directions.directions[d],
+                                                     map.angles_deg[a] * std::numbers::pi / 180.0, options, seeds);
+          cell = optimal_cell(r);
+          if (r.status == OptimalStatus::kOk)
+            solved[a][k] = OptimalSeed{r.trajectory, r.T_approx_s,
+                                       "direction " + std::to_string(d) + " at " + shortest(map.angles_deg[a]) + " deg"};
+        } catch (const std::exception& e) {
+          cell = failed_cell(std::string("error: ") + e.what());
+        }
+        write_all_or_exit(fd, std::to_string(a * n_dir + d) + " " + serialize_cell(cell) + "\n");
+      }
     }
   };
-  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<size_t>(items.size(), 1))));
-  const Workers w = start_workers(items, jobs, inject_fault, solve);
+  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<size_t>(chains.size(), 1))));
+  const Workers w = start_workers(chains.size(), jobs, inject_fault, run_chain);
   size_t done = 0;
   collect_records(w, out, [&] {
-    if (progress) progress(++done, items.size());
+    if (progress) progress(++done, items);
   });
   // A worker that died (a signal, an exit) leaves holes: those solves count as failed with the reason, never dropped.
   const std::vector<std::string> lost = reap_workers(w);
-  for (size_t i = 0; i < items.size(); ++i)
-    if (!out[items[i]]) out[items[i]] = OptimalCell{OptimalStatus::kFailed, lost[i % w.pids.size()]};
+  for (size_t c = 0; c < chains.size(); ++c)
+    for (size_t a = 0; a < map.angles_deg.size(); ++a)
+      for (size_t d : chains[c].directions)
+        if (!out[a * n_dir + d]) out[a * n_dir + d] = failed_cell(lost[c % w.pids.size()]);
   return out;
 }
 

@@ -18,11 +18,31 @@ struct OptimalCell {
   int iterations = 0, total_iterations = 0, starts = 0, best_start = -1;
   double wall_time_s = 0.0;
   double final_attitude_error_rad = 0.0, max_bound_violation = 0.0, max_defect = 0.0, final_momentum_Nms = 0.0;
+  int segments = 0, refinements = 0;  ///< N of the kept solution, and the solves on finer grids
+  std::string start_outcomes;         ///< every start's "label: outcome", joined by "; " (start_outcomes_text())
 };
+
+/// Every start's "label (N): outcome", joined by "; ".
+std::string start_outcomes_text(const std::vector<StartOutcome>& outcomes);
 
 OptimalCell optimal_cell(const OptimalResult& r);
 
-/// Solves every (angle, direction) of `map` in its shard, in `jobs` worker processes (IPOPT with MUMPS is not
+/// A continuation chain of a map's directions: each solve starts from the solution of its parent, an earlier
+/// direction of the same chain (-1: none).
+struct ContinuationChain {
+  std::vector<size_t> directions;  ///< map direction indices, in solve order
+  std::vector<int> parent;         ///< per direction: the position of its parent in `directions`, or -1
+};
+
+/// The chains of a map: Prim's order over `subset` (each next direction the nearest to one already placed, its
+/// parent that one), cut into `chains` contiguous pieces. They depend on the directions only, never on the workers,
+/// so that a map's results do not depend on --jobs.
+std::vector<ContinuationChain> continuation_chains(const std::vector<Eigen::Vector3d>& directions,
+                                                   const std::vector<size_t>& subset, int chains);
+constexpr int kMapChains = 8;  ///< chains per map (or shard): the parallelism a map offers its workers
+
+/// Solves every (angle, direction) of `map` in its shard, along its continuation chains (each solve seeded from a
+/// solved neighbour), in `jobs` worker processes (IPOPT with MUMPS is not
 /// thread-safe, so never threads; a crash in a solve loses that worker's cells, never the caller). Results use the
 /// map's entry indexing; directions outside the shard stay empty; a lost cell's solver_status is worker_lost_....
 /// `inject_fault` (tests) makes every worker raise SIGSEGV.

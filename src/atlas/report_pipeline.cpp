@@ -167,9 +167,9 @@ std::string report_scenario_hash(const ReportRequest& q) {
 namespace {}  // namespace
 
 ReportPreset report_preset(const std::string& name) {
-  if (name == "paper") return {"paper", "latlong:10", "latlong:20", 3, 32, 5, 1600, 1200, 200.0};
-  if (name == "quick") return {"quick", "latlong:30", "latlong:90", 1, 24, 3, 640, 480, 100.0};
-  if (name == "full") return {"full", "latlong:5", "latlong:10", 3, 32, 6, 2400, 1800, 300.0};
+  if (name == "paper") return {"paper", "latlong:10", "latlong:20", 3, 0, 5, 1600, 1200, 200.0};
+  if (name == "quick") return {"quick", "latlong:30", "latlong:90", 1, 0, 3, 640, 480, 100.0};
+  if (name == "full") return {"full", "latlong:5", "latlong:10", 3, 0, 6, 2400, 1800, 300.0};
   throw InputError("preset = " + name + ": must be paper, quick or full");
 }
 

@@ -20,7 +20,9 @@ namespace cmgatlas::atlas {
 struct ReportPreset {
   std::string name;
   std::string approx_grid, optimal_grid;
-  int starts = 3, nodes = 32, mesh_level = 5;
+  int starts = 3;
+  int nodes = 0;  ///< N of the first optimal solves; 0: from each maneuver (initial_segments())
+  int mesh_level = 5;
   int figure_width_px = 1600, figure_height_px = 1200;
   double figure_dpi = 200.0;
 };

@@ -58,7 +58,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AngleStatistics, angle_deg, directions, cells
                                    area_weighted_mean_T_s, min_T_s, max_T_s, mean_change_vs_paper_mode, wall_time_s)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ManeuverMap, directions, angles_deg, mode, threads, entries, statistics, shard_index,
                                    shard_count)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalOptions, final_gimbals, path, segments, starts, attitude_tolerance_rad,
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalOptions, final_gimbals, path, segments, max_segments, starts, attitude_tolerance_rad,
                                    bound_tolerance, final_rate_tolerance_rad_s, final_momentum_tolerance,
                                    final_gimbal_tolerance_rad, max_iterations, limited_memory_hessian)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Verification, final_attitude_error_rad, max_bound_violation, final_momentum_Nms,
@@ -78,7 +78,8 @@ namespace atlas {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalCell, status, solver_status, T_s, T_approx_s, ratio, iterations,
                                    total_iterations, starts, best_start, wall_time_s, final_attitude_error_rad,
-                                   max_bound_violation, max_defect, final_momentum_Nms)
+                                   max_bound_violation, max_defect, final_momentum_Nms, segments, refinements,
+                                   start_outcomes)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalRun, options, jobs, cells)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MapRun, spacecraft, with_attitude, map, optimal)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrajectoryTable, t_s, theta_rad, rate_rad_s, accel_rad_s2, q, omega_rad_s)

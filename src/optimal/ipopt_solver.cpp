@@ -112,6 +112,11 @@ NlpSolution solve_nlp(const NlpProblem& problem, const SolverOptions& options) {
   app->Options()->SetNumericValue("max_cpu_time", options.max_wall_time_s);
   app->Options()->SetStringValue("hessian_approximation", options.limited_memory_hessian ? "limited-memory" : "exact");
   app->Options()->SetStringValue("mu_strategy", "adaptive");
+  if (options.warm_start) {
+    app->Options()->SetNumericValue("mu_init", 1e-6);
+    app->Options()->SetNumericValue("bound_push", 1e-6);
+    app->Options()->SetNumericValue("bound_frac", 1e-6);
+  }
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     out.message = "IPOPT failed to initialise";
     return out;

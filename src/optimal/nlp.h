@@ -54,6 +54,9 @@ struct SolverOptions {
   double max_wall_time_s = 60.0;
   int print_level = 0;  ///< IPOPT's print_level (0 = silent)
   bool limited_memory_hessian = false;  ///< quasi-Newton instead of the exact Hessian (a baseline for benchmarks)
+  /// The starting point is nearly a solution (a refinement or a continuation step): a small initial barrier
+  /// parameter and bound push, so that IPOPT does not move it far into the interior first.
+  bool warm_start = false;
 };
 
 struct NlpSolution {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <numbers>
+#include <optional>
 #include <random>
 
 #include "cmg/attitude.h"
@@ -50,8 +52,6 @@ Eigen::Vector4d dopri5(const OmegaFn& omega, Eigen::Vector4d q, double len, doub
   }
   return q;
 }
-
-bool is_solved(SolveStatus s) { return s == SolveStatus::kConverged || s == SolveStatus::kAcceptable; }
 
 }  // namespace
 
@@ -193,6 +193,47 @@ std::string verification_failure(const Verification& v, const OptimalOptions& o,
   return "";
 }
 
+int initial_segments(const ManeuverEstimate& e) {
+  if (!(e.T_s > 0.0) || !(e.T_gimbal_s > 0.0)) return 32;
+  const double per_phase = 8.0;  // segments in each gimbal phase of the approximate profile
+  const int n = static_cast<int>(std::ceil(per_phase * e.T_s / e.T_gimbal_s / 4.0)) * 4;
+  return std::clamp(n, 16, 64);
+}
+
+OptimalTrajectory trajectory_from_control(const Spacecraft& sc, const std::vector<Vector4d>& accel, double T,
+                                          std::vector<Eigen::Vector4d>* q_mid) {
+  OptimalTrajectory g;
+  const int n = static_cast<int>(accel.size());
+  g.T_s = T;
+  g.accel_rad_s2 = accel;
+  const double h = T / n;
+  g.theta_rad.push_back(sc.theta0_rad);
+  g.rate_rad_s.push_back(Vector4d::Zero());
+  for (int k = 0; k < n; ++k) {
+    g.theta_rad.push_back(g.theta_rad[k] + h * g.rate_rad_s[k] + 0.5 * h * h * accel[k]);
+    g.rate_rad_s.push_back(g.rate_rad_s[k] + h * accel[k]);
+  }
+  const Eigen::Matrix3d J_inv = sc.J_kgm2.inverse();
+  Eigen::Vector4d q(0, 0, 0, 1);
+  if (q_mid) q_mid->clear();
+  g.q.push_back(q);
+  const int sub = 8;
+  for (int k = 0; k < n; ++k) {
+    auto omega = [&](double t) {
+      const double tau = t - k * h;
+      return Eigen::Vector3d(-J_inv * cmg_momentum(g.theta_rad[k] + tau * g.rate_rad_s[k] + 0.5 * tau * tau * accel[k],
+                                                   sc.hw_Nms));
+    };
+    for (int half = 0; half < 2; ++half) {
+      const double t0 = (k + 0.5 * half) * h, dt = 0.5 * h / sub;
+      for (int s = 0; s < sub; ++s) q = attitude_rk4_step(q, t0 + s * dt, dt, omega);
+      if (half == 0 && q_mid) q_mid->push_back(q);
+    }
+    g.q.push_back(q);
+  }
+  return g;
+}
+
 namespace {
 
 // The wall time since t0 and T / T_approx (0 without an approximate time), set on r and returned.
@@ -204,37 +245,78 @@ OptimalResult finished(OptimalResult& r, std::chrono::steady_clock::time_point t
 
 // T is searched within [0.2, 4] times the approximate minimum time e.T_s.
 TranscriptionSetup transcription_setup(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle,
-                                       const OptimalOptions& opt, const ManeuverEstimate& e) {
+                                       const OptimalOptions& opt, const ManeuverEstimate& e, int segments) {
   TranscriptionSetup setup;
   setup.spacecraft = sc;
   setup.axis = axis;
   setup.angle_rad = angle;
   setup.final_gimbals = opt.final_gimbals;
   setup.path = opt.path;
-  setup.segments = opt.segments;
+  setup.segments = segments;
   setup.T_min_s = 0.2 * e.T_s;
   setup.T_max_s = 4.0 * e.T_s;
   return setup;
 }
 
-// Start s: the approximate trajectory stretched in time by one of 7 scales; from the 8th start on, its controls are
-// also perturbed with noise drawn from rng.
-OptimalTrajectory start_guess(const Spacecraft& sc, const ManeuverEstimate& e, const OptimalOptions& opt, int s,
-                              std::mt19937_64& rng, std::vector<Eigen::Vector4d>* q_mid) {
+// A guess and where it comes from.
+struct Start {
+  std::string label;
+  OptimalTrajectory guess;
+  std::vector<Eigen::Vector4d> q_mid;
+};
+
+// Approximate start s: the approximate trajectory stretched in time by one of 7 scales; from the 8th on, its controls
+// are also perturbed with noise drawn from rng.
+Start approximate_start(const Spacecraft& sc, const ManeuverEstimate& e, int segments, int s, std::mt19937_64& rng) {
   const double scales[] = {1.0, 0.9, 1.15, 0.8, 1.3, 0.7, 1.5};
-  OptimalTrajectory guess = approximate_guess(sc, e, opt.segments, scales[s % 7], q_mid);
-  if (s >= 7) {  // beyond the time-scaled guesses: perturbed controls
+  Start start;
+  start.guess = approximate_guess(sc, e, segments, scales[s % 7], &start.q_mid);
+  char label[64];
+  std::snprintf(label, sizeof label, "approximate x%g%s", scales[s % 7], s >= 7 ? " perturbed" : "");
+  start.label = label;
+  if (s >= 7) {  // beyond the time-scaled guesses: perturbed controls, states integrated again
     std::normal_distribution<double> noise(0.0, 0.3 * sc.gimbal_accel_max_rad_s2);
-    for (auto& u : guess.accel_rad_s2)
+    std::vector<Vector4d> u = start.guess.accel_rad_s2;
+    for (auto& uk : u)
       for (int i = 0; i < 4; ++i)
-        u[i] = std::clamp(u[i] + noise(rng), -sc.gimbal_accel_max_rad_s2, sc.gimbal_accel_max_rad_s2);
+        uk[i] = std::clamp(uk[i] + noise(rng), -sc.gimbal_accel_max_rad_s2, sc.gimbal_accel_max_rad_s2);
+    start.guess.accel_rad_s2 = u;
   }
-  return guess;
+  return start;
 }
 
-// The result of start s whose NLP solution sol converged: its trajectory, verification and status.
+// A seed's control resampled onto `segments` (by segment midpoints in normalised time) and stretched by T_approx /
+// T_approx_seed: θ(t) follows the seed's path in stretched time.
+Start seed_start(const Spacecraft& sc, const OptimalSeed& seed, double T_approx, int segments) {
+  const int m = static_cast<int>(seed.trajectory.accel_rad_s2.size());
+  const double stretch = seed.T_approx_s > 0.0 ? T_approx / seed.T_approx_s : 1.0;
+  std::vector<Vector4d> u(segments);
+  for (int k = 0; k < segments; ++k) {
+    const int j = std::min(m - 1, static_cast<int>((k + 0.5) * m / segments));
+    u[k] = (seed.trajectory.accel_rad_s2[j] / (stretch * stretch))
+               .cwiseMax(-sc.gimbal_accel_max_rad_s2)
+               .cwiseMin(sc.gimbal_accel_max_rad_s2);
+  }
+  Start start;
+  start.label = "seed " + seed.label;
+  start.guess = trajectory_from_control(sc, u, seed.trajectory.T_s * stretch, &start.q_mid);
+  return start;
+}
+
+// A solution on `factor` times as many segments: the same control, each segment split.
+Start refined_start(const Spacecraft& sc, const OptimalTrajectory& tr, int factor) {
+  std::vector<Vector4d> u;
+  for (const Vector4d& uk : tr.accel_rad_s2)
+    for (int i = 0; i < factor; ++i) u.push_back(uk);
+  Start start;
+  start.label = "refined from " + std::to_string(tr.accel_rad_s2.size());
+  start.guess = trajectory_from_control(sc, u, tr.T_s, &start.q_mid);
+  return start;
+}
+
+// The result of a converged NLP solution: its trajectory, verification and status.
 OptimalResult start_result(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle, const OptimalOptions& opt,
-                           const TimeOptimalProblem& seeded, const NlpSolution& sol, int s) {
+                           const TimeOptimalProblem& seeded, const NlpSolution& sol) {
   OptimalResult r;
   r.trajectory = unpack_trajectory(seeded, sol.x);
   r.verification = verify_trajectory(sc, axis, angle, r.trajectory, opt.final_gimbals);
@@ -245,28 +327,168 @@ OptimalResult start_result(const Spacecraft& sc, const Eigen::Vector3d& axis, do
   r.T_s = r.trajectory.T_s;
   r.iterations = sol.iterations;
   r.solver_status = std::string(to_string(sol.status));
-  r.best_start = s;
+  r.segments = seeded.segments();
   r.verification_message = verification_failure(r.verification, opt, sc.hw_Nms, opt.final_gimbals);
   r.status = r.verification_message.empty() ? OptimalStatus::kOk : OptimalStatus::kUnverified;
   return r;
 }
 
-// Makes r the best result, keeping best's counts over all starts and its approximate time.
-void adopt(OptimalResult& best, const OptimalResult& r, const OptimalOptions& opt) {
-  const int starts = best.starts, total = best.total_iterations;
-  const double T_approx = best.T_approx_s;
-  best = r;
-  best.final_gimbals = opt.final_gimbals;
-  best.path = opt.path;
-  best.starts = starts;
-  best.total_iterations = total;
-  best.T_approx_s = T_approx;
+// True when θ is within 1e-3 rad of the pair family θ3 = -θ1, θ4 = -θ2 (mod 2π); `turns` gets the 2π multiples.
+bool on_pair_family(const Vector4d& theta, std::array<int, 2>& turns) {
+  bool on = true;
+  for (int j = 0; j < 2; ++j) {
+    const double sum = theta[j] + theta[j + 2];
+    turns[j] = static_cast<int>(std::lround(sum / (2.0 * std::numbers::pi)));
+    on = on && std::abs(sum - 2.0 * std::numbers::pi * turns[j]) < 1e-3;
+  }
+  return on;
+}
+
+// One maneuver's solves: every start and refinement goes through run(), which records its outcome and keeps the
+// best result (the shortest verified one, else the shortest unverified one).
+class Solve {
+ public:
+  Solve(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle, const OptimalOptions& opt,
+        const ManeuverEstimate& e, OptimalResult& best)
+      : sc_(sc), axis_(axis), angle_(angle), opt_(opt), e_(e), best_(best) {
+    so_.max_iterations = opt.max_iterations;
+    so_.limited_memory_hessian = opt.limited_memory_hessian;
+  }
+
+  bool has_any() const { return have_any_; }
+  bool has_verified() const { return have_verified_; }
+
+  // Solves from `start` with `setup_in`; returns the converged result, if any (kept as the best when it is better).
+  // With free final gimbals, a guess that ends on the pair family gets that family's end rows.
+  std::optional<OptimalResult> run(const Start& start, const TranscriptionSetup& setup_in, const SolverOptions& so) {
+    const auto t0 = std::chrono::steady_clock::now();
+    TranscriptionSetup setup = setup_in;
+    if (setup.final_gimbals == FinalGimbals::kFree)
+      setup.final_on_pair_family = on_pair_family(start.guess.theta_rad.back(), setup.pair_turns);
+    TimeOptimalProblem layout(setup, std::vector<double>(20 * setup.segments + 13));
+    const TimeOptimalProblem seeded(setup, pack_trajectory(layout, start.guess, start.q_mid));
+    const NlpSolution sol = solve_nlp(seeded, so);
+    StartOutcome o;
+    o.start = start.label;
+    o.segments = setup.segments;
+    o.solver_status = std::string(to_string(sol.status));
+    o.iterations = sol.iterations;
+    best_.total_iterations += sol.iterations;
+    std::optional<OptimalResult> r;
+    if ((sol.status == SolveStatus::kConverged || sol.status == SolveStatus::kAcceptable) && !sol.x.empty()) {
+      r = start_result(sc_, axis_, angle_, opt_, seeded, sol);
+      o.T_s = r->T_s;
+      o.outcome = r->status == OptimalStatus::kOk ? "verified" : r->verification_message;
+    } else {
+      o.outcome = "not converged";
+    }
+    o.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best_.outcomes.push_back(o);
+    // A path-continuation step only leads the way: it does not hold the final constraint.
+    if (r && setup.path_tolerance == 0.0) keep(*r);
+    return r;
+  }
+
+  std::optional<OptimalResult> run(const Start& start, const TranscriptionSetup& setup) {
+    return run(start, setup, so_);
+  }
+
+  // A converged solve that missed only the attitude tolerance, solved again on finer grids (each warm-started from
+  // the last) until it verifies or the cap is reached.
+  void refine(const TranscriptionSetup& base) {
+    while (best_.status == OptimalStatus::kUnverified &&
+           best_.verification_message.rfind("final attitude error", 0) == 0) {
+      const int n = best_.segments;
+      // Hermite–Simpson's attitude error falls as N⁻⁴: the smallest integer factor that should land at a quarter of
+      // the tolerance.
+      const double need = best_.verification.final_attitude_error_rad / (0.25 * opt_.attitude_tolerance_rad);
+      int factor = std::max(2, static_cast<int>(std::ceil(std::pow(need, 0.25))));
+      factor = std::min(factor, opt_.max_segments / n);
+      if (factor < 2) {
+        best_.verification_message += " at the cap of " + std::to_string(opt_.max_segments) + " segments (" +
+                                      std::to_string(n) + " used)";
+        return;
+      }
+      TranscriptionSetup setup = base;
+      setup.segments = n * factor;
+      SolverOptions so = so_;
+      so.warm_start = true;
+      const std::optional<OptimalResult> r = run(refined_start(sc_, best_.trajectory, factor), setup, so);
+      ++best_.refinements;
+      if (!r) {
+        best_.verification_message += "; the refined solve on " + std::to_string(n * factor) + " segments did not converge";
+        return;
+      }
+      if (best_.segments != n * factor) {  // kept the coarser one: the finer one was not better
+        best_.verification_message += "; refinement to " + std::to_string(n * factor) + " segments did not verify";
+        return;
+      }
+    }
+  }
+
+ private:
+  void keep(const OptimalResult& r) {
+    const bool verified = r.status == OptimalStatus::kOk;
+    const bool finer_same_start = !best_.outcomes.empty() && best_.outcomes.back().start.rfind("refined", 0) == 0;
+    const bool better = verified ? (!have_verified_ || r.T_s < best_.T_s)
+                                 : (!have_verified_ && (!have_any_ || finer_same_start || r.T_s < best_.T_s));
+    if (better) adopt(r);
+    have_verified_ = have_verified_ || verified;
+    have_any_ = true;
+  }
+
+  // Makes r the best result, keeping best's counts over all starts, its outcomes and its approximate time.
+  void adopt(const OptimalResult& r) {
+    OptimalResult kept = r;
+    kept.final_gimbals = opt_.final_gimbals;
+    kept.path = opt_.path;
+    kept.total_iterations = best_.total_iterations;
+    kept.T_approx_s = best_.T_approx_s;
+    kept.refinements = best_.refinements;
+    kept.outcomes = std::move(best_.outcomes);
+    kept.best_start = static_cast<int>(kept.outcomes.size()) - 1;
+    best_ = std::move(kept);
+  }
+
+  const Spacecraft& sc_;
+  const Eigen::Vector3d& axis_;
+  const double angle_;
+  const OptimalOptions& opt_;
+  const ManeuverEstimate& e_;
+  OptimalResult& best_;
+  SolverOptions so_;
+  bool have_verified_ = false, have_any_ = false;
+};
+
+// The eigen-axis path from the free-path solution: the path rows start at the free solution's largest off-axis
+// momentum and are tightened by steps of 10 down to exactly zero, each solve warm-started from the last.
+void eigenaxis_continuation(Solve& solve, const Spacecraft& sc, const OptimalResult& free_path,
+                            const TranscriptionSetup& base) {
+  const Eigen::Vector3d Ja = (sc.J_kgm2 * base.axis).normalized();
+  double off_axis = 0.0;
+  for (const Vector4d& th : free_path.trajectory.theta_rad) {
+    const Eigen::Vector3d h0 = cmg_momentum(th, 1.0);
+    off_axis = std::max(off_axis, (h0 - h0.dot(Ja) * Ja).norm());
+  }
+  OptimalTrajectory current = free_path.trajectory;
+  for (double tol = 0.3 * off_axis;; tol *= 0.1) {
+    const bool last = tol < 1e-4;
+    TranscriptionSetup setup = base;
+    setup.segments = static_cast<int>(current.accel_rad_s2.size());
+    setup.path_tolerance = last ? 0.0 : tol;
+    Start start = refined_start(sc, current, 1);
+    start.label = last ? "eigenaxis continuation" : "eigenaxis continuation step";
+    const std::optional<OptimalResult> r = solve.run(start, setup);
+    if (!r) return;
+    current = r->trajectory;
+    if (last) return;
+  }
 }
 
 }  // namespace
 
 OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& axis_in, double angle,
-                                 const OptimalOptions& opt) {
+                                 const OptimalOptions& opt, const std::vector<OptimalSeed>& seeds) {
   const auto t0 = std::chrono::steady_clock::now();
   const Eigen::Vector3d axis = axis_in.normalized();
   OptimalResult best;
@@ -279,31 +501,37 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     best.solver_status = angle == 0.0 ? "trivial" : "no approximate guess";
     return finished(best, t0);
   }
-  const TranscriptionSetup setup = transcription_setup(sc, axis, angle, opt, e);
-  SolverOptions so;
-  so.max_iterations = opt.max_iterations;
-  so.limited_memory_hessian = opt.limited_memory_hessian;
+  const int segments = opt.segments > 0 ? opt.segments : initial_segments(e);
+  const TranscriptionSetup setup = transcription_setup(sc, axis, angle, opt, e, segments);
+  Solve solve(sc, axis, angle, opt, e, best);
   std::mt19937_64 rng(12345);
-  bool have_verified = false, have_any = false;
-  for (int s = 0; s < opt.starts; ++s) {
-    std::vector<Eigen::Vector4d> q_mid;
-    const OptimalTrajectory guess = start_guess(sc, e, opt, s, rng, &q_mid);
-    TimeOptimalProblem problem(setup, std::vector<double>(20 * opt.segments + 13));
-    const std::vector<double> x0 = pack_trajectory(problem, guess, q_mid);
-    const TimeOptimalProblem seeded(setup, x0);
-    const NlpSolution sol = solve_nlp(seeded, so);
-    best.starts = s + 1;
-    best.total_iterations += sol.iterations;
-    if (!is_solved(sol.status) || sol.x.empty()) continue;
-    const OptimalResult r = start_result(sc, axis, angle, opt, seeded, sol, s);
-    const bool verified = r.status == OptimalStatus::kOk;
-    const bool better =
-        verified ? (!have_verified || r.T_s < best.T_s) : (!have_verified && (!have_any || r.T_s < best.T_s));
-    if (better) adopt(best, r, opt);
-    have_verified = have_verified || verified;
-    have_any = true;
+  // The starts: the approximate guess, the seeds, then the scaled approximate guesses up to opt.starts in all.
+  const int total = std::max(opt.starts, 1 + static_cast<int>(seeds.size()));
+  for (int s = 0, approx = 0; s < total; ++s) {
+    const bool is_seed = s >= 1 && s <= static_cast<int>(seeds.size());
+    solve.run(is_seed ? seed_start(sc, seeds[s - 1], e.T_s, segments) : approximate_start(sc, e, segments, approx++, rng),
+              setup);
   }
-  if (!have_any) {
+  if (opt.path == PathConstraint::kEigenaxis) {
+    // The free-path optimum (one start from the approximate guess), then the path constraint by continuation.
+    OptimalOptions free_opt = opt;
+    free_opt.path = PathConstraint::kFree;
+    TranscriptionSetup free_setup = setup;
+    free_setup.path = PathConstraint::kFree;
+    std::mt19937_64 free_rng(12345);
+    OptimalResult free_best;
+    Solve free_solve(sc, axis, angle, free_opt, e, free_best);
+    free_solve.run(approximate_start(sc, e, segments, 0, free_rng), free_setup);
+    for (StartOutcome o : free_best.outcomes) {
+      o.start = "free path " + o.start;
+      best.outcomes.push_back(o);
+    }
+    best.total_iterations += free_best.total_iterations;
+    if (free_solve.has_any()) eigenaxis_continuation(solve, sc, free_best, setup);
+  }
+  solve.refine(setup);
+  best.starts = static_cast<int>(best.outcomes.size()) - best.refinements;
+  if (!solve.has_any()) {
     best.status = OptimalStatus::kFailed;
     best.solver_status = "no start converged";
   }

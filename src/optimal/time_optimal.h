@@ -19,8 +19,12 @@ PathConstraint parse_path(std::string_view text, std::string_view field);
 struct OptimalOptions {
   FinalGimbals final_gimbals = FinalGimbals::kFree;
   PathConstraint path = PathConstraint::kFree;
-  int segments = 32;  ///< N: piecewise-constant θ̈ segments
-  int starts = 3;     ///< multi-start: approximate guess, then time-scaled and perturbed guesses
+  /// N of the first solves: piecewise-constant θ̈ segments; 0 chooses it from the maneuver (initial_segments()).
+  int segments = 0;
+  /// The resolution follows the maneuver: a solution that misses the attitude tolerance is solved again on a finer
+  /// grid (N times an integer, warm-started from it) until it verifies or N would pass this cap.
+  int max_segments = 256;
+  int starts = 3;  ///< multi-start: approximate guess, the seeds, then time-scaled and perturbed guesses
   double attitude_tolerance_rad = 0.01 * 3.141592653589793 / 180.0;  ///< verified final error to accept (0.01°)
   double bound_tolerance = 1e-6;  ///< verified bound violation to accept [rad/s, rad/s^2]
   /// End conditions to accept, checked on the integrated trajectory. The NLP meets them to its constraint tolerance
@@ -38,6 +42,25 @@ struct OptimalTrajectory {
   std::vector<Vector4d> theta_rad, rate_rad_s;  ///< N + 1 nodes, at t_k = k T/N
   std::vector<Eigen::Vector4d> q;               ///< N + 1 nodes (scalar last)
   std::vector<Vector4d> accel_rad_s2;           ///< N segments
+};
+
+/// A solved neighbour (a nearby direction or angle of a map) to start from: its control, stretched in time by
+/// T_approx / T_approx_s of the two maneuvers, is integrated from θ0 into a first guess.
+struct OptimalSeed {
+  OptimalTrajectory trajectory;
+  double T_approx_s = 0.0;  ///< [s] the approximate time of the seed's own maneuver
+  std::string label;        ///< where it comes from, for the start's outcome
+};
+
+/// What one start (or one refinement) of a solve gave.
+struct StartOutcome {
+  std::string start;          ///< "approximate x1", "seed <label>", "refined from N", "eigenaxis continuation"...
+  int segments = 0;           ///< N of this solve
+  std::string solver_status;  ///< IPOPT's outcome
+  int iterations = 0;
+  double T_s = 0.0;      ///< [s] when the NLP converged, else 0
+  std::string outcome;   ///< "verified", "not converged", or why the verification failed
+  double wall_time_s = 0.0;
 };
 
 /// Independent check of a trajectory: the solved control integrated with an adaptive Runge–Kutta (Dormand–Prince
@@ -66,16 +89,31 @@ struct OptimalResult {
   int iterations = 0;        ///< IPOPT iterations of the kept start
   int total_iterations = 0;  ///< over all starts
   int starts = 0;            ///< starts tried
-  int best_start = -1;       ///< index of the kept start
+  int best_start = -1;       ///< index of the kept start (or refinement) in `outcomes`
+  int segments = 0;          ///< N of the kept solution: the resolution the maneuver needed
+  int refinements = 0;       ///< solves on a finer grid after the starts
   double wall_time_s = 0.0;
+  std::vector<StartOutcome> outcomes;  ///< every start and refinement, in order
   Verification verification;
   OptimalTrajectory trajectory;
 };
 
 /// The time-optimal maneuver about `axis` by angle_rad, from the approximate trajectory as the first guess.
 /// Keeps the shortest verified solution over the starts.
+/// `seeds` are extra starts from solved neighbours (tried right after the approximate guess). A solution that misses
+/// only the attitude tolerance is refined (OptimalOptions::max_segments). The eigen-axis path also starts from the
+/// free-path solution, with the path constraint tightened by continuation.
 OptimalResult solve_time_optimal(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad,
-                                 const OptimalOptions& options);
+                                 const OptimalOptions& options, const std::vector<OptimalSeed>& seeds = {});
+
+/// N of the first solves for a maneuver, from its approximate profile: enough segments that each gimbal phase
+/// (T_gimbal of Eq. 35, at each end) spans at least 8, at least 16 and at most 64 in all, a multiple of 4.
+int initial_segments(const ManeuverEstimate& estimate);
+
+/// A consistent guess from a control: θ and θ̇ integrated exactly from θ0 at rest, q by RK4 (8 steps per half
+/// segment), with the Hermite–Simpson midpoints in q_mid.
+OptimalTrajectory trajectory_from_control(const Spacecraft& spacecraft, const std::vector<Vector4d>& accel_rad_s2,
+                                          double T_s, std::vector<Eigen::Vector4d>* q_mid);
 
 /// Integrates a trajectory's control and checks it (see Verification). `max_defect` is left 0.
 Verification verify_trajectory(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad,

@@ -108,7 +108,7 @@ TimeOptimalProblem::TimeOptimalProblem(const TranscriptionSetup& setup, std::vec
 
 int TimeOptimalProblem::num_constraints() const {
   int m = 16 * n_ + 3;
-  if (s_.final_gimbals == FinalGimbals::kFree) m += 3;
+  if (s_.final_gimbals == FinalGimbals::kFree) m += s_.final_on_pair_family ? 2 : 3;
   if (s_.path == PathConstraint::kEigenaxis) m += 2 * (n_ - 1);
   return m;
 }
@@ -204,7 +204,10 @@ void TimeOptimalProblem::constraints(const double* x, double* g) const {
   Eigen::Map<Eigen::Vector3d> d_final(g + row);
   d_final = L_final_ * qN;
   row += 3;
-  if (s_.final_gimbals == FinalGimbals::kFree) {
+  if (s_.final_gimbals == FinalGimbals::kFree && s_.final_on_pair_family) {
+    g[row++] = x[theta(n_)] + x[theta(n_) + 2] - 2.0 * M_PI * s_.pair_turns[0];
+    g[row++] = x[theta(n_) + 1] + x[theta(n_) + 3] - 2.0 * M_PI * s_.pair_turns[1];
+  } else if (s_.final_gimbals == FinalGimbals::kFree) {
     Eigen::Map<Eigen::Vector3d> d_momentum(g + row);
     d_momentum = cmg_momentum(Eigen::Map<const Vector4d>(x + theta(n_)), 1.0);
     row += 3;
@@ -287,7 +290,10 @@ void TimeOptimalProblem::add_end_and_path_jacobian(const double* x, SparseAccumu
   for (int j = 0; j < 3; ++j)
     for (int i = 0; i < 4; ++i) a.add(row + j, quat(n_) + i, L_final_(j, i));
   row += 3;
-  if (s_.final_gimbals == FinalGimbals::kFree) {
+  if (s_.final_gimbals == FinalGimbals::kFree && s_.final_on_pair_family) {
+    for (int j = 0; j < 2; ++j) a.add(row + j, theta(n_) + j, 1.0), a.add(row + j, theta(n_) + j + 2, 1.0);
+    row += 2;
+  } else if (s_.final_gimbals == FinalGimbals::kFree) {
     const Matrix34d A = cmg_jacobian(Eigen::Map<const Vector4d>(x + theta(n_)));
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 4; ++i) a.add(row + j, theta(n_) + i, A(j, i));
@@ -388,7 +394,9 @@ void TimeOptimalProblem::add_collocation_hessian(const double* x, const double* 
 // The final momentum rows (free final gimbals) and the eigen-axis path rows weighted by their multipliers.
 void TimeOptimalProblem::add_end_and_path_hessian(const double* x, const double* lambda, SparseAccumulator& a) const {
   int row = 16 * n_ + 3;
-  if (s_.final_gimbals == FinalGimbals::kFree) {
+  if (s_.final_gimbals == FinalGimbals::kFree && s_.final_on_pair_family) {
+    row += 2;  // linear rows
+  } else if (s_.final_gimbals == FinalGimbals::kFree) {
     const Eigen::Map<const Eigen::Vector3d> l(lambda + row);
     const Eigen::Map<const Vector4d> thN(x + theta(n_));
     for (int i = 0; i < 4; ++i) add_lower(a, theta(n_) + i, theta(n_) + i, l.dot(second_derivative_h0(thN, i)));

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "cmg/spacecraft.h"
@@ -19,6 +20,15 @@ struct TranscriptionSetup {
   PathConstraint path = PathConstraint::kFree;
   int segments = 32;
   double T_min_s = 1e-3, T_max_s = 1e3;  ///< bounds of T (equal: T fixed)
+  /// The eigen-axis path rows hold within ±path_tolerance [-] (h_cmg / hw off the axis); 0: exactly. The
+  /// continuation from the free path to the eigen-axis path tightens it step by step.
+  double path_tolerance = 0.0;
+  /// Free final gimbals ending on the pair family θ3 = -θ1, θ4 = -θ2 (mod 2π). There h_cmg = 0 holds identically,
+  /// but its Jacobian (Eq. 9) has rank 2 everywhere (columns 1 and 3, and 2 and 4, coincide), so the three momentum
+  /// rows are dependent and the NLP loses its constraint qualification. On that family the end rows are instead
+  /// θ1 + θ3 = 2π pair_turns[0] and θ2 + θ4 = 2π pair_turns[1]: linear, independent, and the same set locally.
+  bool final_on_pair_family = false;
+  std::array<int, 2> pair_turns{0, 0};
   /// Empty: minimise T. Otherwise (one per node): minimise Σ w_k ‖θ̇_k - rate_reference_k‖², the trajectory
   /// modification of Section 5.1 (with T fixed through T_min_s = T_max_s).
   std::vector<Vector4d> rate_reference;
