@@ -28,8 +28,8 @@ cmgatlas_test(mesh_tests
   SOURCES mesh/mesh_export_test.cpp mesh/surface_meshes_test.cpp
   LIBS cmgatlas::mesh nlohmann_json::nlohmann_json)
 cmgatlas_test(optimal_tests
-  SOURCES optimal/optimal_test.cpp
-  LIBS cmgatlas::optimal)
+  SOURCES optimal/optimal_test.cpp optimal/robustness_test.cpp
+  LIBS cmgatlas::optimal cmgatlas::atlas)
 cmgatlas_test(control_tests
   SOURCES control/attitude_control_test.cpp
   LIBS cmgatlas::control cmgatlas::optimal)

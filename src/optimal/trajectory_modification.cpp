@@ -91,12 +91,27 @@ ModifiedTrajectory modify_trajectory(const Spacecraft& sc, const Eigen::Vector3d
   out.estimate = approximate_minimum_time(sc, axis, angle);
   out.T_approx_s = out.estimate.T_s;
   if (out.estimate.status != EstimateStatus::kOk || angle == 0.0) return out;
-  Modification modification(sc, axis, angle, n, out);
-  if (modification.track(out.T_approx_s)) {
-    out.T_case = "kept_T";
-    out.status = OptimalStatus::kOk;
-  } else {
-    modification.raise_T();
+  // The resolution follows the maneuver: a result that misses only the attitude tolerance is solved again on twice
+  // as many segments, up to 8 times the first.
+  const OptimalOptions accept;
+  const ManeuverEstimate estimate = out.estimate;
+  for (int segments = n;; segments *= 2) {
+    const int iterations = out.iterations;
+    out = ModifiedTrajectory{};
+    out.estimate = estimate;
+    out.T_approx_s = estimate.T_s;
+    out.iterations = iterations;
+    Modification modification(sc, axis, angle, segments, out);
+    if (modification.track(out.T_approx_s)) {
+      out.T_case = "kept_T";
+      out.status = OptimalStatus::kOk;
+    } else {
+      modification.raise_T();
+    }
+    const bool attitude_only = out.status != OptimalStatus::kOk && !out.trajectory.accel_rad_s2.empty() &&
+                               verification_failure(out.verification, accept, sc.hw_Nms, FinalGimbals::kInitial)
+                                       .rfind("final attitude error", 0) == 0;
+    if (!attitude_only || segments >= 8 * n) break;
   }
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -23,6 +23,8 @@ struct ModifiedTrajectory {
 /// at the nodes) that reaches q_f exactly, returns the gimbals to θ0 and respects the bounds. T stays at the
 /// approximate value when that is feasible; otherwise the smallest feasible T above it (a minimum-time solve with
 /// T ≥ T_approx) is used, with the reference profile stretched to it. The reference for the control simulation.
+/// A result that misses only the attitude tolerance is solved again on 2, 4 and 8 times `segments` (long maneuvers);
+/// the trajectory's size is the resolution used.
 ModifiedTrajectory modify_trajectory(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad,
                                      int segments = 48);
 

@@ -30,8 +30,10 @@ TEST_CASE("A map table reads back to the values written, digit for digit") {
   run.options.final_gimbals = FinalGimbals::kInitial;
   run.cells.resize(map.entries.size());
   run.cells[1] =
-      OptimalCell{OptimalStatus::kOk, "converged", 3.25, 3.5, 0.93, 12, 30, 3, 1, 0.4, 1e-6, 2e-9, 3e-9, 4e-9};
-  run.cells[2] = OptimalCell{OptimalStatus::kFailed, "no start converged, twice"};
+      OptimalCell{OptimalStatus::kOk, "converged", 3.25, 3.5, 0.93, 12, 30, 3, 1, 0.4, 1e-6, 2e-9, 3e-9, 4e-9, 64, 1,
+                  "approximate x1 (32): final attitude error 0.02 deg > 0.01; refined from 32 (64): verified"};
+  run.cells[2] = OptimalCell{OptimalStatus::kFailed, "no start converged, twice", 0, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0,
+                             0, 0, "approximate x1 (20): not converged"};
   const std::string text = map_csv(map, &run);
   const MapTable t = parse_map_table(text, "map.csv");
   REQUIRE(t.rows.size() == map.entries.size());
@@ -46,6 +48,9 @@ TEST_CASE("A map table reads back to the values written, digit for digit") {
   REQUIRE(t.rows[1].optimal.has_value());
   CHECK(t.rows[1].optimal->T_s == 3.25);
   CHECK(t.rows[1].optimal->max_defect == 3e-9);
+  CHECK(t.rows[1].optimal->segments == 64);
+  CHECK(t.rows[1].optimal->refinements == 1);
+  CHECK(t.rows[1].optimal->start_outcomes == run.cells[1]->start_outcomes);  // quoted: commas and semicolons
   REQUIRE(t.rows[2].optimal.has_value());
   CHECK(t.rows[2].optimal->status == OptimalStatus::kFailed);
   CHECK(t.rows[2].optimal->solver_status == "no start converged, twice");  // quoted: it has a comma

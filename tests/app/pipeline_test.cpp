@@ -121,7 +121,7 @@ TEST_CASE("The report runs a non-paper scenario in every stage, each the same as
           0);
   CHECK(map_rows(base + "/approx/map.csv") == map_rows(rep + "/data/map_approx/map.csv"));
   REQUIRE(run("map --config " + cfg + " --grid latlong:90 --no-attitude --optimal --final-gimbals free --starts 1 " +
-              "--nodes 24 --jobs 2 --quiet --out " + base + "/free")
+              "--jobs 2 --quiet --out " + base + "/free")
               .status == 0);
   const auto free_rows = map_rows(base + "/free/map.csv");
   CHECK(free_rows == map_rows(rep + "/data/map_optimal_free/map.csv"));

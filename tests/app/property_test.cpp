@@ -528,7 +528,14 @@ void check_optimal(Case& c, const Run& r, double angle_deg) {
   const double lambda_min = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c.scenario.J_kgm2).eigenvalues().minCoeff();
   const double T_min = angle_deg * kDeg * lambda_min / (4 * c.scenario.hw_Nms);
   c.check(*T >= T_min * (1 - 1e-9), "T_s >= φ λmin(J) / (4 hw) = " + num(T_min), r);
-  if (angle_deg > 0) c.check(j->value("segments", 0) == 16, "the solve used --nodes 16", r);
+  if (angle_deg > 0) {
+    // The first solves use --nodes 16; a solution missing the attitude tolerance is refined by whole factors.
+    const int n = j->value("segments", 0), refinements = j->value("refinements", -1);
+    c.check(n % 16 == 0 && (n == 16) == (refinements == 0), "the solve used --nodes 16, or refined it", r);
+    const auto& starts = (*j)["starts_tried"];
+    c.check(starts.is_array() && !starts.empty() && starts[0].value("segments", 0) == 16,
+            "the first start used --nodes 16", r);
+  }
 }
 
 /// map --optimal on a tiny grid, then the figures and meshes that need optimal columns.

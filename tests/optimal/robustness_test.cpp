@@ -1,0 +1,179 @@
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include <doctest/doctest.h>
+
+#include "atlas/optimal_map.h"
+#include "cmg/roof_array.h"
+#include "maneuver/approximate.h"
+#include "maneuver/direction_set.h"
+#include "optimal/random_maneuvers.h"
+#include "optimal/time_optimal.h"
+#include "test_support.h"
+
+using namespace cmgatlas;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+Eigen::JacobiSVD<Eigen::MatrixXd> svd_of(const Eigen::MatrixXd& m) { return Eigen::JacobiSVD<Eigen::MatrixXd>(m); }
+
+}  // namespace
+
+TEST_CASE("Free/free solves verify over seeded random scenarios, long maneuvers and both theta0 families included") {
+  // 12 of the benchmark's random scenarios (cmgatlas bench robust --seed 7 --count 12): J with off-diagonal terms,
+  // hw, bounds, theta0, axes anywhere, angles up to 180°.
+  const std::vector<RandomManeuver> cases = random_maneuvers(7, 12);
+  int verified = 0, pair_family = 0, long_maneuvers = 0;
+  for (const RandomManeuver& m : cases) {
+    const Vector4d& t0 = m.spacecraft.theta0_rad;
+    pair_family += std::abs(t0[0] + t0[2]) < 1e-12;
+    const OptimalResult r = solve_time_optimal(m.spacecraft, m.axis, m.angle_rad, OptimalOptions{});
+    long_maneuvers += r.T_approx_s > 30.0;
+    INFO(m.description);
+    INFO(r.solver_status << " " << r.verification_message);
+    CHECK(r.status == OptimalStatus::kOk);
+    if (r.status != OptimalStatus::kOk) continue;
+    ++verified;
+    CHECK(r.T_s <= r.T_approx_s * 1.02);  // never much above the approximation it starts from
+    CHECK(r.segments == static_cast<int>(r.trajectory.accel_rad_s2.size()));
+    CHECK(r.outcomes.size() >= 3);
+  }
+  MESSAGE(verified << " of " << cases.size() << " verified; " << pair_family << " on the pair family, "
+                   << long_maneuvers << " with T_approx > 30 s");
+  CHECK(pair_family >= 3);  // the set covers both families of theta0
+}
+
+TEST_CASE("On the pair family theta3 = -theta1, theta4 = -theta2 the momentum rows are dependent, the pair rows not") {
+  // h_cmg = 0 holds for every (a, b): a 2-D set, so the 3x4 Jacobian of Eq. 9 cannot have rank 3 there.
+  for (int i = 0; i < 20; ++i) {
+    const double a = test::uniform(-3, 3), b = test::uniform(-3, 3);
+    const Vector4d theta(a, b, -a, -b);
+    CHECK(cmg_momentum(theta, 1.0).norm() < 1e-14);
+    const auto s = svd_of(cmg_jacobian(theta));
+    CHECK(s.singularValues()[2] < 1e-12);  // rank 2
+    CHECK(s.singularValues()[1] > 1e-3);
+  }
+  // Off the family (the paper's theta0, [t, -t, t, -t]) the rows are independent.
+  const auto s = svd_of(cmg_jacobian(Vector4d(30, -30, 30, -30) * kDeg));
+  CHECK(s.singularValues()[2] > 0.1);
+  // The problem with the pair rows: its derivatives match central differences and its end rows have full rank.
+  Spacecraft sc = test::table2_spacecraft();
+  sc.theta0_rad = Vector4d(45, -20, -45, 20) * kDeg;
+  TranscriptionSetup setup;
+  setup.spacecraft = sc;
+  setup.axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  setup.angle_rad = 40 * kDeg;
+  setup.segments = 4;
+  setup.final_on_pair_family = true;
+  const ManeuverEstimate e = approximate_minimum_time(sc, setup.axis, setup.angle_rad);
+  std::vector<Eigen::Vector4d> q_mid;
+  const OptimalTrajectory g = approximate_guess(sc, e, 4, 1.0, &q_mid);
+  const TimeOptimalProblem layout(setup, std::vector<double>(20 * 4 + 13));
+  std::vector<double> x = pack_trajectory(layout, g, q_mid);
+  for (double& v : x) v += test::uniform(-0.05, 0.05);
+  const TimeOptimalProblem p(setup, x);
+  CHECK(p.num_constraints() == 16 * 4 + 3 + 2);
+  std::vector<double> lambda(p.num_constraints());
+  for (double& v : lambda) v = test::uniform(-1, 1);
+  const DerivativeCheck c = check_derivatives(p, x, lambda, 1.0);
+  CHECK(c.jacobian_max_error < 1e-6);
+  CHECK(c.hessian_max_error < 1e-5);
+}
+
+TEST_CASE("The pair-family start: theta0 = [45, -20, -45, 20] with free final gimbals and one start verifies") {
+  // With the three momentum rows these solves failed (no start converged) for 3 to 5 of 6 directions.
+  Spacecraft sc = test::table2_spacecraft();
+  sc.theta0_rad = Vector4d(45, -20, -45, 20) * kDeg;
+  OptimalOptions o;
+  o.starts = 1;
+  const DirectionSet set = make_direction_set("fibonacci:6", "test");
+  for (double angle : {10.0, 60.0, 150.0}) {
+    for (const Eigen::Vector3d& d : set.directions) {
+      const OptimalResult r = solve_time_optimal(sc, d, angle * kDeg, o);
+      INFO(angle << " deg about " << d.transpose() << ": " << r.solver_status << " " << r.verification_message);
+      CHECK(r.status == OptimalStatus::kOk);
+      CHECK(r.verification.final_momentum_Nms <= 1e-6 * 4 * sc.hw_Nms);
+    }
+  }
+}
+
+TEST_CASE("Resolution follows the maneuver: a coarse first grid is refined until it verifies, or stops at the cap") {
+  // A long maneuver (hw = 0.02, 170°): 16 segments miss the attitude tolerance.
+  Spacecraft sc = test::table2_spacecraft();
+  sc.hw_Nms = 0.02;
+  const Eigen::Vector3d axis(0, 0, 1);
+  OptimalOptions o;
+  o.starts = 1;
+  o.segments = 16;
+  const OptimalResult r = solve_time_optimal(sc, axis, 170 * kDeg, o);
+  REQUIRE(r.outcomes.size() >= 2);
+  CHECK(r.outcomes[0].segments == 16);
+  CHECK(r.outcomes[0].outcome.find("final attitude error") == 0);
+  REQUIRE(r.status == OptimalStatus::kOk);
+  CHECK(r.refinements >= 1);
+  CHECK(r.segments > 16);
+  CHECK(r.segments % 16 == 0);  // refined by whole factors: the coarse control is exactly the finer one's guess
+  CHECK(r.outcomes.back().start.rfind("refined from ", 0) == 0);
+  CHECK(r.verification.final_attitude_error_rad <= o.attitude_tolerance_rad);
+  // Refinement can only shorten T (the coarse control is feasible on the finer grid) up to the solver tolerance.
+  CHECK(r.T_s <= r.outcomes[0].T_s * (1 + 1e-6));
+  // With the cap at the first grid, the solve says so.
+  o.max_segments = 16;
+  const OptimalResult capped = solve_time_optimal(sc, axis, 170 * kDeg, o);
+  CHECK(capped.status == OptimalStatus::kUnverified);
+  CHECK(capped.verification_message.find("at the cap of 16 segments") != std::string::npos);
+  CHECK(capped.refinements == 0);
+}
+
+TEST_CASE("A neighbour's solution seeds a solve: it is tried right after the approximate guess and its outcome kept") {
+  const Spacecraft sc = test::table2_spacecraft();
+  OptimalOptions o;
+  o.starts = 1;
+  const Eigen::Vector3d a = Eigen::Vector3d(0.3, -0.5, 0.8).normalized(), b = Eigen::Vector3d(0.35, -0.45, 0.8);
+  const OptimalResult first = solve_time_optimal(sc, a, 50 * kDeg, o);
+  REQUIRE(first.status == OptimalStatus::kOk);
+  const OptimalSeed seed{first.trajectory, first.T_approx_s, "a"};
+  const OptimalResult r = solve_time_optimal(sc, b, 50 * kDeg, o, {seed});
+  REQUIRE(r.outcomes.size() == 2);
+  CHECK(r.outcomes[0].start == "approximate x1");
+  CHECK(r.outcomes[1].start == "seed a");
+  CHECK(r.outcomes[1].outcome == "verified");
+  CHECK(r.status == OptimalStatus::kOk);
+  // The seed's own maneuver, seeded by its solution, lands on the same T.
+  const OptimalResult again = solve_time_optimal(sc, a, 50 * kDeg, o, {seed});
+  CHECK(again.outcomes[1].T_s == doctest::Approx(first.T_s).epsilon(1e-6));
+}
+
+TEST_CASE("Continuation chains cover each direction once, every parent an earlier and near direction") {
+  const DirectionSet set = make_direction_set("latlong:20", "test");
+  std::vector<size_t> subset;
+  for (size_t d = 0; d < set.directions.size(); ++d) subset.push_back(d);
+  const auto chains = atlas::continuation_chains(set.directions, subset, 8);
+  CHECK(chains.size() == 8);
+  std::multiset<size_t> seen;
+  int far = 0;
+  for (const atlas::ContinuationChain& c : chains) {
+    REQUIRE(c.parent.size() == c.directions.size());
+    CHECK(c.parent[0] == -1);
+    for (size_t k = 0; k < c.directions.size(); ++k) {
+      seen.insert(c.directions[k]);
+      if (k == 0) continue;
+      REQUIRE(c.parent[k] >= 0);
+      CHECK(c.parent[k] < static_cast<int>(k));
+      far += c.directions[k] != c.directions[c.parent[k]] &&
+             set.directions[c.directions[k]].dot(set.directions[c.directions[c.parent[k]]]) < std::cos(30 * kDeg);
+    }
+  }
+  CHECK(seen == std::multiset<size_t>(subset.begin(), subset.end()));
+  CHECK(far <= 8);  // a piece of Prim's order may jump once where it was cut
+  // A shard's directions (every other one) are covered once too.
+  std::vector<size_t> shard;
+  for (size_t d = 1; d < set.directions.size(); d += 2) shard.push_back(d);
+  std::multiset<size_t> in_chains;
+  for (const atlas::ContinuationChain& c : atlas::continuation_chains(set.directions, shard, 8))
+    in_chains.insert(c.directions.begin(), c.directions.end());
+  CHECK(in_chains == std::multiset<size_t>(shard.begin(), shard.end()));
+}
