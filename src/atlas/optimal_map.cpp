@@ -46,6 +46,7 @@ std::string start_outcomes_text(const std::vector<StartOutcome>& outcomes) {
   for (const StartOutcome& o : outcomes) {
     if (!text.empty()) text += "; ";
     text += o.start + " (" + std::to_string(o.segments) + "): " + o.outcome;
+    if (o.T_s > 0.0) text += ", T " + shortest(o.T_s);
   }
   for (char& ch : text)
     if (ch == '\n') ch = ' ';

@@ -32,9 +32,11 @@ ManeuverPlanner::ManeuverPlanner(const Spacecraft& spacecraft, const Approximate
     : spacecraft_(spacecraft), options_(options), search_(spacecraft.theta0_rad, options.theta4_samples) {}
 
 ManeuverEstimate ManeuverPlanner::estimate(const Eigen::Vector3d& axis, double angle) const {
-  const ManeuverEstimate paper =
-      minimum_time_search(spacecraft_, axis, angle, options_.h_tolerance_rel,
-                          [this](const Eigen::Vector3d& h0) { return search_.nearest_on_grid(h0); });
+  GimbalSearch::Hint hint;  // successive h_mag of the search are close: each call starts from the last winner
+  const ManeuverEstimate paper = minimum_time_search(
+      spacecraft_, axis, angle, options_.h_tolerance_rel,
+      [this](const Eigen::Vector3d& h0) { return search_.nearest_on_grid(h0); }, {},
+      [this, &hint](const Eigen::Vector3d& h0) { return search_.travel_on_grid(h0, hint); });
   if (options_.mode == Mode::kPaper) return paper;
   // Exact mode: continuous θ4, a scan of h_mag against local minima, and paper mode's h_mag as one more candidate,
   // so that it is never slower than paper mode.
@@ -54,9 +56,15 @@ namespace {
 // T(h_mag) along h_dir (Eqs. 31–35) and the best h_mag among every point it evaluated.
 class HMagSearch {
  public:
-  HMagSearch(const Spacecraft& sc, const GimbalSearchFn& search, const Eigen::Vector3d& h_dir, double coast_scale,
-             double tol, int& evaluations)
-      : sc_(sc), search_(search), h_dir_(h_dir), coast_scale_(coast_scale), tol_(tol), evaluations_(evaluations) {}
+  HMagSearch(const Spacecraft& sc, const GimbalSearchFn& search, const GimbalTravelFn& travel,
+             const Eigen::Vector3d& h_dir, double coast_scale, double tol, int& evaluations)
+      : sc_(sc),
+        search_(search),
+        travel_(travel),
+        h_dir_(h_dir),
+        coast_scale_(coast_scale),
+        tol_(tol),
+        evaluations_(evaluations) {}
 
   double best_T() const { return best_T_; }
   double best_h() const { return best_h_; }
@@ -65,10 +73,15 @@ class HMagSearch {
 
   double T_of(double h_mag) {
     ++evaluations_;
-    const GimbalSearch::Result r = nearest(h_mag);
-    if (!r.found) return kInf;
+    double travel = -1.0;
+    if (travel_) {
+      travel = travel_(h_dir_ * (h_mag / sc_.hw_Nms));
+    } else if (const GimbalSearch::Result r = nearest(h_mag); r.found) {
+      travel = r.travel_rad;
+    }
+    if (travel < 0.0) return kInf;
     const double rate = sc_.gimbal_rate_max_rad_s, accel = sc_.gimbal_accel_max_rad_s2;
-    const double T_gimbal = gimbal_drive_time(r.travel_rad, rate, accel);  // Eq. 35
+    const double T_gimbal = gimbal_drive_time(travel, rate, accel);  // Eq. 35
     const double coast = coast_scale_ / h_mag;
     if (coast < T_gimbal) return kInf;  // Eq. 31 needs T_c ≥ 0
     return T_gimbal + coast;            // Eq. 33
@@ -112,6 +125,7 @@ class HMagSearch {
  private:
   const Spacecraft& sc_;
   const GimbalSearchFn& search_;
+  const GimbalTravelFn& travel_;
   const Eigen::Vector3d h_dir_;
   const double coast_scale_;  // φf‖Jα̂‖: the coast time φf/ω_c is coast_scale_ / h_mag
   const double tol_;          // [N*m*s] bracket width at which the golden-section search stops
@@ -136,7 +150,7 @@ void set_solution(ManeuverEstimate& e, const Spacecraft& sc, double angle, doubl
 
 ManeuverEstimate minimum_time_search(const Spacecraft& sc, const Eigen::Vector3d& axis_in, double angle,
                                      double h_tolerance_rel, const GimbalSearchFn& search,
-                                     const SearchStrategy& strategy) {
+                                     const SearchStrategy& strategy, const GimbalTravelFn& travel) {
   ManeuverEstimate e;
   e.axis = axis_in.normalized();
   e.angle_rad = angle;
@@ -153,7 +167,7 @@ ManeuverEstimate minimum_time_search(const Spacecraft& sc, const Eigen::Vector3d
   }
 
   const double coast_scale = angle * J_axis_norm;  // φf/ω_c = φf‖Jα̂‖/h_mag
-  HMagSearch h_search(sc, search, h_dir, coast_scale, h_tolerance_rel * e.h_env_Nms, e.evaluations);
+  HMagSearch h_search(sc, search, travel, h_dir, coast_scale, h_tolerance_rel * e.h_env_Nms, e.evaluations);
   h_search.golden(0.0, e.h_env_Nms);  // Section 4.5, as the paper does it
   for (double h : strategy.seeds_h)
     if (h > 0.0 && h <= e.h_env_Nms) h_search.keep(h, h_search.T_of(h));

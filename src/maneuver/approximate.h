@@ -65,6 +65,8 @@ class ManeuverPlanner {
 
 /// The search for the nearest gimbal angles inside the golden-section: h0 = h_cmg / hw [-] -> best candidate.
 using GimbalSearchFn = std::function<GimbalSearch::Result(const Eigen::Vector3d&)>;
+/// The travel [rad] of that search's best candidate alone (-1: none), when it can be had faster than the result.
+using GimbalTravelFn = std::function<double(const Eigen::Vector3d&)>;
 
 /// Extra candidates for the search over h_mag beyond the paper's single golden-section pass.
 struct SearchStrategy {
@@ -73,10 +75,11 @@ struct SearchStrategy {
 };
 
 /// The golden-section search of Section 4.5 over h_mag ∈ (0, h_env], with `search` as the gimbal-angle step
-/// (Eq. 36), plus the candidates of `strategy`. The best candidate wins.
+/// (Eq. 36), plus the candidates of `strategy`. The best candidate wins. `travel`, when given, is the search's travel
+/// alone, used for the candidates; `search` then gives the winner's angles.
 ManeuverEstimate minimum_time_search(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad,
                                      double h_tolerance_rel, const GimbalSearchFn& search,
-                                     const SearchStrategy& strategy = {});
+                                     const SearchStrategy& strategy = {}, const GimbalTravelFn& travel = {});
 
 /// Paper mode done the straightforward way: every θ4 of the grid in order, every IK solution turned into angles with
 /// atan2 and its ‖wrap(θ - θ0)‖∞ compared. The baseline for tests and for the benchmark's same-run ratio.

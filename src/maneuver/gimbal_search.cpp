@@ -47,13 +47,14 @@ GimbalSearch::GimbalSearch(const Vector4d& theta0, int n) : theta0_(theta0) {
   free_pair_root_bit_ = free_pair_cos >= 0.0 ? 0 : 1;  // which member (θ1 or θ1 + π) attains it
 }
 
-GimbalSearch::Result GimbalSearch::nearest_on_grid(const Eigen::Vector3d& h0) const {
+double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& best_k, int& best_b) const {
   double best = -2.0;
-  int best_k = -1, best_b = -1;
+  best_k = -1, best_b = -1;
   const double h2 = h0[1], h2_half = 0.5 * h0[1], h2sq = h0[1] * h0[1];
   for (const int k : order_) {
     const double cd4 = cos_d4_[k];
-    if (cd4 <= best) break;  // θ4's own travel already exceeds the best: so does every later θ4
+    // θ4's own travel already exceeds the best (or the bound): so does every later θ4.
+    if (cd4 <= best || cd4 < bound) break;
     const double h1 = h0[0] - c4_[k];
     if (std::abs(h1) > 1.0) continue;
     const double c2 = -h1;  // Eq. 41
@@ -63,7 +64,7 @@ GimbalSearch::Result GimbalSearch::nearest_on_grid(const Eigen::Vector3d& h0) co
       if (bs == 1 && s2_abs == 0.0) break;
       const double s2 = bs == 0 ? s2_abs : -s2_abs;
       const double m2 = std::min(cd4, c2 * c0_[1] + s2 * s0_[1]);
-      if (m2 <= best) continue;
+      if (m2 <= best || m2 < bound) continue;
       const double b = h3 - s2;
       const double rho2 = h2sq + b * b;
       if (rho2 > 4.0) continue;  // Eq. 43: D < 0
@@ -83,32 +84,68 @@ GimbalSearch::Result GimbalSearch::nearest_on_grid(const Eigen::Vector3d& h0) co
       }
     }
   }
+  return best;
+}
+
+GimbalSearch::Result GimbalSearch::nearest_on_grid(const Eigen::Vector3d& h0) const {
+  int best_k = -1, best_b = -1;
+  scan_grid(h0, -2.0, best_k, best_b);
   if (best_k < 0) return {};
   return make_result(h0, c4_[best_k], s4_[best_k], best_b, best_k);
 }
 
-double GimbalSearch::branch_cos_travel(const Eigen::Vector3d& h0, double c4, double s4, int branch,
-                                       Vector4d* theta) const {
+double GimbalSearch::travel_on_grid(const Eigen::Vector3d& h0, Hint& hint) const {
+  // The hint's value is a candidate's value, so at most the best: a bound that prunes without changing the winner.
+  // The margin covers the rounding between branch_cos_travel() and the scan's own arithmetic.
+  double bound = -2.0;
+  if (hint.index >= 0) bound = branch_cos_travel(h0, c4_[hint.index], s4_[hint.index], hint.branch, nullptr) - 1e-12;
+  int best_k = -1, best_b = -1;
+  scan_grid(h0, bound, best_k, best_b);
+  if (best_k < 0 && bound > -2.0) scan_grid(h0, -2.0, best_k, best_b);  // the hint was no solution here after all
+  if (best_k < 0) return hint = {}, -1.0;
+  hint = {best_k, best_b};
+  double c[4], s[4];
+  if (!branch_angles(h0, c4_[best_k], s4_[best_k], best_b, c, s)) return -1.0;
+  // ‖wrap(θ - θ0)‖∞ is the travel of the gimbal with the smallest cos(θi - θ0i); its angle from one atan2.
+  int worst = 0;
+  double worst_cos = 2.0;
+  for (int i = 0; i < 4; ++i) {
+    const double cd = c[i] * c0_[i] + s[i] * s0_[i];
+    if (cd < worst_cos) worst_cos = cd, worst = i;
+  }
+  return std::abs(std::atan2(s[worst] * c0_[worst] - c[worst] * s0_[worst], worst_cos));
+}
+
+bool GimbalSearch::branch_angles(const Eigen::Vector3d& h0, double c4, double s4, int branch, double c[4],
+                                 double s[4]) const {
   double h1 = h0[0] - c4;
   const double h2 = h0[1], h3 = h0[2] - s4;
-  if (std::abs(h1) > 1.0 + kReachSlack) return -2.0;
+  if (std::abs(h1) > 1.0 + kReachSlack) return false;
   h1 = std::clamp(h1, -1.0, 1.0);  // on the edge |h1| = 1 up to the rounding of cos θ4
-  const double c2 = -h1;
-  const double s2 = s2_sign_of(branch) * std::sqrt(std::max(0.0, 1.0 - c2 * c2));
-  const double b = h3 - s2;
+  c[1] = -h1;
+  s[1] = s2_sign_of(branch) * std::sqrt(std::max(0.0, 1.0 - c[1] * c[1]));
+  const double b = h3 - s[1];
   const double rho2 = h2 * h2 + b * b;
-  if (rho2 > 4.0) return -2.0;
-  double c1, s1, c3, s3;
+  if (rho2 > 4.0) return false;
   if (rho2 < kFreePairRho2) {
     const double theta1 = 0.5 * (theta0_[0] - theta0_[2]) + (root_sign_of(branch) > 0 ? 0.0 : std::numbers::pi);
-    c1 = std::cos(theta1), s1 = std::sin(theta1), c3 = c1, s3 = -s1;
+    c[0] = std::cos(theta1), s[0] = std::sin(theta1), c[2] = c[0], s[2] = -s[0];
   } else {
     const double sk = root_sign_of(branch) * std::sqrt(std::max(0.0, 1.0 / rho2 - 0.25));
-    c1 = 0.5 * h2 - sk * b, s1 = 0.5 * b + sk * h2, c3 = c1 - h2, s3 = b - s1;
+    c[0] = 0.5 * h2 - sk * b, s[0] = 0.5 * b + sk * h2, c[2] = c[0] - h2, s[2] = b - s[0];
   }
-  if (theta) *theta = Vector4d(std::atan2(s1, c1), std::atan2(s2, c2), std::atan2(s3, c3), std::atan2(s4, c4));
-  return std::min(
-      {c1 * c0_[0] + s1 * s0_[0], c2 * c0_[1] + s2 * s0_[1], c3 * c0_[2] + s3 * s0_[2], c4 * c0_[3] + s4 * s0_[3]});
+  c[3] = c4, s[3] = s4;
+  return true;
+}
+
+double GimbalSearch::branch_cos_travel(const Eigen::Vector3d& h0, double c4, double s4, int branch,
+                                       Vector4d* theta) const {
+  double c[4], s[4];
+  if (!branch_angles(h0, c4, s4, branch, c, s)) return -2.0;
+  if (theta)
+    *theta = Vector4d(std::atan2(s[0], c[0]), std::atan2(s[1], c[1]), std::atan2(s[2], c[2]), std::atan2(s[3], c[3]));
+  return std::min({c[0] * c0_[0] + s[0] * s0_[0], c[1] * c0_[1] + s[1] * s0_[1], c[2] * c0_[2] + s[2] * s0_[2],
+                   c[3] * c0_[3] + s[3] * s0_[3]});
 }
 
 GimbalSearch::Result GimbalSearch::make_result(const Eigen::Vector3d& h0, double c4, double s4, int branch,

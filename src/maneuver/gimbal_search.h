@@ -28,6 +28,16 @@ class GimbalSearch {
   /// exceeds the best candidate's. Uses cos(Δθ) = c·c0 + s·s0 to rank travel, so it takes no atan2 in the loop.
   Result nearest_on_grid(const Eigen::Vector3d& h0) const;
 
+  /// The last result's grid index and branch, carried from one call of travel_on_grid() to the next.
+  struct Hint {
+    int index = -1, branch = -1;
+  };
+  /// The travel [rad] of nearest_on_grid(h0) alone (the same θ4 and branch; the angles are not formed), or -1 when
+  /// no θ4 has a solution. For the search over h_mag, whose successive h0 are close: the hint's value for this h0
+  /// bounds the scan from below, so fewer θ4 are visited, and the winner is the same (the first best in scan order).
+  /// `hint` is updated to this call's winner.
+  double travel_on_grid(const Eigen::Vector3d& h0, Hint& hint) const;
+
   /// Exact mode: the grid result of each branch, refined by a bounded 1-D minimiser in θ4 between the neighbouring
   /// grid values; the best refined branch wins. Never worse than nearest_on_grid().
   Result nearest_continuous(const Eigen::Vector3d& h0) const;
@@ -42,6 +52,11 @@ class GimbalSearch {
   // min_i cos(θi - θ0i) for branch b ∈ [0, 4) at θ4 = (c4, s4), or -2 when the branch has no solution there.
   double branch_cos_travel(const Eigen::Vector3d& h0, double c4, double s4, int branch, Vector4d* theta) const;
   Result make_result(const Eigen::Vector3d& h0, double c4, double s4, int branch, int index) const;
+  // The branch-and-bound scan of nearest_on_grid: the best min-cos over the grid, its index and branch; θ4 values
+  // and branches that cannot reach `bound` are skipped.
+  double scan_grid(const Eigen::Vector3d& h0, double bound, int& best_k, int& best_b) const;
+  // cos and sin of θ1..θ4 for a branch (false when it has no solution there).
+  bool branch_angles(const Eigen::Vector3d& h0, double c4, double s4, int branch, double c[4], double s[4]) const;
 
   Vector4d theta0_;
   std::array<double, 4> c0_{}, s0_{};

@@ -114,11 +114,31 @@ Quaternion integrate_attitude(const ApproximateTrajectory& traj, double max_step
   for (size_t s = 0; s + 1 < b.size(); ++s) {
     const double t0 = b[s], len = b[s + 1] - b[s];
     if (len <= 0.0) continue;
-    const int n = std::max(min_steps, static_cast<int>(std::ceil(len / max_step)));
+    const bool coast = t0 >= traj.coast_start_s() && b[s + 1] <= traj.coast_end_s();
+    const int n = coast && !history ? 1 : std::max(min_steps, static_cast<int>(std::ceil(len / max_step)));
     const double h = len / n;
+    Quaternion coast_step(0.0, 0.0, 0.0, 1.0);
+    if (coast) {
+      const Eigen::Vector3d w = traj.omega_rad_s(t0 + 0.5 * len);  // the coast's constant rate
+      const double w_norm = w.norm();
+      if (w_norm > 0.0) {
+        coast_step.head<3>() = w / w_norm * std::sin(0.5 * w_norm * h);
+        coast_step[3] = std::cos(0.5 * w_norm * h);
+      }
+    }
+    // RK4 as attitude_rk4_step(), with ω at the end of a step kept as the start of the next (2 evaluations a step).
+    Eigen::Vector3d w_start = coast ? Eigen::Vector3d::Zero() : traj.omega_rad_s(t0);
     for (int k = 0; k < n; ++k) {
       const double t = t0 + k * h;
-      q = attitude_rk4_step(q, t, h, [&](double tt) { return traj.omega_rad_s(tt); });
+      if (coast) {
+        q = quaternion_multiply(q, coast_step).normalized();  // Eq. 5 with constant ω: q̇ = ½ q ⊗ [ω, 0]
+      } else {
+        const Eigen::Vector3d wm = traj.omega_rad_s(t + 0.5 * h), w_end = traj.omega_rad_s(t + h);
+        const Quaternion k1 = quaternion_rate(q, w_start), k2 = quaternion_rate(q + 0.5 * h * k1, wm),
+                         k3 = quaternion_rate(q + 0.5 * h * k2, wm), k4 = quaternion_rate(q + h * k3, w_end);
+        q = (q + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4)).normalized();
+        w_start = w_end;
+      }
       if (history) {
         history->t_s.push_back(t + h);
         history->q.push_back(q);

@@ -16,6 +16,8 @@ class ApproximateTrajectory {
   ApproximateTrajectory(const Spacecraft& spacecraft, const ManeuverEstimate& estimate);
 
   double duration_s() const { return T_; }
+  double coast_start_s() const { return T_gimbal_; }       ///< [s] the gimbals hold θc from here (Eq. 30)
+  double coast_end_s() const { return T_gimbal_ + T_c_; }  ///< [s] to here
   Vector4d theta_rad(double t_s) const;         ///< [rad]
   Vector4d theta_rate_rad_s(double t_s) const;  ///< [rad/s]
   Vector4d theta_accel_rad_s2(double t_s) const;  ///< [rad/s^2]
@@ -47,7 +49,8 @@ struct AttitudeHistory {
 };
 
 /// Integrates q̇ = ½ Ω(ω) q from q(0) = [0, 0, 0, 1] with at most max_step_s per RK4 step and at least
-/// min_steps_per_segment per smooth segment. When `history` is given, every step is recorded in it.
+/// min_steps_per_segment per smooth segment. The coast, where ω is constant, is one exact rotation
+/// (q ⊗ [ω̂ sin(|ω|t/2), cos(|ω|t/2)]), in steps only when `history` is given; every step is recorded in it.
 Quaternion integrate_attitude(const ApproximateTrajectory& trajectory, double max_step_s, int min_steps_per_segment,
                               AttitudeHistory* history = nullptr);
 

@@ -117,7 +117,8 @@ NlpSolution solve_nlp(const NlpProblem& problem, const SolverOptions& options) {
     app->Options()->SetNumericValue("bound_push", 1e-6);
     app->Options()->SetNumericValue("bound_frac", 1e-6);
   }
-  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+  // No options file: IPOPT would otherwise read ./ipopt.opt from wherever the tool runs and change its results.
+  if (app->Initialize("") != Ipopt::Solve_Succeeded) {
     out.message = "IPOPT failed to initialise";
     return out;
   }

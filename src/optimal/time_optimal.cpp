@@ -195,9 +195,11 @@ std::string verification_failure(const Verification& v, const OptimalOptions& o,
 
 int initial_segments(const ManeuverEstimate& e) {
   if (!(e.T_s > 0.0) || !(e.T_gimbal_s > 0.0)) return 32;
-  const double per_phase = 8.0;  // segments in each gimbal phase of the approximate profile
+  // 6 segments in each gimbal phase of the approximate profile; at least 28, which keeps T within 0.35% of N = 32
+  // on short maneuvers (measured on latlong:20 at 10° and 30°; 20 and 24 segments cost up to 0.6%).
+  const double per_phase = 6.0;
   const int n = static_cast<int>(std::ceil(per_phase * e.T_s / e.T_gimbal_s / 4.0)) * 4;
-  return std::clamp(n, 16, 64);
+  return std::clamp(n, 28, 64);
 }
 
 OptimalTrajectory trajectory_from_control(const Spacecraft& sc, const std::vector<Vector4d>& accel, double T,
@@ -507,10 +509,23 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
   std::mt19937_64 rng(12345);
   // The starts: the approximate guess, the seeds, then the scaled approximate guesses up to opt.starts in all.
   const int total = std::max(opt.starts, 1 + static_cast<int>(seeds.size()));
+  std::vector<double> verified_T;
   for (int s = 0, approx = 0; s < total; ++s) {
     const bool is_seed = s >= 1 && s <= static_cast<int>(seeds.size());
-    solve.run(is_seed ? seed_start(sc, seeds[s - 1], e.T_s, segments) : approximate_start(sc, e, segments, approx++, rng),
-              setup);
+    const std::optional<OptimalResult> r = solve.run(
+        is_seed ? seed_start(sc, seeds[s - 1], e.T_s, segments) : approximate_start(sc, e, segments, approx++, rng), setup);
+    if (!r || r->status != OptimalStatus::kOk || !opt.stop_when_two_agree) continue;
+    const bool agrees = std::any_of(verified_T.begin(), verified_T.end(),
+                                    [&](double T) { return std::abs(T - r->T_s) <= 1e-6 * r->T_s; });
+    verified_T.push_back(r->T_s);
+    if (agrees && s + 1 < total) {
+      StartOutcome skipped;
+      skipped.start = std::to_string(total - s - 1) + " more";
+      skipped.segments = segments;
+      skipped.outcome = "skipped: two starts verified the same T";
+      best.outcomes.push_back(skipped);
+      break;
+    }
   }
   if (opt.path == PathConstraint::kEigenaxis) {
     // The free-path optimum (one start from the approximate guess), then the path constraint by continuation.
@@ -530,7 +545,10 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     if (free_solve.has_any()) eigenaxis_continuation(solve, sc, free_best, setup);
   }
   solve.refine(setup);
-  best.starts = static_cast<int>(best.outcomes.size()) - best.refinements;
+  best.starts = static_cast<int>(std::count_if(best.outcomes.begin(), best.outcomes.end(), [](const StartOutcome& o) {
+                   return o.outcome.rfind("skipped", 0) != 0;
+                 })) -
+                best.refinements;
   if (!solve.has_any()) {
     best.status = OptimalStatus::kFailed;
     best.solver_status = "no start converged";

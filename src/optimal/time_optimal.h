@@ -25,6 +25,9 @@ struct OptimalOptions {
   /// grid (N times an integer, warm-started from it) until it verifies or N would pass this cap.
   int max_segments = 256;
   int starts = 3;  ///< multi-start: approximate guess, the seeds, then time-scaled and perturbed guesses
+  /// Stop the starts once two of them have verified the same T (within 1e-6 relative): a further start lands on it
+  /// too nearly always (measured: 1 in 24 improved, by 0.02%), and the map runs a third faster.
+  bool stop_when_two_agree = true;
   double attitude_tolerance_rad = 0.01 * 3.141592653589793 / 180.0;  ///< verified final error to accept (0.01°)
   double bound_tolerance = 1e-6;  ///< verified bound violation to accept [rad/s, rad/s^2]
   /// End conditions to accept, checked on the integrated trajectory. The NLP meets them to its constraint tolerance
@@ -107,7 +110,7 @@ OptimalResult solve_time_optimal(const Spacecraft& spacecraft, const Eigen::Vect
                                  const OptimalOptions& options, const std::vector<OptimalSeed>& seeds = {});
 
 /// N of the first solves for a maneuver, from its approximate profile: enough segments that each gimbal phase
-/// (T_gimbal of Eq. 35, at each end) spans at least 8, at least 16 and at most 64 in all, a multiple of 4.
+/// (T_gimbal of Eq. 35, at each end) spans at least 6, at least 28 and at most 64 in all, a multiple of 4.
 int initial_segments(const ManeuverEstimate& estimate);
 
 /// A consistent guess from a control: θ and θ̇ integrated exactly from θ0 at rest, q by RK4 (8 steps per half

@@ -355,3 +355,16 @@ TEST_CASE("A failed stage is shown and counted, and the report still completes")
   const auto j = nlohmann::json::parse(cmgatlas::test::read_text(dir + "/report.json"));
   CHECK(j["metrics"]["report.failures"]["value"] == 1.0);
 }
+
+TEST_CASE("An ipopt.opt in the working folder does not change a solve (IPOPT's options file is not read)") {
+  const std::string dir = fresh_dir("ipopt_opt");
+  std::ofstream(dir + "/ipopt.opt") << "max_iter 1\n";  // read, it would stop every start after one iteration
+  const std::filesystem::path back = std::filesystem::current_path();
+  std::filesystem::current_path(dir);
+  const Run r = run("optimal --angle-deg 30 --starts 1 --json");
+  std::filesystem::current_path(back);
+  REQUIRE(r.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["status"] == "ok");
+  CHECK(j["iterations"].get<int>() > 1);
+}
