@@ -43,7 +43,9 @@ int bench_robust(const std::vector<std::string>& args, std::ostream& out) {
     verified += ok;
     wall.push_back(res.wall_time_s);
     ++segments_used[static_cast<int>(res.trajectory.accel_rad_s2.size())];
-    const std::string reason = ok ? "" : res.verification_message.empty() ? res.solver_status : res.verification_message;
+    const std::string reason = ok                                 ? ""
+                               : res.verification_message.empty() ? res.solver_status
+                                                                  : res.verification_message;
     rows.push_back({{"case", i},
                     {"scenario", m.description},
                     {"status", std::string(to_string(res.status))},
@@ -54,8 +56,9 @@ int bench_robust(const std::vector<std::string>& args, std::ostream& out) {
                     {"wall_time_s", res.wall_time_s},
                     {"starts_tried", starts_json(res.outcomes)}});
     std::fprintf(stderr, "\rbench robust: %zu/%zu solved, %d verified", i + 1, cases.size(), verified);
-    if (!ok) std::fprintf(stderr, "\ncase %zu %s: %s\n  %s\n", i, std::string(to_string(res.status)).c_str(),
-                          reason.c_str(), m.description.c_str());
+    if (!ok)
+      std::fprintf(stderr, "\ncase %zu %s: %s\n  %s\n", i, std::string(to_string(res.status)).c_str(), reason.c_str(),
+                   m.description.c_str());
   }
   std::fprintf(stderr, "\n");
   std::sort(wall.begin(), wall.end());
@@ -89,8 +92,9 @@ int bench_robust(const std::vector<std::string>& args, std::ostream& out) {
           << row["reason"].get<std::string>() << "\n    " << row["scenario"].get<std::string>() << "\n";
   if (only >= 0)
     for (const auto& st : rows[0]["starts_tried"])
-      out << "    " << st["start"].get<std::string>() << ", N " << st["segments"] << ": " << st["outcome"].get<std::string>()
-          << ", " << st["iterations"] << " iterations, " << st["wall_time_s"] << " s\n";
+      out << "    " << st["start"].get<std::string>() << ", N " << st["segments"] << ": "
+          << st["outcome"].get<std::string>() << ", " << st["iterations"] << " iterations, " << st["wall_time_s"]
+          << " s\n";
   return 0;
 }
 

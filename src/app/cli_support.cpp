@@ -1,4 +1,5 @@
 #include "app/cli_support.h"
+#include "maneuver/direction_set.h"
 
 #include <unistd.h>
 
@@ -112,6 +113,9 @@ std::pair<int, int> parse_shard(const std::string& text, const std::string& fiel
     if (ek != std::errc() || en != std::errc() || pk != text.data() + slash || pn != text.data() + text.size()) k = -1;
   }
   if (k < 0 || n < 1 || k >= n) throw InputError(field + " = " + text + ": expected K/N with N >= 1 and 0 <= K < N");
+  if (n > kMapChains)
+    throw InputError(field + " = " + text + ": N must be at most " + std::to_string(kMapChains) +
+                     " (a shard holds whole continuation chains, and a map has " + std::to_string(kMapChains) + ")");
   return {k, n};
 }
 

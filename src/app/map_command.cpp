@@ -24,7 +24,7 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
       "json", "print the summary as JSON")("quiet", "no progress output")(
       "optimal", "also solve the time-optimal problem for every direction (IPOPT)")(
       "jobs", "worker processes for the optimal solves", cxxopts::value<int>()->default_value("1"))(
-      "shard", "compute shard K of N (directions d with d % N == K), e.g. 0/4",
+      "shard", "compute shard K of N (whole continuation chains c with c % N == K), e.g. 0/4",
       cxxopts::value<std::string>()->default_value("0/1"))("h,help", "this help");
   add_optimal_options(options);
   const auto r = parse_options(options, "cmgatlas map", args);

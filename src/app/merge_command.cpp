@@ -124,6 +124,7 @@ OptimalRun optimal_run(const nlohmann::json& o, const nlohmann::json& summary, s
 void fill_entries(const std::vector<Shard>& shards, ManeuverMap& map, OptimalRun* optimal) {
   const size_t n_dir = map.directions.directions.size();
   std::vector<int> filled(map.entries.size(), 0);
+  const std::vector<int> chain_of = map_chain_of_directions(map.directions.directions);  // shards hold whole chains
   for (const Shard& s : shards) {
     for (const MapTableRow& row : s.table.rows) {
       const std::string where = s.table.source + ":" + std::to_string(row.line);
@@ -132,7 +133,7 @@ void fill_entries(const std::vector<Shard>& shards, ManeuverMap& map, OptimalRun
       if (a == map.angles_deg.size())
         throw InputError(where + ": angle_deg = " + shortest(row.angle_deg) + ": not an angle of the map");
       if (row.direction_index >= n_dir || map.directions.directions[row.direction_index] != row.axis ||
-          static_cast<int>(row.direction_index % static_cast<size_t>(s.count)) != s.index)
+          chain_of[row.direction_index] % s.count != s.index)
         throw InputError(where + ": direction " + std::to_string(row.direction_index) +
                          " is not on this shard's part of " + map.directions.spec);
       if (optimal && (row.optimal.has_value() ? s.table.final_gimbals != optimal->options.final_gimbals ||

@@ -195,8 +195,7 @@ void print_optimal_table(const nlohmann::json& summary, const OptimalRun& run, s
   const OptimalRun* optimal = &run;
   char line[256];
   out << "\nTable 3 (optimal, final gimbals " << to_string(optimal->options.final_gimbals) << ", path "
-      << to_string(optimal->options.path) << ", " << optimal->options.starts
-      << " starts, N = "
+      << to_string(optimal->options.path) << ", " << optimal->options.starts << " starts, N = "
       << (optimal->options.segments > 0 ? std::to_string(optimal->options.segments) : std::string("auto"))
       << "): ours | paper\n";
   std::snprintf(line, sizeof line, "%8s %17s %17s %17s %17s %7s\n", "phi_f", "optimal mean [s]", "ratio mean",

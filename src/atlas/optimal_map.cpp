@@ -11,7 +11,6 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
-#include <cstdint>
 #include <cstring>
 #include <numbers>
 #include <sstream>
@@ -46,7 +45,7 @@ std::string start_outcomes_text(const std::vector<StartOutcome>& outcomes) {
   for (const StartOutcome& o : outcomes) {
     if (!text.empty()) text += "; ";
     text += o.start + " (" + std::to_string(o.segments) + "): " + o.outcome;
-    if (o.T_s > 0.0) text += ", T " + shortest(o.T_s);
+    if (o.T_s > 0.0) text += " at T = " + shortest(o.T_s) + " s";
   }
   for (char& ch : text)
     if (ch == '\n') ch = ' ';
@@ -173,70 +172,27 @@ std::vector<std::string> reap_workers(const Workers& w) {
 
 }  // namespace
 
-std::vector<ContinuationChain> continuation_chains(const std::vector<Eigen::Vector3d>& directions,
-                                                   const std::vector<size_t>& subset, int chains) {
-  // Prim's order over the subset: each next direction is the unvisited one nearest (largest dot) to a visited one.
-  const size_t n = subset.size();
-  std::vector<size_t> order, parent_of(n, SIZE_MAX);
-  std::vector<double> best_dot(n, -2.0);
-  std::vector<bool> visited(n, false);
-  for (size_t step = 0; step < n; ++step) {
-    size_t next = SIZE_MAX;
-    for (size_t i = 0; i < n; ++i)
-      if (!visited[i] && (next == SIZE_MAX || best_dot[i] > best_dot[next])) next = i;
-    visited[next] = true;
-    order.push_back(next);
-    for (size_t i = 0; i < n; ++i) {
-      if (visited[i]) continue;
-      const double dot = directions[subset[i]].dot(directions[subset[next]]);
-      if (dot > best_dot[i]) best_dot[i] = dot, parent_of[i] = next;
-    }
-  }
-  // Contiguous pieces of that order; a parent outside the piece becomes the nearest earlier direction inside it.
-  std::vector<ContinuationChain> out;
-  const size_t count = std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(std::max(chains, 1)), n));
-  for (size_t c = 0; c < count && n > 0; ++c) {
-    const size_t lo = c * n / count, hi = (c + 1) * n / count;
-    ContinuationChain chain;
-    std::vector<size_t> position(n, SIZE_MAX);  // subset index -> position in this chain
-    for (size_t k = lo; k < hi; ++k) {
-      const size_t i = order[k];
-      int parent = -1;
-      if (parent_of[i] != SIZE_MAX && position[parent_of[i]] != SIZE_MAX) {
-        parent = static_cast<int>(position[parent_of[i]]);
-      } else {
-        double best = -2.0;
-        for (size_t p = 0; p < chain.directions.size(); ++p) {
-          const double dot = directions[subset[i]].dot(directions[chain.directions[p]]);
-          if (dot > best) best = dot, parent = static_cast<int>(p);
-        }
-      }
-      position[i] = chain.directions.size();
-      chain.directions.push_back(subset[i]);
-      chain.parent.push_back(parent);
-    }
-    out.push_back(std::move(chain));
-  }
-  return out;
-}
-
 std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const ManeuverMap& map,
                                                     const OptimalOptions& options, int jobs,
                                                     const std::function<void(size_t, size_t)>& progress,
                                                     bool inject_fault) {
   const size_t n_dir = map.directions.directions.size();
-  std::vector<size_t> subset;  // the shard's directions
-  for (size_t d = 0; d < n_dir; ++d)
-    if (map.in_shard(d)) subset.push_back(d);
-  const std::vector<ContinuationChain> chains = continuation_chains(map.directions.directions, subset, kMapChains);
-  const size_t items = subset.size() * map.angles_deg.size();
+  // The chains of the whole set; a shard holds whole chains, so each solve has the seed it has unsharded.
+  std::vector<ContinuationChain> chains;
+  size_t shard_directions = 0;
+  for (ContinuationChain& c : map_continuation_chains(map.directions.directions)) {
+    if (c.directions.empty() || !map.in_shard(c.directions[0])) continue;
+    shard_directions += c.directions.size();
+    chains.push_back(std::move(c));
+  }
+  const size_t items = shard_directions * map.angles_deg.size();
   std::vector<std::optional<OptimalCell>> out(map.entries.size());
   // One chain, in one worker: per angle, its directions in order, each seeded from its parent's solution at the same
   // angle (else its own at the previous angle). A solve that throws is a failed cell with the reason.
   auto run_chain = [&](size_t c, int fd) {
     const ContinuationChain& chain = chains[c];
-    std::vector<std::vector<std::optional<OptimalSeed>>> solved(map.angles_deg.size(),
-                                                                std::vector<std::optional<OptimalSeed>>(chain.directions.size()));
+    std::vector<std::vector<std::optional<OptimalSeed>>> solved(
+        map.angles_deg.size(), std::vector<std::optional<OptimalSeed>>(chain.directions.size()));
     for (size_t a = 0; a < map.angles_deg.size(); ++a) {
       for (size_t k = 0; k < chain.directions.size(); ++k) {
         const size_t d = chain.directions[k];
@@ -251,8 +207,9 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
                                                      map.angles_deg[a] * std::numbers::pi / 180.0, options, seeds);
           cell = optimal_cell(r);
           if (r.status == OptimalStatus::kOk)
-            solved[a][k] = OptimalSeed{r.trajectory, r.T_approx_s,
-                                       "direction " + std::to_string(d) + " at " + shortest(map.angles_deg[a]) + " deg"};
+            solved[a][k] =
+                OptimalSeed{r.trajectory, r.T_approx_s,
+                            "direction " + std::to_string(d) + " at " + shortest(map.angles_deg[a]) + " deg"};
         } catch (const std::exception& e) {
           cell = failed_cell(std::string("error: ") + e.what());
         }

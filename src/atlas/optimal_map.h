@@ -22,24 +22,10 @@ struct OptimalCell {
   std::string start_outcomes;         ///< every start's "label: outcome", joined by "; " (start_outcomes_text())
 };
 
-/// Every start's "label (N): outcome", joined by "; ".
+/// Every start's "label (N): outcome at T = ... s", joined by "; " (no commas: a plain CSV field).
 std::string start_outcomes_text(const std::vector<StartOutcome>& outcomes);
 
 OptimalCell optimal_cell(const OptimalResult& r);
-
-/// A continuation chain of a map's directions: each solve starts from the solution of its parent, an earlier
-/// direction of the same chain (-1: none).
-struct ContinuationChain {
-  std::vector<size_t> directions;  ///< map direction indices, in solve order
-  std::vector<int> parent;         ///< per direction: the position of its parent in `directions`, or -1
-};
-
-/// The chains of a map: Prim's order over `subset` (each next direction the nearest to one already placed, its
-/// parent that one), cut into `chains` contiguous pieces. They depend on the directions only, never on the workers,
-/// so that a map's results do not depend on --jobs.
-std::vector<ContinuationChain> continuation_chains(const std::vector<Eigen::Vector3d>& directions,
-                                                   const std::vector<size_t>& subset, int chains);
-constexpr int kMapChains = 8;  ///< chains per map (or shard): the parallelism a map offers its workers
 
 /// Solves every (angle, direction) of `map` in its shard, along its continuation chains (each solve seeded from a
 /// solved neighbour), in `jobs` worker processes (IPOPT with MUMPS is not

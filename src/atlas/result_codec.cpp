@@ -57,11 +57,11 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MapEntry, estimate, final_attitude_error_rad,
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AngleStatistics, angle_deg, directions, cells, failed, mean_T_s,
                                    area_weighted_mean_T_s, min_T_s, max_T_s, mean_change_vs_paper_mode, wall_time_s)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ManeuverMap, directions, angles_deg, mode, threads, entries, statistics, shard_index,
-                                   shard_count)
+                                   shard_count, chain_of)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalOptions, final_gimbals, path, segments, max_segments, starts,
-                                   stop_when_two_agree, attitude_tolerance_rad,
-                                   bound_tolerance, final_rate_tolerance_rad_s, final_momentum_tolerance,
-                                   final_gimbal_tolerance_rad, max_iterations, limited_memory_hessian)
+                                   stop_when_two_agree, attitude_tolerance_rad, bound_tolerance,
+                                   final_rate_tolerance_rad_s, final_momentum_tolerance, final_gimbal_tolerance_rad,
+                                   max_iterations, limited_memory_hessian)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Verification, final_attitude_error_rad, max_bound_violation, final_momentum_Nms,
                                    final_rate_rad_s, final_gimbal_error_rad, max_defect)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalTrajectory, T_s, theta_rad, rate_rad_s, q, accel_rad_s2)

@@ -20,8 +20,8 @@ Mode parse_mode(std::string_view text, std::string_view field);
 
 struct ApproximateOptions {
   Mode mode = Mode::kPaper;
-  int theta4_samples = 100;        ///< θ4 grid over [-π, π), endpoint excluded (Section 4.3)
-  double h_tolerance_rel = 1e-6;   ///< golden-section bracket, relative to h_env
+  int theta4_samples = 100;       ///< θ4 grid over [-π, π), endpoint excluded (Section 4.3)
+  double h_tolerance_rel = 1e-6;  ///< golden-section bracket, relative to h_env
 };
 
 enum class EstimateStatus { kOk, kInfeasible };
@@ -32,12 +32,12 @@ struct ManeuverEstimate {
   EstimateStatus status = EstimateStatus::kInfeasible;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  ///< [-] unit rotation axis α̂
   double angle_rad = 0.0;                           ///< [rad] φf
-  double T_s = 0.0;          ///< [s] T = T_gimbal + φf/ω_c (Eq. 33, missing in the paper)
-  double T_gimbal_s = 0.0;   ///< [s] Eq. 35
-  double T_c_s = 0.0;        ///< [s] Eq. 31: φf/ω_c - T_gimbal ≥ 0
-  double omega_c_rad_s = 0.0;  ///< [rad/s] Eq. 32: h_mag/‖Jα̂‖
-  double h_mag_Nms = 0.0;    ///< [N*m*s] chosen CMG momentum magnitude, along -Jα̂
-  double h_env_Nms = 0.0;    ///< [N*m*s] envelope along -Jα̂ (Table 1)
+  double T_s = 0.0;                                 ///< [s] T = T_gimbal + φf/ω_c (Eq. 33, missing in the paper)
+  double T_gimbal_s = 0.0;                          ///< [s] Eq. 35
+  double T_c_s = 0.0;                               ///< [s] Eq. 31: φf/ω_c - T_gimbal ≥ 0
+  double omega_c_rad_s = 0.0;                       ///< [rad/s] Eq. 32: h_mag/‖Jα̂‖
+  double h_mag_Nms = 0.0;                           ///< [N*m*s] chosen CMG momentum magnitude, along -Jα̂
+  double h_env_Nms = 0.0;                           ///< [N*m*s] envelope along -Jα̂ (Table 1)
   EnvelopeType envelope_type = EnvelopeType::k4H;
   Vector4d theta_c_rad = Vector4d::Zero();  ///< [rad] gimbal angles during the coast, θ0 + wrap(θc - θ0)
   double gimbal_travel_rad = 0.0;           ///< [rad] ‖wrap(θc - θ0)‖∞

@@ -4,6 +4,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <numbers>
 #include <numeric>
@@ -157,6 +158,67 @@ DirectionSet make_direction_set(const std::string& spec, const std::string& fiel
   else
     make_icosphere(s, p.arg, field);
   return s;
+}
+
+std::vector<ContinuationChain> continuation_chains(const std::vector<Eigen::Vector3d>& directions,
+                                                   const std::vector<size_t>& subset, int chains) {
+  // Prim's order over the subset: each next direction is the unvisited one nearest (largest dot) to a visited one.
+  const size_t n = subset.size();
+  std::vector<size_t> order, parent_of(n, SIZE_MAX);
+  std::vector<double> best_dot(n, -2.0);
+  std::vector<bool> visited(n, false);
+  for (size_t step = 0; step < n; ++step) {
+    size_t next = SIZE_MAX;
+    for (size_t i = 0; i < n; ++i)
+      if (!visited[i] && (next == SIZE_MAX || best_dot[i] > best_dot[next])) next = i;
+    visited[next] = true;
+    order.push_back(next);
+    for (size_t i = 0; i < n; ++i) {
+      if (visited[i]) continue;
+      const double dot = directions[subset[i]].dot(directions[subset[next]]);
+      if (dot > best_dot[i]) best_dot[i] = dot, parent_of[i] = next;
+    }
+  }
+  // Contiguous pieces of that order; a parent outside the piece becomes the nearest earlier direction inside it.
+  std::vector<ContinuationChain> out;
+  const size_t count = std::max<size_t>(1, std::min<size_t>(static_cast<size_t>(std::max(chains, 1)), n));
+  for (size_t c = 0; c < count && n > 0; ++c) {
+    const size_t lo = c * n / count, hi = (c + 1) * n / count;
+    ContinuationChain chain;
+    std::vector<size_t> position(n, SIZE_MAX);  // subset index -> position in this chain
+    for (size_t k = lo; k < hi; ++k) {
+      const size_t i = order[k];
+      int parent = -1;
+      if (parent_of[i] != SIZE_MAX && position[parent_of[i]] != SIZE_MAX) {
+        parent = static_cast<int>(position[parent_of[i]]);
+      } else {
+        double best = -2.0;
+        for (size_t p = 0; p < chain.directions.size(); ++p) {
+          const double dot = directions[subset[i]].dot(directions[chain.directions[p]]);
+          if (dot > best) best = dot, parent = static_cast<int>(p);
+        }
+      }
+      position[i] = chain.directions.size();
+      chain.directions.push_back(subset[i]);
+      chain.parent.push_back(parent);
+    }
+    out.push_back(std::move(chain));
+  }
+  return out;
+}
+
+std::vector<ContinuationChain> map_continuation_chains(const std::vector<Eigen::Vector3d>& directions) {
+  std::vector<size_t> all(directions.size());
+  for (size_t d = 0; d < all.size(); ++d) all[d] = d;
+  return continuation_chains(directions, all, kMapChains);
+}
+
+std::vector<int> map_chain_of_directions(const std::vector<Eigen::Vector3d>& directions) {
+  std::vector<int> chain_of(directions.size(), 0);
+  const std::vector<ContinuationChain> chains = map_continuation_chains(directions);
+  for (size_t c = 0; c < chains.size(); ++c)
+    for (size_t d : chains[c].directions) chain_of[d] = static_cast<int>(c);
+  return chain_of;
 }
 
 }  // namespace cmgatlas

@@ -34,4 +34,24 @@ DirectionSet make_direction_set(const std::string& spec, const std::string& fiel
 /// Throws the InputError that make_direction_set would, without building the set (a validator's check).
 void validate_direction_set_spec(const std::string& spec, const std::string& field = "grid");
 
+/// A continuation chain of directions: each solve of a map starts from the solution of its parent, an earlier
+/// direction of the same chain (-1: none).
+struct ContinuationChain {
+  std::vector<size_t> directions;  ///< direction indices, in solve order
+  std::vector<int> parent;         ///< per direction: the position of its parent in `directions`, or -1
+};
+
+/// Prim's order over `subset` (each next direction the nearest to one already placed, its parent that one), cut into
+/// `chains` contiguous pieces; a parent outside its piece becomes the nearest earlier direction inside it.
+std::vector<ContinuationChain> continuation_chains(const std::vector<Eigen::Vector3d>& directions,
+                                                   const std::vector<size_t>& subset, int chains);
+
+/// The chains of a map over all its directions. They depend on the directions only: never on the workers, and a
+/// shard holds whole chains, so a map's results do not depend on --jobs or --shard (up to this many shards).
+constexpr int kMapChains = 16;
+std::vector<ContinuationChain> map_continuation_chains(const std::vector<Eigen::Vector3d>& directions);
+
+/// The chain of each direction in map_continuation_chains().
+std::vector<int> map_chain_of_directions(const std::vector<Eigen::Vector3d>& directions);
+
 }  // namespace cmgatlas

@@ -33,6 +33,7 @@ ManeuverMap maneuver_time_map(const Spacecraft& sc, const DirectionSet& set, con
   map.entries.resize(angles_deg.size() * n_dir);
   map.shard_index = options.shard_index;
   map.shard_count = options.shard_count;
+  if (map.shard_count > 1) map.chain_of = map_chain_of_directions(set.directions);
   std::vector<size_t> todo;
   for (size_t d = 0; d < n_dir; ++d)
     if (map.in_shard(d)) todo.push_back(d);

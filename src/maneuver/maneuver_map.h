@@ -17,7 +17,8 @@ struct MapOptions {
   bool with_attitude_error = true;  ///< integrate each approximate trajectory (Eq. 5) for its final error
   /// Called from worker threads as directions finish: (done, total) over the whole map.
   std::function<void(size_t, size_t)> progress;
-  /// Shard K of N: only directions d with d % N == K are computed (a deterministic slice for clusters).
+  /// Shard K of N: only the directions of continuation chains c with c % N == K are computed (a deterministic slice
+  /// for clusters, of whole chains: map_continuation_chains()).
   int shard_index = 0, shard_count = 1;
 };
 
@@ -51,9 +52,11 @@ struct ManeuverMap {
   std::vector<MapEntry> entries;  ///< angle-major: entries[a * directions.size() + d]
   std::vector<AngleStatistics> statistics;
   int shard_index = 0, shard_count = 1;
+  std::vector<int> chain_of;  ///< sharded maps: each direction's continuation chain (map_chain_of_directions())
 
+  /// Shard K of N holds whole continuation chains: those with c % N == K. Needs chain_of when N > 1.
   bool in_shard(size_t direction_index) const {
-    return static_cast<int>(direction_index % static_cast<size_t>(shard_count)) == shard_index;
+    return shard_count == 1 || chain_of.at(direction_index) % shard_count == shard_index;
   }
 
   const MapEntry& at(size_t angle_index, size_t direction_index) const {

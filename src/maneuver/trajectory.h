@@ -18,15 +18,15 @@ class ApproximateTrajectory {
   double duration_s() const { return T_; }
   double coast_start_s() const { return T_gimbal_; }       ///< [s] the gimbals hold θc from here (Eq. 30)
   double coast_end_s() const { return T_gimbal_ + T_c_; }  ///< [s] to here
-  Vector4d theta_rad(double t_s) const;         ///< [rad]
-  Vector4d theta_rate_rad_s(double t_s) const;  ///< [rad/s]
-  Vector4d theta_accel_rad_s2(double t_s) const;  ///< [rad/s^2]
-  Eigen::Vector3d omega_rad_s(double t_s) const;  ///< [rad/s] body rate, Eq. 52
+  Vector4d theta_rad(double t_s) const;                    ///< [rad]
+  Vector4d theta_rate_rad_s(double t_s) const;             ///< [rad/s]
+  Vector4d theta_accel_rad_s2(double t_s) const;           ///< [rad/s^2]
+  Eigen::Vector3d omega_rad_s(double t_s) const;           ///< [rad/s] body rate, Eq. 52
   /// Times [s] where some gimbal's acceleration switches, sorted, from 0 to T inclusive.
   std::vector<double> breakpoints_s() const;
 
  private:
-  struct Profile {  // one gimbal over the drive [0, T_gimbal]
+  struct Profile {       // one gimbal over the drive [0, T_gimbal]
     double delta = 0.0;  // [rad] θc - θ0, the short way
     double accel = 0.0;  // [rad/s^2] signed a_i (Eq. 48 or Eq. 50)
     double t_acc = 0.0;  // [s]

@@ -112,6 +112,9 @@ NlpSolution solve_nlp(const NlpProblem& problem, const SolverOptions& options) {
   app->Options()->SetNumericValue("max_cpu_time", options.max_wall_time_s);
   app->Options()->SetStringValue("hessian_approximation", options.limited_memory_hessian ? "limited-memory" : "exact");
   app->Options()->SetStringValue("mu_strategy", "adaptive");
+  // MUMPS's workspace: IPOPT's default (1000% over the analysis' estimate) is cleared on every factorisation, which
+  // cost 5–7% of a solve here; on a shortfall IPOPT doubles it and factorises again.
+  app->Options()->SetIntegerValue("mumps_mem_percent", 20);
   if (options.warm_start) {
     app->Options()->SetNumericValue("mu_init", 1e-6);
     app->Options()->SetNumericValue("bound_push", 1e-6);

@@ -52,7 +52,7 @@ struct SolverOptions {
   int max_iterations = 500;
   double tolerance = 1e-9;
   double max_wall_time_s = 60.0;
-  int print_level = 0;  ///< IPOPT's print_level (0 = silent)
+  int print_level = 0;                  ///< IPOPT's print_level (0 = silent)
   bool limited_memory_hessian = false;  ///< quasi-Newton instead of the exact Hessian (a baseline for benchmarks)
   /// The starting point is nearly a solution (a refinement or a continuation step): a small initial barrier
   /// parameter and bound push, so that IPOPT does not move it far into the interior first.

@@ -58,8 +58,8 @@ std::vector<RandomManeuver> random_maneuvers(std::uint64_t seed, int count) {
                   "J [[%.4g,%.4g,%.4g],[%.4g,%.4g,%.4g],[%.4g,%.4g,%.4g]] hw %.4g rate %.4g accel %.4g "
                   "theta0 [%.4g,%.4g,%.4g,%.4g] axis [%.4f,%.4f,%.4f] angle %.4g deg",
                   J(0, 0), J(0, 1), J(0, 2), J(1, 0), J(1, 1), J(1, 2), J(2, 0), J(2, 1), J(2, 2), m.spacecraft.hw_Nms,
-                  m.spacecraft.gimbal_rate_max_rad_s, m.spacecraft.gimbal_accel_max_rad_s2, t0[0], t0[1], t0[2],
-                  t0[3], m.axis[0], m.axis[1], m.axis[2], m.angle_rad / kDeg);
+                  m.spacecraft.gimbal_rate_max_rad_s, m.spacecraft.gimbal_accel_max_rad_s2, t0[0], t0[1], t0[2], t0[3],
+                  m.axis[0], m.axis[1], m.axis[2], m.angle_rad / kDeg);
     m.description = text;
     out.push_back(m);
   }

@@ -223,8 +223,8 @@ OptimalTrajectory trajectory_from_control(const Spacecraft& sc, const std::vecto
   for (int k = 0; k < n; ++k) {
     auto omega = [&](double t) {
       const double tau = t - k * h;
-      return Eigen::Vector3d(-J_inv * cmg_momentum(g.theta_rad[k] + tau * g.rate_rad_s[k] + 0.5 * tau * tau * accel[k],
-                                                   sc.hw_Nms));
+      return Eigen::Vector3d(
+          -J_inv * cmg_momentum(g.theta_rad[k] + tau * g.rate_rad_s[k] + 0.5 * tau * tau * accel[k], sc.hw_Nms));
     };
     for (int half = 0; half < 2; ++half) {
       const double t0 = (k + 0.5 * half) * h, dt = 0.5 * h / sub;
@@ -407,8 +407,8 @@ class Solve {
       int factor = std::max(2, static_cast<int>(std::ceil(std::pow(need, 0.25))));
       factor = std::min(factor, opt_.max_segments / n);
       if (factor < 2) {
-        best_.verification_message += " at the cap of " + std::to_string(opt_.max_segments) + " segments (" +
-                                      std::to_string(n) + " used)";
+        best_.verification_message +=
+            " at the cap of " + std::to_string(opt_.max_segments) + " segments (" + std::to_string(n) + " used)";
         return;
       }
       TranscriptionSetup setup = base;
@@ -418,7 +418,8 @@ class Solve {
       const std::optional<OptimalResult> r = run(refined_start(sc_, best_.trajectory, factor), setup, so);
       ++best_.refinements;
       if (!r) {
-        best_.verification_message += "; the refined solve on " + std::to_string(n * factor) + " segments did not converge";
+        best_.verification_message +=
+            "; the refined solve on " + std::to_string(n * factor) + " segments did not converge";
         return;
       }
       if (best_.segments != n * factor) {  // kept the coarser one: the finer one was not better
@@ -513,7 +514,8 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
   for (int s = 0, approx = 0; s < total; ++s) {
     const bool is_seed = s >= 1 && s <= static_cast<int>(seeds.size());
     const std::optional<OptimalResult> r = solve.run(
-        is_seed ? seed_start(sc, seeds[s - 1], e.T_s, segments) : approximate_start(sc, e, segments, approx++, rng), setup);
+        is_seed ? seed_start(sc, seeds[s - 1], e.T_s, segments) : approximate_start(sc, e, segments, approx++, rng),
+        setup);
     if (!r || r->status != OptimalStatus::kOk || !opt.stop_when_two_agree) continue;
     const bool agrees = std::any_of(verified_T.begin(), verified_T.end(),
                                     [&](double T) { return std::abs(T - r->T_s) <= 1e-6 * r->T_s; });
@@ -545,10 +547,10 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     if (free_solve.has_any()) eigenaxis_continuation(solve, sc, free_best, setup);
   }
   solve.refine(setup);
-  best.starts = static_cast<int>(std::count_if(best.outcomes.begin(), best.outcomes.end(), [](const StartOutcome& o) {
-                   return o.outcome.rfind("skipped", 0) != 0;
-                 })) -
-                best.refinements;
+  best.starts =
+      static_cast<int>(std::count_if(best.outcomes.begin(), best.outcomes.end(),
+                                     [](const StartOutcome& o) { return o.outcome.rfind("skipped", 0) != 0; })) -
+      best.refinements;
   if (!solve.has_any()) {
     best.status = OptimalStatus::kFailed;
     best.solver_status = "no start converged";

@@ -61,8 +61,8 @@ struct StartOutcome {
   int segments = 0;           ///< N of this solve
   std::string solver_status;  ///< IPOPT's outcome
   int iterations = 0;
-  double T_s = 0.0;      ///< [s] when the NLP converged, else 0
-  std::string outcome;   ///< "verified", "not converged", or why the verification failed
+  double T_s = 0.0;     ///< [s] when the NLP converged, else 0
+  std::string outcome;  ///< "verified", "not converged", or why the verification failed
   double wall_time_s = 0.0;
 };
 

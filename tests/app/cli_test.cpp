@@ -357,7 +357,7 @@ TEST_CASE("A failed stage is shown and counted, and the report still completes")
 }
 
 TEST_CASE("An ipopt.opt in the working folder does not change a solve (IPOPT's options file is not read)") {
-  const std::string dir = fresh_dir("ipopt_opt");
+  const std::string dir = cmgatlas::test::fresh_dir("ipopt_opt");
   std::ofstream(dir + "/ipopt.opt") << "max_iter 1\n";  // read, it would stop every start after one iteration
   const std::filesystem::path back = std::filesystem::current_path();
   std::filesystem::current_path(dir);

@@ -30,10 +30,40 @@ TEST_CASE("A map table reads back to the values written, digit for digit") {
   run.options.final_gimbals = FinalGimbals::kInitial;
   run.cells.resize(map.entries.size());
   run.cells[1] =
-      OptimalCell{OptimalStatus::kOk, "converged", 3.25, 3.5, 0.93, 12, 30, 3, 1, 0.4, 1e-6, 2e-9, 3e-9, 4e-9, 64, 1,
+      OptimalCell{OptimalStatus::kOk,
+                  "converged",
+                  3.25,
+                  3.5,
+                  0.93,
+                  12,
+                  30,
+                  3,
+                  1,
+                  0.4,
+                  1e-6,
+                  2e-9,
+                  3e-9,
+                  4e-9,
+                  64,
+                  1,
                   "approximate x1 (32): final attitude error 0.02 deg > 0.01; refined from 32 (64): verified"};
-  run.cells[2] = OptimalCell{OptimalStatus::kFailed, "no start converged, twice", 0, 0, 0, 0, 0, 0, -1, 0, 0, 0, 0, 0,
-                             0, 0, "approximate x1 (20): not converged"};
+  run.cells[2] = OptimalCell{OptimalStatus::kFailed,
+                             "no start converged, twice",
+                             0,
+                             0,
+                             0,
+                             0,
+                             0,
+                             0,
+                             -1,
+                             0,
+                             0,
+                             0,
+                             0,
+                             0,
+                             0,
+                             0,
+                             "approximate x1 (20): not converged"};
   const std::string text = map_csv(map, &run);
   const MapTable t = parse_map_table(text, "map.csv");
   REQUIRE(t.rows.size() == map.entries.size());

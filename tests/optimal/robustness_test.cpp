@@ -151,11 +151,11 @@ TEST_CASE("Continuation chains cover each direction once, every parent an earlie
   const DirectionSet set = make_direction_set("latlong:20", "test");
   std::vector<size_t> subset;
   for (size_t d = 0; d < set.directions.size(); ++d) subset.push_back(d);
-  const auto chains = atlas::continuation_chains(set.directions, subset, 8);
+  const auto chains = continuation_chains(set.directions, subset, 8);
   CHECK(chains.size() == 8);
   std::multiset<size_t> seen;
   int far = 0;
-  for (const atlas::ContinuationChain& c : chains) {
+  for (const ContinuationChain& c : chains) {
     REQUIRE(c.parent.size() == c.directions.size());
     CHECK(c.parent[0] == -1);
     for (size_t k = 0; k < c.directions.size(); ++k) {
@@ -173,7 +173,11 @@ TEST_CASE("Continuation chains cover each direction once, every parent an earlie
   std::vector<size_t> shard;
   for (size_t d = 1; d < set.directions.size(); d += 2) shard.push_back(d);
   std::multiset<size_t> in_chains;
-  for (const atlas::ContinuationChain& c : atlas::continuation_chains(set.directions, shard, 8))
+  for (const ContinuationChain& c : continuation_chains(set.directions, shard, 8))
     in_chains.insert(c.directions.begin(), c.directions.end());
   CHECK(in_chains == std::multiset<size_t>(shard.begin(), shard.end()));
+  // A map's chains, and so its shards, are whole chains of the full set: every direction has one chain.
+  const std::vector<int> chain_of = map_chain_of_directions(set.directions);
+  for (const ContinuationChain& c : map_continuation_chains(set.directions))
+    for (size_t d : c.directions) CHECK(chain_of[d] == chain_of[c.directions[0]]);
 }
