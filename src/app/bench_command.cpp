@@ -193,7 +193,8 @@ nlohmann::json optimal_row(const Spacecraft& sc, const DirectionSet& set, double
 void print_bench_optimal(const nlohmann::json& j, std::ostream& out) {
   out << "bench optimal: " << j["directions"].get<std::string>() << ", final gimbals "
       << j["final_gimbals"].get<std::string>() << ", path " << j["path"].get<std::string>() << ", " << j["starts"]
-      << " starts, N = " << j["nodes"] << ", one process, CPU " << cpu_model() << "\n";
+      << " starts, N = " << (j["nodes"].is_string() ? j["nodes"].get<std::string>() : j["nodes"].dump())
+      << ", one process, CPU " << cpu_model() << "\n";
   char line[200];
   std::snprintf(line, sizeof line, "%7s %11s %9s %10s %9s %15s %9s %7s\n", "phi_f", "median [s]", "p90 [s]",
                 "paper [s]", "vs paper", "L-BFGS med [s]", "vs base", "failed");
@@ -233,7 +234,7 @@ int bench_optimal(const std::vector<std::string>& args, std::ostream& out) {
   for (double angle_deg : angles) rows.push_back(optimal_row(sc, set, angle_deg, opt, !r.count("no-baseline")));
   const nlohmann::json j = {{"directions", set.spec},
                             {"starts", opt.starts},
-                            {"nodes", opt.segments},
+                            {"nodes", opt.segments > 0 ? nlohmann::json(opt.segments) : nlohmann::json("auto")},
                             {"final_gimbals", std::string(to_string(opt.final_gimbals))},
                             {"path", std::string(to_string(opt.path))},
                             {"rows", rows},

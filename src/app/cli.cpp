@@ -36,7 +36,9 @@ commands:
                                 offscreen figures (OSMesa, Dear ImGui)
   plot fig9|fig10|heatmap|histogram [--out FILE.svg|.pdf|.png]
                                 2-D figures (PLplot)
-  bench approx                  speed of the approximate method against Table 4
+  bench approx|optimal|render   speed against Table 4 and same-run baselines
+  bench robust [--count 200] [--seed 1]
+                                optimal solves over seeded random scenarios: the share that verifies
   config --print [--preset table2|table5]
                                 print a built-in scenario as TOML
 )";
