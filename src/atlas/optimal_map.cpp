@@ -5,13 +5,16 @@
 
 #include <poll.h>
 #include <signal.h>
+#include <sys/mman.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <new>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
@@ -86,14 +89,21 @@ OptimalCell failed_cell(const std::string& reason) {
   return c;
 }
 
-// The solver workers of one map: worker j runs chains j, j + jobs, ... and writes "entry record\n" lines to its pipe.
+// The solver workers of one map: each takes the next chain from a counter they share (anonymous shared memory) when
+// it is free, and writes "entry record\n" lines to its pipe. The chains are independent, so which worker runs which
+// does not change a result; given longest first, the workers finish together.
 struct Workers {
   std::vector<int> fds;
   std::vector<pid_t> pids;
+  std::atomic<size_t>* next = nullptr;
 };
 
 Workers start_workers(size_t chains, int jobs, bool inject_fault, const std::function<void(size_t, int)>& run_chain) {
   Workers w;
+  static_assert(std::atomic<size_t>::is_always_lock_free, "the chain counter is shared between processes");
+  void* shared = mmap(nullptr, sizeof(std::atomic<size_t>), PROT_READ | PROT_WRITE, MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (shared == MAP_FAILED) throw std::runtime_error("mmap failed");
+  w.next = new (shared) std::atomic<size_t>(0);
   for (int j = 0; j < jobs; ++j) {
     int p[2];
     if (pipe(p) != 0) throw std::runtime_error("pipe failed");
@@ -103,7 +113,7 @@ Workers start_workers(size_t chains, int jobs, bool inject_fault, const std::fun
       die_with_parent();
       if (inject_fault) raise(SIGSEGV);
       close(p[0]);
-      for (size_t c = static_cast<size_t>(j); c < chains; c += static_cast<size_t>(jobs)) run_chain(c, p[1]);
+      for (size_t c; (c = w.next->fetch_add(1)) < chains;) run_chain(c, p[1]);
       close(p[1]);
       _exit(0);
     }
@@ -185,6 +195,9 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
     shard_directions += c.directions.size();
     chains.push_back(std::move(c));
   }
+  std::stable_sort(chains.begin(), chains.end(), [](const ContinuationChain& a, const ContinuationChain& b) {
+    return a.directions.size() > b.directions.size();
+  });
   const size_t items = shard_directions * map.angles_deg.size();
   std::vector<std::optional<OptimalCell>> out(map.entries.size());
   // One chain, in one worker: per angle, its directions in order, each seeded from its parent's solution at the same
@@ -225,10 +238,18 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
   });
   // A worker that died (a signal, an exit) leaves holes: those solves count as failed with the reason, never dropped.
   const std::vector<std::string> lost = reap_workers(w);
-  for (size_t c = 0; c < chains.size(); ++c)
+  munmap(w.next, sizeof(std::atomic<size_t>));
+  // Which worker held a lost chain is not recorded: the reason is the first worker's that did not end normally.
+  std::string reason = "worker_lost";
+  for (const std::string& l : lost)
+    if (l != "worker_lost") {
+      reason = l;
+      break;
+    }
+  for (const ContinuationChain& c : chains)
     for (size_t a = 0; a < map.angles_deg.size(); ++a)
-      for (size_t d : chains[c].directions)
-        if (!out[a * n_dir + d]) out[a * n_dir + d] = failed_cell(lost[c % w.pids.size()]);
+      for (size_t d : c.directions)
+        if (!out[a * n_dir + d]) out[a * n_dir + d] = failed_cell(reason);
   return out;
 }
 
