@@ -401,8 +401,8 @@ class Solve {
     while (best_.status == OptimalStatus::kUnverified &&
            best_.verification_message.rfind("final attitude error", 0) == 0) {
       const int n = best_.segments;
-      // Hermite–Simpson's attitude error falls as N⁻⁴: the smallest integer factor that should land at a quarter of
-      // the tolerance.
+      // Hermite–Simpson's attitude error falls as N⁻⁴: the smallest integer factor that should land at a quarter
+      // of the tolerance.
       const double need = best_.verification.final_attitude_error_rad / (0.25 * opt_.attitude_tolerance_rad);
       int factor = std::max(2, static_cast<int>(std::ceil(std::pow(need, 0.25))));
       factor = std::min(factor, opt_.max_segments / n);
