@@ -181,3 +181,32 @@ TEST_CASE("Continuation chains cover each direction once, every parent an earlie
   for (const ContinuationChain& c : map_continuation_chains(set.directions))
     for (size_t d : c.directions) CHECK(chain_of[d] == chain_of[c.directions[0]]);
 }
+
+TEST_CASE(
+    "The eigen-axis path is never shorter than the free path, and the continuation from the free path solves it") {
+  // 30° about (1, 2, 3) on Table 2's spacecraft: the approximate start did not converge here (N = 28); the free-path
+  // optimum, with the path constraint tightened step by step, did.
+  const Spacecraft sc = test::table2_spacecraft();
+  OptimalOptions o;
+  o.starts = 1;
+  o.path = PathConstraint::kEigenaxis;
+  const OptimalResult r = solve_time_optimal(sc, Eigen::Vector3d(1, 2, 3), 30 * kDeg, o);
+  REQUIRE(r.status == OptimalStatus::kOk);
+  double free_T = 0.0;
+  bool continuation_verified = false;
+  for (const StartOutcome& s : r.outcomes) {
+    if (s.start.rfind("free path", 0) == 0 && s.outcome == "verified") free_T = s.T_s;
+    continuation_verified = continuation_verified || (s.start == "eigenaxis continuation" && s.outcome == "verified");
+  }
+  REQUIRE(free_T > 0.0);
+  CHECK(continuation_verified);
+  CHECK(r.T_s >= free_T - 1e-6);  // a constraint added can only cost time
+  // The kept solution holds the path: the momentum stays along Jα̂ at the nodes.
+  const Eigen::Vector3d Ja = (sc.J_kgm2 * Eigen::Vector3d(1, 2, 3).normalized()).normalized();
+  double off_axis = 0.0;
+  for (const Vector4d& th : r.trajectory.theta_rad) {
+    const Eigen::Vector3d h0 = cmg_momentum(th, 1.0);
+    off_axis = std::max(off_axis, (h0 - h0.dot(Ja) * Ja).norm());
+  }
+  CHECK(off_axis < 1e-6);
+}
