@@ -350,9 +350,8 @@ bool on_pair_family(const Vector4d& theta, std::array<int, 2>& turns) {
 // best result (the shortest verified one, else the shortest unverified one).
 class Solve {
  public:
-  Solve(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle, const OptimalOptions& opt,
-        const ManeuverEstimate& e, OptimalResult& best)
-      : sc_(sc), axis_(axis), angle_(angle), opt_(opt), e_(e), best_(best) {
+  Solve(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle, const OptimalOptions& opt, OptimalResult& best)
+      : sc_(sc), axis_(axis), angle_(angle), opt_(opt), best_(best) {
     so_.max_iterations = opt.max_iterations;
     so_.limited_memory_hessian = opt.limited_memory_hessian;
   }
@@ -457,7 +456,6 @@ class Solve {
   const Eigen::Vector3d& axis_;
   const double angle_;
   const OptimalOptions& opt_;
-  const ManeuverEstimate& e_;
   OptimalResult& best_;
   SolverOptions so_;
   bool have_verified_ = false, have_any_ = false;
@@ -506,7 +504,7 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
   }
   const int segments = opt.segments > 0 ? opt.segments : initial_segments(e);
   const TranscriptionSetup setup = transcription_setup(sc, axis, angle, opt, e, segments);
-  Solve solve(sc, axis, angle, opt, e, best);
+  Solve solve(sc, axis, angle, opt, best);
   std::mt19937_64 rng(12345);
   // The starts: the approximate guess, the seeds, then the scaled approximate guesses up to opt.starts in all.
   const int total = std::max(opt.starts, 1 + static_cast<int>(seeds.size()));
@@ -537,7 +535,7 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     free_setup.path = PathConstraint::kFree;
     std::mt19937_64 free_rng(12345);
     OptimalResult free_best;
-    Solve free_solve(sc, axis, angle, free_opt, e, free_best);
+    Solve free_solve(sc, axis, angle, free_opt, free_best);
     free_solve.run(approximate_start(sc, e, segments, 0, free_rng), free_setup);
     for (StartOutcome o : free_best.outcomes) {
       o.start = "free path " + o.start;
