@@ -7,7 +7,8 @@
 
 namespace cmgatlas {
 
-/// The gimbal angles nearest θ0 (in ‖wrap(θ - θ0)‖∞) that produce a momentum, over a θ4 grid (Section 4.3, Eq. 36).
+/// The gimbal angles nearest θ0 (in ‖wrap(θ - θ0)‖∞) that produce a momentum, over a θ4 grid (Section 4.3,
+/// Eq. 36).
 /// Built once per θ0 and shared, read-only, by all maneuvers of a map.
 class GimbalSearch {
  public:

@@ -8,9 +8,9 @@
 
 namespace cmgatlas {
 
-/// The approximate trajectory of Section 4.4: each gimbal drives θ0 → θc in T_gimbal (triangle or trapezoid rate
-/// profile, Eqs. 48–51), holds θc for T_c, then retraces the drive back to θ0. The body rate follows from zero total
-/// momentum, ω = -J⁻¹ h_cmg(θ) (Eq. 52).
+/// The approximate trajectory of Section 4.4: each gimbal drives θ0 → θc in T_gimbal (triangle or trapezoid
+/// rate profile, Eqs. 48–51), holds θc for T_c, then retraces the drive back to θ0. The body rate follows from zero
+/// total momentum, ω = -J⁻¹ h_cmg(θ) (Eq. 52).
 class ApproximateTrajectory {
  public:
   ApproximateTrajectory(const Spacecraft& spacecraft, const ManeuverEstimate& estimate);
