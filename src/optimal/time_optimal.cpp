@@ -107,6 +107,30 @@ OptimalTrajectory unpack_trajectory(const TimeOptimalProblem& p, const std::vect
   return tr;
 }
 
+namespace {
+
+// q at the nodes of a guess (g.q, from q(0) = [0, 0, 0, 1]) along a body rate omega(t): RK4 with 8 steps per half
+// segment, the Hermite–Simpson midpoints into q_mid. Shared by the approximate guess and the guesses from a control.
+template <typename OmegaFn>
+void guess_attitude(OptimalTrajectory& g, const OmegaFn& omega, std::vector<Eigen::Vector4d>* q_mid) {
+  const int n = static_cast<int>(g.theta_rad.size()) - 1;
+  const double h = g.T_s / n;
+  Eigen::Vector4d q(0, 0, 0, 1);
+  if (q_mid) q_mid->clear();
+  g.q.assign(1, q);
+  const int sub = 8;
+  for (int k = 0; k < n; ++k) {
+    for (int half = 0; half < 2; ++half) {
+      const double t0 = (k + 0.5 * half) * h, dt = 0.5 * h / sub;
+      for (int s = 0; s < sub; ++s) q = attitude_rk4_step(q, t0 + s * dt, dt, omega);
+      if (half == 0 && q_mid) q_mid->push_back(q);
+    }
+    g.q.push_back(q);
+  }
+}
+
+}  // namespace
+
 OptimalTrajectory approximate_guess(const Spacecraft& sc, const ManeuverEstimate& e, int n, double scale,
                                     std::vector<Eigen::Vector4d>* q_mid) {
   const ApproximateTrajectory traj(sc, e);
@@ -121,24 +145,10 @@ OptimalTrajectory approximate_guess(const Spacecraft& sc, const ManeuverEstimate
   const double a_max = sc.gimbal_accel_max_rad_s2;
   for (int k = 0; k < n; ++k)
     g.accel_rad_s2.push_back(((g.rate_rad_s[k + 1] - g.rate_rad_s[k]) / h).cwiseMax(-a_max).cwiseMin(a_max));
-  // Attitude along the (stretched) profile, RK4 with 8 steps per half segment.
+  // Attitude along the (stretched) profile.
   const Eigen::Matrix3d J_inv = sc.J_kgm2.inverse();
-  auto omega = [&](double t) { return Eigen::Vector3d(-J_inv * cmg_momentum(traj.theta_rad(t / scale), sc.hw_Nms)); };
-  Eigen::Vector4d q(0, 0, 0, 1);
-  if (q_mid) q_mid->clear();
-  g.q.push_back(q);
-  const int sub = 8;
-  for (int k = 0; k < n; ++k) {
-    for (int half = 0; half < 2; ++half) {
-      const double t0 = (k + 0.5 * half) * h, dt = 0.5 * h / sub;
-      for (int s = 0; s < sub; ++s) {
-        const double t = t0 + s * dt;
-        q = attitude_rk4_step(q, t, dt, omega);
-      }
-      if (half == 0 && q_mid) q_mid->push_back(q);
-    }
-    g.q.push_back(q);
-  }
+  guess_attitude(
+      g, [&](double t) { return Eigen::Vector3d(-J_inv * cmg_momentum(traj.theta_rad(t / scale), sc.hw_Nms)); }, q_mid);
   return g;
 }
 
@@ -215,24 +225,17 @@ OptimalTrajectory trajectory_from_control(const Spacecraft& sc, const std::vecto
     g.theta_rad.push_back(g.theta_rad[k] + h * g.rate_rad_s[k] + 0.5 * h * h * accel[k]);
     g.rate_rad_s.push_back(g.rate_rad_s[k] + h * accel[k]);
   }
+  // Attitude along the exact piecewise-quadratic θ(t) of the control.
   const Eigen::Matrix3d J_inv = sc.J_kgm2.inverse();
-  Eigen::Vector4d q(0, 0, 0, 1);
-  if (q_mid) q_mid->clear();
-  g.q.push_back(q);
-  const int sub = 8;
-  for (int k = 0; k < n; ++k) {
-    auto omega = [&](double t) {
-      const double tau = t - k * h;
-      return Eigen::Vector3d(
-          -J_inv * cmg_momentum(g.theta_rad[k] + tau * g.rate_rad_s[k] + 0.5 * tau * tau * accel[k], sc.hw_Nms));
-    };
-    for (int half = 0; half < 2; ++half) {
-      const double t0 = (k + 0.5 * half) * h, dt = 0.5 * h / sub;
-      for (int s = 0; s < sub; ++s) q = attitude_rk4_step(q, t0 + s * dt, dt, omega);
-      if (half == 0 && q_mid) q_mid->push_back(q);
-    }
-    g.q.push_back(q);
-  }
+  guess_attitude(
+      g,
+      [&](double t) {
+        const int k = std::clamp(static_cast<int>(t / h), 0, n - 1);
+        const double tau = t - k * h;
+        return Eigen::Vector3d(
+            -J_inv * cmg_momentum(g.theta_rad[k] + tau * g.rate_rad_s[k] + 0.5 * tau * tau * accel[k], sc.hw_Nms));
+      },
+      q_mid);
   return g;
 }
 
