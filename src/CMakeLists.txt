@@ -95,12 +95,13 @@ add_library(cmgatlas_atlas STATIC
   atlas/history.cpp
   atlas/map_output.cpp
   atlas/map_table.cpp
+  atlas/map_import.cpp
   atlas/maps.cpp
   atlas/meshes.cpp
   atlas/modification.cpp
   atlas/optimal_map.cpp
   atlas/report_figures.cpp
-  atlas/report_folder.cpp
+  atlas/output_folder.cpp
   atlas/report_history.cpp
   atlas/report_metrics.cpp
   atlas/report_model_builder.cpp

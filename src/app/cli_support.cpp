@@ -104,21 +104,6 @@ void Progress::finish() {
   if (tty_) std::fprintf(stderr, "\n");
 }
 
-std::pair<int, int> parse_shard(const std::string& text, const std::string& field) {
-  const auto slash = text.find('/');
-  int k = -1, n = 0;
-  if (slash != std::string::npos) {
-    const auto [pk, ek] = std::from_chars(text.data(), text.data() + slash, k);
-    const auto [pn, en] = std::from_chars(text.data() + slash + 1, text.data() + text.size(), n);
-    if (ek != std::errc() || en != std::errc() || pk != text.data() + slash || pn != text.data() + text.size()) k = -1;
-  }
-  if (k < 0 || n < 1 || k >= n) throw InputError(field + " = " + text + ": expected K/N with N >= 1 and 0 <= K < N");
-  if (n > kMapChains)
-    throw InputError(field + " = " + text + ": N must be at most " + std::to_string(kMapChains) +
-                     " (a shard holds whole continuation chains, and a map has " + std::to_string(kMapChains) + ")");
-  return {k, n};
-}
-
 int failure_status(const std::string& message, int status) {
   std::fprintf(stderr, "cmgatlas: %s\n", message.c_str());
   return status;

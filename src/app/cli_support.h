@@ -28,9 +28,6 @@ using namespace cmgatlas::atlas;
 /// "X,Y,Z" -> vector; throws InputError naming `field`.
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& field);
 
-/// "K/N" -> {K, N} with N >= 1 and 0 <= K < N (a shard of a map); throws InputError naming `field` otherwise.
-std::pair<int, int> parse_shard(const std::string& text, const std::string& field);
-
 /// "5,10,30" -> numbers; throws InputError naming `field`.
 std::vector<double> parse_number_list(const std::string& text, const std::string& field);
 

@@ -4,6 +4,10 @@
 #include <string>
 #include <vector>
 
+namespace cmgatlas::atlas {
+struct MapRequest;
+}
+
 namespace cmgatlas::app {
 
 /// Each command takes its arguments after the command word(s) and writes its result to `out`. Bad input throws
@@ -11,6 +15,9 @@ namespace cmgatlas::app {
 int envelope_command(const std::vector<std::string>& args, std::ostream& out);
 int maneuver_command(const std::vector<std::string>& args, std::ostream& out);
 int map_command(const std::vector<std::string>& args, std::ostream& out);
+/// The `cmgatlas map` arguments that compute `request`, the spacecraft coming from the same --config: grid, angles,
+/// mode, attitude and the optimal options (`report --plan-maps` prints them for jobs run elsewhere).
+std::vector<std::string> map_command_args(const atlas::MapRequest& request);
 int bench_command(const std::vector<std::string>& args, std::ostream& out);
 /// `bench robust`: verified share of optimal solves over seeded random scenarios (bench_robust.cpp).
 int bench_robust(const std::vector<std::string>& args, std::ostream& out);

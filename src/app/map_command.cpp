@@ -4,11 +4,30 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
+#include "atlas/map_import.h"
 #include "atlas/maps.h"
+#include "atlas/output_folder.h"
 #include "errors/input_error.h"
 #include "maneuver/maneuver_map.h"
 
 namespace cmgatlas::app {
+
+std::vector<std::string> map_command_args(const MapRequest& q) {
+  std::string angles;
+  for (const double a : q.angles_deg) angles += (angles.empty() ? "" : ",") + shortest(a);
+  std::vector<std::string> args = {"--grid", q.grid, "--angles-deg", angles, "--mode", std::string(to_string(q.mode))};
+  if (!q.with_attitude) args.push_back("--no-attitude");
+  if (q.optimal) {
+    const OptimalOptions& o = *q.optimal;
+    for (const std::string& a :
+         {std::string("--optimal"), std::string("--final-gimbals"), std::string(to_string(o.final_gimbals)),
+          std::string("--path"), std::string(to_string(o.path)), std::string("--starts"), std::to_string(o.starts),
+          std::string("--nodes"), o.segments ? std::to_string(o.segments) : std::string("auto"),
+          std::string("--max-nodes"), std::to_string(o.max_segments)})
+      args.push_back(a);
+  }
+  return args;
+}
 
 int map_command(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options("cmgatlas map", "Approximate minimum time over all rotation axes (Figs. 6-7, Table 3)");
@@ -45,8 +64,10 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
     if (q.jobs < 1 || q.jobs > 256) throw InputError("--jobs = " + std::to_string(q.jobs) + ": must be in [1, 256]");
   }
   const std::filesystem::path dir = r["out"].as<std::string>();
-  if (std::filesystem::exists(dir) && !std::filesystem::is_directory(dir))
-    throw InputError("--out = " + dir.string() + ": exists and is not a folder");
+  // Written whole or not at all: a killed run (a Slurm task past its time) leaves the folder as it was.
+  atlas::OutputFolder folder = with_flag("--out", [&] {
+    return atlas::OutputFolder(dir, {"map.csv", "summary.json"});
+  });
   ProgressBars bars(r.count("quiet") > 0);
   q.progress = bars.callback();
   std::vector<std::pair<std::string, std::string>> flags = {{"map.grid", r.count("grid") ? "--grid" : "map.grid"}};
@@ -57,7 +78,8 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   });
   const MapRun run = compute_map(q);
   bars.finish();
-  write_map_folder(run, dir);
+  write_map_folder(run, folder.dir());
+  folder.commit();
   if (r.count("json")) {
     out << map_summary(run).dump(2) << "\n";
   } else {

@@ -9,7 +9,7 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "atlas/history.h"
-#include "atlas/report_folder.h"
+#include "atlas/output_folder.h"
 #include "atlas/report_pipeline.h"
 #include "atlas/stage_cache.h"
 #include "errors/input_error.h"
@@ -47,6 +47,13 @@ cxxopts::Options report_options() {
                                      cxxopts::value<std::string>())("no-cache", "compute every stage; store nothing")(
       "history", "the run history database (default history.sqlite in the default cache folder)",
       cxxopts::value<std::string>())("no-history", "record nothing and show no trends")(
+      "maps",
+      "a folder of maps computed beforehand (map_approx, map_optimal_free, map_optimal_initial: `cmgatlas map` or "
+      "`merge` outputs, e.g. from a Slurm run): each is checked to belong to this scenario and options, and what is "
+      "not there is computed",
+      cxxopts::value<std::string>())("plan-maps",
+                                     "print the report's maps, one line each: the folder name --maps takes, then the "
+                                     "`cmgatlas map` arguments that compute it (add the same --config); then exit")(
       "quiet", "no progress; one summary line")("h,help", "this help");
   return options;
 }
@@ -120,6 +127,15 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("help")) return out << options.help(), 0;
   const bool quiet = r.count("quiet") > 0;
   atlas::ReportRequest q = report_request(r);
+  if (r.count("plan-maps")) {
+    for (const atlas::ReportMap& m : atlas::report_maps(q)) {
+      out << m.name;
+      for (const std::string& a : map_command_args(m.request)) out << " " << a;
+      out << "\n";
+    }
+    return 0;
+  }
+  if (r.count("maps")) atlas::import_maps(q, r["maps"].as<std::string>(), "--maps");
   const Stores stores = open_stores(r);
   q.cache = stores.cache.get();
   q.history = stores.history.get();
@@ -127,7 +143,7 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   StageProgress progress(quiet);
   q.events = progress.callback();
   // Everything is written to a temporary folder and swapped into place only when complete.
-  atlas::ReportFolder folder = with_flag("--out", [&] { return atlas::ReportFolder(r["out"].as<std::string>()); });
+  atlas::OutputFolder folder = with_flag("--out", [&] { return atlas::OutputFolder(r["out"].as<std::string>()); });
   const atlas::ReportOutcome o = atlas::build_report(q, folder.dir());
   progress.finish();
   folder.commit();

@@ -1,5 +1,6 @@
 #include "atlas/map_output.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdint>
 #include <cstdio>
@@ -120,31 +121,59 @@ nlohmann::json map_summary_json(const ManeuverMap& map, const OptimalRun* optima
                     {"path", std::string(to_string(optimal->options.path))},
                     {"starts", optimal->options.starts},
                     {"nodes", optimal->options.segments},
+                    {"max_nodes", optimal->options.max_segments},
                     {"jobs", optimal->jobs}};
   return j;
 }
 
-nlohmann::json map_provenance(const SpacecraftConfig& sc, const ManeuverMap& map, bool with_attitude,
-                              const OptimalRun* optimal) {
+nlohmann::json map_provenance(const SpacecraftConfig& sc, const std::string& grid_spec, Mode mode,
+                              const std::vector<double>& angles_deg, bool with_attitude,
+                              const OptimalOptions* optimal) {
   nlohmann::json J = nlohmann::json::array();
   for (int i = 0; i < 3; ++i) J.push_back({sc.J_kgm2(i, 0), sc.J_kgm2(i, 1), sc.J_kgm2(i, 2)});
   nlohmann::json o = nullptr;
   if (optimal)
-    o = {{"final_gimbals", std::string(to_string(optimal->options.final_gimbals))},
-         {"path", std::string(to_string(optimal->options.path))},
-         {"starts", optimal->options.starts},
-         {"nodes", optimal->options.segments}};
+    o = {{"final_gimbals", std::string(to_string(optimal->final_gimbals))},
+         {"path", std::string(to_string(optimal->path))},
+         {"starts", optimal->starts},
+         {"nodes", optimal->segments},
+         {"max_nodes", optimal->max_segments}};
   return {{"spacecraft",
            {{"J_kgm2", J},
             {"hw_Nms", sc.hw_Nms},
             {"gimbal_rate_max_rad_s", sc.gimbal_rate_max_rad_s},
             {"gimbal_accel_max_rad_s2", sc.gimbal_accel_max_rad_s2},
             {"theta0_deg", {sc.theta0_deg[0], sc.theta0_deg[1], sc.theta0_deg[2], sc.theta0_deg[3]}}}},
-          {"grid", map.directions.spec},
-          {"mode", std::string(to_string(map.mode))},
-          {"angles_deg", map.angles_deg},
+          {"grid", grid_spec},
+          {"mode", std::string(to_string(mode))},
+          {"angles_deg", angles_deg},
           {"attitude", with_attitude},
           {"optimal", o}};
+}
+
+std::string provenance_differences(const nlohmann::json& a, const nlohmann::json& b, const std::string& a_name,
+                                   const std::string& b_name) {
+  std::string out;
+  auto path = [](const std::string& pointer) {  // "/spacecraft/J_kgm2/0/1" -> "spacecraft.J_kgm2[0][1]"
+    std::string p;
+    size_t i = 1;
+    while (i <= pointer.size()) {
+      const size_t j = std::min(pointer.find('/', i), pointer.size());
+      const std::string part = pointer.substr(i, j - i);
+      const bool index = !part.empty() && part.find_first_not_of("0123456789") == std::string::npos;
+      p += index ? "[" + part + "]" : (p.empty() ? "" : ".") + part;
+      i = j + 1;
+    }
+    return p;
+  };
+  auto add = [&](const std::string& text) { out += (out.empty() ? "" : "; ") + text; };
+  const nlohmann::json fa = a.flatten(), fb = b.flatten();
+  for (const auto& [k, v] : fa.items())
+    if (!fb.contains(k) || fb[k] != v)
+      add(path(k) + " = " + v.dump() + " " + a_name + ", " + (fb.contains(k) ? fb[k].dump() : "absent") + " " + b_name);
+  for (const auto& [k, v] : fb.items())
+    if (!fa.contains(k)) add(path(k) + " absent " + a_name + ", " + v.dump() + " " + b_name);
+  return out;
 }
 
 std::string provenance_hash(const nlohmann::json& provenance) {

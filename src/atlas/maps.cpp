@@ -56,12 +56,21 @@ std::string map_failure(const MapRun& run) {
   return "crashed: " + describe_lost_worker(first) + " in a solver worker; " + std::to_string(lost) + " solves lost";
 }
 
+nlohmann::json map_provenance(const MapRequest& q) {
+  return map_provenance(q.spacecraft, make_direction_set(q.grid, "map.grid").spec, q.mode, q.angles_deg,
+                        q.with_attitude, q.optimal ? &*q.optimal : nullptr);
+}
+
 nlohmann::json map_summary(const MapRun& run, Times times) {
   const OptimalRun* o = run.optimal ? &*run.optimal : nullptr;
   nlohmann::json summary = map_summary_json(run.map, o);
-  summary["provenance"] = map_provenance(run.spacecraft, run.map, run.with_attitude, o);
+  summary["provenance"] = map_provenance(run.spacecraft, run.map.directions.spec, run.map.mode, run.map.angles_deg,
+                                         run.with_attitude, o ? &o->options : nullptr);
   summary["provenance_hash"] = provenance_hash(summary["provenance"]);
-  return times == Times::kWith ? summary : without_times(summary);
+  if (times == Times::kWith) return summary;
+  summary.erase("threads");
+  if (summary.contains("optimal")) summary["optimal"].erase("jobs");
+  return without_times(summary);
 }
 
 void write_map_folder(const MapRun& run, const std::filesystem::path& dir, Times times) {

@@ -49,7 +49,11 @@ MapRun compute_map(const MapRequest& request);
 /// Why a map stage did not give a whole map ("" when it did): optimal workers that died take their cells with them.
 std::string map_failure(const MapRun& run);
 
-/// summary.json: the statistics with the provenance and its hash (map_summary_json, map_provenance).
+/// The provenance of the map that `request` computes (map_provenance), known before it is computed.
+nlohmann::json map_provenance(const MapRequest& request);
+
+/// summary.json: the statistics with the provenance and its hash (map_summary_json, map_provenance). Without times it
+/// has no wall times, thread or job counts either: the same bytes for the same map on any machine.
 nlohmann::json map_summary(const MapRun& run, Times times = Times::kWith);
 
 /// Writes DIR/map.csv and DIR/summary.json.

@@ -1,5 +1,6 @@
 #include "atlas/report_pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 
@@ -29,46 +30,33 @@ nlohmann::json map_inputs(const MapRequest& m) {
   return j;
 }
 
-// A map stage: computed (or read from the cache), written once, kept in memory.
-std::optional<MapRun> map_stage(StageRunner& runner, const std::string& name, const MapRequest& request,
-                                const std::string& folder, bool optimal) {
+// A map stage: computed (or read from the cache, or taken from the maps given), written once, kept in memory.
+std::optional<MapRun> map_stage(StageRunner& runner, const ReportMap& m, const ImportedMap* imported) {
   ComputeStage<MapRun> s;
-  s.name = name;
-  s.compute = [&] { return compute_map(request); };
+  s.name = m.stage;
+  s.compute = [&] { return imported ? imported->run : compute_map(m.request); };
   s.failure = map_failure;
+  const std::string folder = "data/" + m.name;
   s.emit = [&](const MapRun& r) {
     write_map_folder(r, runner.dir() / folder, Times::kWithout);
     return std::vector<std::string>{folder};
   };
-  s.inputs = map_inputs(request);
+  s.inputs = map_inputs(m.request);
   s.encode = [](const MapRun& r) { return encode_result(r); };
   s.decode = [](std::string_view b) { return decode_map_run(b); };
-  s.body_takes_fault = optimal;
+  s.body_takes_fault = m.request.optimal.has_value();
+  if (imported) s.imported_from = imported->source;
   return runner.compute(s);
 }
 
 // The maps, in this process (the optimal solves in worker processes).
 void run_maps(const ReportRequest& q, StageRunner& runner, ReportRuns& runs) {
-  MapRequest base = map_request(q.maps_scenario);
-  base.with_attitude = false;
-  MapRequest approx = base;
-  approx.grid = q.preset.approx_grid;
-  approx.progress = runner.work_progress(kApproxStage);
-  runs.approx = map_stage(runner, kApproxStage, approx, "data/map_approx", false);
-  for (const FinalGimbals fg : {FinalGimbals::kFree, FinalGimbals::kInitial}) {
-    const bool free = fg == FinalGimbals::kFree;
-    const std::string name = free ? kFreeStage : kInitialStage;
-    MapRequest o = base;
-    o.grid = q.preset.optimal_grid;
-    o.optimal = OptimalOptions{};
-    o.optimal->final_gimbals = fg;
-    o.optimal->starts = q.preset.starts;
-    o.optimal->segments = q.preset.nodes;
-    o.jobs = q.jobs;
-    o.inject_worker_fault = StageRunner::fault_injected(name);
-    o.progress = runner.work_progress(name);
-    (free ? runs.free : runs.initial) =
-        map_stage(runner, name, o, free ? "data/map_optimal_free" : "data/map_optimal_initial", true);
+  for (ReportMap& m : report_maps(q)) {
+    m.request.progress = runner.work_progress(m.stage);
+    m.request.inject_worker_fault = m.request.optimal && StageRunner::fault_injected(m.stage);
+    const auto imported = q.imported_maps.find(m.stage);
+    std::optional<MapRun> run = map_stage(runner, m, imported == q.imported_maps.end() ? nullptr : &imported->second);
+    (m.stage == kApproxStage ? runs.approx : m.stage == kFreeStage ? runs.free : runs.initial) = std::move(run);
   }
   if (runs.approx) runs.approx_slices = timemap_slices(*runs.approx);
   if (runs.free) runs.free_slices = timemap_slices(*runs.free);
@@ -165,6 +153,60 @@ std::string report_scenario_hash(const ReportRequest& q) {
 }
 
 namespace {}  // namespace
+
+std::vector<ReportMap> report_maps(const ReportRequest& q) {
+  MapRequest base = map_request(q.maps_scenario);
+  base.with_attitude = false;
+  std::vector<ReportMap> out;
+  out.push_back({kApproxStage, "map_approx", base});
+  out.back().request.grid = q.preset.approx_grid;
+  for (const FinalGimbals fg : {FinalGimbals::kFree, FinalGimbals::kInitial}) {
+    const bool free = fg == FinalGimbals::kFree;
+    ReportMap m{free ? kFreeStage : kInitialStage, free ? "map_optimal_free" : "map_optimal_initial", base};
+    m.request.grid = q.preset.optimal_grid;
+    m.request.optimal = OptimalOptions{};
+    m.request.optimal->final_gimbals = fg;
+    m.request.optimal->starts = q.preset.starts;
+    m.request.optimal->segments = q.preset.nodes;
+    m.request.jobs = q.jobs;
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+void import_maps(ReportRequest& q, const fs::path& dir, const std::string& field) {
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw InputError(field + " = " + dir.string() + ": no such folder");
+  const std::vector<ReportMap> maps = report_maps(q);
+  std::string names;
+  for (const ReportMap& m : maps) names += (names.empty() ? "" : ", ") + m.name;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {  // a map folder the report would not read is a mistake
+    const std::string f = e.path().filename().string();
+    const bool known = std::any_of(maps.begin(), maps.end(), [&](const ReportMap& m) { return m.name == f; });
+    if (!known && fs::exists(e.path() / "summary.json", ec))
+      throw InputError(field + " = " + dir.string() + ": " + f + " is not a map of the report (its maps are " + names +
+                       ")");
+  }
+  for (const ReportMap& m : maps) {
+    const fs::path folder = dir / m.name;
+    if (!fs::exists(folder, ec)) continue;
+    ImportedMap imported = [&] {
+      try {
+        return read_map_folders({folder});
+      } catch (const InputError& e) {
+        throw InputError(field + " = " + dir.string() + ": " + e.what());
+      }
+    }();
+    const nlohmann::json expected = map_provenance(m.request);
+    if (imported.provenance_hash != provenance_hash(expected))
+      throw InputError(field + " = " + dir.string() + ": " + m.name +
+                       " was computed for another scenario or options than this report's " + m.stage + ": " +
+                       provenance_differences(imported.provenance, expected, "there", "here"));
+    q.imported_maps.emplace(m.stage, std::move(imported));
+  }
+  if (q.imported_maps.empty())
+    throw InputError(field + " = " + dir.string() + ": holds none of the report's maps (" + names + ")");
+}
 
 ReportPreset report_preset(const std::string& name) {
   if (name == "paper") return {"paper", "latlong:10", "latlong:20", 3, 0, 5, 1600, 1200, 200.0};

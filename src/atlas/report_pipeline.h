@@ -9,6 +9,8 @@
 
 #include "atlas/figures.h"
 #include "atlas/history.h"
+#include "atlas/map_import.h"
+#include "atlas/maps.h"
 #include "atlas/report_metrics.h"
 #include "atlas/stage_cache.h"
 #include "atlas/stage_runner.h"
@@ -44,7 +46,25 @@ struct ReportRequest {
   History* history = nullptr;   ///< where the run is recorded and the trends come from, or none
   std::string commit;           ///< the commit the history records (the build's unless CMGATLAS_COMMIT is set)
   StageEventFn events;          ///< progress of the whole run
+  /// Maps computed beforehand (report --maps), by stage name: these stages take them instead of computing.
+  std::map<std::string, ImportedMap> imported_maps;
 };
+
+/// One map of the report: its stage, its folder in the report (data/NAME) and what it computes.
+struct ReportMap {
+  std::string stage, name;
+  MapRequest request;
+};
+
+/// The report's maps, in order: the approximate map, then the optimal maps with the final gimbals free and at θ0.
+std::vector<ReportMap> report_maps(const ReportRequest& request);
+
+/// Takes the maps in `dir` that the report needs (report --maps): DIR/NAME for each of report_maps(), a `cmgatlas
+/// map --out` or `merge --out` folder, each checked to be computed for this report's scenario and options; the maps
+/// not there are computed as usual. Throws InputError naming `field` when a folder belongs to another scenario or
+/// options (with the values that differ), when DIR holds a map folder the report has no use for, or when it holds none
+/// of them.
+void import_maps(ReportRequest& request, const std::filesystem::path& dir, const std::string& field);
 
 /// How a report went.
 struct ReportOutcome {

@@ -149,6 +149,8 @@ const char* to_string(CacheUse use) {
       return "hit";
     case CacheUse::kRefreshed:
       return "refreshed";
+    case CacheUse::kImported:
+      return "imported";
   }
   return "none";
 }

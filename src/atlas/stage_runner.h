@@ -25,8 +25,9 @@ enum class CacheUse {
   kMiss,       ///< computed, then stored
   kHit,        ///< read from the cache
   kRefreshed,  ///< its entry was corrupt: reported, removed and computed again
+  kImported,   ///< its result was computed elsewhere and given to the run (report --maps): never stored
 };
-/// "none", "miss", "hit" or "refreshed" (timings.js).
+/// "none", "miss", "hit", "refreshed" or "imported" (timings.js).
 const char* to_string(CacheUse use);
 
 /// How one pipeline stage went.
@@ -89,6 +90,9 @@ struct ComputeStage {
   std::function<std::string(const T&)> encode;
   std::function<T(std::string_view)> decode;
   bool body_takes_fault = false;  ///< `compute` handles an injected fault itself (see StageRunner)
+  /// Non-empty: `compute` gives a result computed elsewhere, read from here (the record's output): the cache is
+  /// neither read nor written for it.
+  std::string imported_from;
 };
 
 /// A stage that writes files through a third-party library, in a child process.
@@ -133,7 +137,8 @@ class StageRunner {
     const auto t0 = std::chrono::steady_clock::now();
     std::optional<T> result;
     try {
-      const std::string key = cache_key(s.name, s.needs, s.inputs);
+      const std::string key = s.imported_from.empty() ? cache_key(s.name, s.needs, s.inputs) : std::string();
+      if (!s.imported_from.empty()) rec.cache = CacheUse::kImported, rec.output = s.imported_from;
       if (const std::optional<std::string> bytes = cached_result(rec, key)) {
         try {
           result = s.decode(*bytes);

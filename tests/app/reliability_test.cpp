@@ -135,7 +135,7 @@ TEST_CASE("SIGKILL in the middle leaves the previous report as it was, and a sec
   const Run second = run("report --preset quick --quiet --out " + out);
   CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 5.0);
   CHECK(second.status == 1);
-  CHECK(second.err.find("another cmgatlas report (pid " + std::to_string(pid) + ")") != std::string::npos);
+  CHECK(second.err.find("another cmgatlas run (pid " + std::to_string(pid) + ")") != std::string::npos);
   REQUIRE(is_running(pid));
   kill(pid, SIGKILL);
   for (int i = 0; i < 50 && is_running(pid); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -191,7 +191,7 @@ TEST_CASE("merge refuses malformed tables, other scenarios, other grids, duplica
   auto merge = [&](const std::string& shards) { return run("merge --out " + base + "/m " + shards); };
   const Run other = merge(base + "/s0 " + base + "/other");
   CHECK(other.status == 2);
-  CHECK(other.err.find("spacecraft/hw_Nms = 0.08 here, 0.05 in the first") != std::string::npos);
+  CHECK(other.err.find("spacecraft.hw_Nms = 0.08 here, 0.05 in the first") != std::string::npos);
   const Run grid = merge(base + "/s0 " + base + "/grid");
   CHECK(grid.status == 2);
   CHECK(grid.err.find("grid = \"latlong:45\" here, \"latlong:90\" in the first") != std::string::npos);
