@@ -18,6 +18,6 @@ ctest --test-dir "$build_dir" --output-on-failure -j2 --no-tests=error
 echo "test: building the sanitizer build in $asan_dir"
 CMGATLAS_ASAN_BUILD_DIR=$asan_dir bash "$here/scripts/asan_build.sh"
 source "$here/tests/sanitizers/env.sh"
-# The unit tests and the corpus replays; the CLI and property tests (labels app_tests, property_tests) run the binary
-# hundreds of times and are covered by the normal build above.
-ctest --test-dir "$asan_dir" --output-on-failure -j2 --no-tests=error -LE "^(app_tests|property_tests)$"
+# The unit tests and the corpus replays; the CLI, property and Slurm tests (labels app_tests, property_tests,
+# slurm_tests) run the binary hundreds of times, or a cluster, and are covered by the normal build above.
+ctest --test-dir "$asan_dir" --output-on-failure -j2 --no-tests=error -LE "^(app_tests|property_tests|slurm_tests)$"

@@ -54,3 +54,10 @@ cmgatlas_test(property_tests
   SOURCES app/property_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(property_tests cmgatlas)
+
+# The Slurm workflow of scripts/slurm on a single-node cluster that the test starts and stops itself (Debian's
+# slurm-wlm and munge, from scripts/setup.sh).
+add_test(NAME "slurm: shard tasks on a cluster, a cancelled task rerun alone, the report from their maps"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:cmgatlas>)
+set_tests_properties("slurm: shard tasks on a cluster, a cancelled task rerun alone, the report from their maps"
+                     PROPERTIES LABELS slurm_tests TIMEOUT 900)
