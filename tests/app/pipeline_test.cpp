@@ -233,3 +233,66 @@ TEST_CASE(
       a + " > " + base + "/csv.txt 2>&1";
   CHECK_MESSAGE(std::system(py.c_str()) == 0, read_text(base + "/csv.txt"));
 }
+
+TEST_CASE("report --maps takes the maps that `map` computed with the planned arguments, and refuses others by value") {
+  const std::string base = fresh_dir("report_maps");
+  const std::string cfg = write_config("report_maps/scenario.toml", kScenario);
+  const Run plan = run("report --plan-maps --preset quick --config " + cfg);
+  REQUIRE(plan.status == 0);
+  std::map<std::string, std::string> args;  // folder name -> the `map` arguments
+  std::istringstream lines(plan.out);
+  for (std::string line; std::getline(lines, line);) args[line.substr(0, line.find(' '))] = line.substr(line.find(' '));
+  REQUIRE(args.size() == 3);
+  CHECK(args["map_approx"].find("--grid latlong:30 --angles-deg 20,45 ") != std::string::npos);
+  CHECK(args["map_optimal_initial"].find("--optimal --final-gimbals initial") != std::string::npos);
+
+  // The approximate map computed on its own (as a cluster task would), the optimal maps left to the report.
+  REQUIRE(run("map" + args["map_approx"] + " --config " + cfg + " --quiet --out " + base + "/maps/map_approx").status ==
+          0);
+  const std::string date = "SOURCE_DATE_EPOCH=1800000000";
+  const Run with =
+      run("report --preset quick --config " + cfg + " --maps " + base + "/maps --no-cache --no-history --quiet --out " +
+              base + "/with",
+          date);
+  REQUIRE_MESSAGE(with.status == 0, with.err);
+  const Run without =
+      run("report --preset quick --config " + cfg + " --no-cache --no-history --quiet --out " + base + "/without",
+          date);
+  REQUIRE(without.status == 0);
+  const std::string timings = read_text(base + "/with/timings.js");
+  size_t imported = 0;
+  for (size_t p = timings.find("\"imported\""); p != std::string::npos; p = timings.find("\"imported\"", p + 1))
+    ++imported;
+  CHECK(imported == 1);
+  // Every file of the two reports, but the record of the run's times, is the same.
+  size_t files = 0;
+  for (const auto& e : fs::recursive_directory_iterator(base + "/without")) {
+    if (!e.is_regular_file() || e.path().filename() == "timings.js") continue;
+    const std::string rel = fs::relative(e.path(), base + "/without").string();
+    ++files;
+    CHECK_MESSAGE(read_text(base + "/with/" + rel) == read_text(e.path().string()), rel);
+  }
+  CHECK(files > 40);
+
+  // The paper's spacecraft, not this scenario's: exit 2, naming each value that differs.
+  REQUIRE(run("map" + args["map_approx"] + " --quiet --out " + base + "/paper/map_approx").status == 0);
+  const Run other = run("report --preset quick --config " + cfg + " --maps " + base + "/paper --no-cache --no-history "
+                        "--out " + base + "/other");
+  CHECK(other.status == 2);
+  CHECK(other.err.find("map_approx was computed for another scenario or options than this report's") !=
+        std::string::npos);
+  CHECK(other.err.find("spacecraft.hw_Nms = 0.05 there, 0.2 here") != std::string::npos);
+  CHECK(other.err.find("spacecraft.J_kgm2[0][1] = 0.0 there, 0.1 here") != std::string::npos);
+  CHECK(!fs::exists(base + "/other"));
+  // Another grid, and a folder the report has no use for.
+  REQUIRE(run("map --grid latlong:45 --angles-deg 20,45 --no-attitude --config " + cfg + " --quiet --out " + base +
+              "/grid/map_approx")
+              .status == 0);
+  const Run grid = run("report --preset quick --config " + cfg + " --maps " + base + "/grid --out " + base + "/g");
+  CHECK(grid.status == 2);
+  CHECK(grid.err.find("grid = \"latlong:45\" there, \"latlong:30\" here") != std::string::npos);
+  fs::rename(base + "/grid/map_approx", base + "/grid/approx");
+  const Run unknown = run("report --preset quick --config " + cfg + " --maps " + base + "/grid --out " + base + "/g");
+  CHECK(unknown.status == 2);
+  CHECK(unknown.err.find("approx is not a map of the report") != std::string::npos);
+}

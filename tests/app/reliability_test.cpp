@@ -240,3 +240,18 @@ TEST_CASE("plot and mesh read a map table with the same rules: an empty number i
   CHECK_FALSE(fs::exists(base + "/h.png"));
   CHECK_FALSE(fs::exists(base + "/t.png"));
 }
+
+TEST_CASE("map --out replaces a map folder whole, and refuses a folder that holds files of the user's") {
+  const std::string base = fresh_dir("map_out_folder");
+  const std::string args = "map --grid latlong:60 --angles-deg 10 --no-attitude --quiet --out " + base + "/m";
+  REQUIRE(run(args).status == 0);
+  REQUIRE(run(args).status == 0);  // a map folder of its own is replaced
+  CHECK(std::filesystem::exists(base + "/m/map.csv"));
+  write_config("map_out_folder/m/notes.txt", "mine");
+  const Run refused = run(args);
+  CHECK(refused.status == 2);
+  CHECK(refused.err.find("--out = " + base + "/m: holds notes.txt, which is not this command's") != std::string::npos);
+  CHECK(read_text(base + "/m/notes.txt") == "mine");
+  for (const auto& e : std::filesystem::directory_iterator(base))  // no temporary folder left behind
+    CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+}
