@@ -1,6 +1,7 @@
 // The only translation unit that includes CGAL headers.
 #include "mesh/mesh_cgal.h"
 
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 
@@ -65,8 +66,13 @@ std::vector<std::array<int, 3>> unit_sphere_triangulation(const std::vector<Eige
       const Point& p = hull.point(vtx);
       tri[k++] = index.at({p.x(), p.y(), p.z()});
     }
+    // Each triangle from its smallest index, orientation kept.
+    std::rotate(tri.begin(), std::min_element(tri.begin(), tri.end()), tri.end());
     faces.push_back(tri);
   }
+  // The hull's face order follows its memory layout, which differs run to run; the vertex normals are sums over the
+  // faces in this order, so an order of their own makes the meshes and figures the same bytes in every run.
+  std::sort(faces.begin(), faces.end());
   return faces;
 }
 

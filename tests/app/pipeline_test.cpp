@@ -250,14 +250,12 @@ TEST_CASE("report --maps takes the maps that `map` computed with the planned arg
   REQUIRE(run("map" + args["map_approx"] + " --config " + cfg + " --quiet --out " + base + "/maps/map_approx").status ==
           0);
   const std::string date = "SOURCE_DATE_EPOCH=1800000000";
-  const Run with =
-      run("report --preset quick --config " + cfg + " --maps " + base + "/maps --no-cache --no-history --quiet --out " +
-              base + "/with",
-          date);
+  const Run with = run("report --preset quick --config " + cfg + " --maps " + base +
+                           "/maps --no-cache --no-history --quiet --out " + base + "/with",
+                       date);
   REQUIRE_MESSAGE(with.status == 0, with.err);
-  const Run without =
-      run("report --preset quick --config " + cfg + " --no-cache --no-history --quiet --out " + base + "/without",
-          date);
+  const Run without = run(
+      "report --preset quick --config " + cfg + " --no-cache --no-history --quiet --out " + base + "/without", date);
   REQUIRE(without.status == 0);
   const std::string timings = read_text(base + "/with/timings.js");
   size_t imported = 0;
@@ -276,8 +274,10 @@ TEST_CASE("report --maps takes the maps that `map` computed with the planned arg
 
   // The paper's spacecraft, not this scenario's: exit 2, naming each value that differs.
   REQUIRE(run("map" + args["map_approx"] + " --quiet --out " + base + "/paper/map_approx").status == 0);
-  const Run other = run("report --preset quick --config " + cfg + " --maps " + base + "/paper --no-cache --no-history "
-                        "--out " + base + "/other");
+  const Run other = run("report --preset quick --config " + cfg + " --maps " + base +
+                        "/paper --no-cache --no-history "
+                        "--out " +
+                        base + "/other");
   CHECK(other.status == 2);
   CHECK(other.err.find("map_approx was computed for another scenario or options than this report's") !=
         std::string::npos);

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -133,4 +134,19 @@ TEST_CASE("viridis runs dark purple to yellow, and unknown names are refused") {
     last = luma;
   }
   CHECK_THROWS(Colormap::by_name("jet"));
+}
+
+TEST_CASE("The hull triangulation of a latlong grid comes in one order: each face from its smallest index, sorted") {
+  // latlong grids have many four-point faces on one plane (two rings, two meridians), which the hull splits either
+  // way; the order of the hull's faces follows its memory, and the vertex normals are sums over the faces in order.
+  const DirectionSet set = make_direction_set("latlong:20");
+  const std::vector<std::array<int, 3>> faces = unit_sphere_triangulation(set.directions);
+  REQUIRE(faces.size() == 2 * set.directions.size() - 4);  // a closed triangulation of the sphere (Euler)
+  for (const auto& f : faces) {
+    CHECK(f[0] < f[1]);
+    CHECK(f[0] < f[2]);
+    const Eigen::Vector3d a = set.directions[f[0]], b = set.directions[f[1]], c = set.directions[f[2]];
+    CHECK((b - a).cross(c - a).dot(a + b + c) > 0.0);  // counter-clockwise seen from outside
+  }
+  CHECK(std::is_sorted(faces.begin(), faces.end()));
 }
