@@ -14,7 +14,7 @@
 namespace cmgatlas::atlas {
 
 /// The figures of the CLI's render and plot commands and of the report, each from typed data. 3-D figures are drawn
-/// by a renderer the caller holds (the report gives each figure a GL context of its own); 2-D figures by PLplot.
+/// by a renderer the caller holds (one GL context for a whole run); 2-D figures by PLplot.
 
 /// A 3-D figure: its meshes and the spec that draws them (the layers point into `meshes` when drawn).
 struct SurfaceFigure {

@@ -219,13 +219,10 @@ ReportOutcome build_report(const ReportRequest& q, const fs::path& dir) {
   const auto t0 = std::chrono::steady_clock::now();
   for (const char* sub : {"data", "figures", "meshes", "tables"}) fs::create_directories(dir / sub);
   ReportRuns runs;
-  // Every figure in one child process, each 3-D figure with a GL context of its own, made before the previous one
-  // goes: one llvmpipe context reused for all of them (or one made after the previous was destroyed) let state of
-  // earlier figures into the time-map figures, which then differed from run to run (measured: 4 to 50 of the paper
-  // preset's files between identical runs; none in 8 runs like this, for 0.13 s a figure). The cause is not known.
+  // Every figure in one child process with one GL context (created by the first 3-D figure that is not cached).
   auto renderer = std::make_shared<std::unique_ptr<render::FigureRenderer>>();
   const FigureContext ctx{q, runs, dir, [renderer]() -> render::FigureRenderer& {
-                            *renderer = std::make_unique<render::FigureRenderer>();
+                            if (!*renderer) *renderer = std::make_unique<render::FigureRenderer>();
                             return **renderer;
                           }};
   const std::vector<BatchJob> figures = figure_jobs(ctx);

@@ -167,8 +167,8 @@ class StageRunner {
   /// In a child process (its output stream is captured into *captured when given). Whether it succeeded.
   bool run(const FileStage& stage, std::string* captured = nullptr);
 
-  /// The jobs, in order: those in the cache copied into place, the others in one child process (one process start
-  /// and one set of loaded libraries for all of them); a job that throws is failed and the next goes on; a crash
+  /// The jobs, in order: those in the cache copied into place, the others in one child process (so that one
+  /// context, a GL context for figures, serves them all); a job that throws is failed and the next goes on; a crash
   /// fails that job and a new child takes the rest.
   void run_batch(const std::vector<BatchJob>& jobs);
 

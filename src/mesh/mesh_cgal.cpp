@@ -2,6 +2,7 @@
 #include "mesh/mesh_cgal.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <stdexcept>
 
@@ -47,8 +48,14 @@ MeshChecks check_mesh(const MeshData& data, bool check_self_intersection) {
 std::vector<std::array<int, 3>> unit_sphere_triangulation(const std::vector<Eigen::Vector3d>& directions) {
   std::vector<Point> pts;
   std::map<std::array<double, 3>, int> index;
+  // Regular grids put four directions on one plane (two latitude rings, two meridians), and the hull splits such a
+  // face either way, by the order its memory happens to have: a different triangulation from run to run. Radii
+  // 1 + 1e-12·frac(0.618·i) put the points in general position, so that the hull, and with it the split, is unique;
+  // 1e-12 is far below the height of any grid point above its neighbours' facets (about 2e-9 next to the poles of a
+  // 0.1° grid), so every direction stays a hull vertex (checked below).
   for (size_t i = 0; i < directions.size(); ++i) {
-    const Eigen::Vector3d u = directions[i].normalized();
+    const double golden = 0.6180339887498949 * static_cast<double>(i);
+    const Eigen::Vector3d u = directions[i].normalized() * (1.0 + 1e-12 * (golden - std::floor(golden)));
     pts.emplace_back(u[0], u[1], u[2]);
     index[{u[0], u[1], u[2]}] = static_cast<int>(i);
   }
@@ -71,7 +78,7 @@ std::vector<std::array<int, 3>> unit_sphere_triangulation(const std::vector<Eige
     faces.push_back(tri);
   }
   // The hull's face order follows its memory layout, which differs run to run; the vertex normals are sums over the
-  // faces in this order, so an order of their own makes the meshes and figures the same bytes in every run.
+  // faces in this order, so an order of their own makes the meshes the same bytes in every run.
   std::sort(faces.begin(), faces.end());
   return faces;
 }
