@@ -20,7 +20,7 @@ while read -r name args; do
   start=$(date +%s%N)
   # shellcheck disable=SC2086 # the plan's arguments are words without spaces
   "$CMGATLAS" map $args "${config_args[@]}" --shard "$k/$SHARDS" --jobs "$cpus" --threads "$cpus" --quiet \
-    --json --out "$out" >"$run/logs/map-$name-$k.json"
+    --json --out "$out" >"$run/logs/map-$name-$k.json" </dev/null
   ms=$((($(date +%s%N) - start) / 1000000))
   printf '%s: shard %s/%s in %d.%03d s\n' "$name" "$k" "$SHARDS" $((ms / 1000)) $((ms % 1000))
 done <"$run/maps.plan"

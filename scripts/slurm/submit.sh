@@ -19,7 +19,7 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 run='' shards='' cpus=2 preset=paper config='' time_limit='' partition='' report_args='' rerun=''
 cmgatlas=$(cd "$here/../.." && pwd)/build/cmgatlas
 
-usage() { sed -n '2,18p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
 die() { echo "submit: $*" >&2; exit 2; }
 
 while [ $# -gt 0 ]; do
@@ -48,7 +48,7 @@ sbatch_common=()
 submit_jobs() {  # $1: the --array spec; submits the tasks and the merge-and-report job after them
   local array=$1 maps_job report_job
   maps_job=$(sbatch --parsable --array="$array" --cpus-per-task="$CPUS" --job-name=cmgatlas-maps \
-    --output="$run/logs/map-%a.out" "${sbatch_common[@]}" "$here/map_shard.sh" "$run")
+    --output="$run/logs/map-%a-job%A.out" "${sbatch_common[@]}" "$here/map_shard.sh" "$run")
   maps_job=${maps_job%%;*}
   report_job=$(sbatch --parsable --dependency="afterok:$maps_job" --kill-on-invalid-dep=yes --cpus-per-task="$CPUS" \
     --job-name=cmgatlas-report --output="$run/logs/report.out" "${sbatch_common[@]}" "$here/merge_report.sh" "$run")
@@ -66,10 +66,14 @@ if [ -n "$rerun" ]; then
   for k in ${rerun//,/ }; do [ "$k" -lt "$SHARDS" ] || die "--rerun: task $k is not one of 0..$((SHARDS - 1))"; done
   [ -n "$TIME" ] && sbatch_common+=(--time="$TIME")
   [ -n "$PARTITION" ] && sbatch_common+=(--partition="$PARTITION")
-  # The earlier merge-and-report job waits on a task that failed: it can never run.
+  # The earlier merge-and-report job waits on a task that failed: it can never run. The earlier tasks must be done:
+  # the new report job waits only on the tasks rerun.
   if [ -f "$run/jobs.env" ]; then
     # shellcheck source=/dev/null
     source "$run/jobs.env"
+    if [ -n "$(squeue -h -j "$MAPS_JOB" -t PENDING,RUNNING,CONFIGURING -o %i 2>/dev/null)" ]; then
+      die "--rerun: tasks of job $MAPS_JOB still run; rerun when they have ended (squeue -j $MAPS_JOB)"
+    fi
     scancel "$REPORT_JOB" 2>/dev/null || true
   fi
   submit_jobs "$rerun"

@@ -64,10 +64,6 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
     if (q.jobs < 1 || q.jobs > 256) throw InputError("--jobs = " + std::to_string(q.jobs) + ": must be in [1, 256]");
   }
   const std::filesystem::path dir = r["out"].as<std::string>();
-  // Written whole or not at all: a killed run (a Slurm task past its time) leaves the folder as it was.
-  atlas::OutputFolder folder = with_flag("--out", [&] {
-    return atlas::OutputFolder(dir, {"map.csv", "summary.json"});
-  });
   ProgressBars bars(r.count("quiet") > 0);
   q.progress = bars.callback();
   std::vector<std::pair<std::string, std::string>> flags = {{"map.grid", r.count("grid") ? "--grid" : "map.grid"}};
@@ -75,6 +71,10 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   with_flags(flags, [&] {
     validate_map_angles_deg(q.angles_deg, "map.angles_deg");
     validate_direction_set_spec(q.grid, "map.grid");  // before any work
+  });
+  // Written whole or not at all: a killed run (a Slurm task past its time) leaves the folder as it was.
+  atlas::OutputFolder folder = with_flag("--out", [&] {
+    return atlas::OutputFolder(dir, {"map.csv", "summary.json"});
   });
   const MapRun run = compute_map(q);
   bars.finish();

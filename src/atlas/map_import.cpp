@@ -37,6 +37,13 @@ nlohmann::json read_summary(const fs::path& dir) {
     throw InputError(p.string() + ": provenance: needs grid, mode, angles_deg and spacecraft");
   for (const auto& a : pv["angles_deg"])
     if (!a.is_number()) throw InputError(p.string() + ": provenance.angles_deg: " + a.dump() + " is not a number");
+  if (!pv.value("attitude", nlohmann::json()).is_boolean() || !pv.contains("optimal") ||
+      !(pv["optimal"].is_null() || pv["optimal"].is_object()))
+    throw InputError(p.string() + ": provenance: needs attitude (true or false) and optimal (null or an object)");
+  if (pv["optimal"].is_object() && !pv["optimal"].contains("max_nodes"))
+    throw InputError(p.string() +
+                     ": provenance.optimal.max_nodes: missing (written by an older cmgatlas; compute the "
+                     "map again)");
   if (!j.value("angles", nlohmann::json()).is_array() || j["angles"].size() != pv["angles_deg"].size())
     throw InputError(p.string() + ": angles: one entry per angle expected");
   for (const auto& a : j["angles"])
@@ -52,7 +59,7 @@ Shard read_shard(const fs::path& dir) {
   const nlohmann::json shard = s.summary.value("shard", nlohmann::json());
   std::tie(s.index, s.count) = parse_shard(shard.is_string() ? shard.get<std::string>() : shard.dump(),
                                            (dir / "summary.json").string() + ": shard");
-  s.table = read_map_table(dir.string(), dir.string(), true);
+  s.table = read_map_table(dir.string(), "map folder", true);
   return s;
 }
 

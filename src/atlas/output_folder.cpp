@@ -42,6 +42,13 @@ void remove_stale_temporaries(const std::filesystem::path& final_dir) {
   const std::filesystem::path parent = final_dir.parent_path().empty() ? "." : final_dir.parent_path();
   const std::string name = final_dir.filename().string();
   std::error_code ec;
+  // A run killed between the two renames of the fallback in commit() left the previous folder aside: put it back.
+  if (!std::filesystem::exists(final_dir, ec))
+    for (const auto& e : std::filesystem::directory_iterator(parent, ec))
+      if (e.path().filename().string().rfind(name + ".old-", 0) == 0) {
+        std::filesystem::rename(e.path(), final_dir, ec);
+        break;
+      }
   for (const auto& e : std::filesystem::directory_iterator(parent, ec)) {
     const std::string f = e.path().filename().string();
     if (f.rfind(name + ".tmp-", 0) == 0 || f.rfind(name + ".old-", 0) == 0) std::filesystem::remove_all(e.path(), ec);
@@ -92,7 +99,12 @@ void OutputFolder::commit() {
     } else if (errno == EINVAL || errno == ENOSYS || errno == ENOTSUP) {  // no exchange here (NFS): aside, then in
       const std::filesystem::path old = final_.string() + ".old-" + std::to_string(getpid());
       std::filesystem::rename(final_, old);
-      std::filesystem::rename(tmp_, final_);
+      try {
+        std::filesystem::rename(tmp_, final_);
+      } catch (...) {
+        std::filesystem::rename(old, final_);  // the previous folder back in place
+        throw;
+      }
       std::filesystem::remove_all(old);
     } else {
       throw std::runtime_error("cannot put " + tmp_.string() + " in place of " + final_.string() + ": " +

@@ -9,9 +9,9 @@ namespace cmgatlas::atlas {
 /// The folder a command writes (a report, a map, a merged map) and how it is put in place:
 /// - a lock (OUT.lock, an fcntl lock that dies with the process) so that a second run into the same --out stops at
 ///   once with a message naming the first;
-/// - a sibling temporary folder OUT.tmp-PID, where every stage writes; stale ones of earlier runs that died are
-///   removed, under the lock;
-/// - commit() swaps it with the previous report in one atomic rename (renameat2 RENAME_EXCHANGE), then removes the
+/// - a sibling temporary folder OUT.tmp-PID, where everything is written; stale ones of earlier runs that died are
+///   removed, under the lock (and a previous folder that a killed fallback left aside, OUT.old-PID, is put back);
+/// - commit() swaps it with the previous folder in one atomic rename (renameat2 RENAME_EXCHANGE), then removes the
 ///   previous one, so OUT is always either the whole old folder or the whole new one, even after SIGKILL (a killed
 ///   Slurm task never leaves half a shard); where the file system has no exchange (NFS), the old folder is renamed
 ///   aside first, so OUT is briefly absent but never partial;

@@ -229,7 +229,7 @@ bool measured_now(const std::string& metric, const StageRunner& runner) {
   const std::string label = metric.substr(7, metric.find('.', 7) - 7);
   const std::string& stage = label == "free" ? kFreeStage : label == "initial" ? kInitialStage : kApproxStage;
   for (const StageRecord& r : runner.records())
-    if (r.name == stage) return r.cache != CacheUse::kHit;
+    if (r.name == stage) return r.cache != CacheUse::kHit && r.cache != CacheUse::kImported;
   return false;
 }
 

@@ -182,6 +182,7 @@ void import_maps(ReportRequest& q, const fs::path& dir, const std::string& field
   for (const ReportMap& m : maps) names += (names.empty() ? "" : ", ") + m.name;
   for (const auto& e : fs::directory_iterator(dir, ec)) {  // a map folder the report would not read is a mistake
     const std::string f = e.path().filename().string();
+    if (f.find(".tmp-") != std::string::npos || f.find(".old-") != std::string::npos) continue;  // a killed merge's
     const bool known = std::any_of(maps.begin(), maps.end(), [&](const ReportMap& m) { return m.name == f; });
     if (!known && fs::exists(e.path() / "summary.json", ec))
       throw InputError(field + " = " + dir.string() + ": " + f + " is not a map of the report (its maps are " + names +

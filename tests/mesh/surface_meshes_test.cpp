@@ -136,17 +136,14 @@ TEST_CASE("viridis runs dark purple to yellow, and unknown names are refused") {
   CHECK_THROWS(Colormap::by_name("jet"));
 }
 
-TEST_CASE("The hull triangulation of a latlong grid comes in one order: each face from its smallest index, sorted") {
-  // latlong grids have many four-point faces on one plane (two rings, two meridians), which the hull splits either
-  // way; the order of the hull's faces follows its memory, and the vertex normals are sums over the faces in order.
-  const DirectionSet set = make_direction_set("latlong:20");
+TEST_CASE("The hull triangulation of a fine latlong grid keeps every direction, closed and outward") {
+  // The points go to the hull in general position (radii 1 + 1e-12 frac(0.618 i)), so that the grid's four-point
+  // faces split one way in every run; on a 1° grid, next to the poles, no direction may fall inside the hull.
+  const DirectionSet set = make_direction_set("latlong:1");
   const std::vector<std::array<int, 3>> faces = unit_sphere_triangulation(set.directions);
   REQUIRE(faces.size() == 2 * set.directions.size() - 4);  // a closed triangulation of the sphere (Euler)
   for (const auto& f : faces) {
-    CHECK(f[0] < f[1]);
-    CHECK(f[0] < f[2]);
     const Eigen::Vector3d a = set.directions[f[0]], b = set.directions[f[1]], c = set.directions[f[2]];
     CHECK((b - a).cross(c - a).dot(a + b + c) > 0.0);  // counter-clockwise seen from outside
   }
-  CHECK(std::is_sorted(faces.begin(), faces.end()));
 }

@@ -81,7 +81,9 @@ wait_job "$REPORT_JOB" 300
 grep -q "^ok: " "$run/logs/report.out" || fail "the report did not end ok: $(tail -n 3 "$run/logs/report.out")"
 if find "$run/shards" -name '*.tmp-*' | grep -q .; then fail "temporary shard folders left: $(find "$run/shards" -name '*.tmp-*')"; fi
 # The approximate shard was whole before the cancel and is kept; the optimal ones are computed again.
-if grep -q "map_optimal.*already" "$run/logs/map-1.out"; then fail "the rerun kept an optimal shard of the cancelled task"; fi
+rerun_log=$(ls "$run"/logs/map-1-job"$MAPS_JOB".out)
+grep -q "map_approx: shard 1/2 is there already" "$rerun_log" || fail "the rerun computed the approximate shard again"
+if grep -q "map_optimal.*already" "$rerun_log"; then fail "the rerun kept an optimal shard of the cancelled task"; fi
 
 # The same report, every file but the run's record of times.
 if ! diff -r -x timings.js "$tmp/single" "$run/report" >"$tmp/diff.txt"; then
