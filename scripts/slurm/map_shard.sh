@@ -8,8 +8,6 @@ run=${1:?usage: map_shard.sh RUN}
 source "$run/run.env"
 k=${SLURM_ARRAY_TASK_ID:?map_shard.sh runs as a task of a Slurm array (sbatch --array)}
 cpus=${SLURM_CPUS_PER_TASK:-$CPUS}
-config_args=()
-[ -n "$CONFIG" ] && config_args=(--config "$CONFIG")
 echo "task $k of $SHARDS on $(hostname) with $cpus CPUs"
 while read -r name args; do
   out=$run/shards/$name/$k
@@ -19,8 +17,8 @@ while read -r name args; do
   fi
   start=$(date +%s%N)
   # shellcheck disable=SC2086 # the plan's arguments are words without spaces
-  "$CMGATLAS" map $args "${config_args[@]}" --shard "$k/$SHARDS" --jobs "$cpus" --threads "$cpus" --quiet \
-    --json --out "$out" >"$run/logs/map-$name-$k.json" </dev/null
+  "$CMGATLAS" map $args ${CONFIG_ARGS[@]+"${CONFIG_ARGS[@]}"} --shard "$k/$SHARDS" --jobs "$cpus" \
+    --threads "$cpus" --quiet --json --out "$out" >"$run/logs/map-$name-$k.json" </dev/null
   ms=$((($(date +%s%N) - start) / 1000000))
   printf '%s: shard %s/%s in %d.%03d s\n' "$name" "$k" "$SHARDS" $((ms / 1000)) $((ms % 1000))
 done <"$run/maps.plan"

@@ -7,14 +7,11 @@ run=${1:?usage: merge_report.sh RUN}
 # shellcheck source=/dev/null
 source "$run/run.env"
 cpus=${SLURM_CPUS_PER_TASK:-$CPUS}
-config_args=()
-[ -n "$CONFIG" ] && config_args=(--config "$CONFIG")
 while read -r name _; do
   parts=()
   for ((k = 0; k < SHARDS; k++)); do parts+=("$run/shards/$name/$k"); done
   "$CMGATLAS" merge --out "$run/maps/$name" "${parts[@]}" >"$run/logs/merge-$name.txt"
   tail -n 1 "$run/logs/merge-$name.txt"
 done <"$run/maps.plan"
-# shellcheck disable=SC2086 # REPORT_ARGS is a list of words
-"$CMGATLAS" report --maps "$run/maps" --preset "$PRESET" "${config_args[@]}" --jobs "$cpus" --out "$run/report" \
-  $REPORT_ARGS
+"$CMGATLAS" report --maps "$run/maps" --preset "$PRESET" ${CONFIG_ARGS[@]+"${CONFIG_ARGS[@]}"} --jobs "$cpus" \
+  --out "$run/report" ${REPORT_ARGS[@]+"${REPORT_ARGS[@]}"}

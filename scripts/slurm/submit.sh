@@ -8,7 +8,7 @@
 #   jobs.env                the job ids of the last submission
 #
 #   scripts/slurm/submit.sh --run RUN --shards N [--cpus C] [--preset P] [--config F] [--time T]
-#                           [--partition P] [--report-args "..."] [--cmgatlas BIN]
+#                           [--partition P] [--report-arg ARG]... [--cmgatlas BIN]
 #   scripts/slurm/submit.sh --run RUN --rerun K[,K...]   a failed or timed-out task again, then the merge and report
 #
 # Task K of the array computes shard K/N of every map of the plan with C CPUs (--cpus-per-task=C, and the map's
@@ -16,7 +16,8 @@
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-run='' shards='' cpus=2 preset=paper config='' time_limit='' partition='' report_args='' rerun=''
+run='' shards='' cpus=2 preset=paper config='' time_limit='' partition='' rerun=''
+report_args=()
 cmgatlas=$(cd "$here/../.." && pwd)/build/cmgatlas
 
 usage() { sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
@@ -31,7 +32,7 @@ while [ $# -gt 0 ]; do
     --config) config=${2:?}; shift 2 ;;
     --time) time_limit=${2:?}; shift 2 ;;
     --partition) partition=${2:?}; shift 2 ;;
-    --report-args) report_args=${2?}; shift 2 ;;
+    --report-arg) report_args+=("${2?}"); shift 2 ;;
     --cmgatlas) cmgatlas=${2:?}; shift 2 ;;
     --rerun) rerun=${2:?}; shift 2 ;;
     -h | --help) usage ;;
@@ -43,15 +44,17 @@ command -v sbatch >/dev/null || die "sbatch not found: run this on a Slurm login
 mkdir -p "$run"
 run=$(cd "$run" && pwd)
 
-sbatch_common=()
-# shellcheck disable=SC2153 # CPUS, SHARDS and REPORT_JOB come from run.env and jobs.env
+# shellcheck disable=SC2153 # CPUS, SHARDS, TIME, PARTITION and REPORT_JOB come from run.env and jobs.env
 submit_jobs() {  # $1: the --array spec; submits the tasks and the merge-and-report job after them
-  local array=$1 maps_job report_job
+  local array=$1 maps_job report_job sbatch_common=()
+  [ -n "$TIME" ] && sbatch_common+=(--time="$TIME")
+  [ -n "$PARTITION" ] && sbatch_common+=(--partition="$PARTITION")
   maps_job=$(sbatch --parsable --array="$array" --cpus-per-task="$CPUS" --job-name=cmgatlas-maps \
-    --output="$run/logs/map-%a-job%A.out" "${sbatch_common[@]}" "$here/map_shard.sh" "$run")
+    --output="$run/logs/map-%a-job%A.out" ${sbatch_common[@]+"${sbatch_common[@]}"} "$here/map_shard.sh" "$run")
   maps_job=${maps_job%%;*}
   report_job=$(sbatch --parsable --dependency="afterok:$maps_job" --kill-on-invalid-dep=yes --cpus-per-task="$CPUS" \
-    --job-name=cmgatlas-report --output="$run/logs/report.out" "${sbatch_common[@]}" "$here/merge_report.sh" "$run")
+    --job-name=cmgatlas-report --output="$run/logs/report.out" ${sbatch_common[@]+"${sbatch_common[@]}"} \
+    "$here/merge_report.sh" "$run")
   report_job=${report_job%%;*}
   printf 'MAPS_JOB=%s\nREPORT_JOB=%s\n' "$maps_job" "$report_job" >"$run/jobs.env"
   echo "submitted: shard tasks $maps_job (array $array), merge and report $report_job (after them)"
@@ -64,8 +67,6 @@ if [ -n "$rerun" ]; then
   source "$run/run.env"
   [[ $rerun =~ ^[0-9]+(,[0-9]+)*$ ]] || die "--rerun = $rerun: task numbers, comma-separated"
   for k in ${rerun//,/ }; do [ "$k" -lt "$SHARDS" ] || die "--rerun: task $k is not one of 0..$((SHARDS - 1))"; done
-  [ -n "$TIME" ] && sbatch_common+=(--time="$TIME")
-  [ -n "$PARTITION" ] && sbatch_common+=(--partition="$PARTITION")
   # The earlier merge-and-report job waits on a task that failed: it can never run. The earlier tasks must be done:
   # the new report job waits only on the tasks rerun.
   if [ -f "$run/jobs.env" ]; then
@@ -95,13 +96,15 @@ if [ -n "$config" ]; then
 fi
 mkdir -p "$run/logs" "$run/shards" "$run/maps"
 # The maps, as the report itself names and computes them: the same options, so that the report takes them.
-"$cmgatlas" report --plan-maps --preset "$preset" "${config_args[@]}" >"$run/maps.plan"
+"$cmgatlas" report --plan-maps --preset "$preset" ${config_args[@]+"${config_args[@]}"} >"$run/maps.plan"
+# The settings the jobs read; the argument lists as bash arrays, each argument whole.
 {
-  printf 'CMGATLAS=%q\nPRESET=%q\nCONFIG=%q\nSHARDS=%q\nCPUS=%q\n' "$cmgatlas" "$preset" "$config" "$shards" "$cpus"
-  printf 'TIME=%q\nPARTITION=%q\nREPORT_ARGS=%q\n' "$time_limit" "$partition" "$report_args"
+  printf 'CMGATLAS=%q\nPRESET=%q\nSHARDS=%q\nCPUS=%q\nTIME=%q\nPARTITION=%q\n' "$cmgatlas" "$preset" "$shards" "$cpus" \
+    "$time_limit" "$partition"
+  CONFIG_ARGS=(${config_args[@]+"${config_args[@]}"})
+  REPORT_ARGS=(${report_args[@]+"${report_args[@]}"})
+  declare -p CONFIG_ARGS REPORT_ARGS
 } >"$run/run.env"
 # shellcheck source=/dev/null
 source "$run/run.env"
-[ -n "$TIME" ] && sbatch_common+=(--time="$TIME")
-[ -n "$PARTITION" ] && sbatch_common+=(--partition="$PARTITION")
 submit_jobs "0-$((shards - 1))"

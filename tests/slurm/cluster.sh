@@ -43,7 +43,10 @@ cluster_start() {
   chmod 755 "$cluster_dir/socket"
   local sbin=/usr/sbin
   for d in munged slurmctld slurmd; do
-    [ -x "$sbin/$d" ] || { echo "cluster: $sbin/$d is missing (scripts/setup.sh installs munge and slurm-wlm)" >&2; return 1; }
+    if [ ! -x "$sbin/$d" ]; then
+      echo "cluster: $sbin/$d is missing (scripts/setup.sh installs munge and slurm-wlm)" >&2
+      return 1
+    fi
   done
 
   # munge: a key of our own, its socket in our folder.

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The Slurm workflow of scripts/slurm on a real single-node cluster that this test starts itself (cluster.sh) and
 # stops by process id when it ends, also on failure:
-# 1. a single-machine report (`report --preset quick`) as the reference;
+# 1. a single-machine report (`report --preset quick`, a spacecraft of the user's) as the reference;
 # 2. scripts/slurm/submit.sh: an array of 2 shard tasks, then the merge-and-report job (afterok);
 # 3. task 1 is cancelled while it solves its optimal map: it leaves no shard folder, not even half of one, and the
 #    report job that waited on it goes with it;
@@ -44,11 +44,15 @@ export SOURCE_DATE_EPOCH=1800000000  # both reports carry the same date
 cluster_start "$tmp/cluster"
 echo "slurm_test: cluster up ($(sinfo -h -N -o '%N %c CPUs %T'))"
 
-"$binary" report --preset quick --out "$tmp/single" --no-cache --no-history --quiet
+# A spacecraft of the user's, from a file whose path has a space in it.
+config="$tmp/my scenario.toml"
+printf '[spacecraft]\nhw_Nms = 0.08\nJ_kgm2 = [[1.1, 0.05, 0], [0.05, 0.9, 0], [0, 0, 1.3]]\n' >"$config"
+"$binary" report --preset quick --config "$config" --out "$tmp/single" --no-cache --no-history --quiet
 
 run=$tmp/run
-bash "$repo/scripts/slurm/submit.sh" --run "$run" --shards 2 --cpus 1 --preset quick --cmgatlas "$binary" \
-  --report-args "--no-cache --no-history --quiet"
+bash "$repo/scripts/slurm/submit.sh" --run "$run" --shards 2 --cpus 1 --preset quick --config "$config" \
+  --cmgatlas "$binary" \
+  --report-arg --no-cache --report-arg --no-history --report-arg --quiet
 # shellcheck source=/dev/null
 source "$run/jobs.env"
 first_report_job=$REPORT_JOB
@@ -79,7 +83,8 @@ wait_job "$MAPS_JOB" 300
 wait_job "$REPORT_JOB" 300
 [ -f "$run/report/index.html" ] || fail "no report after the rerun"
 grep -q "^ok: " "$run/logs/report.out" || fail "the report did not end ok: $(tail -n 3 "$run/logs/report.out")"
-if find "$run/shards" -name '*.tmp-*' | grep -q .; then fail "temporary shard folders left: $(find "$run/shards" -name '*.tmp-*')"; fi
+left=$(find "$run/shards" -name '*.tmp-*')
+[ -z "$left" ] || fail "temporary shard folders left: $left"
 # The approximate shard was whole before the cancel and is kept; the optimal ones are computed again.
 rerun_log=$(ls "$run"/logs/map-1-job"$MAPS_JOB".out)
 grep -q "map_approx: shard 1/2 is there already" "$rerun_log" || fail "the rerun computed the approximate shard again"
@@ -92,4 +97,5 @@ if ! diff -r -x timings.js "$tmp/single" "$run/report" >"$tmp/diff.txt"; then
 fi
 imported=$(grep -c '"cache": "imported"' "$run/report/timings.js" || true)
 [ "$imported" -eq 3 ] || fail "expected the 3 map stages imported, timings.js has $imported"
-echo "slurm_test: ok: the report from the Slurm maps equals the single-machine report ($(find "$run/report" -type f | wc -l) files)"
+files=$(find "$run/report" -type f | wc -l)
+echo "slurm_test: ok: the report from the Slurm maps equals the single-machine report ($files files)"
