@@ -49,6 +49,12 @@ cluster_start() {
     fi
   done
 
+  # slurmd (22.05) will not start without a cgroup file system, even with proctrack/linuxproc and task/none.
+  if ! grep -q " /sys/fs/cgroup " /proc/mounts; then
+    echo "cluster: no file system mounted on /sys/fs/cgroup, which slurmd needs (in a chroot: mount --rbind /sys)" >&2
+    return 1
+  fi
+
   # munge: a key of our own, its socket in our folder.
   head -c 1024 /dev/urandom >"$cluster_dir/munge/munge.key"
   chmod 400 "$cluster_dir/munge/munge.key"
