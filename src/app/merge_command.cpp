@@ -21,13 +21,7 @@ int merge_command(const std::vector<std::string>& args, std::ostream& out) {
   if (!r.count("shards")) throw InputError("merge: name the shard folders");
   std::vector<std::filesystem::path> dirs;
   for (const std::string& d : r["shards"].as<std::vector<std::string>>()) dirs.push_back(d);
-  const atlas::ImportedMap merged = [&] {
-    try {
-      return atlas::read_map_folders(dirs);
-    } catch (const InputError& e) {
-      throw InputError("merge: " + std::string(e.what()));
-    }
-  }();
+  const atlas::ImportedMap merged = atlas::read_map_folders(dirs, "merge: ");
   const std::filesystem::path dir = r["out"].as<std::string>();
   atlas::OutputFolder folder = with_flag("--out", [&] {
     return atlas::OutputFolder(dir, {"map.csv", "summary.json"});

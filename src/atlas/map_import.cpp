@@ -181,7 +181,9 @@ std::pair<int, int> parse_shard(const std::string& text, const std::string& fiel
   return {k, n};
 }
 
-ImportedMap read_map_folders(const std::vector<fs::path>& dirs) {
+namespace {
+
+ImportedMap read_folders(const std::vector<fs::path>& dirs) {
   if (dirs.empty()) throw InputError("no map folders named");
   std::vector<Shard> shards;
   for (const fs::path& d : dirs) shards.push_back(read_shard(d));
@@ -211,9 +213,21 @@ ImportedMap read_map_folders(const std::vector<fs::path>& dirs) {
     map.statistics.back().wall_time_s = wall;
   }
   // The provenance of what was read is the provenance the folders carry: nothing was lost on the way.
-  if (provenance_hash(map_summary(run)["provenance"]) != out.provenance_hash)
+  const OptimalOptions* o = run.optimal ? &run.optimal->options : nullptr;
+  if (provenance_hash(map_provenance(run.spacecraft, map.directions.spec, map.mode, map.angles_deg, run.with_attitude,
+                                     o)) != out.provenance_hash)
     throw InputError(dirs[0].string() + ": the map read back does not give its own provenance again");
   return out;
+}
+
+}  // namespace
+
+ImportedMap read_map_folders(const std::vector<fs::path>& dirs, const std::string& context) {
+  try {
+    return read_folders(dirs);
+  } catch (const InputError& e) {
+    throw InputError(context + e.what());
+  }
 }
 
 }  // namespace cmgatlas::atlas

@@ -26,7 +26,8 @@ struct ImportedMap {
 
 /// Reads one whole map (a folder of shard 0/1) or every shard of one and joins them: the same provenance and shard
 /// count in each, every shard once, every cell exactly once and on its shard's part of the grid (whole continuation
-/// chains). The wall times of an angle are the shards' added. Throws InputError naming the folder or file and line.
-ImportedMap read_map_folders(const std::vector<std::filesystem::path>& dirs);
+/// chains). The wall times of an angle are the shards' added. Throws InputError naming the folder or file and line,
+/// after `context` (e.g. "merge: ").
+ImportedMap read_map_folders(const std::vector<std::filesystem::path>& dirs, const std::string& context = "");
 
 }  // namespace cmgatlas::atlas

@@ -191,13 +191,7 @@ void import_maps(ReportRequest& q, const fs::path& dir, const std::string& field
   for (const ReportMap& m : maps) {
     const fs::path folder = dir / m.name;
     if (!fs::exists(folder, ec)) continue;
-    ImportedMap imported = [&] {
-      try {
-        return read_map_folders({folder});
-      } catch (const InputError& e) {
-        throw InputError(field + " = " + dir.string() + ": " + e.what());
-      }
-    }();
+    ImportedMap imported = read_map_folders({folder}, field + " = " + dir.string() + ": ");
     const nlohmann::json expected = map_provenance(m.request);
     if (imported.provenance_hash != provenance_hash(expected))
       throw InputError(field + " = " + dir.string() + ": " + m.name +
