@@ -19,6 +19,8 @@ packages=(
   clang-14 libclang-rt-14-dev libfuzzer-14-dev llvm-14
   # The report-writer tests: pdflatex with booktabs compiles the LaTeX tables; Python's csv module reads the CSV back.
   texlive-latex-base texlive-latex-recommended python3
+  # The mesh tests read the VTK and PLY files back with VTK itself (tests/mesh/vtk_arrays.py).
+  python3-vtk9
   # The Slurm integration test (tests/slurm): a single-node cluster of its own; procps has its pgrep.
   slurm-wlm munge procps
   # scripts/check_format.sh: the C++ files a commit changed against .clang-format.

@@ -30,7 +30,7 @@ commands:
   simulate [--reference modified|approximate]
                                 closed-loop attitude control (Section 5, Fig. 10)
   merge --out DIR SHARD_DIR...  join `map --shard K/N` outputs into one map
-  mesh envelope|singular|timemap|all [--map DIR] [--format glb,obj,stl,ply]
+  mesh envelope|singular|timemap|all [--map DIR] [--format glb,obj,stl,ply,vtp]
                                 meshes with checks, exported through assimp
   render envelope|singular|timemap [--view iso] [--size 1600x1200] [--dpi 300] [--out FILE.png]
                                 offscreen figures (OSMesa, Dear ImGui)

@@ -51,7 +51,7 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
       "map", "folder of a `cmgatlas map` run (default for timemap: compute the config's map)",
       cxxopts::value<std::string>())("resolution", "level L: icosphere L for the envelope, 2^L cells per singular part",
                                      cxxopts::value<int>()->default_value("5"))(
-      "format", "formats: glb,obj,stl,ply", cxxopts::value<std::string>()->default_value("glb,obj,stl,ply"))(
+      "format", "formats: glb,obj,stl,ply,vtp", cxxopts::value<std::string>()->default_value("glb,obj,stl,ply,vtp"))(
       "colormap", "colour map for time maps: viridis | gray", cxxopts::value<std::string>()->default_value("viridis"))(
       "out", "output folder", cxxopts::value<std::string>()->default_value("out/mesh"))(
       "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())(

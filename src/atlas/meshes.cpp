@@ -115,7 +115,7 @@ void validate(const MeshSetRequest& q) {
   const auto known = mesh_formats();
   for (const std::string& f : q.formats)
     if (std::find(known.begin(), known.end(), f) == known.end())
-      throw InputError("formats: \"" + f + "\" is not one of glb, obj, stl, ply");
+      throw InputError("formats: \"" + f + "\" is not one of glb, obj, stl, ply, vtp");
   Colormap::by_name(q.colormap);
   for (const TimemapSlice& sl : q.timemaps)
     if (sl.approx.directions.size() < 4)

@@ -16,7 +16,7 @@ namespace cmgatlas::atlas {
 struct MeshSetRequest {
   double hw_Nms = 0.05;
   int level = 5;  ///< icosphere level of the envelope; 2^level cells per singular part
-  std::vector<std::string> formats = {"glb", "obj", "stl", "ply"};
+  std::vector<std::string> formats = {"glb", "obj", "stl", "ply", "vtp"};
   std::string colormap = "viridis";
   bool envelope = true, singular = true;
   std::vector<TimemapSlice> timemaps;  ///< one set of meshes per slice (approx, optimal, ratio)

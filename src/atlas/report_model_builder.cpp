@@ -80,13 +80,14 @@ ReportSection envelope_section(const fs::path& dir, ReportModel& model, bool mes
                        "axes in hw",
                        "figures/envelope.png",
                        {},
-                       {"meshes/envelope.glb", "meshes/envelope.ply", "meshes/envelope.obj", "meshes/envelope.stl"}});
+                       {"meshes/envelope.glb", "meshes/envelope.vtp", "meshes/envelope.ply", "meshes/envelope.obj",
+                        "meshes/envelope.stl"}});
   s.figures.push_back({"fig-singular",
                        "Singular surfaces: external (the envelope) blue, internal orange",
                        "axes in hw",
                        "figures/singular.png",
                        {},
-                       {"meshes/singular.glb", "meshes/singular.ply", "meshes/singular.obj"}});
+                       {"meshes/singular.glb", "meshes/singular.vtp", "meshes/singular.ply", "meshes/singular.obj"}});
   // Interactive views: model-viewer bundled into the folder, each GLB inlined as a data URI (works from file://).
   const fs::path mv = model_viewer_script();
   if (mv.empty()) {
@@ -115,7 +116,7 @@ void add_angle_figures(ReportSection& s, const ReportPreset& p, const std::strin
                         Kind{"optimal", "Optimal (free/free) minimum time", "same colour range", true},
                         Kind{"ratio", "Optimal / approximate", "", false}}) {
     const std::string mesh = tm + k.kind + "_" + as + "deg";
-    std::vector<std::string> meshes = {mesh + ".glb"};
+    std::vector<std::string> meshes = {mesh + ".glb", mesh + ".vtp"};
     if (k.ply) meshes.push_back(mesh + ".ply");
     s.figures.push_back({std::string("fig-") + k.kind + "-" + as,
                          std::string(k.title) + ", phi_f = " + as + " deg",

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 namespace cmgatlas {
 
@@ -45,6 +46,38 @@ double singular_sheet_height(const SingularPart& sheet, double x, double y, doub
 
 Vector4d singular_sheet_gimbals(double theta1, double theta2) {
   return Vector4d(theta1, theta2, std::numbers::pi - theta1, std::numbers::pi - theta2);  // Eq. 25
+}
+
+namespace {
+
+// Angles a, b of two unit vectors (cos a, sin a) + (cos b, sin b) = q, |q| <= 2: a = φ + δ, b = φ - δ.
+std::pair<double, double> two_link(double q1, double q2) {
+  const double phi = std::atan2(q2, q1), delta = std::acos(std::clamp(0.5 * std::hypot(q1, q2), 0.0, 1.0));
+  return {phi + delta, phi - delta};
+}
+
+}  // namespace
+
+Vector4d singular_part_gimbals(const SingularPart& p, const Eigen::Vector3d& h, double hw) {
+  const double pi = std::numbers::pi;
+  const Eigen::Vector3d q = h / hw;
+  if (p.kind == SingularPart::Kind::kSheet) {
+    // h = hw [-2 c2, 2 c1, 2 s1 + 2 s2] (Eq. 14); the sheet's signs fix sin θ1 = z_sign |sin θ1| and
+    // sin θ2 = z_sign xy_sign |sin θ2|.
+    const double v = std::acos(std::clamp(0.5 * q[1], -1.0, 1.0)), u = std::acos(std::clamp(-0.5 * q[0], -1.0, 1.0));
+    return singular_sheet_gimbals(p.z_sign * v, p.z_sign * p.xy_sign * u);
+  }
+  const int offset = static_cast<int>(std::lround(p.centre_Nms.dot(p.normal) / (2.0 * hw)));  // -1, 0 or 1
+  // The aligned pair: 0 and π (offset ±1) or both 0 (offset 0), so that its two cosines differ by 2·offset.
+  const double first = offset < 0 ? pi : 0.0, second = offset > 0 ? pi : 0.0;
+  if (p.normal.y() > 0.5) {
+    // Eq. 15: h_y = hw (c1 - c3); (h_x, h_z) = hw [(-c2, s2) + (c4, s4)].
+    const auto [a, b] = two_link(q[0], q[2]);
+    return Vector4d(first, pi - a, second, b);
+  }
+  // Eq. 16: h_x = hw (c4 - c2); (h_y, h_z) = hw [(c1, s1) + (-c3, s3)].
+  const auto [a, b] = two_link(q[1], q[2]);
+  return Vector4d(a, second, pi - b, first);
 }
 
 }  // namespace cmgatlas

@@ -10,7 +10,7 @@ namespace cmgatlas {
 /// One written file and what reading it back found.
 struct ExportedFile {
   std::string path;
-  std::string format;                                     ///< "glb", "obj", "stl" or "ply"
+  std::string format;                                     ///< "glb", "obj", "stl", "ply" or "vtp"
   int vertices = 0, faces = 0, parts = 0;                 ///< written
   int read_vertices = 0, read_faces = 0, read_parts = 0;  ///< re-imported through assimp
   bool round_trip_ok = false;
@@ -34,8 +34,21 @@ std::vector<ExportedFile> export_meshes(const std::vector<MeshData>& parts, cons
 /// f.round_trip_ok, and f.message with the first difference.
 void reread_exported(const std::vector<MeshData>& parts, ExportedFile& f);
 
+/// The per-vertex array `name` of a mesh (its main scalar or one of its arrays), or nullptr when it has none.
+const std::vector<double>* point_array(const MeshData& mesh, const std::string& name);
+
+/// The per-vertex arrays that every part has (the main scalar first): what PLY and VTP files carry.
+std::vector<std::string> point_array_names(const std::vector<MeshData>& parts);
+
+/// Writes VTK XML PolyData (ASCII): points (double), the point arrays of point_array_names(), normals, RGBA colours,
+/// and a cell array "part" with each triangle's part index (part names in a comment).
+void write_vtp(const std::vector<MeshData>& parts, const std::string& path);
+
+/// Reads a file of write_vtp back (counts, every point coordinate exactly) into f.read_*, f.round_trip_ok, f.message.
+void reread_vtp(const std::vector<MeshData>& parts, ExportedFile& f);
+
 /// Writes a binary little-endian PLY of all parts: part (uchar), x y z nx ny nz (float), red green blue alpha (uchar)
-/// and the scalar (float, when every part has one) per vertex; faces as uchar-counted int lists. Part names in
+/// and every array of point_array_names() (float) per vertex; faces as uchar-counted int lists. Part names in
 /// comments.
 void write_ply(const std::vector<MeshData>& parts, const std::string& path);
 

@@ -2,7 +2,10 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <set>
 #include <stdexcept>
@@ -12,6 +15,7 @@
 #include <assimp/scene.h>
 #include <assimp/Exporter.hpp>
 #include <assimp/Importer.hpp>
+#include <nlohmann/json.hpp>
 
 #include "mesh/mesh_export.h"
 
@@ -21,15 +25,20 @@ namespace {
 std::unique_ptr<aiScene> make_scene(const std::vector<MeshData>& parts, bool with_scalar_uv) {
   auto scene = std::make_unique<aiScene>();
   scene->mRootNode = new aiNode("cmgatlas");
-  scene->mNumMaterials = 1;
-  scene->mMaterials = new aiMaterial*[1];
-  auto* mat = new aiMaterial();
-  const aiString mat_name("vertex_colors");
-  mat->AddProperty(&mat_name, AI_MATKEY_NAME);
-  const aiColor4D white(1.0f, 1.0f, 1.0f, 1.0f);
-  mat->AddProperty(&white, 1, AI_MATKEY_COLOR_DIFFUSE);
-  mat->AddProperty(&white, 1, AI_MATKEY_BASE_COLOR);
-  scene->mMaterials[0] = mat;
+  // One material per part, named after it: white, so that the vertex colours show, and the part's opacity.
+  scene->mNumMaterials = static_cast<unsigned>(parts.size());
+  scene->mMaterials = new aiMaterial*[parts.size()];
+  for (size_t p = 0; p < parts.size(); ++p) {
+    auto* mat = new aiMaterial();
+    const aiString mat_name(parts[p].name);
+    mat->AddProperty(&mat_name, AI_MATKEY_NAME);
+    const aiColor4D white(1.0f, 1.0f, 1.0f, 1.0f);
+    mat->AddProperty(&white, 1, AI_MATKEY_COLOR_DIFFUSE);
+    mat->AddProperty(&white, 1, AI_MATKEY_BASE_COLOR);
+    const float opacity = parts[p].opacity;
+    mat->AddProperty(&opacity, 1, AI_MATKEY_OPACITY);
+    scene->mMaterials[p] = mat;
+  }
   scene->mNumMeshes = static_cast<unsigned>(parts.size());
   scene->mMeshes = new aiMesh*[parts.size()];
   scene->mRootNode->mNumChildren = static_cast<unsigned>(parts.size());
@@ -38,7 +47,7 @@ std::unique_ptr<aiScene> make_scene(const std::vector<MeshData>& parts, bool wit
     const MeshData& m = parts[p];
     auto* mesh = new aiMesh();
     mesh->mName = aiString(m.name);
-    mesh->mMaterialIndex = 0;
+    mesh->mMaterialIndex = static_cast<unsigned>(p);
     mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
     const unsigned nv = static_cast<unsigned>(m.positions.size());
     mesh->mNumVertices = nv;
@@ -129,6 +138,66 @@ int distinct_vertices(const aiScene& s) {
   return static_cast<int>(seen.size());
 }
 
+// glTF's materials as viewers need them, set in the GLB's JSON chunk after assimp wrote it: per part a white base
+// colour with the part's opacity (alphaMode BLEND below 1, so that the envelope shows what it encloses), no metal,
+// and double-sided for open sheets and disks. assimp 5.2 also declares KHR_materials_volume and FB_ngon_encoding,
+// which nothing here uses (the meshes are triangles, the materials have no volume) and which other loaders warn
+// about: both go.
+void finish_glb(const std::vector<MeshData>& parts, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const std::string glb((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto u32 = [&](size_t at) {
+    std::uint32_t v = 0;
+    if (at + 4 > glb.size()) throw std::runtime_error(path + ": truncated GLB");
+    std::memcpy(&v, glb.data() + at, 4);
+    return v;
+  };
+  if (glb.size() < 20 || u32(0) != 0x46546C67u || u32(16) != 0x4E4F534Au)
+    throw std::runtime_error(path + ": assimp wrote no GLB with a JSON chunk");
+  const std::uint32_t json_len = u32(12);
+  nlohmann::json j = nlohmann::json::parse(glb.substr(20, json_len));
+  const std::string rest = glb.substr(20 + json_len);  // the BIN chunk, header included
+  for (const char* list : {"extensionsUsed", "extensionsRequired"}) {
+    if (!j.contains(list)) continue;
+    nlohmann::json kept = nlohmann::json::array();
+    for (const auto& e : j[list])
+      if (e != "KHR_materials_volume" && e != "FB_ngon_encoding") kept.push_back(e);
+    if (kept.empty())
+      j.erase(list);
+    else
+      j[list] = kept;
+  }
+  if (j.contains("materials") && j["materials"].size() != parts.size())
+    throw std::runtime_error(path + ": " + std::to_string(j["materials"].size()) + " materials for " +
+                             std::to_string(parts.size()) + " parts");
+  for (size_t p = 0; p < parts.size() && j.contains("materials"); ++p) {
+    nlohmann::json& m = j["materials"][p];
+    m.erase("extensions");
+    m["pbrMetallicRoughness"] = {{"baseColorFactor", {1.0, 1.0, 1.0, std::round(1000.0 * parts[p].opacity) / 1000.0}},
+                                 {"metallicFactor", 0.0},
+                                 {"roughnessFactor", 0.7}};
+    if (parts[p].opacity < 1.0f)
+      m["alphaMode"] = "BLEND";
+    else
+      m.erase("alphaMode");
+    if (!parts[p].is_closed_surface) m["doubleSided"] = true;
+  }
+  std::string text = j.dump();
+  text.append((4 - text.size() % 4) % 4, ' ');  // chunks are 4-byte aligned; JSON pads with spaces
+  std::string out(12, '\0');
+  auto put32 = [&](std::string& s, size_t at, std::uint32_t v) { std::memcpy(s.data() + at, &v, 4); };
+  put32(out, 0, 0x46546C67u);
+  put32(out, 4, 2u);
+  out += std::string(8, '\0');
+  put32(out, 12, static_cast<std::uint32_t>(text.size()));
+  put32(out, 16, 0x4E4F534Au);
+  out += text + rest;
+  put32(out, 8, static_cast<std::uint32_t>(out.size()));
+  std::ofstream o(path, std::ios::binary | std::ios::trunc);
+  o.write(out.data(), static_cast<std::streamsize>(out.size()));
+  if (!o) throw std::runtime_error("cannot write " + path);
+}
+
 }  // namespace
 
 void reread_exported(const std::vector<MeshData>& parts, ExportedFile& f) {
@@ -164,7 +233,7 @@ void reread_exported(const std::vector<MeshData>& parts, ExportedFile& f) {
                         " faces, " + std::to_string(f.read_parts) + " parts";
 }
 
-std::vector<std::string> mesh_formats() { return {"glb", "obj", "stl", "ply"}; }
+std::vector<std::string> mesh_formats() { return {"glb", "obj", "stl", "ply", "vtp"}; }
 
 std::vector<ExportedFile> export_meshes(const std::vector<MeshData>& parts, const std::string& base,
                                         const std::vector<std::string>& formats) {
@@ -180,6 +249,11 @@ std::vector<ExportedFile> export_meshes(const std::vector<MeshData>& parts, cons
     f.parts = static_cast<int>(parts.size());
     if (fmt == "ply") {
       write_ply(parts, f.path);
+    } else if (fmt == "vtp") {
+      write_vtp(parts, f.path);
+      reread_vtp(parts, f);
+      out.push_back(f);
+      continue;
     } else {
       const char* id = fmt == "glb" ? "glb2" : fmt == "obj" ? "obj" : fmt == "stl" ? "stlb" : nullptr;
       if (!id) throw std::invalid_argument("export_meshes: unknown format " + fmt);
@@ -187,6 +261,7 @@ std::vector<ExportedFile> export_meshes(const std::vector<MeshData>& parts, cons
       Assimp::Exporter exporter;
       if (exporter.Export(scene.get(), id, f.path) != AI_SUCCESS)
         throw std::runtime_error("assimp could not write " + f.path + ": " + exporter.GetErrorString());
+      if (fmt == "glb") finish_glb(parts, f.path);
     }
     reread_exported(parts, f);
     out.push_back(f);

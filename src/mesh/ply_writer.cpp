@@ -18,12 +18,11 @@ void put(std::ofstream& out, T v) {
 
 void write_ply(const std::vector<MeshData>& parts, const std::string& path) {
   size_t nv = 0, nf = 0;
-  bool with_scalar = !parts.empty();
   for (const MeshData& m : parts) {
     nv += m.positions.size();
     nf += m.faces.size();
-    with_scalar = with_scalar && m.scalar.size() == m.positions.size();
   }
+  const std::vector<std::string> arrays = point_array_names(parts);
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error("cannot write " + path);
   out << "ply\nformat binary_little_endian 1.0\ncomment written by cmgatlas\n";
@@ -36,10 +35,12 @@ void write_ply(const std::vector<MeshData>& parts, const std::string& path) {
       << "property float x\nproperty float y\nproperty float z\n"
       << "property float nx\nproperty float ny\nproperty float nz\n"
       << "property uchar red\nproperty uchar green\nproperty uchar blue\nproperty uchar alpha\n";
-  if (with_scalar) out << "property float " << (parts[0].scalar_name.empty() ? "scalar" : parts[0].scalar_name) << "\n";
+  for (const std::string& a : arrays) out << "property float " << a << "\n";
   out << "element face " << nf << "\nproperty list uchar int vertex_indices\nend_header\n";
   for (size_t p = 0; p < parts.size(); ++p) {
     const MeshData& m = parts[p];
+    std::vector<const std::vector<double>*> values;
+    for (const std::string& a : arrays) values.push_back(point_array(m, a));
     for (size_t i = 0; i < m.positions.size(); ++i) {
       put(out, static_cast<std::uint8_t>(p));
       for (int k = 0; k < 3; ++k) put(out, static_cast<float>(m.positions[i][k]));
@@ -47,7 +48,7 @@ void write_ply(const std::vector<MeshData>& parts, const std::string& path) {
       const std::array<std::uint8_t, 4> c =
           i < m.colors.size() ? m.colors[i] : std::array<std::uint8_t, 4>{255, 255, 255, 255};
       for (int k = 0; k < 4; ++k) put(out, c[k]);
-      if (with_scalar) put(out, static_cast<float>(m.scalar[i]));
+      for (const std::vector<double>* v : values) put(out, static_cast<float>((*v)[i]));
     }
   }
   int offset = 0;

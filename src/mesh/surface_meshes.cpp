@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cmg/envelope.h"
+#include "cmg/roof_array.h"
 #include "cmg/singular_surfaces.h"
 
 namespace cmgatlas {
@@ -14,6 +15,8 @@ namespace {
 constexpr std::array<std::uint8_t, 4> kEnvelopeColor = {200, 200, 205, 255};
 constexpr std::array<std::uint8_t, 4> kExternalColor = {70, 130, 180, 255};
 constexpr std::array<std::uint8_t, 4> kInternalColor = {220, 110, 50, 255};
+// The external parts are the envelope: translucent over the internal ones in viewers that blend (glTF).
+constexpr float kExternalOpacity = 0.3f;
 
 // A (n+1) × (n+1) vertex grid in (i, j), two triangles per cell, oriented so that (di × dj) points along
 // +normal_sign.
@@ -87,6 +90,19 @@ MeshData disk_mesh(const SingularPart& p, int n) {
   return m;
 }
 
+// Per vertex: the gimbal angles of a singular state with that momentum [deg, in (-180, 180]] and det(AAᵀ) there
+// (Eq. 12), which is zero up to rounding: a reader can check the surface and colour it by any gimbal.
+void add_singular_state_arrays(const SingularPart& p, double hw, MeshData& m) {
+  std::array<PointArray, 5> a = {
+      {{"theta1_deg", {}}, {"theta2_deg", {}}, {"theta3_deg", {}}, {"theta4_deg", {}}, {"det_AAT", {}}}};
+  for (const Eigen::Vector3d& h : m.positions) {
+    const Vector4d th = singular_part_gimbals(p, h, hw);
+    for (int k = 0; k < 4; ++k) a[k].values.push_back(wrap_angle(th[k]) * 180.0 / std::numbers::pi);
+    a[4].values.push_back(singularity_measure(th));
+  }
+  m.arrays.assign(a.begin(), a.end());
+}
+
 }  // namespace
 
 MeshData envelope_mesh(double hw, int resolution) {
@@ -108,6 +124,8 @@ std::vector<MeshData> singular_meshes(double hw, int resolution) {
   for (const SingularPart& p : singular_parts(hw)) {
     MeshData m = p.kind == SingularPart::Kind::kSheet ? sheet_mesh(p, hw, resolution) : disk_mesh(p, resolution);
     compute_vertex_normals(m);
+    add_singular_state_arrays(p, hw, m);
+    if (p.is_external) m.opacity = kExternalOpacity;
     out.push_back(std::move(m));
   }
   return out;

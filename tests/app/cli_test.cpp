@@ -1,6 +1,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -159,6 +160,102 @@ TEST_CASE("A time map from cmgatlas map becomes a mesh whose vertex radii equal 
   }
 }
 
+namespace {
+
+// What VTK (python3-vtk9, tests/mesh/vtk_arrays.py) reads from mesh files: per file, points and arrays by name.
+nlohmann::json read_with_vtk(const std::vector<std::string>& files, const std::string& out) {
+  const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  std::string cmd = python + " " + std::string(CMGATLAS_SOURCE_DIR) + "/tests/mesh/vtk_arrays.py";
+  for (const std::string& f : files) cmd += " '" + f + "'";
+  const int status = std::system((cmd + " > '" + out + "' 2> '" + out + ".err'").c_str());
+  INFO(cmgatlas::test::read_text(out + ".err"));
+  REQUIRE_MESSAGE(status == 0, "VTK could not read the meshes (scripts/setup.sh installs python3-vtk9)");
+  return nlohmann::json::parse(cmgatlas::test::read_text(out));
+}
+
+}  // namespace
+
+TEST_CASE("VTK reads a time map's T and ratio, and the singular states' gimbal angles and det(AAᵀ), as arrays") {
+  const std::string base = std::string(CMGATLAS_TEST_TMP) + "/vtk_arrays";
+  std::filesystem::remove_all(base);
+  const std::string cfg =
+      write_config("vtk_arrays.toml", "[spacecraft]\nhw_Nms = 0.08\nJ_kgm2 = [[1.4,0.1,0],[0.1,1.1,0],[0,0,0.9]]\n");
+  REQUIRE(run("map --config " + cfg + " --angles-deg 45 --grid latlong:60 --optimal --quiet --no-attitude --out " +
+              base + "/map")
+              .status == 0);
+  REQUIRE(run("mesh all --config " + cfg + " --map " + base + "/map --resolution 3 --format vtp,ply --out " + base +
+              "/mesh --quiet")
+              .status == 0);
+  // The map's own T, optimal T and ratio per direction, in row order.
+  std::istringstream csv(cmgatlas::test::read_text(base + "/map/map.csv"));
+  std::string line;
+  std::getline(csv, line);
+  std::vector<std::string> head;
+  for (std::istringstream hs(line); std::getline(hs, line, ',');) head.push_back(line);
+  auto col = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(head.begin(), head.end(), name) - head.begin());
+  };
+  std::vector<double> T, T_opt;
+  for (std::string row; std::getline(csv, row);) {
+    std::vector<std::string> f;
+    for (std::istringstream ls(row); std::getline(ls, line, ',');) f.push_back(line);
+    T.push_back(std::stod(f.at(col("T_s"))));
+    if (f.at(col("optimal_T_s")) != "") T_opt.push_back(std::stod(f.at(col("optimal_T_s"))));
+  }
+  REQUIRE(T.size() == 14);
+  REQUIRE(T_opt.size() >= 4);
+  const std::string approx = base + "/mesh/timemap_approx_45deg.vtp",
+                    optimal = base + "/mesh/timemap_optimal_45deg.vtp", ratio = base + "/mesh/timemap_ratio_45deg.vtp",
+                    singular = base + "/mesh/singular.vtp";
+  const nlohmann::json v = read_with_vtk({approx, optimal, ratio, singular}, base + "/vtk.json");
+
+  // The approximate map: one point per direction at radius T, and T_s holding exactly the map's T.
+  const auto& a = v[approx];
+  REQUIRE(a["point_arrays"].contains("T_s"));
+  REQUIRE(a["point_arrays"]["T_s"].size() == T.size());
+  for (size_t i = 0; i < T.size(); ++i) {
+    const auto& p = a["xyz"][i];
+    CHECK(std::hypot(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()) == doctest::Approx(T[i]));
+    CHECK(a["point_arrays"]["T_s"][i].get<double>() == T[i]);
+  }
+  // The optimal map's T_s are the map's optimal T; the ratio map's values their ratio to the approximate T.
+  const auto& o = v[optimal]["point_arrays"];
+  REQUIRE(o.contains("T_s"));
+  std::vector<double> got;
+  for (const auto& x : o["T_s"]) got.push_back(x.get<double>());
+  std::vector<double> want = T_opt;
+  std::sort(got.begin(), got.end());
+  std::sort(want.begin(), want.end());
+  CHECK(got == want);
+  REQUIRE(v[ratio]["point_arrays"].contains("ratio"));
+  for (const auto& r : v[ratio]["point_arrays"]["ratio"]) {
+    CHECK(r.get<double>() > 0.5);
+    CHECK(r.get<double>() < 1.5);
+  }
+
+  // Singular surfaces: every vertex's gimbal angles give back its momentum (Eq. 7) and a zero det(AAᵀ).
+  const auto& s = v[singular];
+  for (const char* k : {"theta1_deg", "theta2_deg", "theta3_deg", "theta4_deg", "det_AAT"})
+    REQUIRE_MESSAGE(s["point_arrays"].contains(k), k);
+  REQUIRE(s["cell_arrays"].contains("part"));
+  const double hw = 0.08, deg = M_PI / 180.0;
+  double worst_h = 0.0, worst_det = 0.0;
+  for (size_t i = 0; i < s["xyz"].size(); ++i) {
+    double th[4];
+    for (int k = 0; k < 4; ++k)
+      th[k] = s["point_arrays"]["theta" + std::to_string(k + 1) + "_deg"][i].get<double>() * deg;
+    const double h[3] = {hw * (-std::cos(th[1]) + std::cos(th[3])), hw * (std::cos(th[0]) - std::cos(th[2])),
+                         hw * (std::sin(th[0]) + std::sin(th[1]) + std::sin(th[2]) + std::sin(th[3]))};
+    for (int k = 0; k < 3; ++k) worst_h = std::max(worst_h, std::abs(h[k] - s["xyz"][i][k].get<double>()));
+    worst_det = std::max(worst_det, std::abs(s["point_arrays"]["det_AAT"][i].get<double>()));
+  }
+  CHECK(worst_h < 1e-9);
+  CHECK(worst_det < 1e-9);
+  // VTK 9.1's PLY reader keeps colours and normals only; the PLY still carries the arrays for readers that take them.
+  const auto ply = cmgatlas::test::read_binary_ply(base + "/mesh/singular.ply");
+  CHECK(ply.vertices.at(0).count("det_AAT") == 1);
+}
+
 TEST_CASE("mesh rejects bad input with status 2") {
   CHECK(run("mesh envelope --resolution 9 --out " + std::string(CMGATLAS_TEST_TMP) + "/bad_mesh").status == 2);
   CHECK(run("mesh envelope --format glb,vrml").err.find("--format") != std::string::npos);
@@ -272,6 +369,22 @@ TEST_CASE("report --preset quick: valid self-contained HTML whose Table 3 equals
   const std::string validator = std::string(CMGATLAS_SOURCE_DIR) + "/tools/js/node_modules/.bin/html-validate";
   REQUIRE(std::filesystem::exists(validator));
   CHECK(std::system((validator + " " + dir + "/index.html > " + dir + "/validate.txt 2>&1").c_str()) == 0);
+  // The Khronos glTF-Validator finds no error in any of the report's GLB files.
+  std::string glbs;
+  int n_glb = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir + "/meshes"))
+    if (e.path().extension() == ".glb") glbs += " '" + e.path().string() + "'", ++n_glb;
+  CHECK(n_glb >= 8);
+  const std::string gltf_report = dir + "/gltf_validation.jsonl";
+  CHECK(std::system(("node " + std::string(CMGATLAS_SOURCE_DIR) + "/tools/js/validate_gltf.cjs" + glbs + " > " +
+                     gltf_report + " 2>&1")
+                        .c_str()) == 0);
+  {
+    std::istringstream lines(cmgatlas::test::read_text(gltf_report));
+    int validated = 0;
+    for (std::string l; std::getline(lines, l); ++validated) CHECK(nlohmann::json::parse(l)["errors"] == 0);
+    CHECK(validated == n_glb);
+  }
   // Every image and linked file exists.
   for (size_t pos = 0; (pos = html.find("src=\"", pos)) != std::string::npos; pos += 5) {
     const std::string f = html.substr(pos + 5, html.find('"', pos + 5) - pos - 5);

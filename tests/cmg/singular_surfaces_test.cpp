@@ -43,3 +43,28 @@ TEST_CASE("Sheet points are momenta of singular gimbal states, and external shee
     REQUIRE(on_sheet);
   }
 }
+
+TEST_CASE("singular_part_gimbals: a singular state with the momentum of any point of any part") {
+  const double hw = 0.07;
+  int checked = 0;
+  for (const SingularPart& p : singular_parts(hw)) {
+    CAPTURE(p.name);
+    for (double a = -0.95; a <= 0.96; a += 0.19) {
+      for (double b = -0.95; b <= 0.96; b += 0.19) {
+        Eigen::Vector3d h;
+        if (p.kind == SingularPart::Kind::kSheet) {
+          h = Eigen::Vector3d(2 * hw * a, 2 * hw * b, 0.0);
+          h[2] = singular_sheet_height(p, h[0], h[1], hw);
+        } else {  // a point of the disk: radius fraction |a|, angle from b
+          const Eigen::Vector3d e1 = p.normal.unitOrthogonal(), e2 = p.normal.cross(e1);
+          h = p.centre_Nms + p.radius_Nms * std::abs(a) * (std::cos(3.1 * b) * e1 + std::sin(3.1 * b) * e2);
+        }
+        const Vector4d th = singular_part_gimbals(p, h, hw);
+        REQUIRE((cmg_momentum(th, hw) - h).norm() < 1e-12);
+        REQUIRE(std::abs(singularity_measure(th)) < 1e-12);
+        ++checked;
+      }
+    }
+  }
+  CHECK(checked == 10 * 11 * 11);
+}

@@ -1,4 +1,5 @@
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -39,7 +40,7 @@ TEST_CASE("Every format round-trips its vertex, face and part counts through ass
   const std::string dir = tmp_dir("roundtrip");
   const std::vector<MeshData> parts = sample_parts();
   const auto files = export_meshes(parts, dir + "/parts", mesh_formats());
-  REQUIRE(files.size() == 4);
+  REQUIRE(files.size() == 5);
   for (const ExportedFile& f : files) {
     CAPTURE(f.path);
     CAPTURE(f.message);
@@ -141,4 +142,31 @@ TEST_CASE("The Khronos glTF-Validator reports 0 errors for every .glb") {
     ++n;
   }
   CHECK(n == 2);
+}
+
+TEST_CASE("A GLB has a named material per part, the envelope's parts blended over the internal ones, no extensions") {
+  const std::string dir = tmp_dir("gltf_materials");
+  const std::vector<MeshData> parts = sample_parts();
+  const auto files = export_meshes(parts, dir + "/parts", {"glb"});
+  const std::string glb = test::read_text(files[0].path);
+  std::uint32_t json_len = 0;
+  std::memcpy(&json_len, glb.data() + 12, 4);
+  const auto j = nlohmann::json::parse(glb.substr(20, json_len));
+  CHECK_FALSE(j.contains("extensionsUsed"));
+  CHECK_FALSE(j.contains("extensionsRequired"));
+  REQUIRE(j["materials"].size() == parts.size());
+  REQUIRE(j["meshes"].size() == parts.size());
+  int blended = 0;
+  for (size_t p = 0; p < parts.size(); ++p) {
+    const auto& mat = j["materials"][j["meshes"][p]["primitives"][0]["material"].get<size_t>()];
+    CAPTURE(parts[p].name);
+    CHECK(mat["name"] == parts[p].name);
+    const bool external_singular = parts[p].kind == "singular" && parts[p].is_external;
+    CHECK(mat.value("alphaMode", "OPAQUE") == (external_singular ? "BLEND" : "OPAQUE"));
+    const double alpha = mat["pbrMetallicRoughness"]["baseColorFactor"][3].get<double>();
+    CHECK((external_singular ? alpha < 0.5 : alpha == 1.0));
+    CHECK(mat.value("doubleSided", false) == !parts[p].is_closed_surface);
+    blended += external_singular;
+  }
+  CHECK(blended == 6);  // two 4H sheets and four 2H disks bound the envelope
 }
