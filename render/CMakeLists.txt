@@ -11,6 +11,7 @@ add_library(cmgatlas_render STATIC
   gl_functions.cpp
   overlay.cpp
   plot2d.cpp
+  print_size.cpp
   png_writer.cpp)
 add_library(cmgatlas::render ALIAS cmgatlas_render)
 target_include_directories(cmgatlas_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${OSMESA_INCLUDE_DIR})

@@ -7,6 +7,7 @@
 
 #include "render/figure.h"
 #include "render/gl_functions.h"
+#include "render/print_size.h"
 
 namespace cmgatlas::render {
 
@@ -87,7 +88,9 @@ ImFont* configure_imgui_io(const FigureSpec& spec, const std::string& font, doub
   io.DeltaTime = 1.0f / 60.0f;
   ImFontConfig cfg;
   cfg.OversampleH = 2;
-  return io.Fonts->AddFontFromFileTTF(font.c_str(), static_cast<float>(font_px), &cfg);
+  // Latin-1 (°), Greek (φ, θ, ω), super- and subscripts (⁻¹, ₀) and the modifier letters (ᵀ).
+  static const ImWchar ranges[] = {0x0020, 0x00FF, 0x0370, 0x03FF, 0x1D2C, 0x1D6A, 0x2070, 0x209F, 0};
+  return io.Fonts->AddFontFromFileTTF(font.c_str(), static_cast<float>(font_px), &cfg, ranges);
 }
 
 // Uploads the font atlas of the current ImGui context as a GL texture and returns it.
@@ -213,11 +216,14 @@ void OverlayRenderer::draw(const FigureSpec& spec, const OverlayLayout& l, const
   if (font.empty()) throw std::runtime_error("the overlay font is missing: apt-get install fonts-dejavu-core");
   IMGUI_CHECKVERSION();
   ImGuiContext* ctx = ImGui::CreateContext();
-  ImFont* f = configure_imgui_io(spec, font, l.font_px);
+  // Dear ImGui sizes a font by its line (hhea ascender to descender), a text's size is its em: the line in ems.
+  static const FontMetrics metrics = read_font_metrics(font);
+  const float fs = static_cast<float>(l.font_px * (metrics.ascender - metrics.descender));
+  ImFont* f = configure_imgui_io(spec, font, fs);
   const GLuint tex = upload_font_texture(gl_);
 
   ImGui::NewFrame();
-  const float fs = static_cast<float>(l.font_px), lw = std::max(1.0f, fs / 10.0f);
+  const float lw = std::max(1.0f, static_cast<float>(l.font_px) / 10.0f);
   const OverlayPen pen{ImGui::GetForegroundDrawList(), f, fs, lw, IM_COL32(20, 20, 20, 255)};
   if (!spec.title.empty()) draw_text_centred(pen, spec.title, 0.5f * spec.width_px, static_cast<float>(l.title_y));
   if (!spec.caption.empty())

@@ -14,6 +14,14 @@
 namespace cmgatlas::render {
 namespace {
 
+// PLplot's character height [mm] for text of page.font_pt on the page. PLplot's cairo drivers draw text at
+// h [mm] * 72/25.4 * 1.34 pixels whatever the page's dpi (measured: the cap height of DejaVu Sans, 0.729 em, is
+// 27 px for h = 10 mm at both 300 and 600 dpi, 55 px for 20 mm); the text's em is to be font_pt * dpi / 72 px.
+double plplot_char_height_mm(const PlotPage& page) {
+  constexpr double kCairoTextScale = 1.34;
+  return page.font_pt * page.dpi / 72.0 / (72.0 / 25.4 * kCairoTextScale);
+}
+
 // A white page with dark ink and a fixed, colour-blind-safe palette for curves (Okabe–Ito).
 std::unique_ptr<plstream> open_page(const std::string& path, const PlotPage& page) {
   auto pls = std::make_unique<plstream>();
@@ -27,8 +35,17 @@ std::unique_ptr<plstream> open_page(const std::string& path, const PlotPage& pag
   const int palette[][3] = {{0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167}, {230, 159, 0}, {86, 180, 233}};
   for (int i = 0; i < 6; ++i) pls->scol0(2 + i, palette[i][0], palette[i][1], palette[i][2]);
   pls->col0(1);
-  pls->schr(0.0, 0.9);
+  pls->schr(plplot_char_height_mm(page), 1.0);
   return pls;
+}
+
+// The em of the page's text in page fractions across (x) and up (y): margins follow the text, not the page.
+struct Em {
+  double x, y;
+};
+Em page_em(const PlotPage& page) {
+  const double em_in = page.font_pt / 72.0;
+  return {em_in / page.width_in, em_in / page.height_in};
 }
 
 void use_colormap(plstream& pls, const Colormap& cmap) {
@@ -50,6 +67,10 @@ void finish(std::unique_ptr<plstream>& pls, const std::string& path) {
 }
 
 }  // namespace
+
+PlotPage plot_page(const PrintSize& size) {
+  return PlotPage{size.width_mm / 25.4, size.height_mm / 25.4, size.dpi, size.font_pt};
+}
 
 std::string plot_device_for(const std::string& path) {
   const std::string ext = std::filesystem::path(path).extension().string();
@@ -109,7 +130,7 @@ void plot_lines(const std::string& path, const PlotPage& page, const std::string
     std::vector<const char*> no_symbols(series.size(), "");
     pls->legend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
                 PL_POSITION_RIGHT | PL_POSITION_TOP | PL_POSITION_INSIDE, 0.02, 0.02, 0.1, 0, 1, 1, 0, 0,
-                static_cast<PLINT>(series.size()), opt.data(), 1.0, 0.8, 2.0, 0.0, text_colors.data(), texts.data(),
+                static_cast<PLINT>(series.size()), opt.data(), 1.0, 1.0, 2.0, 0.0, text_colors.data(), texts.data(),
                 zero_i.data(), zero_i.data(), zero_f.data(), zero_f.data(), colors.data(), styles.data(), widths.data(),
                 zero_i.data(), zero_f.data(), zero_i.data(), no_symbols.data());
   }
@@ -128,8 +149,12 @@ void plot_heatmap(const std::string& path, const PlotPage& page, const std::stri
   const double xmin = lon.front(), xmax = lon.back(), ymin = lat.front(), ymax = lat.back();
   auto pls = open_page(path, page);
   use_colormap(*pls, cmap);
+  const Em em = page_em(page);
+  // Room for the latitude label and ticks (left), the colorbar with its ticks (right), the title (top) and the
+  // longitude label and ticks (bottom), in ems of the page's text.
+  const double vx0 = 5.5 * em.x, vx1 = 1.0 - 8.5 * em.x, vy0 = 4.0 * em.y, vy1 = 1.0 - 3.0 * em.y;
   pls->adv(0);
-  pls->vpor(0.1, 0.8, 0.15, 0.88);
+  pls->vpor(vx0, vx1, vy0, vy1);
   pls->wind(xmin, xmax, ymin, ymax);
   for (int i = 0; i < nx; ++i) {
     for (int j = 0; j < ny; ++j) {
@@ -150,7 +175,7 @@ void plot_heatmap(const std::string& path, const PlotPage& page, const std::stri
   std::vector<std::vector<PLFLT>> bar(2, std::vector<PLFLT>(n));
   for (int k = 0; k < n; ++k) bar[0][k] = bar[1][k] = range.lo + (range.hi - range.lo) * k / (n - 1);
   const PLFLT* bar_rows[2] = {bar[0].data(), bar[1].data()};
-  pls->vpor(0.86, 0.89, 0.15, 0.88);
+  pls->vpor(vx1 + 1.5 * em.x, vx1 + 2.5 * em.x, vy0, vy1 - 1.5 * em.y);
   pls->wind(0.0, 1.0, range.lo, range.hi);
   pls->image(bar_rows, 2, n, 0.0, 1.0, range.lo, range.hi, range.lo, range.hi, 0.0, 1.0, range.lo, range.hi);
   pls->box("bc", 0.0, 0, "bcmstv", 0.0, 0);

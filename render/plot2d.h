@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "mesh/colormap.h"
+#include "render/print_size.h"
 
 namespace cmgatlas::render {
 
@@ -17,9 +18,13 @@ struct PlotSeries {
 
 /// Page of a 2-D figure: size in inches at a dpi; the format comes from the file name (.svg, .pdf or .png).
 struct PlotPage {
-  double width_in = 6.4, height_in = 4.0;
-  double dpi = 150.0;
+  double width_in = 85.0 / 25.4, height_in = 64.0 / 25.4;
+  double dpi = 300.0;
+  double font_pt = 8.0;  ///< every text's em [pt] at the page's size
 };
+
+/// The page of a figure printed at `size`.
+PlotPage plot_page(const PrintSize& size);
 
 /// The format of a plot file from its extension: "svg", "pdfcairo" or "pngcairo" (PLplot's drivers). Throws
 /// InputError for another extension.

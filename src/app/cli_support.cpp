@@ -104,6 +104,28 @@ void Progress::finish() {
   if (tty_) std::fprintf(stderr, "\n");
 }
 
+void add_print_options(cxxopts::Options& options, const std::string& defaults) {
+  options.add_options("print size (" + defaults + ")")(
+      "column", "single (85 x 64 mm, one journal column) | double (170 x 110 mm)", cxxopts::value<std::string>())(
+      "width-mm", "printed width [mm]", cxxopts::value<double>())("height-mm", "printed height [mm]",
+                                                                  cxxopts::value<double>())(
+      "font-pt", "text size [pt] at the printed width", cxxopts::value<double>())("dpi", "raster resolution [px/inch]",
+                                                                                  cxxopts::value<double>());
+}
+
+render::PrintSize print_size_from(const cxxopts::ParseResult& r, render::PrintSize size) {
+  if (r.count("column")) {
+    const render::PrintSize column = render::print_preset(r["column"].as<std::string>(), "--column");
+    size.width_mm = column.width_mm, size.height_mm = column.height_mm;
+  }
+  if (r.count("width-mm")) size.width_mm = r["width-mm"].as<double>();
+  if (r.count("height-mm")) size.height_mm = r["height-mm"].as<double>();
+  if (r.count("font-pt")) size.font_pt = r["font-pt"].as<double>();
+  if (r.count("dpi")) size.dpi = r["dpi"].as<double>();
+  render::validate(size);
+  return size;
+}
+
 int failure_status(const std::string& message, int status) {
   std::fprintf(stderr, "cmgatlas: %s\n", message.c_str());
   return status;

@@ -19,6 +19,7 @@
 #include "config/scenario.h"
 #include "errors/input_error.h"
 #include "optimal/time_optimal.h"
+#include "render/print_size.h"
 
 namespace cmgatlas::app {
 
@@ -39,6 +40,11 @@ void add_optimal_options(cxxopts::Options& options);
 OptimalOptions optimal_options_from(const cxxopts::ParseResult& r);
 /// Every start's outcome of a solve, as JSON (the optimal command's starts_tried).
 nlohmann::json starts_json(const std::vector<StartOutcome>& outcomes);
+
+/// The printed-size flags of figures (render, plot, report): --column single|double, --width-mm, --height-mm,
+/// --font-pt and --dpi, each over `size` (the command's default, which `defaults` describes in the help).
+void add_print_options(cxxopts::Options& options, const std::string& defaults);
+render::PrintSize print_size_from(const cxxopts::ParseResult& r, render::PrintSize size = {});
 
 /// Writes "cmgatlas: MESSAGE" to stderr and returns `status`: a command that finished without the result it was
 /// asked for says why (README, exit statuses).

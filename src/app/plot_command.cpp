@@ -33,10 +33,10 @@ cxxopts::Options plot_options() {
                                      cxxopts::value<double>())("kind", "heatmap: approx | optimal | ratio",
                                                                cxxopts::value<std::string>()->default_value("approx"))(
       "bins", "histogram bins", cxxopts::value<int>()->default_value("20"))(
-      "size-in", "page WIDTHxHEIGHT in inches", cxxopts::value<std::string>()->default_value("6.4x4"))(
-      "dpi", "resolution of PNG output", cxxopts::value<double>()->default_value("150"))(
+      "size-in", "page WIDTHxHEIGHT in inches instead of the printed size", cxxopts::value<std::string>())(
       "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())(
       "out", "output file; its extension picks the format", cxxopts::value<std::string>())("h,help", "this help");
+  add_print_options(options, "default: one column, 85 x 64 mm, 8 pt, 300 dpi");
   options.parse_positional({"what"});
   return options;
 }
@@ -51,8 +51,8 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
   const std::string what = r["what"].as<std::string>();
   if (what != "fig9" && what != "fig10" && what != "heatmap" && what != "histogram")
     throw InputError("cmgatlas plot " + what + ": unknown; expected fig9, fig10, heatmap or histogram");
-  render::PlotPage page;
-  {
+  render::PlotPage page = render::plot_page(print_size_from(r));
+  if (r.count("size-in")) {
     const std::string s = r["size-in"].as<std::string>();
     try {
       page.width_in = std::stod(s.substr(0, s.find('x')));
@@ -63,8 +63,6 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
     if (!(page.width_in >= 1 && page.width_in <= 40 && page.height_in >= 1 && page.height_in <= 40))
       throw InputError("--size-in = " + s + ": each side must be in [1, 40] inches");
   }
-  page.dpi = r["dpi"].as<double>();
-  if (!(page.dpi >= 30 && page.dpi <= 1200)) throw InputError("--dpi: must be in [30, 1200]");
   const std::string path = r.count("out") ? r["out"].as<std::string>() : "out/plot/" + what + ".svg";
   with_flag("--out", [&] { render::plot_device_for(path); });  // validates the extension before any work
   const auto parent = std::filesystem::path(path).parent_path();

@@ -41,16 +41,16 @@ cxxopts::Options render_options() {
                                                                cxxopts::value<std::string>()->default_value("approx"))(
       "view", "iso, +x, -x, +y, -y, +z, -z or AZ,EL", cxxopts::value<std::string>()->default_value("iso"))(
       "perspective", "perspective projection (default: orthographic)")(
-      "size", "WIDTHxHEIGHT in pixels", cxxopts::value<std::string>()->default_value("1600x1200"))(
-      "dpi", "print resolution written to the PNG", cxxopts::value<double>()->default_value("300"))(
-      "resolution", "mesh level (envelope icosphere level; 2^L cells per singular part)",
-      cxxopts::value<int>()->default_value("5"))("colormap", "viridis | gray",
-                                                 cxxopts::value<std::string>()->default_value("viridis"))(
+      "size", "WIDTHxHEIGHT in pixels instead of the printed size (text stays --font-pt at --dpi)",
+      cxxopts::value<std::string>())("resolution", "mesh level (envelope icosphere level; 2^L cells per singular part)",
+                                     cxxopts::value<int>()->default_value("5"))(
+      "colormap", "viridis | gray", cxxopts::value<std::string>()->default_value("viridis"))(
       "title", "figure title (default: one that says what it shows)", cxxopts::value<std::string>())(
       "caption", "caption under the figure", cxxopts::value<std::string>()->default_value(""))(
       "out", "PNG file", cxxopts::value<std::string>())("config", "scenario TOML (default: built-in Table 2)",
                                                         cxxopts::value<std::string>())(
       "json", "print what was written as JSON")("h,help", "this help");
+  add_print_options(options, "default: one column, 85 x 64 mm, 8 pt, 300 dpi");
   options.parse_positional({"what"});
   return options;
 }
@@ -65,10 +65,8 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   const std::string what = r["what"].as<std::string>();
   if (what != "envelope" && what != "singular" && what != "timemap")
     throw InputError("cmgatlas render " + what + ": unknown; expected envelope, singular or timemap");
-  atlas::FigureStyle style;
-  std::tie(style.width_px, style.height_px) = parse_size(r["size"].as<std::string>());
-  style.dpi = r["dpi"].as<double>();
-  if (!(style.dpi >= 10 && style.dpi <= 2400)) throw InputError("--dpi: must be in [10, 2400]");
+  atlas::FigureStyle style = atlas::figure_style(print_size_from(r));
+  if (r.count("size")) std::tie(style.width_px, style.height_px) = parse_size(r["size"].as<std::string>());
   style.view = r["view"].as<std::string>();
   style.perspective = r.count("perspective") > 0;
   with_flag("--view", [&] { render::make_camera(style.view, Eigen::Vector3d::Zero(), 1.0, 10, 10); });  // validates
@@ -104,6 +102,7 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
                             {"width_px", style.width_px},
                             {"height_px", style.height_px},
                             {"dpi", style.dpi},
+                            {"font_pt", style.font_pt},
                             {"view", style.view},
                             {"triangles", d.triangles},
                             {"wall_time_s", wall},
@@ -112,8 +111,8 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
     out << j.dump(2) << "\n";
   else
     out << "wrote " << path << " (" << style.width_px << "x" << style.height_px << " px, " << style.dpi << " dpi, "
-        << d.triangles << " triangles) in " << std::setprecision(3) << wall << " s with " << renderer.gl_renderer()
-        << "\n";
+        << style.font_pt << " pt, " << d.triangles << " triangles) in " << std::setprecision(3) << wall << " s with "
+        << renderer.gl_renderer() << "\n";
   return 0;
 }
 

@@ -55,6 +55,7 @@ cxxopts::Options report_options() {
                                      "print the report's maps, one line each: the folder name --maps takes, then the "
                                      "`cmgatlas map` arguments that compute it (add the same --config); then exit")(
       "quiet", "no progress; one summary line")("h,help", "this help");
+  add_print_options(options, "of every figure; default: the preset's, one column, 8 pt");
   return options;
 }
 
@@ -95,6 +96,7 @@ atlas::ReportRequest report_request(const cxxopts::ParseResult& r) {
   if (r.count("history") && r.count("no-history")) throw InputError("--history and --no-history: give one of them");
   atlas::ReportRequest q;
   q.preset = with_flag("--preset", [&] { return atlas::report_preset(r["preset"].as<std::string>()); });
+  q.preset.print = print_size_from(r, q.preset.print);
   q.jobs = r["jobs"].as<int>();
   if (q.jobs < 1 || q.jobs > 256) throw InputError("--jobs = " + std::to_string(q.jobs) + ": must be in [1, 256]");
   const std::optional<std::string> config =

@@ -81,14 +81,12 @@ void validate_timemap_kind(const std::string& kind, const std::string& field) {
 }
 
 SurfaceFigure envelope_figure(double hw_Nms, int level) {
-  return momentum_figure({envelope_mesh(hw_Nms, level)}, false, "Momentum envelope of the roof array (Table 1)",
-                         hw_Nms);
+  return momentum_figure({envelope_mesh(hw_Nms, level)}, false, "Momentum envelope (Table 1)", hw_Nms);
 }
 
 SurfaceFigure singular_figure(double hw_Nms, int level) {
   // The external singular parts are the envelope itself: drawn semi-transparent, they show the internal ones.
-  return momentum_figure(singular_meshes(hw_Nms, 1 << level), true,
-                         "Singular surfaces (Fig. 2): external (the envelope) blue, internal orange", hw_Nms);
+  return momentum_figure(singular_meshes(hw_Nms, 1 << level), true, "Singular surfaces (Fig. 2)", hw_Nms);
 }
 
 SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, const Colormap& cmap) {
@@ -103,18 +101,23 @@ SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, co
   f.alphas = {1.0f};
   f.spec.colorbar = render::ColorbarSpec{cmap, range, ratio ? "T_opt / T_approx" : "T [s]"};
   f.spec.axis_labels = {"x", "y", "z"};
-  f.spec.title = std::string(kind == "approx"    ? "Approximate"
-                             : kind == "optimal" ? "Optimal"
-                                                 : "Optimal / approximate") +
-                 (ratio ? " time" : " minimum time") + " over rotation axes, phi_f = " + shortest(sl.angle_deg) +
-                 " deg";
+  f.spec.title = std::string(kind == "approx"    ? "Approximate minimum time"
+                             : kind == "optimal" ? "Optimal minimum time"
+                                                 : "Optimal / approximate time") +
+                 ", φf = " + shortest(sl.angle_deg) + "°";
   return f;
+}
+
+FigureStyle figure_style(const render::PrintSize& size) {
+  FigureStyle s;
+  s.width_px = size.width_px(), s.height_px = size.height_px(), s.dpi = size.dpi, s.font_pt = size.font_pt;
+  return s;
 }
 
 DrawnFigure draw_surface_figure(render::FigureRenderer& renderer, SurfaceFigure f, const FigureStyle& style,
                                 const std::string& path) {
   render::FigureSpec spec = f.spec;
-  spec.width_px = style.width_px, spec.height_px = style.height_px, spec.dpi = style.dpi;
+  spec.width_px = style.width_px, spec.height_px = style.height_px, spec.dpi = style.dpi, spec.font_pt = style.font_pt;
   spec.view = style.view, spec.perspective = style.perspective;
   if (!style.title.empty()) spec.title = style.title;
   spec.caption = style.caption;

@@ -10,6 +10,7 @@
 #include "mesh/mesh_data.h"
 #include "render/figure.h"
 #include "render/plot2d.h"
+#include "render/print_size.h"
 
 namespace cmgatlas::atlas {
 
@@ -33,12 +34,16 @@ SurfaceFigure timemap_figure(const TimemapSlice& slice, const std::string& kind,
 
 /// The size, view and text of a 3-D figure; a style's empty title keeps the figure's own.
 struct FigureStyle {
-  int width_px = 1600, height_px = 1200;
+  int width_px = 1004, height_px = 756;
   double dpi = 300.0;
+  double font_pt = 8.0;  ///< every text's em at the figure's dpi
   std::string view = "iso";
   bool perspective = false;
   std::string title, caption;
 };
+
+/// The style of a figure printed at `size`: its pixels at its dpi, its text size.
+FigureStyle figure_style(const render::PrintSize& size);
 
 /// What a drawn figure was.
 struct DrawnFigure {

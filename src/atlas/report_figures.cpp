@@ -7,9 +7,8 @@ namespace {
 BatchJob surface_job(const FigureContext& c, const std::string& name, std::vector<std::string> needs,
                      std::function<SurfaceFigure()> make, const std::string& image, nlohmann::json inputs) {
   const ReportPreset& p = c.request.preset;
-  FigureStyle style;
-  style.width_px = p.figure_width_px, style.height_px = p.figure_height_px, style.dpi = p.figure_dpi;
-  inputs["style"] = {style.width_px, style.height_px, style.dpi};
+  const FigureStyle style = figure_style(p.print);
+  inputs["style"] = {style.width_px, style.height_px, style.dpi, style.font_pt};
   return {name,
           std::move(needs),
           [c, make, style, image] {
@@ -21,12 +20,16 @@ BatchJob surface_job(const FigureContext& c, const std::string& name, std::vecto
           std::move(inputs)};
 }
 
+// A 2-D figure job on the report's page; the page is part of its cache key.
 BatchJob plot_job(const FigureContext& c, const std::string& name, std::vector<std::string> needs,
-                  std::function<void(const std::string&)> plot, const std::string& image, nlohmann::json inputs) {
+                  std::function<void(const std::string&, const render::PlotPage&)> plot, const std::string& image,
+                  nlohmann::json inputs) {
+  const render::PlotPage page = page;
+  inputs["page"] = {page.width_in, page.height_in, page.dpi, page.font_pt};
   return {name,
           std::move(needs),
-          [c, plot, image] {
-            plot((c.dir / image).string());
+          [c, plot, image, page] {
+            plot((c.dir / image).string(), page);
             return std::string();
           },
           {image},
@@ -48,15 +51,13 @@ void add_angle_jobs(const FigureContext& c, double angle, std::vector<BatchJob>&
         [&runs, angle, kind, cmap] { return timemap_figure(select_slice(runs.initial_slices, angle), kind, cmap); },
         "figures/timemap_" + kind + "_initial_" + as + "deg.png", {{"angle_deg", angle}, {"kind", kind}}));
   jobs.push_back(plot_job(c, "plot: heat map " + as + " deg", {kApproxStage},
-                          [&runs, angle](const std::string& path) {
-                            plot_timemap_heatmap(select_slice(runs.approx_slices, angle), "approx", render::PlotPage{},
-                                                 path);
+                          [&runs, angle](const std::string& path, const render::PlotPage& page) {
+                            plot_timemap_heatmap(select_slice(runs.approx_slices, angle), "approx", page, path);
                           },
                           "figures/heatmap_approx_" + as + "deg.png", {{"angle_deg", angle}}));
   jobs.push_back(plot_job(c, "plot: ratio heat map " + as + " deg", {kFreeStage},
-                          [&runs, angle](const std::string& path) {
-                            plot_timemap_heatmap(select_slice(runs.free_slices, angle), "ratio", render::PlotPage{},
-                                                 path);
+                          [&runs, angle](const std::string& path, const render::PlotPage& page) {
+                            plot_timemap_heatmap(select_slice(runs.free_slices, angle), "ratio", page, path);
                           },
                           "figures/heatmap_ratio_" + as + "deg.png", {{"angle_deg", angle}}));
 }
@@ -75,14 +76,14 @@ std::vector<BatchJob> figure_jobs(const FigureContext& c) {
   for (double angle : c.request.maps_scenario.map.angles_deg) add_angle_jobs(c, angle, jobs);
   jobs.push_back(plot_job(
       c, "plot: Fig. 9", {kModifyStage},
-      [&runs](const std::string& path) {
-        plot_fig9(runs.modification->approximate, runs.modification->modified, render::PlotPage{}, path);
+      [&runs](const std::string& path, const render::PlotPage& page) {
+        plot_fig9(runs.modification->approximate, runs.modification->modified, page, path);
       },
       "figures/fig9.png", nlohmann::json::object()));
   for (const std::string& panel : fig10_panels())
     jobs.push_back(plot_job(c, "plot: Fig. 10 " + panel, {kSimulateStage},
-                            [&runs, panel](const std::string& path) {
-                              plot_fig10(runs.simulation->result.samples, panel, render::PlotPage{}, path);
+                            [&runs, panel](const std::string& path, const render::PlotPage& page) {
+                              plot_fig10(runs.simulation->result.samples, panel, page, path);
                             },
                             "figures/fig10_" + panel + ".png", {{"panel", panel}}));
   return jobs;

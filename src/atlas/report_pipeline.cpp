@@ -204,9 +204,10 @@ void import_maps(ReportRequest& q, const fs::path& dir, const std::string& field
 }
 
 ReportPreset report_preset(const std::string& name) {
-  if (name == "paper") return {"paper", "latlong:10", "latlong:20", 3, 0, 5, 1600, 1200, 200.0};
-  if (name == "quick") return {"quick", "latlong:30", "latlong:90", 1, 0, 3, 640, 480, 100.0};
-  if (name == "full") return {"full", "latlong:5", "latlong:10", 3, 0, 6, 2400, 1800, 300.0};
+  // One journal column with 8 pt text; the quick preset's rasters at 100 dpi, the full preset's at 600.
+  if (name == "paper") return {"paper", "latlong:10", "latlong:20", 3, 0, 5, {85.0, 64.0, 300.0, 8.0}};
+  if (name == "quick") return {"quick", "latlong:30", "latlong:90", 1, 0, 3, {85.0, 64.0, 100.0, 8.0}};
+  if (name == "full") return {"full", "latlong:5", "latlong:10", 3, 0, 6, {85.0, 64.0, 600.0, 8.0}};
   throw InputError("preset = " + name + ": must be paper, quick or full");
 }
 

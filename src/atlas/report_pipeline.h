@@ -15,6 +15,7 @@
 #include "atlas/stage_cache.h"
 #include "atlas/stage_runner.h"
 #include "config/scenario.h"
+#include "render/print_size.h"
 
 namespace cmgatlas::atlas {
 
@@ -25,8 +26,7 @@ struct ReportPreset {
   int starts = 3;
   int nodes = 0;  ///< N of the first optimal solves; 0: from each maneuver (initial_segments())
   int mesh_level = 5;
-  int figure_width_px = 1600, figure_height_px = 1200;
-  double figure_dpi = 200.0;
+  render::PrintSize print;  ///< every figure's printed size and text
 };
 
 /// "paper", "quick" or "full"; throws InputError naming "preset" for another.

@@ -69,12 +69,12 @@ TEST_CASE("A heat map puts each value's colour on its cell, the poles' rows incl
   std::vector<std::vector<double>> v(5, std::vector<double>(5));
   for (int j = 0; j < 5; ++j)
     for (int i = 0; i < 5; ++i) v[j][i] = j == 0 ? 0.0 : j == 4 ? 1.0 : 0.5;  // south pole 0, north pole 1
-  PlotPage page;
-  page.dpi = 100;
+  PlotPage page{6.4, 4.0, 100.0, 8.0};
   const Colormap viridis = Colormap::by_name("viridis");
   plot_heatmap(out_path("heat.png"), page, "cells", lat, lon, v, viridis, ColorRange{0.0, 1.0}, "value");
   const Image img = read_png(out_path("heat.png"));
-  // The plot box is the viewport (0.1..0.8) x (0.15..0.88) of the page; sample just inside its top and bottom edges.
+  // The plot box leaves 5.5 ems left, 8.5 right, 4 below and 3 above (an 8 pt em is 0.017 of 6.4 in, 0.028 of 4 in):
+  // about (0.10..0.85) x (0.11..0.92) of the page. The poles' rows are its top and bottom eighths; sample inside them.
   auto pixel = [&](double fx, double fy) {
     const int x = static_cast<int>(fx * img.width), y = static_cast<int>((1.0 - fy) * img.height);
     const size_t k = (static_cast<size_t>(y) * img.width + x) * 4;
