@@ -114,6 +114,7 @@ add_library(cmgatlas_atlas STATIC
   atlas/stage_runner.cpp
   atlas/support.cpp
   atlas/timemap_source.cpp
+  atlas/timemap_surface.cpp
   ${published_values_cpp})
 add_library(cmgatlas::atlas ALIAS cmgatlas_atlas)
 add_dependencies(cmgatlas_atlas cmgatlas_build_info)

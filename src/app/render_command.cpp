@@ -1,5 +1,6 @@
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <numbers>
 #include <tuple>
@@ -8,6 +9,7 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "atlas/figures.h"
+#include "atlas/maps.h"
 #include "errors/input_error.h"
 #include "mesh/mesh_cgal.h"
 #include "mesh/surface_meshes.h"
@@ -32,6 +34,16 @@ std::pair<int, int> parse_size(const std::string& size) {
   return {w, h};
 }
 
+// Whether the map in `dir` was computed for the spacecraft and mode of `request` (its summary's provenance).
+bool same_approximate_scenario(const std::filesystem::path& dir, const atlas::MapRequest& request) {
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("provenance")) return false;
+  const nlohmann::json mine = atlas::map_provenance(request);
+  return j["provenance"].value("spacecraft", nlohmann::json()) == mine["spacecraft"] &&
+         j["provenance"].value("mode", nlohmann::json()) == mine["mode"];
+}
+
 cxxopts::Options render_options() {
   cxxopts::Options options("cmgatlas render", "Offscreen figures of the envelope, the singular surfaces and time maps");
   options.add_options()("what", "envelope | singular | timemap", cxxopts::value<std::string>())(
@@ -42,8 +54,13 @@ cxxopts::Options render_options() {
       "view", "iso, +x, -x, +y, -y, +z, -z or AZ,EL", cxxopts::value<std::string>()->default_value("iso"))(
       "perspective", "perspective projection (default: orthographic)")(
       "size", "WIDTHxHEIGHT in pixels instead of the printed size (text stays --font-pt at --dpi)",
-      cxxopts::value<std::string>())("resolution", "mesh level (envelope icosphere level; 2^L cells per singular part)",
-                                     cxxopts::value<int>()->default_value("5"))(
+      cxxopts::value<std::string>())(
+      "surface",
+      "timemap: smooth (an icosphere of --resolution; optimal and ratio interpolated between the solves) | hull (the "
+      "map's own directions, flat triangles)",
+      cxxopts::value<std::string>()->default_value("smooth"))(
+      "resolution", "mesh level (envelope and time-map icosphere level; 2^L cells per singular part)",
+      cxxopts::value<int>()->default_value("5"))(
       "colormap", "viridis | gray", cxxopts::value<std::string>()->default_value("viridis"))(
       "title", "figure title (default: one that says what it shows)", cxxopts::value<std::string>())(
       "caption", "caption under the figure", cxxopts::value<std::string>()->default_value(""))(
@@ -91,7 +108,16 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
     const atlas::TimemapSlice& sl = with_flags({{"angle_deg", "--angle-deg"}}, [&]() -> const atlas::TimemapSlice& {
       return atlas::select_slice(slices, angle);
     });
-    figure = with_flag("--kind", [&] { return atlas::timemap_figure(sl, kind, cmap); });
+    const std::string surface = r["surface"].as<std::string>();
+    if (surface != "smooth" && surface != "hull")
+      throw InputError("--surface = " + surface + ": must be smooth or hull");
+    // The approximate T is computed on the fine surface only for the map's own spacecraft and mode: another
+    // scenario's map is interpolated.
+    atlas::SurfaceSampling sampling{level, atlas::map_request(s)};
+    if (r.count("map") && !same_approximate_scenario(r["map"].as<std::string>(), *sampling.approximate))
+      sampling.approximate.reset();
+    figure = with_flag(
+        "--kind", [&] { return atlas::timemap_figure(sl, kind, cmap, surface == "smooth" ? &sampling : nullptr); });
   }
   const std::string path = r.count("out") ? r["out"].as<std::string>() : "out/render/" + what + ".png";
   const auto t0 = std::chrono::steady_clock::now();

@@ -89,16 +89,47 @@ SurfaceFigure singular_figure(double hw_Nms, int level) {
   return momentum_figure(singular_meshes(hw_Nms, 1 << level), true, "Singular surfaces (Fig. 2)", hw_Nms);
 }
 
-SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, const Colormap& cmap) {
+namespace {
+
+// A small dark octahedron at each point: the directions a surface was solved at, drawn on it.
+MeshData point_markers(const std::vector<Eigen::Vector3d>& points, double size) {
+  MeshData m;
+  m.name = "solves";
+  m.kind = "markers";
+  const Eigen::Vector3d axes[6] = {Eigen::Vector3d::UnitX(),  -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                   -Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),  -Eigen::Vector3d::UnitZ()};
+  const int faces[8][3] = {{0, 2, 4}, {2, 1, 4}, {1, 3, 4}, {3, 0, 4}, {2, 0, 5}, {1, 2, 5}, {3, 1, 5}, {0, 3, 5}};
+  for (const Eigen::Vector3d& p : points) {
+    const int base = static_cast<int>(m.positions.size());
+    for (const Eigen::Vector3d& a : axes) m.positions.push_back(p + size * a), m.normals.push_back(a);
+    for (const auto& f : faces) m.faces.push_back({base + f[0], base + f[1], base + f[2]});
+  }
+  m.colors.assign(m.positions.size(), {45, 45, 45, 255});
+  return m;
+}
+
+}  // namespace
+
+SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, const Colormap& cmap,
+                             const SurfaceSampling* sampling) {
   const TimemapSeries& ser = series_of(sl, kind);
   if (ser.directions.size() < 4)
     throw InputError("kind = " + kind + ": the map has no " + kind + " values at " + shortest(sl.angle_deg) + " deg");
   const ColorRange range = timemap_range(sl, kind);
   const bool ratio = kind == "ratio";
   SurfaceFigure f;
-  f.meshes.push_back(timemap_mesh("timemap", ser.directions, ser.values, unit_sphere_triangulation(ser.directions),
-                                  cmap, range, ratio ? "ratio" : "T_s"));
-  f.alphas = {1.0f};
+  if (sampling) {
+    TimemapSurface surface = timemap_surface(sl, kind, cmap, range, *sampling);
+    double extent = 0.0;
+    for (const Eigen::Vector3d& p : surface.mesh.positions) extent = std::max(extent, p.norm());
+    f.meshes.push_back(std::move(surface.mesh));
+    if (!surface.solves.empty()) f.meshes.push_back(point_markers(surface.solves, 0.012 * extent));
+    f.spec.caption = surface.note;
+  } else {
+    f.meshes.push_back(timemap_mesh("timemap", ser.directions, ser.values, unit_sphere_triangulation(ser.directions),
+                                    cmap, range, ratio ? "ratio" : "T_s"));
+  }
+  f.alphas.assign(f.meshes.size(), 1.0f);
   f.spec.colorbar = render::ColorbarSpec{cmap, range, ratio ? "T_opt / T_approx" : "T [s]"};
   f.spec.axis_labels = {"x", "y", "z"};
   f.spec.title = std::string(kind == "approx"    ? "Approximate minimum time"
@@ -120,7 +151,7 @@ DrawnFigure draw_surface_figure(render::FigureRenderer& renderer, SurfaceFigure 
   spec.width_px = style.width_px, spec.height_px = style.height_px, spec.dpi = style.dpi, spec.font_pt = style.font_pt;
   spec.view = style.view, spec.perspective = style.perspective;
   if (!style.title.empty()) spec.title = style.title;
-  spec.caption = style.caption;
+  if (!style.caption.empty()) spec.caption = style.caption;
   spec.layers.clear();
   DrawnFigure d{0, spec.title};
   for (size_t i = 0; i < f.meshes.size(); ++i) {

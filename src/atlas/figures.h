@@ -5,6 +5,7 @@
 
 #include "atlas/modification.h"
 #include "atlas/timemap_source.h"
+#include "atlas/timemap_surface.h"
 #include "control/attitude_control.h"
 #include "mesh/colormap.h"
 #include "mesh/mesh_data.h"
@@ -28,9 +29,11 @@ struct SurfaceFigure {
 SurfaceFigure envelope_figure(double hw_Nms, int level);
 /// The singular surfaces (Fig. 2), 2^level cells per part, external ones semi-transparent, axes in hw.
 SurfaceFigure singular_figure(double hw_Nms, int level);
-/// A time map on the sphere of rotation axes: kind approx | optimal | ratio. Throws InputError naming "kind" when
-/// the slice has fewer than 4 values of that kind.
-SurfaceFigure timemap_figure(const TimemapSlice& slice, const std::string& kind, const Colormap& colormap);
+/// A time map on the sphere of rotation axes: kind approx | optimal | ratio. With `sampling` a smooth surface on its
+/// icosphere (timemap_surface) with the solves as dots and a caption saying how it was made; without, the hull of
+/// the map's own directions. Throws InputError naming "kind" when the slice has fewer than 4 values of that kind.
+SurfaceFigure timemap_figure(const TimemapSlice& slice, const std::string& kind, const Colormap& colormap,
+                             const SurfaceSampling* sampling = nullptr);
 
 /// The size, view and text of a 3-D figure; a style's empty title keeps the figure's own.
 struct FigureStyle {

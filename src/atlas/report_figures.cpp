@@ -24,7 +24,7 @@ BatchJob surface_job(const FigureContext& c, const std::string& name, std::vecto
 BatchJob plot_job(const FigureContext& c, const std::string& name, std::vector<std::string> needs,
                   std::function<void(const std::string&, const render::PlotPage&)> plot, const std::string& image,
                   nlohmann::json inputs) {
-  const render::PlotPage page = page;
+  const render::PlotPage page = render::plot_page(c.request.preset.print);
   inputs["page"] = {page.width_in, page.height_in, page.dpi, page.font_pt};
   return {name,
           std::move(needs),
@@ -40,16 +40,23 @@ void add_angle_jobs(const FigureContext& c, double angle, std::vector<BatchJob>&
   const std::string as = shortest(angle);
   const ReportRuns& runs = c.runs;
   const Colormap cmap = Colormap::by_name("viridis");
+  // Smooth surfaces on the mesh level's icosphere, the approximate T computed there for the approximate map's request.
+  const SurfaceSampling sampling = report_sampling(c.request);
+  const nlohmann::json surface = {{"level", sampling.level}};
   for (const std::string kind : {"approx", "optimal", "ratio"})
-    jobs.push_back(surface_job(
-        c, "figure: time map " + kind + " " + as + " deg", {kFreeStage},
-        [&runs, angle, kind, cmap] { return timemap_figure(select_slice(runs.free_slices, angle), kind, cmap); },
-        "figures/timemap_" + kind + "_" + as + "deg.png", {{"angle_deg", angle}, {"kind", kind}}));
+    jobs.push_back(surface_job(c, "figure: time map " + kind + " " + as + " deg", {kFreeStage},
+                               [&runs, angle, kind, cmap, sampling] {
+                                 return timemap_figure(select_slice(runs.free_slices, angle), kind, cmap, &sampling);
+                               },
+                               "figures/timemap_" + kind + "_" + as + "deg.png",
+                               {{"angle_deg", angle}, {"kind", kind}, {"surface", surface}}));
   for (const std::string kind : {"optimal", "ratio"})  // the other formulation: free path, gimbals back to theta0
-    jobs.push_back(surface_job(
-        c, "figure: time map " + kind + " (initial) " + as + " deg", {kInitialStage},
-        [&runs, angle, kind, cmap] { return timemap_figure(select_slice(runs.initial_slices, angle), kind, cmap); },
-        "figures/timemap_" + kind + "_initial_" + as + "deg.png", {{"angle_deg", angle}, {"kind", kind}}));
+    jobs.push_back(surface_job(c, "figure: time map " + kind + " (initial) " + as + " deg", {kInitialStage},
+                               [&runs, angle, kind, cmap, sampling] {
+                                 return timemap_figure(select_slice(runs.initial_slices, angle), kind, cmap, &sampling);
+                               },
+                               "figures/timemap_" + kind + "_initial_" + as + "deg.png",
+                               {{"angle_deg", angle}, {"kind", kind}, {"surface", surface}}));
   jobs.push_back(plot_job(c, "plot: heat map " + as + " deg", {kApproxStage},
                           [&runs, angle](const std::string& path, const render::PlotPage& page) {
                             plot_timemap_heatmap(select_slice(runs.approx_slices, angle), "approx", page, path);
@@ -63,6 +70,10 @@ void add_angle_jobs(const FigureContext& c, double angle, std::vector<BatchJob>&
 }
 
 }  // namespace
+
+SurfaceSampling report_sampling(const ReportRequest& q) {
+  return SurfaceSampling{q.preset.mesh_level, report_maps(q).front().request};
+}
 
 std::vector<BatchJob> figure_jobs(const FigureContext& c) {
   const double hw = c.request.maps_scenario.spacecraft.hw_Nms;

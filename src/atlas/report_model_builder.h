@@ -11,6 +11,7 @@
 #include "atlas/report_pipeline.h"
 #include "atlas/simulation.h"
 #include "atlas/stage_runner.h"
+#include "atlas/timemap_surface.h"
 #include "render/figure.h"
 
 namespace cmgatlas::atlas {
@@ -41,6 +42,10 @@ struct FigureContext {
   std::filesystem::path dir;
   std::function<render::FigureRenderer&()> renderer;
 };
+
+/// How the report draws its time maps: on the icosphere of the preset's mesh level, the approximate T computed there
+/// for the report's approximate map.
+SurfaceSampling report_sampling(const ReportRequest& request);
 
 /// The report's figures as jobs of one batch, each with the stages it needs.
 std::vector<BatchJob> figure_jobs(const FigureContext& context);

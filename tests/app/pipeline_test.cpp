@@ -142,8 +142,8 @@ TEST_CASE("The report runs a non-paper scenario in every stage, each the same as
   for (const char* f : {"envelope.ply", "singular.ply", "timemap_ratio_20deg.ply", "timemap_approx_45deg.glb"})
     CHECK_MESSAGE(read_text(base + "/mesh/" + f) == read_text(rep + "/meshes/" + f), f);
   CHECK(without_times(json_of(base + "/mesh/meshes.json"))["meshes"] == json_of(rep + "/meshes/meshes.json")["meshes"]);
-  REQUIRE(run("render timemap --config " + cfg + " --map " + base + "/free --angle-deg 20 --kind ratio --size " +
-              "640x480 --dpi 100 --out " + base + "/ratio.png")
+  REQUIRE(run("render timemap --config " + cfg + " --map " + base + "/free --angle-deg 20 --kind ratio --dpi 100 " +
+              "--resolution 3 --out " + base + "/ratio.png")
               .status == 0);
   CHECK(read_text(base + "/ratio.png") == read_text(rep + "/figures/timemap_ratio_20deg.png"));
 
@@ -156,7 +156,7 @@ TEST_CASE("The report runs a non-paper scenario in every stage, each the same as
   CHECK(mod["axis"] == nlohmann::json::array({1.0, 1.0, 0.0}));
   CHECK(html.find("the modified one by " + fixed(mod["final_attitude_error_deg"].get<double>(), 6) + " deg") !=
         std::string::npos);
-  REQUIRE(run("plot fig9 --dir " + base + "/modify --out " + base + "/fig9.png").status == 0);
+  REQUIRE(run("plot fig9 --dir " + base + "/modify --dpi 100 --out " + base + "/fig9.png").status == 0);
   CHECK(read_text(base + "/fig9.png") == read_text(rep + "/figures/fig9.png"));
 
   // Simulation: the same run as simulate on its own (which solves the modification itself).

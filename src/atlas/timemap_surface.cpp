@@ -1,0 +1,129 @@
+#include "atlas/timemap_surface.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "atlas/figures.h"
+#include "atlas/support.h"
+#include "errors/input_error.h"
+#include "maneuver/direction_set.h"
+#include "mesh/surface_meshes.h"
+
+namespace cmgatlas::atlas {
+
+SphereSpline::SphereSpline(const std::vector<Eigen::Vector3d>& dirs, const std::vector<double>& values) {
+  if (dirs.size() != values.size()) throw std::invalid_argument("SphereSpline: one value per direction");
+  std::vector<double> f;
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    const Eigen::Vector3d u = dirs[i].normalized();
+    bool seen = false;
+    for (const Eigen::Vector3d& n : nodes_) seen = seen || (n - u).norm() < 1e-9;
+    if (!seen) nodes_.push_back(u), f.push_back(values[i]);
+  }
+  const int n = static_cast<int>(nodes_.size());
+  if (n < 4) throw std::invalid_argument("SphereSpline: needs at least 4 distinct directions");
+  // [Φ P; Pᵀ 0] [w; c] = [f; 0], Φ_ij = |x_i - x_j|³, P_i = [1, x_i]: the polynomial conditions Pᵀw = 0 make the
+  // interpolant unique and the system non-singular for nodes not all on one plane.
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n + 4, n + 4);
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(n + 4);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) A(i, j) = std::pow((nodes_[i] - nodes_[j]).norm(), 3);
+    A(i, n) = A(n, i) = 1.0;
+    for (int k = 0; k < 3; ++k) A(i, n + 1 + k) = A(n + 1 + k, i) = nodes_[i][k];
+    b[i] = f[i];
+  }
+  const Eigen::VectorXd x = A.fullPivLu().solve(b);
+  if (!x.allFinite() || (A * x - b).norm() > 1e-8 * (1.0 + b.norm()))
+    throw std::invalid_argument("SphereSpline: the directions do not determine a spline (all on one plane?)");
+  weights_ = x.head(n);
+  linear_ = x.tail(4);
+}
+
+double SphereSpline::operator()(const Eigen::Vector3d& direction) const {
+  const Eigen::Vector3d u = direction.normalized();
+  double v = linear_[0] + linear_.tail<3>().dot(u);
+  for (size_t i = 0; i < nodes_.size(); ++i)
+    v += weights_[static_cast<Eigen::Index>(i)] * std::pow((u - nodes_[i]).norm(), 3);
+  return v;
+}
+
+namespace {
+
+// The approximate T at every direction of `set`: computed for the map's own request where given (a direction whose
+// estimate fails takes the interpolated value), else interpolated from the slice.
+std::vector<double> fine_approximate(const TimemapSlice& sl, const DirectionSet& set, const SurfaceSampling& s,
+                                     int* computed) {
+  std::vector<double> T(set.directions.size(), NAN);
+  *computed = 0;
+  if (s.approximate) {
+    MapRequest q = *s.approximate;
+    q.grid = set.spec;
+    q.angles_deg = {sl.angle_deg};
+    q.with_attitude = false;
+    q.optimal.reset();
+    q.shard_index = 0, q.shard_count = 1;
+    q.progress = nullptr;
+    const MapRun run = compute_map(q);
+    for (size_t d = 0; d < T.size(); ++d)
+      if (run.map.at(0, d).estimate.status == EstimateStatus::kOk) T[d] = run.map.at(0, d).estimate.T_s, ++*computed;
+  }
+  if (*computed < static_cast<int>(T.size())) {
+    const SphereSpline spline(sl.approx.directions, sl.approx.values);
+    for (size_t d = 0; d < T.size(); ++d)
+      if (!std::isfinite(T[d])) T[d] = spline(set.directions[d]);
+  }
+  return T;
+}
+
+std::string count(size_t n) {
+  std::string s = std::to_string(n);
+  for (int i = static_cast<int>(s.size()) - 3; i > 0; i -= 3) s.insert(static_cast<size_t>(i), ",");
+  return s;
+}
+
+}  // namespace
+
+std::string timemap_surface_description(const TimemapSlice& sl, const std::string& kind, int level,
+                                        bool approximate_computed) {
+  const std::string where =
+      count(10 * (size_t{1} << (2 * level)) + 2) + " directions (icosphere " + std::to_string(level) + ")";
+  const std::string approx = approximate_computed ? "the approximate T computed at each"
+                                                  : "the approximate T a cubic spline through the map's " +
+                                                        count(sl.approx.directions.size()) + " directions";
+  if (kind == "approx") return "Drawn on " + where + ", " + approx + ".";
+  return count(sl.ratio.directions.size()) + " verified solves (the dots). Between them the ratio T_opt / T_approx " +
+         "is a cubic spline on the sphere" + (kind == "ratio" ? "" : ", times " + approx + ",") + " drawn on " + where +
+         "; the surface passes through every solve.";
+}
+
+TimemapSurface timemap_surface(const TimemapSlice& sl, const std::string& kind, const Colormap& cmap,
+                               const ColorRange& range, const SurfaceSampling& s) {
+  validate_timemap_kind(kind, "kind");
+  const TimemapSeries& ser = kind == "approx" ? sl.approx : kind == "optimal" ? sl.optimal : sl.ratio;
+  if (ser.directions.size() < 4 || sl.approx.directions.size() < 4)
+    throw InputError("kind = " + kind + ": the map has no " + kind + " values at " + shortest(sl.angle_deg) + " deg");
+  const DirectionSet set = make_direction_set("icosphere:" + std::to_string(s.level), "level");
+  int computed = 0;
+  const std::vector<double> T_approx = fine_approximate(sl, set, s, &computed);
+  TimemapSurface out;
+  std::vector<double> values = T_approx;
+  if (kind != "approx") {
+    const SphereSpline ratio(sl.ratio.directions, sl.ratio.values);
+    for (size_t d = 0; d < values.size(); ++d) {
+      const double r = ratio(set.directions[d]);
+      values[d] = kind == "ratio" ? r : r * T_approx[d];
+    }
+    for (size_t i = 0; i < ser.directions.size(); ++i)
+      out.solves.push_back(ser.directions[i].normalized() * ser.values[i]);
+  }
+  const size_t n = set.directions.size();
+  out.description = timemap_surface_description(sl, kind, s.level, static_cast<size_t>(computed) == n);
+  out.note = kind != "approx"                     ? count(ser.directions.size()) + " solves (dots), ratio interpolated"
+             : static_cast<size_t>(computed) == n ? "computed at " + count(n) + " axes"
+                                                  : "partly interpolated";
+  out.mesh = timemap_mesh("timemap_" + kind, set.directions, values, set.triangles, cmap, range,
+                          kind == "ratio" ? "ratio" : "T_s");
+  return out;
+}
+
+}  // namespace cmgatlas::atlas

@@ -1,0 +1,70 @@
+#include <cmath>
+
+#include <doctest/doctest.h>
+
+#include "atlas/timemap_surface.h"
+#include "maneuver/direction_set.h"
+#include "test_support.h"
+
+using namespace cmgatlas;
+using namespace cmgatlas::atlas;
+
+namespace {
+
+double smooth_field(const Eigen::Vector3d& u) { return 3.0 + u.x() * u.x() - 0.5 * u.z() + 0.3 * u.x() * u.y(); }
+
+}  // namespace
+
+TEST_CASE("SphereSpline: exact at its nodes, exact for linear fields, close to a smooth field between the nodes") {
+  const DirectionSet nodes = make_direction_set("latlong:20");
+  std::vector<double> f, lin;
+  for (const auto& u : nodes.directions) f.push_back(smooth_field(u)), lin.push_back(1.0 + 2.0 * u.x() - u.z());
+  const SphereSpline s(nodes.directions, f), l(nodes.directions, lin);
+  for (size_t i = 0; i < nodes.directions.size(); ++i)
+    REQUIRE(s(nodes.directions[i]) == doctest::Approx(f[i]).epsilon(1e-9));
+  const DirectionSet fine = make_direction_set("icosphere:4");
+  double worst = 0.0, worst_lin = 0.0;
+  for (const auto& u : fine.directions) {
+    worst = std::max(worst, std::abs(s(u) - smooth_field(u)));
+    worst_lin = std::max(worst_lin, std::abs(l(u) - (1.0 + 2.0 * u.x() - u.z())));
+  }
+  CHECK(worst_lin < 1e-9);
+  CHECK(worst < 2e-3);  // nodes 20° apart
+  CHECK_THROWS_AS(
+      SphereSpline({Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()}, {1.0, 2.0, 3.0}),
+      std::invalid_argument);
+}
+
+TEST_CASE("A smooth optimal surface: the approximate T computed on the icosphere times the interpolated ratio") {
+  // A slice of a non-paper spacecraft whose "solves" are the approximate T times a known smooth ratio.
+  MapRequest q;
+  q.spacecraft.hw_Nms = 0.08;
+  q.spacecraft.J_kgm2 << 1.4, 0.1, 0.0, 0.1, 1.1, 0.0, 0.0, 0.0, 0.9;
+  q.grid = "latlong:30";
+  q.angles_deg = {40.0};
+  q.with_attitude = false;
+  const std::vector<TimemapSlice> slices = timemap_slices(compute_map(q));
+  TimemapSlice sl = slices.at(0);
+  auto ratio_of = [](const Eigen::Vector3d& u) { return 0.9 + 0.05 * u.z(); };  // linear: the spline is exact
+  for (size_t i = 0; i < sl.approx.directions.size(); ++i) {
+    const double r = ratio_of(sl.approx.directions[i]);
+    sl.ratio.directions.push_back(sl.approx.directions[i]), sl.ratio.values.push_back(r);
+    sl.optimal.directions.push_back(sl.approx.directions[i]), sl.optimal.values.push_back(r * sl.approx.values[i]);
+  }
+  const SurfaceSampling sampling{3, q};
+  const TimemapSurface opt = timemap_surface(sl, "optimal", Colormap::by_name("viridis"), {3.0, 9.0}, sampling);
+  const TimemapSurface app = timemap_surface(sl, "approx", Colormap::by_name("viridis"), {3.0, 9.0}, sampling);
+  REQUIRE(opt.mesh.positions.size() == 642);  // icosphere 3
+  CHECK(opt.solves.size() == sl.optimal.directions.size());
+  double worst = 0.0;
+  for (size_t d = 0; d < opt.mesh.positions.size(); ++d) {
+    const Eigen::Vector3d u = app.mesh.positions[d].normalized();
+    worst = std::max(worst, std::abs(opt.mesh.scalar[d] - ratio_of(u) * app.mesh.scalar[d]));
+  }
+  CHECK(worst < 1e-9);
+  CHECK(app.description.find("computed at each") != std::string::npos);
+  CHECK(opt.description.find(std::to_string(sl.ratio.directions.size()) + " verified solves") == 0);
+  // Without the request the approximate T is interpolated, and says so.
+  const TimemapSurface interp = timemap_surface(sl, "approx", Colormap::by_name("viridis"), {3.0, 9.0}, {3, {}});
+  CHECK(interp.description.find("cubic spline through the map's") != std::string::npos);
+}
