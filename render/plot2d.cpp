@@ -23,8 +23,9 @@ double plplot_char_height_mm(const PlotPage& page) {
 }
 
 // A white page with dark ink and a fixed, colour-blind-safe palette for curves (Okabe–Ito).
-std::unique_ptr<plstream> open_page(const std::string& path, const PlotPage& page) {
+std::unique_ptr<plstream> open_page(const std::string& path, const PlotPage& page, int cols = 1, int rows = 1) {
   auto pls = std::make_unique<plstream>();
+  if (cols > 1 || rows > 1) pls->ssub(cols, rows);
   pls->sdev(plot_device_for(path).c_str());
   pls->sfnam(path.c_str());
   pls->spage(page.dpi, page.dpi, static_cast<PLINT>(std::lround(page.width_in * page.dpi)),
@@ -137,50 +138,77 @@ void plot_lines(const std::string& path, const PlotPage& page, const std::string
   finish(pls, path);
 }
 
-void plot_heatmap(const std::string& path, const PlotPage& page, const std::string& title,
-                  const std::vector<double>& lat, const std::vector<double>& lon,
-                  const std::vector<std::vector<double>>& values, const Colormap& cmap, const ColorRange& range,
-                  const std::string& value_label) {
+namespace {
+
+// One heat map in the current subpage, its margins in ems of the page's text (em: the em in subpage fractions).
+void draw_heatmap(plstream& pls, const HeatmapPanel& p, const Em& em) {
+  const std::vector<double>&lat = p.latitude_deg, &lon = p.longitude_deg;
   const int ny = static_cast<int>(lat.size()), nx = static_cast<int>(lon.size());
   if (nx < 2 || ny < 2) throw std::runtime_error("plot_heatmap: need at least a 2 x 2 grid");
   // One filled cell per grid value, centred on it and clipped to the grid's extent: the poles' rows reach only to
   // ±90°, and a closed longitude grid repeats 0° at 360°.
   const double dx = (lon.back() - lon.front()) / (nx - 1), dy = (lat.back() - lat.front()) / (ny - 1);
   const double xmin = lon.front(), xmax = lon.back(), ymin = lat.front(), ymax = lat.back();
-  auto pls = open_page(path, page);
-  use_colormap(*pls, cmap);
-  const Em em = page_em(page);
+  const ColorRange& range = p.range;
+  use_colormap(pls, p.colormap);
   // Room for the latitude label and ticks (left), the colorbar with its ticks (right), the title (top) and the
   // longitude label and ticks (bottom), in ems of the page's text.
   const double vx0 = 5.5 * em.x, vx1 = 1.0 - 8.5 * em.x, vy0 = 4.0 * em.y, vy1 = 1.0 - 3.0 * em.y;
-  pls->adv(0);
-  pls->vpor(vx0, vx1, vy0, vy1);
-  pls->wind(xmin, xmax, ymin, ymax);
+  pls.vpor(vx0, vx1, vy0, vy1);
+  pls.wind(xmin, xmax, ymin, ymax);
   for (int i = 0; i < nx; ++i) {
     for (int j = 0; j < ny; ++j) {
-      const double v = values[j][i];
+      const double v = p.values[j][i];
       if (!std::isfinite(v)) continue;
       const double x0 = std::max(xmin, lon[i] - 0.5 * dx), x1 = std::min(xmax, lon[i] + 0.5 * dx);
       const double y0 = std::max(ymin, lat[j] - 0.5 * dy), y1 = std::min(ymax, lat[j] + 0.5 * dy);
       PLFLT px[4] = {x0, x1, x1, x0}, py[4] = {y0, y0, y1, y1};
-      pls->col1(std::clamp(range.normalise(v), 0.0, 1.0));
-      pls->fill(4, px, py);
+      pls.col1(std::clamp(range.normalise(v), 0.0, 1.0));
+      pls.fill(4, px, py);
     }
   }
-  pls->col0(1);
-  pls->box("bcnst", 60.0, 2, "bcnstv", 30.0, 3);
-  pls->lab("longitude [deg]", "latitude [deg]", title.c_str());
+  pls.col0(1);
+  // Longitude ticks every 60° where their labels fit (about 3 ems each), else every 90°, 120° or 180°.
+  double lon_step = 60.0;
+  for (double step : {60.0, 90.0, 120.0, 180.0}) {
+    lon_step = step;
+    if (((vx1 - vx0) / em.x) / 3.0 >= 360.0 / step + 1.0) break;
+  }
+  pls.box("bcnst", lon_step, 2, "bcnstv", 30.0, 3);
+  pls.lab("longitude [deg]", "latitude [deg]", p.title.c_str());
   // Colorbar: a gradient image with its own axis.
   const int n = 128;
   std::vector<std::vector<PLFLT>> bar(2, std::vector<PLFLT>(n));
   for (int k = 0; k < n; ++k) bar[0][k] = bar[1][k] = range.lo + (range.hi - range.lo) * k / (n - 1);
   const PLFLT* bar_rows[2] = {bar[0].data(), bar[1].data()};
-  pls->vpor(vx1 + 1.5 * em.x, vx1 + 2.5 * em.x, vy0, vy1 - 1.5 * em.y);
-  pls->wind(0.0, 1.0, range.lo, range.hi);
-  pls->image(bar_rows, 2, n, 0.0, 1.0, range.lo, range.hi, range.lo, range.hi, 0.0, 1.0, range.lo, range.hi);
-  pls->box("bc", 0.0, 0, "bcmstv", 0.0, 0);
-  pls->mtex("t", 1.0, 0.5, 0.5, value_label.c_str());
+  pls.vpor(vx1 + 1.5 * em.x, vx1 + 2.5 * em.x, vy0, vy1 - 1.5 * em.y);
+  pls.wind(0.0, 1.0, range.lo, range.hi);
+  pls.image(bar_rows, 2, n, 0.0, 1.0, range.lo, range.hi, range.lo, range.hi, 0.0, 1.0, range.lo, range.hi);
+  pls.box("bc", 0.0, 0, "bcmstv", 0.0, 0);
+  pls.mtex("t", 1.0, 0.5, 0.5, p.value_label.c_str());
+}
+
+}  // namespace
+
+void plot_heatmaps(const std::string& path, const PlotPage& page, const std::vector<HeatmapPanel>& panels, int cols) {
+  if (panels.empty() || cols < 1) throw std::runtime_error("plot_heatmaps: no panels");
+  const int n = static_cast<int>(panels.size()), c = std::min(cols, n), r = (n + c - 1) / c;
+  PlotPage whole = page;
+  whole.width_in *= c, whole.height_in *= r;
+  auto pls = open_page(path, whole, c, r);
+  const Em em = page_em(page);  // a subpage is one panel's page
+  for (int k = 0; k < n; ++k) {
+    pls->adv(k + 1);
+    draw_heatmap(*pls, panels[static_cast<size_t>(k)], em);
+  }
   finish(pls, path);
+}
+
+void plot_heatmap(const std::string& path, const PlotPage& page, const std::string& title,
+                  const std::vector<double>& lat, const std::vector<double>& lon,
+                  const std::vector<std::vector<double>>& values, const Colormap& cmap, const ColorRange& range,
+                  const std::string& value_label) {
+  plot_heatmaps(path, page, {HeatmapPanel{title, lat, lon, values, cmap, range, value_label}}, 1);
 }
 
 namespace {

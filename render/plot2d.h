@@ -45,6 +45,19 @@ void plot_heatmap(const std::string& path, const PlotPage& page, const std::stri
                   const std::vector<std::vector<double>>& values, const Colormap& colormap, const ColorRange& range,
                   const std::string& value_label);
 
+/// One panel of plot_heatmaps: a plot_heatmap's data.
+struct HeatmapPanel {
+  std::string title;
+  std::vector<double> latitude_deg, longitude_deg;
+  std::vector<std::vector<double>> values;
+  Colormap colormap = Colormap::by_name("viridis");
+  ColorRange range;
+  std::string value_label;
+};
+
+/// Heat maps side by side, `cols` to a row, each on a `page` of its own size (the file is cols × rows pages).
+void plot_heatmaps(const std::string& path, const PlotPage& page, const std::vector<HeatmapPanel>& panels, int cols);
+
 /// Counts of `values` in `bins` equal bins over [lo, hi]; values outside go to the first or last bin. When hi <= lo
 /// (a single value) the range is widened around lo by 0.1% of it.
 std::vector<double> histogram_counts(const std::vector<double>& values, double lo, double hi, int bins);

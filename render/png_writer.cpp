@@ -1,5 +1,6 @@
 #include "render/png_writer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -8,6 +9,24 @@
 #include <png.h>
 
 namespace cmgatlas::render {
+
+Image compose(const std::vector<Image>& panels, int cols) {
+  if (panels.empty() || cols < 1) throw std::invalid_argument("compose: no panels");
+  int cw = 0, ch = 0;
+  for (const Image& p : panels) cw = std::max(cw, p.width), ch = std::max(ch, p.height);
+  const int n = static_cast<int>(panels.size()), c = std::min(cols, n), r = (n + c - 1) / c;
+  Image out;
+  out.width = c * cw, out.height = r * ch;
+  out.rgba.assign(static_cast<size_t>(out.width) * out.height * 4, 255);
+  for (int k = 0; k < n; ++k) {
+    const Image& p = panels[static_cast<size_t>(k)];
+    const int x0 = (k % c) * cw + (cw - p.width) / 2, y0 = (k / c) * ch + (ch - p.height) / 2;
+    for (int y = 0; y < p.height; ++y)
+      std::copy_n(p.rgba.data() + static_cast<size_t>(y) * p.width * 4, static_cast<size_t>(p.width) * 4,
+                  out.rgba.data() + (static_cast<size_t>(y0 + y) * out.width + x0) * 4);
+  }
+  return out;
+}
 
 void write_png(const std::string& path, const Image& img, double dpi) {
   std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "wb"), &std::fclose);

@@ -12,6 +12,10 @@ struct Image {
   std::vector<std::uint8_t> rgba;
 };
 
+/// Panels in a grid, `cols` to a row, left to right and top to bottom, each cell as large as the largest panel
+/// (smaller panels centred in theirs) on a white background: one image. Throws std::invalid_argument when empty.
+Image compose(const std::vector<Image>& panels, int cols);
+
 /// Writes a PNG with a pHYs chunk for `dpi` (pixels per metre = dpi / 0.0254). Throws std::runtime_error.
 void write_png(const std::string& path, const Image& image, double dpi);
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cmgatlas::reports {
@@ -10,8 +11,12 @@ struct ReportFigure {
   std::string id, title, caption, image;
   std::vector<std::string> data_files;  ///< CSV behind it
   std::vector<std::string> mesh_files;  ///< .glb, .ply, ... for 3-D figures
+  /// The single figures a composite is made of, and related ones: (label, image), linked from the caption.
+  std::vector<std::pair<std::string, std::string>> links = {};
   /// When set: an interactive view of this GLB (model-viewer, bundled locally).
   std::string interactive_glb_base64 = {};
+  /// When set instead: one interactive view with a choice of GLBs, (label, base64), the first shown.
+  std::vector<std::pair<std::string, std::string>> interactive_choices = {};
 };
 
 /// A table: header and rows of text cells, already formatted; `note` says how the numbers were sampled.

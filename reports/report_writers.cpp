@@ -194,12 +194,28 @@ std::string table_html(const ReportTable& t) {
 }
 
 std::string figure_html(const ReportFigure& f, const ReportModel& m) {
-  std::string h =
-      "<figure id=\"" + esc(f.id) + "\">\n<img src=\"" + esc(f.image) + "\" alt=\"" + esc(f.title) + "\">\n";
+  std::string h = "<figure id=\"" + esc(f.id) + "\">\n";
+  if (!f.image.empty()) h += "<img src=\"" + esc(f.image) + "\" alt=\"" + esc(f.title) + "\">\n";
   if (!f.interactive_glb_base64.empty() && !m.model_viewer_script.empty())
     h += "<model-viewer class=\"mv\" src=\"data:model/gltf-binary;base64," + f.interactive_glb_base64 + "\" alt=\"" +
          esc(f.title) + " (interactive)\" loading=\"eager\" camera-controls></model-viewer>\n";
+  if (!f.interactive_choices.empty() && !m.model_viewer_script.empty()) {
+    // A choice of models for one view; the page's script swaps the view's src.
+    const std::string mv = "mv-" + f.id;
+    h += "<p><label>Show <select class=\"mv-choice\" data-view=\"" + esc(mv) + "\">\n";
+    for (const auto& [label, glb] : f.interactive_choices)
+      h += "<option value=\"data:model/gltf-binary;base64," + glb + "\">" + esc(label) + "</option>\n";
+    h += "</select></label></p>\n<model-viewer id=\"" + esc(mv) +
+         "\" class=\"mv\" src=\"data:model/gltf-binary;base64," + f.interactive_choices.front().second + "\" alt=\"" +
+         esc(f.title) + " (interactive)\" loading=\"eager\" camera-controls></model-viewer>\n";
+  }
   h += "<figcaption>" + esc(f.title) + (f.caption.empty() ? "" : ". " + esc(f.caption));
+  if (!f.links.empty()) {
+    h += " Single figures:";
+    for (size_t i = 0; i < f.links.size(); ++i)
+      h += std::string(i ? "," : "") + " <a href=\"" + esc(f.links[i].second) + "\">" + esc(f.links[i].first) + "</a>";
+    h += ".";
+  }
   for (const std::string& d : f.data_files) h += " <a href=\"" + esc(d) + "\">data</a>";
   for (const std::string& d : f.mesh_files) {
     const auto dot = d.rfind('.');
@@ -253,6 +269,8 @@ constexpr const char* kCheckScript = R"(<script>
   document.body.setAttribute('data-views', String(views.length));
   views.forEach(function (v) { v.addEventListener('load', function () { loaded += 1;
     document.body.setAttribute('data-views-loaded', String(loaded)); }); });
+  document.querySelectorAll('select.mv-choice').forEach(function (s) { s.addEventListener('change', function () {
+    document.getElementById(s.getAttribute('data-view')).setAttribute('src', s.value); }); });
   window.addEventListener('load', function () {
     var imgs = Array.prototype.slice.call(document.images);
     document.body.setAttribute('data-images-ok',

@@ -49,7 +49,7 @@ cmgatlas_test(app_unit_tests
   LIBS cmgatlas::app SQLite::SQLite3)
 cmgatlas_test(app_tests
   SOURCES app/cli_test.cpp app/nightly_test.cpp app/pipeline_test.cpp app/reliability_test.cpp
-  LIBS nlohmann_json::nlohmann_json)
+  LIBS nlohmann_json::nlohmann_json cmgatlas::render)
 add_dependencies(app_tests cmgatlas)
 cmgatlas_test(property_tests
   SOURCES app/property_test.cpp

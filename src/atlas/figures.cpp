@@ -73,6 +73,21 @@ LatLongGrid latlong_grid(const TimemapSeries& ser, const std::string& kind) {
   return g;
 }
 
+// The figure's spec in `style`, its layers pointing into f.meshes; adds the triangles drawn to `triangles`.
+render::FigureSpec styled_spec(SurfaceFigure& f, const FigureStyle& style, size_t& triangles) {
+  render::FigureSpec spec = f.spec;
+  spec.width_px = style.width_px, spec.height_px = style.height_px, spec.dpi = style.dpi, spec.font_pt = style.font_pt;
+  spec.view = style.view, spec.perspective = style.perspective;
+  if (!style.title.empty()) spec.title = style.title;
+  if (!style.caption.empty()) spec.caption = style.caption;
+  spec.layers.clear();
+  for (size_t i = 0; i < f.meshes.size(); ++i) {
+    spec.layers.push_back({&f.meshes[i], f.alphas[i]});
+    triangles += f.meshes[i].faces.size();
+  }
+  return spec;
+}
+
 }  // namespace
 
 void validate_timemap_kind(const std::string& kind, const std::string& field) {
@@ -139,6 +154,59 @@ SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, co
   return f;
 }
 
+CompositeLayout composite_layout(const render::PrintSize& size) {
+  CompositeLayout l{1, size};
+  if (size.width_mm >= 150.0) {
+    l.cols = 3;
+    l.panel.width_mm = size.width_mm / 3.0;
+    l.panel.height_mm = 0.75 * l.panel.width_mm;
+  }
+  return l;
+}
+
+std::vector<SurfaceFigure> fig7_panels(const TimemapSlice& sl, const Colormap& cmap, const SurfaceSampling* sampling,
+                                       bool short_titles) {
+  std::vector<SurfaceFigure> out;
+  const std::string angle = shortest(sl.angle_deg) + "°";
+  for (const std::string kind : {"approx", "optimal", "ratio"}) {
+    out.push_back(timemap_figure(sl, kind, cmap, sampling));
+    if (short_titles)
+      out.back().spec.title = std::string(kind == "approx"    ? "Approximate"
+                                          : kind == "optimal" ? "Optimal"
+                                                              : "Ratio") +
+                              ", " + angle;
+  }
+  return out;
+}
+
+std::vector<render::HeatmapPanel> heatmap_panels(const TimemapSlice& sl, bool short_titles) {
+  std::vector<render::HeatmapPanel> out;
+  const std::string angle = shortest(sl.angle_deg) + " deg";
+  for (const std::string kind : {"approx", "optimal", "ratio"}) {
+    const LatLongGrid g = latlong_grid(series_of(sl, kind), kind);
+    const std::string what = kind == "ratio"     ? "T#dopt#u / T#dapprox#u"
+                             : kind == "optimal" ? "Optimal T"
+                                                 : "Approximate T";
+    out.push_back({short_titles ? what + ", " + angle : what + ", #gf#df#u = " + angle, g.lats, g.lons, g.values,
+                   Colormap::by_name("viridis"), timemap_range(sl, kind), kind == "ratio" ? "ratio" : "T [s]"});
+  }
+  return out;
+}
+
+DrawnFigure draw_composite(render::FigureRenderer& renderer, std::vector<SurfaceFigure> panels, int cols,
+                           const FigureStyle& panel, const std::string& path) {
+  std::vector<render::Image> images;
+  DrawnFigure d{0, ""};
+  for (SurfaceFigure& f : panels) {
+    const render::FigureSpec spec = styled_spec(f, panel, d.triangles);
+    d.title += (d.title.empty() ? "" : " | ") + spec.title;
+    images.push_back(renderer.render(spec));
+  }
+  make_parent(path);
+  render::write_png(path, render::compose(images, cols), panel.dpi);
+  return d;
+}
+
 FigureStyle figure_style(const render::PrintSize& size) {
   FigureStyle s;
   s.width_px = size.width_px(), s.height_px = size.height_px(), s.dpi = size.dpi, s.font_pt = size.font_pt;
@@ -147,17 +215,9 @@ FigureStyle figure_style(const render::PrintSize& size) {
 
 DrawnFigure draw_surface_figure(render::FigureRenderer& renderer, SurfaceFigure f, const FigureStyle& style,
                                 const std::string& path) {
-  render::FigureSpec spec = f.spec;
-  spec.width_px = style.width_px, spec.height_px = style.height_px, spec.dpi = style.dpi, spec.font_pt = style.font_pt;
-  spec.view = style.view, spec.perspective = style.perspective;
-  if (!style.title.empty()) spec.title = style.title;
-  if (!style.caption.empty()) spec.caption = style.caption;
-  spec.layers.clear();
-  DrawnFigure d{0, spec.title};
-  for (size_t i = 0; i < f.meshes.size(); ++i) {
-    spec.layers.push_back({&f.meshes[i], f.alphas[i]});
-    d.triangles += f.meshes[i].faces.size();
-  }
+  DrawnFigure d{0, ""};
+  const render::FigureSpec spec = styled_spec(f, style, d.triangles);
+  d.title = spec.title;
   make_parent(path);
   render::write_png(path, renderer.render(spec), spec.dpi);
   return d;

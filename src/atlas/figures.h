@@ -45,6 +45,22 @@ struct FigureStyle {
   std::string title, caption;
 };
 
+/// How the panels of a composite go when it is printed at `size`: three to a row, each a third of the width, when it
+/// is at least 150 mm wide (two journal columns); else one to a row, each of the full size (a column's stack).
+struct CompositeLayout {
+  int cols = 1;
+  render::PrintSize panel;
+};
+CompositeLayout composite_layout(const render::PrintSize& size);
+
+/// The panels of Fig. 7 for one angle: approximate | optimal | ratio, the first two in one colour range; `short_titles`
+/// for small multiples ("Approximate, 30°").
+std::vector<SurfaceFigure> fig7_panels(const TimemapSlice& slice, const Colormap& colormap,
+                                       const SurfaceSampling* sampling, bool short_titles = false);
+
+/// The same three of a latlong slice as heat maps, on the slice's own grid.
+std::vector<render::HeatmapPanel> heatmap_panels(const TimemapSlice& slice, bool short_titles = false);
+
 /// The style of a figure printed at `size`: its pixels at its dpi, its text size.
 FigureStyle figure_style(const render::PrintSize& size);
 
@@ -57,6 +73,10 @@ struct DrawnFigure {
 /// Renders `figure` in `style` to the PNG `path` (its folder created).
 DrawnFigure draw_surface_figure(render::FigureRenderer& renderer, SurfaceFigure figure, const FigureStyle& style,
                                 const std::string& path);
+
+/// Panels each drawn in `panel` style, `cols` to a row, as one PNG at `path`.
+DrawnFigure draw_composite(render::FigureRenderer& renderer, std::vector<SurfaceFigure> panels, int cols,
+                           const FigureStyle& panel, const std::string& path);
 
 /// Fig. 9: the gimbal rates of the approximate (dashed) and the modified trajectory.
 void plot_fig9(const TrajectoryTable& approximate, const TrajectoryTable& modified, const render::PlotPage& page,

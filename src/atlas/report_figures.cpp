@@ -3,28 +3,58 @@
 namespace cmgatlas::atlas {
 namespace {
 
-// A 3-D figure job in the report's style. `inputs`: what it draws besides the results of `needs` (the cache key).
-BatchJob surface_job(const FigureContext& c, const std::string& name, std::vector<std::string> needs,
-                     std::function<SurfaceFigure()> make, const std::string& image, nlohmann::json inputs) {
-  const ReportPreset& p = c.request.preset;
-  const FigureStyle style = figure_style(p.print);
-  inputs["style"] = {style.width_px, style.height_px, style.dpi, style.font_pt};
+// A 3-D figure job: `draw` renders into the image's path. `inputs`: what it draws besides the results of `needs`
+// (the cache key).
+BatchJob render_job(const FigureContext& c, const std::string& name, std::vector<std::string> needs,
+                    std::function<void(render::FigureRenderer&, const std::string&)> draw, const std::string& image,
+                    nlohmann::json inputs) {
   return {name,
           std::move(needs),
-          [c, make, style, image] {
+          [c, draw, image] {
             render::FigureRenderer& r = c.renderer();
-            draw_surface_figure(r, make(), style, (c.dir / image).string());
+            draw(r, (c.dir / image).string());
             return r.gl_renderer();
           },
           {image},
           std::move(inputs)};
 }
 
-// A 2-D figure job on the report's page; the page is part of its cache key.
+nlohmann::json style_json(const FigureStyle& s) { return {s.width_px, s.height_px, s.dpi, s.font_pt}; }
+
+// One 3-D figure at the report's print size.
+BatchJob surface_job(const FigureContext& c, const std::string& name, std::vector<std::string> needs,
+                     std::function<SurfaceFigure()> make, const std::string& image, nlohmann::json inputs) {
+  const FigureStyle style = figure_style(c.request.preset.print);
+  inputs["style"] = style_json(style);
+  return render_job(
+      c, name, std::move(needs),
+      [make, style](render::FigureRenderer& r, const std::string& path) {
+        draw_surface_figure(r, make(), style, path);
+      },
+      image, std::move(inputs));
+}
+
+// Panels of 3-D figures as one image printed at `size` (composite_layout).
+BatchJob composite_job(const FigureContext& c, const std::string& name, std::vector<std::string> needs,
+                       std::function<std::vector<SurfaceFigure>()> make, const render::PrintSize& size,
+                       const std::string& image, nlohmann::json inputs) {
+  const CompositeLayout layout = composite_layout(size);
+  const FigureStyle style = figure_style(layout.panel);
+  inputs["style"] = style_json(style);
+  inputs["cols"] = layout.cols;
+  return render_job(
+      c, name, std::move(needs),
+      [make, style, layout](render::FigureRenderer& r, const std::string& path) {
+        draw_composite(r, make(), layout.cols, style, path);
+      },
+      image, std::move(inputs));
+}
+
+// A 2-D figure job on a page of `size`; the page is part of its cache key.
 BatchJob plot_job(const FigureContext& c, const std::string& name, std::vector<std::string> needs,
                   std::function<void(const std::string&, const render::PlotPage&)> plot, const std::string& image,
-                  nlohmann::json inputs) {
-  const render::PlotPage page = render::plot_page(c.request.preset.print);
+                  nlohmann::json inputs, std::optional<render::PrintSize> size = std::nullopt) {
+  const render::PlotPage page = render::plot_page(size.value_or(c.request.preset.print));
   inputs["page"] = {page.width_in, page.height_in, page.dpi, page.font_pt};
   return {name,
           std::move(needs),
@@ -36,13 +66,32 @@ BatchJob plot_job(const FigureContext& c, const std::string& name, std::vector<s
           std::move(inputs)};
 }
 
-void add_angle_jobs(const FigureContext& c, double angle, std::vector<BatchJob>& jobs) {
+// Two journal columns at the report's dpi and text: the small multiples of every angle.
+render::PrintSize overview_size(const ReportRequest& q) {
+  render::PrintSize s = q.preset.print;
+  s.width_mm = 170.0;
+  return s;
+}
+
+void add_angle_jobs(const FigureContext& c, double angle, const SurfaceSampling& sampling,
+                    std::vector<BatchJob>& jobs) {
   const std::string as = shortest(angle);
   const ReportRuns& runs = c.runs;
   const Colormap cmap = Colormap::by_name("viridis");
-  // Smooth surfaces on the mesh level's icosphere, the approximate T computed there for the approximate map's request.
-  const SurfaceSampling sampling = report_sampling(c.request);
   const nlohmann::json surface = {{"level", sampling.level}};
+  // Fig. 7: approximate | optimal | ratio in one figure, and the same as heat maps.
+  jobs.push_back(composite_job(
+      c, "figure: Fig. 7 " + as + " deg", {kFreeStage},
+      [&runs, angle, cmap, sampling] { return fig7_panels(select_slice(runs.free_slices, angle), cmap, &sampling); },
+      c.request.preset.print, "figures/fig7_" + as + "deg.png", {{"angle_deg", angle}, {"surface", surface}}));
+  const int heat_cols = composite_layout(c.request.preset.print).cols;
+  jobs.push_back(plot_job(
+      c, "plot: heat maps " + as + " deg", {kFreeStage},
+      [&runs, angle, heat_cols](const std::string& path, const render::PlotPage& page) {
+        render::plot_heatmaps(path, page, heatmap_panels(select_slice(runs.free_slices, angle)), heat_cols);
+      },
+      "figures/heatmaps_" + as + "deg.png", {{"angle_deg", angle}, {"cols", heat_cols}},
+      composite_layout(c.request.preset.print).panel));
   for (const std::string kind : {"approx", "optimal", "ratio"})
     jobs.push_back(surface_job(c, "figure: time map " + kind + " " + as + " deg", {kFreeStage},
                                [&runs, angle, kind, cmap, sampling] {
@@ -84,7 +133,34 @@ std::vector<BatchJob> figure_jobs(const FigureContext& c) {
                              "figures/envelope.png", {{"hw_Nms", hw}, {"level", level}}));
   jobs.push_back(surface_job(c, "figure: singular surfaces", {}, [hw, level] { return singular_figure(hw, level); },
                              "figures/singular.png", {{"hw_Nms", hw}, {"level", level}}));
-  for (double angle : c.request.maps_scenario.map.angles_deg) add_angle_jobs(c, angle, jobs);
+  // Smooth surfaces on the mesh level's icosphere, the approximate T computed there for the approximate map's request
+  // once per angle for all of its figures.
+  SurfaceSampling sampling = report_sampling(c.request);
+  sampling.memo = std::make_shared<std::map<double, std::vector<double>>>();
+  const std::vector<double>& angles = c.request.maps_scenario.map.angles_deg;
+  for (double angle : angles) add_angle_jobs(c, angle, sampling, jobs);
+  const Colormap cmap = Colormap::by_name("viridis");
+  const render::PrintSize overview = overview_size(c.request);
+  jobs.push_back(composite_job(
+      c, "figure: Fig. 7 overview", {kFreeStage},
+      [&runs, angles, cmap, sampling] {
+        std::vector<SurfaceFigure> panels;
+        for (double a : angles)
+          for (SurfaceFigure& f : fig7_panels(select_slice(runs.free_slices, a), cmap, &sampling, true))
+            panels.push_back(std::move(f));
+        return panels;
+      },
+      overview, "figures/fig7_overview.png", {{"angles_deg", angles}, {"surface", {{"level", sampling.level}}}}));
+  jobs.push_back(plot_job(
+      c, "plot: heat map overview", {kFreeStage},
+      [&runs, angles](const std::string& path, const render::PlotPage& page) {
+        std::vector<render::HeatmapPanel> panels;
+        for (double a : angles)
+          for (render::HeatmapPanel& p : heatmap_panels(select_slice(runs.free_slices, a), true))
+            panels.push_back(std::move(p));
+        render::plot_heatmaps(path, page, panels, 3);
+      },
+      "figures/heatmaps_overview.png", {{"angles_deg", angles}}, composite_layout(overview).panel));
   jobs.push_back(plot_job(
       c, "plot: Fig. 9", {kModifyStage},
       [&runs](const std::string& path, const render::PlotPage& page) {

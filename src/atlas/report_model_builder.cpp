@@ -105,55 +105,71 @@ ReportSection envelope_section(const fs::path& dir, ReportModel& model, bool mes
   return s;
 }
 
-void add_angle_figures(ReportSection& s, const ReportPreset& p, const std::string& as) {
+// Per angle: Fig. 7 (approximate | optimal | ratio) and its heat maps, each single figure linked.
+void add_angle_figures(ReportSection& s, const ReportRequest& q, const ReportRuns& runs, double angle) {
+  const std::string as = shortest(angle);
   const std::string fr = "data/map_optimal_free/map.csv", in = "data/map_optimal_initial/map.csv";
-  const std::string tm = "meshes/timemap_";
-  struct Kind {
-    const char *kind, *title, *caption;
-    bool ply;
-  };
-  for (const Kind& k : {Kind{"approx", "Approximate minimum time", "", true},
-                        Kind{"optimal", "Optimal (free/free) minimum time", "same colour range", true},
-                        Kind{"ratio", "Optimal / approximate", "", false}}) {
-    const std::string mesh = tm + k.kind + "_" + as + "deg";
-    std::vector<std::string> meshes = {mesh + ".glb", mesh + ".vtp"};
-    if (k.ply) meshes.push_back(mesh + ".ply");
-    s.figures.push_back({std::string("fig-") + k.kind + "-" + as,
-                         std::string(k.title) + ", phi_f = " + as + " deg",
-                         k.caption,
-                         "figures/timemap_" + std::string(k.kind) + "_" + as + "deg.png",
-                         {fr},
-                         meshes});
-  }
-  s.figures.push_back({"fig-optimal-initial-" + as,
-                       "Optimal with the gimbals back to theta0, phi_f = " + as + " deg",
-                       "",
-                       "figures/timemap_optimal_initial_" + as + "deg.png",
-                       {in},
-                       {}});
-  s.figures.push_back({"fig-ratio-initial-" + as,
-                       "Ratio with the gimbals back to theta0, phi_f = " + as + " deg",
-                       "",
-                       "figures/timemap_ratio_initial_" + as + "deg.png",
-                       {in},
-                       {}});
-  s.figures.push_back({"fig-heat-" + as,
-                       "Approximate T, latitude-longitude, phi_f = " + as + " deg",
-                       p.approx_grid,
-                       "figures/heatmap_approx_" + as + "deg.png",
-                       {"data/map_approx/map.csv"},
-                       {}});
-  s.figures.push_back({"fig-heatratio-" + as,
-                       "Ratio, latitude-longitude, phi_f = " + as + " deg",
-                       p.optimal_grid,
-                       "figures/heatmap_ratio_" + as + "deg.png",
+  const std::string tm = "meshes/timemap_", fig = "figures/timemap_";
+  const int level = q.preset.mesh_level;
+  std::string caption;
+  for (const TimemapSlice& sl : runs.free_slices)
+    if (sl.angle_deg == angle && sl.ratio.directions.size() >= 4)
+      caption =
+          "Approximate and optimal share one colour range. " + timemap_surface_description(sl, "optimal", level, true);
+  std::vector<std::string> meshes;
+  for (const char* k : {"approx", "optimal", "ratio"})
+    for (const char* ext : {".glb", ".vtp", ".ply"}) meshes.push_back(tm + k + "_" + as + "deg" + ext);
+  s.figures.push_back({"fig7-" + as,
+                       "Approximate | optimal (free/free) | optimal / approximate, phi_f = " + as + " deg (Fig. 7)",
+                       caption,
+                       "figures/fig7_" + as + "deg.png",
                        {fr},
+                       meshes});
+  s.figures.back().links = {{"approximate", fig + "approx_" + as + "deg.png"},
+                            {"optimal", fig + "optimal_" + as + "deg.png"},
+                            {"ratio", fig + "ratio_" + as + "deg.png"},
+                            {"optimal with the gimbals back to theta0", fig + "optimal_initial_" + as + "deg.png"},
+                            {"its ratio", fig + "ratio_initial_" + as + "deg.png"}};
+  s.figures.push_back({"heat-" + as,
+                       "The same as latitude-longitude heat maps, phi_f = " + as + " deg",
+                       "On the optimal map's grid, " + q.preset.optimal_grid + ".",
+                       "figures/heatmaps_" + as + "deg.png",
+                       {fr, in},
                        {}});
+  s.figures.back().links = {{"approximate on " + q.preset.approx_grid, "figures/heatmap_approx_" + as + "deg.png"},
+                            {"ratio", "figures/heatmap_ratio_" + as + "deg.png"}};
 }
 
-ReportSection timemaps_section(const ReportRequest& q) {
+// An interactive view of the time-map meshes, one angle and kind at a time (the mesh stage's GLBs).
+void add_interactive_timemaps(const ReportRequest& q, const fs::path& dir, ReportSection& s) {
+  ReportFigure f{"interactive-timemaps",
+                 "Time maps, interactive: every angle's approximate, optimal and ratio mesh",
+                 "The meshes of the map's own directions, coloured as in the figures; drag to turn, scroll to zoom.",
+                 "",
+                 {},
+                 {}};
+  for (double a : q.maps_scenario.map.angles_deg)
+    for (const char* k : {"approx", "optimal", "ratio"}) {
+      const fs::path glb = dir / ("meshes/timemap_" + std::string(k) + "_" + shortest(a) + "deg.glb");
+      if (fs::exists(glb))
+        f.interactive_choices.push_back(
+            {std::string(k) + ", phi_f = " + shortest(a) + " deg", io::base64_of_file(glb.string())});
+    }
+  if (!f.interactive_choices.empty()) s.figures.push_back(std::move(f));
+}
+
+ReportSection timemaps_section(const ReportRequest& q, const ReportRuns& runs, const fs::path& dir,
+                               const ReportModel& model, bool meshes_ok) {
   ReportSection s{"timemaps", "Minimum time over all rotation axes (Figs. 6-7)", {}, {}, {}};
-  for (double a : q.maps_scenario.map.angles_deg) add_angle_figures(s, q.preset, shortest(a));
+  if (meshes_ok && !model.model_viewer_script.empty()) add_interactive_timemaps(q, dir, s);
+  s.figures.push_back({"fig7-overview",
+                       "Every angle: approximate | optimal | ratio",
+                       "One row per angle; each row's first two panels share a colour range.",
+                       "figures/fig7_overview.png",
+                       {},
+                       {}});
+  s.figures.back().links = {{"heat maps", "figures/heatmaps_overview.png"}};
+  for (double a : q.maps_scenario.map.angles_deg) add_angle_figures(s, q, runs, a);
   return s;
 }
 
@@ -308,7 +324,7 @@ void write_report_files(const ReportRequest& q, const ReportRuns& runs, StageRun
   for (const std::string& f : runner.failure_messages()) model.failures.push_back(f);
   model.sections.push_back(parameters_section(q));
   model.sections.push_back(envelope_section(dir, model, runner.succeeded(kMeshStage)));
-  model.sections.push_back(timemaps_section(q));
+  model.sections.push_back(timemaps_section(q, runs, dir, model, runner.succeeded(kMeshStage)));
   ReportNumbers numbers = report_numbers(q, runs, runner, outcome.total_wall_time_s);
   for (const std::string& f : numbers.failures) model.failures.push_back(f);
   // Every failure is known now: the stages', the missing script's and the solves'.

@@ -55,7 +55,10 @@ std::vector<double> fine_approximate(const TimemapSlice& sl, const DirectionSet&
                                      int* computed) {
   std::vector<double> T(set.directions.size(), NAN);
   *computed = 0;
-  if (s.approximate) {
+  if (s.approximate && s.memo && s.memo->count(sl.angle_deg)) {
+    T = s.memo->at(sl.angle_deg);
+    for (double t : T) *computed += std::isfinite(t);
+  } else if (s.approximate) {
     MapRequest q = *s.approximate;
     q.grid = set.spec;
     q.angles_deg = {sl.angle_deg};
@@ -66,6 +69,7 @@ std::vector<double> fine_approximate(const TimemapSlice& sl, const DirectionSet&
     const MapRun run = compute_map(q);
     for (size_t d = 0; d < T.size(); ++d)
       if (run.map.at(0, d).estimate.status == EstimateStatus::kOk) T[d] = run.map.at(0, d).estimate.T_s, ++*computed;
+    if (s.memo) (*s.memo)[sl.angle_deg] = T;
   }
   if (*computed < static_cast<int>(T.size())) {
     const SphereSpline spline(sl.approx.directions, sl.approx.values);

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,6 +36,9 @@ class SphereSpline {
 struct SurfaceSampling {
   int level = 5;
   std::optional<MapRequest> approximate;
+  /// Where the approximate T computed at an angle is kept for the next surface of that angle (several figures of one
+  /// run draw the same angle); none: computed each time.
+  std::shared_ptr<std::map<double, std::vector<double>>> memo;
 };
 
 /// A time map as a smooth surface, and what it was made of.

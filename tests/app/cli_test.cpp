@@ -14,6 +14,7 @@
 
 #include "app/cli_run.h"
 #include "mesh/ply_reader.h"
+#include "render/png_writer.h"
 #include "test_support.h"
 
 using cmgatlas::test::Run;
@@ -419,8 +420,35 @@ TEST_CASE("report --preset quick: valid self-contained HTML whose Table 3 equals
   CHECK(std::system(chromium.c_str()) == 0);
   const std::string body = cmgatlas::test::read_text(dom);
   CHECK(body.find("data-images-ok=\"true\"") != std::string::npos);
-  CHECK(body.find("data-views=\"2\"") != std::string::npos);
-  CHECK(body.find("data-views-loaded=\"2\"") != std::string::npos);
+  CHECK(body.find("data-views=\"3\"") != std::string::npos);
+  CHECK(body.find("data-views-loaded=\"3\"") != std::string::npos);
+  // The singular figure's interactive view, as the page has it, drawn by headless Chromium: the internal surfaces'
+  // orange shows through the translucent envelope. The envelope's view, grey, is the control: it has none.
+  auto orange_pixels = [&](const std::string& figure) {
+    const size_t at = html.find("<figure id=\"" + figure + "\">");
+    REQUIRE(at != std::string::npos);
+    const size_t b = html.find("<model-viewer", at), e = html.find("</model-viewer>", b);
+    REQUIRE(e != std::string::npos);
+    const std::string page = dir + "/view_" + figure + ".html", shot = dir + "/view_" + figure + ".png";
+    std::ofstream(page) << "<!DOCTYPE html><html><head><style>body{margin:0;background:#fff}model-viewer{width:800px;"
+                           "height:600px;display:block}</style></head><body>"
+                        << html.substr(b, e + 15 - b) << "<script src=\"assets/model-viewer-umd.min.js\"></script>"
+                        << "</body></html>";
+    const std::string cmd =
+        "timeout 120 chromium --headless --no-sandbox --use-gl=swiftshader --enable-unsafe-swiftshader --no-first-run "
+        "--disable-background-networking --disable-component-update --disable-sync --hide-scrollbars "
+        "--user-data-dir=" +
+        profile + " --window-size=800,600 --virtual-time-budget=10000 --screenshot=" + shot + " file://" + page +
+        " > /dev/null 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    const cmgatlas::render::Image img = cmgatlas::render::read_png(shot);
+    int n = 0;
+    for (size_t i = 0; i + 3 < img.rgba.size(); i += 4)
+      n += img.rgba[i] > 120 && img.rgba[i] >= img.rgba[i + 2] + 40 && img.rgba[i] > img.rgba[i + 1];
+    return n;
+  };
+  CHECK(orange_pixels("fig-singular") > 20000);  // of 480,000
+  CHECK(orange_pixels("fig-envelope") == 0);
   CHECK(std::filesystem::exists(dir + "/tables/table3.tex"));
   CHECK(cmgatlas::test::read_text(dir + "/tables/table3.tex").find("\\toprule") != std::string::npos);
 }

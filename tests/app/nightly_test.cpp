@@ -120,7 +120,8 @@ TEST_CASE(
   REQUIRE_MESSAGE(r1.status == 0, (r1.out + r1.err));
   // timings.js lists the stages of the report's results (the trend figures come after it): each computed and stored.
   const auto use1 = cache_use(base + "/r1");
-  CHECK(use1.size() == 27);  // 3 maps, meshes, modification, simulation; envelope, singular; 7 per angle; 5 plots
+  // 3 maps, meshes, modification, simulation; envelope, singular; 9 per angle; 2 overviews; 5 plots
+  CHECK(use1.size() == 33);
   CHECK(stages_with(use1, "miss").size() == use1.size());
 
   // Unchanged inputs: every stage from the cache, the same bytes, and the quiet run says so in one line.
@@ -128,7 +129,7 @@ TEST_CASE(
   REQUIRE(r2.status == 0);
   CHECK(r2.err.empty());
   CHECK(r2.out.find('\n') == r2.out.size() - 1);
-  CHECK(r2.out.find("ok: " + base + "/r2/index.html, 34 stages (27 cached, 0 failed), 0 failures, 0 regressions") == 0);
+  CHECK(r2.out.find("ok: " + base + "/r2/index.html, 40 stages (33 cached, 0 failed), 0 failures, 0 regressions") == 0);
   const auto use2 = cache_use(base + "/r2");
   CHECK(stages_with(use2, "hit").size() == use1.size());
   CHECK_MESSAGE(differing(base + "/r1", base + "/r2").empty(), differing(base + "/r1", base + "/r2").front());
@@ -241,7 +242,7 @@ TEST_CASE(
   CHECK(sqlite(db, "PRAGMA user_version") == "2");
   CHECK(sqlite(db, "SELECT regressions FROM runs WHERE id = 2") == "1");
   CHECK(std::stoi(sqlite(db, "SELECT count(*) FROM metrics WHERE run_id = 3")) > 20);
-  CHECK(std::stoi(sqlite(db, "SELECT count(*) FROM stages WHERE run_id = 3 AND status = 'cached'")) == 41);
+  CHECK(std::stoi(sqlite(db, "SELECT count(*) FROM stages WHERE run_id = 3 AND status = 'cached'")) == 51);
 
   const nlohmann::json h = js_document(base + "/r3/history.js", "window.cmgatlasHistory = ");
   CHECK(h["table"]["rows"].size() == 3);
@@ -303,13 +304,13 @@ TEST_CASE("A report on a log shows every stage with k of n, the time elapsed and
   const std::string flags = " --preset quick --cache " + base + "/cache --history " + base + "/h.sqlite --out ";
   const Run r1 = run("report" + flags + base + "/r1");
   REQUIRE(r1.status == 0);
-  CHECK(r1.err.find("report [1/48] approximate map ...\n") != std::string::npos);
-  CHECK(r1.err.find("report [2/48] optimal map (final gimbals free): ok in ") != std::string::npos);
+  CHECK(r1.err.find("report [1/58] approximate map ...\n") != std::string::npos);
+  CHECK(r1.err.find("report [2/58] optimal map (final gimbals free): ok in ") != std::string::npos);
   CHECK(r1.err.find(" elapsed") != std::string::npos);
   // The second run knows what each stage took before, and shows the hits as such.
   const Run r2 = run("report" + flags + base + "/r2");
   REQUIRE(r2.status == 0);
-  CHECK(r2.err.find("report [2/48] optimal map (final gimbals free): cached | ") != std::string::npos);
+  CHECK(r2.err.find("report [2/58] optimal map (final gimbals free): cached | ") != std::string::npos);
   CHECK(r2.err.find(" left\n") != std::string::npos);
-  CHECK(r2.out.find("ok: " + base + "/r2/index.html, 48 stages (41 cached, 0 failed)") != std::string::npos);
+  CHECK(r2.out.find("ok: " + base + "/r2/index.html, 58 stages (51 cached, 0 failed)") != std::string::npos);
 }
