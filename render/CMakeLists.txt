@@ -2,6 +2,8 @@ pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
 pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 # Dear ImGui: Debian's static libimgui (and the stb it needs) through pkg-config; only overlay.cpp includes it.
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+# cairo (libcairo2-dev) writes the 3-D figures as PDF: only pdf_figure.cpp includes it.
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
 add_library(cmgatlas_render STATIC
@@ -9,6 +11,7 @@ add_library(cmgatlas_render STATIC
   figure.cpp
   gl_context.cpp
   gl_functions.cpp
+  pdf_figure.cpp
   overlay.cpp
   plot2d.cpp
   print_size.cpp
@@ -18,4 +21,4 @@ target_include_directories(cmgatlas_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE 
 # libOSMesa is opened with dlopen at run time, so a missing OSMesa is reported, not a load failure.
 target_link_libraries(cmgatlas_render
   PUBLIC cmgatlas::mesh
-  PRIVATE PkgConfig::IMGUI PkgConfig::PNG PkgConfig::PLPLOT ${CMAKE_DL_LIBS})
+  PRIVATE PkgConfig::IMGUI PkgConfig::PNG PkgConfig::PLPLOT PkgConfig::CAIRO ${CMAKE_DL_LIBS})

@@ -145,17 +145,6 @@ Framebuffers create_framebuffers(const Gl& gl, const FigureSpec& spec) {
   return fb;
 }
 
-// The camera framing every layer's (scaled) positions in the 3-D viewport, which is what the overlays leave free.
-Camera scene_camera(const FigureSpec& spec, const OverlayLayout& layout) {
-  std::vector<Eigen::Vector3d> all;
-  for (const FigureLayer& l : spec.layers)
-    for (const auto& p : l.mesh->positions) all.push_back(p * spec.position_scale);
-  const auto [centre, radius] = bounding_sphere(all);
-  Camera cam = make_camera(spec.view, centre, radius, layout.scene_w, layout.scene_h);
-  cam.perspective = spec.perspective;
-  return cam;
-}
-
 SceneGeometry scene_geometry(const FigureSpec& spec) {
   SceneGeometry g;
   std::vector<Vertex>& verts = g.verts;
@@ -268,6 +257,17 @@ Image read_back_and_delete(const Gl& gl, const Framebuffers& fb, int W, int H) {
 
 }  // namespace
 
+// The camera framing every layer's (scaled) positions in the 3-D viewport, which is what the overlays leave free.
+Camera scene_camera(const FigureSpec& spec, const OverlayLayout& layout) {
+  std::vector<Eigen::Vector3d> all;
+  for (const FigureLayer& l : spec.layers)
+    for (const auto& p : l.mesh->positions) all.push_back(p * spec.position_scale);
+  const auto [centre, radius] = bounding_sphere(all);
+  Camera cam = make_camera(spec.view, centre, radius, layout.scene_w, layout.scene_h);
+  cam.perspective = spec.perspective;
+  return cam;
+}
+
 FigureRenderer::FigureRenderer() : impl_(std::make_unique<Impl>()) {
   impl_->context = create_osmesa_context();
   impl_->gl = std::make_unique<Gl>(*impl_->context);
@@ -294,7 +294,7 @@ Image FigureRenderer::render(const FigureSpec& spec) {
   const std::vector<unsigned> sorted = back_to_front(geometry, view);
   draw_scene(gl, impl_->mesh_program, spec, layout, geometry, sorted, view, proj);
   gl.Viewport(0, 0, W, H);
-  impl_->overlay->draw(spec, layout, cam);
+  if (spec.overlays) impl_->overlay->draw(spec, layout, cam);
   return read_back_and_delete(gl, fb, W, H);
 }
 

@@ -39,6 +39,7 @@ struct FigureSpec {
   std::optional<ColorbarSpec> colorbar;
   double font_pt = 8.0;  ///< text size at the figure's dpi
   int msaa_samples = 4;
+  bool overlays = true;  ///< false: the shaded scene alone (what a PDF embeds under its vector overlays)
   std::array<float, 3> background = {1.0f, 1.0f, 1.0f};
 };
 
@@ -50,6 +51,10 @@ class FigureRenderer {
   FigureRenderer();
   ~FigureRenderer();
   Image render(const FigureSpec& spec);
+  /// The figure as a PDF of its printed size (width_px / dpi inches): the shaded scene as an embedded raster at the
+  /// spec's dpi, the title, caption, colorbar and axes triad as vector paths and glyphs (cairo). Throws
+  /// std::runtime_error when the file cannot be written.
+  void render_pdf(const FigureSpec& spec, const std::string& path);
   /// GL_RENDERER of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
   std::string gl_renderer() const;
 

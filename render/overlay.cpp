@@ -32,8 +32,6 @@ out vec4 frag;
 void main() { frag = v_color * texture(u_tex, v_uv); }
 )";
 
-ImU32 rgb(const std::array<std::uint8_t, 3>& c) { return IM_COL32(c[0], c[1], c[2], 255); }
-
 }  // namespace
 
 OverlayLayout overlay_layout(const FigureSpec& spec) {
@@ -71,14 +69,6 @@ OverlayRenderer::~OverlayRenderer() { gl_.DeleteProgram(program_); }
 
 namespace {
 
-// Where overlay text and lines go: the frame's draw list, the font at its pixel size, the ink and the line width.
-struct OverlayPen {
-  ImDrawList* d;
-  ImFont* f;
-  float fs, lw;
-  ImU32 ink;
-};
-
 // Sets up the current ImGui context for a canvas of the figure's size and adds the overlay font at font_px.
 ImFont* configure_imgui_io(const FigureSpec& spec, const std::string& font, double font_px) {
   ImGuiIO& io = ImGui::GetIO();
@@ -110,59 +100,102 @@ GLuint upload_font_texture(const Gl& gl) {
   return tex;
 }
 
-void draw_text_centred(const OverlayPen& pen, const std::string& s, float cx, float y) {
-  const ImVec2 sz = pen.f->CalcTextSizeA(pen.fs, 1e9f, 0.0f, s.c_str());
-  pen.d->AddText(pen.f, pen.fs, ImVec2(std::round(cx - 0.5f * sz.x), y), pen.ink, s.c_str());
+ImU32 im(Rgba c) { return IM_COL32(c.r, c.g, c.b, c.a); }
+
+// The overlays into the frame's ImGui draw list.
+class ImGuiPainter : public OverlayPainter {
+ public:
+  ImGuiPainter(ImDrawList* d, ImFont* f, float em, float line) : d_(d), f_(f), em_(em), line_(line) {}
+  float em() const override { return em_; }
+  float line() const override { return line_; }
+  float text_width(const std::string& s) const override { return f_->CalcTextSizeA(line_, 1e9f, 0.0f, s.c_str()).x; }
+  void text(float x, float top, const std::string& s, Rgba c) override {
+    d_->AddText(f_, line_, ImVec2(x, top), im(c), s.c_str());
+  }
+  void line(float x0, float y0, float x1, float y1, float w, Rgba c) override {
+    d_->AddLine(ImVec2(x0, y0), ImVec2(x1, y1), im(c), w);
+  }
+  void frame(float x0, float y0, float x1, float y1, float w, Rgba c) override {
+    d_->AddRect(ImVec2(x0, y0), ImVec2(x1, y1), im(c), 0.0f, 0, w);
+  }
+  void gradient(float x0, float y0, float x1, float y1, Rgba top, Rgba bottom) override {
+    d_->AddRectFilledMultiColor(ImVec2(x0, y0), ImVec2(x1, y1), im(top), im(top), im(bottom), im(bottom));
+  }
+
+ private:
+  ImDrawList* d_;
+  ImFont* f_;
+  float em_, line_;
+};
+
+constexpr Rgba kInk{20, 20, 20, 255};
+
+Rgba rgba(const std::array<std::uint8_t, 3>& c) { return {c[0], c[1], c[2], 255}; }
+
+float line_width(const OverlayPainter& p) { return std::max(1.0f, p.em() / 10.0f); }
+
+void draw_text_centred(OverlayPainter& p, const std::string& s, float cx, float y) {
+  p.text(std::round(cx - 0.5f * p.text_width(s)), y, s, kInk);
 }
 
 // The world axes as seen by the camera, each arm labelled just beyond its tip.
-void draw_axes_triad(const OverlayPen& pen, const FigureSpec& spec, const OverlayLayout& l, const Camera& cam) {
-  ImDrawList* d = pen.d;
-  ImFont* f = pen.f;
-  const float fs = pen.fs, lw = pen.lw;
-  const ImVec2 o(static_cast<float>(l.triad_x), static_cast<float>(l.triad_y));
-  const ImU32 colours[3] = {IM_COL32(200, 40, 40, 255), IM_COL32(30, 150, 50, 255), IM_COL32(40, 70, 210, 255)};
+void draw_axes_triad(OverlayPainter& p, const FigureSpec& spec, const OverlayLayout& l, const Camera& cam) {
+  const float fs = p.line(), lw = line_width(p);
+  const float ox = static_cast<float>(l.triad_x), oy = static_cast<float>(l.triad_y);
+  const Rgba colours[3] = {{200, 40, 40, 255}, {30, 150, 50, 255}, {40, 70, 210, 255}};
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d v = cam.world_to_view * Eigen::Vector3d::Unit(i);
-    const ImVec2 tip(o.x + static_cast<float>(v.x() * l.triad_len), o.y - static_cast<float>(v.y() * l.triad_len));
-    d->AddLine(o, tip, colours[i], 2.0f * lw);
+    const float tx = ox + static_cast<float>(v.x() * l.triad_len), ty = oy - static_cast<float>(v.y() * l.triad_len);
+    p.line(ox, oy, tx, ty, 2.0f * lw, colours[i]);
     const std::string& label = spec.axis_labels[i];
-    const ImVec2 sz = f->CalcTextSizeA(fs, 1e9f, 0.0f, label.c_str());
+    const float w = p.text_width(label), h = fs;
     const float ex = static_cast<float>(v.x()), ey = -static_cast<float>(v.y());
     const float norm = std::max(1e-3f, std::sqrt(ex * ex + ey * ey));
-    d->AddText(f, fs,
-               ImVec2(tip.x + (0.5f * sz.x + 0.3f * fs) * ex / norm - 0.5f * sz.x,
-                      tip.y + 0.9f * fs * ey / norm - 0.5f * sz.y),
-               colours[i], label.c_str());
+    p.text(tx + (0.5f * w + 0.3f * fs) * ex / norm - 0.5f * w, ty + 0.9f * fs * ey / norm - 0.5f * h, label,
+           colours[i]);
   }
 }
 
 // The colour gradient (top = hi) in a frame, with ticks and their labels to its right and the label above it.
-void draw_colorbar(const OverlayPen& pen, const ColorbarSpec& cb, const OverlayLayout& l) {
-  ImDrawList* d = pen.d;
-  ImFont* f = pen.f;
-  const float fs = pen.fs, lw = pen.lw;
-  const ImU32 ink = pen.ink;
+void draw_colorbar(OverlayPainter& p, const ColorbarSpec& cb, const OverlayLayout& l) {
+  const float fs = p.line(), lw = line_width(p);
   const float x0 = static_cast<float>(l.bar_x), x1 = x0 + l.bar_w, y0 = static_cast<float>(l.bar_y), y1 = y0 + l.bar_h;
   const int n = 64;
   for (int k = 0; k < n; ++k) {  // top = hi
     const float ya = y0 + (y1 - y0) * k / n, yb = y0 + (y1 - y0) * (k + 1) / n;
-    const ImU32 ca = rgb(cb.colormap(1.0 - static_cast<double>(k) / n)),
-                cbot = rgb(cb.colormap(1.0 - static_cast<double>(k + 1) / n));
-    d->AddRectFilledMultiColor(ImVec2(x0, ya), ImVec2(x1, yb + 0.5f), ca, ca, cbot, cbot);
+    p.gradient(x0, ya, x1, yb + 0.5f, rgba(cb.colormap(1.0 - static_cast<double>(k) / n)),
+               rgba(cb.colormap(1.0 - static_cast<double>(k + 1) / n)));
   }
-  d->AddRect(ImVec2(x0, y0), ImVec2(x1, y1), ink, 0.0f, 0, lw);
+  p.frame(x0, y0, x1, y1, lw, kInk);
   const std::vector<double> ticks = nice_ticks(cb.range.lo, cb.range.hi, 5);
   const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
   for (double t : ticks) {
     const float y = y1 - static_cast<float>(cb.range.normalise(t)) * (y1 - y0);
-    d->AddLine(ImVec2(x1, y), ImVec2(x1 + 0.4f * fs, y), ink, lw);
-    d->AddText(f, fs, ImVec2(x1 + 0.6f * fs, y - 0.5f * fs), ink, tick_label(t, step).c_str());
+    p.line(x1, y, x1 + 0.4f * fs, y, lw, kInk);
+    p.text(x1 + 0.6f * fs, y - 0.5f * fs, tick_label(t, step), kInk);
   }
-  const ImVec2 sz = f->CalcTextSizeA(fs, 1e9f, 0.0f, cb.label.c_str());
-  d->AddText(f, fs, ImVec2(std::round(0.5f * (x0 + x1) - 0.5f * sz.x + 0.5f * fs), y0 - 1.5f * fs), ink,
-             cb.label.c_str());
+  p.text(std::round(0.5f * (x0 + x1) - 0.5f * p.text_width(cb.label) + 0.5f * fs), y0 - 1.5f * fs, cb.label, kInk);
 }
+
+}  // namespace
+
+const FontMetrics& overlay_font_metrics() {
+  static const FontMetrics m = [] {
+    const std::string font = overlay_font_path();
+    if (font.empty()) throw std::runtime_error("the overlay font is missing: apt-get install fonts-dejavu-core");
+    return read_font_metrics(font);
+  }();
+  return m;
+}
+
+void paint_overlays(OverlayPainter& p, const FigureSpec& spec, const OverlayLayout& l, const Camera& cam) {
+  if (!spec.title.empty()) draw_text_centred(p, spec.title, 0.5f * spec.width_px, static_cast<float>(l.title_y));
+  if (!spec.caption.empty()) draw_text_centred(p, spec.caption, 0.5f * spec.width_px, static_cast<float>(l.caption_y));
+  if (spec.axes_triad) draw_axes_triad(p, spec, l, cam);
+  if (spec.colorbar && l.has_colorbar) draw_colorbar(p, *spec.colorbar, l);
+}
+
+namespace {
 
 // ImDrawData through a small GL 3.3 pipeline: alpha blending, scissored, pixel-exact orthographic projection.
 void render_draw_data(const Gl& gl, GLuint program, const ImDrawData* dd, float W, float H) {
@@ -213,23 +246,18 @@ void render_draw_data(const Gl& gl, GLuint program, const ImDrawData* dd, float 
 
 void OverlayRenderer::draw(const FigureSpec& spec, const OverlayLayout& l, const Camera& cam) {
   const std::string font = overlay_font_path();
-  if (font.empty()) throw std::runtime_error("the overlay font is missing: apt-get install fonts-dejavu-core");
+  const FontMetrics& metrics = overlay_font_metrics();
   IMGUI_CHECKVERSION();
   ImGuiContext* ctx = ImGui::CreateContext();
   // Dear ImGui sizes a font by its line (hhea ascender to descender), a text's size is its em: the line in ems.
-  static const FontMetrics metrics = read_font_metrics(font);
-  const float fs = static_cast<float>(l.font_px * (metrics.ascender - metrics.descender));
+  const float em = static_cast<float>(l.font_px),
+              fs = static_cast<float>(l.font_px * (metrics.ascender - metrics.descender));
   ImFont* f = configure_imgui_io(spec, font, fs);
   const GLuint tex = upload_font_texture(gl_);
 
   ImGui::NewFrame();
-  const float lw = std::max(1.0f, static_cast<float>(l.font_px) / 10.0f);
-  const OverlayPen pen{ImGui::GetForegroundDrawList(), f, fs, lw, IM_COL32(20, 20, 20, 255)};
-  if (!spec.title.empty()) draw_text_centred(pen, spec.title, 0.5f * spec.width_px, static_cast<float>(l.title_y));
-  if (!spec.caption.empty())
-    draw_text_centred(pen, spec.caption, 0.5f * spec.width_px, static_cast<float>(l.caption_y));
-  if (spec.axes_triad) draw_axes_triad(pen, spec, l, cam);
-  if (spec.colorbar && l.has_colorbar) draw_colorbar(pen, *spec.colorbar, l);
+  ImGuiPainter painter(ImGui::GetForegroundDrawList(), f, em, fs);
+  paint_overlays(painter, spec, l, cam);
   ImGui::Render();
 
   const ImGuiIO& io = ImGui::GetIO();

@@ -21,6 +21,8 @@ packages=(
   texlive-latex-base texlive-latex-recommended python3
   # The mesh tests read the VTK and PLY files back with VTK itself (tests/mesh/vtk_arrays.py).
   python3-vtk9
+  # The PDF test reads 3-D figures back with poppler (pdftotext, pdfimages, pdfinfo).
+  poppler-utils
   # The Slurm integration test (tests/slurm): a single-node cluster of its own; procps has its pgrep.
   slurm-wlm munge procps
   # scripts/check_format.sh: the C++ files a commit changed against .clang-format.

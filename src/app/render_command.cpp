@@ -60,13 +60,14 @@ cxxopts::Options render_options() {
       "map's own directions, flat triangles)",
       cxxopts::value<std::string>()->default_value("smooth"))(
       "resolution", "mesh level (envelope and time-map icosphere level; 2^L cells per singular part)",
-      cxxopts::value<int>()->default_value("5"))(
-      "colormap", "viridis | gray", cxxopts::value<std::string>()->default_value("viridis"))(
+      cxxopts::value<int>()->default_value("5"))("colormap", "viridis | gray",
+                                                 cxxopts::value<std::string>()->default_value("viridis"))(
       "title", "figure title (default: one that says what it shows)", cxxopts::value<std::string>())(
       "caption", "caption under the figure", cxxopts::value<std::string>()->default_value(""))(
-      "out", "PNG file", cxxopts::value<std::string>())("config", "scenario TOML (default: built-in Table 2)",
-                                                        cxxopts::value<std::string>())(
-      "json", "print what was written as JSON")("h,help", "this help");
+      "out", "PNG file, or PDF (.pdf: the scene a raster at --dpi, the text and colorbar vectors)",
+      cxxopts::value<std::string>())("config", "scenario TOML (default: built-in Table 2)",
+                                     cxxopts::value<std::string>())("json", "print what was written as JSON")(
+      "h,help", "this help");
   add_print_options(options, "default: one column, 85 x 64 mm, 8 pt, 300 dpi");
   options.parse_positional({"what"});
   return options;
@@ -84,6 +85,9 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
     throw InputError("cmgatlas render " + what + ": unknown; expected envelope, singular or timemap");
   atlas::FigureStyle style = atlas::figure_style(print_size_from(r));
   if (r.count("size")) std::tie(style.width_px, style.height_px) = parse_size(r["size"].as<std::string>());
+  const std::string path = r.count("out") ? r["out"].as<std::string>() : "out/render/" + what + ".png";
+  const std::string ext = std::filesystem::path(path).extension().string();
+  if (ext != ".png" && ext != ".pdf") throw InputError("--out = " + path + ": must end in .png or .pdf");
   style.view = r["view"].as<std::string>();
   style.perspective = r.count("perspective") > 0;
   with_flag("--view", [&] { render::make_camera(style.view, Eigen::Vector3d::Zero(), 1.0, 10, 10); });  // validates
@@ -119,7 +123,6 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
     figure = with_flag(
         "--kind", [&] { return atlas::timemap_figure(sl, kind, cmap, surface == "smooth" ? &sampling : nullptr); });
   }
-  const std::string path = r.count("out") ? r["out"].as<std::string>() : "out/render/" + what + ".png";
   const auto t0 = std::chrono::steady_clock::now();
   render::FigureRenderer renderer;  // fails here, before anything is written, when OSMesa is missing
   const atlas::DrawnFigure d = atlas::draw_surface_figure(renderer, std::move(figure), style, path);

@@ -219,7 +219,10 @@ DrawnFigure draw_surface_figure(render::FigureRenderer& renderer, SurfaceFigure 
   const render::FigureSpec spec = styled_spec(f, style, d.triangles);
   d.title = spec.title;
   make_parent(path);
-  render::write_png(path, renderer.render(spec), spec.dpi);
+  if (std::filesystem::path(path).extension() == ".pdf")
+    renderer.render_pdf(spec, path);
+  else
+    render::write_png(path, renderer.render(spec), spec.dpi);
   return d;
 }
 

@@ -70,7 +70,8 @@ struct DrawnFigure {
   std::string title;
 };
 
-/// Renders `figure` in `style` to the PNG `path` (its folder created).
+/// Renders `figure` in `style` to `path` (its folder created): a PNG, or for a .pdf path a PDF with the scene as a
+/// raster at the style's dpi under vector text, colorbar and triad.
 DrawnFigure draw_surface_figure(render::FigureRenderer& renderer, SurfaceFigure figure, const FigureStyle& style,
                                 const std::string& path);
 

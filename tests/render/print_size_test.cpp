@@ -1,4 +1,6 @@
+#include <cstdlib>
 #include <filesystem>
+#include <sstream>
 
 #include <doctest/doctest.h>
 
@@ -90,4 +92,43 @@ TEST_CASE("Print presets and bad print sizes") {
   CHECK_THROWS_AS(validate(PrintSize{85, 64, 20, 8}), InputError);
   CHECK_THROWS_AS(validate(PrintSize{85, 64, 300, 2}), InputError);
   CHECK_THROWS_AS(validate(PrintSize{400, 400, 2400, 8}), InputError);  // 37795 px across
+}
+
+TEST_CASE("A 3-D figure as PDF: the scene a raster at the figure's dpi, the title and colorbar text as text") {
+  static FigureRenderer renderer;
+  const MeshData env = envelope_mesh(0.05, 2);
+  const PrintSize size{85, 64, 450, 8};
+  FigureSpec f;
+  f.width_px = size.width_px(), f.height_px = size.height_px(), f.dpi = size.dpi, f.font_pt = size.font_pt;
+  f.layers = {{&env, 1.0f}};
+  f.title = "Vector title 42";
+  f.colorbar = ColorbarSpec{Colormap::by_name("viridis"), ColorRange{2.0, 6.0}, "T [s]"};
+  const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/pdf";
+  std::filesystem::create_directories(dir);
+  renderer.render_pdf(f, dir + "/f.pdf");
+  // poppler-utils (scripts/setup.sh), an independent reader: the text it extracts, the images and the page size.
+  REQUIRE(std::system(("pdftotext '" + dir + "/f.pdf' '" + dir + "/f.txt'").c_str()) == 0);
+  const std::string text = test::read_text(dir + "/f.txt");
+  CHECK(text.find("Vector title 42") != std::string::npos);
+  CHECK(text.find("T [s]") != std::string::npos);
+  for (const char* tick : {"2", "3", "4", "5", "6"})
+    CHECK(text.find(std::string("\n") + tick + "\n") != std::string::npos);
+  REQUIRE(std::system(("pdfimages -list '" + dir + "/f.pdf' > '" + dir + "/images.txt'").c_str()) == 0);
+  std::istringstream images(test::read_text(dir + "/images.txt"));
+  std::string line;
+  std::getline(images, line), std::getline(images, line);  // the header and its rule
+  int page = 0, num = 0, width = 0, height = 0, comp = 0, bpc = 0, object = 0, generation = 0, xppi = 0;
+  std::string type, colour, enc, interp;
+  REQUIRE(static_cast<bool>(images >> page >> num >> type >> width >> height >> colour >> comp >> bpc >> enc >>
+                            interp >> object >> generation >> xppi));
+  CHECK(width == f.width_px);
+  CHECK(height == f.height_px);
+  CHECK(xppi == 450);
+  std::getline(images, line);  // the rest of the image's line
+  CHECK_FALSE(static_cast<bool>(std::getline(images, line)));  // one image: the scene
+  REQUIRE(std::system(("pdfinfo '" + dir + "/f.pdf' > '" + dir + "/info.txt'").c_str()) == 0);
+  const std::string info = test::read_text(dir + "/info.txt");
+  const size_t at = info.find("Page size:");
+  REQUIRE(at != std::string::npos);
+  CHECK(std::stod(info.substr(at + 10)) == doctest::Approx(85.0 / 25.4 * 72.0).epsilon(2e-3));  // 85 mm in pt
 }

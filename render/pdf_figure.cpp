@@ -1,0 +1,105 @@
+// The only translation unit that includes cairo headers: 3-D figures as PDF, the scene a raster, the rest vectors.
+#include <cairo-pdf.h>
+#include <cairo.h>
+
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <stdexcept>
+
+#include "render/figure.h"
+#include "render/overlay.h"
+
+namespace cmgatlas::render {
+namespace {
+
+// The overlays as cairo paths and glyphs, in the canvas's pixels (the context is scaled to points).
+class CairoPainter : public OverlayPainter {
+ public:
+  CairoPainter(cairo_t* cr, float em, const FontMetrics& m) : cr_(cr), em_(em), m_(m) {
+    cairo_select_font_face(cr_, "DejaVu Sans", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_set_font_size(cr_, em_);  // cairo's font size is the em
+  }
+  float em() const override { return em_; }
+  float line() const override { return em_ * static_cast<float>(m_.ascender - m_.descender); }
+  float text_width(const std::string& s) const override {
+    cairo_text_extents_t e;
+    cairo_text_extents(cr_, s.c_str(), &e);
+    return static_cast<float>(e.x_advance);
+  }
+  void text(float x, float top, const std::string& s, Rgba c) override {
+    set(c);
+    cairo_move_to(cr_, x, top + em_ * m_.ascender);  // the baseline, an ascender below the line's top
+    cairo_show_text(cr_, s.c_str());
+  }
+  void line(float x0, float y0, float x1, float y1, float w, Rgba c) override {
+    set(c);
+    cairo_set_line_width(cr_, w);
+    cairo_move_to(cr_, x0, y0);
+    cairo_line_to(cr_, x1, y1);
+    cairo_stroke(cr_);
+  }
+  void frame(float x0, float y0, float x1, float y1, float w, Rgba c) override {
+    set(c);
+    cairo_set_line_width(cr_, w);
+    cairo_rectangle(cr_, x0, y0, x1 - x0, y1 - y0);
+    cairo_stroke(cr_);
+  }
+  void gradient(float x0, float y0, float x1, float y1, Rgba top, Rgba bottom) override {
+    cairo_pattern_t* g = cairo_pattern_create_linear(0, y0, 0, y1);
+    cairo_pattern_add_color_stop_rgba(g, 0, top.r / 255.0, top.g / 255.0, top.b / 255.0, top.a / 255.0);
+    cairo_pattern_add_color_stop_rgba(g, 1, bottom.r / 255.0, bottom.g / 255.0, bottom.b / 255.0, bottom.a / 255.0);
+    cairo_rectangle(cr_, x0, y0, x1 - x0, y1 - y0);
+    cairo_set_source(cr_, g);
+    cairo_fill(cr_);
+    cairo_pattern_destroy(g);
+  }
+
+ private:
+  void set(Rgba c) { cairo_set_source_rgba(cr_, c.r / 255.0, c.g / 255.0, c.b / 255.0, c.a / 255.0); }
+  cairo_t* cr_;
+  float em_;
+  const FontMetrics& m_;
+};
+
+}  // namespace
+
+void FigureRenderer::render_pdf(const FigureSpec& spec, const std::string& path) {
+  FigureSpec scene = spec;
+  scene.overlays = false;
+  const Image img = render(scene);
+  const OverlayLayout layout = overlay_layout(spec);
+  const Camera cam = scene_camera(spec, layout);  // the scene's, for the triad
+  const double pt_per_px = 72.0 / spec.dpi;
+  cairo_surface_t* pdf = cairo_pdf_surface_create(path.c_str(), img.width * pt_per_px, img.height * pt_per_px);
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> pdf_owner(pdf, cairo_surface_destroy);
+  if (cairo_surface_status(pdf) != CAIRO_STATUS_SUCCESS) throw std::runtime_error("cannot write " + path);
+  // The raster: cairo's ARGB32 is native-endian 32-bit words, B G R A in memory on little-endian machines.
+  cairo_surface_t* raster = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, img.width, img.height);
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> raster_owner(raster, cairo_surface_destroy);
+  cairo_surface_flush(raster);
+  unsigned char* data = cairo_image_surface_get_data(raster);
+  const int stride = cairo_image_surface_get_stride(raster);
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const std::uint8_t* s = &img.rgba[(static_cast<size_t>(y) * img.width + x) * 4];
+      const std::uint32_t v = (0xFFu << 24) | (static_cast<std::uint32_t>(s[0]) << 16) |
+                              (static_cast<std::uint32_t>(s[1]) << 8) | s[2];  // opaque: no premultiplication
+      std::memcpy(data + static_cast<size_t>(y) * stride + 4 * static_cast<size_t>(x), &v, 4);
+    }
+  cairo_surface_mark_dirty(raster);
+  cairo_t* cr = cairo_create(pdf);
+  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr_owner(cr, cairo_destroy);
+  cairo_scale(cr, pt_per_px, pt_per_px);  // draw in the canvas's pixels
+  cairo_set_source_surface(cr, raster, 0, 0);
+  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+  cairo_paint(cr);
+  CairoPainter painter(cr, static_cast<float>(layout.font_px), overlay_font_metrics());
+  paint_overlays(painter, spec, layout, cam);
+  cairo_show_page(cr);
+  cr_owner.reset();
+  cairo_surface_finish(pdf);
+  if (cairo_surface_status(pdf) != CAIRO_STATUS_SUCCESS) throw std::runtime_error("cannot write " + path);
+}
+
+}  // namespace cmgatlas::render
