@@ -14,7 +14,7 @@ packages=(
   # The report's stage cache (SHA-256 from libcrypto) and run history (SQLite; the tests read it with sqlite3).
   libssl-dev libsqlite3-dev sqlite3
   libtbb-dev libcgal-dev libassimp-dev coinor-libipopt-dev liblapack-dev libblas-dev
-  libosmesa6-dev libimgui-dev libpng-dev fonts-dejavu-core libplplot-dev plplot-driver-cairo chromium
+  libosmesa6-dev libimgui-dev libpng-dev fonts-dejavu-core libplplot-dev plplot-driver-cairo libcairo2-dev chromium
   # The sanitizer and fuzz build of scripts/test.sh; llvm-14 has the symbolizer for its reports.
   clang-14 libclang-rt-14-dev libfuzzer-14-dev llvm-14
   # The report-writer tests: pdflatex with booktabs compiles the LaTeX tables; Python's csv module reads the CSV back.

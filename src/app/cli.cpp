@@ -32,7 +32,8 @@ commands:
   merge --out DIR SHARD_DIR...  join `map --shard K/N` outputs into one map
   mesh envelope|singular|timemap|all [--map DIR] [--format glb,obj,stl,ply,vtp]
                                 meshes with checks, exported through assimp
-  render envelope|singular|timemap [--view iso] [--size 1600x1200] [--dpi 300] [--out FILE.png]
+  render envelope|singular|timemap|fig7 [--view iso] [--column single|double] [--font-pt 8] [--dpi 300]
+         [--out FILE.png|.pdf]
                                 offscreen figures (OSMesa, Dear ImGui)
   plot fig9|fig10|heatmap|histogram [--out FILE.svg|.pdf|.png]
                                 2-D figures (PLplot)

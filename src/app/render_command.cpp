@@ -46,7 +46,8 @@ bool same_approximate_scenario(const std::filesystem::path& dir, const atlas::Ma
 
 cxxopts::Options render_options() {
   cxxopts::Options options("cmgatlas render", "Offscreen figures of the envelope, the singular surfaces and time maps");
-  options.add_options()("what", "envelope | singular | timemap", cxxopts::value<std::string>())(
+  options.add_options()("what", "envelope | singular | timemap | fig7 (approximate | optimal | ratio of one angle)",
+                        cxxopts::value<std::string>())(
       "map", "folder of a `cmgatlas map` run (timemap; default: compute the config's map)",
       cxxopts::value<std::string>())("angle-deg", "timemap: which angle of the map (default: its first)",
                                      cxxopts::value<double>())("kind", "timemap: approx | optimal | ratio",
@@ -79,11 +80,12 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options = render_options();
   const auto r = parse_options(options, "cmgatlas render", args);
   if (r.count("help")) return out << options.help(), 0;
-  if (!r.count("what")) throw InputError("cmgatlas render: expected envelope, singular or timemap");
+  if (!r.count("what")) throw InputError("cmgatlas render: expected envelope, singular, timemap or fig7");
   const std::string what = r["what"].as<std::string>();
-  if (what != "envelope" && what != "singular" && what != "timemap")
-    throw InputError("cmgatlas render " + what + ": unknown; expected envelope, singular or timemap");
-  atlas::FigureStyle style = atlas::figure_style(print_size_from(r));
+  if (what != "envelope" && what != "singular" && what != "timemap" && what != "fig7")
+    throw InputError("cmgatlas render " + what + ": unknown; expected envelope, singular, timemap or fig7");
+  const render::PrintSize print = print_size_from(r);
+  atlas::FigureStyle style = atlas::figure_style(print);
   if (r.count("size")) std::tie(style.width_px, style.height_px) = parse_size(r["size"].as<std::string>());
   const std::string path = r.count("out") ? r["out"].as<std::string>() : "out/render/" + what + ".png";
   const std::string ext = std::filesystem::path(path).extension().string();
@@ -101,6 +103,7 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   const Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
   const double hw = s.spacecraft.hw_Nms;
   atlas::SurfaceFigure figure;
+  std::vector<atlas::SurfaceFigure> panels;  // fig7
   if (what == "envelope") {
     figure = atlas::envelope_figure(hw, level);
   } else if (what == "singular") {
@@ -120,12 +123,27 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
     atlas::SurfaceSampling sampling{level, atlas::map_request(s)};
     if (r.count("map") && !same_approximate_scenario(r["map"].as<std::string>(), *sampling.approximate))
       sampling.approximate.reset();
-    figure = with_flag(
-        "--kind", [&] { return atlas::timemap_figure(sl, kind, cmap, surface == "smooth" ? &sampling : nullptr); });
+    const atlas::SurfaceSampling* how = surface == "smooth" ? &sampling : nullptr;
+    if (what == "fig7")
+      panels = with_flag("--kind", [&] { return atlas::fig7_panels(sl, cmap, how); });
+    else
+      figure = with_flag("--kind", [&] { return atlas::timemap_figure(sl, kind, cmap, how); });
   }
+  if (what == "fig7" && ext == ".pdf") throw InputError("--out = " + path + ": fig7 is written as PNG");
   const auto t0 = std::chrono::steady_clock::now();
   render::FigureRenderer renderer;  // fails here, before anything is written, when OSMesa is missing
-  const atlas::DrawnFigure d = atlas::draw_surface_figure(renderer, std::move(figure), style, path);
+  atlas::DrawnFigure d;
+  if (what == "fig7") {
+    // Approximate | optimal | ratio: three to a row at two-column width, else stacked in one column.
+    const atlas::CompositeLayout layout = atlas::composite_layout(print);
+    atlas::FigureStyle panel = atlas::figure_style(layout.panel);
+    panel.view = style.view, panel.perspective = style.perspective;
+    d = atlas::draw_composite(renderer, std::move(panels), layout.cols, panel, path);
+    style.width_px = layout.cols * panel.width_px;
+    style.height_px = (3 / layout.cols) * panel.height_px;
+  } else {
+    d = atlas::draw_surface_figure(renderer, std::move(figure), style, path);
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const nlohmann::json j = {{"path", path},
                             {"width_px", style.width_px},
