@@ -23,10 +23,15 @@ double plplot_char_height_mm(const PlotPage& page) {
 }
 
 // A white page with dark ink and a fixed, colour-blind-safe palette for curves (Okabe–Ito).
-std::unique_ptr<plstream> open_page(const std::string& path, const PlotPage& page, int cols = 1, int rows = 1) {
+// SVG and PDF pages count in points (PLplot writes their size as that many pt), so they are drawn at 72 "dpi": the
+// page is then its printed size, and the text font_pt.
+std::unique_ptr<plstream> open_page(const std::string& path, const PlotPage& raster_page, int cols = 1, int rows = 1) {
+  const std::string device = plot_device_for(path);
+  PlotPage page = raster_page;
+  if (device != "pngcairo") page.dpi = 72.0;
   auto pls = std::make_unique<plstream>();
   if (cols > 1 || rows > 1) pls->ssub(cols, rows);
-  pls->sdev(plot_device_for(path).c_str());
+  pls->sdev(device.c_str());
   pls->sfnam(path.c_str());
   pls->spage(page.dpi, page.dpi, static_cast<PLINT>(std::lround(page.width_in * page.dpi)),
              static_cast<PLINT>(std::lround(page.height_in * page.dpi)), 0, 0);

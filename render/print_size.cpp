@@ -28,14 +28,18 @@ void validate(const PrintSize& s) {
     return std::string(b);
   };
   if (!(s.width_mm >= 20 && s.width_mm <= 500))
-    throw InputError("--width-mm = " + num(s.width_mm) + ": must be in [20, 500]");
+    throw InputError("width_mm = " + num(s.width_mm) + ": must be in [20, 500]");
   if (!(s.height_mm >= 20 && s.height_mm <= 500))
-    throw InputError("--height-mm = " + num(s.height_mm) + ": must be in [20, 500]");
-  if (!(s.dpi >= 50 && s.dpi <= 2400)) throw InputError("--dpi = " + num(s.dpi) + ": must be in [50, 2400]");
-  if (!(s.font_pt >= 4 && s.font_pt <= 30)) throw InputError("--font-pt = " + num(s.font_pt) + ": must be in [4, 30]");
-  if (s.width_px() > 16384 || s.height_px() > 16384)
-    throw InputError("--dpi = " + num(s.dpi) + ": the figure would be " + std::to_string(s.width_px()) + " x " +
-                     std::to_string(s.height_px()) + " px; at most 16384 on a side");
+    throw InputError("height_mm = " + num(s.height_mm) + ": must be in [20, 500]");
+  if (!(s.dpi >= 50 && s.dpi <= 2400)) throw InputError("dpi = " + num(s.dpi) + ": must be in [50, 2400]");
+  if (!(s.font_pt >= 4 && s.font_pt <= 30)) throw InputError("font_pt = " + num(s.font_pt) + ": must be in [4, 30]");
+  validate_raster(s.width_px(), s.height_px());
+}
+
+void validate_raster(long width_px, long height_px) {
+  if (width_px > 16384 || height_px > 16384)
+    throw InputError("dpi: the figure would be " + std::to_string(width_px) + " x " + std::to_string(height_px) +
+                     " px; at most 16384 on a side (a smaller size or dpi)");
 }
 
 FontMetrics read_font_metrics(const std::string& path) {

@@ -19,9 +19,12 @@ struct PrintSize {
 /// Throws InputError naming `field` for another name.
 PrintSize print_preset(const std::string& name, const std::string& field);
 
-/// Throws InputError naming the flag unless width and height are in [20, 500] mm, dpi in [50, 2400], font in [4, 30]
-/// pt and the raster at most 16384 px on a side.
+/// Throws InputError naming the field (width_mm, height_mm, dpi, font_pt) unless width and height are in [20, 500] mm,
+/// dpi in [50, 2400], font in [4, 30] pt and the raster at most 16384 px on a side.
 void validate(const PrintSize& size);
+
+/// Throws InputError naming "dpi" when a raster would be over 16384 px on a side.
+void validate_raster(long width_px, long height_px);
 
 /// Font metrics from a TrueType file's head and hhea tables, in ems.
 struct FontMetrics {

@@ -55,7 +55,9 @@ add_library(cmgatlas_mesh STATIC
   mesh/vtp_writer.cpp
   mesh/surface_meshes.cpp)
 add_library(cmgatlas::mesh ALIAS cmgatlas_mesh)
-target_link_libraries(cmgatlas_mesh PUBLIC cmgatlas::maneuver PRIVATE CGAL::CGAL assimp::assimp nlohmann_json::nlohmann_json)
+target_link_libraries(cmgatlas_mesh
+  PUBLIC cmgatlas::maneuver
+  PRIVATE CGAL::CGAL assimp::assimp nlohmann_json::nlohmann_json)
 
 
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)

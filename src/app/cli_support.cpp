@@ -122,7 +122,8 @@ render::PrintSize print_size_from(const cxxopts::ParseResult& r, render::PrintSi
   if (r.count("height-mm")) size.height_mm = r["height-mm"].as<double>();
   if (r.count("font-pt")) size.font_pt = r["font-pt"].as<double>();
   if (r.count("dpi")) size.dpi = r["dpi"].as<double>();
-  render::validate(size);
+  with_flags({{"width_mm", "--width-mm"}, {"height_mm", "--height-mm"}, {"dpi", "--dpi"}, {"font_pt", "--font-pt"}},
+             [&] { render::validate(size); });
   return size;
 }
 

@@ -62,6 +62,9 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
     }
     if (!(page.width_in >= 1 && page.width_in <= 40 && page.height_in >= 1 && page.height_in <= 40))
       throw InputError("--size-in = " + s + ": each side must be in [1, 40] inches");
+    with_flag("--dpi", [&] {
+      render::validate_raster(std::lround(page.width_in * page.dpi), std::lround(page.height_in * page.dpi));
+    });
   }
   const std::string path = r.count("out") ? r["out"].as<std::string>() : "out/plot/" + what + ".svg";
   with_flag("--out", [&] { render::plot_device_for(path); });  // validates the extension before any work

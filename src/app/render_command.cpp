@@ -90,6 +90,18 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   const std::string path = r.count("out") ? r["out"].as<std::string>() : "out/render/" + what + ".png";
   const std::string ext = std::filesystem::path(path).extension().string();
   if (ext != ".png" && ext != ".pdf") throw InputError("--out = " + path + ": must end in .png or .pdf");
+  const std::string surface = r["surface"].as<std::string>();
+  if (surface != "smooth" && surface != "hull") throw InputError("--surface = " + surface + ": must be smooth or hull");
+  // fig7 is three panels of the printed size's layout, each with its own title: nothing else sets its size or text.
+  const atlas::CompositeLayout layout = atlas::composite_layout(print);
+  if (what == "fig7") {
+    if (ext == ".pdf") throw InputError("--out = " + path + ": fig7 is written as PNG");
+    for (const char* flag : {"size", "title", "caption", "kind"})
+      if (r.count(flag)) throw InputError("--" + std::string(flag) + ": not for fig7 (its three panels are fixed)");
+    const atlas::FigureStyle panel = atlas::figure_style(layout.panel);
+    with_flag("--dpi",
+              [&] { render::validate_raster(layout.cols * panel.width_px, (3 / layout.cols) * panel.height_px); });
+  }
   style.view = r["view"].as<std::string>();
   style.perspective = r.count("perspective") > 0;
   with_flag("--view", [&] { render::make_camera(style.view, Eigen::Vector3d::Zero(), 1.0, 10, 10); });  // validates
@@ -115,9 +127,6 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
     const atlas::TimemapSlice& sl = with_flags({{"angle_deg", "--angle-deg"}}, [&]() -> const atlas::TimemapSlice& {
       return atlas::select_slice(slices, angle);
     });
-    const std::string surface = r["surface"].as<std::string>();
-    if (surface != "smooth" && surface != "hull")
-      throw InputError("--surface = " + surface + ": must be smooth or hull");
     // The approximate T is computed on the fine surface only for the map's own spacecraft and mode: another
     // scenario's map is interpolated.
     atlas::SurfaceSampling sampling{level, atlas::map_request(s)};
@@ -129,17 +138,15 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
     else
       figure = with_flag("--kind", [&] { return atlas::timemap_figure(sl, kind, cmap, how); });
   }
-  if (what == "fig7" && ext == ".pdf") throw InputError("--out = " + path + ": fig7 is written as PNG");
   const auto t0 = std::chrono::steady_clock::now();
   render::FigureRenderer renderer;  // fails here, before anything is written, when OSMesa is missing
   atlas::DrawnFigure d;
   if (what == "fig7") {
     // Approximate | optimal | ratio: three to a row at two-column width, else stacked in one column.
-    const atlas::CompositeLayout layout = atlas::composite_layout(print);
     atlas::FigureStyle panel = atlas::figure_style(layout.panel);
     panel.view = style.view, panel.perspective = style.perspective;
     d = atlas::draw_composite(renderer, std::move(panels), layout.cols, panel, path);
-    style.width_px = layout.cols * panel.width_px;
+    style.width_px = layout.cols * panel.width_px;  // as render::compose sets the panels
     style.height_px = (3 / layout.cols) * panel.height_px;
   } else {
     d = atlas::draw_surface_figure(renderer, std::move(figure), style, path);

@@ -69,7 +69,7 @@ BatchJob plot_job(const FigureContext& c, const std::string& name, std::vector<s
 // Two journal columns at the report's dpi and text: the small multiples of every angle.
 render::PrintSize overview_size(const ReportRequest& q) {
   render::PrintSize s = q.preset.print;
-  s.width_mm = 170.0;
+  s.width_mm = render::print_preset("double", "column").width_mm;
   return s;
 }
 

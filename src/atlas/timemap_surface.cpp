@@ -72,7 +72,14 @@ std::vector<double> fine_approximate(const TimemapSlice& sl, const DirectionSet&
     if (s.memo) (*s.memo)[sl.angle_deg] = T;
   }
   if (*computed < static_cast<int>(T.size())) {
-    const SphereSpline spline(sl.approx.directions, sl.approx.values);
+    const SphereSpline spline = [&] {
+      try {
+        return SphereSpline(sl.approx.directions, sl.approx.values);
+      } catch (const std::invalid_argument& e) {
+        throw InputError("map: the " + std::to_string(sl.approx.directions.size()) + " directions at " +
+                         shortest(sl.angle_deg) + " deg do not determine a surface (" + e.what() + ")");
+      }
+    }();
     for (size_t d = 0; d < T.size(); ++d)
       if (!std::isfinite(T[d])) T[d] = spline(set.directions[d]);
   }
@@ -91,7 +98,8 @@ std::string timemap_surface_description(const TimemapSlice& sl, const std::strin
                                         bool approximate_computed) {
   const std::string where =
       count(10 * (size_t{1} << (2 * level)) + 2) + " directions (icosphere " + std::to_string(level) + ")";
-  const std::string approx = approximate_computed ? "the approximate T computed at each"
+  const std::string approx = approximate_computed ? "the approximate T computed at each where its estimate succeeds "
+                                                    "(a spline through the others elsewhere)"
                                                   : "the approximate T a cubic spline through the map's " +
                                                         count(sl.approx.directions.size()) + " directions";
   if (kind == "approx") return "Drawn on " + where + ", " + approx + ".";
@@ -112,7 +120,14 @@ TimemapSurface timemap_surface(const TimemapSlice& sl, const std::string& kind, 
   TimemapSurface out;
   std::vector<double> values = T_approx;
   if (kind != "approx") {
-    const SphereSpline ratio(sl.ratio.directions, sl.ratio.values);
+    const SphereSpline ratio = [&] {
+      try {
+        return SphereSpline(sl.ratio.directions, sl.ratio.values);
+      } catch (const std::invalid_argument& e) {
+        throw InputError("kind = " + kind + ": the " + std::to_string(sl.ratio.directions.size()) + " solves at " +
+                         shortest(sl.angle_deg) + " deg do not determine a surface (" + e.what() + ")");
+      }
+    }();
     for (size_t d = 0; d < values.size(); ++d) {
       const double r = ratio(set.directions[d]);
       values[d] = kind == "ratio" ? r : r * T_approx[d];
@@ -122,9 +137,12 @@ TimemapSurface timemap_surface(const TimemapSlice& sl, const std::string& kind, 
   }
   const size_t n = set.directions.size();
   out.description = timemap_surface_description(sl, kind, s.level, static_cast<size_t>(computed) == n);
-  out.note = kind != "approx"                     ? count(ser.directions.size()) + " solves (dots), ratio interpolated"
-             : static_cast<size_t>(computed) == n ? "computed at " + count(n) + " axes"
-                                                  : "partly interpolated";
+  const std::string approx_note = static_cast<size_t>(computed) == n ? ""
+                                  : computed == 0                    ? ", approximate T interpolated"
+                                                                     : ", approximate T partly interpolated";
+  out.note = kind != "approx"      ? count(ser.directions.size()) + " solves (dots), ratio interpolated" + approx_note
+             : approx_note.empty() ? "computed at " + count(n) + " axes"
+                                   : approx_note.substr(2);
   out.mesh = timemap_mesh("timemap_" + kind, set.directions, values, set.triangles, cmap, range,
                           kind == "ratio" ? "ratio" : "T_s");
   return out;

@@ -50,7 +50,7 @@ struct TimemapSurface {
 };
 
 /// How timemap_surface draws a slice's `kind` at `level`, as a caption: the solves and the interpolation, from the
-/// slice's counts.
+/// slice's counts; `approximate_computed`: with SurfaceSampling::approximate.
 std::string timemap_surface_description(const TimemapSlice& slice, const std::string& kind, int level,
                                         bool approximate_computed);
 

@@ -91,7 +91,7 @@ MeshData disk_mesh(const SingularPart& p, int n) {
 }
 
 // Per vertex: the gimbal angles of a singular state with that momentum [deg, in (-180, 180]] and det(AAᵀ) there
-// (Eq. 12), which is zero up to rounding: a reader can check the surface and colour it by any gimbal.
+// (Eq. 10), which is zero up to rounding: a reader can check the surface and colour it by any gimbal.
 void add_singular_state_arrays(const SingularPart& p, double hw, MeshData& m) {
   std::array<PointArray, 5> a = {
       {{"theta1_deg", {}}, {"theta2_deg", {}}, {"theta3_deg", {}}, {"theta4_deg", {}}, {"det_AAT", {}}}};

@@ -111,8 +111,12 @@ void reread_vtp(const std::vector<MeshData>& parts, ExportedFile& f) {
   };
   f.read_vertices = static_cast<int>(attr("NumberOfPoints"));
   f.read_faces = static_cast<int>(attr("NumberOfPolys"));
-  f.read_parts = static_cast<int>(parts.size());
+  f.read_parts = 0;
   f.round_trip_ok = false;
+  if (const size_t part_at = text.find("Name=\"part\""); part_at != std::string::npos) {
+    std::istringstream ids(text.substr(text.find('>', part_at) + 1, f.faces * 12));
+    for (long id = 0; ids >> id;) f.read_parts = std::max(f.read_parts, static_cast<int>(id) + 1);
+  }
   const size_t at = text.find("Name=\"Points\"");
   if (at == std::string::npos) {
     f.message = "read back: no Points array";
@@ -128,7 +132,7 @@ void reread_vtp(const std::vector<MeshData>& parts, ExportedFile& f) {
           return;
         }
       }
-  f.round_trip_ok = f.read_vertices == f.vertices && f.read_faces == f.faces;
+  f.round_trip_ok = f.read_vertices == f.vertices && f.read_faces == f.faces && f.read_parts == f.parts;
   f.message = f.round_trip_ok ? ""
                               : "read back " + std::to_string(f.read_vertices) + " points, " +
                                     std::to_string(f.read_faces) + " polygons";

@@ -56,6 +56,18 @@ TEST_CASE("Bad input exits with status 2, names the field, and writes no output"
       {"map --config /nonexistent/file.toml --out " + out_dir, "--config"},
       {"map --no-such-flag", "no-such-flag"},
       {"frobnicate", "frobnicate"},
+      {"render envelope --column triple --out " + out_dir + "/e.png", "--column = triple"},
+      {"render envelope --width-mm 5 --out " + out_dir + "/e.png", "--width-mm = 5"},
+      {"render envelope --font-pt 0 --out " + out_dir + "/e.png", "--font-pt = 0"},
+      {"render envelope --dpi 5000 --out " + out_dir + "/e.png", "--dpi = 5000"},
+      {"render envelope --width-mm 400 --dpi 2000 --out " + out_dir + "/e.png", "--dpi: the figure would be"},
+      {"render envelope --out " + out_dir + "/e.jpg", "--out"},
+      {"render timemap --surface bumpy --out " + out_dir + "/t.png", "--surface = bumpy"},
+      {"render fig7 --out " + out_dir + "/f.pdf", "fig7 is written as PNG"},
+      {"render fig7 --kind ratio --out " + out_dir + "/f.png", "--kind: not for fig7"},
+      {"render fig7 --column single --dpi 2400 --out " + out_dir + "/f.png", "--dpi: the figure would be"},
+      {"plot fig9 --size-in 40x40 --dpi 2400 --out " + out_dir + "/f.png", "--dpi: the figure would be"},
+      {"plot fig9 --font-pt 50 --out " + out_dir + "/f.png", "--font-pt = 50"},
   };
   for (const Case& c : cases) {
     CAPTURE(c.args);

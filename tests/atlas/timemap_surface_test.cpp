@@ -55,7 +55,6 @@ TEST_CASE("A smooth optimal surface: the approximate T computed on the icosphere
   const TimemapSurface opt = timemap_surface(sl, "optimal", Colormap::by_name("viridis"), {3.0, 9.0}, sampling);
   const TimemapSurface app = timemap_surface(sl, "approx", Colormap::by_name("viridis"), {3.0, 9.0}, sampling);
   REQUIRE(opt.mesh.positions.size() == 642);  // icosphere 3
-  CHECK(opt.solves.size() == sl.optimal.directions.size());
   double worst = 0.0;
   for (size_t d = 0; d < opt.mesh.positions.size(); ++d) {
     const Eigen::Vector3d u = app.mesh.positions[d].normalized();

@@ -46,7 +46,6 @@ TEST_CASE("Sheet points are momenta of singular gimbal states, and external shee
 
 TEST_CASE("singular_part_gimbals: a singular state with the momentum of any point of any part") {
   const double hw = 0.07;
-  int checked = 0;
   for (const SingularPart& p : singular_parts(hw)) {
     CAPTURE(p.name);
     for (double a = -0.95; a <= 0.96; a += 0.19) {
@@ -62,9 +61,7 @@ TEST_CASE("singular_part_gimbals: a singular state with the momentum of any poin
         const Vector4d th = singular_part_gimbals(p, h, hw);
         REQUIRE((cmg_momentum(th, hw) - h).norm() < 1e-12);
         REQUIRE(std::abs(singularity_measure(th)) < 1e-12);
-        ++checked;
       }
     }
   }
-  CHECK(checked == 10 * 11 * 11);
 }

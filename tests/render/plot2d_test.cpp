@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 
 #include <doctest/doctest.h>
@@ -58,6 +59,11 @@ TEST_CASE("Line plots come out as SVG, PDF and PNG at the page size asked for") 
   CHECK(text.find("Two curves") != std::string::npos);
   CHECK(text.find("t [s]") != std::string::npos);
   CHECK(test::read_text(out_path("lines.pdf")).rfind("%PDF", 0) == 0);
+  // The vector pages are the printed size, 4 x 3 in = 288 x 216 pt, whatever the dpi of the raster.
+  CHECK(svg.find("width=\"288pt\"") != std::string::npos);
+  CHECK(svg.find("height=\"216pt\"") != std::string::npos);
+  REQUIRE(std::system(("pdfinfo '" + out_path("lines.pdf") + "' > '" + out_path("lines_info.txt") + "'").c_str()) == 0);
+  CHECK(test::read_text(out_path("lines_info.txt")).find("Page size:       288 x 216 pts") != std::string::npos);
   const Image png = read_png(out_path("lines.png"));
   CHECK(png.width == 400);
   CHECK(png.height == 300);

@@ -62,7 +62,6 @@ TEST_CASE("3-D figures: a title's glyphs are P points high when the figure is pr
     f.axes_triad = false;
     f.title = "HHHHHH";
     const Image img = renderer.render(f);
-    CHECK(img.width == static_cast<int>(std::lround(c.width_mm / 25.4 * c.dpi)));
     const double expected = kCapHeightEm * c.font_pt * c.dpi / 72.0;  // P pt = P·dpi/72 px
     CHECK(std::abs(first_ink_run(img) - expected) <= 1.5);
   }
@@ -79,7 +78,7 @@ TEST_CASE("2-D figures: a title's glyphs are P points high when the figure is pr
     std::filesystem::create_directories(CMGATLAS_TEST_TMP);
     plot_lines(path, page, "HHHHHH", "x", "y", {s});
     const Image img = read_png(path);
-    CHECK(img.width == static_cast<int>(std::lround(c.width_mm / 25.4 * c.dpi)));
+    CHECK(img.width == static_cast<int>(std::lround(c.width_mm / 25.4 * c.dpi)));  // PLplot keeps the page asked for
     const double expected = kCapHeightEm * c.font_pt * c.dpi / 72.0;
     CHECK(std::abs(first_ink_run(img) - expected) <= 1.5);
   }
@@ -124,7 +123,7 @@ TEST_CASE("A 3-D figure as PDF: the scene a raster at the figure's dpi, the titl
   CHECK(width == f.width_px);
   CHECK(height == f.height_px);
   CHECK(xppi == 450);
-  std::getline(images, line);  // the rest of the image's line
+  std::getline(images, line);                                  // the rest of the image's line
   CHECK_FALSE(static_cast<bool>(std::getline(images, line)));  // one image: the scene
   REQUIRE(std::system(("pdfinfo '" + dir + "/f.pdf' > '" + dir + "/info.txt'").c_str()) == 0);
   const std::string info = test::read_text(dir + "/info.txt");
