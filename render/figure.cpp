@@ -284,11 +284,16 @@ std::string FigureRenderer::gl_renderer() const {
 }
 
 Image FigureRenderer::render(const FigureSpec& spec) {
+  Camera cam;
+  return render(spec, cam);
+}
+
+Image FigureRenderer::render(const FigureSpec& spec, Camera& cam) {
   const Gl& gl = *impl_->gl;
   const int W = spec.width_px, H = spec.height_px;
   const OverlayLayout layout = overlay_layout(spec);
   const Framebuffers fb = create_framebuffers(gl, spec);
-  const Camera cam = scene_camera(spec, layout);
+  cam = scene_camera(spec, layout);
   const Eigen::Matrix4f view = cam.view_matrix(), proj = cam.projection_matrix();
   const SceneGeometry geometry = scene_geometry(spec);
   const std::vector<unsigned> sorted = back_to_front(geometry, view);

@@ -59,6 +59,8 @@ class FigureRenderer {
   std::string gl_renderer() const;
 
  private:
+  /// render(), also giving the camera the scene was drawn with (render_pdf draws the triad with it).
+  Image render(const FigureSpec& spec, Camera& camera);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

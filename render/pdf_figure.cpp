@@ -67,9 +67,9 @@ class CairoPainter : public OverlayPainter {
 void FigureRenderer::render_pdf(const FigureSpec& spec, const std::string& path) {
   FigureSpec scene = spec;
   scene.overlays = false;
-  const Image img = render(scene);
+  Camera cam;  // the scene's, for the triad
+  const Image img = render(scene, cam);
   const OverlayLayout layout = overlay_layout(spec);
-  const Camera cam = scene_camera(spec, layout);  // the scene's, for the triad
   const double pt_per_px = 72.0 / spec.dpi;
   cairo_surface_t* pdf = cairo_pdf_surface_create(path.c_str(), img.width * pt_per_px, img.height * pt_per_px);
   std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> pdf_owner(pdf, cairo_surface_destroy);

@@ -1,6 +1,5 @@
 #include <chrono>
 #include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <numbers>
 #include <tuple>
@@ -9,6 +8,7 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "atlas/figures.h"
+#include "atlas/map_import.h"
 #include "atlas/maps.h"
 #include "errors/input_error.h"
 #include "mesh/mesh_cgal.h"
@@ -35,13 +35,16 @@ std::pair<int, int> parse_size(const std::string& size) {
 }
 
 // Whether the map in `dir` was computed for the spacecraft and mode of `request` (its summary's provenance).
+// A folder without a readable provenance is not known to be: its approximate T is interpolated.
 bool same_approximate_scenario(const std::filesystem::path& dir, const atlas::MapRequest& request) {
-  std::ifstream in(dir / "summary.json");
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.contains("provenance")) return false;
+  nlohmann::json theirs;
+  try {
+    theirs = atlas::read_map_provenance(dir);
+  } catch (const InputError&) {
+    return false;
+  }
   const nlohmann::json mine = atlas::map_provenance(request);
-  return j["provenance"].value("spacecraft", nlohmann::json()) == mine["spacecraft"] &&
-         j["provenance"].value("mode", nlohmann::json()) == mine["mode"];
+  return theirs["spacecraft"] == mine["spacecraft"] && theirs["mode"] == mine["mode"];
 }
 
 cxxopts::Options render_options() {
@@ -129,7 +132,7 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
     });
     // The approximate T is computed on the fine surface only for the map's own spacecraft and mode: another
     // scenario's map is interpolated.
-    atlas::SurfaceSampling sampling{level, atlas::map_request(s)};
+    atlas::SurfaceSampling sampling{level, atlas::map_request(s), nullptr};
     if (r.count("map") && !same_approximate_scenario(r["map"].as<std::string>(), *sampling.approximate))
       sampling.approximate.reset();
     const atlas::SurfaceSampling* how = surface == "smooth" ? &sampling : nullptr;

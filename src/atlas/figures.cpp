@@ -128,8 +128,6 @@ MeshData point_markers(const std::vector<Eigen::Vector3d>& points, double size) 
 SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, const Colormap& cmap,
                              const SurfaceSampling* sampling) {
   const TimemapSeries& ser = series_of(sl, kind);
-  if (ser.directions.size() < 4)
-    throw InputError("kind = " + kind + ": the map has no " + kind + " values at " + shortest(sl.angle_deg) + " deg");
   const ColorRange range = timemap_range(sl, kind);
   const bool ratio = kind == "ratio";
   SurfaceFigure f;
@@ -141,6 +139,8 @@ SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, co
     if (!surface.solves.empty()) f.meshes.push_back(point_markers(surface.solves, 0.012 * extent));
     f.spec.caption = surface.note;
   } else {
+    if (ser.directions.size() < 4)  // timemap_surface checks its own
+      throw InputError("kind = " + kind + ": the map has no " + kind + " values at " + shortest(sl.angle_deg) + " deg");
     f.meshes.push_back(timemap_mesh("timemap", ser.directions, ser.values, unit_sphere_triangulation(ser.directions),
                                     cmap, range, ratio ? "ratio" : "T_s"));
   }
@@ -179,17 +179,32 @@ std::vector<SurfaceFigure> fig7_panels(const TimemapSlice& sl, const Colormap& c
   return out;
 }
 
+namespace {
+
+// One kind of a latlong slice as a heat map; `title(what, angle)` from the kind's name ("Optimal T") and the angle.
+render::HeatmapPanel heatmap_panel(const TimemapSlice& sl, const std::string& kind,
+                                   const std::function<std::string(const std::string&, const std::string&)>& title) {
+  const LatLongGrid g = latlong_grid(series_of(sl, kind), kind);
+  const std::string what = kind == "ratio"     ? "T#dopt#u / T#dapprox#u"
+                           : kind == "optimal" ? "Optimal T"
+                                               : "Approximate T";
+  return {title(what, shortest(sl.angle_deg) + " deg"),
+          g.lats,
+          g.lons,
+          g.values,
+          Colormap::by_name("viridis"),
+          timemap_range(sl, kind),
+          kind == "ratio" ? "ratio" : "T [s]"};
+}
+
+}  // namespace
+
 std::vector<render::HeatmapPanel> heatmap_panels(const TimemapSlice& sl, bool short_titles) {
   std::vector<render::HeatmapPanel> out;
-  const std::string angle = shortest(sl.angle_deg) + " deg";
-  for (const std::string kind : {"approx", "optimal", "ratio"}) {
-    const LatLongGrid g = latlong_grid(series_of(sl, kind), kind);
-    const std::string what = kind == "ratio"     ? "T#dopt#u / T#dapprox#u"
-                             : kind == "optimal" ? "Optimal T"
-                                                 : "Approximate T";
-    out.push_back({short_titles ? what + ", " + angle : what + ", #gf#df#u = " + angle, g.lats, g.lons, g.values,
-                   Colormap::by_name("viridis"), timemap_range(sl, kind), kind == "ratio" ? "ratio" : "T [s]"});
-  }
+  for (const std::string kind : {"approx", "optimal", "ratio"})
+    out.push_back(heatmap_panel(sl, kind, [short_titles](const std::string& what, const std::string& angle) {
+      return short_titles ? what + ", " + angle : what + ", #gf#df#u = " + angle;
+    }));
   return out;
 }
 
@@ -288,14 +303,11 @@ void plot_fig10(const std::vector<ControlSample>& samples, const std::string& pa
 
 void plot_timemap_heatmap(const TimemapSlice& sl, const std::string& kind, const render::PlotPage& page,
                           const std::string& path) {
-  const LatLongGrid g = latlong_grid(series_of(sl, kind), kind);
-  const std::string what = kind == "ratio"     ? "T#dopt#u / T#dapprox#u"
-                           : kind == "optimal" ? "Optimal T"
-                                               : "Approximate T";
+  const render::HeatmapPanel panel = heatmap_panel(sl, kind, [](const std::string& what, const std::string& angle) {
+    return what + " over rotation axes, #gf#df#u = " + angle;
+  });
   make_parent(path);
-  render::plot_heatmap(path, page, what + " over rotation axes, #gf#df#u = " + shortest(sl.angle_deg) + " deg", g.lats,
-                       g.lons, g.values, Colormap::by_name("viridis"), timemap_range(sl, kind),
-                       kind == "ratio" ? "ratio" : "T [s]");
+  render::plot_heatmaps(path, page, {panel}, 1);
 }
 
 void plot_ratio_histogram(const TimemapSlice& sl, int bins, const render::PlotPage& page, const std::string& path) {

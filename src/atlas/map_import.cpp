@@ -222,6 +222,8 @@ ImportedMap read_folders(const std::vector<fs::path>& dirs) {
 
 }  // namespace
 
+nlohmann::json read_map_provenance(const std::filesystem::path& dir) { return read_summary(dir)["provenance"]; }
+
 ImportedMap read_map_folders(const std::vector<fs::path>& dirs, const std::string& context) {
   try {
     return read_folders(dirs);

@@ -24,6 +24,10 @@ struct ImportedMap {
   std::string source;           ///< the folders, comma-separated
 };
 
+/// The checked provenance of the map in `dir` (its summary.json: present, unedited, complete). Throws InputError naming
+/// the file.
+nlohmann::json read_map_provenance(const std::filesystem::path& dir);
+
 /// Reads one whole map (a folder of shard 0/1) or every shard of one and joins them: the same provenance and shard
 /// count in each, every shard once, every cell exactly once and on its shard's part of the grid (whole continuation
 /// chains). The wall times of an angle are the shards' added. Throws InputError naming the folder or file and line,

@@ -84,14 +84,14 @@ void add_angle_jobs(const FigureContext& c, double angle, const SurfaceSampling&
       c, "figure: Fig. 7 " + as + " deg", {kFreeStage},
       [&runs, angle, cmap, sampling] { return fig7_panels(select_slice(runs.free_slices, angle), cmap, &sampling); },
       c.request.preset.print, "figures/fig7_" + as + "deg.png", {{"angle_deg", angle}, {"surface", surface}}));
-  const int heat_cols = composite_layout(c.request.preset.print).cols;
+  const CompositeLayout heat = composite_layout(c.request.preset.print);
+  const int heat_cols = heat.cols;
   jobs.push_back(plot_job(
       c, "plot: heat maps " + as + " deg", {kFreeStage},
       [&runs, angle, heat_cols](const std::string& path, const render::PlotPage& page) {
         render::plot_heatmaps(path, page, heatmap_panels(select_slice(runs.free_slices, angle)), heat_cols);
       },
-      "figures/heatmaps_" + as + "deg.png", {{"angle_deg", angle}, {"cols", heat_cols}},
-      composite_layout(c.request.preset.print).panel));
+      "figures/heatmaps_" + as + "deg.png", {{"angle_deg", angle}, {"cols", heat_cols}}, heat.panel));
   for (const std::string kind : {"approx", "optimal", "ratio"})
     jobs.push_back(surface_job(c, "figure: time map " + kind + " " + as + " deg", {kFreeStage},
                                [&runs, angle, kind, cmap, sampling] {
@@ -121,7 +121,7 @@ void add_angle_jobs(const FigureContext& c, double angle, const SurfaceSampling&
 }  // namespace
 
 SurfaceSampling report_sampling(const ReportRequest& q) {
-  return SurfaceSampling{q.preset.mesh_level, report_maps(q).front().request};
+  return SurfaceSampling{q.preset.mesh_level, report_maps(q).front().request, nullptr};
 }
 
 std::vector<BatchJob> figure_jobs(const FigureContext& c) {

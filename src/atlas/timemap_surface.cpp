@@ -10,6 +10,11 @@
 #include "mesh/surface_meshes.h"
 
 namespace cmgatlas::atlas {
+namespace {
+
+double cube(double r) { return r * r * r; }  // φ(r) = r³, evaluated nodes × directions times per surface
+
+}  // namespace
 
 SphereSpline::SphereSpline(const std::vector<Eigen::Vector3d>& dirs, const std::vector<double>& values) {
   if (dirs.size() != values.size()) throw std::invalid_argument("SphereSpline: one value per direction");
@@ -27,7 +32,7 @@ SphereSpline::SphereSpline(const std::vector<Eigen::Vector3d>& dirs, const std::
   Eigen::MatrixXd A = Eigen::MatrixXd::Zero(n + 4, n + 4);
   Eigen::VectorXd b = Eigen::VectorXd::Zero(n + 4);
   for (int i = 0; i < n; ++i) {
-    for (int j = 0; j < n; ++j) A(i, j) = std::pow((nodes_[i] - nodes_[j]).norm(), 3);
+    for (int j = 0; j < n; ++j) A(i, j) = cube((nodes_[i] - nodes_[j]).norm());
     A(i, n) = A(n, i) = 1.0;
     for (int k = 0; k < 3; ++k) A(i, n + 1 + k) = A(n + 1 + k, i) = nodes_[i][k];
     b[i] = f[i];
@@ -42,8 +47,7 @@ SphereSpline::SphereSpline(const std::vector<Eigen::Vector3d>& dirs, const std::
 double SphereSpline::operator()(const Eigen::Vector3d& direction) const {
   const Eigen::Vector3d u = direction.normalized();
   double v = linear_[0] + linear_.tail<3>().dot(u);
-  for (size_t i = 0; i < nodes_.size(); ++i)
-    v += weights_[static_cast<Eigen::Index>(i)] * std::pow((u - nodes_[i]).norm(), 3);
+  for (size_t i = 0; i < nodes_.size(); ++i) v += weights_[static_cast<Eigen::Index>(i)] * cube((u - nodes_[i]).norm());
   return v;
 }
 

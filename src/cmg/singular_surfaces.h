@@ -26,7 +26,8 @@ struct SingularPart {
 };
 
 /// The eight singular parts for wheel momentum hw: four Eq. 14 sheets (two external 4H, two internal) and the six
-/// disks of Eqs. 15–16 at x, y ∈ {-2hw, 0, 2hw} (the ±2hw ones external 2H faces, the 0 ones internal): ten in all.
+/// disks of Eqs. 15–16 at x, y ∈ {-2hw, 0, 2hw} (the ±2hw ones external 2H faces, the 0 ones internal): ten in
+/// all.
 std::vector<SingularPart> singular_parts(double hw_Nms);
 
 /// Height z [N*m*s] of an Eq. 14 sheet at (x, y) [N*m*s], |x|, |y| ≤ 2hw.

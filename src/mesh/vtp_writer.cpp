@@ -21,8 +21,9 @@ std::string num(double v) {
   return std::string(b, r.ptr);
 }
 
-// Names of the per-vertex arrays every part has: the main scalar, then the extra arrays, in the first part's order.
-std::vector<std::string> common_arrays(const std::vector<MeshData>& parts) {
+}  // namespace
+
+std::vector<std::string> point_array_names(const std::vector<MeshData>& parts) {
   std::vector<std::string> names;
   if (parts.empty()) return names;
   const bool scalar = std::all_of(parts.begin(), parts.end(), [&](const MeshData& m) {
@@ -35,8 +36,6 @@ std::vector<std::string> common_arrays(const std::vector<MeshData>& parts) {
   return names;
 }
 
-}  // namespace
-
 const std::vector<double>* point_array(const MeshData& m, const std::string& name) {
   if (!m.scalar.empty() && m.scalar.size() == m.positions.size() &&
       (m.scalar_name == name || (m.scalar_name.empty() && name == "scalar")))
@@ -46,12 +45,10 @@ const std::vector<double>* point_array(const MeshData& m, const std::string& nam
   return nullptr;
 }
 
-std::vector<std::string> point_array_names(const std::vector<MeshData>& parts) { return common_arrays(parts); }
-
 void write_vtp(const std::vector<MeshData>& parts, const std::string& path) {
   size_t nv = 0, nf = 0;
   for (const MeshData& m : parts) nv += m.positions.size(), nf += m.faces.size();
-  const std::vector<std::string> arrays = common_arrays(parts);
+  const std::vector<std::string> arrays = point_array_names(parts);
   std::ostringstream o;
   o << "<?xml version=\"1.0\"?>\n<!-- written by cmgatlas; cell array \"part\" indexes the parts:";
   for (size_t p = 0; p < parts.size(); ++p) o << " " << p << " " << parts[p].name;

@@ -51,7 +51,7 @@ TEST_CASE("A smooth optimal surface: the approximate T computed on the icosphere
     sl.ratio.directions.push_back(sl.approx.directions[i]), sl.ratio.values.push_back(r);
     sl.optimal.directions.push_back(sl.approx.directions[i]), sl.optimal.values.push_back(r * sl.approx.values[i]);
   }
-  const SurfaceSampling sampling{3, q};
+  const SurfaceSampling sampling{3, q, nullptr};
   const TimemapSurface opt = timemap_surface(sl, "optimal", Colormap::by_name("viridis"), {3.0, 9.0}, sampling);
   const TimemapSurface app = timemap_surface(sl, "approx", Colormap::by_name("viridis"), {3.0, 9.0}, sampling);
   REQUIRE(opt.mesh.positions.size() == 642);  // icosphere 3
@@ -64,6 +64,6 @@ TEST_CASE("A smooth optimal surface: the approximate T computed on the icosphere
   CHECK(app.description.find("computed at each") != std::string::npos);
   CHECK(opt.description.find(std::to_string(sl.ratio.directions.size()) + " verified solves") == 0);
   // Without the request the approximate T is interpolated, and says so.
-  const TimemapSurface interp = timemap_surface(sl, "approx", Colormap::by_name("viridis"), {3.0, 9.0}, {3, {}});
+  const TimemapSurface interp = timemap_surface(sl, "approx", Colormap::by_name("viridis"), {3.0, 9.0}, {3, {}, nullptr});
   CHECK(interp.description.find("cubic spline through the map's") != std::string::npos);
 }
