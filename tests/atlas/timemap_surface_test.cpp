@@ -64,6 +64,7 @@ TEST_CASE("A smooth optimal surface: the approximate T computed on the icosphere
   CHECK(app.description.find("computed at each") != std::string::npos);
   CHECK(opt.description.find(std::to_string(sl.ratio.directions.size()) + " verified solves") == 0);
   // Without the request the approximate T is interpolated, and says so.
-  const TimemapSurface interp = timemap_surface(sl, "approx", Colormap::by_name("viridis"), {3.0, 9.0}, {3, {}, nullptr});
+  const TimemapSurface interp =
+      timemap_surface(sl, "approx", Colormap::by_name("viridis"), {3.0, 9.0}, {3, {}, nullptr});
   CHECK(interp.description.find("cubic spline through the map's") != std::string::npos);
 }
