@@ -48,6 +48,7 @@ nlohmann::json optimal_json(const OptimalResult& r, double angle_deg) {
           {"final_momentum_Nms", value(r.verification.final_momentum_Nms)},
           {"final_rate_rad_s", value(r.verification.final_rate_rad_s)},
           {"final_gimbal_error_rad", value(r.verification.final_gimbal_error_rad)},
+          {"max_off_axis_momentum", value(r.verification.max_off_axis_momentum)},
           {"segments", r.segments},
           {"refinements", r.refinements},
           {"starts_tried", starts_json(r.outcomes)}};
@@ -120,7 +121,8 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
         << res.segments << " segments, " << res.wall_time_s << " s\n"
         << "  verified: final attitude error " << res.verification.final_attitude_error_rad * 180.0 / std::numbers::pi
         << " deg, bound violation " << res.verification.max_bound_violation << ", max defect "
-        << res.verification.max_defect << "\n";
+        << res.verification.max_defect << ", momentum off the eigen axis (/hw) "
+        << res.verification.max_off_axis_momentum << "\n";
     for (size_t i = 0; i < res.outcomes.size(); ++i) {
       const StartOutcome& so = res.outcomes[i];
       out << (static_cast<int>(i) == res.best_start ? "  * " : "    ") << so.start << ", N " << so.segments << ": "

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
+#include <map>
 #include <sstream>
+#include <stdexcept>
 
 #include "atlas/build_info.h"
 #include "atlas/report_history.h"
@@ -21,6 +23,24 @@
 #endif
 
 namespace cmgatlas::atlas {
+
+const std::string& map_stage_of(const std::string& label) {
+  static const std::map<std::string, const std::string*> stages = {{"approx", &kApproxStage},
+                                                                   {"free", &kFreeStage},
+                                                                   {"initial", &kInitialStage},
+                                                                   {"eigen_free", &kEigenFreeStage},
+                                                                   {"eigen_initial", &kEigenInitialStage}};
+  return *stages.at(label);
+}
+
+std::optional<MapRun>& map_run_of(ReportRuns& runs, const std::string& stage) {
+  if (stage == kApproxStage) return runs.approx;
+  if (stage == kFreeStage) return runs.free;
+  if (stage == kInitialStage) return runs.initial;
+  if (stage == kEigenFreeStage) return runs.eigen_free;
+  if (stage == kEigenInitialStage) return runs.eigen_initial;
+  throw std::logic_error("not a map stage: " + stage);
+}
 namespace {
 
 namespace fs = std::filesystem;
@@ -243,8 +263,7 @@ void perturb_for_tests(std::map<std::string, Metric>& metrics) {
 
 // Which stage measured a timing metric ("table4.LABEL.*"): its value is this run's only when that stage computed.
 bool measured_now(const std::string& metric, const StageRunner& runner) {
-  const std::string label = metric.substr(7, metric.find('.', 7) - 7);
-  const std::string& stage = label == "free" ? kFreeStage : label == "initial" ? kInitialStage : kApproxStage;
+  const std::string& stage = map_stage_of(metric.substr(7, metric.find('.', 7) - 7));
   for (const StageRecord& r : runner.records())
     if (r.name == stage) return r.cache != CacheUse::kHit && r.cache != CacheUse::kImported;
   return false;

@@ -20,6 +20,8 @@ namespace cmgatlas::atlas {
 inline const std::string kApproxStage = "approximate map";
 inline const std::string kFreeStage = "optimal map (final gimbals free)";
 inline const std::string kInitialStage = "optimal map (final gimbals initial)";
+inline const std::string kEigenFreeStage = "optimal map (eigen-axis path, final gimbals free)";
+inline const std::string kEigenInitialStage = "optimal map (eigen-axis path, final gimbals initial)";
 inline const std::string kMeshStage = "meshes";
 inline const std::string kModifyStage = "trajectory modification";
 inline const std::string kSimulateStage = "control simulation";
@@ -28,12 +30,17 @@ inline const std::string kHistoryStage = "run history";
 
 /// The typed results of a report's stages; empty where a stage failed or was skipped.
 struct ReportRuns {
-  std::optional<MapRun> approx, free, initial;
+  std::optional<MapRun> approx, free, initial, eigen_free, eigen_initial;
   std::vector<TimemapSlice> approx_slices, free_slices, initial_slices;
   std::optional<ModificationRun> modification;
   std::optional<SimulationRun> simulation;
   std::string gl_renderer = "unknown (the envelope figure failed)";
 };
+
+/// The map stage of a label of the report's numbers ("approx", "free", "initial", "eigen_free", "eigen_initial").
+const std::string& map_stage_of(const std::string& label);
+/// The run a map stage fills.
+std::optional<MapRun>& map_run_of(ReportRuns& runs, const std::string& stage);
 
 /// What the figure jobs draw from, and the renderer they share.
 struct FigureContext {

@@ -56,7 +56,7 @@ void run_maps(const ReportRequest& q, StageRunner& runner, ReportRuns& runs) {
     m.request.inject_worker_fault = m.request.optimal && StageRunner::fault_injected(m.stage);
     const auto imported = q.imported_maps.find(m.stage);
     std::optional<MapRun> run = map_stage(runner, m, imported == q.imported_maps.end() ? nullptr : &imported->second);
-    (m.stage == kApproxStage ? runs.approx : m.stage == kFreeStage ? runs.free : runs.initial) = std::move(run);
+    map_run_of(runs, m.stage) = std::move(run);
   }
   if (runs.approx) runs.approx_slices = timemap_slices(*runs.approx);
   if (runs.free) runs.free_slices = timemap_slices(*runs.free);
@@ -152,24 +152,27 @@ std::string report_scenario_hash(const ReportRequest& q) {
                         scenario_to_toml(q.control_scenario));
 }
 
-namespace {}  // namespace
-
 std::vector<ReportMap> report_maps(const ReportRequest& q) {
   MapRequest base = map_request(q.maps_scenario);
   base.with_attitude = false;
   std::vector<ReportMap> out;
   out.push_back({kApproxStage, "map_approx", base});
   out.back().request.grid = q.preset.approx_grid;
-  for (const FinalGimbals fg : {FinalGimbals::kFree, FinalGimbals::kInitial}) {
-    const bool free = fg == FinalGimbals::kFree;
-    ReportMap m{free ? kFreeStage : kInitialStage, free ? "map_optimal_free" : "map_optimal_initial", base};
-    m.request.grid = q.preset.optimal_grid;
-    m.request.optimal = OptimalOptions{};
-    m.request.optimal->final_gimbals = fg;
-    m.request.optimal->starts = q.preset.starts;
-    m.request.optimal->segments = q.preset.nodes;
-    m.request.jobs = q.jobs;
-    out.push_back(std::move(m));
+  for (const PathConstraint path : {PathConstraint::kFree, PathConstraint::kEigenaxis}) {
+    if (path == PathConstraint::kEigenaxis && q.preset.eigen_grid.empty()) continue;
+    for (const FinalGimbals fg : {FinalGimbals::kFree, FinalGimbals::kInitial}) {
+      const bool free = fg == FinalGimbals::kFree, eigen = path == PathConstraint::kEigenaxis;
+      ReportMap m{eigen ? (free ? kEigenFreeStage : kEigenInitialStage) : (free ? kFreeStage : kInitialStage),
+                  std::string(eigen ? "map_eigenaxis_" : "map_optimal_") + (free ? "free" : "initial"), base};
+      m.request.grid = eigen ? q.preset.eigen_grid : q.preset.optimal_grid;
+      m.request.optimal = OptimalOptions{};
+      m.request.optimal->final_gimbals = fg;
+      m.request.optimal->path = path;
+      m.request.optimal->starts = q.preset.starts;
+      m.request.optimal->segments = q.preset.nodes;
+      m.request.jobs = q.jobs;
+      out.push_back(std::move(m));
+    }
   }
   return out;
 }
@@ -204,10 +207,13 @@ void import_maps(ReportRequest& q, const fs::path& dir, const std::string& field
 }
 
 ReportPreset report_preset(const std::string& name) {
-  // One journal column with 8 pt text; the quick preset's rasters at 100 dpi, the full preset's at 600.
-  if (name == "paper") return {"paper", "latlong:10", "latlong:20", 3, 0, 5, {85.0, 64.0, 300.0, 8.0}};
-  if (name == "quick") return {"quick", "latlong:30", "latlong:90", 1, 0, 3, {85.0, 64.0, 100.0, 8.0}};
-  if (name == "full") return {"full", "latlong:5", "latlong:10", 3, 0, 6, {85.0, 64.0, 600.0, 8.0}};
+  // One journal column with 8 pt text; the quick preset's rasters at 100 dpi, the full preset's at 600. The
+  // eigen-axis grids are subsets of the free path's (every latitude and longitude of latlong:60 is one of
+  // latlong:20's), so that Table 3 can set the two paths side by side direction by direction; the quick preset has
+  // no eigen-axis maps (they would take most of its time: each solve is the free path and its continuation).
+  if (name == "paper") return {"paper", "latlong:10", "latlong:20", "latlong:60", 3, 0, 5, {85.0, 64.0, 300.0, 8.0}};
+  if (name == "quick") return {"quick", "latlong:30", "latlong:90", "", 1, 0, 3, {85.0, 64.0, 100.0, 8.0}};
+  if (name == "full") return {"full", "latlong:5", "latlong:10", "latlong:20", 3, 0, 6, {85.0, 64.0, 600.0, 8.0}};
   throw InputError("preset = " + name + ": must be paper, quick or full");
 }
 
@@ -226,7 +232,8 @@ ReportOutcome build_report(const ReportRequest& q, const fs::path& dir) {
   options.dir = dir;
   options.cache = q.cache;
   options.events = q.events;
-  options.plan = {kApproxStage, kFreeStage, kInitialStage, kMeshStage, kModifyStage, kSimulateStage};
+  for (const ReportMap& m : report_maps(q)) options.plan.push_back(m.stage);
+  for (const std::string& s : {kMeshStage, kModifyStage, kSimulateStage}) options.plan.push_back(s);
   for (const BatchJob& j : figures) options.plan.push_back(j.name);
   if (q.history) {
     options.plan.push_back(kHistoryStage);

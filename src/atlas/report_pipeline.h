@@ -23,6 +23,9 @@ namespace cmgatlas::atlas {
 struct ReportPreset {
   std::string name;
   std::string approx_grid, optimal_grid;
+  /// The eigen-axis maps' grid: each of their solves is several solves (the free path, its continuation to the
+  /// path, and the other starts), so a coarser grid than the free path's. Empty: no eigen-axis maps.
+  std::string eigen_grid;
   int starts = 3;
   int nodes = 0;  ///< N of the first optimal solves; 0: from each maneuver (initial_segments())
   int mesh_level = 5;

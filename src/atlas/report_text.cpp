@@ -1,5 +1,6 @@
 #include "atlas/report_text.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
@@ -75,7 +76,51 @@ nlohmann::json table4_json(const ReportRequest& q, const ReportNumbers& n) {
           {"rows", rows}};
 }
 
+// "at 5 deg a-b% (mean c%)" for each angle of one condition's costs.
+std::string eigen_cost_text(const nlohmann::json& costs) {
+  std::string text;
+  for (const auto& a : costs) {
+    if (a["directions"].get<int>() == 0) continue;
+    text += (text.empty() ? "" : "; ") + std::string("at ") + shortest(a["angle_deg"].get<double>()) + " deg " +
+            fixed_text(a["min_pct"].get<double>(), 1) + " to " + fixed_text(a["max_pct"].get<double>(), 1) +
+            "% (mean " + fixed_text(a["mean_pct"].get<double>(), 1) + "%, " +
+            std::to_string(a["directions"].get<int>()) + " directions)";
+  }
+  return text;
+}
+
 }  // namespace
+
+nlohmann::json eigen_path_costs(const std::optional<MapRun>& free_path, const std::optional<MapRun>& eigen_path) {
+  if (!free_path || !eigen_path || !free_path->optimal || !eigen_path->optimal) return nullptr;
+  const ManeuverMap &f = free_path->map, &e = eigen_path->map;
+  nlohmann::json out = nlohmann::json::array();
+  for (size_t ae = 0; ae < e.angles_deg.size(); ++ae) {
+    const auto af = std::find(f.angles_deg.begin(), f.angles_deg.end(), e.angles_deg[ae]);
+    if (af == f.angles_deg.end()) continue;
+    double sum = 0.0, lo = INFINITY, hi = -INFINITY;
+    int n = 0, shorter = 0;
+    for (size_t de = 0; de < e.directions.directions.size(); ++de) {
+      for (size_t df = 0; df < f.directions.directions.size(); ++df) {
+        if ((e.directions.directions[de] - f.directions.directions[df]).norm() > 1e-9) continue;
+        const auto& ce = eigen_path->optimal->cells[ae * e.directions.directions.size() + de];
+        const auto& cf = free_path->optimal->cells[(af - f.angles_deg.begin()) * f.directions.directions.size() + df];
+        if (!ce || !cf || ce->status != OptimalStatus::kOk || cf->status != OptimalStatus::kOk) break;
+        const double pct = 100.0 * (ce->T_s / cf->T_s - 1.0);
+        sum += pct, lo = std::min(lo, pct), hi = std::max(hi, pct), ++n;
+        shorter += ce->T_s < cf->T_s * (1.0 - 1e-6);
+        break;
+      }
+    }
+    out.push_back({{"angle_deg", e.angles_deg[ae]},
+                   {"directions", n},
+                   {"mean_pct", n ? nlohmann::json(sum / n) : nlohmann::json(nullptr)},
+                   {"min_pct", n ? nlohmann::json(lo) : nlohmann::json(nullptr)},
+                   {"max_pct", n ? nlohmann::json(hi) : nlohmann::json(nullptr)},
+                   {"shorter", shorter}});
+  }
+  return out;
+}
 
 bool is_paper_map_scenario(const Scenario& s) {
   const SpacecraftConfig p = builtin_scenario("table2").spacecraft;
@@ -89,12 +134,30 @@ ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, con
                              double total_wall_time_s) {
   ReportNumbers n;
   n.approx = summary_of(runs.approx), n.free = summary_of(runs.free), n.initial = summary_of(runs.initial);
+  n.eigen_free = summary_of(runs.eigen_free), n.eigen_initial = summary_of(runs.eigen_initial);
+  n.eigen_costs = {{"free", eigen_path_costs(runs.free, runs.eigen_free)},
+                   {"initial", eigen_path_costs(runs.initial, runs.eigen_initial)}};
+  for (const auto& [condition, costs] : n.eigen_costs.items()) {
+    if (costs.is_null()) continue;
+    for (const auto& a : costs) {
+      const std::string as = shortest(a["angle_deg"].get<double>()) + "deg";
+      if (a["mean_pct"].is_number())
+        n.metrics["table3.eigen_" + condition + ".cost_mean_pct." + as] = {a["mean_pct"].get<double>(), 0.5, false};
+      n.metrics["table3.eigen_" + condition + ".shorter_than_free." + as] = {a["shorter"].get<double>(), 0.0, false};
+      if (a["shorter"].get<int>() > 0)
+        n.failures.push_back("eigen-axis map at " + as + " (" + condition +
+                             " final gimbals): " + std::to_string(a["shorter"].get<int>()) +
+                             " solves shorter than the free path's, which the free path's solve should have found");
+    }
+  }
   n.timings = {{"total_wall_time_s", total_wall_time_s}, {"metrics", nlohmann::json::object()}};
   for (double a : q.maps_scenario.map.angles_deg) {
     const std::string as = shortest(a) + "deg";
     for (const auto& [label, summary] : {std::pair<std::string, const nlohmann::json*>{"approx", &n.approx},
                                          {"free", &n.free},
-                                         {"initial", &n.initial}})
+                                         {"initial", &n.initial},
+                                         {"eigen_free", &n.eigen_free},
+                                         {"eigen_initial", &n.eigen_initial}})
       if (const nlohmann::json row = angle_row(*summary, a); row.is_object()) add_map_metrics(label, row, as, n);
   }
   if (runs.modification)
@@ -117,28 +180,37 @@ ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, con
 }
 
 ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
-  const bool paper = is_paper_map_scenario(q.maps_scenario);
+  const bool paper = is_paper_map_scenario(q.maps_scenario), eigen = !q.preset.eigen_grid.empty();
   ReportTable t{"table3",
                 "Table 3: approximate and optimal maneuver time, ours | paper",
                 "Approximate means: grid means over " + q.preset.approx_grid +
                     " cells. Optimal columns: " + q.preset.optimal_grid +
                     " cells, each solve verified (final error <= 0.01 deg, bound violation <= 1e-6)." +
+                    (eigen ? " Eigen-axis columns: the rotation held about its axis (the path constraint), " +
+                                 q.preset.eigen_grid + " cells."
+                           : " Preset " + q.preset.name + " has no eigen-axis maps (the paper and full presets do).") +
                     (paper ? "" : " The paper's columns are empty: its values are for Table 2's spacecraft."),
                 {"phi_f [deg]", "approx mean [s]", "paper", "free/free ratio mean", "max", "min",
-                 "free/initial ratio mean", "max", "min", "paper ratio mean", "max", "min"},
+                 "free/initial ratio mean", "max", "min"},
                 {}};
+  if (eigen)
+    for (const char* h : {"eigen-axis free ratio mean", "max", "min", "eigen-axis initial ratio mean", "max", "min"})
+      t.header.push_back(h);
+  for (const char* h : {"paper ratio mean", "max", "min"}) t.header.push_back(h);
   std::vector<double> angles, free_means, initial_means, paper_means;
   for (double a : q.maps_scenario.map.angles_deg) {
     const nlohmann::json ap = angle_row(n.approx, a), of = field(angle_row(n.free, a), "optimal"),
                          oi = field(angle_row(n.initial, a), "optimal");
     const nlohmann::json pp = paper ? field(of, "paper") : nlohmann::json(nullptr);
-    t.rows.push_back({shortest(a), num_or_dash(field(ap, "mean_T_s"), 3),
-                      num_or_dash(paper ? field(ap, "paper_mean_T_s") : nullptr, 2),
-                      num_or_dash(field(of, "ratio_mean"), 3), num_or_dash(field(of, "ratio_max"), 3),
-                      num_or_dash(field(of, "ratio_min"), 3), num_or_dash(field(oi, "ratio_mean"), 3),
-                      num_or_dash(field(oi, "ratio_max"), 3), num_or_dash(field(oi, "ratio_min"), 3),
-                      num_or_dash(field(pp, "ratio_mean"), 2), num_or_dash(field(pp, "ratio_max"), 2),
-                      num_or_dash(field(pp, "ratio_min"), 2)});
+    std::vector<std::string> row = {shortest(a), num_or_dash(field(ap, "mean_T_s"), 3),
+                                    num_or_dash(paper ? field(ap, "paper_mean_T_s") : nullptr, 2)};
+    for (const nlohmann::json* summary : {&n.free, &n.initial, &n.eigen_free, &n.eigen_initial}) {
+      if (!eigen && (summary == &n.eigen_free || summary == &n.eigen_initial)) continue;
+      const nlohmann::json o = field(angle_row(*summary, a), "optimal");
+      for (const char* k : {"ratio_mean", "ratio_max", "ratio_min"}) row.push_back(num_or_dash(field(o, k), 3));
+    }
+    for (const char* k : {"ratio_mean", "ratio_max", "ratio_min"}) row.push_back(num_or_dash(field(pp, k), 2));
+    t.rows.push_back(row);
     angles.push_back(a);
     free_means.push_back(num_or_nan(field(of, "ratio_mean")));
     initial_means.push_back(num_or_nan(field(oi, "ratio_mean")));
@@ -147,6 +219,19 @@ ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
   ReportSection s{"table3", "Table 3 beside the paper", {}, {t}, {}};
   if (const std::string r = ratio_sentence(angles, free_means, initial_means, paper_means); !r.empty())
     s.paragraphs.push_back(r);
+  for (const char* condition : {"free", "initial"}) {
+    const nlohmann::json& costs = n.eigen_costs.is_object() ? n.eigen_costs[condition] : nlohmann::json(nullptr);
+    if (!costs.is_array()) continue;
+    int shorter = 0;
+    for (const auto& a : costs) shorter += a["shorter"].get<int>();
+    if (const std::string text = eigen_cost_text(costs); !text.empty())
+      s.paragraphs.push_back(std::string("Holding the rotation about its eigen axis costs, over the free path with ") +
+                             condition + " final gimbals on the directions both maps solved: " + text + ". " +
+                             (shorter == 0 ? "No eigen-axis solve is shorter than the free path's."
+                                           : std::to_string(shorter) +
+                                                 " eigen-axis solves are shorter than the free path's: those free-path "
+                                                 "solves missed their optimum."));
+  }
   s.paragraphs.push_back(
       "Table 4 (computation time per direction) is in the timings below: wall times differ from "
       "run to run, and every other file of this folder is reproducible.");

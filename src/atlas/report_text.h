@@ -20,8 +20,16 @@ struct ReportNumbers {
   std::map<std::string, Metric> metrics;  ///< report.json: reproducible numbers (report.failures set with the model)
   nlohmann::json timings;                 ///< timings.js: Table 4, the stages' and the total wall time, and metrics
   std::vector<std::string> failures;      ///< optimal solves that failed verification, per map and angle
-  nlohmann::json approx, free, initial;   ///< the maps' summaries (null where a map failed)
+  /// The maps' summaries (null where a map failed).
+  nlohmann::json approx, free, initial, eigen_free, eigen_initial;
+  /// What holding the eigen axis costs over the free path, on the directions both maps solved (eigen_path_costs).
+  nlohmann::json eigen_costs;
 };
+
+/// Per final-gimbal condition ("free", "initial") and angle: {"angle_deg", "directions" (solved in both maps),
+/// "mean_pct", "min_pct", "max_pct" (of T_eigen / T_free − 1), "shorter" (cells with T_eigen below T_free by more
+/// than 1e-6 relative, which a time-optimal free path cannot allow)}; null where a map is missing.
+nlohmann::json eigen_path_costs(const std::optional<MapRun>& free_path, const std::optional<MapRun>& eigen_path);
 
 ReportNumbers report_numbers(const ReportRequest& request, const ReportRuns& runs, const StageRunner& runner,
                              double total_wall_time_s);

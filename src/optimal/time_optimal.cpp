@@ -109,6 +109,12 @@ OptimalTrajectory unpack_trajectory(const TimeOptimalProblem& p, const std::vect
 
 namespace {
 
+// The eigen-axis path rows' bound in the final solve, |e_j · h_cmg| / hw ≤ 1e-7: the axis held to 1e-7 rad at the
+// nodes, below the NLP's constraint tolerance's effect on the attitude. Exactly 0 makes the path rows and the active
+// acceleration bounds degenerate in short maneuvers (measured: 5° about (1, 1, 1) did not converge in 400
+// iterations with 0, and does with this band).
+constexpr double kEigenaxisPathTolerance = 1e-7;
+
 // q at the nodes of a guess (g.q, from q(0) = [0, 0, 0, 1]) along a body rate omega(t): RK4 with 8 steps per half
 // segment, the Hermite–Simpson midpoints into q_mid. Shared by the approximate guess and the guesses from a control.
 template <typename OmegaFn>
@@ -161,8 +167,14 @@ Verification verify_trajectory(const Spacecraft& sc, const Eigen::Vector3d& axis
   // Only the control is taken from the solution; the states are propagated from the initial state.
   Vector4d th = sc.theta0_rad, rt = Vector4d::Zero();
   Eigen::Vector4d q(0, 0, 0, 1);
+  const Eigen::Vector3d e = (sc.J_kgm2 * axis.normalized()).normalized();
   for (int k = 0; k < n; ++k) {
     const Vector4d u = tr.accel_rad_s2[k];
+    for (int s = 1; s <= 8; ++s) {
+      const double tau = s * h / 8.0;
+      const Eigen::Vector3d h0 = cmg_momentum(th + tau * rt + 0.5 * tau * tau * u, 1.0);
+      v.max_off_axis_momentum = std::max(v.max_off_axis_momentum, (h0 - h0.dot(e) * e).norm());
+    }
     v.max_bound_violation = std::max(v.max_bound_violation, u.cwiseAbs().maxCoeff() - sc.gimbal_accel_max_rad_s2);
     auto omega = [&](double tau) {
       return Eigen::Vector3d(-J_inv * cmg_momentum(th + tau * rt + 0.5 * tau * tau * u, sc.hw_Nms));
@@ -260,6 +272,10 @@ TranscriptionSetup transcription_setup(const Spacecraft& sc, const Eigen::Vector
   setup.segments = segments;
   setup.T_min_s = 0.2 * e.T_s;
   setup.T_max_s = 4.0 * e.T_s;
+  if (opt.path == PathConstraint::kEigenaxis) {
+    setup.path_tolerance = kEigenaxisPathTolerance;
+    setup.attitude_off_axis_band = 0.1 * std::sin(0.5 * opt.attitude_tolerance_rad);  // a tenth of the tolerance
+  }
   return setup;
 }
 
@@ -389,7 +405,7 @@ class Solve {
     o.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     best_.outcomes.push_back(o);
     // A path-continuation step only leads the way: it does not hold the final constraint.
-    if (r && setup.path_tolerance == 0.0) keep(*r);
+    if (r && setup.path_tolerance <= kEigenaxisPathTolerance) keep(*r);
     return r;
   }
 
@@ -465,9 +481,10 @@ class Solve {
 };
 
 // The eigen-axis path from the free-path solution: the path rows start at the free solution's largest off-axis
-// momentum and are tightened by steps of 10 down to exactly zero, each solve warm-started from the last.
-void eigenaxis_continuation(Solve& solve, const Spacecraft& sc, const OptimalResult& free_path,
-                            const TranscriptionSetup& base) {
+// momentum and are tightened by steps of 10 down to kEigenaxisPathTolerance, each solve started from the last.
+// Returns the last solve's result (none when a step did not converge).
+std::optional<OptimalResult> eigenaxis_continuation(Solve& solve, const Spacecraft& sc, const OptimalResult& free_path,
+                                                    const TranscriptionSetup& base) {
   const Eigen::Vector3d Ja = (sc.J_kgm2 * base.axis).normalized();
   double off_axis = 0.0;
   for (const Vector4d& th : free_path.trajectory.theta_rad) {
@@ -479,13 +496,12 @@ void eigenaxis_continuation(Solve& solve, const Spacecraft& sc, const OptimalRes
     const bool last = tol < 1e-4;
     TranscriptionSetup setup = base;
     setup.segments = static_cast<int>(current.accel_rad_s2.size());
-    setup.path_tolerance = last ? 0.0 : tol;
+    setup.path_tolerance = last ? kEigenaxisPathTolerance : tol;
     Start start = refined_start(sc, current, 1);
     start.label = last ? "eigenaxis continuation" : "eigenaxis continuation step";
     const std::optional<OptimalResult> r = solve.run(start, setup);
-    if (!r) return;
+    if (!r || last) return r;
     current = r->trajectory;
-    if (last) return;
   }
 }
 
@@ -508,30 +524,20 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
   const int segments = opt.segments > 0 ? opt.segments : initial_segments(e);
   const TranscriptionSetup setup = transcription_setup(sc, axis, angle, opt, e, segments);
   Solve solve(sc, axis, angle, opt, best);
-  std::mt19937_64 rng(12345);
-  // The starts: the approximate guess, the seeds, then the scaled approximate guesses up to opt.starts in all.
-  const int total = std::max(opt.starts, 1 + static_cast<int>(seeds.size()));
   std::vector<double> verified_T;
-  for (int s = 0, approx = 0; s < total; ++s) {
-    const bool is_seed = s >= 1 && s <= static_cast<int>(seeds.size());
-    const std::optional<OptimalResult> r = solve.run(
-        is_seed ? seed_start(sc, seeds[s - 1], e.T_s, segments) : approximate_start(sc, e, segments, approx++, rng),
-        setup);
-    if (!r || r->status != OptimalStatus::kOk || !opt.stop_when_two_agree) continue;
+  // A verified T; true when an earlier start verified the same one (within 1e-6 relative).
+  auto agrees_with_earlier = [&](const std::optional<OptimalResult>& r) {
+    if (!r || r->status != OptimalStatus::kOk || !opt.stop_when_two_agree) return false;
     const bool agrees = std::any_of(verified_T.begin(), verified_T.end(),
                                     [&](double T) { return std::abs(T - r->T_s) <= 1e-6 * r->T_s; });
     verified_T.push_back(r->T_s);
-    if (agrees && s + 1 < total) {
-      StartOutcome skipped;
-      skipped.start = std::to_string(total - s - 1) + " more";
-      skipped.segments = segments;
-      skipped.outcome = "skipped: two starts verified the same T";
-      best.outcomes.push_back(skipped);
-      break;
-    }
-  }
+    return agrees;
+  };
+  int done = 0;  // starts of the budget used
   if (opt.path == PathConstraint::kEigenaxis) {
-    // The free-path optimum (one start from the approximate guess), then the path constraint by continuation.
+    // First the free-path optimum (one start from the approximate guess), then the path constraint by
+    // continuation from it: one start of the budget. It reaches the eigen-axis optimum far more often than the
+    // approximate guess, which leaves the path in every gimbal ramp.
     OptimalOptions free_opt = opt;
     free_opt.path = PathConstraint::kFree;
     TranscriptionSetup free_setup = setup;
@@ -545,7 +551,27 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
       best.outcomes.push_back(o);
     }
     best.total_iterations += free_best.total_iterations;
-    if (free_solve.has_any()) eigenaxis_continuation(solve, sc, free_best, setup);
+    if (free_solve.has_any()) agrees_with_earlier(eigenaxis_continuation(solve, sc, free_best, setup));
+    done = 1;
+  }
+  std::mt19937_64 rng(12345);
+  // The starts, up to opt.starts in all: the approximate guess (the free path) or the continuation (the eigen-axis
+  // path), the seeds, then the approximate guess and its scalings.
+  const int total = std::max(opt.starts, 1 + static_cast<int>(seeds.size()));
+  for (int s = done, approx = 0; s < total; ++s) {
+    const int seed = s - 1;
+    const bool is_seed = seed >= 0 && seed < static_cast<int>(seeds.size());
+    const std::optional<OptimalResult> r = solve.run(
+        is_seed ? seed_start(sc, seeds[seed], e.T_s, segments) : approximate_start(sc, e, segments, approx++, rng),
+        setup);
+    if (agrees_with_earlier(r) && s + 1 < total) {
+      StartOutcome skipped;
+      skipped.start = std::to_string(total - s - 1) + " more";
+      skipped.segments = segments;
+      skipped.outcome = "skipped: two starts verified the same T";
+      best.outcomes.push_back(skipped);
+      break;
+    }
   }
   solve.refine(setup);
   best.starts =

@@ -100,6 +100,14 @@ TimeOptimalProblem::TimeOptimalProblem(const TranscriptionSetup& setup, std::vec
   cross << 0.0, -pv[2], pv[1], pv[2], 0.0, -pv[0], -pv[1], pv[0], 0.0;
   L_final_.block<3, 3>(0, 0) = ps * Eigen::Matrix3d::Identity() + cross;
   L_final_.col(3) = pv;
+  if (s_.path == PathConstraint::kEigenaxis) {
+    // The final attitude rows about the axis and off it (see TranscriptionSetup::attitude_off_axis_band).
+    Eigen::Matrix3d basis;
+    basis.row(0) = s_.axis.transpose();
+    basis.row(1) = s_.axis.unitOrthogonal().transpose();
+    basis.row(2) = s_.axis.cross(s_.axis.unitOrthogonal()).transpose();
+    L_final_ = basis * L_final_;
+  }
   const Eigen::Vector3d Ja = (s_.spacecraft.J_kgm2 * s_.axis).normalized();
   e1_ = Ja.unitOrthogonal();
   e2_ = Ja.cross(e1_);
@@ -142,6 +150,12 @@ void TimeOptimalProblem::bounds(std::vector<double>& xl, std::vector<double>& xu
   xu[T_index()] = s_.T_max_s;
   gl.assign(num_constraints(), 0.0);
   gu.assign(num_constraints(), 0.0);
+  if (s_.path == PathConstraint::kEigenaxis) {  // the off-axis attitude rows follow the defects; the path rows last
+    for (int r = 16 * n_ + 1; r < 16 * n_ + 3; ++r)
+      gl[r] = -s_.attitude_off_axis_band, gu[r] = s_.attitude_off_axis_band;
+    for (int r = num_constraints() - 2 * (n_ - 1); r < num_constraints(); ++r)
+      gl[r] = -s_.path_tolerance, gu[r] = s_.path_tolerance;
+  }
 }
 
 void TimeOptimalProblem::weights(double T, std::vector<double>& w) const {

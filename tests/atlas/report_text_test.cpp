@@ -1,5 +1,6 @@
 // The report's sentences say what their numbers say.
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -8,6 +9,7 @@
 
 #include "atlas/report_text.h"
 #include "config/scenario.h"
+#include "maneuver/direction_set.h"
 
 using cmgatlas::atlas::is_paper_map_scenario;
 using cmgatlas::atlas::ratio_sentence;
@@ -47,4 +49,44 @@ TEST_CASE("The paper's values apply to Table 2's spacecraft in paper mode only")
   s.maneuver.mode = cmgatlas::Mode::kExact;
   CHECK_FALSE(is_paper_map_scenario(s));
   CHECK_FALSE(is_paper_map_scenario(cmgatlas::builtin_scenario("table5")));
+}
+
+TEST_CASE("The eigen-axis cost compares the directions both maps solved, and counts solves below the free path") {
+  using cmgatlas::OptimalStatus;
+  using cmgatlas::atlas::MapRun;
+  auto map_of = [](const std::string& grid, std::vector<double> angles) {
+    MapRun m;
+    m.map.directions = cmgatlas::make_direction_set(grid);
+    m.map.angles_deg = std::move(angles);
+    m.optimal.emplace();
+    m.optimal->cells.resize(m.map.angles_deg.size() * m.map.directions.directions.size());
+    return m;
+  };
+  // The free path on latlong:20 at 5° and 30°, the eigen-axis path on latlong:60 (its 14 directions are among
+  // latlong:20's 146) at 30° and 60°.
+  MapRun free_path = map_of("latlong:20", {5, 30}), eigen = map_of("latlong:60", {30, 60});
+  const auto& fd = free_path.map.directions.directions;
+  const auto& ed = eigen.map.directions.directions;
+  for (size_t d = 0; d < fd.size(); ++d)
+    for (int a = 0; a < 2; ++a) free_path.optimal->cells[a * fd.size() + d] = {OptimalStatus::kOk, "", 10.0 + d};
+  std::vector<double> eigen_T(ed.size());
+  for (size_t d = 0; d < ed.size(); ++d) {
+    const size_t df =
+        std::find_if(fd.begin(), fd.end(), [&](const auto& v) { return (v - ed[d]).norm() < 1e-9; }) - fd.begin();
+    REQUIRE(df < fd.size());
+    eigen_T[d] = (10.0 + df) * (d == 0 ? 0.99 : 1.0 + 0.01 * d);  // direction 0: below the free path by 1%
+    eigen.optimal->cells[d] = {OptimalStatus::kOk, "", eigen_T[d]};
+  }
+  eigen.optimal->cells[1]->status = OptimalStatus::kUnverified;  // not compared
+  const nlohmann::json c = cmgatlas::atlas::eigen_path_costs(free_path, eigen);
+  REQUIRE(c.size() == 1);  // 60° has no free-path map
+  CHECK(c[0]["angle_deg"] == 30.0);
+  CHECK(c[0]["directions"] == static_cast<int>(ed.size()) - 1);
+  CHECK(c[0]["shorter"] == 1);
+  CHECK(c[0]["min_pct"].get<double>() == doctest::Approx(-1.0));
+  CHECK(c[0]["max_pct"].get<double>() == doctest::Approx(1.0 * (ed.size() - 1)));
+  double mean = -1.0;
+  for (size_t d = 2; d < ed.size(); ++d) mean += 1.0 * d;
+  CHECK(c[0]["mean_pct"].get<double>() == doctest::Approx(mean / (ed.size() - 1)));
+  CHECK(cmgatlas::atlas::eigen_path_costs(free_path, std::nullopt).is_null());
 }

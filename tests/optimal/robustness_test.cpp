@@ -5,6 +5,7 @@
 #include <doctest/doctest.h>
 
 #include "atlas/optimal_map.h"
+#include "cmg/attitude.h"
 #include "cmg/roof_array.h"
 #include "maneuver/approximate.h"
 #include "maneuver/direction_set.h"
@@ -209,4 +210,70 @@ TEST_CASE(
     off_axis = std::max(off_axis, (h0 - h0.dot(Ja) * Ja).norm());
   }
   CHECK(off_axis < 1e-6);
+}
+
+TEST_CASE("The eigen-axis NLP bounds its path rows by path_tolerance and its off-axis attitude rows by their band") {
+  TranscriptionSetup s;
+  s.spacecraft = test::table2_spacecraft();
+  s.axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  s.angle_rad = 30 * kDeg;
+  s.path = PathConstraint::kEigenaxis;
+  s.segments = 6;
+  s.path_tolerance = 0.02;
+  s.attitude_off_axis_band = 3e-6;
+  const TimeOptimalProblem p(s, std::vector<double>(20 * s.segments + 13));
+  std::vector<double> xl, xu, gl, gu;
+  p.bounds(xl, xu, gl, gu);
+  const int m = p.num_constraints(), path_rows = 2 * (s.segments - 1), defects = p.num_defect_rows();
+  for (int r = 0; r < m; ++r) {
+    CAPTURE(r);
+    const double band = r >= m - path_rows ? 0.02 : (r == defects + 1 || r == defects + 2) ? 3e-6 : 0.0;
+    CHECK(gl[r] == -band);
+    CHECK(gu[r] == band);
+  }
+  // The first attitude row is the error about the axis: zero for any rotation about it, not for one off it.
+  std::vector<double> x(p.num_variables(), 0.0), g(m);
+  auto attitude_rows = [&](const Eigen::Vector4d& q) {
+    for (int i = 0; i < 4; ++i) x[p.quat(s.segments) + i] = q[i];
+    p.constraints(x.data(), g.data());
+    return Eigen::Vector3d(g[defects], g[defects + 1], g[defects + 2]);
+  };
+  const Eigen::Vector3d about = attitude_rows(quaternion_from_axis_angle(s.axis, 50 * kDeg));
+  CHECK(about.tail<2>().norm() < 1e-15);
+  CHECK(std::abs(about[0]) > 0.1);
+  const Eigen::Vector3d off = attitude_rows(quaternion_from_axis_angle(s.axis.unitOrthogonal(), 30 * kDeg));
+  CHECK(off.tail<2>().norm() > 0.1);
+}
+
+TEST_CASE("Eigen-axis solves verify on short maneuvers and are never shorter than the free path's optimum") {
+  // Another spacecraft than the paper's: products of inertia, more momentum, other bounds. 5° about (1, 1, 1) did
+  // not converge on the paper's spacecraft while the off-axis attitude rows were equalities (see
+  // TranscriptionSetup::attitude_off_axis_band).
+  Spacecraft sc = test::table2_spacecraft();
+  sc.J_kgm2 << 1.2, 0.1, 0.0, 0.1, 1.0, 0.05, 0.0, 0.05, 1.4;
+  sc.hw_Nms = 0.08;
+  sc.gimbal_rate_max_rad_s = 1.5;
+  const struct {
+    Eigen::Vector3d axis;
+    double angle_deg;
+  } cases[] = {{{1, 1, 1}, 5}, {{-0.7, 0.2, 0.1}, 10}, {{0.3, -0.5, 0.8}, 30}, {{0, 0, 1}, 60}};
+  for (const auto& c : cases) {
+    CAPTURE(c.axis.transpose());
+    CAPTURE(c.angle_deg);
+    const OptimalResult free_path = solve_time_optimal(sc, c.axis, c.angle_deg * kDeg, OptimalOptions{});
+    OptimalOptions o;
+    o.path = PathConstraint::kEigenaxis;
+    const OptimalResult eigen = solve_time_optimal(sc, c.axis, c.angle_deg * kDeg, o);
+    REQUIRE(free_path.status == OptimalStatus::kOk);
+    REQUIRE(eigen.status == OptimalStatus::kOk);
+    CHECK(eigen.T_s >= free_path.T_s * (1.0 - 1e-6));  // a constraint added can only cost time
+    CHECK(eigen.verification.final_attitude_error_rad <= o.attitude_tolerance_rad);
+    // The path holds at the nodes to its tolerance, and nearly between them.
+    const Eigen::Vector3d e = (sc.J_kgm2 * c.axis.normalized()).normalized();
+    for (const Vector4d& th : eigen.trajectory.theta_rad) {
+      const Eigen::Vector3d h0 = cmg_momentum(th, 1.0);
+      CHECK((h0 - h0.dot(e) * e).norm() < 2e-7);
+    }
+    CHECK(eigen.verification.max_off_axis_momentum < 0.05);
+  }
 }
