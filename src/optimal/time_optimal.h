@@ -75,8 +75,8 @@ struct Verification {
   double final_rate_rad_s = 0.0;          ///< ‖θ̇(T)‖∞
   double final_gimbal_error_rad = 0.0;    ///< ‖wrap(θ(T) − θ0)‖∞ (checked when the gimbals must return)
   double max_defect = 0.0;                ///< largest collocation defect of the NLP solution
-  /// max over t of |h_cmg − (h_cmg · ê) ê| / hw, ê = Jα̂/|Jα̂| (8 points per segment): how far the momentum leaves
-  /// the eigen-axis line, which the eigen-axis path holds at the nodes. Reported, not a pass/fail criterion.
+  /// max over t of |h_cmg − (h_cmg · ê) ê| / hw, ê = Jα̂/|Jα̂| (8 points per segment): how far the momentum
+  /// leaves the eigen-axis line, which the eigen-axis path holds at the nodes. Reported, not a pass/fail criterion.
   double max_off_axis_momentum = 0.0;
 };
 

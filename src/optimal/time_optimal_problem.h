@@ -23,11 +23,11 @@ struct TranscriptionSetup {
   /// The eigen-axis path rows hold within ±path_tolerance [-] (h_cmg / hw off the axis); 0: exactly. The
   /// continuation from the free path to the eigen-axis path tightens it step by step.
   double path_tolerance = 0.0;
-  /// With the eigen-axis path, the final attitude rows are taken about the axis (= 0) and off it (within ±this band,
-  /// in vec(q_f† ⊗ q(T))). On the path, ω ∥ α̂ makes the two off-axis rows redundant with the path rows but for the
-  /// discretisation error between the nodes, so as equalities they leave the multipliers unbounded (measured: 5°
-  /// maneuvers failed in 400 iterations with the dual infeasibility at 1e11). The verification checks the whole
-  /// attitude error against its tolerance.
+  /// With the eigen-axis path, the final attitude rows are taken about the axis (= 0) and off it (within ± this
+  /// band, in vec(q_f† ⊗ q(T))). On the path, ω ∥ α̂ makes the two off-axis rows redundant with the path rows but
+  /// for the discretisation error between the nodes, so as equalities they leave the multipliers unbounded
+  /// (measured: 5° maneuvers failed in 400 iterations with the dual infeasibility at 1e11). The verification checks
+  /// the whole attitude error against its tolerance.
   double attitude_off_axis_band = 0.0;
   /// Free final gimbals ending on the pair family θ3 = -θ1, θ4 = -θ2 (mod 2π). There h_cmg = 0 holds identically,
   /// but its Jacobian (Eq. 9) has rank 2 everywhere (columns 1 and 3, and 2 and 4, coincide), so the three momentum
