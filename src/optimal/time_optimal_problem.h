@@ -24,8 +24,8 @@ struct TranscriptionSetup {
   /// continuation from the free path to the eigen-axis path tightens it step by step.
   double path_tolerance = 0.0;
   /// With the eigen-axis path, the final attitude rows are taken about the axis (= 0) and off it (within ± this
-  /// band, in vec(q_f† ⊗ q(T))). On the path, ω ∥ α̂ makes the two off-axis rows redundant with the path rows but
-  /// for the discretisation error between the nodes, so as equalities they leave the multipliers unbounded
+  /// band, in vec(q_f† ⊗ q(T))). On the path, ω ∥ α̂ makes the two off-axis rows redundant with the path rows
+  /// but for the discretisation error between the nodes, so as equalities they leave the multipliers unbounded
   /// (measured: 5° maneuvers failed in 400 iterations with the dual infeasibility at 1e11). The verification checks
   /// the whole attitude error against its tolerance.
   double attitude_off_axis_band = 0.0;
