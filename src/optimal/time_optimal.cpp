@@ -481,7 +481,8 @@ class Solve {
 };
 
 // The eigen-axis path from the free-path solution: the path rows start at the free solution's largest off-axis
-// momentum and are tightened by steps of 10 down to kEigenaxisPathTolerance, each solve started from the last.
+// momentum and are tightened by steps of 10 down to kEigenaxisPathTolerance, each solve started from the last. A
+// step that does not converge is tried again halfway (geometrically) from the last one that did, up to 3 times.
 // Returns the last solve's result (none when a step did not converge).
 std::optional<OptimalResult> eigenaxis_continuation(Solve& solve, const Spacecraft& sc, const OptimalResult& free_path,
                                                     const TranscriptionSetup& base) {
@@ -492,7 +493,9 @@ std::optional<OptimalResult> eigenaxis_continuation(Solve& solve, const Spacecra
     off_axis = std::max(off_axis, (h0 - h0.dot(Ja) * Ja).norm());
   }
   OptimalTrajectory current = free_path.trajectory;
-  for (double tol = 0.3 * off_axis;; tol *= 0.1) {
+  double converged_tol = off_axis;  // the free path holds the path rows within its own off-axis momentum
+  int retries = 0;
+  for (double tol = 0.3 * off_axis;;) {
     const bool last = tol < 1e-4;
     TranscriptionSetup setup = base;
     setup.segments = static_cast<int>(current.accel_rad_s2.size());
@@ -500,8 +503,15 @@ std::optional<OptimalResult> eigenaxis_continuation(Solve& solve, const Spacecra
     Start start = refined_start(sc, current, 1);
     start.label = last ? "eigenaxis continuation" : "eigenaxis continuation step";
     const std::optional<OptimalResult> r = solve.run(start, setup);
+    if (!r && retries < 3) {
+      ++retries;
+      tol = std::sqrt(tol * converged_tol);
+      continue;
+    }
     if (!r || last) return r;
     current = r->trajectory;
+    converged_tol = tol;
+    tol *= 0.1;
   }
 }
 
