@@ -76,14 +76,17 @@ nlohmann::json table4_json(const ReportRequest& q, const ReportNumbers& n) {
           {"rows", rows}};
 }
 
-// "at 5 deg a-b% (mean c%)" for each angle of one condition's costs.
+// "at 5 deg a to b% (mean c%, n directions)" for each angle of one condition's costs; a cost within the solver's
+// tolerance of zero (either sign) reads 0.0.
 std::string eigen_cost_text(const nlohmann::json& costs) {
+  auto pct = [](const nlohmann::json& x) {
+    return fixed_text(std::abs(x.get<double>()) < 0.05 ? 0.0 : x.get<double>(), 1);
+  };
   std::string text;
   for (const auto& a : costs) {
     if (a["directions"].get<int>() == 0) continue;
     text += (text.empty() ? "" : "; ") + std::string("at ") + shortest(a["angle_deg"].get<double>()) + " deg " +
-            fixed_text(a["min_pct"].get<double>(), 1) + " to " + fixed_text(a["max_pct"].get<double>(), 1) +
-            "% (mean " + fixed_text(a["mean_pct"].get<double>(), 1) + "%, " +
+            pct(a["min_pct"]) + " to " + pct(a["max_pct"]) + "% (mean " + pct(a["mean_pct"]) + "%, " +
             std::to_string(a["directions"].get<int>()) + " directions)";
   }
   return text;
