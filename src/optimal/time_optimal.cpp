@@ -109,10 +109,10 @@ OptimalTrajectory unpack_trajectory(const TimeOptimalProblem& p, const std::vect
 
 namespace {
 
-// The eigen-axis path rows' bound in the final solve, |e_j · h_cmg| / hw ≤ 1e-7: the axis held to 1e-7 rad at the
-// nodes, below the NLP's constraint tolerance's effect on the attitude. Exactly 0 makes the path rows and the active
-// acceleration bounds degenerate in short maneuvers (measured: 5° about (1, 1, 1) did not converge in 400
-// iterations with 0, and does with this band).
+// The eigen-axis path rows' bound in the final solve, |e_j · h_cmg| / hw ≤ 1e-7: the momentum within 1e-7 rad of
+// the axis at the nodes, a band like the continuation's steps rather than an equality. (What short maneuvers needed
+// was the off-axis attitude band, TranscriptionSetup::attitude_off_axis_band: with this band alone, 5° about
+// (1, 1, 1) still did not converge.)
 constexpr double kEigenaxisPathTolerance = 1e-7;
 
 // q at the nodes of a guess (g.q, from q(0) = [0, 0, 0, 1]) along a body rate omega(t): RK4 with 8 steps per half
