@@ -55,6 +55,7 @@ void add_map_metrics(const std::string& label, const nlohmann::json& row, const 
         {"value", o["mean_wall_time_per_direction_s"].get<double>()}, {"tolerance", 3.0}, {"relative", true}};
   if (o["failed"].get<int>() > 0)
     n.failures.push_back("optimal map at " + shortest(row["angle_deg"].get<double>()) + " deg (" +
+                         (o.value("path", "free") == "eigenaxis" ? "eigen-axis path, " : "") +
                          o["final_gimbals"].get<std::string>() +
                          " final gimbals): " + std::to_string(o["failed"].get<int>()) + " solves failed verification");
 }
