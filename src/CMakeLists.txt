@@ -68,7 +68,8 @@ add_library(cmgatlas_optimal STATIC
   optimal/random_maneuvers.cpp
   optimal/time_optimal.cpp
   optimal/time_optimal_problem.cpp
-  optimal/trajectory_modification.cpp)
+  optimal/trajectory_modification.cpp
+  optimal/verification.cpp)
 add_library(cmgatlas::optimal ALIAS cmgatlas_optimal)
 target_link_libraries(cmgatlas_optimal PUBLIC cmgatlas::maneuver)
 # IPOPT's flags (-DHAVE_CSTDDEF, which the 3.11 headers need) apply to its one translation unit only.

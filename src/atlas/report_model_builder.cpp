@@ -3,7 +3,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <iomanip>
-#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -24,21 +23,31 @@
 
 namespace cmgatlas::atlas {
 
+namespace {
+
+// The report's maps: the label of their numbers, their stage and the run they fill.
+struct MapKind {
+  const char* label;
+  const std::string* stage;
+  std::optional<MapRun> ReportRuns::*run;
+};
+const MapKind kMapKinds[] = {{"approx", &kApproxStage, &ReportRuns::approx},
+                             {"free", &kFreeStage, &ReportRuns::free},
+                             {"initial", &kInitialStage, &ReportRuns::initial},
+                             {"eigen_free", &kEigenFreeStage, &ReportRuns::eigen_free},
+                             {"eigen_initial", &kEigenInitialStage, &ReportRuns::eigen_initial}};
+
+}  // namespace
+
 const std::string& map_stage_of(const std::string& label) {
-  static const std::map<std::string, const std::string*> stages = {{"approx", &kApproxStage},
-                                                                   {"free", &kFreeStage},
-                                                                   {"initial", &kInitialStage},
-                                                                   {"eigen_free", &kEigenFreeStage},
-                                                                   {"eigen_initial", &kEigenInitialStage}};
-  return *stages.at(label);
+  for (const MapKind& k : kMapKinds)
+    if (label == k.label) return *k.stage;
+  throw std::logic_error("not a map label: " + label);
 }
 
 std::optional<MapRun>& map_run_of(ReportRuns& runs, const std::string& stage) {
-  if (stage == kApproxStage) return runs.approx;
-  if (stage == kFreeStage) return runs.free;
-  if (stage == kInitialStage) return runs.initial;
-  if (stage == kEigenFreeStage) return runs.eigen_free;
-  if (stage == kEigenInitialStage) return runs.eigen_initial;
+  for (const MapKind& k : kMapKinds)
+    if (stage == *k.stage) return runs.*k.run;
   throw std::logic_error("not a map stage: " + stage);
 }
 namespace {

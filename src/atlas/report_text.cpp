@@ -98,23 +98,28 @@ std::string eigen_cost_text(const nlohmann::json& costs) {
 nlohmann::json eigen_path_costs(const std::optional<MapRun>& free_path, const std::optional<MapRun>& eigen_path) {
   if (!free_path || !eigen_path || !free_path->optimal || !eigen_path->optimal) return nullptr;
   const ManeuverMap &f = free_path->map, &e = eigen_path->map;
+  const std::vector<Eigen::Vector3d>&fd = f.directions.directions, &ed = e.directions.directions;
+  // The eigen-axis map's directions that are also the free path's: (eigen index, free index).
+  std::vector<std::pair<size_t, size_t>> shared;
+  for (size_t de = 0; de < ed.size(); ++de)
+    for (size_t df = 0; df < fd.size(); ++df)
+      if ((ed[de] - fd[df]).norm() <= 1e-9) {
+        shared.push_back({de, df});
+        break;
+      }
   nlohmann::json out = nlohmann::json::array();
   for (size_t ae = 0; ae < e.angles_deg.size(); ++ae) {
     const auto af = std::find(f.angles_deg.begin(), f.angles_deg.end(), e.angles_deg[ae]);
     if (af == f.angles_deg.end()) continue;
     double sum = 0.0, lo = INFINITY, hi = -INFINITY;
     int n = 0, shorter = 0;
-    for (size_t de = 0; de < e.directions.directions.size(); ++de) {
-      for (size_t df = 0; df < f.directions.directions.size(); ++df) {
-        if ((e.directions.directions[de] - f.directions.directions[df]).norm() > 1e-9) continue;
-        const auto& ce = eigen_path->optimal->cells[ae * e.directions.directions.size() + de];
-        const auto& cf = free_path->optimal->cells[(af - f.angles_deg.begin()) * f.directions.directions.size() + df];
-        if (!ce || !cf || ce->status != OptimalStatus::kOk || cf->status != OptimalStatus::kOk) break;
-        const double pct = 100.0 * (ce->T_s / cf->T_s - 1.0);
-        sum += pct, lo = std::min(lo, pct), hi = std::max(hi, pct), ++n;
-        shorter += ce->T_s < cf->T_s * (1.0 - 1e-6);
-        break;
-      }
+    for (const auto& [de, df] : shared) {
+      const auto& ce = eigen_path->optimal->cells[ae * ed.size() + de];
+      const auto& cf = free_path->optimal->cells[(af - f.angles_deg.begin()) * fd.size() + df];
+      if (!ce || !cf || ce->status != OptimalStatus::kOk || cf->status != OptimalStatus::kOk) continue;
+      const double pct = 100.0 * (ce->T_s / cf->T_s - 1.0);
+      sum += pct, lo = std::min(lo, pct), hi = std::max(hi, pct), ++n;
+      shorter += ce->T_s < cf->T_s * (1.0 - 1e-6);
     }
     out.push_back({{"angle_deg", e.angles_deg[ae]},
                    {"directions", n},

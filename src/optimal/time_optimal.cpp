@@ -15,46 +15,6 @@
 #include "maneuver/trajectory.h"
 
 namespace cmgatlas {
-namespace {
-
-// One Dormand–Prince 5(4) integration of q̇ = ½ Ω(ω(θ(t))) q over [0, len] with θ(t) given; adaptive steps.
-template <typename OmegaFn>
-Eigen::Vector4d dopri5(const OmegaFn& omega, Eigen::Vector4d q, double len, double tol) {
-  static const double c[7] = {0, 1.0 / 5, 3.0 / 10, 4.0 / 5, 8.0 / 9, 1, 1};
-  static const double a[7][6] = {{0},
-                                 {1.0 / 5},
-                                 {3.0 / 40, 9.0 / 40},
-                                 {44.0 / 45, -56.0 / 15, 32.0 / 9},
-                                 {19372.0 / 6561, -25360.0 / 2187, 64448.0 / 6561, -212.0 / 729},
-                                 {9017.0 / 3168, -355.0 / 33, 46732.0 / 5247, 49.0 / 176, -5103.0 / 18656},
-                                 {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84}};
-  static const double b5[7] = {35.0 / 384, 0, 500.0 / 1113, 125.0 / 192, -2187.0 / 6784, 11.0 / 84, 0};
-  static const double b4[7] = {5179.0 / 57600, 0,       7571.0 / 16695, 393.0 / 640, -92097.0 / 339200,
-                               187.0 / 2100,   1.0 / 40};
-  auto f = [&](double t, const Eigen::Vector4d& x) { return quaternion_rate(x, omega(t)); };
-  double t = 0.0, h = std::min(len, 0.01);
-  while (t < len) {
-    h = std::min(h, len - t);
-    Eigen::Vector4d k[7];
-    for (int s = 0; s < 7; ++s) {
-      Eigen::Vector4d y = q;
-      for (int j = 0; j < s; ++j) y += h * a[s][j] * k[j];
-      k[s] = f(t + c[s] * h, y);
-    }
-    Eigen::Vector4d y5 = q, y4 = q;
-    for (int s = 0; s < 7; ++s) y5 += h * b5[s] * k[s], y4 += h * b4[s] * k[s];
-    const double err = (y5 - y4).cwiseAbs().maxCoeff() / (tol * (1.0 + q.cwiseAbs().maxCoeff()));
-    if (err <= 1.0) {
-      t += h;
-      q = y5;
-    }
-    h *= std::clamp(0.9 * std::pow(std::max(err, 1e-10), -0.2), 0.2, 5.0);
-  }
-  return q;
-}
-
-}  // namespace
-
 std::string_view to_string(FinalGimbals f) { return f == FinalGimbals::kFree ? "free" : "initial"; }
 std::string_view to_string(PathConstraint p) { return p == PathConstraint::kFree ? "free" : "eigenaxis"; }
 std::string_view to_string(OptimalStatus s) {
@@ -156,63 +116,6 @@ OptimalTrajectory approximate_guess(const Spacecraft& sc, const ManeuverEstimate
   guess_attitude(
       g, [&](double t) { return Eigen::Vector3d(-J_inv * cmg_momentum(traj.theta_rad(t / scale), sc.hw_Nms)); }, q_mid);
   return g;
-}
-
-Verification verify_trajectory(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle,
-                               const OptimalTrajectory& tr, FinalGimbals final_gimbals) {
-  Verification v;
-  const int n = static_cast<int>(tr.accel_rad_s2.size());
-  const double h = tr.T_s / n;
-  const Eigen::Matrix3d J_inv = sc.J_kgm2.inverse();
-  // Only the control is taken from the solution; the states are propagated from the initial state.
-  Vector4d th = sc.theta0_rad, rt = Vector4d::Zero();
-  Eigen::Vector4d q(0, 0, 0, 1);
-  const Eigen::Vector3d e = (sc.J_kgm2 * axis.normalized()).normalized();
-  for (int k = 0; k < n; ++k) {
-    const Vector4d u = tr.accel_rad_s2[k];
-    for (int s = 1; s <= 8; ++s) {
-      const double tau = s * h / 8.0;
-      const Eigen::Vector3d h0 = cmg_momentum(th + tau * rt + 0.5 * tau * tau * u, 1.0);
-      v.max_off_axis_momentum = std::max(v.max_off_axis_momentum, (h0 - h0.dot(e) * e).norm());
-    }
-    v.max_bound_violation = std::max(v.max_bound_violation, u.cwiseAbs().maxCoeff() - sc.gimbal_accel_max_rad_s2);
-    auto omega = [&](double tau) {
-      return Eigen::Vector3d(-J_inv * cmg_momentum(th + tau * rt + 0.5 * tau * tau * u, sc.hw_Nms));
-    };
-    q = dopri5(omega, q, h, 1e-12);
-    q.normalize();
-    th += h * rt + 0.5 * h * h * u;
-    rt += h * u;
-    // θ̇ is linear on the segment, so its extremes are at the nodes.
-    v.max_bound_violation = std::max(v.max_bound_violation, rt.cwiseAbs().maxCoeff() - sc.gimbal_rate_max_rad_s);
-  }
-  v.max_bound_violation = std::max(0.0, v.max_bound_violation);
-  v.final_attitude_error_rad = attitude_error_angle(quaternion_from_axis_angle(axis, angle), q);
-  v.final_momentum_Nms = cmg_momentum(th, sc.hw_Nms).norm();
-  v.final_rate_rad_s = rt.cwiseAbs().maxCoeff();
-  if (final_gimbals == FinalGimbals::kInitial) v.final_gimbal_error_rad = gimbal_travel_inf(th, sc.theta0_rad);
-  return v;
-}
-
-std::string verification_failure(const Verification& v, const OptimalOptions& o, double hw, FinalGimbals fg) {
-  constexpr double kDeg = 180.0 / 3.141592653589793;
-  auto fmt = [](double x) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3g", x);
-    return std::string(b);
-  };
-  if (!(v.final_attitude_error_rad <= o.attitude_tolerance_rad))
-    return "final attitude error " + fmt(v.final_attitude_error_rad * kDeg) + " deg > " +
-           fmt(o.attitude_tolerance_rad * kDeg);
-  if (!(v.max_bound_violation <= o.bound_tolerance))
-    return "bound violation " + fmt(v.max_bound_violation) + " > " + fmt(o.bound_tolerance);
-  if (!(v.final_rate_rad_s <= o.final_rate_tolerance_rad_s))
-    return "final gimbal rate " + fmt(v.final_rate_rad_s) + " rad/s > " + fmt(o.final_rate_tolerance_rad_s);
-  if (!(v.final_momentum_Nms <= o.final_momentum_tolerance * 4.0 * hw))
-    return "final momentum " + fmt(v.final_momentum_Nms) + " Nms > " + fmt(o.final_momentum_tolerance * 4.0 * hw);
-  if (fg == FinalGimbals::kInitial && !(v.final_gimbal_error_rad <= o.final_gimbal_tolerance_rad))
-    return "final gimbals " + fmt(v.final_gimbal_error_rad) + " rad from theta0 > " + fmt(o.final_gimbal_tolerance_rad);
-  return "";
 }
 
 int initial_segments(const ManeuverEstimate& e) {
@@ -486,12 +389,9 @@ class Solve {
 // Returns the last solve's result (none when a step did not converge).
 std::optional<OptimalResult> eigenaxis_continuation(Solve& solve, const Spacecraft& sc, const OptimalResult& free_path,
                                                     const TranscriptionSetup& base) {
-  const Eigen::Vector3d Ja = (sc.J_kgm2 * base.axis).normalized();
-  double off_axis = 0.0;
-  for (const Vector4d& th : free_path.trajectory.theta_rad) {
-    const Eigen::Vector3d h0 = cmg_momentum(th, 1.0);
-    off_axis = std::max(off_axis, (h0 - h0.dot(Ja) * Ja).norm());
-  }
+  const Eigen::Vector3d e = eigen_axis_momentum_direction(sc, base.axis);
+  double off_axis = 0.0;  // at the nodes, where the path rows apply
+  for (const Vector4d& th : free_path.trajectory.theta_rad) off_axis = std::max(off_axis, off_axis_momentum(th, e));
   OptimalTrajectory current = free_path.trajectory;
   double converged_tol = off_axis;  // the free path holds the path rows within its own off-axis momentum
   int retries = 0;

@@ -64,18 +64,24 @@ TEST_CASE("The eigen-axis cost compares the directions both maps solved, and cou
   };
   // The free path on latlong:20 at 5° and 30°, the eigen-axis path on latlong:60 (its 14 directions are among
   // latlong:20's 146) at 30° and 60°.
+  auto verified = [](double T) {
+    cmgatlas::atlas::OptimalCell c;
+    c.status = OptimalStatus::kOk;
+    c.T_s = T;
+    return c;
+  };
   MapRun free_path = map_of("latlong:20", {5, 30}), eigen = map_of("latlong:60", {30, 60});
   const auto& fd = free_path.map.directions.directions;
   const auto& ed = eigen.map.directions.directions;
   for (size_t d = 0; d < fd.size(); ++d)
-    for (int a = 0; a < 2; ++a) free_path.optimal->cells[a * fd.size() + d] = {OptimalStatus::kOk, "", 10.0 + d};
+    for (int a = 0; a < 2; ++a) free_path.optimal->cells[a * fd.size() + d] = verified(10.0 + d);
   std::vector<double> eigen_T(ed.size());
   for (size_t d = 0; d < ed.size(); ++d) {
     const size_t df =
         std::find_if(fd.begin(), fd.end(), [&](const auto& v) { return (v - ed[d]).norm() < 1e-9; }) - fd.begin();
     REQUIRE(df < fd.size());
     eigen_T[d] = (10.0 + df) * (d == 0 ? 0.99 : 1.0 + 0.01 * d);  // direction 0: below the free path by 1%
-    eigen.optimal->cells[d] = {OptimalStatus::kOk, "", eigen_T[d]};
+    eigen.optimal->cells[d] = verified(eigen_T[d]);
   }
   eigen.optimal->cells[1]->status = OptimalStatus::kUnverified;  // not compared
   const nlohmann::json c = cmgatlas::atlas::eigen_path_costs(free_path, eigen);
