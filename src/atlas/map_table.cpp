@@ -216,23 +216,28 @@ std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal, Times tim
   std::vector<std::string> header = base_columns();
   if (optimal) header.insert(header.end(), optimal_columns().begin(), optimal_columns().end());
   std::string s = io::csv_line(header);
+  const size_t rows = map.angles_deg.size() * set.directions.size();
+  std::vector<std::string> f;
+  bool reserved = false;
   for (size_t a = 0; a < map.angles_deg.size(); ++a) {
     for (size_t d = 0; d < set.directions.size(); ++d) {
       if (!map.in_shard(d)) continue;
       const Eigen::Vector3d& ax = set.directions[d];
-      std::vector<std::string> f = {std::to_string(d),
-                                    shortest(ax[0]),
-                                    shortest(ax[1]),
-                                    shortest(ax[2]),
-                                    latlong ? shortest(set.latitude_deg[d]) : "",
-                                    latlong ? shortest(set.longitude_deg[d]) : "",
-                                    std::to_string(set.cells[d]),
-                                    shortest(set.area_weights[d]),
-                                    shortest(map.angles_deg[a]),
-                                    std::string(to_string(map.mode))};
+      f = {std::to_string(d),
+           shortest(ax[0]),
+           shortest(ax[1]),
+           shortest(ax[2]),
+           latlong ? shortest(set.latitude_deg[d]) : "",
+           latlong ? shortest(set.longitude_deg[d]) : "",
+           std::to_string(set.cells[d]),
+           shortest(set.area_weights[d]),
+           shortest(map.angles_deg[a]),
+           std::string(to_string(map.mode))};
       append_estimate(f, map.at(a, d), with_times);
       if (optimal) append_optimal(f, *optimal, optimal->cells[a * set.directions.size() + d], with_times);
-      s += io::csv_line(f);
+      const size_t before = s.size();
+      io::append_csv_line(s, f);
+      if (!reserved) s.reserve(before + (s.size() - before) * rows * 5 / 4), reserved = true;  // from the first row
     }
   }
   return s;

@@ -121,7 +121,7 @@ std::string trajectory_csv(const TrajectoryTable& t) {
       for (int i = 0; i < 4; ++i) f.push_back(shortest((*v)[i]));
     for (int i = 0; i < 4; ++i) f.push_back(shortest(t.q[k][i]));
     for (int i = 0; i < 3; ++i) f.push_back(shortest(t.omega_rad_s[k][i]));
-    s += io::csv_line(f);
+    io::append_csv_line(s, f);
   }
   return s;
 }

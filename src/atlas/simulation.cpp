@@ -116,7 +116,7 @@ std::string simulation_csv(const std::vector<ControlSample>& samples) {
     for (const auto* v : {&c.omega_rad_s, &c.omega_ref_rad_s})
       for (int i = 0; i < 3; ++i) f.push_back(shortest((*v)[i]));
     f.push_back(shortest(c.det_AAT));
-    s += io::csv_line(f);
+    io::append_csv_line(s, f);
   }
   return s;
 }

@@ -96,7 +96,7 @@ std::string latlong_grid_csv(const TimemapSeries& s) {
       const auto it = std::abs(lat) >= 90.0 ? row.begin() : row.find(l);
       f.push_back(it != row.end() ? shortest(it->second) : "");
     }
-    out += io::csv_line(f);
+    io::append_csv_line(out, f);
   }
   return out;
 }

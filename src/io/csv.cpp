@@ -109,23 +109,48 @@ CsvTable read_csv_file(const std::string& path) {
   return parse_csv(*text, path);
 }
 
-std::string csv_field(std::string_view text) {
-  if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
-  std::string out = "\"";
+namespace {
+
+bool needs_quotes(std::string_view text) {
+  // A plain loop: find_first_of searches the four characters once per character of the text.
+  for (const char c : text)
+    if (c == ',' || c == '"' || c == '\r' || c == '\n') return true;
+  return false;
+}
+
+void append_csv_field(std::string& out, std::string_view text) {
+  if (!needs_quotes(text)) {
+    out += text;
+    return;
+  }
+  out += '"';
   for (char c : text) {
     if (c == '"') out += '"';
     out += c;
   }
-  return out + "\"";
+  out += '"';
+}
+
+}  // namespace
+
+std::string csv_field(std::string_view text) {
+  std::string out;
+  append_csv_field(out, text);
+  return out;
+}
+
+void append_csv_line(std::string& out, const std::vector<std::string>& fields) {
+  for (size_t i = 0; i < fields.size(); ++i) {
+    if (i) out += ',';
+    append_csv_field(out, fields[i]);
+  }
+  out += '\n';
 }
 
 std::string csv_line(const std::vector<std::string>& fields) {
   std::string s;
-  for (size_t i = 0; i < fields.size(); ++i) {
-    if (i) s += ',';
-    s += csv_field(fields[i]);
-  }
-  return s + "\n";
+  append_csv_line(s, fields);
+  return s;
 }
 
 CsvReader::CsvReader(const CsvTable& table) : table_(table) {

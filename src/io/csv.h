@@ -30,6 +30,8 @@ std::string csv_field(std::string_view text);
 
 /// One CSV line (with "\n") from fields.
 std::string csv_line(const std::vector<std::string>& fields);
+/// The same line appended to `out`: a table's lines written in place, with no string per line or field.
+void append_csv_line(std::string& out, const std::vector<std::string>& fields);
 
 /// Typed access to one table with messages that name file, line and column.
 class CsvReader {

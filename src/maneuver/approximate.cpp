@@ -36,7 +36,9 @@ ManeuverEstimate ManeuverPlanner::estimate(const Eigen::Vector3d& axis, double a
   const ManeuverEstimate paper = minimum_time_search(
       spacecraft_, axis, angle, options_.h_tolerance_rel,
       [this](const Eigen::Vector3d& h0) { return search_.nearest_on_grid(h0); }, {},
-      [this, &hint](const Eigen::Vector3d& h0) { return search_.travel_on_grid(h0, hint); });
+      [this, &hint](const Eigen::Vector3d& h0, double max_travel) {
+        return search_.travel_on_grid(h0, hint, max_travel);
+      });
   if (options_.mode == Mode::kPaper) return paper;
   // Exact mode: continuous θ4, a scan of h_mag against local minima, and paper mode's h_mag as one more candidate,
   // so that it is never slower than paper mode.
@@ -71,20 +73,27 @@ class HMagSearch {
 
   GimbalSearch::Result nearest(double h_mag) const { return search_(h_dir_ * (h_mag / sc_.hw_Nms)); }
 
-  double T_of(double h_mag) {
+  // T(h_mag), exact when it is at most `upper`; otherwise it may be any value above `upper` (+∞). The golden-section
+  // search compares each new probe only with the probe it keeps, and drops the larger, so a bound there is enough.
+  double T_of(double h_mag, double upper = kInf) {
     ++evaluations_;
+    const double rate = sc_.gimbal_rate_max_rad_s, accel = sc_.gimbal_accel_max_rad_s2;
+    const double coast = coast_scale_ / h_mag;
     double travel = -1.0;
     if (travel_) {
-      travel = travel_(h_dir_ * (h_mag / sc_.hw_Nms));
+      // T_gimbal + coast ≤ upper (Eq. 33) and T_gimbal ≤ coast (Eq. 31: T_c ≥ 0) bound T_gimbal, so the travel;
+      // both loosened past their rounding, so that what the bound prunes is above `upper` or infeasible.
+      const double budget = std::min(upper - coast + 1e-12 * upper, coast * (1.0 + 1e-12));
+      if (budget < 0.0) return kInf;
+      const double max_travel = gimbal_travel_in_time(budget, rate, accel) * (1.0 + 1e-9) + 1e-12;  // Eq. 34
+      travel = travel_(h_dir_ * (h_mag / sc_.hw_Nms), max_travel);
     } else if (const GimbalSearch::Result r = nearest(h_mag); r.found) {
       travel = r.travel_rad;
     }
     if (travel < 0.0) return kInf;
-    const double rate = sc_.gimbal_rate_max_rad_s, accel = sc_.gimbal_accel_max_rad_s2;
     const double T_gimbal = gimbal_drive_time(travel, rate, accel);  // Eq. 35
-    const double coast = coast_scale_ / h_mag;
-    if (coast < T_gimbal) return kInf;  // Eq. 31 needs T_c ≥ 0
-    return T_gimbal + coast;            // Eq. 33
+    if (coast < T_gimbal) return kInf;                               // Eq. 31 needs T_c ≥ 0
+    return T_gimbal + coast;                                         // Eq. 33
   }
 
   void keep(double x, double f) {
@@ -95,16 +104,17 @@ class HMagSearch {
   // the bracket moves to smaller h_mag, where T_c grows.
   void golden(double lo, double hi) {
     double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
-    double f1 = T_of(x1), f2 = T_of(x2);
+    double f1 = T_of(x1);
+    double f2 = T_of(x2, f1);
     keep(x1, f1);
     keep(x2, f2);
     while (hi - lo > tol_) {
       if (f1 <= f2) {
         hi = x2, x2 = x1, f2 = f1;
-        x1 = hi - kInvPhi * (hi - lo), f1 = T_of(x1), keep(x1, f1);
+        x1 = hi - kInvPhi * (hi - lo), f1 = T_of(x1, f2), keep(x1, f1);
       } else {
         lo = x1, x1 = x2, f1 = f2;
-        x2 = lo + kInvPhi * (hi - lo), f2 = T_of(x2), keep(x2, f2);
+        x2 = lo + kInvPhi * (hi - lo), f2 = T_of(x2, f1), keep(x2, f2);
       }
     }
   }

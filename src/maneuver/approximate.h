@@ -66,7 +66,8 @@ class ManeuverPlanner {
 /// The search for the nearest gimbal angles inside the golden-section: h0 = h_cmg / hw [-] -> best candidate.
 using GimbalSearchFn = std::function<GimbalSearch::Result(const Eigen::Vector3d&)>;
 /// The travel [rad] of that search's best candidate alone (-1: none), when it can be had faster than the result.
-using GimbalTravelFn = std::function<double(const Eigen::Vector3d&)>;
+/// The second argument [rad] bounds the travel of interest: above it, any value above it may be returned (or -2).
+using GimbalTravelFn = std::function<double(const Eigen::Vector3d&, double)>;
 
 /// Extra candidates for the search over h_mag beyond the paper's single golden-section pass.
 struct SearchStrategy {

@@ -16,6 +16,8 @@ constexpr double kThetaTol = 1e-10;      // [rad] bracket of the exact-mode refi
 constexpr double kInvPhi = 0.6180339887498949;
 // |h1| beyond 1 by less than this is the rounding of cos θ4 at a reachable edge, not out of reach.
 constexpr double kReachSlack = 1e-12;
+// [-] margin of the scan's square-root-free test of Eq. 43, far above the rounding of the squares it compares.
+constexpr double kReachPrefilter = 1e-9;
 
 // Branch b encodes (s2 sign, root sign): bit 1 set for s2 < 0, bit 0 set for the minus root.
 constexpr int s2_sign_of(int b) { return (b & 2) ? -1 : 1; }
@@ -51,6 +53,10 @@ double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& bes
   double best = -2.0;
   best_k = -1, best_b = -1;
   const double h2 = h0[1], h2_half = 0.5 * h0[1], h2sq = h0[1] * h0[1];
+  if (h2sq > 4.0) return best;  // ρ ≥ |h2| > 2 on every branch (Eq. 43)
+  // Eq. 43 needs |b| ≤ R = √(4 - h2²), b = h3 - s2; loosened by far more than its rounding, so that the test below
+  // only skips branches that the exact test would reject too.
+  const double R = std::sqrt(4.0 - h2sq) + kReachPrefilter;
   for (const int k : order_) {
     const double cd4 = cos_d4_[k];
     // θ4's own travel already exceeds the best (or the bound): so does every later θ4.
@@ -58,10 +64,18 @@ double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& bes
     const double h1 = h0[0] - c4_[k];
     if (std::abs(h1) > 1.0) continue;
     const double c2 = -h1;  // Eq. 41
-    const double s2_abs = std::sqrt(std::max(0.0, 1.0 - c2 * c2));
+    const double s2_sq = std::max(0.0, 1.0 - c2 * c2);
     const double h3 = h0[2] - s4_[k];
+    // Which signs of s2 = ±√s2_sq can give |h3 - s2| ≤ R, from s2_sq alone: most θ4 have neither, and skip the
+    // square root.
+    const double hi = h3 + R, lo = h3 - R;
+    const bool plus = hi >= 0.0 && s2_sq <= hi * hi && (lo <= 0.0 || s2_sq >= lo * lo);
+    const bool minus = lo <= 0.0 && s2_sq <= lo * lo && (hi >= 0.0 || s2_sq >= hi * hi);
+    if (!plus && !minus) continue;
+    const double s2_abs = std::sqrt(s2_sq);
     for (int bs = 0; bs < 2; ++bs) {
       if (bs == 1 && s2_abs == 0.0) break;
+      if (!(bs == 0 ? plus : minus)) continue;
       const double s2 = bs == 0 ? s2_abs : -s2_abs;
       const double m2 = std::min(cd4, c2 * c0_[1] + s2 * s0_[1]);
       if (m2 <= best || m2 < bound) continue;
@@ -94,13 +108,21 @@ GimbalSearch::Result GimbalSearch::nearest_on_grid(const Eigen::Vector3d& h0) co
   return make_result(h0, c4_[best_k], s4_[best_k], best_b, best_k);
 }
 
-double GimbalSearch::travel_on_grid(const Eigen::Vector3d& h0, Hint& hint) const {
+double GimbalSearch::travel_on_grid(const Eigen::Vector3d& h0, Hint& hint, double max_travel_rad) const {
   // The hint's value is a candidate's value, so at most the best: a bound that prunes without changing the winner.
   // The margin covers the rounding between branch_cos_travel() and the scan's own arithmetic.
   double bound = -2.0;
   if (hint.index >= 0) bound = branch_cos_travel(h0, c4_[hint.index], s4_[hint.index], hint.branch, nullptr) - 1e-12;
+  // The caller's bound, as a cos loosened past the rounding of the scan's cos values (a few ulp of 1): every
+  // candidate it prunes has a travel above max_travel_rad.
+  const double cos_limit = max_travel_rad < std::numbers::pi ? std::cos(max_travel_rad) - 1e-12 : -2.0;
+  const bool limited = cos_limit > bound;
+  if (limited) bound = cos_limit;
   int best_k = -1, best_b = -1;
-  scan_grid(h0, bound, best_k, best_b);
+  const double best = scan_grid(h0, bound, best_k, best_b);
+  // Limited: the best is at least cos_limit when any candidate is (the scan visits all of those); below it, or none,
+  // means no travel within max_travel_rad.
+  if (limited && (best_k < 0 || best < cos_limit)) return -2.0;
   if (best_k < 0 && bound > -2.0) scan_grid(h0, -2.0, best_k, best_b);  // the hint was no solution here after all
   if (best_k < 0) return hint = {}, -1.0;
   hint = {best_k, best_b};

@@ -37,7 +37,10 @@ class GimbalSearch {
   /// no θ4 has a solution. For the search over h_mag, whose successive h0 are close: the hint's value for this h0
   /// bounds the scan from below, so fewer θ4 are visited, and the winner is the same (the first best in scan order).
   /// `hint` is updated to this call's winner.
-  double travel_on_grid(const Eigen::Vector3d& h0, Hint& hint) const;
+  /// `max_travel_rad` bounds the answer: when no candidate's travel is at most it, the scan may stop early and
+  /// return -2 (the hint is then left as it was). A candidate within the bound is always found and returned exactly.
+  double travel_on_grid(const Eigen::Vector3d& h0, Hint& hint, double max_travel_rad = kNoTravelBound) const;
+  static constexpr double kNoTravelBound = 10.0;  ///< [rad] above any travel (at most π)
 
   /// Exact mode: the grid result of each branch, refined by a bounded 1-D minimiser in θ4 between the neighbouring
   /// grid values; the best refined branch wins. Never worse than nearest_on_grid().

@@ -54,6 +54,11 @@ struct AttitudeHistory {
 Quaternion integrate_attitude(const ApproximateTrajectory& trajectory, double max_step_s, int min_steps_per_segment,
                               AttitudeHistory* history = nullptr);
 
+/// The final attitude q(T) alone, from q(0) = [0, 0, 0, 1]: fourth-order Magnus steps over the drive (at most
+/// max_step_s, at least min_steps_per_segment per smooth segment), the coast as one exact rotation, and the return
+/// (the drive retraced) from the drive's own rates, so that ω is evaluated only during the drive.
+Quaternion final_attitude(const ApproximateTrajectory& trajectory, double max_step_s, int min_steps_per_segment);
+
 /// Final attitude error [rad] of the approximate trajectory against q_f = q(α̂, φf) (Eq. 4). Needs status kOk.
 double approximate_final_attitude_error(const Spacecraft& spacecraft, const ManeuverEstimate& estimate);
 

@@ -43,16 +43,26 @@ TEST_CASE("Paper mode with latlong:10 reproduces Table 3's approximate grid mean
 }
 
 TEST_CASE("The branch-and-bound search gives the same T as the straightforward scan of every IK solution") {
-  const Spacecraft sc = test::table2_spacecraft();
-  const ManeuverPlanner planner(sc, ApproximateOptions{});
+  // The paper's spacecraft, and one with off-diagonal inertia, a round hw, other gimbal bounds and another θ0: the
+  // bounds that prune the scan (the last winner's value, and the travel that the kept probe's T leaves) differ.
+  Spacecraft other = test::table2_spacecraft();
+  other.J_kgm2 << 1.2, 0.1, 0.0, 0.1, 1.0, 0.05, 0.0, 0.05, 1.4;
+  other.hw_Nms = 0.02;
+  other.gimbal_rate_max_rad_s = 0.5;
+  other.gimbal_accel_max_rad_s2 = 3.0;
+  other.theta0_rad = Eigen::Vector4d(45, -45, 45, -45) * kDeg;
   const DirectionSet set = make_direction_set("fibonacci:150");
-  for (double angle_deg : {5.0, 10.0, 30.0, 60.0, 180.0}) {
-    for (const Eigen::Vector3d& axis : set.directions) {
-      const ManeuverEstimate fast = planner.estimate(axis, angle_deg * kDeg);
-      const ManeuverEstimate ref = approximate_minimum_time_reference(sc, axis, angle_deg * kDeg);
-      REQUIRE(fast.status == EstimateStatus::kOk);
-      REQUIRE(fast.T_s == doctest::Approx(ref.T_s).epsilon(1e-9));
-      REQUIRE(fast.gimbal_travel_rad == doctest::Approx(ref.gimbal_travel_rad).epsilon(1e-9));
+  for (const Spacecraft& sc : {test::table2_spacecraft(), other}) {
+    const ManeuverPlanner planner(sc, ApproximateOptions{});
+    for (double angle_deg : {5.0, 10.0, 30.0, 60.0, 180.0}) {
+      for (const Eigen::Vector3d& axis : set.directions) {
+        const ManeuverEstimate fast = planner.estimate(axis, angle_deg * kDeg);
+        const ManeuverEstimate ref = approximate_minimum_time_reference(sc, axis, angle_deg * kDeg);
+        REQUIRE(fast.status == EstimateStatus::kOk);
+        REQUIRE(fast.T_s == doctest::Approx(ref.T_s).epsilon(1e-9));
+        REQUIRE(fast.gimbal_travel_rad == doctest::Approx(ref.gimbal_travel_rad).epsilon(1e-9));
+        REQUIRE(fast.evaluations == ref.evaluations);
+      }
     }
   }
 }

@@ -82,3 +82,28 @@ TEST_CASE("The attitude integration has converged, and the approximate trajector
   CHECK(attitude_error_angle(hist.q.back(), Quaternion(0, 0, 0, 1)) / kDeg ==
         doctest::Approx(30.0).epsilon(err_deg / 30.0));
 }
+
+TEST_CASE("The final attitude from Magnus steps over the drive alone matches a fine RK4 over the whole maneuver") {
+  // A spacecraft other than the paper's (off-diagonal inertia, a round hw), axes off the principal ones, angles from
+  // 5° to 180°. The return phase is not integrated but taken from the drive's steps in reverse order with the sign
+  // of the commutator flipped; a wrong sign, a wrong order or a missing coast misses by far more than the bound.
+  Spacecraft sc = test::table2_spacecraft();
+  sc.J_kgm2 << 1.2, 0.1, 0.0, 0.1, 1.0, 0.05, 0.0, 0.05, 1.4;
+  sc.hw_Nms = 0.02;
+  sc.gimbal_accel_max_rad_s2 = 3.0;
+  int checked = 0;
+  for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(0.3, -0.5, 0.8),
+                                      Eigen::Vector3d(1, 0.2, 0), Eigen::Vector3d(0, 0, 1)}) {
+    for (double angle_deg : {5.0, 30.0, 90.0, 180.0}) {
+      const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle_deg * kDeg);
+      REQUIRE(e.status == EstimateStatus::kOk);
+      const ApproximateTrajectory tr(sc, e);
+      const Quaternion fine = integrate_attitude(tr, 0.0005, 16);
+      CAPTURE(angle_deg);
+      CHECK(attitude_error_angle(final_attitude(tr, 0.1, 1), fine) / kDeg < 1e-5);
+      CHECK(attitude_error_angle(final_attitude(tr, 0.01, 1), fine) / kDeg < 1e-9);  // fourth order
+      ++checked;
+    }
+  }
+  CHECK(checked == 16);
+}
