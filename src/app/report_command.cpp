@@ -35,6 +35,10 @@ cxxopts::Options report_options() {
   options.add_options()("preset", "paper (default) | quick | full",
                         cxxopts::value<std::string>()->default_value("paper"))(
       "out", "output folder", cxxopts::value<std::string>()->default_value("out/report"))(
+      "eigen-grid",
+      "the eigen-axis maps' grid, part of the optimal maps' (latlong:60 for latlong:20), or none (default: the "
+      "preset's; only full has them, on latlong:20)",
+      cxxopts::value<std::string>())(
       "config", "scenario TOML for every stage (default: Table 2 for the maps, Table 5 for the control)",
       cxxopts::value<std::string>())("jobs", "worker processes for the optimal solves",
                                      cxxopts::value<int>()->default_value("2"))(
@@ -97,6 +101,7 @@ atlas::ReportRequest report_request(const cxxopts::ParseResult& r) {
   atlas::ReportRequest q;
   q.preset = with_flag("--preset", [&] { return atlas::report_preset(r["preset"].as<std::string>()); });
   q.preset.print = print_size_from(r, q.preset.print);
+  if (r.count("eigen-grid")) atlas::set_eigen_grid(q.preset, r["eigen-grid"].as<std::string>(), "--eigen-grid");
   q.jobs = r["jobs"].as<int>();
   if (q.jobs < 1 || q.jobs > 256) throw InputError("--jobs = " + std::to_string(q.jobs) + ": must be in [1, 256]");
   const std::optional<std::string> config =

@@ -11,9 +11,11 @@
 #include "atlas/result_codec.h"
 #include "atlas/simulation.h"
 #include "atlas/stage_runner.h"
+#include "atlas/support.h"
 #include "errors/input_error.h"
 #include "io/base64.h"
 #include "io/sha256.h"
+#include "maneuver/direction_set.h"
 
 namespace cmgatlas::atlas {
 namespace {
@@ -148,8 +150,9 @@ void set_history_baseline(ReportRequest& q, const std::string& which, const std:
 }
 
 std::string report_scenario_hash(const ReportRequest& q) {
-  return io::sha256_hex("preset " + q.preset.name + "\nmaps\n" + scenario_to_toml(q.maps_scenario) + "control\n" +
-                        scenario_to_toml(q.control_scenario));
+  const std::string eigen = q.preset.eigen_grid.empty() ? "" : "eigen " + q.preset.eigen_grid + "\n";
+  return io::sha256_hex("preset " + q.preset.name + "\n" + eigen + "maps\n" + scenario_to_toml(q.maps_scenario) +
+                        "control\n" + scenario_to_toml(q.control_scenario));
 }
 
 std::vector<ReportMap> report_maps(const ReportRequest& q) {
@@ -208,13 +211,32 @@ void import_maps(ReportRequest& q, const fs::path& dir, const std::string& field
 
 ReportPreset report_preset(const std::string& name) {
   // One journal column with 8 pt text; the quick preset's rasters at 100 dpi, the full preset's at 600. The
-  // eigen-axis grids are subsets of the free path's (every latitude and longitude of latlong:60 is one of
-  // latlong:20's), so that Table 3 can set the two paths side by side direction by direction; the quick preset has
-  // no eigen-axis maps (they would take most of its time: each solve is the free path and its continuation).
-  if (name == "paper") return {"paper", "latlong:10", "latlong:20", "latlong:60", 3, 0, 5, {85.0, 64.0, 300.0, 8.0}};
+  // eigen-axis grid is a subset of the free path's, so that Table 3 can set the two paths side by side direction by
+  // direction. Only the full preset has eigen-axis maps: each of their solves is the free path and its
+  // continuation, and the paper preset's latlong:60 maps took 79 of its 201 s (set_eigen_grid() adds them).
+  if (name == "paper") return {"paper", "latlong:10", "latlong:20", "", 3, 0, 5, {85.0, 64.0, 300.0, 8.0}};
   if (name == "quick") return {"quick", "latlong:30", "latlong:90", "", 1, 0, 3, {85.0, 64.0, 100.0, 8.0}};
   if (name == "full") return {"full", "latlong:5", "latlong:10", "latlong:20", 3, 0, 6, {85.0, 64.0, 600.0, 8.0}};
   throw InputError("preset = " + name + ": must be paper, quick or full");
+}
+
+void set_eigen_grid(ReportPreset& preset, const std::string& spec, const std::string& field) {
+  if (spec == "none") {
+    preset.eigen_grid.clear();
+    return;
+  }
+  const DirectionSet eigen = make_direction_set(spec, field), free_path = make_direction_set(preset.optimal_grid);
+  for (size_t d = 0; d < eigen.directions.size(); ++d) {
+    const bool shared = std::any_of(free_path.directions.begin(), free_path.directions.end(),
+                                    [&](const Eigen::Vector3d& f) { return (f - eigen.directions[d]).norm() < 1e-9; });
+    if (!shared) {
+      const Eigen::Vector3d& a = eigen.directions[d];
+      throw InputError(field + " = " + spec + ": direction " + std::to_string(d) + " (" + shortest(a[0]) + ", " +
+                       shortest(a[1]) + ", " + shortest(a[2]) + ") is not on the optimal maps' grid " +
+                       preset.optimal_grid + "; the eigen-axis grid must be part of it (for latlong:20, latlong:60)");
+    }
+  }
+  preset.eigen_grid = spec;
 }
 
 ReportOutcome build_report(const ReportRequest& q, const fs::path& dir) {

@@ -34,6 +34,9 @@ struct ReportPreset {
 
 /// "paper", "quick" or "full"; throws InputError naming "preset" for another.
 ReportPreset report_preset(const std::string& name);
+/// The preset's eigen-axis maps on `spec` ("none": none). Throws InputError naming `field` for a grid that is not
+/// a direction set, or one with a direction that the optimal maps' grid does not have.
+void set_eigen_grid(ReportPreset& preset, const std::string& spec, const std::string& field);
 
 /// What a report runs.
 struct ReportRequest {

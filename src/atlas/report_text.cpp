@@ -197,7 +197,8 @@ ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
                     " cells, each solve verified (final error <= 0.01 deg, bound violation <= 1e-6)." +
                     (eigen ? " Eigen-axis columns: the rotation held about its axis (the path constraint), " +
                                  q.preset.eigen_grid + " cells."
-                           : " Preset " + q.preset.name + " has no eigen-axis maps (the paper and full presets do).") +
+                           : " Preset " + q.preset.name +
+                                 " has no eigen-axis maps (the full preset has; --eigen-grid adds them).") +
                     (paper ? "" : " The paper's columns are empty: its values are for Table 2's spacecraft."),
                 {"phi_f [deg]", "approx mean [s]", "paper", "free/free ratio mean", "max", "min",
                  "free/initial ratio mean", "max", "min"},

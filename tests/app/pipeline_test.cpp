@@ -1,5 +1,6 @@
 // The report runs the user's scenario through the same stages as the CLI commands, and its outputs reproduce.
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -295,4 +296,58 @@ TEST_CASE("report --maps takes the maps that `map` computed with the planned arg
   const Run unknown = run("report --preset quick --config " + cfg + " --maps " + base + "/grid --out " + base + "/g");
   CHECK(unknown.status == 2);
   CHECK(unknown.err.find("approx is not a map of the report") != std::string::npos);
+}
+
+TEST_CASE("report --eigen-grid adds the eigen-axis maps: Table 3's columns, each solve at or above the free path's") {
+  const std::string base = fresh_dir("report_eigen");
+  const std::string cfg = write_config("report_eigen/scenario.toml", kScenario);
+  const Run plan = run("report --plan-maps --preset quick --eigen-grid latlong:90 --config " + cfg);
+  REQUIRE(plan.status == 0);
+  CHECK(plan.out.find("map_eigenaxis_free --grid latlong:90 ") != std::string::npos);
+  CHECK(plan.out.find("map_eigenaxis_initial --grid latlong:90 ") != std::string::npos);
+  CHECK(run("report --plan-maps --preset quick --config " + cfg).out.find("eigenaxis") == std::string::npos);
+
+  const Run r = run("report --preset quick --eigen-grid latlong:90 --config " + cfg +
+                        " --no-cache --no-history --quiet --out " + base + "/r",
+                    "SOURCE_DATE_EPOCH=1800000000");
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  // Table 3 has the eigen-axis ratio columns, filled in every row.
+  std::istringstream csv(read_text(base + "/r/tables/table3.csv"));
+  std::string line;
+  std::getline(csv, line);
+  const size_t col = line.find("eigen-axis free ratio mean");
+  REQUIRE(col != std::string::npos);
+  const size_t index = std::count(line.begin(), line.begin() + static_cast<long>(col), ',');
+  int rows = 0;
+  for (; std::getline(csv, line); ++rows) {
+    std::vector<std::string> cells;
+    std::istringstream ls(line);
+    for (std::string c; std::getline(ls, c, ',');) cells.push_back(c);
+    REQUIRE(cells.size() > index + 3);
+    for (size_t i = index; i < index + 6; ++i) CHECK(std::stod(cells[i]) > 0.0);
+  }
+  CHECK(rows == 2);
+  // Cell by cell, both final-gimbal conditions: an eigen-axis trajectory is one of the free path's, so its T is at
+  // or above the free path's T for the same direction and angle.
+  for (const char* condition : {"free", "initial"}) {
+    std::map<std::string, double> free_T;
+    for (const auto& row : map_rows(base + "/r/data/map_optimal_" + condition + "/map.csv"))
+      if (row.at("optimal_status") == "ok")
+        free_T[row.at("axis_x") + " " + row.at("axis_y") + " " + row.at("axis_z") + " " + row.at("angle_deg")] =
+            std::stod(row.at("optimal_T_s"));
+    int matched = 0;
+    for (const auto& row : map_rows(base + "/r/data/map_eigenaxis_" + condition + "/map.csv")) {
+      CHECK(row.at("optimal_status") == "ok");
+      const auto it =
+          free_T.find(row.at("axis_x") + " " + row.at("axis_y") + " " + row.at("axis_z") + " " + row.at("angle_deg"));
+      REQUIRE(it != free_T.end());
+      CAPTURE(it->first);
+      CHECK(std::stod(row.at("optimal_T_s")) >= it->second * (1.0 - 1e-6));
+      ++matched;
+    }
+    CHECK(matched == 12);  // latlong:90's 6 directions × 2 angles, all on latlong:90's free-path maps
+  }
+  const std::string html = read_text(base + "/r/index.html");
+  CHECK(html.find("Holding the rotation about its eigen axis costs") != std::string::npos);
+  CHECK(html.find("No stage or solve failed.") != std::string::npos);
 }
