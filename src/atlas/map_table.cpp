@@ -237,7 +237,8 @@ std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal, Times tim
       if (optimal) append_optimal(f, *optimal, optimal->cells[a * set.directions.size() + d], with_times);
       const size_t before = s.size();
       io::append_csv_line(s, f);
-      if (!reserved) s.reserve(before + (s.size() - before) * rows * 5 / 4), reserved = true;  // from the first row
+      // From the first row, with room for longer numbers: the first direction is a pole, its numbers short.
+      if (!reserved) s.reserve(before + (s.size() - before) * rows * 2), reserved = true;
     }
   }
   return s;
