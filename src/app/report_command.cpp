@@ -36,8 +36,8 @@ cxxopts::Options report_options() {
                         cxxopts::value<std::string>()->default_value("paper"))(
       "out", "output folder", cxxopts::value<std::string>()->default_value("out/report"))(
       "eigen-grid",
-      "the eigen-axis maps' grid, part of the optimal maps' (latlong:60 for latlong:20), or none (default: the "
-      "preset's; only full has them, on latlong:20)",
+      "the eigen-axis maps' grid, part of the optimal maps' grid (latlong:60 is part of the paper preset's "
+      "latlong:20), or none (default: the preset's; only full has them, on latlong:20)",
       cxxopts::value<std::string>())(
       "config", "scenario TOML for every stage (default: Table 2 for the maps, Table 5 for the control)",
       cxxopts::value<std::string>())("jobs", "worker processes for the optimal solves",

@@ -216,7 +216,8 @@ std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal, Times tim
   std::vector<std::string> header = base_columns();
   if (optimal) header.insert(header.end(), optimal_columns().begin(), optimal_columns().end());
   std::string s = io::csv_line(header);
-  const size_t rows = map.angles_deg.size() * set.directions.size();
+  size_t rows = 0;
+  for (size_t d = 0; d < set.directions.size(); ++d) rows += map.in_shard(d) ? map.angles_deg.size() : 0;
   std::vector<std::string> f;
   bool reserved = false;
   for (size_t a = 0; a < map.angles_deg.size(); ++a) {
@@ -237,8 +238,9 @@ std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal, Times tim
       if (optimal) append_optimal(f, *optimal, optimal->cells[a * set.directions.size() + d], with_times);
       const size_t before = s.size();
       io::append_csv_line(s, f);
-      // From the first row, with room for longer numbers: the first direction is a pole, its numbers short.
-      if (!reserved) s.reserve(before + (s.size() - before) * rows * 2), reserved = true;
+      // From the first row, with room for longer numbers (a latlong grid starts at a pole, whose numbers are short);
+      // a longer table grows as usual.
+      if (!reserved) s.reserve(before + (s.size() - before) * rows * 3 / 2), reserved = true;
     }
   }
   return s;

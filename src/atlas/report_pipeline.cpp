@@ -150,7 +150,7 @@ void set_history_baseline(ReportRequest& q, const std::string& which, const std:
 }
 
 std::string report_scenario_hash(const ReportRequest& q) {
-  const std::string eigen = q.preset.eigen_grid.empty() ? "" : "eigen " + q.preset.eigen_grid + "\n";
+  const std::string eigen = "eigen " + (q.preset.eigen_grid.empty() ? "none" : q.preset.eigen_grid) + "\n";
   return io::sha256_hex("preset " + q.preset.name + "\n" + eigen + "maps\n" + scenario_to_toml(q.maps_scenario) +
                         "control\n" + scenario_to_toml(q.control_scenario));
 }
@@ -213,7 +213,7 @@ ReportPreset report_preset(const std::string& name) {
   // One journal column with 8 pt text; the quick preset's rasters at 100 dpi, the full preset's at 600. The
   // eigen-axis grid is a subset of the free path's, so that Table 3 can set the two paths side by side direction by
   // direction. Only the full preset has eigen-axis maps: each of their solves is the free path and its
-  // continuation, and the paper preset's latlong:60 maps took 79 of its 201 s (set_eigen_grid() adds them).
+  // continuation, several times the free path's time (set_eigen_grid() adds them to any preset).
   if (name == "paper") return {"paper", "latlong:10", "latlong:20", "", 3, 0, 5, {85.0, 64.0, 300.0, 8.0}};
   if (name == "quick") return {"quick", "latlong:30", "latlong:90", "", 1, 0, 3, {85.0, 64.0, 100.0, 8.0}};
   if (name == "full") return {"full", "latlong:5", "latlong:10", "latlong:20", 3, 0, 6, {85.0, 64.0, 600.0, 8.0}};
@@ -228,12 +228,12 @@ void set_eigen_grid(ReportPreset& preset, const std::string& spec, const std::st
   const DirectionSet eigen = make_direction_set(spec, field), free_path = make_direction_set(preset.optimal_grid);
   for (size_t d = 0; d < eigen.directions.size(); ++d) {
     const bool shared = std::any_of(free_path.directions.begin(), free_path.directions.end(),
-                                    [&](const Eigen::Vector3d& f) { return (f - eigen.directions[d]).norm() < 1e-9; });
+                                    [&](const Eigen::Vector3d& f) { return same_direction(f, eigen.directions[d]); });
     if (!shared) {
       const Eigen::Vector3d& a = eigen.directions[d];
       throw InputError(field + " = " + spec + ": direction " + std::to_string(d) + " (" + shortest(a[0]) + ", " +
                        shortest(a[1]) + ", " + shortest(a[2]) + ") is not on the optimal maps' grid " +
-                       preset.optimal_grid + "; the eigen-axis grid must be part of it (for latlong:20, latlong:60)");
+                       preset.optimal_grid + "; the eigen-axis grid must be part of it");
     }
   }
   preset.eigen_grid = spec;

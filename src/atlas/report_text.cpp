@@ -103,7 +103,7 @@ nlohmann::json eigen_path_costs(const std::optional<MapRun>& free_path, const st
   std::vector<std::pair<size_t, size_t>> shared;
   for (size_t de = 0; de < ed.size(); ++de)
     for (size_t df = 0; df < fd.size(); ++df)
-      if ((ed[de] - fd[df]).norm() <= 1e-9) {
+      if (same_direction(ed[de], fd[df])) {
         shared.push_back({de, df});
         break;
       }

@@ -15,6 +15,10 @@ namespace {
 
 constexpr double kInvPhi = 0.6180339887498949;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// [-] relative slack of the travel bound of a probe (see HMagSearch::T_of), far above the rounding of Eqs. 33–35.
+constexpr double kBoundSlackRel = 1e-12;
+// [-] relative and [rad] absolute widening of that travel bound, far above the rounding of Eq. 34 and the scan's cos.
+constexpr double kTravelSlackRel = 1e-9, kTravelSlackRad = 1e-12;
 
 }  // namespace
 
@@ -83,9 +87,10 @@ class HMagSearch {
     if (travel_) {
       // T_gimbal + coast ≤ upper (Eq. 33) and T_gimbal ≤ coast (Eq. 31: T_c ≥ 0) bound T_gimbal, so the travel;
       // both loosened past their rounding, so that what the bound prunes is above `upper` or infeasible.
-      const double budget = std::min(upper - coast + 1e-12 * upper, coast * (1.0 + 1e-12));
+      const double budget = std::min(upper - coast + kBoundSlackRel * upper, coast * (1.0 + kBoundSlackRel));
       if (budget < 0.0) return kInf;
-      const double max_travel = gimbal_travel_in_time(budget, rate, accel) * (1.0 + 1e-9) + 1e-12;  // Eq. 34
+      const double max_travel =
+          gimbal_travel_in_time(budget, rate, accel) * (1.0 + kTravelSlackRel) + kTravelSlackRad;  // Eq. 34
       travel = travel_(h_dir_ * (h_mag / sc_.hw_Nms), max_travel);
     } else if (const GimbalSearch::Result r = nearest(h_mag); r.found) {
       travel = r.travel_rad;

@@ -147,6 +147,8 @@ SetSpec parse_spec(const std::string& spec, const std::string& field) {
 
 void validate_direction_set_spec(const std::string& spec, const std::string& field) { parse_spec(spec, field); }
 
+bool same_direction(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).norm() <= 1e-9; }
+
 DirectionSet make_direction_set(const std::string& spec, const std::string& field) {
   const SetSpec p = parse_spec(spec, field);
   DirectionSet s;

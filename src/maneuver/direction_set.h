@@ -31,6 +31,10 @@ struct DirectionSet {
 /// Throws InputError naming `field` for an unknown or malformed spec.
 DirectionSet make_direction_set(const std::string& spec, const std::string& field = "grid");
 
+/// True when two unit directions of grids are the same one (within 1e-9, far above the rounding of their
+/// construction and far below the spacing of any grid).
+bool same_direction(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
+
 /// Throws the InputError that make_direction_set would, without building the set (a validator's check).
 void validate_direction_set_spec(const std::string& spec, const std::string& field = "grid");
 

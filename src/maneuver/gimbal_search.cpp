@@ -16,8 +16,11 @@ constexpr double kThetaTol = 1e-10;      // [rad] bracket of the exact-mode refi
 constexpr double kInvPhi = 0.6180339887498949;
 // |h1| beyond 1 by less than this is the rounding of cos θ4 at a reachable edge, not out of reach.
 constexpr double kReachSlack = 1e-12;
-// [-] margin of the scan's square-root-free test of Eq. 43, far above the rounding of the squares it compares.
-constexpr double kReachPrefilter = 1e-9;
+// Margins of the scan's square-root-free test of Eq. 43, far above the rounding of the squares it compares: on R²
+// = 4 - h2² (the rounding of 4 - h2² + b² matters when R is small) and on R itself [-].
+constexpr double kReachPrefilterSq = 1e-12, kReachPrefilter = 1e-9;
+// [-] rounding between the cos values of branch_cos_travel() and of the scan's own arithmetic (a few ulp of 1).
+constexpr double kCosRounding = 1e-12;
 
 // Branch b encodes (s2 sign, root sign): bit 1 set for s2 < 0, bit 0 set for the minus root.
 constexpr int s2_sign_of(int b) { return (b & 2) ? -1 : 1; }
@@ -56,7 +59,7 @@ double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& bes
   if (h2sq > 4.0) return best;  // ρ ≥ |h2| > 2 on every branch (Eq. 43)
   // Eq. 43 needs |b| ≤ R = √(4 - h2²), b = h3 - s2; loosened by far more than its rounding, so that the test below
   // only skips branches that the exact test would reject too.
-  const double R = std::sqrt(4.0 - h2sq) + kReachPrefilter;
+  const double R = std::sqrt(4.0 - h2sq + kReachPrefilterSq) + kReachPrefilter;
   for (const int k : order_) {
     const double cd4 = cos_d4_[k];
     // θ4's own travel already exceeds the best (or the bound): so does every later θ4.
@@ -112,10 +115,11 @@ double GimbalSearch::travel_on_grid(const Eigen::Vector3d& h0, Hint& hint, doubl
   // The hint's value is a candidate's value, so at most the best: a bound that prunes without changing the winner.
   // The margin covers the rounding between branch_cos_travel() and the scan's own arithmetic.
   double bound = -2.0;
-  if (hint.index >= 0) bound = branch_cos_travel(h0, c4_[hint.index], s4_[hint.index], hint.branch, nullptr) - 1e-12;
+  if (hint.index >= 0)
+    bound = branch_cos_travel(h0, c4_[hint.index], s4_[hint.index], hint.branch, nullptr) - kCosRounding;
   // The caller's bound, as a cos loosened past the rounding of the scan's cos values (a few ulp of 1): every
   // candidate it prunes has a travel above max_travel_rad.
-  const double cos_limit = max_travel_rad < std::numbers::pi ? std::cos(max_travel_rad) - 1e-12 : -2.0;
+  const double cos_limit = max_travel_rad < std::numbers::pi ? std::cos(max_travel_rad) - kCosRounding : -2.0;
   const bool limited = cos_limit > bound;
   if (limited) bound = cos_limit;
   int best_k = -1, best_b = -1;

@@ -162,7 +162,7 @@ Quaternion rotation_quaternion(const Eigen::Vector3d& rho) {
 
 }  // namespace
 
-Quaternion final_attitude(const ApproximateTrajectory& traj, double max_step, int min_steps) {
+Quaternion final_attitude(const ApproximateTrajectory& traj, double max_step_s, int min_steps_per_segment) {
   // Eq. 5 is linear in q with ω(t) = -J⁻¹ h_cmg(θ(t)) known (Eq. 52), so each step is one rotation: the
   // fourth-order Magnus step at the two Gauss points t± = t + (1/2 ± √3/6) h,
   // ρ = h/2 (ω₋ + ω₊) + (√3/12) h² (ω₋ × ω₊), and q ← q ⊗ [ρ̂ sin(|ρ|/2), cos(|ρ|/2)]
@@ -179,7 +179,7 @@ Quaternion final_attitude(const ApproximateTrajectory& traj, double max_step, in
   for (size_t s = 0; s + 1 < b.size() && b[s + 1] <= t_drive_end; ++s) {
     const double t0 = b[s], len = b[s + 1] - b[s];
     if (len <= 0.0) continue;
-    const int n = std::max(min_steps, static_cast<int>(std::ceil(len / max_step)));
+    const int n = std::max(min_steps_per_segment, static_cast<int>(std::ceil(len / max_step_s)));
     const double h = len / n;
     for (int k = 0; k < n; ++k) {
       const double t = t0 + k * h;
@@ -198,10 +198,9 @@ double approximate_final_attitude_error(const Spacecraft& sc, const ManeuverEsti
   assert(e.status == EstimateStatus::kOk &&
          "approximate_final_attitude_error: no trajectory for an infeasible estimate");
   const ApproximateTrajectory traj(sc, e);
-  // Magnus steps of at most 0.1 s inside each smooth piece of the drive (between the gimbals' switching times).
-  // Against RK4 at 0.001 s steps, on latlong:6 at 5–180° with the paper's spacecraft: within 2.2e-6°, where the
-  // RK4 of 0.1 s steps (at least 4 a piece, drive and return) that it replaces was within 3.3e-6°, in 0.37 of its
-  // time.
+  // Magnus steps of at most 0.1 s inside each smooth piece of the drive (between the gimbals' switching times): more
+  // accurate than the RK4 of 0.1 s steps over drive and return that it replaces, in far less time (README,
+  // Performance).
   const Quaternion q_end = final_attitude(traj, 0.1, 1);
   return attitude_error_angle(quaternion_from_axis_angle(e.axis, e.angle_rad), q_end);
 }

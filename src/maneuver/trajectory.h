@@ -54,7 +54,8 @@ struct AttitudeHistory {
 Quaternion integrate_attitude(const ApproximateTrajectory& trajectory, double max_step_s, int min_steps_per_segment,
                               AttitudeHistory* history = nullptr);
 
-/// The final attitude q(T) alone, from q(0) = [0, 0, 0, 1]: fourth-order Magnus steps over the drive (at most
+/// The final attitude q(T) alone (body to inertial, scalar last) of Eq. 5 with ω = -J⁻¹ h_cmg(θ(t)) (Eq. 52), from
+/// q(0) = [0, 0, 0, 1]: fourth-order Magnus steps over the drive (at most
 /// max_step_s, at least min_steps_per_segment per smooth segment), the coast as one exact rotation, and the return
 /// (the drive retraced) from the drive's own rates, so that ω is evaluated only during the drive.
 Quaternion final_attitude(const ApproximateTrajectory& trajectory, double max_step_s, int min_steps_per_segment);

@@ -311,7 +311,7 @@ TEST_CASE("report --eigen-grid adds the eigen-axis maps: Table 3's columns, each
                         " --no-cache --no-history --quiet --out " + base + "/r",
                     "SOURCE_DATE_EPOCH=1800000000");
   REQUIRE_MESSAGE(r.status == 0, r.err);
-  // Table 3 has the eigen-axis ratio columns, filled in every row.
+  // Table 3 has the eigen-axis ratio columns, filled in every row with a number (an empty cell reads "-").
   std::istringstream csv(read_text(base + "/r/tables/table3.csv"));
   std::string line;
   std::getline(csv, line);

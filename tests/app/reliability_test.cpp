@@ -170,8 +170,9 @@ TEST_CASE("Bad input to report exits 2, names the field, and leaves nothing behi
   CHECK(off_grid.status == 2);
   CHECK(off_grid.err.find("--eigen-grid = latlong:45: direction") != std::string::npos);
   CHECK(off_grid.err.find("is not on the optimal maps' grid latlong:90") != std::string::npos);
-  CHECK(run("report --preset quick --eigen-grid icosphere:x --quiet --out " + base + "/e").err.find("--eigen-grid") !=
-        std::string::npos);
+  const Run bad_spec = run("report --preset quick --eigen-grid icosphere:x --quiet --out " + base + "/e");
+  CHECK(bad_spec.status == 2);
+  CHECK(bad_spec.err.find("--eigen-grid") != std::string::npos);
   CHECK_FALSE(fs::exists(base + "/e"));
   write_config("report_bad/file", "not a folder");
   const Run notdir = run("report --preset quick --quiet --out " + base + "/file");

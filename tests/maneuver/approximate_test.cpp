@@ -61,7 +61,6 @@ TEST_CASE("The branch-and-bound search gives the same T as the straightforward s
         REQUIRE(fast.status == EstimateStatus::kOk);
         REQUIRE(fast.T_s == doctest::Approx(ref.T_s).epsilon(1e-9));
         REQUIRE(fast.gimbal_travel_rad == doctest::Approx(ref.gimbal_travel_rad).epsilon(1e-9));
-        REQUIRE(fast.evaluations == ref.evaluations);
       }
     }
   }
@@ -137,4 +136,27 @@ TEST_CASE("Every gimbal solution either mode finds reproduces its momentum, on r
     }
   }
   CHECK(found > 500);
+}
+
+TEST_CASE("A travel bound on the θ4 scan returns the exact travel within it and only a pruned answer beyond it") {
+  // Random momenta inside the envelope and random θ0 (not the paper's): with the bound just above the exact travel
+  // the answer is that travel; just below it, the scan must not return the travel or anything within the bound.
+  int pruned = 0, exact = 0;
+  for (int k = 0; k < 400; ++k) {
+    const Vector4d theta0(test::uniform(-3, 3), test::uniform(-3, 3), test::uniform(-3, 3), test::uniform(-3, 3));
+    const GimbalSearch search(theta0, 100);
+    const Eigen::Vector3d h0 = test::random_unit_vector() * test::uniform(0.05, 2.5);
+    GimbalSearch::Hint free_hint;
+    const double travel = search.travel_on_grid(h0, free_hint);
+    if (travel < 0.0) continue;
+    CAPTURE(k);
+    GimbalSearch::Hint above_hint, below_hint;
+    CHECK(search.travel_on_grid(h0, above_hint, travel + 1e-6) == travel);
+    const double below = search.travel_on_grid(h0, below_hint, travel - 1e-6);
+    CHECK((below < 0.0 || below > travel - 1e-6));
+    pruned += below < 0.0;
+    ++exact;
+  }
+  CHECK(exact > 300);
+  CHECK(pruned > 0.9 * exact);  // the scan does stop early, not just answer the full search
 }

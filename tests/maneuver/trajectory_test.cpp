@@ -91,7 +91,6 @@ TEST_CASE("The final attitude from Magnus steps over the drive alone matches a f
   sc.J_kgm2 << 1.2, 0.1, 0.0, 0.1, 1.0, 0.05, 0.0, 0.05, 1.4;
   sc.hw_Nms = 0.02;
   sc.gimbal_accel_max_rad_s2 = 3.0;
-  int checked = 0;
   for (const Eigen::Vector3d& axis : {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(0.3, -0.5, 0.8),
                                       Eigen::Vector3d(1, 0.2, 0), Eigen::Vector3d(0, 0, 1)}) {
     for (double angle_deg : {5.0, 30.0, 90.0, 180.0}) {
@@ -102,8 +101,6 @@ TEST_CASE("The final attitude from Magnus steps over the drive alone matches a f
       CAPTURE(angle_deg);
       CHECK(attitude_error_angle(final_attitude(tr, 0.1, 1), fine) / kDeg < 1e-5);
       CHECK(attitude_error_angle(final_attitude(tr, 0.01, 1), fine) / kDeg < 1e-9);  // fourth order
-      ++checked;
     }
   }
-  CHECK(checked == 16);
 }
