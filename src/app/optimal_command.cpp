@@ -1,10 +1,14 @@
 #include <cmath>
 #include <iomanip>
 #include <numbers>
+#include <optional>
 
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
+#include "atlas/modification.h"
+#include "atlas/output_folder.h"
+#include "atlas/support.h"
 #include "errors/input_error.h"
 #include "optimal/time_optimal.h"
 
@@ -93,7 +97,11 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
                         cxxopts::value<std::string>())(
       "angle-deg", "rotation angle in [0, 180] (default: the config's maneuver.angle_deg)",
       cxxopts::value<std::string>())("config", "scenario TOML (default: built-in Table 2)",
-                                     cxxopts::value<std::string>())("json", "print JSON")("h,help", "this help");
+                                     cxxopts::value<std::string>())(
+      "out",
+      "write the result there: optimal.json (as --json prints it) and, when solved, trajectory.csv (per node: t, "
+      "gimbal angles, rates and accelerations, attitude quaternion, body rate)",
+      cxxopts::value<std::string>())("json", "print JSON")("h,help", "this help");
   add_optimal_options(options);
   const auto r = parse_options(options, "cmgatlas optimal", args);
   if (r.count("help")) return out << options.help(), 0;
@@ -104,9 +112,22 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
   validate_axis(s.maneuver.axis, "--axis");
   validate_angle_deg(s.maneuver.angle_deg, "--angle-deg");
   const OptimalOptions o = optimal_options_from(r);
-  const OptimalResult res = solve_time_optimal(to_spacecraft(s.spacecraft), s.maneuver.axis,
-                                               s.maneuver.angle_deg * std::numbers::pi / 180.0, o);
+  // The folder is claimed before the solve, so that a bad --out fails at once; written whole or not at all.
+  std::optional<atlas::OutputFolder> folder;
+  if (r.count("out"))
+    with_flag("--out", [&] {
+      folder.emplace(r["out"].as<std::string>(), std::vector<std::string>{"optimal.json", "trajectory.csv"});
+    });
+  const Spacecraft sc = to_spacecraft(s.spacecraft);
+  const OptimalResult res = solve_time_optimal(sc, s.maneuver.axis, s.maneuver.angle_deg * std::numbers::pi / 180.0, o);
   const nlohmann::json j = optimal_json(res, s.maneuver.angle_deg);
+  if (folder) {
+    atlas::write_file_atomically((folder->dir() / "optimal.json").string(), j.dump(2) + "\n");
+    if (res.status != OptimalStatus::kFailed)
+      atlas::write_file_atomically((folder->dir() / "trajectory.csv").string(),
+                                   atlas::trajectory_csv(atlas::trajectory_table(sc, res.trajectory)));
+    folder->commit();
+  }
   if (r.count("json")) {
     out << j.dump(2) << "\n";
   } else {
@@ -129,6 +150,10 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
           << so.outcome << (so.T_s > 0.0 ? ", T " + shortest(so.T_s) + " s" : std::string()) << ", " << so.iterations
           << " iterations, " << so.wall_time_s << " s\n";
     }
+    if (folder)
+      out << "wrote " << (folder->final_dir() / "optimal.json").string()
+          << (res.status != OptimalStatus::kFailed ? " and " + (folder->final_dir() / "trajectory.csv").string() : "")
+          << "\n";
   }
   if (res.status == OptimalStatus::kFailed) return failure_status("optimal: no solution: " + res.solver_status);
   if (res.status == OptimalStatus::kUnverified)

@@ -29,17 +29,6 @@ void add_sample(TrajectoryTable& t, double time, const Vector4d& th, const Vecto
   t.q.push_back(q), t.omega_rad_s.push_back(w);
 }
 
-TrajectoryTable modified_table(const Spacecraft& sc, const OptimalTrajectory& tr) {
-  TrajectoryTable t;
-  const Eigen::Matrix3d J_inv = sc.J_kgm2.inverse();
-  for (size_t k = 0; k < tr.theta_rad.size(); ++k) {
-    const Vector4d ac = k < tr.accel_rad_s2.size() ? tr.accel_rad_s2[k] : Vector4d::Zero();
-    add_sample(t, k * tr.T_s / tr.accel_rad_s2.size(), tr.theta_rad[k], tr.rate_rad_s[k], ac, tr.q[k],
-               -J_inv * cmg_momentum(tr.theta_rad[k], sc.hw_Nms));
-  }
-  return t;
-}
-
 TrajectoryTable approximate_table(const Spacecraft& sc, const ManeuverEstimate& e) {
   const ApproximateTrajectory approx(sc, e);
   AttitudeHistory hist;
@@ -65,7 +54,7 @@ ModificationRun run_modification(const Scenario& s, int nodes) {
   const Spacecraft sc = to_spacecraft(s.spacecraft);
   run.result = modify_trajectory(sc, s.maneuver.axis, s.maneuver.angle_deg * std::numbers::pi / 180.0, nodes);
   if (run.result.estimate.status == EstimateStatus::kOk && !run.result.trajectory.theta_rad.empty()) {
-    run.modified = modified_table(sc, run.result.trajectory);
+    run.modified = trajectory_table(sc, run.result.trajectory);
     run.approximate = approximate_table(sc, run.result.estimate);
   }
   if (run.result.estimate.status == EstimateStatus::kOk)
@@ -111,6 +100,17 @@ void write_modification_folder(const ModificationRun& run, const std::filesystem
     write_file_atomically((dir / "approximate.csv").string(), trajectory_csv(run.approximate));
   }
   write_file_atomically((dir / "modify.json").string(), modification_json(run, times).dump(2) + "\n");
+}
+
+TrajectoryTable trajectory_table(const Spacecraft& sc, const OptimalTrajectory& tr) {
+  TrajectoryTable t;
+  const Eigen::Matrix3d J_inv = sc.J_kgm2.inverse();
+  for (size_t k = 0; k < tr.theta_rad.size(); ++k) {
+    const Vector4d ac = k < tr.accel_rad_s2.size() ? tr.accel_rad_s2[k] : Vector4d::Zero();
+    add_sample(t, k * tr.T_s / tr.accel_rad_s2.size(), tr.theta_rad[k], tr.rate_rad_s[k], ac, tr.q[k],
+               -J_inv * cmg_momentum(tr.theta_rad[k], sc.hw_Nms));
+  }
+  return t;
 }
 
 std::string trajectory_csv(const TrajectoryTable& t) {

@@ -48,6 +48,9 @@ void write_modification_folder(const ModificationRun& run, const std::filesystem
 
 /// A TrajectoryTable as CSV (t_s, theta1..4_rad, rate1..4_rad_s, accel1..4_rad_s2, q1..4, omega1..3_rad_s), and
 /// back (plot fig9 --dir reads a user's folder); the reader throws InputError naming file, line and column.
+/// An optimal trajectory at its nodes t_k = kT/N: θ, θ̇, the segment's θ̈ (zero at the last node), q and the body
+/// rate ω = -J⁻¹ h_cmg(θ) (Eq. 52).
+TrajectoryTable trajectory_table(const Spacecraft& spacecraft, const OptimalTrajectory& trajectory);
 std::string trajectory_csv(const TrajectoryTable& table);
 TrajectoryTable read_trajectory_csv(const std::filesystem::path& path);
 

@@ -521,3 +521,69 @@ TEST_CASE("An ipopt.opt in the working folder does not change a solve (IPOPT's o
   CHECK(j["status"] == "ok");
   CHECK(j["iterations"].get<int>() > 1);
 }
+
+TEST_CASE("optimal --out writes the solved trajectory: nodes that others can integrate and check against the JSON") {
+  // A non-paper spacecraft and axis. The check is independent of the solver: the CSV's piecewise-constant
+  // accelerations integrate exactly to its next node's angles and rates, the bounds hold, the ends are at rest with
+  // θ(0) = θ0, and the last quaternion is the commanded rotation.
+  const std::string base = cmgatlas::test::fresh_dir("optimal_out");
+  const std::string cfg = write_config("optimal_out/scenario.toml",
+                                       "[spacecraft]\nhw_Nms = 0.05\nJ_kgm2 = [[1.3,0.1,0],[0.1,1,0.05],[0,0.05,1.2]]\n"
+                                       "gimbal_rate_max_rad_s = 1.2\ngimbal_accel_max_rad_s2 = 2.5\n"
+                                       "theta0_deg = [40, -40, 40, -40]\n");
+  const Run r = run("optimal --config " + cfg + " --axis 1,-0.5,0.3 --angle-deg 25 --out " + base + "/o");
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  CHECK(r.out.find("wrote " + base + "/o/optimal.json and " + base + "/o/trajectory.csv") != std::string::npos);
+  const auto j = nlohmann::json::parse(cmgatlas::test::read_text(base + "/o/optimal.json"));
+  REQUIRE(j["status"] == "ok");
+  const double T = j["T_s"].get<double>();
+  const int segments = j["segments"].get<int>();
+
+  std::istringstream csv(cmgatlas::test::read_text(base + "/o/trajectory.csv"));
+  std::string line;
+  std::getline(csv, line);
+  CHECK(line.rfind("t_s,theta1_rad,theta2_rad,theta3_rad,theta4_rad,rate1_rad_s,", 0) == 0);
+  CHECK(line.find(",q1,q2,q3,q4,") != std::string::npos);
+  std::vector<std::vector<double>> rows;  // t, θ1..4, θ̇1..4, θ̈1..4, q1..4, ω1..3
+  for (std::string row; std::getline(csv, row);) {
+    std::vector<double> f;
+    for (std::istringstream ls(row); std::getline(ls, line, ',');) f.push_back(std::stod(line));
+    REQUIRE(f.size() == 20);
+    rows.push_back(f);
+  }
+  REQUIRE(rows.size() == static_cast<size_t>(segments + 1));
+  CHECK(rows.front()[0] == 0.0);
+  CHECK(rows.back()[0] == doctest::Approx(T).epsilon(1e-12));
+  const double deg = 3.141592653589793 / 180.0, theta0[4] = {40 * deg, -40 * deg, 40 * deg, -40 * deg};
+  for (int i = 0; i < 4; ++i) {
+    CHECK(rows.front()[1 + i] == doctest::Approx(theta0[i]).epsilon(1e-9));
+    CHECK(std::abs(rows.front()[5 + i]) < 1e-9);
+    CHECK(std::abs(rows.back()[5 + i]) < 1e-6);
+  }
+  for (size_t k = 0; k + 1 < rows.size(); ++k) {
+    const double h = rows[k + 1][0] - rows[k][0];
+    CHECK(h == doctest::Approx(T / segments).epsilon(1e-9));
+    for (int i = 0; i < 4; ++i) {
+      const double a = rows[k][9 + i];
+      CHECK(std::abs(a) <= 2.5 + 1e-6);
+      CHECK(std::abs(rows[k][5 + i]) <= 1.2 + 1e-6);
+      CHECK(rows[k + 1][5 + i] == doctest::Approx(rows[k][5 + i] + a * h).epsilon(1e-7).scale(1.0));
+      CHECK(rows[k + 1][1 + i] ==
+            doctest::Approx(rows[k][1 + i] + rows[k][5 + i] * h + 0.5 * a * h * h).epsilon(1e-7).scale(1.0));
+    }
+    const double qn = std::hypot(std::hypot(rows[k][13], rows[k][14]), std::hypot(rows[k][15], rows[k][16]));
+    CHECK(qn == doctest::Approx(1.0).epsilon(1e-6));
+  }
+  // The last quaternion against q_f = [α̂ sin(φ/2), cos(φ/2)] (scalar last): within the verification's 0.01°.
+  const double n = std::sqrt(1.0 + 0.25 + 0.09), half = 12.5 * deg;
+  const double qf[4] = {std::sin(half) / n, -0.5 * std::sin(half) / n, 0.3 * std::sin(half) / n, std::cos(half)};
+  double dot = 0.0;
+  for (int i = 0; i < 4; ++i) dot += qf[i] * rows.back()[13 + i];
+  CHECK(2.0 * std::acos(std::min(1.0, std::abs(dot))) / deg <= 0.01);
+
+  // A bad --out stops before the solve: exit 2, naming the flag.
+  write_config("optimal_out/file", "not a folder");
+  const Run bad = run("optimal --config " + cfg + " --axis 1,0,0 --angle-deg 25 --out " + base + "/file");
+  CHECK(bad.status == 2);
+  CHECK(bad.err.find("--out") != std::string::npos);
+}
