@@ -1,5 +1,6 @@
 add_library(cmgatlas_cmg STATIC
   cmg/attitude.cpp
+  cmg/cmg_array.cpp
   cmg/envelope.cpp
   cmg/inverse_kinematics.cpp
   cmg/roof_array.cpp

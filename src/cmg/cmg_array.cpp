@@ -1,0 +1,112 @@
+#include "cmg/cmg_array.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "errors/input_error.h"
+
+namespace cmgatlas {
+
+CmgArray::CmgArray(std::vector<Eigen::Vector3d> g, std::vector<Eigen::Vector3d> a)
+    : g_(std::move(g)), a_(std::move(a)) {}
+
+CmgArray CmgArray::roof() { return pyramid(0.5 * std::numbers::pi); }
+
+CmgArray CmgArray::pyramid(double skew_rad) {
+  const double s = std::sin(skew_rad), c = std::cos(skew_rad);
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
+  std::vector<Eigen::Vector3d> g = {s * x + c * z, s * y + c * z, -s * x + c * z, -s * y + c * z};
+  for (auto& gi : g) gi.normalize();
+  return CmgArray(g, {y, -x, -y, x});
+}
+
+CmgArray CmgArray::custom(const std::vector<Eigen::Vector3d>& gimbal_axes,
+                          const std::vector<Eigen::Vector3d>& reference_dirs, const std::string& field) {
+  const size_t n = gimbal_axes.size();
+  if (n < 3 || n > 8)
+    throw InputError(field + ".gimbal_axes: " + std::to_string(n) + " rows; an array has 3 to 8 CMGs");
+  if (reference_dirs.size() != n)
+    throw InputError(field + ".reference_dirs: " + std::to_string(reference_dirs.size()) + " rows for " +
+                     std::to_string(n) + " gimbal axes; give one per CMG");
+  std::vector<Eigen::Vector3d> g(n), a(n);
+  for (size_t i = 0; i < n; ++i) {
+    const std::string row = "[" + std::to_string(i) + "]";
+    if (!(gimbal_axes[i].norm() > 0.0) || !gimbal_axes[i].allFinite())
+      throw InputError(field + ".gimbal_axes" + row + ": must be a finite non-zero vector");
+    if (!(reference_dirs[i].norm() > 0.0) || !reference_dirs[i].allFinite())
+      throw InputError(field + ".reference_dirs" + row + ": must be a finite non-zero vector");
+    g[i] = gimbal_axes[i].normalized();
+    a[i] = reference_dirs[i].normalized();
+    if (std::abs(g[i].dot(a[i])) > 1e-9)
+      throw InputError(field + ".reference_dirs" + row + ": not perpendicular to gimbal_axes" + row + " (cosine " +
+                       std::to_string(g[i].dot(a[i])) + ")");
+  }
+  // Full rank: the momentum set spans 3-D exactly when the gimbal planes do, i.e. the axes g_i are not all parallel
+  // (two different gimbal planes span every direction).
+  bool spans = false;
+  for (size_t i = 1; i < n && !spans; ++i) spans = g[0].cross(g[i]).norm() > 1e-9;
+  if (!spans) throw InputError(field + ".gimbal_axes: all parallel; the array cannot produce momentum along them");
+  return CmgArray(g, a);
+}
+
+Eigen::Vector3d CmgArray::momentum(const Eigen::VectorXd& theta, double hw) const {
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();
+  for (int i = 0; i < size(); ++i) h += hw * (std::cos(theta[i]) * a_[i] + std::sin(theta[i]) * g_[i].cross(a_[i]));
+  return h;
+}
+
+Eigen::Matrix3Xd CmgArray::jacobian(const Eigen::VectorXd& theta) const {
+  Eigen::Matrix3Xd A(3, size());
+  for (int i = 0; i < size(); ++i)
+    A.col(i) = g_[i].cross(std::cos(theta[i]) * a_[i] + std::sin(theta[i]) * g_[i].cross(a_[i]));
+  return A;
+}
+
+double CmgArray::support(const Eigen::Vector3d& u, double hw) const {
+  double s = 0.0;
+  for (const Eigen::Vector3d& g : g_) s += (u - g * g.dot(u)).norm();
+  return hw * s;
+}
+
+double CmgArray::envelope_radius(const Eigen::Vector3d& direction, double hw, Eigen::Vector3d* u_out) const {
+  const Eigen::Vector3d d = direction.normalized();
+  // A basis (b1, b2) of the plane ⊥ d; u = d + B v.
+  const Eigen::Vector3d b1 = d.unitOrthogonal(), b2 = d.cross(b1);
+  Eigen::Matrix<double, 3, 2> B;
+  B << b1, b2;
+  Eigen::Vector2d v = Eigen::Vector2d::Zero();
+  // s_ε(v) = Σ √(|P_i u|² + ε²): smooth and strictly convex; its minimum is within n ε of s's.
+  auto smoothed = [&](const Eigen::Vector2d& w, double eps) {
+    const Eigen::Vector3d u = d + B * w;
+    double f = 0.0;
+    for (const Eigen::Vector3d& g : g_) f += std::sqrt((u - g * g.dot(u)).squaredNorm() + eps * eps);
+    return f;
+  };
+  for (double eps = 1e-2; eps >= 1e-12; eps *= 0.1) {
+    for (int it = 0; it < 50; ++it) {
+      const Eigen::Vector3d u = d + B * v;
+      Eigen::Vector2d grad = Eigen::Vector2d::Zero();
+      Eigen::Matrix2d hess = Eigen::Matrix2d::Zero();
+      for (const Eigen::Vector3d& g : g_) {
+        const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - g * g.transpose();
+        const Eigen::Vector3d r = P * u;
+        const double s = std::sqrt(r.squaredNorm() + eps * eps);
+        const Eigen::Matrix<double, 3, 2> PB = P * B;
+        grad += PB.transpose() * r / s;
+        hess += PB.transpose() * (Eigen::Matrix3d::Identity() / s - r * r.transpose() / (s * s * s)) * PB;
+      }
+      const Eigen::Vector2d step = -hess.ldlt().solve(grad);
+      // Backtracking: Newton's step, halved until it does not increase s_ε.
+      const double f0 = smoothed(v, eps);
+      double t = 1.0;
+      while (t > 1e-12 && smoothed(v + t * step, eps) > f0) t *= 0.5;
+      v += t * step;
+      if ((t * step).norm() < 1e-15 * (1.0 + v.norm())) break;
+    }
+  }
+  const Eigen::Vector3d u = d + B * v;
+  if (u_out) *u_out = u;
+  return support(u, hw);
+}
+
+}  // namespace cmgatlas

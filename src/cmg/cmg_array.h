@@ -1,0 +1,48 @@
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Dense>
+
+namespace cmgatlas {
+
+/// A single-gimbal CMG array: n CMGs, each with a unit gimbal axis g_i and a unit reference direction a_i ⊥ g_i.
+/// CMG i's momentum is h_i(θ_i) = hw (cos θ_i a_i + sin θ_i (g_i × a_i)); its column of A is ∂h_i/∂θ_i / hw =
+/// g_i × h_i / hw.
+class CmgArray {
+ public:
+  /// The paper's roof array (Eq. 7): the pyramid at β = 90°.
+  static CmgArray roof();
+  /// The pyramid family, skew angle β [rad] from the pyramid's axis z: a = (y, -x, -y, x) and
+  /// g_i = sin β (x, y, -x, -y)_i + cos β z. At β = 90° it is the roof, with the same θ and signs.
+  static CmgArray pyramid(double skew_rad);
+  /// An array given by its axes (normalised here). Throws InputError naming `field` unless 3 ≤ n ≤ 8, the rows have
+  /// length 3 and are non-zero, a_i ⊥ g_i within 1e-9 after normalising, and the array has full rank.
+  static CmgArray custom(const std::vector<Eigen::Vector3d>& gimbal_axes,
+                         const std::vector<Eigen::Vector3d>& reference_dirs, const std::string& field);
+
+  int size() const { return static_cast<int>(g_.size()); }
+  const Eigen::Vector3d& gimbal_axis(int i) const { return g_[i]; }
+  const Eigen::Vector3d& reference_dir(int i) const { return a_[i]; }
+
+  /// h_cmg(θ) [N*m*s] = Σ h_i(θ_i).
+  Eigen::Vector3d momentum(const Eigen::VectorXd& theta_rad, double hw_Nms) const;
+  /// A(θ) [-], 3×n: column i = g_i × (cos θ_i a_i + sin θ_i (g_i × a_i)).
+  Eigen::Matrix3Xd jacobian(const Eigen::VectorXd& theta_rad) const;
+
+  /// The support function s(u) = hw Σ |P_i u| (P_i = I - g_i g_iᵀ) of the momentum set [N*m*s per unit u].
+  double support(const Eigen::Vector3d& u, double hw_Nms) const;
+
+  /// The envelope radius [N*m*s] along `direction` (non-zero): r(d) = min over u with u·d = 1 of s(u), a convex
+  /// problem in the plane u·d = 1, solved by damped Newton steps on a smoothing of s whose width goes to 1e-12.
+  /// `u_out`, when given, receives the minimiser: the envelope point is then Σ hw P_i u / |P_i u| (the
+  /// singular momentum S_ε(u) = hw Σ ε_i P_i u / |P_i u| with every sign ε_i = +1: the envelope).
+  double envelope_radius(const Eigen::Vector3d& direction, double hw_Nms, Eigen::Vector3d* u_out = nullptr) const;
+
+ private:
+  CmgArray(std::vector<Eigen::Vector3d> g, std::vector<Eigen::Vector3d> a);
+  std::vector<Eigen::Vector3d> g_, a_;
+};
+
+}  // namespace cmgatlas

@@ -1,0 +1,117 @@
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <doctest/doctest.h>
+
+#include "cmg/cmg_array.h"
+#include "cmg/envelope.h"
+#include "cmg/roof_array.h"
+#include "errors/input_error.h"
+#include "test_support.h"
+
+using namespace cmgatlas;
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+}  // namespace
+
+TEST_CASE("The pyramid at 90° is the paper's roof: the same momentum and Jacobian for every θ (Eqs. 7, 9)") {
+  const CmgArray roof = CmgArray::pyramid(90 * kDeg);
+  for (int k = 0; k < 200; ++k) {
+    const Vector4d th(test::uniform(-4, 4), test::uniform(-4, 4), test::uniform(-4, 4), test::uniform(-4, 4));
+    CHECK((roof.momentum(th, 0.07) - cmg_momentum(th, 0.07)).norm() < 1e-14);
+    CHECK((roof.jacobian(th) - cmg_jacobian(th)).norm() < 1e-14);
+  }
+  // θ0 = [30, -30, 30, -30]° has zero momentum for every skew angle.
+  const Eigen::Vector4d theta0(30 * kDeg, -30 * kDeg, 30 * kDeg, -30 * kDeg);
+  for (double beta : {30.0, 54.74, 70.0, 90.0})
+    CHECK(CmgArray::pyramid(beta * kDeg).momentum(theta0, 1).norm() < 1e-15);
+}
+
+TEST_CASE("The envelope by support function agrees with the roof's Table 1 in every direction") {
+  const CmgArray roof = CmgArray::roof();
+  for (int k = 0; k < 300; ++k) {
+    const Eigen::Vector3d d = test::random_unit_vector();
+    CAPTURE(d.transpose());
+    CHECK(roof.envelope_radius(d, 0.05) == doctest::Approx(envelope_radius(d, 0.05).h_env_Nms).epsilon(1e-9));
+  }
+  for (const Eigen::Vector3d& d : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, 1),
+                                   Eigen::Vector3d(1, 1, 0), Eigen::Vector3d(1, 1, 1)})
+    CHECK(roof.envelope_radius(d, 1.0) == doctest::Approx(envelope_radius(d, 1.0).h_env_Nms).epsilon(1e-9));
+}
+
+TEST_CASE("The standard pyramid's envelope: r(z) = 4 hw sin β = 3.266 hw and r(x) = 3.155 hw at β = 54.74°") {
+  const CmgArray p = CmgArray::pyramid(54.74 * kDeg);
+  CHECK(p.envelope_radius(Eigen::Vector3d::UnitZ(), 1.0) == doctest::Approx(4 * std::sin(54.74 * kDeg)).epsilon(1e-9));
+  CHECK(p.envelope_radius(Eigen::Vector3d::UnitZ(), 1.0) == doctest::Approx(3.266).epsilon(2e-4));
+  CHECK(p.envelope_radius(Eigen::Vector3d::UnitX(), 1.0) == doctest::Approx(3.155).epsilon(2e-4));
+}
+
+TEST_CASE("On random arrays the envelope point is a reachable momentum with every gimbal at its support") {
+  // Optimality of the minimiser u: the momentum with each CMG along P_i u (its largest u-component) is r(d) d, a sum
+  // of disk points, so reachable; and a brute-force search over u finds no smaller bound.
+  for (int k = 0; k < 40; ++k) {
+    const int n = 3 + k % 4;
+    std::vector<Eigen::Vector3d> g(n), a(n);
+    for (int i = 0; i < n; ++i) {
+      g[i] = test::random_unit_vector();
+      a[i] = g[i].unitOrthogonal();
+    }
+    const CmgArray arr = CmgArray::custom(g, a, "array");
+    const Eigen::Vector3d d = test::random_unit_vector();
+    Eigen::Vector3d u;
+    const double r = arr.envelope_radius(d, 0.3, &u);
+    CHECK(u.dot(d) == doctest::Approx(1.0));
+    // A CMG whose gimbal axis is along u (|P_i u| = 0, a seam) may point anywhere in its disk: the rest must then
+    // leave a remainder that those CMGs can make, at most hw each.
+    Eigen::Vector3d h = Eigen::Vector3d::Zero();
+    int seams = 0;
+    for (int i = 0; i < n; ++i) {
+      const Eigen::Vector3d pu = u - arr.gimbal_axis(i) * arr.gimbal_axis(i).dot(u);
+      if (pu.norm() > 1e-5)
+        h += 0.3 * pu.normalized();
+      else
+        ++seams;
+    }
+    CAPTURE(k);
+    CAPTURE(seams);
+    if (seams == 0)
+      CHECK((h - r * d).norm() < 1e-6 * r);
+    else
+      CHECK((h - r * d).norm() <= 0.3 * seams * (1 + 1e-6));
+    // Brute force over u: s(u)/(u·d) ≥ r(d) for every u with u·d > 0 (the radial function of a convex body from its
+    // support function), and sampling comes close to the minimum.
+    double sampled = std::numeric_limits<double>::infinity();
+    for (int j = 0; j < 20000; ++j) {
+      Eigen::Vector3d w = test::random_unit_vector();
+      if (w.dot(d) < 0.0) w = -w;
+      if (w.dot(d) < 1e-3) continue;
+      sampled = std::min(sampled, arr.support(w, 0.3) / w.dot(d));
+    }
+    CHECK(r <= sampled * (1 + 1e-12));
+    CHECK(r >= sampled * (1 - 2e-2));
+  }
+}
+
+TEST_CASE("A custom array is validated field by field") {
+  const std::vector<Eigen::Vector3d> g3 = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                           Eigen::Vector3d::UnitZ()};
+  const std::vector<Eigen::Vector3d> a3 = {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(),
+                                           Eigen::Vector3d::UnitX()};
+  CHECK(CmgArray::custom(g3, a3, "array").size() == 3);
+  CHECK_THROWS_WITH_AS(CmgArray::custom({g3[0], g3[1]}, {a3[0], a3[1]}, "array"),
+                       "array.gimbal_axes: 2 rows; an array has 3 to 8 CMGs", InputError);
+  CHECK_THROWS_WITH_AS(CmgArray::custom(g3, {a3[0], a3[1]}, "array"),
+                       "array.reference_dirs: 2 rows for 3 gimbal axes; give one per CMG", InputError);
+  std::vector<Eigen::Vector3d> bad = a3;
+  bad[1] = Eigen::Vector3d(0, 1, 1);
+  CHECK_THROWS_AS(CmgArray::custom(g3, bad, "array"), InputError);
+  const std::vector<Eigen::Vector3d> parallel(3, Eigen::Vector3d::UnitZ());
+  const std::vector<Eigen::Vector3d> in_plane = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
+                                                 Eigen::Vector3d(1, 1, 0)};
+  CHECK_THROWS_WITH_AS(CmgArray::custom(parallel, in_plane, "array"),
+                       "array.gimbal_axes: all parallel; the array cannot produce momentum along them", InputError);
+}
