@@ -109,4 +109,34 @@ double CmgArray::envelope_radius(const Eigen::Vector3d& direction, double hw, Ei
   return support(u, hw);
 }
 
+Eigen::VectorXd CmgArray::singular_angles(const Eigen::Vector3d& u, const std::vector<int>& signs) const {
+  Eigen::VectorXd theta(size());
+  for (int i = 0; i < size(); ++i) {
+    const Eigen::Vector3d dir = signs[i] * (u - g_[i] * g_[i].dot(u));  // ε_i P_i u (its length does not matter)
+    theta[i] = std::atan2(dir.dot(g_[i].cross(a_[i])), dir.dot(a_[i]));
+  }
+  return theta;
+}
+
+Eigen::Vector3d CmgArray::singular_momentum(const Eigen::Vector3d& u, const std::vector<int>& signs, double hw) const {
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();
+  for (int i = 0; i < size(); ++i) h += hw * signs[i] * (u - g_[i] * g_[i].dot(u)).normalized();
+  return h;
+}
+
+CmgArray::SingularClass CmgArray::singular_class(const Eigen::VectorXd& theta, const Eigen::Vector3d& u_in) const {
+  const Eigen::Vector3d u = u_in.normalized();
+  const Eigen::Matrix3Xd A = jacobian(theta);
+  // The null space of A: the right singular vectors beyond its rank (2 at a singular state of a full-rank array).
+  const Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeFullV);
+  const int rank = static_cast<int>((svd.singularValues().array() > 1e-9 * svd.singularValues()[0]).count());
+  const Eigen::MatrixXd E = svd.matrixV().rightCols(size() - rank);
+  Eigen::VectorXd p(size());  // h_i·u / hw
+  for (int i = 0; i < size(); ++i) p[i] = (std::cos(theta[i]) * a_[i] + std::sin(theta[i]) * g_[i].cross(a_[i])).dot(u);
+  const Eigen::MatrixXd Q = E.transpose() * p.asDiagonal() * E;
+  const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q).eigenvalues();
+  if (eig.size() == 0 || eig.cwiseAbs().minCoeff() < 1e-12) return SingularClass::kDegenerate;
+  return (eig.minCoeff() > 0.0 || eig.maxCoeff() < 0.0) ? SingularClass::kElliptic : SingularClass::kHyperbolic;
+}
+
 }  // namespace cmgatlas

@@ -40,6 +40,19 @@ class CmgArray {
   /// singular momentum S_ε(u) = hw Σ ε_i P_i u / |P_i u| with every sign ε_i = +1: the envelope).
   double envelope_radius(const Eigen::Vector3d& direction, double hw_Nms, Eigen::Vector3d* u_out = nullptr) const;
 
+  /// The gimbal angles [rad] of the singular state with singular direction u (non-zero) and signs ε_i = ±1: CMG i
+  /// along ε_i P_i u / |P_i u|, so that every column of A is ⊥ u. Needs |P_i u| > 0 (u off every gimbal axis).
+  Eigen::VectorXd singular_angles(const Eigen::Vector3d& u, const std::vector<int>& signs) const;
+  /// S_ε(u) = hw Σ ε_i P_i u / |P_i u| [N*m*s]: the singular momentum of that state (all ε_i = +1: the envelope).
+  Eigen::Vector3d singular_momentum(const Eigen::Vector3d& u, const std::vector<int>& signs, double hw_Nms) const;
+
+  enum class SingularClass { kElliptic, kHyperbolic, kDegenerate };
+  /// The class of a singular state θ with singular direction u (A(θ)ᵀ u = 0): the quadratic form diag(h_i·u) on the
+  /// null space of A(θ), definite (elliptic: no null motion leaves the state), indefinite (hyperbolic), or singular
+  /// within 1e-12 (degenerate), the test of Bedrossian et al. and of Kurokawa. For n - rank A = 1 the form is one
+  /// number: definite unless it is zero.
+  SingularClass singular_class(const Eigen::VectorXd& theta_rad, const Eigen::Vector3d& u) const;
+
  private:
   CmgArray(std::vector<Eigen::Vector3d> g, std::vector<Eigen::Vector3d> a);
   std::vector<Eigen::Vector3d> g_, a_;

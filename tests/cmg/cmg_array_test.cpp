@@ -115,3 +115,45 @@ TEST_CASE("A custom array is validated field by field") {
   CHECK_THROWS_WITH_AS(CmgArray::custom(parallel, in_plane, "array"),
                        "array.gimbal_axes: all parallel; the array cannot produce momentum along them", InputError);
 }
+
+TEST_CASE("Singular states from S_ε(u) have det(AAᵀ) ≤ 1e-9 hw⁶ for the pyramid at 54.74° and 70° and random arrays") {
+  std::vector<CmgArray> arrays = {CmgArray::pyramid(54.74 * kDeg), CmgArray::pyramid(70 * kDeg)};
+  std::vector<Eigen::Vector3d> g(5), a(5);
+  for (int i = 0; i < 5; ++i) g[i] = test::random_unit_vector(), a[i] = g[i].unitOrthogonal();
+  arrays.push_back(CmgArray::custom(g, a, "array"));
+  const double hw = 0.4;
+  for (const CmgArray& arr : arrays) {
+    const int n = arr.size();
+    for (int k = 0; k < 300; ++k) {
+      const Eigen::Vector3d u = test::random_unit_vector();
+      std::vector<int> signs(n);
+      for (int i = 0; i < n; ++i) signs[i] = test::uniform(0, 1) < 0.5 ? -1 : 1;
+      const Eigen::VectorXd th = arr.singular_angles(u, signs);
+      // The state's momentum is S_ε(u), and A(θ) loses rank along u.
+      CHECK((arr.momentum(th, hw) - arr.singular_momentum(u, signs, hw)).norm() < 1e-12);
+      const Eigen::Matrix3Xd A = hw * arr.jacobian(th);
+      CHECK((A * A.transpose()).determinant() <= 1e-9 * std::pow(hw, 6));
+      CHECK((A.transpose() * u).norm() < 1e-12);
+    }
+  }
+}
+
+TEST_CASE("The envelope is elliptic everywhere, and the standard pyramid has internal elliptic and hyperbolic states") {
+  // All ε_i = +1 makes diag(h_i·u) = diag(hw |P_i u|) positive: definite on any subspace (elliptic). One ε_i = -1
+  // gives the pyramid's inner surfaces, known to hold both classes (Kurokawa): elliptic states there are the ones
+  // null motion cannot escape.
+  const CmgArray p = CmgArray::pyramid(54.74 * kDeg);
+  int inner_elliptic = 0, inner_hyperbolic = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const Eigen::Vector3d u = test::random_unit_vector();
+    CHECK(p.singular_class(p.singular_angles(u, {1, 1, 1, 1}), u) == CmgArray::SingularClass::kElliptic);
+    std::vector<int> one_minus = {1, 1, 1, 1};
+    one_minus[k % 4] = -1;
+    const CmgArray::SingularClass c = p.singular_class(p.singular_angles(u, one_minus), u);
+    inner_elliptic += c == CmgArray::SingularClass::kElliptic;
+    inner_hyperbolic += c == CmgArray::SingularClass::kHyperbolic;
+  }
+  MESSAGE("one sign -1: " << inner_elliptic << " elliptic, " << inner_hyperbolic << " hyperbolic of 2000");
+  CHECK(inner_elliptic > 50);
+  CHECK(inner_hyperbolic > 50);
+}
