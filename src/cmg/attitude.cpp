@@ -11,6 +11,11 @@ Quaternion quaternion_from_axis_angle(const Eigen::Vector3d& axis, double angle)
   return q;
 }
 
+Quaternion quaternion_from_rotation_vector(const Eigen::Vector3d& rho) {
+  const double angle = rho.norm();
+  return angle > 0.0 ? quaternion_from_axis_angle(rho, angle) : Quaternion(0.0, 0.0, 0.0, 1.0);
+}
+
 Quaternion quaternion_multiply(const Quaternion& p, const Quaternion& q) {
   const Eigen::Vector3d pv = p.head<3>(), qv = q.head<3>();
   Quaternion r;
@@ -23,10 +28,7 @@ Quaternion quaternion_conjugate(const Quaternion& q) { return Quaternion(-q[0], 
 
 Quaternion quaternion_rate(const Quaternion& q, const Eigen::Vector3d& w) {
   Eigen::Matrix4d omega;  // Eq. 6, row 2 corrected
-  omega << 0.0, w[2], -w[1], w[0],
-      -w[2], 0.0, w[0], w[1],
-      w[1], -w[0], 0.0, w[2],
-      -w[0], -w[1], -w[2], 0.0;
+  omega << 0.0, w[2], -w[1], w[0], -w[2], 0.0, w[0], w[1], w[1], -w[0], 0.0, w[2], -w[0], -w[1], -w[2], 0.0;
   return 0.5 * omega * q;
 }
 

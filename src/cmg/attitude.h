@@ -10,6 +10,9 @@ using Quaternion = Eigen::Vector4d;
 /// q for a rotation by angle_rad [rad] about `axis` (normalised here), Eq. 4.
 Quaternion quaternion_from_axis_angle(const Eigen::Vector3d& axis, double angle_rad);
 
+/// q for the rotation vector ρ [rad] (angle |ρ| about ρ̂; the identity for ρ = 0).
+Quaternion quaternion_from_rotation_vector(const Eigen::Vector3d& rho_rad);
+
 /// Hamilton product p ⊗ q, scalar last. With it Eq. 5 reads q̇ = ½ q ⊗ [ω, 0].
 Quaternion quaternion_multiply(const Quaternion& p, const Quaternion& q);
 

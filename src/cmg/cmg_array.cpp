@@ -49,22 +49,27 @@ CmgArray CmgArray::custom(const std::vector<Eigen::Vector3d>& gimbal_axes,
   return CmgArray(g, a);
 }
 
+Eigen::Vector3d CmgArray::disk_direction(int i, double theta) const {
+  return std::cos(theta) * a_[i] + std::sin(theta) * g_[i].cross(a_[i]);
+}
+
+Eigen::Vector3d CmgArray::project(int i, const Eigen::Vector3d& u) const { return u - g_[i] * g_[i].dot(u); }
+
 Eigen::Vector3d CmgArray::momentum(const Eigen::VectorXd& theta, double hw) const {
   Eigen::Vector3d h = Eigen::Vector3d::Zero();
-  for (int i = 0; i < size(); ++i) h += hw * (std::cos(theta[i]) * a_[i] + std::sin(theta[i]) * g_[i].cross(a_[i]));
+  for (int i = 0; i < size(); ++i) h += hw * disk_direction(i, theta[i]);
   return h;
 }
 
 Eigen::Matrix3Xd CmgArray::jacobian(const Eigen::VectorXd& theta) const {
   Eigen::Matrix3Xd A(3, size());
-  for (int i = 0; i < size(); ++i)
-    A.col(i) = g_[i].cross(std::cos(theta[i]) * a_[i] + std::sin(theta[i]) * g_[i].cross(a_[i]));
+  for (int i = 0; i < size(); ++i) A.col(i) = g_[i].cross(disk_direction(i, theta[i]));
   return A;
 }
 
 double CmgArray::support(const Eigen::Vector3d& u, double hw) const {
   double s = 0.0;
-  for (const Eigen::Vector3d& g : g_) s += (u - g * g.dot(u)).norm();
+  for (int i = 0; i < size(); ++i) s += project(i, u).norm();
   return hw * s;
 }
 
@@ -79,7 +84,7 @@ double CmgArray::envelope_radius(const Eigen::Vector3d& direction, double hw, Ei
   auto smoothed = [&](const Eigen::Vector2d& w, double eps) {
     const Eigen::Vector3d u = d + B * w;
     double f = 0.0;
-    for (const Eigen::Vector3d& g : g_) f += std::sqrt((u - g * g.dot(u)).squaredNorm() + eps * eps);
+    for (int i = 0; i < size(); ++i) f += std::sqrt(project(i, u).squaredNorm() + eps * eps);
     return f;
   };
   for (double eps = 1e-2; eps >= 1e-12; eps *= 0.1) {
@@ -112,7 +117,7 @@ double CmgArray::envelope_radius(const Eigen::Vector3d& direction, double hw, Ei
 Eigen::VectorXd CmgArray::singular_angles(const Eigen::Vector3d& u, const std::vector<int>& signs) const {
   Eigen::VectorXd theta(size());
   for (int i = 0; i < size(); ++i) {
-    const Eigen::Vector3d dir = signs[i] * (u - g_[i] * g_[i].dot(u));  // ε_i P_i u (its length does not matter)
+    const Eigen::Vector3d dir = signs[i] * project(i, u);  // ε_i P_i u (its length does not matter)
     theta[i] = std::atan2(dir.dot(g_[i].cross(a_[i])), dir.dot(a_[i]));
   }
   return theta;
@@ -120,7 +125,7 @@ Eigen::VectorXd CmgArray::singular_angles(const Eigen::Vector3d& u, const std::v
 
 Eigen::Vector3d CmgArray::singular_momentum(const Eigen::Vector3d& u, const std::vector<int>& signs, double hw) const {
   Eigen::Vector3d h = Eigen::Vector3d::Zero();
-  for (int i = 0; i < size(); ++i) h += hw * signs[i] * (u - g_[i] * g_[i].dot(u)).normalized();
+  for (int i = 0; i < size(); ++i) h += hw * signs[i] * project(i, u).normalized();
   return h;
 }
 
@@ -132,7 +137,7 @@ CmgArray::SingularClass CmgArray::singular_class(const Eigen::VectorXd& theta, c
   const int rank = static_cast<int>((svd.singularValues().array() > 1e-9 * svd.singularValues()[0]).count());
   const Eigen::MatrixXd E = svd.matrixV().rightCols(size() - rank);
   Eigen::VectorXd p(size());  // h_i·u / hw
-  for (int i = 0; i < size(); ++i) p[i] = (std::cos(theta[i]) * a_[i] + std::sin(theta[i]) * g_[i].cross(a_[i])).dot(u);
+  for (int i = 0; i < size(); ++i) p[i] = disk_direction(i, theta[i]).dot(u);
   const Eigen::MatrixXd Q = E.transpose() * p.asDiagonal() * E;
   const Eigen::VectorXd eig = Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Q).eigenvalues();
   if (eig.size() == 0 || eig.cwiseAbs().minCoeff() < 1e-12) return SingularClass::kDegenerate;

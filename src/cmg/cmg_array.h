@@ -47,14 +47,18 @@ class CmgArray {
   Eigen::Vector3d singular_momentum(const Eigen::Vector3d& u, const std::vector<int>& signs, double hw_Nms) const;
 
   enum class SingularClass { kElliptic, kHyperbolic, kDegenerate };
-  /// The class of a singular state θ with singular direction u (A(θ)ᵀ u = 0): the quadratic form diag(h_i·u) on the
-  /// null space of A(θ), definite (elliptic: no null motion leaves the state), indefinite (hyperbolic), or singular
-  /// within 1e-12 (degenerate), the test of Bedrossian et al. and of Kurokawa. For n - rank A = 1 the form is one
-  /// number: definite unless it is zero.
+  /// The class of a singular state θ with singular direction u (A(θ)ᵀ u = 0): the quadratic form diag(h_i·u) on
+  /// the null space of A(θ), definite (elliptic: no null motion leaves the state), indefinite (hyperbolic), or
+  /// singular within 1e-12 (degenerate), the test of Bedrossian et al. and of Kurokawa. For n - rank A = 1 the form is
+  /// one number: definite unless it is zero.
   SingularClass singular_class(const Eigen::VectorXd& theta_rad, const Eigen::Vector3d& u) const;
 
  private:
   CmgArray(std::vector<Eigen::Vector3d> g, std::vector<Eigen::Vector3d> a);
+  // CMG i's momentum direction at θ_i: cos θ_i a_i + sin θ_i (g_i × a_i) [-].
+  Eigen::Vector3d disk_direction(int i, double theta_rad) const;
+  // P_i u = u - g_i (g_i·u): u projected on CMG i's gimbal plane.
+  Eigen::Vector3d project(int i, const Eigen::Vector3d& u) const;
   std::vector<Eigen::Vector3d> g_, a_;
 };
 

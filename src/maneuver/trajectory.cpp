@@ -117,15 +117,9 @@ Quaternion integrate_attitude(const ApproximateTrajectory& traj, double max_step
     const bool coast = t0 >= traj.coast_start_s() && b[s + 1] <= traj.coast_end_s();
     const int n = coast && !history ? 1 : std::max(min_steps, static_cast<int>(std::ceil(len / max_step)));
     const double h = len / n;
-    Quaternion coast_step(0.0, 0.0, 0.0, 1.0);
-    if (coast) {
-      const Eigen::Vector3d w = traj.omega_rad_s(t0 + 0.5 * len);  // the coast's constant rate
-      const double w_norm = w.norm();
-      if (w_norm > 0.0) {
-        coast_step.head<3>() = w / w_norm * std::sin(0.5 * w_norm * h);
-        coast_step[3] = std::cos(0.5 * w_norm * h);
-      }
-    }
+    // The coast's constant rate, one exact rotation per step.
+    const Quaternion coast_step =
+        coast ? quaternion_from_rotation_vector(h * traj.omega_rad_s(t0 + 0.5 * len)) : Quaternion(0.0, 0.0, 0.0, 1.0);
     // RK4 as attitude_rk4_step(), with ω at the end of a step kept as the start of the next (2 evaluations a step).
     Eigen::Vector3d w_start = coast ? Eigen::Vector3d::Zero() : traj.omega_rad_s(t0);
     for (int k = 0; k < n; ++k) {
@@ -147,20 +141,6 @@ Quaternion integrate_attitude(const ApproximateTrajectory& traj, double max_step
   }
   return q;
 }
-
-namespace {
-
-// [ρ̂ sin(|ρ|/2), cos(|ρ|/2)]: the rotation by the rotation vector ρ [rad].
-Quaternion rotation_quaternion(const Eigen::Vector3d& rho) {
-  const double angle = rho.norm();
-  if (angle == 0.0) return Quaternion(0.0, 0.0, 0.0, 1.0);
-  Quaternion q;
-  q.head<3>() = rho * (std::sin(0.5 * angle) / angle);
-  q[3] = std::cos(0.5 * angle);
-  return q;
-}
-
-}  // namespace
 
 Quaternion final_attitude(const ApproximateTrajectory& traj, double max_step_s, int min_steps_per_segment) {
   // Eq. 5 is linear in q with ω(t) = -J⁻¹ h_cmg(θ(t)) known (Eq. 52), so each step is one rotation: the
@@ -186,11 +166,12 @@ Quaternion final_attitude(const ApproximateTrajectory& traj, double max_step_s, 
       const Eigen::Vector3d w1 = traj.omega_rad_s(t + (0.5 - kGauss) * h),
                             w2 = traj.omega_rad_s(t + (0.5 + kGauss) * h);
       const Eigen::Vector3d a = 0.5 * h * (w1 + w2), c = kCommutator * h * h * w1.cross(w2);
-      drive = quaternion_multiply(drive, rotation_quaternion(a + c));
-      back = quaternion_multiply(rotation_quaternion(a - c), back);
+      drive = quaternion_multiply(drive, quaternion_from_rotation_vector(a + c));
+      back = quaternion_multiply(quaternion_from_rotation_vector(a - c), back);
     }
   }
-  const Quaternion coast = rotation_quaternion((traj.coast_end_s() - t_drive_end) * traj.omega_rad_s(t_drive_end));
+  const Quaternion coast =
+      quaternion_from_rotation_vector((traj.coast_end_s() - t_drive_end) * traj.omega_rad_s(t_drive_end));
   return quaternion_multiply(quaternion_multiply(drive, coast), back).normalized();
 }
 

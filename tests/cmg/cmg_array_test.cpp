@@ -116,7 +116,7 @@ TEST_CASE("A custom array is validated field by field") {
                        "array.gimbal_axes: all parallel; the array cannot produce momentum along them", InputError);
 }
 
-TEST_CASE("Singular states from S_ε(u) have det(AAᵀ) ≤ 1e-9 hw⁶ for the pyramid at 54.74° and 70° and random arrays") {
+TEST_CASE("Singular states S_ε(u) have det(AAᵀ) ≤ 1e-9 hw⁶: the pyramid at 54.74° and 70°, a random array") {
   std::vector<CmgArray> arrays = {CmgArray::pyramid(54.74 * kDeg), CmgArray::pyramid(70 * kDeg)};
   std::vector<Eigen::Vector3d> g(5), a(5);
   for (int i = 0; i < 5; ++i) g[i] = test::random_unit_vector(), a[i] = g[i].unitOrthogonal();
