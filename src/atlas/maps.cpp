@@ -1,5 +1,6 @@
 #include "atlas/maps.h"
 
+#include <algorithm>
 #include <filesystem>
 
 #include "atlas/map_table.h"
@@ -77,6 +78,47 @@ void write_map_folder(const MapRun& run, const std::filesystem::path& dir, Times
   std::filesystem::create_directories(dir);
   write_file_atomically((dir / "map.csv").string(), map_csv(run.map, run.optimal ? &*run.optimal : nullptr, times));
   write_file_atomically((dir / "summary.json").string(), map_summary(run, times).dump(2) + "\n");
+}
+
+int adopt_free_paths(MapRun& free_map, const MapRun& eigen_map) {
+  if (!free_map.optimal || !eigen_map.optimal) return 0;
+  const ManeuverMap &f = free_map.map, &e = eigen_map.map;
+  const std::vector<Eigen::Vector3d>&fd = f.directions.directions, &ed = e.directions.directions;
+  int adopted = 0;
+  for (size_t ae = 0; ae < e.angles_deg.size(); ++ae) {
+    const auto af = std::find(f.angles_deg.begin(), f.angles_deg.end(), e.angles_deg[ae]);
+    if (af == f.angles_deg.end()) continue;
+    for (size_t de = 0; de < ed.size(); ++de) {
+      const std::optional<OptimalCell>& ce = eigen_map.optimal->cells[ae * ed.size() + de];
+      if (!ce || ce->free_path.empty() || ce->free_path.front().status != OptimalStatus::kOk) continue;
+      const auto df =
+          std::find_if(fd.begin(), fd.end(), [&](const Eigen::Vector3d& d) { return same_direction(d, ed[de]); });
+      if (df == fd.end()) continue;
+      std::optional<OptimalCell>& cf =
+          free_map.optimal->cells[(af - f.angles_deg.begin()) * fd.size() + (df - fd.begin())];
+      if (!cf) continue;  // outside the free map's shard
+      const OptimalCell& candidate = ce->free_path.front();
+      if (cf->status == OptimalStatus::kOk && candidate.T_s >= cf->T_s * (1.0 - 1e-6)) continue;
+      OptimalCell adopted_cell = candidate;
+      adopted_cell.start_outcomes = cf->start_outcomes + std::string(kAdoptedFreePath) + candidate.start_outcomes;
+      // Its outcomes follow the free map's own: the kept start's index moves past them.
+      if (!cf->start_outcomes.empty()) {
+        size_t earlier = 1;
+        for (size_t at = 0; (at = cf->start_outcomes.find("; ", at)) != std::string::npos; at += 2) ++earlier;
+        adopted_cell.best_start += static_cast<int>(earlier);
+      }
+      adopted_cell.total_iterations += cf->total_iterations;
+      adopted_cell.starts += cf->starts;
+      adopted_cell.wall_time_s += cf->wall_time_s;
+      cf = std::move(adopted_cell);
+      ++adopted;
+    }
+  }
+  return adopted;
+}
+
+bool adopted_free_path(const OptimalCell& cell) {
+  return cell.start_outcomes.find(kAdoptedFreePath) != std::string::npos;
 }
 
 std::vector<TimemapSlice> timemap_slices(const MapRun& run) {

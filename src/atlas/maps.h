@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -58,6 +59,16 @@ nlohmann::json map_summary(const MapRun& run, Times times = Times::kWith);
 
 /// Writes DIR/map.csv and DIR/summary.json.
 void write_map_folder(const MapRun& run, const std::filesystem::path& dir, Times times = Times::kWith);
+
+/// The free-path map `free_map` with each of its cells replaced by the free-path solve of the eigen-axis map's cell
+/// for the same direction and angle, where that one verified a shorter T (by more than 1e-6 relative) or the cell
+/// did not verify: the eigen-axis solution is a feasible free path, so the free path's T is at most the eigen-axis T.
+/// A replaced cell's start outcomes tell it. Returns how many cells were replaced.
+int adopt_free_paths(MapRun& free_map, const MapRun& eigen_map);
+/// What an adopted cell's start outcomes say after the free map's own.
+inline constexpr std::string_view kAdoptedFreePath = "; then from the eigen-axis map's solve of this maneuver: ";
+/// True when adopt_free_paths() replaced the cell.
+bool adopted_free_path(const OptimalCell& cell);
 
 /// The time-map slices of a computed map, as read_timemap_slices gives them from its map.csv.
 std::vector<TimemapSlice> timemap_slices(const MapRun& run);

@@ -40,6 +40,7 @@ OptimalCell optimal_cell(const OptimalResult& r) {
   c.segments = r.segments;
   c.refinements = r.refinements;
   c.start_outcomes = start_outcomes_text(r.outcomes);
+  if (r.free_path) c.free_path.push_back(optimal_cell(*r.free_path));
   return c;
 }
 
@@ -55,7 +56,10 @@ std::string start_outcomes_text(const std::vector<StartOutcome>& outcomes) {
   return text;
 }
 
-std::string serialize_cell(const OptimalCell& c) {
+namespace {
+
+// Every field of a cell but its start outcomes and free-path cell, as space-separated tokens, and back.
+std::string core_fields(const OptimalCell& c) {
   std::string status = c.solver_status;
   for (char& ch : status)
     if (ch == ' ' || ch == '\n') ch = '_';
@@ -64,19 +68,50 @@ std::string serialize_cell(const OptimalCell& c) {
          std::to_string(c.total_iterations) + " " + std::to_string(c.starts) + " " + std::to_string(c.best_start) +
          " " + shortest(c.wall_time_s) + " " + shortest(c.final_attitude_error_rad) + " " +
          shortest(c.max_bound_violation) + " " + shortest(c.max_defect) + " " + shortest(c.final_momentum_Nms) + " " +
-         std::to_string(c.segments) + " " + std::to_string(c.refinements) + " " + c.start_outcomes;
+         std::to_string(c.segments) + " " + std::to_string(c.refinements);
+}
+
+void read_core_fields(std::istream& is, OptimalCell& c) {
+  int status = 0;
+  is >> status >> c.solver_status >> c.T_s >> c.T_approx_s >> c.ratio >> c.iterations >> c.total_iterations >>
+      c.starts >> c.best_start >> c.wall_time_s >> c.final_attitude_error_rad >> c.max_bound_violation >>
+      c.max_defect >> c.final_momentum_Nms >> c.segments >> c.refinements;
+  c.status = static_cast<OptimalStatus>(status);
+}
+
+}  // namespace
+
+// The free-path cell, when there is one, follows the core fields as "1 <core fields> <length> <its outcomes>"
+// (else "0"), and the cell's own start outcomes are the rest of the line.
+std::string serialize_cell(const OptimalCell& c) {
+  std::string line = core_fields(c);
+  if (c.free_path.empty()) {
+    line += " 0";
+  } else {
+    const OptimalCell& f = c.free_path.front();
+    line += " 1 " + core_fields(f) + " " + std::to_string(f.start_outcomes.size()) + " " + f.start_outcomes;
+  }
+  return line + " " + c.start_outcomes;
 }
 
 OptimalCell deserialize_cell(const std::string& line) {
   std::istringstream is(line);
   OptimalCell c;
-  int status = 0;
-  is >> status >> c.solver_status >> c.T_s >> c.T_approx_s >> c.ratio >> c.iterations >> c.total_iterations >>
-      c.starts >> c.best_start >> c.wall_time_s >> c.final_attitude_error_rad >> c.max_bound_violation >>
-      c.max_defect >> c.final_momentum_Nms >> c.segments >> c.refinements;
-  if (!is) throw std::runtime_error("malformed optimal record: " + line);
+  read_core_fields(is, c);
+  int with_free_path = 0;
+  is >> with_free_path;
+  if (with_free_path == 1) {
+    OptimalCell f;
+    read_core_fields(is, f);
+    size_t length = 0;
+    is >> length;
+    is.get();  // the space before the outcomes
+    f.start_outcomes.resize(length);
+    is.read(f.start_outcomes.data(), static_cast<std::streamsize>(length));
+    c.free_path.push_back(std::move(f));
+  }
+  if (!is || with_free_path < 0 || with_free_path > 1) throw std::runtime_error("malformed optimal record: " + line);
   std::getline(is >> std::ws, c.start_outcomes);  // the rest of the line
-  c.status = static_cast<OptimalStatus>(status);
   return c;
 }
 

@@ -20,6 +20,9 @@ struct OptimalCell {
   double final_attitude_error_rad = 0.0, max_bound_violation = 0.0, max_defect = 0.0, final_momentum_Nms = 0.0;
   int segments = 0, refinements = 0;  ///< N of the kept solution, and the solves on finer grids
   std::string start_outcomes;         ///< every start's "label: outcome", joined by "; " (start_outcomes_text())
+  /// The eigen-axis path only: at most one cell, the best free-path solve of this cell's solve
+  /// (OptimalResult::free_path), for the free-path map of the same maneuver (adopt_free_paths() in maps.h).
+  std::vector<OptimalCell> free_path;
 };
 
 /// Every start's "label (N): outcome at T = ... s", joined by "; " (no commas: a plain CSV field).

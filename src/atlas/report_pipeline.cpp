@@ -32,11 +32,28 @@ nlohmann::json map_inputs(const MapRequest& m) {
   return j;
 }
 
-// A map stage: computed (or read from the cache, or taken from the maps given), written once, kept in memory.
-std::optional<MapRun> map_stage(StageRunner& runner, const ReportMap& m, const ImportedMap* imported) {
+// What the free-path cells of an eigen-axis map are, for the cache key of the free-path map that adopts them.
+std::string free_paths_digest(const MapRun& eigen_map) {
+  std::string text;
+  if (eigen_map.optimal)
+    for (size_t i = 0; i < eigen_map.optimal->cells.size(); ++i)
+      if (const auto& c = eigen_map.optimal->cells[i]; c && !c->free_path.empty())
+        text += std::to_string(i) + " " + serialize_cell(c->free_path.front()) + "\n";
+  return io::sha256_hex(text);
+}
+
+// A map stage: computed (or read from the cache, or taken from the maps given), written once, kept in memory. A
+// free-path map adopts the free-path solves of `eigen_map` (the eigen-axis map of its final-gimbal condition) where
+// they are shorter (adopt_free_paths), so that no eigen-axis T is below the free path's.
+std::optional<MapRun> map_stage(StageRunner& runner, const ReportMap& m, const ImportedMap* imported,
+                                const MapRun* eigen_map) {
   ComputeStage<MapRun> s;
   s.name = m.stage;
-  s.compute = [&] { return imported ? imported->run : compute_map(m.request); };
+  s.compute = [&] {
+    MapRun run = imported ? imported->run : compute_map(m.request);
+    if (eigen_map) adopt_free_paths(run, *eigen_map);
+    return run;
+  };
   s.failure = map_failure;
   const std::string folder = "data/" + m.name;
   s.emit = [&](const MapRun& r) {
@@ -44,6 +61,7 @@ std::optional<MapRun> map_stage(StageRunner& runner, const ReportMap& m, const I
     return std::vector<std::string>{folder};
   };
   s.inputs = map_inputs(m.request);
+  if (eigen_map) s.inputs["free_paths_from"] = free_paths_digest(*eigen_map);
   s.encode = [](const MapRun& r) { return encode_result(r); };
   s.decode = [](std::string_view b) { return decode_map_run(b); };
   s.body_takes_fault = m.request.optimal.has_value();
@@ -51,13 +69,18 @@ std::optional<MapRun> map_stage(StageRunner& runner, const ReportMap& m, const I
   return runner.compute(s);
 }
 
-// The maps, in this process (the optimal solves in worker processes).
+// The maps, in this process (the optimal solves in worker processes). The eigen-axis maps come before the free-path
+// maps, which adopt their free-path solves.
 void run_maps(const ReportRequest& q, StageRunner& runner, ReportRuns& runs) {
   for (ReportMap& m : report_maps(q)) {
     m.request.progress = runner.work_progress(m.stage);
     m.request.inject_worker_fault = m.request.optimal && StageRunner::fault_injected(m.stage);
     const auto imported = q.imported_maps.find(m.stage);
-    std::optional<MapRun> run = map_stage(runner, m, imported == q.imported_maps.end() ? nullptr : &imported->second);
+    const std::optional<MapRun>* eigen = m.stage == kFreeStage      ? &runs.eigen_free
+                                         : m.stage == kInitialStage ? &runs.eigen_initial
+                                                                    : nullptr;
+    std::optional<MapRun> run = map_stage(runner, m, imported == q.imported_maps.end() ? nullptr : &imported->second,
+                                          eigen && *eigen ? &**eigen : nullptr);
     map_run_of(runs, m.stage) = std::move(run);
   }
   if (runs.approx) runs.approx_slices = timemap_slices(*runs.approx);
@@ -161,7 +184,7 @@ std::vector<ReportMap> report_maps(const ReportRequest& q) {
   std::vector<ReportMap> out;
   out.push_back({kApproxStage, "map_approx", base});
   out.back().request.grid = q.preset.approx_grid;
-  for (const PathConstraint path : {PathConstraint::kFree, PathConstraint::kEigenaxis}) {
+  for (const PathConstraint path : {PathConstraint::kEigenaxis, PathConstraint::kFree}) {  // see run_maps
     if (path == PathConstraint::kEigenaxis && q.preset.eigen_grid.empty()) continue;
     for (const FinalGimbals fg : {FinalGimbals::kFree, FinalGimbals::kInitial}) {
       const bool free = fg == FinalGimbals::kFree, eigen = path == PathConstraint::kEigenaxis;

@@ -112,7 +112,7 @@ nlohmann::json eigen_path_costs(const std::optional<MapRun>& free_path, const st
     const auto af = std::find(f.angles_deg.begin(), f.angles_deg.end(), e.angles_deg[ae]);
     if (af == f.angles_deg.end()) continue;
     double sum = 0.0, lo = INFINITY, hi = -INFINITY;
-    int n = 0, shorter = 0;
+    int n = 0, shorter = 0, adopted = 0;
     for (const auto& [de, df] : shared) {
       const auto& ce = eigen_path->optimal->cells[ae * ed.size() + de];
       const auto& cf = free_path->optimal->cells[(af - f.angles_deg.begin()) * fd.size() + df];
@@ -120,13 +120,15 @@ nlohmann::json eigen_path_costs(const std::optional<MapRun>& free_path, const st
       const double pct = 100.0 * (ce->T_s / cf->T_s - 1.0);
       sum += pct, lo = std::min(lo, pct), hi = std::max(hi, pct), ++n;
       shorter += ce->T_s < cf->T_s * (1.0 - 1e-6);
+      adopted += adopted_free_path(*cf);
     }
     out.push_back({{"angle_deg", e.angles_deg[ae]},
                    {"directions", n},
                    {"mean_pct", n ? nlohmann::json(sum / n) : nlohmann::json(nullptr)},
                    {"min_pct", n ? nlohmann::json(lo) : nlohmann::json(nullptr)},
                    {"max_pct", n ? nlohmann::json(hi) : nlohmann::json(nullptr)},
-                   {"shorter", shorter}});
+                   {"shorter", shorter},
+                   {"adopted", adopted}});
   }
   return out;
 }
@@ -232,15 +234,20 @@ ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
   for (const char* condition : {"free", "initial"}) {
     const nlohmann::json& costs = n.eigen_costs.is_object() ? n.eigen_costs[condition] : nlohmann::json(nullptr);
     if (!costs.is_array()) continue;
-    int shorter = 0;
-    for (const auto& a : costs) shorter += a["shorter"].get<int>();
+    int shorter = 0, adopted = 0;
+    for (const auto& a : costs) shorter += a["shorter"].get<int>(), adopted += a["adopted"].get<int>();
     if (const std::string text = eigen_cost_text(costs); !text.empty())
       s.paragraphs.push_back(std::string("Holding the rotation about its eigen axis costs, over the free path with ") +
                              condition + " final gimbals on the directions both maps solved: " + text + ". " +
                              (shorter == 0 ? "No eigen-axis solve is shorter than the free path's."
                                            : std::to_string(shorter) +
                                                  " eigen-axis solves are shorter than the free path's: those free-path "
-                                                 "solves missed their optimum."));
+                                                 "solves missed their optimum.") +
+                             (adopted == 0 ? ""
+                                           : " " + std::to_string(adopted) +
+                                                 " free-path solves of the table come from the eigen-axis map's: "
+                                                 "solved again from the eigen-axis solution, they are shorter than "
+                                                 "the free-path map's own."));
   }
   s.paragraphs.push_back(
       "Table 4 (computation time per direction) is in the timings below: wall times differ from "

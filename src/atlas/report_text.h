@@ -28,7 +28,8 @@ struct ReportNumbers {
 
 /// Per final-gimbal condition ("free", "initial") and angle: {"angle_deg", "directions" (solved in both maps),
 /// "mean_pct", "min_pct", "max_pct" (of T_eigen / T_free − 1), "shorter" (cells with T_eigen below T_free by more
-/// than 1e-6 relative, which a time-optimal free path cannot allow)}; null where a map is missing.
+/// than 1e-6 relative, which a time-optimal free path cannot allow), "adopted" (free-path cells taken from the
+/// eigen-axis map's solves, adopt_free_paths)}; null where a map is missing.
 nlohmann::json eigen_path_costs(const std::optional<MapRun>& free_path, const std::optional<MapRun>& eigen_path);
 
 ReportNumbers report_numbers(const ReportRequest& request, const ReportRuns& runs, const StageRunner& runner,

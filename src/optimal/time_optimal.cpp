@@ -74,6 +74,8 @@ namespace {
 // was the off-axis attitude band, TranscriptionSetup::attitude_off_axis_band: with this band alone, 5° about
 // (1, 1, 1) still did not converge.)
 constexpr double kEigenaxisPathTolerance = 1e-7;
+// [-] two verified T within this relative difference are the same solution (the NLP's own tolerance is far below).
+constexpr double kSameTRelative = 1e-6;
 
 // q at the nodes of a guess (g.q, from q(0) = [0, 0, 0, 1]) along a body rate omega(t): RK4 with 8 steps per half
 // segment, the Hermite–Simpson midpoints into q_mid. Shared by the approximate guess and the guesses from a control.
@@ -415,6 +417,13 @@ std::optional<OptimalResult> eigenaxis_continuation(Solve& solve, const Spacecra
   }
 }
 
+// The starts a result tried: its outcomes but the skipped ones and the refinements.
+int starts_tried(const OptimalResult& r) {
+  return static_cast<int>(std::count_if(r.outcomes.begin(), r.outcomes.end(),
+                                        [](const StartOutcome& o) { return o.outcome.rfind("skipped", 0) != 0; })) -
+         r.refinements;
+}
+
 }  // namespace
 
 OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& axis_in, double angle,
@@ -439,27 +448,35 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
   auto agrees_with_earlier = [&](const std::optional<OptimalResult>& r) {
     if (!r || r->status != OptimalStatus::kOk || !opt.stop_when_two_agree) return false;
     const bool agrees = std::any_of(verified_T.begin(), verified_T.end(),
-                                    [&](double T) { return std::abs(T - r->T_s) <= 1e-6 * r->T_s; });
+                                    [&](double T) { return std::abs(T - r->T_s) <= kSameTRelative * r->T_s; });
     verified_T.push_back(r->T_s);
     return agrees;
   };
   int done = 0;  // starts of the budget used
+  // The eigen-axis path's free-path solves: its first stage, and (below) a solve from the eigen-axis solution.
+  OptimalOptions free_opt = opt;
+  free_opt.path = PathConstraint::kFree;
+  TranscriptionSetup free_setup = setup;
+  free_setup.path = PathConstraint::kFree;
+  OptimalResult free_best;
+  free_best.final_gimbals = opt.final_gimbals;
+  free_best.T_approx_s = e.T_s;
+  Solve free_solve(sc, axis, angle, free_opt, free_best);
+  // Each free-path outcome from `first` on, into the eigen-axis result's outcomes.
+  auto report_free_outcomes = [&](size_t first) {
+    for (size_t i = first; i < free_best.outcomes.size(); ++i) {
+      StartOutcome o = free_best.outcomes[i];
+      o.start = "free path " + o.start;
+      best.outcomes.push_back(o);
+    }
+  };
   if (opt.path == PathConstraint::kEigenaxis) {
     // First the free-path optimum (one start from the approximate guess), then the path constraint by
     // continuation from it: one start of the budget. It reaches the eigen-axis optimum far more often than the
     // approximate guess, which leaves the path in every gimbal ramp.
-    OptimalOptions free_opt = opt;
-    free_opt.path = PathConstraint::kFree;
-    TranscriptionSetup free_setup = setup;
-    free_setup.path = PathConstraint::kFree;
     std::mt19937_64 free_rng(12345);
-    OptimalResult free_best;
-    Solve free_solve(sc, axis, angle, free_opt, free_best);
     free_solve.run(approximate_start(sc, e, segments, 0, free_rng), free_setup);
-    for (StartOutcome o : free_best.outcomes) {
-      o.start = "free path " + o.start;
-      best.outcomes.push_back(o);
-    }
+    report_free_outcomes(0);
     best.total_iterations += free_best.total_iterations;
     if (free_solve.has_any()) agrees_with_earlier(eigenaxis_continuation(solve, sc, free_best, setup));
     done = 1;
@@ -484,10 +501,28 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     }
   }
   solve.refine(setup);
-  best.starts =
-      static_cast<int>(std::count_if(best.outcomes.begin(), best.outcomes.end(),
-                                     [](const StartOutcome& o) { return o.outcome.rfind("skipped", 0) != 0; })) -
-      best.refinements;
+  if (opt.path == PathConstraint::kEigenaxis) {
+    // The eigen-axis solution is a feasible free path. Shorter than the free-path solve it continued from, it shows
+    // that solve in a local minimum: the free path solved from it is at most as long (total_iterations counts it).
+    const size_t before = free_best.outcomes.size();
+    const int iterations_before = free_best.total_iterations;
+    if (best.status == OptimalStatus::kOk &&
+        (!free_solve.has_verified() || best.T_s < free_best.T_s * (1.0 - kSameTRelative))) {
+      Start start = refined_start(sc, best.trajectory, 1);
+      start.label = "from the eigen-axis solution";
+      TranscriptionSetup from_eigen = free_setup;
+      from_eigen.segments = best.segments;
+      free_solve.run(start, from_eigen);
+      free_solve.refine(from_eigen);
+    }
+    report_free_outcomes(before);
+    best.total_iterations += free_best.total_iterations - iterations_before;
+    if (free_solve.has_any()) {
+      free_best.starts = starts_tried(free_best);
+      best.free_path = std::make_shared<const OptimalResult>(finished(free_best, t0));
+    }
+  }
+  best.starts = starts_tried(best);
   if (!solve.has_any()) {
     best.status = OptimalStatus::kFailed;
     best.solver_status = "no start converged";

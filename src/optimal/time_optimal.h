@@ -1,5 +1,6 @@
 #pragma once
 
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -102,6 +103,9 @@ struct OptimalResult {
   std::vector<StartOutcome> outcomes;  ///< every start and refinement, in order
   Verification verification;
   OptimalTrajectory trajectory;
+  /// The eigen-axis path only: the best free-path solution its solve found (the free path it continues from, and the
+  /// free path solved again from the eigen-axis solution when that one is shorter). None for the free path.
+  std::shared_ptr<const OptimalResult> free_path;
 };
 
 /// The time-optimal maneuver about `axis` by angle_rad, from the approximate trajectory as the first guess.

@@ -11,6 +11,7 @@
 #include "atlas/result_codec.h"
 #include "atlas/simulation.h"
 #include "config/scenario.h"
+#include "maneuver/direction_set.h"
 
 using namespace cmgatlas;
 using namespace cmgatlas::atlas;
@@ -82,4 +83,95 @@ TEST_CASE("The modification and the simulation decode to the same results, their
   CHECK_THROWS_WITH_AS(decode_simulation_run(sb.substr(0, sb.size() / 2), s), doctest::Contains("not a cached result"),
                        std::runtime_error);
   CHECK_THROWS_AS(decode_map_run(mb), std::runtime_error);  // a modification is not a map
+}
+
+TEST_CASE("A worker's record of an eigen-axis cell gives back its free-path cell, outcomes with spaces included") {
+  OptimalCell c;
+  c.status = OptimalStatus::kOk;
+  c.solver_status = "converged";
+  c.T_s = 10.932353492337313;
+  c.ratio = 0.1 + 0.2;
+  c.start_outcomes = "free path approximate x1 (28): verified at T = 11.07 s; eigenaxis continuation (28): verified";
+  OptimalCell f;
+  f.status = OptimalStatus::kOk;
+  f.T_s = 10.9 + 1e-12;
+  f.segments = 56;
+  f.start_outcomes = "approximate x1 (28): verified; from the eigen-axis solution (28): verified at T = 10.9 s";
+  c.free_path.push_back(f);
+  const OptimalCell back = deserialize_cell(serialize_cell(c));
+  CHECK(back.start_outcomes == c.start_outcomes);
+  CHECK(same_bits(back.ratio, c.ratio));
+  REQUIRE(back.free_path.size() == 1);
+  CHECK(same_bits(back.free_path[0].T_s, f.T_s));
+  CHECK(back.free_path[0].segments == 56);
+  CHECK(back.free_path[0].start_outcomes == f.start_outcomes);
+  c.free_path.clear();
+  c.start_outcomes.clear();  // nothing after the fields
+  const OptimalCell plain = deserialize_cell(serialize_cell(c));
+  CHECK(plain.free_path.empty());
+  CHECK(plain.start_outcomes.empty());
+  CHECK_THROWS(deserialize_cell("0 - 1 2"));
+}
+
+TEST_CASE("A free-path map adopts the eigen-axis map's free-path solve only where it verified a shorter T") {
+  Scenario s = builtin_scenario("table2");
+  s.spacecraft.hw_Nms = 0.05;
+  MapRequest q = map_request(s);
+  q.grid = "latlong:30";
+  q.angles_deg = {10.0, 40.0};
+  q.with_attitude = false;
+  MapRun free_map = compute_map(q);
+  q.grid = "latlong:90";  // the eigen-axis grid: part of the free path's, with its own direction indices
+  q.angles_deg = {40.0, 25.0};
+  MapRun eigen_map = compute_map(q);
+  const auto& fd = free_map.map.directions.directions;
+  const auto& ed = eigen_map.map.directions.directions;
+  auto free_index = [&](size_t de) {
+    for (size_t d = 0; d < fd.size(); ++d)
+      if (same_direction(fd[d], ed[de])) return d;
+    FAIL("not on the free grid");
+    return size_t{0};
+  };
+  free_map.optimal = OptimalRun{};
+  free_map.optimal->cells.assign(free_map.map.entries.size(), std::nullopt);
+  for (auto& c : free_map.optimal->cells) {
+    c = OptimalCell{};
+    c->status = OptimalStatus::kOk;
+    c->T_s = 5.0;
+    c->start_outcomes = "approximate x1 (28): verified; seed (28): verified";
+  }
+  eigen_map.optimal = OptimalRun{};
+  eigen_map.optimal->cells.assign(eigen_map.map.entries.size(), std::nullopt);
+  REQUIRE(ed.size() >= 4);
+  auto with_free_path = [](double T, OptimalStatus status) {
+    OptimalCell e;
+    e.status = OptimalStatus::kOk;
+    e.T_s = 5.5;
+    OptimalCell f;
+    f.status = status;
+    f.T_s = T;
+    f.best_start = 1;
+    f.start_outcomes = "approximate x1 (28): verified; from the eigen-axis solution (28): verified";
+    e.free_path.push_back(f);
+    return e;
+  };
+  // At 40° (the eigen map's angle 0, the free map's angle 1): shorter and verified, equal, longer, shorter but
+  // unverified. At 25°, not an angle of the free map: never adopted.
+  eigen_map.optimal->cells[0 * ed.size() + 0] = with_free_path(4.5, OptimalStatus::kOk);
+  eigen_map.optimal->cells[0 * ed.size() + 1] = with_free_path(5.0, OptimalStatus::kOk);
+  eigen_map.optimal->cells[0 * ed.size() + 2] = with_free_path(5.2, OptimalStatus::kOk);
+  eigen_map.optimal->cells[0 * ed.size() + 3] = with_free_path(4.0, OptimalStatus::kUnverified);
+  eigen_map.optimal->cells[1 * ed.size() + 0] = with_free_path(1.0, OptimalStatus::kOk);
+  // A free cell that did not verify takes a verified free path even when it is longer.
+  free_map.optimal->cells[1 * fd.size() + free_index(2)]->status = OptimalStatus::kUnverified;
+  CHECK(adopt_free_paths(free_map, eigen_map) == 2);
+  const auto& cells = free_map.optimal->cells;
+  CHECK(cells[1 * fd.size() + free_index(0)]->T_s == 4.5);
+  CHECK(cells[1 * fd.size() + free_index(0)]->best_start == 3);  // past the free map's own two outcomes
+  CHECK(cells[1 * fd.size() + free_index(0)]->start_outcomes.find("eigen-axis map") != std::string::npos);
+  CHECK(cells[1 * fd.size() + free_index(1)]->T_s == 5.0);
+  CHECK(cells[1 * fd.size() + free_index(2)]->T_s == 5.2);
+  CHECK(cells[1 * fd.size() + free_index(2)]->status == OptimalStatus::kOk);
+  CHECK(cells[1 * fd.size() + free_index(3)]->T_s == 5.0);
+  for (size_t d = 0; d < fd.size(); ++d) CHECK(cells[0 * fd.size() + d]->T_s == 5.0);  // 10°: the eigen map has none
 }

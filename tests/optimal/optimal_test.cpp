@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <numbers>
 
 #include <doctest/doctest.h>
@@ -90,6 +92,51 @@ TEST_CASE("A time-optimal CMG maneuver is found, verified independently, and no 
   CHECK(r.verification.max_bound_violation <= 1e-6);
   CHECK(r.verification.final_momentum_Nms < 1e-6);
   CHECK(r.ratio < 1.0);
+}
+
+TEST_CASE(
+    "An eigen-axis solve shorter than the free path it continued from solves the free path again from its solution, "
+    "which is then at most as long") {
+  // The fixture: an eigen-axis solution of the latlong:20 map (the paper's spacecraft, gimbals back at θ0), reached
+  // there from a neighbour's seed, and shorter than the free path from the approximate guess. Its first line: the
+  // axis, the angle [rad], its T, the approximate T and that free path's T [s]; then θ̈ of each segment [rad/s²].
+  std::ifstream in(std::string(CMGATLAS_SOURCE_DIR) + "/tests/optimal/data/eigenaxis_below_free_path.txt");
+  REQUIRE(in);
+  Eigen::Vector3d axis;
+  double angle = 0, T_eigen = 0, T_approx = 0, T_free_map = 0;
+  in >> axis[0] >> axis[1] >> axis[2] >> angle >> T_eigen >> T_approx >> T_free_map;
+  OptimalSeed seed;
+  seed.trajectory.T_s = T_eigen;
+  seed.T_approx_s = T_approx;
+  seed.label = "the map's neighbour";
+  for (Vector4d u; in >> u[0] >> u[1] >> u[2] >> u[3];) seed.trajectory.accel_rad_s2.push_back(u);
+  REQUIRE(seed.trajectory.accel_rad_s2.size() >= 28);
+  const Spacecraft sc = test::table2_spacecraft();
+  OptimalOptions o;
+  o.final_gimbals = FinalGimbals::kInitial;
+  o.starts = 1;
+  const OptimalResult free_alone = solve_time_optimal(sc, axis, angle, o);
+  o.path = PathConstraint::kEigenaxis;
+  const OptimalResult r = solve_time_optimal(sc, axis, angle, o, {seed});
+  REQUIRE(free_alone.status == OptimalStatus::kOk);
+  REQUIRE(r.status == OptimalStatus::kOk);
+  MESSAGE("free path alone " << free_alone.T_s << " s (the map's " << T_free_map << " s), eigen-axis " << r.T_s
+                             << " s, its free path " << (r.free_path ? r.free_path->T_s : 0.0) << " s");
+  // The case this is about: the free path from the approximate guess is not the optimum.
+  CHECK(r.T_s < free_alone.T_s * (1.0 - 1e-3));
+  REQUIRE(r.free_path);
+  REQUIRE(r.free_path->status == OptimalStatus::kOk);
+  CHECK(r.free_path->path == PathConstraint::kFree);
+  CHECK(r.free_path->T_s <= r.T_s * (1.0 + 1e-6));
+  // Verified against the independent integration, with the gimbals back at θ0.
+  CHECK(r.free_path->verification.final_attitude_error_rad / kDeg <= 0.01);
+  CHECK(r.free_path->verification.max_bound_violation <= 1e-6);
+  CHECK(r.free_path->verification.final_gimbal_error_rad <= 1e-6);
+  const bool told = std::any_of(r.outcomes.begin(), r.outcomes.end(), [](const StartOutcome& s) {
+    return s.start == "free path from the eigen-axis solution" && s.outcome == "verified";
+  });
+  CHECK(told);
+  CHECK(!free_alone.free_path);  // a free-path solve has none of its own
 }
 
 TEST_CASE(
