@@ -60,9 +60,16 @@ const std::vector<std::string>& optimal_columns() {
                                              "optimal_wall_time_s",
                                              "optimal_segments",
                                              "optimal_refinements",
-                                             "optimal_start_outcomes"};
+                                             "optimal_start_outcomes",
+                                             "optimal_free_path_status",
+                                             "optimal_free_path_T_s",
+                                             "optimal_free_path_record"};
   return k;
 }
+
+// The columns of an eigen-axis cell's free-path solve (OptimalCell::free_path), at the end of the optimal ones; a
+// table written before them has none and reads with no free-path cells.
+constexpr size_t kFreePathColumns = 3;
 
 std::string opt_text(const std::optional<double>& v) { return v ? shortest(*v) : std::string(); }
 
@@ -103,6 +110,14 @@ void append_optimal(std::vector<std::string>& f, const OptimalRun& run, const st
   f.push_back(std::to_string(c->segments));
   f.push_back(std::to_string(c->refinements));
   f.push_back(c->start_outcomes);
+  if (c->free_path.empty()) {
+    f.resize(f.size() + kFreePathColumns);
+    return;
+  }
+  const OptimalCell& free_path = c->free_path.front();
+  f.push_back(std::string(to_string(free_path.status)));
+  f.push_back(free_path.status != OptimalStatus::kFailed ? shortest(free_path.T_s) : "");
+  f.push_back(serialize_cell(free_path));  // every field, to read back exactly
 }
 
 // The radians whose conversion to degrees, as the writer does it, gives back exactly `deg`, so that a map read back
@@ -168,12 +183,22 @@ std::optional<OptimalCell> read_optimal(const io::CsvReader& in, size_t r) {
   c.segments = static_cast<int>(in.integer(r, in.column("optimal_segments"), 0, 1'000'000));
   c.refinements = static_cast<int>(in.integer(r, in.column("optimal_refinements"), 0, 1'000'000));
   c.start_outcomes = in.text(r, in.column("optimal_start_outcomes"));
+  if (in.has_column("optimal_free_path_record"))
+    if (const std::string& record = in.text(r, in.column("optimal_free_path_record")); !record.empty()) {
+      try {
+        c.free_path.push_back(deserialize_cell(record));
+      } catch (const std::exception&) {
+        throw InputError(in.where(r, in.column("optimal_free_path_record")) + ": not a free-path record");
+      }
+    }
   return c;
 }
 
 void check_header(const io::CsvTable& t, bool with_optimal) {
   std::vector<std::string> expected = base_columns();
   if (with_optimal) expected.insert(expected.end(), optimal_columns().begin(), optimal_columns().end());
+  // A table from before the free-path columns.
+  if (with_optimal && t.header.size() == expected.size() - kFreePathColumns) expected.resize(t.header.size());
   for (size_t i = 0; i < expected.size(); ++i) {
     const std::string got = i < t.header.size() ? t.header[i] : std::string("(nothing)");
     if (got != expected[i])

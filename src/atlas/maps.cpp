@@ -98,7 +98,7 @@ int adopt_free_paths(MapRun& free_map, const MapRun& eigen_map) {
           free_map.optimal->cells[(af - f.angles_deg.begin()) * fd.size() + (df - fd.begin())];
       if (!cf) continue;  // outside the free map's shard
       const OptimalCell& candidate = ce->free_path.front();
-      if (cf->status == OptimalStatus::kOk && candidate.T_s >= cf->T_s * (1.0 - 1e-6)) continue;
+      if (cf->status == OptimalStatus::kOk && candidate.T_s >= cf->T_s * (1.0 - kSameTRelative)) continue;
       OptimalCell adopted_cell = candidate;
       adopted_cell.start_outcomes = cf->start_outcomes + std::string(kAdoptedFreePath) + candidate.start_outcomes;
       // Its outcomes follow the free map's own: the kept start's index moves past them.

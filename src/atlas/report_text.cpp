@@ -119,7 +119,7 @@ nlohmann::json eigen_path_costs(const std::optional<MapRun>& free_path, const st
       if (!ce || !cf || ce->status != OptimalStatus::kOk || cf->status != OptimalStatus::kOk) continue;
       const double pct = 100.0 * (ce->T_s / cf->T_s - 1.0);
       sum += pct, lo = std::min(lo, pct), hi = std::max(hi, pct), ++n;
-      shorter += ce->T_s < cf->T_s * (1.0 - 1e-6);
+      shorter += ce->T_s < cf->T_s * (1.0 - kSameTRelative);
       adopted += adopted_free_path(*cf);
     }
     out.push_back({{"angle_deg", e.angles_deg[ae]},

@@ -74,8 +74,6 @@ namespace {
 // was the off-axis attitude band, TranscriptionSetup::attitude_off_axis_band: with this band alone, 5° about
 // (1, 1, 1) still did not converge.)
 constexpr double kEigenaxisPathTolerance = 1e-7;
-// [-] two verified T within this relative difference are the same solution (the NLP's own tolerance is far below).
-constexpr double kSameTRelative = 1e-6;
 
 // q at the nodes of a guess (g.q, from q(0) = [0, 0, 0, 1]) along a body rate omega(t): RK4 with 8 steps per half
 // segment, the Hermite–Simpson midpoints into q_mid. Shared by the approximate guess and the guesses from a control.

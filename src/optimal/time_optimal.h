@@ -81,6 +81,9 @@ struct Verification {
   double max_off_axis_momentum = 0.0;
 };
 
+/// [-] Two verified T within this relative difference are the same solution (the NLP's own tolerance is far below).
+inline constexpr double kSameTRelative = 1e-6;
+
 enum class OptimalStatus { kOk, kUnverified, kFailed };
 std::string_view to_string(OptimalStatus status);
 

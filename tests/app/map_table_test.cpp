@@ -46,7 +46,8 @@ TEST_CASE("A map table reads back to the values written, digit for digit") {
                   4e-9,
                   64,
                   1,
-                  "approximate x1 (32): final attitude error 0.02 deg > 0.01; refined from 32 (64): verified"};
+                  "approximate x1 (32): final attitude error 0.02 deg > 0.01; refined from 32 (64): verified",
+                  {}};
   run.cells[2] = OptimalCell{OptimalStatus::kFailed,
                              "no start converged, twice",
                              0,
@@ -63,7 +64,8 @@ TEST_CASE("A map table reads back to the values written, digit for digit") {
                              0,
                              0,
                              0,
-                             "approximate x1 (20): not converged"};
+                             "approximate x1 (20): not converged",
+                             {}};
   const std::string text = map_csv(map, &run);
   const MapTable t = parse_map_table(text, "map.csv");
   REQUIRE(t.rows.size() == map.entries.size());

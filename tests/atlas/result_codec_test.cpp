@@ -6,11 +6,13 @@
 
 #include <doctest/doctest.h>
 
+#include "atlas/map_table.h"
 #include "atlas/maps.h"
 #include "atlas/modification.h"
 #include "atlas/result_codec.h"
 #include "atlas/simulation.h"
 #include "config/scenario.h"
+#include "errors/input_error.h"
 #include "maneuver/direction_set.h"
 
 using namespace cmgatlas;
@@ -174,4 +176,60 @@ TEST_CASE("A free-path map adopts the eigen-axis map's free-path solve only wher
   CHECK(cells[1 * fd.size() + free_index(2)]->status == OptimalStatus::kOk);
   CHECK(cells[1 * fd.size() + free_index(3)]->T_s == 5.0);
   for (size_t d = 0; d < fd.size(); ++d) CHECK(cells[0 * fd.size() + d]->T_s == 5.0);  // 10°: the eigen map has none
+}
+
+TEST_CASE("map.csv carries an eigen-axis cell's free-path solve exactly, and a table from before it still reads") {
+  Scenario s = builtin_scenario("table2");
+  s.spacecraft.hw_Nms = 0.05;
+  MapRequest q = map_request(s);
+  q.grid = "fibonacci:6";
+  q.angles_deg = {20.0};
+  q.with_attitude = false;
+  MapRun run = compute_map(q);
+  run.optimal = OptimalRun{};
+  run.optimal->options.path = PathConstraint::kEigenaxis;
+  run.optimal->cells.assign(run.map.entries.size(), std::nullopt);
+  OptimalCell e;
+  e.status = OptimalStatus::kOk;
+  e.T_s = 7.25;
+  e.start_outcomes = "free path approximate x1 (28): verified at T = 7.5 s; eigenaxis continuation (28): verified";
+  OptimalCell f;
+  f.status = OptimalStatus::kOk;
+  f.T_s = 7.0 + 1e-13;  // not a short decimal
+  f.final_attitude_error_rad = 1.1e-5;
+  f.start_outcomes = "approximate x1 (28): verified at T = 7.5 s; from the eigen-axis solution (28): verified";
+  e.free_path.push_back(f);
+  run.optimal->cells[1] = e;
+  run.optimal->cells[2] = e;
+  run.optimal->cells[2]->free_path.clear();  // a cell whose solve kept no free path
+  const std::string csv = map_csv(run.map, &*run.optimal, Times::kWithout);
+  const MapTable t = parse_map_table(csv, "map.csv");
+  REQUIRE(t.rows.size() == 6);
+  REQUIRE(t.rows[1].optimal);
+  REQUIRE(t.rows[1].optimal->free_path.size() == 1);
+  const OptimalCell& back = t.rows[1].optimal->free_path.front();
+  CHECK(same_bits(back.T_s, f.T_s));
+  CHECK(same_bits(back.final_attitude_error_rad, f.final_attitude_error_rad));
+  CHECK(back.start_outcomes == f.start_outcomes);
+  CHECK(t.rows[2].optimal->free_path.empty());
+  CHECK(!t.rows[0].optimal);  // not computed
+  // Without the three free-path columns (a table written before them): the same rows, no free-path cells.
+  std::string legacy;
+  for (size_t at = 0; at < csv.size();) {
+    const size_t nl = csv.find('\n', at);
+    std::string line = csv.substr(at, nl - at);
+    for (int c = 0; c < 3; ++c) line.erase(line.rfind(','));
+    legacy += line + "\n";
+    at = nl + 1;
+  }
+  const MapTable old = parse_map_table(legacy, "old/map.csv");
+  REQUIRE(old.rows.size() == 6);
+  CHECK(old.rows[1].optimal->free_path.empty());
+  CHECK(old.rows[1].optimal->T_s == 7.25);
+  // A record that does not parse is named by its place.
+  std::string bad = csv;
+  const size_t at = bad.find(serialize_cell(f));
+  REQUIRE(at != std::string::npos);
+  bad.replace(at, 6, "broken");
+  CHECK_THROWS_WITH_AS(parse_map_table(bad, "map.csv"), doctest::Contains("optimal_free_path_record"), InputError);
 }
