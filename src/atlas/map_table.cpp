@@ -117,7 +117,9 @@ void append_optimal(std::vector<std::string>& f, const OptimalRun& run, const st
   const OptimalCell& free_path = c->free_path.front();
   f.push_back(std::string(to_string(free_path.status)));
   f.push_back(free_path.status != OptimalStatus::kFailed ? shortest(free_path.T_s) : "");
-  f.push_back(serialize_cell(free_path));  // every field, to read back exactly
+  OptimalCell record = free_path;  // every field, to read back exactly; the wall time only with times
+  if (!with_times) record.wall_time_s = 0.0;
+  f.push_back(serialize_cell(record));
 }
 
 // The radians whose conversion to degrees, as the writer does it, gives back exactly `deg`, so that a map read back
@@ -187,8 +189,9 @@ std::optional<OptimalCell> read_optimal(const io::CsvReader& in, size_t r) {
     if (const std::string& record = in.text(r, in.column("optimal_free_path_record")); !record.empty()) {
       try {
         c.free_path.push_back(deserialize_cell(record));
-      } catch (const std::exception&) {
-        throw InputError(in.where(r, in.column("optimal_free_path_record")) + ": not a free-path record");
+      } catch (const std::exception& e) {
+        throw InputError(in.where(r, in.column("optimal_free_path_record")) + ": not a free-path record (" + e.what() +
+                         ")");
       }
     }
   return c;

@@ -80,22 +80,30 @@ void write_map_folder(const MapRun& run, const std::filesystem::path& dir, Times
   write_file_atomically((dir / "summary.json").string(), map_summary(run, times).dump(2) + "\n");
 }
 
+SharedCells shared_cells(const ManeuverMap& a, const ManeuverMap& b) {
+  SharedCells s;
+  for (size_t i = 0; i < a.angles_deg.size(); ++i)
+    if (const auto j = std::find(b.angles_deg.begin(), b.angles_deg.end(), a.angles_deg[i]); j != b.angles_deg.end())
+      s.angles.push_back({i, static_cast<size_t>(j - b.angles_deg.begin())});
+  const std::vector<Eigen::Vector3d>&ad = a.directions.directions, &bd = b.directions.directions;
+  for (size_t i = 0; i < ad.size(); ++i)
+    if (const auto j =
+            std::find_if(bd.begin(), bd.end(), [&](const Eigen::Vector3d& d) { return same_direction(d, ad[i]); });
+        j != bd.end())
+      s.directions.push_back({i, static_cast<size_t>(j - bd.begin())});
+  return s;
+}
+
 int adopt_free_paths(MapRun& free_map, const MapRun& eigen_map) {
   if (!free_map.optimal || !eigen_map.optimal) return 0;
-  const ManeuverMap &f = free_map.map, &e = eigen_map.map;
-  const std::vector<Eigen::Vector3d>&fd = f.directions.directions, &ed = e.directions.directions;
+  const size_t n_eigen = eigen_map.map.directions.directions.size(), n_free = free_map.map.directions.directions.size();
+  const SharedCells shared = shared_cells(eigen_map.map, free_map.map);
   int adopted = 0;
-  for (size_t ae = 0; ae < e.angles_deg.size(); ++ae) {
-    const auto af = std::find(f.angles_deg.begin(), f.angles_deg.end(), e.angles_deg[ae]);
-    if (af == f.angles_deg.end()) continue;
-    for (size_t de = 0; de < ed.size(); ++de) {
-      const std::optional<OptimalCell>& ce = eigen_map.optimal->cells[ae * ed.size() + de];
+  for (const auto& [ae, af] : shared.angles) {
+    for (const auto& [de, df] : shared.directions) {
+      const std::optional<OptimalCell>& ce = eigen_map.optimal->cells[ae * n_eigen + de];
       if (!ce || ce->free_path.empty() || ce->free_path.front().status != OptimalStatus::kOk) continue;
-      const auto df =
-          std::find_if(fd.begin(), fd.end(), [&](const Eigen::Vector3d& d) { return same_direction(d, ed[de]); });
-      if (df == fd.end()) continue;
-      std::optional<OptimalCell>& cf =
-          free_map.optimal->cells[(af - f.angles_deg.begin()) * fd.size() + (df - fd.begin())];
+      std::optional<OptimalCell>& cf = free_map.optimal->cells[af * n_free + df];
       if (!cf) continue;  // outside the free map's shard
       const OptimalCell& candidate = ce->free_path.front();
       if (cf->status == OptimalStatus::kOk && candidate.T_s >= cf->T_s * (1.0 - kSameTRelative)) continue;

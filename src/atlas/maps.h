@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -59,6 +60,13 @@ nlohmann::json map_summary(const MapRun& run, Times times = Times::kWith);
 
 /// Writes DIR/map.csv and DIR/summary.json.
 void write_map_folder(const MapRun& run, const std::filesystem::path& dir, Times times = Times::kWith);
+
+/// Where two maps hold the same maneuvers: the angles of `a` that `b` has too, and the directions of `a` that are also
+/// `b`'s (same_direction), each as (index in a, index in b). Entry index: angle index × directions + direction index.
+struct SharedCells {
+  std::vector<std::pair<size_t, size_t>> angles, directions;
+};
+SharedCells shared_cells(const ManeuverMap& a, const ManeuverMap& b);
 
 /// The free-path map `free_map` with each of its cells replaced by the free-path solve of the eigen-axis map's cell
 /// for the same direction and angle, where that one verified a shorter T (by more than 1e-6 relative) or the cell

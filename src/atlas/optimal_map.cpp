@@ -103,10 +103,12 @@ OptimalCell deserialize_cell(const std::string& line) {
   if (with_free_path == 1) {
     OptimalCell f;
     read_core_fields(is, f);
-    size_t length = 0;
+    long long length = -1;
     is >> length;
-    is.get();  // the space before the outcomes
-    f.start_outcomes.resize(length);
+    const auto left = static_cast<long long>(line.size()) - static_cast<long long>(is.tellg());
+    if (!is || length < 0 || length >= left || is.get() != ' ')  // the space before the outcomes
+      throw std::runtime_error("malformed optimal record: " + line);
+    f.start_outcomes.resize(static_cast<size_t>(length));
     is.read(f.start_outcomes.data(), static_cast<std::streamsize>(length));
     c.free_path.push_back(std::move(f));
   }

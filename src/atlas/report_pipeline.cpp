@@ -33,12 +33,18 @@ nlohmann::json map_inputs(const MapRequest& m) {
 }
 
 // What the free-path cells of an eigen-axis map are, for the cache key of the free-path map that adopts them.
+// The grid and angles give each cell index its maneuver; wall times do not change what is adopted.
 std::string free_paths_digest(const MapRun& eigen_map) {
-  std::string text;
+  std::string text = eigen_map.map.directions.spec + "\n";
+  for (double a : eigen_map.map.angles_deg) text += shortest(a) + " ";
+  text += "\n";
   if (eigen_map.optimal)
     for (size_t i = 0; i < eigen_map.optimal->cells.size(); ++i)
-      if (const auto& c = eigen_map.optimal->cells[i]; c && !c->free_path.empty())
-        text += std::to_string(i) + " " + serialize_cell(c->free_path.front()) + "\n";
+      if (const auto& c = eigen_map.optimal->cells[i]; c && !c->free_path.empty()) {
+        OptimalCell f = c->free_path.front();
+        f.wall_time_s = 0.0;
+        text += std::to_string(i) + " " + serialize_cell(f) + "\n";
+      }
   return io::sha256_hex(text);
 }
 

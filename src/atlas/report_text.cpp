@@ -98,29 +98,20 @@ std::string eigen_cost_text(const nlohmann::json& costs) {
 nlohmann::json eigen_path_costs(const std::optional<MapRun>& free_path, const std::optional<MapRun>& eigen_path) {
   if (!free_path || !eigen_path || !free_path->optimal || !eigen_path->optimal) return nullptr;
   const ManeuverMap &f = free_path->map, &e = eigen_path->map;
-  const std::vector<Eigen::Vector3d>&fd = f.directions.directions, &ed = e.directions.directions;
-  // The eigen-axis map's directions that are also the free path's: (eigen index, free index).
-  std::vector<std::pair<size_t, size_t>> shared;
-  for (size_t de = 0; de < ed.size(); ++de)
-    for (size_t df = 0; df < fd.size(); ++df)
-      if (same_direction(ed[de], fd[df])) {
-        shared.push_back({de, df});
-        break;
-      }
+  const size_t n_eigen = e.directions.directions.size(), n_free = f.directions.directions.size();
+  const SharedCells shared = shared_cells(e, f);
   nlohmann::json out = nlohmann::json::array();
-  for (size_t ae = 0; ae < e.angles_deg.size(); ++ae) {
-    const auto af = std::find(f.angles_deg.begin(), f.angles_deg.end(), e.angles_deg[ae]);
-    if (af == f.angles_deg.end()) continue;
+  for (const auto& [ae, af] : shared.angles) {
     double sum = 0.0, lo = INFINITY, hi = -INFINITY;
     int n = 0, shorter = 0, adopted = 0;
-    for (const auto& [de, df] : shared) {
-      const auto& ce = eigen_path->optimal->cells[ae * ed.size() + de];
-      const auto& cf = free_path->optimal->cells[(af - f.angles_deg.begin()) * fd.size() + df];
+    for (const auto& [de, df] : shared.directions) {
+      const auto& ce = eigen_path->optimal->cells[ae * n_eigen + de];
+      const auto& cf = free_path->optimal->cells[af * n_free + df];
+      if (cf && adopted_free_path(*cf)) ++adopted;
       if (!ce || !cf || ce->status != OptimalStatus::kOk || cf->status != OptimalStatus::kOk) continue;
       const double pct = 100.0 * (ce->T_s / cf->T_s - 1.0);
       sum += pct, lo = std::min(lo, pct), hi = std::max(hi, pct), ++n;
       shorter += ce->T_s < cf->T_s * (1.0 - kSameTRelative);
-      adopted += adopted_free_path(*cf);
     }
     out.push_back({{"angle_deg", e.angles_deg[ae]},
                    {"directions", n},
@@ -247,7 +238,7 @@ ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
                                            : " " + std::to_string(adopted) +
                                                  " free-path solves of the table come from the eigen-axis map's: "
                                                  "solved again from the eigen-axis solution, they are shorter than "
-                                                 "the free-path map's own."));
+                                                 "the free-path map's own, or verified where it did not."));
   }
   s.paragraphs.push_back(
       "Table 4 (computation time per direction) is in the timings below: wall times differ from "

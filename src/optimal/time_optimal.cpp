@@ -500,8 +500,9 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
   }
   solve.refine(setup);
   if (opt.path == PathConstraint::kEigenaxis) {
-    // The eigen-axis solution is a feasible free path. Shorter than the free-path solve it continued from, it shows
-    // that solve in a local minimum: the free path solved from it is at most as long (total_iterations counts it).
+    // The eigen-axis solution is a feasible free path. Shorter than the free-path solve it continued from (or that
+    // one unverified), it shows that solve in a local minimum: the free path solved from it is at most as long
+    // (total_iterations counts it).
     const size_t before = free_best.outcomes.size();
     const int iterations_before = free_best.total_iterations;
     if (best.status == OptimalStatus::kOk &&
@@ -517,7 +518,10 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     best.total_iterations += free_best.total_iterations - iterations_before;
     if (free_solve.has_any()) {
       free_best.starts = starts_tried(free_best);
-      best.free_path = std::make_shared<const OptimalResult>(finished(free_best, t0));
+      finished(free_best, t0);
+      free_best.wall_time_s = 0.0;  // its own solves, not the whole eigen-axis solve
+      for (const StartOutcome& o : free_best.outcomes) free_best.wall_time_s += o.wall_time_s;
+      best.free_path = std::make_shared<const OptimalResult>(free_best);
     }
   }
   best.starts = starts_tried(best);

@@ -113,6 +113,17 @@ TEST_CASE("A worker's record of an eigen-axis cell gives back its free-path cell
   CHECK(plain.free_path.empty());
   CHECK(plain.start_outcomes.empty());
   CHECK_THROWS(deserialize_cell("0 - 1 2"));
+  // A nested cell whose outcomes' length runs past the line, or is negative.
+  c.free_path.push_back(f);
+  const std::string record = serialize_cell(c);
+  const std::string length = " " + std::to_string(f.start_outcomes.size()) + " ";
+  const size_t at = record.rfind(length);
+  REQUIRE(at != std::string::npos);
+  for (const char* bad : {" 100000 ", " -3 "}) {
+    std::string broken = record;
+    broken.replace(at, length.size(), bad);
+    CHECK_THROWS(deserialize_cell(broken));
+  }
 }
 
 TEST_CASE("A free-path map adopts the eigen-axis map's free-path solve only where it verified a shorter T") {
@@ -197,6 +208,7 @@ TEST_CASE("map.csv carries an eigen-axis cell's free-path solve exactly, and a t
   f.status = OptimalStatus::kOk;
   f.T_s = 7.0 + 1e-13;  // not a short decimal
   f.final_attitude_error_rad = 1.1e-5;
+  f.wall_time_s = 3.5;
   f.start_outcomes = "approximate x1 (28): verified at T = 7.5 s; from the eigen-axis solution (28): verified";
   e.free_path.push_back(f);
   run.optimal->cells[1] = e;
@@ -211,6 +223,11 @@ TEST_CASE("map.csv carries an eigen-axis cell's free-path solve exactly, and a t
   CHECK(same_bits(back.T_s, f.T_s));
   CHECK(same_bits(back.final_attitude_error_rad, f.final_attitude_error_rad));
   CHECK(back.start_outcomes == f.start_outcomes);
+  CHECK(back.wall_time_s == 0.0);  // without times, as the table's own wall-time fields: the same bytes every run
+  CHECK(parse_map_table(map_csv(run.map, &*run.optimal, Times::kWith), "map.csv")
+            .rows[1]
+            .optimal->free_path.front()
+            .wall_time_s == 3.5);
   CHECK(t.rows[2].optimal->free_path.empty());
   CHECK(!t.rows[0].optimal);  // not computed
   // Without the three free-path columns (a table written before them): the same rows, no free-path cells.
@@ -228,7 +245,9 @@ TEST_CASE("map.csv carries an eigen-axis cell's free-path solve exactly, and a t
   CHECK(old.rows[1].optimal->T_s == 7.25);
   // A record that does not parse is named by its place.
   std::string bad = csv;
-  const size_t at = bad.find(serialize_cell(f));
+  OptimalCell f_without_time = f;
+  f_without_time.wall_time_s = 0.0;
+  const size_t at = bad.find(serialize_cell(f_without_time));
   REQUIRE(at != std::string::npos);
   bad.replace(at, 6, "broken");
   CHECK_THROWS_WITH_AS(parse_map_table(bad, "map.csv"), doctest::Contains("optimal_free_path_record"), InputError);

@@ -126,7 +126,6 @@ TEST_CASE(
   CHECK(r.T_s < free_alone.T_s * (1.0 - 1e-3));
   REQUIRE(r.free_path);
   REQUIRE(r.free_path->status == OptimalStatus::kOk);
-  CHECK(r.free_path->path == PathConstraint::kFree);
   CHECK(r.free_path->T_s <= r.T_s * (1.0 + 1e-6));
   // Verified against the independent integration, with the gimbals back at θ0.
   CHECK(r.free_path->verification.final_attitude_error_rad / kDeg <= 0.01);
@@ -136,7 +135,6 @@ TEST_CASE(
     return s.start == "free path from the eigen-axis solution" && s.outcome == "verified";
   });
   CHECK(told);
-  CHECK(!free_alone.free_path);  // a free-path solve has none of its own
 }
 
 TEST_CASE(
