@@ -110,11 +110,7 @@ int adopt_free_paths(MapRun& free_map, const MapRun& eigen_map) {
       OptimalCell adopted_cell = candidate;
       adopted_cell.start_outcomes = cf->start_outcomes + std::string(kAdoptedFreePath) + candidate.start_outcomes;
       // Its outcomes follow the free map's own: the kept start's index moves past them.
-      if (!cf->start_outcomes.empty()) {
-        size_t earlier = 1;
-        for (size_t at = 0; (at = cf->start_outcomes.find("; ", at)) != std::string::npos; at += 2) ++earlier;
-        adopted_cell.best_start += static_cast<int>(earlier);
-      }
+      adopted_cell.best_start += static_cast<int>(outcome_count(cf->start_outcomes));
       adopted_cell.total_iterations += cf->total_iterations;
       adopted_cell.starts += cf->starts;
       adopted_cell.wall_time_s += cf->wall_time_s;

@@ -47,13 +47,21 @@ OptimalCell optimal_cell(const OptimalResult& r) {
 std::string start_outcomes_text(const std::vector<StartOutcome>& outcomes) {
   std::string text;
   for (const StartOutcome& o : outcomes) {
-    if (!text.empty()) text += "; ";
+    if (!text.empty()) text += kOutcomeSeparator;
     text += o.start + " (" + std::to_string(o.segments) + "): " + o.outcome;
     if (o.T_s > 0.0) text += " at T = " + shortest(o.T_s) + " s";
   }
   for (char& ch : text)
     if (ch == '\n') ch = ' ';
   return text;
+}
+
+size_t outcome_count(std::string_view text) {
+  if (text.empty()) return 0;
+  size_t n = 1;
+  for (size_t at = 0; (at = text.find(kOutcomeSeparator, at)) != std::string_view::npos; at += kOutcomeSeparator.size())
+    ++n;
+  return n;
 }
 
 namespace {

@@ -3,6 +3,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "maneuver/maneuver_map.h"
@@ -25,8 +26,12 @@ struct OptimalCell {
   std::vector<OptimalCell> free_path;
 };
 
-/// Every start's "label (N): outcome at T = ... s", joined by "; " (no commas: a plain CSV field).
+/// What joins the outcomes of start_outcomes_text().
+inline constexpr std::string_view kOutcomeSeparator = "; ";
+/// Every start's "label (N): outcome at T = ... s", joined by kOutcomeSeparator (no commas: a plain CSV field).
 std::string start_outcomes_text(const std::vector<StartOutcome>& outcomes);
+/// How many outcomes a start_outcomes_text() holds (0 for none).
+size_t outcome_count(std::string_view text);
 
 OptimalCell optimal_cell(const OptimalResult& r);
 
