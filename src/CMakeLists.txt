@@ -18,6 +18,9 @@ add_library(cmgatlas_maneuver STATIC
   maneuver/reference_samples.cpp
   maneuver/trajectory.cpp)
 add_library(cmgatlas::maneuver ALIAS cmgatlas_maneuver)
+# The gimbal search is the approximate method's inner loop: -O3 there (Release only) measured 5-10% faster per
+# direction than -O2 (bench approx), with the same T. Every other file keeps the project's -O2.
+set_source_files_properties(maneuver/gimbal_search.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
 find_package(TBB REQUIRED)
 target_link_libraries(cmgatlas_maneuver PUBLIC cmgatlas::cmg PRIVATE TBB::tbb Threads::Threads)
 

@@ -40,8 +40,8 @@ ManeuverEstimate ManeuverPlanner::estimate(const Eigen::Vector3d& axis, double a
   const ManeuverEstimate paper = minimum_time_search(
       spacecraft_, axis, angle, options_.h_tolerance_rel,
       [this](const Eigen::Vector3d& h0) { return search_.nearest_on_grid(h0); }, {},
-      [this, &hint](const Eigen::Vector3d& h0, double max_travel) {
-        return search_.travel_on_grid(h0, hint, max_travel);
+      [this, &hint](const Eigen::Vector3d& h0, double max_travel, const GimbalSearch::Segment* bracket) {
+        return search_.travel_on_grid(h0, hint, max_travel, bracket);
       });
   if (options_.mode == Mode::kPaper) return paper;
   // Exact mode: continuous θ4, a scan of h_mag against local minima, and paper mode's h_mag as one more candidate,
@@ -77,9 +77,15 @@ class HMagSearch {
 
   GimbalSearch::Result nearest(double h_mag) const { return search_(h_dir_ * (h_mag / sc_.hw_Nms)); }
 
+  // The golden-section search's bracket [lo, hi] of h_mag [N*m*s] and the T [s] of the probe it keeps.
+  struct Bracket {
+    double lo, hi, kept_T;
+  };
+
   // T(h_mag), exact when it is at most `upper`; otherwise it may be any value above `upper` (+∞). The golden-section
   // search compares each new probe only with the probe it keeps, and drops the larger, so a bound there is enough.
-  double T_of(double h_mag, double upper = kInf) {
+  // `bracket`, when given, holds h_mag and lies inside the brackets of the calls before.
+  double T_of(double h_mag, double upper = kInf, const Bracket* bracket = nullptr) {
     ++evaluations_;
     const double rate = sc_.gimbal_rate_max_rad_s, accel = sc_.gimbal_accel_max_rad_s2;
     const double coast = coast_scale_ / h_mag;
@@ -91,7 +97,12 @@ class HMagSearch {
       if (budget < 0.0) return kInf;
       const double max_travel =
           gimbal_travel_in_time(budget, rate, accel) * (1.0 + kTravelSlackRel) + kTravelSlackRad;  // Eq. 34
-      travel = travel_(h_dir_ * (h_mag / sc_.hw_Nms), max_travel);
+      if (bracket) {
+        const GimbalSearch::Segment segment{h0_of(bracket->lo), h0_of(bracket->hi), travel_limit(*bracket)};
+        travel = travel_(h0_of(h_mag), max_travel, &segment);
+      } else {
+        travel = travel_(h0_of(h_mag), max_travel, nullptr);
+      }
     } else if (const GimbalSearch::Result r = nearest(h_mag); r.found) {
       travel = r.travel_rad;
     }
@@ -101,6 +112,21 @@ class HMagSearch {
     return T_gimbal + coast;                                         // Eq. 33
   }
 
+  Eigen::Vector3d h0_of(double h_mag) const { return h_dir_ * (h_mag / sc_.hw_Nms); }
+
+  // The largest travel [rad] T_of asks about in the bracket, now or in the probes after (whose `upper` is a later
+  // kept T, never above this one): the bound of T_of for the bracket's ends, loosened as T_of loosens its own.
+  double travel_limit(const Bracket& bracket) const {
+    const double by_upper = bracket.kept_T - coast_scale_ / bracket.hi + kBoundSlackRel * bracket.kept_T;
+    const double by_coast = bracket.lo > 0.0 ? coast_scale_ / bracket.lo * (1.0 + kBoundSlackRel) : kInf;
+    const double budget = std::min(by_upper, by_coast);
+    if (!(budget < kInf)) return GimbalSearch::kNoTravelBound;
+    if (budget < 0.0) return 0.0;
+    return gimbal_travel_in_time(budget, sc_.gimbal_rate_max_rad_s, sc_.gimbal_accel_max_rad_s2) *
+               (1.0 + kTravelSlackRel) +
+           2.0 * kTravelSlackRad;  // Eq. 34
+  }
+
   void keep(double x, double f) {
     if (f < best_T_) best_T_ = f, best_h_ = x;
   }
@@ -108,18 +134,24 @@ class HMagSearch {
   // Golden-section search over [lo, hi]; every evaluated point is a candidate. When both probes are infeasible (+∞)
   // the bracket moves to smaller h_mag, where T_c grows.
   void golden(double lo, double hi) {
+    // Each probe passes its bracket and the kept T on, so that the gimbal search narrows to what the bracket can
+    // reach (the brackets are nested, and the kept T never grows).
     double x1 = hi - kInvPhi * (hi - lo), x2 = lo + kInvPhi * (hi - lo);
-    double f1 = T_of(x1);
-    double f2 = T_of(x2, f1);
+    const Bracket first{lo, hi, kInf};
+    double f1 = T_of(x1, kInf, &first);
+    const Bracket second{lo, hi, f1};
+    double f2 = T_of(x2, f1, &second);
     keep(x1, f1);
     keep(x2, f2);
     while (hi - lo > tol_) {
       if (f1 <= f2) {
         hi = x2, x2 = x1, f2 = f1;
-        x1 = hi - kInvPhi * (hi - lo), f1 = T_of(x1, f2), keep(x1, f1);
+        const Bracket bracket{lo, hi, f2};
+        x1 = hi - kInvPhi * (hi - lo), f1 = T_of(x1, f2, &bracket), keep(x1, f1);
       } else {
         lo = x1, x1 = x2, f1 = f2;
-        x2 = lo + kInvPhi * (hi - lo), f2 = T_of(x2, f1), keep(x2, f2);
+        const Bracket bracket{lo, hi, f1};
+        x2 = lo + kInvPhi * (hi - lo), f2 = T_of(x2, f1, &bracket), keep(x2, f2);
       }
     }
   }

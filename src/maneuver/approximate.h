@@ -67,7 +67,9 @@ class ManeuverPlanner {
 using GimbalSearchFn = std::function<GimbalSearch::Result(const Eigen::Vector3d&)>;
 /// The travel [rad] of that search's best candidate alone (-1: none), when it can be had faster than the result.
 /// The second argument [rad] bounds the travel of interest: above it, any value above it may be returned (or -2).
-using GimbalTravelFn = std::function<double(const Eigen::Vector3d&, double)>;
+/// The third, when not null, is a segment of h0 that holds this h0 and lies inside the segments of the calls before
+/// (the golden-section search's nested brackets; see GimbalSearch::Segment).
+using GimbalTravelFn = std::function<double(const Eigen::Vector3d&, double, const GimbalSearch::Segment*)>;
 
 /// Extra candidates for the search over h_mag beyond the paper's single golden-section pass.
 struct SearchStrategy {

@@ -21,6 +21,9 @@ constexpr double kReachSlack = 1e-12;
 constexpr double kReachPrefilterSq = 1e-12, kReachPrefilter = 1e-9;
 // [-] rounding between the cos values of branch_cos_travel() and of the scan's own arithmetic (a few ulp of 1).
 constexpr double kCosRounding = 1e-12;
+// A segment narrows the window once it is this much shorter than the one it was last narrowed to: each narrowing
+// costs a pass over the window, each probe a pass over part of it (0.2 measured fastest of 0.1, 0.2, 0.3 and 0.5).
+constexpr double kNarrowRatio = 0.2;
 
 // Branch b encodes (s2 sign, root sign): bit 1 set for s2 < 0, bit 0 set for the minus root.
 constexpr int s2_sign_of(int b) { return (b & 2) ? -1 : 1; }
@@ -43,32 +46,40 @@ GimbalSearch::GimbalSearch(const Vector4d& theta0, int n) : theta0_(theta0) {
     s4_[k] = std::sin(theta4);
     cos_d4_[k] = c4_[k] * c0_[3] + s4_[k] * s0_[3];
   }
-  order_.resize(n);
-  std::iota(order_.begin(), order_.end(), 0);
-  std::stable_sort(order_.begin(), order_.end(), [&](int a, int b) { return cos_d4_[a] > cos_d4_[b]; });
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cos_d4_[a] > cos_d4_[b]; });
+  scan_.reserve(n);
+  for (const int k : order) scan_.push_back({c4_[k], s4_[k], cos_d4_[k], k});
   // Free pair (θ3 = -θ1): the best member has cos = |cos((θ01 + θ03)/2)| for both gimbals.
   const double free_pair_cos = std::cos(0.5 * (theta0[0] + theta0[2]));
   free_pair_cos_ = std::abs(free_pair_cos);
   free_pair_root_bit_ = free_pair_cos >= 0.0 ? 0 : 1;  // which member (θ1 or θ1 + π) attains it
 }
 
-double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& best_k, int& best_b) const {
+double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& best_k_out, int& best_b_out,
+                               const std::vector<GridPoint>& points) const {
+  // The winner is kept in locals, and θ0's cos and sin too: stores through the out-parameters would make the
+  // compiler reload every member at each θ4.
   double best = -2.0;
-  best_k = -1, best_b = -1;
+  int best_k = -1, best_b = -1;
+  best_k_out = -1, best_b_out = -1;
   const double h2 = h0[1], h2_half = 0.5 * h0[1], h2sq = h0[1] * h0[1];
   if (h2sq > 4.0) return best;  // ρ ≥ |h2| > 2 on every branch (Eq. 43)
   // Eq. 43 needs |b| ≤ R = √(4 - h2²), b = h3 - s2; loosened by far more than its rounding, so that the test below
   // only skips branches that the exact test would reject too.
   const double R = std::sqrt(4.0 - h2sq + kReachPrefilterSq) + kReachPrefilter;
-  for (const int k : order_) {
-    const double cd4 = cos_d4_[k];
+  const double h0x = h0[0], h0z = h0[2];
+  const double c01 = c0_[0], s01 = s0_[0], c02 = c0_[1], s02 = s0_[1], c03 = c0_[2], s03 = s0_[2];
+  for (const GridPoint& p : points) {
+    const double cd4 = p.cos_d4;
     // θ4's own travel already exceeds the best (or the bound): so does every later θ4.
     if (cd4 <= best || cd4 < bound) break;
-    const double h1 = h0[0] - c4_[k];
+    const double h1 = h0x - p.c4;
     if (std::abs(h1) > 1.0) continue;
     const double c2 = -h1;  // Eq. 41
     const double s2_sq = std::max(0.0, 1.0 - c2 * c2);
-    const double h3 = h0[2] - s4_[k];
+    const double h3 = h0z - p.s4;
     // Which signs of s2 = ±√s2_sq can give |h3 - s2| ≤ R, from s2_sq alone: most θ4 have neither, and skip the
     // square root.
     const double hi = h3 + R, lo = h3 - R;
@@ -80,58 +91,74 @@ double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& bes
       if (bs == 1 && s2_abs == 0.0) break;
       if (!(bs == 0 ? plus : minus)) continue;
       const double s2 = bs == 0 ? s2_abs : -s2_abs;
-      const double m2 = std::min(cd4, c2 * c0_[1] + s2 * s0_[1]);
+      const double m2 = std::min(cd4, c2 * c02 + s2 * s02);
       if (m2 <= best || m2 < bound) continue;
       const double b = h3 - s2;
       const double rho2 = h2sq + b * b;
       if (rho2 > 4.0) continue;  // Eq. 43: D < 0
       if (rho2 < kFreePairRho2) {
         const double m = std::min(m2, free_pair_cos_);
-        if (m > best) best = m, best_k = k, best_b = 2 * bs + free_pair_root_bit_;
+        if (m > best) best = m, best_k = p.index, best_b = 2 * bs + free_pair_root_bit_;
         continue;
       }
       const double kk = std::sqrt(std::max(0.0, 1.0 / rho2 - 0.25));
-      for (int rs = 0; rs < 2; ++rs) {
-        if (rs == 1 && kk == 0.0) break;
-        const double sk = rs == 0 ? kk : -kk;
-        const double c1 = h2_half - sk * b, s1 = 0.5 * b + sk * h2;  // Eqs. 44–45
-        const double c3 = c1 - h2, s3 = b - s1;                      // Eq. 46
-        const double m = std::min({m2, c1 * c0_[0] + s1 * s0_[0], c3 * c0_[2] + s3 * s0_[2]});
-        if (m > best) best = m, best_k = k, best_b = 2 * bs + rs;
-      }
+      // Eqs. 44–46 for both roots sk = ±kk at once: c1 = h2/2 - sk·b, s1 = b/2 + sk·h2, c3 = c1 - h2, s3 = b - s1
+      // give cos(θ1 - θ01) = A1 + sk·B1 and cos(θ3 - θ03) = A3 + sk·B3 (here B1 and B3 carry the factor kk).
+      const double A1 = h2_half * c01 + 0.5 * b * s01, B1 = kk * (h2 * s01 - b * c01);
+      const double A3 = 0.5 * b * s03 - h2_half * c03, B3 = -kk * (b * c03 + h2 * s03);
+      const double m_plus = std::min({m2, A1 + B1, A3 + B3});
+      if (m_plus > best) best = m_plus, best_k = p.index, best_b = 2 * bs;
+      if (kk == 0.0) continue;  // one root
+      const double m_minus = std::min({m2, A1 - B1, A3 - B3});
+      if (m_minus > best) best = m_minus, best_k = p.index, best_b = 2 * bs + 1;
     }
   }
+  best_k_out = best_k, best_b_out = best_b;
   return best;
 }
 
 GimbalSearch::Result GimbalSearch::nearest_on_grid(const Eigen::Vector3d& h0) const {
   int best_k = -1, best_b = -1;
-  scan_grid(h0, -2.0, best_k, best_b);
+  scan_grid(h0, -2.0, best_k, best_b, scan_);
   if (best_k < 0) return {};
   return make_result(h0, c4_[best_k], s4_[best_k], best_b, best_k);
 }
 
-double GimbalSearch::travel_on_grid(const Eigen::Vector3d& h0, Hint& hint, double max_travel_rad) const {
+double GimbalSearch::travel_on_grid(const Eigen::Vector3d& h0, Hint& hint, double max_travel_rad,
+                                    const Segment* segment) const {
+  const std::vector<GridPoint>* points = &scan_;
+  if (segment) {
+    Window& w = hint.window;
+    const double length = (segment->b - segment->a).norm();
+    if (w.length < 0.0) {
+      w.length = length;  // the first segment (the whole range of h_mag) would keep nearly every θ4
+    } else if (length < kNarrowRatio * w.length) {
+      narrow(*segment, w);
+      w.length = length;
+    }
+    if (w.narrowed) points = &w.points;
+  }
   // The hint's value is a candidate's value, so at most the best: a bound that prunes without changing the winner.
-  // The margin covers the rounding between branch_cos_travel() and the scan's own arithmetic.
+  // The margin covers the rounding between this cos and the scan's own arithmetic.
   double bound = -2.0;
-  if (hint.index >= 0)
-    bound = branch_cos_travel(h0, c4_[hint.index], s4_[hint.index], hint.branch, nullptr) - kCosRounding;
+  double c[4], s[4];
+  const bool hint_solved = hint.index >= 0 && branch_angles(h0, c4_[hint.index], s4_[hint.index], hint.branch, c, s);
+  if (hint_solved) bound = min_cos_travel(c, s) - kCosRounding;
   // The caller's bound, as a cos loosened past the rounding of the scan's cos values (a few ulp of 1): every
   // candidate it prunes has a travel above max_travel_rad.
   const double cos_limit = max_travel_rad < std::numbers::pi ? std::cos(max_travel_rad) - kCosRounding : -2.0;
   const bool limited = cos_limit > bound;
   if (limited) bound = cos_limit;
   int best_k = -1, best_b = -1;
-  const double best = scan_grid(h0, bound, best_k, best_b);
+  const double best = scan_grid(h0, bound, best_k, best_b, *points);
   // Limited: the best is at least cos_limit when any candidate is (the scan visits all of those); below it, or none,
   // means no travel within max_travel_rad.
   if (limited && (best_k < 0 || best < cos_limit)) return -2.0;
-  if (best_k < 0 && bound > -2.0) scan_grid(h0, -2.0, best_k, best_b);  // the hint was no solution here after all
-  if (best_k < 0) return hint = {}, -1.0;
-  hint = {best_k, best_b};
-  double c[4], s[4];
-  if (!branch_angles(h0, c4_[best_k], s4_[best_k], best_b, c, s)) return -1.0;
+  if (best_k < 0 && bound > -2.0) scan_grid(h0, -2.0, best_k, best_b, *points);  // the hint was no solution after all
+  if (best_k < 0) return hint.index = -1, hint.branch = -1, -1.0;
+  const bool same = hint_solved && best_k == hint.index && best_b == hint.branch;  // its angles are at hand
+  hint.index = best_k, hint.branch = best_b;
+  if (!same && !branch_angles(h0, c4_[best_k], s4_[best_k], best_b, c, s)) return -1.0;
   // ‖wrap(θ - θ0)‖∞ is the travel of the gimbal with the smallest cos(θi - θ0i); its angle from one atan2.
   int worst = 0;
   double worst_cos = 2.0;
@@ -140,6 +167,38 @@ double GimbalSearch::travel_on_grid(const Eigen::Vector3d& h0, Hint& hint, doubl
     if (cd < worst_cos) worst_cos = cd, worst = i;
   }
   return std::abs(std::atan2(s[worst] * c0_[worst] - c[worst] * s0_[worst], worst_cos));
+}
+
+void GimbalSearch::narrow(const Segment& segment, Window& window) const {
+  // Interval bounds of the scan's tests over the segment, each loosened past the rounding of h0 along it.
+  constexpr double kEps = 1e-12;  // [-]
+  const Eigen::Vector3d lo = segment.a.cwiseMin(segment.b).array() - kEps;
+  const Eigen::Vector3d hi = segment.a.cwiseMax(segment.b).array() + kEps;
+  if (!window.narrowed) window.points = scan_, window.narrowed = true;
+  std::vector<GridPoint>& w = window.points;
+  const double h2_sq_min = lo[1] > 0.0 ? lo[1] * lo[1] : (hi[1] < 0.0 ? hi[1] * hi[1] : 0.0);
+  if (h2_sq_min > 4.0) return w.clear();  // Eq. 43 fails everywhere on the segment
+  const double R = std::sqrt(4.0 - h2_sq_min + kReachPrefilterSq) + 2.0 * kReachPrefilter;  // the scan's R at most
+  // The scan stops at the first θ4 whose cos(θ4 - θ04) is below its bound, which is at least this.
+  const double cos_floor =
+      segment.max_travel_rad < std::numbers::pi ? std::cos(segment.max_travel_rad) - kCosRounding : -2.0;
+  size_t kept = 0;
+  for (const GridPoint& p : w) {
+    if (p.cos_d4 < cos_floor) break;
+    // Eq. 41: h1 = h0x - c4 over [h1_lo, h1_hi] must meet [-1, 1].
+    const double h1_lo = lo[0] - p.c4, h1_hi = hi[0] - p.c4;
+    if (h1_lo > 1.0 || h1_hi < -1.0) continue;
+    const double ca = std::max(h1_lo, -1.0), cb = std::min(h1_hi, 1.0);
+    const double h1_sq_max = std::max(ca * ca, cb * cb);
+    const double h1_sq_min = (ca <= 0.0 && cb >= 0.0) ? 0.0 : std::min(ca * ca, cb * cb);
+    // |s2| over [s_min, s_max] (squares below); s2 = +|s2| or -|s2| must lie in [h3_min - R, h3_max + R] (Eq. 43).
+    const double s_min_sq = std::max(0.0, 1.0 - h1_sq_max) - kEps, s_max_sq = 1.0 - h1_sq_min + kEps;
+    const double A = lo[2] - p.s4 - R, B = hi[2] - p.s4 + R;
+    const bool plus = (A <= 0.0 || s_max_sq >= A * A) && B >= 0.0 && s_min_sq <= B * B;
+    const bool minus = A <= 0.0 && s_min_sq <= A * A && (B >= 0.0 || s_max_sq >= B * B);
+    if (plus || minus) w[kept++] = p;
+  }
+  w.resize(kept);
 }
 
 bool GimbalSearch::branch_angles(const Eigen::Vector3d& h0, double c4, double s4, int branch, double c[4],
@@ -170,6 +229,10 @@ double GimbalSearch::branch_cos_travel(const Eigen::Vector3d& h0, double c4, dou
   if (!branch_angles(h0, c4, s4, branch, c, s)) return -2.0;
   if (theta)
     *theta = Vector4d(std::atan2(s[0], c[0]), std::atan2(s[1], c[1]), std::atan2(s[2], c[2]), std::atan2(s[3], c[3]));
+  return min_cos_travel(c, s);
+}
+
+double GimbalSearch::min_cos_travel(const double c[4], const double s[4]) const {
   return std::min({c[0] * c0_[0] + s[0] * s0_[0], c[1] * c0_[1] + s[1] * s0_[1], c[2] * c0_[2] + s[2] * s0_[2],
                    c[3] * c0_[3] + s[3] * s0_[3]});
 }
@@ -187,8 +250,9 @@ GimbalSearch::Result GimbalSearch::make_result(const Eigen::Vector3d& h0, double
 
 GimbalSearch::Result GimbalSearch::nearest_continuous(const Eigen::Vector3d& h0) const {
   std::array<Branch, 4> branches{};
-  for (const int k : order_) {
-    const double cd4 = cos_d4_[k];
+  for (const GridPoint& p : scan_) {
+    const int k = p.index;
+    const double cd4 = p.cos_d4;
     double worst_branch = 2.0;
     for (const Branch& br : branches) worst_branch = std::min(worst_branch, br.cos_travel);
     if (cd4 <= worst_branch) break;  // no branch can improve here or at any later θ4

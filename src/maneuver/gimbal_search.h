@@ -29,9 +29,34 @@ class GimbalSearch {
   /// exceeds the best candidate's. Uses cos(Δθ) = c·c0 + s·s0 to rank travel, so it takes no atan2 in the loop.
   Result nearest_on_grid(const Eigen::Vector3d& h0) const;
 
-  /// The last result's grid index and branch, carried from one call of travel_on_grid() to the next.
+  /// One θ4 of the grid [-], as the scan reads it.
+  struct GridPoint {
+    double c4 = 1.0, s4 = 0.0;
+    double cos_d4 = 1.0;  ///< cos(θ4 - θ04)
+    int index = -1;       ///< in the grid
+  };
+
+  /// The θ4 that can have a solution somewhere on a segment of h0, in scan order: the scan of any h0 on that segment
+  /// needs no other. `length` [-] is the segment's (-1: none seen yet); `narrowed`: `points` holds the window.
+  struct Window {
+    std::vector<GridPoint> points;
+    double length = -1.0;
+    bool narrowed = false;
+  };
+
+  /// The last result's grid index and branch, carried from one call of travel_on_grid() to the next, and the window
+  /// of the segments the calls gave.
   struct Hint {
     int index = -1, branch = -1;
+    Window window;
+  };
+
+  /// A segment of h0 [-] (a-b) that holds a call's h0 and lies inside the segment of every earlier call with one on
+  /// the same hint (the golden-section search's nested brackets), and the largest travel [rad] any call on it, now
+  /// or later, asks about.
+  struct Segment {
+    Eigen::Vector3d a, b;
+    double max_travel_rad = kNoTravelBound;
   };
   /// The travel [rad] of nearest_on_grid(h0) alone (the same θ4 and branch; the angles are not formed), or -1 when
   /// no θ4 has a solution. For the search over h_mag, whose successive h0 are close: the hint's value for this h0
@@ -39,7 +64,10 @@ class GimbalSearch {
   /// `hint` is updated to this call's winner.
   /// `max_travel_rad` bounds the answer: when no candidate's travel is at most it, the scan may stop early and
   /// return -2 (the hint is then left as it was). A candidate within the bound is always found and returned exactly.
-  double travel_on_grid(const Eigen::Vector3d& h0, Hint& hint, double max_travel_rad = kNoTravelBound) const;
+  /// `segment`, when given, narrows the scan to the θ4 reachable on it (Eq. 41, and Eq. 43 as the scan tests it),
+  /// once it is much shorter than the last one narrowed to: the same answer with fewer θ4 visited.
+  double travel_on_grid(const Eigen::Vector3d& h0, Hint& hint, double max_travel_rad = kNoTravelBound,
+                        const Segment* segment = nullptr) const;
   static constexpr double kNoTravelBound = 10.0;  ///< [rad] above any travel (at most π)
 
   /// Exact mode: the grid result of each branch, refined by a bounded 1-D minimiser in θ4 between the neighbouring
@@ -58,14 +86,19 @@ class GimbalSearch {
   Result make_result(const Eigen::Vector3d& h0, double c4, double s4, int branch, int index) const;
   // The branch-and-bound scan of nearest_on_grid: the best min-cos over the grid, its index and branch; θ4 values
   // and branches that cannot reach `bound` are skipped.
-  double scan_grid(const Eigen::Vector3d& h0, double bound, int& best_k, int& best_b) const;
+  double scan_grid(const Eigen::Vector3d& h0, double bound, int& best_k, int& best_b,
+                   const std::vector<GridPoint>& points) const;
+  // Keeps in the window only the θ4 whose scan test can pass at some h0 on the segment and whose own travel is within
+  // the segment's largest.
+  void narrow(const Segment& segment, Window& window) const;
+  double min_cos_travel(const double c[4], const double s[4]) const;  // min_i cos(θi - θ0i) [-]
   // cos and sin of θ1..θ4 for a branch (false when it has no solution there).
   bool branch_angles(const Eigen::Vector3d& h0, double c4, double s4, int branch, double c[4], double s[4]) const;
 
   Vector4d theta0_;
   std::array<double, 4> c0_{}, s0_{};
   std::vector<double> c4_, s4_, cos_d4_;
-  std::vector<int> order_;  // grid indices by decreasing cos(θ4 - θ04)
+  std::vector<GridPoint> scan_;  // the grid by decreasing cos(θ4 - θ04): the scan order
   double free_pair_cos_ = 1.0;
   int free_pair_root_bit_ = 0;
 };

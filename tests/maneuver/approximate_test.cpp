@@ -138,6 +138,45 @@ TEST_CASE("Every gimbal solution either mode finds reproduces its momentum, on r
   CHECK(found > 500);
 }
 
+TEST_CASE("The θ4 scan narrowed to nested segments of h0 answers as the scan of the whole grid, in fewer θ4") {
+  // Random θ0 and momentum directions (not the paper's); the segments shrink as the golden-section brackets do, at
+  // random places, and their travel bound shrinks too. Every probe on a segment, with a bound at most the segment's,
+  // must give exactly what the whole grid gives with a fresh hint: the same travel, or -2 (none within the bound).
+  int probes = 0, bounded = 0, deep = 0;
+  double deep_window = 0.0;
+  for (int k = 0; k < 150; ++k) {
+    const Vector4d theta0(test::uniform(-3, 3), test::uniform(-3, 3), test::uniform(-3, 3), test::uniform(-3, 3));
+    const GimbalSearch search(theta0, 100);
+    const Eigen::Vector3d u = test::random_unit_vector();
+    double lo = 0.0, hi = test::uniform(0.5, 3.5), max_travel = GimbalSearch::kNoTravelBound;
+    GimbalSearch::Hint hint;
+    for (int level = 0; level < 30; ++level) {
+      const GimbalSearch::Segment segment{u * lo, u * hi, max_travel};
+      for (int j = 0; j < 3; ++j) {
+        const Eigen::Vector3d h0 = u * test::uniform(lo, hi);
+        const double bound = max_travel < GimbalSearch::kNoTravelBound ? max_travel * test::uniform(0.5, 1.0)
+                                                                       : GimbalSearch::kNoTravelBound;
+        GimbalSearch::Hint fresh;
+        const double whole = search.travel_on_grid(h0, fresh, bound);
+        CAPTURE(k);
+        CAPTURE(level);
+        REQUIRE(search.travel_on_grid(h0, hint, bound, &segment) == whole);
+        ++probes;
+        bounded += whole == -2.0;
+        // From the fifth level on, the travel bound follows the answers, as the kept probe's T does.
+        if (level >= 4 && whole >= 0.0) max_travel = std::min(max_travel, whole + test::uniform(0.0, 0.3));
+      }
+      if (level == 29 && hint.window.narrowed) ++deep, deep_window += static_cast<double>(hint.window.points.size());
+      const double width = (hi - lo) * test::uniform(0.5, 0.7), start = lo + (hi - lo - width) * test::uniform(0, 1);
+      lo = start, hi = start + width;
+    }
+  }
+  CHECK(probes == 150 * 30 * 3);
+  CHECK(bounded > probes / 20);      // the bound did prune: both answers of the scan were compared
+  CHECK(deep == 150);                // every search narrowed
+  CHECK(deep_window / deep < 30.0);  // and its window kept far fewer than the grid's 100 θ4
+}
+
 TEST_CASE("A travel bound on the θ4 scan returns the exact travel within it and only a pruned answer beyond it") {
   // Random momenta inside the envelope and random θ0 (not the paper's): with the bound just above the exact travel
   // the answer is that travel; just below it, the scan must not return the travel or anything within the bound.
