@@ -37,11 +37,25 @@ ManeuverPlanner::ManeuverPlanner(const Spacecraft& spacecraft, const Approximate
 
 ManeuverEstimate ManeuverPlanner::estimate(const Eigen::Vector3d& axis, double angle) const {
   GimbalSearch::Hint hint;  // successive h_mag of the search are close: each call starts from the last winner
+  // Each probe's winner, so that the best probe's angles need no second scan.
+  struct Winner {
+    Eigen::Vector3d h0;
+    int index, branch;
+  };
+  std::vector<Winner> winners;
+  winners.reserve(48);
   const ManeuverEstimate paper = minimum_time_search(
       spacecraft_, axis, angle, options_.h_tolerance_rel,
-      [this](const Eigen::Vector3d& h0) { return search_.nearest_on_grid(h0); }, {},
-      [this, &hint](const Eigen::Vector3d& h0, double max_travel, const GimbalSearch::Segment* bracket) {
-        return search_.travel_on_grid(h0, hint, max_travel, bracket);
+      [this, &winners](const Eigen::Vector3d& h0) {
+        for (auto w = winners.rbegin(); w != winners.rend(); ++w)
+          if (w->h0 == h0) return search_.result_of(h0, w->index, w->branch);
+        return search_.nearest_on_grid(h0);
+      },
+      {},
+      [this, &hint, &winners](const Eigen::Vector3d& h0, double max_travel, const GimbalSearch::Segment* bracket) {
+        const double travel = search_.travel_on_grid(h0, hint, max_travel, bracket);
+        if (travel >= 0.0) winners.push_back({h0, hint.index, hint.branch});  // a travel is always the exact best's
+        return travel;
       });
   if (options_.mode == Mode::kPaper) return paper;
   // Exact mode: continuous θ4, a scan of h_mag against local minima, and paper mode's h_mag as one more candidate,
@@ -75,7 +89,7 @@ class HMagSearch {
   double best_T() const { return best_T_; }
   double best_h() const { return best_h_; }
 
-  GimbalSearch::Result nearest(double h_mag) const { return search_(h_dir_ * (h_mag / sc_.hw_Nms)); }
+  GimbalSearch::Result nearest(double h_mag) const { return search_(h0_of(h_mag)); }
 
   // The golden-section search's bracket [lo, hi] of h_mag [N*m*s] and the T [s] of the probe it keeps.
   struct Bracket {

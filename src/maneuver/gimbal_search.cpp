@@ -22,12 +22,78 @@ constexpr double kReachPrefilterSq = 1e-12, kReachPrefilter = 1e-9;
 // [-] rounding between the cos values of branch_cos_travel() and of the scan's own arithmetic (a few ulp of 1).
 constexpr double kCosRounding = 1e-12;
 // A segment narrows the window once it is this much shorter than the one it was last narrowed to: each narrowing
-// costs a pass over the window, each probe a pass over part of it (0.2 measured fastest of 0.1, 0.2, 0.3 and 0.5).
-constexpr double kNarrowRatio = 0.2;
+// costs a pass over the window, each probe a pass over part of it (0.05 measured fastest of 0.03, 0.05, 0.1, 0.2
+// and 0.3 on bench approx's maneuvers).
+constexpr double kNarrowRatio = 0.05;
+
+// A closed interval of reals, for bounds over a box of h0.
+struct Interval {
+  double lo, hi;
+};
+Interval operator+(Interval a, Interval b) { return {a.lo + b.lo, a.hi + b.hi}; }
+Interval operator-(Interval a, Interval b) { return {a.lo - b.hi, a.hi - b.lo}; }
+Interval operator-(Interval a) { return {-a.hi, -a.lo}; }
+Interval operator*(double k, Interval a) {
+  return k >= 0.0 ? Interval{k * a.lo, k * a.hi} : Interval{k * a.hi, k * a.lo};
+}
+Interval operator*(Interval a, Interval b) {
+  const double p1 = a.lo * b.lo, p2 = a.lo * b.hi, p3 = a.hi * b.lo, p4 = a.hi * b.hi;
+  return {std::min({p1, p2, p3, p4}), std::max({p1, p2, p3, p4})};
+}
+Interval square(Interval a) {
+  const double l2 = a.lo * a.lo, h2 = a.hi * a.hi;
+  if (a.lo <= 0.0 && a.hi >= 0.0) return {0.0, std::max(l2, h2)};
+  return {std::min(l2, h2), std::max(l2, h2)};
+}
+Interval min3(Interval a, Interval b, Interval c) {
+  return {std::min({a.lo, b.lo, c.lo}), std::min({a.hi, b.hi, c.hi})};
+}
+// √max(0, x) over x ∈ [lo, hi] widened by kSqrtArgSlack: the scan's argument is that up to its rounding.
+constexpr double kSqrtArgSlack = 1e-15;
+Interval sqrt_of(double lo, double hi) {
+  return {std::sqrt(std::max(0.0, lo - kSqrtArgSlack)), std::sqrt(std::max(0.0, hi + kSqrtArgSlack))};
+}
 
 // Branch b encodes (s2 sign, root sign): bit 1 set for s2 < 0, bit 0 set for the minus root.
 constexpr int s2_sign_of(int b) { return (b & 2) ? -1 : 1; }
 constexpr int root_sign_of(int b) { return (b & 1) ? -1 : 1; }
+
+// The ranges of the scan's value min_i cos(θi - θ0i) [-] at one θ4 over the box lo–hi of h0, for the two branches
+// with s2 of sign `s2_sign` (index: the root bit, as in the branch code), widened past rounding. False when neither
+// has a solution anywhere in the box. `everywhere`: both have one at every h0 of the box.
+bool sign_cos_ranges(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const GimbalSearch::GridPoint& p,
+                     int s2_sign, const std::array<double, 4>& c0, const std::array<double, 4>& s0, Interval m[2],
+                     bool& everywhere) {
+  constexpr double kWiden = 1e-11;        // [-] far above the rounding of the scan's and these values
+  constexpr double kNearFreePair = 1e-6;  // ρ² below which the ranges give up: the free pair's case is near
+  const Interval h1_raw{lo[0] - p.c4, hi[0] - p.c4};
+  if (h1_raw.lo > 1.0 || h1_raw.hi < -1.0) return false;  // Eq. 41 fails everywhere
+  const Interval h1{std::max(h1_raw.lo, -1.0), std::min(h1_raw.hi, 1.0)};
+  const Interval h1_sq = square(h1);
+  const Interval s2_abs = sqrt_of(1.0 - h1_sq.hi, 1.0 - h1_sq.lo);
+  const Interval s2 = s2_sign > 0 ? s2_abs : -s2_abs;
+  const Interval m2_raw = c0[1] * -h1 + s0[1] * s2;  // c2 = -h1
+  const Interval m2{std::min(p.cos_d4, m2_raw.lo), std::min(p.cos_d4, m2_raw.hi)};
+  const Interval h2{lo[1], hi[1]}, h3{lo[2] - p.s4, hi[2] - p.s4};
+  const Interval b = h3 - s2;
+  const Interval rho2 = square(h2) + square(b);
+  if (rho2.lo > 4.0) return false;  // Eq. 43 fails everywhere
+  everywhere = h1_raw.lo >= -1.0 && h1_raw.hi <= 1.0 && rho2.hi <= 4.0 - kWiden;
+  if (rho2.lo < kNearFreePair) {
+    m[0] = m[1] = {-2.0, m2.hi + kWiden};
+    everywhere = false;
+    return true;
+  }
+  const Interval kk = sqrt_of(1.0 / rho2.hi - 0.25, 1.0 / rho2.lo - 0.25);  // decreasing in ρ²
+  // As the scan: cos(θ1 - θ01) = A1 + sk·B1 and cos(θ3 - θ03) = A3 + sk·B3, sk = ±kk (Eqs. 44–46).
+  const Interval A1 = (0.5 * c0[0]) * h2 + (0.5 * s0[0]) * b, B1 = s0[0] * h2 - c0[0] * b;
+  const Interval A3 = (0.5 * s0[2]) * b - (0.5 * c0[2]) * h2, B3 = -(c0[2] * b + s0[2] * h2);
+  const Interval kB1 = kk * B1, kB3 = kk * B3;
+  const Interval plus = min3(m2, A1 + kB1, A3 + kB3), minus = min3(m2, A1 - kB1, A3 - kB3);
+  m[0] = {plus.lo - kWiden, plus.hi + kWiden};
+  m[1] = {minus.lo - kWiden, minus.hi + kWiden};
+  return true;
+}
 
 }  // namespace
 
@@ -117,6 +183,11 @@ double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& bes
   return best;
 }
 
+GimbalSearch::Result GimbalSearch::result_of(const Eigen::Vector3d& h0, int index, int branch) const {
+  assert(index >= 0 && index < theta4_samples() && branch >= 0 && branch < 4);
+  return make_result(h0, c4_[index], s4_[index], branch, index);
+}
+
 GimbalSearch::Result GimbalSearch::nearest_on_grid(const Eigen::Vector3d& h0) const {
   int best_k = -1, best_b = -1;
   scan_grid(h0, -2.0, best_k, best_b, scan_);
@@ -133,7 +204,7 @@ double GimbalSearch::travel_on_grid(const Eigen::Vector3d& h0, Hint& hint, doubl
     if (w.length < 0.0) {
       w.length = length;  // the first segment (the whole range of h_mag) would keep nearly every θ4
     } else if (length < kNarrowRatio * w.length) {
-      narrow(*segment, w);
+      narrow(*segment, hint, w);
       w.length = length;
     }
     if (w.narrowed) points = &w.points;
@@ -169,7 +240,7 @@ double GimbalSearch::travel_on_grid(const Eigen::Vector3d& h0, Hint& hint, doubl
   return std::abs(std::atan2(s[worst] * c0_[worst] - c[worst] * s0_[worst], worst_cos));
 }
 
-void GimbalSearch::narrow(const Segment& segment, Window& window) const {
+void GimbalSearch::narrow(const Segment& segment, const Hint& hint, Window& window) const {
   // Interval bounds of the scan's tests over the segment, each loosened past the rounding of h0 along it.
   constexpr double kEps = 1e-12;  // [-]
   const Eigen::Vector3d lo = segment.a.cwiseMin(segment.b).array() - kEps;
@@ -182,6 +253,16 @@ void GimbalSearch::narrow(const Segment& segment, Window& window) const {
   // The scan stops at the first θ4 whose cos(θ4 - θ04) is below its bound, which is at least this.
   const double cos_floor =
       segment.max_travel_rad < std::numbers::pi ? std::cos(segment.max_travel_rad) - kCosRounding : -2.0;
+  // The hint's branch, where it has a solution on the whole segment, bounds every scan's best on it from below: a θ4
+  // whose every branch stays below that bound can never win there.
+  double best_floor = -3.0;
+  Interval m[2];
+  bool everywhere = false;
+  if (hint.index >= 0 &&
+      sign_cos_ranges(lo, hi, {c4_[hint.index], s4_[hint.index], cos_d4_[hint.index], hint.index},
+                      s2_sign_of(hint.branch), c0_, s0_, m, everywhere) &&
+      everywhere)
+    best_floor = m[root_sign_of(hint.branch) > 0 ? 0 : 1].lo;
   size_t kept = 0;
   for (const GridPoint& p : w) {
     if (p.cos_d4 < cos_floor) break;
@@ -196,7 +277,19 @@ void GimbalSearch::narrow(const Segment& segment, Window& window) const {
     const double A = lo[2] - p.s4 - R, B = hi[2] - p.s4 + R;
     const bool plus = (A <= 0.0 || s_max_sq >= A * A) && B >= 0.0 && s_min_sq <= B * B;
     const bool minus = A <= 0.0 && s_min_sq <= A * A && (B >= 0.0 || s_max_sq >= B * B);
-    if (plus || minus) w[kept++] = p;
+    if (!plus && !minus) continue;
+    if (best_floor > -2.0) {
+      bool can_win = false;
+      for (const int sign : {1, -1}) {
+        if ((sign > 0 ? plus : minus) && sign_cos_ranges(lo, hi, p, sign, c0_, s0_, m, everywhere) &&
+            std::max(m[0].hi, m[1].hi) >= best_floor) {
+          can_win = true;
+          break;
+        }
+      }
+      if (!can_win) continue;
+    }
+    w[kept++] = p;
   }
   w.resize(kept);
 }

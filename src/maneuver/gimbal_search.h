@@ -70,6 +70,10 @@ class GimbalSearch {
                         const Segment* segment = nullptr) const;
   static constexpr double kNoTravelBound = 10.0;  ///< [rad] above any travel (at most π)
 
+  /// The result of grid index `index` and branch `branch` at h0: nearest_on_grid(h0) when they are the winner that
+  /// travel_on_grid(h0, hint) left in its hint.
+  Result result_of(const Eigen::Vector3d& h0, int index, int branch) const;
+
   /// Exact mode: the grid result of each branch, refined by a bounded 1-D minimiser in θ4 between the neighbouring
   /// grid values; the best refined branch wins. Never worse than nearest_on_grid().
   Result nearest_continuous(const Eigen::Vector3d& h0) const;
@@ -90,7 +94,7 @@ class GimbalSearch {
                    const std::vector<GridPoint>& points) const;
   // Keeps in the window only the θ4 whose scan test can pass at some h0 on the segment and whose own travel is within
   // the segment's largest.
-  void narrow(const Segment& segment, Window& window) const;
+  void narrow(const Segment& segment, const Hint& hint, Window& window) const;
   double min_cos_travel(const double c[4], const double s[4]) const;  // min_i cos(θi - θ0i) [-]
   // cos and sin of θ1..θ4 for a branch (false when it has no solution there).
   bool branch_angles(const Eigen::Vector3d& h0, double c4, double s4, int branch, double c[4], double s[4]) const;
