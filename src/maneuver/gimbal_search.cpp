@@ -21,6 +21,12 @@ constexpr double kReachSlack = 1e-12;
 constexpr double kReachPrefilterSq = 1e-12, kReachPrefilter = 1e-9;
 // [-] rounding between the cos values of branch_cos_travel() and of the scan's own arithmetic (a few ulp of 1).
 constexpr double kCosRounding = 1e-12;
+// Candidates whose cos values m differ by less than kTieRel·(1 - m) + kTieAbs [-] tie, and the first in scan order
+// (the least θ4 travel) wins. Ties are common (with h0x = 0 every θ4 with θ2 = -θ4 gives gimbals 1 and 3 the same
+// angles), and rounding (seen up to 1.5e-15 in cos at 1.95 rad of travel) would otherwise pick among them. In travel
+// that is below 1.4e-12 rad at 1.95 rad and 1.2e-13 rad at 0.01 rad.
+constexpr double kTieRel = 1e-12, kTieAbs = 1e-15;
+constexpr double tie_above(double m) { return m + kTieRel * (1.0 - m) + kTieAbs; }
 // A segment narrows the window once it is this much shorter than the one it was last narrowed to: each narrowing
 // costs a pass over the window, each probe a pass over part of it (0.05 measured fastest of 0.03, 0.05, 0.1, 0.2
 // and 0.3 on bench approx's maneuvers).
@@ -127,7 +133,7 @@ double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& bes
                                const std::vector<GridPoint>& points) const {
   // The winner is kept in locals, and θ0's cos and sin too: stores through the out-parameters would make the
   // compiler reload every member at each θ4.
-  double best = -2.0;
+  double best = -2.0, beat = tie_above(best);  // a later candidate wins only above `beat`
   int best_k = -1, best_b = -1;
   best_k_out = -1, best_b_out = -1;
   const double h2 = h0[1], h2_half = 0.5 * h0[1], h2sq = h0[1] * h0[1];
@@ -140,7 +146,7 @@ double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& bes
   for (const GridPoint& p : points) {
     const double cd4 = p.cos_d4;
     // θ4's own travel already exceeds the best (or the bound): so does every later θ4.
-    if (cd4 <= best || cd4 < bound) break;
+    if (cd4 <= beat || cd4 < bound) break;
     const double h1 = h0x - p.c4;
     if (std::abs(h1) > 1.0) continue;
     const double c2 = -h1;  // Eq. 41
@@ -158,13 +164,13 @@ double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& bes
       if (!(bs == 0 ? plus : minus)) continue;
       const double s2 = bs == 0 ? s2_abs : -s2_abs;
       const double m2 = std::min(cd4, c2 * c02 + s2 * s02);
-      if (m2 <= best || m2 < bound) continue;
+      if (m2 <= beat || m2 < bound) continue;
       const double b = h3 - s2;
       const double rho2 = h2sq + b * b;
       if (rho2 > 4.0) continue;  // Eq. 43: D < 0
       if (rho2 < kFreePairRho2) {
         const double m = std::min(m2, free_pair_cos_);
-        if (m > best) best = m, best_k = p.index, best_b = 2 * bs + free_pair_root_bit_;
+        if (m > beat) best = m, beat = tie_above(m), best_k = p.index, best_b = 2 * bs + free_pair_root_bit_;
         continue;
       }
       const double kk = std::sqrt(std::max(0.0, 1.0 / rho2 - 0.25));
@@ -173,10 +179,10 @@ double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& bes
       const double A1 = h2_half * c01 + 0.5 * b * s01, B1 = kk * (h2 * s01 - b * c01);
       const double A3 = 0.5 * b * s03 - h2_half * c03, B3 = -kk * (b * c03 + h2 * s03);
       const double m_plus = std::min({m2, A1 + B1, A3 + B3});
-      if (m_plus > best) best = m_plus, best_k = p.index, best_b = 2 * bs;
+      if (m_plus > beat) best = m_plus, beat = tie_above(m_plus), best_k = p.index, best_b = 2 * bs;
       if (kk == 0.0) continue;  // one root
       const double m_minus = std::min({m2, A1 - B1, A3 - B3});
-      if (m_minus > best) best = m_minus, best_k = p.index, best_b = 2 * bs + 1;
+      if (m_minus > beat) best = m_minus, beat = tie_above(m_minus), best_k = p.index, best_b = 2 * bs + 1;
     }
   }
   best_k_out = best_k, best_b_out = best_b;

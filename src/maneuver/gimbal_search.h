@@ -24,7 +24,8 @@ class GimbalSearch {
     int grid_index = -1;
   };
 
-  /// Paper mode: the best of all branch solutions at the grid θ4 values, for h0 = h_cmg / hw [-].
+  /// Paper mode: the best of all branch solutions at the grid θ4 values, for h0 = h_cmg / hw [-]. Of candidates that
+  /// tie (their cos travel within rounding), the first in scan order wins: the least θ4 travel.
   /// Branch and bound: θ4 values are visited in order of their own travel, and the scan stops once θ4's travel alone
   /// exceeds the best candidate's. Uses cos(Δθ) = c·c0 + s·s0 to rank travel, so it takes no atan2 in the loop.
   Result nearest_on_grid(const Eigen::Vector3d& h0) const;

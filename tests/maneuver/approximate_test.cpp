@@ -4,6 +4,7 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
+#include "cmg/inverse_kinematics.h"
 #include "cmg/roof_array.h"
 #include "maneuver/approximate.h"
 #include "maneuver/direction_set.h"
@@ -136,6 +137,39 @@ TEST_CASE("Every gimbal solution either mode finds reproduces its momentum, on r
     }
   }
   CHECK(found > 500);
+}
+
+TEST_CASE("Among θ4 values of equal travel the scan keeps the one whose own travel is least") {
+  // With h0x = 0 every θ4 with θ2 = -θ4 leaves gimbals 1 and 3 the same angles, so whenever one of them sets the
+  // travel, many θ4 tie: the answer must be the tied θ4 nearest θ04, not one picked by rounding. Ties (travel within
+  // 1e-13 rad) are judged from every IK solution at every grid θ4, with the travel from atan2.
+  int tied = 0;
+  for (int k = 0; k < 300; ++k) {
+    const Vector4d theta0(test::uniform(-3, 3), test::uniform(-3, 3), test::uniform(-3, 3), test::uniform(-3, 3));
+    const GimbalSearch search(theta0, 100);
+    const Eigen::Vector3d h0(0.0, test::uniform(-1.5, 1.5), test::uniform(-1.5, 1.5));
+    const GimbalSearch::Result r = search.nearest_on_grid(h0);
+    if (!r.found) continue;
+    std::vector<std::pair<double, double>> travel_and_own;  // per IK solution: ‖wrap(θ - θ0)‖∞ and |wrap(θ4 - θ04)|
+    for (int j = 0; j < 100; ++j) {
+      const double theta4 = -std::numbers::pi + 2.0 * std::numbers::pi * j / 100;
+      const IkSolutions ik = inverse_kinematics(h0, theta4, &theta0);
+      for (int i = 0; i < ik.count; ++i)
+        travel_and_own.emplace_back(gimbal_travel_inf(ik.solutions[i].theta_rad, theta0),
+                                    std::abs(wrap_angle(theta4 - theta0[3])));
+    }
+    double least = 10.0;
+    for (const auto& [travel, own] : travel_and_own) least = std::min(least, travel);
+    double least_own = 10.0;
+    int at_least = 0;
+    for (const auto& [travel, own] : travel_and_own)
+      if (travel < least + 1e-13) least_own = std::min(least_own, own), ++at_least;
+    CAPTURE(k);
+    CHECK(r.travel_rad == doctest::Approx(least).epsilon(1e-12));
+    CHECK(std::abs(wrap_angle(r.theta_rad[3] - theta0[3])) == doctest::Approx(least_own).epsilon(1e-9));
+    tied += at_least > 2;
+  }
+  CHECK(tied > 50);  // the ties this test is about do occur
 }
 
 TEST_CASE("The θ4 scan narrowed to nested segments of h0 answers as the scan of the whole grid, in fewer θ4") {
