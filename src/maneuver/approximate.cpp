@@ -43,10 +43,12 @@ ManeuverEstimate ManeuverPlanner::estimate(const Eigen::Vector3d& axis, double a
     int index, branch;
   };
   std::vector<Winner> winners;
-  winners.reserve(48);
+  winners.reserve(64);  // one per probe: 31 at the default 1e-6 bracket
   const ManeuverEstimate paper = minimum_time_search(
       spacecraft_, axis, angle, options_.h_tolerance_rel,
       [this, &winners](const Eigen::Vector3d& h0) {
+        // The best h_mag is always a probe's, with the same h0 (HMagSearch forms both alike); the scan is the
+        // fallback all the same.
         for (auto w = winners.rbegin(); w != winners.rend(); ++w)
           if (w->h0 == h0) return search_.result_of(h0, w->index, w->branch);
         return search_.nearest_on_grid(h0);

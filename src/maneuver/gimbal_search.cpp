@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numbers>
 #include <numeric>
+#include <optional>
 
 #include "cmg/roof_array.h"
 
@@ -27,10 +28,16 @@ constexpr double kCosRounding = 1e-12;
 // that is below 1.4e-12 rad at 1.95 rad and 1.2e-13 rad at 0.01 rad.
 constexpr double kTieRel = 1e-12, kTieAbs = 1e-15;
 constexpr double tie_above(double m) { return m + kTieRel * (1.0 - m) + kTieAbs; }
+// Every bound that prunes candidates (the hint's value, the caller's travel, the window's floors) is loosened by
+// this [-]: the rounding between cos values, and the widest tie (at m = -1), so that no candidate a tie could make
+// the winner is ever pruned.
+constexpr double kPruneMargin = kCosRounding + 2.0 * kTieRel + kTieAbs;
 // A segment narrows the window once it is this much shorter than the one it was last narrowed to: each narrowing
 // costs a pass over the window, each probe a pass over part of it (0.05 measured fastest of 0.03, 0.05, 0.1, 0.2
 // and 0.3 on bench approx's maneuvers).
 constexpr double kNarrowRatio = 0.05;
+// [-] the rounding of h0 = h_dir·h_mag/hw along a segment, whose components are O(1).
+constexpr double kBoxEps = 1e-12;
 
 // A closed interval of reals, for bounds over a box of h0.
 struct Interval {
@@ -54,7 +61,8 @@ Interval square(Interval a) {
 Interval min3(Interval a, Interval b, Interval c) {
   return {std::min({a.lo, b.lo, c.lo}), std::min({a.hi, b.hi, c.hi})};
 }
-// √max(0, x) over x ∈ [lo, hi] widened by kSqrtArgSlack: the scan's argument is that up to its rounding.
+// √max(0, x) over x ∈ [lo, hi] widened by kSqrtArgSlack [-]: the scan's argument x is the same expression of the same
+// inputs, so it lies in [lo, hi] up to its own rounding, a few ulp of the O(1) terms it subtracts.
 constexpr double kSqrtArgSlack = 1e-15;
 Interval sqrt_of(double lo, double hi) {
   return {std::sqrt(std::max(0.0, lo - kSqrtArgSlack)), std::sqrt(std::max(0.0, hi + kSqrtArgSlack))};
@@ -64,16 +72,24 @@ Interval sqrt_of(double lo, double hi) {
 constexpr int s2_sign_of(int b) { return (b & 2) ? -1 : 1; }
 constexpr int root_sign_of(int b) { return (b & 1) ? -1 : 1; }
 
-// The ranges of the scan's value min_i cos(θi - θ0i) [-] at one θ4 over the box lo–hi of h0, for the two branches
-// with s2 of sign `s2_sign` (index: the root bit, as in the branch code), widened past rounding. False when neither
-// has a solution anywhere in the box. `everywhere`: both have one at every h0 of the box.
-bool sign_cos_ranges(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const GimbalSearch::GridPoint& p,
-                     int s2_sign, const std::array<double, 4>& c0, const std::array<double, 4>& s0, Interval m[2],
-                     bool& everywhere) {
-  constexpr double kWiden = 1e-11;        // [-] far above the rounding of the scan's and these values
-  constexpr double kNearFreePair = 1e-6;  // ρ² below which the ranges give up: the free pair's case is near
+// The ranges [-] of the scan's value min_i cos(θi - θ0i) at one θ4 over a box of h0, for the two branches with one
+// sign of s2 (plus: the + root of Eq. 44, minus: the - root), widened past rounding; `everywhere`: both branches have
+// a solution at every h0 of the box.
+struct SignRanges {
+  Interval plus, minus;
+  bool everywhere;
+};
+// None when neither branch has a solution anywhere in the box lo–hi. The intervals follow the scan's own arithmetic,
+// operation by operation, so they hold the scan's rounded values too; the widening covers what rounding remains.
+std::optional<SignRanges> sign_cos_ranges(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi,
+                                          const GimbalSearch::GridPoint& p, int s2_sign,
+                                          const std::array<double, 4>& c0, const std::array<double, 4>& s0) {
+  constexpr double kWiden = 1e-11;  // [-] far above the rounding of the scan's values and of these
+  // ρ² below which the ranges give up: kk = √(1/ρ² - 1/4) grows without bound as ρ → 0, and the free pair's own
+  // case (ρ² < kFreePairRho2) lies there.
+  constexpr double kNearFreePair = 1e-6;
   const Interval h1_raw{lo[0] - p.c4, hi[0] - p.c4};
-  if (h1_raw.lo > 1.0 || h1_raw.hi < -1.0) return false;  // Eq. 41 fails everywhere
+  if (h1_raw.lo > 1.0 || h1_raw.hi < -1.0) return std::nullopt;  // Eq. 41 fails everywhere
   const Interval h1{std::max(h1_raw.lo, -1.0), std::min(h1_raw.hi, 1.0)};
   const Interval h1_sq = square(h1);
   const Interval s2_abs = sqrt_of(1.0 - h1_sq.hi, 1.0 - h1_sq.lo);
@@ -83,22 +99,16 @@ bool sign_cos_ranges(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, const
   const Interval h2{lo[1], hi[1]}, h3{lo[2] - p.s4, hi[2] - p.s4};
   const Interval b = h3 - s2;
   const Interval rho2 = square(h2) + square(b);
-  if (rho2.lo > 4.0) return false;  // Eq. 43 fails everywhere
-  everywhere = h1_raw.lo >= -1.0 && h1_raw.hi <= 1.0 && rho2.hi <= 4.0 - kWiden;
-  if (rho2.lo < kNearFreePair) {
-    m[0] = m[1] = {-2.0, m2.hi + kWiden};
-    everywhere = false;
-    return true;
-  }
+  if (rho2.lo > 4.0 + kWiden) return std::nullopt;  // Eq. 43 fails everywhere
+  if (rho2.lo < kNearFreePair) return SignRanges{{-2.0, m2.hi + kWiden}, {-2.0, m2.hi + kWiden}, false};
+  const bool everywhere = h1_raw.lo >= -1.0 && h1_raw.hi <= 1.0 && rho2.hi <= 4.0 - kWiden;
   const Interval kk = sqrt_of(1.0 / rho2.hi - 0.25, 1.0 / rho2.lo - 0.25);  // decreasing in ρ²
   // As the scan: cos(θ1 - θ01) = A1 + sk·B1 and cos(θ3 - θ03) = A3 + sk·B3, sk = ±kk (Eqs. 44–46).
   const Interval A1 = (0.5 * c0[0]) * h2 + (0.5 * s0[0]) * b, B1 = s0[0] * h2 - c0[0] * b;
   const Interval A3 = (0.5 * s0[2]) * b - (0.5 * c0[2]) * h2, B3 = -(c0[2] * b + s0[2] * h2);
   const Interval kB1 = kk * B1, kB3 = kk * B3;
   const Interval plus = min3(m2, A1 + kB1, A3 + kB3), minus = min3(m2, A1 - kB1, A3 - kB3);
-  m[0] = {plus.lo - kWiden, plus.hi + kWiden};
-  m[1] = {minus.lo - kWiden, minus.hi + kWiden};
-  return true;
+  return SignRanges{{plus.lo - kWiden, plus.hi + kWiden}, {minus.lo - kWiden, minus.hi + kWiden}, everywhere};
 }
 
 }  // namespace
@@ -129,15 +139,13 @@ GimbalSearch::GimbalSearch(const Vector4d& theta0, int n) : theta0_(theta0) {
   free_pair_root_bit_ = free_pair_cos >= 0.0 ? 0 : 1;  // which member (θ1 or θ1 + π) attains it
 }
 
-double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& best_k_out, int& best_b_out,
-                               const std::vector<GridPoint>& points) const {
-  // The winner is kept in locals, and θ0's cos and sin too: stores through the out-parameters would make the
-  // compiler reload every member at each θ4.
-  double best = -2.0, beat = tie_above(best);  // a later candidate wins only above `beat`
+GimbalSearch::Scan GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound,
+                                           const std::vector<GridPoint>& points) const {
+  // The winner and θ0's cos and sin are kept in locals: the compiler need not reload members at each θ4.
+  double best = -2.0, beat = tie_above(best), top = -2.0;  // a later candidate wins only above `beat`
   int best_k = -1, best_b = -1;
-  best_k_out = -1, best_b_out = -1;
   const double h2 = h0[1], h2_half = 0.5 * h0[1], h2sq = h0[1] * h0[1];
-  if (h2sq > 4.0) return best;  // ρ ≥ |h2| > 2 on every branch (Eq. 43)
+  if (h2sq > 4.0) return {};  // ρ ≥ |h2| > 2 on every branch (Eq. 43)
   // Eq. 43 needs |b| ≤ R = √(4 - h2²), b = h3 - s2; loosened by far more than its rounding, so that the test below
   // only skips branches that the exact test would reject too.
   const double R = std::sqrt(4.0 - h2sq + kReachPrefilterSq) + kReachPrefilter;
@@ -170,6 +178,7 @@ double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& bes
       if (rho2 > 4.0) continue;  // Eq. 43: D < 0
       if (rho2 < kFreePairRho2) {
         const double m = std::min(m2, free_pair_cos_);
+        top = std::max(top, m);
         if (m > beat) best = m, beat = tie_above(m), best_k = p.index, best_b = 2 * bs + free_pair_root_bit_;
         continue;
       }
@@ -179,14 +188,15 @@ double GimbalSearch::scan_grid(const Eigen::Vector3d& h0, double bound, int& bes
       const double A1 = h2_half * c01 + 0.5 * b * s01, B1 = kk * (h2 * s01 - b * c01);
       const double A3 = 0.5 * b * s03 - h2_half * c03, B3 = -kk * (b * c03 + h2 * s03);
       const double m_plus = std::min({m2, A1 + B1, A3 + B3});
+      top = std::max(top, m_plus);
       if (m_plus > beat) best = m_plus, beat = tie_above(m_plus), best_k = p.index, best_b = 2 * bs;
       if (kk == 0.0) continue;  // one root
       const double m_minus = std::min({m2, A1 - B1, A3 - B3});
+      top = std::max(top, m_minus);
       if (m_minus > beat) best = m_minus, beat = tie_above(m_minus), best_k = p.index, best_b = 2 * bs + 1;
     }
   }
-  best_k_out = best_k, best_b_out = best_b;
-  return best;
+  return {best, top, best_k, best_b};
 }
 
 GimbalSearch::Result GimbalSearch::result_of(const Eigen::Vector3d& h0, int index, int branch) const {
@@ -195,47 +205,37 @@ GimbalSearch::Result GimbalSearch::result_of(const Eigen::Vector3d& h0, int inde
 }
 
 GimbalSearch::Result GimbalSearch::nearest_on_grid(const Eigen::Vector3d& h0) const {
-  int best_k = -1, best_b = -1;
-  scan_grid(h0, -2.0, best_k, best_b, scan_);
-  if (best_k < 0) return {};
-  return make_result(h0, c4_[best_k], s4_[best_k], best_b, best_k);
+  const Scan r = scan_grid(h0, -2.0, scan_);
+  if (r.index < 0) return {};
+  return make_result(h0, c4_[r.index], s4_[r.index], r.branch, r.index);
 }
 
 double GimbalSearch::travel_on_grid(const Eigen::Vector3d& h0, Hint& hint, double max_travel_rad,
                                     const Segment* segment) const {
   const std::vector<GridPoint>* points = &scan_;
   if (segment) {
-    Window& w = hint.window;
-    const double length = (segment->b - segment->a).norm();
-    if (w.length < 0.0) {
-      w.length = length;  // the first segment (the whole range of h_mag) would keep nearly every θ4
-    } else if (length < kNarrowRatio * w.length) {
-      narrow(*segment, hint, w);
-      w.length = length;
-    }
-    if (w.narrowed) points = &w.points;
+    follow(*segment, hint);
+    if (hint.window.narrowed) points = &hint.window.points;
   }
   // The hint's value is a candidate's value, so at most the best: a bound that prunes without changing the winner.
-  // The margin covers the rounding between this cos and the scan's own arithmetic.
   double bound = -2.0;
   double c[4], s[4];
   const bool hint_solved = hint.index >= 0 && branch_angles(h0, c4_[hint.index], s4_[hint.index], hint.branch, c, s);
-  if (hint_solved) bound = min_cos_travel(c, s) - kCosRounding;
+  if (hint_solved) bound = min_cos_travel(c, s) - kPruneMargin;
   // The caller's bound, as a cos loosened past the rounding of the scan's cos values (a few ulp of 1): every
   // candidate it prunes has a travel above max_travel_rad.
   const double cos_limit = max_travel_rad < std::numbers::pi ? std::cos(max_travel_rad) - kCosRounding : -2.0;
-  const bool limited = cos_limit > bound;
-  if (limited) bound = cos_limit;
-  int best_k = -1, best_b = -1;
-  const double best = scan_grid(h0, bound, best_k, best_b, *points);
-  // Limited: the best is at least cos_limit when any candidate is (the scan visits all of those); below it, or none,
-  // means no travel within max_travel_rad.
-  if (limited && (best_k < 0 || best < cos_limit)) return -2.0;
-  if (best_k < 0 && bound > -2.0) scan_grid(h0, -2.0, best_k, best_b, *points);  // the hint was no solution after all
-  if (best_k < 0) return hint.index = -1, hint.branch = -1, -1.0;
-  const bool same = hint_solved && best_k == hint.index && best_b == hint.branch;  // its angles are at hand
-  hint.index = best_k, hint.branch = best_b;
-  if (!same && !branch_angles(h0, c4_[best_k], s4_[best_k], best_b, c, s)) return -1.0;
+  const bool limited = cos_limit - kPruneMargin > bound;
+  if (limited) bound = cos_limit - kPruneMargin;
+  Scan r = scan_grid(h0, bound, *points);
+  // Limited: the largest value is at least cos_limit when any candidate's is (the scan visits all of those); below
+  // it, or none, means no travel within max_travel_rad.
+  if (limited && (r.index < 0 || r.top < cos_limit)) return -2.0;
+  if (r.index < 0 && bound > -2.0) r = scan_grid(h0, -2.0, *points);  // the hint was no solution here after all
+  if (r.index < 0) return hint.index = -1, hint.branch = -1, -1.0;
+  const bool same = hint_solved && r.index == hint.index && r.branch == hint.branch;  // its angles are at hand
+  hint.index = r.index, hint.branch = r.branch;
+  if (!same && !branch_angles(h0, c4_[r.index], s4_[r.index], r.branch, c, s)) return -1.0;
   // ‖wrap(θ - θ0)‖∞ is the travel of the gimbal with the smallest cos(θi - θ0i); its angle from one atan2.
   int worst = 0;
   double worst_cos = 2.0;
@@ -246,29 +246,47 @@ double GimbalSearch::travel_on_grid(const Eigen::Vector3d& h0, Hint& hint, doubl
   return std::abs(std::atan2(s[worst] * c0_[worst] - c[worst] * s0_[worst], worst_cos));
 }
 
-void GimbalSearch::narrow(const Segment& segment, const Hint& hint, Window& window) const {
-  // Interval bounds of the scan's tests over the segment, each loosened past the rounding of h0 along it.
-  constexpr double kEps = 1e-12;  // [-]
-  const Eigen::Vector3d lo = segment.a.cwiseMin(segment.b).array() - kEps;
-  const Eigen::Vector3d hi = segment.a.cwiseMax(segment.b).array() + kEps;
+void GimbalSearch::follow(const Segment& segment, Hint& hint) const {
+  Window& w = hint.window;
+  const Eigen::Vector3d lo = segment.a.cwiseMin(segment.b), hi = segment.a.cwiseMax(segment.b);
+  // A segment outside the last one, or asking about a larger travel, starts a new search: the window no longer holds.
+  const bool nested = w.length >= 0.0 && (lo.array() >= w.lo.array() - kBoxEps).all() &&
+                      (hi.array() <= w.hi.array() + kBoxEps).all() && segment.max_travel_rad <= w.max_travel_rad;
+  if (!nested) w = Window{};
+  w.lo = lo, w.hi = hi, w.max_travel_rad = segment.max_travel_rad;
+  const double length = (segment.b - segment.a).norm();
+  if (w.length < 0.0) {
+    w.length = length;  // the first segment (the whole range of h_mag) would keep nearly every θ4
+  } else if (length < kNarrowRatio * w.length) {
+    narrow(segment, hint.index, hint.branch, w);
+    w.length = length;
+  }
+}
+
+void GimbalSearch::narrow(const Segment& segment, int hint_index, int hint_branch, Window& window) const {
+  // Interval bounds of the scan's tests over the segment's box, loosened past the rounding of h0 along it.
+  const Eigen::Vector3d lo = segment.a.cwiseMin(segment.b).array() - kBoxEps;
+  const Eigen::Vector3d hi = segment.a.cwiseMax(segment.b).array() + kBoxEps;
   if (!window.narrowed) window.points = scan_, window.narrowed = true;
   std::vector<GridPoint>& w = window.points;
   const double h2_sq_min = lo[1] > 0.0 ? lo[1] * lo[1] : (hi[1] < 0.0 ? hi[1] * hi[1] : 0.0);
-  if (h2_sq_min > 4.0) return w.clear();  // Eq. 43 fails everywhere on the segment
+  if (h2_sq_min > 4.0) {  // Eq. 43 fails everywhere on the segment
+    w.clear();
+    return;
+  }
   const double R = std::sqrt(4.0 - h2_sq_min + kReachPrefilterSq) + 2.0 * kReachPrefilter;  // the scan's R at most
   // The scan stops at the first θ4 whose cos(θ4 - θ04) is below its bound, which is at least this.
-  const double cos_floor =
-      segment.max_travel_rad < std::numbers::pi ? std::cos(segment.max_travel_rad) - kCosRounding : -2.0;
+  const double cos_floor = segment.max_travel_rad < std::numbers::pi
+                               ? std::cos(segment.max_travel_rad) - kCosRounding - kPruneMargin - kCosRounding
+                               : -2.0;
   // The hint's branch, where it has a solution on the whole segment, bounds every scan's best on it from below: a θ4
-  // whose every branch stays below that bound can never win there.
+  // whose every branch stays below that bound (less a tie) can never win there.
   double best_floor = -3.0;
-  Interval m[2];
-  bool everywhere = false;
-  if (hint.index >= 0 &&
-      sign_cos_ranges(lo, hi, {c4_[hint.index], s4_[hint.index], cos_d4_[hint.index], hint.index},
-                      s2_sign_of(hint.branch), c0_, s0_, m, everywhere) &&
-      everywhere)
-    best_floor = m[root_sign_of(hint.branch) > 0 ? 0 : 1].lo;
+  if (hint_index >= 0) {
+    const std::optional<SignRanges> r =
+        sign_cos_ranges(lo, hi, scan_point(hint_index), s2_sign_of(hint_branch), c0_, s0_);
+    if (r && r->everywhere) best_floor = (root_sign_of(hint_branch) > 0 ? r->plus : r->minus).lo - kPruneMargin;
+  }
   size_t kept = 0;
   for (const GridPoint& p : w) {
     if (p.cos_d4 < cos_floor) break;
@@ -278,17 +296,19 @@ void GimbalSearch::narrow(const Segment& segment, const Hint& hint, Window& wind
     const double ca = std::max(h1_lo, -1.0), cb = std::min(h1_hi, 1.0);
     const double h1_sq_max = std::max(ca * ca, cb * cb);
     const double h1_sq_min = (ca <= 0.0 && cb >= 0.0) ? 0.0 : std::min(ca * ca, cb * cb);
-    // |s2| over [s_min, s_max] (squares below); s2 = +|s2| or -|s2| must lie in [h3_min - R, h3_max + R] (Eq. 43).
-    const double s_min_sq = std::max(0.0, 1.0 - h1_sq_max) - kEps, s_max_sq = 1.0 - h1_sq_min + kEps;
-    const double A = lo[2] - p.s4 - R, B = hi[2] - p.s4 + R;
-    const bool plus = (A <= 0.0 || s_max_sq >= A * A) && B >= 0.0 && s_min_sq <= B * B;
-    const bool minus = A <= 0.0 && s_min_sq <= A * A && (B >= 0.0 || s_max_sq >= B * B);
+    // |s2| over [s_min, s_max] (squares below); s2 = +|s2| or -|s2| must lie in [s2_lo, s2_hi] = [h3_min - R,
+    // h3_max + R] (Eq. 43).
+    const double s_min_sq = std::max(0.0, 1.0 - h1_sq_max) - kBoxEps, s_max_sq = 1.0 - h1_sq_min + kBoxEps;
+    const double s2_lo = lo[2] - p.s4 - R, s2_hi = hi[2] - p.s4 + R;
+    const bool plus = (s2_lo <= 0.0 || s_max_sq >= s2_lo * s2_lo) && s2_hi >= 0.0 && s_min_sq <= s2_hi * s2_hi;
+    const bool minus = s2_lo <= 0.0 && s_min_sq <= s2_lo * s2_lo && (s2_hi >= 0.0 || s_max_sq >= s2_hi * s2_hi);
     if (!plus && !minus) continue;
     if (best_floor > -2.0) {
       bool can_win = false;
       for (const int sign : {1, -1}) {
-        if ((sign > 0 ? plus : minus) && sign_cos_ranges(lo, hi, p, sign, c0_, s0_, m, everywhere) &&
-            std::max(m[0].hi, m[1].hi) >= best_floor) {
+        if (!(sign > 0 ? plus : minus)) continue;
+        const std::optional<SignRanges> r = sign_cos_ranges(lo, hi, p, sign, c0_, s0_);
+        if (r && std::max(r->plus.hi, r->minus.hi) >= best_floor) {
           can_win = true;
           break;
         }

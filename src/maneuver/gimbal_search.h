@@ -37,12 +37,17 @@ class GimbalSearch {
     int index = -1;       ///< in the grid
   };
 
-  /// The θ4 that can have a solution somewhere on a segment of h0, in scan order: the scan of any h0 on that segment
-  /// needs no other. `length` [-] is the segment's (-1: none seen yet); `narrowed`: `points` holds the window.
+  /// The θ4 a scan on a segment of h0 can need, in scan order (`narrowed`: `points` holds them; else all of them).
+  /// Kept are the θ4 that Eqs. 41 and 43 (as the scan tests them) can solve somewhere on the segment, whose own travel
+  /// is within the segment's largest, and (when the last winner's branch has a solution on the whole segment) some
+  /// branch of which can reach that branch's lower bound there, less a tie. `length` [-]: the segment's at the last
+  /// narrowing (-1: none seen yet); `lo`, `hi`, `max_travel_rad`: the last segment's box and travel bound.
   struct Window {
     std::vector<GridPoint> points;
     double length = -1.0;
     bool narrowed = false;
+    Eigen::Vector3d lo = Eigen::Vector3d::Zero(), hi = Eigen::Vector3d::Zero();
+    double max_travel_rad = 0.0;
   };
 
   /// The last result's grid index and branch, carried from one call of travel_on_grid() to the next, and the window
@@ -61,12 +66,14 @@ class GimbalSearch {
   };
   /// The travel [rad] of nearest_on_grid(h0) alone (the same θ4 and branch; the angles are not formed), or -1 when
   /// no θ4 has a solution. For the search over h_mag, whose successive h0 are close: the hint's value for this h0
-  /// bounds the scan from below, so fewer θ4 are visited, and the winner is the same (the first best in scan order).
+  /// bounds the scan from below, so fewer θ4 are visited, and the winner is the same (ties as nearest_on_grid's).
   /// `hint` is updated to this call's winner.
   /// `max_travel_rad` bounds the answer: when no candidate's travel is at most it, the scan may stop early and
   /// return -2 (the hint is then left as it was). A candidate within the bound is always found and returned exactly.
-  /// `segment`, when given, narrows the scan to the θ4 reachable on it (Eq. 41, and Eq. 43 as the scan tests it),
-  /// once it is much shorter than the last one narrowed to: the same answer with fewer θ4 visited.
+  /// `segment`, when given, must hold h0. While the segments of successive calls on one hint are nested and their
+  /// travel bounds do not grow (as the golden-section search's brackets are), the scan reads the hint's window (see
+  /// Window), narrowed again once a segment is 20× shorter than at the last narrowing: the same answer with fewer θ4
+  /// visited. A segment outside the last one, or with a larger travel bound, starts the window afresh.
   double travel_on_grid(const Eigen::Vector3d& h0, Hint& hint, double max_travel_rad = kNoTravelBound,
                         const Segment* segment = nullptr) const;
   static constexpr double kNoTravelBound = 10.0;  ///< [rad] above any travel (at most π)
@@ -89,13 +96,19 @@ class GimbalSearch {
   // min_i cos(θi - θ0i) for branch b ∈ [0, 4) at θ4 = (c4, s4), or -2 when the branch has no solution there.
   double branch_cos_travel(const Eigen::Vector3d& h0, double c4, double s4, int branch, Vector4d* theta) const;
   Result make_result(const Eigen::Vector3d& h0, double c4, double s4, int branch, int index) const;
-  // The branch-and-bound scan of nearest_on_grid: the best min-cos over the grid, its index and branch; θ4 values
-  // and branches that cannot reach `bound` are skipped.
-  double scan_grid(const Eigen::Vector3d& h0, double bound, int& best_k, int& best_b,
-                   const std::vector<GridPoint>& points) const;
-  // Keeps in the window only the θ4 whose scan test can pass at some h0 on the segment and whose own travel is within
-  // the segment's largest.
-  void narrow(const Segment& segment, const Hint& hint, Window& window) const;
+  // The branch-and-bound scan of nearest_on_grid over `points`: the winner's min-cos (`best`), the largest min-cos
+  // seen (`top`; more than `best` by at most a tie), the winner's grid index (-1: none) and branch. θ4 values and
+  // branches that cannot reach `bound` are skipped.
+  struct Scan {
+    double best = -2.0, top = -2.0;
+    int index = -1, branch = -1;
+  };
+  Scan scan_grid(const Eigen::Vector3d& h0, double bound, const std::vector<GridPoint>& points) const;
+  // The window policy of travel_on_grid for one more segment: start afresh, keep, or narrow.
+  void follow(const Segment& segment, Hint& hint) const;
+  // Keeps in the window only the θ4 described at Window, for the segment and the last winner (index -1: none).
+  void narrow(const Segment& segment, int hint_index, int hint_branch, Window& window) const;
+  GridPoint scan_point(int index) const { return {c4_[index], s4_[index], cos_d4_[index], index}; }
   double min_cos_travel(const double c[4], const double s[4]) const;  // min_i cos(θi - θ0i) [-]
   // cos and sin of θ1..θ4 for a branch (false when it has no solution there).
   bool branch_angles(const Eigen::Vector3d& h0, double c4, double s4, int branch, double c[4], double s[4]) const;

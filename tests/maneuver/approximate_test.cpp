@@ -1,5 +1,7 @@
+#include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
@@ -142,33 +144,48 @@ TEST_CASE("Every gimbal solution either mode finds reproduces its momentum, on r
 TEST_CASE("Among θ4 values of equal travel the scan keeps the one whose own travel is least") {
   // With h0x = 0 every θ4 with θ2 = -θ4 leaves gimbals 1 and 3 the same angles, so whenever one of them sets the
   // travel, many θ4 tie: the answer must be the tied θ4 nearest θ04, not one picked by rounding. Ties (travel within
-  // 1e-13 rad) are judged from every IK solution at every grid θ4, with the travel from atan2.
-  int tied = 0;
+  // 1e-13 rad; real ties agree to about 1e-15) are judged from every IK solution at every grid θ4, with the travel from
+  // atan2; a case with a travel 1e-13 to 1e-10 rad above the least is neither tie nor not, and is left out.
+  std::mt19937_64 gen(20261222);
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(gen); };
+  int tied = 0, judged = 0;
   for (int k = 0; k < 300; ++k) {
-    const Vector4d theta0(test::uniform(-3, 3), test::uniform(-3, 3), test::uniform(-3, 3), test::uniform(-3, 3));
+    const Vector4d theta0(uniform(-3, 3), uniform(-3, 3), uniform(-3, 3), uniform(-3, 3));
     const GimbalSearch search(theta0, 100);
-    const Eigen::Vector3d h0(0.0, test::uniform(-1.5, 1.5), test::uniform(-1.5, 1.5));
+    const Eigen::Vector3d h0(0.0, uniform(-1.5, 1.5), uniform(-1.5, 1.5));
     const GimbalSearch::Result r = search.nearest_on_grid(h0);
     if (!r.found) continue;
-    std::vector<std::pair<double, double>> travel_and_own;  // per IK solution: ‖wrap(θ - θ0)‖∞ and |wrap(θ4 - θ04)|
+    struct Candidate {
+      double travel, own;  // ‖wrap(θ - θ0)‖∞ and |wrap(θ4 - θ04)|
+      int index;
+    };
+    std::vector<Candidate> candidates;
     for (int j = 0; j < 100; ++j) {
       const double theta4 = -std::numbers::pi + 2.0 * std::numbers::pi * j / 100;
       const IkSolutions ik = inverse_kinematics(h0, theta4, &theta0);
       for (int i = 0; i < ik.count; ++i)
-        travel_and_own.emplace_back(gimbal_travel_inf(ik.solutions[i].theta_rad, theta0),
-                                    std::abs(wrap_angle(theta4 - theta0[3])));
+        candidates.push_back(
+            {gimbal_travel_inf(ik.solutions[i].theta_rad, theta0), std::abs(wrap_angle(theta4 - theta0[3])), j});
     }
     double least = 10.0;
-    for (const auto& [travel, own] : travel_and_own) least = std::min(least, travel);
+    for (const Candidate& c : candidates) least = std::min(least, c.travel);
+    bool ambiguous = false;
     double least_own = 10.0;
-    int at_least = 0;
-    for (const auto& [travel, own] : travel_and_own)
-      if (travel < least + 1e-13) least_own = std::min(least_own, own), ++at_least;
+    std::vector<int> tied_theta4;
+    for (const Candidate& c : candidates) {
+      ambiguous = ambiguous || (c.travel >= least + 1e-13 && c.travel < least + 1e-10);
+      if (c.travel < least + 1e-13) least_own = std::min(least_own, c.own), tied_theta4.push_back(c.index);
+    }
+    if (ambiguous) continue;
+    std::sort(tied_theta4.begin(), tied_theta4.end());
+    const auto distinct = std::unique(tied_theta4.begin(), tied_theta4.end()) - tied_theta4.begin();
     CAPTURE(k);
     CHECK(r.travel_rad == doctest::Approx(least).epsilon(1e-12));
     CHECK(std::abs(wrap_angle(r.theta_rad[3] - theta0[3])) == doctest::Approx(least_own).epsilon(1e-9));
-    tied += at_least > 2;
+    ++judged;
+    tied += distinct > 1;
   }
+  CHECK(judged > 250);
   CHECK(tied > 50);  // the ties this test is about do occur
 }
 
@@ -176,20 +193,22 @@ TEST_CASE("The θ4 scan narrowed to nested segments of h0 answers as the scan of
   // Random θ0 and momentum directions (not the paper's); the segments shrink as the golden-section brackets do, at
   // random places, and their travel bound shrinks too. Every probe on a segment, with a bound at most the segment's,
   // must give exactly what the whole grid gives with a fresh hint: the same travel, or -2 (none within the bound).
+  std::mt19937_64 gen(20261221);  // this test's own cases, whatever ran before it
+  auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(gen); };
   int probes = 0, bounded = 0, deep = 0;
   double deep_window = 0.0;
   for (int k = 0; k < 150; ++k) {
-    const Vector4d theta0(test::uniform(-3, 3), test::uniform(-3, 3), test::uniform(-3, 3), test::uniform(-3, 3));
+    const Vector4d theta0(uniform(-3, 3), uniform(-3, 3), uniform(-3, 3), uniform(-3, 3));
     const GimbalSearch search(theta0, 100);
-    const Eigen::Vector3d u = test::random_unit_vector();
-    double lo = 0.0, hi = test::uniform(0.5, 3.5), max_travel = GimbalSearch::kNoTravelBound;
+    const Eigen::Vector3d u = Eigen::Vector3d(uniform(-1, 1), uniform(-1, 1), uniform(-1, 1)).normalized();
+    double lo = 0.0, hi = uniform(0.5, 3.5), max_travel = GimbalSearch::kNoTravelBound;
     GimbalSearch::Hint hint;
     for (int level = 0; level < 30; ++level) {
       const GimbalSearch::Segment segment{u * lo, u * hi, max_travel};
       for (int j = 0; j < 3; ++j) {
-        const Eigen::Vector3d h0 = u * test::uniform(lo, hi);
-        const double bound = max_travel < GimbalSearch::kNoTravelBound ? max_travel * test::uniform(0.5, 1.0)
-                                                                       : GimbalSearch::kNoTravelBound;
+        const Eigen::Vector3d h0 = u * uniform(lo, hi);
+        const double bound =
+            max_travel < GimbalSearch::kNoTravelBound ? max_travel * uniform(0.5, 1.0) : GimbalSearch::kNoTravelBound;
         GimbalSearch::Hint fresh;
         const double whole = search.travel_on_grid(h0, fresh, bound);
         CAPTURE(k);
@@ -198,17 +217,44 @@ TEST_CASE("The θ4 scan narrowed to nested segments of h0 answers as the scan of
         ++probes;
         bounded += whole == -2.0;
         // From the fifth level on, the travel bound follows the answers, as the kept probe's T does.
-        if (level >= 4 && whole >= 0.0) max_travel = std::min(max_travel, whole + test::uniform(0.0, 0.3));
+        if (level >= 4 && whole >= 0.0) max_travel = std::min(max_travel, whole + uniform(0.0, 0.3));
       }
       if (level == 29 && hint.window.narrowed) ++deep, deep_window += static_cast<double>(hint.window.points.size());
-      const double width = (hi - lo) * test::uniform(0.5, 0.7), start = lo + (hi - lo - width) * test::uniform(0, 1);
+      const double width = (hi - lo) * uniform(0.5, 0.7), start = lo + (hi - lo - width) * uniform(0, 1);
       lo = start, hi = start + width;
     }
   }
-  CHECK(probes == 150 * 30 * 3);
   CHECK(bounded > probes / 20);      // the bound did prune: both answers of the scan were compared
-  CHECK(deep == 150);                // every search narrowed
-  CHECK(deep_window / deep < 30.0);  // and its window kept far fewer than the grid's 100 θ4
+  CHECK(deep > 100);                 // most searches narrowed (not every one: a bound can empty a window)
+  CHECK(deep_window / deep < 10.0);  // and kept far fewer than the grid's 100 θ4
+}
+
+TEST_CASE("The planner's narrowed search gives the estimate of the same search over the whole grid, bit for bit") {
+  // The same golden-section search with the travel of the whole grid at every probe (no segment): T, h_mag and the
+  // coast angles must be equal, not close. On the paper's spacecraft and another one.
+  Spacecraft other = test::table2_spacecraft();
+  other.J_kgm2 << 1.2, 0.1, 0.0, 0.1, 1.0, 0.05, 0.0, 0.05, 1.4;
+  other.hw_Nms = 0.02;
+  other.theta0_rad = Eigen::Vector4d(45, -45, 45, -45) * kDeg;
+  const DirectionSet set = make_direction_set("fibonacci:150");
+  for (const Spacecraft& sc : {test::table2_spacecraft(), other}) {
+    const ManeuverPlanner planner(sc, ApproximateOptions{});
+    const GimbalSearch search(sc.theta0_rad, 100);
+    for (double angle_deg : {5.0, 10.0, 30.0, 60.0, 180.0}) {
+      for (const Eigen::Vector3d& axis : set.directions) {
+        GimbalSearch::Hint hint;
+        const ManeuverEstimate whole = minimum_time_search(
+            sc, axis, angle_deg * kDeg, 1e-6, [&](const Eigen::Vector3d& h0) { return search.nearest_on_grid(h0); }, {},
+            [&](const Eigen::Vector3d& h0, double max_travel, const GimbalSearch::Segment*) {
+              return search.travel_on_grid(h0, hint, max_travel);
+            });
+        const ManeuverEstimate narrowed = planner.estimate(axis, angle_deg * kDeg);
+        REQUIRE(narrowed.T_s == whole.T_s);
+        REQUIRE(narrowed.h_mag_Nms == whole.h_mag_Nms);
+        REQUIRE(narrowed.theta_c_rad == whole.theta_c_rad);
+      }
+    }
+  }
 }
 
 TEST_CASE("A travel bound on the θ4 scan returns the exact travel within it and only a pruned answer beyond it") {
