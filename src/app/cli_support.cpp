@@ -66,10 +66,16 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
   return out;
 }
 
-Scenario load_scenario(const std::optional<std::string>& config_path, const std::string& preset) {
-  if (config_path) return with_flag("--config", [&] { return scenario_from_file(*config_path); });
-  Scenario s = builtin_scenario(preset);
-  validate(s);
+Scenario load_scenario(const std::optional<std::string>& config_path, const std::string& preset, Arrays arrays) {
+  if (!config_path) {
+    Scenario s = builtin_scenario(preset);
+    validate(s);
+    return s;
+  }
+  Scenario s = with_flag("--config", [&] { return scenario_from_file(*config_path); });
+  if (arrays == Arrays::kRoofOnly && s.array.kind != "roof")
+    throw InputError("--config: " + *config_path + ": array.kind = \"" + s.array.kind +
+                     "\": this command computes the roof array only so far; `cmgatlas envelope` takes any array");
   return s;
 }
 

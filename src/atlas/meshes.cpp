@@ -66,6 +66,15 @@ class MeshWriter {
 };
 
 void write_envelope(const MeshSetRequest& q, MeshWriter& w) {
+  if (q.array) {
+    // Any array: the radius from its support function. Its volume has no closed form here, so no volume check.
+    const EnvelopeRadiusFn radius = [&](const Eigen::Vector3d& u) { return q.array->envelope_radius(u, q.hw_Nms); };
+    const MeshData m = envelope_mesh(radius, q.level);
+    const MeshChecks c = check_mesh(m, true);
+    w.record(m, c, w.write({m}, "envelope"), std::nullopt, envelope_max_radial_rel_error(m, radius));
+    w.require(c.is_closed && c.is_outward.value_or(false) && !c.self_intersects.value_or(true));
+    return;
+  }
   const MeshData m = envelope_mesh(q.hw_Nms, q.level);
   const MeshChecks c = check_mesh(m, true);
   const auto files = w.write({m}, "envelope");

@@ -1,5 +1,7 @@
 #pragma once
 
+#include <optional>
+
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -8,6 +10,7 @@
 
 #include "atlas/support.h"
 #include "atlas/timemap_source.h"
+#include "cmg/cmg_array.h"
 #include "mesh/colormap.h"
 
 namespace cmgatlas::atlas {
@@ -15,6 +18,8 @@ namespace cmgatlas::atlas {
 /// The mesh stage: the envelope, the singular surfaces and time maps, meshed (CGAL), checked and exported (assimp).
 struct MeshSetRequest {
   double hw_Nms = 0.05;
+  /// The CMG array of the envelope; none: the roof, by Table 1 (the singular parts and time maps are the roof's).
+  std::optional<CmgArray> array;
   int level = 5;  ///< icosphere level of the envelope; 2^level cells per singular part
   std::vector<std::string> formats = {"glb", "obj", "stl", "ply", "vtp"};
   std::string colormap = "viridis";

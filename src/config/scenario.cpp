@@ -87,6 +87,16 @@ Eigen::Matrix3d as_matrix3(const toml::node& n, const std::string& source, const
   return m;
 }
 
+std::vector<Eigen::Vector3d> as_vectors3(const toml::node& n, const std::string& source, const std::string& key) {
+  const toml::array* arr = n.as_array();
+  if (!arr) fail(source, key, "expected an array of rows of 3 numbers, got " + type_name(n));
+  std::vector<Eigen::Vector3d> out;
+  for (size_t i = 0; i < arr->size(); ++i)
+    out.push_back(Eigen::Map<const Eigen::Vector3d>(
+        as_numbers(*arr->get(i), source, key + "[" + std::to_string(i) + "]", 3).data()));
+  return out;
+}
+
 std::string as_string(const toml::node& n, const std::string& source, const std::string& key) {
   if (auto v = n.value<std::string>(); v && n.is_string()) return *v;
   fail(source, key, "expected a string, got " + type_name(n));
@@ -188,6 +198,33 @@ void read_spacecraft(const toml::table& t, const std::string& source, const std:
                });
 }
 
+void read_array(const toml::table& t, const std::string& source, const std::string& full, ArrayConfig& a) {
+  std::set<std::string> given;
+  for_each_key(t, source, full, {"kind", "skew_deg", "gimbal_axes", "reference_dirs", "theta0_deg"},
+               [&](const std::string& k, const std::string& f, const toml::node& v) {
+                 given.insert(k);
+                 if (k == "kind")
+                   a.kind = as_string(v, source, f);
+                 else if (k == "skew_deg")
+                   a.skew_deg = as_number(v, source, f);
+                 else if (k == "gimbal_axes")
+                   a.gimbal_axes = as_vectors3(v, source, f);
+                 else if (k == "reference_dirs")
+                   a.reference_dirs = as_vectors3(v, source, f);
+                 else if (k == "theta0_deg")
+                   a.theta0_deg = as_numbers(v, source, f, 0);
+               });
+  // A key of another kind is a mistake the file should hear about, not a value silently unused.
+  for (const std::string& k : given) {
+    const bool pyramid_key = k == "skew_deg",
+               custom_key = k == "gimbal_axes" || k == "reference_dirs" || k == "theta0_deg";
+    if ((pyramid_key && a.kind != "pyramid") || (custom_key && a.kind != "custom"))
+      fail(source, full + "." + k,
+           std::string("applies to kind = \"") + (pyramid_key ? "pyramid" : "custom") + "\" only; kind is \"" + a.kind +
+               "\"");
+  }
+}
+
 void read_maneuver(const toml::table& t, const std::string& source, const std::string& full, ManeuverConfig& m) {
   for_each_key(t, source, full, {"axis", "angle_deg", "mode"},
                [&](const std::string& k, const std::string& f, const toml::node& v) {
@@ -239,12 +276,14 @@ void read_control(const toml::table& t, const std::string& source, const std::st
 Scenario scenario_from_toml(const std::string& text, const std::string& source) {
   const toml::table root = parse_toml(text, source);
   Scenario s = base_scenario(root, source);
-  for_each_key(root, source, "", {"preset", "spacecraft", "maneuver", "map", "control"},
+  for_each_key(root, source, "", {"preset", "spacecraft", "array", "maneuver", "map", "control"},
                [&](const std::string& key, const std::string& full, const toml::node& node) {
                  if (key == "preset") return;
                  const toml::table& t = as_table(node, source, full);
                  if (key == "spacecraft")
                    read_spacecraft(t, source, full, s.spacecraft);
+                 else if (key == "array")
+                   read_array(t, source, full, s.array);
                  else if (key == "maneuver")
                    read_maneuver(t, source, full, s.maneuver);
                  else if (key == "map")
@@ -283,11 +322,26 @@ toml::array toml_matrix(const Eigen::Matrix3d& m) {
   return a;
 }
 
+toml::table array_table(const ArrayConfig& a) {
+  toml::table t{{"kind", a.kind}};
+  if (a.kind == "pyramid") t.insert("skew_deg", a.skew_deg);
+  if (a.kind == "custom") {
+    toml::array g, r;
+    for (const Eigen::Vector3d& v : a.gimbal_axes) g.push_back(toml_array(v));
+    for (const Eigen::Vector3d& v : a.reference_dirs) r.push_back(toml_array(v));
+    t.insert("gimbal_axes", g);
+    t.insert("reference_dirs", r);
+    t.insert("theta0_deg", toml_array(Eigen::Map<const Eigen::VectorXd>(
+                               a.theta0_deg.data(), static_cast<Eigen::Index>(a.theta0_deg.size()))));
+  }
+  return t;
+}
+
 }  // namespace
 
 std::string scenario_to_toml(const Scenario& s) {
   const SpacecraftConfig& c = s.spacecraft;
-  const toml::table doc{
+  toml::table doc{
       {"preset", s.preset},
       {"spacecraft", toml::table{{"J_kgm2", toml_matrix(c.J_kgm2)},
                                  {"hw_Nms", c.hw_Nms},
@@ -308,6 +362,8 @@ std::string scenario_to_toml(const Scenario& s) {
                               {"reference", s.control.reference},
                               {"settle_time_s", s.control.settle_time_s},
                               {"singular_threshold", s.control.singular_threshold}}}};
+  // The roof, the default, is left out: a roof scenario prints (and hashes, for the history) as before [array].
+  if (s.array.kind != "roof") doc.insert("array", array_table(s.array));
   std::ostringstream o;
   o << "# cmgatlas scenario (preset " << s.preset << "). SI units; angles in degrees.\n" << doc << "\n";
   return o.str();
@@ -341,6 +397,52 @@ void validate_axis(const Eigen::Vector3d& axis, const std::string& field) {
     throw InputError(field + " = " + vec(axis) + ": its largest component must be within [1e-100, 1e100]");
 }
 
+namespace {
+
+// The array (see to_cmg_array) and its θ0: h_cmg(θ0) = 0, as a rest-to-rest maneuver needs.
+void validate_array_theta0(const Scenario& s) {
+  const ArrayConfig& a = s.array;
+  const CmgArray array = to_cmg_array(a);
+  const std::string field = a.kind == "custom" ? "array.theta0_deg" : "spacecraft.theta0_deg";
+  if (a.kind == "custom") {
+    if (a.theta0_deg.size() != static_cast<size_t>(array.size()))
+      throw InputError(field + ": " + std::to_string(a.theta0_deg.size()) + " angles for " +
+                       std::to_string(array.size()) + " CMGs; give one per CMG");
+    for (size_t i = 0; i < a.theta0_deg.size(); ++i)
+      if (!std::isfinite(a.theta0_deg[i])) throw InputError(field + "[" + std::to_string(i) + "]: must be finite");
+  }
+  const Eigen::VectorXd theta0 = array_theta0_rad(s);
+  // The roof by its own Eq. 7 (the fast path); the others by the array's h_i(θ_i).
+  const double h_rel =
+      a.kind == "roof" ? cmg_momentum(Vector4d(theta0), 1.0).norm() : array.momentum(theta0, 1.0).norm();
+  if (h_rel > 1e-6)
+    throw InputError(field + " = " + vec(theta0 * (180.0 / std::numbers::pi)) +
+                     ": the CMG momentum h_cmg(θ0) must be zero for a rest-to-rest maneuver; it is " + num(h_rel) +
+                     " hw");
+}
+
+}  // namespace
+
+CmgArray to_cmg_array(const ArrayConfig& a) {
+  if (a.kind == "roof") return CmgArray::roof();
+  if (a.kind == "pyramid") {
+    if (!(std::isfinite(a.skew_deg) && a.skew_deg > 0.0 && a.skew_deg <= 90.0))
+      throw InputError("array.skew_deg = " + num(a.skew_deg) +
+                       ": must be in (0, 90] (the angle of each gimbal axis from the pyramid's axis z)");
+    return CmgArray::pyramid(a.skew_deg * (std::numbers::pi / 180.0));
+  }
+  if (a.kind == "custom") return CmgArray::custom(a.gimbal_axes, a.reference_dirs, "array");
+  throw InputError("array.kind = \"" + a.kind + "\": must be \"roof\", \"pyramid\" or \"custom\"");
+}
+
+Eigen::VectorXd array_theta0_rad(const Scenario& s) {
+  if (s.array.kind == "custom")
+    return Eigen::Map<const Eigen::VectorXd>(s.array.theta0_deg.data(),
+                                             static_cast<Eigen::Index>(s.array.theta0_deg.size())) *
+           (std::numbers::pi / 180.0);
+  return s.spacecraft.theta0_deg * (std::numbers::pi / 180.0);
+}
+
 void validate(const Scenario& s) {
   const SpacecraftConfig& c = s.spacecraft;
   if (!is_spd(c.J_kgm2))
@@ -349,12 +451,7 @@ void validate(const Scenario& s) {
   require_positive(c.gimbal_rate_max_rad_s, "spacecraft.gimbal_rate_max_rad_s");
   require_positive(c.gimbal_accel_max_rad_s2, "spacecraft.gimbal_accel_max_rad_s2");
   if (!c.theta0_deg.allFinite()) throw InputError("spacecraft.theta0_deg = " + vec(c.theta0_deg) + ": must be finite");
-  const double h_rel = cmg_momentum(c.theta0_deg * (std::numbers::pi / 180.0), 1.0).norm();
-  if (h_rel > 1e-6)
-    throw InputError("spacecraft.theta0_deg = " + vec(c.theta0_deg) +
-                     ": the CMG momentum h_cmg(θ0) must be zero for a "
-                     "rest-to-rest maneuver; it is " +
-                     num(h_rel) + " hw");
+  validate_array_theta0(s);
   validate_axis(s.maneuver.axis, "maneuver.axis");
   validate_angle_deg(s.maneuver.angle_deg, "maneuver.angle_deg");
   validate_direction_set_spec(s.map.grid, "map.grid");

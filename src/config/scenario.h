@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include "cmg/cmg_array.h"
 #include "cmg/spacecraft.h"
 #include "maneuver/approximate.h"
 
@@ -17,6 +18,17 @@ struct SpacecraftConfig {
   double gimbal_rate_max_rad_s = 1.0;                                    ///< [rad/s]
   double gimbal_accel_max_rad_s2 = 2.0;                                  ///< [rad/s^2]
   Eigen::Vector4d theta0_deg = Eigen::Vector4d(30.0, -30.0, 30.0, -30.0);
+};
+
+/// [array]: the CMG array. "roof" (the paper's, Eq. 7: the default, and the only one every command computes so far),
+/// "pyramid" (the pyramid family with skew angle skew_deg from the pyramid's axis z; 90° is the roof, with the same θ
+/// and signs), or "custom" (3 to 8 CMGs given by their gimbal axes and reference directions, with their own θ0).
+struct ArrayConfig {
+  std::string kind = "roof";
+  double skew_deg = 54.74;                      ///< [deg] pyramid only, in (0, 90]
+  std::vector<Eigen::Vector3d> gimbal_axes;     ///< [-] custom only: g_i, normalised when used
+  std::vector<Eigen::Vector3d> reference_dirs;  ///< [-] custom only: a_i ⊥ g_i, normalised when used
+  std::vector<double> theta0_deg;  ///< [deg] custom only: θ0, one per CMG (spacecraft.theta0_deg is for 4)
 };
 
 /// [maneuver]: one rest-to-rest maneuver.
@@ -52,6 +64,7 @@ struct ControlConfig {
 struct Scenario {
   std::string preset = "table2";
   SpacecraftConfig spacecraft;
+  ArrayConfig array;
   ManeuverConfig maneuver;
   MapConfig map;
   ControlConfig control;
@@ -82,6 +95,12 @@ void validate(const Scenario& scenario);
 
 /// The spacecraft in SI units for the library.
 Spacecraft to_spacecraft(const SpacecraftConfig& config);
+
+/// The scenario's array as a value (validated as validate() does; throws InputError naming the field).
+CmgArray to_cmg_array(const ArrayConfig& config);
+/// The scenario's θ0 [rad], one per CMG: spacecraft.theta0_deg for the roof and the pyramid, array.theta0_deg for a
+/// custom array.
+Eigen::VectorXd array_theta0_rad(const Scenario& scenario);
 
 /// Throws InputError unless angle_deg ∈ [0, 180] and finite.
 void validate_angle_deg(double angle_deg, const std::string& field);

@@ -106,12 +106,16 @@ void add_singular_state_arrays(const SingularPart& p, double hw, MeshData& m) {
 }  // namespace
 
 MeshData envelope_mesh(double hw, int resolution) {
+  return envelope_mesh([hw](const Eigen::Vector3d& u) { return envelope_radius(u, hw).h_env_Nms; }, resolution);
+}
+
+MeshData envelope_mesh(const EnvelopeRadiusFn& radius, int resolution) {
   assert(resolution >= 1 && resolution <= 7 && "envelope_mesh: resolution out of range");
   const DirectionSet ico = make_direction_set("icosphere:" + std::to_string(resolution));
   MeshData m;
   m.name = "envelope";
   m.kind = "envelope";
-  for (const Eigen::Vector3d& u : ico.directions) m.positions.push_back(u * envelope_radius(u, hw).h_env_Nms);
+  for (const Eigen::Vector3d& u : ico.directions) m.positions.push_back(u * radius(u));
   m.faces = ico.triangles;
   compute_vertex_normals(m);
   m.colors.assign(m.positions.size(), kEnvelopeColor);
@@ -151,11 +155,16 @@ MeshData timemap_mesh(const std::string& name, const std::vector<Eigen::Vector3d
 }
 
 double envelope_max_radial_rel_error(const MeshData& mesh, double hw) {
+  return envelope_max_radial_rel_error(mesh,
+                                       [hw](const Eigen::Vector3d& u) { return envelope_radius(u, hw).h_env_Nms; });
+}
+
+double envelope_max_radial_rel_error(const MeshData& mesh, const EnvelopeRadiusFn& radius) {
   // Vertices lie on the envelope by construction; the faces cut inside it. Sample each face at its centroid and
-  // edge midpoints and compare the radius there with Table 1 along the same direction.
+  // edge midpoints and compare the radius there with the envelope's along the same direction.
   double worst = 0.0;
   auto check = [&](const Eigen::Vector3d& p) {
-    worst = std::max(worst, std::abs(p.norm() / envelope_radius(p, hw).h_env_Nms - 1.0));
+    worst = std::max(worst, std::abs(p.norm() / radius(p.normalized()) - 1.0));
   };
   for (const auto& f : mesh.faces) {
     const Eigen::Vector3d &a = mesh.positions[f[0]], &b = mesh.positions[f[1]], &c = mesh.positions[f[2]];

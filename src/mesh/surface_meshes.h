@@ -1,5 +1,6 @@
 #pragma once
 
+#include <functional>
 #include <vector>
 
 #include "maneuver/direction_set.h"
@@ -8,8 +9,14 @@
 
 namespace cmgatlas {
 
-/// The momentum envelope (Table 1) as a closed, outward triangle mesh: an icosphere of level `resolution` (≥ 1)
-/// with each vertex u moved to h_env(u) u [N*m*s]. Coloured by a flat light grey.
+/// The envelope radius [N*m*s] along a unit direction.
+using EnvelopeRadiusFn = std::function<double(const Eigen::Vector3d&)>;
+
+/// A momentum envelope as a closed, outward triangle mesh: an icosphere of level `resolution` (≥ 1) with each vertex
+/// u moved to radius(u) u [N*m*s]. Coloured by a flat light grey. The envelope of a convex momentum set (every
+/// single-gimbal array's) is star-shaped about 0, so the mesh does not fold.
+MeshData envelope_mesh(const EnvelopeRadiusFn& radius, int resolution);
+/// The roof's (Table 1).
 MeshData envelope_mesh(double hw_Nms, int resolution);
 
 /// The ten singular parts of Fig. 2 (Eqs. 14–16) [N*m*s], `resolution` (≥ 2) cells across each part. Sheets are
@@ -22,7 +29,9 @@ MeshData timemap_mesh(const std::string& name, const std::vector<Eigen::Vector3d
                       const std::vector<double>& values, const std::vector<std::array<int, 3>>& triangles,
                       const Colormap& colormap, const ColorRange& range, const std::string& scalar_name);
 
-/// Largest |‖p‖ / h_env(p) - 1| over points p of the faces (centroids and edge midpoints) of an envelope mesh.
+/// Largest |‖p‖ / radius(p) - 1| over points p of the faces (centroids and edge midpoints) of an envelope mesh.
+double envelope_max_radial_rel_error(const MeshData& mesh, const EnvelopeRadiusFn& radius);
+/// The same against the roof's Table 1.
 double envelope_max_radial_rel_error(const MeshData& mesh, double hw_Nms);
 
 }  // namespace cmgatlas

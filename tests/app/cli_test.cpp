@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <sstream>
 #include <string>
 
@@ -68,6 +69,12 @@ TEST_CASE("Bad input exits with status 2, names the field, and writes no output"
       {"render fig7 --column single --dpi 2400 --out " + out_dir + "/f.png", "--dpi: the figure would be"},
       {"plot fig9 --size-in 40x40 --dpi 2400 --out " + out_dir + "/f.png", "--dpi: the figure would be"},
       {"plot fig9 --font-pt 50 --out " + out_dir + "/f.png", "--font-pt = 50"},
+      // A command that computes the roof alone so far refuses another array by name, before any work.
+      {"map --config " + write_config("pyramid_map.toml", "[array]\nkind = \"pyramid\"\n") + " --out " + out_dir,
+       "array.kind = \"pyramid\": this command computes the roof array only so far"},
+      {"report --preset quick --config " + write_config("pyramid_report.toml", "[array]\nkind = \"pyramid\"\n") +
+           " --out " + out_dir,
+       "array.kind = \"pyramid\""},
   };
   for (const Case& c : cases) {
     CAPTURE(c.args);
@@ -98,6 +105,70 @@ TEST_CASE("envelope --json gives h_env and the type") {
   const auto j = nlohmann::json::parse(r.out);
   CHECK(j["type"] == "2H-x");
   CHECK(j["h_env_Nms"].get<double>() == doctest::Approx(0.1 * std::sqrt(1 + 0.04 + 0.01)));
+}
+
+TEST_CASE("envelope takes any array of --config: the standard pyramid's radii, and a custom array's") {
+  // The standard pyramid (β = 54.74°): r(z) = 4 hw sin β and r(x) = 3.155 hw, the known values.
+  const std::string pyramid = write_config("pyramid.toml", "[array]\nkind = \"pyramid\"\nskew_deg = 54.74\n");
+  const Run z = run("envelope --dir 0,0,2 --json --config " + pyramid);
+  REQUIRE(z.status == 0);
+  const auto jz = nlohmann::json::parse(z.out);
+  CHECK(jz["array"] == "pyramid");
+  CHECK(jz["type"].is_null());  // Table 1's envelope types are the roof's
+  CHECK(jz["h_env_over_hw"].get<double>() == doctest::Approx(4.0 * std::sin(54.74 * std::numbers::pi / 180.0)));
+  CHECK(jz["h_env_Nms"].get<double>() == doctest::Approx(0.05 * jz["h_env_over_hw"].get<double>()));
+  const Run x = run("envelope --dir 1,0,0 --json --config " + pyramid);
+  REQUIRE(x.status == 0);
+  CHECK(nlohmann::json::parse(x.out)["h_env_over_hw"].get<double>() == doctest::Approx(3.155).epsilon(1e-3));
+  // A custom array of two CMGs gimballed about z and one about x: along z only the one about x reaches, hw.
+  const std::string custom =
+      write_config("custom3.toml",
+                   "[array]\nkind = \"custom\"\ngimbal_axes = [[0, 0, 1], [0, 0, 1], [1, 0, 0]]\n"
+                   "reference_dirs = [[1, 0, 0], [1, 0, 0], [0, 1, 0]]\ntheta0_deg = [0, 180, 0]\n");
+  const Run c = run("envelope --dir 0,0,1 --json --config " + custom);
+  CAPTURE(c.err);
+  REQUIRE(c.status == 2);  // θ0 = (0, 180, 0)° leaves CMG 3's hw along y: not a rest state
+  CHECK(c.err.find("array.theta0_deg") != std::string::npos);
+  const std::string custom4 =
+      write_config("custom4.toml",
+                   "[array]\nkind = \"custom\"\ngimbal_axes = [[0, 0, 1], [0, 0, 1], [1, 0, 0], [1, 0, 0]]\n"
+                   "reference_dirs = [[1, 0, 0], [1, 0, 0], [0, 1, 0], [0, 1, 0]]\ntheta0_deg = [0, 180, 0, 180]\n");
+  const Run c4 = run("envelope --dir 0,0,1 --json --config " + custom4);
+  REQUIRE(c4.status == 0);
+  CHECK(nlohmann::json::parse(c4.out)["h_env_over_hw"].get<double>() == doctest::Approx(2.0));
+}
+
+TEST_CASE("mesh envelope takes any array: the pyramid's envelope is closed and outward, its vertices at its radii") {
+  const std::string pyramid = write_config("pyramid_mesh.toml", "[array]\nkind = \"pyramid\"\nskew_deg = 54.74\n");
+  const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/pyramid_mesh";
+  std::filesystem::remove_all(dir);
+  const Run r = run("mesh envelope --resolution 3 --format ply --json --config " + pyramid + " --out " + dir);
+  REQUIRE(r.status == 0);
+  const auto m = nlohmann::json::parse(r.out)["meshes"][0];
+  CHECK(m["kind"] == "envelope");
+  CHECK(m["is_closed"] == true);
+  CHECK(m["is_outward"] == true);
+  CHECK(m["self_intersects"] == false);
+  CHECK(m["volume_rel_error"].is_null());  // the roof's closed-form volume does not apply
+  CHECK(m["max_radial_rel_error"].get<double>() < 0.02);
+  // A few vertices against `envelope` along the same directions, and within (2, 4) hw (the standard pyramid's radius
+  // is 3.155 hw along x and 3.266 hw along z).
+  const auto ply = cmgatlas::test::read_binary_ply(dir + "/envelope.ply");
+  REQUIRE(ply.vertices.size() > 100);
+  for (size_t i = 0; i < ply.vertices.size(); i += ply.vertices.size() / 5) {
+    const Eigen::Vector3d p(ply.vertices[i].at("x"), ply.vertices[i].at("y"), ply.vertices[i].at("z"));
+    CHECK(p.norm() / 0.05 > 2.0);
+    CHECK(p.norm() / 0.05 < 4.0);
+    char dir_arg[128];
+    std::snprintf(dir_arg, sizeof dir_arg, "%.17g,%.17g,%.17g", p[0], p[1], p[2]);
+    const Run e = run(std::string("envelope --json --dir ") + dir_arg + " --config " + pyramid);
+    REQUIRE(e.status == 0);
+    CHECK(p.norm() == doctest::Approx(nlohmann::json::parse(e.out)["h_env_Nms"].get<double>()).epsilon(1e-6));
+  }
+  // The singular parts and time maps are the roof's so far: refused for another array.
+  const Run s = run("mesh singular --config " + pyramid + " --out " + dir + "_s");
+  CHECK(s.status == 2);
+  CHECK(s.err.find("array.kind") != std::string::npos);
 }
 
 TEST_CASE("map --json prints the summary schema and writes the CSV and summary") {

@@ -1,3 +1,5 @@
+#include <cmath>
+#include <numbers>
 #include <string>
 
 #include <doctest/doctest.h>
@@ -103,6 +105,74 @@ TEST_CASE("Bad values are rejected with the field, the value and the rule") {
     CAPTURE(err);
     CHECK(err.find(c.must_mention) != std::string::npos);
     CHECK(err.rfind("test.toml", 0) == 0);  // the source is named first
+  }
+}
+
+TEST_CASE("[array]: a pyramid and a custom array read, validate and print back, and a roof prints no [array]") {
+  const Scenario pyramid = scenario_from_toml("[array]\nkind = \"pyramid\"\nskew_deg = 70\n", "p.toml");
+  CHECK(pyramid.array.kind == "pyramid");
+  CHECK(pyramid.array.skew_deg == 70.0);
+  CHECK(to_cmg_array(pyramid.array).envelope_radius(Eigen::Vector3d::UnitZ(), 1.0) ==
+        doctest::Approx(4.0 * std::sin(70.0 * std::numbers::pi / 180.0)).epsilon(1e-9));
+  // A custom array of 6 CMGs in opposed pairs about x, y and z (one axis not of unit length), with its own θ0 of
+  // zero momentum.
+  const std::string custom =
+      "[array]\nkind = \"custom\"\n"
+      "gimbal_axes = [[1, 0, 0], [1, 0, 0], [0, 1, 0], [0, 1, 0], [0, 0, 2], [0, 0, 1]]\n"
+      "reference_dirs = [[0, 1, 0], [0, 1, 0], [0, 0, 1], [0, 0, 1], [1, 0, 0], [1, 0, 0]]\n"
+      "theta0_deg = [0, 180, 0, 180, 90, -90]\n";
+  const Scenario c = scenario_from_toml(custom, "c.toml");
+  CHECK(c.array.gimbal_axes.size() == 6);
+  CHECK(array_theta0_rad(c).size() == 6);
+  CHECK(to_cmg_array(c.array).momentum(array_theta0_rad(c), 1.0).norm() < 1e-12);
+  for (const Scenario& s : {pyramid, c}) {
+    const Scenario r = scenario_from_toml(scenario_to_toml(s), "printed");
+    CHECK(r.array.kind == s.array.kind);
+    CHECK(r.array.skew_deg == s.array.skew_deg);
+    CHECK(r.array.gimbal_axes == s.array.gimbal_axes);
+    CHECK(r.array.reference_dirs == s.array.reference_dirs);
+    CHECK(r.array.theta0_deg == s.array.theta0_deg);
+  }
+  // The roof is the default and prints no [array] section: a roof scenario's text (and so its history hash) is what
+  // it was before arrays existed.
+  CHECK(scenario_to_toml(builtin_scenario("table2")).find("[array]") == std::string::npos);
+  CHECK(scenario_to_toml(pyramid).find("[array]") != std::string::npos);
+}
+
+TEST_CASE("[array]: bad arrays are rejected with the field and the rule") {
+  const std::string custom_axes = "gimbal_axes = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]\n";
+  const struct {
+    std::string toml, must_mention;
+  } cases[] = {
+      {"[array]\nkind = \"hexagon\"\n", "array.kind = \"hexagon\": must be \"roof\", \"pyramid\" or \"custom\""},
+      {"[array]\nkind = \"pyramid\"\nskew_deg = 0\n", "array.skew_deg = 0.0: must be in (0, 90]"},
+      {"[array]\nkind = \"pyramid\"\nskew_deg = 120\n", "array.skew_deg"},
+      {"[array]\nskew_deg = 54.74\n", "array.skew_deg: applies to kind = \"pyramid\" only"},
+      {"[array]\nkind = \"pyramid\"\n" + custom_axes, "array.gimbal_axes: applies to kind = \"custom\" only"},
+      {"[array]\nkind = \"custom\"\n" + custom_axes + "reference_dirs = [[0, 1, 0], [0, 0, 1]]\n",
+       "array.reference_dirs: 2 rows for 3 gimbal axes"},
+      {"[array]\nkind = \"custom\"\n" + custom_axes + "reference_dirs = [[0, 1, 0], [0, 0, 1], [0, 1, 1]]\n",
+       "array.reference_dirs[2]: not perpendicular"},
+      {"[array]\nkind = \"custom\"\n" + custom_axes +
+           "reference_dirs = [[0, 1, 0], [0, 0, 1], [1, 0, 0]]\ntheta0_deg = [0, 0]\n",
+       "array.theta0_deg: 2 angles for 3 CMGs"},
+      {"[array]\nkind = \"custom\"\n" + custom_axes +
+           "reference_dirs = [[0, 1, 0], [0, 0, 1], [1, 0, 0]]\ntheta0_deg = [0, 0, 0]\n",
+       "array.theta0_deg = [0.0, 0.0, 0.0]: the CMG momentum h_cmg(θ0) must be zero"},
+      {"[array]\nkind = \"custom\"\ngimbal_axes = [[1, 0, 0], [1, 0, 0], [-1, 0, 0]]\n"
+       "reference_dirs = [[0, 1, 0], [0, 0, 1], [0, 1, 0]]\ntheta0_deg = [0, 0, 180]\n",
+       "array.gimbal_axes: all parallel"},
+      {"[array]\nkind = \"custom\"\ngimbal_axes = [[1, 0]]\n", "array.gimbal_axes[0]: expected 3 numbers"},
+      {"[array]\nkind = \"pyramid\"\n[spacecraft]\ntheta0_deg = [90.0, 0.0, 0.0, 0.0]\n",
+       "spacecraft.theta0_deg = [90.0, 0.0, 0.0, 0.0]: the CMG momentum h_cmg(θ0) must be zero"},
+      {"[array]\nshape = \"roof\"\n", "array.shape: unknown key"},
+  };
+  for (const auto& c : cases) {
+    CAPTURE(c.toml);
+    const std::string err = error_of(c.toml);
+    CAPTURE(err);
+    CHECK(err.find(c.must_mention) != std::string::npos);
+    CHECK(err.rfind("test.toml", 0) == 0);
   }
 }
 
