@@ -25,7 +25,7 @@ int envelope_command(const std::vector<std::string>& args, std::ostream& out) {
                                    "table2", Arrays::kAny);
   const double hw = s.spacecraft.hw_Nms;
   // The roof by Table 1 (the fast path, with its envelope type); any other array by its support function.
-  const bool roof = s.array.kind == "roof";
+  const bool roof = s.array.is_roof();
   const EnvelopeRadius env = roof ? envelope_radius(dir, hw) : EnvelopeRadius{};
   const double h_env = roof ? env.h_env_Nms : to_cmg_array(s.array).envelope_radius(dir, hw);
   if (r.count("json")) {

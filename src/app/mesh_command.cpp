@@ -70,7 +70,7 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
   const Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt,
                                    "table2", what == "envelope" ? Arrays::kAny : Arrays::kRoofOnly);
   q.hw_Nms = s.spacecraft.hw_Nms;
-  if (s.array.kind != "roof") q.array = to_cmg_array(s.array);
+  if (!s.array.is_roof()) q.array = to_cmg_array(s.array);
   q.envelope = what == "envelope" || what == "all";
   q.singular = what == "singular" || what == "all";
   if (what == "timemap" || what == "all") q.timemaps = timemap_slices_for(r, s);

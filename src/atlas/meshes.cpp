@@ -66,20 +66,15 @@ class MeshWriter {
 };
 
 void write_envelope(const MeshSetRequest& q, MeshWriter& w) {
-  if (q.array) {
-    // Any array: the radius from its support function. Its volume has no closed form here, so no volume check.
-    const EnvelopeRadiusFn radius = [&](const Eigen::Vector3d& u) { return q.array->envelope_radius(u, q.hw_Nms); };
-    const MeshData m = envelope_mesh(radius, q.level);
-    const MeshChecks c = check_mesh(m, true);
-    w.record(m, c, w.write({m}, "envelope"), std::nullopt, envelope_max_radial_rel_error(m, radius));
-    w.require(c.is_closed && c.is_outward.value_or(false) && !c.self_intersects.value_or(true));
-    return;
-  }
-  const MeshData m = envelope_mesh(q.hw_Nms, q.level);
+  // The roof by Table 1, any other array by its support function. Only the roof's volume has a closed form.
+  const EnvelopeRadiusFn radius = [&](const Eigen::Vector3d& u) {
+    return q.array ? q.array->envelope_radius(u, q.hw_Nms) : envelope_radius(u, q.hw_Nms).h_env_Nms;
+  };
+  const MeshData m = envelope_mesh(radius, q.level);
   const MeshChecks c = check_mesh(m, true);
-  const auto files = w.write({m}, "envelope");
-  w.record(m, c, files, c.volume ? *c.volume / momentum_set_volume(q.hw_Nms) - 1.0 : 0.0,
-           envelope_max_radial_rel_error(m, q.hw_Nms));
+  std::optional<double> volume_err;
+  if (!q.array) volume_err = c.volume ? *c.volume / momentum_set_volume(q.hw_Nms) - 1.0 : 0.0;
+  w.record(m, c, w.write({m}, "envelope"), volume_err, envelope_max_radial_rel_error(m, radius));
   w.require(c.is_closed && c.is_outward.value_or(false) && !c.self_intersects.value_or(true));
 }
 

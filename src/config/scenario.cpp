@@ -363,7 +363,7 @@ std::string scenario_to_toml(const Scenario& s) {
                               {"settle_time_s", s.control.settle_time_s},
                               {"singular_threshold", s.control.singular_threshold}}}};
   // The roof, the default, is left out: a roof scenario prints (and hashes, for the history) as before [array].
-  if (s.array.kind != "roof") doc.insert("array", array_table(s.array));
+  if (!s.array.is_roof()) doc.insert("array", array_table(s.array));
   std::ostringstream o;
   o << "# cmgatlas scenario (preset " << s.preset << "). SI units; angles in degrees.\n" << doc << "\n";
   return o.str();
@@ -413,8 +413,7 @@ void validate_array_theta0(const Scenario& s) {
   }
   const Eigen::VectorXd theta0 = array_theta0_rad(s);
   // The roof by its own Eq. 7 (the fast path); the others by the array's h_i(θ_i).
-  const double h_rel =
-      a.kind == "roof" ? cmg_momentum(Vector4d(theta0), 1.0).norm() : array.momentum(theta0, 1.0).norm();
+  const double h_rel = a.is_roof() ? cmg_momentum(Vector4d(theta0), 1.0).norm() : array.momentum(theta0, 1.0).norm();
   if (h_rel > 1e-6)
     throw InputError(field + " = " + vec(theta0 * (180.0 / std::numbers::pi)) +
                      ": the CMG momentum h_cmg(θ0) must be zero for a rest-to-rest maneuver; it is " + num(h_rel) +
@@ -424,7 +423,7 @@ void validate_array_theta0(const Scenario& s) {
 }  // namespace
 
 CmgArray to_cmg_array(const ArrayConfig& a) {
-  if (a.kind == "roof") return CmgArray::roof();
+  if (a.is_roof()) return CmgArray::roof();
   if (a.kind == "pyramid") {
     if (!(std::isfinite(a.skew_deg) && a.skew_deg > 0.0 && a.skew_deg <= 90.0))
       throw InputError("array.skew_deg = " + num(a.skew_deg) +

@@ -24,6 +24,7 @@ struct SpacecraftConfig {
 /// "pyramid" (the pyramid family with skew angle skew_deg from the pyramid's axis z; 90° is the roof, with the same θ
 /// and signs), or "custom" (3 to 8 CMGs given by their gimbal axes and reference directions, with their own θ0).
 struct ArrayConfig {
+  bool is_roof() const { return kind == "roof"; }
   std::string kind = "roof";
   double skew_deg = 54.74;                      ///< [deg] pyramid only, in (0, 90]
   std::vector<Eigen::Vector3d> gimbal_axes;     ///< [-] custom only: g_i, normalised when used

@@ -61,8 +61,8 @@ Interval square(Interval a) {
 Interval min3(Interval a, Interval b, Interval c) {
   return {std::min({a.lo, b.lo, c.lo}), std::min({a.hi, b.hi, c.hi})};
 }
-// √max(0, x) over x ∈ [lo, hi] widened by kSqrtArgSlack [-]: the scan's argument x is the same expression of the same
-// inputs, so it lies in [lo, hi] up to its own rounding, a few ulp of the O(1) terms it subtracts.
+// √max(0, x) over x ∈ [lo, hi] widened by kSqrtArgSlack [-]: the scan's argument x is the same expression of
+// the same inputs, so it lies in [lo, hi] up to its own rounding, a few ulp of the O(1) terms it subtracts.
 constexpr double kSqrtArgSlack = 1e-15;
 Interval sqrt_of(double lo, double hi) {
   return {std::sqrt(std::max(0.0, lo - kSqrtArgSlack)), std::sqrt(std::max(0.0, hi + kSqrtArgSlack))};
@@ -85,8 +85,8 @@ std::optional<SignRanges> sign_cos_ranges(const Eigen::Vector3d& lo, const Eigen
                                           const GimbalSearch::GridPoint& p, int s2_sign,
                                           const std::array<double, 4>& c0, const std::array<double, 4>& s0) {
   constexpr double kWiden = 1e-11;  // [-] far above the rounding of the scan's values and of these
-  // ρ² below which the ranges give up: kk = √(1/ρ² - 1/4) grows without bound as ρ → 0, and the free pair's own
-  // case (ρ² < kFreePairRho2) lies there.
+  // ρ² below which the ranges give up: kk = √(1/ρ² - 1/4) grows without bound as ρ → 0, and the free
+  // pair's own case (ρ² < kFreePairRho2) lies there.
   constexpr double kNearFreePair = 1e-6;
   const Interval h1_raw{lo[0] - p.c4, hi[0] - p.c4};
   if (h1_raw.lo > 1.0 || h1_raw.hi < -1.0) return std::nullopt;  // Eq. 41 fails everywhere
@@ -132,7 +132,7 @@ GimbalSearch::GimbalSearch(const Vector4d& theta0, int n) : theta0_(theta0) {
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cos_d4_[a] > cos_d4_[b]; });
   scan_.reserve(n);
-  for (const int k : order) scan_.push_back({c4_[k], s4_[k], cos_d4_[k], k});
+  for (const int k : order) scan_.push_back(scan_point(k));
   // Free pair (θ3 = -θ1): the best member has cos = |cos((θ01 + θ03)/2)| for both gimbals.
   const double free_pair_cos = std::cos(0.5 * (theta0[0] + theta0[2]));
   free_pair_cos_ = std::abs(free_pair_cos);

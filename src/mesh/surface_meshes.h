@@ -23,8 +23,8 @@ MeshData envelope_mesh(double hw_Nms, int resolution);
 /// sampled in the angles (x = 2hw cos u, y = 2hw cos v), which resolves their vertical edges; disks on polar grids.
 std::vector<MeshData> singular_meshes(double hw_Nms, int resolution);
 
-/// The star-shaped time map r(α̂) = value(α̂) α̂ (Figs. 6–7) over the unit `directions`, triangulated by `triangles`
-/// (their convex hull), coloured by the value through `colormap` over `range`.
+/// The star-shaped time map r(α̂) = value(α̂) α̂ (Figs. 6–7) over the unit `directions`, triangulated by
+/// `triangles` (their convex hull), coloured by the value through `colormap` over `range`.
 MeshData timemap_mesh(const std::string& name, const std::vector<Eigen::Vector3d>& directions,
                       const std::vector<double>& values, const std::vector<std::array<int, 3>>& triangles,
                       const Colormap& colormap, const ColorRange& range, const std::string& scalar_name);

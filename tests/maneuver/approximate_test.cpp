@@ -143,9 +143,9 @@ TEST_CASE("Every gimbal solution either mode finds reproduces its momentum, on r
 
 TEST_CASE("Among θ4 values of equal travel the scan keeps the one whose own travel is least") {
   // With h0x = 0 every θ4 with θ2 = -θ4 leaves gimbals 1 and 3 the same angles, so whenever one of them sets the
-  // travel, many θ4 tie: the answer must be the tied θ4 nearest θ04, not one picked by rounding. Ties (travel within
-  // 1e-13 rad; real ties agree to about 1e-15) are judged from every IK solution at every grid θ4, with the travel from
-  // atan2; a case with a travel 1e-13 to 1e-10 rad above the least is neither tie nor not, and is left out.
+  // travel, many θ4 tie: the answer must be the tied θ4 nearest θ04, not one picked by rounding. Ties (travel
+  // within 1e-13 rad; real ties agree to about 1e-15) are judged from every IK solution at every grid θ4, with the
+  // travel from atan2; a case with a travel 1e-13 to 1e-10 rad above the least is neither tie nor not, and is left out.
   std::mt19937_64 gen(20261222);
   auto uniform = [&](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(gen); };
   int tied = 0, judged = 0;
