@@ -51,6 +51,7 @@ target_compile_definitions(cmgatlas_config PRIVATE TOML_HEADER_ONLY=1 TOML_FLOAT
 find_package(CGAL REQUIRED)
 find_package(assimp REQUIRED)
 add_library(cmgatlas_mesh STATIC
+  mesh/array_singular_meshes.cpp
   mesh/colormap.cpp
   mesh/mesh_cgal.cpp
   mesh/mesh_data.cpp

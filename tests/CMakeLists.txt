@@ -25,7 +25,7 @@ cmgatlas_test(config_tests
   SOURCES config/scenario_test.cpp
   LIBS cmgatlas::config nlohmann_json::nlohmann_json)
 cmgatlas_test(mesh_tests
-  SOURCES mesh/mesh_export_test.cpp mesh/surface_meshes_test.cpp
+  SOURCES mesh/array_singular_meshes_test.cpp mesh/mesh_export_test.cpp mesh/surface_meshes_test.cpp
   LIBS cmgatlas::mesh nlohmann_json::nlohmann_json)
 cmgatlas_test(optimal_tests
   SOURCES optimal/optimal_test.cpp optimal/robustness_test.cpp

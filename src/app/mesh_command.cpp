@@ -31,8 +31,12 @@ void print_meshes(const nlohmann::json& j, std::ostream& out) {
       out << " (" << 100 * m["volume_rel_error"].get<double>() << "% vs 32 pi hw^3)";
     if (!m["max_radial_rel_error"].is_null())
       out << ", max radial error " << 100 * m["max_radial_rel_error"].get<double>() << "%";
+    if (m.contains("elliptic_vertices"))
+      out << ", " << m["elliptic_vertices"] << " elliptic and " << m["hyperbolic_vertices"] << " hyperbolic vertices";
     out << "\n";
   }
+  if (j.contains("collapsed_sign_sets") && j["collapsed_sign_sets"] > 0)
+    out << j["collapsed_sign_sets"] << " sign sets left out: their surface collapses to a circle or a point\n";
 }
 
 std::vector<std::string> split_list(const std::string& text) {
@@ -49,9 +53,10 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
                            "Meshes (CGAL) and their export (assimp): envelope, singular surfaces, time maps");
   options.add_options()("what", "envelope | singular | timemap | all", cxxopts::value<std::string>())(
       "map", "folder of a `cmgatlas map` run (default for timemap: compute the config's map)",
-      cxxopts::value<std::string>())("resolution", "level L: icosphere L for the envelope, 2^L cells per singular part",
-                                     cxxopts::value<int>()->default_value("5"))(
-      "format", "formats: glb,obj,stl,ply,vtp", cxxopts::value<std::string>()->default_value("glb,obj,stl,ply,vtp"))(
+      cxxopts::value<std::string>())(
+      "resolution", "level L: icosphere L for the envelope and an array's singular surfaces, 2^L cells per roof part",
+      cxxopts::value<int>()->default_value("5"))("format", "formats: glb,obj,stl,ply,vtp",
+                                                 cxxopts::value<std::string>()->default_value("glb,obj,stl,ply,vtp"))(
       "colormap", "colour map for time maps: viridis | gray", cxxopts::value<std::string>()->default_value("viridis"))(
       "out", "output folder", cxxopts::value<std::string>()->default_value("out/mesh"))(
       "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())(
@@ -67,8 +72,9 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
   q.level = r["resolution"].as<int>();
   q.formats = split_list(r["format"].as<std::string>());
   q.colormap = r["colormap"].as<std::string>();
-  const Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt,
-                                   "table2", what == "envelope" ? Arrays::kAny : Arrays::kRoofOnly);
+  const Scenario s =
+      load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2",
+                    what == "envelope" || what == "singular" ? Arrays::kAny : Arrays::kRoofOnly);
   q.hw_Nms = s.spacecraft.hw_Nms;
   if (!s.array.is_roof()) q.array = to_cmg_array(s.array);
   q.envelope = what == "envelope" || what == "all";

@@ -6,6 +6,7 @@
 
 #include "atlas/support.h"
 #include "errors/input_error.h"
+#include "mesh/array_singular_meshes.h"
 #include "mesh/mesh_cgal.h"
 #include "mesh/surface_meshes.h"
 #include "render/png_writer.h"
@@ -102,6 +103,23 @@ SurfaceFigure envelope_figure(double hw_Nms, int level) {
 SurfaceFigure singular_figure(double hw_Nms, int level) {
   // The external singular parts are the envelope itself: drawn semi-transparent, they show the internal ones.
   return momentum_figure(singular_meshes(hw_Nms, 1 << level), true, "Singular surfaces (Fig. 2)", hw_Nms);
+}
+
+SurfaceFigure envelope_figure(const CmgArray& array, const std::string& label, double hw_Nms, int level) {
+  const EnvelopeRadiusFn radius = [&](const Eigen::Vector3d& u) { return array.envelope_radius(u, hw_Nms); };
+  return momentum_figure({envelope_mesh(radius, level)}, false, "Momentum envelope: " + label, hw_Nms);
+}
+
+SurfaceFigure singular_figure(const CmgArray& array, const std::string& label, double hw_Nms, int level) {
+  std::vector<MeshData> meshes = array_singular_meshes(array, hw_Nms, level);
+  // Per-vertex alpha: the hyperbolic states (blue) faint, so that the elliptic ones (orange) inside the envelope,
+  // which null motion cannot leave, stand out.
+  for (MeshData& m : meshes)
+    for (const PointArray& a : m.arrays)
+      if (a.name == "singular_class")
+        for (size_t v = 0; v < a.values.size(); ++v)
+          if (a.values[v] < 0.0) m.colors[v][3] = 90;
+  return momentum_figure(std::move(meshes), true, "Singular surfaces: " + label, hw_Nms);
 }
 
 namespace {

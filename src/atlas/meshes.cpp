@@ -5,6 +5,7 @@
 
 #include "cmg/envelope.h"
 #include "errors/input_error.h"
+#include "mesh/array_singular_meshes.h"
 #include "mesh/mesh_cgal.h"
 #include "mesh/mesh_export.h"
 #include "mesh/surface_meshes.h"
@@ -79,9 +80,21 @@ void write_envelope(const MeshSetRequest& q, MeshWriter& w) {
 }
 
 void write_singular(const MeshSetRequest& q, MeshWriter& w) {
-  const std::vector<MeshData> parts = singular_meshes(q.hw_Nms, 1 << q.level);
+  // The roof by the paper's parts (Eqs. 14–16), any other array by its sign sets S_ε(u).
+  int collapsed = 0;
+  const std::vector<MeshData> parts = q.array ? array_singular_meshes(*q.array, q.hw_Nms, q.level, &collapsed)
+                                              : singular_meshes(q.hw_Nms, 1 << q.level);
   const auto files = w.write(parts, "singular");
-  for (const MeshData& m : parts) w.record(m, check_mesh(m, false), files);
+  for (const MeshData& m : parts) {
+    w.record(m, check_mesh(m, false), files);
+    for (const PointArray& a : m.arrays) {
+      if (a.name != "singular_class") continue;
+      const auto count = [&](double c) { return std::count(a.values.begin(), a.values.end(), c); };
+      w.set().meshes.back()["elliptic_vertices"] = count(1.0);
+      w.set().meshes.back()["hyperbolic_vertices"] = count(-1.0);
+    }
+  }
+  if (q.array) w.set().collapsed_sign_sets = collapsed;
 }
 
 void write_timemaps(const TimemapSlice& sl, const Colormap& cmap, MeshWriter& w) {
@@ -142,6 +155,7 @@ MeshSet write_mesh_set(const MeshSetRequest& q, const std::filesystem::path& dir
 
 nlohmann::json mesh_set_json(const MeshSet& set, int level, Times times) {
   nlohmann::json j = {{"meshes", set.meshes}, {"resolution", level}, {"wall_time_s", set.wall_time_s}};
+  if (set.collapsed_sign_sets) j["collapsed_sign_sets"] = *set.collapsed_sign_sets;
   return times == Times::kWith ? j : without_times(j);
 }
 

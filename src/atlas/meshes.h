@@ -18,9 +18,10 @@ namespace cmgatlas::atlas {
 /// The mesh stage: the envelope, the singular surfaces and time maps, meshed (CGAL), checked and exported (assimp).
 struct MeshSetRequest {
   double hw_Nms = 0.05;
-  /// The CMG array of the envelope; none: the roof, by Table 1 (the singular parts and time maps are the roof's).
+  /// The CMG array of the envelope and singular surfaces; none: the roof, by Table 1 and Eqs. 14–16 (time maps are
+  /// the roof's).
   std::optional<CmgArray> array;
-  int level = 5;  ///< icosphere level of the envelope; 2^level cells per singular part
+  int level = 5;  ///< icosphere level of the envelope and of an array's singular surfaces; 2^level cells per roof part
   std::vector<std::string> formats = {"glb", "obj", "stl", "ply", "vtp"};
   std::string colormap = "viridis";
   bool envelope = true, singular = true;
@@ -32,6 +33,8 @@ struct MeshSet {
   nlohmann::json meshes = nlohmann::json::array();  ///< per mesh: checks and files (paths relative to the folder)
   bool all_read_back = true;
   std::string first_bad;  ///< the first file that did not read back, and why
+  /// An array's sign sets whose surface collapses to a circle or a point (array_singular_meshes), left out.
+  std::optional<int> collapsed_sign_sets;
   double wall_time_s = 0.0;
 };
 

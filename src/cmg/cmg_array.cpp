@@ -114,10 +114,13 @@ double CmgArray::envelope_radius(const Eigen::Vector3d& direction, double hw, Ei
   return support(u, hw);
 }
 
-Eigen::VectorXd CmgArray::singular_angles(const Eigen::Vector3d& u, const std::vector<int>& signs) const {
+Eigen::VectorXd CmgArray::singular_angles(const Eigen::Vector3d& u, const std::vector<int>& signs,
+                                          const Eigen::Vector3d& seam_tangent) const {
   Eigen::VectorXd theta(size());
   for (int i = 0; i < size(); ++i) {
-    const Eigen::Vector3d dir = signs[i] * project(i, u);  // ε_i P_i u (its length does not matter)
+    const Eigen::Vector3d pu = project(i, u);
+    // ε_i P_i u (its length does not matter), or on a seam the limit along the tangent.
+    const Eigen::Vector3d dir = signs[i] * (pu.norm() > 1e-12 * u.norm() ? pu : project(i, seam_tangent));
     theta[i] = std::atan2(dir.dot(g_[i].cross(a_[i])), dir.dot(a_[i]));
   }
   return theta;

@@ -434,6 +434,12 @@ CmgArray to_cmg_array(const ArrayConfig& a) {
   throw InputError("array.kind = \"" + a.kind + "\": must be \"roof\", \"pyramid\" or \"custom\"");
 }
 
+std::string array_label(const ArrayConfig& a) {
+  if (a.kind == "pyramid") return "pyramid " + num(a.skew_deg) + "°";
+  if (a.kind == "custom") return "custom (" + std::to_string(a.gimbal_axes.size()) + " CMGs)";
+  return a.kind;
+}
+
 Eigen::VectorXd array_theta0_rad(const Scenario& s) {
   if (s.array.kind == "custom")
     return Eigen::Map<const Eigen::VectorXd>(s.array.theta0_deg.data(),

@@ -99,6 +99,8 @@ Spacecraft to_spacecraft(const SpacecraftConfig& config);
 
 /// The scenario's array as a value (validated as validate() does; throws InputError naming the field).
 CmgArray to_cmg_array(const ArrayConfig& config);
+/// A short name for figures and tables: "roof", "pyramid 54.74°", "custom (5 CMGs)".
+std::string array_label(const ArrayConfig& config);
 /// The scenario's θ0 [rad], one per CMG: spacecraft.theta0_deg for the roof and the pyramid, array.theta0_deg for a
 /// custom array.
 Eigen::VectorXd array_theta0_rad(const Scenario& scenario);

@@ -165,10 +165,10 @@ TEST_CASE("mesh envelope takes any array: the pyramid's envelope is closed and o
     REQUIRE(e.status == 0);
     CHECK(p.norm() == doctest::Approx(nlohmann::json::parse(e.out)["h_env_Nms"].get<double>()).epsilon(1e-6));
   }
-  // The singular parts and time maps are the roof's so far: refused for another array.
-  const Run s = run("mesh singular --config " + pyramid + " --out " + dir + "_s");
-  CHECK(s.status == 2);
-  CHECK(s.err.find("array.kind") != std::string::npos);
+  // Time maps are the roof's so far: refused for another array.
+  const Run t = run("mesh timemap --config " + pyramid + " --out " + dir + "_t");
+  CHECK(t.status == 2);
+  CHECK(t.err.find("array.kind") != std::string::npos);
 }
 
 TEST_CASE("map --json prints the summary schema and writes the CSV and summary") {
@@ -258,6 +258,59 @@ nlohmann::json read_with_vtk(const std::vector<std::string>& files, const std::s
 }
 
 }  // namespace
+
+TEST_CASE("mesh singular for the pyramid at 70°: VTK reads every vertex's gimbal angles, and each is singular") {
+  // The exported file, read by VTK: each vertex's angles give its position (Eq. 7's momentum for the pyramid's
+  // axes, computed here) and det(AAᵀ) ≤ 1e-9 hw⁶; the class array holds both classes inside the envelope.
+  const double hw = 0.08, beta = 70 * std::numbers::pi / 180;
+  const std::string cfg =
+      write_config("pyramid70.toml", "[spacecraft]\nhw_Nms = 0.08\n[array]\nkind = \"pyramid\"\nskew_deg = 70\n");
+  const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/pyramid70_singular";
+  std::filesystem::remove_all(dir);
+  const Run r = run("mesh singular --resolution 3 --format vtp,glb --json --config " + cfg + " --out " + dir);
+  REQUIRE(r.status == 0);
+  const auto j = nlohmann::json::parse(r.out);
+  REQUIRE(j["meshes"].size() == 8);  // 2^3 sign sets with ε_1 = +1
+  size_t vertices = 0;
+  for (const auto& m : j["meshes"]) {
+    CHECK(m["elliptic_vertices"].get<size_t>() + m["hyperbolic_vertices"].get<size_t>() <= m["vertices"]);
+    vertices += m["vertices"].get<size_t>();
+  }
+  const std::string vtp = dir + "/singular.vtp";
+  const nlohmann::json v = read_with_vtk({vtp}, dir + "/vtk.json")[vtp];
+  REQUIRE(v["points"] == vertices);
+  const auto& pa = v["point_arrays"];
+  for (const char* name : {"theta1_deg", "theta2_deg", "theta3_deg", "theta4_deg", "det_AAT", "singular_class"})
+    REQUIRE(pa.contains(name));
+  // The pyramid (the issue's definition): a = (y, -x, -y, x), g_i = sin β (x, y, -x, -y)_i + cos β z.
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(), z = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d g[4] = {std::sin(beta) * x + std::cos(beta) * z, std::sin(beta) * y + std::cos(beta) * z,
+                                -std::sin(beta) * x + std::cos(beta) * z, -std::sin(beta) * y + std::cos(beta) * z};
+  const Eigen::Vector3d a[4] = {y, -x, -y, x};
+  double worst_det = 0.0, worst_pos = 0.0;
+  int elliptic = 0, hyperbolic = 0;
+  for (size_t k = 0; k < vertices; ++k) {
+    Eigen::Matrix<double, 3, 4> A;
+    Eigen::Vector3d h = Eigen::Vector3d::Zero();
+    for (int i = 0; i < 4; ++i) {
+      const double th = pa["theta" + std::to_string(i + 1) + "_deg"][k].get<double>() * std::numbers::pi / 180;
+      const Eigen::Vector3d hi = hw * (std::cos(th) * a[i] + std::sin(th) * g[i].cross(a[i]));
+      h += hi;
+      A.col(i) = g[i].cross(hi);
+    }
+    const Eigen::Vector3d p(v["xyz"][k][0].get<double>(), v["xyz"][k][1].get<double>(), v["xyz"][k][2].get<double>());
+    worst_pos = std::max(worst_pos, (h - p).norm());
+    worst_det = std::max(worst_det, (A * A.transpose()).determinant());
+    elliptic += pa["singular_class"][k].get<double>() == 1.0;
+    hyperbolic += pa["singular_class"][k].get<double>() == -1.0;
+  }
+  MESSAGE(vertices << " vertices: largest det(AAᵀ) / hw⁶ " << worst_det / std::pow(hw, 6) << ", |h(θ) - p| / hw "
+                   << worst_pos / hw << ", " << elliptic << " elliptic, " << hyperbolic << " hyperbolic");
+  CHECK(worst_det <= 1e-9 * std::pow(hw, 6));
+  CHECK(worst_pos < 1e-6 * hw);
+  CHECK(elliptic > 0);
+  CHECK(hyperbolic > 0);
+}
 
 TEST_CASE("VTK reads a time map's T and ratio, and the singular states' gimbal angles and det(AAᵀ), as arrays") {
   const std::string base = std::string(CMGATLAS_TEST_TMP) + "/vtk_arrays";
