@@ -41,9 +41,9 @@ class CmgArray {
   double envelope_radius(const Eigen::Vector3d& direction, double hw_Nms, Eigen::Vector3d* u_out = nullptr) const;
 
   /// The gimbal angles [rad] of the singular state with singular direction u (non-zero) and signs ε_i = ±1: CMG i
-  /// along ε_i P_i u / |P_i u|, so that every column of A is ⊥ u. On a seam (u along g_i, |P_i u| ≤ 1e-12 |u|) CMG i
-  /// takes the limit from the side of `seam_tangent` (⊥ u): ε_i P_i t / |P_i t|, the state that u + s t reaches as
-  /// s → 0+.
+  /// along ε_i P_i u / |P_i u|, so that every column of A is ⊥ u. On a seam (u along g_i, |P_i u| ≤ 1e-12 |u|)
+  /// CMG i takes the limit from the side of `seam_tangent` t (⊥ u): ε_i P_i t / |P_i t|, the state that u + s t
+  /// reaches as s → 0+.
   Eigen::VectorXd singular_angles(const Eigen::Vector3d& u, const std::vector<int>& signs,
                                   const Eigen::Vector3d& seam_tangent = Eigen::Vector3d::Zero()) const;
   /// S_ε(u) = hw Σ ε_i P_i u / |P_i u| [N*m*s]: the singular momentum of that state (all ε_i = +1: the envelope).

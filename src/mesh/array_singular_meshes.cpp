@@ -58,8 +58,8 @@ SeamSphere seam_sphere(const CmgArray& arr, int level) {
   const double edge = kIcosahedronEdgeRad / (1 << level);
   SeamSphere sp;
   // The limit circle has radius hw (more where CMGs share the seam); ring_size puts its points about as far apart as
-  // the icosphere's images elsewhere. Even, so that φ + π is a ring direction: the surface with ε_i flipped meets the
-  // same circle at the same points.
+  // the icosphere's images elsewhere. Even, so that φ + π is a ring direction: the surface with ε_i flipped meets
+  // the same circle at the same points.
   sp.ring_size = 2 * std::max(6, static_cast<int>(std::ceil(0.5 * std::numbers::pi / edge)));
   const double delta = std::min(0.35, 0.45 * separation);  // cap radius [rad], clear of the other caps
   const int rings = std::max(2, static_cast<int>(std::ceil(delta / edge)));
@@ -101,8 +101,8 @@ std::string sign_name(const std::vector<int>& signs) {
 }
 
 // CMGs whose gimbal axes are parallel or opposite share P_i, so S_ε(u) = hw Σ_G w_G P_G u / |P_G u| over the groups
-// G of such CMGs, with weights w_G = Σ_{i in G} ε_i: equal weights (or opposite, S_-ε(u) = S_ε(-u)) are one surface,
-// and fewer than two non-zero weights make a circle or a point. Group of CMG i: the first CMG parallel to it.
+// G of such CMGs, with weights w_G = Σ_{i in G} ε_i: equal weights (or opposite, S_-ε(u) = S_ε(-u)) are one
+// surface, and fewer than two non-zero weights make a circle or a point. Group of CMG i: the first CMG parallel to it.
 std::vector<int> axis_groups(const CmgArray& arr) {
   std::vector<int> group(arr.size());
   for (int i = 0; i < arr.size(); ++i) {

@@ -7,9 +7,9 @@
 
 namespace cmgatlas {
 
-/// The singular surfaces of any array: for every sign set ε ∈ {±1}ⁿ, S_ε(u) = hw Σ ε_i P_i u / |P_i u| over the
-/// unit sphere of singular directions u (the surface of ε and of -ε is the same, S_-ε(u) = S_ε(-u), so ε_1 = +1;
-/// surfaces equal point for point are kept once; all ε_i = +1 is the envelope, `is_external`).
+/// The singular surfaces of any array: for every sign set ε ∈ {±1}ⁿ, S_ε(u) = hw Σ ε_i P_i u / |P_i u| over
+/// the unit sphere of singular directions u (the surface of ε and of -ε is the same, S_-ε(u) = S_ε(-u), so
+/// ε_1 = +1; surfaces equal point for point are kept once; all ε_i = +1 is the envelope, `is_external`).
 ///
 /// The u-sphere is an icosphere of `level` (1 to 7) with a polar cap around each seam ±g_i, where P_i u / |P_i u|
 /// turns through the whole gimbal plane: the cap's rings close onto the limit circle (u = ±g_i, CMG i at every angle),

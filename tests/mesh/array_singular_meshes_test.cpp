@@ -139,9 +139,9 @@ TEST_CASE(
     "At β = 90° the general surfaces lie on the roof's singular sheets (Eq. 14), and collapsed sign sets are left "
     "out") {
   // The roof's opposite gimbal axes (g_3 = -g_1, g_4 = -g_2) make S_ε a circle or a point unless ε_1 = ε_3 and
-  // ε_2 = ε_4 (two circles and a point, collapsed): the two left are the envelope and S = 2 hw (P_1 u/|P_1 u| - P_2
-  // u/|P_2 u|). Both must lie on Eq. 14's sheets x = 2hw cos a, y = 2hw cos b, z = ±2hw (sin b ± sin a), computed here
-  // from the paper, not the array.
+  // ε_2 = ε_4 (two circles and a point, collapsed): the two left are the envelope and
+  // S = 2 hw (P_1 u/|P_1 u| - P_2 u/|P_2 u|). Both must lie on Eq. 14's sheets x = 2hw cos a, y = 2hw cos b,
+  // z = ±2hw (sin b ± sin a), computed here from the paper, not the array.
   const double hw = 0.05;
   int collapsed = -1;
   const std::vector<MeshData> meshes = array_singular_meshes(CmgArray::pyramid(90 * kDeg), hw, 3, &collapsed);
