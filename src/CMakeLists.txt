@@ -2,6 +2,7 @@ add_library(cmgatlas_cmg STATIC
   cmg/attitude.cpp
   cmg/cmg_array.cpp
   cmg/envelope.cpp
+  cmg/array_inverse_kinematics.cpp
   cmg/inverse_kinematics.cpp
   cmg/roof_array.cpp
   cmg/singular_surfaces.cpp)

@@ -14,7 +14,7 @@ function(cmgatlas_test name)
 endfunction()
 
 cmgatlas_test(cmg_tests
-  SOURCES cmg/attitude_test.cpp cmg/cmg_array_test.cpp cmg/envelope_test.cpp cmg/inverse_kinematics_test.cpp
+  SOURCES cmg/array_inverse_kinematics_test.cpp cmg/attitude_test.cpp cmg/cmg_array_test.cpp cmg/envelope_test.cpp cmg/inverse_kinematics_test.cpp
           cmg/roof_array_test.cpp cmg/singular_surfaces_test.cpp
   LIBS cmgatlas::cmg)
 cmgatlas_test(maneuver_tests
