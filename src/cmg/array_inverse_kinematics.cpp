@@ -35,9 +35,9 @@ class ThreeCmg {
   // g_c·h_b(θ_b) = R cos(θ_b − phase) must equal q(θ_a) = g_c·(r − h_a(θ_a)); x = q / R.
   double x(double ta) const { return arr_.gimbal_axis(c_).dot(r_ - disk(arr_, a_, ta)) / R_; }
 
-  // The stretches of θ_a where |x| ≤ 1, from x = (κ − ρ cos(θ_a − φ)) / R (a sinusoid: κ = g_c·r, and
-  // ρ cos(θ_a − φ) = g_c·h_a(θ_a)). Each is [lo, hi] with hi − lo ≤ 2π; `edged` when |x| = 1 at its ends, where the
-  // two branches of θ_b meet; otherwise it is the whole turn and each branch closes on itself.
+  // The stretches of θ_a where |x| ≤ 1, from x = (κ − ρ cos(θ_a − φ)) / R, a sinusoid (κ = g_c·r and
+  // ρ cos(θ_a − φ) = g_c·h_a(θ_a)). Each is [lo, hi] with hi − lo ≤ 2π; `edged` when |x| = 1 at its ends,
+  // where the two branches of θ_b meet; otherwise it is the whole turn and each branch closes on itself.
   struct Window {
     double lo, hi;
     bool edged;
@@ -198,9 +198,9 @@ ArrayIkResult array_inverse_kinematics(const CmgArray& arr, const Eigen::Vector3
   auto add = [&](double ta, int branch) {
     if (const auto t = three.solve_at(ta, branch)) roots.push_back(*t);
   };
-  // Every closed loop of (θ_a, branch): a whole-turn window gives one per branch; an edged window one that runs
-  // along branch + from lo to hi and back along branch −. Samples crowd towards the edges (cosine spacing), where θ_b
-  // moves as the square root of the distance.
+  // Every closed loop of (θ_a, branch): a whole-turn window gives one per branch; an edged window one that
+  // runs along branch + from lo to hi and back along branch −. Samples crowd towards the edges (cosine spacing),
+  // where θ_b moves as the square root of the distance.
   for (const ThreeCmg::Window& w : three.windows()) {
     std::vector<std::pair<double, int>> loop;
     for (int branch : {1, -1}) {

@@ -9,13 +9,14 @@ namespace cmgatlas {
 /// Every gimbal solution of h_cmg(θ) = hw h0 for any array, with the gimbals beyond three held fixed.
 ///
 /// For n CMGs the solutions form an (n − 3)-parameter family: `fixed_rad` gives the angles of the CMGs in `free`
-/// (n − 3 of them, e.g. {3} for θ4 of a 4-CMG array, as the roof's Section 4.3); the other three are solved. The
-/// three are ordered (a, b, c) with b's gimbal axis least parallel to c's. For each θ_a, CMG b's angle follows in
-/// closed form from g_c · (h0 − h_a − h_b) = 0 (two roots, the branches, that meet where the root's argument reaches
-/// ±1), and what is left, w = h0 − h_a − h_b ⊥ g_c, must have |w| = 1 for CMG c. The residual |w|² − 1 is scanned
-/// along θ_a on both branches, through their meeting points, and every sign change is bisected and then polished by
-/// Newton's method on the three equations: so every branch is followed and no crossing root is missed. A root where
-/// the residual only touches zero is missed (a measure-zero set of h0).
+/// (n − 3 of them, e.g. {3} for θ4 of a 4-CMG array, as the roof's Section 4.3); the other three are solved.
+/// They are ordered (a, b, c) with b's gimbal axis least parallel to c's. For each θ_a, CMG b's angle follows in
+/// closed form from g_c · (h0 − h_a − h_b) = 0: two roots, the branches, which meet where the root's argument
+/// reaches ±1. What is left, w = h0 − h_a − h_b ⊥ g_c, must have |w| = 1 for CMG c. The residual |w|² − 1 is
+/// scanned along θ_a on both branches, through their meeting points; every sign change is bisected and polished
+/// by Newton's method on the three equations, and every local extremum of the residual is searched for a close
+/// pair of roots (near a fold). A root where the residual only touches zero within 1e-14 is kept; one that
+/// touches it less closely is missed (a measure-zero set of h0).
 struct ArrayIkResult {
   std::vector<Eigen::VectorXd> solutions;  ///< [rad], n angles each (the fixed ones as given), distinct to 1e-9
   /// True when the residual vanishes along a whole stretch of a branch: a continuum of solutions for these fixed
