@@ -75,7 +75,8 @@ Scenario load_scenario(const std::optional<std::string>& config_path, const std:
   Scenario s = with_flag("--config", [&] { return scenario_from_file(*config_path); });
   if (arrays == Arrays::kRoofOnly && !s.array.is_roof())
     throw InputError("--config: " + *config_path + ": array.kind = \"" + s.array.kind +
-                     "\": this command computes the roof array only so far; `cmgatlas envelope` takes any array");
+                     "\": this command computes the roof array only so far; envelope, mesh envelope|singular, render "
+                     "envelope|singular, maneuver, optimal and map take other arrays");
   return s;
 }
 

@@ -30,7 +30,8 @@ int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options = maneuver_options();
   const auto r = parse_options(options, "cmgatlas maneuver", args);
   if (r.count("help")) return out << options.help(), 0;
-  Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
+  Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2",
+                             Arrays::kAny);
   if (r.count("axis")) s.maneuver.axis = parse_vector3(r["axis"].as<std::string>(), "--axis");
   if (r.count("angle-deg"))
     s.maneuver.angle_deg = parse_number_list(r["angle-deg"].as<std::string>(), "--angle-deg").at(0);
@@ -38,7 +39,7 @@ int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
   validate_axis(s.maneuver.axis, "--axis");
   validate_angle_deg(s.maneuver.angle_deg, "--angle-deg");
 
-  const Spacecraft sc = to_spacecraft(s.spacecraft);
+  const Spacecraft sc = to_spacecraft(s);
   ApproximateOptions opts;
   opts.mode = s.maneuver.mode;
   const auto t0 = std::chrono::steady_clock::now();
@@ -51,22 +52,24 @@ int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
   const std::string infeasible_reason =
       "maneuver: infeasible: no momentum along the axis gives a coast (T_c >= 0) within the envelope";
   if (r.count("json")) {
-    nlohmann::json j = {{"status", std::string(to_string(e.status))},
-                        {"mode", std::string(to_string(opts.mode))},
-                        {"axis", {e.axis[0], e.axis[1], e.axis[2]}},
-                        {"angle_deg", s.maneuver.angle_deg},
-                        {"T_s", e.T_s},
-                        {"T_gimbal_s", e.T_gimbal_s},
-                        {"T_c_s", e.T_c_s},
-                        {"omega_c_rad_s", e.omega_c_rad_s},
-                        {"h_mag_Nms", e.h_mag_Nms},
-                        {"h_env_Nms", e.h_env_Nms},
-                        {"envelope_type", std::string(to_string(e.envelope_type))},
-                        {"theta_c_rad", {e.theta_c_rad[0], e.theta_c_rad[1], e.theta_c_rad[2], e.theta_c_rad[3]}},
-                        {"gimbal_travel_rad", e.gimbal_travel_rad},
-                        {"final_attitude_error_deg", opt(err_deg)},
-                        {"evaluations", e.evaluations},
-                        {"wall_time_s", wall}};
+    nlohmann::json j = {
+        {"status", std::string(to_string(e.status))},
+        {"mode", std::string(to_string(opts.mode))},
+        {"axis", {e.axis[0], e.axis[1], e.axis[2]}},
+        {"angle_deg", s.maneuver.angle_deg},
+        {"T_s", e.T_s},
+        {"T_gimbal_s", e.T_gimbal_s},
+        {"T_c_s", e.T_c_s},
+        {"omega_c_rad_s", e.omega_c_rad_s},
+        {"h_mag_Nms", e.h_mag_Nms},
+        {"h_env_Nms", e.h_env_Nms},
+        {"array", array_label(s.array)},
+        {"envelope_type", sc.array ? nlohmann::json(nullptr) : nlohmann::json(std::string(to_string(e.envelope_type)))},
+        {"theta_c_rad", {e.theta_c_rad[0], e.theta_c_rad[1], e.theta_c_rad[2], e.theta_c_rad[3]}},
+        {"gimbal_travel_rad", e.gimbal_travel_rad},
+        {"final_attitude_error_deg", opt(err_deg)},
+        {"evaluations", e.evaluations},
+        {"wall_time_s", wall}};
     out << j.dump(2) << "\n";
     return e.status == EstimateStatus::kOk ? 0 : failure_status(infeasible_reason);
   }
@@ -78,8 +81,8 @@ int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
       << "  T_gimbal " << e.T_gimbal_s << " s  (Eq. 35)\n"
       << "  T_c      " << e.T_c_s << " s  (Eq. 31)\n"
       << "  omega_c  " << e.omega_c_rad_s << " rad/s\n"
-      << "  h_mag    " << e.h_mag_Nms << " Nms of h_env " << e.h_env_Nms << " Nms (" << to_string(e.envelope_type)
-      << ")\n"
+      << "  h_mag    " << e.h_mag_Nms << " Nms of h_env " << e.h_env_Nms << " Nms ("
+      << (sc.array ? array_label(s.array) + " array" : std::string(to_string(e.envelope_type))) << ")\n"
       << "  theta_c  [" << (e.theta_c_rad * 180.0 / std::numbers::pi).transpose() << "] deg, travel "
       << e.gimbal_travel_rad * 180.0 / std::numbers::pi << " deg\n"
       << "  final attitude error of the approximate trajectory " << *err_deg << " deg\n";

@@ -105,7 +105,8 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
   add_optimal_options(options);
   const auto r = parse_options(options, "cmgatlas optimal", args);
   if (r.count("help")) return out << options.help(), 0;
-  Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
+  Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2",
+                             Arrays::kAny);
   if (r.count("axis")) s.maneuver.axis = parse_vector3(r["axis"].as<std::string>(), "--axis");
   if (r.count("angle-deg"))
     s.maneuver.angle_deg = parse_number_list(r["angle-deg"].as<std::string>(), "--angle-deg").at(0);
@@ -118,7 +119,7 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
     with_flag("--out", [&] {
       folder.emplace(r["out"].as<std::string>(), std::vector<std::string>{"optimal.json", "trajectory.csv"});
     });
-  const Spacecraft sc = to_spacecraft(s.spacecraft);
+  const Spacecraft sc = to_spacecraft(s);
   const OptimalResult res = solve_time_optimal(sc, s.maneuver.axis, s.maneuver.angle_deg * std::numbers::pi / 180.0, o);
   const nlohmann::json j = optimal_json(res, s.maneuver.angle_deg);
   if (folder) {

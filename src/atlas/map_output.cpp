@@ -127,8 +127,8 @@ nlohmann::json map_summary_json(const ManeuverMap& map, const OptimalRun* optima
 }
 
 nlohmann::json map_provenance(const SpacecraftConfig& sc, const std::string& grid_spec, Mode mode,
-                              const std::vector<double>& angles_deg, bool with_attitude,
-                              const OptimalOptions* optimal) {
+                              const std::vector<double>& angles_deg, bool with_attitude, const OptimalOptions* optimal,
+                              const ArrayConfig* array) {
   nlohmann::json J = nlohmann::json::array();
   for (int i = 0; i < 3; ++i) J.push_back({sc.J_kgm2(i, 0), sc.J_kgm2(i, 1), sc.J_kgm2(i, 2)});
   nlohmann::json o = nullptr;
@@ -138,17 +138,30 @@ nlohmann::json map_provenance(const SpacecraftConfig& sc, const std::string& gri
          {"starts", optimal->starts},
          {"nodes", optimal->segments},
          {"max_nodes", optimal->max_segments}};
-  return {{"spacecraft",
-           {{"J_kgm2", J},
-            {"hw_Nms", sc.hw_Nms},
-            {"gimbal_rate_max_rad_s", sc.gimbal_rate_max_rad_s},
-            {"gimbal_accel_max_rad_s2", sc.gimbal_accel_max_rad_s2},
-            {"theta0_deg", {sc.theta0_deg[0], sc.theta0_deg[1], sc.theta0_deg[2], sc.theta0_deg[3]}}}},
-          {"grid", grid_spec},
-          {"mode", std::string(to_string(mode))},
-          {"angles_deg", angles_deg},
-          {"attitude", with_attitude},
-          {"optimal", o}};
+  nlohmann::json p = {{"spacecraft",
+                       {{"J_kgm2", J},
+                        {"hw_Nms", sc.hw_Nms},
+                        {"gimbal_rate_max_rad_s", sc.gimbal_rate_max_rad_s},
+                        {"gimbal_accel_max_rad_s2", sc.gimbal_accel_max_rad_s2},
+                        {"theta0_deg", {sc.theta0_deg[0], sc.theta0_deg[1], sc.theta0_deg[2], sc.theta0_deg[3]}}}},
+                      {"grid", grid_spec},
+                      {"mode", std::string(to_string(mode))},
+                      {"angles_deg", angles_deg},
+                      {"attitude", with_attitude},
+                      {"optimal", o}};
+  if (array && !array->is_roof()) {
+    auto rows = [](const std::vector<Eigen::Vector3d>& v) {
+      nlohmann::json j = nlohmann::json::array();
+      for (const Eigen::Vector3d& r : v) j.push_back({r[0], r[1], r[2]});
+      return j;
+    };
+    p["array"] = array->kind == "pyramid" ? nlohmann::json{{"kind", array->kind}, {"skew_deg", array->skew_deg}}
+                                          : nlohmann::json{{"kind", array->kind},
+                                                           {"gimbal_axes", rows(array->gimbal_axes)},
+                                                           {"reference_dirs", rows(array->reference_dirs)},
+                                                           {"theta0_deg", array->theta0_deg}};
+  }
+  return p;
 }
 
 std::string provenance_differences(const nlohmann::json& a, const nlohmann::json& b, const std::string& a_name,

@@ -25,9 +25,12 @@ nlohmann::json map_summary_json(const ManeuverMap& map, const OptimalRun* optima
 /// What a map's numbers depend on, for shards to be merged only with their own kind and for maps computed elsewhere
 /// to be used only in their own report: {"spacecraft": {J_kgm2, hw_Nms, gimbal_rate_max_rad_s,
 /// gimbal_accel_max_rad_s2, theta0_deg}, "grid", "mode", "angles_deg", "attitude", "optimal": {final_gimbals, path,
-/// starts, nodes, max_nodes} or null}. Thread and job counts are not part of it.
+/// starts, nodes, max_nodes} or null}, and for an array other than the roof "array": {kind, skew_deg} or {kind,
+/// gimbal_axes, reference_dirs, theta0_deg} (a roof map has no "array", so its provenance is as before). Thread and
+/// job counts are not part of it.
 nlohmann::json map_provenance(const SpacecraftConfig& spacecraft, const std::string& grid_spec, Mode mode,
-                              const std::vector<double>& angles_deg, bool with_attitude, const OptimalOptions* optimal);
+                              const std::vector<double>& angles_deg, bool with_attitude, const OptimalOptions* optimal,
+                              const ArrayConfig* array = nullptr);
 
 /// The provenance entries that differ, flattened to their paths: "spacecraft.hw_Nms = 0.1 in A, 0.05 in B; ...", with
 /// `a_name` and `b_name` for A and B ("" when they are the same).

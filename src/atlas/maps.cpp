@@ -12,6 +12,7 @@ namespace cmgatlas::atlas {
 MapRequest map_request(const Scenario& s) {
   MapRequest r;
   r.spacecraft = s.spacecraft;
+  r.array = s.array;
   r.grid = s.map.grid;
   r.angles_deg = s.map.angles_deg;
   r.mode = s.maneuver.mode;
@@ -29,8 +30,10 @@ MapRun compute_map(const MapRequest& q) {
   if (q.progress) mo.progress = [&](size_t done, size_t total) { q.progress("map " + q.grid, done, total); };
   MapRun run;
   run.spacecraft = q.spacecraft;
+  run.array = q.array;
   run.with_attitude = q.with_attitude;
-  run.map = maneuver_time_map(to_spacecraft(q.spacecraft), set, q.angles_deg, mo);
+  const Spacecraft sc = to_spacecraft(q.spacecraft, q.array);
+  run.map = maneuver_time_map(sc, set, q.angles_deg, mo);
   if (q.optimal) {
     OptimalRun o;
     o.options = *q.optimal;
@@ -38,7 +41,7 @@ MapRun compute_map(const MapRequest& q) {
     auto progress = [&](size_t done, size_t total) {
       if (q.progress) q.progress("optimal " + q.grid, done, total);
     };
-    o.cells = optimal_map(to_spacecraft(q.spacecraft), run.map, o.options, o.jobs, progress, q.inject_worker_fault);
+    o.cells = optimal_map(sc, run.map, o.options, o.jobs, progress, q.inject_worker_fault);
     run.optimal = std::move(o);
   }
   return run;
@@ -59,14 +62,14 @@ std::string map_failure(const MapRun& run) {
 
 nlohmann::json map_provenance(const MapRequest& q) {
   return map_provenance(q.spacecraft, make_direction_set(q.grid, "map.grid").spec, q.mode, q.angles_deg,
-                        q.with_attitude, q.optimal ? &*q.optimal : nullptr);
+                        q.with_attitude, q.optimal ? &*q.optimal : nullptr, &q.array);
 }
 
 nlohmann::json map_summary(const MapRun& run, Times times) {
   const OptimalRun* o = run.optimal ? &*run.optimal : nullptr;
   nlohmann::json summary = map_summary_json(run.map, o);
   summary["provenance"] = map_provenance(run.spacecraft, run.map.directions.spec, run.map.mode, run.map.angles_deg,
-                                         run.with_attitude, o ? &o->options : nullptr);
+                                         run.with_attitude, o ? &o->options : nullptr, &run.array);
   summary["provenance_hash"] = provenance_hash(summary["provenance"]);
   if (times == Times::kWith) return summary;
   summary.erase("threads");

@@ -21,6 +21,7 @@ namespace cmgatlas::atlas {
 /// of every cell.
 struct MapRequest {
   SpacecraftConfig spacecraft;
+  ArrayConfig array;  ///< the roof by default; another array of 4 CMGs through its general path
   std::string grid = "latlong:10";
   std::vector<double> angles_deg = {5.0, 10.0, 30.0, 60.0};
   Mode mode = Mode::kPaper;
@@ -39,6 +40,7 @@ MapRequest map_request(const Scenario& scenario);
 /// A computed map, the typed result the CLI and the report share.
 struct MapRun {
   SpacecraftConfig spacecraft;
+  ArrayConfig array;
   bool with_attitude = true;
   ManeuverMap map;
   std::optional<OptimalRun> optimal;

@@ -108,7 +108,7 @@ TrajectoryTable trajectory_table(const Spacecraft& sc, const OptimalTrajectory& 
   for (size_t k = 0; k < tr.theta_rad.size(); ++k) {
     const Vector4d ac = k < tr.accel_rad_s2.size() ? tr.accel_rad_s2[k] : Vector4d::Zero();
     add_sample(t, k * tr.T_s / tr.accel_rad_s2.size(), tr.theta_rad[k], tr.rate_rad_s[k], ac, tr.q[k],
-               -J_inv * cmg_momentum(tr.theta_rad[k], sc.hw_Nms));
+               -J_inv * cmg_momentum(sc, tr.theta_rad[k], sc.hw_Nms));
   }
   return t;
 }

@@ -9,9 +9,6 @@
 namespace cmgatlas {
 namespace {
 
-// Samples of θ_a per branch of a window: roots closer together than their spacing can hide each other.
-constexpr int kScan = 1024;
-
 // CMG i's unit momentum direction at θ: cos θ a_i + sin θ (g_i × a_i).
 Eigen::Vector3d disk(const CmgArray& arr, int i, double theta) {
   return std::cos(theta) * arr.reference_dir(i) + std::sin(theta) * arr.gimbal_axis(i).cross(arr.reference_dir(i));
@@ -170,7 +167,8 @@ void scan_loop(const ThreeCmg& three, const std::vector<std::pair<double, int>>&
 }  // namespace
 
 ArrayIkResult array_inverse_kinematics(const CmgArray& arr, const Eigen::Vector3d& h0, const std::vector<int>& free,
-                                       const Eigen::VectorXd& fixed) {
+                                       const Eigen::VectorXd& fixed, int samples) {
+  assert(samples >= 16 && "array_inverse_kinematics: too few samples");
   const int n = arr.size();
   assert(static_cast<int>(free.size()) == n - 3 && fixed.size() == n - 3 && "array_inverse_kinematics: n - 3 fixed");
   std::vector<int> solved;
@@ -204,8 +202,8 @@ ArrayIkResult array_inverse_kinematics(const CmgArray& arr, const Eigen::Vector3
   for (const ThreeCmg::Window& w : three.windows()) {
     std::vector<std::pair<double, int>> loop;
     for (int branch : {1, -1}) {
-      for (int k = 0; k <= kScan; ++k) {
-        const double s = static_cast<double>(k) / kScan;
+      for (int k = 0; k <= samples; ++k) {
+        const double s = static_cast<double>(k) / samples;
         const double u = w.edged ? 0.5 * (1.0 - std::cos(std::numbers::pi * (branch > 0 ? s : 1.0 - s))) : s;
         loop.emplace_back(w.lo + u * (w.hi - w.lo), branch);
       }

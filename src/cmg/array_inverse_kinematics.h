@@ -24,8 +24,10 @@ struct ArrayIkResult {
   bool continuum = false;
 };
 
-/// h0 = h_cmg / hw [-]; `free` and `fixed_rad` of equal length n − 3 (distinct indices in [0, n)).
+/// h0 = h_cmg / hw [-]; `free` and `fixed_rad` of equal length n − 3 (distinct indices in [0, n)). `samples` per
+/// branch of each stretch of θ_a (at least 16): fewer are faster, and two roots closer than their spacing are still
+/// found by the search at the residual's extrema, unless a third lies between them.
 ArrayIkResult array_inverse_kinematics(const CmgArray& array, const Eigen::Vector3d& h0, const std::vector<int>& free,
-                                       const Eigen::VectorXd& fixed_rad);
+                                       const Eigen::VectorXd& fixed_rad, int samples = 1024);
 
 }  // namespace cmgatlas

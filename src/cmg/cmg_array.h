@@ -25,6 +25,8 @@ class CmgArray {
   int size() const { return static_cast<int>(g_.size()); }
   const Eigen::Vector3d& gimbal_axis(int i) const { return g_[i]; }
   const Eigen::Vector3d& reference_dir(int i) const { return a_[i]; }
+  /// CMG i's unit momentum at θ_i [-]: cos θ_i a_i + sin θ_i (g_i × a_i).
+  Eigen::Vector3d cmg_direction(int i, double theta_rad) const { return disk_direction(i, theta_rad); }
 
   /// h_cmg(θ) [N*m*s] = Σ h_i(θ_i).
   Eigen::Vector3d momentum(const Eigen::VectorXd& theta_rad, double hw_Nms) const;

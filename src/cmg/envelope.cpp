@@ -8,9 +8,12 @@ namespace cmgatlas {
 
 std::string_view to_string(EnvelopeType type) {
   switch (type) {
-    case EnvelopeType::k2Hx: return "2H-x";
-    case EnvelopeType::k2Hy: return "2H-y";
-    case EnvelopeType::k4H: return "4H";
+    case EnvelopeType::k2Hx:
+      return "2H-x";
+    case EnvelopeType::k2Hy:
+      return "2H-y";
+    case EnvelopeType::k4H:
+      return "4H";
   }
   return "?";
 }

@@ -42,7 +42,7 @@ IkSolutions inverse_kinematics(const Eigen::Vector3d& h0, double theta4, const V
     }
     const double k = std::sqrt(std::max(0.0, 1.0 / rho2 - 0.25));
     for (int sign : {1, -1}) {
-      if (sign < 0 && k == 0.0) break;  // D = 0: a double root
+      if (sign < 0 && k == 0.0) break;            // D = 0: a double root
       const double c1 = 0.5 * h2 - sign * k * b;  // Eq. 45
       const double s1 = 0.5 * b + sign * k * h2;  // Eq. 44
       const double c3 = c1 - h2, s3 = b - s1;     // Eq. 46

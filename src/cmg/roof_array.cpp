@@ -15,10 +15,33 @@ Matrix34d cmg_jacobian(const Vector4d& theta) {
   const double s1 = std::sin(theta[0]), s2 = std::sin(theta[1]), s3 = std::sin(theta[2]), s4 = std::sin(theta[3]);
   const double c1 = std::cos(theta[0]), c2 = std::cos(theta[1]), c3 = std::cos(theta[2]), c4 = std::cos(theta[3]);
   Matrix34d A;  // Eq. 9
-  A << 0.0, s2, 0.0, -s4,
-      -s1, 0.0, s3, 0.0,
-      c1, c2, c3, c4;
+  A << 0.0, s2, 0.0, -s4, -s1, 0.0, s3, 0.0, c1, c2, c3, c4;
   return A;
+}
+
+Eigen::Vector3d cmg_momentum(const Spacecraft& sc, const Vector4d& theta, double hw) {
+  return sc.array ? sc.array->momentum(theta, hw) : cmg_momentum(theta, hw);
+}
+
+Matrix34d cmg_jacobian(const Spacecraft& sc, const Vector4d& theta) {
+  return sc.array ? Matrix34d(sc.array->jacobian(theta)) : cmg_jacobian(theta);
+}
+
+Eigen::Vector3d cmg_second_derivative(const Vector4d& th, int i) {
+  switch (i) {  // minus Eq. 7's column i
+    case 0:
+      return {0.0, -std::cos(th[0]), -std::sin(th[0])};
+    case 1:
+      return {std::cos(th[1]), 0.0, -std::sin(th[1])};
+    case 2:
+      return {0.0, std::cos(th[2]), -std::sin(th[2])};
+    default:
+      return {-std::cos(th[3]), 0.0, -std::sin(th[3])};
+  }
+}
+
+Eigen::Vector3d cmg_second_derivative(const Spacecraft& sc, const Vector4d& theta, int i) {
+  return sc.array ? Eigen::Vector3d(-sc.array->cmg_direction(i, theta[i])) : cmg_second_derivative(theta, i);
 }
 
 double singularity_measure(const Vector4d& theta) {

@@ -13,6 +13,9 @@ Matrix34d cmg_jacobian(const Vector4d& theta_rad);
 /// Singularity measure det(A Aᵀ) [-], Eq. 10 (printed as A Aᴵ). Zero exactly at singular states.
 double singularity_measure(const Vector4d& theta_rad);
 
+/// ∂²h0/∂θ_i² [-] of Eq. 7 (h0 = h_cmg / hw): minus CMG i's unit momentum.
+Eigen::Vector3d cmg_second_derivative(const Vector4d& theta_rad, int i);
+
 /// The closed form of det(A Aᵀ) from Eq. 12 (Binet–Cauchy, Eq. 11, applied to Eq. 9).
 double singularity_measure_eq12(const Vector4d& theta_rad);
 

@@ -434,6 +434,21 @@ CmgArray to_cmg_array(const ArrayConfig& a) {
   throw InputError("array.kind = \"" + a.kind + "\": must be \"roof\", \"pyramid\" or \"custom\"");
 }
 
+Spacecraft to_spacecraft(const Scenario& s) { return to_spacecraft(s.spacecraft, s.array); }
+
+Spacecraft to_spacecraft(const SpacecraftConfig& config, const ArrayConfig& array_config) {
+  Spacecraft sc = to_spacecraft(config);
+  if (array_config.is_roof()) return sc;
+  CmgArray array = to_cmg_array(array_config);
+  if (array.size() != 4)
+    throw InputError("array.gimbal_axes: " + std::to_string(array.size()) +
+                     " CMGs; maneuvers and optimal solves take arrays of 4 so far");
+  if (array_config.kind == "custom")
+    for (int i = 0; i < 4; ++i) sc.theta0_rad[i] = array_config.theta0_deg[i] * (std::numbers::pi / 180.0);
+  sc.array = std::move(array);
+  return sc;
+}
+
 std::string array_label(const ArrayConfig& a) {
   if (a.kind == "pyramid") return "pyramid " + num(a.skew_deg) + "°";
   if (a.kind == "custom") return "custom (" + std::to_string(a.gimbal_axes.size()) + " CMGs)";

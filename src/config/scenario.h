@@ -97,6 +97,12 @@ void validate(const Scenario& scenario);
 /// The spacecraft in SI units for the library.
 Spacecraft to_spacecraft(const SpacecraftConfig& config);
 
+/// The spacecraft with the scenario's array: the roof (no `array`) or another array of 4 CMGs, θ0 from
+/// array_theta0_rad. Throws InputError naming array.gimbal_axes for a custom array of another size.
+Spacecraft to_spacecraft(const Scenario& scenario);
+/// The same from the two sections.
+Spacecraft to_spacecraft(const SpacecraftConfig& spacecraft, const ArrayConfig& array);
+
 /// The scenario's array as a value (validated as validate() does; throws InputError naming the field).
 CmgArray to_cmg_array(const ArrayConfig& config);
 /// A short name for figures and tables: "roof", "pyramid 54.74°", "custom (5 CMGs)".

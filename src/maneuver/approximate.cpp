@@ -5,6 +5,7 @@
 #include <numbers>
 #include <string>
 
+#include "cmg/array_inverse_kinematics.h"
 #include "cmg/inverse_kinematics.h"
 #include "cmg/roof_array.h"
 #include "errors/input_error.h"
@@ -33,9 +34,42 @@ Mode parse_mode(std::string_view text, std::string_view field) {
 std::string_view to_string(EstimateStatus status) { return status == EstimateStatus::kOk ? "ok" : "infeasible"; }
 
 ManeuverPlanner::ManeuverPlanner(const Spacecraft& spacecraft, const ApproximateOptions& options)
-    : spacecraft_(spacecraft), options_(options), search_(spacecraft.theta0_rad, options.theta4_samples) {}
+    : spacecraft_(spacecraft), options_(options), search_(spacecraft.theta0_rad, options.theta4_samples) {
+  if (spacecraft.array && options.mode == Mode::kExact)
+    throw InputError("mode = exact: the roof array only so far; another array takes mode = paper");
+}
+
+namespace {
+
+// Section 4.3 for any array of 4 CMGs: at each θ4 of the grid, every solution of the numeric inverse kinematics,
+// and the one of least ‖wrap(θ - θ0)‖∞ (the first in scan order of those that tie).
+GimbalSearch::Result array_nearest_on_grid(const CmgArray& arr, const Vector4d& theta0, int samples,
+                                           const Eigen::Vector3d& h0) {
+  GimbalSearch::Result best;
+  for (int k = 0; k < samples; ++k) {
+    const double theta4 = -std::numbers::pi + 2.0 * std::numbers::pi * k / samples;
+    const ArrayIkResult ik = array_inverse_kinematics(arr, h0, {3}, Eigen::VectorXd::Constant(1, theta4), 256);
+    for (const Eigen::VectorXd& th : ik.solutions) {
+      const double travel = gimbal_travel_inf(Vector4d(th), theta0);
+      if (!best.found || travel < best.travel_rad - 1e-12) {
+        best.found = true;
+        best.travel_rad = travel;
+        best.theta_rad = th;
+        best.grid_index = k;
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace
 
 ManeuverEstimate ManeuverPlanner::estimate(const Eigen::Vector3d& axis, double angle) const {
+  if (spacecraft_.array) {
+    return minimum_time_search(spacecraft_, axis, angle, options_.h_tolerance_rel, [this](const Eigen::Vector3d& h0) {
+      return array_nearest_on_grid(*spacecraft_.array, spacecraft_.theta0_rad, options_.theta4_samples, h0);
+    });
+  }
   GimbalSearch::Hint hint;  // successive h_mag of the search are close: each call starts from the last winner
   // Each probe's winner, so that the best probe's angles need no second scan.
   struct Winner {
@@ -220,8 +254,9 @@ ManeuverEstimate minimum_time_search(const Spacecraft& sc, const Eigen::Vector3d
   const Eigen::Vector3d J_axis = sc.J_kgm2 * e.axis;
   const double J_axis_norm = J_axis.norm();
   const Eigen::Vector3d h_dir = -J_axis / J_axis_norm;  // Eq. 32: h_cmg along -Jα̂
-  const EnvelopeRadius env = envelope_radius(h_dir, sc.hw_Nms);
-  e.h_env_Nms = env.h_env_Nms;
+  // The roof by Table 1; another array by its support function (its envelope type is the roof's notion: 4H kept).
+  const EnvelopeRadius env = sc.array ? EnvelopeRadius{} : envelope_radius(h_dir, sc.hw_Nms);
+  e.h_env_Nms = sc.array ? sc.array->envelope_radius(h_dir, sc.hw_Nms) : env.h_env_Nms;
   e.envelope_type = env.type;
   e.theta_c_rad = sc.theta0_rad;
   if (angle == 0.0) {  // nothing to do: T = 0

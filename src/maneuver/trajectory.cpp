@@ -86,7 +86,7 @@ Vector4d ApproximateTrajectory::theta_accel_rad_s2(double t) const {
 }
 
 Eigen::Vector3d ApproximateTrajectory::omega_rad_s(double t) const {
-  return -J_inv_ * cmg_momentum(theta_rad(t), spacecraft_.hw_Nms);  // Eq. 52
+  return -J_inv_ * cmg_momentum(spacecraft_, theta_rad(t), spacecraft_.hw_Nms);  // Eq. 52
 }
 
 std::vector<double> ApproximateTrajectory::breakpoints_s() const {

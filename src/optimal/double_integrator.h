@@ -22,8 +22,8 @@ class DoubleIntegratorProblem : public NlpProblem {
   void hessian(const double* x, double sigma, const double* lambda, SparseAccumulator& acc) const override;
 
   int T_index() const { return 3 * n_ + 2; }
-  int pos(int k) const { return k; }             ///< x_k, k = 0..N
-  int vel(int k) const { return n_ + 1 + k; }    ///< v_k, k = 0..N
+  int pos(int k) const { return k; }               ///< x_k, k = 0..N
+  int vel(int k) const { return n_ + 1 + k; }      ///< v_k, k = 0..N
   int ctl(int k) const { return 2 * n_ + 2 + k; }  ///< u_k, k = 0..N-1
 
  private:

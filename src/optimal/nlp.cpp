@@ -8,11 +8,16 @@ namespace cmgatlas {
 
 std::string_view to_string(SolveStatus status) {
   switch (status) {
-    case SolveStatus::kConverged: return "converged";
-    case SolveStatus::kAcceptable: return "acceptable";
-    case SolveStatus::kInfeasible: return "infeasible";
-    case SolveStatus::kMaxIterations: return "max_iterations";
-    case SolveStatus::kFailed: return "failed";
+    case SolveStatus::kConverged:
+      return "converged";
+    case SolveStatus::kAcceptable:
+      return "acceptable";
+    case SolveStatus::kInfeasible:
+      return "infeasible";
+    case SolveStatus::kMaxIterations:
+      return "max_iterations";
+    case SolveStatus::kFailed:
+      return "failed";
   }
   return "?";
 }
@@ -55,8 +60,8 @@ void SparseAccumulator::add(int row, int col, double v) {
   values_[call_slots_[cursor_++]] += v;
 }
 
-DerivativeCheck check_derivatives(const NlpProblem& p, const std::vector<double>& x0,
-                                  const std::vector<double>& lambda, double sigma, double step) {
+DerivativeCheck check_derivatives(const NlpProblem& p, const std::vector<double>& x0, const std::vector<double>& lambda,
+                                  double sigma, double step) {
   const int n = p.num_variables(), m = p.num_constraints();
   DerivativeCheck out;
   // Jacobian.

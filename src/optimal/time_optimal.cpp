@@ -114,7 +114,8 @@ OptimalTrajectory approximate_guess(const Spacecraft& sc, const ManeuverEstimate
   // Attitude along the (stretched) profile.
   const Eigen::Matrix3d J_inv = sc.J_kgm2.inverse();
   guess_attitude(
-      g, [&](double t) { return Eigen::Vector3d(-J_inv * cmg_momentum(traj.theta_rad(t / scale), sc.hw_Nms)); }, q_mid);
+      g, [&](double t) { return Eigen::Vector3d(-J_inv * cmg_momentum(sc, traj.theta_rad(t / scale), sc.hw_Nms)); },
+      q_mid);
   return g;
 }
 
@@ -148,7 +149,7 @@ OptimalTrajectory trajectory_from_control(const Spacecraft& sc, const std::vecto
         const int k = std::clamp(static_cast<int>(t / h), 0, n - 1);
         const double tau = t - k * h;
         return Eigen::Vector3d(
-            -J_inv * cmg_momentum(g.theta_rad[k] + tau * g.rate_rad_s[k] + 0.5 * tau * tau * accel[k], sc.hw_Nms));
+            -J_inv * cmg_momentum(sc, g.theta_rad[k] + tau * g.rate_rad_s[k] + 0.5 * tau * tau * accel[k], sc.hw_Nms));
       },
       q_mid);
   return g;
@@ -286,8 +287,9 @@ class Solve {
   std::optional<OptimalResult> run(const Start& start, const TranscriptionSetup& setup_in, const SolverOptions& so) {
     const auto t0 = std::chrono::steady_clock::now();
     TranscriptionSetup setup = setup_in;
+    // The pair family is the roof's (its CMGs 1 and 3, and 2 and 4, share gimbal axes).
     if (setup.final_gimbals == FinalGimbals::kFree)
-      setup.final_on_pair_family = on_pair_family(start.guess.theta_rad.back(), setup.pair_turns);
+      setup.final_on_pair_family = !sc_.array && on_pair_family(start.guess.theta_rad.back(), setup.pair_turns);
     TimeOptimalProblem layout(setup, std::vector<double>(20 * setup.segments + 13));
     const TimeOptimalProblem seeded(setup, pack_trajectory(layout, start.guess, start.q_mid));
     const NlpSolution sol = solve_nlp(seeded, so);
@@ -391,7 +393,7 @@ std::optional<OptimalResult> eigenaxis_continuation(Solve& solve, const Spacecra
                                                     const TranscriptionSetup& base) {
   const Eigen::Vector3d e = eigen_axis_momentum_direction(sc, base.axis);
   double off_axis = 0.0;  // at the nodes, where the path rows apply
-  for (const Vector4d& th : free_path.trajectory.theta_rad) off_axis = std::max(off_axis, off_axis_momentum(th, e));
+  for (const Vector4d& th : free_path.trajectory.theta_rad) off_axis = std::max(off_axis, off_axis_momentum(sc, th, e));
   OptimalTrajectory current = free_path.trajectory;
   double converged_tol = off_axis;  // the free path holds the path rows within its own off-axis momentum
   int retries = 0;
@@ -550,7 +552,7 @@ ReferenceSamples sample_reference(const Spacecraft& sc, const OptimalTrajectory&
   auto omega = [&](double t) {
     Vector4d th, rt;
     state(t, th, rt);
-    return Eigen::Vector3d(-J_inv * cmg_momentum(th, sc.hw_Nms));
+    return Eigen::Vector3d(-J_inv * cmg_momentum(sc, th, sc.hw_Nms));
   };
   const int steps = std::max(1, static_cast<int>(std::ceil(tr.T_s / dt)));
   const double dt_eff = tr.T_s / steps;

@@ -135,7 +135,7 @@ Verification verify_trajectory(const Spacecraft& spacecraft, const Eigen::Vector
 /// ê = Jα̂ / |Jα̂|: the line the eigen-axis path keeps the momentum on (−h_cmg = Jω ∥ Jα̂).
 Eigen::Vector3d eigen_axis_momentum_direction(const Spacecraft& spacecraft, const Eigen::Vector3d& axis);
 /// |h0 − (h0 · ê) ê| with h0 = h_cmg(θ) / hw: how far the momentum is off that line, over hw.
-double off_axis_momentum(const Vector4d& theta_rad, const Eigen::Vector3d& e);
+double off_axis_momentum(const Spacecraft& spacecraft, const Vector4d& theta_rad, const Eigen::Vector3d& e);
 
 /// Why a verification fails the options' tolerances for the formulation (every end condition: attitude, zero final
 /// rate, zero momentum, θ(T) = θ0 when `final_gimbals` is kInitial, and the bounds), or "" when it passes.

@@ -27,46 +27,33 @@ Eigen::Matrix<double, 4, 3> rate_matrix(const Eigen::Vector4d& q) {
   return m;
 }
 
-// ∂²h0/∂θi² (Eq. 7 divided by hw): each component is a sum of functions of one angle.
-Eigen::Vector3d second_derivative_h0(const Vector4d& th, int i) {
-  switch (i) {
-    case 0:
-      return {0.0, -std::cos(th[0]), -std::sin(th[0])};
-    case 1:
-      return {std::cos(th[1]), 0.0, -std::sin(th[1])};
-    case 2:
-      return {0.0, std::cos(th[2]), -std::sin(th[2])};
-    default:
-      return {-std::cos(th[3]), 0.0, -std::sin(th[3])};
-  }
-}
-
 // F = (h/2) Ω(ω(θ)) q, the Hermite–Simpson term h·q̇ at one point, and its derivatives in y = (θ, q, h).
 struct PointTerm {
   Eigen::Vector4d F;
   Mat49 dF;
 };
 
-PointTerm point_term(const Eigen::Matrix3d& W, const Vector4d& th, const Eigen::Vector4d& q, double h) {
-  const Eigen::Vector3d w = W * cmg_momentum(th, 1.0);
+PointTerm point_term(const Spacecraft& sc, const Eigen::Matrix3d& W, const Vector4d& th, const Eigen::Vector4d& q,
+                     double h) {
+  const Eigen::Vector3d w = W * cmg_momentum(sc, th, 1.0);
   const Eigen::Matrix4d Om = omega_matrix(w);
   PointTerm p;
   p.F = 0.5 * h * Om * q;
-  p.dF.block<4, 4>(0, 0) = 0.5 * h * rate_matrix(q) * W * cmg_jacobian(th);
+  p.dF.block<4, 4>(0, 0) = 0.5 * h * rate_matrix(q) * W * cmg_jacobian(sc, th);
   p.dF.block<4, 4>(0, 4) = 0.5 * h * Om;
   p.dF.col(8) = 0.5 * Om * q;
   return p;
 }
 
 // ∇²_y of G = μᵀF (symmetric 9×9).
-Mat99 point_hessian(const Eigen::Matrix3d& W, const Vector4d& th, const Eigen::Vector4d& q, double h,
-                    const Eigen::Vector4d& mu) {
+Mat99 point_hessian(const Spacecraft& sc, const Eigen::Matrix3d& W, const Vector4d& th, const Eigen::Vector4d& q,
+                    double h, const Eigen::Vector4d& mu) {
   Mat99 H = Mat99::Zero();
-  const Eigen::Vector3d w = W * cmg_momentum(th, 1.0);
-  const Matrix34d A = cmg_jacobian(th);
+  const Eigen::Vector3d w = W * cmg_momentum(sc, th, 1.0);
+  const Matrix34d A = cmg_jacobian(sc, th);
   const Eigen::RowVector3d muMW = mu.transpose() * rate_matrix(q) * W;
   for (int i = 0; i < 4; ++i) {
-    H(i, i) = 0.5 * h * muMW.dot(second_derivative_h0(th, i));
+    H(i, i) = 0.5 * h * muMW.dot(cmg_second_derivative(sc, th, i));
     const Eigen::Vector3d v = W * A.col(i);
     const Eigen::Vector4d d_q = 0.5 * h * omega_matrix(v).transpose() * mu;
     H.block<4, 1>(4, i) = d_q;
@@ -206,7 +193,7 @@ void TimeOptimalProblem::constraints(const double* x, double* g) const {
     for (int p = 0; p < 3; ++p) {
       const double tau = kC[p] * h;
       const Vector4d thp = th + tau * rt + 0.5 * tau * tau * u;
-      const PointTerm pt = point_term(W_, thp, *qp[p], h);
+      const PointTerm pt = point_term(s_.spacecraft, W_, thp, *qp[p], h);
       d1 += kD1[p] * pt.F;
       d2 += kD2[p] * pt.F;
     }
@@ -223,12 +210,12 @@ void TimeOptimalProblem::constraints(const double* x, double* g) const {
     g[row++] = x[theta(n_) + 1] + x[theta(n_) + 3] - 2.0 * M_PI * s_.pair_turns[1];
   } else if (s_.final_gimbals == FinalGimbals::kFree) {
     Eigen::Map<Eigen::Vector3d> d_momentum(g + row);
-    d_momentum = cmg_momentum(Eigen::Map<const Vector4d>(x + theta(n_)), 1.0);
+    d_momentum = cmg_momentum(s_.spacecraft, Eigen::Map<const Vector4d>(x + theta(n_)), 1.0);
     row += 3;
   }
   if (s_.path == PathConstraint::kEigenaxis) {
     for (int k = 1; k < n_; ++k) {
-      const Eigen::Vector3d h0 = cmg_momentum(Eigen::Map<const Vector4d>(x + theta(k)), 1.0);
+      const Eigen::Vector3d h0 = cmg_momentum(s_.spacecraft, Eigen::Map<const Vector4d>(x + theta(k)), 1.0);
       g[row++] = e1_.dot(h0);
       g[row++] = e2_.dot(h0);
     }
@@ -274,7 +261,7 @@ void TimeOptimalProblem::add_collocation_jacobian(const double* x, int k, int p,
   const double c = kC[p], tau = c * h;
   const Vector4d thp = th + tau * rt + 0.5 * tau * tau * u;
   const Eigen::Map<const Eigen::Vector4d> qp(x + qidx[p]);
-  const PointTerm pt = point_term(W_, thp, qp, h);
+  const PointTerm pt = point_term(s_.spacecraft, W_, thp, qp, h);
   // dF/dz = dF/dθp ∂θp/∂z + dF/dq + dF/dh ∂h/∂T.
   const Eigen::Matrix4d dth = pt.dF.block<4, 4>(0, 0);
   const Eigen::Vector4d dthp_dT = (c * rt + c * c * h * u) / n_;
@@ -308,14 +295,14 @@ void TimeOptimalProblem::add_end_and_path_jacobian(const double* x, SparseAccumu
     for (int j = 0; j < 2; ++j) a.add(row + j, theta(n_) + j, 1.0), a.add(row + j, theta(n_) + j + 2, 1.0);
     row += 2;
   } else if (s_.final_gimbals == FinalGimbals::kFree) {
-    const Matrix34d A = cmg_jacobian(Eigen::Map<const Vector4d>(x + theta(n_)));
+    const Matrix34d A = cmg_jacobian(s_.spacecraft, Eigen::Map<const Vector4d>(x + theta(n_)));
     for (int j = 0; j < 3; ++j)
       for (int i = 0; i < 4; ++i) a.add(row + j, theta(n_) + i, A(j, i));
     row += 3;
   }
   if (s_.path == PathConstraint::kEigenaxis) {
     for (int k = 1; k < n_; ++k) {
-      const Matrix34d A = cmg_jacobian(Eigen::Map<const Vector4d>(x + theta(k)));
+      const Matrix34d A = cmg_jacobian(s_.spacecraft, Eigen::Map<const Vector4d>(x + theta(k)));
       for (int i = 0; i < 4; ++i) {
         a.add(row, theta(k) + i, e1_.dot(A.col(i)));
         a.add(row + 1, theta(k) + i, e2_.dot(A.col(i)));
@@ -373,8 +360,8 @@ void TimeOptimalProblem::add_collocation_hessian(const double* x, const double* 
   const Eigen::Vector4d mu = kD1[p] * l1 + kD2[p] * l2;
   const Vector4d thp = th + tau * rt + 0.5 * tau * tau * u;
   const Eigen::Map<const Eigen::Vector4d> qp(x + qidx[p]);
-  const Mat99 Hy = point_hessian(W_, thp, qp, h, mu);
-  const Eigen::RowVector4d g_theta = mu.transpose() * point_term(W_, thp, qp, h).dF.block<4, 4>(0, 0);
+  const Mat99 Hy = point_hessian(s_.spacecraft, W_, thp, qp, h, mu);
+  const Eigen::RowVector4d g_theta = mu.transpose() * point_term(s_.spacecraft, W_, thp, qp, h).dF.block<4, 4>(0, 0);
   // Local outer variables z = (θk 0-3, θ̇k 4-7, uk 8-11, T 12, qp 13-16); Jy maps z to y = (θp, qp, h).
   Eigen::Matrix<double, 9, 17> Jy = Eigen::Matrix<double, 9, 17>::Zero();
   for (int i = 0; i < 4; ++i) {
@@ -413,14 +400,16 @@ void TimeOptimalProblem::add_end_and_path_hessian(const double* x, const double*
   } else if (s_.final_gimbals == FinalGimbals::kFree) {
     const Eigen::Map<const Eigen::Vector3d> l(lambda + row);
     const Eigen::Map<const Vector4d> thN(x + theta(n_));
-    for (int i = 0; i < 4; ++i) add_lower(a, theta(n_) + i, theta(n_) + i, l.dot(second_derivative_h0(thN, i)));
+    for (int i = 0; i < 4; ++i)
+      add_lower(a, theta(n_) + i, theta(n_) + i, l.dot(cmg_second_derivative(s_.spacecraft, thN, i)));
     row += 3;
   }
   if (s_.path == PathConstraint::kEigenaxis) {
     for (int k = 1; k < n_; ++k) {
       const Eigen::Vector3d l = lambda[row] * e1_ + lambda[row + 1] * e2_;
       const Eigen::Map<const Vector4d> thk(x + theta(k));
-      for (int i = 0; i < 4; ++i) add_lower(a, theta(k) + i, theta(k) + i, l.dot(second_derivative_h0(thk, i)));
+      for (int i = 0; i < 4; ++i)
+        add_lower(a, theta(k) + i, theta(k) + i, l.dot(cmg_second_derivative(s_.spacecraft, thk, i)));
       row += 2;
     }
   }

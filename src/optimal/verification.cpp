@@ -53,8 +53,8 @@ Eigen::Vector3d eigen_axis_momentum_direction(const Spacecraft& sc, const Eigen:
   return (sc.J_kgm2 * axis.normalized()).normalized();
 }
 
-double off_axis_momentum(const Vector4d& theta_rad, const Eigen::Vector3d& e) {
-  const Eigen::Vector3d h0 = cmg_momentum(theta_rad, 1.0);
+double off_axis_momentum(const Spacecraft& sc, const Vector4d& theta_rad, const Eigen::Vector3d& e) {
+  const Eigen::Vector3d h0 = cmg_momentum(sc, theta_rad, 1.0);
   return (h0 - h0.dot(e) * e).norm();
 }
 
@@ -73,11 +73,11 @@ Verification verify_trajectory(const Spacecraft& sc, const Eigen::Vector3d& axis
     for (int s = 1; s <= 8; ++s) {
       const double tau = s * h / 8.0;
       v.max_off_axis_momentum =
-          std::max(v.max_off_axis_momentum, off_axis_momentum(th + tau * rt + 0.5 * tau * tau * u, e));
+          std::max(v.max_off_axis_momentum, off_axis_momentum(sc, th + tau * rt + 0.5 * tau * tau * u, e));
     }
     v.max_bound_violation = std::max(v.max_bound_violation, u.cwiseAbs().maxCoeff() - sc.gimbal_accel_max_rad_s2);
     auto omega = [&](double tau) {
-      return Eigen::Vector3d(-J_inv * cmg_momentum(th + tau * rt + 0.5 * tau * tau * u, sc.hw_Nms));
+      return Eigen::Vector3d(-J_inv * cmg_momentum(sc, th + tau * rt + 0.5 * tau * tau * u, sc.hw_Nms));
     };
     q = dopri5(omega, q, h, 1e-12);
     q.normalize();
@@ -88,7 +88,7 @@ Verification verify_trajectory(const Spacecraft& sc, const Eigen::Vector3d& axis
   }
   v.max_bound_violation = std::max(0.0, v.max_bound_violation);
   v.final_attitude_error_rad = attitude_error_angle(quaternion_from_axis_angle(axis, angle), q);
-  v.final_momentum_Nms = cmg_momentum(th, sc.hw_Nms).norm();
+  v.final_momentum_Nms = cmg_momentum(sc, th, sc.hw_Nms).norm();
   v.final_rate_rad_s = rt.cwiseAbs().maxCoeff();
   if (final_gimbals == FinalGimbals::kInitial) v.final_gimbal_error_rad = gimbal_travel_inf(th, sc.theta0_rad);
   return v;

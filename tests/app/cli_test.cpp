@@ -70,8 +70,15 @@ TEST_CASE("Bad input exits with status 2, names the field, and writes no output"
       {"plot fig9 --size-in 40x40 --dpi 2400 --out " + out_dir + "/f.png", "--dpi: the figure would be"},
       {"plot fig9 --font-pt 50 --out " + out_dir + "/f.png", "--font-pt = 50"},
       // A command that computes the roof alone so far refuses another array by name, before any work.
-      {"map --config " + write_config("pyramid_map.toml", "[array]\nkind = \"pyramid\"\n") + " --out " + out_dir,
+      {"simulate --config " + write_config("pyramid_sim.toml", "[array]\nkind = \"pyramid\"\n") + " --out " + out_dir,
        "array.kind = \"pyramid\": this command computes the roof array only so far"},
+      {"maneuver --mode exact --config " + write_config("pyramid_exact.toml", "[array]\nkind = \"pyramid\"\n"),
+       "mode = exact: the roof array only so far"},
+      {"optimal --config " + write_config("custom5.toml",
+                                          "[array]\nkind = \"custom\"\ngimbal_axes = [[0,0,1],[0,0,1],[0,0,1],[1,0,0],"
+                                          "[1,0,0]]\nreference_dirs = [[1,0,0],[1,0,0],[1,0,0],[0,1,0],[0,1,0]]\n"
+                                          "theta0_deg = [0,120,240,0,180]\n"),
+       "array.gimbal_axes: 5 CMGs; maneuvers and optimal solves take arrays of 4 so far"},
       {"report --preset quick --config " + write_config("pyramid_report.toml", "[array]\nkind = \"pyramid\"\n") +
            " --out " + out_dir,
        "array.kind = \"pyramid\""},

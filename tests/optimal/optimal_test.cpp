@@ -48,36 +48,40 @@ TEST_CASE("Double integrator derivatives match central differences") {
 }
 
 TEST_CASE("CMG transcription derivatives (Jacobian and Hessian of the Lagrangian) match central differences") {
-  const Spacecraft sc = test::table2_spacecraft();
-  for (FinalGimbals fg : {FinalGimbals::kFree, FinalGimbals::kInitial}) {
-    for (PathConstraint path : {PathConstraint::kFree, PathConstraint::kEigenaxis}) {
-      TranscriptionSetup s;
-      s.spacecraft = sc;
-      s.axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
-      s.angle_rad = 30 * kDeg;
-      s.final_gimbals = fg;
-      s.path = path;
-      s.segments = 4;
-      const ManeuverEstimate e = approximate_minimum_time(sc, s.axis, s.angle_rad);
-      std::vector<Eigen::Vector4d> q_mid;
-      const OptimalTrajectory g = approximate_guess(sc, e, s.segments, 1.0, &q_mid);
-      const TimeOptimalProblem layout(s, std::vector<double>(20 * s.segments + 13));
-      std::vector<double> x = pack_trajectory(layout, g, q_mid);
-      for (double& v : x) v += test::uniform(-0.05, 0.05);  // away from any special point
-      const TimeOptimalProblem p(s, x);
-      const DerivativeCheck c = check_derivatives(p, x, random_multipliers(p.num_constraints()), 0.9);
-      CAPTURE(static_cast<int>(fg));
-      CAPTURE(static_cast<int>(path));
-      CHECK(c.jacobian_max_error < 1e-7);
-      CHECK(c.hessian_max_error < 1e-6);
-      // The tracking objective of the trajectory modification too.
-      TranscriptionSetup t = s;
-      t.rate_reference.assign(s.segments + 1, Vector4d(0.1, -0.2, 0.3, 0.05));
-      const TimeOptimalProblem pt(t, x);
-      const DerivativeCheck ct = check_derivatives(pt, x, random_multipliers(pt.num_constraints()), 1.3);
-      CHECK(ct.hessian_max_error < 1e-6);
+  // The roof (Eqs. 7, 9) and the standard pyramid (its CmgArray): exact derivatives for either.
+  Spacecraft pyramid = test::table2_spacecraft();
+  pyramid.array = CmgArray::pyramid(54.74 * kDeg);
+  for (const Spacecraft& sc : {test::table2_spacecraft(), pyramid})
+    for (FinalGimbals fg : {FinalGimbals::kFree, FinalGimbals::kInitial}) {
+      for (PathConstraint path : {PathConstraint::kFree, PathConstraint::kEigenaxis}) {
+        TranscriptionSetup s;
+        s.spacecraft = sc;
+        s.axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+        s.angle_rad = 30 * kDeg;
+        s.final_gimbals = fg;
+        s.path = path;
+        s.segments = 4;
+        const ManeuverEstimate e = approximate_minimum_time(sc, s.axis, s.angle_rad);
+        std::vector<Eigen::Vector4d> q_mid;
+        const OptimalTrajectory g = approximate_guess(sc, e, s.segments, 1.0, &q_mid);
+        const TimeOptimalProblem layout(s, std::vector<double>(20 * s.segments + 13));
+        std::vector<double> x = pack_trajectory(layout, g, q_mid);
+        for (double& v : x) v += test::uniform(-0.05, 0.05);  // away from any special point
+        const TimeOptimalProblem p(s, x);
+        const DerivativeCheck c = check_derivatives(p, x, random_multipliers(p.num_constraints()), 0.9);
+        CAPTURE(static_cast<int>(fg));
+        CAPTURE(static_cast<int>(path));
+        CAPTURE(sc.array.has_value());
+        CHECK(c.jacobian_max_error < 1e-7);
+        CHECK(c.hessian_max_error < 1e-6);
+        // The tracking objective of the trajectory modification too.
+        TranscriptionSetup t = s;
+        t.rate_reference.assign(s.segments + 1, Vector4d(0.1, -0.2, 0.3, 0.05));
+        const TimeOptimalProblem pt(t, x);
+        const DerivativeCheck ct = check_derivatives(pt, x, random_multipliers(pt.num_constraints()), 1.3);
+        CHECK(ct.hessian_max_error < 1e-6);
+      }
     }
-  }
 }
 
 TEST_CASE("A time-optimal CMG maneuver is found, verified independently, and no slower than the approximation") {
@@ -181,4 +185,41 @@ TEST_CASE("Verification checks every end condition of the formulation: θ(T) = �
   REQUIRE(initial.status == OptimalStatus::kOk);
   CHECK(initial.verification.final_gimbal_error_rad <= o.final_gimbal_tolerance_rad);
   CHECK(initial.T_s >= free.T_s - 1e-6);  // returning the gimbals can only cost time
+}
+
+TEST_CASE("The pyramid at β = 90° gives the roof's approximate and optimal T, and the standard pyramid's solves verify") {
+  // The same maneuvers through the general array (numeric inverse kinematics, the array's h(θ) and A(θ)) and through
+  // the roof's fast path: T agrees to the golden-section tolerance (1e-6 of h_env) and to the solver's.
+  const Spacecraft roof = test::table2_spacecraft();
+  Spacecraft p90 = roof, p5474 = roof;
+  p90.array = CmgArray::pyramid(90 * kDeg);
+  p5474.array = CmgArray::pyramid(54.74 * kDeg);  // θ0 = [30, -30, 30, -30]° has zero momentum for every β
+  OptimalOptions o;
+  o.starts = 2;
+  const Eigen::Vector3d axes[] = {Eigen::Vector3d(0.3, -0.5, 0.8), Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(0, 1, 0)};
+  const double angles[] = {10 * kDeg, 60 * kDeg, 150 * kDeg};
+  for (int k = 0; k < 3; ++k) {
+    CAPTURE(k);
+    const ManeuverEstimate er = approximate_minimum_time(roof, axes[k], angles[k]);
+    const ManeuverEstimate ea = approximate_minimum_time(p90, axes[k], angles[k]);
+    REQUIRE(er.status == EstimateStatus::kOk);
+    REQUIRE(ea.status == EstimateStatus::kOk);
+    CHECK(ea.T_s == doctest::Approx(er.T_s).epsilon(1e-6));
+    CHECK(ea.h_env_Nms == doctest::Approx(er.h_env_Nms).epsilon(1e-9));
+    const OptimalResult rr = solve_time_optimal(roof, axes[k], angles[k], o);
+    const OptimalResult ra = solve_time_optimal(p90, axes[k], angles[k], o);
+    REQUIRE(rr.status == OptimalStatus::kOk);
+    REQUIRE(ra.status == OptimalStatus::kOk);
+    MESSAGE("roof T " << rr.T_s << " s, pyramid 90° T " << ra.T_s << " s; approximate " << er.T_s << " / " << ea.T_s);
+    CHECK(ra.T_s == doctest::Approx(rr.T_s).epsilon(1e-6));
+    // The standard pyramid: solved and verified independently (its own h(θ) in the propagation). Its approximate T
+    // is no bound (the approximation's own final attitude misses the target by degrees), but a near one.
+    const OptimalResult rp = solve_time_optimal(p5474, axes[k], angles[k], o);
+    MESSAGE("pyramid 54.74° T " << rp.T_s << " s, approximate " << rp.T_approx_s << " s");
+    REQUIRE(rp.status == OptimalStatus::kOk);
+    CHECK(rp.verification.final_momentum_Nms < 1e-6);
+    CHECK(rp.verification.final_attitude_error_rad / kDeg <= 0.01);
+    CHECK(rp.ratio > 0.7);
+    CHECK(rp.ratio < 1.2);
+  }
 }
