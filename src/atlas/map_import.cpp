@@ -96,6 +96,28 @@ T provenance_value(const nlohmann::json& j, const std::string& key, const std::s
   }
 }
 
+// The array of a provenance's "array" entry (map_provenance), validated as a scenario's.
+ArrayConfig array_of(const nlohmann::json& a, const std::string& where) {
+  ArrayConfig c;
+  c.kind = provenance_value<std::string>(a, "kind", where);
+  auto rows = [&](const char* key) {
+    std::vector<Eigen::Vector3d> out;
+    for (const auto& r : provenance_value<std::vector<std::vector<double>>>(a, key, where)) {
+      if (r.size() != 3) throw InputError(where + "." + key + ": a row of " + std::to_string(r.size()) + " numbers");
+      out.emplace_back(r[0], r[1], r[2]);
+    }
+    return out;
+  };
+  if (c.kind == "pyramid") c.skew_deg = provenance_value<double>(a, "skew_deg", where);
+  if (c.kind == "custom") {
+    c.gimbal_axes = rows("gimbal_axes");
+    c.reference_dirs = rows("reference_dirs");
+    c.theta0_deg = provenance_value<std::vector<double>>(a, "theta0_deg", where);
+  }
+  to_cmg_array(c);  // validates, naming the array.* field
+  return c;
+}
+
 SpacecraftConfig spacecraft_of(const nlohmann::json& sc, const std::string& where) {
   SpacecraftConfig s;
   const auto J = provenance_value<std::vector<std::vector<double>>>(sc, "J_kgm2", where);
@@ -196,11 +218,13 @@ ImportedMap read_folders(const std::vector<fs::path>& dirs) {
   const nlohmann::json& pv = out.provenance;
   MapRun& run = out.run;
   run.spacecraft = spacecraft_of(pv["spacecraft"], "provenance.spacecraft");
+  if (pv.contains("array")) run.array = array_of(pv["array"], "provenance.array");
   run.with_attitude = provenance_value<bool>(pv, "attitude", "provenance");
   ManeuverMap& map = run.map;
   map.directions = make_direction_set(pv["grid"].get<std::string>(), "provenance.grid");
   map.angles_deg = pv["angles_deg"].get<std::vector<double>>();
   map.mode = parse_mode(pv["mode"].get<std::string>(), "provenance.mode");
+  map.is_roof = run.array.is_roof();
   const nlohmann::json threads = shards[0].summary.value("threads", nlohmann::json(1));
   map.threads = threads.is_number_integer() ? threads.get<int>() : 1;
   map.entries.resize(map.angles_deg.size() * map.directions.directions.size());
@@ -215,7 +239,7 @@ ImportedMap read_folders(const std::vector<fs::path>& dirs) {
   // The provenance of what was read is the provenance the folders carry: nothing was lost on the way.
   const OptimalOptions* o = run.optimal ? &run.optimal->options : nullptr;
   if (provenance_hash(map_provenance(run.spacecraft, map.directions.spec, map.mode, map.angles_deg, run.with_attitude,
-                                     o)) != out.provenance_hash)
+                                     o, &run.array)) != out.provenance_hash)
     throw InputError(dirs[0].string() + ": the map read back does not give its own provenance again");
   return out;
 }

@@ -51,12 +51,14 @@ nlohmann::json optimal_statistics(const ManeuverMap& map, const OptimalRun& run,
     worst_err = std::max(worst_err.value_or(0.0), c->final_attitude_error_rad * kRadToDeg);
     worst_bound = std::max(worst_bound.value_or(0.0), c->max_bound_violation);
   }
-  nlohmann::json paper = nullptr;
-  for (const auto& row : published_values()["table3_maneuver_time"])
-    if (std::abs(row["angle_deg"].get<double>() - map.angles_deg[a]) < 1e-9) paper = row;
-  nlohmann::json paper_t4 = nullptr;
-  for (const auto& row : published_values()["table4_computation_time_per_direction_s"]["rows"])
-    if (std::abs(row["angle_deg"].get<double>() - map.angles_deg[a]) < 1e-9) paper_t4 = row;
+  // The paper's Tables 3 and 4 are the roof's: another array's map has no paper values beside it.
+  nlohmann::json paper = nullptr, paper_t4 = nullptr;
+  if (map.is_roof) {
+    for (const auto& row : published_values()["table3_maneuver_time"])
+      if (std::abs(row["angle_deg"].get<double>() - map.angles_deg[a]) < 1e-9) paper = row;
+    for (const auto& row : published_values()["table4_computation_time_per_direction_s"]["rows"])
+      if (std::abs(row["angle_deg"].get<double>() - map.angles_deg[a]) < 1e-9) paper_t4 = row;
+  }
   const int total = solved + failed;
   return {{"final_gimbals", std::string(to_string(run.options.final_gimbals))},
           {"path", std::string(to_string(run.options.path))},
@@ -84,7 +86,7 @@ nlohmann::json map_summary_json(const ManeuverMap& map, const OptimalRun* optima
   nlohmann::json angles = nlohmann::json::array();
   for (size_t a = 0; a < map.statistics.size(); ++a) {
     const AngleStatistics& st = map.statistics[a];
-    const std::optional<double> paper = paper_approx_mean_s(st.angle_deg);
+    const std::optional<double> paper = map.is_roof ? paper_approx_mean_s(st.angle_deg) : std::nullopt;
     std::optional<double> max_err;
     for (size_t d = 0; d < map.directions.directions.size(); ++d) {
       const auto& e = map.at(a, d).final_attitude_error_rad;
@@ -210,7 +212,7 @@ void print_approx_table(const ManeuverMap& map, std::ostream& out) {
                 "[s]", "", "[s]");
   out << line;
   for (const AngleStatistics& st : map.statistics) {
-    const std::optional<double> paper = paper_approx_mean_s(st.angle_deg);
+    const std::optional<double> paper = map.is_roof ? paper_approx_mean_s(st.angle_deg) : std::nullopt;
     auto f = [](const std::optional<double>& v, const char* fmt) {
       char b[32];
       if (!v) return std::string("-");

@@ -178,6 +178,43 @@ TEST_CASE("mesh envelope takes any array: the pyramid's envelope is closed and o
   CHECK(t.err.find("array.kind") != std::string::npos);
 }
 
+TEST_CASE("maneuver, optimal and map take a 4-CMG array: the pyramid at 90° is the roof, the standard pyramid solves") {
+  // Another spacecraft than the paper's, through the CLI: the pyramid at β = 90° gives the roof's T, and a map of the
+  // standard pyramid with optimal solves verifies every cell, names its array in the provenance and sets no paper
+  // values (the paper's tables are the roof's) beside its means.
+  const std::string sc = "[spacecraft]\nhw_Nms = 0.04\nJ_kgm2 = [[1.3,0.05,0],[0.05,1.0,0],[0,0,0.8]]\n";
+  const std::string p90 = write_config("p90.toml", sc + "[array]\nkind = \"pyramid\"\nskew_deg = 90\n");
+  const std::string roof = write_config("roof_sc.toml", sc);
+  for (const char* axis : {"0,0,1", "1,2,-1"}) {
+    const std::string args = std::string(" --axis ") + axis + " --angle-deg 40 --json --config ";
+    const Run a = run("maneuver" + args + roof), b = run("maneuver" + args + p90);
+    REQUIRE(a.status == 0);
+    REQUIRE(b.status == 0);
+    const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+    CHECK(jb["T_s"].get<double>() == doctest::Approx(ja["T_s"].get<double>()).epsilon(1e-9));
+    CHECK(jb["array"] == "pyramid 90.0°");
+    const Run oa = run("optimal" + args + roof), ob = run("optimal" + args + p90);
+    REQUIRE(oa.status == 0);
+    REQUIRE(ob.status == 0);
+    CHECK(nlohmann::json::parse(ob.out)["T_s"].get<double>() ==
+          doctest::Approx(nlohmann::json::parse(oa.out)["T_s"].get<double>()).epsilon(1e-6));
+  }
+  const std::string pyr = write_config("p5474.toml", sc + "[array]\nkind = \"pyramid\"\nskew_deg = 54.74\n");
+  const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/pyramid_map";
+  std::filesystem::remove_all(dir);
+  const Run m = run("map --grid latlong:60 --angles-deg 30 --optimal --jobs 2 --quiet --json --config " + pyr +
+                    " --out " + dir);
+  REQUIRE(m.status == 0);
+  const auto j = nlohmann::json::parse(m.out);
+  CHECK(j["provenance"]["array"]["kind"] == "pyramid");
+  const auto& a = j["angles"][0];
+  CHECK(a["paper_mean_T_s"].is_null());
+  CHECK(a["failed"] == 0);
+  CHECK(a["optimal"]["failed"] == 0);
+  CHECK(a["optimal"]["solved"] == 14);
+  CHECK(a["optimal"]["paper"].is_null());
+}
+
 TEST_CASE("map --json prints the summary schema and writes the CSV and summary") {
   const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/map_out";
   std::filesystem::remove_all(dir);
