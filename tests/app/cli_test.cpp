@@ -202,8 +202,8 @@ TEST_CASE("maneuver, optimal and map take a 4-CMG array: the pyramid at 90° is 
   const std::string pyr = write_config("p5474.toml", sc + "[array]\nkind = \"pyramid\"\nskew_deg = 54.74\n");
   const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/pyramid_map";
   std::filesystem::remove_all(dir);
-  const Run m = run("map --grid latlong:60 --angles-deg 30 --optimal --jobs 2 --quiet --json --config " + pyr +
-                    " --out " + dir);
+  const Run m =
+      run("map --grid latlong:60 --angles-deg 30 --optimal --jobs 2 --quiet --json --config " + pyr + " --out " + dir);
   REQUIRE(m.status == 0);
   const auto j = nlohmann::json::parse(m.out);
   CHECK(j["provenance"]["array"]["kind"] == "pyramid");

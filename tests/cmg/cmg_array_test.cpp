@@ -96,6 +96,48 @@ TEST_CASE("On random arrays the envelope point is a reachable momentum with ever
   }
 }
 
+TEST_CASE("Envelope radii against a brute-force Minkowski sum of sampled gimbal circles, for random arrays") {
+  // Brute force, sharing nothing with the solver: each CMG's circle sampled at 720 angles, the support of their
+  // Minkowski sum along u the sum of each circle's largest sample along u, and the radius along d the least
+  // s(u) / (u·d) over 40,000 random u. Sampling the circles lowers s by at most 1 - cos(0.25°) ≈ 1e-5; sampling u
+  // raises the minimum: the solver's radius must lie between the two within their errors.
+  for (int k = 0; k < 12; ++k) {
+    const int n = 3 + k % 4;
+    std::vector<Eigen::Vector3d> g(n), a(n);
+    for (int i = 0; i < n; ++i) {
+      g[i] = test::random_unit_vector();
+      a[i] = g[i].cross(test::random_unit_vector()).normalized();
+    }
+    const CmgArray arr = CmgArray::custom(g, a, "array");
+    const double hw = 0.7;
+    std::vector<std::vector<Eigen::Vector3d>> circle(n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < 720; ++j) {
+        const double t = 2 * std::numbers::pi * j / 720;
+        circle[i].push_back(hw * (std::cos(t) * a[i] + std::sin(t) * g[i].cross(a[i])));
+      }
+    const Eigen::Vector3d d = test::random_unit_vector();
+    double brute = std::numeric_limits<double>::infinity();
+    for (int m = 0; m < 40000; ++m) {
+      Eigen::Vector3d u = test::random_unit_vector();
+      if (u.dot(d) < 0.0) u = -u;
+      if (u.dot(d) < 0.05) continue;
+      double s = 0.0;
+      for (int i = 0; i < n; ++i) {
+        double best = -1e300;
+        for (const Eigen::Vector3d& p : circle[i]) best = std::max(best, p.dot(u));
+        s += best;
+      }
+      brute = std::min(brute, s / u.dot(d));
+    }
+    const double r = arr.envelope_radius(d, hw);
+    CAPTURE(k);
+    MESSAGE(n << " CMGs: radius " << r / hw << " hw, brute force " << brute / hw << " hw");
+    CHECK(r <= brute * (1 + 2e-5));
+    CHECK(r >= brute * (1 - 1e-2));
+  }
+}
+
 TEST_CASE("A custom array is validated field by field") {
   const std::vector<Eigen::Vector3d> g3 = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
                                            Eigen::Vector3d::UnitZ()};
