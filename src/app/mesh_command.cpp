@@ -36,7 +36,8 @@ void print_meshes(const nlohmann::json& j, std::ostream& out) {
     out << "\n";
   }
   if (j.contains("collapsed_sign_sets") && j["collapsed_sign_sets"] > 0)
-    out << j["collapsed_sign_sets"] << " sign sets left out: their surface collapses to a circle or a point\n";
+    out << j["collapsed_sign_sets"]
+        << " surfaces left out: their sign sets collapse to a circle or a point (gimbal axes in common)\n";
 }
 
 std::vector<std::string> split_list(const std::string& text) {

@@ -113,6 +113,9 @@ ArrayConfig array_of(const nlohmann::json& a, const std::string& where) {
     c.gimbal_axes = rows("gimbal_axes");
     c.reference_dirs = rows("reference_dirs");
     c.theta0_deg = provenance_value<std::vector<double>>(a, "theta0_deg", where);
+    if (c.theta0_deg.size() != c.gimbal_axes.size())
+      throw InputError(where + ".theta0_deg: " + std::to_string(c.theta0_deg.size()) + " angles for " +
+                       std::to_string(c.gimbal_axes.size()) + " CMGs");
   }
   to_cmg_array(c);  // validates, naming the array.* field
   return c;

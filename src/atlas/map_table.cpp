@@ -149,8 +149,11 @@ void read_estimate(const io::CsvReader& in, size_t r, MapTableRow& row) {
   e.omega_c_rad_s = num("omega_c_rad_s");
   e.h_mag_Nms = num("h_mag_Nms");
   e.h_env_Nms = in.number(r, in.column("h_env_Nms"));
-  const std::string& type = in.choice(r, in.column("envelope_type"), {"2H-x", "2H-y", "4H"});
-  e.envelope_type = type == "2H-x" ? EnvelopeType::k2Hx : type == "2H-y" ? EnvelopeType::k2Hy : EnvelopeType::k4H;
+  const std::string& type = in.choice(r, in.column("envelope_type"), {"2H-x", "2H-y", "4H", "-"});
+  e.envelope_type = type == "2H-x"   ? EnvelopeType::k2Hx
+                    : type == "2H-y" ? EnvelopeType::k2Hy
+                    : type == "4H"   ? EnvelopeType::k4H
+                                     : EnvelopeType::kNotRoof;
   for (int i = 0; i < 4; ++i) e.theta_c_rad[i] = num(("theta_c" + std::to_string(i + 1) + "_rad").c_str());
   e.gimbal_travel_rad = num("gimbal_travel_rad");
   e.T_paper_mode_s = in.optional_number(r, in.column("T_paper_mode_s"));

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <optional>
 
@@ -127,47 +128,84 @@ double golden_extremum(const G& f, double a, double b, bool lowest) {
   return 0.5 * (a + b);
 }
 
-// Bisects every sign change of the residual between neighbours of `loop` (which share their branch, or meet at an
-// edge), handing each root to `add`. Near a fold of the solution set (the three solved CMGs nearly singular) two
-// roots can fall between neighbours: at each local extremum of the residual that does not cross zero there, the
-// extremum is found, and roots on either side of it, or the extremum itself when it touches zero, are added. A long
-// run of zero residual is a continuum.
+// One sample of a loop: θ_a, its branch, and whether it is an edge, where the two branches meet (|x| = 1).
+struct LoopPoint {
+  double t;
+  int branch;
+  bool edge;
+};
+
+// A closed loop of samples (cyclic: the last one's next is the first), with `period` added to θ_a across that wrap
+// (2π for a whole-turn branch, 0 for an edged window, whose wrap is at an edge).
+struct Loop {
+  std::vector<LoopPoint> points;
+  double period = 0.0;
+};
+
+// Bisects every sign change of the residual between neighbours of the loop, handing each root to `add`. Between two
+// neighbours the branch is the one of the neighbour that is not an edge (at an edge both branches agree). Near a
+// fold of the solution set (the three solved CMGs nearly singular) two roots can fall between neighbours: at each
+// local extremum of the sampled residual, including those at edges and across the wrap, the extremum on each side is
+// found, and the roots on either side of it, or the extremum itself when it touches zero, are added. Runs of zero
+// residual (a continuum) are returned as index ranges.
 template <class Add>
-void scan_loop(const ThreeCmg& three, const std::vector<std::pair<double, int>>& loop, ArrayIkResult& out,
-               const Add& add) {
-  std::vector<double> f(loop.size());
-  for (size_t k = 0; k < loop.size(); ++k) f[k] = three.residual(loop[k].first, loop[k].second);
-  int zero_run = 0;
-  for (size_t k = 0; k + 1 < loop.size(); ++k) {
-    zero_run = std::abs(f[k]) < 1e-13 ? zero_run + 1 : 0;
-    if (zero_run > 8) out.continuum = true;
-    const int branch = loop[k].second;
-    if (loop[k + 1].second != branch) continue;
-    auto res = [&](double t) { return three.residual(t, branch); };
-    if ((f[k] <= 0.0) != (f[k + 1] <= 0.0)) {
-      add(bisect(res, loop[k].first, loop[k + 1].first), branch);
-      continue;
+std::vector<std::pair<size_t, size_t>> scan_loop(const ThreeCmg& three, const Loop& loop, const Add& add) {
+  const std::vector<LoopPoint>& p = loop.points;
+  const size_t m = p.size();
+  std::vector<double> f(m);
+  for (size_t k = 0; k < m; ++k) f[k] = three.residual(p[k].t, p[k].branch);
+  // The segment from point k to the next: its branch and its θ_a interval.
+  struct Segment {
+    int branch;
+    double t0, t1;
+  };
+  auto segment = [&](size_t k) {
+    const size_t j = (k + 1) % m;
+    return Segment{p[k].edge ? p[j].branch : p[k].branch, p[k].t, p[j].t + (j == 0 ? loop.period : 0.0)};
+  };
+  // Runs of more than 8 zero samples, [first, last]: a continuum, which the root search leaves alone.
+  std::vector<std::pair<size_t, size_t>> zero_runs;
+  std::vector<char> in_run(m, 0);
+  for (size_t k = 0; k < m;) {
+    size_t e = k;
+    while (e < m && std::abs(f[e]) < 1e-13) ++e;
+    if (e - k > 8) {
+      zero_runs.emplace_back(k, e - 1);
+      std::fill(in_run.begin() + k, in_run.begin() + e, 1);
     }
-    if (k == 0 || loop[k - 1].second != branch) continue;
-    const bool dip = f[k] > 0.0 && f[k] <= f[k - 1] && f[k] <= f[k + 1];
-    const bool bump = f[k] <= 0.0 && f[k] >= f[k - 1] && f[k] >= f[k + 1];
-    if (!dip && !bump) continue;
-    if ((f[k - 1] <= 0.0) != (f[k] <= 0.0)) continue;  // crossed already, bisected above
-    const double lo = loop[k - 1].first, hi = loop[k + 1].first;
-    const double t = golden_extremum(res, std::min(lo, hi), std::max(lo, hi), dip);
-    const double ft = res(t);
-    if (std::abs(ft) < 1e-14) {
-      add(t, branch);
-    } else if ((ft <= 0.0) != (f[k] <= 0.0)) {
-      add(bisect(res, lo, t), branch);
-      add(bisect(res, t, hi), branch);
+    k = e > k ? e : k + 1;
+  }
+  auto crosses = [&](size_t k) { return (f[k] <= 0.0) != (f[(k + 1) % m] <= 0.0); };
+  auto near_run = [&](size_t k) { return in_run[k] || in_run[(k + 1) % m] || in_run[(k + m - 1) % m]; };
+  for (size_t k = 0; k < m; ++k) {
+    if (!crosses(k) || in_run[k] || in_run[(k + 1) % m]) continue;
+    const Segment sg = segment(k);
+    add(bisect([&](double t) { return three.residual(t, sg.branch); }, sg.t0, sg.t1), sg.branch);
+  }
+  for (size_t k = 0; k < m; ++k) {
+    const size_t before = (k + m - 1) % m, after = (k + 1) % m;
+    const bool dip = f[k] > 0.0 && f[k] <= f[before] && f[k] <= f[after];
+    const bool bump = f[k] <= 0.0 && f[k] >= f[before] && f[k] >= f[after];
+    if ((!dip && !bump) || crosses(before) || crosses(k) || near_run(k)) continue;
+    for (const Segment sg : {segment(before), segment(k)}) {
+      auto res = [&](double t) { return three.residual(t, sg.branch); };
+      const double t = golden_extremum(res, std::min(sg.t0, sg.t1), std::max(sg.t0, sg.t1), dip);
+      const double ft = res(t);
+      if (std::abs(ft) < 1e-14) {
+        add(t, sg.branch);
+      } else if ((ft <= 0.0) != (f[k] <= 0.0)) {
+        add(bisect(res, sg.t0, t), sg.branch);
+        add(bisect(res, t, sg.t1), sg.branch);
+      }
     }
   }
+  return zero_runs;
 }
+
 }  // namespace
 
 ArrayIkResult array_inverse_kinematics(const CmgArray& arr, const Eigen::Vector3d& h0, const std::vector<int>& free,
-                                       const Eigen::VectorXd& fixed, int samples) {
+                                       const Eigen::VectorXd& fixed, int samples, const Eigen::VectorXd* theta0) {
   assert(samples >= 16 && "array_inverse_kinematics: too few samples");
   const int n = arr.size();
   assert(static_cast<int>(free.size()) == n - 3 && fixed.size() == n - 3 && "array_inverse_kinematics: n - 3 fixed");
@@ -192,33 +230,62 @@ ArrayIkResult array_inverse_kinematics(const CmgArray& arr, const Eigen::Vector3
   const ThreeCmg three(arr, best[0], best[1], best[2], r);
 
   ArrayIkResult out;
+  if (best_R < 1e-12) return out;  // the three solved CMGs share one gimbal axis: hold another (see the header)
   std::vector<Eigen::Vector3d> roots;
   auto add = [&](double ta, int branch) {
     if (const auto t = three.solve_at(ta, branch)) roots.push_back(*t);
+  };
+  auto full_angles = [&](const Eigen::Vector3d& t) {
+    Eigen::VectorXd th(n);
+    for (size_t j = 0; j < free.size(); ++j) th[free[j]] = fixed[j];
+    for (int k = 0; k < 3; ++k) th[best[k]] = wrap(t[k]);
+    return th;
   };
   // Every closed loop of (θ_a, branch): a whole-turn window gives one per branch; an edged window one that
   // runs along branch + from lo to hi and back along branch −. Samples crowd towards the edges (cosine spacing),
   // where θ_b moves as the square root of the distance.
   for (const ThreeCmg::Window& w : three.windows()) {
-    std::vector<std::pair<double, int>> loop;
-    for (int branch : {1, -1}) {
-      for (int k = 0; k <= samples; ++k) {
-        const double s = static_cast<double>(k) / samples;
-        const double u = w.edged ? 0.5 * (1.0 - std::cos(std::numbers::pi * (branch > 0 ? s : 1.0 - s))) : s;
-        loop.emplace_back(w.lo + u * (w.hi - w.lo), branch);
+    std::vector<Loop> loops;
+    if (w.edged) {
+      Loop l;
+      for (int k = 0; k <= samples; ++k) {  // + from lo to hi, both edges
+        const double u = 0.5 * (1.0 - std::cos(std::numbers::pi * k / samples));
+        l.points.push_back({w.lo + u * (w.hi - w.lo), 1, k == 0 || k == samples});
       }
-      if (!w.edged) {  // the branch closes on itself (θ_a = lo + 2π)
-        scan_loop(three, loop, out, add);
-        loop.clear();
+      for (int k = samples - 1; k >= 1; --k) {  // − from hi back to lo, the edges not repeated
+        const double u = 0.5 * (1.0 - std::cos(std::numbers::pi * k / samples));
+        l.points.push_back({w.lo + u * (w.hi - w.lo), -1, false});
+      }
+      loops.push_back(std::move(l));
+    } else {
+      for (int branch : {1, -1}) {  // each branch closes on itself (θ_a = lo + 2π)
+        Loop l;
+        l.period = w.hi - w.lo;
+        for (int k = 0; k < samples; ++k) l.points.push_back({w.lo + (w.hi - w.lo) * k / samples, branch, false});
+        loops.push_back(std::move(l));
       }
     }
-    if (w.edged) scan_loop(three, loop, out, add);  // + from lo to hi, − from hi back to lo
+    for (const Loop& l : loops) {
+      for (const auto& [first, last] : scan_loop(three, l, add)) {
+        // A continuum (CMGs whose momenta cancel for every θ_a of the run): its member nearest θ0, when given.
+        out.continuum = true;
+        if (!theta0) continue;
+        double best_travel = std::numeric_limits<double>::infinity();
+        std::optional<Eigen::Vector3d> nearest;
+        for (size_t k = first; k <= last; ++k) {
+          if (const auto t = three.solve_at(l.points[k].t, l.points[k].branch)) {
+            const Eigen::VectorXd th = full_angles(*t);
+            double travel = 0.0;
+            for (int i = 0; i < n; ++i) travel = std::max(travel, std::abs(wrap(th[i] - (*theta0)[i])));
+            if (travel < best_travel) best_travel = travel, nearest = t;
+          }
+        }
+        if (nearest) roots.push_back(*nearest);
+      }
+    }
   }
-  if (out.continuum) return out;
   for (const Eigen::Vector3d& t : roots) {
-    Eigen::VectorXd th(n);
-    for (size_t j = 0; j < free.size(); ++j) th[free[j]] = fixed[j];
-    for (int k = 0; k < 3; ++k) th[best[k]] = wrap(t[k]);
+    const Eigen::VectorXd th = full_angles(t);
     bool known = false;
     for (const Eigen::VectorXd& s : out.solutions) {
       double d = 0.0;

@@ -20,14 +20,17 @@ namespace cmgatlas {
 struct ArrayIkResult {
   std::vector<Eigen::VectorXd> solutions;  ///< [rad], n angles each (the fixed ones as given), distinct to 1e-9
   /// True when the residual vanishes along a whole stretch of a branch: a continuum of solutions for these fixed
-  /// angles (the roof's CMGs 1 and 3 cancelling), of which `solutions` holds none.
+  /// angles (CMGs whose momenta cancel, as the roof's CMGs 1 and 3). `solutions` then holds, per stretch, the member
+  /// nearest θ0 in ‖wrap(θ - θ0)‖∞ among the samples, when θ0 is given, besides the discrete solutions.
   bool continuum = false;
 };
 
 /// h0 = h_cmg / hw [-]; `free` and `fixed_rad` of equal length n − 3 (distinct indices in [0, n)). `samples` per
-/// branch of each stretch of θ_a (at least 16): fewer are faster, and two roots closer than their spacing are still
-/// found by the search at the residual's extrema, unless a third lies between them.
+/// branch of each stretch of θ_a (at least 16): fewer are faster; two roots closer than their spacing are still
+/// found by the search at the residual's extrema, unless a third lies between them. When the three solved CMGs
+/// share one gimbal axis there is no closed form for the second: no solutions are returned (hold another CMG).
 ArrayIkResult array_inverse_kinematics(const CmgArray& array, const Eigen::Vector3d& h0, const std::vector<int>& free,
-                                       const Eigen::VectorXd& fixed_rad, int samples = 1024);
+                                       const Eigen::VectorXd& fixed_rad, int samples = 1024,
+                                       const Eigen::VectorXd* theta0_rad = nullptr);
 
 }  // namespace cmgatlas

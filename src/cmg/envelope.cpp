@@ -14,6 +14,8 @@ std::string_view to_string(EnvelopeType type) {
       return "2H-y";
     case EnvelopeType::k4H:
       return "4H";
+    case EnvelopeType::kNotRoof:
+      return "-";
   }
   return "?";
 }

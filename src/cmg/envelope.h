@@ -7,9 +7,10 @@
 namespace cmgatlas {
 
 /// Which singular surface bounds the momentum envelope in a direction (Table 1).
-enum class EnvelopeType { k2Hx, k2Hy, k4H };
+/// Table 1's regions of the roof's envelope; kNotRoof for another array, which has no such regions.
+enum class EnvelopeType { k2Hx, k2Hy, k4H, kNotRoof };
 
-/// "2H-x", "2H-y" or "4H".
+/// "2H-x", "2H-y", "4H" or "-".
 std::string_view to_string(EnvelopeType type);
 
 /// The envelope in one direction.

@@ -20,11 +20,17 @@ Matrix34d cmg_jacobian(const Vector4d& theta) {
 }
 
 Eigen::Vector3d cmg_momentum(const Spacecraft& sc, const Vector4d& theta, double hw) {
-  return sc.array ? sc.array->momentum(theta, hw) : cmg_momentum(theta, hw);
+  if (!sc.array) return cmg_momentum(theta, hw);
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();  // fixed size: no allocation in the solver's inner loops
+  for (int i = 0; i < 4; ++i) h += sc.array->cmg_direction(i, theta[i]);
+  return hw * h;
 }
 
 Matrix34d cmg_jacobian(const Spacecraft& sc, const Vector4d& theta) {
-  return sc.array ? Matrix34d(sc.array->jacobian(theta)) : cmg_jacobian(theta);
+  if (!sc.array) return cmg_jacobian(theta);
+  Matrix34d A;
+  for (int i = 0; i < 4; ++i) A.col(i) = sc.array->gimbal_axis(i).cross(sc.array->cmg_direction(i, theta[i]));
+  return A;
 }
 
 Eigen::Vector3d cmg_second_derivative(const Vector4d& th, int i) {

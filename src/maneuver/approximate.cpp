@@ -42,15 +42,29 @@ ManeuverPlanner::ManeuverPlanner(const Spacecraft& spacecraft, const Approximate
 namespace {
 
 // Section 4.3 for any array of 4 CMGs: at each θ4 of the grid, every solution of the numeric inverse kinematics,
-// and the one of least ‖wrap(θ - θ0)‖∞ (the first in scan order of those that tie). 256 samples a branch: on
+// and the one of least ‖wrap(θ - θ0)‖∞ (the first in scan order of those that tie). θ4 is held, as on the roof,
+// unless CMGs 1–3 share one gimbal axis: then the last CMG whose removal leaves two axes apart. On a continuum (CMGs
+// whose momenta cancel) the member nearest θ0 is a candidate, as the roof's free pair is. 256 samples a branch: on
 // latlong:15 at 10° and 60° (532 maneuvers of the standard pyramid) T equals that with 1024 to 1e-13 s; with 64 or
 // 128, one maneuver's T differed by 4e-4 s.
 GimbalSearch::Result array_nearest_on_grid(const CmgArray& arr, const Vector4d& theta0, int samples,
                                            const Eigen::Vector3d& h0) {
+  int held = 3;
+  for (int c = 3; c >= 0; --c) {
+    bool apart = false;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        apart = apart || (i != c && j != c && arr.gimbal_axis(i).cross(arr.gimbal_axis(j)).norm() > 1e-9);
+    if (apart) {
+      held = c;
+      break;
+    }
+  }
+  const Eigen::VectorXd th0 = theta0;
   GimbalSearch::Result best;
   for (int k = 0; k < samples; ++k) {
-    const double theta4 = -std::numbers::pi + 2.0 * std::numbers::pi * k / samples;
-    const ArrayIkResult ik = array_inverse_kinematics(arr, h0, {3}, Eigen::VectorXd::Constant(1, theta4), 256);
+    const double angle = -std::numbers::pi + 2.0 * std::numbers::pi * k / samples;
+    const ArrayIkResult ik = array_inverse_kinematics(arr, h0, {held}, Eigen::VectorXd::Constant(1, angle), 256, &th0);
     for (const Eigen::VectorXd& th : ik.solutions) {
       const double travel = gimbal_travel_inf(Vector4d(th), theta0);
       if (!best.found || travel < best.travel_rad - 1e-12) {
@@ -256,8 +270,8 @@ ManeuverEstimate minimum_time_search(const Spacecraft& sc, const Eigen::Vector3d
   const Eigen::Vector3d J_axis = sc.J_kgm2 * e.axis;
   const double J_axis_norm = J_axis.norm();
   const Eigen::Vector3d h_dir = -J_axis / J_axis_norm;  // Eq. 32: h_cmg along -Jα̂
-  // The roof by Table 1; another array by its support function (its envelope type is the roof's notion: 4H kept).
-  const EnvelopeRadius env = sc.array ? EnvelopeRadius{} : envelope_radius(h_dir, sc.hw_Nms);
+  // The roof by Table 1; another array by its support function (Table 1's regions are the roof's).
+  const EnvelopeRadius env = sc.array ? EnvelopeRadius{0.0, EnvelopeType::kNotRoof} : envelope_radius(h_dir, sc.hw_Nms);
   e.h_env_Nms = sc.array ? sc.array->envelope_radius(h_dir, sc.hw_Nms) : env.h_env_Nms;
   e.envelope_type = env.type;
   e.theta_c_rad = sc.theta0_rad;

@@ -179,7 +179,10 @@ MeshData surface_mesh(const CmgArray& arr, const SeamSphere& sp, const std::vect
     m.colors.push_back(elliptic ? kEllipticColor : hyperbolic ? kHyperbolicColor : kDegenerateColor);
   }
   m.arrays = std::move(arrays);
+  // The surface's normal at S_ε(u) is ±u (u · dS_ε = 0): exact where the faces' normals cancel across a fold. The
+  // sign follows the faces' (u · n ≥ 0 where they agree).
   compute_vertex_normals(m);
+  for (size_t v = 0; v < m.normals.size(); ++v) m.normals[v] = (m.normals[v].dot(dirs[v]) < 0.0 ? -1.0 : 1.0) * dirs[v];
   if (m.is_external) m.opacity = kExternalOpacity;
   return m;
 }

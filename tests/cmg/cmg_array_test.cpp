@@ -134,7 +134,7 @@ TEST_CASE("Envelope radii against a brute-force Minkowski sum of sampled gimbal 
     CAPTURE(k);
     MESSAGE(n << " CMGs: radius " << r / hw << " hw, brute force " << brute / hw << " hw");
     CHECK(r <= brute * (1 + 2e-5));
-    CHECK(r >= brute * (1 - 1e-2));
+    CHECK(r >= brute * (1 - 1e-2));  // sampling u errs by up to 0.5% where the minimiser sits on a seam
   }
 }
 
