@@ -99,3 +99,36 @@ TEST_CASE("The numeric inverse kinematics finds every branch: a random state is 
     CHECK(worst < 1e-12);
   }
 }
+
+TEST_CASE("Where the roof's CMGs 1 and 3 cancel, the continuum's member nearest θ0 is the analytic free pair's") {
+  // θ3 = -θ1 makes h_1 + h_3 = 0 for every θ1: a continuum for the θ4 of the state. The roof's analytic solver
+  // returns the family's members nearest θ0; the numeric one the member nearest θ0 among its samples. The least
+  // travel over each set must agree to the sampling (1024 a branch: 2π/1024 in θ1 at most).
+  const CmgArray roof = CmgArray::pyramid(90 * kDeg);
+  int cases = 0;
+  for (int k = 0; k < 60; ++k) {
+    Eigen::VectorXd th = random_angles(4);
+    th[2] = -th[0];
+    const Eigen::Vector3d h0 = roof.momentum(th, 1.0);
+    const Eigen::VectorXd theta0 = random_angles(4);
+    const Vector4d theta0_4 = theta0;
+    const IkSolutions analytic = inverse_kinematics(h0, th[3], &theta0_4);
+    if (!analytic.has_free_pair) continue;
+    const ArrayIkResult numeric =
+        array_inverse_kinematics(roof, h0, {3}, Eigen::VectorXd::Constant(1, th[3]), 1024, &theta0);
+    CAPTURE(k);
+    CHECK(numeric.continuum);
+    double best_a = 1e9, best_n = 1e9;
+    for (int s = 0; s < analytic.count; ++s)
+      best_a = std::min(best_a, angle_distance(Eigen::VectorXd(analytic.solutions[s].theta_rad), theta0));
+    for (const Eigen::VectorXd& s : numeric.solutions) {
+      best_n = std::min(best_n, angle_distance(s, theta0));
+      CHECK((roof.momentum(s, 1.0) - h0).norm() < 1e-9);
+    }
+    CHECK(best_n >= best_a - 1e-9);  // the analytic member is the nearest of the whole family
+    CHECK(best_n <= best_a + 2 * std::numbers::pi / 1024);
+    ++cases;
+  }
+  MESSAGE(cases << " continuum cases");
+  CHECK(cases > 30);
+}
