@@ -29,6 +29,16 @@ inline Eigen::Vector3d random_unit_vector() {
   return Eigen::Vector3d(x, y, z).normalized();
 }
 
+/// A random array of n CMGs: random unit gimbal axes, each reference direction a random one perpendicular to it.
+inline CmgArray random_cmg_array(int n) {
+  std::vector<Eigen::Vector3d> g(n), a(n);
+  for (int i = 0; i < n; ++i) {
+    g[i] = random_unit_vector();
+    a[i] = g[i].cross(random_unit_vector()).normalized();
+  }
+  return CmgArray::custom(g, a, "array");
+}
+
 /// The paper's Table 2 spacecraft, written out here independently of the config presets.
 inline Spacecraft table2_spacecraft() {
   Spacecraft sc;

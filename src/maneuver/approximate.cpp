@@ -41,12 +41,13 @@ ManeuverPlanner::ManeuverPlanner(const Spacecraft& spacecraft, const Approximate
 
 namespace {
 
-// Section 4.3 for any array of 4 CMGs: at each θ4 of the grid, every solution of the numeric inverse kinematics,
-// and the one of least ‖wrap(θ - θ0)‖∞ (the first in scan order of those that tie). θ4 is held, as on the roof,
-// unless CMGs 1–3 share one gimbal axis: then the last CMG whose removal leaves two axes apart. On a continuum (CMGs
-// whose momenta cancel) the member nearest θ0 is a candidate, as the roof's free pair is. 256 samples a branch: on
-// latlong:15 at 10° and 60° (532 maneuvers of the standard pyramid) T equals that with 1024 to 1e-13 s; with 64 or
-// 128, one maneuver's T differed by 4e-4 s.
+// Section 4.3 for any array of 4 CMGs: at each θ4 of the grid, every solution of the numeric inverse
+// kinematics, and the one of least ‖wrap(θ - θ0)‖∞ (the first in scan order of those that tie).
+// - θ4 is held, as on the roof, unless CMGs 1–3 share one gimbal axis: then the last CMG whose removal leaves two
+//   axes apart.
+// - On a continuum (CMGs whose momenta cancel) the member nearest θ0 is a candidate, as the roof's free pair is.
+// - 256 samples a branch: on latlong:15 at 10° and 60° (532 maneuvers of the standard pyramid) T equals that with
+//   1024 to 1e-13 s; with 64 or 128, one maneuver's T differed by 4e-4 s.
 GimbalSearch::Result array_nearest_on_grid(const CmgArray& arr, const Vector4d& theta0, int samples,
                                            const Eigen::Vector3d& h0) {
   int held = 3;

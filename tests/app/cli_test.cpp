@@ -178,7 +178,7 @@ TEST_CASE("mesh envelope takes any array: the pyramid's envelope is closed and o
   CHECK(t.err.find("array.kind") != std::string::npos);
 }
 
-TEST_CASE("maneuver, optimal and map take a 4-CMG array: the pyramid at 90° is the roof, the standard pyramid solves") {
+TEST_CASE("maneuver, optimal and map take a 4-CMG array: at 90° it is the roof, and the standard pyramid solves") {
   // Another spacecraft than the paper's, through the CLI: the pyramid at β = 90° gives the roof's T, and a map of the
   // standard pyramid with optimal solves verifies every cell, names its array in the provenance and sets no paper
   // values (the paper's tables are the roof's) beside its means.

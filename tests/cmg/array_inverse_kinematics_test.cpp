@@ -25,15 +25,6 @@ Eigen::VectorXd random_angles(int n) {
   return th;
 }
 
-CmgArray random_array(int n) {
-  std::vector<Eigen::Vector3d> g(n), a(n);
-  for (int i = 0; i < n; ++i) {
-    g[i] = test::random_unit_vector();
-    a[i] = g[i].cross(test::random_unit_vector()).normalized();
-  }
-  return CmgArray::custom(g, a, "array");
-}
-
 }  // namespace
 
 TEST_CASE("At β = 90° the numeric inverse kinematics finds exactly the roof's analytic solutions (Eqs. 41–47)") {
@@ -69,8 +60,8 @@ TEST_CASE("The numeric inverse kinematics finds every branch: a random state is 
   // gimbals beyond three held at θ's values. The solver does not know θ; θ must be among what it returns, and
   // every solution must make the momentum. Near a fold (the three solved CMGs nearly singular) two solutions lie
   // close together; without the solver's search at the residual's extrema, 5 of 1500 states were missed.
-  std::vector<CmgArray> arrays = {CmgArray::pyramid(54.74 * kDeg), CmgArray::pyramid(70 * kDeg), random_array(4),
-                                  random_array(5), random_array(6)};
+  std::vector<CmgArray> arrays = {CmgArray::pyramid(54.74 * kDeg), CmgArray::pyramid(70 * kDeg),
+                                  test::random_cmg_array(4), test::random_cmg_array(5), test::random_cmg_array(6)};
   for (const CmgArray& arr : arrays) {
     const int n = arr.size();
     int missed = 0, total = 0;

@@ -103,18 +103,14 @@ TEST_CASE("Envelope radii against a brute-force Minkowski sum of sampled gimbal 
   // raises the minimum: the solver's radius must lie between the two within their errors.
   for (int k = 0; k < 12; ++k) {
     const int n = 3 + k % 4;
-    std::vector<Eigen::Vector3d> g(n), a(n);
-    for (int i = 0; i < n; ++i) {
-      g[i] = test::random_unit_vector();
-      a[i] = g[i].cross(test::random_unit_vector()).normalized();
-    }
-    const CmgArray arr = CmgArray::custom(g, a, "array");
+    const CmgArray arr = test::random_cmg_array(n);
     const double hw = 0.7;
     std::vector<std::vector<Eigen::Vector3d>> circle(n);
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < 720; ++j) {
         const double t = 2 * std::numbers::pi * j / 720;
-        circle[i].push_back(hw * (std::cos(t) * a[i] + std::sin(t) * g[i].cross(a[i])));
+        circle[i].push_back(
+            hw * (std::cos(t) * arr.reference_dir(i) + std::sin(t) * arr.gimbal_axis(i).cross(arr.reference_dir(i))));
       }
     const Eigen::Vector3d d = test::random_unit_vector();
     double brute = std::numeric_limits<double>::infinity();

@@ -53,8 +53,8 @@ TEST_CASE("The singular states of Eq. 13 have det(AAᵀ) = 0, and θ0 of Table 2
   for (int k = 0; k < 100; ++k) {
     const double a = test::uniform(-pi, pi), b = test::uniform(-pi, pi);
     CHECK(std::abs(singularity_measure(Vector4d(a, b, pi - a, pi - b))) < 1e-12);  // Eq. 13 case 1
-    CHECK(std::abs(singularity_measure(Vector4d(0.0, a, pi, b))) < 1e-12);          // case 2
-    CHECK(std::abs(singularity_measure(Vector4d(a, 0.0, b, 0.0))) < 1e-12);         // case 3
+    CHECK(std::abs(singularity_measure(Vector4d(0.0, a, pi, b))) < 1e-12);         // case 2
+    CHECK(std::abs(singularity_measure(Vector4d(a, 0.0, b, 0.0))) < 1e-12);        // case 3
   }
   const Vector4d theta0 = Vector4d(30, -30, 30, -30) * pi / 180;
   CHECK(singularity_measure(theta0) > 0.1);

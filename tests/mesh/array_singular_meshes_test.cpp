@@ -28,15 +28,6 @@ Eigen::VectorXd vertex_angles(const MeshData& m, int n, size_t v) {
   return th;
 }
 
-CmgArray random_array(int n) {
-  std::vector<Eigen::Vector3d> g(n), a(n);
-  for (int i = 0; i < n; ++i) {
-    g[i] = test::random_unit_vector();
-    a[i] = g[i].cross(test::random_unit_vector()).normalized();
-  }
-  return CmgArray::custom(g, a, "array");
-}
-
 // The vertices on edges that only one face uses: where a surface ends.
 std::vector<int> boundary_vertices(const MeshData& m) {
   std::map<std::pair<int, int>, int> uses;
@@ -61,7 +52,8 @@ TEST_CASE("Every singular-mesh vertex, mapped back to its gimbal angles, has det
     CmgArray array;
     size_t surfaces;  // 2^(n-1): no two sign sets of these arrays give the same surface
   };
-  const Case cases[] = {{CmgArray::pyramid(54.74 * kDeg), 8}, {CmgArray::pyramid(70 * kDeg), 8}, {random_array(5), 16}};
+  const Case cases[] = {
+      {CmgArray::pyramid(54.74 * kDeg), 8}, {CmgArray::pyramid(70 * kDeg), 8}, {test::random_cmg_array(5), 16}};
   for (const Case& c : cases) {
     const int n = c.array.size();
     int collapsed = -1;
@@ -95,7 +87,7 @@ TEST_CASE("The surfaces end on the seam circles, where the surface with that sig
   // an edge of order hw at every level; here the longest edge halves with each level, every surface ends on the limit
   // circle, and every point of that end is on another surface's end (the sign set with ε_i flipped).
   const double hw = 1.0;
-  for (const CmgArray& arr : {CmgArray::pyramid(54.74 * kDeg), random_array(4)}) {
+  for (const CmgArray& arr : {CmgArray::pyramid(54.74 * kDeg), test::random_cmg_array(4)}) {
     std::vector<MeshData> meshes;
     double last = 0.0;
     for (int level : {3, 4}) {

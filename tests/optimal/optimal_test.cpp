@@ -187,7 +187,7 @@ TEST_CASE("Verification checks every end condition of the formulation: θ(T) = �
   CHECK(initial.T_s >= free.T_s - 1e-6);  // returning the gimbals can only cost time
 }
 
-TEST_CASE("The pyramid at β = 90° gives the roof's approximate and optimal T, and the standard pyramid's solves verify") {
+TEST_CASE("The pyramid at 90° gives the roof's approximate and optimal T, and the standard pyramid's solves verify") {
   // The same maneuvers through the general array (numeric inverse kinematics, the array's h(θ) and A(θ)) and through
   // the roof's fast path: T agrees to the golden-section tolerance (1e-6 of h_env) and to the solver's.
   const Spacecraft roof = test::table2_spacecraft();
