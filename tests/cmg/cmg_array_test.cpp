@@ -16,6 +16,33 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+// min over u with u·d > 0 of f(u) / (u·d), for a support function f (convex, positively homogeneous): the radius
+// along d of the convex body it supports. By brute force: the best of `samples` random u, then a random search in the
+// plane u·d = 1 whose step shrinks while it fails, which gets past the kinks where the minimiser sits on a seam.
+template <class F>
+double radius_by_search(const F& f, const Eigen::Vector3d& d, int samples) {
+  Eigen::Vector3d best_u = d;
+  double best = f(d);
+  for (int j = 0; j < samples; ++j) {
+    Eigen::Vector3d w = test::random_unit_vector();
+    if (w.dot(d) < 0.0) w = -w;
+    if (w.dot(d) < 1e-3) continue;
+    w /= w.dot(d);
+    if (const double v = f(w); v < best) best = v, best_u = w;
+  }
+  const Eigen::Vector3d b1 = d.unitOrthogonal(), b2 = d.cross(b1);
+  for (double step = 0.1; step > 1e-9;) {
+    bool improved = false;
+    for (int j = 0; j < 40 && !improved; ++j) {
+      const double a = test::uniform(0, 2 * std::numbers::pi);
+      const Eigen::Vector3d w = best_u + step * (std::cos(a) * b1 + std::sin(a) * b2);
+      if (const double v = f(w); v < best) best = v, best_u = w, improved = true;
+    }
+    if (!improved) step *= 0.5;
+  }
+  return best;
+}
+
 }  // namespace
 
 TEST_CASE("The pyramid at 90° is the paper's roof: the same momentum and Jacobian for every θ (Eqs. 7, 9)") {
@@ -83,24 +110,18 @@ TEST_CASE("On random arrays the envelope point is a reachable momentum with ever
     else
       CHECK((h - r * d).norm() <= 0.3 * seams * (1 + 1e-6));
     // Brute force over u: s(u)/(u·d) ≥ r(d) for every u with u·d > 0 (the radial function of a convex body from its
-    // support function), and sampling comes close to the minimum.
-    double sampled = std::numeric_limits<double>::infinity();
-    for (int j = 0; j < 20000; ++j) {
-      Eigen::Vector3d w = test::random_unit_vector();
-      if (w.dot(d) < 0.0) w = -w;
-      if (w.dot(d) < 1e-3) continue;
-      sampled = std::min(sampled, arr.support(w, 0.3) / w.dot(d));
-    }
-    CHECK(r <= sampled * (1 + 1e-12));
-    CHECK(r >= sampled * (1 - 2e-2));
+    // support function), and a search comes close to the minimum.
+    const double searched = radius_by_search([&](const Eigen::Vector3d& w) { return arr.support(w, 0.3); }, d, 2000);
+    CHECK(r <= searched * (1 + 1e-12));
+    CHECK(r >= searched * (1 - 1e-6));
   }
 }
 
 TEST_CASE("Envelope radii against a brute-force Minkowski sum of sampled gimbal circles, for random arrays") {
   // Brute force, sharing nothing with the solver: each CMG's circle sampled at 720 angles, the support of their
   // Minkowski sum along u the sum of each circle's largest sample along u, and the radius along d the least
-  // s(u) / (u·d) over 40,000 random u. Sampling the circles lowers s by at most 1 - cos(0.25°) ≈ 1e-5; sampling u
-  // raises the minimum: the solver's radius must lie between the two within their errors.
+  // s(u) / (u·d) found by a random search over u. Sampling the circles lowers s by at most 1 - cos(0.25°) ≈ 1e-5,
+  // and the search may stop above the minimum: the solver's radius must lie between the two within their errors.
   for (int k = 0; k < 12; ++k) {
     const int n = 3 + k % 4;
     const CmgArray arr = test::random_cmg_array(n);
@@ -113,24 +134,21 @@ TEST_CASE("Envelope radii against a brute-force Minkowski sum of sampled gimbal 
             hw * (std::cos(t) * arr.reference_dir(i) + std::sin(t) * arr.gimbal_axis(i).cross(arr.reference_dir(i))));
       }
     const Eigen::Vector3d d = test::random_unit_vector();
-    double brute = std::numeric_limits<double>::infinity();
-    for (int m = 0; m < 40000; ++m) {
-      Eigen::Vector3d u = test::random_unit_vector();
-      if (u.dot(d) < 0.0) u = -u;
-      if (u.dot(d) < 0.05) continue;
+    auto sampled_support = [&](const Eigen::Vector3d& u) {
       double s = 0.0;
       for (int i = 0; i < n; ++i) {
         double best = -1e300;
         for (const Eigen::Vector3d& p : circle[i]) best = std::max(best, p.dot(u));
         s += best;
       }
-      brute = std::min(brute, s / u.dot(d));
-    }
+      return s;
+    };
+    const double brute = radius_by_search(sampled_support, d, 4000);
     const double r = arr.envelope_radius(d, hw);
     CAPTURE(k);
     MESSAGE(n << " CMGs: radius " << r / hw << " hw, brute force " << brute / hw << " hw");
     CHECK(r <= brute * (1 + 2e-5));
-    CHECK(r >= brute * (1 - 1e-2));  // sampling u errs by up to 0.5% where the minimiser sits on a seam
+    CHECK(r >= brute * (1 - 1e-4));
   }
 }
 
