@@ -24,12 +24,14 @@ EnvelopeRadius envelope_radius(const Eigen::Vector3d& direction, double hw) {
   const double n = direction.norm();
   assert(n > 0.0 && "envelope_radius: zero direction");
   const double h1 = std::abs(direction[0]) / n, h2 = std::abs(direction[1]) / n, h3 = std::abs(direction[2]) / n;
-  // Compare squares against 1/2 so that the boundary |ĥ1| = √2/2 belongs to the 2H face exactly (Table 1).
-  // In the x–y plane one of |ĥ1|, |ĥ2| is ≥ √2/2; decide by the larger so that rounding cannot send it to Eq. 29.
+  // Compare squares against 1/2 so that the boundary |ĥ1| = √2/2 belongs to the 2H face exactly
+  // (Table 1). In the x–y plane one of |ĥ1|, |ĥ2| is ≥ √2/2; decide by the larger so that rounding
+  // cannot send it to Eq. 29.
   if (h1 * h1 >= 0.5 || (h3 == 0.0 && h1 >= h2)) return {2.0 * hw / h1, EnvelopeType::k2Hx};  // Eq. 21
   if (h2 * h2 >= 0.5 || h3 == 0.0) return {2.0 * hw / h2, EnvelopeType::k2Hy};                // Eq. 23
-  // Eq. 29 with 1 - 4ĥ1²ĥ2² = (1 - 2ĥ1ĥ2)(1 + 2ĥ1ĥ2) = ((ĥ1 - ĥ2)² + ĥ3²)((ĥ1 + ĥ2)² + ĥ3²), which avoids the
-  // cancellation near the edges |ĥ1| = |ĥ2| = √2/2, ĥ3 → 0, where the printed form loses all digits.
+  // Eq. 29 with 1 - 4ĥ1²ĥ2² = (1 - 2ĥ1ĥ2)(1 + 2ĥ1ĥ2) = ((ĥ1 - ĥ2)² + ĥ3²)((ĥ1 + ĥ2)² + ĥ3²),
+  // which avoids the cancellation near the edges |ĥ1| = |ĥ2| = √2/2, ĥ3 → 0, where the printed form
+  // loses all digits.
   const double denom = std::sqrt(((h1 - h2) * (h1 - h2) + h3 * h3) * ((h1 + h2) * (h1 + h2) + h3 * h3));
   return {4.0 * hw * h3 / denom, EnvelopeType::k4H};  // Eq. 29
 }

@@ -41,26 +41,23 @@ ManeuverPlanner::ManeuverPlanner(const Spacecraft& spacecraft, const Approximate
 
 namespace {
 
+// The CMG to hold: θ4, unless CMGs 1–3 share one gimbal axis; then the last whose removal leaves two axes apart.
+int held_cmg(const CmgArray& arr) {
+  for (int c = 3; c >= 0; --c)
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        if (i != c && j != c && arr.gimbal_axis(i).cross(arr.gimbal_axis(j)).norm() > 1e-9) return c;
+  return 3;  // all four parallel: CmgArray::custom refuses such an array
+}
+
 // Section 4.3 for any array of 4 CMGs: at each θ4 of the grid, every solution of the numeric inverse
 // kinematics, and the one of least ‖wrap(θ - θ0)‖∞ (the first in scan order of those that tie).
-// - θ4 is held, as on the roof, unless CMGs 1–3 share one gimbal axis: then the last CMG whose removal leaves two
-//   axes apart.
+// - θ4 is held, as on the roof, unless CMGs 1–3 share one gimbal axis (held_cmg).
 // - On a continuum (CMGs whose momenta cancel) the member nearest θ0 is a candidate, as the roof's free pair is.
 // - 256 samples a branch: on latlong:15 at 10° and 60° (532 maneuvers of the standard pyramid) T equals that with
 //   1024 to 1e-13 s; with 64 or 128, one maneuver's T differed by 4e-4 s.
-GimbalSearch::Result array_nearest_on_grid(const CmgArray& arr, const Vector4d& theta0, int samples,
+GimbalSearch::Result array_nearest_on_grid(const CmgArray& arr, int held, const Vector4d& theta0, int samples,
                                            const Eigen::Vector3d& h0) {
-  int held = 3;
-  for (int c = 3; c >= 0; --c) {
-    bool apart = false;
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j)
-        apart = apart || (i != c && j != c && arr.gimbal_axis(i).cross(arr.gimbal_axis(j)).norm() > 1e-9);
-    if (apart) {
-      held = c;
-      break;
-    }
-  }
   const Eigen::VectorXd th0 = theta0;
   GimbalSearch::Result best;
   for (int k = 0; k < samples; ++k) {
@@ -83,8 +80,9 @@ GimbalSearch::Result array_nearest_on_grid(const CmgArray& arr, const Vector4d& 
 
 ManeuverEstimate ManeuverPlanner::estimate(const Eigen::Vector3d& axis, double angle) const {
   if (spacecraft_.array) {
-    return minimum_time_search(spacecraft_, axis, angle, options_.h_tolerance_rel, [this](const Eigen::Vector3d& h0) {
-      return array_nearest_on_grid(*spacecraft_.array, spacecraft_.theta0_rad, options_.theta4_samples, h0);
+    const int held = held_cmg(*spacecraft_.array);  // once per maneuver, not per probe
+    return minimum_time_search(spacecraft_, axis, angle, options_.h_tolerance_rel, [&](const Eigen::Vector3d& h0) {
+      return array_nearest_on_grid(*spacecraft_.array, held, spacecraft_.theta0_rad, options_.theta4_samples, h0);
     });
   }
   GimbalSearch::Hint hint;  // successive h_mag of the search are close: each call starts from the last winner

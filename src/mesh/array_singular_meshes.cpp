@@ -9,15 +9,14 @@
 #include "cmg/roof_array.h"
 #include "maneuver/direction_set.h"
 #include "mesh/mesh_cgal.h"
+#include "mesh/surface_meshes.h"
 
 namespace cmgatlas {
 namespace {
 
-constexpr std::array<std::uint8_t, 4> kEllipticColor = {220, 110, 50, 255};
-constexpr std::array<std::uint8_t, 4> kHyperbolicColor = {70, 130, 180, 255};
+constexpr std::array<std::uint8_t, 4> kEllipticColor = kSingularOrange;
+constexpr std::array<std::uint8_t, 4> kHyperbolicColor = kSingularBlue;
 constexpr std::array<std::uint8_t, 4> kDegenerateColor = {150, 150, 150, 255};
-// The envelope is drawn translucent over the surfaces inside it, as the roof's external parts.
-constexpr float kExternalOpacity = 0.3f;
 // The angle between neighbouring vertices of an icosahedron, atan 2 [rad]: an icosphere of level L has edges of
 // about this over 2^L.
 constexpr double kIcosahedronEdgeRad = 1.1071487177940904;
@@ -183,7 +182,7 @@ MeshData surface_mesh(const CmgArray& arr, const SeamSphere& sp, const std::vect
   // sign follows the faces' (u · n ≥ 0 where they agree).
   compute_vertex_normals(m);
   for (size_t v = 0; v < m.normals.size(); ++v) m.normals[v] = (m.normals[v].dot(dirs[v]) < 0.0 ? -1.0 : 1.0) * dirs[v];
-  if (m.is_external) m.opacity = kExternalOpacity;
+  if (m.is_external) m.opacity = kEnvelopeOpacity;  // translucent over the surfaces inside
   return m;
 }
 

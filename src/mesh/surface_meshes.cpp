@@ -13,10 +13,9 @@ namespace cmgatlas {
 namespace {
 
 constexpr std::array<std::uint8_t, 4> kEnvelopeColor = {200, 200, 205, 255};
-constexpr std::array<std::uint8_t, 4> kExternalColor = {70, 130, 180, 255};
-constexpr std::array<std::uint8_t, 4> kInternalColor = {220, 110, 50, 255};
-// The external parts are the envelope: translucent over the internal ones in viewers that blend (glTF).
-constexpr float kExternalOpacity = 0.3f;
+// The external parts are the envelope: blue and translucent over the internal ones, orange.
+constexpr std::array<std::uint8_t, 4> kExternalColor = kSingularBlue;
+constexpr std::array<std::uint8_t, 4> kInternalColor = kSingularOrange;
 
 // A (n+1) × (n+1) vertex grid in (i, j), two triangles per cell, oriented so that (di × dj) points along
 // +normal_sign.
@@ -129,7 +128,7 @@ std::vector<MeshData> singular_meshes(double hw, int resolution) {
     MeshData m = p.kind == SingularPart::Kind::kSheet ? sheet_mesh(p, hw, resolution) : disk_mesh(p, resolution);
     compute_vertex_normals(m);
     add_singular_state_arrays(p, hw, m);
-    if (p.is_external) m.opacity = kExternalOpacity;
+    if (p.is_external) m.opacity = kEnvelopeOpacity;
     out.push_back(std::move(m));
   }
   return out;

@@ -9,6 +9,13 @@
 
 namespace cmgatlas {
 
+/// The singular surfaces' palette, shared by the roof's parts and any array's: orange for the roof's internal parts
+/// and an array's elliptic states, blue for the roof's external parts and hyperbolic states; the envelope's opacity in
+/// viewers that blend (glTF), over the surfaces inside it.
+inline constexpr std::array<std::uint8_t, 4> kSingularOrange = {220, 110, 50, 255};
+inline constexpr std::array<std::uint8_t, 4> kSingularBlue = {70, 130, 180, 255};
+inline constexpr float kEnvelopeOpacity = 0.3f;
+
 /// The envelope radius [N*m*s] along a unit direction.
 using EnvelopeRadiusFn = std::function<double(const Eigen::Vector3d&)>;
 
