@@ -66,18 +66,13 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
   return out;
 }
 
-Scenario load_scenario(const std::optional<std::string>& config_path, const std::string& preset, Arrays arrays) {
+Scenario load_scenario(const std::optional<std::string>& config_path, const std::string& preset) {
   if (!config_path) {
     Scenario s = builtin_scenario(preset);
     validate(s);
     return s;
   }
-  Scenario s = with_flag("--config", [&] { return scenario_from_file(*config_path); });
-  if (arrays == Arrays::kRoofOnly && !s.array.is_roof())
-    throw InputError("--config: " + *config_path + ": array.kind = \"" + s.array.kind +
-                     "\": this command computes the roof array only so far; envelope, mesh envelope|singular, render "
-                     "envelope|singular, maneuver, optimal and map take other arrays");
-  return s;
+  return with_flag("--config", [&] { return scenario_from_file(*config_path); });
 }
 
 bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }

@@ -32,13 +32,8 @@ Eigen::Vector3d parse_vector3(const std::string& text, const std::string& field)
 /// "5,10,30" -> numbers; throws InputError naming `field`.
 std::vector<double> parse_number_list(const std::string& text, const std::string& field);
 
-/// Which CMG arrays a command computes: the roof alone (all but `envelope` and `config`, so far), or any.
-enum class Arrays { kRoofOnly, kAny };
-
-/// The scenario from --config (validated) or the built-in preset. kRoofOnly: a scenario with another array throws
-/// InputError naming --config and array.kind.
-Scenario load_scenario(const std::optional<std::string>& config_path, const std::string& preset = "table2",
-                       Arrays arrays = Arrays::kRoofOnly);
+/// The scenario from --config (validated) or the built-in preset, with any CMG array.
+Scenario load_scenario(const std::optional<std::string>& config_path, const std::string& preset = "table2");
 
 /// The optimal-solve flags shared by `optimal` and `map --optimal`, and their parsed options.
 void add_optimal_options(cxxopts::Options& options);

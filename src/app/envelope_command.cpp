@@ -21,8 +21,8 @@ int envelope_command(const std::vector<std::string>& args, std::ostream& out) {
   if (!r.count("dir")) throw InputError("--dir: required (X,Y,Z)");
   const Eigen::Vector3d dir = parse_vector3(r["dir"].as<std::string>(), "--dir");
   validate_axis(dir, "--dir");
-  const Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt,
-                                   "table2", Arrays::kAny);
+  const Scenario s =
+      load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
   const double hw = s.spacecraft.hw_Nms;
   // The roof by Table 1 (the fast path, with its envelope type); any other array by its support function.
   const bool roof = s.array.is_roof();

@@ -30,8 +30,7 @@ int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options = maneuver_options();
   const auto r = parse_options(options, "cmgatlas maneuver", args);
   if (r.count("help")) return out << options.help(), 0;
-  Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2",
-                             Arrays::kAny);
+  Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
   if (r.count("axis")) s.maneuver.axis = parse_vector3(r["axis"].as<std::string>(), "--axis");
   if (r.count("angle-deg"))
     s.maneuver.angle_deg = parse_number_list(r["angle-deg"].as<std::string>(), "--angle-deg").at(0);

@@ -48,8 +48,7 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   add_optimal_options(options);
   const auto r = parse_options(options, "cmgatlas map", args);
   if (r.count("help")) return out << options.help(), 0;
-  Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2",
-                             Arrays::kAny);
+  Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
   if (r.count("angles-deg")) s.map.angles_deg = parse_number_list(r["angles-deg"].as<std::string>(), "--angles-deg");
   if (r.count("grid")) s.map.grid = r["grid"].as<std::string>();
   if (r.count("mode")) s.maneuver.mode = parse_mode(r["mode"].as<std::string>(), "--mode");

@@ -74,8 +74,7 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
   q.formats = split_list(r["format"].as<std::string>());
   q.colormap = r["colormap"].as<std::string>();
   const Scenario s =
-      load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2",
-                    what == "envelope" || what == "singular" ? Arrays::kAny : Arrays::kRoofOnly);
+      load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
   q.hw_Nms = s.spacecraft.hw_Nms;
   if (!s.array.is_roof()) q.array = to_cmg_array(s.array);
   q.envelope = what == "envelope" || what == "all";

@@ -105,8 +105,7 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
   add_optimal_options(options);
   const auto r = parse_options(options, "cmgatlas optimal", args);
   if (r.count("help")) return out << options.help(), 0;
-  Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2",
-                             Arrays::kAny);
+  Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
   if (r.count("axis")) s.maneuver.axis = parse_vector3(r["axis"].as<std::string>(), "--axis");
   if (r.count("angle-deg"))
     s.maneuver.angle_deg = parse_number_list(r["angle-deg"].as<std::string>(), "--angle-deg").at(0);

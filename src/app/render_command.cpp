@@ -116,18 +116,14 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   const std::string kind = r["kind"].as<std::string>();
   with_flag("--kind", [&] { atlas::validate_timemap_kind(kind, "kind"); });
   const Scenario s =
-      load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2",
-                    what == "envelope" || what == "singular" ? Arrays::kAny : Arrays::kRoofOnly);
+      load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
   const double hw = s.spacecraft.hw_Nms;
   atlas::SurfaceFigure figure;
   std::vector<atlas::SurfaceFigure> panels;  // fig7
-  const bool roof = s.array.is_roof();
   if (what == "envelope") {
-    figure = roof ? atlas::envelope_figure(hw, level)
-                  : atlas::envelope_figure(to_cmg_array(s.array), array_label(s.array), hw, level);
+    figure = atlas::envelope_figure(s.array, hw, level);
   } else if (what == "singular") {
-    figure = roof ? atlas::singular_figure(hw, level)
-                  : atlas::singular_figure(to_cmg_array(s.array), array_label(s.array), hw, level);
+    figure = atlas::singular_figure(s.array, hw, level);
   } else {
     const std::vector<atlas::TimemapSlice> slices = timemap_slices_for(r, s);
     const std::optional<double> angle =

@@ -108,6 +108,7 @@ atlas::ReportRequest report_request(const cxxopts::ParseResult& r) {
       r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt;
   q.maps_scenario = load_scenario(config);
   q.control_scenario = config ? q.maps_scenario : load_scenario(std::nullopt, "table5");
+  with_flag("--config", [&] { to_spacecraft(q.maps_scenario); });  // an array every stage takes, before any work
   q.date = report_time();
   q.commit = run_commit();
   return q;

@@ -122,6 +122,16 @@ SurfaceFigure singular_figure(const CmgArray& array, const std::string& label, d
   return momentum_figure(std::move(meshes), true, "Singular surfaces: " + label, hw_Nms);
 }
 
+SurfaceFigure envelope_figure(const ArrayConfig& array, double hw_Nms, int level) {
+  return array.is_roof() ? envelope_figure(hw_Nms, level)
+                         : envelope_figure(to_cmg_array(array), array_label(array), hw_Nms, level);
+}
+
+SurfaceFigure singular_figure(const ArrayConfig& array, double hw_Nms, int level) {
+  return array.is_roof() ? singular_figure(hw_Nms, level)
+                         : singular_figure(to_cmg_array(array), array_label(array), hw_Nms, level);
+}
+
 namespace {
 
 // A small dark octahedron at each point: the directions a surface was solved at, drawn on it.

@@ -7,6 +7,7 @@
 #include "atlas/timemap_source.h"
 #include "atlas/timemap_surface.h"
 #include "cmg/cmg_array.h"
+#include "config/scenario.h"
 #include "control/attitude_control.h"
 #include "mesh/colormap.h"
 #include "mesh/mesh_data.h"
@@ -35,6 +36,10 @@ SurfaceFigure envelope_figure(const CmgArray& array, const std::string& label, d
 /// Any array's singular surfaces (array_singular_meshes at `level`) coloured by class, elliptic orange and
 /// hyperbolic blue; the envelope and the hyperbolic parts translucent, so that the elliptic ones inside show.
 SurfaceFigure singular_figure(const CmgArray& array, const std::string& label, double hw_Nms, int level);
+/// The envelope or the singular surfaces of the array a scenario names: the roof's by its analytic forms above,
+/// another's by the general ones.
+SurfaceFigure envelope_figure(const ArrayConfig& array, double hw_Nms, int level);
+SurfaceFigure singular_figure(const ArrayConfig& array, double hw_Nms, int level);
 /// A time map on the sphere of rotation axes: kind approx | optimal | ratio. With `sampling` a smooth surface on its
 /// icosphere (timemap_surface) with the solves as dots and a caption saying how it was made; without, the hull of
 /// the map's own directions. Throws InputError naming "kind" when the slice has fewer than 4 values of that kind.

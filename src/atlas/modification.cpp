@@ -51,7 +51,7 @@ ModificationRun run_modification(const Scenario& s, int nodes) {
   ModificationRun run;
   run.scenario = s;
   run.nodes = nodes;
-  const Spacecraft sc = to_spacecraft(s.spacecraft);
+  const Spacecraft sc = to_spacecraft(s);
   run.result = modify_trajectory(sc, s.maneuver.axis, s.maneuver.angle_deg * std::numbers::pi / 180.0, nodes);
   if (run.result.estimate.status == EstimateStatus::kOk && !run.result.trajectory.theta_rad.empty()) {
     run.modified = trajectory_table(sc, run.result.trajectory);

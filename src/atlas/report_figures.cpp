@@ -1,4 +1,5 @@
 #include "atlas/report_model_builder.h"
+#include "atlas/result_codec.h"
 
 namespace cmgatlas::atlas {
 namespace {
@@ -121,6 +122,9 @@ void add_angle_jobs(const FigureContext& c, double angle, const SurfaceSampling&
 }  // namespace
 
 SurfaceSampling report_sampling(const ReportRequest& q) {
+  // Another array's approximate T comes from its numeric inverse kinematics, some 0.1 s a direction: the surfaces
+  // interpolate its map's own values rather than compute the icosphere's thousands.
+  if (!q.maps_scenario.array.is_roof()) return SurfaceSampling{q.preset.mesh_level, std::nullopt, nullptr};
   return SurfaceSampling{q.preset.mesh_level, report_maps(q).front().request, nullptr};
 }
 
@@ -129,10 +133,15 @@ std::vector<BatchJob> figure_jobs(const FigureContext& c) {
   const int level = c.request.preset.mesh_level;
   const ReportRuns& runs = c.runs;
   std::vector<BatchJob> jobs;
-  jobs.push_back(surface_job(c, kEnvelopeFigure, {}, [hw, level] { return envelope_figure(hw, level); },
-                             "figures/envelope.png", {{"hw_Nms", hw}, {"level", level}}));
-  jobs.push_back(surface_job(c, "figure: singular surfaces", {}, [hw, level] { return singular_figure(hw, level); },
-                             "figures/singular.png", {{"hw_Nms", hw}, {"level", level}}));
+  const ArrayConfig& array = c.request.maps_scenario.array;
+  nlohmann::json inputs = {{"hw_Nms", hw}, {"level", level}};
+  add_array_key(inputs, array);
+  jobs.push_back(surface_job(
+      c, kEnvelopeFigure, {}, [hw, level, array] { return envelope_figure(array, hw, level); }, "figures/envelope.png",
+      inputs));
+  jobs.push_back(surface_job(
+      c, "figure: singular surfaces", {}, [hw, level, array] { return singular_figure(array, hw, level); },
+      "figures/singular.png", inputs));
   // Smooth surfaces on the mesh level's icosphere, the approximate T computed there for the approximate map's request
   // once per angle for all of its figures.
   SurfaceSampling sampling = report_sampling(c.request);

@@ -65,6 +65,16 @@ std::string matrix_text(const Eigen::Matrix3d& m) {
   return s + "]";
 }
 
+// θ0 [deg] of the scenario's array (a custom array's own, else spacecraft.theta0_deg).
+std::string theta0_text(const Scenario& s) {
+  const bool custom = s.array.kind == "custom";
+  std::string t;
+  const Eigen::Vector4d& sc = s.spacecraft.theta0_deg;
+  for (double v : custom ? s.array.theta0_deg : std::vector<double>{sc[0], sc[1], sc[2], sc[3]})
+    t += (t.empty() ? "[" : ", ") + shortest(v);
+  return t + "]";
+}
+
 std::vector<std::string> parameter_row(const std::string& name, const Scenario& s, const std::string& stage) {
   const SpacecraftConfig& c = s.spacecraft;
   return {name,
@@ -72,8 +82,8 @@ std::vector<std::string> parameter_row(const std::string& name, const Scenario& 
           shortest(c.hw_Nms),
           shortest(c.gimbal_rate_max_rad_s),
           shortest(c.gimbal_accel_max_rad_s2),
-          "[" + shortest(c.theta0_deg[0]) + ", " + shortest(c.theta0_deg[1]) + ", " + shortest(c.theta0_deg[2]) + ", " +
-              shortest(c.theta0_deg[3]) + "]",
+          theta0_text(s),
+          array_label(s.array),
           stage};
 }
 
@@ -92,27 +102,32 @@ ReportSection parameters_section(const ReportRequest& q) {
                               matrix_text(c.control.J_actual_offset_kgm2) + " (Eq. 58)";
   ReportSection s{"parameters", "Parameters", {}, {}, {}};
   s.paragraphs.push_back(scenario_sentence(q));
-  s.tables.push_back(
-      {"parameters",
-       "The scenario of each stage, as it ran",
-       "The maps' row drives the maps, meshes and their figures; the control row the modification, "
-       "the simulation and Figs. 9-10.",
-       {"stages", "J [kg m^2]", "hw [Nms]", "rate max [rad/s]", "accel max [rad/s^2]", "theta0 [deg]", "settings"},
-       {parameter_row("maps", m, maps), parameter_row("modification and control", c, control)}});
+  s.tables.push_back({"parameters",
+                      "The scenario of each stage, as it ran",
+                      "The maps' row drives the maps, meshes and their figures; the control row the modification, "
+                      "the simulation and Figs. 9-10.",
+                      {"stages", "J [kg m^2]", "hw [Nms]", "rate max [rad/s]", "accel max [rad/s^2]", "theta0 [deg]",
+                       "CMG array", "settings"},
+                      {parameter_row("maps", m, maps), parameter_row("modification and control", c, control)}});
   return s;
 }
 
-ReportSection envelope_section(const fs::path& dir, ReportModel& model, bool meshes_ok) {
-  ReportSection s{"envelope", "Envelope and singular surfaces (Fig. 2)", {}, {}, {}};
+ReportSection envelope_section(const ReportRequest& q, const fs::path& dir, ReportModel& model, bool meshes_ok) {
+  const ArrayConfig& array = q.maps_scenario.array;
+  const bool roof = array.is_roof();
+  ReportSection s{"envelope", "Envelope and singular surfaces" + std::string(roof ? " (Fig. 2)" : ""), {}, {}, {}};
   s.figures.push_back({"fig-envelope",
-                       "Momentum envelope (Table 1)",
+                       roof ? "Momentum envelope (Table 1)"
+                            : "Momentum envelope of the " + array_label(array) + " (its support function)",
                        "axes in hw",
                        "figures/envelope.png",
                        {},
                        {"meshes/envelope.glb", "meshes/envelope.vtp", "meshes/envelope.ply", "meshes/envelope.obj",
                         "meshes/envelope.stl"}});
   s.figures.push_back({"fig-singular",
-                       "Singular surfaces: external (the envelope) blue, internal orange",
+                       roof ? "Singular surfaces: external (the envelope) blue, internal orange"
+                            : "Singular surfaces of the " + array_label(array) +
+                                  ": elliptic orange, hyperbolic blue (translucent), one surface per sign set",
                        "axes in hw",
                        "figures/singular.png",
                        {},
@@ -143,8 +158,8 @@ void add_angle_figures(ReportSection& s, const ReportRequest& q, const ReportRun
   std::string caption;
   for (const TimemapSlice& sl : runs.free_slices)
     if (sl.angle_deg == angle && sl.ratio.directions.size() >= 4)
-      caption =
-          "Approximate and optimal share one colour range. " + timemap_surface_description(sl, "optimal", level, true);
+      caption = "Approximate and optimal share one colour range. " +
+                timemap_surface_description(sl, "optimal", level, report_sampling(q).approximate.has_value());
   std::vector<std::string> meshes;
   for (const char* k : {"approx", "optimal", "ratio"})
     for (const char* ext : {".glb", ".vtp", ".ply"}) meshes.push_back(tm + k + "_" + as + "deg" + ext);
@@ -348,10 +363,12 @@ void add_history(const ReportRequest& q, StageRunner& runner, const ReportNumber
 void write_report_files(const ReportRequest& q, const ReportRuns& runs, StageRunner& runner, const fs::path& dir,
                         ReportOutcome& outcome) {
   ReportModel model;
-  model.title = "cmgatlas: time-optimal maneuvers of a roof-array CMG spacecraft (preset " + q.preset.name + ")";
+  const ArrayConfig& array = q.maps_scenario.array;
+  model.title = "cmgatlas: time-optimal maneuvers of a " + (array.is_roof() ? "roof-array" : array_label(array)) +
+                " CMG spacecraft (preset " + q.preset.name + ")";
   for (const std::string& f : runner.failure_messages()) model.failures.push_back(f);
   model.sections.push_back(parameters_section(q));
-  model.sections.push_back(envelope_section(dir, model, runner.succeeded(kMeshStage)));
+  model.sections.push_back(envelope_section(q, dir, model, runner.succeeded(kMeshStage)));
   model.sections.push_back(timemaps_section(q, runs, dir, model, runner.succeeded(kMeshStage)));
   ReportNumbers numbers = report_numbers(q, runs, runner, outcome.total_wall_time_s);
   for (const std::string& f : numbers.failures) model.failures.push_back(f);

@@ -29,6 +29,7 @@ nlohmann::json map_inputs(const MapRequest& m) {
                       {"mode", to_string(m.mode)},
                       {"attitude", m.with_attitude}};
   if (m.optimal) j["optimal"] = to_key_json(*m.optimal);
+  add_array_key(j, m.array);
   return j;
 }
 
@@ -97,6 +98,7 @@ void run_maps(const ReportRequest& q, StageRunner& runner, ReportRuns& runs) {
 void run_meshes(const ReportRequest& q, StageRunner& runner, const ReportRuns& runs) {
   MeshSetRequest m;
   m.hw_Nms = q.maps_scenario.spacecraft.hw_Nms;
+  if (!q.maps_scenario.array.is_roof()) m.array = to_cmg_array(q.maps_scenario.array);
   m.level = q.preset.mesh_level;
   m.timemaps = runs.free_slices;
   const fs::path dir = runner.dir();
@@ -112,14 +114,17 @@ void run_meshes(const ReportRequest& q, StageRunner& runner, const ReportRuns& r
   };
   s.outputs = {"meshes"};
   s.inputs = {{"hw_Nms", m.hw_Nms}, {"level", m.level}};
+  add_array_key(s.inputs, q.maps_scenario.array);
   runner.run(s);
 }
 
 nlohmann::json control_inputs(const Scenario& c) {
-  return {{"spacecraft", to_key_json(c.spacecraft)},
-          {"maneuver", to_key_json(c.maneuver)},
-          {"control", to_key_json(c.control)},
-          {"nodes", kModificationNodes}};
+  nlohmann::json j = {{"spacecraft", to_key_json(c.spacecraft)},
+                      {"maneuver", to_key_json(c.maneuver)},
+                      {"control", to_key_json(c.control)},
+                      {"nodes", kModificationNodes}};
+  add_array_key(j, c.array);
+  return j;
 }
 
 void run_control(const ReportRequest& q, StageRunner& runner, ReportRuns& runs) {

@@ -127,9 +127,9 @@ nlohmann::json eigen_path_costs(const std::optional<MapRun>& free_path, const st
 bool is_paper_map_scenario(const Scenario& s) {
   const SpacecraftConfig p = builtin_scenario("table2").spacecraft;
   const SpacecraftConfig& c = s.spacecraft;
-  return c.J_kgm2 == p.J_kgm2 && c.hw_Nms == p.hw_Nms && c.gimbal_rate_max_rad_s == p.gimbal_rate_max_rad_s &&
-         c.gimbal_accel_max_rad_s2 == p.gimbal_accel_max_rad_s2 && c.theta0_deg == p.theta0_deg &&
-         s.maneuver.mode == Mode::kPaper;
+  return s.array.is_roof() && c.J_kgm2 == p.J_kgm2 && c.hw_Nms == p.hw_Nms &&
+         c.gimbal_rate_max_rad_s == p.gimbal_rate_max_rad_s && c.gimbal_accel_max_rad_s2 == p.gimbal_accel_max_rad_s2 &&
+         c.theta0_deg == p.theta0_deg && s.maneuver.mode == Mode::kPaper;
 }
 
 ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, const StageRunner& runner,
@@ -183,19 +183,19 @@ ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, con
 
 ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
   const bool paper = is_paper_map_scenario(q.maps_scenario), eigen = !q.preset.eigen_grid.empty();
-  ReportTable t{"table3",
-                "Table 3: approximate and optimal maneuver time, ours | paper",
-                "Approximate means: grid means over " + q.preset.approx_grid +
-                    " cells. Optimal columns: " + q.preset.optimal_grid +
-                    " cells, each solve verified (final error <= 0.01 deg, bound violation <= 1e-6)." +
-                    (eigen ? " Eigen-axis columns: the rotation held about its axis (the path constraint), " +
-                                 q.preset.eigen_grid + " cells."
-                           : " Preset " + q.preset.name +
-                                 " has no eigen-axis maps (the full preset has; --eigen-grid adds them).") +
-                    (paper ? "" : " The paper's columns are empty: its values are for Table 2's spacecraft."),
-                {"phi_f [deg]", "approx mean [s]", "paper", "free/free ratio mean", "max", "min",
-                 "free/initial ratio mean", "max", "min"},
-                {}};
+  ReportTable t{
+      "table3",
+      "Table 3: approximate and optimal maneuver time, ours | paper",
+      "Approximate means: grid means over " + q.preset.approx_grid + " cells. Optimal columns: " +
+          q.preset.optimal_grid + " cells, each solve verified (final error <= 0.01 deg, bound violation <= 1e-6)." +
+          (eigen ? " Eigen-axis columns: the rotation held about its axis (the path constraint), " +
+                       q.preset.eigen_grid + " cells."
+                 : " Preset " + q.preset.name +
+                       " has no eigen-axis maps (the full preset has; --eigen-grid adds them).") +
+          (paper ? "" : " The paper's columns are empty: its values are for Table 2's spacecraft on the roof array."),
+      {"phi_f [deg]", "approx mean [s]", "paper", "free/free ratio mean", "max", "min", "free/initial ratio mean",
+       "max", "min"},
+      {}};
   if (eigen)
     for (const char* h : {"eigen-axis free ratio mean", "max", "min", "eigen-axis initial ratio mean", "max", "min"})
       t.header.push_back(h);
@@ -219,7 +219,8 @@ ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
     initial_means.push_back(num_or_nan(field(oi, "ratio_mean")));
     paper_means.push_back(num_or_nan(field(pp, "ratio_mean")));
   }
-  ReportSection s{"table3", "Table 3 beside the paper", {}, {t}, {}};
+  ReportSection s{
+      "table3", is_paper_map_scenario(q.maps_scenario) ? "Table 3 beside the paper" : "Table 3", {}, {t}, {}};
   if (const std::string r = ratio_sentence(angles, free_means, initial_means, paper_means); !r.empty())
     s.paragraphs.push_back(r);
   for (const char* condition : {"free", "initial"}) {
@@ -317,7 +318,10 @@ std::string scenario_sentence(const ReportRequest& q) {
   const bool paper = is_paper_map_scenario(q.maps_scenario);
   return std::string("Every stage ran the scenario below. ") +
          (paper ? "The maps' spacecraft is the paper's Table 2, so Table 3 sets the paper's values beside ours."
-                : "The maps' spacecraft is not the paper's Table 2, so the paper's values are not shown beside ours.");
+          : q.maps_scenario.array.is_roof()
+              ? "The maps' spacecraft is not the paper's Table 2, so the paper's values are not shown beside ours."
+              : "The CMG array is the " + array_label(q.maps_scenario.array) +
+                    ", not the paper's roof, so the paper's values are not shown beside ours.");
 }
 
 std::string modification_sentence(const ModificationRun& m) {

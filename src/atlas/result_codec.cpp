@@ -47,6 +47,7 @@ namespace cmgatlas {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SpacecraftConfig, J_kgm2, hw_Nms, gimbal_rate_max_rad_s, gimbal_accel_max_rad_s2,
                                    theta0_deg)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ArrayConfig, kind, skew_deg, gimbal_axes, reference_dirs, theta0_deg)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ManeuverConfig, axis, angle_deg, mode)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ControlConfig, kp_Nm, kd_Nms_rad, J_actual_offset_kgm2, epsilon, reference,
                                    settle_time_s, singular_threshold)
@@ -82,7 +83,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalCell, status, solver_status, T_s, T_ap
                                    max_bound_violation, max_defect, final_momentum_Nms, segments, refinements,
                                    start_outcomes, free_path)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalRun, options, jobs, cells)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MapRun, spacecraft, with_attitude, map, optimal)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MapRun, spacecraft, array, with_attitude, map, optimal)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrajectoryTable, t_s, theta_rad, rate_rad_s, accel_rad_s2, q, omega_rad_s)
 
 namespace {
@@ -115,7 +116,11 @@ auto decoded(F f) -> decltype(f()) {
 std::string encode_result(const MapRun& run) { return to_bytes(run); }
 
 MapRun decode_map_run(std::string_view bytes) {
-  return decoded([&] { return from_bytes(bytes).get<MapRun>(); });
+  return decoded([&] {
+    MapRun run = from_bytes(bytes).get<MapRun>();
+    run.map.is_roof = run.array.is_roof();  // what the map's paper values follow, from its array
+    return run;
+  });
 }
 
 std::string encode_result(const ModificationRun& run) {
@@ -162,6 +167,9 @@ SimulationRun decode_simulation_run(std::string_view bytes, const Scenario& scen
 
 nlohmann::json to_key_json(const SpacecraftConfig& s) { return s; }
 nlohmann::json to_key_json(const ManeuverConfig& m) { return m; }
+void add_array_key(nlohmann::json& key, const ArrayConfig& a) {
+  if (!a.is_roof()) key["array"] = a;
+}
 nlohmann::json to_key_json(const ControlConfig& c) { return c; }
 nlohmann::json to_key_json(const OptimalOptions& o) { return o; }
 

@@ -47,7 +47,7 @@ SimulationRun run_simulation(const Scenario& s, const ModificationRun* modificat
   SimulationRun run;
   run.scenario = s;
   run.options = control_options(s.control);
-  const Spacecraft sc = to_spacecraft(s.spacecraft);
+  const Spacecraft sc = to_spacecraft(s);
   const double angle = s.maneuver.angle_deg * std::numbers::pi / 180.0;
   const Eigen::Vector3d axis = s.maneuver.axis.normalized();
   ReferenceSamples ref;

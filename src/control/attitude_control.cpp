@@ -29,15 +29,16 @@ struct PlantState {
 
 // The spacecraft with its actual inertia J_r, driven by the applied gimbal rate.
 struct Plant {
-  double hw;  // [N*m*s]
+  const Spacecraft& sc;  // its CMG array (the roof's Eq. 7 when none)
+  double hw;             // [N*m*s]
   Eigen::Matrix3d J_r, J_r_inv;
 
   PlantState derivative(const PlantState& s, const Vector4d& th_dot) const {
     PlantState d;
     d.theta = th_dot;
-    const Eigen::Vector3d h = cmg_momentum(s.theta, hw);
-    d.omega = J_r_inv * (-hw * cmg_jacobian(s.theta) * th_dot - s.omega.cross(J_r * s.omega + h));  // Eq. 3, Eq. 8
-    d.q = quaternion_rate(s.q, s.omega);                                                            // Eq. 5
+    const Eigen::Vector3d h = cmg_momentum(sc, s.theta, hw);
+    d.omega = J_r_inv * (-hw * cmg_jacobian(sc, s.theta) * th_dot - s.omega.cross(J_r * s.omega + h));  // Eq. 3, 8
+    d.q = quaternion_rate(s.q, s.omega);                                                                // Eq. 5
     return d;
   }
 
@@ -61,14 +62,15 @@ struct GimbalCommand {
 };
 
 // The PD torque on the body-frame attitude error (Eq. 53, sign corrected) turned into a gimbal rate command (Eq. 54).
-GimbalCommand gimbal_command(const PlantState& x, const Quaternion& q_ref, const Eigen::Vector3d& w_ref,
-                             const Vector4d& rate_ref, const ControlOptions& opt, double hw) {
+GimbalCommand gimbal_command(const Spacecraft& sc, const PlantState& x, const Quaternion& q_ref,
+                             const Eigen::Vector3d& w_ref, const Vector4d& rate_ref, const ControlOptions& opt) {
+  const double hw = sc.hw_Nms;
   Quaternion q_e = quaternion_multiply(quaternion_conjugate(q_ref), x.q);  // body-frame attitude error
   if (q_e[3] < 0.0) q_e = -q_e;
   const Eigen::Vector3d w_e = x.omega - w_ref;
   const Eigen::Vector3d pd = opt.kp_Nm * q_e.head<3>() + opt.kd_Nms_rad * w_e;
   const Eigen::Vector3d tau_c = opt.printed_sign ? Eigen::Vector3d(pd) : Eigen::Vector3d(-pd);  // Eq. 53 (corrected)
-  const Matrix34d A = cmg_jacobian(x.theta);
+  const Matrix34d A = cmg_jacobian(sc, x.theta);
   const double det = (A * A.transpose()).determinant();
   const Vector4d rate_cmd = rate_ref - singularity_robust_inverse(A, opt.epsilon) * tau_c / hw;  // Eq. 54
   return {rate_cmd, det};
@@ -121,7 +123,7 @@ ControlResult simulate_attitude_control(const Spacecraft& sc, const Eigen::Matri
                                         const Quaternion& q_target, const ControlOptions& opt, const Quaternion& q0) {
   ControlResult out;
   const double hw = sc.hw_Nms, dt = opt.dt_s;
-  const Plant plant{hw, J_r, J_r.inverse()};
+  const Plant plant{sc, hw, J_r, J_r.inverse()};
   PlantState x{sc.theta0_rad, Eigen::Vector3d::Zero(), q0.normalized()};
   Vector4d rate = Vector4d::Zero();  // applied gimbal rate, held over each step
   const double t_end = ref.duration_s() + opt.settle_s;
@@ -134,7 +136,7 @@ ControlResult simulate_attitude_control(const Spacecraft& sc, const Eigen::Matri
     Quaternion q_ref;
     Eigen::Vector3d w_ref;
     ref.at(t, th_ref, rate_ref, q_ref, w_ref);
-    const GimbalCommand cmd = gimbal_command(x, q_ref, w_ref, rate_ref, opt, hw);
+    const GimbalCommand cmd = gimbal_command(sc, x, q_ref, w_ref, rate_ref, opt);
     rate = servo_rate(rate, cmd.rate_cmd, sc, dt);
     const double track = attitude_error_angle(q_ref, x.q), to_target = attitude_error_angle(q_target, x.q);
     monitor.record(t, cmd.det, track, to_target, rate, k == steps);

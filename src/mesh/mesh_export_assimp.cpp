@@ -125,17 +125,19 @@ std::string compare_triangles(const aiScene& s, const std::vector<std::array<flo
   return t == expected.size() ? "" : "fewer faces than written";
 }
 
-// Vertices with distinct (position, normal), as a reader that joins identical vertices would count them.
+// Vertices with distinct (position, normal) in each part, as a reader that joins identical vertices would count them.
 int distinct_vertices(const aiScene& s) {
-  std::set<std::array<float, 6>> seen;
-  for (unsigned i = 0; i < s.mNumMeshes; ++i) {
+  int count = 0;
+  for (unsigned i = 0; i < s.mNumMeshes; ++i) {  // per part: two parts may share a vertex, as written (seams)
+    std::set<std::array<float, 6>> seen;
     const aiMesh& m = *s.mMeshes[i];
     for (unsigned v = 0; v < m.mNumVertices; ++v) {
       const aiVector3D n = m.mNormals ? m.mNormals[v] : aiVector3D();
       seen.insert({m.mVertices[v].x, m.mVertices[v].y, m.mVertices[v].z, n.x, n.y, n.z});
     }
+    count += static_cast<int>(seen.size());
   }
-  return static_cast<int>(seen.size());
+  return count;
 }
 
 // glTF's materials as viewers need them, set in the GLB's JSON chunk after assimp wrote it: per part a white base

@@ -27,6 +27,10 @@ TEST_CASE("Bad input exits with status 2, names the field, and writes no output"
   struct Case {
     std::string args, field;
   };
+  const std::string custom5 =
+      write_config("custom5.toml",
+                   "[array]\nkind = \"custom\"\ngimbal_axes = [[0,0,1],[0,0,1],[0,0,1],[1,0,0],[1,0,0]]\n"
+                   "reference_dirs = [[1,0,0],[1,0,0],[1,0,0],[0,1,0],[0,1,0]]\ntheta0_deg = [0,120,240,0,180]\n");
   const Case cases[] = {
       {"maneuver --axis 0,0,0 --angle-deg 30", "--axis"},
       {"maneuver --axis 1,0,0 --angle-deg 270", "--angle-deg = 270"},
@@ -69,19 +73,14 @@ TEST_CASE("Bad input exits with status 2, names the field, and writes no output"
       {"render fig7 --column single --dpi 2400 --out " + out_dir + "/f.png", "--dpi: the figure would be"},
       {"plot fig9 --size-in 40x40 --dpi 2400 --out " + out_dir + "/f.png", "--dpi: the figure would be"},
       {"plot fig9 --font-pt 50 --out " + out_dir + "/f.png", "--font-pt = 50"},
-      // A command that computes the roof alone so far refuses another array by name, before any work.
-      {"simulate --config " + write_config("pyramid_sim.toml", "[array]\nkind = \"pyramid\"\n") + " --out " + out_dir,
-       "array.kind = \"pyramid\": this command computes the roof array only so far"},
+      // What takes arrays of 4 CMGs alone refuses another by name, before any work.
       {"maneuver --mode exact --config " + write_config("pyramid_exact.toml", "[array]\nkind = \"pyramid\"\n"),
        "mode = exact: the roof array only so far"},
-      {"optimal --config " + write_config("custom5.toml",
-                                          "[array]\nkind = \"custom\"\ngimbal_axes = [[0,0,1],[0,0,1],[0,0,1],[1,0,0],"
-                                          "[1,0,0]]\nreference_dirs = [[1,0,0],[1,0,0],[1,0,0],[0,1,0],[0,1,0]]\n"
-                                          "theta0_deg = [0,120,240,0,180]\n"),
+      {"optimal --config " + custom5,
        "array.gimbal_axes: 5 CMGs; maneuvers and optimal solves take arrays of 4 so far"},
-      {"report --preset quick --config " + write_config("pyramid_report.toml", "[array]\nkind = \"pyramid\"\n") +
-           " --out " + out_dir,
-       "array.kind = \"pyramid\""},
+      {"simulate --config " + custom5 + " --out " + out_dir, "array.gimbal_axes: 5 CMGs"},
+      {"report --preset quick --no-cache --no-history --config " + custom5 + " --out " + out_dir,
+       "array.gimbal_axes: 5 CMGs"},
   };
   for (const Case& c : cases) {
     CAPTURE(c.args);
@@ -172,10 +171,21 @@ TEST_CASE("mesh envelope takes any array: the pyramid's envelope is closed and o
     REQUIRE(e.status == 0);
     CHECK(p.norm() == doctest::Approx(nlohmann::json::parse(e.out)["h_env_Nms"].get<double>()).epsilon(1e-6));
   }
-  // Time maps are the roof's so far: refused for another array.
-  const Run t = run("mesh timemap --config " + pyramid + " --out " + dir + "_t");
-  CHECK(t.status == 2);
-  CHECK(t.err.find("array.kind") != std::string::npos);
+  // Time maps of any 4-CMG array: the pyramid at 90° meshes the roof's map, and the standard pyramid's is slower
+  // somewhere (its envelope is smaller along x and y at these angles' momenta).
+  const std::string map = "[map]\ngrid = \"latlong:45\"\nangles_deg = [30]\n";
+  const auto ranges = [&](const std::string& array) {
+    const std::string d = dir + "_t";
+    std::filesystem::remove_all(d);
+    const Run t =
+        run("mesh timemap --format ply --json --config " + write_config("tm.toml", map + array) + " --out " + d);
+    REQUIRE(t.status == 0);
+    return nlohmann::json::parse(t.out)["meshes"][0]["color_range"];
+  };
+  const auto roof = ranges(""), p90 = ranges("[array]\nkind = \"pyramid\"\nskew_deg = 90\n");
+  const auto p54 = ranges("[array]\nkind = \"pyramid\"\n");
+  for (int k = 0; k < 2; ++k) CHECK(p90[k].get<double>() == doctest::Approx(roof[k].get<double>()).epsilon(1e-9));
+  CHECK(p54 != roof);
 }
 
 TEST_CASE("maneuver, optimal and map take a 4-CMG array: at 90° it is the roof, and the standard pyramid solves") {
