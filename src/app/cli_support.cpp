@@ -21,15 +21,6 @@
 namespace cmgatlas::app {
 namespace {
 
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream is(text);
-  while (std::getline(is, cur, sep)) out.push_back(cur);
-  if (!text.empty() && text.back() == sep) out.emplace_back();
-  return out;
-}
-
 double parse_double(const std::string& part, const std::string& text, const std::string& field) {
   size_t pos = 0;
   double v = 0.0;
@@ -50,6 +41,15 @@ constexpr double kRedrawS = 0.1;
 std::mutex g_progress_mutex;
 
 }  // namespace
+
+std::vector<std::string> split(const std::string& text, char sep) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::istringstream is(text);
+  while (std::getline(is, cur, sep)) out.push_back(cur);
+  if (!text.empty() && text.back() == sep) out.emplace_back();
+  return out;
+}
 
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& field) {
   const std::vector<std::string> parts = split(text, ',');

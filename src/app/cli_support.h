@@ -29,6 +29,9 @@ using namespace cmgatlas::atlas;
 /// "X,Y,Z" -> vector; throws InputError naming `field`.
 Eigen::Vector3d parse_vector3(const std::string& text, const std::string& field);
 
+/// The parts of `text` between each `sep` (a trailing `sep` gives an empty last part).
+std::vector<std::string> split(const std::string& text, char sep);
+
 /// "5,10,30" -> numbers; throws InputError naming `field`.
 std::vector<double> parse_number_list(const std::string& text, const std::string& field);
 

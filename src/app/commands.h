@@ -16,8 +16,9 @@ int envelope_command(const std::vector<std::string>& args, std::ostream& out);
 int maneuver_command(const std::vector<std::string>& args, std::ostream& out);
 int map_command(const std::vector<std::string>& args, std::ostream& out);
 /// The `cmgatlas map` arguments that compute `request`, the spacecraft coming from the same --config: grid, angles,
-/// mode, attitude and the optimal options (`report --plan-maps` prints them for jobs run elsewhere).
-std::vector<std::string> map_command_args(const atlas::MapRequest& request);
+/// mode, attitude and the optimal options (`report --plan-maps` prints them for jobs run elsewhere); with
+/// `name_array`, --array too, for a map of another array than the config's (report --arrays).
+std::vector<std::string> map_command_args(const atlas::MapRequest& request, bool name_array = false);
 int bench_command(const std::vector<std::string>& args, std::ostream& out);
 /// `bench robust`: verified share of optimal solves over seeded random scenarios (bench_robust.cpp).
 int bench_robust(const std::vector<std::string>& args, std::ostream& out);

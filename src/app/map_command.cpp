@@ -12,10 +12,11 @@
 
 namespace cmgatlas::app {
 
-std::vector<std::string> map_command_args(const MapRequest& q) {
+std::vector<std::string> map_command_args(const MapRequest& q, bool name_array) {
   std::string angles;
   for (const double a : q.angles_deg) angles += (angles.empty() ? "" : ",") + shortest(a);
   std::vector<std::string> args = {"--grid", q.grid, "--angles-deg", angles, "--mode", std::string(to_string(q.mode))};
+  if (name_array) args.insert(args.end(), {"--array", array_spec(q.array)});
   if (!q.with_attitude) args.push_back("--no-attitude");
   if (q.optimal) {
     const OptimalOptions& o = *q.optimal;
@@ -39,7 +40,8 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
                                                                     cxxopts::value<int>()->default_value("0"))(
       "out", "output folder for map.csv and summary.json", cxxopts::value<std::string>()->default_value("out/map"))(
       "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())(
-      "no-attitude", "skip integrating each trajectory for its final attitude error")(
+      "array", "roof | pyramid | pyramid:SKEW_DEG, in place of the config's [array] (pyramid: skew 54.74 deg)",
+      cxxopts::value<std::string>())("no-attitude", "skip integrating each trajectory for its final attitude error")(
       "json", "print the summary as JSON")("quiet", "no progress output")(
       "optimal", "also solve the time-optimal problem for every direction (IPOPT)")(
       "jobs", "worker processes for the optimal solves", cxxopts::value<int>()->default_value("1"))(
@@ -49,6 +51,10 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   const auto r = parse_options(options, "cmgatlas map", args);
   if (r.count("help")) return out << options.help(), 0;
   Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
+  if (r.count("array")) {
+    s.array = parse_array_spec(r["array"].as<std::string>(), "--array");
+    with_flag("--array", [&] { validate(s); });  // θ0 must still be a rest state of this array
+  }
   if (r.count("angles-deg")) s.map.angles_deg = parse_number_list(r["angles-deg"].as<std::string>(), "--angles-deg");
   if (r.count("grid")) s.map.grid = r["grid"].as<std::string>();
   if (r.count("mode")) s.maneuver.mode = parse_mode(r["mode"].as<std::string>(), "--mode");

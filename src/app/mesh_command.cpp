@@ -40,13 +40,6 @@ void print_meshes(const nlohmann::json& j, std::ostream& out) {
         << " surfaces left out: their sign sets collapse to a circle or a point (gimbal axes in common)\n";
 }
 
-std::vector<std::string> split_list(const std::string& text) {
-  std::vector<std::string> out;
-  std::istringstream is(text);
-  for (std::string f; std::getline(is, f, ',');) out.push_back(f);
-  return out;
-}
-
 }  // namespace
 
 int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
@@ -71,7 +64,7 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
     throw InputError("cmgatlas mesh " + what + ": unknown; expected envelope, singular, timemap or all");
   atlas::MeshSetRequest q;
   q.level = r["resolution"].as<int>();
-  q.formats = split_list(r["format"].as<std::string>());
+  q.formats = split(r["format"].as<std::string>(), ',');
   q.colormap = r["colormap"].as<std::string>();
   const Scenario s =
       load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");

@@ -58,7 +58,11 @@ cxxopts::Options report_options() {
       cxxopts::value<std::string>())("plan-maps",
                                      "print the report's maps, one line each: the folder name --maps takes, then the "
                                      "`cmgatlas map` arguments that compute it (add the same --config); then exit")(
-      "quiet", "no progress; one summary line")("h,help", "this help");
+      "arrays",
+      "CMG arrays to set side by side under the maps' spacecraft, e.g. roof,pyramid:54.74 (roof, pyramid, "
+      "pyramid:SKEW_DEG, config: the config's own): envelopes, singular surfaces, time maps on one colour range, "
+      "envelope radii and Table 3 for each",
+      cxxopts::value<std::string>())("quiet", "no progress; one summary line")("h,help", "this help");
   add_print_options(options, "of every figure; default: the preset's, one column, 8 pt");
   return options;
 }
@@ -109,6 +113,7 @@ atlas::ReportRequest report_request(const cxxopts::ParseResult& r) {
   q.maps_scenario = load_scenario(config);
   q.control_scenario = config ? q.maps_scenario : load_scenario(std::nullopt, "table5");
   with_flag("--config", [&] { to_spacecraft(q.maps_scenario); });  // an array every stage takes, before any work
+  if (r.count("arrays")) atlas::set_arrays(q, split(r["arrays"].as<std::string>(), ','), "--arrays");
   q.date = report_time();
   q.commit = run_commit();
   return q;
@@ -138,7 +143,7 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("plan-maps")) {
     for (const atlas::ReportMap& m : atlas::report_maps(q)) {
       out << m.name;
-      for (const std::string& a : map_command_args(m.request)) out << " " << a;
+      for (const std::string& a : map_command_args(m.request, m.other_array)) out << " " << a;
       out << "\n";
     }
     return 0;

@@ -154,9 +154,9 @@ MeshData point_markers(const std::vector<Eigen::Vector3d>& points, double size) 
 }  // namespace
 
 SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, const Colormap& cmap,
-                             const SurfaceSampling* sampling) {
+                             const SurfaceSampling* sampling, const ColorRange* given) {
   const TimemapSeries& ser = series_of(sl, kind);
-  const ColorRange range = timemap_range(sl, kind);
+  const ColorRange range = given ? *given : timemap_range(sl, kind);
   const bool ratio = kind == "ratio";
   SurfaceFigure f;
   if (sampling) {

@@ -42,9 +42,10 @@ SurfaceFigure envelope_figure(const ArrayConfig& array, double hw_Nms, int level
 SurfaceFigure singular_figure(const ArrayConfig& array, double hw_Nms, int level);
 /// A time map on the sphere of rotation axes: kind approx | optimal | ratio. With `sampling` a smooth surface on its
 /// icosphere (timemap_surface) with the solves as dots and a caption saying how it was made; without, the hull of
-/// the map's own directions. Throws InputError naming "kind" when the slice has fewer than 4 values of that kind.
+/// the map's own directions. `range`: the colour range (default: the slice's, timemap_range). Throws InputError
+/// naming "kind" when the slice has fewer than 4 values of that kind.
 SurfaceFigure timemap_figure(const TimemapSlice& slice, const std::string& kind, const Colormap& colormap,
-                             const SurfaceSampling* sampling = nullptr);
+                             const SurfaceSampling* sampling = nullptr, const ColorRange* range = nullptr);
 
 /// The size, view and text of a 3-D figure; a style's empty title keeps the figure's own.
 struct FigureStyle {

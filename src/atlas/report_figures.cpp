@@ -35,11 +35,10 @@ BatchJob surface_job(const FigureContext& c, const std::string& name, std::vecto
       image, std::move(inputs));
 }
 
-// Panels of 3-D figures as one image printed at `size` (composite_layout).
+// Panels of 3-D figures as one image in `layout`.
 BatchJob composite_job(const FigureContext& c, const std::string& name, std::vector<std::string> needs,
-                       std::function<std::vector<SurfaceFigure>()> make, const render::PrintSize& size,
+                       std::function<std::vector<SurfaceFigure>()> make, const CompositeLayout& layout,
                        const std::string& image, nlohmann::json inputs) {
-  const CompositeLayout layout = composite_layout(size);
   const FigureStyle style = figure_style(layout.panel);
   inputs["style"] = style_json(style);
   inputs["cols"] = layout.cols;
@@ -84,7 +83,8 @@ void add_angle_jobs(const FigureContext& c, double angle, const SurfaceSampling&
   jobs.push_back(composite_job(
       c, "figure: Fig. 7 " + as + " deg", {kFreeStage},
       [&runs, angle, cmap, sampling] { return fig7_panels(select_slice(runs.free_slices, angle), cmap, &sampling); },
-      c.request.preset.print, "figures/fig7_" + as + "deg.png", {{"angle_deg", angle}, {"surface", surface}}));
+      composite_layout(c.request.preset.print), "figures/fig7_" + as + "deg.png",
+      {{"angle_deg", angle}, {"surface", surface}}));
   const CompositeLayout heat = composite_layout(c.request.preset.print);
   const int heat_cols = heat.cols;
   jobs.push_back(plot_job(
@@ -119,7 +119,73 @@ void add_angle_jobs(const FigureContext& c, double angle, const SurfaceSampling&
                           "figures/heatmap_ratio_" + as + "deg.png", {{"angle_deg", angle}}));
 }
 
+// report --arrays: the compared arrays' envelopes, singular surfaces and, per angle, time maps side by side, one
+// array to a column across two journal columns.
+void add_comparison_jobs(const FigureContext& c, std::vector<BatchJob>& jobs) {
+  const ReportRequest& q = c.request;
+  const std::vector<ComparedArray> arrays = compared_arrays(q);
+  if (arrays.empty()) return;
+  CompositeLayout layout{static_cast<int>(arrays.size()), overview_size(q)};
+  layout.panel.width_mm /= layout.cols;
+  layout.panel.height_mm = 0.75 * layout.panel.width_mm;
+  const double hw = q.maps_scenario.spacecraft.hw_Nms;
+  const int level = q.preset.mesh_level;
+  nlohmann::json keys = nlohmann::json::array();  // each array whole ("roof" for the roof), for the cache keys
+  std::vector<std::string> free_stages;
+  for (const ComparedArray& a : arrays) keys.push_back(array_key(a.array)), free_stages.push_back(a.free_stage);
+  const nlohmann::json inputs = {{"hw_Nms", hw}, {"level", level}, {"arrays", keys}};
+  for (const bool singular : {false, true})
+    jobs.push_back(composite_job(
+        c, singular ? "figure: compared singular surfaces" : "figure: compared envelopes", {},
+        [arrays, hw, level, singular] {
+          std::vector<SurfaceFigure> panels;
+          for (const ComparedArray& a : arrays) {
+            panels.push_back(singular ? singular_figure(a.array, hw, level) : envelope_figure(a.array, hw, level));
+            panels.back().spec.title = a.label;
+          }
+          return panels;
+        },
+        layout, singular ? "figures/compare_singular.png" : "figures/compare_envelope.png", inputs));
+  const ReportRuns& runs = c.runs;
+  const Colormap cmap = Colormap::by_name("viridis");
+  const SurfaceSampling sampling{level, std::nullopt, nullptr};  // every array's surface made the same way
+  for (double angle : q.maps_scenario.map.angles_deg) {
+    const std::string as = shortest(angle);
+    jobs.push_back(composite_job(
+        c, "figure: compared time maps " + as + " deg", free_stages,
+        [&runs, arrays, angle, cmap, sampling] {
+          const ColorRange range = compared_range(runs, arrays, angle);
+          std::vector<SurfaceFigure> panels;  // approximate in the first row, optimal in the second
+          for (const char* kind : {"approx", "optimal"})
+            for (const ComparedArray& a : arrays) {
+              panels.push_back(timemap_figure(select_slice(runs.compared_slices.at(a.free_stage), angle), kind, cmap,
+                                              &sampling, &range));
+              panels.back().spec.title = a.label + (kind == std::string("approx") ? ", approximate" : ", optimal") +
+                                         ", " + shortest(angle) + "°";
+              panels.back().spec.caption.clear();  // the report's caption says how the surfaces were made
+            }
+          return panels;
+        },
+        layout, "figures/compare_timemaps_" + as + "deg.png",
+        {{"angle_deg", angle}, {"arrays", keys}, {"surface", {{"level", level}}}}));
+  }
+}
+
 }  // namespace
+
+ColorRange compared_range(const ReportRuns& runs, const std::vector<ComparedArray>& arrays, double angle) {
+  ColorRange r{INFINITY, -INFINITY};
+  for (const ComparedArray& a : arrays) {
+    const auto it = runs.compared_slices.find(a.free_stage);
+    if (it == runs.compared_slices.end()) continue;
+    for (const TimemapSlice& sl : it->second)
+      if (sl.angle_deg == angle) {
+        const ColorRange own = timemap_range(sl, "approx");
+        r.lo = std::min(r.lo, own.lo), r.hi = std::max(r.hi, own.hi);
+      }
+  }
+  return r.hi >= r.lo ? r : ColorRange{0.0, 1.0};
+}
 
 SurfaceSampling report_sampling(const ReportRequest& q) {
   // Another array's approximate T comes from its numeric inverse kinematics, some 0.1 s a direction: the surfaces
@@ -150,16 +216,17 @@ std::vector<BatchJob> figure_jobs(const FigureContext& c) {
   for (double angle : angles) add_angle_jobs(c, angle, sampling, jobs);
   const Colormap cmap = Colormap::by_name("viridis");
   const render::PrintSize overview = overview_size(c.request);
-  jobs.push_back(composite_job(
-      c, "figure: Fig. 7 overview", {kFreeStage},
-      [&runs, angles, cmap, sampling] {
-        std::vector<SurfaceFigure> panels;
-        for (double a : angles)
-          for (SurfaceFigure& f : fig7_panels(select_slice(runs.free_slices, a), cmap, &sampling, true))
-            panels.push_back(std::move(f));
-        return panels;
-      },
-      overview, "figures/fig7_overview.png", {{"angles_deg", angles}, {"surface", {{"level", sampling.level}}}}));
+  jobs.push_back(composite_job(c, "figure: Fig. 7 overview", {kFreeStage},
+                               [&runs, angles, cmap, sampling] {
+                                 std::vector<SurfaceFigure> panels;
+                                 for (double a : angles)
+                                   for (SurfaceFigure& f :
+                                        fig7_panels(select_slice(runs.free_slices, a), cmap, &sampling, true))
+                                     panels.push_back(std::move(f));
+                                 return panels;
+                               },
+                               composite_layout(overview), "figures/fig7_overview.png",
+                               {{"angles_deg", angles}, {"surface", {{"level", sampling.level}}}}));
   jobs.push_back(plot_job(
       c, "plot: heat map overview", {kFreeStage},
       [&runs, angles](const std::string& path, const render::PlotPage& page) {
@@ -176,6 +243,7 @@ std::vector<BatchJob> figure_jobs(const FigureContext& c) {
         plot_fig9(runs.modification->approximate, runs.modification->modified, page, path);
       },
       "figures/fig9.png", nlohmann::json::object()));
+  add_comparison_jobs(c, jobs);
   for (const std::string& panel : fig10_panels())
     jobs.push_back(plot_job(c, "plot: Fig. 10 " + panel, {kSimulateStage},
                             [&runs, panel](const std::string& path, const render::PlotPage& page) {

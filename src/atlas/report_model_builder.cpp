@@ -48,7 +48,15 @@ const std::string& map_stage_of(const std::string& label) {
 std::optional<MapRun>& map_run_of(ReportRuns& runs, const std::string& stage) {
   for (const MapKind& k : kMapKinds)
     if (stage == *k.stage) return runs.*k.run;
-  throw std::logic_error("not a map stage: " + stage);
+  return runs.compared[stage];
+}
+
+const std::optional<MapRun>& map_run_of(const ReportRuns& runs, const std::string& stage) {
+  static const std::optional<MapRun> none;
+  for (const MapKind& k : kMapKinds)
+    if (stage == *k.stage) return runs.*k.run;
+  const auto it = runs.compared.find(stage);
+  return it == runs.compared.end() ? none : it->second;
 }
 namespace {
 
@@ -376,6 +384,7 @@ void write_report_files(const ReportRequest& q, const ReportRuns& runs, StageRun
   numbers.metrics["report.failures"] = {static_cast<double>(model.failures.size()), 0.0, false};
   perturb_for_tests(numbers.metrics);
   model.sections.push_back(table3_section(q, numbers));
+  if (!q.arrays.empty()) model.sections.push_back(comparison_section(q, runs, numbers));
   if (q.baseline || !q.baseline_name.empty())
     model.sections.push_back(baseline_section(q, numbers, outcome.regressions));
   model.sections.push_back(trajectories_section(runs));

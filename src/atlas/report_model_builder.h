@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,13 +35,17 @@ struct ReportRuns {
   std::vector<TimemapSlice> approx_slices, free_slices, initial_slices;
   std::optional<ModificationRun> modification;
   std::optional<SimulationRun> simulation;
+  /// report --arrays: the other arrays' maps by stage, and every compared array's free-path slices by its stage.
+  std::map<std::string, std::optional<MapRun>> compared;
+  std::map<std::string, std::vector<TimemapSlice>> compared_slices;
   std::string gl_renderer = "unknown (the envelope figure failed)";
 };
 
 /// The map stage of a label of the report's numbers ("approx", "free", "initial", "eigen_free", "eigen_initial").
 const std::string& map_stage_of(const std::string& label);
-/// The run a map stage fills.
+/// The run a map stage fills (a compared array's own map stage: runs.compared).
 std::optional<MapRun>& map_run_of(ReportRuns& runs, const std::string& stage);
+const std::optional<MapRun>& map_run_of(const ReportRuns& runs, const std::string& stage);
 
 /// What the figure jobs draw from, and the renderer they share.
 struct FigureContext {
@@ -53,6 +58,9 @@ struct FigureContext {
 /// How the report draws its time maps: on the icosphere of the preset's mesh level, the approximate T computed there
 /// for the report's approximate map.
 SurfaceSampling report_sampling(const ReportRequest& request);
+
+/// The one colour range of the compared arrays' time maps at `angle`: over their approximate and optimal T.
+ColorRange compared_range(const ReportRuns& runs, const std::vector<ComparedArray>& arrays, double angle);
 
 /// The report's figures as jobs of one batch, each with the stages it needs.
 std::vector<BatchJob> figure_jobs(const FigureContext& context);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <tuple>
 
 #include "atlas/maps.h"
 #include "atlas/meshes.h"
@@ -90,6 +91,9 @@ void run_maps(const ReportRequest& q, StageRunner& runner, ReportRuns& runs) {
                                           eigen && *eigen ? &**eigen : nullptr);
     map_run_of(runs, m.stage) = std::move(run);
   }
+  for (const ComparedArray& c : compared_arrays(q))
+    if (const std::optional<MapRun>& run = map_run_of(runs, c.free_stage); run)
+      runs.compared_slices[c.free_stage] = timemap_slices(*run);
   if (runs.approx) runs.approx_slices = timemap_slices(*runs.approx);
   if (runs.free) runs.free_slices = timemap_slices(*runs.free);
   if (runs.initial) runs.initial_slices = timemap_slices(*runs.initial);
@@ -185,8 +189,46 @@ void set_history_baseline(ReportRequest& q, const std::string& which, const std:
 
 std::string report_scenario_hash(const ReportRequest& q) {
   const std::string eigen = "eigen " + (q.preset.eigen_grid.empty() ? "none" : q.preset.eigen_grid) + "\n";
-  return io::sha256_hex("preset " + q.preset.name + "\n" + eigen + "maps\n" + scenario_to_toml(q.maps_scenario) +
-                        "control\n" + scenario_to_toml(q.control_scenario));
+  std::string arrays;  // none: the hash as before --arrays
+  for (const ArrayConfig& a : q.arrays) arrays += (arrays.empty() ? "arrays " : ", ") + array_key(a).dump();
+  return io::sha256_hex("preset " + q.preset.name + "\n" + eigen + (arrays.empty() ? "" : arrays + "\n") + "maps\n" +
+                        scenario_to_toml(q.maps_scenario) + "control\n" + scenario_to_toml(q.control_scenario));
+}
+
+std::vector<ComparedArray> compared_arrays(const ReportRequest& q) {
+  std::vector<ComparedArray> out;
+  for (const ArrayConfig& a : q.arrays) {
+    ComparedArray c{a, array_label(a), same_array(a, q.maps_scenario.array), kApproxStage, kFreeStage};
+    if (!c.is_main) {
+      c.approx_stage = kApproxStage + " (" + c.label + ")";
+      c.free_stage = "optimal map (final gimbals free, " + c.label + ")";
+    }
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+void set_arrays(ReportRequest& q, const std::vector<std::string>& names, const std::string& field) {
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ",") + n;
+  q.arrays.clear();
+  for (const std::string& token : names) {
+    const ArrayConfig a = token == "config" ? q.maps_scenario.array : parse_array_spec(token, field);
+    for (const ArrayConfig& b : q.arrays)
+      if (same_array(a, b)) throw InputError(field + " = " + list + ": " + array_label(a) + " is named twice");
+    Scenario s = q.maps_scenario;
+    s.array = a;
+    try {
+      validate(s);
+    } catch (const InputError& e) {
+      throw InputError(field + " = " + list + ": " + token + ": " + e.what());
+    }
+    q.arrays.push_back(a);
+  }
+  if (q.arrays.size() < 2 || q.arrays.size() > 4)
+    throw InputError(field + " = " + list +
+                     ": name two to four arrays to set side by side (roof, pyramid, "
+                     "pyramid:SKEW_DEG, config)");
 }
 
 std::vector<ReportMap> report_maps(const ReportRequest& q) {
@@ -208,6 +250,20 @@ std::vector<ReportMap> report_maps(const ReportRequest& q) {
       m.request.optimal->starts = q.preset.starts;
       m.request.optimal->segments = q.preset.nodes;
       m.request.jobs = q.jobs;
+      out.push_back(std::move(m));
+    }
+  }
+  // Another array's maps: the report's approximate and free-path requests with that array.
+  const ReportMap approx = out.front(),
+                  free = *std::find_if(out.begin(), out.end(), [](const ReportMap&m) { return m.stage == kFreeStage; });
+  for (const ComparedArray& c : compared_arrays(q)) {
+    if (c.is_main) continue;
+    std::string slug = array_spec(c.array);
+    std::replace(slug.begin(), slug.end(), ':', '_');
+    for (const auto& [from, stage, name] : {std::tuple{&approx, c.approx_stage, "map_approx_" + slug},
+                                            std::tuple{&free, c.free_stage, "map_optimal_free_" + slug}}) {
+      ReportMap m{stage, name, from->request, true};
+      m.request.array = c.array;
       out.push_back(std::move(m));
     }
   }

@@ -54,15 +54,36 @@ struct ReportRequest {
   StageEventFn events;          ///< progress of the whole run
   /// Maps computed beforehand (report --maps), by stage name: these stages take them instead of computing.
   std::map<std::string, ImportedMap> imported_maps;
+  /// report --arrays: the CMG arrays set side by side under the maps' spacecraft (the maps' own array among them or
+  /// not); empty: no comparison.
+  std::vector<ArrayConfig> arrays;
 };
+
+/// One array of the comparison and the stages of its maps: the report's own approximate and free-path maps when it
+/// is the maps' array, else maps of its own with the same options.
+struct ComparedArray {
+  ArrayConfig array;
+  std::string label;  ///< array_label
+  bool is_main = false;
+  std::string approx_stage, free_stage;
+};
+
+/// request.arrays with their stages, in the order given.
+std::vector<ComparedArray> compared_arrays(const ReportRequest& request);
+
+/// Sets request.arrays from names roof, pyramid, pyramid:SKEW_DEG and config (the config's own array): two to four
+/// distinct arrays, each with θ0 a rest state. Throws InputError naming `field`.
+void set_arrays(ReportRequest& request, const std::vector<std::string>& names, const std::string& field);
 
 /// One map of the report: its stage, its folder in the report (data/NAME) and what it computes.
 struct ReportMap {
   std::string stage, name;
   MapRequest request;
+  bool other_array = false;  ///< a map of another array than the scenario's (report --arrays)
 };
 
-/// The report's maps, in order: the approximate map, then the optimal maps with the final gimbals free and at θ0.
+/// The report's maps, in order: the approximate map, then the optimal maps with the final gimbals free and at θ0,
+/// then per compared array that is not the maps' own its approximate and free-path maps.
 std::vector<ReportMap> report_maps(const ReportRequest& request);
 
 /// Takes the maps in `dir` that the report needs (report --maps): DIR/NAME for each of report_maps(), a `cmgatlas

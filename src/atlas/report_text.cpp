@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "atlas/support.h"
+#include "cmg/envelope.h"
 
 #ifndef CMGATLAS_SOURCE_DIR
 #define CMGATLAS_SOURCE_DIR "."
@@ -58,6 +59,40 @@ void add_map_metrics(const std::string& label, const nlohmann::json& row, const 
                          (o.value("path", "free") == "eigenaxis" ? "eigen-axis path, " : "") +
                          o["final_gimbals"].get<std::string>() +
                          " final gimbals): " + std::to_string(o["failed"].get<int>()) + " solves failed verification");
+}
+
+// report --arrays: each compared array's radii, map summaries, metrics ("compare.KEY.*") and failed solves.
+void add_compared_numbers(const ReportRequest& q, const ReportRuns& runs, ReportNumbers& n) {
+  for (const ComparedArray& c : compared_arrays(q)) {
+    std::string key = c.array.kind == "custom" ? "custom" : array_spec(c.array);
+    std::replace(key.begin(), key.end(), ':', '_');
+    nlohmann::json radii = nlohmann::json::object();
+    const std::optional<CmgArray> general =
+        c.array.is_roof() ? std::nullopt : std::optional<CmgArray>(to_cmg_array(c.array));
+    for (const NamedDirection& d : radius_directions()) {
+      const Eigen::Vector3d u = d.direction.normalized();  // the roof by Table 1, another array by its support
+      const double r = general ? general->envelope_radius(u, 1.0) : envelope_radius(u, 1.0).h_env_Nms;
+      radii[d.name] = r;
+      n.metrics["compare." + key + ".envelope_r_over_hw." + d.name] = {r, 1e-6, true};
+    }
+    const nlohmann::json approx = summary_of(map_run_of(runs, c.approx_stage)),
+                         free = summary_of(map_run_of(runs, c.free_stage));
+    for (double a : q.maps_scenario.map.angles_deg) {
+      const std::string as = shortest(a) + "deg";
+      if (const nlohmann::json m = field(angle_row(approx, a), "mean_T_s"); m.is_number())
+        n.metrics["compare." + key + ".approx.mean_T_s." + as] = {m.get<double>(), 1e-6, true};
+      const nlohmann::json o = field(angle_row(free, a), "optimal");
+      if (!o.is_object()) continue;
+      if (o["mean_T_s"].is_number())
+        n.metrics["compare." + key + ".optimal.mean_T_s." + as] = {o["mean_T_s"].get<double>(), 0.01, true};
+      n.metrics["compare." + key + ".optimal.failed." + as] = {static_cast<double>(o["failed"].get<int>()), 0.0, false};
+      if (!c.is_main && o["failed"].get<int>() > 0)  // the maps' own array's failures are Table 3's
+        n.failures.push_back("optimal map of the " + c.label + " at " + shortest(a) + " deg (free final gimbals): " +
+                             std::to_string(o["failed"].get<int>()) + " solves failed verification");
+    }
+    n.compared.push_back(
+        {{"label", c.label}, {"key", key}, {"radii_over_hw", radii}, {"approx", approx}, {"free", free}});
+  }
 }
 
 nlohmann::json table4_json(const ReportRequest& q, const ReportNumbers& n) {
@@ -176,6 +211,7 @@ ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, con
          {"cache", to_string(st.cache)},
          {"wall_time_s", st.skipped ? nlohmann::json(nullptr) : nlohmann::json(st.wall_time_s)},
          {"computed_wall_time_s", st.skipped ? nlohmann::json(nullptr) : nlohmann::json(st.computed_wall_time_s)}});
+  add_compared_numbers(q, runs, n);
   n.timings["stages"] = stages;
   n.timings["table4"] = table4_json(q, n);
   return n;
@@ -340,6 +376,93 @@ std::string simulation_sentence(const SimulationRun& s) {
          "): final attitude error " + fixed_text(r.final_attitude_error_rad * kRadToDeg, 4) + " deg, " +
          "maximum tracking error " + fixed_text(r.max_tracking_error_rad * kRadToDeg, 3) + " deg, minimum det(AAT) " +
          fixed_text(r.min_det_AAT, 5) + " at t = " + fixed_text(r.t_min_det_s, 3) + " s.";
+}
+
+const std::vector<NamedDirection>& radius_directions() {
+  static const std::vector<NamedDirection> d = {{"x", {1, 0, 0}},       {"y", {0, 1, 0}},       {"z", {0, 0, 1}},
+                                                {"(1,1,0)", {1, 1, 0}}, {"(1,0,1)", {1, 0, 1}}, {"(0,1,1)", {0, 1, 1}},
+                                                {"(1,1,1)", {1, 1, 1}}};
+  return d;
+}
+
+ReportSection comparison_section(const ReportRequest& q, const ReportRuns& runs, const ReportNumbers& n) {
+  const std::vector<ComparedArray> arrays = compared_arrays(q);
+  std::string names;
+  for (size_t i = 0; i < arrays.size(); ++i)
+    names += (i == 0 ? "" : i + 1 == arrays.size() ? " and the " : ", the ") + arrays[i].label;
+  ReportSection s{"arrays", "CMG arrays side by side", {}, {}, {}};
+  s.paragraphs.push_back("The " + names + " under the maps' spacecraft and theta0, each with its own maps on the " +
+                         "report's grids and options: approximate on " + q.preset.approx_grid +
+                         ", optimal (free final gimbals) on " + q.preset.optimal_grid + ".");
+  // Envelope radii, and how each array's optimal means compare with the first array's.
+  ReportTable radii{"arrays_envelope_radii",
+                    "Envelope radius along each direction [hw]",
+                    "The roof by Table 1, any other array by the minimum of its support function, "
+                    "r(d) = min over u with u.d = 1 of hw sum_i |P_i u|.",
+                    {"array"},
+                    {}};
+  for (const NamedDirection& d : radius_directions()) radii.header.push_back(d.name);
+  for (const auto& c : n.compared) {
+    std::vector<std::string> row = {c["label"].get<std::string>()};
+    for (const NamedDirection& d : radius_directions()) row.push_back(fixed_text(c["radii_over_hw"][d.name], 3));
+    radii.rows.push_back(row);
+  }
+  s.tables.push_back(radii);
+  ReportTable t3{
+      "arrays_table3",
+      "Table 3 for each array: approximate and optimal maneuver time",
+      "Approximate means over " + q.preset.approx_grid + " cells; optimal columns over " + q.preset.optimal_grid +
+          " cells, free final gimbals, each solve verified.",
+      {"array", "phi_f [deg]", "approx mean [s]", "optimal mean [s]", "ratio mean", "max", "min", "solved", "failed"},
+      {}};
+  std::string against;  // per array after the first: its optimal means against the first's, angle by angle
+  for (const auto& c : n.compared) {
+    std::string pct, at;
+    for (double a : q.maps_scenario.map.angles_deg) {
+      const nlohmann::json o = field(angle_row(c["free"], a), "optimal");
+      t3.rows.push_back({c["label"].get<std::string>(), shortest(a),
+                         num_or_dash(field(angle_row(c["approx"], a), "mean_T_s"), 3),
+                         num_or_dash(field(o, "mean_T_s"), 3), num_or_dash(field(o, "ratio_mean"), 3),
+                         num_or_dash(field(o, "ratio_max"), 3), num_or_dash(field(o, "ratio_min"), 3),
+                         num_or_dash(field(o, "solved"), 0), num_or_dash(field(o, "failed"), 0)});
+      const nlohmann::json first = field(field(angle_row(n.compared[0]["free"], a), "optimal"), "mean_T_s");
+      const nlohmann::json own = field(o, "mean_T_s");
+      if (&c == &n.compared[0] || !first.is_number() || !own.is_number()) continue;
+      const double d = 100.0 * (own.get<double>() / first.get<double>() - 1.0);
+      pct += (pct.empty() ? "" : ", ") + std::string(d >= 0.0 ? "+" : "") + fixed_text(d, 1) + "%";
+      at += (at.empty() ? "" : ", ") + shortest(a);
+    }
+    if (!pct.empty())
+      against += std::string(against.empty() ? "" : "; ") + "the " + c["label"].get<std::string>() + " " + pct +
+                 " at " + at + " deg";
+  }
+  s.tables.push_back(t3);
+  if (!against.empty())
+    s.paragraphs.push_back("Optimal mean time against the " + arrays[0].label + "'s (+: slower): " + against + ".");
+  s.figures.push_back({"compare-envelope",
+                       "Momentum envelopes: " + names,
+                       "axes in hw, one array to a column",
+                       "figures/compare_envelope.png",
+                       {},
+                       {}});
+  s.figures.push_back({"compare-singular",
+                       "Singular surfaces: " + names,
+                       "The roof's external parts blue and internal orange (Fig. 2); another array's elliptic states "
+                       "orange and hyperbolic blue (translucent).",
+                       "figures/compare_singular.png",
+                       {},
+                       {}});
+  for (double a : q.maps_scenario.map.angles_deg) {
+    const ColorRange r = compared_range(runs, arrays, a);
+    s.figures.push_back({"compare-timemaps-" + shortest(a),
+                         "Approximate (top) and optimal (bottom) minimum time, phi_f = " + shortest(a) + " deg",
+                         "One colour range over every panel, " + fixed_text(r.lo, 3) + " to " + fixed_text(r.hi, 3) +
+                             " s; each surface interpolated through its array's " + q.preset.optimal_grid + " solves.",
+                         "figures/compare_timemaps_" + shortest(a) + "deg.png",
+                         {},
+                         {}});
+  }
+  return s;
 }
 
 std::filesystem::path model_viewer_script() {

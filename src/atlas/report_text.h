@@ -24,7 +24,17 @@ struct ReportNumbers {
   nlohmann::json approx, free, initial, eigen_free, eigen_initial;
   /// What holding the eigen axis costs over the free path, on the directions both maps solved (eigen_path_costs).
   nlohmann::json eigen_costs;
+  /// report --arrays, per compared array: {"label", "key" (its metrics' name), "radii_over_hw" (per direction of
+  /// kRadiusDirections), "approx", "free" (the maps' summaries, null where a map failed)}.
+  nlohmann::json compared = nlohmann::json::array();
 };
+
+/// The directions of the compared envelope radii: the axes and the diagonals, by name.
+struct NamedDirection {
+  const char* name;
+  Eigen::Vector3d direction;  ///< not normalised
+};
+const std::vector<NamedDirection>& radius_directions();
 
 /// Per final-gimbal condition ("free", "initial") and angle: {"angle_deg", "directions" (solved in both maps),
 /// "mean_pct", "min_pct", "max_pct" (of T_eigen / T_free − 1), "shorter" (cells with T_eigen below T_free by more
@@ -37,6 +47,11 @@ ReportNumbers report_numbers(const ReportRequest& request, const ReportRuns& run
 
 /// Table 3 beside the paper's values (when the maps ran the paper's Table 2 spacecraft) and what the ratios say.
 reports::ReportSection table3_section(const ReportRequest& request, const ReportNumbers& numbers);
+
+/// report --arrays: the arrays' envelopes, singular surfaces and time maps side by side, their envelope radii and
+/// Table 3 for each under the same spacecraft, and what they say.
+reports::ReportSection comparison_section(const ReportRequest& request, const ReportRuns& runs,
+                                          const ReportNumbers& numbers);
 
 /// The numbers beyond their tolerance against the baseline (appended to `regressions`, one line each).
 reports::ReportSection baseline_section(const ReportRequest& request, const ReportNumbers& numbers,

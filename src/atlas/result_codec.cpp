@@ -167,8 +167,9 @@ SimulationRun decode_simulation_run(std::string_view bytes, const Scenario& scen
 
 nlohmann::json to_key_json(const SpacecraftConfig& s) { return s; }
 nlohmann::json to_key_json(const ManeuverConfig& m) { return m; }
+nlohmann::json array_key(const ArrayConfig& a) { return a.is_roof() ? nlohmann::json("roof") : nlohmann::json(a); }
 void add_array_key(nlohmann::json& key, const ArrayConfig& a) {
-  if (!a.is_roof()) key["array"] = a;
+  if (!a.is_roof()) key["array"] = array_key(a);
 }
 nlohmann::json to_key_json(const ControlConfig& c) { return c; }
 nlohmann::json to_key_json(const OptimalOptions& o) { return o; }

@@ -30,6 +30,8 @@ SimulationRun decode_simulation_run(std::string_view bytes, const Scenario& scen
 /// The scenario's parts as JSON, for the stage cache keys: each stage's key holds the parts it reads.
 nlohmann::json to_key_json(const SpacecraftConfig& spacecraft);
 nlohmann::json to_key_json(const ManeuverConfig& maneuver);
+/// An array in a cache key: "roof", or the whole array (kind, skew, axes, θ0).
+nlohmann::json array_key(const ArrayConfig& array);
 /// Adds "array" to a cache key unless `array` is the roof (whose keys stay as they were before arrays).
 void add_array_key(nlohmann::json& key, const ArrayConfig& array);
 nlohmann::json to_key_json(const ControlConfig& control);

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <numbers>
 #include <set>
@@ -453,6 +454,47 @@ std::string array_label(const ArrayConfig& a) {
   if (a.kind == "pyramid") return "pyramid " + num(a.skew_deg) + "°";
   if (a.kind == "custom") return "custom (" + std::to_string(a.gimbal_axes.size()) + " CMGs)";
   return a.kind;
+}
+
+ArrayConfig parse_array_spec(const std::string& text, const std::string& field) {
+  ArrayConfig a;
+  const size_t colon = text.find(':');
+  const std::string kind = text.substr(0, colon);
+  if (kind == "roof" && colon == std::string::npos) return a;
+  if (kind != "pyramid")
+    throw InputError(field + " = \"" + text + "\": must be roof, pyramid (skew 54.74 deg) or pyramid:SKEW_DEG");
+  a.kind = "pyramid";
+  if (colon != std::string::npos) {
+    const std::string v = text.substr(colon + 1);
+    char* end = nullptr;
+    a.skew_deg = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end)
+      throw InputError(field + " = \"" + text + "\": the skew angle \"" + v + "\" is not a number of degrees");
+  }
+  try {
+    to_cmg_array(a);
+  } catch (const InputError& e) {
+    throw InputError(field + " = \"" + text + "\": " + e.what());
+  }
+  return a;
+}
+
+std::string array_spec(const ArrayConfig& a) {
+  if (a.is_roof()) return "roof";
+  if (a.kind == "pyramid") {
+    char buf[64];
+    const auto r = std::to_chars(buf, buf + sizeof(buf), a.skew_deg);
+    return "pyramid:" + std::string(buf, r.ptr);
+  }
+  return "";
+}
+
+bool same_array(const ArrayConfig& a, const ArrayConfig& b) {
+  if (a.kind != b.kind) return false;
+  if (a.kind == "pyramid") return a.skew_deg == b.skew_deg;
+  if (a.kind == "custom")
+    return a.gimbal_axes == b.gimbal_axes && a.reference_dirs == b.reference_dirs && a.theta0_deg == b.theta0_deg;
+  return true;
 }
 
 Eigen::VectorXd array_theta0_rad(const Scenario& s) {

@@ -107,6 +107,14 @@ Spacecraft to_spacecraft(const SpacecraftConfig& spacecraft, const ArrayConfig& 
 CmgArray to_cmg_array(const ArrayConfig& config);
 /// A short name for figures and tables: "roof", "pyramid 54.74°", "custom (5 CMGs)".
 std::string array_label(const ArrayConfig& config);
+/// An array named on the command line: "roof", "pyramid" (β = 54.74°) or "pyramid:BETA_DEG". Throws InputError
+/// naming `field` for another text or a skew angle outside (0, 90].
+ArrayConfig parse_array_spec(const std::string& text, const std::string& field);
+/// The text parse_array_spec reads back to `config`: "roof" or "pyramid:BETA"; "" for a custom array (a config file
+/// names it).
+std::string array_spec(const ArrayConfig& config);
+/// Whether two arrays are the same array (a pyramid's skew angle and a custom array's axes and θ0 compared exactly).
+bool same_array(const ArrayConfig& a, const ArrayConfig& b);
 /// The scenario's θ0 [rad], one per CMG: spacecraft.theta0_deg for the roof and the pyramid, array.theta0_deg for a
 /// custom array.
 Eigen::VectorXd array_theta0_rad(const Scenario& scenario);

@@ -1,6 +1,7 @@
 // The report runs the user's scenario through the same stages as the CLI commands, and its outputs reproduce.
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -350,4 +351,71 @@ TEST_CASE("report --eigen-grid adds the eigen-axis maps: Table 3's columns, each
   const std::string html = read_text(base + "/r/index.html");
   CHECK(html.find("Holding the rotation about its eigen axis costs") != std::string::npos);
   CHECK(html.find("No stage or solve failed.") != std::string::npos);
+}
+
+TEST_CASE(
+    "report --config runs another array in every stage, and --arrays sets arrays side by side on their own maps") {
+  // The non-paper spacecraft on a pyramid of skew 60°, compared with the roof under the same spacecraft.
+  const std::string base = fresh_dir("report_arrays");
+  const std::string cfg = write_config("report_arrays/scenario.toml", std::string(kScenario) +
+                                                                          "\n[array]\nkind = \"pyramid\"\n"
+                                                                          "skew_deg = 60\n");
+  const Run plan = run("report --plan-maps --preset quick --config " + cfg + " --arrays config,roof");
+  REQUIRE(plan.status == 0);
+  std::map<std::string, std::string> args;
+  std::istringstream lines(plan.out);
+  for (std::string line; std::getline(lines, line);) args[line.substr(0, line.find(' '))] = line.substr(line.find(' '));
+  REQUIRE(args.size() == 5);  // the report's three, and the roof's approximate and free-path maps
+  CHECK(args["map_approx_roof"].find(" --array roof ") != std::string::npos);
+  CHECK(args["map_optimal_free_roof"].find(" --array roof ") != std::string::npos);
+  CHECK(args["map_approx"].find("--array") == std::string::npos);  // the config's own array
+
+  const std::string date = "SOURCE_DATE_EPOCH=1800000000", cache = " --cache " + base + "/cache --no-history";
+  const Run r =
+      run("report --preset quick --quiet --config " + cfg + " --arrays config,roof" + cache + " --out " + base + "/r",
+          date);
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  const std::string html = read_text(base + "/r/index.html");
+  CHECK(html.find("maneuvers of a pyramid 60.0° CMG spacecraft") != std::string::npos);
+  CHECK(html.find("The CMG array is the pyramid 60.0°, not the paper's roof") != std::string::npos);
+  CHECK(html.find("No stage or solve failed.") != std::string::npos);
+
+  // Every stage ran the pyramid: its singular surfaces by sign set with elliptic parts, and the modification the
+  // same as `modify` of that config on its own.
+  const nlohmann::json meshes = json_of(base + "/r/meshes/meshes.json");
+  int elliptic = 0, singular = 0;
+  for (const auto& m : meshes["meshes"])
+    if (m["kind"] == "singular") ++singular, elliptic += m["elliptic_vertices"].get<int>();
+  CHECK(singular == 8);  // 16 sign sets, each surface and its negative once
+  CHECK(elliptic > 0);
+  REQUIRE(run("modify --config " + cfg + " --out " + base + "/modify").status == 0);
+  CHECK(without_times(json_of(base + "/modify/modify.json")) == json_of(base + "/r/data/modify/modify.json"));
+
+  // The roof's maps are those of `map` with the planned arguments; its Table 3 row and its metrics are that map's.
+  REQUIRE(run("map" + args["map_approx_roof"] + " --config " + cfg + " --quiet --out " + base + "/maps/map_approx_roof")
+              .status == 0);
+  CHECK(map_rows(base + "/maps/map_approx_roof/map.csv") == map_rows(base + "/r/data/map_approx_roof/map.csv"));
+  const nlohmann::json roof = json_of(base + "/maps/map_approx_roof/summary.json");
+  const auto metrics = json_of(base + "/r/report.json")["metrics"];
+  CHECK(metrics["compare.roof.approx.mean_T_s.20deg"]["value"] == roof["angles"][0]["mean_T_s"]);
+  CHECK(metrics["compare.pyramid_60.approx.mean_T_s.20deg"]["value"] ==
+        metrics["table3.approx.mean_T_s.20deg"]["value"]);
+  const std::string t3 = read_text(base + "/r/tables/arrays_table3.csv");
+  CHECK(t3.find("\nroof,45," + fixed(roof["angles"][1]["mean_T_s"].get<double>(), 3) + ",") != std::string::npos);
+  CHECK(t3.find(",-,") == std::string::npos);  // every array solved at every angle
+  // Envelope radii: the roof's Table 1 (2 hw along x, 4 along z) and the pyramid's r(z) = 4 hw sin β.
+  const std::string radii = read_text(base + "/r/tables/arrays_envelope_radii.csv");
+  CHECK(radii.find("\nroof,2.000,2.000,4.000,") != std::string::npos);
+  CHECK(radii.find("," + fixed(4.0 * std::sin(60.0 * 3.14159265358979323846 / 180.0), 3) + ",") != std::string::npos);
+  for (const char* f :
+       {"compare_envelope.png", "compare_singular.png", "compare_timemaps_20deg.png", "compare_timemaps_45deg.png"})
+    CHECK_MESSAGE(fs::file_size(base + "/r/figures/" + f) > 10000, f);
+
+  // The roof's approximate map taken from that folder (report --maps): the same report, but for the run's record.
+  const Run with = run("report --preset quick --quiet --config " + cfg + " --arrays config,roof --maps " + base +
+                           "/maps" + cache + " --out " + base + "/with",
+                       date);
+  REQUIRE_MESSAGE(with.status == 0, with.err);
+  CHECK(read_text(base + "/with/index.html") == read_text(base + "/r/index.html"));
+  CHECK(read_text(base + "/with/timings.js").find("\"imported\"") != std::string::npos);
 }
