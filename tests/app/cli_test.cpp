@@ -321,10 +321,13 @@ TEST_CASE("mesh singular for the pyramid at 70°: VTK reads every vertex's gimba
       write_config("pyramid70.toml", "[spacecraft]\nhw_Nms = 0.08\n[array]\nkind = \"pyramid\"\nskew_deg = 70\n");
   const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/pyramid70_singular";
   std::filesystem::remove_all(dir);
-  const Run r = run("mesh singular --resolution 3 --format vtp,glb --json --config " + cfg + " --out " + dir);
-  REQUIRE(r.status == 0);
+  // Every format reads back as written: OBJ too, whose surfaces share their seams' vertices (counted per part).
+  const Run r =
+      run("mesh singular --resolution 3 --format vtp,glb,obj,ply,stl --json --config " + cfg + " --out " + dir);
+  REQUIRE_MESSAGE(r.status == 0, r.err);
   const auto j = nlohmann::json::parse(r.out);
   REQUIRE(j["meshes"].size() == 8);  // 2^3 sign sets with ε_1 = +1
+  for (const auto& f : j["meshes"][0]["files"]) CHECK_MESSAGE(f["round_trip_ok"] == true, f.dump());
   size_t vertices = 0;
   for (const auto& m : j["meshes"]) {
     CHECK(m["elliptic_vertices"].get<size_t>() + m["hyperbolic_vertices"].get<size_t>() <= m["vertices"]);
@@ -764,4 +767,29 @@ TEST_CASE("optimal --out writes the solved trajectory: nodes that others can int
   const Run bad = run("optimal --config " + cfg + " --axis 1,0,0 --angle-deg 25 --out " + base + "/file");
   CHECK(bad.status == 2);
   CHECK(bad.err.find("--out") != std::string::npos);
+}
+
+TEST_CASE(
+    "simulate and modify take a 4-CMG array: at 90° the pyramid's run is the roof's, the standard pyramid's differs") {
+  // The plant and the steering law with the array's h(θ) and A(θ): the pyramid at β = 90° is the roof's Eq. 7, so
+  // its run is the roof's to rounding; the standard pyramid's is its own.
+  const std::string sc =
+      "[spacecraft]\nhw_Nms = 0.06\nJ_kgm2 = [[1.1,0,0.04],[0,0.9,0],[0.04,0,1.3]]\n"
+      "[maneuver]\naxis = [1, -1, 2]\nangle_deg = 25\n";
+  const auto sim = [&](const std::string& name, const std::string& array) {
+    const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/sim_" + name;
+    const Run r = run("simulate --json --config " + write_config(name + ".toml", sc + array) + " --out " + dir);
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    return nlohmann::json::parse(r.out);
+  };
+  const auto roof = sim("roof", ""), p90 = sim("p90", "[array]\nkind = \"pyramid\"\nskew_deg = 90\n");
+  const auto p54 = sim("p54", "[array]\nkind = \"pyramid\"\n");
+  for (const char* k : {"final_attitude_error_deg", "max_tracking_error_deg", "min_det_AAT", "max_gimbal_rate_rad_s"})
+    CHECK_MESSAGE(p90[k].get<double>() == doctest::Approx(roof[k].get<double>()).epsilon(1e-6), k);
+  // The standard pyramid starts next to a singular state (det(AAᵀ) ~ 1e-11 at t = 0.1 s, where the roof's stays
+  // above 5e-3) and still ends within a degree, without diverging.
+  CHECK(p54["diverged"] == false);
+  CHECK(p54["final_attitude_error_deg"].get<double>() < 1.0);
+  CHECK(p54["min_det_AAT"].get<double>() < 0.01 * roof["min_det_AAT"].get<double>());
+  CHECK(p54["reference_duration_s"].get<double>() != roof["reference_duration_s"].get<double>());
 }
