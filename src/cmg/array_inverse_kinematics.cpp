@@ -28,6 +28,8 @@ class ThreeCmg {
     beta_ = gc.dot(arr.gimbal_axis(b).cross(arr.reference_dir(b)));
     R_ = std::hypot(alpha_, beta_);  // |P_b g_c| > 0: b's axis not parallel to c's
     phase_ = std::atan2(beta_, alpha_);
+    ga_x_aa_ = arr.gimbal_axis(a).cross(arr.reference_dir(a));
+    gb_x_ab_ = arr.gimbal_axis(b).cross(arr.reference_dir(b));
   }
 
   // g_c·h_b(θ_b) = R cos(θ_b − phase) must equal q(θ_a) = g_c·(r − h_a(θ_a)); x = q / R.
@@ -61,9 +63,14 @@ class ThreeCmg {
   // θ_b on a branch (±), with x clamped to [-1, 1] (the caller only asks where |x| ≤ 1 up to rounding).
   double theta_b(double ta, int branch) const { return phase_ + branch * std::acos(std::clamp(x(ta), -1.0, 1.0)); }
 
-  // |w|² − 1, w = r − h_a − h_b (⊥ g_c by construction).
+  // |w|² − 1, w = r − h_a − h_b (⊥ g_c by construction). θ_b − phase has cosine x and, on the branch, sine
+  // ±√(1 − x²), so h_b follows from x without θ_b itself: one sine and cosine per call (the scan's cost).
   double residual(double ta, int branch) const {
-    return (r_ - disk(arr_, a_, ta) - disk(arr_, b_, theta_b(ta, branch))).squaredNorm() - 1.0;
+    const Eigen::Vector3d ha = std::cos(ta) * arr_.reference_dir(a_) + std::sin(ta) * ga_x_aa_;
+    const double xc = std::clamp(arr_.gimbal_axis(c_).dot(r_ - ha) / R_, -1.0, 1.0);
+    const double sd = branch * std::sqrt(1.0 - xc * xc), cp = alpha_ / R_, sp = beta_ / R_;
+    const Eigen::Vector3d hb = (cp * xc - sp * sd) * arr_.reference_dir(b_) + (sp * xc + cp * sd) * gb_x_ab_;
+    return (r_ - ha - hb).squaredNorm() - 1.0;
   }
 
   // The full three angles at a root (θ_a, branch), polished by Newton's method on h_a + h_b + h_c = r.
@@ -95,6 +102,7 @@ class ThreeCmg {
   int a_, b_, c_;
   Eigen::Vector3d r_;
   double alpha_ = 0, beta_ = 0, R_ = 0, phase_ = 0;
+  Eigen::Vector3d ga_x_aa_, gb_x_ab_;  // g × a of CMGs a and b
 };
 
 // The root of a continuous g between a and b (either order) with g(a) g(b) ≤ 0, by bisection to rounding.
