@@ -252,22 +252,26 @@ ArrayIkResult array_inverse_kinematics(const CmgArray& arr, const Eigen::Vector3
   // Every closed loop of (θ_a, branch): a whole-turn window gives one per branch; an edged window one that
   // runs along branch + from lo to hi and back along branch −. Samples crowd towards the edges (cosine spacing),
   // where θ_b moves as the square root of the distance.
+  // The cosine spacing of `samples`, the same for every call with that count (a table per thread).
+  thread_local std::vector<double> spacing;
+  if (spacing.size() != static_cast<size_t>(samples) + 1) {
+    spacing.resize(samples + 1);
+    for (int k = 0; k <= samples; ++k) spacing[k] = 0.5 * (1.0 - std::cos(std::numbers::pi * k / samples));
+  }
   for (const ThreeCmg::Window& w : three.windows()) {
     std::vector<Loop> loops;
     if (w.edged) {
       Loop l;
-      for (int k = 0; k <= samples; ++k) {  // + from lo to hi, both edges
-        const double u = 0.5 * (1.0 - std::cos(std::numbers::pi * k / samples));
-        l.points.push_back({w.lo + u * (w.hi - w.lo), 1, k == 0 || k == samples});
-      }
-      for (int k = samples - 1; k >= 1; --k) {  // − from hi back to lo, the edges not repeated
-        const double u = 0.5 * (1.0 - std::cos(std::numbers::pi * k / samples));
-        l.points.push_back({w.lo + u * (w.hi - w.lo), -1, false});
-      }
+      l.points.reserve(2 * samples);
+      for (int k = 0; k <= samples; ++k)  // + from lo to hi, both edges
+        l.points.push_back({w.lo + spacing[k] * (w.hi - w.lo), 1, k == 0 || k == samples});
+      for (int k = samples - 1; k >= 1; --k)  // − from hi back to lo, the edges not repeated
+        l.points.push_back({w.lo + spacing[k] * (w.hi - w.lo), -1, false});
       loops.push_back(std::move(l));
     } else {
       for (int branch : {1, -1}) {  // each branch closes on itself (θ_a = lo + 2π)
         Loop l;
+        l.points.reserve(samples);
         l.period = w.hi - w.lo;
         for (int k = 0; k < samples; ++k) l.points.push_back({w.lo + (w.hi - w.lo) * k / samples, branch, false});
         loops.push_back(std::move(l));
