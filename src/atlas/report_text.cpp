@@ -385,46 +385,42 @@ const std::vector<NamedDirection>& radius_directions() {
   return d;
 }
 
-ReportSection comparison_section(const ReportRequest& q, const ReportRuns& runs, const ReportNumbers& n) {
-  const std::vector<ComparedArray> arrays = compared_arrays(q);
-  std::string names;
-  for (size_t i = 0; i < arrays.size(); ++i)
-    names += (i == 0 ? "" : i + 1 == arrays.size() ? " and the " : ", the ") + arrays[i].label;
-  ReportSection s{"arrays", "CMG arrays side by side", {}, {}, {}};
-  s.paragraphs.push_back("The " + names + " under the maps' spacecraft and theta0, each with its own maps on the " +
-                         "report's grids and options: approximate on " + q.preset.approx_grid +
-                         ", optimal (free final gimbals) on " + q.preset.optimal_grid + ".");
-  // Envelope radii, and how each array's optimal means compare with the first array's.
-  ReportTable radii{"arrays_envelope_radii",
-                    "Envelope radius along each direction [hw]",
-                    "The roof by Table 1, any other array by the minimum of its support function, "
-                    "r(d) = min over u with u.d = 1 of hw sum_i |P_i u|.",
-                    {"array"},
-                    {}};
-  for (const NamedDirection& d : radius_directions()) radii.header.push_back(d.name);
+namespace {
+
+ReportTable compared_radii_table(const ReportNumbers& n) {
+  ReportTable t{"arrays_envelope_radii",
+                "Envelope radius along each direction [hw]",
+                "The roof by Table 1, any other array by the minimum of its support function, "
+                "r(d) = min over u with u.d = 1 of hw sum_i |P_i u|.",
+                {"array"},
+                {}};
+  for (const NamedDirection& d : radius_directions()) t.header.push_back(d.name);
   for (const auto& c : n.compared) {
     std::vector<std::string> row = {c["label"].get<std::string>()};
     for (const NamedDirection& d : radius_directions()) row.push_back(fixed_text(c["radii_over_hw"][d.name], 3));
-    radii.rows.push_back(row);
+    t.rows.push_back(row);
   }
-  s.tables.push_back(radii);
-  ReportTable t3{
+  return t;
+}
+
+// Table 3 for each array; `against` gets, per array after the first, its optimal means against the first's.
+ReportTable compared_table3(const ReportRequest& q, const ReportNumbers& n, std::string& against) {
+  ReportTable t{
       "arrays_table3",
       "Table 3 for each array: approximate and optimal maneuver time",
       "Approximate means over " + q.preset.approx_grid + " cells; optimal columns over " + q.preset.optimal_grid +
           " cells, free final gimbals, each solve verified.",
       {"array", "phi_f [deg]", "approx mean [s]", "optimal mean [s]", "ratio mean", "max", "min", "solved", "failed"},
       {}};
-  std::string against;  // per array after the first: its optimal means against the first's, angle by angle
   for (const auto& c : n.compared) {
     std::string pct, at;
     for (double a : q.maps_scenario.map.angles_deg) {
       const nlohmann::json o = field(angle_row(c["free"], a), "optimal");
-      t3.rows.push_back({c["label"].get<std::string>(), shortest(a),
-                         num_or_dash(field(angle_row(c["approx"], a), "mean_T_s"), 3),
-                         num_or_dash(field(o, "mean_T_s"), 3), num_or_dash(field(o, "ratio_mean"), 3),
-                         num_or_dash(field(o, "ratio_max"), 3), num_or_dash(field(o, "ratio_min"), 3),
-                         num_or_dash(field(o, "solved"), 0), num_or_dash(field(o, "failed"), 0)});
+      t.rows.push_back({c["label"].get<std::string>(), shortest(a),
+                        num_or_dash(field(angle_row(c["approx"], a), "mean_T_s"), 3),
+                        num_or_dash(field(o, "mean_T_s"), 3), num_or_dash(field(o, "ratio_mean"), 3),
+                        num_or_dash(field(o, "ratio_max"), 3), num_or_dash(field(o, "ratio_min"), 3),
+                        num_or_dash(field(o, "solved"), 0), num_or_dash(field(o, "failed"), 0)});
       const nlohmann::json first = field(field(angle_row(n.compared[0]["free"], a), "optimal"), "mean_T_s");
       const nlohmann::json own = field(o, "mean_T_s");
       if (&c == &n.compared[0] || !first.is_number() || !own.is_number()) continue;
@@ -436,9 +432,11 @@ ReportSection comparison_section(const ReportRequest& q, const ReportRuns& runs,
       against += std::string(against.empty() ? "" : "; ") + "the " + c["label"].get<std::string>() + " " + pct +
                  " at " + at + " deg";
   }
-  s.tables.push_back(t3);
-  if (!against.empty())
-    s.paragraphs.push_back("Optimal mean time against the " + arrays[0].label + "'s (+: slower): " + against + ".");
+  return t;
+}
+
+void add_compared_figures(const ReportRequest& q, const ReportRuns& runs, const std::vector<ComparedArray>& arrays,
+                          const std::string& names, ReportSection& s) {
   s.figures.push_back({"compare-envelope",
                        "Momentum envelopes: " + names,
                        "axes in hw, one array to a column",
@@ -462,6 +460,25 @@ ReportSection comparison_section(const ReportRequest& q, const ReportRuns& runs,
                          {},
                          {}});
   }
+}
+
+}  // namespace
+
+ReportSection comparison_section(const ReportRequest& q, const ReportRuns& runs, const ReportNumbers& n) {
+  const std::vector<ComparedArray> arrays = compared_arrays(q);
+  std::string names;
+  for (size_t i = 0; i < arrays.size(); ++i)
+    names += (i == 0 ? "" : i + 1 == arrays.size() ? " and the " : ", the ") + arrays[i].label;
+  ReportSection s{"arrays", "CMG arrays side by side", {}, {}, {}};
+  s.paragraphs.push_back("The " + names + " under the maps' spacecraft and theta0, each with its own maps on the " +
+                         "report's grids and options: approximate on " + q.preset.approx_grid +
+                         ", optimal (free final gimbals) on " + q.preset.optimal_grid + ".");
+  s.tables.push_back(compared_radii_table(n));
+  std::string against;
+  s.tables.push_back(compared_table3(q, n, against));
+  if (!against.empty())
+    s.paragraphs.push_back("Optimal mean time against the " + arrays[0].label + "'s (+: slower): " + against + ".");
+  add_compared_figures(q, runs, arrays, names, s);
   return s;
 }
 
