@@ -158,8 +158,8 @@ void add_comparison_jobs(const FigureContext& c, std::vector<BatchJob>& jobs) {
           std::vector<SurfaceFigure> panels;  // approximate in the first row, optimal in the second
           for (const char* kind : {"approx", "optimal"})
             for (const ComparedArray& a : arrays) {
-              panels.push_back(timemap_figure(select_slice(runs.compared_slices.at(a.free_stage), angle), kind, cmap,
-                                              &sampling, &range));
+              panels.push_back(
+                  timemap_figure(select_slice(compared_slices_of(runs, a), angle), kind, cmap, &sampling, &range));
               panels.back().spec.title = a.label + (kind == std::string("approx") ? ", approximate" : ", optimal") +
                                          ", " + shortest(angle) + "°";
               panels.back().spec.caption.clear();  // the report's caption says how the surfaces were made
@@ -173,12 +173,17 @@ void add_comparison_jobs(const FigureContext& c, std::vector<BatchJob>& jobs) {
 
 }  // namespace
 
+const std::vector<TimemapSlice>& compared_slices_of(const ReportRuns& runs, const ComparedArray& a) {
+  static const std::vector<TimemapSlice> none;
+  if (a.is_main) return runs.free_slices;
+  const auto it = runs.compared_slices.find(a.free_stage);
+  return it == runs.compared_slices.end() ? none : it->second;
+}
+
 ColorRange compared_range(const ReportRuns& runs, const std::vector<ComparedArray>& arrays, double angle) {
   ColorRange r{INFINITY, -INFINITY};
   for (const ComparedArray& a : arrays) {
-    const auto it = runs.compared_slices.find(a.free_stage);
-    if (it == runs.compared_slices.end()) continue;
-    for (const TimemapSlice& sl : it->second)
+    for (const TimemapSlice& sl : compared_slices_of(runs, a))
       if (sl.angle_deg == angle) {
         const ColorRange own = timemap_range(sl, "approx");
         r.lo = std::min(r.lo, own.lo), r.hi = std::max(r.hi, own.hi);

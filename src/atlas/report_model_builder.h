@@ -35,7 +35,7 @@ struct ReportRuns {
   std::vector<TimemapSlice> approx_slices, free_slices, initial_slices;
   std::optional<ModificationRun> modification;
   std::optional<SimulationRun> simulation;
-  /// report --arrays: the other arrays' maps by stage, and every compared array's free-path slices by its stage.
+  /// report --arrays: the other arrays' maps and their free-path slices, by stage (compared_slices_of).
   std::map<std::string, std::optional<MapRun>> compared;
   std::map<std::string, std::vector<TimemapSlice>> compared_slices;
   std::string gl_renderer = "unknown (the envelope figure failed)";
@@ -58,6 +58,9 @@ struct FigureContext {
 /// How the report draws its time maps: on the icosphere of the preset's mesh level, the approximate T computed there
 /// for the report's approximate map.
 SurfaceSampling report_sampling(const ReportRequest& request);
+
+/// A compared array's free-path slices: the report's own for the maps' array; empty where its map failed.
+const std::vector<TimemapSlice>& compared_slices_of(const ReportRuns& runs, const ComparedArray& array);
 
 /// The one colour range of the compared arrays' time maps at `angle`: over their approximate and optimal T.
 ColorRange compared_range(const ReportRuns& runs, const std::vector<ComparedArray>& arrays, double angle);

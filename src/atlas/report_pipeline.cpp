@@ -92,7 +92,7 @@ void run_maps(const ReportRequest& q, StageRunner& runner, ReportRuns& runs) {
     map_run_of(runs, m.stage) = std::move(run);
   }
   for (const ComparedArray& c : compared_arrays(q))
-    if (const std::optional<MapRun>& run = map_run_of(runs, c.free_stage); run)
+    if (const std::optional<MapRun>& run = map_run_of(runs, c.free_stage); run && !c.is_main)
       runs.compared_slices[c.free_stage] = timemap_slices(*run);
   if (runs.approx) runs.approx_slices = timemap_slices(*runs.approx);
   if (runs.free) runs.free_slices = timemap_slices(*runs.free);
@@ -198,7 +198,9 @@ std::string report_scenario_hash(const ReportRequest& q) {
 std::vector<ComparedArray> compared_arrays(const ReportRequest& q) {
   std::vector<ComparedArray> out;
   for (const ArrayConfig& a : q.arrays) {
-    ComparedArray c{a, array_label(a), same_array(a, q.maps_scenario.array), kApproxStage, kFreeStage};
+    std::string key = a.kind == "custom" ? "custom" : array_spec(a);
+    std::replace(key.begin(), key.end(), ':', '_');
+    ComparedArray c{a, array_label(a), key, same_array(a, q.maps_scenario.array), kApproxStage, kFreeStage};
     if (!c.is_main) {
       c.approx_stage = kApproxStage + " (" + c.label + ")";
       c.free_stage = "optimal map (final gimbals free, " + c.label + ")";
@@ -258,10 +260,8 @@ std::vector<ReportMap> report_maps(const ReportRequest& q) {
                   free = *std::find_if(out.begin(), out.end(), [](const ReportMap&m) { return m.stage == kFreeStage; });
   for (const ComparedArray& c : compared_arrays(q)) {
     if (c.is_main) continue;
-    std::string slug = array_spec(c.array);
-    std::replace(slug.begin(), slug.end(), ':', '_');
-    for (const auto& [from, stage, name] : {std::tuple{&approx, c.approx_stage, "map_approx_" + slug},
-                                            std::tuple{&free, c.free_stage, "map_optimal_free_" + slug}}) {
+    for (const auto& [from, stage, name] : {std::tuple{&approx, c.approx_stage, "map_approx_" + c.key},
+                                            std::tuple{&free, c.free_stage, "map_optimal_free_" + c.key}}) {
       ReportMap m{stage, name, from->request, true};
       m.request.array = c.array;
       out.push_back(std::move(m));

@@ -64,6 +64,7 @@ struct ReportRequest {
 struct ComparedArray {
   ArrayConfig array;
   std::string label;  ///< array_label
+  std::string key;    ///< its name in folders and metrics: "roof", "pyramid_54.74", "custom"
   bool is_main = false;
   std::string approx_stage, free_stage;
 };

@@ -64,8 +64,7 @@ void add_map_metrics(const std::string& label, const nlohmann::json& row, const 
 // report --arrays: each compared array's radii, map summaries, metrics ("compare.KEY.*") and failed solves.
 void add_compared_numbers(const ReportRequest& q, const ReportRuns& runs, ReportNumbers& n) {
   for (const ComparedArray& c : compared_arrays(q)) {
-    std::string key = c.array.kind == "custom" ? "custom" : array_spec(c.array);
-    std::replace(key.begin(), key.end(), ':', '_');
+    const std::string& key = c.key;
     nlohmann::json radii = nlohmann::json::object();
     const std::optional<CmgArray> general =
         c.array.is_roof() ? std::nullopt : std::optional<CmgArray>(to_cmg_array(c.array));
