@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <cstdint>
 #include <cstdlib>
 #include <filesystem>
 
@@ -64,21 +66,44 @@ FigureRenderer& renderer() {
   return r;
 }
 
-// Fraction of channels within ±2 of each other.
+// Fraction of the RGB channels within ±2 of each other. Alpha is left out: 255 everywhere in a figure, it would count
+// a quarter of the channels as matching whatever was drawn.
 double match_fraction(const Image& a, const Image& b) {
   if (a.rgba.size() != b.rgba.size()) return 0.0;
-  size_t within = 0;
-  for (size_t i = 0; i < a.rgba.size(); ++i)
+  size_t within = 0, channels = 0;
+  for (size_t i = 0; i < a.rgba.size(); ++i) {
+    if (i % 4 == 3) continue;
+    ++channels;
     within += std::abs(static_cast<int>(a.rgba[i]) - static_cast<int>(b.rgba[i])) <= 2;
-  return static_cast<double>(within) / a.rgba.size();
+  }
+  return channels ? static_cast<double>(within) / channels : 0.0;
 }
 
-// Compares with tests/golden/NAME.png: at least 99% of the channels within ±2. On failure writes the actual image and
-// a diff next to the build's test files. CMGATLAS_UPDATE_GOLDEN=1 rewrites the golden instead (the only way to).
+// Fraction of the pixels of the figure's centre (the middle half in each direction, where each golden scene sits) that
+// differ from the white background: the scene was drawn, whatever the golden holds.
+double drawn_fraction(const Image& img) {
+  size_t drawn = 0, pixels = 0;
+  for (int y = img.height / 4; y < 3 * img.height / 4; ++y)
+    for (int x = img.width / 4; x < 3 * img.width / 4; ++x, ++pixels) {
+      const std::uint8_t* p = &img.rgba[(static_cast<size_t>(y) * img.width + x) * 4];
+      drawn += p[0] < 235 || p[1] < 235 || p[2] < 235;
+    }
+  return pixels ? static_cast<double>(drawn) / pixels : 0.0;
+}
+
+// Compares with tests/golden/NAME.png: at least 99% of the RGB channels within ±2. On failure writes the actual image
+// and a diff next to the build's test files. CMGATLAS_UPDATE_GOLDEN=1 rewrites the golden instead (the only way to),
+// and still checks: the scene is drawn in the figure's centre, and the written golden reads back as the image.
 void check_golden(const std::string& name, const Image& actual) {
   const std::string golden = std::string(CMGATLAS_SOURCE_DIR) + "/tests/golden/" + name + ".png";
+  const double drawn = drawn_fraction(actual);
+  CHECK_MESSAGE(drawn > 0.5, name << ": " << drawn << " of the centre's pixels drawn");
   if (const char* u = std::getenv("CMGATLAS_UPDATE_GOLDEN"); u && std::string(u) == "1") {
     write_png(golden, actual, 96);
+    const Image back = read_png(golden);
+    REQUIRE(back.width == actual.width);
+    REQUIRE(back.height == actual.height);
+    CHECK(back.rgba == actual.rgba);
     MESSAGE("updated " << golden);
     return;
   }
@@ -98,7 +123,7 @@ void check_golden(const std::string& name, const Image& actual) {
     write_png(dir + "/" + name + ".diff.png", diff, 96);
     MESSAGE("wrote " << dir << "/" << name << ".actual.png and .diff.png");
   }
-  CHECK(fraction >= 0.99);
+  CHECK_MESSAGE(fraction >= 0.99, name << ": " << fraction << " of the RGB channels within ±2 of the golden");
 }
 
 }  // namespace

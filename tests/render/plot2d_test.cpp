@@ -1,6 +1,9 @@
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <sstream>
+#include <vector>
 
 #include <doctest/doctest.h>
 
@@ -34,6 +37,37 @@ std::string svg_text(const std::string& svg) {
       }
     }
     out += ' ';
+  }
+  return out;
+}
+
+// One <text> element of a PLplot SVG: its text (svg_text of it), its text-anchor, and the offset of its transform
+// (PLplot's page coordinates, y up).
+struct SvgLabel {
+  std::string text, anchor;
+  double x = 0.0, y = 0.0;
+};
+
+std::vector<SvgLabel> svg_labels(const std::string& svg) {
+  std::vector<SvgLabel> out;
+  auto attribute = [](const std::string& element, const std::string& name) {
+    const size_t p = element.find(name + "=\"");
+    if (p == std::string::npos) return std::string();
+    const size_t from = p + name.size() + 2;
+    return element.substr(from, element.find('"', from) - from);
+  };
+  for (size_t p = 0; (p = svg.find("<text", p)) != std::string::npos;) {
+    const size_t end = svg.find("</text>", p);
+    const std::string element = svg.substr(p, end - p);
+    SvgLabel l;
+    l.text = svg_text(element);
+    if (!l.text.empty()) l.text.pop_back();  // svg_text's trailing space
+    l.anchor = attribute(element, "text-anchor");
+    std::istringstream m(attribute(element, "transform").substr(std::string("matrix(").size()));
+    double a, b, c, d;
+    m >> a >> b >> c >> d >> l.x >> l.y;
+    out.push_back(l);
+    p = end;
   }
   return out;
 }
@@ -113,5 +147,17 @@ TEST_CASE("A histogram counts each value once, in its bin, the ends included, an
   CAPTURE(text);
   CHECK(text.find("ratios") != std::string::npos);
   CHECK(text.find("directions") != std::string::npos);
-  CHECK(text.find("40") != std::string::npos);  // the count axis reaches past the one bar of 37
+  // The count axis reaches past the one bar of 37: its tick labels (right-aligned, in one column left of the plot)
+  // read 0 to 40 in steps of 10 from the bottom up, evenly spaced.
+  std::vector<SvgLabel> ticks;
+  for (const SvgLabel& l : svg_labels(test::read_text(out_path("hist.svg"))))
+    if (l.anchor == "end") ticks.push_back(l);
+  std::sort(ticks.begin(), ticks.end(), [](const SvgLabel& a, const SvgLabel& b) { return a.y < b.y; });
+  std::vector<std::string> labels;
+  for (const SvgLabel& l : ticks) labels.push_back(l.text);
+  CHECK(labels == std::vector<std::string>{"0", "10", "20", "30", "40"});
+  for (size_t i = 1; i < ticks.size(); ++i) {
+    CHECK(ticks[i].x == doctest::Approx(ticks[0].x));
+    CHECK(ticks[i].y - ticks[i - 1].y == doctest::Approx(ticks[1].y - ticks[0].y).epsilon(1e-3));
+  }
 }
