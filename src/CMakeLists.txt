@@ -25,7 +25,7 @@ set_source_files_properties(maneuver/gimbal_search.cpp PROPERTIES COMPILE_OPTION
 find_package(TBB REQUIRED)
 target_link_libraries(cmgatlas_maneuver PUBLIC cmgatlas::cmg PRIVATE TBB::tbb Threads::Threads)
 
-add_library(cmgatlas_io STATIC io/base64.cpp io/csv.cpp io/sha256.cpp io/text_file.cpp)
+add_library(cmgatlas_io STATIC io/base64.cpp io/beneath.cpp io/csv.cpp io/sha256.cpp io/text_file.cpp)
 add_library(cmgatlas::io ALIAS cmgatlas_io)
 target_include_directories(cmgatlas_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # libb64 (Debian's libb64-dev) ships neither a CMake config nor a pkg-config file.
@@ -103,6 +103,7 @@ add_library(cmgatlas_atlas STATIC
   atlas/child_process.cpp
   atlas/figures.cpp
   atlas/history.cpp
+  atlas/interrupt.cpp
   atlas/map_output.cpp
   atlas/map_table.cpp
   atlas/map_import.cpp

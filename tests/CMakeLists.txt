@@ -45,7 +45,7 @@ cmgatlas_test(io_tests
 cmgatlas_test(app_unit_tests
   SOURCES app/map_table_test.cpp atlas/history_test.cpp atlas/report_text_test.cpp atlas/result_codec_test.cpp
           atlas/timemap_surface_test.cpp
-          atlas/stage_cache_test.cpp
+          atlas/stage_cache_test.cpp atlas/output_folder_test.cpp
   LIBS cmgatlas::app SQLite::SQLite3)
 cmgatlas_test(app_tests
   SOURCES app/cli_test.cpp app/nightly_test.cpp app/pipeline_test.cpp app/reliability_test.cpp
@@ -62,3 +62,17 @@ add_test(NAME "slurm: shard tasks on a cluster, a cancelled task rerun alone, th
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:cmgatlas>)
 set_tests_properties("slurm: shard tasks on a cluster, a cancelled task rerun alone, the report from their maps"
                      PROPERTIES LABELS slurm_tests TIMEOUT 900)
+
+# The property harness itself: every property case must fail against a stand-in that exits 1 for every command.
+add_test(NAME "property harness: every property case fails against a binary that always exits 1"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/property_harness_test.sh $<TARGET_FILE:property_tests>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/app/always_exit1.sh ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+set_tests_properties("property harness: every property case fails against a binary that always exits 1"
+                     PROPERTIES LABELS property_harness TIMEOUT 600)
+
+# The report onto a full, read-only or vanishing output, a read-only cache, interrupted (SIGTERM, SIGINT, SIGKILL),
+# and a cache entry that links outside the cache (mounts tmpfs folders of its own: needs root).
+add_test(NAME "reliability: fault injection (full, read-only, vanished output; signals; a cache symlink attack)"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/fault_injection_test.sh $<TARGET_FILE:cmgatlas>)
+set_tests_properties("reliability: fault injection (full, read-only, vanished output; signals; a cache symlink attack)"
+                     PROPERTIES LABELS app_tests TIMEOUT 1200)

@@ -44,7 +44,9 @@ int cache_command(const std::vector<std::string>& args, std::ostream& out) {
   const auto r = parse_options(options, "cmgatlas cache", args);
   if (r.count("help")) return out << options.help(), 0;
   if (r.count("list") + r.count("prune") != 1) throw InputError("cmgatlas cache: give --list or --prune");
-  atlas::StageCache cache = with_flag("--cache", [&] { return atlas::StageCache(cache_dir_flag(r)); });
+  // Only a folder that carries the cache's tag is listed or pruned; a missing one is an empty cache, not created.
+  atlas::StageCache cache = with_flag(
+      "--cache", [&] { return atlas::StageCache(cache_dir_flag(r), "cache", atlas::StageCache::Open::kExisting); });
   if (r.count("list")) {
     list_entries(cache, out);
     return 0;

@@ -205,6 +205,7 @@ void StageProgress::draw(const atlas::StageEvent& e) {
     if (r.ok) line += status == "cached" ? "" : " in " + fixed_text(r.wall_time_s, 1) + " s";
     if (!r.ok) line += ": " + r.message;
     if (!r.cache_note.empty()) line += " (" + r.cache_note + ")";
+    if (!r.store_note.empty()) line += " (" + r.store_note + ")";
     line += " | " + times;
   } else if (e.kind == Kind::kStart) {
     if (!tty_) {

@@ -5,6 +5,7 @@
 #include <cxxopts.hpp>
 
 #include "app/commands.h"
+#include "atlas/interrupt.h"
 #include "errors/input_error.h"
 
 namespace {
@@ -24,6 +25,8 @@ void keep_freed_memory() {
 
 int main(int argc, char** argv) {
   keep_freed_memory();
+  // SIGINT, SIGTERM: the temporaries of the run removed, exit 128 + the signal.
+  cmgatlas::atlas::install_interrupt_cleanup();
   try {
     return cmgatlas::app::run(argc, argv, std::cout);
   } catch (const cmgatlas::InputError& e) {

@@ -79,9 +79,7 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
     validate_direction_set_spec(q.grid, "map.grid");  // before any work
   });
   // Written whole or not at all: a killed run (a Slurm task past its time) leaves the folder as it was.
-  atlas::OutputFolder folder = with_flag("--out", [&] {
-    return atlas::OutputFolder(dir, {"map.csv", "summary.json"});
-  });
+  atlas::OutputFolder folder = with_flag("--out", [&] { return atlas::OutputFolder(dir, "map"); });
   const MapRun run = compute_map(q);
   bars.finish();
   write_map_folder(run, folder.dir());

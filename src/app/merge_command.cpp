@@ -23,9 +23,7 @@ int merge_command(const std::vector<std::string>& args, std::ostream& out) {
   for (const std::string& d : r["shards"].as<std::vector<std::string>>()) dirs.push_back(d);
   const atlas::ImportedMap merged = atlas::read_map_folders(dirs, "merge: ");
   const std::filesystem::path dir = r["out"].as<std::string>();
-  atlas::OutputFolder folder = with_flag("--out", [&] {
-    return atlas::OutputFolder(dir, {"map.csv", "summary.json"});
-  });
+  atlas::OutputFolder folder = with_flag("--out", [&] { return atlas::OutputFolder(dir, "map"); });
   write_map_folder(merged.run, folder.dir());
   folder.commit();
   const nlohmann::json summary = map_summary(merged.run);

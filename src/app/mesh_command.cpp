@@ -10,6 +10,7 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "atlas/meshes.h"
+#include "atlas/output_folder.h"
 #include "cmg/envelope.h"
 #include "errors/input_error.h"
 #include "maneuver/maneuver_map.h"
@@ -76,9 +77,12 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
   with_flags({{"level", "--resolution"}, {"formats", "--format"}, {"colormap", "--colormap"}, {"map", "--map"}},
              [&] { atlas::validate(q); });
   const std::filesystem::path dir = r["out"].as<std::string>();
-  const atlas::MeshSet set = atlas::write_mesh_set(q, dir);
+  // Written whole or not at all, into a folder that is missing, empty or an earlier mesh output.
+  atlas::OutputFolder folder = with_flag("--out", [&] { return atlas::OutputFolder(dir, "mesh"); });
+  const atlas::MeshSet set = atlas::write_mesh_set(q, folder.dir());
   const nlohmann::json j = atlas::mesh_set_json(set, q.level);
-  write_file_atomically((dir / "meshes.json").string(), j.dump(2) + "\n");
+  write_file_atomically((folder.dir() / "meshes.json").string(), j.dump(2) + "\n");
+  folder.commit();
   if (r.count("json")) {
     out << j.dump(2) << "\n";
   } else {

@@ -6,6 +6,7 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "atlas/modification.h"
+#include "atlas/output_folder.h"
 #include "cmg/roof_array.h"
 #include "errors/input_error.h"
 #include "maneuver/trajectory.h"
@@ -35,7 +36,11 @@ int modify_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("angle-deg")) flags.push_back({"maneuver.angle_deg", "--angle-deg"});
   const atlas::ModificationRun m = with_flags(flags, [&] { return atlas::run_modification(s, r["nodes"].as<int>()); });
   const std::filesystem::path dir = r["out"].as<std::string>();
-  atlas::write_modification_folder(m, dir);
+  {
+    atlas::OutputFolder folder = with_flag("--out", [&] { return atlas::OutputFolder(dir, "modify"); });
+    atlas::write_modification_folder(m, folder.dir());
+    folder.commit();
+  }
   const nlohmann::json j = atlas::modification_json(m);
   if (r.count("json"))
     out << j.dump(2) << "\n";

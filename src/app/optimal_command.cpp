@@ -114,10 +114,7 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
   const OptimalOptions o = optimal_options_from(r);
   // The folder is claimed before the solve, so that a bad --out fails at once; written whole or not at all.
   std::optional<atlas::OutputFolder> folder;
-  if (r.count("out"))
-    with_flag("--out", [&] {
-      folder.emplace(r["out"].as<std::string>(), std::vector<std::string>{"optimal.json", "trajectory.csv"});
-    });
+  if (r.count("out")) with_flag("--out", [&] { folder.emplace(r["out"].as<std::string>(), "optimal"); });
   const Spacecraft sc = to_spacecraft(s);
   const OptimalResult res = solve_time_optimal(sc, s.maneuver.axis, s.maneuver.angle_deg * std::numbers::pi / 180.0, o);
   const nlohmann::json j = optimal_json(res, s.maneuver.angle_deg);

@@ -86,15 +86,30 @@ struct Stores {
   std::unique_ptr<atlas::History> history;
 };
 
+fs::path history_file_flag(const cxxopts::ParseResult& r) {
+  return r.count("history") ? fs::path(r["history"].as<std::string>()) : atlas::History::default_file();
+}
+
+// --out may not be, hold or lie in the cache or the maps it reads, nor be or hold the history's folder: replacing it
+// would delete them. Checked before any folder is created.
+void check_out_folder(const cxxopts::ParseResult& r) {
+  const fs::path out = r["out"].as<std::string>();
+  if (!r.count("no-cache")) atlas::check_disjoint(out, "--out", cache_dir_flag(r), "--cache");
+  if (!r.count("no-history")) {  // the history's folder may hold the output (a history beside out/ is common)
+    const fs::path history = history_file_flag(r);
+    atlas::check_disjoint(out, "--out", history.has_parent_path() ? history.parent_path() : ".", "--history", true);
+    atlas::check_disjoint(out, "--out", history, "--history", true);
+  }
+  if (r.count("maps")) atlas::check_disjoint(out, "--out", r["maps"].as<std::string>(), "--maps");
+}
+
 Stores open_stores(const cxxopts::ParseResult& r) {
   Stores s;
   if (!r.count("no-cache"))
     s.cache = with_flag("--cache", [&] { return std::make_unique<atlas::StageCache>(cache_dir_flag(r)); });
   if (!r.count("no-history"))
-    s.history = with_flag("--history", [&] {
-      return std::make_unique<atlas::History>(r.count("history") ? fs::path(r["history"].as<std::string>())
-                                                                 : atlas::History::default_file());
-    });
+    s.history = with_flag("--history", [&] { return std::make_unique<atlas::History>(history_file_flag(r)); });
+  if (s.history) s.history->defer_until_publish();  // a row only for a report that is put in place
   return s;
 }
 
@@ -148,6 +163,10 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
     }
     return 0;
   }
+  check_out_folder(r);
+  // The output folder is claimed (checked, locked) before any work: a folder of the user's stops the run at once.
+  atlas::OutputFolder folder =
+      with_flag("--out", [&] { return atlas::OutputFolder(r["out"].as<std::string>(), "report"); });
   if (r.count("maps")) atlas::import_maps(q, r["maps"].as<std::string>(), "--maps");
   const Stores stores = open_stores(r);
   q.cache = stores.cache.get();
@@ -155,11 +174,11 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("baseline")) set_baseline(q, r["baseline"].as<std::string>());
   StageProgress progress(quiet);
   q.events = progress.callback();
-  // Everything is written to a temporary folder and swapped into place only when complete.
-  atlas::OutputFolder folder = with_flag("--out", [&] { return atlas::OutputFolder(r["out"].as<std::string>()); });
+  // Everything is written to the temporary folder and swapped into place only when complete.
   const atlas::ReportOutcome o = atlas::build_report(q, folder.dir());
   progress.finish();
   folder.commit();
+  if (stores.history) stores.history->publish();  // the run's row, only now that its report is in place
   const std::string index = (folder.final_dir() / "index.html").string();
   // Exit codes: 3 a stage failed, 1 a number moved beyond its tolerance, 0 otherwise (2, bad input, comes from main).
   const int status = o.failed_stages > 0 ? 3 : !o.regressions.empty() ? 1 : 0;
@@ -171,7 +190,8 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
       std::to_string(o.failed_stages) + " failed), " + std::to_string(o.failures.size()) + " failures, " +
       std::to_string(o.regressions.size()) + " regressions, " + fixed_text(o.total_wall_time_s, 1) + " s" +
       (o.history_run ? ", history run " + std::to_string(o.history_run) : "") +
-      (o.cache_notes.empty() ? "" : ", " + std::to_string(o.cache_notes.size()) + " corrupt cache entries recomputed");
+      (o.cache_notes.empty() ? "" : ", " + std::to_string(o.cache_notes.size()) + " corrupt cache entries recomputed") +
+      (o.store_notes.empty() ? "" : ", " + std::to_string(o.store_notes.size()) + " results not stored in the cache");
   if (quiet) {  // one line: on stdout when all went well, else on stderr as every failing command says why
     if (status == 0)
       out << summary << "\n";
@@ -180,6 +200,7 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
     return status;
   }
   for (const std::string& c : o.cache_notes) out << "cache: " << c << "\n";
+  for (const std::string& c : o.store_notes) out << "cache: " << c << "\n";
   for (const std::string& f : o.failures) out << "failed: " << f << "\n";
   for (const std::string& g : o.regressions) out << "regression: " << g << "\n";
   out << summary << "\n";

@@ -9,7 +9,12 @@
 
 namespace cmgatlas::atlas {
 
-void die_with_parent() { prctl(PR_SET_PDEATHSIG, SIGKILL); }
+void die_with_parent() {
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  // The parent's interrupt handler (install_interrupt_cleanup) is the parent's: a child interrupted just ends.
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+}
 
 void write_all_or_exit(int fd, const std::string& s) {
   for (size_t off = 0; off < s.size();) {

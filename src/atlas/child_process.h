@@ -9,7 +9,8 @@ namespace cmgatlas::atlas {
 
 /// What the report's stage processes and the optimal map's worker processes share.
 
-/// In a forked child: be killed when the parent dies (a SIGKILLed report leaves no stage or worker running).
+/// In a forked child: be killed when the parent dies (a SIGKILLed report leaves no stage or worker running), and take
+/// SIGINT and SIGTERM's default action.
 void die_with_parent();
 
 /// In a forked child: writes all of `s` to `fd`, or ends the child with status 120 when the pipe is gone.

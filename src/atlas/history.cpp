@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <functional>
 #include <stdexcept>
 
 #include "atlas/stage_cache.h"
@@ -135,6 +136,37 @@ int user_version(sqlite3* db) {
   return s.step() ? static_cast<int>(s.integer(0)) : 0;
 }
 
+// PRAGMA application_id of a cmgatlas history: "CMGA". Set on every history this program creates or adopts.
+constexpr std::int64_t kApplicationId = 0x434D4741;
+
+std::int64_t application_id(sqlite3* db) {
+  Statement s(db, "PRAGMA application_id");
+  return s.step() ? s.integer(0) : 0;
+}
+
+// The names of the database's own tables, sorted.
+std::vector<std::string> table_names(sqlite3* db) {
+  Statement s(db, "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%' ORDER BY name");
+  std::vector<std::string> out;
+  while (s.step()) out.push_back(s.text(0));
+  return out;
+}
+
+// Why the open database is not a cmgatlas history ("" when it is one, or empty): another program's application
+// id, or tables that are not those of a history of schema version `v` (a history written before the id was set).
+std::string foreign_database(sqlite3* db, int v) {
+  const std::int64_t app = application_id(db);
+  if (app == kApplicationId) return "";
+  if (app != 0) return "application id " + std::to_string(app) + " is another program's, not cmgatlas's";
+  const std::vector<std::string> tables = table_names(db);
+  if (tables.empty() && v == 0) return "";
+  if (tables == std::vector<std::string>{"metrics", "runs", "stages"} && v >= 1) return "";
+  std::string names;
+  for (const std::string& t : tables) names += (names.empty() ? "" : ", ") + t;
+  return "is not a cmgatlas history (it holds " + (names.empty() ? std::string("no tables") : "tables " + names) +
+         ", user_version " + std::to_string(v) + "); it is left unchanged, so give another --history";
+}
+
 constexpr const char* kRunColumns =
     "SELECT id, commit_id, version, date, preset, scenario_hash, total_wall_time_s, failed_stages, failures, "
     "regressions, cache_hits FROM runs";
@@ -162,12 +194,15 @@ History::History(const std::filesystem::path& file, const std::string& field) : 
       exec(db_, "PRAGMA foreign_keys = ON");
       Transaction t(db_);  // the check and the migrations under one write lock: two new runs migrate once
       const int v = user_version(db_);
-      if (v > kSchemaVersion) {
+      const std::int64_t app = application_id(db_);
+      if (v > kSchemaVersion && (app == kApplicationId || app == 0)) {
         why = "schema version " + std::to_string(v) + " is newer than this cmgatlas's (" +
               std::to_string(kSchemaVersion) + "); use a newer cmgatlas or another history file";
-      } else {
+      } else if (why = foreign_database(db_, v); why.empty()) {
         for (int k = v; k < kSchemaVersion; ++k) exec(db_, kMigrations[k]);
         if (v < kSchemaVersion) exec(db_, ("PRAGMA user_version = " + std::to_string(kSchemaVersion)).c_str());
+        if (application_id(db_) != kApplicationId)
+          exec(db_, ("PRAGMA application_id = " + std::to_string(kApplicationId)).c_str());
         t.commit();
       }
     } catch (const std::exception& e) {  // the transaction has rolled back
@@ -182,15 +217,48 @@ History::History(const std::filesystem::path& file, const std::string& field) : 
 }
 
 History::~History() {
-  if (db_) sqlite3_close(db_);
+  if (!db_) return;
+  if (pending_) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);  // no report: no row
+  sqlite3_close(db_);
 }
 
 std::filesystem::path History::default_file() { return StageCache::default_dir() / "history.sqlite"; }
 
 int History::schema_version() const { return user_version(db_); }
 
-std::int64_t History::record(const HistoryRun& run) {
+void History::defer_until_publish() { deferred_ = true; }
+
+void History::publish() {
+  if (!pending_) return;
+  exec(db_, "COMMIT");
+  pending_ = false;
+}
+
+// A write in its own transaction, or, when deferred, in the one publish() ends.
+void History::write(const std::function<void()>& body) {
+  if (deferred_) {
+    if (!pending_) exec(db_, "BEGIN IMMEDIATE"), pending_ = true;
+    try {
+      body();
+    } catch (...) {  // nothing half-written is published
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      pending_ = false;
+      throw;
+    }
+    return;
+  }
   Transaction t(db_);
+  body();
+  t.commit();
+}
+
+std::int64_t History::record(const HistoryRun& run) {
+  std::int64_t id = 0;
+  write([&] { id = insert_run(run); });
+  return id;
+}
+
+std::int64_t History::insert_run(const HistoryRun& run) {
   Statement ins(db_,
                 "INSERT INTO runs (commit_id, version, date, preset, scenario_hash, total_wall_time_s, failed_stages, "
                 "failures, regressions, cache_hits) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
@@ -213,17 +281,16 @@ std::int64_t History::record(const HistoryRun& run) {
     st.bind(1, id).bind(2, static_cast<std::int64_t>(i)).bind(3, s.name).bind(4, s.status).bind(5, s.wall_time_s);
     st.bind(6, s.computed_wall_time_s).run();
   }
-  t.commit();
   return id;
 }
 
 void History::amend_failures(std::int64_t id, int failed_stages, int failures) {
-  Transaction t(db_);
-  Statement u(db_, "UPDATE runs SET failed_stages = ?, failures = ? WHERE id = ?");
-  u.bind(1, failed_stages).bind(2, failures).bind(3, id).run();
-  Statement m(db_, "UPDATE metrics SET value = ? WHERE run_id = ? AND name = 'report.failures'");
-  m.bind(1, static_cast<double>(failures)).bind(2, id).run();
-  t.commit();
+  write([&] {
+    Statement u(db_, "UPDATE runs SET failed_stages = ?, failures = ? WHERE id = ?");
+    u.bind(1, failed_stages).bind(2, failures).bind(3, id).run();
+    Statement m(db_, "UPDATE metrics SET value = ? WHERE run_id = ? AND name = 'report.failures'");
+    m.bind(1, static_cast<double>(failures)).bind(2, id).run();
+  });
 }
 
 void History::load_details(HistoryRun& r) const {

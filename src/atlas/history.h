@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <ctime>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -19,7 +20,7 @@ namespace cmgatlas::atlas {
 /// and for `--baseline last|COMMIT`. A run is recorded in one transaction; concurrent runs wait for each other's
 /// (SQLite's locking, with a busy timeout). The schema has a version (PRAGMA user_version) and a list of migrations
 /// from each version to the next, applied in order when a database is opened; a database newer than this program is
-/// refused, unchanged.
+/// refused, unchanged, and so is a database that is not a history (PRAGMA application_id).
 
 /// One stage of a recorded run.
 struct HistoryStage {
@@ -59,8 +60,15 @@ class History {
   /// The default file: history.sqlite in the stage cache's default folder.
   static std::filesystem::path default_file();
 
-  /// Records the run in one transaction; returns its id.
+  /// Records the run in one transaction; returns its id. After defer_until_publish(), the transaction stays open
+  /// (the run's reads see the row, other connections do not) until publish().
   std::int64_t record(const HistoryRun& run);
+
+  /// From now on, record() and amend_failures() are published only by publish(): a run whose report never comes to
+  /// be (an error, a kill before the report is in place) leaves no row. Rolled back when the history is closed.
+  void defer_until_publish();
+  /// Commits what was recorded since defer_until_publish().
+  void publish();
 
   /// The failure counts of run `id` (and its report.failures metric) set to what they came to after it was recorded.
   void amend_failures(std::int64_t id, int failed_stages, int failures);
@@ -81,8 +89,11 @@ class History {
 
  private:
   void load_details(HistoryRun& run) const;
+  std::int64_t insert_run(const HistoryRun& run);
+  void write(const std::function<void()>& body);
   std::filesystem::path file_;
   sqlite3* db_ = nullptr;
+  bool deferred_ = false, pending_ = false;
 };
 
 /// One metric over runs (oldest first), and the first run where it moved beyond its tolerance against the run

@@ -2,79 +2,204 @@
 
 #include <fcntl.h>
 #include <stdio.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "atlas/interrupt.h"
+#include "atlas/support.h"
+#include "cmgatlas/version.h"
 #include "errors/input_error.h"
 
 namespace cmgatlas::atlas {
 namespace {
 
-// Takes the lock on `path` (creating it); returns the fd, or -1 with the holder's pid in *holder.
-int try_lock(const std::filesystem::path& path, pid_t* holder) {
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) throw std::runtime_error(path.string() + ": cannot open the lock file: " + std::strerror(errno));
+namespace fs = std::filesystem;
+
+// How many of a refused folder's names the message lists.
+constexpr size_t kNamesListed = 5;
+
+std::string marker_text(const std::string& kind, const std::string& state) {
+  return std::string("cmgatlas output\nkind ") + kind + "\nversion " + kVersion + "\nstate " + state + "\n";
+}
+
+// The kind a marker file names ("" when `dir` has none, or its marker is not cmgatlas's). Read without following a
+// symlink: a marker that is a link is no marker.
+std::string marker_kind(const fs::path& dir, std::string* state = nullptr) {
+  const int fd = ::open((dir / kOutputMarker).c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return "";
+  char buf[512];
+  const ssize_t n = ::read(fd, buf, sizeof buf);
+  ::close(fd);
+  if (n <= 0) return "";
+  std::istringstream in(std::string(buf, static_cast<size_t>(n)));
+  std::string line, kind;
+  if (!std::getline(in, line) || line != "cmgatlas output") return "";
+  while (std::getline(in, line)) {
+    if (line.rfind("kind ", 0) == 0) kind = line.substr(5);
+    if (state && line.rfind("state ", 0) == 0) *state = line.substr(6);
+  }
+  return kind;
+}
+
+// The first names in `dir`, for a message: "a, b, c and 4 more".
+std::string names_in(const fs::path& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  std::string out;
+  for (size_t i = 0; i < names.size() && i < kNamesListed; ++i) out += (i ? ", " : "") + names[i];
+  if (names.size() > kNamesListed) out += " and " + std::to_string(names.size() - kNamesListed) + " more";
+  return out;
+}
+
+// Takes an open-file-description lock on `fd` (F_OFD_SETLK: held per open file, so that two folders of one process
+// and a close elsewhere do not mix their locks; released when the process dies); true when it was free.
+bool lock_fd(int fd) {
   struct flock fl {};
   fl.l_type = F_WRLCK;
   fl.l_whence = SEEK_SET;
-  if (fcntl(fd, F_SETLK, &fl) == 0) {
+  return fcntl(fd, F_OFD_SETLK, &fl) == 0;
+}
+
+// Takes the lock on `path` (creating it); returns the fd, or -1 with the pid that the holder wrote in *holder.
+int try_lock(const fs::path& path, pid_t* holder) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd < 0) throw std::runtime_error(path.string() + ": cannot open the lock file: " + std::strerror(errno));
+  if (lock_fd(fd)) {
     const std::string pid = std::to_string(getpid()) + "\n";
     if (ftruncate(fd, 0) != 0 || pwrite(fd, pid.data(), pid.size(), 0) < 0) {
       // The pid is only for the message of a second run; the lock itself holds.
     }
     return fd;
   }
-  fl = {};
-  fl.l_type = F_WRLCK;
-  fl.l_whence = SEEK_SET;
-  *holder = fcntl(fd, F_GETLK, &fl) == 0 && fl.l_type != F_UNLCK ? fl.l_pid : 0;
+  char buf[32] = {};
+  if (pread(fd, buf, sizeof buf - 1, 0) > 0) *holder = static_cast<pid_t>(std::atoi(buf));
   ::close(fd);
   return -1;
 }
 
-// Temporary folders of earlier runs into the same OUT (OUT.tmp-PID, OUT.old-PID): under the lock, none is in use.
-void remove_stale_temporaries(const std::filesystem::path& final_dir) {
-  const std::filesystem::path parent = final_dir.parent_path().empty() ? "." : final_dir.parent_path();
+// Whether `dir` is a temporary folder of a run that is gone: a real folder (not a link) whose marker says it is being
+// written and whose marker's lock is free.
+bool is_stale_temporary(const fs::path& dir) {
+  std::error_code ec;
+  if (!fs::is_directory(fs::symlink_status(dir, ec))) return false;
+  std::string state;
+  if (marker_kind(dir, &state).empty()) return false;
+  if (state == "complete") return true;  // a previous output swapped out, or put aside, and not yet removed
+  const int fd = ::open((dir / kOutputMarker).c_str(), O_RDWR | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool free = lock_fd(fd);
+  ::close(fd);
+  return free;
+}
+
+// Temporary folders of earlier runs into the same OUT that died (OUT.tmp-*, OUT.old-* with our marker and a free
+// lock); under OUT's lock. A previous folder that a killed fallback left aside is put back first.
+void remove_stale_temporaries(const fs::path& final_dir) {
+  const fs::path parent = final_dir.parent_path().empty() ? "." : final_dir.parent_path();
   const std::string name = final_dir.filename().string();
   std::error_code ec;
-  // A run killed between the two renames of the fallback in commit() left the previous folder aside: put it back.
-  if (!std::filesystem::exists(final_dir, ec))
-    for (const auto& e : std::filesystem::directory_iterator(parent, ec))
-      if (e.path().filename().string().rfind(name + ".old-", 0) == 0) {
-        std::filesystem::rename(e.path(), final_dir, ec);
+  if (!fs::exists(fs::symlink_status(final_dir, ec)))
+    for (const auto& e : fs::directory_iterator(parent, ec))
+      if (e.path().filename().string().rfind(name + ".old-", 0) == 0 && is_stale_temporary(e.path())) {
+        fs::rename(e.path(), final_dir, ec);
         break;
       }
-  for (const auto& e : std::filesystem::directory_iterator(parent, ec)) {
+  std::vector<fs::path> stale;
+  for (const auto& e : fs::directory_iterator(parent, ec)) {
     const std::string f = e.path().filename().string();
-    if (f.rfind(name + ".tmp-", 0) == 0 || f.rfind(name + ".old-", 0) == 0) std::filesystem::remove_all(e.path(), ec);
+    if ((f.rfind(name + ".tmp-", 0) == 0 || f.rfind(name + ".old-", 0) == 0) && is_stale_temporary(e.path()))
+      stale.push_back(e.path());
   }
+  for (const fs::path& p : stale) fs::remove_all(p, ec);
+}
+
+// A new folder PATTERN's XXXXXX made unique (mkdtemp).
+fs::path make_unique_dir(const std::string& pattern) {
+  std::string t = pattern + "XXXXXX";
+  if (!::mkdtemp(t.data())) throw std::runtime_error("cannot create " + t + ": " + std::strerror(errno));
+  // mkdtemp makes it 0700; the output is a folder like any other, as the umask says (a nightly report is shared).
+  const mode_t mask = ::umask(0);
+  ::umask(mask);
+  ::chmod(t.c_str(), 0777 & ~mask);
+  return t;
+}
+
+// Writes the marker `text` into `dir` (a new file); returns its fd, open, when `keep_open`.
+int write_marker(const fs::path& dir, const std::string& text, bool keep_open) {
+  const fs::path path = dir / kOutputMarker;
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0 || ::write(fd, text.data(), text.size()) != static_cast<ssize_t>(text.size())) {
+    const std::string why = std::strerror(errno);
+    if (fd >= 0) ::close(fd);
+    throw std::runtime_error("cannot write " + path.string() + ": " + why);
+  }
+  if (keep_open) return fd;
+  ::close(fd);
+  return -1;
+}
+
+fs::path normalised_out(fs::path dir) {
+  dir = dir.lexically_normal();
+  if (!dir.empty() && dir.filename().empty() && dir != dir.root_path()) dir = dir.parent_path();  // "a/b/" -> "a/b"
+  return dir;
 }
 
 }  // namespace
 
-OutputFolder::OutputFolder(std::filesystem::path final_dir, std::vector<std::string> own_entries)
-    : final_(final_dir.lexically_normal()) {
-  if (!final_.empty() && final_.filename().empty() && final_ != final_.root_path())
-    final_ = final_.parent_path();  // "out/report/" -> "out/report"
+std::string replace_refusal(const fs::path& out, const std::string& kind) {
+  std::error_code ec;
+  const fs::file_status st = fs::symlink_status(out, ec);
+  if (!fs::exists(st)) return "";
+  if (fs::is_symlink(st)) return "is a symbolic link; give the folder itself";
+  if (!fs::is_directory(st)) return "exists and is not a folder";
+  if (fs::directory_iterator(out, ec) == fs::directory_iterator()) return "";
+  std::string state;
+  const std::string found = marker_kind(out, &state);
+  if (found == kind && state == "complete") return "";
+  const std::string names = names_in(out);
+  if (!found.empty() && found != kind)
+    return "holds a cmgatlas " + found + " output, not a " + kind + " (" + names + "); choose another folder";
+  return "is not empty and was not written by cmgatlas (no " + std::string(kOutputMarker) + " marker): it holds " +
+         names + "; cmgatlas replaces only its own folders, so choose a new or empty one";
+}
+
+void check_disjoint(const fs::path& out, const std::string& out_field, const fs::path& other,
+                    const std::string& other_field, bool may_lie_inside) {
+  std::error_code ec;
+  const fs::path a = normalised_out(fs::weakly_canonical(fs::absolute(out, ec), ec));
+  const fs::path b = normalised_out(fs::weakly_canonical(fs::absolute(other, ec), ec));
+  const auto is_within = [](const fs::path& inner, const fs::path& outer) {
+    const fs::path rel = inner.lexically_relative(outer);
+    return !rel.empty() && *rel.begin() != "..";
+  };
+  if (a.empty() || b.empty()) return;
+  const char* how = a == b                               ? "is"
+                    : !may_lie_inside && is_within(a, b) ? "is inside"
+                    : is_within(b, a)                    ? "holds"
+                                                         : nullptr;
+  if (how)
+    throw InputError(out_field + " = " + out.string() + ": " + how + " the " + other_field + " folder (" +
+                     other.string() + "); the output replaces its folder as a whole, so give it a folder of its own");
+}
+
+OutputFolder::OutputFolder(fs::path final_dir, std::string kind) : final_(normalised_out(final_dir)), kind_(kind) {
   const std::string name = final_.filename().string();
   if (final_.empty() || name == "." || name == ".." || final_ == final_.root_path())
     throw InputError("out = " + final_.string() + ": must name a folder of its own (e.g. out/report), not . or /");
-  if (std::filesystem::exists(final_) && !std::filesystem::is_directory(final_))
-    throw InputError("out = " + final_.string() + ": exists and is not a folder");
-  std::error_code ec;
-  if (!own_entries.empty() && std::filesystem::is_directory(final_))
-    for (const auto& e : std::filesystem::directory_iterator(final_, ec)) {
-      const std::string f = e.path().filename().string();
-      if (std::find(own_entries.begin(), own_entries.end(), f) == own_entries.end())
-        throw InputError("out = " + final_.string() + ": holds " + f +
-                         ", which is not this command's; the folder is replaced as a whole, so choose a new one");
-    }
-  if (!final_.parent_path().empty()) std::filesystem::create_directories(final_.parent_path());
+  if (const std::string why = replace_refusal(final_, kind_); !why.empty())
+    throw InputError("out = " + final_.string() + ": " + why);
+  if (!final_.parent_path().empty()) fs::create_directories(final_.parent_path());
   pid_t holder = 0;
   lock_fd_ = try_lock(final_.string() + ".lock", &holder);
   if (lock_fd_ < 0)
@@ -82,38 +207,51 @@ OutputFolder::OutputFolder(std::filesystem::path final_dir, std::vector<std::str
                              (holder > 0 ? " (pid " + std::to_string(holder) + ")" : std::string()) +
                              " is writing it now; wait for it to finish or choose another --out");
   remove_stale_temporaries(final_);
-  tmp_ = final_.string() + ".tmp-" + std::to_string(getpid());
-  std::filesystem::create_directories(tmp_);
+  // Checked again under the lock: a run that finished meanwhile has put its own folder there.
+  if (const std::string why = replace_refusal(final_, kind_); !why.empty()) {
+    ::close(lock_fd_);
+    throw InputError("out = " + final_.string() + ": " + why);
+  }
+  tmp_ = make_unique_dir(final_.string() + ".tmp-");
+  register_temporary(tmp_);
+  tmp_marker_fd_ = write_marker(tmp_, marker_text(kind_, "writing"), true);
+  lock_fd(tmp_marker_fd_);
 }
 
 OutputFolder::~OutputFolder() {
   std::error_code ec;
-  if (!committed_ && !tmp_.empty()) std::filesystem::remove_all(tmp_, ec);
+  if (!committed_ && !tmp_.empty()) fs::remove_all(tmp_, ec);
+  if (!committed_ && !tmp_.empty()) unregister_temporary(tmp_);
+  if (tmp_marker_fd_ >= 0) ::close(tmp_marker_fd_);
   if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
 void OutputFolder::commit() {
-  if (std::filesystem::exists(final_)) {
+  // The marker last: until it says "complete", the folder is one that a later run may remove as a dead run's.
+  write_file_atomically((tmp_ / kOutputMarker).string(), marker_text(kind_, "complete"));
+  std::error_code ec;
+  if (fs::exists(fs::symlink_status(final_, ec))) {
     if (renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, final_.c_str(), RENAME_EXCHANGE) == 0) {
-      std::filesystem::remove_all(tmp_);                                  // now the previous folder
+      fs::remove_all(tmp_, ec);                                           // now the previous folder, ours
     } else if (errno == EINVAL || errno == ENOSYS || errno == ENOTSUP) {  // no exchange here (NFS): aside, then in
-      const std::filesystem::path old = final_.string() + ".old-" + std::to_string(getpid());
-      std::filesystem::rename(final_, old);
+      const fs::path old = make_unique_dir(final_.string() + ".old-");
+      fs::rename(final_, old);  // onto the new empty folder
       try {
-        std::filesystem::rename(tmp_, final_);
+        fs::rename(tmp_, final_);
       } catch (...) {
-        std::filesystem::rename(old, final_);  // the previous folder back in place
+        fs::rename(old, final_);  // the previous folder back in place
         throw;
       }
-      std::filesystem::remove_all(old);
+      fs::remove_all(old, ec);
     } else {
       throw std::runtime_error("cannot put " + tmp_.string() + " in place of " + final_.string() + ": " +
                                std::strerror(errno));
     }
   } else {
-    std::filesystem::rename(tmp_, final_);
+    fs::rename(tmp_, final_);
   }
   committed_ = true;
+  unregister_temporary(tmp_);
 }
 
 }  // namespace cmgatlas::atlas

@@ -6,21 +6,28 @@
 
 namespace cmgatlas::atlas {
 
-/// The folder a command writes (a report, a map, a merged map) and how it is put in place:
+/// The marker file that says a folder is cmgatlas's own output: "cmgatlas output\nkind KIND\nversion V\n". Only a
+/// folder that carries it (written last, just before the folder is put in place) is ever replaced.
+inline constexpr const char* kOutputMarker = ".cmgatlas-output";
+
+/// The folder a command writes (a report, a map, a merged map, an optimal solve) and how it is put in place:
+/// - OUT is replaced only when it is missing, empty, or carries the marker of a folder of the same kind that cmgatlas
+///   wrote; anything else is an InputError naming the folder and what is in it, before any work;
 /// - a lock (OUT.lock, an fcntl lock that dies with the process) so that a second run into the same --out stops at
 ///   once with a message naming the first;
-/// - a sibling temporary folder OUT.tmp-PID, where everything is written; stale ones of earlier runs that died are
-///   removed, under the lock (and a previous folder that a killed fallback left aside, OUT.old-PID, is put back);
-/// - commit() swaps it with the previous folder in one atomic rename (renameat2 RENAME_EXCHANGE), then removes the
-///   previous one, so OUT is always either the whole old folder or the whole new one, even after SIGKILL (a killed
-///   Slurm task never leaves half a shard); where the file system has no exchange (NFS), the old folder is renamed
-///   aside first, so OUT is briefly absent but never partial;
-/// - the destructor removes the temporary folder when commit() was never reached (any error).
+/// - everything is written into a sibling temporary folder OUT.tmp-XXXXXX (mkdtemp), which holds a marker of its own,
+///   locked while its run lives; a later run removes only folders of that name that carry the marker and whose lock is
+///   free (a run that was killed), never a file or folder that merely shares the prefix;
+/// - commit() writes OUT's marker, then swaps the temporary folder with the previous OUT in one atomic rename
+///   (renameat2 RENAME_EXCHANGE) and removes the previous one, so OUT is always the whole old folder or the whole new
+///   one, even after SIGKILL; where the file system has no exchange (NFS), the old folder is renamed aside first;
+/// - the destructor removes the temporary folder when commit() was never reached (any error), and so does
+///   remove_registered_temporaries() on SIGINT or SIGTERM.
 class OutputFolder {
  public:
-  /// Throws InputError when OUT exists and is not a folder, or when `own_entries` is given and OUT holds anything
-  /// else (a folder of the user's that the swap would remove); std::runtime_error when another run holds the lock.
-  explicit OutputFolder(std::filesystem::path final_dir, std::vector<std::string> own_entries = {});
+  /// `kind` names what the folder holds ("report", "map", "optimal"): a folder of another kind is not replaced.
+  /// Throws InputError when OUT cannot be replaced; std::runtime_error when another run holds the lock.
+  OutputFolder(std::filesystem::path final_dir, std::string kind);
   ~OutputFolder();
   OutputFolder(const OutputFolder&) = delete;
   OutputFolder& operator=(const OutputFolder&) = delete;
@@ -31,8 +38,18 @@ class OutputFolder {
 
  private:
   std::filesystem::path final_, tmp_;
-  int lock_fd_ = -1;
+  std::string kind_;
+  int lock_fd_ = -1, tmp_marker_fd_ = -1;
   bool committed_ = false;
 };
+
+/// Why OUT may not be replaced by an output of `kind` ("" when it may): not a folder, a folder of the user's (not
+/// empty, no marker), or another kind's output. The names it holds are listed (the first few).
+std::string replace_refusal(const std::filesystem::path& out, const std::string& kind);
+
+/// Throws InputError (naming `out_field` and `other_field`) when the folder `out` is `other`, holds it, or (unless
+/// `may_lie_inside`) lies inside it: a report written there would replace or hold the cache or the history.
+void check_disjoint(const std::filesystem::path& out, const std::string& out_field, const std::filesystem::path& other,
+                    const std::string& other_field, bool may_lie_inside = false);
 
 }  // namespace cmgatlas::atlas

@@ -280,7 +280,7 @@ void import_maps(ReportRequest& q, const fs::path& dir, const std::string& field
     const std::string f = e.path().filename().string();
     if (f.find(".tmp-") != std::string::npos || f.find(".old-") != std::string::npos) continue;  // a killed merge's
     const bool known = std::any_of(maps.begin(), maps.end(), [&](const ReportMap& m) { return m.name == f; });
-    if (!known && fs::exists(e.path() / "summary.json", ec))
+    if (!known && fs::is_directory(e.path(), ec))  // an empty or half-copied folder too (README: exit 2)
       throw InputError(field + " = " + dir.string() + ": " + f + " is not a map of the report (its maps are " + names +
                        ")");
   }
@@ -366,6 +366,7 @@ ReportOutcome build_report(const ReportRequest& q, const fs::path& dir) {
   outcome.stages = static_cast<int>(runner.records().size());
   for (const StageRecord& r : runner.records()) outcome.cache_hits += r.cache == CacheUse::kHit;
   outcome.cache_notes = runner.cache_notes();
+  outcome.store_notes = runner.store_notes();
   return outcome;
 }
 

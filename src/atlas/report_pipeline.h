@@ -99,6 +99,7 @@ struct ReportOutcome {
   std::vector<std::string> failures;     ///< failed or skipped stages, failed solves, a missing script
   std::vector<std::string> regressions;  ///< numbers beyond their tolerance against the baseline
   std::vector<std::string> cache_notes;  ///< corrupt cache entries found (and recomputed)
+  std::vector<std::string> store_notes;  ///< results that could not be stored in the cache (full, read-only)
   int failed_stages = 0, stages = 0, cache_hits = 0;
   double total_wall_time_s = 0.0;
   std::int64_t history_run = 0;  ///< the run's id in the history (0: none)

@@ -12,8 +12,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "atlas/interrupt.h"
 #include "atlas/support.h"
 #include "errors/input_error.h"
+#include "io/beneath.h"
 #include "io/sha256.h"
 #include "io/text_file.h"
 
@@ -38,12 +40,16 @@ nlohmann::json manifest_json(const CacheEntry& e) {
   return {{"entry", body}, {"sha256", io::sha256_hex(body.dump())}};
 }
 
-// The manifest of `dir`; throws std::runtime_error saying what is wrong with it.
-CacheEntry read_manifest(const fs::path& dir) {
-  const fs::path path = dir / "manifest.json";
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("manifest.json is missing");
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+// The manifest of the entry folder `entry` (relative to the cache's root `root`, read without following a link);
+// throws std::runtime_error saying what is wrong with it.
+CacheEntry read_manifest(const fs::path& root, const fs::path& entry) {
+  std::string text;
+  try {
+    text = io::read_beneath(root, entry / "manifest.json");
+  } catch (const io::BeneathReadError&) {
+    throw std::runtime_error("manifest.json is missing or not a file of the entry");
+  }
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
   if (j.is_discarded() || !j.is_object() || !j.contains("entry") || !j.contains("sha256"))
     throw std::runtime_error("manifest.json does not parse (truncated?)");
   const nlohmann::json& b = j["entry"];
@@ -68,9 +74,9 @@ CacheEntry read_manifest(const fs::path& dir) {
       e.files.push_back({file.generic_string(), f.at("size").get<std::uintmax_t>(), f.at("sha256").get<std::string>()});
       e.bytes += e.files.back().size;
     }
-    e.dir = dir;
+    e.dir = root / entry;
     std::error_code ec;
-    const auto t = fs::last_write_time(path, ec);
+    const auto t = fs::last_write_time(e.dir / "manifest.json", ec);
     if (!ec)
       e.last_used = std::chrono::system_clock::to_time_t(
           std::chrono::time_point_cast<std::chrono::system_clock::duration>(std::chrono::file_clock::to_sys(t)));
@@ -99,6 +105,67 @@ void remove_entry_dir(const fs::path& dir, const fs::path& tmp) {
   return key.size() == 64 && key.find_first_not_of("0123456789abcdef") == std::string::npos;
 }
 
+// CACHEDIR.TAG (the cache directory tagging convention, which backup tools honour), with cmgatlas's line: the
+// marker without which no folder is taken for a cache, pruned or written into.
+constexpr const char* kCacheTagFile = "CACHEDIR.TAG";
+constexpr const char* kCacheTag =
+    "Signature: 8a477f597d28d172789f06886806bc55\n"
+    "# This file is a cache directory tag created by cmgatlas: its stage cache (entries/, tmp/).\n";
+
+bool has_cache_tag(const fs::path& dir) {
+  try {
+    const std::string t = io::read_beneath(dir, kCacheTagFile);
+    return t.rfind("Signature: 8a477f597d28d172789f06886806bc55", 0) == 0 &&
+           t.find("created by cmgatlas") != std::string::npos;
+  } catch (const io::BeneathReadError&) {
+    return false;
+  }
+}
+
+// The history's file beside the cache (history.sqlite and SQLite's journals), which a cache folder may hold.
+bool is_history_file(const std::string& name) { return name.rfind("history.sqlite", 0) == 0; }
+
+// Whether `dir` is laid out as a cache of an earlier cmgatlas (before the tag): entries/ of 64-hex-digit folders,
+// tmp/, and the history; nothing else.
+bool is_untagged_cache(const fs::path& dir) {
+  std::error_code ec;
+  bool has_entries = false;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    const std::string f = e.path().filename().string();
+    if (is_history_file(f)) continue;
+    if ((f != "entries" && f != "tmp") || !e.is_directory(ec) || e.is_symlink(ec)) return false;
+    has_entries |= f == "entries";
+  }
+  if (!has_entries) return false;
+  for (const auto& e : fs::directory_iterator(dir / "entries", ec))
+    if (!valid_key(e.path().filename().string()) || e.is_symlink(ec)) return false;
+  return !ec;
+}
+
+// Why `dir` cannot be used as a cache ("" when it can): it holds what is not a cache's.
+std::string not_a_cache(const fs::path& dir, bool may_adopt_empty) {
+  if (has_cache_tag(dir)) {
+    std::error_code ec;
+    for (const char* sub : {"entries", "tmp"})
+      if (fs::is_symlink(fs::symlink_status(dir / sub, ec)))
+        return std::string(sub) + "/ is a symbolic link; a cache's folders are its own";
+    return "";
+  }
+  std::error_code ec;
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (!is_history_file(e.path().filename().string())) names.push_back(e.path().filename().string());
+  if (names.empty() && may_adopt_empty) return "";
+  if (!names.empty() && is_untagged_cache(dir)) return "";
+  std::sort(names.begin(), names.end());
+  std::string list;
+  for (size_t i = 0; i < names.size() && i < 5; ++i) list += (i ? ", " : "") + names[i];
+  if (names.size() > 5) list += " and " + std::to_string(names.size() - 5) + " more";
+  return "is not a cmgatlas cache (no " + std::string(kCacheTagFile) + " of cmgatlas's" +
+         (names.empty() ? std::string(")") : "; it holds " + list + ")") +
+         ": nothing there is used, pruned or removed; give a new or empty folder";
+}
+
 }  // namespace
 
 std::string corrupt_entry_note(const std::string& key, const std::string& why) {
@@ -107,10 +174,22 @@ std::string corrupt_entry_note(const std::string& key, const std::string& why) {
 
 namespace {}  // namespace
 
-StageCache::StageCache(fs::path dir, const std::string& field) : dir_(std::move(dir)) {
+StageCache::StageCache(fs::path dir, const std::string& field, Open open) : dir_(std::move(dir)) {
   std::error_code ec;
+  const bool existed = fs::exists(dir_, ec);
+  if (existed && !fs::is_directory(dir_, ec)) throw InputError(field + " = " + dir_.string() + ": is not a folder");
+  if (!existed && open == Open::kExisting) return;  // nothing to list or prune; nothing is created
+  if (const std::string why = not_a_cache(dir_, open == Open::kCreate); !why.empty())
+    throw InputError(field + " = " + dir_.string() + ": " + why);
   fs::create_directories(dir_ / "entries", ec);
   if (!ec) fs::create_directories(dir_ / "tmp", ec);
+  if (!ec && !has_cache_tag(dir_)) {
+    try {
+      write_file_atomically((dir_ / kCacheTagFile).string(), kCacheTag);
+    } catch (const std::exception& x) {
+      ec = std::make_error_code(std::errc::io_error);
+    }
+  }
   if (ec) throw InputError(field + " = " + dir_.string() + ": cannot be created (" + ec.message() + ")");
 }
 
@@ -125,27 +204,25 @@ fs::path StageCache::entry_dir(const std::string& key) const { return dir_ / "en
 
 std::optional<CacheEntry> StageCache::find(const std::string& key, std::string* problem, std::string* bytes) {
   assert(valid_key(key) && "a stage cache key is 64 hex digits");
-  const fs::path dir = entry_dir(key);
+  const fs::path dir = entry_dir(key), rel = fs::path("entries") / key;
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return std::nullopt;
+  const fs::file_status st = fs::symlink_status(dir, ec);
+  if (!fs::exists(st)) return std::nullopt;
   std::string why;
   try {
-    CacheEntry e = read_manifest(dir);
+    if (!fs::is_directory(st)) throw std::runtime_error("the entry is a symbolic link or not a folder");
+    if (const auto link = io::first_symlink_below(dir)) throw std::runtime_error(*link + " is a symbolic link");
+    CacheEntry e = read_manifest(dir_, rel);
     if (e.key != key) throw std::runtime_error("manifest.json names another key");
     if (bytes && e.files.size() != 1) throw std::runtime_error("one file expected, " + std::to_string(e.files.size()));
     for (const CachedFile& f : e.files) {
-      const fs::path p = dir / f.path;
       // A one-file entry asked for its bytes is read once: checked as read, then handed over.
-      std::optional<std::string> read;
-      if (bytes) read = io::read_text_file(p.string());
-      if (bytes ? !read : !fs::is_regular_file(p, ec)) throw std::runtime_error(f.path + " is missing");
-      const std::uintmax_t size = read ? read->size() : fs::file_size(p, ec);
-      if (size != f.size)
-        throw std::runtime_error(f.path + " has " + std::to_string(size) + " bytes, not " + std::to_string(f.size) +
-                                 " (truncated?)");
-      if ((read ? io::sha256_hex(*read) : io::sha256_of_file(p.string())) != f.sha256)
-        throw std::runtime_error(f.path + " does not match its checksum");
-      if (read) *bytes = std::move(*read);
+      if (bytes) {
+        std::string read = read_entry_file(rel, f);
+        *bytes = std::move(read);
+      } else {
+        check_entry_file(rel, f, std::nullopt);
+      }
     }
     fs::last_write_time(dir / "manifest.json", fs::file_time_type::clock::now(), ec);  // last use, for prune
     return e;
@@ -157,6 +234,51 @@ std::optional<CacheEntry> StageCache::find(const std::string& key, std::string* 
   return std::nullopt;
 }
 
+std::string StageCache::read_entry_file(const fs::path& entry, const CachedFile& f) const {
+  std::string read;
+  try {
+    read = io::read_beneath(dir_, entry / f.path);
+  } catch (const io::BeneathReadError& x) {
+    throw std::runtime_error(f.path + " is missing or not a file of the entry");
+  }
+  if (read.size() != f.size)
+    throw std::runtime_error(f.path + " has " + std::to_string(read.size()) + " bytes, not " + std::to_string(f.size) +
+                             " (truncated?)");
+  if (io::sha256_hex(read) != f.sha256) throw std::runtime_error(f.path + " does not match its checksum");
+  return read;
+}
+
+void StageCache::check_entry_file(const fs::path& entry, const CachedFile& f,
+                                  const std::optional<fs::path>& destination) const {
+  io::BeneathDigest d;
+  try {
+    d = io::digest_beneath(dir_, entry / f.path, destination);
+  } catch (const io::BeneathReadError& x) {
+    throw std::runtime_error(f.path + " is missing or not a file of the entry");
+  }
+  if (d.size != f.size)
+    throw std::runtime_error(f.path + " has " + std::to_string(d.size) + " bytes, not " + std::to_string(f.size) +
+                             " (truncated?)");
+  if (d.sha256 != f.sha256) throw std::runtime_error(f.path + " does not match its checksum");
+}
+
+void StageCache::copy_out(const CacheEntry& e, const fs::path& to_root) {
+  const fs::path rel = fs::path("entries") / e.key;
+  for (const CachedFile& f : e.files) {
+    const fs::path to = to_root / f.path;
+    std::error_code ec;
+    fs::create_directories(to.parent_path(), ec);
+    if (ec) throw io::DestinationWriteError(to.parent_path().string() + ": cannot be created (" + ec.message() + ")");
+    try {
+      check_entry_file(rel, f, to);
+    } catch (const io::DestinationWriteError&) {
+      throw;
+    } catch (const std::exception& x) {
+      throw CorruptEntryError(x.what());
+    }
+  }
+}
+
 void StageCache::discard(const std::string& key) {
   std::error_code ec;
   if (fs::exists(entry_dir(key), ec)) remove_entry_dir(entry_dir(key), dir_ / "tmp");
@@ -165,6 +287,7 @@ void StageCache::discard(const std::string& key) {
 bool StageCache::stage(CacheEntry e, const std::function<void(const fs::path&, CacheEntry&)>& fill) {
   assert(valid_key(e.key) && "a stage cache key is 64 hex digits");
   const fs::path staging = dir_ / "tmp" / unique_name(e.key.substr(0, 12));
+  register_temporary(staging);  // an interrupted run leaves no staging folder
   try {
     fs::create_directories(staging);
     e.files.clear();
@@ -173,12 +296,14 @@ bool StageCache::stage(CacheEntry e, const std::function<void(const fs::path&, C
   } catch (...) {
     std::error_code ec;
     fs::remove_all(staging, ec);
+    unregister_temporary(staging);
     throw;
   }
   std::error_code ec;
   fs::rename(staging, entry_dir(e.key), ec);  // fails when the key is there: another run stored it first
-  if (!ec) return true;
+  if (!ec) return unregister_temporary(staging), true;
   fs::remove_all(staging, ec);
+  unregister_temporary(staging);
   return false;
 }
 
@@ -205,7 +330,8 @@ std::vector<CacheEntry> StageCache::list() const {
   std::error_code ec;
   for (const auto& d : fs::directory_iterator(dir_ / "entries", ec)) {
     try {
-      out.push_back(read_manifest(d.path()));
+      if (d.is_symlink(ec)) continue;  // corrupt: never read, removed by prune
+      out.push_back(read_manifest(dir_, fs::path("entries") / d.path().filename()));
     } catch (const std::exception&) {  // corrupt: listed by prune's count only, removed by a lookup or prune
     }
   }
@@ -222,7 +348,8 @@ PruneResult StageCache::prune(const PruneOptions& o) {
   // Unreadable entries and staging folders older than a day (a run that was killed while storing) go first.
   for (const auto& d : fs::directory_iterator(dir_ / "entries", ec)) {
     try {
-      read_manifest(d.path());
+      if (d.is_symlink(ec)) throw std::runtime_error("a symbolic link");
+      read_manifest(dir_, fs::path("entries") / d.path().filename());
     } catch (const std::exception&) {
       remove_entry_dir(d.path(), dir_ / "tmp");
       ++r.removed;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -15,7 +16,9 @@ namespace cmgatlas::atlas {
 /// that computed it, what computing it took, and every file's size and SHA-256; the manifest holds its own checksum.
 /// An entry is staged in tmp/ and renamed into place, so that a reader sees a whole entry or none, and two runs that
 /// store the same key keep the first. A lookup checks every file against the manifest; an entry that fails is
-/// removed, and the caller recomputes it.
+/// removed, and the caller recomputes it. Every file of an entry is read below the cache's root without following a
+/// symbolic link (io/beneath.h): an entry that is a link or holds one is corrupt, and nothing outside the cache is
+/// ever read. The folder carries CACHEDIR.TAG; a folder without it is never taken for a cache.
 
 /// One file of an entry.
 struct CachedFile {
@@ -49,10 +52,21 @@ struct PruneResult {
   std::uintmax_t removed_bytes = 0, kept_bytes = 0;
 };
 
+/// An entry whose files do not match its manifest, or are links: what copy_out() found (the entry is corrupt).
+struct CorruptEntryError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
 class StageCache {
  public:
-  /// Opens (creating) the cache at `dir`; throws InputError naming `field` when it cannot.
-  StageCache(std::filesystem::path dir, const std::string& field = "cache");
+  /// kCreate: the folder is created when missing, and an empty one is made a cache; kExisting: a missing folder is an
+  /// empty cache and nothing is created (list, prune).
+  enum class Open { kCreate, kExisting };
+
+  /// Opens the cache at `dir`: a folder with cmgatlas's CACHEDIR.TAG (or laid out as an earlier cmgatlas's cache,
+  /// which is then tagged). Throws InputError naming `field` when it cannot be created, or when the folder holds
+  /// anything else: a folder that is not a cache is never used, pruned or written into.
+  StageCache(std::filesystem::path dir, const std::string& field = "cache", Open open = Open::kCreate);
 
   /// The default folder: $XDG_CACHE_HOME/cmgatlas, else ~/.cache/cmgatlas.
   static std::filesystem::path default_dir();
@@ -64,6 +78,11 @@ class StageCache {
   /// and `*problem` says what was wrong. With `bytes`, the entry must hold one file, and its checked bytes are put
   /// there (read once).
   std::optional<CacheEntry> find(const std::string& key, std::string* problem, std::string* bytes = nullptr);
+
+  /// Copies the files of `entry` (found by find()) below `to_root`, each read once without following links and checked
+  /// as it is copied. Throws CorruptEntryError when an entry file is not as its manifest says (the caller discards
+  /// the entry), io::DestinationWriteError when the destination cannot be written (the entry stays).
+  void copy_out(const CacheEntry& entry, const std::filesystem::path& to_root);
 
   /// Removes the entry under `key` (a reader found it unusable).
   void discard(const std::string& key);
@@ -82,6 +101,11 @@ class StageCache {
 
  private:
   std::filesystem::path entry_dir(const std::string& key) const;
+  /// The bytes of file `f` of the entry folder `entry` (relative to the root), checked; throws what is wrong.
+  std::string read_entry_file(const std::filesystem::path& entry, const CachedFile& f) const;
+  /// File `f` checked, read once (and copied to `destination` when given); throws what is wrong.
+  void check_entry_file(const std::filesystem::path& entry, const CachedFile& f,
+                        const std::optional<std::filesystem::path>& destination) const;
   /// Fills a staging folder with `fill(folder)` (which lists the files in entry.files) and renames it into place.
   bool stage(CacheEntry entry, const std::function<void(const std::filesystem::path&, CacheEntry&)>& fill);
   std::filesystem::path dir_;

@@ -17,6 +17,7 @@
 #include "atlas/build_info.h"
 #include "cmgatlas/version.h"
 #include "errors/input_error.h"
+#include "io/beneath.h"
 #include "io/sha256.h"
 
 namespace cmgatlas::atlas {
@@ -219,14 +220,15 @@ bool StageRunner::restore_files(StageRecord& rec, const std::string& key) {
   const std::optional<CacheEntry> e = lookup(rec, key);
   if (!e) return false;
   try {
-    for (const CachedFile& f : e->files) {
-      const fs::path to = options_.dir / f.path;
-      fs::create_directories(to.parent_path());
-      fs::copy_file(e->dir / f.path, to, fs::copy_options::overwrite_existing);
-    }
-  } catch (const std::exception& x) {
+    options_.cache->copy_out(*e, options_.dir);
+  } catch (const CorruptEntryError& x) {
     refresh(rec, key, x.what());
     return false;
+  } catch (const io::DestinationWriteError& x) {
+    // The report's folder, not the entry, is at fault (a full, read-only or vanished disk): the run stops, and the
+    // entry stays for the next.
+    throw io::DestinationWriteError("the report folder cannot be written (" + std::string(x.what()) + "): stage " +
+                                    rec.name + "'s cached files were not copied; its cache entry is kept");
   }
   take_hit(rec, *e);
   rec.ok = true;
@@ -241,7 +243,7 @@ void StageRunner::store_entry(StageRecord& rec, const std::string& key, const st
   try {
     store(e);
   } catch (const std::exception& x) {  // a full or read-only cache: the stage stands, without its entry
-    rec.cache_note = "not stored in the cache: " + std::string(x.what());
+    rec.store_note = "not stored in the cache: " + std::string(x.what());
   }
 }
 
@@ -455,6 +457,13 @@ std::vector<std::string> StageRunner::cache_notes() const {
   std::vector<std::string> out;
   for (const StageRecord& r : records_)
     if (!r.cache_note.empty()) out.push_back("stage " + r.name + ": " + r.cache_note);
+  return out;
+}
+
+std::vector<std::string> StageRunner::store_notes() const {
+  std::vector<std::string> out;
+  for (const StageRecord& r : records_)
+    if (!r.store_note.empty()) out.push_back("stage " + r.name + ": " + r.store_note);
   return out;
 }
 

@@ -40,6 +40,7 @@ struct StageRecord {
   std::string output;        ///< what a batch job returned
   CacheUse cache = CacheUse::kNone;
   std::string cache_note;             ///< what was wrong with a corrupt entry
+  std::string store_note;             ///< why its result could not be stored (a full or read-only cache)
   std::string content;                ///< hash of its report outputs ("" when not known): the keys after it hold it
   double computed_wall_time_s = 0.0;  ///< [s] what computing it took: this run's, or the cache entry's on a hit
 
@@ -188,6 +189,8 @@ class StageRunner {
   int failed_count() const;
   /// The corrupt cache entries this run found, one line each.
   std::vector<std::string> cache_notes() const;
+  /// The results this run could not store in the cache (a full or read-only cache), one line each.
+  std::vector<std::string> store_notes() const;
 
  private:
   /// False (the record kept as skipped) when a stage in `needs` failed; else the stage starts (announced or not).

@@ -1,7 +1,9 @@
 #include "atlas/support.h"
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -53,11 +55,15 @@ nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*
 
 void write_file_atomically(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-    out << content;
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+  std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+  if (out) out << content;
+  // Closed and checked before the rename: a full disk shows at the flush, and then no short file takes the name.
+  if (out) out.close();
+  if (!out) {
+    const std::string why = std::strerror(errno);
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error("cannot write " + path + " (" + why + ")");
   }
   std::filesystem::rename(tmp, path);
 }

@@ -34,6 +34,14 @@ struct Digest {
 
 }  // namespace
 
+struct Sha256::Impl {
+  Digest d;
+};
+Sha256::Sha256() : impl_(new Impl) {}
+Sha256::~Sha256() { delete impl_; }
+void Sha256::add(const void* data, size_t n) { impl_->d.add(data, n); }
+std::string Sha256::hex() { return impl_->d.hex(); }
+
 std::string sha256_hex(std::string_view data) {
   Digest d;
   d.add(data.data(), data.size());

@@ -130,3 +130,58 @@ TEST_CASE("A trend marks the first run where a metric moved beyond its tolerance
   CHECK(solve.values[4] == 0.4);
   CHECK_FALSE(solve.first_move);
 }
+
+TEST_CASE("Another program's SQLite database is refused as a history, unchanged") {
+  // Tables of its own (a reference manager's, say): no cmgatlas table is added to it.
+  const std::string f = fresh_file("foreign.sqlite");
+  exec(f, "CREATE TABLE papers (id INTEGER PRIMARY KEY, title TEXT); INSERT INTO papers VALUES (1, 'CMGs');");
+  const std::string before = cmgatlas::test::read_text(f);
+  try {
+    History h(f, "--history");
+    FAIL("a foreign database was opened as a history");
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    CHECK_MESSAGE(m.find("--history = " + f + ": is not a cmgatlas history (it holds tables papers") == 0, m);
+  }
+  CHECK(cmgatlas::test::read_text(f) == before);
+  // Another program's application id, even with no tables.
+  const std::string g = fresh_file("foreign_id.sqlite");
+  exec(g, "PRAGMA application_id = 1234;");
+  CHECK_THROWS_WITH_AS(History(g, "--history"), doctest::Contains("application id 1234 is another program's"),
+                       InputError);
+  // A history this program made carries its id, and opens again.
+  const std::string ours = fresh_file("ours.sqlite");
+  { History h(ours); }
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open(ours.c_str(), &db) == SQLITE_OK);
+  sqlite3_stmt* s = nullptr;
+  REQUIRE(sqlite3_prepare_v2(db, "PRAGMA application_id", -1, &s, nullptr) == SQLITE_OK);
+  REQUIRE(sqlite3_step(s) == SQLITE_ROW);
+  CHECK(sqlite3_column_int64(s, 0) == 0x434D4741);
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  CHECK_NOTHROW(History{ours});
+}
+
+TEST_CASE("A deferred record is seen by its own run, and by others only once published") {
+  const std::string f = fresh_file("deferred.sqlite");
+  {
+    History writer(f);
+    writer.defer_until_publish();
+    const std::int64_t id = writer.record(run_with("aaaa1111", 7.0, 1.0, true));
+    writer.amend_failures(id, 1, 2);
+    CHECK(writer.recent(10).size() == 1);  // the run's own view (the History section) holds it
+    // Closed without publish(): the report was never put in place, so no row.
+  }
+  History reader(f);
+  CHECK(reader.recent(10).empty());
+  {
+    History writer(f);
+    writer.defer_until_publish();
+    writer.record(run_with("bbbb2222", 7.0, 1.0, true));
+    writer.publish();
+  }
+  const std::vector<HistoryRun> runs = History(f).recent(10);
+  REQUIRE(runs.size() == 1);
+  CHECK(runs[0].commit == "bbbb2222");
+}

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "atlas/stage_cache.h"
+#include "io/beneath.h"
 #include "io/sha256.h"
 #include "test_support.h"
 
@@ -149,4 +150,123 @@ TEST_CASE("content_hash depends on each file's path and bytes, not on the order 
   write(root / "d/b.csv", "2");
   fs::rename(root / "d/b.csv", root / "d/c.csv");
   CHECK(h != content_hash(root, {"d"}));
+}
+
+namespace {
+
+// The manifest of `entry_dir` with file 0 set to `size` and `sha256`, its checksum made right again: what someone
+// with write access to a shared cache could write.
+void forge_manifest(const fs::path& entry_dir, std::uintmax_t size, const std::string& sha256) {
+  nlohmann::json m = nlohmann::json::parse(cmgatlas::test::read_text((entry_dir / "manifest.json").string()));
+  m["entry"]["files"][0]["size"] = size;
+  m["entry"]["files"][0]["sha256"] = sha256;
+  m["sha256"] = cmgatlas::io::sha256_hex(m["entry"].dump());
+  write(entry_dir / "manifest.json", m.dump());
+}
+
+}  // namespace
+
+TEST_CASE("An entry's file that is a symbolic link to a file outside the cache is corrupt and never read") {
+  const fs::path root = fresh("link_files"), dir = fresh("link_cache"), out = fresh("link_out");
+  const fs::path secret = fresh("link_secret") / "shadow";
+  const std::string secret_text = "root:$6$secret-hash:19000:0:99999:7:::\n";
+  write(secret, secret_text);
+  write(root / "figures/envelope.png", "PNG bytes");
+  StageCache cache(dir);
+  const CacheEntry e = entry("link", "figure: envelope");
+  REQUIRE(cache.store(e, root, {"figures/envelope.png"}));
+  const fs::path entry_dir = dir / "entries" / e.key;
+  fs::remove(entry_dir / "figures/envelope.png");
+  fs::create_symlink(secret, entry_dir / "figures/envelope.png");
+  forge_manifest(entry_dir, secret_text.size(), cmgatlas::io::sha256_hex(secret_text));
+  std::string problem;
+  CHECK_FALSE(cache.find(e.key, &problem));
+  CHECK_MESSAGE(problem.find("figures/envelope.png is a symbolic link") != std::string::npos, problem);
+  CHECK_FALSE(fs::exists(fs::symlink_status(entry_dir)));            // the entry (the link itself) is gone
+  CHECK(cmgatlas::test::read_text(secret.string()) == secret_text);  // the target is untouched
+  // The bytes path of a typed result is checked the same way.
+  REQUIRE(cache.store(e, "result.bin", "bytes"));
+  fs::remove(entry_dir / "result.bin");
+  fs::create_symlink(secret, entry_dir / "result.bin");
+  forge_manifest(entry_dir, secret_text.size(), cmgatlas::io::sha256_hex(secret_text));
+  std::string bytes;
+  problem.clear();
+  CHECK_FALSE(cache.find(e.key, &problem, &bytes));
+  CHECK(bytes.empty());
+  CHECK(problem.find("is a symbolic link") != std::string::npos);
+}
+
+TEST_CASE("An entry folder that is a symbolic link to a folder outside the cache is corrupt; the folder stays") {
+  const fs::path root = fresh("dirlink_files"), dir = fresh("dirlink_cache"), outside = fresh("dirlink_outside");
+  write(root / "f.csv", "a,b\n");
+  StageCache cache(dir);
+  const CacheEntry e = entry("dirlink", "stage");
+  REQUIRE(cache.store(e, root, {"f.csv"}));
+  const fs::path entry_dir = dir / "entries" / e.key;
+  fs::copy(entry_dir, outside / "entry", fs::copy_options::recursive);  // a well-formed entry, outside
+  fs::remove_all(entry_dir);
+  fs::create_directory_symlink(outside / "entry", entry_dir);
+  std::string problem;
+  CHECK_FALSE(cache.find(e.key, &problem));
+  CHECK(problem.find("the entry is a symbolic link or not a folder") != std::string::npos);
+  CHECK(fs::exists(outside / "entry" / "f.csv"));
+  // The lookup removed the link, not what it points to. Listed as nothing, and prune removes such a link too.
+  fs::create_directory_symlink(outside / "entry", entry_dir);
+  CHECK(cache.list().empty());
+  const PruneResult r = cache.prune({});
+  CHECK(r.removed == 1);
+  CHECK(fs::exists(outside / "entry" / "manifest.json"));
+}
+
+TEST_CASE("A copy-out that cannot write its destination keeps the entry; a corrupt file is CorruptEntryError") {
+  const fs::path root = fresh("copy_files"), dir = fresh("copy_cache"), out = fresh("copy_out");
+  write(root / "figures/a.png", "0123456789");
+  StageCache cache(dir);
+  const CacheEntry e = entry("copy", "figure: a");
+  REQUIRE(cache.store(e, root, {"figures/a.png"}));
+  std::string problem;
+  const auto found = cache.find(e.key, &problem);
+  REQUIRE(found);
+  // The destination's folder is a file: nothing can be written below it (as on a vanished or read-only output).
+  write(out / "figures", "not a folder");
+  CHECK_THROWS_AS(cache.copy_out(*found, out), cmgatlas::io::DestinationWriteError);
+  CHECK(cache.find(e.key, &problem));
+  fs::remove(out / "figures");
+  cache.copy_out(*found, out);
+  CHECK(cmgatlas::test::read_text((out / "figures/a.png").string()) == "0123456789");
+  // The file changed after the lookup: the copy sees it.
+  write(found->dir / "figures/a.png", "0123456788");
+  CHECK_THROWS_AS(cache.copy_out(*found, out), CorruptEntryError);
+}
+
+TEST_CASE("A folder that is not a cache is never used, pruned or written into") {
+  const fs::path d = fresh("not_a_cache");
+  write(d / "entries" / "thesis.tex", "\\chapter{CMGs}");
+  write(d / "tmp" / "notes.txt", "old but mine");
+  fs::last_write_time(d / "tmp" / "notes.txt", fs::file_time_type::clock::now() - std::chrono::hours(24 * 400));
+  for (StageCache::Open open : {StageCache::Open::kCreate, StageCache::Open::kExisting})
+    CHECK_THROWS_WITH_AS(
+        StageCache(d, "--cache", open),
+        doctest::Contains(("--cache = " + d.string() + ": is not a cmgatlas cache (no CACHEDIR.TAG").c_str()),
+        cmgatlas::InputError);
+  CHECK(fs::exists(d / "entries" / "thesis.tex"));
+  CHECK(fs::exists(d / "tmp" / "notes.txt"));
+  CHECK_FALSE(fs::exists(d / "CACHEDIR.TAG"));
+  // A missing folder opened to be listed or pruned is an empty cache, and is not created.
+  const fs::path missing = fresh("missing_cache") / "none";
+  StageCache listed(missing, "--cache", StageCache::Open::kExisting);
+  CHECK(listed.list().empty());
+  CHECK(listed.prune({}).removed == 0);
+  CHECK_FALSE(fs::exists(missing));
+  // A new cache is tagged; an untagged one laid out as an earlier cmgatlas's is tagged when opened.
+  StageCache created(missing);
+  CHECK(cmgatlas::test::read_text((missing / "CACHEDIR.TAG").string())
+            .rfind("Signature: 8a477f597d28d172789f06886806bc55", 0) == 0);
+  const fs::path root = fresh("legacy_files");
+  write(root / "f", "x");
+  REQUIRE(created.store(entry("legacy", "s"), root, {"f"}));
+  fs::remove(missing / "CACHEDIR.TAG");
+  StageCache legacy(missing, "--cache", StageCache::Open::kExisting);
+  CHECK(legacy.list().size() == 1);
+  CHECK(fs::exists(missing / "CACHEDIR.TAG"));
 }
