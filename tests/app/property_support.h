@@ -78,6 +78,10 @@ inline double timeout_s() {
   return v ? std::stod(*v) : kDefaultTimeoutS;
 }
 
+/// The binary under test: CMGATLAS_TEST_BINARY (a stand-in, for the test of this harness in
+/// tests/app/property_harness_test.sh) or the built cmgatlas.
+inline std::string binary() { return env("CMGATLAS_TEST_BINARY").value_or(CMGATLAS_BINARY); }
+
 // ---- Random numbers -------------------------------------------------------------------------------------------------
 
 /// One case's generator: a function of (seed, family, case index) only, so that case K is the same whatever the count.
@@ -535,11 +539,15 @@ inline std::vector<std::map<std::string, std::string>> read_csv(const fs::path& 
 
 // ---- Cases and the exit-status property -----------------------------------------------------------------------------
 
-/// What a command may legitimately do besides exiting 0.
+/// What a command may legitimately do besides exiting 0. A valid input must succeed, or fail only for a reason the
+/// command documents: exit 1 counts only with one of `exit1_reasons` on stderr, never as "some error".
 struct Expect {
   bool input_error_possible = false;    ///< exit 2 is legitimate here (e.g. a map too small for a surface)
   bool stage_failure_possible = false;  ///< exit 3 is documented (report: a stage failed)
-  std::optional<fs::path> out;          ///< the command's --out: nothing there after exit 2, never a *.tmp left over
+  /// The command's documented run-time failures: the start of its stderr line after "cmgatlas: " (e.g. "optimal: no
+  /// solution: "). Empty: exit 1 is a failure of the property.
+  std::vector<std::string> exit1_reasons = {};
+  std::optional<fs::path> out = std::nullopt;  ///< the command's --out: nothing there after exit 2, no *.tmp left
 };
 
 struct Run {
@@ -583,6 +591,20 @@ inline bool has_line_starting(const std::string& text, const std::string& prefix
   for (std::string line; std::getline(in, line);)
     if (line.rfind(prefix, 0) == 0) return true;
   return false;
+}
+
+/// The first of `reasons` that a "cmgatlas: REASON..." line of `err` gives, if any.
+inline std::optional<std::string> exit1_reason(const std::string& err, const std::vector<std::string>& reasons) {
+  for (const auto& reason : reasons)
+    if (has_line_starting(err, "cmgatlas: " + reason)) return reason;
+  return std::nullopt;
+}
+
+inline std::string exit1_rule(const std::vector<std::string>& reasons) {
+  if (reasons.empty()) return "no exit 1 (a run-time error) for a valid input: the command documents none here";
+  std::string s = "exit 1 only for a documented reason: stderr has a line starting";
+  for (size_t i = 0; i < reasons.size(); ++i) s += (i ? " or " : " ") + ("\"cmgatlas: " + reasons[i] + "\"");
+  return s;
 }
 
 /// Every file under `dir` whose name ends in ".tmp" (a write_file_atomically that did not finish).
@@ -692,7 +714,7 @@ class Case {
   /// Runs the binary in the case's folder (paths in `args` are relative to it) and checks the exit-status property.
   Run run(std::vector<std::string> args, const Expect& expect = {}, std::vector<std::string> env_vars = {}) {
     Run r{std::move(args), std::move(env_vars), {}};
-    r.res = run_binary(CMGATLAS_BINARY, r.args, r.env, dir, timeout_s());
+    r.res = run_binary(binary(), r.args, r.env, dir, timeout_s());
     family_.note(r, index_);
     check_status(r, expect);
     return r;
@@ -757,12 +779,15 @@ class Case {
     for (const char* t : {"terminate called", "Assertion", "AddressSanitizer", "runtime error:", "double free"})
       check(s.err.find(t) == std::string::npos, std::string("stderr has no \"") + t + "\"", r);
     const int c = s.exit_code;
-    const bool documented =
-        c == 0 || c == 1 || (c == 2 && e.input_error_possible) || (c == 3 && e.stage_failure_possible);
-    if (c == 2 && !e.input_error_possible)
-      check(false, "no exit 2 (bad input) for a scenario that config --check accepts and valid flags", r);
+    if (c == 1)
+      check(exit1_reason(s.err, e.exit1_reasons).has_value(), exit1_rule(e.exit1_reasons), r);
+    else if (c == 2)
+      check(e.input_error_possible, "no exit 2 (bad input) for a scenario that config --check accepts and valid flags",
+            r);
+    else if (c == 3)
+      check(e.stage_failure_possible, "exit 3 only where a stage failure is documented (report)", r);
     else
-      check(documented, "exit status is 0, 1, or 2/3 where documented", r);
+      check(c == 0, "exit status is 0, or 1 / 2 / 3 where documented", r);
     if (c != 0)
       check(has_line_starting(s.err, "cmgatlas:"), "a non-zero exit prints a \"cmgatlas: ...\" message on stderr", r);
     if (c == 0) check(!has_nan_word(s.out), "stdout prints no nan or inf", r);

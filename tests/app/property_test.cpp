@@ -1,6 +1,9 @@
 // Property tests of the real cmgatlas binary over random valid scenarios (seeded, reproducible), one TEST_CASE per
-// command family. Every run must exit 0, or 1 / 2 / 3 where documented with a "cmgatlas: ..." message on stderr; never
-// die of a signal or hang. On exit 0 the JSON must parse with finite numbers, and simple physical invariants must hold.
+// command family. Every run must exit 0, or fail only as the command documents: exit 1 with that command's own reason
+// on stderr (and what it prints then agreeing with it), 2 / 3 where documented; never die of a signal or hang. On exit
+// 0 the JSON must parse with finite numbers, and simple physical invariants must hold.
+// tests/app/property_harness_test.sh checks the harness itself: every TEST_CASE here fails against a binary that always
+// exits 1.
 //
 // CMGATLAS_PROPERTY_SEED=S      another seed (the default is fixed, so every run checks the same cases)
 // CMGATLAS_PROPERTY_CASES=N     the base case count (default kDefaultCases; 2000 for a long run)
@@ -15,6 +18,84 @@
 namespace {
 
 using namespace cmgatlas::property;
+
+// ---- The documented run-time failures (exit 1), as the commands print them -----------------------------------------
+
+const std::string kManeuverInfeasible =
+    "maneuver: infeasible: no momentum along the axis gives a coast (T_c >= 0) within the envelope";
+const std::string kOptimalFailed = "optimal: no solution: ",
+                  kOptimalUnverified = "optimal: the best solution is not verified: ";
+const std::string kModifyFailure = ": the modified trajectory was not verified (";  // after "modify: STATUS"
+const std::string kSimulateDiverged = "simulate: diverged: the attitude error grew past 90 deg",
+                  kSimulateNoModification = "error: the trajectory modification failed: ",
+                  kSimulateNoApproximate = "error: no approximate maneuver for this axis and angle";
+
+Expect maneuver_expect() { return {.exit1_reasons = {kManeuverInfeasible}}; }
+Expect optimal_expect() { return {.exit1_reasons = {kOptimalFailed, kOptimalUnverified}}; }
+Expect modify_expect(const fs::path& out) {
+  return {.exit1_reasons = {"modify: unverified" + kModifyFailure, "modify: failed" + kModifyFailure}, .out = out};
+}
+Expect simulate_expect(const fs::path& out) {
+  return {.exit1_reasons = {kSimulateDiverged, kSimulateNoModification, kSimulateNoApproximate}, .out = out};
+}
+
+/// The JSON a command printed with its documented exit 1: it parses, and its status is the one the reason names.
+void check_failure_json(Case& c, const Run& r, const std::string& status) {
+  const auto j = c.json_out(r);
+  if (j) c.check(j->value("status", "") == status, "exit 1 with that reason prints status " + status, r);
+}
+
+/// The rest of the first line of `text` that starts with `prefix`.
+std::string rest_of_line(const std::string& text, const std::string& prefix) {
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);)
+    if (line.rfind(prefix, 0) == 0) return line.substr(prefix.size());
+  return "";
+}
+
+/// optimal's documented exit 1: its JSON says failed (no solution) or unverified (the best solution not verified).
+void check_optimal_failure(Case& c, const Run& r) {
+  if (r.res.exit_code != 1) return;
+  const auto reason = exit1_reason(r.res.err, optimal_expect().exit1_reasons);
+  if (reason) check_failure_json(c, r, *reason == kOptimalFailed ? "failed" : "unverified");
+}
+
+/// modify's documented exit 1: the status its JSON (and modify.json) gives is the one on stderr, and not ok.
+void check_modify_failure(Case& c, const Run& r, const fs::path& out) {
+  if (r.res.exit_code != 1) return;
+  const auto j = c.json_out(r);
+  if (!j) return;
+  const std::string status = j->value("status", "");
+  c.check(status != "ok" && has_line_starting(r.res.err, "cmgatlas: modify: " + status + kModifyFailure),
+          "exit 1 of modify names the status its JSON gives (\"" + status + "\"), which is not ok", r);
+  const auto file = c.json_file(out / "modify.json", r);
+  c.check(file && *file == *j, "a failed modify still writes modify.json as it prints it", r);
+}
+
+/// simulate's documented exit 1, each reason checked against what it says: a loop that diverged reports a tracking
+/// error past 90 deg; a reference that could not be built fails the same way in modify or maneuver on their own.
+void check_simulate_failure(Case& c, const Run& r) {
+  if (r.res.exit_code != 1) return;
+  const auto reason = exit1_reason(r.res.err, simulate_expect("").exit1_reasons);
+  if (!reason) return;  // check_status has failed it
+  if (*reason == kSimulateDiverged) {
+    const auto j = c.json_out(r);
+    if (!j) return;
+    c.check(j->value("diverged", false), "a simulation that diverged says so in its JSON", r);
+    const auto track = c.number(*j, "max_tracking_error_deg", r);
+    if (track) c.check(*track > 90.0, "diverged: max_tracking_error_deg > 90 (got " + num(*track) + ")", r);
+  } else if (*reason == kSimulateNoModification) {
+    const std::string why = rest_of_line(r.res.err, "cmgatlas: " + kSimulateNoModification);
+    const Run m =
+        c.run({"modify", "--config", "case.toml", "--out", "mod-of-sim", "--json"}, modify_expect("mod-of-sim"));
+    c.check(m.res.exit_code == 1 && has_line_starting(m.res.err, "cmgatlas: modify: " + why),
+            "modify of the scenario fails as simulate said: modify: " + why, m);
+  } else {
+    const Run m = c.run({"maneuver", "--config", "case.toml", "--json"}, maneuver_expect());
+    if (c.check(m.res.exit_code == 1, "maneuver of the scenario is infeasible, as simulate said", m))
+      check_failure_json(c, m, "infeasible");
+  }
+}
 
 // ---- envelope and config --------------------------------------------------------------------------------------------
 
@@ -138,7 +219,8 @@ ManeuverRun run_maneuver(Case& c, const std::optional<std::pair<Eigen::Vector3d,
                          const std::string& mode) {
   std::vector<std::string> args = {"maneuver", "--config", "case.toml", "--mode", mode, "--json"};
   if (flags) args.insert(args.end(), {"--axis", csv3(flags->first), "--angle-deg", num(flags->second)});
-  ManeuverRun m{c.run(args), std::nullopt};
+  ManeuverRun m{c.run(args, maneuver_expect()), std::nullopt};
+  if (m.run.res.exit_code == 1) check_failure_json(c, m.run, "infeasible");
   if (!m.run.ok()) return m;
   m.j = c.json_out(m.run);
   if (!m.j) return m;
@@ -167,8 +249,11 @@ TEST_CASE("property: maneuver in paper and exact mode") {
     }
     if (c.rng.chance(0.3)) {  // the text output too
       const Run r = c.run({"maneuver", "--config", "case.toml", "--axis", csv3(random_axis(c.rng)), "--angle-deg",
-                           num(nonzero_angle(random_angle_deg(c.rng)))});
+                           num(nonzero_angle(random_angle_deg(c.rng)))},
+                          maneuver_expect());
       if (r.ok()) c.check(r.res.out.find("T_gimbal") != std::string::npos, "the text output lists T_gimbal", r);
+      if (r.res.exit_code == 1)
+        c.check(r.res.out.find(" mode: infeasible\n") != std::string::npos, "the text output says infeasible", r);
     }
   });
 }
@@ -607,8 +692,9 @@ TEST_CASE("property: optimal (free and initial final gimbals), map --optimal and
       angle = nonzero_angle(random_angle_deg(c.rng));
       args.insert(args.end(), {"--axis", csv3(random_axis(c.rng)), "--angle-deg", num(angle)});
     }
-    const Run r = c.run(args);
+    const Run r = c.run(args, optimal_expect());
     if (r.ok()) check_optimal(c, r, angle);
+    check_optimal_failure(c, r);
     if (c.rng.chance(0.4)) check_optimal_map(c, fg);
   });
 }
@@ -645,7 +731,8 @@ TEST_CASE("property: modify, and plot fig9 of its output") {
       args.insert(args.end(),
                   {"--axis", csv3(random_axis(c.rng)), "--angle-deg", num(nonzero_angle(random_angle_deg(c.rng)))});
     if (c.rng.chance(0.3)) args.insert(args.end(), {"--nodes", std::to_string(c.rng.integer(4, 48))});
-    const Run r = c.run(args, {.out = fs::path("mod")});
+    const Run r = c.run(args, modify_expect("mod"));
+    check_modify_failure(c, r, "mod");
     if (!r.ok()) return;
     const auto j = c.json_out(r);
     const auto file = c.json_file("mod/modify.json", r);
@@ -689,7 +776,8 @@ TEST_CASE("property: simulate, and plot fig10 of its output") {
     if (c.rng.chance(0.3)) args.insert(args.end(), {"--reference", c.rng.chance(0.5) ? "modified" : "approximate"});
     if (c.rng.chance(0.2))
       args.insert(args.end(), {"--epsilon", num(round_significant(c.rng.log_uniform(1e-3, 1), 2))});
-    const Run r = c.run(args, {.out = fs::path("sim")});
+    const Run r = c.run(args, simulate_expect("sim"));
+    check_simulate_failure(c, r);
     if (!r.ok()) return;
     const auto j = c.json_out(r);
     const auto file = c.json_file("sim/simulation.json", r);
@@ -745,8 +833,10 @@ void edge_through_maneuvers(Case& c) {
   const Run env = c.run({"envelope", "--dir", csv3(s.axis), "--config", "case.toml", "--json"});
   check_envelope(c, env, s.axis, true);
   for (const char* mode : {"paper", "exact"}) run_maneuver(c, std::nullopt, mode);
-  const Run opt = c.run({"optimal", "--config", "case.toml", "--starts", "1", "--nodes", "16", "--json"});
+  const Run opt =
+      c.run({"optimal", "--config", "case.toml", "--starts", "1", "--nodes", "16", "--json"}, optimal_expect());
   if (opt.ok()) check_optimal(c, opt, s.angle_deg);
+  check_optimal_failure(c, opt);
   const Run map = c.run({"map", "--config", "case.toml", "--grid", "latlong:45", "--angles-deg", num(s.angle_deg),
                          "--no-attitude", "--quiet", "--json", "--out", "map"},
                         {.out = fs::path("map")});
@@ -762,9 +852,11 @@ void edge_through_maneuvers(Case& c) {
 
 /// One edge case through the Section 5 commands: modify and simulate.
 void edge_through_control(Case& c) {
-  const Run mod = c.run({"modify", "--config", "case.toml", "--out", "mod", "--json"}, {.out = fs::path("mod")});
+  const Run mod = c.run({"modify", "--config", "case.toml", "--out", "mod", "--json"}, modify_expect("mod"));
   if (mod.ok()) check_csv_finite(c, mod, "mod/modified.csv");
-  const Run sim = c.run({"simulate", "--config", "case.toml", "--out", "sim", "--json"}, {.out = fs::path("sim")});
+  check_modify_failure(c, mod, "mod");
+  const Run sim = c.run({"simulate", "--config", "case.toml", "--out", "sim", "--json"}, simulate_expect("sim"));
+  check_simulate_failure(c, sim);
   if (!sim.ok()) return;
   const auto j = c.json_out(sim);
   if (j) check_simulation(c, sim, *j);
@@ -801,7 +893,15 @@ TEST_CASE("property: report --preset quick with a random scenario") {
     for (const auto& e : fs::directory_iterator(c.dir))
       leftover = leftover || e.path().filename().string().rfind("rep.tmp", 0) == 0;
     c.check(!leftover, "no rep.tmp-* folder is left behind", r);
-    if (r.res.exit_code != 0 && r.res.exit_code != 3) return;
+    // Exit 1 is documented for a regression against --baseline and for an --out another run writes: neither here.
+    if (!c.check(r.res.exit_code == 0 || r.res.exit_code == 3, "report exits 0, or 3 when a stage failed", r)) return;
+    if (r.res.exit_code == 0)
+      c.check(has_line_starting(r.res.out, "ok: ") && r.res.out.find(" 0 failed), ") != std::string::npos,
+              "report --quiet prints its one line \"ok: ... (N cached, 0 failed) ...\" on stdout", r);
+    else
+      c.check(has_line_starting(r.res.err, "cmgatlas: report: failed: ") &&
+                  r.res.err.find(" 0 failed), ") == std::string::npos,
+              "exit 3 prints \"cmgatlas: report: failed: ...\" with the failed stages counted", r);
     c.check(fs::exists(c.dir / "rep/index.html") && fs::file_size(c.dir / "rep/index.html") > 0,
             "index.html was written", r);
     const auto j = c.json_file("rep/report.json", r);
