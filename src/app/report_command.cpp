@@ -94,6 +94,7 @@ fs::path history_file_flag(const cxxopts::ParseResult& r) {
 // would delete them. Checked before any folder is created.
 void check_out_folder(const cxxopts::ParseResult& r) {
   const fs::path out = r["out"].as<std::string>();
+  with_flag("--out", [&] { atlas::check_out_name(out); });
   if (!r.count("no-cache")) atlas::check_disjoint(out, "--out", cache_dir_flag(r), "--cache");
   if (!r.count("no-history")) {  // the history's folder may hold the output (a history beside out/ is common)
     const fs::path history = history_file_flag(r);

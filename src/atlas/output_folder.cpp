@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -18,6 +19,7 @@
 #include "atlas/support.h"
 #include "cmgatlas/version.h"
 #include "errors/input_error.h"
+#include "io/beneath.h"
 
 namespace cmgatlas::atlas {
 namespace {
@@ -27,27 +29,67 @@ namespace fs = std::filesystem;
 // How many of a refused folder's names the message lists.
 constexpr size_t kNamesListed = 5;
 
-std::string marker_text(const std::string& kind, const std::string& state) {
-  return std::string("cmgatlas output\nkind ") + kind + "\nversion " + kVersion + "\nstate " + state + "\n";
+std::string marker_text(const std::string& kind, const std::string& state,
+                        const std::vector<std::string>& entries = {}) {
+  std::string t = std::string("cmgatlas output\nkind ") + kind + "\nversion " + kVersion + "\nstate " + state + "\n";
+  for (const std::string& e : entries) t += "entry " + e + "\n";
+  return t;
 }
 
-// The kind a marker file names ("" when `dir` has none, or its marker is not cmgatlas's). Read without following a
-// symlink: a marker that is a link is no marker.
-std::string marker_kind(const fs::path& dir, std::string* state = nullptr) {
-  const int fd = ::open((dir / kOutputMarker).c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
-  if (fd < 0) return "";
-  char buf[512];
-  const ssize_t n = ::read(fd, buf, sizeof buf);
-  ::close(fd);
-  if (n <= 0) return "";
-  std::istringstream in(std::string(buf, static_cast<size_t>(n)));
-  std::string line, kind;
-  if (!std::getline(in, line) || line != "cmgatlas output") return "";
-  while (std::getline(in, line)) {
-    if (line.rfind("kind ", 0) == 0) kind = line.substr(5);
-    if (state && line.rfind("state ", 0) == 0) *state = line.substr(6);
+// What a marker says: the kind ("" when `dir` has no marker, or one that is not cmgatlas's), the state and every
+// path the output wrote. Read without following a symlink: a marker that is a link is no marker.
+struct Marker {
+  std::string kind, state;
+  std::set<std::string> entries;
+};
+
+Marker read_marker(const fs::path& dir) {
+  Marker m;
+  std::string text;
+  try {
+    text = io::read_beneath(dir, kOutputMarker);
+  } catch (const io::BeneathReadError&) {
+    return m;
   }
-  return kind;
+  std::istringstream in(text);
+  std::string line;
+  if (!std::getline(in, line) || line != "cmgatlas output") return m;
+  while (std::getline(in, line)) {
+    if (line.rfind("kind ", 0) == 0) m.kind = line.substr(5);
+    if (line.rfind("state ", 0) == 0) m.state = line.substr(6);
+    if (line.rfind("entry ", 0) == 0) m.entries.insert(line.substr(6));
+  }
+  return m;
+}
+
+std::string marker_kind(const fs::path& dir, std::string* state = nullptr) {
+  Marker m = read_marker(dir);
+  if (state) *state = m.state;
+  return m.kind;
+}
+
+// Every path below `dir` (files, folders and links, not followed), relative and sorted, the marker left out.
+std::vector<std::string> entries_below(const fs::path& dir) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(dir, ec); !ec && it != fs::recursive_directory_iterator();
+       it.increment(ec)) {
+    const std::string rel = it->path().lexically_relative(dir).generic_string();
+    if (rel != kOutputMarker) out.push_back(rel);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The first few paths below `out` that its marker does not list (what the user put into cmgatlas's folder).
+std::string foreign_entries(const fs::path& out, const Marker& m) {
+  std::vector<std::string> extra;
+  for (const std::string& e : entries_below(out))
+    if (!m.entries.count(e)) extra.push_back(e);
+  std::string list;
+  for (size_t i = 0; i < extra.size() && i < kNamesListed; ++i) list += (i ? ", " : "") + extra[i];
+  if (extra.size() > kNamesListed) list += " and " + std::to_string(extra.size() - kNamesListed) + " more";
+  return list;
 }
 
 // The first names in `dir`, for a message: "a, b, c and 4 more".
@@ -164,9 +206,14 @@ std::string replace_refusal(const fs::path& out, const std::string& kind) {
   if (fs::is_symlink(st)) return "is a symbolic link; give the folder itself";
   if (!fs::is_directory(st)) return "exists and is not a folder";
   if (fs::directory_iterator(out, ec) == fs::directory_iterator()) return "";
-  std::string state;
-  const std::string found = marker_kind(out, &state);
-  if (found == kind && state == "complete") return "";
+  const Marker m = read_marker(out);
+  const std::string& found = m.kind;
+  if (found == kind && m.state == "complete") {
+    const std::string extra = foreign_entries(out, m);
+    if (extra.empty()) return "";
+    return "is a cmgatlas " + kind + " output, but holds " + extra +
+           ", which cmgatlas did not write there; the folder is replaced as a whole, so move those or choose a new one";
+  }
   const std::string names = names_in(out);
   if (!found.empty() && found != kind)
     return "holds a cmgatlas " + found + " output, not a " + kind + " (" + names + "); choose another folder";
@@ -193,10 +240,15 @@ void check_disjoint(const fs::path& out, const std::string& out_field, const fs:
                      other.string() + "); the output replaces its folder as a whole, so give it a folder of its own");
 }
 
+void check_out_name(const fs::path& out) {
+  const fs::path p = normalised_out(out);
+  const std::string name = p.filename().string();
+  if (p.empty() || name == "." || name == ".." || p == p.root_path())
+    throw InputError("out = " + p.string() + ": must name a folder of its own (e.g. out/report), not . or /");
+}
+
 OutputFolder::OutputFolder(fs::path final_dir, std::string kind) : final_(normalised_out(final_dir)), kind_(kind) {
-  const std::string name = final_.filename().string();
-  if (final_.empty() || name == "." || name == ".." || final_ == final_.root_path())
-    throw InputError("out = " + final_.string() + ": must name a folder of its own (e.g. out/report), not . or /");
+  check_out_name(final_);
   if (const std::string why = replace_refusal(final_, kind_); !why.empty())
     throw InputError("out = " + final_.string() + ": " + why);
   if (!final_.parent_path().empty()) fs::create_directories(final_.parent_path());
@@ -228,7 +280,7 @@ OutputFolder::~OutputFolder() {
 
 void OutputFolder::commit() {
   // The marker last: until it says "complete", the folder is one that a later run may remove as a dead run's.
-  write_file_atomically((tmp_ / kOutputMarker).string(), marker_text(kind_, "complete"));
+  write_file_atomically((tmp_ / kOutputMarker).string(), marker_text(kind_, "complete", entries_below(tmp_)));
   std::error_code ec;
   if (fs::exists(fs::symlink_status(final_, ec))) {
     if (renameat2(AT_FDCWD, tmp_.c_str(), AT_FDCWD, final_.c_str(), RENAME_EXCHANGE) == 0) {

@@ -6,13 +6,15 @@
 
 namespace cmgatlas::atlas {
 
-/// The marker file that says a folder is cmgatlas's own output: "cmgatlas output\nkind KIND\nversion V\n". Only a
-/// folder that carries it (written last, just before the folder is put in place) is ever replaced.
+/// The marker file that says a folder is cmgatlas's own output: "cmgatlas output", its kind, version and state, and
+/// one line "entry PATH" per file or folder the output wrote. Only a folder that carries it (written last, just before
+/// the folder is put in place) and holds nothing it does not list is ever replaced.
 inline constexpr const char* kOutputMarker = ".cmgatlas-output";
 
 /// The folder a command writes (a report, a map, a merged map, an optimal solve) and how it is put in place:
 /// - OUT is replaced only when it is missing, empty, or carries the marker of a folder of the same kind that cmgatlas
-///   wrote; anything else is an InputError naming the folder and what is in it, before any work;
+///   wrote and holds nothing that the marker does not list (a file the user added to it); anything else is an
+///   InputError naming the folder and what is in it, before any work;
 /// - a lock (OUT.lock, an fcntl lock that dies with the process) so that a second run into the same --out stops at
 ///   once with a message naming the first;
 /// - everything is written into a sibling temporary folder OUT.tmp-XXXXXX (mkdtemp), which holds a marker of its own,
@@ -46,6 +48,9 @@ class OutputFolder {
 /// Why OUT may not be replaced by an output of `kind` ("" when it may): not a folder, a folder of the user's (not
 /// empty, no marker), or another kind's output. The names it holds are listed (the first few).
 std::string replace_refusal(const std::filesystem::path& out, const std::string& kind);
+
+/// Throws InputError when `out` names no folder of its own (".", "..", "/", empty).
+void check_out_name(const std::filesystem::path& out);
 
 /// Throws InputError (naming `out_field` and `other_field`) when the folder `out` is `other`, holds it, or (unless
 /// `may_lie_inside`) lies inside it: a report written there would replace or hold the cache or the history.

@@ -125,10 +125,13 @@ TEST_CASE("SIGKILL in the middle leaves the previous report as it was, and a sec
   const auto before = snapshot(out);
   REQUIRE(before.size() > 40);
   const pid_t pid = start("report --preset quick --quiet --no-cache --no-history --out " + out);
-  const std::string tmp = out + ".tmp-" + std::to_string(pid);
-  // Wait until it is well into its stages.
-  for (int i = 0; i < 200 && !fs::exists(tmp + "/data/map_optimal_free/map.csv"); ++i)
+  // Its temporary folder, r.tmp-XXXXXX (a unique name): wait until it is well into its stages.
+  std::string tmp;
+  for (int i = 0; i < 200 && !fs::exists(tmp + "/data/map_optimal_free/map.csv"); ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const std::vector<std::string> t = temporaries_beside(out);
+    if (t.size() == 1) tmp = t[0];
+  }
   REQUIRE(fs::exists(tmp + "/data/map_approx/map.csv"));
   // A second run into the same folder stops at once and names the first.
   const auto t0 = std::chrono::steady_clock::now();
@@ -258,7 +261,16 @@ TEST_CASE("map --out replaces a map folder whole, and refuses a folder that hold
   write_config("map_out_folder/m/notes.txt", "mine");
   const Run refused = run(args);
   CHECK(refused.status == 2);
-  CHECK(refused.err.find("--out = " + base + "/m: holds notes.txt, which is not this command's") != std::string::npos);
+  CHECK_MESSAGE(refused.err.find("--out = " + base +
+                                 "/m: is a cmgatlas map output, but holds notes.txt, which cmgatlas "
+                                 "did not write there") != std::string::npos,
+                refused.err);
+  // A folder of the user's that merely holds files of a map's names is not taken for one.
+  write_config("map_out_folder/u/map.csv", "mine");
+  const Run user = run("map --grid latlong:60 --angles-deg 10 --no-attitude --quiet --out " + base + "/u");
+  CHECK(user.status == 2);
+  CHECK(user.err.find("was not written by cmgatlas") != std::string::npos);
+  CHECK(read_text(base + "/u/map.csv") == "mine");
   CHECK(read_text(base + "/m/notes.txt") == "mine");
   for (const auto& e : std::filesystem::directory_iterator(base))  // no temporary folder left behind
     CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);

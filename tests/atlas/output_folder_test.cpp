@@ -142,3 +142,20 @@ TEST_CASE("An output folder that is never committed leaves no temporary") {
   }
   for (const auto& e : fs::directory_iterator(p)) CHECK(e.path().filename() == "out.lock");
 }
+
+TEST_CASE("cmgatlas's own folder that the user added a file to is refused, the file kept") {
+  const fs::path p = fresh("added");
+  {
+    OutputFolder f(p / "R", "report");
+    write(f.dir() / "figures" / "envelope.png", "png");
+    write(f.dir() / "index.html", "html");
+    f.commit();
+  }
+  write(p / "R" / "figures" / "my_annotated.png", "mine");
+  CHECK_THROWS_WITH_AS(OutputFolder(p / "R", "report"),
+                       doctest::Contains("is a cmgatlas report output, but holds figures/my_annotated.png"),
+                       InputError);
+  CHECK(cmgatlas::test::read_text((p / "R" / "figures" / "my_annotated.png").string()) == "mine");
+  fs::remove(p / "R" / "figures" / "my_annotated.png");
+  CHECK_NOTHROW(write_output(p / "R", "report", "index.html"));  // as cmgatlas left it: replaced
+}
