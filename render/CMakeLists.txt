@@ -7,6 +7,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h REQUIRED)
 
 add_library(cmgatlas_render STATIC
+  axis_range.cpp
   camera.cpp
   figure.cpp
   gl_context.cpp

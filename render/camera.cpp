@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "errors/input_error.h"
+#include "render/axis_range.h"
 
 namespace cmgatlas::render {
 namespace {
@@ -116,7 +117,10 @@ std::pair<Eigen::Vector3d, double> bounding_sphere(const std::vector<Eigen::Vect
 
 std::vector<double> nice_ticks(double lo, double hi, int target) {
   std::vector<double> ticks;
-  if (!(hi > lo) || target < 1) {
+  // A span at rounding level (drawable_range would widen it) has no ticks between its ends: adding a step of a few
+  // ulps would not move a tick at all.
+  const AxisRange drawable = drawable_range(lo, hi);
+  if (!(hi > lo) || drawable.lo != lo || drawable.hi != hi || target < 1) {
     ticks.push_back(lo);
     return ticks;
   }
@@ -130,8 +134,13 @@ std::vector<double> nice_ticks(double lo, double hi, int target) {
     const int count = static_cast<int>(std::floor(hi / st + 1e-9) - std::ceil(lo / st - 1e-9)) + 1;
     if (std::abs(count - target) <= best) best = std::abs(count - target), step = st;
   }
-  for (double t = std::ceil(lo / step - 1e-9) * step; t <= hi + 1e-9 * step; t += step)
+  // Tick k is (first + k) steps, never a sum of steps, and there are at most a few times the target.
+  const double first = std::ceil(lo / step - 1e-9);
+  for (int k = 0; k <= 4 * target + 4; ++k) {
+    const double t = (first + k) * step;
+    if (t > hi + 1e-9 * step) break;
     ticks.push_back(std::abs(t) < 1e-12 * step ? 0.0 : t);
+  }
   return ticks;
 }
 

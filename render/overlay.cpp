@@ -5,6 +5,7 @@
 
 #include <imgui.h>
 
+#include "render/axis_range.h"
 #include "render/figure.h"
 #include "render/gl_functions.h"
 #include "render/print_size.h"
@@ -167,10 +168,13 @@ void draw_colorbar(OverlayPainter& p, const ColorbarSpec& cb, const OverlayLayou
                rgba(cb.colormap(1.0 - static_cast<double>(k + 1) / n)));
   }
   p.frame(x0, y0, x1, y1, lw, kInk);
-  const std::vector<double> ticks = nice_ticks(cb.range.lo, cb.range.hi, 5);
+  // A range at rounding level is drawn as a fixed span around its value (drawable_range): its ticks have room.
+  const AxisRange axis = drawable_range(cb.range.lo, cb.range.hi);
+  const ColorRange range{axis.lo, axis.hi};
+  const std::vector<double> ticks = nice_ticks(range.lo, range.hi, 5);
   const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 1.0;
   for (double t : ticks) {
-    const float y = y1 - static_cast<float>(cb.range.normalise(t)) * (y1 - y0);
+    const float y = y1 - static_cast<float>(range.normalise(t)) * (y1 - y0);
     p.line(x1, y, x1 + 0.4f * fs, y, lw, kInk);
     p.text(x1 + 0.6f * fs, y - 0.5f * fs, tick_label(t, step), kInk);
   }

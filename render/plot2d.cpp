@@ -10,6 +10,7 @@
 #include <plstream.h>
 
 #include "errors/input_error.h"
+#include "render/axis_range.h"
 
 namespace cmgatlas::render {
 namespace {
@@ -72,6 +73,26 @@ void finish(std::unique_ptr<plstream>& pls, const std::string& path) {
     throw std::runtime_error("PLplot did not write " + path);
 }
 
+// The drawable x and y ranges of every series' points (drawable_range), after checking that each point is finite:
+// a NaN in a curve is a bug upstream, named here rather than drawn as a gap or a spike.
+struct LinesRanges {
+  double x0, x1, y0, y1;
+};
+LinesRanges lines_ranges(const std::vector<PlotSeries>& series) {
+  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  for (const PlotSeries& s : series) {
+    if (s.x.size() != s.y.size()) throw std::invalid_argument("plot_lines: series \"" + s.label + "\": x and y differ");
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i]))
+        throw InputError("series \"" + s.label + "\": point " + std::to_string(i) + " = (" + std::to_string(s.x[i]) +
+                         ", " + std::to_string(s.y[i]) + "): not finite");
+      x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]), y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
+    }
+  }
+  const AxisRange x = drawable_range(x0, x1), y = drawable_range(y0, y1);
+  return {x.lo, x.hi, y.lo, y.hi};
+}
+
 }  // namespace
 
 PlotPage plot_page(const PrintSize& size) {
@@ -88,12 +109,7 @@ std::string plot_device_for(const std::string& path) {
 
 void plot_lines(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
                 const std::string& y_label, const std::vector<PlotSeries>& series, XAxis x_axis) {
-  double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
-  for (const PlotSeries& s : series)
-    for (size_t i = 0; i < s.x.size(); ++i)
-      x0 = std::min(x0, s.x[i]), x1 = std::max(x1, s.x[i]), y0 = std::min(y0, s.y[i]), y1 = std::max(y1, s.y[i]);
-  if (!(x1 > x0)) x1 = x0 + 1;
-  if (!(y1 > y0)) y0 -= 0.5, y1 += 0.5;
+  const auto [x0, x1, y0, y1] = lines_ranges(series);
   const double pad = 0.05 * (y1 - y0);
   auto pls = open_page(path, page);
   if (x_axis == XAxis::kWhole) {
@@ -154,7 +170,8 @@ void draw_heatmap(plstream& pls, const HeatmapPanel& p, const Em& em) {
   // ±90°, and a closed longitude grid repeats 0° at 360°.
   const double dx = (lon.back() - lon.front()) / (nx - 1), dy = (lat.back() - lat.front()) / (ny - 1);
   const double xmin = lon.front(), xmax = lon.back(), ymin = lat.front(), ymax = lat.back();
-  const ColorRange& range = p.range;
+  const AxisRange drawable = drawable_range(p.range.lo, p.range.hi);  // the cells' colours and the bar's axis
+  const ColorRange range{drawable.lo, drawable.hi};
   use_colormap(pls, p.colormap);
   // Room for the latitude label and ticks (left), the colorbar with its ticks (right), the title (top) and the
   // longitude label and ticks (bottom), in ems of the page's text.
@@ -218,17 +235,21 @@ void plot_heatmap(const std::string& path, const PlotPage& page, const std::stri
 
 namespace {
 
-// [lo, hi] widened around a single value (every ratio equal), so that the bins have a width.
-std::pair<double, double> histogram_range(double lo, double hi) {
-  if (hi > lo) return {lo, hi};
-  const double d = std::max(std::abs(lo) * 1e-3, 1e-9);
-  return {lo - d, lo + d};
+// [lo, hi] widened around a single value (every ratio equal, or equal but for rounding), so that the bins have a
+// width; InputError for a value that is not finite, which no bin holds.
+std::pair<double, double> histogram_range(const std::vector<double>& values, double lo, double hi) {
+  for (size_t i = 0; i < values.size(); ++i)
+    if (!std::isfinite(values[i]))
+      throw InputError("histogram: value " + std::to_string(i) + " = " + std::to_string(values[i]) + ": not finite");
+  const AxisRange r = drawable_range(lo, hi);
+  return {r.lo, r.hi};
 }
 
 }  // namespace
 
 std::vector<double> histogram_counts(const std::vector<double>& values, double lo_in, double hi_in, int bins) {
-  const auto [lo, hi] = histogram_range(lo_in, hi_in);
+  if (bins < 1) throw InputError("bins = " + std::to_string(bins) + ": must be at least 1");
+  const auto [lo, hi] = histogram_range(values, lo_in, hi_in);
   std::vector<double> counts(bins, 0.0);
   for (double v : values) {
     const double f = (v - lo) / (hi - lo) * bins;
@@ -240,7 +261,7 @@ std::vector<double> histogram_counts(const std::vector<double>& values, double l
 
 void plot_histogram(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
                     const std::vector<double>& values, double lo_in, double hi_in, int bins) {
-  const auto [lo, hi] = histogram_range(lo_in, hi_in);
+  const auto [lo, hi] = histogram_range(values, lo_in, hi_in);
   const std::vector<double> counts = histogram_counts(values, lo, hi, bins);
   std::vector<double> x(bins);
   for (int b = 0; b < bins; ++b) x[b] = lo + (hi - lo) * b / bins;

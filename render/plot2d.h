@@ -35,11 +35,14 @@ std::string plot_device_for(const std::string& path);
 enum class XAxis { kContinuous, kWhole };
 
 /// Line plot with a legend (Figs. 9 and 10 panels). PLplot text escapes work: "#gf" is φ, "#d...#u" a subscript.
+/// The axes span drawable_range of the points (a constant curve gets a span around its value); a point that is not
+/// finite is an InputError naming its series and index, before anything is written.
 void plot_lines(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
                 const std::string& y_label, const std::vector<PlotSeries>& series, XAxis x_axis = XAxis::kContinuous);
 
 /// Latitude–longitude heat map: values[row][col] over rows of latitude_deg and columns of longitude_deg, coloured by
-/// `colormap` over `range`, with a colorbar labelled `value_label`.
+/// `colormap` over drawable_range(range), with a colorbar labelled `value_label`; a value that is not finite is a cell
+/// without data, left blank.
 void plot_heatmap(const std::string& path, const PlotPage& page, const std::string& title,
                   const std::vector<double>& latitude_deg, const std::vector<double>& longitude_deg,
                   const std::vector<std::vector<double>>& values, const Colormap& colormap, const ColorRange& range,
@@ -58,11 +61,12 @@ struct HeatmapPanel {
 /// Heat maps side by side, `cols` to a row, each on a `page` of its own size (the file is cols × rows pages).
 void plot_heatmaps(const std::string& path, const PlotPage& page, const std::vector<HeatmapPanel>& panels, int cols);
 
-/// Counts of `values` in `bins` equal bins over [lo, hi]; values outside go to the first or last bin. When hi <= lo
-/// (a single value) the range is widened around lo by 0.1% of it.
+/// Counts of `values` in `bins` (≥ 1) equal bins over drawable_range(lo, hi): a span at rounding level (a single
+/// value) is widened around it by 0.1%. Values outside go to the first or last bin; a value that is not finite is an
+/// InputError naming it.
 std::vector<double> histogram_counts(const std::vector<double>& values, double lo, double hi, int bins);
 
-/// Histogram of values over [lo, hi] in `bins` bins.
+/// Histogram of values over drawable_range(lo, hi) in `bins` bins (histogram_counts).
 void plot_histogram(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
                     const std::vector<double>& values, double lo, double hi, int bins);
 

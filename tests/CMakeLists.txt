@@ -34,7 +34,8 @@ cmgatlas_test(control_tests
   SOURCES control/attitude_control_test.cpp
   LIBS cmgatlas::control cmgatlas::optimal)
 cmgatlas_test(render_tests
-  SOURCES render/camera_test.cpp render/figure_test.cpp render/plot2d_test.cpp render/print_size_test.cpp
+  SOURCES render/axis_range_test.cpp render/camera_test.cpp render/figure_test.cpp render/plot2d_test.cpp
+          render/print_size_test.cpp
   LIBS cmgatlas::render)
 cmgatlas_test(reports_tests
   SOURCES reports/report_writers_test.cpp
