@@ -56,8 +56,9 @@ std::string table_csv(const ReportTable& table);
 
 /// A table as a LaTeX `table` float for pdflatex: title as \caption (id as its \label{tab:ID}), header and rows as a
 /// booktabs tabular (first column left, the others right), note in small type below. Every character of the text is
-/// escaped (\ { } $ & # ^ _ % ~ < > | [ ] *; line breaks become spaces). The including document needs
-/// \usepackage{booktabs}.
+/// escaped (\ { } $ & # ^ _ % ~ < > | [ ] *; line breaks become spaces), and every non-ASCII one written as a LaTeX
+/// command (é as \'{e}, ° and ✓ in math mode, one without a command as [U+XXXX]), so the file is ASCII and compiles
+/// in any document. The including document needs \usepackage{booktabs}.
 std::string table_latex(const ReportTable& table);
 
 }  // namespace cmgatlas::reports

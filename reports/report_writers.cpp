@@ -3,6 +3,7 @@
 #include <string>
 
 #include "io/csv.h"
+#include "reports/latex_text.h"
 #include "reports/report_model.h"
 
 namespace cmgatlas::reports {
@@ -26,69 +27,6 @@ std::string esc(const std::string& s) {
         break;
       default:
         o += c;
-    }
-  }
-  return o;
-}
-
-// Text that pdflatex typesets as written in any text-mode place (cell, caption, note) with the default OT1 encoding.
-// Brackets and stars are braced: after \\ or a booktabs rule, "[" would open an optional length and "*" would be
-// taken as \\*. < > | are OT1 slots for inverted punctuation and an em dash, so they get their text commands.
-// Control characters (line breaks, tabs) become spaces: a blank line would end the paragraph inside a cell.
-std::string latex_text(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    switch (c) {
-      case '\\':
-        o += "\\textbackslash{}";
-        break;
-      case '{':
-        o += "\\{";
-        break;
-      case '}':
-        o += "\\}";
-        break;
-      case '$':
-        o += "\\$";
-        break;
-      case '&':
-        o += "\\&";
-        break;
-      case '#':
-        o += "\\#";
-        break;
-      case '_':
-        o += "\\_";
-        break;
-      case '%':
-        o += "\\%";
-        break;
-      case '^':
-        o += "\\textasciicircum{}";
-        break;
-      case '~':
-        o += "\\textasciitilde{}";
-        break;
-      case '<':
-        o += "\\textless{}";
-        break;
-      case '>':
-        o += "\\textgreater{}";
-        break;
-      case '|':
-        o += "\\textbar{}";
-        break;
-      case '[':
-        o += "{[}";
-        break;
-      case ']':
-        o += "{]}";
-        break;
-      case '*':
-        o += "{*}";
-        break;
-      default:
-        o += (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) ? ' ' : c;
     }
   }
   return o;

@@ -2,6 +2,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -97,6 +98,32 @@ TEST_CASE("LaTeX tables whose cells, caption and note hold every special charact
   check_compiles(ragged, "ragged");
   ragged.title = "";
   check_compiles(ragged, "untitled");
+}
+
+TEST_CASE("LaTeX tables of non-ASCII text compile with pdflatex: a check mark in a path, accents, Greek, symbols") {
+  // UTF-8: ✓ (U+2713) in a --baseline path (issue 30), é, ö, ß, Å, φ, Ω, °, ±, ×, –, —, “”, ≤, an emoji, which LaTeX
+  // has no command for, and two bytes that are not UTF-8 (a lone continuation byte, a cut-short sequence).
+  const std::string path = "/tmp/base\xE2\x9C\x93line/old";
+  const std::string text =
+      "caf\xC3\xA9 K\xC3\xB6ln Stra\xC3\x9F"
+      "e \xC3\x85 \xCF\x86\xE2\x82\x90 \xCE\xA9 30\xC2\xB0 "
+      "\xC2\xB1 2\xC3\x97"
+      "3 a\xE2\x80\x93"
+      "b\xE2\x80\x94"
+      "c \xE2\x80\x9Cq\xE2\x80\x9D "
+      "\xE2\x89\xA4 \xF0\x9F\x98\x80 bad\x80 cut\xE2\x9C";
+  const ReportTable t{"baseline",
+                      "Baseline " + path,
+                      "Compared with " + path + "; " + text,
+                      {"metric", "now", "baseline"},
+                      {{path, text, "\xE2\x9C\x93"}, {"\xCF\x86", "\xC2\xB0", "x"}}};
+  const std::string tex = reports::table_latex(t);
+  CHECK(std::all_of(tex.begin(), tex.end(), [](char c) { return static_cast<unsigned char>(c) < 0x80; }));
+  CHECK(contains(tex, "/tmp/base\\ensuremath{\\surd}line/old"));
+  CHECK(contains(tex, "caf\\'{e} K\\\"{o}ln Stra\\ss{}e \\AA{} \\ensuremath{\\phi}{[}U+2090{]}"));
+  CHECK(contains(tex, "30\\ensuremath{^\\circ} \\ensuremath{\\pm} 2\\ensuremath{\\times}3 a--b---c ``q''"));
+  CHECK(contains(tex, "\\ensuremath{\\leq} {[}U+1F600{]} bad? cut??"));
+  check_compiles(t, "non_ascii");
 }
 
 TEST_CASE("LaTeX escaping: text commands for the specials, braced brackets, one line per row") {
