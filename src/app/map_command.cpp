@@ -82,10 +82,10 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   atlas::OutputFolder folder = with_flag("--out", [&] { return atlas::OutputFolder(dir, "map"); });
   const MapRun run = compute_map(q);
   bars.finish();
-  write_map_folder(run, folder.dir());
+  const nlohmann::json summary = write_map_folder(run, folder.dir());
   folder.commit();
   if (r.count("json")) {
-    out << map_summary(run).dump(2) << "\n";
+    out << summary.dump(2) << "\n";
   } else {
     print_map_table(run.map, run.optimal ? &*run.optimal : nullptr, out);
     out << "wrote " << (dir / "map.csv").string() << " and " << (dir / "summary.json").string() << "\n";

@@ -24,9 +24,8 @@ int merge_command(const std::vector<std::string>& args, std::ostream& out) {
   const atlas::ImportedMap merged = atlas::read_map_folders(dirs, "merge: ");
   const std::filesystem::path dir = r["out"].as<std::string>();
   atlas::OutputFolder folder = with_flag("--out", [&] { return atlas::OutputFolder(dir, "map"); });
-  write_map_folder(merged.run, folder.dir());
+  const nlohmann::json summary = write_map_folder(merged.run, folder.dir());
   folder.commit();
-  const nlohmann::json summary = map_summary(merged.run);
   if (r.count("json"))
     out << summary.dump(2) << "\n";
   else {

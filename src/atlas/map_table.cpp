@@ -1,12 +1,14 @@
 #include "atlas/map_table.h"
 
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <numbers>
 
 #include "atlas/support.h"
 #include "errors/input_error.h"
 #include "io/csv.h"
+#include "io/sha256.h"
 #include "io/text_file.h"
 
 namespace cmgatlas::atlas {
@@ -247,8 +249,7 @@ std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal, Times tim
   std::vector<std::string> header = base_columns();
   if (optimal) header.insert(header.end(), optimal_columns().begin(), optimal_columns().end());
   std::string s = io::csv_line(header);
-  size_t rows = 0;
-  for (size_t d = 0; d < set.directions.size(); ++d) rows += map.in_shard(d) ? map.angles_deg.size() : 0;
+  const size_t rows = map_csv_rows(map);
   std::vector<std::string> f;
   bool reserved = false;
   for (size_t a = 0; a < map.angles_deg.size(); ++a) {
@@ -303,11 +304,59 @@ MapTable parse_map_table(std::string_view text, const std::string& source, bool 
   return out;
 }
 
+size_t map_csv_rows(const ManeuverMap& map) {
+  size_t rows = 0;
+  for (size_t d = 0; d < map.directions.directions.size(); ++d) rows += map.in_shard(d) ? map.angles_deg.size() : 0;
+  return rows;
+}
+
+nlohmann::json table_record(size_t rows, std::string_view text) {
+  return {{"rows", rows}, {"sha256", io::sha256_hex(text)}};
+}
+
+namespace {
+
+// summary.json's record of `file` (table_record), or InputError naming what is missing.
+nlohmann::json recorded_table(const std::filesystem::path& summary_path, const std::string& file) {
+  const std::string where = summary_path.string();
+  const std::optional<std::string> text = io::read_text_file(where);
+  if (!text)
+    throw InputError(where + ": not found; a map folder holds " + file +
+                     " and summary.json (write one with cmgatlas map --out DIR)");
+  const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) throw InputError(where + ": not a JSON object");
+  const nlohmann::json tables = j.value("tables", nlohmann::json());
+  const nlohmann::json record = tables.is_object() ? tables.value(file, nlohmann::json()) : nlohmann::json();
+  if (!record.is_object() || !record.value("rows", nlohmann::json()).is_number_unsigned() ||
+      !record.value("sha256", nlohmann::json()).is_string())
+    throw InputError(where + ": tables.\"" + file +
+                     "\": missing (written by an older cmgatlas, before summary.json recorded its tables' rows and "
+                     "SHA-256; compute the map again)");
+  return record;
+}
+
+}  // namespace
+
+void check_table_record(const std::string& dir, const std::string& file, size_t rows, std::string_view text) {
+  const std::filesystem::path folder(dir), summary = folder / "summary.json";
+  const nlohmann::json record = recorded_table(summary, file);
+  const std::string path = (folder / file).string();
+  const auto recorded_rows = record["rows"].get<std::uint64_t>();
+  if (recorded_rows != rows)
+    throw InputError(path + ": " + std::to_string(rows) + " rows, " + summary.string() + " says " +
+                     std::to_string(recorded_rows) + " (the file is cut short or was edited; compute the map again)");
+  if (record["sha256"].get<std::string>() != io::sha256_hex(text))
+    throw InputError(path + ": checksum does not match " + summary.string() +
+                     " (the file was edited or damaged; compute the map again)");
+}
+
 MapTable read_map_table(const std::string& dir, const std::string& field, bool allow_empty) {
   const std::string path = (std::filesystem::path(dir) / "map.csv").string();
   const std::optional<std::string> text = io::read_text_file(path);
   if (!text) throw InputError(field + " = " + dir + ": no map.csv there (write one with cmgatlas map --out DIR)");
-  return parse_map_table(*text, path, allow_empty);
+  MapTable table = parse_map_table(*text, path, allow_empty);
+  check_table_record(dir, "map.csv", table.rows.size(), *text);
+  return table;
 }
 
 }  // namespace cmgatlas::atlas

@@ -46,7 +46,23 @@ struct MapTable {
 /// rows unless `allow_empty` (a shard may hold no direction of a small grid).
 MapTable parse_map_table(std::string_view text, const std::string& source, bool allow_empty = false);
 
-/// Reads DIR/map.csv (see parse_map_table); a missing file is an InputError naming `field` (e.g. "--map").
+/// The number of rows map_csv writes for `map`: one per angle and direction of its shard.
+size_t map_csv_rows(const ManeuverMap& map);
+
+/// What summary.json records of a table file of its folder, under "tables" and the file's name: {"rows": data rows,
+/// "sha256": of its bytes}, so that a reader knows a file cut short at a row boundary or edited.
+nlohmann::json table_record(size_t rows, std::string_view text);
+
+/// Checks DIR/FILE (its `rows` data rows and bytes `text`) against DIR/summary.json's record of it (table_record).
+/// Throws InputError naming the file: "DIR/map.csv: 1000 rows, DIR/summary.json says 2456", "DIR/map.csv: checksum
+/// does not match DIR/summary.json", and for a summary.json that is missing or has no record of the file (written
+/// before summary.json held one: there is no format version that could make it trusted, so it is refused with what
+/// to do, as for a summary without provenance).
+void check_table_record(const std::string& dir, const std::string& file, size_t rows, std::string_view text);
+
+/// Reads DIR/map.csv (see parse_map_table) and checks it against DIR/summary.json (check_table_record), in that
+/// order, so that a malformed cell is named by line and column first; a missing file is an InputError naming `field`
+/// (e.g. "--map").
 MapTable read_map_table(const std::string& dir, const std::string& field, bool allow_empty = false);
 
 }  // namespace cmgatlas::atlas

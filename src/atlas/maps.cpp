@@ -77,10 +77,14 @@ nlohmann::json map_summary(const MapRun& run, Times times) {
   return without_times(summary);
 }
 
-void write_map_folder(const MapRun& run, const std::filesystem::path& dir, Times times) {
+nlohmann::json write_map_folder(const MapRun& run, const std::filesystem::path& dir, Times times) {
   std::filesystem::create_directories(dir);
-  write_file_atomically((dir / "map.csv").string(), map_csv(run.map, run.optimal ? &*run.optimal : nullptr, times));
-  write_file_atomically((dir / "summary.json").string(), map_summary(run, times).dump(2) + "\n");
+  const std::string csv = map_csv(run.map, run.optimal ? &*run.optimal : nullptr, times);
+  nlohmann::json summary = map_summary(run, times);
+  summary["tables"]["map.csv"] = table_record(map_csv_rows(run.map), csv);  // what its readers check (read_map_table)
+  write_file_atomically((dir / "map.csv").string(), csv);
+  write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");
+  return summary;
 }
 
 SharedCells shared_cells(const ManeuverMap& a, const ManeuverMap& b) {

@@ -60,8 +60,9 @@ nlohmann::json map_provenance(const MapRequest& request);
 /// has no wall times, thread or job counts either: the same bytes for the same map on any machine.
 nlohmann::json map_summary(const MapRun& run, Times times = Times::kWith);
 
-/// Writes DIR/map.csv and DIR/summary.json.
-void write_map_folder(const MapRun& run, const std::filesystem::path& dir, Times times = Times::kWith);
+/// Writes DIR/map.csv and DIR/summary.json, the summary (map_summary) with map.csv's rows and SHA-256 under "tables"
+/// (table_record); returns the summary as written.
+nlohmann::json write_map_folder(const MapRun& run, const std::filesystem::path& dir, Times times = Times::kWith);
 
 /// Where two maps hold the same maneuvers: the angles of `a` that `b` has too, and the directions of `a` that are also
 /// `b`'s (same_direction), each as (index in a, index in b). Entry index: angle index × directions + direction index.

@@ -11,7 +11,9 @@
 #include "atlas/support.h"
 #include "errors/input_error.h"
 #include "io/csv.h"
+#include "maneuver/direction_set.h"
 #include "maneuver/maneuver_map.h"
+#include "render/axis_range.h"
 
 namespace cmgatlas::atlas {
 namespace {
@@ -38,8 +40,52 @@ void add_to_slice(TimemapSlice& s, const Eigen::Vector3d& axis, std::optional<do
   }
 }
 
+namespace {
+
+std::string line_of(const MapTable& t, const MapTableRow& row) { return t.source + ":" + std::to_string(row.line); }
+
+// A value that becomes a time map's radius: positive, and small enough that the mesh's area and volume (sums of r^2
+// and r^3 terms) and the figure's framing stay finite.
+void check_radius(const MapTable& t, const MapTableRow& row, const char* column, double v) {
+  if (!(v > 0.0 && v <= kMaxTimemapRadius))
+    throw InputError(line_of(t, row) + " (" + column + ") = " + shortest(v) + ": a time map's radius must be in (0, " +
+                     shortest(kMaxTimemapRadius) + "]");
+}
+
+// "FILE:LINE and line LINE: direction ... twice at ANGLE deg", the rows in the file's order.
+InputError given_twice(const MapTable& t, const MapTableRow& a, const MapTableRow& b, double angle_deg) {
+  const MapTableRow &first = a.line < b.line ? a : b, &second = a.line < b.line ? b : a;
+  const Eigen::Vector3d& u = second.axis;
+  return InputError(line_of(t, first) + " and line " + std::to_string(second.line) + ": direction " +
+                    std::to_string(second.direction_index) + " (" + shortest(u.x()) + ", " + shortest(u.y()) + ", " +
+                    shortest(u.z()) + ") twice at " + shortest(angle_deg) +
+                    " deg (a map holds each direction once per angle)");
+}
+
+// Each direction once per angle, by index and by axis: a time map's surface is the hull of its directions, which a
+// repeated one breaks. For the axes, rows sorted by x, each compared with those whose x is within same_direction's
+// tolerance.
+void check_distinct_directions(const MapTable& t) {
+  std::map<double, std::vector<const MapTableRow*>> by_angle;
+  for (const MapTableRow& row : t.rows) by_angle[row.angle_deg].push_back(&row);
+  for (auto& [angle, rows] : by_angle) {
+    std::map<size_t, const MapTableRow*> by_index;
+    for (const MapTableRow* r : rows)
+      if (const auto [it, fresh] = by_index.emplace(r->direction_index, r); !fresh)
+        throw given_twice(t, *it->second, *r, angle);
+    std::sort(rows.begin(), rows.end(),
+              [](const MapTableRow* a, const MapTableRow* b) { return a->axis.x() < b->axis.x(); });
+    for (size_t i = 0; i < rows.size(); ++i)
+      for (size_t j = i + 1; j < rows.size() && rows[j]->axis.x() - rows[i]->axis.x() <= 1e-9; ++j)
+        if (same_direction(rows[i]->axis, rows[j]->axis)) throw given_twice(t, *rows[i], *rows[j], angle);
+  }
+}
+
+}  // namespace
+
 std::vector<TimemapSlice> read_timemap_slices(const std::filesystem::path& dir) {
   const MapTable table = read_map_table(dir.string(), "map");
+  check_distinct_directions(table);
   std::map<double, TimemapSlice> slices;
   for (const MapTableRow& row : table.rows) {
     TimemapSlice& s = slices[row.angle_deg];
@@ -49,6 +95,9 @@ std::vector<TimemapSlice> read_timemap_slices(const std::filesystem::path& dir) 
       continue;
     }
     const bool solved = row.optimal && row.optimal->status == OptimalStatus::kOk;
+    check_radius(table, row, "T_s", row.entry.estimate.T_s);
+    if (solved) check_radius(table, row, "optimal_T_s", row.optimal->T_s);
+    if (solved) check_radius(table, row, "optimal_ratio", row.optimal->ratio);
     add_to_slice(s, row.axis, row.latitude_deg, row.longitude_deg, row.entry.estimate.T_s,
                  solved ? std::optional(row.optimal->T_s) : std::nullopt,
                  solved ? std::optional(row.optimal->ratio) : std::nullopt);
@@ -74,8 +123,9 @@ ColorRange timemap_range(const TimemapSlice& sl, const std::string& kind) {
     cover(sl.ratio);
   else
     cover(sl.approx), cover(sl.optimal);
-  if (!(r.hi >= r.lo)) r = {0.0, 1.0};
-  return r;
+  if (!(r.hi >= r.lo)) return {0.0, 1.0};
+  const render::AxisRange drawable = render::drawable_range(r.lo, r.hi);  // a constant map: a span around its value
+  return {drawable.lo, drawable.hi};
 }
 
 std::string latlong_grid_csv(const TimemapSeries& s) {

@@ -9,6 +9,7 @@
 
 #include "config/scenario.h"
 #include "mesh/colormap.h"
+#include "mesh/surface_meshes.h"
 
 namespace cmgatlas::atlas {
 
@@ -27,7 +28,9 @@ struct TimemapSlice {
   int failed = 0;
 };
 
-/// Reads DIR/map.csv as `cmgatlas map --out DIR` writes it; throws InputError naming the file and row.
+/// Reads DIR/map.csv as `cmgatlas map --out DIR` writes it (read_map_table: checked against DIR/summary.json); throws
+/// InputError naming the file and row, also for a direction given twice at one angle and for a T_s, optimal_T_s or
+/// optimal_ratio outside (0, kMaxTimemapRadius] (timemap_mesh's rule, named by file, line and column).
 std::vector<TimemapSlice> read_timemap_slices(const std::filesystem::path& dir);
 
 /// Adds one successful direction to a slice: its approximate T [s], and its verified optimal T [s] and ratio when
@@ -40,7 +43,7 @@ void add_to_slice(TimemapSlice& slice, const Eigen::Vector3d& axis, std::optiona
 const TimemapSlice& select_slice(const std::vector<TimemapSlice>& slices, std::optional<double> angle_deg);
 
 /// The colour range of a figure: for "approx" and "optimal" the range of both (shared by the pair), for "ratio" its
-/// own.
+/// own; a range at rounding level widened around its value (render::drawable_range), none at all [0, 1].
 ColorRange timemap_range(const TimemapSlice& slice, const std::string& kind);
 
 /// The latitude × longitude grid of values for 2-D heat maps (a row per latitude; the poles fill their row).

@@ -2,12 +2,14 @@
 
 #include <cassert>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 
 #include "cmg/envelope.h"
 #include "cmg/roof_array.h"
 #include "cmg/singular_surfaces.h"
+#include "errors/input_error.h"
 
 namespace cmgatlas {
 namespace {
@@ -138,6 +140,13 @@ MeshData timemap_mesh(const std::string& name, const std::vector<Eigen::Vector3d
                       const std::vector<double>& values, const std::vector<std::array<int, 3>>& triangles,
                       const Colormap& colormap, const ColorRange& range, const std::string& scalar_name) {
   assert(directions.size() == values.size() && "timemap_mesh: one value per direction");
+  for (size_t i = 0; i < values.size(); ++i)
+    if (!(values[i] > 0.0 && values[i] <= kMaxTimemapRadius)) {
+      char text[96];
+      std::snprintf(text, sizeof text, " = %.17g: a time map's radius must be in (0, %g]", values[i],
+                    kMaxTimemapRadius);
+      throw InputError(name + ": value " + std::to_string(i) + text);
+    }
   MeshData m;
   m.name = name;
   m.kind = "timemap";

@@ -30,8 +30,14 @@ MeshData envelope_mesh(double hw_Nms, int resolution);
 /// sampled in the angles (x = 2hw cos u, y = 2hw cos v), which resolves their vertical edges; disks on polar grids.
 std::vector<MeshData> singular_meshes(double hw_Nms, int resolution);
 
+/// The largest value a time map takes as a radius [s or -]: its cube, in the mesh's volume, is then finite with room
+/// to spare, and no maneuver time or time ratio comes near it.
+inline constexpr double kMaxTimemapRadius = 1e100;
+
 /// The star-shaped time map r(α̂) = value(α̂) α̂ (Figs. 6–7) over the unit `directions`, triangulated by
-/// `triangles` (their convex hull), coloured by the value through `colormap` over `range`.
+/// `triangles` (their convex hull), coloured by the value through `colormap` over `range`. Throws InputError naming
+/// `name` and the value for a value outside (0, kMaxTimemapRadius], whose mesh would have an area or volume of inf or
+/// NaN.
 MeshData timemap_mesh(const std::string& name, const std::vector<Eigen::Vector3d>& directions,
                       const std::vector<double>& values, const std::vector<std::array<int, 3>>& triangles,
                       const Colormap& colormap, const ColorRange& range, const std::string& scalar_name);
