@@ -2,12 +2,14 @@
 
 #include "atlas/child_process.h"
 
+#include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -53,10 +55,8 @@ std::string crash_message(int wait_status) {
   return "";
 }
 
-// A forked child running `body` with its write end `fd`; returns what it wrote and its wait status. `on_data` sees
-// what has arrived so far after every read.
-std::pair<std::string, int> in_child(const std::function<void(int fd)>& body,
-                                     const std::function<void(const std::string&)>& on_data = {}) {
+// A forked child running `body` with its write end; returns its pid and the read end.
+std::pair<pid_t, int> start_child(const std::function<void(int fd)>& body) {
   int p[2];
   if (pipe(p) != 0) throw std::runtime_error("pipe failed: " + std::string(std::strerror(errno)));
   std::fflush(stderr);
@@ -75,9 +75,55 @@ std::pair<std::string, int> in_child(const std::function<void(int fd)>& body,
     _exit(0);
   }
   ::close(p[1]);
-  std::string data = read_all(p[0], on_data);
-  ::close(p[0]);
+  return {pid, p[0]};
+}
+
+// A forked child running `body` with its write end `fd`; returns what it wrote and its wait status. `on_data` sees
+// what has arrived so far after every read.
+std::pair<std::string, int> in_child(const std::function<void(int fd)>& body,
+                                     const std::function<void(const std::string&)>& on_data = {}) {
+  const auto [pid, fd] = start_child(body);
+  std::string data = read_all(fd, on_data);
+  ::close(fd);
   return {std::move(data), wait_for(pid)};
+}
+
+// How a batch child ended: what it wrote, its wait status, and whether it was killed at its time limit.
+struct BatchChildEnd {
+  std::string data;
+  int wait_status = 0;
+  bool timed_out = false;
+};
+
+// As in_child, but the child is killed (SIGKILL) once `seconds_left()`, asked after every read and whenever nothing
+// has come for that long, is at most 0 (nullopt: no limit).
+BatchChildEnd in_batch_child(const std::function<void(int fd)>& body,
+                             const std::function<void(const std::string&)>& on_data,
+                             const std::function<std::optional<double>()>& seconds_left) {
+  const auto [pid, fd] = start_child(body);
+  BatchChildEnd end;
+  char buf[65536];
+  for (;;) {
+    const std::optional<double> left = seconds_left();
+    if (left && *left <= 0.0) {
+      kill(pid, SIGKILL);
+      end.timed_out = true;
+      break;
+    }
+    pollfd ready{fd, POLLIN, 0};
+    const int wait_ms = left ? static_cast<int>(std::min(std::ceil(*left * 1000.0), 3.6e6)) : -1;
+    const int polled = poll(&ready, 1, wait_ms);
+    if (polled < 0 && errno != EINTR) break;
+    if (polled <= 0) continue;
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    end.data.append(buf, static_cast<size_t>(n));
+    on_data(end.data);
+  }
+  ::close(fd);
+  end.wait_status = wait_for(pid);
+  return end;
 }
 
 std::string exception_text(const std::exception_ptr& e) {
@@ -417,12 +463,19 @@ void StageRunner::run_batch_misses(const std::vector<const BatchJob*>& jobs, con
     };
     begin(jobs[next]->name);  // the first job of this child
     const size_t first = next;
-    const auto [data, wait_status] = in_child([&, first](int fd) { run_batch_child(fd, jobs, first); }, parse);
-    parse(data);
-    if (next < jobs.size()) {  // the child died in job `next`: it fails, a new child takes the rest
+    const double limit_s = options_.batch_job_time_limit_s;
+    auto seconds_left = [&]() -> std::optional<double> {  // of the job running now, begun at current_start_
+      if (!(limit_s > 0.0)) return std::nullopt;
+      return limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - current_start_).count();
+    };
+    const BatchChildEnd end =
+        in_batch_child([&, first](int fd) { run_batch_child(fd, jobs, first); }, parse, seconds_left);
+    parse(end.data);
+    if (next < jobs.size()) {  // the child died or was killed in job `next`: it fails, a new child takes the rest
       StageRecord rec = StageRecord::named(jobs[next]->name);
-      rec.message = crash_message(wait_status);
+      rec.message = end.timed_out ? "timed out after " + shortest(limit_s) + " s" : crash_message(end.wait_status);
       if (rec.message.empty()) rec.message = "the stage process sent no result";
+      if (end.timed_out) rec.wall_time_s = limit_s;
       take(rec);
     }
   }

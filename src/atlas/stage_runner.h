@@ -76,6 +76,12 @@ struct RunnerOptions {
   StageEventFn events;                       ///< progress (none: silent)
   std::vector<std::string> plan;             ///< every stage's name in order, for "k of n" and the estimate
   std::map<std::string, double> expected_s;  ///< [s] each stage's wall time in an earlier run, for the estimate
+  /// [s] how long one batch job (a figure) may run before its child is killed and the job failed "timed out after N
+  /// s", the rest going on in a new child as after a crash; 0: no limit. Measured on 2 cores: the quick preset's
+  /// longest figure 0.17 s, a 600 dpi time map as the full preset draws them 1.5 s (render timemap --dpi 600
+  /// --resolution 6, latlong:5); 300 s leaves two orders of magnitude for a slow machine and still ends a figure
+  /// that never would.
+  double batch_job_time_limit_s = 300.0;
 };
 
 /// A stage that computes a typed result in this process.
@@ -169,8 +175,9 @@ class StageRunner {
   bool run(const FileStage& stage, std::string* captured = nullptr);
 
   /// The jobs, in order: those in the cache copied into place, the others in one child process (so that one
-  /// context, a GL context for figures, serves them all); a job that throws is failed and the next goes on; a crash
-  /// fails that job and a new child takes the rest.
+  /// context, a GL context for figures, serves them all); a job that throws is failed and the next goes on; a crash,
+  /// or a job that runs longer than RunnerOptions::batch_job_time_limit_s (its child killed), fails that job and a
+  /// new child takes the rest.
   void run_batch(const std::vector<BatchJob>& jobs);
 
   /// A progress function for the work inside stage `name` (thread-safe).

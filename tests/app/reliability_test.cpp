@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_run.h"
+#include "atlas/stage_runner.h"
 #include "test_support.h"
 
 using cmgatlas::test::fresh_dir;
@@ -274,4 +275,45 @@ TEST_CASE("map --out replaces a map folder whole, and refuses a folder that hold
   CHECK(read_text(base + "/m/notes.txt") == "mine");
   for (const auto& e : std::filesystem::directory_iterator(base))  // no temporary folder left behind
     CHECK(e.path().filename().string().find(".tmp-") == std::string::npos);
+}
+
+TEST_CASE("A figure job that outlives its time limit is killed and failed, and the jobs after it still run") {
+  const std::string base = fresh_dir("batch_time_limit");
+  cmgatlas::atlas::RunnerOptions options;
+  options.dir = base;
+  options.batch_job_time_limit_s = 0.5;  // the test hook: the report's default is 300 s
+  cmgatlas::atlas::StageRunner runner(options);
+  auto writes = [&](const std::string& file) {
+    return [&base, file] {
+      std::ofstream(base + "/" + file) << "drawn";
+      return std::string("wrote ") + file;
+    };
+  };
+  const auto hangs = [] {  // as a figure whose plot never ends
+    std::this_thread::sleep_for(std::chrono::seconds(60));
+    return std::string("never");
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  runner.run_batch({{"before", {}, writes("before.txt"), {"before.txt"}, nullptr},
+                    {"hangs", {}, hangs, {}, nullptr},
+                    {"after", {}, writes("after.txt"), {"after.txt"}, nullptr},
+                    {"hangs too", {}, hangs, {}, nullptr},
+                    {"last", {}, writes("last.txt"), {"last.txt"}, nullptr}});
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CHECK(wall_s < 20.0);  // two limits of 0.5 s and three short jobs, not two minutes of sleep
+  std::map<std::string, cmgatlas::atlas::StageRecord> by_name;
+  for (const auto& r : runner.records()) by_name[r.name] = r;
+  REQUIRE(by_name.size() == 5);
+  for (const char* name : {"hangs", "hangs too"}) {
+    CAPTURE(name);
+    CHECK_FALSE(by_name[name].ok);
+    CHECK(by_name[name].message == "timed out after 0.5 s");
+  }
+  for (const char* name : {"before", "after", "last"}) {
+    CAPTURE(name);
+    CHECK(by_name[name].ok);
+    CHECK(by_name[name].output == std::string("wrote ") + name + ".txt");
+    CHECK(read_text(base + "/" + name + ".txt") == "drawn");
+  }
+  CHECK(runner.failed_count() == 2);
 }
