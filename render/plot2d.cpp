@@ -2,10 +2,13 @@
 #include "render/plot2d.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
+
+#include <unistd.h>
 
 #include <plstream.h>
 
@@ -23,7 +26,14 @@ double plplot_char_height_mm(const PlotPage& page) {
   return page.font_pt * page.dpi / 72.0 / (72.0 / 25.4 * kCairoTextScale);
 }
 
-// A white page with dark ink and a fixed, colour-blind-safe palette for curves (Okabe–Ito).
+// Okabe–Ito's colour-blind-safe palette, the chromatic colours first (yellow, faint on white, last of them) and
+// black, the axes' colour, only for an eighth curve.
+constexpr int kPaletteSize = 8;
+constexpr int kPalette[kPaletteSize][3] = {{0, 114, 178}, {213, 94, 0},   {0, 158, 115},  {204, 121, 167},
+                                           {230, 159, 0}, {86, 180, 233}, {240, 228, 66}, {0, 0, 0}};
+constexpr int kTickLabelDigits = 8;
+
+// A white page with dark ink and a fixed, colour-blind-safe palette for curves (kPalette in colours 2...).
 // SVG and PDF pages count in points (PLplot writes their size as that many pt), so they are drawn at 72 "dpi": the
 // page is then its printed size, and the text font_pt.
 std::unique_ptr<plstream> open_page(const std::string& path, const PlotPage& raster_page, int cols = 1, int rows = 1) {
@@ -39,8 +49,10 @@ std::unique_ptr<plstream> open_page(const std::string& path, const PlotPage& ras
   pls->scolbg(255, 255, 255);
   pls->init();
   pls->scol0(1, 20, 20, 20);  // ink
-  const int palette[][3] = {{0, 114, 178}, {213, 94, 0}, {0, 158, 115}, {204, 121, 167}, {230, 159, 0}, {86, 180, 233}};
-  for (int i = 0; i < 6; ++i) pls->scol0(2 + i, palette[i][0], palette[i][1], palette[i][2]);
+  for (int i = 0; i < kPaletteSize; ++i) pls->scol0(2 + i, kPalette[i][0], kPalette[i][1], kPalette[i][2]);
+  // Tick labels as plain numbers: PLplot's default of at most 5 characters turns 0.905 into 9.05 "(x10^-1)".
+  pls->sxax(kTickLabelDigits, 0);
+  pls->syax(kTickLabelDigits, 0);
   pls->col0(1);
   pls->schr(plplot_char_height_mm(page), 1.0);
   return pls;
@@ -107,56 +119,268 @@ std::string plot_device_for(const std::string& path) {
   throw InputError("out = " + path + ": the plot format comes from the extension: .svg, .pdf or .png");
 }
 
-void plot_lines(const std::string& path, const PlotPage& page, const std::string& title, const std::string& x_label,
-                const std::string& y_label, const std::vector<PlotSeries>& series, XAxis x_axis) {
-  const auto [x0, x1, y0, y1] = lines_ranges(series);
-  const double pad = 0.05 * (y1 - y0);
-  auto pls = open_page(path, page);
-  if (x_axis == XAxis::kWhole) {
-    // At most about ten labelled ticks, each a whole number of steps.
-    const double step = std::max(1.0, std::ceil((x1 - x0) / 10.0));
-    pls->adv(0);
-    pls->vsta();
-    pls->wind(x0 - 0.5, x1 + 0.5, y0 - pad, y1 + pad);
-    pls->box("bcnst", step, 0, "bcnstv", 0.0, 0);
-  } else {
-    pls->env(x0, x1, y0 - pad, y1 + pad, 0, 0);
+namespace {
+
+// A curve's colour (cmap0 index) and PLplot line style: the k-th series of a panel its own colour, dashed or solid
+// as asked; past the palette, the colours again in other dash patterns.
+struct LineStyle {
+  PLINT color, style;
+};
+LineStyle line_style(size_t k, const PlotSeries& s) {
+  const auto round = static_cast<PLINT>(k / kPaletteSize);
+  return {2 + static_cast<PLINT>(k % kPaletteSize), round == 0 ? (s.dashed ? 2 : 1) : 3 + (round - 1) % 6};
+}
+
+// The legend's entries: the series with a label, in their styles.
+struct LegendEntries {
+  std::vector<std::string> labels;
+  std::vector<LineStyle> styles;
+  bool empty() const { return labels.empty(); }
+};
+LegendEntries legend_entries(const std::vector<PlotSeries>& series) {
+  LegendEntries e;
+  for (size_t k = 0; k < series.size(); ++k)
+    if (!series[k].label.empty()) e.labels.push_back(series[k].label), e.styles.push_back(line_style(k, series[k]));
+  return e;
+}
+
+// A legend's rows apart [character heights]: PLplot's box ends half of it below the last row's middle, which a
+// subscript (θ#d4#u) needs 1.3 of.
+constexpr double kLegendRowSpacing = 2.6;
+
+// A legend of `rows` x `cols` entries with its top left at `at` (page fractions) while the viewport is `vp`: its
+// sample lines 2.5 ems long whatever the viewport. Returns its size in page fractions, as PLplot measured it.
+struct Size {
+  double w, h;
+};
+Size draw_legend(plstream& pls, const LegendEntries& e, const PlotBox& vp, double at_x, double at_y, int rows, int cols,
+                 const Em& em) {
+  const auto n = static_cast<PLINT>(e.labels.size());
+  std::vector<PLINT> opt(n, PL_LEGEND_LINE), zero_i(n, 0), text_colors(n, 1), colors, styles;
+  std::vector<PLFLT> zero_f(n, 0.0), widths(n, 1.6);
+  std::vector<const char*> texts, no_symbols(n, "");
+  for (PLINT k = 0; k < n; ++k) {
+    texts.push_back(e.labels[k].c_str());
+    colors.push_back(e.styles[k].color), styles.push_back(e.styles[k].style);
   }
-  pls->lab(x_label.c_str(), y_label.c_str(), title.c_str());
-  std::vector<PLINT> opt, colors, styles;
-  std::vector<PLFLT> widths;
-  std::vector<const char*> texts;
+  const double vw = vp.x1 - vp.x0, vh = vp.y1 - vp.y0;
+  PLFLT lw = 0.0, lh = 0.0;
+  pls.vpor(vp.x0, vp.x1, vp.y0, vp.y1);
+  // INSIDE | TOP | LEFT: the offsets are the box's top left corner from the viewport's, in viewport fractions.
+  pls.legend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
+             PL_POSITION_LEFT | PL_POSITION_TOP | PL_POSITION_INSIDE, (at_x - vp.x0) / vw, (vp.y1 - at_y) / vh,
+             2.5 * em.x / vw, 0, 1, 1, rows, cols, n, opt.data(), 1.0, 1.0, kLegendRowSpacing, 0.0, text_colors.data(),
+             texts.data(), zero_i.data(), zero_i.data(), zero_f.data(), zero_f.data(), colors.data(), styles.data(),
+             widths.data(), zero_i.data(), zero_f.data(), zero_i.data(), no_symbols.data());
+  return {lw * vw, lh * vh};
+}
+
+// The size of the legend as `path`'s device draws it on `page`, measured on a scratch page of the same device that is
+// deleted after: PLplot measures text only as it draws it, and where the legend goes depends on its size.
+Size legend_size(const std::string& path, const PlotPage& page, const LegendEntries& e, int rows, int cols,
+                 const PlotBox& vp) {
+  static std::atomic<int> counter{0};
+  const std::filesystem::path scratch = std::filesystem::temp_directory_path() /
+                                        ("cmgatlas-legend-" + std::to_string(::getpid()) + "-" +
+                                         std::to_string(counter++) + std::filesystem::path(path).extension().string());
+  Size size{0.0, 0.0};
+  {
+    auto pls = open_page(scratch.string(), page);
+    pls->adv(0);
+    pls->vpor(vp.x0, vp.x1, vp.y0, vp.y1);
+    pls->wind(0.0, 1.0, 0.0, 1.0);
+    size = draw_legend(*pls, e, vp, vp.x0, vp.y1, rows, cols, page_em(page));
+  }
+  std::error_code ignored;
+  std::filesystem::remove(scratch, ignored);
+  return size;
+}
+
+// Whether the segment a-b meets the box (Liang–Barsky clipping); a single point when a == b.
+bool segment_meets(double ax, double ay, double bx, double by, const PlotBox& box) {
+  const double dx = bx - ax, dy = by - ay;
+  const double p[4] = {-dx, dx, -dy, dy}, q[4] = {ax - box.x0, box.x1 - ax, ay - box.y0, box.y1 - ay};
+  double t0 = 0.0, t1 = 1.0;
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0.0) {
+      if (q[i] < 0.0) return false;
+    } else if (p[i] < 0.0) {
+      t0 = std::max(t0, q[i] / p[i]);
+    } else {
+      t1 = std::min(t1, q[i] / p[i]);
+    }
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// A page-fraction box in a panel's plot coordinates.
+PlotBox to_window(const PlotBox& b, const PanelLayout& p) {
+  auto x = [&](double f) {
+    return p.window.x0 + (f - p.viewport.x0) / (p.viewport.x1 - p.viewport.x0) * (p.window.x1 - p.window.x0);
+  };
+  auto y = [&](double f) {
+    return p.window.y0 + (f - p.viewport.y0) / (p.viewport.y1 - p.viewport.y0) * (p.window.y1 - p.window.y0);
+  };
+  return {x(b.x0), x(b.x1), y(b.y0), y(b.y1)};
+}
+
+// Whether any segment of any series meets `box` (page fractions) in panel `p`.
+bool curves_meet(const std::vector<PlotSeries>& series, const PanelLayout& p, const PlotBox& box) {
+  const PlotBox w = to_window(box, p);
+  for (const PlotSeries& s : series)
+    for (size_t i = 0; i < s.x.size(); ++i) {
+      const size_t j = i + 1 < s.x.size() ? i + 1 : i;
+      if (segment_meets(s.x[i], s.y[i], s.x[j], s.y[j], w)) return true;
+    }
+  return false;
+}
+
+// Where a panel's legend of `size` goes: the first corner of its axes (top right, top left, bottom right, bottom left)
+// whose box, with half an em of room, no curve meets; else outside to the right, the axes narrowed to make room.
+PlotBox place_legend(const std::vector<PlotSeries>& series, PanelLayout& p, const Size& size, const Em& em,
+                     bool& outside) {
+  const PlotBox& v = p.viewport;
+  const double mx = 0.8 * em.x, my = 0.8 * em.y, room_x = 0.5 * em.x, room_y = 0.5 * em.y;
+  for (const auto [right, top] : {std::pair{true, true}, {false, true}, {true, false}, {false, false}}) {
+    const double x0 = right ? v.x1 - mx - size.w : v.x0 + mx, y1 = top ? v.y1 - my : v.y0 + my + size.h;
+    const PlotBox box{x0, x0 + size.w, y1 - size.h, y1};
+    if (box.x0 < v.x0 || box.y0 < v.y0) break;  // larger than the axes
+    if (!curves_meet(series, p, {box.x0 - room_x, box.x1 + room_x, box.y0 - room_y, box.y1 + room_y})) {
+      outside = false;
+      return box;
+    }
+  }
+  outside = true;
+  p.viewport.x1 -= size.w + 1.2 * em.x;
+  const double x0 = p.viewport.x1 + 0.8 * em.x;
+  return {x0, x0 + size.w, p.viewport.y1 - size.h, p.viewport.y1};
+}
+
+// The tick step for `span` with at most about `ticks` (at least 2) ticks: 1, 2 or 5 times a power of ten.
+double nice_step(double span, double ticks) {
+  const double raw = span / std::max(2.0, ticks), p = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0})
+    if (m * p >= raw) return m * p;
+  return 10.0 * p;
+}
+
+// The axes of one panel in its viewport and window: ticks inward, numbers on the left and, when `x_numbers`, below.
+void draw_axes(plstream& pls, const PanelLayout& p, XAxis x_axis, bool x_numbers, const Em& em) {
+  pls.vpor(p.viewport.x0, p.viewport.x1, p.viewport.y0, p.viewport.y1);
+  pls.wind(p.window.x0, p.window.x1, p.window.y0, p.window.y1);
+  pls.col0(1);
+  pls.lsty(1);
+  pls.width(1.0);
+  // At most about ten labelled ticks on a whole axis, each a whole number of steps; on a continuous one, numbers at
+  // least 3 ems apart across and 2 up, so that a small panel's labels do not run into each other.
+  const double x_span = p.window.x1 - p.window.x0, y_span = p.window.y1 - p.window.y0;
+  const double x_step = x_axis == XAxis::kWhole ? std::max(1.0, std::ceil((x_span - 1.0) / 10.0))
+                                                : nice_step(x_span, (p.viewport.x1 - p.viewport.x0) / em.x / 3.0);
+  const double y_step = nice_step(y_span, (p.viewport.y1 - p.viewport.y0) / em.y / 2.0);
+  pls.box(x_numbers ? "bcnst" : "bcst", x_step, 0, "bcnstv", y_step, 0);
+}
+
+void draw_curves(plstream& pls, const std::vector<PlotSeries>& series) {
   for (size_t k = 0; k < series.size(); ++k) {
     const PlotSeries& s = series[k];
-    pls->col0(2 + static_cast<PLINT>(k % 6));
-    pls->lsty(s.dashed ? 2 : 1);
-    pls->width(1.6);
-    pls->line(static_cast<PLINT>(s.x.size()), s.x.data(), s.y.data());
+    const LineStyle style = line_style(k, s);
+    pls.col0(style.color);
+    pls.lsty(style.style);
+    pls.width(1.6);
+    pls.line(static_cast<PLINT>(s.x.size()), s.x.data(), s.y.data());
     if (s.markers) {  // filled circles, larger than PLplot's default symbol size
-      pls->ssym(0.0, 2.5);
-      pls->poin(static_cast<PLINT>(s.x.size()), s.x.data(), s.y.data(), 17);
-      pls->ssym(0.0, 1.0);
+      pls.ssym(0.0, 2.5);
+      pls.poin(static_cast<PLINT>(s.x.size()), s.x.data(), s.y.data(), 17);
+      pls.ssym(0.0, 1.0);
     }
-    opt.push_back(PL_LEGEND_LINE);
-    colors.push_back(2 + static_cast<PLINT>(k % 6));
-    styles.push_back(s.dashed ? 2 : 1);
-    widths.push_back(1.6);
-    texts.push_back(s.label.c_str());
   }
-  pls->lsty(1);
-  pls->col0(1);
-  if (!series.empty()) {
-    PLFLT lw, lh;
-    std::vector<PLINT> zero_i(series.size(), 0), text_colors(series.size(), 1);
-    std::vector<PLFLT> zero_f(series.size(), 0.0);
-    std::vector<const char*> no_symbols(series.size(), "");
-    pls->legend(&lw, &lh, PL_LEGEND_BACKGROUND | PL_LEGEND_BOUNDING_BOX,
-                PL_POSITION_RIGHT | PL_POSITION_TOP | PL_POSITION_INSIDE, 0.02, 0.02, 0.1, 0, 1, 1, 0, 0,
-                static_cast<PLINT>(series.size()), opt.data(), 1.0, 1.0, 2.0, 0.0, text_colors.data(), texts.data(),
-                zero_i.data(), zero_i.data(), zero_f.data(), zero_f.data(), colors.data(), styles.data(), widths.data(),
-                zero_i.data(), zero_f.data(), zero_i.data(), no_symbols.data());
-  }
+  pls.lsty(1);
+  pls.col0(1);
+}
+
+// The title centred at the top of the page, when there is one.
+void draw_title(plstream& pls, const std::string& title, const Em& em) {
+  if (title.empty()) return;
+  pls.vpor(0.0, 1.0, 0.0, 1.0);
+  pls.wind(0.0, 1.0, 0.0, 1.0);
+  pls.ptex(0.5, 1.0 - 1.3 * em.y, 1.0, 0.0, 0.5, title.c_str());
+}
+
+// The plot area of a page in page fractions: room for the y numbers and label (left), the x numbers and label
+// (below), half a number (right) and the title (above), in ems of the page's text.
+PlotBox plot_area(const Em& em, bool title) {
+  return {5.5 * em.x, 1.0 - 1.5 * em.x, 4.0 * em.y, 1.0 - (title ? 3.0 : 1.2) * em.y};
+}
+
+}  // namespace
+
+PlotLayout plot_lines(const std::string& path, const PlotPage& page, const PlotOptions& options,
+                      const std::string& x_label, const std::string& y_label, const std::vector<PlotSeries>& series) {
+  const auto [x0, x1, y0, y1] = lines_ranges(series);
+  const double pad = 0.05 * (y1 - y0), half = options.x_axis == XAxis::kWhole ? 0.5 : 0.0;
+  const Em em = page_em(page);
+  PlotLayout layout;
+  layout.panels.push_back({{x0 - half, x1 + half, y0 - pad, y1 + pad}, plot_area(em, !options.title.empty())});
+  PanelLayout& p = layout.panels.front();
+  const LegendEntries entries = legend_entries(series);
+  if (!entries.empty())
+    layout.legend =
+        place_legend(series, p, legend_size(path, page, entries, 0, 1, p.viewport), em, layout.legend_outside);
+  auto pls = open_page(path, page);
+  pls->adv(0);
+  draw_axes(*pls, p, options.x_axis, true, em);
+  pls->mtex("b", 3.2, 0.5, 0.5, x_label.c_str());
+  pls->mtex("l", 5.0, 0.5, 0.5, y_label.c_str());
+  draw_curves(*pls, series);
+  if (layout.legend && options.draw_legend)
+    draw_legend(*pls, entries, p.viewport, layout.legend->x0, layout.legend->y1, 0, 1, em);
+  draw_title(*pls, options.title, em);
   finish(pls, path);
+  return layout;
+}
+
+PlotLayout plot_lines(const std::string& path, const PlotPage& page, const std::string& title,
+                      const std::string& x_label, const std::string& y_label, const std::vector<PlotSeries>& series,
+                      XAxis x_axis) {
+  return plot_lines(path, page, PlotOptions{title, x_axis}, x_label, y_label, series);
+}
+
+PlotLayout plot_line_panels(const std::string& path, const PlotPage& page, const PlotOptions& options,
+                            const std::string& x_label, const std::vector<LinePanel>& panels) {
+  if (panels.empty()) throw std::invalid_argument("plot_line_panels: no panels");
+  std::vector<PlotSeries> all;
+  for (const LinePanel& lp : panels) all.insert(all.end(), lp.series.begin(), lp.series.end());
+  const auto [x0, x1, y0, y1] = lines_ranges(all);
+  const double pad = 0.05 * (y1 - y0), half = options.x_axis == XAxis::kWhole ? 0.5 : 0.0;
+  const Em em = page_em(page);
+  PlotBox area = plot_area(em, !options.title.empty());
+  const LegendEntries entries = legend_entries(panels.front().series);
+  PlotLayout layout;
+  if (!entries.empty()) {  // one row above the axes, at their left
+    const Size size = legend_size(path, page, entries, 1, static_cast<int>(entries.labels.size()), area);
+    layout.legend = PlotBox{area.x0, area.x0 + size.w, area.y1 - size.h, area.y1};
+    layout.legend_outside = true;
+    area.y1 -= size.h + 0.6 * em.y;
+  }
+  const auto n = static_cast<double>(panels.size());
+  const double gap = 1.0 * em.y, h = (area.y1 - area.y0 - (n - 1.0) * gap) / n;
+  auto pls = open_page(path, page);
+  pls->adv(0);
+  for (size_t k = 0; k < panels.size(); ++k) {
+    const double top = area.y1 - static_cast<double>(k) * (h + gap);
+    layout.panels.push_back({{x0 - half, x1 + half, y0 - pad, y1 + pad}, {area.x0, area.x1, top - h, top}});
+    draw_axes(*pls, layout.panels.back(), options.x_axis, k + 1 == panels.size(), em);
+    pls->mtex("l", 5.0, 0.5, 0.5, panels[k].y_label.c_str());
+    draw_curves(*pls, panels[k].series);
+  }
+  pls->mtex("b", 3.2, 0.5, 0.5, x_label.c_str());
+  if (layout.legend && options.draw_legend)
+    draw_legend(*pls, entries, layout.panels.front().viewport, layout.legend->x0, layout.legend->y1, 1,
+                static_cast<int>(entries.labels.size()), em);
+  draw_title(*pls, options.title, em);
+  finish(pls, path);
+  return layout;
 }
 
 namespace {

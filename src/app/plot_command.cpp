@@ -33,6 +33,8 @@ cxxopts::Options plot_options() {
                                      cxxopts::value<double>())("kind", "heatmap: approx | optimal | ratio",
                                                                cxxopts::value<std::string>()->default_value("approx"))(
       "bins", "histogram bins", cxxopts::value<int>()->default_value("20"))(
+      "title", "auto (one that says what the figure shows) | none (journals caption outside the figure)",
+      cxxopts::value<std::string>()->default_value("auto"))(
       "size-in", "page WIDTHxHEIGHT in inches instead of the printed size", cxxopts::value<std::string>())(
       "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())(
       "out", "output file; its extension picks the format", cxxopts::value<std::string>())("h,help", "this help");
@@ -66,9 +68,18 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
       render::validate_raster(std::lround(page.width_in * page.dpi), std::lround(page.height_in * page.dpi));
     });
   }
+  const render::PlotPage fig9 = atlas::fig9_page(page, 4);  // four panels on a taller page
+  if (what == "fig9")
+    with_flag("--dpi", [&] {
+      render::validate_raster(std::lround(fig9.width_in * fig9.dpi), std::lround(fig9.height_in * fig9.dpi));
+    });
   const std::string path = r.count("out") ? r["out"].as<std::string>() : "out/plot/" + what + ".svg";
   with_flag("--out", [&] { render::plot_device_for(path); });  // validates the extension before any work
-  const auto parent = std::filesystem::path(path).parent_path();
+  const std::string title_flag = r["title"].as<std::string>();
+  if (title_flag != "auto" && title_flag != "none")
+    throw InputError("--title = " + title_flag + ": must be auto or none");
+  // A folder's figures are not known to be the paper's scenario: no paper figure numbers in their titles.
+  const atlas::PlotStyle title{title_flag == "auto", false};
 
   if (what == "fig9") {
     const std::filesystem::path dir = r.count("dir") ? r["dir"].as<std::string>() : "out/modify";
@@ -76,12 +87,12 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
         read_table(dir / "approximate.csv", "run cmgatlas modify --out " + dir.string(), atlas::read_trajectory_csv);
     const atlas::TrajectoryTable m =
         read_table(dir / "modified.csv", "run cmgatlas modify --out " + dir.string(), atlas::read_trajectory_csv);
-    atlas::plot_fig9(a, m, page, path);
+    atlas::plot_fig9(a, m, page, path, title);
   } else if (what == "fig10") {
     const std::filesystem::path dir = r.count("dir") ? r["dir"].as<std::string>() : "out/simulate";
     const std::vector<ControlSample> c =
         read_table(dir / "simulation.csv", "run cmgatlas simulate --out " + dir.string(), atlas::read_simulation_csv);
-    with_flag("--panel", [&] { atlas::plot_fig10(c, r["panel"].as<std::string>(), page, path); });
+    with_flag("--panel", [&] { atlas::plot_fig10(c, r["panel"].as<std::string>(), page, path, title); });
   } else {
     const Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
     const std::string kind = r["kind"].as<std::string>();
@@ -94,9 +105,9 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
     });
     with_flags({{"bins", "--bins"}, {"histogram", "plot histogram"}, {"heatmap", "plot heatmap"}}, [&] {
       if (what == "histogram")
-        atlas::plot_ratio_histogram(sl, r["bins"].as<int>(), page, path);
+        atlas::plot_ratio_histogram(sl, r["bins"].as<int>(), page, path, title);
       else
-        atlas::plot_timemap_heatmap(sl, kind, page, path);
+        atlas::plot_timemap_heatmap(sl, kind, page, path, title);
     });
   }
   out << "wrote " << path << "\n";

@@ -66,7 +66,7 @@ cxxopts::Options render_options() {
       "resolution", "mesh level (envelope and time-map icosphere level; 2^L cells per singular part)",
       cxxopts::value<int>()->default_value("5"))("colormap", "viridis | gray",
                                                  cxxopts::value<std::string>()->default_value("viridis"))(
-      "title", "figure title (default: one that says what it shows)", cxxopts::value<std::string>())(
+      "title", "figure title (default: one that says what it shows; none: no title)", cxxopts::value<std::string>())(
       "caption", "caption under the figure", cxxopts::value<std::string>()->default_value(""))(
       "out", "PNG file, or PDF (.pdf: the scene a raster at --dpi, the text and colorbar vectors)",
       cxxopts::value<std::string>())("config", "scenario TOML (default: built-in Table 2)",
@@ -100,7 +100,9 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   if (what == "fig7") {
     if (ext == ".pdf") throw InputError("--out = " + path + ": fig7 is written as PNG");
     for (const char* flag : {"size", "title", "caption", "kind"})
-      if (r.count(flag)) throw InputError("--" + std::string(flag) + ": not for fig7 (its three panels are fixed)");
+      if (r.count(flag) && !(flag == std::string("title") && r["title"].as<std::string>() == "none"))
+        throw InputError("--" + std::string(flag) +
+                         ": not for fig7 (its three panels are fixed; --title none drops theirs)");
     const atlas::FigureStyle panel = atlas::figure_style(layout.panel);
     with_flag("--dpi",
               [&] { render::validate_raster(layout.cols * panel.width_px, (3 / layout.cols) * panel.height_px); });
@@ -148,7 +150,7 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   if (what == "fig7") {
     // Approximate | optimal | ratio: three to a row at two-column width, else stacked in one column.
     atlas::FigureStyle panel = atlas::figure_style(layout.panel);
-    panel.view = style.view, panel.perspective = style.perspective;
+    panel.view = style.view, panel.perspective = style.perspective, panel.title = style.title;
     d = atlas::draw_composite(renderer, std::move(panels), layout.cols, panel, path);
     style.width_px = layout.cols * panel.width_px;  // as render::compose sets the panels
     style.height_px = (3 / layout.cols) * panel.height_px;

@@ -79,7 +79,7 @@ render::FigureSpec styled_spec(SurfaceFigure& f, const FigureStyle& style, size_
   render::FigureSpec spec = f.spec;
   spec.width_px = style.width_px, spec.height_px = style.height_px, spec.dpi = style.dpi, spec.font_pt = style.font_pt;
   spec.view = style.view, spec.perspective = style.perspective;
-  if (!style.title.empty()) spec.title = style.title;
+  if (!style.title.empty()) spec.title = style.title == "none" ? "" : style.title;
   if (!style.caption.empty()) spec.caption = style.caption;
   spec.layers.clear();
   for (size_t i = 0; i < f.meshes.size(); ++i) {
@@ -216,13 +216,13 @@ render::HeatmapPanel heatmap_panel(const TimemapSlice& sl, const std::string& ki
   const std::string what = kind == "ratio"     ? "T#dopt#u / T#dapprox#u"
                            : kind == "optimal" ? "Optimal T"
                                                : "Approximate T";
-  return {title(what, shortest(sl.angle_deg) + " deg"),
+  return {title(what, shortest(sl.angle_deg) + "°"),
           g.lats,
           g.lons,
           g.values,
           Colormap::by_name("viridis"),
           timemap_range(sl, kind),
-          kind == "ratio" ? "ratio" : "T [s]"};
+          kind == "ratio" ? "T#dopt#u / T#dapprox#u" : "T [s]"};
 }
 
 }  // namespace
@@ -269,22 +269,56 @@ DrawnFigure draw_surface_figure(render::FigureRenderer& renderer, SurfaceFigure 
   return d;
 }
 
-void plot_fig9(const TrajectoryTable& a, const TrajectoryTable& m, const render::PlotPage& page,
-               const std::string& path) {
-  std::vector<render::PlotSeries> series;
-  auto rates = [](const TrajectoryTable& t, int i) {
+bool is_paper_control_scenario(const Scenario& s) {
+  const Scenario p = builtin_scenario("table5");
+  const SpacecraftConfig &c = s.spacecraft, &pc = p.spacecraft;
+  const ControlConfig &k = s.control, &pk = p.control;
+  return s.array.is_roof() && c.J_kgm2 == pc.J_kgm2 && c.hw_Nms == pc.hw_Nms &&
+         c.gimbal_rate_max_rad_s == pc.gimbal_rate_max_rad_s &&
+         c.gimbal_accel_max_rad_s2 == pc.gimbal_accel_max_rad_s2 && c.theta0_deg == pc.theta0_deg &&
+         s.maneuver.axis == p.maneuver.axis && s.maneuver.angle_deg == p.maneuver.angle_deg &&
+         s.maneuver.mode == p.maneuver.mode && k.kp_Nm == pk.kp_Nm && k.kd_Nms_rad == pk.kd_Nms_rad &&
+         k.J_actual_offset_kgm2 == pk.J_actual_offset_kgm2 && k.epsilon == pk.epsilon && k.reference == pk.reference;
+}
+
+namespace {
+
+// A figure's title: `what`, with the paper's figure number when it draws the paper's scenario; "" when not shown.
+std::string title_text(const PlotStyle& t, const std::string& what, const std::string& paper_figure) {
+  if (!t.shown) return "";
+  return t.paper && !paper_figure.empty() ? what + " (" + paper_figure + ")" : what;
+}
+
+// θ̇_i, θ with a dot above (U+0307) and subscript i (1-based), in PLplot's text.
+std::string gimbal_rate_symbol(size_t i) { return "θ\u0307#d" + std::to_string(i + 1) + "#u"; }
+
+}  // namespace
+
+render::PlotPage fig9_page(const render::PlotPage& page, size_t gimbals) {
+  // The page's height for every two gimbals (four: twice it), so that each panel has some 8 ems of 8 pt text.
+  render::PlotPage tall = page;
+  tall.height_in *= std::max(1.0, static_cast<double>(gimbals) / 2.0);
+  return tall;
+}
+
+render::PlotLayout plot_fig9(const TrajectoryTable& a, const TrajectoryTable& m, const render::PlotPage& page,
+                             const std::string& path, const PlotStyle& style) {
+  auto rates = [](const TrajectoryTable& t, size_t i) {
     std::vector<double> v;
-    for (const Vector4d& r : t.rate_rad_s) v.push_back(r[i]);
+    for (const Vector4d& r : t.rate_rad_s) v.push_back(r[static_cast<Eigen::Index>(i)]);
     return v;
   };
-  for (int i = 0; i < 4; ++i) {
-    const std::string n = std::to_string(i + 1);
-    series.push_back({"#gh#d" + n + "#u approximate", a.t_s, rates(a, i), true});
-    series.push_back({"#gh#d" + n + "#u modified", m.t_s, rates(m, i), false});
-  }
+  const size_t n = a.rate_rad_s.empty() ? 0 : static_cast<size_t>(a.rate_rad_s.front().size());
+  std::vector<render::LinePanel> panels;
+  for (size_t i = 0; i < n; ++i)  // modified first: blue solid; approximate vermillion dashed
+    panels.push_back({gimbal_rate_symbol(i) + " [rad/s]",
+                      {{"modified", m.t_s, rates(m, i), false}, {"approximate", a.t_s, rates(a, i), true}}});
+  const render::PlotPage tall = fig9_page(page, n);
   make_parent(path);
-  render::plot_lines(path, page, "Gimbal rates: approximate and modified (Fig. 9)", "t [s]", "gimbal rate [rad/s]",
-                     series);
+  render::PlotOptions options;
+  options.draw_legend = style.draw_legend;
+  options.title = title_text(style, "Gimbal rates, approximate and modified", "Fig. 9");
+  return render::plot_line_panels(path, tall, options, "t [s]", panels);
 }
 
 const std::vector<std::string>& fig10_panels() {
@@ -292,8 +326,8 @@ const std::vector<std::string>& fig10_panels() {
   return k;
 }
 
-void plot_fig10(const std::vector<ControlSample>& samples, const std::string& panel, const render::PlotPage& page,
-                const std::string& path) {
+render::PlotLayout plot_fig10(const std::vector<ControlSample>& samples, const std::string& panel,
+                              const render::PlotPage& page, const std::string& path, const PlotStyle& style) {
   std::vector<double> t;
   for (const ControlSample& c : samples) t.push_back(c.t_s);
   auto column = [&](auto get) {
@@ -301,50 +335,57 @@ void plot_fig10(const std::vector<ControlSample>& samples, const std::string& pa
     for (const ControlSample& c : samples) v.push_back(get(c));
     return v;
   };
+  // A single curve has no legend: its axis label names it.
   std::vector<render::PlotSeries> series;
-  std::string y_label, title;
+  std::string y_label, what, figure;
   if (panel == "error") {
-    series = {{"attitude error", t, column([](const ControlSample& c) { return c.error_deg; })}};
-    y_label = "error from the reference [deg]", title = "Tracking error (Fig. 10 c)";
+    series = {{"", t, column([](const ControlSample& c) { return c.error_deg; })}};
+    y_label = "attitude error [deg]", what = "Tracking error", figure = "Fig. 10 c";
   } else if (panel == "det") {
-    series = {{"det(AA#uT#d)", t, column([](const ControlSample& c) { return c.det_AAT; })}};
-    y_label = "det(AA#uT#d)", title = "Singularity measure (Fig. 10 d)";
+    series = {{"", t, column([](const ControlSample& c) { return c.det_AAT; })}};
+    y_label = "det(AA#uT#d) [-]", what = "Singularity measure", figure = "Fig. 10 d";
   } else if (panel == "rates") {
-    for (int i = 0; i < 4; ++i)
-      series.push_back(
-          {"#gh#d" + std::to_string(i + 1) + "#u", t, column([i](const ControlSample& c) { return c.rate_rad_s[i]; })});
-    y_label = "gimbal rate [rad/s]", title = "Applied gimbal rates (Fig. 10 a)";
+    for (size_t i = 0; i < 4; ++i)
+      series.push_back({gimbal_rate_symbol(i), t,
+                        column([i](const ControlSample& c) { return c.rate_rad_s[static_cast<Eigen::Index>(i)]; })});
+    y_label = "gimbal rate [rad/s]", what = "Applied gimbal rates", figure = "Fig. 10 a";
   } else if (panel == "omega") {
     for (int i = 0; i < 3; ++i) {
       const std::string n = std::to_string(i + 1);
       series.push_back({"#gw#d" + n + "#u", t, column([i](const ControlSample& c) { return c.omega_rad_s[i]; })});
       series.push_back(
-          {"#gw#d" + n + "#u ref", t, column([i](const ControlSample& c) { return c.omega_ref_rad_s[i]; }), true});
+          {"#gw#d" + n + ",ref#u", t, column([i](const ControlSample& c) { return c.omega_ref_rad_s[i]; }), true});
     }
-    y_label = "body rate [rad/s]", title = "Body rates and reference (Fig. 10 b)";
+    y_label = "body rate [rad/s]", what = "Body rates and reference", figure = "Fig. 10 b";
   } else {
     throw InputError("panel = " + panel + ": must be error, det, rates or omega");
   }
   make_parent(path);
-  render::plot_lines(path, page, title, "t [s]", y_label, series);
+  render::PlotOptions options;
+  options.draw_legend = style.draw_legend;
+  options.title = title_text(style, what, figure);
+  return render::plot_lines(path, page, options, "t [s]", y_label, series);
 }
 
 void plot_timemap_heatmap(const TimemapSlice& sl, const std::string& kind, const render::PlotPage& page,
-                          const std::string& path) {
-  const render::HeatmapPanel panel = heatmap_panel(sl, kind, [](const std::string& what, const std::string& angle) {
+                          const std::string& path, const PlotStyle& style) {
+  render::HeatmapPanel panel = heatmap_panel(sl, kind, [](const std::string& what, const std::string& angle) {
     return what + " over rotation axes, #gf#df#u = " + angle;
   });
+  if (!style.shown) panel.title.clear();
   make_parent(path);
   render::plot_heatmaps(path, page, {panel}, 1);
 }
 
-void plot_ratio_histogram(const TimemapSlice& sl, int bins, const render::PlotPage& page, const std::string& path) {
+void plot_ratio_histogram(const TimemapSlice& sl, int bins, const render::PlotPage& page, const std::string& path,
+                          const PlotStyle& style) {
   if (sl.ratio.values.empty()) throw InputError("histogram: the map has no optimal ratios (a map with --optimal)");
   if (bins < 2 || bins > 500) throw InputError("bins = " + std::to_string(bins) + ": must be in [2, 500]");
   const ColorRange range = timemap_range(sl, "ratio");
   make_parent(path);
-  render::plot_histogram(path, page, "Optimal / approximate time, #gf#df#u = " + shortest(sl.angle_deg) + " deg",
-                         "T#dopt#u / T#dapprox#u", sl.ratio.values, range.lo, range.hi, bins);
+  render::plot_histogram(
+      path, page, title_text(style, "Optimal / approximate time, #gf#df#u = " + shortest(sl.angle_deg) + "°", ""),
+      "T#dopt#u / T#dapprox#u [-]", sl.ratio.values, range.lo, range.hi, bins);
 }
 
 }  // namespace cmgatlas::atlas

@@ -47,7 +47,7 @@ SurfaceFigure singular_figure(const ArrayConfig& array, double hw_Nms, int level
 SurfaceFigure timemap_figure(const TimemapSlice& slice, const std::string& kind, const Colormap& colormap,
                              const SurfaceSampling* sampling = nullptr, const ColorRange* range = nullptr);
 
-/// The size, view and text of a 3-D figure; a style's empty title keeps the figure's own.
+/// The size, view and text of a 3-D figure; a style's empty title keeps the figure's own, "none" drops it.
 struct FigureStyle {
   int width_px = 1004, height_px = 756;
   double dpi = 300.0;
@@ -91,20 +91,37 @@ DrawnFigure draw_surface_figure(render::FigureRenderer& renderer, SurfaceFigure 
 DrawnFigure draw_composite(render::FigureRenderer& renderer, std::vector<SurfaceFigure> panels, int cols,
                            const FigureStyle& panel, const std::string& path);
 
-/// Fig. 9: the gimbal rates of the approximate (dashed) and the modified trajectory.
-void plot_fig9(const TrajectoryTable& approximate, const TrajectoryTable& modified, const render::PlotPage& page,
-               const std::string& path);
+/// How a 2-D figure is dressed: `shown` false for no title (journals caption outside the figure); the paper's figure
+/// number ("(Fig. 9)") only when `paper`, the figure drawing the paper's own scenario; `draw_legend` as in
+/// render::PlotOptions.
+struct PlotStyle {
+  bool shown = true;
+  bool paper = false;
+  bool draw_legend = true;
+};
+
+/// Whether a modification's and simulation's scenario is the paper's Table 5 (spacecraft, roof array, maneuver and
+/// control as built in), so that its Figs. 9 and 10 are the paper's.
+bool is_paper_control_scenario(const Scenario& scenario);
+
+/// The page of Fig. 9 for `gimbals` panels: `page` made gimbals / 2 times as tall (at least as tall).
+render::PlotPage fig9_page(const render::PlotPage& page, size_t gimbals);
+/// Fig. 9 as small multiples: one panel per gimbal of its rate θ̇_i [rad/s], approximate dashed and modified solid,
+/// over one time axis (any number of gimbals), on fig9_page(page, gimbals).
+render::PlotLayout plot_fig9(const TrajectoryTable& approximate, const TrajectoryTable& modified,
+                             const render::PlotPage& page, const std::string& path, const PlotStyle& style = {});
 /// A Fig. 10 panel: error | det | rates | omega. Throws InputError naming "panel" for another.
-void plot_fig10(const std::vector<ControlSample>& samples, const std::string& panel, const render::PlotPage& page,
-                const std::string& path);
+render::PlotLayout plot_fig10(const std::vector<ControlSample>& samples, const std::string& panel,
+                              const render::PlotPage& page, const std::string& path, const PlotStyle& style = {});
 /// The Fig. 10 panels, in the report's order.
 const std::vector<std::string>& fig10_panels();
 /// A latitude-longitude heat map of a slice (kind approx | optimal | ratio). Throws InputError when the slice is not
 /// a latlong map with at least 2 x 2 values of that kind.
 void plot_timemap_heatmap(const TimemapSlice& slice, const std::string& kind, const render::PlotPage& page,
-                          const std::string& path);
+                          const std::string& path, const PlotStyle& style = {});
 /// The histogram of a slice's optimal / approximate ratios. Throws InputError when it has none.
-void plot_ratio_histogram(const TimemapSlice& slice, int bins, const render::PlotPage& page, const std::string& path);
+void plot_ratio_histogram(const TimemapSlice& slice, int bins, const render::PlotPage& page, const std::string& path,
+                          const PlotStyle& style = {});
 
 /// Throws InputError unless kind is approx, optimal or ratio (`field` names it).
 void validate_timemap_kind(const std::string& kind, const std::string& field);

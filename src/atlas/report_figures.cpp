@@ -242,19 +242,22 @@ std::vector<BatchJob> figure_jobs(const FigureContext& c) {
         render::plot_heatmaps(path, page, panels, 3);
       },
       "figures/heatmaps_overview.png", {{"angles_deg", angles}}, composite_layout(overview).panel));
-  jobs.push_back(plot_job(
-      c, "plot: Fig. 9", {kModifyStage},
-      [&runs](const std::string& path, const render::PlotPage& page) {
-        plot_fig9(runs.modification->approximate, runs.modification->modified, page, path);
-      },
-      "figures/fig9.png", nlohmann::json::object()));
+  // The paper's figure numbers in the titles only when the figures draw the paper's Table 5 scenario.
+  const PlotStyle control_style{true, is_paper_control_scenario(c.request.control_scenario)};
+  jobs.push_back(plot_job(c, "plot: Fig. 9", {kModifyStage},
+                          [&runs, control_style](const std::string& path, const render::PlotPage& page) {
+                            plot_fig9(runs.modification->approximate, runs.modification->modified, page, path,
+                                      control_style);
+                          },
+                          "figures/fig9.png", {{"paper_title", control_style.paper}}));
   add_comparison_jobs(c, jobs);
   for (const std::string& panel : fig10_panels())
     jobs.push_back(plot_job(c, "plot: Fig. 10 " + panel, {kSimulateStage},
-                            [&runs, panel](const std::string& path, const render::PlotPage& page) {
-                              plot_fig10(runs.simulation->result.samples, panel, page, path);
+                            [&runs, panel, control_style](const std::string& path, const render::PlotPage& page) {
+                              plot_fig10(runs.simulation->result.samples, panel, page, path, control_style);
                             },
-                            "figures/fig10_" + panel + ".png", {{"panel", panel}}));
+                            "figures/fig10_" + panel + ".png",
+                            {{"panel", panel}, {"paper_title", control_style.paper}}));
   return jobs;
 }
 
