@@ -57,6 +57,14 @@ cmgatlas_test(property_tests
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(property_tests cmgatlas)
 
+# The report's GLBs through an ecosystem glTF loader (three.js's GLTFLoader in Node, from tools/js): z up on glTF Y,
+# translucent materials, axes, time maps from at least the approximate map's 62 directions.
+add_test(NAME "gltf: the quick report's GLBs through three.js's GLTFLoader: z up, blended, axes, fine time maps"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mesh/gltf_loader_test.sh $<TARGET_FILE:cmgatlas> ${PROJECT_SOURCE_DIR}
+                 ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+set_tests_properties("gltf: the quick report's GLBs through three.js's GLTFLoader: z up, blended, axes, fine time maps"
+                     PROPERTIES LABELS app_tests TIMEOUT 600)
+
 # The Slurm workflow of scripts/slurm on a single-node cluster that the test starts and stops itself (Debian's
 # slurm-wlm and munge, from scripts/setup.sh).
 add_test(NAME "slurm: shard tasks on a cluster, a cancelled task rerun alone, the report from their maps"

@@ -11,6 +11,7 @@
 #include "app/options.h"
 #include "atlas/meshes.h"
 #include "atlas/output_folder.h"
+#include "atlas/timemap_surface.h"
 #include "cmg/envelope.h"
 #include "errors/input_error.h"
 #include "maneuver/maneuver_map.h"
@@ -74,6 +75,11 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
   q.envelope = what == "envelope" || what == "all";
   q.singular = what == "singular" || what == "all";
   if (what == "timemap" || what == "all") q.timemaps = timemap_slices_for(r, s);
+  // The time maps on the icosphere of --resolution, the approximate T computed there for the config's roof map (a
+  // --map of another scenario, or another array's map, is interpolated from its own values), as render does.
+  if (s.array.is_roof()) q.approximate = atlas::map_request(s);
+  if (r.count("map") && !atlas::is_same_approximate_scenario(r["map"].as<std::string>(), *q.approximate))
+    q.approximate.reset();
   with_flags({{"level", "--resolution"}, {"formats", "--format"}, {"colormap", "--colormap"}, {"map", "--map"}},
              [&] { atlas::validate(q); });
   const std::filesystem::path dir = r["out"].as<std::string>();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "atlas/timemap_surface.h"
 #include "cmg/envelope.h"
 #include "errors/input_error.h"
 #include "mesh/array_singular_meshes.h"
@@ -12,6 +13,10 @@
 
 namespace cmgatlas::atlas {
 namespace {
+
+// The exported envelope's colour: a mid slate blue that stands out on a viewer's light grey background, where the
+// envelope_mesh's light grey (the figures', lit against white) would not.
+constexpr std::array<std::uint8_t, 4> kExportedEnvelopeColor = {80, 110, 160, 255};
 
 nlohmann::json files_json(const std::vector<ExportedFile>& files, const std::filesystem::path& dir) {
   nlohmann::json j = nlohmann::json::array();
@@ -71,7 +76,8 @@ void write_envelope(const MeshSetRequest& q, MeshWriter& w) {
   const EnvelopeRadiusFn radius = [&](const Eigen::Vector3d& u) {
     return q.array ? q.array->envelope_radius(u, q.hw_Nms) : envelope_radius(u, q.hw_Nms).h_env_Nms;
   };
-  const MeshData m = envelope_mesh(radius, q.level);
+  MeshData m = envelope_mesh(radius, q.level);
+  m.colors.assign(m.positions.size(), kExportedEnvelopeColor);
   const MeshChecks c = check_mesh(m, true);
   std::optional<double> volume_err;
   if (!q.array) volume_err = c.volume ? *c.volume / momentum_set_volume(q.hw_Nms) - 1.0 : 0.0;
@@ -97,29 +103,43 @@ void write_singular(const MeshSetRequest& q, MeshWriter& w) {
   if (q.array) w.set().collapsed_sign_sets = collapsed;
 }
 
-void write_timemaps(const TimemapSlice& sl, const Colormap& cmap, MeshWriter& w) {
+// The fields that a time-map mesh carries besides its own value: T_approx_s, and T_optimal_s and ratio where the
+// slice has solves.
+std::vector<PointArray> timemap_arrays(const TimemapFields& f, const std::string& scalar_name) {
+  std::vector<PointArray> out = {{"T_approx_s", f.T_approx_s}};
+  if (!f.ratio.empty()) out.push_back({"T_optimal_s", f.T_optimal_s});
+  if (!f.ratio.empty() && scalar_name != "ratio") out.push_back({"ratio", f.ratio});
+  return out;
+}
+
+void write_timemaps(const MeshSetRequest& q, const TimemapSlice& sl, const Colormap& cmap, MeshWriter& w) {
   const std::string angle = shortest(sl.angle_deg) + "deg";
+  // On the figures' icosphere, not on the map's grid: the optimal grid may be a few directions (an octahedron).
+  const TimemapFields f = timemap_fields(with_finest_approximate({sl}, q.finer_approximate).front(),
+                                         SurfaceSampling{q.level, q.approximate, nullptr});
   // Approximate and optimal maps of one angle share one colour range, so that a figure can set them side by side.
   const ColorRange T_range = timemap_range(sl, "approx"), ratio_range = timemap_range(sl, "ratio");
   struct Item {
     const TimemapSeries* series;
+    const std::vector<double>* values;
     const char* kind;
     const char* scalar;
     ColorRange range;
   };
-  const Item items[] = {{&sl.approx, "approx", "T_s", T_range},
-                        {&sl.optimal, "optimal", "T_s", T_range},
-                        {&sl.ratio, "ratio", "ratio", ratio_range}};
+  const Item items[] = {{&sl.approx, &f.T_approx_s, "approx", "T_s", T_range},
+                        {&sl.optimal, &f.T_optimal_s, "optimal", "T_s", T_range},
+                        {&sl.ratio, &f.ratio, "ratio", "ratio", ratio_range}};
   for (const Item& it : items) {
     const TimemapSeries& ser = *it.series;
     // Too few verified optimal solutions at this angle for a surface: no optimal or ratio mesh.
-    if (ser.directions.size() < 4) continue;
+    if (it.values->empty()) continue;
     const std::string name = "timemap_" + std::string(it.kind) + "_" + angle;
-    const MeshData m = timemap_mesh(name, ser.directions, ser.values, unit_sphere_triangulation(ser.directions), cmap,
-                                    it.range, it.scalar);
+    MeshData m = timemap_mesh(name, f.sphere.directions, *it.values, f.sphere.triangles, cmap, it.range, it.scalar);
+    m.arrays = timemap_arrays(f, it.scalar);
     const MeshChecks c = check_mesh(m, true);
     w.record(m, c, w.write({m}, name));
     w.set().meshes.back()["color_range"] = {it.range.lo, it.range.hi};
+    w.set().meshes.back()["approximate_computed"] = f.computed;
     if (!ser.latitude_deg.empty())
       write_file_atomically((w.dir() / (name + "_latlong.csv")).string(), latlong_grid_csv(ser));
   }
@@ -148,7 +168,7 @@ MeshSet write_mesh_set(const MeshSetRequest& q, const std::filesystem::path& dir
   if (q.envelope) write_envelope(q, w);
   if (q.singular) write_singular(q, w);
   const Colormap cmap = Colormap::by_name(q.colormap);
-  for (const TimemapSlice& sl : q.timemaps) write_timemaps(sl, cmap, w);
+  for (const TimemapSlice& sl : q.timemaps) write_timemaps(q, sl, cmap, w);
   w.set().wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return w.set();
 }

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "atlas/maps.h"
 #include "atlas/support.h"
 #include "atlas/timemap_source.h"
 #include "cmg/cmg_array.h"
@@ -26,6 +27,13 @@ struct MeshSetRequest {
   std::string colormap = "viridis";
   bool envelope = true, singular = true;
   std::vector<TimemapSlice> timemaps;  ///< one set of meshes per slice (approx, optimal, ratio)
+  /// The time maps are drawn on the icosphere of `level`, as the figures' smooth surfaces (timemap_fields): the
+  /// approximate T computed there for this request, or without it a spline through each slice's approximate values.
+  std::optional<MapRequest> approximate;
+  /// Approximate maps on finer grids than `timemaps` (a report's approximate map): where the approximate T is
+  /// interpolated, it is from the finest map of each angle (with_finest_approximate). The colour ranges stay the
+  /// slices' own, as the figures'.
+  std::vector<TimemapSlice> finer_approximate;
 };
 
 /// What was written, and whether every file read back as written.

@@ -196,7 +196,9 @@ void add_angle_figures(ReportSection& s, const ReportRequest& q, const ReportRun
 void add_interactive_timemaps(const ReportRequest& q, const fs::path& dir, ReportSection& s) {
   ReportFigure f{"interactive-timemaps",
                  "Time maps, interactive: every angle's approximate, optimal and ratio mesh",
-                 "The meshes of the map's own directions, coloured as in the figures; drag to turn, scroll to zoom.",
+                 "The meshes of the figures' smooth surfaces (icosphere " + std::to_string(q.preset.mesh_level) +
+                     ", from the finest of the report's maps), coloured as in the figures, z up, axes x red, y green,"
+                     " z blue; drag to turn, scroll to zoom.",
                  "",
                  {},
                  {}};

@@ -104,11 +104,15 @@ void run_meshes(const ReportRequest& q, StageRunner& runner, const ReportRuns& r
   m.hw_Nms = q.maps_scenario.spacecraft.hw_Nms;
   if (!q.maps_scenario.array.is_roof()) m.array = to_cmg_array(q.maps_scenario.array);
   m.level = q.preset.mesh_level;
+  // The time maps on the figures' icosphere, from the finest of the report's maps (its approximate map where the
+  // optimal grid is coarser), the approximate T computed there as for the figures.
   m.timemaps = runs.free_slices;
+  m.finer_approximate = runs.approx_slices;
+  m.approximate = report_sampling(q).approximate;
   const fs::path dir = runner.dir();
   FileStage s;
   s.name = kMeshStage;
-  s.needs = {kFreeStage};
+  s.needs = {kApproxStage, kFreeStage};
   s.body = [m, dir](std::ostream&) {
     const MeshSet set = write_mesh_set(m, dir / "meshes");
     write_file_atomically((dir / "meshes/meshes.json").string(),
@@ -117,7 +121,8 @@ void run_meshes(const ReportRequest& q, StageRunner& runner, const ReportRuns& r
     return 0;
   };
   s.outputs = {"meshes"};
-  s.inputs = {{"hw_Nms", m.hw_Nms}, {"level", m.level}};
+  s.inputs = {{"hw_Nms", m.hw_Nms}, {"level", m.level}, {"timemaps", "icosphere"}};
+  if (m.approximate) s.inputs["approximate"] = map_inputs(*m.approximate);
   add_array_key(s.inputs, q.maps_scenario.array);
   runner.run(s);
 }

@@ -107,6 +107,14 @@ std::vector<TimemapSlice> read_timemap_slices(const std::filesystem::path& dir) 
   return out;
 }
 
+std::vector<TimemapSlice> with_finest_approximate(std::vector<TimemapSlice> slices,
+                                                  const std::vector<TimemapSlice>& finer) {
+  for (TimemapSlice& sl : slices)
+    for (const TimemapSlice& f : finer)
+      if (f.angle_deg == sl.angle_deg && f.approx.directions.size() > sl.approx.directions.size()) sl.approx = f.approx;
+  return slices;
+}
+
 const TimemapSlice& select_slice(const std::vector<TimemapSlice>& slices, std::optional<double> angle_deg) {
   if (!angle_deg) return slices.front();
   for (const TimemapSlice& s : slices)

@@ -39,6 +39,12 @@ void add_to_slice(TimemapSlice& slice, const Eigen::Vector3d& axis, std::optiona
                   std::optional<double> longitude_deg, double T_approx_s, std::optional<double> T_optimal_s,
                   std::optional<double> ratio);
 
+/// `slices` with each approximate series replaced by the one of `finer` at the same angle where that has more
+/// directions (a report's approximate map on a finer grid than its optimal map): what the time-map meshes interpolate
+/// when the approximate T is not computed on their icosphere.
+std::vector<TimemapSlice> with_finest_approximate(std::vector<TimemapSlice> slices,
+                                                  const std::vector<TimemapSlice>& finer);
+
 /// The slice of `angle_deg`, or the first when none is asked for; throws InputError (naming angle_deg) when absent.
 const TimemapSlice& select_slice(const std::vector<TimemapSlice>& slices, std::optional<double> angle_deg);
 

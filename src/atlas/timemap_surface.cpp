@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "atlas/figures.h"
+#include "atlas/map_import.h"
 #include "atlas/support.h"
 #include "errors/input_error.h"
 #include "maneuver/direction_set.h"
@@ -112,34 +113,51 @@ std::string timemap_surface_description(const TimemapSlice& sl, const std::strin
          "; the surface passes through every solve.";
 }
 
+bool is_same_approximate_scenario(const std::filesystem::path& dir, const MapRequest& request) {
+  nlohmann::json theirs;
+  try {
+    theirs = read_map_provenance(dir);
+  } catch (const InputError&) {
+    return false;
+  }
+  const nlohmann::json mine = map_provenance(request);
+  return theirs["spacecraft"] == mine["spacecraft"] && theirs["mode"] == mine["mode"];
+}
+
+TimemapFields timemap_fields(const TimemapSlice& sl, const SurfaceSampling& s, bool with_ratio) {
+  TimemapFields f;
+  f.sphere = make_direction_set("icosphere:" + std::to_string(s.level), "level");
+  f.T_approx_s = fine_approximate(sl, f.sphere, s, &f.computed);
+  if (!with_ratio || sl.ratio.directions.size() < 4) return f;
+  const SphereSpline ratio = [&] {
+    try {
+      return SphereSpline(sl.ratio.directions, sl.ratio.values);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("map: the " + std::to_string(sl.ratio.directions.size()) + " solves at " +
+                       shortest(sl.angle_deg) + " deg do not determine a surface (" + e.what() + ")");
+    }
+  }();
+  for (size_t d = 0; d < f.sphere.directions.size(); ++d) {
+    f.ratio.push_back(ratio(f.sphere.directions[d]));
+    f.T_optimal_s.push_back(f.ratio.back() * f.T_approx_s[d]);
+  }
+  return f;
+}
+
 TimemapSurface timemap_surface(const TimemapSlice& sl, const std::string& kind, const Colormap& cmap,
                                const ColorRange& range, const SurfaceSampling& s) {
   validate_timemap_kind(kind, "kind");
   const TimemapSeries& ser = kind == "approx" ? sl.approx : kind == "optimal" ? sl.optimal : sl.ratio;
   if (ser.directions.size() < 4 || sl.approx.directions.size() < 4)
     throw InputError("kind = " + kind + ": the map has no " + kind + " values at " + shortest(sl.angle_deg) + " deg");
-  const DirectionSet set = make_direction_set("icosphere:" + std::to_string(s.level), "level");
-  int computed = 0;
-  const std::vector<double> T_approx = fine_approximate(sl, set, s, &computed);
+  const TimemapFields f = timemap_fields(sl, s, kind != "approx");
+  const int computed = f.computed;
   TimemapSurface out;
-  std::vector<double> values = T_approx;
-  if (kind != "approx") {
-    const SphereSpline ratio = [&] {
-      try {
-        return SphereSpline(sl.ratio.directions, sl.ratio.values);
-      } catch (const std::invalid_argument& e) {
-        throw InputError("kind = " + kind + ": the " + std::to_string(sl.ratio.directions.size()) + " solves at " +
-                         shortest(sl.angle_deg) + " deg do not determine a surface (" + e.what() + ")");
-      }
-    }();
-    for (size_t d = 0; d < values.size(); ++d) {
-      const double r = ratio(set.directions[d]);
-      values[d] = kind == "ratio" ? r : r * T_approx[d];
-    }
+  const std::vector<double>& values = kind == "approx" ? f.T_approx_s : kind == "ratio" ? f.ratio : f.T_optimal_s;
+  if (kind != "approx")
     for (size_t i = 0; i < ser.directions.size(); ++i)
       out.solves.push_back(ser.directions[i].normalized() * ser.values[i]);
-  }
-  const size_t n = set.directions.size();
+  const size_t n = f.sphere.directions.size();
   out.description = timemap_surface_description(sl, kind, s.level, static_cast<size_t>(computed) == n);
   const std::string approx_note = static_cast<size_t>(computed) == n ? ""
                                   : computed == 0                    ? ", approximate T interpolated"
@@ -147,7 +165,7 @@ TimemapSurface timemap_surface(const TimemapSlice& sl, const std::string& kind, 
   out.note = kind != "approx"      ? count(ser.directions.size()) + " solves (dots), ratio interpolated" + approx_note
              : approx_note.empty() ? "computed at " + count(n) + " axes"
                                    : approx_note.substr(2);
-  out.mesh = timemap_mesh("timemap_" + kind, set.directions, values, set.triangles, cmap, range,
+  out.mesh = timemap_mesh("timemap_" + kind, f.sphere.directions, values, f.sphere.triangles, cmap, range,
                           kind == "ratio" ? "ratio" : "T_s");
   return out;
 }

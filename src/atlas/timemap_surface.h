@@ -1,5 +1,6 @@
 #pragma once
 
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -10,6 +11,7 @@
 
 #include "atlas/maps.h"
 #include "atlas/timemap_source.h"
+#include "maneuver/direction_set.h"
 #include "mesh/colormap.h"
 #include "mesh/mesh_data.h"
 
@@ -40,6 +42,26 @@ struct SurfaceSampling {
   /// run draw the same angle); none: computed each time.
   std::shared_ptr<std::map<double, std::vector<double>>> memo;
 };
+
+/// Whether the map in `dir` was computed for the spacecraft and mode of `request` (its summary's provenance), so that
+/// its approximate T may be computed afresh on a finer sphere; false for a folder without a readable provenance.
+bool is_same_approximate_scenario(const std::filesystem::path& dir, const MapRequest& request);
+
+/// A slice's values on the icosphere of SurfaceSampling::level, what its smooth surfaces and time-map meshes are
+/// drawn from.
+struct TimemapFields {
+  DirectionSet sphere;              ///< the icosphere's directions and triangles
+  std::vector<double> T_approx_s;   ///< [s] approximate T per direction, computed or interpolated
+  std::vector<double> ratio;        ///< [-] T_opt / T_approx, a SphereSpline through the solves; empty under 4 solves
+  std::vector<double> T_optimal_s;  ///< [s] ratio · T_approx, passing through every solve; empty under 4 solves
+  int computed = 0;                 ///< directions whose approximate T was computed rather than interpolated
+};
+
+/// The fields of `slice` on the icosphere of `sampling.level`: the approximate T computed there for
+/// sampling.approximate (or a spline through the slice's approximate values), and where the slice has at least 4
+/// verified solves (and `with_ratio`) their ratio interpolated and the optimal T. Throws InputError when the slice's
+/// approximate values or solves do not determine a spline.
+TimemapFields timemap_fields(const TimemapSlice& slice, const SurfaceSampling& sampling, bool with_ratio = true);
 
 /// A time map as a smooth surface, and what it was made of.
 struct TimemapSurface {

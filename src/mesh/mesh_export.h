@@ -17,12 +17,19 @@ struct ExportedFile {
   std::string message;  ///< what differed, if anything
 };
 
+/// How the glTF/GLB files' axes relate to the spacecraft's (written in each file's asset.extras.cmgatlas_axes): glTF
+/// is +Y up, so glTF (X, Y, Z) = spacecraft (x, z, -y), a rotation of -90 deg about x. The other formats keep the
+/// spacecraft's axes (z up in ParaView and MeshLab).
+inline constexpr const char* kGltfAxesMapping = "glTF +X = spacecraft +x, +Y = spacecraft +z, +Z = spacecraft -y";
+
 /// The formats export_meshes() writes.
 std::vector<std::string> mesh_formats();
 
 /// Writes `parts` to `base_path` + ".glb" / ".obj" (+ ".mtl") / ".stl" / ".ply" for each of `formats`, with normals,
 /// vertex colours, the scalar field where the format holds it (glTF and OBJ: texture coordinate u), part names and a
-/// white material that the vertex colours tint. glb, obj and stl go through assimp; PLY is written by cmgatlas
+/// white material that the vertex colours tint. The GLB is in glTF's axes (kGltfAxesMapping), carries every part's
+/// scalar and arrays as custom attributes ("T_s" -> "_T_S") and a mesh "axes" of three labelled lines (x red, y
+/// green, z blue) that the re-read skips. glb, obj and stl go through assimp; PLY is written by cmgatlas
 /// (binary little-endian) because assimp 5.2.5 writes float colours under a uchar header. Every file is re-imported
 /// with assimp and its vertex, face and part counts compared.
 std::vector<ExportedFile> export_meshes(const std::vector<MeshData>& parts, const std::string& base_path,

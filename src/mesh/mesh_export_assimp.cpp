@@ -1,6 +1,7 @@
 // The only translation unit that includes assimp headers.
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -22,7 +23,16 @@
 namespace cmgatlas {
 namespace {
 
-std::unique_ptr<aiScene> make_scene(const std::vector<MeshData>& parts, bool with_scalar_uv) {
+// glTF is +Y up (and right-handed): spacecraft (x, y, z) goes to glTF (x, z, -y), a rotation of -90 deg about x, so
+// that the spacecraft's z is up in Blender, model-viewer and three.js as it is in ParaView and MeshLab with the other
+// formats, which keep the spacecraft's axes.
+Eigen::Vector3d to_gltf_axes(const Eigen::Vector3d& v) { return {v[0], v[2], -v[1]}; }
+Eigen::Vector3d axes_of(const std::string& format, const Eigen::Vector3d& v) {
+  return format == "glb" ? to_gltf_axes(v) : v;
+}
+
+std::unique_ptr<aiScene> make_scene(const std::vector<MeshData>& parts, const std::string& format) {
+  const bool with_scalar_uv = format != "stl";
   auto scene = std::make_unique<aiScene>();
   scene->mRootNode = new aiNode("cmgatlas");
   // One material per part, named after it: white, so that the vertex colours show, and the part's opacity.
@@ -60,9 +70,9 @@ std::unique_ptr<aiScene> make_scene(const std::vector<MeshData>& parts, bool wit
       mesh->mNumUVComponents[0] = 2;
     }
     for (unsigned i = 0; i < nv; ++i) {
-      mesh->mVertices[i] = aiVector3D(static_cast<float>(m.positions[i][0]), static_cast<float>(m.positions[i][1]),
-                                      static_cast<float>(m.positions[i][2]));
-      const Eigen::Vector3d n = i < m.normals.size() ? m.normals[i] : Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d x = axes_of(format, m.positions[i]);
+      mesh->mVertices[i] = aiVector3D(static_cast<float>(x[0]), static_cast<float>(x[1]), static_cast<float>(x[2]));
+      const Eigen::Vector3d n = axes_of(format, i < m.normals.size() ? m.normals[i] : Eigen::Vector3d::UnitZ());
       mesh->mNormals[i] = aiVector3D(static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2]));
       const auto c = i < m.colors.size() ? m.colors[i] : std::array<std::uint8_t, 4>{255, 255, 255, 255};
       mesh->mColors[0][i] = aiColor4D(c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f, c[3] / 255.0f);
@@ -86,14 +96,17 @@ std::unique_ptr<aiScene> make_scene(const std::vector<MeshData>& parts, bool wit
   return scene;
 }
 
-// The triangles' corner positions in file order, as float (what every format stores).
-std::vector<std::array<float, 9>> written_triangles(const std::vector<MeshData>& parts) {
+// A mesh of the axes' lines (glTF LINES primitives), not one of the written parts.
+bool is_line_mesh(const aiMesh& m) { return m.mPrimitiveTypes == aiPrimitiveType_LINE; }
+
+// The triangles' corner positions in file order and the format's axes, as float (what every format stores).
+std::vector<std::array<float, 9>> written_triangles(const std::vector<MeshData>& parts, const std::string& format) {
   std::vector<std::array<float, 9>> out;
   for (const MeshData& m : parts)
     for (const auto& f : m.faces) {
       std::array<float, 9> t{};
       for (int k = 0; k < 3; ++k)
-        for (int c = 0; c < 3; ++c) t[3 * k + c] = static_cast<float>(m.positions[f[k]][c]);
+        for (int c = 0; c < 3; ++c) t[3 * k + c] = static_cast<float>(axes_of(format, m.positions[f[k]])[c]);
       out.push_back(t);
     }
   return out;
@@ -104,6 +117,7 @@ std::string compare_triangles(const aiScene& s, const std::vector<std::array<flo
   size_t t = 0;
   for (unsigned i = 0; i < s.mNumMeshes; ++i) {
     const aiMesh& m = *s.mMeshes[i];
+    if (is_line_mesh(m)) continue;
     for (unsigned f = 0; f < m.mNumFaces; ++f, ++t) {
       const aiFace& face = m.mFaces[f];
       if (t >= expected.size()) return "more faces than written";
@@ -140,12 +154,13 @@ int distinct_vertices(const aiScene& s) {
   return count;
 }
 
-// glTF's materials as viewers need them, set in the GLB's JSON chunk after assimp wrote it: per part a white base
-// colour with the part's opacity (alphaMode BLEND below 1, so that the envelope shows what it encloses), no metal,
-// and double-sided for open sheets and disks. assimp 5.2 also declares KHR_materials_volume and FB_ngon_encoding,
-// which nothing here uses (the meshes are triangles, the materials have no volume) and which other loaders warn
-// about: both go.
-void finish_glb(const std::vector<MeshData>& parts, const std::string& path) {
+// A GLB file: its JSON chunk and its BIN chunk's bytes.
+struct Glb {
+  nlohmann::json json;
+  std::string bin;
+};
+
+Glb read_glb(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   const std::string glb((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   auto u32 = [&](size_t at) {
@@ -157,8 +172,124 @@ void finish_glb(const std::vector<MeshData>& parts, const std::string& path) {
   if (glb.size() < 20 || u32(0) != 0x46546C67u || u32(16) != 0x4E4F534Au)
     throw std::runtime_error(path + ": assimp wrote no GLB with a JSON chunk");
   const std::uint32_t json_len = u32(12);
-  nlohmann::json j = nlohmann::json::parse(glb.substr(20, json_len));
-  const std::string rest = glb.substr(20 + json_len);  // the BIN chunk, header included
+  Glb g{nlohmann::json::parse(glb.substr(20, json_len)), ""};
+  if (glb.size() >= 28 + size_t{json_len} && u32(24 + json_len) == 0x004E4942u)
+    g.bin = glb.substr(28 + json_len, u32(20 + json_len));
+  return g;
+}
+
+// GLB = 12-byte header, JSON chunk (padded with spaces), BIN chunk (padded with zeros), each 4-byte aligned.
+void write_glb(Glb g, const std::string& path) {
+  g.bin.append((4 - g.bin.size() % 4) % 4, '\0');
+  if (g.json.contains("buffers") && !g.json["buffers"].empty()) g.json["buffers"][0]["byteLength"] = g.bin.size();
+  std::string text = g.json.dump();
+  text.append((4 - text.size() % 4) % 4, ' ');
+  auto u32 = [](std::uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  std::string out =
+      u32(0x46546C67u) + u32(2u) + u32(0u) + u32(static_cast<std::uint32_t>(text.size())) + u32(0x4E4F534Au) + text;
+  if (!g.bin.empty()) out += u32(static_cast<std::uint32_t>(g.bin.size())) + u32(0x004E4942u) + g.bin;
+  const std::uint32_t total = static_cast<std::uint32_t>(out.size());
+  std::memcpy(out.data() + 8, &total, 4);
+  std::ofstream o(path, std::ios::binary | std::ios::trunc);
+  o.write(out.data(), static_cast<std::streamsize>(out.size()));
+  if (!o) throw std::runtime_error("cannot write " + path);
+}
+
+// Appends float data to the BIN chunk as a bufferView and an accessor of `type` ("SCALAR", "VEC3"); returns the
+// accessor's index.
+int add_float_accessor(Glb& g, const std::vector<float>& data, const char* type, int components, bool with_bounds) {
+  g.bin.append((4 - g.bin.size() % 4) % 4, '\0');
+  const size_t offset = g.bin.size();
+  g.bin.append(reinterpret_cast<const char*>(data.data()), data.size() * sizeof(float));
+  nlohmann::json& views = g.json["bufferViews"];
+  views.push_back(
+      {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", data.size() * sizeof(float)}, {"target", 34962}});
+  nlohmann::json acc = {{"bufferView", views.size() - 1},
+                        {"componentType", 5126},
+                        {"count", data.size() / static_cast<size_t>(components)},
+                        {"type", type}};
+  if (with_bounds) {
+    std::vector<float> lo(components, INFINITY), hi(components, -INFINITY);
+    for (size_t i = 0; i < data.size(); ++i) {
+      const size_t c = i % static_cast<size_t>(components);
+      lo[c] = std::min(lo[c], data[i]), hi[c] = std::max(hi[c], data[i]);
+    }
+    acc["min"] = lo, acc["max"] = hi;
+  }
+  g.json["accessors"].push_back(acc);
+  return static_cast<int>(g.json["accessors"].size()) - 1;
+}
+
+// A glTF custom attribute's name for a per-vertex array: an underscore, then the name in capitals ("T_s" -> "_T_S").
+std::string attribute_name(const std::string& name) {
+  std::string a = "_";
+  for (char c : name) a += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::toupper(c)) : '_';
+  return a;
+}
+
+// Every part's main scalar and arrays as custom vertex attributes of its primitive (glTF 2.0 3.7.2.1), so that a
+// glTF reader finds the data that the PLY and VTP files carry.
+void add_point_arrays(const std::vector<MeshData>& parts, Glb& g) {
+  for (size_t p = 0; p < parts.size(); ++p) {
+    nlohmann::json& attributes = g.json["meshes"][p]["primitives"][0]["attributes"];
+    const MeshData& m = parts[p];
+    std::vector<std::string> names;
+    if (m.scalar.size() == m.positions.size()) names.push_back(m.scalar_name.empty() ? "scalar" : m.scalar_name);
+    for (const PointArray& a : m.arrays)
+      if (a.values.size() == m.positions.size() && std::find(names.begin(), names.end(), a.name) == names.end())
+        names.push_back(a.name);
+    for (const std::string& name : names) {
+      const std::vector<double>& v = *point_array(m, name);
+      attributes[attribute_name(name)] =
+          add_float_accessor(g, std::vector<float>(v.begin(), v.end()), "SCALAR", 1, false);
+    }
+  }
+}
+
+// Three axis lines from the origin, 1.3 times the largest coordinate long, spacecraft x red, y green, z blue, each
+// with its letter drawn in strokes past its end (in glTF's XY plane, facing a viewer's default camera on +Z): a
+// mesh "axes" of LINES primitives and its node.
+void add_axes(const std::vector<MeshData>& parts, Glb& g) {
+  double extent = 0.0;
+  for (const MeshData& m : parts)
+    for (const auto& p : m.positions) extent = std::max(extent, p.cwiseAbs().maxCoeff());
+  const double L = 1.3 * (extent > 0.0 ? extent : 1.0), s = 0.06 * L;
+  using Stroke = std::array<double, 4>;  // (x0, y0, x1, y1) in a unit letter box
+  const std::vector<Stroke> letters[3] = {{{-.5, -.5, .5, .5}, {-.5, .5, .5, -.5}},
+                                          {{-.5, .5, 0, 0}, {.5, .5, 0, 0}, {0, 0, 0, -.5}},
+                                          {{-.5, .5, .5, .5}, {.5, .5, -.5, -.5}, {-.5, -.5, .5, -.5}}};
+  const double colors[3][3] = {{0.85, 0.1, 0.1}, {0.1, 0.6, 0.1}, {0.1, 0.2, 0.9}};
+  const char* names[3] = {"axis_x", "axis_y", "axis_z"};
+  nlohmann::json mesh = {{"name", "axes"}, {"primitives", nlohmann::json::array()}};
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3d tip = to_gltf_axes(L * Eigen::Vector3d::Unit(k));
+    const Eigen::Vector3d label = tip * 1.08 + Eigen::Vector3d(s, s, 0.0);
+    std::vector<float> xyz = {0.0f, 0.0f, 0.0f};
+    for (int c = 0; c < 3; ++c) xyz.push_back(static_cast<float>(tip[c]));
+    for (const Stroke& st : letters[k])
+      for (int e = 0; e < 2; ++e)
+        for (int c = 0; c < 3; ++c) xyz.push_back(static_cast<float>(label[c] + (c < 2 ? s * st[2 * e + c] : 0.0)));
+    g.json["materials"].push_back(
+        {{"name", names[k]},
+         {"pbrMetallicRoughness",
+          {{"baseColorFactor", {colors[k][0], colors[k][1], colors[k][2], 1.0}}, {"metallicFactor", 0.0}}}});
+    mesh["primitives"].push_back({{"attributes", {{"POSITION", add_float_accessor(g, xyz, "VEC3", 3, true)}}},
+                                  {"mode", 1},
+                                  {"material", g.json["materials"].size() - 1}});
+  }
+  g.json["meshes"].push_back(mesh);
+  g.json["nodes"].push_back({{"name", "axes"}, {"mesh", g.json["meshes"].size() - 1}});
+  g.json["scenes"][g.json.value("scene", 0)]["nodes"].push_back(g.json["nodes"].size() - 1);
+}
+
+// glTF's materials as viewers need them, set in the GLB's JSON chunk after assimp wrote it: per part a white base
+// colour with the part's opacity (alphaMode BLEND below 1, so that the envelope shows what it encloses), no metal,
+// and double-sided for open sheets and disks. assimp 5.2 also declares KHR_materials_volume and FB_ngon_encoding,
+// which nothing here uses (the meshes are triangles, the materials have no volume) and which other loaders warn
+// about: both go. Then the per-vertex arrays, the axes, and the axis mapping in the asset's extras.
+void finish_glb(const std::vector<MeshData>& parts, const std::string& path) {
+  Glb g = read_glb(path);
+  nlohmann::json& j = g.json;
   for (const char* list : {"extensionsUsed", "extensionsRequired"}) {
     if (!j.contains(list)) continue;
     nlohmann::json kept = nlohmann::json::array();
@@ -169,10 +300,11 @@ void finish_glb(const std::vector<MeshData>& parts, const std::string& path) {
     else
       j[list] = kept;
   }
-  if (j.contains("materials") && j["materials"].size() != parts.size())
-    throw std::runtime_error(path + ": " + std::to_string(j["materials"].size()) + " materials for " +
+  if (!j.contains("materials") || j["materials"].size() != parts.size() || !j.contains("meshes") ||
+      j["meshes"].size() != parts.size())
+    throw std::runtime_error(path + ": assimp wrote other materials or meshes than the " +
                              std::to_string(parts.size()) + " parts");
-  for (size_t p = 0; p < parts.size() && j.contains("materials"); ++p) {
+  for (size_t p = 0; p < parts.size(); ++p) {
     nlohmann::json& m = j["materials"][p];
     m.erase("extensions");
     m["pbrMetallicRoughness"] = {{"baseColorFactor", {1.0, 1.0, 1.0, std::round(1000.0 * parts[p].opacity) / 1000.0}},
@@ -184,20 +316,10 @@ void finish_glb(const std::vector<MeshData>& parts, const std::string& path) {
       m.erase("alphaMode");
     if (!parts[p].is_closed_surface) m["doubleSided"] = true;
   }
-  std::string text = j.dump();
-  text.append((4 - text.size() % 4) % 4, ' ');  // chunks are 4-byte aligned; JSON pads with spaces
-  std::string out(12, '\0');
-  auto put32 = [&](std::string& s, size_t at, std::uint32_t v) { std::memcpy(s.data() + at, &v, 4); };
-  put32(out, 0, 0x46546C67u);
-  put32(out, 4, 2u);
-  out += std::string(8, '\0');
-  put32(out, 12, static_cast<std::uint32_t>(text.size()));
-  put32(out, 16, 0x4E4F534Au);
-  out += text + rest;
-  put32(out, 8, static_cast<std::uint32_t>(out.size()));
-  std::ofstream o(path, std::ios::binary | std::ios::trunc);
-  o.write(out.data(), static_cast<std::streamsize>(out.size()));
-  if (!o) throw std::runtime_error("cannot write " + path);
+  add_point_arrays(parts, g);
+  add_axes(parts, g);
+  j["asset"]["extras"] = {{"cmgatlas_axes", kGltfAxesMapping}};
+  write_glb(std::move(g), path);
 }
 
 }  // namespace
@@ -214,16 +336,17 @@ void reread_exported(const std::vector<MeshData>& parts, ExportedFile& f) {
     f.message = std::string("assimp could not read it back: ") + importer.GetErrorString();
     return;
   }
-  for (unsigned i = 0; i < s->mNumMeshes; ++i) f.read_faces += static_cast<int>(s->mMeshes[i]->mNumFaces);
-  f.read_parts = static_cast<int>(s->mNumMeshes);
+  for (unsigned i = 0; i < s->mNumMeshes; ++i)
+    if (!is_line_mesh(*s->mMeshes[i])) f.read_faces += static_cast<int>(s->mMeshes[i]->mNumFaces), ++f.read_parts;
   // OBJ stores a vertex per face corner; STL has face normals only, so neither keeps the vertex count as such.
   f.read_vertices = f.format == "obj" ? distinct_vertices(*s) : 0;
   if (f.format != "obj")
-    for (unsigned i = 0; i < s->mNumMeshes; ++i) f.read_vertices += static_cast<int>(s->mMeshes[i]->mNumVertices);
+    for (unsigned i = 0; i < s->mNumMeshes; ++i)
+      if (!is_line_mesh(*s->mMeshes[i])) f.read_vertices += static_cast<int>(s->mMeshes[i]->mNumVertices);
   float extent = 0.0f;
   for (const MeshData& m : parts)
     for (const auto& p : m.positions) extent = std::max(extent, static_cast<float>(p.cwiseAbs().maxCoeff()));
-  const std::string differs = compare_triangles(*s, written_triangles(parts), 1e-6f * extent);
+  const std::string differs = compare_triangles(*s, written_triangles(parts, f.format), 1e-6f * extent);
   const bool exact_vertices = f.format != "stl";
   const bool with_parts = f.format == "glb" || f.format == "obj";
   f.round_trip_ok = differs.empty() && f.read_faces == f.faces && (!exact_vertices || f.read_vertices == f.vertices) &&
@@ -259,7 +382,7 @@ std::vector<ExportedFile> export_meshes(const std::vector<MeshData>& parts, cons
     } else {
       const char* id = fmt == "glb" ? "glb2" : fmt == "obj" ? "obj" : fmt == "stl" ? "stlb" : nullptr;
       if (!id) throw std::invalid_argument("export_meshes: unknown format " + fmt);
-      const std::unique_ptr<aiScene> scene = make_scene(parts, fmt != "stl");
+      const std::unique_ptr<aiScene> scene = make_scene(parts, fmt);
       Assimp::Exporter exporter;
       if (exporter.Export(scene.get(), id, f.path) != AI_SUCCESS)
         throw std::runtime_error("assimp could not write " + f.path + ": " + exporter.GetErrorString());

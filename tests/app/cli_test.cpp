@@ -259,11 +259,11 @@ TEST_CASE("config --print gives a TOML that config --check reads back unchanged"
   CHECK(c.out == p.out);
 }
 
-TEST_CASE("A time map from cmgatlas map becomes a mesh whose vertex radii equal the map's T") {
+TEST_CASE("A time map from cmgatlas map becomes a mesh on the icosphere whose radii are the map's T there") {
   const std::string map_dir = std::string(CMGATLAS_TEST_TMP) + "/tm_map",
-                    mesh_dir = std::string(CMGATLAS_TEST_TMP) + "/tm_mesh";
-  std::filesystem::remove_all(map_dir);
-  std::filesystem::remove_all(mesh_dir);
+                    mesh_dir = std::string(CMGATLAS_TEST_TMP) + "/tm_mesh",
+                    ico_dir = std::string(CMGATLAS_TEST_TMP) + "/tm_ico";
+  for (const std::string& d : {map_dir, mesh_dir, ico_dir}) std::filesystem::remove_all(d);
   REQUIRE(run("map --angles-deg 30 --grid fibonacci:200 --quiet --no-attitude --out " + map_dir).status == 0);
   const Run r = run("mesh timemap --map " + map_dir + " --format ply,glb --json --out " + mesh_dir);
   REQUIRE(r.status == 0);
@@ -274,27 +274,33 @@ TEST_CASE("A time map from cmgatlas map becomes a mesh whose vertex radii equal 
                         "volume", "volume_rel_error", "max_radial_rel_error", "files"})
     CHECK_MESSAGE(m.contains(k), k);
   CHECK(m["kind"] == "timemap");
-  CHECK(m["vertices"] == 200);
+  CHECK(m["vertices"] == 10242);  // icosphere 5, the figures' surface at the default --resolution
   CHECK(m["is_closed"] == true);
   CHECK(m["volume_rel_error"].is_null());  // applies to the envelope only
-  // T from the map's CSV, in row order, against the radii an independent PLY reader finds.
-  std::istringstream csv(cmgatlas::test::read_text(map_dir + "/map.csv"));
+  // T computed at the icosphere's own directions, in row order, against the radii an independent PLY reader finds:
+  // the mesh is the same scenario's map computed afresh there.
+  REQUIRE(run("map --angles-deg 30 --grid icosphere:5 --quiet --no-attitude --out " + ico_dir).status == 0);
+  std::istringstream csv(cmgatlas::test::read_text(ico_dir + "/map.csv"));
   std::string line;
   std::getline(csv, line);
   std::vector<double> T;
+  std::vector<Eigen::Vector3d> axes;
   while (std::getline(csv, line)) {
     std::vector<std::string> f;
     std::istringstream ls(line);
     for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+    axes.emplace_back(std::stod(f[1]), std::stod(f[2]), std::stod(f[3]));
     T.push_back(std::stod(f[11]));  // T_s
   }
   const auto ply = cmgatlas::test::read_binary_ply(mesh_dir + "/timemap_approx_30deg.ply");
   REQUIRE(ply.vertices.size() == T.size());
   for (size_t i = 0; i < T.size(); ++i) {
     const auto& v = ply.vertices[i];
-    const double radius = std::sqrt(v.at("x") * v.at("x") + v.at("y") * v.at("y") + v.at("z") * v.at("z"));
-    REQUIRE(radius == doctest::Approx(T[i]).epsilon(1e-6));
+    const Eigen::Vector3d p(v.at("x"), v.at("y"), v.at("z"));
+    REQUIRE(p.normalized().dot(axes[i]) == doctest::Approx(1.0).epsilon(1e-6));
+    REQUIRE(p.norm() == doctest::Approx(T[i]).epsilon(1e-6));
     REQUIRE(v.at("T_s") == doctest::Approx(T[i]).epsilon(1e-6));
+    REQUIRE(v.at("T_approx_s") == doctest::Approx(T[i]).epsilon(1e-6));
   }
 }
 

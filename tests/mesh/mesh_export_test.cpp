@@ -24,6 +24,23 @@ std::string tmp_dir(const std::string& name) {
   return d;
 }
 
+// A GLB's JSON chunk.
+nlohmann::json glb_json(const std::string& path) {
+  const std::string glb = test::read_text(path);
+  std::uint32_t json_len = 0;
+  REQUIRE(glb.size() > 20);
+  std::memcpy(&json_len, glb.data() + 12, 4);
+  return nlohmann::json::parse(glb.substr(20, json_len));
+}
+
+// The POSITION accessor of the mesh named `name` (its first primitive).
+nlohmann::json position_accessor(const nlohmann::json& j, const std::string& name) {
+  for (const auto& m : j["meshes"])
+    if (m["name"] == name) return j["accessors"][m["primitives"][0]["attributes"]["POSITION"].get<size_t>()];
+  FAIL("no mesh " << name);
+  return {};
+}
+
 std::vector<MeshData> sample_parts() {
   std::vector<MeshData> parts = singular_meshes(0.05, 8);
   const DirectionSet set = make_direction_set("icosphere:2");
@@ -154,8 +171,8 @@ TEST_CASE("A GLB has a named material per part, the envelope's parts blended ove
   const auto j = nlohmann::json::parse(glb.substr(20, json_len));
   CHECK_FALSE(j.contains("extensionsUsed"));
   CHECK_FALSE(j.contains("extensionsRequired"));
-  REQUIRE(j["materials"].size() == parts.size());
-  REQUIRE(j["meshes"].size() == parts.size());
+  REQUIRE(j["materials"].size() == parts.size() + 3);  // and the three axes'
+  REQUIRE(j["meshes"].size() == parts.size() + 1);
   int blended = 0;
   for (size_t p = 0; p < parts.size(); ++p) {
     const auto& mat = j["materials"][j["meshes"][p]["primitives"][0]["material"].get<size_t>()];
@@ -169,4 +186,65 @@ TEST_CASE("A GLB has a named material per part, the envelope's parts blended ove
     blended += external_singular;
   }
   CHECK(blended == 6);  // two 4H sheets and four 2H disks bound the envelope
+}
+
+TEST_CASE("A GLB is +Y up: the roof envelope's z extent (4hw, Table 1) is on glTF Y, its y extent on glTF -Z") {
+  const std::string dir = tmp_dir("gltf_axes");
+  const double hw = 0.05;
+  const MeshData env = envelope_mesh(hw, 3);
+  const auto files = export_meshes({env}, dir + "/envelope", {"glb", "ply"});
+  REQUIRE(files[0].round_trip_ok);
+  const nlohmann::json j = glb_json(files[0].path);
+  const nlohmann::json acc = position_accessor(j, "envelope");
+  const std::vector<double> lo = acc["min"], hi = acc["max"];
+  // Table 1: the envelope reaches 4hw along ±z and 2hw along ±x and ±y.
+  CHECK(hi[1] == doctest::Approx(4 * hw).epsilon(1e-6));
+  CHECK(lo[1] == doctest::Approx(-4 * hw).epsilon(1e-6));
+  CHECK(hi[0] == doctest::Approx(2 * hw).epsilon(1e-6));
+  CHECK(hi[2] == doctest::Approx(2 * hw).epsilon(1e-6));
+  // The mapping's sign: the vertex with the largest spacecraft y lies at the smallest glTF Z.
+  double y_max = -1.0;
+  for (const auto& p : env.positions) y_max = std::max(y_max, p[1]);
+  CHECK(-lo[2] == doctest::Approx(y_max).epsilon(1e-6));
+  CHECK(j["asset"]["extras"]["cmgatlas_axes"] == kGltfAxesMapping);
+  // The PLY of the same surface stays in the spacecraft's axes: its z extent is 4hw.
+  double ply_z = 0.0, ply_y = 0.0;
+  for (const auto& v : test::read_binary_ply(files[1].path).vertices)
+    ply_z = std::max(ply_z, v.at("z")), ply_y = std::max(ply_y, v.at("y"));
+  CHECK(ply_z == doctest::Approx(4 * hw).epsilon(1e-6));
+  CHECK(ply_y == doctest::Approx(2 * hw).epsilon(1e-6));
+}
+
+TEST_CASE("A GLB carries each part's arrays as custom attributes, and three labelled axis lines") {
+  const std::string dir = tmp_dir("gltf_attributes");
+  const std::vector<MeshData> parts = sample_parts();
+  const nlohmann::json j = glb_json(export_meshes(parts, dir + "/parts", {"glb"})[0].path);
+  for (size_t p = 0; p < parts.size(); ++p) {
+    CAPTURE(parts[p].name);
+    const auto& attrs = j["meshes"][p]["primitives"][0]["attributes"];
+    for (const PointArray& a : parts[p].arrays) {
+      std::string name = "_";
+      for (char c : a.name) name += static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+      REQUIRE(attrs.contains(name));
+      CHECK(j["accessors"][attrs[name].get<size_t>()]["count"] == parts[p].positions.size());
+    }
+  }
+  CHECK(j["meshes"][parts.size() - 1]["primitives"][0]["attributes"].contains("_T_S"));
+  const auto& axes = j["meshes"].back();
+  REQUIRE(axes["name"] == "axes");
+  REQUIRE(axes["primitives"].size() == 3);
+  double extent = 0.0;
+  for (const MeshData& m : parts)
+    for (const auto& p : m.positions) extent = std::max(extent, p.cwiseAbs().maxCoeff());
+  // Spacecraft x, y, z: along glTF +X, -Z, +Y, past the parts, each line in its own colour.
+  const int along[3] = {0, 2, 1};
+  const double sign[3] = {1.0, -1.0, 1.0};
+  for (int k = 0; k < 3; ++k) {
+    const auto& prim = axes["primitives"][k];
+    CHECK(prim["mode"] == 1);
+    const auto acc = j["accessors"][prim["attributes"]["POSITION"].get<size_t>()];
+    const double reach = sign[k] > 0 ? acc["max"][along[k]].get<double>() : -acc["min"][along[k]].get<double>();
+    CHECK(reach > extent);
+    CHECK(j["materials"][prim["material"].get<size_t>()]["pbrMetallicRoughness"]["baseColorFactor"][k] > 0.5);
+  }
 }
