@@ -427,11 +427,13 @@ void draw_heatmap(plstream& pls, const HeatmapPanel& p, const Em& em) {
   std::vector<std::vector<PLFLT>> bar(2, std::vector<PLFLT>(n));
   for (int k = 0; k < n; ++k) bar[0][k] = bar[1][k] = range.lo + (range.hi - range.lo) * k / (n - 1);
   const PLFLT* bar_rows[2] = {bar[0].data(), bar[1].data()};
-  pls.vpor(vx1 + 1.5 * em.x, vx1 + 2.5 * em.x, vy0, vy1 - 1.5 * em.y);
+  pls.vpor(vx1 + 1.5 * em.x, vx1 + 2.5 * em.x, vy0, vy1);
   pls.wind(0.0, 1.0, range.lo, range.hi);
   pls.image(bar_rows, 2, n, 0.0, 1.0, range.lo, range.hi, range.lo, range.hi, 0.0, 1.0, range.lo, range.hi);
   pls.box("bc", 0.0, 0, "bcmstv", 0.0, 0);
-  pls.mtex("t", 1.0, 0.5, 0.5, p.value_label.c_str());
+  // The bar's label along its right side, beyond its numbers: above it, a long one (T#dopt#u / T#dapprox#u) would
+  // reach over the map.
+  pls.mtex("r", 4.6, 0.5, 0.5, p.value_label.c_str());
 }
 
 }  // namespace

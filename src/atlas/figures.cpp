@@ -173,7 +173,8 @@ SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, co
                                     cmap, range, ratio ? "ratio" : "T_s"));
   }
   f.alphas.assign(f.meshes.size(), 1.0f);
-  f.spec.colorbar = render::ColorbarSpec{cmap, range, ratio ? "T_opt / T_approx" : "T [s]"};
+  // The overlay's font has the subscript letters (U+2090...) but no markup: T_opt / T_approx typeset in them.
+  f.spec.colorbar = render::ColorbarSpec{cmap, range, ratio ? "Tₒₚₜ / Tₐₚₚᵣₒₓ" : "T [s]"};
   f.spec.axis_labels = {"x", "y", "z"};
   f.spec.title = std::string(kind == "approx"    ? "Approximate minimum time"
                              : kind == "optimal" ? "Optimal minimum time"
