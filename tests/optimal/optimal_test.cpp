@@ -149,7 +149,12 @@ TEST_CASE(
   const ModifiedTrajectory m = modify_trajectory(sc, Eigen::Vector3d::UnitZ(), 30 * kDeg);
   REQUIRE(m.status == OptimalStatus::kOk);
   CHECK(m.T_case == "kept_T");
-  CHECK(m.T_s == doctest::Approx(m.T_approx_s));
+  // T kept: the solved trajectory's own duration (the NLP's T) is the approximate T, here computed the straightforward
+  // way (every θ4 of the grid, atan2 IK) and not the T the modification was handed.
+  const ManeuverEstimate approx = approximate_minimum_time_reference(sc, Eigen::Vector3d::UnitZ(), 30 * kDeg);
+  REQUIRE(approx.status == EstimateStatus::kOk);
+  CHECK(m.trajectory.T_s == doctest::Approx(approx.T_s).epsilon(1e-6));
+  CHECK(m.T_s == doctest::Approx(approx.T_s).epsilon(1e-6));
   CHECK(m.verification.final_attitude_error_rad / kDeg <= 0.01);
   CHECK(m.verification.max_bound_violation <= 1e-6);
   CHECK(m.verification.final_rate_rad_s < 1e-6);  // θ̇(T) = 0 up to the solver tolerance
