@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <tuple>
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
@@ -171,21 +173,48 @@ TEST_CASE("mesh envelope takes any array: the pyramid's envelope is closed and o
     REQUIRE(e.status == 0);
     CHECK(p.norm() == doctest::Approx(nlohmann::json::parse(e.out)["h_env_Nms"].get<double>()).epsilon(1e-6));
   }
-  // Time maps of any 4-CMG array: the pyramid at 90° meshes the roof's map, and the standard pyramid's is slower
-  // somewhere (its envelope is smaller along x and y at these angles' momenta).
+  // Time maps of any 4-CMG array: the pyramid at 90° meshes the roof's map. The standard pyramid's differs as its
+  // envelope does: along ±z its radius is 4 hw sin β = 3.27 hw against the roof's 4 hw, so it is slower at the poles;
+  // in the x–y plane it is above 3.1 hw against the roof's 2 to 2.83 hw, so it is faster on the equator. Table 2's J is
+  // diagonal: J α̂ stays on the pole or in the plane.
   const std::string map = "[map]\ngrid = \"latlong:45\"\nangles_deg = [30]\n";
-  const auto ranges = [&](const std::string& array) {
+  struct TimeMap {
+    nlohmann::json range;
+    std::vector<std::pair<Eigen::Vector3d, double>> vertices;  // direction, T_s
+  };
+  const auto time_map = [&](const std::string& array) {
     const std::string d = dir + "_t";
     std::filesystem::remove_all(d);
-    const Run t =
-        run("mesh timemap --format ply --json --config " + write_config("tm.toml", map + array) + " --out " + d);
+    const Run t = run("mesh timemap --resolution 2 --format ply --json --config " +
+                      write_config("tm.toml", map + array) + " --out " + d);
     REQUIRE(t.status == 0);
-    return nlohmann::json::parse(t.out)["meshes"][0]["color_range"];
+    TimeMap tm{nlohmann::json::parse(t.out)["meshes"][0]["color_range"], {}};
+    for (const auto& v : cmgatlas::test::read_binary_ply(d + "/timemap_approx_30deg.ply").vertices)
+      tm.vertices.emplace_back(Eigen::Vector3d(v.at("x"), v.at("y"), v.at("z")).normalized(), v.at("T_s"));
+    return tm;
   };
-  const auto roof = ranges(""), p90 = ranges("[array]\nkind = \"pyramid\"\nskew_deg = 90\n");
-  const auto p54 = ranges("[array]\nkind = \"pyramid\"\n");
-  for (int k = 0; k < 2; ++k) CHECK(p90[k].get<double>() == doctest::Approx(roof[k].get<double>()).epsilon(1e-9));
-  CHECK(p54 != roof);
+  const TimeMap roof = time_map(""), p90 = time_map("[array]\nkind = \"pyramid\"\nskew_deg = 90\n");
+  const TimeMap p54 = time_map("[array]\nkind = \"pyramid\"\n");
+  for (int k = 0; k < 2; ++k)
+    CHECK(p90.range[k].get<double>() == doctest::Approx(roof.range[k].get<double>()).epsilon(1e-9));
+  REQUIRE(p54.vertices.size() == 162);  // icosphere 2, with the poles and 16 directions on the equator
+  REQUIRE(roof.vertices.size() == p54.vertices.size());
+  int poles = 0, equator = 0;
+  for (size_t i = 0; i < roof.vertices.size(); ++i) {
+    const Eigen::Vector3d& d = roof.vertices[i].first;
+    CAPTURE(d.transpose());
+    REQUIRE((d - p54.vertices[i].first).norm() < 1e-6);  // the same direction in both files
+    const double T_roof = roof.vertices[i].second, T_p54 = p54.vertices[i].second;
+    if (std::abs(d.z()) > 0.999) {
+      ++poles;
+      CHECK(T_p54 > 1.1 * T_roof);
+    } else if (std::abs(d.z()) < 1e-6) {
+      ++equator;
+      CHECK(T_p54 < 0.98 * T_roof);
+    }
+  }
+  CHECK(poles == 2);
+  CHECK(equator == 16);
 }
 
 TEST_CASE("maneuver, optimal and map take a 4-CMG array: at 90° it is the roof, and the standard pyramid solves") {
@@ -396,11 +425,14 @@ TEST_CASE("VTK reads a time map's T and ratio, and the singular states' gimbal a
     return static_cast<size_t>(std::find(head.begin(), head.end(), name) - head.begin());
   };
   std::vector<double> T, T_opt;
+  std::vector<std::optional<double>> T_opt_of_row;
   for (std::string row; std::getline(csv, row);) {
     std::vector<std::string> f;
     for (std::istringstream ls(row); std::getline(ls, line, ',');) f.push_back(line);
     T.push_back(std::stod(f.at(col("T_s"))));
-    if (f.at(col("optimal_T_s")) != "") T_opt.push_back(std::stod(f.at(col("optimal_T_s"))));
+    T_opt_of_row.emplace_back();
+    if (f.at(col("optimal_T_s")) != "") T_opt_of_row.back() = std::stod(f.at(col("optimal_T_s")));
+    if (T_opt_of_row.back()) T_opt.push_back(*T_opt_of_row.back());
   }
   REQUIRE(T.size() == 14);
   REQUIRE(T_opt.size() >= 4);
@@ -427,10 +459,20 @@ TEST_CASE("VTK reads a time map's T and ratio, and the singular states' gimbal a
   std::sort(got.begin(), got.end());
   std::sort(want.begin(), want.end());
   CHECK(got == want);
+  // The ratio map, one point per solved direction in row order: its value is the map's optimal T over its approximate
+  // T, computed here from the two columns, at radius the ratio.
   REQUIRE(v[ratio]["point_arrays"].contains("ratio"));
-  for (const auto& r : v[ratio]["point_arrays"]["ratio"]) {
-    CHECK(r.get<double>() > 0.5);
-    CHECK(r.get<double>() < 1.5);
+  const auto& ratios = v[ratio]["point_arrays"]["ratio"];
+  std::vector<double> want_ratio;
+  for (size_t i = 0; i < T.size(); ++i)
+    if (T_opt_of_row[i]) want_ratio.push_back(*T_opt_of_row[i] / T[i]);
+  REQUIRE(ratios.size() == want_ratio.size());
+  for (size_t i = 0; i < want_ratio.size(); ++i) {
+    CAPTURE(i);
+    const auto& p = v[ratio]["xyz"][i];
+    CHECK(std::hypot(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()) ==
+          doctest::Approx(ratios[i].get<double>()));
+    CHECK(ratios[i].get<double>() == doctest::Approx(want_ratio[i]).epsilon(1e-12));
   }
 
   // Singular surfaces: every vertex's gimbal angles give back its momentum (Eq. 7) and a zero det(AAᵀ).
@@ -797,5 +839,27 @@ TEST_CASE(
   CHECK(p54["diverged"] == false);
   CHECK(p54["final_attitude_error_deg"].get<double>() < 1.0);
   CHECK(p54["min_det_AAT"].get<double>() < 0.01 * roof["min_det_AAT"].get<double>());
-  CHECK(p54["reference_duration_s"].get<double>() != roof["reference_duration_s"].get<double>());
+  // Each reference is its own array's modified trajectory (Section 5.1): as long as `modify` of that config gives, and
+  // no shorter than that array's approximate T from `maneuver`. J α̂ points nearly along z, where the pyramid's
+  // envelope (4 hw sin β = 3.27 hw) is below the roof's 4 hw: its approximate maneuver is the slower.
+  const auto own = [&](const std::string& name, const std::string& command) {
+    const std::string cfg = std::string(CMGATLAS_TEST_TMP) + "/" + name + ".toml";
+    const std::string out = std::string(CMGATLAS_TEST_TMP) + "/modify_" + name;
+    std::filesystem::remove_all(out);
+    const Run r = run(command + " --json --config " + cfg + (command == "modify" ? " --out " + out : ""));
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    return nlohmann::json::parse(r.out);
+  };
+  const auto approx_roof = own("roof", "maneuver"), approx_p54 = own("p54", "maneuver");
+  CHECK(approx_p54["h_env_Nms"].get<double>() < 0.9 * approx_roof["h_env_Nms"].get<double>());
+  CHECK(approx_p54["T_s"].get<double>() > approx_roof["T_s"].get<double>());
+  for (const auto& [name, sim_run, approx] :
+       {std::tuple(std::string("roof"), roof, approx_roof), std::tuple(std::string("p54"), p54, approx_p54)}) {
+    const std::string array_name = name;  // clang 14 cannot capture a structured binding (CAPTURE's lambda)
+    CAPTURE(array_name);
+    const auto mod = own(name, "modify");
+    CHECK(sim_run["reference_duration_s"].get<double>() == doctest::Approx(mod["T_s"].get<double>()).epsilon(1e-12));
+    CHECK(sim_run["reference_note"] == "modified (" + mod["T_case"].get<std::string>() + ")");
+    CHECK(sim_run["reference_duration_s"].get<double>() >= approx["T_s"].get<double>() * (1 - 1e-12));
+  }
 }

@@ -1,15 +1,20 @@
 // Nightly report builds: the stage cache, the run history with its trends, and a run a scheduler can own.
 
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
 #include "app/cli_run.h"
+#include "render/png_writer.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
@@ -52,6 +57,30 @@ nlohmann::json js_document(const std::string& path, const std::string& prefix) {
   const std::string t = read_text(path);
   REQUIRE(t.rfind(prefix, 0) == 0);
   return nlohmann::json::parse(t.substr(prefix.size(), t.rfind(';') - prefix.size()));
+}
+
+// The x centres [px] of a trend figure's markers, left to right: the columns holding at least 6 pixels one above the
+// other in a colour (the channels more than 60 apart, as the plot palette's are and the axes', text's and grid's
+// greys are not), grouped when at most 3 px apart. A marker is a filled circle about 9 px across; the series' lines,
+// the legend's samples and the dashed mark of a move are thinner than that.
+std::vector<double> marker_columns(const cmgatlas::render::Image& img) {
+  std::vector<std::pair<int, int>> groups;
+  for (int x = 0; x < img.width; ++x) {
+    int run = 0, longest = 0;
+    for (int y = 0; y < img.height; ++y) {
+      const std::uint8_t* p = &img.rgba[(static_cast<size_t>(y) * img.width + x) * 4];
+      run = std::max({p[0], p[1], p[2]}) - std::min({p[0], p[1], p[2]}) > 60 ? run + 1 : 0;
+      longest = std::max(longest, run);
+    }
+    if (longest < 6) continue;
+    if (!groups.empty() && x - groups.back().second <= 3)
+      groups.back().second = x;
+    else
+      groups.emplace_back(x, x);
+  }
+  std::vector<double> centres;
+  for (const auto& [a, b] : groups) centres.push_back(0.5 * (a + b));
+  return centres;
 }
 
 // Each stage's cache use ("hit", "miss", "refreshed", "none") from a report's timings.js.
@@ -255,10 +284,22 @@ TEST_CASE(
                                                 0) == 0;
   CHECK_MESSAGE(named, h["paragraphs"].dump());
   CHECK(h["figures"].size() == 6);
+  // Each trend figure plots a point per run that recorded its metrics, read off its decoded pixels: three evenly
+  // spaced columns of markers (runs 1, 2, 3), and one for the optimal time per solve, which only run 1 computed (runs
+  // 2 and 3 took the maps from the cache).
   for (const auto& f : h["figures"]) {
-    const std::string png = read_text(base + "/r3/" + f["image"].get<std::string>());
-    CHECK(png.size() > 2000);
-    CHECK(png.substr(1, 3) == "PNG");
+    const std::string file = f["image"].get<std::string>();
+    CAPTURE(file);
+    const std::vector<double> runs = marker_columns(cmgatlas::render::read_png(base + "/r3/" + file));
+    CAPTURE(runs.size());
+    if (file == "history/trend_optimal_time.png") {
+      CHECK(runs.size() == 1);
+    } else {
+      CHECK(runs.size() == 3);
+      if (runs.size() != 3) continue;
+      CHECK(std::abs((runs[2] - runs[1]) - (runs[1] - runs[0])) <= 2.0);
+      CHECK(runs[1] - runs[0] > 50.0);
+    }
   }
   const std::string html = read_text(base + "/r3/index.html");
   CHECK(html.find("<script src=\"history.js\"></script>") != std::string::npos);

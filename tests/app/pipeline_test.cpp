@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -14,9 +15,11 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_run.h"
+#include "render/png_writer.h"
 #include "test_support.h"
 
 namespace fs = std::filesystem;
+using cmgatlas::render::read_png;
 using cmgatlas::test::fresh_dir;
 using cmgatlas::test::read_text;
 using cmgatlas::test::run;
@@ -45,6 +48,34 @@ angles_deg = [20, 45]
 kp_Nm = 2
 kd_Nms_rad = 3
 )";
+
+// The central half (in each direction) of panel (col, row) of a figure composed of cols x rows equal panels, where
+// each panel's scene sits: the share of its pixels off the white background, the share that are coloured (the
+// channels more than 40 apart: a colormap, not grey shading), the share that are orange (red over blue by more than
+// 60: singular surfaces) and the mean luminance of the drawn ones.
+struct PanelPixels {
+  double drawn = 0, coloured = 0, orange = 0, luminance = 0;
+};
+
+PanelPixels panel_pixels(const cmgatlas::render::Image& img, int cols, int rows, int col, int row) {
+  const int w = img.width / cols, h = img.height / rows;
+  PanelPixels s;
+  int pixels = 0, drawn = 0;
+  for (int y = row * h + h / 4; y < row * h + 3 * h / 4; ++y)
+    for (int x = col * w + w / 4; x < col * w + 3 * w / 4; ++x, ++pixels) {
+      const std::uint8_t* p = &img.rgba[(static_cast<size_t>(y) * img.width + x) * 4];
+      const int lo = std::min({p[0], p[1], p[2]}), hi = std::max({p[0], p[1], p[2]});
+      if (lo >= 235) continue;
+      ++drawn;
+      s.coloured += hi - lo > 40;
+      s.orange += p[0] - p[2] > 60;
+      s.luminance += 0.2126 * p[0] + 0.7152 * p[1] + 0.0722 * p[2];
+    }
+  s.drawn = static_cast<double>(drawn) / pixels;
+  s.coloured /= pixels, s.orange /= pixels;
+  s.luminance = drawn ? s.luminance / drawn : 0.0;
+  return s;
+}
 
 // map.csv as rows of fields by column name, without the wall-time columns (a report leaves them to timings.js).
 std::vector<std::map<std::string, std::string>> map_rows(const std::string& path) {
@@ -407,9 +438,27 @@ TEST_CASE(
   const std::string radii = read_text(base + "/r/tables/arrays_envelope_radii.csv");
   CHECK(radii.find("\nroof,2.000,2.000,4.000,") != std::string::npos);
   CHECK(radii.find("," + fixed(4.0 * std::sin(60.0 * 3.14159265358979323846 / 180.0), 3) + ",") != std::string::npos);
-  for (const char* f :
-       {"compare_envelope.png", "compare_singular.png", "compare_timemaps_20deg.png", "compare_timemaps_45deg.png"})
-    CHECK_MESSAGE(fs::file_size(base + "/r/figures/" + f) > 10000, f);
+  // The figures side by side, one array to a column (the pyramid, then the roof), by their decoded pixels: each panel
+  // holds its scene; the envelopes in grey shading, the singular surfaces orange inside them, the time maps in the
+  // colormap. On their one colour range (viridis, darker for a shorter T) the optimal row is the darker: its T are
+  // below the approximate ones.
+  for (int col = 0; col < 2; ++col) {
+    CAPTURE(col);
+    const PanelPixels env = panel_pixels(read_png(base + "/r/figures/compare_envelope.png"), 2, 1, col, 0);
+    CHECK(env.drawn > 0.5);
+    CHECK(env.coloured < 0.05);
+    const PanelPixels sing = panel_pixels(read_png(base + "/r/figures/compare_singular.png"), 2, 1, col, 0);
+    CHECK(sing.drawn > 0.5);
+    CHECK(sing.orange > 0.2);
+    for (const char* a : {"20", "45"}) {
+      CAPTURE(a);
+      const cmgatlas::render::Image t = read_png(base + "/r/figures/compare_timemaps_" + a + "deg.png");
+      const PanelPixels approx = panel_pixels(t, 2, 2, col, 0), optimal = panel_pixels(t, 2, 2, col, 1);
+      CHECK(approx.coloured > 0.5);
+      CHECK(optimal.coloured > 0.5);
+      CHECK(optimal.luminance < 0.9 * approx.luminance);
+    }
+  }
 
   // The roof's approximate map taken from that folder (report --maps): the same report, but for the run's record.
   const Run with = run("report --preset quick --quiet --config " + cfg + " --arrays config,roof --maps " + base +

@@ -87,9 +87,23 @@ TEST_CASE("report --preset quick with hw = 0.02 completes, its meshes stage incl
   const std::string cfg = write_config("crash_report/c.toml", "[spacecraft]\nhw_Nms = 0.02\n");
   const Run r = run("report --preset quick --quiet --config " + cfg + " --out " + base + "/r");
   REQUIRE(r.signal == 0);
-  CHECK((r.status == 0 || r.status == 3));  // 3: a stage failed (named below), never a crash
-  CHECK(r.out.find("crashed") == std::string::npos);
-  CHECK(r.out.find("stage meshes") == std::string::npos);
+  REQUIRE((r.status == 0 || r.status == 3));  // 3: a stage failed (named in the report), never a crash
+  // --quiet prints its one line on stdout for 0, on stderr for 3 (after what libraries print there); the stages'
+  // outcomes are in timings.js and the failures (a crash: "crashed: killed by signal N") in index.html.
+  if (r.status == 0)
+    CHECK(r.out.rfind("ok: ", 0) == 0);
+  else
+    CHECK(("\n" + r.err).find("\ncmgatlas: report: failed: ") != std::string::npos);
+  const std::string timings = read_text(base + "/r/timings.js"), prefix = "window.cmgatlasTimings = ";
+  REQUIRE(timings.rfind(prefix, 0) == 0);
+  const nlohmann::json stages =
+      nlohmann::json::parse(timings.substr(prefix.size(), timings.rfind(';') - prefix.size()))["stages"];
+  std::map<std::string, std::string> status;
+  for (const auto& st : stages) status[st["stage"].get<std::string>()] = st["status"].get<std::string>();
+  CHECK(status.at("meshes") == "ok");
+  const std::string html = read_text(base + "/r/index.html");
+  REQUIRE_FALSE(html.empty());
+  CHECK(html.find("crashed") == std::string::npos);
   CHECK(fs::exists(base + "/r/meshes/singular.glb"));
   CHECK(fs::exists(base + "/r/meshes/singular.ply"));
   CHECK(temporaries_beside(base + "/r").empty());
