@@ -493,7 +493,12 @@ void plot_histogram(const std::string& path, const PlotPage& page, const std::st
   for (int b = 0; b < bins; ++b) x[b] = lo + (hi - lo) * b / bins;
   const double top = *std::max_element(counts.begin(), counts.end());
   auto pls = open_page(path, page);
-  pls->env(lo, hi, 0.0, 1.1 * std::max(1.0, top), 0, 0);
+  const double y1 = 1.1 * std::max(1.0, top);
+  const PlotBox area = plot_area(page_em(page), !title.empty());
+  pls->adv(0);
+  pls->vpor(area.x0, area.x1, area.y0, area.y1);
+  pls->wind(lo, hi, 0.0, y1);
+  pls->box("bcnst", 0.0, 0, "bcnstv", std::max(1.0, nice_step(y1, 5.0)), 0);  // counts: whole-number ticks
   pls->lab(x_label.c_str(), "directions", title.c_str());
   pls->col0(2);
   pls->bin(bins, x.data(), counts.data(), PL_BIN_NOEXPAND);

@@ -10,6 +10,7 @@
 #include "atlas/modification.h"
 #include "atlas/simulation.h"
 #include "render/png_writer.h"
+#include "test_support.h"
 
 using namespace cmgatlas;
 using namespace cmgatlas::atlas;
@@ -139,4 +140,53 @@ TEST_CASE("Figs. 9 and 10 of the paper's scenario and of another: no legend pixe
       check_clear(l10, {fig10_curves(sim.result.samples, panel)}, png);
     }
   }
+}
+
+namespace {
+
+// The text of a PLplot SVG's <tspan> elements (&#xNN; escapes decoded), without spaces: what a reader sees.
+std::string svg_text(const std::string& path) {
+  const std::string svg = test::read_text(path);
+  std::string out;
+  for (size_t p = 0; (p = svg.find("<tspan", p)) != std::string::npos;)
+    for (p = svg.find('>', p) + 1; p < svg.size() && svg[p] != '<'; ++p) {
+      if (svg.compare(p, 3, "&#x") == 0) {
+        const size_t end = svg.find(';', p);
+        const char c = static_cast<char>(std::stoi(svg.substr(p + 3, end - p - 3), nullptr, 16));
+        if (c != ' ') out += c;
+        p = end;
+      } else if (svg[p] != ' ') {
+        out += svg[p];
+      }
+    }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("Figs. 9 and 10 carry the paper's figure numbers only when they draw its scenario, and no title on request") {
+  const Scenario paper = builtin_scenario("table5");
+  const ModificationRun m = run_modification(paper);
+  const SimulationRun sim = run_simulation(paper, &m);
+  const std::string svg = out_path("fig_title.svg");
+  const PlotStyle numbered{true, true}, plain{true, false}, none{false, true};
+  plot_fig10(sim.result.samples, "error", render::PlotPage{}, svg, numbered);
+  CHECK(svg_text(svg).find("Trackingerror(Fig.10c)") != std::string::npos);
+  plot_fig10(sim.result.samples, "error", render::PlotPage{}, svg, plain);
+  CHECK(svg_text(svg).find("Trackingerror") != std::string::npos);
+  CHECK(svg_text(svg).find("Fig.") == std::string::npos);
+  plot_fig10(sim.result.samples, "error", render::PlotPage{}, svg, none);
+  CHECK(svg_text(svg).find("Trackingerror") == std::string::npos);
+  CHECK(svg_text(svg).find("attitudeerror[deg]") != std::string::npos);  // the axes keep their labels
+  plot_fig9(m.approximate, m.modified, render::PlotPage{}, svg, numbered);
+  CHECK(svg_text(svg).find("(Fig.9)") != std::string::npos);
+  plot_fig9(m.approximate, m.modified, render::PlotPage{}, svg, plain);
+  CHECK(svg_text(svg).find("Fig.") == std::string::npos);
+  // Another spacecraft or gain is not the paper's scenario.
+  Scenario other = paper;
+  other.spacecraft.hw_Nms = 0.12;
+  CHECK_FALSE(is_paper_control_scenario(other));
+  other = paper;
+  other.control.kp_Nm = 4.0;
+  CHECK_FALSE(is_paper_control_scenario(other));
 }
