@@ -24,6 +24,9 @@ struct ReportTable {
   std::string id, title, note;
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;
+  /// One line per row in the HTML page: no wrapping, a compact font, a long first cell ellipsised (its full text in
+  /// a title attribute). For tables of few, wide rows.
+  bool compact = false;
 };
 
 struct ReportSection {
@@ -48,7 +51,10 @@ struct ReportModel {
   std::string history_note, history_script;
 };
 
-/// index.html: one self-contained page (inline CSS, no network URL), every figure linked to its data and meshes.
+/// index.html: one self-contained page (inline CSS, no network URL), every figure linked to its data and meshes (each
+/// link named by its file, so no two links of a caption read alike). A metadata value of several lines is shown
+/// preformatted. A print stylesheet makes it a document: no navigation or interactive view (a figure with a static
+/// image prints that), a page break before each section, no table row or figure split across pages, plain links.
 std::string report_html(const ReportModel& model);
 
 /// A table as CSV (RFC 4180, io::csv_line): the header line, then one line per row.

@@ -1,6 +1,8 @@
 #include <algorithm>
 #include <cctype>
+#include <cstdlib>
 #include <string>
+#include <vector>
 
 #include "io/csv.h"
 #include "reports/latex_text.h"
@@ -55,26 +57,66 @@ th,td{padding:.25rem .6rem;text-align:right}
 th{border-bottom:2px solid #333}
 tr:last-child td{border-bottom:2px solid #333}
 td:first-child,th:first-child{text-align:left}
+.wide{max-width:100%;overflow-x:auto}
+table.compact{font-size:.82rem;line-height:1.3}
+table.compact th,table.compact td{white-space:nowrap;padding:.15rem .45rem;text-align:left}
+table.compact .num{text-align:right}
+table.compact td:first-child{max-width:20rem;overflow:hidden;text-overflow:ellipsis}
 figure{display:inline-block;margin:.6rem;vertical-align:top;max-width:34rem}
 figure img{max-width:100%;border:1px solid #ddd}
 figcaption{font-size:.9rem}
 .mv{width:100%;height:22rem;background:#f4f4f4}
 .note{font-size:.85rem;color:#555}
 .failures{color:#a00}
-code{font-size:.9rem})";
+code{font-size:.9rem}
+pre{margin:0;font-size:.8rem;line-height:1.3;text-align:left}
+#metadata td{vertical-align:top;text-align:left}
+@page{margin:16mm 14mm}
+@media print{
+body{max-width:none;margin:0;padding:0;font-size:10pt;color:#000}
+nav,model-viewer,.mv,.mv-choice,figure.interactive{display:none}
+section+section{break-before:page}
+h2{margin-top:0;break-after:avoid}
+table{break-inside:auto}
+tr,figure,pre{break-inside:avoid}
+thead{display:table-header-group}
+caption,p.note{break-after:avoid}
+figure{max-width:48%;margin:.3rem}
+figure img{border:none}
+.wide{overflow:visible}
+table.compact{font-size:8pt}
+table.compact th,table.compact td{white-space:normal}
+table.compact td:first-child{max-width:none}
+a{color:inherit;text-decoration:none}
+.note{color:#333}
+pre{white-space:pre-wrap}
+})";
 
 // A table drawn from JSON, for the scripts below.
 constexpr const char* kTableScript = R"(<script>
-window.cmgatlasTable = function (box, title, header, rows) {
+window.cmgatlasTable = function (box, title, header, rows, compact) {
   var el = document.createElement('table'), cap = el.createCaption(), head = el.createTHead().insertRow();
   cap.textContent = title;
-  header.forEach(function (h) { var th = document.createElement('th'); th.textContent = h; head.appendChild(th); });
+  if (compact) el.className = 'compact';
+  // A compact table aligns its text left and its columns of numbers right.
+  var num = header.map(function (h, i) {
+    return compact && rows.every(function (r) { return /^(-|-?[0-9.]+)$/.test(r[i]); });
+  });
+  header.forEach(function (h, i) {
+    var th = document.createElement('th'); th.textContent = h; if (num[i]) th.className = 'num'; head.appendChild(th);
+  });
   var body = el.createTBody();
   rows.forEach(function (r) {
     var tr = body.insertRow();
-    r.forEach(function (c) { tr.insertCell().textContent = c; });
+    r.forEach(function (c, i) {
+      var td = tr.insertCell();
+      td.textContent = c;
+      if (compact && i === 0) td.title = c;
+      if (num[i]) td.className = 'num';
+    });
   });
-  box.appendChild(el);
+  if (!compact) { box.appendChild(el); return; }
+  var wide = document.createElement('div'); wide.className = 'wide'; wide.appendChild(el); box.appendChild(wide);
 };
 </script>
 )";
@@ -85,12 +127,16 @@ constexpr const char* kTimingsScript = R"(<script>
   var t = window.cmgatlasTimings, box = document.getElementById('timings-tables');
   if (!t || !box) return;
   window.cmgatlasTable(box, t.table4.title, t.table4.header, t.table4.rows);
+  if (t.table4.note) {
+    var note = document.createElement('p'); note.className = 'note'; note.textContent = t.table4.note;
+    box.appendChild(note);
+  }
   window.cmgatlasTable(box, 'Stages (total ' + t.total_wall_time_s.toFixed(1) + ' s)',
         ['stage', 'status', 'cache', 'wall time [s]', 'computed in [s]'],
         t.stages.map(function (s) {
           return [s.stage, s.status, s.cache, s.wall_time_s === null ? '-' : s.wall_time_s.toFixed(2),
                   s.computed_wall_time_s === null ? '-' : s.computed_wall_time_s.toFixed(2)];
-        }));
+        }), true);
 })();
 </script>
 )";
@@ -118,21 +164,62 @@ constexpr const char* kHistoryScript = R"(<script>
 
 namespace {
 
+// A cell that reads as a number (or "-", none): right-aligned in a compact table.
+bool is_number_cell(const std::string& c) {
+  if (c == "-") return true;
+  char* end = nullptr;
+  std::strtod(c.c_str(), &end);
+  return !c.empty() && end == c.c_str() + c.size();
+}
+
 std::string table_html(const ReportTable& t) {
-  std::string h = "<table id=\"tab-" + esc(t.id) + "\">\n<caption>" + esc(t.title) + "</caption>\n<thead><tr>";
-  for (const std::string& c : t.header) h += "<th scope=\"col\">" + esc(c) + "</th>";
+  // A compact table aligns its text left and its columns of numbers right.
+  std::vector<bool> num(t.header.size(), t.compact);
+  for (const auto& row : t.rows)
+    for (size_t i = 0; i < row.size() && i < num.size(); ++i) num[i] = num[i] && is_number_cell(row[i]);
+  auto cls = [&](size_t i) { return i < num.size() && num[i] ? std::string(" class=\"num\"") : std::string(); };
+  std::string h = std::string(t.compact ? "<div class=\"wide\">\n" : "") + "<table id=\"tab-" + esc(t.id) + "\"" +
+                  (t.compact ? " class=\"compact\"" : "") + ">\n<caption>" + esc(t.title) + "</caption>\n<thead><tr>";
+  for (size_t i = 0; i < t.header.size(); ++i) h += "<th scope=\"col\"" + cls(i) + ">" + esc(t.header[i]) + "</th>";
   h += "</tr></thead>\n<tbody>\n";
   for (const auto& row : t.rows) {
     h += "<tr>";
-    for (const std::string& c : row) h += "<td>" + esc(c) + "</td>";
+    for (size_t i = 0; i < row.size(); ++i)
+      h += "<td" + cls(i) + (t.compact && i == 0 ? " title=\"" + esc(row[i]) + "\"" : std::string()) + ">" +
+           esc(row[i]) + "</td>";
     h += "</tr>\n";
   }
-  return h + "</tbody>\n</table>\n<p class=\"note\">" + esc(t.note) + " Data: <a href=\"tables/" + esc(t.id) +
-         ".csv\">CSV</a>, <a href=\"tables/" + esc(t.id) + ".tex\">LaTeX</a>.</p>\n";
+  return h + "</tbody>\n</table>\n" + (t.compact ? "</div>\n" : "") + "<p class=\"note\">" + esc(t.note) +
+         " Data: <a href=\"tables/" + esc(t.id) + ".csv\">CSV</a>, <a href=\"tables/" + esc(t.id) +
+         ".tex\">LaTeX</a>.</p>\n";
+}
+
+// Links to `files`, each named by its path without the folder all of them share ("data/modify/a.csv" and
+// "data/modify/b.csv" read "a.csv" and "b.csv"): distinct files, distinct names. A file listed twice is linked once.
+std::string file_links(const std::string& what, std::vector<std::string> files) {
+  std::vector<std::string> seen;
+  for (const std::string& f : files)
+    if (std::find(seen.begin(), seen.end(), f) == seen.end()) seen.push_back(f);
+  if (seen.empty()) return "";
+  size_t common = seen[0].size();
+  for (const std::string& f : seen) {
+    size_t k = 0;
+    while (k < common && k < f.size() && f[k] == seen[0][k]) ++k;
+    common = k;
+  }
+  const size_t slash = common == 0 ? std::string::npos : seen[0].rfind('/', common - 1);
+  const size_t cut = slash == std::string::npos ? 0 : slash + 1;
+  std::string h = " " + what + ":";
+  for (size_t i = 0; i < seen.size(); ++i)
+    h += std::string(i ? "," : "") + " <a href=\"" + esc(seen[i]) + "\">" + esc(seen[i].substr(cut)) + "</a>";
+  return h + ".";
 }
 
 std::string figure_html(const ReportFigure& f, const ReportModel& m) {
-  std::string h = "<figure id=\"" + esc(f.id) + "\">\n";
+  // A figure that is only an interactive view has nothing to print.
+  const bool interactive_only =
+      f.image.empty() && (!f.interactive_glb_base64.empty() || !f.interactive_choices.empty());
+  std::string h = "<figure id=\"" + esc(f.id) + "\"" + (interactive_only ? " class=\"interactive\"" : "") + ">\n";
   if (!f.image.empty()) h += "<img src=\"" + esc(f.image) + "\" alt=\"" + esc(f.title) + "\">\n";
   if (!f.interactive_glb_base64.empty() && !m.model_viewer_script.empty())
     h += "<model-viewer class=\"mv\" src=\"data:model/gltf-binary;base64," + f.interactive_glb_base64 + "\" alt=\"" +
@@ -140,25 +227,24 @@ std::string figure_html(const ReportFigure& f, const ReportModel& m) {
   if (!f.interactive_choices.empty() && !m.model_viewer_script.empty()) {
     // A choice of models for one view; the page's script swaps the view's src.
     const std::string mv = "mv-" + f.id;
-    h += "<p><label>Show <select class=\"mv-choice\" data-view=\"" + esc(mv) + "\">\n";
+    h += "<p class=\"mv-choice\"><label>Show <select class=\"mv-choice\" data-view=\"" + esc(mv) + "\">\n";
     for (const auto& [label, glb] : f.interactive_choices)
       h += "<option value=\"data:model/gltf-binary;base64," + glb + "\">" + esc(label) + "</option>\n";
     h += "</select></label></p>\n<model-viewer id=\"" + esc(mv) +
          "\" class=\"mv\" src=\"data:model/gltf-binary;base64," + f.interactive_choices.front().second + "\" alt=\"" +
          esc(f.title) + " (interactive)\" loading=\"eager\" camera-controls></model-viewer>\n";
   }
-  h += "<figcaption>" + esc(f.title) + (f.caption.empty() ? "" : ". " + esc(f.caption));
+  // Title and caption as sentences, then the links.
+  std::string text = f.title + (f.caption.empty() ? "" : ". " + f.caption);
+  if (!text.empty() && text.back() != '.') text += '.';
+  h += "<figcaption>" + esc(text);
   if (!f.links.empty()) {
     h += " Single figures:";
     for (size_t i = 0; i < f.links.size(); ++i)
       h += std::string(i ? "," : "") + " <a href=\"" + esc(f.links[i].second) + "\">" + esc(f.links[i].first) + "</a>";
     h += ".";
   }
-  for (const std::string& d : f.data_files) h += " <a href=\"" + esc(d) + "\">data</a>";
-  for (const std::string& d : f.mesh_files) {
-    const auto dot = d.rfind('.');
-    h += " <a href=\"" + esc(d) + "\">" + esc(dot == std::string::npos ? d : d.substr(dot + 1)) + "</a>";
-  }
+  h += file_links("Data", f.data_files) + file_links("Meshes", f.mesh_files);
   return h + "</figcaption>\n</figure>\n";
 }
 
@@ -195,7 +281,11 @@ std::string failures_timings_metadata_html(const ReportModel& m) {
          "</a>: they differ from run to run, and every other file of this folder is the same for the same inputs.</p>"
          "\n<div id=\"timings-tables\"></div>\n</section>\n";
   h += "<section id=\"metadata\">\n<h2>Run metadata</h2>\n<table>\n<tbody>\n";
-  for (const auto& [k, v] : m.metadata) h += "<tr><td>" + esc(k) + "</td><td><code>" + esc(v) + "</code></td></tr>\n";
+  for (const auto& [k, v] : m.metadata) {
+    const bool lines = v.find('\n') != std::string::npos;  // a resolved TOML file: as it reads in the file
+    h += "<tr><td>" + esc(k) + "</td><td>" + (lines ? "<pre><code>" : "<code>") + esc(v) +
+         (lines ? "</code></pre>" : "</code>") + "</td></tr>\n";
+  }
   return h + "</tbody>\n</table>\n</section>\n";
 }
 

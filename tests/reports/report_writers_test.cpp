@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -193,4 +194,121 @@ TEST_CASE("table_csv cells with quotes, commas and line breaks read back with Py
   std::vector<std::vector<std::string>> expected = {t.header};
   expected.insert(expected.end(), t.rows.begin(), t.rows.end());
   CHECK(parsed == expected);
+}
+
+namespace {
+
+// A page with one of each: a compact table, a figure with two data files in one folder and two in two folders,
+// meshes of two stems, an interactive view with its static image and one without, and a resolved TOML.
+reports::ReportModel page_model() {
+  reports::ReportModel m;
+  m.title = "cmgatlas: a page";
+  m.model_viewer_script = "assets/mv.js";
+  reports::ReportSection s{"sec", "Section", {"A paragraph."}, {}, {}};
+  s.tables.push_back({"stages",
+                      "Stages",
+                      "A note.",
+                      {"stages", "hw [Nms]", "settings"},
+                      {{"modification and control", "0.0576", "axis [0, 0, 1], phi_f 30 deg"}, {"maps", "-", "x"}},
+                      true});
+  s.tables.push_back({"plain", "Plain", "", {"a", "b"}, {{"x", "1"}}});
+  s.figures.push_back(
+      {"fig-a",
+       "Fig A",
+       "no full stop",
+       "figures/a.png",
+       {"data/modify/approximate.csv", "data/modify/modified.csv"},
+       {"meshes/timemap_approx_5deg.glb", "meshes/timemap_approx_5deg.ply", "meshes/timemap_ratio_5deg.glb"}});
+  s.figures.push_back(
+      {"fig-b",
+       "Fig B",
+       "",
+       "figures/b.png",
+       {"data/map_optimal_free/map.csv", "data/map_optimal_initial/map.csv", "data/x/only.csv", "data/x/only.csv"},
+       {}});
+  s.figures.back().interactive_glb_base64 = "Z2xi";
+  s.figures.push_back({"fig-c", "Fig C", "drag to turn.", "", {}, {}});
+  s.figures.back().interactive_choices = {{"one", "b25l"}, {"two", "dHdv"}};
+  m.sections.push_back(s);
+  m.metadata = {{"preset", "quick"}, {"maps scenario (resolved)", "[spacecraft]\nhw_Nms = 0.0576\n\n[map]\n"}};
+  return m;
+}
+
+// The texts of the links (<a ...>TEXT</a>) between `from` and the next `to`.
+std::vector<std::string> link_texts(const std::string& html, const std::string& from, const std::string& to) {
+  const size_t b = html.find(from), e = html.find(to, b);
+  std::vector<std::string> out;
+  for (size_t p = html.find("<a ", b); p < e; p = html.find("<a ", p + 1)) {
+    const size_t open = html.find('>', p), close = html.find("</a>", open);
+    out.push_back(html.substr(open + 1, close - open - 1));
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("report_html: a multi-line metadata value preformatted, a one-line one in code") {
+  const std::string html = reports::report_html(page_model());
+  CHECK(contains(html,
+                 "<td>maps scenario (resolved)</td><td><pre><code>[spacecraft]\nhw_Nms = 0.0576\n\n[map]\n"
+                 "</code></pre></td>"));
+  CHECK(contains(html, "<td>preset</td><td><code>quick</code></td>"));
+}
+
+TEST_CASE("report_html: a compact table is one line per row, its first cells titled, numbers right") {
+  const std::string html = reports::report_html(page_model());
+  CHECK(contains(html, "<div class=\"wide\">\n<table id=\"tab-stages\" class=\"compact\">"));
+  // The hw column (a number and "-") right-aligned; the text columns not; the long stage name has its title.
+  CHECK(contains(html,
+                 "<th scope=\"col\">stages</th><th scope=\"col\" class=\"num\">hw [Nms]</th>"
+                 "<th scope=\"col\">settings</th>"));
+  CHECK(contains(html,
+                 "<tr><td title=\"modification and control\">modification and control</td>"
+                 "<td class=\"num\">0.0576</td><td>axis [0, 0, 1], phi_f 30 deg</td></tr>"));
+  CHECK(contains(html, "table.compact th,table.compact td{white-space:nowrap;"));
+  CHECK(contains(html, "text-overflow:ellipsis"));
+  // A plain table keeps its markup.
+  CHECK(contains(html, "<table id=\"tab-plain\">\n<caption>Plain</caption>\n<thead><tr><th scope=\"col\">a</th>"));
+  CHECK(contains(html, "<tr><td>x</td><td>1</td></tr>"));
+}
+
+TEST_CASE("report_html: every link of a caption named by its file, none twice; the caption ends its sentence") {
+  const std::string html = reports::report_html(page_model());
+  for (const char* fig : {"<figure id=\"fig-a\"", "<figure id=\"fig-b\""}) {
+    CAPTURE(fig);
+    const std::vector<std::string> texts = link_texts(html, fig, "</figcaption>");
+    CHECK(texts.size() >= 3);
+    std::set<std::string> distinct(texts.begin(), texts.end());
+    CHECK(distinct.size() == texts.size());
+    CHECK(distinct.count("data") == 0);
+  }
+  CHECK(contains(html,
+                 "Fig A. no full stop. Data: <a href=\"data/modify/approximate.csv\">approximate.csv</a>, "
+                 "<a href=\"data/modify/modified.csv\">modified.csv</a>. Meshes: "
+                 "<a href=\"meshes/timemap_approx_5deg.glb\">timemap_approx_5deg.glb</a>, "
+                 "<a href=\"meshes/timemap_approx_5deg.ply\">timemap_approx_5deg.ply</a>, "
+                 "<a href=\"meshes/timemap_ratio_5deg.glb\">timemap_ratio_5deg.glb</a>.</figcaption>"));
+  // Files of several folders keep the folder that tells them apart; a file listed twice is linked once.
+  CHECK(contains(html,
+                 "Fig B. Data: <a href=\"data/map_optimal_free/map.csv\">map_optimal_free/map.csv</a>, "
+                 "<a href=\"data/map_optimal_initial/map.csv\">map_optimal_initial/map.csv</a>, "
+                 "<a href=\"data/x/only.csv\">x/only.csv</a>.</figcaption>"));
+  CHECK(contains(html, "Fig C. drag to turn.</figcaption>"));
+}
+
+TEST_CASE("report_html: a print stylesheet without the interactive views, a page per section, rows kept whole") {
+  const std::string html = reports::report_html(page_model());
+  const size_t print = html.find("@media print{");
+  REQUIRE(print != std::string::npos);
+  const std::string css = html.substr(print, html.find("</style>") - print);
+  CHECK(contains(css, "nav,model-viewer,.mv,.mv-choice,figure.interactive{display:none}"));
+  CHECK(contains(css, "section+section{break-before:page}"));
+  CHECK(contains(css, "tr,figure,pre{break-inside:avoid}"));
+  CHECK(contains(css, "a{color:inherit;text-decoration:none}"));
+  CHECK(contains(html, "@page{margin:"));
+  // The figure that is only an interactive view is marked to be left out; the one with a static image is not, and
+  // its image is in the page for print.
+  CHECK(contains(html, "<figure id=\"fig-c\" class=\"interactive\">"));
+  CHECK(contains(html, "<figure id=\"fig-b\">\n<img src=\"figures/b.png\""));
+  CHECK(contains(html, "<p class=\"mv-choice\"><label>Show <select class=\"mv-choice\""));
 }
