@@ -31,6 +31,14 @@ Eigen::Vector3d axes_of(const std::string& format, const Eigen::Vector3d& v) {
   return format == "glb" ? to_gltf_axes(v) : v;
 }
 
+// A colour channel [0, 255] as the format stores it: glTF's COLOR_0 is linear (glTF 2.0 3.7.2.1), so sRGB values
+// stored as they are come out pale after a viewer's sRGB output encoding; OBJ, PLY and STL readers take sRGB.
+float channel_of(const std::string& format, std::uint8_t c) {
+  const float v = c / 255.0f;
+  if (format != "glb") return v;
+  return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);  // the sRGB transfer function, inverted
+}
+
 std::unique_ptr<aiScene> make_scene(const std::vector<MeshData>& parts, const std::string& format) {
   const bool with_scalar_uv = format != "stl";
   auto scene = std::make_unique<aiScene>();
@@ -75,7 +83,8 @@ std::unique_ptr<aiScene> make_scene(const std::vector<MeshData>& parts, const st
       const Eigen::Vector3d n = axes_of(format, i < m.normals.size() ? m.normals[i] : Eigen::Vector3d::UnitZ());
       mesh->mNormals[i] = aiVector3D(static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2]));
       const auto c = i < m.colors.size() ? m.colors[i] : std::array<std::uint8_t, 4>{255, 255, 255, 255};
-      mesh->mColors[0][i] = aiColor4D(c[0] / 255.0f, c[1] / 255.0f, c[2] / 255.0f, c[3] / 255.0f);
+      mesh->mColors[0][i] =
+          aiColor4D(channel_of(format, c[0]), channel_of(format, c[1]), channel_of(format, c[2]), c[3] / 255.0f);
       if (uv) mesh->mTextureCoords[0][i] = aiVector3D(static_cast<float>(m.scalar[i]), 0.0f, 0.0f);
     }
     mesh->mNumFaces = static_cast<unsigned>(m.faces.size());

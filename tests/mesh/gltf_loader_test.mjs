@@ -43,14 +43,18 @@ function plyBounds(file) {
     if (w[0] === 'element') inVertex = w[1] === 'vertex', count = inVertex ? Number(w[2]) : count;
     if (w[0] === 'property' && inVertex) offsets[w[2]] = stride, stride += sizes[w[1]];
   }
+  // The first vertex's colour, sRGB as PLY readers take it.
+  const rgb = ['red', 'green', 'blue'].map((c) => bytes.readUInt8(end + offsets[c]) / 255);
   const lo = [Infinity, Infinity, Infinity], hi = [-Infinity, -Infinity, -Infinity];
   for (let i = 0; i < count; ++i)
     ['x', 'y', 'z'].forEach((c, k) => {
       const v = bytes.readFloatLE(end + i * stride + offsets[c]);
       lo[k] = Math.min(lo[k], v), hi[k] = Math.max(hi[k], v);
     });
-  return { lo, hi };
+  return { lo, hi, rgb };
 }
+
+const srgbToLinear = (v) => (v <= 0.04045 ? v / 12.92 : Math.pow((v + 0.055) / 1.055, 2.4));
 
 const near = (a, b, scale) => Math.abs(a - b) <= 1e-5 * scale;
 
@@ -76,6 +80,11 @@ async function checkGlb(name, bytes, ply) {
       check(near(box.min[c], want.lo[k], s) && near(box.max[c], want.hi[k], s),
             `${name}: three.js ${c} range [${box.min[c]}, ${box.max[c]}], expected [${want.lo[k]}, ${want.hi[k]}]`);
     });
+    // glTF's COLOR_0 is linear: the first vertex's colour is the PLY's sRGB colour decoded.
+    const col = meshes[0].geometry.attributes.color;
+    const got = [col.getX(0), col.getY(0), col.getZ(0)];
+    check(got.every((g, k) => Math.abs(g - srgbToLinear(b.rgb[k])) < 2e-3),
+          `${name}: first vertex colour ${got} in the GLB, not the PLY's sRGB ${b.rgb} made linear`);
   }
   // The axes: three lines, the spacecraft's z (blue) along +Y, past every mesh.
   check(lines.length === 3, `${name}: ${lines.length} axis lines, expected 3`);
