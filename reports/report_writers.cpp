@@ -34,6 +34,33 @@ std::string esc(const std::string& s) {
   return o;
 }
 
+// Text of the model as HTML content: escaped, with the model's ASCII symbols set as the figures set them (issue 31,
+// item 3): phi_f, theta0, hw, T_opt / T_approx and det(AAT) italic with their subscripts. hw only as a word (not in
+// hw_Nms).
+std::string typeset(const std::string& s) {
+  static const std::pair<std::string, std::string> kSymbols[] = {
+      {"T_opt / T_approx", "<i>T</i><sub>opt</sub> / <i>T</i><sub>approx</sub>"},
+      {"phi_f", "<i>\u03c6</i><sub>f</sub>"},
+      {"theta0", "<i>\u03b8</i><sub>0</sub>"},
+      {"det(AAT)", "det(<i>AA</i><sup>T</sup>)"},
+      {"hw", "<i>h</i><sub>w</sub>"}};
+  auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
+  const std::string e = esc(s);
+  std::string o;
+  for (size_t i = 0; i < e.size();) {
+    bool done = false;
+    for (const auto& [ascii, html] : kSymbols) {
+      if (e.compare(i, ascii.size(), ascii) != 0) continue;
+      const size_t end = i + ascii.size();
+      if ((i > 0 && is_word(e[i - 1])) || (end < e.size() && is_word(e[end]))) continue;
+      o += html, i = end, done = true;
+      break;
+    }
+    if (!done) o += e[i++];
+  }
+  return o;
+}
+
 // A \label key: letters, digits and - : . only (other characters can be active or end the name).
 std::string latex_label(const std::string& id) {
   std::string o;
@@ -179,17 +206,18 @@ std::string table_html(const ReportTable& t) {
     for (size_t i = 0; i < row.size() && i < num.size(); ++i) num[i] = num[i] && is_number_cell(row[i]);
   auto cls = [&](size_t i) { return i < num.size() && num[i] ? std::string(" class=\"num\"") : std::string(); };
   std::string h = std::string(t.compact ? "<div class=\"wide\">\n" : "") + "<table id=\"tab-" + esc(t.id) + "\"" +
-                  (t.compact ? " class=\"compact\"" : "") + ">\n<caption>" + esc(t.title) + "</caption>\n<thead><tr>";
-  for (size_t i = 0; i < t.header.size(); ++i) h += "<th scope=\"col\"" + cls(i) + ">" + esc(t.header[i]) + "</th>";
+                  (t.compact ? " class=\"compact\"" : "") + ">\n<caption>" + typeset(t.title) +
+                  "</caption>\n<thead><tr>";
+  for (size_t i = 0; i < t.header.size(); ++i) h += "<th scope=\"col\"" + cls(i) + ">" + typeset(t.header[i]) + "</th>";
   h += "</tr></thead>\n<tbody>\n";
   for (const auto& row : t.rows) {
     h += "<tr>";
     for (size_t i = 0; i < row.size(); ++i)
       h += "<td" + cls(i) + (t.compact && i == 0 ? " title=\"" + esc(row[i]) + "\"" : std::string()) + ">" +
-           esc(row[i]) + "</td>";
+           typeset(row[i]) + "</td>";
     h += "</tr>\n";
   }
-  return h + "</tbody>\n</table>\n" + (t.compact ? "</div>\n" : "") + "<p class=\"note\">" + esc(t.note) +
+  return h + "</tbody>\n</table>\n" + (t.compact ? "</div>\n" : "") + "<p class=\"note\">" + typeset(t.note) +
          " Data: <a href=\"tables/" + esc(t.id) + ".csv\">CSV</a>, <a href=\"tables/" + esc(t.id) +
          ".tex\">LaTeX</a>.</p>\n";
 }
@@ -237,7 +265,7 @@ std::string figure_html(const ReportFigure& f, const ReportModel& m) {
   // Title and caption as sentences, then the links.
   std::string text = f.title + (f.caption.empty() ? "" : ". " + f.caption);
   if (!text.empty() && text.back() != '.') text += '.';
-  h += "<figcaption>" + esc(text);
+  h += "<figcaption>" + typeset(text);
   if (!f.links.empty()) {
     h += " Single figures:";
     for (size_t i = 0; i < f.links.size(); ++i)
@@ -314,7 +342,7 @@ std::string report_html(const ReportModel& m) {
   std::string h = head_html(m);
   for (const ReportSection& s : m.sections) {
     h += "<section id=\"" + esc(s.id) + "\">\n<h2>" + esc(s.title) + "</h2>\n";
-    for (const std::string& p : s.paragraphs) h += "<p>" + esc(p) + "</p>\n";
+    for (const std::string& p : s.paragraphs) h += "<p>" + typeset(p) + "</p>\n";
     for (const ReportTable& t : s.tables) h += table_html(t);
     for (const ReportFigure& f : s.figures) h += figure_html(f, m);
     h += "</section>\n";

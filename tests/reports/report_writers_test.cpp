@@ -260,11 +260,11 @@ TEST_CASE("report_html: a compact table is one line per row, its first cells tit
   CHECK(contains(html, "<div class=\"wide\">\n<table id=\"tab-stages\" class=\"compact\">"));
   // The hw column (a number and "-") right-aligned; the text columns not; the long stage name has its title.
   CHECK(contains(html,
-                 "<th scope=\"col\">stages</th><th scope=\"col\" class=\"num\">hw [Nms]</th>"
+                 "<th scope=\"col\">stages</th><th scope=\"col\" class=\"num\"><i>h</i><sub>w</sub> [Nms]</th>"
                  "<th scope=\"col\">settings</th>"));
   CHECK(contains(html,
                  "<tr><td title=\"modification and control\">modification and control</td>"
-                 "<td class=\"num\">0.0576</td><td>axis [0, 0, 1], phi_f 30 deg</td></tr>"));
+                 "<td class=\"num\">0.0576</td><td>axis [0, 0, 1], <i>\u03c6</i><sub>f</sub> 30 deg</td></tr>"));
   CHECK(contains(html, "table.compact th,table.compact td{white-space:nowrap;"));
   CHECK(contains(html, "text-overflow:ellipsis"));
   // A plain table keeps its markup.
@@ -311,4 +311,20 @@ TEST_CASE("report_html: a print stylesheet without the interactive views, a page
   CHECK(contains(html, "<figure id=\"fig-c\" class=\"interactive\">"));
   CHECK(contains(html, "<figure id=\"fig-b\">\n<img src=\"figures/b.png\""));
   CHECK(contains(html, "<p class=\"mv-choice\"><label>Show <select class=\"mv-choice\""));
+}
+
+TEST_CASE("report_html sets the model's symbols as the figures do: phi_f, theta0, hw, T_opt / T_approx, det(AAT)") {
+  reports::ReportModel m = page_model();
+  reports::ReportSection sec;
+  sec.id = "symbols";
+  sec.title = "Symbols";
+  sec.paragraphs = {
+      "T_opt / T_approx at phi_f = 30 deg, gimbals back to theta0, axes in hw, min det(AAT); hw_Nms, "
+      "theta0_deg and graphi_fx stay as they are."};
+  m.sections.push_back(sec);
+  const std::string html = reports::report_html(m);
+  CHECK(contains(html,
+                 "<p><i>T</i><sub>opt</sub> / <i>T</i><sub>approx</sub> at <i>\u03c6</i><sub>f</sub> = 30 deg, "
+                 "gimbals back to <i>\u03b8</i><sub>0</sub>, axes in <i>h</i><sub>w</sub>, min "
+                 "det(<i>AA</i><sup>T</sup>); hw_Nms, theta0_deg and graphi_fx stay as they are.</p>"));
 }
