@@ -68,3 +68,36 @@ TEST_CASE("A smooth optimal surface: the approximate T computed on the icosphere
       timemap_surface(sl, "approx", Colormap::by_name("viridis"), {3.0, 9.0}, {3, {}, nullptr});
   CHECK(interp.description.find("cubic spline through the map's") != std::string::npos);
 }
+
+TEST_CASE("Interpolated time-map fields come from the finest approximate map of the angle") {
+  // A coarse optimal grid (latlong:90, the quick preset's six directions) and a finer approximate map (latlong:30,
+  // 62): without computing on the icosphere, the fields interpolate the finer one, and land closer to the approximate
+  // T computed there than a spline through the six would.
+  MapRequest q;
+  q.angles_deg = {30.0};
+  q.with_attitude = false;
+  q.grid = "latlong:90";
+  const TimemapSlice coarse = timemap_slices(compute_map(q)).at(0);
+  q.grid = "latlong:30";
+  const std::vector<TimemapSlice> finer = timemap_slices(compute_map(q));
+  REQUIRE(coarse.approx.directions.size() == 6);
+  REQUIRE(finer.at(0).approx.directions.size() == 62);
+  const TimemapSlice merged = with_finest_approximate({coarse}, finer).front();
+  CHECK(merged.approx.directions.size() == 62);
+  CHECK(with_finest_approximate({finer.at(0)}, {coarse}).front().approx.directions.size() == 62);  // never coarser
+  const SurfaceSampling interpolated{3, std::nullopt, nullptr}, computed{3, q, nullptr};
+  const TimemapFields exact = timemap_fields(coarse, computed);
+  REQUIRE(exact.computed == 642);
+  const auto worst = [&](const TimemapFields& f) {
+    double e = 0.0;
+    for (size_t d = 0; d < f.T_approx_s.size(); ++d)
+      e = std::max(e, std::abs(f.T_approx_s[d] / exact.T_approx_s[d] - 1.0));
+    return e;
+  };
+  const double from_six = worst(timemap_fields(coarse, interpolated)),
+               from_62 = worst(timemap_fields(merged, interpolated));
+  CAPTURE(from_six);
+  CAPTURE(from_62);
+  CHECK(from_62 < 0.5 * from_six);  // measured: 0.073 against 0.22 (T has edges where the envelope has)
+  CHECK(from_62 < 0.1);
+}
