@@ -125,8 +125,9 @@ std::string stage_name(const TrendFigure& f) { return "plot: history " + fs::pat
 
 }  // namespace
 
-std::vector<std::string> history_stage_names() {
+std::vector<std::string> history_stage_names(size_t runs) {
   std::vector<std::string> out;
+  if (runs < kTrendMinRuns) return out;
   for (const TrendFigure& f : trend_figures({})) out.push_back(stage_name(f));
   return out;
 }
@@ -152,13 +153,11 @@ std::vector<std::string> history_sentences(const std::vector<HistoryRun>& runs,
   return out;
 }
 
-HistoryView history_view(const std::vector<HistoryRun>& runs, const fs::path& dir) {
-  const std::vector<MetricTrend> trends = metric_trends(runs);
-  HistoryView v;
-  nlohmann::json paragraphs = {"The last " + std::to_string(runs.size()) +
-                               " runs of this preset and scenario, from the history " + "database; this run is run " +
-                               std::to_string(runs.back().id) + "."};
-  for (const std::string& s : history_sentences(runs, trends)) paragraphs.push_back(s);
+namespace {
+
+// The trend figures of `runs` (at least kTrendMinRuns) into `v`: their jobs, and their entries for history.js.
+nlohmann::json add_trend_figures(const std::vector<HistoryRun>& runs, const std::vector<MetricTrend>& trends,
+                                 const fs::path& dir, HistoryView& v) {
   nlohmann::json figures = nlohmann::json::array();
   fs::create_directories(dir / "history");
   for (const TrendFigure& f : trend_figures(trends)) {
@@ -175,6 +174,26 @@ HistoryView history_view(const std::vector<HistoryRun>& runs, const fs::path& di
                          },
                          {f.file},
                          nullptr});
+  }
+  return figures;
+}
+
+}  // namespace
+
+HistoryView history_view(const std::vector<HistoryRun>& runs, const fs::path& dir) {
+  const std::vector<MetricTrend> trends = metric_trends(runs);
+  HistoryView v;
+  nlohmann::json paragraphs = nlohmann::json::array(), figures = nlohmann::json::array();
+  if (runs.size() < kTrendMinRuns) {
+    paragraphs.push_back("This is the first recorded run of preset " + runs.back().preset +
+                         " and this scenario in the history database (run " + std::to_string(runs.back().id) +
+                         "); trends appear from the second run.");
+  } else {
+    paragraphs.push_back("The last " + std::to_string(runs.size()) +
+                         " runs of this preset and scenario, from the history database; this run is run " +
+                         std::to_string(runs.back().id) + ".");
+    for (const std::string& s : history_sentences(runs, trends)) paragraphs.push_back(s);
+    figures = add_trend_figures(runs, trends, dir, v);
   }
   nlohmann::json rows = nlohmann::json::array();
   for (size_t k = runs.size(); k-- > 0 && rows.size() < kTableRuns;) {

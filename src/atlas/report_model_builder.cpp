@@ -83,7 +83,7 @@ std::string theta0_text(const Scenario& s) {
   return t + "]";
 }
 
-std::vector<std::string> parameter_row(const std::string& name, const Scenario& s, const std::string& stage) {
+std::vector<std::string> parameter_row(const std::string& name, const Scenario& s) {
   const SpacecraftConfig& c = s.spacecraft;
   return {name,
           matrix_text(c.J_kgm2),
@@ -91,10 +91,10 @@ std::vector<std::string> parameter_row(const std::string& name, const Scenario& 
           shortest(c.gimbal_rate_max_rad_s),
           shortest(c.gimbal_accel_max_rad_s2),
           theta0_text(s),
-          array_label(s.array),
-          stage};
+          array_label(s.array)};
 }
 
+// The spacecraft of each stage and, in a second table, its settings: two compact tables of one line per stage.
 ReportSection parameters_section(const ReportRequest& q) {
   const Scenario& m = q.maps_scenario;
   const Scenario& c = q.control_scenario;
@@ -108,15 +108,23 @@ ReportSection parameters_section(const ReportRequest& q) {
                               ", kd " + shortest(c.control.kd_Nms_rad) + ", epsilon " + shortest(c.control.epsilon) +
                               ", reference " + c.control.reference + "; J_r = J + " +
                               matrix_text(c.control.J_actual_offset_kgm2) + " (Eq. 58)";
+  const std::string control_name = "modification and control";
   ReportSection s{"parameters", "Parameters", {}, {}, {}};
   s.paragraphs.push_back(scenario_sentence(q));
-  s.tables.push_back({"parameters",
-                      "The scenario of each stage, as it ran",
-                      "The maps' row drives the maps, meshes and their figures; the control row the modification, "
-                      "the simulation and Figs. 9-10.",
-                      {"stages", "J [kg m^2]", "hw [Nms]", "rate max [rad/s]", "accel max [rad/s^2]", "theta0 [deg]",
-                       "CMG array", "settings"},
-                      {parameter_row("maps", m, maps), parameter_row("modification and control", c, control)}});
+  s.tables.push_back(
+      {"parameters",
+       "The spacecraft and CMG array of each stage, as it ran",
+       "The maps' row drives the maps, meshes and their figures; the control row the modification, "
+       "the simulation and Figs. 9-10.",
+       {"stages", "J [kg m^2]", "hw [Nms]", "rate max [rad/s]", "accel max [rad/s^2]", "theta0 [deg]", "CMG array"},
+       {parameter_row("maps", m), parameter_row(control_name, c)},
+       true});
+  s.tables.push_back({"settings",
+                      "The settings of each stage",
+                      "The full scenarios, as resolved TOML, are in the run metadata.",
+                      {"stages", "settings"},
+                      {{"maps", maps}, {control_name, control}},
+                      true});
   return s;
 }
 

@@ -354,7 +354,9 @@ ReportOutcome build_report(const ReportRequest& q, const fs::path& dir) {
   for (const BatchJob& j : figures) options.plan.push_back(j.name);
   if (q.history) {
     options.plan.push_back(kHistoryStage);
-    for (const std::string& n : history_stage_names()) options.plan.push_back(n);
+    // This run and those recorded before it: the trend figures' stages run from the second run on.
+    const size_t shown = 1 + q.history->recent(1, q.preset.name, report_scenario_hash(q)).size();
+    for (const std::string& n : history_stage_names(shown)) options.plan.push_back(n);
   }
   options.expected_s = expected_times(q);
   StageRunner runner(options);

@@ -94,20 +94,31 @@ void add_compared_numbers(const ReportRequest& q, const ReportRuns& runs, Report
   }
 }
 
+// Table 4, with the paper's columns only when the paper gives a value at one of the angles (its spacecraft).
 nlohmann::json table4_json(const ReportRequest& q, const ReportNumbers& n) {
+  bool paper = false;
+  for (double a : q.maps_scenario.map.angles_deg)
+    paper = paper || field(field(angle_row(n.free, a), "optimal"), "paper_table4").is_object();
   nlohmann::json rows = nlohmann::json::array();
   for (double a : q.maps_scenario.map.angles_deg) {
     const nlohmann::json of = field(angle_row(n.free, a), "optimal");
     const nlohmann::json t4 = field(of, "paper_table4");
-    rows.push_back({shortest(a), num_or_dash(field(of, "approx_mean_wall_time_per_direction_s"), 6),
-                    num_or_dash(field(t4, "approx_s"), 5), num_or_dash(field(of, "mean_wall_time_per_direction_s"), 3),
-                    num_or_dash(field(t4, "optimal_s"), 2)});
+    nlohmann::json row = {shortest(a), num_or_dash(field(of, "approx_mean_wall_time_per_direction_s"), 6)};
+    if (paper) row.push_back(num_or_dash(field(t4, "approx_s"), 5));
+    row.push_back(num_or_dash(field(of, "mean_wall_time_per_direction_s"), 3));
+    if (paper) row.push_back(num_or_dash(field(t4, "optimal_s"), 2));
+    rows.push_back(row);
   }
-  return {{"title", "Table 4: mean computation time per direction, ours | paper (i7-6700)"},
+  const nlohmann::json header =
+      paper ? nlohmann::json{"phi_f [deg]", "approximate [s]", "paper [s]", "optimal [s]", "paper [s]"}
+            : nlohmann::json{"phi_f [deg]", "approximate [s]", "optimal [s]"};
+  return {{"title", paper ? "Table 4: mean computation time per direction, ours | paper (i7-6700)"
+                          : "Table 4: mean computation time per direction"},
           {"note",
-           "Ours on this machine: approximate single estimate, optimal wall time per direction in a worker "
-           "process."},
-          {"header", {"phi_f [deg]", "approximate [s]", "paper [s]", "optimal [s]", "paper [s]"}},
+           std::string("Ours on this machine: approximate single estimate, optimal wall time per direction in a worker "
+                       "process.") +
+               (paper ? "" : " No paper columns: the paper's times are for its Table 2 spacecraft at its angles.")},
+          {"header", header},
           {"rows", rows}};
 }
 
@@ -216,46 +227,67 @@ ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, con
   return n;
 }
 
+namespace {
+
+// Whether the paper's Table 3 applies: Table 2's spacecraft on the roof array in paper mode, at one of its angles.
+bool has_paper_values(const ReportRequest& q, const ReportNumbers& n) {
+  if (!is_paper_map_scenario(q.maps_scenario)) return false;
+  for (double a : q.maps_scenario.map.angles_deg)
+    if (field(angle_row(n.approx, a), "paper_mean_T_s").is_number() ||
+        field(field(angle_row(n.free, a), "optimal"), "paper").is_object())
+      return true;
+  return false;
+}
+
+}  // namespace
+
 ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
-  const bool paper = is_paper_map_scenario(q.maps_scenario), eigen = !q.preset.eigen_grid.empty();
-  ReportTable t{
-      "table3",
-      "Table 3: approximate and optimal maneuver time, ours | paper",
-      "Approximate means: grid means over " + q.preset.approx_grid + " cells. Optimal columns: " +
-          q.preset.optimal_grid + " cells, each solve verified (final error <= 0.01 deg, bound violation <= 1e-6)." +
-          (eigen ? " Eigen-axis columns: the rotation held about its axis (the path constraint), " +
-                       q.preset.eigen_grid + " cells."
-                 : " Preset " + q.preset.name +
-                       " has no eigen-axis maps (the full preset has; --eigen-grid adds them).") +
-          (paper ? "" : " The paper's columns are empty: its values are for Table 2's spacecraft on the roof array."),
-      {"phi_f [deg]", "approx mean [s]", "paper", "free/free ratio mean", "max", "min", "free/initial ratio mean",
-       "max", "min"},
-      {}};
+  const bool paper = has_paper_values(q, n), eigen = !q.preset.eigen_grid.empty();
+  const std::string no_paper =
+      is_paper_map_scenario(q.maps_scenario)
+          ? " No paper columns: the paper's Table 3 has none of this run's angles."
+          : " No paper columns: the paper's values are for Table 2's spacecraft on the roof array in paper mode.";
+  ReportTable t{"table3",
+                std::string("Table 3: approximate and optimal maneuver time") + (paper ? ", ours | paper" : ""),
+                "Approximate means: grid means over " + q.preset.approx_grid +
+                    " cells. Optimal columns: " + q.preset.optimal_grid +
+                    " cells, each solve verified (final error <= 0.01 deg, bound violation <= 1e-6)." +
+                    (eigen ? " Eigen-axis columns: the rotation held about its axis (the path constraint), " +
+                                 q.preset.eigen_grid + " cells."
+                           : " Preset " + q.preset.name +
+                                 " has no eigen-axis maps (the full preset has; --eigen-grid adds them).") +
+                    (paper ? "" : no_paper),
+                {"phi_f [deg]", "approx mean [s]"},
+                {}};
+  if (paper) t.header.push_back("paper");
+  for (const char* h : {"free/free ratio mean", "max", "min", "free/initial ratio mean", "max", "min"})
+    t.header.push_back(h);
   if (eigen)
     for (const char* h : {"eigen-axis free ratio mean", "max", "min", "eigen-axis initial ratio mean", "max", "min"})
       t.header.push_back(h);
-  for (const char* h : {"paper ratio mean", "max", "min"}) t.header.push_back(h);
+  if (paper)
+    for (const char* h : {"paper ratio mean", "max", "min"}) t.header.push_back(h);
   std::vector<double> angles, free_means, initial_means, paper_means;
   for (double a : q.maps_scenario.map.angles_deg) {
     const nlohmann::json ap = angle_row(n.approx, a), of = field(angle_row(n.free, a), "optimal"),
                          oi = field(angle_row(n.initial, a), "optimal");
     const nlohmann::json pp = paper ? field(of, "paper") : nlohmann::json(nullptr);
-    std::vector<std::string> row = {shortest(a), num_or_dash(field(ap, "mean_T_s"), 3),
-                                    num_or_dash(paper ? field(ap, "paper_mean_T_s") : nullptr, 2)};
+    std::vector<std::string> row = {shortest(a), num_or_dash(field(ap, "mean_T_s"), 3)};
+    if (paper) row.push_back(num_or_dash(field(ap, "paper_mean_T_s"), 2));
     for (const nlohmann::json* summary : {&n.free, &n.initial, &n.eigen_free, &n.eigen_initial}) {
       if (!eigen && (summary == &n.eigen_free || summary == &n.eigen_initial)) continue;
       const nlohmann::json o = field(angle_row(*summary, a), "optimal");
       for (const char* k : {"ratio_mean", "ratio_max", "ratio_min"}) row.push_back(num_or_dash(field(o, k), 3));
     }
-    for (const char* k : {"ratio_mean", "ratio_max", "ratio_min"}) row.push_back(num_or_dash(field(pp, k), 2));
+    if (paper)
+      for (const char* k : {"ratio_mean", "ratio_max", "ratio_min"}) row.push_back(num_or_dash(field(pp, k), 2));
     t.rows.push_back(row);
     angles.push_back(a);
     free_means.push_back(num_or_nan(field(of, "ratio_mean")));
     initial_means.push_back(num_or_nan(field(oi, "ratio_mean")));
     paper_means.push_back(num_or_nan(field(pp, "ratio_mean")));
   }
-  ReportSection s{
-      "table3", is_paper_map_scenario(q.maps_scenario) ? "Table 3 beside the paper" : "Table 3", {}, {t}, {}};
+  ReportSection s{"table3", paper ? "Table 3 beside the paper" : "Table 3", {}, {t}, {}};
   if (const std::string r = ratio_sentence(angles, free_means, initial_means, paper_means); !r.empty())
     s.paragraphs.push_back(r);
   for (const char* condition : {"free", "initial"}) {
@@ -352,7 +384,8 @@ ReportSection baseline_section(const ReportRequest& q, const ReportNumbers& n, s
 std::string scenario_sentence(const ReportRequest& q) {
   const bool paper = is_paper_map_scenario(q.maps_scenario);
   return std::string("Every stage ran the scenario below. ") +
-         (paper ? "The maps' spacecraft is the paper's Table 2, so Table 3 sets the paper's values beside ours."
+         (paper ? "The maps' spacecraft is the paper's Table 2, so Table 3 sets the paper's values beside ours at the "
+                  "paper's angles."
           : q.maps_scenario.array.is_roof()
               ? "The maps' spacecraft is not the paper's Table 2, so the paper's values are not shown beside ours."
               : "The CMG array is the " + array_label(q.maps_scenario.array) +

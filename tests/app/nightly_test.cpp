@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <map>
 #include <set>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
@@ -110,12 +111,24 @@ std::set<std::string> result_files(const std::string& dir) {
   return out;
 }
 
+// A result file's text; the output marker without its entries of the record of the run (history/ holds the trend
+// figures from a history's second run on).
+std::string result_text(const std::string& dir, const std::string& f) {
+  const std::string t = read_text(dir + "/" + f);
+  if (f != ".cmgatlas-output") return t;
+  std::istringstream in(t);
+  std::string out;
+  for (std::string l; std::getline(in, l);)
+    if (l.rfind("entry history", 0) != 0) out += l + "\n";
+  return out;
+}
+
 // The files of `a` that differ from `b`'s (or are missing there).
 std::vector<std::string> differing(const std::string& a, const std::string& b) {
   std::vector<std::string> out;
   const std::set<std::string> fa = result_files(a), fb = result_files(b);
   for (const std::string& f : fa)
-    if (!fb.count(f) || read_text(a + "/" + f) != read_text(b + "/" + f)) out.push_back(f);
+    if (!fb.count(f) || result_text(a, f) != result_text(b, f)) out.push_back(f);
   for (const std::string& f : fb)
     if (!fa.count(f)) out.push_back(f + " (missing in the first)");
   return out;
@@ -345,10 +358,12 @@ TEST_CASE("A report on a log shows every stage with k of n, the time elapsed and
   const std::string flags = " --preset quick --cache " + base + "/cache --history " + base + "/h.sqlite --out ";
   const Run r1 = run("report" + flags + base + "/r1");
   REQUIRE(r1.status == 0);
-  CHECK(r1.err.find("report [1/58] approximate map ...\n") != std::string::npos);
-  CHECK(r1.err.find("report [2/58] optimal map (final gimbals free): ok in ") != std::string::npos);
+  // The first run of the history draws no trend figure: 6 stages fewer than the second.
+  CHECK(r1.err.find("report [1/52] approximate map ...\n") != std::string::npos);
+  CHECK(r1.err.find("report [2/52] optimal map (final gimbals free): ok in ") != std::string::npos);
   CHECK(r1.err.find(" elapsed") != std::string::npos);
-  // The second run knows what each stage took before, and shows the hits as such.
+  CHECK(r1.out.find("ok: " + base + "/r1/index.html, 52 stages (0 cached, 0 failed)") != std::string::npos);
+  // The second run knows what each stage took before, shows the hits as such, and draws the trends.
   const Run r2 = run("report" + flags + base + "/r2");
   REQUIRE(r2.status == 0);
   CHECK(r2.err.find("report [2/58] optimal map (final gimbals free): cached | ") != std::string::npos);

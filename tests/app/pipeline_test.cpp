@@ -145,8 +145,13 @@ TEST_CASE("The report runs a non-paper scenario in every stage, each the same as
   const std::string params = read_text(rep + "/tables/parameters.csv");
   CHECK(params.find("maps,[1.2 0.1 0; 0.1 1 0.05; 0 0.05 1.4],0.2,1.5,3,\"[60, -60, 60, -60]\"") != std::string::npos);
   CHECK(params.find("modification and control,[1.2 0.1 0; 0.1 1 0.05; 0 0.05 1.4],0.2,1.5,3") != std::string::npos);
-  CHECK(params.find("axis [1, 1, 0], phi_f 40 deg; kp 2, kd 3") != std::string::npos);
-  CHECK(params.find("phi_f 20, 45 deg") != std::string::npos);
+  const std::string settings = read_text(rep + "/tables/settings.csv");
+  CHECK(settings.find("\nmodification and control,\"axis [1, 1, 0], phi_f 40 deg; kp 2, kd 3") != std::string::npos);
+  CHECK(settings.find("\nmaps,\"grids latlong:30 (approximate), latlong:90 (optimal); phi_f 20, 45 deg") !=
+        std::string::npos);
+  // Both tables one line per stage on the page.
+  CHECK(html.find("<table id=\"tab-parameters\" class=\"compact\">") != std::string::npos);
+  CHECK(html.find("<table id=\"tab-settings\" class=\"compact\">") != std::string::npos);
   CHECK(html.find("not the paper's Table 2") != std::string::npos);
 
   // Maps: the approximate and the free/free optimal map equal the map command's, row by row.
@@ -161,13 +166,18 @@ TEST_CASE("The report runs a non-paper scenario in every stage, each the same as
   CHECK(free_rows.size() == 12);  // 6 directions x 2 angles
   const nlohmann::json approx = json_of(base + "/approx/summary.json");
   CHECK(without_times(approx["provenance"]) == json_of(rep + "/data/map_approx/summary.json")["provenance"]);
-  // Table 3's approximate means are that map's, and no paper value stands beside them.
+  // Table 3's approximate means are that map's, and no paper column stands beside them (the note says why).
   const std::string table3 = read_text(rep + "/tables/table3.csv");
   for (int a = 0; a < 2; ++a) {
     const auto& row = approx["angles"][a];
-    CHECK(table3.find("\n" + std::to_string(a == 0 ? 20 : 45) + "," + fixed(row["mean_T_s"].get<double>(), 3) +
-                      ",-,") != std::string::npos);
+    CHECK(
+        table3.find("\n" + std::to_string(a == 0 ? 20 : 45) + "," + fixed(row["mean_T_s"].get<double>(), 3) + "," +
+                    fixed(json_of(base + "/free/summary.json")["angles"][a]["optimal"]["ratio_mean"].get<double>(), 3) +
+                    ",") != std::string::npos);
   }
+  CHECK(table3.substr(0, table3.find('\n')).find("paper") == std::string::npos);
+  CHECK(table3.find(",-") == std::string::npos);
+  CHECK(html.find("No paper columns: the paper's values are for Table 2's spacecraft") != std::string::npos);
 
   // Meshes and figures: the time-map mesh and figure of the report are those of mesh and render on that map.
   REQUIRE(run("mesh all --config " + cfg + " --map " + base + "/free --resolution 3 --quiet --out " + base + "/mesh")
@@ -467,4 +477,56 @@ TEST_CASE(
   REQUIRE_MESSAGE(with.status == 0, with.err);
   CHECK(read_text(base + "/with/index.html") == read_text(base + "/r/index.html"));
   CHECK(read_text(base + "/with/timings.js").find("\"imported\"") != std::string::npos);
+}
+
+TEST_CASE(
+    "The History section of a first run is one sentence, with no trend figure or stage; from the second run on it "
+    "plots the trends, and the progress counts the stages that run") {
+  const std::string base = fresh_dir("pipeline_first_run");
+  const std::string flags = " --preset quick --cache " + base + "/cache --history " + base + "/history.sqlite --out ";
+  const std::string env = "SOURCE_DATE_EPOCH=1700000000 CMGATLAS_COMMIT=abcd00000001";
+  auto history_of = [&](const std::string& rep) {
+    const std::string t = read_text(base + "/" + rep + "/history.js");
+    const std::string prefix = "window.cmgatlasHistory = ";
+    REQUIRE(t.rfind(prefix, 0) == 0);
+    return nlohmann::json::parse(t.substr(prefix.size(), t.rfind(';') - prefix.size()));
+  };
+  // From the progress lines "report [k/n] STAGE: ok ...": the history plots that ran, and that every line names the
+  // same n and the last stage is the n-th (the plan is what runs).
+  auto check_progress = [](const Run& r) {
+    const std::string all = r.out + r.err;
+    std::set<std::string> totals, plots;
+    int last = 0;
+    for (size_t p = all.find("report ["); p != std::string::npos; p = all.find("report [", p + 1)) {
+      const size_t slash = all.find('/', p), close = all.find(']', p);
+      totals.insert(all.substr(slash + 1, close - slash - 1));
+      last = std::max(last, std::stoi(all.substr(p + 8, slash - p - 8)));
+      const size_t name_end = all.find(':', close + 16);  // after "] plot: history NAME"
+      if (all.compare(close + 2, 14, "plot: history ") == 0 && all.compare(name_end, 4, ": ok") == 0)
+        plots.insert(all.substr(close + 2, name_end - close - 2));
+    }
+    REQUIRE(totals.size() == 1);
+    CHECK(std::to_string(last) == *totals.begin());
+    return plots.size();
+  };
+  const Run first = run("report" + flags + base + "/r1", env);
+  REQUIRE_MESSAGE(first.status == 0, first.err);
+  const nlohmann::json h1 = history_of("r1");
+  CHECK(h1["figures"].empty());
+  REQUIRE(h1["paragraphs"].size() == 1);
+  CHECK(h1["paragraphs"][0] ==
+        "This is the first recorded run of preset quick and this scenario in the history database (run 1); trends "
+        "appear from the second run.");
+  CHECK(h1["table"]["rows"].size() == 1);
+  CHECK_FALSE(fs::exists(base + "/r1/history"));
+  CHECK(check_progress(first) == 0);
+  const Run second = run("report" + flags + base + "/r2", env);
+  REQUIRE_MESSAGE(second.status == 0, second.err);
+  const nlohmann::json h2 = history_of("r2");
+  CHECK(h2["paragraphs"][0].get<std::string>().rfind("The last 2 runs of this preset and scenario", 0) == 0);
+  CHECK(h2["figures"].size() == 6);
+  for (const auto& f : h2["figures"]) CHECK(fs::exists(base + "/r2/" + f["image"].get<std::string>()));
+  CHECK(check_progress(second) == 6);
+  // The page itself does not change with the history: it draws history.js.
+  CHECK(read_text(base + "/r1/index.html") == read_text(base + "/r2/index.html"));
 }
