@@ -664,7 +664,8 @@ TEST_CASE("report --preset quick: valid self-contained HTML whose Table 3 equals
   CHECK(body.find("data-views=\"3\"") != std::string::npos);
   CHECK(body.find("data-views-loaded=\"3\"") != std::string::npos);
   // The singular figure's interactive view, as the page has it, drawn by headless Chromium: the internal surfaces'
-  // orange shows through the translucent envelope. The envelope's view, grey, is the control: it has none.
+  // orange shows through the translucent envelope. The envelope's view, blue, is the control: none but its thin red x
+  // axis and letter (210 pixels measured).
   auto orange_pixels = [&](const std::string& figure) {
     const size_t at = html.find("<figure id=\"" + figure + "\">");
     REQUIRE(at != std::string::npos);
@@ -689,7 +690,7 @@ TEST_CASE("report --preset quick: valid self-contained HTML whose Table 3 equals
     return n;
   };
   CHECK(orange_pixels("fig-singular") > 20000);  // of 480,000
-  CHECK(orange_pixels("fig-envelope") == 0);
+  CHECK(orange_pixels("fig-envelope") < 2000);
   CHECK(std::filesystem::exists(dir + "/tables/table3.tex"));
   CHECK(cmgatlas::test::read_text(dir + "/tables/table3.tex").find("\\toprule") != std::string::npos);
 }
