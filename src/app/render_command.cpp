@@ -8,8 +8,8 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "atlas/figures.h"
-#include "atlas/map_import.h"
 #include "atlas/maps.h"
+#include "atlas/timemap_surface.h"
 #include "errors/input_error.h"
 #include "mesh/mesh_cgal.h"
 #include "mesh/surface_meshes.h"
@@ -32,19 +32,6 @@ std::pair<int, int> parse_size(const std::string& size) {
   if (w < 16 || h < 16 || w > 8192 || h > 8192)
     throw InputError("--size = " + size + ": each side must be in [16, 8192]");
   return {w, h};
-}
-
-// Whether the map in `dir` was computed for the spacecraft and mode of `request` (its summary's provenance).
-// A folder without a readable provenance is not known to be: its approximate T is interpolated.
-bool same_approximate_scenario(const std::filesystem::path& dir, const atlas::MapRequest& request) {
-  nlohmann::json theirs;
-  try {
-    theirs = atlas::read_map_provenance(dir);
-  } catch (const InputError&) {
-    return false;
-  }
-  const nlohmann::json mine = atlas::map_provenance(request);
-  return theirs["spacecraft"] == mine["spacecraft"] && theirs["mode"] == mine["mode"];
 }
 
 cxxopts::Options render_options() {
@@ -136,7 +123,7 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
     // The approximate T is computed on the fine surface only for the map's own spacecraft and mode: another
     // scenario's map is interpolated.
     atlas::SurfaceSampling sampling{level, atlas::map_request(s), nullptr};
-    if (r.count("map") && !same_approximate_scenario(r["map"].as<std::string>(), *sampling.approximate))
+    if (r.count("map") && !atlas::is_same_approximate_scenario(r["map"].as<std::string>(), *sampling.approximate))
       sampling.approximate.reset();
     const atlas::SurfaceSampling* how = surface == "smooth" ? &sampling : nullptr;
     if (what == "fig7")
