@@ -1,5 +1,6 @@
 #include "config/scenario.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -130,10 +131,6 @@ bool is_spd(const Eigen::Matrix3d& m) {
   Eigen::LLT<Eigen::Matrix3d> llt(m);
   return llt.info() == Eigen::Success &&
          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(m).eigenvalues().minCoeff() > 0.0;
-}
-
-void require_positive(double v, const std::string& field) {
-  if (!(std::isfinite(v) && v > 0.0)) throw InputError(field + " = " + num(v) + ": must be > 0 and finite");
 }
 
 }  // namespace
@@ -370,24 +367,39 @@ std::string scenario_to_toml(const Scenario& s) {
   return o.str();
 }
 
+void validate_in_range(double value, const ValueRange& range, const std::string& field, const std::string& why) {
+  if (!range.contains(value))
+    throw InputError(field + " = " + num(value) + ": must be in " + range.text + (why.empty() ? "" : " (" + why + ")"));
+}
+
+double gimbal_angle_rad(double angle_deg) { return std::remainder(angle_deg, 360.0) * (std::numbers::pi / 180.0); }
+
 void validate_angle_deg(double angle_deg, const std::string& field) {
-  if (!(std::isfinite(angle_deg) && angle_deg >= 0.0 && angle_deg <= 180.0))
-    throw InputError(field + " = " + num(angle_deg) + ": must be in [0, 180]");
+  validate_in_range(angle_deg, ranges::kManeuverAngleDeg, field);
 }
 
 void validate_rotation_angle_deg(double angle_deg, const std::string& field) {
-  if (!(std::isfinite(angle_deg) && angle_deg > 0.0 && angle_deg <= 180.0))
-    throw InputError(field + " = " + num(angle_deg) + ": must be in (0, 180] (a rotation to plan)");
+  validate_in_range(angle_deg, ranges::kRotationAngleDeg, field, "a rotation to plan");
 }
 
 void validate_map_angles_deg(const std::vector<double>& angles_deg, const std::string& field) {
   if (angles_deg.empty()) throw InputError(field + " = []: must list at least one angle");
-  for (size_t i = 0; i < angles_deg.size(); ++i) {
-    validate_rotation_angle_deg(angles_deg[i], field + "[" + std::to_string(i) + "]");
-    for (size_t j = 0; j < i; ++j)
-      if (angles_deg[j] == angles_deg[i])
-        throw InputError(field + "[" + std::to_string(i) + "] = " + num(angles_deg[i]) + ": given twice");
-  }
+  // The first index that is out of range or repeats an earlier angle: the angles sorted with their indices, the
+  // second index of each run of equal angles a repeat.
+  size_t first = angles_deg.size();
+  for (size_t i = 0; i < angles_deg.size() && first == angles_deg.size(); ++i)
+    if (!ranges::kRotationAngleDeg.contains(angles_deg[i])) first = i;
+  std::vector<std::pair<double, size_t>> sorted;
+  sorted.reserve(angles_deg.size());
+  for (size_t i = 0; i < first; ++i) sorted.emplace_back(angles_deg[i], i);
+  std::sort(sorted.begin(), sorted.end());
+  size_t repeat = angles_deg.size();
+  for (size_t k = 1; k < sorted.size(); ++k)
+    if (sorted[k].first == sorted[k - 1].first) repeat = std::min(repeat, sorted[k].second);
+  if (repeat < first)
+    throw InputError(field + "[" + std::to_string(repeat) + "] = " + num(angles_deg[repeat]) + ": given twice");
+  if (first < angles_deg.size())
+    validate_rotation_angle_deg(angles_deg[first], field + "[" + std::to_string(first) + "]");
 }
 
 void validate_axis(const Eigen::Vector3d& axis, const std::string& field) {
@@ -426,9 +438,8 @@ void validate_array_theta0(const Scenario& s) {
 CmgArray to_cmg_array(const ArrayConfig& a) {
   if (a.is_roof()) return CmgArray::roof();
   if (a.kind == "pyramid") {
-    if (!(std::isfinite(a.skew_deg) && a.skew_deg > 0.0 && a.skew_deg <= 90.0))
-      throw InputError("array.skew_deg = " + num(a.skew_deg) +
-                       ": must be in (0, 90] (the angle of each gimbal axis from the pyramid's axis z)");
+    validate_in_range(a.skew_deg, ranges::kSkewDeg, "array.skew_deg",
+                      "the angle of each gimbal axis from the pyramid's axis z; below 1 deg the pyramid is degenerate");
     return CmgArray::pyramid(a.skew_deg * (std::numbers::pi / 180.0));
   }
   if (a.kind == "custom") return CmgArray::custom(a.gimbal_axes, a.reference_dirs, "array");
@@ -445,7 +456,7 @@ Spacecraft to_spacecraft(const SpacecraftConfig& config, const ArrayConfig& arra
     throw InputError("array.gimbal_axes: " + std::to_string(array.size()) +
                      " CMGs; maneuvers and optimal solves take arrays of 4 so far");
   if (array_config.kind == "custom")
-    for (int i = 0; i < 4; ++i) sc.theta0_rad[i] = array_config.theta0_deg[i] * (std::numbers::pi / 180.0);
+    for (int i = 0; i < 4; ++i) sc.theta0_rad[i] = gimbal_angle_rad(array_config.theta0_deg[i]);
   sc.array = std::move(array);
   return sc;
 }
@@ -498,38 +509,93 @@ bool same_array(const ArrayConfig& a, const ArrayConfig& b) {
 }
 
 Eigen::VectorXd array_theta0_rad(const Scenario& s) {
-  if (s.array.kind == "custom")
-    return Eigen::Map<const Eigen::VectorXd>(s.array.theta0_deg.data(),
-                                             static_cast<Eigen::Index>(s.array.theta0_deg.size())) *
-           (std::numbers::pi / 180.0);
-  return s.spacecraft.theta0_deg * (std::numbers::pi / 180.0);
+  const bool custom = s.array.kind == "custom";
+  Eigen::VectorXd theta0(custom ? static_cast<Eigen::Index>(s.array.theta0_deg.size()) : 4);
+  for (Eigen::Index i = 0; i < theta0.size(); ++i)
+    theta0[i] = gimbal_angle_rad(custom ? s.array.theta0_deg[static_cast<size_t>(i)] : s.spacecraft.theta0_deg[i]);
+  return theta0;
+}
+
+namespace {
+
+// J: symmetric positive definite, its principal moments within ranges::kInertiaKgm2 and not too unequal.
+void validate_inertia(const Eigen::Matrix3d& J, const std::string& field) {
+  if (!is_spd(J)) throw InputError(field + " = " + mat(J) + ": must be symmetric positive definite");
+  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(J).eigenvalues();
+  for (int i = 0; i < 3; ++i)
+    if (!ranges::kInertiaKgm2.contains(moments[i]))
+      throw InputError(field + " = " + mat(J) + ": its principal moments " + vec(moments) + " must be in " +
+                       ranges::kInertiaKgm2.text + " kg*m^2");
+  validate_in_range(moments.maxCoeff() / moments.minCoeff(), ranges::kInertiaAnisotropy,
+                    field + " (largest / smallest principal moment)");
+}
+
+// hw, the gimbal limits and their ratios: the gimbal ramp θ̇max/θ̈max and the body rates hw/λ(J).
+void validate_spacecraft(const SpacecraftConfig& c) {
+  validate_inertia(c.J_kgm2, "spacecraft.J_kgm2");
+  validate_in_range(c.hw_Nms, ranges::kHwNms, "spacecraft.hw_Nms");
+  validate_in_range(c.gimbal_rate_max_rad_s, ranges::kGimbalRateRadS, "spacecraft.gimbal_rate_max_rad_s");
+  validate_in_range(c.gimbal_accel_max_rad_s2, ranges::kGimbalAccelRadS2, "spacecraft.gimbal_accel_max_rad_s2");
+  validate_in_range(c.gimbal_rate_max_rad_s / c.gimbal_accel_max_rad_s2, ranges::kGimbalRampS,
+                    "spacecraft.gimbal_rate_max_rad_s / gimbal_accel_max_rad_s2", "the gimbals' time to full rate [s]");
+  const Eigen::Vector3d moments = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c.J_kgm2).eigenvalues();
+  const double slowest = c.hw_Nms / moments.maxCoeff(), fastest = c.hw_Nms / moments.minCoeff();
+  validate_in_range(ranges::kBodyRateRadS.contains(slowest) ? fastest : slowest, ranges::kBodyRateRadS,
+                    "spacecraft.hw_Nms / J_kgm2", "hw over each principal moment: the body rate per hw [rad/s]");
+  for (int i = 0; i < 4; ++i)
+    validate_in_range(c.theta0_deg[i], ranges::kGimbalAngleDeg, "spacecraft.theta0_deg[" + std::to_string(i) + "]");
+}
+
+// A custom array's vectors within validate_axis's range (normalising them neither overflows nor underflows) and its
+// θ0 within range; the array itself is checked by to_cmg_array.
+void validate_custom_array(const ArrayConfig& a) {
+  for (size_t i = 0; i < a.gimbal_axes.size(); ++i)
+    validate_axis(a.gimbal_axes[i], "array.gimbal_axes[" + std::to_string(i) + "]");
+  for (size_t i = 0; i < a.reference_dirs.size(); ++i)
+    validate_axis(a.reference_dirs[i], "array.reference_dirs[" + std::to_string(i) + "]");
+  for (size_t i = 0; i < a.theta0_deg.size(); ++i)
+    validate_in_range(a.theta0_deg[i], ranges::kGimbalAngleDeg, "array.theta0_deg[" + std::to_string(i) + "]");
+}
+
+// The gains, the determinant floors and the settle time in range; J_r = J + offset positive definite
+// (validate_actual_inertia, for a simulation, compares its principal moments with J's).
+void validate_control(const ControlConfig& c, const Eigen::Matrix3d& J) {
+  validate_in_range(c.kp_Nm, ranges::kGainKp, "control.kp_Nm");
+  validate_in_range(c.kd_Nms_rad, ranges::kGainKd, "control.kd_Nms_rad");
+  validate_in_range(c.epsilon, ranges::kDetFloor, "control.epsilon");
+  validate_in_range(c.settle_time_s, ranges::kSettleTimeS, "control.settle_time_s");
+  validate_in_range(c.singular_threshold, ranges::kDetFloor, "control.singular_threshold");
+  if (c.reference != "modified" && c.reference != "approximate")
+    throw InputError("control.reference = \"" + c.reference + "\": must be \"modified\" or \"approximate\"");
+  const std::string field = "control.J_actual_offset_kgm2";
+  const Eigen::Matrix3d J_r = J + c.J_actual_offset_kgm2;
+  if (!c.J_actual_offset_kgm2.allFinite() || !is_spd(J_r))
+    throw InputError(field + " = " + mat(c.J_actual_offset_kgm2) +
+                     ": J + offset (the actual inertia J_r, Eq. 58) must be symmetric positive definite");
+}
+
+}  // namespace
+
+void validate_actual_inertia(const Scenario& s) {
+  const Eigen::Matrix3d& J = s.spacecraft.J_kgm2;
+  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(J).eigenvalues();
+  const Eigen::Vector3d m_r =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(J + s.control.J_actual_offset_kgm2).eigenvalues();
+  const double low = m_r.minCoeff() / m.minCoeff(), high = m_r.maxCoeff() / m.maxCoeff();
+  validate_in_range(ranges::kInertiaErrorFactor.contains(low) ? high : low, ranges::kInertiaErrorFactor,
+                    "control.J_actual_offset_kgm2 (principal moments of J + offset over J's)",
+                    "the actual spacecraft within a factor of 10 of the nominal one; set the offset for this J");
 }
 
 void validate(const Scenario& s) {
-  const SpacecraftConfig& c = s.spacecraft;
-  if (!is_spd(c.J_kgm2))
-    throw InputError("spacecraft.J_kgm2 = " + mat(c.J_kgm2) + ": must be symmetric positive definite");
-  require_positive(c.hw_Nms, "spacecraft.hw_Nms");
-  require_positive(c.gimbal_rate_max_rad_s, "spacecraft.gimbal_rate_max_rad_s");
-  require_positive(c.gimbal_accel_max_rad_s2, "spacecraft.gimbal_accel_max_rad_s2");
-  if (!c.theta0_deg.allFinite()) throw InputError("spacecraft.theta0_deg = " + vec(c.theta0_deg) + ": must be finite");
+  validate_spacecraft(s.spacecraft);
+  if (s.array.kind == "custom") validate_custom_array(s.array);
   validate_array_theta0(s);
   validate_axis(s.maneuver.axis, "maneuver.axis");
   validate_angle_deg(s.maneuver.angle_deg, "maneuver.angle_deg");
   validate_direction_set_spec(s.map.grid, "map.grid");
   validate_map_angles_deg(s.map.angles_deg, "map.angles_deg");
-  for (const auto& [v, name] :
-       {std::pair{s.control.kp_Nm, "control.kp_Nm"}, std::pair{s.control.kd_Nms_rad, "control.kd_Nms_rad"}})
-    if (!(std::isfinite(v) && v >= 0.0))
-      throw InputError(std::string(name) + " = " + num(v) + ": must be >= 0 and finite");
-  require_positive(s.control.epsilon, "control.epsilon");
-  require_positive(s.control.settle_time_s, "control.settle_time_s");
-  require_positive(s.control.singular_threshold, "control.singular_threshold");
-  if (s.control.reference != "modified" && s.control.reference != "approximate")
-    throw InputError("control.reference = \"" + s.control.reference + "\": must be \"modified\" or \"approximate\"");
-  if (!is_spd(c.J_kgm2 + s.control.J_actual_offset_kgm2))
-    throw InputError("control.J_actual_offset_kgm2 = " + mat(s.control.J_actual_offset_kgm2) +
-                     ": J + offset (the actual inertia J_r, Eq. 58) must be symmetric positive definite");
+  validate_control(s.control, s.spacecraft.J_kgm2);
 }
 
 Spacecraft to_spacecraft(const SpacecraftConfig& c) {
@@ -538,7 +604,7 @@ Spacecraft to_spacecraft(const SpacecraftConfig& c) {
   sc.hw_Nms = c.hw_Nms;
   sc.gimbal_rate_max_rad_s = c.gimbal_rate_max_rad_s;
   sc.gimbal_accel_max_rad_s2 = c.gimbal_accel_max_rad_s2;
-  sc.theta0_rad = c.theta0_deg * (std::numbers::pi / 180.0);
+  for (int i = 0; i < 4; ++i) sc.theta0_rad[i] = gimbal_angle_rad(c.theta0_deg[i]);
   return sc;
 }
 

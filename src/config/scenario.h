@@ -26,7 +26,7 @@ struct SpacecraftConfig {
 struct ArrayConfig {
   bool is_roof() const { return kind == "roof"; }
   std::string kind = "roof";
-  double skew_deg = 54.74;                      ///< [deg] pyramid only, in (0, 90]
+  double skew_deg = 54.74;                      ///< [deg] pyramid only, in [1, 90]
   std::vector<Eigen::Vector3d> gimbal_axes;     ///< [-] custom only: g_i, normalised when used
   std::vector<Eigen::Vector3d> reference_dirs;  ///< [-] custom only: a_i ⊥ g_i, normalised when used
   std::vector<double> theta0_deg;  ///< [deg] custom only: θ0, one per CMG (spacecraft.theta0_deg is for 4)
@@ -89,12 +89,49 @@ Scenario scenario_from_file(const std::string& path);
 /// The scenario as TOML that scenario_from_toml reads back to the same values.
 std::string scenario_to_toml(const Scenario& scenario);
 
-/// Throws InputError for the first value that breaks a rule, naming the field, the value and the rule:
-/// J symmetric positive definite; hw, θ̇max, θ̈max > 0 and finite; h_cmg(θ0) = 0; axis non-zero; angles in [0,
-/// 180]; a valid grid; kp, kd ≥ 0; J + J_actual_offset symmetric positive definite.
+/// The valid range of a numeric input: [min, max], or (min, max] when min_open. Chosen from what is physical and what
+/// the solvers represent; docs/ranges.md gives each one's reason.
+struct ValueRange {
+  double min = 0.0, max = 0.0;
+  bool min_open = false;
+  const char* text = "";  ///< as messages print it: "[1e-6, 1e4]"
+  bool contains(double v) const { return (min_open ? v > min : v >= min) && v <= max; }  // false for NaN
+};
+
+namespace ranges {
+inline constexpr ValueRange kHwNms{1e-6, 1e4, false, "[1e-6, 1e4]"};               ///< [N*m*s]
+inline constexpr ValueRange kInertiaKgm2{1e-6, 1e9, false, "[1e-6, 1e9]"};         ///< [kg*m^2] eigenvalues of J
+inline constexpr ValueRange kInertiaAnisotropy{1.0, 1e3, false, "[1, 1e3]"};       ///< [-] λmax(J) / λmin(J)
+inline constexpr ValueRange kGimbalRateRadS{1e-3, 1e2, false, "[1e-3, 1e2]"};      ///< [rad/s]
+inline constexpr ValueRange kGimbalAccelRadS2{1e-3, 1e4, false, "[1e-3, 1e4]"};    ///< [rad/s^2]
+inline constexpr ValueRange kGimbalRampS{1e-4, 1e2, false, "[1e-4, 1e2]"};         ///< [s] θ̇max / θ̈max
+inline constexpr ValueRange kBodyRateRadS{1e-6, 1e2, false, "[1e-6, 1e2]"};        ///< [rad/s] hw / λ(J)
+inline constexpr ValueRange kGimbalAngleDeg{-1e6, 1e6, false, "[-1e6, 1e6]"};      ///< [deg] θ0, reduced mod 360
+inline constexpr ValueRange kManeuverAngleDeg{0.0, 180.0, false, "[0, 180]"};      ///< [deg]
+inline constexpr ValueRange kRotationAngleDeg{1e-9, 180.0, false, "[1e-9, 180]"};  ///< [deg] a rotation to plan
+inline constexpr ValueRange kSkewDeg{1.0, 90.0, false, "[1, 90]"};                 ///< [deg] pyramid skew
+inline constexpr ValueRange kGainKp{0.0, 1e10, false, "[0, 1e10]"};                ///< [N*m]
+inline constexpr ValueRange kGainKd{0.0, 1e10, false, "[0, 1e10]"};                ///< [N*m*s/rad]
+inline constexpr ValueRange kDetFloor{1e-9, 1e2, false, "[1e-9, 1e2]"};            ///< [-] ε, singular threshold
+inline constexpr ValueRange kSettleTimeS{0.0, 3600.0, false, "[0, 3600]"};         ///< [s]
+inline constexpr ValueRange kInertiaErrorFactor{0.1, 10.0, false, "[0.1, 10]"};    ///< [-] λ(J_r) / λ(J)
+}  // namespace ranges
+
+/// Throws InputError unless `value` is in `range`: "FIELD = VALUE: must be in RANGE" (and `why`, when given).
+void validate_in_range(double value, const ValueRange& range, const std::string& field, const std::string& why = "");
+
+/// Throws InputError for the first value that breaks a rule, naming the field, the value and the rule: every numeric
+/// key within its range (ranges::, docs/ranges.md); J symmetric positive definite; h_cmg(θ0) = 0; axis non-zero; a
+/// valid grid; J + J_actual_offset symmetric positive definite.
 void validate(const Scenario& scenario);
 
-/// The spacecraft in SI units for the library.
+/// Throws InputError unless the actual inertia J + control.J_actual_offset_kgm2 of a simulation has its smallest and
+/// largest principal moments within ranges::kInertiaErrorFactor of J's (the preset's offset, Eq. 58, is in kg*m^2: a
+/// spacecraft far from the paper's needs its own).
+void validate_actual_inertia(const Scenario& scenario);
+
+/// The spacecraft in SI units for the library, θ0 reduced modulo 360° (to [-180°, 180°]) before it is turned into
+/// radians: angles of up to 1e6° keep their full precision.
 Spacecraft to_spacecraft(const SpacecraftConfig& config);
 
 /// The spacecraft with the scenario's array: the roof (no `array`) or another array of 4 CMGs, θ0 from
@@ -108,7 +145,7 @@ CmgArray to_cmg_array(const ArrayConfig& config);
 /// A short name for figures and tables: "roof", "pyramid 54.74°", "custom (5 CMGs)".
 std::string array_label(const ArrayConfig& config);
 /// An array named on the command line: "roof", "pyramid" (β = 54.74°) or "pyramid:BETA_DEG". Throws InputError
-/// naming `field` for another text or a skew angle outside (0, 90].
+/// naming `field` for another text or a skew angle outside [1, 90] (ranges::kSkewDeg).
 ArrayConfig parse_array_spec(const std::string& text, const std::string& field);
 /// The text parse_array_spec reads back to `config`: "roof" or "pyramid:BETA"; "" for a custom array (a config file
 /// names it).
@@ -116,14 +153,19 @@ std::string array_spec(const ArrayConfig& config);
 /// Whether two arrays are the same array (a pyramid's skew angle and a custom array's axes and θ0 compared exactly).
 bool same_array(const ArrayConfig& a, const ArrayConfig& b);
 /// The scenario's θ0 [rad], one per CMG: spacecraft.theta0_deg for the roof and the pyramid, array.theta0_deg for a
-/// custom array.
+/// custom array; each reduced modulo 360° first (gimbal_angle_rad).
 Eigen::VectorXd array_theta0_rad(const Scenario& scenario);
+
+/// A gimbal angle [deg] in radians, reduced modulo 360° first (exactly: std::remainder), to [-π, π].
+double gimbal_angle_rad(double angle_deg);
 
 /// Throws InputError unless angle_deg ∈ [0, 180] and finite.
 void validate_angle_deg(double angle_deg, const std::string& field);
-/// Throws InputError unless angle_deg ∈ (0, 180]: a maneuver to map, modify or simulate turns the spacecraft.
+/// Throws InputError unless angle_deg ∈ [1e-9, 180]: a maneuver to map, modify or simulate turns the spacecraft (by
+/// more than the 1e-9 deg below which its angle in radians loses its digits in the quaternion).
 void validate_rotation_angle_deg(double angle_deg, const std::string& field);
-/// Throws InputError unless every angle is in (0, 180] and none is given twice (a map has one slice per angle).
+/// Throws InputError unless every angle is in [1e-9, 180] and none is given twice (a map has one slice per angle). The
+/// first offending index is named; O(n log n), for lists of millions.
 void validate_map_angles_deg(const std::vector<double>& angles_deg, const std::string& field);
 /// Throws InputError unless the axis is finite and non-zero, with its largest component within [1e-100, 1e100] so
 /// that normalising it neither overflows nor underflows.

@@ -1,12 +1,18 @@
+#include <algorithm>
+#include <charconv>
+#include <chrono>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
 #include "config/scenario.h"
 #include "errors/input_error.h"
+#include "maneuver/approximate.h"
 #include "test_support.h"
 
 using namespace cmgatlas;
@@ -80,7 +86,7 @@ TEST_CASE("Bad values are rejected with the field, the value and the rule") {
        "spacecraft.J_kgm2"},  // asymmetric
       {"[spacecraft]\nJ_kgm2 = [[1.0, 0.0, 0.0], [0.0, -1.2, 0.0], [0.0, 0.0, 1.5]]\n", "spacecraft.J_kgm2"},  // not PD
       {"[spacecraft]\nJ_kgm2 = [[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.5]]\n", "symmetric positive definite"},
-      {"[spacecraft]\nhw_Nms = 0.0\n", "spacecraft.hw_Nms = 0.0: must be > 0"},
+      {"[spacecraft]\nhw_Nms = 0.0\n", "spacecraft.hw_Nms = 0.0: must be in [1e-6, 1e4]"},
       {"[spacecraft]\nhw_Nms = -0.05\n", "spacecraft.hw_Nms"},
       {"[spacecraft]\ngimbal_rate_max_rad_s = 0\n", "spacecraft.gimbal_rate_max_rad_s"},
       {"[spacecraft]\ngimbal_accel_max_rad_s2 = -2\n", "spacecraft.gimbal_accel_max_rad_s2"},
@@ -145,7 +151,7 @@ TEST_CASE("[array]: bad arrays are rejected with the field and the rule") {
     std::string toml, must_mention;
   } cases[] = {
       {"[array]\nkind = \"hexagon\"\n", "array.kind = \"hexagon\": must be \"roof\", \"pyramid\" or \"custom\""},
-      {"[array]\nkind = \"pyramid\"\nskew_deg = 0\n", "array.skew_deg = 0.0: must be in (0, 90]"},
+      {"[array]\nkind = \"pyramid\"\nskew_deg = 0\n", "array.skew_deg = 0.0: must be in [1, 90]"},
       {"[array]\nkind = \"pyramid\"\nskew_deg = 120\n", "array.skew_deg"},
       {"[array]\nskew_deg = 54.74\n", "array.skew_deg: applies to kind = \"pyramid\" only"},
       {"[array]\nkind = \"pyramid\"\n" + custom_axes, "array.gimbal_axes: applies to kind = \"custom\" only"},
@@ -180,4 +186,178 @@ TEST_CASE("A preset of the wrong type is named once, with its source") {
   const std::string e = error_of("preset = 5\n");
   CHECK(e.rfind("test.toml: ", 0) == 0);
   CHECK(e.find("test.toml: test.toml") == std::string::npos);
+}
+
+namespace {
+
+// The shortest text that reads back to v, as a TOML float or integer.
+std::string toml_number(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+
+double below(double v) { return std::nextafter(v, -INFINITY); }
+double above(double v) { return std::nextafter(v, INFINITY); }
+
+// A spacecraft section: J = diag(j, j, j), the other keys given; every ratio inside its range unless a case moves it.
+std::string spacecraft_toml(double j, double hw, double rate, double accel) {
+  const std::string J = toml_number(j);
+  return "[spacecraft]\nJ_kgm2 = [[" + J + ", 0, 0], [0, " + J + ", 0], [0, 0, " + J +
+         "]]\nhw_Nms = " + toml_number(hw) + "\ngimbal_rate_max_rad_s = " + toml_number(rate) +
+         "\ngimbal_accel_max_rad_s2 = " + toml_number(accel) + "\n";
+}
+
+struct Edge {
+  std::string key;                          // what the refusal must name
+  std::function<std::string(double)> toml;  // a scenario with the key at a value
+  double min, max;
+};
+
+std::vector<Edge> numeric_edges() {
+  auto section = [](const std::string& table, const std::string& key) {
+    return [=](double v) { return "[" + table + "]\n" + key + " = " + toml_number(v) + "\n"; };
+  };
+  auto list = [](const std::string& table, const std::string& key) {
+    return [=](double v) { return "[" + table + "]\n" + key + " = [" + toml_number(v) + "]\n"; };
+  };
+  return {
+      // hw with J = hw (body rate 1 rad/s per hw), each gimbal limit with the other equal to it (ramp 1 s).
+      {"spacecraft.hw_Nms", [](double v) { return spacecraft_toml(std::clamp(v, 1e-6, 1e4), v, 1, 1); }, 1e-6, 1e4},
+      {"spacecraft.J_kgm2", [](double v) { return spacecraft_toml(v, std::clamp(v, 1e-6, 1e4), 1, 1); }, 1e-6, 1e9},
+      {"spacecraft.gimbal_rate_max_rad_s",
+       [](double v) { return spacecraft_toml(1, 0.05, v, std::clamp(v, 1e-3, 1e4)); }, 1e-3, 1e2},
+      {"spacecraft.gimbal_accel_max_rad_s2",
+       [](double v) { return spacecraft_toml(1, 0.05, std::clamp(v, 1e-3, 1e2), v); }, 1e-3, 1e4},
+      {"spacecraft.theta0_deg",
+       [](double v) {
+         const std::string a = toml_number(v), b = toml_number(-v);
+         return "[spacecraft]\ntheta0_deg = [" + a + ", " + b + ", " + a + ", " + b + "]\n";
+       },
+       -1e6, 1e6},
+      {"maneuver.angle_deg", section("maneuver", "angle_deg"), 0, 180},
+      {"map.angles_deg", list("map", "angles_deg"), 1e-9, 180},
+      {"array.skew_deg", [](double v) { return "[array]\nkind = \"pyramid\"\nskew_deg = " + toml_number(v) + "\n"; }, 1,
+       90},
+      {"control.kp_Nm", section("control", "kp_Nm"), 0, 1e10},
+      {"control.kd_Nms_rad", section("control", "kd_Nms_rad"), 0, 1e10},
+      {"control.epsilon", section("control", "epsilon"), 1e-9, 1e2},
+      {"control.singular_threshold", section("control", "singular_threshold"), 1e-9, 1e2},
+      {"control.settle_time_s", section("control", "settle_time_s"), 0, 3600},
+      {"maneuver.axis", [](double v) { return "[maneuver]\naxis = [" + toml_number(v) + ", 0, 0]\n"; }, 1e-100, 1e100},
+  };
+}
+
+}  // namespace
+
+TEST_CASE("Every numeric key: its range's edges are accepted and the values just outside refused, naming the key") {
+  for (const Edge& e : numeric_edges()) {
+    CAPTURE(e.key);
+    for (double v : {e.min, e.max}) {
+      CAPTURE(e.toml(v));
+      CHECK(error_of(e.toml(v)) == "");
+    }
+    for (double v : {below(e.min), above(e.max)}) {
+      CAPTURE(e.toml(v));
+      const std::string err = error_of(e.toml(v));
+      CHECK(err.find(e.key) != std::string::npos);
+      CHECK(err.find("must be") != std::string::npos);
+    }
+  }
+  // Values people type by mistake, and the issue's.
+  for (const char* bad :
+       {"[spacecraft]\nhw_Nms = 1e-200\n", "[spacecraft]\nhw_Nms = 1e308\n",
+        "[spacecraft]\ngimbal_accel_max_rad_s2 = 1e20\n", "[control]\nsettle_time_s = 1e5\n",
+        "[control]\nsettle_time_s = 1e308\n", "[spacecraft]\nhw_Nms = nan\n", "[spacecraft]\nhw_Nms = inf\n"}) {
+    CAPTURE(bad);
+    CHECK(error_of(bad).find("must be in [") != std::string::npos);
+  }
+  CHECK(error_of("[spacecraft]\nJ_kgm2 = [[5e-324, 0, 0], [0, 1.2, 0], [0, 0, 1.5]]\n").find("spacecraft.J_kgm2") !=
+        std::string::npos);
+}
+
+TEST_CASE("Ratios of scales: the gimbal ramp and the body rate per hw have ranges of their own") {
+  const std::string ramp = "spacecraft.gimbal_rate_max_rad_s / gimbal_accel_max_rad_s2";
+  // θ̇max / θ̈max in [1e-4, 1e2] s: 1 / 1e4 and 1e2 / 1 are its edges (both representable exactly as written).
+  CHECK(error_of(spacecraft_toml(1, 0.05, 1, 1e4)) == "");
+  CHECK(error_of(spacecraft_toml(1, 0.05, 1e2, 1)) == "");
+  CHECK(error_of(spacecraft_toml(1, 0.05, below(1), 1e4)).find(ramp) != std::string::npos);
+  CHECK(error_of(spacecraft_toml(1, 0.05, 1e2, below(1))).find(ramp) != std::string::npos);
+  CHECK(error_of(spacecraft_toml(1, 0.05, 1e-3, 1e2)).find(ramp) != std::string::npos);  // 1e-5 s
+  // hw / λ(J) in [1e-6, 1e2] rad/s.
+  const std::string body = "spacecraft.hw_Nms / J_kgm2";
+  CHECK(error_of(spacecraft_toml(1, 1e-6, 1, 1)) == "");
+  CHECK(error_of(spacecraft_toml(1, 1e2, 1, 1)) == "");
+  CHECK(error_of(spacecraft_toml(above(1), 1e-6, 1, 1)).find(body) != std::string::npos);
+  CHECK(error_of(spacecraft_toml(1, above(1e2), 1, 1)).find(body) != std::string::npos);
+  // The largest principal moment at most 1e3 times the smallest.
+  auto anisotropic = [](double big) {
+    return "[spacecraft]\nhw_Nms = 0.05\nJ_kgm2 = [[1, 0, 0], [0, 1, 0], [0, 0, " + toml_number(big) + "]]\n";
+  };
+  CHECK(error_of(anisotropic(1e3)) == "");
+  CHECK(error_of(anisotropic(above(1e3))).find("largest / smallest") != std::string::npos);
+}
+
+TEST_CASE("A simulation's actual inertia stays within a factor of 10 of the nominal one") {
+  // J = 10 I with offset -9 I gives J_r = I: exactly 0.1 J; J = I with offset 9 I gives 10 J.
+  auto scenario = [](double j, double offset) {
+    Scenario s = builtin_scenario("table5");
+    s.spacecraft.J_kgm2 = j * Eigen::Matrix3d::Identity();
+    s.spacecraft.hw_Nms = 0.05 * j;
+    s.control.J_actual_offset_kgm2 = offset * Eigen::Matrix3d::Identity();
+    return s;
+  };
+  CHECK_NOTHROW(validate_actual_inertia(scenario(10, -9)));
+  CHECK_NOTHROW(validate_actual_inertia(scenario(1, 9)));
+  for (const Scenario& s : {scenario(10, -above(9)), scenario(1, above(9))}) {
+    const std::string err = test::input_error_of([&] { validate_actual_inertia(s); });
+    CHECK(err.find("control.J_actual_offset_kgm2") != std::string::npos);
+    CHECK(err.find("must be in [0.1, 10]") != std::string::npos);
+  }
+  // The preset's absolute offset (Eq. 58) on a cubesat is refused for a simulation, not for the maneuvers.
+  Scenario cubesat = scenario(1e-3, 0);
+  cubesat.control.J_actual_offset_kgm2 = builtin_scenario("table5").control.J_actual_offset_kgm2;
+  CHECK_NOTHROW(validate(cubesat));
+  CHECK_THROWS_AS(validate_actual_inertia(cubesat), InputError);
+}
+
+TEST_CASE("theta0 is reduced modulo 360 deg before any trigonometry") {
+  // 720030 = 2·360·1000 + 30 exactly: the same maneuver as θ0 = [30, -30, 30, -30], to the last bit. Turned into
+  // radians first, 720030° carries 12566 rad and loses 13 bits of each small change of θ.
+  Scenario near = builtin_scenario("table2"), far = near;
+  far.spacecraft.theta0_deg = Eigen::Vector4d(720030, -720030, 720030, -720030);
+  CHECK_NOTHROW(validate(far));
+  const Spacecraft a = to_spacecraft(near), b = to_spacecraft(far);
+  CHECK(a.theta0_rad == b.theta0_rad);
+  const ManeuverEstimate ea = approximate_minimum_time(a, Eigen::Vector3d(1, 2, 3), 0.5),
+                         eb = approximate_minimum_time(b, Eigen::Vector3d(1, 2, 3), 0.5);
+  CHECK(ea.T_s == eb.T_s);
+  CHECK(ea.theta_c_rad == eb.theta_c_rad);
+  // The reduction itself: -180 <= r <= 180 (ties to even: 180 stays, 540 -> -180), exact for every double.
+  CHECK(gimbal_angle_rad(180) == doctest::Approx(std::numbers::pi));
+  CHECK(gimbal_angle_rad(540) == doctest::Approx(-std::numbers::pi));
+  CHECK(gimbal_angle_rad(-1e6) * 180.0 / std::numbers::pi == doctest::Approx(80.0).epsilon(1e-12));
+  const Scenario custom = scenario_from_toml(
+      "[array]\nkind = \"custom\"\n"
+      "gimbal_axes = [[1, 0, 0], [1, 0, 0], [0, 1, 0], [0, 1, 0], [0, 0, 2], [0, 0, 1]]\n"
+      "reference_dirs = [[0, 1, 0], [0, 1, 0], [0, 0, 1], [0, 0, 1], [1, 0, 0], [1, 0, 0]]\n"
+      "theta0_deg = [360000, 180, 0, 180, 90, -90]\n",
+      "c.toml");
+  CHECK(array_theta0_rad(custom)[0] == 0.0);
+}
+
+TEST_CASE("Map angles: the first bad or repeated index is named, in O(n log n) for a million angles") {
+  CHECK(test::input_error_of([] { validate_map_angles_deg({5, 10, 5, 10}, "a"); }) == "a[2] = 5.0: given twice");
+  CHECK(test::input_error_of([] {
+          validate_map_angles_deg({5, 200, 5}, "a");
+        }).rfind("a[1] = 200.0: must be in", 0) == 0);
+  CHECK(test::input_error_of([] { validate_map_angles_deg({5, 5, 200}, "a"); }) == "a[1] = 5.0: given twice");
+  std::vector<double> many(1'000'000);
+  for (size_t i = 0; i < many.size(); ++i) many[i] = 180.0 * static_cast<double>(i + 1) / (many.size() + 1.0);
+  const auto t0 = std::chrono::steady_clock::now();
+  CHECK_NOTHROW(validate_map_angles_deg(many, "a"));
+  many.back() = many[17];
+  CHECK(test::input_error_of([&] { validate_map_angles_deg(many, "a"); }).rfind("a[999999] = ", 0) == 0);
+  // The quadratic check took 21 s on 300 000 angles; this takes about 0.2 s on a million.
+  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 10.0);
 }
