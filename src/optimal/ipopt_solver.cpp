@@ -1,5 +1,6 @@
 // The only translation unit that includes IPOPT headers.
 #include <chrono>
+#include <cmath>
 
 #include <IpIpoptApplication.hpp>
 #include <IpIpoptData.hpp>
@@ -10,9 +11,27 @@
 namespace cmgatlas {
 namespace {
 
+bool all_finite(const double* v, size_t n) {
+  for (size_t i = 0; i < n; ++i)
+    if (!std::isfinite(v[i])) return false;
+  return true;
+}
+
+// Every evaluation is checked for NaN and infinity: returning false makes IPOPT shorten its step (or stop with an
+// evaluation error at the starting point) instead of handing MUMPS a matrix it cannot factorise (measured: MUMPS's
+// analysis crashed on such matrices, issue 30).
 class TnlpAdapter : public Ipopt::TNLP {
  public:
-  TnlpAdapter(const NlpProblem& p, NlpSolution& out) : p_(p), out_(out) {}
+  TnlpAdapter(const NlpProblem& p, NlpSolution& out, std::chrono::steady_clock::time_point deadline)
+      : p_(p), out_(out), deadline_(deadline) {}
+
+  // The wall-clock limit, checked every iteration: IPOPT's own max_cpu_time counts CPU time, which on a loaded
+  // machine falls far behind the clock.
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    return std::chrono::steady_clock::now() < deadline_;
+  }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
@@ -49,17 +68,31 @@ class TnlpAdapter : public Ipopt::TNLP {
     return static_cast<int>(x0.size()) == n;
   }
 
+  bool get_scaling_parameters(Ipopt::Number& obj_scaling, bool& use_x_scaling, Ipopt::Index n, Ipopt::Number* x_scaling,
+                              bool& use_g_scaling, Ipopt::Index m, Ipopt::Number* g_scaling) override {
+    std::vector<double> xs, gs;
+    double fs = 1.0;
+    use_x_scaling = use_g_scaling = false;
+    if (!p_.scaling(fs, xs, gs)) return false;
+    if (static_cast<int>(xs.size()) != n || static_cast<int>(gs.size()) != m) return false;
+    obj_scaling = fs;
+    use_x_scaling = use_g_scaling = true;
+    std::copy(xs.begin(), xs.end(), x_scaling);
+    std::copy(gs.begin(), gs.end(), g_scaling);
+    return true;
+  }
+
   bool eval_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
     f = p_.objective(x);
-    return true;
+    return std::isfinite(f);
   }
-  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
     p_.objective_gradient(x, g);
-    return true;
+    return all_finite(g, n);
   }
-  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Number* g) override {
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index m, Ipopt::Number* g) override {
     p_.constraints(x, g);
-    return true;
+    return all_finite(g, m);
   }
   bool eval_jac_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index, Ipopt::Index* iRow,
                   Ipopt::Index* jCol, Ipopt::Number* values) override {
@@ -69,7 +102,7 @@ class TnlpAdapter : public Ipopt::TNLP {
     }
     jac_.begin_values(values);
     p_.jacobian(x, jac_);
-    return true;
+    return all_finite(values, jac_.size());
   }
   bool eval_h(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number sigma, Ipopt::Index,
               const Ipopt::Number* lambda, bool, Ipopt::Index, Ipopt::Index* iRow, Ipopt::Index* jCol,
@@ -80,7 +113,7 @@ class TnlpAdapter : public Ipopt::TNLP {
     }
     hes_.begin_values(values);
     p_.hessian(x, sigma, lambda, hes_);
-    return true;
+    return all_finite(values, hes_.size());
   }
 
   void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x, const Ipopt::Number*,
@@ -95,43 +128,97 @@ class TnlpAdapter : public Ipopt::TNLP {
  private:
   const NlpProblem& p_;
   NlpSolution& out_;
+  std::chrono::steady_clock::time_point deadline_;
   SparseAccumulator jac_, hes_;
 };
+
+// Why the problem cannot be handed to IPOPT ("" when it can): a NaN or an infinity in its starting point, bounds
+// (infinite bounds are allowed: no bound), objective, constraints or derivatives there.
+std::string non_finite_start(const NlpProblem& p) {
+  const std::vector<double> x0 = p.starting_point();
+  if (static_cast<int>(x0.size()) != p.num_variables() || !all_finite(x0.data(), x0.size()))
+    return "the starting point is not finite";
+  std::vector<double> xl, xu, gl, gu;
+  p.bounds(xl, xu, gl, gu);
+  for (const std::vector<double>* b : {&xl, &xu, &gl, &gu})
+    for (double v : *b)
+      if (std::isnan(v)) return "a bound is NaN";
+  std::vector<double> g(p.num_constraints()), grad(p.num_variables()), lambda(p.num_constraints(), 1.0);
+  p.constraints(x0.data(), g.data());
+  p.objective_gradient(x0.data(), grad.data());
+  if (!std::isfinite(p.objective(x0.data())) || !all_finite(grad.data(), grad.size()))
+    return "the objective is not finite at the starting point";
+  if (!all_finite(g.data(), g.size())) return "the constraints are not finite at the starting point";
+  SparseAccumulator jac, hes;
+  jac.begin_structure();
+  p.jacobian(x0.data(), jac);
+  std::vector<double> values(jac.size());
+  jac.begin_values(values.data());
+  p.jacobian(x0.data(), jac);
+  if (!all_finite(values.data(), values.size())) return "the constraint Jacobian is not finite at the starting point";
+  hes.begin_structure();
+  p.hessian(x0.data(), 1.0, lambda.data(), hes);
+  values.assign(hes.size(), 0.0);
+  hes.begin_values(values.data());
+  p.hessian(x0.data(), 1.0, lambda.data(), hes);
+  if (!all_finite(values.data(), values.size())) return "the Hessian is not finite at the starting point";
+  return "";
+}
+
+}  // namespace
+
+namespace {
+
+// The options of one solve (IPOPT's defaults otherwise).
+void set_options(Ipopt::IpoptApplication& app, const NlpProblem& problem, const SolverOptions& options) {
+  app.Options()->SetIntegerValue("print_level", options.print_level);
+  app.Options()->SetStringValue("sb", "yes");  // no banner
+  app.Options()->SetNumericValue("tol", options.tolerance);
+  app.Options()->SetNumericValue("constr_viol_tol", options.tolerance);
+  app.Options()->SetIntegerValue("max_iter", options.max_iterations);
+  app.Options()->SetNumericValue("max_cpu_time", options.max_wall_time_s);
+  app.Options()->SetStringValue("hessian_approximation", options.limited_memory_hessian ? "limited-memory" : "exact");
+  app.Options()->SetStringValue("mu_strategy", "adaptive");
+  double fs = 1.0;  // the problem's own scaling when it has one (NlpProblem::scaling), else IPOPT's gradient-based one
+  std::vector<double> xs, gs;
+  if (problem.scaling(fs, xs, gs)) app.Options()->SetStringValue("nlp_scaling_method", "user-scaling");
+  // MUMPS's workspace: IPOPT's default (1000% over the analysis' estimate) is cleared on every factorisation, which
+  // cost 5–7% of a solve here; on a shortfall IPOPT doubles it and factorises again.
+  app.Options()->SetIntegerValue("mumps_mem_percent", 20);
+  if (options.warm_start) {
+    app.Options()->SetNumericValue("mu_init", 1e-6);
+    app.Options()->SetNumericValue("bound_push", 1e-6);
+    app.Options()->SetNumericValue("bound_frac", 1e-6);
+  }
+}
 
 }  // namespace
 
 NlpSolution solve_nlp(const NlpProblem& problem, const SolverOptions& options) {
   NlpSolution out;
   const auto t0 = std::chrono::steady_clock::now();
+  out.message = non_finite_start(problem);
+  if (!out.message.empty()) return out;  // kFailed: nothing that MUMPS cannot represent reaches it
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  app->Options()->SetIntegerValue("print_level", options.print_level);
-  app->Options()->SetStringValue("sb", "yes");  // no banner
-  app->Options()->SetNumericValue("tol", options.tolerance);
-  app->Options()->SetNumericValue("constr_viol_tol", options.tolerance);
-  app->Options()->SetIntegerValue("max_iter", options.max_iterations);
-  app->Options()->SetNumericValue("max_cpu_time", options.max_wall_time_s);
-  app->Options()->SetStringValue("hessian_approximation", options.limited_memory_hessian ? "limited-memory" : "exact");
-  app->Options()->SetStringValue("mu_strategy", "adaptive");
-  // MUMPS's workspace: IPOPT's default (1000% over the analysis' estimate) is cleared on every factorisation, which
-  // cost 5–7% of a solve here; on a shortfall IPOPT doubles it and factorises again.
-  app->Options()->SetIntegerValue("mumps_mem_percent", 20);
-  if (options.warm_start) {
-    app->Options()->SetNumericValue("mu_init", 1e-6);
-    app->Options()->SetNumericValue("bound_push", 1e-6);
-    app->Options()->SetNumericValue("bound_frac", 1e-6);
-  }
+  set_options(*app, problem, options);
   // No options file: IPOPT would otherwise read ./ipopt.opt from wherever the tool runs and change its results.
   if (app->Initialize("") != Ipopt::Solve_Succeeded) {
     out.message = "IPOPT failed to initialise";
     return out;
   }
-  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new TnlpAdapter(problem, out);
+  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(options.max_wall_time_s));
+  Ipopt::SmartPtr<Ipopt::TNLP> nlp = new TnlpAdapter(problem, out, deadline);
   const Ipopt::ApplicationReturnStatus s = app->OptimizeTNLP(nlp);
   switch (s) {
     case Ipopt::Solve_Succeeded:
       out.status = SolveStatus::kConverged;
       break;
     case Ipopt::Solved_To_Acceptable_Level:
+    // The step has fallen below machine precision at a point that meets the constraints within their tolerance
+    // (measured at the edges of the ranges, e.g. hw/J = 1e-6 rad/s with θ̇max = 100 rad/s, where T ~ 1e5 s); the
+    // caller's verification judges it as it judges any solution.
+    case Ipopt::Search_Direction_Becomes_Too_Small:
       out.status = SolveStatus::kAcceptable;
       break;
     case Ipopt::Infeasible_Problem_Detected:
@@ -139,6 +226,7 @@ NlpSolution solve_nlp(const NlpProblem& problem, const SolverOptions& options) {
       break;
     case Ipopt::Maximum_Iterations_Exceeded:
     case Ipopt::Maximum_CpuTime_Exceeded:
+    case Ipopt::User_Requested_Stop:  // the wall-clock limit (intermediate_callback)
       out.status = SolveStatus::kMaxIterations;
       break;
     default:

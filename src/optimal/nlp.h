@@ -43,6 +43,12 @@ class NlpProblem {
   virtual void jacobian(const double* x, SparseAccumulator& acc) const = 0;
   /// Adds the lower triangle of σ ∇²f + Σ λ_i ∇²g_i to `acc`, always in the same order.
   virtual void hessian(const double* x, double sigma, const double* lambda, SparseAccumulator& acc) const = 0;
+  /// Scale factors under which the problem is O(1): the solver works on s_f f, s_x,i x_i and s_g,j g_j. False (the
+  /// default): no scaling of its own (the solver's gradient-based scaling).
+  virtual bool scaling(double& objective_scale, std::vector<double>& x_scale, std::vector<double>& g_scale) const {
+    (void)objective_scale, (void)x_scale, (void)g_scale;
+    return false;
+  }
 };
 
 enum class SolveStatus { kConverged, kAcceptable, kInfeasible, kMaxIterations, kFailed };
@@ -51,7 +57,7 @@ std::string_view to_string(SolveStatus status);
 struct SolverOptions {
   int max_iterations = 500;
   double tolerance = 1e-9;
-  double max_wall_time_s = 60.0;
+  double max_wall_time_s = 60.0;        ///< [s] by the clock (checked every iteration) and as IPOPT's max_cpu_time
   int print_level = 0;                  ///< IPOPT's print_level (0 = silent)
   bool limited_memory_hessian = false;  ///< quasi-Newton instead of the exact Hessian (a baseline for benchmarks)
   /// The starting point is nearly a solution (a refinement or a continuation step): a small initial barrier

@@ -253,7 +253,8 @@ OptimalResult start_result(const Spacecraft& sc, const Eigen::Vector3d& axis, do
   r.iterations = sol.iterations;
   r.solver_status = std::string(to_string(sol.status));
   r.segments = seeded.segments();
-  r.verification_message = verification_failure(r.verification, opt, sc.hw_Nms, opt.final_gimbals);
+  r.verification_message =
+      verification_failure(r.verification, opt, sc.hw_Nms, opt.final_gimbals, sc.gimbal_rate_max_rad_s);
   r.status = r.verification_message.empty() ? OptimalStatus::kOk : OptimalStatus::kUnverified;
   return r;
 }
@@ -273,19 +274,35 @@ bool on_pair_family(const Vector4d& theta, std::array<int, 2>& turns) {
 // best result (the shortest verified one, else the shortest unverified one).
 class Solve {
  public:
-  Solve(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle, const OptimalOptions& opt, OptimalResult& best)
-      : sc_(sc), axis_(axis), angle_(angle), opt_(opt), best_(best) {
+  Solve(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle, const OptimalOptions& opt, OptimalResult& best,
+        std::chrono::steady_clock::time_point deadline)
+      : sc_(sc), axis_(axis), angle_(angle), opt_(opt), best_(best), deadline_(deadline) {
     so_.max_iterations = opt.max_iterations;
     so_.limited_memory_hessian = opt.limited_memory_hessian;
+    so_.max_wall_time_s = std::min(so_.max_wall_time_s, opt.max_solve_wall_time_s);
   }
 
   bool has_any() const { return have_any_; }
   bool has_verified() const { return have_verified_; }
+  bool is_out_of_time() const { return out_of_time_; }
 
   // Solves from `start` with `setup_in`; returns the converged result, if any (kept as the best when it is better).
-  // With free final gimbals, a guess that ends on the pair family gets that family's end rows.
-  std::optional<OptimalResult> run(const Start& start, const TranscriptionSetup& setup_in, const SolverOptions& so) {
+  // With free final gimbals, a guess that ends on the pair family gets that family's end rows. Past the deadline the
+  // start is recorded as skipped.
+  std::optional<OptimalResult> run(const Start& start, const TranscriptionSetup& setup_in, const SolverOptions& so_in) {
     const auto t0 = std::chrono::steady_clock::now();
+    SolverOptions so = so_in;
+    so.max_wall_time_s = std::min(so.max_wall_time_s, std::chrono::duration<double>(deadline_ - t0).count());
+    StartOutcome o;
+    o.start = start.label;
+    o.segments = setup_in.segments;
+    if (!(so.max_wall_time_s > 0.0)) {
+      out_of_time_ = true;
+      o.outcome = "skipped: the solve's time budget of " + std::to_string(static_cast<int>(opt_.max_wall_time_s)) +
+                  " s is spent";
+      best_.outcomes.push_back(o);
+      return std::nullopt;
+    }
     TranscriptionSetup setup = setup_in;
     // The pair family is the roof's (its CMGs 1 and 3, and 2 and 4, share gimbal axes).
     if (setup.final_gimbals == FinalGimbals::kFree)
@@ -293,9 +310,6 @@ class Solve {
     TimeOptimalProblem layout(setup, std::vector<double>(20 * setup.segments + 13));
     const TimeOptimalProblem seeded(setup, pack_trajectory(layout, start.guess, start.q_mid));
     const NlpSolution sol = solve_nlp(seeded, so);
-    StartOutcome o;
-    o.start = start.label;
-    o.segments = setup.segments;
     o.solver_status = std::string(to_string(sol.status));
     o.iterations = sol.iterations;
     best_.total_iterations += sol.iterations;
@@ -305,7 +319,10 @@ class Solve {
       o.T_s = r->T_s;
       o.outcome = r->status == OptimalStatus::kOk ? "verified" : r->verification_message;
     } else {
-      o.outcome = "not converged";
+      // With the reason when IPOPT was not reached (a non-finite starting point).
+      const bool reached = sol.message.rfind("IPOPT", 0) == 0;
+      o.outcome = reached || sol.message.empty() ? "not converged" : "not converged: " + sol.message;
+      if (!reached && !sol.message.empty()) reason_ = sol.message;
     }
     o.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     best_.outcomes.push_back(o);
@@ -316,6 +333,16 @@ class Solve {
 
   std::optional<OptimalResult> run(const Start& start, const TranscriptionSetup& setup) {
     return run(start, setup, so_);
+  }
+
+  // Why no start converged, for the result's solver status: a start's own reason when IPOPT was not reached, the
+  // time budget when starts were skipped.
+  std::string failure_reason() const {
+    if (!reason_.empty()) return "no start converged: " + reason_;
+    if (out_of_time_)
+      return "no start converged within the time budget of " + std::to_string(static_cast<int>(opt_.max_wall_time_s)) +
+             " s";
+    return "no start converged";
   }
 
   // A converged solve that missed only the attitude tolerance, solved again on finer grids (each warm-started from
@@ -342,7 +369,9 @@ class Solve {
       ++best_.refinements;
       if (!r) {
         best_.verification_message +=
-            "; the refined solve on " + std::to_string(n * factor) + " segments did not converge";
+            "; the refined solve on " + std::to_string(n * factor) + " segments " +
+            (best_.outcomes.back().outcome.rfind("skipped", 0) == 0 ? "was skipped: the time budget was spent"
+                                                                    : "did not converge");
         return;
       }
       if (best_.segments != n * factor) {  // kept the coarser one: the finer one was not better
@@ -382,7 +411,9 @@ class Solve {
   const OptimalOptions& opt_;
   OptimalResult& best_;
   SolverOptions so_;
-  bool have_verified_ = false, have_any_ = false;
+  std::chrono::steady_clock::time_point deadline_;
+  bool have_verified_ = false, have_any_ = false, out_of_time_ = false;
+  std::string reason_;
 };
 
 // The eigen-axis path from the free-path solution: the path rows start at the free solution's largest off-axis
@@ -417,6 +448,44 @@ std::optional<OptimalResult> eigenaxis_continuation(Solve& solve, const Spacecra
   }
 }
 
+// -1 or +1 when the result's T is on the lower or upper end of the setup's search interval (within 1e-6 relative),
+// else 0.
+int T_on_bound(const OptimalResult& r, const TranscriptionSetup& setup) {
+  if (r.T_s <= setup.T_min_s * (1.0 + 1e-6)) return -1;
+  if (r.T_s >= setup.T_max_s * (1.0 - 1e-6)) return 1;
+  return 0;
+}
+
+// A T on an end of its search interval is no minimum of the transcription: that end is moved by opt.T_widening and
+// the solve continued from the solution (then refined), up to opt.max_T_widenings times. A T still on an end, or one
+// that the solve over the wider interval neither improved nor verified, is reported unverified. (Measured: hw = 100
+// with θ̇max = θ̈max = 1e-3 gave T on 0.2 T_approx.)
+void widen_T(Solve& solve, const Spacecraft& sc, TranscriptionSetup setup, const OptimalOptions& opt,
+             OptimalResult& best) {
+  std::string failure;
+  for (int w = 0; failure.empty() && T_on_bound(best, setup) != 0; ++w) {
+    const int side = T_on_bound(best, setup);
+    const std::string end = side < 0 ? "lower" : "upper";
+    if (w == opt.max_T_widenings) {
+      failure = "T on the " + end + " end of its search interval after " + std::to_string(w) + " widenings";
+      break;
+    }
+    (side < 0 ? setup.T_min_s : setup.T_max_s) *= side < 0 ? 1.0 / opt.T_widening : opt.T_widening;
+    setup.segments = best.segments;
+    Start start = refined_start(sc, best.trajectory, 1);
+    start.label = std::string(side < 0 ? "T below " : "T above ") + std::to_string(best.T_s) + " s";
+    const double T_before = best.T_s;
+    const std::optional<OptimalResult> r = solve.run(start, setup);
+    solve.refine(setup);
+    if (best.T_s == T_before && !(r && r->status == OptimalStatus::kOk))
+      failure = "T on the " + end + " end of its search interval; the solve over a wider one did not verify";
+  }
+  if (!failure.empty() && best.status != OptimalStatus::kFailed) {
+    best.status = OptimalStatus::kUnverified;
+    best.verification_message = failure;
+  }
+}
+
 // The starts a result tried: its outcomes but the skipped ones and the refinements.
 int starts_tried(const OptimalResult& r) {
   return static_cast<int>(std::count_if(r.outcomes.begin(), r.outcomes.end(),
@@ -442,7 +511,9 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
   }
   const int segments = opt.segments > 0 ? opt.segments : initial_segments(e);
   const TranscriptionSetup setup = transcription_setup(sc, axis, angle, opt, e, segments);
-  Solve solve(sc, axis, angle, opt, best);
+  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(opt.max_wall_time_s));
+  Solve solve(sc, axis, angle, opt, best, deadline);
   std::vector<double> verified_T;
   // A verified T; true when an earlier start verified the same one (within 1e-6 relative).
   auto agrees_with_earlier = [&](const std::optional<OptimalResult>& r) {
@@ -461,7 +532,7 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
   OptimalResult free_best;
   free_best.final_gimbals = opt.final_gimbals;
   free_best.T_approx_s = e.T_s;
-  Solve free_solve(sc, axis, angle, free_opt, free_best);
+  Solve free_solve(sc, axis, angle, free_opt, free_best, deadline);
   // Each free-path outcome from `first` on, into the eigen-axis result's outcomes.
   auto report_free_outcomes = [&](size_t first) {
     for (size_t i = first; i < free_best.outcomes.size(); ++i) {
@@ -501,6 +572,7 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     }
   }
   solve.refine(setup);
+  if (solve.has_any()) widen_T(solve, sc, setup, opt, best);
   if (opt.path == PathConstraint::kEigenaxis) {
     // The eigen-axis solution is a feasible free path. Shorter than the free-path solve it continued from (or that
     // one unverified), it shows that solve in a local minimum: the free path solved from it is at most as long
@@ -529,7 +601,7 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
   best.starts = starts_tried(best);
   if (!solve.has_any()) {
     best.status = OptimalStatus::kFailed;
-    best.solver_status = "no start converged";
+    best.solver_status = solve.failure_reason();
   }
   return finished(best, t0);
 }

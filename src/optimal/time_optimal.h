@@ -30,7 +30,9 @@ struct OptimalOptions {
   /// too nearly always (measured: 1 in 24 improved, by 0.02%), and the map runs a third faster.
   bool stop_when_two_agree = true;
   double attitude_tolerance_rad = 0.01 * 3.141592653589793 / 180.0;  ///< verified final error to accept (0.01°)
-  double bound_tolerance = 1e-6;  ///< verified bound violation to accept [rad/s, rad/s^2]
+  /// Verified bound violation to accept (Verification::max_bound_violation) [rad/s, rad/s^2 for bounds up to 1;
+  /// relative to the bound above]: IPOPT relaxes a bound b by 1e-8 max(1, |b|), which at θ̈max = 1e4 rad/s^2 is 1e-4.
+  double bound_tolerance = 1e-6;
   /// End conditions to accept, checked on the integrated trajectory. The NLP meets them to its constraint tolerance
   /// (about 1e-8); these leave two orders of magnitude for the integration.
   double final_rate_tolerance_rad_s = 1e-6;  ///< ‖θ̇(T)‖∞ [rad/s]
@@ -38,6 +40,18 @@ struct OptimalOptions {
   double final_gimbal_tolerance_rad = 1e-6;  ///< ‖wrap(θ(T) − θ0)‖∞ [rad], when the gimbals must return
   int max_iterations = 400;
   bool limited_memory_hessian = false;  ///< benchmark baseline only
+  /// [s] The whole solve's budget (every start, refinement and continuation step; each IPOPT solve gets what is left
+  /// of it, at most 60 s): starts that would begin after it are skipped, and a solve without a converged start says
+  /// so. A typical solve takes well under a second; badly resolved maneuvers at the edges of the ranges
+  /// (docs/ranges.md) took minutes without it.
+  double max_wall_time_s = 45.0;
+  /// [s] Each IPOPT solve's own limit within that budget, so that one start that wanders (measured: 0.3 s per
+  /// iteration under heavy regularisation) leaves time for the refinement of another.
+  double max_solve_wall_time_s = 15.0;
+  /// When the optimal T lands on an end of its search interval [0.2, 4] T_approx, that end is moved by this factor
+  /// and the solve continued from the solution, up to max_T_widenings times; a T still on it is reported unverified.
+  double T_widening = 5.0;
+  int max_T_widenings = 4;
 };
 
 /// A solved trajectory: node states and the piecewise-constant control.
@@ -71,11 +85,13 @@ struct StartOutcome {
 /// 5(4), tolerance 1e-12) from the initial state.
 struct Verification {
   double final_attitude_error_rad = 0.0;  ///< against q_f
-  double max_bound_violation = 0.0;       ///< max over t of (|θ̇| - θ̇max)+ and (|θ̈| - θ̈max)+
-  double final_momentum_Nms = 0.0;        ///< |h_cmg(θ(T))| (zero momentum at rest)
-  double final_rate_rad_s = 0.0;          ///< ‖θ̇(T)‖∞
-  double final_gimbal_error_rad = 0.0;    ///< ‖wrap(θ(T) − θ0)‖∞ (checked when the gimbals must return)
-  double max_defect = 0.0;                ///< largest collocation defect of the NLP solution
+  /// max over t of (|θ̇| - θ̇max)+ / max(1, θ̇max) and (|θ̈| - θ̈max)+ / max(1, θ̈max): absolute for bounds up to 1
+  /// [rad/s, rad/s^2], relative above (as IPOPT relaxes its bounds)
+  double max_bound_violation = 0.0;
+  double final_momentum_Nms = 0.0;      ///< |h_cmg(θ(T))| (zero momentum at rest)
+  double final_rate_rad_s = 0.0;        ///< ‖θ̇(T)‖∞
+  double final_gimbal_error_rad = 0.0;  ///< ‖wrap(θ(T) − θ0)‖∞ (checked when the gimbals must return)
+  double max_defect = 0.0;              ///< largest collocation defect of the NLP solution
   /// max over t of |h_cmg − (h_cmg · ê) ê| / hw, ê = Jα̂/|Jα̂| (8 points per segment): how far the momentum
   /// leaves the eigen-axis line, which the eigen-axis path holds at the nodes. Reported, not a pass/fail criterion.
   double max_off_axis_momentum = 0.0;
@@ -138,9 +154,10 @@ Eigen::Vector3d eigen_axis_momentum_direction(const Spacecraft& spacecraft, cons
 double off_axis_momentum(const Spacecraft& spacecraft, const Vector4d& theta_rad, const Eigen::Vector3d& e);
 
 /// Why a verification fails the options' tolerances for the formulation (every end condition: attitude, zero final
-/// rate, zero momentum, θ(T) = θ0 when `final_gimbals` is kInitial, and the bounds), or "" when it passes.
+/// rate, zero momentum, θ(T) = θ0 when `final_gimbals` is kInitial, and the bounds), or "" when it passes. The final
+/// rate's tolerance is relative for θ̇max above 1 rad/s, as the bounds' (OptimalOptions::bound_tolerance).
 std::string verification_failure(const Verification& verification, const OptimalOptions& options, double hw_Nms,
-                                 FinalGimbals final_gimbals);
+                                 FinalGimbals final_gimbals, double gimbal_rate_max_rad_s = 1.0);
 
 /// NLP variables from a trajectory, and back.
 std::vector<double> pack_trajectory(const TimeOptimalProblem& problem, const OptimalTrajectory& trajectory,

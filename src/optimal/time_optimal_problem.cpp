@@ -1,5 +1,6 @@
 #include "optimal/time_optimal_problem.h"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -143,6 +144,32 @@ void TimeOptimalProblem::bounds(std::vector<double>& xl, std::vector<double>& xu
     for (int r = num_constraints() - 2 * (n_ - 1); r < num_constraints(); ++r)
       gl[r] = -s_.path_tolerance, gu[r] = s_.path_tolerance;
   }
+}
+
+bool TimeOptimalProblem::scaling(double& objective_scale, std::vector<double>& x_scale,
+                                 std::vector<double>& g_scale) const {
+  const Spacecraft& sc = s_.spacecraft;
+  const double tau = std::sqrt(s_.T_min_s * s_.T_max_s);
+  const double per_rate = 1.0 / sc.gimbal_rate_max_rad_s, per_accel = 1.0 / sc.gimbal_accel_max_rad_s2;
+  const double per_time = 1.0 / tau;
+  // Within a decade of 1 IPOPT's own (gradient-based) scaling solves these problems; beyond, the variables' spread
+  // of magnitudes made MUMPS's factorisation need up to 50 times its estimated workspace (issue 30).
+  constexpr double kUnscaledDecade = 10.0;
+  const bool unscaled =
+      std::max({per_rate, per_accel, per_time, 1.0 / per_rate, 1.0 / per_accel, 1.0 / per_time}) <= kUnscaledDecade;
+  if (unscaled || !std::isfinite(tau) || !(tau > 0.0)) return false;
+  x_scale.assign(num_variables(), 1.0);
+  for (int k = 0; k <= n_; ++k)
+    for (int i = 0; i < 4; ++i) x_scale[rate(k) + i] = per_rate;
+  for (int k = 0; k < n_; ++k)
+    for (int i = 0; i < 4; ++i) x_scale[ctl(k) + i] = per_accel;
+  x_scale[T_index()] = per_time;
+  g_scale.assign(num_constraints(), 1.0);
+  for (int k = 0; k < n_; ++k)
+    for (int i = 0; i < 4; ++i) g_scale[16 * k + 4 + i] = per_rate;  // the θ̇ defects [rad/s]
+  objective_scale =
+      s_.rate_reference.empty() ? per_time : per_time * per_rate * per_rate;  // T [s], or Σ w ‖Δθ̇‖² [rad²/s]
+  return true;
 }
 
 void TimeOptimalProblem::weights(double T, std::vector<double>& w) const {

@@ -1,5 +1,6 @@
 #include "optimal/trajectory_modification.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "maneuver/trajectory.h"
@@ -11,8 +12,9 @@ namespace {
 // approximate rates at a fixed T, and minimum time with T ≥ T_approx. Their iterations are added to out's.
 class Modification {
  public:
-  Modification(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle, int n, ModifiedTrajectory& out)
-      : sc_(sc), axis_(axis), angle_(angle), n_(n), out_(out), approx_(sc, out.estimate) {
+  Modification(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle, int n, ModifiedTrajectory& out,
+               std::chrono::steady_clock::time_point deadline)
+      : sc_(sc), axis_(axis), angle_(angle), n_(n), out_(out), approx_(sc, out.estimate), deadline_(deadline) {
     setup_.spacecraft = sc;
     setup_.axis = axis;
     setup_.angle_rad = angle;
@@ -34,7 +36,7 @@ class Modification {
     const OptimalTrajectory guess = approximate_guess(sc_, out_.estimate, n, T / out_.T_approx_s, &q_mid);
     const TimeOptimalProblem layout(setup_, std::vector<double>(20 * n + 13));
     const TimeOptimalProblem p(setup_, pack_trajectory(layout, guess, q_mid));
-    const NlpSolution sol = solve_nlp(p, so_);
+    const NlpSolution sol = solve(p);
     out_.iterations += sol.iterations;
     if ((sol.status != SolveStatus::kConverged && sol.status != SolveStatus::kAcceptable) || sol.x.empty())
       return false;
@@ -46,7 +48,9 @@ class Modification {
     for (int i = 0; i < p.num_defect_rows(); ++i)
       out_.verification.max_defect = std::max(out_.verification.max_defect, std::abs(g[i]));
     out_.T_s = T;
-    return verification_failure(out_.verification, accept_, sc_.hw_Nms, FinalGimbals::kInitial).empty();
+    return verification_failure(out_.verification, accept_, sc_.hw_Nms, FinalGimbals::kInitial,
+                                sc_.gimbal_rate_max_rad_s)
+        .empty();
   }
 
   // The smallest feasible T above the approximate one (minimum time with T ≥ T_approx), then tracking at it.
@@ -63,7 +67,7 @@ class Modification {
     const OptimalTrajectory guess = approximate_guess(sc_, out_.estimate, n, 1.0, &q_mid);
     const TimeOptimalProblem layout(setup_, std::vector<double>(20 * n + 13));
     const TimeOptimalProblem p(setup_, pack_trajectory(layout, guess, q_mid));
-    const NlpSolution sol = solve_nlp(p, so_);
+    const NlpSolution sol = solve(p);
     out_.iterations += sol.iterations;
     out_.T_case = "raised_T";
     if (!sol.x.empty() && (sol.status == SolveStatus::kConverged || sol.status == SolveStatus::kAcceptable))
@@ -71,6 +75,22 @@ class Modification {
   }
 
  private:
+  // One solve within what is left of the budget (none past it: out's message says so).
+  NlpSolution solve(const TimeOptimalProblem& p) {
+    SolverOptions so = so_;
+    so.max_wall_time_s = std::min(so.max_wall_time_s,
+                                  std::chrono::duration<double>(deadline_ - std::chrono::steady_clock::now()).count());
+    if (!(so.max_wall_time_s > 0.0)) {
+      out_.message = "the time budget of " + std::to_string(static_cast<int>(kModificationBudget_s)) + " s is spent";
+      return NlpSolution{};
+    }
+    NlpSolution sol = solve_nlp(p, so);
+    if (sol.status != SolveStatus::kConverged && sol.status != SolveStatus::kAcceptable)
+      out_.message = "the solve on " + std::to_string(n_) + " segments ended " + std::string(to_string(sol.status)) +
+                     " (" + sol.message + ")";
+    return sol;
+  }
+
   const Spacecraft& sc_;
   const Eigen::Vector3d& axis_;
   const double angle_;
@@ -79,6 +99,7 @@ class Modification {
   const ApproximateTrajectory approx_;
   TranscriptionSetup setup_;
   SolverOptions so_;
+  std::chrono::steady_clock::time_point deadline_;
   const OptimalOptions accept_;  // tolerances of the optimal solutions
 };
 
@@ -90,27 +111,34 @@ ModifiedTrajectory modify_trajectory(const Spacecraft& sc, const Eigen::Vector3d
   ModifiedTrajectory out;
   out.estimate = approximate_minimum_time(sc, axis, angle);
   out.T_approx_s = out.estimate.T_s;
-  if (out.estimate.status != EstimateStatus::kOk || angle == 0.0) return out;
+  if (out.estimate.status != EstimateStatus::kOk || angle == 0.0) {
+    out.message = angle == 0.0 ? "the rotation angle is zero" : "no approximate maneuver for this axis and angle";
+    return out;
+  }
   // The resolution follows the maneuver: a result that misses only the attitude tolerance is solved again on twice
   // as many segments, up to 8 times the first.
   const OptimalOptions accept;
   const ManeuverEstimate estimate = out.estimate;
+  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double>(kModificationBudget_s));
   for (int segments = n;; segments *= 2) {
+    if (segments > n && std::chrono::steady_clock::now() >= deadline) break;  // keep the coarser result
     const int iterations = out.iterations;
     out = ModifiedTrajectory{};
     out.estimate = estimate;
     out.T_approx_s = estimate.T_s;
     out.iterations = iterations;
-    Modification modification(sc, axis, angle, segments, out);
+    Modification modification(sc, axis, angle, segments, out, deadline);
     if (modification.track(out.T_approx_s)) {
       out.T_case = "kept_T";
       out.status = OptimalStatus::kOk;
     } else {
       modification.raise_T();
     }
-    const bool attitude_only = out.status != OptimalStatus::kOk && !out.trajectory.accel_rad_s2.empty() &&
-                               verification_failure(out.verification, accept, sc.hw_Nms, FinalGimbals::kInitial)
-                                       .rfind("final attitude error", 0) == 0;
+    const bool attitude_only =
+        out.status != OptimalStatus::kOk && !out.trajectory.accel_rad_s2.empty() &&
+        verification_failure(out.verification, accept, sc.hw_Nms, FinalGimbals::kInitial, sc.gimbal_rate_max_rad_s)
+                .rfind("final attitude error", 0) == 0;
     if (!attitude_only || segments >= 8 * n) break;
   }
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

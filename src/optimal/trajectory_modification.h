@@ -17,7 +17,14 @@ struct ModifiedTrajectory {
   Verification verification;
   OptimalTrajectory trajectory;
   ManeuverEstimate estimate;  ///< the approximate maneuver it modifies
+  /// Why there is no verified trajectory when it is not the verification's own failure: "the time budget of 45 s
+  /// is spent" (kModificationBudget_s), a solve that did not converge; "" otherwise.
+  std::string message;
 };
+
+/// [s] The whole modification's budget over its solves (each IPOPT solve gets what is left, at most 60 s): typical
+/// modifications take well under a second; poorly resolved ones at the edges of the ranges took minutes without it.
+inline constexpr double kModificationBudget_s = 45.0;
 
 /// Trajectory modification (Section 5.1, Fig. 9): the gimbal-rate profile nearest the approximate one (least squares
 /// at the nodes) that reaches q_f exactly, returns the gimbals to θ0 and respects the bounds. T stays at the

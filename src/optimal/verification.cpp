@@ -75,7 +75,8 @@ Verification verify_trajectory(const Spacecraft& sc, const Eigen::Vector3d& axis
       v.max_off_axis_momentum =
           std::max(v.max_off_axis_momentum, off_axis_momentum(sc, th + tau * rt + 0.5 * tau * tau * u, e));
     }
-    v.max_bound_violation = std::max(v.max_bound_violation, u.cwiseAbs().maxCoeff() - sc.gimbal_accel_max_rad_s2);
+    v.max_bound_violation = std::max(v.max_bound_violation, (u.cwiseAbs().maxCoeff() - sc.gimbal_accel_max_rad_s2) /
+                                                                std::max(1.0, sc.gimbal_accel_max_rad_s2));
     auto omega = [&](double tau) {
       return Eigen::Vector3d(-J_inv * cmg_momentum(sc, th + tau * rt + 0.5 * tau * tau * u, sc.hw_Nms));
     };
@@ -84,7 +85,8 @@ Verification verify_trajectory(const Spacecraft& sc, const Eigen::Vector3d& axis
     th += h * rt + 0.5 * h * h * u;
     rt += h * u;
     // θ̇ is linear on the segment, so its extremes are at the nodes.
-    v.max_bound_violation = std::max(v.max_bound_violation, rt.cwiseAbs().maxCoeff() - sc.gimbal_rate_max_rad_s);
+    v.max_bound_violation = std::max(v.max_bound_violation, (rt.cwiseAbs().maxCoeff() - sc.gimbal_rate_max_rad_s) /
+                                                                std::max(1.0, sc.gimbal_rate_max_rad_s));
   }
   v.max_bound_violation = std::max(0.0, v.max_bound_violation);
   v.final_attitude_error_rad = attitude_error_angle(quaternion_from_axis_angle(axis, angle), q);
@@ -94,7 +96,8 @@ Verification verify_trajectory(const Spacecraft& sc, const Eigen::Vector3d& axis
   return v;
 }
 
-std::string verification_failure(const Verification& v, const OptimalOptions& o, double hw, FinalGimbals fg) {
+std::string verification_failure(const Verification& v, const OptimalOptions& o, double hw, FinalGimbals fg,
+                                 double rate_max) {
   constexpr double kDeg = 180.0 / 3.141592653589793;
   auto fmt = [](double x) {
     char b[32];
@@ -106,8 +109,9 @@ std::string verification_failure(const Verification& v, const OptimalOptions& o,
            fmt(o.attitude_tolerance_rad * kDeg);
   if (!(v.max_bound_violation <= o.bound_tolerance))
     return "bound violation " + fmt(v.max_bound_violation) + " > " + fmt(o.bound_tolerance);
-  if (!(v.final_rate_rad_s <= o.final_rate_tolerance_rad_s))
-    return "final gimbal rate " + fmt(v.final_rate_rad_s) + " rad/s > " + fmt(o.final_rate_tolerance_rad_s);
+  const double rate_tolerance = o.final_rate_tolerance_rad_s * std::max(1.0, rate_max);
+  if (!(v.final_rate_rad_s <= rate_tolerance))
+    return "final gimbal rate " + fmt(v.final_rate_rad_s) + " rad/s > " + fmt(rate_tolerance);
   if (!(v.final_momentum_Nms <= o.final_momentum_tolerance * 4.0 * hw))
     return "final momentum " + fmt(v.final_momentum_Nms) + " Nms > " + fmt(o.final_momentum_tolerance * 4.0 * hw);
   if (fg == FinalGimbals::kInitial && !(v.final_gimbal_error_rad <= o.final_gimbal_tolerance_rad))

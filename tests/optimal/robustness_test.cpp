@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <set>
@@ -276,4 +277,86 @@ TEST_CASE("Eigen-axis solves verify on short maneuvers and are never shorter tha
     }
     CHECK(eigen.verification.max_off_axis_momentum < 0.05);
   }
+}
+
+namespace {
+
+// The paper's spacecraft with other gimbal limits, hw and J scale: the corners of docs/ranges.md.
+Spacecraft edge_spacecraft(double J_scale, double hw, double rate, double accel) {
+  Spacecraft sc = test::table2_spacecraft();
+  sc.J_kgm2 *= J_scale;
+  sc.hw_Nms = hw;
+  sc.gimbal_rate_max_rad_s = rate;
+  sc.gimbal_accel_max_rad_s2 = accel;
+  return sc;
+}
+
+}  // namespace
+
+TEST_CASE("Nothing non-finite reaches IPOPT: a spacecraft whose J⁻¹ overflows fails its starts with the reason") {
+  // J_xx = 5e-324 (the issue's; refused by the config's ranges) made MUMPS crash in its analysis.
+  Spacecraft sc = test::table2_spacecraft();
+  sc.J_kgm2(0, 0) = 5e-324;
+  OptimalOptions o;
+  o.starts = 1;
+  const OptimalResult r = solve_time_optimal(sc, Eigen::Vector3d(0, 0, 1), 30 * kDeg, o);
+  CHECK(r.status == OptimalStatus::kFailed);
+  INFO(r.solver_status);
+  CHECK(r.solver_status.find("not finite") != std::string::npos);
+  REQUIRE_FALSE(r.outcomes.empty());
+  CHECK(r.outcomes[0].iterations == 0);  // IPOPT was never reached
+}
+
+TEST_CASE("At the edges of the ranges the scaled NLP solves: fast gimbals, a station and a slow-gimbal cubesat") {
+  struct Case {
+    const char* what;
+    Spacecraft sc;
+    double max_wall_s;
+  };
+  const Case cases[] = {
+      // θ̇max = 100 rad/s, θ̈max = 1e4 rad/s²: unscaled, 266 iterations at 52 ms (MUMPS's workspace grew to 51 times
+      // its estimate) and no verified result in 120 s; scaled, verified in 0.4 s.
+      {"rate 1e2, accel 1e4", edge_spacecraft(1, 0.05, 1e2, 1e4), 10},
+      // A station: J of 1e9 kg·m², hw 1e4 N·m·s, gimbals at 1e-3 rad/s and rad/s²: T ≈ 1.5e4 s.
+      {"J 1e9, hw 1e4, rate 1e-3, accel 1e-3", edge_spacecraft(1e9 / 1.5, 1e4, 1e-3, 1e-3), 10},
+      // A cubesat: J of 1e-6 kg·m² with hw 1e-6 N·m·s and slow gimbals.
+      {"J 1e-6, hw 1e-6, rate 1e-3, accel 10", edge_spacecraft(1e-6, 1e-6, 1e-3, 10), 10},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.what);
+    const OptimalResult r = solve_time_optimal(c.sc, Eigen::Vector3d(0, 0, 1), 30 * kDeg, OptimalOptions{});
+    INFO(r.solver_status << " " << r.verification_message);
+    CHECK(r.status == OptimalStatus::kOk);
+    CHECK(std::isfinite(r.T_s));
+    CHECK(r.T_s <= r.T_approx_s * 1.02);
+    CHECK(r.wall_time_s < c.max_wall_s);
+  }
+}
+
+TEST_CASE("A T on the end of its search interval is searched beyond it, and verified there") {
+  // hw = 100 N·m·s on the paper's J with gimbals of 1e-3 rad/s and 1e-3 rad/s²: the approximate time (44 s) is far
+  // above the optimum, which lay below the interval's lower end 0.2 T_approx (the solve reported 8.86 s = 0.2 T_approx
+  // as optimal).
+  const Spacecraft sc = edge_spacecraft(1, 1e2, 1e-3, 1e-3);
+  const OptimalResult r = solve_time_optimal(sc, Eigen::Vector3d(0, 0, 1), 30 * kDeg, OptimalOptions{});
+  INFO(r.solver_status << " " << r.verification_message);
+  REQUIRE(r.status == OptimalStatus::kOk);
+  CHECK(r.T_s < 0.2 * r.T_approx_s * (1 - 1e-3));
+  const bool searched_below = std::any_of(r.outcomes.begin(), r.outcomes.end(),
+                                          [](const StartOutcome& o) { return o.start.rfind("T below", 0) == 0; });
+  CHECK(searched_below);
+  // The shorter T is a trajectory of its own, integrated independently: it reaches the target within the tolerance.
+  const Verification v = verify_trajectory(sc, Eigen::Vector3d(0, 0, 1), 30 * kDeg, r.trajectory, FinalGimbals::kFree);
+  CHECK(v.final_attitude_error_rad <= OptimalOptions{}.attitude_tolerance_rad);
+}
+
+TEST_CASE("A solve's time budget is kept: past it the starts are skipped and the result says why") {
+  OptimalOptions o;
+  o.max_wall_time_s = 0.0;
+  const OptimalResult r = solve_time_optimal(test::table2_spacecraft(), Eigen::Vector3d(0, 0, 1), 30 * kDeg, o);
+  CHECK(r.status == OptimalStatus::kFailed);
+  CHECK(r.solver_status == "no start converged within the time budget of 0 s");
+  REQUIRE_FALSE(r.outcomes.empty());
+  for (const StartOutcome& s : r.outcomes) CHECK(s.outcome.rfind("skipped", 0) == 0);
+  CHECK(r.total_iterations == 0);
 }
