@@ -27,7 +27,8 @@ void print_simulation(const atlas::SimulationRun& run, const nlohmann::json& j, 
       << "  min det(AAT) " << res.min_det_AAT << " at t = " << res.t_min_det_s << " s; below " << co.singular_threshold
       << ":";
   for (const auto& [a, b] : res.singular_intervals_s) out << " [" << a << ", " << b << "] s";
-  out << "\n  max gimbal rate " << res.max_gimbal_rate_rad_s << " rad/s; wrote " << csv << "\n";
+  out << "\n  max gimbal rate " << res.max_gimbal_rate_rad_s << " rad/s; wrote " << csv << " (" << res.samples.size()
+      << " samples, every " << j["sample_interval_s"].get<double>() << " s)\n";
 }
 
 }  // namespace
@@ -38,8 +39,14 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out) {
   options.add_options()("config", "scenario TOML (default: built-in Table 5)", cxxopts::value<std::string>())(
       "reference", "modified | approximate (default: the config's control.reference)", cxxopts::value<std::string>())(
       "epsilon", "floor of det(AAᵀ) in A# (default: the config's control.epsilon)", cxxopts::value<double>())(
-      "out", "output folder", cxxopts::value<std::string>()->default_value("out/simulate"))("json", "print JSON")(
-      "h,help", "this help");
+      "settle-s",
+      "seconds simulated after the reference ends, in [0, 3600] (default: the config's control.settle_time_s)",
+      cxxopts::value<double>())(
+      "sample-s",
+      "output sample interval [s] in [0.001, 10000], in whole 1 ms steps (default: 0.01, coarser for runs over 200 s "
+      "so that simulation.csv has at most 20001 rows, about 12 MB); a run (reference + settle) covers at most 10000 s",
+      cxxopts::value<double>())("out", "output folder", cxxopts::value<std::string>()->default_value("out/simulate"))(
+      "json", "print JSON")("h,help", "this help");
   const auto r = parse_options(options, "cmgatlas simulate", args);
   if (r.count("help")) return out << options.help(), 0;
   Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table5");
@@ -48,7 +55,15 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out) {
     s.control.reference = r["reference"].as<std::string>(), flags.push_back({"control.reference", "--reference"});
   if (r.count("epsilon"))
     s.control.epsilon = r["epsilon"].as<double>(), flags.push_back({"control.epsilon", "--epsilon"});
-  const atlas::SimulationRun run = with_flags(flags, [&] { return atlas::run_simulation(s); });
+  if (r.count("settle-s"))
+    s.control.settle_time_s = r["settle-s"].as<double>(), flags.push_back({"control.settle_time_s", "--settle-s"});
+  double sample_s = 0.0;  // the default interval
+  if (r.count("sample-s")) {
+    sample_s = r["sample-s"].as<double>();
+    validate_in_range(sample_s, atlas::kSampleIntervalS, "--sample-s");  // 0 is no default here
+    flags.push_back({"sample_s", "--sample-s"});
+  }
+  const atlas::SimulationRun run = with_flags(flags, [&] { return atlas::run_simulation(s, nullptr, sample_s); });
   const std::filesystem::path dir = r["out"].as<std::string>();
   atlas::write_simulation_folder(run, dir);
   const nlohmann::json j = atlas::simulation_json(run);

@@ -1,8 +1,11 @@
 #include "atlas/simulation.h"
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
 #include <stdexcept>
 
+#include "atlas/finite_json.h"
 #include "atlas/support.h"
 #include "errors/input_error.h"
 #include "io/csv.h"
@@ -35,44 +38,73 @@ ControlOptions control_options(const ControlConfig& c) {
   return co;
 }
 
+// Throws InputError when a reference of reference_s [s] and the settle time make a run longer than kMaxSimulated_s.
+void check_duration(double reference_s, double settle_s, const std::string& reference) {
+  if (reference_s + settle_s <= kMaxSimulated_s) return;
+  throw InputError("maneuver: the " + reference + " reference lasts " + shortest(reference_s) +
+                   " s; with control.settle_time_s = " + shortest(settle_s) + " the simulation would cover " +
+                   shortest(reference_s + settle_s) + " s: must be at most " + shortest(kMaxSimulated_s) +
+                   " s (1e7 steps of 1 ms)");
+}
+
+// Steps between output samples: `sample_s` in whole steps, or the default for a run of duration_s.
+int record_every(double sample_s, double duration_s, double dt) {
+  const double every_s = sample_s > 0.0 ? sample_s : std::max(kDefaultSample_s, duration_s / kDefaultMaxRows);
+  return std::max(1, static_cast<int>(sample_s > 0.0 ? std::lround(every_s / dt) : std::ceil(every_s / dt - 1e-9)));
+}
+
+// The reference's own sample interval: the control step, or coarser so that it keeps at most kMaxReferenceSamples.
+double reference_dt(double reference_s, double dt) {
+  return std::max(dt, reference_s / static_cast<double>(kMaxReferenceSamples));
+}
+
+// The tracked reference, its note, along control.reference (the modified one from `modification` when given).
+ReferenceSamples reference_samples(const Scenario& s, const Spacecraft& sc, const ModificationRun* modification,
+                                   double dt, std::string& note) {
+  const double angle = s.maneuver.angle_deg * std::numbers::pi / 180.0;
+  const Eigen::Vector3d axis = s.maneuver.axis.normalized();
+  const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle);
+  if (e.status != EstimateStatus::kOk) throw std::runtime_error("no approximate maneuver for this axis and angle");
+  check_duration(e.T_s, s.control.settle_time_s, "approximate");  // before the modification's solves
+  if (s.control.reference == "approximate") {
+    note = "approximate";
+    return sample_reference(sc, ApproximateTrajectory(sc, e), reference_dt(e.T_s, dt));
+  }
+  ModificationRun own;
+  if (!modification) own = run_modification(s);
+  const ModificationRun& m = modification ? *modification : own;
+  if (m.result.status != OptimalStatus::kOk)
+    throw std::runtime_error("the trajectory modification failed: " + modification_failure(m));
+  check_duration(m.result.trajectory.T_s, s.control.settle_time_s, "modified");
+  note = "modified (" + m.result.T_case + ")";
+  return sample_reference(sc, m.result.trajectory, reference_dt(m.result.trajectory.T_s, dt));
+}
+
 }  // namespace
 
-SimulationRun run_simulation(const Scenario& s, const ModificationRun* modification) {
-  if (s.control.reference != "modified" && s.control.reference != "approximate")
-    throw InputError("control.reference = " + s.control.reference + ": must be modified or approximate");
-  if (!(s.control.epsilon > 0.0))
-    throw InputError("control.epsilon = " + shortest(s.control.epsilon) + ": must be > 0");
-  validate_axis(s.maneuver.axis, "maneuver.axis");
+SimulationRun run_simulation(const Scenario& s, const ModificationRun* modification, double sample_s) {
+  validate(s);
+  validate_actual_inertia(s);
   validate_rotation_angle_deg(s.maneuver.angle_deg, "maneuver.angle_deg");
+  if (sample_s != 0.0) validate_in_range(sample_s, kSampleIntervalS, "sample_s");
   SimulationRun run;
   run.scenario = s;
   run.options = control_options(s.control);
   const Spacecraft sc = to_spacecraft(s);
-  const double angle = s.maneuver.angle_deg * std::numbers::pi / 180.0;
-  const Eigen::Vector3d axis = s.maneuver.axis.normalized();
-  ReferenceSamples ref;
-  if (s.control.reference == "modified") {
-    ModificationRun own;
-    if (!modification) own = run_modification(s);
-    const ModificationRun& m = modification ? *modification : own;
-    if (m.result.status != OptimalStatus::kOk)
-      throw std::runtime_error("the trajectory modification failed: " + modification_failure(m));
-    ref = sample_reference(sc, m.result.trajectory, run.options.dt_s);
-    run.reference_note = "modified (" + m.result.T_case + ")";
-  } else {
-    const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle);
-    if (e.status != EstimateStatus::kOk) throw std::runtime_error("no approximate maneuver for this axis and angle");
-    ref = sample_reference(sc, ApproximateTrajectory(sc, e), run.options.dt_s);
-    run.reference_note = "approximate";
-  }
+  const ReferenceSamples ref = reference_samples(s, sc, modification, run.options.dt_s, run.reference_note);
   run.reference_duration_s = ref.duration_s();
+  run.options.record_every = record_every(sample_s, ref.duration_s() + run.options.settle_s, run.options.dt_s);
+  const double angle = s.maneuver.angle_deg * std::numbers::pi / 180.0;
   run.result = simulate_attitude_control(sc, sc.J_kgm2 + s.control.J_actual_offset_kgm2, ref,
-                                         quaternion_from_axis_angle(axis, angle), run.options);
+                                         quaternion_from_axis_angle(s.maneuver.axis.normalized(), angle), run.options);
   return run;
 }
 
 std::string simulation_failure(const SimulationRun& run) {
-  return run.result.diverged ? "diverged: the attitude error grew past 90 deg" : "";
+  if (!run.result.diverged) return "";
+  if (run.result.max_tracking_error_rad > std::numbers::pi / 2) return "diverged: the attitude error grew past 90 deg";
+  const double last_s = run.result.samples.empty() ? 0.0 : run.result.samples.back().t_s;
+  return "diverged: the state stopped being finite after t = " + shortest(last_s) + " s";
 }
 
 nlohmann::json simulation_json(const SimulationRun& run) {
@@ -91,6 +123,7 @@ nlohmann::json simulation_json(const SimulationRun& run) {
           {"min_det_AAT", res.min_det_AAT},
           {"t_min_det_s", res.t_min_det_s},
           {"max_gimbal_rate_rad_s", res.max_gimbal_rate_rad_s},
+          {"sample_interval_s", run.options.record_every * run.options.dt_s},
           {"epsilon", run.options.epsilon},
           {"kp_Nm", run.options.kp_Nm},
           {"kd_Nms_rad", run.options.kd_Nms_rad},
@@ -99,14 +132,23 @@ nlohmann::json simulation_json(const SimulationRun& run) {
 }
 
 void write_simulation_folder(const SimulationRun& run, const std::filesystem::path& dir) {
+  const nlohmann::json j = simulation_json(run);
+  if (const std::string at = first_non_finite(j); !at.empty())
+    throw std::runtime_error("simulation.json: the value at " + at + " is not finite; nothing written");
+  const std::string csv = simulation_csv(run.result.samples);
   std::filesystem::create_directories(dir);
-  write_file_atomically((dir / "simulation.csv").string(), simulation_csv(run.result.samples));
-  write_file_atomically((dir / "simulation.json").string(), simulation_json(run).dump(2) + "\n");
+  write_file_atomically((dir / "simulation.csv").string(), csv);
+  write_file_atomically((dir / "simulation.json").string(), j.dump(2) + "\n");
 }
 
 std::string simulation_csv(const std::vector<ControlSample>& samples) {
   std::string s = io::csv_line(simulation_columns());
   for (const ControlSample& c : samples) {
+    const bool finite = std::isfinite(c.t_s) && c.theta_rad.allFinite() && c.rate_cmd_rad_s.allFinite() &&
+                        c.rate_rad_s.allFinite() && c.q.allFinite() && c.q_ref.allFinite() &&
+                        std::isfinite(c.error_deg) && c.omega_rad_s.allFinite() && c.omega_ref_rad_s.allFinite() &&
+                        std::isfinite(c.det_AAT);
+    if (!finite) throw std::runtime_error("simulation.csv: the sample at t = " + shortest(c.t_s) + " s is not finite");
     std::vector<std::string> f = {shortest(c.t_s)};
     for (const auto* v : {&c.theta_rad, &c.rate_cmd_rad_s, &c.rate_rad_s})
       for (int i = 0; i < 4; ++i) f.push_back(shortest((*v)[i]));

@@ -1,6 +1,7 @@
 #include "control/attitude_control.h"
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <numbers>
 
@@ -119,38 +120,53 @@ Eigen::Matrix<double, 4, 3> singularity_robust_inverse(const Matrix34d& A, doubl
   return A.transpose() * adjugate(M) / std::max(M.determinant(), epsilon);  // Eq. 55
 }
 
+long long simulation_steps(double duration_s, const ControlOptions& options) {
+  return static_cast<long long>(std::ceil(duration_s / options.dt_s));
+}
+
 ControlResult simulate_attitude_control(const Spacecraft& sc, const Eigen::Matrix3d& J_r, const ReferenceSamples& ref,
                                         const Quaternion& q_target, const ControlOptions& opt, const Quaternion& q0) {
   ControlResult out;
   const double hw = sc.hw_Nms, dt = opt.dt_s;
   const Plant plant{sc, hw, J_r, J_r.inverse()};
   PlantState x{sc.theta0_rad, Eigen::Vector3d::Zero(), q0.normalized()};
+  Quaternion q_last = x.q;           // the last finite attitude, for the final error
   Vector4d rate = Vector4d::Zero();  // applied gimbal rate, held over each step
-  const double t_end = ref.duration_s() + opt.settle_s;
-  const int steps = static_cast<int>(std::ceil(t_end / dt));
+  const long long steps = simulation_steps(ref.duration_s() + opt.settle_s, opt);
+  assert(steps >= 0 && steps <= kMaxSimulationSteps && "simulate_attitude_control: too many steps");
+  const long long every = std::max(1, opt.record_every);
+  out.samples.reserve(static_cast<size_t>(steps / every + 2));
   out.min_det_AAT = INFINITY;
   StepMonitor monitor(opt, out);
-  for (int k = 0; k <= steps; ++k) {
-    const double t = k * dt;
+  for (long long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
     Vector4d th_ref, rate_ref;
     Quaternion q_ref;
     Eigen::Vector3d w_ref;
     ref.at(t, th_ref, rate_ref, q_ref, w_ref);
     const GimbalCommand cmd = gimbal_command(sc, x, q_ref, w_ref, rate_ref, opt);
     rate = servo_rate(rate, cmd.rate_cmd, sc, dt);
+    // A state that is no longer finite ends the run before it reaches the samples or the statistics.
+    if (!x.theta.allFinite() || !x.omega.allFinite() || !x.q.allFinite() || !cmd.rate_cmd.allFinite() ||
+        !std::isfinite(cmd.det)) {
+      out.diverged = true;
+      break;
+    }
+    q_last = x.q;
     const double track = attitude_error_angle(q_ref, x.q), to_target = attitude_error_angle(q_target, x.q);
     monitor.record(t, cmd.det, track, to_target, rate, k == steps);
-    if (k % std::max(1, opt.record_every) == 0 || k == steps)
+    if (k % every == 0 || k == steps)
       out.samples.push_back(
           {t, x.theta, cmd.rate_cmd, rate, x.q, q_ref, track * 180.0 / std::numbers::pi, x.omega, w_ref, cmd.det});
-    if (track > std::numbers::pi / 2 || !x.q.allFinite()) {
+    if (track > std::numbers::pi / 2) {
       out.diverged = true;
       break;
     }
     if (k == steps) break;
     plant.rk4_step(x, rate, dt);
   }
-  out.final_attitude_error_rad = attitude_error_angle(q_target, x.q);
+  out.final_attitude_error_rad = attitude_error_angle(q_target, q_last);
+  if (!std::isfinite(out.min_det_AAT)) out.min_det_AAT = 0.0;  // no step was recorded
   return out;
 }
 

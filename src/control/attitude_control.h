@@ -12,13 +12,15 @@ namespace cmgatlas {
 
 /// The closed loop of Section 5: PD control (Eq. 53, sign corrected) and the steering law of Eqs. 54–55.
 struct ControlOptions {
-  double kp_Nm = 5.0;        ///< [N*m] Table 5
-  double kd_Nms_rad = 5.0;   ///< [N*m*s/rad] Table 5
-  double epsilon = 0.05;     ///< [-] floor of det(AAᵀ) in A# (Eq. 55); not given in the paper
-  double dt_s = 1e-3;        ///< [s] fixed RK4 step and control period (zero-order hold)
-  double settle_s = 5.0;     ///< [s] simulated after the reference ends
+  double kp_Nm = 5.0;                ///< [N*m] Table 5
+  double kd_Nms_rad = 5.0;           ///< [N*m*s/rad] Table 5
+  double epsilon = 0.05;             ///< [-] floor of det(AAᵀ) in A# (Eq. 55); not given in the paper
+  double dt_s = 1e-3;                ///< [s] fixed RK4 step and control period (zero-order hold)
+  double settle_s = 5.0;             ///< [s] simulated after the reference ends
   double singular_threshold = 0.05;  ///< [-] det(AAᵀ) below this counts as near-singular
-  int record_every = 10;     ///< keep every k-th step in the time series
+  /// keep every k-th step in the time series (and the last): the output's sample interval is record_every * dt_s.
+  /// The run's memory is that series plus a constant.
+  int record_every = 10;
   /// Eq. 53 exactly as printed, τ_c = +(kp V(q_e) + kd ω_e): positive feedback, for the erratum test only.
   bool printed_sign = false;
 };
@@ -38,9 +40,9 @@ struct ControlResult {
   double max_tracking_error_rad = 0.0;    ///< max over t of the angle between q and q_ref
   std::vector<std::pair<double, double>> singular_intervals_s;  ///< [start, end] with det(AAᵀ) < threshold
   double min_det_AAT = 0.0, t_min_det_s = 0.0;
-  double max_gimbal_rate_rad_s = 0.0;     ///< max |θ̇ applied|
-  std::optional<double> settled_at_s;     ///< from then on the error against q_target stays ≤ 0.01°
-  bool diverged = false;                  ///< the error grew past 90°: stopped early
+  double max_gimbal_rate_rad_s = 0.0;  ///< max |θ̇ applied|
+  std::optional<double> settled_at_s;  ///< from then on the error against q_target stays ≤ 0.01°
+  bool diverged = false;               ///< the error grew past 90°, or the state stopped being finite: stopped early
 };
 
 /// Simulates the spacecraft with its actual inertia J_actual (Eq. 58) and no external torque, Eq. 3:
@@ -48,10 +50,18 @@ struct ControlResult {
 /// θ̇_c = θ̇_ref - A# τ_c / hw (Eq. 54), A# = Aᵀ adj(AAᵀ)/max(det(AAᵀ), ε) (Eq. 55), with their acceleration and rate
 /// saturated at θ̈max and θ̇max. The control torque is τ_c = -(kp V(q_e) + kd ω_e) with the body-frame error
 /// q_e = q_ref† ⊗ q (scalar part kept ≥ 0) and ω_e = ω - ω_ref. Eq. 53 prints q ⊗ q_ref† (the same error seen from
-/// the inertial frame) and the opposite sign, which is positive feedback through Eq. 54 (erratum).
+/// the inertial frame) and the opposite sign, which is positive feedback through Eq. 54 (erratum). Every value in the
+/// result is finite: a state that stops being finite ends the run (diverged) before it is recorded. Requires
+/// simulation_steps(reference duration + settle_s) ≤ kMaxSimulationSteps.
 ControlResult simulate_attitude_control(const Spacecraft& nominal, const Eigen::Matrix3d& J_actual_kgm2,
                                         const ReferenceSamples& reference, const Quaternion& q_target,
                                         const ControlOptions& options, const Quaternion& q0 = Quaternion(0, 0, 0, 1));
+
+/// The most steps simulate_attitude_control takes (1e4 s at dt = 1 ms; about 20 s of wall time).
+inline constexpr long long kMaxSimulationSteps = 10'000'000;
+
+/// The steps of dt_s that a simulation of duration_s [s] (the reference and the settle time) takes.
+long long simulation_steps(double duration_s, const ControlOptions& options);
 
 /// A# of Eq. 55 for a Jacobian A (4×3).
 Eigen::Matrix<double, 4, 3> singularity_robust_inverse(const Matrix34d& A, double epsilon);

@@ -102,3 +102,39 @@ TEST_CASE(
   CHECK(mod.final_attitude_error_rad < app.final_attitude_error_rad);
   CHECK(app.final_attitude_error_rad / kDeg > 0.5);
 }
+
+TEST_CASE("The simulation keeps one sample per record_every steps and nothing non-finite") {
+  const Spacecraft sc = test::table5_spacecraft();
+  const Quaternion q0 = quaternion_from_axis_angle(Eigen::Vector3d(1, 0, 0), 2.0 * kDeg);
+  ControlOptions o;
+  o.settle_s = 2.0;  // with the 1 s hold: 3 s, 3000 steps of 1 ms and the state at t = 0
+  for (int every : {1, 7, 10, 1000, 5000}) {
+    CAPTURE(every);
+    o.record_every = every;
+    const ControlResult r = simulate_attitude_control(sc, J_actual(sc), hold(sc), Quaternion(0, 0, 0, 1), o, q0);
+    const long long steps = simulation_steps(3.0, o);
+    REQUIRE(steps == 3000);
+    // Every multiple of `every` from 0 to 3000, and the last step when it is not one of them.
+    const size_t expected = static_cast<size_t>(steps / every + 1 + (steps % every != 0));
+    CHECK(r.samples.size() == expected);
+    CHECK(r.samples.back().t_s == doctest::Approx(3.0));
+    for (size_t i = 1; i + 1 < r.samples.size(); ++i)
+      CHECK(r.samples[i].t_s - r.samples[i - 1].t_s == doctest::Approx(every * o.dt_s));
+  }
+  // A plant far beyond what the step resolves (an actual inertia of 1e-300 kg·m²): its body rate overflows within a
+  // few steps. The run stops as diverged with every recorded value, and the final error, finite.
+  o.record_every = 1;
+  const ControlResult r =
+      simulate_attitude_control(sc, 1e-300 * Eigen::Matrix3d::Identity(), hold(sc), Quaternion(0, 0, 0, 1), o, q0);
+  CHECK(r.diverged);
+  CHECK(std::isfinite(r.final_attitude_error_rad));
+  CHECK(std::isfinite(r.max_tracking_error_rad));
+  CHECK(std::isfinite(r.min_det_AAT));
+  for (const ControlSample& s : r.samples) {
+    CHECK(s.theta_rad.allFinite());
+    CHECK(s.omega_rad_s.allFinite());
+    CHECK(s.q.allFinite());
+    CHECK(s.rate_cmd_rad_s.allFinite());
+    CHECK(std::isfinite(s.det_AAT));
+  }
+}
