@@ -125,25 +125,42 @@ bool has_cache_tag(const fs::path& dir) {
 // The history's file beside the cache (history.sqlite and SQLite's journals), which a cache folder may hold.
 bool is_history_file(const std::string& name) { return name.rfind("history.sqlite", 0) == 0; }
 
-// Whether `dir` is laid out as a cache of an earlier cmgatlas (before the tag): entries/ of 64-hex-digit folders,
-// tmp/, and the history; nothing else.
-bool is_untagged_cache(const fs::path& dir) {
+// Whether `name` is a staging folder's of tmp/ (unique_name: a key's first 12 hex digits or "removed", then pid,
+// counter and time).
+bool is_staging_name(const std::string& name) {
+  const size_t dot = name.find('.');
+  if (dot == std::string::npos) return false;
+  const std::string stem = name.substr(0, dot), rest = name.substr(dot + 1);
+  const bool stem_ok =
+      stem == "removed" || (stem.size() == 12 && stem.find_first_not_of("0123456789abcdef") == std::string::npos);
+  return stem_ok && !rest.empty() && rest.find_first_not_of("0123456789.") == std::string::npos &&
+         std::count(rest.begin(), rest.end(), '.') == 2;
+}
+
+// Whether every name in `dir` is a cache's: entries/ of 64-hex-digit folders, tmp/ of staging folders, the tag (or
+// its temporary, while another run creates the cache) and the history: an earlier cmgatlas's cache, or one that
+// another run is creating now. A user's folder named tmp/ or entries/ holds other names, and is not taken.
+bool is_cache_layout(const fs::path& dir) {
   std::error_code ec;
-  bool has_entries = false;
   for (const auto& e : fs::directory_iterator(dir, ec)) {
     const std::string f = e.path().filename().string();
     if (is_history_file(f)) continue;
-    if ((f != "entries" && f != "tmp") || !e.is_directory(ec) || e.is_symlink(ec)) return false;
-    has_entries |= f == "entries";
+    if (e.is_symlink(ec)) return false;
+    if (f == kCacheTagFile || f == std::string(kCacheTagFile) + ".tmp") {
+      if (!e.is_regular_file(ec)) return false;
+      continue;
+    }
+    if ((f != "entries" && f != "tmp") || !e.is_directory(ec)) return false;
+    for (const auto& c : fs::directory_iterator(e.path(), ec)) {
+      const std::string n = c.path().filename().string();
+      if (c.is_symlink(ec) || !(f == "entries" ? valid_key(n) : is_staging_name(n))) return false;
+    }
   }
-  if (!has_entries) return false;
-  for (const auto& e : fs::directory_iterator(dir / "entries", ec))
-    if (!valid_key(e.path().filename().string()) || e.is_symlink(ec)) return false;
   return !ec;
 }
 
 // Why `dir` cannot be used as a cache ("" when it can): it holds what is not a cache's.
-std::string not_a_cache(const fs::path& dir, bool may_adopt_empty) {
+std::string not_a_cache(const fs::path& dir) {
   if (has_cache_tag(dir)) {
     std::error_code ec;
     for (const char* sub : {"entries", "tmp"})
@@ -155,8 +172,7 @@ std::string not_a_cache(const fs::path& dir, bool may_adopt_empty) {
   std::vector<std::string> names;
   for (const auto& e : fs::directory_iterator(dir, ec))
     if (!is_history_file(e.path().filename().string())) names.push_back(e.path().filename().string());
-  if (names.empty() && may_adopt_empty) return "";
-  if (!names.empty() && is_untagged_cache(dir)) return "";
+  if (names.empty() || is_cache_layout(dir)) return "";
   std::sort(names.begin(), names.end());
   std::string list;
   for (size_t i = 0; i < names.size() && i < 5; ++i) list += (i ? ", " : "") + names[i];
@@ -179,7 +195,7 @@ StageCache::StageCache(fs::path dir, const std::string& field, Open open) : dir_
   const bool existed = fs::exists(dir_, ec);
   if (existed && !fs::is_directory(dir_, ec)) throw InputError(field + " = " + dir_.string() + ": is not a folder");
   if (!existed && open == Open::kExisting) return;  // nothing to list or prune; nothing is created
-  if (const std::string why = not_a_cache(dir_, open == Open::kCreate); !why.empty())
+  if (const std::string why = not_a_cache(dir_); !why.empty())
     throw InputError(field + " = " + dir_.string() + ": " + why);
   fs::create_directories(dir_ / "entries", ec);
   if (!ec) fs::create_directories(dir_ / "tmp", ec);

@@ -270,3 +270,16 @@ TEST_CASE("A folder that is not a cache is never used, pruned or written into") 
   CHECK(legacy.list().size() == 1);
   CHECK(fs::exists(missing / "CACHEDIR.TAG"));
 }
+
+TEST_CASE("A cache another run is creating now is taken; a user's tmp/ of other names is not") {
+  // What a second run sees while the first creates the cache: entries/, tmp/ and the tag's temporary file.
+  const fs::path creating = fresh("being_created");
+  fs::create_directories(creating / "entries");
+  fs::create_directories(creating / "tmp");
+  write(creating / "CACHEDIR.TAG.tmp", "Signature: 8a47");
+  CHECK_NOTHROW(StageCache(creating, "--cache"));
+  const fs::path user = fresh("user_tmp");
+  write(user / "tmp" / "notes.txt", "mine");
+  CHECK_THROWS_AS(StageCache(user, "--cache", StageCache::Open::kExisting), cmgatlas::InputError);
+  CHECK(fs::exists(user / "tmp" / "notes.txt"));
+}
