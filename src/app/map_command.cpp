@@ -4,6 +4,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
+#include "atlas/machine_memory.h"
 #include "atlas/map_import.h"
 #include "atlas/maps.h"
 #include "atlas/output_folder.h"
@@ -77,6 +78,8 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   with_flags(flags, [&] {
     validate_map_angles_deg(q.angles_deg, "map.angles_deg");
     validate_direction_set_spec(q.grid, "map.grid");  // before any work
+    const atlas::MemoryLimit limit = atlas::memory_limit();
+    validate_map_memory(q.grid, q.angles_deg.size(), q.optimal.has_value(), limit.bytes, limit.name, "map.grid");
   });
   // Written whole or not at all: a killed run (a Slurm task past its time) leaves the folder as it was.
   atlas::OutputFolder folder = with_flag("--out", [&] { return atlas::OutputFolder(dir, "map"); });

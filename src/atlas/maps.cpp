@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 
+#include "atlas/machine_memory.h"
 #include "atlas/map_table.h"
 #include "errors/input_error.h"
 #include "maneuver/direction_set.h"
@@ -21,6 +22,8 @@ MapRequest map_request(const Scenario& s) {
 
 MapRun compute_map(const MapRequest& q) {
   validate_map_angles_deg(q.angles_deg, "map.angles_deg");
+  const MemoryLimit limit = memory_limit();  // refused before anything is built (issue 30)
+  validate_map_memory(q.grid, q.angles_deg.size(), q.optimal.has_value(), limit.bytes, limit.name, "map.grid");
   const DirectionSet set = make_direction_set(q.grid, "map.grid");
   MapOptions mo;
   mo.approximate.mode = q.mode;

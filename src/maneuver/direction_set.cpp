@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <map>
 #include <numbers>
 #include <numeric>
@@ -146,6 +147,36 @@ SetSpec parse_spec(const std::string& spec, const std::string& field) {
 }  // namespace
 
 void validate_direction_set_spec(const std::string& spec, const std::string& field) { parse_spec(spec, field); }
+
+size_t direction_count(const std::string& spec, const std::string& field) {
+  const SetSpec p = parse_spec(spec, field);
+  const auto n = static_cast<size_t>(p.arg);
+  if (p.kind == "latlong") return (180 / n - 1) * (360 / n) + 2;
+  if (p.kind == "fibonacci") return n;
+  return 10 * (size_t{1} << (2 * n)) + 2;
+}
+
+double map_memory_bytes(size_t directions, size_t angles, bool optimal) {
+  const double cells = static_cast<double>(directions) * static_cast<double>(angles);
+  return kMapBaseBytes + kMapBytesPerDirection * static_cast<double>(directions) +
+         cells * (kMapBytesPerCell + (optimal ? kOptimalBytesPerCell : 0.0));
+}
+
+void validate_map_memory(const std::string& spec, size_t angles, bool optimal, double available_bytes,
+                         const std::string& limit_name, const std::string& field) {
+  const size_t directions = direction_count(spec, field);
+  const double need = map_memory_bytes(directions, angles, optimal);
+  if (need <= available_bytes) return;
+  auto gb = [](double bytes) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g GB", bytes / 1e9);
+    return std::string(b);
+  };
+  bad(field, spec,
+      std::to_string(directions) + " directions x " + std::to_string(angles) + " angles" +
+          (optimal ? " with the optimal solves" : "") + " need about " + gb(need) + ", more than the " +
+          gb(available_bytes) + " this machine has (" + limit_name + "); use a coarser grid or fewer angles");
+}
 
 bool same_direction(const Eigen::Vector3d& a, const Eigen::Vector3d& b) { return (a - b).norm() <= 1e-9; }
 

@@ -38,6 +38,23 @@ bool same_direction(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 /// Throws the InputError that make_direction_set would, without building the set (a validator's check).
 void validate_direction_set_spec(const std::string& spec, const std::string& field = "grid");
 
+/// The number of directions make_direction_set(spec) builds, without building them (latlong:S: (180/S − 1)(360/S) + 2;
+/// fibonacci:N: N; icosphere:L: 10·4^L + 2). Throws as validate_direction_set_spec.
+size_t direction_count(const std::string& spec, const std::string& field = "grid");
+
+/// [bytes] What a map of `directions` × `angles` holds while it is computed and written, measured (peak resident
+/// size of `cmgatlas map` on fibonacci grids of 2e4 to 2e5 directions and 1 to 8 angles: 520 bytes a cell, 100 a
+/// direction, 18 MB besides): kMapBytesPerCell a cell (and kOptimalBytesPerCell more with the optimal solves),
+/// kMapBytesPerDirection a direction, kMapBaseBytes besides, each rounded up.
+inline constexpr double kMapBytesPerCell = 600, kOptimalBytesPerCell = 2000, kMapBytesPerDirection = 200,
+                        kMapBaseBytes = 64e6;
+double map_memory_bytes(size_t directions, size_t angles, bool optimal);
+
+/// Throws InputError naming `field` when the map of `spec` × `angles` would need more than `available_bytes`
+/// (map_memory_bytes), with the estimate and `limit_name` (which limit that is: "MemAvailable", "RLIMIT_AS").
+void validate_map_memory(const std::string& spec, size_t angles, bool optimal, double available_bytes,
+                         const std::string& limit_name, const std::string& field = "grid");
+
 /// A continuation chain of directions: each solve of a map starts from the solution of its parent, an earlier
 /// direction of the same chain (-1: none).
 struct ContinuationChain {

@@ -58,3 +58,28 @@ TEST_CASE("Bad grid specs are rejected with the field and the rule") {
     }
   }
 }
+
+TEST_CASE("Direction counts and map memory without building the set") {
+  for (const char* spec : {"latlong:1", "latlong:10", "latlong:45", "latlong:90", "latlong:180", "fibonacci:1",
+                           "fibonacci:1234", "icosphere:0", "icosphere:1", "icosphere:5"}) {
+    CAPTURE(spec);
+    CHECK(direction_count(spec) == make_direction_set(spec).directions.size());
+  }
+  CHECK(direction_count("fibonacci:10000000") == 10'000'000);
+  CHECK(direction_count("icosphere:7") == 163'842);
+  CHECK_THROWS_AS(direction_count("latlong:7", "--grid"), InputError);
+  // The fibonacci:10000000 with 4 angles: 40 million cells, about 26 GB; refused naming the limit it exceeds.
+  const double need = map_memory_bytes(10'000'000, 4, false);
+  CHECK(need > 24e9);
+  CHECK(map_memory_bytes(1000, 4, true) > map_memory_bytes(1000, 4, false));
+  try {
+    validate_map_memory("fibonacci:10000000", 4, false, 3e9, "RLIMIT_AS of 3 GB", "--grid");
+    FAIL("accepted");
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    CHECK(m.rfind("--grid = \"fibonacci:10000000\": ", 0) == 0);
+    CHECK(m.find("3 GB this machine has (RLIMIT_AS of 3 GB)") != std::string::npos);
+  }
+  CHECK_NOTHROW(validate_map_memory("fibonacci:10000000", 4, false, need, "MemAvailable", "--grid"));
+  CHECK_NOTHROW(validate_map_memory("latlong:10", 4, true, 1e9, "MemAvailable", "--grid"));
+}
