@@ -5,6 +5,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
+#include "atlas/finite_json.h"
 #include "errors/input_error.h"
 #include "maneuver/approximate.h"
 #include "maneuver/trajectory.h"
@@ -50,8 +51,8 @@ int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
 
   const std::string infeasible_reason =
       "maneuver: infeasible: no momentum along the axis gives a coast (T_c >= 0) within the envelope";
-  if (r.count("json")) {
-    nlohmann::json j = {
+  {
+    const nlohmann::json j = {
         {"status", std::string(to_string(e.status))},
         {"mode", std::string(to_string(opts.mode))},
         {"axis", {e.axis[0], e.axis[1], e.axis[2]}},
@@ -69,8 +70,13 @@ int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
         {"final_attitude_error_deg", opt(err_deg)},
         {"evaluations", e.evaluations},
         {"wall_time_s", wall}};
-    out << j.dump(2) << "\n";
-    return e.status == EstimateStatus::kOk ? 0 : failure_status(infeasible_reason);
+    // Never a NaN or an infinity printed as null (or as a number) with exit 0.
+    if (const std::string at = atlas::first_non_finite(j); e.status == EstimateStatus::kOk && !at.empty())
+      throw std::runtime_error("maneuver: the estimate's value at " + at + " is not finite");
+    if (r.count("json")) {
+      out << j.dump(2) << "\n";
+      return e.status == EstimateStatus::kOk ? 0 : failure_status(infeasible_reason);
+    }
   }
   out << std::fixed << std::setprecision(4);
   out << "maneuver " << s.maneuver.angle_deg << " deg about [" << e.axis.transpose() << "], " << to_string(opts.mode)

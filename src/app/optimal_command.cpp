@@ -6,6 +6,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
+#include "atlas/finite_json.h"
 #include "atlas/modification.h"
 #include "atlas/output_folder.h"
 #include "atlas/support.h"
@@ -118,6 +119,9 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
   const Spacecraft sc = to_spacecraft(s);
   const OptimalResult res = solve_time_optimal(sc, s.maneuver.axis, s.maneuver.angle_deg * std::numbers::pi / 180.0, o);
   const nlohmann::json j = optimal_json(res, s.maneuver.angle_deg);
+  // A failed solve's missing values are nulls by design; a NaN or an infinity is never written as one.
+  if (const std::string at = atlas::first_non_finite(j); !at.empty())
+    throw std::runtime_error("optimal: the result's value at " + at + " is not finite; nothing written");
   if (folder) {
     atlas::write_file_atomically((folder->dir() / "optimal.json").string(), j.dump(2) + "\n");
     if (res.status != OptimalStatus::kFailed)
