@@ -49,7 +49,8 @@ cmgatlas_test(app_unit_tests
           atlas/stage_cache_test.cpp atlas/output_folder_test.cpp
   LIBS cmgatlas::app SQLite::SQLite3)
 cmgatlas_test(app_tests
-  SOURCES app/cli_test.cpp app/data_files_test.cpp app/nightly_test.cpp app/pipeline_test.cpp app/reliability_test.cpp
+  SOURCES app/cli_test.cpp app/data_files_test.cpp app/nightly_test.cpp app/pipeline_test.cpp app/ranges_test.cpp
+          app/reliability_test.cpp
   LIBS nlohmann_json::nlohmann_json cmgatlas::render cmgatlas::atlas)
 add_dependencies(app_tests cmgatlas)
 cmgatlas_test(property_tests
