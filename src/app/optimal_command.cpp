@@ -59,23 +59,36 @@ nlohmann::json optimal_json(const OptimalResult& r, double angle_deg) {
           {"starts_tried", starts_json(r.outcomes)}};
 }
 
+namespace {
+
+// A whole number in [lo, hi] typed as `text`; InputError naming `flag` otherwise (cxxopts' own message for "1e20" or
+// "99999999999" named no flag).
+int whole_number(const std::string& text, const std::string& flag, int lo, int hi) {
+  const std::vector<double> v = parse_number_list(text, flag);
+  if (v.size() != 1 || v[0] != std::floor(v[0]) || v[0] < lo || v[0] > hi)
+    throw InputError(flag + " = " + text + ": must be a whole number in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
+  return static_cast<int>(v[0]);
+}
+
+}  // namespace
+
 void add_optimal_options(cxxopts::Options& options) {
   options.add_options()("final-gimbals", "free | initial", cxxopts::value<std::string>()->default_value("free"))(
       "path", "free | eigenaxis", cxxopts::value<std::string>()->default_value("free"))(
-      "starts", "multi-start count", cxxopts::value<int>()->default_value("3"))(
+      "starts", "multi-start count in [1, 50]", cxxopts::value<std::string>()->default_value("3"))(
       "nodes", "segments N of the first solves: auto (from the maneuver) or a number in [4, 400]",
       cxxopts::value<std::string>()->default_value("auto"))(
-      "max-nodes", "the refinement's cap on N (a solution missing the attitude tolerance is solved again finer)",
-      cxxopts::value<int>()->default_value("256"));
+      "max-nodes",
+      "the refinement's cap on N in [4, 1024] (a solution missing the attitude tolerance is solved again finer)",
+      cxxopts::value<std::string>()->default_value("256"));
 }
 
 OptimalOptions optimal_options_from(const cxxopts::ParseResult& r) {
   OptimalOptions o;
   o.final_gimbals = parse_final_gimbals(r["final-gimbals"].as<std::string>(), "--final-gimbals");
   o.path = parse_path(r["path"].as<std::string>(), "--path");
-  o.starts = r["starts"].as<int>();
-  if (o.starts < 1 || o.starts > 50)
-    throw InputError("--starts = " + std::to_string(o.starts) + ": must be in [1, 50]");
+  o.starts = whole_number(r["starts"].as<std::string>(), "--starts", 1, 50);
   const std::string nodes = r["nodes"].as<std::string>();
   if (nodes != "auto") {
     const std::vector<double> n = parse_number_list(nodes, "--nodes");
@@ -83,9 +96,7 @@ OptimalOptions optimal_options_from(const cxxopts::ParseResult& r) {
       throw InputError("--nodes = " + nodes + ": must be auto or a whole number in [4, 400]");
     o.segments = static_cast<int>(n[0]);
   }
-  o.max_segments = r["max-nodes"].as<int>();
-  if (o.max_segments < 4 || o.max_segments > 1024)
-    throw InputError("--max-nodes = " + std::to_string(o.max_segments) + ": must be in [4, 1024]");
+  o.max_segments = whole_number(r["max-nodes"].as<std::string>(), "--max-nodes", 4, 1024);
   if (o.segments > o.max_segments)
     throw InputError("--nodes = " + nodes + ": must not exceed --max-nodes = " + std::to_string(o.max_segments));
   return o;

@@ -38,28 +38,33 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out) {
                            "Closed-loop attitude control along the reference (Section 5, Fig. 10)");
   options.add_options()("config", "scenario TOML (default: built-in Table 5)", cxxopts::value<std::string>())(
       "reference", "modified | approximate (default: the config's control.reference)", cxxopts::value<std::string>())(
-      "epsilon", "floor of det(AAᵀ) in A# (default: the config's control.epsilon)", cxxopts::value<double>())(
+      "epsilon", "floor of det(AAᵀ) in A#, in [1e-9, 100] (default: the config's control.epsilon)",
+      cxxopts::value<std::string>())(
       "settle-s",
       "seconds simulated after the reference ends, in [0, 3600] (default: the config's control.settle_time_s)",
-      cxxopts::value<double>())(
+      cxxopts::value<std::string>())(
       "sample-s",
       "output sample interval [s] in [0.001, 10000], in whole 1 ms steps (default: 0.01, coarser for runs over 200 s "
       "so that simulation.csv has at most 20001 rows, about 12 MB); a run (reference + settle) covers at most 10000 s",
-      cxxopts::value<double>())("out", "output folder", cxxopts::value<std::string>()->default_value("out/simulate"))(
-      "json", "print JSON")("h,help", "this help");
+      cxxopts::value<std::string>())(
+      "out", "output folder", cxxopts::value<std::string>()->default_value("out/simulate"))("json", "print JSON")(
+      "h,help", "this help");
   const auto r = parse_options(options, "cmgatlas simulate", args);
   if (r.count("help")) return out << options.help(), 0;
   Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table5");
   std::vector<std::pair<std::string, std::string>> flags;
   if (r.count("reference"))
     s.control.reference = r["reference"].as<std::string>(), flags.push_back({"control.reference", "--reference"});
-  if (r.count("epsilon"))
-    s.control.epsilon = r["epsilon"].as<double>(), flags.push_back({"control.epsilon", "--epsilon"});
+  // Numbers as text, parsed here so that a message names the flag ("1e400", "nan").
+  auto number = [&](const std::string& flag) {
+    return parse_number_list(r[flag].as<std::string>(), "--" + flag).at(0);
+  };
+  if (r.count("epsilon")) s.control.epsilon = number("epsilon"), flags.push_back({"control.epsilon", "--epsilon"});
   if (r.count("settle-s"))
-    s.control.settle_time_s = r["settle-s"].as<double>(), flags.push_back({"control.settle_time_s", "--settle-s"});
+    s.control.settle_time_s = number("settle-s"), flags.push_back({"control.settle_time_s", "--settle-s"});
   double sample_s = 0.0;  // the default interval
   if (r.count("sample-s")) {
-    sample_s = r["sample-s"].as<double>();
+    sample_s = number("sample-s");
     validate_in_range(sample_s, atlas::kSampleIntervalS, "--sample-s");  // 0 is no default here
     flags.push_back({"sample_s", "--sample-s"});
   }

@@ -382,3 +382,29 @@ TEST_CASE("ranges: config --check of 1.5 million map angles is linear") {
   CHECK(t.r.err.find("given twice") != std::string::npos);
   CHECK(t.wall_s < 30.0);
 }
+
+TEST_CASE("ranges: a numeric flag out of its range, or not a number, is refused naming the flag") {
+  const std::string dir = fresh_dir("ranges_flags");
+  const struct {
+    std::string args, message;
+  } cases[] = {
+      {"optimal --starts 1e20", "--starts = 1e20: must be a whole number in [1, 50]"},
+      {"optimal --starts 2.5", "--starts = 2.5: must be a whole number in [1, 50]"},
+      {"optimal --max-nodes 99999999999", "--max-nodes = 99999999999: must be a whole number in [4, 1024]"},
+      {"optimal --angle-deg 1e308", "--angle-deg = 1e+308: must be in [0, 180]"},
+      {"maneuver --angle-deg nan", "--angle-deg = nan"},
+      {"optimal --axis 1e308,0,0", "--axis = [1e+308, 0.0, 0.0]"},
+      {"simulate --epsilon nan --out " + dir + "/x", "--epsilon = nan"},
+      {"simulate --epsilon 1e-10 --out " + dir + "/x", "--epsilon = 1e-10: must be in [1e-9, 1e2]"},
+      {"simulate --settle-s 1e400 --out " + dir + "/x", "--settle-s = 1e400"},
+      {"simulate --sample-s 1e400 --out " + dir + "/x", "--sample-s = 1e400"},
+      {"map --grid fibonacci:10000001 --quiet --out " + dir + "/x", "--grid = \"fibonacci:10000001\""},
+      {"map --angles-deg 5,5 --quiet --out " + dir + "/x", "--angles-deg[1] = 5.0: given twice"},
+  };
+  for (const auto& c : cases) {
+    CAPTURE(c.args);
+    const Run r = run(c.args);
+    CHECK(r.status == 2);
+    CHECK(r.err.find(c.message) != std::string::npos);
+  }
+}
