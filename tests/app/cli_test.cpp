@@ -441,38 +441,42 @@ TEST_CASE("VTK reads a time map's T and ratio, and the singular states' gimbal a
                     singular = base + "/mesh/singular.vtp";
   const nlohmann::json v = read_with_vtk({approx, optimal, ratio, singular}, base + "/vtk.json");
 
-  // The approximate map: one point per direction at radius T, and T_s holding exactly the map's T.
+  // The time maps are on the figures' icosphere (level 3: 642 vertices), each vertex carrying T_s (or the ratio), the
+  // approximate and optimal T and their ratio, at radius its own value.
   const auto& a = v[approx];
   REQUIRE(a["point_arrays"].contains("T_s"));
-  REQUIRE(a["point_arrays"]["T_s"].size() == T.size());
-  for (size_t i = 0; i < T.size(); ++i) {
-    const auto& p = a["xyz"][i];
-    CHECK(std::hypot(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()) == doctest::Approx(T[i]));
-    CHECK(a["point_arrays"]["T_s"][i].get<double>() == T[i]);
+  REQUIRE(a["point_arrays"]["T_s"].size() == 642);
+  const auto radius = [](const nlohmann::json& p) {
+    return std::hypot(p[0].get<double>(), p[1].get<double>(), p[2].get<double>());
+  };
+  for (const std::string& file : {approx, optimal, ratio}) {
+    CAPTURE(file);
+    const auto& m = v[file];
+    const auto& pa = m["point_arrays"];
+    const std::string value = file == ratio ? "ratio" : "T_s";
+    for (size_t i = 0; i < m["xyz"].size(); ++i) {
+      CHECK(radius(m["xyz"][i]) == doctest::Approx(pa[value][i].get<double>()));
+      CHECK(pa["ratio"][i].get<double>() ==
+            doctest::Approx(pa["T_optimal_s"][i].get<double>() / pa["T_approx_s"][i].get<double>()).epsilon(1e-12));
+    }
   }
-  // The optimal map's T_s are the map's optimal T; the ratio map's values their ratio to the approximate T.
-  const auto& o = v[optimal]["point_arrays"];
-  REQUIRE(o.contains("T_s"));
-  std::vector<double> got;
-  for (const auto& x : o["T_s"]) got.push_back(x.get<double>());
-  std::vector<double> want = T_opt;
-  std::sort(got.begin(), got.end());
-  std::sort(want.begin(), want.end());
-  CHECK(got == want);
-  // The ratio map, one point per solved direction in row order: its value is the map's optimal T over its approximate
-  // T, computed here from the two columns, at radius the ratio.
-  REQUIRE(v[ratio]["point_arrays"].contains("ratio"));
-  const auto& ratios = v[ratio]["point_arrays"]["ratio"];
-  std::vector<double> want_ratio;
-  for (size_t i = 0; i < T.size(); ++i)
-    if (T_opt_of_row[i]) want_ratio.push_back(*T_opt_of_row[i] / T[i]);
-  REQUIRE(ratios.size() == want_ratio.size());
-  for (size_t i = 0; i < want_ratio.size(); ++i) {
+  // The approximate T at a vertex is the approximate maneuver's T about that direction (the maneuver command, run on
+  // its own); the optimal T between the smallest and largest solve's, give or take a spline's overshoot.
+  for (size_t i : {size_t(0), size_t(321), size_t(641)}) {
     CAPTURE(i);
-    const auto& p = v[ratio]["xyz"][i];
-    CHECK(std::hypot(p[0].get<double>(), p[1].get<double>(), p[2].get<double>()) ==
-          doctest::Approx(ratios[i].get<double>()));
-    CHECK(ratios[i].get<double>() == doctest::Approx(want_ratio[i]).epsilon(1e-12));
+    const auto& p = a["xyz"][i];
+    const double r = radius(p);
+    const std::string axis = std::to_string(p[0].get<double>() / r) + "," + std::to_string(p[1].get<double>() / r) +
+                             "," + std::to_string(p[2].get<double>() / r);
+    const Run m = run("maneuver --config " + cfg + " --axis " + axis + " --angle-deg 45 --json");
+    REQUIRE(m.status == 0);
+    CHECK(a["point_arrays"]["T_s"][i].get<double>() ==
+          doctest::Approx(nlohmann::json::parse(m.out)["T_s"].get<double>()).epsilon(1e-4));
+  }
+  const auto [lo, hi] = std::minmax_element(T_opt.begin(), T_opt.end());
+  for (const auto& t : v[optimal]["point_arrays"]["T_s"]) {
+    CHECK(t.get<double>() > 0.8 * *lo);
+    CHECK(t.get<double>() < 1.2 * *hi);
   }
 
   // Singular surfaces: every vertex's gimbal angles give back its momentum (Eq. 7) and a zero det(AAᵀ).

@@ -216,7 +216,7 @@ TEST_CASE("report --maps refuses a folder it has no use for, an empty one too (R
 }
 
 TEST_CASE(
-    "A quick report from a free-path map equal but for rounding draws every figure; a baseline at a path with "
+    "A quick report from a free-path map equal but for rounding draws every figure, and a baseline at a path with "
     "a check mark gives tables that pdflatex compiles") {
   const std::string base = fresh_dir("data_files_report");
   // The report's own free-path map (its planned arguments), its times and ratios then made equal but for rounding.

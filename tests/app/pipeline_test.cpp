@@ -480,7 +480,7 @@ TEST_CASE(
 }
 
 TEST_CASE(
-    "The History section of a first run is one sentence, with no trend figure or stage; from the second run on it "
+    "The History section of a first run is one sentence, with no trend figure or stage, and from the second run on it "
     "plots the trends, and the progress counts the stages that run") {
   const std::string base = fresh_dir("pipeline_first_run");
   const std::string flags = " --preset quick --cache " + base + "/cache --history " + base + "/history.sqlite --out ";

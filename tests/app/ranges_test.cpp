@@ -273,7 +273,7 @@ TEST_CASE("ranges: the issue's reproductions exit 2 naming the key, before any s
   }
 }
 
-TEST_CASE("ranges: theta0 of 1e6 deg rotates as its remainder does; 1e20 is refused") {
+TEST_CASE("ranges: theta0 of 1e6 deg rotates as its remainder does, and 1e20 is refused") {
   // 720030 = 2000 turns + 30: the same maneuver as the paper's θ0, to the last digit of T, and the map's Table 3 the
   // same (1e20 gave a Table 3 mean 27% off at 5 deg and a maneuver that rotated nothing).
   const std::string far =

@@ -97,7 +97,7 @@ TEST_CASE("Siblings that share the output's name as a prefix are never removed")
   CHECK(cmgatlas::test::read_text((p / "report.tmp-file.txt").string()) == "3");
 }
 
-TEST_CASE("A dead run's temporary folder is removed; a live run's is not") {
+TEST_CASE("A dead run's temporary folder is removed, and a live run's is not") {
   const fs::path p = fresh("stale");
   // A run killed while writing: a temporary folder whose marker says "writing" and whose lock nobody holds.
   write(p / "out.tmp-dead01" / kOutputMarker, "cmgatlas output\nkind report\nversion 0\nstate writing\n");

@@ -196,7 +196,7 @@ TEST_CASE("An entry's file that is a symbolic link to a file outside the cache i
   CHECK(problem.find("is a symbolic link") != std::string::npos);
 }
 
-TEST_CASE("An entry folder that is a symbolic link to a folder outside the cache is corrupt; the folder stays") {
+TEST_CASE("An entry folder that is a symbolic link to a folder outside the cache is corrupt, and the folder stays") {
   const fs::path root = fresh("dirlink_files"), dir = fresh("dirlink_cache"), outside = fresh("dirlink_outside");
   write(root / "f.csv", "a,b\n");
   StageCache cache(dir);
@@ -218,7 +218,7 @@ TEST_CASE("An entry folder that is a symbolic link to a folder outside the cache
   CHECK(fs::exists(outside / "entry" / "manifest.json"));
 }
 
-TEST_CASE("A copy-out that cannot write its destination keeps the entry; a corrupt file is CorruptEntryError") {
+TEST_CASE("A copy-out that cannot write its destination keeps the entry, and a corrupt file is CorruptEntryError") {
   const fs::path root = fresh("copy_files"), dir = fresh("copy_cache"), out = fresh("copy_out");
   write(root / "figures/a.png", "0123456789");
   StageCache cache(dir);
@@ -271,7 +271,7 @@ TEST_CASE("A folder that is not a cache is never used, pruned or written into") 
   CHECK(fs::exists(missing / "CACHEDIR.TAG"));
 }
 
-TEST_CASE("A cache another run is creating now is taken; a user's tmp/ of other names is not") {
+TEST_CASE("A cache another run is creating now is taken, and a user's tmp/ of other names is not") {
   // What a second run sees while the first creates the cache: entries/, tmp/ and the tag's temporary file.
   const fs::path creating = fresh("being_created");
   fs::create_directories(creating / "entries");

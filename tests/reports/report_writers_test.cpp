@@ -272,7 +272,7 @@ TEST_CASE("report_html: a compact table is one line per row, its first cells tit
   CHECK(contains(html, "<tr><td>x</td><td>1</td></tr>"));
 }
 
-TEST_CASE("report_html: every link of a caption named by its file, none twice; the caption ends its sentence") {
+TEST_CASE("report_html: every link of a caption named by its file, none twice, and the caption ends its sentence") {
   const std::string html = reports::report_html(page_model());
   for (const char* fig : {"<figure id=\"fig-a\"", "<figure id=\"fig-b\""}) {
     CAPTURE(fig);
