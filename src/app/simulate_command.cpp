@@ -5,6 +5,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
+#include "atlas/output_folder.h"
 #include "atlas/simulation.h"
 #include "control/attitude_control.h"
 #include "errors/input_error.h"
@@ -68,9 +69,12 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out) {
     validate_in_range(sample_s, atlas::kSampleIntervalS, "--sample-s");  // 0 is no default here
     flags.push_back({"sample_s", "--sample-s"});
   }
-  const atlas::SimulationRun run = with_flags(flags, [&] { return atlas::run_simulation(s, nullptr, sample_s); });
   const std::filesystem::path dir = r["out"].as<std::string>();
-  atlas::write_simulation_folder(run, dir);
+  // Claimed before the run, so that a folder of the user's stops it at once; written whole or not at all.
+  atlas::OutputFolder folder = with_flag("--out", [&] { return atlas::OutputFolder(dir, "simulate"); });
+  const atlas::SimulationRun run = with_flags(flags, [&] { return atlas::run_simulation(s, nullptr, sample_s); });
+  atlas::write_simulation_folder(run, folder.dir());
+  folder.commit();
   const nlohmann::json j = atlas::simulation_json(run);
   if (r.count("json"))
     out << j.dump(2) << "\n";
