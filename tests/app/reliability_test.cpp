@@ -7,6 +7,7 @@
 #include <fstream>
 #include <map>
 #include <regex>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -162,7 +163,14 @@ TEST_CASE("SIGKILL in the middle leaves the previous report as it was, and a sec
   // The next run cleans up what the killed one left, and replaces the report whole.
   REQUIRE(run("report --preset quick --quiet --out " + out).status == 0);
   CHECK(temporaries_beside(out).empty());
-  CHECK(snapshot(out).size() == before.size());
+  // The same files but for the History section's trend figures, which a second recorded run adds.
+  const auto files_but_trends = [](const std::map<std::string, std::string>& snap) {
+    std::set<std::string> names;
+    for (const auto& [name, bytes] : snap)
+      if (name.rfind("history/", 0) != 0 && name.rfind("figures/history", 0) != 0) names.insert(name);
+    return names;
+  };
+  CHECK(files_but_trends(snapshot(out)) == files_but_trends(before));
 }
 
 TEST_CASE("Bad input to report exits 2, names the field, and leaves nothing behind") {
