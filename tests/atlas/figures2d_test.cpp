@@ -116,7 +116,8 @@ TEST_CASE("Figs. 9 and 10 of the paper's scenario and of another: no legend pixe
   CHECK_FALSE(is_paper_control_scenario(other_scenario()));
   for (const auto& [name, scenario] :
        {std::pair{std::string("paper"), builtin_scenario("table5")}, {std::string("other"), other_scenario()}}) {
-    CAPTURE(name);
+    const std::string case_name = name;  // clang 14 cannot capture a structured binding (CAPTURE's lambda)
+    CAPTURE(case_name);
     const ModificationRun m = run_modification(scenario);
     REQUIRE(modification_failure(m).empty());
     const SimulationRun sim = run_simulation(scenario, &m);
