@@ -47,9 +47,11 @@ struct ControlResult {
 
 /// Simulates the spacecraft with its actual inertia J_actual (Eq. 58) and no external torque, Eq. 3:
 /// J ω̇ = -hw A(θ) θ̇ - ω × (J ω + h_cmg(θ)), with q̇ = ½ Ω(ω) q. The gimbals follow the commanded rate
-/// θ̇_c = θ̇_ref - A# τ_c / hw (Eq. 54), A# = Aᵀ adj(AAᵀ)/max(det(AAᵀ), ε) (Eq. 55), with their acceleration and rate
+/// θ̇_c = θ̇_ref - A# τ_c / hw (Eq. 54), A# = Aᵀ
+/// adj(AAᵀ)/max(det(AAᵀ), ε) (Eq. 55), with their acceleration and rate
 /// saturated at θ̈max and θ̇max. The control torque is τ_c = -(kp V(q_e) + kd ω_e) with the body-frame error
-/// q_e = q_ref† ⊗ q (scalar part kept ≥ 0) and ω_e = ω - ω_ref. Eq. 53 prints q ⊗ q_ref† (the same error seen from
+/// q_e = q_ref† ⊗ q (scalar part kept ≥ 0) and ω_e = ω - ω_ref. Eq.
+/// 53 prints q ⊗ q_ref† (the same error seen from
 /// the inertial frame) and the opposite sign, which is positive feedback through Eq. 54 (erratum). Every value in the
 /// result is finite: a state that stops being finite ends the run (diverged) before it is recorded. Requires
 /// simulation_steps(reference duration + settle_s) ≤ kMaxSimulationSteps.

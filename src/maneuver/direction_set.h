@@ -38,7 +38,8 @@ bool same_direction(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 /// Throws the InputError that make_direction_set would, without building the set (a validator's check).
 void validate_direction_set_spec(const std::string& spec, const std::string& field = "grid");
 
-/// The number of directions make_direction_set(spec) builds, without building them (latlong:S: (180/S − 1)(360/S) + 2;
+/// The number of directions make_direction_set(spec) builds, without
+/// building them (latlong:S: (180/S − 1)(360/S) + 2;
 /// fibonacci:N: N; icosphere:L: 10·4^L + 2). Throws as validate_direction_set_spec.
 size_t direction_count(const std::string& spec, const std::string& field = "grid");
 

@@ -85,7 +85,8 @@ struct StartOutcome {
 /// 5(4), tolerance 1e-12) from the initial state.
 struct Verification {
   double final_attitude_error_rad = 0.0;  ///< against q_f
-  /// max over t of (|θ̇| - θ̇max)+ / max(1, θ̇max) and (|θ̈| - θ̈max)+ / max(1, θ̈max): absolute for bounds up to 1
+  /// max over t of (|θ̇| - θ̇max)+ / max(1, θ̇max) and (|θ̈| -
+  /// θ̈max)+ / max(1, θ̈max): absolute for bounds up to 1
   /// [rad/s, rad/s^2], relative above (as IPOPT relaxes its bounds)
   double max_bound_violation = 0.0;
   double final_momentum_Nms = 0.0;      ///< |h_cmg(θ(T))| (zero momentum at rest)

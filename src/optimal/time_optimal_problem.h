@@ -63,7 +63,8 @@ class TimeOptimalProblem : public NlpProblem {
   void constraints(const double* x, double* g) const override;
   void jacobian(const double* x, SparseAccumulator& acc) const override;
   void hessian(const double* x, double sigma, const double* lambda, SparseAccumulator& acc) const override;
-  /// Nondimensional scaling: time in units of τ = √(T_min T_max), gimbal rates in θ̇max, accelerations in θ̈max (and
+  /// Nondimensional scaling: time in units of τ = √(T_min T_max),
+  /// gimbal rates in θ̇max, accelerations in θ̈max (and
   /// the rate defects with them). None (false) while every factor is within kUnscaledDecade of 1, as for the paper's
   /// spacecraft: their solves are the unscaled ones they were.
   bool scaling(double& objective_scale, std::vector<double>& x_scale, std::vector<double>& g_scale) const override;

@@ -175,7 +175,8 @@ TEST_CASE("mesh envelope takes any array: the pyramid's envelope is closed and o
   }
   // Time maps of any 4-CMG array: the pyramid at 90° meshes the roof's map. The standard pyramid's differs as its
   // envelope does: along ±z its radius is 4 hw sin β = 3.27 hw against the roof's 4 hw, so it is slower at the poles;
-  // in the x–y plane it is above 3.1 hw against the roof's 2 to 2.83 hw, so it is faster on the equator. Table 2's J is
+  // in the x–y plane it is above 3.1 hw against the roof's 2 to 2.83
+  // hw, so it is faster on the equator. Table 2's J is
   // diagonal: J α̂ stays on the pole or in the plane.
   const std::string map = "[map]\ngrid = \"latlong:45\"\nangles_deg = [30]\n";
   struct TimeMap {

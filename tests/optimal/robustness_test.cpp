@@ -314,7 +314,8 @@ TEST_CASE("At the edges of the ranges the scaled NLP solves: fast gimbals, a sta
     double max_wall_s;
   };
   const Case cases[] = {
-      // θ̇max = 100 rad/s, θ̈max = 1e4 rad/s²: unscaled, 266 iterations at 52 ms (MUMPS's workspace grew to 51 times
+      // θ̇max = 100 rad/s, θ̈max = 1e4 rad/s²: unscaled, 266 iterations
+      // at 52 ms (MUMPS's workspace grew to 51 times
       // its estimate) and no verified result in 120 s; scaled, verified in 0.4 s.
       {"rate 1e2, accel 1e4", edge_spacecraft(1, 0.05, 1e2, 1e4), 10},
       // A station: J of 1e9 kg·m², hw 1e4 N·m·s, gimbals at 1e-3 rad/s and rad/s²: T ≈ 1.5e4 s.

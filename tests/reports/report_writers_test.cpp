@@ -102,7 +102,8 @@ TEST_CASE("LaTeX tables whose cells, caption and note hold every special charact
 }
 
 TEST_CASE("LaTeX tables of non-ASCII text compile with pdflatex: a check mark in a path, accents, Greek, symbols") {
-  // UTF-8: ✓ (U+2713) in a --baseline path (issue 30), é, ö, ß, Å, φ, Ω, °, ±, ×, –, —, “”, ≤, an emoji, which LaTeX
+  // UTF-8: ✓ (U+2713) in a --baseline path (issue 30), é, ö, ß, Å, φ,
+  // Ω, °, ±, ×, –, —, “”, ≤, an emoji, which LaTeX
   // has no command for, and two bytes that are not UTF-8 (a lone continuation byte, a cut-short sequence).
   const std::string path = "/tmp/base\xE2\x9C\x93line/old";
   const std::string text =
