@@ -60,6 +60,12 @@ no_temporaries() {  # no OUT.tmp-* beside the output, nothing in the cache's tmp
 is() { [ "$1" = "$2" ] || { echo "  expected '$2', got '$1'" >&2; return 1; }; }
 holds() { grep -q -- "$2" "$1" || { echo "  '$2' not in $1:" >&2; head -c 2000 "$1" >&2; return 1; }; }
 lacks() { ! grep -q -- "$2" "$1" || { echo "  '$2' in $1" >&2; return 1; }; }
+wait_for_temporary() {  # wait_for_temporary DIR: until a report.tmp-* folder appears in DIR (10 s at most)
+  for _ in $(seq 200); do
+    [ -n "$(find "$1" -maxdepth 1 -name 'report.tmp-*' -print -quit)" ] && return
+    sleep 0.05
+  done
+}
 mount_tmpfs() {  # mount_tmpfs DIR SIZE
   mkdir -p "$1"
   mount -t tmpfs -o "size=$2" tmpfs "$1" || { echo "fault_injection_test: cannot mount a tmpfs (root?)" >&2; exit 1; }
@@ -128,10 +134,7 @@ mkdir -p "$vanish"
 "$binary" report --preset quick --no-cache --out "$vanish/report" --history "$history" >"$work/out.txt" 2>"$work/err" &
 pid=$!
 pids+=("$pid")
-for _ in $(seq 200); do
-  [ -n "$(find "$vanish" -maxdepth 1 -name 'report.tmp-*' -print -quit)" ] && break
-  sleep 0.05
-done
+wait_for_temporary "$vanish"
 sleep 1
 rm -rf "$vanish"
 wait "$pid"
@@ -152,10 +155,7 @@ for sig in TERM INT; do
       >"$work/out.txt" 2>"$work/err" &
     pid=$!
     pids+=("$pid")
-    for _ in $(seq 200); do
-      [ -n "$(find "$sigdir" -maxdepth 1 -name 'report.tmp-*' -print -quit)" ] && break
-      sleep 0.05
-    done
+    wait_for_temporary "$sigdir"
     sleep 2
     kill -s $sig "$pid"
     wait "$pid"
