@@ -289,9 +289,14 @@ Image FigureRenderer::render(const FigureSpec& spec) {
 }
 
 Image FigureRenderer::render(const FigureSpec& spec, Camera& cam) {
+  const OverlayLayout layout = overlay_layout(spec);
+  if (layout.height_px != spec.height_px) {  // the text needed a taller canvas
+    FigureSpec grown = spec;
+    grown.height_px = layout.height_px;
+    return render(grown, cam);
+  }
   const Gl& gl = *impl_->gl;
   const int W = spec.width_px, H = spec.height_px;
-  const OverlayLayout layout = overlay_layout(spec);
   const Framebuffers fb = create_framebuffers(gl, spec);
   cam = scene_camera(spec, layout);
   const Eigen::Matrix4f view = cam.view_matrix(), proj = cam.projection_matrix();

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,6 +21,12 @@ struct ColorbarSpec {
   std::string label;  ///< with its unit, e.g. "T [s]"
 };
 
+/// One entry of a figure's key: a swatch of a mesh colour and what it means ("elliptic").
+struct KeyEntry {
+  std::string label;
+  std::array<std::uint8_t, 4> colour = {0, 0, 0, 255};
+};
+
 /// One mesh of a figure. alpha < 1 draws it semi-transparent, sorted back to front over the opaque ones.
 struct FigureLayer {
   const MeshData* mesh = nullptr;
@@ -36,6 +43,7 @@ struct FigureSpec {
   std::string title, caption;
   std::array<std::string, 3> axis_labels = {"x", "y", "z"};
   bool axes_triad = true;
+  std::vector<KeyEntry> key;  ///< a row of swatches under the title (the singular surfaces' classes)
   std::optional<ColorbarSpec> colorbar;
   double font_pt = 8.0;  ///< text size at the figure's dpi
   int msaa_samples = 4;
@@ -55,6 +63,8 @@ class FigureRenderer {
   /// spec's dpi, the title, caption, colorbar and axes triad as vector paths and glyphs (cairo). Throws
   /// std::runtime_error when the file cannot be written.
   void render_pdf(const FigureSpec& spec, const std::string& path);
+  /// Panels in one PDF, `cols` to a row in cells of the largest panel's size (as compose() sets their PNG).
+  void render_pdf(const std::vector<FigureSpec>& panels, int cols, const std::string& path);
   /// GL_RENDERER of the context, e.g. "llvmpipe (LLVM 15.0.6, 256 bits)".
   std::string gl_renderer() const;
 

@@ -3,6 +3,7 @@
 #include <cairo.h>
 
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
@@ -22,15 +23,12 @@ class CairoPainter : public OverlayPainter {
   }
   float em() const override { return em_; }
   float line() const override { return em_ * static_cast<float>(m_.ascender - m_.descender); }
-  float text_width(const std::string& s) const override {
-    cairo_text_extents_t e;
-    cairo_text_extents(cr_, s.c_str(), &e);
-    return static_cast<float>(e.x_advance);
-  }
-  void text(float x, float top, const std::string& s, Rgba c) override {
+  void text(float x, float top, const std::string& s, Rgba c, float scale) override {
     set(c);
-    cairo_move_to(cr_, x, top + em_ * m_.ascender);  // the baseline, an ascender below the line's top
+    cairo_set_font_size(cr_, em_ * scale);
+    cairo_move_to(cr_, x, top + em_ * scale * m_.ascender);  // the baseline, an ascender below the line's top
     cairo_show_text(cr_, s.c_str());
+    cairo_set_font_size(cr_, em_);
   }
   void line(float x0, float y0, float x1, float y1, float w, Rgba c) override {
     set(c);
@@ -64,19 +62,12 @@ class CairoPainter : public OverlayPainter {
 
 }  // namespace
 
-void FigureRenderer::render_pdf(const FigureSpec& spec, const std::string& path) {
-  FigureSpec scene = spec;
-  scene.overlays = false;
-  Camera cam;  // the scene's, for the triad
-  const Image img = render(scene, cam);
-  const OverlayLayout layout = overlay_layout(spec);
-  const double pt_per_px = 72.0 / spec.dpi;
-  cairo_surface_t* pdf = cairo_pdf_surface_create(path.c_str(), img.width * pt_per_px, img.height * pt_per_px);
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> pdf_owner(pdf, cairo_surface_destroy);
-  if (cairo_surface_status(pdf) != CAIRO_STATUS_SUCCESS) throw std::runtime_error("cannot write " + path);
-  // The raster: cairo's ARGB32 is native-endian 32-bit words, B G R A in memory on little-endian machines.
+namespace {
+
+// The image as a cairo surface: cairo's ARGB32 is native-endian 32-bit words, B G R A in memory on little-endian
+// machines.
+cairo_surface_t* raster_surface(const Image& img) {
   cairo_surface_t* raster = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, img.width, img.height);
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> raster_owner(raster, cairo_surface_destroy);
   cairo_surface_flush(raster);
   unsigned char* data = cairo_image_surface_get_data(raster);
   const int stride = cairo_image_surface_get_stride(raster);
@@ -88,14 +79,48 @@ void FigureRenderer::render_pdf(const FigureSpec& spec, const std::string& path)
       std::memcpy(data + static_cast<size_t>(y) * stride + 4 * static_cast<size_t>(x), &v, 4);
     }
   cairo_surface_mark_dirty(raster);
+  return raster;
+}
+
+}  // namespace
+
+void FigureRenderer::render_pdf(const FigureSpec& spec, const std::string& path) { render_pdf({spec}, 1, path); }
+
+void FigureRenderer::render_pdf(const std::vector<FigureSpec>& panels, int cols, const std::string& path) {
+  if (panels.empty() || cols < 1) throw std::invalid_argument("render_pdf: no panels");
+  std::vector<FigureSpec> specs;
+  int cw = 0, ch = 0;  // the cells, as compose() lays out the PNG
+  for (const FigureSpec& p : panels) {
+    specs.push_back(p);
+    specs.back().height_px = overlay_layout(p).height_px;  // as render() grows it
+    cw = std::max(cw, p.width_px), ch = std::max(ch, specs.back().height_px);
+  }
+  const int n = static_cast<int>(specs.size()), c = std::min(cols, n), rows = (n + c - 1) / c;
+  const double pt_per_px = 72.0 / specs.front().dpi;
+  cairo_surface_t* pdf = cairo_pdf_surface_create(path.c_str(), c * cw * pt_per_px, rows * ch * pt_per_px);
+  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> pdf_owner(pdf, cairo_surface_destroy);
+  if (cairo_surface_status(pdf) != CAIRO_STATUS_SUCCESS) throw std::runtime_error("cannot write " + path);
   cairo_t* cr = cairo_create(pdf);
   std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr_owner(cr, cairo_destroy);
   cairo_scale(cr, pt_per_px, pt_per_px);  // draw in the canvas's pixels
-  cairo_set_source_surface(cr, raster, 0, 0);
-  cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
-  cairo_paint(cr);
-  CairoPainter painter(cr, static_cast<float>(layout.font_px), overlay_font_metrics());
-  paint_overlays(painter, spec, layout, cam);
+  for (int k = 0; k < n; ++k) {
+    const FigureSpec& spec = specs[static_cast<size_t>(k)];
+    FigureSpec scene = spec;
+    scene.overlays = false;
+    Camera cam;  // the scene's, for the triad
+    const Image img = render(scene, cam);
+    std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> raster(raster_surface(img),
+                                                                             cairo_surface_destroy);
+    cairo_save(cr);
+    cairo_translate(cr, (k % c) * cw + (cw - img.width) / 2, (k / c) * ch + (ch - img.height) / 2);
+    cairo_set_source_surface(cr, raster.get(), 0, 0);
+    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_NEAREST);
+    cairo_paint(cr);
+    const OverlayLayout layout = overlay_layout(spec);
+    CairoPainter painter(cr, static_cast<float>(layout.font_px), overlay_font_metrics());
+    paint_overlays(painter, spec, layout, cam);
+    cairo_restore(cr);
+  }
   cairo_show_page(cr);
   cr_owner.reset();
   cairo_surface_finish(pdf);

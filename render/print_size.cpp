@@ -1,5 +1,6 @@
 #include "render/print_size.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -42,28 +43,88 @@ void validate_raster(long width_px, long height_px) {
                      " px; at most 16384 on a side (a smaller size or dpi)");
 }
 
-FontMetrics read_font_metrics(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  const std::string f((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto u16 = [&](size_t at) -> unsigned {
+namespace {
+
+// The TrueType file's big-endian fields, each read checked against the file's size.
+struct FontFile {
+  const std::string& path;
+  std::string f;
+  unsigned u16(size_t at) const {
     if (at + 2 > f.size()) throw std::runtime_error(path + ": truncated font");
     return (static_cast<unsigned char>(f[at]) << 8) | static_cast<unsigned char>(f[at + 1]);
-  };
-  auto s16 = [&](size_t at) { return static_cast<int>(static_cast<std::int16_t>(u16(at))); };
-  auto u32 = [&](size_t at) { return (static_cast<size_t>(u16(at)) << 16) | u16(at + 2); };
-  size_t head = 0, hhea = 0;
-  for (unsigned t = 0, n = u16(4); t < n; ++t) {  // the table directory: tag, checksum, offset, length
-    const size_t rec = 12 + 16 * static_cast<size_t>(t);
-    const std::string tag = f.substr(rec, 4);
-    if (tag == "hhea") hhea = u32(rec + 8);
-    if (tag == "head") head = u32(rec + 8);
   }
-  if (!head || !hhea) throw std::runtime_error(path + ": not a TrueType font with head and hhea tables");
-  const double em = u16(head + 18);  // unitsPerEm
+  int s16(size_t at) const { return static_cast<int>(static_cast<std::int16_t>(u16(at))); }
+  size_t u32(size_t at) const { return (static_cast<size_t>(u16(at)) << 16) | u16(at + 2); }
+  size_t table(const std::string& tag) const {  // the table directory: tag, checksum, offset, length
+    for (unsigned t = 0, n = u16(4); t < n; ++t) {
+      const size_t rec = 12 + 16 * static_cast<size_t>(t);
+      if (f.compare(rec, 4, tag) == 0) return u32(rec + 8);
+    }
+    return 0;
+  }
+};
+
+// The glyph of every BMP code point from the first Unicode cmap subtable of format 4 (0: none).
+std::vector<unsigned> glyphs_of_bmp(const FontFile& ff, size_t cmap) {
+  std::vector<unsigned> glyph(0x10000, 0);
+  for (unsigned t = 0, n = ff.u16(cmap + 2); t < n; ++t) {
+    const size_t rec = cmap + 4 + 8 * static_cast<size_t>(t);
+    const unsigned platform = ff.u16(rec), encoding = ff.u16(rec + 2);
+    const size_t sub = cmap + ff.u32(rec + 4);
+    if (!((platform == 3 && encoding == 1) || platform == 0) || ff.u16(sub) != 4) continue;
+    const unsigned segs = ff.u16(sub + 6) / 2;
+    const size_t ends = sub + 14, starts = ends + 2 * segs + 2, deltas = starts + 2 * segs, offsets = deltas + 2 * segs;
+    for (unsigned s = 0; s < segs; ++s) {
+      const unsigned end = ff.u16(ends + 2 * s), start = ff.u16(starts + 2 * s), delta = ff.u16(deltas + 2 * s);
+      const unsigned range = ff.u16(offsets + 2 * s);
+      for (unsigned c = start; c <= end && c < 0xFFFF; ++c) {
+        unsigned g = 0;
+        if (range == 0) {
+          g = (c + delta) & 0xFFFF;
+        } else {
+          g = ff.u16(offsets + 2 * s + range + 2 * (c - start));
+          if (g) g = (g + delta) & 0xFFFF;
+        }
+        glyph[c] = g;
+      }
+    }
+    return glyph;
+  }
+  throw std::runtime_error(ff.path + ": no Unicode cmap of format 4");
+}
+
+}  // namespace
+
+FontMetrics read_font_metrics(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  const FontFile ff{path, std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>())};
+  const size_t head = ff.table("head"), hhea = ff.table("hhea"), cmap = ff.table("cmap"), hmtx = ff.table("hmtx");
+  if (!head || !hhea || !cmap || !hmtx)
+    throw std::runtime_error(path + ": not a TrueType font with head, hhea, cmap and hmtx tables");
+  const double em = ff.u16(head + 18);  // unitsPerEm
   FontMetrics m;
-  m.ascender = s16(hhea + 4) / em;
-  m.descender = s16(hhea + 6) / em;
+  m.ascender = ff.s16(hhea + 4) / em;
+  m.descender = ff.s16(hhea + 6) / em;
+  const unsigned metrics = ff.u16(hhea + 34);  // numberOfHMetrics: later glyphs have the last one's advance
+  auto advance = [&](unsigned g) { return static_cast<float>(ff.u16(hmtx + 4 * std::min(g, metrics - 1)) / em); };
+  const std::vector<unsigned> glyph = glyphs_of_bmp(ff, cmap);
+  m.missing_advance = advance(0);
+  m.advance.resize(glyph.size());
+  for (size_t c = 0; c < glyph.size(); ++c) m.advance[c] = glyph[c] ? advance(glyph[c]) : m.missing_advance;
   return m;
+}
+
+double FontMetrics::width(const std::string& s) const {
+  double w = 0.0;
+  for (size_t i = 0; i < s.size();) {  // UTF-8: a lead byte gives the sequence's length
+    const unsigned char b = static_cast<unsigned char>(s[i]);
+    const int n = b < 0x80 ? 1 : b < 0xE0 ? 2 : b < 0xF0 ? 3 : 4;
+    unsigned c = n == 1 ? b : b & (0x3F >> (n - 1));
+    for (int k = 1; k < n && i + k < s.size(); ++k) c = (c << 6) | (static_cast<unsigned char>(s[i + k]) & 0x3F);
+    w += c < advance.size() ? advance[c] : missing_advance;
+    i += n;
+  }
+  return w;
 }
 
 }  // namespace cmgatlas::render

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace cmgatlas::render {
 
@@ -26,9 +27,16 @@ void validate(const PrintSize& size);
 /// Throws InputError naming "dpi" when a raster would be over 16384 px on a side.
 void validate_raster(long width_px, long height_px);
 
-/// Font metrics from a TrueType file's head and hhea tables, in ems.
+/// Font metrics from a TrueType file's head, hhea, cmap and hmtx tables, in ems.
 struct FontMetrics {
   double ascender = 0.0, descender = 0.0;  ///< hhea: above and below the baseline (descender < 0)
+  /// hmtx: the advance width of each code point of the Basic Multilingual Plane (cmap format 4); a code point without
+  /// a glyph has the advance of glyph 0 (.notdef), as the renderers draw it.
+  std::vector<float> advance;
+  float missing_advance = 0.5f;
+  /// [em] the advance width of UTF-8 text on one line: the sum of its code points' advances (no kerning: neither
+  /// Dear ImGui nor cairo's toy text API kerns).
+  double width(const std::string& utf8) const;
 };
 /// Throws std::runtime_error when the file is not a TrueType font with these tables.
 FontMetrics read_font_metrics(const std::string& path);

@@ -17,6 +17,8 @@ struct ReportFigure {
   std::string interactive_glb_base64 = {};
   /// When set instead: one interactive view with a choice of GLBs, (label, base64), the first shown.
   std::vector<std::pair<std::string, std::string>> interactive_choices = {};
+  /// The image and its single figures as PDF (vector text; 2-D plots fully vector)
+  std::vector<std::string> vector_files = {};
 };
 
 /// A table: header and rows of text cells, already formatted; `note` says how the numbers were sampled.

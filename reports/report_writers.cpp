@@ -272,7 +272,7 @@ std::string figure_html(const ReportFigure& f, const ReportModel& m) {
       h += std::string(i ? "," : "") + " <a href=\"" + esc(f.links[i].second) + "\">" + esc(f.links[i].first) + "</a>";
     h += ".";
   }
-  h += file_links("Data", f.data_files) + file_links("Meshes", f.mesh_files);
+  h += file_links("Vector", f.vector_files) + file_links("Data", f.data_files) + file_links("Meshes", f.mesh_files);
   return h + "</figcaption>\n</figure>\n";
 }
 

@@ -85,7 +85,6 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   // fig7 is three panels of the printed size's layout, each with its own title: nothing else sets its size or text.
   const atlas::CompositeLayout layout = atlas::composite_layout(print);
   if (what == "fig7") {
-    if (ext == ".pdf") throw InputError("--out = " + path + ": fig7 is written as PNG");
     for (const char* flag : {"size", "title", "caption", "kind"})
       if (r.count(flag) && !(flag == std::string("title") && r["title"].as<std::string>() == "none"))
         throw InputError("--" + std::string(flag) +
@@ -140,9 +139,10 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
     panel.view = style.view, panel.perspective = style.perspective, panel.title = style.title;
     d = atlas::draw_composite(renderer, std::move(panels), layout.cols, panel, path);
     style.width_px = layout.cols * panel.width_px;  // as render::compose sets the panels
-    style.height_px = (3 / layout.cols) * panel.height_px;
+    style.height_px = (3 / layout.cols) * d.panel_height_px;
   } else {
     d = atlas::draw_surface_figure(renderer, std::move(figure), style, path);
+    style.height_px = d.panel_height_px;  // taller than asked when its text needed the room
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const nlohmann::json j = {{"path", path},

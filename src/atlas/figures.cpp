@@ -9,6 +9,7 @@
 #include "mesh/array_singular_meshes.h"
 #include "mesh/mesh_cgal.h"
 #include "mesh/surface_meshes.h"
+#include "render/overlay.h"
 #include "render/png_writer.h"
 
 namespace cmgatlas::atlas {
@@ -25,7 +26,7 @@ SurfaceFigure momentum_figure(std::vector<MeshData> meshes, bool translucent_ext
   f.meshes = std::move(meshes);
   for (const MeshData& m : f.meshes) f.alphas.push_back(translucent_external && m.is_external ? 0.28f : 1.0f);
   f.spec.position_scale = 1.0 / hw_Nms;
-  f.spec.axis_labels = {"hx/hw", "hy/hw", "hz/hw"};
+  f.spec.axis_labels = {"h_x / h_w", "h_y / h_w", "h_z / h_w"};
   f.spec.title = title;
   return f;
 }
@@ -102,7 +103,10 @@ SurfaceFigure envelope_figure(double hw_Nms, int level) {
 
 SurfaceFigure singular_figure(double hw_Nms, int level) {
   // The external singular parts are the envelope itself: drawn semi-transparent, they show the internal ones.
-  return momentum_figure(singular_meshes(hw_Nms, 1 << level), true, "Singular surfaces (Fig. 2)", hw_Nms);
+  SurfaceFigure f = momentum_figure(singular_meshes(hw_Nms, 1 << level), true, "Singular surfaces (Fig. 2)", hw_Nms);
+  // The roof's analytic surfaces are coloured by part, not by class (many of its singular states are degenerate).
+  f.spec.key = {{"external: the envelope", kSingularBlue}, {"internal", kSingularOrange}};
+  return f;
 }
 
 SurfaceFigure envelope_figure(const CmgArray& array, const std::string& label, double hw_Nms, int level) {
@@ -119,7 +123,21 @@ SurfaceFigure singular_figure(const CmgArray& array, const std::string& label, d
       if (a.name == "singular_class")
         for (size_t v = 0; v < a.values.size(); ++v)
           if (a.values[v] < 0.0) m.colors[v][3] = 90;
-  return momentum_figure(std::move(meshes), true, "Singular surfaces: " + label, hw_Nms);
+  // The key: one swatch per class the surfaces have, in the colours array_singular_meshes gives them.
+  bool has[3] = {false, false, false};  // elliptic, hyperbolic, degenerate
+  std::array<std::uint8_t, 4> colour[3] = {};
+  for (const MeshData& m : meshes)
+    for (const PointArray& a : m.arrays)
+      if (a.name == "singular_class")
+        for (size_t v = 0; v < a.values.size(); ++v) {
+          const int k = a.values[v] > 0.0 ? 0 : a.values[v] < 0.0 ? 1 : 2;
+          has[k] = true, colour[k] = m.colors[v], colour[k][3] = 255;
+        }
+  SurfaceFigure f = momentum_figure(std::move(meshes), true, "Singular surfaces: " + label, hw_Nms);
+  const char* names[3] = {"elliptic", "hyperbolic", "degenerate"};
+  for (int k = 0; k < 3; ++k)
+    if (has[k]) f.spec.key.push_back({names[k], colour[k]});
+  return f;
 }
 
 SurfaceFigure envelope_figure(const ArrayConfig& array, double hw_Nms, int level) {
@@ -174,12 +192,12 @@ SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, co
   }
   f.alphas.assign(f.meshes.size(), 1.0f);
   // The overlay's font has the subscript letters (U+2090...) but no markup: T_opt / T_approx typeset in them.
-  f.spec.colorbar = render::ColorbarSpec{cmap, range, ratio ? "Tₒₚₜ / Tₐₚₚᵣₒₓ" : "T [s]"};
+  f.spec.colorbar = render::ColorbarSpec{cmap, range, ratio ? "T_{opt} / T_{approx}" : "T [s]"};
   f.spec.axis_labels = {"x", "y", "z"};
   f.spec.title = std::string(kind == "approx"    ? "Approximate minimum time"
                              : kind == "optimal" ? "Optimal minimum time"
                                                  : "Optimal / approximate time") +
-                 ", φf = " + shortest(sl.angle_deg) + "°";
+                 ", φ_f = " + shortest(sl.angle_deg) + "°";
   return f;
 }
 
@@ -238,16 +256,25 @@ std::vector<render::HeatmapPanel> heatmap_panels(const TimemapSlice& sl, bool sh
 }
 
 DrawnFigure draw_composite(render::FigureRenderer& renderer, std::vector<SurfaceFigure> panels, int cols,
-                           const FigureStyle& panel, const std::string& path) {
-  std::vector<render::Image> images;
+                           const FigureStyle& panel, const std::string& path, bool with_pdf) {
+  std::vector<render::FigureSpec> specs;
   DrawnFigure d{0, ""};
+  int height = 0;  // every panel as tall as the tallest one's text needs
   for (SurfaceFigure& f : panels) {
-    const render::FigureSpec spec = styled_spec(f, panel, d.triangles);
-    d.title += (d.title.empty() ? "" : " | ") + spec.title;
-    images.push_back(renderer.render(spec));
+    specs.push_back(styled_spec(f, panel, d.triangles));
+    d.title += (d.title.empty() ? "" : " | ") + specs.back().title;
+    height = std::max(height, render::overlay_layout(specs.back()).height_px);
   }
+  for (render::FigureSpec& s : specs) s.height_px = height;
+  d.panel_height_px = height;
   make_parent(path);
-  render::write_png(path, render::compose(images, cols), panel.dpi);
+  const bool pdf = std::filesystem::path(path).extension() == ".pdf";
+  if (pdf || with_pdf) renderer.render_pdf(specs, cols, pdf ? path : pdf_twin(path));
+  if (!pdf) {
+    std::vector<render::Image> images;
+    for (const render::FigureSpec& s : specs) images.push_back(renderer.render(s));
+    render::write_png(path, render::compose(images, cols), panel.dpi);
+  }
   return d;
 }
 
@@ -258,16 +285,25 @@ FigureStyle figure_style(const render::PrintSize& size) {
 }
 
 DrawnFigure draw_surface_figure(render::FigureRenderer& renderer, SurfaceFigure f, const FigureStyle& style,
-                                const std::string& path) {
+                                const std::string& path, bool with_pdf) {
   DrawnFigure d{0, ""};
   const render::FigureSpec spec = styled_spec(f, style, d.triangles);
   d.title = spec.title;
+  d.panel_height_px = render::overlay_layout(spec).height_px;
   make_parent(path);
-  if (std::filesystem::path(path).extension() == ".pdf")
-    renderer.render_pdf(spec, path);
-  else
-    render::write_png(path, renderer.render(spec), spec.dpi);
+  const bool pdf = std::filesystem::path(path).extension() == ".pdf";
+  if (pdf || with_pdf) renderer.render_pdf(spec, pdf ? path : pdf_twin(path));
+  if (!pdf) render::write_png(path, renderer.render(spec), spec.dpi);
   return d;
+}
+
+render::FigureSpec figure_spec(SurfaceFigure& f, const FigureStyle& style) {
+  size_t triangles = 0;
+  return styled_spec(f, style, triangles);
+}
+
+std::string pdf_twin(const std::string& path) {
+  return std::filesystem::path(path).replace_extension(".pdf").string();
 }
 
 bool is_paper_control_scenario(const Scenario& s) {

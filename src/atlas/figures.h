@@ -80,16 +80,25 @@ FigureStyle figure_style(const render::PrintSize& size);
 struct DrawnFigure {
   size_t triangles = 0;
   std::string title;
+  int panel_height_px = 0;  ///< [px] each panel's height as drawn (the text may have made it taller than asked)
 };
 
-/// Renders `figure` in `style` to `path` (its folder created): a PNG, or for a .pdf path a PDF with the scene as a
-/// raster at the style's dpi under vector text, colorbar and triad.
-DrawnFigure draw_surface_figure(render::FigureRenderer& renderer, SurfaceFigure figure, const FigureStyle& style,
-                                const std::string& path);
+/// The spec that draws `figure` in `style`, its layers pointing into figure.meshes: what draw_surface_figure draws
+/// (render::overlay_layout of it places every text).
+render::FigureSpec figure_spec(SurfaceFigure& figure, const FigureStyle& style);
 
-/// Panels each drawn in `panel` style, `cols` to a row, as one PNG at `path`.
+/// Renders `figure` in `style` to `path` (its folder created): a PNG, or for a .pdf path a PDF with the scene as a
+/// raster at the style's dpi under vector text, colorbar and triad. `with_pdf`: a PNG's PDF too, at pdf_twin(path).
+DrawnFigure draw_surface_figure(render::FigureRenderer& renderer, SurfaceFigure figure, const FigureStyle& style,
+                                const std::string& path, bool with_pdf = false);
+
+/// Panels each drawn in `panel` style, `cols` to a row, all as tall as the tallest one's text needs, as one PNG or
+/// PDF at `path` (and with `with_pdf` a PNG's PDF at pdf_twin(path)).
 DrawnFigure draw_composite(render::FigureRenderer& renderer, std::vector<SurfaceFigure> panels, int cols,
-                           const FigureStyle& panel, const std::string& path);
+                           const FigureStyle& panel, const std::string& path, bool with_pdf = false);
+
+/// "figures/a.png" -> "figures/a.pdf": where a figure's vector twin goes.
+std::string pdf_twin(const std::string& path);
 
 /// How a 2-D figure is dressed: `shown` false for no title (journals caption outside the figure); the paper's figure
 /// number ("(Fig. 9)") only when `paper`, the figure drawing the paper's own scenario; `draw_legend` as in

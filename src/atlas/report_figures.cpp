@@ -4,8 +4,8 @@
 namespace cmgatlas::atlas {
 namespace {
 
-// A 3-D figure job: `draw` renders into the image's path. `inputs`: what it draws besides the results of `needs`
-// (the cache key).
+// A 3-D figure job: `draw` renders into the image's path, a PNG, and its PDF twin. `inputs`: what it draws besides
+// the results of `needs` (the cache key).
 BatchJob render_job(const FigureContext& c, const std::string& name, std::vector<std::string> needs,
                     std::function<void(render::FigureRenderer&, const std::string&)> draw, const std::string& image,
                     nlohmann::json inputs) {
@@ -16,7 +16,7 @@ BatchJob render_job(const FigureContext& c, const std::string& name, std::vector
             draw(r, (c.dir / image).string());
             return r.gl_renderer();
           },
-          {image},
+          {image, pdf_twin(image)},
           std::move(inputs)};
 }
 
@@ -30,7 +30,7 @@ BatchJob surface_job(const FigureContext& c, const std::string& name, std::vecto
   return render_job(
       c, name, std::move(needs),
       [make, style](render::FigureRenderer& r, const std::string& path) {
-        draw_surface_figure(r, make(), style, path);
+        draw_surface_figure(r, make(), style, path, true);
       },
       image, std::move(inputs));
 }
@@ -45,12 +45,12 @@ BatchJob composite_job(const FigureContext& c, const std::string& name, std::vec
   return render_job(
       c, name, std::move(needs),
       [make, style, layout](render::FigureRenderer& r, const std::string& path) {
-        draw_composite(r, make(), layout.cols, style, path);
+        draw_composite(r, make(), layout.cols, style, path, true);
       },
       image, std::move(inputs));
 }
 
-// A 2-D figure job on a page of `size`; the page is part of its cache key.
+// A 2-D figure job on a page of `size`, as PNG and PDF; the page is part of its cache key.
 BatchJob plot_job(const FigureContext& c, const std::string& name, std::vector<std::string> needs,
                   std::function<void(const std::string&, const render::PlotPage&)> plot, const std::string& image,
                   nlohmann::json inputs, std::optional<render::PrintSize> size = std::nullopt) {
@@ -60,9 +60,10 @@ BatchJob plot_job(const FigureContext& c, const std::string& name, std::vector<s
           std::move(needs),
           [c, plot, image, page] {
             plot((c.dir / image).string(), page);
+            plot((c.dir / pdf_twin(image)).string(), page);  // fully vector
             return std::string();
           },
-          {image},
+          {image, pdf_twin(image)},
           std::move(inputs)};
 }
 

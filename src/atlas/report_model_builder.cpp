@@ -278,6 +278,18 @@ void add_metadata(const ReportRequest& q, const ReportRuns& runs, const StageRun
   model.metadata.push_back({"control scenario (resolved)", scenario_to_toml(q.control_scenario)});
 }
 
+// Every figure's PDF twins (of its image and its single figures) that its stage wrote: no link to a missing file.
+void link_vector_twins(ReportModel& model, const fs::path& dir) {
+  for (ReportSection& s : model.sections)
+    for (ReportFigure& f : s.figures) {
+      std::vector<std::string> images{f.image};
+      for (const auto& link : f.links) images.push_back(link.second);
+      for (const std::string& image : images)
+        if (fs::path(image).extension() == ".png" && fs::is_regular_file(dir / pdf_twin(image)))
+          f.vector_files.push_back(pdf_twin(image));
+    }
+}
+
 void write_tables(const ReportModel& model, const fs::path& dir) {
   for (const ReportSection& s : model.sections)
     for (const ReportTable& t : s.tables) {
@@ -397,9 +409,10 @@ void write_report_files(const ReportRequest& q, const ReportRuns& runs, StageRun
   if (!q.arrays.empty()) model.sections.push_back(comparison_section(q, runs, numbers));
   if (q.baseline || !q.baseline_name.empty())
     model.sections.push_back(baseline_section(q, numbers, outcome.regressions));
-  model.sections.push_back(trajectories_section(runs));
-  model.sections.push_back(control_section(runs));
+  model.sections.push_back(trajectories_section(q, runs));
+  model.sections.push_back(control_section(q, runs));
   model.timings_script = "timings.js";
+  link_vector_twins(model, dir);
   add_metadata(q, runs, runner, model);
   add_history(q, runner, numbers, dir, model, outcome);
   write_tables(model, dir);

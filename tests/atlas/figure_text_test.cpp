@@ -1,0 +1,207 @@
+// Text that fits, always (issue 31, item 1): every title, caption, key, tick and label of the 3-D figures is measured
+// and placed inside its canvas with no two overlapping, for four scenarios at 8 and 6 pt, in one column and as the
+// panels of a two-column composite; and the numbers the captions print are the data's, read back from the PDFs.
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include <doctest/doctest.h>
+
+#include "atlas/figures.h"
+#include "atlas/support.h"
+#include "render/overlay.h"
+#include "test_support.h"
+
+using namespace cmgatlas;
+using namespace cmgatlas::atlas;
+
+namespace {
+
+// A map slice of `n` directions of a spiral, T = base * (1 + 0.3 (x + y z)) with long decimals, and optimal values at
+// every other one (ratio 0.87..0.97): what a map of that scenario gives the figures.
+TimemapSlice spiral_slice(double angle_deg, double base_s, int n) {
+  TimemapSlice sl;
+  sl.angle_deg = angle_deg;
+  for (int i = 0; i < n; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / n, r = std::sqrt(1.0 - z * z), phi = 2.399963229728653 * i;
+    const Eigen::Vector3d d(r * std::cos(phi), r * std::sin(phi), z);
+    const double T = base_s * (1.0 + 0.3 * (d.x() + d.y() * d.z())) + 1.0 / 3.0;
+    const double ratio = 0.92 + 0.05 * d.z();
+    add_to_slice(sl, d, std::nullopt, std::nullopt, T,
+                 i % 2 ? std::optional(T * ratio) : std::nullopt, i % 2 ? std::optional(ratio) : std::nullopt);
+  }
+  return sl;
+}
+
+struct TextCase {
+  std::string name;
+  ArrayConfig array;
+  double hw_Nms, angle_deg, base_s;
+  std::string title;  ///< "": the figures' own
+};
+
+std::vector<TextCase> text_cases() {
+  ArrayConfig pyramid;
+  pyramid.kind = "pyramid";
+  ArrayConfig skew = pyramid;
+  skew.skew_deg = 61.2345;
+  return {
+      {"paper", builtin_scenario("table2").array, builtin_scenario("table2").spacecraft.hw_Nms, 90.0, 40.0, ""},
+      {"pyramid hw 0.12", pyramid, 0.12, 30.0, 2.5, ""},
+      {"long numbers", skew, 123.456, 137.5, 12345.678, ""},
+      {"long name", pyramid, 1.0, 179.9, 0.01234,
+       "Singular surfaces of the spacecraft's four-CMG pyramid cluster at 61.2345° skew with a failed-wheel spare"},
+  };
+}
+
+struct StyleCase {
+  std::string name;
+  render::PrintSize size;
+};
+
+std::vector<StyleCase> style_cases() {
+  const CompositeLayout two = composite_layout(render::print_preset("double", "column"));
+  render::PrintSize six = render::print_preset("single", "column");
+  six.font_pt = 6.0;
+  render::PrintSize six_panel = two.panel;
+  six_panel.font_pt = 6.0;
+  return {{"one column 8 pt", render::print_preset("single", "column")},
+          {"one column 6 pt", six},
+          {"two-column panel 8 pt", two.panel},
+          {"two-column panel 6 pt", six_panel}};
+}
+
+std::vector<SurfaceFigure> figures_of(const TextCase& c) {
+  const SurfaceSampling sampling{2, std::nullopt, nullptr};
+  const TimemapSlice sl = spiral_slice(c.angle_deg, c.base_s, 62);
+  const Colormap cmap = Colormap::by_name("viridis");
+  std::vector<SurfaceFigure> out;
+  out.push_back(envelope_figure(c.array, c.hw_Nms, 2));
+  out.push_back(singular_figure(c.array, c.hw_Nms, 1));
+  for (const char* kind : {"approx", "optimal", "ratio"}) out.push_back(timemap_figure(sl, kind, cmap, &sampling));
+  for (SurfaceFigure& f : fig7_panels(sl, cmap, &sampling)) out.push_back(std::move(f));
+  if (!c.title.empty())
+    for (SurfaceFigure& f : out) f.spec.title = c.title;
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("Every text of the 3-D figures lies inside its canvas and overlaps no other, in 4 scenarios and 4 sizes") {
+  for (const TextCase& c : text_cases()) {
+    std::vector<SurfaceFigure> figures = figures_of(c);
+    for (const StyleCase& st : style_cases()) {
+      for (SurfaceFigure& f : figures) {
+        const render::FigureSpec spec = figure_spec(f, figure_style(st.size));
+        const render::OverlayLayout l = render::overlay_layout(spec);
+        const std::string where = c.name + ", " + st.name + ": " + spec.title;
+        CAPTURE(where);
+        const std::vector<std::string> problems = render::overlay_text_problems(l);
+        CHECK_MESSAGE(problems.empty(), (problems.empty() ? "" : problems.front()));
+        // Every text of the spec is among those placed: the title and caption whole, word for word.
+        std::string title, caption;
+        for (const render::PlacedText& t : l.texts) {
+          if (t.role == "title") title += (title.empty() ? "" : " ") + t.text;
+          if (t.role == "caption") caption += (caption.empty() ? "" : " ") + t.text;
+        }
+        CHECK(title == spec.title);
+        CHECK(caption == spec.caption);
+        CHECK(l.scene_h >= 0.4 * l.width_px - 1);  // the scene keeps its room; the canvas grew instead
+        CHECK(l.height_px >= spec.height_px);
+      }
+    }
+  }
+}
+
+TEST_CASE("The text-fit check finds a text off the canvas and two that overlap") {
+  render::OverlayLayout l;
+  l.width_px = 100, l.height_px = 50;
+  l.texts = {{"a", "title", 10, 0, 30, 12}, {"b", "caption", 80, 40, 30, 12}, {"c", "key", 20, 5, 10, 12}};
+  const std::vector<std::string> p = render::overlay_text_problems(l);
+  REQUIRE(p.size() == 2);
+  CHECK(p[0] == "title 'a' overlaps key 'c'");
+  CHECK(p[1] == "caption 'b' leaves the 100 x 50 canvas");
+}
+
+TEST_CASE("A caption wider than the canvas wraps onto lines that each fit, and a word too long for a line breaks") {
+  render::FigureSpec s;
+  s.width_px = 600, s.height_px = 450, s.dpi = 300, s.font_pt = 8;
+  s.axes_triad = false;
+  s.caption = "62 solves (dots), ratio interpolated, approximate T interpolated between the map's own directions";
+  s.title = std::string(120, 'W');
+  const render::OverlayLayout l = render::overlay_layout(s);
+  int captions = 0, titles = 0;
+  for (const render::PlacedText& t : l.texts) {
+    CHECK(t.x >= 0);
+    CHECK(t.x + t.width <= l.width_px);
+    captions += t.role == "caption", titles += t.role == "title";
+  }
+  CHECK(captions >= 2);
+  CHECK(titles >= 2);
+  CHECK(render::overlay_text_problems(l).empty());
+}
+
+namespace {
+
+std::string run(const std::string& cmd) {
+  std::string out;
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p);
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  pclose(p);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("Caption numbers read back from the PDFs (pdftotext) are the data's, and the font's widths are poppler's") {
+  if (run("command -v pdftotext").empty()) {
+    MESSAGE("pdftotext (poppler-utils) is not installed: skipped");
+    return;
+  }
+  render::FigureRenderer renderer;
+  const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/figure_text";
+  std::filesystem::create_directories(dir);
+  for (const TextCase& c : text_cases()) {
+    for (const int n : {62, 146}) {
+      const TimemapSlice sl = spiral_slice(c.angle_deg, c.base_s, n);
+      const SurfaceSampling sampling{2, std::nullopt, nullptr};
+      SurfaceFigure f = timemap_figure(sl, "ratio", Colormap::by_name("viridis"), &sampling);
+      render::PrintSize narrow = composite_layout(render::print_preset("double", "column")).panel;
+      const std::string pdf = dir + "/ratio_" + std::to_string(n) + ".pdf";
+      draw_surface_figure(renderer, f, figure_style(narrow), pdf);
+      const std::string text = run("pdftotext " + pdf + " -");
+      CAPTURE(c.name);
+      CAPTURE(text);
+      // "N solves (dots)": N the slice's optimal directions, whole (a clipped caption read "2 solves").
+      std::smatch m;
+      std::string flat = std::regex_replace(text, std::regex("\\s+"), " ");
+      REQUIRE(std::regex_search(flat, m, std::regex("(\\d+) solves")));
+      CHECK(std::stoul(m[1].str()) == sl.ratio.values.size());
+      // The title's angle, to the digit.
+      CHECK(flat.find("= " + shortest(c.angle_deg) + "°") != std::string::npos);
+    }
+  }
+  // poppler's word boxes from the font's own widths (an independent reader) against the layout's measure.
+  SurfaceFigure env = envelope_figure(ArrayConfig{}, 0.05, 1);
+  env.spec.title = "Momentum envelope: pyramid WAVY";
+  env.spec.axes_triad = false;
+  const std::string pdf = dir + "/widths.pdf";
+  renderer.render_pdf(figure_spec(env, figure_style(render::print_preset("single", "column"))), pdf);
+  const std::string boxes = run("pdftotext -bbox " + pdf + " -");
+  const std::regex word("<word xMin=\"([0-9.]+)\" yMin=\"[0-9.]+\" xMax=\"([0-9.]+)\" yMax=\"[0-9.]+\">([^<]+)</word>");
+  int words = 0;
+  for (auto it = std::sregex_iterator(boxes.begin(), boxes.end(), word); it != std::sregex_iterator(); ++it) {
+    const double w_pt = std::stod((*it)[2].str()) - std::stod((*it)[1].str());
+    const double mine_pt = render::overlay_text_width((*it)[3].str(), 8.0);  // at 8 px per em: points at 8 pt
+    CAPTURE((*it)[3].str());
+    CHECK(mine_pt == doctest::Approx(w_pt).epsilon(0.03));
+    ++words;
+  }
+  CHECK(words == 4);
+}
