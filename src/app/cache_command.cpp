@@ -27,7 +27,8 @@ void list_entries(const atlas::StageCache& cache, std::ostream& out) {
                   size_text(e.bytes).c_str(), e.wall_time_s);
     out << line << e.stage << "\n";
   }
-  out << entries.size() << " entries, " << size_text(total) << " in " << cache.dir().string() << "\n";
+  out << count_text(static_cast<long long>(entries.size()), "entry", "entries") << ", " << size_text(total) << " in "
+      << cache.dir().string() << "\n";
 }
 
 }  // namespace
@@ -39,7 +40,7 @@ int cache_command(const std::vector<std::string>& args, std::ostream& out) {
       "older-than-days", "with --prune", cxxopts::value<double>()->default_value("30"))(
       "max-size-mb", "with --prune: the size to keep at most", cxxopts::value<double>())(
       "all", "with --prune: remove every entry")(
-      "cache", "the cache folder (default $XDG_CACHE_HOME/cmgatlas or ~/.cache/cmgatlas)",
+      "cache", "the cache folder (default: $XDG_CACHE_HOME/cmgatlas or ~/.cache/cmgatlas)",
       cxxopts::value<std::string>())("h,help", "this help");
   const auto r = parse_options(options, "cmgatlas cache", args);
   if (r.count("help")) return out << options.help(), 0;
@@ -62,8 +63,9 @@ int cache_command(const std::vector<std::string>& args, std::ostream& out) {
   }
   o.all = r.count("all") > 0;
   const atlas::PruneResult p = cache.prune(o);
-  out << "removed " << p.removed << " entries (" << size_text(p.removed_bytes) << "), kept " << p.kept << " ("
-      << size_text(p.kept_bytes) << ") in " << cache.dir().string() << "\n";
+  out << "removed " << count_text(static_cast<long long>(p.removed), "entry", "entries") << " ("
+      << size_text(p.removed_bytes) << "), kept " << p.kept << " (" << size_text(p.kept_bytes) << ") in "
+      << cache.dir().string() << "\n";
   return 0;
 }
 

@@ -25,6 +25,25 @@ cxxopts::Options maneuver_options() {
   return options;
 }
 
+// The text summary: times to 1 ms (the JSON keeps every digit), angles to 0.01 deg, the rest to 4 decimals.
+void print_maneuver(const Scenario& s, const Spacecraft& sc, const ManeuverEstimate& e,
+                    const std::optional<double>& err_deg, std::ostream& out) {
+  out << std::fixed << std::setprecision(4);
+  out << "maneuver " << shortest(s.maneuver.angle_deg) << " deg about [" << e.axis.transpose() << "], "
+      << to_string(s.maneuver.mode) << " mode: " << to_string(e.status) << "\n";
+  if (e.status != EstimateStatus::kOk) return;
+  const Eigen::Vector4d theta_c_deg = e.theta_c_rad * kRadToDeg;
+  out << "  T        " << time_text(e.T_s) << " s  (2 T_gimbal + T_c, Eq. 30)\n"
+      << "  T_gimbal " << time_text(e.T_gimbal_s) << " s  (Eq. 35)\n"
+      << "  T_c      " << time_text(e.T_c_s) << " s  (Eq. 31)\n"
+      << "  \u03c9_c      " << e.omega_c_rad_s << " rad/s\n"
+      << "  h_mag    " << e.h_mag_Nms << " Nms of h_env " << e.h_env_Nms << " Nms ("
+      << (sc.array ? array_label(s.array) + " array" : std::string(to_string(e.envelope_type))) << ")\n"
+      << std::setprecision(2) << "  \u03b8_c      [" << theta_c_deg.transpose() << "] deg, travel "
+      << e.gimbal_travel_rad * kRadToDeg << " deg\n"
+      << std::setprecision(3) << "  final attitude error of the approximate trajectory " << *err_deg << " deg\n";
+}
+
 }  // namespace
 
 int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
@@ -78,19 +97,8 @@ int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
       return e.status == EstimateStatus::kOk ? 0 : failure_status(infeasible_reason);
     }
   }
-  out << std::fixed << std::setprecision(4);
-  out << "maneuver " << s.maneuver.angle_deg << " deg about [" << e.axis.transpose() << "], " << to_string(opts.mode)
-      << " mode: " << to_string(e.status) << "\n";
+  print_maneuver(s, sc, e, err_deg, out);
   if (e.status != EstimateStatus::kOk) return failure_status(infeasible_reason);
-  out << "  T        " << e.T_s << " s  (2 T_gimbal + T_c, Eq. 30)\n"
-      << "  T_gimbal " << e.T_gimbal_s << " s  (Eq. 35)\n"
-      << "  T_c      " << e.T_c_s << " s  (Eq. 31)\n"
-      << "  omega_c  " << e.omega_c_rad_s << " rad/s\n"
-      << "  h_mag    " << e.h_mag_Nms << " Nms of h_env " << e.h_env_Nms << " Nms ("
-      << (sc.array ? array_label(s.array) + " array" : std::string(to_string(e.envelope_type))) << ")\n"
-      << "  theta_c  [" << (e.theta_c_rad * 180.0 / std::numbers::pi).transpose() << "] deg, travel "
-      << e.gimbal_travel_rad * 180.0 / std::numbers::pi << " deg\n"
-      << "  final attitude error of the approximate trajectory " << *err_deg << " deg\n";
   return 0;
 }
 

@@ -37,8 +37,8 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
                         cxxopts::value<std::string>())(
       "grid", "latlong:STEP_DEG | fibonacci:N | icosphere:LEVEL (default: the config's map.grid, latlong:10)",
       cxxopts::value<std::string>())("mode", "paper | exact (default: the config's maneuver.mode)",
-                                     cxxopts::value<std::string>())("threads", "worker threads (default: all cores)",
-                                                                    cxxopts::value<int>()->default_value("0"))(
+                                     cxxopts::value<std::string>())(
+      "threads", "worker threads, 0 for all cores (default: all cores)", cxxopts::value<int>())(
       "out", "output folder for map.csv and summary.json", cxxopts::value<std::string>()->default_value("out/map"))(
       "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())(
       "array", "roof | pyramid | pyramid:SKEW_DEG, in place of the config's [array] (pyramid: skew 54.74 deg)",
@@ -60,7 +60,7 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("grid")) s.map.grid = r["grid"].as<std::string>();
   if (r.count("mode")) s.maneuver.mode = parse_mode(r["mode"].as<std::string>(), "--mode");
   MapRequest q = map_request(s);
-  q.threads = r["threads"].as<int>();
+  q.threads = r.count("threads") ? r["threads"].as<int>() : 0;  // 0: all cores
   if (q.threads < 0 || q.threads > 1024)
     throw InputError("--threads = " + std::to_string(q.threads) + ": must be in [0, 1024]");
   q.with_attitude = !r.count("no-attitude");

@@ -30,7 +30,7 @@ int merge_command(const std::vector<std::string>& args, std::ostream& out) {
     out << summary.dump(2) << "\n";
   else {
     print_map_table(merged.run.map, merged.run.optimal ? &*merged.run.optimal : nullptr, out);
-    out << "merged " << merged.shards << " shards into " << dir.string() << "\n";
+    out << "merged " << count_text(static_cast<long long>(merged.shards), "shard") << " into " << dir.string() << "\n";
   }
   return 0;
 }

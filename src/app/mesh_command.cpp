@@ -30,7 +30,7 @@ void print_meshes(const nlohmann::json& j, std::ostream& out) {
         << ", self-intersects " << m["self_intersects"] << ", area " << m["area"].get<double>();
     if (!m["volume"].is_null()) out << ", volume " << m["volume"].get<double>();
     if (!m["volume_rel_error"].is_null())
-      out << " (" << 100 * m["volume_rel_error"].get<double>() << "% vs 32 pi hw^3)";
+      out << " (" << 100 * m["volume_rel_error"].get<double>() << "% vs 32\u03c0 h_w\u00b3)";
     if (!m["max_radial_rel_error"].is_null())
       out << ", max radial error " << 100 * m["max_radial_rel_error"].get<double>() << "%";
     if (m.contains("elliptic_vertices"))
@@ -38,8 +38,8 @@ void print_meshes(const nlohmann::json& j, std::ostream& out) {
     out << "\n";
   }
   if (j.contains("collapsed_sign_sets") && j["collapsed_sign_sets"] > 0)
-    out << j["collapsed_sign_sets"]
-        << " surfaces left out: their sign sets collapse to a circle or a point (gimbal axes in common)\n";
+    out << count_text(j["collapsed_sign_sets"].get<long long>(), "surface")
+        << " left out: their sign sets collapse to a circle or a point (gimbal axes in common)\n";
 }
 
 }  // namespace
@@ -93,8 +93,8 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
     out << j.dump(2) << "\n";
   } else {
     print_meshes(j, out);
-    out << "wrote " << q.formats.size() << " formats to " << dir.string() << " in " << std::setprecision(2)
-        << set.wall_time_s << " s\n";
+    out << "wrote " << count_text(static_cast<long long>(q.formats.size()), "format") << " to " << dir.string()
+        << " in " << std::setprecision(2) << set.wall_time_s << " s\n";
   }
   return set.all_read_back ? 0 : failure_status("mesh: a file does not read back as written: " + set.first_bad);
 }

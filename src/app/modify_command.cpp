@@ -1,4 +1,5 @@
 #include <charconv>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 
@@ -13,6 +14,27 @@
 #include "optimal/trajectory_modification.h"
 
 namespace cmgatlas::app {
+namespace {
+
+// The text summary: times to 1 ms, attitude errors and the bound violation to 3 significant digits (the JSON keeps
+// every digit).
+void print_modification(const atlas::ModificationRun& m, const nlohmann::json& j, const std::filesystem::path& dir,
+                        std::ostream& out) {
+  auto g = [](double v, const char* format = "%#.3g") {  // '#': 2 deg reads "2.00"
+    char b[32];
+    std::snprintf(b, sizeof b, format, v);
+    return std::string(b);
+  };
+  out << "modified trajectory: " << j["status"].get<std::string>() << " (" << m.result.T_case << "), T "
+      << time_text(m.result.T_s) << " s (approximate " << time_text(m.result.T_approx_s)
+      << " s)\n  final attitude error: approximate " << g(m.approx_final_attitude_error_deg) << " deg, modified "
+      << g(j["final_attitude_error_deg"].get<double>()) << " deg (integrated independently), bound violation "
+      << g(m.result.verification.max_bound_violation, "%.3g") << "\n  wrote " << dir.string()
+      << "/{approximate,modified}.csv\n";
+}
+
+}  // namespace
+
 int modify_command(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options(
       "cmgatlas modify",
@@ -45,11 +67,7 @@ int modify_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("json"))
     out << j.dump(2) << "\n";
   else
-    out << "modified trajectory: " << j["status"].get<std::string>() << " (" << m.result.T_case << "), T "
-        << m.result.T_s << " s (approximate " << m.result.T_approx_s << " s)\n  final attitude error: approximate "
-        << m.approx_final_attitude_error_deg << " deg, modified " << j["final_attitude_error_deg"].get<double>()
-        << " deg (integrated independently), bound violation " << m.result.verification.max_bound_violation
-        << "\n  wrote " << dir.string() << "/{approximate,modified}.csv\n";
+    print_modification(m, j, dir, out);
   const std::string failure = atlas::modification_failure(m);
   return failure.empty() ? 0 : failure_status("modify: " + failure);
 }

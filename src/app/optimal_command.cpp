@@ -1,5 +1,6 @@
 #include <cmath>
-#include <iomanip>
+#include <cstdio>
+#include <filesystem>
 #include <numbers>
 #include <optional>
 
@@ -71,6 +72,46 @@ int whole_number(const std::string& text, const std::string& flag, int lo, int h
   return static_cast<int>(v[0]);
 }
 
+// Verification numbers: 3 significant digits, enough to read them against their tolerances.
+std::string check_text(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g", v);
+  return b;
+}
+
+// The text summary: T to 1 ms and the ratio to 4 digits (JSON keeps every digit); the momentum off the eigen axis
+// only for the eigen-axis path, whose constraint it measures.
+void print_optimal(const OptimalResult& res, double angle_deg, const OptimalOptions& o,
+                   const std::filesystem::path* written, std::ostream& out) {
+  const bool solved = res.status != OptimalStatus::kFailed;
+  out << "optimal " << shortest(angle_deg) << " deg, final gimbals " << to_string(o.final_gimbals) << ", path "
+      << to_string(o.path) << ": " << to_string(res.status) << " (" << res.solver_status << ")\n"
+      << "  T " << (solved ? time_text(res.T_s) : "-") << " s, approximate "
+      << (res.T_approx_s > 0.0 ? time_text(res.T_approx_s) : "-") << " s, ratio "
+      << (solved ? ratio_text(res.ratio) : "-") << "\n"
+      << "  " << count_text(res.iterations, "iteration") << " (" << res.total_iterations << " over "
+      << count_text(res.starts, "start")
+      << (res.refinements ? " and " + count_text(res.refinements, "refinement") : std::string()) << "), "
+      << count_text(res.segments, "segment") << ", " << fixed_text(res.wall_time_s, 3) << " s\n";
+  if (solved) {
+    const Verification& v = res.verification;
+    out << "  verified: final attitude error " << check_text(v.final_attitude_error_rad * kRadToDeg)
+        << " deg, bound violation " << check_text(v.max_bound_violation) << ", max defect " << check_text(v.max_defect);
+    if (o.path == PathConstraint::kEigenaxis)
+      out << ", momentum off the eigen axis " << check_text(v.max_off_axis_momentum) << " h_w";
+    out << "\n";
+  }
+  for (size_t i = 0; i < res.outcomes.size(); ++i) {
+    const StartOutcome& so = res.outcomes[i];
+    out << (static_cast<int>(i) == res.best_start ? "  * " : "    ") << so.start << ", N " << so.segments << ": "
+        << so.outcome << (so.T_s > 0.0 ? ", T " + time_text(so.T_s) + " s" : std::string()) << ", "
+        << count_text(so.iterations, "iteration") << ", " << fixed_text(so.wall_time_s, 3) << " s\n";
+  }
+  if (written)
+    out << "wrote " << (*written / "optimal.json").string()
+        << (solved ? " and " + (*written / "trajectory.csv").string() : "") << "\n";
+}
+
 }  // namespace
 
 void add_optimal_options(cxxopts::Options& options) {
@@ -140,33 +181,10 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
                                    atlas::trajectory_csv(atlas::trajectory_table(sc, res.trajectory)));
     folder->commit();
   }
-  if (r.count("json")) {
+  if (r.count("json"))
     out << j.dump(2) << "\n";
-  } else {
-    out << std::setprecision(6) << "optimal " << s.maneuver.angle_deg << " deg, final gimbals "
-        << to_string(o.final_gimbals) << ", path " << to_string(o.path) << ": " << to_string(res.status) << " ("
-        << res.solver_status << ")\n"
-        << "  T " << (res.status == OptimalStatus::kFailed ? std::string("-") : shortest(res.T_s)) << " s, approximate "
-        << res.T_approx_s << " s, ratio "
-        << (res.status == OptimalStatus::kFailed ? std::string("-") : shortest(res.ratio)) << "\n"
-        << "  " << res.iterations << " iterations (" << res.total_iterations << " over " << res.starts << " starts"
-        << (res.refinements ? " and " + std::to_string(res.refinements) + " refinements" : std::string()) << "), "
-        << res.segments << " segments, " << res.wall_time_s << " s\n"
-        << "  verified: final attitude error " << res.verification.final_attitude_error_rad * 180.0 / std::numbers::pi
-        << " deg, bound violation " << res.verification.max_bound_violation << ", max defect "
-        << res.verification.max_defect << ", momentum off the eigen axis (/hw) "
-        << res.verification.max_off_axis_momentum << "\n";
-    for (size_t i = 0; i < res.outcomes.size(); ++i) {
-      const StartOutcome& so = res.outcomes[i];
-      out << (static_cast<int>(i) == res.best_start ? "  * " : "    ") << so.start << ", N " << so.segments << ": "
-          << so.outcome << (so.T_s > 0.0 ? ", T " + shortest(so.T_s) + " s" : std::string()) << ", " << so.iterations
-          << " iterations, " << so.wall_time_s << " s\n";
-    }
-    if (folder)
-      out << "wrote " << (folder->final_dir() / "optimal.json").string()
-          << (res.status != OptimalStatus::kFailed ? " and " + (folder->final_dir() / "trajectory.csv").string() : "")
-          << "\n";
-  }
+  else
+    print_optimal(res, s.maneuver.angle_deg, o, folder ? &folder->final_dir() : nullptr, out);
   if (res.status == OptimalStatus::kFailed) return failure_status("optimal: no solution: " + res.solver_status);
   if (res.status == OptimalStatus::kUnverified)
     return failure_status("optimal: the best solution is not verified: " + res.verification_message);

@@ -32,8 +32,7 @@ std::time_t report_time() {
 
 cxxopts::Options report_options() {
   cxxopts::Options options("cmgatlas report", "The whole paper reproduction as one self-contained HTML folder");
-  options.add_options()("preset", "paper (default) | quick | full",
-                        cxxopts::value<std::string>()->default_value("paper"))(
+  options.add_options()("preset", "paper | quick | full", cxxopts::value<std::string>()->default_value("paper"))(
       "out", "output folder", cxxopts::value<std::string>()->default_value("out/report"))(
       "eigen-grid",
       "the eigen-axis maps' grid, part of the optimal maps' grid (latlong:60 is part of the paper preset's "
@@ -46,10 +45,10 @@ cxxopts::Options report_options() {
       "an earlier report folder, `last` (the newest run in the history) or a commit in the history: list every "
       "number that moved beyond its tolerance, exit 1 if any did",
       cxxopts::value<std::string>())("cache",
-                                     "the stage cache folder (default $XDG_CACHE_HOME/cmgatlas or "
+                                     "the stage cache folder (default: $XDG_CACHE_HOME/cmgatlas or "
                                      "~/.cache/cmgatlas)",
                                      cxxopts::value<std::string>())("no-cache", "compute every stage; store nothing")(
-      "history", "the run history database (default history.sqlite in the default cache folder)",
+      "history", "the run history database (default: history.sqlite in the default cache folder)",
       cxxopts::value<std::string>())("no-history", "record nothing and show no trends")(
       "maps",
       "a folder of maps computed beforehand (map_approx, map_optimal_free, map_optimal_initial: `cmgatlas map` or "
@@ -183,16 +182,22 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   const std::string index = (folder.final_dir() / "index.html").string();
   // Exit codes: 3 a stage failed, 1 a number moved beyond its tolerance, 0 otherwise (2, bad input, comes from main).
   const int status = o.failed_stages > 0 ? 3 : !o.regressions.empty() ? 1 : 0;
+  auto count = [](size_t n, const char* one, const char* many = "") {
+    return count_text(static_cast<long long>(n), one, many);
+  };
   const std::string summary =
       std::string(status == 3   ? "failed"
                   : status == 1 ? "regression"
                                 : "ok") +
-      ": " + index + ", " + std::to_string(o.stages) + " stages (" + std::to_string(o.cache_hits) + " cached, " +
-      std::to_string(o.failed_stages) + " failed), " + std::to_string(o.failures.size()) + " failures, " +
-      std::to_string(o.regressions.size()) + " regressions, " + fixed_text(o.total_wall_time_s, 1) + " s" +
+      ": " + index + ", " + count_text(o.stages, "stage") + " (" + std::to_string(o.cache_hits) + " cached, " +
+      std::to_string(o.failed_stages) + " failed), " + count(o.failures.size(), "failure") + ", " +
+      count(o.regressions.size(), "regression") + ", " + fixed_text(o.total_wall_time_s, 1) + " s" +
       (o.history_run ? ", history run " + std::to_string(o.history_run) : "") +
-      (o.cache_notes.empty() ? "" : ", " + std::to_string(o.cache_notes.size()) + " corrupt cache entries recomputed") +
-      (o.store_notes.empty() ? "" : ", " + std::to_string(o.store_notes.size()) + " results not stored in the cache");
+      (o.cache_notes.empty()
+           ? ""
+           : ", " + count(o.cache_notes.size(), "corrupt cache entry", "corrupt cache entries") + " recomputed") +
+      (o.store_notes.empty() ? ""
+                             : ", " + count(o.store_notes.size(), "result", "results") + " not stored in the cache");
   if (quiet) {  // one line: on stdout when all went well, else on stderr as every failing command says why
     if (status == 0)
       out << summary << "\n";
@@ -206,10 +211,12 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   for (const std::string& g : o.regressions) out << "regression: " << g << "\n";
   out << summary << "\n";
   if (status == 3)
-    return failure_status(
-        "report: " + std::to_string(o.failed_stages) + " stages failed (listed above and in " + index + ")", 3);
+    return failure_status("report: " + count(o.failed_stages, "stage") + " failed (listed above and in " + index + ")",
+                          3);
   if (status == 1)
-    return failure_status("report: " + std::to_string(o.regressions.size()) + " numbers moved beyond their tolerance");
+    return failure_status(
+        "report: " + count(o.regressions.size(), "number") +
+        (o.regressions.size() == 1 ? " moved beyond its tolerance" : " moved beyond their tolerance"));
   return 0;
 }
 

@@ -1,4 +1,5 @@
 #include <charconv>
+#include <cstdio>
 #include <filesystem>
 #include <numbers>
 
@@ -15,21 +16,30 @@
 namespace cmgatlas::app {
 namespace {
 
+// The text summary: times to 1 ms, angles to 4 significant digits (the JSON keeps every digit).
 void print_simulation(const atlas::SimulationRun& run, const nlohmann::json& j, const std::string& csv,
                       std::ostream& out) {
   const ControlResult& res = run.result;
   const ControlOptions& co = run.options;
-  out << "simulation: reference " << run.reference_note << " (" << run.reference_duration_s << " s) + " << co.settle_s
-      << " s, J_r = J + Eq. 58, kp " << co.kp_Nm << ", kd " << co.kd_Nms_rad << ", epsilon " << co.epsilon << "\n"
-      << "  final attitude error " << j["final_attitude_error_deg"].get<double>() << " deg, max tracking error "
-      << j["max_tracking_error_deg"].get<double>() << " deg\n"
+  auto g = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v);
+    return std::string(b);
+  };
+  out << "simulation: reference " << run.reference_note << " (" << time_text(run.reference_duration_s) << " s) + "
+      << shortest(co.settle_s) << " s, J_r = J + Eq. 58, kp " << shortest(co.kp_Nm) << ", kd "
+      << shortest(co.kd_Nms_rad) << ", epsilon " << shortest(co.epsilon) << "\n"
+      << "  final attitude error " << g(j["final_attitude_error_deg"].get<double>()) << " deg, max tracking error "
+      << g(j["max_tracking_error_deg"].get<double>()) << " deg\n"
       << "  within 0.01 deg of the target from t = "
-      << (res.settled_at_s ? shortest(*res.settled_at_s) + " s" : "never") << "\n"
-      << "  min det(AAT) " << res.min_det_AAT << " at t = " << res.t_min_det_s << " s; below " << co.singular_threshold
-      << ":";
-  for (const auto& [a, b] : res.singular_intervals_s) out << " [" << a << ", " << b << "] s";
-  out << "\n  max gimbal rate " << res.max_gimbal_rate_rad_s << " rad/s; wrote " << csv << " (" << res.samples.size()
-      << " samples, every " << j["sample_interval_s"].get<double>() << " s)\n";
+      << (res.settled_at_s ? time_text(*res.settled_at_s) + " s" : "never") << "\n"
+      << "  min det(AA\u1d40) " << g(res.min_det_AAT) << " at t = " << time_text(res.t_min_det_s) << " s; below "
+      << shortest(co.singular_threshold) << ":";
+  if (res.singular_intervals_s.empty()) out << " never";
+  for (const auto& [a, b] : res.singular_intervals_s) out << " [" << time_text(a) << ", " << time_text(b) << "] s";
+  out << "\n  max gimbal rate " << g(res.max_gimbal_rate_rad_s) << " rad/s; wrote " << csv << " ("
+      << count_text(static_cast<long long>(res.samples.size()), "sample") << ", every "
+      << shortest(j["sample_interval_s"].get<double>()) << " s)\n";
 }
 
 }  // namespace

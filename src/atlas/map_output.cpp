@@ -13,7 +13,8 @@ namespace {
 
 std::string sampling_note(const ManeuverMap& map) {
   const DirectionSet& d = map.directions;
-  return std::to_string(d.directions.size()) + " directions, " + std::to_string(d.total_cells()) + " cells";
+  return count_text(static_cast<long long>(d.directions.size()), "direction") + ", " +
+         count_text(static_cast<long long>(d.total_cells()), "cell");
 }
 
 }  // namespace
@@ -204,8 +205,9 @@ namespace {
 void print_approx_table(const ManeuverMap& map, std::ostream& out) {
   char line[256];
   out << "Table 3 (approximate method, " << to_string(map.mode) << " mode), grid " << map.directions.spec << ": "
-      << sampling_note(map) << ", " << map.threads << " threads\n";
-  std::snprintf(line, sizeof line, "%8s %9s %9s %8s %11s %8s %8s %6s %8s\n", "phi_f", "mean", "paper", "diff",
+      << sampling_note(map) << ", " << count_text(map.threads, "thread") << "\n";
+  // φ_f: "%9s", its φ is two bytes and one column.
+  std::snprintf(line, sizeof line, "%9s %9s %9s %8s %11s %8s %8s %6s %8s\n", "\u03c6_f", "mean", "paper", "diff",
                 "area-mean", "min", "max", "failed", "wall");
   out << line;
   std::snprintf(line, sizeof line, "%8s %9s %9s %8s %11s %8s %8s %6s %8s\n", "[deg]", "[s]", "[s]", "", "[s]", "[s]",
@@ -242,28 +244,22 @@ void print_optimal_table(const nlohmann::json& summary, const OptimalRun& run, s
       << to_string(optimal->options.path) << ", " << optimal->options.starts << " starts, N = "
       << (optimal->options.segments > 0 ? std::to_string(optimal->options.segments) : std::string("auto"))
       << "): ours | paper\n";
-  std::snprintf(line, sizeof line, "%8s %17s %17s %17s %17s %7s\n", "phi_f", "optimal mean [s]", "ratio mean",
+  std::snprintf(line, sizeof line, "%9s %17s %17s %17s %17s %7s\n", "\u03c6_f", "optimal mean [s]", "ratio mean",
                 "ratio max", "ratio min", "failed");
   out << line;
   for (const auto& a : summary["angles"]) {
     const auto& o = a["optimal"];
-    auto pair = [&](const char* ours, const char* paper_key, const char* fmt) {
-      char b[80], ob[32], pb[32];
-      if (o[ours].is_null())
-        std::snprintf(ob, sizeof ob, "-");
-      else
-        std::snprintf(ob, sizeof ob, fmt, o[ours].get<double>());
-      if (o["paper"].is_null())
-        std::snprintf(pb, sizeof pb, "-");
-      else
-        std::snprintf(pb, sizeof pb, fmt, o["paper"][paper_key].get<double>());
-      std::snprintf(b, sizeof b, "%s | %s", ob, pb);
-      return std::string(b);
+    // Ours: T to 1 ms, ratios to 4 significant digits; the paper's as published.
+    auto pair = [&](const char* ours, const char* paper_key, std::string (*text)(double)) {
+      const std::string ob = o[ours].is_null() ? "-" : text(o[ours].get<double>());
+      const std::string pb = o["paper"].is_null() ? "-" : shortest(o["paper"][paper_key].get<double>());
+      return ob + " | " + pb;
     };
-    std::snprintf(line, sizeof line, "%8g %17s %17s %17s %17s %3d/%-3d\n", a["angle_deg"].get<double>(),
-                  pair("mean_T_s", "optimal_mean_s", "%.3f").c_str(), pair("ratio_mean", "ratio_mean", "%.3f").c_str(),
-                  pair("ratio_max", "ratio_max", "%.3f").c_str(), pair("ratio_min", "ratio_min", "%.3f").c_str(),
-                  o["failed"].get<int>(), o["solved"].get<int>() + o["failed"].get<int>());
+    std::snprintf(
+        line, sizeof line, "%8g %17s %17s %17s %17s %3d/%-3d\n", a["angle_deg"].get<double>(),
+        pair("mean_T_s", "optimal_mean_s", time_text).c_str(), pair("ratio_mean", "ratio_mean", ratio_text).c_str(),
+        pair("ratio_max", "ratio_max", ratio_text).c_str(), pair("ratio_min", "ratio_min", ratio_text).c_str(),
+        o["failed"].get<int>(), o["solved"].get<int>() + o["failed"].get<int>());
     out << line;
   }
 }
@@ -272,17 +268,15 @@ void print_table4(const nlohmann::json& summary, std::ostream& out) {
   char line[256];
   out << "\nTable 4 (mean computation time per direction): ours | paper ("
       << published_values()["table4_computation_time_per_direction_s"]["cpu"].get<std::string>() << ")\n";
-  std::snprintf(line, sizeof line, "%8s %26s %24s\n", "phi_f", "approximate [s]", "optimal [s]");
+  std::snprintf(line, sizeof line, "%9s %26s %24s\n", "\u03c6_f", "approximate [s]", "optimal [s]");
   out << line;
   for (const auto& a : summary["angles"]) {
     const auto& o = a["optimal"];
     char ap[64], op[64];
-    std::snprintf(
-        ap, sizeof ap, "%.3g | %s", o["approx_mean_wall_time_per_direction_s"].get<double>(),
-        o["paper_table4"].is_null() ? "-" : std::to_string(o["paper_table4"]["approx_s"].get<double>()).c_str());
-    std::snprintf(
-        op, sizeof op, "%.3g | %s", o["mean_wall_time_per_direction_s"].get<double>(),
-        o["paper_table4"].is_null() ? "-" : std::to_string(o["paper_table4"]["optimal_s"].get<double>()).c_str());
+    std::snprintf(ap, sizeof ap, "%.3g | %s", o["approx_mean_wall_time_per_direction_s"].get<double>(),
+                  o["paper_table4"].is_null() ? "-" : shortest(o["paper_table4"]["approx_s"].get<double>()).c_str());
+    std::snprintf(op, sizeof op, "%.3g | %s", o["mean_wall_time_per_direction_s"].get<double>(),
+                  o["paper_table4"].is_null() ? "-" : shortest(o["paper_table4"]["optimal_s"].get<double>()).c_str());
     std::snprintf(line, sizeof line, "%8g %26s %24s\n", a["angle_deg"].get<double>(), ap, op);
     out << line;
   }
@@ -296,8 +290,8 @@ void print_map_table(const ManeuverMap& map, const OptimalRun* optimal, std::ost
   if (optimal) {
     print_optimal_table(summary, *optimal, out);
     print_table4(summary, out);
-    out << "(optimal times per direction are wall time in one worker process; " << optimal->jobs
-        << " jobs ran at once)\n";
+    out << "(optimal times per direction are wall time in one worker process; " << count_text(optimal->jobs, "job")
+        << (optimal->jobs == 1 ? " ran" : " ran at once") << ")\n";
   }
   out << "mean: " << summary["mean_definition"].get<std::string>()
       << "; area-mean: weighted by each direction's share of the sphere.\n";

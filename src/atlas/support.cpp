@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -72,6 +73,18 @@ std::string fixed_text(double v, int decimals) {
   std::ostringstream o;
   o << std::fixed << std::setprecision(decimals) << v;
   return o.str();
+}
+
+std::string time_text(double T_s) { return fixed_text(T_s, 3); }
+
+std::string ratio_text(double ratio) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%#.4g", ratio);  // '#': trailing zeros kept, 1 reads "1.000"
+  return b;
+}
+
+std::string count_text(long long n, const std::string& singular, const std::string& plural) {
+  return std::to_string(n) + " " + (n == 1 ? singular : plural.empty() ? singular + "s" : plural);
 }
 
 nlohmann::json without_times(const nlohmann::json& j) {

@@ -119,7 +119,10 @@ const TimemapSlice& select_slice(const std::vector<TimemapSlice>& slices, std::o
   if (!angle_deg) return slices.front();
   for (const TimemapSlice& s : slices)
     if (std::abs(s.angle_deg - *angle_deg) < 1e-9) return s;
-  throw InputError("angle_deg = " + shortest(*angle_deg) + ": the map has no such angle");
+  std::string has;
+  for (const TimemapSlice& s : slices) has += (has.empty() ? "" : ", ") + shortest(s.angle_deg);
+  throw InputError("angle_deg = " + shortest(*angle_deg) + ": the map has no such angle; it has " +
+                   (has.empty() ? "none" : has));
 }
 
 ColorRange timemap_range(const TimemapSlice& sl, const std::string& kind) {

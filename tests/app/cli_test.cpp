@@ -280,13 +280,46 @@ TEST_CASE("map --json prints the summary schema and writes the CSV and summary")
   CHECK(csv.find("nan") == std::string::npos);
 }
 
-TEST_CASE("config --print gives a TOML that config --check reads back unchanged") {
+// The number of lines "KEY = VALUE" of a TOML text (a scenario's TOML has one key a line).
+int toml_key_lines(const std::string& toml) {
+  int n = 0;
+  std::istringstream in(toml);
+  for (std::string l; std::getline(in, l);) n += l.find(" = ") != std::string::npos && l[0] != '#';
+  return n;
+}
+
+TEST_CASE("config --print gives a TOML that config --check reads back unchanged, then one line that it is valid") {
   const Run p = run("config --print --preset table5");
   REQUIRE(p.status == 0);
   CHECK(p.out.find("hw_Nms = 0.0576") != std::string::npos);
-  const Run c = run("config --check " + write_config("printed.toml", p.out));
+  const std::string printed = write_config("printed.toml", p.out);
+  const Run c = run("config --check " + printed);
   CHECK(c.status == 0);
-  CHECK(c.out == p.out);
+  // The resolved TOML as printed, then one more line: a TOML comment, so that the output still reads as a scenario.
+  REQUIRE(c.out.rfind(p.out, 0) == 0);
+  const std::string last = c.out.substr(p.out.size());
+  CHECK(std::count(last.begin(), last.end(), '\n') == 1);
+  const int keys = toml_key_lines(p.out);
+  CHECK(keys > 15);
+  CHECK(last == "# " + printed + ": valid scenario (" + std::to_string(keys) +
+                    " keys, 0 of them differing from preset table5; roof array, 4 map angles)\n");
+  // A partial file: the same keys resolved, the ones it changes counted, its array and angles named.
+  const std::string partial =
+      write_config("partial.toml",
+                   "preset = \"table5\"\n[spacecraft]\nhw_Nms = 0.12\n[map]\nangles_deg = [20, 40]\n"
+                   "[array]\nkind = \"pyramid\"\n");
+  const Run q = run("config --check " + partial);
+  REQUIRE_MESSAGE(q.status == 0, q.err);
+  const std::string q_last = q.out.substr(q.out.rfind('\n', q.out.size() - 2) + 1);
+  CHECK(q_last.rfind("# " + partial + ": valid scenario (", 0) == 0);
+  // hw_Nms, angles_deg, and the pyramid's array.kind and array.skew_deg, which the roof preset does not print.
+  CHECK(q_last.find(" keys, 4 of them differing from preset table5; pyramid ") != std::string::npos);
+  CHECK(q_last.find(" array, 2 map angles)\n") != std::string::npos);
+  CHECK(q_last.find("(" + std::to_string(toml_key_lines(q.out)) + " keys,") != std::string::npos);
+  // What the line says it checked holds: the output, the comment included, is a valid scenario of the same values.
+  const Run again = run("config --check " + write_config("partial_resolved.toml", q.out));
+  CHECK(again.status == 0);
+  CHECK(again.out.substr(0, again.out.rfind("# ")) == q.out.substr(0, q.out.rfind("# ")));
 }
 
 TEST_CASE("A time map from cmgatlas map becomes a mesh on the icosphere whose radii are the map's T there") {
@@ -720,7 +753,7 @@ TEST_CASE("report --baseline: an identical rerun passes, a perturbed value fails
   CHECK(quiet.status == 1);
   CHECK(quiet.out.empty());
   CHECK(quiet.err.rfind("cmgatlas: report: regression: " + base + "/d/index.html, ", 0) == 0);
-  CHECK(quiet.err.find(", 1 regressions, ") != std::string::npos);
+  CHECK(quiet.err.find(", 1 regression, ") != std::string::npos);
   CHECK(quiet.err.find('\n') == quiet.err.size() - 1);
   CHECK(cmgatlas::test::read_text(base + "/c/index.html").find("control.final_attitude_error_deg") !=
         std::string::npos);
@@ -868,4 +901,147 @@ TEST_CASE(
     CHECK(sim_run["reference_note"] == "modified (" + mod["T_case"].get<std::string>() + ")");
     CHECK(sim_run["reference_duration_s"].get<double>() >= approx["T_s"].get<double>() * (1 - 1e-12));
   }
+}
+
+// ---- The CLI's text (issue 31, item 9)
+
+namespace {
+
+// The options of a command's help, each as one line of text (its wrapped lines joined, spaces collapsed).
+std::vector<std::string> help_options(const std::string& help) {
+  std::vector<std::string> options;
+  std::istringstream in(help);
+  for (std::string line; std::getline(in, line);) {
+    const size_t first = line.find_first_not_of(' ');
+    if (first == std::string::npos) continue;
+    const bool starts = first >= 2 && line[first] == '-';
+    if (starts) options.emplace_back();
+    if (options.empty()) continue;  // the description and usage above the options
+    std::istringstream words(line);
+    for (std::string w; words >> w;) options.back() += (options.back().empty() ? "" : " ") + w;
+  }
+  return options;
+}
+
+int occurrences(const std::string& text, const std::string& part) {
+  int n = 0;
+  for (size_t at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++n;
+  return n;
+}
+
+// The token after `label` in `text` ("T" in "  T 5.700 s, ..."), up to the next space or comma.
+std::string token_after(const std::string& text, const std::string& label) {
+  const size_t at = text.find(label);
+  if (at == std::string::npos) return "";
+  const size_t from = text.find_first_not_of(' ', at + label.size());
+  return text.substr(from, text.find_first_of(" ,\n", from) - from);
+}
+
+// Digits after the decimal point of a number's text ("5.700": 3), -1 without one.
+int decimals(const std::string& number) {
+  const size_t dot = number.find('.');
+  return dot == std::string::npos ? -1 : static_cast<int>(number.size() - dot - 1);
+}
+
+// Significant digits of a number's text ("0.9082": 4, "1.000": 4, "12.34": 4).
+int significant_digits(const std::string& number) {
+  const std::string digits = number.substr(0, number.find_first_of("eE"));
+  const size_t first = digits.find_first_of("123456789");
+  if (first == std::string::npos) return 0;
+  int n = 0;
+  for (size_t i = first; i < digits.size(); ++i) n += std::isdigit(static_cast<unsigned char>(digits[i])) != 0;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("Every command's help states each option's default once") {
+  int defaults = 0;
+  // Not yet `bench approx`: its --threads says "(default: all cores) (default: 0)" (bench_command.cpp, whose help
+  // another change owns; add it here with that fix).
+  for (const std::string command :
+       {"report", "cache", "envelope", "maneuver", "map", "optimal", "modify", "simulate", "merge", "mesh", "render",
+        "plot", "bench optimal", "bench robust", "bench render", "config"}) {
+    CAPTURE(command);
+    const Run r = run(command + " --help");
+    REQUIRE(r.status == 0);
+    const std::vector<std::string> options = help_options(r.out);
+    CHECK(options.size() >= 2);
+    for (const std::string& o : options) {
+      CAPTURE(o);
+      // cxxopts appends "(default: X)" to an option with a default value: the description must not say it again.
+      CHECK(occurrences(o, "(default") <= 1);
+      defaults += occurrences(o, "(default:");
+    }
+  }
+  CHECK(defaults > 20);  // the help texts do state their defaults
+  const std::vector<std::string> map = help_options(run("map --help").out);
+  const auto threads =
+      std::find_if(map.begin(), map.end(), [](const std::string& o) { return o.find("--threads") == 0; });
+  REQUIRE(threads != map.end());
+  CHECK(threads->find("(default: all cores)") != std::string::npos);
+}
+
+TEST_CASE("Counts read in their number: 1 thread, 2 threads; 1 start") {
+  const std::string dir = cmgatlas::test::fresh_dir("plural");
+  for (const int threads : {1, 2}) {
+    CAPTURE(threads);
+    const Run r = run("map --grid latlong:90 --angles-deg 30 --no-attitude --quiet --threads " +
+                      std::to_string(threads) + " --out " + dir + "/t" + std::to_string(threads));
+    REQUIRE_MESSAGE(r.status == 0, r.err);
+    const std::string first = r.out.substr(0, r.out.find('\n'));
+    CHECK(first.rfind("Table 3 (approximate method, paper mode), grid latlong:90: ", 0) == 0);
+    CHECK(first.ends_with(threads == 1 ? ", 1 thread" : ", 2 threads"));
+  }
+  const Run o = run("optimal --angle-deg 20 --starts 1");
+  REQUIRE_MESSAGE(o.status == 0, o.err);
+  CHECK(o.out.find(" over 1 start)") != std::string::npos);
+  CHECK(o.out.find("1 starts") == std::string::npos);
+}
+
+TEST_CASE("optimal and maneuver print T to 1 ms and the ratio to 4 digits; the eigen-axis line only for that path") {
+  const std::string args = "optimal --axis 1,0.5,0.2 --angle-deg 40 --starts 2";
+  for (const std::string path : {"free", "eigenaxis"}) {
+    CAPTURE(path);
+    const Run text = run(args + " --path " + path), json = run(args + " --path " + path + " --json");
+    REQUIRE_MESSAGE(text.status == 0, text.err);
+    REQUIRE(json.status == 0);
+    const nlohmann::json j = nlohmann::json::parse(json.out);
+    // "  T 5.700 s, approximate 6.276 s, ratio 0.9082": the numbers of the JSON, rounded.
+    const std::string T = token_after(text.out, "\n  T "), approx = token_after(text.out, " s, approximate ");
+    const std::string ratio = token_after(text.out, " s, ratio ");
+    CHECK(decimals(T) == 3);
+    CHECK(std::abs(std::stod(T) - j["T_s"].get<double>()) <= 0.0005);
+    CHECK(decimals(approx) == 3);
+    CHECK(std::abs(std::stod(approx) - j["T_approx_s"].get<double>()) <= 0.0005);
+    CHECK(significant_digits(ratio) == 4);
+    const double r = j["ratio"].get<double>(), half_unit = 0.5 * std::pow(10.0, std::floor(std::log10(r)) - 3);
+    CHECK(std::abs(std::stod(ratio) - r) <= half_unit * (1 + 1e-9));
+    // The JSON keeps every digit.
+    CHECK(j["T_s"].get<double>() != std::stod(T));
+    // The momentum off the eigen axis measures the eigen-axis path's constraint: printed for that path alone.
+    CHECK((text.out.find("momentum off the eigen axis") != std::string::npos) == (path == "eigenaxis"));
+  }
+  const std::string maneuver = "maneuver --axis 1,0.5,0.2 --angle-deg 40";
+  const Run m = run(maneuver), mj = run(maneuver + " --json");
+  REQUIRE(m.status == 0);
+  const nlohmann::json j = nlohmann::json::parse(mj.out);
+  struct Line {
+    std::string label, key;
+  };
+  for (const Line& l : {Line{"\n  T ", "T_s"}, Line{"\n  T_gimbal ", "T_gimbal_s"}, Line{"\n  T_c ", "T_c_s"}}) {
+    const std::string v = token_after(m.out, l.label);
+    CAPTURE(l.label);
+    CHECK(decimals(v) == 3);
+    CHECK(std::abs(std::stod(v) - j[l.key].get<double>()) <= 0.0005);
+  }
+}
+
+TEST_CASE("An angle the map does not have is refused with the angles it has") {
+  const std::string dir = cmgatlas::test::fresh_dir("angle_choices");
+  REQUIRE(run("map --grid latlong:30 --angles-deg 30,60 --no-attitude --quiet --out " + dir + "/map").status == 0);
+  const Run r = run("plot heatmap --map " + dir + "/map --angle-deg 45 --out " + dir + "/h.svg");
+  CHECK(r.status == 2);
+  CHECK_MESSAGE(r.err.find("--angle-deg = 45: the map has no such angle; it has 30, 60\n") != std::string::npos, r.err);
+  CHECK_FALSE(std::filesystem::exists(dir + "/h.svg"));
 }

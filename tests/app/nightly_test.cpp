@@ -273,7 +273,7 @@ TEST_CASE(
   CHECK(r2.status == 1);  // a regression against the run before, said in one line
   CHECK(r2.out.empty());
   CHECK(r2.err.rfind("cmgatlas: report: regression: " + base + "/r2/index.html, ", 0) == 0);
-  CHECK(r2.err.find(", 1 regressions, ") != std::string::npos);
+  CHECK(r2.err.find(", 1 regression, ") != std::string::npos);
   CHECK(read_text(base + "/r2/index.html").find(metric) != std::string::npos);
   const Run r3 = run("report" + flags + base + "/r3", "CMGATLAS_COMMIT=cccc00000003");
   REQUIRE(r3.status == 0);

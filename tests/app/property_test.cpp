@@ -132,9 +132,17 @@ TEST_CASE("property: config --check accepts every random valid scenario and read
     const Run check = c.run({"config", "--check", "case.toml"});
     if (!c.check(check.ok(), "config --check accepts a valid scenario (J SPD, hw > 0, h_cmg(θ0) = 0, ...)", check))
       return;
+    // The resolved TOML, then one line (a TOML comment) that says the file is valid.
+    auto toml_of = [](const std::string& out) {
+      const size_t last = out.size() < 2 ? std::string::npos : out.rfind('\n', out.size() - 2);
+      return last == std::string::npos ? std::string() : out.substr(0, last + 1);
+    };
+    const std::string resolved = toml_of(check.res.out);
+    c.check(check.res.out.substr(resolved.size()).rfind("# case.toml: valid scenario (", 0) == 0,
+            "config --check ends in one line \"# case.toml: valid scenario (...)\"", check);
     std::ofstream(c.dir / "resolved.toml") << check.res.out;
     const Run again = c.run({"config", "--check", "resolved.toml"});
-    c.check(again.ok() && again.res.out == check.res.out, "the resolved TOML reads back to the same text", again);
+    c.check(again.ok() && toml_of(again.res.out) == resolved, "the resolved TOML reads back to the same text", again);
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector3d dir = random_axis(c.rng);
       const bool as_json = c.rng.chance(0.8);
