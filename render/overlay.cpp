@@ -89,8 +89,7 @@ std::vector<std::string> wrap(const std::string& s, double em, double width) {
       line.clear();
       while (!fits(word) && word.size() > 1) {  // break at the last UTF-8 boundary that fits
         size_t cut = word.size() - 1;
-        while (cut > 1 && (!fits(word.substr(0, cut)) || (static_cast<unsigned char>(word[cut]) & 0xC0) == 0x80))
-          --cut;
+        while (cut > 1 && (!fits(word.substr(0, cut)) || (static_cast<unsigned char>(word[cut]) & 0xC0) == 0x80)) --cut;
         lines.push_back(word.substr(0, cut));
         word = word.substr(cut);
       }
@@ -225,7 +224,8 @@ std::vector<Eigen::Vector2d> projected_vertices(const FigureSpec& spec, const Ov
   size_t k = 0;
   for (const FigureLayer& layer : spec.layers)
     for (const Eigen::Vector3d& p : layer.mesh->positions)
-      if (k++ % stride == 0) out.push_back(cam.project_px(p * spec.position_scale) + Eigen::Vector2d(l.scene_x, l.scene_y));
+      if (k++ % stride == 0)
+        out.push_back(cam.project_px(p * spec.position_scale) + Eigen::Vector2d(l.scene_x, l.scene_y));
   return out;
 }
 
@@ -395,8 +395,8 @@ void draw_text(OverlayPainter& p, const PlacedText& t) {
     if (run.empty()) continue;
     const float scale = sub ? static_cast<float>(kSubscript) : 1.0f;
     // A subscript's baseline 0.2 em below the text's: its line's top moves by the difference of the ascenders.
-    const float top = static_cast<float>(t.top) +
-                      (sub ? static_cast<float>(em * (m.ascender * (1.0 - kSubscript) + 0.2)) : 0.0f);
+    const float top =
+        static_cast<float>(t.top) + (sub ? static_cast<float>(em * (m.ascender * (1.0 - kSubscript) + 0.2)) : 0.0f);
     p.text(x, top, run, t.colour, scale);
     x += static_cast<float>(m.width(run) * em * scale);
   }
@@ -431,9 +431,15 @@ void paint_overlays(OverlayPainter& p, const FigureSpec& spec, const OverlayLayo
     const float x0 = static_cast<float>(a.x0), y0 = static_cast<float>(a.y0), x1 = static_cast<float>(a.x1),
                 y1 = static_cast<float>(a.y1);
     switch (a.shape) {
-      case PlacedLine::Shape::kBox: p.gradient(x0, y0, x1, y1, a.colour, a.colour); break;
-      case PlacedLine::Shape::kFrame: p.frame(x0, y0, x1, y1, static_cast<float>(a.width), a.colour); break;
-      case PlacedLine::Shape::kLine: p.line(x0, y0, x1, y1, static_cast<float>(a.width), a.colour); break;
+      case PlacedLine::Shape::kBox:
+        p.gradient(x0, y0, x1, y1, a.colour, a.colour);
+        break;
+      case PlacedLine::Shape::kFrame:
+        p.frame(x0, y0, x1, y1, static_cast<float>(a.width), a.colour);
+        break;
+      case PlacedLine::Shape::kLine:
+        p.line(x0, y0, x1, y1, static_cast<float>(a.width), a.colour);
+        break;
     }
   }
   for (const PlacedText& t : l.texts) draw_text(p, t);

@@ -2,8 +2,8 @@
 #include <cairo-pdf.h>
 #include <cairo.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <memory>
 #include <stdexcept>
@@ -110,7 +110,7 @@ void FigureRenderer::render_pdf(const std::vector<FigureSpec>& panels, int cols,
     Camera cam;  // the scene's, for the triad
     const Image img = render(scene, cam);
     std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> raster(raster_surface(img),
-                                                                             cairo_surface_destroy);
+                                                                              cairo_surface_destroy);
     cairo_save(cr);
     cairo_translate(cr, (k % c) * cw + (cw - img.width) / 2, (k / c) * ch + (ch - img.height) / 2);
     cairo_set_source_surface(cr, raster.get(), 0, 0);

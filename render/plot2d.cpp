@@ -14,6 +14,8 @@
 
 #include "errors/input_error.h"
 #include "render/axis_range.h"
+#include "render/camera.h"
+#include "render/overlay.h"
 
 namespace cmgatlas::render {
 namespace {
@@ -281,6 +283,29 @@ void draw_axes(plstream& pls, const PanelLayout& p, XAxis x_axis, bool x_numbers
   pls.box(x_numbers ? "bcnst" : "bcst", x_step, 0, "bcnstv", y_step, 0);
 }
 
+double plplot_text_em(const std::string& s);
+
+// [ems] the widest of the numbers on [lo, hi] every `step` (as tick_label writes them; PLplot's agree).
+double numbers_em(double lo, double hi, double step) {
+  double w = 0.0;
+  for (double v = std::ceil(lo / step) * step; v <= hi + 1e-9 * std::abs(step); v += step)
+    w = std::max(w, plplot_text_em(tick_label(std::abs(v) < 1e-12 * step ? 0.0 : v, step)));
+  return w;
+}
+
+// [ems] the widest y number draw_axes writes for panel `p` when it is `height` page fractions tall.
+double y_numbers_em(const PanelLayout& p, double height, const Em& em) {
+  return numbers_em(p.window.y0, p.window.y1, nice_step(p.window.y1 - p.window.y0, height / em.y / 2.0));
+}
+
+// The distance [PLplot's character heights, mtex's unit: an em is 1.34 of them] from an axis of a label beyond
+// numbers `numbers_w` ems wide (their gap, then half the label's line), and the margin [page fractions] that holds
+// both.
+constexpr double kCharsPerEm = 1.34;
+double label_disp(double numbers_w) { return kCharsPerEm * (std::max(2.0, numbers_w) + 1.3); }
+double left_margin(double numbers_w, const Em& em) { return (std::max(2.0, numbers_w) + 2.6) * em.x; }
+double y_label_disp(double numbers_w) { return label_disp(numbers_w); }
+
 void draw_curves(plstream& pls, const std::vector<PlotSeries>& series) {
   for (size_t k = 0; k < series.size(); ++k) {
     const PlotSeries& s = series[k];
@@ -299,18 +324,75 @@ void draw_curves(plstream& pls, const std::vector<PlotSeries>& series) {
   pls.col0(1);
 }
 
-// The title centred at the top of the page, when there is one.
+// PLplot text's width in ems, from the overlay font's advances (the cairo drivers draw the same DejaVu Sans): "#gx"
+// is a Greek letter, "#d" ... "#u" a subscript at 75%, "##" a '#'.
+double plplot_text_em(const std::string& s) {
+  static const std::string latin = "abgdezyhiklmncoprstufxqw";
+  static const std::vector<std::string> greek = {"α", "β", "γ", "δ", "ε", "ζ", "η", "θ", "ι", "κ", "λ", "μ",
+                                                 "ν", "ξ", "ο", "π", "ρ", "σ", "τ", "υ", "φ", "χ", "ψ", "ω"};
+  const FontMetrics& m = overlay_font_metrics();
+  double w = 0.0, scale = 1.0;
+  for (size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '#' && i + 1 < s.size()) {
+      const char c = s[i + 1];
+      if (c == 'd') scale *= 0.75;
+      if (c == 'u') scale /= 0.75;
+      if (c == 'g' && i + 2 < s.size()) {
+        const size_t k = latin.find(static_cast<char>(std::tolower(s[i + 2])));
+        w += scale * m.width(k == std::string::npos ? "o" : greek[k]);
+        ++i;
+      }
+      if (c == '#') w += scale * m.width("#");
+      ++i;
+      continue;
+    }
+    const unsigned char b = static_cast<unsigned char>(s[i]);
+    const size_t n = b < 0x80 ? 1 : b < 0xE0 ? 2 : b < 0xF0 ? 3 : 4;
+    w += scale * m.width(s.substr(i, n));
+    i += n - 1;
+  }
+  return w;
+}
+
+// A title's lines, each at most `width` page fractions wide (words kept whole; a word wider than that alone).
+std::vector<std::string> title_lines(const std::string& title, const Em& em, double width = 0.96) {
+  std::vector<std::string> lines;
+  std::string line, word;
+  auto push = [&] {
+    if (word.empty()) return;
+    const std::string joined = line.empty() ? word : line + " " + word;
+    if (line.empty() || plplot_text_em(joined) * em.x <= width)
+      line = joined;
+    else
+      lines.push_back(line), line = word;
+    word.clear();
+  };
+  for (char c : title) c == ' ' ? push() : void(word += c);
+  push();
+  if (!line.empty()) lines.push_back(line);
+  return lines;
+}
+
+// The title centred at the top of the page (or subpage), wrapped onto as many lines as it needs.
 void draw_title(plstream& pls, const std::string& title, const Em& em) {
   if (title.empty()) return;
   pls.vpor(0.0, 1.0, 0.0, 1.0);
   pls.wind(0.0, 1.0, 0.0, 1.0);
-  pls.ptex(0.5, 1.0 - 1.3 * em.y, 1.0, 0.0, 0.5, title.c_str());
+  const std::vector<std::string> lines = title_lines(title, em);
+  for (size_t i = 0; i < lines.size(); ++i)
+    pls.ptex(0.5, 1.0 - (1.3 + 1.25 * static_cast<double>(i)) * em.y, 1.0, 0.0, 0.5, lines[i].c_str());
+}
+
+// The page's top margin [page fractions] for a title of that many lines (none: a line's room for the top numbers).
+double title_margin(const std::string& title, const Em& em) {
+  if (title.empty()) return 1.2 * em.y;
+  return (3.0 + 1.25 * static_cast<double>(title_lines(title, em).size() - 1)) * em.y;
 }
 
 // The plot area of a page in page fractions: room for the y numbers and label (left), the x numbers and label
-// (below), half a number (right) and the title (above), in ems of the page's text.
-PlotBox plot_area(const Em& em, bool title) {
-  return {5.5 * em.x, 1.0 - 1.5 * em.x, 4.0 * em.y, 1.0 - (title ? 3.0 : 1.2) * em.y};
+// (below), half a number (right) and the title's lines (above), in ems of the page's text.
+PlotBox plot_area(const Em& em, const std::string& title) {
+  return {5.5 * em.x, 1.0 - 1.5 * em.x, 4.0 * em.y, 1.0 - title_margin(title, em)};
 }
 
 }  // namespace
@@ -321,8 +403,10 @@ PlotLayout plot_lines(const std::string& path, const PlotPage& page, const PlotO
   const double pad = 0.05 * (y1 - y0), half = options.x_axis == XAxis::kWhole ? 0.5 : 0.0;
   const Em em = page_em(page);
   PlotLayout layout;
-  layout.panels.push_back({{x0 - half, x1 + half, y0 - pad, y1 + pad}, plot_area(em, !options.title.empty())});
+  layout.panels.push_back({{x0 - half, x1 + half, y0 - pad, y1 + pad}, plot_area(em, options.title)});
   PanelLayout& p = layout.panels.front();
+  const double numbers_w = y_numbers_em(p, p.viewport.y1 - p.viewport.y0, em);
+  p.viewport.x0 = left_margin(numbers_w, em);
   const LegendEntries entries = legend_entries(series);
   if (!entries.empty())
     layout.legend =
@@ -331,7 +415,7 @@ PlotLayout plot_lines(const std::string& path, const PlotPage& page, const PlotO
   pls->adv(0);
   draw_axes(*pls, p, options.x_axis, true, em);
   pls->mtex("b", 3.2, 0.5, 0.5, x_label.c_str());
-  pls->mtex("l", 5.0, 0.5, 0.5, y_label.c_str());
+  pls->mtex("l", y_label_disp(numbers_w), 0.5, 0.5, y_label.c_str());
   draw_curves(*pls, series);
   if (layout.legend && options.draw_legend)
     draw_legend(*pls, entries, p.viewport, layout.legend->x0, layout.legend->y1, 0, 1, em);
@@ -354,7 +438,11 @@ PlotLayout plot_line_panels(const std::string& path, const PlotPage& page, const
   const auto [x0, x1, y0, y1] = lines_ranges(all);
   const double pad = 0.05 * (y1 - y0), half = options.x_axis == XAxis::kWhole ? 0.5 : 0.0;
   const Em em = page_em(page);
-  PlotBox area = plot_area(em, !options.title.empty());
+  PlotBox area = plot_area(em, options.title);
+  // The y numbers of every panel (one y range) as wide as the shortest panel's step makes them.
+  const double numbers_w = y_numbers_em({{x0, x1, y0 - pad, y1 + pad}, area},
+                                        (area.y1 - area.y0) / static_cast<double>(panels.size()) - em.y, em);
+  area.x0 = left_margin(numbers_w, em);
   const LegendEntries entries = legend_entries(panels.front().series);
   PlotLayout layout;
   if (!entries.empty()) {  // one row above the axes, at their left
@@ -371,7 +459,7 @@ PlotLayout plot_line_panels(const std::string& path, const PlotPage& page, const
     const double top = area.y1 - static_cast<double>(k) * (h + gap);
     layout.panels.push_back({{x0 - half, x1 + half, y0 - pad, y1 + pad}, {area.x0, area.x1, top - h, top}});
     draw_axes(*pls, layout.panels.back(), options.x_axis, k + 1 == panels.size(), em);
-    pls->mtex("l", 5.0, 0.5, 0.5, panels[k].y_label.c_str());
+    pls->mtex("l", y_label_disp(numbers_w), 0.5, 0.5, panels[k].y_label.c_str());
     draw_curves(*pls, panels[k].series);
   }
   pls->mtex("b", 3.2, 0.5, 0.5, x_label.c_str());
@@ -399,7 +487,12 @@ void draw_heatmap(plstream& pls, const HeatmapPanel& p, const Em& em) {
   use_colormap(pls, p.colormap);
   // Room for the latitude label and ticks (left), the colorbar with its ticks (right), the title (top) and the
   // longitude label and ticks (bottom), in ems of the page's text.
-  const double vx0 = 5.5 * em.x, vx1 = 1.0 - 8.5 * em.x, vy0 = 4.0 * em.y, vy1 = 1.0 - 3.0 * em.y;
+  // The colorbar's numbers as wide as the widest of PLplot's likely steps makes them.
+  double bar_w = 3.0;
+  for (double k : {3.0, 5.0, 8.0})
+    bar_w = std::max(bar_w, numbers_em(range.lo, range.hi, nice_step(range.hi - range.lo, k)));
+  const double vx0 = 5.5 * em.x, vx1 = 1.0 - (bar_w + 5.4) * em.x, vy0 = 4.0 * em.y,
+               vy1 = 1.0 - title_margin(p.title, em);
   pls.vpor(vx0, vx1, vy0, vy1);
   pls.wind(xmin, xmax, ymin, ymax);
   for (int i = 0; i < nx; ++i) {
@@ -421,7 +514,7 @@ void draw_heatmap(plstream& pls, const HeatmapPanel& p, const Em& em) {
     if (((vx1 - vx0) / em.x) / 3.0 >= 360.0 / step + 1.0) break;
   }
   pls.box("bcnst", lon_step, 2, "bcnstv", 30.0, 3);
-  pls.lab("longitude [deg]", "latitude [deg]", p.title.c_str());
+  pls.lab("longitude [deg]", "latitude [deg]", "");
   // Colorbar: a gradient image with its own axis.
   const int n = 128;
   std::vector<std::vector<PLFLT>> bar(2, std::vector<PLFLT>(n));
@@ -433,7 +526,8 @@ void draw_heatmap(plstream& pls, const HeatmapPanel& p, const Em& em) {
   pls.box("bc", 0.0, 0, "bcmstv", 0.0, 0);
   // The bar's label along its right side, beyond its numbers: above it, a long one (T#dopt#u / T#dapprox#u) would
   // reach over the map.
-  pls.mtex("r", 4.6, 0.5, 0.5, p.value_label.c_str());
+  pls.mtex("r", label_disp(bar_w), 0.5, 0.5, p.value_label.c_str());
+  draw_title(pls, p.title, em);
 }
 
 }  // namespace
@@ -494,14 +588,16 @@ void plot_histogram(const std::string& path, const PlotPage& page, const std::st
   const double top = *std::max_element(counts.begin(), counts.end());
   auto pls = open_page(path, page);
   const double y1 = 1.1 * std::max(1.0, top);
-  const PlotBox area = plot_area(page_em(page), !title.empty());
+  const PlotBox area = plot_area(page_em(page), title);
   pls->adv(0);
   pls->vpor(area.x0, area.x1, area.y0, area.y1);
   pls->wind(lo, hi, 0.0, y1);
   pls->box("bcnst", 0.0, 0, "bcnstv", std::max(1.0, nice_step(y1, 5.0)), 0);  // counts: whole-number ticks
-  pls->lab(x_label.c_str(), "directions", title.c_str());
+  pls->lab(x_label.c_str(), "directions", "");
   pls->col0(2);
   pls->bin(bins, x.data(), counts.data(), PL_BIN_NOEXPAND);
+  pls->col0(1);
+  draw_title(*pls, title, page_em(page));
   finish(pls, path);
 }
 

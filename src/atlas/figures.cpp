@@ -302,9 +302,7 @@ render::FigureSpec figure_spec(SurfaceFigure& f, const FigureStyle& style) {
   return styled_spec(f, style, triangles);
 }
 
-std::string pdf_twin(const std::string& path) {
-  return std::filesystem::path(path).replace_extension(".pdf").string();
-}
+std::string pdf_twin(const std::string& path) { return std::filesystem::path(path).replace_extension(".pdf").string(); }
 
 bool is_paper_control_scenario(const Scenario& s) {
   const Scenario p = builtin_scenario("table5");

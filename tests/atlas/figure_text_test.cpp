@@ -12,6 +12,8 @@
 #include <doctest/doctest.h>
 
 #include "atlas/figures.h"
+#include "atlas/modification.h"
+#include "atlas/simulation.h"
 #include "atlas/support.h"
 #include "render/overlay.h"
 #include "test_support.h"
@@ -31,8 +33,8 @@ TimemapSlice spiral_slice(double angle_deg, double base_s, int n) {
     const Eigen::Vector3d d(r * std::cos(phi), r * std::sin(phi), z);
     const double T = base_s * (1.0 + 0.3 * (d.x() + d.y() * d.z())) + 1.0 / 3.0;
     const double ratio = 0.92 + 0.05 * d.z();
-    add_to_slice(sl, d, std::nullopt, std::nullopt, T,
-                 i % 2 ? std::optional(T * ratio) : std::nullopt, i % 2 ? std::optional(ratio) : std::nullopt);
+    add_to_slice(sl, d, std::nullopt, std::nullopt, T, i % 2 ? std::optional(T * ratio) : std::nullopt,
+                 i % 2 ? std::optional(ratio) : std::nullopt);
   }
   return sl;
 }
@@ -157,6 +159,9 @@ std::string run(const std::string& cmd) {
   return out;
 }
 
+// Defined below: what is wrong with a PDF's text (a word off its page, two words overlapping).
+std::vector<std::string> pdf_text_problems(const std::string& pdf);
+
 }  // namespace
 
 TEST_CASE("Caption numbers read back from the PDFs (pdftotext) are the data's, and the font's widths are poppler's") {
@@ -185,6 +190,8 @@ TEST_CASE("Caption numbers read back from the PDFs (pdftotext) are the data's, a
       CHECK(std::stoul(m[1].str()) == sl.ratio.values.size());
       // The title's angle, to the digit.
       CHECK(flat.find("= " + shortest(c.angle_deg) + "°") != std::string::npos);
+      const std::vector<std::string> problems = pdf_text_problems(pdf);
+      CHECK_MESSAGE(problems.empty(), (problems.empty() ? "" : problems.front()));
     }
   }
   // poppler's word boxes from the font's own widths (an independent reader) against the layout's measure.
@@ -204,4 +211,134 @@ TEST_CASE("Caption numbers read back from the PDFs (pdftotext) are the data's, a
     ++words;
   }
   CHECK(words == 4);
+}
+
+namespace {
+
+struct WordBox {
+  std::string word;
+  double x0, y0, x1, y1;  ///< [pt] from the page's top left
+};
+
+// Every word of a PDF's page with its box, as poppler reads it, and the page's size [pt].
+std::vector<WordBox> pdf_words(const std::string& pdf, double& width_pt, double& height_pt) {
+  const std::string xml = run("pdftotext -bbox " + pdf + " -");
+  std::smatch page;
+  REQUIRE(std::regex_search(xml, page, std::regex("<page width=\"([0-9.]+)\" height=\"([0-9.]+)\">")));
+  width_pt = std::stod(page[1].str()), height_pt = std::stod(page[2].str());
+  const std::regex word(
+      "<word xMin=\"([0-9.-]+)\" yMin=\"([0-9.-]+)\" xMax=\"([0-9.-]+)\" yMax=\"([0-9.-]+)\">([^<]*)</word>");
+  std::vector<WordBox> out;
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), word); it != std::sregex_iterator(); ++it)
+    out.push_back({(*it)[5].str(), std::stod((*it)[1].str()), std::stod((*it)[2].str()), std::stod((*it)[3].str()),
+                   std::stod((*it)[4].str())});
+  return out;
+}
+
+// What is wrong with a PDF's text: a word off its page, or two words whose boxes overlap by more than 1 pt both
+// ways. Empty when every word fits.
+std::vector<std::string> pdf_text_problems(const std::string& pdf) {
+  double W = 0.0, H = 0.0;
+  const std::vector<WordBox> words = pdf_words(pdf, W, H);
+  std::vector<std::string> out;
+  if (words.empty()) out.push_back("no words");
+  for (size_t i = 0; i < words.size(); ++i) {
+    const WordBox& a = words[i];
+    if (a.x0 < -0.3 || a.y0 < -0.3 || a.x1 > W + 0.3 || a.y1 > H + 0.3) out.push_back("'" + a.word + "' off the page");
+    for (size_t j = i + 1; j < words.size(); ++j) {
+      const WordBox& b = words[j];
+      const double ox = std::min(a.x1, b.x1) - std::max(a.x0, b.x0), oy = std::min(a.y1, b.y1) - std::max(a.y0, b.y0);
+      // 1 pt of slack: a superscript's box touches its base's corner ("det(AA" and "T" share 0.4 pt).
+      if (ox > 1.0 && oy > 1.0) out.push_back("'" + a.word + "' overlaps '" + b.word + "'");
+    }
+  }
+  return out;
+}
+
+// A latitude-longitude slice every 30 deg with long values: what a heat map of a latlong map draws.
+TimemapSlice latlong_slice(double base_s) {
+  TimemapSlice sl;
+  sl.angle_deg = 137.5;
+  for (double lat = -90; lat <= 90; lat += 30)
+    for (double lon = 0; lon < 360; lon += 30) {
+      if (std::abs(lat) == 90 && lon > 0) continue;
+      const double la = lat * M_PI / 180, lo = lon * M_PI / 180;
+      const Eigen::Vector3d d(std::cos(la) * std::cos(lo), std::cos(la) * std::sin(lo), std::sin(la));
+      const double T = base_s * (1.0 + 0.2 * d.x() + 0.1 * d.z()) + 1.0 / 7.0, ratio = 0.9 + 0.04 * d.y();
+      add_to_slice(sl, d, lat, lon, T, T * ratio, ratio);
+    }
+  return sl;
+}
+
+}  // namespace
+
+TEST_CASE("2-D figures: every word of their PDFs (pdftotext -bbox) lies on the page and overlaps no other") {
+  if (run("command -v pdftotext").empty()) {
+    MESSAGE("pdftotext (poppler-utils) is not installed: skipped");
+    return;
+  }
+  const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/figure_text";
+  std::filesystem::create_directories(dir);
+  const render::PrintSize two = composite_layout(render::print_preset("double", "column")).panel;
+  render::PrintSize six = render::print_preset("single", "column");
+  six.font_pt = 6.0;
+  for (const double base : {40.0, 12345.678}) {
+    const TimemapSlice sl = latlong_slice(base);
+    for (const render::PrintSize& size : {render::print_preset("single", "column"), six, two}) {
+      const std::string name =
+          dir + "/heat_" + shortest(base) + "_" + shortest(size.width_mm) + "_" + shortest(size.font_pt);
+      CAPTURE(name);
+      for (const char* kind : {"approx", "ratio"}) {
+        plot_timemap_heatmap(sl, kind, render::plot_page(size), name + kind + ".pdf");
+        const std::vector<std::string> p = pdf_text_problems(name + kind + ".pdf");
+        CHECK_MESSAGE(p.empty(), (p.empty() ? "" : p.front()));
+      }
+      render::plot_heatmaps(name + "_row.pdf", render::plot_page(two), heatmap_panels(sl), 3);
+      const std::vector<std::string> row = pdf_text_problems(name + "_row.pdf");
+      CHECK_MESSAGE(row.empty(), (row.empty() ? "" : row.front()));
+      render::PlotSeries s{"a series with a long label θ#d1#u", {0, 1, 2, 3}, {base, 2 * base, 1.5 * base, base}};
+      render::plot_lines(name + "_lines.pdf", render::plot_page(size),
+                         "A long title of a line plot that cannot fit on one line of a journal's column, φ#df#u",
+                         "t [s]", "T [s]", {s});
+      const std::vector<std::string> lines = pdf_text_problems(name + "_lines.pdf");
+      CHECK_MESSAGE(lines.empty(), (lines.empty() ? "" : lines.front()));
+    }
+  }
+}
+
+TEST_CASE("Figs. 9 and 10 of the paper's scenario and of another as PDF: every word on the page, none overlapping") {
+  if (run("command -v pdftotext").empty()) {
+    MESSAGE("pdftotext (poppler-utils) is not installed: skipped");
+    return;
+  }
+  const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/figure_text";
+  std::filesystem::create_directories(dir);
+  Scenario other = builtin_scenario("table5");  // J with products of inertia, hw 0.2, a 100° turn about (0, 1, 1)
+  other.spacecraft.J_kgm2 << 1.2, -0.1, 0.04, -0.1, 0.9, 0.06, 0.04, 0.06, 0.7;
+  other.spacecraft.hw_Nms = 0.2;
+  other.maneuver.angle_deg = 100.0;
+  other.maneuver.axis = Eigen::Vector3d(0.0, 1.0, 1.0);
+  render::PrintSize six = render::print_preset("single", "column");
+  six.font_pt = 6.0;
+  for (const auto& [name, scenario] :
+       {std::pair{std::string("paper"), builtin_scenario("table5")}, std::pair{std::string("other"), other}}) {
+    const ModificationRun m = run_modification(scenario);
+    REQUIRE(modification_failure(m).empty());
+    const SimulationRun sim = run_simulation(scenario, &m);
+    for (const render::PrintSize& size : {render::print_preset("single", "column"), six}) {
+      const std::string base = dir + "/" + name + "_" + shortest(size.font_pt);
+      const PlotStyle style{true, is_paper_control_scenario(scenario)};
+      std::vector<std::string> pdfs{base + "_fig9.pdf"};
+      plot_fig9(m.approximate, m.modified, render::plot_page(size), pdfs.back(), style);
+      for (const std::string& panel : fig10_panels()) {
+        pdfs.push_back(base + "_fig10_" + panel + ".pdf");
+        plot_fig10(sim.result.samples, panel, render::plot_page(size), pdfs.back(), style);
+      }
+      for (const std::string& pdf : pdfs) {
+        CAPTURE(pdf);
+        const std::vector<std::string> p = pdf_text_problems(pdf);
+        CHECK_MESSAGE(p.empty(), (p.empty() ? "" : p.front()));
+      }
+    }
+  }
 }
