@@ -1,7 +1,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cstdlib>
+#include <cstring>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "io/csv.h"
@@ -34,31 +36,75 @@ std::string esc(const std::string& s) {
   return o;
 }
 
-// Text of the model as HTML content: escaped, with the model's ASCII symbols set as the figures set them (issue 31,
-// item 3): phi_f, theta0, hw, T_opt / T_approx and det(AAT) italic with their subscripts. hw only as a word (not in
-// hw_Nms).
-std::string typeset(const std::string& s) {
-  static const std::pair<std::string, std::string> kSymbols[] = {
-      {"T_opt / T_approx", "<i>T</i><sub>opt</sub> / <i>T</i><sub>approx</sub>"},
-      {"phi_f", "<i>\u03c6</i><sub>f</sub>"},
-      {"theta0", "<i>\u03b8</i><sub>0</sub>"},
-      {"det(AAT)", "det(<i>AA</i><sup>T</sup>)"},
-      {"hw", "<i>h</i><sub>w</sub>"}};
-  auto is_word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; };
-  const std::string e = esc(s);
-  std::string o;
-  for (size_t i = 0; i < e.size();) {
-    bool done = false;
-    for (const auto& [ascii, html] : kSymbols) {
-      if (e.compare(i, ascii.size(), ascii) != 0) continue;
-      const size_t end = i + ascii.size();
-      if ((i > 0 && is_word(e[i - 1])) || (end < e.size() && is_word(e[end]))) continue;
-      o += html, i = end, done = true;
+// The model's ASCII symbols (issue 31, item 3) and how each writer sets them: HTML content italic with sub- and
+// superscripts as the figures set them, LaTeX in math mode, plain Unicode text where no markup can go (attributes,
+// <option> labels). Each is a symbol only as a whole word: hw, not hw_Nms; theta0, not theta0_deg. The CSV keeps the
+// ASCII (its headers are column names other programs read).
+struct Symbol {
+  const char *ascii, *html, *latex, *plain;
+};
+constexpr Symbol kSymbols[] = {{"T_opt / T_approx", "<i>T</i><sub>opt</sub> / <i>T</i><sub>approx</sub>",
+                                "$T_\\mathrm{opt} / T_\\mathrm{approx}$", "T_opt / T_approx"},
+                               {"T_opt", "<i>T</i><sub>opt</sub>", "$T_\\mathrm{opt}$", "T_opt"},
+                               {"T_approx", "<i>T</i><sub>approx</sub>", "$T_\\mathrm{approx}$", "T_approx"},
+                               {"phi_f", "<i>\u03c6</i><sub>f</sub>", "$\\varphi_f$", "\u03c6_f"},
+                               {"theta0", "<i>\u03b8</i><sub>0</sub>", "$\\theta_0$", "\u03b8_0"},
+                               {"det(AAT)", "det(<i>AA</i><sup>T</sup>)", "$\\det(AA^\\mathrm{T})$", "det(AA\u1d40)"},
+                               {"J_r", "<i>J</i><sub>r</sub>", "$J_r$", "J_r"},
+                               {"hw", "<i>h</i><sub>w</sub>", "$h_w$", "h_w"},
+                               {"m^2", "m<sup>2</sup>", "m$^2$", "m\u00b2"},
+                               {"s^2", "s<sup>2</sup>", "s$^2$", "s\u00b2"}};
+
+bool is_word_char(char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }
+
+// `s` with each symbol of kSymbols as `form` gives it and the text between through `text`.
+template <class Text>
+std::string with_symbols(const std::string& s, const char* Symbol::*form, Text text) {
+  std::string o, run;
+  for (size_t i = 0; i < s.size();) {
+    const Symbol* found = nullptr;
+    for (const Symbol& sym : kSymbols) {
+      const std::string_view a = sym.ascii;
+      const size_t end = i + a.size();
+      if (s.compare(i, a.size(), a) != 0 || (i > 0 && is_word_char(s[i - 1])) ||
+          (end < s.size() && is_word_char(s[end])))
+        continue;
+      found = &sym;
       break;
     }
-    if (!done) o += e[i++];
+    if (!found) {
+      run += s[i++];
+      continue;
+    }
+    o += text(run) + found->*form;
+    run.clear();
+    i += std::string_view(found->ascii).size();
   }
-  return o;
+  return o + text(run);
+}
+
+// Text of the model as HTML content: escaped, its symbols typeset.
+std::string typeset(const std::string& s) { return with_symbols(s, &Symbol::html, esc); }
+// Text of the model as an attribute value or an <option> label: escaped, its symbols in plain Unicode.
+std::string plain(const std::string& s) { return with_symbols(s, &Symbol::plain, esc); }
+// Text of the model in a LaTeX table: escaped (latex_text), its symbols in math mode.
+std::string latex_typeset(const std::string& s) { return with_symbols(s, &Symbol::latex, latex_text); }
+
+// The symbols for the page's scripts (tables drawn from timings.js and history.js): cmgatlasTypeset(text) sets
+// them as typeset() does.
+std::string typeset_script() {
+  std::string map, words;
+  for (const Symbol& sym : kSymbols) {
+    // As JS strings in double quotes: no form holds a quote or a backslash.
+    map += std::string(map.empty() ? "" : ",") + "\"" + sym.ascii + "\":\"" + sym.html + "\"";
+    std::string w;
+    for (const char* c = sym.ascii; *c; ++c) w += std::string(std::strchr("\\^$.|?*+()[]{}/", *c) ? "\\" : "") + *c;
+    words += (words.empty() ? "" : "|") + w;
+  }
+  return "<script>\n(function () {\n  var sym = {" + map + "};\n  var re = /(^|[^A-Za-z0-9_])(" + words +
+         ")(?![A-Za-z0-9_])/g;\n  window.cmgatlasTypeset = function (s) {\n"
+         "    var e = String(s).replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;');\n"
+         "    return e.replace(re, function (m, pre, w) { return pre + sym[w]; });\n  };\n})();\n</script>\n";
 }
 
 // A \label key: letters, digits and - : . only (other characters can be active or end the name).
@@ -70,7 +116,7 @@ std::string latex_label(const std::string& id) {
 
 std::string latex_row(const std::vector<std::string>& cells) {
   std::string s;
-  for (size_t i = 0; i < cells.size(); ++i) s += (i ? " & " : "") + latex_text(cells[i]);
+  for (size_t i = 0; i < cells.size(); ++i) s += (i ? " & " : "") + latex_typeset(cells[i]);
   return s + " \\\\\n";
 }
 
@@ -123,21 +169,24 @@ pre{white-space:pre-wrap}
 constexpr const char* kTableScript = R"(<script>
 window.cmgatlasTable = function (box, title, header, rows, compact) {
   var el = document.createElement('table'), cap = el.createCaption(), head = el.createTHead().insertRow();
-  cap.textContent = title;
+  cap.innerHTML = window.cmgatlasTypeset(title);
   if (compact) el.className = 'compact';
   // A compact table aligns its text left and its columns of numbers right.
   var num = header.map(function (h, i) {
     return compact && rows.every(function (r) { return /^(-|-?[0-9.]+)$/.test(r[i]); });
   });
   header.forEach(function (h, i) {
-    var th = document.createElement('th'); th.textContent = h; if (num[i]) th.className = 'num'; head.appendChild(th);
+    var th = document.createElement('th');
+    th.innerHTML = window.cmgatlasTypeset(h);
+    if (num[i]) th.className = 'num';
+    head.appendChild(th);
   });
   var body = el.createTBody();
   rows.forEach(function (r) {
     var tr = body.insertRow();
     r.forEach(function (c, i) {
       var td = tr.insertCell();
-      td.textContent = c;
+      td.innerHTML = window.cmgatlasTypeset(c);
       if (compact && i === 0) td.title = c;
       if (num[i]) td.className = 'num';
     });
@@ -155,7 +204,9 @@ constexpr const char* kTimingsScript = R"(<script>
   if (!t || !box) return;
   window.cmgatlasTable(box, t.table4.title, t.table4.header, t.table4.rows);
   if (t.table4.note) {
-    var note = document.createElement('p'); note.className = 'note'; note.textContent = t.table4.note;
+    var note = document.createElement('p');
+    note.className = 'note';
+    note.innerHTML = window.cmgatlasTypeset(t.table4.note);
     box.appendChild(note);
   }
   window.cmgatlasTable(box, 'Stages (total ' + t.total_wall_time_s.toFixed(1) + ' s)',
@@ -174,12 +225,15 @@ constexpr const char* kHistoryScript = R"(<script>
   var h = window.cmgatlasHistory, box = document.getElementById('history-content');
   if (!h || !box) return;
   h.paragraphs.forEach(function (p) {
-    var el = document.createElement('p'); el.textContent = p; box.appendChild(el);
+    var el = document.createElement('p');
+    el.innerHTML = window.cmgatlasTypeset(p);
+    box.appendChild(el);
   });
   h.figures.forEach(function (f) {
     var fig = document.createElement('figure'), img = document.createElement('img');
     var cap = document.createElement('figcaption');
-    img.src = f.image; img.alt = f.title; cap.textContent = f.title;
+    img.src = f.image; img.alt = f.title;
+    cap.innerHTML = window.cmgatlasTypeset(f.title);
     fig.appendChild(img); fig.appendChild(cap); box.appendChild(fig);
   });
   window.cmgatlasTable(box, h.table.title, h.table.header, h.table.rows);
@@ -213,7 +267,7 @@ std::string table_html(const ReportTable& t) {
   for (const auto& row : t.rows) {
     h += "<tr>";
     for (size_t i = 0; i < row.size(); ++i)
-      h += "<td" + cls(i) + (t.compact && i == 0 ? " title=\"" + esc(row[i]) + "\"" : std::string()) + ">" +
+      h += "<td" + cls(i) + (t.compact && i == 0 ? " title=\"" + plain(row[i]) + "\"" : std::string()) + ">" +
            typeset(row[i]) + "</td>";
     h += "</tr>\n";
   }
@@ -248,19 +302,19 @@ std::string figure_html(const ReportFigure& f, const ReportModel& m) {
   const bool interactive_only =
       f.image.empty() && (!f.interactive_glb_base64.empty() || !f.interactive_choices.empty());
   std::string h = "<figure id=\"" + esc(f.id) + "\"" + (interactive_only ? " class=\"interactive\"" : "") + ">\n";
-  if (!f.image.empty()) h += "<img src=\"" + esc(f.image) + "\" alt=\"" + esc(f.title) + "\">\n";
+  if (!f.image.empty()) h += "<img src=\"" + esc(f.image) + "\" alt=\"" + plain(f.title) + "\">\n";
   if (!f.interactive_glb_base64.empty() && !m.model_viewer_script.empty())
     h += "<model-viewer class=\"mv\" src=\"data:model/gltf-binary;base64," + f.interactive_glb_base64 + "\" alt=\"" +
-         esc(f.title) + " (interactive)\" loading=\"eager\" camera-controls></model-viewer>\n";
+         plain(f.title) + " (interactive)\" loading=\"eager\" camera-controls></model-viewer>\n";
   if (!f.interactive_choices.empty() && !m.model_viewer_script.empty()) {
     // A choice of models for one view; the page's script swaps the view's src.
     const std::string mv = "mv-" + f.id;
     h += "<p class=\"mv-choice\"><label>Show <select class=\"mv-choice\" data-view=\"" + esc(mv) + "\">\n";
     for (const auto& [label, glb] : f.interactive_choices)
-      h += "<option value=\"data:model/gltf-binary;base64," + glb + "\">" + esc(label) + "</option>\n";
+      h += "<option value=\"data:model/gltf-binary;base64," + glb + "\">" + plain(label) + "</option>\n";
     h += "</select></label></p>\n<model-viewer id=\"" + esc(mv) +
          "\" class=\"mv\" src=\"data:model/gltf-binary;base64," + f.interactive_choices.front().second + "\" alt=\"" +
-         esc(f.title) + " (interactive)\" loading=\"eager\" camera-controls></model-viewer>\n";
+         plain(f.title) + " (interactive)\" loading=\"eager\" camera-controls></model-viewer>\n";
   }
   // Title and caption as sentences, then the links.
   std::string text = f.title + (f.caption.empty() ? "" : ". " + f.caption);
@@ -281,7 +335,8 @@ std::string head_html(const ReportModel& m) {
   std::string h = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + esc(short_title) +
                   "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n<h1>" + esc(m.title) +
                   "</h1>\n<nav><ul>\n";
-  for (const ReportSection& s : m.sections) h += "<li><a href=\"#" + esc(s.id) + "\">" + esc(s.title) + "</a></li>\n";
+  for (const ReportSection& s : m.sections)
+    h += "<li><a href=\"#" + esc(s.id) + "\">" + typeset(s.title) + "</a></li>\n";
   h += "<li><a href=\"#failures\">Failures</a></li>\n";
   if (!m.history_note.empty()) h += "<li><a href=\"#history\">History</a></li>\n";
   if (!m.timings_script.empty()) h += "<li><a href=\"#timings\">Timings</a></li>\n";
@@ -341,14 +396,14 @@ constexpr const char* kCheckScript = R"(<script>
 std::string report_html(const ReportModel& m) {
   std::string h = head_html(m);
   for (const ReportSection& s : m.sections) {
-    h += "<section id=\"" + esc(s.id) + "\">\n<h2>" + esc(s.title) + "</h2>\n";
+    h += "<section id=\"" + esc(s.id) + "\">\n<h2>" + typeset(s.title) + "</h2>\n";
     for (const std::string& p : s.paragraphs) h += "<p>" + typeset(p) + "</p>\n";
     for (const ReportTable& t : s.tables) h += table_html(t);
     for (const ReportFigure& f : s.figures) h += figure_html(f, m);
     h += "</section>\n";
   }
   h += failures_timings_metadata_html(m) + kCheckScript;
-  if (!m.timings_script.empty() || !m.history_script.empty()) h += kTableScript;
+  if (!m.timings_script.empty() || !m.history_script.empty()) h += typeset_script() + kTableScript;
   if (!m.timings_script.empty()) h += "<script src=\"" + esc(m.timings_script) + "\"></script>\n" + kTimingsScript;
   if (!m.history_script.empty()) h += "<script src=\"" + esc(m.history_script) + "\"></script>\n" + kHistoryScript;
   if (!m.model_viewer_script.empty()) h += "<script src=\"" + esc(m.model_viewer_script) + "\"></script>\n";
@@ -366,14 +421,14 @@ std::string table_latex(const ReportTable& t) {
   for (const auto& row : t.rows) columns = std::max(columns, row.size());
   std::string s = "% Needs \\usepackage{booktabs}.\n\\begin{table}[htbp]\n\\centering\n";
   if (!t.title.empty()) {
-    s += "\\caption{" + latex_text(t.title) + "}\n";
+    s += "\\caption{" + latex_typeset(t.title) + "}\n";
     if (!t.id.empty()) s += "\\label{tab:" + latex_label(t.id) + "}\n";
   }
   s += "\\begin{tabular}{l" + std::string(columns - 1, 'r') + "}\n\\toprule\n";
   if (!t.header.empty()) s += latex_row(t.header) + "\\midrule\n";
   for (const auto& row : t.rows) s += latex_row(row);
   s += "\\bottomrule\n\\end{tabular}\n";
-  if (!t.note.empty()) s += "\n\\smallskip\n{\\footnotesize " + latex_text(t.note) + "\\par}\n";
+  if (!t.note.empty()) s += "\n\\smallskip\n{\\footnotesize " + latex_typeset(t.note) + "\\par}\n";
   return s + "\\end{table}\n";
 }
 

@@ -115,7 +115,7 @@ ReportSection parameters_section(const ReportRequest& q) {
       {"parameters",
        "The spacecraft and CMG array of each stage, as it ran",
        "The maps' row drives the maps, meshes and their figures; the control row the modification, "
-       "the simulation and Figs. 9-10.",
+       "the simulation and their figures.",
        {"stages", "J [kg m^2]", "hw [Nms]", "rate max [rad/s]", "accel max [rad/s^2]", "theta0 [deg]", "CMG array"},
        {parameter_row("maps", m), parameter_row(control_name, c)},
        true});
@@ -180,7 +180,8 @@ void add_angle_figures(ReportSection& s, const ReportRequest& q, const ReportRun
   for (const char* k : {"approx", "optimal", "ratio"})
     for (const char* ext : {".glb", ".vtp", ".ply"}) meshes.push_back(tm + k + "_" + as + "deg" + ext);
   s.figures.push_back({"fig7-" + as,
-                       "Approximate | optimal (free/free) | optimal / approximate, phi_f = " + as + " deg (Fig. 7)",
+                       "Approximate | optimal (free/free) | T_opt / T_approx, phi_f = " + as + " deg" +
+                           (is_paper_timemap(q.maps_scenario, angle) ? " (Fig. 7)" : ""),
                        caption,
                        "figures/fig7_" + as + "deg.png",
                        {fr},
@@ -222,10 +223,12 @@ void add_interactive_timemaps(const ReportRequest& q, const fs::path& dir, Repor
 
 ReportSection timemaps_section(const ReportRequest& q, const ReportRuns& runs, const fs::path& dir,
                                const ReportModel& model, bool meshes_ok) {
-  ReportSection s{"timemaps", "Minimum time over all rotation axes (Figs. 6-7)", {}, {}, {}};
+  const bool paper = is_paper_map_scenario(q.maps_scenario);
+  ReportSection s{
+      "timemaps", "Minimum time over all rotation axes" + std::string(paper ? " (Figs. 6-7)" : ""), {}, {}, {}};
   if (meshes_ok && !model.model_viewer_script.empty()) add_interactive_timemaps(q, dir, s);
   s.figures.push_back({"fig7-overview",
-                       "Every angle: approximate | optimal | ratio",
+                       "Every angle: approximate | optimal | T_opt / T_approx",
                        "One row per angle; each row's first two panels share a colour range.",
                        "figures/fig7_overview.png",
                        {},
@@ -235,8 +238,10 @@ ReportSection timemaps_section(const ReportRequest& q, const ReportRuns& runs, c
   return s;
 }
 
-ReportSection trajectories_section(const ReportRuns& runs) {
-  ReportSection s{"trajectories", "Approximate and modified trajectories (Fig. 9)", {}, {}, {}};
+ReportSection trajectories_section(const ReportRequest& q, const ReportRuns& runs) {
+  const bool paper = is_paper_control_scenario(q.control_scenario);
+  ReportSection s{
+      "trajectories", "Approximate and modified trajectories" + std::string(paper ? " (Fig. 9)" : ""), {}, {}, {}};
   if (runs.modification) s.paragraphs.push_back(modification_sentence(*runs.modification));
   s.figures.push_back({"fig9",
                        "Gimbal rates, approximate (dashed) and modified",
@@ -247,14 +252,20 @@ ReportSection trajectories_section(const ReportRuns& runs) {
   return s;
 }
 
-ReportSection control_section(const ReportRuns& runs) {
-  ReportSection s{"control", "Attitude control simulation (Fig. 10)", {}, {}, {}};
+ReportSection control_section(const ReportRequest& q, const ReportRuns& runs) {
+  const bool paper = is_paper_control_scenario(q.control_scenario);
+  ReportSection s{"control", "Attitude control simulation" + std::string(paper ? " (Fig. 10)" : ""), {}, {}, {}};
   if (runs.simulation) s.paragraphs.push_back(simulation_sentence(*runs.simulation));
-  for (const char* panel : {"rates", "omega", "error", "det"})
-    s.figures.push_back({std::string("fig10-") + panel,
-                         std::string("Fig. 10 panel: ") + panel,
+  // Each panel as its figure titles it, with the paper's panel only where the paper's scenario ran.
+  struct Panel {
+    const char *id, *title, *paper_panel;
+  };
+  for (const Panel& p : {Panel{"rates", "Applied gimbal rates", "a"}, Panel{"omega", "Body rates and reference", "b"},
+                         Panel{"error", "Tracking error", "c"}, Panel{"det", "Singularity measure det(AAT)", "d"}})
+    s.figures.push_back({std::string("fig10-") + p.id,
+                         std::string(p.title) + (paper ? std::string(" (Fig. 10 ") + p.paper_panel + ")" : ""),
                          "",
-                         std::string("figures/fig10_") + panel + ".png",
+                         std::string("figures/fig10_") + p.id + ".png",
                          {"data/simulate/simulation.csv"},
                          {}});
   return s;

@@ -58,7 +58,7 @@ void add_map_metrics(const std::string& label, const nlohmann::json& row, const 
     n.failures.push_back("optimal map at " + shortest(row["angle_deg"].get<double>()) + " deg (" +
                          (o.value("path", "free") == "eigenaxis" ? "eigen-axis path, " : "") +
                          o["final_gimbals"].get<std::string>() +
-                         " final gimbals): " + std::to_string(o["failed"].get<int>()) + " solves failed verification");
+                         " final gimbals): " + count_text(o["failed"].get<int>(), "solve") + " failed verification");
 }
 
 // report --arrays: each compared array's radii, map summaries, metrics ("compare.KEY.*") and failed solves.
@@ -87,7 +87,7 @@ void add_compared_numbers(const ReportRequest& q, const ReportRuns& runs, Report
       n.metrics["compare." + key + ".optimal.failed." + as] = {static_cast<double>(o["failed"].get<int>()), 0.0, false};
       if (!c.is_main && o["failed"].get<int>() > 0)  // the maps' own array's failures are Table 3's
         n.failures.push_back("optimal map of the " + c.label + " at " + shortest(a) + " deg (free final gimbals): " +
-                             std::to_string(o["failed"].get<int>()) + " solves failed verification");
+                             count_text(o["failed"].get<int>(), "solve") + " failed verification");
     }
     n.compared.push_back(
         {{"label", c.label}, {"key", key}, {"radii_over_hw", radii}, {"approx", approx}, {"free", free}});
@@ -133,7 +133,7 @@ std::string eigen_cost_text(const nlohmann::json& costs) {
     if (a["directions"].get<int>() == 0) continue;
     text += (text.empty() ? "" : "; ") + std::string("at ") + shortest(a["angle_deg"].get<double>()) + " deg " +
             pct(a["min_pct"]) + " to " + pct(a["max_pct"]) + "% (mean " + pct(a["mean_pct"]) + "%, " +
-            std::to_string(a["directions"].get<int>()) + " directions)";
+            count_text(a["directions"].get<int>(), "direction") + ")";
   }
   return text;
 }
@@ -177,6 +177,10 @@ bool is_paper_map_scenario(const Scenario& s) {
          c.theta0_deg == p.theta0_deg && s.maneuver.mode == Mode::kPaper;
 }
 
+bool is_paper_timemap(const Scenario& s, double angle_deg) {
+  return is_paper_map_scenario(s) && paper_approx_mean_s(angle_deg).has_value();
+}
+
 ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, const StageRunner& runner,
                              double total_wall_time_s) {
   ReportNumbers n;
@@ -193,8 +197,8 @@ ReportNumbers report_numbers(const ReportRequest& q, const ReportRuns& runs, con
       n.metrics["table3.eigen_" + condition + ".shorter_than_free." + as] = {a["shorter"].get<double>(), 0.0, false};
       if (a["shorter"].get<int>() > 0)
         n.failures.push_back("eigen-axis map at " + as + " (" + condition +
-                             " final gimbals): " + std::to_string(a["shorter"].get<int>()) +
-                             " solves shorter than the free path's, which the free path's solve should have found");
+                             " final gimbals): " + count_text(a["shorter"].get<int>(), "solve") +
+                             " shorter than the free path's, which the free path's solve should have found");
     }
   }
   n.timings = {{"total_wall_time_s", total_wall_time_s}, {"metrics", nlohmann::json::object()}};
@@ -256,7 +260,7 @@ ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
                                  q.preset.eigen_grid + " cells."
                            : " Preset " + q.preset.name +
                                  " has no eigen-axis maps (the full preset has; --eigen-grid adds them).") +
-                    (paper ? "" : no_paper),
+                    " Ratios: T_opt / T_approx per direction." + (paper ? "" : no_paper),
                 {"phi_f [deg]", "approx mean [s]"},
                 {}};
   if (paper) t.header.push_back("paper");
@@ -299,12 +303,12 @@ ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
       s.paragraphs.push_back(std::string("Holding the rotation about its eigen axis costs, over the free path with ") +
                              condition + " final gimbals on the directions both maps solved: " + text + ". " +
                              (shorter == 0 ? "No eigen-axis solve is shorter than the free path's."
-                                           : std::to_string(shorter) +
-                                                 " eigen-axis solves are shorter than the free path's: those free-path "
-                                                 "solves missed their optimum.") +
+                                           : count_text(shorter, "eigen-axis solve") + (shorter == 1 ? " is" : " are") +
+                                                 " shorter than the free path's: those free-path solves missed their "
+                                                 "optimum.") +
                              (adopted == 0 ? ""
-                                           : " " + std::to_string(adopted) +
-                                                 " free-path solves of the table come from the eigen-axis map's: "
+                                           : " " + count_text(adopted, "free-path solve") +
+                                                 " of the table come from the eigen-axis map's: "
                                                  "solved again from the eigen-axis solution, they are shorter than "
                                                  "the free-path map's own, or verified where it did not."));
   }
@@ -374,9 +378,10 @@ ReportSection baseline_section(const ReportRequest& q, const ReportNumbers& n, s
                           shortest(m.tolerance) + (m.relative ? " relative)" : ")"));
     moved.rows.push_back({k, shortest(m.value), shortest(b.value), shortest(m.tolerance) + (m.relative ? " rel" : "")});
   }
-  cmp.paragraphs.push_back(regressions.empty()
-                               ? "Every number is within its tolerance of the baseline."
-                               : std::to_string(regressions.size()) + " numbers moved beyond their tolerance.");
+  cmp.paragraphs.push_back(regressions.empty() ? "Every number is within its tolerance of the baseline."
+                                               : count_text(static_cast<long long>(regressions.size()), "number") +
+                                                     (regressions.size() == 1 ? " moved beyond its tolerance."
+                                                                              : " moved beyond their tolerance."));
   cmp.tables.push_back(moved);
   return cmp;
 }
@@ -441,7 +446,7 @@ ReportTable compared_table3(const ReportRequest& q, const ReportNumbers& n, std:
       "arrays_table3",
       "Table 3 for each array: approximate and optimal maneuver time",
       "Approximate means over " + q.preset.approx_grid + " cells; optimal columns over " + q.preset.optimal_grid +
-          " cells, free final gimbals, each solve verified.",
+          " cells, free final gimbals, each solve verified. Ratios: T_opt / T_approx per direction.",
       {"array", "phi_f [deg]", "approx mean [s]", "optimal mean [s]", "ratio mean", "max", "min", "solved", "failed"},
       {}};
   for (const auto& c : n.compared) {

@@ -69,6 +69,9 @@ std::string ratio_sentence(const std::vector<double>& angles_deg, const std::vec
 
 /// Whether the maps' scenario is the paper's Table 2 spacecraft in paper mode (the paper's values apply).
 bool is_paper_map_scenario(const Scenario& scenario);
+/// Whether a time map of `angle_deg` draws the paper's Fig. 7: the paper's map scenario (is_paper_map_scenario) at
+/// one of the angles of its Table 3.
+bool is_paper_timemap(const Scenario& scenario, double angle_deg);
 
 /// The bundled model-viewer script (npm @google/model-viewer, installed by scripts/setup.sh), or "" when missing.
 std::filesystem::path model_viewer_script();

@@ -131,7 +131,7 @@ TEST_CASE("LaTeX tables of non-ASCII text compile with pdflatex: a check mark in
 TEST_CASE("LaTeX escaping: text commands for the specials, braced brackets, one line per row") {
   const std::string tex = reports::table_latex(
       {"units", "Ours | paper", "<= 0.01 deg", {"J [kg m^2]", "50% & more", "a_b"}, {{"two\nlines", "$", "\\"}}});
-  CHECK(contains(tex, "J {[}kg m\\textasciicircum{}2{]} & 50\\% \\& more & a\\_b \\\\\n"));
+  CHECK(contains(tex, "J {[}kg m$^2${]} & 50\\% \\& more & a\\_b \\\\\n"));
   CHECK(contains(tex, "two lines & \\$ & \\textbackslash{} \\\\\n"));
   CHECK(contains(tex, "\\caption{Ours \\textbar{} paper}"));
   CHECK(contains(tex, "\\textless{}= 0.01 deg"));
@@ -328,4 +328,50 @@ TEST_CASE("report_html sets the model's symbols as the figures do: phi_f, theta0
                  "<p><i>T</i><sub>opt</sub> / <i>T</i><sub>approx</sub> at <i>\u03c6</i><sub>f</sub> = 30 deg, "
                  "gimbals back to <i>\u03b8</i><sub>0</sub>, axes in <i>h</i><sub>w</sub>, min "
                  "det(<i>AA</i><sup>T</sup>); hw_Nms, theta0_deg and graphi_fx stay as they are.</p>"));
+}
+
+TEST_CASE("LaTeX tables typeset the model's symbols in math mode, only as whole words, and compile") {
+  const ReportTable t{"symbols",
+                      "T_opt / T_approx at phi_f = 30 deg",
+                      "Gimbals back to theta0; axes in hw; min det(AAT); J_r = J + offset; hw_Nms and theta0_deg stay.",
+                      {"phi_f [deg]", "J [kg m^2]", "accel max [rad/s^2]", "T_opt [s]", "T_approx [s]"},
+                      {{"30", "phi_fx", "graphi_f", "xhw", "T_optimal"}}};
+  const std::string tex = reports::table_latex(t);
+  CHECK(contains(tex, "\\caption{$T_\\mathrm{opt} / T_\\mathrm{approx}$ at $\\varphi_f$ = 30 deg}"));
+  CHECK(contains(tex,
+                 "$\\varphi_f$ {[}deg{]} & J {[}kg m$^2${]} & accel max {[}rad/s$^2${]} & $T_\\mathrm{opt}$ {[}s{]} & "
+                 "$T_\\mathrm{approx}$ {[}s{]} \\\\\n"));
+  CHECK(contains(tex,
+                 "Gimbals back to $\\theta_0$; axes in $h_w$; min $\\det(AA^\\mathrm{T})$; $J_r$ = J + offset; "
+                 "hw\\_Nms and theta0\\_deg stay."));
+  // Near-misses stay text.
+  CHECK(contains(tex, "30 & phi\\_fx & graphi\\_f & xhw & T\\_optimal \\\\\n"));
+  check_compiles(t, "symbols");
+}
+
+TEST_CASE("report_html: section headings typeset, attributes and view choices in plain Unicode, scripts' tables too") {
+  reports::ReportModel m = page_model();
+  reports::ReportSection sec;
+  sec.id = "maps";
+  sec.title = "Maps at phi_f";
+  sec.figures.push_back({"f", "Ratio T_opt / T_approx, phi_f = 30 deg", "", "figures/f.png", {}, {}});
+  reports::ReportFigure views{"v", "Views in hw", "", "", {}, {}};
+  views.interactive_choices = {{"ratio, phi_f = 30 deg", "AAAA"}};
+  sec.figures.push_back(views);
+  m.sections.push_back(sec);
+  m.model_viewer_script = "assets/mv.js";
+  m.timings_script = "timings.js";
+  const std::string html = reports::report_html(m);
+  CHECK(contains(html, "<h2>Maps at <i>\u03c6</i><sub>f</sub></h2>"));
+  CHECK(contains(html, "<li><a href=\"#maps\">Maps at <i>\u03c6</i><sub>f</sub></a></li>"));
+  CHECK(contains(html, "alt=\"Ratio T_opt / T_approx, \u03c6_f = 30 deg\""));
+  CHECK(contains(html, "alt=\"Views in h_w (interactive)\""));
+  CHECK(contains(html, "\">ratio, \u03c6_f = 30 deg</option>"));
+  CHECK_FALSE(contains(html.substr(0, html.find("<script")), "phi_f"));  // the page; the script maps phi_f below
+  // The tables drawn from timings.js and history.js set the same symbols (cmgatlasTypeset, before the table script).
+  const size_t typeset = html.find("window.cmgatlasTypeset = function"), table = html.find("window.cmgatlasTable =");
+  REQUIRE(typeset != std::string::npos);
+  CHECK(typeset < table);
+  CHECK(contains(html, "\"phi_f\":\"<i>\u03c6</i><sub>f</sub>\""));
+  CHECK(contains(html, "th.innerHTML = window.cmgatlasTypeset(h);"));
 }
