@@ -125,6 +125,8 @@ void FigureRenderer::render_pdf(const std::vector<FigureSpec>& panels, int cols,
   cr_owner.reset();
   cairo_surface_finish(pdf);
   if (cairo_surface_status(pdf) != CAIRO_STATUS_SUCCESS) throw std::runtime_error("cannot write " + path);
+  pdf_owner.reset();
+  make_pdf_reproducible(path);
 }
 
 }  // namespace cmgatlas::render

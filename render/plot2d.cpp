@@ -16,6 +16,7 @@
 #include "render/axis_range.h"
 #include "render/camera.h"
 #include "render/overlay.h"
+#include "render/png_writer.h"
 
 namespace cmgatlas::render {
 namespace {
@@ -85,6 +86,7 @@ void finish(std::unique_ptr<plstream>& pls, const std::string& path) {
   pls.reset();  // closes the file
   if (!std::filesystem::exists(path) || std::filesystem::file_size(path) == 0)
     throw std::runtime_error("PLplot did not write " + path);
+  if (std::filesystem::path(path).extension() == ".pdf") make_pdf_reproducible(path);
 }
 
 // The drawable x and y ranges of every series' points (drawable_range), after checking that each point is finite:

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <stdexcept>
 
@@ -81,6 +85,31 @@ Image read_png(const std::string& path, double* dpi) {
   }
   png_destroy_read_struct(&png, &info, nullptr);
   return img;
+}
+
+void make_pdf_reproducible(const std::string& path) {
+  std::string pdf;
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw std::runtime_error("cannot read " + path);
+    pdf.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::string key = "/CreationDate (D:";
+  const size_t at = pdf.find(key);
+  if (at == std::string::npos) return;
+  const size_t from = at + key.size(), to = pdf.find(')', from);
+  if (to == std::string::npos || to - from != 15) return;  // cairo's YYYYMMDDHHMMSSZ
+  std::time_t t = 0;
+  if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e && *e)
+    t = static_cast<std::time_t>(std::strtoll(e, nullptr, 10));
+  std::tm utc{};
+  gmtime_r(&t, &utc);
+  char date[16];
+  std::strftime(date, sizeof date, "%Y%m%d%H%M%SZ", &utc);
+  pdf.replace(from, 15, date, 15);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out << pdf;
+  if (!out.flush()) throw std::runtime_error("cannot write " + path);
 }
 
 }  // namespace cmgatlas::render

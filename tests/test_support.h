@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -11,6 +12,17 @@
 #include "errors/input_error.h"
 
 namespace cmgatlas::test {
+
+/// The standard output of a shell command (pdftotext, pdfinfo, ...); "" when it cannot be started.
+inline std::string shell_output(const std::string& command) {
+  std::string out;
+  FILE* p = popen(command.c_str(), "r");
+  if (!p) return out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  pclose(p);
+  return out;
+}
 
 /// A fixed-seed generator so that every run checks the same cases.
 inline std::mt19937_64& rng() {

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <numbers>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <tuple>
@@ -70,7 +71,7 @@ TEST_CASE("Bad input exits with status 2, names the field, and writes no output"
       {"render envelope --width-mm 400 --dpi 2000 --out " + out_dir + "/e.png", "--dpi: the figure would be"},
       {"render envelope --out " + out_dir + "/e.jpg", "--out"},
       {"render timemap --surface bumpy --out " + out_dir + "/t.png", "--surface = bumpy"},
-      {"render fig7 --out " + out_dir + "/f.pdf", "fig7 is written as PNG"},
+      {"render fig7 --out " + out_dir + "/f.svg", "must end in .png or .pdf"},
       {"render fig7 --kind ratio --out " + out_dir + "/f.png", "--kind: not for fig7"},
       {"render fig7 --column single --dpi 2400 --out " + out_dir + "/f.png", "--dpi: the figure would be"},
       {"plot fig9 --size-in 40x40 --dpi 2400 --out " + out_dir + "/f.png", "--dpi: the figure would be"},
@@ -617,6 +618,16 @@ TEST_CASE("A map with optimal columns gives approximate, optimal and ratio time 
   for (const auto& v : ratio.vertices) lo = std::min(lo, v.at("ratio")), hi = std::max(hi, v.at("ratio"));
   CHECK(lo == doctest::Approx(summary["angles"][0]["optimal"]["ratio_min"].get<double>()).epsilon(1e-6));
   CHECK(hi == doctest::Approx(summary["angles"][0]["optimal"]["ratio_max"].get<double>()).epsilon(1e-6));
+  // Fig. 7 of the map as PDF at two columns: one page 170 mm wide (to a pixel at 300 dpi), its panels' titles text.
+  const Run f7 = run("render fig7 --map " + base + "/map --column double --resolution 2 --out " + base + "/fig7.pdf");
+  REQUIRE(f7.status == 0);
+  const std::string info = cmgatlas::test::shell_output("pdfinfo " + base + "/fig7.pdf");
+  std::smatch m;
+  REQUIRE(std::regex_search(info, m, std::regex("Page size: +([0-9.]+) x ([0-9.]+) pts")));
+  CHECK(std::stod(m[1].str()) / 72.0 * 25.4 == doctest::Approx(170.0).epsilon(0.001));
+  const std::string text = cmgatlas::test::shell_output("pdftotext " + base + "/fig7.pdf -");
+  for (const char* title : {"Approximate minimum time", "Optimal minimum time", "Optimal / approximate time"})
+    CHECK(text.find(title) != std::string::npos);
 }
 
 TEST_CASE("Without OSMesa at run time, render fails with a clear message and writes nothing") {
@@ -767,7 +778,7 @@ TEST_CASE("A failed stage is shown and counted, and the report still completes")
   const Run r =
       run("report --preset quick --quiet --out " + dir, "CMGATLAS_MODEL_VIEWER_JS=/nonexistent/model-viewer.js");
   REQUIRE(r.status == 0);
-  CHECK(r.out.find(" 0 failed), 1 failures, ") != std::string::npos);
+  CHECK(r.out.find(" 0 failed), 1 failure, ") != std::string::npos);
   const std::string html = cmgatlas::test::read_text(dir + "/index.html");
   CHECK(html.find("1 failed:") != std::string::npos);
   CHECK(html.find("the model-viewer script is missing") != std::string::npos);

@@ -149,15 +149,7 @@ TEST_CASE("A caption wider than the canvas wraps onto lines that each fit, and a
 
 namespace {
 
-std::string run(const std::string& cmd) {
-  std::string out;
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p);
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  pclose(p);
-  return out;
-}
+std::string run(const std::string& cmd) { return cmgatlas::test::shell_output(cmd); }
 
 // Defined below: what is wrong with a PDF's text (a word off its page, two words overlapping).
 std::vector<std::string> pdf_text_problems(const std::string& pdf);
@@ -341,4 +333,23 @@ TEST_CASE("Figs. 9 and 10 of the paper's scenario and of another as PDF: every w
       }
     }
   }
+}
+
+TEST_CASE("A figure's PDF is the same bytes when drawn again: its creation date is SOURCE_DATE_EPOCH's or 1970's") {
+  render::FigureRenderer renderer;
+  const std::string dir = std::string(CMGATLAS_TEST_TMP) + "/figure_text";
+  std::filesystem::create_directories(dir);
+  SurfaceFigure env = envelope_figure(ArrayConfig{}, 0.05, 1);
+  const FigureStyle style = figure_style(render::print_preset("single", "column"));
+  unsetenv("SOURCE_DATE_EPOCH");
+  draw_surface_figure(renderer, env, style, dir + "/date.pdf");
+  CHECK(cmgatlas::test::read_text(dir + "/date.pdf").find("/CreationDate (D:19700101000000Z)") != std::string::npos);
+  setenv("SOURCE_DATE_EPOCH", "1766534400", 1);  // 2025-12-24
+  draw_surface_figure(renderer, env, style, dir + "/date.pdf");
+  render::PlotSeries s{"", {0, 1}, {0, 1}};
+  render::plot_lines(dir + "/date_lines.pdf", render::PlotPage{}, "", "t [s]", "y", {s});
+  unsetenv("SOURCE_DATE_EPOCH");
+  CHECK(cmgatlas::test::read_text(dir + "/date.pdf").find("/CreationDate (D:20251224000000Z)") != std::string::npos);
+  CHECK(cmgatlas::test::read_text(dir + "/date_lines.pdf").find("/CreationDate (D:20251224000000Z)") !=
+        std::string::npos);
 }
