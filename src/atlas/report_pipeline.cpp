@@ -220,7 +220,12 @@ void set_arrays(ReportRequest& q, const std::vector<std::string>& names, const s
   for (const std::string& n : names) list += (list.empty() ? "" : ",") + n;
   q.arrays.clear();
   for (const std::string& token : names) {
-    const ArrayConfig a = token == "config" ? q.maps_scenario.array : parse_array_spec(token, field);
+    ArrayConfig a = q.maps_scenario.array;
+    try {
+      if (token != "config") a = parse_array_spec(token, field);
+    } catch (const InputError& e) {  // the list of choices names config too
+      throw InputError(std::string(e.what()) + ", or config (the array of --config)");
+    }
     for (const ArrayConfig& b : q.arrays)
       if (same_array(a, b)) throw InputError(field + " = " + list + ": " + array_label(a) + " is named twice");
     Scenario s = q.maps_scenario;

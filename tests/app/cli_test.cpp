@@ -72,6 +72,7 @@ TEST_CASE("Bad input exits with status 2, names the field, and writes no output"
       {"render envelope --out " + out_dir + "/e.jpg", "--out"},
       {"render timemap --surface bumpy --out " + out_dir + "/t.png", "--surface = bumpy"},
       {"render fig7 --out " + out_dir + "/f.svg", "must end in .png or .pdf"},
+      {"report --arrays roof,foo --out " + out_dir + "/r", "pyramid:SKEW_DEG, or config (the array of --config)"},
       {"render fig7 --kind ratio --out " + out_dir + "/f.png", "--kind: not for fig7"},
       {"render fig7 --column single --dpi 2400 --out " + out_dir + "/f.png", "--dpi: the figure would be"},
       {"plot fig9 --size-in 40x40 --dpi 2400 --out " + out_dir + "/f.png", "--dpi: the figure would be"},
