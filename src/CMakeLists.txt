@@ -5,8 +5,12 @@ add_library(cmgatlas_cmg STATIC
   cmg/array_inverse_kinematics.cpp
   cmg/inverse_kinematics.cpp
   cmg/roof_array.cpp
-  cmg/singular_surfaces.cpp)
+  cmg/singular_surfaces.cpp
+  cmg/three_cmg_inverse.cpp)
 add_library(cmgatlas::cmg ALIAS cmgatlas_cmg)
+# Another array's approximate method spends its time in ThreeCmgInverse: -O3 there (Release only) measured about 20%
+# faster per direction than -O2 (bench timemap-figure), with the same T.
+set_source_files_properties(cmg/three_cmg_inverse.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:Release>:-O3>")
 target_include_directories(cmgatlas_cmg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cmgatlas_cmg PUBLIC Eigen3::Eigen)
 

@@ -15,7 +15,7 @@ endfunction()
 
 cmgatlas_test(cmg_tests
   SOURCES cmg/array_inverse_kinematics_test.cpp cmg/attitude_test.cpp cmg/cmg_array_test.cpp cmg/envelope_test.cpp cmg/inverse_kinematics_test.cpp
-          cmg/roof_array_test.cpp cmg/singular_surfaces_test.cpp
+          cmg/roof_array_test.cpp cmg/singular_surfaces_test.cpp cmg/three_cmg_inverse_test.cpp
   LIBS cmgatlas::cmg)
 cmgatlas_test(maneuver_tests
   SOURCES maneuver/approximate_test.cpp maneuver/direction_set_test.cpp maneuver/drive_time_test.cpp
