@@ -16,6 +16,7 @@ target_link_libraries(cmgatlas_cmg PUBLIC Eigen3::Eigen)
 
 add_library(cmgatlas_maneuver STATIC
   maneuver/approximate.cpp
+  maneuver/array_gimbal_search.cpp
   maneuver/direction_set.cpp
   maneuver/drive_time.cpp
   maneuver/gimbal_search.cpp

@@ -4,11 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include "cmg/array_inverse_kinematics.h"
 #include "cmg/inverse_kinematics.h"
 #include "cmg/roof_array.h"
 #include "errors/input_error.h"
@@ -40,91 +40,25 @@ ManeuverPlanner::ManeuverPlanner(const Spacecraft& spacecraft, const Approximate
     : spacecraft_(spacecraft), options_(options), search_(spacecraft.theta0_rad, options.theta4_samples) {
   if (spacecraft.array && options.mode == Mode::kExact)
     throw InputError("mode = exact: the roof array only so far; another array takes mode = paper");
+  if (spacecraft.array) array_search_.emplace(*spacecraft.array, spacecraft.theta0_rad, options.theta4_samples);
 }
 
 namespace {
 
-// The CMG to hold: θ4, unless CMGs 1–3 share one gimbal axis; then the last whose removal leaves two axes apart.
-int held_cmg(const CmgArray& arr) {
-  for (int c = 3; c >= 0; --c)
-    for (int i = 0; i < 4; ++i)
-      for (int j = i + 1; j < 4; ++j)
-        if (i != c && j != c && arr.gimbal_axis(i).cross(arr.gimbal_axis(j)).norm() > 1e-9) return c;
-  return 3;  // all four parallel: CmgArray::custom refuses such an array
-}
-
-// Section 4.3 for any array of 4 CMGs: at each θ4 of the grid, every solution of the numeric inverse
-// kinematics, and the one of least ‖wrap(θ - θ0)‖∞ (the first in scan order of those that tie).
-// - θ4 is held, as on the roof, unless CMGs 1–3 share one gimbal axis (held_cmg).
-// - On a continuum (CMGs whose momenta cancel) the member nearest θ0 is a candidate, as the roof's free pair is.
-// - 256 samples a branch: on latlong:15 at 10° and 60° (532 maneuvers of the standard pyramid) T equals that with
-//   1024 to 1e-13 s; with 64 or 128, one maneuver's T differed by 4e-4 s.
-double grid_angle(int k, int samples) { return -std::numbers::pi + 2.0 * std::numbers::pi * k / samples; }
-
-// The solutions at grid point k, each with its ‖wrap(θ - θ0)‖∞.
-std::vector<std::pair<Vector4d, double>> array_solutions_at(const CmgArray& arr, int held, const Vector4d& theta0,
-                                                            int k, int samples, const Eigen::Vector3d& h0) {
-  const Eigen::VectorXd th0 = theta0;
-  const ArrayIkResult ik =
-      array_inverse_kinematics(arr, h0, {held}, Eigen::VectorXd::Constant(1, grid_angle(k, samples)), 256, &th0);
-  std::vector<std::pair<Vector4d, double>> out;
-  for (const Eigen::VectorXd& th : ik.solutions) out.emplace_back(th, gimbal_travel_inf(Vector4d(th), theta0));
-  return out;
-}
-
-GimbalSearch::Result array_nearest_on_grid(const CmgArray& arr, int held, const Vector4d& theta0, int samples,
-                                           const Eigen::Vector3d& h0) {
-  GimbalSearch::Result best;
-  for (int k = 0; k < samples; ++k)
-    for (const auto& [th, travel] : array_solutions_at(arr, held, theta0, k, samples, h0))
-      if (!best.found || travel < best.travel_rad - 1e-12) {
-        best.found = true;
-        best.travel_rad = travel;
-        best.theta_rad = th;
-        best.grid_index = k;
-      }
-  return best;
-}
-
-// The grid points in order of the held CMG's own travel |wrap(θ_held - θ0_held)|, which bounds a point's travel from
-// below: (bound, k).
-std::vector<std::pair<double, int>> grid_by_held_travel(int held, const Vector4d& theta0, int samples) {
-  std::vector<std::pair<double, int>> order;
-  for (int k = 0; k < samples; ++k) order.emplace_back(std::abs(wrap_angle(grid_angle(k, samples) - theta0[held])), k);
-  std::sort(order.begin(), order.end());
-  return order;
-}
-
-// The travel of array_nearest_on_grid's best alone (-1: no solution on the grid), as the search over h_mag asks it
-// (GimbalTravelFn): the points in `order` until their bound passes the best travel found or `max_travel` (then the
-// best above it, or -2 when there is none below it). Within rounding (1e-12) of the full scan's travel.
-double array_travel_on_grid(const CmgArray& arr, int held, const Vector4d& theta0, int samples,
-                            const std::vector<std::pair<double, int>>& order, const Eigen::Vector3d& h0,
-                            double max_travel) {
-  double best = -1.0;
-  for (const auto& [bound, k] : order) {
-    if (bound > std::min(best < 0.0 ? kInf : best, max_travel) + 1e-12) return best < 0.0 ? -2.0 : best;
-    for (const auto& sol : array_solutions_at(arr, held, theta0, k, samples, h0))
-      if (best < 0.0 || sol.second < best) best = sol.second;
-  }
-  return best;
+// Another array's estimate: the search over h_mag with `search` as the gimbal-angle step.
+ManeuverEstimate array_estimate(const Spacecraft& sc, const ArrayGimbalSearch& search, const Eigen::Vector3d& axis,
+                                double angle, double h_tolerance_rel) {
+  return minimum_time_search(
+      sc, axis, angle, h_tolerance_rel, [&](const Eigen::Vector3d& h0) { return search.nearest_on_grid(h0); }, {},
+      [&](const Eigen::Vector3d& h0, double max_travel, const GimbalSearch::Segment*) {
+        return search.travel_on_grid(h0, max_travel);
+      });
 }
 
 }  // namespace
 
 ManeuverEstimate ManeuverPlanner::estimate(const Eigen::Vector3d& axis, double angle) const {
-  if (spacecraft_.array) {
-    const CmgArray& arr = *spacecraft_.array;
-    const Vector4d& theta0 = spacecraft_.theta0_rad;
-    const int held = held_cmg(arr), samples = options_.theta4_samples;  // once per maneuver, not per probe
-    const std::vector<std::pair<double, int>> order = grid_by_held_travel(held, theta0, samples);
-    return minimum_time_search(
-        spacecraft_, axis, angle, options_.h_tolerance_rel,
-        [&](const Eigen::Vector3d& h0) { return array_nearest_on_grid(arr, held, theta0, samples, h0); }, {},
-        [&](const Eigen::Vector3d& h0, double max_travel, const GimbalSearch::Segment*) {
-          return array_travel_on_grid(arr, held, theta0, samples, order, h0, max_travel);
-        });
-  }
+  if (array_search_) return array_estimate(spacecraft_, *array_search_, axis, angle, options_.h_tolerance_rel);
   GimbalSearch::Hint hint;  // successive h_mag of the search are close: each call starts from the last winner
   // Each probe's winner, so that the best probe's angles need no second scan.
   struct Winner {
@@ -352,6 +286,13 @@ ManeuverEstimate approximate_minimum_time_reference(const Spacecraft& sc, const 
     return best;
   };
   return minimum_time_search(sc, axis, angle, h_tolerance_rel, brute_force);
+}
+
+ManeuverEstimate approximate_minimum_time_sampled(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle,
+                                                  const ApproximateOptions& options) {
+  if (!sc.array) throw std::invalid_argument("approximate_minimum_time_sampled: the roof has GimbalSearch");
+  const ArrayGimbalSearch search(*sc.array, sc.theta0_rad, options.theta4_samples, ArrayGimbalSearch::Roots::kSampled);
+  return array_estimate(sc, search, axis, angle, options.h_tolerance_rel);
 }
 
 ManeuverEstimate approximate_minimum_time(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle,

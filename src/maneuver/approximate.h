@@ -7,6 +7,7 @@
 
 #include "cmg/envelope.h"
 #include "cmg/spacecraft.h"
+#include "maneuver/array_gimbal_search.h"
 #include "maneuver/gimbal_search.h"
 
 namespace cmgatlas {
@@ -61,6 +62,7 @@ class ManeuverPlanner {
   Spacecraft spacecraft_;
   ApproximateOptions options_;
   GimbalSearch search_;
+  std::optional<ArrayGimbalSearch> array_search_;  // another array's (ThreeCmgInverse's exact roots)
 };
 
 /// The search for the nearest gimbal angles inside the golden-section: h0 = h_cmg / hw [-] -> best candidate.
@@ -89,6 +91,12 @@ ManeuverEstimate minimum_time_search(const Spacecraft& spacecraft, const Eigen::
 ManeuverEstimate approximate_minimum_time_reference(const Spacecraft& spacecraft, const Eigen::Vector3d& axis,
                                                     double angle_rad, int theta4_samples = 100,
                                                     double h_tolerance_rel = 1e-6);
+
+/// Paper mode for another array (spacecraft.array) with array_inverse_kinematics' sampled roots at every grid angle
+/// (ArrayGimbalSearch::Roots::kSampled), the search before the planner's exact roots: the baseline for tests and for
+/// `bench timemap-figure`. Throws std::invalid_argument for the roof.
+ManeuverEstimate approximate_minimum_time_sampled(const Spacecraft& spacecraft, const Eigen::Vector3d& axis,
+                                                  double angle_rad, const ApproximateOptions& options = {});
 
 /// Convenience for one maneuver.
 ManeuverEstimate approximate_minimum_time(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad,

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
@@ -278,4 +279,44 @@ TEST_CASE("A travel bound on the θ4 scan returns the exact travel within it and
   }
   CHECK(exact > 300);
   CHECK(pruned > 0.9 * exact);  // the scan does stop early, not just answer the full search
+}
+
+TEST_CASE("Another array's exact roots give the T of the sampled search, maneuver by maneuver") {
+  // Not the paper's: the pyramid at 60° and a custom array of no symmetry, on a spacecraft with products of inertia,
+  // hw = 0.12, other gimbal bounds and another θ0. The planner's ThreeCmgInverse against the search before it
+  // (array_inverse_kinematics sampled at 256 a branch, every solution at every θ4), the same golden-section search
+  // over h_mag around both: T within the search's own tolerance, h_tolerance_rel = 1e-6 (measured: 1e-14).
+  Spacecraft sc = test::table2_spacecraft();
+  sc.J_kgm2 << 1.3, 0.08, -0.05, 0.08, 0.9, 0.04, -0.05, 0.04, 1.6;
+  sc.hw_Nms = 0.12;
+  sc.gimbal_rate_max_rad_s = 0.8;
+  sc.gimbal_accel_max_rad_s2 = 1.5;
+  sc.theta0_rad = Vector4d(20, -40, 35, -10) * kDeg;
+  std::vector<Eigen::Vector3d> g = {{0.9, 0.2, 0.4}, {-0.1, 0.8, 0.5}, {-0.7, -0.3, 0.6}, {0.2, -0.9, 0.3}}, a;
+  for (Eigen::Vector3d& gi : g) gi.normalize(), a.push_back(gi.unitOrthogonal());
+  const DirectionSet set = make_direction_set("fibonacci:14");
+  double worst = 0.0;
+  int compared = 0;
+  for (const CmgArray& arr : {CmgArray::pyramid(60 * kDeg), CmgArray::custom(g, a, "array")}) {
+    sc.array = arr;
+    const ManeuverPlanner planner(sc, ApproximateOptions{});
+    for (double angle_deg : {10.0, 60.0, 150.0}) {
+      for (const Eigen::Vector3d& axis : set.directions) {
+        const ManeuverEstimate fast = planner.estimate(axis, angle_deg * kDeg);
+        const ManeuverEstimate sampled = approximate_minimum_time_sampled(sc, axis, angle_deg * kDeg);
+        CAPTURE(angle_deg);
+        CAPTURE(axis.transpose());
+        REQUIRE(fast.status == sampled.status);
+        if (fast.status != EstimateStatus::kOk) continue;
+        worst = std::max(worst, std::abs(fast.T_s - sampled.T_s) / sampled.T_s);
+        CHECK(fast.gimbal_travel_rad == doctest::Approx(sampled.gimbal_travel_rad).epsilon(1e-6));
+        ++compared;
+      }
+    }
+  }
+  MESSAGE(compared << " maneuvers, max relative difference in T " << worst);
+  CHECK(compared > 70);
+  CHECK(worst <= ApproximateOptions{}.h_tolerance_rel);
+  sc.array.reset();
+  CHECK_THROWS_AS(approximate_minimum_time_sampled(sc, Eigen::Vector3d::UnitZ(), 0.5), std::invalid_argument);
 }
