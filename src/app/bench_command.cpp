@@ -3,11 +3,16 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
+#include <memory>
 #include <numbers>
+#include <thread>
 
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
+#include "atlas/figures.h"
+#include "atlas/maps.h"
 #include "errors/input_error.h"
 #include "maneuver/approximate.h"
 #include "maneuver/maneuver_map.h"
@@ -323,11 +328,151 @@ int bench_render(const std::vector<std::string>& args, std::ostream& out) {
   return 0;
 }
 
+// One level-L time-map figure of the approximate T, made as `render timemap --kind approx` makes it: the scenario's
+// map at the angle (the slice whose range colours the figure), the approximate T computed on the icosphere's
+// directions, and the drawing.
+struct FigureTiming {
+  double map_s = 0.0, surface_s = 0.0, draw_s = 0.0;
+  int computed = 0;         // directions whose T was computed (the others interpolated)
+  double max_rel_dT = 0.0;  // against the sampled inverse kinematics (another array only)
+  size_t checked = 0;
+  double total_s() const { return map_s + surface_s + draw_s; }
+};
+
+FigureTiming time_timemap_figure(const Scenario& s, double angle_deg, int level, int threads, size_t checks,
+                                 render::FigureRenderer& renderer) {
+  FigureTiming t;
+  atlas::MapRequest q = atlas::map_request(s);
+  q.angles_deg = {angle_deg};
+  q.with_attitude = false;
+  q.threads = threads;
+  double t0 = now_s();
+  const std::vector<atlas::TimemapSlice> slices = atlas::timemap_slices(atlas::compute_map(q));
+  t.map_s = now_s() - t0;
+  atlas::SurfaceSampling sampling{level, q, std::make_shared<std::map<double, std::vector<double>>>()};
+  t0 = now_s();
+  atlas::SurfaceFigure figure =
+      atlas::timemap_figure(slices.front(), "approx", Colormap::by_name("viridis"), &sampling);
+  t.surface_s = now_s() - t0;
+  const std::string path = (std::filesystem::temp_directory_path() / "cmgatlas_bench_timemap.png").string();
+  t0 = now_s();
+  atlas::draw_surface_figure(renderer, std::move(figure), atlas::figure_style(render::PrintSize{}), path);
+  t.draw_s = now_s() - t0;
+  std::filesystem::remove(path);
+  const std::vector<double>& T = sampling.memo->at(angle_deg);
+  for (double v : T) t.computed += std::isfinite(v);
+  const Spacecraft sc = to_spacecraft(s.spacecraft, s.array);
+  if (!sc.array || checks == 0) return t;
+  // The same maneuvers by the search before the exact roots: evenly spaced directions of the icosphere.
+  const DirectionSet set = make_direction_set("icosphere:" + std::to_string(level), "--level");
+  for (size_t d = 0; d < set.directions.size(); d += std::max<size_t>(1, set.directions.size() / checks)) {
+    const ManeuverEstimate e =
+        approximate_minimum_time_sampled(sc, set.directions[d], angle_deg * std::numbers::pi / 180.0);
+    if (e.status != EstimateStatus::kOk || !std::isfinite(T[d])) continue;
+    t.max_rel_dT = std::max(t.max_rel_dT, std::abs(T[d] - e.T_s) / e.T_s);
+    ++t.checked;
+  }
+  return t;
+}
+
+// The standard pyramid (β = 54.74°) on the paper's spacecraft: another array than the roof, nothing else changed.
+Scenario standard_pyramid() {
+  Scenario s = builtin_scenario("table2");
+  s.array.kind = "pyramid";
+  s.array.skew_deg = 54.74;
+  validate(s);
+  return s;
+}
+
+void print_bench_timemap_figure(const nlohmann::json& j, std::ostream& out) {
+  out << "bench timemap-figure: approximate T on icosphere " << j["level"] << " (" << j["directions"]
+      << " directions), as `render timemap --kind approx`, " << j["threads"] << " threads, CPU " << cpu_model() << "\n";
+  char line[200];
+  std::snprintf(line, sizeof line, "%7s %-16s %8s %12s %9s %11s %12s\n", "phi_f", "array", "map [s]", "surface [s]",
+                "draw [s]", "figure [s]", "max rel dT");
+  out << line;
+  for (const auto& row : j["rows"]) {
+    for (const char* array : {"roof", "pyramid"}) {
+      const auto& a = row[array];
+      const std::string check = a.contains("max_rel_dT_vs_sampled") ? [&] {
+        char b[32];
+        std::snprintf(b, sizeof b, "%.1e", a["max_rel_dT_vs_sampled"].get<double>());
+        return std::string(b);
+      }() : std::string("-");
+      std::snprintf(line, sizeof line, "%7g %-16s %8.2f %12.2f %9.2f %11.2f %12s\n", row["angle_deg"].get<double>(),
+                    a["array"].get<std::string>().c_str(), a["map_s"].get<double>(), a["surface_s"].get<double>(),
+                    a["draw_s"].get<double>(), a["figure_s"].get<double>(), check.c_str());
+      out << line;
+    }
+    std::snprintf(line, sizeof line, "%7s pyramid / roof: %.1fx\n", "", row["pyramid_over_roof"].get<double>());
+    out << line;
+  }
+  out << "slowest pyramid figure: " << fixed_text(j["slowest_pyramid_figure_s"].get<double>(), 2) << " s";
+  if (j["meets_target"].is_boolean())
+    out << "; target at level 5: " << fixed_text(j["target_s"].get<double>(), 0) << " s, "
+        << (j["meets_target"].get<bool>() ? "met" : "NOT met");
+  out << "\n(max rel dT: the pyramid's computed T against the search with sampled inverse kinematics, on "
+      << j["checks"] << " directions an angle)\n";
+}
+
+nlohmann::json timing_json(const FigureTiming& t, const std::string& array) {
+  nlohmann::json a = {{"array", array},     {"map_s", t.map_s},        {"surface_s", t.surface_s},
+                      {"draw_s", t.draw_s}, {"figure_s", t.total_s()}, {"computed_directions", t.computed}};
+  if (t.checked > 0) a["max_rel_dT_vs_sampled"] = t.max_rel_dT, a["checked_directions"] = t.checked;
+  return a;
+}
+
+int bench_timemap_figure(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options("cmgatlas bench timemap-figure",
+                           "Wall time of a time-map figure of the approximate T (the map at the angle, the surface on "
+                           "the icosphere, the drawing) for the roof and the standard pyramid, in the same run");
+  options.add_options()("level", "icosphere level", cxxopts::value<int>()->default_value("5"))(
+      "angles-deg", "angles, one figure each", cxxopts::value<std::string>()->default_value("5,10,30,60"))(
+      "threads", "worker threads, 0 for all cores", cxxopts::value<int>()->default_value("0"))(
+      "checks", "the pyramid's directions checked against the sampled inverse kinematics, per angle",
+      cxxopts::value<int>()->default_value("16"))("json", "print JSON")("h,help", "this help");
+  const auto r = parse_options(options, "cmgatlas bench timemap-figure", args);
+  if (r.count("help")) return out << options.help(), 0;
+  const int level = r["level"].as<int>(), threads = r["threads"].as<int>(), checks = r["checks"].as<int>();
+  if (level < 1 || level > 7) throw InputError("--level = " + std::to_string(level) + ": must be in [1, 7]");
+  if (threads < 0) throw InputError("--threads = " + std::to_string(threads) + ": must be >= 0");
+  if (checks < 0) throw InputError("--checks = " + std::to_string(checks) + ": must be >= 0");
+  const std::vector<double> angles = parse_number_list(r["angles-deg"].as<std::string>(), "--angles-deg");
+  for (double a : angles) validate_angle_deg(a, "--angles-deg");
+  constexpr double kTargetS = 10.0;  // issue 31: a level-5 figure of another array within 10 s on 2 cores
+  const Scenario roof = builtin_scenario("table2"), pyramid = standard_pyramid();
+  render::FigureRenderer renderer;
+  nlohmann::json rows = nlohmann::json::array();
+  double slowest = 0.0;
+  for (double angle : angles) {
+    const FigureTiming tr = time_timemap_figure(roof, angle, level, threads, 0, renderer);
+    const FigureTiming tp = time_timemap_figure(pyramid, angle, level, threads, static_cast<size_t>(checks), renderer);
+    slowest = std::max(slowest, tp.total_s());
+    rows.push_back({{"angle_deg", angle},
+                    {"roof", timing_json(tr, array_label(roof.array))},
+                    {"pyramid", timing_json(tp, array_label(pyramid.array))},
+                    {"pyramid_over_roof", tp.total_s() / tr.total_s()}});
+  }
+  const nlohmann::json j = {{"level", level},
+                            {"directions", direction_count("icosphere:" + std::to_string(level))},
+                            {"threads", threads > 0 ? threads : static_cast<int>(std::thread::hardware_concurrency())},
+                            {"checks", checks},
+                            {"rows", rows},
+                            {"slowest_pyramid_figure_s", slowest},
+                            {"target_s", kTargetS},
+                            {"meets_target", level == 5 ? nlohmann::json(slowest <= kTargetS) : nlohmann::json()},
+                            {"cpu", cpu_model()}};
+  if (r.count("json"))
+    out << j.dump(2) << "\n";
+  else
+    print_bench_timemap_figure(j, out);
+  return 0;
+}
 }  // namespace
 
 int bench_command(const std::vector<std::string>& args, std::ostream& out) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    out << "usage: cmgatlas bench approx|optimal|robust|render [options]\n";
+    out << "usage: cmgatlas bench approx|optimal|robust|render|timemap-figure [options]\n";
     return args.empty() ? 2 : 0;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
@@ -335,7 +480,9 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out) {
   if (args[0] == "optimal") return bench_optimal(rest, out);
   if (args[0] == "render") return bench_render(rest, out);
   if (args[0] == "robust") return bench_robust(rest, out);
-  throw InputError("bench \"" + args[0] + "\": unknown benchmark; expected approx, optimal, robust or render");
+  if (args[0] == "timemap-figure") return bench_timemap_figure(rest, out);
+  throw InputError("bench \"" + args[0] +
+                   "\": unknown benchmark; expected approx, optimal, robust, render or timemap-figure");
 }
 
 }  // namespace cmgatlas::app

@@ -1057,3 +1057,30 @@ TEST_CASE("An angle the map does not have is refused with the angles it has") {
   CHECK_MESSAGE(r.err.find("--angle-deg = 45: the map has no such angle; it has 30, 60\n") != std::string::npos, r.err);
   CHECK_FALSE(std::filesystem::exists(dir + "/h.svg"));
 }
+
+TEST_CASE("bench timemap-figure times the roof's and the pyramid's figure in one run, the pyramid checked") {
+  // bench timemap-figure: a small level so that the test is quick; the pyramid's computed T against the sampled
+  // inverse kinematics on a few of its directions.
+  const Run r = run("bench timemap-figure --level 2 --angles-deg 40 --checks 4 --threads 1 --json");
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["directions"] == 162);
+  CHECK(j["meets_target"].is_null());  // the 10 s target is the level-5 figure's
+  REQUIRE(j["rows"].size() == 1);
+  const nlohmann::json& row = j["rows"][0];
+  for (const char* array : {"roof", "pyramid"}) {
+    CAPTURE(array);
+    CHECK(row[array]["computed_directions"] == 162);
+    CHECK(row[array]["surface_s"].get<double>() > 0.0);
+    CHECK(row[array]["figure_s"].get<double>() >= row[array]["surface_s"].get<double>());
+  }
+  CHECK(row["pyramid"]["array"] == "pyramid 54.74°");
+  CHECK(row["pyramid"]["checked_directions"].get<int>() >= 4);
+  CHECK(row["pyramid"]["max_rel_dT_vs_sampled"].get<double>() <= 1e-6);
+  CHECK_FALSE(row["roof"].contains("max_rel_dT_vs_sampled"));
+  CHECK(row["pyramid_over_roof"].get<double>() ==
+        doctest::Approx(row["pyramid"]["figure_s"].get<double>() / row["roof"]["figure_s"].get<double>()));
+  const Run text = run("bench timemap-figure --level 5 --angles-deg 40 --checks 0 --help");
+  CHECK(text.out.find("--checks") != std::string::npos);
+  CHECK(run("bench timemap-figure --level 9").status == 2);
+}
