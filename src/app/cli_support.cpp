@@ -146,7 +146,11 @@ std::vector<atlas::TimemapSlice> timemap_slices_for(const cxxopts::ParseResult& 
   if (r.count("map")) return with_flag("--map", [&] { return atlas::read_timemap_slices(r["map"].as<std::string>()); });
   atlas::MapRequest q = atlas::map_request(s);
   q.with_attitude = false;
-  return atlas::timemap_slices(atlas::compute_map(q));
+  ProgressBars bars(false);  // the config's map: a second or more for another array than the roof
+  q.progress = bars.callback();
+  const atlas::MapRun run = atlas::compute_map(q);
+  bars.finish();
+  return atlas::timemap_slices(run);
 }
 
 atlas::ProgressFn ProgressBars::callback() {

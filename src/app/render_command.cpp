@@ -67,6 +67,7 @@ cxxopts::Options render_options() {
 }  // namespace
 
 int render_command(const std::vector<std::string>& args, std::ostream& out) {
+  const auto t0 = std::chrono::steady_clock::now();  // the printed time is the whole command's (maps included)
   cxxopts::Options options = render_options();
   const auto r = parse_options(options, "cmgatlas render", args);
   if (r.count("help")) return out << options.help(), 0;
@@ -121,16 +122,20 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
     });
     // The approximate T is computed on the fine surface only for the map's own spacecraft and mode: another
     // scenario's map is interpolated.
-    atlas::SurfaceSampling sampling{level, atlas::map_request(s), nullptr};
+    // The approximate T on the icosphere computed once for all of fig7's panels (a memo per angle).
+    atlas::SurfaceSampling sampling{level, atlas::map_request(s),
+                                    std::make_shared<std::map<double, std::vector<double>>>()};
     if (r.count("map") && !atlas::is_same_approximate_scenario(r["map"].as<std::string>(), *sampling.approximate))
       sampling.approximate.reset();
+    ProgressBars bars(false);  // the approximate T on the icosphere: seconds for another array than the roof
+    if (sampling.approximate) sampling.approximate->progress = bars.callback();
     const atlas::SurfaceSampling* how = surface == "smooth" ? &sampling : nullptr;
     if (what == "fig7")
       panels = with_flag("--kind", [&] { return atlas::fig7_panels(sl, cmap, how); });
     else
       figure = with_flag("--kind", [&] { return atlas::timemap_figure(sl, kind, cmap, how); });
+    bars.finish();
   }
-  const auto t0 = std::chrono::steady_clock::now();
   render::FigureRenderer renderer;  // fails here, before anything is written, when OSMesa is missing
   atlas::DrawnFigure d;
   if (what == "fig7") {

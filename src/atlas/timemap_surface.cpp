@@ -69,8 +69,7 @@ std::vector<double> fine_approximate(const TimemapSlice& sl, const DirectionSet&
     q.angles_deg = {sl.angle_deg};
     q.with_attitude = false;
     q.optimal.reset();
-    q.shard_index = 0, q.shard_count = 1;
-    q.progress = nullptr;
+    q.shard_index = 0, q.shard_count = 1;  // q.progress as the caller's: "map icosphere:L", a step of seconds
     const MapRun run = compute_map(q);
     for (size_t d = 0; d < T.size(); ++d)
       if (run.map.at(0, d).estimate.status == EstimateStatus::kOk) T[d] = run.map.at(0, d).estimate.T_s, ++*computed;

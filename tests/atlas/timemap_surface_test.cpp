@@ -1,8 +1,10 @@
 #include <cmath>
+#include <numbers>
 
 #include <doctest/doctest.h>
 
 #include "atlas/timemap_surface.h"
+#include "maneuver/approximate.h"
 #include "maneuver/direction_set.h"
 #include "test_support.h"
 
@@ -10,6 +12,8 @@ using namespace cmgatlas;
 using namespace cmgatlas::atlas;
 
 namespace {
+
+constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 double smooth_field(const Eigen::Vector3d& u) { return 3.0 + u.x() * u.x() - 0.5 * u.z() + 0.3 * u.x() * u.y(); }
 
@@ -100,4 +104,32 @@ TEST_CASE("Interpolated time-map fields come from the finest approximate map of 
   CAPTURE(from_62);
   CHECK(from_62 < 0.5 * from_six);  // measured: 0.073 against 0.22 (T has edges where the envelope has)
   CHECK(from_62 < 0.1);
+}
+
+TEST_CASE("Another array's time-map surface computes the approximate T of each icosphere direction, as one solve") {
+  // The pyramid at 60° on a spacecraft that is not the paper's: the fields' approximate T on icosphere 2 (computed
+  // with ThreeCmgInverse's exact roots) against the search with sampled inverse kinematics, direction by direction,
+  // within the search's own tolerance (h_tolerance_rel = 1e-6; measured: 1e-15).
+  MapRequest q;
+  q.spacecraft.hw_Nms = 0.12;
+  q.spacecraft.J_kgm2 << 1.3, 0.08, -0.05, 0.08, 0.9, 0.04, -0.05, 0.04, 1.6;
+  q.spacecraft.theta0_deg = Eigen::Vector4d(20, -40, 35, -10);
+  q.array.kind = "pyramid";
+  q.array.skew_deg = 60.0;
+  q.grid = "fibonacci:12";
+  q.angles_deg = {40.0};
+  q.with_attitude = false;
+  const TimemapSlice sl = timemap_slices(compute_map(q)).at(0);
+  const TimemapFields f = timemap_fields(sl, SurfaceSampling{2, q, nullptr}, false);
+  REQUIRE(f.sphere.directions.size() == 162);
+  CHECK(f.computed == 162);
+  const Spacecraft sc = to_spacecraft(q.spacecraft, q.array);
+  double worst = 0.0;
+  for (size_t d = 0; d < f.sphere.directions.size(); d += 9) {
+    const ManeuverEstimate e = approximate_minimum_time_sampled(sc, f.sphere.directions[d], 40.0 * kDegToRad);
+    REQUIRE(e.status == EstimateStatus::kOk);
+    worst = std::max(worst, std::abs(f.T_approx_s[d] - e.T_s) / e.T_s);
+  }
+  CAPTURE(worst);
+  CHECK(worst <= ApproximateOptions{}.h_tolerance_rel);
 }
