@@ -65,7 +65,7 @@ void print_bench_approx(const nlohmann::json& j, const std::vector<double>& angl
   char line[200];
   out << "bench approx: paper mode, grid " << j["grid"].get<std::string>() << " (" << j["directions"]
       << " directions), CPU " << cpu_model() << "\n";
-  std::snprintf(line, sizeof line, "%8s %12s %12s %10s %14s %10s %12s\n", "phi_f", "ours [ms]", "paper [ms]",
+  std::snprintf(line, sizeof line, "%9s %12s %12s %10s %14s %10s %12s\n", "φ_f", "ours [ms]", "paper [ms]",
                 "vs paper", "baseline [ms]", "vs base", "max rel dT");
   out << line;
   for (double angle_deg : angles) {
@@ -74,13 +74,13 @@ void print_bench_approx(const nlohmann::json& j, const std::vector<double>& angl
     const auto& speedup = j["speedup_vs_paper"][k];
     std::snprintf(line, sizeof line, "%8s %12.5f %12s %9.0fx %14.4f %9.1fx %12.2e\n", k.c_str(),
                   j["single_thread_ms_per_direction"][k].get<double>(),
-                  paper.is_null() ? "-" : std::to_string(paper.get<double>()).c_str(),
+                  paper.is_null() ? "-" : shortest(paper.get<double>()).c_str(),  // as published
                   speedup.is_null() ? 0.0 : speedup.get<double>(), j["baseline_ms_per_direction"][k].get<double>(),
                   j["speedup_vs_baseline"][k].get<double>(), j["max_rel_diff_vs_baseline"][k].get<double>());
     out << line;
   }
   out << "map throughput: " << static_cast<long>(j["map_directions_per_s"].get<double>()) << " directions/s with "
-      << j["threads"] << " threads\n"
+      << count_text(j["threads"].get<int>(), "thread") << "\n"
       << "(paper: Table 4 on an i7-6700; baseline: the straightforward implementation timed in this run)\n";
 }
 
@@ -90,7 +90,7 @@ int bench_approx(const std::vector<std::string>& args, std::ostream& out) {
                            "straightforward baseline");
   options.add_options()("grid", "direction set", cxxopts::value<std::string>()->default_value("latlong:10"))(
       "angles-deg", "angles", cxxopts::value<std::string>()->default_value("5,10,30,60"))(
-      "threads", "threads for the map throughput (default: all cores)", cxxopts::value<int>()->default_value("0"))(
+      "threads", "threads for the map throughput, 0 for all cores (default: all cores)", cxxopts::value<int>())(
       "min-time-s", "least time spent timing each angle", cxxopts::value<double>()->default_value("0.5"))(
       "json", "print JSON")("h,help", "this help");
   const auto r = parse_options(options, "cmgatlas bench approx", args);
@@ -123,7 +123,7 @@ int bench_approx(const std::vector<std::string>& args, std::ostream& out) {
   }
 
   MapOptions mo;
-  mo.threads = r["threads"].as<int>();
+  mo.threads = r.count("threads") ? r["threads"].as<int>() : 0;  // 0: all cores
   mo.with_attitude_error = false;
   const double m0 = now_s();
   const ManeuverMap map = maneuver_time_map(sc, set, angles, mo);
@@ -201,7 +201,7 @@ void print_bench_optimal(const nlohmann::json& j, std::ostream& out) {
       << " starts, N = " << (j["nodes"].is_string() ? j["nodes"].get<std::string>() : j["nodes"].dump())
       << ", one process, CPU " << cpu_model() << "\n";
   char line[200];
-  std::snprintf(line, sizeof line, "%7s %11s %9s %10s %9s %15s %9s %7s\n", "phi_f", "median [s]", "p90 [s]",
+  std::snprintf(line, sizeof line, "%8s %11s %9s %10s %9s %15s %9s %7s\n", "φ_f", "median [s]", "p90 [s]",
                 "paper [s]", "vs paper", "L-BFGS med [s]", "vs base", "failed");
   out << line;
   for (const auto& row : j["rows"]) {
@@ -386,9 +386,10 @@ Scenario standard_pyramid() {
 
 void print_bench_timemap_figure(const nlohmann::json& j, std::ostream& out) {
   out << "bench timemap-figure: approximate T on icosphere " << j["level"] << " (" << j["directions"]
-      << " directions), as `render timemap --kind approx`, " << j["threads"] << " threads, CPU " << cpu_model() << "\n";
+      << " directions), as `render timemap --kind approx`, " << count_text(j["threads"].get<int>(), "thread")
+      << ", CPU " << cpu_model() << "\n";
   char line[200];
-  std::snprintf(line, sizeof line, "%7s %-16s %8s %12s %9s %11s %12s\n", "phi_f", "array", "map [s]", "surface [s]",
+  std::snprintf(line, sizeof line, "%8s %-16s %8s %12s %9s %11s %12s\n", "φ_f", "array", "map [s]", "surface [s]",
                 "draw [s]", "figure [s]", "max rel dT");
   out << line;
   for (const auto& row : j["rows"]) {

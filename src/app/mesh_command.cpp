@@ -75,9 +75,9 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
   q.envelope = what == "envelope" || what == "all";
   q.singular = what == "singular" || what == "all";
   if (what == "timemap" || what == "all") q.timemaps = timemap_slices_for(r, s);
-  // The time maps on the icosphere of --resolution, the approximate T computed there for the config's roof map (a
-  // --map of another scenario, or another array's map, is interpolated from its own values), as render does.
-  if (s.array.is_roof()) q.approximate = atlas::map_request(s);
+  // The time maps on the icosphere of --resolution, the approximate T computed there for the config's map, of any
+  // array (a --map of another scenario is interpolated from its own values), as render does.
+  q.approximate = atlas::map_request(s);
   if (r.count("map") && !atlas::is_same_approximate_scenario(r["map"].as<std::string>(), *q.approximate))
     q.approximate.reset();
   with_flags({{"level", "--resolution"}, {"formats", "--format"}, {"colormap", "--colormap"}, {"map", "--map"}},

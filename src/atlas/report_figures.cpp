@@ -194,9 +194,8 @@ ColorRange compared_range(const ReportRuns& runs, const std::vector<ComparedArra
 }
 
 SurfaceSampling report_sampling(const ReportRequest& q) {
-  // Another array's approximate T comes from its numeric inverse kinematics, some 0.1 s a direction: the surfaces
-  // interpolate its map's own values rather than compute the icosphere's thousands.
-  if (!q.maps_scenario.array.is_roof()) return SurfaceSampling{q.preset.mesh_level, std::nullopt, nullptr};
+  // The approximate T computed at every vertex of the icosphere, for any array (another array's exact three-CMG
+  // roots take some 0.4 ms a direction: 10,242 directions of level 5 in about 4 s an angle on one core).
   return SurfaceSampling{q.preset.mesh_level, report_maps(q).front().request, nullptr};
 }
 

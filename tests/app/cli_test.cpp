@@ -969,11 +969,9 @@ int significant_digits(const std::string& number) {
 
 TEST_CASE("Every command's help states each option's default once") {
   int defaults = 0;
-  // Not yet `bench approx`: its --threads says "(default: all cores) (default: 0)" (bench_command.cpp, whose help
-  // another change owns; add it here with that fix).
   for (const std::string command :
        {"report", "cache", "envelope", "maneuver", "map", "optimal", "modify", "simulate", "merge", "mesh", "render",
-        "plot", "bench optimal", "bench robust", "bench render", "config"}) {
+        "plot", "bench approx", "bench optimal", "bench robust", "bench render", "bench timemap-figure", "config"}) {
     CAPTURE(command);
     const Run r = run(command + " --help");
     REQUIRE(r.status == 0);
