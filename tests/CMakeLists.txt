@@ -86,3 +86,9 @@ add_test(NAME "reliability: fault injection (full, read-only, vanished output; s
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/app/fault_injection_test.sh $<TARGET_FILE:cmgatlas>)
 set_tests_properties("reliability: fault injection (full, read-only, vanished output; signals; a cache symlink attack)"
                      PROPERTIES LABELS app_tests TIMEOUT 1200)
+
+# The commit-msg hook and its installer (scripts/git): the subject rule of CONTRIBUTING.md.
+add_test(NAME "commit-msg: subjects of at most 72 characters as area: what changed, the body after a blank line"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/commit_msg_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties("commit-msg: subjects of at most 72 characters as area: what changed, the body after a blank line"
+                     PROPERTIES LABELS unit TIMEOUT 60)
