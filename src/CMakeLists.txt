@@ -46,11 +46,15 @@ add_library(cmgatlas_control STATIC control/attitude_control.cpp)
 add_library(cmgatlas::control ALIAS cmgatlas_control)
 target_link_libraries(cmgatlas_control PUBLIC cmgatlas::maneuver)
 
-add_library(cmgatlas_config STATIC config/scenario.cpp)
+add_library(cmgatlas_config STATIC
+  config/array_config.cpp
+  config/scenario.cpp
+  config/scenario_toml.cpp
+  config/scenario_validation.cpp)
 add_library(cmgatlas::config ALIAS cmgatlas_config)
 target_link_libraries(cmgatlas_config PUBLIC cmgatlas::maneuver)
-# toml++ compiled into this one translation unit with std::to_chars for floats: Debian's shared library prints them
-# with 17 digits (0.05 as 0.050000000000000003). Both read back exactly; this one reads as written.
+# toml++ compiled into its one translation unit (scenario_toml.cpp) with std::to_chars for floats: Debian's shared
+# library prints them with 17 digits (0.05 as 0.050000000000000003). Both read back exactly; this one reads as written.
 find_package(tomlplusplus REQUIRED)
 target_compile_definitions(cmgatlas_config PRIVATE TOML_HEADER_ONLY=1 TOML_FLOAT_CHARCONV=1)
 

@@ -22,7 +22,7 @@ cmgatlas_test(maneuver_tests
           maneuver/maneuver_map_test.cpp maneuver/trajectory_test.cpp
   LIBS cmgatlas::maneuver nlohmann_json::nlohmann_json)
 cmgatlas_test(config_tests
-  SOURCES config/scenario_test.cpp
+  SOURCES config/scenario_fields_test.cpp config/scenario_test.cpp
   LIBS cmgatlas::config nlohmann_json::nlohmann_json)
 cmgatlas_test(mesh_tests
   SOURCES mesh/array_singular_meshes_test.cpp mesh/mesh_export_test.cpp mesh/surface_meshes_test.cpp

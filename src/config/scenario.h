@@ -5,8 +5,8 @@
 
 #include <Eigen/Dense>
 
-#include "cmg/cmg_array.h"
 #include "cmg/spacecraft.h"
+#include "config/array_config.h"
 #include "maneuver/approximate.h"
 
 namespace cmgatlas {
@@ -18,18 +18,6 @@ struct SpacecraftConfig {
   double gimbal_rate_max_rad_s = 1.0;                                    ///< [rad/s]
   double gimbal_accel_max_rad_s2 = 2.0;                                  ///< [rad/s^2]
   Eigen::Vector4d theta0_deg = Eigen::Vector4d(30.0, -30.0, 30.0, -30.0);
-};
-
-/// [array]: the CMG array. "roof" (the paper's, Eq. 7: the default, and the only one every command computes so far),
-/// "pyramid" (the pyramid family with skew angle skew_deg from the pyramid's axis z; 90° is the roof, with the same θ
-/// and signs), or "custom" (3 to 8 CMGs given by their gimbal axes and reference directions, with their own θ0).
-struct ArrayConfig {
-  bool is_roof() const { return kind == "roof"; }
-  std::string kind = "roof";
-  double skew_deg = 54.74;                      ///< [deg] pyramid only, in [1, 90]
-  std::vector<Eigen::Vector3d> gimbal_axes;     ///< [-] custom only: g_i, normalised when used
-  std::vector<Eigen::Vector3d> reference_dirs;  ///< [-] custom only: a_i ⊥ g_i, normalised when used
-  std::vector<double> theta0_deg;  ///< [deg] custom only: θ0, one per CMG (spacecraft.theta0_deg is for 4)
 };
 
 /// [maneuver]: one rest-to-rest maneuver.
@@ -140,18 +128,6 @@ Spacecraft to_spacecraft(const Scenario& scenario);
 /// The same from the two sections.
 Spacecraft to_spacecraft(const SpacecraftConfig& spacecraft, const ArrayConfig& array);
 
-/// The scenario's array as a value (validated as validate() does; throws InputError naming the field).
-CmgArray to_cmg_array(const ArrayConfig& config);
-/// A short name for figures and tables: "roof", "pyramid 54.74°", "custom (5 CMGs)".
-std::string array_label(const ArrayConfig& config);
-/// An array named on the command line: "roof", "pyramid" (β = 54.74°) or "pyramid:BETA_DEG". Throws InputError
-/// naming `field` for another text or a skew angle outside [1, 90] (ranges::kSkewDeg).
-ArrayConfig parse_array_spec(const std::string& text, const std::string& field);
-/// The text parse_array_spec reads back to `config`: "roof" or "pyramid:BETA"; "" for a custom array (a config file
-/// names it).
-std::string array_spec(const ArrayConfig& config);
-/// Whether two arrays are the same array (a pyramid's skew angle and a custom array's axes and θ0 compared exactly).
-bool same_array(const ArrayConfig& a, const ArrayConfig& b);
 /// The scenario's θ0 [rad], one per CMG: spacecraft.theta0_deg for the roof and the pyramid, array.theta0_deg for a
 /// custom array; each reduced modulo 360° first (gimbal_angle_rad).
 Eigen::VectorXd array_theta0_rad(const Scenario& scenario);
