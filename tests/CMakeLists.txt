@@ -92,3 +92,11 @@ add_test(NAME "commit-msg: subjects of at most 72 characters as area: what chang
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/commit_msg_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties("commit-msg: subjects of at most 72 characters as area: what changed, the body after a blank line"
                      PROPERTIES LABELS unit TIMEOUT 60)
+
+# The manual against the binary (tests/docs): every command and flag of --help in docs/commands.md, every command line
+# of README.md and docs/ known to --help and parsed, every link resolved.
+add_test(NAME "docs: every --help command and flag in the manual, every manual command line parses"
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/help_manual_test.py $<TARGET_FILE:cmgatlas>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties("docs: every --help command and flag in the manual, every manual command line parses"
+                     PROPERTIES LABELS "docs;app_tests" TIMEOUT 120)
