@@ -67,8 +67,9 @@ std::string modification_failure(const ModificationRun& run) {
   if (run.result.status == OptimalStatus::kFailed && !run.result.message.empty())
     return "failed: the modified trajectory was not verified (no trajectory: " + run.result.message + ")";
   return std::string(to_string(run.result.status)) + ": the modified trajectory was not verified (" +
-         verification_failure(run.result.verification, OptimalOptions{}, run.scenario.spacecraft.hw_Nms,
-                              FinalGimbals::kInitial, run.scenario.spacecraft.gimbal_rate_max_rad_s) +
+         check_verification(run.result.verification, OptimalOptions{}, run.scenario.spacecraft.hw_Nms,
+                            FinalGimbals::kInitial, run.scenario.spacecraft.gimbal_rate_max_rad_s)
+             .message +
          ")";
 }
 

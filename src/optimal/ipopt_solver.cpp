@@ -199,6 +199,7 @@ NlpSolution solve_nlp(const NlpProblem& problem, const SolverOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   out.message = non_finite_start(problem);
   if (!out.message.empty()) return out;  // kFailed: nothing that MUMPS cannot represent reaches it
+  out.reached_ipopt = true;
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   set_options(*app, problem, options);
   // No options file: IPOPT would otherwise read ./ipopt.opt from wherever the tool runs and change its results.

@@ -72,6 +72,9 @@ struct NlpSolution {
   std::vector<double> lambda;  ///< constraint multipliers
   double objective = 0.0;
   double wall_time_s = 0.0;
+  /// IPOPT was handed the problem: false when the starting point was not finite (`message` says where), or when no
+  /// solve was started at all.
+  bool reached_ipopt = false;
   std::string message;
 };
 

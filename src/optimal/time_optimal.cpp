@@ -20,6 +20,7 @@ std::string_view to_string(PathConstraint p) { return p == PathConstraint::kFree
 std::string_view to_string(OptimalStatus s) {
   return s == OptimalStatus::kOk ? "ok" : s == OptimalStatus::kUnverified ? "unverified" : "failed";
 }
+bool is_skipped(StartStatus s) { return s == StartStatus::kSkippedBudget || s == StartStatus::kSkippedAgreed; }
 
 FinalGimbals parse_final_gimbals(std::string_view text, std::string_view field) {
   if (text == "free") return FinalGimbals::kFree;
@@ -188,6 +189,7 @@ struct Start {
   std::string label;
   OptimalTrajectory guess;
   std::vector<Eigen::Vector4d> q_mid;
+  bool refines_kept = false;  ///< the kept solution on a finer grid (Solve::refine)
 };
 
 // Approximate start s: the approximate trajectory stretched in time by one of 7 scales; from the 8th on, its controls
@@ -253,9 +255,11 @@ OptimalResult start_result(const Spacecraft& sc, const Eigen::Vector3d& axis, do
   r.iterations = sol.iterations;
   r.solver_status = std::string(to_string(sol.status));
   r.segments = seeded.segments();
-  r.verification_message =
-      verification_failure(r.verification, opt, sc.hw_Nms, opt.final_gimbals, sc.gimbal_rate_max_rad_s);
-  r.status = r.verification_message.empty() ? OptimalStatus::kOk : OptimalStatus::kUnverified;
+  VerificationCheck check =
+      check_verification(r.verification, opt, sc.hw_Nms, opt.final_gimbals, sc.gimbal_rate_max_rad_s);
+  r.verification_failure = check.failure;
+  r.verification_message = std::move(check.message);
+  r.status = check.passed() ? OptimalStatus::kOk : OptimalStatus::kUnverified;
   return r;
 }
 
@@ -268,6 +272,22 @@ bool on_pair_family(const Vector4d& theta, std::array<int, 2>& turns) {
     on = on && std::abs(sum - 2.0 * std::numbers::pi * turns[j]) < 1e-3;
   }
   return on;
+}
+
+// The NLP of `setup` with the start's guess as its starting point. With free final gimbals, a guess that ends on the
+// pair family gets that family's end rows (the roof's family: its CMGs 1 and 3, and 2 and 4, share gimbal axes).
+TimeOptimalProblem seeded_problem(const Spacecraft& sc, const Start& start, TranscriptionSetup setup) {
+  if (setup.final_gimbals == FinalGimbals::kFree)
+    setup.final_on_pair_family = !sc.array && on_pair_family(start.guess.theta_rad.back(), setup.pair_turns);
+  TimeOptimalProblem layout(setup, std::vector<double>(20 * setup.segments + 13));
+  return TimeOptimalProblem(setup, pack_trajectory(layout, start.guess, start.q_mid));
+}
+
+// The outcome of a solve that did not converge; with the reason when IPOPT was not reached (a non-finite starting
+// point).
+void record_not_converged(const NlpSolution& sol, StartOutcome& o) {
+  o.status = StartStatus::kNotConverged;
+  o.outcome = sol.reached_ipopt || sol.message.empty() ? "not converged" : "not converged: " + sol.message;
 }
 
 // One maneuver's solves: every start and refinement goes through run(), which records its outcome and keeps the
@@ -286,29 +306,24 @@ class Solve {
   bool has_verified() const { return have_verified_; }
   bool is_out_of_time() const { return out_of_time_; }
 
-  // Solves from `start` with `setup_in`; returns the converged result, if any (kept as the best when it is better).
-  // With free final gimbals, a guess that ends on the pair family gets that family's end rows. Past the deadline the
-  // start is recorded as skipped.
-  std::optional<OptimalResult> run(const Start& start, const TranscriptionSetup& setup_in, const SolverOptions& so_in) {
+  // Solves from `start` with `setup`; returns the converged result, if any (kept as the best when it is better).
+  // Past the deadline the start is recorded as skipped.
+  std::optional<OptimalResult> run(const Start& start, const TranscriptionSetup& setup, const SolverOptions& so_in) {
     const auto t0 = std::chrono::steady_clock::now();
     SolverOptions so = so_in;
     so.max_wall_time_s = std::min(so.max_wall_time_s, std::chrono::duration<double>(deadline_ - t0).count());
     StartOutcome o;
     o.start = start.label;
-    o.segments = setup_in.segments;
+    o.segments = setup.segments;
     if (!(so.max_wall_time_s > 0.0)) {
       out_of_time_ = true;
+      o.status = StartStatus::kSkippedBudget;
       o.outcome = "skipped: the solve's time budget of " + std::to_string(static_cast<int>(opt_.max_wall_time_s)) +
                   " s is spent";
       best_.outcomes.push_back(o);
       return std::nullopt;
     }
-    TranscriptionSetup setup = setup_in;
-    // The pair family is the roof's (its CMGs 1 and 3, and 2 and 4, share gimbal axes).
-    if (setup.final_gimbals == FinalGimbals::kFree)
-      setup.final_on_pair_family = !sc_.array && on_pair_family(start.guess.theta_rad.back(), setup.pair_turns);
-    TimeOptimalProblem layout(setup, std::vector<double>(20 * setup.segments + 13));
-    const TimeOptimalProblem seeded(setup, pack_trajectory(layout, start.guess, start.q_mid));
+    const TimeOptimalProblem seeded = seeded_problem(sc_, start, setup);
     const NlpSolution sol = solve_nlp(seeded, so);
     o.solver_status = std::string(to_string(sol.status));
     o.iterations = sol.iterations;
@@ -317,17 +332,16 @@ class Solve {
     if ((sol.status == SolveStatus::kConverged || sol.status == SolveStatus::kAcceptable) && !sol.x.empty()) {
       r = start_result(sc_, axis_, angle_, opt_, seeded, sol);
       o.T_s = r->T_s;
+      o.status = r->status == OptimalStatus::kOk ? StartStatus::kVerified : StartStatus::kUnverified;
       o.outcome = r->status == OptimalStatus::kOk ? "verified" : r->verification_message;
     } else {
-      // With the reason when IPOPT was not reached (a non-finite starting point).
-      const bool reached = sol.message.rfind("IPOPT", 0) == 0;
-      o.outcome = reached || sol.message.empty() ? "not converged" : "not converged: " + sol.message;
-      if (!reached && !sol.message.empty()) reason_ = sol.message;
+      record_not_converged(sol, o);
+      if (!sol.reached_ipopt && !sol.message.empty()) reason_ = sol.message;
     }
     o.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     best_.outcomes.push_back(o);
     // A path-continuation step only leads the way: it does not hold the final constraint.
-    if (r && setup.path_tolerance <= kEigenaxisPathTolerance) keep(*r);
+    if (r && setup.path_tolerance <= kEigenaxisPathTolerance) keep(*r, start.refines_kept);
     return r;
   }
 
@@ -348,14 +362,8 @@ class Solve {
   // A converged solve that missed only the attitude tolerance, solved again on finer grids (each warm-started from
   // the last) until it verifies or the cap is reached.
   void refine(const TranscriptionSetup& base) {
-    while (best_.status == OptimalStatus::kUnverified &&
-           best_.verification_message.rfind("final attitude error", 0) == 0) {
-      const int n = best_.segments;
-      // Hermite–Simpson's attitude error falls as N⁻⁴: the smallest integer factor that should land at a quarter
-      // of the tolerance.
-      const double need = best_.verification.final_attitude_error_rad / (0.25 * opt_.attitude_tolerance_rad);
-      int factor = std::max(2, static_cast<int>(std::ceil(std::pow(need, 0.25))));
-      factor = std::min(factor, opt_.max_segments / n);
+    while (best_.status == OptimalStatus::kUnverified && best_.verification_failure == VerificationFailure::kAttitude) {
+      const int n = best_.segments, factor = refinement_factor();
       if (factor < 2) {
         best_.verification_message +=
             " at the cap of " + std::to_string(opt_.max_segments) + " segments (" + std::to_string(n) + " used)";
@@ -365,13 +373,14 @@ class Solve {
       setup.segments = n * factor;
       SolverOptions so = so_;
       so.warm_start = true;
-      const std::optional<OptimalResult> r = run(refined_start(sc_, best_.trajectory, factor), setup, so);
+      Start start = refined_start(sc_, best_.trajectory, factor);
+      start.refines_kept = true;
+      const std::optional<OptimalResult> r = run(start, setup, so);
       ++best_.refinements;
       if (!r) {
         best_.verification_message +=
             "; the refined solve on " + std::to_string(n * factor) + " segments " +
-            (best_.outcomes.back().outcome.rfind("skipped", 0) == 0 ? "was skipped: the time budget was spent"
-                                                                    : "did not converge");
+            (is_skipped(best_.outcomes.back().status) ? "was skipped: the time budget was spent" : "did not converge");
         return;
       }
       if (best_.segments != n * factor) {  // kept the coarser one: the finer one was not better
@@ -382,11 +391,20 @@ class Solve {
   }
 
  private:
-  void keep(const OptimalResult& r) {
+  // Hermite–Simpson's attitude error falls as N⁻⁴: the smallest integer factor of the kept solution's N that should
+  // land at a quarter of the tolerance, at least 2, within the cap (below 2 when the cap leaves no room).
+  int refinement_factor() const {
+    const double need = best_.verification.final_attitude_error_rad / (0.25 * opt_.attitude_tolerance_rad);
+    const int factor = std::max(2, static_cast<int>(std::ceil(std::pow(need, 0.25))));
+    return std::min(factor, opt_.max_segments / best_.segments);
+  }
+
+  // Keeps r when it is better: shorter, or verified where the best is not; a refinement of the kept solution
+  // replaces it while nothing has verified.
+  void keep(const OptimalResult& r, bool refines_kept) {
     const bool verified = r.status == OptimalStatus::kOk;
-    const bool finer_same_start = !best_.outcomes.empty() && best_.outcomes.back().start.rfind("refined", 0) == 0;
     const bool better = verified ? (!have_verified_ || r.T_s < best_.T_s)
-                                 : (!have_verified_ && (!have_any_ || finer_same_start || r.T_s < best_.T_s));
+                                 : (!have_verified_ && (!have_any_ || refines_kept || r.T_s < best_.T_s));
     if (better) adopt(r);
     have_verified_ = have_verified_ || verified;
     have_any_ = true;
@@ -482,6 +500,7 @@ void widen_T(Solve& solve, const Spacecraft& sc, TranscriptionSetup setup, const
   }
   if (!failure.empty() && best.status != OptimalStatus::kFailed) {
     best.status = OptimalStatus::kUnverified;
+    best.verification_failure = VerificationFailure::kTOnBound;
     best.verification_message = failure;
   }
 }
@@ -489,8 +508,160 @@ void widen_T(Solve& solve, const Spacecraft& sc, TranscriptionSetup setup, const
 // The starts a result tried: its outcomes but the skipped ones and the refinements.
 int starts_tried(const OptimalResult& r) {
   return static_cast<int>(std::count_if(r.outcomes.begin(), r.outcomes.end(),
-                                        [](const StartOutcome& o) { return o.outcome.rfind("skipped", 0) != 0; })) -
+                                        [](const StartOutcome& o) { return !is_skipped(o.status); })) -
          r.refinements;
+}
+
+// What every solve of one maneuver shares: the problem, its approximate solution, the first resolution and the
+// transcription, and the deadline of the whole solve.
+struct Maneuver {
+  const Spacecraft& sc;
+  Eigen::Vector3d axis;
+  double angle;
+  const OptimalOptions& opt;
+  ManeuverEstimate estimate;
+  int segments;
+  TranscriptionSetup setup;
+  std::chrono::steady_clock::time_point t0, deadline;
+};
+
+// Whether a start verified the same T as an earlier one (within kSameTRelative), when the options stop there
+// (OptimalOptions::stop_when_two_agree); remembers every verified T.
+class Agreement {
+ public:
+  explicit Agreement(bool enabled) : enabled_(enabled) {}
+  bool agrees(const std::optional<OptimalResult>& r) {
+    if (!r || r->status != OptimalStatus::kOk || !enabled_) return false;
+    const bool agrees = std::any_of(verified_T_.begin(), verified_T_.end(),
+                                    [&](double T) { return std::abs(T - r->T_s) <= kSameTRelative * r->T_s; });
+    verified_T_.push_back(r->T_s);
+    return agrees;
+  }
+
+ private:
+  bool enabled_;
+  std::vector<double> verified_T_;
+};
+
+// The starts from number `first` on, up to opt.starts in all (at least one per seed): the approximate guess, the
+// seeds, then the approximate guess's scalings. Once two verify the same T, the rest are recorded as skipped.
+void run_starts(Solve& solve, const Maneuver& m, const std::vector<OptimalSeed>& seeds, int first, Agreement& agreement,
+                OptimalResult& best) {
+  std::mt19937_64 rng(12345);
+  const int total = std::max(m.opt.starts, 1 + static_cast<int>(seeds.size()));
+  for (int s = first, approx = 0; s < total; ++s) {
+    const int seed = s - 1;
+    const bool is_seed = seed >= 0 && seed < static_cast<int>(seeds.size());
+    const std::optional<OptimalResult> r =
+        solve.run(is_seed ? seed_start(m.sc, seeds[seed], m.estimate.T_s, m.segments)
+                          : approximate_start(m.sc, m.estimate, m.segments, approx++, rng),
+                  m.setup);
+    if (agreement.agrees(r) && s + 1 < total) {
+      StartOutcome skipped;
+      skipped.start = std::to_string(total - s - 1) + " more";
+      skipped.segments = m.segments;
+      skipped.status = StartStatus::kSkippedAgreed;
+      skipped.outcome = "skipped: two starts verified the same T";
+      best.outcomes.push_back(skipped);
+      break;
+    }
+  }
+}
+
+// After the starts: the kept solution refined, and T's search interval widened when T is on an end of it.
+void refine_and_widen(Solve& solve, const Maneuver& m, OptimalResult& best) {
+  solve.refine(m.setup);
+  if (solve.has_any()) widen_T(solve, m.sc, m.setup, m.opt, best);
+}
+
+// The free path: the starts from the approximate guess and the seeds.
+void solve_free_path(Solve& solve, const Maneuver& m, const std::vector<OptimalSeed>& seeds, OptimalResult& best) {
+  Agreement agreement(m.opt.stop_when_two_agree);
+  run_starts(solve, m, seeds, 0, agreement, best);
+  refine_and_widen(solve, m, best);
+}
+
+// The eigen-axis path's free-path solves, on a solve and a result of their own: the free-path optimum that the
+// eigen-axis path continues from, and the free path solved again from the eigen-axis solution. Their outcomes go
+// into the eigen-axis result's (as "free path ..."), their iterations into its total.
+class FreePathSolves {
+ public:
+  FreePathSolves(const Maneuver& m, OptimalResult& eigenaxis)
+      : m_(m),
+        eigenaxis_(eigenaxis),
+        opt_(m.opt),
+        setup_(m.setup),
+        solve_(m.sc, m.axis, m.angle, opt_, free_, m.deadline) {
+    opt_.path = PathConstraint::kFree;
+    setup_.path = PathConstraint::kFree;
+    free_.final_gimbals = m.opt.final_gimbals;
+    free_.T_approx_s = m.estimate.T_s;
+  }
+
+  const OptimalResult& result() const { return free_; }
+
+  // The free-path optimum from one start, the approximate guess; true when it converged.
+  bool solve_first() {
+    std::mt19937_64 rng(12345);
+    solve_.run(approximate_start(m_.sc, m_.estimate, m_.segments, 0, rng), setup_);
+    report_since(0, 0);
+    return solve_.has_any();
+  }
+
+  // The eigen-axis solution is a feasible free path. Shorter than the free-path solve it continued from (or that one
+  // unverified), it shows that solve in a local minimum: the free path solved from it is at most as long. The best
+  // free-path solution, if any, becomes the eigen-axis result's free_path.
+  void solve_from_eigenaxis() {
+    const size_t before = free_.outcomes.size();
+    const int iterations_before = free_.total_iterations;
+    if (eigenaxis_.status == OptimalStatus::kOk &&
+        (!solve_.has_verified() || eigenaxis_.T_s < free_.T_s * (1.0 - kSameTRelative))) {
+      Start start = refined_start(m_.sc, eigenaxis_.trajectory, 1);
+      start.label = "from the eigen-axis solution";
+      TranscriptionSetup from_eigen = setup_;
+      from_eigen.segments = eigenaxis_.segments;
+      solve_.run(start, from_eigen);
+      solve_.refine(from_eigen);
+    }
+    report_since(before, iterations_before);
+    if (!solve_.has_any()) return;
+    free_.starts = starts_tried(free_);
+    finished(free_, m_.t0);
+    free_.wall_time_s = 0.0;  // its own solves, not the whole eigen-axis solve
+    for (const StartOutcome& o : free_.outcomes) free_.wall_time_s += o.wall_time_s;
+    eigenaxis_.free_path = std::make_shared<const OptimalResult>(free_);
+  }
+
+ private:
+  // The free-path outcomes from `first` on into the eigen-axis result, with the iterations since `iterations_before`.
+  void report_since(size_t first, int iterations_before) {
+    for (size_t i = first; i < free_.outcomes.size(); ++i) {
+      StartOutcome o = free_.outcomes[i];
+      o.start = "free path " + o.start;
+      eigenaxis_.outcomes.push_back(o);
+    }
+    eigenaxis_.total_iterations += free_.total_iterations - iterations_before;
+  }
+
+  const Maneuver& m_;
+  OptimalResult& eigenaxis_;
+  OptimalOptions opt_;
+  TranscriptionSetup setup_;
+  OptimalResult free_;
+  Solve solve_;
+};
+
+// The eigen-axis path: first the free-path optimum (one start from the approximate guess), then the path constraint
+// by continuation from it, as one start of the budget: it reaches the eigen-axis optimum far more often than the
+// approximate guess, which leaves the path in every gimbal ramp. Then the other starts, and the free path solved
+// again from the eigen-axis solution.
+void solve_eigenaxis_path(Solve& solve, const Maneuver& m, const std::vector<OptimalSeed>& seeds, OptimalResult& best) {
+  FreePathSolves free_path(m, best);
+  Agreement agreement(m.opt.stop_when_two_agree);
+  if (free_path.solve_first()) agreement.agrees(eigenaxis_continuation(solve, m.sc, free_path.result(), m.setup));
+  run_starts(solve, m, seeds, 1, agreement, best);
+  refine_and_widen(solve, m, best);
+  free_path.solve_from_eigenaxis();
 }
 
 }  // namespace
@@ -510,94 +681,15 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
     return finished(best, t0);
   }
   const int segments = opt.segments > 0 ? opt.segments : initial_segments(e);
-  const TranscriptionSetup setup = transcription_setup(sc, axis, angle, opt, e, segments);
   const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                  std::chrono::duration<double>(opt.max_wall_time_s));
+  const Maneuver m{sc, axis,    angle, opt, e, segments, transcription_setup(sc, axis, angle, opt, e, segments),
+                   t0, deadline};
   Solve solve(sc, axis, angle, opt, best, deadline);
-  std::vector<double> verified_T;
-  // A verified T; true when an earlier start verified the same one (within 1e-6 relative).
-  auto agrees_with_earlier = [&](const std::optional<OptimalResult>& r) {
-    if (!r || r->status != OptimalStatus::kOk || !opt.stop_when_two_agree) return false;
-    const bool agrees = std::any_of(verified_T.begin(), verified_T.end(),
-                                    [&](double T) { return std::abs(T - r->T_s) <= kSameTRelative * r->T_s; });
-    verified_T.push_back(r->T_s);
-    return agrees;
-  };
-  int done = 0;  // starts of the budget used
-  // The eigen-axis path's free-path solves: its first stage, and (below) a solve from the eigen-axis solution.
-  OptimalOptions free_opt = opt;
-  free_opt.path = PathConstraint::kFree;
-  TranscriptionSetup free_setup = setup;
-  free_setup.path = PathConstraint::kFree;
-  OptimalResult free_best;
-  free_best.final_gimbals = opt.final_gimbals;
-  free_best.T_approx_s = e.T_s;
-  Solve free_solve(sc, axis, angle, free_opt, free_best, deadline);
-  // Each free-path outcome from `first` on, into the eigen-axis result's outcomes.
-  auto report_free_outcomes = [&](size_t first) {
-    for (size_t i = first; i < free_best.outcomes.size(); ++i) {
-      StartOutcome o = free_best.outcomes[i];
-      o.start = "free path " + o.start;
-      best.outcomes.push_back(o);
-    }
-  };
-  if (opt.path == PathConstraint::kEigenaxis) {
-    // First the free-path optimum (one start from the approximate guess), then the path constraint by
-    // continuation from it: one start of the budget. It reaches the eigen-axis optimum far more often than the
-    // approximate guess, which leaves the path in every gimbal ramp.
-    std::mt19937_64 free_rng(12345);
-    free_solve.run(approximate_start(sc, e, segments, 0, free_rng), free_setup);
-    report_free_outcomes(0);
-    best.total_iterations += free_best.total_iterations;
-    if (free_solve.has_any()) agrees_with_earlier(eigenaxis_continuation(solve, sc, free_best, setup));
-    done = 1;
-  }
-  std::mt19937_64 rng(12345);
-  // The starts, up to opt.starts in all: the approximate guess (the free path) or the continuation (the eigen-axis
-  // path), the seeds, then the approximate guess and its scalings.
-  const int total = std::max(opt.starts, 1 + static_cast<int>(seeds.size()));
-  for (int s = done, approx = 0; s < total; ++s) {
-    const int seed = s - 1;
-    const bool is_seed = seed >= 0 && seed < static_cast<int>(seeds.size());
-    const std::optional<OptimalResult> r = solve.run(
-        is_seed ? seed_start(sc, seeds[seed], e.T_s, segments) : approximate_start(sc, e, segments, approx++, rng),
-        setup);
-    if (agrees_with_earlier(r) && s + 1 < total) {
-      StartOutcome skipped;
-      skipped.start = std::to_string(total - s - 1) + " more";
-      skipped.segments = segments;
-      skipped.outcome = "skipped: two starts verified the same T";
-      best.outcomes.push_back(skipped);
-      break;
-    }
-  }
-  solve.refine(setup);
-  if (solve.has_any()) widen_T(solve, sc, setup, opt, best);
-  if (opt.path == PathConstraint::kEigenaxis) {
-    // The eigen-axis solution is a feasible free path. Shorter than the free-path solve it continued from (or that
-    // one unverified), it shows that solve in a local minimum: the free path solved from it is at most as long
-    // (total_iterations counts it).
-    const size_t before = free_best.outcomes.size();
-    const int iterations_before = free_best.total_iterations;
-    if (best.status == OptimalStatus::kOk &&
-        (!free_solve.has_verified() || best.T_s < free_best.T_s * (1.0 - kSameTRelative))) {
-      Start start = refined_start(sc, best.trajectory, 1);
-      start.label = "from the eigen-axis solution";
-      TranscriptionSetup from_eigen = free_setup;
-      from_eigen.segments = best.segments;
-      free_solve.run(start, from_eigen);
-      free_solve.refine(from_eigen);
-    }
-    report_free_outcomes(before);
-    best.total_iterations += free_best.total_iterations - iterations_before;
-    if (free_solve.has_any()) {
-      free_best.starts = starts_tried(free_best);
-      finished(free_best, t0);
-      free_best.wall_time_s = 0.0;  // its own solves, not the whole eigen-axis solve
-      for (const StartOutcome& o : free_best.outcomes) free_best.wall_time_s += o.wall_time_s;
-      best.free_path = std::make_shared<const OptimalResult>(free_best);
-    }
-  }
+  if (opt.path == PathConstraint::kEigenaxis)
+    solve_eigenaxis_path(solve, m, seeds, best);
+  else
+    solve_free_path(solve, m, seeds, best);
   best.starts = starts_tried(best);
   if (!solve.has_any()) {
     best.status = OptimalStatus::kFailed;

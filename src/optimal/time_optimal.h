@@ -70,14 +70,28 @@ struct OptimalSeed {
   std::string label;        ///< where it comes from, for the start's outcome
 };
 
+/// How one start (or one refinement) of a solve ended. Code branches on it; StartOutcome::outcome says it in words.
+enum class StartStatus {
+  kVerified,       ///< converged, and the solution passed the verification
+  kUnverified,     ///< converged, and the verification failed
+  kNotConverged,   ///< IPOPT did not converge, or was not reached (a starting point that is not finite)
+  kSkippedBudget,  ///< not run: the solve's time budget (OptimalOptions::max_wall_time_s) was spent
+  kSkippedAgreed,  ///< not run: two earlier starts had verified the same T (OptimalOptions::stop_when_two_agree)
+};
+/// True for the two statuses of a start that was not run.
+bool is_skipped(StartStatus status);
+
 /// What one start (or one refinement) of a solve gave.
 struct StartOutcome {
   std::string start;          ///< "approximate x1", "seed <label>", "refined from N", "eigenaxis continuation"...
   int segments = 0;           ///< N of this solve
   std::string solver_status;  ///< IPOPT's outcome
   int iterations = 0;
-  double T_s = 0.0;     ///< [s] when the NLP converged, else 0
-  std::string outcome;  ///< "verified", "not converged", or why the verification failed
+  double T_s = 0.0;  ///< [s] when the NLP converged, else 0
+  StartStatus status = StartStatus::kNotConverged;
+  /// `status` in words: "verified", "not converged" (with the reason when IPOPT was not reached), why the
+  /// verification failed, or why the start was skipped.
+  std::string outcome;
   double wall_time_s = 0.0;
 };
 
@@ -101,13 +115,29 @@ struct Verification {
 /// [-] Two verified T within this relative difference are the same solution (the NLP's own tolerance is far below).
 inline constexpr double kSameTRelative = 1e-6;
 
+/// Why a solution is unverified: the first end condition or bound its verification fails, in the order
+/// check_verification() tests them, or (kTOnBound) a T on an end of its search interval that the widening of that
+/// interval did not move (OptimalOptions::T_widening).
+enum class VerificationFailure { kNone, kAttitude, kBounds, kFinalRate, kFinalMomentum, kFinalGimbals, kTOnBound };
+
+/// A verification judged against the tolerances: the failure, and its message naming the quantity, the value and
+/// the tolerance ("final attitude error 0.97 deg > 0.01"; "" when it passes).
+struct VerificationCheck {
+  VerificationFailure failure = VerificationFailure::kNone;
+  std::string message;
+  bool passed() const { return failure == VerificationFailure::kNone; }
+};
+
 enum class OptimalStatus { kOk, kUnverified, kFailed };
 std::string_view to_string(OptimalStatus status);
 
 struct OptimalResult {
   OptimalStatus status = OptimalStatus::kFailed;
-  std::string solver_status;         ///< IPOPT's outcome for the kept start
-  std::string verification_message;  ///< why the kept start is unverified ("" when verified)
+  std::string solver_status;  ///< IPOPT's outcome for the kept start
+  /// Why the kept start is unverified (kNone when verified), and that in words ("" when verified), with what the
+  /// refinement found appended ("... at the cap of 256 segments (128 used)").
+  VerificationFailure verification_failure = VerificationFailure::kNone;
+  std::string verification_message;
   FinalGimbals final_gimbals = FinalGimbals::kFree;
   PathConstraint path = PathConstraint::kFree;
   double T_s = 0.0;          ///< [s] optimal time
@@ -154,11 +184,12 @@ Eigen::Vector3d eigen_axis_momentum_direction(const Spacecraft& spacecraft, cons
 /// |h0 − (h0 · ê) ê| with h0 = h_cmg(θ) / hw: how far the momentum is off that line, over hw.
 double off_axis_momentum(const Spacecraft& spacecraft, const Vector4d& theta_rad, const Eigen::Vector3d& e);
 
-/// Why a verification fails the options' tolerances for the formulation (every end condition: attitude, zero final
-/// rate, zero momentum, θ(T) = θ0 when `final_gimbals` is kInitial, and the bounds), or "" when it passes. The final
-/// rate's tolerance is relative for θ̇max above 1 rad/s, as the bounds' (OptimalOptions::bound_tolerance).
-std::string verification_failure(const Verification& verification, const OptimalOptions& options, double hw_Nms,
-                                 FinalGimbals final_gimbals, double gimbal_rate_max_rad_s = 1.0);
+/// Whether a verification passes the options' tolerances for the formulation (every end condition: attitude, zero
+/// final rate, zero momentum, θ(T) = θ0 when `final_gimbals` is kInitial, and the bounds), and if not, the first it
+/// fails. The final rate's tolerance is relative for θ̇max above 1 rad/s, as the bounds'
+/// (OptimalOptions::bound_tolerance).
+VerificationCheck check_verification(const Verification& verification, const OptimalOptions& options, double hw_Nms,
+                                     FinalGimbals final_gimbals, double gimbal_rate_max_rad_s = 1.0);
 
 /// NLP variables from a trajectory, and back.
 std::vector<double> pack_trajectory(const TimeOptimalProblem& problem, const OptimalTrajectory& trajectory,

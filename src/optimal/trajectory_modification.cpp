@@ -48,9 +48,8 @@ class Modification {
     for (int i = 0; i < p.num_defect_rows(); ++i)
       out_.verification.max_defect = std::max(out_.verification.max_defect, std::abs(g[i]));
     out_.T_s = T;
-    return verification_failure(out_.verification, accept_, sc_.hw_Nms, FinalGimbals::kInitial,
-                                sc_.gimbal_rate_max_rad_s)
-        .empty();
+    return check_verification(out_.verification, accept_, sc_.hw_Nms, FinalGimbals::kInitial, sc_.gimbal_rate_max_rad_s)
+        .passed();
   }
 
   // The smallest feasible T above the approximate one (minimum time with T ≥ T_approx), then tracking at it.
@@ -137,8 +136,8 @@ ModifiedTrajectory modify_trajectory(const Spacecraft& sc, const Eigen::Vector3d
     }
     const bool attitude_only =
         out.status != OptimalStatus::kOk && !out.trajectory.accel_rad_s2.empty() &&
-        verification_failure(out.verification, accept, sc.hw_Nms, FinalGimbals::kInitial, sc.gimbal_rate_max_rad_s)
-                .rfind("final attitude error", 0) == 0;
+        check_verification(out.verification, accept, sc.hw_Nms, FinalGimbals::kInitial, sc.gimbal_rate_max_rad_s)
+                .failure == VerificationFailure::kAttitude;
     if (!attitude_only || segments >= 8 * n) break;
   }
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -96,27 +96,30 @@ Verification verify_trajectory(const Spacecraft& sc, const Eigen::Vector3d& axis
   return v;
 }
 
-std::string verification_failure(const Verification& v, const OptimalOptions& o, double hw, FinalGimbals fg,
-                                 double rate_max) {
+VerificationCheck check_verification(const Verification& v, const OptimalOptions& o, double hw, FinalGimbals fg,
+                                     double rate_max) {
   constexpr double kDeg = 180.0 / 3.141592653589793;
   auto fmt = [](double x) {
     char b[32];
     std::snprintf(b, sizeof b, "%.3g", x);
     return std::string(b);
   };
+  using F = VerificationFailure;
   if (!(v.final_attitude_error_rad <= o.attitude_tolerance_rad))
-    return "final attitude error " + fmt(v.final_attitude_error_rad * kDeg) + " deg > " +
-           fmt(o.attitude_tolerance_rad * kDeg);
+    return {F::kAttitude, "final attitude error " + fmt(v.final_attitude_error_rad * kDeg) + " deg > " +
+                              fmt(o.attitude_tolerance_rad * kDeg)};
   if (!(v.max_bound_violation <= o.bound_tolerance))
-    return "bound violation " + fmt(v.max_bound_violation) + " > " + fmt(o.bound_tolerance);
+    return {F::kBounds, "bound violation " + fmt(v.max_bound_violation) + " > " + fmt(o.bound_tolerance)};
   const double rate_tolerance = o.final_rate_tolerance_rad_s * std::max(1.0, rate_max);
   if (!(v.final_rate_rad_s <= rate_tolerance))
-    return "final gimbal rate " + fmt(v.final_rate_rad_s) + " rad/s > " + fmt(rate_tolerance);
-  if (!(v.final_momentum_Nms <= o.final_momentum_tolerance * 4.0 * hw))
-    return "final momentum " + fmt(v.final_momentum_Nms) + " Nms > " + fmt(o.final_momentum_tolerance * 4.0 * hw);
+    return {F::kFinalRate, "final gimbal rate " + fmt(v.final_rate_rad_s) + " rad/s > " + fmt(rate_tolerance)};
+  const double momentum_tolerance = o.final_momentum_tolerance * 4.0 * hw;
+  if (!(v.final_momentum_Nms <= momentum_tolerance))
+    return {F::kFinalMomentum, "final momentum " + fmt(v.final_momentum_Nms) + " Nms > " + fmt(momentum_tolerance)};
   if (fg == FinalGimbals::kInitial && !(v.final_gimbal_error_rad <= o.final_gimbal_tolerance_rad))
-    return "final gimbals " + fmt(v.final_gimbal_error_rad) + " rad from theta0 > " + fmt(o.final_gimbal_tolerance_rad);
-  return "";
+    return {F::kFinalGimbals, "final gimbals " + fmt(v.final_gimbal_error_rad) + " rad from theta0 > " +
+                                  fmt(o.final_gimbal_tolerance_rad)};
+  return {};
 }
 
 }  // namespace cmgatlas

@@ -170,20 +170,28 @@ TEST_CASE("Verification checks every end condition of the formulation: Î¸(T) = Î
   o.starts = 1;
   const OptimalResult free = solve_time_optimal(sc, axis, 30 * kDeg, o);
   REQUIRE(free.status == OptimalStatus::kOk);
-  CHECK(verification_failure(free.verification, o, sc.hw_Nms, FinalGimbals::kFree).empty());
+  const VerificationCheck passed = check_verification(free.verification, o, sc.hw_Nms, FinalGimbals::kFree);
+  CHECK(passed.failure == VerificationFailure::kNone);
+  CHECK(passed.message.empty());
   // The free/free solution ends with the gimbals elsewhere: as an "initial" solution it must fail, and say why.
   const Verification as_initial = verify_trajectory(sc, axis, 30 * kDeg, free.trajectory, FinalGimbals::kInitial);
   CHECK(as_initial.final_gimbal_error_rad > 1e-3);
-  CHECK(verification_failure(as_initial, o, sc.hw_Nms, FinalGimbals::kInitial).find("final gimbals") == 0);
+  const VerificationCheck gimbals = check_verification(as_initial, o, sc.hw_Nms, FinalGimbals::kInitial);
+  CHECK(gimbals.failure == VerificationFailure::kFinalGimbals);
+  CHECK(gimbals.message.find("final gimbals") == 0);
   // A gimbal still turning at T, or momentum left in the wheels, fails even with the attitude on target.
   OptimalTrajectory spinning = free.trajectory;
   spinning.accel_rad_s2.back()[0] += 1e-3;
   const Verification v = verify_trajectory(sc, axis, 30 * kDeg, spinning, FinalGimbals::kFree);
   CHECK(v.final_rate_rad_s > 1e-6);
-  CHECK_FALSE(verification_failure(v, o, sc.hw_Nms, FinalGimbals::kFree).empty());
+  const VerificationCheck turning = check_verification(v, o, sc.hw_Nms, FinalGimbals::kFree);
+  CHECK(turning.failure != VerificationFailure::kNone);
+  CHECK_FALSE(turning.message.empty());
   Verification momentum = free.verification;
   momentum.final_momentum_Nms = 1e-3 * sc.hw_Nms;
-  CHECK(verification_failure(momentum, o, sc.hw_Nms, FinalGimbals::kFree).find("final momentum") == 0);
+  const VerificationCheck left = check_verification(momentum, o, sc.hw_Nms, FinalGimbals::kFree);
+  CHECK(left.failure == VerificationFailure::kFinalMomentum);
+  CHECK(left.message.find("final momentum") == 0);
   // The "initial" formulation solved as such passes its own check.
   o.final_gimbals = FinalGimbals::kInitial;
   const OptimalResult initial = solve_time_optimal(sc, axis, 30 * kDeg, o);

@@ -113,8 +113,10 @@ TEST_CASE("Resolution follows the maneuver: a coarse first grid is refined until
   const OptimalResult r = solve_time_optimal(sc, axis, 170 * kDeg, o);
   REQUIRE(r.outcomes.size() >= 2);
   CHECK(r.outcomes[0].segments == 16);
+  CHECK(r.outcomes[0].status == StartStatus::kUnverified);
   CHECK(r.outcomes[0].outcome.find("final attitude error") == 0);
   REQUIRE(r.status == OptimalStatus::kOk);
+  CHECK(r.verification_failure == VerificationFailure::kNone);
   CHECK(r.refinements >= 1);
   CHECK(r.segments > 16);
   CHECK(r.segments % 16 == 0);  // refined by whole factors: the coarse control is exactly the finer one's guess
@@ -126,6 +128,7 @@ TEST_CASE("Resolution follows the maneuver: a coarse first grid is refined until
   o.max_segments = 16;
   const OptimalResult capped = solve_time_optimal(sc, axis, 170 * kDeg, o);
   CHECK(capped.status == OptimalStatus::kUnverified);
+  CHECK(capped.verification_failure == VerificationFailure::kAttitude);
   CHECK(capped.verification_message.find("at the cap of 16 segments") != std::string::npos);
   CHECK(capped.refinements == 0);
 }
@@ -305,6 +308,8 @@ TEST_CASE("Nothing non-finite reaches IPOPT: a spacecraft whose J⁻¹ overflows
   CHECK(r.solver_status.find("not finite") != std::string::npos);
   REQUIRE_FALSE(r.outcomes.empty());
   CHECK(r.outcomes[0].iterations == 0);  // IPOPT was never reached
+  CHECK(r.outcomes[0].status == StartStatus::kNotConverged);
+  CHECK(r.outcomes[0].outcome.find("not converged: ") == 0);  // with the reason
 }
 
 TEST_CASE("At the edges of the ranges the scaled NLP solves: fast gimbals, a station and a slow-gimbal cubesat") {
@@ -349,6 +354,13 @@ TEST_CASE("A T on the end of its search interval is searched beyond it, and veri
   // The shorter T is a trajectory of its own, integrated independently: it reaches the target within the tolerance.
   const Verification v = verify_trajectory(sc, Eigen::Vector3d(0, 0, 1), 30 * kDeg, r.trajectory, FinalGimbals::kFree);
   CHECK(v.final_attitude_error_rad <= OptimalOptions{}.attitude_tolerance_rad);
+  // Without widenings, the T on the end is reported as such: unverified, for that reason and not the verification's.
+  OptimalOptions narrow;
+  narrow.max_T_widenings = 0;
+  const OptimalResult on_end = solve_time_optimal(sc, Eigen::Vector3d(0, 0, 1), 30 * kDeg, narrow);
+  CHECK(on_end.status == OptimalStatus::kUnverified);
+  CHECK(on_end.verification_failure == VerificationFailure::kTOnBound);
+  CHECK(on_end.verification_message == "T on the lower end of its search interval after 0 widenings");
 }
 
 TEST_CASE("A solve's time budget is kept: past it the starts are skipped and the result says why") {
@@ -358,6 +370,10 @@ TEST_CASE("A solve's time budget is kept: past it the starts are skipped and the
   CHECK(r.status == OptimalStatus::kFailed);
   CHECK(r.solver_status == "no start converged within the time budget of 0 s");
   REQUIRE_FALSE(r.outcomes.empty());
-  for (const StartOutcome& s : r.outcomes) CHECK(s.outcome.rfind("skipped", 0) == 0);
+  for (const StartOutcome& s : r.outcomes) {
+    CHECK(s.status == StartStatus::kSkippedBudget);
+    CHECK(s.outcome.rfind("skipped", 0) == 0);
+  }
   CHECK(r.total_iterations == 0);
+  CHECK(r.starts == 0);  // skipped starts are not tried
 }
