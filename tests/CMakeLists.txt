@@ -100,3 +100,8 @@ add_test(NAME "docs: every --help command and flag in the manual, every manual c
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties("docs: every --help command and flag in the manual, every manual command line parses"
                      PROPERTIES LABELS "docs;app_tests" TIMEOUT 120)
+
+# CTest splits a doctest name at ';': no test case may have one.
+add_test(NAME "test names: no doctest TEST_CASE name holds a semicolon"
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_names_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties("test names: no doctest TEST_CASE name holds a semicolon" PROPERTIES LABELS unit TIMEOUT 60)

@@ -44,7 +44,9 @@ cxxopts::Options render_options() {
                                                                cxxopts::value<std::string>()->default_value("approx"))(
       "view", "iso, +x, -x, +y, -y, +z, -z or AZ,EL", cxxopts::value<std::string>()->default_value("iso"))(
       "perspective", "perspective projection (default: orthographic)")(
-      "size", "WIDTHxHEIGHT in pixels instead of the printed size (text stays --font-pt at --dpi)",
+      "size",
+      "WIDTHxHEIGHT in pixels instead of the printed size (text stays --font-pt at --dpi; the height grows where "
+      "the text needs it)",
       cxxopts::value<std::string>())(
       "surface",
       "timemap: smooth (an icosphere of --resolution; optimal and ratio interpolated between the solves) | hull (the "

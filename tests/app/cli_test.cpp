@@ -992,7 +992,7 @@ TEST_CASE("Every command's help states each option's default once") {
   CHECK(threads->find("(default: all cores)") != std::string::npos);
 }
 
-TEST_CASE("Counts read in their number: 1 thread, 2 threads; 1 start") {
+TEST_CASE("Counts read in their number: 1 thread, 2 threads, 1 start") {
   const std::string dir = cmgatlas::test::fresh_dir("plural");
   for (const int threads : {1, 2}) {
     CAPTURE(threads);
@@ -1009,7 +1009,7 @@ TEST_CASE("Counts read in their number: 1 thread, 2 threads; 1 start") {
   CHECK(o.out.find("1 starts") == std::string::npos);
 }
 
-TEST_CASE("optimal and maneuver print T to 1 ms and the ratio to 4 digits; the eigen-axis line only for that path") {
+TEST_CASE("optimal and maneuver print T to 1 ms and the ratio to 4 digits, the eigen-axis line only for that path") {
   const std::string args = "optimal --axis 1,0.5,0.2 --angle-deg 40 --starts 2";
   for (const std::string path : {"free", "eigenaxis"}) {
     CAPTURE(path);
@@ -1081,4 +1081,19 @@ TEST_CASE("bench timemap-figure times the roof's and the pyramid's figure in one
   const Run text = run("bench timemap-figure --level 5 --angles-deg 40 --checks 0 --help");
   CHECK(text.out.find("--checks") != std::string::npos);
   CHECK(run("bench timemap-figure --level 9").status == 2);
+}
+
+TEST_CASE("The CLI tests' runner kills a command that outlives its timeout, with every process it started") {
+  // cmgatlas, then a shell child that would sleep for a minute: the process group goes at the timeout.
+  const auto t0 = std::chrono::steady_clock::now();
+  const Run r = run("--help >/dev/null; sleep 61.25", "", 1.0);
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CHECK(r.timed_out);
+  CHECK(r.signal == SIGKILL);
+  CHECK(r.status == -1);
+  CHECK(wall < 10.0);
+  CHECK(cmgatlas::test::shell_output("pgrep -f 'slee[p] 61.25' || true").empty());  // [p]: not pgrep's own line
+  const Run ok = run("--help");
+  CHECK_FALSE(ok.timed_out);
+  CHECK(ok.status == 0);
 }

@@ -13,7 +13,7 @@
 
 #include <doctest/doctest.h>
 
-#include "app/property_support.h"
+#include "app/property_harness.h"
 
 namespace {
 
@@ -600,8 +600,11 @@ TEST_CASE("property: render envelope, singular and timemap") {
     const auto j = c.json_out(r);
     const auto size = png_size(c.dir / "fig.png");
     if (!c.check(size.has_value(), "fig.png is a PNG", r) || !j) return;
-    c.check(*size == std::pair(w, h), "the PNG is " + std::to_string(w) + "x" + std::to_string(h) + " px", r);
-    c.check(j->value("width_px", 0) == w && j->value("height_px", 0) == h, "--json names the size", r);
+    // The height is the asked one, or more where the text needed it (the layout grows rather than clip).
+    const int drawn_h = j->value("height_px", 0);
+    c.check(size->first == w && size->second == drawn_h && drawn_h >= h,
+            "the PNG is " + std::to_string(w) + " px wide and at least " + std::to_string(h) + " px high", r);
+    c.check(j->value("width_px", 0) == w, "--json names the size", r);
     c.check(j->value("triangles", 0) > 0, "something was drawn (triangles > 0)", r);
   });
 }
