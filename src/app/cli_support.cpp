@@ -206,7 +206,7 @@ void StageProgress::draw(const atlas::StageEvent& e) {
     const atlas::StageRecord& r = *e.record;
     const std::string status = r.status();
     line = where + ": " + status;
-    if (r.ok) line += status == "cached" ? "" : " in " + fixed_text(r.wall_time_s, 1) + " s";
+    if (r.ok) line += r.cache == atlas::CacheUse::kHit ? "" : " in " + fixed_text(r.wall_time_s, 1) + " s";
     if (!r.ok) line += ": " + r.message;
     if (!r.cache_note.empty()) line += " (" + r.cache_note + ")";
     if (!r.store_note.empty()) line += " (" + r.store_note + ")";

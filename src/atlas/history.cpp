@@ -59,12 +59,21 @@ CREATE INDEX runs_by_commit ON runs (commit_id);
 };
 static_assert(sizeof kMigrations / sizeof kMigrations[0] == History::kSchemaVersion);
 
+// An SQLite error: what() is "history: " and SQLite's message, sqlite_message() SQLite's message alone.
+class SqliteError : public std::runtime_error {
+ public:
+  explicit SqliteError(const std::string& message) : std::runtime_error("history: " + message), message_(message) {}
+  const std::string& sqlite_message() const { return message_; }
+
+ private:
+  std::string message_;
+};
+
 // A prepared statement, finalized on scope exit.
 class Statement {
  public:
   Statement(sqlite3* db, const char* sql) : db_(db) {
-    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK)
-      throw std::runtime_error(std::string("history: ") + sqlite3_errmsg(db));
+    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK) throw SqliteError(sqlite3_errmsg(db));
   }
   ~Statement() { sqlite3_finalize(s_); }
   Statement(const Statement&) = delete;
@@ -87,7 +96,7 @@ class Statement {
     const int rc = sqlite3_step(s_);
     if (rc == SQLITE_ROW) return true;
     if (rc == SQLITE_DONE) return false;
-    throw std::runtime_error(std::string("history: ") + sqlite3_errmsg(db_));
+    throw SqliteError(sqlite3_errmsg(db_));
   }
   void run() {
     step();
@@ -110,7 +119,7 @@ void exec(sqlite3* db, const char* sql) {
   if (sqlite3_exec(db, sql, nullptr, nullptr, &err) != SQLITE_OK) {
     const std::string m = err ? err : sqlite3_errmsg(db);
     sqlite3_free(err);
-    throw std::runtime_error("history: " + m);
+    throw SqliteError(m);
   }
 }
 
@@ -205,10 +214,10 @@ History::History(const std::filesystem::path& file, const std::string& field) : 
           exec(db_, ("PRAGMA application_id = " + std::to_string(kApplicationId)).c_str());
         t.commit();
       }
-    } catch (const std::exception& e) {  // the transaction has rolled back
-      why = e.what();
-      if (why.rfind("history: ", 0) == 0) why = why.substr(9);
-      why += " (is it a cmgatlas history?)";
+    } catch (const SqliteError& e) {  // the transaction has rolled back
+      why = e.sqlite_message() + " (is it a cmgatlas history?)";
+    } catch (const std::exception& e) {
+      why = std::string(e.what()) + " (is it a cmgatlas history?)";
     }
   }
   if (why.empty()) return;

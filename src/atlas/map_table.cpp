@@ -14,6 +14,9 @@
 namespace cmgatlas::atlas {
 namespace {
 
+// The optimal status of a row whose maneuver was not solved (outside the map's shard).
+constexpr std::string_view kNotComputed = "not_computed";
+
 const std::vector<std::string>& base_columns() {
   static const std::vector<std::string> k = {"direction_index",
                                              "axis_x",
@@ -95,7 +98,7 @@ void append_optimal(std::vector<std::string>& f, const OptimalRun& run, const st
   f.push_back(std::string(to_string(run.options.final_gimbals)));
   f.push_back(std::string(to_string(run.options.path)));
   if (!c) {
-    f.push_back("not_computed");
+    f.push_back(std::string(kNotComputed));
     f.resize(f.size() + optimal_columns().size() - 3);
     return;
   }
@@ -132,11 +135,24 @@ double rad_from_deg(double deg) {
   return r;
 }
 
+// The value among `values` whose name (its to_string, as the writer writes it) row r holds in `column`, or none for
+// the name `absent` when one is given; any other text is refused with the names allowed (CsvReader::choice).
+template <class Enum>
+std::optional<Enum> read_enum(const io::CsvReader& in, size_t r, const char* column, std::initializer_list<Enum> values,
+                              std::string_view absent = {}) {
+  std::vector<std::string> names;
+  for (Enum v : values) names.emplace_back(to_string(v));
+  if (!absent.empty()) names.emplace_back(absent);
+  const std::string& text = in.choice(r, in.column(column), names);
+  for (Enum v : values)
+    if (to_string(v) == text) return v;
+  return std::nullopt;
+}
+
 // Reads the estimate columns of row r.
 void read_estimate(const io::CsvReader& in, size_t r, MapTableRow& row) {
   ManeuverEstimate& e = row.entry.estimate;
-  const std::string& status = in.choice(r, in.column("status"), {"ok", "infeasible"});
-  e.status = status == "ok" ? EstimateStatus::kOk : EstimateStatus::kInfeasible;
+  e.status = *read_enum(in, r, "status", {EstimateStatus::kOk, EstimateStatus::kInfeasible});
   e.axis = row.axis;
   e.angle_rad = row.angle_deg * std::numbers::pi / 180.0;
   auto num = [&](const char* col) {
@@ -151,11 +167,8 @@ void read_estimate(const io::CsvReader& in, size_t r, MapTableRow& row) {
   e.omega_c_rad_s = num("omega_c_rad_s");
   e.h_mag_Nms = num("h_mag_Nms");
   e.h_env_Nms = in.number(r, in.column("h_env_Nms"));
-  const std::string& type = in.choice(r, in.column("envelope_type"), {"2H-x", "2H-y", "4H", "-"});
-  e.envelope_type = type == "2H-x"   ? EnvelopeType::k2Hx
-                    : type == "2H-y" ? EnvelopeType::k2Hy
-                    : type == "4H"   ? EnvelopeType::k4H
-                                     : EnvelopeType::kNotRoof;
+  e.envelope_type = *read_enum(in, r, "envelope_type",
+                               {EnvelopeType::k2Hx, EnvelopeType::k2Hy, EnvelopeType::k4H, EnvelopeType::kNotRoof});
   for (int i = 0; i < 4; ++i) e.theta_c_rad[i] = num(("theta_c" + std::to_string(i + 1) + "_rad").c_str());
   e.gimbal_travel_rad = num("gimbal_travel_rad");
   e.T_paper_mode_s = in.optional_number(r, in.column("T_paper_mode_s"));
@@ -166,17 +179,17 @@ void read_estimate(const io::CsvReader& in, size_t r, MapTableRow& row) {
 }
 
 std::optional<OptimalCell> read_optimal(const io::CsvReader& in, size_t r) {
-  const std::string& status = in.choice(r, in.column("optimal_status"), {"ok", "unverified", "failed", "not_computed"});
-  if (status == "not_computed") return std::nullopt;
+  const std::optional<OptimalStatus> status = read_enum(
+      in, r, "optimal_status", {OptimalStatus::kOk, OptimalStatus::kUnverified, OptimalStatus::kFailed}, kNotComputed);
+  if (!status) return std::nullopt;
   OptimalCell c;
-  c.status = status == "ok"           ? OptimalStatus::kOk
-             : status == "unverified" ? OptimalStatus::kUnverified
-                                      : OptimalStatus::kFailed;
+  c.status = *status;
   const bool solved = c.status != OptimalStatus::kFailed;
   auto num = [&](const char* col) {
     return solved ? in.number(r, in.column(col)) : in.optional_number(r, in.column(col)).value_or(0.0);
   };
   c.solver_status = in.text(r, in.column("optimal_solver_status"));
+  c.lost_worker = parse_lost_worker(c.solver_status);
   c.T_s = num("optimal_T_s");
   c.ratio = num("optimal_ratio");
   c.iterations = static_cast<int>(in.integer(r, in.column("optimal_iterations"), 0, 1'000'000'000));
@@ -190,6 +203,7 @@ std::optional<OptimalCell> read_optimal(const io::CsvReader& in, size_t r) {
   c.segments = static_cast<int>(in.integer(r, in.column("optimal_segments"), 0, 1'000'000));
   c.refinements = static_cast<int>(in.integer(r, in.column("optimal_refinements"), 0, 1'000'000));
   c.start_outcomes = in.text(r, in.column("optimal_start_outcomes"));
+  c.source = start_outcomes_source(c.start_outcomes);
   if (in.has_column("optimal_free_path_record"))
     if (const std::string& record = in.text(r, in.column("optimal_free_path_record")); !record.empty()) {
       try {

@@ -53,10 +53,10 @@ MapRun compute_map(const MapRequest& q) {
 std::string map_failure(const MapRun& run) {
   if (!run.optimal) return "";
   int lost = 0;
-  std::string first;
+  LostWorker first;
   for (const auto& c : run.optimal->cells)
-    if (c && c->solver_status.rfind("worker_lost", 0) == 0) {
-      if (!lost) first = c->solver_status;
+    if (c && c->lost_worker) {
+      if (!lost) first = *c->lost_worker;
       ++lost;
     }
   if (!lost) return "";
@@ -118,7 +118,8 @@ int adopt_free_paths(MapRun& free_map, const MapRun& eigen_map) {
       const OptimalCell& candidate = ce->free_path.front();
       if (cf->status == OptimalStatus::kOk && candidate.T_s >= cf->T_s * (1.0 - kSameTRelative)) continue;
       OptimalCell adopted_cell = candidate;
-      adopted_cell.start_outcomes = cf->start_outcomes + std::string(kAdoptedFreePath) + candidate.start_outcomes;
+      adopted_cell.source = CellSource::kAdoptedFreePath;
+      adopted_cell.start_outcomes = cf->start_outcomes + std::string(kAdoptedSeparator) + candidate.start_outcomes;
       // Its outcomes follow the free map's own: the kept start's index moves past them.
       adopted_cell.best_start += static_cast<int>(outcome_count(cf->start_outcomes));
       adopted_cell.total_iterations += cf->total_iterations;
@@ -131,9 +132,7 @@ int adopt_free_paths(MapRun& free_map, const MapRun& eigen_map) {
   return adopted;
 }
 
-bool adopted_free_path(const OptimalCell& cell) {
-  return cell.start_outcomes.find(kAdoptedFreePath) != std::string::npos;
-}
+bool adopted_free_path(const OptimalCell& cell) { return cell.source == CellSource::kAdoptedFreePath; }
 
 std::vector<TimemapSlice> timemap_slices(const MapRun& run) {
   const ManeuverMap& map = run.map;

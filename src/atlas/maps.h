@@ -76,9 +76,7 @@ SharedCells shared_cells(const ManeuverMap& a, const ManeuverMap& b);
 /// did not verify: the eigen-axis solution is a feasible free path, so the free path's T is at most the eigen-axis T.
 /// A replaced cell's start outcomes tell it. Returns how many cells were replaced.
 int adopt_free_paths(MapRun& free_map, const MapRun& eigen_map);
-/// What an adopted cell's start outcomes say after the free map's own.
-inline constexpr std::string_view kAdoptedFreePath = "; then from the eigen-axis map's solve of this maneuver: ";
-/// True when adopt_free_paths() replaced the cell.
+/// True when adopt_free_paths() replaced the cell (its source is CellSource::kAdoptedFreePath).
 bool adopted_free_path(const OptimalCell& cell);
 
 /// The time-map slices of a computed map, as read_timemap_slices gives them from its map.csv.

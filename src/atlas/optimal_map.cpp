@@ -56,6 +56,10 @@ std::string start_outcomes_text(const std::vector<StartOutcome>& outcomes) {
   return text;
 }
 
+CellSource start_outcomes_source(std::string_view text) {
+  return text.find(kAdoptedSeparator) != std::string_view::npos ? CellSource::kAdoptedFreePath : CellSource::kOwnSolve;
+}
+
 size_t outcome_count(std::string_view text) {
   if (text.empty()) return 0;
   size_t n = 1;
@@ -85,6 +89,7 @@ void read_core_fields(std::istream& is, OptimalCell& c) {
       c.starts >> c.best_start >> c.wall_time_s >> c.final_attitude_error_rad >> c.max_bound_violation >>
       c.max_defect >> c.final_momentum_Nms >> c.segments >> c.refinements;
   c.status = static_cast<OptimalStatus>(status);
+  c.lost_worker = parse_lost_worker(c.solver_status);
 }
 
 }  // namespace
@@ -118,10 +123,12 @@ OptimalCell deserialize_cell(const std::string& line) {
       throw std::runtime_error("malformed optimal record: " + line);
     f.start_outcomes.resize(static_cast<size_t>(length));
     is.read(f.start_outcomes.data(), static_cast<std::streamsize>(length));
+    f.source = start_outcomes_source(f.start_outcomes);
     c.free_path.push_back(std::move(f));
   }
   if (!is || with_free_path < 0 || with_free_path > 1) throw std::runtime_error("malformed optimal record: " + line);
   std::getline(is >> std::ws, c.start_outcomes);  // the rest of the line
+  c.source = start_outcomes_source(c.start_outcomes);
   return c;
 }
 
@@ -131,6 +138,13 @@ OptimalCell failed_cell(const std::string& reason) {
   OptimalCell c;
   c.status = OptimalStatus::kFailed;
   c.solver_status = reason;
+  return c;
+}
+
+// A cell that `worker` left unsolved.
+OptimalCell lost_cell(const LostWorker& worker) {
+  OptimalCell c = failed_cell(lost_worker_status(worker));
+  c.lost_worker = worker;
   return c;
 }
 
@@ -210,19 +224,33 @@ void collect_records(const Workers& w, std::vector<std::optional<OptimalCell>>& 
   }
 }
 
-// Why each worker ended without all its records: worker_lost_signal_N, worker_lost_exit_N or worker_lost.
-std::vector<std::string> reap_workers(const Workers& w) {
-  std::vector<std::string> lost(w.pids.size());
+// How each worker ended, for the records it did not write: a signal, an exit status other than 0, or kUnknown.
+std::vector<LostWorker> reap_workers(const Workers& w) {
+  std::vector<LostWorker> lost(w.pids.size());
   for (size_t j = 0; j < w.pids.size(); ++j) {
     const int status = wait_for(w.pids[j]);
     if (WIFSIGNALED(status))
-      lost[j] = "worker_lost_signal_" + std::to_string(WTERMSIG(status));
+      lost[j] = {LostWorker::End::kSignal, WTERMSIG(status)};
     else if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-      lost[j] = "worker_lost_exit_" + std::to_string(WEXITSTATUS(status));
-    else
-      lost[j] = "worker_lost";
+      lost[j] = {LostWorker::End::kExit, WEXITSTATUS(status)};
   }
   return lost;
+}
+
+// The cells of `chains` (at `angles` angles of `directions` directions) that no record filled, as lost. Which worker
+// held a lost chain is not recorded: the reason is the first worker's that did not end normally.
+void fill_lost_cells(const std::vector<ContinuationChain>& chains, size_t angles, size_t directions,
+                     const std::vector<LostWorker>& lost, std::vector<std::optional<OptimalCell>>& out) {
+  LostWorker reason;
+  for (const LostWorker& l : lost)
+    if (l.end != LostWorker::End::kUnknown) {
+      reason = l;
+      break;
+    }
+  for (const ContinuationChain& c : chains)
+    for (size_t a = 0; a < angles; ++a)
+      for (size_t d : c.directions)
+        if (!out[a * directions + d]) out[a * directions + d] = lost_cell(reason);
 }
 
 }  // namespace
@@ -282,29 +310,54 @@ std::vector<std::optional<OptimalCell>> optimal_map(const Spacecraft& sc, const 
     if (progress) progress(++done, items);
   });
   // A worker that died (a signal, an exit) leaves holes: those solves count as failed with the reason, never dropped.
-  const std::vector<std::string> lost = reap_workers(w);
+  const std::vector<LostWorker> lost = reap_workers(w);
   munmap(w.next, sizeof(std::atomic<size_t>));
-  // Which worker held a lost chain is not recorded: the reason is the first worker's that did not end normally.
-  std::string reason = "worker_lost";
-  for (const std::string& l : lost)
-    if (l != "worker_lost") {
-      reason = l;
-      break;
-    }
-  for (const ContinuationChain& c : chains)
-    for (size_t a = 0; a < map.angles_deg.size(); ++a)
-      for (size_t d : c.directions)
-        if (!out[a * n_dir + d]) out[a * n_dir + d] = failed_cell(reason);
+  fill_lost_cells(chains, map.angles_deg.size(), n_dir, lost, out);
   return out;
 }
 
-std::string describe_lost_worker(const std::string& solver_status) {
-  const std::string signal_tag = "worker_lost_signal_", exit_tag = "worker_lost_exit_";
-  if (solver_status.rfind(signal_tag, 0) == 0) {
-    const int sig = std::atoi(solver_status.c_str() + signal_tag.size());
-    return "killed by signal " + std::to_string(sig) + " (" + strsignal(sig) + ")";
+namespace {
+
+// The solver status of each way a worker ends, followed by its code for a signal and an exit.
+constexpr std::pair<LostWorker::End, std::string_view> kLostWorkerNames[] = {
+    {LostWorker::End::kSignal, "worker_lost_signal_"},
+    {LostWorker::End::kExit, "worker_lost_exit_"},
+    {LostWorker::End::kUnknown, "worker_lost"},
+};
+
+}  // namespace
+
+std::string lost_worker_status(const LostWorker& worker) {
+  for (const auto& [end, name] : kLostWorkerNames)
+    if (end == worker.end)
+      return std::string(name) + (end == LostWorker::End::kUnknown ? "" : std::to_string(worker.code));
+  return "worker_lost";
+}
+
+std::optional<LostWorker> parse_lost_worker(std::string_view text) {
+  for (const auto& [end, name] : kLostWorkerNames) {
+    if (end == LostWorker::End::kUnknown) {
+      if (text == name) return LostWorker{};
+      continue;
+    }
+    if (text.substr(0, name.size()) != name) continue;
+    const std::string_view digits = text.substr(name.size());
+    int code = 0;
+    const auto [at, error] = std::from_chars(digits.data(), digits.data() + digits.size(), code);
+    if (!digits.empty() && error == std::errc{} && at == digits.data() + digits.size()) return LostWorker{end, code};
   }
-  if (solver_status.rfind(exit_tag, 0) == 0) return "exited with status " + solver_status.substr(exit_tag.size());
+  return std::nullopt;
+}
+
+std::string describe_lost_worker(const LostWorker& worker) {
+  switch (worker.end) {
+    case LostWorker::End::kSignal:
+      return "killed by signal " + std::to_string(worker.code) + " (" + strsignal(worker.code) + ")";
+    case LostWorker::End::kExit:
+      return "exited with status " + std::to_string(worker.code);
+    case LostWorker::End::kUnknown:
+      break;
+  }
   return "ended before its solves";
 }
 

@@ -78,10 +78,11 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ControlResult, samples, final_attitude_error_
 
 namespace atlas {
 
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LostWorker, end, code)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalCell, status, solver_status, T_s, T_approx_s, ratio, iterations,
                                    total_iterations, starts, best_start, wall_time_s, final_attitude_error_rad,
                                    max_bound_violation, max_defect, final_momentum_Nms, segments, refinements,
-                                   start_outcomes, free_path)
+                                   start_outcomes, free_path, lost_worker, source)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalRun, options, jobs, cells)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MapRun, spacecraft, array, with_attitude, map, optimal)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrajectoryTable, t_s, theta_rad, rate_rad_s, accel_rad_s2, q, omega_rad_s)

@@ -66,6 +66,9 @@ TEST_CASE("A map table reads back to the values written, digit for digit") {
                              0,
                              "approximate x1 (20): not converged",
                              {}};
+  run.cells[3] = OptimalCell{};  // a cell that its worker left: failed, with the lost worker
+  run.cells[3]->lost_worker = LostWorker{LostWorker::End::kSignal, 9};
+  run.cells[3]->solver_status = lost_worker_status(*run.cells[3]->lost_worker);
   const std::string text = map_csv(map, &run);
   const MapTable t = parse_map_table(text, "map.csv");
   REQUIRE(t.rows.size() == map.entries.size());
@@ -86,6 +89,9 @@ TEST_CASE("A map table reads back to the values written, digit for digit") {
   REQUIRE(t.rows[2].optimal.has_value());
   CHECK(t.rows[2].optimal->status == OptimalStatus::kFailed);
   CHECK(t.rows[2].optimal->solver_status == "no start converged, twice");  // quoted: it has a comma
+  CHECK_FALSE(t.rows[2].optimal->lost_worker.has_value());
+  REQUIRE(t.rows[3].optimal.has_value());
+  CHECK(t.rows[3].optimal->lost_worker == LostWorker{LostWorker::End::kSignal, 9});
   CHECK_FALSE(t.rows[0].optimal.has_value());
   // A map rebuilt from what was read (as merge does) writes the same text.
   ManeuverMap again = map;

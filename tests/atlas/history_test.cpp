@@ -89,6 +89,9 @@ TEST_CASE("A newer schema, or a file that is not a database, is refused with the
   std::ofstream(text) << "this is not a database, it is a text file of some length to be sure of it\n";
   const std::string named = "--history = " + text + ": ";
   CHECK_THROWS_WITH_AS((History{text, "--history"}), doctest::Contains(named.c_str()), InputError);
+  // SQLite's own message follows the file, without the "history: " of the error inside.
+  const std::string message = cmgatlas::test::input_error_of([&] { History(text, "--history"); });
+  CHECK(message == named + "file is not a database (is it a cmgatlas history?)");
 }
 
 TEST_CASE("Runs are recorded whole and found by last or by a commit prefix, and the wrong preset finds none") {

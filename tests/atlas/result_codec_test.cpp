@@ -41,6 +41,7 @@ TEST_CASE("A map run decodes to the same map, every double to the bit, NaN and a
   run.optimal->cells[3] = OptimalCell{};
   run.optimal->cells[3]->T_s = std::numeric_limits<double>::quiet_NaN();
   run.optimal->cells[3]->solver_status = "worker_lost_signal_11";
+  run.optimal->cells[3]->lost_worker = LostWorker{LostWorker::End::kSignal, 11};
   run.optimal->cells[5] = OptimalCell{};
   run.optimal->cells[5]->ratio = 0.1 + 0.2;  // not a short decimal
   const std::string bytes = encode_result(run);
@@ -55,6 +56,8 @@ TEST_CASE("A map run decodes to the same map, every double to the bit, NaN and a
   }
   CHECK(std::isnan(back.optimal->cells[3]->T_s));
   CHECK(back.optimal->cells[3]->solver_status == "worker_lost_signal_11");
+  CHECK(back.optimal->cells[3]->lost_worker == LostWorker{LostWorker::End::kSignal, 11});
+  CHECK_FALSE(back.optimal->cells[5]->lost_worker.has_value());
   CHECK(same_bits(back.optimal->cells[5]->ratio, 0.1 + 0.2));
   CHECK_FALSE(back.optimal->cells[0].has_value());
   CHECK(back.optimal->options.final_gimbals == FinalGimbals::kInitial);
@@ -187,6 +190,37 @@ TEST_CASE("A free-path map adopts the eigen-axis map's free-path solve only wher
   CHECK(cells[1 * fd.size() + free_index(2)]->status == OptimalStatus::kOk);
   CHECK(cells[1 * fd.size() + free_index(3)]->T_s == 5.0);
   for (size_t d = 0; d < fd.size(); ++d) CHECK(cells[0 * fd.size() + d]->T_s == 5.0);  // 10°: the eigen map has none
+  CHECK(adopted_free_path(*cells[1 * fd.size() + free_index(0)]));
+  CHECK(adopted_free_path(*cells[1 * fd.size() + free_index(2)]));
+  CHECK_FALSE(adopted_free_path(*cells[1 * fd.size() + free_index(1)]));
+  // Read back from map.csv and from the cache's bytes, the adopted cells are told apart as before.
+  const MapTable t = parse_map_table(map_csv(free_map.map, &*free_map.optimal, Times::kWithout), "map.csv");
+  const MapRun decoded = decode_map_run(encode_result(free_map));
+  REQUIRE(t.rows.size() == cells.size());
+  int adopted = 0;
+  for (size_t e = 0; e < cells.size(); ++e) {
+    CAPTURE(e);
+    CHECK(t.rows[e].optimal->source == cells[e]->source);
+    CHECK(decoded.optimal->cells[e]->source == cells[e]->source);
+    adopted += adopted_free_path(*t.rows[e].optimal);
+  }
+  CHECK(adopted == 2);
+}
+
+TEST_CASE("A lost worker's solver status names how it ended, and reads back to it") {
+  using End = LostWorker::End;
+  CHECK(lost_worker_status({End::kSignal, 11}) == "worker_lost_signal_11");
+  CHECK(lost_worker_status({End::kExit, 3}) == "worker_lost_exit_3");
+  CHECK(lost_worker_status({}) == "worker_lost");
+  for (const LostWorker& w : {LostWorker{End::kSignal, 11}, LostWorker{End::kExit, 3}, LostWorker{}})
+    CHECK(parse_lost_worker(lost_worker_status(w)) == w);
+  CHECK(describe_lost_worker({End::kSignal, 11}).rfind("killed by signal 11 (", 0) == 0);
+  CHECK(describe_lost_worker({End::kExit, 3}) == "exited with status 3");
+  CHECK(describe_lost_worker({}) == "ended before its solves");
+  // Any other solver status is no lost worker, nor is a tag without its code.
+  for (const char* other : {"converged", "no start converged", "worker_lost_signal_", "worker_lost_exit_x",
+                            "worker_lost_signal_11 ", "worker_lostx", ""})
+    CHECK_FALSE(parse_lost_worker(other).has_value());
 }
 
 TEST_CASE("map.csv carries an eigen-axis cell's free-path solve exactly, and a table from before it still reads") {
