@@ -352,7 +352,7 @@ FigureTiming time_timemap_figure(const Scenario& s, double angle_deg, int level,
   atlas::SurfaceSampling sampling{level, q, std::make_shared<std::map<double, std::vector<double>>>()};
   t0 = now_s();
   atlas::SurfaceFigure figure =
-      atlas::timemap_figure(slices.front(), "approx", Colormap::by_name("viridis"), &sampling);
+      atlas::timemap_figure(slices.front(), atlas::TimemapKind::kApprox, Colormap::by_name("viridis"), &sampling);
   t.surface_s = now_s() - t0;
   const std::string path = (std::filesystem::temp_directory_path() / "cmgatlas_bench_timemap.png").string();
   t0 = now_s();

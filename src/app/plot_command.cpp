@@ -95,8 +95,8 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
     with_flag("--panel", [&] { atlas::plot_fig10(c, r["panel"].as<std::string>(), page, path, title); });
   } else {
     const Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt);
-    const std::string kind = r["kind"].as<std::string>();
-    with_flag("--kind", [&] { atlas::validate_timemap_kind(kind, "kind"); });
+    const atlas::TimemapKind kind =
+        with_flag("--kind", [&] { return atlas::parse_timemap_kind(r["kind"].as<std::string>(), "kind"); });
     const std::vector<atlas::TimemapSlice> slices = timemap_slices_for(r, s);
     const std::optional<double> angle =
         r.count("angle-deg") ? std::optional(r["angle-deg"].as<double>()) : std::nullopt;

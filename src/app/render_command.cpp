@@ -104,8 +104,8 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
   const int level = r["resolution"].as<int>();
   if (level < 1 || level > 7) throw InputError("--resolution = " + std::to_string(level) + ": must be in [1, 7]");
   const Colormap cmap = with_flag("--colormap", [&] { return Colormap::by_name(r["colormap"].as<std::string>()); });
-  const std::string kind = r["kind"].as<std::string>();
-  with_flag("--kind", [&] { atlas::validate_timemap_kind(kind, "kind"); });
+  const atlas::TimemapKind kind =
+      with_flag("--kind", [&] { return atlas::parse_timemap_kind(r["kind"].as<std::string>(), "kind"); });
   const Scenario s =
       load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
   const double hw = s.spacecraft.hw_Nms;

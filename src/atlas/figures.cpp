@@ -31,11 +31,6 @@ SurfaceFigure momentum_figure(std::vector<MeshData> meshes, bool translucent_ext
   return f;
 }
 
-const TimemapSeries& series_of(const TimemapSlice& s, const std::string& kind) {
-  validate_timemap_kind(kind, "kind");
-  return kind == "approx" ? s.approx : kind == "optimal" ? s.optimal : s.ratio;
-}
-
 // The slice's values of one kind on a latitude x longitude grid (a row per latitude; a pole fills its row; the
 // longitude circle closed at 360 deg).
 struct LatLongGrid {
@@ -49,8 +44,9 @@ std::vector<double> sorted_unique(std::vector<double> v) {
   return v;
 }
 
-LatLongGrid latlong_grid(const TimemapSeries& ser, const std::string& kind) {
-  if (ser.latitude_deg.empty()) throw InputError("heatmap: needs a latlong map with " + kind + " values");
+LatLongGrid latlong_grid(const TimemapSeries& ser, TimemapKind kind) {
+  if (ser.latitude_deg.empty())
+    throw InputError("heatmap: needs a latlong map with " + std::string(to_string(kind)) + " values");
   LatLongGrid g;
   g.lats = sorted_unique(ser.latitude_deg);
   for (size_t i = 0; i < ser.values.size(); ++i)
@@ -91,11 +87,6 @@ render::FigureSpec styled_spec(SurfaceFigure& f, const FigureStyle& style, size_
 }
 
 }  // namespace
-
-void validate_timemap_kind(const std::string& kind, const std::string& field) {
-  if (kind != "approx" && kind != "optimal" && kind != "ratio")
-    throw InputError(field + " = " + kind + ": must be approx, optimal or ratio");
-}
 
 SurfaceFigure envelope_figure(double hw_Nms, int level) {
   return momentum_figure({envelope_mesh(hw_Nms, level)}, false, "Momentum envelope (Table 1)", hw_Nms);
@@ -171,11 +162,12 @@ MeshData point_markers(const std::vector<Eigen::Vector3d>& points, double size) 
 
 }  // namespace
 
-SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, const Colormap& cmap,
+SurfaceFigure timemap_figure(const TimemapSlice& sl, TimemapKind kind, const Colormap& cmap,
                              const SurfaceSampling* sampling, const ColorRange* given) {
-  const TimemapSeries& ser = series_of(sl, kind);
+  const TimemapSeries& ser = timemap_series(sl, kind);
   const ColorRange range = given ? *given : timemap_range(sl, kind);
-  const bool ratio = kind == "ratio";
+  const bool ratio = kind == TimemapKind::kRatio;
+  const std::string name(to_string(kind));
   SurfaceFigure f;
   if (sampling) {
     TimemapSurface surface = timemap_surface(sl, kind, cmap, range, *sampling);
@@ -186,7 +178,7 @@ SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, co
     f.spec.caption = surface.note;
   } else {
     if (ser.directions.size() < 4)  // timemap_surface checks its own
-      throw InputError("kind = " + kind + ": the map has no " + kind + " values at " + shortest(sl.angle_deg) + " deg");
+      throw InputError("kind = " + name + ": the map has no " + name + " values at " + shortest(sl.angle_deg) + " deg");
     f.meshes.push_back(timemap_mesh("timemap", ser.directions, ser.values, unit_sphere_triangulation(ser.directions),
                                     cmap, range, ratio ? "ratio" : "T_s"));
   }
@@ -194,9 +186,9 @@ SurfaceFigure timemap_figure(const TimemapSlice& sl, const std::string& kind, co
   // The overlay's font has the subscript letters (U+2090...) but no markup: T_opt / T_approx typeset in them.
   f.spec.colorbar = render::ColorbarSpec{cmap, range, ratio ? "T_{opt} / T_{approx}" : "T [s]"};
   f.spec.axis_labels = {"x", "y", "z"};
-  f.spec.title = std::string(kind == "approx"    ? "Approximate minimum time"
-                             : kind == "optimal" ? "Optimal minimum time"
-                                                 : "Optimal / approximate time") +
+  f.spec.title = std::string(kind == TimemapKind::kApprox    ? "Approximate minimum time"
+                             : kind == TimemapKind::kOptimal ? "Optimal minimum time"
+                                                             : "Optimal / approximate time") +
                  ", φ_f = " + shortest(sl.angle_deg) + "°";
   return f;
 }
@@ -215,12 +207,12 @@ std::vector<SurfaceFigure> fig7_panels(const TimemapSlice& sl, const Colormap& c
                                        bool short_titles) {
   std::vector<SurfaceFigure> out;
   const std::string angle = shortest(sl.angle_deg) + "°";
-  for (const std::string kind : {"approx", "optimal", "ratio"}) {
+  for (TimemapKind kind : kTimemapKinds) {
     out.push_back(timemap_figure(sl, kind, cmap, sampling));
     if (short_titles)
-      out.back().spec.title = std::string(kind == "approx"    ? "Approximate"
-                                          : kind == "optimal" ? "Optimal"
-                                                              : "Ratio") +
+      out.back().spec.title = std::string(kind == TimemapKind::kApprox    ? "Approximate"
+                                          : kind == TimemapKind::kOptimal ? "Optimal"
+                                                                          : "Ratio") +
                               ", " + angle;
   }
   return out;
@@ -229,26 +221,26 @@ std::vector<SurfaceFigure> fig7_panels(const TimemapSlice& sl, const Colormap& c
 namespace {
 
 // One kind of a latlong slice as a heat map; `title(what, angle)` from the kind's name ("Optimal T") and the angle.
-render::HeatmapPanel heatmap_panel(const TimemapSlice& sl, const std::string& kind,
+render::HeatmapPanel heatmap_panel(const TimemapSlice& sl, TimemapKind kind,
                                    const std::function<std::string(const std::string&, const std::string&)>& title) {
-  const LatLongGrid g = latlong_grid(series_of(sl, kind), kind);
-  const std::string what = kind == "ratio"     ? "T#dopt#u / T#dapprox#u"
-                           : kind == "optimal" ? "Optimal T"
-                                               : "Approximate T";
+  const LatLongGrid g = latlong_grid(timemap_series(sl, kind), kind);
+  const std::string what = kind == TimemapKind::kRatio     ? "T#dopt#u / T#dapprox#u"
+                           : kind == TimemapKind::kOptimal ? "Optimal T"
+                                                           : "Approximate T";
   return {title(what, shortest(sl.angle_deg) + "°"),
           g.lats,
           g.lons,
           g.values,
           Colormap::by_name("viridis"),
           timemap_range(sl, kind),
-          kind == "ratio" ? "T#dopt#u / T#dapprox#u" : "T [s]"};
+          kind == TimemapKind::kRatio ? "T#dopt#u / T#dapprox#u" : "T [s]"};
 }
 
 }  // namespace
 
 std::vector<render::HeatmapPanel> heatmap_panels(const TimemapSlice& sl, bool short_titles) {
   std::vector<render::HeatmapPanel> out;
-  for (const std::string kind : {"approx", "optimal", "ratio"})
+  for (TimemapKind kind : kTimemapKinds)
     out.push_back(heatmap_panel(sl, kind, [short_titles](const std::string& what, const std::string& angle) {
       return short_titles ? what + ", " + angle : what + ", #gf#df#u = " + angle;
     }));
@@ -402,7 +394,7 @@ render::PlotLayout plot_fig10(const std::vector<ControlSample>& samples, const s
   return render::plot_lines(path, page, options, "t [s]", y_label, series);
 }
 
-void plot_timemap_heatmap(const TimemapSlice& sl, const std::string& kind, const render::PlotPage& page,
+void plot_timemap_heatmap(const TimemapSlice& sl, TimemapKind kind, const render::PlotPage& page,
                           const std::string& path, const PlotStyle& style) {
   render::HeatmapPanel panel = heatmap_panel(sl, kind, [](const std::string& what, const std::string& angle) {
     return what + " over rotation axes, #gf#df#u = " + angle;
@@ -416,7 +408,7 @@ void plot_ratio_histogram(const TimemapSlice& sl, int bins, const render::PlotPa
                           const PlotStyle& style) {
   if (sl.ratio.values.empty()) throw InputError("histogram: the map has no optimal ratios (a map with --optimal)");
   if (bins < 2 || bins > 500) throw InputError("bins = " + std::to_string(bins) + ": must be in [2, 500]");
-  const ColorRange range = timemap_range(sl, "ratio");
+  const ColorRange range = timemap_range(sl, TimemapKind::kRatio);
   make_parent(path);
   render::plot_histogram(
       path, page, title_text(style, "Optimal / approximate time, #gf#df#u = " + shortest(sl.angle_deg) + "°", ""),

@@ -44,7 +44,7 @@ SurfaceFigure singular_figure(const ArrayConfig& array, double hw_Nms, int level
 /// icosphere (timemap_surface) with the solves as dots and a caption saying how it was made; without, the hull of
 /// the map's own directions. `range`: the colour range (default: the slice's, timemap_range). Throws InputError
 /// naming "kind" when the slice has fewer than 4 values of that kind.
-SurfaceFigure timemap_figure(const TimemapSlice& slice, const std::string& kind, const Colormap& colormap,
+SurfaceFigure timemap_figure(const TimemapSlice& slice, TimemapKind kind, const Colormap& colormap,
                              const SurfaceSampling* sampling = nullptr, const ColorRange* range = nullptr);
 
 /// The size, view and text of a 3-D figure; a style's empty title keeps the figure's own, "none" drops it.
@@ -126,13 +126,10 @@ render::PlotLayout plot_fig10(const std::vector<ControlSample>& samples, const s
 const std::vector<std::string>& fig10_panels();
 /// A latitude-longitude heat map of a slice (kind approx | optimal | ratio). Throws InputError when the slice is not
 /// a latlong map with at least 2 x 2 values of that kind.
-void plot_timemap_heatmap(const TimemapSlice& slice, const std::string& kind, const render::PlotPage& page,
+void plot_timemap_heatmap(const TimemapSlice& slice, TimemapKind kind, const render::PlotPage& page,
                           const std::string& path, const PlotStyle& style = {});
 /// The histogram of a slice's optimal / approximate ratios. Throws InputError when it has none.
 void plot_ratio_histogram(const TimemapSlice& slice, int bins, const render::PlotPage& page, const std::string& path,
                           const PlotStyle& style = {});
-
-/// Throws InputError unless kind is approx, optimal or ratio (`field` names it).
-void validate_timemap_kind(const std::string& kind, const std::string& field);
 
 }  // namespace cmgatlas::atlas

@@ -118,22 +118,23 @@ void write_timemaps(const MeshSetRequest& q, const TimemapSlice& sl, const Color
   const TimemapFields f = timemap_fields(with_finest_approximate({sl}, q.finer_approximate).front(),
                                          SurfaceSampling{q.level, q.approximate, nullptr});
   // Approximate and optimal maps of one angle share one colour range, so that a figure can set them side by side.
-  const ColorRange T_range = timemap_range(sl, "approx"), ratio_range = timemap_range(sl, "ratio");
+  const ColorRange T_range = timemap_range(sl, TimemapKind::kApprox),
+                   ratio_range = timemap_range(sl, TimemapKind::kRatio);
   struct Item {
     const TimemapSeries* series;
     const std::vector<double>* values;
-    const char* kind;
+    TimemapKind kind;
     const char* scalar;
     ColorRange range;
   };
-  const Item items[] = {{&sl.approx, &f.T_approx_s, "approx", "T_s", T_range},
-                        {&sl.optimal, &f.T_optimal_s, "optimal", "T_s", T_range},
-                        {&sl.ratio, &f.ratio, "ratio", "ratio", ratio_range}};
+  const Item items[] = {{&sl.approx, &f.T_approx_s, TimemapKind::kApprox, "T_s", T_range},
+                        {&sl.optimal, &f.T_optimal_s, TimemapKind::kOptimal, "T_s", T_range},
+                        {&sl.ratio, &f.ratio, TimemapKind::kRatio, "ratio", ratio_range}};
   for (const Item& it : items) {
     const TimemapSeries& ser = *it.series;
     // Too few verified optimal solutions at this angle for a surface: no optimal or ratio mesh.
     if (it.values->empty()) continue;
-    const std::string name = "timemap_" + std::string(it.kind) + "_" + angle;
+    const std::string name = "timemap_" + std::string(to_string(it.kind)) + "_" + angle;
     MeshData m = timemap_mesh(name, f.sphere.directions, *it.values, f.sphere.triangles, cmap, it.range, it.scalar);
     m.arrays = timemap_arrays(f, it.scalar);
     const MeshChecks c = check_mesh(m, true);

@@ -94,28 +94,34 @@ void add_angle_jobs(const FigureContext& c, double angle, const SurfaceSampling&
         render::plot_heatmaps(path, page, heatmap_panels(select_slice(runs.free_slices, angle)), heat_cols);
       },
       "figures/heatmaps_" + as + "deg.png", {{"angle_deg", angle}, {"cols", heat_cols}}, heat.panel));
-  for (const std::string kind : {"approx", "optimal", "ratio"})
-    jobs.push_back(surface_job(c, "figure: time map " + kind + " " + as + " deg", {kFreeStage},
+  for (TimemapKind kind : kTimemapKinds) {
+    const std::string k(to_string(kind));
+    jobs.push_back(surface_job(c, "figure: time map " + k + " " + as + " deg", {kFreeStage},
                                [&runs, angle, kind, cmap, sampling] {
                                  return timemap_figure(select_slice(runs.free_slices, angle), kind, cmap, &sampling);
                                },
-                               "figures/timemap_" + kind + "_" + as + "deg.png",
-                               {{"angle_deg", angle}, {"kind", kind}, {"surface", surface}}));
-  for (const std::string kind : {"optimal", "ratio"})  // the other formulation: free path, gimbals back to theta0
-    jobs.push_back(surface_job(c, "figure: time map " + kind + " (initial) " + as + " deg", {kInitialStage},
+                               "figures/timemap_" + k + "_" + as + "deg.png",
+                               {{"angle_deg", angle}, {"kind", k}, {"surface", surface}}));
+  }
+  for (TimemapKind kind : {TimemapKind::kOptimal, TimemapKind::kRatio}) {  // the other formulation: gimbals to theta0
+    const std::string k(to_string(kind));
+    jobs.push_back(surface_job(c, "figure: time map " + k + " (initial) " + as + " deg", {kInitialStage},
                                [&runs, angle, kind, cmap, sampling] {
                                  return timemap_figure(select_slice(runs.initial_slices, angle), kind, cmap, &sampling);
                                },
-                               "figures/timemap_" + kind + "_initial_" + as + "deg.png",
-                               {{"angle_deg", angle}, {"kind", kind}, {"surface", surface}}));
+                               "figures/timemap_" + k + "_initial_" + as + "deg.png",
+                               {{"angle_deg", angle}, {"kind", k}, {"surface", surface}}));
+  }
   jobs.push_back(plot_job(c, "plot: heat map " + as + " deg", {kApproxStage},
                           [&runs, angle](const std::string& path, const render::PlotPage& page) {
-                            plot_timemap_heatmap(select_slice(runs.approx_slices, angle), "approx", page, path);
+                            plot_timemap_heatmap(select_slice(runs.approx_slices, angle), TimemapKind::kApprox, page,
+                                                 path);
                           },
                           "figures/heatmap_approx_" + as + "deg.png", {{"angle_deg", angle}}));
   jobs.push_back(plot_job(c, "plot: ratio heat map " + as + " deg", {kFreeStage},
                           [&runs, angle](const std::string& path, const render::PlotPage& page) {
-                            plot_timemap_heatmap(select_slice(runs.free_slices, angle), "ratio", page, path);
+                            plot_timemap_heatmap(select_slice(runs.free_slices, angle), TimemapKind::kRatio, page,
+                                                 path);
                           },
                           "figures/heatmap_ratio_" + as + "deg.png", {{"angle_deg", angle}}));
 }
@@ -157,11 +163,11 @@ void add_comparison_jobs(const FigureContext& c, std::vector<BatchJob>& jobs) {
         [&runs, arrays, angle, cmap, sampling] {
           const ColorRange range = compared_range(runs, arrays, angle);
           std::vector<SurfaceFigure> panels;  // approximate in the first row, optimal in the second
-          for (const char* kind : {"approx", "optimal"})
+          for (TimemapKind kind : {TimemapKind::kApprox, TimemapKind::kOptimal})
             for (const ComparedArray& a : arrays) {
               panels.push_back(
                   timemap_figure(select_slice(compared_slices_of(runs, a), angle), kind, cmap, &sampling, &range));
-              panels.back().spec.title = a.label + (kind == std::string("approx") ? ", approximate" : ", optimal") +
+              panels.back().spec.title = a.label + (kind == TimemapKind::kApprox ? ", approximate" : ", optimal") +
                                          ", " + shortest(angle) + "°";
               panels.back().spec.caption.clear();  // the report's caption says how the surfaces were made
             }
@@ -186,7 +192,7 @@ ColorRange compared_range(const ReportRuns& runs, const std::vector<ComparedArra
   for (const ComparedArray& a : arrays) {
     for (const TimemapSlice& sl : compared_slices_of(runs, a))
       if (sl.angle_deg == angle) {
-        const ColorRange own = timemap_range(sl, "approx");
+        const ColorRange own = timemap_range(sl, TimemapKind::kApprox);
         r.lo = std::min(r.lo, own.lo), r.hi = std::max(r.hi, own.hi);
       }
   }

@@ -174,8 +174,9 @@ void add_angle_figures(ReportSection& s, const ReportRequest& q, const ReportRun
   std::string caption;
   for (const TimemapSlice& sl : runs.free_slices)
     if (sl.angle_deg == angle && sl.ratio.directions.size() >= 4)
-      caption = "Approximate and optimal share one colour range. " +
-                timemap_surface_description(sl, "optimal", level, report_sampling(q).approximate.has_value());
+      caption =
+          "Approximate and optimal share one colour range. " +
+          timemap_surface_description(sl, TimemapKind::kOptimal, level, report_sampling(q).approximate.has_value());
   std::vector<std::string> meshes;
   for (const char* k : {"approx", "optimal", "ratio"})
     for (const char* ext : {".glb", ".vtp", ".ply"}) meshes.push_back(tm + k + "_" + as + "deg" + ext);

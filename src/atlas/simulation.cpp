@@ -39,9 +39,9 @@ ControlOptions control_options(const ControlConfig& c) {
 }
 
 // Throws InputError when a reference of reference_s [s] and the settle time make a run longer than kMaxSimulated_s.
-void check_duration(double reference_s, double settle_s, const std::string& reference) {
+void check_duration(double reference_s, double settle_s, ControlReference reference) {
   if (reference_s + settle_s <= kMaxSimulated_s) return;
-  throw InputError("maneuver: the " + reference + " reference lasts " + shortest(reference_s) +
+  throw InputError("maneuver: the " + std::string(to_string(reference)) + " reference lasts " + shortest(reference_s) +
                    " s; with control.settle_time_s = " + shortest(settle_s) + " the simulation would cover " +
                    shortest(reference_s + settle_s) + " s: must be at most " + shortest(kMaxSimulated_s) +
                    " s (1e7 steps of 1 ms)");
@@ -65,8 +65,8 @@ ReferenceSamples reference_samples(const Scenario& s, const Spacecraft& sc, cons
   const Eigen::Vector3d axis = s.maneuver.axis.normalized();
   const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle);
   if (e.status != EstimateStatus::kOk) throw std::runtime_error("no approximate maneuver for this axis and angle");
-  check_duration(e.T_s, s.control.settle_time_s, "approximate");  // before the modification's solves
-  if (s.control.reference == "approximate") {
+  check_duration(e.T_s, s.control.settle_time_s, ControlReference::kApproximate);  // before the modification's solves
+  if (parse_control_reference(s.control.reference, "control.reference") == ControlReference::kApproximate) {
     note = "approximate";
     return sample_reference(sc, ApproximateTrajectory(sc, e), reference_dt(e.T_s, dt));
   }
@@ -75,12 +75,22 @@ ReferenceSamples reference_samples(const Scenario& s, const Spacecraft& sc, cons
   const ModificationRun& m = modification ? *modification : own;
   if (m.result.status != OptimalStatus::kOk)
     throw std::runtime_error("the trajectory modification failed: " + modification_failure(m));
-  check_duration(m.result.trajectory.T_s, s.control.settle_time_s, "modified");
+  check_duration(m.result.trajectory.T_s, s.control.settle_time_s, ControlReference::kModified);
   note = "modified (" + m.result.T_case + ")";
   return sample_reference(sc, m.result.trajectory, reference_dt(m.result.trajectory.T_s, dt));
 }
 
 }  // namespace
+
+std::string_view to_string(ControlReference reference) {
+  return reference == ControlReference::kModified ? "modified" : "approximate";
+}
+
+ControlReference parse_control_reference(std::string_view text, std::string_view field) {
+  for (ControlReference r : {ControlReference::kModified, ControlReference::kApproximate})
+    if (to_string(r) == text) return r;
+  throw InputError(std::string(field) + " = \"" + std::string(text) + "\": must be \"modified\" or \"approximate\"");
+}
 
 SimulationRun run_simulation(const Scenario& s, const ModificationRun* modification, double sample_s) {
   validate(s);

@@ -2,6 +2,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -11,6 +12,15 @@
 #include "control/attitude_control.h"
 
 namespace cmgatlas::atlas {
+
+/// The reference trajectory the control tracks (control.reference): the modified one (Section 5.1) or the
+/// approximate one (Section 4.4).
+enum class ControlReference { kModified, kApproximate };
+/// "modified" or "approximate", as control.reference spells it.
+std::string_view to_string(ControlReference reference);
+/// The reference `text` names; throws InputError naming `field` otherwise
+/// ("control.reference = \"x\": must be \"modified\" or \"approximate\"").
+ControlReference parse_control_reference(std::string_view text, std::string_view field);
 
 /// The closed-loop attitude control simulation (Section 5, Fig. 10) of the scenario's maneuver.
 struct SimulationRun {

@@ -125,12 +125,34 @@ const TimemapSlice& select_slice(const std::vector<TimemapSlice>& slices, std::o
                    (has.empty() ? "none" : has));
 }
 
-ColorRange timemap_range(const TimemapSlice& sl, const std::string& kind) {
+std::string_view to_string(TimemapKind kind) {
+  switch (kind) {
+    case TimemapKind::kApprox:
+      return "approx";
+    case TimemapKind::kOptimal:
+      return "optimal";
+    case TimemapKind::kRatio:
+      return "ratio";
+  }
+  return "?";
+}
+
+TimemapKind parse_timemap_kind(std::string_view text, std::string_view field) {
+  for (TimemapKind k : kTimemapKinds)
+    if (to_string(k) == text) return k;
+  throw InputError(std::string(field) + " = " + std::string(text) + ": must be approx, optimal or ratio");
+}
+
+const TimemapSeries& timemap_series(const TimemapSlice& sl, TimemapKind kind) {
+  return kind == TimemapKind::kApprox ? sl.approx : kind == TimemapKind::kOptimal ? sl.optimal : sl.ratio;
+}
+
+ColorRange timemap_range(const TimemapSlice& sl, TimemapKind kind) {
   ColorRange r{INFINITY, -INFINITY};
   auto cover = [&](const TimemapSeries& s) {
     for (double v : s.values) r.lo = std::min(r.lo, v), r.hi = std::max(r.hi, v);
   };
-  if (kind == "ratio")
+  if (kind == TimemapKind::kRatio)
     cover(sl.ratio);
   else
     cover(sl.approx), cover(sl.optimal);

@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -28,6 +29,17 @@ struct TimemapSlice {
   int failed = 0;
 };
 
+/// Which values of a slice a time map shows: the approximate T, the optimal T, or the ratio T_opt / T_approx.
+enum class TimemapKind { kApprox, kOptimal, kRatio };
+/// Every kind, in the order the figures set them side by side.
+inline constexpr TimemapKind kTimemapKinds[] = {TimemapKind::kApprox, TimemapKind::kOptimal, TimemapKind::kRatio};
+/// "approx", "optimal" or "ratio": the word of the CLI's --kind and of the figures' and meshes' file names.
+std::string_view to_string(TimemapKind kind);
+/// The kind `text` names; throws InputError naming `field` otherwise ("kind = x: must be approx, optimal or ratio").
+TimemapKind parse_timemap_kind(std::string_view text, std::string_view field);
+/// The slice's series of one kind.
+const TimemapSeries& timemap_series(const TimemapSlice& slice, TimemapKind kind);
+
 /// Reads DIR/map.csv as `cmgatlas map --out DIR` writes it (read_map_table: checked against DIR/summary.json); throws
 /// InputError naming the file and row, also for a direction given twice at one angle and for a T_s, optimal_T_s or
 /// optimal_ratio outside (0, kMaxTimemapRadius] (timemap_mesh's rule, named by file, line and column).
@@ -48,9 +60,9 @@ std::vector<TimemapSlice> with_finest_approximate(std::vector<TimemapSlice> slic
 /// The slice of `angle_deg`, or the first when none is asked for; throws InputError (naming angle_deg) when absent.
 const TimemapSlice& select_slice(const std::vector<TimemapSlice>& slices, std::optional<double> angle_deg);
 
-/// The colour range of a figure: for "approx" and "optimal" the range of both (shared by the pair), for "ratio" its
-/// own; a range at rounding level widened around its value (render::drawable_range), none at all [0, 1].
-ColorRange timemap_range(const TimemapSlice& slice, const std::string& kind);
+/// The colour range of a figure: for kApprox and kOptimal the range of both (shared by the pair), for kRatio its own;
+/// a range at rounding level widened around its value (render::drawable_range), none at all [0, 1].
+ColorRange timemap_range(const TimemapSlice& slice, TimemapKind kind);
 
 /// The latitude × longitude grid of values for 2-D heat maps (a row per latitude; the poles fill their row).
 std::string latlong_grid_csv(const TimemapSeries& series);

@@ -98,7 +98,7 @@ std::string count(size_t n) {
 
 }  // namespace
 
-std::string timemap_surface_description(const TimemapSlice& sl, const std::string& kind, int level,
+std::string timemap_surface_description(const TimemapSlice& sl, TimemapKind kind, int level,
                                         bool approximate_computed) {
   const std::string where =
       count(10 * (size_t{1} << (2 * level)) + 2) + " directions (icosphere " + std::to_string(level) + ")";
@@ -106,10 +106,10 @@ std::string timemap_surface_description(const TimemapSlice& sl, const std::strin
                                                     "(a spline through the others elsewhere)"
                                                   : "the approximate T a cubic spline through the map's " +
                                                         count(sl.approx.directions.size()) + " directions";
-  if (kind == "approx") return "Drawn on " + where + ", " + approx + ".";
+  if (kind == TimemapKind::kApprox) return "Drawn on " + where + ", " + approx + ".";
   return count(sl.ratio.directions.size()) + " verified solves (the dots). Between them the ratio T_opt / T_approx " +
-         "is a cubic spline on the sphere" + (kind == "ratio" ? "" : ", times " + approx + ",") + " drawn on " + where +
-         "; the surface passes through every solve.";
+         "is a cubic spline on the sphere" + (kind == TimemapKind::kRatio ? "" : ", times " + approx + ",") +
+         " drawn on " + where + "; the surface passes through every solve.";
 }
 
 bool is_same_approximate_scenario(const std::filesystem::path& dir, const MapRequest& request) {
@@ -143,17 +143,20 @@ TimemapFields timemap_fields(const TimemapSlice& sl, const SurfaceSampling& s, b
   return f;
 }
 
-TimemapSurface timemap_surface(const TimemapSlice& sl, const std::string& kind, const Colormap& cmap,
-                               const ColorRange& range, const SurfaceSampling& s) {
-  validate_timemap_kind(kind, "kind");
-  const TimemapSeries& ser = kind == "approx" ? sl.approx : kind == "optimal" ? sl.optimal : sl.ratio;
+TimemapSurface timemap_surface(const TimemapSlice& sl, TimemapKind kind, const Colormap& cmap, const ColorRange& range,
+                               const SurfaceSampling& s) {
+  const TimemapSeries& ser = timemap_series(sl, kind);
+  const std::string name(to_string(kind));
   if (ser.directions.size() < 4 || sl.approx.directions.size() < 4)
-    throw InputError("kind = " + kind + ": the map has no " + kind + " values at " + shortest(sl.angle_deg) + " deg");
-  const TimemapFields f = timemap_fields(sl, s, kind != "approx");
+    throw InputError("kind = " + name + ": the map has no " + name + " values at " + shortest(sl.angle_deg) + " deg");
+  const bool approx_only = kind == TimemapKind::kApprox;
+  const TimemapFields f = timemap_fields(sl, s, !approx_only);
   const int computed = f.computed;
   TimemapSurface out;
-  const std::vector<double>& values = kind == "approx" ? f.T_approx_s : kind == "ratio" ? f.ratio : f.T_optimal_s;
-  if (kind != "approx")
+  const std::vector<double>& values = approx_only                   ? f.T_approx_s
+                                      : kind == TimemapKind::kRatio ? f.ratio
+                                                                    : f.T_optimal_s;
+  if (!approx_only)
     for (size_t i = 0; i < ser.directions.size(); ++i)
       out.solves.push_back(ser.directions[i].normalized() * ser.values[i]);
   const size_t n = f.sphere.directions.size();
@@ -161,11 +164,11 @@ TimemapSurface timemap_surface(const TimemapSlice& sl, const std::string& kind, 
   const std::string approx_note = static_cast<size_t>(computed) == n ? ""
                                   : computed == 0                    ? ", approximate T interpolated"
                                                                      : ", approximate T partly interpolated";
-  out.note = kind != "approx"      ? count(ser.directions.size()) + " solves (dots), ratio interpolated" + approx_note
+  out.note = !approx_only          ? count(ser.directions.size()) + " solves (dots), ratio interpolated" + approx_note
              : approx_note.empty() ? "computed at " + count(n) + " axes"
                                    : approx_note.substr(2);
-  out.mesh = timemap_mesh("timemap_" + kind, f.sphere.directions, values, f.sphere.triangles, cmap, range,
-                          kind == "ratio" ? "ratio" : "T_s");
+  out.mesh = timemap_mesh("timemap_" + name, f.sphere.directions, values, f.sphere.triangles, cmap, range,
+                          kind == TimemapKind::kRatio ? "ratio" : "T_s");
   return out;
 }
 

@@ -73,14 +73,14 @@ struct TimemapSurface {
 
 /// How timemap_surface draws a slice's `kind` at `level`, as a caption: the solves and the interpolation, from the
 /// slice's counts; `approximate_computed`: with SurfaceSampling::approximate.
-std::string timemap_surface_description(const TimemapSlice& slice, const std::string& kind, int level,
+std::string timemap_surface_description(const TimemapSlice& slice, TimemapKind kind, int level,
                                         bool approximate_computed);
 
 /// The approx, optimal or ratio surface of a slice. Optimal and ratio come from the verified solves: their ratio to
 /// the approximate T is interpolated with SphereSpline, and the optimal T is the fine approximate T times that ratio,
 /// so the surface passes through every solve. Throws InputError naming "kind" when the slice has fewer than 4 values
 /// of that kind.
-TimemapSurface timemap_surface(const TimemapSlice& slice, const std::string& kind, const Colormap& colormap,
+TimemapSurface timemap_surface(const TimemapSlice& slice, TimemapKind kind, const Colormap& colormap,
                                const ColorRange& range, const SurfaceSampling& sampling);
 
 }  // namespace cmgatlas::atlas

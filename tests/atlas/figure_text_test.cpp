@@ -84,7 +84,7 @@ std::vector<SurfaceFigure> figures_of(const TextCase& c) {
   std::vector<SurfaceFigure> out;
   out.push_back(envelope_figure(c.array, c.hw_Nms, 2));
   out.push_back(singular_figure(c.array, c.hw_Nms, 1));
-  for (const char* kind : {"approx", "optimal", "ratio"}) out.push_back(timemap_figure(sl, kind, cmap, &sampling));
+  for (TimemapKind kind : kTimemapKinds) out.push_back(timemap_figure(sl, kind, cmap, &sampling));
   for (SurfaceFigure& f : fig7_panels(sl, cmap, &sampling)) out.push_back(std::move(f));
   if (!c.title.empty())
     for (SurfaceFigure& f : out) f.spec.title = c.title;
@@ -168,7 +168,7 @@ TEST_CASE("Caption numbers read back from the PDFs (pdftotext) are the data's, a
     for (const int n : {62, 146}) {
       const TimemapSlice sl = spiral_slice(c.angle_deg, c.base_s, n);
       const SurfaceSampling sampling{2, std::nullopt, nullptr};
-      SurfaceFigure f = timemap_figure(sl, "ratio", Colormap::by_name("viridis"), &sampling);
+      SurfaceFigure f = timemap_figure(sl, TimemapKind::kRatio, Colormap::by_name("viridis"), &sampling);
       render::PrintSize narrow = composite_layout(render::print_preset("double", "column")).panel;
       const std::string pdf = dir + "/ratio_" + std::to_string(n) + ".pdf";
       draw_surface_figure(renderer, f, figure_style(narrow), pdf);
@@ -280,9 +280,10 @@ TEST_CASE("2-D figures: every word of their PDFs (pdftotext -bbox) lies on the p
       const std::string name =
           dir + "/heat_" + shortest(base) + "_" + shortest(size.width_mm) + "_" + shortest(size.font_pt);
       CAPTURE(name);
-      for (const char* kind : {"approx", "ratio"}) {
-        plot_timemap_heatmap(sl, kind, render::plot_page(size), name + kind + ".pdf");
-        const std::vector<std::string> p = pdf_text_problems(name + kind + ".pdf");
+      for (TimemapKind kind : {TimemapKind::kApprox, TimemapKind::kRatio}) {
+        const std::string pdf = name + std::string(to_string(kind)) + ".pdf";
+        plot_timemap_heatmap(sl, kind, render::plot_page(size), pdf);
+        const std::vector<std::string> p = pdf_text_problems(pdf);
         CHECK_MESSAGE(p.empty(), (p.empty() ? "" : p.front()));
       }
       render::plot_heatmaps(name + "_row.pdf", render::plot_page(two), heatmap_panels(sl), 3);

@@ -56,8 +56,10 @@ TEST_CASE("A smooth optimal surface: the approximate T computed on the icosphere
     sl.optimal.directions.push_back(sl.approx.directions[i]), sl.optimal.values.push_back(r * sl.approx.values[i]);
   }
   const SurfaceSampling sampling{3, q, nullptr};
-  const TimemapSurface opt = timemap_surface(sl, "optimal", Colormap::by_name("viridis"), {3.0, 9.0}, sampling);
-  const TimemapSurface app = timemap_surface(sl, "approx", Colormap::by_name("viridis"), {3.0, 9.0}, sampling);
+  const TimemapSurface opt =
+      timemap_surface(sl, TimemapKind::kOptimal, Colormap::by_name("viridis"), {3.0, 9.0}, sampling);
+  const TimemapSurface app =
+      timemap_surface(sl, TimemapKind::kApprox, Colormap::by_name("viridis"), {3.0, 9.0}, sampling);
   REQUIRE(opt.mesh.positions.size() == 642);  // icosphere 3
   double worst = 0.0;
   for (size_t d = 0; d < opt.mesh.positions.size(); ++d) {
@@ -69,7 +71,7 @@ TEST_CASE("A smooth optimal surface: the approximate T computed on the icosphere
   CHECK(opt.description.find(std::to_string(sl.ratio.directions.size()) + " verified solves") == 0);
   // Without the request the approximate T is interpolated, and says so.
   const TimemapSurface interp =
-      timemap_surface(sl, "approx", Colormap::by_name("viridis"), {3.0, 9.0}, {3, {}, nullptr});
+      timemap_surface(sl, TimemapKind::kApprox, Colormap::by_name("viridis"), {3.0, 9.0}, {3, {}, nullptr});
   CHECK(interp.description.find("cubic spline through the map's") != std::string::npos);
 }
 
@@ -132,4 +134,15 @@ TEST_CASE("Another array's time-map surface computes the approximate T of each i
   }
   CAPTURE(worst);
   CHECK(worst <= ApproximateOptions{}.h_tolerance_rel);
+}
+
+TEST_CASE("A time-map kind reads back from its name, any other word is refused, naming the field") {
+  for (TimemapKind k : kTimemapKinds) CHECK(parse_timemap_kind(to_string(k), "kind") == k);
+  CHECK(to_string(TimemapKind::kApprox) == "approx");
+  CHECK(to_string(TimemapKind::kOptimal) == "optimal");
+  CHECK(to_string(TimemapKind::kRatio) == "ratio");
+  CHECK(test::input_error_of([] { parse_timemap_kind("heat", "kind"); }) ==
+        "kind = heat: must be approx, optimal or ratio");
+  CHECK(test::input_error_of([] { parse_timemap_kind("Ratio", "--kind"); }) ==
+        "--kind = Ratio: must be approx, optimal or ratio");
 }
