@@ -101,6 +101,12 @@ add_test(NAME "docs: every --help command and flag in the manual, every manual c
 set_tests_properties("docs: every --help command and flag in the manual, every manual command line parses"
                      PROPERTIES LABELS "docs;app_tests" TIMEOUT 120)
 
+# Issue 32, acceptance 4: no control flow in src/, render/ or reports/ searches or compares the text of a message, a
+# status or an outcome (tests/style: the scanner checks itself first on the branches the issue removed).
+add_test(NAME "style: no control flow on a message, status or outcome string"
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/style/outcome_strings_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties("style: no control flow on a message, status or outcome string" PROPERTIES LABELS unit TIMEOUT 60)
+
 # CTest splits a doctest name at ';': no test case may have one.
 add_test(NAME "test names: no doctest TEST_CASE name holds a semicolon"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_names_test.sh ${PROJECT_SOURCE_DIR})
