@@ -134,8 +134,10 @@ template <typename Section>
 void read_section(const toml::table& t, const std::string& source, const SectionFields<Section>& section,
                   Section& out) {
   std::vector<const Field<Section>*> given;
-  for (auto&& [k, node] : t) {
-    const std::string key(k.str()), full = section.name + ("." + key);
+  for (auto&& entry : t) {
+    // Not a structured binding: clang 14 refuses one captured by the lambda below (the sanitizer build).
+    const toml::node& node = entry.second;
+    const std::string key(entry.first.str()), full = section.name + ("." + key);
     const Field<Section>& field = find_field(section, key, source, full);
     std::visit(
         [&](auto member) {
