@@ -15,6 +15,7 @@ add_library(cmgatlas_render STATIC
   pdf_figure.cpp
   overlay.cpp
   plot2d.cpp
+  plot_text.cpp
   print_size.cpp
   png_writer.cpp)
 add_library(cmgatlas::render ALIAS cmgatlas_render)

@@ -16,6 +16,7 @@
 #include "render/axis_range.h"
 #include "render/camera.h"
 #include "render/overlay.h"
+#include "render/plot_text.h"
 #include "render/png_writer.h"
 
 namespace cmgatlas::render {
@@ -285,8 +286,6 @@ void draw_axes(plstream& pls, const PanelLayout& p, XAxis x_axis, bool x_numbers
   pls.box(x_numbers ? "bcnst" : "bcst", x_step, 0, "bcnstv", y_step, 0);
 }
 
-double plplot_text_em(const std::string& s);
-
 // [ems] the widest of the numbers on [lo, hi] every `step` (as tick_label writes them; PLplot's agree).
 double numbers_em(double lo, double hi, double step) {
   double w = 0.0;
@@ -324,36 +323,6 @@ void draw_curves(plstream& pls, const std::vector<PlotSeries>& series) {
   }
   pls.lsty(1);
   pls.col0(1);
-}
-
-// PLplot text's width in ems, from the overlay font's advances (the cairo drivers draw the same DejaVu Sans): "#gx"
-// is a Greek letter, "#d" ... "#u" a subscript at 75%, "##" a '#'.
-double plplot_text_em(const std::string& s) {
-  static const std::string latin = "abgdezyhiklmncoprstufxqw";
-  static const std::vector<std::string> greek = {"α", "β", "γ", "δ", "ε", "ζ", "η", "θ", "ι", "κ", "λ", "μ",
-                                                 "ν", "ξ", "ο", "π", "ρ", "σ", "τ", "υ", "φ", "χ", "ψ", "ω"};
-  const FontMetrics& m = overlay_font_metrics();
-  double w = 0.0, scale = 1.0;
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '#' && i + 1 < s.size()) {
-      const char c = s[i + 1];
-      if (c == 'd') scale *= 0.75;
-      if (c == 'u') scale /= 0.75;
-      if (c == 'g' && i + 2 < s.size()) {
-        const size_t k = latin.find(static_cast<char>(std::tolower(s[i + 2])));
-        w += scale * m.width(k == std::string::npos ? "o" : greek[k]);
-        ++i;
-      }
-      if (c == '#') w += scale * m.width("#");
-      ++i;
-      continue;
-    }
-    const unsigned char b = static_cast<unsigned char>(s[i]);
-    const size_t n = b < 0x80 ? 1 : b < 0xE0 ? 2 : b < 0xF0 ? 3 : 4;
-    w += scale * m.width(s.substr(i, n));
-    i += n - 1;
-  }
-  return w;
 }
 
 // A title's lines, each at most `width` page fractions wide (words kept whole; a word wider than that alone).

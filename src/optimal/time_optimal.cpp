@@ -391,8 +391,9 @@ class Solve {
   }
 
  private:
-  // Hermite–Simpson's attitude error falls as N⁻⁴: the smallest integer factor of the kept solution's N that should
-  // land at a quarter of the tolerance, at least 2, within the cap (below 2 when the cap leaves no room).
+  // Hermite–Simpson's attitude error falls as N⁻⁴: the smallest integer factor of the kept solution's N that
+  // should land at a quarter of the tolerance, at least 2, within the cap (below 2 when the cap leaves no
+  // room).
   int refinement_factor() const {
     const double need = best_.verification.final_attitude_error_rad / (0.25 * opt_.attitude_tolerance_rad);
     const int factor = std::max(2, static_cast<int>(std::ceil(std::pow(need, 0.25))));
