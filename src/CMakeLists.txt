@@ -22,6 +22,7 @@ add_library(cmgatlas_maneuver STATIC
   maneuver/gimbal_search.cpp
   maneuver/maneuver_map.cpp
   maneuver/reference_samples.cpp
+  maneuver/sphere_spline.cpp
   maneuver/trajectory.cpp)
 add_library(cmgatlas::maneuver ALIAS cmgatlas_maneuver)
 # The gimbal search is the approximate method's inner loop: -O3 there (Release only) measured 5-10% faster per
@@ -30,7 +31,7 @@ set_source_files_properties(maneuver/gimbal_search.cpp PROPERTIES COMPILE_OPTION
 find_package(TBB REQUIRED)
 target_link_libraries(cmgatlas_maneuver PUBLIC cmgatlas::cmg PRIVATE TBB::tbb Threads::Threads)
 
-add_library(cmgatlas_io STATIC io/base64.cpp io/beneath.cpp io/csv.cpp io/sha256.cpp io/text_file.cpp)
+add_library(cmgatlas_io STATIC io/base64.cpp io/beneath.cpp io/csv.cpp io/sha256.cpp io/text_file.cpp io/atomic_file.cpp)
 add_library(cmgatlas::io ALIAS cmgatlas_io)
 target_include_directories(cmgatlas_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # libb64 (Debian's libb64-dev) ships neither a CMake config nor a pkg-config file.
@@ -109,35 +110,38 @@ add_custom_target(cmgatlas_build_info
 # The atlas layer: the pipeline's typed stages, shared by the CLI commands and the report.
 add_library(cmgatlas_atlas STATIC
   ${build_info_cpp}
-  atlas/child_process.cpp
-  atlas/figures.cpp
-  atlas/history.cpp
-  atlas/interrupt.cpp
-  atlas/map_output.cpp
-  atlas/map_table.cpp
-  atlas/map_import.cpp
-  atlas/maps.cpp
-  atlas/meshes.cpp
-  atlas/modification.cpp
-  atlas/optimal_map.cpp
-  atlas/report_figures.cpp
-  atlas/output_folder.cpp
-  atlas/report_history.cpp
-  atlas/report_metrics.cpp
-  atlas/report_model_builder.cpp
-  atlas/report_pipeline.cpp
-  atlas/report_text.cpp
-  atlas/result_codec.cpp
-  atlas/simulation.cpp
-  atlas/stage_cache.cpp
-  atlas/stage_runner.cpp
-  atlas/support.cpp
-  atlas/timemap_source.cpp
-  atlas/timemap_surface.cpp
+  atlas/common/machine.cpp
+  atlas/common/outputs.cpp
+  atlas/common/paper_values.cpp
+  atlas/common/text_format.cpp
+  atlas/history/run_history.cpp
+  atlas/maps/map_compute.cpp
+  atlas/maps/map_import.cpp
+  atlas/maps/map_output.cpp
+  atlas/maps/map_table.cpp
+  atlas/maps/optimal_map.cpp
+  atlas/maps/timemap_source.cpp
+  atlas/report/report_figures.cpp
+  atlas/report/report_history.cpp
+  atlas/report/report_metrics.cpp
+  atlas/report/report_model_builder.cpp
+  atlas/report/report_pipeline.cpp
+  atlas/report/report_text.cpp
+  atlas/runner/child_process.cpp
+  atlas/runner/interrupt.cpp
+  atlas/runner/output_folder.cpp
+  atlas/runner/result_codec.cpp
+  atlas/runner/stage_cache.cpp
+  atlas/runner/stage_runner.cpp
+  atlas/stages/figures.cpp
+  atlas/stages/meshes.cpp
+  atlas/stages/modification.cpp
+  atlas/stages/simulation.cpp
+  atlas/stages/timemap_surface.cpp
   ${published_values_cpp})
 add_library(cmgatlas::atlas ALIAS cmgatlas_atlas)
 add_dependencies(cmgatlas_atlas cmgatlas_build_info)
-# SQLite (Debian's libsqlite3-dev; found at the top level) for the run history, in atlas/history.cpp only.
+# SQLite (Debian's libsqlite3-dev; found at the top level) for the run history, in atlas/history/run_history.cpp only.
 target_link_libraries(cmgatlas_atlas PRIVATE SQLite::SQLite3)
 target_link_libraries(cmgatlas_atlas PUBLIC cmgatlas::io cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render cmgatlas::reports cmgatlas::version nlohmann_json::nlohmann_json)
 
@@ -163,7 +167,7 @@ add_library(cmgatlas::app ALIAS cmgatlas_app)
 target_link_libraries(cmgatlas_app PUBLIC cmgatlas::atlas cxxopts::cxxopts)
 
 # The report's metadata names the library versions (found at configure time, above).
-set_source_files_properties(atlas/report_model_builder.cpp atlas/report_text.cpp PROPERTIES COMPILE_DEFINITIONS
+set_source_files_properties(atlas/report/report_model_builder.cpp atlas/report/report_text.cpp PROPERTIES COMPILE_DEFINITIONS
   "CMGATLAS_LIBRARY_VERSIONS=\"${CMGATLAS_LIBRARY_VERSIONS}\";CMGATLAS_SOURCE_DIR=\"${PROJECT_SOURCE_DIR}\"")
 
 add_executable(cmgatlas app/main.cpp)

@@ -19,7 +19,7 @@ cmgatlas_test(cmg_tests
   LIBS cmgatlas::cmg)
 cmgatlas_test(maneuver_tests
   SOURCES maneuver/approximate_test.cpp maneuver/direction_set_test.cpp maneuver/drive_time_test.cpp
-          maneuver/maneuver_map_test.cpp maneuver/trajectory_test.cpp
+          maneuver/maneuver_map_test.cpp maneuver/sphere_spline_test.cpp maneuver/trajectory_test.cpp
   LIBS cmgatlas::maneuver nlohmann_json::nlohmann_json)
 cmgatlas_test(config_tests
   SOURCES config/scenario_fields_test.cpp config/scenario_test.cpp

@@ -11,8 +11,8 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "atlas/figures.h"
 #include "atlas/maps.h"
+#include "atlas/stages.h"
 #include "errors/input_error.h"
 #include "maneuver/approximate.h"
 #include "maneuver/maneuver_map.h"
@@ -65,8 +65,8 @@ void print_bench_approx(const nlohmann::json& j, const std::vector<double>& angl
   char line[200];
   out << "bench approx: paper mode, grid " << j["grid"].get<std::string>() << " (" << j["directions"]
       << " directions), CPU " << cpu_model() << "\n";
-  std::snprintf(line, sizeof line, "%9s %12s %12s %10s %14s %10s %12s\n", "φ_f", "ours [ms]", "paper [ms]",
-                "vs paper", "baseline [ms]", "vs base", "max rel dT");
+  std::snprintf(line, sizeof line, "%9s %12s %12s %10s %14s %10s %12s\n", "φ_f", "ours [ms]", "paper [ms]", "vs paper",
+                "baseline [ms]", "vs base", "max rel dT");
   out << line;
   for (double angle_deg : angles) {
     const std::string k = key(angle_deg);
@@ -201,8 +201,8 @@ void print_bench_optimal(const nlohmann::json& j, std::ostream& out) {
       << " starts, N = " << (j["nodes"].is_string() ? j["nodes"].get<std::string>() : j["nodes"].dump())
       << ", one process, CPU " << cpu_model() << "\n";
   char line[200];
-  std::snprintf(line, sizeof line, "%8s %11s %9s %10s %9s %15s %9s %7s\n", "φ_f", "median [s]", "p90 [s]",
-                "paper [s]", "vs paper", "L-BFGS med [s]", "vs base", "failed");
+  std::snprintf(line, sizeof line, "%8s %11s %9s %10s %9s %15s %9s %7s\n", "φ_f", "median [s]", "p90 [s]", "paper [s]",
+                "vs paper", "L-BFGS med [s]", "vs base", "failed");
   out << line;
   for (const auto& row : j["rows"]) {
     std::snprintf(line, sizeof line, "%7g %11.3f %9.3f %10.2f %8.1fx %15s %9s %7d\n", row["angle_deg"].get<double>(),

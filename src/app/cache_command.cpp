@@ -5,7 +5,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "atlas/stage_cache.h"
+#include "atlas/runner.h"
 #include "errors/input_error.h"
 
 namespace cmgatlas::app {

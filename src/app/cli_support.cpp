@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "atlas/maps.h"
-#include "atlas/stage_cache.h"
+#include "atlas/runner.h"
 #include "errors/input_error.h"
 
 namespace cmgatlas::app {

@@ -13,9 +13,9 @@
 
 #include <cxxopts.hpp>
 
-#include "atlas/stage_runner.h"
-#include "atlas/support.h"
-#include "atlas/timemap_source.h"
+#include "atlas/common.h"
+#include "atlas/maps.h"
+#include "atlas/runner.h"
 #include "config/scenario.h"
 #include "errors/input_error.h"
 #include "optimal/time_optimal.h"

@@ -5,7 +5,7 @@
 #include <cxxopts.hpp>
 
 #include "app/commands.h"
-#include "atlas/interrupt.h"
+#include "atlas/runner.h"
 #include "errors/input_error.h"
 
 namespace {

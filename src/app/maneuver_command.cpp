@@ -5,7 +5,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "atlas/finite_json.h"
+#include "atlas/runner.h"
 #include "errors/input_error.h"
 #include "maneuver/approximate.h"
 #include "maneuver/trajectory.h"

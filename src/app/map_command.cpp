@@ -4,10 +4,9 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "atlas/machine_memory.h"
-#include "atlas/map_import.h"
+#include "atlas/common.h"
 #include "atlas/maps.h"
-#include "atlas/output_folder.h"
+#include "atlas/runner.h"
 #include "errors/input_error.h"
 #include "maneuver/maneuver_map.h"
 

@@ -3,8 +3,8 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "atlas/map_import.h"
-#include "atlas/output_folder.h"
+#include "atlas/maps.h"
+#include "atlas/runner.h"
 #include "errors/input_error.h"
 
 namespace cmgatlas::app {

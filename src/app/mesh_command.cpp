@@ -9,9 +9,8 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "atlas/meshes.h"
-#include "atlas/output_folder.h"
-#include "atlas/timemap_surface.h"
+#include "atlas/runner.h"
+#include "atlas/stages.h"
 #include "cmg/envelope.h"
 #include "errors/input_error.h"
 #include "maneuver/maneuver_map.h"
@@ -87,7 +86,7 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
   atlas::OutputFolder folder = with_flag("--out", [&] { return atlas::OutputFolder(dir, "mesh"); });
   const atlas::MeshSet set = atlas::write_mesh_set(q, folder.dir());
   const nlohmann::json j = atlas::mesh_set_json(set, q.level);
-  write_file_atomically((folder.dir() / "meshes.json").string(), j.dump(2) + "\n");
+  io::write_file_atomically((folder.dir() / "meshes.json").string(), j.dump(2) + "\n");
   folder.commit();
   if (r.count("json")) {
     out << j.dump(2) << "\n";

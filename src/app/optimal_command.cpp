@@ -7,10 +7,9 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "atlas/finite_json.h"
-#include "atlas/modification.h"
-#include "atlas/output_folder.h"
-#include "atlas/support.h"
+#include "atlas/common.h"
+#include "atlas/runner.h"
+#include "atlas/stages.h"
 #include "errors/input_error.h"
 #include "optimal/time_optimal.h"
 
@@ -175,10 +174,10 @@ int optimal_command(const std::vector<std::string>& args, std::ostream& out) {
   if (const std::string at = atlas::first_non_finite(j); !at.empty())
     throw std::runtime_error("optimal: the result's value at " + at + " is not finite; nothing written");
   if (folder) {
-    atlas::write_file_atomically((folder->dir() / "optimal.json").string(), j.dump(2) + "\n");
+    io::write_file_atomically((folder->dir() / "optimal.json").string(), j.dump(2) + "\n");
     if (res.status != OptimalStatus::kFailed)
-      atlas::write_file_atomically((folder->dir() / "trajectory.csv").string(),
-                                   atlas::trajectory_csv(atlas::trajectory_table(sc, res.trajectory)));
+      io::write_file_atomically((folder->dir() / "trajectory.csv").string(),
+                                atlas::trajectory_csv(atlas::trajectory_table(sc, res.trajectory)));
     folder->commit();
   }
   if (r.count("json"))

@@ -9,9 +9,8 @@
 #include "app/commands.h"
 #include "app/options.h"
 #include "atlas/history.h"
-#include "atlas/output_folder.h"
-#include "atlas/report_pipeline.h"
-#include "atlas/stage_cache.h"
+#include "atlas/report.h"
+#include "atlas/runner.h"
 #include "errors/input_error.h"
 
 namespace cmgatlas::app {

@@ -2,7 +2,7 @@
 
 #include <doctest/doctest.h>
 
-#include "atlas/map_table.h"
+#include "atlas/maps/map_table.h"
 #include "errors/input_error.h"
 #include "maneuver/maneuver_map.h"
 #include "test_support.h"

@@ -15,7 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app/cli_run.h"
-#include "atlas/stage_runner.h"
+#include "atlas/runner/stage_runner.h"
 #include "test_support.h"
 
 using cmgatlas::test::fresh_dir;

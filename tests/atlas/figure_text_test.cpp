@@ -11,10 +11,10 @@
 
 #include <doctest/doctest.h>
 
-#include "atlas/figures.h"
-#include "atlas/modification.h"
-#include "atlas/simulation.h"
-#include "atlas/support.h"
+#include "atlas/common.h"
+#include "atlas/stages/figures.h"
+#include "atlas/stages/modification.h"
+#include "atlas/stages/simulation.h"
 #include "render/overlay.h"
 #include "test_support.h"
 

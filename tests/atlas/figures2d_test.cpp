@@ -6,9 +6,9 @@
 
 #include <doctest/doctest.h>
 
-#include "atlas/figures.h"
-#include "atlas/modification.h"
-#include "atlas/simulation.h"
+#include "atlas/stages/figures.h"
+#include "atlas/stages/modification.h"
+#include "atlas/stages/simulation.h"
 #include "render/png_writer.h"
 #include "test_support.h"
 

@@ -7,7 +7,7 @@
 
 #include <doctest/doctest.h>
 
-#include "atlas/history.h"
+#include "atlas/history/run_history.h"
 #include "errors/input_error.h"
 #include "test_support.h"
 

@@ -10,7 +10,7 @@
 
 #include <doctest/doctest.h>
 
-#include "atlas/output_folder.h"
+#include "atlas/runner/output_folder.h"
 #include "errors/input_error.h"
 #include "test_support.h"
 

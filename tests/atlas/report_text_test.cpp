@@ -7,7 +7,7 @@
 
 #include <doctest/doctest.h>
 
-#include "atlas/report_text.h"
+#include "atlas/report/report_text.h"
 #include "config/scenario.h"
 #include "maneuver/direction_set.h"
 

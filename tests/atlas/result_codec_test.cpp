@@ -6,11 +6,11 @@
 
 #include <doctest/doctest.h>
 
-#include "atlas/map_table.h"
-#include "atlas/maps.h"
-#include "atlas/modification.h"
-#include "atlas/result_codec.h"
-#include "atlas/simulation.h"
+#include "atlas/maps/map_compute.h"
+#include "atlas/maps/map_table.h"
+#include "atlas/runner/result_codec.h"
+#include "atlas/stages/modification.h"
+#include "atlas/stages/simulation.h"
 #include "config/scenario.h"
 #include "errors/input_error.h"
 #include "maneuver/direction_set.h"

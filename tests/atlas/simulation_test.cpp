@@ -1,6 +1,6 @@
 #include <doctest/doctest.h>
 
-#include "atlas/simulation.h"
+#include "atlas/stages/simulation.h"
 #include "config/scenario.h"
 #include "test_support.h"
 

@@ -7,7 +7,7 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
-#include "atlas/stage_cache.h"
+#include "atlas/runner/stage_cache.h"
 #include "io/beneath.h"
 #include "io/sha256.h"
 #include "test_support.h"

@@ -5,7 +5,7 @@
 
 #include <doctest/doctest.h>
 
-#include "atlas/optimal_map.h"
+#include "atlas/maps/optimal_map.h"
 #include "cmg/attitude.h"
 #include "cmg/roof_array.h"
 #include "maneuver/approximate.h"

@@ -1,0 +1,179 @@
+#include "atlas/runner/result_codec.h"
+
+#include <stdexcept>
+
+#include "maneuver/direction_set.h"
+
+// Field lists of the result types (NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE): a field missing from the bytes throws.
+namespace nlohmann {
+
+template <int R, int C>
+struct adl_serializer<Eigen::Matrix<double, R, C>> {
+  static void to_json(json& j, const Eigen::Matrix<double, R, C>& m) {
+    j = json::array();
+    for (int i = 0; i < R * C; ++i) j.push_back(m.data()[i]);
+  }
+  static void from_json(const json& j, Eigen::Matrix<double, R, C>& m) {
+    if (!j.is_array() || j.size() != static_cast<size_t>(R * C))
+      throw std::runtime_error("a " + std::to_string(R) + "x" + std::to_string(C) + " matrix expected, " +
+                               std::to_string(j.is_array() ? j.size() : 0) + " numbers found");
+    for (int i = 0; i < R * C; ++i) m.data()[i] = j[static_cast<size_t>(i)].get<double>();
+  }
+};
+
+template <class T>
+struct adl_serializer<std::optional<T>> {
+  static void to_json(json& j, const std::optional<T>& v) { j = v ? json(*v) : json(nullptr); }
+  static void from_json(const json& j, std::optional<T>& v) {
+    if (j.is_null())
+      v.reset();
+    else
+      v = j.get<T>();
+  }
+};
+
+// A direction set is its spec: built again from it, as the map built it.
+template <>
+struct adl_serializer<cmgatlas::DirectionSet> {
+  static void to_json(json& j, const cmgatlas::DirectionSet& d) { j = d.spec; }
+  static void from_json(const json& j, cmgatlas::DirectionSet& d) {
+    d = cmgatlas::make_direction_set(j.get<std::string>(), "cache: grid");
+  }
+};
+
+}  // namespace nlohmann
+
+namespace cmgatlas {
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SpacecraftConfig, J_kgm2, hw_Nms, gimbal_rate_max_rad_s, gimbal_accel_max_rad_s2,
+                                   theta0_deg)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ArrayConfig, kind, skew_deg, gimbal_axes, reference_dirs, theta0_deg)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ManeuverConfig, axis, angle_deg, mode)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ControlConfig, kp_Nm, kd_Nms_rad, J_actual_offset_kgm2, epsilon, reference,
+                                   settle_time_s, singular_threshold)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ManeuverEstimate, status, axis, angle_rad, T_s, T_gimbal_s, T_c_s, omega_c_rad_s,
+                                   h_mag_Nms, h_env_Nms, envelope_type, theta_c_rad, gimbal_travel_rad, evaluations,
+                                   T_paper_mode_s)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MapEntry, estimate, final_attitude_error_rad, wall_time_s)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(AngleStatistics, angle_deg, directions, cells, failed, mean_T_s,
+                                   area_weighted_mean_T_s, min_T_s, max_T_s, mean_change_vs_paper_mode, wall_time_s)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ManeuverMap, directions, angles_deg, mode, threads, entries, statistics, shard_index,
+                                   shard_count, chain_of)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalOptions, final_gimbals, path, segments, max_segments, starts,
+                                   stop_when_two_agree, attitude_tolerance_rad, bound_tolerance,
+                                   final_rate_tolerance_rad_s, final_momentum_tolerance, final_gimbal_tolerance_rad,
+                                   max_iterations, limited_memory_hessian)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Verification, final_attitude_error_rad, max_bound_violation, final_momentum_Nms,
+                                   final_rate_rad_s, final_gimbal_error_rad, max_defect)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalTrajectory, T_s, theta_rad, rate_rad_s, q, accel_rad_s2)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ModifiedTrajectory, status, T_case, T_approx_s, T_s, rate_distance, iterations,
+                                   wall_time_s, verification, trajectory, estimate)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ControlOptions, kp_Nm, kd_Nms_rad, epsilon, dt_s, settle_s, singular_threshold,
+                                   record_every, printed_sign)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ControlSample, t_s, theta_rad, rate_cmd_rad_s, rate_rad_s, q, q_ref, error_deg,
+                                   omega_rad_s, omega_ref_rad_s, det_AAT)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ControlResult, samples, final_attitude_error_rad, max_tracking_error_rad,
+                                   singular_intervals_s, min_det_AAT, t_min_det_s, max_gimbal_rate_rad_s, settled_at_s,
+                                   diverged)
+
+namespace atlas {
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LostWorker, end, code)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalCell, status, solver_status, T_s, T_approx_s, ratio, iterations,
+                                   total_iterations, starts, best_start, wall_time_s, final_attitude_error_rad,
+                                   max_bound_violation, max_defect, final_momentum_Nms, segments, refinements,
+                                   start_outcomes, free_path, lost_worker, source)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalRun, options, jobs, cells)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(MapRun, spacecraft, array, with_attitude, map, optimal)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(TrajectoryTable, t_s, theta_rad, rate_rad_s, accel_rad_s2, q, omega_rad_s)
+
+namespace {
+
+std::string to_bytes(const nlohmann::json& j) {
+  const std::vector<std::uint8_t> v = nlohmann::json::to_cbor(j);
+  return std::string(v.begin(), v.end());
+}
+
+nlohmann::json from_bytes(std::string_view bytes) {
+  try {
+    return nlohmann::json::from_cbor(bytes.begin(), bytes.end());
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(std::string("not a cached result: ") + e.what());
+  }
+}
+
+// `f()` with the codec's exceptions as std::runtime_error.
+template <class F>
+auto decoded(F f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const nlohmann::json::exception& e) {
+    throw std::runtime_error(std::string("a cached result that does not decode: ") + e.what());
+  }
+}
+
+}  // namespace
+
+std::string encode_result(const MapRun& run) { return to_bytes(run); }
+
+MapRun decode_map_run(std::string_view bytes) {
+  return decoded([&] {
+    MapRun run = from_bytes(bytes).get<MapRun>();
+    run.map.is_roof = run.array.is_roof();  // what the map's paper values follow, from its array
+    return run;
+  });
+}
+
+std::string encode_result(const ModificationRun& run) {
+  return to_bytes({{"nodes", run.nodes},
+                   {"result", run.result},
+                   {"approx_final_attitude_error_deg", run.approx_final_attitude_error_deg},
+                   {"approximate", run.approximate},
+                   {"modified", run.modified}});
+}
+
+ModificationRun decode_modification_run(std::string_view bytes, const Scenario& scenario) {
+  return decoded([&] {
+    const nlohmann::json j = from_bytes(bytes);
+    ModificationRun run;
+    run.scenario = scenario;
+    run.nodes = j.at("nodes").get<int>();
+    run.result = j.at("result").get<ModifiedTrajectory>();
+    run.approx_final_attitude_error_deg = j.at("approx_final_attitude_error_deg").get<double>();
+    run.approximate = j.at("approximate").get<TrajectoryTable>();
+    run.modified = j.at("modified").get<TrajectoryTable>();
+    return run;
+  });
+}
+
+std::string encode_result(const SimulationRun& run) {
+  return to_bytes({{"reference_note", run.reference_note},
+                   {"reference_duration_s", run.reference_duration_s},
+                   {"options", run.options},
+                   {"result", run.result}});
+}
+
+SimulationRun decode_simulation_run(std::string_view bytes, const Scenario& scenario) {
+  return decoded([&] {
+    const nlohmann::json j = from_bytes(bytes);
+    SimulationRun run;
+    run.scenario = scenario;
+    run.reference_note = j.at("reference_note").get<std::string>();
+    run.reference_duration_s = j.at("reference_duration_s").get<double>();
+    run.options = j.at("options").get<ControlOptions>();
+    run.result = j.at("result").get<ControlResult>();
+    return run;
+  });
+}
+
+nlohmann::json to_key_json(const SpacecraftConfig& s) { return s; }
+nlohmann::json to_key_json(const ManeuverConfig& m) { return m; }
+nlohmann::json array_key(const ArrayConfig& a) { return a.is_roof() ? nlohmann::json("roof") : nlohmann::json(a); }
+void add_array_key(nlohmann::json& key, const ArrayConfig& a) {
+  if (!a.is_roof()) key["array"] = array_key(a);
+}
+nlohmann::json to_key_json(const ControlConfig& c) { return c; }
+nlohmann::json to_key_json(const OptimalOptions& o) { return o; }
+
+}  // namespace atlas
+}  // namespace cmgatlas

@@ -1,0 +1,9 @@
+#pragma once
+
+// The atlas's single stages: the meshes, the trajectory modification, the attitude control simulation, the figures
+// and the time-map surfaces.
+#include "atlas/stages/figures.h"
+#include "atlas/stages/meshes.h"
+#include "atlas/stages/modification.h"
+#include "atlas/stages/simulation.h"
+#include "atlas/stages/timemap_surface.h"

@@ -1,0 +1,59 @@
+#pragma once
+
+#include <optional>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "atlas/common.h"
+#include "atlas/maps/map_compute.h"
+#include "atlas/maps/timemap_source.h"
+#include "cmg/cmg_array.h"
+#include "mesh/colormap.h"
+
+namespace cmgatlas::atlas {
+
+/// The mesh stage: the envelope, the singular surfaces and time maps, meshed (CGAL), checked and exported (assimp).
+struct MeshSetRequest {
+  double hw_Nms = 0.05;
+  /// The CMG array of the envelope and singular surfaces; none: the roof, by Table 1 and Eqs. 14–16 (time maps are
+  /// the roof's).
+  std::optional<CmgArray> array;
+  int level = 5;  ///< icosphere level of the envelope and of an array's singular surfaces; 2^level cells per roof part
+  std::vector<std::string> formats = {"glb", "obj", "stl", "ply", "vtp"};
+  std::string colormap = "viridis";
+  bool envelope = true, singular = true;
+  std::vector<TimemapSlice> timemaps;  ///< one set of meshes per slice (approx, optimal, ratio)
+  /// The time maps are drawn on the icosphere of `level`, as the figures' smooth surfaces (timemap_fields): the
+  /// approximate T computed there for this request, or without it a spline through each slice's approximate values.
+  std::optional<MapRequest> approximate;
+  /// Approximate maps on finer grids than `timemaps` (a report's approximate map): where the approximate T is
+  /// interpolated, it is from the finest map of each angle (with_finest_approximate). The colour ranges stay the
+  /// slices' own, as the figures'.
+  std::vector<TimemapSlice> finer_approximate;
+};
+
+/// What was written, and whether every file read back as written.
+struct MeshSet {
+  nlohmann::json meshes = nlohmann::json::array();  ///< per mesh: checks and files (paths relative to the folder)
+  bool all_read_back = true;
+  std::string first_bad;  ///< the first file that did not read back, and why
+  /// An array's sign sets whose surface collapses to a circle or a point (array_singular_meshes), left out.
+  std::optional<int> collapsed_sign_sets;
+  double wall_time_s = 0.0;
+};
+
+/// Throws InputError naming "level", "formats" or "colormap", or a slice with fewer than 4 approximate values,
+/// before anything is written.
+void validate(const MeshSetRequest& request);
+
+/// Writes the meshes into `dir` (validating the request first).
+MeshSet write_mesh_set(const MeshSetRequest& request, const std::filesystem::path& dir);
+
+/// meshes.json of a mesh set.
+nlohmann::json mesh_set_json(const MeshSet& set, int level, Times times = Times::kWith);
+
+}  // namespace cmgatlas::atlas

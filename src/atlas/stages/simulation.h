@@ -1,0 +1,70 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "atlas/stages/modification.h"
+#include "config/scenario.h"
+#include "control/attitude_control.h"
+
+namespace cmgatlas::atlas {
+
+/// The reference trajectory the control tracks (control.reference): the modified one (Section 5.1) or the
+/// approximate one (Section 4.4).
+enum class ControlReference { kModified, kApproximate };
+/// "modified" or "approximate", as control.reference spells it.
+std::string_view to_string(ControlReference reference);
+/// The reference `text` names; throws InputError naming `field` otherwise
+/// ("control.reference = \"x\": must be \"modified\" or \"approximate\"").
+ControlReference parse_control_reference(std::string_view text, std::string_view field);
+
+/// The closed-loop attitude control simulation (Section 5, Fig. 10) of the scenario's maneuver.
+struct SimulationRun {
+  Scenario scenario;           ///< what ran (control, spacecraft, maneuver)
+  std::string reference_note;  ///< "modified (kept_T)" or "approximate"
+  double reference_duration_s = 0.0;
+  ControlOptions options;
+  ControlResult result;
+};
+
+/// [s] The longest simulation (reference + control.settle_time_s) run_simulation takes: kMaxSimulationSteps of the
+/// 1 ms step, about 20 s of wall time.
+inline constexpr double kMaxSimulated_s = 1e4;
+/// The most samples of the reference kept for tracking: the 1 ms step up to a 200 s reference, coarser beyond (its
+/// 128 bytes a sample bound the reference's memory at 26 MB).
+inline constexpr long long kMaxReferenceSamples = 200'000;
+/// [s] The output's default sample interval, coarsened (in whole steps) for runs longer than 200 s so that the series
+/// has at most kDefaultMaxRows + 1 rows: simulation.csv stays under about 12 MB (510 to 570 bytes a row, measured).
+inline constexpr double kDefaultSample_s = 0.01;
+inline constexpr long long kDefaultMaxRows = 20'000;
+/// [s] The range of an asked sample interval (--sample-s): at least the 1 ms step, at most kMaxSimulated_s.
+inline constexpr ValueRange kSampleIntervalS{1e-3, kMaxSimulated_s, false, "[1e-3, 1e4]"};
+
+/// Runs the simulation along control.reference. With the modified reference it uses `modification` when given (the
+/// modification stage's result, so IPOPT solves once) and runs the modification itself otherwise. The output is
+/// decimated to `sample_s` [s] (rounded to whole steps of 1 ms; 0: kDefaultSample_s, coarsened for long runs).
+/// Throws InputError naming the scenario's key (validate(), validate_actual_inertia()) or `sample_s`, and naming
+/// kMaxSimulated_s for a maneuver too long to simulate; std::runtime_error when the reference cannot be built.
+SimulationRun run_simulation(const Scenario& scenario, const ModificationRun* modification = nullptr,
+                             double sample_s = 0.0);
+
+/// Why the run did not end at the target ("" when it did).
+std::string simulation_failure(const SimulationRun& run);
+
+/// simulation.json: the errors, the singular intervals and the gains, the sample interval, the table by name (relative
+/// to its folder).
+nlohmann::json simulation_json(const SimulationRun& run);
+
+/// Writes DIR/simulation.csv and DIR/simulation.json. Throws std::runtime_error, writing nothing, when a value is not
+/// finite (simulate_attitude_control keeps them finite; this is the last guard before an output).
+void write_simulation_folder(const SimulationRun& run, const std::filesystem::path& dir);
+
+/// simulation.csv, and back (plot fig10 --dir reads a user's folder; InputError names file, line and column).
+std::string simulation_csv(const std::vector<ControlSample>& samples);
+std::vector<ControlSample> read_simulation_csv(const std::filesystem::path& path);
+
+}  // namespace cmgatlas::atlas
