@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "atlas/report_metrics.h"
+#include "atlas/report.h"
 #include "fuzz_support.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
