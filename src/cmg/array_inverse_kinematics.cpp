@@ -210,6 +210,103 @@ std::vector<std::pair<size_t, size_t>> scan_loop(const ThreeCmg& three, const Lo
   return zero_runs;
 }
 
+// The momentum r the three solved CMGs must make (h0 less the free CMGs' momenta at their fixed angles), and the
+// indices of those three in `solved`.
+Eigen::Vector3d momentum_to_solve(const CmgArray& arr, const Eigen::Vector3d& h0, const std::vector<int>& free,
+                                  const Eigen::VectorXd& fixed, std::vector<int>* solved) {
+  Eigen::Vector3d r = h0;
+  for (int i = 0; i < arr.size(); ++i) {
+    const auto it = std::find(free.begin(), free.end(), i);
+    if (it == free.end())
+      solved->push_back(i);
+    else
+      r -= disk(arr, i, fixed[it - free.begin()]);
+  }
+  return r;
+}
+
+// The solved CMGs as (a, b, c) and R = |g_b × g_c|.
+struct SolvedOrder {
+  int abc[3];
+  double R;
+};
+
+// (a, b, c): b's axis least parallel to c's, for the best-conditioned closed form of θ_b.
+SolvedOrder best_order(const CmgArray& arr, const std::vector<int>& solved) {
+  SolvedOrder best{{solved[0], solved[1], solved[2]}, -1.0};
+  for (int c = 0; c < 3; ++c)
+    for (int b = 0; b < 3; ++b) {
+      if (b == c) continue;
+      const double R = arr.gimbal_axis(solved[b]).cross(arr.gimbal_axis(solved[c])).norm();
+      if (R > best.R) best = {{solved[3 - b - c], solved[b], solved[c]}, R};
+    }
+  return best;
+}
+
+// The cosine spacing of `samples`, the same for every call with that count (a table per thread).
+const std::vector<double>& cosine_spacing(int samples) {
+  thread_local std::vector<double> spacing;
+  if (spacing.size() != static_cast<size_t>(samples) + 1) {
+    spacing.resize(samples + 1);
+    for (int k = 0; k <= samples; ++k) spacing[k] = 0.5 * (1.0 - std::cos(std::numbers::pi * k / samples));
+  }
+  return spacing;
+}
+
+// Every closed loop of (θ_a, branch) of a window: a whole-turn window gives one per branch; an edged window one that
+// runs along branch + from lo to hi and back along branch −. Samples crowd towards the edges (cosine spacing),
+// where θ_b moves as the square root of the distance.
+std::vector<Loop> window_loops(const ThreeCmg::Window& w, const std::vector<double>& spacing, int samples) {
+  std::vector<Loop> loops;
+  if (w.edged) {
+    Loop l;
+    l.points.reserve(2 * samples);
+    for (int k = 0; k <= samples; ++k)  // + from lo to hi, both edges
+      l.points.push_back({w.lo + spacing[k] * (w.hi - w.lo), 1, k == 0 || k == samples});
+    for (int k = samples - 1; k >= 1; --k)  // − from hi back to lo, the edges not repeated
+      l.points.push_back({w.lo + spacing[k] * (w.hi - w.lo), -1, false});
+    loops.push_back(std::move(l));
+  } else {
+    for (int branch : {1, -1}) {  // each branch closes on itself (θ_a = lo + 2π)
+      Loop l;
+      l.points.reserve(samples);
+      l.period = w.hi - w.lo;
+      for (int k = 0; k < samples; ++k) l.points.push_back({w.lo + (w.hi - w.lo) * k / samples, branch, false});
+      loops.push_back(std::move(l));
+    }
+  }
+  return loops;
+}
+
+// A continuum's member (CMGs whose momenta cancel for every θ_a of the samples [first, last] of `l`) nearest θ0 in
+// ‖wrap(θ − θ0)‖∞, `full_angles` giving a member's n angles.
+template <class FullAngles>
+std::optional<Eigen::Vector3d> nearest_member(const ThreeCmg& three, const Loop& l, size_t first, size_t last,
+                                              const FullAngles& full_angles, const Eigen::VectorXd& theta0) {
+  double best_travel = std::numeric_limits<double>::infinity();
+  std::optional<Eigen::Vector3d> nearest;
+  for (size_t k = first; k <= last; ++k) {
+    if (const auto t = three.solve_at(l.points[k].t, l.points[k].branch)) {
+      const Eigen::VectorXd th = full_angles(*t);
+      double travel = 0.0;
+      for (int i = 0; i < th.size(); ++i) travel = std::max(travel, std::abs(wrap(th[i] - theta0[i])));
+      if (travel < best_travel) best_travel = travel, nearest = t;
+    }
+  }
+  return nearest;
+}
+
+// Appends th to `solutions` unless one of them is within 1e-9 of it in ‖wrap(s − th)‖∞.
+void add_distinct(std::vector<Eigen::VectorXd>& solutions, const Eigen::VectorXd& th) {
+  bool known = false;
+  for (const Eigen::VectorXd& s : solutions) {
+    double d = 0.0;
+    for (int i = 0; i < th.size(); ++i) d = std::max(d, std::abs(wrap(s[i] - th[i])));
+    known = known || d < 1e-9;
+  }
+  if (!known) solutions.push_back(th);
+}
+
 }  // namespace
 
 ArrayIkResult array_inverse_kinematics(const CmgArray& arr, const Eigen::Vector3d& h0, const std::vector<int>& free,
@@ -218,27 +315,12 @@ ArrayIkResult array_inverse_kinematics(const CmgArray& arr, const Eigen::Vector3
   const int n = arr.size();
   assert(static_cast<int>(free.size()) == n - 3 && fixed.size() == n - 3 && "array_inverse_kinematics: n - 3 fixed");
   std::vector<int> solved;
-  Eigen::Vector3d r = h0;
-  for (int i = 0; i < n; ++i) {
-    const auto it = std::find(free.begin(), free.end(), i);
-    if (it == free.end())
-      solved.push_back(i);
-    else
-      r -= disk(arr, i, fixed[it - free.begin()]);
-  }
-  // (a, b, c): b's axis least parallel to c's, for the best-conditioned closed form of θ_b.
-  int best[3] = {solved[0], solved[1], solved[2]};
-  double best_R = -1.0;
-  for (int c = 0; c < 3; ++c)
-    for (int b = 0; b < 3; ++b) {
-      if (b == c) continue;
-      const double R = arr.gimbal_axis(solved[b]).cross(arr.gimbal_axis(solved[c])).norm();
-      if (R > best_R) best_R = R, best[0] = solved[3 - b - c], best[1] = solved[b], best[2] = solved[c];
-    }
-  const ThreeCmg three(arr, best[0], best[1], best[2], r);
+  const Eigen::Vector3d r = momentum_to_solve(arr, h0, free, fixed, &solved);
+  const SolvedOrder order = best_order(arr, solved);
+  const ThreeCmg three(arr, order.abc[0], order.abc[1], order.abc[2], r);
 
   ArrayIkResult out;
-  if (best_R < 1e-12) return out;  // the three solved CMGs share one gimbal axis: hold another (see the header)
+  if (order.R < 1e-12) return out;  // the three solved CMGs share one gimbal axis: hold another (see the header)
   std::vector<Eigen::Vector3d> roots;
   auto add = [&](double ta, int branch) {
     if (const auto t = three.solve_at(ta, branch)) roots.push_back(*t);
@@ -246,66 +328,20 @@ ArrayIkResult array_inverse_kinematics(const CmgArray& arr, const Eigen::Vector3
   auto full_angles = [&](const Eigen::Vector3d& t) {
     Eigen::VectorXd th(n);
     for (size_t j = 0; j < free.size(); ++j) th[free[j]] = fixed[j];
-    for (int k = 0; k < 3; ++k) th[best[k]] = wrap(t[k]);
+    for (int k = 0; k < 3; ++k) th[order.abc[k]] = wrap(t[k]);
     return th;
   };
-  // Every closed loop of (θ_a, branch): a whole-turn window gives one per branch; an edged window one that
-  // runs along branch + from lo to hi and back along branch −. Samples crowd towards the edges (cosine spacing),
-  // where θ_b moves as the square root of the distance.
-  // The cosine spacing of `samples`, the same for every call with that count (a table per thread).
-  thread_local std::vector<double> spacing;
-  if (spacing.size() != static_cast<size_t>(samples) + 1) {
-    spacing.resize(samples + 1);
-    for (int k = 0; k <= samples; ++k) spacing[k] = 0.5 * (1.0 - std::cos(std::numbers::pi * k / samples));
-  }
+  const std::vector<double>& spacing = cosine_spacing(samples);
   for (const ThreeCmg::Window& w : three.windows()) {
-    std::vector<Loop> loops;
-    if (w.edged) {
-      Loop l;
-      l.points.reserve(2 * samples);
-      for (int k = 0; k <= samples; ++k)  // + from lo to hi, both edges
-        l.points.push_back({w.lo + spacing[k] * (w.hi - w.lo), 1, k == 0 || k == samples});
-      for (int k = samples - 1; k >= 1; --k)  // − from hi back to lo, the edges not repeated
-        l.points.push_back({w.lo + spacing[k] * (w.hi - w.lo), -1, false});
-      loops.push_back(std::move(l));
-    } else {
-      for (int branch : {1, -1}) {  // each branch closes on itself (θ_a = lo + 2π)
-        Loop l;
-        l.points.reserve(samples);
-        l.period = w.hi - w.lo;
-        for (int k = 0; k < samples; ++k) l.points.push_back({w.lo + (w.hi - w.lo) * k / samples, branch, false});
-        loops.push_back(std::move(l));
-      }
-    }
-    for (const Loop& l : loops) {
+    for (const Loop& l : window_loops(w, spacing, samples)) {
       for (const auto& [first, last] : scan_loop(three, l, add)) {
-        // A continuum (CMGs whose momenta cancel for every θ_a of the run): its member nearest θ0, when given.
-        out.continuum = true;
+        out.continuum = true;  // its member nearest θ0, when given, besides the discrete solutions
         if (!theta0) continue;
-        double best_travel = std::numeric_limits<double>::infinity();
-        std::optional<Eigen::Vector3d> nearest;
-        for (size_t k = first; k <= last; ++k) {
-          if (const auto t = three.solve_at(l.points[k].t, l.points[k].branch)) {
-            const Eigen::VectorXd th = full_angles(*t);
-            double travel = 0.0;
-            for (int i = 0; i < n; ++i) travel = std::max(travel, std::abs(wrap(th[i] - (*theta0)[i])));
-            if (travel < best_travel) best_travel = travel, nearest = t;
-          }
-        }
-        if (nearest) roots.push_back(*nearest);
+        if (const auto nearest = nearest_member(three, l, first, last, full_angles, *theta0)) roots.push_back(*nearest);
       }
     }
   }
-  for (const Eigen::Vector3d& t : roots) {
-    const Eigen::VectorXd th = full_angles(t);
-    bool known = false;
-    for (const Eigen::VectorXd& s : out.solutions) {
-      double d = 0.0;
-      for (int i = 0; i < n; ++i) d = std::max(d, std::abs(wrap(s[i] - th[i])));
-      known = known || d < 1e-9;
-    }
-    if (!known) out.solutions.push_back(th);
-  }
+  for (const Eigen::Vector3d& t : roots) add_distinct(out.solutions, full_angles(t));
   return out;
 }
 
