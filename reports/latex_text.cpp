@@ -1,8 +1,9 @@
 #include "reports/latex_text.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
-#include <map>
+#include <iterator>
 #include <optional>
 
 namespace cmgatlas::reports {
@@ -88,94 +89,107 @@ const char* const kGreekCapital[25] = {
     "A",    "B", "\\Gamma", "\\Delta", "E", "Z",       "H", "\\Theta",   "I",     "K", "\\Lambda", "M",      "N",
     "\\Xi", "O", "\\Pi",    "P",       "",  "\\Sigma", "T", "\\Upsilon", "\\Phi", "X", "\\Psi",    "\\Omega"};
 
-// The other characters LaTeX has a command for, in text mode ("t") or math mode ("m").
-const std::map<char32_t, std::pair<char, const char*>>& other_characters() {
-  static const std::map<char32_t, std::pair<char, const char*>> k = {{0x00A0, {'t', "~"}},
-                                                                     {0x00A1, {'t', "!`"}},
-                                                                     {0x00A3, {'t', "\\pounds{}"}},
-                                                                     {0x00A7, {'t', "\\S{}"}},
-                                                                     {0x00A9, {'t', "\\copyright{}"}},
-                                                                     {0x00AB, {'m', "\\ll"}},
-                                                                     {0x00AC, {'m', "\\neg"}},
-                                                                     {0x00AD, {'t', "-"}},
-                                                                     {0x00B0, {'m', "^\\circ"}},
-                                                                     {0x00B1, {'m', "\\pm"}},
-                                                                     {0x00B2, {'m', "^2"}},
-                                                                     {0x00B3, {'m', "^3"}},
-                                                                     {0x00B5, {'m', "\\mu"}},
-                                                                     {0x00B6, {'t', "\\P{}"}},
-                                                                     {0x00B7, {'m', "\\cdot"}},
-                                                                     {0x00B9, {'m', "^1"}},
-                                                                     {0x00BB, {'m', "\\gg"}},
-                                                                     {0x00BC, {'m', "1/4"}},
-                                                                     {0x00BD, {'m', "1/2"}},
-                                                                     {0x00BE, {'m', "3/4"}},
-                                                                     {0x00BF, {'t', "?`"}},
-                                                                     {0x0131, {'t', "\\i{}"}},
-                                                                     {0x0141, {'t', "\\L{}"}},
-                                                                     {0x0142, {'t', "\\l{}"}},
-                                                                     {0x0152, {'t', "\\OE{}"}},
-                                                                     {0x0153, {'t', "\\oe{}"}},
-                                                                     {0x03D1, {'m', "\\vartheta"}},
-                                                                     {0x03D5, {'m', "\\phi"}},
-                                                                     {0x03F5, {'m', "\\epsilon"}},
-                                                                     {0x2010, {'t', "-"}},
-                                                                     {0x2011, {'t', "-"}},
-                                                                     {0x2013, {'t', "--"}},
-                                                                     {0x2014, {'t', "---"}},
-                                                                     {0x2018, {'t', "`"}},
-                                                                     {0x2019, {'t', "'"}},
-                                                                     {0x201C, {'t', "``"}},
-                                                                     {0x201D, {'t', "''"}},
-                                                                     {0x2020, {'t', "\\dag{}"}},
-                                                                     {0x2021, {'t', "\\ddag{}"}},
-                                                                     {0x2022, {'m', "\\bullet"}},
-                                                                     {0x2026, {'t', "\\ldots{}"}},
-                                                                     {0x2032, {'m', "^\\prime"}},
-                                                                     {0x2070, {'m', "^0"}},
-                                                                     {0x2074, {'m', "^4"}},
-                                                                     {0x2075, {'m', "^5"}},
-                                                                     {0x2076, {'m', "^6"}},
-                                                                     {0x2077, {'m', "^7"}},
-                                                                     {0x2078, {'m', "^8"}},
-                                                                     {0x2079, {'m', "^9"}},
-                                                                     {0x207B, {'m', "^-"}},
-                                                                     {0x2080, {'m', "_0"}},
-                                                                     {0x2081, {'m', "_1"}},
-                                                                     {0x2082, {'m', "_2"}},
-                                                                     {0x2083, {'m', "_3"}},
-                                                                     {0x2084, {'m', "_4"}},
-                                                                     {0x2085, {'m', "_5"}},
-                                                                     {0x2086, {'m', "_6"}},
-                                                                     {0x2087, {'m', "_7"}},
-                                                                     {0x2088, {'m', "_8"}},
-                                                                     {0x2089, {'m', "_9"}},
-                                                                     {0x2126, {'m', "\\Omega"}},
-                                                                     {0x2190, {'m', "\\leftarrow"}},
-                                                                     {0x2192, {'m', "\\rightarrow"}},
-                                                                     {0x2194, {'m', "\\leftrightarrow"}},
-                                                                     {0x21D2, {'m', "\\Rightarrow"}},
-                                                                     {0x2202, {'m', "\\partial"}},
-                                                                     {0x2206, {'m', "\\Delta"}},
-                                                                     {0x2207, {'m', "\\nabla"}},
-                                                                     {0x2211, {'m', "\\sum"}},
-                                                                     {0x2212, {'m', "-"}},
-                                                                     {0x2217, {'m', "\\ast"}},
-                                                                     {0x221A, {'m', "\\surd"}},
-                                                                     {0x221D, {'m', "\\propto"}},
-                                                                     {0x221E, {'m', "\\infty"}},
-                                                                     {0x222B, {'m', "\\int"}},
-                                                                     {0x2248, {'m', "\\approx"}},
-                                                                     {0x2260, {'m', "\\neq"}},
-                                                                     {0x2261, {'m', "\\equiv"}},
-                                                                     {0x2264, {'m', "\\leq"}},
-                                                                     {0x2265, {'m', "\\geq"}},
-                                                                     {0x22C5, {'m', "\\cdot"}},
-                                                                     {0x2713, {'m', "\\surd"}},
-                                                                     {0x2714, {'m', "\\surd"}},
-                                                                     {0x2717, {'m', "\\times"}},
-                                                                     {0x2718, {'m', "\\times"}}};
-  return k;
+// A character LaTeX has a command for, in text mode ('t') or math mode ('m').
+struct OtherCharacter {
+  char32_t code;
+  char mode;
+  const char* command;
+};
+
+// The other characters LaTeX has a command for, by code point.
+constexpr OtherCharacter kOtherCharacters[] = {{0x00A0, 't', "~"},
+                                               {0x00A1, 't', "!`"},
+                                               {0x00A3, 't', "\\pounds{}"},
+                                               {0x00A7, 't', "\\S{}"},
+                                               {0x00A9, 't', "\\copyright{}"},
+                                               {0x00AB, 'm', "\\ll"},
+                                               {0x00AC, 'm', "\\neg"},
+                                               {0x00AD, 't', "-"},
+                                               {0x00B0, 'm', "^\\circ"},
+                                               {0x00B1, 'm', "\\pm"},
+                                               {0x00B2, 'm', "^2"},
+                                               {0x00B3, 'm', "^3"},
+                                               {0x00B5, 'm', "\\mu"},
+                                               {0x00B6, 't', "\\P{}"},
+                                               {0x00B7, 'm', "\\cdot"},
+                                               {0x00B9, 'm', "^1"},
+                                               {0x00BB, 'm', "\\gg"},
+                                               {0x00BC, 'm', "1/4"},
+                                               {0x00BD, 'm', "1/2"},
+                                               {0x00BE, 'm', "3/4"},
+                                               {0x00BF, 't', "?`"},
+                                               {0x0131, 't', "\\i{}"},
+                                               {0x0141, 't', "\\L{}"},
+                                               {0x0142, 't', "\\l{}"},
+                                               {0x0152, 't', "\\OE{}"},
+                                               {0x0153, 't', "\\oe{}"},
+                                               {0x03D1, 'm', "\\vartheta"},
+                                               {0x03D5, 'm', "\\phi"},
+                                               {0x03F5, 'm', "\\epsilon"},
+                                               {0x2010, 't', "-"},
+                                               {0x2011, 't', "-"},
+                                               {0x2013, 't', "--"},
+                                               {0x2014, 't', "---"},
+                                               {0x2018, 't', "`"},
+                                               {0x2019, 't', "'"},
+                                               {0x201C, 't', "``"},
+                                               {0x201D, 't', "''"},
+                                               {0x2020, 't', "\\dag{}"},
+                                               {0x2021, 't', "\\ddag{}"},
+                                               {0x2022, 'm', "\\bullet"},
+                                               {0x2026, 't', "\\ldots{}"},
+                                               {0x2032, 'm', "^\\prime"},
+                                               {0x2070, 'm', "^0"},
+                                               {0x2074, 'm', "^4"},
+                                               {0x2075, 'm', "^5"},
+                                               {0x2076, 'm', "^6"},
+                                               {0x2077, 'm', "^7"},
+                                               {0x2078, 'm', "^8"},
+                                               {0x2079, 'm', "^9"},
+                                               {0x207B, 'm', "^-"},
+                                               {0x2080, 'm', "_0"},
+                                               {0x2081, 'm', "_1"},
+                                               {0x2082, 'm', "_2"},
+                                               {0x2083, 'm', "_3"},
+                                               {0x2084, 'm', "_4"},
+                                               {0x2085, 'm', "_5"},
+                                               {0x2086, 'm', "_6"},
+                                               {0x2087, 'm', "_7"},
+                                               {0x2088, 'm', "_8"},
+                                               {0x2089, 'm', "_9"},
+                                               {0x2126, 'm', "\\Omega"},
+                                               {0x2190, 'm', "\\leftarrow"},
+                                               {0x2192, 'm', "\\rightarrow"},
+                                               {0x2194, 'm', "\\leftrightarrow"},
+                                               {0x21D2, 'm', "\\Rightarrow"},
+                                               {0x2202, 'm', "\\partial"},
+                                               {0x2206, 'm', "\\Delta"},
+                                               {0x2207, 'm', "\\nabla"},
+                                               {0x2211, 'm', "\\sum"},
+                                               {0x2212, 'm', "-"},
+                                               {0x2217, 'm', "\\ast"},
+                                               {0x221A, 'm', "\\surd"},
+                                               {0x221D, 'm', "\\propto"},
+                                               {0x221E, 'm', "\\infty"},
+                                               {0x222B, 'm', "\\int"},
+                                               {0x2248, 'm', "\\approx"},
+                                               {0x2260, 'm', "\\neq"},
+                                               {0x2261, 'm', "\\equiv"},
+                                               {0x2264, 'm', "\\leq"},
+                                               {0x2265, 'm', "\\geq"},
+                                               {0x22C5, 'm', "\\cdot"},
+                                               {0x2713, 'm', "\\surd"},
+                                               {0x2714, 'm', "\\surd"},
+                                               {0x2717, 'm', "\\times"},
+                                               {0x2718, 'm', "\\times"}};
+static_assert(std::is_sorted(std::begin(kOtherCharacters), std::end(kOtherCharacters),
+                             [](const OtherCharacter& x, const OtherCharacter& y) { return x.code < y.code; }));
+
+// The entry of kOtherCharacters for code point c, or nullptr.
+const OtherCharacter* other_character(char32_t c) {
+  const auto it = std::lower_bound(std::begin(kOtherCharacters), std::end(kOtherCharacters), c,
+                                   [](const OtherCharacter& x, char32_t code) { return x.code < code; });
+  return it != std::end(kOtherCharacters) && it->code == c ? it : nullptr;
 }
 
 // The LaTeX of one code point above U+007F.
@@ -188,8 +202,8 @@ std::string latex_of(char32_t c) {
     command = kGreekSmall[c - 0x3B1], math = true;
   } else if (c >= 0x391 && c <= 0x3A9) {
     command = kGreekCapital[c - 0x391], math = command.size() > 1;  // \Gamma in math mode, A as a letter
-  } else if (const auto it = other_characters().find(c); it != other_characters().end()) {
-    command = it->second.second, math = it->second.first == 'm';
+  } else if (const OtherCharacter* other = other_character(c)) {
+    command = other->command, math = other->mode == 'm';
   }
   if (command.empty()) {
     char b[16];
