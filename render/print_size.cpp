@@ -43,6 +43,21 @@ void validate_raster(long width_px, long height_px) {
                      " px; at most 16384 on a side (a smaller size or dpi)");
 }
 
+std::pair<int, int> parse_size(const std::string& text, const std::string& field) {
+  const auto x = text.find('x');
+  int w = 0, h = 0;
+  try {
+    if (x == std::string::npos) throw std::invalid_argument(text);
+    w = std::stoi(text.substr(0, x));
+    h = std::stoi(text.substr(x + 1));
+  } catch (const std::logic_error&) {
+    throw InputError(field + " = " + text + ": expected WIDTHxHEIGHT, e.g. 1600x1200");
+  }
+  if (w < 16 || h < 16 || w > 8192 || h > 8192)
+    throw InputError(field + " = " + text + ": each side must be in [16, 8192]");
+  return {w, h};
+}
+
 namespace {
 
 // The TrueType file's big-endian fields, each read checked against the file's size.

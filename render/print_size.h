@@ -1,6 +1,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace cmgatlas::render {
@@ -26,6 +27,10 @@ void validate(const PrintSize& size);
 
 /// Throws InputError naming "dpi" when a raster would be over 16384 px on a side.
 void validate_raster(long width_px, long height_px);
+
+/// "WIDTHxHEIGHT" in pixels -> {width_px, height_px}, each side in [16, 8192]; throws InputError naming `field`
+/// otherwise.
+std::pair<int, int> parse_size(const std::string& text, const std::string& field);
 
 /// Font metrics from a TrueType file's head, hhea, cmap and hmtx tables, in ems.
 struct FontMetrics {

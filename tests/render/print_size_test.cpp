@@ -93,6 +93,23 @@ TEST_CASE("Print presets and bad print sizes") {
   CHECK_THROWS_AS(validate(PrintSize{400, 400, 2400, 8}), InputError);  // 37795 px across
 }
 
+TEST_CASE("Pixel sizes WIDTHxHEIGHT: each side in [16, 8192], the message naming the field") {
+  CHECK(parse_size("1600x1200", "--size") == std::pair(1600, 1200));
+  CHECK(parse_size("16x8192", "size") == std::pair(16, 8192));
+  auto message = [](const std::string& text) {
+    try {
+      parse_size(text, "bench.size");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  CHECK(message("1600") == "bench.size = 1600: expected WIDTHxHEIGHT, e.g. 1600x1200");
+  CHECK(message("x1200") == "bench.size = x1200: expected WIDTHxHEIGHT, e.g. 1600x1200");
+  CHECK(message("15x100") == "bench.size = 15x100: each side must be in [16, 8192]");
+  CHECK(message("100x8193") == "bench.size = 100x8193: each side must be in [16, 8192]");
+}
+
 TEST_CASE("A 3-D figure as PDF: the scene a raster at the figure's dpi, the title and colorbar text as text") {
   static FigureRenderer renderer;
   const MeshData env = envelope_mesh(0.05, 2);
