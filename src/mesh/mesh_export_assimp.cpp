@@ -39,64 +39,72 @@ float channel_of(const std::string& format, std::uint8_t c) {
   return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);  // the sRGB transfer function, inverted
 }
 
+// A part's material, named after it: white, so that the vertex colours show, and the part's opacity.
+aiMaterial* part_material(const MeshData& part) {
+  auto* mat = new aiMaterial();
+  const aiString mat_name(part.name);
+  mat->AddProperty(&mat_name, AI_MATKEY_NAME);
+  const aiColor4D white(1.0f, 1.0f, 1.0f, 1.0f);
+  mat->AddProperty(&white, 1, AI_MATKEY_COLOR_DIFFUSE);
+  mat->AddProperty(&white, 1, AI_MATKEY_BASE_COLOR);
+  const float opacity = part.opacity;
+  mat->AddProperty(&opacity, 1, AI_MATKEY_OPACITY);
+  return mat;
+}
+
+// Part `p`'s triangle mesh in the format's axes and colours; the scalar as the U coordinate when `with_scalar_uv`
+// and the part has one per vertex.
+aiMesh* part_mesh(const MeshData& m, unsigned p, const std::string& format, bool with_scalar_uv) {
+  auto* mesh = new aiMesh();
+  mesh->mName = aiString(m.name);
+  mesh->mMaterialIndex = p;
+  mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  const unsigned nv = static_cast<unsigned>(m.positions.size());
+  mesh->mNumVertices = nv;
+  mesh->mVertices = new aiVector3D[nv];
+  mesh->mNormals = new aiVector3D[nv];
+  mesh->mColors[0] = new aiColor4D[nv];
+  const bool uv = with_scalar_uv && m.scalar.size() == nv;
+  if (uv) {
+    mesh->mTextureCoords[0] = new aiVector3D[nv];
+    mesh->mNumUVComponents[0] = 2;
+  }
+  for (unsigned i = 0; i < nv; ++i) {
+    const Eigen::Vector3d x = axes_of(format, m.positions[i]);
+    mesh->mVertices[i] = aiVector3D(static_cast<float>(x[0]), static_cast<float>(x[1]), static_cast<float>(x[2]));
+    const Eigen::Vector3d n = axes_of(format, i < m.normals.size() ? m.normals[i] : Eigen::Vector3d::UnitZ());
+    mesh->mNormals[i] = aiVector3D(static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2]));
+    const auto c = i < m.colors.size() ? m.colors[i] : std::array<std::uint8_t, 4>{255, 255, 255, 255};
+    mesh->mColors[0][i] =
+        aiColor4D(channel_of(format, c[0]), channel_of(format, c[1]), channel_of(format, c[2]), c[3] / 255.0f);
+    if (uv) mesh->mTextureCoords[0][i] = aiVector3D(static_cast<float>(m.scalar[i]), 0.0f, 0.0f);
+  }
+  mesh->mNumFaces = static_cast<unsigned>(m.faces.size());
+  mesh->mFaces = new aiFace[m.faces.size()];
+  for (size_t f = 0; f < m.faces.size(); ++f) {
+    aiFace& face = mesh->mFaces[f];
+    face.mNumIndices = 3;
+    face.mIndices = new unsigned[3];
+    for (int k = 0; k < 3; ++k) face.mIndices[k] = static_cast<unsigned>(m.faces[f][k]);
+  }
+  return mesh;
+}
+
+// The scene of the parts: per part a material, a mesh and a node under the root "cmgatlas".
 std::unique_ptr<aiScene> make_scene(const std::vector<MeshData>& parts, const std::string& format) {
   const bool with_scalar_uv = format != "stl";
   auto scene = std::make_unique<aiScene>();
   scene->mRootNode = new aiNode("cmgatlas");
-  // One material per part, named after it: white, so that the vertex colours show, and the part's opacity.
   scene->mNumMaterials = static_cast<unsigned>(parts.size());
   scene->mMaterials = new aiMaterial*[parts.size()];
-  for (size_t p = 0; p < parts.size(); ++p) {
-    auto* mat = new aiMaterial();
-    const aiString mat_name(parts[p].name);
-    mat->AddProperty(&mat_name, AI_MATKEY_NAME);
-    const aiColor4D white(1.0f, 1.0f, 1.0f, 1.0f);
-    mat->AddProperty(&white, 1, AI_MATKEY_COLOR_DIFFUSE);
-    mat->AddProperty(&white, 1, AI_MATKEY_BASE_COLOR);
-    const float opacity = parts[p].opacity;
-    mat->AddProperty(&opacity, 1, AI_MATKEY_OPACITY);
-    scene->mMaterials[p] = mat;
-  }
+  for (size_t p = 0; p < parts.size(); ++p) scene->mMaterials[p] = part_material(parts[p]);
   scene->mNumMeshes = static_cast<unsigned>(parts.size());
   scene->mMeshes = new aiMesh*[parts.size()];
   scene->mRootNode->mNumChildren = static_cast<unsigned>(parts.size());
   scene->mRootNode->mChildren = new aiNode*[parts.size()];
   for (size_t p = 0; p < parts.size(); ++p) {
-    const MeshData& m = parts[p];
-    auto* mesh = new aiMesh();
-    mesh->mName = aiString(m.name);
-    mesh->mMaterialIndex = static_cast<unsigned>(p);
-    mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
-    const unsigned nv = static_cast<unsigned>(m.positions.size());
-    mesh->mNumVertices = nv;
-    mesh->mVertices = new aiVector3D[nv];
-    mesh->mNormals = new aiVector3D[nv];
-    mesh->mColors[0] = new aiColor4D[nv];
-    const bool uv = with_scalar_uv && m.scalar.size() == nv;
-    if (uv) {
-      mesh->mTextureCoords[0] = new aiVector3D[nv];
-      mesh->mNumUVComponents[0] = 2;
-    }
-    for (unsigned i = 0; i < nv; ++i) {
-      const Eigen::Vector3d x = axes_of(format, m.positions[i]);
-      mesh->mVertices[i] = aiVector3D(static_cast<float>(x[0]), static_cast<float>(x[1]), static_cast<float>(x[2]));
-      const Eigen::Vector3d n = axes_of(format, i < m.normals.size() ? m.normals[i] : Eigen::Vector3d::UnitZ());
-      mesh->mNormals[i] = aiVector3D(static_cast<float>(n[0]), static_cast<float>(n[1]), static_cast<float>(n[2]));
-      const auto c = i < m.colors.size() ? m.colors[i] : std::array<std::uint8_t, 4>{255, 255, 255, 255};
-      mesh->mColors[0][i] =
-          aiColor4D(channel_of(format, c[0]), channel_of(format, c[1]), channel_of(format, c[2]), c[3] / 255.0f);
-      if (uv) mesh->mTextureCoords[0][i] = aiVector3D(static_cast<float>(m.scalar[i]), 0.0f, 0.0f);
-    }
-    mesh->mNumFaces = static_cast<unsigned>(m.faces.size());
-    mesh->mFaces = new aiFace[m.faces.size()];
-    for (size_t f = 0; f < m.faces.size(); ++f) {
-      aiFace& face = mesh->mFaces[f];
-      face.mNumIndices = 3;
-      face.mIndices = new unsigned[3];
-      for (int k = 0; k < 3; ++k) face.mIndices[k] = static_cast<unsigned>(m.faces[f][k]);
-    }
-    scene->mMeshes[p] = mesh;
-    auto* node = new aiNode(m.name);
+    scene->mMeshes[p] = part_mesh(parts[p], static_cast<unsigned>(p), format, with_scalar_uv);
+    auto* node = new aiNode(parts[p].name);
     node->mParent = scene->mRootNode;
     node->mNumMeshes = 1;
     node->mMeshes = new unsigned[1]{static_cast<unsigned>(p)};
