@@ -178,6 +178,72 @@ void add_comparison_jobs(const FigureContext& c, std::vector<BatchJob>& jobs) {
   }
 }
 
+// The main array's envelope and singular surfaces.
+void add_array_jobs(const FigureContext& c, std::vector<BatchJob>& jobs) {
+  const double hw = c.request.maps_scenario.spacecraft.hw_Nms;
+  const int level = c.request.preset.mesh_level;
+  const ArrayConfig& array = c.request.maps_scenario.array;
+  nlohmann::json inputs = {{"hw_Nms", hw}, {"level", level}};
+  add_array_key(inputs, array);
+  jobs.push_back(surface_job(
+      c, kEnvelopeFigure, {}, [hw, level, array] { return envelope_figure(array, hw, level); }, "figures/envelope.png",
+      inputs));
+  jobs.push_back(surface_job(
+      c, "figure: singular surfaces", {}, [hw, level, array] { return singular_figure(array, hw, level); },
+      "figures/singular.png", inputs));
+}
+
+// Fig. 7's surfaces and the heat maps of every angle, each on one page.
+void add_overview_jobs(const FigureContext& c, const SurfaceSampling& sampling, std::vector<BatchJob>& jobs) {
+  const ReportRuns& runs = c.runs;
+  const std::vector<double>& angles = c.request.maps_scenario.map.angles_deg;
+  const Colormap cmap = Colormap::by_name("viridis");
+  const render::PrintSize overview = overview_size(c.request);
+  jobs.push_back(composite_job(c, "figure: Fig. 7 overview", {kFreeStage},
+                               [&runs, angles, cmap, sampling] {
+                                 std::vector<SurfaceFigure> panels;
+                                 for (double a : angles)
+                                   for (SurfaceFigure& f :
+                                        fig7_panels(select_slice(runs.free_slices, a), cmap, &sampling, true))
+                                     panels.push_back(std::move(f));
+                                 return panels;
+                               },
+                               composite_layout(overview), "figures/fig7_overview.png",
+                               {{"angles_deg", angles}, {"surface", {{"level", sampling.level}}}}));
+  jobs.push_back(plot_job(
+      c, "plot: heat map overview", {kFreeStage},
+      [&runs, angles](const std::string& path, const render::PlotPage& page) {
+        std::vector<render::HeatmapPanel> panels;
+        for (double a : angles)
+          for (render::HeatmapPanel& p : heatmap_panels(select_slice(runs.free_slices, a), true))
+            panels.push_back(std::move(p));
+        render::plot_heatmaps(path, page, panels, 3);
+      },
+      "figures/heatmaps_overview.png", {{"angles_deg", angles}}, composite_layout(overview).panel));
+}
+
+// Fig. 9: the approximate and the modified trajectory.
+BatchJob fig9_job(const FigureContext& c, const PlotStyle& control_style) {
+  const ReportRuns& runs = c.runs;
+  return plot_job(c, "plot: Fig. 9", {kModifyStage},
+                  [&runs, control_style](const std::string& path, const render::PlotPage& page) {
+                    plot_fig9(runs.modification->approximate, runs.modification->modified, page, path, control_style);
+                  },
+                  "figures/fig9.png", {{"paper_title", control_style.paper}});
+}
+
+// Fig. 10's panels of the closed-loop simulation, one plot each.
+void add_fig10_jobs(const FigureContext& c, const PlotStyle& control_style, std::vector<BatchJob>& jobs) {
+  const ReportRuns& runs = c.runs;
+  for (const std::string& panel : fig10_panels())
+    jobs.push_back(plot_job(c, "plot: Fig. 10 " + panel, {kSimulateStage},
+                            [&runs, panel, control_style](const std::string& path, const render::PlotPage& page) {
+                              plot_fig10(runs.simulation->result.samples, panel, page, path, control_style);
+                            },
+                            "figures/fig10_" + panel + ".png",
+                            {{"panel", panel}, {"paper_title", control_style.paper}}));
+}
+
 }  // namespace
 
 const std::vector<TimemapSlice>& compared_slices_of(const ReportRuns& runs, const ComparedArray& a) {
@@ -206,64 +272,19 @@ SurfaceSampling report_sampling(const ReportRequest& q) {
 }
 
 std::vector<BatchJob> figure_jobs(const FigureContext& c) {
-  const double hw = c.request.maps_scenario.spacecraft.hw_Nms;
-  const int level = c.request.preset.mesh_level;
-  const ReportRuns& runs = c.runs;
   std::vector<BatchJob> jobs;
-  const ArrayConfig& array = c.request.maps_scenario.array;
-  nlohmann::json inputs = {{"hw_Nms", hw}, {"level", level}};
-  add_array_key(inputs, array);
-  jobs.push_back(surface_job(
-      c, kEnvelopeFigure, {}, [hw, level, array] { return envelope_figure(array, hw, level); }, "figures/envelope.png",
-      inputs));
-  jobs.push_back(surface_job(
-      c, "figure: singular surfaces", {}, [hw, level, array] { return singular_figure(array, hw, level); },
-      "figures/singular.png", inputs));
+  add_array_jobs(c, jobs);
   // Smooth surfaces on the mesh level's icosphere, the approximate T computed there for the approximate map's request
   // once per angle for all of its figures.
   SurfaceSampling sampling = report_sampling(c.request);
   sampling.memo = std::make_shared<std::map<double, std::vector<double>>>();
-  const std::vector<double>& angles = c.request.maps_scenario.map.angles_deg;
-  for (double angle : angles) add_angle_jobs(c, angle, sampling, jobs);
-  const Colormap cmap = Colormap::by_name("viridis");
-  const render::PrintSize overview = overview_size(c.request);
-  jobs.push_back(composite_job(c, "figure: Fig. 7 overview", {kFreeStage},
-                               [&runs, angles, cmap, sampling] {
-                                 std::vector<SurfaceFigure> panels;
-                                 for (double a : angles)
-                                   for (SurfaceFigure& f :
-                                        fig7_panels(select_slice(runs.free_slices, a), cmap, &sampling, true))
-                                     panels.push_back(std::move(f));
-                                 return panels;
-                               },
-                               composite_layout(overview), "figures/fig7_overview.png",
-                               {{"angles_deg", angles}, {"surface", {{"level", sampling.level}}}}));
-  jobs.push_back(plot_job(
-      c, "plot: heat map overview", {kFreeStage},
-      [&runs, angles](const std::string& path, const render::PlotPage& page) {
-        std::vector<render::HeatmapPanel> panels;
-        for (double a : angles)
-          for (render::HeatmapPanel& p : heatmap_panels(select_slice(runs.free_slices, a), true))
-            panels.push_back(std::move(p));
-        render::plot_heatmaps(path, page, panels, 3);
-      },
-      "figures/heatmaps_overview.png", {{"angles_deg", angles}}, composite_layout(overview).panel));
+  for (double angle : c.request.maps_scenario.map.angles_deg) add_angle_jobs(c, angle, sampling, jobs);
+  add_overview_jobs(c, sampling, jobs);
   // The paper's figure numbers in the titles only when the figures draw the paper's Table 5 scenario.
   const PlotStyle control_style{true, is_paper_control_scenario(c.request.control_scenario)};
-  jobs.push_back(plot_job(c, "plot: Fig. 9", {kModifyStage},
-                          [&runs, control_style](const std::string& path, const render::PlotPage& page) {
-                            plot_fig9(runs.modification->approximate, runs.modification->modified, page, path,
-                                      control_style);
-                          },
-                          "figures/fig9.png", {{"paper_title", control_style.paper}}));
+  jobs.push_back(fig9_job(c, control_style));
   add_comparison_jobs(c, jobs);
-  for (const std::string& panel : fig10_panels())
-    jobs.push_back(plot_job(c, "plot: Fig. 10 " + panel, {kSimulateStage},
-                            [&runs, panel, control_style](const std::string& path, const render::PlotPage& page) {
-                              plot_fig10(runs.simulation->result.samples, panel, page, path, control_style);
-                            },
-                            "figures/fig10_" + panel + ".png",
-                            {{"panel", panel}, {"paper_title", control_style.paper}}));
+  add_fig10_jobs(c, control_style, jobs);
   return jobs;
 }
 

@@ -243,53 +243,88 @@ bool has_paper_values(const ReportRequest& q, const ReportNumbers& n) {
   return false;
 }
 
-}  // namespace
-
-ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
-  const bool paper = has_paper_values(q, n), eigen = !q.preset.eigen_grid.empty();
+// Table 3's caption: the grids and the verification, the eigen-axis maps or why there are none, and why there are
+// no paper columns when there are none.
+std::string table3_caption(const ReportRequest& q, bool paper, bool eigen) {
   const std::string no_paper =
       is_paper_map_scenario(q.maps_scenario)
           ? " No paper columns: the paper's Table 3 has none of this run's angles."
           : " No paper columns: the paper's values are for Table 2's spacecraft on the roof array in paper mode.";
-  ReportTable t{"table3",
-                std::string("Table 3: approximate and optimal maneuver time") + (paper ? ", ours | paper" : ""),
-                "Approximate means: grid means over " + q.preset.approx_grid +
-                    " cells. Optimal columns: " + q.preset.optimal_grid +
-                    " cells, each solve verified (final error <= 0.01 deg, bound violation <= 1e-6)." +
-                    (eigen ? " Eigen-axis columns: the rotation held about its axis (the path constraint), " +
-                                 q.preset.eigen_grid + " cells."
-                           : " Preset " + q.preset.name +
-                                 " has no eigen-axis maps (the full preset has; --eigen-grid adds them).") +
-                    " Ratios: T_opt / T_approx per direction." + (paper ? "" : no_paper),
-                {"phi_f [deg]", "approx mean [s]"},
-                {}};
-  if (paper) t.header.push_back("paper");
+  return "Approximate means: grid means over " + q.preset.approx_grid +
+         " cells. Optimal columns: " + q.preset.optimal_grid +
+         " cells, each solve verified (final error <= 0.01 deg, bound violation <= 1e-6)." +
+         (eigen
+              ? " Eigen-axis columns: the rotation held about its axis (the path constraint), " + q.preset.eigen_grid +
+                    " cells."
+              : " Preset " + q.preset.name + " has no eigen-axis maps (the full preset has; --eigen-grid adds them).") +
+         " Ratios: T_opt / T_approx per direction." + (paper ? "" : no_paper);
+}
+
+// Table 3's header: the angle, the approximate mean (and the paper's), then the ratio's mean, max and min per map.
+std::vector<std::string> table3_header(bool paper, bool eigen) {
+  std::vector<std::string> header = {"phi_f [deg]", "approx mean [s]"};
+  if (paper) header.push_back("paper");
   for (const char* h : {"free/free ratio mean", "max", "min", "free/initial ratio mean", "max", "min"})
-    t.header.push_back(h);
+    header.push_back(h);
   if (eigen)
     for (const char* h : {"eigen-axis free ratio mean", "max", "min", "eigen-axis initial ratio mean", "max", "min"})
-      t.header.push_back(h);
+      header.push_back(h);
   if (paper)
-    for (const char* h : {"paper ratio mean", "max", "min"}) t.header.push_back(h);
+    for (const char* h : {"paper ratio mean", "max", "min"}) header.push_back(h);
+  return header;
+}
+
+// Table 3's row of angle a, in the columns of table3_header().
+std::vector<std::string> table3_row(const ReportNumbers& n, double a, bool paper, bool eigen) {
+  const nlohmann::json ap = angle_row(n.approx, a), of = field(angle_row(n.free, a), "optimal");
+  const nlohmann::json pp = paper ? field(of, "paper") : nlohmann::json(nullptr);
+  std::vector<std::string> row = {shortest(a), num_or_dash(field(ap, "mean_T_s"), 3)};
+  if (paper) row.push_back(num_or_dash(field(ap, "paper_mean_T_s"), 2));
+  for (const nlohmann::json* summary : {&n.free, &n.initial, &n.eigen_free, &n.eigen_initial}) {
+    if (!eigen && (summary == &n.eigen_free || summary == &n.eigen_initial)) continue;
+    const nlohmann::json o = field(angle_row(*summary, a), "optimal");
+    for (const char* k : {"ratio_mean", "ratio_max", "ratio_min"}) row.push_back(num_or_dash(field(o, k), 3));
+  }
+  if (paper)
+    for (const char* k : {"ratio_mean", "ratio_max", "ratio_min"}) row.push_back(num_or_dash(field(pp, k), 2));
+  return row;
+}
+
+// What holding the rotation about its eigen axis costs over the free path with `condition` final gimbals, from the
+// per-angle costs, or "" when there are none.
+std::string eigen_cost_paragraph(const nlohmann::json& costs, const char* condition) {
+  int shorter = 0, adopted = 0;
+  for (const auto& a : costs) shorter += a["shorter"].get<int>(), adopted += a["adopted"].get<int>();
+  const std::string text = eigen_cost_text(costs);
+  if (text.empty()) return "";
+  return std::string("Holding the rotation about its eigen axis costs, over the free path with ") + condition +
+         " final gimbals on the directions both maps solved: " + text + ". " +
+         (shorter == 0 ? "No eigen-axis solve is shorter than the free path's."
+                       : count_text(shorter, "eigen-axis solve") + (shorter == 1 ? " is" : " are") +
+                             " shorter than the free path's: those free-path solves missed their optimum.") +
+         (adopted == 0 ? ""
+                       : " " + count_text(adopted, "free-path solve") +
+                             " of the table come from the eigen-axis map's: solved again from the eigen-axis "
+                             "solution, they are shorter than the free-path map's own, or verified where it did not.");
+}
+
+}  // namespace
+
+ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
+  const bool paper = has_paper_values(q, n), eigen = !q.preset.eigen_grid.empty();
+  ReportTable t{"table3",
+                std::string("Table 3: approximate and optimal maneuver time") + (paper ? ", ours | paper" : ""),
+                table3_caption(q, paper, eigen),
+                table3_header(paper, eigen),
+                {}};
   std::vector<double> angles, free_means, initial_means, paper_means;
   for (double a : q.maps_scenario.map.angles_deg) {
-    const nlohmann::json ap = angle_row(n.approx, a), of = field(angle_row(n.free, a), "optimal"),
-                         oi = field(angle_row(n.initial, a), "optimal");
-    const nlohmann::json pp = paper ? field(of, "paper") : nlohmann::json(nullptr);
-    std::vector<std::string> row = {shortest(a), num_or_dash(field(ap, "mean_T_s"), 3)};
-    if (paper) row.push_back(num_or_dash(field(ap, "paper_mean_T_s"), 2));
-    for (const nlohmann::json* summary : {&n.free, &n.initial, &n.eigen_free, &n.eigen_initial}) {
-      if (!eigen && (summary == &n.eigen_free || summary == &n.eigen_initial)) continue;
-      const nlohmann::json o = field(angle_row(*summary, a), "optimal");
-      for (const char* k : {"ratio_mean", "ratio_max", "ratio_min"}) row.push_back(num_or_dash(field(o, k), 3));
-    }
-    if (paper)
-      for (const char* k : {"ratio_mean", "ratio_max", "ratio_min"}) row.push_back(num_or_dash(field(pp, k), 2));
-    t.rows.push_back(row);
+    t.rows.push_back(table3_row(n, a, paper, eigen));
+    const nlohmann::json of = field(angle_row(n.free, a), "optimal"), oi = field(angle_row(n.initial, a), "optimal");
     angles.push_back(a);
     free_means.push_back(num_or_nan(field(of, "ratio_mean")));
     initial_means.push_back(num_or_nan(field(oi, "ratio_mean")));
-    paper_means.push_back(num_or_nan(field(pp, "ratio_mean")));
+    paper_means.push_back(num_or_nan(field(paper ? field(of, "paper") : nlohmann::json(nullptr), "ratio_mean")));
   }
   ReportSection s{"table3", paper ? "Table 3 beside the paper" : "Table 3", {}, {t}, {}};
   if (const std::string r = ratio_sentence(angles, free_means, initial_means, paper_means); !r.empty())
@@ -297,20 +332,7 @@ ReportSection table3_section(const ReportRequest& q, const ReportNumbers& n) {
   for (const char* condition : {"free", "initial"}) {
     const nlohmann::json& costs = n.eigen_costs.is_object() ? n.eigen_costs[condition] : nlohmann::json(nullptr);
     if (!costs.is_array()) continue;
-    int shorter = 0, adopted = 0;
-    for (const auto& a : costs) shorter += a["shorter"].get<int>(), adopted += a["adopted"].get<int>();
-    if (const std::string text = eigen_cost_text(costs); !text.empty())
-      s.paragraphs.push_back(std::string("Holding the rotation about its eigen axis costs, over the free path with ") +
-                             condition + " final gimbals on the directions both maps solved: " + text + ". " +
-                             (shorter == 0 ? "No eigen-axis solve is shorter than the free path's."
-                                           : count_text(shorter, "eigen-axis solve") + (shorter == 1 ? " is" : " are") +
-                                                 " shorter than the free path's: those free-path solves missed their "
-                                                 "optimum.") +
-                             (adopted == 0 ? ""
-                                           : " " + count_text(adopted, "free-path solve") +
-                                                 " of the table come from the eigen-axis map's: "
-                                                 "solved again from the eigen-axis solution, they are shorter than "
-                                                 "the free-path map's own, or verified where it did not."));
+    if (const std::string p = eigen_cost_paragraph(costs, condition); !p.empty()) s.paragraphs.push_back(p);
   }
   s.paragraphs.push_back(
       "Table 4 (computation time per direction) is in the timings below: wall times differ from "
