@@ -107,6 +107,13 @@ add_test(NAME "style: no control flow on a message, status or outcome string"
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/style/outcome_strings_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties("style: no control flow on a message, status or outcome string" PROPERTIES LABELS unit TIMEOUT 60)
 
+# Issue 32, acceptance 2: every function in src/, render/ and reports/ at most 60 lines, signature to closing brace
+# (tests/style: the scanner checks itself first on a sample of known lengths). src/app/ is held to 40 lines with
+# --app-limit 40 once the CLI is thin; until then its functions are listed, not checked.
+add_test(NAME "style: every function at most 60 lines"
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/style/function_length_test.py ${PROJECT_SOURCE_DIR} --limit 60)
+set_tests_properties("style: every function at most 60 lines" PROPERTIES LABELS unit TIMEOUT 60)
+
 # CTest splits a doctest name at ';': no test case may have one.
 add_test(NAME "test names: no doctest TEST_CASE name holds a semicolon"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_names_test.sh ${PROJECT_SOURCE_DIR})
