@@ -23,4 +23,4 @@ target_include_directories(cmgatlas_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE 
 # libOSMesa is opened with dlopen at run time, so a missing OSMesa is reported, not a load failure.
 target_link_libraries(cmgatlas_render
   PUBLIC cmgatlas::mesh
-  PRIVATE PkgConfig::IMGUI PkgConfig::PNG PkgConfig::PLPLOT PkgConfig::CAIRO ${CMAKE_DL_LIBS})
+  PRIVATE cmgatlas::io PkgConfig::IMGUI PkgConfig::PNG PkgConfig::PLPLOT PkgConfig::CAIRO ${CMAKE_DL_LIBS})

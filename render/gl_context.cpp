@@ -8,6 +8,8 @@
 
 #include <GL/osmesa.h>
 
+#include "io/environment.h"
+
 namespace cmgatlas::render {
 namespace {
 
@@ -29,7 +31,7 @@ const OsMesaLibrary& library() {
   static const OsMesaLibrary lib = [] {
     OsMesaLibrary l;
     std::vector<std::string> names;
-    if (const char* env = std::getenv("CMGATLAS_OSMESA_LIBRARY")) names = {env};
+    if (const auto& env = io::environment().osmesa_library) names = {*env};
     else names = {"libOSMesa.so.8", "libOSMesa.so.6", "libOSMesa.so"};
     for (const std::string& n : names) {
       l.handle = dlopen(n.c_str(), RTLD_NOW | RTLD_LOCAL);

@@ -12,6 +12,8 @@
 
 #include <png.h>
 
+#include "io/environment.h"
+
 namespace cmgatlas::render {
 
 Image compose(const std::vector<Image>& panels, int cols) {
@@ -100,8 +102,8 @@ void make_pdf_reproducible(const std::string& path) {
   const size_t from = at + key.size(), to = pdf.find(')', from);
   if (to == std::string::npos || to - from != 15) return;  // cairo's YYYYMMDDHHMMSSZ
   std::time_t t = 0;
-  if (const char* e = std::getenv("SOURCE_DATE_EPOCH"); e && *e)
-    t = static_cast<std::time_t>(std::strtoll(e, nullptr, 10));
+  if (const auto& e = io::environment().source_date_epoch; e && !e->empty())
+    t = static_cast<std::time_t>(std::strtoll(e->c_str(), nullptr, 10));
   std::tm utc{};
   gmtime_r(&t, &utc);
   char date[16];

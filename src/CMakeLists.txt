@@ -31,7 +31,14 @@ set_source_files_properties(maneuver/gimbal_search.cpp PROPERTIES COMPILE_OPTION
 find_package(TBB REQUIRED)
 target_link_libraries(cmgatlas_maneuver PUBLIC cmgatlas::cmg PRIVATE TBB::tbb Threads::Threads)
 
-add_library(cmgatlas_io STATIC io/base64.cpp io/beneath.cpp io/csv.cpp io/sha256.cpp io/text_file.cpp io/atomic_file.cpp)
+add_library(cmgatlas_io STATIC
+  io/atomic_file.cpp
+  io/base64.cpp
+  io/beneath.cpp
+  io/csv.cpp
+  io/environment.cpp
+  io/sha256.cpp
+  io/text_file.cpp)
 add_library(cmgatlas::io ALIAS cmgatlas_io)
 target_include_directories(cmgatlas_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # libb64 (Debian's libb64-dev) ships neither a CMake config nor a pkg-config file.
@@ -126,6 +133,7 @@ add_library(cmgatlas_atlas STATIC
   atlas/report/report_metrics.cpp
   atlas/report/report_model_builder.cpp
   atlas/report/report_pipeline.cpp
+  atlas/report/report_run.cpp
   atlas/report/report_text.cpp
   atlas/runner/child_process.cpp
   atlas/runner/interrupt.cpp

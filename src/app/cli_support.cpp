@@ -1,5 +1,4 @@
 #include "app/cli_support.h"
-#include "maneuver/direction_set.h"
 
 #include <unistd.h>
 
@@ -193,39 +192,57 @@ atlas::StageEventFn StageProgress::callback() {
   return [this](const atlas::StageEvent& e) { draw(e); };
 }
 
-void StageProgress::draw(const atlas::StageEvent& e) {
-  using Kind = atlas::StageEvent::Kind;
-  std::lock_guard<std::mutex> lock(g_progress_mutex);
-  const std::string where = "[" + std::to_string(e.index) + "/" + std::to_string(e.count) + "] " + e.stage;
+namespace {
+
+// "12:03 elapsed, about 1:10 left" of a stage event.
+std::string times_text(const atlas::StageEvent& e) {
   std::string times = clock_text(e.elapsed_s) + " elapsed";
   if (e.remaining_s)
     times +=
         std::string(e.remaining_is_lower_bound ? ", at least " : ", about ") + clock_text(*e.remaining_s) + " left";
+  return times;
+}
+
+// A finished stage's line: its status, its time unless cached, its message when it failed, and its cache notes.
+std::string end_text(const atlas::StageRecord& r) {
+  std::string line = r.status();
+  if (r.ok) line += r.cache == atlas::CacheUse::kHit ? "" : " in " + fixed_text(r.wall_time_s, 1) + " s";
+  if (!r.ok) line += ": " + r.message;
+  if (!r.cache_note.empty()) line += " (" + r.cache_note + ")";
+  if (!r.store_note.empty()) line += " (" + r.store_note + ")";
+  return line;
+}
+
+}  // namespace
+
+// Whether a stage's work event is drawn: on a terminal at most every kRedrawS (and at the end), in a log the half-way
+// mark and the end of the stage's own work.
+bool StageProgress::work_drawn(const atlas::StageEvent& e) {
+  const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  const bool milestone =
+      e.total > 0 && e.done > 0 && (e.done == e.total || e.done * 2 / e.total != (e.done - 1) * 2 / e.total);
+  if (tty_ ? now - last_draw_s_ < kRedrawS && e.done != e.total : !milestone) return false;
+  last_draw_s_ = now;
+  return true;
+}
+
+void StageProgress::draw(const atlas::StageEvent& e) {
+  using Kind = atlas::StageEvent::Kind;
+  std::lock_guard<std::mutex> lock(g_progress_mutex);
+  const std::string where = "[" + std::to_string(e.index) + "/" + std::to_string(e.count) + "] " + e.stage;
   std::string line;
   if (e.kind == Kind::kEnd) {
-    const atlas::StageRecord& r = *e.record;
-    const std::string status = r.status();
-    line = where + ": " + status;
-    if (r.ok) line += r.cache == atlas::CacheUse::kHit ? "" : " in " + fixed_text(r.wall_time_s, 1) + " s";
-    if (!r.ok) line += ": " + r.message;
-    if (!r.cache_note.empty()) line += " (" + r.cache_note + ")";
-    if (!r.store_note.empty()) line += " (" + r.store_note + ")";
-    line += " | " + times;
+    line = where + ": " + end_text(*e.record) + " | " + times_text(e);
   } else if (e.kind == Kind::kStart) {
     if (!tty_) {
       std::fprintf(stderr, "report %s ...\n", where.c_str());
       return;
     }
-    line = where + " ... | " + times;
+    line = where + " ... | " + times_text(e);
   } else {
-    const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    // In a log: the half-way mark and the end of the stage's own work.
-    const bool milestone =
-        e.total > 0 && e.done > 0 && (e.done == e.total || e.done * 2 / e.total != (e.done - 1) * 2 / e.total);
-    if (tty_ ? now - last_draw_s_ < kRedrawS && e.done != e.total : !milestone) return;
-    last_draw_s_ = now;
+    if (!work_drawn(e)) return;
     line = where + (e.work.empty() ? "" : ": " + e.work) + " " + std::to_string(e.done) + "/" +
-           std::to_string(e.total) + " | " + times;
+           std::to_string(e.total) + " | " + times_text(e);
   }
   if (!tty_) {
     std::fprintf(stderr, "report %s\n", line.c_str());

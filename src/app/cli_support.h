@@ -117,6 +117,7 @@ class StageProgress {
 
  private:
   void draw(const atlas::StageEvent& e);
+  bool work_drawn(const atlas::StageEvent& e);
   bool quiet_, tty_;
   double last_draw_s_ = -1.0;
   bool status_line_ = false;

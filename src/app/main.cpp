@@ -7,6 +7,7 @@
 #include "app/commands.h"
 #include "atlas/runner.h"
 #include "errors/input_error.h"
+#include "io/environment.h"
 
 namespace {
 
@@ -25,6 +26,8 @@ void keep_freed_memory() {
 
 int main(int argc, char** argv) {
   keep_freed_memory();
+  // The one reading of the environment (io/environment.h): the libraries take it from here.
+  cmgatlas::io::set_environment(cmgatlas::io::read_environment());
   // SIGINT, SIGTERM: the temporaries of the run removed, exit 128 + the signal.
   cmgatlas::atlas::install_interrupt_cleanup();
   try {

@@ -8,7 +8,6 @@
 #include "atlas/maps.h"
 #include "atlas/runner.h"
 #include "errors/input_error.h"
-#include "maneuver/maneuver_map.h"
 
 namespace cmgatlas::app {
 
@@ -30,7 +29,9 @@ std::vector<std::string> map_command_args(const MapRequest& q, bool name_array) 
   return args;
 }
 
-int map_command(const std::vector<std::string>& args, std::ostream& out) {
+namespace {
+
+cxxopts::Options map_options() {
   cxxopts::Options options("cmgatlas map", "Approximate minimum time over all rotation axes (Figs. 6-7, Table 3)");
   options.add_options()("angles-deg", "angles, comma-separated (default: the config's map.angles_deg, 5,10,30,60)",
                         cxxopts::value<std::string>())(
@@ -48,8 +49,11 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
       "shard", "compute shard K of N (whole continuation chains c with c % N == K), e.g. 0/4",
       cxxopts::value<std::string>()->default_value("0/1"))("h,help", "this help");
   add_optimal_options(options);
-  const auto r = parse_options(options, "cmgatlas map", args);
-  if (r.count("help")) return out << options.help(), 0;
+  return options;
+}
+
+// The request of the flags over the config's scenario (its spacecraft, array, map and maneuver sections).
+MapRequest map_request_from(const cxxopts::ParseResult& r) {
   Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
   if (r.count("array")) {
     s.array = parse_array_spec(r["array"].as<std::string>(), "--array");
@@ -60,36 +64,38 @@ int map_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("mode")) s.maneuver.mode = parse_mode(r["mode"].as<std::string>(), "--mode");
   MapRequest q = map_request(s);
   q.threads = r.count("threads") ? r["threads"].as<int>() : 0;  // 0: all cores
-  if (q.threads < 0 || q.threads > 1024)
-    throw InputError("--threads = " + std::to_string(q.threads) + ": must be in [0, 1024]");
   q.with_attitude = !r.count("no-attitude");
   std::tie(q.shard_index, q.shard_count) = parse_shard(r["shard"].as<std::string>(), "--shard");
-  if (r.count("optimal")) {
-    q.optimal = optimal_options_from(r);
-    q.jobs = r["jobs"].as<int>();
-    if (q.jobs < 1 || q.jobs > 256) throw InputError("--jobs = " + std::to_string(q.jobs) + ": must be in [1, 256]");
-  }
-  const std::filesystem::path dir = r["out"].as<std::string>();
+  if (r.count("optimal")) q.optimal = optimal_options_from(r), q.jobs = r["jobs"].as<int>();
+  return q;
+}
+
+// The library's names of the map's quantities and the flags that set them (the config's keep their names).
+std::vector<std::pair<std::string, std::string>> map_flags(const cxxopts::ParseResult& r) {
+  std::vector<std::pair<std::string, std::string>> flags = {{"map.grid", r.count("grid") ? "--grid" : "map.grid"},
+                                                            {"map.threads", "--threads"},
+                                                            {"map.jobs", "--jobs"},
+                                                            {"out", "--out"}};
+  if (r.count("angles-deg")) flags.push_back({"map.angles_deg", "--angles-deg"});
+  return flags;
+}
+
+}  // namespace
+
+int map_command(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options = map_options();
+  const auto r = parse_options(options, "cmgatlas map", args);
+  if (r.count("help")) return out << options.help(), 0;
+  MapRequest q = map_request_from(r);
   ProgressBars bars(r.count("quiet") > 0);
   q.progress = bars.callback();
-  std::vector<std::pair<std::string, std::string>> flags = {{"map.grid", r.count("grid") ? "--grid" : "map.grid"}};
-  if (r.count("angles-deg")) flags.push_back({"map.angles_deg", "--angles-deg"});
-  with_flags(flags, [&] {
-    validate_map_angles_deg(q.angles_deg, "map.angles_deg");
-    validate_direction_set_spec(q.grid, "map.grid");  // before any work
-    const atlas::MemoryLimit limit = atlas::memory_limit();
-    validate_map_memory(q.grid, q.angles_deg.size(), q.optimal.has_value(), limit.bytes, limit.name, "map.grid");
-  });
-  // Written whole or not at all: a killed run (a Slurm task past its time) leaves the folder as it was.
-  atlas::OutputFolder folder = with_flag("--out", [&] { return atlas::OutputFolder(dir, "map"); });
-  const MapRun run = compute_map(q);
+  const std::filesystem::path dir = r["out"].as<std::string>();
+  const MapFolderRun written = with_flags(map_flags(r), [&] { return compute_map_folder(q, dir); });
   bars.finish();
-  const nlohmann::json summary = write_map_folder(run, folder.dir());
-  folder.commit();
   if (r.count("json")) {
-    out << summary.dump(2) << "\n";
+    out << written.summary.dump(2) << "\n";
   } else {
-    print_map_table(run.map, run.optimal ? &*run.optimal : nullptr, out);
+    print_map_table(written.run.map, written.run.optimal ? &*written.run.optimal : nullptr, out);
     out << "wrote " << (dir / "map.csv").string() << " and " << (dir / "summary.json").string() << "\n";
   }
   return 0;

@@ -12,6 +12,7 @@
 #include "atlas/report.h"
 #include "atlas/runner.h"
 #include "errors/input_error.h"
+#include "io/environment.h"
 
 namespace cmgatlas::app {
 namespace {
@@ -20,9 +21,9 @@ namespace fs = std::filesystem;
 
 // The report's date: SOURCE_DATE_EPOCH when set (reproducible builds), else now.
 std::time_t report_time() {
-  const char* sde = std::getenv("SOURCE_DATE_EPOCH");
+  const std::optional<std::string>& sde = io::environment().source_date_epoch;
   if (!sde) return std::time(nullptr);
-  const std::string v = sde;
+  const std::string& v = *sde;
   if (v.empty() || v.size() > 12 || v.find_first_not_of("0123456789") != std::string::npos)
     throw InputError("SOURCE_DATE_EPOCH = \"" + v +
                      "\": must be a whole number of seconds since 1970 (at most 12 digits)");
@@ -67,52 +68,18 @@ cxxopts::Options report_options() {
 
 // The commit the history records: CMGATLAS_COMMIT when set (a CI build outside a git checkout), else the build's.
 std::string run_commit() {
-  const char* c = std::getenv("CMGATLAS_COMMIT");
-  if (!c || !*c) return "";
+  const std::string c = io::environment().commit.value_or("");
+  if (c.empty()) return "";
   std::string v = c;
   for (char& ch : v) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   const std::string hex = v.size() > 6 && v.ends_with("-dirty") ? v.substr(0, v.size() - 6) : v;
   if (hex.size() < 4 || hex.size() > 64 || hex.find_first_not_of("0123456789abcdef") != std::string::npos)
-    throw InputError("CMGATLAS_COMMIT = \"" + std::string(c) +
+    throw InputError("CMGATLAS_COMMIT = \"" + c +
                      "\": must be a commit id, 4 to 64 hex digits (optionally followed by -dirty)");
   return v;
 }
 
-// Where the report keeps its cache and history, opened for this run.
-struct Stores {
-  std::unique_ptr<atlas::StageCache> cache;
-  std::unique_ptr<atlas::History> history;
-};
-
-fs::path history_file_flag(const cxxopts::ParseResult& r) {
-  return r.count("history") ? fs::path(r["history"].as<std::string>()) : atlas::History::default_file();
-}
-
-// --out may not be, hold or lie in the cache or the maps it reads, nor be or hold the history's folder: replacing it
-// would delete them. Checked before any folder is created.
-void check_out_folder(const cxxopts::ParseResult& r) {
-  const fs::path out = r["out"].as<std::string>();
-  with_flag("--out", [&] { atlas::check_out_name(out); });
-  if (!r.count("no-cache")) atlas::check_disjoint(out, "--out", cache_dir_flag(r), "--cache");
-  if (!r.count("no-history")) {  // the history's folder may hold the output (a history beside out/ is common)
-    const fs::path history = history_file_flag(r);
-    atlas::check_disjoint(out, "--out", history.has_parent_path() ? history.parent_path() : ".", "--history", true);
-    atlas::check_disjoint(out, "--out", history, "--history", true);
-  }
-  if (r.count("maps")) atlas::check_disjoint(out, "--out", r["maps"].as<std::string>(), "--maps");
-}
-
-Stores open_stores(const cxxopts::ParseResult& r) {
-  Stores s;
-  if (!r.count("no-cache"))
-    s.cache = with_flag("--cache", [&] { return std::make_unique<atlas::StageCache>(cache_dir_flag(r)); });
-  if (!r.count("no-history"))
-    s.history = with_flag("--history", [&] { return std::make_unique<atlas::History>(history_file_flag(r)); });
-  if (s.history) s.history->defer_until_publish();  // a row only for a report that is put in place
-  return s;
-}
-
-// Everything from the flags that needs no file of the cache or history, checked before either is opened.
+// Everything from the flags that needs no file of the cache or history: the report's request.
 atlas::ReportRequest report_request(const cxxopts::ParseResult& r) {
   if (r.count("cache") && r.count("no-cache")) throw InputError("--cache and --no-cache: give one of them");
   if (r.count("history") && r.count("no-history")) throw InputError("--history and --no-history: give one of them");
@@ -121,7 +88,6 @@ atlas::ReportRequest report_request(const cxxopts::ParseResult& r) {
   q.preset.print = print_size_from(r, q.preset.print);
   if (r.count("eigen-grid")) atlas::set_eigen_grid(q.preset, r["eigen-grid"].as<std::string>(), "--eigen-grid");
   q.jobs = r["jobs"].as<int>();
-  if (q.jobs < 1 || q.jobs > 256) throw InputError("--jobs = " + std::to_string(q.jobs) + ": must be in [1, 256]");
   const std::optional<std::string> config =
       r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt;
   q.maps_scenario = load_scenario(config);
@@ -130,20 +96,83 @@ atlas::ReportRequest report_request(const cxxopts::ParseResult& r) {
   if (r.count("arrays")) atlas::set_arrays(q, split(r["arrays"].as<std::string>(), ','), "--arrays");
   q.date = report_time();
   q.commit = run_commit();
+  const io::Environment& env = io::environment();
+  q.hooks = {env.fault_stage, env.perturb_metric, env.model_viewer_js};
   return q;
 }
 
-// --baseline: a report folder when one is there (or the text names a path), else a run of the history.
-void set_baseline(atlas::ReportRequest& q, const std::string& which) {
-  std::error_code ec;
-  if (fs::is_directory(which, ec) || which.find('/') != std::string::npos) {
-    q.baseline_name = which;
-    q.baseline = atlas::read_report_metrics(which, "--baseline");
-    return;
+std::optional<std::string> flag_text(const cxxopts::ParseResult& r, const std::string& flag) {
+  return r.count(flag) ? std::optional(r[flag].as<std::string>()) : std::nullopt;
+}
+
+// The whole run: the request, the folders it writes and reads, and the flags its messages name.
+atlas::ReportRun report_run(const cxxopts::ParseResult& r) {
+  atlas::ReportRun run;
+  run.request = report_request(r);
+  run.out = r["out"].as<std::string>();
+  if (!r.count("no-cache")) run.cache_dir = cache_dir_flag(r);
+  if (!r.count("no-history"))
+    run.history = r.count("history") ? fs::path(r["history"].as<std::string>()) : atlas::History::default_file();
+  run.baseline = flag_text(r, "baseline");
+  if (const auto maps = flag_text(r, "maps")) run.maps = *maps;
+  run.fields = {"--out", "--cache", "--history", "--maps", "--baseline", "--jobs"};
+  return run;
+}
+
+// --plan-maps: each map's folder name, then the `cmgatlas map` arguments that compute it.
+int print_map_plan(const atlas::ReportRequest& q, std::ostream& out) {
+  for (const atlas::ReportMap& m : atlas::report_maps(q)) {
+    out << m.name;
+    for (const std::string& a : map_command_args(m.request, m.other_array)) out << " " << a;
+    out << "\n";
   }
-  if (!q.history)
-    throw InputError("--baseline = " + which + ": no such folder, and --no-history leaves no runs to name");
-  atlas::set_history_baseline(q, which, "--baseline");
+  return 0;
+}
+
+// Exit codes: 3 a stage failed, 1 a number moved beyond its tolerance, 0 otherwise (2, bad input, comes from main).
+int report_status(const atlas::ReportOutcome& o) { return o.failed_stages > 0 ? 3 : !o.regressions.empty() ? 1 : 0; }
+
+std::string count(size_t n, const char* one, const char* many = "") {
+  return count_text(static_cast<long long>(n), one, many);
+}
+
+// "ok: out/report/index.html, 51 stages (0 cached, 0 failed), 0 failures, 0 regressions, 6.7 s", and what the cache
+// could not hold.
+std::string report_summary(const atlas::ReportOutcome& o) {
+  const int status = report_status(o);
+  return std::string(status == 3   ? "failed"
+                     : status == 1 ? "regression"
+                                   : "ok") +
+         ": " + o.index.string() + ", " + count_text(o.stages, "stage") + " (" + std::to_string(o.cache_hits) +
+         " cached, " + std::to_string(o.failed_stages) + " failed), " + count(o.failures.size(), "failure") + ", " +
+         count(o.regressions.size(), "regression") + ", " + fixed_text(o.total_wall_time_s, 1) + " s" +
+         (o.history_run ? ", history run " + std::to_string(o.history_run) : "") +
+         (o.cache_notes.empty()
+              ? ""
+              : ", " + count(o.cache_notes.size(), "corrupt cache entry", "corrupt cache entries") + " recomputed") +
+         (o.store_notes.empty() ? ""
+                                : ", " + count(o.store_notes.size(), "result", "results") + " not stored in the cache");
+}
+
+int print_outcome(const atlas::ReportOutcome& o, bool quiet, std::ostream& out) {
+  const int status = report_status(o);
+  if (quiet) {  // one line: on stdout when all went well, else on stderr as every failing command says why
+    if (status == 0) out << report_summary(o) << "\n";
+    return status == 0 ? 0 : failure_status("report: " + report_summary(o), status);
+  }
+  for (const std::string& c : o.cache_notes) out << "cache: " << c << "\n";
+  for (const std::string& c : o.store_notes) out << "cache: " << c << "\n";
+  for (const std::string& f : o.failures) out << "failed: " << f << "\n";
+  for (const std::string& g : o.regressions) out << "regression: " << g << "\n";
+  out << report_summary(o) << "\n";
+  if (status == 3)
+    return failure_status(
+        "report: " + count(o.failed_stages, "stage") + " failed (listed above and in " + o.index.string() + ")", 3);
+  if (status == 1)
+    return failure_status(
+        "report: " + count(o.regressions.size(), "number") +
+        (o.regressions.size() == 1 ? " moved beyond its tolerance" : " moved beyond their tolerance"));
+  return 0;
 }
 
 }  // namespace
@@ -152,71 +181,13 @@ int report_command(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options = report_options();
   const auto r = parse_options(options, "cmgatlas report", args);
   if (r.count("help")) return out << options.help(), 0;
-  const bool quiet = r.count("quiet") > 0;
-  atlas::ReportRequest q = report_request(r);
-  if (r.count("plan-maps")) {
-    for (const atlas::ReportMap& m : atlas::report_maps(q)) {
-      out << m.name;
-      for (const std::string& a : map_command_args(m.request, m.other_array)) out << " " << a;
-      out << "\n";
-    }
-    return 0;
-  }
-  check_out_folder(r);
-  // The output folder is claimed (checked, locked) before any work: a folder of the user's stops the run at once.
-  atlas::OutputFolder folder =
-      with_flag("--out", [&] { return atlas::OutputFolder(r["out"].as<std::string>(), "report"); });
-  if (r.count("maps")) atlas::import_maps(q, r["maps"].as<std::string>(), "--maps");
-  const Stores stores = open_stores(r);
-  q.cache = stores.cache.get();
-  q.history = stores.history.get();
-  if (r.count("baseline")) set_baseline(q, r["baseline"].as<std::string>());
-  StageProgress progress(quiet);
-  q.events = progress.callback();
-  // Everything is written to the temporary folder and swapped into place only when complete.
-  const atlas::ReportOutcome o = atlas::build_report(q, folder.dir());
+  atlas::ReportRun run = report_run(r);
+  if (r.count("plan-maps")) return print_map_plan(run.request, out);
+  StageProgress progress(r.count("quiet") > 0);
+  run.request.events = progress.callback();
+  const atlas::ReportOutcome o = with_flags({{"out", "--out"}}, [&] { return atlas::run_report(run); });
   progress.finish();
-  folder.commit();
-  if (stores.history) stores.history->publish();  // the run's row, only now that its report is in place
-  const std::string index = (folder.final_dir() / "index.html").string();
-  // Exit codes: 3 a stage failed, 1 a number moved beyond its tolerance, 0 otherwise (2, bad input, comes from main).
-  const int status = o.failed_stages > 0 ? 3 : !o.regressions.empty() ? 1 : 0;
-  auto count = [](size_t n, const char* one, const char* many = "") {
-    return count_text(static_cast<long long>(n), one, many);
-  };
-  const std::string summary =
-      std::string(status == 3   ? "failed"
-                  : status == 1 ? "regression"
-                                : "ok") +
-      ": " + index + ", " + count_text(o.stages, "stage") + " (" + std::to_string(o.cache_hits) + " cached, " +
-      std::to_string(o.failed_stages) + " failed), " + count(o.failures.size(), "failure") + ", " +
-      count(o.regressions.size(), "regression") + ", " + fixed_text(o.total_wall_time_s, 1) + " s" +
-      (o.history_run ? ", history run " + std::to_string(o.history_run) : "") +
-      (o.cache_notes.empty()
-           ? ""
-           : ", " + count(o.cache_notes.size(), "corrupt cache entry", "corrupt cache entries") + " recomputed") +
-      (o.store_notes.empty() ? ""
-                             : ", " + count(o.store_notes.size(), "result", "results") + " not stored in the cache");
-  if (quiet) {  // one line: on stdout when all went well, else on stderr as every failing command says why
-    if (status == 0)
-      out << summary << "\n";
-    else
-      failure_status("report: " + summary, status);
-    return status;
-  }
-  for (const std::string& c : o.cache_notes) out << "cache: " << c << "\n";
-  for (const std::string& c : o.store_notes) out << "cache: " << c << "\n";
-  for (const std::string& f : o.failures) out << "failed: " << f << "\n";
-  for (const std::string& g : o.regressions) out << "regression: " << g << "\n";
-  out << summary << "\n";
-  if (status == 3)
-    return failure_status("report: " + count(o.failed_stages, "stage") + " failed (listed above and in " + index + ")",
-                          3);
-  if (status == 1)
-    return failure_status(
-        "report: " + count(o.regressions.size(), "number") +
-        (o.regressions.size() == 1 ? " moved beyond its tolerance" : " moved beyond their tolerance"));
-  return 0;
+  return print_outcome(o, r.count("quiet") > 0, out);
 }
 
 }  // namespace cmgatlas::app

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "cmgatlas/version.h"  // kVersion, the version the CLI prints
+
 namespace cmgatlas {
 
 /// What this build is, generated at build time by cmake/build_info.cmake (see there).

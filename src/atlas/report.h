@@ -5,3 +5,4 @@
 #include "atlas/report/report_history.h"
 #include "atlas/report/report_metrics.h"
 #include "atlas/report/report_pipeline.h"
+#include "atlas/report/report_run.h"

@@ -15,6 +15,7 @@
 #include "atlas/stages/figures.h"
 #include "atlas/stages/modification.h"
 #include "atlas/stages/simulation.h"
+#include "io/environment.h"
 #include "render/overlay.h"
 #include "test_support.h"
 
@@ -342,14 +343,16 @@ TEST_CASE("A figure's PDF is the same bytes when drawn again: its creation date 
   std::filesystem::create_directories(dir);
   SurfaceFigure env = envelope_figure(ArrayConfig{}, 0.05, 1);
   const FigureStyle style = figure_style(render::print_preset("single", "column"));
-  unsetenv("SOURCE_DATE_EPOCH");
+  cmgatlas::io::set_environment({});
   draw_surface_figure(renderer, env, style, dir + "/date.pdf");
   CHECK(cmgatlas::test::read_text(dir + "/date.pdf").find("/CreationDate (D:19700101000000Z)") != std::string::npos);
-  setenv("SOURCE_DATE_EPOCH", "1766534400", 1);  // 2025-12-24
+  cmgatlas::io::Environment dated;
+  dated.source_date_epoch = "1766534400";  // 2025-12-24
+  cmgatlas::io::set_environment(dated);
   draw_surface_figure(renderer, env, style, dir + "/date.pdf");
   render::PlotSeries s{"", {0, 1}, {0, 1}};
   render::plot_lines(dir + "/date_lines.pdf", render::PlotPage{}, "", "t [s]", "y", {s});
-  unsetenv("SOURCE_DATE_EPOCH");
+  cmgatlas::io::set_environment({});
   CHECK(cmgatlas::test::read_text(dir + "/date.pdf").find("/CreationDate (D:20251224000000Z)") != std::string::npos);
   CHECK(cmgatlas::test::read_text(dir + "/date_lines.pdf").find("/CreationDate (D:20251224000000Z)") !=
         std::string::npos);

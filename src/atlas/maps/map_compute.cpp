@@ -5,6 +5,7 @@
 
 #include "atlas/common/machine.h"
 #include "atlas/maps/map_table.h"
+#include "atlas/runner/output_folder.h"
 #include "errors/input_error.h"
 #include "maneuver/direction_set.h"
 
@@ -18,6 +19,26 @@ MapRequest map_request(const Scenario& s) {
   r.angles_deg = s.map.angles_deg;
   r.mode = s.maneuver.mode;
   return r;
+}
+
+void validate(const MapRequest& q) {
+  if (q.threads < 0 || q.threads > 1024)
+    throw InputError("map.threads = " + std::to_string(q.threads) + ": must be in [0, 1024]");
+  if (q.optimal && (q.jobs < 1 || q.jobs > 256))
+    throw InputError("map.jobs = " + std::to_string(q.jobs) + ": must be in [1, 256]");
+  validate_map_angles_deg(q.angles_deg, "map.angles_deg");
+  validate_direction_set_spec(q.grid, "map.grid");
+  const MemoryLimit limit = memory_limit();
+  validate_map_memory(q.grid, q.angles_deg.size(), q.optimal.has_value(), limit.bytes, limit.name, "map.grid");
+}
+
+MapFolderRun compute_map_folder(const MapRequest& request, const std::filesystem::path& dir) {
+  validate(request);
+  OutputFolder folder(dir, "map");
+  MapFolderRun out{compute_map(request), nullptr};
+  out.summary = write_map_folder(out.run, folder.dir());
+  folder.commit();
+  return out;
 }
 
 MapRun compute_map(const MapRequest& q) {

@@ -50,6 +50,22 @@ struct MapRun {
 /// request.
 MapRun compute_map(const MapRequest& request);
 
+/// Throws InputError naming the library's quantity when `request` cannot be computed: map.threads outside [0, 1024],
+/// map.jobs outside [1, 256] with optimal solves, a bad map.angles_deg or map.grid, or a map that would not fit in
+/// the memory left (named map.grid). Computes nothing.
+void validate(const MapRequest& request);
+
+/// A map computed into a folder of its own (`cmgatlas map`): the run and its summary as written.
+struct MapFolderRun {
+  MapRun run;
+  nlohmann::json summary;
+};
+
+/// validate(request), then the folder `dir` claimed (a folder of the user's is refused before any work, naming
+/// "out"), the map computed, and map.csv and summary.json written whole or not at all: a killed run (a Slurm task
+/// past its time) leaves the folder as it was.
+MapFolderRun compute_map_folder(const MapRequest& request, const std::filesystem::path& dir);
+
 /// Why a map stage did not give a whole map ("" when it did): optimal workers that died take their cells with them.
 std::string map_failure(const MapRun& run);
 

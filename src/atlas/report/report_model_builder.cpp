@@ -149,7 +149,7 @@ ReportSection envelope_section(const ReportRequest& q, const fs::path& dir, Repo
                        {},
                        {"meshes/singular.glb", "meshes/singular.vtp", "meshes/singular.ply", "meshes/singular.obj"}});
   // Interactive views: model-viewer bundled into the folder, each GLB inlined as a data URI (works from file://).
-  const fs::path mv = model_viewer_script();
+  const fs::path mv = model_viewer_script(q.hooks.model_viewer_js);
   if (mv.empty()) {
     model.failures.push_back(
         "interactive views: the model-viewer script is missing (scripts/setup.sh installs it into tools/js)");
@@ -310,12 +310,11 @@ void write_tables(const ReportModel& model, const fs::path& dir) {
     }
 }
 
-// For tests: CMGATLAS_PERTURB_METRIC = NAME*FACTOR multiplies this run's metric NAME (an injected regression, as
-// CMGATLAS_FAULT_STAGE injects a fault). Only report.json, the baseline comparison and the history see it.
-void perturb_for_tests(std::map<std::string, Metric>& metrics) {
-  const char* p = std::getenv("CMGATLAS_PERTURB_METRIC");
-  if (!p || !*p) return;
-  const std::string v = p;
+// For tests: ReportHooks::perturb_metric (CMGATLAS_PERTURB_METRIC) = NAME*FACTOR multiplies this run's metric NAME (an
+// injected regression, as fault_stage injects a fault). Only report.json, the baseline comparison and the history see
+// it.
+void perturb_for_tests(std::map<std::string, Metric>& metrics, const std::string& v) {
+  if (v.empty()) return;
   const size_t star = v.rfind('*');
   const auto it = star == std::string::npos ? metrics.end() : metrics.find(v.substr(0, star));
   if (it == metrics.end())
@@ -416,7 +415,7 @@ void write_report_files(const ReportRequest& q, const ReportRuns& runs, StageRun
   for (const std::string& f : numbers.failures) model.failures.push_back(f);
   // Every failure is known now: the stages', the missing script's and the solves'.
   numbers.metrics["report.failures"] = {static_cast<double>(model.failures.size()), 0.0, false};
-  perturb_for_tests(numbers.metrics);
+  perturb_for_tests(numbers.metrics, q.hooks.perturb_metric);
   model.sections.push_back(table3_section(q, numbers));
   if (!q.arrays.empty()) model.sections.push_back(comparison_section(q, runs, numbers));
   if (q.baseline || !q.baseline_name.empty())

@@ -82,7 +82,7 @@ std::optional<MapRun> map_stage(StageRunner& runner, const ReportMap& m, const I
 void run_maps(const ReportRequest& q, StageRunner& runner, ReportRuns& runs) {
   for (ReportMap& m : report_maps(q)) {
     m.request.progress = runner.work_progress(m.stage);
-    m.request.inject_worker_fault = m.request.optimal && StageRunner::fault_injected(m.stage);
+    m.request.inject_worker_fault = m.request.optimal && runner.fault_injected(m.stage);
     const auto imported = q.imported_maps.find(m.stage);
     const std::optional<MapRun>* eigen = m.stage == kFreeStage      ? &runs.eigen_free
                                          : m.stage == kInitialStage ? &runs.eigen_initial
@@ -354,6 +354,7 @@ ReportOutcome build_report(const ReportRequest& q, const fs::path& dir) {
   options.dir = dir;
   options.cache = q.cache;
   options.events = q.events;
+  options.fault_stage = q.hooks.fault_stage;
   for (const ReportMap& m : report_maps(q)) options.plan.push_back(m.stage);
   for (const std::string& s : {kMeshStage, kModifyStage, kSimulateStage}) options.plan.push_back(s);
   for (const BatchJob& j : figures) options.plan.push_back(j.name);

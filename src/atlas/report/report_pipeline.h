@@ -38,6 +38,16 @@ ReportPreset report_preset(const std::string& name);
 /// a direction set, or one with a direction that the optimal maps' grid does not have.
 void set_eigen_grid(ReportPreset& preset, const std::string& spec, const std::string& field);
 
+/// A report's test hooks (tests/app): faults and regressions injected into a run. The CLI fills them from the
+/// environment (io::Environment); a library caller sets them or leaves them empty.
+struct ReportHooks {
+  std::string fault_stage;     ///< the stage that crashes (in its child) or fails, as a fault would; empty: none
+  std::string perturb_metric;  ///< NAME*FACTOR: this run's metric NAME multiplied by FACTOR; empty: none
+  /// The model-viewer script to bundle (absent: the one scripts/setup.sh installs; a path that does not exist: none,
+  /// as on a machine without it).
+  std::optional<std::string> model_viewer_js;
+};
+
 /// What a report runs.
 struct ReportRequest {
   ReportPreset preset;
@@ -57,6 +67,7 @@ struct ReportRequest {
   /// report --arrays: the CMG arrays set side by side under the maps' spacecraft (the maps' own array among them or
   /// not); empty: no comparison.
   std::vector<ArrayConfig> arrays;
+  ReportHooks hooks;
 };
 
 /// One array of the comparison and the stages of its maps: the report's own approximate and free-path maps when it
@@ -103,6 +114,7 @@ struct ReportOutcome {
   int failed_stages = 0, stages = 0, cache_hits = 0;
   double total_wall_time_s = 0.0;
   std::int64_t history_run = 0;  ///< the run's id in the history (0: none)
+  std::filesystem::path index;   ///< run_report: the report's index.html, now in place
 };
 
 /// The baseline `which` of request.history: "last" (the newest run of the same preset and scenario; on the first run

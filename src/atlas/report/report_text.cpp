@@ -541,9 +541,8 @@ ReportSection comparison_section(const ReportRequest& q, const ReportRuns& runs,
   return s;
 }
 
-std::filesystem::path model_viewer_script() {
-  if (const char* env = std::getenv("CMGATLAS_MODEL_VIEWER_JS"))
-    return std::filesystem::exists(env) ? std::filesystem::path(env) : std::filesystem::path();
+std::filesystem::path model_viewer_script(const std::optional<std::string>& override) {
+  if (override) return std::filesystem::exists(*override) ? std::filesystem::path(*override) : std::filesystem::path();
   const std::filesystem::path p = std::filesystem::path(CMGATLAS_SOURCE_DIR) /
                                   "tools/js/node_modules/@google/model-viewer/dist/model-viewer-umd.min.js";
   return std::filesystem::exists(p) ? p : std::filesystem::path();

@@ -75,7 +75,8 @@ bool is_paper_map_scenario(const Scenario& scenario);
 /// one of the angles of its Table 3.
 bool is_paper_timemap(const Scenario& scenario, double angle_deg);
 
-/// The bundled model-viewer script (npm @google/model-viewer, installed by scripts/setup.sh), or "" when missing.
-std::filesystem::path model_viewer_script();
+/// The bundled model-viewer script (npm @google/model-viewer, installed by scripts/setup.sh), or "" when missing;
+/// `override` (ReportHooks::model_viewer_js): that file instead, or "" when it does not exist.
+std::filesystem::path model_viewer_script(const std::optional<std::string>& override);
 
 }  // namespace cmgatlas::atlas

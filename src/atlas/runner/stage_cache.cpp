@@ -16,6 +16,7 @@
 #include "atlas/runner/interrupt.h"
 #include "errors/input_error.h"
 #include "io/beneath.h"
+#include "io/environment.h"
 #include "io/sha256.h"
 #include "io/text_file.h"
 
@@ -210,10 +211,9 @@ StageCache::StageCache(fs::path dir, const std::string& field, Open open) : dir_
 }
 
 fs::path StageCache::default_dir() {
-  const char* xdg = std::getenv("XDG_CACHE_HOME");
-  if (xdg && *xdg == '/') return fs::path(xdg) / "cmgatlas";
-  const char* home = std::getenv("HOME");
-  return fs::path(home && *home ? home : ".") / ".cache" / "cmgatlas";
+  const io::Environment& env = io::environment();
+  if (env.xdg_cache_home.starts_with('/')) return fs::path(env.xdg_cache_home) / "cmgatlas";
+  return fs::path(env.home.empty() ? "." : env.home) / ".cache" / "cmgatlas";
 }
 
 fs::path StageCache::entry_dir(const std::string& key) const { return dir_ / "entries" / key; }

@@ -28,8 +28,8 @@ namespace {
 namespace fs = std::filesystem;
 
 // The child: runs the body and sends "STATUS\nMESSAGE_LENGTH\nMESSAGE" then the captured output.
-void run_child(int fd, const std::string& name, const std::function<int(std::ostream&)>& body) {
-  if (StageRunner::fault_injected(name)) raise(SIGSEGV);
+void run_child(int fd, bool fault, const std::function<int(std::ostream&)>& body) {
+  if (fault) raise(SIGSEGV);
   std::ostringstream sink;
   int status = 1;
   std::string message;
@@ -137,9 +137,9 @@ std::string exception_text(const std::exception_ptr& e) {
 }
 
 // The batch child: for each job from `first`, "INDEX WALL MESSAGE_LENGTH OUTPUT_LENGTH\nMESSAGE OUTPUT".
-void run_batch_child(int fd, const std::vector<const BatchJob*>& jobs, size_t first) {
+void run_batch_child(int fd, const std::vector<const BatchJob*>& jobs, size_t first, const std::string& fault_stage) {
   for (size_t i = first; i < jobs.size(); ++i) {
-    if (StageRunner::fault_injected(jobs[i]->name)) raise(SIGSEGV);
+    if (!fault_stage.empty() && jobs[i]->name == fault_stage) raise(SIGSEGV);
     const auto t0 = std::chrono::steady_clock::now();
     std::string message, output;
     try {
@@ -319,7 +319,7 @@ bool StageRunner::run(const FileStage& s, std::string* captured) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::string key = cache_key(s.name, s.needs, s.inputs);
   if (!restore_files(rec, key)) {
-    const auto [data, wait_status] = in_child([&](int fd) { run_child(fd, s.name, s.body); });
+    const auto [data, wait_status] = in_child([&](int fd) { run_child(fd, fault_injected(s.name), s.body); });
     interpret(data, wait_status, rec, captured);
     rec.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     store_files(rec, key, s.outputs);
@@ -468,8 +468,8 @@ void StageRunner::run_batch_misses(const std::vector<const BatchJob*>& jobs, con
       if (!(limit_s > 0.0)) return std::nullopt;
       return limit_s - std::chrono::duration<double>(std::chrono::steady_clock::now() - current_start_).count();
     };
-    const BatchChildEnd end =
-        in_batch_child([&, first](int fd) { run_batch_child(fd, jobs, first); }, parse, seconds_left);
+    const BatchChildEnd end = in_batch_child(
+        [&, first](int fd) { run_batch_child(fd, jobs, first, options_.fault_stage); }, parse, seconds_left);
     parse(end.data);
     if (next < jobs.size()) {  // the child died or was killed in job `next`: it fails, a new child takes the rest
       StageRecord rec = StageRecord::named(jobs[next]->name);
@@ -482,9 +482,8 @@ void StageRunner::run_batch_misses(const std::vector<const BatchJob*>& jobs, con
   pending_.clear();
 }
 
-bool StageRunner::fault_injected(const std::string& name) {
-  const char* fault = std::getenv("CMGATLAS_FAULT_STAGE");
-  return fault && name == fault;
+bool StageRunner::fault_injected(const std::string& name) const {
+  return !options_.fault_stage.empty() && name == options_.fault_stage;
 }
 
 bool StageRunner::succeeded(const std::string& name) const {

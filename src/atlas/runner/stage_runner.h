@@ -82,6 +82,9 @@ struct RunnerOptions {
   /// --resolution 6, latlong:5); 300 s leaves two orders of magnitude for a slow machine and still ends a figure
   /// that never would.
   double batch_job_time_limit_s = 300.0;
+  /// Test hook (ReportHooks::fault_stage): the stage of this name crashes (SIGSEGV in its child) or fails, as a fault
+  /// would; empty: none.
+  std::string fault_stage;
 };
 
 /// A stage that computes a typed result in this process.
@@ -129,7 +132,7 @@ struct BatchJob {
 /// stage's name, its inputs, and the hashes of the outputs of the stages it needs. A hit gives the stored result (a
 /// typed result decoded, or the files copied into place); a miss computes and stores it, unless it failed.
 ///
-/// For tests, the environment variable CMGATLAS_FAULT_STAGE = NAME injects a fault into stage NAME, which then
+/// For tests, RunnerOptions::fault_stage = NAME (CMGATLAS_FAULT_STAGE) injects a fault into stage NAME, which then
 /// never reads the cache: SIGSEGV in a child process (or in the solver workers of a stage that has them), an
 /// exception in this process.
 class StageRunner {
@@ -183,8 +186,8 @@ class StageRunner {
   /// A progress function for the work inside stage `name` (thread-safe).
   ProgressFn work_progress(const std::string& name);
 
-  /// Whether CMGATLAS_FAULT_STAGE names `name`.
-  static bool fault_injected(const std::string& name);
+  /// Whether RunnerOptions::fault_stage names `name`.
+  bool fault_injected(const std::string& name) const;
 
   const std::vector<StageRecord>& records() const { return records_; }
   /// The folder the stages write into.
