@@ -97,6 +97,7 @@ std::vector<atlas::TimemapSlice> timemap_slices_for(const cxxopts::ParseResult& 
 class ProgressBars {
  public:
   explicit ProgressBars(bool quiet) : quiet_(quiet) {}
+  ~ProgressBars() { finish(); }  // a command that throws ends the bar's line before its error
   atlas::ProgressFn callback();
   void finish();
 

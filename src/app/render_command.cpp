@@ -1,37 +1,16 @@
-#include <chrono>
-#include <filesystem>
 #include <iomanip>
-#include <numbers>
-#include <tuple>
+#include <map>
+#include <optional>
+#include <string>
 
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "atlas/maps.h"
 #include "atlas/stages.h"
 #include "errors/input_error.h"
-#include "mesh/mesh_cgal.h"
-#include "mesh/surface_meshes.h"
-#include "render/figure.h"
 
 namespace cmgatlas::app {
 namespace {
-
-// "WIDTHxHEIGHT" in pixels, each side in [16, 8192].
-std::pair<int, int> parse_size(const std::string& size) {
-  const auto x = size.find('x');
-  int w = 0, h = 0;
-  try {
-    if (x == std::string::npos) throw std::invalid_argument(size);
-    w = std::stoi(size.substr(0, x));
-    h = std::stoi(size.substr(x + 1));
-  } catch (const std::logic_error&) {
-    throw InputError("--size = " + size + ": expected WIDTHxHEIGHT, e.g. 1600x1200");
-  }
-  if (w < 16 || h < 16 || w > 8192 || h > 8192)
-    throw InputError("--size = " + size + ": each side must be in [16, 8192]");
-  return {w, h};
-}
 
 cxxopts::Options render_options() {
   cxxopts::Options options("cmgatlas render", "Offscreen figures of the envelope, the singular surfaces and time maps");
@@ -65,107 +44,96 @@ cxxopts::Options render_options() {
   return options;
 }
 
+atlas::RenderFigure figure_named(const cxxopts::ParseResult& r) {
+  if (!r.count("what")) throw InputError("cmgatlas render: expected envelope, singular, timemap or fig7");
+  static const std::map<std::string, atlas::RenderFigure> kFigures = {{"envelope", atlas::RenderFigure::kEnvelope},
+                                                                      {"singular", atlas::RenderFigure::kSingular},
+                                                                      {"timemap", atlas::RenderFigure::kTimemap},
+                                                                      {"fig7", atlas::RenderFigure::kFig7}};
+  const std::string what = r["what"].as<std::string>();
+  const auto it = kFigures.find(what);
+  if (it == kFigures.end())
+    throw InputError("cmgatlas render " + what + ": unknown; expected envelope, singular, timemap or fig7");
+  return it->second;
+}
+
+// fig7 is three panels of the printed size's layout, each with its own title: nothing else sets its size or text.
+void check_fig7_flags(const cxxopts::ParseResult& r) {
+  for (const std::string flag : {"size", "title", "caption", "kind"})
+    if (r.count(flag) && !(flag == "title" && r["title"].as<std::string>() == "none"))
+      throw InputError("--" + flag + ": not for fig7 (its three panels are fixed; --title none drops theirs)");
+}
+
+template <class T>
+std::optional<T> optional_flag(const cxxopts::ParseResult& r, const std::string& name) {
+  return r.count(name) ? std::optional(r[name].as<T>()) : std::nullopt;
+}
+
+atlas::RenderRequest render_request(const cxxopts::ParseResult& r) {
+  atlas::RenderRequest q;
+  q.figure = figure_named(r);
+  q.print = print_size_from(r);
+  if (r.count("size")) {
+    const auto [w, h] = render::parse_size(r["size"].as<std::string>(), "--size");
+    q.size_px = {w, h};
+  }
+  q.out = r.count("out") ? r["out"].as<std::string>() : "out/render/" + r["what"].as<std::string>() + ".png";
+  q.drawing = atlas::parse_timemap_drawing(r["surface"].as<std::string>(), "--surface");
+  if (q.figure == atlas::RenderFigure::kFig7) check_fig7_flags(r);
+  q.view = r["view"].as<std::string>();
+  q.perspective = r.count("perspective") > 0;
+  q.title = optional_flag<std::string>(r, "title");
+  q.caption = optional_flag<std::string>(r, "caption");
+  q.level = r["resolution"].as<int>();
+  q.colormap = r["colormap"].as<std::string>();
+  q.kind = with_flag("--kind", [&] { return atlas::parse_timemap_kind(r["kind"].as<std::string>(), "kind"); });
+  q.scenario = load_scenario(optional_flag<std::string>(r, "config"), "table2");
+  if (r.count("map")) q.map_dir = r["map"].as<std::string>();
+  q.angle_deg = optional_flag<double>(r, "angle-deg");
+  return q;
+}
+
+void print_rendered(const atlas::RenderedFigure& f, bool json, std::ostream& out) {
+  if (json) {
+    const nlohmann::json j = {{"path", f.out},
+                              {"width_px", f.width_px},
+                              {"height_px", f.height_px},
+                              {"dpi", f.dpi},
+                              {"font_pt", f.font_pt},
+                              {"view", f.view},
+                              {"triangles", f.triangles},
+                              {"wall_time_s", f.wall_time_s},
+                              {"gl_renderer", f.gl_renderer}};
+    out << j.dump(2) << "\n";
+  } else {
+    out << "wrote " << f.out << " (" << f.width_px << "x" << f.height_px << " px, " << f.dpi << " dpi, " << f.font_pt
+        << " pt, " << f.triangles << " triangles) in " << std::setprecision(3) << f.wall_time_s << " s with "
+        << f.gl_renderer << "\n";
+  }
+}
+
 }  // namespace
 
 int render_command(const std::vector<std::string>& args, std::ostream& out) {
-  const auto t0 = std::chrono::steady_clock::now();  // the printed time is the whole command's (maps included)
   cxxopts::Options options = render_options();
   const auto r = parse_options(options, "cmgatlas render", args);
   if (r.count("help")) return out << options.help(), 0;
-  if (!r.count("what")) throw InputError("cmgatlas render: expected envelope, singular, timemap or fig7");
-  const std::string what = r["what"].as<std::string>();
-  if (what != "envelope" && what != "singular" && what != "timemap" && what != "fig7")
-    throw InputError("cmgatlas render " + what + ": unknown; expected envelope, singular, timemap or fig7");
-  const render::PrintSize print = print_size_from(r);
-  atlas::FigureStyle style = atlas::figure_style(print);
-  if (r.count("size")) std::tie(style.width_px, style.height_px) = parse_size(r["size"].as<std::string>());
-  const std::string path = r.count("out") ? r["out"].as<std::string>() : "out/render/" + what + ".png";
-  const std::string ext = std::filesystem::path(path).extension().string();
-  if (ext != ".png" && ext != ".pdf") throw InputError("--out = " + path + ": must end in .png or .pdf");
-  const std::string surface = r["surface"].as<std::string>();
-  if (surface != "smooth" && surface != "hull") throw InputError("--surface = " + surface + ": must be smooth or hull");
-  // fig7 is three panels of the printed size's layout, each with its own title: nothing else sets its size or text.
-  const atlas::CompositeLayout layout = atlas::composite_layout(print);
-  if (what == "fig7") {
-    for (const char* flag : {"size", "title", "caption", "kind"})
-      if (r.count(flag) && !(flag == std::string("title") && r["title"].as<std::string>() == "none"))
-        throw InputError("--" + std::string(flag) +
-                         ": not for fig7 (its three panels are fixed; --title none drops theirs)");
-    const atlas::FigureStyle panel = atlas::figure_style(layout.panel);
-    with_flag("--dpi",
-              [&] { render::validate_raster(layout.cols * panel.width_px, (3 / layout.cols) * panel.height_px); });
-  }
-  style.view = r["view"].as<std::string>();
-  style.perspective = r.count("perspective") > 0;
-  with_flag("--view", [&] { render::make_camera(style.view, Eigen::Vector3d::Zero(), 1.0, 10, 10); });  // validates
-  if (r.count("title")) style.title = r["title"].as<std::string>();
-  style.caption = r["caption"].as<std::string>();
-  const int level = r["resolution"].as<int>();
-  if (level < 1 || level > 7) throw InputError("--resolution = " + std::to_string(level) + ": must be in [1, 7]");
-  const Colormap cmap = with_flag("--colormap", [&] { return Colormap::by_name(r["colormap"].as<std::string>()); });
-  const atlas::TimemapKind kind =
-      with_flag("--kind", [&] { return atlas::parse_timemap_kind(r["kind"].as<std::string>(), "kind"); });
-  const Scenario s =
-      load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
-  const double hw = s.spacecraft.hw_Nms;
-  atlas::SurfaceFigure figure;
-  std::vector<atlas::SurfaceFigure> panels;  // fig7
-  if (what == "envelope") {
-    figure = atlas::envelope_figure(s.array, hw, level);
-  } else if (what == "singular") {
-    figure = atlas::singular_figure(s.array, hw, level);
-  } else {
-    const std::vector<atlas::TimemapSlice> slices = timemap_slices_for(r, s);
-    const std::optional<double> angle =
-        r.count("angle-deg") ? std::optional(r["angle-deg"].as<double>()) : std::nullopt;
-    const atlas::TimemapSlice& sl = with_flags({{"angle_deg", "--angle-deg"}}, [&]() -> const atlas::TimemapSlice& {
-      return atlas::select_slice(slices, angle);
-    });
-    // The approximate T is computed on the fine surface only for the map's own spacecraft and mode: another
-    // scenario's map is interpolated.
-    // The approximate T on the icosphere computed once for all of fig7's panels (a memo per angle).
-    atlas::SurfaceSampling sampling{level, atlas::map_request(s),
-                                    std::make_shared<std::map<double, std::vector<double>>>()};
-    if (r.count("map") && !atlas::is_same_approximate_scenario(r["map"].as<std::string>(), *sampling.approximate))
-      sampling.approximate.reset();
-    ProgressBars bars(false);  // the approximate T on the icosphere: seconds for another array than the roof
-    if (sampling.approximate) sampling.approximate->progress = bars.callback();
-    const atlas::SurfaceSampling* how = surface == "smooth" ? &sampling : nullptr;
-    if (what == "fig7")
-      panels = with_flag("--kind", [&] { return atlas::fig7_panels(sl, cmap, how); });
-    else
-      figure = with_flag("--kind", [&] { return atlas::timemap_figure(sl, kind, cmap, how); });
-    bars.finish();
-  }
-  render::FigureRenderer renderer;  // fails here, before anything is written, when OSMesa is missing
-  atlas::DrawnFigure d;
-  if (what == "fig7") {
-    // Approximate | optimal | ratio: three to a row at two-column width, else stacked in one column.
-    atlas::FigureStyle panel = atlas::figure_style(layout.panel);
-    panel.view = style.view, panel.perspective = style.perspective, panel.title = style.title;
-    d = atlas::draw_composite(renderer, std::move(panels), layout.cols, panel, path);
-    style.width_px = layout.cols * panel.width_px;  // as render::compose sets the panels
-    style.height_px = (3 / layout.cols) * d.panel_height_px;
-  } else {
-    d = atlas::draw_surface_figure(renderer, std::move(figure), style, path);
-    style.height_px = d.panel_height_px;  // taller than asked when its text needed the room
-  }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const nlohmann::json j = {{"path", path},
-                            {"width_px", style.width_px},
-                            {"height_px", style.height_px},
-                            {"dpi", style.dpi},
-                            {"font_pt", style.font_pt},
-                            {"view", style.view},
-                            {"triangles", d.triangles},
-                            {"wall_time_s", wall},
-                            {"gl_renderer", renderer.gl_renderer()}};
-  if (r.count("json"))
-    out << j.dump(2) << "\n";
-  else
-    out << "wrote " << path << " (" << style.width_px << "x" << style.height_px << " px, " << style.dpi << " dpi, "
-        << style.font_pt << " pt, " << d.triangles << " triangles) in " << std::setprecision(3) << wall << " s with "
-        << renderer.gl_renderer() << "\n";
+  atlas::RenderRequest q = render_request(r);
+  ProgressBars bars(false);  // the map and the approximate T on the icosphere: seconds for another array than the roof
+  q.progress = bars.callback();
+  // The library's names of the request's quantities, as flags; "map =" alone: a `map: ...` message is of any map.
+  const atlas::RenderedFigure f = with_flags({{"size_px", "--size"},
+                                              {"out", "--out"},
+                                              {"dpi", "--dpi"},
+                                              {"view", "--view"},
+                                              {"level", "--resolution"},
+                                              {"colormap", "--colormap"},
+                                              {"kind", "--kind"},
+                                              {"angle_deg", "--angle-deg"},
+                                              {"map =", "--map ="}},
+                                             [&] { return atlas::render_figure(q); });
+  bars.finish();
+  print_rendered(f, r.count("json") > 0, out);
   return 0;
 }
 

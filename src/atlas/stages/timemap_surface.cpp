@@ -82,6 +82,23 @@ bool is_same_approximate_scenario(const std::filesystem::path& dir, const MapReq
   return theirs["spacecraft"] == mine["spacecraft"] && theirs["mode"] == mine["mode"];
 }
 
+std::vector<TimemapSlice> timemap_slices_from(const Scenario& scenario,
+                                              const std::optional<std::filesystem::path>& map_dir,
+                                              const ProgressFn& progress) {
+  if (map_dir) return read_timemap_slices(*map_dir);
+  MapRequest q = map_request(scenario);
+  q.with_attitude = false;
+  q.progress = progress;
+  return timemap_slices(compute_map(q));
+}
+
+std::optional<MapRequest> fine_approximate_request(const Scenario& scenario,
+                                                   const std::optional<std::filesystem::path>& map_dir) {
+  const MapRequest q = map_request(scenario);
+  if (map_dir && !is_same_approximate_scenario(*map_dir, q)) return std::nullopt;
+  return q;
+}
+
 TimemapFields timemap_fields(const TimemapSlice& sl, const SurfaceSampling& s, bool with_ratio) {
   TimemapFields f;
   f.sphere = make_direction_set("icosphere:" + std::to_string(s.level), "level");

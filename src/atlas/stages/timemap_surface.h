@@ -11,6 +11,7 @@
 
 #include "atlas/maps/map_compute.h"
 #include "atlas/maps/timemap_source.h"
+#include "config/scenario.h"
 #include "maneuver/direction_set.h"
 #include "maneuver/sphere_spline.h"
 #include "mesh/colormap.h"
@@ -31,6 +32,18 @@ struct SurfaceSampling {
 /// Whether the map in `dir` was computed for the spacecraft and mode of `request` (its summary's provenance), so that
 /// its approximate T may be computed afresh on a finer sphere; false for a folder without a readable provenance.
 bool is_same_approximate_scenario(const std::filesystem::path& dir, const MapRequest& request);
+
+/// The time-map slices of the map in `map_dir` (read_timemap_slices: its errors name "map"), or without a folder those
+/// of the scenario's approximate map computed now (map_request, no attitude integration), reporting to `progress`.
+std::vector<TimemapSlice> timemap_slices_from(const Scenario& scenario,
+                                              const std::optional<std::filesystem::path>& map_dir,
+                                              const ProgressFn& progress = {});
+
+/// What a fine surface computes its approximate T for (SurfaceSampling::approximate): the scenario's map request, or
+/// none when `map_dir` holds a map of another spacecraft or mode (is_same_approximate_scenario), whose approximate T
+/// is then interpolated from its own values.
+std::optional<MapRequest> fine_approximate_request(const Scenario& scenario,
+                                                   const std::optional<std::filesystem::path>& map_dir);
 
 /// A slice's values on the icosphere of SurfaceSampling::level, what its smooth surfaces and time-map meshes are
 /// drawn from.
