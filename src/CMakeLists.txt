@@ -144,6 +144,7 @@ add_library(cmgatlas_atlas STATIC
   atlas/stages/figures.cpp
   atlas/stages/meshes.cpp
   atlas/stages/modification.cpp
+  atlas/stages/plot_figure.cpp
   atlas/stages/render_figure.cpp
   atlas/stages/simulation.cpp
   atlas/stages/timemap_surface.cpp

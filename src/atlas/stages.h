@@ -5,6 +5,7 @@
 #include "atlas/stages/figures.h"
 #include "atlas/stages/meshes.h"
 #include "atlas/stages/modification.h"
+#include "atlas/stages/plot_figure.h"
 #include "atlas/stages/render_figure.h"
 #include "atlas/stages/simulation.h"
 #include "atlas/stages/timemap_surface.h"

@@ -353,8 +353,15 @@ const std::vector<std::string>& fig10_panels() {
   return k;
 }
 
+void validate_fig10_panel(const std::string& panel) {
+  const std::vector<std::string>& known = fig10_panels();
+  if (std::find(known.begin(), known.end(), panel) == known.end())
+    throw InputError("panel = " + panel + ": must be error, det, rates or omega");
+}
+
 render::PlotLayout plot_fig10(const std::vector<ControlSample>& samples, const std::string& panel,
                               const render::PlotPage& page, const std::string& path, const PlotStyle& style) {
+  validate_fig10_panel(panel);
   std::vector<double> t;
   for (const ControlSample& c : samples) t.push_back(c.t_s);
   auto column = [&](auto get) {
@@ -376,7 +383,7 @@ render::PlotLayout plot_fig10(const std::vector<ControlSample>& samples, const s
       series.push_back({gimbal_rate_symbol(i), t,
                         column([i](const ControlSample& c) { return c.rate_rad_s[static_cast<Eigen::Index>(i)]; })});
     y_label = "gimbal rate [rad/s]", what = "Applied gimbal rates", figure = "Fig. 10 a";
-  } else if (panel == "omega") {
+  } else {  // omega
     for (int i = 0; i < 3; ++i) {
       const std::string n = std::to_string(i + 1);
       series.push_back({"#gw#d" + n + "#u", t, column([i](const ControlSample& c) { return c.omega_rad_s[i]; })});
@@ -384,8 +391,6 @@ render::PlotLayout plot_fig10(const std::vector<ControlSample>& samples, const s
           {"#gw#d" + n + ",ref#u", t, column([i](const ControlSample& c) { return c.omega_ref_rad_s[i]; }), true});
     }
     y_label = "body rate [rad/s]", what = "Body rates and reference", figure = "Fig. 10 b";
-  } else {
-    throw InputError("panel = " + panel + ": must be error, det, rates or omega");
   }
   make_parent(path);
   render::PlotOptions options;
@@ -404,10 +409,14 @@ void plot_timemap_heatmap(const TimemapSlice& sl, TimemapKind kind, const render
   render::plot_heatmaps(path, page, {panel}, 1);
 }
 
+void validate_histogram_bins(int bins) {
+  if (bins < 2 || bins > 500) throw InputError("bins = " + std::to_string(bins) + ": must be in [2, 500]");
+}
+
 void plot_ratio_histogram(const TimemapSlice& sl, int bins, const render::PlotPage& page, const std::string& path,
                           const PlotStyle& style) {
   if (sl.ratio.values.empty()) throw InputError("histogram: the map has no optimal ratios (a map with --optimal)");
-  if (bins < 2 || bins > 500) throw InputError("bins = " + std::to_string(bins) + ": must be in [2, 500]");
+  validate_histogram_bins(bins);
   const ColorRange range = timemap_range(sl, TimemapKind::kRatio);
   make_parent(path);
   render::plot_histogram(

@@ -124,10 +124,14 @@ render::PlotLayout plot_fig10(const std::vector<ControlSample>& samples, const s
                               const render::PlotPage& page, const std::string& path, const PlotStyle& style = {});
 /// The Fig. 10 panels, in the report's order.
 const std::vector<std::string>& fig10_panels();
+/// Throws InputError naming "panel" unless `panel` is one of fig10_panels().
+void validate_fig10_panel(const std::string& panel);
 /// A latitude-longitude heat map of a slice (kind approx | optimal | ratio). Throws InputError when the slice is not
 /// a latlong map with at least 2 x 2 values of that kind.
 void plot_timemap_heatmap(const TimemapSlice& slice, TimemapKind kind, const render::PlotPage& page,
                           const std::string& path, const PlotStyle& style = {});
+/// Throws InputError naming "bins" unless a histogram's bin count is in [2, 500].
+void validate_histogram_bins(int bins);
 /// The histogram of a slice's optimal / approximate ratios. Throws InputError when it has none.
 void plot_ratio_histogram(const TimemapSlice& slice, int bins, const render::PlotPage& page, const std::string& path,
                           const PlotStyle& style = {});

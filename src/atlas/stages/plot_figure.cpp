@@ -1,0 +1,104 @@
+#include "atlas/stages/plot_figure.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <vector>
+
+#include "atlas/stages/modification.h"
+#include "atlas/stages/simulation.h"
+#include "atlas/stages/timemap_surface.h"
+#include "errors/input_error.h"
+#include "render/plot2d.h"
+
+namespace cmgatlas::atlas {
+namespace {
+
+bool is_page_side(double side_in) { return side_in >= 1 && side_in <= 40; }
+
+std::string number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+void validate_raster(const render::PlotPage& page) {
+  render::validate_raster(std::lround(page.width_in * page.dpi), std::lround(page.height_in * page.dpi));
+}
+
+render::PlotPage request_page(const PlotRequest& q) {
+  render::PlotPage page = render::plot_page(q.print);
+  if (q.size_in) page.width_in = (*q.size_in)[0], page.height_in = (*q.size_in)[1];
+  return page;
+}
+
+// A table of a user's folder; a missing file names the command that makes it.
+template <class Reader>
+auto read_table(const std::filesystem::path& path, const std::string& how_to_make, Reader read) {
+  if (!std::filesystem::exists(path)) throw InputError(path.string() + ": not found (" + how_to_make + ")");
+  return read(path);
+}
+
+void plot_folder_figure(const PlotRequest& q, const render::PlotPage& page, const PlotStyle& style) {
+  if (q.figure == PlotFigure::kFig9) {
+    const std::string how = "run cmgatlas modify --out " + q.dir.string();
+    const TrajectoryTable a = read_table(q.dir / "approximate.csv", how, read_trajectory_csv);
+    const TrajectoryTable m = read_table(q.dir / "modified.csv", how, read_trajectory_csv);
+    plot_fig9(a, m, page, q.out, style);
+  } else {
+    const std::vector<ControlSample> c =
+        read_table(q.dir / "simulation.csv", "run cmgatlas simulate --out " + q.dir.string(), read_simulation_csv);
+    plot_fig10(c, q.panel, page, q.out, style);
+  }
+}
+
+void plot_map_figure(const PlotRequest& q, const render::PlotPage& page, const PlotStyle& style) {
+  const std::vector<TimemapSlice> slices = timemap_slices_from(q.scenario, q.map_dir, q.progress);
+  const TimemapSlice& sl = select_slice(slices, q.angle_deg);
+  if (q.figure == PlotFigure::kHistogram)
+    plot_ratio_histogram(sl, q.bins, page, q.out, style);
+  else
+    plot_timemap_heatmap(sl, q.kind, page, q.out, style);
+}
+
+}  // namespace
+
+std::array<double, 2> parse_size_in(const std::string& text, const std::string& field) {
+  std::array<double, 2> in{};
+  try {
+    in[0] = std::stod(text.substr(0, text.find('x')));
+    in[1] = std::stod(text.substr(text.find('x') + 1));  // no 'x': npos + 1 is 0, the whole text again
+  } catch (const std::logic_error&) {
+    throw InputError(field + " = " + text + ": expected WIDTHxHEIGHT in inches");
+  }
+  if (!is_page_side(in[0]) || !is_page_side(in[1]))
+    throw InputError(field + " = " + text + ": each side must be in [1, 40] inches");
+  return in;
+}
+
+void validate(const PlotRequest& q) {
+  render::validate(q.print);
+  if (q.size_in) {
+    const auto [w, h] = *q.size_in;
+    if (!is_page_side(w) || !is_page_side(h))
+      throw InputError("size_in = " + number(w) + "x" + number(h) + ": each side must be in [1, 40] inches");
+    validate_raster(request_page(q));
+  }
+  if (q.figure == PlotFigure::kFig9) validate_raster(fig9_page(request_page(q), 4));  // four panels, a taller page
+  render::plot_device_for(q.out);                                                     // throws naming out
+  if (q.figure == PlotFigure::kFig10) validate_fig10_panel(q.panel);
+  if (q.figure == PlotFigure::kHistogram) validate_histogram_bins(q.bins);
+}
+
+void plot_figure(const PlotRequest& q) {
+  validate(q);
+  const render::PlotPage page = request_page(q);
+  // A folder's figures are not known to be the paper's scenario: no paper figure numbers in their titles.
+  const PlotStyle style{q.titled, false};
+  if (q.figure == PlotFigure::kFig9 || q.figure == PlotFigure::kFig10)
+    plot_folder_figure(q, page, style);
+  else
+    plot_map_figure(q, page, style);
+}
+
+}  // namespace cmgatlas::atlas
