@@ -1,22 +1,12 @@
-#include <chrono>
-#include <cmath>
-#include <filesystem>
-#include <fstream>
 #include <iomanip>
-#include <map>
-#include <sstream>
+#include <optional>
+#include <string>
 
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "atlas/runner.h"
 #include "atlas/stages.h"
-#include "cmg/envelope.h"
 #include "errors/input_error.h"
-#include "maneuver/maneuver_map.h"
-#include "mesh/mesh_cgal.h"
-#include "mesh/mesh_export.h"
-#include "mesh/surface_meshes.h"
 
 namespace cmgatlas::app {
 namespace {
@@ -41,9 +31,7 @@ void print_meshes(const nlohmann::json& j, std::ostream& out) {
         << " left out: their sign sets collapse to a circle or a point (gimbal axes in common)\n";
 }
 
-}  // namespace
-
-int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
+cxxopts::Options mesh_options() {
   cxxopts::Options options("cmgatlas mesh",
                            "Meshes (CGAL) and their export (assimp): envelope, singular surfaces, time maps");
   options.add_options()("what", "envelope | singular | timemap | all", cxxopts::value<std::string>())(
@@ -57,45 +45,53 @@ int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
       "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())(
       "json", "print the checks as JSON")("quiet", "no progress output")("h,help", "this help");
   options.parse_positional({"what"});
-  const auto r = parse_options(options, "cmgatlas mesh", args);
-  if (r.count("help")) return out << options.help(), 0;
+  return options;
+}
+
+atlas::MeshFolderRequest mesh_request(const cxxopts::ParseResult& r) {
   if (!r.count("what")) throw InputError("cmgatlas mesh: expected envelope, singular, timemap or all");
   const std::string what = r["what"].as<std::string>();
   if (what != "envelope" && what != "singular" && what != "timemap" && what != "all")
     throw InputError("cmgatlas mesh " + what + ": unknown; expected envelope, singular, timemap or all");
-  atlas::MeshSetRequest q;
+  atlas::MeshFolderRequest q;
   q.level = r["resolution"].as<int>();
   q.formats = split(r["format"].as<std::string>(), ',');
   q.colormap = r["colormap"].as<std::string>();
-  const Scenario s =
-      load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
-  q.hw_Nms = s.spacecraft.hw_Nms;
-  if (!s.array.is_roof()) q.array = to_cmg_array(s.array);
+  q.scenario = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
   q.envelope = what == "envelope" || what == "all";
   q.singular = what == "singular" || what == "all";
-  if (what == "timemap" || what == "all") q.timemaps = timemap_slices_for(r, s);
-  // The time maps on the icosphere of --resolution, the approximate T computed there for the config's map, of any
-  // array (a --map of another scenario is interpolated from its own values), as render does.
-  q.approximate = atlas::map_request(s);
-  if (r.count("map") && !atlas::is_same_approximate_scenario(r["map"].as<std::string>(), *q.approximate))
-    q.approximate.reset();
-  with_flags({{"level", "--resolution"}, {"formats", "--format"}, {"colormap", "--colormap"}, {"map", "--map"}},
-             [&] { atlas::validate(q); });
-  const std::filesystem::path dir = r["out"].as<std::string>();
-  // Written whole or not at all, into a folder that is missing, empty or an earlier mesh output.
-  atlas::OutputFolder folder = with_flag("--out", [&] { return atlas::OutputFolder(dir, "mesh"); });
-  const atlas::MeshSet set = atlas::write_mesh_set(q, folder.dir());
-  const nlohmann::json j = atlas::mesh_set_json(set, q.level);
-  io::write_file_atomically((folder.dir() / "meshes.json").string(), j.dump(2) + "\n");
-  folder.commit();
+  q.timemaps = what == "timemap" || what == "all";
+  if (r.count("map")) q.map_dir = r["map"].as<std::string>();
+  q.dir = r["out"].as<std::string>();
+  return q;
+}
+
+}  // namespace
+
+int mesh_command(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options = mesh_options();
+  const auto r = parse_options(options, "cmgatlas mesh", args);
+  if (r.count("help")) return out << options.help(), 0;
+  atlas::MeshFolderRequest q = mesh_request(r);
+  ProgressBars bars(false);  // the config's map: a second or more for another array than the roof
+  q.progress = bars.callback();
+  // The library's names of the request's quantities, as flags; "map =" alone: a `map: ...` message is of any map.
+  const atlas::MeshFolder f = with_flags({{"level", "--resolution"},
+                                          {"formats", "--format"},
+                                          {"colormap", "--colormap"},
+                                          {"timemaps", "--map"},
+                                          {"map =", "--map ="},
+                                          {"out", "--out"}},
+                                         [&] { return atlas::write_mesh_folder(q); });
+  bars.finish();
   if (r.count("json")) {
-    out << j.dump(2) << "\n";
+    out << f.json.dump(2) << "\n";
   } else {
-    print_meshes(j, out);
-    out << "wrote " << count_text(static_cast<long long>(q.formats.size()), "format") << " to " << dir.string()
-        << " in " << std::setprecision(2) << set.wall_time_s << " s\n";
+    print_meshes(f.json, out);
+    out << "wrote " << count_text(static_cast<long long>(q.formats.size()), "format") << " to " << q.dir.string()
+        << " in " << std::setprecision(2) << f.set.wall_time_s << " s\n";
   }
-  return set.all_read_back ? 0 : failure_status("mesh: a file does not read back as written: " + set.first_bad);
+  return f.set.all_read_back ? 0 : failure_status("mesh: a file does not read back as written: " + f.set.first_bad);
 }
 
 }  // namespace cmgatlas::app

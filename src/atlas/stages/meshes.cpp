@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "atlas/runner/output_folder.h"
 #include "atlas/stages/timemap_surface.h"
 #include "cmg/envelope.h"
 #include "errors/input_error.h"
@@ -157,7 +158,7 @@ void validate(const MeshSetRequest& q) {
   Colormap::by_name(q.colormap);
   for (const TimemapSlice& sl : q.timemaps)
     if (sl.approx.directions.size() < 4)
-      throw InputError("map: the approximate map at " + shortest(sl.angle_deg) +
+      throw InputError("timemaps: the approximate map at " + shortest(sl.angle_deg) +
                        " deg has fewer than 4 successful directions");
 }
 
@@ -172,6 +173,31 @@ MeshSet write_mesh_set(const MeshSetRequest& q, const std::filesystem::path& dir
   for (const TimemapSlice& sl : q.timemaps) write_timemaps(q, sl, cmap, w);
   w.set().wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return w.set();
+}
+
+MeshSetRequest mesh_set_request(const MeshFolderRequest& f) {
+  MeshSetRequest q;
+  q.hw_Nms = f.scenario.spacecraft.hw_Nms;
+  if (!f.scenario.array.is_roof()) q.array = to_cmg_array(f.scenario.array);
+  q.level = f.level, q.formats = f.formats, q.colormap = f.colormap;
+  q.envelope = f.envelope, q.singular = f.singular;
+  if (f.timemaps) q.timemaps = timemap_slices_from(f.scenario, f.map_dir, f.progress);
+  // The time maps on the icosphere of `level`, the approximate T computed there for the scenario's map, of any array
+  // (a map of another scenario is interpolated from its own values), as the figures' smooth surfaces.
+  q.approximate = fine_approximate_request(f.scenario, f.map_dir);
+  return q;
+}
+
+MeshFolder write_mesh_folder(const MeshFolderRequest& f) {
+  const MeshSetRequest q = mesh_set_request(f);
+  validate(q);
+  OutputFolder folder(f.dir, "mesh");
+  MeshFolder out;
+  out.set = write_mesh_set(q, folder.dir());
+  out.json = mesh_set_json(out.set, q.level);
+  io::write_file_atomically((folder.dir() / "meshes.json").string(), out.json.dump(2) + "\n");
+  folder.commit();
+  return out;
 }
 
 nlohmann::json mesh_set_json(const MeshSet& set, int level, Times times) {

@@ -12,6 +12,7 @@
 #include "atlas/maps/map_compute.h"
 #include "atlas/maps/timemap_source.h"
 #include "cmg/cmg_array.h"
+#include "config/scenario.h"
 #include "mesh/colormap.h"
 
 namespace cmgatlas::atlas {
@@ -46,8 +47,8 @@ struct MeshSet {
   double wall_time_s = 0.0;
 };
 
-/// Throws InputError naming "level", "formats" or "colormap", or a slice with fewer than 4 approximate values,
-/// before anything is written.
+/// Throws InputError naming "level", "formats" or "colormap", or "timemaps" for a slice with fewer than 4 approximate
+/// values, before anything is written.
 void validate(const MeshSetRequest& request);
 
 /// Writes the meshes into `dir` (validating the request first).
@@ -55,5 +56,34 @@ MeshSet write_mesh_set(const MeshSetRequest& request, const std::filesystem::pat
 
 /// meshes.json of a mesh set.
 nlohmann::json mesh_set_json(const MeshSet& set, int level, Times times = Times::kWith);
+
+/// A folder of meshes of a scenario, as `cmgatlas mesh` writes it: which meshes, from which map, in which formats.
+struct MeshFolderRequest {
+  /// The array and hw of the envelope and singular surfaces (the roof's by Table 1 and Eqs. 14–16); the time maps'
+  /// spacecraft, and their map when there is no map_dir.
+  Scenario scenario;
+  bool envelope = true, singular = true, timemaps = false;
+  std::optional<std::filesystem::path> map_dir;  ///< the time maps' `cmgatlas map` folder; none: compute the map
+  int level = 5;                                 ///< as MeshSetRequest::level
+  std::vector<std::string> formats = {"glb", "obj", "stl", "ply", "vtp"};
+  std::string colormap = "viridis";
+  std::filesystem::path dir = "out/mesh";  ///< the folder written: missing, empty or an earlier mesh output
+  ProgressFn progress;                     ///< the scenario's map, when computed
+};
+
+/// What write_mesh_folder wrote: the meshes and their meshes.json.
+struct MeshFolder {
+  MeshSet set;
+  nlohmann::json json;
+};
+
+/// The mesh set of a folder request: its array and hw, and its time maps read from map_dir or computed now, drawn on
+/// the icosphere of `level` with the approximate T computed there for the scenario (fine_approximate_request).
+MeshSetRequest mesh_set_request(const MeshFolderRequest& request);
+
+/// Writes the meshes of `request` and their meshes.json into request.dir, whole or not at all (OutputFolder of kind
+/// "mesh"), after validate(mesh_set_request(request)). Throws InputError naming level, formats, colormap, timemaps,
+/// map or out.
+MeshFolder write_mesh_folder(const MeshFolderRequest& request);
 
 }  // namespace cmgatlas::atlas
