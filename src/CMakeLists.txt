@@ -88,6 +88,7 @@ add_library(cmgatlas_optimal STATIC
   optimal/double_integrator.cpp
   optimal/ipopt_solver.cpp
   optimal/nlp.cpp
+  optimal/options_validation.cpp
   optimal/random_maneuvers.cpp
   optimal/time_optimal.cpp
   optimal/time_optimal_problem.cpp
@@ -144,6 +145,7 @@ add_library(cmgatlas_atlas STATIC
   atlas/stages/figures.cpp
   atlas/stages/meshes.cpp
   atlas/stages/modification.cpp
+  atlas/stages/optimal_solve.cpp
   atlas/stages/plot_figure.cpp
   atlas/stages/render_figure.cpp
   atlas/stages/simulation.cpp

@@ -28,7 +28,7 @@ cmgatlas_test(mesh_tests
   SOURCES mesh/array_singular_meshes_test.cpp mesh/mesh_export_test.cpp mesh/surface_meshes_test.cpp
   LIBS cmgatlas::mesh nlohmann_json::nlohmann_json)
 cmgatlas_test(optimal_tests
-  SOURCES optimal/optimal_test.cpp optimal/robustness_test.cpp
+  SOURCES optimal/optimal_test.cpp optimal/options_validation_test.cpp optimal/robustness_test.cpp
   LIBS cmgatlas::optimal cmgatlas::atlas)
 cmgatlas_test(control_tests
   SOURCES control/attitude_control_test.cpp
@@ -47,6 +47,7 @@ cmgatlas_test(app_unit_tests
   SOURCES app/map_table_test.cpp atlas/history_test.cpp atlas/report_text_test.cpp atlas/result_codec_test.cpp
           atlas/timemap_surface_test.cpp atlas/figures2d_test.cpp atlas/figure_text_test.cpp
           atlas/stage_cache_test.cpp atlas/output_folder_test.cpp atlas/simulation_test.cpp atlas/report_run_test.cpp
+          atlas/optimal_solve_test.cpp
           atlas/render_figure_test.cpp atlas/plot_figure_test.cpp atlas/meshes_test.cpp
   LIBS cmgatlas::app SQLite::SQLite3)
 cmgatlas_test(app_tests

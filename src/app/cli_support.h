@@ -16,9 +16,9 @@
 #include "atlas/common.h"
 #include "atlas/maps.h"
 #include "atlas/runner.h"
+#include "atlas/stages.h"
 #include "config/scenario.h"
 #include "errors/input_error.h"
-#include "optimal/time_optimal.h"
 #include "render/print_size.h"
 
 namespace cmgatlas::app {
@@ -41,8 +41,6 @@ Scenario load_scenario(const std::optional<std::string>& config_path, const std:
 /// The optimal-solve flags shared by `optimal` and `map --optimal`, and their parsed options.
 void add_optimal_options(cxxopts::Options& options);
 OptimalOptions optimal_options_from(const cxxopts::ParseResult& r);
-/// Every start's outcome of a solve, as JSON (the optimal command's starts_tried).
-nlohmann::json starts_json(const std::vector<StartOutcome>& outcomes);
 
 /// The printed-size flags of figures (render, plot, report): --column single|double, --width-mm, --height-mm,
 /// --font-pt and --dpi, each over `size` (the command's default, which `defaults` describes in the help).

@@ -669,6 +669,7 @@ void solve_eigenaxis_path(Solve& solve, const Maneuver& m, const std::vector<Opt
 
 OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& axis_in, double angle,
                                  const OptimalOptions& opt, const std::vector<OptimalSeed>& seeds) {
+  validate(opt);
   const auto t0 = std::chrono::steady_clock::now();
   const Eigen::Vector3d axis = axis_in.normalized();
   OptimalResult best;

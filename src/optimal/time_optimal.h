@@ -54,6 +54,24 @@ struct OptimalOptions {
   int max_T_widenings = 4;
 };
 
+/// A range of whole numbers, both ends included, and its text in validate()'s messages.
+struct CountRange {
+  int lo, hi;
+  const char* text;
+  bool contains(int n) const { return n >= lo && n <= hi; }
+};
+/// The counts validate() accepts: OptimalOptions::starts; segments (or 0, chosen from the maneuver); max_segments.
+inline constexpr CountRange kOptimalStarts{1, 50, "[1, 50]"};
+inline constexpr CountRange kOptimalSegments{4, 400, "[4, 400]"};
+inline constexpr CountRange kOptimalMaxSegments{4, 1024, "[4, 1024]"};
+
+/// Throws InputError for the first option that breaks its rule, naming it "optimal.<member>" with its value and the
+/// rule ("optimal.starts = 0: must be a whole number in [1, 50]"): the counts within kOptimalStarts,
+/// kOptimalSegments (or 0) and kOptimalMaxSegments, segments at most max_segments, every tolerance finite and > 0,
+/// max_iterations >= 1, both wall-time budgets finite and >= 0, T_widening finite and > 1, max_T_widenings >= 0.
+/// solve_time_optimal() checks its options with it.
+void validate(const OptimalOptions& options);
+
 /// A solved trajectory: node states and the piecewise-constant control.
 struct OptimalTrajectory {
   double T_s = 0.0;
@@ -162,7 +180,8 @@ struct OptimalResult {
 /// Keeps the shortest verified solution over the starts.
 /// `seeds` are extra starts from solved neighbours (tried right after the approximate guess). A solution that misses
 /// only the attitude tolerance is refined (OptimalOptions::max_segments). The eigen-axis path also starts from the
-/// free-path solution, with the path constraint tightened by continuation.
+/// free-path solution, with the path constraint tightened by continuation. Throws InputError for options that
+/// validate() refuses.
 OptimalResult solve_time_optimal(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad,
                                  const OptimalOptions& options, const std::vector<OptimalSeed>& seeds = {});
 
