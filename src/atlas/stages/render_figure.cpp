@@ -48,9 +48,10 @@ RenderedFigure draw_fig7(render::FigureRenderer& renderer, std::vector<SurfaceFi
   FigureStyle panel = figure_style(layout.panel);
   panel.view = q.view, panel.perspective = q.perspective, panel.title = q.title.value_or("");
   const DrawnFigure d = draw_composite(renderer, std::move(panels), layout.cols, panel, q.out);
-  RenderedFigure f{q.out, layout.cols * panel.width_px, (3 / layout.cols) * d.panel_height_px, q.print.dpi,
-                   q.print.font_pt};  // as render::compose sets the panels
-  f.triangles = d.triangles;
+  RenderedFigure f;
+  f.out = q.out, f.dpi = q.print.dpi, f.font_pt = q.print.font_pt, f.triangles = d.triangles;
+  f.width_px = layout.cols * panel.width_px;  // as render::compose sets the panels
+  f.height_px = (3 / layout.cols) * d.panel_height_px;
   return f;
 }
 
@@ -60,9 +61,10 @@ RenderedFigure draw_single(render::FigureRenderer& renderer, SurfaceFigure figur
   style.view = q.view, style.perspective = q.perspective;
   style.title = q.title.value_or(""), style.caption = q.caption.value_or("");
   const DrawnFigure d = draw_surface_figure(renderer, std::move(figure), style, q.out);
-  // Taller than asked when its text needed the room.
-  RenderedFigure f{q.out, style.width_px, d.panel_height_px, style.dpi, style.font_pt};
-  f.triangles = d.triangles;
+  RenderedFigure f;
+  f.out = q.out, f.dpi = style.dpi, f.font_pt = style.font_pt, f.triangles = d.triangles;
+  f.width_px = style.width_px;
+  f.height_px = d.panel_height_px;  // taller than asked when its text needed the room
   return f;
 }
 
