@@ -147,6 +147,7 @@ add_library(cmgatlas_atlas STATIC
   atlas/stages/modification.cpp
   atlas/stages/optimal_solve.cpp
   atlas/stages/plot_figure.cpp
+  atlas/stages/point_queries.cpp
   atlas/stages/render_figure.cpp
   atlas/stages/simulation.cpp
   atlas/stages/timemap_surface.cpp
