@@ -1,14 +1,12 @@
-#include <chrono>
 #include <iomanip>
-#include <numbers>
 
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "atlas/runner.h"
+#include "atlas/common.h"
+#include "atlas/stages.h"
+#include "config/array_config.h"
 #include "errors/input_error.h"
-#include "maneuver/approximate.h"
-#include "maneuver/trajectory.h"
 
 namespace cmgatlas::app {
 namespace {
@@ -26,8 +24,8 @@ cxxopts::Options maneuver_options() {
 }
 
 // The text summary: times to 1 ms (the JSON keeps every digit), angles to 0.01 deg, the rest to 4 decimals.
-void print_maneuver(const Scenario& s, const Spacecraft& sc, const ManeuverEstimate& e,
-                    const std::optional<double>& err_deg, std::ostream& out) {
+void print_maneuver(const Scenario& s, const atlas::ManeuverPoint& p, std::ostream& out) {
+  const ManeuverEstimate& e = p.estimate;
   out << std::fixed << std::setprecision(4);
   out << "maneuver " << shortest(s.maneuver.angle_deg) << " deg about [" << e.axis.transpose() << "], "
       << to_string(s.maneuver.mode) << " mode: " << to_string(e.status) << "\n";
@@ -38,10 +36,23 @@ void print_maneuver(const Scenario& s, const Spacecraft& sc, const ManeuverEstim
       << "  T_c      " << time_text(e.T_c_s) << " s  (Eq. 31)\n"
       << "  \u03c9_c      " << e.omega_c_rad_s << " rad/s\n"
       << "  h_mag    " << e.h_mag_Nms << " Nms of h_env " << e.h_env_Nms << " Nms ("
-      << (sc.array ? array_label(s.array) + " array" : std::string(to_string(e.envelope_type))) << ")\n"
+      << (p.has_array ? array_label(s.array) + " array" : std::string(to_string(e.envelope_type))) << ")\n"
       << std::setprecision(2) << "  \u03b8_c      [" << theta_c_deg.transpose() << "] deg, travel "
       << e.gimbal_travel_rad * kRadToDeg << " deg\n"
-      << std::setprecision(3) << "  final attitude error of the approximate trajectory " << *err_deg << " deg\n";
+      << std::setprecision(3) << "  final attitude error of the approximate trajectory " << *p.final_attitude_error_deg
+      << " deg\n";
+}
+
+// The request of the flags: the scenario with --axis, --angle-deg and --mode (the library checks their values).
+atlas::ManeuverRequest maneuver_request(const cxxopts::ParseResult& r) {
+  atlas::ManeuverRequest q;
+  Scenario& s = q.scenario;
+  s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
+  if (r.count("axis")) s.maneuver.axis = parse_vector3(r["axis"].as<std::string>(), "--axis");
+  if (r.count("angle-deg"))
+    s.maneuver.angle_deg = parse_number_list(r["angle-deg"].as<std::string>(), "--angle-deg").at(0);
+  if (r.count("mode")) s.maneuver.mode = parse_mode(r["mode"].as<std::string>(), "--mode");
+  return q;
 }
 
 }  // namespace
@@ -50,56 +61,14 @@ int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
   cxxopts::Options options = maneuver_options();
   const auto r = parse_options(options, "cmgatlas maneuver", args);
   if (r.count("help")) return out << options.help(), 0;
-  Scenario s = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
-  if (r.count("axis")) s.maneuver.axis = parse_vector3(r["axis"].as<std::string>(), "--axis");
-  if (r.count("angle-deg"))
-    s.maneuver.angle_deg = parse_number_list(r["angle-deg"].as<std::string>(), "--angle-deg").at(0);
-  if (r.count("mode")) s.maneuver.mode = parse_mode(r["mode"].as<std::string>(), "--mode");
-  validate_axis(s.maneuver.axis, "--axis");
-  validate_angle_deg(s.maneuver.angle_deg, "--angle-deg");
-
-  const Spacecraft sc = to_spacecraft(s);
-  ApproximateOptions opts;
-  opts.mode = s.maneuver.mode;
-  const auto t0 = std::chrono::steady_clock::now();
-  const ManeuverEstimate e =
-      approximate_minimum_time(sc, s.maneuver.axis, s.maneuver.angle_deg * std::numbers::pi / 180.0, opts);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::optional<double> err_deg;
-  if (e.status == EstimateStatus::kOk) err_deg = approximate_final_attitude_error(sc, e) * 180.0 / std::numbers::pi;
-
-  const std::string infeasible_reason =
-      "maneuver: infeasible: no momentum along the axis gives a coast (T_c >= 0) within the envelope";
-  {
-    const nlohmann::json j = {
-        {"status", std::string(to_string(e.status))},
-        {"mode", std::string(to_string(opts.mode))},
-        {"axis", {e.axis[0], e.axis[1], e.axis[2]}},
-        {"angle_deg", s.maneuver.angle_deg},
-        {"T_s", e.T_s},
-        {"T_gimbal_s", e.T_gimbal_s},
-        {"T_c_s", e.T_c_s},
-        {"omega_c_rad_s", e.omega_c_rad_s},
-        {"h_mag_Nms", e.h_mag_Nms},
-        {"h_env_Nms", e.h_env_Nms},
-        {"array", array_label(s.array)},
-        {"envelope_type", sc.array ? nlohmann::json(nullptr) : nlohmann::json(std::string(to_string(e.envelope_type)))},
-        {"theta_c_rad", {e.theta_c_rad[0], e.theta_c_rad[1], e.theta_c_rad[2], e.theta_c_rad[3]}},
-        {"gimbal_travel_rad", e.gimbal_travel_rad},
-        {"final_attitude_error_deg", opt(err_deg)},
-        {"evaluations", e.evaluations},
-        {"wall_time_s", wall}};
-    // Never a NaN or an infinity printed as null (or as a number) with exit 0.
-    if (const std::string at = atlas::first_non_finite(j); e.status == EstimateStatus::kOk && !at.empty())
-      throw std::runtime_error("maneuver: the estimate's value at " + at + " is not finite");
-    if (r.count("json")) {
-      out << j.dump(2) << "\n";
-      return e.status == EstimateStatus::kOk ? 0 : failure_status(infeasible_reason);
-    }
-  }
-  print_maneuver(s, sc, e, err_deg, out);
-  if (e.status != EstimateStatus::kOk) return failure_status(infeasible_reason);
-  return 0;
+  const atlas::ManeuverRequest q = maneuver_request(r);
+  const atlas::ManeuverPoint p = with_flags({{"maneuver.axis", "--axis"}, {"maneuver.angle_deg", "--angle-deg"}},
+                                            [&] { return atlas::maneuver_point(q); });
+  if (r.count("json"))
+    out << p.json.dump(2) << "\n";
+  else
+    print_maneuver(q.scenario, p, out);
+  return p.failure.empty() ? 0 : failure_status("maneuver: " + p.failure);
 }
 
 }  // namespace cmgatlas::app
