@@ -118,6 +118,12 @@ add_custom_target(cmgatlas_build_info
 # The atlas layer: the pipeline's typed stages, shared by the CLI commands and the report.
 add_library(cmgatlas_atlas STATIC
   ${build_info_cpp}
+  atlas/bench/approx_bench.cpp
+  atlas/bench/bench_support.cpp
+  atlas/bench/optimal_bench.cpp
+  atlas/bench/render_bench.cpp
+  atlas/bench/robust_bench.cpp
+  atlas/bench/timemap_figure_bench.cpp
   atlas/common/machine.cpp
   atlas/common/outputs.cpp
   atlas/common/paper_values.cpp

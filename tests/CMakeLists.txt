@@ -45,6 +45,7 @@ cmgatlas_test(io_tests
   LIBS cmgatlas::io)
 cmgatlas_test(app_unit_tests
   SOURCES app/map_table_test.cpp atlas/history_test.cpp atlas/report_text_test.cpp atlas/result_codec_test.cpp
+          atlas/bench_test.cpp
           atlas/timemap_surface_test.cpp atlas/figures2d_test.cpp atlas/figure_text_test.cpp
           atlas/stage_cache_test.cpp atlas/output_folder_test.cpp atlas/simulation_test.cpp atlas/report_run_test.cpp
           atlas/optimal_solve_test.cpp atlas/point_queries_test.cpp
