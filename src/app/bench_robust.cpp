@@ -1,20 +1,15 @@
-#include <algorithm>
 #include <cstdio>
-#include <iostream>
-#include <map>
-#include <numbers>
 
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
+#include "atlas/bench.h"
 #include "errors/input_error.h"
-#include "optimal/random_maneuvers.h"
-#include "optimal/time_optimal.h"
 
 namespace cmgatlas::app {
+namespace {
 
-// `cmgatlas bench robust`: the share of verified solves over seeded random scenarios, with each failure's reason.
-int bench_robust(const std::vector<std::string>& args, std::ostream& out) {
+cxxopts::Options robust_options() {
   cxxopts::Options options("cmgatlas bench robust",
                            "Time-optimal solves over seeded random valid scenarios and maneuvers (J with off-diagonal "
                            "terms, hw, bounds, theta0, axes anywhere, angles in (0, 180]): the share that verifies");
@@ -23,78 +18,37 @@ int bench_robust(const std::vector<std::string>& args, std::ostream& out) {
       "case", "solve only this case of the set (with every start's outcome)", cxxopts::value<int>())(
       "json", "print JSON")("h,help", "this help");
   add_optimal_options(options);
+  return options;
+}
+
+// Progress on stderr: the solves so far, redrawn, and each failure's reason on its own lines.
+void report_case(const RobustBenchCase& c, size_t total, int verified) {
+  std::fprintf(stderr, "\rbench robust: %zu/%zu solved, %d verified", c.index + 1, total, verified);
+  if (c.status != OptimalStatus::kOk)
+    std::fprintf(stderr, "\ncase %zu %s: %s\n  %s\n", c.index, std::string(to_string(c.status)).c_str(),
+                 c.reason.c_str(), c.scenario.c_str());
+}
+
+}  // namespace
+
+// `cmgatlas bench robust`: the share of verified solves over seeded random scenarios, with each failure's reason.
+int bench_robust(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options = robust_options();
   const auto r = parse_options(options, "cmgatlas bench robust", args);
   if (r.count("help")) return out << options.help(), 0;
-  const int count = r["count"].as<int>();
-  if (count < 1 || count > 100000) throw InputError("--count = " + std::to_string(count) + ": must be in [1, 100000]");
-  const OptimalOptions opt = optimal_options_from(r);
-  const std::vector<RandomManeuver> cases = random_maneuvers(r["seed"].as<unsigned long long>(), count);
-  nlohmann::json rows = nlohmann::json::array();
-  std::vector<double> wall;
-  std::map<int, int> segments_used;
-  int verified = 0;
-  const int only = r.count("case") ? r["case"].as<int>() : -1;
-  if (only >= count) throw InputError("--case = " + std::to_string(only) + ": must be below --count");
-  for (size_t i = 0; i < cases.size(); ++i) {
-    if (only >= 0 && static_cast<int>(i) != only) continue;
-    const RandomManeuver& m = cases[i];
-    const OptimalResult res = solve_time_optimal(m.spacecraft, m.axis, m.angle_rad, opt);
-    const bool ok = res.status == OptimalStatus::kOk;
-    verified += ok;
-    wall.push_back(res.wall_time_s);
-    ++segments_used[static_cast<int>(res.trajectory.accel_rad_s2.size())];
-    const std::string reason = ok                                 ? ""
-                               : res.verification_message.empty() ? res.solver_status
-                                                                  : res.verification_message;
-    rows.push_back({{"case", i},
-                    {"scenario", m.description},
-                    {"status", std::string(to_string(res.status))},
-                    {"reason", reason},
-                    {"T_s", res.T_s},
-                    {"T_approx_s", res.T_approx_s},
-                    {"segments", res.trajectory.accel_rad_s2.size()},
-                    {"wall_time_s", res.wall_time_s},
-                    {"starts_tried", starts_json(res.outcomes)}});
-    std::fprintf(stderr, "\rbench robust: %zu/%zu solved, %d verified", i + 1, cases.size(), verified);
-    if (!ok)
-      std::fprintf(stderr, "\ncase %zu %s: %s\n  %s\n", i, std::string(to_string(res.status)).c_str(), reason.c_str(),
-                   m.description.c_str());
-  }
+  RobustBenchRequest q;
+  q.count = r["count"].as<int>();
+  q.seed = r["seed"].as<unsigned long long>();
+  if (r.count("case")) q.only_case = r["case"].as<int>();
+  q.options = optimal_options_from(r);  // the optimal command's flags and checks
+  q.on_case = report_case;
+  const std::string bad_case = "robust_bench.only_case = " + std::to_string(q.only_case) + ": must be below ";
+  const std::vector<std::pair<std::string, std::string>> flags = {
+      {"robust_bench.count", "--count"},
+      {bad_case + "robust_bench.count", "--case = " + std::to_string(q.only_case) + ": must be below --count"}};
+  const RobustBenchResult result = with_flags(flags, [&] { return run_robust_bench(q); });
   std::fprintf(stderr, "\n");
-  std::sort(wall.begin(), wall.end());
-  const int solved = static_cast<int>(rows.size());
-  nlohmann::json seg = nlohmann::json::object();
-  for (const auto& [n, k] : segments_used) seg[std::to_string(n)] = k;
-  const nlohmann::json j = {{"count", count},
-                            {"seed", r["seed"].as<unsigned long long>()},
-                            {"final_gimbals", std::string(to_string(opt.final_gimbals))},
-                            {"path", std::string(to_string(opt.path))},
-                            {"starts", opt.starts},
-                            {"verified", verified},
-                            {"solved", solved},
-                            {"verified_share", static_cast<double>(verified) / solved},
-                            {"median_wall_s", wall[wall.size() / 2]},
-                            {"segments_used", seg},
-                            {"cases", rows}};
-  if (r.count("json")) {
-    out << j.dump(2) << "\n";
-    return 0;
-  }
-  char line[200];
-  std::snprintf(line, sizeof line, "bench robust: %d of %d verified (%.1f%%), median %.3f s per solve, seed %llu\n",
-                verified, solved, 100.0 * verified / solved, wall[wall.size() / 2], r["seed"].as<unsigned long long>());
-  out << line << "  segments used:";
-  for (const auto& [n, k] : segments_used) out << " " << n << " (" << k << "x)";
-  out << "\n";
-  for (const auto& row : rows)
-    if (row["status"] != "ok" || only >= 0)
-      out << "  case " << row["case"] << " " << row["status"].get<std::string>() << ": "
-          << row["reason"].get<std::string>() << "\n    " << row["scenario"].get<std::string>() << "\n";
-  if (only >= 0)
-    for (const auto& st : rows[0]["starts_tried"])
-      out << "    " << st["start"].get<std::string>() << ", N " << st["segments"] << ": "
-          << st["outcome"].get<std::string>() << ", " << st["iterations"] << " iterations, " << st["wall_time_s"]
-          << " s\n";
+  out << (r.count("json") ? bench_json(result).dump(2) + "\n" : bench_text(result));
   return 0;
 }
 
