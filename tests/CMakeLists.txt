@@ -48,7 +48,7 @@ cmgatlas_test(app_unit_tests
           atlas/bench_test.cpp
           atlas/timemap_surface_test.cpp atlas/figures2d_test.cpp atlas/figure_text_test.cpp
           atlas/stage_cache_test.cpp atlas/output_folder_test.cpp atlas/simulation_test.cpp atlas/report_run_test.cpp
-          atlas/optimal_solve_test.cpp atlas/point_queries_test.cpp
+          atlas/optimal_solve_test.cpp atlas/point_queries_test.cpp atlas/modification_test.cpp
           atlas/render_figure_test.cpp atlas/plot_figure_test.cpp atlas/meshes_test.cpp
   LIBS cmgatlas::app SQLite::SQLite3)
 cmgatlas_test(app_tests

@@ -2,6 +2,7 @@
 
 #include <numbers>
 
+#include "atlas/runner/output_folder.h"
 #include "cmg/roof_array.h"
 #include "errors/input_error.h"
 #include "io/csv.h"
@@ -42,12 +43,29 @@ TrajectoryTable approximate_table(const Spacecraft& sc, const ManeuverEstimate& 
   return t;
 }
 
-}  // namespace
-
-ModificationRun run_modification(const Scenario& s, int nodes) {
+void check_modification(const Scenario& s, int nodes) {
   validate_axis(s.maneuver.axis, "maneuver.axis");
   validate_rotation_angle_deg(s.maneuver.angle_deg, "maneuver.angle_deg");
   if (nodes < 4 || nodes > 400) throw InputError("nodes = " + std::to_string(nodes) + ": must be in [4, 400]");
+}
+
+}  // namespace
+
+void validate(const ModificationRequest& request) { check_modification(request.scenario, request.nodes); }
+
+ModificationOutput run_modification(const ModificationRequest& request) {
+  ModificationOutput m;
+  m.run = run_modification(request.scenario, request.nodes);
+  OutputFolder folder(request.out, "modify");
+  write_modification_folder(m.run, folder.dir());
+  folder.commit();
+  m.json = modification_json(m.run);
+  m.failure = modification_failure(m.run);
+  return m;
+}
+
+ModificationRun run_modification(const Scenario& s, int nodes) {
+  check_modification(s, nodes);
   ModificationRun run;
   run.scenario = s;
   run.nodes = nodes;

@@ -36,6 +36,29 @@ inline constexpr int kModificationNodes = 48;
 /// Runs the modification. Throws InputError naming maneuver.axis or maneuver.angle_deg, or "nodes".
 ModificationRun run_modification(const Scenario& scenario, int nodes = kModificationNodes);
 
+/// A modification written to its folder, as `cmgatlas modify` asks for it.
+struct ModificationRequest {
+  Scenario scenario;  ///< maneuver.axis, maneuver.angle_deg, the spacecraft and its array
+  int nodes = kModificationNodes;
+  /// The folder (an OutputFolder of kind "modify", replaced whole) of approximate.csv, modified.csv and modify.json.
+  std::filesystem::path out;
+};
+
+/// Throws InputError for the first rule the request breaks: maneuver.axis finite and non-zero, maneuver.angle_deg a
+/// rotation (in [1e-9, 180]), nodes in [4, 400] ("nodes = 3: must be in [4, 400]").
+void validate(const ModificationRequest& request);
+
+/// The modification of a request and what was written of it.
+struct ModificationOutput {
+  ModificationRun run;
+  nlohmann::json json;  ///< modify.json, as written
+  std::string failure;  ///< why the result is not a verified trajectory (modification_failure(); "" when it is)
+};
+
+/// Runs the modification (InputError as validate() throws it), then claims `out` (InputError naming out) and writes
+/// the folder whole (write_modification_folder()).
+ModificationOutput run_modification(const ModificationRequest& request);
+
 /// Why the result is not a verified trajectory ("" when it is).
 std::string modification_failure(const ModificationRun& run);
 
