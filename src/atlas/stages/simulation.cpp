@@ -7,6 +7,7 @@
 
 #include "atlas/common.h"
 #include "atlas/runner/finite_json.h"
+#include "atlas/runner/output_folder.h"
 #include "errors/input_error.h"
 #include "io/csv.h"
 #include "maneuver/reference_samples.h"
@@ -108,6 +109,22 @@ SimulationRun run_simulation(const Scenario& s, const ModificationRun* modificat
   run.result = simulate_attitude_control(sc, sc.J_kgm2 + s.control.J_actual_offset_kgm2, ref,
                                          quaternion_from_axis_angle(s.maneuver.axis.normalized(), angle), run.options);
   return run;
+}
+
+void validate(const SimulationRequest& request) {
+  if (request.sample_s) validate_in_range(*request.sample_s, kSampleIntervalS, "sample_s");
+}
+
+SimulationOutput run_simulation(const SimulationRequest& request) {
+  validate(request);
+  OutputFolder folder(request.out, "simulate");
+  SimulationOutput o;
+  o.run = run_simulation(request.scenario, nullptr, request.sample_s.value_or(0.0));
+  write_simulation_folder(o.run, folder.dir());
+  folder.commit();
+  o.json = simulation_json(o.run);
+  o.failure = simulation_failure(o.run);
+  return o;
 }
 
 std::string simulation_failure(const SimulationRun& run) {

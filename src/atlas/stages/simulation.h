@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -51,6 +52,32 @@ inline constexpr ValueRange kSampleIntervalS{1e-3, kMaxSimulated_s, false, "[1e-
 /// kMaxSimulated_s for a maneuver too long to simulate; std::runtime_error when the reference cannot be built.
 SimulationRun run_simulation(const Scenario& scenario, const ModificationRun* modification = nullptr,
                              double sample_s = 0.0);
+
+/// A simulation written to its folder, as `cmgatlas simulate` asks for it.
+struct SimulationRequest {
+  Scenario scenario;  ///< control (reference, gains, epsilon, settle time), maneuver, spacecraft and array
+  /// [s] The output's sample interval, in kSampleIntervalS; none: the default (kDefaultSample_s, coarsened for long
+  /// runs).
+  std::optional<double> sample_s;
+  /// The folder (an OutputFolder of kind "simulate", replaced whole) of simulation.csv and simulation.json.
+  std::filesystem::path out;
+};
+
+/// Throws InputError naming sample_s when it is given outside kSampleIntervalS (0 too: here it is no default). The
+/// scenario's rules are run_simulation()'s.
+void validate(const SimulationRequest& request);
+
+/// The simulation of a request and what was written of it.
+struct SimulationOutput {
+  SimulationRun run;
+  nlohmann::json json;  ///< simulation.json, as written
+  std::string failure;  ///< why the run did not end at the target (simulation_failure(); "" when it did)
+};
+
+/// Checks sample_s (validate()), claims `out` (InputError naming out) before the run so that a folder of the user's
+/// stops it at once, runs the simulation (its InputError and std::runtime_error as run_simulation() throws them) and
+/// writes the folder whole (write_simulation_folder()).
+SimulationOutput run_simulation(const SimulationRequest& request);
 
 /// Why the run did not end at the target ("" when it did).
 std::string simulation_failure(const SimulationRun& run);
