@@ -165,13 +165,14 @@ target_link_libraries(cmgatlas_atlas PRIVATE SQLite::SQLite3)
 target_link_libraries(cmgatlas_atlas PUBLIC cmgatlas::io cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render cmgatlas::reports cmgatlas::version nlohmann_json::nlohmann_json)
 
 add_library(cmgatlas_app STATIC
+  app/arguments.cpp
   app/bench_command.cpp
   app/bench_robust.cpp
   app/cache_command.cpp
   app/cli.cpp
-  app/cli_support.cpp
   app/config_command.cpp
   app/envelope_command.cpp
+  app/flag_messages.cpp
   app/maneuver_command.cpp
   app/map_command.cpp
   app/merge_command.cpp
@@ -179,6 +180,7 @@ add_library(cmgatlas_app STATIC
   app/modify_command.cpp
   app/optimal_command.cpp
   app/plot_command.cpp
+  app/progress.cpp
   app/render_command.cpp
   app/report_command.cpp
   app/simulate_command.cpp)

@@ -110,12 +110,19 @@ add_test(NAME "style: no control flow on a message, status or outcome string"
          COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/style/outcome_strings_test.py ${PROJECT_SOURCE_DIR})
 set_tests_properties("style: no control flow on a message, status or outcome string" PROPERTIES LABELS unit TIMEOUT 60)
 
-# Issue 32, acceptance 2: every function in src/, render/ and reports/ at most 60 lines, signature to closing brace
-# (tests/style: the scanner checks itself first on a sample of known lengths). src/app/ is held to 40 lines with
-# --app-limit 40 once the CLI is thin; until then its functions are listed, not checked.
-add_test(NAME "style: every function at most 60 lines"
-         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/style/function_length_test.py ${PROJECT_SOURCE_DIR} --limit 60)
-set_tests_properties("style: every function at most 60 lines" PROPERTIES LABELS unit TIMEOUT 60)
+# Issue 32, acceptances 2 and 3: every function in src/, render/ and reports/ at most 60 lines, in src/app/ at most 40,
+# signature to closing brace (tests/style: the scanner checks itself first on a sample of known lengths).
+add_test(NAME "style: every function at most 60 lines, in src/app at most 40"
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/style/function_length_test.py ${PROJECT_SOURCE_DIR} --limit 60
+                 --app-limit 40)
+set_tests_properties("style: every function at most 60 lines, in src/app at most 40" PROPERTIES LABELS unit TIMEOUT 60)
+
+# Issue 32, acceptances 2 and 3: src/app/ includes only the atlas parts' public headers, config, errors and io; no
+# file outside src/atlas/ includes a part's own headers; one getenv, in io/environment.cpp (docs/architecture.md).
+add_test(NAME "style: the CLI reaches the domain through the atlas parts, the environment is read once"
+         COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/style/layering_test.py ${PROJECT_SOURCE_DIR})
+set_tests_properties("style: the CLI reaches the domain through the atlas parts, the environment is read once"
+                     PROPERTIES LABELS unit TIMEOUT 60)
 
 # CTest splits a doctest name at ';': no test case may have one.
 add_test(NAME "test names: no doctest TEST_CASE name holds a semicolon"

@@ -5,10 +5,10 @@
 
 namespace cmgatlas::io {
 
-/// Every environment variable that changes what cmgatlas does (docs/architecture.md#the-environment lists them). read_environment()
-/// is the one place cmgatlas calls getenv: the CLI reads them once at start, passes the test hooks to the report as
-/// options (ReportHooks) and sets the rest as the process's environment (set_environment) for the libraries that
-/// need a platform setting (the OSMesa library, the PDFs' date, the default cache folder).
+/// Every environment variable that changes what cmgatlas does (docs/architecture.md#the-environment lists them).
+/// read_environment() is the one place cmgatlas calls getenv: the CLI reads them once at start, passes the test hooks
+/// to the report as options (ReportHooks) and sets the rest as the process's environment (set_environment) for the
+/// libraries that need a platform setting (the OSMesa library, the PDFs' date, the default cache folder).
 struct Environment {
   // Platform and reproducibility.
   std::optional<std::string> osmesa_library;     ///< CMGATLAS_OSMESA_LIBRARY: the OSMesa shared library to load

@@ -180,8 +180,8 @@ double approximate_final_attitude_error(const Spacecraft& sc, const ManeuverEsti
          "approximate_final_attitude_error: no trajectory for an infeasible estimate");
   const ApproximateTrajectory traj(sc, e);
   // Magnus steps of at most 0.1 s inside each smooth piece of the drive (between the gimbals' switching times): more
-  // accurate than the RK4 of 0.1 s steps over drive and return that it replaces, in far less time (README,
-  // Performance).
+  // accurate than the RK4 of 0.1 s steps over drive and return that it replaces, in far less time
+  // (docs/performance.md).
   const Quaternion q_end = final_attitude(traj, 0.1, 1);
   return attitude_error_angle(quaternion_from_axis_angle(e.axis, e.angle_rad), q_end);
 }

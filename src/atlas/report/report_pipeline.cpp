@@ -290,7 +290,7 @@ void import_maps(ReportRequest& q, const fs::path& dir, const std::string& field
     const std::string f = e.path().filename().string();
     if (f.find(".tmp-") != std::string::npos || f.find(".old-") != std::string::npos) continue;  // a killed merge's
     const bool known = std::any_of(maps.begin(), maps.end(), [&](const ReportMap& m) { return m.name == f; });
-    if (!known && fs::is_directory(e.path(), ec))  // an empty or half-copied folder too (README: exit 2)
+    if (!known && fs::is_directory(e.path(), ec))  // an empty or half-copied folder too (exit 2, docs/commands.md)
       throw InputError(field + " = " + dir.string() + ": " + f + " is not a map of the report (its maps are " + names +
                        ")");
   }

@@ -1,38 +1,15 @@
-#include "app/cli_support.h"
+#include "app/progress.h"
 
 #include <unistd.h>
 
-#include <charconv>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
-#include <iomanip>
-#include <iostream>
 #include <mutex>
-#include <sstream>
-
-#include "atlas/maps.h"
-#include "atlas/runner.h"
-#include "errors/input_error.h"
 
 namespace cmgatlas::app {
 namespace {
-
-double parse_double(const std::string& part, const std::string& text, const std::string& field) {
-  size_t pos = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(part, &pos);
-  } catch (const std::exception&) {
-    pos = 0;
-  }
-  while (pos < part.size() && part[pos] == ' ') ++pos;
-  if (part.empty() || pos != part.size() || !std::isfinite(v))
-    throw InputError(field + " = " + text + ": \"" + part + "\" is not a finite number");
-  return v;
-}
 
 // A status line is redrawn at most this often [s]: a terminal keeps up, and the line stays readable.
 constexpr double kRedrawS = 0.1;
@@ -40,39 +17,6 @@ constexpr double kRedrawS = 0.1;
 std::mutex g_progress_mutex;
 
 }  // namespace
-
-std::vector<std::string> split(const std::string& text, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream is(text);
-  while (std::getline(is, cur, sep)) out.push_back(cur);
-  if (!text.empty() && text.back() == sep) out.emplace_back();
-  return out;
-}
-
-Eigen::Vector3d parse_vector3(const std::string& text, const std::string& field) {
-  const std::vector<std::string> parts = split(text, ',');
-  if (parts.size() != 3) throw InputError(field + " = " + text + ": expected three numbers X,Y,Z");
-  Eigen::Vector3d v;
-  for (int i = 0; i < 3; ++i) v[i] = parse_double(parts[i], text, field);
-  return v;
-}
-
-std::vector<double> parse_number_list(const std::string& text, const std::string& field) {
-  std::vector<double> out;
-  for (const std::string& p : split(text, ',')) out.push_back(parse_double(p, text, field));
-  if (out.empty()) throw InputError(field + " = \"" + text + "\": expected a comma-separated list of numbers");
-  return out;
-}
-
-Scenario load_scenario(const std::optional<std::string>& config_path, const std::string& preset) {
-  if (!config_path) {
-    Scenario s = builtin_scenario(preset);
-    validate(s);
-    return s;
-  }
-  return with_flag("--config", [&] { return scenario_from_file(*config_path); });
-}
 
 bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
 
@@ -105,53 +49,6 @@ void Progress::finish() {
   if (tty_) std::fprintf(stderr, "\n");
 }
 
-void add_print_options(cxxopts::Options& options, const std::string& defaults) {
-  options.add_options("print size (" + defaults + ")")(
-      "column", "single (85 x 64 mm, one journal column) | double (170 x 110 mm)", cxxopts::value<std::string>())(
-      "width-mm", "printed width [mm]", cxxopts::value<double>())("height-mm", "printed height [mm]",
-                                                                  cxxopts::value<double>())(
-      "font-pt", "text size [pt] at the printed width", cxxopts::value<double>())("dpi", "raster resolution [px/inch]",
-                                                                                  cxxopts::value<double>());
-}
-
-render::PrintSize print_size_from(const cxxopts::ParseResult& r, render::PrintSize size) {
-  if (r.count("column")) {
-    const render::PrintSize column = render::print_preset(r["column"].as<std::string>(), "--column");
-    size.width_mm = column.width_mm, size.height_mm = column.height_mm;
-  }
-  if (r.count("width-mm")) size.width_mm = r["width-mm"].as<double>();
-  if (r.count("height-mm")) size.height_mm = r["height-mm"].as<double>();
-  if (r.count("font-pt")) size.font_pt = r["font-pt"].as<double>();
-  if (r.count("dpi")) size.dpi = r["dpi"].as<double>();
-  with_flags({{"width_mm", "--width-mm"}, {"height_mm", "--height-mm"}, {"dpi", "--dpi"}, {"font_pt", "--font-pt"}},
-             [&] { render::validate(size); });
-  return size;
-}
-
-int failure_status(const std::string& message, int status) {
-  std::fprintf(stderr, "cmgatlas: %s\n", message.c_str());
-  return status;
-}
-
-std::string flag_message(const std::string& message, const std::vector<std::pair<std::string, std::string>>& fields) {
-  for (const auto& [name, flag] : fields)
-    if (message.rfind(name, 0) == 0 && message.size() > name.size() &&
-        (message[name.size()] == ' ' || message[name.size()] == ':' || message[name.size()] == '['))
-      return flag + message.substr(name.size());
-  return message;
-}
-
-std::vector<atlas::TimemapSlice> timemap_slices_for(const cxxopts::ParseResult& r, const Scenario& s) {
-  if (r.count("map")) return with_flag("--map", [&] { return atlas::read_timemap_slices(r["map"].as<std::string>()); });
-  atlas::MapRequest q = atlas::map_request(s);
-  q.with_attitude = false;
-  ProgressBars bars(false);  // the config's map: a second or more for another array than the roof
-  q.progress = bars.callback();
-  const atlas::MapRun run = atlas::compute_map(q);
-  bars.finish();
-  return atlas::timemap_slices(run);
-}
-
 atlas::ProgressFn ProgressBars::callback() {
   return [this](const std::string& label, size_t done, size_t total) {
     static std::mutex m;
@@ -169,10 +66,6 @@ void ProgressBars::finish() {
   if (current_) current_->finish();
   current_.reset();
   label_.clear();
-}
-
-std::filesystem::path cache_dir_flag(const cxxopts::ParseResult& r) {
-  return r.count("cache") ? std::filesystem::path(r["cache"].as<std::string>()) : atlas::StageCache::default_dir();
 }
 
 std::string clock_text(double seconds) {
@@ -206,7 +99,7 @@ std::string times_text(const atlas::StageEvent& e) {
 // A finished stage's line: its status, its time unless cached, its message when it failed, and its cache notes.
 std::string end_text(const atlas::StageRecord& r) {
   std::string line = r.status();
-  if (r.ok) line += r.cache == atlas::CacheUse::kHit ? "" : " in " + fixed_text(r.wall_time_s, 1) + " s";
+  if (r.ok) line += r.cache == atlas::CacheUse::kHit ? "" : " in " + atlas::fixed_text(r.wall_time_s, 1) + " s";
   if (!r.ok) line += ": " + r.message;
   if (!r.cache_note.empty()) line += " (" + r.cache_note + ")";
   if (!r.store_note.empty()) line += " (" + r.store_note + ")";
