@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -82,6 +83,22 @@ std::string input_error_of(F&& f) {
     return e.what();
   }
   return "";
+}
+
+/// A fresh empty folder CMGATLAS_TEST_TMP/name (`name` may hold subfolders); returns its path.
+inline std::string fresh_dir(const std::string& name) {
+  const std::string d = std::string(CMGATLAS_TEST_TMP) + "/" + name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+/// Writes `text` to `path` byte for byte, its folder created first; returns the path.
+inline std::string write_file(const std::string& path, const std::string& text) {
+  const std::filesystem::path p(path);
+  if (p.has_parent_path()) std::filesystem::create_directories(p.parent_path());
+  std::ofstream(p, std::ios::binary) << text;
+  return path;
 }
 
 inline std::string read_text(const std::string& path) {

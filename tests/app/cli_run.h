@@ -53,18 +53,7 @@ inline Run run(const std::string& args, const std::string& env = "", double time
 
 /// Writes `text` to CMGATLAS_TEST_TMP/name and returns the path.
 inline std::string write_config(const std::string& name, const std::string& text) {
-  const std::string path = std::string(CMGATLAS_TEST_TMP) + "/" + name;
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-  std::ofstream(path) << text;
-  return path;
-}
-
-/// A fresh empty folder CMGATLAS_TEST_TMP/name.
-inline std::string fresh_dir(const std::string& name) {
-  const std::string d = std::string(CMGATLAS_TEST_TMP) + "/" + name;
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d;
+  return write_file(std::string(CMGATLAS_TEST_TMP) + "/" + name, text);
 }
 
 }  // namespace cmgatlas::test

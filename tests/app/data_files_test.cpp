@@ -22,14 +22,13 @@ using cmgatlas::test::read_text;
 using cmgatlas::test::run;
 using cmgatlas::test::Run;
 using cmgatlas::test::write_config;
+using cmgatlas::test::write_file;
 namespace fs = std::filesystem;
 
 namespace {
 
 // Each command in a shell time limit: 124 means it hung.
 const std::string kLimit = "timeout 120";
-
-void write_file(const std::string& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 // A copy of the map folder `from` at `to`.
 std::string copy_map(const std::string& from, const std::string& to) {

@@ -307,7 +307,7 @@ TEST_CASE("A figure job that outlives its time limit is killed and failed, and t
   cmgatlas::atlas::StageRunner runner(options);
   auto writes = [&](const std::string& file) {
     return [&base, file] {
-      std::ofstream(base + "/" + file) << "drawn";
+      cmgatlas::test::write_file(base + "/" + file, "drawn");
       return std::string("wrote ") + file;
     };
   };
