@@ -51,6 +51,7 @@ cmgatlas_test(app_unit_tests
           atlas/optimal_solve_test.cpp atlas/point_queries_test.cpp atlas/modification_test.cpp
           atlas/render_figure_test.cpp atlas/plot_figure_test.cpp atlas/meshes_test.cpp
           atlas/common/outputs_test.cpp atlas/common/paper_values_test.cpp atlas/common/text_format_test.cpp
+          atlas/maps/map_output_test.cpp atlas/maps/timemap_source_test.cpp
           atlas/report/report_metrics_test.cpp atlas/runner/child_process_test.cpp
   LIBS cmgatlas::app SQLite::SQLite3)
 cmgatlas_test(app_tests
