@@ -78,7 +78,7 @@ TEST_CASE("run_optimal_solve writes optimal.json as it returns it, and the traje
   CHECK(std::count(csv.begin(), csv.end(), '\n') == s.result.segments + 2);
 }
 
-TEST_CASE("run_optimal_solve without out writes nothing; a failed solve says why and has nulls for its values") {
+TEST_CASE("run_optimal_solve without out writes nothing, and a failed solve says why and has nulls for its values") {
   OptimalRequest q = table2_request(30.0);
   q.options.max_wall_time_s = 0.0;  // every start skipped: no solution
   const OptimalSolve s = run_optimal_solve(q);

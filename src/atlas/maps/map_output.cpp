@@ -193,7 +193,7 @@ std::string provenance_differences(const nlohmann::json& a, const nlohmann::json
 }
 
 std::string provenance_hash(const nlohmann::json& provenance) {
-  std::uint64_t h = 1469598103934665603ull;  // FNV-1a, 64 bits
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a steps from a non-standard offset (map_output.h)
   for (const unsigned char c : provenance.dump()) h = (h ^ c) * 1099511628211ull;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));

@@ -37,7 +37,9 @@ nlohmann::json map_provenance(const SpacecraftConfig& spacecraft, const std::str
 std::string provenance_differences(const nlohmann::json& a, const nlohmann::json& b, const std::string& a_name,
                                    const std::string& b_name);
 
-/// A 16-hex-digit FNV-1a hash of the provenance's canonical JSON text.
+/// A 16-hex-digit hash of the provenance's canonical JSON text: FNV-1a's steps (xor, times the 64-bit prime) from the
+/// offset 1469598103934665603, which is not FNV's standard basis (14695981039346656037, one digit longer). Kept as it
+/// is: every map folder written so far carries this hash, and `report --maps` compares it.
 std::string provenance_hash(const nlohmann::json& provenance);
 
 /// The Table 3-style text summary with the paper's values beside ours; with `optimal`, Table 3's optimal columns and
