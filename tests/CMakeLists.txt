@@ -44,15 +44,15 @@ cmgatlas_test(io_tests
   SOURCES io/base64_test.cpp io/csv_test.cpp
   LIBS cmgatlas::io)
 cmgatlas_test(app_unit_tests
-  SOURCES app/map_table_test.cpp atlas/history_test.cpp atlas/report_text_test.cpp atlas/result_codec_test.cpp
-          atlas/bench_test.cpp
-          atlas/timemap_surface_test.cpp atlas/figures2d_test.cpp atlas/figure_text_test.cpp
-          atlas/stage_cache_test.cpp atlas/output_folder_test.cpp atlas/simulation_test.cpp atlas/report_run_test.cpp
-          atlas/optimal_solve_test.cpp atlas/point_queries_test.cpp atlas/modification_test.cpp
-          atlas/render_figure_test.cpp atlas/plot_figure_test.cpp atlas/meshes_test.cpp
-          atlas/common/outputs_test.cpp atlas/common/paper_values_test.cpp atlas/common/text_format_test.cpp
-          atlas/maps/map_output_test.cpp atlas/maps/timemap_source_test.cpp
-          atlas/report/report_metrics_test.cpp atlas/runner/child_process_test.cpp
+  SOURCES atlas/bench/bench_test.cpp atlas/common/outputs_test.cpp atlas/common/paper_values_test.cpp
+          atlas/common/text_format_test.cpp atlas/history/run_history_test.cpp atlas/maps/map_output_test.cpp
+          atlas/maps/map_table_test.cpp atlas/maps/timemap_source_test.cpp atlas/report/report_metrics_test.cpp
+          atlas/report/report_run_test.cpp atlas/report/report_text_test.cpp atlas/runner/child_process_test.cpp
+          atlas/runner/output_folder_test.cpp atlas/runner/result_codec_test.cpp atlas/runner/stage_cache_test.cpp
+          atlas/stages/figure_text_test.cpp atlas/stages/figures2d_test.cpp atlas/stages/meshes_test.cpp
+          atlas/stages/modification_test.cpp atlas/stages/optimal_solve_test.cpp atlas/stages/plot_figure_test.cpp
+          atlas/stages/point_queries_test.cpp atlas/stages/render_figure_test.cpp atlas/stages/simulation_test.cpp
+          atlas/stages/timemap_surface_test.cpp
   LIBS cmgatlas::app SQLite::SQLite3)
 cmgatlas_test(app_tests
   SOURCES app/cli_test.cpp app/data_files_test.cpp app/nightly_test.cpp app/pipeline_test.cpp app/ranges_test.cpp
