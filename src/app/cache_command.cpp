@@ -52,16 +52,12 @@ int cache_command(const std::vector<std::string>& args, std::ostream& out) {
     list_entries(cache, out);
     return 0;
   }
-  atlas::PruneOptions o;
-  o.older_than_days = r["older-than-days"].as<double>();
-  if (!(o.older_than_days >= 0.0))
-    throw InputError("--older-than-days = " + shortest(o.older_than_days) + ": must be >= 0");
-  if (r.count("max-size-mb")) {
-    const double mb = r["max-size-mb"].as<double>();
-    if (!(mb >= 0.0) || mb > 1e9) throw InputError("--max-size-mb = " + shortest(mb) + ": must be in [0, 1e9]");
-    o.max_bytes = static_cast<std::uintmax_t>(mb * kBytesPerMB);
-  }
-  o.all = r.count("all") > 0;
+  const atlas::PruneOptions o =
+      with_flags({{"cache.older_than_days", "--older-than-days"}, {"cache.max_size_mb", "--max-size-mb"}}, [&] {
+        return atlas::prune_options(
+            r["older-than-days"].as<double>(),
+            r.count("max-size-mb") ? std::optional(r["max-size-mb"].as<double>()) : std::nullopt, r.count("all") > 0);
+      });
   const atlas::PruneResult p = cache.prune(o);
   out << "removed " << count_text(static_cast<long long>(p.removed), "entry", "entries") << " ("
       << size_text(p.removed_bytes) << "), kept " << p.kept << " (" << size_text(p.kept_bytes) << ") in "

@@ -357,6 +357,20 @@ std::vector<CacheEntry> StageCache::list() const {
   return out;
 }
 
+PruneOptions prune_options(double older_than_days, std::optional<double> max_size_mb, bool all) {
+  if (!(older_than_days >= 0.0))
+    throw InputError("cache.older_than_days = " + shortest(older_than_days) + ": must be >= 0");
+  PruneOptions o;
+  o.older_than_days = older_than_days;
+  if (max_size_mb) {
+    if (!(*max_size_mb >= 0.0) || *max_size_mb > 1e9)
+      throw InputError("cache.max_size_mb = " + shortest(*max_size_mb) + ": must be in [0, 1e9]");
+    o.max_bytes = static_cast<std::uintmax_t>(*max_size_mb * 1e6);
+  }
+  o.all = all;
+  return o;
+}
+
 PruneResult StageCache::prune(const PruneOptions& o) {
   PruneResult r;
   std::error_code ec;

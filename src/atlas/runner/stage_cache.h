@@ -47,6 +47,10 @@ struct PruneOptions {
   bool all = false;
 };
 
+/// The prune options of a number of days and a size in MB (10^6 bytes), checked: throws InputError naming
+/// "cache.older_than_days" (must be >= 0) or "cache.max_size_mb" (must be in [0, 1e9]).
+PruneOptions prune_options(double older_than_days, std::optional<double> max_size_mb, bool all);
+
 struct PruneResult {
   int removed = 0, kept = 0;
   std::uintmax_t removed_bytes = 0, kept_bytes = 0;

@@ -1,13 +1,16 @@
 // The stage cache: entries whole or absent, checked on every lookup, trimmed by prune.
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
 #include "atlas/runner/stage_cache.h"
+#include "errors/input_error.h"
 #include "io/beneath.h"
 #include "io/sha256.h"
 #include "test_support.h"
@@ -282,4 +285,27 @@ TEST_CASE("A cache another run is creating now is taken, and a user's tmp/ of ot
   write(user / "tmp" / "notes.txt", "mine");
   CHECK_THROWS_AS(StageCache(user, "--cache", StageCache::Open::kExisting), cmgatlas::InputError);
   CHECK(fs::exists(user / "tmp" / "notes.txt"));
+}
+
+TEST_CASE("prune_options: the library checks the age and the size, naming its own quantities") {
+  const PruneOptions o = prune_options(7.5, 2.5, false);
+  CHECK(o.older_than_days == 7.5);
+  REQUIRE(o.max_bytes.has_value());
+  CHECK(*o.max_bytes == 2500000u);  // MB are 10^6 bytes
+  CHECK_FALSE(o.all);
+  CHECK_FALSE(prune_options(0.0, std::nullopt, true).max_bytes.has_value());
+  CHECK(prune_options(0.0, 1e9, true).all);
+  const auto message = [](double days, std::optional<double> mb) {
+    try {
+      prune_options(days, mb, false);
+    } catch (const cmgatlas::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(message(-1.0, std::nullopt) == "cache.older_than_days = -1: must be >= 0");
+  CHECK(message(std::nan(""), std::nullopt).rfind("cache.older_than_days = ", 0) == 0);
+  CHECK(message(1.0, -0.5) == "cache.max_size_mb = -0.5: must be in [0, 1e9]");
+  CHECK(message(1.0, 2e9).rfind("cache.max_size_mb = 2", 0) == 0);
+  CHECK(message(1.0, 1e9).empty());
 }
