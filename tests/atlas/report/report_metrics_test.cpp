@@ -61,7 +61,8 @@ TEST_CASE("report.json's metrics read back as they were written, every digit and
   CHECK(doc["metrics"].size() == metrics.size());
   const std::map<std::string, Metric> back = parse_report_metrics(doc.dump(2), "report.json");
   REQUIRE(back.size() == metrics.size());
-  for (const auto& [name, m] : metrics) {
+  for (const auto& [key, m] : metrics) {
+    const std::string name = key;  // clang 14 cannot capture a structured binding (CAPTURE is a lambda)
     CAPTURE(name);
     REQUIRE(back.count(name) == 1);
     CHECK(back.at(name).value == m.value);
