@@ -20,9 +20,9 @@ Image compose(const std::vector<Image>& panels, int cols);
 void write_png(const std::string& path, const Image& image, double dpi);
 
 /// Makes a PDF that cairo wrote (3-D figures, PLplot's pdfcairo) the same bytes for the same drawing: its
-/// /CreationDate, the time of writing, becomes SOURCE_DATE_EPOCH's (io::environment()) when that is set, else 1970-01-01 (the
-/// reproducible-builds convention), in place and of the same length, so that the cross-reference offsets hold. Throws
-/// std::runtime_error when the file cannot be read or written.
+/// /CreationDate, the time of writing, becomes SOURCE_DATE_EPOCH's (io::environment()) when that is set, else
+/// 1970-01-01 (the reproducible-builds convention), in place and of the same length, so that the cross-reference
+/// offsets hold. Throws std::runtime_error when the file cannot be read or written.
 void make_pdf_reproducible(const std::string& path);
 
 /// Reads an 8-bit RGBA/RGB PNG (for golden-image tests). Throws std::runtime_error.

@@ -85,6 +85,21 @@ std::string input_error_of(F&& f) {
   return "";
 }
 
+/// The message of the InputError that validate(request) throws (the library's check, found by argument-dependent
+/// lookup), or "valid".
+template <typename R>
+std::string validation_message(const R& request) {
+  const std::string m = input_error_of([&] { validate(request); });
+  return m.empty() ? "valid" : m;
+}
+
+/// CMGATLAS_TEST_TMP/name with nothing there (removed, not created): where a test checks what a call writes.
+inline std::string fresh_path(const std::string& name) {
+  const std::string d = std::string(CMGATLAS_TEST_TMP) + "/" + name;
+  std::filesystem::remove_all(d);
+  return d;
+}
+
 /// A fresh empty folder CMGATLAS_TEST_TMP/name (`name` may hold subfolders); returns its path.
 inline std::string fresh_dir(const std::string& name) {
   const std::string d = std::string(CMGATLAS_TEST_TMP) + "/" + name;

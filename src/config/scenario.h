@@ -41,8 +41,8 @@ struct ControlConfig {
   Eigen::Matrix3d J_actual_offset_kgm2 =
       (Eigen::Matrix3d() << 0.03, 0.01, 0.02, 0.01, 0.03, 0.01, 0.02, 0.01, 0.03).finished();
   /// [-] floor of det(AAᵀ) in A# (Eq. 55). Not given in the paper. 0.05 (det(AAᵀ) = 0.75 at θ0) was chosen from a
-  /// sweep of the Table 5 run (docs/science.md): smaller values drive large gimbal rates through the near-singular states and
-  /// track worse; near singularity the feedforward then dominates, as Section 5.2 intends.
+  /// sweep of the Table 5 run (docs/science.md): smaller values drive large gimbal rates through the near-singular
+  /// states and track worse; near singularity the feedforward then dominates, as Section 5.2 intends.
   double epsilon = 0.05;
   std::string reference = "modified";  ///< "modified" (Section 5.1) or "approximate" (Section 4.4)
   double settle_time_s = 5.0;          ///< [s] simulated after the reference ends

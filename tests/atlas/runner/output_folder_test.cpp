@@ -20,17 +20,9 @@ using namespace cmgatlas::atlas;
 
 namespace {
 
-fs::path fresh(const std::string& name) {
-  const fs::path p = fs::path(CMGATLAS_TEST_TMP) / "output_folder_unit" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path fresh(const std::string& name) { return cmgatlas::test::fresh_dir("output_folder_unit/" + name); }
 
-void write(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
+void write(const fs::path& p, const std::string& text) { cmgatlas::test::write_file(p.string(), text); }
 
 // Writes `name` into a new output folder of `kind` at `out` and puts it in place.
 void write_output(const fs::path& out, const std::string& kind, const std::string& name) {

@@ -20,17 +20,9 @@ using namespace cmgatlas::atlas;
 
 namespace {
 
-fs::path fresh(const std::string& name) {
-  const fs::path p = fs::path(CMGATLAS_TEST_TMP) / "stage_cache_unit" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
+fs::path fresh(const std::string& name) { return cmgatlas::test::fresh_dir("stage_cache_unit/" + name); }
 
-void write(const fs::path& p, const std::string& text) {
-  fs::create_directories(p.parent_path());
-  std::ofstream(p, std::ios::binary) << text;
-}
+void write(const fs::path& p, const std::string& text) { cmgatlas::test::write_file(p.string(), text); }
 
 CacheEntry entry(const std::string& key_text, const std::string& stage) {
   CacheEntry e;

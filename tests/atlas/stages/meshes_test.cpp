@@ -7,20 +7,12 @@
 
 #include "atlas/stages/meshes.h"
 #include "errors/input_error.h"
+#include "test_support.h"
 
 using namespace cmgatlas;
 using namespace cmgatlas::atlas;
 
 namespace {
-
-std::string validation_message(const MeshSetRequest& q) {
-  try {
-    validate(q);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "valid";
-}
 
 // A slice of `n` approximate values at 30 deg, on the axes' directions.
 TimemapSlice slice_of(size_t n) {
@@ -32,41 +24,36 @@ TimemapSlice slice_of(size_t n) {
   return sl;
 }
 
-std::filesystem::path fresh_dir(const std::string& name) {
-  const std::filesystem::path dir = std::filesystem::path(CMGATLAS_TEST_TMP) / name;
-  std::filesystem::remove_all(dir);
-  return dir;
-}
-
 }  // namespace
 
 TEST_CASE("mesh: a request's level, formats, colormap and time maps are checked by name") {
   MeshSetRequest q;
-  CHECK(validation_message(q) == "valid");
+  CHECK(test::validation_message(q) == "valid");
   for (int level : {1, 7}) {
     q.level = level;
-    CHECK(validation_message(q) == "valid");
+    CHECK(test::validation_message(q) == "valid");
   }
   q.level = 0;
-  CHECK(validation_message(q) == "level = 0: must be in [1, 7]");
+  CHECK(test::validation_message(q) == "level = 0: must be in [1, 7]");
   q.level = 8;
-  CHECK(validation_message(q) == "level = 8: must be in [1, 7]");
+  CHECK(test::validation_message(q) == "level = 8: must be in [1, 7]");
 
   q = MeshSetRequest{};
   q.formats = {"stl", "xyz"};
-  CHECK(validation_message(q) == "formats: \"xyz\" is not one of glb, obj, stl, ply, vtp");
+  CHECK(test::validation_message(q) == "formats: \"xyz\" is not one of glb, obj, stl, ply, vtp");
   q.formats = {""};  // "--format glb," leaves an empty last part
-  CHECK(validation_message(q) == "formats: \"\" is not one of glb, obj, stl, ply, vtp");
+  CHECK(test::validation_message(q) == "formats: \"\" is not one of glb, obj, stl, ply, vtp");
 
   q = MeshSetRequest{};
   q.colormap = "jet";
-  CHECK(validation_message(q) == "colormap = \"jet\": unknown colour map; expected viridis or gray");
+  CHECK(test::validation_message(q) == "colormap = \"jet\": unknown colour map; expected viridis or gray");
 
   q = MeshSetRequest{};
   q.timemaps = {slice_of(4)};
-  CHECK(validation_message(q) == "valid");
+  CHECK(test::validation_message(q) == "valid");
   q.timemaps.push_back(slice_of(3));
-  CHECK(validation_message(q) == "timemaps: the approximate map at 30 deg has fewer than 4 successful directions");
+  CHECK(test::validation_message(q) ==
+        "timemaps: the approximate map at 30 deg has fewer than 4 successful directions");
 }
 
 TEST_CASE("mesh: a folder request is refused before anything is written, and written whole with meshes.json") {
@@ -74,7 +61,7 @@ TEST_CASE("mesh: a folder request is refused before anything is written, and wri
   q.scenario = builtin_scenario("table2");
   q.singular = false;
   q.formats = {"obj", "stl"};
-  q.dir = fresh_dir("mesh_folder_request");
+  q.dir = test::fresh_path("mesh_folder_request");
   q.level = 0;
   CHECK_THROWS_WITH_AS(write_mesh_folder(q), "level = 0: must be in [1, 7]", InputError);
   CHECK_FALSE(std::filesystem::exists(q.dir));
