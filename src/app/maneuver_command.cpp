@@ -30,13 +30,15 @@ void print_maneuver(const Scenario& s, const atlas::ManeuverPoint& p, std::ostre
   out << "maneuver " << shortest(s.maneuver.angle_deg) << " deg about [" << e.axis.transpose() << "], "
       << to_string(s.maneuver.mode) << " mode: " << to_string(e.status) << "\n";
   if (e.status != EstimateStatus::kOk) return;
-  const Eigen::Vector4d theta_c_deg = e.theta_c_rad * kRadToDeg;
+  const Eigen::VectorXd theta_c_deg = e.theta_c_rad * kRadToDeg;
   out << "  T        " << time_text(e.T_s) << " s  (2 T_gimbal + T_c, Eq. 30)\n"
       << "  T_gimbal " << time_text(e.T_gimbal_s) << " s  (Eq. 35)\n"
       << "  T_c      " << time_text(e.T_c_s) << " s  (Eq. 31)\n"
       << "  \u03c9_c      " << e.omega_c_rad_s << " rad/s\n"
       << "  h_mag    " << e.h_mag_Nms << " Nms of h_env " << e.h_env_Nms << " Nms ("
-      << (p.has_array ? array_label(s.array) + " array" : std::string(to_string(e.envelope_type))) << ")\n"
+      << (e.envelope_type == EnvelopeType::kNotRoof ? array_label(s.array) + " array"
+                                                    : std::string(to_string(e.envelope_type)))
+      << ")\n"
       << std::setprecision(2) << "  \u03b8_c      [" << theta_c_deg.transpose() << "] deg, travel "
       << e.gimbal_travel_rad * kRadToDeg << " deg\n"
       << std::setprecision(3) << "  final attitude error of the approximate trajectory " << *p.final_attitude_error_deg

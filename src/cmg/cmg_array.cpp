@@ -3,14 +3,32 @@
 #include <cmath>
 #include <numbers>
 
+#include "cmg/roof_array.h"
 #include "errors/input_error.h"
 
 namespace cmgatlas {
 
 CmgArray::CmgArray(std::vector<Eigen::Vector3d> g, std::vector<Eigen::Vector3d> a)
-    : g_(std::move(g)), a_(std::move(a)) {}
+    : g_(std::move(g)), a_(std::move(a)), numbers_(g_.size()) {
+  for (size_t i = 0; i < numbers_.size(); ++i) numbers_[i] = static_cast<int>(i) + 1;
+}
 
-CmgArray CmgArray::roof() { return pyramid(0.5 * std::numbers::pi); }
+CmgArray CmgArray::roof() {
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY();
+  CmgArray roof({x, y, -x, -y}, {y, -x, -y, x});
+  roof.analytic_roof_ = true;
+  return roof;
+}
+
+std::vector<std::pair<int, int>> CmgArray::cancelling_pairs() const {
+  if (!analytic_roof_) return {};
+  return {{0, 2}, {1, 3}};
+}
+
+EnvelopeRadius CmgArray::envelope(const Eigen::Vector3d& direction, double hw) const {
+  if (analytic_roof_) return cmgatlas::envelope_radius(direction, hw);  // Table 1
+  return {envelope_radius(direction, hw), EnvelopeType::kNotRoof};
+}
 
 CmgArray CmgArray::pyramid(double skew_rad) {
   const double s = std::sin(skew_rad), c = std::cos(skew_rad);
@@ -55,16 +73,23 @@ Eigen::Vector3d CmgArray::disk_direction(int i, double theta) const {
 
 Eigen::Vector3d CmgArray::project(int i, const Eigen::Vector3d& u) const { return u - g_[i] * g_[i].dot(u); }
 
-Eigen::Vector3d CmgArray::momentum(const Eigen::VectorXd& theta, double hw) const {
+Eigen::Vector3d CmgArray::momentum(GimbalAngles theta, double hw) const {
+  if (analytic_roof_) return cmg_momentum(Vector4d(theta), hw);  // Eq. 7
   Eigen::Vector3d h = Eigen::Vector3d::Zero();
   for (int i = 0; i < size(); ++i) h += hw * disk_direction(i, theta[i]);
   return h;
 }
 
-Eigen::Matrix3Xd CmgArray::jacobian(const Eigen::VectorXd& theta) const {
-  Eigen::Matrix3Xd A(3, size());
+GimbalJacobian CmgArray::jacobian(GimbalAngles theta) const {
+  if (analytic_roof_) return cmg_jacobian(Vector4d(theta));  // Eq. 9
+  GimbalJacobian A(3, size());
   for (int i = 0; i < size(); ++i) A.col(i) = g_[i].cross(disk_direction(i, theta[i]));
   return A;
+}
+
+Eigen::Vector3d CmgArray::second_derivative(GimbalAngles theta, int i) const {
+  if (analytic_roof_) return cmg_second_derivative(Vector4d(theta), i);
+  return -disk_direction(i, theta[i]);
 }
 
 double CmgArray::support(const Eigen::Vector3d& u, double hw) const {

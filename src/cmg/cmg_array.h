@@ -1,18 +1,30 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "cmg/envelope.h"
+
 namespace cmgatlas {
+
+/// Gimbal angles, rates or accelerations of an array [rad, rad/s, rad/s^2]: one per CMG, 3 to 8, never on the heap.
+using GimbalVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>;
+/// A(θ) [-] of an array: 3×n, never on the heap.
+using GimbalJacobian = Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, 8>;
+/// Any contiguous vector of gimbal angles (GimbalVector, Eigen::VectorXd, a fixed-size vector), read without a copy.
+using GimbalAngles = Eigen::Ref<const Eigen::VectorXd>;
 
 /// A single-gimbal CMG array: n CMGs, each with a unit gimbal axis g_i and a unit reference direction a_i ⊥ g_i.
 /// CMG i's momentum is h_i(θ_i) = hw (cos θ_i a_i + sin θ_i (g_i × a_i)); its column of A is ∂h_i/∂θ_i / hw =
 /// g_i × h_i / hw.
 class CmgArray {
  public:
-  /// The paper's roof array (Eq. 7): the pyramid at β = 90°.
+  /// The paper's roof array: g = (x, y, -x, -y) and a = (y, -x, -y, x) exactly (the pyramid at β = 90°), whose
+  /// momentum, Jacobian and envelope are the closed forms of Eqs. 7 and 9 and Table 1, and whose inverse kinematics
+  /// and exact mode are Section 4.3's (src/maneuver chooses them by analytic_roof()).
   static CmgArray roof();
   /// The pyramid family, skew angle β [rad] from the pyramid's axis z: a = (y, -x, -y, x) and
   /// g_i = sin β (x, y, -x, -y)_i + cos β z. At β = 90° it is the roof, with the same θ and signs.
@@ -23,15 +35,31 @@ class CmgArray {
                          const std::vector<Eigen::Vector3d>& reference_dirs, const std::string& field);
 
   int size() const { return static_cast<int>(g_.size()); }
+  /// Whether the closed forms of the paper's roof apply (CmgArray::roof()). Only src/cmg and src/maneuver ask: every
+  /// other layer calls the array's functions, which choose.
+  bool analytic_roof() const { return analytic_roof_; }
+  /// Whether the paper's tables and figures (Tables 1, 3 and 4, Fig. 2) describe this array: the roof's.
+  bool has_paper_values() const { return analytic_roof_; }
+  /// CMG i's number [1-based] in the array as built: i + 1 unless a CMG before it has failed (it is then skipped).
+  int number(int i) const { return numbers_[static_cast<size_t>(i)]; }
+  /// Pairs (i, j) of CMGs [0-based] whose momenta cancel on a one-parameter family that the time-optimal problem's
+  /// end rows describe: the roof's (1, 3) and (2, 4), θ3 = -θ1 and θ4 = -θ2 (their gimbal axes are opposite); none
+  /// for another array.
+  std::vector<std::pair<int, int>> cancelling_pairs() const;
   const Eigen::Vector3d& gimbal_axis(int i) const { return g_[i]; }
   const Eigen::Vector3d& reference_dir(int i) const { return a_[i]; }
   /// CMG i's unit momentum at θ_i [-]: cos θ_i a_i + sin θ_i (g_i × a_i).
   Eigen::Vector3d cmg_direction(int i, double theta_rad) const { return disk_direction(i, theta_rad); }
 
-  /// h_cmg(θ) [N*m*s] = Σ h_i(θ_i).
-  Eigen::Vector3d momentum(const Eigen::VectorXd& theta_rad, double hw_Nms) const;
-  /// A(θ) [-], 3×n: column i = g_i × (cos θ_i a_i + sin θ_i (g_i × a_i)).
-  Eigen::Matrix3Xd jacobian(const Eigen::VectorXd& theta_rad) const;
+  /// h_cmg(θ) [N*m*s] = Σ h_i(θ_i) (Eq. 7 for the roof).
+  Eigen::Vector3d momentum(GimbalAngles theta_rad, double hw_Nms) const;
+  /// A(θ) [-], 3×n: column i = g_i × (cos θ_i a_i + sin θ_i (g_i × a_i)) (Eq. 9 for the roof).
+  GimbalJacobian jacobian(GimbalAngles theta_rad) const;
+  /// ∂²h0/∂θ_i² [-] (h0 = h_cmg / hw): minus CMG i's unit momentum.
+  Eigen::Vector3d second_derivative(GimbalAngles theta_rad, int i) const;
+  /// The envelope along `direction` (non-zero): for the roof Table 1 with its region; for another array
+  /// envelope_radius() with EnvelopeType::kNotRoof.
+  EnvelopeRadius envelope(const Eigen::Vector3d& direction, double hw_Nms) const;
 
   /// The support function s(u) = hw Σ |P_i u| (P_i = I - g_i g_iᵀ) of the momentum set [N*m*s per unit u].
   double support(const Eigen::Vector3d& u, double hw_Nms) const;
@@ -65,6 +93,8 @@ class CmgArray {
   // P_i u = u - g_i (g_i·u): u projected on CMG i's gimbal plane.
   Eigen::Vector3d project(int i, const Eigen::Vector3d& u) const;
   std::vector<Eigen::Vector3d> g_, a_;
+  std::vector<int> numbers_;  // 1-based numbers of the CMGs as built
+  bool analytic_roof_ = false;
 };
 
 }  // namespace cmgatlas

@@ -19,19 +19,14 @@ Matrix34d cmg_jacobian(const Vector4d& theta) {
   return A;
 }
 
-Eigen::Vector3d cmg_momentum(const Spacecraft& sc, const Vector4d& theta, double hw) {
-  if (!sc.array) return cmg_momentum(theta, hw);
-  Eigen::Vector3d h = Eigen::Vector3d::Zero();  // fixed size: no allocation in the solver's inner loops
-  for (int i = 0; i < 4; ++i) h += sc.array->cmg_direction(i, theta[i]);
+Eigen::Vector3d cmg_momentum(const Spacecraft& sc, GimbalAngles theta, double hw) {
+  if (sc.array.analytic_roof()) return cmg_momentum(Vector4d(theta), hw);  // Eq. 7
+  Eigen::Vector3d h = Eigen::Vector3d::Zero();                             // no allocation in the solver's inner loops
+  for (int i = 0; i < sc.array.size(); ++i) h += sc.array.cmg_direction(i, theta[i]);
   return hw * h;
 }
 
-Matrix34d cmg_jacobian(const Spacecraft& sc, const Vector4d& theta) {
-  if (!sc.array) return cmg_jacobian(theta);
-  Matrix34d A;
-  for (int i = 0; i < 4; ++i) A.col(i) = sc.array->gimbal_axis(i).cross(sc.array->cmg_direction(i, theta[i]));
-  return A;
-}
+GimbalJacobian cmg_jacobian(const Spacecraft& sc, GimbalAngles theta) { return sc.array.jacobian(theta); }
 
 Eigen::Vector3d cmg_second_derivative(const Vector4d& th, int i) {
   switch (i) {  // minus Eq. 7's column i
@@ -46,8 +41,8 @@ Eigen::Vector3d cmg_second_derivative(const Vector4d& th, int i) {
   }
 }
 
-Eigen::Vector3d cmg_second_derivative(const Spacecraft& sc, const Vector4d& theta, int i) {
-  return sc.array ? Eigen::Vector3d(-sc.array->cmg_direction(i, theta[i])) : cmg_second_derivative(theta, i);
+Eigen::Vector3d cmg_second_derivative(const Spacecraft& sc, GimbalAngles theta, int i) {
+  return sc.array.second_derivative(theta, i);
 }
 
 double singularity_measure(const Vector4d& theta) {

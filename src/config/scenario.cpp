@@ -34,6 +34,7 @@ Spacecraft to_spacecraft(const SpacecraftConfig& c) {
   sc.hw_Nms = c.hw_Nms;
   sc.gimbal_rate_max_rad_s = c.gimbal_rate_max_rad_s;
   sc.gimbal_accel_max_rad_s2 = c.gimbal_accel_max_rad_s2;
+  sc.theta0_rad.resize(4);
   for (int i = 0; i < 4; ++i) sc.theta0_rad[i] = gimbal_angle_rad(c.theta0_deg[i]);
   return sc;
 }
@@ -42,7 +43,6 @@ Spacecraft to_spacecraft(const Scenario& s) { return to_spacecraft(s.spacecraft,
 
 Spacecraft to_spacecraft(const SpacecraftConfig& config, const ArrayConfig& array_config) {
   Spacecraft sc = to_spacecraft(config);
-  if (array_config.is_roof()) return sc;
   CmgArray array = to_cmg_array(array_config);
   if (array.size() != 4)
     throw InputError("array.gimbal_axes: " + std::to_string(array.size()) +

@@ -38,9 +38,10 @@ std::string_view to_string(EstimateStatus status) { return status == EstimateSta
 
 ManeuverPlanner::ManeuverPlanner(const Spacecraft& spacecraft, const ApproximateOptions& options)
     : spacecraft_(spacecraft), options_(options), search_(spacecraft.theta0_rad, options.theta4_samples) {
-  if (spacecraft.array && options.mode == Mode::kExact)
+  if (!spacecraft.array.analytic_roof() && options.mode == Mode::kExact)
     throw InputError("mode = exact: the roof array only so far; another array takes mode = paper");
-  if (spacecraft.array) array_search_.emplace(*spacecraft.array, spacecraft.theta0_rad, options.theta4_samples);
+  if (!spacecraft.array.analytic_roof())
+    array_search_.emplace(spacecraft.array, spacecraft.theta0_rad, options.theta4_samples);
 }
 
 namespace {
@@ -244,8 +245,8 @@ ManeuverEstimate minimum_time_search(const Spacecraft& sc, const Eigen::Vector3d
   const double J_axis_norm = J_axis.norm();
   const Eigen::Vector3d h_dir = -J_axis / J_axis_norm;  // Eq. 32: h_cmg along -Jα̂
   // The roof by Table 1; another array by its support function (Table 1's regions are the roof's).
-  const EnvelopeRadius env = sc.array ? EnvelopeRadius{0.0, EnvelopeType::kNotRoof} : envelope_radius(h_dir, sc.hw_Nms);
-  e.h_env_Nms = sc.array ? sc.array->envelope_radius(h_dir, sc.hw_Nms) : env.h_env_Nms;
+  const EnvelopeRadius env = sc.array.envelope(h_dir, sc.hw_Nms);
+  e.h_env_Nms = env.h_env_Nms;
   e.envelope_type = env.type;
   e.theta_c_rad = sc.theta0_rad;
   if (angle == 0.0) {  // nothing to do: T = 0
@@ -290,10 +291,13 @@ ManeuverEstimate approximate_minimum_time_reference(const Spacecraft& sc, const 
 
 ManeuverEstimate approximate_minimum_time_sampled(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle,
                                                   const ApproximateOptions& options) {
-  if (!sc.array) throw std::invalid_argument("approximate_minimum_time_sampled: the roof has GimbalSearch");
-  const ArrayGimbalSearch search(*sc.array, sc.theta0_rad, options.theta4_samples, ArrayGimbalSearch::Roots::kSampled);
+  if (sc.array.analytic_roof())
+    throw std::invalid_argument("approximate_minimum_time_sampled: the roof has GimbalSearch");
+  const ArrayGimbalSearch search(sc.array, sc.theta0_rad, options.theta4_samples, ArrayGimbalSearch::Roots::kSampled);
   return array_estimate(sc, search, axis, angle, options.h_tolerance_rel);
 }
+
+bool has_sampled_baseline(const Spacecraft& sc) { return !sc.array.analytic_roof(); }
 
 ManeuverEstimate approximate_minimum_time(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle,
                                           const ApproximateOptions& options) {

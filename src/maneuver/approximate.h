@@ -40,10 +40,10 @@ struct ManeuverEstimate {
   double h_mag_Nms = 0.0;                           ///< [N*m*s] chosen CMG momentum magnitude, along -Jα̂
   double h_env_Nms = 0.0;                           ///< [N*m*s] envelope along -Jα̂ (Table 1)
   EnvelopeType envelope_type = EnvelopeType::k4H;
-  Vector4d theta_c_rad = Vector4d::Zero();  ///< [rad] gimbal angles during the coast, θ0 + wrap(θc - θ0)
-  double gimbal_travel_rad = 0.0;           ///< [rad] ‖wrap(θc - θ0)‖∞
-  int evaluations = 0;                      ///< T(h_mag) evaluations of the search over h_mag
-  std::optional<double> T_paper_mode_s;     ///< [s] exact mode only: paper mode's T for the same maneuver
+  GimbalVector theta_c_rad = GimbalVector::Zero(4);  ///< [rad] gimbal angles during the coast, θ0 + wrap(θc - θ0)
+  double gimbal_travel_rad = 0.0;                    ///< [rad] ‖wrap(θc - θ0)‖∞
+  int evaluations = 0;                               ///< T(h_mag) evaluations of the search over h_mag
+  std::optional<double> T_paper_mode_s;              ///< [s] exact mode only: paper mode's T for the same maneuver
 };
 
 /// Precomputes what all maneuvers of one spacecraft share (the θ4 tables); const methods are thread-safe.
@@ -97,6 +97,8 @@ ManeuverEstimate approximate_minimum_time_reference(const Spacecraft& spacecraft
 /// `bench timemap-figure`. Throws std::invalid_argument for the roof.
 ManeuverEstimate approximate_minimum_time_sampled(const Spacecraft& spacecraft, const Eigen::Vector3d& axis,
                                                   double angle_rad, const ApproximateOptions& options = {});
+/// Whether approximate_minimum_time_sampled applies: every array but the roof (whose search is GimbalSearch).
+bool has_sampled_baseline(const Spacecraft& spacecraft);
 
 /// Convenience for one maneuver.
 ManeuverEstimate approximate_minimum_time(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad,

@@ -361,9 +361,11 @@ GimbalSearch::Result GimbalSearch::make_result(const Eigen::Vector3d& h0, double
   Result r;
   r.found = true;
   r.grid_index = index;
-  r.cos_travel = branch_cos_travel(h0, c4, s4, branch, &r.theta_rad);
+  Vector4d theta;
+  r.cos_travel = branch_cos_travel(h0, c4, s4, branch, &theta);
   if (r.cos_travel < -1.0) return {};  // the branch is not reachable there: never a result with unset angles
-  r.travel_rad = gimbal_travel_inf(r.theta_rad, theta0_);
+  r.theta_rad = theta;
+  r.travel_rad = gimbal_travel_inf(theta, theta0_);
   return r;
 }
 

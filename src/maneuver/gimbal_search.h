@@ -20,7 +20,7 @@ class GimbalSearch {
     bool found = false;
     double cos_travel = -2.0;
     double travel_rad = 0.0;  ///< [rad] ‖wrap(θ - θ0)‖∞
-    Vector4d theta_rad = Vector4d::Zero();
+    GimbalVector theta_rad = GimbalVector::Zero(4);
     int grid_index = -1;
   };
 

@@ -278,7 +278,8 @@ bool on_pair_family(const Vector4d& theta, std::array<int, 2>& turns) {
 // pair family gets that family's end rows (the roof's family: its CMGs 1 and 3, and 2 and 4, share gimbal axes).
 TimeOptimalProblem seeded_problem(const Spacecraft& sc, const Start& start, TranscriptionSetup setup) {
   if (setup.final_gimbals == FinalGimbals::kFree)
-    setup.final_on_pair_family = !sc.array && on_pair_family(start.guess.theta_rad.back(), setup.pair_turns);
+    setup.final_on_pair_family =
+        !sc.array.cancelling_pairs().empty() && on_pair_family(start.guess.theta_rad.back(), setup.pair_turns);
   TimeOptimalProblem layout(setup, std::vector<double>(20 * setup.segments + 13));
   return TimeOptimalProblem(setup, pack_trajectory(layout, start.guess, start.q_mid));
 }

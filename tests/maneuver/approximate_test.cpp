@@ -317,6 +317,6 @@ TEST_CASE("Another array's exact roots give the T of the sampled search, maneuve
   MESSAGE(compared << " maneuvers, max relative difference in T " << worst);
   CHECK(compared > 70);
   CHECK(worst <= ApproximateOptions{}.h_tolerance_rel);
-  sc.array.reset();
+  sc.array = CmgArray::roof();
   CHECK_THROWS_AS(approximate_minimum_time_sampled(sc, Eigen::Vector3d::UnitZ(), 0.5), std::invalid_argument);
 }

@@ -71,7 +71,8 @@ TEST_CASE("CMG transcription derivatives (Jacobian and Hessian of the Lagrangian
         const DerivativeCheck c = check_derivatives(p, x, random_multipliers(p.num_constraints()), 0.9);
         CAPTURE(static_cast<int>(fg));
         CAPTURE(static_cast<int>(path));
-        CAPTURE(sc.array.has_value());
+        const bool roof = sc.array.analytic_roof();
+        CAPTURE(roof);
         CHECK(c.jacobian_max_error < 1e-7);
         CHECK(c.hessian_max_error < 1e-6);
         // The tracking objective of the trajectory modification too.

@@ -60,7 +60,7 @@ FigureTiming time_figure(const Scenario& s, double angle_deg, int level, int thr
   const std::vector<double>& T = sampling.memo->at(angle_deg);
   for (double v : T) t.computed += std::isfinite(v);
   const Spacecraft sc = to_spacecraft(s.spacecraft, s.array);
-  if (sc.array && checks > 0) check_against_sampled(sc, T, angle_deg, level, checks, t);
+  if (has_sampled_baseline(sc) && checks > 0) check_against_sampled(sc, T, angle_deg, level, checks, t);
   return t;
 }
 

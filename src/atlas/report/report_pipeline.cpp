@@ -102,7 +102,7 @@ void run_maps(const ReportRequest& q, StageRunner& runner, ReportRuns& runs) {
 void run_meshes(const ReportRequest& q, StageRunner& runner, const ReportRuns& runs) {
   MeshSetRequest m;
   m.hw_Nms = q.maps_scenario.spacecraft.hw_Nms;
-  if (!q.maps_scenario.array.is_roof()) m.array = to_cmg_array(q.maps_scenario.array);
+  m.array = to_cmg_array(q.maps_scenario.array);
   m.level = q.preset.mesh_level;
   // The time maps on the figures' icosphere, from the finest of the report's maps (its approximate map where the
   // optimal grid is coarser), the approximate T computed there as for the figures.

@@ -21,6 +21,20 @@ struct adl_serializer<Eigen::Matrix<double, R, C>> {
   }
 };
 
+// A vector of gimbal values (cmgatlas::GimbalVector, one per CMG): its numbers, as a fixed-size vector of that size.
+template <int MaxRows>
+struct adl_serializer<Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxRows, 1>> {
+  using Vector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxRows, 1>;
+  static void to_json(json& j, const Vector& v) { j = std::vector<double>(v.begin(), v.end()); }
+  static void from_json(const json& j, Vector& v) {
+    if (!j.is_array() || j.empty() || j.size() > static_cast<size_t>(MaxRows))
+      throw std::runtime_error("1 to " + std::to_string(MaxRows) + " numbers expected, " +
+                               std::to_string(j.is_array() ? j.size() : 0) + " found");
+    v.resize(static_cast<Eigen::Index>(j.size()));
+    for (Eigen::Index i = 0; i < v.size(); ++i) v[i] = j[static_cast<size_t>(i)].get<double>();
+  }
+};
+
 template <class T>
 struct adl_serializer<std::optional<T>> {
   static void to_json(json& j, const std::optional<T>& v) { j = v ? json(*v) : json(nullptr); }

@@ -132,13 +132,13 @@ SurfaceFigure singular_figure(const CmgArray& array, const std::string& label, d
 }
 
 SurfaceFigure envelope_figure(const ArrayConfig& array, double hw_Nms, int level) {
-  return array.is_roof() ? envelope_figure(hw_Nms, level)
-                         : envelope_figure(to_cmg_array(array), array_label(array), hw_Nms, level);
+  const CmgArray a = to_cmg_array(array);
+  return a.has_paper_values() ? envelope_figure(hw_Nms, level) : envelope_figure(a, array_label(array), hw_Nms, level);
 }
 
 SurfaceFigure singular_figure(const ArrayConfig& array, double hw_Nms, int level) {
-  return array.is_roof() ? singular_figure(hw_Nms, level)
-                         : singular_figure(to_cmg_array(array), array_label(array), hw_Nms, level);
+  const CmgArray a = to_cmg_array(array);
+  return a.has_paper_values() ? singular_figure(hw_Nms, level) : singular_figure(a, array_label(array), hw_Nms, level);
 }
 
 namespace {

@@ -74,14 +74,12 @@ class MeshWriter {
 
 void write_envelope(const MeshSetRequest& q, MeshWriter& w) {
   // The roof by Table 1, any other array by its support function. Only the roof's volume has a closed form.
-  const EnvelopeRadiusFn radius = [&](const Eigen::Vector3d& u) {
-    return q.array ? q.array->envelope_radius(u, q.hw_Nms) : envelope_radius(u, q.hw_Nms).h_env_Nms;
-  };
+  const EnvelopeRadiusFn radius = [&](const Eigen::Vector3d& u) { return q.array.envelope(u, q.hw_Nms).h_env_Nms; };
   MeshData m = envelope_mesh(radius, q.level);
   m.colors.assign(m.positions.size(), kExportedEnvelopeColor);
   const MeshChecks c = check_mesh(m, true);
   std::optional<double> volume_err;
-  if (!q.array) volume_err = c.volume ? *c.volume / momentum_set_volume(q.hw_Nms) - 1.0 : 0.0;
+  if (q.array.has_paper_values()) volume_err = c.volume ? *c.volume / momentum_set_volume(q.hw_Nms) - 1.0 : 0.0;
   w.record(m, c, w.write({m}, "envelope"), volume_err, envelope_max_radial_rel_error(m, radius));
   w.require(c.is_closed && c.is_outward.value_or(false) && !c.self_intersects.value_or(true));
 }
@@ -89,8 +87,9 @@ void write_envelope(const MeshSetRequest& q, MeshWriter& w) {
 void write_singular(const MeshSetRequest& q, MeshWriter& w) {
   // The roof by the paper's parts (Eqs. 14–16), any other array by its sign sets S_ε(u).
   int collapsed = 0;
-  const std::vector<MeshData> parts = q.array ? array_singular_meshes(*q.array, q.hw_Nms, q.level, &collapsed)
-                                              : singular_meshes(q.hw_Nms, 1 << q.level);
+  const std::vector<MeshData> parts = q.array.has_paper_values()
+                                          ? singular_meshes(q.hw_Nms, 1 << q.level)
+                                          : array_singular_meshes(q.array, q.hw_Nms, q.level, &collapsed);
   const auto files = w.write(parts, "singular");
   for (const MeshData& m : parts) {
     w.record(m, check_mesh(m, false), files);
@@ -101,7 +100,7 @@ void write_singular(const MeshSetRequest& q, MeshWriter& w) {
       w.set().meshes.back()["hyperbolic_vertices"] = count(-1.0);
     }
   }
-  if (q.array) w.set().collapsed_sign_sets = collapsed;
+  if (!q.array.has_paper_values()) w.set().collapsed_sign_sets = collapsed;
 }
 
 // The fields that a time-map mesh carries besides its own value: T_approx_s, and T_optimal_s and ratio where the
@@ -178,7 +177,7 @@ MeshSet write_mesh_set(const MeshSetRequest& q, const std::filesystem::path& dir
 MeshSetRequest mesh_set_request(const MeshFolderRequest& f) {
   MeshSetRequest q;
   q.hw_Nms = f.scenario.spacecraft.hw_Nms;
-  if (!f.scenario.array.is_roof()) q.array = to_cmg_array(f.scenario.array);
+  q.array = to_cmg_array(f.scenario.array);
   q.level = f.level, q.formats = f.formats, q.colormap = f.colormap;
   q.envelope = f.envelope, q.singular = f.singular;
   if (f.timemaps) q.timemaps = timemap_slices_from(f.scenario, f.map_dir, f.progress);

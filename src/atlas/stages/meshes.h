@@ -20,9 +20,8 @@ namespace cmgatlas::atlas {
 /// The mesh stage: the envelope, the singular surfaces and time maps, meshed (CGAL), checked and exported (assimp).
 struct MeshSetRequest {
   double hw_Nms = 0.05;
-  /// The CMG array of the envelope and singular surfaces; none: the roof, by Table 1 and Eqs. 14–16 (time maps are
-  /// the roof's).
-  std::optional<CmgArray> array;
+  /// The CMG array of the envelope and singular surfaces (the roof's by Table 1 and Eqs. 14–16).
+  CmgArray array = CmgArray::roof();
   int level = 5;  ///< icosphere level of the envelope and of an array's singular surfaces; 2^level cells per roof part
   std::vector<std::string> formats = {"glb", "obj", "stl", "ply", "vtp"};
   std::string colormap = "viridis";

@@ -38,9 +38,10 @@ nlohmann::json maneuver_json(const Scenario& s, const ManeuverPoint& p) {
           {"h_mag_Nms", e.h_mag_Nms},
           {"h_env_Nms", e.h_env_Nms},
           {"array", array_label(s.array)},
-          {"envelope_type",
-           p.has_array ? nlohmann::json(nullptr) : nlohmann::json(std::string(to_string(e.envelope_type)))},
-          {"theta_c_rad", {e.theta_c_rad[0], e.theta_c_rad[1], e.theta_c_rad[2], e.theta_c_rad[3]}},
+          {"envelope_type", e.envelope_type == EnvelopeType::kNotRoof
+                                ? nlohmann::json(nullptr)
+                                : nlohmann::json(std::string(to_string(e.envelope_type)))},
+          {"theta_c_rad", std::vector<double>(e.theta_c_rad.begin(), e.theta_c_rad.end())},
           {"gimbal_travel_rad", e.gimbal_travel_rad},
           {"final_attitude_error_deg", opt(p.final_attitude_error_deg)},
           {"evaluations", e.evaluations},
@@ -56,13 +57,9 @@ EnvelopePoint envelope_point(const EnvelopeRequest& q) {
   EnvelopePoint p;
   p.array_kind = q.scenario.array.kind;
   const double hw = q.scenario.spacecraft.hw_Nms;
-  if (q.scenario.array.is_roof()) {
-    const EnvelopeRadius env = envelope_radius(q.dir, hw);
-    p.h_env_Nms = env.h_env_Nms;
-    p.type = env.type;
-  } else {
-    p.h_env_Nms = to_cmg_array(q.scenario.array).envelope_radius(q.dir, hw);
-  }
+  const EnvelopeRadius env = to_cmg_array(q.scenario.array).envelope(q.dir, hw);
+  p.h_env_Nms = env.h_env_Nms;
+  if (env.type != EnvelopeType::kNotRoof) p.type = env.type;
   p.json = envelope_json(q, p);
   return p;
 }
@@ -79,7 +76,6 @@ ManeuverPoint maneuver_point(const ManeuverRequest& q) {
   ApproximateOptions options;
   options.mode = s.maneuver.mode;
   ManeuverPoint p;
-  p.has_array = sc.array.has_value();
   const auto t0 = std::chrono::steady_clock::now();
   p.estimate = approximate_minimum_time(sc, s.maneuver.axis, s.maneuver.angle_deg * std::numbers::pi / 180.0, options);
   p.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

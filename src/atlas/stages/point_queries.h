@@ -45,7 +45,6 @@ void validate(const ManeuverRequest& request);
 /// The estimate of the request's maneuver.
 struct ManeuverPoint {
   ManeuverEstimate estimate;
-  bool has_array = false;  ///< another array than the roof: no envelope type (Spacecraft::array)
   /// [deg] The approximate trajectory's final attitude error, integrated (when the estimate is kOk).
   std::optional<double> final_attitude_error_deg;
   double wall_time_s = 0.0;  ///< of the estimate

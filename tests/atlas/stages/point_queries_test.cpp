@@ -97,5 +97,5 @@ TEST_CASE("maneuver_point: T = 2 T_gimbal + T_c (Eq. 30), the JSON its estimate'
   CHECK(p.json["final_attitude_error_deg"].get<double>() == *p.final_attitude_error_deg);
   CHECK(*p.final_attitude_error_deg >= 0.0);
   CHECK(*p.final_attitude_error_deg < 5.0);  // the approximate trajectory ends near the target (Section 4.4)
-  CHECK_FALSE(p.has_array);
+  CHECK(p.estimate.envelope_type != EnvelopeType::kNotRoof);  // the roof: a Table 1 region
 }
