@@ -1,6 +1,7 @@
 #include "cmg/three_cmg_inverse.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -182,6 +183,8 @@ ThreeCmgInverse::ThreeCmgInverse(const CmgArray& arr, const std::array<int, 3>& 
     s0_[k] = g_[k].cross(c0_[k]);
     momentum0_ += c0_[k];
   }
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < 3; ++i) g_c0_[k][i] = g_[k].dot(c0_[i]), g_s0_[k][i] = g_[k].dot(s0_[i]);
   alpha_ = g_[2].dot(a_[1]), beta_ = g_[2].dot(e_[1]);
   for (int i = 0; i < 2; ++i) {
     Stretch& s = stretches_[i];
@@ -191,7 +194,14 @@ ThreeCmgInverse::ThreeCmgInverse(const CmgArray& arr, const std::array<int, 3>& 
     s.gc_A = g_[2].dot(s.A), s.gc_E = g_[2].dot(s.E);
     s.A_ab = s.A.dot(a_[1]), s.E_ab = s.E.dot(a_[1]);
     s.A_eb = s.A.dot(e_[1]), s.E_eb = s.E.dot(e_[1]);
+    for (int k = 0; k < 2; ++k) {
+      const double P = g_[k + 1].dot(s.A), Q = g_[k + 1].dot(s.E);
+      s.rho[k] = std::hypot(P, Q), s.psi[k] = std::atan2(Q, P);
+    }
   }
+  degenerate_ = !(std::hypot(alpha_, beta_) > 1e-12);
+  static std::atomic<std::uint64_t> constructed{0};
+  id_ = ++constructed;
 }
 
 bool ThreeCmgInverse::candidate(const Stretch& s, double t, const Eigen::Vector3d& r, const double* X, const double* Y,
@@ -289,46 +299,125 @@ bool ThreeCmgInverse::add_solutions(const Stretch& s, const std::array<double, 2
   return true;
 }
 
-bool ThreeCmgInverse::out_of_reach(const Eigen::Vector3d& r, double tau) const {
-  if (r.norm() > 3.0 + kReachSlack) return true;  // three unit momenta
-  if (tau >= kPi) return false;
-  // Each CMG within τ of θ0 stays on the arc cos φ c0 + sin φ s0, |φ| ≤ τ: within the chord 2 sin(τ/2) of c0,
-  // and along u the arc reaches ρ where its angle ψ from c0 is within τ, else ρ cos(|ψ| - τ), which is
-  // p cos τ + |q| sin τ (p = u·c0, q = u·s0). The three arcs' sum must reach u·r along
-  // u = (r - Σ c0) / |r - Σ c0|.
+namespace {
+
+// [rad] the admissible ranges of φ are widened by this: far above the rounding of acos and of the bounds.
+constexpr double kRangeWidenRad = 1e-9;
+
+// Appends to out the pieces (at most 2) of [lo, hi] (at most π long) where L ≤ ρ cos(φ - ψ) ≤ U; their count.
+int constrain(double lo, double hi, double rho, double psi, double L, double U, std::array<double, 2>* out) {
+  if (L <= -rho && U >= rho) {
+    out[0] = {lo, hi};
+    return 1;
+  }
+  if (L > rho || U < -rho || L > U) return 0;
+  // ρ cos x ≥ L where |x| ≤ a_L, ρ cos x ≤ U where |x| ≥ a_U (x = φ - ψ, wrapped)
+  const double a_L = L <= -rho ? kPi : std::acos(L / rho), a_U = U >= rho ? 0.0 : std::acos(U / rho);
+  std::array<double, 2> arcs[2] = {{psi + a_U, psi + a_L}, {psi - a_L, psi - a_U}};
+  int arc_count = 2;
+  if (a_U == 0.0) arcs[0] = {psi - a_L, psi + a_L}, arc_count = 1;              // one arc about ψ
+  if (a_L == kPi) arcs[0] = {psi + a_U, psi + 2.0 * kPi - a_U}, arc_count = 1;  // one arc about ψ + π
+  int n = 0;
+  for (int i = 0; i < arc_count; ++i)
+    for (int j = -1; j <= 1; ++j) {
+      const double a = std::max(lo, arcs[i][0] + 2.0 * kPi * j), b = std::min(hi, arcs[i][1] + 2.0 * kPi * j);
+      if (a <= b && n < 2) out[n++] = {a, b};
+    }
+  return n;
+}
+
+// The support along u of an arc of travel τ about c0 [-] whose gimbal plane holds c0 and s0, from p = u·c0 and
+// q = u·s0: ρ = |(p, q)| where u's angle ψ from c0 in the plane is within τ, else ρ cos(|ψ| - τ) = p cos τ + |q| sin τ.
+double arc_support(double p, double q, double cos_tau, double sin_tau) {
+  const double rho = std::sqrt(p * p + q * q);
+  return p >= cos_tau * rho ? rho : p * cos_tau + std::abs(q) * sin_tau;
+}
+
+}  // namespace
+
+const ThreeCmgInverse::TauTerms& ThreeCmgInverse::tau_terms(double tau) const {
+  thread_local TauTerms terms;
+  if (terms.owner == id_ && terms.tau == tau) return terms;
+  terms.owner = id_, terms.tau = tau;
+  terms.cos_tau = std::cos(tau), terms.sin_tau = std::sin(tau), terms.chord = 2.0 * std::sin(0.5 * tau);
+  for (int k = 0; k < 3; ++k)
+    for (int side = 0; side < 2; ++side) {
+      const double sign = side == 0 ? 1.0 : -1.0;
+      double sum = 0.0;
+      for (int i = 0; i < 3; ++i)
+        if (i != k) sum += arc_support(sign * g_c0_[k][i], sign * g_s0_[k][i], terms.cos_tau, terms.sin_tau);
+      terms.axis_reach[k][side] = sum;
+    }
+  return terms;
+}
+
+bool ThreeCmgInverse::out_of_reach(const Eigen::Vector3d& r, const TauTerms& terms) const {
+  if (r.squaredNorm() > (3.0 + kReachSlack) * (3.0 + kReachSlack)) return true;  // three unit momenta
+  if (terms.tau >= kPi) return false;
+  // Along ±g_k CMG k makes nothing: the other two arcs (within τ of θ0) must make ±g_k·r. The cheapest test, and of
+  // the standard pyramid's grid points that pass the one along u below, a third fail it.
+  for (int k = 0; k < 3; ++k) {
+    const double g_r = g_[k].dot(r);
+    if (g_r > terms.axis_reach[k][0] + kReachSlack || -g_r > terms.axis_reach[k][1] + kReachSlack) return true;
+  }
+  // Each CMG within τ of θ0 stays on the arc cos φ c0 + sin φ s0, |φ| ≤ τ: within the chord 2 sin(τ/2) of c0.
+  // The three arcs' sum must reach u·r along u = (r - Σ c0) / |r - Σ c0|.
   const Eigen::Vector3d d = r - momentum0_;
   const double d_norm = d.norm();
-  if (d_norm > 6.0 * std::sin(0.5 * tau) + kReachSlack) return true;
+  if (d_norm > 3.0 * terms.chord + kReachSlack) return true;
   if (!(d_norm > 0.0)) return false;
-  const double cos_tau = std::cos(tau), sin_tau = std::sin(tau);
+  const Eigen::Vector3d u = d / d_norm;
   double reach = 0.0, along = d_norm;  // the arcs' support along u, and u·r = u·Σ c0 + |d|
   for (int k = 0; k < 3; ++k) {
-    const double p = d.dot(c0_[k]) / d_norm, q = d.dot(s0_[k]) / d_norm, rho = std::sqrt(p * p + q * q);
-    reach += p >= cos_tau * rho ? rho : p * cos_tau + std::abs(q) * sin_tau;
+    const double p = u.dot(c0_[k]), q = u.dot(s0_[k]);
+    reach += arc_support(p, q, terms.cos_tau, terms.sin_tau);
     along += p;
   }
   return along > reach + kReachSlack;
 }
 
+int ThreeCmgInverse::admissible_ranges(const Stretch& s, const PhiRange* base, int count, const Eigen::Vector3d& r,
+                                       const TauTerms& terms, std::array<double, 2>* out) const {
+  // g_c·h_a = g_c·r - g_c·h_b, and g_c·h_b within [-S_b(-g_c), S_b(g_c)] (S_b: CMG b's arc support); so along g_b.
+  double L[2], U[2];
+  for (int k = 0; k < 2; ++k) {
+    const int axis = k == 0 ? 2 : 1, other = k == 0 ? 1 : 2;
+    const double along = g_[axis].dot(r), p = g_c0_[axis][other], q = g_s0_[axis][other];
+    L[k] = along - arc_support(p, q, terms.cos_tau, terms.sin_tau) - kReachSlack;
+    U[k] = along + arc_support(-p, -q, terms.cos_tau, terms.sin_tau) + kReachSlack;
+  }
+  int n = 0;
+  for (int i = 0; i < count; ++i) {
+    std::array<double, 2> along_c[2];
+    const int nc = constrain(base[i].lo, base[i].hi, s.rho[1], s.psi[1], L[0], U[0], along_c);
+    for (int j = 0; j < nc; ++j) {
+      std::array<double, 2> both[2];
+      const int nb = constrain(along_c[j][0], along_c[j][1], s.rho[0], s.psi[0], L[1], U[1], both);
+      for (int m = 0; m < nb; ++m)
+        out[n++] = {std::tan(0.5 * (both[m][0] - kRangeWidenRad)), std::tan(0.5 * (both[m][1] + kRangeWidenRad))};
+    }
+  }
+  return n;
+}
+
 ThreeCmgInverse::Outcome ThreeCmgInverse::solve(const Eigen::Vector3d& r, double max_travel,
                                                 std::vector<Eigen::Vector3d>& out) const {
-  if (!(std::hypot(alpha_, beta_) > 1e-12)) return Outcome::kDegenerate;  // b's gimbal axis parallel to c's
+  if (degenerate_) return Outcome::kDegenerate;
   const double tau = std::min(max_travel, kPi) + kTravelSlackRad;
-  if (out_of_reach(r, tau)) return Outcome::kSolved;
+  const TauTerms& terms = tau_terms(tau);
+  if (out_of_reach(r, terms)) return Outcome::kSolved;
   const size_t first = out.size();
-  // |φ| ≤ min(τ, π/2) about θ0_a (t = tan(φ/2)); beyond π/2, |φ'| ≥ π - τ about θ0_a + π: each a hair
-  // wider.
-  constexpr double kWiden = 1e-12;
-  const double t_near = std::tan(0.5 * std::min(tau, 0.5 * kPi)) * (1.0 + kWiden);
-  const std::array<double, 2> near{-t_near, t_near};
-  bool solved = add_solutions(stretches_[0], &near, 1, r, tau, first, out);
+  // |φ| ≤ min(τ, π/2) about θ0_a; beyond π/2, |φ'| ≥ π - τ about θ0_a + π (two ends, unless they nearly meet),
+  // each narrowed to where CMGs b and c can make the rest (admissible_ranges).
+  std::array<double, 2> ranges[8];
+  const PhiRange near{-std::min(tau, 0.5 * kPi), std::min(tau, 0.5 * kPi)};
+  int count = admissible_ranges(stretches_[0], &near, 1, r, terms, ranges);
+  bool solved = count == 0 || add_solutions(stretches_[0], ranges, count, r, tau, first, out);
   if (solved && tau > 0.5 * kPi) {
-    const double t_far = std::tan(0.5 * (kPi - tau)) * (1.0 - kWiden);
-    const std::array<double, 2> ends[2] = {{-1.0 - kWiden, -t_far}, {t_far, 1.0 + kWiden}};
-    const std::array<double, 2> whole{-1.0 - kWiden, 1.0 + kWiden};
-    // Two ends, unless they nearly meet.
-    solved = t_far > 0.05 ? add_solutions(stretches_[1], ends, 2, r, tau, first, out)
-                          : add_solutions(stretches_[1], &whole, 1, r, tau, first, out);
+    const PhiRange ends[2] = {{-0.5 * kPi, tau - kPi}, {kPi - tau, 0.5 * kPi}}, whole{-0.5 * kPi, 0.5 * kPi};
+    count = kPi - tau > 0.1 ? admissible_ranges(stretches_[1], ends, 2, r, terms, ranges)
+                            : admissible_ranges(stretches_[1], &whole, 1, r, terms, ranges);
+    solved = count == 0 || add_solutions(stretches_[1], ranges, count, r, tau, first, out);
   }
   if (solved) return Outcome::kSolved;
   out.resize(first);

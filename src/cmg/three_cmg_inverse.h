@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include "cmg/cmg_array.h"
@@ -16,9 +17,11 @@ namespace cmgatlas {
 /// (r − h_a)·h_b = |r − h_a|²/2 (so that |r − h_a − h_b| = 1, CMG c's momentum). By Cramer's rule
 /// cos θ_b = X/(D(1+t²)) and sin θ_b = Y/(D(1+t²)), a unit vector exactly where P(t) = X² + Y² − D²(1+t²)²
 /// vanishes, a polynomial of degree 8: at most 8 solutions on a stretch of θ_a. A momentum out of the three arcs'
-/// reach (their support function along the direction from their momentum at θ0) has none. Otherwise the real
-/// roots of P on the stretches within the bound τ (|φ| ≤ min(τ, π/2) about θ0_a, |φ'| ≥ π − τ about
-/// θ0_a + π; so |t| ≤ 1) are isolated by subdividing P's Bernstein form (Descartes' rule of signs:
+/// reach (their support function along ±g_k, where two arcs must make g_k·r, and along the direction from their
+/// momentum at θ0) has none. Otherwise the real roots of P on the stretches within the bound τ (|φ| ≤ min(τ, π/2)
+/// about θ0_a, |φ'| ≥ π − τ about θ0_a + π; so |t| ≤ 1), narrowed to where g_c·h_a leaves what CMG b's arc can make
+/// along g_c (and g_b·h_a what CMG c's can make along g_b), are isolated by subdividing P's Bernstein form
+/// (Descartes' rule of signs:
 /// coefficients of one sign, no root; one sign change, one root), refined by Newton's method inside their
 /// brackets, and polished by Newton's method on the three momentum equations as array_inverse_kinematics polishes
 /// its roots. Two roots closer than 1e-13 in t are one candidate, which the polish keeps when it makes the
@@ -49,7 +52,27 @@ class ThreeCmgInverse {
     double gamma = 0.0;  // [rad]
     Eigen::Vector3d A = Eigen::Vector3d::Zero(), E = Eigen::Vector3d::Zero();
     double gc_A = 0, gc_E = 0, A_ab = 0, E_ab = 0, A_eb = 0, E_eb = 0;
+    // g_k·h_a(γ + φ) = ρ_k cos(φ - ψ_k) [-, rad] for k = b (index 0) and c (index 1): CMG a along their axes
+    std::array<double, 2> rho{}, psi{};
   };
+  // A range of φ [rad] about a stretch's γ.
+  struct PhiRange {
+    double lo, hi;
+  };
+  // The terms of a travel bound τ [rad] that solve() needs: cos τ, sin τ, the chord 2 sin(τ/2), and what two arcs
+  // can make along ±g_k (axis_reach[k][0] along +g_k, [1] along -g_k) [-].
+  struct TauTerms {
+    std::uint64_t owner = 0;  // the id_ of the instance they are of
+    double tau = -1.0, cos_tau = 1.0, sin_tau = 0.0, chord = 0.0;
+    double axis_reach[3][2] = {};
+  };
+  // τ's terms, kept per thread (the searches call solve() with one bound many times in a row).
+  const TauTerms& tau_terms(double tau) const;
+  // The t ranges of stretch `s` where θ_a = γ + φ, φ in `base` (each at most π long), can solve r within τ: where
+  // g_c·h_a leaves what CMG b's arc can make along g_c, and g_b·h_a what CMG c's can make along g_b. At most 4
+  // ranges a base range, written to `out`; their count.
+  int admissible_ranges(const Stretch& s, const PhiRange* base, int count, const Eigen::Vector3d& r,
+                        const TauTerms& terms, std::array<double, 2>* out) const;
   // The candidate at root t of stretch `s`: the three angles [rad], before the polish; false when it has none.
   bool candidate(const Stretch& s, double t, const Eigen::Vector3d& r, const double* X, const double* Y,
                  const double* D, double D_scale, Eigen::Vector3d& theta) const;
@@ -57,9 +80,9 @@ class ThreeCmgInverse {
   // degenerates.
   bool add_solutions(const Stretch& s, const std::array<double, 2>* ranges, int count, const Eigen::Vector3d& r,
                      double tau, size_t first, std::vector<Eigen::Vector3d>& out) const;
-  // True when no solution within τ [rad] can make r [-]: r beyond three unit momenta, or beyond the reach of the
-  // three arcs of travel τ along the direction from their momentum at θ0 to r (their support function).
-  bool out_of_reach(const Eigen::Vector3d& r, double tau) const;
+  // True when no solution within τ can make r [-]: r beyond three unit momenta, or beyond the reach of the three
+  // arcs of travel τ (their support function) along ±g_k or along the direction from their momentum at θ0 to r.
+  bool out_of_reach(const Eigen::Vector3d& r, const TauTerms& terms) const;
   // Polishes a candidate and appends it when its travel is within τ and it is not among out[first..] already.
   void keep(Eigen::Vector3d theta, const Eigen::Vector3d& r, double tau, size_t first,
             std::vector<Eigen::Vector3d>& out) const;
@@ -69,9 +92,12 @@ class ThreeCmgInverse {
 
   std::array<Eigen::Vector3d, 3> g_, a_, e_;  // gimbal axes, reference directions and g × a of (a, b, c)
   std::array<Eigen::Vector3d, 3> c0_, s0_;    // [-] each unit momentum at θ0, and g × it
+  double g_c0_[3][3] = {}, g_s0_[3][3] = {};  // [-] g_k·c0_i and g_k·s0_i
   Eigen::Vector3d theta0_, momentum0_;        // [rad] θ0, and [-] the momentum the three make there
   double alpha_ = 0, beta_ = 0;               // [-] g_c·a_b, g_c·e_b
   std::array<Stretch, 2> stretches_;          // centred on θ0_a and on θ0_a + π
+  bool degenerate_ = false;                   // b's gimbal axis parallel to c's
+  std::uint64_t id_ = 0;                      // unique to each construction (copies share it, and their data)
 };
 
 }  // namespace cmgatlas
