@@ -29,6 +29,7 @@ cmgatlas_test(mesh_tests
   LIBS cmgatlas::mesh nlohmann_json::nlohmann_json)
 cmgatlas_test(optimal_tests
   SOURCES optimal/optimal_test.cpp optimal/options_validation_test.cpp optimal/robustness_test.cpp
+          optimal/array_optimal_test.cpp
   LIBS cmgatlas::optimal cmgatlas::atlas)
 cmgatlas_test(control_tests
   SOURCES control/attitude_control_test.cpp

@@ -37,19 +37,17 @@ PathConstraint parse_path(std::string_view text, std::string_view field) {
 std::vector<double> pack_trajectory(const TimeOptimalProblem& p, const OptimalTrajectory& tr,
                                     const std::vector<Eigen::Vector4d>& q_mid) {
   std::vector<double> x(p.num_variables(), 0.0);
-  const int n = p.segments();
+  const int n = p.segments(), m = p.gimbals();
   for (int k = 0; k <= n; ++k) {
-    for (int i = 0; i < 4; ++i) {
+    for (int i = 0; i < m; ++i) {
       x[p.theta(k) + i] = tr.theta_rad[k][i];
       x[p.rate(k) + i] = tr.rate_rad_s[k][i];
-      x[p.quat(k) + i] = tr.q[k][i];
     }
+    for (int i = 0; i < 4; ++i) x[p.quat(k) + i] = tr.q[k][i];
   }
   for (int k = 0; k < n; ++k) {
-    for (int i = 0; i < 4; ++i) {
-      x[p.ctl(k) + i] = tr.accel_rad_s2[k][i];
-      x[p.mid(k) + i] = q_mid[k][i];
-    }
+    for (int i = 0; i < m; ++i) x[p.ctl(k) + i] = tr.accel_rad_s2[k][i];
+    for (int i = 0; i < 4; ++i) x[p.mid(k) + i] = q_mid[k][i];
   }
   x[p.T_index()] = tr.T_s;
   return x;
@@ -57,14 +55,14 @@ std::vector<double> pack_trajectory(const TimeOptimalProblem& p, const OptimalTr
 
 OptimalTrajectory unpack_trajectory(const TimeOptimalProblem& p, const std::vector<double>& x) {
   OptimalTrajectory tr;
-  const int n = p.segments();
+  const int n = p.segments(), m = p.gimbals();
   tr.T_s = x[p.T_index()];
   for (int k = 0; k <= n; ++k) {
-    tr.theta_rad.push_back(Eigen::Map<const Vector4d>(x.data() + p.theta(k)));
-    tr.rate_rad_s.push_back(Eigen::Map<const Vector4d>(x.data() + p.rate(k)));
+    tr.theta_rad.push_back(Eigen::Map<const Eigen::VectorXd>(x.data() + p.theta(k), m));
+    tr.rate_rad_s.push_back(Eigen::Map<const Eigen::VectorXd>(x.data() + p.rate(k), m));
     tr.q.push_back(Eigen::Map<const Eigen::Vector4d>(x.data() + p.quat(k)));
   }
-  for (int k = 0; k < n; ++k) tr.accel_rad_s2.push_back(Eigen::Map<const Vector4d>(x.data() + p.ctl(k)));
+  for (int k = 0; k < n; ++k) tr.accel_rad_s2.push_back(Eigen::Map<const Eigen::VectorXd>(x.data() + p.ctl(k), m));
   return tr;
 }
 
@@ -129,7 +127,7 @@ int initial_segments(const ManeuverEstimate& e) {
   return std::clamp(n, 28, 64);
 }
 
-OptimalTrajectory trajectory_from_control(const Spacecraft& sc, const std::vector<Vector4d>& accel, double T,
+OptimalTrajectory trajectory_from_control(const Spacecraft& sc, const std::vector<GimbalVector>& accel, double T,
                                           std::vector<Eigen::Vector4d>* q_mid) {
   OptimalTrajectory g;
   const int n = static_cast<int>(accel.size());
@@ -137,7 +135,7 @@ OptimalTrajectory trajectory_from_control(const Spacecraft& sc, const std::vecto
   g.accel_rad_s2 = accel;
   const double h = T / n;
   g.theta_rad.push_back(sc.theta0_rad);
-  g.rate_rad_s.push_back(Vector4d::Zero());
+  g.rate_rad_s.push_back(GimbalVector::Zero(sc.array.size()));
   for (int k = 0; k < n; ++k) {
     g.theta_rad.push_back(g.theta_rad[k] + h * g.rate_rad_s[k] + 0.5 * h * h * accel[k]);
     g.rate_rad_s.push_back(g.rate_rad_s[k] + h * accel[k]);
@@ -149,8 +147,8 @@ OptimalTrajectory trajectory_from_control(const Spacecraft& sc, const std::vecto
       [&](double t) {
         const int k = std::clamp(static_cast<int>(t / h), 0, n - 1);
         const double tau = t - k * h;
-        return Eigen::Vector3d(
-            -J_inv * cmg_momentum(sc, g.theta_rad[k] + tau * g.rate_rad_s[k] + 0.5 * tau * tau * accel[k], sc.hw_Nms));
+        const GimbalVector theta = g.theta_rad[k] + tau * g.rate_rad_s[k] + 0.5 * tau * tau * accel[k];
+        return Eigen::Vector3d(-J_inv * cmg_momentum(sc, theta, sc.hw_Nms));
       },
       q_mid);
   return g;
@@ -203,9 +201,9 @@ Start approximate_start(const Spacecraft& sc, const ManeuverEstimate& e, int seg
   start.label = label;
   if (s >= 7) {  // beyond the time-scaled guesses: perturbed controls, states integrated again
     std::normal_distribution<double> noise(0.0, 0.3 * sc.gimbal_accel_max_rad_s2);
-    std::vector<Vector4d> u = start.guess.accel_rad_s2;
+    std::vector<GimbalVector> u = start.guess.accel_rad_s2;
     for (auto& uk : u)
-      for (int i = 0; i < 4; ++i)
+      for (int i = 0; i < uk.size(); ++i)
         uk[i] = std::clamp(uk[i] + noise(rng), -sc.gimbal_accel_max_rad_s2, sc.gimbal_accel_max_rad_s2);
     start.guess.accel_rad_s2 = u;
   }
@@ -217,7 +215,7 @@ Start approximate_start(const Spacecraft& sc, const ManeuverEstimate& e, int seg
 Start seed_start(const Spacecraft& sc, const OptimalSeed& seed, double T_approx, int segments) {
   const int m = static_cast<int>(seed.trajectory.accel_rad_s2.size());
   const double stretch = seed.T_approx_s > 0.0 ? T_approx / seed.T_approx_s : 1.0;
-  std::vector<Vector4d> u(segments);
+  std::vector<GimbalVector> u(segments);
   for (int k = 0; k < segments; ++k) {
     const int j = std::min(m - 1, static_cast<int>((k + 0.5) * m / segments));
     u[k] = (seed.trajectory.accel_rad_s2[j] / (stretch * stretch))
@@ -232,8 +230,8 @@ Start seed_start(const Spacecraft& sc, const OptimalSeed& seed, double T_approx,
 
 // A solution on `factor` times as many segments: the same control, each segment split.
 Start refined_start(const Spacecraft& sc, const OptimalTrajectory& tr, int factor) {
-  std::vector<Vector4d> u;
-  for (const Vector4d& uk : tr.accel_rad_s2)
+  std::vector<GimbalVector> u;
+  for (const GimbalVector& uk : tr.accel_rad_s2)
     for (int i = 0; i < factor; ++i) u.push_back(uk);
   Start start;
   start.label = "refined from " + std::to_string(tr.accel_rad_s2.size());
@@ -263,13 +261,17 @@ OptimalResult start_result(const Spacecraft& sc, const Eigen::Vector3d& axis, do
   return r;
 }
 
-// True when θ is within 1e-3 rad of the pair family θ3 = -θ1, θ4 = -θ2 (mod 2π); `turns` gets the 2π multiples.
-bool on_pair_family(const Vector4d& theta, std::array<int, 2>& turns) {
+// True when the array's cancelling pairs cover every CMG and θ is within 1e-3 rad of their family θi + θj = 0
+// (mod 2π) for every pair (i, j) (the roof's θ3 = -θ1, θ4 = -θ2); `turns` gets the 2π multiples, one per pair.
+bool on_pair_family(const CmgArray& array, const GimbalVector& theta, std::vector<int>& turns) {
+  const std::vector<std::pair<int, int>> pairs = array.cancelling_pairs();
+  if (pairs.empty() || 2 * static_cast<int>(pairs.size()) != array.size()) return false;
   bool on = true;
-  for (int j = 0; j < 2; ++j) {
-    const double sum = theta[j] + theta[j + 2];
-    turns[j] = static_cast<int>(std::lround(sum / (2.0 * std::numbers::pi)));
-    on = on && std::abs(sum - 2.0 * std::numbers::pi * turns[j]) < 1e-3;
+  turns.clear();
+  for (const auto& [i, j] : pairs) {
+    const double sum = theta[i] + theta[j];
+    turns.push_back(static_cast<int>(std::lround(sum / (2.0 * std::numbers::pi))));
+    on = on && std::abs(sum - 2.0 * std::numbers::pi * turns.back()) < 1e-3;
   }
   return on;
 }
@@ -278,9 +280,9 @@ bool on_pair_family(const Vector4d& theta, std::array<int, 2>& turns) {
 // pair family gets that family's end rows (the roof's family: its CMGs 1 and 3, and 2 and 4, share gimbal axes).
 TimeOptimalProblem seeded_problem(const Spacecraft& sc, const Start& start, TranscriptionSetup setup) {
   if (setup.final_gimbals == FinalGimbals::kFree)
-    setup.final_on_pair_family =
-        !sc.array.cancelling_pairs().empty() && on_pair_family(start.guess.theta_rad.back(), setup.pair_turns);
-  TimeOptimalProblem layout(setup, std::vector<double>(20 * setup.segments + 13));
+    setup.final_on_pair_family = on_pair_family(sc.array, start.guess.theta_rad.back(), setup.pair_turns);
+  TimeOptimalProblem layout(setup,
+                            std::vector<double>(TimeOptimalProblem::variable_count(sc.array.size(), setup.segments)));
   return TimeOptimalProblem(setup, pack_trajectory(layout, start.guess, start.q_mid));
 }
 
@@ -444,7 +446,8 @@ std::optional<OptimalResult> eigenaxis_continuation(Solve& solve, const Spacecra
                                                     const TranscriptionSetup& base) {
   const Eigen::Vector3d e = eigen_axis_momentum_direction(sc, base.axis);
   double off_axis = 0.0;  // at the nodes, where the path rows apply
-  for (const Vector4d& th : free_path.trajectory.theta_rad) off_axis = std::max(off_axis, off_axis_momentum(sc, th, e));
+  for (const GimbalVector& th : free_path.trajectory.theta_rad)
+    off_axis = std::max(off_axis, off_axis_momentum(sc, th, e));
   OptimalTrajectory current = free_path.trajectory;
   double converged_tol = off_axis;  // the free path holds the path rows within its own off-axis momentum
   int retries = 0;
@@ -710,14 +713,14 @@ ReferenceSamples sample_reference(const Spacecraft& sc, const OptimalTrajectory&
   const int n = static_cast<int>(tr.accel_rad_s2.size());
   const double h = tr.T_s / n;
   const Eigen::Matrix3d J_inv = sc.J_kgm2.inverse();
-  auto state = [&](double t, Vector4d& th, Vector4d& rt) {
+  auto state = [&](double t, GimbalVector& th, GimbalVector& rt) {
     const int k = std::clamp(static_cast<int>(t / h), 0, n - 1);
     const double tau = t - k * h;
     th = tr.theta_rad[k] + tau * tr.rate_rad_s[k] + 0.5 * tau * tau * tr.accel_rad_s2[k];
     rt = tr.rate_rad_s[k] + tau * tr.accel_rad_s2[k];
   };
   auto omega = [&](double t) {
-    Vector4d th, rt;
+    GimbalVector th, rt;
     state(t, th, rt);
     return Eigen::Vector3d(-J_inv * cmg_momentum(sc, th, sc.hw_Nms));
   };
@@ -726,7 +729,7 @@ ReferenceSamples sample_reference(const Spacecraft& sc, const OptimalTrajectory&
   Quaternion q(0, 0, 0, 1);
   for (int s = 0; s <= steps; ++s) {
     const double t = s * dt_eff;
-    Vector4d th, rt;
+    GimbalVector th, rt;
     state(t, th, rt);
     r.t_s.push_back(t);
     r.theta_rad.push_back(th);

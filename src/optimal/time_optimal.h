@@ -75,9 +75,9 @@ void validate(const OptimalOptions& options);
 /// A solved trajectory: node states and the piecewise-constant control.
 struct OptimalTrajectory {
   double T_s = 0.0;
-  std::vector<Vector4d> theta_rad, rate_rad_s;  ///< N + 1 nodes, at t_k = k T/N
-  std::vector<Eigen::Vector4d> q;               ///< N + 1 nodes (scalar last)
-  std::vector<Vector4d> accel_rad_s2;           ///< N segments
+  std::vector<GimbalVector> theta_rad, rate_rad_s;  ///< N + 1 nodes, at t_k = k T/N, one angle per CMG
+  std::vector<Eigen::Vector4d> q;                   ///< N + 1 nodes (scalar last)
+  std::vector<GimbalVector> accel_rad_s2;           ///< N segments
 };
 
 /// A solved neighbour (a nearby direction or angle of a map) to start from: its control, stretched in time by
@@ -191,7 +191,7 @@ int initial_segments(const ManeuverEstimate& estimate);
 
 /// A consistent guess from a control: θ and θ̇ integrated exactly from θ0 at rest, q by RK4 (8 steps per half
 /// segment), with the Hermite–Simpson midpoints in q_mid.
-OptimalTrajectory trajectory_from_control(const Spacecraft& spacecraft, const std::vector<Vector4d>& accel_rad_s2,
+OptimalTrajectory trajectory_from_control(const Spacecraft& spacecraft, const std::vector<GimbalVector>& accel_rad_s2,
                                           double T_s, std::vector<Eigen::Vector4d>* q_mid);
 
 /// Integrates a trajectory's control and checks it (see Verification). `max_defect` is left 0.
@@ -201,7 +201,7 @@ Verification verify_trajectory(const Spacecraft& spacecraft, const Eigen::Vector
 /// ê = Jα̂ / |Jα̂|: the line the eigen-axis path keeps the momentum on (−h_cmg = Jω ∥ Jα̂).
 Eigen::Vector3d eigen_axis_momentum_direction(const Spacecraft& spacecraft, const Eigen::Vector3d& axis);
 /// |h0 − (h0 · ê) ê| with h0 = h_cmg(θ) / hw: how far the momentum is off that line, over hw.
-double off_axis_momentum(const Spacecraft& spacecraft, const Vector4d& theta_rad, const Eigen::Vector3d& e);
+double off_axis_momentum(const Spacecraft& spacecraft, GimbalAngles theta_rad, const Eigen::Vector3d& e);
 
 /// Whether a verification passes the options' tolerances for the formulation (every end condition: attitude, zero
 /// final rate, zero momentum, θ(T) = θ0 when `final_gimbals` is kInitial, and the bounds), and if not, the first it
@@ -216,7 +216,9 @@ std::vector<double> pack_trajectory(const TimeOptimalProblem& problem, const Opt
 OptimalTrajectory unpack_trajectory(const TimeOptimalProblem& problem, const std::vector<double>& x);
 
 /// The Section 4.4 trajectory sampled on N segments (θ, θ̇ from the profile, θ̈ as segment averages, q
-/// integrated), with its time stretched by time_scale. The first guess of the solver.
+/// integrated), with its time stretched by time_scale. The first guess of the solver. For an array whose
+/// approximate maneuver the planner does not give, `estimate` is rest_to_rest_estimate()'s and the profile its
+/// drive (rest_to_rest_theta).
 OptimalTrajectory approximate_guess(const Spacecraft& spacecraft, const ManeuverEstimate& estimate, int segments,
                                     double time_scale, std::vector<Eigen::Vector4d>* q_mid);
 

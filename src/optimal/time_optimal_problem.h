@@ -1,6 +1,6 @@
 #pragma once
 
-#include <array>
+#include <utility>
 #include <vector>
 
 #include "cmg/spacecraft.h"
@@ -29,31 +29,34 @@ struct TranscriptionSetup {
   /// (measured: 5° maneuvers failed in 400 iterations with the dual infeasibility at 1e11). The verification checks
   /// the whole attitude error against its tolerance.
   double attitude_off_axis_band = 0.0;
-  /// Free final gimbals ending on the pair family θ3 = -θ1, θ4 = -θ2 (mod 2π). There h_cmg = 0 holds identically,
-  /// but its Jacobian (Eq. 9) has rank 2 everywhere (columns 1 and 3, and 2 and 4, coincide), so the three momentum
-  /// rows are dependent and the NLP loses its constraint qualification. On that family the end rows are instead
-  /// θ1 + θ3 = 2π pair_turns[0] and θ2 + θ4 = 2π pair_turns[1]: linear, independent, and the same set locally.
+  /// Free final gimbals ending on the family of the array's cancelling pairs (CmgArray::cancelling_pairs(), which
+  /// cover every CMG: the roof's θ3 = -θ1, θ4 = -θ2, mod 2π). There h_cmg = 0 holds identically, but its Jacobian
+  /// (Eq. 9) has rank 2 everywhere (the columns of a pair coincide), so the three momentum rows are dependent and the
+  /// NLP loses its constraint qualification. On that family the end rows are instead θi + θj = 2π pair_turns[p], one
+  /// per pair p = (i, j): linear, independent, and the same set locally.
   bool final_on_pair_family = false;
-  std::array<int, 2> pair_turns{0, 0};
+  std::vector<int> pair_turns;  ///< one per cancelling pair; a missing one is 0
   /// Empty: minimise T. Otherwise (one per node): minimise Σ w_k ‖θ̇_k - rate_reference_k‖², the trajectory
   /// modification of Section 5.1 (with T fixed through T_min_s = T_max_s).
-  std::vector<Vector4d> rate_reference;
+  std::vector<GimbalVector> rate_reference;
 };
 
 /// Direct transcription of the rest-to-rest minimum-time problem (SPEC "The optimal solution").
 ///
-/// Variables: per node k = 0..N the state (θ, θ̇, q); per segment the control u = θ̈ (constant on the segment) and
-/// the Hermite–Simpson midpoint q_m; and T. The gimbal states are integrated exactly (θ̇ linear, θ quadratic in
-/// each segment), so the bounds at the nodes hold along the whole trajectory. The attitude follows q̇ = ½ Ω(ω(θ))
-/// q with ω = -J⁻¹ h_cmg(θ) (Eqs. 5, 52), collocated by Hermite–Simpson with θ(t) evaluated exactly inside the
-/// segment. End conditions: θ̇(T) = 0, vec(q_f† ⊗ q(T)) = 0, and h_cmg(θ(T)) = 0 (free) or θ(T) = θ0
+/// Variables, for an array of m CMGs (3 to 8): per node k = 0..N the state (θ, θ̇, q); per segment the control u = θ̈
+/// (constant on the segment) and the Hermite–Simpson midpoint q_m; and T. The gimbal states are integrated exactly (θ̇
+/// linear, θ quadratic in each segment), so the bounds at the nodes hold along the whole trajectory. The attitude
+/// follows q̇ = ½ Ω(ω(θ)) q with ω = -J⁻¹ h_cmg(θ) (Eqs. 5, 52), collocated by Hermite–Simpson with θ(t) evaluated
+/// exactly inside the segment. End conditions: θ̇(T) = 0, vec(q_f† ⊗ q(T)) = 0, and h_cmg(θ(T)) = 0 (free) or θ(T) = θ0
 /// (initial). The eigen-axis path adds e_j · h_cmg(θ_k) = 0 (j = 1, 2, e_j ⊥ Jα̂) at every interior node. Exact
 /// first and second derivatives.
 class TimeOptimalProblem : public NlpProblem {
  public:
   TimeOptimalProblem(const TranscriptionSetup& setup, std::vector<double> x0);
 
-  int num_variables() const override { return 20 * n_ + 13; }
+  /// (3m + 8) N + 2m + 5 for m CMGs on N segments (20 N + 13 for 4).
+  static int variable_count(int gimbals, int segments) { return (3 * gimbals + 8) * segments + 2 * gimbals + 5; }
+  int num_variables() const override { return variable_count(m_, n_); }
   int num_constraints() const override;
   void bounds(std::vector<double>& x_l, std::vector<double>& x_u, std::vector<double>& g_l,
               std::vector<double>& g_u) const override;
@@ -69,31 +72,29 @@ class TimeOptimalProblem : public NlpProblem {
   /// spacecraft: their solves are the unscaled ones they were.
   bool scaling(double& objective_scale, std::vector<double>& x_scale, std::vector<double>& g_scale) const override;
 
-  // Variable layout.
-  int theta(int k) const { return 12 * k; }
-  int rate(int k) const { return 12 * k + 4; }
-  int quat(int k) const { return 12 * k + 8; }
-  int ctl(int k) const { return 12 * (n_ + 1) + 8 * k; }
-  int mid(int k) const { return 12 * (n_ + 1) + 8 * k + 4; }
-  int T_index() const { return 20 * n_ + 12; }
+  // Variable layout: node k's θ, θ̇ (m each) and q (4); then segment k's u (m) and q_m (4); then T.
+  int theta(int k) const { return (2 * m_ + 4) * k; }
+  int rate(int k) const { return (2 * m_ + 4) * k + m_; }
+  int quat(int k) const { return (2 * m_ + 4) * k + 2 * m_; }
+  int ctl(int k) const { return (2 * m_ + 4) * (n_ + 1) + (m_ + 4) * k; }
+  int mid(int k) const { return ctl(k) + m_; }
+  int T_index() const { return num_variables() - 1; }
   int segments() const { return n_; }
-  /// Rows 16k..16k+15 are segment k's defects (θ, θ̇, q_m, q); the end and path rows follow.
-  int num_defect_rows() const { return 16 * n_; }
+  int gimbals() const { return m_; }
+  /// Rows (2m + 8) k .. (2m + 8) k + 2m + 7 are segment k's defects (θ, θ̇: m each; q_m, q: 4 each); the end and
+  /// path rows follow.
+  int num_defect_rows() const { return (2 * m_ + 8) * n_; }
 
  private:
+  // The derivatives' kernels, fixed-size in the number of CMGs (instantiated for 3 to 8).
+  template <int NG>
+  friend class TranscriptionKernel;
   void weights(double T, std::vector<double>& w) const;
-  // The steps of jacobian() and hessian(), which call them in this order (the accumulators rely on a fixed order).
-  void add_linear_defect_jacobian(const double* x, int k, double h, SparseAccumulator& acc) const;
-  void add_collocation_jacobian(const double* x, int k, int p, double h, SparseAccumulator& acc) const;
-  void add_end_and_path_jacobian(const double* x, SparseAccumulator& acc) const;
   void add_objective_hessian(const double* x, double sigma, SparseAccumulator& acc) const;
-  void add_gimbal_defect_hessian(const double* x, const double* lambda, int k, double h, double inv_n,
-                                 SparseAccumulator& acc) const;
-  void add_collocation_hessian(const double* x, const double* lambda, int k, int p, double h, double inv_n,
-                               SparseAccumulator& acc) const;
-  void add_end_and_path_hessian(const double* x, const double* lambda, SparseAccumulator& acc) const;
+  int end_gimbal_rows() const;  // the momentum rows (3) or the pair rows (one per pair), free final gimbals only
   TranscriptionSetup s_;
-  int n_;
+  int n_, m_;
+  std::vector<std::pair<int, int>> pairs_;  // the array's cancelling pairs
   std::vector<double> x0_;
   Eigen::Matrix3d W_;  // ω = W h0(θ), W = -hw J⁻¹
   Eigen::Vector4d q_f_;

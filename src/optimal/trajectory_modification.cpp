@@ -14,7 +14,14 @@ class Modification {
  public:
   Modification(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle, int n, ModifiedTrajectory& out,
                std::chrono::steady_clock::time_point deadline)
-      : sc_(sc), axis_(axis), angle_(angle), n_(n), out_(out), approx_(sc, out.estimate), deadline_(deadline) {
+      : sc_(sc),
+        axis_(axis),
+        angle_(angle),
+        n_(n),
+        m_(sc.array.size()),
+        out_(out),
+        approx_(sc, out.estimate),
+        deadline_(deadline) {
     setup_.spacecraft = sc;
     setup_.axis = axis;
     setup_.angle_rad = angle;
@@ -34,7 +41,7 @@ class Modification {
       setup_.rate_reference.push_back(approx_.theta_rate_rad_s(k * T / n * stretch) * stretch);
     std::vector<Eigen::Vector4d> q_mid;
     const OptimalTrajectory guess = approximate_guess(sc_, out_.estimate, n, T / out_.T_approx_s, &q_mid);
-    const TimeOptimalProblem layout(setup_, std::vector<double>(20 * n + 13));
+    const TimeOptimalProblem layout(setup_, std::vector<double>(TimeOptimalProblem::variable_count(m_, n)));
     const TimeOptimalProblem p(setup_, pack_trajectory(layout, guess, q_mid));
     const NlpSolution sol = solve(p);
     out_.iterations += sol.iterations;
@@ -64,7 +71,7 @@ class Modification {
     setup_.T_max_s = 4.0 * out_.T_approx_s;
     std::vector<Eigen::Vector4d> q_mid;
     const OptimalTrajectory guess = approximate_guess(sc_, out_.estimate, n, 1.0, &q_mid);
-    const TimeOptimalProblem layout(setup_, std::vector<double>(20 * n + 13));
+    const TimeOptimalProblem layout(setup_, std::vector<double>(TimeOptimalProblem::variable_count(m_, n)));
     const TimeOptimalProblem p(setup_, pack_trajectory(layout, guess, q_mid));
     const NlpSolution sol = solve(p);
     out_.iterations += sol.iterations;
@@ -93,7 +100,7 @@ class Modification {
   const Spacecraft& sc_;
   const Eigen::Vector3d& axis_;
   const double angle_;
-  const int n_;
+  const int n_, m_;  // segments, CMGs
   ModifiedTrajectory& out_;
   const ApproximateTrajectory approx_;
   TranscriptionSetup setup_;

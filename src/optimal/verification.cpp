@@ -53,7 +53,7 @@ Eigen::Vector3d eigen_axis_momentum_direction(const Spacecraft& sc, const Eigen:
   return (sc.J_kgm2 * axis.normalized()).normalized();
 }
 
-double off_axis_momentum(const Spacecraft& sc, const Vector4d& theta_rad, const Eigen::Vector3d& e) {
+double off_axis_momentum(const Spacecraft& sc, GimbalAngles theta_rad, const Eigen::Vector3d& e) {
   const Eigen::Vector3d h0 = cmg_momentum(sc, theta_rad, 1.0);
   return (h0 - h0.dot(e) * e).norm();
 }
@@ -65,20 +65,21 @@ Verification verify_trajectory(const Spacecraft& sc, const Eigen::Vector3d& axis
   const double h = tr.T_s / n;
   const Eigen::Matrix3d J_inv = sc.J_kgm2.inverse();
   // Only the control is taken from the solution; the states are propagated from the initial state.
-  Vector4d th = sc.theta0_rad, rt = Vector4d::Zero();
+  GimbalVector th = sc.theta0_rad, rt = GimbalVector::Zero(sc.array.size()), point;
   Eigen::Vector4d q(0, 0, 0, 1);
   const Eigen::Vector3d e = eigen_axis_momentum_direction(sc, axis);
   for (int k = 0; k < n; ++k) {
-    const Vector4d u = tr.accel_rad_s2[k];
+    const GimbalVector& u = tr.accel_rad_s2[k];
     for (int s = 1; s <= 8; ++s) {
       const double tau = s * h / 8.0;
-      v.max_off_axis_momentum =
-          std::max(v.max_off_axis_momentum, off_axis_momentum(sc, th + tau * rt + 0.5 * tau * tau * u, e));
+      point = th + tau * rt + 0.5 * tau * tau * u;
+      v.max_off_axis_momentum = std::max(v.max_off_axis_momentum, off_axis_momentum(sc, point, e));
     }
     v.max_bound_violation = std::max(v.max_bound_violation, (u.cwiseAbs().maxCoeff() - sc.gimbal_accel_max_rad_s2) /
                                                                 std::max(1.0, sc.gimbal_accel_max_rad_s2));
     auto omega = [&](double tau) {
-      return Eigen::Vector3d(-J_inv * cmg_momentum(sc, th + tau * rt + 0.5 * tau * tau * u, sc.hw_Nms));
+      point = th + tau * rt + 0.5 * tau * tau * u;
+      return Eigen::Vector3d(-J_inv * cmg_momentum(sc, point, sc.hw_Nms));
     };
     q = dopri5(omega, q, h, 1e-12);
     q.normalize();
@@ -92,7 +93,10 @@ Verification verify_trajectory(const Spacecraft& sc, const Eigen::Vector3d& axis
   v.final_attitude_error_rad = attitude_error_angle(quaternion_from_axis_angle(axis, angle), q);
   v.final_momentum_Nms = cmg_momentum(sc, th, sc.hw_Nms).norm();
   v.final_rate_rad_s = rt.cwiseAbs().maxCoeff();
-  if (final_gimbals == FinalGimbals::kInitial) v.final_gimbal_error_rad = gimbal_travel_inf(th, sc.theta0_rad);
+  if (final_gimbals == FinalGimbals::kInitial) {
+    for (int i = 0; i < th.size(); ++i)
+      v.final_gimbal_error_rad = std::max(v.final_gimbal_error_rad, std::abs(wrap_angle(th[i] - sc.theta0_rad[i])));
+  }
   return v;
 }
 

@@ -209,7 +209,7 @@ TEST_CASE(
   // The kept solution holds the path: the momentum stays along Jα̂ at the nodes.
   const Eigen::Vector3d Ja = (sc.J_kgm2 * Eigen::Vector3d(1, 2, 3).normalized()).normalized();
   double off_axis = 0.0;
-  for (const Vector4d& th : r.trajectory.theta_rad) {
+  for (const GimbalVector& th : r.trajectory.theta_rad) {
     const Eigen::Vector3d h0 = cmg_momentum(th, 1.0);
     off_axis = std::max(off_axis, (h0 - h0.dot(Ja) * Ja).norm());
   }
@@ -274,7 +274,7 @@ TEST_CASE("Eigen-axis solves verify on short maneuvers and are never shorter tha
     CHECK(eigen.verification.final_attitude_error_rad <= o.attitude_tolerance_rad);
     // The path holds at the nodes to its tolerance, and nearly between them.
     const Eigen::Vector3d e = (sc.J_kgm2 * c.axis.normalized()).normalized();
-    for (const Vector4d& th : eigen.trajectory.theta_rad) {
+    for (const GimbalVector& th : eigen.trajectory.theta_rad) {
       const Eigen::Vector3d h0 = cmg_momentum(th, 1.0);
       CHECK((h0 - h0.dot(e) * e).norm() < 2e-7);
     }
