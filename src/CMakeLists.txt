@@ -90,6 +90,7 @@ add_library(cmgatlas_optimal STATIC
   optimal/nlp.cpp
   optimal/options_validation.cpp
   optimal/random_maneuvers.cpp
+  optimal/rest_to_rest_estimate.cpp
   optimal/time_optimal.cpp
   optimal/time_optimal_problem.cpp
   optimal/trajectory_modification.cpp

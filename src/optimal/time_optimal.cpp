@@ -13,6 +13,7 @@
 #include "cmg/roof_array.h"
 #include "errors/input_error.h"
 #include "maneuver/trajectory.h"
+#include "optimal/rest_to_rest_estimate.h"
 
 namespace cmgatlas {
 std::string_view to_string(FinalGimbals f) { return f == FinalGimbals::kFree ? "free" : "initial"; }
@@ -679,7 +680,7 @@ OptimalResult solve_time_optimal(const Spacecraft& sc, const Eigen::Vector3d& ax
   OptimalResult best;
   best.final_gimbals = opt.final_gimbals;
   best.path = opt.path;
-  const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle);
+  const ManeuverEstimate e = solver_estimate(sc, axis, angle);
   best.T_approx_s = e.T_s;
   if (e.status != EstimateStatus::kOk || angle == 0.0) {
     if (angle == 0.0) best.status = OptimalStatus::kOk;

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "maneuver/trajectory.h"
+#include "optimal/rest_to_rest_estimate.h"
 
 namespace cmgatlas {
 namespace {
@@ -115,7 +116,7 @@ ModifiedTrajectory modify_trajectory(const Spacecraft& sc, const Eigen::Vector3d
   const auto t0 = std::chrono::steady_clock::now();
   const Eigen::Vector3d axis = axis_in.normalized();
   ModifiedTrajectory out;
-  out.estimate = approximate_minimum_time(sc, axis, angle);
+  out.estimate = solver_estimate(sc, axis, angle);
   out.T_approx_s = out.estimate.T_s;
   if (out.estimate.status != EstimateStatus::kOk || angle == 0.0) {
     out.message = angle == 0.0 ? "the rotation angle is zero" : "no approximate maneuver for this axis and angle";

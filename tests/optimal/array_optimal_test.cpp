@@ -1,12 +1,15 @@
-// The time-optimal problem for arrays of 3 to 8 CMGs (issue 33): exact derivatives.
+// The time-optimal problem for arrays of 3 to 8 CMGs (issue 33): exact derivatives, solves that verify, and the
+// rest-to-rest first guess where the planner has none.
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include <doctest/doctest.h>
 
+#include "optimal/rest_to_rest_estimate.h"
 #include "optimal/test_arrays.h"
 #include "optimal/time_optimal.h"
+#include "optimal/trajectory_modification.h"
 #include "test_support.h"
 
 using namespace cmgatlas;
@@ -74,5 +77,71 @@ TEST_CASE("Transcription derivatives for 3, 5 and 6 CMGs (Jacobian and Hessian) 
         CHECK(ct.hessian_max_error < 1e-6);
       }
     }
+  }
+}
+
+TEST_CASE("The arrays' initial states have zero momentum, and the 3-CMG one is not singular") {
+  for (const Spacecraft& sc :
+       {test_arrays::pyramid6(), test_arrays::failed_cmg_pyramid(), test_arrays::mixed_skew_pyramid()}) {
+    CHECK(sc.array.momentum(sc.theta0_rad, sc.hw_Nms).norm() < 1e-14 * sc.hw_Nms);
+    const GimbalJacobian A = sc.array.jacobian(sc.theta0_rad);
+    CHECK((A * A.transpose()).determinant() > 0.1);
+  }
+  CHECK(test_arrays::failed_cmg_pyramid().array.size() == 3);
+}
+
+TEST_CASE("The rest-to-rest estimate reaches its coast momentum from theta0 and its T holds Eqs. 31 to 35") {
+  const Spacecraft sc = test_arrays::pyramid6();
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, -2, 0.5).normalized();
+  const ManeuverEstimate e = rest_to_rest_estimate(sc, axis, 60 * kDeg);
+  REQUIRE(e.status == EstimateStatus::kOk);
+  // The coast momentum is h_mag along -Jα̂, inside the envelope.
+  const Eigen::Vector3d h = sc.array.momentum(e.theta_c_rad, sc.hw_Nms);
+  CHECK((h - e.h_mag_Nms * -(sc.J_kgm2 * axis).normalized()).norm() < 1e-9 * sc.hw_Nms);
+  CHECK(e.h_mag_Nms < e.h_env_Nms);
+  CHECK(e.T_c_s >= 0.0);
+  CHECK(e.T_s == doctest::Approx(e.T_gimbal_s + 60 * kDeg * (sc.J_kgm2 * axis).norm() / e.h_mag_Nms));
+  CHECK(rest_to_rest_estimate(sc, axis, 0.0).status == EstimateStatus::kInfeasible);
+}
+
+TEST_CASE("Time-optimal solves verify for a 6-CMG pyramid, a pyramid with CMG 1 failed and a mixed-skew pyramid") {
+  // A reduced version of the latlong:30 × (10, 30, 60, 120°) sweep: one direction at each angle, default options.
+  const Eigen::Vector3d axes[] = {Eigen::Vector3d(0.3, -0.5, 0.8), Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(0, 1, 0)};
+  const double angles_deg[] = {10, 30, 60, 120};
+  const struct {
+    std::string name;
+    Spacecraft sc;
+  } arrays[] = {{"6-CMG pyramid", test_arrays::pyramid6()},
+                {"pyramid, CMG 1 failed", test_arrays::failed_cmg_pyramid()},
+                {"mixed-skew pyramid", test_arrays::mixed_skew_pyramid()}};
+  for (const auto& [name, sc] : arrays) {
+    for (int k = 0; k < 4; ++k) {
+      const double angle = angles_deg[k] * kDeg;
+      CAPTURE(name);
+      CAPTURE(k);
+      const OptimalResult r = solve_time_optimal(sc, axes[k % 3], angle, OptimalOptions{});
+      MESSAGE(name << ": " << angle / kDeg << " deg, T " << r.T_s << " s, first guess " << r.T_approx_s << " s, "
+                   << r.segments << " segments, " << r.wall_time_s << " s");
+      REQUIRE(r.status == OptimalStatus::kOk);
+      CHECK(r.trajectory.theta_rad.front().size() == sc.array.size());
+      CHECK(r.verification.final_attitude_error_rad <= OptimalOptions{}.attitude_tolerance_rad);
+      CHECK(r.verification.final_momentum_Nms < 1e-6 * sc.hw_Nms * sc.array.size());
+      CHECK(r.verification.max_bound_violation <= 1e-6);
+    }
+  }
+}
+
+TEST_CASE("The trajectory modification for 3, 4 (mixed skews) and 6 CMGs reaches q_f and returns the gimbals") {
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.3, -0.5, 0.8).normalized();
+  for (const Spacecraft& sc :
+       {test_arrays::pyramid6(), test_arrays::failed_cmg_pyramid(), test_arrays::mixed_skew_pyramid()}) {
+    CAPTURE(sc.array.size());
+    const ModifiedTrajectory m = modify_trajectory(sc, axis, 30 * kDeg);
+    REQUIRE(m.status == OptimalStatus::kOk);
+    CHECK(m.trajectory.accel_rad_s2.front().size() == sc.array.size());
+    CHECK(m.verification.final_attitude_error_rad <= OptimalOptions{}.attitude_tolerance_rad);
+    CHECK(m.verification.final_gimbal_error_rad <= 1e-6);
+    CHECK(m.verification.max_bound_violation <= 1e-6);
+    CHECK(m.T_s >= m.T_approx_s * (1.0 - 1e-9));  // T kept, or raised to the smallest feasible one
   }
 }
