@@ -1,5 +1,6 @@
 #include "cmg/cmg_array.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -36,6 +37,64 @@ CmgArray CmgArray::pyramid(double skew_rad) {
   std::vector<Eigen::Vector3d> g = {s * x + c * z, s * y + c * z, -s * x + c * z, -s * y + c * z};
   for (auto& gi : g) gi.normalize();
   return CmgArray(g, {y, -x, -y, x});
+}
+
+namespace {
+
+// (cos ψ, sin ψ) of ψ = 2π k / n, exact at the quadrants (so that n = 4 gives the unit axes).
+Eigen::Vector3d azimuth_dir(int k, int n) {
+  if ((4 * k) % n == 0) {
+    static const double c[4] = {1.0, 0.0, -1.0, 0.0}, s[4] = {0.0, 1.0, 0.0, -1.0};
+    const int q = (4 * k / n) % 4;
+    return {c[q], s[q], 0.0};
+  }
+  const double psi = 2.0 * std::numbers::pi * k / n;
+  return {std::cos(psi), std::sin(psi), 0.0};
+}
+
+}  // namespace
+
+CmgArray CmgArray::pyramid(int count, const std::vector<double>& skews) {
+  if (count == 4 && skews.size() == 1) return pyramid(skews[0]);  // the same signed zeros as ever
+  std::vector<Eigen::Vector3d> g(static_cast<size_t>(count)), a(static_cast<size_t>(count));
+  const Eigen::Vector3d z = Eigen::Vector3d::UnitZ();
+  for (int i = 0; i < count; ++i) {
+    const double beta = skews[skews.size() == 1 ? 0 : static_cast<size_t>(i)];
+    const Eigen::Vector3d r = azimuth_dir(i, count);
+    // As pyramid(β) forms it: s x + c z with the sign of the quadrant's axis.
+    g[i] = (std::sin(beta) * r + std::cos(beta) * z).normalized();
+    a[i] = z.cross(r);
+  }
+  return CmgArray(g, a);
+}
+
+CmgArray CmgArray::without(const std::vector<int>& failed, const std::string& field) const {
+  std::vector<bool> out(g_.size(), false);
+  for (size_t k = 0; k < failed.size(); ++k) {
+    const std::string at = field + "[" + std::to_string(k) + "] = " + std::to_string(failed[k]);
+    const auto it = std::find(numbers_.begin(), numbers_.end(), failed[k]);
+    if (it == numbers_.end())
+      throw InputError(at + ": not a CMG of the array (its CMGs are 1 to " + std::to_string(numbers_.back()) + ")");
+    const size_t i = static_cast<size_t>(it - numbers_.begin());
+    if (out[i]) throw InputError(at + ": given twice");
+    out[i] = true;
+  }
+  std::vector<Eigen::Vector3d> g, a;
+  std::vector<int> numbers;
+  for (size_t i = 0; i < g_.size(); ++i)
+    if (!out[i]) g.push_back(g_[i]), a.push_back(a_[i]), numbers.push_back(numbers_[i]);
+  if (g.size() < 3)
+    throw InputError(field + ": " + std::to_string(failed.size()) + " of " + std::to_string(g_.size()) +
+                     " CMGs failed; an array needs at least 3 working CMGs");
+  bool spans = false;
+  for (size_t i = 1; i < g.size() && !spans; ++i) spans = g[0].cross(g[i]).norm() > 1e-9;
+  if (!spans)
+    throw InputError(field +
+                     ": the working CMGs' gimbal axes are all parallel; they cannot make momentum "
+                     "along them");
+  CmgArray left(g, a);
+  left.numbers_ = numbers;
+  return left;
 }
 
 CmgArray CmgArray::custom(const std::vector<Eigen::Vector3d>& gimbal_axes,

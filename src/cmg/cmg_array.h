@@ -29,6 +29,15 @@ class CmgArray {
   /// The pyramid family, skew angle β [rad] from the pyramid's axis z: a = (y, -x, -y, x) and
   /// g_i = sin β (x, y, -x, -y)_i + cos β z. At β = 90° it is the roof, with the same θ and signs.
   static CmgArray pyramid(double skew_rad);
+  /// An n-CMG pyramid (3 ≤ n ≤ 8): CMG i (from 1) at azimuth ψ_i = 2π (i - 1) / n from +x, counter-clockwise about
+  /// z, g_i = sin β_i (cos ψ_i, sin ψ_i, 0) + cos β_i z and a_i = z × (cos ψ_i, sin ψ_i, 0). `skews_rad` holds one
+  /// β for every CMG or one per CMG. For n = 4 and one β it is pyramid(β), bit for bit (ψ_i at exact quadrants).
+  static CmgArray pyramid(int count, const std::vector<double>& skews_rad);
+  /// This array with the CMGs numbered in `failed` (1-based, as number() gives them) spun down: they contribute no
+  /// momentum and no column of A. The result is a general array (never the analytic roof) that keeps the others'
+  /// numbers. Throws InputError naming `field` for a number not in the array, one given twice, fewer than 3 CMGs
+  /// left, or CMGs left whose gimbal axes are all parallel.
+  CmgArray without(const std::vector<int>& failed, const std::string& field) const;
   /// An array given by its axes (normalised here). Throws InputError naming `field` unless 3 ≤ n ≤ 8, the rows have
   /// length 3 and are non-zero, a_i ⊥ g_i within 1e-9 after normalising, and the array has full rank.
   static CmgArray custom(const std::vector<Eigen::Vector3d>& gimbal_axes,

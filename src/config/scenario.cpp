@@ -1,5 +1,6 @@
 #include "config/scenario.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -34,8 +35,9 @@ Spacecraft to_spacecraft(const SpacecraftConfig& c) {
   sc.hw_Nms = c.hw_Nms;
   sc.gimbal_rate_max_rad_s = c.gimbal_rate_max_rad_s;
   sc.gimbal_accel_max_rad_s2 = c.gimbal_accel_max_rad_s2;
-  sc.theta0_rad.resize(4);
-  for (int i = 0; i < 4; ++i) sc.theta0_rad[i] = gimbal_angle_rad(c.theta0_deg[i]);
+  sc.theta0_rad.resize(static_cast<Eigen::Index>(c.theta0_deg.size()));
+  for (Eigen::Index i = 0; i < sc.theta0_rad.size(); ++i)
+    sc.theta0_rad[i] = gimbal_angle_rad(c.theta0_deg[static_cast<size_t>(i)]);
   return sc;
 }
 
@@ -43,22 +45,27 @@ Spacecraft to_spacecraft(const Scenario& s) { return to_spacecraft(s.spacecraft,
 
 Spacecraft to_spacecraft(const SpacecraftConfig& config, const ArrayConfig& array_config) {
   Spacecraft sc = to_spacecraft(config);
-  CmgArray array = to_cmg_array(array_config);
-  if (array.size() != 4)
-    throw InputError("array.gimbal_axes: " + std::to_string(array.size()) +
-                     " CMGs; maneuvers and optimal solves take arrays of 4 so far");
-  if (array_config.kind == "custom")
-    for (int i = 0; i < 4; ++i) sc.theta0_rad[i] = gimbal_angle_rad(array_config.theta0_deg[i]);
-  sc.array = std::move(array);
+  sc.array = to_cmg_array(array_config);
+  if (sc.array.size() != 4)
+    throw InputError("array: " + std::to_string(sc.array.size()) +
+                     " working CMGs; maneuvers and optimal solves take arrays of 4 so far");
+  sc.theta0_rad = array_theta0_rad(config, array_config);
   return sc;
 }
 
-Eigen::VectorXd array_theta0_rad(const Scenario& s) {
-  const bool custom = s.array.kind == "custom";
-  Eigen::VectorXd theta0(custom ? static_cast<Eigen::Index>(s.array.theta0_deg.size()) : 4);
-  for (Eigen::Index i = 0; i < theta0.size(); ++i)
-    theta0[i] = gimbal_angle_rad(custom ? s.array.theta0_deg[static_cast<size_t>(i)] : s.spacecraft.theta0_deg[i]);
-  return theta0;
+const std::vector<double>& built_theta0_deg(const Scenario& s) {
+  return s.array.kind == ArrayKind::kCustom ? s.array.theta0_deg : s.spacecraft.theta0_deg;
+}
+
+Eigen::VectorXd array_theta0_rad(const Scenario& s) { return array_theta0_rad(s.spacecraft, s.array); }
+
+Eigen::VectorXd array_theta0_rad(const SpacecraftConfig& c, const ArrayConfig& a) {
+  const std::vector<double>& deg = a.kind == ArrayKind::kCustom ? a.theta0_deg : c.theta0_deg;
+  std::vector<double> rad;
+  for (size_t i = 0; i < deg.size(); ++i)
+    if (std::find(a.failed.begin(), a.failed.end(), static_cast<int>(i) + 1) == a.failed.end())
+      rad.push_back(gimbal_angle_rad(deg[i]));
+  return Eigen::Map<const Eigen::VectorXd>(rad.data(), static_cast<Eigen::Index>(rad.size()));
 }
 
 }  // namespace cmgatlas

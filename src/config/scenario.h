@@ -17,7 +17,8 @@ struct SpacecraftConfig {
   double hw_Nms = 0.05;                                                  ///< [N*m*s]
   double gimbal_rate_max_rad_s = 1.0;                                    ///< [rad/s]
   double gimbal_accel_max_rad_s2 = 2.0;                                  ///< [rad/s^2]
-  Eigen::Vector4d theta0_deg = Eigen::Vector4d(30.0, -30.0, 30.0, -30.0);
+  /// [deg] θ0, one per CMG of the array as built (failed ones included; theirs is ignored); a custom array has its own
+  std::vector<double> theta0_deg = {30.0, -30.0, 30.0, -30.0};
 };
 
 /// [maneuver]: one rest-to-rest maneuver.
@@ -98,6 +99,7 @@ inline constexpr ValueRange kGimbalAngleDeg{-1e6, 1e6, false, "[-1e6, 1e6]"};   
 inline constexpr ValueRange kManeuverAngleDeg{0.0, 180.0, false, "[0, 180]"};      ///< [deg]
 inline constexpr ValueRange kRotationAngleDeg{1e-9, 180.0, false, "[1e-9, 180]"};  ///< [deg] a rotation to plan
 inline constexpr ValueRange kSkewDeg{1.0, 90.0, false, "[1, 90]"};                 ///< [deg] pyramid skew
+inline constexpr ValueRange kCmgCount{3.0, 8.0, false, "[3, 8]"};                  ///< [-] CMGs of a pyramid
 inline constexpr ValueRange kGainKp{0.0, 1e10, false, "[0, 1e10]"};                ///< [N*m]
 inline constexpr ValueRange kGainKd{0.0, 1e10, false, "[0, 1e10]"};                ///< [N*m*s/rad]
 inline constexpr ValueRange kDetFloor{1e-9, 1e2, false, "[1e-9, 1e2]"};            ///< [-] ε, singular threshold
@@ -122,15 +124,19 @@ void validate_actual_inertia(const Scenario& scenario);
 /// radians: angles of up to 1e6° keep their full precision.
 Spacecraft to_spacecraft(const SpacecraftConfig& config);
 
-/// The spacecraft with the scenario's array: the roof (no `array`) or another array of 4 CMGs, θ0 from
-/// array_theta0_rad. Throws InputError naming array.gimbal_axes for a custom array of another size.
+/// The spacecraft with the scenario's array (its working CMGs) and θ0 from array_theta0_rad.
 Spacecraft to_spacecraft(const Scenario& scenario);
 /// The same from the two sections.
 Spacecraft to_spacecraft(const SpacecraftConfig& spacecraft, const ArrayConfig& array);
 
-/// The scenario's θ0 [rad], one per CMG: spacecraft.theta0_deg for the roof and the pyramid, array.theta0_deg for a
-/// custom array; each reduced modulo 360° first (gimbal_angle_rad).
+/// The scenario's θ0 [deg] as given, one per CMG of the array as built: array.theta0_deg for a custom array,
+/// spacecraft.theta0_deg for the others.
+const std::vector<double>& built_theta0_deg(const Scenario& scenario);
+/// The scenario's θ0 [rad] of its working CMGs (a failed CMG's angle left out), in to_cmg_array's order: each
+/// reduced modulo 360° first (gimbal_angle_rad).
 Eigen::VectorXd array_theta0_rad(const Scenario& scenario);
+/// The same from the two sections.
+Eigen::VectorXd array_theta0_rad(const SpacecraftConfig& spacecraft, const ArrayConfig& array);
 
 /// A gimbal angle [deg] in radians, reduced modulo 360° first (exactly: std::remainder), to [-π, π].
 double gimbal_angle_rad(double angle_deg);

@@ -13,12 +13,14 @@
 namespace cmgatlas {
 
 /// Where a key's value lives in its section's struct. The member's type says how TOML writes it: a number, a string
-/// (a Mode by its name), a list of numbers (Vector3d: 3 of them, Vector4d: 4, std::vector<double>: any count), a list
-/// of rows of 3 numbers, or a 3x3 array of numbers.
+/// (a Mode or an ArrayKind by its name), a whole number, a list of numbers (Vector3d: 3 of them, std::vector<double>:
+/// any count), a number or a list of them (SkewAngles), a list of whole numbers, a list of rows of 3 numbers, or a 3x3
+/// array of numbers.
 template <typename Section>
-using FieldMember = std::variant<double Section::*, std::string Section::*, Mode Section::*, Eigen::Vector3d Section::*,
-                                 Eigen::Vector4d Section::*, std::vector<double> Section::*,
-                                 std::vector<Eigen::Vector3d> Section::*, Eigen::Matrix3d Section::*>;
+using FieldMember =
+    std::variant<double Section::*, std::string Section::*, Mode Section::*, ArrayKind Section::*, int Section::*,
+                 Eigen::Vector3d Section::*, std::vector<double> Section::*, SkewAngles Section::*,
+                 std::vector<int> Section::*, std::vector<Eigen::Vector3d> Section::*, Eigen::Matrix3d Section::*>;
 
 /// One key of a scenario section. The reader (scenario_from_toml), the writer (scenario_to_toml) and the unknown-key
 /// message are made from these tables: a key is spelled once.
@@ -34,6 +36,9 @@ struct Field {
   /// [array] only: the kind the key applies to; the reader refuses it for another kind, the writer leaves it out.
   const char* only_kind = nullptr;
   const char* if_empty = nullptr;  ///< a list the reader refuses when empty: the rule an empty one breaks
+  /// The writer leaves the key out while it has its default value (so that files and history hashes written before
+  /// the key existed stay the same).
+  bool omit_default = false;
 };
 
 /// A section of the file: its name, the member of Scenario that holds it, and its keys.
@@ -54,10 +59,12 @@ inline constexpr Field<SpacecraftConfig> kSpacecraftFields[] = {
 
 inline constexpr Field<ArrayConfig> kArrayFields[] = {
     {"kind", &ArrayConfig::kind, ""},
+    {"count", &ArrayConfig::count, "-", &ranges::kCmgCount, "pyramid", nullptr, true},
     {"skew_deg", &ArrayConfig::skew_deg, "deg", &ranges::kSkewDeg, "pyramid"},
     {"gimbal_axes", &ArrayConfig::gimbal_axes, "-", nullptr, "custom"},
     {"reference_dirs", &ArrayConfig::reference_dirs, "-", nullptr, "custom"},
     {"theta0_deg", &ArrayConfig::theta0_deg, "deg", &ranges::kGimbalAngleDeg, "custom"},
+    {"failed", &ArrayConfig::failed, "-", nullptr, nullptr, nullptr, true},
 };
 
 inline constexpr Field<ManeuverConfig> kManeuverFields[] = {
@@ -100,7 +107,7 @@ void for_each_section(F&& f) {
 template <typename Section>
 bool field_applies(const Field<Section>& field, const Section& section) {
   if constexpr (requires { section.kind; })
-    return !field.only_kind || section.kind == field.only_kind;
+    return !field.only_kind || to_string(section.kind) == field.only_kind;
   else
     return true;
 }

@@ -93,6 +93,30 @@ void read_value(const toml::node& n, const std::string& source, const std::strin
 void read_value(const toml::node& n, const std::string& source, const std::string& key, Mode& out) {
   out = parse_mode(as_string(n, source, key), source + ": " + key);
 }
+void read_value(const toml::node& n, const std::string& source, const std::string& key, ArrayKind& out) {
+  out = parse_array_kind(as_string(n, source, key), source + ": " + key);
+}
+int as_integer(const toml::node& n, const std::string& source, const std::string& key) {
+  if (auto v = n.value<int64_t>(); v && n.is_integer() && *v >= -1000000 && *v <= 1000000) return static_cast<int>(*v);
+  fail(source, key, "expected a whole number, got " + type_name(n));
+}
+void read_value(const toml::node& n, const std::string& source, const std::string& key, int& out) {
+  out = as_integer(n, source, key);
+}
+void read_value(const toml::node& n, const std::string& source, const std::string& key, std::vector<int>& out) {
+  const toml::array* arr = n.as_array();
+  if (!arr) fail(source, key, "expected an array of whole numbers, got " + type_name(n));
+  out.clear();
+  for (size_t i = 0; i < arr->size(); ++i)
+    out.push_back(as_integer(*arr->get(i), source, key + "[" + std::to_string(i) + "]"));
+}
+void read_value(const toml::node& n, const std::string& source, const std::string& key, SkewAngles& out) {
+  if (n.is_array())
+    out.deg = as_numbers(n, source, key, 0);
+  else
+    out.deg = {as_number(n, source, key)};
+  if (out.deg.empty()) fail(source, key, "must list at least one angle");
+}
 template <int N>
 void read_value(const toml::node& n, const std::string& source, const std::string& key,
                 Eigen::Matrix<double, N, 1>& out) {
@@ -153,7 +177,8 @@ void read_section(const toml::table& t, const std::string& source, const Section
     for (const Field<Section>* field : given)
       if (!field_applies(*field, out))
         fail(source, section.name + ("." + std::string(field->key)),
-             std::string("applies to kind = \"") + field->only_kind + "\" only; kind is \"" + out.kind + "\"");
+             std::string("applies to kind = \"") + field->only_kind + "\" only; kind is \"" +
+                 std::string(to_string(out.kind)) + "\"");
 }
 
 toml::table parse_toml(const std::string& text, const std::string& source) {
@@ -200,6 +225,13 @@ void read_top_level_key(const std::string& key, const toml::node& node, const st
 double toml_value(double v) { return v; }
 std::string toml_value(const std::string& v) { return v; }
 std::string toml_value(Mode mode) { return std::string(to_string(mode)); }
+std::string toml_value(ArrayKind kind) { return std::string(to_string(kind)); }
+int64_t toml_value(int v) { return v; }
+toml::array toml_value(const std::vector<int>& v) {
+  toml::array a;
+  for (int k : v) a.push_back(static_cast<int64_t>(k));
+  return a;
+}
 template <typename Vec>
 toml::array toml_value(const Vec& v) {
   toml::array a;
@@ -224,9 +256,24 @@ toml::array toml_value(const Eigen::Matrix3d& m) {
 template <typename Section>
 toml::table section_table(const SectionFields<Section>& section, const Section& value) {
   toml::table t;
+  const Section defaults{};
   for (const Field<Section>& field : section.fields)
     if (field_applies(field, value))
-      std::visit([&](auto member) { t.insert(field.key, toml_value(value.*member)); }, field.member);
+      std::visit(
+          [&](auto member) {
+            if (field.omit_default && value.*member == defaults.*member) return;
+            if constexpr (std::is_same_v<std::decay_t<decltype(value.*member)>, SkewAngles>) {
+              // One angle prints as a number, as before the list form.
+              const std::vector<double>& deg = (value.*member).deg;
+              if (deg.size() == 1)
+                t.insert(field.key, deg[0]);
+              else
+                t.insert(field.key, toml_value(deg));
+            } else {
+              t.insert(field.key, toml_value(value.*member));
+            }
+          },
+          field.member);
   return t;
 }
 
@@ -258,7 +305,7 @@ std::string scenario_to_toml(const Scenario& s) {
     const auto& value = s.*section.member;
     // The roof, the default, is left out: a roof scenario prints (and hashes, for the history) as before [array].
     if constexpr (std::is_same_v<std::decay_t<decltype(value)>, ArrayConfig>)
-      if (value.is_roof()) return;
+      if (is_default_array(value)) return;
     doc.insert(section.name, section_table(section, value));
   });
   std::ostringstream o;

@@ -73,24 +73,35 @@ void validate_axis(const Eigen::Vector3d& axis, const std::string& field) {
 
 namespace {
 
-// The array (see to_cmg_array) and its θ0: h_cmg(θ0) = 0, as a rest-to-rest maneuver needs.
+// The failed CMGs' text for messages: "with CMG 1 failed, ", or "" when none did.
+std::string failed_clause(const ArrayConfig& a) {
+  if (a.failed.empty()) return "";
+  std::string s;
+  for (int k : a.failed) s += (s.empty() ? "" : ", ") + std::to_string(k);
+  return std::string("with CMG") + (a.failed.size() > 1 ? "s " : " ") + s + " failed, ";
+}
+
+// The array (see to_cmg_array) and its θ0: one angle per CMG as built, and h_cmg(θ0) = 0 over the working CMGs, as a
+// rest-to-rest maneuver needs.
 void validate_array_theta0(const Scenario& s) {
   const ArrayConfig& a = s.array;
   const CmgArray array = to_cmg_array(a);
-  const std::string field = a.kind == "custom" ? "array.theta0_deg" : "spacecraft.theta0_deg";
-  if (a.kind == "custom") {
-    if (a.theta0_deg.size() != static_cast<size_t>(array.size()))
-      throw InputError(field + ": " + std::to_string(a.theta0_deg.size()) + " angles for " +
-                       std::to_string(array.size()) + " CMGs; give one per CMG");
-    for (size_t i = 0; i < a.theta0_deg.size(); ++i)
-      if (!std::isfinite(a.theta0_deg[i])) throw InputError(field + "[" + std::to_string(i) + "]: must be finite");
+  const std::string field = a.kind == ArrayKind::kCustom ? "array.theta0_deg" : "spacecraft.theta0_deg";
+  const std::vector<double>& deg = built_theta0_deg(s);
+  const int n = built_count(a);
+  if (deg.size() != static_cast<size_t>(n))
+    throw InputError(field + ": " + std::to_string(deg.size()) + " angles for " + std::to_string(n) +
+                     " CMGs; give one per CMG" + (a.failed.empty() ? "" : " (failed ones included)") +
+                     (a.kind == ArrayKind::kPyramid && n != 4 ? ", e.g. all 0, which has zero momentum" : ""));
+  for (size_t i = 0; i < deg.size(); ++i) {
+    if (!std::isfinite(deg[i])) throw InputError(field + "[" + std::to_string(i) + "]: must be finite");
+    validate_in_range(deg[i], ranges::kGimbalAngleDeg, field + "[" + std::to_string(i) + "]");
   }
   const Eigen::VectorXd theta0 = array_theta0_rad(s);
-  // The roof by its own Eq. 7 (the fast path); the others by the array's h_i(θ_i).
-  const double h_rel = a.is_roof() ? cmg_momentum(Vector4d(theta0), 1.0).norm() : array.momentum(theta0, 1.0).norm();
+  const double h_rel = array.momentum(theta0, 1.0).norm();  // Eq. 7 for the roof
   if (h_rel > 1e-6)
-    throw InputError(field + " = " + vector_text(theta0 * (180.0 / std::numbers::pi)) +
-                     ": the CMG momentum h_cmg(θ0) must be zero for a rest-to-rest maneuver; it is " +
+    throw InputError(field + " = " + vector_text(Eigen::Map<const Eigen::VectorXd>(deg.data(), n)) + ": " +
+                     failed_clause(a) + "the CMG momentum h_cmg(θ0) must be zero for a rest-to-rest maneuver; it is " +
                      number_text(h_rel) + " hw");
 }
 
@@ -118,7 +129,7 @@ void validate_spacecraft(const SpacecraftConfig& c) {
   const double slowest = c.hw_Nms / moments.maxCoeff(), fastest = c.hw_Nms / moments.minCoeff();
   validate_in_range(ranges::kBodyRateRadS.contains(slowest) ? fastest : slowest, ranges::kBodyRateRadS,
                     "spacecraft.hw_Nms / J_kgm2", "hw over each principal moment: the body rate per hw [rad/s]");
-  for (int i = 0; i < 4; ++i)
+  for (size_t i = 0; i < c.theta0_deg.size(); ++i)
     validate_in_range(c.theta0_deg[i], ranges::kGimbalAngleDeg, "spacecraft.theta0_deg[" + std::to_string(i) + "]");
 }
 
@@ -129,8 +140,6 @@ void validate_custom_array(const ArrayConfig& a) {
     validate_axis(a.gimbal_axes[i], "array.gimbal_axes[" + std::to_string(i) + "]");
   for (size_t i = 0; i < a.reference_dirs.size(); ++i)
     validate_axis(a.reference_dirs[i], "array.reference_dirs[" + std::to_string(i) + "]");
-  for (size_t i = 0; i < a.theta0_deg.size(); ++i)
-    validate_in_range(a.theta0_deg[i], ranges::kGimbalAngleDeg, "array.theta0_deg[" + std::to_string(i) + "]");
 }
 
 // The gains, the determinant floors and the settle time in range; J_r = J + offset positive definite
@@ -165,7 +174,7 @@ void validate_actual_inertia(const Scenario& s) {
 
 void validate(const Scenario& s) {
   validate_spacecraft(s.spacecraft);
-  if (s.array.kind == "custom") validate_custom_array(s.array);
+  if (s.array.kind == ArrayKind::kCustom) validate_custom_array(s.array);
   validate_array_theta0(s);
   validate_axis(s.maneuver.axis, "maneuver.axis");
   validate_angle_deg(s.maneuver.angle_deg, "maneuver.angle_deg");

@@ -27,7 +27,7 @@ ManeuverMap maneuver_time_map(const Spacecraft& sc, const DirectionSet& set, con
   map.directions = set;
   map.angles_deg = angles_deg;
   map.mode = options.approximate.mode;
-  map.is_roof = sc.array.has_paper_values();
+  map.has_paper_values = sc.array.has_paper_values();
   const unsigned hw_threads = std::max(1u, std::thread::hardware_concurrency());
   map.threads = options.threads > 0 ? options.threads : static_cast<int>(hw_threads);
   const size_t n_dir = set.directions.size();

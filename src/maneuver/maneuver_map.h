@@ -48,7 +48,7 @@ struct ManeuverMap {
   DirectionSet directions;
   std::vector<double> angles_deg;
   Mode mode = Mode::kPaper;
-  bool is_roof = true;  ///< the paper's array, whose Tables 3 and 4 the map is compared with
+  bool has_paper_values = true;  ///< the paper's array, whose Tables 3 and 4 the map is compared with
   int threads = 1;
   std::vector<MapEntry> entries;  ///< angle-major: entries[a * directions.size() + d]
   std::vector<AngleStatistics> statistics;

@@ -23,10 +23,12 @@ J_kgm2 = [[2, 0.1, 0], [0.1, 3, 0], [0, 0, 4]]
 hw_Nms = 0.1
 gimbal_rate_max_rad_s = 2
 gimbal_accel_max_rad_s2 = 3
-theta0_deg = [20, -20, 20, -20]
+theta0_deg = [10, 0, 180, -10, 0, 180]
 [array]
 kind = "pyramid"
+count = 6
 skew_deg = 70
+failed = [1, 4]
 [maneuver]
 axis = [1, 2, 3]
 angle_deg = 45.5
@@ -53,9 +55,10 @@ gimbal_accel_max_rad_s2 = 1.5
 theta0_deg = [10, -10, 10, -10]
 [array]
 kind = "custom"
-gimbal_axes = [[1, 0, 0], [1, 0, 0], [0, 1, 0], [0, 1, 0]]
-reference_dirs = [[0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, 1]]
-theta0_deg = [0, 0, 0, 180]
+gimbal_axes = [[1, 0, 0], [1, 0, 0], [0, 1, 0], [0, 1, 0], [0, 0, 1]]
+reference_dirs = [[0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, 1], [1, 0, 0]]
+theta0_deg = [0, 0, 0, 180, 0]
+failed = [5]
 [maneuver]
 axis = [0.5, 0.25, 1e-3]
 angle_deg = 0
@@ -132,9 +135,11 @@ TEST_CASE("The test's scenarios set every member: each read as the text gives it
   CHECK(p.spacecraft.hw_Nms == 0.1);
   CHECK(p.spacecraft.gimbal_rate_max_rad_s == 2.0);
   CHECK(p.spacecraft.gimbal_accel_max_rad_s2 == 3.0);
-  CHECK(p.spacecraft.theta0_deg == Eigen::Vector4d(20, -20, 20, -20));
-  CHECK(p.array.kind == "pyramid");
-  CHECK(p.array.skew_deg == 70.0);
+  CHECK(p.spacecraft.theta0_deg == std::vector<double>{10, 0, 180, -10, 0, 180});
+  CHECK(p.array.kind == ArrayKind::kPyramid);
+  CHECK(p.array.count == 6);
+  CHECK(p.array.skew_deg.deg == std::vector<double>{70.0});
+  CHECK(p.array.failed == std::vector<int>{1, 4});
   CHECK(p.maneuver.axis == Eigen::Vector3d(1, 2, 3));
   CHECK(p.maneuver.angle_deg == 45.5);
   CHECK(p.maneuver.mode == Mode::kExact);
@@ -148,10 +153,11 @@ TEST_CASE("The test's scenarios set every member: each read as the text gives it
   CHECK(p.control.settle_time_s == 12.5);
   CHECK(p.control.singular_threshold == 0.02);
   const Scenario c = scenario_from_toml(kCustomToml, "custom.toml");
-  CHECK(c.array.kind == "custom");
-  CHECK(c.array.gimbal_axes == std::vector<Eigen::Vector3d>{{1, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 1, 0}});
-  CHECK(c.array.reference_dirs == std::vector<Eigen::Vector3d>{{0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, 1}});
-  CHECK(c.array.theta0_deg == std::vector<double>{0, 0, 0, 180});
+  CHECK(c.array.kind == ArrayKind::kCustom);
+  CHECK(c.array.gimbal_axes == std::vector<Eigen::Vector3d>{{1, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 1, 0}, {0, 0, 1}});
+  CHECK(c.array.reference_dirs == std::vector<Eigen::Vector3d>{{0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, 1}, {1, 0, 0}});
+  CHECK(c.array.theta0_deg == std::vector<double>{0, 0, 0, 180, 0});
+  CHECK(c.array.failed == std::vector<int>{5});
 }
 
 TEST_CASE("Every field: the writer writes it, the reader reads it back to the same value, and it is a known key") {
@@ -185,6 +191,8 @@ TEST_CASE("Each key alone is read into its own member and changes no other") {
   for_each_section([&](const auto& section) {
     if (std::string(section.name) == "array") return;  // its keys go with its kind: the test above reads them
     for (const auto& field : section.fields) {
+      // θ0 goes with the array too (one angle per CMG of the pyramid's 6): the test above reads it.
+      if (std::string(section.name) == "spacecraft" && std::string(field.key) == "theta0_deg") continue;
       const std::string line = line_of(written, section.name, field.key);
       CAPTURE(line);
       REQUIRE(line != "");
@@ -211,6 +219,8 @@ double* first_number(T& v) {
     return &v;
   else if constexpr (std::is_same_v<T, std::vector<double>>)
     return v.empty() ? nullptr : &v[0];
+  else if constexpr (std::is_same_v<T, SkewAngles>)
+    return &v.deg[0];
   else if constexpr (std::is_same_v<T, Eigen::Vector3d> || std::is_same_v<T, Eigen::Vector4d>)
     return &v[0];
   else
@@ -219,7 +229,9 @@ double* first_number(T& v) {
 
 template <typename Section>
 bool is_scalar(const Field<Section>& field) {
-  return std::holds_alternative<double Section::*>(field.member);
+  return std::holds_alternative<double Section::*>(field.member) ||
+         std::holds_alternative<int Section::*>(field.member) ||
+         std::holds_alternative<SkewAngles Section::*>(field.member);
 }
 
 // validate()'s message with the field's first number set to v, in a scenario of the field's kind.
@@ -230,7 +242,11 @@ std::string error_with(const SectionFields<Section>& section, const Field<Sectio
     s = scenario_from_toml(std::string(field.only_kind) == "pyramid" ? kPyramidToml : kCustomToml, "base.toml");
   std::visit(
       [&](auto member) {
-        if (double* number = first_number(s.*section.member.*member)) *number = v;
+        auto& value = s.*section.member.*member;
+        if constexpr (std::is_same_v<std::decay_t<decltype(value)>, int>)  // a whole number: the next one out
+          value = static_cast<int>(v > field.range->max ? std::ceil(v) : std::floor(v));
+        else if (double* number = first_number(value))
+          *number = v;
       },
       field.member);
   return test::input_error_of([&] { validate(s); });

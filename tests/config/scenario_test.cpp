@@ -2,6 +2,7 @@
 #include <charconv>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <numbers>
 #include <string>
@@ -116,8 +117,8 @@ TEST_CASE("Bad values are rejected with the field, the value and the rule") {
 
 TEST_CASE("[array]: a pyramid and a custom array read, validate and print back, and a roof prints no [array]") {
   const Scenario pyramid = scenario_from_toml("[array]\nkind = \"pyramid\"\nskew_deg = 70\n", "p.toml");
-  CHECK(pyramid.array.kind == "pyramid");
-  CHECK(pyramid.array.skew_deg == 70.0);
+  CHECK(pyramid.array.kind == ArrayKind::kPyramid);
+  CHECK(pyramid.array.skew_deg.deg == std::vector<double>{70.0});
   CHECK(to_cmg_array(pyramid.array).envelope_radius(Eigen::Vector3d::UnitZ(), 1.0) ==
         doctest::Approx(4.0 * std::sin(70.0 * std::numbers::pi / 180.0)).epsilon(1e-9));
   // A custom array of 6 CMGs in opposed pairs about x, y and z (one axis not of unit length), with its own θ0 of
@@ -325,7 +326,7 @@ TEST_CASE("theta0 is reduced modulo 360 deg before any trigonometry") {
   // 720030 = 2·360·1000 + 30 exactly: the same maneuver as θ0 = [30, -30, 30, -30], to the last bit. Turned into
   // radians first, 720030° carries 12566 rad and loses 13 bits of each small change of θ.
   Scenario near = builtin_scenario("table2"), far = near;
-  far.spacecraft.theta0_deg = Eigen::Vector4d(720030, -720030, 720030, -720030);
+  far.spacecraft.theta0_deg = {720030, -720030, 720030, -720030};
   CHECK_NOTHROW(validate(far));
   const Spacecraft a = to_spacecraft(near), b = to_spacecraft(far);
   CHECK(a.theta0_rad == b.theta0_rad);
@@ -360,4 +361,95 @@ TEST_CASE("Map angles: the first bad or repeated index is named, in O(n log n) f
   CHECK(test::input_error_of([&] { validate_map_angles_deg(many, "a"); }).rfind("a[999999] = ", 0) == 0);
   // The quadratic check took 21 s on 300 000 angles; this takes about 0.2 s on a million.
   CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() < 10.0);
+}
+
+TEST_CASE("[array]: an n-CMG pyramid, mixed skews and failed CMGs read, build the array the spec describes") {
+  const double d = std::numbers::pi / 180.0;
+  // A 5-CMG pyramid at 60°: CMG i at ψ = 72° (i - 1), g_i = sin β (cos ψ, sin ψ, 0) + cos β z, a_i = z × (cos ψ,
+  // sin ψ, 0); θ0 = 0 has zero momentum (Σ a_i = 0).
+  const Scenario five = scenario_from_toml(
+      "[spacecraft]\ntheta0_deg = [0, 0, 0, 0, 0]\n[array]\nkind = \"pyramid\"\ncount = 5\nskew_deg = 60\n", "5.toml");
+  const CmgArray a5 = to_cmg_array(five.array);
+  REQUIRE(a5.size() == 5);
+  for (int i = 0; i < 5; ++i) {
+    const double psi = 72.0 * i * d;
+    CHECK((a5.gimbal_axis(i) -
+           Eigen::Vector3d(std::sin(60 * d) * std::cos(psi), std::sin(60 * d) * std::sin(psi), std::cos(60 * d)))
+              .norm() < 1e-15);
+    CHECK((a5.reference_dir(i) - Eigen::Vector3d(-std::sin(psi), std::cos(psi), 0)).norm() < 1e-15);
+  }
+  CHECK(array_label(five.array) == "5-CMG pyramid 60.0°");
+  // count = 4 with one skew is today's pyramid, bit for bit.
+  const CmgArray p4 = CmgArray::pyramid(4, {54.74 * d}), p = CmgArray::pyramid(54.74 * d);
+  for (int i = 0; i < 4; ++i) {
+    CHECK(p4.gimbal_axis(i) == p.gimbal_axis(i));
+    CHECK(p4.reference_dir(i) == p.reference_dir(i));
+  }
+  // Mixed skews: one per CMG; the label lists them, and the printed file reads back to the same list.
+  const Scenario mixed = scenario_from_toml(
+      "[spacecraft]\ntheta0_deg = [0, 0, 0, 0]\n[array]\nkind = \"pyramid\"\nskew_deg = [50, 55, 60, 65]\n", "m.toml");
+  CHECK(to_cmg_array(mixed.array).gimbal_axis(2).z() == doctest::Approx(std::cos(60 * d)).epsilon(1e-15));
+  CHECK(array_label(mixed.array) == "pyramid 50.0/55.0/60.0/65.0°");
+  CHECK(scenario_from_toml(scenario_to_toml(mixed), "printed").array.skew_deg == mixed.array.skew_deg);
+  // CMG 1 of the standard pyramid failed: the array is CMGs 2 to 4, which keep their numbers; θ0's first angle is
+  // ignored, the others must have zero momentum: θ3 = 0 and θ4 = -θ2 = asin(1 / (2 cos β)) cancel CMG 3's a_3 = -y
+  // with CMGs 2 and 4's -2 cos β sin θ2 y.
+  const double t = std::asin(1.0 / (2.0 * std::cos(54.74 * d))) / d;
+  char theta0[160];
+  std::snprintf(theta0, sizeof theta0, "[spacecraft]\ntheta0_deg = [999, %.17g, 0, %.17g]\n", -t, t);
+  const Scenario failed =
+      scenario_from_toml("[array]\nkind = \"pyramid\"\nfailed = [1]\n" + std::string(theta0), "f.toml");
+  const CmgArray a3 = to_cmg_array(failed.array);
+  REQUIRE(a3.size() == 3);
+  CHECK(a3.number(0) == 2);
+  CHECK(a3.number(2) == 4);
+  CHECK(array_theta0_rad(failed).size() == 3);
+  CHECK(a3.momentum(array_theta0_rad(failed), 1.0).norm() < 1e-6);
+  CHECK(array_label(failed.array) == "pyramid 54.74° without CMG 1");
+  CHECK(scenario_from_toml(scenario_to_toml(failed), "printed").array.failed == std::vector<int>{1});
+}
+
+TEST_CASE("[array]: count, skew lists, failed CMGs and θ0 are refused with the field and the rule") {
+  const struct {
+    std::string toml, must_mention;
+  } cases[] = {
+      {"[array]\nkind = \"pyramid\"\ncount = 9\n", "array.count = 9: must be in [3, 8]"},
+      {"[array]\nkind = \"pyramid\"\ncount = 2.5\n", "array.count: expected a whole number"},
+      {"[array]\ncount = 6\n", "array.count: applies to kind = \"pyramid\" only"},
+      {"[array]\nkind = \"pyramid\"\nskew_deg = [50, 60]\n", "array.skew_deg: 2 angles for 4 CMGs"},
+      {"[array]\nkind = \"pyramid\"\nskew_deg = [50, 60, 0.5, 70]\n", "array.skew_deg[2] = 0.5: must be in [1, 90]"},
+      {"[array]\nkind = \"pyramid\"\ncount = 6\n", "spacecraft.theta0_deg: 4 angles for 6 CMGs"},
+      {"[array]\nfailed = [5]\n", "array.failed[0] = 5: not a CMG of the array"},
+      {"[array]\nfailed = [2, 2]\n", "array.failed[1] = 2: given twice"},
+      {"[array]\nfailed = [1, 2]\n", "array.failed: 2 of 4 CMGs failed; an array needs at least 3 working CMGs"},
+      {"[array]\nkind = \"pyramid\"\nfailed = [1]\n",
+       "spacecraft.theta0_deg = [30.0, -30.0, 30.0, -30.0]: with CMG 1 failed, the CMG momentum h_cmg(θ0) must be "
+       "zero"},
+  };
+  for (const auto& c : cases) {
+    CAPTURE(c.toml);
+    const std::string err = error_of(c.toml);
+    CAPTURE(err);
+    CHECK(err.find(c.must_mention) != std::string::npos);
+  }
+}
+
+TEST_CASE("Array specs of the command line: options after the kind, read back from array_spec") {
+  const ArrayConfig six = parse_array_spec("pyramid:count=6", "--array");
+  CHECK(six.count == 6);
+  CHECK(six.skew_deg.deg == std::vector<double>{54.74});
+  const ArrayConfig f = parse_array_spec("pyramid:60:count=6:failed=1+3", "--array");
+  CHECK(f.failed == std::vector<int>{1, 3});
+  for (const std::string spec : {"roof", "pyramid:54.74", "pyramid:60:count=5", "pyramid:54.74:failed=2",
+                                 "roof:failed=4", "pyramid:60:count=6:failed=1+3"})
+    CHECK(array_spec(parse_array_spec(spec, "--array")) == spec);
+  CHECK(test::input_error_of([] {
+          parse_array_spec("pyramid:count=x", "--array");
+        }).find("the count \"x\" is not a whole number") != std::string::npos);
+  CHECK(test::input_error_of([] {
+          parse_array_spec("roof:count=6", "--array");
+        }).find("the roof takes failed=K only") != std::string::npos);
+  CHECK(test::input_error_of([] {
+          parse_array_spec("pyramid:failed=1+2", "--array");
+        }).find("at least 3 working CMGs") != std::string::npos);
 }

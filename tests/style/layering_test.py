@@ -6,6 +6,9 @@
 2. Outside src/atlas/ (src/, render/, reports/, fuzz/) no file includes a header inside a part (atlas/<part>/...).
 3. A header marked "Internal to atlas/<part>/" is included only from that part's folder (and tests).
 4. Only src/io/environment.cpp calls getenv in src/, render/ and reports/ (io::Environment is the one reader).
+5. No code in src/, render/ and reports/ outside src/cmg/ and src/maneuver/ tests what kind of CMG array it has: no
+   CmgArray::analytic_roof() and no ArrayKind:: (the roof's closed forms are chosen inside the array's functions).
+   src/config/ is the one exception for ArrayKind: it reads the [array] section and builds the array of its kind.
 The checker first checks itself on small samples that break each rule.
 """
 import pathlib
@@ -16,6 +19,8 @@ INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"', re.M)
 APP_ALLOWED = re.compile(r'^(atlas/[a-z_]+\.h|config/.*|errors/.*|io/.*|app/.*)$')
 INTERNAL = re.compile(r'Internal to (atlas/[a-z_]+)/')
 GETENV = re.compile(r'\b(std::)?(secure_)?getenv\s*\(')
+KIND_TEST = re.compile(r'\banalytic_roof\s*\(|\bArrayKind::')
+KIND_ALLOWED = ('src/cmg/', 'src/maneuver/')
 
 
 def strip_comments(text):
@@ -47,6 +52,9 @@ def problems(files):
         if path.startswith(('src/', 'render/', 'reports/')) and path != 'src/io/environment.cpp':
             if GETENV.search(strip_comments(text)):
                 out.append(f'{path}: calls getenv (read the environment through io::Environment)')
+            m = KIND_TEST.search(strip_comments(text))
+            if m and not path.startswith(KIND_ALLOWED) and not (path.startswith('src/config/') and 'ArrayKind' in m.group(0)):
+                out.append(f'{path}: tests the array\'s kind ({m.group(0).strip()}); call the array\'s functions')
     return out
 
 
@@ -58,6 +66,9 @@ def self_test():
         'src/io/environment.cpp': 'auto v = std::getenv("HOME");\n',
         'render/a.cpp': '// getenv( in a comment is no call\n',
         'tests/atlas/a_test.cpp': '#include "atlas/report/report_internal.h"\n#include "optimal/time_optimal.h"\n',
+        'src/maneuver/m.cpp': 'if (sc.array.analytic_roof()) return;\n',
+        'src/config/k.cpp': 'if (a.kind == ArrayKind::kPyramid) return;\n',
+        'src/atlas/stages/n.cpp': '// analytic_roof() in a comment is no test\n',
     }
     assert problems(good) == [], problems(good)
     bad = {
@@ -66,11 +77,14 @@ def self_test():
         'render/b.cpp': '#include "atlas/stages/figures.h"\n',
         'src/atlas/maps/b.cpp': '#include "atlas/report/report_internal.h"\n',
         'src/atlas/runner/c.cpp': 'const char* f = getenv("X");\n',
+        'src/optimal/d.cpp': 'if (sc.array.analytic_roof()) pairs = 2;\n',
+        'src/atlas/report/e.cpp': 'if (a.kind == ArrayKind::kRoof) return;\n',
+        'src/config/f.cpp': 'if (array.analytic_roof()) return;\n',
     }
     found = problems({**good, **bad})
     for path in bad:
         assert any(p.startswith(path + ':') for p in found), (path, found)
-    assert len(found) == 6, found  # z_command breaks rules 1 and 2
+    assert len(found) == 9, found  # z_command breaks rules 1 and 2
 
 
 def main():

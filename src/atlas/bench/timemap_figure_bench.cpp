@@ -67,8 +67,7 @@ FigureTiming time_figure(const Scenario& s, double angle_deg, int level, int thr
 // The standard pyramid (β = 54.74°) on the paper's spacecraft: another array than the roof, nothing else changed.
 Scenario standard_pyramid() {
   Scenario s = builtin_scenario("table2");
-  s.array.kind = "pyramid";
-  s.array.skew_deg = 54.74;
+  s.array = parse_array_spec("pyramid:54.74", "bench.array");
   validate(s);
   return s;
 }

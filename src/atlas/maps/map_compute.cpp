@@ -103,7 +103,10 @@ nlohmann::json map_summary(const MapRun& run, Times times) {
 
 nlohmann::json write_map_folder(const MapRun& run, const std::filesystem::path& dir, Times times) {
   std::filesystem::create_directories(dir);
-  const std::string csv = map_csv(run.map, run.optimal ? &*run.optimal : nullptr, times);
+  const CmgArray array = to_cmg_array(run.array);
+  std::vector<int> numbers;
+  for (int i = 0; i < array.size(); ++i) numbers.push_back(array.number(i));
+  const std::string csv = map_csv(run.map, run.optimal ? &*run.optimal : nullptr, times, numbers);
   nlohmann::json summary = map_summary(run, times);
   summary["tables"]["map.csv"] = table_record(map_csv_rows(run.map), csv);  // what its readers check (read_map_table)
   io::write_file_atomically((dir / "map.csv").string(), csv);

@@ -6,6 +6,7 @@
 
 #include "atlas/maps/map_output.h"
 #include "atlas/maps/map_table.h"
+#include "config/scenario_fields.h"
 #include "errors/input_error.h"
 #include "maneuver/direction_set.h"
 
@@ -96,26 +97,42 @@ T provenance_value(const nlohmann::json& j, const std::string& key, const std::s
   }
 }
 
-// The array of a provenance's "array" entry (map_provenance), validated as a scenario's.
+// One value of a provenance's "array" entry into its [array] member, by the member's type (see FieldMember).
+void read_field(const nlohmann::json& v, ArrayKind& out, const std::string& at) {
+  if (!v.is_string()) throw InputError(at + ": " + v.dump() + " is not a name");
+  out = parse_array_kind(v.get<std::string>(), at);
+}
+void read_field(const nlohmann::json& v, SkewAngles& out, const std::string& at) {
+  out.deg = v.is_array() ? provenance_value<std::vector<double>>(nlohmann::json{{"v", v}}, "v", at)
+                         : std::vector<double>{provenance_value<double>(nlohmann::json{{"v", v}}, "v", at)};
+}
+void read_field(const nlohmann::json& v, std::vector<Eigen::Vector3d>& out, const std::string& at) {
+  out.clear();
+  for (const auto& r : provenance_value<std::vector<std::vector<double>>>(nlohmann::json{{"v", v}}, "v", at)) {
+    if (r.size() != 3) throw InputError(at + ": a row of " + std::to_string(r.size()) + " numbers");
+    out.emplace_back(r[0], r[1], r[2]);
+  }
+}
+template <class T>
+void read_field(const nlohmann::json& v, T& out, const std::string& at) {
+  if constexpr (std::is_same_v<T, Mode> || std::is_same_v<T, Eigen::Vector3d> || std::is_same_v<T, Eigen::Matrix3d>)
+    throw InputError(at + ": not an [array] key");  // no [array] key has these types
+  else
+    out = provenance_value<T>(nlohmann::json{{"v", v}}, "v", at);
+}
+
+// The array of a provenance's "array" entry (array_provenance): its kind, then every key of that kind (count and
+// failed may be left out, at their defaults), validated as a scenario's.
 ArrayConfig array_of(const nlohmann::json& a, const std::string& where) {
   ArrayConfig c;
-  c.kind = provenance_value<std::string>(a, "kind", where);
-  auto rows = [&](const char* key) {
-    std::vector<Eigen::Vector3d> out;
-    for (const auto& r : provenance_value<std::vector<std::vector<double>>>(a, key, where)) {
-      if (r.size() != 3) throw InputError(where + "." + key + ": a row of " + std::to_string(r.size()) + " numbers");
-      out.emplace_back(r[0], r[1], r[2]);
+  read_field(a.contains("kind") ? a["kind"] : nlohmann::json(nullptr), c.kind, where + ".kind");
+  for (const Field<ArrayConfig>& f : kArrayFields) {
+    if (!field_applies(f, c) || std::string(f.key) == "kind") continue;
+    if (!a.contains(f.key)) {
+      if (f.omit_default) continue;
+      throw InputError(where + "." + f.key + ": missing");
     }
-    return out;
-  };
-  if (c.kind == "pyramid") c.skew_deg = provenance_value<double>(a, "skew_deg", where);
-  if (c.kind == "custom") {
-    c.gimbal_axes = rows("gimbal_axes");
-    c.reference_dirs = rows("reference_dirs");
-    c.theta0_deg = provenance_value<std::vector<double>>(a, "theta0_deg", where);
-    if (c.theta0_deg.size() != c.gimbal_axes.size())
-      throw InputError(where + ".theta0_deg: " + std::to_string(c.theta0_deg.size()) + " angles for " +
-                       std::to_string(c.gimbal_axes.size()) + " CMGs");
+    std::visit([&](auto member) { read_field(a[f.key], c.*member, where + "." + f.key); }, f.member);
   }
   to_cmg_array(c);  // validates, naming the array.* field
   return c;
@@ -132,9 +149,9 @@ SpacecraftConfig spacecraft_of(const nlohmann::json& sc, const std::string& wher
   s.hw_Nms = provenance_value<double>(sc, "hw_Nms", where);
   s.gimbal_rate_max_rad_s = provenance_value<double>(sc, "gimbal_rate_max_rad_s", where);
   s.gimbal_accel_max_rad_s2 = provenance_value<double>(sc, "gimbal_accel_max_rad_s2", where);
-  const auto t = provenance_value<std::vector<double>>(sc, "theta0_deg", where);
-  if (t.size() != 4) throw InputError(where + ".theta0_deg: 4 angles expected");
-  for (int i = 0; i < 4; ++i) s.theta0_deg[i] = t[i];
+  s.theta0_deg = provenance_value<std::vector<double>>(sc, "theta0_deg", where);
+  if (s.theta0_deg.size() < 3 || s.theta0_deg.size() > 8)
+    throw InputError(where + ".theta0_deg: " + std::to_string(s.theta0_deg.size()) + " angles; 3 to 8 expected");
   return s;
 }
 
@@ -227,7 +244,7 @@ ImportedMap read_folders(const std::vector<fs::path>& dirs) {
   map.directions = make_direction_set(pv["grid"].get<std::string>(), "provenance.grid");
   map.angles_deg = pv["angles_deg"].get<std::vector<double>>();
   map.mode = parse_mode(pv["mode"].get<std::string>(), "provenance.mode");
-  map.is_roof = run.array.is_roof();
+  map.has_paper_values = to_cmg_array(run.array).has_paper_values();
   const nlohmann::json threads = shards[0].summary.value("threads", nlohmann::json(1));
   map.threads = threads.is_number_integer() ? threads.get<int>() : 1;
   map.entries.resize(map.angles_deg.size() * map.directions.directions.size());

@@ -7,9 +7,31 @@
 #include <numbers>
 
 #include "atlas/common.h"
+#include "config/scenario_fields.h"
 
 namespace cmgatlas::atlas {
 namespace {
+
+// A value of [array] as the provenance writes it, by its member's type (see FieldMember).
+nlohmann::json field_json(Mode m) { return std::string(to_string(m)); }
+nlohmann::json field_json(ArrayKind k) { return std::string(to_string(k)); }
+nlohmann::json field_json(const SkewAngles& s) {
+  return s.deg.size() == 1 ? nlohmann::json(s.deg[0]) : nlohmann::json(s.deg);
+}
+nlohmann::json field_json(const Eigen::Vector3d& r) { return {r[0], r[1], r[2]}; }
+nlohmann::json field_json(const Eigen::Matrix3d& m) {
+  return {field_json(Eigen::Vector3d(m.row(0))), field_json(Eigen::Vector3d(m.row(1))),
+          field_json(Eigen::Vector3d(m.row(2)))};
+}
+nlohmann::json field_json(const std::vector<Eigen::Vector3d>& rows) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const Eigen::Vector3d& r : rows) j.push_back(field_json(r));
+  return j;
+}
+template <class T>
+nlohmann::json field_json(const T& v) {
+  return v;  // a number, a name, a list of numbers
+}
 
 std::string sampling_note(const ManeuverMap& map) {
   const DirectionSet& d = map.directions;
@@ -54,7 +76,7 @@ nlohmann::json optimal_statistics(const ManeuverMap& map, const OptimalRun& run,
   }
   // The paper's Tables 3 and 4 are the roof's: another array's map has no paper values beside it.
   nlohmann::json paper = nullptr, paper_t4 = nullptr;
-  if (map.is_roof) {
+  if (map.has_paper_values) {
     for (const auto& row : published_values()["table3_maneuver_time"])
       if (std::abs(row["angle_deg"].get<double>() - map.angles_deg[a]) < 1e-9) paper = row;
     for (const auto& row : published_values()["table4_computation_time_per_direction_s"]["rows"])
@@ -87,7 +109,7 @@ nlohmann::json map_summary_json(const ManeuverMap& map, const OptimalRun* optima
   nlohmann::json angles = nlohmann::json::array();
   for (size_t a = 0; a < map.statistics.size(); ++a) {
     const AngleStatistics& st = map.statistics[a];
-    const std::optional<double> paper = map.is_roof ? paper_approx_mean_s(st.angle_deg) : std::nullopt;
+    const std::optional<double> paper = map.has_paper_values ? paper_approx_mean_s(st.angle_deg) : std::nullopt;
     std::optional<double> max_err;
     for (size_t d = 0; d < map.directions.directions.size(); ++d) {
       const auto& e = map.at(a, d).final_attitude_error_rad;
@@ -129,6 +151,19 @@ nlohmann::json map_summary_json(const ManeuverMap& map, const OptimalRun* optima
   return j;
 }
 
+nlohmann::json array_provenance(const ArrayConfig& a) {
+  nlohmann::json j = nlohmann::json::object();
+  const ArrayConfig defaults{};
+  for (const Field<ArrayConfig>& f : kArrayFields)
+    if (field_applies(f, a))
+      std::visit(
+          [&](auto member) {
+            if (!f.omit_default || !(a.*member == defaults.*member)) j[f.key] = field_json(a.*member);
+          },
+          f.member);
+  return j;
+}
+
 nlohmann::json map_provenance(const SpacecraftConfig& sc, const std::string& grid_spec, Mode mode,
                               const std::vector<double>& angles_deg, bool with_attitude, const OptimalOptions* optimal,
                               const ArrayConfig* array) {
@@ -146,24 +181,13 @@ nlohmann::json map_provenance(const SpacecraftConfig& sc, const std::string& gri
                         {"hw_Nms", sc.hw_Nms},
                         {"gimbal_rate_max_rad_s", sc.gimbal_rate_max_rad_s},
                         {"gimbal_accel_max_rad_s2", sc.gimbal_accel_max_rad_s2},
-                        {"theta0_deg", {sc.theta0_deg[0], sc.theta0_deg[1], sc.theta0_deg[2], sc.theta0_deg[3]}}}},
+                        {"theta0_deg", sc.theta0_deg}}},
                       {"grid", grid_spec},
                       {"mode", std::string(to_string(mode))},
                       {"angles_deg", angles_deg},
                       {"attitude", with_attitude},
                       {"optimal", o}};
-  if (array && !array->is_roof()) {
-    auto rows = [](const std::vector<Eigen::Vector3d>& v) {
-      nlohmann::json j = nlohmann::json::array();
-      for (const Eigen::Vector3d& r : v) j.push_back({r[0], r[1], r[2]});
-      return j;
-    };
-    p["array"] = array->kind == "pyramid" ? nlohmann::json{{"kind", array->kind}, {"skew_deg", array->skew_deg}}
-                                          : nlohmann::json{{"kind", array->kind},
-                                                           {"gimbal_axes", rows(array->gimbal_axes)},
-                                                           {"reference_dirs", rows(array->reference_dirs)},
-                                                           {"theta0_deg", array->theta0_deg}};
-  }
+  if (array && !is_default_array(*array)) p["array"] = array_provenance(*array);
   return p;
 }
 
@@ -214,7 +238,7 @@ void print_approx_table(const ManeuverMap& map, std::ostream& out) {
                 "[s]", "", "[s]");
   out << line;
   for (const AngleStatistics& st : map.statistics) {
-    const std::optional<double> paper = map.is_roof ? paper_approx_mean_s(st.angle_deg) : std::nullopt;
+    const std::optional<double> paper = map.has_paper_values ? paper_approx_mean_s(st.angle_deg) : std::nullopt;
     auto f = [](const std::optional<double>& v, const char* fmt) {
       char b[32];
       if (!v) return std::string("-");

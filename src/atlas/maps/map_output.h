@@ -22,12 +22,15 @@ struct OptimalRun {
 /// "min_T_s", "max_T_s", "wall_time_s", "paper_mean_T_s", ..., "optimal": {...}}], "grid", "mode", "threads", ...}.
 nlohmann::json map_summary_json(const ManeuverMap& map, const OptimalRun* optimal = nullptr);
 
+/// A non-default array's provenance entry: its [array] keys of its kind (scenario_fields.h), each as the file gives
+/// it, count and failed only when they are not the defaults.
+nlohmann::json array_provenance(const ArrayConfig& array);
+
 /// What a map's numbers depend on, for shards to be merged only with their own kind and for maps computed elsewhere
 /// to be used only in their own report: {"spacecraft": {J_kgm2, hw_Nms, gimbal_rate_max_rad_s,
 /// gimbal_accel_max_rad_s2, theta0_deg}, "grid", "mode", "angles_deg", "attitude", "optimal": {final_gimbals, path,
-/// starts, nodes, max_nodes} or null}, and for an array other than the roof "array": {kind, skew_deg} or {kind,
-/// gimbal_axes, reference_dirs, theta0_deg} (a roof map has no "array", so its provenance is as before). Thread and
-/// job counts are not part of it.
+/// starts, nodes, max_nodes} or null}, and for an array other than the default "array": array_provenance() (a roof map
+/// has no "array", so its provenance is as before). Thread and job counts are not part of it.
 nlohmann::json map_provenance(const SpacecraftConfig& spacecraft, const std::string& grid_spec, Mode mode,
                               const std::vector<double>& angles_deg, bool with_attitude, const OptimalOptions* optimal,
                               const ArrayConfig* array = nullptr);

@@ -1,5 +1,7 @@
 #include "atlas/maps/map_table.h"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
@@ -17,7 +19,10 @@ namespace {
 // The optimal status of a row whose maneuver was not solved (outside the map's shard).
 constexpr std::string_view kNotComputed = "not_computed";
 
-const std::vector<std::string>& base_columns() {
+// The coast angle columns "theta_cK_rad", one per CMG numbered K (from 1; a failed CMG's number is left out).
+std::string theta_column(int number) { return "theta_c" + std::to_string(number) + "_rad"; }
+
+const std::vector<std::string>& base_columns_of_four() {
   static const std::vector<std::string> k = {"direction_index",
                                              "axis_x",
                                              "axis_y",
@@ -46,6 +51,32 @@ const std::vector<std::string>& base_columns() {
                                              "evaluations",
                                              "wall_time_s"};
   return k;
+}
+
+// The base columns with one coast angle column per CMG of `numbers`, in place of the four of base_columns_of_four.
+std::vector<std::string> base_columns(const std::vector<int>& numbers) {
+  std::vector<std::string> k = base_columns_of_four();
+  const auto first = std::find(k.begin(), k.end(), theta_column(1));
+  const auto at = k.erase(first, first + 4);
+  std::vector<std::string> theta;
+  for (int n : numbers) theta.push_back(theta_column(n));
+  k.insert(at, theta.begin(), theta.end());
+  return k;
+}
+
+// The CMG numbers of a header's coast angle columns: the run of "theta_cK_rad" after "envelope_type" (none: {}).
+std::vector<int> header_cmg_numbers(const std::vector<std::string>& header) {
+  std::vector<int> numbers;
+  const auto type = std::find(header.begin(), header.end(), "envelope_type");
+  for (auto it = type == header.end() ? type : type + 1; it != header.end(); ++it) {
+    int k = 0;
+    const std::string& h = *it;
+    if (h.size() < 12 || !h.starts_with("theta_c") || !h.ends_with("_rad")) break;
+    const auto r = std::from_chars(h.data() + 7, h.data() + h.size() - 4, k);
+    if (r.ec != std::errc() || r.ptr != h.data() + h.size() - 4 || k < 1 || k > 8) break;
+    numbers.push_back(k);
+  }
+  return numbers;
 }
 
 const std::vector<std::string>& optimal_columns() {
@@ -85,7 +116,7 @@ void append_estimate(std::vector<std::string>& f, const MapEntry& m, bool with_t
   for (double v : {e.T_s, e.T_gimbal_s, e.T_c_s, e.omega_c_rad_s, e.h_mag_Nms}) f.push_back(ok ? shortest(v) : "");
   f.push_back(shortest(e.h_env_Nms));
   f.push_back(std::string(to_string(e.envelope_type)));
-  for (int i = 0; i < 4; ++i) f.push_back(ok ? shortest(e.theta_c_rad[i]) : "");
+  for (Eigen::Index i = 0; i < e.theta_c_rad.size(); ++i) f.push_back(ok ? shortest(e.theta_c_rad[i]) : "");
   f.push_back(ok ? shortest(e.gimbal_travel_rad) : "");
   f.push_back(m.final_attitude_error_rad ? shortest(*m.final_attitude_error_rad * kRadToDeg) : "");
   f.push_back(opt_text(e.T_paper_mode_s));
@@ -150,7 +181,7 @@ std::optional<Enum> read_enum(const io::CsvReader& in, size_t r, const char* col
 }
 
 // Reads the estimate columns of row r.
-void read_estimate(const io::CsvReader& in, size_t r, MapTableRow& row) {
+void read_estimate(const io::CsvReader& in, size_t r, const std::vector<int>& numbers, MapTableRow& row) {
   ManeuverEstimate& e = row.entry.estimate;
   e.status = *read_enum(in, r, "status", {EstimateStatus::kOk, EstimateStatus::kInfeasible});
   e.axis = row.axis;
@@ -169,7 +200,9 @@ void read_estimate(const io::CsvReader& in, size_t r, MapTableRow& row) {
   e.h_env_Nms = in.number(r, in.column("h_env_Nms"));
   e.envelope_type = *read_enum(in, r, "envelope_type",
                                {EnvelopeType::k2Hx, EnvelopeType::k2Hy, EnvelopeType::k4H, EnvelopeType::kNotRoof});
-  for (int i = 0; i < 4; ++i) e.theta_c_rad[i] = num(("theta_c" + std::to_string(i + 1) + "_rad").c_str());
+  e.theta_c_rad.resize(static_cast<Eigen::Index>(numbers.size()));
+  for (size_t i = 0; i < numbers.size(); ++i)
+    e.theta_c_rad[static_cast<Eigen::Index>(i)] = num(theta_column(numbers[i]).c_str());
   e.gimbal_travel_rad = num("gimbal_travel_rad");
   e.T_paper_mode_s = in.optional_number(r, in.column("T_paper_mode_s"));
   e.evaluations = static_cast<int>(in.integer(r, in.column("evaluations"), 0, 1'000'000'000));
@@ -216,8 +249,16 @@ std::optional<OptimalCell> read_optimal(const io::CsvReader& in, size_t r) {
   return c;
 }
 
-void check_header(const io::CsvTable& t, bool with_optimal) {
-  std::vector<std::string> expected = base_columns();
+// The table's CMG numbers: 3 to 8 coast angle columns, in increasing order.
+std::vector<int> check_cmg_numbers(const io::CsvTable& t) {
+  const std::vector<int> numbers = header_cmg_numbers(t.header);
+  bool increasing = numbers.size() >= 3 && numbers.size() <= 8;
+  for (size_t i = 1; i < numbers.size() && increasing; ++i) increasing = numbers[i] > numbers[i - 1];
+  return increasing ? numbers : std::vector<int>{1, 2, 3, 4};  // else the header check names the column
+}
+
+void check_header(const io::CsvTable& t, const std::vector<int>& numbers, bool with_optimal) {
+  std::vector<std::string> expected = base_columns(numbers);
   if (with_optimal) expected.insert(expected.end(), optimal_columns().begin(), optimal_columns().end());
   // A table from before the free-path columns.
   if (with_optimal && t.header.size() == expected.size() - kFreePathColumns) expected.resize(t.header.size());
@@ -232,7 +273,7 @@ void check_header(const io::CsvTable& t, bool with_optimal) {
                      t.header[expected.size()] + "\"");
 }
 
-MapTableRow read_row(const io::CsvReader& in, size_t r, bool with_optimal) {
+MapTableRow read_row(const io::CsvReader& in, size_t r, const std::vector<int>& numbers, bool with_optimal) {
   MapTableRow row;
   row.line = 0;
   row.direction_index = static_cast<size_t>(in.integer(r, in.column("direction_index"), 0, 100'000'000));
@@ -249,18 +290,18 @@ MapTableRow read_row(const io::CsvReader& in, size_t r, bool with_optimal) {
   if (!(row.angle_deg > 0.0 && row.angle_deg <= 180.0))
     throw InputError(in.where(r, in.column("angle_deg")) + " = " + shortest(row.angle_deg) + ": must be in (0, 180]");
   row.mode = in.choice(r, in.column("mode"), {"paper", "exact"}) == "paper" ? Mode::kPaper : Mode::kExact;
-  read_estimate(in, r, row);
+  read_estimate(in, r, numbers, row);
   if (with_optimal) row.optimal = read_optimal(in, r);
   return row;
 }
 
 }  // namespace
 
-std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal, Times times) {
+std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal, Times times, const std::vector<int>& numbers) {
   const bool with_times = times == Times::kWith;
   const DirectionSet& set = map.directions;
   const bool latlong = set.kind == DirectionSet::Kind::kLatLong;
-  std::vector<std::string> header = base_columns();
+  std::vector<std::string> header = base_columns(numbers);
   if (optimal) header.insert(header.end(), optimal_columns().begin(), optimal_columns().end());
   std::string s = io::csv_line(header);
   const size_t rows = map_csv_rows(map);
@@ -294,14 +335,16 @@ std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal, Times tim
 
 MapTable parse_map_table(std::string_view text, const std::string& source, bool allow_empty) {
   const io::CsvTable t = io::parse_csv(text, source);
-  const bool with_optimal = t.header.size() > base_columns().size();
-  check_header(t, with_optimal);
+  const std::vector<int> numbers = check_cmg_numbers(t);
+  const bool with_optimal = t.header.size() > base_columns(numbers).size();
+  check_header(t, numbers, with_optimal);
   MapTable out;
   out.source = source;
+  out.cmg_numbers = numbers;
   out.has_optimal_columns = with_optimal;
   const io::CsvReader in(t);
   for (size_t r = 0; r < t.rows.size(); ++r) {
-    out.rows.push_back(read_row(in, r, with_optimal));
+    out.rows.push_back(read_row(in, r, numbers, with_optimal));
     out.rows.back().line = t.row_lines[r];
     if (with_optimal) {
       const FinalGimbals fg = parse_final_gimbals(in.choice(r, in.column("optimal_final_gimbals"), {"free", "initial"}),

@@ -17,7 +17,10 @@ namespace cmgatlas::atlas {
 
 /// The CSV text: one row per (angle, direction) of the map's shard. Fields that a failed row lacks are empty, and so
 /// are the wall times without `Times::kWith` (a reader takes an empty wall time as 0).
-std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal = nullptr, Times times = Times::kWith);
+/// The coast angles take one column per CMG, "theta_cK_rad" with K from `cmg_numbers` (1-based, as
+/// CmgArray::number gives them: a failed CMG's is left out).
+std::string map_csv(const ManeuverMap& map, const OptimalRun* optimal = nullptr, Times times = Times::kWith,
+                    const std::vector<int>& cmg_numbers = {1, 2, 3, 4});
 
 /// One row of a map table, typed.
 struct MapTableRow {
@@ -36,6 +39,7 @@ struct MapTableRow {
 struct MapTable {
   std::string source;
   bool has_optimal_columns = false;
+  std::vector<int> cmg_numbers = {1, 2, 3, 4};  ///< the CMGs of the coast angle columns (1-based)
   FinalGimbals final_gimbals = FinalGimbals::kFree;  ///< of the optimal columns (the first row's)
   PathConstraint path = PathConstraint::kFree;
   std::vector<MapTableRow> rows;

@@ -73,13 +73,10 @@ std::string matrix_text(const Eigen::Matrix3d& m) {
   return s + "]";
 }
 
-// θ0 [deg] of the scenario's array (a custom array's own, else spacecraft.theta0_deg).
+// θ0 [deg] of the scenario's array as built (a custom array's own, else spacecraft.theta0_deg).
 std::string theta0_text(const Scenario& s) {
-  const bool custom = s.array.kind == "custom";
   std::string t;
-  const Eigen::Vector4d& sc = s.spacecraft.theta0_deg;
-  for (double v : custom ? s.array.theta0_deg : std::vector<double>{sc[0], sc[1], sc[2], sc[3]})
-    t += (t.empty() ? "[" : ", ") + shortest(v);
+  for (double v : built_theta0_deg(s)) t += (t.empty() ? "[" : ", ") + shortest(v);
   return t + "]";
 }
 
@@ -130,7 +127,7 @@ ReportSection parameters_section(const ReportRequest& q) {
 
 ReportSection envelope_section(const ReportRequest& q, const fs::path& dir, ReportModel& model, bool meshes_ok) {
   const ArrayConfig& array = q.maps_scenario.array;
-  const bool roof = array.is_roof();
+  const bool roof = to_cmg_array(array).has_paper_values();
   ReportSection s{"envelope", "Envelope and singular surfaces" + std::string(roof ? " (Fig. 2)" : ""), {}, {}, {}};
   s.figures.push_back({"fig-envelope",
                        roof ? "Momentum envelope (Table 1)"
@@ -405,7 +402,8 @@ void write_report_files(const ReportRequest& q, const ReportRuns& runs, StageRun
                         ReportOutcome& outcome) {
   ReportModel model;
   const ArrayConfig& array = q.maps_scenario.array;
-  model.title = "cmgatlas: time-optimal maneuvers of a " + (array.is_roof() ? "roof-array" : array_label(array)) +
+  model.title = "cmgatlas: time-optimal maneuvers of a " +
+                (to_cmg_array(array).has_paper_values() ? "roof-array" : array_label(array)) +
                 " CMG spacecraft (preset " + q.preset.name + ")";
   for (const std::string& f : runner.failure_messages()) model.failures.push_back(f);
   model.sections.push_back(parameters_section(q));

@@ -203,7 +203,9 @@ std::string report_scenario_hash(const ReportRequest& q) {
 std::vector<ComparedArray> compared_arrays(const ReportRequest& q) {
   std::vector<ComparedArray> out;
   for (const ArrayConfig& a : q.arrays) {
-    std::string key = a.kind == "custom" ? "custom" : array_spec(a);
+    std::string key = array_spec(a).empty() ? "custom" : array_spec(a);  // a config file's own array
+    std::replace(key.begin(), key.end(), '=', '-');
+    std::replace(key.begin(), key.end(), '+', '-');
     std::replace(key.begin(), key.end(), ':', '_');
     ComparedArray c{a, array_label(a), key, same_array(a, q.maps_scenario.array), kApproxStage, kFreeStage};
     if (!c.is_main) {

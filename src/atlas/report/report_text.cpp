@@ -66,11 +66,10 @@ void add_compared_numbers(const ReportRequest& q, const ReportRuns& runs, Report
   for (const ComparedArray& c : compared_arrays(q)) {
     const std::string& key = c.key;
     nlohmann::json radii = nlohmann::json::object();
-    const std::optional<CmgArray> general =
-        c.array.is_roof() ? std::nullopt : std::optional<CmgArray>(to_cmg_array(c.array));
+    const CmgArray array = to_cmg_array(c.array);
     for (const NamedDirection& d : radius_directions()) {
       const Eigen::Vector3d u = d.direction.normalized();  // the roof by Table 1, another array by its support
-      const double r = general ? general->envelope_radius(u, 1.0) : envelope_radius(u, 1.0).h_env_Nms;
+      const double r = array.envelope(u, 1.0).h_env_Nms;
       radii[d.name] = r;
       n.metrics["compare." + key + ".envelope_r_over_hw." + d.name] = {r, 1e-6, true};
     }
@@ -172,7 +171,7 @@ nlohmann::json eigen_path_costs(const std::optional<MapRun>& free_path, const st
 bool is_paper_map_scenario(const Scenario& s) {
   const SpacecraftConfig p = builtin_scenario("table2").spacecraft;
   const SpacecraftConfig& c = s.spacecraft;
-  return s.array.is_roof() && c.J_kgm2 == p.J_kgm2 && c.hw_Nms == p.hw_Nms &&
+  return to_cmg_array(s.array).has_paper_values() && c.J_kgm2 == p.J_kgm2 && c.hw_Nms == p.hw_Nms &&
          c.gimbal_rate_max_rad_s == p.gimbal_rate_max_rad_s && c.gimbal_accel_max_rad_s2 == p.gimbal_accel_max_rad_s2 &&
          c.theta0_deg == p.theta0_deg && s.maneuver.mode == Mode::kPaper;
 }
@@ -413,7 +412,7 @@ std::string scenario_sentence(const ReportRequest& q) {
   return std::string("Every stage ran the scenario below. ") +
          (paper ? "The maps' spacecraft is the paper's Table 2, so Table 3 sets the paper's values beside ours at the "
                   "paper's angles."
-          : q.maps_scenario.array.is_roof()
+          : to_cmg_array(q.maps_scenario.array).has_paper_values()
               ? "The maps' spacecraft is not the paper's Table 2, so the paper's values are not shown beside ours."
               : "The CMG array is the " + array_label(q.maps_scenario.array) +
                     ", not the paper's roof, so the paper's values are not shown beside ours.");

@@ -61,7 +61,27 @@ namespace cmgatlas {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SpacecraftConfig, J_kgm2, hw_Nms, gimbal_rate_max_rad_s, gimbal_accel_max_rad_s2,
                                    theta0_deg)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ArrayConfig, kind, skew_deg, gimbal_axes, reference_dirs, theta0_deg)
+// An array: the fields it had before count and failed existed, then those two only when they are not the defaults, so
+// that the keys of the arrays of earlier versions (4 CMGs, one skew, none failed) stay the same.
+void to_json(nlohmann::json& j, const ArrayConfig& a) {
+  j = {{"kind", std::string(to_string(a.kind))},
+       {"skew_deg", a.skew_deg.deg.size() == 1 ? nlohmann::json(a.skew_deg.deg[0]) : nlohmann::json(a.skew_deg.deg)},
+       {"gimbal_axes", a.gimbal_axes},
+       {"reference_dirs", a.reference_dirs},
+       {"theta0_deg", a.theta0_deg}};
+  if (a.count != 4) j["count"] = a.count;
+  if (!a.failed.empty()) j["failed"] = a.failed;
+}
+void from_json(const nlohmann::json& j, ArrayConfig& a) {
+  a.kind = parse_array_kind(j.at("kind").get<std::string>(), "cache: array.kind");
+  const nlohmann::json& skew = j.at("skew_deg");
+  a.skew_deg.deg = skew.is_array() ? skew.get<std::vector<double>>() : std::vector<double>{skew.get<double>()};
+  j.at("gimbal_axes").get_to(a.gimbal_axes);
+  j.at("reference_dirs").get_to(a.reference_dirs);
+  j.at("theta0_deg").get_to(a.theta0_deg);
+  a.count = j.value("count", 4);
+  a.failed = j.value("failed", std::vector<int>{});
+}
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ManeuverConfig, axis, angle_deg, mode)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ControlConfig, kp_Nm, kd_Nms_rad, J_actual_offset_kgm2, epsilon, reference,
                                    settle_time_s, singular_threshold)
@@ -133,7 +153,8 @@ std::string encode_result(const MapRun& run) { return to_bytes(run); }
 MapRun decode_map_run(std::string_view bytes) {
   return decoded([&] {
     MapRun run = from_bytes(bytes).get<MapRun>();
-    run.map.is_roof = run.array.is_roof();  // what the map's paper values follow, from its array
+    run.map.has_paper_values =
+        to_cmg_array(run.array).has_paper_values();  // what the map's paper values follow, from its array
     return run;
   });
 }
@@ -182,9 +203,12 @@ SimulationRun decode_simulation_run(std::string_view bytes, const Scenario& scen
 
 nlohmann::json to_key_json(const SpacecraftConfig& s) { return s; }
 nlohmann::json to_key_json(const ManeuverConfig& m) { return m; }
-nlohmann::json array_key(const ArrayConfig& a) { return a.is_roof() ? nlohmann::json("roof") : nlohmann::json(a); }
+// The default array keys as "roof" (and is left out of a key that has no array), as before other arrays existed.
+nlohmann::json array_key(const ArrayConfig& a) {
+  return is_default_array(a) ? nlohmann::json("roof") : nlohmann::json(a);
+}
 void add_array_key(nlohmann::json& key, const ArrayConfig& a) {
-  if (!a.is_roof()) key["array"] = array_key(a);
+  if (!is_default_array(a)) key["array"] = array_key(a);
 }
 nlohmann::json to_key_json(const ControlConfig& c) { return c; }
 nlohmann::json to_key_json(const OptimalOptions& o) { return o; }

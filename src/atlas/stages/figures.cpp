@@ -300,7 +300,7 @@ bool is_paper_control_scenario(const Scenario& s) {
   const Scenario p = builtin_scenario("table5");
   const SpacecraftConfig &c = s.spacecraft, &pc = p.spacecraft;
   const ControlConfig &k = s.control, &pk = p.control;
-  return s.array.is_roof() && c.J_kgm2 == pc.J_kgm2 && c.hw_Nms == pc.hw_Nms &&
+  return to_cmg_array(s.array).has_paper_values() && c.J_kgm2 == pc.J_kgm2 && c.hw_Nms == pc.hw_Nms &&
          c.gimbal_rate_max_rad_s == pc.gimbal_rate_max_rad_s &&
          c.gimbal_accel_max_rad_s2 == pc.gimbal_accel_max_rad_s2 && c.theta0_deg == pc.theta0_deg &&
          s.maneuver.axis == p.maneuver.axis && s.maneuver.angle_deg == p.maneuver.angle_deg &&

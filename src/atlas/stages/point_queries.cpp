@@ -19,9 +19,10 @@ nlohmann::json envelope_json(const EnvelopeRequest& q, const EnvelopePoint& p) {
                       {"h_env_Nms", p.h_env_Nms},
                       {"h_env_over_hw", p.h_env_Nms / hw},
                       {"type", p.type ? nlohmann::json(std::string(to_string(*p.type))) : nlohmann::json(nullptr)},
-                      {"array", q.scenario.array.kind},
+                      {"array", std::string(to_string(q.scenario.array.kind))},
                       {"hw_Nms", hw}};
-  if (q.scenario.array.kind == "pyramid") j["skew_deg"] = q.scenario.array.skew_deg;
+  if (!array_spec(q.scenario.array).empty() && q.scenario.array.skew_deg.deg.size() == 1 && j["array"] == "pyramid")
+    j["skew_deg"] = q.scenario.array.skew_deg.deg[0];
   return j;
 }
 
@@ -55,7 +56,7 @@ void validate(const EnvelopeRequest& q) { validate_axis(q.dir, "envelope.dir"); 
 EnvelopePoint envelope_point(const EnvelopeRequest& q) {
   validate(q);
   EnvelopePoint p;
-  p.array_kind = q.scenario.array.kind;
+  p.array_kind = std::string(to_string(q.scenario.array.kind));
   const double hw = q.scenario.spacecraft.hw_Nms;
   const EnvelopeRadius env = to_cmg_array(q.scenario.array).envelope(q.dir, hw);
   p.h_env_Nms = env.h_env_Nms;

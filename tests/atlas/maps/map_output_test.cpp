@@ -24,7 +24,7 @@ namespace {
 MapRun small_map(const std::string& array_kind) {
   MapRequest q;
   q.spacecraft.hw_Nms = 0.08;
-  q.array.kind = array_kind;
+  q.array.kind = parse_array_kind(array_kind, "test");
   q.grid = "latlong:60";
   q.angles_deg = {20.0, 30.0};
   q.with_attitude = false;
@@ -166,7 +166,7 @@ TEST_CASE("A map's provenance holds what its numbers depend on, an array other t
   SpacecraftConfig sc;
   sc.hw_Nms = 0.08;
   sc.J_kgm2(0, 1) = sc.J_kgm2(1, 0) = 0.1;
-  sc.theta0_deg = Eigen::Vector4d(10.0, -20.0, 30.0, -40.0);
+  sc.theta0_deg = {10.0, -20.0, 30.0, -40.0};
   const nlohmann::json p = map_provenance(sc, "fibonacci:20", Mode::kExact, {20.0, 50.0}, true, nullptr);
   CHECK(p["spacecraft"]["hw_Nms"] == 0.08);
   CHECK(p["spacecraft"]["J_kgm2"] == nlohmann::json::parse("[[1.0, 0.1, 0.0], [0.1, 1.2, 0.0], [0.0, 0.0, 1.5]]"));
@@ -190,12 +190,12 @@ TEST_CASE("A map's provenance holds what its numbers depend on, an array other t
   CHECK(po["optimal"]["final_gimbals"] == std::string(to_string(o.final_gimbals)));
   CHECK(po["optimal"]["path"] == std::string(to_string(o.path)));
   ArrayConfig pyramid;
-  pyramid.kind = "pyramid";
-  pyramid.skew_deg = 61.5;
+  pyramid.kind = ArrayKind::kPyramid;
+  pyramid.skew_deg.deg = {61.5};
   const nlohmann::json pp = map_provenance(sc, "fibonacci:20", Mode::kExact, {20.0}, false, nullptr, &pyramid);
   CHECK(pp["array"] == nlohmann::json({{"kind", "pyramid"}, {"skew_deg", 61.5}}));
   ArrayConfig custom;
-  custom.kind = "custom";
+  custom.kind = ArrayKind::kCustom;
   custom.gimbal_axes = {Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ()};
   custom.reference_dirs = {Eigen::Vector3d::UnitY(), Eigen::Vector3d::UnitZ(), Eigen::Vector3d::UnitX()};
   custom.theta0_deg = {0.0, 15.0, -15.0};
@@ -211,8 +211,8 @@ TEST_CASE("provenance_differences names each entry that differs by its path, wit
   a_sc.hw_Nms = 0.1;
   b_sc.J_kgm2(0, 1) = b_sc.J_kgm2(1, 0) = 0.25;
   ArrayConfig pyramid;
-  pyramid.kind = "pyramid";
-  pyramid.skew_deg = 54.74;
+  pyramid.kind = ArrayKind::kPyramid;
+  pyramid.skew_deg.deg = {54.74};
   const nlohmann::json a = map_provenance(a_sc, "latlong:60", Mode::kPaper, {20.0, 50.0}, false, nullptr);
   const nlohmann::json b = map_provenance(b_sc, "fibonacci:20", Mode::kPaper, {20.0}, false, nullptr, &pyramid);
   CHECK(provenance_differences(a, a, "in A", "in B").empty());

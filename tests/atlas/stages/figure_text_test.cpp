@@ -49,9 +49,9 @@ struct TextCase {
 
 std::vector<TextCase> text_cases() {
   ArrayConfig pyramid;
-  pyramid.kind = "pyramid";
+  pyramid.kind = ArrayKind::kPyramid;
   ArrayConfig skew = pyramid;
-  skew.skew_deg = 61.2345;
+  skew.skew_deg.deg = {61.2345};
   return {
       {"paper", builtin_scenario("table2").array, builtin_scenario("table2").spacecraft.hw_Nms, 90.0, 40.0, ""},
       {"pyramid hw 0.12", pyramid, 0.12, 30.0, 2.5, ""},

@@ -99,8 +99,8 @@ void check_clear(const render::PlotLayout& layout, const std::vector<std::vector
 Scenario other_scenario() {
   // J with products of inertia, hw 0.12 N*m*s, the standard pyramid, a 60° turn about (1, 0, 1).
   Scenario s = builtin_scenario("table5");
-  s.array.kind = "pyramid";
-  s.array.skew_deg = 54.74;
+  s.array.kind = ArrayKind::kPyramid;
+  s.array.skew_deg.deg = {54.74};
   s.spacecraft.J_kgm2 << 0.8, 0.05, -0.03, 0.05, 0.9, 0.02, -0.03, 0.02, 1.1;
   s.spacecraft.hw_Nms = 0.12;
   s.maneuver.angle_deg = 60.0;

@@ -61,8 +61,8 @@ TEST_CASE("envelope_point: the roof by Table 1 (2 hw along x, 4 hw along z), ano
   CHECK(z.json["type"] == "4H");
   CHECK_FALSE(z.json.contains("skew_deg"));
   EnvelopeRequest q = envelope_request(Eigen::Vector3d(0, 0, 1));
-  q.scenario.array.kind = "pyramid";
-  q.scenario.array.skew_deg = 54.74;
+  q.scenario.array.kind = ArrayKind::kPyramid;
+  q.scenario.array.skew_deg.deg = {54.74};
   const EnvelopePoint p = envelope_point(q);
   CHECK_FALSE(p.type);
   CHECK(p.json["type"].is_null());

@@ -95,9 +95,9 @@ TEST_CASE("Another array's time-map surface computes the approximate T of each i
   MapRequest q;
   q.spacecraft.hw_Nms = 0.12;
   q.spacecraft.J_kgm2 << 1.3, 0.08, -0.05, 0.08, 0.9, 0.04, -0.05, 0.04, 1.6;
-  q.spacecraft.theta0_deg = Eigen::Vector4d(20, -40, 35, -10);
-  q.array.kind = "pyramid";
-  q.array.skew_deg = 60.0;
+  q.spacecraft.theta0_deg = {20, -40, 35, -10};
+  q.array.kind = ArrayKind::kPyramid;
+  q.array.skew_deg.deg = {60.0};
   q.grid = "fibonacci:12";
   q.angles_deg = {40.0};
   q.with_attitude = false;
