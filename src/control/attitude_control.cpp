@@ -5,8 +5,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "cmg/roof_array.h"
-
 namespace cmgatlas {
 namespace {
 
@@ -22,34 +20,55 @@ Eigen::Matrix3d adjugate(const Eigen::Matrix3d& m) {
   return adj;
 }
 
+// The loop's types for an array of N CMGs: fixed-size for N = 4 (the order of the products of A that the roof's
+// results have always had), Eigen::Dynamic with at most 8 otherwise; none is on the heap.
+template <int N>
+struct Gimbals {
+  static constexpr int kMax = N == Eigen::Dynamic ? 8 : N;
+  using Vector = Eigen::Matrix<double, N, 1, 0, kMax, 1>;
+  using Jacobian = Eigen::Matrix<double, 3, N, 0, 3, kMax>;
+  using Inverse = Eigen::Matrix<double, N, 3, 0, kMax, 3>;
+};
+
+template <int N>
+typename Gimbals<N>::Inverse robust_inverse(const typename Gimbals<N>::Jacobian& A, double epsilon) {
+  const Eigen::Matrix3d M = A * A.transpose();
+  return A.transpose() * adjugate(M) / std::max(M.determinant(), epsilon);  // Eq. 55
+}
+
+template <int N>
 struct PlantState {
-  Vector4d theta;
+  typename Gimbals<N>::Vector theta;
   Eigen::Vector3d omega;
   Quaternion q;
 };
 
 // The spacecraft with its actual inertia J_r, driven by the applied gimbal rate.
+template <int N>
 struct Plant {
-  const Spacecraft& sc;  // its CMG array (the roof's Eq. 7 when none)
+  using Vector = typename Gimbals<N>::Vector;
+  using State = PlantState<N>;
+  const Spacecraft& sc;  // its CMG array
   double hw;             // [N*m*s]
   Eigen::Matrix3d J_r, J_r_inv;
 
-  PlantState derivative(const PlantState& s, const Vector4d& th_dot) const {
-    PlantState d;
+  State derivative(const State& s, const Vector& th_dot) const {
+    State d;
     d.theta = th_dot;
     const Eigen::Vector3d h = cmg_momentum(sc, s.theta, hw);
-    d.omega = J_r_inv * (-hw * cmg_jacobian(sc, s.theta) * th_dot - s.omega.cross(J_r * s.omega + h));  // Eq. 3, 8
-    d.q = quaternion_rate(s.q, s.omega);                                                                // Eq. 5
+    const typename Gimbals<N>::Jacobian A = cmg_jacobian(sc, s.theta);
+    d.omega = J_r_inv * (-hw * A * th_dot - s.omega.cross(J_r * s.omega + h));  // Eq. 3, 8
+    d.q = quaternion_rate(s.q, s.omega);                                        // Eq. 5
     return d;
   }
 
   // One classical RK4 step of dt with the gimbal rate held; the quaternion renormalised.
-  void rk4_step(PlantState& x, const Vector4d& rate, double dt) const {
-    auto axpy = [](const PlantState& a, double h, const PlantState& d) {
-      return PlantState{a.theta + h * d.theta, a.omega + h * d.omega, a.q + h * d.q};
+  void rk4_step(State& x, const Vector& rate, double dt) const {
+    auto axpy = [](const State& a, double h, const State& d) {
+      return State{a.theta + h * d.theta, a.omega + h * d.omega, a.q + h * d.q};
     };
-    const PlantState k1 = derivative(x, rate), k2 = derivative(axpy(x, 0.5 * dt, k1), rate),
-                     k3 = derivative(axpy(x, 0.5 * dt, k2), rate), k4 = derivative(axpy(x, dt, k3), rate);
+    const State k1 = derivative(x, rate), k2 = derivative(axpy(x, 0.5 * dt, k1), rate),
+                k3 = derivative(axpy(x, 0.5 * dt, k2), rate), k4 = derivative(axpy(x, dt, k3), rate);
     x.theta += dt / 6 * (k1.theta + 2 * k2.theta + 2 * k3.theta + k4.theta);
     x.omega += dt / 6 * (k1.omega + 2 * k2.omega + 2 * k3.omega + k4.omega);
     x.q += dt / 6 * (k1.q + 2 * k2.q + 2 * k3.q + k4.q);
@@ -57,28 +76,39 @@ struct Plant {
   }
 };
 
+template <int N>
 struct GimbalCommand {
-  Vector4d rate_cmd;  // [rad/s] Eq. 54
-  double det;         // [-] det(AAᵀ) at the current gimbal angles
+  typename Gimbals<N>::Vector rate_cmd;  // [rad/s] Eq. 54
+  double det;                            // [-] det(AAᵀ) at the current gimbal angles
+};
+
+// The reference at one step, in the loop's types.
+template <int N>
+struct ReferenceState {
+  typename Gimbals<N>::Vector theta, rate;
+  Quaternion q;
+  Eigen::Vector3d omega;
 };
 
 // The PD torque on the body-frame attitude error (Eq. 53, sign corrected) turned into a gimbal rate command (Eq. 54).
-GimbalCommand gimbal_command(const Spacecraft& sc, const PlantState& x, const Quaternion& q_ref,
-                             const Eigen::Vector3d& w_ref, const Vector4d& rate_ref, const ControlOptions& opt) {
+template <int N>
+GimbalCommand<N> gimbal_command(const Spacecraft& sc, const PlantState<N>& x, const ReferenceState<N>& ref,
+                                const ControlOptions& opt) {
   const double hw = sc.hw_Nms;
-  Quaternion q_e = quaternion_multiply(quaternion_conjugate(q_ref), x.q);  // body-frame attitude error
+  Quaternion q_e = quaternion_multiply(quaternion_conjugate(ref.q), x.q);  // body-frame attitude error
   if (q_e[3] < 0.0) q_e = -q_e;
-  const Eigen::Vector3d w_e = x.omega - w_ref;
+  const Eigen::Vector3d w_e = x.omega - ref.omega;
   const Eigen::Vector3d pd = opt.kp_Nm * q_e.head<3>() + opt.kd_Nms_rad * w_e;
   const Eigen::Vector3d tau_c = opt.printed_sign ? Eigen::Vector3d(pd) : Eigen::Vector3d(-pd);  // Eq. 53 (corrected)
-  const Matrix34d A = cmg_jacobian(sc, x.theta);
+  const typename Gimbals<N>::Jacobian A = cmg_jacobian(sc, x.theta);
   const double det = (A * A.transpose()).determinant();
-  const Vector4d rate_cmd = rate_ref - singularity_robust_inverse(A, opt.epsilon) * tau_c / hw;  // Eq. 54
+  const typename Gimbals<N>::Vector rate_cmd = ref.rate - robust_inverse<N>(A, opt.epsilon) * tau_c / hw;  // Eq. 54
   return {rate_cmd, det};
 }
 
 // Gimbal servo: the applied rate follows the command within θ̈max and θ̇max.
-Vector4d servo_rate(Vector4d rate, const Vector4d& rate_cmd, const Spacecraft& sc, double dt) {
+template <class Vector>
+Vector servo_rate(Vector rate, const Vector& rate_cmd, const Spacecraft& sc, double dt) {
   rate += (rate_cmd - rate).cwiseMax(-sc.gimbal_accel_max_rad_s2 * dt).cwiseMin(sc.gimbal_accel_max_rad_s2 * dt);
   rate = rate.cwiseMax(-sc.gimbal_rate_max_rad_s).cwiseMin(sc.gimbal_rate_max_rad_s);
   return rate;
@@ -89,9 +119,9 @@ class StepMonitor {
  public:
   StepMonitor(const ControlOptions& opt, ControlResult& out) : opt_(opt), out_(out) {}
 
-  void record(double t, double det, double track, double to_target, const Vector4d& rate, bool last) {
+  void record(double t, double det, double track, double to_target, double max_abs_rate, bool last) {
     out_.max_tracking_error_rad = std::max(out_.max_tracking_error_rad, track);
-    out_.max_gimbal_rate_rad_s = std::max(out_.max_gimbal_rate_rad_s, rate.cwiseAbs().maxCoeff());
+    out_.max_gimbal_rate_rad_s = std::max(out_.max_gimbal_rate_rad_s, max_abs_rate);
     if (det < out_.min_det_AAT) out_.min_det_AAT = det, out_.t_min_det_s = t;
     if (det < opt_.singular_threshold && !in_singular_) in_singular_ = true, singular_start_ = t;
     if ((det >= opt_.singular_threshold || last) && in_singular_) {
@@ -113,25 +143,25 @@ class StepMonitor {
   double singular_start_ = 0.0;
 };
 
-}  // namespace
-
-Eigen::Matrix<double, 4, 3> singularity_robust_inverse(const Matrix34d& A, double epsilon) {
-  const Eigen::Matrix3d M = A * A.transpose();
-  return A.transpose() * adjugate(M) / std::max(M.determinant(), epsilon);  // Eq. 55
+// Whether the state at a step is finite (a state that is not ends the run before it is recorded).
+template <int N>
+bool is_finite(const PlantState<N>& x, const GimbalCommand<N>& cmd) {
+  return x.theta.allFinite() && x.omega.allFinite() && x.q.allFinite() && cmd.rate_cmd.allFinite() &&
+         std::isfinite(cmd.det);
 }
 
-long long simulation_steps(double duration_s, const ControlOptions& options) {
-  return static_cast<long long>(std::ceil(duration_s / options.dt_s));
-}
-
-ControlResult simulate_attitude_control(const Spacecraft& sc, const Eigen::Matrix3d& J_r, const ReferenceSamples& ref,
-                                        const Quaternion& q_target, const ControlOptions& opt, const Quaternion& q0) {
+template <int N>
+ControlResult simulate(const Spacecraft& sc, const Eigen::Matrix3d& J_r, const ReferenceSamples& ref,
+                       const Quaternion& q_target, const ControlOptions& opt, const Quaternion& q0) {
+  using Vector = typename Gimbals<N>::Vector;
   ControlResult out;
-  const double hw = sc.hw_Nms, dt = opt.dt_s;
-  const Plant plant{sc, hw, J_r, J_r.inverse()};
-  PlantState x{sc.theta0_rad, Eigen::Vector3d::Zero(), q0.normalized()};
-  Quaternion q_last = x.q;           // the last finite attitude, for the final error
-  Vector4d rate = Vector4d::Zero();  // applied gimbal rate, held over each step
+  const double dt = opt.dt_s;
+  const Plant<N> plant{sc, sc.hw_Nms, J_r, J_r.inverse()};
+  PlantState<N> x{sc.theta0_rad, Eigen::Vector3d::Zero(), q0.normalized()};
+  Quaternion q_last = x.q;                      // the last finite attitude, for the final error
+  Vector rate = Vector::Zero(sc.array.size());  // applied gimbal rate, held over each step
+  GimbalVector th_ref(sc.array.size()), rate_ref(sc.array.size());
+  ReferenceState<N> r;
   const long long steps = simulation_steps(ref.duration_s() + opt.settle_s, opt);
   assert(steps >= 0 && steps <= kMaxSimulationSteps && "simulate_attitude_control: too many steps");
   const long long every = std::max(1, opt.record_every);
@@ -140,24 +170,20 @@ ControlResult simulate_attitude_control(const Spacecraft& sc, const Eigen::Matri
   StepMonitor monitor(opt, out);
   for (long long k = 0; k <= steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    Vector4d th_ref, rate_ref;
-    Quaternion q_ref;
-    Eigen::Vector3d w_ref;
-    ref.at(t, th_ref, rate_ref, q_ref, w_ref);
-    const GimbalCommand cmd = gimbal_command(sc, x, q_ref, w_ref, rate_ref, opt);
-    rate = servo_rate(rate, cmd.rate_cmd, sc, dt);
-    // A state that is no longer finite ends the run before it reaches the samples or the statistics.
-    if (!x.theta.allFinite() || !x.omega.allFinite() || !x.q.allFinite() || !cmd.rate_cmd.allFinite() ||
-        !std::isfinite(cmd.det)) {
+    ref.at(t, th_ref, rate_ref, r.q, r.omega);
+    r.theta = th_ref, r.rate = rate_ref;
+    const GimbalCommand<N> cmd = gimbal_command<N>(sc, x, r, opt);
+    rate = servo_rate<Vector>(rate, cmd.rate_cmd, sc, dt);
+    if (!is_finite(x, cmd)) {
       out.diverged = true;
       break;
     }
     q_last = x.q;
-    const double track = attitude_error_angle(q_ref, x.q), to_target = attitude_error_angle(q_target, x.q);
-    monitor.record(t, cmd.det, track, to_target, rate, k == steps);
+    const double track = attitude_error_angle(r.q, x.q), to_target = attitude_error_angle(q_target, x.q);
+    monitor.record(t, cmd.det, track, to_target, rate.cwiseAbs().maxCoeff(), k == steps);
     if (k % every == 0 || k == steps)
       out.samples.push_back(
-          {t, x.theta, cmd.rate_cmd, rate, x.q, q_ref, track * 180.0 / std::numbers::pi, x.omega, w_ref, cmd.det});
+          {t, x.theta, cmd.rate_cmd, rate, x.q, r.q, track * 180.0 / std::numbers::pi, x.omega, r.omega, cmd.det});
     if (track > std::numbers::pi / 2) {
       out.diverged = true;
       break;
@@ -168,6 +194,36 @@ ControlResult simulate_attitude_control(const Spacecraft& sc, const Eigen::Matri
   out.final_attitude_error_rad = attitude_error_angle(q_target, q_last);
   if (!std::isfinite(out.min_det_AAT)) out.min_det_AAT = 0.0;  // no step was recorded
   return out;
+}
+
+}  // namespace
+
+GimbalInverse singularity_robust_inverse(const GimbalJacobian& A, double epsilon) {
+  if (A.cols() == 4) return robust_inverse<4>(Matrix34d(A), epsilon);
+  return robust_inverse<Eigen::Dynamic>(A, epsilon);
+}
+
+double det_AAT(const GimbalJacobian& A) {
+  if (A.cols() == 4) {
+    const Matrix34d A4 = A;
+    return (A4 * A4.transpose()).determinant();  // Eq. 10
+  }
+  return (A * A.transpose()).determinant();
+}
+
+long long simulation_steps(double duration_s, const ControlOptions& options) {
+  return static_cast<long long>(std::ceil(duration_s / options.dt_s));
+}
+
+ControlResult simulate_attitude_control(const Spacecraft& sc, const Eigen::Matrix3d& J_r, const ReferenceSamples& ref,
+                                        const Quaternion& q_target, const ControlOptions& opt, const Quaternion& q0) {
+  const int n = sc.array.size();
+  assert(sc.theta0_rad.size() == n && (ref.theta_rad.empty() || ref.theta_rad.front().size() == n) &&
+         "simulate_attitude_control: θ0 and the reference need one angle per CMG");
+  (void)n;
+  // A size test, not a kind test: every 4-CMG array runs on the fixed-size loop.
+  if (sc.array.size() == 4) return simulate<4>(sc, J_r, ref, q_target, opt, q0);
+  return simulate<Eigen::Dynamic>(sc, J_r, ref, q_target, opt, q0);
 }
 
 }  // namespace cmgatlas

@@ -25,9 +25,10 @@ struct ControlOptions {
   bool printed_sign = false;
 };
 
+/// One recorded step of the closed loop; the gimbal vectors have one entry per CMG of the array.
 struct ControlSample {
   double t_s = 0.0;
-  Vector4d theta_rad, rate_cmd_rad_s, rate_rad_s;  ///< θ, θ̇ commanded (Eq. 54) and applied (after saturation)
+  GimbalVector theta_rad, rate_cmd_rad_s, rate_rad_s;  ///< θ, θ̇ commanded (Eq. 54) and applied (after saturation)
   Quaternion q, q_ref;
   double error_deg = 0.0;  ///< angle between q and q_ref
   Eigen::Vector3d omega_rad_s, omega_ref_rad_s;
@@ -45,7 +46,8 @@ struct ControlResult {
   bool diverged = false;               ///< the error grew past 90°, or the state stopped being finite: stopped early
 };
 
-/// Simulates the spacecraft with its actual inertia J_actual (Eq. 58) and no external torque, Eq. 3:
+/// Simulates the spacecraft (any array of 3 to 8 CMGs) with its actual inertia J_actual (Eq. 58) and no external
+/// torque, Eq. 3:
 /// J ω̇ = -hw A(θ) θ̇ - ω × (J ω + h_cmg(θ)), with q̇ = ½ Ω(ω) q. The gimbals follow the commanded rate
 /// θ̇_c = θ̇_ref - A# τ_c / hw (Eq. 54), A# = Aᵀ
 /// adj(AAᵀ)/max(det(AAᵀ), ε) (Eq. 55), with their acceleration and rate
@@ -54,7 +56,9 @@ struct ControlResult {
 /// 53 prints q ⊗ q_ref† (the same error seen from
 /// the inertial frame) and the opposite sign, which is positive feedback through Eq. 54 (erratum). Every value in the
 /// result is finite: a state that stops being finite ends the run (diverged) before it is recorded. Requires
-/// simulation_steps(reference duration + settle_s) ≤ kMaxSimulationSteps.
+/// simulation_steps(reference duration + settle_s) ≤ kMaxSimulationSteps, and the reference's gimbal vectors and
+/// nominal.theta0_rad of the array's size. An array of 4 CMGs runs on fixed-size 4-vectors (the products of A in the
+/// order they had before arrays of other sizes; nothing is allocated in the loop for any size).
 ControlResult simulate_attitude_control(const Spacecraft& nominal, const Eigen::Matrix3d& J_actual_kgm2,
                                         const ReferenceSamples& reference, const Quaternion& q_target,
                                         const ControlOptions& options, const Quaternion& q0 = Quaternion(0, 0, 0, 1));
@@ -65,7 +69,13 @@ inline constexpr long long kMaxSimulationSteps = 10'000'000;
 /// The steps of dt_s that a simulation of duration_s [s] (the reference and the settle time) takes.
 long long simulation_steps(double duration_s, const ControlOptions& options);
 
-/// A# of Eq. 55 for a Jacobian A (4×3).
-Eigen::Matrix<double, 4, 3> singularity_robust_inverse(const Matrix34d& A, double epsilon);
+/// A# [-] of an array's steering law: n×3, never on the heap.
+using GimbalInverse = Eigen::Matrix<double, Eigen::Dynamic, 3, 0, 8, 3>;
+
+/// A# of Eq. 55, n×3, for a Jacobian A (3×n, n = 3 to 8 CMGs).
+GimbalInverse singularity_robust_inverse(const GimbalJacobian& A, double epsilon);
+
+/// det(A Aᵀ) [-] of Eq. 10 for a Jacobian A (3×n): 0 at a singular state.
+double det_AAT(const GimbalJacobian& A);
 
 }  // namespace cmgatlas

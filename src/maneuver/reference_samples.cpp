@@ -7,10 +7,11 @@
 
 namespace cmgatlas {
 
-void ReferenceSamples::at(double t, Vector4d& theta, Vector4d& rate, Quaternion& q_out, Eigen::Vector3d& omega) const {
+void ReferenceSamples::at(double t, GimbalVector& theta, GimbalVector& rate, Quaternion& q_out,
+                          Eigen::Vector3d& omega) const {
   if (t >= t_s.back()) {
     theta = theta_rad.back();
-    rate = Vector4d::Zero();
+    rate = GimbalVector::Zero(theta.size());
     q_out = q.back();
     omega = Eigen::Vector3d::Zero();
     return;

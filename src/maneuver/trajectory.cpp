@@ -9,9 +9,15 @@
 namespace cmgatlas {
 
 ApproximateTrajectory::ApproximateTrajectory(const Spacecraft& sc, const ManeuverEstimate& e)
-    : spacecraft_(sc), J_inv_(sc.J_kgm2.inverse()), T_(e.T_s), T_gimbal_(e.T_gimbal_s), T_c_(e.T_c_s) {
+    : spacecraft_(sc),
+      J_inv_(sc.J_kgm2.inverse()),
+      T_(e.T_s),
+      T_gimbal_(e.T_gimbal_s),
+      T_c_(e.T_c_s),
+      n_(sc.array.size()) {
+  assert(sc.theta0_rad.size() == n_ && e.theta_c_rad.size() == n_ && "ApproximateTrajectory: one angle per CMG");
   const double rate_max = sc.gimbal_rate_max_rad_s;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < n_; ++i) {
     Profile& p = profile_[i];
     p.delta = wrap_angle(e.theta_c_rad[i] - sc.theta0_rad[i]);
     const double d = std::abs(p.delta);
@@ -53,18 +59,18 @@ double ApproximateTrajectory::drive_accel(int i, double tau) const {
   return tau < T_gimbal_ ? -p.accel : 0.0;
 }
 
-Vector4d ApproximateTrajectory::theta_rad(double t) const {
+GimbalVector ApproximateTrajectory::theta_rad(double t) const {
   t = std::clamp(t, 0.0, T_);
   const double tau = t <= T_gimbal_ ? t : (t >= T_gimbal_ + T_c_ ? T_ - t : T_gimbal_);
-  Vector4d th;
-  for (int i = 0; i < 4; ++i) th[i] = spacecraft_.theta0_rad[i] + drive_angle(i, tau);
+  GimbalVector th(n_);
+  for (int i = 0; i < n_; ++i) th[i] = spacecraft_.theta0_rad[i] + drive_angle(i, tau);
   return th;
 }
 
-Vector4d ApproximateTrajectory::theta_rate_rad_s(double t) const {
-  Vector4d r = Vector4d::Zero();
+GimbalVector ApproximateTrajectory::theta_rate_rad_s(double t) const {
+  GimbalVector r = GimbalVector::Zero(n_);
   if (t < 0.0 || t > T_) return r;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < n_; ++i) {
     if (t <= T_gimbal_)
       r[i] = drive_rate(i, t);
     else if (t >= T_gimbal_ + T_c_)
@@ -73,10 +79,10 @@ Vector4d ApproximateTrajectory::theta_rate_rad_s(double t) const {
   return r;
 }
 
-Vector4d ApproximateTrajectory::theta_accel_rad_s2(double t) const {
-  Vector4d a = Vector4d::Zero();
+GimbalVector ApproximateTrajectory::theta_accel_rad_s2(double t) const {
+  GimbalVector a = GimbalVector::Zero(n_);
   if (t < 0.0 || t >= T_) return a;
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < n_; ++i) {
     if (t < T_gimbal_)
       a[i] = drive_accel(i, t);
     else if (t >= T_gimbal_ + T_c_)
@@ -91,7 +97,8 @@ Eigen::Vector3d ApproximateTrajectory::omega_rad_s(double t) const {
 
 std::vector<double> ApproximateTrajectory::breakpoints_s() const {
   std::vector<double> b = {0.0, T_gimbal_, T_gimbal_ + T_c_, T_};
-  for (const Profile& p : profile_) {
+  for (int i = 0; i < n_; ++i) {
+    const Profile& p = profile_[i];
     for (double tau : {p.t_acc, p.t_acc + p.t_cst}) {
       b.push_back(tau);
       b.push_back(T_ - tau);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <vector>
 
 #include "cmg/attitude.h"
@@ -8,9 +9,9 @@
 
 namespace cmgatlas {
 
-/// The approximate trajectory of Section 4.4: each gimbal drives θ0 → θc in T_gimbal (triangle or trapezoid
-/// rate profile, Eqs. 48–51), holds θc for T_c, then retraces the drive back to θ0. The body rate follows from zero
-/// total momentum, ω = -J⁻¹ h_cmg(θ) (Eq. 52).
+/// The approximate trajectory of Section 4.4 for an array of n CMGs (3 to 8): each gimbal drives θ0 → θc in T_gimbal
+/// (triangle or trapezoid rate profile, Eqs. 48–51), holds θc for T_c, then retraces the drive back to θ0. The body
+/// rate follows from zero total momentum, ω = -J⁻¹ h_cmg(θ) (Eq. 52).
 class ApproximateTrajectory {
  public:
   ApproximateTrajectory(const Spacecraft& spacecraft, const ManeuverEstimate& estimate);
@@ -18,9 +19,10 @@ class ApproximateTrajectory {
   double duration_s() const { return T_; }
   double coast_start_s() const { return T_gimbal_; }       ///< [s] the gimbals hold θc from here (Eq. 30)
   double coast_end_s() const { return T_gimbal_ + T_c_; }  ///< [s] to here
-  Vector4d theta_rad(double t_s) const;                    ///< [rad]
-  Vector4d theta_rate_rad_s(double t_s) const;             ///< [rad/s]
-  Vector4d theta_accel_rad_s2(double t_s) const;           ///< [rad/s^2]
+  int size() const { return n_; }                          ///< the CMGs, one entry each in the vectors below
+  GimbalVector theta_rad(double t_s) const;                ///< [rad]
+  GimbalVector theta_rate_rad_s(double t_s) const;         ///< [rad/s]
+  GimbalVector theta_accel_rad_s2(double t_s) const;       ///< [rad/s^2]
   Eigen::Vector3d omega_rad_s(double t_s) const;           ///< [rad/s] body rate, Eq. 52
   /// Times [s] where some gimbal's acceleration switches, sorted, from 0 to T inclusive.
   std::vector<double> breakpoints_s() const;
@@ -39,7 +41,8 @@ class ApproximateTrajectory {
   Spacecraft spacecraft_;
   Eigen::Matrix3d J_inv_;
   double T_ = 0.0, T_gimbal_ = 0.0, T_c_ = 0.0;
-  Profile profile_[4];
+  int n_ = 0;                       // the array's CMGs
+  std::array<Profile, 8> profile_;  // the first n_ are used
 };
 
 /// Attitude along a trajectory, integrated from Eq. 5 with RK4 between breakpoints (the rate is smooth inside).

@@ -6,6 +6,7 @@
 #include "cmg/roof_array.h"
 #include "control/attitude_control.h"
 #include "maneuver/approximate.h"
+#include "maneuver/drive_time.h"
 #include "maneuver/trajectory.h"
 #include "optimal/trajectory_modification.h"
 #include "test_support.h"
@@ -136,5 +137,186 @@ TEST_CASE("The simulation keeps one sample per record_every steps and nothing no
     CHECK(s.q.allFinite());
     CHECK(s.rate_cmd_rad_s.allFinite());
     CHECK(std::isfinite(s.det_AAT));
+  }
+}
+
+namespace {
+
+// A spacecraft other than the paper's (issue 33), with the array `array` at θ0 = theta0.
+Spacecraft other_spacecraft(const CmgArray& array, const GimbalVector& theta0) {
+  Spacecraft sc;
+  sc.J_kgm2 << 1.4, 0.1, 0.05, 0.1, 1.1, 0.0, 0.05, 0.0, 0.9;
+  sc.hw_Nms = 0.02;
+  sc.gimbal_rate_max_rad_s = 1.0;
+  sc.gimbal_accel_max_rad_s2 = 2.0;
+  sc.array = array;
+  sc.theta0_rad = theta0;
+  return sc;
+}
+
+// The standard n-pyramid: CMG i at azimuth ψ_i = 2π i / n, g_i = sin β (cos ψ_i, sin ψ_i, 0) + cos β z,
+// a_i = z × (cos ψ_i, sin ψ_i, 0); Σ a_i = 0, so θ = 0 has zero momentum.
+CmgArray standard_pyramid(int n, double skew_rad) {
+  std::vector<Eigen::Vector3d> g, a;
+  for (int i = 0; i < n; ++i) {
+    const double psi = 2.0 * std::numbers::pi * i / n;
+    const Eigen::Vector3d r(std::cos(psi), std::sin(psi), 0.0);
+    g.push_back(std::sin(skew_rad) * r + std::cos(skew_rad) * Eigen::Vector3d::UnitZ());
+    a.push_back(Eigen::Vector3d::UnitZ().cross(r));
+  }
+  return CmgArray::custom(g, a, "array");
+}
+
+// The 4-pyramid with CMG 1 removed (a failed CMG): CMGs 2 to 4 of CmgArray::pyramid(skew).
+CmgArray pyramid_without_cmg1(double skew_rad) {
+  const CmgArray p = CmgArray::pyramid(skew_rad);
+  std::vector<Eigen::Vector3d> g, a;
+  for (int i = 1; i < 4; ++i) g.push_back(p.gimbal_axis(i)), a.push_back(p.reference_dir(i));
+  return CmgArray::custom(g, a, "array");
+}
+
+// Gimbal angles with h_cmg(θ) = h [N*m*s]: minimum-norm Newton steps θ += Aᵀ (AAᵀ)⁻¹ (h - h_cmg(θ)) / hw from `start`,
+// the target moved there from h_cmg(start) in 20 stages so that each stage starts near its solution.
+GimbalVector solve_momentum(const Spacecraft& sc, const GimbalVector& start, const Eigen::Vector3d& h) {
+  GimbalVector th = start;
+  const Eigen::Vector3d h_start = cmg_momentum(sc, start, sc.hw_Nms);
+  for (int stage = 1; stage <= 20; ++stage) {
+    const Eigen::Vector3d target = h_start + (h - h_start) * stage / 20.0;
+    for (int k = 0; k < 30; ++k) {
+      const GimbalJacobian A = cmg_jacobian(sc, th);
+      const Eigen::Vector3d r = (target - cmg_momentum(sc, th, sc.hw_Nms)) / sc.hw_Nms;
+      th += A.transpose() * (A * A.transpose()).ldlt().solve(r);
+    }
+  }
+  return th;
+}
+
+// A Section 4.4 estimate built by hand (approximate_minimum_time takes 4 CMGs): θ_c with h_cmg(θ_c) = -h_mag Jα̂/‖Jα̂‖
+// (Eq. 32), T_gimbal the drive time of the largest travel (Eq. 35), T_c = φ/ω_c - T_gimbal (Eq. 31).
+ManeuverEstimate hand_estimate(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle, double h_mag_Nms) {
+  ManeuverEstimate e;
+  e.axis = axis.normalized();
+  e.angle_rad = angle;
+  const Eigen::Vector3d J_axis = sc.J_kgm2 * e.axis;
+  e.h_mag_Nms = h_mag_Nms;
+  e.omega_c_rad_s = h_mag_Nms / J_axis.norm();
+  e.theta_c_rad = solve_momentum(sc, sc.theta0_rad, -h_mag_Nms * J_axis.normalized());
+  REQUIRE((cmg_momentum(sc, e.theta_c_rad, sc.hw_Nms) + h_mag_Nms * J_axis.normalized()).norm() < 1e-12);
+  for (int i = 0; i < sc.array.size(); ++i)
+    e.gimbal_travel_rad = std::max(e.gimbal_travel_rad, std::abs(wrap_angle(e.theta_c_rad[i] - sc.theta0_rad[i])));
+  e.T_gimbal_s = gimbal_drive_time(e.gimbal_travel_rad, sc.gimbal_rate_max_rad_s, sc.gimbal_accel_max_rad_s2);
+  e.T_c_s = angle / e.omega_c_rad_s - e.T_gimbal_s;
+  REQUIRE(e.T_c_s >= 0.0);
+  e.T_s = 2.0 * e.T_gimbal_s + e.T_c_s;
+  e.status = EstimateStatus::kOk;
+  return e;
+}
+
+// det(AAᵀ) by the Cauchy–Binet formula: the sum of det(A_S)² over the 3-column subsets S, independent of the product.
+double cauchy_binet_det(const GimbalJacobian& A) {
+  double d = 0.0;
+  for (int i = 0; i < A.cols(); ++i)
+    for (int j = i + 1; j < A.cols(); ++j)
+      for (int k = j + 1; k < A.cols(); ++k) {
+        Eigen::Matrix3d S;
+        S << A.col(i), A.col(j), A.col(k);
+        d += S.determinant() * S.determinant();
+      }
+  return d;
+}
+
+struct NamedArray {
+  std::string name;
+  CmgArray array;
+  GimbalVector theta0;
+  double h_mag_hw = 0.0;  // [-] the coast momentum / hw of a hand-built estimate (n ≠ 4)
+};
+
+// The issue's three arrays: a 6-CMG standard pyramid (θ0 = 0), the 4-pyramid at 54.74° with CMG 1 failed (θ0 a
+// zero-momentum state of the three), the mixed-skew 4-pyramid (50°, 55°, 60°, 65°; θ0 = 0).
+std::vector<NamedArray> issue33_arrays() {
+  const double b = 54.74 * kDeg;
+  std::vector<NamedArray> out;
+  out.push_back({"6-CMG pyramid", standard_pyramid(6, b), GimbalVector::Zero(6), 2.0});
+  // Three unit momenta summing to zero: from CMG 2 at 0, CMG 3 at 120° and CMG 4 at 240° of their own circles, the
+  // nearest zero-momentum state.
+  const CmgArray three = pyramid_without_cmg1(b);
+  const Spacecraft probe = other_spacecraft(three, GimbalVector::Zero(3));
+  out.push_back({"3-CMG pyramid, CMG 1 failed", three,
+                 solve_momentum(probe, Eigen::Vector3d(0.3, 2.0, 4.4), Eigen::Vector3d::Zero()), 1.0});
+  std::vector<Eigen::Vector3d> g, a;
+  const double skews_deg[] = {50, 55, 60, 65};
+  for (int i = 0; i < 4; ++i) {
+    const CmgArray p = CmgArray::pyramid(skews_deg[i] * kDeg);
+    g.push_back(p.gimbal_axis(i)), a.push_back(p.reference_dir(i));
+  }
+  out.push_back({"mixed-skew 4-pyramid", CmgArray::custom(g, a, "array"), GimbalVector::Zero(4)});
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("A# (Eq. 55) for 3 to 8 CMGs: A A# = I away from singularity, and det(AAᵀ) is Cauchy–Binet's") {
+  for (int n = 3; n <= 8; ++n) {
+    CAPTURE(n);
+    const CmgArray array = test::random_cmg_array(n);
+    GimbalVector th(n);
+    for (int i = 0; i < n; ++i) th[i] = test::uniform(-3.0, 3.0);
+    const GimbalJacobian A = array.jacobian(th);
+    const double det = det_AAT(A);
+    CHECK(det == doctest::Approx(cauchy_binet_det(A)).epsilon(1e-12));
+    if (det < 1e-3) continue;  // the floor would apply
+    const GimbalInverse P = singularity_robust_inverse(A, 1e-6);
+    REQUIRE(P.rows() == n);
+    CHECK((A * P - Eigen::Matrix3d::Identity()).norm() < 1e-9);
+    // Aᵀ (AAᵀ)⁻¹ is the minimum-norm inverse: A# lies in the row space of A.
+    const Eigen::MatrixXd null = Eigen::FullPivLU<Eigen::MatrixXd>(Eigen::MatrixXd(A)).kernel();
+    CHECK((null.transpose() * Eigen::MatrixXd(P)).norm() < 1e-9);
+  }
+}
+
+TEST_CASE("The closed loop tracks the approximate reference of a 6-, a 3- and a mixed-skew 4-CMG array to its end") {
+  for (const NamedArray& arr : issue33_arrays()) {
+    CAPTURE(arr.name);
+    const int n = arr.array.size();
+    const Spacecraft sc = other_spacecraft(arr.array, arr.theta0);
+    REQUIRE(cmg_momentum(sc, sc.theta0_rad, sc.hw_Nms).norm() < 1e-12);
+    const Eigen::Vector3d axis(0.3, -0.5, 0.8);
+    const double angle = 20 * kDeg;
+    // n = 4: the approximate method's own estimate; otherwise one built by hand (approximate_minimum_time takes 4).
+    const ManeuverEstimate e =
+        n == 4 ? approximate_minimum_time(sc, axis, angle) : hand_estimate(sc, axis, angle, arr.h_mag_hw * sc.hw_Nms);
+    REQUIRE(e.status == EstimateStatus::kOk);
+    ControlOptions o;
+    o.settle_s = 10.0;
+    o.record_every = 1;  // every step, so that the run's min det(AAᵀ) is one of the samples'
+    const ReferenceSamples ref = sample_reference(sc, ApproximateTrajectory(sc, e), o.dt_s);
+    REQUIRE(ref.theta_rad.front().size() == n);
+    // The target is where the reference ends (the approximate trajectory itself misses q(α̂, φ) by degrees).
+    const ControlResult r = simulate_attitude_control(sc, J_actual(sc), ref, ref.q.back(), o);
+    MESSAGE(arr.name << ": T " << e.T_s << " s, final " << r.final_attitude_error_rad / kDeg << " deg, max tracking "
+                     << r.max_tracking_error_rad / kDeg << " deg, min det " << r.min_det_AAT);
+    CHECK_FALSE(r.diverged);
+    // 10 s after the reference the PD loop (ω_n ≈ 1.9 rad/s, ζ ≈ 0.95 on these inertias) has left e^-18 of any error:
+    // 0.01° (the roof's settling tolerance) holds with margin unless the plant or the steering law is wrong for n.
+    CHECK(r.final_attitude_error_rad / kDeg < 0.01);
+    // The inertia error of Eq. 58 is corrected as it goes: thousandths of a degree, but the mixed-skew pyramid's
+    // reference passes det(AAᵀ) = 0, where A#'s floor holds the correction back (1.2° measured, 0.27° on the roof).
+    CHECK(r.max_tracking_error_rad / kDeg < 2.0);
+    REQUIRE_FALSE(r.samples.empty());
+    double worst_momentum = 0.0, min_det = INFINITY, t_min_det = 0.0;
+    for (const ControlSample& s : r.samples) {
+      REQUIRE(s.theta_rad.size() == n);
+      REQUIRE(s.rate_rad_s.size() == n);
+      REQUIRE(s.rate_cmd_rad_s.size() == n);
+      // No external torque (Eq. 3): J_r ω + h_cmg(θ) stays zero; det(AAᵀ) is the state's (Cauchy–Binet).
+      worst_momentum =
+          std::max(worst_momentum, (J_actual(sc) * s.omega_rad_s + cmg_momentum(sc, s.theta_rad, sc.hw_Nms)).norm());
+      CHECK(s.det_AAT == doctest::Approx(cauchy_binet_det(cmg_jacobian(sc, s.theta_rad))).epsilon(1e-9));
+      if (s.det_AAT < min_det) min_det = s.det_AAT, t_min_det = s.t_s;
+    }
+    CHECK(worst_momentum < 1e-6 * sc.hw_Nms);
+    CHECK(r.min_det_AAT == min_det);
+    CHECK(r.t_min_det_s == t_min_det);
   }
 }

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -5,6 +6,7 @@
 
 #include "cmg/roof_array.h"
 #include "maneuver/approximate.h"
+#include "maneuver/drive_time.h"
 #include "maneuver/trajectory.h"
 #include "test_support.h"
 
@@ -101,6 +103,59 @@ TEST_CASE("The final attitude from Magnus steps over the drive alone matches a f
       CAPTURE(angle_deg);
       CHECK(attitude_error_angle(final_attitude(tr, 0.1, 1), fine) / kDeg < 1e-5);
       CHECK(attitude_error_angle(final_attitude(tr, 0.01, 1), fine) / kDeg < 1e-9);  // fourth order
+    }
+  }
+}
+
+TEST_CASE("The Section 4.4 profile for 3 to 8 CMGs: one profile per CMG, θ0 → θc → θ0 within the bounds") {
+  // Random arrays (the profile needs no zero momentum) and a random coast state within ±3 rad of θ0: every CMG drives
+  // in the common T_gimbal of the largest travel (Eq. 35), as for the roof.
+  for (int n = 3; n <= 8; ++n) {
+    CAPTURE(n);
+    Spacecraft sc = test::table2_spacecraft();
+    sc.J_kgm2 << 1.4, 0.1, 0.05, 0.1, 1.1, 0.0, 0.05, 0.0, 0.9;
+    sc.hw_Nms = 0.02;
+    sc.array = test::random_cmg_array(n);
+    sc.theta0_rad = GimbalVector(n);
+    ManeuverEstimate e;
+    e.theta_c_rad = GimbalVector(n);
+    for (int i = 0; i < n; ++i) {
+      sc.theta0_rad[i] = test::uniform(-3.0, 3.0);
+      e.theta_c_rad[i] = sc.theta0_rad[i] + test::uniform(-3.0, 3.0);
+      e.gimbal_travel_rad = std::max(e.gimbal_travel_rad, std::abs(e.theta_c_rad[i] - sc.theta0_rad[i]));
+    }
+    e.status = EstimateStatus::kOk;
+    e.T_gimbal_s = gimbal_drive_time(e.gimbal_travel_rad, sc.gimbal_rate_max_rad_s, sc.gimbal_accel_max_rad_s2);
+    e.T_c_s = 1.5;
+    e.T_s = 2 * e.T_gimbal_s + e.T_c_s;
+    const ApproximateTrajectory tr(sc, e);
+    REQUIRE(tr.size() == n);
+    REQUIRE(tr.theta_rad(0.3).size() == n);
+    CHECK((tr.theta_rad(0.0) - sc.theta0_rad).norm() < 1e-12);
+    CHECK((tr.theta_rad(e.T_gimbal_s + 0.5 * e.T_c_s) - e.theta_c_rad).norm() < 1e-9);
+    CHECK((tr.theta_rad(e.T_s) - sc.theta0_rad).norm() < 1e-9);
+    double worst_fd = 0.0, peak_rate = 0.0;
+    for (int k = 1; k < 1000; ++k) {
+      const double t = e.T_s * k / 1000, h = 1e-6;
+      const GimbalVector rate = tr.theta_rate_rad_s(t), accel = tr.theta_accel_rad_s2(t);
+      REQUIRE(accel.size() == n);
+      REQUIRE(accel.cwiseAbs().maxCoeff() <= sc.gimbal_accel_max_rad_s2 * (1 + 1e-12));
+      peak_rate = std::max(peak_rate, rate.cwiseAbs().maxCoeff());
+      worst_fd =
+          std::max(worst_fd, ((tr.theta_rad(t + h) - tr.theta_rad(t - h)) / (2 * h) - rate).cwiseAbs().maxCoeff());
+    }
+    CHECK(worst_fd < 1e-5);
+    CHECK(peak_rate <= sc.gimbal_rate_max_rad_s * (1 + 1e-12));
+    // The body rate of zero total momentum (Eq. 52), for the array's n CMGs.
+    const double t = 0.4 * e.T_gimbal_s;
+    CHECK((sc.J_kgm2 * tr.omega_rad_s(t) + cmg_momentum(sc, tr.theta_rad(t), sc.hw_Nms)).norm() < 1e-15);
+    // Each CMG switches at its own times: every jump of some CMG's acceleration lies at a breakpoint.
+    const std::vector<double> b = tr.breakpoints_s();
+    const double step = e.T_s / 4000;
+    for (int k = 1; k < 4000; ++k) {
+      const double t0 = step * (k - 0.5), t1 = step * (k + 0.5);
+      if (tr.theta_accel_rad_s2(t0) == tr.theta_accel_rad_s2(t1)) continue;
+      CHECK(std::any_of(b.begin(), b.end(), [&](double x) { return x >= t0 && x <= t1; }));
     }
   }
 }

@@ -332,7 +332,7 @@ render::PlotLayout plot_fig9(const TrajectoryTable& a, const TrajectoryTable& m,
                              const std::string& path, const PlotStyle& style) {
   auto rates = [](const TrajectoryTable& t, size_t i) {
     std::vector<double> v;
-    for (const Vector4d& r : t.rate_rad_s) v.push_back(r[static_cast<Eigen::Index>(i)]);
+    for (const GimbalVector& r : t.rate_rad_s) v.push_back(r[static_cast<Eigen::Index>(i)]);
     return v;
   };
   const size_t n = a.rate_rad_s.empty() ? 0 : static_cast<size_t>(a.rate_rad_s.front().size());
@@ -378,8 +378,9 @@ render::PlotLayout plot_fig10(const std::vector<ControlSample>& samples, const s
   } else if (panel == "det") {
     series = {{"", t, column([](const ControlSample& c) { return c.det_AAT; })}};
     y_label = "det(AA#uT#d) [-]", what = "Singularity measure", figure = "Fig. 10 d";
-  } else if (panel == "rates") {
-    for (size_t i = 0; i < 4; ++i)
+  } else if (panel == "rates") {  // one curve per CMG
+    const size_t cmgs = samples.empty() ? 0 : static_cast<size_t>(samples.front().rate_rad_s.size());
+    for (size_t i = 0; i < cmgs; ++i)
       series.push_back({gimbal_rate_symbol(i), t,
                         column([i](const ControlSample& c) { return c.rate_rad_s[static_cast<Eigen::Index>(i)]; })});
     y_label = "gimbal rate [rad/s]", what = "Applied gimbal rates", figure = "Fig. 10 a";

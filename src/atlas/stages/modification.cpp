@@ -1,6 +1,7 @@
 #include "atlas/stages/modification.h"
 
 #include <numbers>
+#include <stdexcept>
 
 #include "atlas/runner/output_folder.h"
 #include "cmg/roof_array.h"
@@ -11,10 +12,11 @@
 namespace cmgatlas::atlas {
 namespace {
 
-std::vector<std::string> trajectory_columns() {
+// The columns of an array of `cmgs` CMGs, named by the CMG's index from 1.
+std::vector<std::string> trajectory_columns(int cmgs) {
   std::vector<std::string> c = {"t_s"};
   for (const char* p : {"theta%_rad", "rate%_rad_s", "accel%_rad_s2", "q%"})
-    for (int i = 1; i <= 4; ++i) {
+    for (int i = 1; i <= (p[0] == 'q' ? 4 : cmgs); ++i) {
       std::string name = p;
       name.replace(name.find('%'), 1, std::to_string(i));
       c.push_back(name);
@@ -23,7 +25,7 @@ std::vector<std::string> trajectory_columns() {
   return c;
 }
 
-void add_sample(TrajectoryTable& t, double time, const Vector4d& th, const Vector4d& rt, const Vector4d& ac,
+void add_sample(TrajectoryTable& t, double time, const GimbalVector& th, const GimbalVector& rt, const GimbalVector& ac,
                 const Eigen::Vector4d& q, const Eigen::Vector3d& w) {
   t.t_s.push_back(time);
   t.theta_rad.push_back(th), t.rate_rad_s.push_back(rt), t.accel_rad_s2.push_back(ac);
@@ -127,7 +129,8 @@ TrajectoryTable trajectory_table(const Spacecraft& sc, const OptimalTrajectory& 
   TrajectoryTable t;
   const Eigen::Matrix3d J_inv = sc.J_kgm2.inverse();
   for (size_t k = 0; k < tr.theta_rad.size(); ++k) {
-    const Vector4d ac = k < tr.accel_rad_s2.size() ? tr.accel_rad_s2[k] : Vector4d::Zero();
+    const GimbalVector ac =
+        k < tr.accel_rad_s2.size() ? GimbalVector(tr.accel_rad_s2[k]) : GimbalVector::Zero(tr.theta_rad[k].size());
     add_sample(t, k * tr.T_s / tr.accel_rad_s2.size(), tr.theta_rad[k], tr.rate_rad_s[k], ac, tr.q[k],
                -J_inv * cmg_momentum(sc, tr.theta_rad[k], sc.hw_Nms));
   }
@@ -135,11 +138,16 @@ TrajectoryTable trajectory_table(const Spacecraft& sc, const OptimalTrajectory& 
 }
 
 std::string trajectory_csv(const TrajectoryTable& t) {
-  std::string s = io::csv_line(trajectory_columns());
+  const Eigen::Index cmgs = t.theta_rad.empty() ? 4 : t.theta_rad.front().size();
+  std::string s = io::csv_line(trajectory_columns(static_cast<int>(cmgs)));
   for (size_t k = 0; k < t.t_s.size(); ++k) {
     std::vector<std::string> f = {shortest(t.t_s[k])};
-    for (const auto* v : {&t.theta_rad[k], &t.rate_rad_s[k], &t.accel_rad_s2[k]})
-      for (int i = 0; i < 4; ++i) f.push_back(shortest((*v)[i]));
+    for (const GimbalVector* v : {&t.theta_rad[k], &t.rate_rad_s[k], &t.accel_rad_s2[k]}) {
+      if (v->size() != cmgs)
+        throw std::runtime_error("trajectory table: the row at t = " + shortest(t.t_s[k]) + " s does not have " +
+                                 std::to_string(cmgs) + " gimbals");
+      for (Eigen::Index i = 0; i < cmgs; ++i) f.push_back(shortest((*v)[i]));
+    }
     for (int i = 0; i < 4; ++i) f.push_back(shortest(t.q[k][i]));
     for (int i = 0; i < 3; ++i) f.push_back(shortest(t.omega_rad_s[k][i]));
     io::append_csv_line(s, f);
@@ -150,19 +158,35 @@ std::string trajectory_csv(const TrajectoryTable& t) {
 TrajectoryTable read_trajectory_csv(const std::filesystem::path& path) {
   const io::CsvTable table = io::read_csv_file(path.string());
   const io::CsvReader in(table);
-  const std::vector<std::string> cols = trajectory_columns();
+  const int cmgs = gimbal_column_count(in, table.source, "theta", "_rad");
   std::vector<size_t> at;
-  for (const std::string& c : cols) at.push_back(in.column(c));
+  for (const std::string& c : trajectory_columns(cmgs)) at.push_back(in.column(c));
   TrajectoryTable t;
   for (size_t r = 0; r < table.rows.size(); ++r) {
-    auto v4 = [&](size_t first) {
-      return Vector4d(in.number(r, at[first]), in.number(r, at[first + 1]), in.number(r, at[first + 2]),
-                      in.number(r, at[first + 3]));
+    size_t k = 1;
+    auto next = [&](int n) {
+      GimbalVector v(n);
+      for (int i = 0; i < n; ++i) v[i] = in.number(r, at[k++]);
+      return v;
     };
-    const Eigen::Vector3d w(in.number(r, at[17]), in.number(r, at[18]), in.number(r, at[19]));
-    add_sample(t, in.number(r, at[0]), v4(1), v4(5), v4(9), Eigen::Vector4d(v4(13)), w);
+    const GimbalVector th = next(cmgs), rt = next(cmgs), ac = next(cmgs);
+    const Eigen::Vector4d q = next(4);
+    const Eigen::Vector3d w = next(3);
+    add_sample(t, in.number(r, at[0]), th, rt, ac, q, w);
   }
   return t;
+}
+
+int gimbal_column_count(const io::CsvReader& in, const std::string& source, const std::string& stem,
+                        const std::string& unit) {
+  auto name = [&](int i) { return stem + std::to_string(i) + unit; };
+  int n = 0;
+  while (n < 9 && in.has_column(name(n + 1))) ++n;
+  if (n < 3)
+    throw InputError(source + ":1: column \"" + name(n + 1) +
+                     "\" is missing from the header (one per CMG, 3 to 8 of them)");
+  if (n > 8) throw InputError(source + ":1: column \"" + name(n) + "\": an array has at most 8 CMGs");
+  return n;
 }
 
 }  // namespace cmgatlas::atlas

@@ -11,14 +11,19 @@
 #include "config/scenario.h"
 #include "optimal/trajectory_modification.h"
 
+namespace cmgatlas::io {
+class CsvReader;
+}  // namespace cmgatlas::io
+
 namespace cmgatlas::atlas {
 
-/// A gimbal trajectory sampled in time, as the modification stage's tables and Fig. 9 hold it.
+/// A gimbal trajectory sampled in time, as the modification stage's tables and Fig. 9 hold it: the gimbal vectors
+/// have one entry per CMG.
 struct TrajectoryTable {
   std::vector<double> t_s;
-  std::vector<Vector4d> theta_rad, rate_rad_s, accel_rad_s2;
-  std::vector<Eigen::Vector4d> q;            ///< attitude quaternion (x, y, z, w)
-  std::vector<Eigen::Vector3d> omega_rad_s;  ///< body rate
+  std::vector<GimbalVector> theta_rad, rate_rad_s, accel_rad_s2;  ///< [rad], [rad/s], [rad/s^2]
+  std::vector<Eigen::Vector4d> q;                                 ///< attitude quaternion (x, y, z, w)
+  std::vector<Eigen::Vector3d> omega_rad_s;                       ///< body rate
 };
 
 /// The trajectory modification (Section 5.1, Fig. 9) of the scenario's maneuver.
@@ -69,12 +74,18 @@ nlohmann::json modification_json(const ModificationRun& run, Times times = Times
 void write_modification_folder(const ModificationRun& run, const std::filesystem::path& dir,
                                Times times = Times::kWith);
 
-/// A TrajectoryTable as CSV (t_s, theta1..4_rad, rate1..4_rad_s, accel1..4_rad_s2, q1..4, omega1..3_rad_s), and
-/// back (plot fig9 --dir reads a user's folder); the reader throws InputError naming file, line and column.
+/// A TrajectoryTable as CSV (t_s, theta1..n_rad, rate1..n_rad_s, accel1..n_rad_s2, q1..4, omega1..3_rad_s for n
+/// CMGs, named by index from 1), and back for any n (plot fig9 --dir reads a user's folder); the reader throws
+/// InputError naming file, line and column.
 /// An optimal trajectory at its nodes t_k = kT/N: θ, θ̇, the segment's θ̈ (zero at the last node), q and the body
 /// rate ω = -J⁻¹ h_cmg(θ) (Eq. 52).
 TrajectoryTable trajectory_table(const Spacecraft& spacecraft, const OptimalTrajectory& trajectory);
 std::string trajectory_csv(const TrajectoryTable& table);
 TrajectoryTable read_trajectory_csv(const std::filesystem::path& path);
+
+/// The CMGs n of a table that names one column per CMG, STEM1UNIT to STEMnUNIT (theta1_rad, ...): the columns
+/// present from 1 on. Throws InputError naming `source` and the column for n < 3 (the first one missing) or n > 8.
+int gimbal_column_count(const io::CsvReader& table, const std::string& source, const std::string& stem,
+                        const std::string& unit);
 
 }  // namespace cmgatlas::atlas

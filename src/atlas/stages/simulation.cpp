@@ -16,12 +16,13 @@
 namespace cmgatlas::atlas {
 namespace {
 
-std::vector<std::string> simulation_columns() {
+// The columns of an array of `cmgs` CMGs: one θ, commanded and applied rate per CMG, named by its index from 1.
+std::vector<std::string> simulation_columns(int cmgs) {
   std::vector<std::string> c = {"t_s"};
   auto add = [&](const std::string& stem, const std::string& unit, int n) {
     for (int i = 1; i <= n; ++i) c.push_back(stem + std::to_string(i) + unit);
   };
-  add("theta", "_rad", 4), add("rate_cmd", "_rad_s", 4), add("rate", "_rad_s", 4), add("q", "", 4);
+  add("theta", "_rad", cmgs), add("rate_cmd", "_rad_s", cmgs), add("rate", "_rad_s", cmgs), add("q", "", 4);
   add("q_ref", "", 4);
   c.push_back("error_deg");
   add("omega", "_rad_s", 3), add("omega_ref", "_rad_s", 3);
@@ -169,16 +170,20 @@ void write_simulation_folder(const SimulationRun& run, const std::filesystem::pa
 }
 
 std::string simulation_csv(const std::vector<ControlSample>& samples) {
-  std::string s = io::csv_line(simulation_columns());
+  const int cmgs = samples.empty() ? 4 : static_cast<int>(samples.front().theta_rad.size());
+  std::string s = io::csv_line(simulation_columns(cmgs));
   for (const ControlSample& c : samples) {
     const bool finite = std::isfinite(c.t_s) && c.theta_rad.allFinite() && c.rate_cmd_rad_s.allFinite() &&
                         c.rate_rad_s.allFinite() && c.q.allFinite() && c.q_ref.allFinite() &&
                         std::isfinite(c.error_deg) && c.omega_rad_s.allFinite() && c.omega_ref_rad_s.allFinite() &&
                         std::isfinite(c.det_AAT);
     if (!finite) throw std::runtime_error("simulation.csv: the sample at t = " + shortest(c.t_s) + " s is not finite");
+    if (c.theta_rad.size() != cmgs || c.rate_cmd_rad_s.size() != cmgs || c.rate_rad_s.size() != cmgs)
+      throw std::runtime_error("simulation.csv: the sample at t = " + shortest(c.t_s) + " s does not have " +
+                               std::to_string(cmgs) + " gimbals");
     std::vector<std::string> f = {shortest(c.t_s)};
-    for (const auto* v : {&c.theta_rad, &c.rate_cmd_rad_s, &c.rate_rad_s})
-      for (int i = 0; i < 4; ++i) f.push_back(shortest((*v)[i]));
+    for (const GimbalVector* v : {&c.theta_rad, &c.rate_cmd_rad_s, &c.rate_rad_s})
+      for (Eigen::Index i = 0; i < cmgs; ++i) f.push_back(shortest((*v)[i]));
     for (const auto* v : {&c.q, &c.q_ref})
       for (int i = 0; i < 4; ++i) f.push_back(shortest((*v)[i]));
     f.push_back(shortest(c.error_deg));
@@ -193,15 +198,20 @@ std::string simulation_csv(const std::vector<ControlSample>& samples) {
 std::vector<ControlSample> read_simulation_csv(const std::filesystem::path& path) {
   const io::CsvTable table = io::read_csv_file(path.string());
   const io::CsvReader in(table);
+  const int cmgs = gimbal_column_count(in, table.source, "theta", "_rad");
   std::vector<size_t> at;
-  for (const std::string& c : simulation_columns()) at.push_back(in.column(c));
+  for (const std::string& c : simulation_columns(cmgs)) at.push_back(in.column(c));
   std::vector<ControlSample> out;
   for (size_t r = 0; r < table.rows.size(); ++r) {
     size_t k = 0;
     auto next = [&] { return in.number(r, at[k++]); };
     ControlSample c;
     c.t_s = next();
-    for (auto* v : {&c.theta_rad, &c.rate_cmd_rad_s, &c.rate_rad_s, &c.q, &c.q_ref})
+    for (GimbalVector* v : {&c.theta_rad, &c.rate_cmd_rad_s, &c.rate_rad_s}) {
+      v->resize(cmgs);
+      for (Eigen::Index i = 0; i < cmgs; ++i) (*v)[i] = next();
+    }
+    for (Quaternion* v : {&c.q, &c.q_ref})
       for (int i = 0; i < 4; ++i) (*v)[i] = next();
     c.error_deg = next();
     for (auto* v : {&c.omega_rad_s, &c.omega_ref_rad_s})

@@ -60,3 +60,45 @@ TEST_CASE("run_modification(request) refuses before its folder, and writes modif
   CHECK(nlohmann::json::parse(test::read_text((out / "modify.json").string())) == m.json);
   CHECK(std::filesystem::exists(out / "modified.csv") == !m.run.modified.t_s.empty());
 }
+
+TEST_CASE("The trajectory tables have one θ, rate and acceleration column per CMG and read back for 3 to 8 CMGs") {
+  for (int n : {3, 4, 6, 8}) {
+    CAPTURE(n);
+    TrajectoryTable t;
+    for (int k = 0; k < 3; ++k) {
+      GimbalVector th(n), rt(n), ac(n);
+      for (int i = 0; i < n; ++i) th[i] = 0.1 * i + k, rt[i] = -0.01 * i, ac[i] = 0.5 * i - k;
+      t.t_s.push_back(0.5 * k);
+      t.theta_rad.push_back(th), t.rate_rad_s.push_back(rt), t.accel_rad_s2.push_back(ac);
+      t.q.push_back(Eigen::Vector4d(0.1 * k, 0.2, 0.3, 0.9).normalized());
+      t.omega_rad_s.push_back(Eigen::Vector3d(1e-3 * k, 2e-3, -3e-3));
+    }
+    const std::string csv = trajectory_csv(t);
+    const std::string header = csv.substr(0, csv.find('\n'));
+    if (n == 4)  // the header the table has always had
+      CHECK(header ==
+            "t_s,theta1_rad,theta2_rad,theta3_rad,theta4_rad,rate1_rad_s,rate2_rad_s,rate3_rad_s,rate4_rad_s,"
+            "accel1_rad_s2,accel2_rad_s2,accel3_rad_s2,accel4_rad_s2,q1,q2,q3,q4,omega1_rad_s,omega2_rad_s,"
+            "omega3_rad_s");
+    CHECK(header.find("accel" + std::to_string(n) + "_rad_s2,q1") != std::string::npos);
+    const TrajectoryTable back =
+        read_trajectory_csv(test::write_file(test::fresh_path("modification_unit/t.csv"), csv));
+    CHECK(back.t_s == t.t_s);
+    CHECK(back.theta_rad == t.theta_rad);
+    CHECK(back.rate_rad_s == t.rate_rad_s);
+    CHECK(back.accel_rad_s2 == t.accel_rad_s2);
+    CHECK(back.q == t.q);
+    CHECK(back.omega_rad_s == t.omega_rad_s);
+  }
+  // Nine θ columns: more CMGs than an array has.
+  TrajectoryTable t;
+  t.t_s = {0.0};
+  t.theta_rad = t.rate_rad_s = t.accel_rad_s2 = {GimbalVector::Zero(8)};
+  t.q = {Eigen::Vector4d(0, 0, 0, 1)};
+  t.omega_rad_s = {Eigen::Vector3d::Zero()};
+  std::string csv = trajectory_csv(t);
+  csv.replace(csv.find("omega1_rad_s"), 12, "theta9_rad");
+  const std::string path = test::write_file(test::fresh_path("modification_unit/nine.csv"), csv);
+  CHECK(test::input_error_of([&] { read_trajectory_csv(path); }) ==
+        path + ":1: column \"theta9_rad\": an array has at most 8 CMGs");
+}

@@ -1,5 +1,7 @@
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
@@ -71,4 +73,60 @@ TEST_CASE("run_simulation(request) refuses a bad sample_s before its folder, and
   // simulation.csv: a header and one row per sample.
   const std::string csv = test::read_text((out / "simulation.csv").string());
   CHECK(static_cast<size_t>(std::count(csv.begin(), csv.end(), '\n')) == o.run.result.samples.size() + 1);
+}
+
+namespace {
+
+// A sample of n CMGs with values that tell the columns apart: θ_i = i + 0.25, rate_cmd_i = -i, rate_i = i / 8.
+ControlSample numbered_sample(int n, double t) {
+  ControlSample c;
+  c.t_s = t;
+  c.theta_rad.resize(n), c.rate_cmd_rad_s.resize(n), c.rate_rad_s.resize(n);
+  for (int i = 0; i < n; ++i) c.theta_rad[i] = i + 0.25, c.rate_cmd_rad_s[i] = -i, c.rate_rad_s[i] = i / 8.0;
+  c.q = Quaternion(0.1, 0.2, 0.3, 0.9).normalized();
+  c.q_ref = Quaternion(0, 0, 0, 1);
+  c.error_deg = 0.5;
+  c.omega_rad_s = Eigen::Vector3d(1e-3, -2e-3, 3e-3);
+  c.omega_ref_rad_s = Eigen::Vector3d::Zero();
+  c.det_AAT = 0.125;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("simulation.csv has one θ, commanded and applied rate column per CMG, and reads back for 3 to 8 CMGs") {
+  // For 4 CMGs the header is the one the table has always had.
+  const std::string csv4 = simulation_csv({numbered_sample(4, 0.0)});
+  CHECK(csv4.substr(0, csv4.find('\n')) ==
+        "t_s,theta1_rad,theta2_rad,theta3_rad,theta4_rad,rate_cmd1_rad_s,rate_cmd2_rad_s,rate_cmd3_rad_s,"
+        "rate_cmd4_rad_s,rate1_rad_s,rate2_rad_s,rate3_rad_s,rate4_rad_s,q1,q2,q3,q4,q_ref1,q_ref2,q_ref3,q_ref4,"
+        "error_deg,omega1_rad_s,omega2_rad_s,omega3_rad_s,omega_ref1_rad_s,omega_ref2_rad_s,omega_ref3_rad_s,det_AAT");
+  for (int n : {3, 4, 6, 8}) {
+    CAPTURE(n);
+    const std::vector<ControlSample> samples = {numbered_sample(n, 0.0), numbered_sample(n, 0.01)};
+    const std::string csv = simulation_csv(samples);
+    CHECK(csv.find("theta" + std::to_string(n) + "_rad,rate_cmd1_rad_s") != std::string::npos);
+    CHECK(csv.find("theta" + std::to_string(n + 1) + "_rad") == std::string::npos);
+    const std::vector<ControlSample> back =
+        read_simulation_csv(test::write_file(test::fresh_path("simulation_unit/n.csv"), csv));
+    REQUIRE(back.size() == 2);
+    CHECK(back[1].t_s == 0.01);
+    CHECK(back[1].theta_rad == samples[1].theta_rad);
+    CHECK(back[1].rate_cmd_rad_s == samples[1].rate_cmd_rad_s);
+    CHECK(back[1].rate_rad_s == samples[1].rate_rad_s);
+    CHECK(back[1].q == samples[1].q);
+    CHECK(back[1].omega_rad_s == samples[1].omega_rad_s);
+    CHECK(back[1].det_AAT == 0.125);
+  }
+  // Fewer than 3 gimbals, or a missing column of one of them, is refused naming the column.
+  std::string two = simulation_csv({numbered_sample(3, 0.0)});
+  two.replace(two.find("theta3_rad"), 10, "theta9_rad");
+  const std::string path = test::write_file(test::fresh_path("simulation_unit/two.csv"), two);
+  CHECK(test::input_error_of([&] { read_simulation_csv(path); }) ==
+        path + ":1: column \"theta3_rad\" is missing from the header (one per CMG, 3 to 8 of them)");
+  std::string no_rate = simulation_csv({numbered_sample(5, 0.0)});
+  no_rate.replace(no_rate.find("rate_cmd5_rad_s"), 15, "rate_cmdX_rad_s");
+  const std::string path5 = test::write_file(test::fresh_path("simulation_unit/no_rate.csv"), no_rate);
+  CHECK(test::input_error_of([&] { read_simulation_csv(path5); }) ==
+        path5 + ":1: column \"rate_cmd5_rad_s\" is missing from the header");
 }
