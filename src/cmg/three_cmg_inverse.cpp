@@ -22,11 +22,13 @@ constexpr double kDependentRel = 1e-12;
 // |D(t)| below this times D's size at a root: Cramer's rule is ill-conditioned there, and θ_b comes from the first
 // equation alone (its two roots, the one the second equation fits better).
 constexpr double kCramerRel = 1e-8;
-// [-] a bracket narrower than this in s (t = m + h s, h ≤ 1) holds one candidate (two roots closer, or a touch).
+// [-] a bracket narrower than this in t holds one candidate (two roots closer, or a touch).
 constexpr double kBracketWidth = 1e-13;
 // [rad] the unpolished candidate's travel may exceed the bound by this much and still be polished: far above the
-// error of a root from P (about 1e-8 at a fold, the square root of the rounding), far below any gap that matters.
-constexpr double kCandidateSlackRad = 1e-6;
+// error of a root from P (about 1e-8 at a fold, the square root of the rounding) and of its θ_b where Cramer's rule
+// is ill-conditioned (2.4e-5 rad seen for a root 2e-14 off in t, a pyramid's maneuver on latlong:5 whose 1e-6 slack
+// dropped it), far below any gap that matters.
+constexpr double kCandidateSlackRad = 1e-3;
 constexpr double kPolishTolerance = 1e-9;  // [-] the momentum error a polished solution must reach (as solve_at)
 constexpr double kDistinctRad = 1e-9;      // solutions closer than this in every angle are one
 constexpr double kReachSlack = 1e-9;       // [-] far above the rounding of the reach tests' momenta
@@ -139,7 +141,7 @@ class RootIsolation {
     const int changes = sign_changes(b);
     if (changes == 0) return;
     if (changes == 1 && b[0] != 0.0 && b[kDeg] != 0.0) return add(bracketed_root(q_, dq_, lo, hi, b[0]));
-    if (hi - lo < kBracketWidth) return add(0.5 * (lo + hi));
+    if ((hi - lo) * h_ < kBracketWidth) return add(0.5 * (lo + hi));
     double m = 0.5;
     Poly left, right;
     split(b, m, left, right);
@@ -194,10 +196,7 @@ ThreeCmgInverse::ThreeCmgInverse(const CmgArray& arr, const std::array<int, 3>& 
     s.gc_A = g_[2].dot(s.A), s.gc_E = g_[2].dot(s.E);
     s.A_ab = s.A.dot(a_[1]), s.E_ab = s.E.dot(a_[1]);
     s.A_eb = s.A.dot(e_[1]), s.E_eb = s.E.dot(e_[1]);
-    for (int k = 0; k < 2; ++k) {
-      const double P = g_[k + 1].dot(s.A), Q = g_[k + 1].dot(s.E);
-      s.rho[k] = std::hypot(P, Q), s.psi[k] = std::atan2(Q, P);
-    }
+    for (int k = 0; k < 2; ++k) s.P[k] = g_[2 - k].dot(s.A), s.Q[k] = g_[2 - k].dot(s.E);
   }
   degenerate_ = !(std::hypot(alpha_, beta_) > 1e-12);
   static std::atomic<std::uint64_t> constructed{0};
@@ -301,28 +300,39 @@ bool ThreeCmgInverse::add_solutions(const Stretch& s, const std::array<double, 2
 
 namespace {
 
-// [rad] the admissible ranges of φ are widened by this: far above the rounding of acos and of the bounds.
-constexpr double kRangeWidenRad = 1e-9;
+// [-] the admissible ranges of t are widened by this: far above the rounding of their ends.
+constexpr double kRangeWiden = 1e-9;
 
-// Appends to out the pieces (at most 2) of [lo, hi] (at most π long) where L ≤ ρ cos(φ - ψ) ≤ U; their count.
-int constrain(double lo, double hi, double rho, double psi, double L, double U, std::array<double, 2>* out) {
-  if (L <= -rho && U >= rho) {
-    out[0] = {lo, hi};
-    return 1;
-  }
-  if (L > rho || U < -rho || L > U) return 0;
-  // ρ cos x ≥ L where |x| ≤ a_L, ρ cos x ≤ U where |x| ≥ a_U (x = φ - ψ, wrapped)
-  const double a_L = L <= -rho ? kPi : std::acos(L / rho), a_U = U >= rho ? 0.0 : std::acos(U / rho);
-  std::array<double, 2> arcs[2] = {{psi + a_U, psi + a_L}, {psi - a_L, psi - a_U}};
-  int arc_count = 2;
-  if (a_U == 0.0) arcs[0] = {psi - a_L, psi + a_L}, arc_count = 1;              // one arc about ψ
-  if (a_L == kPi) arcs[0] = {psi + a_U, psi + 2.0 * kPi - a_U}, arc_count = 1;  // one arc about ψ + π
+// Appends to out the pieces (at most 2) of [lo, hi] where a t² + b t + c ≥ 0, each widened a hair; their count.
+int nonnegative(double a, double b, double c, double lo, double hi, std::array<double, 2>* out) {
   int n = 0;
-  for (int i = 0; i < arc_count; ++i)
-    for (int j = -1; j <= 1; ++j) {
-      const double a = std::max(lo, arcs[i][0] + 2.0 * kPi * j), b = std::min(hi, arcs[i][1] + 2.0 * kPi * j);
-      if (a <= b && n < 2) out[n++] = {a, b};
-    }
+  auto add = [&](double from, double to) {
+    from = std::max(lo, from - kRangeWiden), to = std::min(hi, to + kRangeWiden);
+    if (from <= to) out[n++] = {from, to};
+  };
+  const double disc = b * b - 4.0 * a * c;
+  if (a == 0.0 && b == 0.0) {
+    if (c >= 0.0) add(lo, hi);
+    return n;
+  }
+  if (a == 0.0) {  // b t + c ≥ 0
+    const double root = -c / b;
+    b > 0.0 ? add(root, hi) : add(lo, root);
+    return n;
+  }
+  if (disc < 0.0) {  // one sign throughout: a's
+    if (a > 0.0) add(lo, hi);
+    return n;
+  }
+  const double q = -0.5 * (b + std::copysign(std::sqrt(disc), b));  // the roots q/a and c/q without cancellation
+  const double r1 = q / a, r2 = q != 0.0 ? c / q : r1;
+  const double t1 = std::min(r1, r2), t2 = std::max(r1, r2);
+  if (a > 0.0) {
+    add(lo, t1);
+    add(t2, hi);
+  } else {
+    add(t1, t2);
+  }
   return n;
 }
 
@@ -340,6 +350,10 @@ const ThreeCmgInverse::TauTerms& ThreeCmgInverse::tau_terms(double tau) const {
   if (terms.owner == id_ && terms.tau == tau) return terms;
   terms.owner = id_, terms.tau = tau;
   terms.cos_tau = std::cos(tau), terms.sin_tau = std::sin(tau), terms.chord = 2.0 * std::sin(0.5 * tau);
+  // t = tan(φ/2) at the stretches' ends, each a hair wider
+  constexpr double kWiden = 1e-12;
+  terms.t_near = std::tan(0.5 * std::min(tau, 0.5 * kPi)) * (1.0 + kWiden);
+  terms.t_far = tau > 0.5 * kPi ? std::tan(0.5 * (kPi - tau)) * (1.0 - kWiden) : 1.0;
   for (int k = 0; k < 3; ++k)
     for (int side = 0; side < 2; ++side) {
       const double sign = side == 0 ? 1.0 : -1.0;
@@ -376,9 +390,12 @@ bool ThreeCmgInverse::out_of_reach(const Eigen::Vector3d& r, const TauTerms& ter
   return along > reach + kReachSlack;
 }
 
-int ThreeCmgInverse::admissible_ranges(const Stretch& s, const PhiRange* base, int count, const Eigen::Vector3d& r,
-                                       const TauTerms& terms, std::array<double, 2>* out) const {
+int ThreeCmgInverse::admissible_ranges(const Stretch& s, const std::array<double, 2>* base, int count,
+                                       const Eigen::Vector3d& r, const TauTerms& terms,
+                                       std::array<double, 2>* out) const {
   // g_c·h_a = g_c·r - g_c·h_b, and g_c·h_b within [-S_b(-g_c), S_b(g_c)] (S_b: CMG b's arc support); so along g_b.
+  // With g_k·h_a = P cos φ + Q sin φ and t = tan(φ/2), L ≤ g_k·h_a ≤ U is two quadratic inequalities in t:
+  // -(P + L) t² + 2Q t + P - L ≥ 0 and (U + P) t² - 2Q t + U - P ≥ 0.
   double L[2], U[2];
   for (int k = 0; k < 2; ++k) {
     const int axis = k == 0 ? 2 : 1, other = k == 0 ? 1 : 2;
@@ -386,16 +403,25 @@ int ThreeCmgInverse::admissible_ranges(const Stretch& s, const PhiRange* base, i
     L[k] = along - arc_support(p, q, terms.cos_tau, terms.sin_tau) - kReachSlack;
     U[k] = along + arc_support(-p, -q, terms.cos_tau, terms.sin_tau) + kReachSlack;
   }
+  // Each inequality keeps at most 2 pieces of a range: the four in turn, at most 16 pieces of a base range (fewer in
+  // fact: where L ≤ P cos φ + Q sin φ ≤ U is at most two arcs of φ).
+  std::array<double, 2> pieces[2][16];
   int n = 0;
   for (int i = 0; i < count; ++i) {
-    std::array<double, 2> along_c[2];
-    const int nc = constrain(base[i].lo, base[i].hi, s.rho[1], s.psi[1], L[0], U[0], along_c);
-    for (int j = 0; j < nc; ++j) {
-      std::array<double, 2> both[2];
-      const int nb = constrain(along_c[j][0], along_c[j][1], s.rho[0], s.psi[0], L[1], U[1], both);
-      for (int m = 0; m < nb; ++m)
-        out[n++] = {std::tan(0.5 * (both[m][0] - kRangeWidenRad)), std::tan(0.5 * (both[m][1] + kRangeWidenRad))};
+    int have = 1;
+    pieces[0][0] = base[i];
+    for (int c = 0; c < 4 && have > 0; ++c) {
+      const int k = c / 2;  // along g_c, then along g_b
+      const double P = s.P[k], Q = s.Q[k];
+      const double a = c % 2 == 0 ? -(P + L[k]) : U[k] + P, b = c % 2 == 0 ? 2.0 * Q : -2.0 * Q;
+      const double cc = c % 2 == 0 ? P - L[k] : U[k] - P;
+      std::array<double, 2>* from = pieces[c % 2];
+      std::array<double, 2>* to = pieces[1 - c % 2];
+      int next = 0;
+      for (int j = 0; j < have; ++j) next += nonnegative(a, b, cc, from[j][0], from[j][1], to + next);
+      have = next;
     }
+    for (int j = 0; j < have; ++j) out[n++] = pieces[0][j];
   }
   return n;
 }
@@ -409,14 +435,14 @@ ThreeCmgInverse::Outcome ThreeCmgInverse::solve(const Eigen::Vector3d& r, double
   const size_t first = out.size();
   // |φ| ≤ min(τ, π/2) about θ0_a; beyond π/2, |φ'| ≥ π - τ about θ0_a + π (two ends, unless they nearly meet),
   // each narrowed to where CMGs b and c can make the rest (admissible_ranges).
-  std::array<double, 2> ranges[8];
-  const PhiRange near{-std::min(tau, 0.5 * kPi), std::min(tau, 0.5 * kPi)};
+  std::array<double, 2> ranges[kMaxRanges];
+  const std::array<double, 2> near{-terms.t_near, terms.t_near};
   int count = admissible_ranges(stretches_[0], &near, 1, r, terms, ranges);
   bool solved = count == 0 || add_solutions(stretches_[0], ranges, count, r, tau, first, out);
   if (solved && tau > 0.5 * kPi) {
-    const PhiRange ends[2] = {{-0.5 * kPi, tau - kPi}, {kPi - tau, 0.5 * kPi}}, whole{-0.5 * kPi, 0.5 * kPi};
-    count = kPi - tau > 0.1 ? admissible_ranges(stretches_[1], ends, 2, r, terms, ranges)
-                            : admissible_ranges(stretches_[1], &whole, 1, r, terms, ranges);
+    const std::array<double, 2> ends[2] = {{-1.0, -terms.t_far}, {terms.t_far, 1.0}}, whole{-1.0, 1.0};
+    count = terms.t_far > 0.05 ? admissible_ranges(stretches_[1], ends, 2, r, terms, ranges)
+                               : admissible_ranges(stretches_[1], &whole, 1, r, terms, ranges);
     solved = count == 0 || add_solutions(stretches_[1], ranges, count, r, tau, first, out);
   }
   if (solved) return Outcome::kSolved;

@@ -52,26 +52,24 @@ class ThreeCmgInverse {
     double gamma = 0.0;  // [rad]
     Eigen::Vector3d A = Eigen::Vector3d::Zero(), E = Eigen::Vector3d::Zero();
     double gc_A = 0, gc_E = 0, A_ab = 0, E_ab = 0, A_eb = 0, E_eb = 0;
-    // g_k·h_a(γ + φ) = ρ_k cos(φ - ψ_k) [-, rad] for k = b (index 0) and c (index 1): CMG a along their axes
-    std::array<double, 2> rho{}, psi{};
+    // g_k·h_a(γ + φ) = P_k cos φ + Q_k sin φ [-] for k = c (index 0) and b (index 1): CMG a along their axes
+    std::array<double, 2> P{}, Q{};
   };
-  // A range of φ [rad] about a stretch's γ.
-  struct PhiRange {
-    double lo, hi;
-  };
+  static constexpr int kMaxRanges = 32;  // t ranges of a stretch at most (16 a base range, two base ranges)
   // The terms of a travel bound τ [rad] that solve() needs: cos τ, sin τ, the chord 2 sin(τ/2), and what two arcs
   // can make along ±g_k (axis_reach[k][0] along +g_k, [1] along -g_k) [-].
   struct TauTerms {
     std::uint64_t owner = 0;  // the id_ of the instance they are of
     double tau = -1.0, cos_tau = 1.0, sin_tau = 0.0, chord = 0.0;
+    double t_near = 0.0, t_far = 1.0;  // [-] tan(min(τ, π/2)/2) and tan((π - τ)/2) (1 for τ ≤ π/2)
     double axis_reach[3][2] = {};
   };
   // τ's terms, kept per thread (the searches call solve() with one bound many times in a row).
   const TauTerms& tau_terms(double tau) const;
-  // The t ranges of stretch `s` where θ_a = γ + φ, φ in `base` (each at most π long), can solve r within τ: where
-  // g_c·h_a leaves what CMG b's arc can make along g_c, and g_b·h_a what CMG c's can make along g_b. At most 4
-  // ranges a base range, written to `out`; their count.
-  int admissible_ranges(const Stretch& s, const PhiRange* base, int count, const Eigen::Vector3d& r,
+  // The t ranges of stretch `s` (t = tan(φ/2), θ_a = γ + φ) within the `count` ranges `base` where CMGs b and c
+  // can make the rest within τ: where g_c·h_a leaves what CMG b's arc can make along g_c, and g_b·h_a what CMG c's
+  // can make along g_b. At most kMaxRanges, written to `out`; their count.
+  int admissible_ranges(const Stretch& s, const std::array<double, 2>* base, int count, const Eigen::Vector3d& r,
                         const TauTerms& terms, std::array<double, 2>* out) const;
   // The candidate at root t of stretch `s`: the three angles [rad], before the polish; false when it has none.
   bool candidate(const Stretch& s, double t, const Eigen::Vector3d& r, const double* X, const double* Y,
