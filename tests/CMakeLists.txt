@@ -18,8 +18,9 @@ cmgatlas_test(cmg_tests
           cmg/roof_array_test.cpp cmg/singular_surfaces_test.cpp cmg/three_cmg_inverse_test.cpp
   LIBS cmgatlas::cmg)
 cmgatlas_test(maneuver_tests
-  SOURCES maneuver/approximate_test.cpp maneuver/direction_set_test.cpp maneuver/drive_time_test.cpp
-          maneuver/maneuver_map_test.cpp maneuver/sphere_spline_test.cpp maneuver/trajectory_test.cpp
+  SOURCES maneuver/approximate_test.cpp maneuver/array_gimbal_search_test.cpp maneuver/direction_set_test.cpp
+          maneuver/drive_time_test.cpp maneuver/maneuver_map_test.cpp maneuver/sphere_spline_test.cpp
+          maneuver/trajectory_test.cpp
   LIBS cmgatlas::maneuver nlohmann_json::nlohmann_json)
 cmgatlas_test(config_tests
   SOURCES config/scenario_fields_test.cpp config/scenario_test.cpp

@@ -36,8 +36,17 @@ Mode parse_mode(std::string_view text, std::string_view field) {
 
 std::string_view to_string(EstimateStatus status) { return status == EstimateStatus::kOk ? "ok" : "infeasible"; }
 
+namespace {
+
+// The roof's θ0 for GimbalSearch; another array's (of any size) is ArrayGimbalSearch's, and the roof's is unused.
+Vector4d roof_theta0(const Spacecraft& sc) {
+  return sc.array.analytic_roof() ? Vector4d(sc.theta0_rad) : Vector4d::Zero();
+}
+
+}  // namespace
+
 ManeuverPlanner::ManeuverPlanner(const Spacecraft& spacecraft, const ApproximateOptions& options)
-    : spacecraft_(spacecraft), options_(options), search_(spacecraft.theta0_rad, options.theta4_samples) {
+    : spacecraft_(spacecraft), options_(options), search_(roof_theta0(spacecraft), options.theta4_samples) {
   if (!spacecraft.array.analytic_roof() && options.mode == Mode::kExact)
     throw InputError("mode = exact: the roof array only so far; another array takes mode = paper");
   if (!spacecraft.array.analytic_roof())
@@ -230,7 +239,9 @@ void set_solution(ManeuverEstimate& e, const Spacecraft& sc, double angle, doubl
   e.T_gimbal_s = gimbal_drive_time(r.travel_rad, sc.gimbal_rate_max_rad_s, sc.gimbal_accel_max_rad_s2);
   e.T_c_s = angle / e.omega_c_rad_s - e.T_gimbal_s;  // Eq. 31
   e.T_s = 2.0 * e.T_gimbal_s + e.T_c_s;              // Eq. 30
-  for (int i = 0; i < 4; ++i) e.theta_c_rad[i] = sc.theta0_rad[i] + wrap_angle(r.theta_rad[i] - sc.theta0_rad[i]);
+  e.theta_c_rad.resize(sc.theta0_rad.size());
+  for (int i = 0; i < sc.theta0_rad.size(); ++i)
+    e.theta_c_rad[i] = sc.theta0_rad[i] + wrap_angle(r.theta_rad[i] - sc.theta0_rad[i]);
 }
 
 }  // namespace
