@@ -83,7 +83,8 @@ ManeuverEstimate rest_to_rest_estimate(const Spacecraft& sc, const Eigen::Vector
 }
 
 ManeuverEstimate solver_estimate(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle) {
-  if (sc.array.size() == 4) return approximate_minimum_time(sc, axis, angle);
+  const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle);
+  if (e.status == EstimateStatus::kOk || sc.array.size() == 4) return e;
   return rest_to_rest_estimate(sc, axis, angle);
 }
 

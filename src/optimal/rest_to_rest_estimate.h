@@ -14,8 +14,8 @@ namespace cmgatlas {
 ManeuverEstimate rest_to_rest_estimate(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad);
 
 /// The approximate maneuver the time-optimal solve and the modification start from: the planner's
-/// (approximate_minimum_time) for 4 CMGs; for another number of CMGs, which the planner does not take yet,
-/// rest_to_rest_estimate()'s.
+/// (approximate_minimum_time); for an array of other than 4 CMGs where it has none, rest_to_rest_estimate()'s (for 4
+/// CMGs, the roof's and the pyramids', a maneuver without an approximate one stays without a guess, as before).
 ManeuverEstimate solver_estimate(const Spacecraft& spacecraft, const Eigen::Vector3d& axis, double angle_rad);
 
 /// [-] The fractions of h_env tried: well inside the envelope first, where the momentum line meets fewer internal
