@@ -1,4 +1,5 @@
 #include <iomanip>
+#include <iostream>
 
 #include "app/cli_support.h"
 #include "app/commands.h"
@@ -66,10 +67,15 @@ int maneuver_command(const std::vector<std::string>& args, std::ostream& out) {
   const atlas::ManeuverRequest q = maneuver_request(r);
   const atlas::ManeuverPoint p = with_flags({{"maneuver.axis", "--axis"}, {"maneuver.angle_deg", "--angle-deg"}},
                                             [&] { return atlas::maneuver_point(q); });
-  if (r.count("json"))
-    out << p.json.dump(2) << "\n";
-  else
+  const std::vector<atlas::SingularStateWarning> warnings = atlas::singular_state_warnings(q.scenario, p.estimate);
+  for (const atlas::SingularStateWarning& w : warnings) std::cerr << w.message << "\n";
+  if (r.count("json")) {
+    nlohmann::json j = p.json;
+    if (!warnings.empty()) j["warnings"] = atlas::singular_state_json(warnings);  // as simulation.json has them
+    out << j.dump(2) << "\n";
+  } else {
     print_maneuver(q.scenario, p, out);
+  }
   return p.failure.empty() ? 0 : failure_status("maneuver: " + p.failure);
 }
 

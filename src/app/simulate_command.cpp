@@ -1,5 +1,6 @@
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 
 #include "app/cli_support.h"
 #include "app/commands.h"
@@ -86,6 +87,7 @@ int simulate_command(const std::vector<std::string>& args, std::ostream& out) {
   FlagNames flags;
   const atlas::SimulationRequest q = simulate_request(r, flags);
   const atlas::SimulationOutput o = with_flags(flags, [&] { return atlas::run_simulation(q); });
+  for (const atlas::SingularStateWarning& w : o.run.warnings) std::cerr << w.message << "\n";
   if (r.count("json"))
     out << o.json.dump(2) << "\n";
   else

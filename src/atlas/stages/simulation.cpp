@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <stdexcept>
 
@@ -60,12 +61,13 @@ double reference_dt(double reference_s, double dt) {
   return std::max(dt, reference_s / static_cast<double>(kMaxReferenceSamples));
 }
 
-// The tracked reference, its note, along control.reference (the modified one from `modification` when given).
+// The tracked reference, its note, along control.reference (the modified one from `modification` when given), and the
+// approximate estimate `e` (either reference starts from it).
 ReferenceSamples reference_samples(const Scenario& s, const Spacecraft& sc, const ModificationRun* modification,
-                                   double dt, std::string& note) {
+                                   double dt, std::string& note, ManeuverEstimate& e) {
   const double angle = s.maneuver.angle_deg * std::numbers::pi / 180.0;
   const Eigen::Vector3d axis = s.maneuver.axis.normalized();
-  const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle);
+  e = approximate_minimum_time(sc, axis, angle);
   if (e.status != EstimateStatus::kOk) throw std::runtime_error("no approximate maneuver for this axis and angle");
   check_duration(e.T_s, s.control.settle_time_s, ControlReference::kApproximate);  // before the modification's solves
   if (parse_control_reference(s.control.reference, "control.reference") == ControlReference::kApproximate) {
@@ -82,7 +84,48 @@ ReferenceSamples reference_samples(const Scenario& s, const Spacecraft& sc, cons
   return sample_reference(sc, m.result.trajectory, reference_dt(m.result.trajectory.T_s, dt));
 }
 
+// The warning for one state, when it is singular.
+std::optional<SingularStateWarning> singular_state(const Spacecraft& sc, GimbalState state, const GimbalVector& theta,
+                                                   double epsilon) {
+  const double det = det_AAT(cmg_jacobian(sc, theta));
+  if (det >= kSingularStateDet) return std::nullopt;
+  char value[64];
+  std::snprintf(value, sizeof value, "%.2g < %.0e", det, kSingularStateDet);
+  const bool initial = state == GimbalState::kInitial;
+  std::string message =
+      std::string("warning: ") + (initial ? "θ0" : "the coast state θ_c") + " is singular: det(AAᵀ) = " + value;
+  if (det < epsilon)
+    message += std::string("; the steering law of Eq. 54 ") + (initial ? "starts" : "coasts") +
+               " on the singularity robust floor";
+  return SingularStateWarning{state, det, message};
+}
+
 }  // namespace
+
+std::string_view to_string(GimbalState state) { return state == GimbalState::kInitial ? "theta0" : "theta_c"; }
+
+std::vector<SingularStateWarning> singular_state_warnings(const Spacecraft& sc, const ManeuverEstimate& e,
+                                                          double epsilon) {
+  std::vector<SingularStateWarning> w;
+  if (auto s = singular_state(sc, GimbalState::kInitial, sc.theta0_rad, epsilon)) w.push_back(*s);
+  if (e.status == EstimateStatus::kOk)
+    if (auto s = singular_state(sc, GimbalState::kCoast, e.theta_c_rad, epsilon)) w.push_back(*s);
+  return w;
+}
+
+std::vector<SingularStateWarning> singular_state_warnings(const Scenario& s, const ManeuverEstimate& e) {
+  return singular_state_warnings(to_spacecraft(s), e, s.control.epsilon);
+}
+
+nlohmann::json singular_state_json(const std::vector<SingularStateWarning>& warnings) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const SingularStateWarning& w : warnings)
+    j.push_back({{"state", std::string(to_string(w.state))},
+                 {"det_AAT", w.det_AAT},
+                 {"threshold", kSingularStateDet},
+                 {"message", w.message}});
+  return j;
+}
 
 std::string_view to_string(ControlReference reference) {
   return reference == ControlReference::kModified ? "modified" : "approximate";
@@ -103,7 +146,9 @@ SimulationRun run_simulation(const Scenario& s, const ModificationRun* modificat
   run.scenario = s;
   run.options = control_options(s.control);
   const Spacecraft sc = to_spacecraft(s);
-  const ReferenceSamples ref = reference_samples(s, sc, modification, run.options.dt_s, run.reference_note);
+  ManeuverEstimate estimate;
+  const ReferenceSamples ref = reference_samples(s, sc, modification, run.options.dt_s, run.reference_note, estimate);
+  run.warnings = singular_state_warnings(sc, estimate, run.options.epsilon);
   run.reference_duration_s = ref.duration_s();
   run.options.record_every = record_every(sample_s, ref.duration_s() + run.options.settle_s, run.options.dt_s);
   const double angle = s.maneuver.angle_deg * std::numbers::pi / 180.0;
@@ -139,24 +184,27 @@ nlohmann::json simulation_json(const SimulationRun& run) {
   const ControlResult& res = run.result;
   nlohmann::json intervals = nlohmann::json::array();
   for (const auto& [a, b] : res.singular_intervals_s) intervals.push_back({a, b});
-  return {{"reference", run.scenario.control.reference},
-          {"reference_note", run.reference_note},
-          {"reference_duration_s", run.reference_duration_s},
-          {"simulated_s", res.samples.empty() ? 0.0 : res.samples.back().t_s},
-          {"final_attitude_error_deg", res.final_attitude_error_rad * kRadToDeg},
-          {"max_tracking_error_deg", res.max_tracking_error_rad * kRadToDeg},
-          {"settled_at_s", opt(res.settled_at_s)},
-          {"singular_intervals_s", intervals},
-          {"singular_threshold", run.options.singular_threshold},
-          {"min_det_AAT", res.min_det_AAT},
-          {"t_min_det_s", res.t_min_det_s},
-          {"max_gimbal_rate_rad_s", res.max_gimbal_rate_rad_s},
-          {"sample_interval_s", run.options.record_every * run.options.dt_s},
-          {"epsilon", run.options.epsilon},
-          {"kp_Nm", run.options.kp_Nm},
-          {"kd_Nms_rad", run.options.kd_Nms_rad},
-          {"diverged", res.diverged},
-          {"csv", "simulation.csv"}};
+  nlohmann::json j = {{"reference", run.scenario.control.reference},
+                      {"reference_note", run.reference_note},
+                      {"reference_duration_s", run.reference_duration_s},
+                      {"simulated_s", res.samples.empty() ? 0.0 : res.samples.back().t_s},
+                      {"final_attitude_error_deg", res.final_attitude_error_rad * kRadToDeg},
+                      {"max_tracking_error_deg", res.max_tracking_error_rad * kRadToDeg},
+                      {"settled_at_s", opt(res.settled_at_s)},
+                      {"singular_intervals_s", intervals},
+                      {"singular_threshold", run.options.singular_threshold},
+                      {"min_det_AAT", res.min_det_AAT},
+                      {"t_min_det_s", res.t_min_det_s},
+                      {"max_gimbal_rate_rad_s", res.max_gimbal_rate_rad_s},
+                      {"sample_interval_s", run.options.record_every * run.options.dt_s},
+                      {"epsilon", run.options.epsilon},
+                      {"kp_Nm", run.options.kp_Nm},
+                      {"kd_Nms_rad", run.options.kd_Nms_rad},
+                      {"diverged", res.diverged},
+                      {"csv", "simulation.csv"}};
+  // Only when there is something to say: the files of a run without a singular state are as they were before.
+  if (!run.warnings.empty()) j["warnings"] = singular_state_json(run.warnings);
+  return j;
 }
 
 void write_simulation_folder(const SimulationRun& run, const std::filesystem::path& dir) {

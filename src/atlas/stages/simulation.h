@@ -23,6 +23,36 @@ std::string_view to_string(ControlReference reference);
 /// ("control.reference = \"x\": must be \"modified\" or \"approximate\"").
 ControlReference parse_control_reference(std::string_view text, std::string_view field);
 
+/// [-] det(AAᵀ) (Eq. 10, A = ∂h_cmg/∂θ / hw) below which `simulate` and `maneuver` warn that θ0 or the coast state
+/// θ_c is singular. Each column of A is a unit vector, so det(AAᵀ) = σ1² σ2² σ3² with σ1, σ2 of order 1 to √n: below
+/// 1e-6 the smallest singular value is about 1e-3 or less, where the steering law of Eq. 54 (whose floor
+/// control.epsilon is 0.05 by default) no longer inverts A. The roof's θ0 of Table 2 has 0.75; the 4-CMG pyramid at
+/// 54.74° with the same θ0 has 2.3e-8.
+inline constexpr double kSingularStateDet = 1e-6;
+
+/// A gimbal state a maneuver passes: where it starts (and ends), θ0, or where it coasts, θ_c (Eq. 31).
+enum class GimbalState { kInitial, kCoast };
+/// "theta0" or "theta_c", as the warnings' JSON names them.
+std::string_view to_string(GimbalState state);
+
+/// A state of the maneuver with det(AAᵀ) < kSingularStateDet.
+struct SingularStateWarning {
+  GimbalState state = GimbalState::kInitial;
+  double det_AAT = 0.0;  ///< [-] at the state
+  /// "warning: θ0 is singular: det(AAᵀ) = 2.3e-08 < 1e-06" and, when det(AAᵀ) < epsilon, "; the steering law of
+  /// Eq. 54 starts (coasts) on the singularity robust floor".
+  std::string message;
+};
+
+/// The warnings for θ0 (sc.theta0_rad) and θ_c (estimate.theta_c_rad, when the estimate is kOk), in that order:
+/// none when both have det(AAᵀ) ≥ kSingularStateDet. `epsilon` is the steering law's floor (control.epsilon).
+std::vector<SingularStateWarning> singular_state_warnings(const Spacecraft& sc, const ManeuverEstimate& estimate,
+                                                          double epsilon);
+/// The same for the scenario's spacecraft and array, with control.epsilon (as `maneuver` asks).
+std::vector<SingularStateWarning> singular_state_warnings(const Scenario& scenario, const ManeuverEstimate& estimate);
+/// The warnings as JSON: [{"state": "theta0", "det_AAT": ..., "threshold": 1e-6, "message": "..."}, ...].
+nlohmann::json singular_state_json(const std::vector<SingularStateWarning>& warnings);
+
 /// The closed-loop attitude control simulation (Section 5, Fig. 10) of the scenario's maneuver.
 struct SimulationRun {
   Scenario scenario;           ///< what ran (control, spacecraft, maneuver)
@@ -30,6 +60,7 @@ struct SimulationRun {
   double reference_duration_s = 0.0;
   ControlOptions options;
   ControlResult result;
+  std::vector<SingularStateWarning> warnings;  ///< θ0 or the approximate coast state θ_c singular (none: neither)
 };
 
 /// [s] The longest simulation (reference + control.settle_time_s) run_simulation takes: kMaxSimulationSteps of the
@@ -83,7 +114,7 @@ SimulationOutput run_simulation(const SimulationRequest& request);
 std::string simulation_failure(const SimulationRun& run);
 
 /// simulation.json: the errors, the singular intervals and the gains, the sample interval, the table by name (relative
-/// to its folder).
+/// to its folder), and "warnings" (singular_state_json()) when there are any.
 nlohmann::json simulation_json(const SimulationRun& run);
 
 /// Writes DIR/simulation.csv and DIR/simulation.json. Throws std::runtime_error, writing nothing, when a value is not

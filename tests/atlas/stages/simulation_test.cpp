@@ -130,3 +130,67 @@ TEST_CASE("simulation.csv has one θ, commanded and applied rate column per CMG,
   CHECK(test::input_error_of([&] { read_simulation_csv(path5); }) ==
         path5 + ":1: column \"rate_cmd5_rad_s\" is missing from the header");
 }
+
+TEST_CASE("θ0 or the coast state with det(AAᵀ) below 1e-6 is warned about, naming the state and the value") {
+  Spacecraft sc = test::table2_spacecraft();
+  ManeuverEstimate e;                                   // not kOk: θ0 alone is checked
+  CHECK(singular_state_warnings(sc, e, 0.05).empty());  // the roof's θ0 of Table 2: det(AAᵀ) = 0.75
+  // The 4-CMG pyramid at 54.74° with the same θ0, as the README's scenario has it: det(AAᵀ) = 2.3e-8.
+  sc.array = CmgArray::pyramid(54.74 * std::numbers::pi / 180.0);
+  std::vector<SingularStateWarning> w = singular_state_warnings(sc, e, 0.05);
+  REQUIRE(w.size() == 1);
+  CHECK(w[0].state == GimbalState::kInitial);
+  CHECK(w[0].det_AAT == doctest::Approx(2.348e-8).epsilon(1e-3));
+  CHECK(w[0].message ==
+        "warning: θ0 is singular: det(AAᵀ) = 2.3e-08 < 1e-06; the steering law of Eq. 54 starts on "
+        "the singularity robust floor");
+  // A floor below det(AAᵀ) (control.epsilon = 1e-9): singular still, but the law is not on its floor.
+  CHECK(singular_state_warnings(sc, e, 1e-9).at(0).message == "warning: θ0 is singular: det(AAᵀ) = 2.3e-08 < 1e-06");
+  // A coast state on the roof's singular family θ3 = π - θ1, θ4 = π - θ2 (Eq. 25), θ0 regular.
+  sc.array = CmgArray::roof();
+  e.status = EstimateStatus::kOk;
+  e.theta_c_rad = Vector4d(0.3, 0.4, std::numbers::pi - 0.3, std::numbers::pi - 0.4);
+  w = singular_state_warnings(sc, e, 0.05);
+  REQUIRE(w.size() == 1);
+  CHECK(w[0].state == GimbalState::kCoast);
+  CHECK(std::abs(w[0].det_AAT) < 1e-12);
+  CHECK(w[0].message.rfind("warning: the coast state θ_c is singular: det(AAᵀ) = ", 0) == 0);
+  CHECK(w[0].message.find("coasts on the singularity robust floor") != std::string::npos);
+  const nlohmann::json j = singular_state_json(w);
+  CHECK(j.at(0).at("state") == "theta_c");
+  CHECK(j.at(0).at("threshold") == 1e-6);
+  CHECK(j.at(0).at("message") == w[0].message);
+  // Another array's regular θ0: a 6-CMG standard pyramid at θ = 0 has det(AAᵀ) = 4.0.
+  std::vector<Eigen::Vector3d> g, a;
+  for (int i = 0; i < 6; ++i) {
+    const double psi = std::numbers::pi * i / 3, b = 54.74 * std::numbers::pi / 180.0;
+    const Eigen::Vector3d r(std::cos(psi), std::sin(psi), 0.0);
+    g.push_back(std::sin(b) * r + std::cos(b) * Eigen::Vector3d::UnitZ()),
+        a.push_back(Eigen::Vector3d::UnitZ().cross(r));
+  }
+  sc.array = CmgArray::custom(g, a, "array");
+  sc.theta0_rad = GimbalVector::Zero(6);
+  e.status = EstimateStatus::kInfeasible;
+  CHECK(singular_state_warnings(sc, e, 0.05).empty());
+}
+
+TEST_CASE("A simulation from a singular θ0 carries the warning into simulation.json; a regular one has no key") {
+  Scenario s = scenario_from_toml("[array]\nkind = \"pyramid\"\nskew_deg = 54.74\n", "pyramid.toml");
+  s.maneuver.angle_deg = 10.0;
+  s.control.settle_time_s = 0.5;
+  s.control.reference = "approximate";
+  const SimulationRun run = run_simulation(s);
+  REQUIRE(run.warnings.size() >= 1);
+  CHECK(run.warnings[0].state == GimbalState::kInitial);
+  // The run's own first det(AAᵀ) is θ0's.
+  CHECK(run.warnings[0].det_AAT == doctest::Approx(run.result.samples.front().det_AAT).epsilon(1e-12));
+  const nlohmann::json j = simulation_json(run);
+  CHECK(j.at("warnings") == singular_state_json(run.warnings));
+  Scenario roof = builtin_scenario("table5");
+  roof.maneuver.angle_deg = 10.0;
+  roof.control.settle_time_s = 0.5;
+  roof.control.reference = "approximate";
+  const SimulationRun regular = run_simulation(roof);
+  CHECK(regular.warnings.empty());
+  CHECK_FALSE(simulation_json(regular).contains("warnings"));
+}
