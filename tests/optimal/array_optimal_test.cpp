@@ -104,6 +104,38 @@ TEST_CASE("The rest-to-rest estimate reaches its coast momentum from theta0 and 
   CHECK(rest_to_rest_estimate(sc, axis, 0.0).status == EstimateStatus::kInfeasible);
 }
 
+TEST_CASE("The rest-to-rest first guess leads IPOPT to a verified optimum for 3 and 6 CMGs") {
+  // The fallback where the planner has no estimate: its guess, the transcription solve_time_optimal() sets up (T in
+  // [0.2, 4] T_approx), one IPOPT solve, the independent verification.
+  const Eigen::Vector3d axis = Eigen::Vector3d(1, -2, 0.5).normalized();
+  for (const Spacecraft& sc : {test_arrays::pyramid6(), test_arrays::failed_cmg_pyramid()}) {
+    CAPTURE(sc.array.size());
+    const ManeuverEstimate e = rest_to_rest_estimate(sc, axis, 40 * kDeg);
+    REQUIRE(e.status == EstimateStatus::kOk);
+    TranscriptionSetup s;
+    s.spacecraft = sc;
+    s.axis = axis;
+    s.angle_rad = 40 * kDeg;
+    s.segments = initial_segments(e);
+    s.T_min_s = 0.2 * e.T_s;
+    s.T_max_s = 4.0 * e.T_s;
+    std::vector<Eigen::Vector4d> q_mid;
+    const OptimalTrajectory guess = approximate_guess(sc, e, s.segments, 1.0, &q_mid);
+    const TimeOptimalProblem layout(
+        s, std::vector<double>(TimeOptimalProblem::variable_count(sc.array.size(), s.segments)));
+    const TimeOptimalProblem p(s, pack_trajectory(layout, guess, q_mid));
+    const NlpSolution sol = solve_nlp(p, SolverOptions{});
+    REQUIRE(sol.status == SolveStatus::kConverged);
+    const OptimalTrajectory tr = unpack_trajectory(p, sol.x);
+    const Verification v = verify_trajectory(sc, axis, 40 * kDeg, tr, FinalGimbals::kFree);
+    const VerificationCheck check =
+        check_verification(v, OptimalOptions{}, sc.hw_Nms, FinalGimbals::kFree, sc.gimbal_rate_max_rad_s);
+    CAPTURE(check.message);
+    CHECK(check.passed());
+    CHECK(tr.T_s < e.T_s);  // the guess's own T is no optimum: the coast holds a fraction of the envelope
+  }
+}
+
 TEST_CASE("Time-optimal solves verify for a 6-CMG pyramid, a pyramid with CMG 1 failed and a mixed-skew pyramid") {
   // A reduced version of the latlong:30 × (10, 30, 60, 120°) sweep: one direction at each angle, default options.
   const Eigen::Vector3d axes[] = {Eigen::Vector3d(0.3, -0.5, 0.8), Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(0, 1, 0)};

@@ -64,7 +64,7 @@ TEST_CASE("CMG transcription derivatives (Jacobian and Hessian of the Lagrangian
         const ManeuverEstimate e = approximate_minimum_time(sc, s.axis, s.angle_rad);
         std::vector<Eigen::Vector4d> q_mid;
         const OptimalTrajectory g = approximate_guess(sc, e, s.segments, 1.0, &q_mid);
-        const TimeOptimalProblem layout(s, std::vector<double>(20 * s.segments + 13));
+        const TimeOptimalProblem layout(s, std::vector<double>(TimeOptimalProblem::variable_count(4, s.segments)));
         std::vector<double> x = pack_trajectory(layout, g, q_mid);
         for (double& v : x) v += test::uniform(-0.05, 0.05);  // away from any special point
         const TimeOptimalProblem p(s, x);

@@ -73,7 +73,7 @@ TEST_CASE("On the pair family theta3 = -theta1, theta4 = -theta2 the momentum ro
   const ManeuverEstimate e = approximate_minimum_time(sc, setup.axis, setup.angle_rad);
   std::vector<Eigen::Vector4d> q_mid;
   const OptimalTrajectory g = approximate_guess(sc, e, 4, 1.0, &q_mid);
-  const TimeOptimalProblem layout(setup, std::vector<double>(20 * 4 + 13));
+  const TimeOptimalProblem layout(setup, std::vector<double>(TimeOptimalProblem::variable_count(4, 4)));
   std::vector<double> x = pack_trajectory(layout, g, q_mid);
   for (double& v : x) v += test::uniform(-0.05, 0.05);
   const TimeOptimalProblem p(setup, x);
@@ -225,7 +225,7 @@ TEST_CASE("The eigen-axis NLP bounds its path rows by path_tolerance and its off
   s.segments = 6;
   s.path_tolerance = 0.02;
   s.attitude_off_axis_band = 3e-6;
-  const TimeOptimalProblem p(s, std::vector<double>(20 * s.segments + 13));
+  const TimeOptimalProblem p(s, std::vector<double>(TimeOptimalProblem::variable_count(4, s.segments)));
   std::vector<double> xl, xu, gl, gu;
   p.bounds(xl, xu, gl, gu);
   const int m = p.num_constraints(), path_rows = 2 * (s.segments - 1), defects = p.num_defect_rows();
