@@ -120,14 +120,25 @@ TEST_CASE("bench approx on 4 directions: Table 4 where it lists the angle, null 
   for (const ApproxBenchAngle& a : r.angles) {
     CHECK(a.ms_per_direction > 0.0);
     CHECK(a.max_rel_diff <= 1e-9);  // the planner against the straightforward implementation
+    CHECK(a.pyramid_ms_per_direction > 0.0);
   }
   const nlohmann::json j = bench_json(r);
   CHECK(j["speedup_vs_paper"]["45"].is_null());
   CHECK(j["speedup_vs_paper"]["10"].get<double>() ==
         doctest::Approx(2.42 / j["single_thread_ms_per_direction"]["10"].get<double>()));
+  // The standard pyramid beside the roof: its cost per direction and the ratio, per angle.
+  CHECK(j["pyramid_skew_deg"].get<double>() == 54.74);
+  for (const char* k : {"10", "45"}) {
+    CHECK(j["pyramid_ms_per_direction"][k].get<double>() > 0.0);
+    CHECK(j["pyramid_vs_roof"][k].get<double>() == doctest::Approx(j["pyramid_cpu_ms_per_direction"][k].get<double>() /
+                                                                   j["cpu_ms_per_direction"][k].get<double>()));
+  }
   const std::string text = bench_text(r);
   CHECK(text.find("grid fibonacci:4 (4 directions)") != std::string::npos);
-  CHECK(std::count(text.begin(), text.end(), '\n') == 6);  // title, header, 2 angles, throughput, note
+  CHECK(text.find("pyramid [ms]") != std::string::npos);
+  CHECK(text.find("standard pyramid (skew 54.74°, same spacecraft) against the roof: at most ") != std::string::npos);
+  // title, header, 2 angles, the pyramid's line, throughput, note
+  CHECK(std::count(text.begin(), text.end(), '\n') == 7);
 }
 
 TEST_CASE("bench robust of one case of a set: that case only, reported once, with every start") {
