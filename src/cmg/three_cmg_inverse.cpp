@@ -357,10 +357,12 @@ const ThreeCmgInverse::TauTerms& ThreeCmgInverse::tau_terms(double tau) const {
   for (int k = 0; k < 3; ++k)
     for (int side = 0; side < 2; ++side) {
       const double sign = side == 0 ? 1.0 : -1.0;
-      double sum = 0.0;
-      for (int i = 0; i < 3; ++i)
-        if (i != k) sum += arc_support(sign * g_c0_[k][i], sign * g_s0_[k][i], terms.cos_tau, terms.sin_tau);
-      terms.axis_reach[k][side] = sum;
+      terms.axis_reach[k][side] = 0.0;
+      for (int i = 0; i < 3; ++i) {
+        terms.arc_reach[k][i][side] =
+            i == k ? 0.0 : arc_support(sign * g_c0_[k][i], sign * g_s0_[k][i], terms.cos_tau, terms.sin_tau);
+        terms.axis_reach[k][side] += terms.arc_reach[k][i][side];
+      }
     }
   return terms;
 }
@@ -399,9 +401,9 @@ int ThreeCmgInverse::admissible_ranges(const Stretch& s, const std::array<double
   double L[2], U[2];
   for (int k = 0; k < 2; ++k) {
     const int axis = k == 0 ? 2 : 1, other = k == 0 ? 1 : 2;
-    const double along = g_[axis].dot(r), p = g_c0_[axis][other], q = g_s0_[axis][other];
-    L[k] = along - arc_support(p, q, terms.cos_tau, terms.sin_tau) - kReachSlack;
-    U[k] = along + arc_support(-p, -q, terms.cos_tau, terms.sin_tau) + kReachSlack;
+    const double along = g_[axis].dot(r);
+    L[k] = along - terms.arc_reach[axis][other][0] - kReachSlack;
+    U[k] = along + terms.arc_reach[axis][other][1] + kReachSlack;
   }
   // Each inequality keeps at most 2 pieces of a range: the four in turn, at most 16 pieces of a base range (fewer in
   // fact: where L ≤ P cos φ + Q sin φ ≤ U is at most two arcs of φ).

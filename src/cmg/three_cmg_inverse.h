@@ -56,13 +56,14 @@ class ThreeCmgInverse {
     std::array<double, 2> P{}, Q{};
   };
   static constexpr int kMaxRanges = 32;  // t ranges of a stretch at most (16 a base range, two base ranges)
-  // The terms of a travel bound τ [rad] that solve() needs: cos τ, sin τ, the chord 2 sin(τ/2), and what two arcs
-  // can make along ±g_k (axis_reach[k][0] along +g_k, [1] along -g_k) [-].
+  // The terms of a travel bound τ [rad] that solve() needs: cos τ, sin τ, the chord 2 sin(τ/2), what CMG i's arc
+  // can make along ±g_k (arc_reach[k][i][0] along +g_k, [1] along -g_k) and the two other arcs together
+  // (axis_reach[k]) [-].
   struct TauTerms {
     std::uint64_t owner = 0;  // the id_ of the instance they are of
     double tau = -1.0, cos_tau = 1.0, sin_tau = 0.0, chord = 0.0;
     double t_near = 0.0, t_far = 1.0;  // [-] tan(min(τ, π/2)/2) and tan((π - τ)/2) (1 for τ ≤ π/2)
-    double axis_reach[3][2] = {};
+    double arc_reach[3][3][2] = {}, axis_reach[3][2] = {};
   };
   // τ's terms, kept per thread (the searches call solve() with one bound many times in a row).
   const TauTerms& tau_terms(double tau) const;
