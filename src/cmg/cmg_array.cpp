@@ -26,6 +26,46 @@ std::vector<std::pair<int, int>> CmgArray::cancelling_pairs() const {
   return {{0, 2}, {1, 3}};
 }
 
+namespace {
+
+// Gauss–Newton from θ for h(θ) = 0 (see rest_state_near); the converged angles wrapped to (-π, π], or none.
+std::optional<Eigen::VectorXd> rest_state_from(const CmgArray& array, Eigen::VectorXd theta) {
+  double h = array.momentum(theta, 1.0).norm();
+  for (int it = 0; it < 100 && h > 1e-13; ++it) {
+    const Eigen::MatrixXd A = array.jacobian(theta);
+    const Eigen::Matrix3d AAt = A * A.transpose() + 1e-12 * Eigen::Matrix3d::Identity();
+    const Eigen::VectorXd step = -A.transpose() * AAt.ldlt().solve(array.momentum(theta, 1.0));
+    double t = 1.0, h_new = h;
+    for (; t > 1e-6; t *= 0.5)
+      if ((h_new = array.momentum(theta + t * step, 1.0).norm()) < h) break;
+    if (!(h_new < h)) return std::nullopt;  // stuck on a singular state
+    theta += t * step, h = h_new;
+  }
+  if (!(h <= 1e-13)) return std::nullopt;
+  for (Eigen::Index i = 0; i < theta.size(); ++i) theta[i] = wrap_angle(theta[i]);
+  return theta;
+}
+
+}  // namespace
+
+std::optional<Eigen::VectorXd> CmgArray::rest_state_near(GimbalAngles start) const {
+  const Eigen::VectorXd s0 = start;
+  std::optional<Eigen::VectorXd> best = rest_state_from(*this, s0);
+  auto travel = [&](const Eigen::VectorXd& t) {
+    double m = 0.0;
+    for (Eigen::Index i = 0; i < t.size(); ++i) m = std::max(m, std::abs(wrap_angle(t[i] - s0[i])));
+    return m;
+  };
+  // Further starts: s0 plus the points of a low-discrepancy (Kronecker) sequence over the torus.
+  for (int k = 1; k <= 64; ++k) {
+    Eigen::VectorXd x = s0;
+    for (Eigen::Index i = 0; i < x.size(); ++i)
+      x[i] += 2.0 * std::numbers::pi * std::fmod(k * std::sqrt(2.0 + 3.0 * static_cast<double>(i)), 1.0);
+    if (const auto r = rest_state_from(*this, x); r && (!best || travel(*r) < travel(*best) - 1e-12)) best = r;
+  }
+  return best;
+}
+
 EnvelopeRadius CmgArray::envelope(const Eigen::Vector3d& direction, double hw) const {
   if (analytic_roof_) return cmgatlas::envelope_radius(direction, hw);  // Table 1
   return {envelope_radius(direction, hw), EnvelopeType::kNotRoof};

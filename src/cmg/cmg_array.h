@@ -1,5 +1,6 @@
 #pragma once
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -66,6 +67,10 @@ class CmgArray {
   GimbalJacobian jacobian(GimbalAngles theta_rad) const;
   /// ∂²h0/∂θ_i² [-] (h0 = h_cmg / hw): minus CMG i's unit momentum.
   Eigen::Vector3d second_derivative(GimbalAngles theta_rad, int i) const;
+  /// A rest state near `start` [rad]: gimbal angles with h_cmg(θ) = 0 (within 1e-13 hw), by Gauss–Newton steps of
+  /// least norm (Δθ = -Aᵀ (A Aᵀ)⁻¹ h / hw, damped until |h| decreases) from `start`, and then from 64 starts spread
+  /// over the torus (a fixed sequence), keeping the one of least ‖wrap(θ - start)‖∞. None when no start converges.
+  std::optional<Eigen::VectorXd> rest_state_near(GimbalAngles start) const;
   /// The envelope along `direction` (non-zero): for the roof Table 1 with its region; for another array
   /// envelope_radius() with EnvelopeType::kNotRoof.
   EnvelopeRadius envelope(const Eigen::Vector3d& direction, double hw_Nms) const;

@@ -1,5 +1,6 @@
 #include "config/array_config.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdlib>
 #include <numbers>
@@ -166,6 +167,21 @@ std::string array_spec(const ArrayConfig& a) {
   }
   if (!a.failed.empty()) spec += ":failed=" + failed_text(a.failed, "+");
   return spec;
+}
+
+ArrayChange array_change(const ArrayConfig& base, const ArrayConfig& other) {
+  ArrayConfig same = other;
+  same.failed = base.failed;
+  const bool more_failed =
+      other.failed.size() > base.failed.size() && std::all_of(base.failed.begin(), base.failed.end(), [&](int k) {
+        return std::find(other.failed.begin(), other.failed.end(), k) != other.failed.end();
+      });
+  if (more_failed && same_array(base, same)) return ArrayChange::kFailed;
+  same = other;
+  same.count = base.count;
+  const bool counted = base.kind == ArrayKind::kPyramid && base.skew_deg.deg.size() == 1 && base.failed.empty();
+  if (counted && other.count != base.count && same_array(base, same)) return ArrayChange::kCount;
+  return ArrayChange::kOther;
 }
 
 bool is_default_array(const ArrayConfig& a) { return a.kind == ArrayKind::kRoof && a.failed.empty(); }

@@ -55,6 +55,11 @@ ArrayConfig parse_array_spec(const std::string& text, const std::string& field);
 /// The text parse_array_spec reads back to `config`: "roof", "pyramid:BETA", with ":count=N" and ":failed=K+K" when
 /// they are set; "" for a custom array or mixed skews (a config file names it).
 std::string array_spec(const ArrayConfig& config);
+/// How `other` differs from `base`: kFailed when it is `base` with more CMGs failed (and nothing else changed),
+/// kCount when it is `base` with another count of CMGs (pyramids with one skew, none failed), kOther otherwise.
+enum class ArrayChange { kOther, kFailed, kCount };
+ArrayChange array_change(const ArrayConfig& base, const ArrayConfig& other);
+
 /// Whether this is the default array, the paper's roof with every CMG working: a scenario file, a cache key and a
 /// provenance leave it out, as they did before other arrays existed.
 bool is_default_array(const ArrayConfig& config);

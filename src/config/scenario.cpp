@@ -46,11 +46,28 @@ Spacecraft to_spacecraft(const Scenario& s) { return to_spacecraft(s.spacecraft,
 Spacecraft to_spacecraft(const SpacecraftConfig& config, const ArrayConfig& array_config) {
   Spacecraft sc = to_spacecraft(config);
   sc.array = to_cmg_array(array_config);
-  if (sc.array.size() != 4)
-    throw InputError("array: " + std::to_string(sc.array.size()) +
-                     " working CMGs; maneuvers and optimal solves take arrays of 4 so far");
   sc.theta0_rad = array_theta0_rad(config, array_config);
   return sc;
+}
+
+std::vector<double> rest_theta0_deg(const Scenario& s) {
+  std::vector<double> deg = s.spacecraft.theta0_deg;
+  if (s.array.kind == ArrayKind::kCustom) return deg;
+  const CmgArray array = to_cmg_array(s.array);
+  if (deg.size() != static_cast<size_t>(built_count(s.array)))
+    deg.assign(static_cast<size_t>(built_count(s.array)), 0.0);
+  std::vector<size_t> working;
+  for (size_t i = 0; i < deg.size(); ++i)
+    if (std::find(s.array.failed.begin(), s.array.failed.end(), static_cast<int>(i) + 1) == s.array.failed.end())
+      working.push_back(i);
+  Eigen::VectorXd theta(static_cast<Eigen::Index>(working.size()));
+  for (size_t k = 0; k < working.size(); ++k) theta[static_cast<Eigen::Index>(k)] = gimbal_angle_rad(deg[working[k]]);
+  if (array.momentum(theta, 1.0).norm() <= 1e-6) return deg;
+  const std::optional<Eigen::VectorXd> rest = array.rest_state_near(theta);
+  if (!rest) return deg;  // validate() then says why
+  for (size_t k = 0; k < working.size(); ++k)
+    deg[working[k]] = (*rest)[static_cast<Eigen::Index>(k)] * 180.0 / std::numbers::pi;
+  return deg;
 }
 
 const std::vector<double>& built_theta0_deg(const Scenario& s) {

@@ -138,6 +138,12 @@ Eigen::VectorXd array_theta0_rad(const Scenario& scenario);
 /// The same from the two sections.
 Eigen::VectorXd array_theta0_rad(const SpacecraftConfig& spacecraft, const ArrayConfig& array);
 
+/// θ0 [deg] for the scenario's array as built, made a rest state: spacecraft.theta0_deg when it is one (h_cmg = 0 over
+/// the working CMGs within 1e-6 hw), else the rest state nearest it (CmgArray::rest_state_near; from all zeros when it
+/// has another count of angles), a failed CMG's angle kept. A custom array's own θ0 is left to it (returned as
+/// spacecraft.theta0_deg). report --arrays sets each array's θ0 so.
+std::vector<double> rest_theta0_deg(const Scenario& scenario);
+
 /// A gimbal angle [deg] in radians, reduced modulo 360° first (exactly: std::remainder), to [-π, π].
 double gimbal_angle_rad(double angle_deg);
 

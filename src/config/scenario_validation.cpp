@@ -99,10 +99,17 @@ void validate_array_theta0(const Scenario& s) {
   }
   const Eigen::VectorXd theta0 = array_theta0_rad(s);
   const double h_rel = array.momentum(theta0, 1.0).norm();  // Eq. 7 for the roof
-  if (h_rel > 1e-6)
+  if (h_rel > 1e-6) {
+    std::string hint;
+    if (a.kind != ArrayKind::kCustom) {
+      const std::vector<double> rest = rest_theta0_deg(s);
+      if (rest != deg) hint = "; the rest state nearest it is " + vector_text(Eigen::Map<const Eigen::VectorXd>(
+                                                                    rest.data(), static_cast<Eigen::Index>(n)));
+    }
     throw InputError(field + " = " + vector_text(Eigen::Map<const Eigen::VectorXd>(deg.data(), n)) + ": " +
                      failed_clause(a) + "the CMG momentum h_cmg(θ0) must be zero for a rest-to-rest maneuver; it is " +
-                     number_text(h_rel) + " hw");
+                     number_text(h_rel) + " hw" + hint);
+  }
 }
 
 // J: symmetric positive definite, its principal moments within ranges::kInertiaKgm2 and not too unequal.

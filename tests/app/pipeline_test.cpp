@@ -479,6 +479,50 @@ TEST_CASE(
   CHECK(read_text(base + "/with/timings.js").find("\"imported\"") != std::string::npos);
 }
 
+TEST_CASE("report --arrays with a failed CMG and a 6-CMG pyramid: each from a rest state, with the growth computed") {
+  // The non-paper spacecraft (θ0 = [60, -60, 60, -60], no rest state once CMG 1 is spun down).
+  const std::string base = fresh_dir("report_arrays_failed");
+  const std::string cfg = write_config("report_arrays_failed/scenario.toml", kScenario);
+  const Run r = run("report --preset quick --quiet --no-cache --no-history --config " + cfg +
+                    " --arrays pyramid:60,pyramid:60:failed=1,pyramid:60:count=6 --out " + base + "/r");
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  const std::string html = read_text(base + "/r/index.html");
+  CHECK(html.find("No stage or solve failed.") != std::string::npos);
+  // The failed array's θ0: the scenario's first angle kept, the other three a rest state of CMGs 2 to 4.
+  const nlohmann::json pv = json_of(base + "/r/data/map_approx_pyramid_60_failed-1/summary.json")["provenance"];
+  const std::vector<double> t0 = pv["spacecraft"]["theta0_deg"].get<std::vector<double>>();
+  REQUIRE(t0.size() == 4);
+  CHECK(t0[0] == 60.0);
+  // CMG i of the pyramid at ψ_i: h_i = cos θ_i a_i + sin θ_i (sin β z - cos β r_i), r_i = (cos ψ_i, sin ψ_i, 0),
+  // a_i = z × r_i; CMGs 2, 3, 4 at ψ = 90°, 180°, 270°.
+  const double d = 3.14159265358979323846 / 180, sb = std::sin(60 * d), cb = std::cos(60 * d);
+  double h[3] = {0, 0, 0};
+  for (int i = 1; i < 4; ++i) {
+    const double psi = 90.0 * i * d, c = std::cos(t0[static_cast<size_t>(i)] * d),
+                 s = std::sin(t0[static_cast<size_t>(i)] * d);
+    const double r[3] = {std::cos(psi), std::sin(psi), 0.0}, a[3] = {-r[1], r[0], 0.0};
+    for (int k = 0; k < 3; ++k) h[k] += c * a[k] + s * ((k == 2 ? sb : 0.0) - cb * r[k]);
+  }
+  CHECK(std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]) < 1e-9);
+  CHECK(pv["array"]["failed"] == nlohmann::json::array({1}));
+  // The growth sentences, each percentage from the compared maps' means (report.json's metrics).
+  const auto metrics = json_of(base + "/r/report.json")["metrics"];
+  auto mean = [&](const std::string& key, const char* angle) {
+    return metrics["compare." + key + ".optimal.mean_T_s." + angle]["value"].get<double>();
+  };
+  auto pct = [](double d) { return std::string(d >= 0 ? "+" : "") + fixed(d, 1) + "%"; };
+  const std::string grows =
+      "without CMG 1 against the pyramid 60.0° (a CMG failed), the minimum time grows at 20, 45 "
+      "deg: optimal mean " +
+      pct(100 * (mean("pyramid_60_failed-1", "20deg") / mean("pyramid_60", "20deg") - 1)) + ", " +
+      pct(100 * (mean("pyramid_60_failed-1", "45deg") / mean("pyramid_60", "45deg") - 1));
+  CHECK_MESSAGE(html.find(grows) != std::string::npos, grows);
+  const double per = 100 * (std::sqrt(mean("pyramid_60_count-6", "20deg") / mean("pyramid_60", "20deg")) - 1);
+  const std::string extra = "per extra CMG (geometric mean over 2) at 20, 45 deg: optimal mean " + pct(per);
+  CHECK_MESSAGE(html.find(extra) != std::string::npos, extra);
+  CHECK(per < 0.0);  // two more CMGs of the same wheels: a larger envelope, shorter maneuvers
+}
+
 TEST_CASE(
     "The History section of a first run is one sentence, with no trend figure or stage, and from the second run on it "
     "plots the trends, and the progress counts the stages that run") {

@@ -213,3 +213,19 @@ TEST_CASE("The envelope is elliptic everywhere, and the standard pyramid has int
   CHECK(inner_elliptic > 50);
   CHECK(inner_hyperbolic > 50);
 }
+
+TEST_CASE("A rest state near a start: zero momentum, and the start itself when it is one") {
+  const CmgArray p = CmgArray::pyramid(54.74 * kDeg);
+  const Eigen::Vector4d rest(30 * kDeg, -30 * kDeg, 30 * kDeg, -30 * kDeg);
+  CHECK(*p.rest_state_near(rest) == Eigen::VectorXd(rest));
+  // CMGs 2 to 4 of it: their rest states are isolated; from any start the one found has h = 0 and is the nearest of
+  // those the 65 starts reach (no start ends closer).
+  const CmgArray three = p.without({1}, "array.failed");
+  for (int k = 0; k < 20; ++k) {
+    const Eigen::Vector3d start(test::uniform(-3, 3), test::uniform(-3, 3), test::uniform(-3, 3));
+    const std::optional<Eigen::VectorXd> r = three.rest_state_near(start);
+    REQUIRE(r);
+    CHECK(three.momentum(*r, 1.0).norm() < 1e-12);
+    CHECK(r->cwiseAbs().maxCoeff() <= std::numbers::pi);
+  }
+}

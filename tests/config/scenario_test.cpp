@@ -453,3 +453,23 @@ TEST_CASE("Array specs of the command line: options after the kind, read back fr
           parse_array_spec("pyramid:failed=1+2", "--array");
         }).find("at least 3 working CMGs") != std::string::npos);
 }
+
+TEST_CASE("array_change tells a failed CMG and another count from other differences") {
+  const ArrayConfig p = parse_array_spec("pyramid:60", "a"), f = parse_array_spec("pyramid:60:failed=2", "a");
+  CHECK(array_change(p, f) == ArrayChange::kFailed);
+  CHECK(array_change(f, p) == ArrayChange::kOther);  // fewer failed: not a failure
+  CHECK(array_change(p, parse_array_spec("pyramid:60:count=6", "a")) == ArrayChange::kCount);
+  CHECK(array_change(p, parse_array_spec("pyramid:55:count=6", "a")) == ArrayChange::kOther);  // the skew too
+  CHECK(array_change(p, parse_array_spec("pyramid:55:failed=2", "a")) == ArrayChange::kOther);
+  CHECK(array_change(parse_array_spec("roof", "a"), parse_array_spec("roof:failed=3", "a")) == ArrayChange::kFailed);
+  // The scenario's θ0 kept where it is a rest state, else the nearest rest state with the failed CMG's angle kept.
+  Scenario s;
+  s.array = f;
+  const std::vector<double> t = rest_theta0_deg(s);
+  CHECK(t[1] == s.spacecraft.theta0_deg[1]);
+  s.spacecraft.theta0_deg = t;
+  CHECK_NOTHROW(validate(s));
+  s.array = p;
+  s.spacecraft.theta0_deg = Scenario{}.spacecraft.theta0_deg;  // [30, -30, 30, -30]: a rest state of every pyramid
+  CHECK(rest_theta0_deg(s) == s.spacecraft.theta0_deg);
+}

@@ -195,19 +195,25 @@ void set_history_baseline(ReportRequest& q, const std::string& which, const std:
 std::string report_scenario_hash(const ReportRequest& q) {
   const std::string eigen = "eigen " + (q.preset.eigen_grid.empty() ? "none" : q.preset.eigen_grid) + "\n";
   std::string arrays;  // none: the hash as before --arrays
-  for (const ArrayConfig& a : q.arrays) arrays += (arrays.empty() ? "arrays " : ", ") + array_key(a).dump();
+  for (const ArrayChoice& a : q.arrays) {
+    arrays += (arrays.empty() ? "arrays " : ", ") + array_key(a.array).dump();
+    if (a.theta0_deg != q.maps_scenario.spacecraft.theta0_deg)  // none: the hash as before per-array θ0
+      arrays += " theta0 " + nlohmann::json(a.theta0_deg).dump();
+  }
   return io::sha256_hex("preset " + q.preset.name + "\n" + eigen + (arrays.empty() ? "" : arrays + "\n") + "maps\n" +
                         scenario_to_toml(q.maps_scenario) + "control\n" + scenario_to_toml(q.control_scenario));
 }
 
 std::vector<ComparedArray> compared_arrays(const ReportRequest& q) {
   std::vector<ComparedArray> out;
-  for (const ArrayConfig& a : q.arrays) {
+  for (const ArrayChoice& choice : q.arrays) {
+    const ArrayConfig& a = choice.array;
     std::string key = array_spec(a).empty() ? "custom" : array_spec(a);  // a config file's own array
     std::replace(key.begin(), key.end(), '=', '-');
     std::replace(key.begin(), key.end(), '+', '-');
     std::replace(key.begin(), key.end(), ':', '_');
-    ComparedArray c{a, array_label(a), key, same_array(a, q.maps_scenario.array), kApproxStage, kFreeStage};
+    ComparedArray c{
+        a, choice.theta0_deg, array_label(a), key, same_array(a, q.maps_scenario.array), kApproxStage, kFreeStage};
     if (!c.is_main) {
       c.approx_stage = kApproxStage + " (" + c.label + ")";
       c.free_stage = "optimal map (final gimbals free, " + c.label + ")";
@@ -228,16 +234,17 @@ void set_arrays(ReportRequest& q, const std::vector<std::string>& names, const s
     } catch (const InputError& e) {  // the list of choices names config too
       throw InputError(std::string(e.what()) + ", or config (the array of --config)");
     }
-    for (const ArrayConfig& b : q.arrays)
-      if (same_array(a, b)) throw InputError(field + " = " + list + ": " + array_label(a) + " is named twice");
+    for (const ArrayChoice& b : q.arrays)
+      if (same_array(a, b.array)) throw InputError(field + " = " + list + ": " + array_label(a) + " is named twice");
     Scenario s = q.maps_scenario;
     s.array = a;
+    s.spacecraft.theta0_deg = rest_theta0_deg(s);
     try {
       validate(s);
     } catch (const InputError& e) {
       throw InputError(field + " = " + list + ": " + token + ": " + e.what());
     }
-    q.arrays.push_back(a);
+    q.arrays.push_back({a, s.spacecraft.theta0_deg});
   }
   if (q.arrays.size() < 2 || q.arrays.size() > 4)
     throw InputError(field + " = " + list +
@@ -276,6 +283,7 @@ std::vector<ReportMap> report_maps(const ReportRequest& q) {
                                             std::tuple{&free, c.free_stage, "map_optimal_free_" + c.key}}) {
       ReportMap m{stage, name, from->request, true};
       m.request.array = c.array;
+      m.request.spacecraft.theta0_deg = c.theta0_deg;
       out.push_back(std::move(m));
     }
   }

@@ -48,6 +48,13 @@ struct ReportHooks {
   std::optional<std::string> model_viewer_js;
 };
 
+/// One array of report --arrays and the θ0 [deg] its maps start from: spacecraft.theta0_deg of its scenario, one
+/// angle per CMG as built.
+struct ArrayChoice {
+  ArrayConfig array;
+  std::vector<double> theta0_deg;
+};
+
 /// What a report runs.
 struct ReportRequest {
   ReportPreset preset;
@@ -66,7 +73,7 @@ struct ReportRequest {
   std::map<std::string, ImportedMap> imported_maps;
   /// report --arrays: the CMG arrays set side by side under the maps' spacecraft (the maps' own array among them or
   /// not); empty: no comparison.
-  std::vector<ArrayConfig> arrays;
+  std::vector<ArrayChoice> arrays;
   ReportHooks hooks;
 };
 
@@ -74,8 +81,9 @@ struct ReportRequest {
 /// is the maps' array, else maps of its own with the same options.
 struct ComparedArray {
   ArrayConfig array;
-  std::string label;  ///< array_label
-  std::string key;    ///< its name in folders and metrics: "roof", "pyramid_54.74", "custom"
+  std::vector<double> theta0_deg;  ///< [deg] its maps' spacecraft.theta0_deg (ArrayChoice)
+  std::string label;               ///< array_label
+  std::string key;                 ///< its name in folders and metrics: "roof", "pyramid_54.74", "custom"
   bool is_main = false;
   std::string approx_stage, free_stage;
 };
@@ -83,8 +91,9 @@ struct ComparedArray {
 /// request.arrays with their stages, in the order given.
 std::vector<ComparedArray> compared_arrays(const ReportRequest& request);
 
-/// Sets request.arrays from names roof, pyramid, pyramid:SKEW_DEG and config (the config's own array): two to four
-/// distinct arrays, each with θ0 a rest state. Throws InputError naming `field`.
+/// Sets request.arrays from names roof, pyramid, pyramid:SKEW_DEG with options :count=N and :failed=K[+K] (see
+/// parse_array_spec) and config (the config's own array): two to four distinct arrays, each with the maps' θ0 when it
+/// is a rest state of the array, else the rest state nearest it (rest_theta0_deg). Throws InputError naming `field`.
 void set_arrays(ReportRequest& request, const std::vector<std::string>& names, const std::string& field);
 
 /// One map of the report: its stage, its folder in the report (data/NAME) and what it computes.

@@ -493,6 +493,86 @@ ReportTable compared_table3(const ReportRequest& q, const ReportNumbers& n, std:
   return t;
 }
 
+// Each array's θ0: the maps' own, or for an array of which it is no rest state, the rest state nearest it.
+std::string theta0_sentence(const ReportRequest& q, const std::vector<ComparedArray>& arrays) {
+  std::string own, others;
+  for (const ComparedArray& a : arrays) {
+    if (a.theta0_deg == q.maps_scenario.spacecraft.theta0_deg) continue;
+    std::string t;
+    for (double v : a.theta0_deg) t += (t.empty() ? "[" : ", ") + fixed_text(std::abs(v) < 0.005 ? 0.0 : v, 2);
+    others += (others.empty() ? "" : "; ") + ("the " + a.label + " from theta0 = " + t + "] deg");
+  }
+  for (double v : q.maps_scenario.spacecraft.theta0_deg) own += (own.empty() ? "[" : ", ") + shortest(v);
+  if (others.empty()) return "Every array starts from the maps' theta0 = " + own + "] deg.";
+  return "Each array starts from a rest state (h_cmg = 0): the maps' theta0 = " + own +
+         "] deg where it is one, else the rest state nearest it: " + others + ".";
+}
+
+// The largest optimal T [s] of the verified cells of `stage`'s map at `angle`, or none.
+std::optional<double> worst_optimal_T(const ReportRuns& runs, const std::string& stage, double angle) {
+  const std::optional<MapRun>& run = map_run_of(runs, stage);
+  if (!run || !run->optimal) return std::nullopt;
+  std::optional<double> worst;
+  const ManeuverMap& m = run->map;
+  const size_t n = m.directions.directions.size();
+  const auto at = std::find(m.angles_deg.begin(), m.angles_deg.end(), angle);
+  if (at == m.angles_deg.end()) return std::nullopt;
+  const size_t a = static_cast<size_t>(at - m.angles_deg.begin());
+  for (size_t d = 0; d < n; ++d)
+    if (const std::optional<OptimalCell>& c = run->optimal->cells[a * n + d]; c && c->status == OptimalStatus::kOk)
+      worst = std::max(worst.value_or(0.0), c->T_s);
+  return worst;
+}
+
+// "+12.3%" of new/old - 1, or for `per` > 1 CMGs the change per CMG, (new/old)^(1/per) - 1.
+std::string growth_text(double old_value, double new_value, int per) {
+  const double d = 100.0 * (std::pow(new_value / old_value, 1.0 / per) - 1.0);
+  return std::string(d >= 0.0 ? "+" : "") + fixed_text(d, 1) + "%";
+}
+
+// For each array that is an earlier one with a CMG failed, or with another count of CMGs, how much its mean and worst
+// minimum times (optimal, approximate) grow against that one, per angle; per extra CMG for a count.
+std::vector<std::string> growth_sentences(const ReportRequest& q, const ReportRuns& runs,
+                                          const std::vector<ComparedArray>& arrays) {
+  std::vector<std::string> out;
+  for (size_t i = 0; i < arrays.size(); ++i)
+    for (size_t b = 0; b < i; ++b) {
+      const ComparedArray &base = arrays[b], &other = arrays[i];
+      const ArrayChange change = array_change(base.array, other.array);
+      if (change == ArrayChange::kOther) continue;
+      const int per = change == ArrayChange::kCount ? other.array.count - base.array.count : 1;
+      const nlohmann::json ab = summary_of(map_run_of(runs, base.approx_stage)),
+                           ao = summary_of(map_run_of(runs, other.approx_stage)),
+                           fb = summary_of(map_run_of(runs, base.free_stage)),
+                           fo = summary_of(map_run_of(runs, other.free_stage));
+      std::string mean, worst, amean, aworst, at;
+      for (double a : q.maps_scenario.map.angles_deg) {
+        const nlohmann::json mb = field(field(angle_row(fb, a), "optimal"), "mean_T_s"),
+                             mo = field(field(angle_row(fo, a), "optimal"), "mean_T_s");
+        const std::optional<double> wb = worst_optimal_T(runs, base.free_stage, a),
+                                    wo = worst_optimal_T(runs, other.free_stage, a);
+        const nlohmann::json xb = field(angle_row(ab, a), "mean_T_s"), xo = field(angle_row(ao, a), "mean_T_s"),
+                             yb = field(angle_row(ab, a), "max_T_s"), yo = field(angle_row(ao, a), "max_T_s");
+        if (!mb.is_number() || !mo.is_number() || !wb || !wo || !xb.is_number() || !xo.is_number()) continue;
+        const std::string sep = at.empty() ? "" : ", ";
+        mean += sep + growth_text(mb.get<double>(), mo.get<double>(), per);
+        worst += sep + growth_text(*wb, *wo, per);
+        amean += sep + growth_text(xb.get<double>(), xo.get<double>(), per);
+        aworst += sep + growth_text(yb.get<double>(), yo.get<double>(), per);
+        at += sep + shortest(a);
+      }
+      if (at.empty()) continue;
+      const std::string what =
+          change == ArrayChange::kFailed
+              ? "With the " + other.label + " against the " + base.label + " (a CMG failed), the minimum time grows"
+              : "From the " + base.label + " to the " + other.label +
+                    ", the minimum time changes per extra CMG (geometric mean over " + std::to_string(per) + ")";
+      out.push_back(what + " at " + at + " deg: optimal mean " + mean + ", optimal worst " + worst +
+                    "; approximate mean " + amean + ", approximate worst " + aworst + ".");
+    }
+  return out;
+}
+
 void add_compared_figures(const ReportRequest& q, const ReportRuns& runs, const std::vector<ComparedArray>& arrays,
                           const std::string& names, ReportSection& s) {
   s.figures.push_back({"compare-envelope",
@@ -528,14 +608,16 @@ ReportSection comparison_section(const ReportRequest& q, const ReportRuns& runs,
   for (size_t i = 0; i < arrays.size(); ++i)
     names += (i == 0 ? "" : i + 1 == arrays.size() ? " and the " : ", the ") + arrays[i].label;
   ReportSection s{"arrays", "CMG arrays side by side", {}, {}, {}};
-  s.paragraphs.push_back("The " + names + " under the maps' spacecraft and theta0, each with its own maps on the " +
+  s.paragraphs.push_back("The " + names + " under the maps' spacecraft, each with its own maps on the " +
                          "report's grids and options: approximate on " + q.preset.approx_grid +
-                         ", optimal (free final gimbals) on " + q.preset.optimal_grid + ".");
+                         ", optimal (free final gimbals) on " + q.preset.optimal_grid + ". " +
+                         theta0_sentence(q, arrays));
   s.tables.push_back(compared_radii_table(n));
   std::string against;
   s.tables.push_back(compared_table3(q, n, against));
   if (!against.empty())
     s.paragraphs.push_back("Optimal mean time against the " + arrays[0].label + "'s (+: slower): " + against + ".");
+  for (const std::string& g : growth_sentences(q, runs, arrays)) s.paragraphs.push_back(g);
   add_compared_figures(q, runs, arrays, names, s);
   return s;
 }
