@@ -191,7 +191,7 @@ GimbalVector solve_momentum(const Spacecraft& sc, const GimbalVector& start, con
   return th;
 }
 
-// A Section 4.4 estimate built by hand (approximate_minimum_time takes 4 CMGs): θ_c with h_cmg(θ_c) = -h_mag Jα̂/‖Jα̂‖
+// A Section 4.4 estimate built by hand, at a chosen coast momentum h_mag: θ_c with h_cmg(θ_c) = -h_mag Jα̂/‖Jα̂‖
 // (Eq. 32), T_gimbal the drive time of the largest travel (Eq. 35), T_c = φ/ω_c - T_gimbal (Eq. 31).
 ManeuverEstimate hand_estimate(const Spacecraft& sc, const Eigen::Vector3d& axis, double angle, double h_mag_Nms) {
   ManeuverEstimate e;
@@ -275,48 +275,59 @@ TEST_CASE("A# (Eq. 55) for 3 to 8 CMGs: A A# = I away from singularity, and det(
   }
 }
 
+namespace {
+
+// Tracks the approximate trajectory of `e` (the Eq. 58 inertia error, 10 s settle) and checks the run for n CMGs.
+void check_tracking(const Spacecraft& sc, const ManeuverEstimate& e) {
+  const int n = sc.array.size();
+  ControlOptions o;
+  o.settle_s = 10.0;
+  o.record_every = 1;  // every step, so that the run's min det(AAᵀ) is one of the samples'
+  const ReferenceSamples ref = sample_reference(sc, ApproximateTrajectory(sc, e), o.dt_s);
+  REQUIRE(ref.theta_rad.front().size() == n);
+  // The target is where the reference ends (the approximate trajectory itself misses q(α̂, φ) by degrees).
+  const ControlResult r = simulate_attitude_control(sc, J_actual(sc), ref, ref.q.back(), o);
+  MESSAGE("T " << e.T_s << " s, final " << r.final_attitude_error_rad / kDeg << " deg, max tracking "
+               << r.max_tracking_error_rad / kDeg << " deg, min det " << r.min_det_AAT);
+  CHECK_FALSE(r.diverged);
+  // 10 s after the reference the PD loop (ω_n ≈ 1.9 rad/s, ζ ≈ 0.95 on these inertias) has left e^-18 of any error:
+  // 0.01° (the roof's settling tolerance) holds with margin unless the plant or the steering law is wrong for n.
+  CHECK(r.final_attitude_error_rad / kDeg < 0.01);
+  // The inertia error of Eq. 58 is corrected as it goes: hundredths of a degree away from singular states, but the
+  // approximate references of the 3-CMG and the mixed-skew arrays pass det(AAᵀ) ≈ 0, where A#'s floor holds the
+  // correction back (0.5°, 0.8° and 1.2° measured for the 6-, 3- and mixed-skew arrays; 0.27° on the roof).
+  CHECK(r.max_tracking_error_rad / kDeg < 2.0);
+  REQUIRE_FALSE(r.samples.empty());
+  double worst_momentum = 0.0, min_det = INFINITY, t_min_det = 0.0;
+  for (const ControlSample& s : r.samples) {
+    REQUIRE(s.theta_rad.size() == n);
+    REQUIRE(s.rate_rad_s.size() == n);
+    REQUIRE(s.rate_cmd_rad_s.size() == n);
+    // No external torque (Eq. 3): J_r ω + h_cmg(θ) stays zero; det(AAᵀ) is the state's (Cauchy–Binet).
+    worst_momentum =
+        std::max(worst_momentum, (J_actual(sc) * s.omega_rad_s + cmg_momentum(sc, s.theta_rad, sc.hw_Nms)).norm());
+    CHECK(s.det_AAT == doctest::Approx(cauchy_binet_det(cmg_jacobian(sc, s.theta_rad))).epsilon(1e-9));
+    if (s.det_AAT < min_det) min_det = s.det_AAT, t_min_det = s.t_s;
+  }
+  CHECK(worst_momentum < 1e-6 * sc.hw_Nms);
+  CHECK(r.min_det_AAT == min_det);
+  CHECK(r.t_min_det_s == t_min_det);
+}
+
+}  // namespace
+
 TEST_CASE("The closed loop tracks the approximate reference of a 6-, a 3- and a mixed-skew 4-CMG array to its end") {
   for (const NamedArray& arr : issue33_arrays()) {
     CAPTURE(arr.name);
-    const int n = arr.array.size();
     const Spacecraft sc = other_spacecraft(arr.array, arr.theta0);
     REQUIRE(cmg_momentum(sc, sc.theta0_rad, sc.hw_Nms).norm() < 1e-12);
     const Eigen::Vector3d axis(0.3, -0.5, 0.8);
     const double angle = 20 * kDeg;
-    // n = 4: the approximate method's own estimate; otherwise one built by hand (approximate_minimum_time takes 4).
-    const ManeuverEstimate e =
-        n == 4 ? approximate_minimum_time(sc, axis, angle) : hand_estimate(sc, axis, angle, arr.h_mag_hw * sc.hw_Nms);
+    // The approximate method's estimate (Section 4.3 for n CMGs), and for n ≠ 4 one built by hand at another coast
+    // momentum, whose reference stays away from singular states.
+    const ManeuverEstimate e = approximate_minimum_time(sc, axis, angle);
     REQUIRE(e.status == EstimateStatus::kOk);
-    ControlOptions o;
-    o.settle_s = 10.0;
-    o.record_every = 1;  // every step, so that the run's min det(AAᵀ) is one of the samples'
-    const ReferenceSamples ref = sample_reference(sc, ApproximateTrajectory(sc, e), o.dt_s);
-    REQUIRE(ref.theta_rad.front().size() == n);
-    // The target is where the reference ends (the approximate trajectory itself misses q(α̂, φ) by degrees).
-    const ControlResult r = simulate_attitude_control(sc, J_actual(sc), ref, ref.q.back(), o);
-    MESSAGE(arr.name << ": T " << e.T_s << " s, final " << r.final_attitude_error_rad / kDeg << " deg, max tracking "
-                     << r.max_tracking_error_rad / kDeg << " deg, min det " << r.min_det_AAT);
-    CHECK_FALSE(r.diverged);
-    // 10 s after the reference the PD loop (ω_n ≈ 1.9 rad/s, ζ ≈ 0.95 on these inertias) has left e^-18 of any error:
-    // 0.01° (the roof's settling tolerance) holds with margin unless the plant or the steering law is wrong for n.
-    CHECK(r.final_attitude_error_rad / kDeg < 0.01);
-    // The inertia error of Eq. 58 is corrected as it goes: thousandths of a degree, but the mixed-skew pyramid's
-    // reference passes det(AAᵀ) = 0, where A#'s floor holds the correction back (1.2° measured, 0.27° on the roof).
-    CHECK(r.max_tracking_error_rad / kDeg < 2.0);
-    REQUIRE_FALSE(r.samples.empty());
-    double worst_momentum = 0.0, min_det = INFINITY, t_min_det = 0.0;
-    for (const ControlSample& s : r.samples) {
-      REQUIRE(s.theta_rad.size() == n);
-      REQUIRE(s.rate_rad_s.size() == n);
-      REQUIRE(s.rate_cmd_rad_s.size() == n);
-      // No external torque (Eq. 3): J_r ω + h_cmg(θ) stays zero; det(AAᵀ) is the state's (Cauchy–Binet).
-      worst_momentum =
-          std::max(worst_momentum, (J_actual(sc) * s.omega_rad_s + cmg_momentum(sc, s.theta_rad, sc.hw_Nms)).norm());
-      CHECK(s.det_AAT == doctest::Approx(cauchy_binet_det(cmg_jacobian(sc, s.theta_rad))).epsilon(1e-9));
-      if (s.det_AAT < min_det) min_det = s.det_AAT, t_min_det = s.t_s;
-    }
-    CHECK(worst_momentum < 1e-6 * sc.hw_Nms);
-    CHECK(r.min_det_AAT == min_det);
-    CHECK(r.t_min_det_s == t_min_det);
+    check_tracking(sc, e);
+    if (arr.array.size() != 4) check_tracking(sc, hand_estimate(sc, axis, angle, arr.h_mag_hw * sc.hw_Nms));
   }
 }

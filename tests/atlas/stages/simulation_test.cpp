@@ -194,3 +194,36 @@ TEST_CASE("A simulation from a singular θ0 carries the warning into simulation.
   CHECK(regular.warnings.empty());
   CHECK_FALSE(simulation_json(regular).contains("warnings"));
 }
+
+TEST_CASE("The modification and the simulation reach the target for a 6-, a 3- and a mixed-skew 4-CMG array") {
+  // Another spacecraft than the paper's; θ0 a rest state of each array (for CMG 1 failed: the nearest to
+  // [0, 0, 120, 300]°, as the config's message gives it).
+  const std::string spacecraft =
+      "[spacecraft]\nJ_kgm2 = [[1.4, 0.1, 0.05], [0.1, 1.1, 0.0], [0.05, 0.0, 0.9]]\nhw_Nms = 0.02\n";
+  const std::string maneuver = "[maneuver]\naxis = [0.3, -0.5, 0.8]\nangle_deg = 20\n";
+  const std::pair<int, std::string> arrays[] = {
+      {6, "theta0_deg = [0, 0, 0, 0, 0, 0]\n[array]\nkind = \"pyramid\"\nskew_deg = 54.74\ncount = 6\n"},
+      {3,
+       "theta0_deg = [0.0, -0.0040319080837038866, 119.99328015322934, -59.998655375384686]\n[array]\n"
+       "kind = \"pyramid\"\nskew_deg = 54.74\nfailed = [1]\n"},
+      {4, "theta0_deg = [0, 0, 0, 0]\n[array]\nkind = \"pyramid\"\nskew_deg = [50, 55, 60, 65]\n"}};
+  for (const auto& [n, array] : arrays) {
+    CAPTURE(array);
+    Scenario s = scenario_from_toml(spacecraft + array + maneuver, "arrays.toml");
+    s.control.settle_time_s = 5.0;
+    const ModificationRun m = run_modification(s);
+    REQUIRE(modification_failure(m).empty());
+    REQUIRE(m.modified.theta_rad.front().size() == n);
+    const std::string csv = trajectory_csv(m.modified);
+    CHECK(csv.find("accel" + std::to_string(n) + "_rad_s2,q1") != std::string::npos);
+    const SimulationRun run = run_simulation(s, &m);
+    MESSAGE(n << " CMGs: final " << run.result.final_attitude_error_rad * 180 / std::numbers::pi << " deg, settled at "
+              << run.result.settled_at_s.value_or(-1) << " s of " << run.reference_duration_s << " + 5 s");
+    CHECK(simulation_failure(run).empty());
+    REQUIRE(run.result.samples.back().theta_rad.size() == n);
+    // The target q(α̂, φ) itself, within the 0.01° that the roof's Table 5 run settles to, within the 5 s settle time.
+    CHECK(run.result.final_attitude_error_rad * 180 / std::numbers::pi < 0.01);
+    REQUIRE(run.result.settled_at_s.has_value());
+    CHECK(*run.result.settled_at_s <= run.reference_duration_s + 5.0);
+  }
+}
