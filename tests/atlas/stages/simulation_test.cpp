@@ -174,7 +174,7 @@ TEST_CASE("θ0 or the coast state with det(AAᵀ) below 1e-6 is warned about, na
   CHECK(singular_state_warnings(sc, e, 0.05).empty());
 }
 
-TEST_CASE("A simulation from a singular θ0 carries the warning into simulation.json; a regular one has no key") {
+TEST_CASE("A simulation from a singular θ0 carries the warning into simulation.json, a regular one has no key") {
   Scenario s = scenario_from_toml("[array]\nkind = \"pyramid\"\nskew_deg = 54.74\n", "pyramid.toml");
   s.maneuver.angle_deg = 10.0;
   s.control.settle_time_s = 0.5;
