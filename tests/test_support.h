@@ -43,6 +43,14 @@ inline Eigen::Vector3d random_unit_vector() {
 }
 
 /// A random array of n CMGs: random unit gimbal axes, each reference direction a random one perpendicular to it.
+/// The arrays issue 33 names: a 6-CMG standard pyramid, the standard pyramid with CMG 1 failed (3 CMGs), and a
+/// mixed-skew 4-CMG pyramid (50°, 55°, 60°, 65°).
+inline std::vector<CmgArray> flown_arrays() {
+  const double d = 3.14159265358979323846 / 180.0;
+  return {CmgArray::pyramid(6, {54.74 * d}), CmgArray::pyramid(54.74 * d).without({1}, "array.failed"),
+          CmgArray::pyramid(4, {50 * d, 55 * d, 60 * d, 65 * d})};
+}
+
 inline CmgArray random_cmg_array(int n) {
   std::vector<Eigen::Vector3d> g(n), a(n);
   for (int i = 0; i < n; ++i) {

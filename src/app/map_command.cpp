@@ -41,7 +41,9 @@ cxxopts::Options map_options() {
       "threads", "worker threads, 0 for all cores (default: all cores)", cxxopts::value<int>())(
       "out", "output folder for map.csv and summary.json", cxxopts::value<std::string>()->default_value("out/map"))(
       "config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())(
-      "array", "roof | pyramid | pyramid:SKEW_DEG, in place of the config's [array] (pyramid: skew 54.74 deg)",
+      "array",
+      "roof | pyramid, then :SKEW_DEG, :count=N, :failed=K[+K], in place of the config's [array] (pyramid: skew "
+      "54.74 deg, 4 CMGs)",
       cxxopts::value<std::string>())("no-attitude", "skip integrating each trajectory for its final attitude error")(
       "json", "print the summary as JSON")("quiet", "no progress output")(
       "optimal", "also solve the time-optimal problem for every direction (IPOPT)")(

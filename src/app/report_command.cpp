@@ -58,9 +58,10 @@ cxxopts::Options report_options() {
                                      "print the report's maps, one line each: the folder name --maps takes, then the "
                                      "`cmgatlas map` arguments that compute it (add the same --config); then exit")(
       "arrays",
-      "CMG arrays to set side by side under the maps' spacecraft, e.g. roof,pyramid:54.74 (roof, pyramid, "
-      "pyramid:SKEW_DEG, config: the config's own): envelopes, singular surfaces, time maps on one colour range, "
-      "envelope radii and Table 3 for each",
+      "CMG arrays to set side by side under the maps' spacecraft, e.g. roof,pyramid:54.74 or "
+      "pyramid,pyramid:failed=1 (roof or pyramid, then :SKEW_DEG, :count=N, :failed=K[+K]; config: the config's "
+      "own): envelopes, singular surfaces, time maps on one colour range, envelope radii, Table 3 for each, and "
+      "what a failed CMG or each extra CMG changes",
       cxxopts::value<std::string>())("quiet", "no progress; one summary line")("h,help", "this help");
   add_print_options(options, "of every figure; default: the preset's, one column, 8 pt");
   return options;

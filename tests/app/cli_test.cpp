@@ -73,19 +73,20 @@ TEST_CASE("Bad input exits with status 2, names the field, and writes no output"
       {"render envelope --out " + out_dir + "/e.jpg", "--out"},
       {"render timemap --surface bumpy --out " + out_dir + "/t.png", "--surface = bumpy"},
       {"render fig7 --out " + out_dir + "/f.svg", "must end in .png or .pdf"},
-      {"report --arrays roof,foo --out " + out_dir + "/r", "pyramid:SKEW_DEG, or config (the array of --config)"},
+      {"report --arrays roof,foo --out " + out_dir + "/r", ":failed=K[+K], or config (the array of --config)"},
       {"render fig7 --kind ratio --out " + out_dir + "/f.png", "--kind: not for fig7"},
       {"render fig7 --column single --dpi 2400 --out " + out_dir + "/f.png", "--dpi: the figure would be"},
       {"plot fig9 --size-in 40x40 --dpi 2400 --out " + out_dir + "/f.png", "--dpi: the figure would be"},
       {"plot fig9 --font-pt 50 --out " + out_dir + "/f.png", "--font-pt = 50"},
-      // What takes arrays of 4 CMGs alone refuses another by name, before any work.
+      // Exact mode is the roof's alone; an array needs 3 working CMGs and a rest θ0: refused by name, before any work.
       {"maneuver --mode exact --config " + write_config("pyramid_exact.toml", "[array]\nkind = \"pyramid\"\n"),
        "mode = exact: the roof array only so far"},
-      {"optimal --config " + custom5,
-       "array.gimbal_axes: 5 CMGs; maneuvers and optimal solves take arrays of 4 so far"},
-      {"simulate --config " + custom5 + " --out " + out_dir, "array.gimbal_axes: 5 CMGs"},
-      {"report --preset quick --no-cache --no-history --config " + custom5 + " --out " + out_dir,
-       "array.gimbal_axes: 5 CMGs"},
+      {"maneuver --mode exact --config " + custom5, "mode = exact: the roof array only so far"},
+      {"simulate --config " + write_config("failed2.toml", "[array]\nfailed = [1, 3]\n") + " --out " + out_dir,
+       "array.failed: 2 of 4 CMGs failed; an array needs at least 3 working CMGs"},
+      {"report --preset quick --no-cache --no-history --config " +
+           write_config("failed1.toml", "[array]\nkind = \"pyramid\"\nfailed = [1]\n") + " --out " + out_dir,
+       "with CMG 1 failed, the CMG momentum h_cmg(θ0) must be zero"},
   };
   for (const Case& c : cases) {
     CAPTURE(c.args);
@@ -1097,4 +1098,78 @@ TEST_CASE("The CLI tests' runner kills a command that outlives its timeout, with
   const Run ok = run("--help");
   CHECK_FALSE(ok.timed_out);
   CHECK(ok.status == 0);
+}
+
+namespace {
+
+// Issue 33's arrays on a spacecraft other than the paper's: the scenario file of each, with a rest θ0 (the 6-CMG and
+// mixed-skew pyramids at θ = 0, Σ a_i = 0; CMGs 2-4 of the standard pyramid at θ4 = -θ2 = asin(1 / (2 cos β)),
+// θ3 = 0) and the inertia error of the simulation scaled to this J.
+std::string flown_array_config(const std::string& name) {
+  const std::string sc =
+      "[spacecraft]\nJ_kgm2 = [[1.4, 0.1, 0.05], [0.1, 1.1, 0], [0.05, 0, 0.9]]\nhw_Nms = 0.02\n"
+      "gimbal_rate_max_rad_s = 1\ngimbal_accel_max_rad_s2 = 1.5\n"
+      "[control]\nJ_actual_offset_kgm2 = [[0.014, 0.001, 0.0005], [0.001, 0.011, 0], [0.0005, 0, 0.009]]\n"
+      "[maneuver]\naxis = [0.3, -0.5, 0.8]\nangle_deg = 25\n";
+  const double t =
+      std::asin(1.0 / (2.0 * std::cos(54.74 * 3.14159265358979323846 / 180))) * 180 / 3.14159265358979323846;
+  const std::string arrays = name == "six"      ? "[array]\nkind = \"pyramid\"\ncount = 6\n"
+                             : name == "failed" ? "[array]\nkind = \"pyramid\"\nfailed = [1]\n"
+                                                : "[array]\nkind = \"pyramid\"\nskew_deg = [50, 55, 60, 65]\n";
+  const std::string theta0 = name == "six"      ? "[0, 0, 0, 0, 0, 0]"
+                             : name == "failed" ? "[0, " + std::to_string(-t) + ", 0, " + std::to_string(t) + "]"
+                                                : "[0, 0, 0, 0]";
+  std::string text = sc + arrays;
+  text.insert(text.find("[control]"), "theta0_deg = " + theta0 + "\n");
+  return write_config("flown_" + name + ".toml", text);
+}
+
+// The optimal map on latlong:30 at four angles (one start each: the acceptance of issue 33), then the modification
+// and the simulation along it.
+void check_flown_array(const std::string& name, int cmgs) {
+  const std::string cfg = flown_array_config(name), dir = std::string(CMGATLAS_TEST_TMP) + "/flown_" + name;
+  const Run m = run("map --config " + cfg +
+                    " --grid latlong:30 --angles-deg 10,30,60,120 --optimal --jobs 2 --starts 1 "
+                    "--quiet --out " +
+                    dir + "/map");
+  REQUIRE_MESSAGE(m.status == 0, m.err);
+  const nlohmann::json s = nlohmann::json::parse(cmgatlas::test::read_text(dir + "/map/summary.json"));
+  REQUIRE(s["angles"].size() == 4);
+  for (const auto& a : s["angles"]) {
+    const nlohmann::json& o = a["optimal"];
+    CAPTURE(a["angle_deg"].get<double>());
+    const int solves = o["solved"].get<int>() + o["failed"].get<int>() + o["unverified"].get<int>();
+    CHECK(solves == 62);
+    CHECK(o["failed"].get<int>() + o["unverified"].get<int>() <= 0.02 * solves);  // at most 2% fail verification
+  }
+  const std::string header = cmgatlas::test::read_text(dir + "/map/map.csv").substr(0, 400);
+  CHECK(header.find(name == "failed" ? "theta_c2_rad,theta_c3_rad,theta_c4_rad,gimbal"
+                                     : "theta_c" + std::to_string(cmgs) + "_rad,gimbal") != std::string::npos);
+  const Run mod = run("modify --config " + cfg + " --json --out " + dir + "/modify");
+  REQUIRE_MESSAGE(mod.status == 0, mod.err);
+  CHECK(nlohmann::json::parse(mod.out)["status"] == "ok");  // the modified trajectory verified
+  const Run sim = run("simulate --config " + cfg + " --json --out " + dir + "/simulate");
+  REQUIRE_MESSAGE(sim.status == 0, sim.err);
+  const nlohmann::json j = nlohmann::json::parse(sim.out);
+  CHECK(j["final_attitude_error_deg"].get<double>() < 0.01);  // within the settling tolerance of the target
+}
+
+}  // namespace
+
+TEST_CASE(
+    "A 6-CMG pyramid: optimal solves verify on latlong:30 at four angles, the modification and simulation reach the "
+    "target") {
+  check_flown_array("six", 6);
+}
+
+TEST_CASE(
+    "The standard pyramid with CMG 1 failed: optimal solves verify on latlong:30, modification and simulation reach "
+    "the target") {
+  check_flown_array("failed", 4);
+}
+
+TEST_CASE(
+    "A mixed-skew pyramid: optimal solves verify on latlong:30 at four angles, modification and simulation reach the "
+    "target") {
+  check_flown_array("mixed", 4);
 }

@@ -122,9 +122,11 @@ TEST_CASE("Envelope radii against a brute-force Minkowski sum of sampled gimbal 
   // Minkowski sum along u the sum of each circle's largest sample along u, and the radius along d the least
   // s(u) / (u·d) found by a random search over u. Sampling the circles lowers s by at most 1 - cos(0.25°) ≈ 1e-5,
   // and the search may stop above the minimum: the solver's radius must lie between the two within their errors.
-  for (int k = 0; k < 12; ++k) {
-    const int n = 3 + k % 4;
-    const CmgArray arr = test::random_cmg_array(n);
+  // Random arrays, then the 6-CMG pyramid, the pyramid with CMG 1 failed and the mixed-skew pyramid, twice each.
+  const std::vector<CmgArray> flown = test::flown_arrays();
+  for (int k = 0; k < 18; ++k) {
+    const CmgArray arr = k < 12 ? test::random_cmg_array(3 + k % 4) : flown[static_cast<size_t>(k - 12) % 3];
+    const int n = arr.size();
     const double hw = 0.7;
     std::vector<std::vector<Eigen::Vector3d>> circle(n);
     for (int i = 0; i < n; ++i)

@@ -249,7 +249,7 @@ void set_arrays(ReportRequest& q, const std::vector<std::string>& names, const s
   if (q.arrays.size() < 2 || q.arrays.size() > 4)
     throw InputError(field + " = " + list +
                      ": name two to four arrays to set side by side (roof, pyramid, "
-                     "pyramid:SKEW_DEG, config)");
+                     "pyramid:SKEW_DEG:count=N:failed=K, config)");
 }
 
 std::vector<ReportMap> report_maps(const ReportRequest& q) {

@@ -112,6 +112,9 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(ControlResult, samples, final_attitude_error_
 
 namespace atlas {
 
+NLOHMANN_JSON_SERIALIZE_ENUM(GimbalState, {{GimbalState::kInitial, "theta0"}, {GimbalState::kCoast, "theta_c"}})
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(SingularStateWarning, state, det_AAT, message)
+
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(LostWorker, end, code)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(OptimalCell, status, solver_status, T_s, T_approx_s, ratio, iterations,
                                    total_iterations, starts, best_start, wall_time_s, final_attitude_error_rad,
@@ -185,7 +188,8 @@ std::string encode_result(const SimulationRun& run) {
   return to_bytes({{"reference_note", run.reference_note},
                    {"reference_duration_s", run.reference_duration_s},
                    {"options", run.options},
-                   {"result", run.result}});
+                   {"result", run.result},
+                   {"warnings", run.warnings}});
 }
 
 SimulationRun decode_simulation_run(std::string_view bytes, const Scenario& scenario) {
@@ -197,6 +201,7 @@ SimulationRun decode_simulation_run(std::string_view bytes, const Scenario& scen
     run.reference_duration_s = j.at("reference_duration_s").get<double>();
     run.options = j.at("options").get<ControlOptions>();
     run.result = j.at("result").get<ControlResult>();
+    if (j.contains("warnings")) run.warnings = j["warnings"].get<std::vector<SingularStateWarning>>();  // none before
     return run;
   });
 }
