@@ -103,8 +103,9 @@ void validate_array_theta0(const Scenario& s) {
     std::string hint;
     if (a.kind != ArrayKind::kCustom) {
       const std::vector<double> rest = rest_theta0_deg(s);
-      if (rest != deg) hint = "; the rest state nearest it is " + vector_text(Eigen::Map<const Eigen::VectorXd>(
-                                                                    rest.data(), static_cast<Eigen::Index>(n)));
+      if (rest != deg)
+        hint = "; the rest state nearest it is " +
+               vector_text(Eigen::Map<const Eigen::VectorXd>(rest.data(), static_cast<Eigen::Index>(n)));
     }
     throw InputError(field + " = " + vector_text(Eigen::Map<const Eigen::VectorXd>(deg.data(), n)) + ": " +
                      failed_clause(a) + "the CMG momentum h_cmg(θ0) must be zero for a rest-to-rest maneuver; it is " +

@@ -53,9 +53,12 @@ TEST_CASE("Every singular-mesh vertex, mapped back to its gimbal angles, has det
     size_t surfaces;  // 2^(n-1): no two sign sets of these arrays give the same surface
   };
   const std::vector<CmgArray> flown = test::flown_arrays();  // 6 CMGs, 3 (CMG 1 failed), mixed skews
-  const Case cases[] = {{CmgArray::pyramid(54.74 * kDeg), 8}, {CmgArray::pyramid(70 * kDeg), 8},
-                        {test::random_cmg_array(5), 16},      {flown[0], 32},
-                        {flown[1], 4},                        {flown[2], 8}};
+  const Case cases[] = {{CmgArray::pyramid(54.74 * kDeg), 8},
+                        {CmgArray::pyramid(70 * kDeg), 8},
+                        {test::random_cmg_array(5), 16},
+                        {flown[0], 32},
+                        {flown[1], 4},
+                        {flown[2], 8}};
   for (const Case& c : cases) {
     const int n = c.array.size();
     int collapsed = -1;
