@@ -243,7 +243,7 @@ TEST_CASE("5 and 6 CMGs: the search's least travel against a brute-force scan of
   }
 }
 
-TEST_CASE("The held CMGs leave three well-conditioned ones: CMG 4 of four, as on the roof; n - 3 of any n") {
+TEST_CASE("The held CMGs leave three well-conditioned ones: CMG 4 of four, as on the roof, and n - 3 of any n") {
   CHECK(ArrayGimbalSearch(standard_pyramid(4), GimbalVector::Zero(4), 100).held() == std::vector<int>{3});
   for (int n = 3; n <= 8; ++n) {
     const CmgArray arr = standard_pyramid(n);
