@@ -64,6 +64,9 @@ until pgrep -f -- "--shard 1/2 .*--out $run/shards/map_optimal_free/1" >/dev/nul
   t=$((t + 1))
   [ "$t" -lt 2400 ] || fail "task 1 never started its optimal map"
 done
+# Stopped at once (SIGSTOP, from this test: the process is its own cluster's), so that it cannot finish the map while
+# the cancel travels through Slurm (seconds on a loaded machine); Slurm's SIGCONT, SIGTERM and SIGKILL then end it.
+pkill -STOP -f -- "--shard 1/2 .*--out $run/shards/map_optimal_free/1" || true
 [ ! -e "$run/shards/map_optimal_free/1" ] || fail "shard 1 of the free map is there before the task ended"
 scancel "${MAPS_JOB}_1"
 wait_job "${MAPS_JOB}_1" 60
