@@ -146,7 +146,8 @@ TEST_CASE("Time-optimal solves verify for a 6-CMG pyramid, a pyramid with CMG 1 
   } arrays[] = {{"6-CMG pyramid", test_arrays::pyramid6()},
                 {"pyramid, CMG 1 failed", test_arrays::failed_cmg_pyramid()},
                 {"mixed-skew pyramid", test_arrays::mixed_skew_pyramid()}};
-  for (const auto& [name, sc] : arrays) {
+  for (const auto& [array_name, sc] : arrays) {
+    const std::string name = array_name;  // not the binding: clang 14 refuses one in CAPTURE (the sanitizer build)
     for (int k = 0; k < 4; ++k) {
       const double angle = angles_deg[k] * kDeg;
       CAPTURE(name);

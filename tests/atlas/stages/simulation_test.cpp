@@ -207,7 +207,8 @@ TEST_CASE("The modification and the simulation reach the target for a 6-, a 3- a
        "theta0_deg = [0.0, -0.0040319080837038866, 119.99328015322934, -59.998655375384686]\n[array]\n"
        "kind = \"pyramid\"\nskew_deg = 54.74\nfailed = [1]\n"},
       {4, "theta0_deg = [0, 0, 0, 0]\n[array]\nkind = \"pyramid\"\nskew_deg = [50, 55, 60, 65]\n"}};
-  for (const auto& [n, array] : arrays) {
+  for (const auto& [n, array_toml] : arrays) {
+    const std::string array = array_toml;  // not the binding: clang 14 refuses one in CAPTURE (the sanitizer build)
     CAPTURE(array);
     Scenario s = scenario_from_toml(spacecraft + array + maneuver, "arrays.toml");
     s.control.settle_time_s = 5.0;
