@@ -54,6 +54,17 @@ add_library(cmgatlas_control STATIC control/attitude_control.cpp control/eigen_a
 add_library(cmgatlas::control ALIAS cmgatlas_control)
 target_link_libraries(cmgatlas_control PUBLIC cmgatlas::maneuver)
 
+# The agility model for planners (slew times from a file): its own small library, with HDF5 (Debian's libhdf5-dev,
+# the C library and its high-level H5LT interface) in agility/agility_file.cpp alone, so that the Python module links
+# it without the rest of the project.
+# (pkg-config: the project enables C++ only, and CMake's FindHDF5 compiles C to probe.)
+pkg_check_modules(HDF5 REQUIRED IMPORTED_TARGET hdf5)
+find_library(HDF5_HL_LIBRARY NAMES hdf5_hl hdf5_serial_hl PATHS ${HDF5_LIBRARY_DIRS} REQUIRED)
+add_library(cmgatlas_agility STATIC agility/agility_file.cpp agility/agility_model.cpp agility/slew_batch.cpp)
+add_library(cmgatlas::agility ALIAS cmgatlas_agility)
+set_target_properties(cmgatlas_agility PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(cmgatlas_agility PUBLIC cmgatlas::cmg PRIVATE cmgatlas::io ${HDF5_HL_LIBRARY} PkgConfig::HDF5)
+
 add_library(cmgatlas_config STATIC
   config/array_config.cpp
   config/scenario.cpp
@@ -119,12 +130,14 @@ add_custom_target(cmgatlas_build_info
 # The atlas layer: the pipeline's typed stages, shared by the CLI commands and the report.
 add_library(cmgatlas_atlas STATIC
   ${build_info_cpp}
+  atlas/agility/agility_compute.cpp
   atlas/bench/approx_bench.cpp
   atlas/bench/closed_loop_bench.cpp
   atlas/bench/bench_support.cpp
   atlas/bench/optimal_bench.cpp
   atlas/bench/render_bench.cpp
   atlas/bench/robust_bench.cpp
+  atlas/bench/slew_time_bench.cpp
   atlas/bench/timemap_figure_bench.cpp
   atlas/common/machine.cpp
   atlas/common/outputs.cpp
@@ -167,9 +180,10 @@ add_library(cmgatlas::atlas ALIAS cmgatlas_atlas)
 add_dependencies(cmgatlas_atlas cmgatlas_build_info)
 # SQLite (Debian's libsqlite3-dev; found at the top level) for the run history, in atlas/history/run_history.cpp only.
 target_link_libraries(cmgatlas_atlas PRIVATE SQLite::SQLite3)
-target_link_libraries(cmgatlas_atlas PUBLIC cmgatlas::io cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::render cmgatlas::reports cmgatlas::version nlohmann_json::nlohmann_json)
+target_link_libraries(cmgatlas_atlas PUBLIC cmgatlas::io cmgatlas::config cmgatlas::maneuver cmgatlas::mesh cmgatlas::optimal cmgatlas::control cmgatlas::agility cmgatlas::render cmgatlas::reports cmgatlas::version nlohmann_json::nlohmann_json)
 
 add_library(cmgatlas_app STATIC
+  app/agility_command.cpp
   app/arguments.cpp
   app/bench_command.cpp
   app/bench_robust.cpp

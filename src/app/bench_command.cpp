@@ -144,11 +144,39 @@ int bench_closed_loop(const std::vector<std::string>& args, std::ostream& out) {
   return 0;
 }
 
+cxxopts::Options slew_time_bench_options() {
+  cxxopts::Options options("cmgatlas bench slew-time",
+                           "The agility model's batch slew times on one core against 1e6 pairs/s and the direct "
+                           "approximate estimate of the same slews");
+  options.add_options()("model", "an agility file (default: the paper scenario's approximate model, latlong:5)",
+                        cxxopts::value<std::string>())(
+      "pairs", "seeded random pairs in the batch", cxxopts::value<long>()->default_value("1000000"))(
+      "seed", "the pairs' seed", cxxopts::value<std::uint64_t>()->default_value("1"))(
+      "direct-pairs", "pairs of the direct baseline", cxxopts::value<int>()->default_value("200"))(
+      "json", "print JSON")("h,help", "this help");
+  return options;
+}
+
+int bench_slew_time(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options = slew_time_bench_options();
+  const auto r = parse_options(options, "cmgatlas bench slew-time", args);
+  if (r.count("help")) return out << options.help(), 0;
+  SlewTimeBenchRequest q;
+  if (r.count("model")) q.model = r["model"].as<std::string>();
+  q.pairs = r["pairs"].as<long>();
+  q.seed = r["seed"].as<std::uint64_t>();
+  q.direct_pairs = r["direct-pairs"].as<int>();
+  const FlagNames flags = {{"slew_time_bench.pairs", "--pairs"}, {"slew_time_bench.direct_pairs", "--direct-pairs"}};
+  const SlewTimeBenchResult result = with_flags(flags, [&] { return run_slew_time_bench(q); });
+  out << (r.count("json") ? bench_json(result).dump(2) + "\n" : bench_text(result));
+  return 0;
+}
+
 }  // namespace
 
 int bench_command(const std::vector<std::string>& args, std::ostream& out) {
   if (args.empty() || args[0] == "--help" || args[0] == "-h") {
-    out << "usage: cmgatlas bench approx|closed-loop|optimal|robust|render|timemap-figure [options]\n";
+    out << "usage: cmgatlas bench approx|closed-loop|optimal|robust|render|slew-time|timemap-figure [options]\n";
     return args.empty() ? 2 : 0;
   }
   const std::vector<std::string> rest(args.begin() + 1, args.end());
@@ -157,9 +185,10 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out) {
   if (args[0] == "optimal") return bench_optimal(rest, out);
   if (args[0] == "render") return bench_render(rest, out);
   if (args[0] == "robust") return bench_robust(rest, out);
+  if (args[0] == "slew-time") return bench_slew_time(rest, out);
   if (args[0] == "timemap-figure") return bench_timemap_figure(rest, out);
   throw InputError("bench \"" + args[0] +
-                   "\": unknown benchmark; expected approx, closed-loop, optimal, robust, render or timemap-figure");
+                   "\": unknown benchmark; expected approx, closed-loop, optimal, robust, render, slew-time or timemap-figure");
 }
 
 }  // namespace cmgatlas::app

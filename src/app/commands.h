@@ -15,6 +15,9 @@ namespace cmgatlas::app {
 int envelope_command(const std::vector<std::string>& args, std::ostream& out);
 int maneuver_command(const std::vector<std::string>& args, std::ostream& out);
 int map_command(const std::vector<std::string>& args, std::ostream& out);
+/// `agility` (the agility model for planners) and `slew-time` (its slew times), agility_command.cpp.
+int agility_command(const std::vector<std::string>& args, std::ostream& out);
+int slew_time_command(const std::vector<std::string>& args, std::ostream& out);
 /// The `cmgatlas map` arguments that compute `request`, the spacecraft coming from the same --config: grid, angles,
 /// mode, attitude and the optimal options (`report --plan-maps` prints them for jobs run elsewhere); with
 /// `name_array`, --array too, for a map of another array than the config's (report --arrays).

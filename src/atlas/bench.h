@@ -9,4 +9,5 @@
 #include "atlas/bench/optimal_bench.h"
 #include "atlas/bench/render_bench.h"
 #include "atlas/bench/robust_bench.h"
+#include "atlas/bench/slew_time_bench.h"
 #include "atlas/bench/timemap_figure_bench.h"

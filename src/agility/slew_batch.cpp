@@ -1,0 +1,119 @@
+#include "agility/slew_batch.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+#include "errors/input_error.h"
+
+namespace cmgatlas {
+
+namespace {
+
+[[noreturn]] void fail(const std::string& source, size_t line, int column, const std::string& what) {
+  throw InputError(source + ":" + std::to_string(line) + (column > 0 ? ":" + std::to_string(column) : "") + ": " +
+                   what);
+}
+
+double read_number(const char*& p, const char* end, const std::string& source, size_t line, int column) {
+  while (p < end && *p == ' ') ++p;
+  double v = 0.0;
+  const auto r = std::from_chars(p, end, v);
+  if (r.ec != std::errc() || !std::isfinite(v)) fail(source, line, column, "not a finite number");
+  p = r.ptr;
+  while (p < end && *p == ' ') ++p;
+  return v;
+}
+
+void append_number(std::string& out, double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+// v with 9 decimals, trailing zeros dropped ("12.5", "-0.000000001", "0"): integer digits, some 5 times faster than
+// the shortest round-trip form, and finer than any slew time or axis needs (1e-9 s, 1e-9 of a unit axis).
+void append_fixed9(std::string& out, double v) {
+  if (!(std::abs(v) < 1e9)) return append_number(out, v);
+  long long scaled = std::llround(std::abs(v) * 1e9);
+  if (scaled == 0) return out.push_back('0');
+  if (v < 0.0) out.push_back('-');
+  char buf[32];
+  auto r = std::to_chars(buf, buf + sizeof buf, scaled / 1000000000LL);
+  out.append(buf, r.ptr);
+  long long frac = scaled % 1000000000LL;
+  if (frac == 0) return;
+  char digits[9];
+  for (int k = 8; k >= 0; --k) digits[k] = static_cast<char>('0' + frac % 10), frac /= 10;
+  int n = 9;
+  while (digits[n - 1] == '0') --n;
+  out.push_back('.');
+  out.append(digits, static_cast<size_t>(n));
+}
+
+}  // namespace
+
+SlewPairs parse_slew_pairs(std::string_view text, const std::string& source) {
+  const char* p = text.data();
+  const char* const end = p + text.size();
+  const char* eol = std::find(p, end, '\n');
+  std::string_view header(p, static_cast<size_t>(eol - p));
+  if (!header.empty() && header.back() == '\r') header.remove_suffix(1);
+  if (header != kSlewPairsHeader) fail(source, 1, 0, "the header must be " + std::string(kSlewPairsHeader));
+  SlewPairs pairs;
+  pairs.from.reserve(text.size() / 20), pairs.to.reserve(text.size() / 20);
+  p = eol < end ? eol + 1 : end;
+  for (size_t line = 2; p < end; ++line) {
+    eol = std::find(p, end, '\n');
+    const char* stop = (eol > p && eol[-1] == '\r') ? eol - 1 : eol;
+    if (stop != p) {
+      for (int c = 0; c < 8; ++c) {
+        (c < 4 ? pairs.from : pairs.to).push_back(read_number(p, stop, source, line, c + 1));
+        if (c < 7 && (p >= stop || *p++ != ',')) fail(source, line, c + 1, "expected 8 comma-separated numbers");
+      }
+      if (p != stop) fail(source, line, 8, "expected 8 comma-separated numbers");
+    }
+    p = eol < end ? eol + 1 : end;
+  }
+  return pairs;
+}
+
+std::string slew_pairs_csv(const SlewPairs& pairs) {
+  std::string out(kSlewPairsHeader);
+  out += '\n';
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    for (int c = 0; c < 8; ++c) {
+      append_number(out, c < 4 ? pairs.from[4 * i + c] : pairs.to[4 * i + c - 4]);
+      out += c < 7 ? ',' : '\n';
+    }
+  }
+  return out;
+}
+
+std::string slew_times_csv(const AgilityModel& model, const SlewPairs& pairs, const std::string& source,
+                           const DirectSlewFn& direct) {
+  std::string out(direct ? kSlewTimesCheckedHeader : kSlewTimesHeader);
+  out += '\n';
+  out.reserve(out.size() + pairs.size() * (direct ? 110 : 90));
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    SlewAnswer a;
+    try {
+      a = model.slew(Quaternion(&pairs.from[4 * i]), Quaternion(&pairs.to[4 * i]));
+    } catch (const InputError& e) {
+      throw InputError(source + ": pair " + std::to_string(i + 1) + " (line " + std::to_string(i + 2) +
+                       "): " + e.what());
+    }
+    for (const double v : {a.T_s, a.axis.x(), a.axis.y(), a.axis.z()}) append_fixed9(out, v), out += ',';
+    append_fixed9(out, a.angle_deg);
+    if (direct) {
+      const auto [T, status] = direct(a.axis, a.angle_deg);
+      out += ',';
+      if (T) append_fixed9(out, *T);
+      out += ',' + status;
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+}  // namespace cmgatlas

@@ -1,0 +1,250 @@
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include "agility/agility_file.h"
+#include "agility/slew_batch.h"
+#include "app/cli_support.h"
+#include "app/commands.h"
+#include "app/options.h"
+#include "atlas/agility/agility_compute.h"
+#include "errors/input_error.h"
+
+namespace cmgatlas::app {
+
+namespace {
+
+using Flags = std::vector<std::pair<std::string, std::string>>;
+
+cxxopts::Options agility_options() {
+  cxxopts::Options options("cmgatlas agility",
+                           "The agility model for planners: the minimum slew time over rotation axes x angles, "
+                           "with the final gimbals at theta0, in an HDF5 file and its CSV twin");
+  options.add_options()("config", "scenario TOML (default: built-in Table 2)", cxxopts::value<std::string>())(
+      "kind", "approx (the approximate estimate) | optimal (the time-optimal solve of every cell)",
+      cxxopts::value<std::string>()->default_value("approx"))(
+      "grid", "latlong:STEP_DEG (default: latlong:3 for approx, latlong:15 for optimal)",
+      cxxopts::value<std::string>())(
+      "angles-deg", "angles: numbers and START:STOP:STEP ranges, comma-separated (default 0:5:1,10:180:5)",
+      cxxopts::value<std::string>())("eigen-axis",
+                                     "also solve every cell on the eigen-axis path (--kind optimal): the ratio map")(
+      "starts", "optimal: multi-start count in [1, 50]", cxxopts::value<std::string>()->default_value("3"))(
+      "jobs", "optimal: worker processes", cxxopts::value<int>()->default_value("1"))(
+      "threads", "approximate map: threads, 0 for all cores", cxxopts::value<int>()->default_value("0"))(
+      "out", "the HDF5 file (its CSV twin is written beside it, .csv)",
+      cxxopts::value<std::string>()->default_value("out/agility.h5"))("json", "print the summary as JSON")(
+      "quiet", "no progress output")("h,help", "this help");
+  return options;
+}
+
+void print_agility(const AgilityData& m, const AgilityModel& model, const std::string& path, std::ostream& out) {
+  const nlohmann::json s = agility_summary(m);
+  out << "agility model (" << to_string(m.kind) << "), grid " << s["grid"].get<std::string>() << ": "
+      << m.directions.size() << " directions x " << m.angles_deg.size() << " angles (0 to "
+      << shortest(m.angles_deg.back()) << " deg)\n";
+  out << "   angle     min T    mean T     max T" << (m.T_optimal_s.empty() ? "" : "  unverified") << "\n";
+  out << "   [deg]       [s]       [s]       [s]\n";
+  const char* key = m.kind == AgilityKind::kOptimal ? "optimal" : "approx";
+  for (const nlohmann::json& a : s["per_angle"]) {
+    const nlohmann::json& t = a[key];
+    char line[128];
+    std::snprintf(line, sizeof line, "%8s %9.3f %9.3f %9.3f", shortest(a["angle_deg"].get<double>()).c_str(),
+                  t["min_T_s"].get<double>(), t["area_weighted_mean_T_s"].get<double>(), t["max_T_s"].get<double>());
+    out << line;
+    if (t.contains("unverified")) out << "  " << std::setw(10) << t["unverified"].get<long>();
+    out << "\n";
+  }
+  out << "mean: weighted by each direction's share of the sphere. Agility envelope (every slew about an axis up to "
+         "the reach takes at most T):\n";
+  out << "       T   worst reach   mean reach\n       [s]        [deg]        [deg]\n";
+  for (const EnvelopeRow& r : agility_envelope(model, default_envelope_times_s(model))) {
+    char line[96];
+    std::snprintf(line, sizeof line, "%8s %13.1f %12.1f\n", shortest(r.T_s).c_str(), r.worst_deg, r.mean_deg);
+    out << line;
+  }
+  for (const EigenAxisRatioRow& r : eigen_axis_ratios(m)) {
+    char line[128];
+    std::snprintf(line, sizeof line, "eigen-axis ratio at %s deg: T / T_eigen-axis mean %.4f, min %.4f (%d cells)\n",
+                  shortest(r.angle_deg).c_str(), r.mean_ratio, r.min_ratio, r.cells);
+    out << line;
+  }
+  out << "wrote " << path << " and " << agility_csv_path(path) << "\n";
+}
+
+}  // namespace
+
+int agility_command(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options = agility_options();
+  const auto r = parse_options(options, "cmgatlas agility", args);
+  if (r.count("help")) return out << options.help(), 0;
+  AgilityRequest q;
+  q.scenario = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
+  q.kind = parse_agility_kind(r["kind"].as<std::string>(), "--kind");
+  if (r.count("grid")) q.grid = r["grid"].as<std::string>();
+  if (r.count("angles-deg")) q.angles_deg = parse_angle_list(r["angles-deg"].as<std::string>(), "--angles-deg");
+  q.eigen_axis = r.count("eigen-axis") > 0;
+  q.optimal.starts = with_flag(
+      "--starts", [&] { return static_cast<int>(parse_number_list(r["starts"].as<std::string>(), "--starts")[0]); });
+  q.jobs = r["jobs"].as<int>();
+  q.threads = r["threads"].as<int>();
+  const std::string path = r["out"].as<std::string>();
+  if (path.empty()) throw InputError("--out: must name a file");
+  ProgressBars bars(r.count("quiet") > 0);
+  q.progress = bars.callback();
+  const Flags flags = {{"agility.grid", "--grid"},
+                       {"agility.angles_deg", "--angles-deg"},
+                       {"agility.eigen_axis", "--eigen-axis"},
+                       {"map.threads", "--threads"},
+                       {"map.jobs", "--jobs"},
+                       {"starts", "--starts"}};
+  with_flags(flags, [&] { validate(q); });
+  // Refuse a folder or a user's file before the work (write_agility_file checks again when it writes).
+  if (std::filesystem::is_directory(path)) throw InputError("--out = " + path + ": is a folder; give a file name");
+  const AgilityData m = with_flags(flags, [&] { return compute_agility(q); });
+  bars.finish();
+  std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  write_agility_file(m, path, "--out");
+  const AgilityModel model(m, path);
+  if (r.count("json"))
+    out << agility_summary(m).dump(2) << "\n";
+  else
+    print_agility(m, model, path, out);
+  return 0;
+}
+
+namespace {
+
+cxxopts::Options slew_time_options() {
+  cxxopts::Options options("cmgatlas slew-time",
+                           "The minimum slew time between two attitudes from an agility model (cmgatlas agility)");
+  options.add_options()("model", "the agility file (HDF5, or its CSV twin)", cxxopts::value<std::string>())(
+      "from", "the attitude before: quaternion X,Y,Z,W (scalar last, as trajectory.csv)",
+      cxxopts::value<std::string>())("to", "the attitude after: quaternion X,Y,Z,W", cxxopts::value<std::string>())(
+      "axis", "or the rotation axis X,Y,Z in the body frame", cxxopts::value<std::string>())(
+      "angle-deg", "and its angle [deg]", cxxopts::value<std::string>())(
+      "batch",
+      "a CSV of pairs (FILE, or - for standard input) with the header "
+      "q_from_x,q_from_y,q_from_z,q_from_w,q_to_x,q_to_y,q_to_z,q_to_w; writes T_s,axis_x,axis_y,axis_z,angle_deg "
+      "(with --check also T_direct_s,direct_status)",
+      cxxopts::value<std::string>())("out", "--batch: write the CSV there (default: standard output)",
+                                     cxxopts::value<std::string>())(
+      "check", "also compute each slew directly (the model's kind: approximate estimate or optimal solve)")(
+      "json", "print JSON (one slew)")("h,help", "this help");
+  return options;
+}
+
+Quaternion parse_quaternion(const std::string& text, const std::string& field) {
+  const std::vector<double> v = parse_number_list(text, field);
+  if (v.size() != 4) throw InputError(field + " = " + text + ": expected four numbers X,Y,Z,W (scalar last)");
+  return Quaternion(v[0], v[1], v[2], v[3]);
+}
+
+// The whole of a batch's input, read in large blocks (standard input through its file descriptor: std::cin is
+// synchronised with stdio and reads a character at a time, some 5 times slower for millions of pairs).
+std::string read_all(const std::string& source) {
+  const int fd = source == "-" ? 0 : ::open(source.c_str(), O_RDONLY);
+  if (fd < 0) throw InputError("--batch = " + source + ": cannot read it");
+  std::string text;
+  size_t used = 0;
+  for (;;) {
+    if (text.size() - used < (1u << 20)) text.resize(std::max<size_t>(2 * text.size(), 1u << 22));
+    const ssize_t n = ::read(fd, text.data() + used, text.size() - used);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (fd != 0) ::close(fd);
+      if (n < 0) throw InputError("--batch = " + source + ": cannot read it");
+      break;
+    }
+    used += static_cast<size_t>(n);
+  }
+  text.resize(used);
+  return text;
+}
+
+int batch_slew_times(const AgilityModel& model, const cxxopts::ParseResult& r, std::ostream& out) {
+  const std::string source = r["batch"].as<std::string>();
+  const SlewPairs pairs = parse_slew_pairs(read_all(source), source == "-" ? "stdin" : source);
+  DirectSlewFn direct;
+  if (r.count("check"))
+    direct = [&](const Eigen::Vector3d& axis, double angle_deg) {
+      const DirectSlew d = direct_slew_time(model.data(), axis, angle_deg);
+      return std::pair{d.T_s, d.status};
+    };
+  const std::string csv = slew_times_csv(model, pairs, source == "-" ? "stdin" : source, direct);
+  if (r.count("out"))
+    io::write_file_atomically(r["out"].as<std::string>(), csv);
+  else
+    out << csv;
+  return 0;
+}
+
+}  // namespace
+
+int slew_time_command(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options = slew_time_options();
+  const auto r = parse_options(options, "cmgatlas slew-time", args);
+  if (r.count("help")) return out << options.help(), 0;
+  if (!r.count("model")) throw InputError("--model: required (an agility file made by cmgatlas agility)");
+  const AgilityModel model = AgilityModel::load(r["model"].as<std::string>());
+  if (r.count("batch")) {
+    if (r.count("from") || r.count("to") || r.count("axis") || r.count("angle-deg"))
+      throw InputError("--batch: takes its pairs from the file; drop --from, --to, --axis and --angle-deg");
+    return batch_slew_times(model, r, out);
+  }
+  SlewAnswer a;
+  if (r.count("from") || r.count("to")) {
+    if (!r.count("from") || !r.count("to")) throw InputError("--from and --to: both are needed");
+    if (r.count("axis") || r.count("angle-deg"))
+      throw InputError("--axis: give --from and --to, or --axis and --angle-deg");
+    const Quaternion q1 = parse_quaternion(r["from"].as<std::string>(), "--from");
+    const Quaternion q2 = parse_quaternion(r["to"].as<std::string>(), "--to");
+    a = body_rotation(q1, q2, "--from/--to");
+  } else if (r.count("axis") && r.count("angle-deg")) {
+    const Eigen::Vector3d axis = parse_vector3(r["axis"].as<std::string>(), "--axis");
+    with_flag("--axis", [&] { validate_axis(axis, "axis"); });
+    a.axis = axis.normalized();
+    a.angle_deg = parse_number_list(r["angle-deg"].as<std::string>(), "--angle-deg").at(0);
+  } else {
+    throw InputError("slew-time: give --from Q --to Q, --axis X,Y,Z --angle-deg A, or --batch FILE|-");
+  }
+  a.T_s = with_flags({{"angle_deg", "--angle-deg"}}, [&] { return model.time_for(a.axis, a.angle_deg); });
+  std::optional<DirectSlew> direct;
+  if (r.count("check")) direct = direct_slew_time(model.data(), a.axis, a.angle_deg);
+  if (r.count("json")) {
+    nlohmann::json j = {{"T_s", a.T_s},
+                        {"axis", {a.axis.x(), a.axis.y(), a.axis.z()}},
+                        {"angle_deg", a.angle_deg},
+                        {"kind", to_string(model.kind())}};
+    if (direct) {
+      j["T_direct_s"] = direct->T_s ? nlohmann::json(*direct->T_s) : nlohmann::json();
+      j["direct_status"] = direct->status;
+    }
+    out << j.dump(2) << "\n";
+    return 0;
+  }
+  char line[160];
+  std::snprintf(line, sizeof line, "T = %.4f s (%s model) for %.4f deg about [%.6f, %.6f, %.6f] (body frame)\n", a.T_s,
+                std::string(to_string(model.kind())).c_str(), a.angle_deg, a.axis.x(), a.axis.y(), a.axis.z());
+  out << line;
+  if (direct) {
+    if (direct->T_s)
+      std::snprintf(line, sizeof line, "direct T = %.4f s: the model is %+.3f%% off\n", *direct->T_s,
+                    100.0 * (a.T_s / *direct->T_s - 1.0));
+    else
+      std::snprintf(line, sizeof line, "direct computation: %s\n", direct->status.c_str());
+    out << line;
+  }
+  return 0;
+}
+
+}  // namespace cmgatlas::app

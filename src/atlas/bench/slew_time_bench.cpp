@@ -1,0 +1,139 @@
+#include "atlas/bench/slew_time_bench.h"
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "agility/slew_batch.h"
+#include "atlas/agility/agility_compute.h"
+#include "atlas/bench/bench_support.h"
+#include "atlas/common/machine.h"
+#include "atlas/common/text_format.h"
+#include "atlas/maps/map_compute.h"
+#include "errors/input_error.h"
+#include "maneuver/approximate.h"
+
+namespace cmgatlas::atlas {
+
+namespace {
+
+SlewPairs random_pairs(long n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  SlewPairs p;
+  p.from.reserve(4 * n), p.to.reserve(4 * n);
+  for (long i = 0; i < n; ++i)
+    for (std::vector<double>* v : {&p.from, &p.to}) {
+      Eigen::Vector4d q(g(rng), g(rng), g(rng), g(rng));
+      q.normalize();
+      v->insert(v->end(), {q[0], q[1], q[2], q[3]});
+    }
+  return p;
+}
+
+}  // namespace
+
+void validate(const SlewTimeBenchRequest& q) {
+  if (q.pairs < 1 || q.pairs > 100000000)
+    throw InputError("slew_time_bench.pairs = " + std::to_string(q.pairs) + ": must be in [1, 1e8]");
+  if (q.direct_pairs < 1 || q.direct_pairs > 100000)
+    throw InputError("slew_time_bench.direct_pairs = " + std::to_string(q.direct_pairs) + ": must be in [1, 1e5]");
+}
+
+SlewTimeBenchResult run_slew_time_bench(const SlewTimeBenchRequest& q) {
+  validate(q);
+  SlewTimeBenchResult r;
+  r.request = q;
+  r.cpu = cpu_model();
+  const Scenario paper = builtin_scenario("table2");
+  double t0 = bench::now_s();
+  std::optional<AgilityModel> model;
+  if (q.model.empty()) {
+    AgilityRequest a;
+    a.scenario = paper;
+    a.grid = "latlong:5";
+    model.emplace(compute_agility(a));
+  } else {
+    model.emplace(AgilityModel::load(q.model));
+  }
+  r.model_s = bench::now_s() - t0;
+  r.grid = "latlong:" + shortest(model->data().grid_step_deg);
+  r.directions = model->data().directions.size(), r.angles = model->data().angles_deg.size();
+  const SlewPairs pairs = random_pairs(q.pairs, q.seed);
+  std::vector<double> T(static_cast<size_t>(q.pairs));
+  t0 = bench::now_s();
+  model->slew_times(pairs.from.data(), pairs.to.data(), pairs.size(), T.data());
+  r.memory_s = bench::now_s() - t0;
+  const std::string input = slew_pairs_csv(pairs);
+  t0 = bench::now_s();
+  const SlewPairs parsed = parse_slew_pairs(input, "bench");
+  r.parse_s = bench::now_s() - t0;
+  const std::string output = slew_times_csv(*model, parsed, "bench");
+  r.csv_s = bench::now_s() - t0;
+  // The CSV's T column read back against the batch in memory.
+  const char* p = output.data() + output.find('\n') + 1;
+  for (size_t i = 0; i < T.size(); ++i) {
+    const double v = std::strtod(p, nullptr);
+    if (T[i] > 0.0) r.max_rel_difference = std::max(r.max_rel_difference, std::abs(v / T[i] - 1.0));
+    p = std::strchr(p, '\n') + 1;
+  }
+  // The baseline: the direct approximate estimate of the first pairs, for the model's own scenario.
+  const Scenario s = q.model.empty() ? paper : scenario_from_toml(model->data().scenario_toml, q.model);
+  const MapRequest m = map_request(s);
+  const Spacecraft sc = to_spacecraft(m.spacecraft, m.array);
+  ApproximateOptions ao;
+  ao.mode = m.mode;
+  const ManeuverPlanner planner(sc, ao);
+  t0 = bench::now_s();
+  for (int i = 0; i < q.direct_pairs; ++i) {
+    const SlewAnswer a =
+        body_rotation(Quaternion(&pairs.from[4 * (i % q.pairs)]), Quaternion(&pairs.to[4 * (i % q.pairs)]));
+    if (a.angle_deg > 0.0) planner.estimate(a.axis, a.angle_deg * 3.141592653589793 / 180.0);
+  }
+  r.direct_s = bench::now_s() - t0;
+  return r;
+}
+
+nlohmann::json bench_json(const SlewTimeBenchResult& r) {
+  return {
+      {"model", r.request.model.empty() ? nlohmann::json("paper scenario, computed") : nlohmann::json(r.request.model)},
+      {"grid", r.grid},
+      {"directions", r.directions},
+      {"angles", r.angles},
+      {"pairs", r.request.pairs},
+      {"seed", r.request.seed},
+      {"model_s", r.model_s},
+      {"memory_s", r.memory_s},
+      {"memory_pairs_per_s", r.memory_pairs_per_s()},
+      {"csv_s", r.csv_s},
+      {"csv_parse_s", r.parse_s},
+      {"csv_pairs_per_s", r.csv_pairs_per_s()},
+      {"direct_pairs", r.request.direct_pairs},
+      {"direct_pairs_per_s", r.direct_pairs_per_s()},
+      {"csv_over_direct", r.csv_pairs_per_s() / r.direct_pairs_per_s()},
+      {"target_pairs_per_s", kSlewTimeTargetPairsPerS},
+      {"meets_target", r.csv_pairs_per_s() >= kSlewTimeTargetPairsPerS},
+      {"max_rel_difference", r.max_rel_difference},
+      {"threads", 1},
+      {"cpu", r.cpu}};
+}
+
+std::string bench_text(const SlewTimeBenchResult& r) {
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "bench slew-time: %s model, grid %s (%zu directions x %zu angles), %ld seeded random pairs, one "
+                "core, CPU %s\n"
+                "  model %s:        %8.3f s\n"
+                "  batch in memory:    %8.3f s  %12.0f pairs/s\n"
+                "  batch CSV to CSV:   %8.3f s  %12.0f pairs/s  (target %.0f: %s; reading the CSV %.3f s)\n"
+                "  direct estimate:    %8.3f s  %12.0f pairs/s  (%d pairs; the CSV batch is %.0fx faster)\n",
+                r.request.model.empty() ? "the paper scenario's approximate" : r.request.model.c_str(), r.grid.c_str(),
+                r.directions, r.angles, r.request.pairs, r.cpu.c_str(),
+                r.request.model.empty() ? "computed" : "loaded  ", r.model_s, r.memory_s, r.memory_pairs_per_s(),
+                r.csv_s, r.csv_pairs_per_s(), kSlewTimeTargetPairsPerS,
+                r.csv_pairs_per_s() >= kSlewTimeTargetPairsPerS ? "met" : "NOT met", r.parse_s, r.direct_s,
+                r.direct_pairs_per_s(), r.request.direct_pairs, r.csv_pairs_per_s() / r.direct_pairs_per_s());
+  return buf;
+}
+
+}  // namespace cmgatlas::atlas
