@@ -63,6 +63,12 @@ include(CTest)
 add_subdirectory(src)
 add_subdirectory(render)
 add_subdirectory(reports)
+# The Python module of the agility model (python/), for the system Python: not in the sanitizer or fuzz builds, whose
+# instrumented code an uninstrumented interpreter cannot load.
+option(CMGATLAS_PYTHON "Build the Python module cmgatlas (python/; pybind11)" ON)
+if(CMGATLAS_PYTHON AND NOT CMGATLAS_SANITIZE AND NOT CMGATLAS_FUZZ)
+  add_subdirectory(python)
+endif()
 
 if(BUILD_TESTING)
   find_package(doctest REQUIRED)

@@ -27,6 +27,9 @@ packages=(
   slurm-wlm munge procps
   # scripts/check_format.sh: the C++ files a commit changed against .clang-format.
   clang-format-14
+  # The agility model's HDF5 files (libhdf5-dev), its Python module (python/: pybind11 for the system Python) and the
+  # module's test (numpy, and h5py reading the file).
+  libhdf5-dev pybind11-dev python3-dev python3-numpy python3-h5py
 )
 
 # Node runs the glTF validator in the tests; Debian's nodejs and npm unless a Node is already there.
@@ -54,3 +57,13 @@ fi
 
 cmake -S "$here" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
 cmake --build "$build_dir"
+
+# The system Python imports the module (import cmgatlas) from the build's python folder, named in a .pth file.
+python_dir=$(cd "$build_dir" && pwd)/python
+site_dir=$(/usr/bin/python3 -c 'import site; print(site.getsitepackages()[0])')
+if [ "$(id -u)" -eq 0 ]; then
+  mkdir -p "$site_dir" && echo "$python_dir" >"$site_dir/cmgatlas.pth"
+  echo "setup: /usr/bin/python3 imports cmgatlas from $python_dir ($site_dir/cmgatlas.pth)"
+else
+  echo "setup: not root, so no $site_dir/cmgatlas.pth; for import cmgatlas: export PYTHONPATH=$python_dir"
+fi
