@@ -99,6 +99,17 @@ add_test(NAME "reliability: fault injection (full, read-only, vanished output; s
 set_tests_properties("reliability: fault injection (full, read-only, vanished output; signals; a cache symlink attack)"
                      PROPERTIES LABELS app_tests TIMEOUT 1200)
 
+# Issue 35, acceptances 3 and 4: the Python module (python/) in the system Python gives the times of `cmgatlas
+# slew-time`, and h5py and Python's csv module read the agility file and its CSV twin (tests/python).
+if(TARGET cmgatlas_python)
+  add_test(NAME "python: the cmgatlas module gives the times of slew-time, h5py and csv read the agility file"
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python/agility_module_test.py
+                   $<TARGET_FILE:cmgatlas> ${CMAKE_CURRENT_BINARY_DIR}/tmp/agility_module)
+  set_tests_properties("python: the cmgatlas module gives the times of slew-time, h5py and csv read the agility file"
+                       PROPERTIES LABELS "python;app_tests" TIMEOUT 120
+                                  ENVIRONMENT "PYTHONPATH=$<TARGET_FILE_DIR:cmgatlas_python>")
+endif()
+
 # The commit-msg hook and its installer (scripts/git): the subject rule of CONTRIBUTING.md.
 add_test(NAME "commit-msg: subjects of at most 72 characters as area: what changed, the body after a blank line"
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/commit_msg_test.sh ${PROJECT_SOURCE_DIR})
