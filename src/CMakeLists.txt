@@ -152,6 +152,7 @@ add_library(cmgatlas_atlas STATIC
   atlas/maps/map_table.cpp
   atlas/maps/optimal_map.cpp
   atlas/maps/timemap_source.cpp
+  atlas/report/report_agility.cpp
   atlas/report/report_figures.cpp
   atlas/report/report_history.cpp
   atlas/report/report_laws.cpp
@@ -166,6 +167,7 @@ add_library(cmgatlas_atlas STATIC
   atlas/runner/result_codec.cpp
   atlas/runner/stage_cache.cpp
   atlas/runner/stage_runner.cpp
+  atlas/stages/agility_figures.cpp
   atlas/stages/figures.cpp
   atlas/stages/meshes.cpp
   atlas/stages/modification.cpp

@@ -62,7 +62,7 @@ cmgatlas_test(app_unit_tests
   LIBS cmgatlas::app SQLite::SQLite3)
 cmgatlas_test(app_tests
   SOURCES app/agility_cli_test.cpp app/cli_test.cpp app/closed_loop_cli_test.cpp app/data_files_test.cpp app/nightly_test.cpp app/pipeline_test.cpp app/ranges_test.cpp
-          app/reliability_test.cpp
+          app/reliability_test.cpp app/agility_figures_test.cpp
   LIBS nlohmann_json::nlohmann_json cmgatlas::render cmgatlas::atlas)
 add_dependencies(app_tests cmgatlas)
 cmgatlas_test(property_tests

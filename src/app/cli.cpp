@@ -67,10 +67,12 @@ const std::vector<Command> kCommands = {
        "meshes with checks, exported through assimp"}}},
     {"render",
      render_command,
-     {{"render envelope|singular|timemap|fig7 [--view iso] [--column single|double] [--font-pt 8] [--dpi 300]\n"
+     {{"render envelope|singular|timemap|fig7|agility [--view iso] [--column single|double] [--font-pt 8] [--dpi 300]\n"
        "       [--out FILE.png|.pdf]",
        "offscreen figures (OSMesa, Dear ImGui)"}}},
-    {"plot", plot_command, {{"plot fig9|fig10|heatmap|histogram [--out FILE.svg|.pdf|.png]", "2-D figures (PLplot)"}}},
+    {"plot",
+     plot_command,
+     {{"plot fig9|fig10|heatmap|histogram|agility|agility-ratio [--out FILE.svg|.pdf|.png]", "2-D figures (PLplot)"}}},
     {"bench",
      bench_command,
      {{"bench approx|optimal|render", "speed against Table 4 and same-run baselines"},

@@ -5,6 +5,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
+#include "atlas/agility/agility_compute.h"
 #include "atlas/stages.h"
 #include "errors/input_error.h"
 
@@ -12,10 +13,17 @@ namespace cmgatlas::app {
 namespace {
 
 cxxopts::Options plot_options() {
-  cxxopts::Options options("cmgatlas plot",
-                           "2-D figures with PLplot: fig9, fig10, heatmap, histogram (.svg, .pdf or .png)");
-  options.add_options()("what", "fig9 | fig10 | heatmap | histogram", cxxopts::value<std::string>())(
-      "dir", "fig9: a `cmgatlas modify` folder; fig10: a `cmgatlas simulate` folder", cxxopts::value<std::string>())(
+  cxxopts::Options options(
+      "cmgatlas plot",
+      "2-D figures with PLplot: fig9, fig10, heatmap, histogram, agility, agility-ratio (.svg, .pdf or .png)");
+  options.add_options()("what", "fig9 | fig10 | heatmap | histogram | agility | agility-ratio",
+                        cxxopts::value<std::string>())(
+      "model", "agility, agility-ratio: a `cmgatlas agility --out` file", cxxopts::value<std::string>())(
+      "T-s", "agility: the times [s] of its panels, e.g. 10,20,40 (default: 5 spread over the model's)",
+      cxxopts::value<std::string>())(
+      "angles-deg", "agility-ratio: the model's angles of its panels, e.g. 30,90,180 (default: those nearest these)",
+      cxxopts::value<std::string>())("dir", "fig9: a `cmgatlas modify` folder; fig10: a `cmgatlas simulate` folder",
+                                     cxxopts::value<std::string>())(
       "panel", "fig10: error | det | rates | omega", cxxopts::value<std::string>()->default_value("error"))(
       "map", "heatmap, histogram: a `cmgatlas map` folder (heatmap default: compute the config's map)",
       cxxopts::value<std::string>())("angle-deg", "heatmap, histogram: which angle (default: the map's first)",
@@ -35,15 +43,17 @@ cxxopts::Options plot_options() {
 }
 
 atlas::PlotFigure figure_named(const cxxopts::ParseResult& r) {
-  if (!r.count("what")) throw InputError("cmgatlas plot: expected fig9, fig10, heatmap or histogram");
-  static const std::map<std::string, atlas::PlotFigure> kFigures = {{"fig9", atlas::PlotFigure::kFig9},
-                                                                    {"fig10", atlas::PlotFigure::kFig10},
-                                                                    {"heatmap", atlas::PlotFigure::kHeatmap},
-                                                                    {"histogram", atlas::PlotFigure::kHistogram}};
+  if (!r.count("what"))
+    throw InputError("cmgatlas plot: expected fig9, fig10, heatmap, histogram, agility or agility-ratio");
+  static const std::map<std::string, atlas::PlotFigure> kFigures = {
+      {"fig9", atlas::PlotFigure::kFig9},       {"fig10", atlas::PlotFigure::kFig10},
+      {"heatmap", atlas::PlotFigure::kHeatmap}, {"histogram", atlas::PlotFigure::kHistogram},
+      {"agility", atlas::PlotFigure::kAgility}, {"agility-ratio", atlas::PlotFigure::kAgilityRatio}};
   const std::string what = r["what"].as<std::string>();
   const auto it = kFigures.find(what);
   if (it == kFigures.end())
-    throw InputError("cmgatlas plot " + what + ": unknown; expected fig9, fig10, heatmap or histogram");
+    throw InputError("cmgatlas plot " + what +
+                     ": unknown; expected fig9, fig10, heatmap, histogram, agility or agility-ratio");
   return it->second;
 }
 
@@ -68,6 +78,9 @@ atlas::PlotRequest plot_request(const cxxopts::ParseResult& r) {
   }
   if (r.count("map")) q.map_dir = r["map"].as<std::string>();
   if (r.count("angle-deg")) q.angle_deg = r["angle-deg"].as<double>();
+  if (r.count("model")) q.model = r["model"].as<std::string>();
+  if (r.count("T-s")) q.times_s = atlas::parse_angle_list(r["T-s"].as<std::string>(), "--T-s");
+  if (r.count("angles-deg")) q.angles_deg = atlas::parse_angle_list(r["angles-deg"].as<std::string>(), "--angles-deg");
   return q;
 }
 
@@ -86,6 +99,9 @@ int plot_command(const std::vector<std::string>& args, std::ostream& out) {
               {"out", "--out"},
               {"panel", "--panel"},
               {"bins", "--bins"},
+              {"model", "--model"},
+              {"T_s", "--T-s"},
+              {"angles_deg", "--angles-deg"},
               {"angle_deg", "--angle-deg"},
               {"map =", "--map ="},
               {"histogram", "plot histogram"},

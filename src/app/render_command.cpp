@@ -14,8 +14,12 @@ namespace {
 
 cxxopts::Options render_options() {
   cxxopts::Options options("cmgatlas render", "Offscreen figures of the envelope, the singular surfaces and time maps");
-  options.add_options()("what", "envelope | singular | timemap | fig7 (approximate | optimal | ratio of one angle)",
-                        cxxopts::value<std::string>())(
+  options.add_options()("what",
+                        "envelope | singular | timemap | fig7 (approximate | optimal | ratio of one angle) | agility "
+                        "(an agility model's envelope)",
+                        cxxopts::value<std::string>())("model", "agility: a `cmgatlas agility --out` file",
+                                                       cxxopts::value<std::string>())(
+      "T-s", "agility: the time [s] (default: the middle of 5 spread over the model's)", cxxopts::value<double>())(
       "map", "folder of a `cmgatlas map` run (timemap; default: compute the config's map)",
       cxxopts::value<std::string>())("angle-deg", "timemap: which angle of the map (default: its first)",
                                      cxxopts::value<double>())(
@@ -47,15 +51,16 @@ cxxopts::Options render_options() {
 }
 
 atlas::RenderFigure figure_named(const cxxopts::ParseResult& r) {
-  if (!r.count("what")) throw InputError("cmgatlas render: expected envelope, singular, timemap or fig7");
+  if (!r.count("what")) throw InputError("cmgatlas render: expected envelope, singular, timemap, fig7 or agility");
   static const std::map<std::string, atlas::RenderFigure> kFigures = {{"envelope", atlas::RenderFigure::kEnvelope},
                                                                       {"singular", atlas::RenderFigure::kSingular},
                                                                       {"timemap", atlas::RenderFigure::kTimemap},
-                                                                      {"fig7", atlas::RenderFigure::kFig7}};
+                                                                      {"fig7", atlas::RenderFigure::kFig7},
+                                                                      {"agility", atlas::RenderFigure::kAgility}};
   const std::string what = r["what"].as<std::string>();
   const auto it = kFigures.find(what);
   if (it == kFigures.end())
-    throw InputError("cmgatlas render " + what + ": unknown; expected envelope, singular, timemap or fig7");
+    throw InputError("cmgatlas render " + what + ": unknown; expected envelope, singular, timemap, fig7 or agility");
   return it->second;
 }
 
@@ -93,6 +98,8 @@ atlas::RenderRequest render_request(const cxxopts::ParseResult& r) {
   q.scenario = load_scenario(optional_flag<std::string>(r, "config"), "table2");
   if (r.count("map")) q.map_dir = r["map"].as<std::string>();
   q.angle_deg = optional_flag<double>(r, "angle-deg");
+  q.model = optional_flag<std::string>(r, "model").value_or("");
+  q.T_s = optional_flag<double>(r, "T-s");
   return q;
 }
 
@@ -133,6 +140,8 @@ int render_command(const std::vector<std::string>& args, std::ostream& out) {
                                               {"colormap", "--colormap"},
                                               {"kind", "--kind"},
                                               {"angle_deg", "--angle-deg"},
+                                              {"model", "--model"},
+                                              {"T_s", "--T-s"},
                                               {"map =", "--map ="}},
                                              [&] { return atlas::render_figure(q); });
   bars.finish();

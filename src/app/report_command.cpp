@@ -66,7 +66,11 @@ cxxopts::Options report_options() {
       "laws",
       "steering laws to fly over the optimal map in closed loop, e.g. pinv,sr,gsr,null: the section \"Steering laws "
       "against the optimum\" (settle time over the optimal T per cell, trapped cells, each law's worst path)",
-      cxxopts::value<std::string>())("quiet", "no progress; one summary line")("h,help", "this help");
+      cxxopts::value<std::string>())(
+      "agility",
+      "the section \"Agility envelope\": the scenario's approximate agility model (data/agility.h5 and .csv, on "
+      "latlong:3, quick latlong:10), the largest angle reached in T per axis as heat maps and a surface, and the "
+      "worst, mean and best per T")("quiet", "no progress; one summary line")("h,help", "this help");
   add_print_options(options, "of every figure; default: the preset's, one column, 8 pt");
   return options;
 }
@@ -100,6 +104,7 @@ atlas::ReportRequest report_request(const cxxopts::ParseResult& r) {
   with_flag("--config", [&] { to_spacecraft(q.maps_scenario); });  // an array every stage takes, before any work
   if (r.count("arrays")) atlas::set_arrays(q, split(r["arrays"].as<std::string>(), ','), "--arrays");
   if (r.count("laws")) q.laws = parse_steering_laws(r["laws"].as<std::string>(), "--laws");
+  q.agility = r.count("agility") > 0;
   q.date = report_time();
   q.commit = run_commit();
   const io::Environment& env = io::environment();

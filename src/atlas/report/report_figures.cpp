@@ -1,5 +1,6 @@
 #include "atlas/report/report_internal.h"
 #include "atlas/runner/result_codec.h"
+#include "atlas/stages/agility_figures.h"
 
 namespace cmgatlas::atlas {
 namespace {
@@ -304,6 +305,33 @@ void add_laws_jobs(const FigureContext& c, std::vector<BatchJob>& jobs) {
   }
 }
 
+// report --agility: the agility envelope as heat maps, a panel per T, two to a row across two journal columns, and
+// as a surface.
+void add_agility_jobs(const FigureContext& c, std::vector<BatchJob>& jobs) {
+  const ReportRequest& q = c.request;
+  if (!q.agility) return;
+  const ReportRuns& runs = c.runs;
+  const CompositeLayout heat = agility_layout(overview_size(q));
+  const int cols = heat.cols;
+  jobs.push_back(plot_job(
+      c, "plot: agility envelope", {kAgilityStage},
+      [&runs, cols](const std::string& path, const render::PlotPage& page) {
+        const AgilityModel model(*runs.agility);
+        render::plot_heatmaps(
+            path, page, agility_envelope_panels(model.data(), agility_envelope(model, report_agility_times_s(model))),
+            cols);
+      },
+      "figures/agility_envelope.png", {{"cols", cols}}, heat.panel));
+  const int level = q.preset.mesh_level;
+  jobs.push_back(surface_job(c, "figure: agility surface", {kAgilityStage},
+                             [&runs, level] {
+                               const AgilityModel model(*runs.agility);
+                               return agility_surface_figure(model, report_agility_surface_time_s(model), level,
+                                                             Colormap::by_name("viridis"));
+                             },
+                             "figures/agility_surface.png", {{"level", level}}));
+}
+
 }  // namespace
 
 std::vector<BatchJob> figure_jobs(const FigureContext& c) {
@@ -320,6 +348,7 @@ std::vector<BatchJob> figure_jobs(const FigureContext& c) {
   jobs.push_back(fig9_job(c, control_style));
   add_comparison_jobs(c, jobs);
   add_laws_jobs(c, jobs);
+  add_agility_jobs(c, jobs);
   add_fig10_jobs(c, control_style, jobs);
   return jobs;
 }

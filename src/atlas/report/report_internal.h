@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "agility/agility_model.h"
 #include "atlas/maps/map_compute.h"
 #include "atlas/report/report_pipeline.h"
 #include "atlas/runner/stage_runner.h"
@@ -32,6 +33,7 @@ inline const std::string kSimulateStage = "control simulation";
 inline const std::string kEnvelopeFigure = "figure: envelope";
 inline const std::string kHistoryStage = "run history";
 inline const std::string kLawsStage = "closed-loop steering laws";
+inline const std::string kAgilityStage = "agility model";
 
 /// The typed results of a report's stages; empty where a stage failed or was skipped.
 struct ReportRuns {
@@ -46,6 +48,8 @@ struct ReportRuns {
   std::optional<MapRun> laws;
   std::vector<TimemapSlice> laws_slices;
   std::vector<ClosedLoopPath> law_paths;
+  /// report --agility: the scenario's approximate agility model (agility_grid of the preset).
+  std::optional<AgilityData> agility;
   std::string gl_renderer = "unknown (the envelope figure failed)";
 };
 
@@ -75,6 +79,15 @@ ColorRange compared_range(const ReportRuns& runs, const std::vector<ComparedArra
 
 /// report --laws: the stage that flies the free-path map in closed loop with each law (after the maps).
 void run_laws(const ReportRequest& request, StageRunner& runner, ReportRuns& runs);
+
+/// report --agility: the agility model's grid of a preset, latlong:10 for quick and latlong:3 for the others.
+std::string agility_grid(const ReportPreset& preset);
+/// report --agility: the stage that computes the scenario's approximate agility model and writes it as
+/// data/agility.h5 and data/agility.csv.
+void run_agility(const ReportRequest& request, StageRunner& runner, ReportRuns& runs);
+/// The times [s] of the report's agility envelope (default_envelope_times_s), and the one its surface draws.
+std::vector<double> report_agility_times_s(const AgilityModel& model);
+double report_agility_surface_time_s(const AgilityModel& model);
 
 /// The report's figures as jobs of one batch, each with the stages it needs.
 std::vector<BatchJob> figure_jobs(const FigureContext& context);

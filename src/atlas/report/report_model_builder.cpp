@@ -417,6 +417,7 @@ void write_report_files(const ReportRequest& q, const ReportRuns& runs, StageRun
   model.sections.push_back(table3_section(q, numbers));
   if (!q.arrays.empty()) model.sections.push_back(comparison_section(q, runs, numbers));
   if (!q.laws.empty()) model.sections.push_back(laws_section(q, runs));
+  if (q.agility) model.sections.push_back(agility_section(q, runs));
   if (q.baseline || !q.baseline_name.empty())
     model.sections.push_back(baseline_section(q, numbers, outcome.regressions));
   model.sections.push_back(trajectories_section(q, runs));

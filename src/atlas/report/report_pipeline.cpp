@@ -203,6 +203,7 @@ std::string report_scenario_hash(const ReportRequest& q) {
   std::string laws;  // none: the hash as before --laws
   for (SteeringLaw l : q.laws) laws += (laws.empty() ? "laws " : ",") + std::string(to_string(l));
   if (!laws.empty()) arrays += (arrays.empty() ? "" : "\n") + laws;
+  if (q.agility) arrays += (arrays.empty() ? "" : "\n") + std::string("agility");  // none: the hash as before
   return io::sha256_hex("preset " + q.preset.name + "\n" + eigen + (arrays.empty() ? "" : arrays + "\n") + "maps\n" +
                         scenario_to_toml(q.maps_scenario) + "control\n" + scenario_to_toml(q.control_scenario));
 }
@@ -381,6 +382,7 @@ ReportOutcome build_report(const ReportRequest& q, const fs::path& dir) {
   StageRunner runner(options);
   run_maps(q, runner, runs);
   run_laws(q, runner, runs);
+  run_agility(q, runner, runs);
   run_meshes(q, runner, runs);
   run_control(q, runner, runs);
   runner.run_batch(figures);

@@ -76,6 +76,8 @@ struct ReportRequest {
   std::vector<ArrayChoice> arrays;
   /// report --laws: the steering laws flown over the optimal map in closed loop; empty: no such section.
   std::vector<SteeringLaw> laws;
+  /// report --agility: the scenario's approximate agility model, its envelope and the section "Agility envelope".
+  bool agility = false;
   ReportHooks hooks;
 };
 

@@ -56,6 +56,10 @@ reports::ReportSection table3_section(const ReportRequest& request, const Report
 /// (which law comes closest, where each is trapped and which singular surface its worst cell met), the heat maps per
 /// angle and each law's worst path (run_laws' results).
 reports::ReportSection laws_section(const ReportRequest& request, const ReportRuns& runs);
+/// report --agility: "Agility envelope": the model's grid and file, the worst, mean and best reach per T as a table,
+/// sentences from the data (the worst and best axes, the time every axis needs for the largest angle), the envelope's
+/// heat maps and its surface (run_agility's model).
+reports::ReportSection agility_section(const ReportRequest& request, const ReportRuns& runs);
 reports::ReportSection comparison_section(const ReportRequest& request, const ReportRuns& runs,
                                           const ReportNumbers& numbers);
 

@@ -252,6 +252,45 @@ SimulationRun decode_simulation_run(std::string_view bytes, const Scenario& scen
   });
 }
 
+std::string encode_result(const AgilityData& d) {
+  return to_bytes({{"kind", to_string(d.kind)},
+                   {"grid_step_deg", d.grid_step_deg},
+                   {"angles_deg", d.angles_deg},
+                   {"directions", d.directions},
+                   {"latitude_deg", d.latitude_deg},
+                   {"longitude_deg", d.longitude_deg},
+                   {"area_weights", d.area_weights},
+                   {"T_approx_s", d.T_approx_s},
+                   {"T_optimal_s", d.T_optimal_s},
+                   {"T_eigen_axis_s", d.T_eigen_axis_s},
+                   {"optimal_verified", d.optimal_verified},
+                   {"eigen_axis_verified", d.eigen_axis_verified},
+                   {"scenario_toml", d.scenario_toml},
+                   {"provenance_json", d.provenance_json}});
+}
+
+AgilityData decode_agility_data(std::string_view bytes) {
+  return decoded([&] {
+    const nlohmann::json j = from_bytes(bytes);
+    AgilityData d;
+    d.kind = parse_agility_kind(j.at("kind").get<std::string>(), "kind");
+    j.at("grid_step_deg").get_to(d.grid_step_deg);
+    j.at("angles_deg").get_to(d.angles_deg);
+    j.at("directions").get_to(d.directions);
+    j.at("latitude_deg").get_to(d.latitude_deg);
+    j.at("longitude_deg").get_to(d.longitude_deg);
+    j.at("area_weights").get_to(d.area_weights);
+    j.at("T_approx_s").get_to(d.T_approx_s);
+    j.at("T_optimal_s").get_to(d.T_optimal_s);
+    j.at("T_eigen_axis_s").get_to(d.T_eigen_axis_s);
+    j.at("optimal_verified").get_to(d.optimal_verified);
+    j.at("eigen_axis_verified").get_to(d.eigen_axis_verified);
+    j.at("scenario_toml").get_to(d.scenario_toml);
+    j.at("provenance_json").get_to(d.provenance_json);
+    return d;
+  });
+}
+
 nlohmann::json to_key_json(const SpacecraftConfig& s) { return s; }
 nlohmann::json to_key_json(const ManeuverConfig& m) { return m; }
 // The default array keys as "roof" (and is left out of a key that has no array), as before other arrays existed.

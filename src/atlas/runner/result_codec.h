@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "agility/agility_model.h"
 #include "atlas/maps/map_compute.h"
 #include "atlas/stages/modification.h"
 #include "atlas/stages/simulation.h"
@@ -26,6 +27,10 @@ ModificationRun decode_modification_run(std::string_view bytes, const Scenario& 
 
 std::string encode_result(const SimulationRun& run);
 SimulationRun decode_simulation_run(std::string_view bytes, const Scenario& scenario);
+
+/// An agility model's data (report --agility), every field.
+std::string encode_result(const AgilityData& data);
+AgilityData decode_agility_data(std::string_view bytes);
 
 /// The scenario's parts as JSON, for the stage cache keys: each stage's key holds the parts it reads.
 nlohmann::json to_key_json(const SpacecraftConfig& spacecraft);

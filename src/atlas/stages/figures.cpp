@@ -230,6 +230,16 @@ render::HeatmapPanel heatmap_panel(const TimemapSlice& sl, TimemapKind kind,
 
 }  // namespace
 
+render::HeatmapPanel latlong_heatmap_panel(const std::string& title, const std::vector<double>& latitude_deg,
+                                           const std::vector<double>& longitude_deg, const std::vector<double>& values,
+                                           const ColorRange& range, const std::string& value_label) {
+  TimemapSeries ser;
+  ser.latitude_deg = latitude_deg, ser.longitude_deg = longitude_deg, ser.values = values;
+  ser.directions.resize(values.size());  // latlong_grid reads the angles only
+  const LatLongGrid g = latlong_grid(ser, TimemapKind::kApprox);
+  return {title, g.lats, g.lons, g.values, Colormap::by_name("viridis"), range, value_label};
+}
+
 std::vector<render::HeatmapPanel> law_heatmap_panels(const TimemapSlice& slice) {
   std::vector<render::HeatmapPanel> out;
   const ColorRange range = timemap_range(slice, TimemapKind::kSettleRatio);

@@ -73,6 +73,12 @@ std::vector<SurfaceFigure> fig7_panels(const TimemapSlice& slice, const Colormap
 
 /// The same three of a latlong slice as heat maps, on the slice's own grid.
 std::vector<render::HeatmapPanel> heatmap_panels(const TimemapSlice& slice, bool short_titles = false);
+/// One heat-map panel of values per direction of a latlong grid (latitude_deg, longitude_deg per value; a pole fills
+/// its row, the longitude circle closed at 360°), NaN a cell left blank. Throws InputError naming "heatmap" for fewer
+/// than 2 x 2 latitudes and longitudes.
+render::HeatmapPanel latlong_heatmap_panel(const std::string& title, const std::vector<double>& latitude_deg,
+                                           const std::vector<double>& longitude_deg, const std::vector<double>& values,
+                                           const ColorRange& range, const std::string& value_label);
 /// A closed-loop slice's settle time over T as heat maps, one panel per law in the slice's order, all in one colour
 /// range (timemap_range of kSettleRatio).
 std::vector<render::HeatmapPanel> law_heatmap_panels(const TimemapSlice& slice);

@@ -1,10 +1,12 @@
 #include "atlas/stages/plot_figure.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <vector>
 
+#include "atlas/stages/agility_figures.h"
 #include "atlas/stages/modification.h"
 #include "atlas/stages/simulation.h"
 #include "atlas/stages/timemap_surface.h"
@@ -62,6 +64,54 @@ void plot_map_figure(const PlotRequest& q, const render::PlotPage& page, const P
     plot_timemap_heatmap(sl, q.kind, page, q.out, style);
 }
 
+bool is_agility(PlotFigure f) { return f == PlotFigure::kAgility || f == PlotFigure::kAgilityRatio; }
+
+// An agility figure's panels: one page each, `cols` to a row (agility_layout), or each of size_in.
+struct AgilityPages {
+  render::PlotPage panel;
+  int cols = 1;
+};
+
+AgilityPages agility_pages(const PlotRequest& q) {
+  const CompositeLayout layout = agility_layout(q.print);
+  AgilityPages p{render::plot_page(layout.panel), layout.cols};
+  if (q.size_in) p.panel.width_in = (*q.size_in)[0], p.panel.height_in = (*q.size_in)[1];
+  return p;
+}
+
+void validate_agility(const PlotRequest& q) {
+  if (q.model.empty()) throw InputError("model: required (a `cmgatlas agility --out` file)");
+  for (double T : q.times_s)
+    if (!(T > 0.0) || !std::isfinite(T)) throw InputError("T_s = " + number(T) + ": must be > 0");
+  const std::vector<double>& panels = q.figure == PlotFigure::kAgility ? q.times_s : q.angles_deg;
+  if (panels.size() > kMaxAgilityPanels)
+    throw InputError(std::string(q.figure == PlotFigure::kAgility ? "T_s" : "angles_deg") + ": " +
+                     std::to_string(panels.size()) + " panels; at most " + std::to_string(kMaxAgilityPanels));
+  const AgilityPages p = agility_pages(q);
+  const size_t n = std::max<size_t>(panels.size(), 5);  // the default times are at most 5, the angles 3
+  const size_t cols = std::min<size_t>(p.cols, n), rows = (n + cols - 1) / cols;
+  render::validate_raster(std::lround(cols * p.panel.width_in * p.panel.dpi),
+                          std::lround(rows * p.panel.height_in * p.panel.dpi));
+}
+
+void plot_agility_figure(const PlotRequest& q) {
+  const AgilityModel model = AgilityModel::load(q.model);  // InputError naming the file
+  const AgilityPages p = agility_pages(q);
+  std::vector<render::HeatmapPanel> panels;
+  if (q.figure == PlotFigure::kAgility) {
+    const std::vector<double> times = q.times_s.empty() ? default_envelope_times_s(model) : q.times_s;
+    panels = agility_envelope_panels(model.data(), agility_envelope(model, times));
+  } else {
+    const std::vector<double> angles = q.angles_deg.empty() ? default_ratio_angles_deg(model.data()) : q.angles_deg;
+    panels = agility_ratio_panels(model.data(), angles);
+  }
+  if (!q.titled)
+    for (render::HeatmapPanel& h : panels) h.title.clear();
+  const auto parent = std::filesystem::path(q.out).parent_path();
+  if (!parent.empty()) std::filesystem::create_directories(parent);
+  render::plot_heatmaps(q.out, p.panel, panels, p.cols);
+}
+
 }  // namespace
 
 std::array<double, 2> parse_size_in(const std::string& text, const std::string& field) {
@@ -89,6 +139,7 @@ void validate(const PlotRequest& q) {
   render::plot_device_for(q.out);                                                     // throws naming out
   if (q.figure == PlotFigure::kFig10) validate_fig10_panel(q.panel);
   if (q.figure == PlotFigure::kHistogram) validate_histogram_bins(q.bins);
+  if (is_agility(q.figure)) validate_agility(q);
 }
 
 void plot_figure(const PlotRequest& q) {
@@ -96,7 +147,9 @@ void plot_figure(const PlotRequest& q) {
   const render::PlotPage page = request_page(q);
   // A folder's figures are not known to be the paper's scenario: no paper figure numbers in their titles.
   const PlotStyle style{q.titled, false};
-  if (q.figure == PlotFigure::kFig9 || q.figure == PlotFigure::kFig10)
+  if (is_agility(q.figure))
+    plot_agility_figure(q);
+  else if (q.figure == PlotFigure::kFig9 || q.figure == PlotFigure::kFig10)
     plot_folder_figure(q, page, style);
   else
     plot_map_figure(q, page, style);

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "atlas/common.h"
 #include "atlas/maps/timemap_source.h"
@@ -14,8 +15,12 @@
 namespace cmgatlas::atlas {
 
 /// The 2-D figures that plot_figure draws with PLplot: Fig. 9 from a modification's folder, a Fig. 10 panel from a
-/// simulation's, and a time map's latitude-longitude heat map or ratio histogram.
-enum class PlotFigure { kFig9, kFig10, kHeatmap, kHistogram };
+/// simulation's, a time map's latitude-longitude heat map or ratio histogram, and an agility model's envelope (a
+/// panel per T) or eigen-axis ratio map (a panel per angle) on its latitude-longitude grid.
+enum class PlotFigure { kFig9, kFig10, kHeatmap, kHistogram, kAgility, kAgilityRatio };
+
+/// The most panels an agility figure draws (each a page of its own).
+inline constexpr size_t kMaxAgilityPanels = 12;
 
 /// One 2-D figure to plot: what, from which folder or map, on which page.
 struct PlotRequest {
@@ -36,15 +41,21 @@ struct PlotRequest {
   TimemapKind kind = TimemapKind::kApprox;  ///< heatmap
   std::optional<SteeringLaw> law;           ///< kind settle_ratio: the closed-loop law (none: the map's first)
   int bins = 20;                            ///< histogram: in [2, 500]
-  ProgressFn progress;                      ///< the map computed
+  /// agility, agility-ratio: the model file (`cmgatlas agility --out`), and the panels: the times [s] of the
+  /// envelope (none: default_envelope_times_s), the angles [deg] of the ratio map (none: default_ratio_angles_deg).
+  /// Each panel is a page of the printed size, stacked in a column; two to a row, each half the width, at 150 mm
+  /// and wider (agility_layout); size_in sets each panel's page instead.
+  std::string model;
+  std::vector<double> times_s, angles_deg;
+  ProgressFn progress;  ///< the map computed
 };
 
 /// "WIDTHxHEIGHT" [in] of a page, each side in [1, 40] (a single number: a square page); throws InputError naming
 /// `field` and quoting `text`.
 std::array<double, 2> parse_size_in(const std::string& text, const std::string& field);
 
-/// Throws InputError naming the request's quantity (width_mm, height_mm, dpi, font_pt, size_in, out, panel or bins)
-/// when the request cannot be plotted, before any work.
+/// Throws InputError naming the request's quantity (width_mm, height_mm, dpi, font_pt, size_in, out, panel, bins,
+/// model, T_s or angles_deg) when the request cannot be plotted, before any work.
 void validate(const PlotRequest& request);
 
 /// Validates the request, reads its folder or map (computing the scenario's map when it has no map_dir) and plots

@@ -1,11 +1,13 @@
 #include "atlas/stages/render_figure.h"
 
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <memory>
 #include <utility>
 #include <vector>
 
+#include "atlas/stages/agility_figures.h"
 #include "atlas/stages/timemap_surface.h"
 #include "errors/input_error.h"
 #include "render/camera.h"
@@ -29,6 +31,11 @@ std::vector<SurfaceFigure> request_figures(const RenderRequest& q) {
   const double hw = q.scenario.spacecraft.hw_Nms;
   if (q.figure == RenderFigure::kEnvelope) return {envelope_figure(q.scenario.array, hw, q.level)};
   if (q.figure == RenderFigure::kSingular) return {singular_figure(q.scenario.array, hw, q.level)};
+  if (q.figure == RenderFigure::kAgility) {
+    const AgilityModel model = AgilityModel::load(q.model);  // InputError naming the file
+    return {agility_surface_figure(model, q.T_s.value_or(default_surface_time_s(model)), q.level,
+                                   Colormap::by_name(q.colormap))};
+  }
   std::vector<TimemapSlice> slices = timemap_slices_from(q.scenario, q.map_dir, q.progress);
   if (q.kind == TimemapKind::kSettleRatio) slices = select_law(std::move(slices), q.law, "law");
   const TimemapSlice& sl = select_slice(slices, q.angle_deg);
@@ -91,6 +98,10 @@ void validate(const RenderRequest& q) {
   render::make_camera(q.view, Eigen::Vector3d::Zero(), 1.0, 10, 10);  // throws naming view
   if (q.level < 1 || q.level > 7) throw InputError("level = " + std::to_string(q.level) + ": must be in [1, 7]");
   Colormap::by_name(q.colormap);
+  if (q.figure == RenderFigure::kAgility && q.model.empty())
+    throw InputError("model: required (a `cmgatlas agility --out` file)");
+  if (q.T_s && (!(*q.T_s > 0.0) || !std::isfinite(*q.T_s)))
+    throw InputError("T_s = " + shortest(*q.T_s) + ": must be > 0");
 }
 
 RenderedFigure render_figure(const RenderRequest& q) {

@@ -15,9 +15,10 @@
 
 namespace cmgatlas::atlas {
 
-/// The 3-D figures that render_figure draws: the envelope (Table 1), the singular surfaces (Fig. 2), one time map, or
-/// Fig. 7 (approximate | optimal | ratio of one angle).
-enum class RenderFigure { kEnvelope, kSingular, kTimemap, kFig7 };
+/// The 3-D figures that render_figure draws: the envelope (Table 1), the singular surfaces (Fig. 2), one time map,
+/// Fig. 7 (approximate | optimal | ratio of one angle), or an agility model's envelope for one T
+/// (agility_surface_figure).
+enum class RenderFigure { kEnvelope, kSingular, kTimemap, kFig7, kAgility };
 
 /// How a time map is drawn: a smooth surface on an icosphere (timemap_surface), or the hull of the map's own
 /// directions in flat triangles.
@@ -37,6 +38,8 @@ struct RenderRequest {
   TimemapKind kind = TimemapKind::kApprox;       ///< timemap: which values (fig7 draws all three)
   std::optional<SteeringLaw> law;                ///< kind settle_ratio: the closed-loop law (none: the map's first)
   TimemapDrawing drawing = TimemapDrawing::kSmooth;
+  std::string model;          ///< agility: the model file (`cmgatlas agility --out`)
+  std::optional<double> T_s;  ///< [s] agility: the time (none: default_surface_time_s)
   int level = 5;  ///< mesh level in [1, 7]: the envelope's and time maps' icosphere; 2^level cells per singular part
   std::string colormap = "viridis";
   /// The printed size: the figure's pixels at its dpi and its text size; fig7: the layout of its three panels
@@ -64,7 +67,7 @@ struct RenderedFigure {
 };
 
 /// Throws InputError naming the request's quantity (width_mm, height_mm, dpi, font_pt, size_px, out, title, caption,
-/// view, level or colormap) when the request cannot be drawn, before any work.
+/// view, level, colormap, model or T_s) when the request cannot be drawn, before any work.
 void validate(const RenderRequest& request);
 
 /// Validates the request, makes its figure (computing the scenario's map when it has no map_dir) and draws it to
