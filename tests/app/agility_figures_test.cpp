@@ -264,6 +264,26 @@ TEST_CASE("report --agility: the table is agility_envelope() of the model writte
   CHECK(paper.scenario_toml.find("pyramid") == std::string::npos);
   CHECK(paper.T_approx_s != other.T_approx_s);
   CHECK(paper.directions.size() == 614);  // the quick preset's latlong:10
+  // Again from the cache: the model decoded from it writes the same table and CSV twin.
+  r = run("report --preset quick --agility " + cache + "--out " + base + "/again");
+  REQUIRE_MESSAGE(r.status == 0, r.err);
+  const nlohmann::json timings = [&] {
+    std::ifstream in(base + "/again/timings.js");
+    const std::string js((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return nlohmann::json::parse(js.substr(js.find('{'), js.rfind('}') - js.find('{') + 1));
+  }();
+  bool hit = false;
+  for (const nlohmann::json& s : timings.at("stages"))
+    if (s.at("stage") == "agility model") hit = s.at("cache") == "hit";
+  CHECK(hit);
+  for (const char* f : {"/tables/agility_envelope.csv", "/data/agility.csv"}) {
+    CAPTURE(f);
+    std::ifstream a(base + "/paper" + f), b(base + "/again" + f);
+    const std::string ta((std::istreambuf_iterator<char>(a)), std::istreambuf_iterator<char>()),
+        tb((std::istreambuf_iterator<char>(b)), std::istreambuf_iterator<char>());
+    CHECK(!ta.empty());
+    CHECK(ta == tb);
+  }
 }
 
 TEST_CASE("plot agility and agility-ratio as PDF: every word on the page and none over another, at three sizes") {
