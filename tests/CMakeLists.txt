@@ -32,6 +32,9 @@ cmgatlas_test(optimal_tests
   SOURCES optimal/optimal_test.cpp optimal/options_validation_test.cpp optimal/robustness_test.cpp
           optimal/array_optimal_test.cpp
   LIBS cmgatlas::optimal cmgatlas::atlas)
+cmgatlas_test(agility_tests
+  SOURCES agility/agility_model_test.cpp
+  LIBS cmgatlas::agility)
 cmgatlas_test(control_tests
   SOURCES control/attitude_control_test.cpp control/steering_law_test.cpp
   LIBS cmgatlas::control cmgatlas::optimal)

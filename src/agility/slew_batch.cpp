@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <tuple>
 
 #include "errors/input_error.h"
 
@@ -31,24 +32,22 @@ void append_number(std::string& out, double v) {
   out.append(buf, r.ptr);
 }
 
-// v with 9 decimals, trailing zeros dropped ("12.5", "-0.000000001", "0"): integer digits, some 5 times faster than
-// the shortest round-trip form, and finer than any slew time or axis needs (1e-9 s, 1e-9 of a unit axis).
-void append_fixed9(std::string& out, double v) {
-  if (!(std::abs(v) < 1e9)) return append_number(out, v);
+// v with 9 decimals, trailing zeros dropped ("12.5", "-0.000000001", "0"), written at `p` (at most 32 characters):
+// integer digits, some 5 times faster than the shortest round-trip form, and finer than any slew time or axis needs
+// (1e-9 s, 1e-9 of a unit axis). Returns the end.
+char* write_fixed9(char* p, double v) {
+  if (!(std::abs(v) < 1e9)) return std::to_chars(p, p + 32, v).ptr;
   long long scaled = std::llround(std::abs(v) * 1e9);
-  if (scaled == 0) return out.push_back('0');
-  if (v < 0.0) out.push_back('-');
-  char buf[32];
-  auto r = std::to_chars(buf, buf + sizeof buf, scaled / 1000000000LL);
-  out.append(buf, r.ptr);
+  if (scaled == 0) return *p = '0', p + 1;
+  if (v < 0.0) *p++ = '-';
+  p = std::to_chars(p, p + 12, scaled / 1000000000LL).ptr;
   long long frac = scaled % 1000000000LL;
-  if (frac == 0) return;
-  char digits[9];
-  for (int k = 8; k >= 0; --k) digits[k] = static_cast<char>('0' + frac % 10), frac /= 10;
+  if (frac == 0) return p;
+  *p = '.';
+  for (int k = 9; k >= 1; --k) p[k] = static_cast<char>('0' + frac % 10), frac /= 10;
   int n = 9;
-  while (digits[n - 1] == '0') --n;
-  out.push_back('.');
-  out.append(digits, static_cast<size_t>(n));
+  while (p[n] == '0') --n;
+  return p + n + 1;
 }
 
 }  // namespace
@@ -94,7 +93,9 @@ std::string slew_times_csv(const AgilityModel& model, const SlewPairs& pairs, co
                            const DirectSlewFn& direct) {
   std::string out(direct ? kSlewTimesCheckedHeader : kSlewTimesHeader);
   out += '\n';
-  out.reserve(out.size() + pairs.size() * (direct ? 110 : 90));
+  // Each line written in place: 6 numbers of at most 32 characters, the separators and a status.
+  constexpr size_t kLineMax = 6 * 33 + 2;
+  size_t used = out.size();
   for (size_t i = 0; i < pairs.size(); ++i) {
     SlewAnswer a;
     try {
@@ -103,16 +104,24 @@ std::string slew_times_csv(const AgilityModel& model, const SlewPairs& pairs, co
       throw InputError(source + ": pair " + std::to_string(i + 1) + " (line " + std::to_string(i + 2) +
                        "): " + e.what());
     }
-    for (const double v : {a.T_s, a.axis.x(), a.axis.y(), a.axis.z()}) append_fixed9(out, v), out += ',';
-    append_fixed9(out, a.angle_deg);
+    std::string status;
+    std::optional<double> T_direct;
+    if (direct) std::tie(T_direct, status) = direct(a.axis, a.angle_deg);
+    if (out.size() < used + kLineMax + status.size())
+      out.resize(std::max(2 * out.size(), used + kLineMax + status.size() + (1u << 16)));
+    char* p = out.data() + used;
+    for (const double v : {a.T_s, a.axis.x(), a.axis.y(), a.axis.z()}) p = write_fixed9(p, v), *p++ = ',';
+    p = write_fixed9(p, a.angle_deg);
     if (direct) {
-      const auto [T, status] = direct(a.axis, a.angle_deg);
-      out += ',';
-      if (T) append_fixed9(out, *T);
-      out += ',' + status;
+      *p++ = ',';
+      if (T_direct) p = write_fixed9(p, *T_direct);
+      *p++ = ',';
+      p = std::copy(status.begin(), status.end(), p);
     }
-    out += '\n';
+    *p++ = '\n';
+    used = static_cast<size_t>(p - out.data());
   }
+  out.resize(used);
   return out;
 }
 

@@ -46,6 +46,18 @@ cxxopts::Options agility_options() {
   return options;
 }
 
+// The agility envelope at `times_s`: the worst, area-weighted mean and best reach over the model's axes.
+void print_envelope(const AgilityModel& model, const std::vector<double>& times_s, std::ostream& out) {
+  out << "Agility envelope (every slew about an axis up to its reach takes at most T):\n";
+  out << "       T   worst reach   mean reach   best reach\n       [s]        [deg]        [deg]        [deg]\n";
+  for (const EnvelopeRow& r : agility_envelope(model, times_s)) {
+    char line[96];
+    std::snprintf(line, sizeof line, "%8s %13.1f %12.1f %12.1f\n", shortest(r.T_s).c_str(), r.worst_deg, r.mean_deg,
+                  r.best_deg);
+    out << line;
+  }
+}
+
 void print_agility(const AgilityData& m, const AgilityModel& model, const std::string& path, std::ostream& out) {
   const nlohmann::json s = agility_summary(m);
   out << "agility model (" << to_string(m.kind) << "), grid " << s["grid"].get<std::string>() << ": "
@@ -63,14 +75,8 @@ void print_agility(const AgilityData& m, const AgilityModel& model, const std::s
     if (t.contains("unverified")) out << "  " << std::setw(10) << t["unverified"].get<long>();
     out << "\n";
   }
-  out << "mean: weighted by each direction's share of the sphere. Agility envelope (every slew about an axis up to "
-         "the reach takes at most T):\n";
-  out << "       T   worst reach   mean reach\n       [s]        [deg]        [deg]\n";
-  for (const EnvelopeRow& r : agility_envelope(model, default_envelope_times_s(model))) {
-    char line[96];
-    std::snprintf(line, sizeof line, "%8s %13.1f %12.1f\n", shortest(r.T_s).c_str(), r.worst_deg, r.mean_deg);
-    out << line;
-  }
+  out << "mean: weighted by each direction's share of the sphere.\n";
+  print_envelope(model, default_envelope_times_s(model), out);
   for (const EigenAxisRatioRow& r : eigen_axis_ratios(m)) {
     char line[128];
     std::snprintf(line, sizeof line, "eigen-axis ratio at %s deg: T / T_eigen-axis mean %.4f, min %.4f (%d cells)\n",
@@ -139,7 +145,8 @@ cxxopts::Options slew_time_options() {
       cxxopts::value<std::string>())("out", "--batch: write the CSV there (default: standard output)",
                                      cxxopts::value<std::string>())(
       "check", "also compute each slew directly (the model's kind: approximate estimate or optimal solve)")(
-      "json", "print JSON (one slew)")("h,help", "this help");
+      "envelope-s", "print the agility envelope at these times [s] (comma-separated): worst, mean and best reach",
+      cxxopts::value<std::string>())("json", "print JSON (one slew, or the envelope)")("h,help", "this help");
   return options;
 }
 
@@ -196,6 +203,16 @@ int slew_time_command(const std::vector<std::string>& args, std::ostream& out) {
   if (r.count("help")) return out << options.help(), 0;
   if (!r.count("model")) throw InputError("--model: required (an agility file made by cmgatlas agility)");
   const AgilityModel model = AgilityModel::load(r["model"].as<std::string>());
+  if (r.count("envelope-s")) {
+    const std::vector<double> times = parse_number_list(r["envelope-s"].as<std::string>(), "--envelope-s");
+    for (const double t : times)
+      if (!(t > 0.0)) throw InputError("--envelope-s = " + shortest(t) + ": every time must be > 0");
+    if (!r.count("json")) return print_envelope(model, times, out), 0;
+    nlohmann::json j = nlohmann::json::array();
+    for (const EnvelopeRow& e : agility_envelope(model, times))
+      j.push_back({{"T_s", e.T_s}, {"worst_deg", e.worst_deg}, {"mean_deg", e.mean_deg}, {"best_deg", e.best_deg}});
+    return out << j.dump(2) << "\n", 0;
+  }
   if (r.count("batch")) {
     if (r.count("from") || r.count("to") || r.count("axis") || r.count("angle-deg"))
       throw InputError("--batch: takes its pairs from the file; drop --from, --to, --axis and --angle-deg");

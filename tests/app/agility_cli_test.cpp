@@ -157,6 +157,19 @@ TEST_CASE("slew-time: --from/--to is the body-frame rotation, and bad input is r
   const auto bad_batch = run("slew-time --model " + dir + "/m.h5 --batch - < " + dir + "/bad.csv");
   CHECK(bad_batch.status == 2);
   CHECK_MESSAGE(bad_batch.err.find("stdin:3:7: not a finite number") != std::string::npos, bad_batch.err);
+  // The envelope: reaches grow with T, the worst at most the mean at most the best, all the model's 90° once T
+  // passes every cell's T at 90°.
+  const auto env = run("slew-time --model " + dir + "/m.h5 --envelope-s 5,10,20,1000 --json");
+  REQUIRE_MESSAGE(env.status == 0, env.err);
+  const nlohmann::json e = nlohmann::json::parse(env.out);
+  REQUIRE(e.size() == 4);
+  for (size_t k = 0; k < e.size(); ++k) {
+    CHECK(e[k]["worst_deg"].get<double>() <= e[k]["mean_deg"].get<double>());
+    CHECK(e[k]["mean_deg"].get<double>() <= e[k]["best_deg"].get<double>());
+    if (k > 0) CHECK(e[k]["worst_deg"].get<double>() >= e[k - 1]["worst_deg"].get<double>());
+  }
+  CHECK(e[0]["best_deg"].get<double>() < 90.0);
+  CHECK(e[3]["worst_deg"].get<double>() == 90.0);
   const auto not_model = run("slew-time --model " + dir + "/bad.csv --axis 1,0,0 --angle-deg 10");
   CHECK(not_model.status == 2);
   CHECK_MESSAGE(not_model.err.find("bad.csv:1: not an agility table") != std::string::npos, not_model.err);

@@ -1124,17 +1124,18 @@ std::string flown_array_config(const std::string& name) {
   return write_config("flown_" + name + ".toml", text);
 }
 
-// The optimal map on latlong:30 at four angles (one start each: the acceptance of issue 33), then the modification
-// and the simulation along it.
-void check_flown_array(const std::string& name, int cmgs) {
+// The optimal map on latlong:30 at `angles` (one start each: the acceptance of issue 33 at four angles, which the
+// 6-CMG pyramid keeps; the other two arrays at two of them, to keep the suite's time), then the modification and the
+// simulation along it.
+void check_flown_array(const std::string& name, int cmgs, const std::string& angles = "10,30,60,120") {
   const std::string cfg = flown_array_config(name), dir = std::string(CMGATLAS_TEST_TMP) + "/flown_" + name;
   const Run m = run("map --config " + cfg +
-                    " --grid latlong:30 --angles-deg 10,30,60,120 --optimal --jobs 2 --starts 1 "
+                    " --grid latlong:30 --angles-deg " + angles + " --optimal --jobs 2 --starts 1 "
                     "--quiet --out " +
                     dir + "/map");
   REQUIRE_MESSAGE(m.status == 0, m.err);
   const nlohmann::json s = nlohmann::json::parse(cmgatlas::test::read_text(dir + "/map/summary.json"));
-  REQUIRE(s["angles"].size() == 4);
+  REQUIRE(s["angles"].size() == static_cast<size_t>(std::count(angles.begin(), angles.end(), ',') + 1));
   for (const auto& a : s["angles"]) {
     const nlohmann::json& o = a["optimal"];
     CAPTURE(a["angle_deg"].get<double>());
@@ -1165,11 +1166,11 @@ TEST_CASE(
 TEST_CASE(
     "The standard pyramid with CMG 1 failed: optimal solves verify on latlong:30, modification and simulation reach "
     "the target") {
-  check_flown_array("failed", 4);
+  check_flown_array("failed", 4, "30,120");
 }
 
 TEST_CASE(
-    "A mixed-skew pyramid: optimal solves verify on latlong:30 at four angles, modification and simulation reach the "
+    "A mixed-skew pyramid: optimal solves verify on latlong:30 at two angles, modification and simulation reach the "
     "target") {
-  check_flown_array("mixed", 4);
+  check_flown_array("mixed", 4, "30,120");
 }

@@ -207,6 +207,7 @@ std::vector<EnvelopeRow> agility_envelope(const AgilityModel& model, const std::
       row.worst_deg = std::min(row.worst_deg, r), row.best_deg = std::max(row.best_deg, r);
       row.mean_deg += m.area_weights[d] * r;
     }
+    row.mean_deg = std::clamp(row.mean_deg, row.worst_deg, row.best_deg);  // the weights sum to 1 within rounding
     rows.push_back(std::move(row));
   }
   return rows;
