@@ -38,6 +38,11 @@ echo "paper: map latlong:20 at 30 deg with the optimal solves" >&2
 "$bin" plot fig10 --panel det --dir "$work/paper_simulate" --out "$figs/fig10_det.png"
 "$bin" plot fig10 --panel error --dir "$work/paper_simulate" --out "$figs/fig10_error.png"
 
+echo "paper: the agility model (approximate, latlong:3) and its envelope" >&2
+"$bin" agility --quiet --out "$work/agility.h5" >/dev/null
+"$bin" plot agility --model "$work/agility.h5" --T-s 5,10,20,30 --column double --out "$figs/agility_envelope.png"
+"$bin" render agility --model "$work/agility.h5" --T-s 20 --out "$figs/agility_envelope_3d.png"
+
 echo "another spacecraft: the standard pyramid, hw 0.12, J with products of inertia" >&2
 "$bin" render singular --config "$work/other.toml" --out "$figs/pyramid_singular.png"
 "$bin" render envelope --config "$work/other.toml" --out "$figs/pyramid_envelope.png"
