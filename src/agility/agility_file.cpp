@@ -67,21 +67,37 @@ void write_string(hid_t f, const char* name, const std::string& value, const std
   check(H5LTset_attribute_string(f, "/", name, value.c_str()), path + ": cannot write attribute " + name);
 }
 
+// A dataset without HDF5's modification times (H5Pset_obj_track_times), so that the same model gives the same bytes:
+// the report's files and its stage cache rely on it.
+void write_dataset(hid_t f, const char* name, hid_t type, const void* data, const std::vector<hsize_t>& dims,
+                   const std::string& path) {
+  const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_obj_track_times(dcpl, false);
+  const hid_t set = H5Dcreate2(f, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+  const herr_t written = set < 0 ? -1 : H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
+  if (set >= 0) H5Dclose(set);
+  H5Pclose(dcpl);
+  H5Sclose(space);
+  check(written, path + ": cannot write dataset " + name);
+}
+
 void write_doubles(hid_t f, const char* name, const std::vector<double>& v, std::vector<hsize_t> dims,
                    const std::string& path) {
-  check(H5LTmake_dataset_double(f, name, static_cast<int>(dims.size()), dims.data(), v.data()),
-        path + ": cannot write dataset " + name);
+  write_dataset(f, name, H5T_NATIVE_DOUBLE, v.data(), dims, path);
 }
 
 void write_ints(hid_t f, const char* name, const std::vector<int>& v, std::vector<hsize_t> dims,
                 const std::string& path) {
-  check(H5LTmake_dataset_int(f, name, static_cast<int>(dims.size()), dims.data(), v.data()),
-        path + ": cannot write dataset " + name);
+  write_dataset(f, name, H5T_NATIVE_INT, v.data(), dims, path);
 }
 
 void write_hdf5(const AgilityData& m, const std::string& path) {
   quiet_hdf5();
-  const H5File file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
+  const hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+  H5Pset_obj_track_times(fcpl, false);  // the root group's times too
+  const H5File file(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl, H5P_DEFAULT));
+  H5Pclose(fcpl);
   if (file.id() < 0) throw InputError(path + ": cannot create the HDF5 file");
   const hid_t f = file.id();
   write_string(f, "format", kAgilityFormat, path);

@@ -34,7 +34,9 @@ cxxopts::Options agility_options() {
       cxxopts::value<std::string>()->default_value("approx"))(
       "grid", "latlong:STEP_DEG (default: latlong:3 for approx, latlong:15 for optimal)",
       cxxopts::value<std::string>())(
-      "angles-deg", "angles: numbers and START:STOP:STEP ranges, comma-separated (default 0:5:1,10:180:5)",
+      "angles-deg",
+      "angles: numbers and START:STOP:STEP ranges, comma-separated (default 0:5:1,10:180:5; optimal "
+      "0,5,10,20,30,45,60,90,120,150,180)",
       cxxopts::value<std::string>())("eigen-axis",
                                      "also solve every cell on the eigen-axis path (--kind optimal): the ratio map")(
       "starts", "optimal: multi-start count in [1, 50]", cxxopts::value<std::string>()->default_value("3"))(

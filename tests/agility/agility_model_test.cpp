@@ -1,9 +1,11 @@
 // The agility model's library (src/agility): the body-frame rotation, the interpolants against functions they must
 // reproduce, the envelope's inverse, the file's round trip and the data it refuses.
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
 #include <random>
+#include <thread>
 
 #include <doctest/doctest.h>
 
@@ -147,6 +149,10 @@ TEST_CASE("The HDF5 file and its CSV twin read back as written, and other files 
     CHECK(r->latitude_deg == d.latitude_deg);
   }
   CHECK(h.scenario_toml == d.scenario_toml);
+  // The same model gives the same bytes (no HDF5 modification times): the report's files and cache rely on it.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // HDF5's times are in whole seconds
+  write_agility_file(d, dir + "/again.h5");
+  CHECK(test::read_text(dir + "/again.h5") == test::read_text(dir + "/m.h5"));
   CHECK(h.provenance_json == d.provenance_json);
   CHECK(c.scenario_toml.empty());
   // A user's file in the model's place is refused and left alone.

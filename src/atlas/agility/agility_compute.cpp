@@ -34,7 +34,7 @@ double parse_number(const std::string& s, const std::string& item, const std::st
 AgilityRequest with_defaults(const AgilityRequest& r) {
   AgilityRequest q = r;
   if (q.grid.empty()) q.grid = default_agility_grid(q.kind);
-  if (q.angles_deg.empty()) q.angles_deg = default_agility_angles_deg();
+  if (q.angles_deg.empty()) q.angles_deg = default_agility_angles_deg(q.kind);
   if (std::find(q.angles_deg.begin(), q.angles_deg.end(), 0.0) == q.angles_deg.end()) q.angles_deg.push_back(0.0);
   std::sort(q.angles_deg.begin(), q.angles_deg.end());
   q.optimal.final_gimbals = FinalGimbals::kInitial;
@@ -69,8 +69,9 @@ void optimal_table(const MapRun& run, const std::vector<double>& T_approx, std::
 
 double round_2(double v) {
   if (!(v > 0.0)) return v;
-  const double p = std::pow(10.0, std::floor(std::log10(v)) - 1.0);
-  return std::round(v / p) * p;
+  const int e = static_cast<int>(std::floor(std::log10(v))) - 1;
+  const double p = std::pow(10.0, std::abs(e));  // exact: divide by it below 10, so that 66 / 10 is 6.6
+  return e < 0 ? std::round(v * p) / p : std::round(v / p) * p;
 }
 
 }  // namespace
@@ -79,7 +80,10 @@ std::string default_agility_grid(AgilityKind kind) {
   return kind == AgilityKind::kOptimal ? "latlong:15" : "latlong:3";
 }
 
-std::vector<double> default_agility_angles_deg() { return parse_angle_list("0:5:1,10:180:5", "--angles-deg"); }
+std::vector<double> default_agility_angles_deg(AgilityKind kind) {
+  return parse_angle_list(kind == AgilityKind::kOptimal ? "0,5,10,20,30,45,60,90,120,150,180" : "0:5:1,10:180:5",
+                          "--angles-deg");
+}
 
 std::vector<double> parse_angle_list(const std::string& text, const std::string& field) {
   std::vector<double> out;
@@ -220,7 +224,9 @@ std::vector<double> default_envelope_times_s(const AgilityModel& model) {
   const size_t a30 =
       std::min<size_t>(A - 1, std::lower_bound(m.angles_deg.begin(), m.angles_deg.end(), 30.0) - m.angles_deg.begin());
   const double lo = *std::min_element(T.begin() + a30 * D, T.begin() + (a30 + 1) * D);
-  const double hi = *std::max_element(T.begin() + (A - 1) * D, T.end());
+  // Up to the area-weighted mean T at the largest angle: beyond it most axes reach it, and a panel is all one colour.
+  double hi = 0.0;
+  for (size_t d = 0; d < D; ++d) hi += m.area_weights[d] * T[(A - 1) * D + d];
   std::vector<double> times;
   for (int k = 0; k < 5; ++k) {
     const double t = round_2(lo + (hi - lo) * k / 4.0);

@@ -20,7 +20,7 @@ struct AgilityRequest {
   Scenario scenario;
   AgilityKind kind = AgilityKind::kApproximate;
   std::string grid;                ///< latlong:STEP; "" is the kind's default (default_agility_grid)
-  std::vector<double> angles_deg;  ///< 0 is added when missing; empty: default_agility_angles_deg()
+  std::vector<double> angles_deg;  ///< 0 is added when missing; empty: default_agility_angles_deg(kind)
   bool eigen_axis = false;
   OptimalOptions optimal;  ///< starts, nodes, budgets; its final gimbals and path are set by the kind
   int threads = 0, jobs = 1;
@@ -30,8 +30,9 @@ struct AgilityRequest {
 /// latlong:2 for approx (16022 directions: its T is within 0.5% of the direct estimate on random pairs of other
 /// spacecraft, README), latlong:15 for optimal.
 std::string default_agility_grid(AgilityKind kind);
-/// 0 to 5 deg in 1 deg steps, then to 180 in 5 deg steps: small slews are where T bends most.
-std::vector<double> default_agility_angles_deg();
+/// approx: 0 to 5 deg in 1 deg steps, then to 180 in 5 deg steps (small slews are where T bends most); optimal, a
+/// solve a cell: 0, 5, 10, 20, 30, 45, 60, 90, 120, 150, 180.
+std::vector<double> default_agility_angles_deg(AgilityKind kind = AgilityKind::kApproximate);
 /// "0:180:5" or "0,1,2:10:0.5": numbers and START:STOP:STEP ranges (STOP included when the steps reach it), joined
 /// by commas. Throws InputError naming `field` for a malformed item, a step that is not positive, or more than 10000
 /// angles.
@@ -65,8 +66,8 @@ struct EnvelopeRow {
   double worst_deg = 0.0, mean_deg = 0.0, best_deg = 0.0;
 };
 std::vector<EnvelopeRow> agility_envelope(const AgilityModel& model, const std::vector<double>& times_s);
-/// Times for an envelope when none are given: 5 round values spread between the model's least T at 30 deg and its
-/// largest T at its largest angle.
+/// Times for an envelope when none are given: 5 values of 2 significant digits spread between the model's least T at
+/// 30 deg and its area-weighted mean T at its largest angle.
 std::vector<double> default_envelope_times_s(const AgilityModel& model);
 
 /// The eigen-axis comparison: per angle of the model, T (the model's kind) over the eigen-axis path's optimal T,
