@@ -52,18 +52,17 @@ char* write_fixed9(char* p, double v) {
 
 }  // namespace
 
-SlewPairs parse_slew_pairs(std::string_view text, const std::string& source) {
+void check_slew_pairs_header(std::string_view line, const std::string& source) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  if (line != kSlewPairsHeader) fail(source, 1, 0, "the header must be " + std::string(kSlewPairsHeader));
+}
+
+size_t parse_slew_lines(std::string_view text, const std::string& source, size_t first_line, SlewPairs& pairs) {
   const char* p = text.data();
   const char* const end = p + text.size();
-  const char* eol = std::find(p, end, '\n');
-  std::string_view header(p, static_cast<size_t>(eol - p));
-  if (!header.empty() && header.back() == '\r') header.remove_suffix(1);
-  if (header != kSlewPairsHeader) fail(source, 1, 0, "the header must be " + std::string(kSlewPairsHeader));
-  SlewPairs pairs;
-  pairs.from.reserve(text.size() / 20), pairs.to.reserve(text.size() / 20);
-  p = eol < end ? eol + 1 : end;
-  for (size_t line = 2; p < end; ++line) {
-    eol = std::find(p, end, '\n');
+  size_t line = first_line;
+  for (; p < end; ++line) {
+    const char* eol = std::find(p, end, '\n');
     const char* stop = (eol > p && eol[-1] == '\r') ? eol - 1 : eol;
     if (stop != p) {
       for (int c = 0; c < 8; ++c) {
@@ -71,9 +70,19 @@ SlewPairs parse_slew_pairs(std::string_view text, const std::string& source) {
         if (c < 7 && (p >= stop || *p++ != ',')) fail(source, line, c + 1, "expected 8 comma-separated numbers");
       }
       if (p != stop) fail(source, line, 8, "expected 8 comma-separated numbers");
+      pairs.lines.push_back(line);
     }
     p = eol < end ? eol + 1 : end;
   }
+  return line;
+}
+
+SlewPairs parse_slew_pairs(std::string_view text, const std::string& source) {
+  const size_t eol = std::min(text.find('\n'), text.size());
+  check_slew_pairs_header(text.substr(0, eol), source);
+  SlewPairs pairs;
+  pairs.from.reserve(text.size() / 20), pairs.to.reserve(text.size() / 20), pairs.lines.reserve(text.size() / 80);
+  parse_slew_lines(text.substr(std::min(eol + 1, text.size())), source, 2, pairs);
   return pairs;
 }
 
@@ -89,10 +98,8 @@ std::string slew_pairs_csv(const SlewPairs& pairs) {
   return out;
 }
 
-std::string slew_times_csv(const AgilityModel& model, const SlewPairs& pairs, const std::string& source,
-                           const DirectSlewFn& direct) {
-  std::string out(direct ? kSlewTimesCheckedHeader : kSlewTimesHeader);
-  out += '\n';
+void append_slew_times(std::string& out, const AgilityModel& model, const SlewPairs& pairs, const std::string& source,
+                       const DirectSlewFn& direct) {
   // Each line written in place: 6 numbers of at most 32 characters, the separators and a status.
   constexpr size_t kLineMax = 6 * 33 + 2;
   size_t used = out.size();
@@ -101,8 +108,8 @@ std::string slew_times_csv(const AgilityModel& model, const SlewPairs& pairs, co
     try {
       a = model.slew(Quaternion(&pairs.from[4 * i]), Quaternion(&pairs.to[4 * i]));
     } catch (const InputError& e) {
-      throw InputError(source + ": pair " + std::to_string(i + 1) + " (line " + std::to_string(i + 2) +
-                       "): " + e.what());
+      const size_t line = i < pairs.lines.size() ? pairs.lines[i] : i + 2;
+      throw InputError(source + ":" + std::to_string(line) + ": " + e.what());
     }
     std::string status;
     std::optional<double> T_direct;
@@ -122,7 +129,51 @@ std::string slew_times_csv(const AgilityModel& model, const SlewPairs& pairs, co
     used = static_cast<size_t>(p - out.data());
   }
   out.resize(used);
+}
+
+std::string slew_times_csv(const AgilityModel& model, const SlewPairs& pairs, const std::string& source,
+                           const DirectSlewFn& direct) {
+  std::string out(direct ? kSlewTimesCheckedHeader : kSlewTimesHeader);
+  out += '\n';
+  append_slew_times(out, model, pairs, source, direct);
   return out;
+}
+
+size_t stream_slew_times(const AgilityModel& model, const ReadFn& read, const WriteFn& write, const std::string& source,
+                         const DirectSlewFn& direct) {
+  constexpr size_t kBlock = 1u << 20;
+  std::string text, out;
+  SlewPairs pairs;
+  bool header = false, end = false;
+  size_t line = 2, count = 0;
+  while (!end) {
+    const size_t kept = text.size();
+    text.resize(kept + kBlock);
+    const size_t n = read(text.data() + kept, kBlock);
+    text.resize(kept + n);
+    end = n == 0;
+    // The whole lines read so far (all of it at the end), the rest kept for the next block.
+    const size_t cut = end ? text.size() : text.rfind('\n') + 1;
+    if (cut == 0 && !end) continue;  // no line end yet (rfind gave npos)
+    std::string_view whole(text.data(), cut);
+    if (!header) {
+      const size_t eol = whole.find('\n');
+      if (eol == std::string_view::npos && !end) continue;
+      check_slew_pairs_header(whole.substr(0, std::min(eol, whole.size())), source);
+      whole.remove_prefix(std::min(eol + 1, whole.size()));
+      header = true;
+      out.assign(direct ? kSlewTimesCheckedHeader : kSlewTimesHeader);
+      out += '\n';
+    }
+    pairs.from.clear(), pairs.to.clear(), pairs.lines.clear();
+    line = parse_slew_lines(whole, source, line, pairs);
+    append_slew_times(out, model, pairs, source, direct);
+    count += pairs.size();
+    if (!out.empty()) write(out);
+    out.clear();
+    text.erase(0, cut);
+  }
+  return count;
 }
 
 }  // namespace cmgatlas

@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -158,42 +159,52 @@ Quaternion parse_quaternion(const std::string& text, const std::string& field) {
   return Quaternion(v[0], v[1], v[2], v[3]);
 }
 
-// The whole of a batch's input, read in large blocks (standard input through its file descriptor: std::cin is
-// synchronised with stdio and reads a character at a time, some 5 times slower for millions of pairs).
-std::string read_all(const std::string& source) {
-  const int fd = source == "-" ? 0 : ::open(source.c_str(), O_RDONLY);
-  if (fd < 0) throw InputError("--batch = " + source + ": cannot read it");
-  std::string text;
-  size_t used = 0;
-  for (;;) {
-    if (text.size() - used < (1u << 20)) text.resize(std::max<size_t>(2 * text.size(), 1u << 22));
-    const ssize_t n = ::read(fd, text.data() + used, text.size() - used);
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) {
-      if (fd != 0) ::close(fd);
-      if (n < 0) throw InputError("--batch = " + source + ": cannot read it");
-      break;
+// A file descriptor's bytes in blocks (standard input's through its descriptor: std::cin is synchronised with stdio
+// and reads a character at a time), retried on EINTR.
+ReadFn fd_reader(int fd, const std::string& source) {
+  return [fd, source](char* buffer, size_t size) -> size_t {
+    for (;;) {
+      const ssize_t n = ::read(fd, buffer, size);
+      if (n >= 0) return static_cast<size_t>(n);
+      if (errno != EINTR) throw InputError("--batch = " + source + ": cannot read it (" + std::strerror(errno) + ")");
     }
-    used += static_cast<size_t>(n);
-  }
-  text.resize(used);
-  return text;
+  };
 }
 
+// The batch streamed from --batch to standard output or to --out (through a temporary file and a rename, so that a
+// reader never sees half a table), a block at a time: memory stays bounded for any number of pairs.
 int batch_slew_times(const AgilityModel& model, const cxxopts::ParseResult& r, std::ostream& out) {
-  const std::string source = r["batch"].as<std::string>();
-  const SlewPairs pairs = parse_slew_pairs(read_all(source), source == "-" ? "stdin" : source);
+  const std::string source = r["batch"].as<std::string>(), name = source == "-" ? "stdin" : source;
+  const int in = source == "-" ? 0 : ::open(source.c_str(), O_RDONLY);
+  if (in < 0) throw InputError("--batch = " + source + ": cannot read it (" + std::strerror(errno) + ")");
   DirectSlewFn direct;
   if (r.count("check"))
     direct = [&](const Eigen::Vector3d& axis, double angle_deg) {
       const DirectSlew d = direct_slew_time(model.data(), axis, angle_deg);
       return std::pair{d.T_s, d.status};
     };
-  const std::string csv = slew_times_csv(model, pairs, source == "-" ? "stdin" : source, direct);
-  if (r.count("out"))
-    io::write_file_atomically(r["out"].as<std::string>(), csv);
-  else
-    out << csv;
+  std::ofstream file;
+  std::string path, tmp;
+  if (r.count("out")) {
+    path = r["out"].as<std::string>(), tmp = path + ".tmp." + std::to_string(::getpid());
+    file.open(tmp, std::ios::binary);
+    if (!file) throw InputError("--out = " + path + ": cannot write it");
+  }
+  std::ostream& sink = r.count("out") ? static_cast<std::ostream&>(file) : out;
+  try {
+    stream_slew_times(
+        model, fd_reader(in, source), [&](std::string_view t) { sink.write(t.data(), t.size()); }, name, direct);
+  } catch (...) {
+    if (in != 0) ::close(in);
+    if (!tmp.empty()) file.close(), std::filesystem::remove(tmp);
+    throw;
+  }
+  if (in != 0) ::close(in);
+  if (!tmp.empty()) {
+    file.close();
+    if (!file) throw InputError("--out = " + path + ": cannot write it");
+    std::filesystem::rename(tmp, path);
+  }
   return 0;
 }
 

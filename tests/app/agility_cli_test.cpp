@@ -170,6 +170,26 @@ TEST_CASE("slew-time: --from/--to is the body-frame rotation, and bad input is r
   }
   CHECK(e[0]["best_deg"].get<double>() < 90.0);
   CHECK(e[3]["worst_deg"].get<double>() == 90.0);
+  // A batch of several input blocks (1 MiB each), streamed: from standard input and from a file into --out, the same
+  // rows, one per pair, and a bad pair deep in it named by its line.
+  REQUIRE(run("agility --config " + cfg + " --grid latlong:30 --angles-deg 0:180:30 --quiet --out " + dir + "/w.h5")
+              .status == 0);
+  std::string many = random_pairs_csv(20000, 37);
+  cmgatlas::test::write_file(dir + "/many.csv", many);
+  const auto piped = run("slew-time --model " + dir + "/w.h5 --batch - < " + dir + "/many.csv");
+  REQUIRE_MESSAGE(piped.status == 0, piped.err);
+  REQUIRE(run("slew-time --model " + dir + "/w.h5 --batch " + dir + "/many.csv --out " + dir + "/times.csv").status ==
+          0);
+  CHECK(cmgatlas::test::read_text(dir + "/times.csv") == piped.out);
+  CHECK(std::count(piped.out.begin(), piped.out.end(), '\n') == 20001);
+  size_t at = 0;
+  for (int line = 1; line < 15000; ++line) at = many.find('\n', at) + 1;
+  many.replace(at, many.find(',', at) - at, "2");  // line 15000's q_from_x: a quaternion of norm above 2
+  cmgatlas::test::write_file(dir + "/many_bad.csv", many);
+  const auto deep = run("slew-time --model " + dir + "/w.h5 --batch " + dir + "/many_bad.csv --out " + dir + "/t2.csv");
+  CHECK(deep.status == 2);
+  CHECK_MESSAGE(deep.err.find("many_bad.csv:15000: quaternion from = [2, ") != std::string::npos, deep.err);
+  CHECK_FALSE(std::filesystem::exists(dir + "/t2.csv"));
   const auto not_model = run("slew-time --model " + dir + "/bad.csv --axis 1,0,0 --angle-deg 10");
   CHECK(not_model.status == 2);
   CHECK_MESSAGE(not_model.err.find("bad.csv:1: not an agility table") != std::string::npos, not_model.err);

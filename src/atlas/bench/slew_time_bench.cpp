@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <random>
 
 #include "agility/slew_batch.h"
@@ -65,11 +66,23 @@ SlewTimeBenchResult run_slew_time_bench(const SlewTimeBenchRequest& q) {
   model->slew_times(pairs.from.data(), pairs.to.data(), pairs.size(), T.data());
   r.memory_s = bench::now_s() - t0;
   const std::string input = slew_pairs_csv(pairs);
+  // The CLI's stream: blocks of the text in, blocks of CSV out.
+  std::string output;
+  output.reserve(input.size() / 2);
+  size_t at = 0;
+  const ReadFn read = [&](char* buffer, size_t size) {
+    const size_t n = std::min(size, input.size() - at);
+    std::memcpy(buffer, input.data() + at, n);
+    at += n;
+    return n;
+  };
   t0 = bench::now_s();
-  const SlewPairs parsed = parse_slew_pairs(input, "bench");
-  r.parse_s = bench::now_s() - t0;
-  const std::string output = slew_times_csv(*model, parsed, "bench");
+  stream_slew_times(
+      *model, read, [&](std::string_view t) { output.append(t); }, "bench");
   r.csv_s = bench::now_s() - t0;
+  t0 = bench::now_s();
+  if (parse_slew_pairs(input, "bench").size() != pairs.size()) throw std::logic_error("bench: pairs lost in the CSV");
+  r.parse_s = bench::now_s() - t0;
   // The CSV's T column read back against the batch in memory.
   const char* p = output.data() + output.find('\n') + 1;
   for (size_t i = 0; i < T.size(); ++i) {
