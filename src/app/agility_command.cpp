@@ -12,12 +12,10 @@
 #include <iostream>
 #include <sstream>
 
-#include "agility/agility_file.h"
-#include "agility/slew_batch.h"
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "atlas/agility/agility_compute.h"
+#include "atlas/agility.h"
 #include "errors/input_error.h"
 
 namespace cmgatlas::app {
@@ -210,27 +208,22 @@ int batch_slew_times(const AgilityModel& model, const cxxopts::ParseResult& r, s
 
 }  // namespace
 
-int slew_time_command(const std::vector<std::string>& args, std::ostream& out) {
-  cxxopts::Options options = slew_time_options();
-  const auto r = parse_options(options, "cmgatlas slew-time", args);
-  if (r.count("help")) return out << options.help(), 0;
-  if (!r.count("model")) throw InputError("--model: required (an agility file made by cmgatlas agility)");
-  const AgilityModel model = AgilityModel::load(r["model"].as<std::string>());
-  if (r.count("envelope-s")) {
-    const std::vector<double> times = parse_number_list(r["envelope-s"].as<std::string>(), "--envelope-s");
-    for (const double t : times)
-      if (!(t > 0.0)) throw InputError("--envelope-s = " + shortest(t) + ": every time must be > 0");
-    if (!r.count("json")) return print_envelope(model, times, out), 0;
-    nlohmann::json j = nlohmann::json::array();
-    for (const EnvelopeRow& e : agility_envelope(model, times))
-      j.push_back({{"T_s", e.T_s}, {"worst_deg", e.worst_deg}, {"mean_deg", e.mean_deg}, {"best_deg", e.best_deg}});
-    return out << j.dump(2) << "\n", 0;
-  }
-  if (r.count("batch")) {
-    if (r.count("from") || r.count("to") || r.count("axis") || r.count("angle-deg"))
-      throw InputError("--batch: takes its pairs from the file; drop --from, --to, --axis and --angle-deg");
-    return batch_slew_times(model, r, out);
-  }
+namespace {
+
+// --envelope-s: the envelope at the times given, as a table or JSON.
+int envelope_query(const AgilityModel& model, const cxxopts::ParseResult& r, std::ostream& out) {
+  const std::vector<double> times = parse_number_list(r["envelope-s"].as<std::string>(), "--envelope-s");
+  for (const double t : times)
+    if (!(t > 0.0)) throw InputError("--envelope-s = " + shortest(t) + ": every time must be > 0");
+  if (!r.count("json")) return print_envelope(model, times, out), 0;
+  nlohmann::json j = nlohmann::json::array();
+  for (const EnvelopeRow& e : agility_envelope(model, times))
+    j.push_back({{"T_s", e.T_s}, {"worst_deg", e.worst_deg}, {"mean_deg", e.mean_deg}, {"best_deg", e.best_deg}});
+  return out << j.dump(2) << "\n", 0;
+}
+
+// The one slew of --from/--to or --axis/--angle-deg, its T from the model.
+SlewAnswer single_slew(const AgilityModel& model, const cxxopts::ParseResult& r) {
   SlewAnswer a;
   if (r.count("from") || r.count("to")) {
     if (!r.count("from") || !r.count("to")) throw InputError("--from and --to: both are needed");
@@ -248,32 +241,56 @@ int slew_time_command(const std::vector<std::string>& args, std::ostream& out) {
     throw InputError("slew-time: give --from Q --to Q, --axis X,Y,Z --angle-deg A, or --batch FILE|-");
   }
   a.T_s = with_flags({{"angle_deg", "--angle-deg"}}, [&] { return model.time_for(a.axis, a.angle_deg); });
-  std::optional<DirectSlew> direct;
-  if (r.count("check")) direct = direct_slew_time(model.data(), a.axis, a.angle_deg);
-  if (r.count("json")) {
-    nlohmann::json j = {{"T_s", a.T_s},
-                        {"axis", {a.axis.x(), a.axis.y(), a.axis.z()}},
-                        {"angle_deg", a.angle_deg},
-                        {"kind", to_string(model.kind())}};
-    if (direct) {
-      j["T_direct_s"] = direct->T_s ? nlohmann::json(*direct->T_s) : nlohmann::json();
-      j["direct_status"] = direct->status;
-    }
-    out << j.dump(2) << "\n";
-    return 0;
+  return a;
+}
+
+nlohmann::json slew_json(const SlewAnswer& a, AgilityKind kind, const std::optional<DirectSlew>& direct) {
+  nlohmann::json j = {{"T_s", a.T_s},
+                      {"axis", {a.axis.x(), a.axis.y(), a.axis.z()}},
+                      {"angle_deg", a.angle_deg},
+                      {"kind", to_string(kind)}};
+  if (direct) {
+    j["T_direct_s"] = direct->T_s ? nlohmann::json(*direct->T_s) : nlohmann::json();
+    j["direct_status"] = direct->status;
   }
+  return j;
+}
+
+void print_slew(const SlewAnswer& a, AgilityKind kind, const std::optional<DirectSlew>& direct, std::ostream& out) {
   char line[160];
   std::snprintf(line, sizeof line, "T = %.4f s (%s model) for %.4f deg about [%.6f, %.6f, %.6f] (body frame)\n", a.T_s,
-                std::string(to_string(model.kind())).c_str(), a.angle_deg, a.axis.x(), a.axis.y(), a.axis.z());
+                std::string(to_string(kind)).c_str(), a.angle_deg, a.axis.x(), a.axis.y(), a.axis.z());
   out << line;
-  if (direct) {
-    if (direct->T_s)
-      std::snprintf(line, sizeof line, "direct T = %.4f s: the model is %+.3f%% off\n", *direct->T_s,
-                    100.0 * (a.T_s / *direct->T_s - 1.0));
-    else
-      std::snprintf(line, sizeof line, "direct computation: %s\n", direct->status.c_str());
-    out << line;
+  if (!direct) return;
+  if (direct->T_s)
+    std::snprintf(line, sizeof line, "direct T = %.4f s: the model is %+.3f%% off\n", *direct->T_s,
+                  100.0 * (a.T_s / *direct->T_s - 1.0));
+  else
+    std::snprintf(line, sizeof line, "direct computation: %s\n", direct->status.c_str());
+  out << line;
+}
+
+}  // namespace
+
+int slew_time_command(const std::vector<std::string>& args, std::ostream& out) {
+  cxxopts::Options options = slew_time_options();
+  const auto r = parse_options(options, "cmgatlas slew-time", args);
+  if (r.count("help")) return out << options.help(), 0;
+  if (!r.count("model")) throw InputError("--model: required (an agility file made by cmgatlas agility)");
+  const AgilityModel model = AgilityModel::load(r["model"].as<std::string>());
+  if (r.count("envelope-s")) return envelope_query(model, r, out);
+  if (r.count("batch")) {
+    if (r.count("from") || r.count("to") || r.count("axis") || r.count("angle-deg"))
+      throw InputError("--batch: takes its pairs from the file; drop --from, --to, --axis and --angle-deg");
+    return batch_slew_times(model, r, out);
   }
+  const SlewAnswer a = single_slew(model, r);
+  std::optional<DirectSlew> direct;
+  if (r.count("check")) direct = direct_slew_time(model.data(), a.axis, a.angle_deg);
+  if (r.count("json"))
+    out << slew_json(a, model.kind(), direct).dump(2) << "\n";
+  else
+    print_slew(a, model.kind(), direct, out);
   return 0;
 }
 

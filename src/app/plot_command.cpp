@@ -5,7 +5,7 @@
 #include "app/cli_support.h"
 #include "app/commands.h"
 #include "app/options.h"
-#include "atlas/agility/agility_compute.h"
+#include "atlas/agility.h"
 #include "atlas/stages.h"
 #include "errors/input_error.h"
 

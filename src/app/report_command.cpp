@@ -30,6 +30,25 @@ std::time_t report_time() {
   return static_cast<std::time_t>(std::stoll(v));
 }
 
+// The sections a report adds on request: other arrays, the steering laws, the agility envelope.
+void add_section_options(cxxopts::Options& options) {
+  options.add_options()(
+      "arrays",
+      "CMG arrays to set side by side under the maps' spacecraft, e.g. roof,pyramid:54.74 or "
+      "pyramid,pyramid:failed=1 (roof or pyramid, then :SKEW_DEG, :count=N, :failed=K[+K]; config: the config's "
+      "own): envelopes, singular surfaces, time maps on one colour range, envelope radii, Table 3 for each, and "
+      "what a failed CMG or each extra CMG changes",
+      cxxopts::value<std::string>())(
+      "laws",
+      "steering laws to fly over the optimal map in closed loop, e.g. pinv,sr,gsr,null: the section \"Steering laws "
+      "against the optimum\" (settle time over the optimal T per cell, trapped cells, each law's worst path)",
+      cxxopts::value<std::string>())(
+      "agility",
+      "the section \"Agility envelope\": the scenario's approximate agility model (data/agility.h5 and .csv, on "
+      "latlong:3, quick latlong:10), the largest angle reached in T per axis as heat maps and a surface, and the "
+      "worst, mean and best per T");
+}
+
 cxxopts::Options report_options() {
   cxxopts::Options options("cmgatlas report", "The whole paper reproduction as one self-contained HTML folder");
   options.add_options()("preset", "paper | quick | full", cxxopts::value<std::string>()->default_value("paper"))(
@@ -57,20 +76,8 @@ cxxopts::Options report_options() {
       cxxopts::value<std::string>())("plan-maps",
                                      "print the report's maps, one line each: the folder name --maps takes, then the "
                                      "`cmgatlas map` arguments that compute it (add the same --config); then exit")(
-      "arrays",
-      "CMG arrays to set side by side under the maps' spacecraft, e.g. roof,pyramid:54.74 or "
-      "pyramid,pyramid:failed=1 (roof or pyramid, then :SKEW_DEG, :count=N, :failed=K[+K]; config: the config's "
-      "own): envelopes, singular surfaces, time maps on one colour range, envelope radii, Table 3 for each, and "
-      "what a failed CMG or each extra CMG changes",
-      cxxopts::value<std::string>())(
-      "laws",
-      "steering laws to fly over the optimal map in closed loop, e.g. pinv,sr,gsr,null: the section \"Steering laws "
-      "against the optimum\" (settle time over the optimal T per cell, trapped cells, each law's worst path)",
-      cxxopts::value<std::string>())(
-      "agility",
-      "the section \"Agility envelope\": the scenario's approximate agility model (data/agility.h5 and .csv, on "
-      "latlong:3, quick latlong:10), the largest angle reached in T per axis as heat maps and a surface, and the "
-      "worst, mean and best per T")("quiet", "no progress; one summary line")("h,help", "this help");
+      "quiet", "no progress; one summary line")("h,help", "this help");
+  add_section_options(options);
   add_print_options(options, "of every figure; default: the preset's, one column, 8 pt");
   return options;
 }

@@ -32,6 +32,39 @@ SlewPairs random_pairs(long n, std::uint64_t seed) {
   return p;
 }
 
+// [s] The CLI's stream (stream_slew_times) over `input`, blocks of the text in, blocks of CSV out; the CSV.
+std::string stream_csv(const AgilityModel& model, const std::string& input, double* seconds) {
+  std::string output;
+  output.reserve(input.size() / 2);
+  size_t at = 0;
+  const ReadFn read = [&](char* buffer, size_t size) {
+    const size_t n = std::min(size, input.size() - at);
+    std::memcpy(buffer, input.data() + at, n);
+    at += n;
+    return n;
+  };
+  const double t0 = bench::now_s();
+  stream_slew_times(
+      model, read, [&](std::string_view t) { output.append(t); }, "bench");
+  *seconds = bench::now_s() - t0;
+  return output;
+}
+
+// [s] The baseline: the direct approximate estimate of the first `n` pairs (cycled), for the model's scenario.
+double direct_baseline_s(const Scenario& s, const SlewPairs& pairs, int n) {
+  const MapRequest m = map_request(s);
+  ApproximateOptions ao;
+  ao.mode = m.mode;
+  const ManeuverPlanner planner(to_spacecraft(m.spacecraft, m.array), ao);
+  const double t0 = bench::now_s();
+  for (int i = 0; i < n; ++i) {
+    const size_t k = static_cast<size_t>(i) % pairs.size();
+    const SlewAnswer a = body_rotation(Quaternion(&pairs.from[4 * k]), Quaternion(&pairs.to[4 * k]));
+    if (a.angle_deg > 0.0) planner.estimate(a.axis, a.angle_deg * 3.141592653589793 / 180.0);
+  }
+  return bench::now_s() - t0;
+}
+
 }  // namespace
 
 void validate(const SlewTimeBenchRequest& q) {
@@ -66,20 +99,7 @@ SlewTimeBenchResult run_slew_time_bench(const SlewTimeBenchRequest& q) {
   model->slew_times(pairs.from.data(), pairs.to.data(), pairs.size(), T.data());
   r.memory_s = bench::now_s() - t0;
   const std::string input = slew_pairs_csv(pairs);
-  // The CLI's stream: blocks of the text in, blocks of CSV out.
-  std::string output;
-  output.reserve(input.size() / 2);
-  size_t at = 0;
-  const ReadFn read = [&](char* buffer, size_t size) {
-    const size_t n = std::min(size, input.size() - at);
-    std::memcpy(buffer, input.data() + at, n);
-    at += n;
-    return n;
-  };
-  t0 = bench::now_s();
-  stream_slew_times(
-      *model, read, [&](std::string_view t) { output.append(t); }, "bench");
-  r.csv_s = bench::now_s() - t0;
+  std::string output = stream_csv(*model, input, &r.csv_s);
   t0 = bench::now_s();
   if (parse_slew_pairs(input, "bench").size() != pairs.size()) throw std::logic_error("bench: pairs lost in the CSV");
   r.parse_s = bench::now_s() - t0;
@@ -90,20 +110,10 @@ SlewTimeBenchResult run_slew_time_bench(const SlewTimeBenchRequest& q) {
     if (T[i] > 0.0) r.max_rel_difference = std::max(r.max_rel_difference, std::abs(v / T[i] - 1.0));
     p = std::strchr(p, '\n') + 1;
   }
-  // The baseline: the direct approximate estimate of the first pairs, for the model's own scenario.
-  const Scenario s = q.model.empty() ? paper : scenario_from_toml(model->data().scenario_toml, q.model);
-  const MapRequest m = map_request(s);
-  const Spacecraft sc = to_spacecraft(m.spacecraft, m.array);
-  ApproximateOptions ao;
-  ao.mode = m.mode;
-  const ManeuverPlanner planner(sc, ao);
-  t0 = bench::now_s();
-  for (int i = 0; i < q.direct_pairs; ++i) {
-    const SlewAnswer a =
-        body_rotation(Quaternion(&pairs.from[4 * (i % q.pairs)]), Quaternion(&pairs.to[4 * (i % q.pairs)]));
-    if (a.angle_deg > 0.0) planner.estimate(a.axis, a.angle_deg * 3.141592653589793 / 180.0);
-  }
-  r.direct_s = bench::now_s() - t0;
+  if (!q.model.empty() && model->data().scenario_toml.empty())
+    throw InputError("slew_time_bench.model = " + q.model + ": has no scenario (a CSV twin); give its HDF5 file");
+  r.direct_s = direct_baseline_s(q.model.empty() ? paper : scenario_from_toml(model->data().scenario_toml, q.model),
+                                 pairs, q.direct_pairs);
   return r;
 }
 
