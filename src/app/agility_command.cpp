@@ -97,7 +97,7 @@ int agility_command(const std::vector<std::string>& args, std::ostream& out) {
   q.scenario = load_scenario(r.count("config") ? std::optional(r["config"].as<std::string>()) : std::nullopt, "table2");
   q.kind = parse_agility_kind(r["kind"].as<std::string>(), "--kind");
   if (r.count("grid")) q.grid = r["grid"].as<std::string>();
-  if (r.count("angles-deg")) q.angles_deg = parse_angle_list(r["angles-deg"].as<std::string>(), "--angles-deg");
+  if (r.count("angles-deg")) q.angles_deg = parse_number_ranges(r["angles-deg"].as<std::string>(), "--angles-deg");
   q.eigen_axis = r.count("eigen-axis") > 0;
   q.optimal.starts = with_flag(
       "--starts", [&] { return static_cast<int>(parse_number_list(r["starts"].as<std::string>(), "--starts")[0]); });

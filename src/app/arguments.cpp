@@ -1,5 +1,6 @@
 #include "app/arguments.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -47,6 +48,29 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
   std::vector<double> out;
   for (const std::string& p : split(text, ',')) out.push_back(parse_double(p, text, field));
   if (out.empty()) throw InputError(field + " = \"" + text + "\": expected a comma-separated list of numbers");
+  return out;
+}
+
+std::vector<double> parse_number_ranges(const std::string& text, const std::string& field) {
+  constexpr double kMaxNumbers = 10000;
+  std::vector<double> out;
+  for (const std::string& item : split(text, ',')) {
+    const std::vector<std::string> parts = split(item, ':');
+    if (parts.size() == 1) {
+      out.push_back(parse_double(parts[0], text, field));
+    } else if (parts.size() == 3) {
+      const double a = parse_double(parts[0], text, field), b = parse_double(parts[1], text, field),
+                   s = parse_double(parts[2], text, field);
+      if (!(s > 0.0) || b < a)
+        throw InputError(field + " = " + item + ": a range START:STOP:STEP needs STOP >= START and STEP > 0");
+      if ((b - a) / s > kMaxNumbers) throw InputError(field + " = " + item + ": more than 10000 numbers");
+      const long n = std::lround(std::floor((b - a) / s + 1e-9));
+      for (long k = 0; k <= n; ++k) out.push_back(std::min(b, a + static_cast<double>(k) * s));
+    } else {
+      throw InputError(field + " = " + item + ": expected a number or START:STOP:STEP");
+    }
+    if (out.size() > kMaxNumbers) throw InputError(field + ": more than 10000 numbers");
+  }
   return out;
 }
 

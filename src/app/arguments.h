@@ -26,6 +26,11 @@ std::vector<std::string> split(const std::string& text, char sep);
 /// "5,10,30" -> numbers; throws InputError naming `field`.
 std::vector<double> parse_number_list(const std::string& text, const std::string& field);
 
+/// "0:180:5" or "0,1,2:10:0.5": numbers and START:STOP:STEP ranges (STOP included when the steps reach it), joined by
+/// commas. Throws InputError naming `field` for a malformed item, a step that is not positive, or more than 10000
+/// numbers.
+std::vector<double> parse_number_ranges(const std::string& text, const std::string& field);
+
 /// The scenario from --config (validated) or the built-in preset, with any CMG array.
 Scenario load_scenario(const std::optional<std::string>& config_path, const std::string& preset = "table2");
 

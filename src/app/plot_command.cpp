@@ -79,8 +79,8 @@ atlas::PlotRequest plot_request(const cxxopts::ParseResult& r) {
   if (r.count("map")) q.map_dir = r["map"].as<std::string>();
   if (r.count("angle-deg")) q.angle_deg = r["angle-deg"].as<double>();
   if (r.count("model")) q.model = r["model"].as<std::string>();
-  if (r.count("T-s")) q.times_s = atlas::parse_angle_list(r["T-s"].as<std::string>(), "--T-s");
-  if (r.count("angles-deg")) q.angles_deg = atlas::parse_angle_list(r["angles-deg"].as<std::string>(), "--angles-deg");
+  if (r.count("T-s")) q.times_s = parse_number_ranges(r["T-s"].as<std::string>(), "--T-s");
+  if (r.count("angles-deg")) q.angles_deg = parse_number_ranges(r["angles-deg"].as<std::string>(), "--angles-deg");
   return q;
 }
 

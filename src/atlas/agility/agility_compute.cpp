@@ -15,20 +15,6 @@ namespace cmgatlas::atlas {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr size_t kMaxAngles = 10000;
-
-double parse_number(const std::string& s, const std::string& item, const std::string& field) {
-  size_t used = 0;
-  double v = 0.0;
-  try {
-    v = std::stod(s, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (s.empty() || used != s.size() || !std::isfinite(v))
-    throw InputError(field + " = " + item + ": \"" + s + "\" is not a number");
-  return v;
-}
 
 // The request with its defaults filled in and 0 among its angles, sorted.
 AgilityRequest with_defaults(const AgilityRequest& r) {
@@ -81,41 +67,10 @@ std::string default_agility_grid(AgilityKind kind) {
 }
 
 std::vector<double> default_agility_angles_deg(AgilityKind kind) {
-  return parse_angle_list(kind == AgilityKind::kOptimal ? "0,5,10,20,30,45,60,90,120,150,180" : "0:5:1,10:180:5",
-                          "--angles-deg");
-}
-
-std::vector<double> parse_angle_list(const std::string& text, const std::string& field) {
-  std::vector<double> out;
-  size_t start = 0;
-  while (start <= text.size()) {
-    const size_t comma = std::min(text.find(',', start), text.size());
-    const std::string item = text.substr(start, comma - start);
-    std::vector<std::string> parts;
-    for (size_t p = 0;;) {
-      const size_t colon = std::min(item.find(':', p), item.size());
-      parts.push_back(item.substr(p, colon - p));
-      if (colon == item.size()) break;
-      p = colon + 1;
-    }
-    if (parts.size() == 1) {
-      out.push_back(parse_number(parts[0], item, field));
-    } else if (parts.size() == 3) {
-      const double a = parse_number(parts[0], item, field), b = parse_number(parts[1], item, field),
-                   s = parse_number(parts[2], item, field);
-      if (!(s > 0.0) || b < a)
-        throw InputError(field + " = " + item + ": a range START:STOP:STEP needs STOP >= START and STEP > 0");
-      if ((b - a) / s > static_cast<double>(kMaxAngles))
-        throw InputError(field + " = " + item + ": more than " + std::to_string(kMaxAngles) + " angles");
-      const long n = std::lround(std::floor((b - a) / s + 1e-9));
-      for (long k = 0; k <= n; ++k) out.push_back(std::min(b, a + static_cast<double>(k) * s));
-    } else {
-      throw InputError(field + " = " + item + ": expected a number or START:STOP:STEP");
-    }
-    if (out.size() > kMaxAngles) throw InputError(field + ": more than " + std::to_string(kMaxAngles) + " angles");
-    start = comma + 1;
-  }
-  return out;
+  if (kind == AgilityKind::kOptimal) return {0, 5, 10, 20, 30, 45, 60, 90, 120, 150, 180};
+  std::vector<double> angles = {0, 1, 2, 3, 4, 5};
+  for (int a = 10; a <= 180; a += 5) angles.push_back(a);
+  return angles;
 }
 
 void validate(const AgilityRequest& r0) {

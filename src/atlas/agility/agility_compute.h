@@ -33,10 +33,6 @@ std::string default_agility_grid(AgilityKind kind);
 /// approx: 0 to 5 deg in 1 deg steps, then to 180 in 5 deg steps (small slews are where T bends most); optimal, a
 /// solve a cell: 0, 5, 10, 20, 30, 45, 60, 90, 120, 150, 180.
 std::vector<double> default_agility_angles_deg(AgilityKind kind = AgilityKind::kApproximate);
-/// "0:180:5" or "0,1,2:10:0.5": numbers and START:STOP:STEP ranges (STOP included when the steps reach it), joined
-/// by commas. Throws InputError naming `field` for a malformed item, a step that is not positive, or more than 10000
-/// angles.
-std::vector<double> parse_angle_list(const std::string& text, const std::string& field);
 
 /// Throws InputError naming the quantity (agility.grid, agility.angles_deg, agility.eigen_axis, the optimal options)
 /// for a request that cannot be computed. Computes nothing.
