@@ -9,7 +9,8 @@ function(cmgatlas_test name)
   target_compile_definitions(${name} PRIVATE
     CMGATLAS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CMGATLAS_BINARY="$<TARGET_FILE:cmgatlas>"
-    CMGATLAS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+    CMGATLAS_TEST_TMP="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    CMGATLAS_TEST_SANITIZED=$<BOOL:${CMGATLAS_SANITIZE}>)
   doctest_discover_tests(${name} PROPERTIES LABELS ${name})
 endfunction()
 

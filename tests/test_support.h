@@ -12,7 +12,15 @@
 #include "cmg/spacecraft.h"
 #include "errors/input_error.h"
 
+#ifndef CMGATLAS_TEST_SANITIZED
+#define CMGATLAS_TEST_SANITIZED 0
+#endif
+
 namespace cmgatlas::test {
+
+/// True in the sanitizer build (build-asan), where code runs 10 to 40 times slower: the heaviest tests run a subset of
+/// their cases there (each case still runs in the Release build).
+inline constexpr bool kSanitized = CMGATLAS_TEST_SANITIZED != 0;
 
 /// The standard output of a shell command (pdftotext, pdfinfo, ...); "" when it cannot be started.
 inline std::string shell_output(const std::string& command) {

@@ -99,11 +99,11 @@ TEST_CASE("agility --kind approx: on 300 random pairs of another spacecraft T is
 TEST_CASE("agility --kind optimal: on 40 random pairs T is within 2% of direct solves (median), none beyond 5%") {
   const std::string dir = cmgatlas::test::fresh_dir("agility_optimal"), cfg = other_spacecraft();
   const auto m = run("agility --config " + cfg +
-                     " --kind optimal --grid latlong:30 --angles-deg 0,15,30:180:30 --starts 1 --jobs 2 --quiet "
+                     " --kind optimal --grid latlong:36 --angles-deg 0,15,30:180:30 --starts 1 --jobs 2 --quiet "
                      "--out " +
                      dir + "/o.h5");
   REQUIRE_MESSAGE(m.status == 0, m.err);
-  CHECK(m.out.find("agility model (optimal), grid latlong:30: 62 directions x 8 angles") != std::string::npos);
+  CHECK(m.out.find("agility model (optimal), grid latlong:36: 42 directions x 8 angles") != std::string::npos);
   cmgatlas::test::write_file(dir + "/pairs.csv", random_pairs_csv(40, 36));
   const auto s = run("slew-time --model " + dir + "/o.h5 --batch " + dir + "/pairs.csv --check");
   REQUIRE_MESSAGE(s.status == 0, s.err);
@@ -111,11 +111,11 @@ TEST_CASE("agility --kind optimal: on 40 random pairs T is within 2% of direct s
   const std::vector<double> e = relative_errors(s.out, unverified);
   CHECK(unverified <= 1);
   REQUIRE(e.size() >= 39);
-  CHECK(e[e.size() / 2] <= 0.02);  // measured on 60 pairs of another seed: median 0.49%, max 2.5%
+  CHECK(e[e.size() / 2] <= 0.02);  // measured on 60 pairs of another seed: median 0.94%, max 3.1%
   CHECK(e.back() <= 0.05);
   // At a node of the table (a grid axis, an angle of the table) the model is the table's value.
   const cmgatlas::io::CsvTable t = cmgatlas::io::read_csv_file(dir + "/o.csv");
-  for (const size_t row : {62u * 3 + 17, 62u * 6 + 40}) {
+  for (const size_t row : {42u * 3 + 17, 42u * 6 + 40}) {
     const auto& r = t.rows.at(row);
     const auto q = run("slew-time --model " + dir + "/o.h5 --json --axis " + r[4] + "," + r[5] + "," + r[6] +
                        " --angle-deg " + r[0]);

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -234,8 +235,9 @@ TEST_CASE("EigenAxisSlew: 5, 30 and 120 deg slews stay on the eigen-axis within 
     Spacecraft sc;
   };
   for (const Case& cs : {Case{"table2 roof", test::table2_spacecraft()}, Case{"other pyramid", other_spacecraft()}}) {
-    for (const Eigen::Vector3d& axis_raw :
-         {Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d(-1, 1, 0.5)}) {
+    const std::vector<Eigen::Vector3d> axes = {Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(0, 0, 1),
+                                               Eigen::Vector3d(-1, 1, 0.5)};
+    for (const Eigen::Vector3d& axis_raw : std::span(axes).first(test::kSanitized ? 1 : 3)) {
       for (double angle_deg : {5.0, 30.0, 120.0}) {
         for (Momentum m : {Momentum::kCmgFromRest, Momentum::kRigidBody}) {
           // The default gains on the CMG spacecraft, the paper's β = 4 on its body axes (Eq. W2) on the rigid body.

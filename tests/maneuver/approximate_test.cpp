@@ -294,7 +294,7 @@ TEST_CASE("Another array's exact roots give the T of the sampled search, maneuve
   sc.theta0_rad = Vector4d(20, -40, 35, -10) * kDeg;
   std::vector<Eigen::Vector3d> g = {{0.9, 0.2, 0.4}, {-0.1, 0.8, 0.5}, {-0.7, -0.3, 0.6}, {0.2, -0.9, 0.3}}, a;
   for (Eigen::Vector3d& gi : g) gi.normalize(), a.push_back(gi.unitOrthogonal());
-  const DirectionSet set = make_direction_set("fibonacci:14");
+  const DirectionSet set = make_direction_set(test::kSanitized ? "fibonacci:6" : "fibonacci:14");
   double worst = 0.0;
   int compared = 0;
   for (const CmgArray& arr : {CmgArray::pyramid(60 * kDeg), CmgArray::custom(g, a, "array")}) {
@@ -315,7 +315,7 @@ TEST_CASE("Another array's exact roots give the T of the sampled search, maneuve
     }
   }
   MESSAGE(compared << " maneuvers, max relative difference in T " << worst);
-  CHECK(compared > 70);
+  CHECK(compared > (test::kSanitized ? 30 : 70));
   CHECK(worst <= ApproximateOptions{}.h_tolerance_rel);
   sc.array = CmgArray::roof();
   CHECK_THROWS_AS(approximate_minimum_time_sampled(sc, Eigen::Vector3d::UnitZ(), 0.5), std::invalid_argument);

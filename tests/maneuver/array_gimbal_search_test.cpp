@@ -159,7 +159,8 @@ TEST_CASE("3, 5 and 6 CMGs: the exact roots give the T of the sampled search, ma
     options.theta4_samples = c.samples;
     const ManeuverPlanner planner(sc, options);
     for (double angle_deg : {20.0, 120.0})
-      for (const Eigen::Vector3d& axis : make_direction_set("fibonacci:6").directions) {
+      for (const Eigen::Vector3d& axis :
+           make_direction_set(test::kSanitized ? "fibonacci:3" : "fibonacci:6").directions) {
         const ManeuverEstimate fast = planner.estimate(axis, angle_deg * kDeg);
         const ManeuverEstimate sampled = approximate_minimum_time_sampled(sc, axis, angle_deg * kDeg, options);
         CAPTURE(c.array.size());
@@ -174,7 +175,7 @@ TEST_CASE("3, 5 and 6 CMGs: the exact roots give the T of the sampled search, ma
       }
   }
   MESSAGE(compared << " maneuvers, max relative difference in T " << worst);
-  CHECK(compared > 25);
+  CHECK(compared > (test::kSanitized ? 12 : 25));
   CHECK(worst <= ApproximateOptions{}.h_tolerance_rel);
 }
 

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <numbers>
 #include <set>
+#include <span>
 
 #include <doctest/doctest.h>
 
@@ -261,7 +262,7 @@ TEST_CASE("Eigen-axis solves verify on short maneuvers and are never shorter tha
     Eigen::Vector3d axis;
     double angle_deg;
   } cases[] = {{{1, 1, 1}, 5}, {{-0.7, 0.2, 0.1}, 10}, {{0.3, -0.5, 0.8}, 30}, {{0, 0, 1}, 60}};
-  for (const auto& c : cases) {
+  for (const auto& c : std::span(cases).first(test::kSanitized ? 2 : 4)) {
     CAPTURE(c.axis.transpose());
     CAPTURE(c.angle_deg);
     const OptimalResult free_path = solve_time_optimal(sc, c.axis, c.angle_deg * kDeg, OptimalOptions{});
