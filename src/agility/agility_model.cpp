@@ -58,6 +58,15 @@ double hermite(double t, double y0, double m0, double y1, double m1) {
   return (2.0 * t3 - 3.0 * t2 + 1.0) * y0 + (t3 - 2.0 * t2 + t) * m0 + (-2.0 * t3 + 3.0 * t2) * y1 + (t3 - t2) * m1;
 }
 
+// A unit axis's latitude in [-90, 90] and longitude in [0, 360) [deg], the grid's coordinates.
+std::pair<double, double> lat_lon_deg(const Eigen::Vector3d& axis) {
+  const double lat = std::asin(std::clamp(axis.z(), -1.0, 1.0)) / kDeg;
+  double lon = std::atan2(axis.y(), axis.x()) / kDeg;
+  if (lon < 0.0) lon += 360.0;
+  if (lon >= 360.0) lon -= 360.0;
+  return {lat, lon};
+}
+
 }  // namespace
 
 std::string_view to_string(AgilityKind kind) { return kind == AgilityKind::kOptimal ? "optimal" : "approx"; }
@@ -198,10 +207,7 @@ double AgilityModel::time_for(const Eigen::Vector3d& axis, double angle_deg) con
     throw InputError("angle_deg = " + number_text(angle_deg) + ": the model holds angles in [0, " +
                      number_text(max_angle_deg()) + "]");
   if (angle_deg == 0.0) return 0.0;
-  const double lat = std::asin(std::clamp(axis.z(), -1.0, 1.0)) / kDeg;
-  double lon = std::atan2(axis.y(), axis.x()) / kDeg;
-  if (lon < 0.0) lon += 360.0;
-  if (lon >= 360.0) lon -= 360.0;
+  const auto [lat, lon] = lat_lon_deg(axis);
   return time_at(lat, lon, angle_deg);
 }
 
@@ -224,10 +230,7 @@ void AgilityModel::slew_times(const double* q_from, const double* q_to, size_t n
 
 double AgilityModel::reach_deg(const Eigen::Vector3d& axis, double T_s) const {
   if (!(T_s > 0.0)) return 0.0;
-  const Eigen::Vector3d e = axis.normalized();
-  const double lat = std::asin(std::clamp(e.z(), -1.0, 1.0)) / kDeg;
-  double lon = std::atan2(e.y(), e.x()) / kDeg;
-  if (lon < 0.0) lon += 360.0;
+  const auto [lat, lon] = lat_lon_deg(axis.normalized());
   // The first node above T_s: PCHIP keeps each interval within its end values, so no earlier one crosses T_s, and on
   // this one (data rising through T_s) it is monotone: bisection in u.
   double slope = 0.0;

@@ -20,8 +20,8 @@ namespace cmgatlas {
 /// - across directions, the bicubic Catmull-Rom interpolant in (latitude, longitude), periodic in longitude and
 ///   continued over each pole onto the meridian 180° away: C1 on the sphere, exact at every node, local (16 nodes);
 /// - across angles, the monotone piecewise-cubic Hermite interpolant (PCHIP, Fritsch-Carlson) in u = φ^(1/3), φ in
-///   degrees: at small angles the gimbals' acceleration limit makes T grow as φ^(1/3) (h ∝ t², φ ∝ t³), which is
-///   then close to linear in u.
+///   degrees: at small angles the gimbals' acceleration limit makes T grow as φ^(1/3) (h ∝ t², φ ∝ t³), which
+///   is then close to linear in u.
 enum class AgilityKind {
   kApproximate,  ///< "approx": the approximate estimate (Section 4)
   kOptimal,      ///< "optimal": the time-optimal solve with the final gimbals at θ0, free path
@@ -61,9 +61,10 @@ struct SlewAnswer {
   double angle_deg = 0.0;                          ///< [deg] in [0, 180]
 };
 
-/// The rotation from q_from to q_to in the body frame of q_from: q_rel = q_from† ⊗ q_to (Eq. 5's q̇ = ½ q ⊗ [ω, 0]),
-/// taken with a non-negative scalar part (the short way). Quaternions scalar last, normalised here. Throws InputError
-/// naming `field` for one that is not finite or has a norm outside [0.5, 2] (a typing error, not rounding).
+/// The rotation from q_from to q_to in the body frame of q_from: q_rel = q_from† ⊗ q_to (Eq. 5's
+/// q̇ = ½ q ⊗ [ω, 0]), taken with a non-negative scalar part (the short way). Quaternions scalar last, normalised here.
+/// Throws InputError naming `field` for one that is not finite or has a norm outside [0.5, 2] (a typing error, not
+/// rounding).
 SlewAnswer body_rotation(const Quaternion& q_from, const Quaternion& q_to, const std::string& field = "quaternion");
 
 /// The model: loaded once, then slew times in well under a microsecond each.

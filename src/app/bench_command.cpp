@@ -149,8 +149,8 @@ cxxopts::Options slew_time_bench_options() {
                            "The agility model's batch slew times on one core against 1e6 pairs/s and the direct "
                            "approximate estimate of the same slews");
   options.add_options()("model", "an agility file (default: the paper scenario's approximate model, latlong:5)",
-                        cxxopts::value<std::string>())(
-      "pairs", "seeded random pairs in the batch", cxxopts::value<long>()->default_value("1000000"))(
+                        cxxopts::value<std::string>())("pairs", "seeded random pairs in the batch",
+                                                       cxxopts::value<long>()->default_value("1000000"))(
       "seed", "the pairs' seed", cxxopts::value<std::uint64_t>()->default_value("1"))(
       "direct-pairs", "pairs of the direct baseline", cxxopts::value<int>()->default_value("200"))(
       "json", "print JSON")("h,help", "this help");
@@ -188,7 +188,8 @@ int bench_command(const std::vector<std::string>& args, std::ostream& out) {
   if (args[0] == "slew-time") return bench_slew_time(rest, out);
   if (args[0] == "timemap-figure") return bench_timemap_figure(rest, out);
   throw InputError("bench \"" + args[0] +
-                   "\": unknown benchmark; expected approx, closed-loop, optimal, robust, render, slew-time or timemap-figure");
+                   "\": unknown benchmark; expected approx, closed-loop, optimal, robust, render, slew-time or "
+                   "timemap-figure");
 }
 
 }  // namespace cmgatlas::app

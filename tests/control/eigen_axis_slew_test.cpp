@@ -54,8 +54,8 @@ struct RigidState {
   Eigen::Vector3d omega;
 };
 
-// RK4 at dt of q̇ = ½ Ω(ω) q and J ω̇ = τ - ω × (J ω + h), the law's torque held over each step (the target at
-// the identity, so q_e = q).
+// RK4 at dt of q̇ = ½ Ω(ω) q and J ω̇ = τ - ω × (J ω + h), the law's torque held over each step (the target
+// at the identity, so q_e = q).
 SlewRun simulate_slew(const EigenAxisSlew& law, const Eigen::Matrix3d& J, const Quaternion& q0, Momentum m,
                       double duration_s, const Disturbance& d = {}, double dt = 1e-3) {
   const Eigen::Matrix3d J_inv = J.inverse();
@@ -107,8 +107,8 @@ double bang_coast_bang_s(double phi_rad, const EigenAxisSlewLimits& l) {
 
 // The law with the CMG array in the loop, as simulate_attitude_control runs it: θ̇_c = -A# τ_c / hw (Eq. 54 without
 // a reference, A# of Eq. 55 with ε = 0.05) scaled to the gimbal rate bound, the applied rate slewed at θ̈max, and
-// J ω̇ = -hw A θ̇ - ω × (J ω + h) (Eq. 3), RK4 at 1 ms with the rate held. Returns the settle time (-1: never) and
-// writes the final error.
+// J ω̇ = -hw A θ̇ - ω × (J ω + h) (Eq. 3), RK4 at 1 ms with the rate held. Returns the settle time (-1: never)
+// and writes the final error.
 double simulate_cmg_slew(const Spacecraft& sc, const EigenAxisSlew& law, const Quaternion& q0, double duration_s,
                          double* final_error_deg) {
   struct State {
@@ -189,8 +189,8 @@ TEST_CASE("eigen_axis_slew_limits: the coast momentum is the envelope by the mar
 }
 
 TEST_CASE("eigen_axis_slew_limits: the torque capacity is reached by gimbal rates within the bound") {
-  // An independent check of hw θ̇max / ‖A⁺ d̂‖∞: the rates that give torque_max / margin along J ê at θ0 by a
-  // complete orthogonal decomposition reach the gimbal rate bound and no more; 2% more torque breaks it.
+  // An independent check of hw θ̇max / ‖A⁺ d̂‖∞: the rates that give torque_max / margin along J ê at θ0 by
+  // a complete orthogonal decomposition reach the gimbal rate bound and no more; 2% more torque breaks it.
   for (const Spacecraft& sc : {test::table2_spacecraft(), other_spacecraft()}) {
     const Eigen::Vector3d axis = Eigen::Vector3d(0.4, 1.0, -0.7).normalized();
     const EigenAxisSlewLimits l = eigen_axis_slew_limits(sc, sc.J_kgm2, axis, 1.0);
@@ -213,8 +213,8 @@ TEST_CASE("EigenAxisSlew: from rest it accelerates at a_max along the axis, coas
   const Eigen::Vector3d acc0 = sc.J_kgm2.inverse() * law(q0, zero, zero);
   CHECK((acc0 + l.accel_max_rad_s2 * axis).norm() < 1e-12 * l.accel_max_rad_s2);
   CHECK(law.coast_rate_rad_s() == doctest::Approx(l.rate_max_rad_s).epsilon(1e-12));
-  // At the coast rate (i), still far from the target: no acceleration; and the gyroscopic term of Eq. W1 is ω × (Jω +
-  // h).
+  // At the coast rate (i), still far from the target: no acceleration; and the gyroscopic term of Eq. W1 is
+  // ω × (Jω + h).
   const Eigen::Vector3d w_coast = -l.rate_max_rad_s * axis, h(0.01, -0.02, 0.005);
   const Eigen::Vector3d tau_coast = law(q0, w_coast, h);
   CHECK((tau_coast - w_coast.cross(sc.J_kgm2 * w_coast + h)).norm() < 1e-12 * l.torque_max_Nm);

@@ -311,7 +311,7 @@ void add_agility_jobs(const FigureContext& c, std::vector<BatchJob>& jobs) {
   const ReportRequest& q = c.request;
   if (!q.agility) return;
   const ReportRuns& runs = c.runs;
-  const CompositeLayout heat = agility_layout(overview_size(q));
+  const CompositeLayout heat = composite_layout(overview_size(q), 2);
   const int cols = heat.cols;
   jobs.push_back(plot_job(
       c, "plot: agility envelope", {kAgilityStage},

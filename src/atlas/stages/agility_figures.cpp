@@ -40,16 +40,6 @@ std::string reach_text(double v) {
   return b;
 }
 
-CompositeLayout agility_layout(const render::PrintSize& size) {
-  CompositeLayout l{1, size};
-  if (size.width_mm >= 150.0) {
-    l.cols = 2;
-    l.panel.width_mm = size.width_mm / 2.0;
-    l.panel.height_mm = 0.75 * l.panel.width_mm;
-  }
-  return l;
-}
-
 std::vector<render::HeatmapPanel> agility_envelope_panels(const AgilityData& m, const std::vector<EnvelopeRow>& rows) {
   std::vector<std::vector<double>> reach;
   for (const EnvelopeRow& r : rows) reach.push_back(r.reach_deg);

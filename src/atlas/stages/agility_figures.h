@@ -17,11 +17,6 @@ namespace cmgatlas::atlas {
 /// An angle [deg] of the envelope as its texts give it: one decimal, or 3 significant digits under 1 deg (a tiny T).
 std::string reach_text(double angle_deg);
 
-/// How the panels of an agility heat map go when printed at `size`: two to a row, each half the width and three
-/// quarters of that tall, when it is at least 150 mm wide (two journal columns: each panel a column's size, where
-/// its title and colour bar label fit); else one to a row, each of the full size.
-CompositeLayout agility_layout(const render::PrintSize& size);
-
 /// The agility envelope as heat maps: per row of agility_envelope() a panel of the reach [deg] of every direction
 /// over latitude × longitude, all panels in one colour range (the least to the largest reach), each titled with its
 /// T and the row's worst and area-weighted mean.

@@ -191,11 +191,11 @@ SurfaceFigure timemap_figure(const TimemapSlice& sl, TimemapKind kind, const Col
   return f;
 }
 
-CompositeLayout composite_layout(const render::PrintSize& size) {
+CompositeLayout composite_layout(const render::PrintSize& size, int wide_cols) {
   CompositeLayout l{1, size};
   if (size.width_mm >= 150.0) {
-    l.cols = 3;
-    l.panel.width_mm = size.width_mm / 3.0;
+    l.cols = wide_cols;
+    l.panel.width_mm = size.width_mm / wide_cols;
     l.panel.height_mm = 0.75 * l.panel.width_mm;
   }
   return l;

@@ -58,13 +58,14 @@ struct FigureStyle {
   std::string title, caption;
 };
 
-/// How the panels of a composite go when it is printed at `size`: three to a row, each a third of the width, when it
-/// is at least 150 mm wide (two journal columns); else one to a row, each of the full size (a column's stack).
+/// How the panels of a composite go when it is printed at `size`: `wide_cols` to a row (three: Fig. 7's; two: the
+/// agility envelope's), each that share of the width, when it is at least 150 mm wide (two journal columns); else one
+/// to a row, each of the full size (a column's stack).
 struct CompositeLayout {
   int cols = 1;
   render::PrintSize panel;
 };
-CompositeLayout composite_layout(const render::PrintSize& size);
+CompositeLayout composite_layout(const render::PrintSize& size, int wide_cols = 3);
 
 /// The panels of Fig. 7 for one angle: approximate | optimal | ratio, the first two in one colour range; `short_titles`
 /// for small multiples ("Approximate, 30°").

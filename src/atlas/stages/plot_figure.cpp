@@ -66,14 +66,14 @@ void plot_map_figure(const PlotRequest& q, const render::PlotPage& page, const P
 
 bool is_agility(PlotFigure f) { return f == PlotFigure::kAgility || f == PlotFigure::kAgilityRatio; }
 
-// An agility figure's panels: one page each, `cols` to a row (agility_layout), or each of size_in.
+// An agility figure's panels: one page each, `cols` to a row (composite_layout, two wide), or each of size_in.
 struct AgilityPages {
   render::PlotPage panel;
   int cols = 1;
 };
 
 AgilityPages agility_pages(const PlotRequest& q) {
-  const CompositeLayout layout = agility_layout(q.print);
+  const CompositeLayout layout = composite_layout(q.print, 2);
   AgilityPages p{render::plot_page(layout.panel), layout.cols};
   if (q.size_in) p.panel.width_in = (*q.size_in)[0], p.panel.height_in = (*q.size_in)[1];
   return p;

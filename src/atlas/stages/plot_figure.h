@@ -44,7 +44,7 @@ struct PlotRequest {
   /// agility, agility-ratio: the model file (`cmgatlas agility --out`), and the panels: the times [s] of the
   /// envelope (none: default_envelope_times_s), the angles [deg] of the ratio map (none: default_ratio_angles_deg).
   /// Each panel is a page of the printed size, stacked in a column; two to a row, each half the width, at 150 mm
-  /// and wider (agility_layout); size_in sets each panel's page instead.
+  /// and wider (composite_layout, two wide); size_in sets each panel's page instead.
   std::string model;
   std::vector<double> times_s, angles_deg;
   ProgressFn progress;  ///< the map computed
